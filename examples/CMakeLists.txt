@@ -1,0 +1,6 @@
+add_executable(robot_conveyor robot_conveyor.cpp)
+target_link_libraries(robot_conveyor PRIVATE tframe::tframe)
+tframe_warnings(robot_conveyor)
+if(TFRAME_BUILD_TESTS)
+  add_test(NAME example.robot_conveyor COMMAND robot_conveyor)
+endif()

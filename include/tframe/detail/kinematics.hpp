@@ -1,0 +1,279 @@
+// tframe/detail/kinematics.hpp - the one source of every formula of the T algebra.
+//
+// Every function here is templated on the lane type S: a plain float/double for the
+// scalar classes (Frame, MovingFrame, MovingPoint), or an xsimd::batch for the batch
+// kernels, which evaluate exactly these formulas on 4, 8 or 16 elements at once.
+// This header therefore uses no Eigen and no xsimd: only +, -, * on S.
+//
+// Notation (docs/notation.md): a frame χ_{a,(b)} = {r, q, ṙ, q̇, r̈, q̈} is frame a
+// relative to its parent b. r, ṙ, r̈ are the position, velocity and acceleration of
+// a's origin measured from b and expressed in b coordinates; q rotates a-coordinates
+// into b-coordinates (v_b = q ⊗ (0,v_a) ⊗ q* = R v_a); ω, α are the angular velocity
+// and acceleration of a relative to b, "local" = expressed in a, "parent" = in b.
+// Quaternions are w,x,y,z with Hamilton's product (i j = k).
+#pragma once
+
+namespace tframe::detail {
+
+template <class S>
+struct V3 {
+    S x, y, z;
+};
+
+template <class S>
+struct Q4 {
+    S w, x, y, z;
+};
+
+/// Row-major 3x3 matrix: m[row][col].
+template <class S>
+struct M3 {
+    S m[3][3];
+};
+
+template <class S>
+inline V3<S> operator+(const V3<S>& a, const V3<S>& b) {
+    return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+template <class S>
+inline V3<S> operator-(const V3<S>& a, const V3<S>& b) {
+    return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+template <class S>
+inline V3<S> operator-(const V3<S>& a) {
+    return {-a.x, -a.y, -a.z};
+}
+template <class S>
+inline V3<S> operator*(const S& s, const V3<S>& a) {
+    return {s * a.x, s * a.y, s * a.z};
+}
+template <class S>
+inline V3<S> cross(const V3<S>& a, const V3<S>& b) {
+    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+template <class S>
+inline S dot(const V3<S>& a, const V3<S>& b) {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+
+template <class S>
+inline Q4<S> operator+(const Q4<S>& a, const Q4<S>& b) {
+    return {a.w + b.w, a.x + b.x, a.y + b.y, a.z + b.z};
+}
+template <class S>
+inline Q4<S> operator*(const S& s, const Q4<S>& a) {
+    return {s * a.w, s * a.x, s * a.y, s * a.z};
+}
+template <class S>
+inline Q4<S> conj(const Q4<S>& q) {
+    return {q.w, -q.x, -q.y, -q.z};
+}
+
+/// Hamilton product a ⊗ b.
+template <class S>
+inline Q4<S> qmul(const Q4<S>& a, const Q4<S>& b) {
+    return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z,
+            a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+            a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
+            a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+}
+
+/// Vector part of a ⊗ b*.
+template <class S>
+inline V3<S> vec_mul_conj(const Q4<S>& a, const Q4<S>& b) {
+    return {a.x * b.w - a.w * b.x - a.y * b.z + a.z * b.y,
+            a.y * b.w - a.w * b.y - a.z * b.x + a.x * b.z,
+            a.z * b.w - a.w * b.z - a.x * b.y + a.y * b.x};
+}
+
+/// Vector part of a* ⊗ b.
+template <class S>
+inline V3<S> vec_conj_mul(const Q4<S>& a, const Q4<S>& b) {
+    return {a.w * b.x - a.x * b.w - a.y * b.z + a.z * b.y,
+            a.w * b.y - a.y * b.w - a.z * b.x + a.x * b.z,
+            a.w * b.z - a.z * b.w - a.x * b.y + a.y * b.x};
+}
+
+/// Rotation matrix A(q) of a unit quaternion (paper Eq. 5): A(q) v = vec(q ⊗ (0,v) ⊗ q*).
+template <class S>
+inline M3<S> rotmat(const Q4<S>& q) {
+    const S one(1.0f);
+    const S two(2.0f);
+    const S xx = q.x * q.x, yy = q.y * q.y, zz = q.z * q.z;
+    const S xy = q.x * q.y, xz = q.x * q.z, yz = q.y * q.z;
+    const S wx = q.w * q.x, wy = q.w * q.y, wz = q.w * q.z;
+    return {{{one - two * (yy + zz), two * (xy - wz), two * (xz + wy)},
+             {two * (xy + wz), one - two * (xx + zz), two * (yz - wx)},
+             {two * (xz - wy), two * (yz + wx), one - two * (xx + yy)}}};
+}
+
+/// R v
+template <class S>
+inline V3<S> rotate(const M3<S>& R, const V3<S>& v) {
+    return {R.m[0][0] * v.x + R.m[0][1] * v.y + R.m[0][2] * v.z,
+            R.m[1][0] * v.x + R.m[1][1] * v.y + R.m[1][2] * v.z,
+            R.m[2][0] * v.x + R.m[2][1] * v.y + R.m[2][2] * v.z};
+}
+
+/// Rᵀ v
+template <class S>
+inline V3<S> rotate_back(const M3<S>& R, const V3<S>& v) {
+    return {R.m[0][0] * v.x + R.m[1][0] * v.y + R.m[2][0] * v.z,
+            R.m[0][1] * v.x + R.m[1][1] * v.y + R.m[2][1] * v.z,
+            R.m[0][2] * v.x + R.m[1][2] * v.y + R.m[2][2] * v.z};
+}
+
+// ---------------------------------------------------------------------------------
+// Angular velocity and acceleration <-> quaternion derivatives.
+// For a unit q: q̇ = ½ q ⊗ (0,ω_loc) = ½ (0,ω_par) ⊗ q, and the scalar parts of
+// q* ⊗ q̇ and q̇* ⊗ q̇ are 0 and |q̇|², so only vector parts carry information.
+
+/// ω_loc = vec(2 q* ⊗ q̇)   (paper Eq. 9)
+template <class S>
+inline V3<S> ang_vel_local(const Q4<S>& q, const Q4<S>& q_dt) {
+    const S two(2.0f);
+    return two * vec_conj_mul(q, q_dt);
+}
+
+/// ω_par = vec(2 q̇ ⊗ q*) = R ω_loc
+template <class S>
+inline V3<S> ang_vel_parent(const Q4<S>& q, const Q4<S>& q_dt) {
+    const S two(2.0f);
+    return two * vec_mul_conj(q_dt, q);
+}
+
+/// α_loc = vec(2 q̇* ⊗ q̇ + 2 q* ⊗ q̈) = vec(2 q* ⊗ q̈)   (paper Eq. 12; q̇* ⊗ q̇ is real)
+template <class S>
+inline V3<S> ang_acc_local(const Q4<S>& q, const Q4<S>& q_dtdt) {
+    const S two(2.0f);
+    return two * vec_conj_mul(q, q_dtdt);
+}
+
+/// α_par = d(ω_par)/dt = vec(2 q̈ ⊗ q* + 2 q̇ ⊗ q̇*) = vec(2 q̈ ⊗ q*) = R α_loc
+template <class S>
+inline V3<S> ang_acc_parent(const Q4<S>& q, const Q4<S>& q_dtdt) {
+    const S two(2.0f);
+    return two * vec_mul_conj(q_dtdt, q);
+}
+
+/// q̇ = ½ q ⊗ (0, ω_loc)   (inverse of Eq. 9)
+template <class S>
+inline Q4<S> rot_dt_from(const Q4<S>& q, const V3<S>& w_loc) {
+    const S half(0.5f);
+    const S zero(0.0f);
+    return half * qmul(q, Q4<S>{zero, w_loc.x, w_loc.y, w_loc.z});
+}
+
+/// q̈ = q̇ ⊗ q* ⊗ q̇ + ½ q ⊗ (0, α_loc) = q ⊗ (−¼|ω_loc|², ½ α_loc)   (inverse of Eq. 12)
+template <class S>
+inline Q4<S> rot_dtdt_from(const Q4<S>& q, const V3<S>& w_loc, const V3<S>& a_loc) {
+    const S half(0.5f);
+    const S quarter(0.25f);
+    return qmul(q, Q4<S>{-(quarter * dot(w_loc, w_loc)), half * a_loc.x, half * a_loc.y,
+                         half * a_loc.z});
+}
+
+// ---------------------------------------------------------------------------------
+// Points.
+
+/// Position, velocity and acceleration of a point (or of a child frame's origin).
+template <class S>
+struct PointState {
+    V3<S> p, v, a;
+};
+
+/// The motion part of a moving frame χ_{b,(c)}: ṙ, q̇, r̈, q̈ (q and R live in the pose).
+template <class S>
+struct Motion {
+    V3<S> v;
+    Q4<S> q_dt;
+    V3<S> a;
+    Q4<S> q_dtdt;
+};
+
+/// A point given in b coordinates, expressed in c: r + R p   (paper Eq. 5).
+template <class S>
+inline V3<S> point_to_parent(const V3<S>& p, const V3<S>& r, const M3<S>& R) {
+    return r + rotate(R, p);
+}
+
+/// A point given in c coordinates, expressed in b: Rᵀ (p − r)   (Eq. 5 solved for p).
+template <class S>
+inline V3<S> point_to_local(const V3<S>& p, const V3<S>& r, const M3<S>& R) {
+    return rotate_back(R, p - r);
+}
+
+/// A point moving in frame b (position, velocity, acceleration measured in b, expressed
+/// in b), seen from c, where χ_{b,(c)} = {r, q, R, m}: the absolute position, velocity and
+/// acceleration in c. These are the vector parts of the paper's Eq. 4, 7 and 10:
+///   d = R p
+///   p_c = r + d
+///   v_c = ṙ + ω×d + R v                           (Eq. 7: vec(2 q̇ p q*) = ω×d)
+///   a_c = r̈ + α×d + ω×(ω×d) + 2 ω×(R v) + R a     (Eq. 10)
+/// with ω, α the angular velocity and acceleration of b in c, expressed in c.
+template <class S>
+inline PointState<S> moving_point_to_parent(const PointState<S>& pt, const V3<S>& r,
+                                            const Q4<S>& q, const M3<S>& R,
+                                            const Motion<S>& m) {
+    const V3<S> w = ang_vel_parent(q, m.q_dt);
+    const V3<S> al = ang_acc_parent(q, m.q_dtdt);
+    const V3<S> d = rotate(R, pt.p);
+    const V3<S> Rv = rotate(R, pt.v);
+    const V3<S> wxd = cross(w, d);
+    return {r + d, m.v + wxd + Rv,
+            m.a + cross(al, d) + cross(w, wxd + Rv + Rv) + rotate(R, pt.a)};
+}
+
+/// The inverse of moving_point_to_parent: a point moving in c, seen from b (relative
+/// position, velocity and acceleration measured in b, expressed in b):
+///   d = p − r,   v_rel = v − ṙ − ω×d,   a_rel = a − r̈ − α×d − ω×(ω×d) − 2 ω×v_rel
+///   result = {Rᵀ d, Rᵀ v_rel, Rᵀ a_rel}
+template <class S>
+inline PointState<S> moving_point_to_local(const PointState<S>& pt, const V3<S>& r,
+                                           const Q4<S>& q, const M3<S>& R,
+                                           const Motion<S>& m) {
+    const V3<S> w = ang_vel_parent(q, m.q_dt);
+    const V3<S> al = ang_acc_parent(q, m.q_dtdt);
+    const V3<S> d = pt.p - r;
+    const V3<S> wxd = cross(w, d);
+    const V3<S> v_rel = pt.v - m.v - wxd;
+    const V3<S> a_rel = pt.a - m.a - cross(al, d) - cross(w, wxd + v_rel + v_rel);
+    return {rotate_back(R, d), rotate_back(R, v_rel), rotate_back(R, a_rel)};
+}
+
+// ---------------------------------------------------------------------------------
+// Rotation parts of composition, inverse and <<.
+
+/// χ_{a,(c)} = χ_{a,(b)} >> χ_{b,(c)}: q_ac = q_bc ⊗ q_ab   (Eq. 6)
+/// q̇_ac = q̇_bc ⊗ q_ab + q_bc ⊗ q̇_ab   (Eq. 8)
+/// q̈_ac = q̈_bc ⊗ q_ab + 2 q̇_bc ⊗ q̇_ab + q_bc ⊗ q̈_ab   (Eq. 11)
+template <class S>
+struct RotationState {
+    Q4<S> q, q_dt, q_dtdt;
+};
+
+template <class S>
+inline RotationState<S> compose_rotation(const RotationState<S>& ab, const RotationState<S>& bc) {
+    const S two(2.0f);
+    return {qmul(bc.q, ab.q), qmul(bc.q_dt, ab.q) + qmul(bc.q, ab.q_dt),
+            qmul(bc.q_dtdt, ab.q) + two * qmul(bc.q_dt, ab.q_dt) + qmul(bc.q, ab.q_dtdt)};
+}
+
+/// χ_{a,(b)} = χ_{a,(c)} << χ_{b,(c)} = χ_{a,(c)} >> !χ_{b,(c)}: q_ab = q_bc* ⊗ q_ac,
+/// differentiated as a product (d/dt q* = q̇* for a unit q).
+template <class S>
+inline RotationState<S> relative_rotation(const RotationState<S>& ac, const RotationState<S>& bc) {
+    const S two(2.0f);
+    const Q4<S> c = conj(bc.q), c_dt = conj(bc.q_dt), c_dtdt = conj(bc.q_dtdt);
+    return {qmul(c, ac.q), qmul(c_dt, ac.q) + qmul(c, ac.q_dt),
+            qmul(c_dtdt, ac.q) + two * qmul(c_dt, ac.q_dt) + qmul(c, ac.q_dtdt)};
+}
+
+/// !χ_{a,(b)} = χ_{b,(a)}: q' = q*  (Eq. 20). For a unit q, Eq. 22 (−q* q̇ q*) equals q̇*,
+/// and the second derivative of q* is q̈* (the paper's Eq. 23 carries a sign typo).
+template <class S>
+inline RotationState<S> invert_rotation(const RotationState<S>& ab) {
+    return {conj(ab.q), conj(ab.q_dt), conj(ab.q_dtdt)};
+}
+
+}  // namespace tframe::detail

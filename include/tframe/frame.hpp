@@ -1,0 +1,139 @@
+// tframe/frame.hpp - Frame<T>: position and rotation of a frame a relative to its
+// parent b, χ_{a,(b)} = {r, q} (paper §2.1 and §4).
+#pragma once
+
+#include <ostream>
+
+#include "tframe/detail/eigen_bridge.hpp"
+#include "tframe/detail/validate.hpp"
+#include "tframe/types.hpp"
+
+namespace tframe {
+
+/// The pose of frame a relative to its parent b, χ_{a,(b)} = {r, q}.
+///
+/// - pos() = r: the origin of a, measured from b's origin, expressed in b.
+/// - rot() = q: the unit quaternion that rotates a-coordinates into b-coordinates,
+///   v_b = q ⊗ (0, v_a) ⊗ q* = rotmat() v_a.
+/// - rotmat() = A(q): the rotation matrix, cached and kept in sync with rot() (paper §4).
+///
+/// Invariant: |q| = 1. q and −q are the same rotation; tframe never flips the sign of
+/// a quaternion it is given (approx_equal treats both as equal).
+template <class T>
+class Frame {
+public:
+    using Scalar = T;
+
+    /// The identity: r = 0, q = 1.
+    Frame() : pos_(Vec3<T>::Zero()), rot_(Quat<T>::Identity()), rotmat_(Mat3<T>::Identity()) {}
+
+    /// Throws std::invalid_argument if pos is not finite or rot is zero or not finite;
+    /// a non-unit rot is normalized.
+    Frame(const Vec3<T>& pos, const Quat<T>& rot)
+        : pos_(detail::checked_finite(pos, "tframe::Frame", "position")),
+          rot_(detail::checked_unit(rot, "tframe::Frame")),
+          rotmat_(detail::eigen(detail::rotmat(detail::lanes(rot_)))) {}
+
+    const Vec3<T>& pos() const { return pos_; }
+    const Quat<T>& rot() const { return rot_; }
+    const Mat3<T>& rotmat() const { return rotmat_; }
+
+    void set_pos(const Vec3<T>& pos) { pos_ = detail::checked_finite(pos, "tframe::Frame::set_pos", "position"); }
+    /// Normalizes rot; updates rotmat().
+    void set_rot(const Quat<T>& rot) { assign_rot(detail::checked_unit(rot, "tframe::Frame::set_rot")); }
+
+    /// The same frame in another floating-point type.
+    template <class U>
+    Frame<U> cast() const {
+        return Frame<U>::from_unit(pos_.template cast<U>(), rot_.template cast<U>());
+    }
+
+    /// Builds a frame from a rotation already known to be unit, without checks. This is
+    /// what the operators use for their results.
+    static Frame from_unit(const Vec3<T>& pos, const Quat<T>& unit_rot) {
+        Frame f;
+        f.pos_ = pos;
+        f.assign_rot(unit_rot);
+        return f;
+    }
+
+private:
+    void assign_rot(const Quat<T>& unit_rot) {
+        rot_ = unit_rot;
+        rotmat_ = detail::eigen(detail::rotmat(detail::lanes(rot_)));
+    }
+
+    Vec3<T> pos_;
+    Quat<T> rot_;
+    Mat3<T> rotmat_;
+};
+
+/// χ_{a,(c)} = χ_{a,(b)} >> χ_{b,(c)}: r_ac = r_bc + A(q_bc) r_ab (Eq. 5), q_ac = q_bc q_ab (Eq. 6).
+template <class T>
+Frame<T> operator>>(const Frame<T>& ab, const Frame<T>& bc) {
+    using namespace detail;
+    const Q4<T> q = qmul(lanes(bc.rot()), lanes(ab.rot()));
+    return Frame<T>::from_unit(eigen(point_to_parent(lanes(ab.pos()), lanes(bc.pos()), lanes(bc.rotmat()))),
+                               eigen(q));
+}
+
+/// !χ_{a,(b)} = χ_{b,(a)}: r' = −A(q)ᵀ r (Eq. 19), q' = q* (Eq. 20).
+template <class T>
+Frame<T> operator!(const Frame<T>& ab) {
+    using namespace detail;
+    return Frame<T>::from_unit(eigen(point_to_local(V3<T>{0, 0, 0}, lanes(ab.pos()), lanes(ab.rotmat()))),
+                               eigen(conj(lanes(ab.rot()))));
+}
+
+/// χ_{a,(b)} = χ_{a,(c)} << χ_{b,(c)}, equal to χ_{a,(c)} >> !χ_{b,(c)} but computed
+/// directly: r_ab = A(q_bc)ᵀ (r_ac − r_bc), q_ab = q_bc* q_ac.
+template <class T>
+Frame<T> operator<<(const Frame<T>& ac, const Frame<T>& bc) {
+    using namespace detail;
+    const Q4<T> q = qmul(conj(lanes(bc.rot())), lanes(ac.rot()));
+    return Frame<T>::from_unit(eigen(point_to_local(lanes(ac.pos()), lanes(bc.pos()), lanes(bc.rotmat()))),
+                               eigen(q));
+}
+
+/// p_a >> χ_{a,(b)} = p_b: a point given in a (measured from a's origin, expressed in a),
+/// the same point in b: r + A(q) p (Eq. 5).
+template <class T>
+Vec3<T> operator>>(const Vec3<T>& p_a, const Frame<T>& ab) {
+    using namespace detail;
+    return eigen(point_to_parent(lanes(p_a), lanes(ab.pos()), lanes(ab.rotmat())));
+}
+
+/// p_b << χ_{a,(b)}: a point given in b, expressed in a: A(q)ᵀ (p − r).
+template <class T>
+Vec3<T> operator<<(const Vec3<T>& p_b, const Frame<T>& ab) {
+    using namespace detail;
+    return eigen(point_to_local(lanes(p_b), lanes(ab.pos()), lanes(ab.rotmat())));
+}
+
+/// Compound assignment: f >>= g is f = f >> g; likewise <<=.
+template <class T>
+Frame<T>& operator>>=(Frame<T>& ab, const Frame<T>& bc) {
+    return ab = ab >> bc;
+}
+template <class T>
+Frame<T>& operator<<=(Frame<T>& ac, const Frame<T>& bc) {
+    return ac = ac << bc;
+}
+template <class T>
+Vec3<T>& operator>>=(Vec3<T>& p, const Frame<T>& f) {
+    return p = p >> f;
+}
+template <class T>
+Vec3<T>& operator<<=(Vec3<T>& p, const Frame<T>& f) {
+    return p = p << f;
+}
+
+/// Prints "Frame{pos=(x, y, z), rot=(w, x, y, z)}" with the stream's precision.
+template <class T>
+std::ostream& operator<<(std::ostream& os, const Frame<T>& f) {
+    return os << "Frame{pos=" << detail::VecText{double(f.pos().x()), double(f.pos().y()), double(f.pos().z())}
+              << ", rot=" << detail::QuatText{double(f.rot().w()), double(f.rot().x()), double(f.rot().y()), double(f.rot().z())}
+              << '}';
+}
+
+}  // namespace tframe
