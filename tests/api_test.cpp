@@ -171,6 +171,38 @@ TYPED_TEST(Api, PositionLevelAgreesWithEigenIsometry) {
     }
 }
 
+TYPED_TEST(Api, PointOperatorsTakeEigenExpressions) {
+    using T = TypeParam;
+    const auto f = this->rnd.moving_frame();
+    const Vec3<T> p = this->rnd.vec(2), dp = this->rnd.vec(1);
+    const Vec3<T> sum = p + dp;
+    EXPECT_EQ(Vec3<T>((p + dp) >> f), Vec3<T>(sum >> f));
+    EXPECT_EQ(Vec3<T>((p + dp) << f.frame()), Vec3<T>(sum << f.frame()));
+    EXPECT_EQ(Vec3<T>((T(2) * p) >> f.frame() >> f), Vec3<T>(Vec3<T>(T(2) * p) >> f.frame() >> f));
+}
+
+TYPED_TEST(Api, HugeAndTinyQuaternionsNormalize) {
+    using T = TypeParam;
+    const T big = std::numeric_limits<T>::max() / 4, tiny = std::numeric_limits<T>::denorm_min();
+    EXPECT_TRUE(close_quat(Frame<T>(Vec3<T>::Zero(), Quat<T>(big, big, 0, 0)).rot(),
+                           Quat<T>(T(std::sqrt(0.5)), T(std::sqrt(0.5)), 0, 0), this->tol, "huge"));
+    EXPECT_TRUE(close_quat(Frame<T>(Vec3<T>::Zero(), Quat<T>(0, 0, tiny, 0)).rot(), Quat<T>(0, 0, 1, 0), 0.0, "tiny"));
+}
+
+TYPED_TEST(Api, ErrorsNameTheClassTheUserCalled) {
+    using T = TypeParam;
+    const Vec3<T> z = Vec3<T>::Zero();
+    EXPECT_NE(invalid_argument_message([&] { MovingFrame<T>(z, Quat<T>(0, 0, 0, 0)); })
+                  .find("tframe::MovingFrame: rotation quaternion"),
+              std::string::npos);
+    MovingFrame<T> m;
+    EXPECT_NE(invalid_argument_message([&] { m.set_rot(Quat<T>(0, 0, 0, 0)); }).find("tframe::MovingFrame::set_rot:"),
+              std::string::npos);
+    EXPECT_NE(invalid_argument_message([&] { m.set_pos(Vec3<T>(0, 0, std::numeric_limits<T>::quiet_NaN())); })
+                  .find("tframe::MovingFrame::set_pos: position (0, 0, nan)"),
+              std::string::npos);
+}
+
 TYPED_TEST(Api, CompoundAssignment) {
     using T = TypeParam;
     const auto a = this->rnd.moving_frame(), b = this->rnd.moving_frame();
@@ -221,6 +253,28 @@ TEST(PaperExamples, SpinningFrameCarriesAPoint) {
     const auto p = MovingPoint<double>(Vec3<double>(1, 0, 0), Vec3<double>(1, 0, 0)) >> b;
     EXPECT_TRUE(close_vec(p.vel, Vec3<double>(1, 2, 0), 1e-15, "v"));
     EXPECT_TRUE(close_vec(p.acc, Vec3<double>(-4, 4, 0), 1e-15, "a"));
+}
+
+}  // namespace
+}  // namespace tframe::test
+
+namespace tframe::test {
+namespace {
+
+TEST(PaperExamples, ReadmeExample) {
+    // The README's first example, verbatim in substance.
+    MovingFrame<double> f10(Vec3<double>(0, 0, 1), Quat<double>::Identity(), Vec3<double>::Zero(),
+                            Vec3<double>(0, 0, 2));
+    MovingFrame<double> f21(Vec3<double>(1, 0, 0), Quat<double>::Identity(), Vec3<double>(0.5, 0, 0));
+    const MovingFrame<double> f20 = f21 >> f10;
+    EXPECT_TRUE(close_vec(f20.vel(), Vec3<double>(0.5, 2, 0), 1e-15, "vel"));
+    EXPECT_TRUE(close_vec(f20.acc(), Vec3<double>(-4, 2, 0), 1e-15, "acc"));
+    EXPECT_TRUE(close_frame(f20 << f10, f21, 1e-15, "f20 << f10"));
+    const Vec3<double> p2(0, 1, 0);
+    const Vec3<double> p0 = p2 >> f21 >> f10;
+    EXPECT_TRUE(close_vec(p0, Vec3<double>(1, 1, 1), 1e-15, "p0"));
+    const MovingPoint<double> m0 = MovingPoint<double>(p2) >> f20;
+    EXPECT_TRUE(close_vec(m0.vel, Vec3<double>(0.5 - 2, 2, 0), 1e-15, "m0.vel"));
 }
 
 }  // namespace

@@ -97,17 +97,21 @@ Frame<T> operator<<(const Frame<T>& ac, const Frame<T>& bc) {
 
 /// p_a >> χ_{a,(b)} = p_b: a point given in a (measured from a's origin, expressed in a),
 /// the same point in b: r + A(q) p (Eq. 5).
-template <class T>
-Vec3<T> operator>>(const Vec3<T>& p_a, const Frame<T>& ab) {
+template <class D>
+    requires Vec3Expression<D>
+Vec3<typename D::Scalar> operator>>(const Eigen::MatrixBase<D>& p_a, const Frame<typename D::Scalar>& ab) {
     using namespace detail;
-    return eigen(point_to_parent(lanes(p_a), lanes(ab.pos()), lanes(ab.rotmat())));
+    using T = typename D::Scalar;
+    return eigen(point_to_parent(lanes(Vec3<T>(p_a)), lanes(ab.pos()), lanes(ab.rotmat())));
 }
 
 /// p_b << χ_{a,(b)}: a point given in b, expressed in a: A(q)ᵀ (p − r).
-template <class T>
-Vec3<T> operator<<(const Vec3<T>& p_b, const Frame<T>& ab) {
+template <class D>
+    requires Vec3Expression<D>
+Vec3<typename D::Scalar> operator<<(const Eigen::MatrixBase<D>& p_b, const Frame<typename D::Scalar>& ab) {
     using namespace detail;
-    return eigen(point_to_local(lanes(p_b), lanes(ab.pos()), lanes(ab.rotmat())));
+    using T = typename D::Scalar;
+    return eigen(point_to_local(lanes(Vec3<T>(p_b)), lanes(ab.pos()), lanes(ab.rotmat())));
 }
 
 /// Compound assignment: f >>= g is f = f >> g; likewise <<=.

@@ -46,7 +46,8 @@ public:
     MovingFrame(const Vec3<T>& pos, const Quat<T>& rot, const Vec3<T>& vel = Vec3<T>::Zero(),
                 const Vec3<T>& ang_vel_local = Vec3<T>::Zero(), const Vec3<T>& acc = Vec3<T>::Zero(),
                 const Vec3<T>& ang_acc_local = Vec3<T>::Zero())
-        : pose_(pos, rot),
+        : pose_(Frame<T>::from_unit(detail::checked_finite(pos, "tframe::MovingFrame", "position"),
+                                    detail::checked_unit(rot, "tframe::MovingFrame"))),
           vel_(detail::checked_finite(vel, "tframe::MovingFrame", "velocity")),
           acc_(detail::checked_finite(acc, "tframe::MovingFrame", "acceleration")) {
         set_angular(detail::checked_finite(ang_vel_local, "tframe::MovingFrame", "angular velocity"),
@@ -92,11 +93,14 @@ public:
     /// α in parent coordinates: A(q) α_local = d(ω_parent)/dt
     Vec3<T> ang_acc_parent() const { return detail::eigen(detail::ang_acc_parent(q(), detail::lanes(rot_dtdt_))); }
 
-    void set_pos(const Vec3<T>& pos) { pose_.set_pos(pos); }
-    /// Changes q and keeps ω_local and α_local (q̇ and q̈ are recomputed).
+    void set_pos(const Vec3<T>& pos) {
+        pose_ = Frame<T>::from_unit(detail::checked_finite(pos, "tframe::MovingFrame::set_pos", "position"), rot());
+    }
+    /// Changes q and keeps ω_local and α_local (q̇ and q̈ are recomputed). Normalizes rot.
     void set_rot(const Quat<T>& rot) {
+        const Quat<T> unit = detail::checked_unit(rot, "tframe::MovingFrame::set_rot");
         const Vec3<T> w = ang_vel_local(), a = ang_acc_local();
-        pose_.set_rot(rot);
+        pose_ = Frame<T>::from_unit(pos(), unit);
         set_angular(w, a);
     }
     void set_vel(const Vec3<T>& vel) { vel_ = detail::checked_finite(vel, "tframe::MovingFrame::set_vel", "velocity"); }
@@ -227,13 +231,15 @@ MovingFrame<T> operator<<(const MovingFrame<T>& ac, const Frame<T>& bc) {
 }
 
 /// A point given in a (fixed or at one instant), expressed in b: r + A(q) p (Eq. 5).
-template <class T>
-Vec3<T> operator>>(const Vec3<T>& p_a, const MovingFrame<T>& ab) {
+template <class D>
+    requires Vec3Expression<D>
+Vec3<typename D::Scalar> operator>>(const Eigen::MatrixBase<D>& p_a, const MovingFrame<typename D::Scalar>& ab) {
     return p_a >> ab.frame();
 }
 /// A point given in b, expressed in a: A(q)ᵀ (p − r).
-template <class T>
-Vec3<T> operator<<(const Vec3<T>& p_b, const MovingFrame<T>& ab) {
+template <class D>
+    requires Vec3Expression<D>
+Vec3<typename D::Scalar> operator<<(const Eigen::MatrixBase<D>& p_b, const MovingFrame<typename D::Scalar>& ab) {
     return p_b << ab.frame();
 }
 

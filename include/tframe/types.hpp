@@ -20,4 +20,9 @@ using Quat = Eigen::Quaternion<T>;
 template <class T>
 using Mat3 = Eigen::Matrix<T, 3, 3>;
 
+/// Any Eigen 3-vector or 3-vector expression (p + dp, R * v, ...): the point operators
+/// accept these as well as Vec3<T>.
+template <class D>
+concept Vec3Expression = D::RowsAtCompileTime == 3 && D::ColsAtCompileTime == 1;
+
 }  // namespace tframe

@@ -35,19 +35,21 @@ inline std::ostream& operator<<(std::ostream& os, const VecText& v) {
 
 /// Returns q scaled to unit norm. Throws std::invalid_argument naming the value when q
 /// is zero or not finite. A q that is already unit to within a few ulp is returned
-/// unchanged, so exact inputs stay exact.
+/// unchanged, so exact inputs stay exact. Tiny and huge q are scaled by their largest
+/// component first, so |q|² can neither underflow nor overflow.
 template <class T>
 inline Quat<T> checked_unit(const Quat<T>& q, const char* where) {
     const QuatText text{double(q.w()), double(q.x()), double(q.y()), double(q.z())};
     if (!q.coeffs().allFinite())
         throw_invalid(where, "rotation quaternion (w, x, y, z) =", text, "is not finite");
-    const T n2 = q.squaredNorm();
-    if (!(n2 > std::numeric_limits<T>::min()))
+    if (std::abs(q.squaredNorm() - T(1)) <= T(4) * std::numeric_limits<T>::epsilon()) return q;
+    const T largest = q.coeffs().cwiseAbs().maxCoeff();
+    if (largest == T(0))
         throw_invalid(where, "rotation quaternion (w, x, y, z) =", text,
                       "is zero: a rotation needs a non-zero quaternion");
-    if (std::abs(n2 - T(1)) <= T(4) * std::numeric_limits<T>::epsilon()) return q;
-    const T inv = T(1) / std::sqrt(n2);
-    return Quat<T>(q.w() * inv, q.x() * inv, q.y() * inv, q.z() * inv);
+    const Eigen::Matrix<T, 4, 1> scaled = q.coeffs() / largest;  // largest component is ±1
+    const Eigen::Matrix<T, 4, 1> unit = scaled / std::sqrt(scaled.squaredNorm());
+    return Quat<T>(unit);  // coeffs order x, y, z, w
 }
 
 /// Throws std::invalid_argument naming the value when v has a NaN or infinite component.
