@@ -68,21 +68,29 @@ private:
     Mat3<T> rotmat_;
 };
 
+namespace detail {
+template <class T>
+inline Pose<T> pose(const Frame<T>& f) {
+    return {lanes(f.pos()), lanes(f.rot())};
+}
+template <class T>
+inline Frame<T> to_frame(const Pose<T>& p) {
+    return Frame<T>::from_unit(eigen(p.r), eigen(p.q));
+}
+}  // namespace detail
+
 /// χ_{a,(c)} = χ_{a,(b)} >> χ_{b,(c)}: r_ac = r_bc + A(q_bc) r_ab (Eq. 5), q_ac = q_bc q_ab (Eq. 6).
 template <class T>
 Frame<T> operator>>(const Frame<T>& ab, const Frame<T>& bc) {
     using namespace detail;
-    const Q4<T> q = qmul(lanes(bc.rot()), lanes(ab.rot()));
-    return Frame<T>::from_unit(eigen(point_to_parent(lanes(ab.pos()), lanes(bc.pos()), lanes(bc.rotmat()))),
-                               eigen(q));
+    return to_frame(compose(pose(ab), pose(bc), lanes(bc.rotmat())));
 }
 
 /// !χ_{a,(b)} = χ_{b,(a)}: r' = −A(q)ᵀ r (Eq. 19), q' = q* (Eq. 20).
 template <class T>
 Frame<T> operator!(const Frame<T>& ab) {
     using namespace detail;
-    return Frame<T>::from_unit(eigen(point_to_local(V3<T>{0, 0, 0}, lanes(ab.pos()), lanes(ab.rotmat()))),
-                               eigen(conj(lanes(ab.rot()))));
+    return to_frame(invert(pose(ab), lanes(ab.rotmat())));
 }
 
 /// χ_{a,(b)} = χ_{a,(c)} << χ_{b,(c)}, equal to χ_{a,(c)} >> !χ_{b,(c)} but computed
@@ -90,9 +98,7 @@ Frame<T> operator!(const Frame<T>& ab) {
 template <class T>
 Frame<T> operator<<(const Frame<T>& ac, const Frame<T>& bc) {
     using namespace detail;
-    const Q4<T> q = qmul(conj(lanes(bc.rot())), lanes(ac.rot()));
-    return Frame<T>::from_unit(eigen(point_to_local(lanes(ac.pos()), lanes(bc.pos()), lanes(bc.rotmat()))),
-                               eigen(q));
+    return to_frame(relative(pose(ac), pose(bc), lanes(bc.rotmat())));
 }
 
 /// p_a >> χ_{a,(b)} = p_b: a point given in a (measured from a's origin, expressed in a),

@@ -159,31 +159,13 @@ private:
 
 namespace detail {
 template <class T>
-inline Motion<T> motion(const MovingFrame<T>& f) {
-    return {lanes(f.vel()), lanes(f.rot_dt()), lanes(f.acc()), lanes(f.rot_dtdt())};
+inline MovingState<T> state(const MovingFrame<T>& f) {
+    return {{lanes(f.pos()), lanes(f.vel()), lanes(f.acc())}, {lanes(f.rot()), lanes(f.rot_dt()), lanes(f.rot_dtdt())}};
 }
 template <class T>
-inline RotationState<T> rotation(const MovingFrame<T>& f) {
-    return {lanes(f.rot()), lanes(f.rot_dt()), lanes(f.rot_dtdt())};
-}
-template <class T>
-inline PointState<T> origin(const MovingFrame<T>& f) {
-    return {lanes(f.pos()), lanes(f.vel()), lanes(f.acc())};
-}
-/// Moving point/frame origin `pt` expressed through `f` to f's parent (Eq. 5, 7, 10).
-template <class T>
-inline PointState<T> to_parent(const PointState<T>& pt, const MovingFrame<T>& f) {
-    return moving_point_to_parent(pt, lanes(f.pos()), lanes(f.rot()), lanes(f.rotmat()), motion(f));
-}
-/// The inverse: `pt` in f's parent, relative to f and expressed in f.
-template <class T>
-inline PointState<T> to_local(const PointState<T>& pt, const MovingFrame<T>& f) {
-    return moving_point_to_local(pt, lanes(f.pos()), lanes(f.rot()), lanes(f.rotmat()), motion(f));
-}
-template <class T>
-inline MovingFrame<T> assemble(const PointState<T>& origin, const RotationState<T>& rot) {
-    return MovingFrame<T>::from_parts(Unchecked{}, Frame<T>::from_unit(eigen(origin.p), eigen(rot.q)), eigen(origin.v),
-                                      eigen(rot.q_dt), eigen(origin.a), eigen(rot.q_dtdt));
+inline MovingFrame<T> to_moving_frame(const MovingState<T>& s) {
+    return MovingFrame<T>::from_parts(Unchecked{}, Frame<T>::from_unit(eigen(s.origin.p), eigen(s.rot.q)),
+                                      eigen(s.origin.v), eigen(s.rot.q_dt), eigen(s.origin.a), eigen(s.rot.q_dtdt));
 }
 }  // namespace detail
 
@@ -191,24 +173,24 @@ inline MovingFrame<T> assemble(const PointState<T>& origin, const RotationState<
 /// the origin of a goes through χ_{b,(c)} by Eq. 5, 7 and 10; q, q̇, q̈ by Eq. 6, 8, 11.
 template <class T>
 MovingFrame<T> operator>>(const MovingFrame<T>& ab, const MovingFrame<T>& bc) {
-    return detail::assemble(detail::to_parent(detail::origin(ab), bc),
-                            detail::compose_rotation(detail::rotation(ab), detail::rotation(bc)));
+    using namespace detail;
+    return to_moving_frame(compose(state(ab), state(bc), lanes(bc.rotmat())));
 }
 
 /// !χ_{a,(b)} = χ_{b,(a)} (Eq. 19–23): the origin of b seen from a, and q* with its
 /// derivatives q̇*, q̈*.
 template <class T>
 MovingFrame<T> operator!(const MovingFrame<T>& ab) {
-    const detail::PointState<T> b_origin{{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-    return detail::assemble(detail::to_local(b_origin, ab), detail::invert_rotation(detail::rotation(ab)));
+    using namespace detail;
+    return to_moving_frame(invert(state(ab), lanes(ab.rotmat())));
 }
 
 /// χ_{a,(b)} = χ_{a,(c)} << χ_{b,(c)} (a and b children of the same c), equal to
 /// χ_{a,(c)} >> !χ_{b,(c)} but computed directly, without building the inverse.
 template <class T>
 MovingFrame<T> operator<<(const MovingFrame<T>& ac, const MovingFrame<T>& bc) {
-    return detail::assemble(detail::to_local(detail::origin(ac), bc),
-                            detail::relative_rotation(detail::rotation(ac), detail::rotation(bc)));
+    using namespace detail;
+    return to_moving_frame(relative(state(ac), state(bc), lanes(bc.rotmat())));
 }
 
 // Mixed Frame / MovingFrame expressions: a Frame is a MovingFrame at rest, and the

@@ -47,13 +47,15 @@ inline MovingPoint<T> eigen(const PointState<T>& p) {
 /// expressed in b, with the transport, Coriolis and centripetal terms (Eq. 5, 7, 10).
 template <class T>
 MovingPoint<T> operator>>(const MovingPoint<T>& p_a, const MovingFrame<T>& ab) {
-    return detail::eigen(detail::to_parent(detail::lanes(p_a), ab));
+    using namespace detail;
+    return eigen(moving_point_to_parent(lanes(p_a), state(ab), lanes(ab.rotmat())));
 }
 /// P moving in b << χ_{a,(b)}: P's position, velocity and acceleration relative to a,
 /// expressed in a.
 template <class T>
 MovingPoint<T> operator<<(const MovingPoint<T>& p_b, const MovingFrame<T>& ab) {
-    return detail::eigen(detail::to_local(detail::lanes(p_b), ab));
+    using namespace detail;
+    return eigen(moving_point_to_local(lanes(p_b), state(ab), lanes(ab.rotmat())));
 }
 /// Through a frame at rest.
 template <class T>

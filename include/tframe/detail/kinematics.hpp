@@ -174,7 +174,15 @@ inline Q4<S> rot_dtdt_from(const Q4<S>& q, const V3<S>& w_loc, const V3<S>& a_lo
 }
 
 // ---------------------------------------------------------------------------------
-// Points.
+// States. A frame's pose is {r, q}; a moving frame adds {ṙ, q̇, r̈, q̈}. The rotation
+// matrix R = rotmat(q) is passed alongside: the scalar classes cache it (paper §4), the
+// batch kernels compute it once per element.
+
+template <class S>
+struct Pose {
+    V3<S> r;
+    Q4<S> q;
+};
 
 /// Position, velocity and acceleration of a point (or of a child frame's origin).
 template <class S>
@@ -182,14 +190,21 @@ struct PointState {
     V3<S> p, v, a;
 };
 
-/// The motion part of a moving frame χ_{b,(c)}: ṙ, q̇, r̈, q̈ (q and R live in the pose).
+/// A rotation and its first two time derivatives.
 template <class S>
-struct Motion {
-    V3<S> v;
-    Q4<S> q_dt;
-    V3<S> a;
-    Q4<S> q_dtdt;
+struct RotationState {
+    Q4<S> q, q_dt, q_dtdt;
 };
+
+/// A moving frame χ_{b,(c)}: the motion of its origin {r, ṙ, r̈} and of its rotation.
+template <class S>
+struct MovingState {
+    PointState<S> origin;
+    RotationState<S> rot;
+};
+
+// ---------------------------------------------------------------------------------
+// Points.
 
 /// A point given in b coordinates, expressed in c: r + R p   (paper Eq. 5).
 template <class S>
@@ -204,24 +219,23 @@ inline V3<S> point_to_local(const V3<S>& p, const V3<S>& r, const M3<S>& R) {
 }
 
 /// A point moving in frame b (position, velocity, acceleration measured in b, expressed
-/// in b), seen from c, where χ_{b,(c)} = {r, q, R, m}: the absolute position, velocity and
-/// acceleration in c. These are the vector parts of the paper's Eq. 4, 7 and 10:
+/// in b), seen from c, where f = χ_{b,(c)} and R = rotmat(f.rot.q): the absolute
+/// position, velocity and acceleration in c. These are the vector parts of the paper's
+/// Eq. 4, 7 and 10:
 ///   d = R p
 ///   p_c = r + d
 ///   v_c = ṙ + ω×d + R v                           (Eq. 7: vec(2 q̇ p q*) = ω×d)
 ///   a_c = r̈ + α×d + ω×(ω×d) + 2 ω×(R v) + R a     (Eq. 10)
 /// with ω, α the angular velocity and acceleration of b in c, expressed in c.
 template <class S>
-inline PointState<S> moving_point_to_parent(const PointState<S>& pt, const V3<S>& r,
-                                            const Q4<S>& q, const M3<S>& R,
-                                            const Motion<S>& m) {
-    const V3<S> w = ang_vel_parent(q, m.q_dt);
-    const V3<S> al = ang_acc_parent(q, m.q_dtdt);
+inline PointState<S> moving_point_to_parent(const PointState<S>& pt, const MovingState<S>& f, const M3<S>& R) {
+    const V3<S> w = ang_vel_parent(f.rot.q, f.rot.q_dt);
+    const V3<S> al = ang_acc_parent(f.rot.q, f.rot.q_dtdt);
     const V3<S> d = rotate(R, pt.p);
     const V3<S> Rv = rotate(R, pt.v);
     const V3<S> wxd = cross(w, d);
-    return {r + d, m.v + wxd + Rv,
-            m.a + cross(al, d) + cross(w, wxd + Rv + Rv) + rotate(R, pt.a)};
+    return {f.origin.p + d, f.origin.v + wxd + Rv,
+            f.origin.a + cross(al, d) + cross(w, wxd + Rv + Rv) + rotate(R, pt.a)};
 }
 
 /// The inverse of moving_point_to_parent: a point moving in c, seen from b (relative
@@ -229,15 +243,13 @@ inline PointState<S> moving_point_to_parent(const PointState<S>& pt, const V3<S>
 ///   d = p − r,   v_rel = v − ṙ − ω×d,   a_rel = a − r̈ − α×d − ω×(ω×d) − 2 ω×v_rel
 ///   result = {Rᵀ d, Rᵀ v_rel, Rᵀ a_rel}
 template <class S>
-inline PointState<S> moving_point_to_local(const PointState<S>& pt, const V3<S>& r,
-                                           const Q4<S>& q, const M3<S>& R,
-                                           const Motion<S>& m) {
-    const V3<S> w = ang_vel_parent(q, m.q_dt);
-    const V3<S> al = ang_acc_parent(q, m.q_dtdt);
-    const V3<S> d = pt.p - r;
+inline PointState<S> moving_point_to_local(const PointState<S>& pt, const MovingState<S>& f, const M3<S>& R) {
+    const V3<S> w = ang_vel_parent(f.rot.q, f.rot.q_dt);
+    const V3<S> al = ang_acc_parent(f.rot.q, f.rot.q_dtdt);
+    const V3<S> d = pt.p - f.origin.p;
     const V3<S> wxd = cross(w, d);
-    const V3<S> v_rel = pt.v - m.v - wxd;
-    const V3<S> a_rel = pt.a - m.a - cross(al, d) - cross(w, wxd + v_rel + v_rel);
+    const V3<S> v_rel = pt.v - f.origin.v - wxd;
+    const V3<S> a_rel = pt.a - f.origin.a - cross(al, d) - cross(w, wxd + v_rel + v_rel);
     return {rotate_back(R, d), rotate_back(R, v_rel), rotate_back(R, a_rel)};
 }
 
@@ -247,11 +259,6 @@ inline PointState<S> moving_point_to_local(const PointState<S>& pt, const V3<S>&
 /// χ_{a,(c)} = χ_{a,(b)} >> χ_{b,(c)}: q_ac = q_bc ⊗ q_ab   (Eq. 6)
 /// q̇_ac = q̇_bc ⊗ q_ab + q_bc ⊗ q̇_ab   (Eq. 8)
 /// q̈_ac = q̈_bc ⊗ q_ab + 2 q̇_bc ⊗ q̇_ab + q_bc ⊗ q̈_ab   (Eq. 11)
-template <class S>
-struct RotationState {
-    Q4<S> q, q_dt, q_dtdt;
-};
-
 template <class S>
 inline RotationState<S> compose_rotation(const RotationState<S>& ab, const RotationState<S>& bc) {
     const S two(2.0f);
@@ -274,6 +281,52 @@ inline RotationState<S> relative_rotation(const RotationState<S>& ac, const Rota
 template <class S>
 inline RotationState<S> invert_rotation(const RotationState<S>& ab) {
     return {conj(ab.q), conj(ab.q_dt), conj(ab.q_dtdt)};
+}
+
+// ---------------------------------------------------------------------------------
+// The three operations of the algebra, on poses and on moving frames. R is the rotation
+// matrix of the right-hand operand (of the only operand for the inverse).
+
+/// χ_{a,(c)} = χ_{a,(b)} >> χ_{b,(c)}: r_ac = r_bc + R_bc r_ab (Eq. 5), q_ac = q_bc q_ab (Eq. 6).
+template <class S>
+inline Pose<S> compose(const Pose<S>& ab, const Pose<S>& bc, const M3<S>& R_bc) {
+    return {point_to_parent(ab.r, bc.r, R_bc), qmul(bc.q, ab.q)};
+}
+
+/// χ_{a,(b)} = χ_{a,(c)} << χ_{b,(c)}: r_ab = R_bcᵀ (r_ac − r_bc), q_ab = q_bc* q_ac.
+template <class S>
+inline Pose<S> relative(const Pose<S>& ac, const Pose<S>& bc, const M3<S>& R_bc) {
+    return {point_to_local(ac.r, bc.r, R_bc), qmul(conj(bc.q), ac.q)};
+}
+
+/// !χ_{a,(b)} = χ_{b,(a)}: r' = −R_abᵀ r (Eq. 19), q' = q* (Eq. 20).
+template <class S>
+inline Pose<S> invert(const Pose<S>& ab, const M3<S>& R_ab) {
+    const S zero(0.0f);
+    return {point_to_local(V3<S>{zero, zero, zero}, ab.r, R_ab), conj(ab.q)};
+}
+
+/// χ_{a,(c)} = χ_{a,(b)} >> χ_{b,(c)} with every velocity and acceleration term: the
+/// origin of a goes through χ_{b,(c)} by Eq. 5, 7 and 10; q, q̇, q̈ by Eq. 6, 8 and 11.
+template <class S>
+inline MovingState<S> compose(const MovingState<S>& ab, const MovingState<S>& bc, const M3<S>& R_bc) {
+    return {moving_point_to_parent(ab.origin, bc, R_bc), compose_rotation(ab.rot, bc.rot)};
+}
+
+/// χ_{a,(b)} = χ_{a,(c)} << χ_{b,(c)}: the origin of a seen from b, and q_bc* q_ac
+/// differentiated as a product.
+template <class S>
+inline MovingState<S> relative(const MovingState<S>& ac, const MovingState<S>& bc, const M3<S>& R_bc) {
+    return {moving_point_to_local(ac.origin, bc, R_bc), relative_rotation(ac.rot, bc.rot)};
+}
+
+/// !χ_{a,(b)} = χ_{b,(a)} (Eq. 19–23): the motion of b's origin seen from a, and q*
+/// with its derivatives q̇*, q̈*.
+template <class S>
+inline MovingState<S> invert(const MovingState<S>& ab, const M3<S>& R_ab) {
+    const S zero(0.0f);
+    const V3<S> o{zero, zero, zero};
+    return {moving_point_to_local(PointState<S>{o, o, o}, ab, R_ab), invert_rotation(ab.rot)};
 }
 
 }  // namespace tframe::detail
