@@ -23,14 +23,14 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(TframeWarnings)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(xsimd 8 CONFIG REQUIRED)
+find_package(TBB 2021 CONFIG REQUIRED)
+# Debian's xsimd export names an `xtl` target it never defines.
+if(NOT TARGET xtl)
+  add_library(xtl INTERFACE IMPORTED)
+endif()
 
-add_library(tframe INTERFACE)
-add_library(tframe::tframe ALIAS tframe)
-target_include_directories(tframe INTERFACE
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_features(tframe INTERFACE cxx_std_20)
-target_link_libraries(tframe INTERFACE Eigen3::Eigen)
+add_subdirectory(src)
 
 include(TframeInstall)
 

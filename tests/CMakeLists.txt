@@ -14,6 +14,15 @@ target_compile_definitions(tframe_scalar_tests PRIVATE TFRAME_REFDATA_DIR="${CMA
 tframe_warnings(tframe_scalar_tests)
 gtest_discover_tests(tframe_scalar_tests DISCOVERY_TIMEOUT 60)
 
+# The batch engine against the scalar algebra, every ISA path this CPU has.
+find_package(TBB 2021 CONFIG REQUIRED)
+add_executable(tframe_batch_tests batch_test.cpp)
+target_include_directories(tframe_batch_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tframe_batch_tests PRIVATE tframe::tframe TBB::tbb GTest::gtest_main)
+target_compile_definitions(tframe_batch_tests PRIVATE TFRAME_REFDATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/chrono")
+tframe_warnings(tframe_batch_tests)
+gtest_discover_tests(tframe_batch_tests DISCOVERY_TIMEOUT 60)
+
 # find_package(tframe) from an installed copy, built and run as a test.
 add_test(NAME consumer.find_package
   COMMAND ${CMAKE_COMMAND}

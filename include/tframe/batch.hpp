@@ -1,0 +1,832 @@
+// tframe/batch.hpp - structure-of-arrays batches of points, moving points, frames and
+// moving frames, and the algebra's operators on them with broadcasting.
+//
+//   Points<float> cloud(n);                   // n points, one array per coordinate
+//   Points<float> out = cloud >> f21 >> f10;  // frames folded first, one pass over the points
+//   out = cloud << f;                         // writes into out's storage (no allocation)
+//   cloud >>= f;                              // in place
+//   MovingFrameBatch<double> l60 = l65 >> l54 >> l43;  // element-wise, one fused pass
+//
+// A single frame or point broadcasts against a batch; two batches combine element by
+// element and must have the same size (std::invalid_argument naming both sizes, before
+// anything is written). The frame notation is the scalar algebra's (docs/notation.md):
+// element i of `a >> b` is a.get(i) >> b.get(i).
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <new>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "tframe/detail/batch_kernels.hpp"
+#include "tframe/frame.hpp"
+#include "tframe/isa.hpp"
+#include "tframe/moving_frame.hpp"
+#include "tframe/moving_point.hpp"
+#include "tframe/types.hpp"
+
+namespace tframe {
+
+namespace detail {
+
+/// The scalar type one element of a K-component batch is.
+template <class T, std::size_t K>
+struct ElementOf;
+template <class T>
+struct ElementOf<T, 3> {
+    using type = Vec3<T>;
+};
+template <class T>
+struct ElementOf<T, 9> {
+    using type = MovingPoint<T>;
+};
+template <class T>
+struct ElementOf<T, 7> {
+    using type = Frame<T>;
+};
+template <class T>
+struct ElementOf<T, 21> {
+    using type = MovingFrame<T>;
+};
+
+template <class T>
+inline void put3(T* const* c, std::size_t i, const Vec3<T>& v) {
+    c[0][i] = v.x(), c[1][i] = v.y(), c[2][i] = v.z();
+}
+template <class T>
+inline void put4(T* const* c, std::size_t i, const Quat<T>& q) {
+    c[0][i] = q.w(), c[1][i] = q.x(), c[2][i] = q.y(), c[3][i] = q.z();
+}
+template <class T>
+inline Vec3<T> get3(const T* const* c, std::size_t i) {
+    return {c[0][i], c[1][i], c[2][i]};
+}
+template <class T>
+inline Quat<T> get4(const T* const* c, std::size_t i) {
+    return {c[0][i], c[1][i], c[2][i], c[3][i]};
+}
+
+template <class T>
+inline void put(T* const* c, std::size_t i, const Vec3<T>& v) {
+    put3(c, i, v);
+}
+template <class T>
+inline void put(T* const* c, std::size_t i, const MovingPoint<T>& p) {
+    put3(c, i, p.pos), put3(c + 3, i, p.vel), put3(c + 6, i, p.acc);
+}
+template <class T>
+inline void put(T* const* c, std::size_t i, const Frame<T>& f) {
+    put3(c + layout::pos, i, f.pos()), put4(c + layout::rot, i, f.rot());
+}
+template <class T>
+inline void put(T* const* c, std::size_t i, const MovingFrame<T>& f) {
+    put(c, i, f.frame());
+    put3(c + layout::vel, i, f.vel()), put4(c + layout::rot_dt, i, f.rot_dt());
+    put3(c + layout::acc, i, f.acc()), put4(c + layout::rot_dtdt, i, f.rot_dtdt());
+}
+
+template <class T, std::size_t K>
+inline typename ElementOf<T, K>::type get(const T* const* c, std::size_t i) {
+    if constexpr (K == 3) {
+        return get3(c, i);
+    } else if constexpr (K == 9) {
+        return MovingPoint<T>(get3(c, i), get3(c + 3, i), get3(c + 6, i));
+    } else if constexpr (K == 7) {
+        return Frame<T>::from_unit(get3(c + layout::pos, i), get4(c + layout::rot, i));
+    } else {
+        return MovingFrame<T>::from_parts(Unchecked{}, get<T, 7>(c, i), get3(c + layout::vel, i),
+                                          get4(c + layout::rot_dt, i), get3(c + layout::acc, i),
+                                          get4(c + layout::rot_dtdt, i));
+    }
+}
+
+/// The value a fresh container holds: zero points, identity frames at rest.
+template <class T, std::size_t K>
+inline T initial_component(std::size_t k) {
+    return (K == 7 || K == 21) && k == layout::rot ? T(1) : T(0);
+}
+
+[[noreturn]] inline void throw_size_mismatch(const char* what, std::size_t a, std::size_t b) {
+    throw std::invalid_argument(std::string("tframe: ") + what + ": batch sizes differ (" + std::to_string(a) +
+                                " and " + std::to_string(b) + ")");
+}
+
+template <class T, std::size_t K>
+class Expr;
+
+}  // namespace detail
+
+/// The common part of a batch container and a view: K component arrays of size() each.
+/// The operators take this type, so a container and a view over user memory are
+/// interchangeable wherever a batch is expected.
+template <class T, std::size_t K>
+class SoaRef {
+public:
+    static_assert(std::is_same_v<T, float> || std::is_same_v<T, double>, "tframe batches hold float or double");
+    using Scalar = T;
+    using Element = typename detail::ElementOf<T, K>::type;
+    static constexpr std::size_t component_count = K;
+
+    std::size_t size() const { return n_; }
+    bool empty() const { return n_ == 0; }
+
+    /// Element i as its scalar type. Throws std::out_of_range when i >= size().
+    Element get(std::size_t i) const {
+        check_index(i);
+        return detail::get<T, K>(c_, i);
+    }
+    /// Writes element i. Throws std::out_of_range when i >= size().
+    void set(std::size_t i, const Element& value) {
+        check_index(i);
+        detail::put(c_, i, value);
+    }
+    /// Component array k (for K = 3: x, y, z; see detail/batch_kernels.hpp for the rest).
+    T* component(std::size_t k) const { return c_[k]; }
+    T* const* components() const { return c_; }
+
+    /// Every element, as scalar values.
+    std::vector<Element> to_vector() const {
+        std::vector<Element> out;
+        out.reserve(n_);
+        for (std::size_t i = 0; i < n_; ++i) out.push_back(detail::get<T, K>(c_, i));
+        return out;
+    }
+
+protected:
+    SoaRef() = default;
+    SoaRef(const SoaRef&) = default;
+    SoaRef& operator=(const SoaRef&) = default;
+    ~SoaRef() = default;
+
+    void check_index(std::size_t i) const {
+        if (i >= n_)
+            throw std::out_of_range("tframe: index " + std::to_string(i) + " out of range for a batch of size " +
+                                    std::to_string(n_));
+    }
+    /// Element-wise copy of src (same size) into this batch's arrays.
+    void copy_from(const SoaRef& src) {
+        for (std::size_t k = 0; k < K; ++k)
+            if (n_ > 0 && c_[k] != src.c_[k]) std::memmove(c_[k], src.c_[k], n_ * sizeof(T));
+    }
+
+    T* c_[K] = {};
+    std::size_t n_ = 0;
+
+    template <class, std::size_t>
+    friend class detail::Expr;
+};
+
+/// A batch that owns its storage: one 64-byte-aligned array per component, each padded
+/// to a multiple of 64 bytes. A new batch holds zero points / identity frames at rest.
+template <class T, std::size_t K>
+class Soa : public SoaRef<T, K> {
+    using Base = SoaRef<T, K>;
+
+public:
+    using typename Base::Element;
+
+    Soa() = default;
+    explicit Soa(std::size_t n) { allocate(n); }
+    explicit Soa(const std::vector<Element>& values) : Soa(values.size()) {
+        for (std::size_t i = 0; i < values.size(); ++i) detail::put(this->c_, i, values[i]);
+    }
+    /// A copy of any batch or view of the same kind.
+    explicit Soa(const SoaRef<T, K>& other) : Soa(other.size()) { this->copy_from(other); }
+    Soa(const Soa& other) : Soa(static_cast<const SoaRef<T, K>&>(other)) {}
+    Soa(Soa&& other) noexcept { swap(other); }
+    Soa& operator=(const Soa& other) {
+        if (this != &other) {
+            if (other.size() != this->n_) allocate(other.size());
+            this->copy_from(other);
+        }
+        return *this;
+    }
+    Soa& operator=(Soa&& other) noexcept {
+        swap(other);
+        return *this;
+    }
+    /// Evaluates an expression (`out = pts >> f`): into the existing storage when the
+    /// size matches (the expression may read this batch: in-place is fine), else into
+    /// new storage.
+    template <std::size_t KE>
+    Soa(const detail::Expr<T, KE>& e) : Soa(e.size()) {  // NOLINT: implicit, like a value
+        e.eval_into(*this);
+    }
+    template <std::size_t KE>
+    Soa& operator=(const detail::Expr<T, KE>& e) {
+        if (e.size() != this->n_) allocate(e.size());
+        e.eval_into(*this);
+        return *this;
+    }
+
+    /// Changes the size; the first min(size, n) elements are kept, new ones are zero
+    /// points / identity frames.
+    void resize(std::size_t n) {
+        Soa bigger(n);
+        const std::size_t keep = std::min(n, this->n_);
+        for (std::size_t k = 0; k < K; ++k)
+            if (keep > 0) std::memcpy(bigger.c_[k], this->c_[k], keep * sizeof(T));
+        swap(bigger);
+    }
+
+    /// Elements per component array, including padding (a multiple of 64 bytes).
+    std::size_t stride() const { return stride_; }
+
+    void swap(Soa& other) noexcept {
+        std::swap(storage_, other.storage_);
+        std::swap(stride_, other.stride_);
+        std::swap(this->n_, other.n_);
+        for (std::size_t k = 0; k < K; ++k) std::swap(this->c_[k], other.c_[k]);
+    }
+
+private:
+    struct Free {
+        void operator()(T* p) const { std::free(p); }
+    };
+
+    void allocate(std::size_t n) {
+        constexpr std::size_t per_line = 64 / sizeof(T);
+        if (n > (std::size_t(-1) / sizeof(T) - per_line) / K) throw std::bad_alloc();
+        const std::size_t stride = (n + per_line - 1) / per_line * per_line;
+        std::unique_ptr<T[], Free> mem;
+        if (stride > 0) {
+            mem.reset(static_cast<T*>(std::aligned_alloc(64, K * stride * sizeof(T))));
+            if (!mem) throw std::bad_alloc();
+        }
+        storage_ = std::move(mem);
+        stride_ = stride;
+        this->n_ = n;
+        for (std::size_t k = 0; k < K; ++k) {
+            this->c_[k] = storage_.get() + k * stride;
+            std::fill_n(this->c_[k], stride, detail::initial_component<T, K>(k));
+        }
+        if (stride == 0)
+            for (std::size_t k = 0; k < K; ++k) this->c_[k] = nullptr;
+    }
+
+    std::unique_ptr<T[], Free> storage_;
+    std::size_t stride_ = 0;
+};
+
+/// A batch over memory the user owns (zero copy). Assigning to a view writes into
+/// that memory: `view = pts >> f` and `view = other` copy values, and the size must
+/// match (std::invalid_argument otherwise).
+template <class T, std::size_t K>
+class SoaView : public SoaRef<T, K> {
+public:
+    /// K component arrays of n elements each.
+    SoaView(const std::array<T*, K>& arrays, std::size_t n) {
+        for (std::size_t k = 0; k < K; ++k) this->c_[k] = arrays[k];
+        this->n_ = n;
+    }
+    /// The storage of a container (or another view).
+    explicit SoaView(const SoaRef<T, K>& batch) : SoaView(to_array(batch.components()), batch.size()) {}
+
+    SoaView(const SoaView&) = default;
+    SoaView& operator=(const SoaView& other) { return assign(other); }
+    SoaView& operator=(const SoaRef<T, K>& other) { return assign(other); }
+    template <std::size_t KE>
+    SoaView& operator=(const detail::Expr<T, KE>& e) {
+        if (e.size() != this->n_) detail::throw_size_mismatch("assignment to a view", this->n_, e.size());
+        e.eval_into(*this);
+        return *this;
+    }
+
+private:
+    static std::array<T*, K> to_array(T* const* c) {
+        std::array<T*, K> a;
+        std::copy(c, c + K, a.begin());
+        return a;
+    }
+    SoaView& assign(const SoaRef<T, K>& other) {
+        if (other.size() != this->n_) detail::throw_size_mismatch("assignment to a view", this->n_, other.size());
+        this->copy_from(other);
+        return *this;
+    }
+};
+
+/// Points p_i, one array per coordinate.
+template <class T>
+using Points = Soa<T, 3>;
+/// Moving points {pos, vel, acc}_i.
+template <class T>
+using MovingPoints = Soa<T, 9>;
+/// Frames {r, q}_i.
+template <class T>
+using FrameBatch = Soa<T, 7>;
+/// Moving frames {r, q, ṙ, q̇, r̈, q̈}_i.
+template <class T>
+using MovingFrameBatch = Soa<T, 21>;
+
+template <class T>
+using PointsView = SoaView<T, 3>;
+template <class T>
+using MovingPointsView = SoaView<T, 9>;
+template <class T>
+using FrameBatchView = SoaView<T, 7>;
+template <class T>
+using MovingFrameBatchView = SoaView<T, 21>;
+
+// ---- zero-copy views and array-of-structs import / export for points ----
+
+/// x, y, z arrays of n points each.
+template <class T>
+PointsView<T> view_points(T* x, T* y, T* z, std::size_t n) {
+    return PointsView<T>({x, y, z}, n);
+}
+/// An N×3 column-major Eigen matrix (each column one coordinate).
+template <class T>
+PointsView<T> view_points(Eigen::Matrix<T, Eigen::Dynamic, 3>& m) {
+    const auto n = std::size_t(m.rows());
+    return PointsView<T>({m.data(), m.data() + n, m.data() + 2 * n}, n);
+}
+/// A 3×N row-major array: data[0..n) = x, data[n..2n) = y, data[2n..3n) = z.
+template <class T>
+PointsView<T> view_points_rows(T* data, std::size_t n) {
+    return PointsView<T>({data, data + n, data + 2 * n}, n);
+}
+
+/// Imports points from records `stride_bytes` apart whose first three T are x, y, z
+/// (e.g. PCL's 16-byte PointXYZ: stride 16).
+template <class T>
+Points<T> import_strided(const T* first, std::size_t n, std::size_t stride_bytes) {
+    Points<T> out(n);
+    const auto* base = reinterpret_cast<const unsigned char*>(first);
+    for (std::size_t i = 0; i < n; ++i) {
+        T xyz[3];
+        std::memcpy(xyz, base + i * stride_bytes, sizeof xyz);
+        out.component(0)[i] = xyz[0], out.component(1)[i] = xyz[1], out.component(2)[i] = xyz[2];
+    }
+    return out;
+}
+/// Writes x, y, z into records `stride_bytes` apart, leaving their other bytes alone.
+template <class T>
+void export_strided(const SoaRef<T, 3>& pts, T* first, std::size_t stride_bytes) {
+    auto* base = reinterpret_cast<unsigned char*>(first);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+        const T xyz[3] = {pts.component(0)[i], pts.component(1)[i], pts.component(2)[i]};
+        std::memcpy(base + i * stride_bytes, xyz, sizeof xyz);
+    }
+}
+/// From / to a 3×N Eigen matrix (one point per column, array-of-structs).
+template <class T>
+Points<T> import_matrix(const Eigen::Matrix<T, 3, Eigen::Dynamic>& m) {
+    return import_strided(m.data(), std::size_t(m.cols()), 3 * sizeof(T));
+}
+template <class T>
+Eigen::Matrix<T, 3, Eigen::Dynamic> export_matrix(const SoaRef<T, 3>& pts) {
+    Eigen::Matrix<T, 3, Eigen::Dynamic> m(3, Eigen::Index(pts.size()));
+    export_strided(pts, m.data(), 3 * sizeof(T));
+    return m;
+}
+
+// ---- expressions ----
+
+namespace detail {
+
+/// One operand of a chain: a batch (pointers to its arrays), or one frame broadcast
+/// (its components stored here). Applied as >> (inverted: >> its inverse).
+template <class T>
+struct Step {
+    const T* comp[21];
+    T value[21];
+    std::size_t n;  ///< batch size; 0 for a single frame
+    bool single;
+    bool moving;
+    bool inverted;
+};
+
+template <class T>
+inline Step<T> single_step(const Frame<T>& f) {
+    Step<T> s{};
+    T* v[21];
+    for (std::size_t k = 0; k < 21; ++k) v[k] = &s.value[k];
+    put(v, 0, f);
+    s.single = true;
+    return s;
+}
+template <class T>
+inline Step<T> single_step(const MovingFrame<T>& f) {
+    Step<T> s{};
+    T* v[21];
+    for (std::size_t k = 0; k < 21; ++k) v[k] = &s.value[k];
+    put(v, 0, f);
+    s.single = true;
+    s.moving = true;
+    return s;
+}
+template <class T, std::size_t K>
+inline Step<T> batch_step(const SoaRef<T, K>& b) {
+    static_assert(K == 7 || K == 21);
+    Step<T> s{};
+    for (std::size_t k = 0; k < K; ++k) s.comp[k] = b.component(k);
+    s.n = b.size();
+    s.moving = K == 21;
+    return s;
+}
+
+/// A lazy expression whose result is a K-component batch: K = 3 or 9 for points taken
+/// through a chain of frames, 7 or 21 for a chain of frames. It holds pointers to its
+/// operands' storage: assign it to a container or view (or call eval()) within the
+/// statement, as with Eigen expressions; `auto e = pts >> f;` keeps the expression.
+///
+/// The chain is X_0 >> X_1 >> ... with X_k = inverted_k ? !s_k : s_k; for points, the
+/// source goes first. Consecutive single frames are folded into one when appended, so
+/// `pts >> f1 >> ... >> f8` makes one pass with one frame.
+template <class T, std::size_t K>
+class Expr {
+public:
+    static constexpr std::size_t kMaxSteps = 16;
+    static constexpr bool is_points = K == 3 || K == 9;
+    static constexpr bool moving = K == 9 || K == 21;
+
+    Expr() = default;
+    Expr(const Expr& o) { copy(o); }
+    Expr& operator=(const Expr&) = delete;
+
+    /// A rigid expression seen as the moving one of the same kind (rigid operands are
+    /// frames at rest).
+    template <std::size_t KO>
+    explicit Expr(const Expr<T, KO>& o) {
+        copy(o);
+    }
+
+    /// Points source: a batch of points or moving points.
+    template <std::size_t KS>
+    static Expr from_points(const SoaRef<T, KS>& p) {
+        static_assert(KS == K);
+        Expr e;
+        for (std::size_t k = 0; k < KS; ++k) e.src_ptr_[k] = p.component(k);
+        e.n_ = p.size();
+        e.sized_ = true;
+        return e;
+    }
+    /// Points source: one point, broadcast against the batches of the chain.
+    static Expr from_point(const Vec3<T>& p) {
+        Expr e;
+        e.src_single_ = true;
+        std::copy(p.data(), p.data() + 3, e.src_value_);
+        return e;
+    }
+    static Expr from_point(const MovingPoint<T>& p) {
+        Expr e;
+        e.src_single_ = true;
+        std::copy(p.pos.data(), p.pos.data() + 3, e.src_value_);
+        std::copy(p.vel.data(), p.vel.data() + 3, e.src_value_ + 3);
+        std::copy(p.acc.data(), p.acc.data() + 3, e.src_value_ + 6);
+        return e;
+    }
+
+    std::size_t size() const { return n_; }
+
+    /// The result in a new container.
+    Soa<T, K> eval() const { return Soa<T, K>(*this); }
+
+    /// Appends x (a frame, a batch or a frame expression) as `>> x`, or as `>> !x`
+    /// (that is, `<< x`) when inverted. `op` names the operator in error messages.
+    template <class X>
+    void append(const X& x, bool inverted, const char* op) {
+        if constexpr (std::is_same_v<X, Frame<T>> || std::is_same_v<X, MovingFrame<T>>) {
+            push(single_step(x), inverted, op);
+        } else if constexpr (std::is_base_of_v<SoaRef<T, 7>, X>) {
+            push(batch_step(static_cast<const SoaRef<T, 7>&>(x)), inverted, op);
+        } else if constexpr (std::is_base_of_v<SoaRef<T, 21>, X>) {
+            push(batch_step(static_cast<const SoaRef<T, 21>&>(x)), inverted, op);
+        } else {  // a frame expression; >> !(X0 >> X1) is >> !X1 >> !X0
+            static_assert(!X::is_points, "a points expression cannot be applied to points");
+            if (!inverted)
+                for (std::size_t k = 0; k < x.count_; ++k) push(x.steps_[k], false, op);
+            else
+                for (std::size_t k = x.count_; k-- > 0;) push(x.steps_[k], true, op);
+        }
+    }
+
+    /// Writes the result into out, which must have size() elements.
+    template <std::size_t KO>
+    void eval_into(SoaRef<T, KO>& out) const {
+        static_assert(KO == K, "the result kind differs from the batch assigned to");
+        if (out.size() != n_) throw_size_mismatch("evaluation into a batch", out.size(), n_);
+        check_aliasing(out);
+        if (n_ == 0) return;
+        Operand<T> ops[kMaxSteps];
+        for (std::size_t k = 0; k < count_; ++k) ops[k] = operand(steps_[k]);
+        T* const* o = out.components();
+        if constexpr (is_points) {
+            Operand<T> src{};
+            for (std::size_t k = 0; k < 9; ++k) src.comp[k] = src_single_ ? &src_value_[k] : src_ptr_[k];
+            src.broadcast = src_single_;
+            if constexpr (K == 3) {
+                if (!src_single_ && count_ == 1 && steps_[0].single) {
+                    run_transform_points(rigid_transform(steps_[0]).data(), src_ptr_, o, n_);
+                    return;
+                }
+                run_chain_points(src, ops, count_, o, n_);
+            } else {
+                run_chain_moving_points(src, ops, count_, o, n_);
+            }
+        } else if constexpr (K == 7) {
+            run_chain_frames(ops, count_, o, n_);
+        } else {
+            run_chain_moving_frames(ops, count_, o, n_);
+        }
+    }
+
+private:
+    template <class, std::size_t>
+    friend class Expr;
+
+    template <std::size_t KO>
+    void copy(const Expr<T, KO>& o) {
+        std::copy(o.src_ptr_, o.src_ptr_ + 9, src_ptr_);
+        std::copy(o.src_value_, o.src_value_ + 9, src_value_);
+        src_single_ = o.src_single_;
+        std::copy(o.steps_, o.steps_ + o.count_, steps_);
+        count_ = o.count_;
+        n_ = o.n_;
+        sized_ = o.sized_;
+    }
+
+    static std::array<const T*, 21> value_ptrs(const Step<T>& s) {
+        std::array<const T*, 21> v;
+        for (std::size_t k = 0; k < 21; ++k) v[k] = &s.value[k];
+        return v;
+    }
+
+    /// {R row-major, t} of a single (folded, never inverted) step.
+    static std::array<T, 12> rigid_transform(const Step<T>& s) {
+        const Frame<T> f = get<T, 7>(value_ptrs(s).data(), 0);
+        std::array<T, 12> rt;
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) rt[std::size_t(3 * a + b)] = f.rotmat()(a, b);
+        rt[9] = f.pos().x(), rt[10] = f.pos().y(), rt[11] = f.pos().z();
+        return rt;
+    }
+
+    static Operand<T> operand(const Step<T>& s) {
+        Operand<T> op{};
+        for (std::size_t k = 0; k < 21; ++k) op.comp[k] = s.single ? &s.value[k] : s.comp[k];
+        op.broadcast = s.single;
+        op.moving = s.moving;
+        op.inverted = s.inverted;
+        return op;
+    }
+
+    /// The frame a single step stands for, its inversion applied.
+    static MovingFrame<T> single_value(const Step<T>& s) {
+        const auto v = value_ptrs(s);
+        const MovingFrame<T> f = s.moving ? get<T, 21>(v.data(), 0) : MovingFrame<T>(get<T, 7>(v.data(), 0));
+        return s.inverted ? !f : f;
+    }
+
+    void push(Step<T> s, bool invert, const char* op) {
+        if (invert) s.inverted = !s.inverted;
+        if (s.single) {
+            // Fold into the previous single frame: the frames are combined once, not per
+            // element, and a single frame's inverse is taken here.
+            const bool fold = count_ > 0 && steps_[count_ - 1].single;
+            MovingFrame<T> f = single_value(s);
+            bool is_moving = s.moving;
+            if (fold) {
+                f = single_value(steps_[count_ - 1]) >> f;
+                is_moving = is_moving || steps_[count_ - 1].moving;
+                --count_;
+            }
+            s = is_moving ? single_step(f) : single_step(f.frame());
+        } else {
+            if (sized_ && s.n != n_) throw_size_mismatch(op, n_, s.n);
+            n_ = s.n;
+            sized_ = true;
+        }
+        if (count_ == kMaxSteps)
+            throw std::length_error("tframe: a batch expression holds at most " + std::to_string(kMaxSteps) +
+                                    " operands; evaluate part of the chain into a batch first");
+        steps_[count_++] = s;
+    }
+
+    /// An output array may be exactly an input array (each element is read before it
+    /// is written); a partial overlap would read values already overwritten.
+    template <std::size_t KO>
+    void check_aliasing(const SoaRef<T, KO>& out) const {
+        const auto overlaps = [&](const T* in) {
+            for (std::size_t k = 0; k < KO; ++k) {
+                const T* o = out.component(k);
+                if (in != o && in < o + n_ && o < in + n_) return true;
+            }
+            return false;
+        };
+        bool bad = false;
+        if constexpr (is_points)
+            if (!src_single_)
+                for (std::size_t k = 0; k < K; ++k) bad = bad || overlaps(src_ptr_[k]);
+        for (std::size_t s = 0; s < count_; ++s)
+            if (!steps_[s].single)
+                for (std::size_t k = 0; k < (steps_[s].moving ? 21u : 7u); ++k)
+                    bad = bad || overlaps(steps_[s].comp[k]);
+        if (bad)
+            throw std::invalid_argument(
+                "tframe: the output batch partially overlaps an input (only exact aliasing, as in pts >>= f, "
+                "is supported); nothing was written");
+    }
+
+    const T* src_ptr_[9] = {};
+    T src_value_[9] = {};
+    bool src_single_ = false;
+    Step<T> steps_[kMaxSteps];
+    std::size_t count_ = 0;
+    std::size_t n_ = 0;
+    bool sized_ = false;
+};
+
+// ---- operand classification for the operators ----
+
+template <class X>
+struct BatchKind {
+    static constexpr std::size_t k = 0;  // not a batch
+    static constexpr bool expr = false;
+};
+template <class T, std::size_t K>
+struct BatchKind<SoaRef<T, K>> {
+    using scalar = T;
+    static constexpr std::size_t k = K;
+    static constexpr bool expr = false;
+};
+template <class T, std::size_t K>
+struct BatchKind<Soa<T, K>> : BatchKind<SoaRef<T, K>> {};
+template <class T, std::size_t K>
+struct BatchKind<SoaView<T, K>> : BatchKind<SoaRef<T, K>> {};
+template <class T, std::size_t K>
+struct BatchKind<Expr<T, K>> : BatchKind<SoaRef<T, K>> {
+    static constexpr bool expr = true;
+};
+
+template <class X>
+struct SingleKind {
+    static constexpr int kind = 0;
+};
+template <class T>
+struct SingleKind<Frame<T>> {
+    using scalar = T;
+    static constexpr int kind = 7;
+};
+template <class T>
+struct SingleKind<MovingFrame<T>> {
+    using scalar = T;
+    static constexpr int kind = 21;
+};
+template <class T>
+struct SingleKind<Eigen::Matrix<T, 3, 1>> {
+    using scalar = T;
+    static constexpr int kind = 3;
+};
+template <class T>
+struct SingleKind<MovingPoint<T>> {
+    using scalar = T;
+    static constexpr int kind = 9;
+};
+
+/// 3, 9, 7 or 21 for a batch, batch expression or single value of that kind; else 0.
+template <class X>
+inline constexpr std::size_t kind_of = BatchKind<X>::k != 0 ? BatchKind<X>::k : std::size_t(SingleKind<X>::kind);
+template <class X>
+inline constexpr bool is_batch = BatchKind<X>::k != 0;
+
+template <class X>
+struct ScalarOf {
+    using type = typename SingleKind<X>::scalar;
+};
+template <class X>
+    requires(BatchKind<X>::k != 0)
+struct ScalarOf<X> {
+    using type = typename BatchKind<X>::scalar;
+};
+
+template <class X>
+concept FrameSide = kind_of<X> == 7 || kind_of<X> == 21;
+template <class X>
+concept PointSide = kind_of<X> == 3 || kind_of<X> == 9;
+
+/// Operands of a batch operator: at least one batch, the same scalar type.
+template <class A, class B>
+concept BatchPair = (is_batch<A> || is_batch<B>) && std::is_same_v<typename ScalarOf<A>::type, typename ScalarOf<B>::type>;
+
+template <class P, class T>
+inline Expr<T, kind_of<P>> points_source(const P& p) {
+    constexpr std::size_t K = kind_of<P>;
+    if constexpr (BatchKind<P>::expr) return p;
+    else if constexpr (is_batch<P>) return Expr<T, K>::from_points(static_cast<const SoaRef<T, K>&>(p));
+    else return Expr<T, K>::from_point(p);
+}
+
+template <class A, class B, class T = typename ScalarOf<A>::type>
+inline auto frames_chain(const A& a, bool invert_a, const B* b, bool invert_b, const char* op) {
+    constexpr bool moving = kind_of<A> == 21 || kind_of<B> == 21;  // B = A for !a
+    Expr<T, moving ? 21 : 7> e;
+    e.append(a, invert_a, op);
+    if (b != nullptr) e.append(*b, invert_b, op);
+    return e;
+}
+
+}  // namespace detail
+
+// ---- the operators ----
+//
+// Points:  pts >> f, pts << f for f a Frame, MovingFrame, FrameBatch, MovingFrameBatch or
+//          frame expression (position only for Points; full kinematics for MovingPoints);
+//          a single Vec3 / MovingPoint against a batch of frames broadcasts.
+// Frames:  a >> b, a << b, !a with at least one batch; the result is moving when either
+//          side is.
+
+template <class P, class F>
+    requires detail::PointSide<P> && detail::FrameSide<F> && detail::BatchPair<P, F>
+auto operator>>(const P& p, const F& f) {
+    auto e = detail::points_source<P, typename detail::ScalarOf<P>::type>(p);
+    e.append(f, false, ">>");
+    return e;
+}
+
+template <class P, class F>
+    requires detail::PointSide<P> && detail::FrameSide<F> && detail::BatchPair<P, F>
+auto operator<<(const P& p, const F& f) {
+    auto e = detail::points_source<P, typename detail::ScalarOf<P>::type>(p);
+    e.append(f, true, "<<");
+    return e;
+}
+
+template <class A, class B>
+    requires detail::FrameSide<A> && detail::FrameSide<B> && detail::BatchPair<A, B>
+auto operator>>(const A& a, const B& b) {
+    return detail::frames_chain(a, false, &b, false, ">>");
+}
+
+template <class A, class B>
+    requires detail::FrameSide<A> && detail::FrameSide<B> && detail::BatchPair<A, B>
+auto operator<<(const A& a, const B& b) {
+    return detail::frames_chain(a, false, &b, true, "<<");
+}
+
+template <class A>
+    requires detail::FrameSide<A> && detail::is_batch<A>
+auto operator!(const A& a) {
+    return detail::frames_chain<A, A>(a, true, nullptr, false, "!");
+}
+
+/// In place: x = x >> f, writing into x's storage (x and f may share storage exactly).
+template <class T, std::size_t K, class F>
+    requires(detail::kind_of<F> != 0)
+SoaRef<T, K>& operator>>=(SoaRef<T, K>& x, const F& f) {
+    (x >> f).eval_into(x);
+    return x;
+}
+template <class T, std::size_t K, class F>
+    requires(detail::kind_of<F> != 0)
+SoaRef<T, K>& operator<<=(SoaRef<T, K>& x, const F& f) {
+    (x << f).eval_into(x);
+    return x;
+}
+
+// ---- outer products ----
+
+/// Every frame applied to every point, frame-major: out[m·N + i] = points[i] >> frames[m]
+/// (e.g. a trajectory of M poses × a cloud of N points). out must have M·N elements.
+template <class T, std::size_t KF>
+    requires(KF == 7 || KF == 21)
+void outer(const SoaRef<T, KF>& frames, const SoaRef<T, 3>& points, SoaRef<T, 3>& out) {
+    const std::size_t m = frames.size(), n = points.size();
+    if (n != 0 && m > std::size_t(-1) / n) throw std::length_error("tframe::outer: M·N overflows");
+    if (out.size() != m * n) detail::throw_size_mismatch("tframe::outer output (M·N)", out.size(), m * n);
+    for (std::size_t k = 0; k < 3; ++k) {
+        const T* o = out.component(k);
+        for (std::size_t c = 0; c < 3; ++c) {
+            const T* in = points.component(c);
+            if (n > 0 && m > 0 && in < o + m * n && o < in + n)
+                throw std::invalid_argument("tframe::outer: the output overlaps the input points");
+        }
+    }
+    std::vector<T> rt(12 * m);
+    for (std::size_t f = 0; f < m; ++f) {
+        const Frame<T> fr = detail::get<T, 7>(frames.components(), f);
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) rt[12 * f + std::size_t(3 * a + b)] = fr.rotmat()(a, b);
+        rt[12 * f + 9] = fr.pos().x(), rt[12 * f + 10] = fr.pos().y(), rt[12 * f + 11] = fr.pos().z();
+    }
+    detail::run_outer_points(rt.data(), m, points.components(), n, out.components());
+}
+
+template <class T, std::size_t KF>
+    requires(KF == 7 || KF == 21)
+Points<T> outer(const SoaRef<T, KF>& frames, const SoaRef<T, 3>& points) {
+    const std::size_t m = frames.size(), n = points.size();
+    if (n != 0 && m > std::size_t(-1) / n) throw std::length_error("tframe::outer: M·N overflows");
+    Points<T> out(m * n);
+    outer(frames, points, out);
+    return out;
+}
+
+}  // namespace tframe

@@ -1,0 +1,240 @@
+// src/dispatch.cpp - picks the kernel path once, and runs kernels over a batch: the
+// whole-register part on the active path, split into blocks across TBB threads above a
+// size cutoff, and the remainder (fewer elements than one register) on the scalar path.
+//
+// Results are bit-identical whatever the thread count: blocks are multiples of the
+// register width, so every element is computed by the same instructions whichever
+// thread runs it, and only the last n mod W elements ever take the scalar path.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+#include <xsimd/xsimd.hpp>
+
+#include "src/kernel_table.hpp"
+#include "tframe/detail/batch_kernels.hpp"
+#include "tframe/isa.hpp"
+
+namespace tframe {
+
+namespace {
+
+constexpr Isa kAllIsas[] = {Isa::scalar, Isa::sse2, Isa::avx2, Isa::avx512};
+
+bool cpu_supports(Isa isa) {
+    // __builtin_cpu_supports checks the OS saves the wider registers too. xsimd's own
+    // detection is consulted as a second opinion (valgrind, for one, hides AVX-512 from
+    // both).
+    const auto& xs = xsimd::available_architectures();
+    switch (isa) {
+        case Isa::scalar: return true;
+        case Isa::sse2: return __builtin_cpu_supports("sse2");
+        case Isa::avx2: return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && xs.fma3_avx2;
+        case Isa::avx512: return __builtin_cpu_supports("avx512f") && xs.avx512f;
+    }
+    return false;
+}
+
+Isa best_available() {
+    Isa best = Isa::scalar;
+    for (Isa isa : kAllIsas)
+        if (cpu_supports(isa)) best = isa;
+    return best;
+}
+
+/// The active path; initialized on first use from TFRAME_ISA or the CPU.
+std::atomic<int> g_active{-1};
+std::once_flag g_init;
+
+Isa initial_isa() {
+    const char* env = std::getenv("TFRAME_ISA");
+    if (env == nullptr || *env == '\0') return best_available();
+    Isa isa;
+    try {
+        isa = parse_isa(env);
+    } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(std::string("TFRAME_ISA: ") + e.what());
+    }
+    if (!cpu_supports(isa))
+        throw std::runtime_error("TFRAME_ISA=" + std::string(env) +
+                                 " names a path this CPU cannot run; available: " + [] {
+                                     std::string s;
+                                     for (Isa i : kAllIsas)
+                                         if (cpu_supports(i)) s += (s.empty() ? "" : ", ") + std::string(isa_name(i));
+                                     return s;
+                                 }());
+    return isa;
+}
+
+}  // namespace
+
+std::string_view isa_name(Isa isa) {
+    switch (isa) {
+        case Isa::scalar: return "scalar";
+        case Isa::sse2: return "sse2";
+        case Isa::avx2: return "avx2";
+        case Isa::avx512: return "avx512";
+    }
+    return "unknown";
+}
+
+Isa parse_isa(std::string_view name) {
+    for (Isa isa : kAllIsas)
+        if (name == isa_name(isa)) return isa;
+    throw std::invalid_argument("unknown instruction set '" + std::string(name) +
+                                "' (expected scalar, sse2, avx2 or avx512)");
+}
+
+bool isa_available(Isa isa) { return cpu_supports(isa); }
+
+std::vector<Isa> available_isas() {
+    std::vector<Isa> out;
+    for (Isa isa : kAllIsas)
+        if (cpu_supports(isa)) out.push_back(isa);
+    return out;
+}
+
+Isa active_isa() {
+    std::call_once(g_init, [] {
+        if (g_active.load() < 0) g_active.store(int(initial_isa()));
+    });
+    return Isa(g_active.load());
+}
+
+void set_isa(Isa isa) {
+    if (!cpu_supports(isa))
+        throw std::invalid_argument("tframe::set_isa: this CPU cannot run the " + std::string(isa_name(isa)) +
+                                    " path");
+    std::call_once(g_init, [] {});  // TFRAME_ISA no longer matters once a path is forced
+    g_active.store(int(isa));
+}
+
+namespace detail {
+
+namespace {
+
+template <class T>
+const KernelTable<T>& table_for(Isa isa);
+
+template <>
+const KernelTable<float>& table_for<float>(Isa isa) {
+    switch (isa) {
+        case Isa::sse2: return sse2_kernels_float();
+        case Isa::avx2: return avx2_kernels_float();
+        case Isa::avx512: return avx512_kernels_float();
+        case Isa::scalar: break;
+    }
+    return scalar_kernels_float();
+}
+
+template <>
+const KernelTable<double>& table_for<double>(Isa isa) {
+    switch (isa) {
+        case Isa::sse2: return sse2_kernels_double();
+        case Isa::avx2: return avx2_kernels_double();
+        case Isa::avx512: return avx512_kernels_double();
+        case Isa::scalar: break;
+    }
+    return scalar_kernels_double();
+}
+
+/// Elements per parallel block: a multiple of every register width (16 floats), so
+/// block starts stay 64-byte aligned in containers.
+constexpr std::size_t kBlock = 4096;
+
+/// Below this much work (elements × cost per element) a call stays on the calling
+/// thread: waking TBB's workers costs more than it saves.
+constexpr std::size_t kSerialWork = std::size_t(1) << 16;
+
+/// Runs body(table, begin, end) over [0, n): whole registers on the active path
+/// (in parallel for large work), the remainder on the scalar path.
+template <class T, class Body>
+void run(std::size_t n, std::size_t cost, const Body& body) {
+    const KernelTable<T>& simd = table_for<T>(active_isa());
+    const std::size_t n_simd = n - n % simd.lanes;
+    if (n_simd * cost < kSerialWork || n_simd <= kBlock) {
+        if (n_simd > 0) body(simd, 0, n_simd);
+    } else {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, (n_simd + kBlock - 1) / kBlock),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                              body(simd, r.begin() * kBlock, std::min(r.end() * kBlock, n_simd));
+                          });
+    }
+    if (n_simd < n) body(table_for<T>(Isa::scalar), n_simd, n);
+}
+
+}  // namespace
+
+template <class T>
+void run_transform_points(const T* rt, const T* const* in, T* const* out, std::size_t n) {
+    run<T>(n, 1, [&](const KernelTable<T>& k, std::size_t b, std::size_t e) { k.transform_points(rt, in, out, b, e); });
+}
+
+template <class T>
+void run_chain_points(const Operand<T>& src, const Operand<T>* ops, std::size_t count, T* const* out,
+                      std::size_t n) {
+    run<T>(n, 2 * count, [&](const KernelTable<T>& k, std::size_t b, std::size_t e) {
+        k.chain_points(src, ops, count, out, b, e);
+    });
+}
+
+template <class T>
+void run_chain_moving_points(const Operand<T>& src, const Operand<T>* ops, std::size_t count, T* const* out,
+                             std::size_t n) {
+    run<T>(n, 8 * count, [&](const KernelTable<T>& k, std::size_t b, std::size_t e) {
+        k.chain_moving_points(src, ops, count, out, b, e);
+    });
+}
+
+template <class T>
+void run_outer_points(const T* rt, std::size_t m, const T* const* in, std::size_t n, T* const* out) {
+    // Parallel over frames when each frame's pass is small, else inside each pass.
+    const auto one = [&](std::size_t f) {
+        T* o[3] = {out[0] + f * n, out[1] + f * n, out[2] + f * n};
+        run_transform_points(rt + 12 * f, in, o, n);
+    };
+    if (n >= kSerialWork || m * n < kSerialWork) {
+        for (std::size_t f = 0; f < m; ++f) one(f);
+    } else {
+        tbb::parallel_for(std::size_t(0), m, one);
+    }
+}
+
+template <class T>
+void run_chain_frames(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t n) {
+    run<T>(n, 4 * count, [&](const KernelTable<T>& k, std::size_t b, std::size_t e) {
+        k.chain_frames(ops, count, out, b, e);
+    });
+}
+
+template <class T>
+void run_chain_moving_frames(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t n) {
+    run<T>(n, 16 * count, [&](const KernelTable<T>& k, std::size_t b, std::size_t e) {
+        k.chain_moving_frames(ops, count, out, b, e);
+    });
+}
+
+#define TFRAME_INSTANTIATE_RUNNERS(T)                                                                        \
+    template void run_transform_points<T>(const T*, const T* const*, T* const*, std::size_t);               \
+    template void run_chain_points<T>(const Operand<T>&, const Operand<T>*, std::size_t, T* const*,         \
+                                      std::size_t);                                                         \
+    template void run_chain_moving_points<T>(const Operand<T>&, const Operand<T>*, std::size_t, T* const*,  \
+                                             std::size_t);                                                  \
+    template void run_outer_points<T>(const T*, std::size_t, const T* const*, std::size_t, T* const*);      \
+    template void run_chain_frames<T>(const Operand<T>*, std::size_t, T* const*, std::size_t);              \
+    template void run_chain_moving_frames<T>(const Operand<T>*, std::size_t, T* const*, std::size_t);
+TFRAME_INSTANTIATE_RUNNERS(float)
+TFRAME_INSTANTIATE_RUNNERS(double)
+
+}  // namespace detail
+
+std::size_t active_lanes_float() { return detail::table_for<float>(active_isa()).lanes; }
+std::size_t active_lanes_double() { return detail::table_for<double>(active_isa()).lanes; }
+
+}  // namespace tframe

@@ -1,0 +1,34 @@
+// src/lanes.hpp - lane policies for src/kernels.hpp: how W consecutive elements of one
+// component are loaded, stored and broadcast. Included only by src/arch/*.cpp.
+#pragma once
+
+#include <cstddef>
+
+#include <xsimd/xsimd.hpp>
+
+namespace tframe::detail {
+namespace {
+
+/// One element at a time, plain T (the scalar path, and the tails of every path).
+template <class T>
+struct ScalarLanes {
+    using S = T;
+    static constexpr std::size_t width = 1;
+    static S load(const T* p) { return *p; }
+    static void store(T* p, S v) { *p = v; }
+    static S broadcast(T v) { return v; }
+};
+
+/// xsimd registers of architecture Arch. Containers are 64-byte aligned, views need
+/// not be: unaligned loads cost nothing extra on aligned data on these CPUs.
+template <class T, class Arch>
+struct SimdLanes {
+    using S = xsimd::batch<T, Arch>;
+    static constexpr std::size_t width = S::size;
+    static S load(const T* p) { return S::load_unaligned(p); }
+    static void store(T* p, const S& v) { v.store_unaligned(p); }
+    static S broadcast(T v) { return S(v); }
+};
+
+}  // namespace
+}  // namespace tframe::detail
