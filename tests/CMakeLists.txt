@@ -31,3 +31,28 @@ add_test(NAME consumer.find_package
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
     -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+
+# TFRAME_ISA: an unknown or unavailable path is a clear error.
+add_test(NAME isa.env_unknown COMMAND tframe_batch_tests --gtest_filter=Isa.*)
+set_tests_properties(isa.env_unknown PROPERTIES ENVIRONMENT "TFRAME_ISA=neon"
+  PASS_REGULAR_EXPRESSION "TFRAME_ISA: unknown instruction set 'neon'")
+add_test(NAME isa.env_forced COMMAND tframe_batch_tests --gtest_filter=Isa.*)
+set_tests_properties(isa.env_forced PROPERTIES ENVIRONMENT "TFRAME_ISA=sse2"
+  PASS_REGULAR_EXPRESSION "active: sse2")
+
+# The portable binary on older CPUs, emulated: it must never execute an instruction
+# the CPU lacks (qemu stops with SIGILL if it does). Nehalem has SSE only, Haswell AVX2
+# and no AVX-512. Sizes beyond a million are skipped under emulation.
+find_program(QEMU_X86_64 qemu-x86_64)
+if(QEMU_X86_64)
+  foreach(cpu Nehalem Haswell)
+    add_test(NAME qemu.${cpu}.batch COMMAND ${QEMU_X86_64} -cpu ${cpu} $<TARGET_FILE:tframe_batch_tests>)
+    add_test(NAME qemu.${cpu}.scalar COMMAND ${QEMU_X86_64} -cpu ${cpu} $<TARGET_FILE:tframe_scalar_tests>)
+    set_tests_properties(qemu.${cpu}.batch qemu.${cpu}.scalar PROPERTIES ENVIRONMENT "TFRAME_TEST_LARGE=0")
+  endforeach()
+  set_tests_properties(qemu.Nehalem.batch PROPERTIES PASS_REGULAR_EXPRESSION "available here: scalar sse2 \\(active: sse2\\)")
+  set_tests_properties(qemu.Haswell.batch PROPERTIES PASS_REGULAR_EXPRESSION "available here: scalar sse2 avx2 \\(active: avx2\\)")
+  # A pass regex overrides the exit code: a failed test or a fault must still fail.
+  set_tests_properties(qemu.Nehalem.batch qemu.Haswell.batch PROPERTIES
+    FAIL_REGULAR_EXPRESSION "\\[  FAILED  \\];uncaught target signal")
+endif()
