@@ -101,6 +101,8 @@ std::vector<Isa> available_isas() {
 }
 
 Isa active_isa() {
+    const int isa = g_active.load(std::memory_order_relaxed);
+    if (isa >= 0) return Isa(isa);  // the hot path: one load per batch operation
     std::call_once(g_init, [] {
         if (g_active.load() < 0) g_active.store(int(initial_isa()));
     });
@@ -152,43 +154,90 @@ constexpr std::size_t kBlock = 4096;
 /// thread: waking TBB's workers costs more than it saves.
 constexpr std::size_t kSerialWork = std::size_t(1) << 16;
 
-/// Runs body(table, begin, end) over [0, n): whole registers on the active path
-/// (in parallel for large work), the remainder on the scalar path.
+/// The widest register in elements of any path (AVX-512 floats).
+constexpr std::size_t kMaxLanes = 16;
+
+/// The inputs of a kernel call moved `shift` elements on (broadcast operands stay).
+template <class T>
+Operand<T> shifted(Operand<T> op, std::size_t shift) {
+    if (!op.broadcast)
+        for (auto& c : op.comp)
+            if (c != nullptr) c += shift;
+    return op;
+}
+template <class T>
+struct Shifted {
+    Operand<T> ops[16];
+    Shifted(const Operand<T>* in, std::size_t count, std::size_t shift) {
+        for (std::size_t k = 0; k < count && k < 16; ++k) ops[k] = shifted(in[k], shift);
+    }
+};
+
+/// Runs body(table, begin, end, shift, out) over [0, n) writing `k_out` output arrays:
+/// whole registers on the active path (in parallel for large work, with shift = 0). The
+/// last n mod W elements, when n >= W, are computed on the same path as part of the
+/// last full register [n − W, n): its inputs shifted by n − W, into a scratch buffer,
+/// before the main pass (so in-place calls read the original values), and only the
+/// elements the main pass did not cover are copied out after it. Every element is thus
+/// computed by the same instructions wherever it lies. Batches shorter than one
+/// register run on the scalar path.
 template <class T, class Body>
-void run(std::size_t n, std::size_t cost, const Body& body) {
+void run(std::size_t n, std::size_t cost, std::size_t k_out, T* const* out, const Body& body) {
     const KernelTable<T>& simd = table_for<T>(active_isa());
-    const std::size_t n_simd = n - n % simd.lanes;
+    const std::size_t W = simd.lanes;
+    if (n < W) {
+        if (n > 0) body(table_for<T>(Isa::scalar), 0, n, 0, out);
+        return;
+    }
+    const std::size_t n_simd = n - n % W;
+    T scratch[21][kMaxLanes];
+    T* tail_out[21];
+    if (n_simd < n) {
+        for (std::size_t k = 0; k < k_out; ++k) tail_out[k] = scratch[k];
+        body(simd, 0, W, n - W, tail_out);
+    }
     if (n_simd * cost < kSerialWork || n_simd <= kBlock) {
-        if (n_simd > 0) body(simd, 0, n_simd);
+        body(simd, 0, n_simd, 0, out);
     } else {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, (n_simd + kBlock - 1) / kBlock),
                           [&](const tbb::blocked_range<std::size_t>& r) {
-                              body(simd, r.begin() * kBlock, std::min(r.end() * kBlock, n_simd));
+                              body(simd, r.begin() * kBlock, std::min(r.end() * kBlock, n_simd), 0, out);
                           });
     }
-    if (n_simd < n) body(table_for<T>(Isa::scalar), n_simd, n);
+    if (n_simd < n) {
+        const std::size_t first = n_simd - (n - W);  // scratch index of element n_simd
+        for (std::size_t k = 0; k < k_out; ++k)
+            std::copy(scratch[k] + first, scratch[k] + W, out[k] + n_simd);
+    }
 }
 
 }  // namespace
 
 template <class T>
 void run_transform_points(const T* rt, const T* const* in, T* const* out, std::size_t n) {
-    run<T>(n, 1, [&](const KernelTable<T>& k, std::size_t b, std::size_t e) { k.transform_points(rt, in, out, b, e); });
+    run<T>(n, 1, 3, out, [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
+        const T* src[3] = {in[0] + shift, in[1] + shift, in[2] + shift};
+        k.transform_points(rt, src, o, b, e);
+    });
 }
 
 template <class T>
 void run_chain_points(const Operand<T>& src, const Operand<T>* ops, std::size_t count, T* const* out,
                       std::size_t n) {
-    run<T>(n, 2 * count, [&](const KernelTable<T>& k, std::size_t b, std::size_t e) {
-        k.chain_points(src, ops, count, out, b, e);
+    run<T>(n, 2 * count, 3, out, [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
+        if (shift == 0) return k.chain_points(src, ops, count, o, b, e);
+        const Shifted<T> s(ops, count, shift);
+        k.chain_points(shifted(src, shift), s.ops, count, o, b, e);
     });
 }
 
 template <class T>
 void run_chain_moving_points(const Operand<T>& src, const Operand<T>* ops, std::size_t count, T* const* out,
                              std::size_t n) {
-    run<T>(n, 8 * count, [&](const KernelTable<T>& k, std::size_t b, std::size_t e) {
-        k.chain_moving_points(src, ops, count, out, b, e);
+    run<T>(n, 8 * count, 9, out, [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
+        if (shift == 0) return k.chain_moving_points(src, ops, count, o, b, e);
+        const Shifted<T> s(ops, count, shift);
+        k.chain_moving_points(shifted(src, shift), s.ops, count, o, b, e);
     });
 }
 
@@ -208,15 +257,19 @@ void run_outer_points(const T* rt, std::size_t m, const T* const* in, std::size_
 
 template <class T>
 void run_chain_frames(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t n) {
-    run<T>(n, 4 * count, [&](const KernelTable<T>& k, std::size_t b, std::size_t e) {
-        k.chain_frames(ops, count, out, b, e);
+    run<T>(n, 4 * count, 7, out, [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
+        if (shift == 0) return k.chain_frames(ops, count, o, b, e);
+        const Shifted<T> s(ops, count, shift);
+        k.chain_frames(s.ops, count, o, b, e);
     });
 }
 
 template <class T>
 void run_chain_moving_frames(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t n) {
-    run<T>(n, 16 * count, [&](const KernelTable<T>& k, std::size_t b, std::size_t e) {
-        k.chain_moving_frames(ops, count, out, b, e);
+    run<T>(n, 16 * count, 21, out, [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
+        if (shift == 0) return k.chain_moving_frames(ops, count, o, b, e);
+        const Shifted<T> s(ops, count, shift);
+        k.chain_moving_frames(s.ops, count, o, b, e);
     });
 }
 

@@ -69,7 +69,21 @@ struct Kernels {
         for (int a = 0; a < 3; ++a)
             for (int b = 0; b < 3; ++b) R.m[a][b] = L::broadcast(rt[3 * a + b]);
         const V3<S> t{L::broadcast(rt[9]), L::broadcast(rt[10]), L::broadcast(rt[11])};
-        for (std::size_t i = begin; i < end; i += W) store3(out, i, point_to_parent(load3(in, i), t, R));
+        const T *x = in[0], *y = in[1], *z = in[2];
+        T *ox = out[0], *oy = out[1], *oz = out[2];
+        const auto one = [&](std::size_t i) {
+            const V3<S> p = point_to_parent(V3<S>{L::load(x + i), L::load(y + i), L::load(z + i)}, t, R);
+            L::store(ox + i, p.x);
+            L::store(oy + i, p.y);
+            L::store(oz + i, p.z);
+        };
+        // Two registers per iteration: half the loop overhead, where it shows (in L1).
+        std::size_t i = begin;
+        for (; i + 2 * W <= end; i += 2 * W) {
+            one(i);
+            one(i + W);
+        }
+        if (i < end) one(i);
     }
 
     // ---- chains: operand 0 applied first, each next one with >> or << ----

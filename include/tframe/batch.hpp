@@ -395,8 +395,10 @@ namespace detail {
 /// (its components stored here). Applied as >> (inverted: >> its inverse).
 template <class T>
 struct Step {
-    const T* comp[21];
-    T value[21];
+    union {
+        const T* comp[21];  ///< a batch's arrays
+        T value[21];        ///< a single frame's components (only the first 7 when !moving)
+    };
     std::size_t n;  ///< batch size; 0 for a single frame
     bool single;
     bool moving;
@@ -405,30 +407,37 @@ struct Step {
 
 template <class T>
 inline Step<T> single_step(const Frame<T>& f) {
-    Step<T> s{};
-    T* v[21];
-    for (std::size_t k = 0; k < 21; ++k) v[k] = &s.value[k];
-    put(v, 0, f);
+    Step<T> s;
+    std::copy(f.pos().data(), f.pos().data() + 3, s.value + layout::pos);
+    s.value[layout::rot] = f.rot().w(), s.value[layout::rot + 1] = f.rot().x();
+    s.value[layout::rot + 2] = f.rot().y(), s.value[layout::rot + 3] = f.rot().z();
+    s.n = 0;
     s.single = true;
+    s.moving = false;
+    s.inverted = false;
     return s;
 }
 template <class T>
 inline Step<T> single_step(const MovingFrame<T>& f) {
-    Step<T> s{};
+    Step<T> s;
     T* v[21];
     for (std::size_t k = 0; k < 21; ++k) v[k] = &s.value[k];
     put(v, 0, f);
+    s.n = 0;
     s.single = true;
     s.moving = true;
+    s.inverted = false;
     return s;
 }
 template <class T, std::size_t K>
 inline Step<T> batch_step(const SoaRef<T, K>& b) {
     static_assert(K == 7 || K == 21);
-    Step<T> s{};
-    for (std::size_t k = 0; k < K; ++k) s.comp[k] = b.component(k);
+    Step<T> s;
+    for (std::size_t k = 0; k < 21; ++k) s.comp[k] = k < K ? b.component(k) : nullptr;
     s.n = b.size();
+    s.single = false;
     s.moving = K == 21;
+    s.inverted = false;
     return s;
 }
 
@@ -463,7 +472,8 @@ public:
     static Expr from_points(const SoaRef<T, KS>& p) {
         static_assert(KS == K);
         Expr e;
-        for (std::size_t k = 0; k < KS; ++k) e.src_ptr_[k] = p.component(k);
+        std::copy(p.components(), p.components() + KS, e.src_ptr_);
+        std::fill(e.src_ptr_ + KS, e.src_ptr_ + 9, nullptr);
         e.n_ = p.size();
         e.sized_ = true;
         return e;
@@ -472,6 +482,7 @@ public:
     static Expr from_point(const Vec3<T>& p) {
         Expr e;
         e.src_single_ = true;
+        std::fill_n(e.src_value_, 9, T(0));
         std::copy(p.data(), p.data() + 3, e.src_value_);
         return e;
     }
@@ -515,22 +526,24 @@ public:
         if (out.size() != n_) throw_size_mismatch("evaluation into a batch", out.size(), n_);
         check_aliasing(out);
         if (n_ == 0) return;
+        T* const* o = out.components();
+        if constexpr (K == 3) {
+            if (!src_single_ && count_ == 1 && steps_[0].single) {  // the point-cloud case
+                run_transform_points(rigid_transform(steps_[0]).data(), src_ptr_, o, n_);
+                return;
+            }
+        }
         Operand<T> ops[kMaxSteps];
         for (std::size_t k = 0; k < count_; ++k) ops[k] = operand(steps_[k]);
-        T* const* o = out.components();
         if constexpr (is_points) {
-            Operand<T> src{};
+            Operand<T> src;
             for (std::size_t k = 0; k < 9; ++k) src.comp[k] = src_single_ ? &src_value_[k] : src_ptr_[k];
             src.broadcast = src_single_;
-            if constexpr (K == 3) {
-                if (!src_single_ && count_ == 1 && steps_[0].single) {
-                    run_transform_points(rigid_transform(steps_[0]).data(), src_ptr_, o, n_);
-                    return;
-                }
+            src.moving = src.inverted = false;
+            if constexpr (K == 3)
                 run_chain_points(src, ops, count_, o, n_);
-            } else {
+            else
                 run_chain_moving_points(src, ops, count_, o, n_);
-            }
         } else if constexpr (K == 7) {
             run_chain_frames(ops, count_, o, n_);
         } else {
@@ -544,8 +557,12 @@ private:
 
     template <std::size_t KO>
     void copy(const Expr<T, KO>& o) {
-        std::copy(o.src_ptr_, o.src_ptr_ + 9, src_ptr_);
-        std::copy(o.src_value_, o.src_value_ + 9, src_value_);
+        if constexpr (is_points) {
+            if (o.src_single_)
+                std::copy(o.src_value_, o.src_value_ + 9, src_value_);
+            else
+                std::copy(o.src_ptr_, o.src_ptr_ + 9, src_ptr_);
+        }
         src_single_ = o.src_single_;
         std::copy(o.steps_, o.steps_ + o.count_, steps_);
         count_ = o.count_;
@@ -561,16 +578,17 @@ private:
 
     /// {R row-major, t} of a single (folded, never inverted) step.
     static std::array<T, 12> rigid_transform(const Step<T>& s) {
-        const Frame<T> f = get<T, 7>(value_ptrs(s).data(), 0);
+        const T* q = s.value + layout::rot;
+        const M3<T> R = rotmat(Q4<T>{q[0], q[1], q[2], q[3]});
         std::array<T, 12> rt;
-        for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b) rt[std::size_t(3 * a + b)] = f.rotmat()(a, b);
-        rt[9] = f.pos().x(), rt[10] = f.pos().y(), rt[11] = f.pos().z();
+        for (std::size_t a = 0; a < 3; ++a)
+            for (std::size_t b = 0; b < 3; ++b) rt[3 * a + b] = R.m[a][b];
+        std::copy(s.value + layout::pos, s.value + layout::pos + 3, rt.begin() + 9);
         return rt;
     }
 
     static Operand<T> operand(const Step<T>& s) {
-        Operand<T> op{};
+        Operand<T> op;
         for (std::size_t k = 0; k < 21; ++k) op.comp[k] = s.single ? &s.value[k] : s.comp[k];
         op.broadcast = s.single;
         op.moving = s.moving;
@@ -585,9 +603,17 @@ private:
         return s.inverted ? !f : f;
     }
 
-    void push(Step<T> s, bool invert, const char* op) {
+    void push(const Step<T>& step, bool invert, const char* op) {
+        if (!invert && !step.single) {  // the common cases first: no copy beyond the one into steps_
+            if (sized_ && step.n != n_) throw_size_mismatch(op, n_, step.n);
+            n_ = step.n;
+            sized_ = true;
+            return store(step);
+        }
+        if (!invert && step.single && (count_ == 0 || !steps_[count_ - 1].single)) return store(step);
+        Step<T> s = step;
         if (invert) s.inverted = !s.inverted;
-        if (s.single) {
+        if (s.single && (s.inverted || (count_ > 0 && steps_[count_ - 1].single))) {
             // Fold into the previous single frame: the frames are combined once, not per
             // element, and a single frame's inverse is taken here.
             const bool fold = count_ > 0 && steps_[count_ - 1].single;
@@ -599,11 +625,15 @@ private:
                 --count_;
             }
             s = is_moving ? single_step(f) : single_step(f.frame());
-        } else {
+        } else if (!s.single) {
             if (sized_ && s.n != n_) throw_size_mismatch(op, n_, s.n);
             n_ = s.n;
             sized_ = true;
         }
+        store(s);
+    }
+
+    void store(const Step<T>& s) {
         if (count_ == kMaxSteps)
             throw std::length_error("tframe: a batch expression holds at most " + std::to_string(kMaxSteps) +
                                     " operands; evaluate part of the chain into a batch first");
@@ -635,8 +665,8 @@ private:
                 "is supported); nothing was written");
     }
 
-    const T* src_ptr_[9] = {};
-    T src_value_[9] = {};
+    const T* src_ptr_[9];  // set by from_points (read only then)
+    T src_value_[9];       // set by from_point (read only then)
     bool src_single_ = false;
     Step<T> steps_[kMaxSteps];
     std::size_t count_ = 0;

@@ -1,0 +1,329 @@
+// bench/bench_main.cpp - tframe's performance study (docs/performance.md).
+//
+// Every operation at N ∈ {10³, 10⁵, 10⁶, 10⁷}: tframe on each ISA path (1 thread) and on
+// the best path with 2 threads, the idioms a user would write today (Eigen, a scalar
+// loop), and a same-binary memory probe with the kernel's access pattern (arrays read
+// and written). Names: <operation>/<variant>/<type>/N:<n>. Ratios between rows of one
+// run are what to quote: the machine is shared.
+//
+//   build/bench/tframe_bench --benchmark_format=json --benchmark_out=bench.json
+//   python3 bench/report.py bench.json > table.md
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "bench/probes.hpp"
+#include "src/kernel_table.hpp"
+#include "tframe/batch.hpp"
+#include "tframe/tframe.hpp"
+
+namespace tframe::bench {
+namespace {
+
+const std::vector<std::size_t> kSizes = {1'000, 100'000, 1'000'000, 10'000'000};
+
+template <class T>
+Frame<T> some_frame(unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1, 1);
+    return Frame<T>(Vec3<T>(T(u(rng)), T(u(rng)), T(u(rng))),
+                    Quat<T>(T(u(rng)), T(u(rng)), T(u(rng)), T(u(rng) + 2)));
+}
+template <class T>
+MovingFrame<T> some_moving_frame(unsigned seed) {
+    std::mt19937 rng(seed + 1000);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const auto v = [&] { return Vec3<T>(T(u(rng)), T(u(rng)), T(u(rng))); };
+    return MovingFrame<T>(v(), some_frame<T>(seed).rot(), v(), v(), v(), v());
+}
+
+/// Batches are built once per (kind, N) and kept: setting up 10⁷ moving frames takes
+/// longer than measuring them.
+template <class B>
+B& cached(const std::string& key, std::size_t n, unsigned seed) {
+    static std::map<std::string, std::unique_ptr<B>> cache;
+    auto& slot = cache[key + "/" + std::to_string(n) + "/" + std::to_string(seed)];
+    if (!slot) {
+        slot = std::make_unique<B>(n);
+        using E = typename B::Element;
+        std::vector<E> pattern;
+        for (unsigned s = 0; s < 64; ++s) {
+            if constexpr (std::is_same_v<E, Vec3<typename B::Scalar>>)
+                pattern.push_back(some_frame<typename B::Scalar>(seed * 97 + s).pos());
+            else if constexpr (std::is_same_v<E, Frame<typename B::Scalar>>)
+                pattern.push_back(some_frame<typename B::Scalar>(seed * 97 + s));
+            else
+                pattern.push_back(some_moving_frame<typename B::Scalar>(seed * 97 + s));
+        }
+        for (std::size_t i = 0; i < n; ++i) slot->set(i, pattern[i % 64]);
+    }
+    return *slot;
+}
+
+void rates(benchmark::State& st, std::size_t n, std::size_t bytes_per_item) {
+    st.SetItemsProcessed(std::int64_t(st.iterations()) * std::int64_t(n));
+    st.SetBytesProcessed(std::int64_t(st.iterations()) * std::int64_t(n * bytes_per_item));
+}
+
+/// Runs body with the ISA forced and the thread count capped.
+template <class Body>
+void with(benchmark::State& st, Isa isa, int threads, Body&& body) {
+    set_isa(isa);
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+    for (auto _ : st) {
+        body();
+        benchmark::ClobberMemory();
+    }
+}
+
+/// A probe: reads n_in and writes n_out arrays of n elements, split over `threads`.
+template <class T>
+void probe(benchmark::State& st, std::vector<const T*> in, std::vector<T*> out, std::size_t n, int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+    const std::size_t chunk = (n / std::size_t(threads) + 15) / 16 * 16;
+    for (auto _ : st) {
+        if (threads == 1) {
+            probe_stream(in.data(), in.size(), out.data(), out.size(), n);
+        } else {
+            tbb::parallel_for(0, threads, [&](int t) {
+                const std::size_t b = std::size_t(t) * chunk, e = std::min(n, b + chunk);
+                if (b >= e) return;
+                std::vector<const T*> i2(in);
+                std::vector<T*> o2(out);
+                for (auto& p : i2) p += b;
+                for (auto& p : o2) p += b;
+                probe_stream(i2.data(), i2.size(), o2.data(), o2.size(), e - b);
+            });
+        }
+        benchmark::ClobberMemory();
+    }
+}
+
+template <class T, std::size_t K>
+std::vector<const T*> in_arrays(const SoaRef<T, K>& b) {
+    return std::vector<const T*>(b.components(), b.components() + K);
+}
+template <class T, std::size_t K>
+std::vector<T*> out_arrays(const SoaRef<T, K>& b) {
+    return std::vector<T*>(b.components(), b.components() + K);
+}
+
+std::string tname(float) { return "float"; }
+std::string tname(double) { return "double"; }
+
+template <class T>
+void register_transform() {
+    const std::string ty = tname(T());
+    const Frame<T> f = some_frame<T>(1);
+    for (std::size_t n : kSizes) {
+        const std::string sfx = "/" + ty + "/N:" + std::to_string(n);
+        const auto reg = [&](const std::string& name, auto fn) { benchmark::RegisterBenchmark(name.c_str(), fn); };
+        for (Isa isa : available_isas())
+            reg("transform/tframe_" + std::string(isa_name(isa)) + "_t1" + sfx, [=](benchmark::State& st) {
+                auto& in = cached<Points<T>>("pts", n, 1);
+                auto& out = cached<Points<T>>("out", n, 2);
+                with(st, isa, 1, [&] { out = in >> f; });
+                rates(st, n, 6 * sizeof(T));
+            });
+        const Isa best = available_isas().back();
+        reg("transform/tframe_" + std::string(isa_name(best)) + "_t2" + sfx, [=](benchmark::State& st) {
+            auto& in = cached<Points<T>>("pts", n, 1);
+            auto& out = cached<Points<T>>("out", n, 2);
+            with(st, best, 2, [&] { out = in >> f; });
+            rates(st, n, 6 * sizeof(T));
+        });
+        for (int threads : {1, 2})
+            reg("transform/probe_copy3_t" + std::to_string(threads) + sfx, [=](benchmark::State& st) {
+                auto& in = cached<Points<T>>("pts", n, 1);
+                auto& out = cached<Points<T>>("out", n, 2);
+                probe<T>(st, in_arrays(in), out_arrays(out), n, threads);
+                rates(st, n, 6 * sizeof(T));
+            });
+        reg("transform_inplace/tframe_" + std::string(isa_name(best)) + "_t1" + sfx, [=](benchmark::State& st) {
+            auto& pts = cached<Points<T>>("inplace", n, 3);
+            const Frame<T> g = Frame<T>(Vec3<T>(T(1e-3), 0, 0), Quat<T>::Identity());  // keeps values bounded
+            with(st, best, 1, [&] { pts >>= g; });
+            rates(st, n, 6 * sizeof(T));
+        });
+        reg("transform_inplace/tframe_" + std::string(isa_name(best)) + "_t2" + sfx, [=](benchmark::State& st) {
+            auto& pts = cached<Points<T>>("inplace", n, 3);
+            const Frame<T> g = Frame<T>(Vec3<T>(T(1e-3), 0, 0), Quat<T>::Identity());
+            with(st, best, 2, [&] { pts >>= g; });
+            rates(st, n, 6 * sizeof(T));
+        });
+        for (int threads : {1, 2})
+            reg("transform_inplace/probe_rw3_t" + std::to_string(threads) + sfx, [=](benchmark::State& st) {
+                auto& pts = cached<Points<T>>("inplace", n, 3);
+                probe<T>(st, in_arrays(pts), out_arrays(pts), n, threads);
+                rates(st, n, 6 * sizeof(T));
+            });
+        reg("transform/eigen_colwise_t1" + sfx, [=](benchmark::State& st) {
+            Eigen::Matrix<T, 3, Eigen::Dynamic> P = export_matrix(cached<Points<T>>("pts", n, 1)), Q(3, Eigen::Index(n));
+            const Mat3<T> R = f.rotmat();
+            const Vec3<T> t = f.pos();
+            Eigen::setNbThreads(1);
+            for (auto _ : st) {
+                Q = (R * P).colwise() + t;  // the idiom: a temporary per call
+                benchmark::ClobberMemory();
+            }
+            rates(st, n, 6 * sizeof(T));
+        });
+        reg("transform/eigen_noalias_t1" + sfx, [=](benchmark::State& st) {
+            Eigen::Matrix<T, 3, Eigen::Dynamic> P = export_matrix(cached<Points<T>>("pts", n, 1)), Q(3, Eigen::Index(n));
+            const Mat3<T> R = f.rotmat();
+            const Vec3<T> t = f.pos();
+            for (auto _ : st) {
+                Q.noalias() = R * P;  // the careful idiom: no temporary, two passes
+                Q.colwise() += t;
+                benchmark::ClobberMemory();
+            }
+            rates(st, n, 6 * sizeof(T));
+        });
+        reg("transform/scalar_api_loop_t1" + sfx, [=](benchmark::State& st) {
+            const std::vector<Vec3<T>> in = cached<Points<T>>("pts", n, 1).to_vector();
+            std::vector<Vec3<T>> out(n);
+            for (auto _ : st) {
+                for (std::size_t i = 0; i < n; ++i) out[i] = in[i] >> f;
+                benchmark::ClobberMemory();
+            }
+            rates(st, n, 6 * sizeof(T));
+        });
+        if constexpr (std::is_same_v<T, float>) {
+            if (isa_available(Isa::avx512)) {
+                for (bool native : {false, true})
+                    reg(std::string("transform/kernel_avx512_") + (native ? "native" : "portable") + "_t1" + sfx,
+                        [=](benchmark::State& st) {
+                            auto& in = cached<Points<T>>("pts", n, 1);
+                            auto& out = cached<Points<T>>("out", n, 2);
+                            T rt[12];
+                            for (int a = 0; a < 3; ++a)
+                                for (int b = 0; b < 3; ++b) rt[3 * a + b] = f.rotmat()(a, b);
+                            rt[9] = f.pos().x(), rt[10] = f.pos().y(), rt[11] = f.pos().z();
+                            const auto& portable = detail::avx512_kernels_float();
+                            for (auto _ : st) {
+                                if (native)
+                                    native_transform_points(rt, in.components(), out.components(), n);
+                                else
+                                    portable.transform_points(rt, in.components(), out.components(), 0, n);
+                                benchmark::ClobberMemory();
+                            }
+                            rates(st, n, 6 * sizeof(T));
+                        });
+            }
+        }
+        if (n <= 1'000'000)
+            reg("chain8/tframe_" + std::string(isa_name(best)) + "_t1" + sfx, [=](benchmark::State& st) {
+                auto& in = cached<Points<T>>("pts", n, 1);
+                auto& out = cached<Points<T>>("out", n, 2);
+                Frame<T> g[8];
+                for (unsigned k = 0; k < 8; ++k) g[k] = some_frame<T>(10 + k);
+                with(st, best, 1, [&] { out = in >> g[0] >> g[1] >> g[2] >> g[3] >> g[4] >> g[5] >> g[6] >> g[7]; });
+                rates(st, n, 6 * sizeof(T));
+            });
+    }
+}
+
+template <class T, std::size_t K>
+void register_compose(const std::string& op) {
+    const std::string ty = tname(T());
+    constexpr bool moving = K == 21;
+    for (std::size_t n : kSizes) {
+        if (moving && n > 1'000'000 && std::is_same_v<T, double>) continue;  // 5 GB of batches
+        const std::string sfx = "/" + ty + "/N:" + std::to_string(n);
+        const auto reg = [&](const std::string& name, auto fn) { benchmark::RegisterBenchmark(name.c_str(), fn); };
+        const std::size_t bytes = 3 * K * sizeof(T);
+        std::vector<std::pair<Isa, int>> configs;
+        for (Isa isa : available_isas()) configs.push_back({isa, 1});
+        configs.push_back({available_isas().back(), 2});
+        for (auto [isa, threads] : configs)
+            reg(op + "/tframe_" + std::string(isa_name(isa)) + "_t" + std::to_string(threads) + sfx,
+                [=](benchmark::State& st) {
+                    auto& a = cached<Soa<T, K>>("a", n, 4);
+                    auto& b = cached<Soa<T, K>>("b", n, 5);
+                    auto& c = cached<Soa<T, K>>("c", n, 6);
+                    with(st, isa, threads, [&] { c = a >> b; });
+                    rates(st, n, bytes);
+                });
+        for (int threads : {1, 2})
+            reg(op + "/probe_" + std::to_string(2 * K) + "to" + std::to_string(K) + "_t" + std::to_string(threads) + sfx,
+                [=](benchmark::State& st) {
+                    auto& a = cached<Soa<T, K>>("a", n, 4);
+                    auto& b = cached<Soa<T, K>>("b", n, 5);
+                    auto& c = cached<Soa<T, K>>("c", n, 6);
+                    auto in = in_arrays(a);
+                    for (auto p : in_arrays(b)) in.push_back(p);
+                    probe<T>(st, in, out_arrays(c), n, threads);
+                    rates(st, n, bytes);
+                });
+        if (n <= 1'000'000)
+            reg(op + "/scalar_api_loop_t1" + sfx, [=](benchmark::State& st) {
+                const auto a = cached<Soa<T, K>>("a", n, 4).to_vector();
+                const auto b = cached<Soa<T, K>>("b", n, 5).to_vector();
+                auto c = a;
+                for (auto _ : st) {
+                    for (std::size_t i = 0; i < n; ++i) c[i] = a[i] >> b[i];
+                    benchmark::ClobberMemory();
+                }
+                rates(st, n, bytes);
+            });
+        if constexpr (moving && std::is_same_v<T, float>) {
+            if (isa_available(Isa::avx512))
+                for (bool native : {false, true})
+                    reg(op + "/kernel_avx512_" + (native ? "native" : "portable") + "_t1" + sfx,
+                        [=](benchmark::State& st) {
+                            auto& a = cached<Soa<T, K>>("a", n, 4);
+                            auto& b = cached<Soa<T, K>>("b", n, 5);
+                            auto& c = cached<Soa<T, K>>("c", n, 6);
+                            detail::Operand<float> ops[2] = {};
+                            for (std::size_t k = 0; k < 21; ++k) ops[0].comp[k] = a.component(k), ops[1].comp[k] = b.component(k);
+                            ops[0].moving = ops[1].moving = true;
+                            const auto& portable = detail::avx512_kernels_float();
+                            for (auto _ : st) {
+                                if (native)
+                                    native_compose_moving(a.components(), b.components(), c.components(), n);
+                                else
+                                    portable.chain_moving_frames(ops, 2, c.components(), 0, n);
+                                benchmark::ClobberMemory();
+                            }
+                            rates(st, n, bytes);
+                        });
+        }
+    }
+}
+
+void register_fma_peak() {
+    if (!isa_available(Isa::avx512)) return;
+    benchmark::RegisterBenchmark("fma_peak/avx512_float", [](benchmark::State& st) {
+        const std::size_t iters = 100'000;
+        float sink = 0;
+        for (auto _ : st) sink += fma_peak(iters);
+        benchmark::DoNotOptimize(sink);
+        st.counters["fma_per_s"] = benchmark::Counter(double(iters) * 256.0 * double(st.iterations()),
+                                                      benchmark::Counter::kIsRate);
+    });
+}
+
+}  // namespace
+}  // namespace tframe::bench
+
+int main(int argc, char** argv) {
+    using namespace tframe::bench;
+    register_fma_peak();
+    register_transform<float>();
+    register_transform<double>();
+    register_compose<float, 7>("compose_rigid");
+    register_compose<double, 7>("compose_rigid");
+    register_compose<float, 21>("compose_moving");
+    register_compose<double, 21>("compose_moving");
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
