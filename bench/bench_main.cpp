@@ -283,6 +283,7 @@ void register_compose(const std::string& op) {
                             detail::Operand<float> ops[2] = {};
                             for (std::size_t k = 0; k < 21; ++k) ops[0].comp[k] = a.component(k), ops[1].comp[k] = b.component(k);
                             ops[0].moving = ops[1].moving = true;
+                            ops[0].index_mask = ops[1].index_mask = ~std::size_t(0);
                             const auto& portable = detail::avx512_kernels_float();
                             for (auto _ : st) {
                                 if (native)

@@ -17,6 +17,7 @@ void native_compose_moving(const float* const* a, const float* const* b, float* 
     detail::Operand<float> ops[2] = {};
     for (std::size_t k = 0; k < 21; ++k) ops[0].comp[k] = a[k], ops[1].comp[k] = b[k];
     ops[0].moving = ops[1].moving = true;
+    ops[0].index_mask = ops[1].index_mask = ~std::size_t(0);
     Native::chain_moving_frames(ops, 2, out, 0, n);
 }
 

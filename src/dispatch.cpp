@@ -167,9 +167,33 @@ Operand<T> shifted(Operand<T> op, std::size_t shift) {
 }
 template <class T>
 struct Shifted {
-    Operand<T> ops[16];
+    Operand<T> ops[kMaxOperands];
     Shifted(const Operand<T>* in, std::size_t count, std::size_t shift) {
-        for (std::size_t k = 0; k < count && k < 16; ++k) ops[k] = shifted(in[k], shift);
+        for (std::size_t k = 0; k < count; ++k) ops[k] = shifted(in[k], shift);
+    }
+};
+
+/// A chain's operands as the kernels take them: each broadcast operand's values
+/// repeated across a register's width (index_mask 0), batches with index_mask ~0.
+template <class T>
+struct Prepared {
+    alignas(64) T values[kMaxOperands + 1][21][kMaxLanes];
+    Operand<T> ops[kMaxOperands];
+    Operand<T> src;
+
+    Prepared(const Operand<T>* in, std::size_t count, const Operand<T>* source) {
+        for (std::size_t k = 0; k < count; ++k) ops[k] = expand(in[k], k);
+        if (source != nullptr) src = expand(*source, kMaxOperands);
+    }
+    Operand<T> expand(Operand<T> op, std::size_t slot) {
+        op.index_mask = op.broadcast ? 0 : ~std::size_t(0);
+        if (op.broadcast)
+            for (std::size_t c = 0; c < 21; ++c)
+                if (op.comp[c] != nullptr) {
+                    std::fill_n(values[slot][c], kMaxLanes, *op.comp[c]);
+                    op.comp[c] = values[slot][c];
+                }
+        return op;
     }
 };
 
@@ -222,8 +246,11 @@ void run_transform_points(const T* rt, const T* const* in, T* const* out, std::s
 }
 
 template <class T>
-void run_chain_points(const Operand<T>& src, const Operand<T>* ops, std::size_t count, T* const* out,
+void run_chain_points(const Operand<T>& source, const Operand<T>* operands, std::size_t count, T* const* out,
                       std::size_t n) {
+    const Prepared<T> p(operands, count, &source);
+    const Operand<T>& src = p.src;
+    const Operand<T>* ops = p.ops;
     run<T>(n, 2 * count, 3, out, [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
         if (shift == 0) return k.chain_points(src, ops, count, o, b, e);
         const Shifted<T> s(ops, count, shift);
@@ -232,8 +259,11 @@ void run_chain_points(const Operand<T>& src, const Operand<T>* ops, std::size_t 
 }
 
 template <class T>
-void run_chain_moving_points(const Operand<T>& src, const Operand<T>* ops, std::size_t count, T* const* out,
+void run_chain_moving_points(const Operand<T>& source, const Operand<T>* operands, std::size_t count, T* const* out,
                              std::size_t n) {
+    const Prepared<T> p(operands, count, &source);
+    const Operand<T>& src = p.src;
+    const Operand<T>* ops = p.ops;
     run<T>(n, 8 * count, 9, out, [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
         if (shift == 0) return k.chain_moving_points(src, ops, count, o, b, e);
         const Shifted<T> s(ops, count, shift);
@@ -256,7 +286,9 @@ void run_outer_points(const T* rt, std::size_t m, const T* const* in, std::size_
 }
 
 template <class T>
-void run_chain_frames(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t n) {
+void run_chain_frames(const Operand<T>* operands, std::size_t count, T* const* out, std::size_t n) {
+    const Prepared<T> p(operands, count, nullptr);
+    const Operand<T>* ops = p.ops;
     run<T>(n, 4 * count, 7, out, [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
         if (shift == 0) return k.chain_frames(ops, count, o, b, e);
         const Shifted<T> s(ops, count, shift);
@@ -265,7 +297,9 @@ void run_chain_frames(const Operand<T>* ops, std::size_t count, T* const* out, s
 }
 
 template <class T>
-void run_chain_moving_frames(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t n) {
+void run_chain_moving_frames(const Operand<T>* operands, std::size_t count, T* const* out, std::size_t n) {
+    const Prepared<T> p(operands, count, nullptr);
+    const Operand<T>* ops = p.ops;
     run<T>(n, 16 * count, 21, out, [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
         if (shift == 0) return k.chain_moving_frames(ops, count, o, b, e);
         const Shifted<T> s(ops, count, shift);

@@ -8,7 +8,9 @@
 // component of those W elements, evaluates the same formulas as the scalar classes
 // (tframe/detail/kinematics.hpp) on W lanes at once, and stores W results.
 // [begin, end) must be a multiple of W long; the dispatcher (src/dispatch.cpp) runs the
-// remainder on the scalar path.
+// remainder on the scalar path. No standard-library templates are used here: an
+// instantiation compiled with AVX-512 flags could be picked by the linker for baseline
+// code.
 #pragma once
 
 #include <cstddef>
@@ -25,41 +27,251 @@ struct Kernels {
     using S = typename L::S;
     static constexpr std::size_t W = L::width;
 
-    static S load(const Operand<T>& op, std::size_t k, std::size_t i) {
-        return op.broadcast ? L::broadcast(op.comp[k][0]) : L::load(op.comp[k] + i);
-    }
-    static V3<S> load3(const Operand<T>& op, std::size_t k, std::size_t i) {
+    TFRAME_FORMULA static S load(const Operand<T>& op, std::size_t k, std::size_t i) { return L::load(op.comp[k] + (i & op.index_mask)); }
+    TFRAME_FORMULA static V3<S> load3(const Operand<T>& op, std::size_t k, std::size_t i) {
         return {load(op, k, i), load(op, k + 1, i), load(op, k + 2, i)};
     }
-    static Q4<S> load4(const Operand<T>& op, std::size_t k, std::size_t i) {
+    TFRAME_FORMULA static Q4<S> load4(const Operand<T>& op, std::size_t k, std::size_t i) {
         return {load(op, k, i), load(op, k + 1, i), load(op, k + 2, i), load(op, k + 3, i)};
     }
-    static V3<S> load3(const T* const* c, std::size_t i) { return {L::load(c[0] + i), L::load(c[1] + i), L::load(c[2] + i)}; }
-    static void store3(T* const* c, std::size_t i, const V3<S>& v) {
+    TFRAME_FORMULA static V3<S> load3(const T* const* c, std::size_t i) { return {L::load(c[0] + i), L::load(c[1] + i), L::load(c[2] + i)}; }
+    TFRAME_FORMULA static void store3(T* const* c, std::size_t i, const V3<S>& v) {
         L::store(c[0] + i, v.x);
         L::store(c[1] + i, v.y);
         L::store(c[2] + i, v.z);
     }
-    static void store4(T* const* c, std::size_t i, const Q4<S>& q) {
+    TFRAME_FORMULA static void store4(T* const* c, std::size_t i, const Q4<S>& q) {
         L::store(c[0] + i, q.w);
         L::store(c[1] + i, q.x);
         L::store(c[2] + i, q.y);
         L::store(c[3] + i, q.z);
     }
 
-    static Pose<S> pose(const Operand<T>& op, std::size_t i) {
-        return {load3(op, layout::pos, i), load4(op, layout::rot, i)};
-    }
-    static MovingState<S> state(const Operand<T>& op, std::size_t i) {
-        const Pose<S> p = pose(op, i);
-        if (!op.moving) {
+    template <bool Moving>
+    TFRAME_FORMULA static MovingState<S> state(const Operand<T>& op, std::size_t i) {
+        const V3<S> r = load3(op, layout::pos, i);
+        const Q4<S> q = load4(op, layout::rot, i);
+        if constexpr (!Moving) {
             const S z(0.0f);
             const V3<S> o{z, z, z};
             const Q4<S> q0{z, z, z, z};
-            return {{p.r, o, o}, {p.q, q0, q0}};
+            return {{r, o, o}, {q, q0, q0}};
+        } else {
+            return {{r, load3(op, layout::vel, i), load3(op, layout::acc, i)},
+                    {q, load4(op, layout::rot_dt, i), load4(op, layout::rot_dtdt, i)}};
         }
-        return {{p.r, load3(op, layout::vel, i), load3(op, layout::acc, i)},
-                {p.q, load4(op, layout::rot_dt, i), load4(op, layout::rot_dtdt, i)}};
+    }
+    TFRAME_FORMULA static Pose<S> pose(const Operand<T>& op, std::size_t i) {
+        return {load3(op, layout::pos, i), load4(op, layout::rot, i)};
+    }
+    TFRAME_FORMULA static void store_state(T* const* out, std::size_t i, const Pose<S>& p) {
+        store3(out + layout::pos, i, p.r);
+        store4(out + layout::rot, i, p.q);
+    }
+    TFRAME_FORMULA static void store_state(T* const* out, std::size_t i, const MovingState<S>& m) {
+        store3(out + layout::pos, i, m.origin.p);
+        store4(out + layout::rot, i, m.rot.q);
+        store3(out + layout::vel, i, m.origin.v);
+        store4(out + layout::rot_dt, i, m.rot.q_dt);
+        store3(out + layout::acc, i, m.origin.a);
+        store4(out + layout::rot_dtdt, i, m.rot.q_dtdt);
+    }
+
+    // ---- chains: X_0 >> X_1 >> ... with X_k = inverted_k ? !s_k : s_k ----
+    //
+    // A chain runs in blocks of kBlock elements, one pass per operand: each pass is a
+    // straight-line loop specialized (by template) on the operand's kind, combining the
+    // running result (the first operand, or a block buffer in L1) with the next operand,
+    // and writing the buffer, or the output after the last operand. A single loop over a
+    // run-time list of operands kept the compiler from scheduling the formulas (and
+    // from keeping them in registers); this way `a >> b` is one loop with no branches.
+    // Aliasing: a block of every input is read before that block of the output is
+    // written, so the output may be exactly an input.
+
+    static constexpr std::size_t kBlock = 128;
+
+    /// The running result of a chain as an operand over the block buffer.
+    static Operand<T> buffer_operand(T (*buf)[kBlock], std::size_t comps, bool moving) {
+        Operand<T> op{};
+        for (std::size_t k = 0; k < comps; ++k) op.comp[k] = buf[k];
+        op.moving = moving;
+        op.index_mask = ~std::size_t(0);
+        return op;
+    }
+
+    /// Every operand moved on by `shift` elements (broadcasts stay), for one block.
+    static Operand<T> at(Operand<T> op, std::size_t shift) {
+        if (op.index_mask != 0)
+            for (auto& c : op.comp)
+                if (c != nullptr) c += shift;
+        return op;
+    }
+
+    template <bool Moving>
+    TFRAME_FORMULA static PointState<S> origin(const Operand<T>& op, std::size_t i) {
+        if constexpr (!Moving) {
+            const S z(0.0f);
+            return {load3(op, layout::pos, i), {z, z, z}, {z, z, z}};
+        } else {
+            return {load3(op, layout::pos, i), load3(op, layout::vel, i), load3(op, layout::acc, i)};
+        }
+    }
+    template <bool Moving>
+    TFRAME_FORMULA static RotationState<S> rotation(const Operand<T>& op, std::size_t i) {
+        if constexpr (!Moving) {
+            const S z(0.0f);
+            return {load4(op, layout::rot, i), {z, z, z, z}, {z, z, z, z}};
+        } else {
+            return {load4(op, layout::rot, i), load4(op, layout::rot_dt, i), load4(op, layout::rot_dtdt, i)};
+        }
+    }
+
+    /// dst[0, n) = acc >> op (or acc << op when Inv). This is compose() (relative())
+    /// of kinematics.hpp evaluated as its two independent halves, the origin and the
+    /// rotation, each loading only what it needs: with all 42 inputs live at once the
+    /// formulas spill registers. The origin half writes only origin components, so a
+    /// rotation component read by the second half is never one just written.
+    template <bool AccMoving, bool OpMoving, bool Inv>
+    static void moving_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
+        // Two loops over the block (it is in L1): each iteration is short enough that
+        // the out-of-order window holds several, and their dependency chains overlap.
+        for (std::size_t i = 0; i < n; i += W) {
+            const MovingState<S> f = state<OpMoving>(op, i);
+            const PointState<S> a = origin<AccMoving>(acc, i);
+            const M3<S> R = rotmat(f.rot.q);
+            const PointState<S> o = Inv ? moving_point_to_local(a, f, R) : moving_point_to_parent(a, f, R);
+            store3(dst + layout::pos, i, o.p);
+            store3(dst + layout::vel, i, o.v);
+            store3(dst + layout::acc, i, o.a);
+        }
+        for (std::size_t i = 0; i < n; i += W) {
+            const RotationState<S> a = rotation<AccMoving>(acc, i), f = rotation<OpMoving>(op, i);
+            const RotationState<S> r = Inv ? relative_rotation(a, f) : compose_rotation(a, f);
+            store4(dst + layout::rot, i, r.q);
+            store4(dst + layout::rot_dt, i, r.q_dt);
+            store4(dst + layout::rot_dtdt, i, r.q_dtdt);
+        }
+    }
+
+    /// Prefetches elements [from, to) of an operand's first `comps` arrays (of every
+    /// array written when `write`): a chain of moving frames streams 63 arrays at once,
+    /// more than the hardware prefetchers follow.
+    TFRAME_FORMULA static void prefetch(const Operand<T>& op, std::size_t comps, std::size_t from, std::size_t to) {
+        if (op.index_mask == 0) return;
+        for (std::size_t k = 0; k < comps; ++k)
+            if (op.comp[k] != nullptr)
+                for (std::size_t j = from; j < to; j += 64 / sizeof(T)) __builtin_prefetch(op.comp[k] + j);
+    }
+    TFRAME_FORMULA static void prefetch_out(T* const* out, std::size_t comps, std::size_t from, std::size_t to) {
+        for (std::size_t k = 0; k < comps; ++k)
+            for (std::size_t j = from; j < to; j += 64 / sizeof(T)) __builtin_prefetch(out[k] + j, 1);
+    }
+    /// The next block of every input and output.
+    TFRAME_FORMULA static void prefetch_next(const Operand<T>* ops, std::size_t count, std::size_t op_comps,
+                                             T* const* out, std::size_t out_comps, std::size_t blk, std::size_t end) {
+        const std::size_t from = blk + kBlock;
+        if (from >= end) return;
+        const std::size_t to = end - from < kBlock ? end : from + kBlock;
+        for (std::size_t k = 0; k < count; ++k) prefetch(ops[k], ops[k].moving ? op_comps : 7, from, to);
+        prefetch_out(out, out_comps, from, to);
+    }
+
+    /// dst[0, n) = !op or op.
+    template <bool OpMoving, bool Inv>
+    static void moving_first(const Operand<T>& op, T* const* dst, std::size_t n) {
+        for (std::size_t i = 0; i < n; i += W) {
+            const MovingState<S> f = state<OpMoving>(op, i);
+            store_state(dst, i, Inv ? invert(f, rotmat(f.rot.q)) : f);
+        }
+    }
+
+    template <bool AccMoving>
+    static void moving_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
+        if (op.moving)
+            op.inverted ? moving_pass<AccMoving, true, true>(acc, op, dst, n)
+                        : moving_pass<AccMoving, true, false>(acc, op, dst, n);
+        else
+            op.inverted ? moving_pass<AccMoving, false, true>(acc, op, dst, n)
+                        : moving_pass<AccMoving, false, false>(acc, op, dst, n);
+    }
+
+    static void chain_moving_frames(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t begin,
+                                    std::size_t end) {
+        T buf[21][kBlock];
+        const Operand<T> acc_buf = buffer_operand(buf, 21, true);
+        T* const buf_out[21] = {buf[0],  buf[1],  buf[2],  buf[3],  buf[4],  buf[5],  buf[6],
+                                buf[7],  buf[8],  buf[9],  buf[10], buf[11], buf[12], buf[13],
+                                buf[14], buf[15], buf[16], buf[17], buf[18], buf[19], buf[20]};
+        for (std::size_t blk = begin; blk < end; blk += kBlock) {
+            const std::size_t n = end - blk < kBlock ? end - blk : kBlock;
+            prefetch_next(ops, count, 21, out, 21, blk, end);
+            T* dst_out[21];
+            for (std::size_t k = 0; k < 21; ++k) dst_out[k] = out[k] + blk;
+            const Operand<T> first = at(ops[0], blk);
+            // The running result starts as the first operand itself, unless it is inverted.
+            const Operand<T>* acc = &first;
+            bool acc_from_first = !first.inverted;
+            if (first.inverted || count == 1) {
+                T* const* dst = count == 1 ? dst_out : buf_out;
+                if (first.moving)
+                    first.inverted ? moving_first<true, true>(first, dst, n) : moving_first<true, false>(first, dst, n);
+                else
+                    first.inverted ? moving_first<false, true>(first, dst, n) : moving_first<false, false>(first, dst, n);
+                acc = &acc_buf;
+                acc_from_first = false;
+            }
+            for (std::size_t k = 1; k < count; ++k) {
+                const Operand<T> op = at(ops[k], blk);
+                T* const* dst = k + 1 == count ? dst_out : buf_out;
+                if (acc_from_first && !first.moving)
+                    moving_pass<false>(*acc, op, dst, n);
+                else
+                    moving_pass<true>(*acc, op, dst, n);
+                acc = &acc_buf;
+                acc_from_first = false;
+            }
+        }
+    }
+
+    template <bool Inv>
+    static void pose_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
+        for (std::size_t i = 0; i < n; i += W) {
+            const Pose<S> a = pose(acc, i), f = pose(op, i);
+            const M3<S> R = rotmat(f.q);
+            store_state(dst, i, Inv ? relative(a, f, R) : compose(a, f, R));
+        }
+    }
+    template <bool Inv>
+    static void pose_first(const Operand<T>& op, T* const* dst, std::size_t n) {
+        for (std::size_t i = 0; i < n; i += W) {
+            const Pose<S> f = pose(op, i);
+            store_state(dst, i, Inv ? invert(f, rotmat(f.q)) : f);
+        }
+    }
+
+    static void chain_frames(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t begin,
+                             std::size_t end) {
+        T buf[7][kBlock];
+        const Operand<T> acc_buf = buffer_operand(buf, 7, false);
+        T* const buf_out[7] = {buf[0], buf[1], buf[2], buf[3], buf[4], buf[5], buf[6]};
+        for (std::size_t blk = begin; blk < end; blk += kBlock) {
+            const std::size_t n = end - blk < kBlock ? end - blk : kBlock;
+            T* dst_out[7];
+            for (std::size_t k = 0; k < 7; ++k) dst_out[k] = out[k] + blk;
+            const Operand<T> first = at(ops[0], blk);
+            const Operand<T>* acc = &first;
+            if (first.inverted || count == 1) {
+                T* const* dst = count == 1 ? dst_out : buf_out;
+                first.inverted ? pose_first<true>(first, dst, n) : pose_first<false>(first, dst, n);
+                acc = &acc_buf;
+            }
+            for (std::size_t k = 1; k < count; ++k) {
+                const Operand<T> op = at(ops[k], blk);
+                T* const* dst = k + 1 == count ? dst_out : buf_out;
+                op.inverted ? pose_pass<true>(*acc, op, dst, n) : pose_pass<false>(*acc, op, dst, n);
+                acc = &acc_buf;
+            }
+        }
     }
 
     // ---- one rigid transform × many points: the bandwidth-bound workhorse ----
@@ -86,66 +298,74 @@ struct Kernels {
         if (i < end) one(i);
     }
 
-    // ---- chains: operand 0 applied first, each next one with >> or << ----
+    // ---- points through chains (blocked passes, as for frames) ----
+
+    template <bool Inv>
+    static void point_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
+        for (std::size_t i = 0; i < n; i += W) {
+            const V3<S> p = load3(acc, 0, i);
+            const Pose<S> f = pose(op, i);
+            const M3<S> R = rotmat(f.q);
+            store3(dst, i, Inv ? point_to_local(p, f.r, R) : point_to_parent(p, f.r, R));
+        }
+    }
+
     static void chain_points(const Operand<T>& src, const Operand<T>* ops, std::size_t count, T* const* out,
                              std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; i += W) {
-            V3<S> p = load3(src, 0, i);
+        T buf[3][kBlock];
+        const Operand<T> acc_buf = buffer_operand(buf, 3, false);
+        T* const buf_out[3] = {buf[0], buf[1], buf[2]};
+        for (std::size_t blk = begin; blk < end; blk += kBlock) {
+            const std::size_t n = end - blk < kBlock ? end - blk : kBlock;
+            T* const dst_out[3] = {out[0] + blk, out[1] + blk, out[2] + blk};
+            const Operand<T> first = at(src, blk);
+            const Operand<T>* acc = &first;
             for (std::size_t k = 0; k < count; ++k) {
-                const Pose<S> f = pose(ops[k], i);
-                const M3<S> R = rotmat(f.q);
-                p = ops[k].inverted ? point_to_local(p, f.r, R) : point_to_parent(p, f.r, R);
+                const Operand<T> op = at(ops[k], blk);
+                T* const* dst = k + 1 == count ? dst_out : buf_out;
+                op.inverted ? point_pass<true>(*acc, op, dst, n) : point_pass<false>(*acc, op, dst, n);
+                acc = &acc_buf;
             }
-            store3(out, i, p);
+        }
+    }
+
+    template <bool OpMoving, bool Inv>
+    static void moving_point_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
+        for (std::size_t i = 0; i < n; i += W) {
+            const PointState<S> p{load3(acc, 0, i), load3(acc, 3, i), load3(acc, 6, i)};
+            const MovingState<S> f = state<OpMoving>(op, i);
+            const M3<S> R = rotmat(f.rot.q);
+            const PointState<S> r = Inv ? moving_point_to_local(p, f, R) : moving_point_to_parent(p, f, R);
+            store3(dst, i, r.p);
+            store3(dst + 3, i, r.v);
+            store3(dst + 6, i, r.a);
         }
     }
 
     static void chain_moving_points(const Operand<T>& src, const Operand<T>* ops, std::size_t count,
                                     T* const* out, std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; i += W) {
-            PointState<S> p{load3(src, 0, i), load3(src, 3, i), load3(src, 6, i)};
+        T buf[9][kBlock];
+        const Operand<T> acc_buf = buffer_operand(buf, 9, false);
+        T* const buf_out[9] = {buf[0], buf[1], buf[2], buf[3], buf[4], buf[5], buf[6], buf[7], buf[8]};
+        for (std::size_t blk = begin; blk < end; blk += kBlock) {
+            const std::size_t n = end - blk < kBlock ? end - blk : kBlock;
+            prefetch_next(ops, count, 21, out, 9, blk, end);
+            prefetch(src, 9, blk + kBlock < end ? blk + kBlock : end, blk + 2 * kBlock < end ? blk + 2 * kBlock : end);
+            T* dst_out[9];
+            for (std::size_t k = 0; k < 9; ++k) dst_out[k] = out[k] + blk;
+            const Operand<T> first = at(src, blk);
+            const Operand<T>* acc = &first;
             for (std::size_t k = 0; k < count; ++k) {
-                const MovingState<S> f = state(ops[k], i);
-                const M3<S> R = rotmat(f.rot.q);
-                p = ops[k].inverted ? moving_point_to_local(p, f, R) : moving_point_to_parent(p, f, R);
+                const Operand<T> op = at(ops[k], blk);
+                T* const* dst = k + 1 == count ? dst_out : buf_out;
+                if (op.moving)
+                    op.inverted ? moving_point_pass<true, true>(*acc, op, dst, n)
+                                : moving_point_pass<true, false>(*acc, op, dst, n);
+                else
+                    op.inverted ? moving_point_pass<false, true>(*acc, op, dst, n)
+                                : moving_point_pass<false, false>(*acc, op, dst, n);
+                acc = &acc_buf;
             }
-            store3(out, i, p.p);
-            store3(out + 3, i, p.v);
-            store3(out + 6, i, p.a);
-        }
-    }
-
-    static void chain_frames(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t begin,
-                             std::size_t end) {
-        for (std::size_t i = begin; i < end; i += W) {
-            Pose<S> acc = pose(ops[0], i);
-            if (ops[0].inverted) acc = invert(acc, rotmat(acc.q));
-            for (std::size_t k = 1; k < count; ++k) {
-                const Pose<S> f = pose(ops[k], i);
-                const M3<S> R = rotmat(f.q);
-                acc = ops[k].inverted ? relative(acc, f, R) : compose(acc, f, R);
-            }
-            store3(out + layout::pos, i, acc.r);
-            store4(out + layout::rot, i, acc.q);
-        }
-    }
-
-    static void chain_moving_frames(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t begin,
-                                    std::size_t end) {
-        for (std::size_t i = begin; i < end; i += W) {
-            MovingState<S> acc = state(ops[0], i);
-            if (ops[0].inverted) acc = invert(acc, rotmat(acc.rot.q));
-            for (std::size_t k = 1; k < count; ++k) {
-                const MovingState<S> f = state(ops[k], i);
-                const M3<S> R = rotmat(f.rot.q);
-                acc = ops[k].inverted ? relative(acc, f, R) : compose(acc, f, R);
-            }
-            store3(out + layout::pos, i, acc.origin.p);
-            store4(out + layout::rot, i, acc.rot.q);
-            store3(out + layout::vel, i, acc.origin.v);
-            store4(out + layout::rot_dt, i, acc.rot.q_dt);
-            store3(out + layout::acc, i, acc.origin.a);
-            store4(out + layout::rot_dtdt, i, acc.rot.q_dtdt);
         }
     }
 

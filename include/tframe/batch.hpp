@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
@@ -452,7 +453,7 @@ inline Step<T> batch_step(const SoaRef<T, K>& b) {
 template <class T, std::size_t K>
 class Expr {
 public:
-    static constexpr std::size_t kMaxSteps = 16;
+    static constexpr std::size_t kMaxSteps = kMaxOperands;
     static constexpr bool is_points = K == 3 || K == 9;
     static constexpr bool moving = K == 9 || K == 21;
 
@@ -640,29 +641,43 @@ private:
         steps_[count_++] = s;
     }
 
-    /// An output array may be exactly an input array (each element is read before it
-    /// is written); a partial overlap would read values already overwritten.
+    /// An output array may be exactly the input array of the same component (each
+    /// element of it is read before it is written); any other overlap would read values
+    /// already overwritten.
     template <std::size_t KO>
     void check_aliasing(const SoaRef<T, KO>& out) const {
-        const auto overlaps = [&](const T* in) {
+        // Addresses as integers (pointers into different arrays do not compare). The span
+        // of all output arrays first: an input outside it, the usual case, costs two
+        // compares, not one per output array.
+        const auto addr = [](const T* p) { return reinterpret_cast<std::uintptr_t>(p); };
+        const std::uintptr_t bytes = n_ * sizeof(T);
+        std::uintptr_t lo = addr(out.component(0)), hi = lo;
+        for (std::size_t k = 1; k < KO; ++k) {
+            lo = std::min(lo, addr(out.component(k)));
+            hi = std::max(hi, addr(out.component(k)));
+        }
+        const auto overlaps = [&](const T* in, std::size_t component) {
+            const std::uintptr_t a = addr(in);
+            if (component < KO && in == out.component(component)) return false;
+            if (!(a < hi + bytes && lo < a + bytes)) return false;
             for (std::size_t k = 0; k < KO; ++k) {
-                const T* o = out.component(k);
-                if (in != o && in < o + n_ && o < in + n_) return true;
+                const std::uintptr_t o = addr(out.component(k));
+                if (a < o + bytes && o < a + bytes) return true;
             }
             return false;
         };
         bool bad = false;
         if constexpr (is_points)
             if (!src_single_)
-                for (std::size_t k = 0; k < K; ++k) bad = bad || overlaps(src_ptr_[k]);
+                for (std::size_t k = 0; k < K; ++k) bad = bad || overlaps(src_ptr_[k], k);
         for (std::size_t s = 0; s < count_; ++s)
             if (!steps_[s].single)
                 for (std::size_t k = 0; k < (steps_[s].moving ? 21u : 7u); ++k)
-                    bad = bad || overlaps(steps_[s].comp[k]);
+                    bad = bad || overlaps(steps_[s].comp[k], k);
         if (bad)
             throw std::invalid_argument(
-                "tframe: the output batch partially overlaps an input (only exact aliasing, as in pts >>= f, "
-                "is supported); nothing was written");
+                "tframe: the output batch overlaps an input other than exactly, component for component (as "
+                "in pts >>= f); nothing was written");
     }
 
     const T* src_ptr_[9];  // set by from_points (read only then)

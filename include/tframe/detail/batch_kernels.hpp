@@ -20,6 +20,9 @@ namespace layout {
 inline constexpr std::size_t pos = 0, rot = 3, vel = 7, rot_dt = 10, acc = 14, rot_dtdt = 17;
 }
 
+/// The most operands one chain (one fused pass) takes.
+inline constexpr std::size_t kMaxOperands = 16;
+
 /// One operand of a chain: a batch (one value per element) or a single frame
 /// broadcast to every element, applied with >> or, when `inverted`, with << (the first
 /// operand of a frame chain, when inverted, is !operand).
@@ -29,6 +32,10 @@ struct Operand {
     bool broadcast;     ///< comp[k][0] serves every element
     bool moving;        ///< comp[7..20] hold the motion; otherwise the frame is at rest
     bool inverted;
+    /// Set by the dispatcher: element i of component k is comp[k][i & index_mask]; a
+    /// broadcast operand is expanded to a register's width with index_mask = 0, so the
+    /// kernels load every operand the same way, without a branch.
+    std::size_t index_mask;
 };
 
 // Entry points (src/dispatch.cpp). They run the active ISA's kernel over n elements,
