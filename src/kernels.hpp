@@ -88,7 +88,7 @@ struct Kernels {
     // Aliasing: a block of every input is read before that block of the output is
     // written, so the output may be exactly an input.
 
-    static constexpr std::size_t kBlock = 128;
+    static constexpr std::size_t kBlock = 1024 / sizeof(T);  // 256 floats, 128 doubles
 
     /// The running result of a chain as an operand over the block buffer.
     static Operand<T> buffer_operand(T (*buf)[kBlock], std::size_t comps, bool moving) {
