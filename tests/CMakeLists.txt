@@ -56,3 +56,25 @@ if(QEMU_X86_64)
   set_tests_properties(qemu.Nehalem.batch qemu.Haswell.batch PROPERTIES
     FAIL_REGULAR_EXPRESSION "\\[  FAILED  \\];uncaught target signal")
 endif()
+
+# Checked frames: run-time (Named) and compile-time (Typed).
+add_executable(tframe_checked_tests checked_test.cpp)
+target_include_directories(tframe_checked_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tframe_checked_tests PRIVATE tframe::tframe GTest::gtest_main)
+tframe_warnings(tframe_checked_tests)
+gtest_discover_tests(tframe_checked_tests DISCOVERY_TIMEOUT 60)
+
+# Compile-time checks in both directions: ok_chains must build (a normal target), each
+# fail_* must fail to build with the static_assert's message.
+add_executable(compile_ok_chains compile/ok_chains.cpp)
+target_link_libraries(compile_ok_chains PRIVATE tframe::tframe)
+tframe_warnings(compile_ok_chains)
+foreach(case compose inverse point shift point_shift)
+  add_executable(compile_fail_${case} EXCLUDE_FROM_ALL compile/fail_${case}.cpp)
+  target_link_libraries(compile_fail_${case} PRIVATE tframe::tframe)
+  add_test(NAME compile.fail_${case}
+    COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target compile_fail_${case})
+  set_tests_properties(compile.fail_${case} PROPERTIES
+    PASS_REGULAR_EXPRESSION "frames do not chain" RUN_SERIAL TRUE)
+endforeach()
+add_test(NAME compile.ok_chains COMMAND compile_ok_chains)

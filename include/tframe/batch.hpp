@@ -598,6 +598,15 @@ private:
     }
 
     /// The frame a single step stands for, its inversion applied.
+    static Pose<T> pose_of(const Step<T>& s) {
+        const T* v = s.value;
+        return {{v[0], v[1], v[2]}, {v[3], v[4], v[5], v[6]}};
+    }
+    static void set_pose(Step<T>& s, const Pose<T>& p) {
+        T* v = s.value;
+        v[0] = p.r.x, v[1] = p.r.y, v[2] = p.r.z;
+        v[3] = p.q.w, v[4] = p.q.x, v[5] = p.q.y, v[6] = p.q.z;
+    }
     static MovingFrame<T> single_value(const Step<T>& s) {
         const auto v = value_ptrs(s);
         const MovingFrame<T> f = s.moving ? get<T, 21>(v.data(), 0) : MovingFrame<T>(get<T, 7>(v.data(), 0));
@@ -618,14 +627,17 @@ private:
             // Fold into the previous single frame: the frames are combined once, not per
             // element, and a single frame's inverse is taken here.
             const bool fold = count_ > 0 && steps_[count_ - 1].single;
-            MovingFrame<T> f = single_value(s);
-            bool is_moving = s.moving;
-            if (fold) {
-                f = single_value(steps_[count_ - 1]) >> f;
-                is_moving = is_moving || steps_[count_ - 1].moving;
-                --count_;
+            if (!s.moving && (!fold || !steps_[count_ - 1].moving)) {  // rigid: on the values directly
+                Pose<T> f = pose_of(s);
+                if (s.inverted) f = detail::invert(f, rotmat(f.q));
+                if (fold) f = detail::compose(pose_of(steps_[--count_]), f, rotmat(f.q));  // stored singles are never inverted
+                set_pose(s, f);
+                s.inverted = false;
+            } else {
+                MovingFrame<T> f = single_value(s);
+                if (fold) f = single_value(steps_[--count_]) >> f;
+                s = single_step(f);
             }
-            s = is_moving ? single_step(f) : single_step(f.frame());
         } else if (!s.single) {
             if (sized_ && s.n != n_) throw_size_mismatch(op, n_, s.n);
             n_ = s.n;

@@ -1,0 +1,161 @@
+// Kinematic consistency (paper §5): run-time checked Named frames and compile-time
+// checked Typed frames, scalar and batch.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "support/compare.hpp"
+#include "support/random.hpp"
+#include "tframe/checked.hpp"
+#include "tframe/tframe.hpp"
+
+namespace tframe::test {
+namespace {
+
+/// Restores the default policy after each test.
+class Checked : public ::testing::Test {
+protected:
+    void TearDown() override { set_mismatch_policy(MismatchPolicy::throw_exception); }
+    RandomFrames<double> rnd;
+};
+
+template <class F>
+std::string mismatch_message(F&& f) {
+    try {
+        f();
+    } catch (const FrameMismatch& e) {
+        return e.what();
+    }
+    return "<no FrameMismatch>";
+}
+
+TEST_F(Checked, ComposeChecksAndPropagatesSubscripts) {
+    const Named f21(rnd.moving_frame(), "tool", "flange");
+    const Named f10(rnd.moving_frame(), "flange", "world");
+    const auto f20 = f21 >> f10;
+    EXPECT_EQ(f20.child(), "tool");
+    EXPECT_EQ(f20.parent(), "world");
+    EXPECT_TRUE(close_frame(f20.value(), f21.value() >> f10.value(), 0.0, "value"));
+    EXPECT_EQ(mismatch_message([&] { (void)(f10 >> f21); }),
+              "cannot compose χ_{flange,(world)} >> χ_{tool,(flange)}: 'world' is not 'tool'");
+}
+
+TEST_F(Checked, InverseSwapsAndShiftNeedsACommonParent) {
+    const Named a(rnd.moving_frame(), "tool", "world");
+    const Named b(rnd.moving_frame(), "belt", "world");
+    const auto ia = !a;
+    EXPECT_EQ(ia.child(), "world");
+    EXPECT_EQ(ia.parent(), "tool");
+    const auto ab = a << b;  // χ_{tool,(belt)}
+    EXPECT_EQ(ab.child(), "tool");
+    EXPECT_EQ(ab.parent(), "belt");
+    EXPECT_TRUE(close_frame(ab.value(), a.value() << b.value(), 0.0, "value"));
+    const Named c(rnd.moving_frame(), "belt", "conveyor");
+    EXPECT_EQ(mismatch_message([&] { (void)(a << c); }),
+              "cannot take χ_{tool,(world)} << χ_{belt,(conveyor)}: the parents 'world' and 'conveyor' differ");
+    // !χ_{a,(b)} >> χ_{a,(b)} chains; χ >> χ does not.
+    EXPECT_EQ((!a >> a).child(), "world");
+    EXPECT_THROW((void)(a >> a), FrameMismatch);
+}
+
+TEST_F(Checked, PointsCarryTheirFrame) {
+    const Named f21(rnd.frame(), "tool", "flange");
+    const Named f10(rnd.frame(), "flange", "world");
+    const Named p2(rnd.vec(1), "tool");
+    const auto p0 = p2 >> f21 >> f10;
+    EXPECT_EQ(p0.frame(), "world");
+    EXPECT_TRUE(close_vec(p0.value(), Vec3<double>(p2.value() >> f21.value() >> f10.value()), 0.0, "p0"));
+    const auto back = p0 << f10 << f21;
+    EXPECT_EQ(back.frame(), "tool");
+    EXPECT_EQ(mismatch_message([&] { (void)(p2 >> f10); }),
+              "cannot apply χ_{flange,(world)} to p_{tool}: the point is in 'tool', the frame maps 'flange'");
+    EXPECT_THROW((void)(p2 << f21), FrameMismatch);  // p2 is in tool, not in flange
+    const Named mp(MovingPoint<double>(rnd.vec(1), rnd.vec(1)), "tool");
+    EXPECT_EQ((mp >> f21).frame(), "flange");
+}
+
+TEST_F(Checked, BatchesAreCheckedOncePerOperation) {
+    Points<double> cloud(100);
+    const Named pts(cloud, "lidar");
+    const Named f(rnd.frame(), "lidar", "base");
+    Named<Points<double>> out(Points<double>(100), "base");
+    out = pts >> f;  // evaluated into out's storage
+    EXPECT_EQ(out.frame(), "base");
+    EXPECT_TRUE(close_vec(out.value().get(7), Vec3<double>(cloud.get(7) >> f.value()), 0.0, "point 7"));
+    const Named<Points<double>> made = pts >> f;
+    EXPECT_EQ(made.frame(), "base");
+    FrameBatch<double> poses(100);
+    const Named traj(poses, "base", "world");
+    const Named<Points<double>> in_world = out >> traj;
+    EXPECT_EQ(in_world.frame(), "world");
+    EXPECT_THROW((void)(pts >> traj), FrameMismatch);
+    // Mixed scalar and batch frames.
+    const Named<FrameBatch<double>> chained = f >> traj;
+    EXPECT_EQ(chained.child(), "lidar");
+    EXPECT_EQ(chained.parent(), "world");
+    Named<Points<double>> inplace(cloud, "lidar");
+    inplace >>= f;
+    EXPECT_EQ(inplace.frame(), "base");
+    EXPECT_THROW(inplace >>= f, FrameMismatch);
+}
+
+TEST_F(Checked, WarnPolicyContinues) {
+    set_mismatch_policy(MismatchPolicy::warn);
+    const Named a(rnd.frame(), "a", "b");
+    const Named c(rnd.frame(), "c", "d");
+    testing::internal::CaptureStderr();
+    const auto r = a >> c;
+    const std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_NE(err.find("tframe warning: cannot compose χ_{a,(b)} >> χ_{c,(d)}: 'b' is not 'c'"), std::string::npos)
+        << err;
+    EXPECT_EQ(r.child(), "a");
+    EXPECT_EQ(r.parent(), "d");
+    EXPECT_TRUE(approx_equal(r.value(), a.value() >> c.value(), 0.0));
+}
+
+TEST_F(Checked, AbortPolicyAborts) {
+    const Named a(rnd.frame(), "a", "b");
+    const Named c(rnd.frame(), "c", "d");
+    EXPECT_DEATH(
+        {
+            set_mismatch_policy(MismatchPolicy::abort);
+            (void)(a >> c);
+        },
+        "cannot compose");
+}
+
+TEST_F(Checked, FrameMismatchIsALogicError) {
+    const Named a(rnd.frame(), "a", "b");
+    EXPECT_THROW((void)(a >> a), std::logic_error);
+}
+
+TFRAME_FRAME_TAG(World);
+TFRAME_FRAME_TAG(Base);
+TFRAME_FRAME_TAG(Tool);
+
+TEST(Typed, ChainsAndSwapsAtCompileTimeWithNoOverhead) {
+    RandomFrames<double> rnd;
+    const Typed<MovingFrame<double>, Tool, Base> tb(rnd.moving_frame());
+    const Typed<MovingFrame<double>, Base, World> bw(rnd.moving_frame());
+    const auto tw = tb >> bw;
+    static_assert(std::is_same_v<decltype(tw), const Typed<MovingFrame<double>, Tool, World>>);
+    static_assert(std::is_same_v<decltype(!tw), Typed<MovingFrame<double>, World, Tool>>);
+    static_assert(std::is_same_v<decltype(tw << bw), Typed<MovingFrame<double>, Tool, Base>>);
+    static_assert(sizeof(Typed<MovingFrame<double>, Tool, Base>) == sizeof(MovingFrame<double>));
+    static_assert(sizeof(Typed<Points<float>, Tool>) == sizeof(Points<float>));
+    EXPECT_TRUE(close_frame(tw.value(), tb.value() >> bw.value(), 0.0, "value"));
+    const Typed<Vec3<double>, Tool> p(rnd.vec(1));
+    const auto pw = p >> tb >> bw;
+    static_assert(std::is_same_v<decltype(pw), const Typed<Vec3<double>, World>>);
+    const auto pt = pw << bw << tb;
+    static_assert(std::is_same_v<decltype(pt), const Typed<Vec3<double>, Tool>>);
+    EXPECT_TRUE(close_vec(pt.value(), p.value(), 1e-12, "round trip"));
+    // Batches: the result converts to a typed container.
+    const Typed<Points<double>, Tool> cloud(Points<double>(10));
+    const Typed<Points<double>, World> in_world = cloud >> tb >> bw;
+    EXPECT_EQ(in_world.value().size(), 10u);
+    std::printf("%s -> %s\n", Tool::name, World::name);
+}
+
+}  // namespace
+}  // namespace tframe::test
