@@ -5,6 +5,8 @@
 // angular) as the end effector sees them, evaluated the three ways of §6.
 #include <tframe/tframe.hpp>
 
+#include "robot_model.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -12,18 +14,8 @@
 
 namespace {
 
-using tframe::Frame;
 using tframe::MovingFrame;
-using tframe::Quat;
 using Vec3 = tframe::Vec3<double>;
-
-/// A revolute joint: a child frame at `offset` in its parent, turned by `angle` about
-/// the parent's `axis` (a unit vector), turning at `rate` and accelerating at `accel`.
-/// The joint axis is the same in parent and child, so ω_local = rate·axis.
-MovingFrame<double> revolute(const Vec3& offset, const Vec3& axis, double angle, double rate, double accel) {
-    return MovingFrame<double>(offset, Quat<double>(Eigen::AngleAxisd(angle, axis)), Vec3::Zero(), rate * axis,
-                               Vec3::Zero(), accel * axis);
-}
 
 void print_row(const char* name, const Vec3 (&v)[3]) {
     std::printf("  %-22s", name);
@@ -36,19 +28,9 @@ void print_row(const char* name, const Vec3 (&v)[3]) {
 }  // namespace
 
 int main() {
-    const double deg = std::numbers::pi / 180;
-    const Vec3 X = Vec3::UnitX(), Y = Vec3::UnitY(), Z = Vec3::UnitZ();
-
-    // The robot at one instant: joint angles, rates (rad/s) and accelerations (rad/s²).
-    const auto x10 = revolute({0, 0, 0.40}, Z, 30 * deg, 0.8, 0.5);    // base turret
-    const auto x21 = revolute({0, 0, 0.30}, Y, -40 * deg, -0.6, 1.2);  // shoulder
-    const auto x32 = revolute({0.80, 0, 0}, Y, 65 * deg, 1.1, -0.4);   // elbow
-    const auto x43 = revolute({0.70, 0, 0}, Y, -25 * deg, 0.3, 0.9);   // wrist
-    const MovingFrame<double> x54(Frame<double>({0.10, 0, 0}, Quat<double>::Identity()));  // flange
-    const MovingFrame<double> x65(Frame<double>({0.05, 0, -0.12}, Quat<double>(Eigen::AngleAxisd(90 * deg, Y))));
-    // The belt stands in the world; the item slides along the belt's x axis.
-    const MovingFrame<double> x70(Frame<double>({1.50, -0.50, 0.20}, Quat<double>(Eigen::AngleAxisd(30 * deg, Z))));
-    const MovingFrame<double> x87({0.35, 0, 0.05}, Quat<double>::Identity(), 0.40 * X, Vec3::Zero(), 0.10 * X);
+    const RobotAndConveyor m;
+    const auto &x10 = m.x10, &x21 = m.x21, &x32 = m.x32, &x43 = m.x43, &x54 = m.x54, &x65 = m.x65, &x70 = m.x70,
+               &x87 = m.x87;
 
     // 1. χ_86 = χ_87 >> χ_70 >> !χ_10 >> !χ_21 >> !χ_32 >> !χ_43 >> !χ_54 >> !χ_65
     const auto way1 = x87 >> x70 >> !x10 >> !x21 >> !x32 >> !x43 >> !x54 >> !x65;

@@ -24,6 +24,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
+#include <initializer_list>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -90,14 +91,18 @@ inline std::atomic<MismatchPolicy>& mismatch_policy() {
     return policy;
 }
 
+/// Concatenation without operator+ on strings (g++ 12 raises a false -Wrestrict there).
+inline std::string cat(std::initializer_list<std::string_view> parts) {
+    std::string s;
+    for (std::string_view p : parts) s.append(p.data(), p.size());
+    return s;
+}
 inline std::string chi(std::uint32_t child, std::uint32_t parent) {
     auto& n = FrameNames::instance();
-    return "χ_{" + std::string(n.name(child)) + ",(" + std::string(n.name(parent)) + ")}";
+    return cat({"χ_{", n.name(child), ",(", n.name(parent), ")}"});
 }
-inline std::string point_in(std::uint32_t frame) {
-    return "p_{" + std::string(FrameNames::instance().name(frame)) + "}";
-}
-inline std::string quoted(std::uint32_t id) { return "'" + std::string(FrameNames::instance().name(id)) + "'"; }
+inline std::string point_in(std::uint32_t frame) { return cat({"p_{", FrameNames::instance().name(frame), "}"}); }
+inline std::string quoted(std::uint32_t id) { return cat({"'", FrameNames::instance().name(id), "'"}); }
 
 [[gnu::cold]] inline void mismatch(const std::string& message) {
     switch (mismatch_policy().load(std::memory_order_relaxed)) {
@@ -209,15 +214,16 @@ auto operator>>(const Named<A>& a, const Named<B>& b) -> Named<std::decay_t<decl
     static_assert(!Named<B>::is_point, "tframe: the right operand of >> is a frame");
     if constexpr (Named<A>::is_point) {
         if (a.child_id() != b.child_id())
-            detail::mismatch("cannot apply " + detail::chi(b.child_id(), b.parent_id()) + " to " +
-                             detail::point_in(a.child_id()) + ": the point is in " + detail::quoted(a.child_id()) +
-                             ", the frame maps " + detail::quoted(b.child_id()));
+            detail::mismatch(detail::cat({"cannot apply ", detail::chi(b.child_id(), b.parent_id()), " to ",
+                                          detail::point_in(a.child_id()), ": the point is in ",
+                                          detail::quoted(a.child_id()), ", the frame maps ",
+                                          detail::quoted(b.child_id())}));
         return Named<R>::from_ids(a.value() >> b.value(), b.parent_id(), b.parent_id());
     } else {
         if (a.parent_id() != b.child_id())
-            detail::mismatch("cannot compose " + detail::chi(a.child_id(), a.parent_id()) + " >> " +
-                             detail::chi(b.child_id(), b.parent_id()) + ": " + detail::quoted(a.parent_id()) +
-                             " is not " + detail::quoted(b.child_id()));
+            detail::mismatch(detail::cat({"cannot compose ", detail::chi(a.child_id(), a.parent_id()), " >> ",
+                                          detail::chi(b.child_id(), b.parent_id()), ": ",
+                                          detail::quoted(a.parent_id()), " is not ", detail::quoted(b.child_id())}));
         return Named<R>::from_ids(a.value() >> b.value(), a.child_id(), b.parent_id());
     }
 }
@@ -229,15 +235,16 @@ auto operator<<(const Named<A>& a, const Named<B>& b) -> Named<std::decay_t<decl
     static_assert(!Named<B>::is_point, "tframe: the right operand of << is a frame");
     if constexpr (Named<A>::is_point) {
         if (a.child_id() != b.parent_id())
-            detail::mismatch("cannot apply the inverse of " + detail::chi(b.child_id(), b.parent_id()) + " to " +
-                             detail::point_in(a.child_id()) + ": the point is in " + detail::quoted(a.child_id()) +
-                             ", not in " + detail::quoted(b.parent_id()));
+            detail::mismatch(detail::cat({"cannot apply the inverse of ", detail::chi(b.child_id(), b.parent_id()),
+                                          " to ", detail::point_in(a.child_id()), ": the point is in ",
+                                          detail::quoted(a.child_id()), ", not in ", detail::quoted(b.parent_id())}));
         return Named<R>::from_ids(a.value() << b.value(), b.child_id(), b.child_id());
     } else {
         if (a.parent_id() != b.parent_id())
-            detail::mismatch("cannot take " + detail::chi(a.child_id(), a.parent_id()) + " << " +
-                             detail::chi(b.child_id(), b.parent_id()) + ": the parents " +
-                             detail::quoted(a.parent_id()) + " and " + detail::quoted(b.parent_id()) + " differ");
+            detail::mismatch(detail::cat({"cannot take ", detail::chi(a.child_id(), a.parent_id()), " << ",
+                                          detail::chi(b.child_id(), b.parent_id()), ": the parents ",
+                                          detail::quoted(a.parent_id()), " and ", detail::quoted(b.parent_id()),
+                                          " differ"}));
         return Named<R>::from_ids(a.value() << b.value(), a.child_id(), b.child_id());
     }
 }
