@@ -21,6 +21,7 @@
 #include "bench/probes.hpp"
 #include "src/kernel_table.hpp"
 #include "tframe/batch.hpp"
+#include "tframe/checked.hpp"
 #include "tframe/tframe.hpp"
 
 namespace tframe::bench {
@@ -298,6 +299,72 @@ void register_compose(const std::string& op) {
     }
 }
 
+TFRAME_FRAME_TAG(Lidar);
+TFRAME_FRAME_TAG(Base);
+TFRAME_FRAME_TAG(World);
+
+/// Checked frames against the unwrapped operations: Typed must cost nothing; Named costs
+/// one integer compare per operation (and the name bookkeeping).
+void register_checked() {
+    constexpr std::size_t n = 100'000;
+    const auto reg = [&](const std::string& name, auto fn) { benchmark::RegisterBenchmark(name.c_str(), fn); };
+    reg("checked/scalar_moving_compose/raw/float/N:100000", [](benchmark::State& st) {
+        const auto a = cached<MovingFrameBatch<float>>("a", n, 4).to_vector();
+        const auto b = cached<MovingFrameBatch<float>>("b", n, 5).to_vector();
+        auto c = a;
+        for (auto _ : st) {
+            for (std::size_t i = 0; i < n; ++i) c[i] = a[i] >> b[i];
+            benchmark::ClobberMemory();
+        }
+        rates(st, n, 0);
+    });
+    reg("checked/scalar_moving_compose/typed/float/N:100000", [](benchmark::State& st) {
+        using A = Typed<MovingFrame<float>, Lidar, Base>;
+        using B = Typed<MovingFrame<float>, Base, World>;
+        using C = Typed<MovingFrame<float>, Lidar, World>;
+        std::vector<A> a;
+        std::vector<B> b;
+        std::vector<C> c;
+        for (const auto& f : cached<MovingFrameBatch<float>>("a", n, 4).to_vector()) a.emplace_back(f), c.emplace_back(f);
+        for (const auto& f : cached<MovingFrameBatch<float>>("b", n, 5).to_vector()) b.emplace_back(f);
+        for (auto _ : st) {
+            for (std::size_t i = 0; i < n; ++i) c[i] = a[i] >> b[i];
+            benchmark::ClobberMemory();
+        }
+        rates(st, n, 0);
+    });
+    reg("checked/batch_transform/raw/float/N:100000", [](benchmark::State& st) {
+        auto& in = cached<Points<float>>("pts", n, 1);
+        Points<float> out(n);
+        const Frame<float> f = some_frame<float>(1);
+        for (auto _ : st) {
+            out = in >> f;
+            benchmark::ClobberMemory();
+        }
+        rates(st, n, 24);
+    });
+    reg("checked/batch_transform/typed/float/N:100000", [](benchmark::State& st) {
+        const Typed<PointsView<float>, Lidar> in(PointsView<float>(cached<Points<float>>("pts", n, 1)));
+        Typed<Points<float>, Base> out{Points<float>(n)};
+        const Typed<Frame<float>, Lidar, Base> f(some_frame<float>(1));
+        for (auto _ : st) {
+            out = in >> f;
+            benchmark::ClobberMemory();
+        }
+        rates(st, n, 24);
+    });
+    reg("checked/batch_transform/named/float/N:100000", [](benchmark::State& st) {
+        const Named in(PointsView<float>(cached<Points<float>>("pts", n, 1)), "lidar");
+        Named out(Points<float>(n), "base");
+        const Named f(some_frame<float>(1), "lidar", "base");
+        for (auto _ : st) {
+            out = in >> f;
+            benchmark::ClobberMemory();
+        }
+        rates(st, n, 24);
+    });
+}
+
 void register_fma_peak() {
     if (!isa_available(Isa::avx512)) return;
     benchmark::RegisterBenchmark("fma_peak/avx512_float", [](benchmark::State& st) {
@@ -316,6 +383,7 @@ void register_fma_peak() {
 int main(int argc, char** argv) {
     using namespace tframe::bench;
     register_fma_peak();
+    register_checked();
     register_transform<float>();
     register_transform<double>();
     register_compose<float, 7>("compose_rigid");

@@ -148,6 +148,17 @@ def main(path):
         lines.append([f"{n:.0e}", fmt_rate(por), fmt_rate(nat), fmt_ratio(ratio(por, nat), True)])
     out.append("### Portable binary against a `-march=native` build of the same point kernel (float)\n")
     out.append(table(["N", "portable AVX-512 path", "-march=native", "portable / native"], lines))
+    lines = []
+    for op in ["scalar_moving_compose", "batch_transform"]:
+        raw = rate(rows, f"checked/{op}/raw/float/N:100000")
+        for kind in ["typed", "named"]:
+            r = rate(rows, f"checked/{op}/{kind}/float/N:100000")
+            if r is not None:
+                lines.append([op, kind, fmt_rate(raw), fmt_rate(r), fmt_ratio(ratio(r, raw), True)])
+    if lines:
+        out.append("")
+        out.append("### Checked frames against the unwrapped operation (float, N = 10⁵)\n")
+        out.append(table(["operation", "wrapper", "unwrapped", "wrapped", "wrapped / unwrapped"], lines))
     print("\n".join(out))
 
 

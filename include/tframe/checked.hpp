@@ -284,6 +284,13 @@ public:
     template <class U>
         requires(!std::is_same_v<U, F> && std::is_constructible_v<F, const U&>)
     Typed(const Typed<U, Child, Parent>& other) : value_(other.value()) {}  // NOLINT
+    /// Assigns the value (a batch expression is written into the existing storage).
+    template <class U>
+        requires(!std::is_same_v<U, F> && std::is_assignable_v<F&, const U&>)
+    Typed& operator=(const Typed<U, Child, Parent>& other) {
+        value_ = other.value();
+        return *this;
+    }
 
     const F& value() const { return value_; }
     F& value() { return value_; }
