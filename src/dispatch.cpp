@@ -1,10 +1,11 @@
-// src/dispatch.cpp - picks the kernel path once, and runs kernels over a batch: the
-// whole-register part on the active path, split into blocks across TBB threads above a
-// size cutoff, and the remainder (fewer elements than one register) on the scalar path.
+// src/dispatch.cpp - picks the kernel path once, and runs kernels over a batch on it:
+// whole registers, split into blocks across TBB threads above a size cutoff, and the
+// remainder as part of the last full register (see run() below); batches shorter than
+// one register run on the scalar path.
 //
 // Results are bit-identical whatever the thread count: blocks are multiples of the
 // register width, so every element is computed by the same instructions whichever
-// thread runs it, and only the last n mod W elements ever take the scalar path.
+// thread runs it.
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 

@@ -1,16 +1,17 @@
 // src/kernels.hpp - the batch kernels, templated on a lane policy. Included only by the
-// per-ISA translation units in src/arch/, each compiled with its own -m flags, which
-// put everything here in an anonymous namespace so no ISA-specific code leaks into a
-// symbol another translation unit could link to.
+// per-ISA translation units in src/arch/, each compiled with its own -m flags. The
+// kernels are in an anonymous namespace, and the formulas they call are instantiated
+// in the SIMD files only with xsimd register types (never plain T) and forced inline, so no
+// ISA-specific code leaks into a symbol another translation unit could link to.
 //
 // Lane notation: a register of type S holds one scalar component (say the x of the
 // position) of W consecutive elements i, i+1, ..., i+W-1. Each kernel loads every
 // component of those W elements, evaluates the same formulas as the scalar classes
 // (tframe/detail/kinematics.hpp) on W lanes at once, and stores W results.
-// [begin, end) must be a multiple of W long; the dispatcher (src/dispatch.cpp) runs the
-// remainder on the scalar path. No standard-library templates are used here: an
-// instantiation compiled with AVX-512 flags could be picked by the linker for baseline
-// code.
+// [begin, end) must be a multiple of W long; the dispatcher (src/dispatch.cpp) computes
+// the remainder as part of the last full register. No standard-library templates are
+// used here: an instantiation compiled with AVX-512 flags could be picked by the
+// linker for baseline code.
 #pragma once
 
 #include <cstddef>

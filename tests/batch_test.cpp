@@ -95,7 +95,7 @@ bool large_sizes() {
 template <class T>
 std::vector<std::size_t> all_sizes() {
     std::vector<std::size_t> s = {0, 1};
-    for (std::size_t bytes : {16, 32, 64})
+    for (std::size_t bytes : {std::size_t(16), std::size_t(32), std::size_t(64)})
         for (std::size_t n : {bytes / sizeof(T) - 1, bytes / sizeof(T), bytes / sizeof(T) + 1})
             if (std::find(s.begin(), s.end(), n) == s.end()) s.push_back(n);
     s.push_back(1003);
@@ -534,6 +534,66 @@ TEST(Threads, ResultsAreBitIdenticalWhateverTheThreadCount) {
     }
     for (std::size_t k = 0; k < 21; ++k)
         EXPECT_EQ(std::memcmp(one.component(k), two.component(k), one.size() * sizeof(float)), 0) << k;
+}
+
+}  // namespace
+}  // namespace tframe::test
+
+namespace tframe::test {
+namespace {
+
+// Regressions found in review.
+
+TEST(BatchReview, SinglePointBroadcastAgainstBatches) {
+    RandomFrames<double> rnd;
+    const auto fb = random_batch<double, 7>(rnd, 37);
+    const auto mfb = random_batch<double, 21>(rnd, 37);
+    const Vec3<double> p = rnd.vec(1);
+    const MovingPoint<double> mp = rnd.moving_point();
+    const Points<double> a = p >> fb;
+    const MovingPoints<double> b = mp >> mfb;
+    for (std::size_t i = 0; i < 37; ++i) {
+        EXPECT_TRUE(approx_equal(a.get(i), Vec3<double>(p >> fb.get(i)), 1e-12));
+        EXPECT_TRUE(approx_equal(b.get(i), mp >> mfb.get(i), 1e-12));
+    }
+}
+
+TEST(BatchReview, AssigningAnExpressionOfAnotherSizeThatReadsTheTarget) {
+    RandomFrames<float> rnd;
+    Points<float> p = random_batch<float, 3>(rnd, 100);
+    const Points<float> before(p);
+    const Frame<float> f = rnd.frame();
+    auto head = view_points(p.component(0), p.component(1), p.component(2), 10);
+    p = head >> f;  // reads p's old storage while p gets new storage
+    ASSERT_EQ(p.size(), 10u);
+    for (std::size_t i = 0; i < 10; ++i) EXPECT_TRUE(approx_equal(p.get(i), Vec3<float>(before.get(i) >> f), 1e-5f));
+}
+
+TEST(BatchReview, HugeSizesAreRefusedNotWrapped) {
+    EXPECT_THROW(FrameBatch<float>(std::size_t(658812288346769697)), std::bad_alloc);
+    EXPECT_THROW(Points<double>(std::size_t(-1) / 2), std::bad_alloc);
+}
+
+TEST(BatchReview, AnOutputArrayAliasingAnotherComponentIsRejected) {
+    RandomFrames<float> rnd;
+    Points<float> p = random_batch<float, 3>(rnd, 50);
+    const Points<float> before(p);
+    SoaView<float, 3> v({p.component(0), p.component(0), p.component(2)}, 50);
+    EXPECT_THROW(v >>= rnd.frame(), std::invalid_argument);
+    SoaView<float, 3> swapped({p.component(1), p.component(0), p.component(2)}, 50);
+    EXPECT_THROW(swapped = PointsView<float>(p), std::invalid_argument);
+    EXPECT_TRUE(matches(p, before, 0, "untouched"));
+}
+
+TEST(BatchReview, ContainersAreAssignedFromViews) {
+    RandomFrames<double> rnd;
+    Points<double> src = random_batch<double, 3>(rnd, 20);
+    const PointsView<double> v(src);
+    Points<double> a(3);
+    a = v;
+    EXPECT_TRUE(matches(a, src, 0, "copy"));
+    const Points<double> b(v);
+    EXPECT_TRUE(matches(b, src, 0, "copy"));
 }
 
 }  // namespace

@@ -173,6 +173,17 @@ protected:
     }
     /// Element-wise copy of src (same size) into this batch's arrays.
     void copy_from(const SoaRef& src) {
+        // Each array is copied with memmove; an array of src overlapping a different
+        // array of this batch would be overwritten before it is read.
+        const std::uintptr_t bytes = n_ * sizeof(T);
+        for (std::size_t k = 0; k < K; ++k)
+            for (std::size_t j = 0; j < K; ++j) {
+                const auto a = reinterpret_cast<std::uintptr_t>(src.c_[k]);
+                const auto b = reinterpret_cast<std::uintptr_t>(c_[j]);
+                if (j != k && n_ > 0 && a < b + bytes && b < a + bytes)
+                    throw std::invalid_argument(
+                        "tframe: copy between batches whose arrays overlap across components; nothing was written");
+            }
         for (std::size_t k = 0; k < K; ++k)
             if (n_ > 0 && c_[k] != src.c_[k]) std::memmove(c_[k], src.c_[k], n_ * sizeof(T));
     }
@@ -202,13 +213,7 @@ public:
     explicit Soa(const SoaRef<T, K>& other) : Soa(other.size()) { this->copy_from(other); }
     Soa(const Soa& other) : Soa(static_cast<const SoaRef<T, K>&>(other)) {}
     Soa(Soa&& other) noexcept { swap(other); }
-    Soa& operator=(const Soa& other) {
-        if (this != &other) {
-            if (other.size() != this->n_) allocate(other.size());
-            this->copy_from(other);
-        }
-        return *this;
-    }
+    Soa& operator=(const Soa& other) { return *this = static_cast<const SoaRef<T, K>&>(other); }
     Soa& operator=(Soa&& other) noexcept {
         swap(other);
         return *this;
@@ -216,14 +221,27 @@ public:
     /// Evaluates an expression (`out = pts >> f`): into the existing storage when the
     /// size matches (the expression may read this batch: in-place is fine), else into
     /// new storage.
-    template <std::size_t KE>
-    Soa(const detail::Expr<T, KE>& e) : Soa(e.size()) {  // NOLINT: implicit, like a value
+    Soa(const detail::Expr<T, K>& e) : Soa(e.size()) {  // NOLINT: implicit, like a value
         e.eval_into(*this);
     }
-    template <std::size_t KE>
-    Soa& operator=(const detail::Expr<T, KE>& e) {
-        if (e.size() != this->n_) allocate(e.size());
-        e.eval_into(*this);
+    Soa& operator=(const detail::Expr<T, K>& e) {
+        if (e.size() == this->n_) {
+            e.eval_into(*this);
+        } else {  // new storage; the expression may read the old one, so swap only after
+            Soa fresh(e.size());
+            e.eval_into(fresh);
+            swap(fresh);
+        }
+        return *this;
+    }
+    /// Copies any batch or view of the same kind.
+    Soa& operator=(const SoaRef<T, K>& other) {
+        if (other.size() == this->n_) {
+            this->copy_from(other);
+        } else {
+            Soa fresh(other);
+            swap(fresh);
+        }
         return *this;
     }
 
@@ -254,8 +272,9 @@ private:
 
     void allocate(std::size_t n) {
         constexpr std::size_t per_line = 64 / sizeof(T);
-        if (n > (std::size_t(-1) / sizeof(T) - per_line) / K) throw std::bad_alloc();
+        if (n > std::size_t(-1) - per_line) throw std::bad_alloc();
         const std::size_t stride = (n + per_line - 1) / per_line * per_line;
+        if (stride > std::size_t(-1) / (K * sizeof(T))) throw std::bad_alloc();
         std::unique_ptr<T[], Free> mem;
         if (stride > 0) {
             mem.reset(static_cast<T*>(std::aligned_alloc(64, K * stride * sizeof(T))));
@@ -461,9 +480,9 @@ public:
     Expr(const Expr& o) { copy(o); }
     Expr& operator=(const Expr&) = delete;
 
-    /// A rigid expression seen as the moving one of the same kind (rigid operands are
-    /// frames at rest).
+    /// A rigid frame expression seen as a moving one (rigid operands are frames at rest).
     template <std::size_t KO>
+        requires(KO == 7 && K == 21)
     explicit Expr(const Expr<T, KO>& o) {
         copy(o);
     }
@@ -537,10 +556,9 @@ public:
         Operand<T> ops[kMaxSteps];
         for (std::size_t k = 0; k < count_; ++k) ops[k] = operand(steps_[k]);
         if constexpr (is_points) {
-            Operand<T> src;
+            Operand<T> src{};
             for (std::size_t k = 0; k < 9; ++k) src.comp[k] = src_single_ ? &src_value_[k] : src_ptr_[k];
             src.broadcast = src_single_;
-            src.moving = src.inverted = false;
             if constexpr (K == 3)
                 run_chain_points(src, ops, count_, o, n_);
             else
@@ -590,7 +608,8 @@ private:
 
     static Operand<T> operand(const Step<T>& s) {
         Operand<T> op;
-        for (std::size_t k = 0; k < 21; ++k) op.comp[k] = s.single ? &s.value[k] : s.comp[k];
+        const std::size_t valid = s.moving ? 21 : 7;  // a rigid step holds no motion
+        for (std::size_t k = 0; k < 21; ++k) op.comp[k] = k >= valid ? nullptr : s.single ? &s.value[k] : s.comp[k];
         op.broadcast = s.single;
         op.moving = s.moving;
         op.inverted = s.inverted;
@@ -670,9 +689,9 @@ private:
         }
         const auto overlaps = [&](const T* in, std::size_t component) {
             const std::uintptr_t a = addr(in);
-            if (component < KO && in == out.component(component)) return false;
             if (!(a < hi + bytes && lo < a + bytes)) return false;
             for (std::size_t k = 0; k < KO; ++k) {
+                if (k == component && in == out.component(k)) continue;  // exactly its own array
                 const std::uintptr_t o = addr(out.component(k));
                 if (a < o + bytes && o < a + bytes) return true;
             }

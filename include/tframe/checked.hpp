@@ -273,6 +273,10 @@ auto operator!(const Named<A>& a) -> Named<std::decay_t<decltype(!a.value())>> {
 /// the unwrapped ones.
 template <class F, class Child, class Parent = void>
 class Typed {
+    static_assert(std::is_void_v<Parent> == detail::is_point_like<F>,
+                  "tframe: Typed<F, Child, Parent> is a frame (F a frame or batch of frames); a point or batch of "
+                  "points is Typed<P, In>, with only the frame it is expressed in");
+
 public:
     using Value = F;
     using child = Child;

@@ -1,5 +1,5 @@
-// src/arch/scalar.cpp - the scalar kernels (baseline flags): the reference path, and
-// the tails of every SIMD path.
+// src/arch/scalar.cpp - the scalar kernels (baseline flags): the scalar path, and
+// batches shorter than one register on every path.
 #include "src/kernels.hpp"
 #include "src/lanes.hpp"
 
