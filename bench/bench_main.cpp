@@ -242,7 +242,9 @@ void register_compose(const std::string& op) {
         std::vector<std::pair<Isa, int>> configs;
         for (Isa isa : available_isas()) configs.push_back({isa, 1});
         configs.push_back({available_isas().back(), 2});
-        for (auto [isa, threads] : configs)
+        for (const auto& config : configs) {
+            const Isa isa = config.first;  // (clang 14 cannot capture structured bindings)
+            const int threads = config.second;
             reg(op + "/tframe_" + std::string(isa_name(isa)) + "_t" + std::to_string(threads) + sfx,
                 [=](benchmark::State& st) {
                     auto& a = cached<Soa<T, K>>("a", n, 4);
@@ -251,6 +253,7 @@ void register_compose(const std::string& op) {
                     with(st, isa, threads, [&] { c = a >> b; });
                     rates(st, n, bytes);
                 });
+        }
         for (int threads : {1, 2})
             reg(op + "/probe_" + std::to_string(2 * K) + "to" + std::to_string(K) + "_t" + std::to_string(threads) + sfx,
                 [=](benchmark::State& st) {

@@ -264,7 +264,7 @@ auto operator!(const Named<A>& a) -> Named<std::decay_t<decltype(!a.value())>> {
 /// name for messages.
 #define TFRAME_FRAME_TAG(Name)                        \
     struct Name {                                     \
-        static constexpr const char* name = #Name;    \
+        [[maybe_unused]] static constexpr const char* name = #Name; \
     }
 
 /// A value whose frames are types: Typed<F, Child, Parent> is χ_{Child,(Parent)}; a point
