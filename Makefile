@@ -8,12 +8,17 @@ CMAKE_ARGS ?=
 
 # Debian 12 packages the build needs (see docs/building.md).
 PACKAGES := cmake g++ make libeigen3-dev libxsimd-dev libtbb-dev libgtest-dev libgmock-dev \
-            libbenchmark-dev libcereal-dev qemu-user clang-14
+            libbenchmark-dev libcereal-dev rapidjson-dev qemu-user clang-14
 
 .PHONY: demo test deps configure build clean
 
 demo: build
 	$(BUILD_DIR)/examples/robot_conveyor
+	@echo
+	$(BUILD_DIR)/src/tframe info examples/data/bunny.ply
+	$(BUILD_DIR)/src/tframe transform examples/data/bunny.ply $(BUILD_DIR)/bunny_in_world.ply \
+	    --chain examples/data/scanner_chain.json --from scanner --to world
+	$(BUILD_DIR)/src/tframe info $(BUILD_DIR)/bunny_in_world.ply
 
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)

@@ -4,6 +4,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 install(TARGETS tframe EXPORT tframeTargets)
+install(TARGETS tframe_cli)
 install(DIRECTORY include/tframe DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT tframeTargets NAMESPACE tframe:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tframe)
 configure_package_config_file(cmake/tframeConfig.cmake.in

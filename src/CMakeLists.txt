@@ -3,6 +3,7 @@
 # flags) picks one at run time.
 add_library(tframe
   dispatch.cpp
+  io/ply.cpp
   arch/scalar.cpp
   arch/sse2.cpp
   arch/avx2.cpp
@@ -23,3 +24,9 @@ target_link_libraries(tframe
   PRIVATE TBB::tbb $<BUILD_INTERFACE:xsimd>)
 set_target_properties(tframe PROPERTIES POSITION_INDEPENDENT_CODE ON)
 tframe_warnings(tframe)
+
+# The command-line tool (point-cloud files).
+add_executable(tframe_cli cli/main.cpp)
+set_target_properties(tframe_cli PROPERTIES OUTPUT_NAME tframe)
+target_link_libraries(tframe_cli PRIVATE tframe TBB::tbb)
+tframe_warnings(tframe_cli)

@@ -78,3 +78,12 @@ foreach(case compose inverse point shift point_shift typed_kind)
     PASS_REGULAR_EXPRESSION "frames do not chain|is a frame \\(F a frame or batch of frames\\)" RUN_SERIAL TRUE)
 endforeach()
 add_test(NAME compile.ok_chains COMMAND compile_ok_chains)
+
+# PLY files and the command-line tool on real files.
+add_executable(tframe_cli_tests cli_test.cpp)
+target_link_libraries(tframe_cli_tests PRIVATE tframe::tframe GTest::gtest_main)
+target_compile_definitions(tframe_cli_tests PRIVATE TFRAME_CLI="$<TARGET_FILE:tframe_cli>"
+  TFRAME_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
+add_dependencies(tframe_cli_tests tframe_cli)
+tframe_warnings(tframe_cli_tests)
+gtest_discover_tests(tframe_cli_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,258 @@
+// The `tframe` command-line tool on real files: the bunny, generated large files, and a
+// corpus of malformed files. Runs the installed binary's build-tree copy
+// (TFRAME_CLI) and checks outputs and exit codes.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tframe/ply.hpp"
+#include "tframe/tframe.hpp"
+
+namespace tframe::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliResult {
+    int code;
+    std::string output;  // stdout and stderr
+};
+
+CliResult cli(const std::string& args) {
+    const std::string cmd = std::string(TFRAME_CLI) + " " + args + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    if (p == nullptr) return {-1, "popen failed"};
+    std::string out;
+    char buf[4096];
+    std::size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+    const int status = pclose(p);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+class Cli : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir = fs::temp_directory_path() / ("tframe_cli_" + std::to_string(::getpid()) + "_" +
+                                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::create_directories(dir);
+    }
+    void TearDown() override { fs::remove_all(dir); }
+    std::string path(const std::string& name) const { return (dir / name).string(); }
+    void write(const std::string& name, const std::string& bytes) const {
+        std::ofstream(path(name), std::ios::binary) << bytes;
+    }
+    static std::string bunny() { return std::string(TFRAME_DATA_DIR) + "/bunny.ply"; }
+    fs::path dir;
+};
+
+TEST_F(Cli, InfoOnTheBunny) {
+    const CliResult r = cli("info " + bunny());
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("PLY ascii"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("element vertex: 1839"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("element face: 3674"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("list uchar int vertex_indices"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("bounding box: x ["), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, TransformKeepsFacesAndMovesEveryVertex) {
+    const CliResult r = cli("transform " + bunny() + " " + path("out.ply") + " --pos 1,2,3 --rot 0.5,0.5,0.5,0.5 --quiet");
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto in = ply::read_ply(bunny());
+    const auto out = ply::read_ply(path("out.ply"));
+    EXPECT_EQ(out.header.format, ply::Format::binary_little_endian);
+    ASSERT_EQ(out.header.elements.size(), 2u);
+    EXPECT_EQ(out.header.elements[0].count, 1839u);
+    EXPECT_EQ(out.elements[1].lists[0], in.elements[1].lists[0]);  // faces unchanged
+    EXPECT_EQ(out.header.comments, in.header.comments);
+    const Frame<double> f(Vec3<double>(1, 2, 3), Quat<double>(0.5, 0.5, 0.5, 0.5));
+    for (std::size_t i = 0; i < 1839; i += 97) {
+        const auto& c = in.elements[0].columns;
+        const Vec3<double> want = Vec3<double>(c[0][i], c[1][i], c[2][i]) >> f;
+        const auto& o = out.elements[0].columns;
+        EXPECT_NEAR(o[0][i], want.x(), 1e-5) << i;
+        EXPECT_NEAR(o[1][i], want.y(), 1e-5) << i;
+        EXPECT_NEAR(o[2][i], want.z(), 1e-5) << i;
+    }
+}
+
+TEST_F(Cli, AsciiOutputAndTheRoundTripBack) {
+    ASSERT_EQ(cli("transform " + bunny() + " " + path("a.ply") + " --rpy 0.1,0.2,0.3 --pos 1,0,0 --ascii --quiet").code, 0);
+    ASSERT_EQ(cli("transform " + path("a.ply") + " " + path("b.ply") + " --axis-angle 0,0,1,0 --quiet").code, 0);
+    const auto a = ply::read_ply(path("a.ply"));
+    EXPECT_EQ(a.header.format, ply::Format::ascii);
+    const auto b = ply::read_ply(path("b.ply"));
+    // The identity keeps every float exactly (ascii holds the float's shortest decimal).
+    for (std::size_t c = 0; c < 3; ++c)
+        for (std::size_t i = 0; i < a.elements[0].size; ++i)
+            ASSERT_EQ(float(a.elements[0].columns[c][i]), float(b.elements[0].columns[c][i])) << c << ", " << i;
+}
+
+TEST_F(Cli, ChainFileResolvesAndIsChecked) {
+    write("chain.json", R"({"frames": [
+        {"name": "scanner", "parent": "tripod", "pos": [0, 0, 1]},
+        {"name": "tripod", "parent": "world", "pos": [10, 0, 0], "axis_angle": [0, 0, 1, 90]},
+        {"name": "map", "parent": "earth"}]})");
+    const CliResult ok = cli("transform " + bunny() + " " + path("w.ply") + " --chain " + path("chain.json") +
+                       " --from scanner --to world");
+    ASSERT_EQ(ok.code, 0) << ok.output;
+    EXPECT_NE(ok.output.find("chi_{scanner,(world)}"), std::string::npos) << ok.output;
+    const auto in = ply::read_ply(bunny()), out = ply::read_ply(path("w.ply"));
+    // scanner → tripod: +1 z; tripod → world: rotate 90° about z, then +10 x.
+    const auto& c = in.elements[0].columns;
+    const auto& o = out.elements[0].columns;
+    EXPECT_NEAR(o[0][0], 10 - c[1][0], 1e-5);
+    EXPECT_NEAR(o[1][0], c[0][0], 1e-5);
+    EXPECT_NEAR(o[2][0], c[2][0] + 1, 1e-5);
+    // The reverse direction goes through inverses.
+    ASSERT_EQ(cli("transform " + path("w.ply") + " " + path("back.ply") + " --chain " + path("chain.json") +
+                  " --from world --to scanner --quiet")
+                  .code,
+              0);
+    const auto back = ply::read_ply(path("back.ply"));
+    EXPECT_NEAR(back.elements[0].columns[0][5], c[0][5], 1e-5);
+    // A chain that does not connect names the break.
+    const CliResult broken = cli("transform " + bunny() + " " + path("x.ply") + " --chain " + path("chain.json") +
+                           " --from scanner --to map");
+    EXPECT_EQ(broken.code, 1);
+    EXPECT_NE(broken.output.find("does not connect 'scanner' to 'map': 'scanner' leads up to 'world', 'map' leads "
+                                 "up to 'earth'"),
+              std::string::npos)
+        << broken.output;
+    EXPECT_FALSE(fs::exists(path("x.ply")));
+    write("bad.json", R"({"frames": [{"name": "a", "parent": "b", "rot": [0, 0, 0, 0]}]})");
+    const CliResult zero = cli("transform " + bunny() + " " + path("x.ply") + " --chain " + path("bad.json") + " --from a --to b");
+    EXPECT_EQ(zero.code, 1);
+    EXPECT_NE(zero.output.find("frames[0]: tframe::Frame: rotation quaternion (w, x, y, z) = (0, 0, 0, 0) is zero"),
+              std::string::npos)
+        << zero.output;
+    write("syntax.json", R"({"frames": [ {"name": )");
+    const CliResult syntax = cli("transform " + bunny() + " " + path("x.ply") + " --chain " + path("syntax.json"));
+    EXPECT_EQ(syntax.code, 1);
+    EXPECT_NE(syntax.output.find("syntax.json: byte offset"), std::string::npos) << syntax.output;
+}
+
+/// A binary little-endian cloud of n vertices (x, y, z float, an int tag) and no faces.
+std::string binary_cloud(std::size_t n, bool big_endian = false) {
+    std::ostringstream s;
+    s << "ply\nformat " << (big_endian ? "binary_big_endian" : "binary_little_endian")
+      << " 1.0\nelement vertex " << n << "\nproperty float x\nproperty float y\nproperty float z\n"
+      << "property int tag\nend_header\n";
+    for (std::size_t i = 0; i < n; ++i) {
+        float v[3] = {float(i % 1000), float(i / 1000), 1.0f};
+        std::int32_t tag = std::int32_t(i);
+        unsigned char rec[16];
+        std::memcpy(rec, v, 12);
+        std::memcpy(rec + 12, &tag, 4);
+        if (big_endian)
+            for (int k = 0; k < 4; ++k) std::reverse(rec + 4 * k, rec + 4 * k + 4);
+        s.write(reinterpret_cast<const char*>(rec), 16);
+    }
+    return s.str();
+}
+
+TEST_F(Cli, LargeFilesStreamInChunks) {
+    const std::size_t n = 2'000'003;
+    write("big.ply", binary_cloud(n));
+    const CliResult r = cli("transform " + path("big.ply") + " " + path("big_out.ply") +
+                      " --pos 0,0,5 --chunk 100000 --threads 2 --quiet");
+    ASSERT_EQ(r.code, 0) << r.output;
+    ply::PlyReader out(path("big_out.ply"));
+    ASSERT_EQ(out.header().elements[0].count, n);
+    ply::Chunk c;
+    std::size_t seen = 0;
+    while (out.current_element() >= 0) {
+        out.read(c, 500'000);
+        for (std::size_t i = 0; i < c.size; i += 9973) {
+            const std::size_t k = seen + i;
+            ASSERT_EQ(c.columns[0][i], double(k % 1000));
+            ASSERT_EQ(c.columns[2][i], 6.0);
+            ASSERT_EQ(c.columns[3][i], double(k));  // the tag survives
+        }
+        seen += c.size;
+    }
+    EXPECT_EQ(seen, n);
+}
+
+TEST_F(Cli, BigEndianInput) {
+    write("be.ply", binary_cloud(1000, true));
+    ASSERT_EQ(cli("transform " + path("be.ply") + " " + path("le.ply") + " --quiet").code, 0);
+    const auto out = ply::read_ply(path("le.ply"));
+    EXPECT_EQ(out.elements[0].columns[0][123], 123.0);
+    EXPECT_EQ(out.elements[0].columns[3][999], 999.0);
+}
+
+struct Malformed {
+    const char* name;
+    std::string bytes;
+    const char* message;  // must appear in the error
+};
+
+TEST_F(Cli, MalformedFilesAreErrorsThatSayWhereAndLoseNothing) {
+    const std::string head = "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n";
+    const std::vector<Malformed> corpus = {
+        {"empty.ply", "", "line 1: expected 'ply' (empty file)"},
+        {"magic.ply", "PLY\n", "line 1: expected 'ply', found 'PLY' (not a PLY file)"},
+        {"format.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n", "line 2: unknown format 'binary_middle_endian'"},
+        {"version.ply", "ply\nformat ascii 2.0\nend_header\n", "line 2: unsupported PLY version '2.0'"},
+        {"noformat.ply", "ply\nelement vertex 0\nend_header\n", "no 'format' line"},
+        {"keyword.ply", "ply\nformat ascii 1.0\nelemnt vertex 3\nend_header\n", "line 3: unknown header keyword 'elemnt'"},
+        {"type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n1\n",
+         "line 4: unknown property type 'float128'"},
+        {"count.ply", "ply\nformat ascii 1.0\nelement vertex lots\nend_header\n", "line 3: expected 'element <name> <count>'"},
+        {"noend.ply", head, "expected 'end_header' before the end of the file"},
+        {"number.ply", head + "end_header\n1 2 3\n4 five 6\n", "line 9: expected a float value, found 'five'"},
+        {"short.ply", head + "end_header\n1 2 3\n4 5\n", "the header declares 2 'vertex' records"},
+        {"truncated.ply", head + "end_header\n1 2 3\n4 5      \n", "line 9: the file ends where a float value was expected"},
+        {"huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000000\nproperty float x\nend_header\n",
+         "the header declares 4000000000000 'vertex' records of at least 4 bytes each, but only 0 bytes follow"},
+        {"list.ply",
+         "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+         "element face 1\nproperty list uint int vertex_indices\nend_header\n" +
+             std::string(12, '\0') + std::string("\xff\xff\xff\x7f", 4),
+         "list 'vertex_indices' of element 'face' claims 2147483647 items"},
+        {"intrange.ply",
+         head.substr(0, head.find("element")) +
+             "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
+             "property list uchar int v\nend_header\n0 0 0\n300 1 2\n",
+         "line 11: expected an integer in the range of uchar, found '300'"},
+    };
+    write("existing.ply", "precious");
+    for (const auto& m : corpus) {
+        write(m.name, m.bytes);
+        const CliResult r = cli("transform " + path(m.name) + " " + path("existing.ply") + " --quiet");
+        EXPECT_EQ(r.code, 1) << m.name << ": " << r.output;
+        EXPECT_NE(r.output.find(path(m.name)), std::string::npos) << m.name << " names the file: " << r.output;
+        EXPECT_NE(r.output.find(m.message), std::string::npos) << m.name << ": " << r.output;
+        std::ifstream kept(path("existing.ply"));
+        std::string content((std::istreambuf_iterator<char>(kept)), std::istreambuf_iterator<char>());
+        EXPECT_EQ(content, "precious") << m.name << " must not touch the output";
+        EXPECT_FALSE(fs::exists(path("existing.ply.tmp"))) << m.name;
+    }
+}
+
+TEST_F(Cli, UsageErrorsExitWithTwo) {
+    EXPECT_EQ(cli("").code, 2);
+    EXPECT_EQ(cli("frobnicate").code, 2);
+    EXPECT_EQ(cli("transform " + bunny()).code, 2);
+    const CliResult bad = cli("transform " + bunny() + " " + path("o.ply") + " --pos 1,2");
+    EXPECT_EQ(bad.code, 2);
+    EXPECT_NE(bad.output.find("--pos: expected 3 comma-separated numbers, got '1,2'"), std::string::npos) << bad.output;
+    const CliResult zero = cli("transform " + bunny() + " " + path("o.ply") + " --rot 0,0,0,0");
+    EXPECT_EQ(zero.code, 2);
+    EXPECT_NE(zero.output.find("is zero"), std::string::npos) << zero.output;
+    EXPECT_EQ(cli("transform " + bunny() + " " + path("o.ply") + " --wat 3").code, 2);
+    EXPECT_EQ(cli("info " + path("missing.ply")).code, 1);
+    EXPECT_EQ(cli("--help").code, 0);
+}
+
+}  // namespace
+}  // namespace tframe::test
