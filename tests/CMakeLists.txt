@@ -87,3 +87,11 @@ target_compile_definitions(tframe_cli_tests PRIVATE TFRAME_CLI="$<TARGET_FILE:tf
 add_dependencies(tframe_cli_tests tframe_cli)
 tframe_warnings(tframe_cli_tests)
 gtest_discover_tests(tframe_cli_tests DISCOVERY_TIMEOUT 60)
+
+# Serialization (cereal: portable binary in both endiannesses, and JSON).
+find_package(cereal 1.3 CONFIG REQUIRED)
+add_executable(tframe_serialize_tests serialize_test.cpp)
+target_include_directories(tframe_serialize_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tframe_serialize_tests PRIVATE tframe::tframe cereal::cereal GTest::gtest_main)
+tframe_warnings(tframe_serialize_tests)
+gtest_discover_tests(tframe_serialize_tests DISCOVERY_TIMEOUT 60)

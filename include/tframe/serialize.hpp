@@ -1,0 +1,243 @@
+// tframe/serialize.hpp - portable serialization with cereal (paper §4: "platform
+// independent"): every scalar type, the checked wrappers, and every batch, to
+// cereal's portable binary archive (endianness-independent) or its JSON archive.
+//
+//   std::ofstream os("frames.bin", std::ios::binary);
+//   cereal::PortableBinaryOutputArchive(os)(trajectory);
+//   ...
+//   tframe::MovingFrameBatch<double> back;
+//   cereal::PortableBinaryInputArchive(is)(back);
+//
+// Round trips are bit-exact for float and double (q̇ and q̈ are stored as the classes hold
+// them). Every object carries its format version (1); reading a truncated, corrupted or
+// wrong-version archive throws (cereal::Exception or tframe::ArchiveError, both
+// std::runtime_error) and never allocates more than the archive's own data justifies:
+// batches are read in blocks, growing only as data arrives.
+#pragma once
+
+#include <cereal/cereal.hpp>
+#include <cereal/types/array.hpp>
+#include <cereal/types/string.hpp>
+#include <cereal/types/vector.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tframe/batch.hpp"
+#include "tframe/checked.hpp"
+#include "tframe/tframe.hpp"
+
+namespace tframe {
+
+/// A well-formed archive whose content is not a valid tframe value.
+class ArchiveError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+namespace detail {
+
+inline constexpr std::uint32_t kArchiveVersion = 1;
+
+inline void check_version(std::uint32_t version, const char* type);
+
+/// Every object starts with its format version, checked on reading.
+template <class Archive>
+void save_version(Archive& ar) {
+    ar(cereal::make_nvp("tframe_version", kArchiveVersion));
+}
+template <class Archive>
+void load_version(Archive& ar, const char* type) {
+    std::uint32_t version = 0;
+    ar(cereal::make_nvp("tframe_version", version));
+    check_version(version, type);
+}
+
+inline void check_version(std::uint32_t version, const char* type) {
+    if (version != kArchiveVersion)
+        throw ArchiveError(std::string("tframe: unsupported archive version ") + std::to_string(version) + " for " +
+                           type + " (this build reads version " + std::to_string(kArchiveVersion) + ")");
+}
+
+template <class T, std::size_t N>
+std::array<T, N> to_array(const T* p) {
+    std::array<T, N> a;
+    for (std::size_t i = 0; i < N; ++i) a[i] = p[i];
+    return a;
+}
+template <class T>
+std::array<T, 3> arr(const Vec3<T>& v) {
+    return {v.x(), v.y(), v.z()};
+}
+template <class T>
+std::array<T, 4> arr(const Quat<T>& q) {
+    return {q.w(), q.x(), q.y(), q.z()};
+}
+template <class T>
+Vec3<T> vec(const std::array<T, 3>& a, const char* what) {
+    for (T x : a)
+        if (!std::isfinite(x)) throw ArchiveError(std::string("tframe: archive holds a non-finite ") + what);
+    return {a[0], a[1], a[2]};
+}
+template <class T>
+Quat<T> quat(const std::array<T, 4>& a, const char* what) {
+    for (T x : a)
+        if (!std::isfinite(x)) throw ArchiveError(std::string("tframe: archive holds a non-finite ") + what);
+    return {a[0], a[1], a[2], a[3]};
+}
+/// A stored rotation must be unit (to rounding): anything else is corruption.
+template <class T>
+Quat<T> unit_quat(const std::array<T, 4>& a) {
+    const Quat<T> q = quat(a, "rotation");
+    if (!(std::abs(q.squaredNorm() - T(1)) <= T(1e-3)))
+        throw ArchiveError("tframe: archive holds a rotation that is not a unit quaternion (|q|² = " +
+                           std::to_string(double(q.squaredNorm())) + ")");
+    return q;
+}
+
+}  // namespace detail
+
+// ---- scalar types ----
+
+template <class Archive, class T>
+void save(Archive& ar, const Frame<T>& f) {
+    detail::save_version(ar);
+    ar(cereal::make_nvp("pos", detail::arr(f.pos())), cereal::make_nvp("rot", detail::arr(f.rot())));
+}
+template <class Archive, class T>
+void load(Archive& ar, Frame<T>& f) {
+    detail::load_version(ar, "Frame");
+    std::array<T, 3> p;
+    std::array<T, 4> q;
+    ar(cereal::make_nvp("pos", p), cereal::make_nvp("rot", q));
+    f = Frame<T>::from_unit(detail::vec(p, "position"), detail::unit_quat(q));
+}
+
+template <class Archive, class T>
+void save(Archive& ar, const MovingFrame<T>& f) {
+    detail::save_version(ar);
+    using detail::arr;
+    ar(cereal::make_nvp("pos", arr(f.pos())), cereal::make_nvp("rot", arr(f.rot())),
+       cereal::make_nvp("vel", arr(f.vel())), cereal::make_nvp("rot_dt", arr(f.rot_dt())),
+       cereal::make_nvp("acc", arr(f.acc())), cereal::make_nvp("rot_dtdt", arr(f.rot_dtdt())));
+}
+template <class Archive, class T>
+void load(Archive& ar, MovingFrame<T>& f) {
+    detail::load_version(ar, "MovingFrame");
+    std::array<T, 3> p, v, a;
+    std::array<T, 4> q, qd, qdd;
+    ar(cereal::make_nvp("pos", p), cereal::make_nvp("rot", q), cereal::make_nvp("vel", v),
+       cereal::make_nvp("rot_dt", qd), cereal::make_nvp("acc", a), cereal::make_nvp("rot_dtdt", qdd));
+    f = MovingFrame<T>::from_parts(detail::Unchecked{},
+                                   Frame<T>::from_unit(detail::vec(p, "position"), detail::unit_quat(q)),
+                                   detail::vec(v, "velocity"), detail::quat(qd, "rot_dt"),
+                                   detail::vec(a, "acceleration"), detail::quat(qdd, "rot_dtdt"));
+}
+
+template <class Archive, class T>
+void save(Archive& ar, const MovingPoint<T>& p) {
+    detail::save_version(ar);
+    ar(cereal::make_nvp("pos", detail::arr(p.pos)), cereal::make_nvp("vel", detail::arr(p.vel)),
+       cereal::make_nvp("acc", detail::arr(p.acc)));
+}
+template <class Archive, class T>
+void load(Archive& ar, MovingPoint<T>& p) {
+    detail::load_version(ar, "MovingPoint");
+    std::array<T, 3> x, v, a;
+    ar(cereal::make_nvp("pos", x), cereal::make_nvp("vel", v), cereal::make_nvp("acc", a));
+    p = MovingPoint<T>(detail::vec(x, "position"), detail::vec(v, "velocity"), detail::vec(a, "acceleration"));
+}
+
+// ---- batches: one block per component array ----
+
+namespace detail {
+/// Elements read per block: memory grows with the data actually present.
+inline constexpr std::size_t kArchiveBlock = std::size_t(1) << 16;
+}  // namespace detail
+
+template <class Archive, class T, std::size_t K>
+void save(Archive& ar, const Soa<T, K>& b) {
+    detail::save_version(ar);
+    const std::uint64_t n = b.size();
+    ar(cereal::make_nvp("size", n));
+    for (std::size_t k = 0; k < K; ++k) {
+        if constexpr (cereal::traits::is_text_archive<Archive>::value) {
+            std::vector<T> column(b.component(k), b.component(k) + b.size());
+            ar(cereal::make_nvp("c" + std::to_string(k), column));
+        } else {
+            ar(cereal::binary_data(b.component(k), b.size() * sizeof(T)));
+        }
+    }
+}
+
+template <class Archive, class T, std::size_t K>
+void load(Archive& ar, Soa<T, K>& b) {
+    detail::load_version(ar, "batch");
+    std::uint64_t n = 0;
+    ar(cereal::make_nvp("size", n));
+    std::vector<std::vector<T>> columns(K);
+    for (std::size_t k = 0; k < K; ++k) {
+        if constexpr (cereal::traits::is_text_archive<Archive>::value) {
+            ar(cereal::make_nvp("c" + std::to_string(k), columns[k]));
+            if (columns[k].size() != n)
+                throw ArchiveError("tframe: batch archive: component " + std::to_string(k) + " holds " +
+                                   std::to_string(columns[k].size()) + " values, the size says " + std::to_string(n));
+        } else {
+            for (std::uint64_t done = 0; done < n;) {  // grows only as the data arrives
+                const std::size_t m = std::size_t(std::min<std::uint64_t>(detail::kArchiveBlock, n - done));
+                columns[k].resize(std::size_t(done) + m);
+                ar(cereal::binary_data(columns[k].data() + done, m * sizeof(T)));
+                done += m;
+            }
+        }
+        for (T x : columns[k])
+            if (!std::isfinite(x)) throw ArchiveError("tframe: batch archive holds a non-finite value");
+    }
+    Soa<T, K> fresh(static_cast<std::size_t>(n));
+    for (std::size_t k = 0; k < K; ++k) std::copy(columns[k].begin(), columns[k].end(), fresh.component(k));
+    if constexpr (K == 7 || K == 21)
+        for (std::size_t i = 0; i < fresh.size(); ++i) {
+            std::array<T, 4> q;
+            for (std::size_t c = 0; c < 4; ++c) q[c] = fresh.component(detail::layout::rot + c)[i];
+            (void)detail::unit_quat(q);
+        }
+    b = std::move(fresh);
+}
+
+// ---- checked wrappers ----
+
+template <class Archive, class F>
+void save(Archive& ar, const Named<F>& x) {
+    detail::save_version(ar);
+    ar(cereal::make_nvp("child", std::string(x.child())), cereal::make_nvp("parent", std::string(x.parent())),
+       cereal::make_nvp("value", x.value()));
+}
+template <class Archive, class F>
+void load(Archive& ar, Named<F>& x) {
+    detail::load_version(ar, "Named");
+    std::string child, parent;
+    F value;
+    ar(cereal::make_nvp("child", child), cereal::make_nvp("parent", parent), cereal::make_nvp("value", value));
+    if constexpr (Named<F>::is_point)
+        x = Named<F>(std::move(value), child);
+    else
+        x = Named<F>(std::move(value), child, parent);
+}
+
+template <class Archive, class F, class C, class P>
+void save(Archive& ar, const Typed<F, C, P>& x) {
+    detail::save_version(ar);
+    ar(cereal::make_nvp("value", x.value()));
+}
+template <class Archive, class F, class C, class P>
+void load(Archive& ar, Typed<F, C, P>& x) {
+    detail::load_version(ar, "Typed");
+    ar(cereal::make_nvp("value", x.value()));
+}
+
+}  // namespace tframe
+
