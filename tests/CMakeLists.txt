@@ -23,7 +23,9 @@ target_compile_definitions(tframe_batch_tests PRIVATE TFRAME_REFDATA_DIR="${CMAK
 tframe_warnings(tframe_batch_tests)
 gtest_discover_tests(tframe_batch_tests DISCOVERY_TIMEOUT 60)
 
-# find_package(tframe) from an installed copy, built and run as a test.
+# find_package(tframe) from an installed copy, built and run as a test (not in the
+# sanitizer build, whose library needs the sanitizer runtime to link).
+if(NOT TFRAME_SANITIZE)
 add_test(NAME consumer.find_package
   COMMAND ${CMAKE_COMMAND}
     -DTFRAME_BUILD_DIR=${PROJECT_BINARY_DIR}
@@ -31,6 +33,7 @@ add_test(NAME consumer.find_package
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
     -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+endif()
 
 # TFRAME_ISA: an unknown or unavailable path is a clear error.
 add_test(NAME isa.env_unknown COMMAND tframe_batch_tests --gtest_filter=Isa.*)
@@ -44,7 +47,7 @@ set_tests_properties(isa.env_forced PROPERTIES ENVIRONMENT "TFRAME_ISA=sse2"
 # the CPU lacks (qemu stops with SIGILL if it does). Nehalem has SSE only, Haswell AVX2
 # and no AVX-512. Sizes beyond a million are skipped under emulation.
 find_program(QEMU_X86_64 qemu-x86_64)
-if(QEMU_X86_64)
+if(QEMU_X86_64 AND NOT TFRAME_SANITIZE)
   foreach(cpu Nehalem Haswell)
     add_test(NAME qemu.${cpu}.batch COMMAND ${QEMU_X86_64} -cpu ${cpu} $<TARGET_FILE:tframe_batch_tests>)
     add_test(NAME qemu.${cpu}.scalar COMMAND ${QEMU_X86_64} -cpu ${cpu} $<TARGET_FILE:tframe_scalar_tests>)
@@ -69,8 +72,21 @@ gtest_discover_tests(tframe_checked_tests DISCOVERY_TIMEOUT 60)
 add_executable(compile_ok_chains compile/ok_chains.cpp)
 target_link_libraries(compile_ok_chains PRIVATE tframe::tframe)
 tframe_warnings(compile_ok_chains)
+# Each case is a statement that must be rejected; fail_typed_kind.cpp is its own file.
+set(fail_compose "tb >> tw")          # parent Base, child Tool
+set(fail_inverse "tb >> !bw")         # !bw is χ_{World,(Base)}
+set(fail_point "p >> bw")             # p is in Tool, bw maps Base
+set(fail_shift "tb << tw")            # parents Base and World differ
+set(fail_point_shift "p << tb")       # p is in Tool, not in Base
 foreach(case compose inverse point shift point_shift typed_kind)
-  add_executable(compile_fail_${case} EXCLUDE_FROM_ALL compile/fail_${case}.cpp)
+  set(source ${CMAKE_CURRENT_SOURCE_DIR}/compile/fail_${case}.cpp)
+  if(DEFINED fail_${case})
+    set(CASE ${case})
+    set(STATEMENT ${fail_${case}})
+    set(source ${CMAKE_CURRENT_BINARY_DIR}/compile/fail_${case}.cpp)
+    configure_file(compile/fail_case.cpp.in ${source} @ONLY)
+  endif()
+  add_executable(compile_fail_${case} EXCLUDE_FROM_ALL ${source})
   target_link_libraries(compile_fail_${case} PRIVATE tframe::tframe)
   add_test(NAME compile.fail_${case}
     COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target compile_fail_${case})
@@ -95,3 +111,29 @@ target_include_directories(tframe_serialize_tests PRIVATE ${CMAKE_CURRENT_SOURCE
 target_link_libraries(tframe_serialize_tests PRIVATE tframe::tframe cereal::cereal GTest::gtest_main)
 tframe_warnings(tframe_serialize_tests)
 gtest_discover_tests(tframe_serialize_tests DISCOVERY_TIMEOUT 60)
+
+# Fuzzing: each target replays its corpus (seeds and every crash input ever found,
+# kept in tests/fuzz/corpus/) as a regression test, then fuzzes for a bounded time
+# from a copy of it. -malloc_limit_mb makes an allocation the input does not justify
+# a failure.
+if(TFRAME_FUZZ)
+  find_package(cereal 1.3 CONFIG REQUIRED)
+  foreach(target ply archive_binary archive_json)
+    string(REGEX REPLACE "_(binary|json)$" "" source ${target})
+    add_executable(${target}_fuzz fuzz/${source}_fuzz.cpp)
+    if(target STREQUAL archive_json)
+      target_compile_definitions(${target}_fuzz PRIVATE TFRAME_FUZZ_JSON)
+    endif()
+    target_compile_options(${target}_fuzz PRIVATE -fsanitize=fuzzer)
+    target_link_options(${target}_fuzz PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(${target}_fuzz PRIVATE tframe::tframe cereal::cereal)
+    set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
+    set(work ${CMAKE_CURRENT_BINARY_DIR}/fuzz/${target})
+    add_test(NAME fuzz.${target}.regressions COMMAND ${target}_fuzz -runs=0 -malloc_limit_mb=256 ${corpus})
+    add_test(NAME fuzz.${target}.run COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
+      sh -c "rm -rf '${work}' && mkdir -p '${work}/corpus' '${work}/crashes' && cp '${corpus}'/* '${work}/corpus/' && \
+             $<TARGET_FILE:${target}_fuzz> -max_total_time=${TFRAME_FUZZ_SECONDS} -malloc_limit_mb=256 -rss_limit_mb=2048 \
+             -timeout=10 -artifact_prefix='${work}/crashes/' '${work}/corpus'")
+    set_tests_properties(fuzz.${target}.run PROPERTIES TIMEOUT 600)
+  endforeach()
+endif()

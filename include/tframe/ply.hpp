@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <fstream>
+#include <istream>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -66,6 +67,8 @@ struct Chunk {
 class PlyReader {
 public:
     explicit PlyReader(const std::string& path);
+    /// Reads from any seekable stream; `name` stands for the file in messages.
+    PlyReader(const std::string& name, std::unique_ptr<std::istream> in);
     ~PlyReader();
     PlyReader(const PlyReader&) = delete;
     PlyReader& operator=(const PlyReader&) = delete;
@@ -94,7 +97,7 @@ private:
     std::string next_token();
 
     std::string path_;
-    std::ifstream in_;
+    std::unique_ptr<std::istream> in_;
     std::uint64_t file_size_ = 0;
     Header header_;
     int element_ = -1;

@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "tframe/batch.hpp"
@@ -210,18 +211,52 @@ void load(Archive& ar, Soa<T, K>& b) {
 
 // ---- checked wrappers ----
 
+namespace detail {
+/// Frame names: a JSON string, or in binary a length and the bytes. The length is
+/// checked before anything is allocated (cereal's own string loader trusts it).
+inline constexpr std::uint64_t kMaxFrameName = 4096;
+template <class Archive>
+void save_name(Archive& ar, const char* key, std::string_view name) {
+    if constexpr (cereal::traits::is_text_archive<Archive>::value) {
+        ar(cereal::make_nvp(key, std::string(name)));
+    } else {
+        ar(static_cast<std::uint64_t>(name.size()));
+        ar(cereal::binary_data(name.data(), name.size()));
+    }
+}
+template <class Archive>
+std::string load_name(Archive& ar, const char* key) {
+    std::string name;
+    if constexpr (cereal::traits::is_text_archive<Archive>::value) {
+        ar(cereal::make_nvp(key, name));
+    } else {
+        std::uint64_t n = 0;
+        ar(n);
+        if (n > kMaxFrameName)
+            throw ArchiveError("tframe: archive holds a frame name of " + std::to_string(n) + " bytes (at most " +
+                               std::to_string(kMaxFrameName) + ")");
+        name.resize(static_cast<std::size_t>(n));
+        ar(cereal::binary_data(name.data(), name.size()));
+    }
+    if (name.size() > kMaxFrameName) throw ArchiveError("tframe: archive holds a frame name that is too long");
+    return name;
+}
+}  // namespace detail
+
 template <class Archive, class F>
 void save(Archive& ar, const Named<F>& x) {
     detail::save_version(ar);
-    ar(cereal::make_nvp("child", std::string(x.child())), cereal::make_nvp("parent", std::string(x.parent())),
-       cereal::make_nvp("value", x.value()));
+    detail::save_name(ar, "child", x.child());
+    detail::save_name(ar, "parent", x.parent());
+    ar(cereal::make_nvp("value", x.value()));
 }
 template <class Archive, class F>
 void load(Archive& ar, Named<F>& x) {
     detail::load_version(ar, "Named");
-    std::string child, parent;
+    const std::string child = detail::load_name(ar, "child");
+    const std::string parent = detail::load_name(ar, "parent");
     F value;
-    ar(cereal::make_nvp("child", child), cereal::make_nvp("parent", parent), cereal::make_nvp("value", value));
+    ar(cereal::make_nvp("value", value));
     if constexpr (Named<F>::is_point)
         x = Named<F>(std::move(value), child);
     else

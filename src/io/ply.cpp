@@ -128,11 +128,14 @@ int Header::find(const std::string& element) const {
 
 // ---- reading ----
 
-PlyReader::PlyReader(const std::string& path) : path_(path), in_(path, std::ios::binary) {
-    if (!in_) throw Error(path + ": cannot open for reading");
-    in_.seekg(0, std::ios::end);
-    file_size_ = std::uint64_t(in_.tellg());
-    in_.seekg(0);
+PlyReader::PlyReader(const std::string& path)
+    : PlyReader(path, std::make_unique<std::ifstream>(path, std::ios::binary)) {}
+
+PlyReader::PlyReader(const std::string& name, std::unique_ptr<std::istream> in) : path_(name), in_(std::move(in)) {
+    if (!in_ || !*in_) throw Error(name + ": cannot open for reading");
+    in_->seekg(0, std::ios::end);
+    file_size_ = std::uint64_t(in_->tellg());
+    in_->seekg(0);
     parse_header();
     check_sizes();
     element_ = -1;
@@ -142,8 +145,7 @@ PlyReader::PlyReader(const std::string& path) : path_(path), in_(path, std::ios:
 PlyReader::~PlyReader() = default;
 
 std::uint64_t PlyReader::position() const {
-    auto& in = const_cast<std::ifstream&>(in_);
-    const auto p = in.tellg();
+    const auto p = in_->tellg();
     return p < 0 ? file_size_ : std::uint64_t(p);
 }
 
@@ -159,7 +161,7 @@ void PlyReader::parse_header() {
     std::uint64_t bytes = 0;
     line_ = 0;
     while (true) {
-        if (!std::getline(in_, line)) {
+        if (!std::getline(*in_, line)) {
             ++line_;
             fail(line_ == 1 ? "expected 'ply' (empty file)" : "expected 'end_header' before the end of the file");
         }
@@ -218,7 +220,7 @@ void PlyReader::parse_header() {
         }
     }
     if (!have_format) fail("no 'format' line in the header");
-    data_start_ = std::uint64_t(in_.tellg());
+    data_start_ = std::uint64_t(in_->tellg());
     ++line_;  // ascii data starts on the line after end_header
 }
 
@@ -257,7 +259,7 @@ void PlyReader::advance_element() {
 double PlyReader::read_binary(Type t) {
     unsigned char b[8];
     const std::size_t n = info(t).size;
-    if (!in_.read(reinterpret_cast<char*>(b), std::streamsize(n)))
+    if (!in_->read(reinterpret_cast<char*>(b), std::streamsize(n)))
         fail("the file ends inside a " + std::string(type_name(t)) + " value (truncated)");
     return decode(b, t, (header_.format == Format::binary_big_endian) == host_little());
 }
@@ -267,15 +269,15 @@ std::string PlyReader::next_token() {
     int c;
     std::size_t newlines = 0;  // counted once a token follows: at the end of the file the
                                // line stays that of the last value
-    while ((c = in_.get()) != EOF && std::isspace(c))
+    while ((c = in_->get()) != EOF && std::isspace(c))
         if (c == '\n') ++newlines;
     if (c == EOF) return tok;
     line_ += newlines;
     do {
         tok.push_back(char(c));
         if (tok.size() > 64) fail("expected a number, found '" + tok + "...'");
-    } while ((c = in_.get()) != EOF && !std::isspace(c));
-    if (c == '\n') in_.unget();
+    } while ((c = in_->get()) != EOF && !std::isspace(c));
+    if (c == '\n') in_->unget();
     return tok;
 }
 
@@ -322,7 +324,7 @@ std::size_t PlyReader::read(Chunk& chunk, std::size_t max) {
     if (!ascii && !has_list && record_bytes > 0) {
         // Fixed-size records: one read for the whole chunk.
         std::vector<unsigned char> buf(n * record_bytes);
-        if (!in_.read(reinterpret_cast<char*>(buf.data()), std::streamsize(buf.size())))
+        if (!in_->read(reinterpret_cast<char*>(buf.data()), std::streamsize(buf.size())))
             fail("the file ends inside element '" + e.name + "' (truncated: " + std::to_string(remaining_) +
                  " records of " + std::to_string(record_bytes) + " bytes were still expected)");
         const bool swap = (header_.format == Format::binary_big_endian) == host_little();
