@@ -181,6 +181,29 @@ TEST(SerializeErrors, AHugeSizeIsNotAnAllocation) {
     EXPECT_EQ(out.size(), 0u);  // untouched
 }
 
+TEST(SerializeErrors, JsonNumbersNoDoubleCanHoldAreScreened) {
+    // RapidJSON 1.1.0 (inside cereal) can crash on these; load_json rejects them first.
+    Frame<double> out;
+    std::istringstream huge(R"({"tframe": {"tframe_version": 1, "pos": [1e2147483647, 0, 0], "rot": [1, 0, 0, 0]}})");
+    try {
+        load_json(huge, out);
+        ADD_FAILURE() << "no exception";
+    } catch (const ArchiveError& e) {
+        EXPECT_NE(std::string(e.what()).find("out of range for a double ('1e2147483647')"), std::string::npos)
+            << e.what();
+    }
+    EXPECT_NO_THROW(check_json_numbers(R"({"note": "1e999999", "x": [1.5e300, -2e-300]})"));
+    // The entry points round-trip like the archives.
+    const Frame<double> f(Vec3<double>(1, 2, 3), Quat<double>(0, 1, 0, 0));
+    std::stringstream js, bs;
+    save_json(js, f);
+    load_json(js, out);
+    EXPECT_TRUE(same(out, f));
+    save_binary(bs, f, true);
+    load_binary(bs, out);
+    EXPECT_TRUE(same(out, f));
+}
+
 TEST(SerializeErrors, WrongVersionAndCorruptValuesAreNamed) {
     const Frame<double> f;
     std::string bytes = save_to(f, Kind::little);

@@ -3,10 +3,10 @@
 // cereal's portable binary archive (endianness-independent) or its JSON archive.
 //
 //   std::ofstream os("frames.bin", std::ios::binary);
-//   cereal::PortableBinaryOutputArchive(os)(trajectory);
+//   tframe::save_binary(os, trajectory);          // or cereal::PortableBinaryOutputArchive
 //   ...
 //   tframe::MovingFrameBatch<double> back;
-//   cereal::PortableBinaryInputArchive(is)(back);
+//   tframe::load_binary(is, back);                // load_json screens untrusted JSON first
 //
 // Round trips are bit-exact for float and double (q̇ and q̈ are stored as the classes hold
 // them). Every object carries its format version (1); reading a truncated, corrupted or
@@ -15,6 +15,8 @@
 // batches are read in blocks, growing only as data arrives.
 #pragma once
 
+#include <cereal/archives/json.hpp>
+#include <cereal/archives/portable_binary.hpp>
 #include <cereal/cereal.hpp>
 #include <cereal/types/array.hpp>
 #include <cereal/types/string.hpp>
@@ -23,6 +25,10 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <istream>
+#include <iterator>
+#include <ostream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -274,5 +280,81 @@ void load(Archive& ar, Typed<F, C, P>& x) {
     ar(cereal::make_nvp("value", x.value()));
 }
 
-}  // namespace tframe
+// ---- entry points ----
 
+/// Throws ArchiveError if a JSON text holds a number no double can hold (more than 800
+/// digits, or an exponent beyond ±400). RapidJSON 1.1.0, which cereal's JSON archive
+/// uses, overflows its exponent arithmetic on such numbers and can crash; screen
+/// untrusted JSON with this (load_json does) before cereal parses it.
+inline void check_json_numbers(std::string_view text) {
+    bool in_string = false;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (in_string) {
+            if (c == '\\')
+                ++i;
+            else if (c == '"')
+                in_string = false;
+            continue;
+        }
+        if (c == '"') {
+            in_string = true;
+            continue;
+        }
+        if (!(c == '-' || (c >= '0' && c <= '9'))) continue;
+        const std::size_t start = i;
+        std::size_t digits = 0, exp_digits = 0;
+        long exponent = 0;
+        bool in_exponent = false;
+        for (; i < text.size(); ++i) {
+            const char d = text[i];
+            if (d >= '0' && d <= '9') {
+                if (!in_exponent)
+                    ++digits;
+                else if (++exp_digits <= 6)
+                    exponent = exponent * 10 + (d - '0');
+            } else if (d == 'e' || d == 'E') {
+                in_exponent = true;
+            } else if (!(d == '-' || d == '+' || d == '.')) {
+                break;
+            }
+        }
+        if (digits > 800 || exp_digits > 6 || exponent > 400)
+            throw ArchiveError("tframe: JSON number at byte offset " + std::to_string(start) +
+                               " is out of range for a double ('" +
+                               std::string(text.substr(start, std::min<std::size_t>(i - start, 40))) + "')");
+        --i;
+    }
+}
+
+/// Writes x to a portable binary archive (little-endian unless big_endian).
+template <class X>
+void save_binary(std::ostream& os, const X& x, bool big_endian = false) {
+    cereal::PortableBinaryOutputArchive ar(os, big_endian ? cereal::PortableBinaryOutputArchive::Options::BigEndian()
+                                                          : cereal::PortableBinaryOutputArchive::Options::LittleEndian());
+    ar(x);
+}
+/// Reads x from a portable binary archive of either endianness.
+template <class X>
+void load_binary(std::istream& is, X& x) {
+    cereal::PortableBinaryInputArchive ar(is);
+    ar(x);
+}
+/// Writes x as JSON.
+template <class X>
+void save_json(std::ostream& os, const X& x) {
+    cereal::JSONOutputArchive ar(os);
+    ar(cereal::make_nvp("tframe", x));
+}
+/// Reads x from JSON written by save_json, screening the text first
+/// (check_json_numbers): the safe way to read JSON from an untrusted source.
+template <class X>
+void load_json(std::istream& is, X& x) {
+    const std::string text((std::istreambuf_iterator<char>(is)), std::istreambuf_iterator<char>());
+    check_json_numbers(text);
+    std::istringstream screened(text);
+    cereal::JSONInputArchive ar(screened);
+    ar(cereal::make_nvp("tframe", x));
+}
+
+}  // namespace tframe

@@ -33,6 +33,7 @@
 #include "tframe/batch.hpp"
 #include "tframe/checked.hpp"
 #include "tframe/ply.hpp"
+#include "tframe/serialize.hpp"
 #include "tframe/tframe.hpp"
 
 namespace {
@@ -111,6 +112,11 @@ ChainFile read_chain(const std::string& path) {
     std::stringstream ss;
     ss << in.rdbuf();
     const std::string text = ss.str();
+    try {
+        tframe::check_json_numbers(text);  // numbers RapidJSON 1.1.0 mishandles
+    } catch (const tframe::ArchiveError& e) {
+        throw std::runtime_error(path + ": " + e.what());
+    }
     rapidjson::Document doc;
     doc.Parse(text.c_str(), text.size());
     if (doc.HasParseError())

@@ -18,13 +18,10 @@ void try_load(const std::string& bytes, bool json) {
     try {
         std::istringstream is(bytes);
         X x{};
-        if (json) {
-            cereal::JSONInputArchive ar(is);
-            ar(x);
-        } else {
-            cereal::PortableBinaryInputArchive ar(is);
-            ar(x);
-        }
+        if (json)
+            tframe::load_json(is, x);
+        else
+            tframe::load_binary(is, x);
     } catch (const std::exception&) {
     }
 }
@@ -50,13 +47,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             try {
                 std::istringstream is(bytes);
                 tframe::Named<tframe::Frame<double>> n(tframe::Frame<double>(), "a", "b");
-                if (json) {
-                    cereal::JSONInputArchive ar(is);
-                    ar(n);
-                } else {
-                    cereal::PortableBinaryInputArchive ar(is);
-                    ar(n);
-                }
+                if (json)
+                    tframe::load_json(is, n);
+                else
+                    tframe::load_binary(is, n);
             } catch (const std::exception&) {
             }
         }
