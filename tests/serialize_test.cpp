@@ -192,7 +192,10 @@ TEST(SerializeErrors, JsonNumbersNoDoubleCanHoldAreScreened) {
         EXPECT_NE(std::string(e.what()).find("out of range for a double ('1e2147483647')"), std::string::npos)
             << e.what();
     }
-    EXPECT_NO_THROW(check_json_numbers(R"({"note": "1e999999", "x": [1.5e300, -2e-300]})"));
+    EXPECT_NO_THROW(check_json_numbers(R"({"note": "1e999999", "x": [1.7976931348623157e308, -2e-300]})"));
+    EXPECT_NO_THROW(check_json_numbers("[4.9406564584124654e-324, -0.0, 0]"));  // denorm_min as cereal writes it
+    EXPECT_THROW(check_json_numbers("[0." + std::string(400, '0') + "]"), ArchiveError);
+    EXPECT_THROW(check_json_numbers("[1" + std::string(400, '0') + "]"), ArchiveError);
     // The entry points round-trip like the archives.
     const Frame<double> f(Vec3<double>(1, 2, 3), Quat<double>(0, 1, 0, 0));
     std::stringstream js, bs;

@@ -282,10 +282,12 @@ void load(Archive& ar, Typed<F, C, P>& x) {
 
 // ---- entry points ----
 
-/// Throws ArchiveError if a JSON text holds a number no double can hold (more than 800
-/// digits, or an exponent beyond ±400). RapidJSON 1.1.0, which cereal's JSON archive
-/// uses, overflows its exponent arithmetic on such numbers and can crash; screen
-/// untrusted JSON with this (load_json does) before cereal parses it.
+/// Throws ArchiveError if a JSON text holds a number whose decimal exponent, measured
+/// from its last digit, lies outside [-347, 340] (from its first digit, above 340).
+/// Every double fits (cereal writes them with exponents: 4.9406564584124654e-324 is
+/// -340), but RapidJSON 1.1.0, which cereal's JSON archive uses, indexes its table of
+/// powers of ten out of bounds beyond it and can crash, e.g. on "0.000…0" with 400
+/// zeros. Screen untrusted JSON with this (load_json does) before cereal parses it.
 inline void check_json_numbers(std::string_view text) {
     bool in_string = false;
     for (std::size_t i = 0; i < text.size(); ++i) {
@@ -303,23 +305,29 @@ inline void check_json_numbers(std::string_view text) {
         }
         if (!(c == '-' || (c >= '0' && c <= '9'))) continue;
         const std::size_t start = i;
-        std::size_t digits = 0, exp_digits = 0;
-        long exponent = 0;
-        bool in_exponent = false;
+        long int_digits = 0, frac_digits = 0, exponent = 0, exp_digits = 0, exp_sign = 1;
+        enum { integer, fraction, exp } part = integer;
         for (; i < text.size(); ++i) {
             const char d = text[i];
             if (d >= '0' && d <= '9') {
-                if (!in_exponent)
-                    ++digits;
+                if (part == integer)
+                    ++int_digits;
+                else if (part == fraction)
+                    ++frac_digits;
                 else if (++exp_digits <= 6)
                     exponent = exponent * 10 + (d - '0');
+            } else if (d == '.') {
+                part = fraction;
             } else if (d == 'e' || d == 'E') {
-                in_exponent = true;
-            } else if (!(d == '-' || d == '+' || d == '.')) {
+                part = exp;
+            } else if (d == '-' && part == exp) {
+                exp_sign = -1;
+            } else if (!(d == '-' || d == '+')) {
                 break;
             }
         }
-        if (digits > 800 || exp_digits > 6 || exponent > 400)
+        const long e = exp_sign * exponent;
+        if (exp_digits > 6 || e - frac_digits < -347 || e + int_digits > 340)
             throw ArchiveError("tframe: JSON number at byte offset " + std::to_string(start) +
                                " is out of range for a double ('" +
                                std::string(text.substr(start, std::min<std::size_t>(i - start, 40))) + "')");
