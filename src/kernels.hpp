@@ -50,16 +50,14 @@ struct Kernels {
 
     template <bool Moving>
     TFRAME_FORMULA static MovingState<S> state(const Operand<T>& op, std::size_t i) {
-        const V3<S> r = load3(op, layout::pos, i);
-        const Q4<S> q = load4(op, layout::rot, i);
+        // Built in one expression: GCC 12 keeps an aggregate that copies a named local
+        // V3/Q4 of registers in memory (stores and reloads in every iteration).
         if constexpr (!Moving) {
             const S z(0.0f);
-            const V3<S> o{z, z, z};
-            const Q4<S> q0{z, z, z, z};
-            return {{r, o, o}, {q, q0, q0}};
+            return {{load3(op, layout::pos, i), {z, z, z}, {z, z, z}}, {load4(op, layout::rot, i), {z, z, z, z}, {z, z, z, z}}};
         } else {
-            return {{r, load3(op, layout::vel, i), load3(op, layout::acc, i)},
-                    {q, load4(op, layout::rot_dt, i), load4(op, layout::rot_dtdt, i)}};
+            return {{load3(op, layout::pos, i), load3(op, layout::vel, i), load3(op, layout::acc, i)},
+                    {load4(op, layout::rot, i), load4(op, layout::rot_dt, i), load4(op, layout::rot_dtdt, i)}};
         }
     }
     TFRAME_FORMULA static Pose<S> pose(const Operand<T>& op, std::size_t i) {
@@ -154,29 +152,6 @@ struct Kernels {
         }
     }
 
-    /// Prefetches elements [from, to) of an operand's first `comps` arrays (of every
-    /// array written when `write`): a chain of moving frames streams 63 arrays at once,
-    /// more than the hardware prefetchers follow.
-    TFRAME_FORMULA static void prefetch(const Operand<T>& op, std::size_t comps, std::size_t from, std::size_t to) {
-        if (op.index_mask == 0) return;
-        for (std::size_t k = 0; k < comps; ++k)
-            if (op.comp[k] != nullptr)
-                for (std::size_t j = from; j < to; j += 64 / sizeof(T)) __builtin_prefetch(op.comp[k] + j);
-    }
-    TFRAME_FORMULA static void prefetch_out(T* const* out, std::size_t comps, std::size_t from, std::size_t to) {
-        for (std::size_t k = 0; k < comps; ++k)
-            for (std::size_t j = from; j < to; j += 64 / sizeof(T)) __builtin_prefetch(out[k] + j, 1);
-    }
-    /// The next block of every input and output.
-    TFRAME_FORMULA static void prefetch_next(const Operand<T>* ops, std::size_t count, std::size_t op_comps,
-                                             T* const* out, std::size_t out_comps, std::size_t blk, std::size_t end) {
-        const std::size_t from = blk + kBlock;
-        if (from >= end) return;
-        const std::size_t to = end - from < kBlock ? end : from + kBlock;
-        for (std::size_t k = 0; k < count; ++k) prefetch(ops[k], ops[k].moving ? op_comps : 7, from, to);
-        prefetch_out(out, out_comps, from, to);
-    }
-
     /// dst[0, n) = !op or op.
     template <bool OpMoving, bool Inv>
     static void moving_first(const Operand<T>& op, T* const* dst, std::size_t n) {
@@ -205,7 +180,6 @@ struct Kernels {
                                 buf[14], buf[15], buf[16], buf[17], buf[18], buf[19], buf[20]};
         for (std::size_t blk = begin; blk < end; blk += kBlock) {
             const std::size_t n = end - blk < kBlock ? end - blk : kBlock;
-            prefetch_next(ops, count, 21, out, 21, blk, end);
             T* dst_out[21];
             for (std::size_t k = 0; k < 21; ++k) dst_out[k] = out[k] + blk;
             const Operand<T> first = at(ops[0], blk);
@@ -350,8 +324,6 @@ struct Kernels {
         T* const buf_out[9] = {buf[0], buf[1], buf[2], buf[3], buf[4], buf[5], buf[6], buf[7], buf[8]};
         for (std::size_t blk = begin; blk < end; blk += kBlock) {
             const std::size_t n = end - blk < kBlock ? end - blk : kBlock;
-            prefetch_next(ops, count, 21, out, 9, blk, end);
-            prefetch(src, 9, blk + kBlock < end ? blk + kBlock : end, blk + 2 * kBlock < end ? blk + 2 * kBlock : end);
             T* dst_out[9];
             for (std::size_t k = 0; k < 9; ++k) dst_out[k] = out[k] + blk;
             const Operand<T> first = at(src, blk);

@@ -333,9 +333,8 @@ TFRAME_FORMULA MovingState<S> relative(const MovingState<S>& ac, const MovingSta
 /// with its derivatives q̇*, q̈*.
 template <class S>
 TFRAME_FORMULA MovingState<S> invert(const MovingState<S>& ab, const M3<S>& R_ab) {
-    const S zero(0.0f);
-    const V3<S> o{zero, zero, zero};
-    return {moving_point_to_local(PointState<S>{o, o, o}, ab, R_ab), invert_rotation(ab.rot)};
+    const S z(0.0f);
+    return {moving_point_to_local(PointState<S>{{z, z, z}, {z, z, z}, {z, z, z}}, ab, R_ab), invert_rotation(ab.rot)};
 }
 
 }  // namespace tframe::detail
