@@ -362,6 +362,66 @@ TYPED_TEST(Batch, OuterProduct) {
     });
 }
 
+// ---- single frames fold as they are appended, mixed with batches and expressions ----
+
+TYPED_TEST(Batch, SingleFramesFoldAnywhereInAChain) {
+    using T = TypeParam;
+    const Frame<T> f = this->rnd.frame(), g = this->rnd.frame(), h = this->rnd.frame();
+    const MovingFrame<T> mf = this->rnd.moving_frame();
+    for (std::size_t n : {std::size_t(1), std::size_t(37), std::size_t(1003)}) {
+        SCOPED_TRACE("n = " + std::to_string(n));
+        const auto pts = random_batch<T, 3>(this->rnd, n);
+        const auto fb = random_batch<T, 7>(this->rnd, n);
+        Points<T> w1(n), w2(n), w3(n);
+        FrameBatch<T> w4(n), w5(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            const Vec3<T> p = pts.get(i);
+            const Frame<T> b = fb.get(i);
+            w1.set(i, p >> f >> mf >> g << h);  // rigid, then moving, then rigid again
+            w2.set(i, p >> (b >> f >> g));      // an expression ending in single frames
+            w3.set(i, p << (b >> f << g));      // ... applied inverted
+            w4.set(i, b >> f << g >> h);
+            w5.set(i, !(b >> f));
+        }
+        for_each_config([&](Isa) {
+            const double u = kUlpPerOperation;
+            Points<T> out = pts >> f >> mf >> g << h;
+            EXPECT_TRUE(matches(out, w1, 4 * kUlpPerMovingOperation, this->log("pts >> f >> mf >> g << h")));
+            out = pts >> (fb >> f >> g);
+            EXPECT_TRUE(matches(out, w2, 3 * u, this->log("pts >> (frames >> f >> g)")));
+            out = pts << (fb >> f << g);
+            EXPECT_TRUE(matches(out, w3, 3 * u, this->log("pts << (frames >> f << g)")));
+            FrameBatch<T> frames = fb >> f << g >> h;
+            EXPECT_TRUE(matches(frames, w4, 3 * u, this->log("frames >> f << g >> h")));
+            frames = !(fb >> f);
+            EXPECT_TRUE(matches(frames, w5, 2 * u, this->log("!(frames >> f)")));
+        });
+    }
+}
+
+TYPED_TEST(Batch, AChainHoldsAtMostSixteenOperands) {
+    using T = TypeParam;
+    const auto pts = random_batch<T, 3>(this->rnd, 5);
+    const auto fb = random_batch<T, 7>(this->rnd, 5);
+    const Frame<T> f = this->rnd.frame();
+    const auto chain15 = pts >> fb >> fb >> fb >> fb >> fb >> fb >> fb >> fb >> fb >> fb >> fb >> fb >> fb >> fb >> fb;
+    Points<T> want(5);
+    for (std::size_t i = 0; i < 5; ++i) {
+        Vec3<T> p = pts.get(i);
+        for (int k = 0; k < 15; ++k) p = p >> fb.get(i);
+        want.set(i, p >> f >> f);
+    }
+    const Points<T> out = chain15 >> f >> f;  // 16 operands: the two frames fold into one
+    EXPECT_TRUE(matches(out, want, 17 * kUlpPerOperation, this->log("16-operand chain")));
+    try {
+        (void)(chain15 >> f >> fb);
+        ADD_FAILURE() << "a 17th operand was accepted";
+    } catch (const std::length_error& e) {
+        EXPECT_NE(std::string(e.what()).find("at most 16 operands"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW((void)(chain15 >> fb >> f), std::length_error);
+}
+
 // ---- the Chrono reference vectors through the batch path ----
 
 TYPED_TEST(Batch, ChronoReferenceThroughBatches) {

@@ -523,19 +523,36 @@ public:
     /// Appends x (a frame, a batch or a frame expression) as `>> x`, or as `>> !x`
     /// (that is, `<< x`) when inverted. `op` names the operator in error messages.
     template <class X>
-    void append(const X& x, bool inverted, const char* op) {
-        if constexpr (std::is_same_v<X, Frame<T>> || std::is_same_v<X, MovingFrame<T>>) {
-            push(single_step(x), inverted, op);
+    TFRAME_FORMULA void append(const X& x, bool inverted, const char* op) {  // (inlined: see tail_)
+        if constexpr (std::is_same_v<X, Frame<T>>) {
+            // The common `pts >> f1 >> f2 ...`: rigid single frames fold into the tail, with
+            // x's cached rotation matrix.
+            if (!has_tail_ && count_ > 0 && steps_[count_ - 1].single)  // folds into a moving frame
+                return push_single(x, inverted, op);
+            const Pose<T> f = pose(x);
+            const M3<T> R = lanes(x.rotmat());
+            if (has_tail_) {
+                tail_ = inverted ? relative(tail_, f, R) : compose(tail_, f, R);
+            } else {
+                if (count_ == kMaxSteps) throw_too_many();
+                tail_ = inverted ? detail::invert(f, R) : f;
+                has_tail_ = true;
+            }
+        } else if constexpr (std::is_same_v<X, MovingFrame<T>>) {
+            push_single(x, inverted, op);
         } else if constexpr (std::is_base_of_v<SoaRef<T, 7>, X>) {
             push(batch_step(static_cast<const SoaRef<T, 7>&>(x)), inverted, op);
         } else if constexpr (std::is_base_of_v<SoaRef<T, 21>, X>) {
             push(batch_step(static_cast<const SoaRef<T, 21>&>(x)), inverted, op);
         } else {  // a frame expression; >> !(X0 >> X1) is >> !X1 >> !X0
             static_assert(!X::is_points, "a points expression cannot be applied to points");
-            if (!inverted)
+            if (!inverted) {
                 for (std::size_t k = 0; k < x.count_; ++k) push(x.steps_[k], false, op);
-            else
+                if (x.has_tail_) push(x.tail_step(), false, op);
+            } else {
+                if (x.has_tail_) push(x.tail_step(), true, op);
                 for (std::size_t k = x.count_; k-- > 0;) push(x.steps_[k], true, op);
+            }
         }
     }
 
@@ -548,25 +565,28 @@ public:
         if (n_ == 0) return;
         T* const* o = out.components();
         if constexpr (K == 3) {
-            if (!src_single_ && count_ == 1 && steps_[0].single) {  // the point-cloud case
-                run_transform_points(rigid_transform(steps_[0]).data(), src_ptr_, o, n_);
+            if (!src_single_ && count_ == 0 && has_tail_) {  // the point-cloud case
+                run_transform_points(rigid_transform(tail_).data(), src_ptr_, o, n_);
                 return;
             }
         }
         Operand<T> ops[kMaxSteps];
         for (std::size_t k = 0; k < count_; ++k) ops[k] = operand(steps_[k]);
+        const Step<T> tail = tail_step();  // (ops[count_] points into it)
+        if (has_tail_) ops[count_] = operand(tail);
+        const std::size_t count = count_ + (has_tail_ ? 1 : 0);
         if constexpr (is_points) {
             Operand<T> src{};
             for (std::size_t k = 0; k < 9; ++k) src.comp[k] = src_single_ ? &src_value_[k] : src_ptr_[k];
             src.broadcast = src_single_;
             if constexpr (K == 3)
-                run_chain_points(src, ops, count_, o, n_);
+                run_chain_points(src, ops, count, o, n_);
             else
-                run_chain_moving_points(src, ops, count_, o, n_);
+                run_chain_moving_points(src, ops, count, o, n_);
         } else if constexpr (K == 7) {
-            run_chain_frames(ops, count_, o, n_);
+            run_chain_frames(ops, count, o, n_);
         } else {
-            run_chain_moving_frames(ops, count_, o, n_);
+            run_chain_moving_frames(ops, count, o, n_);
         }
     }
 
@@ -585,6 +605,8 @@ private:
         src_single_ = o.src_single_;
         std::copy(o.steps_, o.steps_ + o.count_, steps_);
         count_ = o.count_;
+        has_tail_ = o.has_tail_;
+        tail_ = o.tail_;
         n_ = o.n_;
         sized_ = o.sized_;
     }
@@ -595,15 +617,30 @@ private:
         return v;
     }
 
-    /// {R row-major, t} of a single (folded, never inverted) step.
-    static std::array<T, 12> rigid_transform(const Step<T>& s) {
-        const T* q = s.value + layout::rot;
-        const M3<T> R = rotmat(Q4<T>{q[0], q[1], q[2], q[3]});
+    /// {R row-major, t} of a pose.
+    static std::array<T, 12> rigid_transform(const Pose<T>& p) {
+        const M3<T> R = rotmat(p.q);
         std::array<T, 12> rt;
         for (std::size_t a = 0; a < 3; ++a)
             for (std::size_t b = 0; b < 3; ++b) rt[3 * a + b] = R.m[a][b];
-        std::copy(s.value + layout::pos, s.value + layout::pos + 3, rt.begin() + 9);
+        rt[9] = p.r.x, rt[10] = p.r.y, rt[11] = p.r.z;
         return rt;
+    }
+
+    /// The tail as a step of its own (a single rigid frame, not inverted).
+    Step<T> tail_step() const {
+        Step<T> s;
+        set_pose(s, tail_);
+        s.n = 0;
+        s.single = true;
+        s.moving = false;
+        s.inverted = false;
+        return s;
+    }
+
+    [[noreturn]] static void throw_too_many() {
+        throw std::length_error("tframe: a batch expression holds at most " + std::to_string(kMaxSteps) +
+                                " operands; evaluate part of the chain into a batch first");
     }
 
     static Operand<T> operand(const Step<T>& s) {
@@ -632,7 +669,16 @@ private:
         return s.inverted ? !f : f;
     }
 
+    template <class F>
+    void push_single(const F& f, bool invert, const char* op) {
+        push(single_step(f), invert, op);
+    }
+
     void push(const Step<T>& step, bool invert, const char* op) {
+        if (has_tail_) {  // the rigid tail becomes a step; step may fold into it below
+            has_tail_ = false;
+            store(tail_step());
+        }
         if (!invert && !step.single) {  // the common cases first: no copy beyond the one into steps_
             if (sized_ && step.n != n_) throw_size_mismatch(op, n_, step.n);
             n_ = step.n;
@@ -666,9 +712,7 @@ private:
     }
 
     void store(const Step<T>& s) {
-        if (count_ == kMaxSteps)
-            throw std::length_error("tframe: a batch expression holds at most " + std::to_string(kMaxSteps) +
-                                    " operands; evaluate part of the chain into a batch first");
+        if (count_ == kMaxSteps) throw_too_many();
         steps_[count_++] = s;
     }
 
@@ -716,6 +760,12 @@ private:
     bool src_single_ = false;
     Step<T> steps_[kMaxSteps];
     std::size_t count_ = 0;
+    // A trailing run of rigid single frames, folded into one as they are appended. It
+    // is kept apart from steps_ so that the next `>> f` reads back a few registers' worth
+    // of values, not the last of the steps just copied (a memmove's stores do not
+    // forward to such loads: a stall of tens of cycles per operator).
+    bool has_tail_ = false;
+    Pose<T> tail_{};
     std::size_t n_ = 0;
     bool sized_ = false;
 };
@@ -833,6 +883,20 @@ auto operator<<(const P& p, const F& f) {
     auto e = detail::points_source<P, typename detail::ScalarOf<P>::type>(p);
     e.append(f, true, "<<");
     return e;
+}
+
+// A temporary points expression is extended in place, not copied: `pts >> f1 >> f2`.
+template <class T, std::size_t K, class F>
+    requires(K == 3 || K == 9) && detail::FrameSide<F> && detail::BatchPair<detail::Expr<T, K>, F>
+detail::Expr<T, K> operator>>(detail::Expr<T, K>&& e, const F& f) {
+    e.append(f, false, ">>");
+    return std::move(e);
+}
+template <class T, std::size_t K, class F>
+    requires(K == 3 || K == 9) && detail::FrameSide<F> && detail::BatchPair<detail::Expr<T, K>, F>
+detail::Expr<T, K> operator<<(detail::Expr<T, K>&& e, const F& f) {
+    e.append(f, true, "<<");
+    return std::move(e);
 }
 
 template <class A, class B>
