@@ -15,6 +15,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include <xsimd/xsimd.hpp>
 
@@ -180,7 +181,7 @@ template <class T>
 struct Prepared {
     alignas(64) T values[kMaxOperands + 1][21][kMaxLanes];
     Operand<T> ops[kMaxOperands];
-    Operand<T> src;
+    Operand<T> src{};  // (none for frame chains)
 
     Prepared(const Operand<T>* in, std::size_t count, const Operand<T>* source) {
         for (std::size_t k = 0; k < count; ++k) ops[k] = expand(in[k], k);
@@ -247,32 +248,6 @@ void run_transform_points(const T* rt, const T* const* in, T* const* out, std::s
 }
 
 template <class T>
-void run_chain_points(const Operand<T>& source, const Operand<T>* operands, std::size_t count, T* const* out,
-                      std::size_t n) {
-    const Prepared<T> p(operands, count, &source);
-    const Operand<T>& src = p.src;
-    const Operand<T>* ops = p.ops;
-    run<T>(n, 2 * count, 3, out, [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
-        if (shift == 0) return k.chain_points(src, ops, count, o, b, e);
-        const Shifted<T> s(ops, count, shift);
-        k.chain_points(shifted(src, shift), s.ops, count, o, b, e);
-    });
-}
-
-template <class T>
-void run_chain_moving_points(const Operand<T>& source, const Operand<T>* operands, std::size_t count, T* const* out,
-                             std::size_t n) {
-    const Prepared<T> p(operands, count, &source);
-    const Operand<T>& src = p.src;
-    const Operand<T>* ops = p.ops;
-    run<T>(n, 8 * count, 9, out, [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
-        if (shift == 0) return k.chain_moving_points(src, ops, count, o, b, e);
-        const Shifted<T> s(ops, count, shift);
-        k.chain_moving_points(shifted(src, shift), s.ops, count, o, b, e);
-    });
-}
-
-template <class T>
 void run_outer_points(const T* rt, std::size_t m, const T* const* in, std::size_t n, T* const* out) {
     // Parallel over frames when each frame's pass is small, else inside each pass.
     const auto one = [&](std::size_t f) {
@@ -286,26 +261,48 @@ void run_outer_points(const T* rt, std::size_t m, const T* const* in, std::size_
     }
 }
 
-template <class T>
-void run_chain_frames(const Operand<T>* operands, std::size_t count, T* const* out, std::size_t n) {
-    const Prepared<T> p(operands, count, nullptr);
-    const Operand<T>* ops = p.ops;
-    run<T>(n, 4 * count, 7, out, [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
-        if (shift == 0) return k.chain_frames(ops, count, o, b, e);
-        const Shifted<T> s(ops, count, shift);
-        k.chain_frames(s.ops, count, o, b, e);
+/// A chain kernel over [0, n): its operands prepared once, shifted for the tail
+/// register. call(table, src, ops, out, begin, end) invokes one KernelTable entry; cost is
+/// the work per element and operand, k_out the number of output arrays.
+template <class T, class Call>
+void run_chain(const Operand<T>* operands, std::size_t count, std::type_identity_t<const Operand<T>*> source,
+               std::size_t cost, std::size_t k_out, T* const* out, std::size_t n, const Call& call) {
+    const Prepared<T> p(operands, count, source);
+    run<T>(n, cost * count, k_out, out, [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
+        if (shift == 0) return call(k, p.src, p.ops, o, b, e);
+        const Shifted<T> s(p.ops, count, shift);
+        call(k, shifted(p.src, shift), s.ops, o, b, e);
     });
 }
 
 template <class T>
+void run_chain_points(const Operand<T>& source, const Operand<T>* operands, std::size_t count, T* const* out,
+                      std::size_t n) {
+    run_chain(operands, count, &source, 2, 3, out, n,
+              [count](const KernelTable<T>& k, const Operand<T>& src, const Operand<T>* ops, T* const* o,
+                      std::size_t b, std::size_t e) { k.chain_points(src, ops, count, o, b, e); });
+}
+
+template <class T>
+void run_chain_moving_points(const Operand<T>& source, const Operand<T>* operands, std::size_t count, T* const* out,
+                             std::size_t n) {
+    run_chain(operands, count, &source, 8, 9, out, n,
+              [count](const KernelTable<T>& k, const Operand<T>& src, const Operand<T>* ops, T* const* o,
+                      std::size_t b, std::size_t e) { k.chain_moving_points(src, ops, count, o, b, e); });
+}
+
+template <class T>
+void run_chain_frames(const Operand<T>* operands, std::size_t count, T* const* out, std::size_t n) {
+    run_chain(operands, count, nullptr, 4, 7, out, n,
+              [count](const KernelTable<T>& k, const Operand<T>&, const Operand<T>* ops, T* const* o, std::size_t b,
+                      std::size_t e) { k.chain_frames(ops, count, o, b, e); });
+}
+
+template <class T>
 void run_chain_moving_frames(const Operand<T>* operands, std::size_t count, T* const* out, std::size_t n) {
-    const Prepared<T> p(operands, count, nullptr);
-    const Operand<T>* ops = p.ops;
-    run<T>(n, 16 * count, 21, out, [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
-        if (shift == 0) return k.chain_moving_frames(ops, count, o, b, e);
-        const Shifted<T> s(ops, count, shift);
-        k.chain_moving_frames(s.ops, count, o, b, e);
-    });
+    run_chain(operands, count, nullptr, 16, 21, out, n,
+              [count](const KernelTable<T>& k, const Operand<T>&, const Operand<T>* ops, T* const* o, std::size_t b,
+                      std::size_t e) { k.chain_moving_frames(ops, count, o, b, e); });
 }
 
 #define TFRAME_INSTANTIATE_RUNNERS(T)                                                                        \
