@@ -372,8 +372,10 @@ TYPED_TEST(Batch, SingleFramesFoldAnywhereInAChain) {
         SCOPED_TRACE("n = " + std::to_string(n));
         const auto pts = random_batch<T, 3>(this->rnd, n);
         const auto fb = random_batch<T, 7>(this->rnd, n);
+        const auto mfb = random_batch<T, 21>(this->rnd, n);
         Points<T> w1(n), w2(n), w3(n);
         FrameBatch<T> w4(n), w5(n);
+        MovingFrameBatch<T> w6(n);
         for (std::size_t i = 0; i < n; ++i) {
             const Vec3<T> p = pts.get(i);
             const Frame<T> b = fb.get(i);
@@ -382,6 +384,7 @@ TYPED_TEST(Batch, SingleFramesFoldAnywhereInAChain) {
             w3.set(i, p << (b >> f << g));      // ... applied inverted
             w4.set(i, b >> f << g >> h);
             w5.set(i, !(b >> f));
+            w6.set(i, b >> f >> mfb.get(i));  // a rigid chain meets a moving batch
         }
         for_each_config([&](Isa) {
             const double u = kUlpPerOperation;
@@ -395,6 +398,8 @@ TYPED_TEST(Batch, SingleFramesFoldAnywhereInAChain) {
             EXPECT_TRUE(matches(frames, w4, 3 * u, this->log("frames >> f << g >> h")));
             frames = !(fb >> f);
             EXPECT_TRUE(matches(frames, w5, 2 * u, this->log("!(frames >> f)")));
+            const MovingFrameBatch<T> moving = fb >> f >> mfb;
+            EXPECT_TRUE(matches(moving, w6, 2 * kUlpPerMovingOperation, this->log("frames >> f >> moving frames")));
         });
     }
 }

@@ -885,15 +885,22 @@ auto operator<<(const P& p, const F& f) {
     return e;
 }
 
-// A temporary points expression is extended in place, not copied: `pts >> f1 >> f2`.
+// A temporary expression is extended in place, not copied into a new one (`pts >> f1 >>
+// f2`, `a >> b >> f`), whenever the result is of the same kind: always for points, and
+// for frames unless a rigid chain meets a moving operand.
+namespace detail {
 template <class T, std::size_t K, class F>
-    requires(K == 3 || K == 9) && detail::FrameSide<F> && detail::BatchPair<detail::Expr<T, K>, F>
+concept ExtendsInPlace = FrameSide<F> && BatchPair<Expr<T, K>, F> && (K != 7 || kind_of<F> == 7);
+}  // namespace detail
+
+template <class T, std::size_t K, class F>
+    requires detail::ExtendsInPlace<T, K, F>
 detail::Expr<T, K> operator>>(detail::Expr<T, K>&& e, const F& f) {
     e.append(f, false, ">>");
     return std::move(e);
 }
 template <class T, std::size_t K, class F>
-    requires(K == 3 || K == 9) && detail::FrameSide<F> && detail::BatchPair<detail::Expr<T, K>, F>
+    requires detail::ExtendsInPlace<T, K, F>
 detail::Expr<T, K> operator<<(detail::Expr<T, K>&& e, const F& f) {
     e.append(f, true, "<<");
     return std::move(e);
