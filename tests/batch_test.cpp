@@ -480,6 +480,14 @@ TYPED_TEST(Batch, ContainersHoldScalarValues) {
     EXPECT_TRUE(close_frame(mfb.get(1), frames[1], 0.0, "get"));
     EXPECT_EQ(reinterpret_cast<std::uintptr_t>(mfb.component(5)) % 64, 0u);
     EXPECT_EQ(mfb.stride() * sizeof(T) % 64, 0u);
+    // No two arrays a multiple of 4 KiB apart (they would share L1 sets), even when the
+    // size is a power of two.
+    for (std::size_t n : {std::size_t(1024), std::size_t(1) << 20, std::size_t(3000)}) {
+        const Points<T> p(n);
+        EXPECT_EQ(p.stride() * sizeof(T) % 64, 0u);
+        EXPECT_EQ(p.stride() * sizeof(T) / 64 % 2, 1u) << n;
+        EXPECT_GE(p.stride(), n);
+    }
     FrameBatch<T> fresh(3);
     EXPECT_TRUE(approx_equal(fresh.get(2), Frame<T>(), T(0)));  // identity
     MovingFrameBatch<T> fresh_m(1);

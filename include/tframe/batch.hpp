@@ -196,7 +196,8 @@ protected:
 };
 
 /// A batch that owns its storage: one 64-byte-aligned array per component, each padded
-/// to a multiple of 64 bytes. A new batch holds zero points / identity frames at rest.
+/// to an odd number of 64-byte lines (so that no two arrays are a multiple of 4 KiB
+/// apart). A new batch holds zero points / identity frames at rest.
 template <class T, std::size_t K>
 class Soa : public SoaRef<T, K> {
     using Base = SoaRef<T, K>;
@@ -255,7 +256,7 @@ public:
         swap(bigger);
     }
 
-    /// Elements per component array, including padding (a multiple of 64 bytes).
+    /// Elements per component array, including padding (an odd number of 64-byte lines).
     std::size_t stride() const { return stride_; }
 
     void swap(Soa& other) noexcept {
@@ -273,7 +274,13 @@ private:
     void allocate(std::size_t n) {
         constexpr std::size_t per_line = 64 / sizeof(T);
         if (n > std::size_t(-1) - per_line) throw std::bad_alloc();
-        const std::size_t stride = (n + per_line - 1) / per_line * per_line;
+        // An odd number of cache lines per array: with a multiple of 4 KiB (n = 1024, a
+        // power of two, ...) every array would start at the same offset within a page,
+        // the kernels' streams would share L1 sets and evict each other (2.2x slower
+        // moving-frame composition in cache at n = 1024 floats).
+        std::size_t lines = (n + per_line - 1) / per_line;
+        if (lines % 2 == 0 && lines > 0) ++lines;
+        const std::size_t stride = lines * per_line;
         if (stride > std::size_t(-1) / (K * sizeof(T))) throw std::bad_alloc();
         std::unique_ptr<T[], Free> mem;
         if (stride > 0) {

@@ -164,6 +164,15 @@ void load(Archive& ar, MovingPoint<T>& p) {
 namespace detail {
 /// Elements read per block: memory grows with the data actually present.
 inline constexpr std::size_t kArchiveBlock = std::size_t(1) << 16;
+
+/// The name of component k of a batch in text archives ("c" + k: spelled out, as GCC 12
+/// reports a false -Wrestrict on string concatenation here).
+inline const char* column_name(std::size_t k) {
+    static constexpr const char* names[21] = {"c0",  "c1",  "c2",  "c3",  "c4",  "c5",  "c6",
+                                              "c7",  "c8",  "c9",  "c10", "c11", "c12", "c13",
+                                              "c14", "c15", "c16", "c17", "c18", "c19", "c20"};
+    return names[k];
+}
 }  // namespace detail
 
 template <class Archive, class T, std::size_t K>
@@ -174,7 +183,7 @@ void save(Archive& ar, const Soa<T, K>& b) {
     for (std::size_t k = 0; k < K; ++k) {
         if constexpr (cereal::traits::is_text_archive<Archive>::value) {
             std::vector<T> column(b.component(k), b.component(k) + b.size());
-            ar(cereal::make_nvp("c" + std::to_string(k), column));
+            ar(cereal::make_nvp(detail::column_name(k), column));
         } else {
             ar(cereal::binary_data(b.component(k), b.size() * sizeof(T)));
         }
@@ -189,7 +198,7 @@ void load(Archive& ar, Soa<T, K>& b) {
     std::vector<std::vector<T>> columns(K);
     for (std::size_t k = 0; k < K; ++k) {
         if constexpr (cereal::traits::is_text_archive<Archive>::value) {
-            ar(cereal::make_nvp("c" + std::to_string(k), columns[k]));
+            ar(cereal::make_nvp(detail::column_name(k), columns[k]));
             if (columns[k].size() != n)
                 throw ArchiveError("tframe: batch archive: component " + std::to_string(k) + " holds " +
                                    std::to_string(columns[k].size()) + " values, the size says " + std::to_string(n));
