@@ -12,6 +12,8 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <array>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <random>
@@ -368,6 +370,35 @@ void register_checked() {
     });
 }
 
+/// Moving-frame composition of 1024 float frames through views whose 21 arrays are
+/// `stride` floats apart: 1024 floats = 4 KiB puts every array at the same offset in a
+/// page (the L1 sets they map to collide); containers pad to an odd number of lines.
+void register_stride_study() {
+    constexpr std::size_t n = 1024;
+    for (std::size_t stride : {std::size_t(1024), std::size_t(1040)})
+        benchmark::RegisterBenchmark(("stride/compose_moving_views/float/N:1024/stride:" + std::to_string(stride)).c_str(),
+                                     [=](benchmark::State& st) {
+                                         std::vector<float> mem[3];
+                                         std::array<float*, 21> c[3];
+                                         for (int m = 0; m < 3; ++m) {
+                                             mem[m].assign(21 * stride + 16, 0.0f);
+                                             // 64-byte aligned start, like a container
+                                             float* base = mem[m].data();
+                                             while (reinterpret_cast<std::uintptr_t>(base) % 64 != 0) ++base;
+                                             for (std::size_t k = 0; k < 21; ++k) c[m][k] = base + k * stride;
+                                         }
+                                         MovingFrameBatchView<float> a(c[0], n), b(c[1], n), out(c[2], n);
+                                         a = cached<MovingFrameBatch<float>>("a", n, 4);
+                                         b = cached<MovingFrameBatch<float>>("b", n, 5);
+                                         set_isa(available_isas().back());
+                                         for (auto _ : st) {
+                                             out = a >> b;
+                                             benchmark::ClobberMemory();
+                                         }
+                                         rates(st, n, 63 * sizeof(float));
+                                     });
+}
+
 void register_fma_peak() {
     if (!isa_available(Isa::avx512)) return;
     benchmark::RegisterBenchmark("fma_peak/avx512_float", [](benchmark::State& st) {
@@ -387,6 +418,7 @@ int main(int argc, char** argv) {
     using namespace tframe::bench;
     register_fma_peak();
     register_checked();
+    register_stride_study();
     register_transform<float>();
     register_transform<double>();
     register_compose<float, 7>("compose_rigid");

@@ -159,6 +159,14 @@ def main(path):
         out.append("")
         out.append("### Checked frames against the unwrapped operation (float, N = 10⁵)\n")
         out.append(table(["operation", "wrapper", "unwrapped", "wrapped", "wrapped / unwrapped"], lines))
+    packed = rate(rows, "stride/compose_moving_views/float/N:1024/stride:1024")
+    padded = rate(rows, "stride/compose_moving_views/float/N:1024/stride:1040")
+    if packed is not None and padded is not None:
+        out.append("")
+        out.append("### Arrays 4 KiB apart (moving composition of 1024 float frames through views)\n")
+        out.append(table(["arrays apart", "rate", "vs 4160 bytes apart"],
+                         [["4096 bytes (stride 1024)", fmt_rate(packed), fmt_ratio(ratio(packed, padded), True)],
+                          ["4160 bytes (stride 1040)", fmt_rate(padded), "100 %"]]))
     print("\n".join(out))
 
 
