@@ -12,7 +12,9 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -85,25 +87,29 @@ void with(benchmark::State& st, Isa isa, int threads, Body&& body) {
     }
 }
 
-/// A probe: reads n_in and writes n_out arrays of n elements, split over `threads`.
+/// One probe pass: reads n_in and writes n_out arrays of n elements, split over
+/// `threads` like the kernels split them.
+template <class T>
+void probe_pass(const std::vector<const T*>& in, const std::vector<T*>& out, std::size_t n, int threads) {
+    if (threads == 1) return probe_stream(in.data(), in.size(), out.data(), out.size(), n);
+    const std::size_t chunk = (n / std::size_t(threads) + 15) / 16 * 16;
+    tbb::parallel_for(0, threads, [&](int t) {
+        const std::size_t b = std::size_t(t) * chunk, e = std::min(n, b + chunk);
+        if (b >= e) return;
+        std::vector<const T*> i2(in);
+        std::vector<T*> o2(out);
+        for (auto& p : i2) p += b;
+        for (auto& p : o2) p += b;
+        probe_stream(i2.data(), i2.size(), o2.data(), o2.size(), e - b);
+    });
+}
+
+/// A probe benchmark: probe_pass with the thread count capped.
 template <class T>
 void probe(benchmark::State& st, std::vector<const T*> in, std::vector<T*> out, std::size_t n, int threads) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
-    const std::size_t chunk = (n / std::size_t(threads) + 15) / 16 * 16;
     for (auto _ : st) {
-        if (threads == 1) {
-            probe_stream(in.data(), in.size(), out.data(), out.size(), n);
-        } else {
-            tbb::parallel_for(0, threads, [&](int t) {
-                const std::size_t b = std::size_t(t) * chunk, e = std::min(n, b + chunk);
-                if (b >= e) return;
-                std::vector<const T*> i2(in);
-                std::vector<T*> o2(out);
-                for (auto& p : i2) p += b;
-                for (auto& p : o2) p += b;
-                probe_stream(i2.data(), i2.size(), o2.data(), o2.size(), e - b);
-            });
-        }
+        probe_pass(in, out, n, threads);
         benchmark::ClobberMemory();
     }
 }
@@ -308,65 +314,49 @@ TFRAME_FRAME_TAG(Lidar);
 TFRAME_FRAME_TAG(Base);
 TFRAME_FRAME_TAG(World);
 
-/// Checked frames against the unwrapped operations: Typed must cost nothing; Named costs
-/// one integer compare per operation (and the name bookkeeping).
+/// Checked frames against the unwrapped operations, paired (see paired() below): Typed
+/// must cost nothing; Named costs one integer compare per operation (and the name
+/// bookkeeping). ratio = wrapped speed / unwrapped speed.
+template <class Base, class Subject>
+void paired(benchmark::State& st, std::size_t work, double scale, Base&& base, Subject&& subject);
+
 void register_checked() {
     constexpr std::size_t n = 100'000;
-    const auto reg = [&](const std::string& name, auto fn) { benchmark::RegisterBenchmark(name.c_str(), fn); };
-    reg("checked/scalar_moving_compose/raw/float/N:100000", [](benchmark::State& st) {
-        const auto a = cached<MovingFrameBatch<float>>("a", n, 4).to_vector();
-        const auto b = cached<MovingFrameBatch<float>>("b", n, 5).to_vector();
-        auto c = a;
-        for (auto _ : st) {
-            for (std::size_t i = 0; i < n; ++i) c[i] = a[i] >> b[i];
-            benchmark::ClobberMemory();
-        }
-        rates(st, n, 0);
-    });
-    reg("checked/scalar_moving_compose/typed/float/N:100000", [](benchmark::State& st) {
+    const auto reg = [](const std::string& name, auto fn) {
+        benchmark::RegisterBenchmark(("pair/" + name).c_str(), fn)->MinTime(0.3);
+    };
+    reg("typed_of_raw/scalar_moving_compose/N:100000", [](benchmark::State& st) {
         using A = Typed<MovingFrame<float>, Lidar, Base>;
         using B = Typed<MovingFrame<float>, Base, World>;
         using C = Typed<MovingFrame<float>, Lidar, World>;
-        std::vector<A> a;
-        std::vector<B> b;
-        std::vector<C> c;
-        for (const auto& f : cached<MovingFrameBatch<float>>("a", n, 4).to_vector()) a.emplace_back(f), c.emplace_back(f);
-        for (const auto& f : cached<MovingFrameBatch<float>>("b", n, 5).to_vector()) b.emplace_back(f);
-        for (auto _ : st) {
-            for (std::size_t i = 0; i < n; ++i) c[i] = a[i] >> b[i];
-            benchmark::ClobberMemory();
-        }
-        rates(st, n, 0);
+        const auto a = cached<MovingFrameBatch<float>>("a", n, 4).to_vector();
+        const auto b = cached<MovingFrameBatch<float>>("b", n, 5).to_vector();
+        auto c = a;
+        std::vector<A> ta;
+        std::vector<B> tb;
+        std::vector<C> tc;
+        for (const auto& f : a) ta.emplace_back(f), tc.emplace_back(f);
+        for (const auto& f : b) tb.emplace_back(f);
+        paired(st, 10 * n, 1.0, [&] { for (std::size_t i = 0; i < n; ++i) c[i] = a[i] >> b[i]; },
+               [&] { for (std::size_t i = 0; i < n; ++i) tc[i] = ta[i] >> tb[i]; });
     });
-    reg("checked/batch_transform/raw/float/N:100000", [](benchmark::State& st) {
+    reg("typed_of_raw/batch_transform/N:100000", [](benchmark::State& st) {
         auto& in = cached<Points<float>>("pts", n, 1);
         Points<float> out(n);
         const Frame<float> f = some_frame<float>(1);
-        for (auto _ : st) {
-            out = in >> f;
-            benchmark::ClobberMemory();
-        }
-        rates(st, n, 24);
+        const Typed<PointsView<float>, Lidar> tin(PointsView<float>(cached<Points<float>>("pts", n, 1)));
+        Typed<Points<float>, Base> tout{Points<float>(n)};
+        const Typed<Frame<float>, Lidar, Base> tf(f);
+        paired(st, n, 1.0, [&] { out = in >> f; }, [&] { tout = tin >> tf; });
     });
-    reg("checked/batch_transform/typed/float/N:100000", [](benchmark::State& st) {
-        const Typed<PointsView<float>, Lidar> in(PointsView<float>(cached<Points<float>>("pts", n, 1)));
-        Typed<Points<float>, Base> out{Points<float>(n)};
-        const Typed<Frame<float>, Lidar, Base> f(some_frame<float>(1));
-        for (auto _ : st) {
-            out = in >> f;
-            benchmark::ClobberMemory();
-        }
-        rates(st, n, 24);
-    });
-    reg("checked/batch_transform/named/float/N:100000", [](benchmark::State& st) {
-        const Named in(PointsView<float>(cached<Points<float>>("pts", n, 1)), "lidar");
-        Named out(Points<float>(n), "base");
-        const Named f(some_frame<float>(1), "lidar", "base");
-        for (auto _ : st) {
-            out = in >> f;
-            benchmark::ClobberMemory();
-        }
-        rates(st, n, 24);
+    reg("named_of_raw/batch_transform/N:100000", [](benchmark::State& st) {
+        auto& in = cached<Points<float>>("pts", n, 1);
+        Points<float> out(n);
+        const Frame<float> f = some_frame<float>(1);
+        const Named nin(PointsView<float>(cached<Points<float>>("pts", n, 1)), "lidar");
+        Named nout(Points<float>(n), "base");
+        const Named nf(f, "lidar", "base");
+        paired(st, n, 1.0, [&] { out = in >> f; }, [&] { nout = nin >> nf; });
     });
 }
 
@@ -399,6 +389,167 @@ void register_stride_study() {
                                      });
 }
 
+// ---- paired measurements: the ratios the targets are stated in ----
+//
+// Rows of the tables above are measured seconds apart, and on this shared machine the
+// memory bandwidth moves by 10–40 % over seconds, so a ratio of two rows carries that
+// noise. A paired benchmark alternates its two sides (`base`, then `subject`, then the
+// other order) in rounds of about a millisecond and reports the median of the per-round
+// ratios: both sides see the same machine. Counters: base_ns and subject_ns (median time
+// per call) and ratio = median of scale · t_base / t_subject (for "of probe" targets: the
+// subject's speed as a fraction of the probe's).
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+template <class Base, class Subject>
+void paired(benchmark::State& st, std::size_t work, double scale, Base&& base, Subject&& subject) {
+    const std::size_t reps = std::max<std::size_t>(1, 1'000'000 / std::max<std::size_t>(work, 1));
+    using clock = std::chrono::steady_clock;
+    const auto time = [&](auto& fn) {
+        const auto t0 = clock::now();
+        for (std::size_t k = 0; k < reps; ++k) {
+            fn();
+            benchmark::ClobberMemory();
+        }
+        return std::chrono::duration<double>(clock::now() - t0).count() / double(reps);
+    };
+    base();  // warm both up (first-touch, caches)
+    subject();
+    std::vector<double> tb, ts, r;
+    bool flip = false;
+    for (auto _ : st) {
+        double b, s;
+        if (flip) {
+            s = time(subject);
+            b = time(base);
+        } else {
+            b = time(base);
+            s = time(subject);
+        }
+        flip = !flip;
+        tb.push_back(b);
+        ts.push_back(s);
+        r.push_back(scale * b / s);
+    }
+    st.counters["base_ns"] = median(tb) * 1e9;
+    st.counters["subject_ns"] = median(ts) * 1e9;
+    st.counters["ratio"] = median(r);
+}
+
+void register_paired() {
+    using T = float;
+    const Isa best = available_isas().back();
+    const bool avx512 = isa_available(Isa::avx512);
+    const auto reg = [](const std::string& name, auto fn) {
+        benchmark::RegisterBenchmark(("pair/" + name).c_str(), fn)->MinTime(0.3);
+    };
+    const Frame<T> f = some_frame<T>(1);
+    const auto sz = [](std::size_t n) { return "/N:" + std::to_string(n); };
+    for (std::size_t n : kSizes) {
+        for (int threads : {1, 2}) {
+            if (threads == 2 && n != 10'000'000) continue;
+            const std::string t = "/t" + std::to_string(threads);
+            reg("points_of_copy" + t + sz(n), [=](benchmark::State& st) {
+                auto& in = cached<Points<T>>("pts", n, 1);
+                auto& out = cached<Points<T>>("out", n, 2);
+                const auto pin = in_arrays(in);
+                const auto pout = out_arrays(out);
+                set_isa(best);
+                tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+                paired(st, n, 1.0, [&] { probe_pass(pin, pout, n, threads); }, [&] { out = in >> f; });
+            });
+            reg("points_inplace_of_rw" + t + sz(n), [=](benchmark::State& st) {
+                auto& pts = cached<Points<T>>("inplace", n, 3);
+                const Frame<T> g = Frame<T>(Vec3<T>(T(1e-3), 0, 0), Quat<T>::Identity());
+                const auto pin = in_arrays(pts);
+                const auto pout = out_arrays(pts);
+                set_isa(best);
+                tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+                paired(st, n, 1.0, [&] { probe_pass(pin, pout, n, threads); }, [&] { pts >>= g; });
+            });
+        }
+        if (n == 1000 && avx512)
+            reg("points_of_fma_ceiling/t1" + sz(n), [=](benchmark::State& st) {
+                auto& in = cached<Points<T>>("pts", n, 1);
+                auto& out = cached<Points<T>>("out", n, 2);
+                set_isa(best);
+                // base: fma_peak(100) = 25 600 FMAs; the subject needs 9 per point.
+                paired(st, n, 9.0 * double(n) / 25'600.0, [] { benchmark::DoNotOptimize(fma_peak(100)); },
+                       [&] { out = in >> f; });
+            });
+        if (n <= 1'000'000)
+            reg("chain8_of_one" + sz(n), [=](benchmark::State& st) {
+                auto& in = cached<Points<T>>("pts", n, 1);
+                auto& out = cached<Points<T>>("out", n, 2);
+                Frame<T> g[8];
+                for (unsigned k = 0; k < 8; ++k) g[k] = some_frame<T>(10 + k);
+                set_isa(best);
+                paired(st, n, 1.0, [&] { out = in >> g[0]; },
+                       [&] { out = in >> g[0] >> g[1] >> g[2] >> g[3] >> g[4] >> g[5] >> g[6] >> g[7]; });
+            });
+        for (std::size_t k : {std::size_t(7), std::size_t(21)}) {
+            const std::string op = k == 7 ? "compose_rigid" : "compose_moving";
+            const auto batches = [n, k](auto&& body) {
+                if (k == 7)
+                    body(cached<FrameBatch<T>>("a", n, 4), cached<FrameBatch<T>>("b", n, 5), cached<FrameBatch<T>>("c", n, 6));
+                else
+                    body(cached<MovingFrameBatch<T>>("a", n, 4), cached<MovingFrameBatch<T>>("b", n, 5),
+                         cached<MovingFrameBatch<T>>("c", n, 6));
+            };
+            if (n >= 100'000)
+                reg(op + "_of_probe/t1" + sz(n), [=](benchmark::State& st) {
+                    set_isa(best);
+                    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+                    batches([&](auto& a, auto& b, auto& c) {
+                        auto in = in_arrays(a);
+                        for (auto p : in_arrays(b)) in.push_back(p);
+                        const auto out = out_arrays(c);
+                        paired(st, 3 * k * n / 7, 1.0, [&] { probe_pass(in, out, n, 1); }, [&] { c = a >> b; });
+                    });
+                });
+            if (n == 1000)
+                reg(op + "_of_scalar_loop/t1" + sz(n), [=](benchmark::State& st) {
+                    set_isa(best);
+                    batches([&](auto& a, auto& b, auto& c) {
+                        const auto va = a.to_vector(), vb = b.to_vector();
+                        auto vc = va;
+                        paired(st, 10 * n, 1.0, [&] { for (std::size_t i = 0; i < n; ++i) vc[i] = va[i] >> vb[i]; },
+                               [&] { c = a >> b; });
+                    });
+                });
+        }
+        if (avx512) {
+            reg("points_portable_of_native" + sz(n), [=](benchmark::State& st) {
+                auto& in = cached<Points<T>>("pts", n, 1);
+                auto& out = cached<Points<T>>("out", n, 2);
+                T rt[12];
+                for (int a = 0; a < 3; ++a)
+                    for (int b = 0; b < 3; ++b) rt[3 * a + b] = f.rotmat()(a, b);
+                rt[9] = f.pos().x(), rt[10] = f.pos().y(), rt[11] = f.pos().z();
+                const auto& portable = detail::avx512_kernels_float();
+                paired(st, n, 1.0, [&] { native_transform_points(rt, in.components(), out.components(), n); },
+                       [&] { portable.transform_points(rt, in.components(), out.components(), 0, n); });
+            });
+            if (n <= 1'000'000)
+                reg("moving_portable_of_native" + sz(n), [=](benchmark::State& st) {
+                    auto& a = cached<MovingFrameBatch<T>>("a", n, 4);
+                    auto& b = cached<MovingFrameBatch<T>>("b", n, 5);
+                    auto& c = cached<MovingFrameBatch<T>>("c", n, 6);
+                    detail::Operand<float> ops[2] = {};
+                    for (std::size_t k = 0; k < 21; ++k) ops[0].comp[k] = a.component(k), ops[1].comp[k] = b.component(k);
+                    ops[0].moving = ops[1].moving = true;
+                    ops[0].index_mask = ops[1].index_mask = ~std::size_t(0);
+                    const auto& portable = detail::avx512_kernels_float();
+                    paired(st, 10 * n, 1.0, [&] { native_compose_moving(a.components(), b.components(), c.components(), n); },
+                           [&] { portable.chain_moving_frames(ops, 2, c.components(), 0, n); });
+                });
+        }
+    }
+}
+
 void register_fma_peak() {
     if (!isa_available(Isa::avx512)) return;
     benchmark::RegisterBenchmark("fma_peak/avx512_float", [](benchmark::State& st) {
@@ -419,6 +570,7 @@ int main(int argc, char** argv) {
     register_fma_peak();
     register_checked();
     register_stride_study();
+    register_paired();
     register_transform<float>();
     register_transform<double>();
     register_compose<float, 7>("compose_rigid");

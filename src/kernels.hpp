@@ -78,19 +78,24 @@ struct Kernels {
 
     // ---- chains: X_0 >> X_1 >> ... with X_k = inverted_k ? !s_k : s_k ----
     //
-    // A chain runs in blocks of kBlock elements, one pass per operand: each pass is a
+    // A chain runs in blocks (below), one pass per operand: each pass is a
     // straight-line loop specialized (by template) on the operand's kind, combining the
-    // running result (the first operand, or a block buffer in L1) with the next operand,
+    // running result (the first operand, or a block buffer in cache) with the next operand,
     // and writing the buffer, or the output after the last operand. A single loop over a
     // run-time list of operands kept the compiler from scheduling the formulas (and
     // from keeping them in registers); this way `a >> b` is one loop with no branches.
     // Aliasing: a block of every input is read before that block of the output is
     // written, so the output may be exactly an input.
 
-    static constexpr std::size_t kBlock = 1024 / sizeof(T);  // 256 floats, 128 doubles
+    // Block lengths, in elements: 1 KiB per array for moving frames (a pass streams 63
+    // arrays; their blocks must stay in L1), 4 KiB for the others (fewer arrays; longer
+    // blocks spread the per-block set-up: +7 % for a rigid a >> b, measured).
+    static constexpr std::size_t kMovingBlock = 1024 / sizeof(T);
+    static constexpr std::size_t kBlock = 4096 / sizeof(T);
 
     /// The running result of a chain as an operand over the block buffer.
-    static Operand<T> buffer_operand(T (*buf)[kBlock], std::size_t comps, bool moving) {
+    template <std::size_t N>
+    static Operand<T> buffer_operand(T (*buf)[N], std::size_t comps, bool moving) {
         Operand<T> op{};
         for (std::size_t k = 0; k < comps; ++k) op.comp[k] = buf[k];
         op.moving = moving;
@@ -98,13 +103,15 @@ struct Kernels {
         return op;
     }
 
-    /// Every operand moved on by `shift` elements (broadcasts stay), for one block.
-    static Operand<T> at(Operand<T> op, std::size_t shift) {
+    /// An operand moved on by `shift` elements (broadcasts stay), for one block; its
+    /// first `comps` components are the ones used.
+    static Operand<T> at(Operand<T> op, std::size_t shift, std::size_t comps) {
         if (op.index_mask != 0)
-            for (auto& c : op.comp)
-                if (c != nullptr) c += shift;
+            for (std::size_t k = 0; k < comps; ++k)
+                if (op.comp[k] != nullptr) op.comp[k] += shift;
         return op;
     }
+    static std::size_t frame_comps(const Operand<T>& op) { return op.moving ? 21 : 7; }
 
     template <bool Moving>
     TFRAME_FORMULA static PointState<S> origin(const Operand<T>& op, std::size_t i) {
@@ -173,16 +180,16 @@ struct Kernels {
 
     static void chain_moving_frames(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t begin,
                                     std::size_t end) {
-        T buf[21][kBlock];
+        T buf[21][kMovingBlock];
         const Operand<T> acc_buf = buffer_operand(buf, 21, true);
         T* const buf_out[21] = {buf[0],  buf[1],  buf[2],  buf[3],  buf[4],  buf[5],  buf[6],
                                 buf[7],  buf[8],  buf[9],  buf[10], buf[11], buf[12], buf[13],
                                 buf[14], buf[15], buf[16], buf[17], buf[18], buf[19], buf[20]};
-        for (std::size_t blk = begin; blk < end; blk += kBlock) {
-            const std::size_t n = end - blk < kBlock ? end - blk : kBlock;
+        for (std::size_t blk = begin; blk < end; blk += kMovingBlock) {
+            const std::size_t n = end - blk < kMovingBlock ? end - blk : kMovingBlock;
             T* dst_out[21];
             for (std::size_t k = 0; k < 21; ++k) dst_out[k] = out[k] + blk;
-            const Operand<T> first = at(ops[0], blk);
+            const Operand<T> first = at(ops[0], blk, frame_comps(ops[0]));
             // The running result starts as the first operand itself, unless it is inverted.
             const Operand<T>* acc = &first;
             bool acc_from_first = !first.inverted;
@@ -196,7 +203,7 @@ struct Kernels {
                 acc_from_first = false;
             }
             for (std::size_t k = 1; k < count; ++k) {
-                const Operand<T> op = at(ops[k], blk);
+                const Operand<T> op = at(ops[k], blk, frame_comps(ops[k]));
                 T* const* dst = k + 1 == count ? dst_out : buf_out;
                 if (acc_from_first && !first.moving)
                     moving_pass<false>(*acc, op, dst, n);
@@ -233,7 +240,7 @@ struct Kernels {
             const std::size_t n = end - blk < kBlock ? end - blk : kBlock;
             T* dst_out[7];
             for (std::size_t k = 0; k < 7; ++k) dst_out[k] = out[k] + blk;
-            const Operand<T> first = at(ops[0], blk);
+            const Operand<T> first = at(ops[0], blk, 7);
             const Operand<T>* acc = &first;
             if (first.inverted || count == 1) {
                 T* const* dst = count == 1 ? dst_out : buf_out;
@@ -241,7 +248,7 @@ struct Kernels {
                 acc = &acc_buf;
             }
             for (std::size_t k = 1; k < count; ++k) {
-                const Operand<T> op = at(ops[k], blk);
+                const Operand<T> op = at(ops[k], blk, 7);
                 T* const* dst = k + 1 == count ? dst_out : buf_out;
                 op.inverted ? pose_pass<true>(*acc, op, dst, n) : pose_pass<false>(*acc, op, dst, n);
                 acc = &acc_buf;
@@ -293,10 +300,10 @@ struct Kernels {
         for (std::size_t blk = begin; blk < end; blk += kBlock) {
             const std::size_t n = end - blk < kBlock ? end - blk : kBlock;
             T* const dst_out[3] = {out[0] + blk, out[1] + blk, out[2] + blk};
-            const Operand<T> first = at(src, blk);
+            const Operand<T> first = at(src, blk, 3);
             const Operand<T>* acc = &first;
             for (std::size_t k = 0; k < count; ++k) {
-                const Operand<T> op = at(ops[k], blk);
+                const Operand<T> op = at(ops[k], blk, 7);
                 T* const* dst = k + 1 == count ? dst_out : buf_out;
                 op.inverted ? point_pass<true>(*acc, op, dst, n) : point_pass<false>(*acc, op, dst, n);
                 acc = &acc_buf;
@@ -319,17 +326,17 @@ struct Kernels {
 
     static void chain_moving_points(const Operand<T>& src, const Operand<T>* ops, std::size_t count,
                                     T* const* out, std::size_t begin, std::size_t end) {
-        T buf[9][kBlock];
+        T buf[9][kMovingBlock];
         const Operand<T> acc_buf = buffer_operand(buf, 9, false);
         T* const buf_out[9] = {buf[0], buf[1], buf[2], buf[3], buf[4], buf[5], buf[6], buf[7], buf[8]};
-        for (std::size_t blk = begin; blk < end; blk += kBlock) {
-            const std::size_t n = end - blk < kBlock ? end - blk : kBlock;
+        for (std::size_t blk = begin; blk < end; blk += kMovingBlock) {
+            const std::size_t n = end - blk < kMovingBlock ? end - blk : kMovingBlock;
             T* dst_out[9];
             for (std::size_t k = 0; k < 9; ++k) dst_out[k] = out[k] + blk;
-            const Operand<T> first = at(src, blk);
+            const Operand<T> first = at(src, blk, 9);
             const Operand<T>* acc = &first;
             for (std::size_t k = 0; k < count; ++k) {
-                const Operand<T> op = at(ops[k], blk);
+                const Operand<T> op = at(ops[k], blk, frame_comps(ops[k]));
                 T* const* dst = k + 1 == count ? dst_out : buf_out;
                 if (op.moving)
                     op.inverted ? moving_point_pass<true, true>(*acc, op, dst, n)

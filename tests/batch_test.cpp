@@ -99,6 +99,7 @@ std::vector<std::size_t> all_sizes() {
         for (std::size_t n : {bytes / sizeof(T) - 1, bytes / sizeof(T), bytes / sizeof(T) + 1})
             if (std::find(s.begin(), s.end(), n) == s.end()) s.push_back(n);
     s.push_back(1003);
+    s.push_back(4099);  // several kernel blocks (1 KiB and 4 KiB per array) and a tail
     if (large_sizes()) s.push_back(1'000'003);
     return s;
 }
