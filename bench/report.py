@@ -61,6 +61,69 @@ def table(header, lines):
     return "\n".join(out)
 
 
+def pair(rows, name):
+    """The median per-round ratio of a paired benchmark (bench_main.cpp, paired())."""
+    for key, b in rows.items():
+        if key.startswith("pair/" + name + "/min_time") or key == "pair/" + name:
+            return b.get("ratio")
+    return None
+
+
+def N(n):
+    return f"10{'⁰¹²³⁴⁵⁶⁷⁸⁹'[len(str(n)) - 1]}" if str(n).strip("0") == "1" else str(n)
+
+
+# (target, paired benchmark, N values, how the ratio is shown, pass test)
+TARGETS = [
+    ("one frame × N float points, 1 thread, ≥ 90 % of the 3-array copy", "points_of_copy/t1",
+     [100000, 1000000, 10000000], "percent", lambda r: r >= 0.9),
+    ("… ≥ 60 % of the FMA ceiling in L1", "points_of_fma_ceiling/t1", [1000], "percent", lambda r: r >= 0.6),
+    ("… 2 threads, ≥ 80 % of the 2-thread copy", "points_of_copy/t2", [10000000], "percent", lambda r: r >= 0.8),
+    ("… in place (`pts >>= f`), 1 thread, ≥ 90 % of the in-place probe", "points_inplace_of_rw/t1",
+     [100000, 1000000, 10000000], "percent", lambda r: r >= 0.9),
+    ("… in place, 2 threads, ≥ 80 %", "points_inplace_of_rw/t2", [10000000], "percent", lambda r: r >= 0.8),
+    ("rigid composition ≥ 90 % of its 14→7-array probe", "compose_rigid_of_probe/t1",
+     [100000, 1000000, 10000000], "percent", lambda r: r >= 0.9),
+    ("moving composition, float, in cache, ≥ 10× the scalar loop", "compose_moving_of_scalar_loop/t1", [1000],
+     "times", lambda r: r >= 10),
+    ("… ≥ 80 % of its 42→21-array probe beyond cache", "compose_moving_of_probe/t1",
+     [100000, 1000000, 10000000], "percent", lambda r: r >= 0.8),
+    ("`pts >> f1 >> … >> f8` ≤ 1.2× one `pts >> f` (time)", "chain8_of_one", [1000, 100000, 1000000],
+     "inverse", lambda r: 1 / r <= 1.2),
+    ("portable within 10 % of `-march=native` (points kernel)", "points_portable_of_native",
+     [1000, 100000, 1000000, 10000000], "percent", lambda r: r >= 0.9),
+    ("… (moving-frame kernel)", "moving_portable_of_native", [1000, 100000, 1000000], "percent",
+     lambda r: r >= 0.9),
+    # Typed compiles to the unwrapped code; ±10 % is this machine's noise at this scale.
+    ("Typed frames cost nothing (speed vs unwrapped, scalar moving compose; ±10 % is noise)",
+     "typed_of_raw/scalar_moving_compose", [100000], "percent", lambda r: r >= 0.9),
+    ("… (batch transform)", "typed_of_raw/batch_transform", [100000], "percent", lambda r: r >= 0.9),
+]
+
+
+def targets(rows):
+    lines = []
+    for what, name, sizes, shown, ok in TARGETS:
+        vals, passed = [], []
+        for n in sizes:
+            r = pair(rows, f"{name}/N:{n}")
+            if r is None:
+                continue
+            v = {"percent": f"{100 * r:.0f} %", "times": f"{r:.1f}×", "inverse": f"{1 / r:.2f}×"}[shown]
+            vals.append(f"{v} ({N(n)})")
+            passed.append(ok(r))
+        if vals:
+            verdict = "met" if all(passed) else ("not met" if not any(passed) else "met at some N")
+            lines.append([what, ", ".join(vals), verdict])
+    named = pair(rows, "named_of_raw/batch_transform/N:100000")
+    if named is not None:
+        lines.append(["(Named frames, batch transform: one name check per call)", f"{100 * named:.0f} % (10⁵)", "–"])
+    if not lines:
+        return []
+    return ["### Against the targets (paired measurements)\n",
+            table(["target", "measured (N)", ""], lines), ""]
+
+
 def main(path):
     ctx, rows = load(path)
     isa = best_isa(rows)
@@ -68,6 +131,7 @@ def main(path):
     out.append(f"Run: {ctx.get('date', '?')}, {ctx.get('num_cpus', '?')} CPUs at "
                f"{ctx.get('mhz_per_cpu', '?')} MHz (as reported), best path `{isa}`.\n")
 
+    out += targets(rows)
     fma = rows.get("fma_peak/avx512_float", {}).get("fma_per_s")
     for ty in ["float", "double"]:
         lines = []
@@ -148,17 +212,6 @@ def main(path):
         lines.append([f"{n:.0e}", fmt_rate(por), fmt_rate(nat), fmt_ratio(ratio(por, nat), True)])
     out.append("### Portable binary against a `-march=native` build of the same point kernel (float)\n")
     out.append(table(["N", "portable AVX-512 path", "-march=native", "portable / native"], lines))
-    lines = []
-    for op in ["scalar_moving_compose", "batch_transform"]:
-        raw = rate(rows, f"checked/{op}/raw/float/N:100000")
-        for kind in ["typed", "named"]:
-            r = rate(rows, f"checked/{op}/{kind}/float/N:100000")
-            if r is not None:
-                lines.append([op, kind, fmt_rate(raw), fmt_rate(r), fmt_ratio(ratio(r, raw), True)])
-    if lines:
-        out.append("")
-        out.append("### Checked frames against the unwrapped operation (float, N = 10⁵)\n")
-        out.append(table(["operation", "wrapper", "unwrapped", "wrapped", "wrapped / unwrapped"], lines))
     packed = rate(rows, "stride/compose_moving_views/float/N:1024/stride:1024")
     padded = rate(rows, "stride/compose_moving_views/float/N:1024/stride:1040")
     if packed is not None and padded is not None:
