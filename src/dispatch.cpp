@@ -7,7 +7,10 @@
 // register width, so every element is computed by the same instructions whichever
 // thread runs it.
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
@@ -199,6 +202,13 @@ struct Prepared {
     }
 };
 
+/// The threads a parallel loop may use here: the current arena's, capped by
+/// tbb::global_control. With one, TBB's loop machinery is skipped altogether.
+inline int threads_available() {
+    const auto cap = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+    return std::min(tbb::this_task_arena::max_concurrency(), static_cast<int>(std::min<std::size_t>(cap, 1024)));
+}
+
 /// Runs body(table, begin, end, shift, out) over [0, n) writing `k_out` output arrays:
 /// whole registers on the active path (in parallel for large work, with shift = 0). The
 /// last n mod W elements, when n >= W, are computed on the same path as part of the
@@ -222,13 +232,18 @@ void run(std::size_t n, std::size_t cost, std::size_t k_out, T* const* out, cons
         for (std::size_t k = 0; k < k_out; ++k) tail_out[k] = scratch[k];
         body(simd, 0, W, n - W, tail_out);
     }
-    if (n_simd * cost < kSerialWork || n_simd <= kBlock) {
+    if (n_simd * cost < kSerialWork || n_simd <= kBlock || threads_available() <= 1) {
         body(simd, 0, n_simd, 0, out);
     } else {
+        // One contiguous range per thread (static partitioning), as a streaming loop
+        // wants it: TBB's default hands out 4096-element blocks in any order, which cost
+        // 10–15 % of DRAM bandwidth against two contiguous halves (measured in place at
+        // 10⁷ points, 2 threads).
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, (n_simd + kBlock - 1) / kBlock),
                           [&](const tbb::blocked_range<std::size_t>& r) {
                               body(simd, r.begin() * kBlock, std::min(r.end() * kBlock, n_simd), 0, out);
-                          });
+                          },
+                          tbb::static_partitioner());
     }
     if (n_simd < n) {
         const std::size_t first = n_simd - (n - W);  // scratch index of element n_simd
