@@ -235,10 +235,10 @@ void run(std::size_t n, std::size_t cost, std::size_t k_out, T* const* out, cons
     if (n_simd * cost < kSerialWork || n_simd <= kBlock || threads_available() <= 1) {
         body(simd, 0, n_simd, 0, out);
     } else {
-        // One contiguous range per thread (static partitioning), as a streaming loop
-        // wants it: TBB's default hands out 4096-element blocks in any order, which cost
-        // 10–15 % of DRAM bandwidth against two contiguous halves (measured in place at
-        // 10⁷ points, 2 threads).
+        // One contiguous range per thread (static partitioning): each thread streams
+        // one range, as the bandwidth probes do, instead of 4096-element blocks handed
+        // out in any order. (In place at 10⁷ points, 2 threads: 74 % of the probe
+        // before, 81–102 % after, in paired runs; the machine's noise is of that order.)
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, (n_simd + kBlock - 1) / kBlock),
                           [&](const tbb::blocked_range<std::size_t>& r) {
                               body(simd, r.begin() * kBlock, std::min(r.end() * kBlock, n_simd), 0, out);
