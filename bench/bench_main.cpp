@@ -448,6 +448,17 @@ void register_paired() {
     };
     const Frame<T> f = some_frame<T>(1);
     const auto sz = [](std::size_t n) { return "/N:" + std::to_string(n); };
+    // (10⁴ too: where the cost of folding the frames stops showing)
+    for (std::size_t n : {std::size_t(1'000), std::size_t(10'000), std::size_t(100'000), std::size_t(1'000'000)})
+        reg("chain8_of_one" + sz(n), [=](benchmark::State& st) {
+            auto& in = cached<Points<T>>("pts", n, 1);
+            auto& out = cached<Points<T>>("out", n, 2);
+            Frame<T> g[8];
+            for (unsigned k = 0; k < 8; ++k) g[k] = some_frame<T>(10 + k);
+            set_isa(best);
+            paired(st, n, 1.0, [&] { out = in >> g[0]; },
+                   [&] { out = in >> g[0] >> g[1] >> g[2] >> g[3] >> g[4] >> g[5] >> g[6] >> g[7]; });
+        });
     for (std::size_t n : kSizes) {
         for (int threads : {1, 2}) {
             if (threads == 2 && n != 10'000'000) continue;
@@ -479,16 +490,6 @@ void register_paired() {
                 // base: fma_peak(100) = 25 600 FMAs; the subject needs 9 per point.
                 paired(st, n, 9.0 * double(n) / 25'600.0, [] { benchmark::DoNotOptimize(fma_peak(100)); },
                        [&] { out = in >> f; });
-            });
-        if (n <= 1'000'000)
-            reg("chain8_of_one" + sz(n), [=](benchmark::State& st) {
-                auto& in = cached<Points<T>>("pts", n, 1);
-                auto& out = cached<Points<T>>("out", n, 2);
-                Frame<T> g[8];
-                for (unsigned k = 0; k < 8; ++k) g[k] = some_frame<T>(10 + k);
-                set_isa(best);
-                paired(st, n, 1.0, [&] { out = in >> g[0]; },
-                       [&] { out = in >> g[0] >> g[1] >> g[2] >> g[3] >> g[4] >> g[5] >> g[6] >> g[7]; });
             });
         for (std::size_t k : {std::size_t(7), std::size_t(21)}) {
             const std::string op = k == 7 ? "compose_rigid" : "compose_moving";

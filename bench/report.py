@@ -88,7 +88,7 @@ TARGETS = [
      "times", lambda r: r >= 10),
     ("… ≥ 80 % of its 42→21-array probe beyond cache", "compose_moving_of_probe/t1",
      [100000, 1000000, 10000000], "percent", lambda r: r >= 0.8),
-    ("`pts >> f1 >> … >> f8` ≤ 1.2× one `pts >> f` (time)", "chain8_of_one", [1000, 100000, 1000000],
+    ("`pts >> f1 >> … >> f8` ≤ 1.2× one `pts >> f` (time)", "chain8_of_one", [1000, 10000, 100000, 1000000],
      "inverse", lambda r: 1 / r <= 1.2),
     ("portable within 10 % of `-march=native` (points kernel)", "points_portable_of_native",
      [1000, 100000, 1000000, 10000000], "percent", lambda r: r >= 0.9),
