@@ -123,6 +123,16 @@ std::vector<T*> out_arrays(const SoaRef<T, K>& b) {
     return std::vector<T*>(b.components(), b.components() + K);
 }
 
+/// {R row-major, t}: the argument of the point-transform kernel.
+template <class T>
+std::array<T, 12> rigid_transform(const Frame<T>& f) {
+    std::array<T, 12> rt;
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) rt[std::size_t(3 * a + b)] = f.rotmat()(a, b);
+    rt[9] = f.pos().x(), rt[10] = f.pos().y(), rt[11] = f.pos().z();
+    return rt;
+}
+
 std::string tname(float) { return "float"; }
 std::string tname(double) { return "double"; }
 
@@ -210,16 +220,13 @@ void register_transform() {
                         [=](benchmark::State& st) {
                             auto& in = cached<Points<T>>("pts", n, 1);
                             auto& out = cached<Points<T>>("out", n, 2);
-                            T rt[12];
-                            for (int a = 0; a < 3; ++a)
-                                for (int b = 0; b < 3; ++b) rt[3 * a + b] = f.rotmat()(a, b);
-                            rt[9] = f.pos().x(), rt[10] = f.pos().y(), rt[11] = f.pos().z();
+                            const auto rt = rigid_transform(f);
                             const auto& portable = detail::avx512_kernels_float();
                             for (auto _ : st) {
                                 if (native)
-                                    native_transform_points(rt, in.components(), out.components(), n);
+                                    native_transform_points(rt.data(), in.components(), out.components(), n);
                                 else
-                                    portable.transform_points(rt, in.components(), out.components(), 0, n);
+                                    portable.transform_points(rt.data(), in.components(), out.components(), 0, n);
                                 benchmark::ClobberMemory();
                             }
                             rates(st, n, 6 * sizeof(T));
@@ -526,13 +533,10 @@ void register_paired() {
             reg("points_portable_of_native" + sz(n), [=](benchmark::State& st) {
                 auto& in = cached<Points<T>>("pts", n, 1);
                 auto& out = cached<Points<T>>("out", n, 2);
-                T rt[12];
-                for (int a = 0; a < 3; ++a)
-                    for (int b = 0; b < 3; ++b) rt[3 * a + b] = f.rotmat()(a, b);
-                rt[9] = f.pos().x(), rt[10] = f.pos().y(), rt[11] = f.pos().z();
+                const auto rt = rigid_transform(f);
                 const auto& portable = detail::avx512_kernels_float();
-                paired(st, n, 1.0, [&] { native_transform_points(rt, in.components(), out.components(), n); },
-                       [&] { portable.transform_points(rt, in.components(), out.components(), 0, n); });
+                paired(st, n, 1.0, [&] { native_transform_points(rt.data(), in.components(), out.components(), n); },
+                       [&] { portable.transform_points(rt.data(), in.components(), out.components(), 0, n); });
             });
             if (n <= 1'000'000)
                 reg("moving_portable_of_native" + sz(n), [=](benchmark::State& st) {
