@@ -374,8 +374,8 @@ TYPED_TEST(Batch, SingleFramesFoldAnywhereInAChain) {
         const auto pts = random_batch<T, 3>(this->rnd, n);
         const auto fb = random_batch<T, 7>(this->rnd, n);
         const auto mfb = random_batch<T, 21>(this->rnd, n);
-        Points<T> w1(n), w2(n), w3(n);
-        FrameBatch<T> w4(n), w5(n);
+        Points<T> w1(n), w2(n), w3(n), w7(n);
+        FrameBatch<T> w4(n), w5(n), w8(n), w9(n);
         MovingFrameBatch<T> w6(n);
         for (std::size_t i = 0; i < n; ++i) {
             const Vec3<T> p = pts.get(i);
@@ -386,6 +386,9 @@ TYPED_TEST(Batch, SingleFramesFoldAnywhereInAChain) {
             w4.set(i, b >> f << g >> h);
             w5.set(i, !(b >> f));
             w6.set(i, b >> f >> mfb.get(i));  // a rigid chain meets a moving batch
+            w7.set(i, p >> f << (b >> g));      // a tail, then an inverted expression ending in one
+            w8.set(i, b >> f >> b >> f);        // an expression appended to itself
+            w9.set(i, b >> f << f << b);
         }
         for_each_config([&](Isa) {
             const double u = kUlpPerOperation;
@@ -401,6 +404,14 @@ TYPED_TEST(Batch, SingleFramesFoldAnywhereInAChain) {
             EXPECT_TRUE(matches(frames, w5, 2 * u, this->log("!(frames >> f)")));
             const MovingFrameBatch<T> moving = fb >> f >> mfb;
             EXPECT_TRUE(matches(moving, w6, 2 * kUlpPerMovingOperation, this->log("frames >> f >> moving frames")));
+            out = pts >> f << (fb >> g);
+            EXPECT_TRUE(matches(out, w7, 3 * u, this->log("pts >> f << (frames >> g)")));
+            auto e = fb >> f;
+            frames = std::move(e) >> e;  // e is read while it is extended
+            EXPECT_TRUE(matches(frames, w8, 4 * u, this->log("e >> e")));
+            auto e2 = fb >> f;
+            frames = std::move(e2) << e2;
+            EXPECT_TRUE(matches(frames, w9, 4 * u, this->log("e << e")));
         });
     }
 }
@@ -426,6 +437,12 @@ TYPED_TEST(Batch, AChainHoldsAtMostSixteenOperands) {
         EXPECT_NE(std::string(e.what()).find("at most 16 operands"), std::string::npos) << e.what();
     }
     EXPECT_THROW((void)(chain15 >> fb >> f), std::length_error);
+    // However many single frames follow, they fold into the 16th operand.
+    const Frame<T> g = this->rnd.frame();
+    Points<T> want_many(5);
+    for (std::size_t i = 0; i < 5; ++i) want_many.set(i, Vec3<T>(want.get(i)) << f << g >> f >> g << f);
+    const Points<T> many = chain15 >> f >> f << f << g >> f >> g << f;
+    EXPECT_TRUE(matches(many, want_many, 24 * kUlpPerOperation, this->log("15 batches and 7 frames")));
 }
 
 // ---- the Chrono reference vectors through the batch path ----
@@ -608,6 +625,18 @@ TEST(Threads, ResultsAreBitIdenticalWhateverTheThreadCount) {
     }
     for (std::size_t k = 0; k < 21; ++k)
         EXPECT_EQ(std::memcmp(one.component(k), two.component(k), one.size() * sizeof(float)), 0) << k;
+    // And the parallel path against the scalar algebra (under the sanitizers the sizes
+    // beyond a million, which also run in parallel, are skipped).
+    MovingFrameBatch<float> want(a.size());
+    for (std::size_t i = 0; i < a.size(); ++i) want.set(i, a.get(i) >> b.get(i));
+    EXPECT_TRUE(matches(two, want, kUlpPerMovingOperation, "float 2-thread moving >> moving"));
+    const auto pts = random_batch<float, 3>(rnd, 300'007);
+    const Frame<float> f = rnd.frame(), g = rnd.frame();
+    Points<float> want_pts(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) want_pts.set(i, pts.get(i) >> f << g);
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    const Points<float> got = pts >> f << g;
+    EXPECT_TRUE(matches(got, want_pts, 2 * kUlpPerOperation, "float 2-thread pts >> f << g"));
 }
 
 }  // namespace

@@ -553,6 +553,11 @@ public:
             push(batch_step(static_cast<const SoaRef<T, 21>&>(x)), inverted, op);
         } else {  // a frame expression; >> !(X0 >> X1) is >> !X1 >> !X0
             static_assert(!X::is_points, "a points expression cannot be applied to points");
+            if constexpr (std::is_same_v<X, Expr>)
+                if (&x == this) {  // std::move(e) >> e: read a copy, not the steps being written
+                    const Expr self(x);
+                    return append(self, inverted, op);
+                }
             if (!inverted) {
                 for (std::size_t k = 0; k < x.count_; ++k) push(x.steps_[k], false, op);
                 if (x.has_tail_) push(x.tail_step(), false, op);
@@ -892,9 +897,10 @@ auto operator<<(const P& p, const F& f) {
     return e;
 }
 
-// A temporary expression is extended in place, not copied into a new one (`pts >> f1 >>
-// f2`, `a >> b >> f`), whenever the result is of the same kind: always for points, and
-// for frames unless a rigid chain meets a moving operand.
+// A temporary expression is extended in place (`pts >> f1 >> f2`, `a >> b >> f`) rather
+// than re-pushed step by step into a new one, whenever the result is of the same kind:
+// always for points, and for frames unless a rigid chain meets a moving operand. (The
+// result is then returned by value, a copy of its used steps.)
 namespace detail {
 template <class T, std::size_t K, class F>
 concept ExtendsInPlace = FrameSide<F> && BatchPair<Expr<T, K>, F> && (K != 7 || kind_of<F> == 7);
