@@ -283,11 +283,12 @@ template <class T, class Call>
 void run_chain(const Operand<T>* operands, std::size_t count, std::type_identity_t<const Operand<T>*> source,
                std::size_t cost, std::size_t k_out, T* const* out, std::size_t n, const Call& call) {
     const Prepared<T> p(operands, count, source);
-    run<T>(n, cost * count, k_out, out, [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
-        if (shift == 0) return call(k, p.src, p.ops, o, b, e);
-        const Shifted<T> s(p.ops, count, shift);
-        call(k, shifted(p.src, shift), s.ops, o, b, e);
-    });
+    run<T>(n, cost * count, k_out, out,
+           [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
+               if (shift == 0) return call(k, p.src, p.ops, o, b, e);
+               const Shifted<T> s(p.ops, count, shift);
+               call(k, shifted(p.src, shift), s.ops, o, b, e);
+           });
 }
 
 template <class T>

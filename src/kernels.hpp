@@ -54,7 +54,8 @@ struct Kernels {
         // V3/Q4 of registers in memory (stores and reloads in every iteration).
         if constexpr (!Moving) {
             const S z(0.0f);
-            return {{load3(op, layout::pos, i), {z, z, z}, {z, z, z}}, {load4(op, layout::rot, i), {z, z, z, z}, {z, z, z, z}}};
+            return {{load3(op, layout::pos, i), {z, z, z}, {z, z, z}},
+                    {load4(op, layout::rot, i), {z, z, z, z}, {z, z, z, z}}};
         } else {
             return {{load3(op, layout::pos, i), load3(op, layout::vel, i), load3(op, layout::acc, i)},
                     {load4(op, layout::rot, i), load4(op, layout::rot_dt, i), load4(op, layout::rot_dtdt, i)}};
@@ -89,7 +90,7 @@ struct Kernels {
 
     // Block lengths, in elements: 1 KiB per array for moving frames (a pass streams 63
     // arrays; their blocks must stay in L1), 4 KiB for the others (fewer arrays; longer
-    // blocks spread the per-block set-up: +7 % for a rigid a >> b, measured).
+    // blocks spread the per-block set-up: +3–7 % for a rigid a >> b, measured).
     static constexpr std::size_t kMovingBlock = 1024 / sizeof(T);
     static constexpr std::size_t kBlock = 4096 / sizeof(T);
 
