@@ -532,21 +532,9 @@ public:
     template <class X>
     TFRAME_FORMULA void append(const X& x, bool inverted, const char* op) {  // (inlined: see tail_)
         if constexpr (std::is_same_v<X, Frame<T>>) {
-            // The common `pts >> f1 >> f2 ...`: rigid single frames fold into the tail, with
-            // x's cached rotation matrix.
-            if (!has_tail_ && count_ > 0 && steps_[count_ - 1].single)  // folds into a moving frame
-                return push_single(x, inverted, op);
-            const Pose<T> f = pose(x);
-            const M3<T> R = lanes(x.rotmat());
-            if (has_tail_) {
-                tail_ = inverted ? relative(tail_, f, R) : compose(tail_, f, R);
-            } else {
-                if (count_ == kMaxSteps) throw_too_many();
-                tail_ = inverted ? detail::invert(f, R) : f;
-                has_tail_ = true;
-            }
+            push_rigid(pose(x), lanes(x.rotmat()), inverted);  // the common `pts >> f1 >> f2 ...`
         } else if constexpr (std::is_same_v<X, MovingFrame<T>>) {
-            push_single(x, inverted, op);
+            push_moving(x, inverted, op);
         } else if constexpr (std::is_base_of_v<SoaRef<T, 7>, X>) {
             push(batch_step(static_cast<const SoaRef<T, 7>&>(x)), inverted, op);
         } else if constexpr (std::is_base_of_v<SoaRef<T, 21>, X>) {
@@ -639,16 +627,18 @@ private:
         return rt;
     }
 
-    /// The tail as a step of its own (a single rigid frame, not inverted).
-    Step<T> tail_step() const {
+    /// A single rigid frame as a step.
+    static Step<T> rigid_step(const Pose<T>& p, bool inverted) {
         Step<T> s;
-        set_pose(s, tail_);
+        set_pose(s, p);
         s.n = 0;
         s.single = true;
         s.moving = false;
-        s.inverted = false;
+        s.inverted = inverted;
         return s;
     }
+    /// The tail as a step of its own.
+    Step<T> tail_step() const { return rigid_step(tail_, false); }
 
     [[noreturn]] static void throw_too_many() {
         throw std::length_error("tframe: a batch expression holds at most " + std::to_string(kMaxSteps) +
@@ -665,7 +655,7 @@ private:
         return op;
     }
 
-    /// The frame a single step stands for, its inversion applied.
+    /// The pose a single step holds (its inversion not applied).
     static Pose<T> pose_of(const Step<T>& s) {
         const T* v = s.value;
         return {{v[0], v[1], v[2]}, {v[3], v[4], v[5], v[6]}};
@@ -675,19 +665,46 @@ private:
         v[0] = p.r.x, v[1] = p.r.y, v[2] = p.r.z;
         v[3] = p.q.w, v[4] = p.q.x, v[5] = p.q.y, v[6] = p.q.z;
     }
+    /// The frame a single step stands for, its inversion applied.
     static MovingFrame<T> single_value(const Step<T>& s) {
         const auto v = value_ptrs(s);
         const MovingFrame<T> f = s.moving ? get<T, 21>(v.data(), 0) : MovingFrame<T>(get<T, 7>(v.data(), 0));
         return s.inverted ? !f : f;
     }
 
-    template <class F>
-    void push_single(const F& f, bool invert, const char* op) {
-        push(single_step(f), invert, op);
+    /// Appends one rigid frame f (R its rotation matrix) as >> f, or >> !f when inverted.
+    /// Every rigid single frame comes here: it folds into the tail, or, when the last
+    /// step is a single (moving) frame and there is no tail, into that frame.
+    TFRAME_FORMULA void push_rigid(const Pose<T>& f, const M3<T>& R, bool inverted) {
+        if (has_tail_) {
+            tail_ = inverted ? relative(tail_, f, R) : compose(tail_, f, R);
+        } else {
+            start_tail(f, R, inverted);
+        }
+    }
+    /// push_rigid without a tail (kept out of the inlined path).
+    void start_tail(const Pose<T>& f, const M3<T>& R, bool inverted) {
+        if (count_ > 0 && steps_[count_ - 1].single) return fold_into_last(rigid_step(f, inverted));
+        if (count_ == kMaxSteps) throw_too_many();
+        tail_ = inverted ? detail::invert(f, R) : f;
+        has_tail_ = true;
     }
 
+    /// The last step (a single frame) becomes last >> s, s a single frame; a single
+    /// frame's inverse is taken here, so stored singles are never inverted.
+    void fold_into_last(const Step<T>& s) {
+        const MovingFrame<T> f = single_value(steps_[--count_]) >> single_value(s);
+        store(single_step(f));
+    }
+
+    void push_moving(const MovingFrame<T>& f, bool invert, const char* op) { push(single_step(f), invert, op); }
+
     void push(const Step<T>& step, bool invert, const char* op) {
-        if (has_tail_) {  // the rigid tail becomes a step; step may fold into it below
+        if (step.single && !step.moving) {  // from a frame expression: the same path as `>> f`
+            const Pose<T> f = pose_of(step);
+            return push_rigid(f, rotmat(f.q), invert != step.inverted);
+        }
+        if (has_tail_) {  // the rigid tail becomes a step; a single frame folds into it below
             has_tail_ = false;
             store(tail_step());
         }
@@ -700,22 +717,10 @@ private:
         if (!invert && step.single && (count_ == 0 || !steps_[count_ - 1].single)) return store(step);
         Step<T> s = step;
         if (invert) s.inverted = !s.inverted;
-        if (s.single && (s.inverted || (count_ > 0 && steps_[count_ - 1].single))) {
-            // Fold into the previous single frame: the frames are combined once, not per
-            // element, and a single frame's inverse is taken here.
-            const bool fold = count_ > 0 && steps_[count_ - 1].single;
-            if (!s.moving && (!fold || !steps_[count_ - 1].moving)) {  // rigid: on the values directly
-                Pose<T> f = pose_of(s);
-                if (s.inverted) f = detail::invert(f, rotmat(f.q));
-                if (fold) f = detail::compose(pose_of(steps_[--count_]), f, rotmat(f.q));  // stored singles are never inverted
-                set_pose(s, f);
-                s.inverted = false;
-            } else {
-                MovingFrame<T> f = single_value(s);
-                if (fold) f = single_value(steps_[--count_]) >> f;
-                s = single_step(f);
-            }
-        } else if (!s.single) {
+        if (s.single) {  // a moving frame: combined once with the previous single frame, not per element
+            if (count_ > 0 && steps_[count_ - 1].single) return fold_into_last(s);
+            if (s.inverted) s = single_step(single_value(s));
+        } else {
             if (sized_ && s.n != n_) throw_size_mismatch(op, n_, s.n);
             n_ = s.n;
             sized_ = true;
