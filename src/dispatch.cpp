@@ -276,13 +276,21 @@ void run_outer_points(const T* rt, std::size_t m, const T* const* in, std::size_
     }
 }
 
-/// A chain kernel over [0, n): its operands prepared once, shifted for the tail
-/// register. call(table, src, ops, out, begin, end) invokes one KernelTable entry; cost is
-/// the work per element and operand, k_out the number of output arrays.
-template <class T, class Call>
+/// A chain kernel (one KernelTable entry: with a points source, or a frame chain) over
+/// [0, n): its operands prepared once, shifted for the tail register. cost is the work
+/// per element and operand, k_out the number of output arrays.
+template <class T, class Entry>
 void run_chain(const Operand<T>* operands, std::size_t count, std::type_identity_t<const Operand<T>*> source,
-               std::size_t cost, std::size_t k_out, T* const* out, std::size_t n, const Call& call) {
+               std::size_t cost, std::size_t k_out, T* const* out, std::size_t n, Entry KernelTable<T>::*entry) {
     const Prepared<T> p(operands, count, source);
+    const auto call = [&](const KernelTable<T>& k, const Operand<T>& src, const Operand<T>* ops, T* const* o,
+                          std::size_t b, std::size_t e) {
+        if constexpr (std::is_invocable_v<Entry, const Operand<T>&, const Operand<T>*, std::size_t, T* const*,
+                                          std::size_t, std::size_t>)
+            (k.*entry)(src, ops, count, o, b, e);
+        else
+            (k.*entry)(ops, count, o, b, e);
+    };
     run<T>(n, cost * count, k_out, out,
            [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
                if (shift == 0) return call(k, p.src, p.ops, o, b, e);
@@ -294,31 +302,23 @@ void run_chain(const Operand<T>* operands, std::size_t count, std::type_identity
 template <class T>
 void run_chain_points(const Operand<T>& source, const Operand<T>* operands, std::size_t count, T* const* out,
                       std::size_t n) {
-    run_chain(operands, count, &source, 2, 3, out, n,
-              [count](const KernelTable<T>& k, const Operand<T>& src, const Operand<T>* ops, T* const* o,
-                      std::size_t b, std::size_t e) { k.chain_points(src, ops, count, o, b, e); });
+    run_chain(operands, count, &source, 2, 3, out, n, &KernelTable<T>::chain_points);
 }
 
 template <class T>
 void run_chain_moving_points(const Operand<T>& source, const Operand<T>* operands, std::size_t count, T* const* out,
                              std::size_t n) {
-    run_chain(operands, count, &source, 8, 9, out, n,
-              [count](const KernelTable<T>& k, const Operand<T>& src, const Operand<T>* ops, T* const* o,
-                      std::size_t b, std::size_t e) { k.chain_moving_points(src, ops, count, o, b, e); });
+    run_chain(operands, count, &source, 8, 9, out, n, &KernelTable<T>::chain_moving_points);
 }
 
 template <class T>
 void run_chain_frames(const Operand<T>* operands, std::size_t count, T* const* out, std::size_t n) {
-    run_chain(operands, count, nullptr, 4, 7, out, n,
-              [count](const KernelTable<T>& k, const Operand<T>&, const Operand<T>* ops, T* const* o, std::size_t b,
-                      std::size_t e) { k.chain_frames(ops, count, o, b, e); });
+    run_chain(operands, count, nullptr, 4, 7, out, n, &KernelTable<T>::chain_frames);
 }
 
 template <class T>
 void run_chain_moving_frames(const Operand<T>* operands, std::size_t count, T* const* out, std::size_t n) {
-    run_chain(operands, count, nullptr, 16, 21, out, n,
-              [count](const KernelTable<T>& k, const Operand<T>&, const Operand<T>* ops, T* const* o, std::size_t b,
-                      std::size_t e) { k.chain_moving_frames(ops, count, o, b, e); });
+    run_chain(operands, count, nullptr, 16, 21, out, n, &KernelTable<T>::chain_moving_frames);
 }
 
 #define TFRAME_INSTANTIATE_RUNNERS(T)                                                                        \
