@@ -25,7 +25,15 @@ template <class T, class Arch>
 struct SimdLanes {
     using S = xsimd::batch<T, Arch>;
     static constexpr std::size_t width = S::size;
-    static S load(const T* p) { return S::load_unaligned(p); }
+    static S load(const T* p) {
+        typename S::register_type v = S::load_unaligned(p);
+        // One load per value: without this barrier GCC folds the load into every FMA
+        // that reads the value (a point's x, y, z each feed three), and the 3x load
+        // traffic costs ~20 % of the point transform in place beyond L2 (77-82 % of the
+        // read-write probe against 119-122 % with one load, N = 10^6 floats).
+        asm("" : "+v"(v));
+        return S(v);
+    }
     static void store(T* p, const S& v) { v.store_unaligned(p); }
     static S broadcast(T v) { return S(v); }
 };
