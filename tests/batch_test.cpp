@@ -374,7 +374,7 @@ TYPED_TEST(Batch, SingleFramesFoldAnywhereInAChain) {
         const auto pts = random_batch<T, 3>(this->rnd, n);
         const auto fb = random_batch<T, 7>(this->rnd, n);
         const auto mfb = random_batch<T, 21>(this->rnd, n);
-        Points<T> w1(n), w2(n), w3(n), w7(n);
+        Points<T> w1(n), w2(n), w3(n), w7(n), w10(n), w11(n);
         FrameBatch<T> w4(n), w5(n), w8(n), w9(n);
         MovingFrameBatch<T> w6(n);
         for (std::size_t i = 0; i < n; ++i) {
@@ -389,6 +389,8 @@ TYPED_TEST(Batch, SingleFramesFoldAnywhereInAChain) {
             w7.set(i, p >> f << (b >> g));      // a tail, then an inverted expression ending in one
             w8.set(i, b >> f >> b >> f);        // an expression appended to itself
             w9.set(i, b >> f << f << b);
+            w10.set(i, p >> f << g >> b);           // rigid frames, then a batch
+            w11.set(i, p << f >> mfb.get(i) >> g);  // a rigid frame, then a moving batch
         }
         for_each_config([&](Isa) {
             const double u = kUlpPerOperation;
@@ -412,8 +414,35 @@ TYPED_TEST(Batch, SingleFramesFoldAnywhereInAChain) {
             auto e2 = fb >> f;
             frames = std::move(e2) << e2;
             EXPECT_TRUE(matches(frames, w9, 4 * u, this->log("e << e")));
+            out = pts >> f << g >> fb;
+            EXPECT_TRUE(matches(out, w10, 3 * u, this->log("pts >> f << g >> frames")));
+            out = pts << f >> mfb >> g;
+            EXPECT_TRUE(matches(out, w11, 3 * kUlpPerMovingOperation, this->log("pts << f >> moving frames >> g")));
         });
     }
+}
+
+TYPED_TEST(Batch, AnExpressionHoldsItsSingleFramesByValue) {
+    using T = TypeParam;
+    const auto pts = random_batch<T, 3>(this->rnd, 37);
+    const Frame<T> f = this->rnd.frame(), g = this->rnd.frame();
+    const MovingFrame<T> mf = this->rnd.moving_frame();
+    // The frames are temporaries, gone when the expressions are evaluated (the sanitizer
+    // stage would report a read of them).
+    const auto copy = [](const auto& x) { return std::decay_t<decltype(x)>(x); };
+    const auto rigid = pts >> copy(f) << copy(g);
+    const auto moving = pts >> copy(mf) >> copy(f);
+    Points<T> want_rigid(37), want_moving(37);
+    for (std::size_t i = 0; i < 37; ++i) {
+        want_rigid.set(i, pts.get(i) >> f << g);
+        want_moving.set(i, pts.get(i) >> mf >> f);
+    }
+    EXPECT_TRUE(matches(rigid.eval(), want_rigid, 2 * kUlpPerOperation, this->log("kept pts >> f << g")));
+    EXPECT_TRUE(matches(moving.eval(), want_moving, 2 * kUlpPerMovingOperation, this->log("kept pts >> mf >> f")));
+    // A cloud through single rigid frames stays the small expression that folds them in
+    // registers (bench/: chain8); anything else appended continues as a general one.
+    static_assert(std::is_same_v<std::decay_t<decltype(rigid)>, detail::RigidPointsExpr<T>>);
+    static_assert(std::is_same_v<decltype(rigid >> FrameBatch<T>(1)), detail::Expr<T, 3>>);
 }
 
 TYPED_TEST(Batch, AChainHoldsAtMostSixteenOperands) {

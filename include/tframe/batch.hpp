@@ -121,6 +121,8 @@ inline T initial_component(std::size_t k) {
 
 template <class T, std::size_t K>
 class Expr;
+template <class T>
+class RigidPointsExpr;
 
 }  // namespace detail
 
@@ -225,15 +227,16 @@ public:
     Soa(const detail::Expr<T, K>& e) : Soa(e.size()) {  // NOLINT: implicit, like a value
         e.eval_into(*this);
     }
-    Soa& operator=(const detail::Expr<T, K>& e) {
-        if (e.size() == this->n_) {
-            e.eval_into(*this);
-        } else {  // new storage; the expression may read the old one, so swap only after
-            Soa fresh(e.size());
-            e.eval_into(fresh);
-            swap(fresh);
-        }
-        return *this;
+    Soa(const detail::RigidPointsExpr<T>& e)  // NOLINT: implicit, like a value
+        requires(K == 3)
+        : Soa(e.size()) {
+        e.eval_into(*this);
+    }
+    Soa& operator=(const detail::Expr<T, K>& e) { return assign_expr(e); }
+    Soa& operator=(const detail::RigidPointsExpr<T>& e)
+        requires(K == 3)
+    {
+        return assign_expr(e);
     }
     /// Copies any batch or view of the same kind.
     Soa& operator=(const SoaRef<T, K>& other) {
@@ -270,6 +273,18 @@ private:
     struct Free {
         void operator()(T* p) const { std::free(p); }
     };
+
+    template <class E>
+    Soa& assign_expr(const E& e) {
+        if (e.size() == this->n_) {
+            e.eval_into(*this);
+        } else {  // new storage; the expression may read the old one, so swap only after
+            Soa fresh(e.size());
+            e.eval_into(fresh);
+            swap(fresh);
+        }
+        return *this;
+    }
 
     void allocate(std::size_t n) {
         constexpr std::size_t per_line = 64 / sizeof(T);
@@ -321,16 +336,21 @@ public:
     SoaView& operator=(const SoaRef<T, K>& other) { return assign(other); }
     template <std::size_t KE>
     SoaView& operator=(const detail::Expr<T, KE>& e) {
-        if (e.size() != this->n_) detail::throw_size_mismatch("assignment to a view", this->n_, e.size());
-        e.eval_into(*this);
-        return *this;
+        return assign_expr(e);
     }
+    SoaView& operator=(const detail::RigidPointsExpr<T>& e) { return assign_expr(e); }
 
 private:
     static std::array<T*, K> to_array(T* const* c) {
         std::array<T*, K> a;
         std::copy(c, c + K, a.begin());
         return a;
+    }
+    template <class E>
+    SoaView& assign_expr(const E& e) {
+        if (e.size() != this->n_) detail::throw_size_mismatch("assignment to a view", this->n_, e.size());
+        e.eval_into(*this);
+        return *this;
     }
     SoaView& assign(const SoaRef<T, K>& other) {
         if (other.size() != this->n_) detail::throw_size_mismatch("assignment to a view", this->n_, other.size());
@@ -503,6 +523,19 @@ public:
         std::fill(e.src_ptr_ + KS, e.src_ptr_ + 9, nullptr);
         e.n_ = p.size();
         e.sized_ = true;
+        return e;
+    }
+    /// Points source (n points, arrays x, y, z) already taken through one rigid pose.
+    static Expr from_points_through(const T* const* xyz, std::size_t n, const Pose<T>& pose)
+        requires(K == 3)
+    {
+        Expr e;
+        std::copy(xyz, xyz + 3, e.src_ptr_);
+        std::fill(e.src_ptr_ + 3, e.src_ptr_ + 9, nullptr);
+        e.n_ = n;
+        e.sized_ = true;
+        e.has_tail_ = true;
+        e.tail_ = pose;
         return e;
     }
     /// Points source: one point, broadcast against the batches of the chain.
@@ -787,6 +820,47 @@ private:
     bool sized_ = false;
 };
 
+/// `pts >> f`, `pts << f` for a batch of points and one rigid frame, and the chains of
+/// rigid frames that continue it (`pts >> f1 >> ... >> f8`): the points' arrays and the
+/// one pose the frames fold into as they are appended. It is kept apart from Expr
+/// because it is small (three pointers, a size, a pose): returned by value from each
+/// (inlined) operator, it stays in registers, where an Expr is copied through memory.
+/// The fold of 7 frames cost 0.7-0.9 of a pass over 1000 float points as an Expr,
+/// 0.2-0.3 as this (bench/: pair/chain8_of_one). Anything else appended (a batch, a
+/// moving frame, an expression) continues the chain as an Expr.
+template <class T>
+class RigidPointsExpr {
+public:
+    static constexpr bool is_points = true;
+
+    /// pts >> f, or pts << f when inverted.
+    TFRAME_FORMULA static RigidPointsExpr start(const SoaRef<T, 3>& pts, const Frame<T>& f, bool inverted) {
+        const T* xyz[3] = {pts.component(0), pts.component(1), pts.component(2)};
+        return {xyz, pts.size(), inverted ? invert(pose(f), lanes(f.rotmat())) : pose(f)};
+    }
+    /// This chain continued by >> f, or by << f when inverted.
+    TFRAME_FORMULA RigidPointsExpr then(const Frame<T>& f, bool inverted) const {
+        const M3<T> R = lanes(f.rotmat());
+        return {src_, n_, inverted ? relative(pose_, pose(f), R) : compose(pose_, pose(f), R)};
+    }
+
+    std::size_t size() const { return n_; }
+    /// The result in a new container.
+    Soa<T, 3> eval() const { return Soa<T, 3>(*this); }
+    /// Writes the result into out, which must have size() elements.
+    void eval_into(SoaRef<T, 3>& out) const { expr().eval_into(out); }
+    /// The same chain as a general expression (to append batches or moving frames to).
+    Expr<T, 3> expr() const { return Expr<T, 3>::from_points_through(src_, n_, pose_); }
+
+private:
+    TFRAME_FORMULA RigidPointsExpr(const T* const* xyz, std::size_t n, const Pose<T>& p)
+        : src_{xyz[0], xyz[1], xyz[2]}, n_(n), pose_(p) {}
+
+    const T* src_[3];
+    std::size_t n_;
+    Pose<T> pose_;
+};
+
 // ---- operand classification for the operators ----
 
 template <class X>
@@ -808,6 +882,8 @@ template <class T, std::size_t K>
 struct BatchKind<Expr<T, K>> : BatchKind<SoaRef<T, K>> {
     static constexpr bool expr = true;
 };
+template <class T>
+struct BatchKind<RigidPointsExpr<T>> : BatchKind<Expr<T, 3>> {};
 
 template <class X>
 struct SingleKind {
@@ -862,9 +938,23 @@ concept BatchPair = (is_batch<A> || is_batch<B>) && std::is_same_v<typename Scal
 template <class P, class T>
 inline Expr<T, kind_of<P>> points_source(const P& p) {
     constexpr std::size_t K = kind_of<P>;
-    if constexpr (BatchKind<P>::expr) return p;
+    if constexpr (std::is_same_v<P, RigidPointsExpr<T>>) return p.expr();
+    else if constexpr (BatchKind<P>::expr) return p;
     else if constexpr (is_batch<P>) return Expr<T, K>::from_points(static_cast<const SoaRef<T, K>&>(p));
     else return Expr<T, K>::from_point(p);
+}
+
+/// Points and one rigid frame: a RigidPointsExpr (started, or continued).
+template <class P, class F>
+concept RigidPointsStep = std::is_same_v<F, Frame<typename ScalarOf<P>::type>> &&
+                          (std::is_same_v<P, RigidPointsExpr<typename ScalarOf<P>::type>> ||
+                           (kind_of<P> == 3 && is_batch<P> && !BatchKind<P>::expr));
+
+template <class P, class F>
+TFRAME_FORMULA RigidPointsExpr<typename ScalarOf<P>::type> rigid_points(const P& p, const F& f, bool inverted) {
+    using T = typename ScalarOf<P>::type;
+    if constexpr (std::is_same_v<P, RigidPointsExpr<T>>) return p.then(f, inverted);
+    else return RigidPointsExpr<T>::start(p, f, inverted);
 }
 
 template <class A, class B, class T = typename ScalarOf<A>::type>
@@ -888,18 +978,26 @@ inline auto frames_chain(const A& a, bool invert_a, const B* b, bool invert_b, c
 
 template <class P, class F>
     requires detail::PointSide<P> && detail::FrameSide<F> && detail::BatchPair<P, F>
-auto operator>>(const P& p, const F& f) {
-    auto e = detail::points_source<P, typename detail::ScalarOf<P>::type>(p);
-    e.append(f, false, ">>");
-    return e;
+TFRAME_FORMULA auto operator>>(const P& p, const F& f) {  // (inlined: see RigidPointsExpr)
+    if constexpr (detail::RigidPointsStep<P, F>) {
+        return detail::rigid_points(p, f, false);
+    } else {
+        auto e = detail::points_source<P, typename detail::ScalarOf<P>::type>(p);
+        e.append(f, false, ">>");
+        return e;
+    }
 }
 
 template <class P, class F>
     requires detail::PointSide<P> && detail::FrameSide<F> && detail::BatchPair<P, F>
-auto operator<<(const P& p, const F& f) {
-    auto e = detail::points_source<P, typename detail::ScalarOf<P>::type>(p);
-    e.append(f, true, "<<");
-    return e;
+TFRAME_FORMULA auto operator<<(const P& p, const F& f) {  // (inlined: see RigidPointsExpr)
+    if constexpr (detail::RigidPointsStep<P, F>) {
+        return detail::rigid_points(p, f, true);
+    } else {
+        auto e = detail::points_source<P, typename detail::ScalarOf<P>::type>(p);
+        e.append(f, true, "<<");
+        return e;
+    }
 }
 
 // A temporary expression is extended in place (`pts >> f1 >> f2`, `a >> b >> f`) rather
