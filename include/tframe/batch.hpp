@@ -338,7 +338,11 @@ public:
     SoaView& operator=(const detail::Expr<T, KE>& e) {
         return assign_expr(e);
     }
-    SoaView& operator=(const detail::RigidPointsExpr<T>& e) { return assign_expr(e); }
+    SoaView& operator=(const detail::RigidPointsExpr<T>& e)
+        requires(K == 3)
+    {
+        return assign_expr(e);
+    }
 
 private:
     static std::array<T*, K> to_array(T* const* c) {
