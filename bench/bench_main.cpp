@@ -61,6 +61,10 @@ B& cached(const std::string& key, std::size_t n, unsigned seed) {
         for (unsigned s = 0; s < 64; ++s) {
             if constexpr (std::is_same_v<E, Vec3<typename B::Scalar>>)
                 pattern.push_back(some_frame<typename B::Scalar>(seed * 97 + s).pos());
+            else if constexpr (std::is_same_v<E, MovingPoint<typename B::Scalar>>)
+                pattern.push_back(MovingPoint<typename B::Scalar>(some_moving_frame<typename B::Scalar>(seed * 97 + s).pos(),
+                                                                  some_moving_frame<typename B::Scalar>(seed * 97 + s).vel(),
+                                                                  some_moving_frame<typename B::Scalar>(seed * 97 + s).acc()));
             else if constexpr (std::is_same_v<E, Frame<typename B::Scalar>>)
                 pattern.push_back(some_frame<typename B::Scalar>(seed * 97 + s));
             else
@@ -314,6 +318,169 @@ void register_compose(const std::string& op) {
                             rates(st, n, bytes);
                         });
         }
+    }
+}
+
+/// One more operation, each row set up outside its timing:
+/// - `call()` gives the timed body (tframe through the API, into an existing container),
+///   run on each ISA path with 1 thread and on the best with 2;
+/// - a probe with the kernel's access pattern, 1 and 2 threads (`probe_io.arrays()`
+///   gives the arrays one pass reads and writes; rows named probe_<read>to<written>);
+/// - to N = 10⁶, `loop()`: a loop over tframe's scalar classes.
+/// Items are output elements; bytes count every array touched.
+template <class T, class Call, class ProbeIo, class Loop>
+void register_op(const std::string& op, std::size_t n, std::size_t bytes, Call call, ProbeIo probe_io, Loop loop) {
+    const std::string sfx = "/" + tname(T()) + "/N:" + std::to_string(n);
+    const auto reg = [&](const std::string& name, auto fn) { benchmark::RegisterBenchmark(name.c_str(), fn); };
+    const Isa best = available_isas().back();
+    for (Isa isa : available_isas())
+        reg(op + "/tframe_" + std::string(isa_name(isa)) + "_t1" + sfx, [=](benchmark::State& st) {
+            with(st, isa, 1, call());
+            rates(st, n, bytes);
+        });
+    reg(op + "/tframe_" + std::string(isa_name(best)) + "_t2" + sfx, [=](benchmark::State& st) {
+        with(st, best, 2, call());
+        rates(st, n, bytes);
+    });
+    if (isa_available(Isa::avx512))
+        for (int threads : {1, 2})
+            reg(op + "/probe_" + probe_io.name + "_t" + std::to_string(threads) + sfx, [=](benchmark::State& st) {
+                const auto io = probe_io.arrays();
+                tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+                for (auto _ : st) {
+                    for (std::size_t b = 0; b < probe_io.blocks; ++b) {  // (blocks > 1: the outer product)
+                        std::vector<T*> o = io.second;
+                        for (auto& p : o) p += b * probe_io.block;
+                        probe_pass(io.first, o, probe_io.block, threads);
+                    }
+                    benchmark::ClobberMemory();
+                }
+                rates(st, n, bytes);
+            });
+    if (n <= 1'000'000)
+        reg(op + "/scalar_api_loop_t1" + sfx, [=](benchmark::State& st) {
+            auto body = loop();
+            for (auto _ : st) {
+                body();
+                benchmark::ClobberMemory();
+            }
+            rates(st, n, bytes);
+        });
+}
+
+/// The probe of an element-wise operation: one pass over n elements reading the arrays
+/// of the inputs and writing those of the output; or `blocks` passes of `block`
+/// elements reading the same inputs, each writing the next block of the output.
+template <class Arrays>
+struct ProbeIo {
+    std::string name;
+    Arrays arrays;  // () -> {arrays read, arrays written}
+    std::size_t block, blocks = 1;
+};
+
+/// The arrays an element-wise operation reads (`in`, in order) and writes (`out`).
+template <class T, std::size_t KO, class... In>
+std::pair<std::vector<const T*>, std::vector<T*>> reads_writes(const SoaRef<T, KO>& out, const In&... in) {
+    std::vector<const T*> r;
+    (..., [&] { for (auto p : in_arrays(in)) r.push_back(p); }());
+    return {r, out_arrays(out)};
+}
+template <class F>
+ProbeIo<F> probe_of(std::size_t n, std::size_t n_in, std::size_t n_out, F arrays) {
+    return {std::to_string(n_in) + "to" + std::to_string(n_out), arrays, n};
+}
+template <class F>
+ProbeIo<F> probe_of_blocks(const std::string& name, std::size_t block, std::size_t blocks, F arrays) {
+    return {name, arrays, block, blocks};
+}
+
+/// The operations not measured above, each against its probe (issue 3: every operation).
+template <class T>
+void register_operations() {
+    const MovingFrame<T> mf = some_moving_frame<T>(7);
+    for (std::size_t n : kSizes) {
+        const bool moving_fits = std::is_same_v<T, float> || n <= 1'000'000;  // (5 GB of double batches)
+        const auto pts = [n]() -> Points<T>& { return cached<Points<T>>("pts", n, 1); };
+        const auto out = [n]() -> Points<T>& { return cached<Points<T>>("out", n, 2); };
+        const auto fb = [n]() -> FrameBatch<T>& { return cached<FrameBatch<T>>("a", n, 4); };
+        // Points through a batch of frames, element-wise (deskewing a scan): 10 → 3 arrays.
+        register_op<T>(
+            "points_through_frames", n, 13 * sizeof(T), [=] { return [&o = out(), &p = pts(), &f = fb()] { o = p >> f; }; },
+            probe_of(n, 10, 3, [=] { return reads_writes(out(), pts(), fb()); }),
+            [=] {
+                return [p = pts().to_vector(), f = fb().to_vector(), o = std::vector<Vec3<T>>(n)]() mutable {
+                    for (std::size_t i = 0; i < p.size(); ++i) o[i] = p[i] >> f[i];
+                };
+            });
+        // Points through one moving frame (positions only): 3 → 3.
+        register_op<T>(
+            "points_through_moving_frame", n, 6 * sizeof(T), [=] { return [&o = out(), &p = pts(), mf] { o = p >> mf; }; },
+            probe_of(n, 3, 3, [=] { return reads_writes(out(), pts()); }),
+            [=] {
+                return [p = pts().to_vector(), o = std::vector<Vec3<T>>(n), mf]() mutable {
+                    for (std::size_t i = 0; i < p.size(); ++i) o[i] = p[i] >> mf;
+                };
+            });
+        // Every frame of a trajectory × every point of a cloud: 10 frames × n/10 points.
+        const std::size_t m = 10, np = n / m;
+        register_op<T>(
+            "outer", n, 6 * sizeof(T),
+            [=] {
+                return [&f = cached<FrameBatch<T>>("poses", m, 11), &p = cached<Points<T>>("cloud", np, 12), &o = out()] {
+                    outer(f, p, o);
+                };
+            },
+            // the probe: the cloud copied into each frame's block of the output
+            probe_of_blocks("3to3x10", np, m, [=] { return reads_writes(out(), cached<Points<T>>("cloud", np, 12)); }),
+            [=] {
+                return [p = cached<Points<T>>("cloud", np, 12).to_vector(), f = cached<FrameBatch<T>>("poses", m, 11).to_vector(),
+                        o = std::vector<Vec3<T>>(n)]() mutable {
+                    for (std::size_t j = 0; j < f.size(); ++j)
+                        for (std::size_t i = 0; i < p.size(); ++i) o[j * p.size() + i] = p[i] >> f[j];
+                };
+            });
+        if (!moving_fits) continue;
+        const auto mpts = [n]() -> MovingPoints<T>& { return cached<MovingPoints<T>>("mpts", n, 8); };
+        const auto mout = [n]() -> MovingPoints<T>& { return cached<MovingPoints<T>>("mout", n, 9); };
+        const auto ma = [n]() -> MovingFrameBatch<T>& { return cached<MovingFrameBatch<T>>("a", n, 4); };
+        const auto mb = [n]() -> MovingFrameBatch<T>& { return cached<MovingFrameBatch<T>>("b", n, 5); };
+        const auto mc = [n]() -> MovingFrameBatch<T>& { return cached<MovingFrameBatch<T>>("c", n, 6); };
+        // Moving points on one moving body (absolute velocity and acceleration): 9 → 9.
+        register_op<T>(
+            "moving_points_through_moving_frame", n, 18 * sizeof(T), [=] { return [&o = mout(), &p = mpts(), mf] { o = p >> mf; }; },
+            probe_of(n, 9, 9, [=] { return reads_writes(mout(), mpts()); }),
+            [=] {
+                return [p = mpts().to_vector(), o = std::vector<MovingPoint<T>>(n), mf]() mutable {
+                    for (std::size_t i = 0; i < p.size(); ++i) o[i] = p[i] >> mf;
+                };
+            });
+        // Moving points through a batch of moving frames: 30 → 9.
+        register_op<T>(
+            "moving_points_through_moving_frames", n, 39 * sizeof(T), [=] { return [&o = mout(), &p = mpts(), &f = ma()] { o = p >> f; }; },
+            probe_of(n, 30, 9, [=] { return reads_writes(mout(), mpts(), ma()); }),
+            [=] {
+                return [p = mpts().to_vector(), f = ma().to_vector(), o = std::vector<MovingPoint<T>>(n)]() mutable {
+                    for (std::size_t i = 0; i < p.size(); ++i) o[i] = p[i] >> f[i];
+                };
+            });
+        // The inverse of a batch of moving frames: 21 → 21.
+        register_op<T>(
+            "invert_moving", n, 42 * sizeof(T), [=] { return [&c = mc(), &a = ma()] { c = !a; }; },
+            probe_of(n, 21, 21, [=] { return reads_writes(mc(), ma()); }),
+            [=] {
+                return [a = ma().to_vector(), c = ma().to_vector()]() mutable {
+                    for (std::size_t i = 0; i < a.size(); ++i) c[i] = !a[i];
+                };
+            });
+        // a << b (a >> !b without building !b), moving frames: 42 → 21.
+        register_op<T>(
+            "relative_moving", n, 63 * sizeof(T), [=] { return [&c = mc(), &a = ma(), &b = mb()] { c = a << b; }; },
+            probe_of(n, 42, 21, [=] { return reads_writes(mc(), ma(), mb()); }),
+            [=] {
+                return [a = ma().to_vector(), b = mb().to_vector(), c = ma().to_vector()]() mutable {
+                    for (std::size_t i = 0; i < a.size(); ++i) c[i] = a[i] << b[i];
+                };
+            });
     }
 }
 
@@ -582,6 +749,8 @@ int main(int argc, char** argv) {
     register_compose<double, 7>("compose_rigid");
     register_compose<float, 21>("compose_moving");
     register_compose<double, 21>("compose_moving");
+    register_operations<float>();
+    register_operations<double>();
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     benchmark::RunSpecifiedBenchmarks();

@@ -7,9 +7,10 @@
 
 namespace tframe::bench {
 
-/// For i in [0, n), for k < n_out: out[k][i] = in[k][i] (+ in[n_out + k][i] when
-/// n_in == 2·n_out): reads n_in arrays and writes n_out, streaming all of them at once
-/// like the kernels do. in and out may be the same arrays (an in-place probe).
+/// For i in [0, n), for k < n_out: out[k][i] = in[k][i] + in[n_out + k][i] + ... (the
+/// inputs k, k + n_out, k + 2·n_out, ... below n_in; n_in >= n_out): reads n_in arrays
+/// and writes n_out, streaming all of them at once like the kernels do. in and out may
+/// be the same arrays (an in-place probe).
 void probe_stream(const float* const* in, std::size_t n_in, float* const* out, std::size_t n_out, std::size_t n);
 void probe_stream(const double* const* in, std::size_t n_in, double* const* out, std::size_t n_out, std::size_t n);
 

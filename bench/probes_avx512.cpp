@@ -6,9 +6,29 @@
 namespace tframe::bench {
 namespace {
 
+/// Any other n_in >= n_out: out[k] = the sum of the inputs k, k + n_out, k + 2·n_out, ...
+template <class T>
+void stream_sum(const T* const* in, std::size_t n_in, T* const* out, std::size_t n_out, std::size_t n) {
+    using B = xsimd::batch<T, xsimd::avx512f>;
+    std::size_t i = 0;
+    for (; i + B::size <= n; i += B::size)
+        for (std::size_t k = 0; k < n_out; ++k) {
+            B v = B::load_unaligned(in[k] + i);
+            for (std::size_t j = k + n_out; j < n_in; j += n_out) v += B::load_unaligned(in[j] + i);
+            v.store_unaligned(out[k] + i);
+        }
+    for (; i < n; ++i)
+        for (std::size_t k = 0; k < n_out; ++k) {
+            T v = in[k][i];
+            for (std::size_t j = k + n_out; j < n_in; j += n_out) v += in[j][i];
+            out[k][i] = v;
+        }
+}
+
 template <class T>
 void stream(const T* const* in, std::size_t n_in, T* const* out, std::size_t n_out, std::size_t n) {
     using B = xsimd::batch<T, xsimd::avx512f>;
+    if (n_in != n_out && n_in != 2 * n_out) return stream_sum(in, n_in, out, n_out, n);
     const bool add = n_in == 2 * n_out;
     std::size_t i = 0;
     for (; i + B::size <= n; i += B::size)

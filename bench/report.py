@@ -204,6 +204,37 @@ def main(path):
                           "portable / -march=native kernel"], lines))
         out.append("")
 
+    ops = [("points_through_frames", "Points through a batch of frames (`out = pts >> frames`)"),
+           ("points_through_moving_frame", "Points through one moving frame (`out = pts >> mf`, positions)"),
+           ("outer", "Every frame × every point (`outer(frames, pts, out)`, 10 frames × N/10 points)"),
+           ("moving_points_through_moving_frame", "Moving points through one moving frame (`mout = mpts >> mf`)"),
+           ("moving_points_through_moving_frames",
+            "Moving points through a batch of moving frames (`mout = mpts >> frames`)"),
+           ("invert_moving", "Inverse of a batch of moving frames (`c = !a`)"),
+           ("relative_moving", "Moving frames, `c = a << b` (a >> !b without building !b)")]
+    for op, title in ops:
+        lines = []
+        for ty in ["float", "double"]:
+            for n in SIZES:
+                s = f"/{ty}/N:{n}"
+                t1 = rate(rows, f"{op}/tframe_{isa}_t1{s}")
+                if t1 is None:
+                    continue
+                probes = [name for name in rows if name.startswith(f"{op}/probe_") and name.endswith(f"_t1{s}")]
+                p1 = rate(rows, probes[0]) if probes else None
+                p2 = rate(rows, probes[0].replace("_t1/", "_t2/")) if probes else None
+                pattern = probes[0].split("/")[1][len("probe_"):-len("_t1")].replace("to", "→") if probes else "–"
+                lines.append([ty, f"{n:.0e}", fmt_rate(t1), fmt_ratio(ratio(t1, p1), True), pattern,
+                              fmt_rate(rate(rows, f"{op}/tframe_{isa}_t2{s}")),
+                              fmt_ratio(ratio(rate(rows, f"{op}/tframe_{isa}_t2{s}"), p2), True),
+                              fmt_ratio(ratio(t1, rate(rows, f"{op}/tframe_scalar_t1{s}"))),
+                              fmt_ratio(ratio(t1, rate(rows, f"{op}/scalar_api_loop_t1{s}")))])
+        if lines:
+            out.append(f"### {title}\n")
+            out.append(table(["type", "N", f"{isa} 1 thread", "of probe", "probe arrays", "2 threads",
+                              "of 2-thread probe", "vs scalar path", "vs scalar-class loop"], lines))
+            out.append("")
+
     lines = []
     for n in SIZES:
         s = f"/float/N:{n}"

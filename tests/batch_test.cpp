@@ -425,24 +425,28 @@ TYPED_TEST(Batch, SingleFramesFoldAnywhereInAChain) {
 TYPED_TEST(Batch, AnExpressionHoldsItsSingleFramesByValue) {
     using T = TypeParam;
     const auto pts = random_batch<T, 3>(this->rnd, 37);
+    const auto mpts = random_batch<T, 9>(this->rnd, 37);
     const Frame<T> f = this->rnd.frame(), g = this->rnd.frame();
     const MovingFrame<T> mf = this->rnd.moving_frame();
     // The frames are temporaries, gone when the expressions are evaluated (the sanitizer
     // stage would report a read of them).
     const auto copy = [](const auto& x) { return std::decay_t<decltype(x)>(x); };
-    const auto rigid = pts >> copy(f) << copy(g);
-    const auto moving = pts >> copy(mf) >> copy(f);
-    Points<T> want_rigid(37), want_moving(37);
+    const auto rigid = pts >> copy(f) << copy(mf) >> copy(g);
+    const auto moving = mpts >> copy(mf) >> copy(f);
+    Points<T> want_rigid(37);
+    MovingPoints<T> want_moving(37);
     for (std::size_t i = 0; i < 37; ++i) {
-        want_rigid.set(i, pts.get(i) >> f << g);
-        want_moving.set(i, pts.get(i) >> mf >> f);
+        want_rigid.set(i, pts.get(i) >> f << mf >> g);
+        want_moving.set(i, mpts.get(i) >> mf >> f);
     }
-    EXPECT_TRUE(matches(rigid.eval(), want_rigid, 2 * kUlpPerOperation, this->log("kept pts >> f << g")));
-    EXPECT_TRUE(matches(moving.eval(), want_moving, 2 * kUlpPerMovingOperation, this->log("kept pts >> mf >> f")));
-    // A cloud through single rigid frames stays the small expression that folds them in
-    // registers (bench/: chain8); anything else appended continues as a general one.
+    EXPECT_TRUE(matches(rigid.eval(), want_rigid, 3 * kUlpPerOperation, this->log("kept pts >> f << mf >> g")));
+    EXPECT_TRUE(matches(moving.eval(), want_moving, 2 * kUlpPerMovingOperation, this->log("kept mpts >> mf >> f")));
+    // A cloud through single frames (positions only: a moving frame acts by its pose)
+    // stays the small expression that folds them in registers (bench/: chain8); anything
+    // else appended continues as a general one.
     static_assert(std::is_same_v<std::decay_t<decltype(rigid)>, detail::RigidPointsExpr<T>>);
     static_assert(std::is_same_v<decltype(rigid >> FrameBatch<T>(1)), detail::Expr<T, 3>>);
+    static_assert(std::is_same_v<std::decay_t<decltype(moving)>, detail::Expr<T, 9>>);
 }
 
 TYPED_TEST(Batch, AChainHoldsAtMostSixteenOperands) {

@@ -824,14 +824,15 @@ private:
     bool sized_ = false;
 };
 
-/// `pts >> f`, `pts << f` for a batch of points and one rigid frame, and the chains of
-/// rigid frames that continue it (`pts >> f1 >> ... >> f8`): the points' arrays and the
-/// one pose the frames fold into as they are appended. It is kept apart from Expr
-/// because it is small (three pointers, a size, a pose): returned by value from each
-/// (inlined) operator, it stays in registers, where an Expr is copied through memory.
+/// `pts >> f`, `pts << f` for a batch of points and one frame (rigid, or moving: points
+/// carry positions only), and the chains of single frames that continue it
+/// (`pts >> f1 >> ... >> f8`): the points' arrays and the one pose the frames fold into
+/// as they are appended. It is kept apart from Expr because it is small (three
+/// pointers, a size, a pose): returned by value from each (inlined) operator, it stays
+/// in registers, where an Expr is copied through memory.
 /// The fold of 7 frames cost 0.7-0.9 of a pass over 1000 float points as an Expr,
-/// 0.2-0.3 as this (bench/: pair/chain8_of_one). Anything else appended (a batch, a
-/// moving frame, an expression) continues the chain as an Expr.
+/// 0.2-0.3 as this (bench/: pair/chain8_of_one). Anything else appended (a batch, an
+/// expression) continues the chain as an Expr.
 template <class T>
 class RigidPointsExpr {
 public:
@@ -948,17 +949,24 @@ inline Expr<T, kind_of<P>> points_source(const P& p) {
     else return Expr<T, K>::from_point(p);
 }
 
-/// Points and one rigid frame: a RigidPointsExpr (started, or continued).
+/// Points (positions only) and one frame: a RigidPointsExpr (started, or continued). A
+/// moving frame moves positions as its pose does (p >> χ = p >> χ.frame(), as for one
+/// point), so it folds in too.
 template <class P, class F>
-concept RigidPointsStep = std::is_same_v<F, Frame<typename ScalarOf<P>::type>> &&
+concept RigidPointsStep = (std::is_same_v<F, Frame<typename ScalarOf<P>::type>> ||
+                           std::is_same_v<F, MovingFrame<typename ScalarOf<P>::type>>) &&
                           (std::is_same_v<P, RigidPointsExpr<typename ScalarOf<P>::type>> ||
                            (kind_of<P> == 3 && is_batch<P> && !BatchKind<P>::expr));
 
 template <class P, class F>
 TFRAME_FORMULA RigidPointsExpr<typename ScalarOf<P>::type> rigid_points(const P& p, const F& f, bool inverted) {
     using T = typename ScalarOf<P>::type;
-    if constexpr (std::is_same_v<P, RigidPointsExpr<T>>) return p.then(f, inverted);
-    else return RigidPointsExpr<T>::start(p, f, inverted);
+    const Frame<T>& pose_of_f = [&]() -> const Frame<T>& {
+        if constexpr (std::is_same_v<F, MovingFrame<T>>) return f.frame();
+        else return f;
+    }();
+    if constexpr (std::is_same_v<P, RigidPointsExpr<T>>) return p.then(pose_of_f, inverted);
+    else return RigidPointsExpr<T>::start(p, pose_of_f, inverted);
 }
 
 template <class A, class B, class T = typename ScalarOf<A>::type>
