@@ -267,7 +267,7 @@ struct Kernels {
         const T *x = in[0], *y = in[1], *z = in[2];
         T *ox = out[0], *oy = out[1], *oz = out[2];
         const auto one = [&](std::size_t i) {
-            const V3<S> p = point_to_parent(V3<S>{L::load(x + i), L::load(y + i), L::load(z + i)}, t, R);
+            const V3<S> p = point_to_parent(V3<S>{L::load_once(x + i), L::load_once(y + i), L::load_once(z + i)}, t, R);
             L::store(ox + i, p.x);
             L::store(oy + i, p.y);
             L::store(oz + i, p.z);

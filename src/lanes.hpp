@@ -15,6 +15,7 @@ struct ScalarLanes {
     using S = T;
     static constexpr std::size_t width = 1;
     static S load(const T* p) { return *p; }
+    static S load_once(const T* p) { return *p; }
     static void store(T* p, S v) { *p = v; }
     static S broadcast(T v) { return v; }
 };
@@ -25,12 +26,15 @@ template <class T, class Arch>
 struct SimdLanes {
     using S = xsimd::batch<T, Arch>;
     static constexpr std::size_t width = S::size;
-    static S load(const T* p) {
+    static S load(const T* p) { return S::load_unaligned(p); }
+    /// A load kept in a register: GCC otherwise folds the load into every FMA that reads
+    /// the value (a point's x, y, z each feed three: 3 loads per value). For the point
+    /// transform in place beyond L2 that costs ~20 % (N = 10⁶ floats: 94-102 % of the
+    /// read-write probe folded, 125-127 % kept; paired, alternating binaries); in the
+    /// compositions in cache, folded loads are 3-12 % faster, so only the point
+    /// transform uses this.
+    static S load_once(const T* p) {
         typename S::register_type v = S::load_unaligned(p);
-        // One load per value: without this barrier GCC folds the load into every FMA
-        // that reads the value (a point's x, y, z each feed three), and the 3x load
-        // traffic costs ~20 % of the point transform in place beyond L2 (77-82 % of the
-        // read-write probe against 119-122 % with one load, N = 10^6 floats).
         asm("" : "+v"(v));
         return S(v);
     }
