@@ -9,6 +9,7 @@
 //   build/bench/tframe_bench --benchmark_format=json --benchmark_out=bench.json
 //   python3 bench/report.py bench.json > table.md
 #include <benchmark/benchmark.h>
+#include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
@@ -346,13 +347,28 @@ void register_op(const std::string& op, std::size_t n, std::size_t bytes, Call c
         for (int threads : {1, 2})
             reg(op + "/probe_" + probe_io.name + "_t" + std::to_string(threads) + sfx, [=](benchmark::State& st) {
                 const auto io = probe_io.arrays();
+                if (probe_io.blocks == 1) {
+                    probe<T>(st, io.first, io.second, n, threads);
+                    rates(st, n, bytes);
+                    return;
+                }
+                // The outer product: block b of the output from the same inputs; with 2
+                // threads one contiguous range of blocks each, as the kernels split it.
+                std::vector<std::vector<T*>> outs(probe_io.blocks, io.second);
+                for (std::size_t b = 0; b < probe_io.blocks; ++b)
+                    for (auto& p : outs[b]) p += b * probe_io.block;
+                const auto blocks = [&](std::size_t b0, std::size_t b1) {
+                    for (std::size_t b = b0; b < b1; ++b)
+                        probe_stream(io.first.data(), io.first.size(), outs[b].data(), outs[b].size(), probe_io.block);
+                };
                 tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
                 for (auto _ : st) {
-                    for (std::size_t b = 0; b < probe_io.blocks; ++b) {  // (blocks > 1: the outer product)
-                        std::vector<T*> o = io.second;
-                        for (auto& p : o) p += b * probe_io.block;
-                        probe_pass(io.first, o, probe_io.block, threads);
-                    }
+                    if (threads == 1)
+                        blocks(0, probe_io.blocks);
+                    else
+                        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, probe_io.blocks),
+                                          [&](const tbb::blocked_range<std::size_t>& r) { blocks(r.begin(), r.end()); },
+                                          tbb::static_partitioner());
                     benchmark::ClobberMemory();
                 }
                 rates(st, n, bytes);

@@ -374,7 +374,7 @@ TYPED_TEST(Batch, SingleFramesFoldAnywhereInAChain) {
         const auto pts = random_batch<T, 3>(this->rnd, n);
         const auto fb = random_batch<T, 7>(this->rnd, n);
         const auto mfb = random_batch<T, 21>(this->rnd, n);
-        Points<T> w1(n), w2(n), w3(n), w7(n), w10(n), w11(n);
+        Points<T> w1(n), w2(n), w3(n), w7(n), w10(n), w11(n), w12(n);
         FrameBatch<T> w4(n), w5(n), w8(n), w9(n);
         MovingFrameBatch<T> w6(n);
         for (std::size_t i = 0; i < n; ++i) {
@@ -391,6 +391,7 @@ TYPED_TEST(Batch, SingleFramesFoldAnywhereInAChain) {
             w9.set(i, b >> f << f << b);
             w10.set(i, p >> f << g >> b);           // rigid frames, then a batch
             w11.set(i, p << f >> mfb.get(i) >> g);  // a rigid frame, then a moving batch
+            w12.set(i, p << mf >> f);
         }
         for_each_config([&](Isa) {
             const double u = kUlpPerOperation;
@@ -418,7 +419,29 @@ TYPED_TEST(Batch, SingleFramesFoldAnywhereInAChain) {
             EXPECT_TRUE(matches(out, w10, 3 * u, this->log("pts >> f << g >> frames")));
             out = pts << f >> mfb >> g;
             EXPECT_TRUE(matches(out, w11, 3 * kUlpPerMovingOperation, this->log("pts << f >> moving frames >> g")));
+            // A moving frame acts on positions by its pose, first or later, >> or <<,
+            // in place and into a view.
+            out = pts << mf >> f;
+            EXPECT_TRUE(matches(out, w12, 2 * u, this->log("pts << mf >> f")));
+            Points<T> inplace(pts);
+            inplace <<= mf;
+            inplace >>= mf;
+            EXPECT_TRUE(matches(inplace, pts, 2 * u, this->log("(pts <<= mf) >>= mf")));
+            Points<T> storage(n);
+            PointsView<T> view(storage);
+            view = pts << mf >> f;
+            EXPECT_TRUE(matches(view, w12, 2 * u, this->log("view = pts << mf >> f")));
         });
+        // A batch of another size appended to the small expression is refused, naming both.
+        const auto other = random_batch<T, 7>(this->rnd, n + 1);
+        try {
+            (void)(pts >> f << g >> other);
+            ADD_FAILURE() << "a batch of another size was accepted";
+        } catch (const std::invalid_argument& e) {
+            EXPECT_NE(std::string(e.what()).find("(" + std::to_string(n) + " and " + std::to_string(n + 1) + ")"),
+                      std::string::npos)
+                << e.what();
+        }
     }
 }
 
@@ -428,11 +451,16 @@ TYPED_TEST(Batch, AnExpressionHoldsItsSingleFramesByValue) {
     const auto mpts = random_batch<T, 9>(this->rnd, 37);
     const Frame<T> f = this->rnd.frame(), g = this->rnd.frame();
     const MovingFrame<T> mf = this->rnd.moving_frame();
-    // The frames are temporaries, gone when the expressions are evaluated (the sanitizer
-    // stage would report a read of them).
+    // The frames are temporaries of make(), gone when the expressions are evaluated:
+    // the sanitizer stage reports any read of them, and the stack they lived on is
+    // overwritten before the evaluation, so a plain build would see wrong values too.
     const auto copy = [](const auto& x) { return std::decay_t<decltype(x)>(x); };
-    const auto rigid = pts >> copy(f) << copy(mf) >> copy(g);
-    const auto moving = mpts >> copy(mf) >> copy(f);
+    const auto make = [&] { return std::pair(pts >> copy(f) << copy(mf) >> copy(g), mpts >> copy(mf) >> copy(f)); };
+    const auto [rigid, moving] = make();
+    [] {
+        volatile unsigned char junk[8192];
+        for (auto& c : junk) c = 0xA5;
+    }();
     Points<T> want_rigid(37);
     MovingPoints<T> want_moving(37);
     for (std::size_t i = 0; i < 37; ++i) {

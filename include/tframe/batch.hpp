@@ -338,9 +338,8 @@ public:
     SoaView& operator=(const detail::Expr<T, KE>& e) {
         return assign_expr(e);
     }
-    SoaView& operator=(const detail::RigidPointsExpr<T>& e)
-        requires(K == 3)
-    {
+    SoaView& operator=(const detail::RigidPointsExpr<T>& e) {
+        static_assert(K == 3, "the result kind differs from the batch assigned to");
         return assign_expr(e);
     }
 
@@ -831,7 +830,7 @@ private:
 /// pointers, a size, a pose): returned by value from each (inlined) operator, it stays
 /// in registers, where an Expr is copied through memory.
 /// The fold of 7 frames cost 0.7-0.9 of a pass over 1000 float points as an Expr,
-/// 0.2-0.3 as this (bench/: pair/chain8_of_one). Anything else appended (a batch, an
+/// 0.22-0.36 as this (bench/: pair/chain8_of_one). Anything else appended (a batch, an
 /// expression) continues the chain as an Expr.
 template <class T>
 class RigidPointsExpr {
