@@ -441,6 +441,57 @@ Eigen::Matrix<T, 3, Eigen::Dynamic> export_matrix(const SoaRef<T, 3>& pts) {
 
 namespace detail {
 
+/// The output arrays of an evaluation, for the aliasing rule: an output array may be
+/// exactly the input array of the same component (each element of it is read before
+/// it is written); any other overlap would read values already overwritten.
+template <class T, std::size_t KO>
+class OutputSpan {
+public:
+    OutputSpan(const SoaRef<T, KO>& out, std::size_t n) : out_(out), bytes_(n * sizeof(T)) {
+        // Addresses as integers (pointers into different arrays do not compare). The
+        // span of all output arrays first: an input outside it, the usual case, costs
+        // two compares, not one per output array.
+        lo_ = hi_ = addr(out.component(0));
+        for (std::size_t k = 1; k < KO; ++k) {
+            lo_ = std::min(lo_, addr(out.component(k)));
+            hi_ = std::max(hi_, addr(out.component(k)));
+        }
+    }
+    /// Whether input array `in`, read as component `component`, breaks the rule.
+    bool overlaps(const T* in, std::size_t component) const {
+        const std::uintptr_t a = addr(in);
+        if (!(a < hi_ + bytes_ && lo_ < a + bytes_)) return false;
+        for (std::size_t k = 0; k < KO; ++k) {
+            if (k == component && in == out_.component(k)) continue;  // exactly its own array
+            const std::uintptr_t o = addr(out_.component(k));
+            if (a < o + bytes_ && o < a + bytes_) return true;
+        }
+        return false;
+    }
+
+private:
+    static std::uintptr_t addr(const T* p) { return reinterpret_cast<std::uintptr_t>(p); }
+    const SoaRef<T, KO>& out_;
+    std::uintptr_t bytes_, lo_ = 0, hi_ = 0;
+};
+
+[[noreturn]] inline void throw_bad_aliasing() {
+    throw std::invalid_argument(
+        "tframe: the output batch overlaps an input other than exactly, component for component (as in pts >>= f); "
+        "nothing was written");
+}
+
+/// {R row-major, t} of a pose: the argument of the point-transform kernel.
+template <class T>
+inline std::array<T, 12> rigid_transform(const Pose<T>& p) {
+    const M3<T> R = rotmat(p.q);
+    std::array<T, 12> rt;
+    for (std::size_t a = 0; a < 3; ++a)
+        for (std::size_t b = 0; b < 3; ++b) rt[3 * a + b] = R.m[a][b];
+    rt[9] = p.r.x, rt[10] = p.r.y, rt[11] = p.r.z;
+    return rt;
+}
+
 /// One operand of a chain: a batch (pointers to its arrays), or one frame broadcast
 /// (its components stored here). Applied as >> (inverted: >> its inverse).
 template <class T>
@@ -653,16 +704,6 @@ private:
         return v;
     }
 
-    /// {R row-major, t} of a pose.
-    static std::array<T, 12> rigid_transform(const Pose<T>& p) {
-        const M3<T> R = rotmat(p.q);
-        std::array<T, 12> rt;
-        for (std::size_t a = 0; a < 3; ++a)
-            for (std::size_t b = 0; b < 3; ++b) rt[3 * a + b] = R.m[a][b];
-        rt[9] = p.r.x, rt[10] = p.r.y, rt[11] = p.r.z;
-        return rt;
-    }
-
     /// A single rigid frame as a step.
     static Step<T> rigid_step(const Pose<T>& p, bool inverted) {
         Step<T> s;
@@ -769,43 +810,18 @@ private:
         steps_[count_++] = s;
     }
 
-    /// An output array may be exactly the input array of the same component (each
-    /// element of it is read before it is written); any other overlap would read values
-    /// already overwritten.
     template <std::size_t KO>
     void check_aliasing(const SoaRef<T, KO>& out) const {
-        // Addresses as integers (pointers into different arrays do not compare). The span
-        // of all output arrays first: an input outside it, the usual case, costs two
-        // compares, not one per output array.
-        const auto addr = [](const T* p) { return reinterpret_cast<std::uintptr_t>(p); };
-        const std::uintptr_t bytes = n_ * sizeof(T);
-        std::uintptr_t lo = addr(out.component(0)), hi = lo;
-        for (std::size_t k = 1; k < KO; ++k) {
-            lo = std::min(lo, addr(out.component(k)));
-            hi = std::max(hi, addr(out.component(k)));
-        }
-        const auto overlaps = [&](const T* in, std::size_t component) {
-            const std::uintptr_t a = addr(in);
-            if (!(a < hi + bytes && lo < a + bytes)) return false;
-            for (std::size_t k = 0; k < KO; ++k) {
-                if (k == component && in == out.component(k)) continue;  // exactly its own array
-                const std::uintptr_t o = addr(out.component(k));
-                if (a < o + bytes && o < a + bytes) return true;
-            }
-            return false;
-        };
+        const OutputSpan<T, KO> span(out, n_);
         bool bad = false;
         if constexpr (is_points)
             if (!src_single_)
-                for (std::size_t k = 0; k < K; ++k) bad = bad || overlaps(src_ptr_[k], k);
+                for (std::size_t k = 0; k < K; ++k) bad = bad || span.overlaps(src_ptr_[k], k);
         for (std::size_t s = 0; s < count_; ++s)
             if (!steps_[s].single)
                 for (std::size_t k = 0; k < (steps_[s].moving ? 21u : 7u); ++k)
-                    bad = bad || overlaps(steps_[s].comp[k], k);
-        if (bad)
-            throw std::invalid_argument(
-                "tframe: the output batch overlaps an input other than exactly, component for component (as "
-                "in pts >>= f); nothing was written");
+                    bad = bad || span.overlaps(steps_[s].comp[k], k);
+        if (bad) throw_bad_aliasing();
     }
 
     const T* src_ptr_[9];  // set by from_points (read only then)
@@ -851,8 +867,17 @@ public:
     std::size_t size() const { return n_; }
     /// The result in a new container.
     Soa<T, 3> eval() const { return Soa<T, 3>(*this); }
-    /// Writes the result into out, which must have size() elements.
-    void eval_into(SoaRef<T, 3>& out) const { expr().eval_into(out); }
+    /// Writes the result into out, which must have size() elements (the checks of
+    /// Expr::eval_into, without building one).
+    template <std::size_t KO>
+    void eval_into(SoaRef<T, KO>& out) const {
+        static_assert(KO == 3, "the result kind differs from the batch assigned to");
+        if (out.size() != n_) throw_size_mismatch("evaluation into a batch", out.size(), n_);
+        const OutputSpan<T, 3> span(out, n_);
+        for (std::size_t k = 0; k < 3; ++k)
+            if (span.overlaps(src_[k], k)) throw_bad_aliasing();
+        if (n_ > 0) run_transform_points(rigid_transform(pose_).data(), src_, out.components(), n_);
+    }
     /// The same chain as a general expression (to append batches or moving frames to).
     Expr<T, 3> expr() const { return Expr<T, 3>::from_points_through(src_, n_, pose_); }
 
