@@ -69,6 +69,16 @@ def pair(rows, name):
     return None
 
 
+def measured(rows, op, isa):
+    """(type, N, name suffix, 1-thread rate) of every size an operation was run at."""
+    for ty in ["float", "double"]:
+        for n in SIZES:
+            s = f"/{ty}/N:{n}"
+            t1 = rate(rows, f"{op}/tframe_{isa}_t1{s}")
+            if t1 is not None:
+                yield ty, n, s, t1
+
+
 def N(n):
     return f"10{'⁰¹²³⁴⁵⁶⁷⁸⁹'[len(str(n)) - 1]}" if str(n).strip("0") == "1" else str(n)
 
@@ -183,20 +193,15 @@ def main(path):
 
     for op, k in [("compose_rigid", 7), ("compose_moving", 21)]:
         lines = []
-        for ty in ["float", "double"]:
-            for n in SIZES:
-                s = f"/{ty}/N:{n}"
-                t1 = rate(rows, f"{op}/tframe_{isa}_t1{s}")
-                if t1 is None:
-                    continue
-                t2 = rate(rows, f"{op}/tframe_{isa}_t2{s}")
-                p1 = rate(rows, f"{op}/probe_{2 * k}to{k}_t1{s}")
-                p2 = rate(rows, f"{op}/probe_{2 * k}to{k}_t2{s}")
-                sl = rate(rows, f"{op}/scalar_api_loop_t1{s}")
-                nat = rate(rows, f"{op}/kernel_avx512_native_t1{s}")
-                por = rate(rows, f"{op}/kernel_avx512_portable_t1{s}")
-                lines.append([ty, f"{n:.0e}", fmt_rate(t1), fmt_ratio(ratio(t1, sl)), fmt_ratio(ratio(t1, p1), True),
-                              fmt_rate(t2), fmt_ratio(ratio(t2, p2), True), fmt_ratio(ratio(por, nat), True)])
+        for ty, n, s, t1 in measured(rows, op, isa):
+            t2 = rate(rows, f"{op}/tframe_{isa}_t2{s}")
+            p1 = rate(rows, f"{op}/probe_{2 * k}to{k}_t1{s}")
+            p2 = rate(rows, f"{op}/probe_{2 * k}to{k}_t2{s}")
+            sl = rate(rows, f"{op}/scalar_api_loop_t1{s}")
+            nat = rate(rows, f"{op}/kernel_avx512_native_t1{s}")
+            por = rate(rows, f"{op}/kernel_avx512_portable_t1{s}")
+            lines.append([ty, f"{n:.0e}", fmt_rate(t1), fmt_ratio(ratio(t1, sl)), fmt_ratio(ratio(t1, p1), True),
+                          fmt_rate(t2), fmt_ratio(ratio(t2, p2), True), fmt_ratio(ratio(por, nat), True)])
         title = "Rigid" if k == 7 else "Moving"
         out.append(f"### {title} frame composition, element-wise (`c = a >> b`)\n")
         out.append(table(["type", "N", f"{isa} 1 thread", "vs scalar `a[i] >> b[i]` loop",
@@ -214,21 +219,15 @@ def main(path):
            ("relative_moving", "Moving frames, `c = a << b` (a >> !b without building !b)")]
     for op, title in ops:
         lines = []
-        for ty in ["float", "double"]:
-            for n in SIZES:
-                s = f"/{ty}/N:{n}"
-                t1 = rate(rows, f"{op}/tframe_{isa}_t1{s}")
-                if t1 is None:
-                    continue
-                probes = [name for name in rows if name.startswith(f"{op}/probe_") and name.endswith(f"_t1{s}")]
-                p1 = rate(rows, probes[0]) if probes else None
-                p2 = rate(rows, probes[0].replace("_t1/", "_t2/")) if probes else None
-                pattern = probes[0].split("/")[1][len("probe_"):-len("_t1")].replace("to", "→") if probes else "–"
-                lines.append([ty, f"{n:.0e}", fmt_rate(t1), fmt_ratio(ratio(t1, p1), True), pattern,
-                              fmt_rate(rate(rows, f"{op}/tframe_{isa}_t2{s}")),
-                              fmt_ratio(ratio(rate(rows, f"{op}/tframe_{isa}_t2{s}"), p2), True),
-                              fmt_ratio(ratio(t1, rate(rows, f"{op}/tframe_scalar_t1{s}"))),
-                              fmt_ratio(ratio(t1, rate(rows, f"{op}/scalar_api_loop_t1{s}")))])
+        for ty, n, s, t1 in measured(rows, op, isa):
+            probes = [name for name in rows if name.startswith(f"{op}/probe_") and name.endswith(f"_t1{s}")]
+            p1 = rate(rows, probes[0]) if probes else None
+            p2 = rate(rows, probes[0].replace("_t1/", "_t2/")) if probes else None
+            pattern = probes[0].split("/")[1][len("probe_"):-len("_t1")].replace("to", "→") if probes else "–"
+            t2 = rate(rows, f"{op}/tframe_{isa}_t2{s}")
+            lines.append([ty, f"{n:.0e}", fmt_rate(t1), fmt_ratio(ratio(t1, p1), True), pattern, fmt_rate(t2),
+                          fmt_ratio(ratio(t2, p2), True), fmt_ratio(ratio(t1, rate(rows, f"{op}/tframe_scalar_t1{s}"))),
+                          fmt_ratio(ratio(t1, rate(rows, f"{op}/scalar_api_loop_t1{s}")))])
         if lines:
             out.append(f"### {title}\n")
             out.append(table(["type", "N", f"{isa} 1 thread", "of probe", "probe arrays", "2 threads",

@@ -105,11 +105,10 @@ struct Kernels {
     }
 
     /// An operand moved on by `shift` elements (broadcasts stay), for one block; its
-    /// first `comps` components are the ones used.
+    /// first `comps` components are the ones used (all set).
     static Operand<T> at(Operand<T> op, std::size_t shift, std::size_t comps) {
         if (op.index_mask != 0)
-            for (std::size_t k = 0; k < comps; ++k)
-                if (op.comp[k] != nullptr) op.comp[k] += shift;
+            for (std::size_t k = 0; k < comps; ++k) op.comp[k] += shift;
         return op;
     }
     static std::size_t frame_comps(const Operand<T>& op) { return op.moving ? 21 : 7; }

@@ -29,8 +29,8 @@ struct SimdLanes {
     static S load(const T* p) { return S::load_unaligned(p); }
     /// A load kept in a register: GCC otherwise folds the load into every FMA that reads
     /// the value (a point's x, y, z each feed three: 3 loads per value). For the point
-    /// transform in place beyond L2 that costs ~20 % (N = 10⁶ floats: 94-102 % of the
-    /// read-write probe folded, 125-127 % kept; paired, alternating binaries); in the
+    /// transform in place beyond L2 that costs ~20 % (N = 10⁶ floats: 78-102 % of the
+    /// read-write probe folded, 116-127 % kept; paired, alternating binaries); in the
     /// compositions in cache, folded loads are 3-12 % faster, so only the point
     /// transform uses this.
     static S load_once(const T* p) {

@@ -651,12 +651,6 @@ public:
         check_aliasing(out);
         if (n_ == 0) return;
         T* const* o = out.components();
-        if constexpr (K == 3) {
-            if (!src_single_ && count_ == 0 && has_tail_) {  // the point-cloud case
-                run_transform_points(rigid_transform(tail_).data(), src_ptr_, o, n_);
-                return;
-            }
-        }
         Operand<T> ops[kMaxSteps];
         for (std::size_t k = 0; k < count_; ++k) ops[k] = operand(steps_[k]);
         const Step<T> tail = tail_step();  // (ops[count_] points into it)
@@ -993,6 +987,18 @@ TFRAME_FORMULA RigidPointsExpr<typename ScalarOf<P>::type> rigid_points(const P&
     else return RigidPointsExpr<T>::start(p, pose_of_f, inverted);
 }
 
+/// p >> f, or p << f when inverted (`op` names the operator in error messages).
+template <class P, class F>
+TFRAME_FORMULA auto points_through(const P& p, const F& f, bool inverted, const char* op) {
+    if constexpr (RigidPointsStep<P, F>) {
+        return rigid_points(p, f, inverted);
+    } else {
+        auto e = points_source<P, typename ScalarOf<P>::type>(p);
+        e.append(f, inverted, op);
+        return e;
+    }
+}
+
 template <class A, class B, class T = typename ScalarOf<A>::type>
 inline auto frames_chain(const A& a, bool invert_a, const B* b, bool invert_b, const char* op) {
     constexpr bool moving = kind_of<A> == 21 || kind_of<B> == 21;  // B = A for !a
@@ -1015,25 +1021,13 @@ inline auto frames_chain(const A& a, bool invert_a, const B* b, bool invert_b, c
 template <class P, class F>
     requires detail::PointSide<P> && detail::FrameSide<F> && detail::BatchPair<P, F>
 TFRAME_FORMULA auto operator>>(const P& p, const F& f) {  // (inlined: see RigidPointsExpr)
-    if constexpr (detail::RigidPointsStep<P, F>) {
-        return detail::rigid_points(p, f, false);
-    } else {
-        auto e = detail::points_source<P, typename detail::ScalarOf<P>::type>(p);
-        e.append(f, false, ">>");
-        return e;
-    }
+    return detail::points_through(p, f, false, ">>");
 }
 
 template <class P, class F>
     requires detail::PointSide<P> && detail::FrameSide<F> && detail::BatchPair<P, F>
 TFRAME_FORMULA auto operator<<(const P& p, const F& f) {  // (inlined: see RigidPointsExpr)
-    if constexpr (detail::RigidPointsStep<P, F>) {
-        return detail::rigid_points(p, f, true);
-    } else {
-        auto e = detail::points_source<P, typename detail::ScalarOf<P>::type>(p);
-        e.append(f, true, "<<");
-        return e;
-    }
+    return detail::points_through(p, f, true, "<<");
 }
 
 // A temporary expression is extended in place (`pts >> f1 >> f2`, `a >> b >> f`) rather
