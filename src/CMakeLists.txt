@@ -4,6 +4,7 @@
 add_library(tframe
   dispatch.cpp
   io/ply.cpp
+  io/output_file.cpp
   arch/scalar.cpp
   arch/sse2.cpp
   arch/avx2.cpp

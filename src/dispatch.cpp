@@ -1,11 +1,11 @@
 // src/dispatch.cpp - picks the kernel path once, and runs kernels over a batch on it:
 // whole registers, split into blocks across TBB threads above a size cutoff, and the
 // remainder as part of the last full register (see run() below); batches shorter than
-// one register run on the scalar path.
+// one register run as one register of padded copies.
 //
-// Results are bit-identical whatever the thread count: blocks are multiples of the
-// register width, so every element is computed by the same instructions whichever
-// thread runs it.
+// Results are bit-identical whatever the thread count and however a batch is cut into
+// calls: blocks are multiples of the register width, and every element, wherever it
+// lies, is computed by the same instructions of the active path.
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -186,9 +186,27 @@ struct Prepared {
     Operand<T> ops[kMaxOperands];
     Operand<T> src{};  // (none for frame chains)
 
-    Prepared(const Operand<T>* in, std::size_t count, const Operand<T>* source) {
+    std::size_t count;
+
+    Prepared(const Operand<T>* in, std::size_t count_, const Operand<T>* source) : count(count_) {
         for (std::size_t k = 0; k < count; ++k) ops[k] = expand(in[k], k);
         if (source != nullptr) src = expand(*source, kMaxOperands);
+    }
+    /// Points every batch operand at a copy of its first n (0 < n < kMaxLanes) elements,
+    /// padded to a full register with copies of the first: a batch shorter than one
+    /// register then runs through the same instructions as a long one.
+    void pad(std::size_t n) {
+        for (std::size_t k = 0; k < count; ++k) pad(ops[k], k, n);
+        pad(src, kMaxOperands, n);
+    }
+    void pad(Operand<T>& op, std::size_t slot, std::size_t n) {
+        if (op.index_mask == 0) return;
+        for (std::size_t c = 0; c < 21; ++c)
+            if (op.comp[c] != nullptr) {
+                std::copy(op.comp[c], op.comp[c] + n, values[slot][c]);
+                std::fill(values[slot][c] + n, values[slot][c] + kMaxLanes, op.comp[c][0]);
+                op.comp[c] = values[slot][c];
+            }
     }
     Operand<T> expand(Operand<T> op, std::size_t slot) {
         op.index_mask = op.broadcast ? 0 : ~std::size_t(0);
@@ -214,24 +232,26 @@ inline int threads_available() {
 /// last n mod W elements, when n >= W, are computed on the same path as part of the
 /// last full register [n − W, n): its inputs shifted by n − W, into a scratch buffer,
 /// before the main pass (so in-place calls read the original values), and only the
-/// elements the main pass did not cover are copied out after it. Every element is thus
-/// computed by the same instructions wherever it lies. Batches shorter than one
-/// register run on the scalar path.
-template <class T, class Body>
-void run(std::size_t n, std::size_t cost, std::size_t k_out, T* const* out, const Body& body) {
+/// elements the main pass did not cover are copied out after it. A batch shorter than
+/// one register (0 < n < W) is one register too: pad(n) points the body's inputs at
+/// padded copies, and the first n results are copied out. Every element is thus
+/// computed by the same instructions wherever it lies.
+template <class T, class Body, class Pad>
+void run(std::size_t n, std::size_t cost, std::size_t k_out, T* const* out, const Body& body, const Pad& pad) {
     const KernelTable<T>& simd = table_for<T>(active_isa());
     const std::size_t W = simd.lanes;
+    T scratch[21][kMaxLanes];
+    T* tail_out[21];
+    for (std::size_t k = 0; k < k_out; ++k) tail_out[k] = scratch[k];
     if (n < W) {
-        if (n > 0) body(table_for<T>(Isa::scalar), 0, n, 0, out);
+        if (n == 0) return;
+        pad(n);
+        body(simd, 0, W, 0, tail_out);
+        for (std::size_t k = 0; k < k_out; ++k) std::copy(scratch[k], scratch[k] + n, out[k]);
         return;
     }
     const std::size_t n_simd = n - n % W;
-    T scratch[21][kMaxLanes];
-    T* tail_out[21];
-    if (n_simd < n) {
-        for (std::size_t k = 0; k < k_out; ++k) tail_out[k] = scratch[k];
-        body(simd, 0, W, n - W, tail_out);
-    }
+    if (n_simd < n) body(simd, 0, W, n - W, tail_out);
     if (n_simd * cost < kSerialWork || n_simd <= kBlock || threads_available() <= 1) {
         body(simd, 0, n_simd, 0, out);
     } else {
@@ -256,10 +276,22 @@ void run(std::size_t n, std::size_t cost, std::size_t k_out, T* const* out, cons
 
 template <class T>
 void run_transform_points(const T* rt, const T* const* in, T* const* out, std::size_t n) {
-    run<T>(n, 1, 3, out, [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
-        const T* src[3] = {in[0] + shift, in[1] + shift, in[2] + shift};
-        k.transform_points(rt, src, o, b, e);
-    });
+    const T* base[3] = {in[0], in[1], in[2]};
+    T padded[3][kMaxLanes];
+    const auto pad = [&](std::size_t m) {
+        for (std::size_t c = 0; c < 3; ++c) {
+            std::copy(in[c], in[c] + m, padded[c]);
+            std::fill(padded[c] + m, padded[c] + kMaxLanes, in[c][0]);
+            base[c] = padded[c];
+        }
+    };
+    run<T>(
+        n, 1, 3, out,
+        [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
+            const T* src[3] = {base[0] + shift, base[1] + shift, base[2] + shift};
+            k.transform_points(rt, src, o, b, e);
+        },
+        pad);
 }
 
 template <class T>
@@ -282,7 +314,7 @@ void run_outer_points(const T* rt, std::size_t m, const T* const* in, std::size_
 template <class T, class Entry>
 void run_chain(const Operand<T>* operands, std::size_t count, std::type_identity_t<const Operand<T>*> source,
                std::size_t cost, std::size_t k_out, T* const* out, std::size_t n, Entry KernelTable<T>::*entry) {
-    const Prepared<T> p(operands, count, source);
+    Prepared<T> p(operands, count, source);
     const auto call = [&](const KernelTable<T>& k, const Operand<T>& src, const Operand<T>* ops, T* const* o,
                           std::size_t b, std::size_t e) {
         if constexpr (std::is_invocable_v<Entry, const Operand<T>&, const Operand<T>*, std::size_t, T* const*,
@@ -291,12 +323,14 @@ void run_chain(const Operand<T>* operands, std::size_t count, std::type_identity
         else
             (k.*entry)(ops, count, o, b, e);
     };
-    run<T>(n, cost * count, k_out, out,
-           [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
-               if (shift == 0) return call(k, p.src, p.ops, o, b, e);
-               const Shifted<T> s(p.ops, count, shift);
-               call(k, shifted(p.src, shift), s.ops, o, b, e);
-           });
+    run<T>(
+        n, cost * count, k_out, out,
+        [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
+            if (shift == 0) return call(k, p.src, p.ops, o, b, e);
+            const Shifted<T> s(p.ops, count, shift);
+            call(k, shifted(p.src, shift), s.ops, o, b, e);
+        },
+        [&](std::size_t m) { p.pad(m); });
 }
 
 template <class T>

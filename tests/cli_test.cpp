@@ -71,16 +71,17 @@ TEST_F(Cli, TransformKeepsFacesAndMovesEveryVertex) {
     EXPECT_EQ(out.header.format, ply::Format::binary_little_endian);
     ASSERT_EQ(out.header.elements.size(), 2u);
     EXPECT_EQ(out.header.elements[0].count, 1839u);
-    EXPECT_EQ(out.elements[1].lists[0], in.elements[1].lists[0]);  // faces unchanged
+    EXPECT_EQ(out.elements[1].columns[0].values, in.elements[1].columns[0].values);  // faces unchanged
+    EXPECT_EQ(out.elements[1].columns[0].offsets, in.elements[1].columns[0].offsets);
     EXPECT_EQ(out.header.comments, in.header.comments);
     const Frame<double> f(Vec3<double>(1, 2, 3), Quat<double>(0.5, 0.5, 0.5, 0.5));
     for (std::size_t i = 0; i < 1839; i += 97) {
         const auto& c = in.elements[0].columns;
-        const Vec3<double> want = Vec3<double>(c[0][i], c[1][i], c[2][i]) >> f;
+        const Vec3<double> want = Vec3<double>(c[0].get(i), c[1].get(i), c[2].get(i)) >> f;
         const auto& o = out.elements[0].columns;
-        EXPECT_NEAR(o[0][i], want.x(), 1e-5) << i;
-        EXPECT_NEAR(o[1][i], want.y(), 1e-5) << i;
-        EXPECT_NEAR(o[2][i], want.z(), 1e-5) << i;
+        EXPECT_NEAR(o[0].get(i), want.x(), 1e-5) << i;
+        EXPECT_NEAR(o[1].get(i), want.y(), 1e-5) << i;
+        EXPECT_NEAR(o[2].get(i), want.z(), 1e-5) << i;
     }
 }
 
@@ -93,7 +94,7 @@ TEST_F(Cli, AsciiOutputAndTheRoundTripBack) {
     // The identity keeps every float exactly (ascii holds the float's shortest decimal).
     for (std::size_t c = 0; c < 3; ++c)
         for (std::size_t i = 0; i < a.elements[0].size; ++i)
-            ASSERT_EQ(float(a.elements[0].columns[c][i]), float(b.elements[0].columns[c][i])) << c << ", " << i;
+            ASSERT_EQ(float(a.elements[0].columns[c].get(i)), float(b.elements[0].columns[c].get(i))) << c << ", " << i;
 }
 
 TEST_F(Cli, ChainFileResolvesAndIsChecked) {
@@ -109,16 +110,16 @@ TEST_F(Cli, ChainFileResolvesAndIsChecked) {
     // scanner → tripod: +1 z; tripod → world: rotate 90° about z, then +10 x.
     const auto& c = in.elements[0].columns;
     const auto& o = out.elements[0].columns;
-    EXPECT_NEAR(o[0][0], 10 - c[1][0], 1e-5);
-    EXPECT_NEAR(o[1][0], c[0][0], 1e-5);
-    EXPECT_NEAR(o[2][0], c[2][0] + 1, 1e-5);
+    EXPECT_NEAR(o[0].get(0), 10 - c[1].get(0), 1e-5);
+    EXPECT_NEAR(o[1].get(0), c[0].get(0), 1e-5);
+    EXPECT_NEAR(o[2].get(0), c[2].get(0) + 1, 1e-5);
     // The reverse direction goes through inverses.
     ASSERT_EQ(cli("transform " + path("w.ply") + " " + path("back.ply") + " --chain " + path("chain.json") +
                   " --from world --to scanner --quiet")
                   .code,
               0);
     const auto back = ply::read_ply(path("back.ply"));
-    EXPECT_NEAR(back.elements[0].columns[0][5], c[0][5], 1e-5);
+    EXPECT_NEAR(back.elements[0].columns[0].get(5), c[0].get(5), 1e-5);
     // A chain that does not connect names the break.
     const CliResult broken = cli("transform " + bunny() + " " + path("x.ply") + " --chain " + path("chain.json") +
                            " --from scanner --to map");
@@ -169,13 +170,13 @@ TEST_F(Cli, LargeFilesStreamInChunks) {
     ASSERT_EQ(out.header().elements[0].count, n);
     ply::Chunk c;
     std::size_t seen = 0;
-    while (out.current_element() >= 0) {
+    while (out.current_element()) {
         out.read(c, 500'000);
         for (std::size_t i = 0; i < c.size; i += 9973) {
             const std::size_t k = seen + i;
-            ASSERT_EQ(c.columns[0][i], double(k % 1000));
-            ASSERT_EQ(c.columns[2][i], 6.0);
-            ASSERT_EQ(c.columns[3][i], double(k));  // the tag survives
+            ASSERT_EQ(c.columns[0].get(i), double(k % 1000));
+            ASSERT_EQ(c.columns[2].get(i), 6.0);
+            ASSERT_EQ(c.columns[3].get(i), double(k));  // the tag survives
         }
         seen += c.size;
     }
@@ -186,8 +187,8 @@ TEST_F(Cli, BigEndianInput) {
     write("be.ply", binary_cloud(1000, true));
     ASSERT_EQ(cli("transform " + path("be.ply") + " " + path("le.ply") + " --quiet").code, 0);
     const auto out = ply::read_ply(path("le.ply"));
-    EXPECT_EQ(out.elements[0].columns[0][123], 123.0);
-    EXPECT_EQ(out.elements[0].columns[3][999], 999.0);
+    EXPECT_EQ(out.elements[0].columns[0].get(123), 123.0);
+    EXPECT_EQ(out.elements[0].columns[3].get(999), 999.0);
 }
 
 struct Malformed {
@@ -211,7 +212,7 @@ TEST_F(Cli, MalformedFilesAreErrorsThatSayWhereAndLoseNothing) {
         {"noend.ply", head, "expected 'end_header' before the end of the file"},
         {"number.ply", head + "end_header\n1 2 3\n4 five 6\n", "line 9: expected a float value, found 'five'"},
         {"short.ply", head + "end_header\n1 2 3\n4 5\n", "the header declares 2 'vertex' records"},
-        {"truncated.ply", head + "end_header\n1 2 3\n4 5      \n", "line 9: the file ends where a float value was expected"},
+        {"truncated.ply", head + "end_header\n1 2 3\n4 5      \n", "line 9: the line ends where value 3 of record 1 of element 'vertex' was expected (one record per line)"},
         {"huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000000\nproperty float x\nend_header\n",
          "the header declares 4000000000000 'vertex' records of at least 4 bytes each, but only 0 bytes follow"},
         {"list.ply",
@@ -223,7 +224,7 @@ TEST_F(Cli, MalformedFilesAreErrorsThatSayWhereAndLoseNothing) {
          head.substr(0, head.find("element")) +
              "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
              "property list uchar int v\nend_header\n0 0 0\n300 1 2\n",
-         "line 11: expected an integer in the range of uchar, found '300'"},
+         "line 11: expected a list length (uchar, not negative) for 'v', found '300'"},
     };
     write("existing.ply", "precious");
     for (const auto& m : corpus) {

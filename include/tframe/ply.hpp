@@ -1,20 +1,41 @@
 // tframe/ply.hpp - PLY point clouds: read ascii, binary_little_endian and
 // binary_big_endian, keep every element and property, write them back.
 //
-// Files are read element by element in chunks, so a cloud larger than memory streams
-// through (PlyReader / PlyWriter); read_ply / write_ply hold a whole file. Malformed
-// input raises tframe::ply::Error naming the file and the line (ascii, header) or byte
-// offset (binary) and what was expected; no allocation is sized by an unchecked count.
+// The model is typed: a property is read, held and written in its own type (a float
+// cloud costs what its file costs; untouched values, NaN payloads included, come back
+// bit for bit). Files are read element by element in chunks, so a cloud larger than
+// memory streams through (PlyReader / PlyWriter); read_ply / write_ply hold a whole file.
+//
+// Malformed input raises tframe::ply::Error naming the file, the line (ascii, header) or
+// byte offset (binary), and what was expected; no allocation is sized by a count the
+// file cannot back with data. The rules (docs/robustness.md):
+//   - ascii: one record per line (blank lines between records are skipped); a record
+//     that ends early or has values left over on its line is an error;
+//   - binary: records are packed, in the byte order the format line names;
+//   - after the last element nothing may follow (whitespace only, in ascii);
+//   - element names are unique, and property names unique within their element.
+//
+// Writing goes through tframe::OutputFile (tframe/output_file.hpp) when given a path:
+// the file appears complete, or not at all.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
-#include <fstream>
 #include <istream>
 #include <memory>
+#include <optional>
+#include <ostream>
+#include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <type_traits>
+#include <variant>
 #include <vector>
+
+namespace tframe {
+class OutputFile;
+}
 
 namespace tframe::ply {
 
@@ -30,7 +51,36 @@ enum class Type { int8, uint8, int16, uint16, int32, uint32, float32, float64 };
 /// "char", "uchar", ... as PLY names them (the int8/float32 spellings are read too).
 const char* type_name(Type t);
 std::size_t type_size(Type t);
+bool is_integer(Type t);
 const char* format_name(Format f);
+
+/// The C++ type that holds a PLY type's values: value_t<Type::float32> is float.
+template <Type> struct ValueOf;
+template <> struct ValueOf<Type::int8> { using type = std::int8_t; };
+template <> struct ValueOf<Type::uint8> { using type = std::uint8_t; };
+template <> struct ValueOf<Type::int16> { using type = std::int16_t; };
+template <> struct ValueOf<Type::uint16> { using type = std::uint16_t; };
+template <> struct ValueOf<Type::int32> { using type = std::int32_t; };
+template <> struct ValueOf<Type::uint32> { using type = std::uint32_t; };
+template <> struct ValueOf<Type::float32> { using type = float; };
+template <> struct ValueOf<Type::float64> { using type = double; };
+template <Type t>
+using value_t = typename ValueOf<t>::type;
+/// The PLY type of a C++ value type: type_of<float>() is Type::float32.
+template <class V>
+constexpr Type type_of() {
+    if constexpr (std::is_same_v<V, std::int8_t>) return Type::int8;
+    else if constexpr (std::is_same_v<V, std::uint8_t>) return Type::uint8;
+    else if constexpr (std::is_same_v<V, std::int16_t>) return Type::int16;
+    else if constexpr (std::is_same_v<V, std::uint16_t>) return Type::uint16;
+    else if constexpr (std::is_same_v<V, std::int32_t>) return Type::int32;
+    else if constexpr (std::is_same_v<V, std::uint32_t>) return Type::uint32;
+    else if constexpr (std::is_same_v<V, float>) return Type::float32;
+    else {
+        static_assert(std::is_same_v<V, double>, "not a PLY value type");
+        return Type::float64;
+    }
+}
 
 struct Property {
     std::string name;
@@ -41,31 +91,71 @@ struct Property {
 
 struct Element {
     std::string name;
-    std::size_t count = 0;
+    std::uint64_t count = 0;
     std::vector<Property> properties;
-    /// Index of a property by name, or -1.
-    int find(const std::string& property) const;
+    /// The index of a property by name.
+    std::optional<std::size_t> find(std::string_view property) const;
 };
 
 struct Header {
     Format format = Format::binary_little_endian;
     std::vector<std::string> comments;  ///< comment and obj_info lines, verbatim
     std::vector<Element> elements;
-    /// Index of an element by name, or -1.
-    int find(const std::string& element) const;
+    /// The index of an element by name.
+    std::optional<std::size_t> find(std::string_view element) const;
 };
 
-/// Records of one element, column by column. Every value is held as a double, which
-/// represents every PLY type exactly; lists keep their items per record.
+/// The values of one property over the records of a chunk, in the property's own type.
+using Values = std::variant<std::vector<std::int8_t>, std::vector<std::uint8_t>, std::vector<std::int16_t>,
+                            std::vector<std::uint16_t>, std::vector<std::int32_t>, std::vector<std::uint32_t>,
+                            std::vector<float>, std::vector<double>>;
+
+/// One property's column: a value per record, or for a list property every record's
+/// items one after the other, record i's being items [offsets[i], offsets[i + 1]).
+struct Column {
+    Values values;
+    std::vector<std::uint64_t> offsets;  ///< lists only: size() + 1 entries, from 0
+
+    /// An empty column of values of type t (a list's items if list).
+    static Column of(Type t, bool list = false);
+    Type type() const { return Type(values.index()); }
+    bool is_list() const { return !offsets.empty(); }
+    /// Values (or items) held.
+    std::size_t value_count() const;
+    /// The values as V, which must be the column's type (else Error).
+    template <class V>
+    std::span<V> as() {
+        auto* v = std::get_if<std::vector<V>>(&values);
+        if (v == nullptr) wrong_type(type_of<std::remove_const_t<V>>());
+        return *v;
+    }
+    template <class V>
+    std::span<const V> as() const {
+        const auto* v = std::get_if<std::vector<V>>(&values);
+        if (v == nullptr) wrong_type(type_of<std::remove_const_t<V>>());
+        return *v;
+    }
+    /// Value (or item) i converted to double (exact for every PLY type).
+    double get(std::size_t i) const;
+    /// Record i's items converted to double (lists).
+    std::vector<double> items(std::size_t record) const;
+
+private:
+    [[noreturn]] void wrong_type(Type asked) const;
+};
+
+/// Records of one element, column by column (one Column per property, in header order).
 struct Chunk {
     std::size_t size = 0;
-    std::vector<std::vector<double>> columns;             ///< scalar properties (empty for lists)
-    std::vector<std::vector<std::vector<double>>> lists;  ///< list properties (empty for scalars)
+    std::vector<Column> columns;
 };
 
-/// Reads a PLY file element by element, in order.
+/// Reads a PLY file element by element, in order. Memory: one chunk as the caller asks
+/// for it, plus a 1 MiB buffer.
 class PlyReader {
 public:
+    /// Opens a regular file (never blocks on a FIFO: pipes, FIFOs, devices and
+    /// directories are errors, as the reader must know the file's size).
     explicit PlyReader(const std::string& path);
     /// Reads from any seekable stream; `name` stands for the file in messages.
     PlyReader(const std::string& name, std::unique_ptr<std::istream> in);
@@ -79,51 +169,82 @@ public:
     /// Bytes consumed so far (for progress).
     std::uint64_t position() const;
 
-    /// The element now being read (elements come in header order), or -1 at the end.
-    int current_element() const { return element_; }
+    /// The element now being read (elements come in header order); nullopt at the end.
+    std::optional<std::size_t> current_element() const;
+    /// True when every element has been read (and the file was checked to end there).
+    bool done() const { return element_ >= header_.elements.size(); }
     /// Records left in the current element.
-    std::size_t remaining() const { return remaining_; }
-    /// Reads up to max records of the current element into chunk (resized to fit) and
-    /// moves to the next element when this one is done. Returns the number read.
-    std::size_t read(Chunk& chunk, std::size_t max);
+    std::uint64_t remaining() const { return remaining_; }
+
+    /// Reads records of the current element into chunk (columns typed as the header
+    /// says, resized to fit): up to max_records, and no more once the values read reach
+    /// max_bytes (at least one record). Moves to the next element when this one is done;
+    /// after the last, checks that nothing follows. Returns the number read.
+    std::size_t read(Chunk& chunk, std::size_t max_records, std::size_t max_bytes = SIZE_MAX);
+    /// Reads and checks the rest of the current element without keeping it.
+    void skip_element();
 
 private:
+    class Source;
     void parse_header();
     void check_sizes();
-    void advance_element();
+    void next_element();
+    void check_end();
     [[noreturn]] void fail(const std::string& what) const;
-    double read_binary(Type t);
-    double read_ascii(Type t);
-    std::string next_token();
+    void read_binary(Chunk& chunk, std::size_t n, std::size_t max_bytes);
+    void read_ascii(Chunk& chunk, std::size_t n, std::size_t max_bytes);
+    void read_ascii_value(Column& column, Type t, std::size_t record, std::size_t value_index);
+    std::uint64_t read_ascii_count(const Property& p, std::size_t record);
+    std::uint64_t read_binary_count(const Property& p);
+    std::string_view ascii_token(std::size_t record, std::size_t value_index);
+    [[noreturn]] void record_ends_early(std::size_t record, std::size_t value_index);
 
     std::string path_;
-    std::unique_ptr<std::istream> in_;
+    std::unique_ptr<Source> in_;
     std::uint64_t file_size_ = 0;
     Header header_;
-    int element_ = -1;
-    std::size_t remaining_ = 0;
-    std::size_t line_ = 1;  ///< ascii: the line being read
+    std::size_t element_ = 0;
+    std::uint64_t remaining_ = 0;
+    std::uint64_t record_index_ = 0;  ///< of the next record in the current element
+    std::uint64_t line_ = 1;          ///< ascii: the line being read
     std::uint64_t data_start_ = 0;
+    bool in_data_ = false;
 };
 
 /// Writes a PLY file: the header, then records element by element in header order.
+/// Chunks hold columns of the header's types (a mismatch is an Error).
 class PlyWriter {
 public:
+    /// Writes to path through an OutputFile: the file appears at close(), complete.
     PlyWriter(const std::string& path, const Header& header);
-    /// Appends records of the next element(s), in header order.
+    /// Writes to a stream; `name` stands for it in messages.
+    PlyWriter(std::ostream& out, const std::string& name, const Header& header);
+    ~PlyWriter();  ///< without close(), a path's file never appears
+    PlyWriter(const PlyWriter&) = delete;
+    PlyWriter& operator=(const PlyWriter&) = delete;
+
+    /// Appends records of the current element (moving on when it is complete).
     void write(const Chunk& chunk);
-    /// Flushes and checks that every element got its count of records.
+    /// Checks that every element got its count of records, flushes, and (for a path)
+    /// puts the file in place.
     void close();
-    ~PlyWriter();
 
 private:
-    void write_value(double v, Type t);
+    void put(const char* data, std::size_t n);
+    void flush();
+    void write_header();
+    void write_binary(const Element& e, const Chunk& chunk);
+    void write_ascii(const Element& e, const Chunk& chunk);
+    void skip_empty_elements();
 
-    std::string path_;
-    std::ofstream out_;
+    std::string name_;
+    std::unique_ptr<OutputFile> file_;
+    std::ostream* stream_ = nullptr;
     Header header_;
+    std::vector<char> buffer_;
+    std::size_t used_ = 0;
     std::size_t element_ = 0;
-    std::size_t written_ = 0;
+    std::uint64_t written_ = 0;
     bool closed_ = false;
 };
 

@@ -9,12 +9,14 @@
 // p' = p >> χ_{in,(out)}; normals (nx, ny, nz) rotate with it; every other element and
 // property is copied unchanged. The file streams through in chunks (bounded memory);
 // OUT is written to OUT.tmp and renamed only when complete, so nothing is lost on error.
+#include <signal.h>
 #include <tbb/global_control.h>
 #include <unistd.h>
 
 #include <rapidjson/document.h>
 #include <rapidjson/error/en.h>
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -28,10 +30,12 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "tframe/batch.hpp"
 #include "tframe/checked.hpp"
+#include "tframe/output_file.hpp"
 #include "tframe/ply.hpp"
 #include "tframe/serialize.hpp"
 #include "tframe/tframe.hpp"
@@ -48,13 +52,16 @@ struct Usage : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+/// Values held per chunk while a file streams through (its records in their own types).
+constexpr std::size_t kChunkBytes = std::size_t(16) << 20;
+
 constexpr const char* kUsage =
     "usage:\n"
     "  tframe info IN.ply\n"
     "  tframe transform IN.ply OUT.ply [--pos x,y,z] [--rot w,x,y,z | --rpy roll,pitch,yaw | --axis-angle x,y,z,deg]\n"
     "  tframe transform IN.ply OUT.ply --chain CHAIN.json [--from FRAME] [--to FRAME]\n"
-    "options: --ascii (write ascii; default binary_little_endian), --threads N, --chunk N (vertices per chunk),\n"
-    "         --quiet (no progress bar)\n"
+    "options: --ascii (write ascii; default binary_little_endian), --threads N, --chunk N (at most N vertices\n"
+    "         per chunk; chunks are at most 16 MiB of values either way), --quiet (no progress bar)\n"
     "Angles: --rpy in radians, R = Rz(yaw) Ry(pitch) Rx(roll); --axis-angle in degrees.\n";
 
 std::vector<double> numbers(const std::string& what, const std::string& text, std::size_t count) {
@@ -63,7 +70,8 @@ std::vector<double> numbers(const std::string& what, const std::string& text, st
     while (start <= text.size()) {
         const std::size_t end = std::min(text.find(',', start), text.size());
         double x;
-        const auto r = std::from_chars(text.data() + start, text.data() + end, x);
+        const std::size_t sign = text.compare(start, 1, "+") == 0 && end > start + 1 && text[start + 1] != '-' ? 1 : 0;
+        const auto r = std::from_chars(text.data() + start + sign, text.data() + end, x);
         if (r.ec != std::errc() || r.ptr != text.data() + end || !std::isfinite(x))
             throw Usage(what + ": expected " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
         v.push_back(x);
@@ -216,16 +224,17 @@ Options parse(int argc, char** argv) {
     Options o;
     for (int i = 2; i < argc; ++i) {
         const std::string a = argv[i];
-        if (a == "--ascii") {
-            o.ascii = true;
-        } else if (a == "--quiet") {
-            o.quiet = true;
+        if (a == "--ascii" || a == "--quiet") {
+            bool& flag = a == "--ascii" ? o.ascii : o.quiet;
+            if (flag) throw Usage(a + " is given twice");
+            flag = true;
         } else if (a.rfind("--", 0) == 0) {
             static const char* known[] = {"--pos", "--rot", "--rpy", "--axis-angle", "--chain",
                                           "--from", "--to", "--threads", "--chunk"};
             if (std::find(std::begin(known), std::end(known), a) == std::end(known))
                 throw Usage("unknown option '" + a + "'");
             if (i + 1 >= argc) throw Usage(a + " needs a value");
+            if (o.values.count(a)) throw Usage(a + " is given twice");
             o.values[a] = argv[++i];
         } else {
             o.positional.push_back(a);
@@ -234,19 +243,55 @@ Options parse(int argc, char** argv) {
     return o;
 }
 
-struct Bounds {
-    Vec3d lo = Vec3d::Constant(std::numeric_limits<double>::infinity());
-    Vec3d hi = -Vec3d::Constant(std::numeric_limits<double>::infinity());
+/// The vertex element and its x, y, z (and nx, ny, nz, when all three are there).
+struct VertexColumns {
+    std::size_t element = 0;
+    std::size_t x = 0, y = 0, z = 0;
+    std::optional<std::array<std::size_t, 3>> normal;
 };
+
+/// Finds the vertex element's coordinates; nullopt (with the reason) if there are none.
+std::optional<VertexColumns> find_vertex_columns(const tframe::ply::Header& h, std::string& why) {
+    const auto v = h.find("vertex");
+    if (!v) {
+        why = "no 'vertex' element";
+        return std::nullopt;
+    }
+    const auto& e = h.elements[*v];
+    const auto scalar = [&](const char* name, bool required) -> std::optional<std::size_t> {
+        const auto i = e.find(name);
+        if (!i) {
+            if (required) why = std::string("the vertex element has no property '") + name + "'";
+            return std::nullopt;
+        }
+        if (e.properties[*i].is_list) {
+            why = std::string("the vertex property '") + name + "' is a list; a coordinate must be a single value";
+            return std::nullopt;
+        }
+        return i;
+    };
+    const auto x = scalar("x", true), y = x ? scalar("y", true) : std::nullopt, z = y ? scalar("z", true) : std::nullopt;
+    if (!z) return std::nullopt;
+    VertexColumns c{*v, *x, *y, *z, std::nullopt};
+    const auto nx = e.find("nx"), ny = e.find("ny"), nz = e.find("nz");
+    if (nx && ny && nz) {
+        std::string ignored;
+        const auto sx = scalar("nx", true), sy = scalar("ny", true), sz = scalar("nz", true);
+        if (!sx || !sy || !sz) return std::nullopt;
+        c.normal = std::array<std::size_t, 3>{*sx, *sy, *sz};
+    }
+    return c;
+}
 
 int info(const Options& o) {
     if (o.positional.size() != 1) throw Usage("info takes one file");
+    if (!o.values.empty()) throw Usage("info takes no options but --quiet");
     tframe::ply::PlyReader r(o.positional[0]);
     const auto& h = r.header();
     std::printf("%s: PLY %s, %zu element(s)\n", o.positional[0].c_str(), tframe::ply::format_name(h.format),
                 h.elements.size());
     for (const auto& e : h.elements) {
-        std::printf("  element %s: %zu\n", e.name.c_str(), e.count);
+        std::printf("  element %s: %llu\n", e.name.c_str(), static_cast<unsigned long long>(e.count));
         for (const auto& p : e.properties) {
             if (p.is_list)
                 std::printf("    list %s %s %s\n", tframe::ply::type_name(p.count_type), tframe::ply::type_name(p.type),
@@ -255,26 +300,36 @@ int info(const Options& o) {
                 std::printf("    %s %s\n", tframe::ply::type_name(p.type), p.name.c_str());
         }
     }
-    const int v = h.find("vertex");
-    if (v < 0) return 0;
-    const auto& ve = h.elements[std::size_t(v)];
-    const int x = ve.find("x"), y = ve.find("y"), z = ve.find("z");
-    if (x < 0 || y < 0 || z < 0) return 0;
-    Bounds b;
+    // The whole file is read (and checked), a chunk at a time; only the vertex
+    // coordinates are looked at.
+    std::string why;
+    const auto cols = find_vertex_columns(h, why);
+    Vec3d lo = Vec3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    std::uint64_t missing = 0;
     tframe::ply::Chunk chunk;
-    while (r.current_element() >= 0) {
-        const bool is_vertex = r.current_element() == v;
-        r.read(chunk, std::size_t(1) << 20);
-        if (!is_vertex) continue;
+    while (const auto e = r.current_element()) {
+        if (!cols || *e != cols->element) {
+            r.skip_element();
+            continue;
+        }
+        r.read(chunk, kChunkBytes, kChunkBytes);
         for (std::size_t i = 0; i < chunk.size; ++i) {
-            const Vec3d p(chunk.columns[std::size_t(x)][i], chunk.columns[std::size_t(y)][i], chunk.columns[std::size_t(z)][i]);
-            b.lo = b.lo.cwiseMin(p);
-            b.hi = b.hi.cwiseMax(p);
+            const Vec3d p(chunk.columns[cols->x].get(i), chunk.columns[cols->y].get(i), chunk.columns[cols->z].get(i));
+            if (p.hasNaN()) {
+                ++missing;
+                continue;
+            }
+            lo = lo.cwiseMin(p);
+            hi = hi.cwiseMax(p);
         }
     }
-    if (ve.count > 0)
-        std::printf("  bounding box: x [%g, %g], y [%g, %g], z [%g, %g]\n", b.lo.x(), b.hi.x(), b.lo.y(), b.hi.y(),
-                    b.lo.z(), b.hi.z());
+    if (!cols) {
+        std::printf("  (no bounding box: %s)\n", why.c_str());
+    } else if (lo.x() <= hi.x()) {
+        std::printf("  bounding box: x [%g, %g], y [%g, %g], z [%g, %g]\n", lo.x(), hi.x(), lo.y(), hi.y(), lo.z(),
+                    hi.z());
+    }
+    if (missing > 0) std::printf("  %llu vertices with NaN coordinates (missing points)\n", static_cast<unsigned long long>(missing));
     return 0;
 }
 
@@ -322,6 +377,152 @@ private:
     int last_ = -1;
 };
 
+// ---- moving the coordinates of one chunk ----
+//
+// The rules (docs/robustness.md): a point with a NaN coordinate is a missing point (as in
+// organized scans) and is written as NaN, NaN, NaN; an infinite input coordinate is an
+// error; so is a result the property's type cannot hold (a float beyond ±3.4e38, an
+// integer out of its range after rounding to nearest). Each error names the vertex.
+// Float columns go through the float kernels, double columns through the double ones,
+// anything else (integers, mixed types) through double and back.
+
+struct Place {
+    const std::string& file;
+    std::uint64_t first_vertex;  ///< the index of the chunk's first vertex in the file
+    const char* names[3];        ///< the three properties
+};
+
+[[noreturn]] void vertex_error(const Place& at, std::size_t i, const std::string& what) {
+    throw std::runtime_error(at.file + ": vertex " + std::to_string(at.first_vertex + i) + ": " + what);
+}
+
+std::string number(double a) {
+    std::ostringstream s;
+    s.precision(17);
+    s << a;
+    return s.str();
+}
+std::string triple(double a, double b, double c) { return '(' + number(a) + ", " + number(b) + ", " + number(c) + ')'; }
+
+/// Refuses infinite inputs; returns the indices of missing (NaN) points.
+template <class T>
+std::vector<std::size_t> check_inputs(const T* x, const T* y, const T* z, std::size_t n, const Place& at) {
+    std::vector<std::size_t> missing;
+    for (std::size_t i = 0; i < n; ++i) {
+        const T m = std::abs(x[i]) + std::abs(y[i]) + std::abs(z[i]);  // inf or NaN iff one of them is
+        if (!std::isfinite(m)) [[unlikely]] {
+            if (std::isnan(x[i]) || std::isnan(y[i]) || std::isnan(z[i]))
+                missing.push_back(i);
+            else
+                vertex_error(at, i, std::string("(") + at.names[0] + ", " + at.names[1] + ", " + at.names[2] +
+                                        ") = " + triple(double(x[i]), double(y[i]), double(z[i])) +
+                                        " is infinite (NaN marks a missing point; infinity is refused)");
+        }
+    }
+    return missing;
+}
+
+/// After the transform: missing points become NaN, NaN, NaN; any other non-finite result
+/// overflowed.
+template <class T>
+void check_outputs(T* x, T* y, T* z, std::size_t n, const std::vector<std::size_t>& missing, const Place& at,
+                   const char* type) {
+    std::size_t next = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const T m = std::abs(x[i]) + std::abs(y[i]) + std::abs(z[i]);
+        if (std::isfinite(m)) [[likely]] continue;
+        while (next < missing.size() && missing[next] < i) ++next;
+        if (next < missing.size() && missing[next] == i) {
+            x[i] = y[i] = z[i] = std::numeric_limits<T>::quiet_NaN();
+            continue;
+        }
+        if (std::isfinite(std::abs(x[i]) * T(0.5) + std::abs(y[i]) * T(0.5) + std::abs(z[i]) * T(0.5)))
+            continue;  // the sum above overflowed, not a component
+        vertex_error(at, i, std::string("the transformed point overflows ") + type + ": " +
+                                triple(double(x[i]), double(y[i]), double(z[i])));
+    }
+}
+
+template <class T>
+void move(T* x, T* y, T* z, std::size_t n, const Frame<double>& f, const Place& at, const char* type) {
+    const auto missing = check_inputs(x, y, z, n, at);
+    auto pts = tframe::view_points(x, y, z, n);
+    if constexpr (std::is_same_v<T, double>)
+        pts >>= f;  // p' = p >> χ_{in,(out)}
+    else
+        pts >>= f.cast<T>();
+    check_outputs(x, y, z, n, missing, at, type);
+}
+
+/// Stores a double result into a column of another type, or names the vertex it does not fit.
+template <class V>
+void store_back(tframe::ply::Column& c, const std::vector<double>& v, std::size_t n, const Place& at, std::size_t k) {
+    auto out = c.as<V>();
+    for (std::size_t i = 0; i < n; ++i) {
+        const double d = v[i];
+        if constexpr (std::is_integral_v<V>) {
+            const double r = std::nearbyint(d);
+            if (!(r >= double(std::numeric_limits<V>::min()) && r <= double(std::numeric_limits<V>::max())))
+                vertex_error(at, i, std::string("the transformed ") + at.names[k] + " = " + number(d) +
+                                        " does not fit the property's type " +
+                                        tframe::ply::type_name(tframe::ply::type_of<V>()) + " (" +
+                                        std::to_string(std::numeric_limits<V>::min() + 0) + " to " +
+                                        std::to_string(std::numeric_limits<V>::max() + 0) + ")");
+            out[i] = V(r);
+        } else {
+            if (std::isfinite(d) && !std::isfinite(V(d)))
+                vertex_error(at, i, std::string("the transformed ") + at.names[k] + " overflows " +
+                                        tframe::ply::type_name(tframe::ply::type_of<V>()));
+            out[i] = V(d);
+        }
+    }
+}
+
+/// Moves three columns of a chunk by f (a position) or its rotation (a direction).
+void move_columns(tframe::ply::Chunk& chunk, const std::array<std::size_t, 3>& cols, const Frame<double>& f,
+                  const Place& at) {
+    using tframe::ply::Type;
+    auto& cx = chunk.columns[cols[0]];
+    auto& cy = chunk.columns[cols[1]];
+    auto& cz = chunk.columns[cols[2]];
+    const std::size_t n = chunk.size;
+    const Type t = cx.type();
+    if (cy.type() == t && cz.type() == t && (t == Type::float32 || t == Type::float64)) {
+        if (t == Type::float32)
+            move(cx.as<float>().data(), cy.as<float>().data(), cz.as<float>().data(), n, f, at, "float");
+        else
+            move(cx.as<double>().data(), cy.as<double>().data(), cz.as<double>().data(), n, f, at, "double");
+        return;
+    }
+    std::vector<double> v[3];
+    for (std::size_t k = 0; k < 3; ++k) {
+        v[k].resize(n);
+        for (std::size_t i = 0; i < n; ++i) v[k][i] = chunk.columns[cols[k]].get(i);
+    }
+    move(v[0].data(), v[1].data(), v[2].data(), n, f, at, "double");
+    for (std::size_t k = 0; k < 3; ++k) {
+        auto& c = chunk.columns[cols[k]];
+        std::visit([&](auto& values) {
+            using V = typename std::decay_t<decltype(values)>::value_type;
+            store_back<V>(c, v[k], n, at, k);
+        }, c.values);
+    }
+}
+
+void on_signal(int sig) {
+    tframe::OutputFile::remove_temporaries();
+    ::signal(sig, SIG_DFL);
+    ::raise(sig);
+}
+
+/// Removes the output's temporary on the signals that end a program.
+void remove_temporaries_on_signals() {
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE, SIGXFSZ}) ::sigaction(sig, &sa, nullptr);
+}
+
 int transform(const Options& o) {
     if (o.positional.size() != 2) throw Usage("transform takes an input and an output file");
     const std::string& in_path = o.positional[0];
@@ -339,73 +540,59 @@ int transform(const Options& o) {
         f = named.value();
         description = "chi_{" + std::string(named.child()) + ",(" + std::string(named.parent()) + ")}";
     } else {
+        if (o.values.count("--from") || o.values.count("--to")) throw Usage("--from and --to need --chain");
         f = inline_frame(o);
         description = "the inline frame";
     }
+    if (!f.pos().allFinite())
+        throw std::runtime_error("the frame " + description + " is not finite (its position overflows a double)");
     std::optional<tbb::global_control> threads;
     if (o.values.count("--threads")) {
         const auto n = numbers("--threads", o.values.at("--threads"), 1)[0];
-        if (!(n >= 1 && n <= 1024 && n == std::floor(n))) throw Usage("--threads: expected a whole number from 1");
+        if (!(n >= 1 && n <= 1024 && n == std::floor(n))) throw Usage("--threads: expected a whole number from 1 to 1024");
         threads.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(n));
     }
-    std::size_t chunk_size = std::size_t(1) << 20;
+    std::size_t chunk_records = kChunkBytes;  // (the byte budget binds first)
     if (o.values.count("--chunk")) {
         const auto n = numbers("--chunk", o.values.at("--chunk"), 1)[0];
-        if (!(n >= 1 && n <= 1e9 && n == std::floor(n))) throw Usage("--chunk: expected a whole number from 1");
-        chunk_size = std::size_t(n);
+        if (!(n >= 1 && n <= 1e9 && n == std::floor(n))) throw Usage("--chunk: expected a whole number from 1 to 10^9");
+        chunk_records = std::size_t(n);
     }
 
     tframe::ply::PlyReader reader(in_path);
     tframe::ply::Header header = reader.header();
     header.format = o.ascii ? tframe::ply::Format::ascii : tframe::ply::Format::binary_little_endian;
-    const int v = header.find("vertex");
-    int cx = -1, cy = -1, cz = -1, nx = -1, ny = -1, nz = -1;
-    if (v >= 0) {
-        const auto& ve = header.elements[std::size_t(v)];
-        cx = ve.find("x"), cy = ve.find("y"), cz = ve.find("z");
-        nx = ve.find("nx"), ny = ve.find("ny"), nz = ve.find("nz");
-    }
-    if (cx < 0 || cy < 0 || cz < 0) throw std::runtime_error(in_path + ": no vertex element with x, y, z properties");
+    std::string why;
+    const auto cols = find_vertex_columns(header, why);
+    if (!cols) throw std::runtime_error(in_path + ": nothing to transform: " + why);
 
-    const std::string tmp = out_path + ".tmp";
-    std::size_t vertices = 0;
-    try {
-        tframe::ply::PlyWriter writer(tmp, header);
-        Progress progress(!o.quiet, reader.file_size());
-        const Frame<double> rotation_only(Vec3d::Zero(), f.rot());
-        tframe::ply::Chunk chunk;
-        while (reader.current_element() >= 0) {
-            const bool is_vertex = reader.current_element() == v;
-            reader.read(chunk, chunk_size);
-            if (is_vertex) {
-                auto col = [&](int c) { return chunk.columns[std::size_t(c)].data(); };
-                auto pts = tframe::view_points(col(cx), col(cy), col(cz), chunk.size);
-                pts >>= f;  // p' = p >> χ_{in,(out)}
-                if (nx >= 0 && ny >= 0 && nz >= 0) {
-                    auto normals = tframe::view_points(col(nx), col(ny), col(nz), chunk.size);
-                    normals >>= rotation_only;
-                }
-                vertices += chunk.size;
-            }
-            writer.write(chunk);
-            progress.update(reader.position());
+    std::uint64_t vertices = 0;
+    tframe::ply::PlyWriter writer(out_path, header);
+    Progress progress(!o.quiet, reader.file_size());
+    const Frame<double> rotation_only(Vec3d::Zero(), f.rot());
+    tframe::ply::Chunk chunk;
+    while (const auto e = reader.current_element()) {
+        const bool is_vertex = *e == cols->element;
+        reader.read(chunk, chunk_records, kChunkBytes);
+        if (is_vertex) {
+            move_columns(chunk, {cols->x, cols->y, cols->z}, f, Place{in_path, vertices, {"x", "y", "z"}});
+            if (cols->normal) move_columns(chunk, *cols->normal, rotation_only, Place{in_path, vertices, {"nx", "ny", "nz"}});
+            vertices += chunk.size;
         }
-        writer.close();
-    } catch (...) {
-        std::error_code ec;
-        std::filesystem::remove(tmp, ec);
-        throw;
+        writer.write(chunk);
+        progress.update(reader.position());
     }
-    std::filesystem::rename(tmp, out_path);
+    writer.close();
     if (!o.quiet)
-        std::fprintf(stderr, "tframe: %zu vertices of %s through %s -> %s (%s)\n", vertices, in_path.c_str(),
-                     description.c_str(), out_path.c_str(), tframe::ply::format_name(header.format));
+        std::fprintf(stderr, "tframe: %llu vertices of %s through %s -> %s (%s)\n", static_cast<unsigned long long>(vertices),
+                     in_path.c_str(), description.c_str(), out_path.c_str(), tframe::ply::format_name(header.format));
     return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+    remove_temporaries_on_signals();
     try {
         if (argc < 2) throw Usage("no command");
         const std::string cmd = argv[1];

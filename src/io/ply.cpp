@@ -1,56 +1,66 @@
 // src/io/ply.cpp - PLY reading and writing (include/tframe/ply.hpp).
+//
+// Binary records move a buffer at a time: the reader fills a 1 MiB buffer and
+// deinterleaves it straight into the typed columns; the writer interleaves columns into
+// its buffer and hands it to the file in one call. The one byte-order rule: values are
+// swapped exactly when the format's byte order is not the host's (needs_swap).
 #include "tframe/ply.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <bit>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <sstream>
+
+#include "tframe/output_file.hpp"
 
 namespace tframe::ply {
 
 namespace {
 
 constexpr std::size_t kMaxHeaderBytes = 1 << 20;
+constexpr std::size_t kBufferBytes = std::size_t(1) << 20;
+constexpr std::size_t kMaxToken = 4096;  ///< longest ascii value (a 70-digit number is fine)
 
 struct TypeInfo {
     const char* name;
     const char* alias;
-    Type type;
     std::size_t size;
-    double lo, hi;  ///< range of an integer type (floats: ±inf)
     bool integer;
 };
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr TypeInfo kTypes[] = {
-    {"char", "int8", Type::int8, 1, -128, 127, true},
-    {"uchar", "uint8", Type::uint8, 1, 0, 255, true},
-    {"short", "int16", Type::int16, 2, -32768, 32767, true},
-    {"ushort", "uint16", Type::uint16, 2, 0, 65535, true},
-    {"int", "int32", Type::int32, 4, -2147483648.0, 2147483647.0, true},
-    {"uint", "uint32", Type::uint32, 4, 0, 4294967295.0, true},
-    {"float", "float32", Type::float32, 4, -kInf, kInf, false},
-    {"double", "float64", Type::float64, 8, -kInf, kInf, false},
+    {"char", "int8", 1, true},     {"uchar", "uint8", 1, true},     {"short", "int16", 2, true},
+    {"ushort", "uint16", 2, true}, {"int", "int32", 4, true},       {"uint", "uint32", 4, true},
+    {"float", "float32", 4, false}, {"double", "float64", 8, false},
 };
 
 const TypeInfo& info(Type t) { return kTypes[int(t)]; }
 
 bool parse_type(const std::string& s, Type& t) {
-    for (const auto& i : kTypes)
-        if (s == i.name || s == i.alias) {
-            t = i.type;
+    for (std::size_t i = 0; i < std::size(kTypes); ++i)
+        if (s == kTypes[i].name || s == kTypes[i].alias) {
+            t = Type(i);
             return true;
         }
     return false;
 }
 
-std::vector<std::string> words(const std::string& line) {
-    std::istringstream ss(line);
+std::vector<std::string> words(std::string_view line) {
     std::vector<std::string> w;
-    for (std::string s; ss >> s;) w.push_back(s);
+    std::size_t i = 0;
+    while (i < line.size()) {
+        while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+        const std::size_t start = i;
+        while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
+        if (i > start) w.emplace_back(line.substr(start, i - start));
+    }
     return w;
 }
 
@@ -68,43 +78,94 @@ std::uint64_t mul_add(std::uint64_t a, std::uint64_t b, std::uint64_t c) {
     return s;
 }
 
+/// The one byte-order rule.
+bool needs_swap(Format f) {
+    if (f == Format::ascii) return false;
+    return (f == Format::binary_big_endian) != (std::endian::native == std::endian::big);
+}
+
 template <class U>
-U byteswap(U v) {
-    unsigned char b[sizeof(U)];
-    std::memcpy(b, &v, sizeof(U));
-    std::reverse(b, b + sizeof(U));
-    std::memcpy(&v, b, sizeof(U));
-    return v;
+U bswap(U u) {
+    if constexpr (sizeof(U) == 2) return __builtin_bswap16(u);
+    else if constexpr (sizeof(U) == 4) return __builtin_bswap32(u);
+    else return __builtin_bswap64(u);
 }
 
 template <class V>
-double decode(const unsigned char* p, bool swap) {
-    V v;
-    std::memcpy(&v, p, sizeof(V));
-    if (swap) v = byteswap(v);
-    return double(v);
-}
-
-double decode(const unsigned char* p, Type t, bool swap) {
-    switch (t) {
-        case Type::int8: return decode<std::int8_t>(p, false);
-        case Type::uint8: return decode<std::uint8_t>(p, false);
-        case Type::int16: return decode<std::int16_t>(p, swap);
-        case Type::uint16: return decode<std::uint16_t>(p, swap);
-        case Type::int32: return decode<std::int32_t>(p, swap);
-        case Type::uint32: return decode<std::uint32_t>(p, swap);
-        case Type::float32: return decode<float>(p, swap);
-        case Type::float64: return decode<double>(p, swap);
+V load(const char* p, bool swap) {
+    if constexpr (sizeof(V) == 1) {
+        V v;
+        std::memcpy(&v, p, 1);
+        return v;
+    } else {
+        using U = std::conditional_t<sizeof(V) == 2, std::uint16_t,
+                                     std::conditional_t<sizeof(V) == 4, std::uint32_t, std::uint64_t>>;
+        U u;
+        std::memcpy(&u, p, sizeof u);
+        if (swap) u = bswap(u);
+        return std::bit_cast<V>(u);
     }
-    return 0;
 }
 
-bool host_little() { return std::endian::native == std::endian::little; }
+template <class V>
+void store(char* p, V v, bool swap) {
+    if constexpr (sizeof(V) == 1) {
+        std::memcpy(p, &v, 1);
+    } else {
+        using U = std::conditional_t<sizeof(V) == 2, std::uint16_t,
+                                     std::conditional_t<sizeof(V) == 4, std::uint32_t, std::uint64_t>>;
+        U u = std::bit_cast<U>(v);
+        if (swap) u = bswap(u);
+        std::memcpy(p, &u, sizeof u);
+    }
+}
+
+/// Calls f(V{}) with V the value type of t.
+template <class F>
+decltype(auto) with_type(Type t, F&& f) {
+    switch (t) {
+        case Type::int8: return f(std::int8_t{});
+        case Type::uint8: return f(std::uint8_t{});
+        case Type::int16: return f(std::int16_t{});
+        case Type::uint16: return f(std::uint16_t{});
+        case Type::int32: return f(std::int32_t{});
+        case Type::uint32: return f(std::uint32_t{});
+        case Type::float32: return f(float{});
+        case Type::float64: break;
+    }
+    return f(double{});
+}
+
+/// Value bytes of one record held in memory (lists: their count only).
+std::size_t fixed_bytes(const Element& e) {
+    std::size_t b = 0;
+    for (const auto& p : e.properties) b += p.is_list ? sizeof(std::uint64_t) : info(p.type).size;
+    return b;
+}
+
+bool has_lists(const Element& e) {
+    return std::any_of(e.properties.begin(), e.properties.end(), [](const Property& p) { return p.is_list; });
+}
+
+void prepare_columns(Chunk& chunk, const Element& e) {
+    chunk.columns.resize(e.properties.size());
+    for (std::size_t p = 0; p < e.properties.size(); ++p) {
+        Column& c = chunk.columns[p];
+        const Property& prop = e.properties[p];
+        if (c.type() != prop.type || c.values.valueless_by_exception()) c = Column::of(prop.type, prop.is_list);
+        std::visit([](auto& v) { v.clear(); }, c.values);
+        c.offsets.clear();
+        if (prop.is_list) c.offsets.push_back(0);
+    }
+}
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
 }  // namespace
 
 const char* type_name(Type t) { return info(t).name; }
 std::size_t type_size(Type t) { return info(t).size; }
+bool is_integer(Type t) { return info(t).integer; }
 const char* format_name(Format f) {
     switch (f) {
         case Format::ascii: return "ascii";
@@ -114,71 +175,216 @@ const char* format_name(Format f) {
     return "?";
 }
 
-int Element::find(const std::string& property) const {
+std::optional<std::size_t> Element::find(std::string_view property) const {
     for (std::size_t i = 0; i < properties.size(); ++i)
-        if (properties[i].name == property) return int(i);
-    return -1;
+        if (properties[i].name == property) return i;
+    return std::nullopt;
 }
 
-int Header::find(const std::string& element) const {
+std::optional<std::size_t> Header::find(std::string_view element) const {
     for (std::size_t i = 0; i < elements.size(); ++i)
-        if (elements[i].name == element) return int(i);
-    return -1;
+        if (elements[i].name == element) return i;
+    return std::nullopt;
 }
+
+// ---- columns ----
+
+Column Column::of(Type t, bool list) {
+    Column c;
+    with_type(t, [&](auto v) { c.values = std::vector<decltype(v)>(); });
+    if (list) c.offsets.push_back(0);
+    return c;
+}
+
+std::size_t Column::value_count() const {
+    return std::visit([](const auto& v) { return v.size(); }, values);
+}
+
+double Column::get(std::size_t i) const {
+    return std::visit([&](const auto& v) { return double(v.at(i)); }, values);
+}
+
+std::vector<double> Column::items(std::size_t record) const {
+    if (record + 1 >= offsets.size()) throw Error("tframe::ply::Column::items: no list record " + std::to_string(record));
+    std::vector<double> out;
+    for (std::uint64_t k = offsets[record]; k < offsets[record + 1]; ++k) out.push_back(get(std::size_t(k)));
+    return out;
+}
+
+void Column::wrong_type(Type asked) const {
+    throw Error(std::string("tframe::ply::Column: the column holds ") + type_name(type()) + " values, not " +
+                type_name(asked));
+}
+
+// ---- the input: a file descriptor or a stream, through one buffer ----
+
+class PlyReader::Source {
+public:
+    explicit Source(int fd) : fd_(fd), buf_(new char[kBufferBytes]) {}
+    explicit Source(std::unique_ptr<std::istream> in) : stream_(std::move(in)), buf_(new char[kBufferBytes]) {}
+    ~Source() {
+        if (fd_ >= 0) ::close(fd_);
+    }
+    Source(const Source&) = delete;
+    Source& operator=(const Source&) = delete;
+
+    const char* data() const { return buf_.get() + begin_; }
+    std::size_t available() const { return end_ - begin_; }
+    std::uint64_t position() const { return offset_ + begin_; }
+    void consume(std::size_t n) { begin_ += n; }
+    /// Makes at least n (≤ 1 MiB) bytes available unless the input ends first.
+    std::size_t fill(std::size_t n) {
+        if (available() >= n) return available();
+        if (begin_ > 0) {
+            std::memmove(buf_.get(), buf_.get() + begin_, available());
+            offset_ += begin_;
+            end_ -= begin_;
+            begin_ = 0;
+        }
+        while (end_ < n && !eof_) {
+            const std::size_t got = raw_read(buf_.get() + end_, kBufferBytes - end_);
+            if (got == 0) eof_ = true;
+            end_ += got;
+        }
+        return available();
+    }
+    bool at_end() { return fill(1) == 0; }
+    int error() const { return error_; }
+
+private:
+    std::size_t raw_read(char* p, std::size_t n) {
+        if (stream_) {
+            stream_->read(p, std::streamsize(n));
+            return std::size_t(stream_->gcount());
+        }
+        while (true) {
+            const ssize_t r = ::read(fd_, p, n);
+            if (r >= 0) return std::size_t(r);
+            if (errno == EINTR) continue;
+            error_ = errno;
+            return 0;
+        }
+    }
+
+    int fd_ = -1;
+    std::unique_ptr<std::istream> stream_;
+    std::unique_ptr<char[]> buf_;
+    std::size_t begin_ = 0, end_ = 0;
+    std::uint64_t offset_ = 0;  ///< file offset of buf_[0]
+    bool eof_ = false;
+    int error_ = 0;
+};
 
 // ---- reading ----
 
-PlyReader::PlyReader(const std::string& path)
-    : PlyReader(path, std::make_unique<std::ifstream>(path, std::ios::binary)) {}
+namespace {
 
-PlyReader::PlyReader(const std::string& name, std::unique_ptr<std::istream> in) : path_(name), in_(std::move(in)) {
-    if (!in_ || !*in_) throw Error(name + ": cannot open for reading");
-    in_->seekg(0, std::ios::end);
-    file_size_ = std::uint64_t(in_->tellg());
-    in_->seekg(0);
+int open_regular(const std::string& path, std::uint64_t& size) {
+    // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below.
+    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) throw Error(path + ": cannot open for reading: " + std::strerror(errno));
+    struct stat st;
+    if (::fstat(fd, &st) != 0) {
+        const int err = errno;
+        ::close(fd);
+        throw Error(path + ": cannot inspect: " + std::strerror(err));
+    }
+    if (!S_ISREG(st.st_mode)) {
+        ::close(fd);
+        if (S_ISDIR(st.st_mode)) throw Error(path + ": is a directory, not a PLY file");
+        throw Error(path + ": is not a regular file (a pipe, FIFO, socket or device): the PLY reader needs a file "
+                           "whose size it can check");
+    }
+    ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+    size = std::uint64_t(st.st_size);
+    return fd;
+}
+
+}  // namespace
+
+PlyReader::PlyReader(const std::string& path) : path_(path) {
+    const int fd = open_regular(path, file_size_);
+    in_ = std::make_unique<Source>(fd);
     parse_header();
     check_sizes();
-    element_ = -1;
-    advance_element();
+    element_ = std::size_t(-1);
+    next_element();
+}
+
+PlyReader::PlyReader(const std::string& name, std::unique_ptr<std::istream> in) : path_(name) {
+    if (!in || !*in) throw Error(name + ": cannot open for reading");
+    in->seekg(0, std::ios::end);
+    const auto end = in->tellg();
+    in->seekg(0);
+    if (end < 0 || !*in) throw Error(name + ": cannot determine the size of the input (not seekable)");
+    file_size_ = std::uint64_t(end);
+    in_ = std::make_unique<Source>(std::move(in));
+    parse_header();
+    check_sizes();
+    element_ = std::size_t(-1);
+    next_element();
 }
 
 PlyReader::~PlyReader() = default;
 
-std::uint64_t PlyReader::position() const {
-    const auto p = in_->tellg();
-    return p < 0 ? file_size_ : std::uint64_t(p);
+std::uint64_t PlyReader::position() const { return in_->position(); }
+
+std::optional<std::size_t> PlyReader::current_element() const {
+    if (done()) return std::nullopt;
+    return element_;
 }
 
 void PlyReader::fail(const std::string& what) const {
-    if (header_.format == Format::ascii || data_start_ == 0)
+    if (in_->error() != 0) throw Error(path_ + ": read error: " + std::strerror(in_->error()));
+    if (header_.format == Format::ascii || !in_data_)
         throw Error(path_ + ": line " + std::to_string(line_) + ": " + what);
     throw Error(path_ + ": byte offset " + std::to_string(position()) + ": " + what);
 }
 
 void PlyReader::parse_header() {
-    std::string line;
     bool have_format = false;
     std::uint64_t bytes = 0;
     line_ = 0;
     while (true) {
-        if (!std::getline(*in_, line)) {
-            ++line_;
-            fail(line_ == 1 ? "expected 'ply' (empty file)" : "expected 'end_header' before the end of the file");
-        }
         ++line_;
-        bytes += line.size() + 1;
+        // One line: up to '\n' (not kept), within the header's size limit.
+        std::size_t n = 0;
+        while (true) {
+            const std::size_t avail = in_->fill(n + 1);
+            const void* nl = avail > n ? std::memchr(in_->data() + n, '\n', avail - n) : nullptr;
+            if (nl != nullptr) {
+                n = std::size_t(static_cast<const char*>(nl) - in_->data());
+                break;
+            }
+            if (avail <= n || avail >= kMaxHeaderBytes) {
+                n = avail;
+                break;
+            }
+            n = avail;
+        }
+        const bool has_newline = n < in_->available() && in_->data()[n] == '\n';
+        if (!has_newline && n == 0) fail(line_ == 1 ? "expected 'ply' (empty file)" : "expected 'end_header' before the end of the file");
+        bytes += n + 1;
         if (bytes > kMaxHeaderBytes) fail("header longer than 1 MiB: expected 'end_header'");
+        if (!has_newline) fail("expected 'end_header' before the end of the file");
+        std::string line(in_->data(), n);
+        in_->consume(n + 1);
         if (!line.empty() && line.back() == '\r') line.pop_back();
+        if (line.find('\0') != std::string::npos) fail("the header holds a NUL byte (not a PLY header)");
         if (line_ == 1) {
             if (line != "ply") fail("expected 'ply', found '" + line.substr(0, 40) + "' (not a PLY file)");
             continue;
         }
         const auto w = words(line);
         if (w.empty()) continue;
-        if (w[0] == "end_header") break;
+        if (w[0] == "end_header") {
+            if (w.size() != 1) fail("expected nothing after 'end_header'");
+            break;
+        }
         if (w[0] == "comment" || w[0] == "obj_info") {
             header_.comments.push_back(line);
         } else if (w[0] == "format") {
+            if (have_format) fail("a second 'format' line");
             if (w.size() != 3) fail("expected 'format <ascii|binary_little_endian|binary_big_endian> 1.0'");
             if (w[1] == "ascii")
                 header_.format = Format::ascii;
@@ -193,9 +399,10 @@ void PlyReader::parse_header() {
         } else if (w[0] == "element") {
             std::uint64_t count;
             if (w.size() != 3 || !parse_count(w[2], count)) fail("expected 'element <name> <count>'");
+            if (header_.find(w[1])) fail("element '" + w[1] + "' appears twice in the header");
             Element e;
             e.name = w[1];
-            e.count = std::size_t(count);
+            e.count = count;
             header_.elements.push_back(e);
         } else if (w[0] == "property") {
             if (header_.elements.empty()) fail("'property' before any 'element'");
@@ -206,38 +413,36 @@ void PlyReader::parse_header() {
                     fail("expected an integer list count type, found '" + w[2] + "'");
                 if (!parse_type(w[3], p.type)) fail("unknown property type '" + w[3] + "'");
                 p.name = w[4];
-            } else if (w.size() == 3) {
+            } else if (w.size() == 3 && w[1] != "list") {
                 if (!parse_type(w[1], p.type)) fail("unknown property type '" + w[1] + "'");
                 p.name = w[2];
             } else {
                 fail("expected 'property <type> <name>' or 'property list <count type> <type> <name>'");
             }
             auto& e = header_.elements.back();
-            if (e.find(p.name) >= 0) fail("property '" + p.name + "' appears twice in element '" + e.name + "'");
+            if (e.find(p.name)) fail("property '" + p.name + "' appears twice in element '" + e.name + "'");
             e.properties.push_back(p);
         } else {
             fail("unknown header keyword '" + w[0] + "'");
         }
     }
     if (!have_format) fail("no 'format' line in the header");
-    data_start_ = std::uint64_t(in_->tellg());
+    data_start_ = position();
     ++line_;  // ascii data starts on the line after end_header
+    in_data_ = true;
 }
 
 void PlyReader::check_sizes() {
-    const std::uint64_t available = file_size_ - data_start_;
+    const std::uint64_t available = file_size_ - std::min(file_size_, data_start_);
+    const bool ascii = header_.format == Format::ascii;
     std::uint64_t need = 0;
     for (const auto& e : header_.elements) {
         std::uint64_t per_record = 0;
-        for (const auto& p : e.properties) {
-            if (header_.format == Format::ascii)
-                per_record += 2;  // at least one digit and a separator
-            else
-                per_record += p.is_list ? info(p.count_type).size : info(p.type).size;
-        }
+        for (const auto& p : e.properties)
+            per_record += ascii ? 2 : info(p.is_list ? p.count_type : p.type).size;  // ascii: a digit and a separator
         need = mul_add(e.count, per_record, need);
         // (ascii: the last value of the file may end without a separator)
-        if (need > available + (header_.format == Format::ascii ? 1 : 0))
+        if (need > available + (ascii ? 1 : 0))
             throw Error(path_ + ": the header declares " + std::to_string(e.count) + " '" + e.name +
                         "' records of at least " + std::to_string(per_record) + " bytes each, but only " +
                         std::to_string(available) + " bytes follow the header (which ends at byte offset " +
@@ -245,221 +450,574 @@ void PlyReader::check_sizes() {
     }
 }
 
-void PlyReader::advance_element() {
+void PlyReader::next_element() {
     ++element_;
-    while (element_ < int(header_.elements.size()) && header_.elements[std::size_t(element_)].count == 0) ++element_;
-    if (element_ >= int(header_.elements.size())) {
-        element_ = -1;
+    while (element_ < header_.elements.size() && header_.elements[element_].count == 0) ++element_;
+    record_index_ = 0;
+    if (element_ >= header_.elements.size()) {
+        element_ = header_.elements.size();
         remaining_ = 0;
+        check_end();
         return;
     }
-    remaining_ = header_.elements[std::size_t(element_)].count;
+    remaining_ = header_.elements[element_].count;
 }
 
-double PlyReader::read_binary(Type t) {
-    unsigned char b[8];
-    const std::size_t n = info(t).size;
-    if (!in_->read(reinterpret_cast<char*>(b), std::streamsize(n)))
-        fail("the file ends inside a " + std::string(type_name(t)) + " value (truncated)");
-    return decode(b, t, (header_.format == Format::binary_big_endian) == host_little());
+void PlyReader::check_end() {
+    if (header_.format == Format::ascii) {
+        while (true) {
+            const std::size_t avail = in_->fill(1);
+            if (avail == 0) return;
+            const char* p = in_->data();
+            std::size_t i = 0;
+            while (i < avail && (is_space(p[i]) || p[i] == '\n')) {
+                if (p[i] == '\n') ++line_;
+                ++i;
+            }
+            in_->consume(i);
+            if (i < avail) {
+                in_->fill(40);
+                const std::string_view rest(in_->data(), std::min<std::size_t>(in_->available(), 40));
+                fail("data after the last element: '" + std::string(rest.substr(0, rest.find('\n'))) +
+                     "' (the header declares no more records)");
+            }
+        }
+    }
+    if (!in_->at_end()) {
+        const std::uint64_t extra = file_size_ > position() ? file_size_ - position() : 0;
+        fail(std::to_string(extra) + " bytes follow the last element (the header declares no more records)");
+    }
 }
 
-std::string PlyReader::next_token() {
-    std::string tok;
-    int c;
-    std::size_t newlines = 0;  // counted once a token follows: at the end of the file the
-                               // line stays that of the last value
-    while ((c = in_->get()) != EOF && std::isspace(c))
-        if (c == '\n') ++newlines;
-    if (c == EOF) return tok;
-    line_ += newlines;
-    do {
-        tok.push_back(char(c));
-        if (tok.size() > 64) fail("expected a number, found '" + tok + "...'");
-    } while ((c = in_->get()) != EOF && !std::isspace(c));
-    if (c == '\n') in_->unget();
-    return tok;
+// -- binary --
+
+std::uint64_t PlyReader::read_binary_count(const Property& p) {
+    const std::size_t s = info(p.count_type).size;
+    if (in_->fill(s) < s)
+        fail("the file ends inside a list count of '" + p.name + "' (truncated)");
+    const std::uint64_t count = with_type(p.count_type, [&](auto v) -> std::uint64_t {
+        using C = decltype(v);
+        const C c = load<C>(in_->data(), needs_swap(header_.format));
+        if constexpr (std::is_signed_v<C>)
+            if (c < 0)
+                fail("list '" + p.name + "' of element '" + header_.elements[element_].name +
+                     "' has a negative length " + std::to_string(c));
+        return std::uint64_t(c);
+    });
+    in_->consume(s);
+    // Every item takes info(type).size bytes: a count the rest of the file cannot hold is
+    // an error, not an allocation.
+    const std::uint64_t left = file_size_ > position() ? file_size_ - position() : 0;
+    if (count > left / info(p.type).size)
+        fail("list '" + p.name + "' of element '" + header_.elements[element_].name + "' claims " +
+             std::to_string(count) + " items, more than the " + std::to_string(left) + " bytes left");
+    return count;
 }
 
-double PlyReader::read_ascii(Type t) {
-    const std::string tok = next_token();
-    if (tok.empty()) fail("the file ends where a " + std::string(type_name(t)) + " value was expected (truncated)");
-    double v;
-    const auto r = std::from_chars(tok.data(), tok.data() + tok.size(), v);
-    if (r.ec != std::errc() || r.ptr != tok.data() + tok.size())
-        fail("expected a " + std::string(type_name(t)) + " value, found '" + tok + "'");
-    const auto& i = info(t);
-    if (i.integer && (v != std::floor(v) || v < i.lo || v > i.hi))
-        fail("expected an integer in the range of " + std::string(i.name) + ", found '" + tok + "'");
-    return v;
+void PlyReader::read_binary(Chunk& chunk, std::size_t n, std::size_t max_bytes) {
+    const Element& e = header_.elements[element_];
+    const bool swap = needs_swap(header_.format);
+    if (!has_lists(e)) {
+        // Packed records: a buffer at a time, deinterleaved into the columns.
+        const std::size_t record = fixed_bytes(e);
+        if (record > 0) n = std::min(n, std::max<std::size_t>(1, max_bytes / record));
+        for (std::size_t p = 0; p < e.properties.size(); ++p)
+            std::visit([&](auto& v) { v.resize(n); }, chunk.columns[p].values);
+        chunk.size = n;
+        if (record == 0) return;  // records without properties take no bytes
+        std::size_t done = 0;
+        while (done < n) {
+            const std::size_t want = std::min(n - done, std::max<std::size_t>(1, kBufferBytes / record));
+            const std::size_t avail = in_->fill(want * record);
+            const std::size_t k = std::min(want, avail / record);
+            if (k == 0)
+                fail("the file ends inside element '" + e.name + "' (truncated: " + std::to_string(remaining_ - done) +
+                     " records of " + std::to_string(record) + " bytes were still expected)");
+            std::size_t offset = 0;
+            for (std::size_t p = 0; p < e.properties.size(); ++p) {
+                std::visit(
+                    [&](auto& v) {
+                        using V = typename std::decay_t<decltype(v)>::value_type;
+                        const char* src = in_->data() + offset;
+                        V* dst = v.data() + done;
+                        if (swap)
+                            for (std::size_t i = 0; i < k; ++i) dst[i] = load<V>(src + i * record, true);
+                        else
+                            for (std::size_t i = 0; i < k; ++i) dst[i] = load<V>(src + i * record, false);
+                        offset += sizeof(V);
+                    },
+                    chunk.columns[p].values);
+            }
+            in_->consume(k * record);
+            done += k;
+        }
+        chunk.size = n;
+        return;
+    }
+    // Records with lists: value by value.
+    std::size_t bytes = 0, r = 0;
+    for (; r < n && (r == 0 || bytes < max_bytes); ++r) {
+        for (std::size_t p = 0; p < e.properties.size(); ++p) {
+            const Property& prop = e.properties[p];
+            Column& c = chunk.columns[p];
+            const std::uint64_t items = prop.is_list ? read_binary_count(prop) : 1;
+            std::visit(
+                [&](auto& v) {
+                    using V = typename std::decay_t<decltype(v)>::value_type;
+                    for (std::uint64_t k = 0; k < items;) {
+                        const std::size_t want = std::size_t(std::min<std::uint64_t>(items - k, kBufferBytes / sizeof(V)));
+                        const std::size_t got = std::min(want, in_->fill(want * sizeof(V)) / sizeof(V));
+                        if (got == 0)
+                            fail("the file ends inside a " + std::string(type_name(prop.type)) + " value of '" +
+                                 prop.name + "' (truncated)");
+                        for (std::size_t i = 0; i < got; ++i) v.push_back(load<V>(in_->data() + i * sizeof(V), swap));
+                        in_->consume(got * sizeof(V));
+                        k += got;
+                    }
+                    bytes += std::size_t(items) * sizeof(V);
+                },
+                c.values);
+            if (prop.is_list) c.offsets.push_back(c.offsets.back() + items);
+        }
+    }
+    chunk.size = r;
 }
 
-std::size_t PlyReader::read(Chunk& chunk, std::size_t max) {
-    if (element_ < 0) {
-        chunk.size = 0;
+// -- ascii --
+
+std::string_view PlyReader::ascii_token(std::size_t record, std::size_t value_index) {
+    // Spaces within the line; a line end or the end of the file ends the record early.
+    while (true) {
+        const std::size_t avail = in_->fill(kMaxToken + 1);
+        const char* p = in_->data();
+        std::size_t i = 0;
+        while (i < avail && is_space(p[i])) ++i;
+        if (i == avail) {
+            in_->consume(i);
+            if (avail == 0) record_ends_early(record, value_index);
+            continue;
+        }
+        in_->consume(i);
+        break;
+    }
+    const std::size_t avail = in_->fill(kMaxToken + 1);
+    const char* p = in_->data();
+    if (p[0] == '\n') record_ends_early(record, value_index);
+    std::size_t len = 0;
+    while (len < avail && !is_space(p[len]) && p[len] != '\n') ++len;
+    if (len > kMaxToken) fail("a value longer than " + std::to_string(kMaxToken) + " characters");
+    in_->consume(len);
+    return {p, len};
+}
+
+void PlyReader::record_ends_early(std::size_t record, std::size_t value_index) {
+    const Element& e = header_.elements[element_];
+    const std::string what = "value " + std::to_string(value_index + 1) + " of record " +
+                             std::to_string(record_index_ + record) + " of element '" + e.name + "' was expected";
+    if (in_->available() == 0) fail("the file ends where " + what + " (truncated)");
+    fail("the line ends where " + what + " (one record per line)");
+}
+
+namespace {
+
+enum class Parsed { ok, malformed, out_of_range };
+
+/// Parses an ascii value of type V: an optional sign ('+' too), then what
+/// std::from_chars reads (integers may be written "3.0" or "1e2"; floats may be inf or
+/// nan). A float value beyond the type's range is out_of_range; one below its smallest
+/// subnormal rounds to a signed zero.
+template <class V>
+Parsed parse_ascii(std::string_view tok, V& out) {
+    if (tok.size() > 1 && tok[0] == '+' && tok[1] != '-' && tok[1] != '+') tok.remove_prefix(1);
+    const char* b = tok.data();
+    const char* e = b + tok.size();
+    if constexpr (std::is_integral_v<V>) {
+        long long v;
+        auto r = std::from_chars(b, e, v);
+        if (r.ec == std::errc() && r.ptr == e) {
+            if (v < (long long)std::numeric_limits<V>::min() || v > (long long)std::numeric_limits<V>::max())
+                return Parsed::out_of_range;
+            out = V(v);
+            return Parsed::ok;
+        }
+        // An integral value written with a fraction or exponent ("3.0", "1e2").
+        double d;
+        r = std::from_chars(b, e, d);
+        if (r.ec != std::errc() || r.ptr != e || !(d == std::floor(d))) return Parsed::malformed;
+        if (d < double(std::numeric_limits<V>::min()) || d > double(std::numeric_limits<V>::max()))
+            return Parsed::out_of_range;
+        out = V(d);
+        return Parsed::ok;
+    } else {
+        auto r = std::from_chars(b, e, out);
+        if (r.ptr != e) return Parsed::malformed;
+        if (r.ec == std::errc()) return Parsed::ok;
+        if (r.ec != std::errc::result_out_of_range) return Parsed::malformed;
+        // Out of range: overflow is an error; a value below the smallest subnormal rounds
+        // to a signed zero, as a correctly rounded conversion would.
+        long double wide;
+        r = std::from_chars(b, e, wide);
+        if (r.ec == std::errc() && r.ptr == e) {
+            if (std::fabs(wide) > (long double)std::numeric_limits<V>::max()) return Parsed::out_of_range;
+            out = V(wide);
+            return Parsed::ok;
+        }
+        const std::string_view t(b, tok.size() - std::size_t(b - tok.data()));
+        const auto ex = t.find_first_of("eE");
+        if (ex != std::string_view::npos && ex + 1 < t.size() && t[ex + 1] == '-') {
+            out = t[0] == '-' ? -V(0) : V(0);
+            return Parsed::ok;
+        }
+        return Parsed::out_of_range;
+    }
+}
+
+}  // namespace
+
+void PlyReader::read_ascii_value(Column& column, Type t, std::size_t record, std::size_t value_index) {
+    const std::string_view tok = ascii_token(record, value_index);
+    std::visit(
+        [&](auto& v) {
+            using V = typename std::decay_t<decltype(v)>::value_type;
+            V x{};
+            const Parsed result = parse_ascii(tok, x);
+            if (result != Parsed::ok) {
+                const std::string found = "found '" + std::string(tok.substr(0, 80)) + "'";
+                if constexpr (std::is_integral_v<V>)
+                    fail("expected an integer in the range of " + std::string(type_name(t)) + ", " + found);
+                else
+                    fail("expected a " + std::string(type_name(t)) + " value, " + found +
+                         (result == Parsed::out_of_range ? " (out of range for " + std::string(type_name(t)) + ")" : ""));
+            }
+            v.push_back(x);
+        },
+        column.values);
+}
+
+std::uint64_t PlyReader::read_ascii_count(const Property& p, std::size_t record) {
+    const std::string_view tok = ascii_token(record, 0);
+    std::uint64_t count = 0;
+    bool ok = with_type(p.count_type, [&](auto v) {
+        using C = decltype(v);
+        C c{};
+        if (parse_ascii(tok, c) != Parsed::ok) return false;
+        if constexpr (std::is_signed_v<C>)
+            if (c < 0) return false;
+        count = std::uint64_t(c);
+        return true;
+    });
+    if (!ok)
+        fail("expected a list length (" + std::string(type_name(p.count_type)) + ", not negative) for '" + p.name +
+             "', found '" + std::string(tok.substr(0, 80)) + "'");
+    // Every item takes at least two bytes (a digit and a separator), but the last one.
+    const std::uint64_t left = file_size_ > position() ? file_size_ - position() : 0;
+    if (count > left / 2 + 1)
+        fail("list '" + p.name + "' of element '" + header_.elements[element_].name + "' claims " +
+             std::to_string(count) + " items, more than the " + std::to_string(left) + " bytes left");
+    return count;
+}
+
+void PlyReader::read_ascii(Chunk& chunk, std::size_t n, std::size_t max_bytes) {
+    const Element& e = header_.elements[element_];
+    std::size_t bytes = 0, r = 0;
+    for (; r < n && (r == 0 || bytes < max_bytes); ++r) {
+        if (e.properties.empty()) continue;
+        // Blank lines between records are skipped.
+        while (true) {
+            const std::size_t avail = in_->fill(1);
+            if (avail == 0) break;
+            const char* p = in_->data();
+            std::size_t i = 0;
+            while (i < avail && is_space(p[i])) ++i;
+            if (i < avail && p[i] == '\n') {
+                in_->consume(i + 1);
+                ++line_;
+                continue;
+            }
+            in_->consume(i);
+            if (i < avail) break;
+        }
+        std::size_t value_index = 0;
+        for (std::size_t p = 0; p < e.properties.size(); ++p) {
+            const Property& prop = e.properties[p];
+            Column& c = chunk.columns[p];
+            if (!prop.is_list) {
+                read_ascii_value(c, prop.type, r, value_index++);
+                bytes += info(prop.type).size;
+                continue;
+            }
+            const std::uint64_t items = read_ascii_count(prop, r);
+            ++value_index;
+            for (std::uint64_t k = 0; k < items; ++k) read_ascii_value(c, prop.type, r, value_index++);
+            c.offsets.push_back(c.offsets.back() + items);
+            bytes += std::size_t(items) * info(prop.type).size + sizeof(std::uint64_t);
+        }
+        // The record must end its line.
+        const std::size_t avail = in_->fill(kMaxToken + 1);
+        const char* p = in_->data();
+        std::size_t i = 0;
+        while (i < avail && is_space(p[i])) ++i;
+        if (i < avail && p[i] != '\n') {
+            in_->consume(i);
+            std::size_t len = 0;
+            while (len < in_->available() && !is_space(p[i + len]) && p[i + len] != '\n' && len < 40) ++len;
+            fail("the line holds more than the " + std::to_string(value_index) + " values of record " +
+                 std::to_string(record_index_ + r) + " of element '" + e.name + "' (one record per line): found '" +
+                 std::string(p + i, len) + "'");
+        }
+        in_->consume(i < avail ? i + 1 : i);
+        if (i < avail) ++line_;
+    }
+    chunk.size = r;
+}
+
+std::size_t PlyReader::read(Chunk& chunk, std::size_t max_records, std::size_t max_bytes) {
+    chunk.size = 0;
+    if (done()) {
+        chunk.columns.clear();
         return 0;
     }
-    const Element& e = header_.elements[std::size_t(element_)];
-    const std::size_t n = std::min(max, remaining_);
-    const std::size_t np = e.properties.size();
-    chunk.size = n;
-    chunk.columns.resize(np);
-    chunk.lists.resize(np);
-    for (std::size_t p = 0; p < np; ++p) {
-        if (e.properties[p].is_list) {
-            chunk.columns[p].clear();
-            chunk.lists[p].resize(n);
-        } else {
-            chunk.columns[p].resize(n);
-            chunk.lists[p].clear();
-        }
-    }
-    const bool ascii = header_.format == Format::ascii;
-    bool has_list = false;
-    std::size_t record_bytes = 0;
-    for (const auto& p : e.properties) {
-        has_list = has_list || p.is_list;
-        record_bytes += info(p.type).size;
-    }
-    if (!ascii && !has_list && record_bytes > 0) {
-        // Fixed-size records: one read for the whole chunk.
-        std::vector<unsigned char> buf(n * record_bytes);
-        if (!in_->read(reinterpret_cast<char*>(buf.data()), std::streamsize(buf.size())))
-            fail("the file ends inside element '" + e.name + "' (truncated: " + std::to_string(remaining_) +
-                 " records of " + std::to_string(record_bytes) + " bytes were still expected)");
-        const bool swap = (header_.format == Format::binary_big_endian) == host_little();
-        const unsigned char* q = buf.data();
-        for (std::size_t i = 0; i < n; ++i)
-            for (std::size_t p = 0; p < np; ++p) {
-                const Type t = e.properties[p].type;
-                chunk.columns[p][i] = decode(q, t, swap);
-                q += info(t).size;
-            }
-    } else {
-        const std::uint64_t end = file_size_;
-        for (std::size_t i = 0; i < n; ++i) {
-            for (std::size_t p = 0; p < np; ++p) {
-                const Property& prop = e.properties[p];
-                if (!prop.is_list) {
-                    chunk.columns[p][i] = ascii ? read_ascii(prop.type) : read_binary(prop.type);
-                    continue;
-                }
-                const double c = ascii ? read_ascii(prop.count_type) : read_binary(prop.count_type);
-                // Every item takes at least one byte (two in ascii): a count the rest of
-                // the file cannot hold is an error, not an allocation.
-                const std::uint64_t left = end - position();
-                if (c < 0 || c > double(left))
-                    fail("list '" + prop.name + "' of element '" + e.name + "' claims " +
-                         std::to_string(static_cast<long long>(c)) + " items, more than the " + std::to_string(left) +
-                         " bytes left");
-                auto& items = chunk.lists[p][i];
-                items.resize(std::size_t(c));
-                for (auto& v : items) v = ascii ? read_ascii(prop.type) : read_binary(prop.type);
-            }
-        }
-    }
-    remaining_ -= n;
-    if (remaining_ == 0) advance_element();
-    return n;
+    const Element& e = header_.elements[element_];
+    prepare_columns(chunk, e);
+    const std::size_t n = std::size_t(std::min<std::uint64_t>(std::max<std::size_t>(max_records, 1), remaining_));
+    if (header_.format == Format::ascii)
+        read_ascii(chunk, n, max_bytes);
+    else
+        read_binary(chunk, n, max_bytes);
+    remaining_ -= chunk.size;
+    record_index_ += chunk.size;
+    if (remaining_ == 0) next_element();
+    return chunk.size;
+}
+
+void PlyReader::skip_element() {
+    if (done()) return;
+    const std::size_t e = element_;
+    Chunk scratch;
+    while (!done() && element_ == e) read(scratch, 1 << 16, kBufferBytes);
 }
 
 // ---- writing ----
 
 PlyWriter::PlyWriter(const std::string& path, const Header& header)
-    : path_(path), out_(path, std::ios::binary | std::ios::trunc), header_(header) {
-    if (!out_) throw Error(path + ": cannot open for writing");
-    out_ << "ply\nformat " << format_name(header_.format) << " 1.0\n";
-    for (const auto& c : header_.comments) out_ << c << '\n';
-    for (const auto& e : header_.elements) {
-        out_ << "element " << e.name << ' ' << e.count << '\n';
-        for (const auto& p : e.properties) {
-            if (p.is_list)
-                out_ << "property list " << type_name(p.count_type) << ' ' << type_name(p.type) << ' ' << p.name << '\n';
-            else
-                out_ << "property " << type_name(p.type) << ' ' << p.name << '\n';
-        }
-    }
-    out_ << "end_header\n";
-    while (element_ < header_.elements.size() && header_.elements[element_].count == 0) ++element_;
+    : name_(path), file_(std::make_unique<OutputFile>(path)), header_(header), buffer_(kBufferBytes) {
+    write_header();
 }
 
-void PlyWriter::write_value(double v, Type t) {
-    if (header_.format == Format::ascii) {
-        char buf[64];
-        std::to_chars_result r;
-        if (t == Type::float32)
-            r = std::to_chars(buf, buf + sizeof buf, float(v));
-        else if (t == Type::float64)
-            r = std::to_chars(buf, buf + sizeof buf, v);
-        else
-            r = std::to_chars(buf, buf + sizeof buf, std::int64_t(v));
-        out_.write(buf, r.ptr - buf);
+PlyWriter::PlyWriter(std::ostream& out, const std::string& name, const Header& header)
+    : name_(name), stream_(&out), header_(header), buffer_(kBufferBytes) {
+    write_header();
+}
+
+PlyWriter::~PlyWriter() = default;
+
+void PlyWriter::flush() {
+    if (used_ == 0) return;
+    if (file_) {
+        file_->write(buffer_.data(), used_);
+    } else {
+        stream_->write(buffer_.data(), std::streamsize(used_));
+        if (!*stream_) throw Error(name_ + ": cannot write (stream error)");
+    }
+    used_ = 0;
+}
+
+void PlyWriter::put(const char* data, std::size_t n) {
+    if (n > buffer_.size() - used_) flush();
+    if (n >= buffer_.size()) {
+        if (file_)
+            file_->write(data, n);
+        else if (!stream_->write(data, std::streamsize(n)))
+            throw Error(name_ + ": cannot write (stream error)");
         return;
     }
-    const bool swap = (header_.format == Format::binary_big_endian) == host_little();
-    const auto put = [&](auto x) {
-        if (swap) x = byteswap(x);
-        out_.write(reinterpret_cast<const char*>(&x), sizeof x);
-    };
-    switch (t) {
-        case Type::int8: put(std::int8_t(v)); break;
-        case Type::uint8: put(std::uint8_t(v)); break;
-        case Type::int16: put(std::int16_t(v)); break;
-        case Type::uint16: put(std::uint16_t(v)); break;
-        case Type::int32: put(std::int32_t(v)); break;
-        case Type::uint32: put(std::uint32_t(v)); break;
-        case Type::float32: put(float(v)); break;
-        case Type::float64: put(v); break;
+    std::memcpy(buffer_.data() + used_, data, n);
+    used_ += n;
+}
+
+void PlyWriter::write_header() {
+    std::string h = "ply\nformat " + std::string(format_name(header_.format)) + " 1.0\n";
+    for (const auto& c : header_.comments) {
+        if (c.find('\n') != std::string::npos) throw Error(name_ + ": a header comment holds a line break");
+        h += c + '\n';
+    }
+    for (const auto& e : header_.elements) {
+        h += "element " + e.name + ' ' + std::to_string(e.count) + '\n';
+        for (const auto& p : e.properties) {
+            if (p.is_list)
+                h += "property list " + std::string(type_name(p.count_type)) + ' ' + type_name(p.type) + ' ' + p.name + '\n';
+            else
+                h += "property " + std::string(type_name(p.type)) + ' ' + p.name + '\n';
+        }
+    }
+    h += "end_header\n";
+    put(h.data(), h.size());
+    skip_empty_elements();
+}
+
+void PlyWriter::skip_empty_elements() {
+    while (element_ < header_.elements.size() && written_ == header_.elements[element_].count) {
+        ++element_;
+        written_ = 0;
     }
 }
 
+namespace {
+
+/// The largest list length a count type can hold.
+std::uint64_t max_count(Type t) {
+    return with_type(t, [](auto v) { return std::uint64_t(std::numeric_limits<decltype(v)>::max()); });
+}
+
+}  // namespace
+
 void PlyWriter::write(const Chunk& chunk) {
-    std::size_t i = 0;
-    while (i < chunk.size) {
-        if (element_ >= header_.elements.size())
-            throw Error(path_ + ": more records written than the header declares");
-        const Element& e = header_.elements[element_];
-        const std::size_t n = std::min(chunk.size - i, e.count - written_);
-        const bool ascii = header_.format == Format::ascii;
-        for (std::size_t r = i; r < i + n; ++r) {
-            for (std::size_t p = 0; p < e.properties.size(); ++p) {
-                const Property& prop = e.properties[p];
-                if (ascii && p > 0) out_.put(' ');
-                if (!prop.is_list) {
-                    write_value(chunk.columns[p][r], prop.type);
-                    continue;
-                }
-                const auto& items = chunk.lists[p][r];
-                write_value(double(items.size()), prop.count_type);
-                for (double v : items) {
-                    if (ascii) out_.put(' ');
-                    write_value(v, prop.type);
-                }
-            }
-            if (ascii) out_.put('\n');
-        }
-        i += n;
-        written_ += n;
-        if (written_ == e.count) {
-            written_ = 0;
-            ++element_;
-            while (element_ < header_.elements.size() && header_.elements[element_].count == 0) ++element_;
+    if (chunk.size == 0) return;
+    if (closed_) throw Error(name_ + ": write after close");
+    if (element_ >= header_.elements.size()) throw Error(name_ + ": more records written than the header declares");
+    const Element& e = header_.elements[element_];
+    if (chunk.size > e.count - written_)
+        throw Error(name_ + ": " + std::to_string(chunk.size) + " records written to element '" + e.name + "', which has " +
+                    std::to_string(e.count - written_) + " left");
+    if (chunk.columns.size() != e.properties.size())
+        throw Error(name_ + ": a chunk of " + std::to_string(chunk.columns.size()) + " columns for element '" + e.name +
+                    "', which has " + std::to_string(e.properties.size()) + " properties");
+    for (std::size_t p = 0; p < e.properties.size(); ++p) {
+        const Property& prop = e.properties[p];
+        const Column& c = chunk.columns[p];
+        const std::string what = name_ + ": element '" + e.name + "', property '" + prop.name + "': ";
+        if (c.type() != prop.type)
+            throw Error(what + "the column holds " + type_name(c.type()) + " values, the header says " + type_name(prop.type));
+        if (c.is_list() != prop.is_list) throw Error(what + (prop.is_list ? "expected a list column" : "expected a scalar column"));
+        if (!prop.is_list && c.value_count() != chunk.size)
+            throw Error(what + "the column holds " + std::to_string(c.value_count()) + " values for " +
+                        std::to_string(chunk.size) + " records");
+        if (prop.is_list) {
+            if (c.offsets.size() != chunk.size + 1 || c.offsets.front() != 0 || c.offsets.back() != c.value_count())
+                throw Error(what + "the list offsets do not match the records and items");
+            for (std::size_t r = 0; r < chunk.size; ++r)
+                if (c.offsets[r + 1] < c.offsets[r] || c.offsets[r + 1] - c.offsets[r] > max_count(prop.count_type))
+                    throw Error(what + "record " + std::to_string(written_ + r) + "'s list has a length its count type (" +
+                                type_name(prop.count_type) + ") cannot hold");
         }
     }
-    if (!out_) throw Error(path_ + ": write failed (disk full?)");
+    if (header_.format == Format::ascii)
+        write_ascii(e, chunk);
+    else
+        write_binary(e, chunk);
+    written_ += chunk.size;
+    skip_empty_elements();
+}
+
+void PlyWriter::write_binary(const Element& e, const Chunk& chunk) {
+    const bool swap = needs_swap(header_.format);
+    if (!has_lists(e)) {
+        const std::size_t record = fixed_bytes(e);
+        if (record == 0) return;
+        const std::size_t per_buffer = std::max<std::size_t>(1, buffer_.size() / record);
+        for (std::size_t done = 0; done < chunk.size;) {
+            const std::size_t k = std::min(per_buffer, chunk.size - done);
+            if (k * record > buffer_.size() - used_) flush();
+            char* base = buffer_.data() + used_;
+            std::size_t offset = 0;
+            for (const Column& c : chunk.columns)
+                std::visit(
+                    [&](const auto& v) {
+                        using V = typename std::decay_t<decltype(v)>::value_type;
+                        const V* src = v.data() + done;
+                        char* dst = base + offset;
+                        if (swap)
+                            for (std::size_t i = 0; i < k; ++i) store<V>(dst + i * record, src[i], true);
+                        else
+                            for (std::size_t i = 0; i < k; ++i) store<V>(dst + i * record, src[i], false);
+                        offset += sizeof(V);
+                    },
+                    c.values);
+            used_ += k * record;
+            done += k;
+        }
+        return;
+    }
+    char tmp[8];
+    for (std::size_t r = 0; r < chunk.size; ++r)
+        for (std::size_t p = 0; p < e.properties.size(); ++p) {
+            const Property& prop = e.properties[p];
+            const Column& c = chunk.columns[p];
+            std::uint64_t begin = r, end = r + 1;
+            if (prop.is_list) {
+                begin = c.offsets[r];
+                end = c.offsets[r + 1];
+                with_type(prop.count_type, [&](auto v) {
+                    store<decltype(v)>(tmp, decltype(v)(end - begin), swap);
+                    put(tmp, sizeof v);
+                });
+            }
+            std::visit(
+                [&](const auto& v) {
+                    using V = typename std::decay_t<decltype(v)>::value_type;
+                    for (std::uint64_t k = begin; k < end; ++k) {
+                        store<V>(tmp, v[std::size_t(k)], swap);
+                        put(tmp, sizeof(V));
+                    }
+                },
+                c.values);
+        }
+}
+
+void PlyWriter::write_ascii(const Element& e, const Chunk& chunk) {
+    constexpr std::size_t kRoom = 64;  // enough for any value and its separator
+    const auto value = [&](auto x, bool first) {
+        if (buffer_.size() - used_ < kRoom) flush();
+        char* p = buffer_.data() + used_;
+        if (!first) *p++ = ' ';
+        std::to_chars_result r;
+        if constexpr (std::is_floating_point_v<decltype(x)>)
+            r = std::to_chars(p, buffer_.data() + buffer_.size(), x);
+        else
+            r = std::to_chars(p, buffer_.data() + buffer_.size(), std::int64_t(x));
+        used_ = std::size_t(r.ptr - buffer_.data());
+    };
+    for (std::size_t r = 0; r < chunk.size; ++r) {
+        bool first = true;
+        for (std::size_t p = 0; p < e.properties.size(); ++p) {
+            const Property& prop = e.properties[p];
+            const Column& c = chunk.columns[p];
+            std::uint64_t begin = r, end = r + 1;
+            if (prop.is_list) {
+                begin = c.offsets[r];
+                end = c.offsets[r + 1];
+                value(end - begin, first);
+                first = false;
+            }
+            std::visit(
+                [&](const auto& v) {
+                    for (std::uint64_t k = begin; k < end; ++k) {
+                        value(v[std::size_t(k)], first);
+                        first = false;
+                    }
+                },
+                c.values);
+        }
+        if (buffer_.size() - used_ < 1) flush();
+        buffer_[used_++] = '\n';
+    }
 }
 
 void PlyWriter::close() {
     if (closed_) return;
-    closed_ = true;
-    out_.flush();
-    if (!out_) throw Error(path_ + ": write failed (disk full?)");
     if (element_ < header_.elements.size())
-        throw Error(path_ + ": only part of element '" + header_.elements[element_].name + "' was written");
-    out_.close();
+        throw Error(name_ + ": only " + std::to_string(written_) + " of the " +
+                    std::to_string(header_.elements[element_].count) + " records of element '" +
+                    header_.elements[element_].name + "' were written");
+    flush();
+    closed_ = true;
+    if (file_) {
+        file_->commit();
+    } else {
+        stream_->flush();
+        if (!*stream_) throw Error(name_ + ": cannot write (stream error)");
+    }
 }
-
-PlyWriter::~PlyWriter() = default;
 
 Cloud read_ply(const std::string& path) {
     PlyReader r(path);
@@ -467,14 +1025,10 @@ Cloud read_ply(const std::string& path) {
     c.header = r.header();
     c.elements.resize(c.header.elements.size());
     for (std::size_t e = 0; e < c.header.elements.size(); ++e) {
-        c.elements[e].columns.resize(c.header.elements[e].properties.size());
-        c.elements[e].lists.resize(c.header.elements[e].properties.size());
+        c.elements[e].columns.clear();
+        for (const auto& p : c.header.elements[e].properties) c.elements[e].columns.push_back(Column::of(p.type, p.is_list));
     }
-    while (r.current_element() >= 0) {
-        const auto e = std::size_t(r.current_element());
-        const std::size_t n = r.remaining();
-        r.read(c.elements[e], n);
-    }
+    while (const auto e = r.current_element()) r.read(c.elements[*e], std::size_t(r.remaining()));
     return c;
 }
 

@@ -13,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         auto in = std::make_unique<std::istringstream>(std::string(reinterpret_cast<const char*>(data), size));
         tframe::ply::PlyReader r("fuzz.ply", std::move(in));
         tframe::ply::Chunk c;
-        while (r.current_element() >= 0) r.read(c, 4096);
+        while (r.current_element()) r.read(c, 4096, 1 << 20);
     } catch (const tframe::ply::Error&) {
     }
     return 0;
