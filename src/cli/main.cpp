@@ -53,7 +53,7 @@ struct Usage : std::runtime_error {
 };
 
 /// Values held per chunk while a file streams through (its records in their own types).
-constexpr std::size_t kChunkBytes = std::size_t(16) << 20;
+constexpr std::size_t kChunkBytes = std::size_t(256) << 10;
 
 constexpr const char* kUsage =
     "usage:\n"
@@ -404,10 +404,22 @@ std::string number(double a) {
 }
 std::string triple(double a, double b, double c) { return '(' + number(a) + ", " + number(b) + ", " + number(c) + ')'; }
 
+/// Whether every coordinate is finite (one vectorized pass; the detailed checks below
+/// run only when not).
+template <class T>
+bool all_finite(const T* x, const T* y, const T* z, std::size_t n) {
+    constexpr T kMax = std::numeric_limits<T>::max();
+    unsigned char ok = 1;
+    for (std::size_t i = 0; i < n; ++i)
+        ok &= static_cast<unsigned char>((std::abs(x[i]) <= kMax) & (std::abs(y[i]) <= kMax) & (std::abs(z[i]) <= kMax));
+    return ok != 0;
+}
+
 /// Refuses infinite inputs; returns the indices of missing (NaN) points.
 template <class T>
 std::vector<std::size_t> check_inputs(const T* x, const T* y, const T* z, std::size_t n, const Place& at) {
     std::vector<std::size_t> missing;
+    if (all_finite(x, y, z, n)) return missing;
     for (std::size_t i = 0; i < n; ++i) {
         const T m = std::abs(x[i]) + std::abs(y[i]) + std::abs(z[i]);  // inf or NaN iff one of them is
         if (!std::isfinite(m)) [[unlikely]] {
@@ -427,6 +439,7 @@ std::vector<std::size_t> check_inputs(const T* x, const T* y, const T* z, std::s
 template <class T>
 void check_outputs(T* x, T* y, T* z, std::size_t n, const std::vector<std::size_t>& missing, const Place& at,
                    const char* type) {
+    if (all_finite(x, y, z, n)) return;
     std::size_t next = 0;
     for (std::size_t i = 0; i < n; ++i) {
         const T m = std::abs(x[i]) + std::abs(y[i]) + std::abs(z[i]);

@@ -147,13 +147,16 @@ bool has_lists(const Element& e) {
     return std::any_of(e.properties.begin(), e.properties.end(), [](const Property& p) { return p.is_list; });
 }
 
-void prepare_columns(Chunk& chunk, const Element& e) {
+/// Gives chunk a column of the right type per property. Values are kept (a packed read
+/// resizes them: reading chunks of one size fills no memory twice); `empty` clears them
+/// for reads that append.
+void prepare_columns(Chunk& chunk, const Element& e, bool empty) {
     chunk.columns.resize(e.properties.size());
     for (std::size_t p = 0; p < e.properties.size(); ++p) {
         Column& c = chunk.columns[p];
         const Property& prop = e.properties[p];
         if (c.type() != prop.type || c.values.valueless_by_exception()) c = Column::of(prop.type, prop.is_list);
-        std::visit([](auto& v) { v.clear(); }, c.values);
+        if (empty) std::visit([](auto& v) { v.clear(); }, c.values);
         c.offsets.clear();
         if (prop.is_list) c.offsets.push_back(0);
     }
@@ -778,7 +781,7 @@ std::size_t PlyReader::read(Chunk& chunk, std::size_t max_records, std::size_t m
         return 0;
     }
     const Element& e = header_.elements[element_];
-    prepare_columns(chunk, e);
+    prepare_columns(chunk, e, header_.format == Format::ascii || has_lists(e));
     const std::size_t n = std::size_t(std::min<std::uint64_t>(std::max<std::size_t>(max_records, 1), remaining_));
     if (header_.format == Format::ascii)
         read_ascii(chunk, n, max_bytes);
