@@ -104,6 +104,12 @@ add_dependencies(tframe_cli_tests tframe_cli)
 tframe_warnings(tframe_cli_tests)
 gtest_discover_tests(tframe_cli_tests DISCOVERY_TIMEOUT 60)
 
+# The PLY reader and writer on their own.
+add_executable(tframe_ply_tests ply_test.cpp)
+target_link_libraries(tframe_ply_tests PRIVATE tframe::tframe GTest::gtest_main)
+tframe_warnings(tframe_ply_tests)
+gtest_discover_tests(tframe_ply_tests DISCOVERY_TIMEOUT 60)
+
 # Serialization (cereal: portable binary in both endiannesses, and JSON).
 find_package(cereal 1.3 CONFIG REQUIRED)
 add_executable(tframe_serialize_tests serialize_test.cpp)

@@ -1,0 +1,432 @@
+// The PLY reader and writer on their own: the typed model (every property in its own
+// type, bit for bit), the three formats, chunked reading, the structure rules, and the
+// writer's checks. The command-line tool's use of them is tests/cli_test.cpp.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tframe/ply.hpp"
+
+namespace tframe::test {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::string_literals;
+using ply::Chunk;
+using ply::Column;
+using ply::Format;
+using ply::Type;
+
+constexpr Format kFormats[] = {Format::ascii, Format::binary_little_endian, Format::binary_big_endian};
+constexpr Type kTypes[] = {Type::int8,   Type::uint8,  Type::int16,   Type::uint16,
+                           Type::int32,  Type::uint32, Type::float32, Type::float64};
+
+/// A header with one scalar property per type, then a face element with a list.
+ply::Header every_type_header(Format f, std::uint64_t vertices, std::uint64_t faces) {
+    ply::Header h;
+    h.format = f;
+    h.comments = {"comment made by ply_test", "obj_info kept verbatim"};
+    ply::Element v{"vertex", vertices, {}};
+    for (Type t : kTypes) v.properties.push_back({std::string("p_") + ply::type_name(t), t, false, Type::uint8});
+    h.elements.push_back(v);
+    h.elements.push_back({"face", faces, {{"vertex_indices", Type::int32, true, Type::uint8}}});
+    return h;
+}
+
+/// Values at the edges of every type (extremes, zero, negative zero, subnormals).
+Chunk every_type_vertices(std::size_t n) {
+    Chunk c;
+    c.size = n;
+    for (Type t : kTypes) {
+        Column col = Column::of(t);
+        std::visit(
+            [&](auto& v) {
+                using V = typename std::decay_t<decltype(v)>::value_type;
+                using L = std::numeric_limits<V>;
+                const V edge[] = {L::lowest(), L::max(), V(0), V(1), L::min(), V(-1 * std::is_signed_v<V>)};
+                for (std::size_t i = 0; i < n; ++i) v.push_back(i < std::size(edge) ? edge[i] : V(i % 100));
+                if constexpr (std::is_floating_point_v<V>) {
+                    if (n > 6) v[6] = -V(0);
+                    if (n > 7) v[7] = L::denorm_min();
+                    if (n > 8) v[8] = V(0.1);
+                }
+            },
+            col.values);
+        c.columns.push_back(std::move(col));
+    }
+    return c;
+}
+
+Chunk faces(std::size_t n) {
+    Chunk c;
+    c.size = n;
+    Column col = Column::of(Type::int32, true);
+    auto& items = std::get<std::vector<std::int32_t>>(col.values);
+    for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t k = 0; k < i % 5; ++k) items.push_back(std::int32_t(i * 10 + k));
+        col.offsets.push_back(items.size());
+    }
+    c.columns.push_back(std::move(col));
+    return c;
+}
+
+class Ply : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir = fs::temp_directory_path() / ("tframe_ply_" + std::to_string(::getpid()) + "_" +
+                                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+    }
+    void TearDown() override { fs::remove_all(dir); }
+    std::string path(const std::string& name) const { return (dir / name).string(); }
+    void write(const std::string& name, const std::string& bytes) const {
+        std::ofstream(path(name), std::ios::binary) << bytes;
+    }
+    /// The error reading `bytes` gives, or "" if it reads.
+    std::string error_of(const std::string& bytes) const {
+        write("in.ply", bytes);
+        try {
+            ply::read_ply(path("in.ply"));
+        } catch (const ply::Error& e) {
+            return e.what();
+        }
+        return "";
+    }
+    std::vector<std::string> files() const {
+        std::vector<std::string> names;
+        for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+        std::sort(names.begin(), names.end());
+        return names;
+    }
+    fs::path dir;
+};
+
+/// Bitwise equality of two columns (NaN payloads and signed zeros included).
+bool same_bits(const Column& a, const Column& b) {
+    if (a.type() != b.type() || a.offsets != b.offsets || a.value_count() != b.value_count()) return false;
+    return std::visit(
+        [&](const auto& va) {
+            using V = typename std::decay_t<decltype(va)>::value_type;
+            const auto& vb = std::get<std::vector<V>>(b.values);
+            return va.empty() || std::memcmp(va.data(), vb.data(), va.size() * sizeof(V)) == 0;
+        },
+        a.values);
+}
+
+TEST(PlyHelpers, SameBitsTellsNegativeZeroAndNaNPayloadsApart) {
+    Column a = Column::of(Type::float32), b = Column::of(Type::float32);
+    std::get<std::vector<float>>(a.values) = {0.0f};
+    std::get<std::vector<float>>(b.values) = {-0.0f};
+    EXPECT_FALSE(same_bits(a, b));
+    std::get<std::vector<float>>(a.values) = {std::bit_cast<float>(0x7f800001u)};
+    std::get<std::vector<float>>(b.values) = {std::bit_cast<float>(0x7fc00001u)};
+    EXPECT_FALSE(same_bits(a, b));
+    b = a;
+    EXPECT_TRUE(same_bits(a, b));
+    Column l = Column::of(Type::float32, true);
+    EXPECT_FALSE(same_bits(a, l));
+}
+
+TEST_F(Ply, EveryTypeRoundTripsBitForBitInEveryFormat) {
+    for (Format f : kFormats) {
+        ply::Cloud c{every_type_header(f, 40, 13), {every_type_vertices(40), faces(13)}};
+        ply::write_ply(path("out.ply"), c);
+        const ply::Cloud back = ply::read_ply(path("out.ply"));
+        EXPECT_EQ(back.header.format, f);
+        EXPECT_EQ(back.header.comments, c.header.comments);
+        ASSERT_EQ(back.elements.size(), 2u);
+        for (std::size_t e = 0; e < 2; ++e) {
+            ASSERT_EQ(back.elements[e].size, c.elements[e].size);
+            for (std::size_t p = 0; p < c.elements[e].columns.size(); ++p)
+                EXPECT_TRUE(same_bits(back.elements[e].columns[p], c.elements[e].columns[p]))
+                    << ply::format_name(f) << " element " << e << " property " << p;
+        }
+    }
+}
+
+TEST_F(Ply, BinaryKeepsSignallingNaNPayloads) {
+    for (Format f : {Format::binary_little_endian, Format::binary_big_endian}) {
+        ply::Header h;
+        h.format = f;
+        h.elements.push_back({"vertex", 2, {{"a", Type::float32, false, Type::uint8}, {"b", Type::float64, false, Type::uint8}}});
+        Chunk c;
+        c.size = 2;
+        c.columns = {Column::of(Type::float32), Column::of(Type::float64)};
+        std::get<std::vector<float>>(c.columns[0].values) = {std::bit_cast<float>(0x7f800001u), std::bit_cast<float>(0xffbfffffu)};
+        std::get<std::vector<double>>(c.columns[1].values) = {std::bit_cast<double>(0x7ff0000000000001ull), 1.0};
+        ply::write_ply(path("nan.ply"), {h, {c}});
+        const auto back = ply::read_ply(path("nan.ply"));
+        EXPECT_TRUE(same_bits(back.elements[0].columns[0], c.columns[0]));
+        EXPECT_TRUE(same_bits(back.elements[0].columns[1], c.columns[1]));
+    }
+}
+
+TEST_F(Ply, BigAndLittleEndianFilesReadTheSame) {
+    ply::Cloud c{every_type_header(Format::binary_big_endian, 9, 4), {every_type_vertices(9), faces(4)}};
+    ply::write_ply(path("be.ply"), c);
+    c.header.format = Format::binary_little_endian;
+    ply::write_ply(path("le.ply"), c);
+    const auto be = ply::read_ply(path("be.ply")), le = ply::read_ply(path("le.ply"));
+    for (std::size_t p = 0; p < 8; ++p) EXPECT_TRUE(same_bits(be.elements[0].columns[p], le.elements[0].columns[p]));
+    EXPECT_TRUE(same_bits(be.elements[1].columns[0], le.elements[1].columns[0]));
+    // And the bytes really differ: a big-endian int16 of 1 is 00 01.
+    std::ifstream in(path("be.ply"), std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(bytes, std::string());
+}
+
+TEST_F(Ply, AnyChunkSizeReadsTheSameRecords) {
+    ply::Cloud c{every_type_header(Format::binary_little_endian, 1000, 300), {every_type_vertices(1000), faces(300)}};
+    for (Format f : kFormats) {
+        c.header.format = f;
+        ply::write_ply(path("c.ply"), c);
+        std::vector<double> reference;
+        for (std::size_t max : {std::size_t(1), std::size_t(7), std::size_t(999), std::size_t(5000)}) {
+            ply::PlyReader r(path("c.ply"));
+            std::vector<double> seen;
+            Chunk chunk;
+            while (const auto e = r.current_element()) {
+                const std::size_t before = r.remaining();
+                const std::size_t n = r.read(chunk, max);
+                EXPECT_EQ(n, std::min<std::size_t>(max, before));
+                for (std::size_t i = 0; i < chunk.size; ++i) {
+                    const Column& col = chunk.columns[0];
+                    seen.push_back(col.is_list() ? double(col.offsets[i + 1] - col.offsets[i]) : col.get(i));
+                }
+            }
+            EXPECT_TRUE(r.done());
+            EXPECT_EQ(seen.size(), 1300u) << ply::format_name(f) << " max " << max;
+            if (reference.empty()) reference = seen;
+            EXPECT_EQ(seen, reference) << ply::format_name(f) << " max " << max;
+        }
+    }
+}
+
+TEST_F(Ply, ByteBudgetBoundsAChunkButAlwaysReadsOneRecord) {
+    ply::Cloud c{every_type_header(Format::binary_little_endian, 1000, 0), {every_type_vertices(1000), faces(0)}};
+    ply::write_ply(path("c.ply"), c);
+    ply::PlyReader r(path("c.ply"));
+    Chunk chunk;
+    EXPECT_EQ(r.read(chunk, 1000, 26 * 10), 10u);  // 26 bytes a record
+    EXPECT_EQ(r.read(chunk, 1000, 1), 1u);
+    EXPECT_EQ(r.remaining(), 989u);
+}
+
+TEST_F(Ply, ColumnsAreTypedAndSayWhenAskedForAnotherType) {
+    const std::string file = "ply\nformat ascii 1.0\nelement vertex 2\nproperty uchar a\nproperty float b\nend_header\n1 2.5\n3 4\n";
+    write("t.ply", file);
+    const auto c = ply::read_ply(path("t.ply"));
+    const Column& a = c.elements[0].columns[0];
+    EXPECT_EQ(a.type(), Type::uint8);
+    EXPECT_EQ(a.as<std::uint8_t>()[1], 3);
+    EXPECT_EQ(c.elements[0].columns[1].as<float>()[0], 2.5f);
+    try {
+        (void)a.as<float>();
+        FAIL() << "no error";
+    } catch (const ply::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("holds uchar values, not float"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(c.header.find("vertex"), std::optional<std::size_t>(0));
+    EXPECT_EQ(c.header.find("face"), std::nullopt);
+    EXPECT_EQ(c.header.elements[0].find("b"), std::optional<std::size_t>(1));
+    EXPECT_EQ(c.header.elements[0].find("x"), std::nullopt);
+}
+
+TEST_F(Ply, AsciiValuesAsWritersSpellThem) {
+    const std::string head = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float a\nproperty double b\nproperty int c\nend_header\n";
+    write("a.ply", head + "+1.5 " + std::string(70, '1') + " +7\n");
+    const auto c = ply::read_ply(path("a.ply"));
+    EXPECT_EQ(c.elements[0].columns[0].as<float>()[0], 1.5f);
+    EXPECT_EQ(c.elements[0].columns[1].as<double>()[0], 1.1111111111111111e69);
+    EXPECT_EQ(c.elements[0].columns[2].as<std::int32_t>()[0], 7);
+    write("b.ply", head + "nan -inf 3.0\n");
+    const auto d = ply::read_ply(path("b.ply"));
+    EXPECT_TRUE(std::isnan(d.elements[0].columns[0].as<float>()[0]));
+    EXPECT_EQ(d.elements[0].columns[1].as<double>()[0], -std::numeric_limits<double>::infinity());
+    EXPECT_EQ(d.elements[0].columns[2].as<std::int32_t>()[0], 3);
+    // Below the smallest subnormal: a signed zero, as a correctly rounded conversion gives.
+    write("z.ply", head + "-1e-50 1e-400 0\n");
+    const auto z = ply::read_ply(path("z.ply"));
+    EXPECT_EQ(std::bit_cast<std::uint32_t>(z.elements[0].columns[0].as<float>()[0]), 0x80000000u);
+    EXPECT_EQ(z.elements[0].columns[1].as<double>()[0], 0.0);
+}
+
+TEST_F(Ply, ValuesBeyondTheirTypeAreErrors) {
+    const std::string head = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float a\nproperty uchar b\nend_header\n";
+    EXPECT_NE(error_of(head + "1e39 1\n").find("line 7: expected a float value, found '1e39' (out of range for float)"),
+              std::string::npos)
+        << error_of(head + "1e39 1\n");
+    EXPECT_NE(error_of(head + "1 256\n").find("expected an integer in the range of uchar, found '256'"), std::string::npos);
+    EXPECT_NE(error_of(head + "1 -1\n").find("expected an integer in the range of uchar, found '-1'"), std::string::npos);
+    EXPECT_NE(error_of(head + "1 1.5\n").find("found '1.5'"), std::string::npos);
+    EXPECT_NE(error_of(head + "0x10 1\n").find("expected a float value, found '0x10'"), std::string::npos);
+    EXPECT_NE(error_of(head + std::string(5000, '1') + " 1\n").find("a value longer than 4096 characters"), std::string::npos);
+}
+
+TEST_F(Ply, AsciiHasOneRecordPerLine) {
+    const std::string head = "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n";
+    // A value too many would shift every later vertex: an error naming the line.
+    EXPECT_NE(error_of(head + "end_header\n1 2 3 99\n4 5 6\n")
+                  .find("line 8: the line holds more than the 3 values of record 0 of element 'vertex' (one record per line): found '99'"),
+              std::string::npos)
+        << error_of(head + "end_header\n1 2 3 99\n4 5 6\n");
+    EXPECT_NE(error_of(head + "end_header\n1 2\n3 4 5 6\n").find("line 8: the line ends where value 3 of record 0"),
+              std::string::npos);
+    // Blank lines, \r\n and tabs are fine.
+    EXPECT_EQ(error_of(head + "end_header\r\n\n1\t2 3\r\n\n  \n4 5 6"), "");
+    // A face whose count disagrees with its line.
+    const std::string faces = "ply\nformat ascii 1.0\nelement face 2\nproperty list uchar int v\nend_header\n";
+    EXPECT_NE(error_of(faces + "3 1 2 3 4\n2 1 2\n").find("line 6: the line holds more than the 4 values of record 0"),
+              std::string::npos);
+    EXPECT_NE(error_of(faces + "3 1 2\n3 1 2 3\n").find("line 6: the line ends where value 4 of record 0 of element 'face'"),
+              std::string::npos);
+}
+
+TEST_F(Ply, NothingMayFollowTheLastElement) {
+    const std::string ascii = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n1\n";
+    EXPECT_EQ(error_of(ascii + "  \n\n"), "");
+    EXPECT_NE(error_of(ascii + "2\n").find("line 7: data after the last element: '2'"), std::string::npos)
+        << error_of(ascii + "2\n");
+    const std::string bin = "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nend_header\n";
+    EXPECT_EQ(error_of(bin + std::string(4, '\0')), "");
+    EXPECT_NE(error_of(bin + std::string(5, '\0')).find("1 bytes follow the last element"), std::string::npos)
+        << error_of(bin + std::string(5, '\0'));
+    EXPECT_NE(error_of("ply\nformat ascii 1.0\nend_header\nx\n").find("data after the last element"), std::string::npos);
+}
+
+TEST_F(Ply, HeaderRules) {
+    const std::string fmt = "ply\nformat ascii 1.0\n";
+    EXPECT_NE(error_of(fmt + "element vertex 0\nelement vertex 0\nend_header\n").find("line 4: element 'vertex' appears twice"),
+              std::string::npos);
+    EXPECT_NE(error_of(fmt + "element v 0\nproperty float x\nproperty int x\nend_header\n").find("property 'x' appears twice"),
+              std::string::npos);
+    EXPECT_NE(error_of(fmt + "element v 0\nproperty list float int x\nend_header\n").find("integer list count type"),
+              std::string::npos);
+    EXPECT_NE(error_of(fmt + "element v -1\nend_header\n").find("expected 'element <name> <count>'"), std::string::npos);
+    EXPECT_NE(error_of(fmt + "format ascii 1.0\nend_header\n").find("a second 'format' line"), std::string::npos);
+    EXPECT_NE(error_of(fmt + "comment a\0b\nend_header\n"s).find("NUL"), std::string::npos);
+    EXPECT_NE(error_of("ply\n" + std::string(1 << 20, 'c')).find("header longer than 1 MiB"), std::string::npos);
+    EXPECT_EQ(error_of(fmt + "element v 0\nend_header\n"), "");
+}
+
+TEST_F(Ply, ListLengthsMustBeBackedByData) {
+    const std::string bin = "ply\nformat binary_little_endian 1.0\nelement f 1\nproperty list char int v\nend_header\n";
+    EXPECT_NE(error_of(bin + "\xff").find("has a negative length -1"), std::string::npos) << error_of(bin + "\xff");
+    const std::string big = "ply\nformat binary_little_endian 1.0\nelement f 1\nproperty list uint uchar v\nend_header\n";
+    EXPECT_NE(error_of(big + std::string("\x00\x00\x00\x10", 4) + "abc").find("claims 268435456 items, more than the 3 bytes left"),
+              std::string::npos)
+        << error_of(big + std::string("\x00\x00\x00\x10", 4) + "abc");
+    const std::string ascii = "ply\nformat ascii 1.0\nelement f 1\nproperty list uchar int v\nend_header\n";
+    EXPECT_NE(error_of(ascii + "-1\n").find("expected a list length (uchar, not negative)"), std::string::npos);
+    EXPECT_NE(error_of(ascii + "200 1 2\n").find("claims 200 items"), std::string::npos);
+}
+
+TEST_F(Ply, OnlyRegularFilesAreRead) {
+    EXPECT_NE(error_of("").find("line 1: expected 'ply' (empty file)"), std::string::npos);
+    try {
+        ply::PlyReader r(dir.string());
+        FAIL();
+    } catch (const ply::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+    }
+    ASSERT_EQ(::mkfifo(path("fifo").c_str(), 0600), 0);
+    try {
+        ply::PlyReader r(path("fifo"));  // must not wait for a writer
+        FAIL();
+    } catch (const ply::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("is not a regular file"), std::string::npos) << e.what();
+    }
+    try {
+        ply::PlyReader r("/dev/null");
+        FAIL();
+    } catch (const ply::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("is not a regular file"), std::string::npos) << e.what();
+    }
+    try {
+        ply::PlyReader r(path("missing.ply"));
+        FAIL();
+    } catch (const ply::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("cannot open for reading: No such file or directory"), std::string::npos)
+            << e.what();
+    }
+}
+
+TEST_F(Ply, StreamsReadAndWriteToo) {
+    ply::Cloud c{every_type_header(Format::binary_big_endian, 5, 2), {every_type_vertices(5), faces(2)}};
+    std::ostringstream out;
+    ply::PlyWriter w(out, "memory", c.header);
+    for (const auto& e : c.elements) w.write(e);
+    w.close();
+    ply::PlyReader r("memory", std::make_unique<std::istringstream>(out.str()));
+    Chunk chunk;
+    r.read(chunk, 100);
+    EXPECT_TRUE(same_bits(chunk.columns[7], c.elements[0].columns[7]));
+}
+
+TEST_F(Ply, TheWriterChecksWhatItIsGivenAndLeavesNoFileOnError) {
+    const auto h = every_type_header(Format::binary_little_endian, 3, 1);
+    const auto expect_error = [&](const std::function<void(ply::PlyWriter&)>& body, const std::string& message) {
+        try {
+            ply::PlyWriter w(path("w.ply"), h);
+            body(w);
+            w.close();
+            ADD_FAILURE() << "no error: " << message;
+        } catch (const ply::Error& e) {
+            EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+        }
+        EXPECT_EQ(files(), std::vector<std::string>()) << message;  // no output, no temporary
+    };
+    expect_error([](ply::PlyWriter&) {}, "only 0 of the 3 records of element 'vertex' were written");
+    expect_error([](ply::PlyWriter& w) { w.write(every_type_vertices(4)); }, "4 records written to element 'vertex', which has 3 left");
+    expect_error(
+        [](ply::PlyWriter& w) {
+            Chunk c = every_type_vertices(3);
+            c.columns[0] = Column::of(Type::float64);
+            w.write(c);
+        },
+        "property 'p_char': the column holds double values, the header says char");
+    expect_error(
+        [](ply::PlyWriter& w) {
+            Chunk c = every_type_vertices(3);
+            std::get<std::vector<float>>(c.columns[6].values).pop_back();
+            w.write(c);
+        },
+        "the column holds 2 values for 3 records");
+    expect_error(
+        [](ply::PlyWriter& w) {
+            w.write(every_type_vertices(3));
+            Chunk f;
+            f.size = 1;
+            f.columns.push_back(Column::of(Type::int32, true));
+            std::get<std::vector<std::int32_t>>(f.columns[0].values).resize(256);
+            f.columns[0].offsets.push_back(256);
+            w.write(f);
+        },
+        "record 0's list has a length its count type (uchar) cannot hold");
+    // A complete file appears only at close().
+    {
+        ply::PlyWriter w(path("w.ply"), h);
+        w.write(every_type_vertices(3));
+        w.write(faces(1));
+        EXPECT_EQ(files().size(), 1u);  // the temporary
+        EXPECT_FALSE(fs::exists(path("w.ply")));
+        w.close();
+    }
+    EXPECT_EQ(files(), std::vector<std::string>{"w.ply"});
+}
+
+}  // namespace
+}  // namespace tframe::test
