@@ -2,9 +2,11 @@
 // corpus of malformed files. Runs the installed binary's build-tree copy
 // (TFRAME_CLI) and checks outputs and exit codes.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -253,6 +255,198 @@ TEST_F(Cli, UsageErrorsExitWithTwo) {
     EXPECT_EQ(cli("transform " + bunny() + " " + path("o.ply") + " --wat 3").code, 2);
     EXPECT_EQ(cli("info " + path("missing.ply")).code, 1);
     EXPECT_EQ(cli("--help").code, 0);
+}
+
+
+// ---- the file rules of docs/robustness.md, one test per rule ----
+
+std::string read_all(const std::string& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+const std::string kAsciiHead = "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+
+TEST_F(Cli, CoordinatesDeclaredAsListsAreAnErrorNotACrash) {
+    write("x.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty list uchar float x\nproperty float y\nproperty float z\n"
+                   "end_header\n1 1 2 3\n");
+    const CliResult info = cli("info " + path("x.ply"));
+    EXPECT_EQ(info.code, 0) << info.output;
+    EXPECT_NE(info.output.find("no bounding box: the vertex property 'x' is a list"), std::string::npos) << info.output;
+    const CliResult t = cli("transform " + path("x.ply") + " " + path("o.ply") + " --pos 1,0,0");
+    EXPECT_EQ(t.code, 1) << t.output;
+    EXPECT_NE(t.output.find("x.ply: nothing to transform: the vertex property 'x' is a list"), std::string::npos) << t.output;
+    write("n.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+                   "property float nx\nproperty float ny\nproperty list uchar float nz\nend_header\n1 2 3 0 0 1 1\n");
+    EXPECT_EQ(cli("transform " + path("n.ply") + " " + path("o.ply") + " --quiet").code, 1);
+    EXPECT_FALSE(fs::exists(path("o.ply")));
+}
+
+TEST_F(Cli, TheInputIsNeverTouchedWhateverTheOutputIsCalled) {
+    write("s.ply.tmp", kAsciiHead + "1 2 3\n4 5 6\n");
+    const std::string before = read_all(path("s.ply.tmp"));
+    ASSERT_EQ(cli("transform " + path("s.ply.tmp") + " " + path("s.ply") + " --pos 1,0,0 --quiet").code, 0);
+    EXPECT_EQ(read_all(path("s.ply.tmp")), before);
+    // Input and output the same file: replaced by the complete result, as sed -i does.
+    write("same.ply", kAsciiHead + "1 2 3\n4 5 6\n");
+    ASSERT_EQ(cli("transform " + path("same.ply") + " " + path("same.ply") + " --pos 1,0,0 --ascii --quiet").code, 0);
+    EXPECT_NE(read_all(path("same.ply")).find("2 2 3\n5 5 6\n"), std::string::npos) << read_all(path("same.ply"));
+}
+
+TEST_F(Cli, FilesNextToTheOutputAreNeverTouched) {
+    write("in.ply", kAsciiHead + "1 2 3\n4 5 6\n");
+    write("other", "precious");
+    // An existing OUT.tmp, a symbolic link and a hard link there: none is written or removed.
+    write("a.ply.tmp", "mine");
+    fs::create_symlink(path("other"), path("b.ply.tmp"));
+    fs::create_hard_link(path("other"), path("c.ply.tmp"));
+    for (const char* out : {"a.ply", "b.ply", "c.ply"}) {
+        ASSERT_EQ(cli("transform " + path("in.ply") + " " + path(out) + " --quiet").code, 0) << out;
+        EXPECT_TRUE(fs::exists(path(out)));
+    }
+    EXPECT_EQ(read_all(path("a.ply.tmp")), "mine");
+    EXPECT_TRUE(fs::is_symlink(path("b.ply.tmp")));
+    EXPECT_EQ(read_all(path("other")), "precious");
+    EXPECT_EQ(read_all(path("c.ply.tmp")), "precious");
+    // A symbolic link at OUT is replaced by the file; its target is left alone.
+    fs::create_symlink(path("other"), path("link.ply"));
+    ASSERT_EQ(cli("transform " + path("in.ply") + " " + path("link.ply") + " --quiet").code, 0);
+    EXPECT_FALSE(fs::is_symlink(path("link.ply")));
+    EXPECT_EQ(read_all(path("other")), "precious");
+    std::size_t entries = 0;
+    for (const auto& e : fs::directory_iterator(dir)) entries += e.path().filename().string().find(".tframe-") == std::string::npos;
+    EXPECT_EQ(entries, 9u);  // in, other, 3 tmp names, a, b, c, link: no temporary left
+}
+
+TEST_F(Cli, AnExistingOutputIsReplacedOnlyByACompleteOneAndKeepsItsMode) {
+    write("in.ply", kAsciiHead + "1 2 3\n4 5 6\n");
+    write("out.ply", "old");
+    fs::permissions(path("out.ply"), fs::perms(0640));
+    ASSERT_EQ(cli("transform " + path("in.ply") + " " + path("out.ply") + " --quiet").code, 0);
+    EXPECT_EQ(fs::status(path("out.ply")).permissions() & fs::perms::all, fs::perms(0640));
+    EXPECT_NE(read_all(path("out.ply")), "old");
+    // A file that fails half-way leaves the old output as it was.
+    write("out.ply", "old");
+    write("bad.ply", kAsciiHead + "1 2 3\n4 5 x\n");
+    EXPECT_EQ(cli("transform " + path("bad.ply") + " " + path("out.ply") + " --quiet").code, 1);
+    EXPECT_EQ(read_all(path("out.ply")), "old");
+}
+
+TEST_F(Cli, OutputsThatAreNotRegularFilesAreRefused) {
+    write("in.ply", kAsciiHead + "1 2 3\n4 5 6\n");
+    fs::create_directory(path("d.ply"));
+    const CliResult d = cli("transform " + path("in.ply") + " " + path("d.ply") + " --quiet");
+    EXPECT_EQ(d.code, 1);
+    EXPECT_NE(d.output.find("d.ply: is a directory"), std::string::npos) << d.output;
+    ASSERT_EQ(::mkfifo(path("f.ply").c_str(), 0600), 0);
+    const CliResult f = cli("transform " + path("in.ply") + " " + path("f.ply") + " --quiet");
+    EXPECT_EQ(f.code, 1);
+    EXPECT_NE(f.output.find("f.ply: exists and is not a regular file"), std::string::npos) << f.output;
+    const CliResult m = cli("transform " + path("in.ply") + " " + path("no/such/dir/o.ply") + " --quiet");
+    EXPECT_EQ(m.code, 1);
+    EXPECT_NE(m.output.find("o.ply: cannot create a temporary file in its directory: No such file or directory"),
+              std::string::npos)
+        << m.output;
+}
+
+TEST_F(Cli, InputsThatAreNotRegularFilesAreRefusedWithoutWaiting) {
+    ASSERT_EQ(::mkfifo(path("fifo").c_str(), 0600), 0);
+    const CliResult f = cli("info " + path("fifo"));
+    EXPECT_EQ(f.code, 1);
+    EXPECT_NE(f.output.find("fifo: is not a regular file (a pipe, FIFO, socket or device)"), std::string::npos) << f.output;
+    const CliResult d = cli("info " + dir.string());
+    EXPECT_EQ(d.code, 1);
+    EXPECT_NE(d.output.find("is a directory, not a PLY file"), std::string::npos) << d.output;
+    EXPECT_EQ(cli("transform /dev/null " + path("o.ply")).code, 1);
+    EXPECT_FALSE(fs::exists(path("o.ply")));
+}
+
+TEST_F(Cli, ResultsAPropertyCannotHoldAreErrorsNamingTheVertex) {
+    write("u.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty uchar x\nproperty uchar y\nproperty uchar z\n"
+                   "end_header\n1 1 1\n250 1 2\n");
+    const CliResult u = cli("transform " + path("u.ply") + " " + path("o.ply") + " --pos 10,0,0");
+    EXPECT_EQ(u.code, 1);
+    EXPECT_NE(u.output.find("u.ply: vertex 1: the transformed x = 260 does not fit the property's type uchar (0 to 255)"),
+              std::string::npos)
+        << u.output;
+    write("i.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty int x\nproperty int y\nproperty int z\nend_header\n1 2 3\n");
+    const CliResult i = cli("transform " + path("i.ply") + " " + path("o.ply") + " --pos 1e10,0,0");
+    EXPECT_EQ(i.code, 1);
+    EXPECT_NE(i.output.find("vertex 0: the transformed x = 10000000001 does not fit"), std::string::npos) << i.output;
+    EXPECT_FALSE(fs::exists(path("o.ply")));
+    // Integers round to nearest and stay integers.
+    ASSERT_EQ(cli("transform " + path("i.ply") + " " + path("o.ply") + " --pos 0.6,-0.6,0 --ascii --quiet").code, 0);
+    EXPECT_NE(read_all(path("o.ply")).find("end_header\n2 1 3\n"), std::string::npos) << read_all(path("o.ply"));
+    // A float result beyond float's range.
+    write("f.ply", kAsciiHead + "3e38 0 0\n1 1 1\n");
+    const CliResult f = cli("transform " + path("f.ply") + " " + path("o2.ply") + " --pos 1e38,0,0");
+    EXPECT_EQ(f.code, 1);
+    EXPECT_NE(f.output.find("vertex 0: the transformed point overflows float"), std::string::npos) << f.output;
+}
+
+TEST_F(Cli, MissingPointsPassAsNaNAndInfinitiesAreRefused) {
+    write("nan.ply", kAsciiHead + "nan 1 2\n1 2 3\n");
+    ASSERT_EQ(cli("transform " + path("nan.ply") + " " + path("o.ply") + " --pos 1,1,1 --ascii --quiet").code, 0);
+    EXPECT_NE(read_all(path("o.ply")).find("end_header\nnan nan nan\n2 3 4\n"), std::string::npos) << read_all(path("o.ply"));
+    write("inf.ply", kAsciiHead + "1 2 3\ninf 0 0\n");
+    const CliResult r = cli("transform " + path("inf.ply") + " " + path("o2.ply") + " --rot 0.5,0.5,0.5,0.5");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("vertex 1: (x, y, z) = (inf, 0, 0) is infinite"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(path("o2.ply")));
+    write("big.ply", kAsciiHead + "1e39 0 0\n1 1 1\n");
+    EXPECT_EQ(cli("transform " + path("big.ply") + " " + path("o3.ply")).code, 1);
+}
+
+TEST_F(Cli, DoubleOutputIsTheSameForEveryChunkSizeAndThreadCount) {
+    std::ostringstream s;
+    s << "ply\nformat binary_little_endian 1.0\nelement vertex 2000\nproperty double x\nproperty double y\n"
+      << "property double z\nend_header\n";
+    for (int i = 0; i < 2000; ++i) {
+        const double v[3] = {std::sin(i) * 100, std::cos(i * 0.7) * 3, i * 1e-3};
+        s.write(reinterpret_cast<const char*>(v), sizeof v);
+    }
+    write("d.ply", s.str());
+    const std::string t = " --pos 0.1,0.2,0.3 --rpy 0.3,-1.1,2.9 --quiet";
+    ASSERT_EQ(cli("transform " + path("d.ply") + " " + path("ref.ply") + t).code, 0);
+    for (const char* opts : {" --chunk 7", " --chunk 1", " --chunk 13 --threads 2", " --threads 1", " --chunk 1999"}) {
+        ASSERT_EQ(cli("transform " + path("d.ply") + " " + path("o.ply") + t + opts).code, 0) << opts;
+        EXPECT_EQ(read_all(path("o.ply")), read_all(path("ref.ply"))) << opts;
+    }
+}
+
+TEST_F(Cli, UntouchedPropertiesComeBackByteForByte) {
+    std::ostringstream s;
+    s << "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
+      << "property float intensity\nproperty double t\nend_header\n";
+    const std::uint32_t snan = 0x7f800001u;
+    const std::uint64_t dnan = 0x7ff0000000000001ull;
+    for (int i = 0; i < 2; ++i) {
+        const float p[3] = {1, 2, 3};
+        s.write(reinterpret_cast<const char*>(p), sizeof p);
+        s.write(reinterpret_cast<const char*>(&snan), 4);
+        s.write(reinterpret_cast<const char*>(&dnan), 8);
+    }
+    write("s.ply", s.str());
+    ASSERT_EQ(cli("transform " + path("s.ply") + " " + path("o.ply") + " --pos 1,0,0 --quiet").code, 0);
+    const std::string in = read_all(path("s.ply")), out = read_all(path("o.ply"));
+    ASSERT_EQ(in.size(), out.size());
+    const std::size_t data = in.find("end_header\n") + 11;
+    for (std::size_t r = 0; r < 2; ++r) EXPECT_EQ(out.substr(data + r * 24 + 12, 12), in.substr(data + r * 24 + 12, 12)) << r;
+}
+
+TEST_F(Cli, OptionsAreStrict) {
+    write("in.ply", kAsciiHead + "1 2 3\n4 5 6\n");
+    const std::string t = "transform " + path("in.ply") + " " + path("o.ply");
+    const CliResult twice = cli(t + " --pos 1,2,3 --pos 4,5,6");
+    EXPECT_EQ(twice.code, 2);
+    EXPECT_NE(twice.output.find("--pos is given twice"), std::string::npos) << twice.output;
+    EXPECT_EQ(cli(t + " --quiet --quiet").code, 2);
+    const CliResult from = cli(t + " --from a --to b");
+    EXPECT_EQ(from.code, 2);
+    EXPECT_NE(from.output.find("--from and --to need --chain"), std::string::npos) << from.output;
+    // Numbers as people write them.
+    EXPECT_EQ(cli(t + " --pos +1,-2,0." + std::string(67, '0') + "1 --quiet").code, 0);
+    EXPECT_EQ(cli(t + " --pos +-1,0,0").code, 2);
 }
 
 }  // namespace
