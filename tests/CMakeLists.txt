@@ -112,13 +112,14 @@ target_link_libraries(tframe_serialize_tests PRIVATE tframe::tframe cereal::cere
 tframe_warnings(tframe_serialize_tests)
 gtest_discover_tests(tframe_serialize_tests DISCOVERY_TIMEOUT 60)
 
-# Fuzzing: each target replays its corpus (seeds and every crash input ever found,
+# Fuzzing (ply_structured: the PLY reader on files from tests/fuzz/ply_generator.hpp,
+# which reads the fuzzer's bytes as choices). Each target replays its corpus (seeds and every crash input ever found,
 # kept in tests/fuzz/corpus/) as a regression test, then fuzzes for a bounded time
 # from a copy of it. -malloc_limit_mb makes an allocation the input does not justify
 # a failure.
 if(TFRAME_FUZZ)
   find_package(cereal 1.3 CONFIG REQUIRED)
-  foreach(target ply archive_binary archive_json)
+  foreach(target ply ply_structured archive_binary archive_json)
     string(REGEX REPLACE "_(binary|json)$" "" source ${target})
     add_executable(${target}_fuzz fuzz/${source}_fuzz.cpp)
     if(target STREQUAL archive_json)
@@ -127,6 +128,9 @@ if(TFRAME_FUZZ)
     target_compile_options(${target}_fuzz PRIVATE -fsanitize=fuzzer)
     target_link_options(${target}_fuzz PRIVATE -fsanitize=fuzzer)
     target_link_libraries(${target}_fuzz PRIVATE tframe::tframe cereal::cereal)
+    if(target STREQUAL ply_structured)
+      tframe_warnings(${target}_fuzz)  # the generator is ours: warnings-clean
+    endif()
     set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
     set(work ${CMAKE_CURRENT_BINARY_DIR}/fuzz/${target})
     add_test(NAME fuzz.${target}.regressions COMMAND ${target}_fuzz -runs=0 -malloc_limit_mb=256 ${corpus})
