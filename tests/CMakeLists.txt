@@ -141,3 +141,52 @@ if(TFRAME_FUZZ)
     set_tests_properties(fuzz.${target}.run PROPERTIES TIMEOUT 600)
   endforeach()
 endif()
+
+# Robustness (issue 10): the tool as a black box under a 1 GiB address-space limit and
+# timeouts, on a generated hostile corpus (make_corpus.py: hand-made cases with what the
+# tool must do; ply_corpus_gen: files from the fuzzing generator) and in file-system
+# situations (what it may touch), with several runs on one output and signals mid-write.
+# The sanitizer runtime reserves terabytes of address space: no limit there.
+if(EXISTS /usr/bin/python3)
+  set(TFRAME_TEST_PYTHON /usr/bin/python3)
+else()
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+  set(TFRAME_TEST_PYTHON ${Python3_EXECUTABLE})
+endif()
+set(robustness ${CMAKE_CURRENT_SOURCE_DIR}/robustness)
+set(robustness_work ${CMAKE_CURRENT_BINARY_DIR}/robustness)
+set(robustness_limit "")
+if(TFRAME_SANITIZE)
+  set(robustness_limit --no-as-limit)
+endif()
+add_executable(ply_corpus_gen robustness/ply_corpus_gen.cpp)
+target_include_directories(ply_corpus_gen PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+tframe_warnings(ply_corpus_gen)
+add_test(NAME robustness.corpus.make
+  COMMAND sh -c "rm -rf '${robustness_work}/corpus' '${robustness_work}/generated' && \
+                 mkdir -p '${robustness_work}/generated' && \
+                 '${TFRAME_TEST_PYTHON}' '${robustness}/make_corpus.py' '${robustness_work}/corpus' && \
+                 $<TARGET_FILE:ply_corpus_gen> '${robustness_work}/generated' 120")
+set_tests_properties(robustness.corpus.make PROPERTIES FIXTURES_SETUP robustness_corpus)
+add_test(NAME robustness.cli_on_every_corpus_file_within_limits
+  COMMAND ${TFRAME_TEST_PYTHON} ${robustness}/cli_sandbox_test.py $<TARGET_FILE:tframe_cli> corpus
+          ${robustness_work}/corpus ${robustness_work}/generated --timeout 5 ${robustness_limit})
+set_tests_properties(robustness.cli_on_every_corpus_file_within_limits PROPERTIES
+  FIXTURES_REQUIRED robustness_corpus TIMEOUT 600)
+add_test(NAME robustness.cli_touches_nothing_but_its_output
+  COMMAND ${TFRAME_TEST_PYTHON} ${robustness}/cli_sandbox_test.py $<TARGET_FILE:tframe_cli> scenarios ${robustness_limit})
+set_tests_properties(robustness.cli_touches_nothing_but_its_output PROPERTIES TIMEOUT 300)
+add_test(NAME robustness.cli_concurrent_runs_and_signals
+  COMMAND ${TFRAME_TEST_PYTHON} ${robustness}/cli_concurrency_test.py $<TARGET_FILE:tframe_cli> ${robustness_limit})
+set_tests_properties(robustness.cli_concurrent_runs_and_signals PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+# Item 12: two files of about 150 MB, written at test time and removed after.
+add_test(NAME robustness.large.make
+  COMMAND ${TFRAME_TEST_PYTHON} ${robustness}/make_corpus.py ${robustness_work}/large --large)
+add_test(NAME robustness.cli_memory_follows_the_file
+  COMMAND ${TFRAME_TEST_PYTHON} ${robustness}/cli_sandbox_test.py $<TARGET_FILE:tframe_cli> corpus
+          ${robustness_work}/large --timeout 30 ${robustness_limit})
+add_test(NAME robustness.large.remove COMMAND ${CMAKE_COMMAND} -E rm -rf ${robustness_work}/large)
+set_tests_properties(robustness.large.make PROPERTIES FIXTURES_SETUP robustness_large)
+set_tests_properties(robustness.large.remove PROPERTIES FIXTURES_CLEANUP robustness_large)
+set_tests_properties(robustness.cli_memory_follows_the_file PROPERTIES
+  FIXTURES_REQUIRED robustness_large TIMEOUT 300 RUN_SERIAL TRUE)

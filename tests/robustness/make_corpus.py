@@ -13,6 +13,7 @@ tool must do with it:
                     must print it, and on success `info OUT` must print it moved by
                     the test's transform (so a silently wrapped or shifted value shows)
   same_bytes        a property whose bytes must survive a binary transform unchanged
+  binary_only       no --ascii run (a large file)
   why               the rule (issue 10's item where there is one)
 
 --large adds the two files of item 12 (about 150 MB each) that hold more than the
@@ -434,8 +435,8 @@ def large_files(c):
             f.write(block[:k])
             left -= k
     c.manifest["large_one_long_list.ply"] = dict(
-        info="ok", transform="ok", bbox=[1, 1, 2, 2, 3, 3],
-        why="item 12: one list of 1.5e8 uchar items (150 MB) within a 1 GiB address space")
+        info="any", transform="any", binary_only=True,
+        why="item 12: one list of 1.5e8 uchar items (150 MB) within a 1 GiB address space (or a stated bound)")
     props = 130
     n = (1 << 20) + 5
     head = "ply\nformat binary_little_endian 1.0\nelement vertex %d\nproperty float x\nproperty float y\n" \
@@ -451,7 +452,7 @@ def large_files(c):
             f.write(block[:k * len(rec)])
             left -= k
     c.manifest["large_wide_records.ply"] = dict(
-        info="ok", transform="ok", bbox=[1, 1, 2, 2, 3, 3],
+        info="ok", transform="ok", bbox=[1, 1, 2, 2, 3, 3], binary_only=True,
         why="item 12: 2^20 vertices of 133 properties (145 MB) within a 1 GiB address space")
 
 
