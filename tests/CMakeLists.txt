@@ -196,8 +196,7 @@ set_tests_properties(robustness.large.make PROPERTIES FIXTURES_SETUP robustness_
 set_tests_properties(robustness.large.remove PROPERTIES FIXTURES_CLEANUP robustness_large)
 set_tests_properties(robustness.cli_memory_follows_the_file PROPERTIES
   FIXTURES_REQUIRED robustness_large TIMEOUT 300 RUN_SERIAL TRUE)
-# The rules of issue 10: `ctest -L issue10` runs them, `ctest -LE issue10` leaves them
-# out until the reader and the tool's file handling keep them.
+# The file rules of docs/robustness.md (issue 10): `ctest -L robustness` runs them alone.
 set_tests_properties(robustness.corpus.make robustness.cli_on_every_corpus_file_within_limits
   robustness.cli_touches_nothing_but_its_output robustness.cli_concurrent_runs_and_signals
   robustness.large.make robustness.cli_memory_follows_the_file robustness.large.remove

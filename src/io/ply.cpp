@@ -722,9 +722,12 @@ std::uint64_t PlyReader::read_ascii_count(const Property& p, std::size_t record)
 
 void PlyReader::read_ascii(Chunk& chunk, std::size_t n, std::size_t max_bytes) {
     const Element& e = header_.elements[element_];
+    if (e.properties.empty()) {  // records without properties take no line
+        chunk.size = n;
+        return;
+    }
     std::size_t bytes = 0, r = 0;
     for (; r < n && (r == 0 || bytes < max_bytes); ++r) {
-        if (e.properties.empty()) continue;
         // Blank lines between records are skipped.
         while (true) {
             const std::size_t avail = in_->fill(1);
@@ -782,7 +785,10 @@ std::size_t PlyReader::read(Chunk& chunk, std::size_t max_records, std::size_t m
     }
     const Element& e = header_.elements[element_];
     prepare_columns(chunk, e, header_.format == Format::ascii || has_lists(e));
-    const std::size_t n = std::size_t(std::min<std::uint64_t>(std::max<std::size_t>(max_records, 1), remaining_));
+    // Records without properties take neither bytes nor memory: all of them at once
+    // (an element of 2^64 - 1 such records must not take 2^64 / max_records calls).
+    const std::uint64_t at_most = e.properties.empty() ? std::numeric_limits<std::size_t>::max() : std::max<std::size_t>(max_records, 1);
+    const std::size_t n = std::size_t(std::min<std::uint64_t>(at_most, remaining_));
     if (header_.format == Format::ascii)
         read_ascii(chunk, n, max_bytes);
     else
@@ -980,6 +986,7 @@ void PlyWriter::write_ascii(const Element& e, const Chunk& chunk) {
             r = std::to_chars(p, buffer_.data() + buffer_.size(), std::int64_t(x));
         used_ = std::size_t(r.ptr - buffer_.data());
     };
+    if (e.properties.empty()) return;  // such records take no line (as the reader reads them)
     for (std::size_t r = 0; r < chunk.size; ++r) {
         bool first = true;
         for (std::size_t p = 0; p < e.properties.size(); ++p) {

@@ -17,7 +17,7 @@ namespace {
 void read_all(const std::string& text) {
     tframe::ply::PlyReader r("fuzz.ply", std::make_unique<std::istringstream>(text));
     tframe::ply::Chunk c;
-    while (r.current_element() >= 0) r.read(c, 4096);
+    while (r.current_element()) r.read(c, 4096, 1 << 20);
 }
 
 }  // namespace
