@@ -1,0 +1,131 @@
+// bench/io_bench.cpp - the `tframe transform` tool on files, against `cp` of the same
+// file and Open3D's read + transform + write (docs/performance.md, "Files").
+//
+//   pair/file_transform_of_cp/N:<n>     ratio = t(cp) / t(tframe transform): the tool's
+//                                       speed as a fraction of a plain copy's
+//   pair/file_transform_vs_open3d/N:<n> ratio = t(Open3D) / t(tframe transform)
+//
+// Both tools run as the user runs them: `cp IN OUT` and `tframe transform IN OUT --pos
+// … --rot … --threads 1 --quiet` as child processes (a fork and exec cost ~1 ms of the
+// 30–700 ms measured), Open3D in this process (legacy PointCloud, double: it has no tool
+// for this). The input is a binary little-endian PLY of N float x, y, z vertices (12 N
+// bytes) in $TMPDIR, warm in the page cache; each side writes its own output there.
+// TFRAME_CLI names the tool (default: the build tree's).
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "bench/open3d_peer.hpp"
+#include "bench/paired.hpp"
+#include "tframe/ply.hpp"
+
+extern char** environ;
+
+namespace tframe::bench {
+namespace {
+
+std::string scratch(const std::string& name) {
+    const char* t = std::getenv("TMPDIR");
+    return (std::filesystem::path(t != nullptr && *t != '\0' ? t : "/tmp") / ("tframe_bench_" + std::to_string(::getpid()) + "_" + name)).string();
+}
+
+/// A binary PLY of n float vertices, written once per run.
+const std::string& cloud_file(std::size_t n) {
+    static std::string path;
+    static std::size_t made = 0;
+    if (made == n) return path;
+    if (!path.empty()) std::filesystem::remove(path);
+    path = scratch("in_" + std::to_string(n) + ".ply");
+    ply::Header h;
+    h.format = ply::Format::binary_little_endian;
+    h.elements.push_back({"vertex", n, {{"x", ply::Type::float32, false, ply::Type::uint8},
+                                        {"y", ply::Type::float32, false, ply::Type::uint8},
+                                        {"z", ply::Type::float32, false, ply::Type::uint8}}});
+    ply::PlyWriter w(path, h);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-50, 50);
+    for (std::size_t done = 0; done < n;) {
+        const std::size_t k = std::min<std::size_t>(1 << 16, n - done);
+        ply::Chunk c;
+        c.size = k;
+        for (int p = 0; p < 3; ++p) {
+            c.columns.push_back(ply::Column::of(ply::Type::float32));
+            auto& v = std::get<std::vector<float>>(c.columns.back().values);
+            for (std::size_t i = 0; i < k; ++i) v.push_back(u(rng));
+        }
+        w.write(c);
+        done += k;
+    }
+    w.close();
+    made = n;
+    return path;
+}
+
+void run(const std::vector<std::string>& argv) {
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    pid_t pid;
+    if (posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), environ) != 0)
+        throw std::runtime_error("cannot start " + argv[0]);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw std::runtime_error(argv[0] + " failed");
+}
+
+std::string cli() {
+    const char* env = std::getenv("TFRAME_CLI");
+    return env != nullptr && *env != '\0' ? env : TFRAME_BENCH_CLI;
+}
+
+constexpr double kPos[3] = {1, 2, 3};
+constexpr double kRot[4] = {0.5, 0.5, 0.5, 0.5};  // w, x, y, z
+
+void tframe_transform(const std::string& in, const std::string& out) {
+    run({cli(), "transform", in, out, "--pos", "1,2,3", "--rot", "0.5,0.5,0.5,0.5", "--threads", "1", "--quiet"});
+}
+
+}  // namespace
+
+void register_io() {
+    for (std::size_t n : {std::size_t(1'000'000), std::size_t(10'000'000)}) {
+        const std::string sz = "/N:" + std::to_string(n);
+        benchmark::RegisterBenchmark(("pair/file_transform_of_cp" + sz).c_str(), [n](benchmark::State& st) {
+            const std::string& in = cloud_file(n);
+            const std::string a = scratch("cp.ply"), b = scratch("tframe.ply");
+            try {
+                paired(st, n, 1.0, [&] { run({"cp", in, a}); }, [&] { tframe_transform(in, b); });
+            } catch (const std::exception& e) {
+                st.SkipWithError(e.what());
+            }
+            std::filesystem::remove(a);
+            std::filesystem::remove(b);
+            st.counters["bytes"] = double(12 * n);
+        })->MinTime(2.0)->UseRealTime();
+        benchmark::RegisterBenchmark(("pair/file_transform_vs_open3d" + sz).c_str(), [n](benchmark::State& st) {
+            if (!open3d_available()) {
+                st.SkipWithError("Open3D was not found when the benchmark was built (Debian libopen3d-dev)");
+                return;
+            }
+            const std::string& in = cloud_file(n);
+            const std::string a = scratch("open3d.ply"), b = scratch("tframe.ply");
+            try {
+                paired(st, n, 1.0, [&] { open3d_transform_file(in, a, kPos, kRot); }, [&] { tframe_transform(in, b); });
+            } catch (const std::exception& e) {
+                st.SkipWithError(e.what());
+            }
+            std::filesystem::remove(a);
+            std::filesystem::remove(b);
+        })->MinTime(2.0)->UseRealTime();
+    }
+}
+
+}  // namespace tframe::bench
