@@ -3,6 +3,7 @@
 # flags) picks one at run time.
 add_library(tframe
   dispatch.cpp
+  frame_tree.cpp
   io/ply.cpp
   arch/scalar.cpp
   arch/sse2.cpp

@@ -6,7 +6,7 @@
 //   tframe::save_binary(os, trajectory);          // or cereal::PortableBinaryOutputArchive
 //   ...
 //   tframe::MovingFrameBatch<double> back;
-//   tframe::load_binary(is, back);                // load_json screens untrusted JSON first
+//   tframe::load_binary(is, back);                // load_json screens untrusted JSON first (json_screen.hpp)
 //
 // Round trips are bit-exact for float and double (q̇ and q̈ are stored as the classes hold
 // them). Every object carries its format version (1); reading a truncated, corrupted or
@@ -27,6 +27,7 @@
 #include <cstdint>
 #include <istream>
 #include <iterator>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
@@ -36,6 +37,7 @@
 
 #include "tframe/batch.hpp"
 #include "tframe/checked.hpp"
+#include "tframe/json_screen.hpp"
 #include "tframe/tframe.hpp"
 
 namespace tframe {
@@ -291,13 +293,11 @@ void load(Archive& ar, Typed<F, C, P>& x) {
 
 // ---- entry points ----
 
-/// Throws ArchiveError if a JSON text holds a number whose decimal exponent, measured
-/// from its last digit, lies outside [-347, 340] (from its first digit, above 340).
-/// Every double fits (cereal writes them with exponents: 4.9406564584124654e-324 is
-/// -340), but RapidJSON 1.1.0, which cereal's JSON archive uses, indexes its table of
-/// powers of ten out of bounds beyond it and can crash, e.g. on "0.000…0" with 400
-/// zeros. Screen untrusted JSON with this (load_json does) before cereal parses it.
-inline void check_json_numbers(std::string_view text) {
+namespace detail {
+/// The check of tframe 0.1: a number whose decimal exponent, measured from its last
+/// digit, lies outside [-347, 340] (from its first digit, above 340), on which RapidJSON
+/// 1.1.0 can read out of its table of powers of ten, e.g. "0.000…0" with 400 zeros.
+inline void check_json_exponents(std::string_view text) {
     bool in_string = false;
     for (std::size_t i = 0; i < text.size(); ++i) {
         const char c = text[i];
@@ -344,6 +344,23 @@ inline void check_json_numbers(std::string_view text) {
     }
 }
 
+}  // namespace detail
+
+/// Deprecated: screen the text with screen_json (json_screen.hpp) and parse its result;
+/// load_json does. Throws ArchiveError if screen_json rejects the text (nesting deeper
+/// than kJsonMaxDepth, a malformed number, a number out of double range: 1e-325 too) or
+/// if a number's exponent lies outside the range above. A text that passes can still be
+/// misread by RapidJSON (mantissas of over 19 digits can come back 1 ulp off, "-0" as
+/// +0): only screen_json's output is read exactly.
+inline void check_json_numbers(std::string_view text) {
+    detail::check_json_exponents(text);
+    try {
+        (void)screen_json(text);
+    } catch (const JsonScreenError& e) {
+        throw ArchiveError(std::string("tframe: JSON ") + e.what());
+    }
+}
+
 /// Writes x to a portable binary archive (little-endian unless big_endian).
 template <class X>
 void save_binary(std::ostream& os, const X& x, bool big_endian = false) {
@@ -363,13 +380,20 @@ void save_json(std::ostream& os, const X& x) {
     cereal::JSONOutputArchive ar(os);
     ar(cereal::make_nvp("tframe", x));
 }
-/// Reads x from JSON written by save_json, screening the text first
-/// (check_json_numbers): the safe way to read JSON from an untrusted source.
+/// Reads x from JSON written by save_json: the safe way to read JSON from an untrusted
+/// source. The text is screened first (screen_json: nesting at most kJsonMaxDepth,
+/// every number read as its correctly rounded double, numbers out of double range
+/// rejected), which throws ArchiveError naming the byte offset.
 template <class X>
 void load_json(std::istream& is, X& x) {
     const std::string text((std::istreambuf_iterator<char>(is)), std::istreambuf_iterator<char>());
-    check_json_numbers(text);
-    std::istringstream screened(text);
+    std::optional<ScreenedJson> checked;
+    try {
+        checked = screen_json(text);
+    } catch (const JsonScreenError& e) {
+        throw ArchiveError(std::string("tframe: JSON ") + e.what());
+    }
+    std::istringstream screened(checked->text());
     cereal::JSONInputArchive ar(screened);
     ar(cereal::make_nvp("tframe", x));
 }

@@ -12,9 +12,6 @@
 #include <tbb/global_control.h>
 #include <unistd.h>
 
-#include <rapidjson/document.h>
-#include <rapidjson/error/en.h>
-
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -32,8 +29,9 @@
 
 #include "tframe/batch.hpp"
 #include "tframe/checked.hpp"
+#include "tframe/frame_tree.hpp"
 #include "tframe/ply.hpp"
-#include "tframe/serialize.hpp"
+#include "tframe/rotations.hpp"
 #include "tframe/tframe.hpp"
 
 namespace {
@@ -72,136 +70,6 @@ std::vector<double> numbers(const std::string& what, const std::string& text, st
     if (v.size() != count)
         throw Usage(what + ": expected " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
     return v;
-}
-
-Quatd from_rpy(double roll, double pitch, double yaw) {
-    return Quatd(Eigen::AngleAxisd(yaw, Vec3d::UnitZ())) * Quatd(Eigen::AngleAxisd(pitch, Vec3d::UnitY())) *
-           Quatd(Eigen::AngleAxisd(roll, Vec3d::UnitX()));
-}
-
-Quatd from_axis_angle(const std::vector<double>& v, const std::string& where) {
-    const Vec3d axis(v[0], v[1], v[2]);
-    if (!(axis.norm() > 0)) throw Usage(where + ": the rotation axis is zero");
-    return Quatd(Eigen::AngleAxisd(v[3] * std::numbers::pi / 180, axis.normalized()));
-}
-
-// ---- chain files ----
-//
-// {"frames": [{"name": "scanner", "parent": "base", "pos": [x, y, z], "rot": [w, x, y, z]}, ...],
-//  "from": "scanner", "to": "world"}
-// Instead of "rot": "rpy": [roll, pitch, yaw] (radians) or "axis_angle": [x, y, z, degrees].
-
-struct ChainFile {
-    std::map<std::string, Named<Frame<double>>> frames;  // by child name: χ_{name,(parent)}
-    std::string from, to;
-};
-
-std::vector<double> json_numbers(const rapidjson::Value& v, const std::string& where, std::size_t n) {
-    if (!v.IsArray() || v.Size() != n) throw std::runtime_error(where + ": expected an array of " + std::to_string(n) + " numbers");
-    std::vector<double> out;
-    for (const auto& x : v.GetArray()) {
-        if (!x.IsNumber()) throw std::runtime_error(where + ": expected numbers");
-        out.push_back(x.GetDouble());
-    }
-    return out;
-}
-
-ChainFile read_chain(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::runtime_error(path + ": cannot open the chain file");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string text = ss.str();
-    try {
-        tframe::check_json_numbers(text);  // numbers RapidJSON 1.1.0 mishandles
-    } catch (const tframe::ArchiveError& e) {
-        throw std::runtime_error(path + ": " + e.what());
-    }
-    rapidjson::Document doc;
-    doc.Parse(text.c_str(), text.size());
-    if (doc.HasParseError())
-        throw std::runtime_error(path + ": byte offset " + std::to_string(doc.GetErrorOffset()) + ": " +
-                                 rapidjson::GetParseError_En(doc.GetParseError()));
-    if (!doc.IsObject() || !doc.HasMember("frames") || !doc["frames"].IsArray())
-        throw std::runtime_error(path + ": expected an object with a \"frames\" array");
-    ChainFile chain;
-    std::size_t index = 0;
-    for (const auto& f : doc["frames"].GetArray()) {
-        const std::string where = path + ": frames[" + std::to_string(index++) + "]";
-        if (!f.IsObject() || !f.HasMember("name") || !f["name"].IsString() || !f.HasMember("parent") ||
-            !f["parent"].IsString())
-            throw std::runtime_error(where + ": expected \"name\" and \"parent\" strings");
-        const std::string name = f["name"].GetString(), parent = f["parent"].GetString();
-        Vec3d pos = Vec3d::Zero();
-        if (f.HasMember("pos")) {
-            const auto p = json_numbers(f["pos"], where + ".pos", 3);
-            pos = Vec3d(p[0], p[1], p[2]);
-        }
-        Quatd rot = Quatd::Identity();
-        if (f.HasMember("rot")) {
-            const auto q = json_numbers(f["rot"], where + ".rot", 4);
-            rot = Quatd(q[0], q[1], q[2], q[3]);
-        } else if (f.HasMember("rpy")) {
-            const auto r = json_numbers(f["rpy"], where + ".rpy", 3);
-            rot = from_rpy(r[0], r[1], r[2]);
-        } else if (f.HasMember("axis_angle")) {
-            rot = from_axis_angle(json_numbers(f["axis_angle"], where + ".axis_angle", 4), where);
-        }
-        if (chain.frames.count(name)) throw std::runtime_error(where + ": frame '" + name + "' is defined twice");
-        try {
-            chain.frames.emplace(name, Named(Frame<double>(pos, rot), name, parent));
-        } catch (const std::invalid_argument& e) {
-            throw std::runtime_error(where + ": " + e.what());
-        }
-    }
-    if (doc.HasMember("from") && doc["from"].IsString()) chain.from = doc["from"].GetString();
-    if (doc.HasMember("to") && doc["to"].IsString()) chain.to = doc["to"].GetString();
-    return chain;
-}
-
-/// The frames from `start` up to its root: χ_{start,(p1)}, χ_{p1,(p2)}, ...
-std::vector<const Named<Frame<double>>*> up(const ChainFile& c, const std::string& start) {
-    std::vector<const Named<Frame<double>>*> path;
-    std::string at = start;
-    for (std::size_t guard = 0; guard <= c.frames.size(); ++guard) {
-        const auto it = c.frames.find(at);
-        if (it == c.frames.end()) return path;
-        path.push_back(&it->second);
-        at = std::string(it->second.parent());
-    }
-    throw std::runtime_error("the chain file has a cycle through frame '" + start + "'");
-}
-
-std::string root_of(const ChainFile& c, const std::string& start) {
-    const auto path = up(c, start);
-    return path.empty() ? start : std::string(path.back()->parent());
-}
-
-/// χ_{from,(to)}, composed with the run-time subscript check.
-Named<Frame<double>> resolve(const ChainFile& c, const std::string& from, const std::string& to) {
-    const auto a = up(c, from), b = up(c, to);
-    // The common ancestor: the first frame on from's path (or from itself) that is on to's path.
-    std::vector<std::string> b_nodes = {to};
-    for (const auto* f : b) b_nodes.emplace_back(f->parent());
-    std::vector<std::string> a_nodes = {from};
-    for (const auto* f : a) a_nodes.emplace_back(f->parent());
-    std::size_t ia = 0, ib = 0;
-    bool found = false;
-    for (ia = 0; ia < a_nodes.size() && !found; ++ia)
-        for (ib = 0; ib < b_nodes.size(); ++ib)
-            if (a_nodes[ia] == b_nodes[ib]) {
-                found = true;
-                break;
-            }
-    if (!found)
-        throw std::runtime_error("the chain does not connect '" + from + "' to '" + to + "': '" + from +
-                                 "' leads up to '" + root_of(c, from) + "', '" + to + "' leads up to '" +
-                                 root_of(c, to) + "'");
-    --ia;
-    Named<Frame<double>> result(Frame<double>(), from, from);
-    for (std::size_t k = 0; k < ia; ++k) result = result >> *a[k];
-    for (std::size_t k = ib; k-- > 0;) result = result >> !*b[k];
-    return result;
 }
 
 // ---- the commands ----
@@ -297,9 +165,14 @@ Frame<double> inline_frame(const Options& o) {
         }
     } else if (has("--rpy")) {
         const auto r = numbers("--rpy", o.values.at("--rpy"), 3);
-        rot = from_rpy(r[0], r[1], r[2]);
+        rot = tframe::quat_from_rpy(r[0], r[1], r[2]);
     } else if (has("--axis-angle")) {
-        rot = from_axis_angle(numbers("--axis-angle", o.values.at("--axis-angle"), 4), "--axis-angle");
+        const auto a = numbers("--axis-angle", o.values.at("--axis-angle"), 4);
+        try {
+            rot = tframe::quat_from_axis_angle_degrees(Vec3d(a[0], a[1], a[2]), a[3]);
+        } catch (const std::invalid_argument& e) {
+            throw Usage(std::string("--axis-angle: ") + e.what());
+        }
     }
     return Frame<double>(pos, rot);
 }
@@ -331,11 +204,11 @@ int transform(const Options& o) {
     if (o.values.count("--chain")) {
         if (o.values.count("--pos") || o.values.count("--rot") || o.values.count("--rpy") || o.values.count("--axis-angle"))
             throw Usage("give either --chain or an inline transform, not both");
-        const ChainFile chain = read_chain(o.values.at("--chain"));
-        const std::string from = o.values.count("--from") ? o.values.at("--from") : chain.from;
-        const std::string to = o.values.count("--to") ? o.values.at("--to") : chain.to;
+        const tframe::ChainFile chain = tframe::load_chain(o.values.at("--chain"));
+        const std::string from = o.values.count("--from") ? o.values.at("--from") : chain.from.value_or("");
+        const std::string to = o.values.count("--to") ? o.values.at("--to") : chain.to.value_or("");
         if (from.empty() || to.empty()) throw Usage("the chain needs --from and --to (or \"from\" and \"to\" in the file)");
-        const auto named = resolve(chain, from, to);
+        const auto named = chain.tree.resolve(from, to);
         f = named.value();
         description = "chi_{" + std::string(named.child()) + ",(" + std::string(named.parent()) + ")}";
     } else {

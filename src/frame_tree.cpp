@@ -1,0 +1,190 @@
+// src/frame_tree.cpp - chain files: JSON text to a FrameTree<double> (the format and its
+// rules are in include/tframe/frame_tree.hpp).
+//
+// RapidJSON is used in a namespace of its own here, so that its templates, instantiated
+// with this file's settings, never mix with another translation unit's copy (cereal's
+// defines other assertion and parse macros).
+#define RAPIDJSON_NAMESPACE tframe_chain_rapidjson
+#define RAPIDJSON_NAMESPACE_BEGIN namespace tframe_chain_rapidjson {
+#define RAPIDJSON_NAMESPACE_END }
+#include <rapidjson/document.h>
+#include <rapidjson/error/en.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "tframe/frame_tree.hpp"
+#include "tframe/json_screen.hpp"
+#include "tframe/rotations.hpp"
+
+namespace tframe {
+namespace {
+
+namespace rj = tframe_chain_rapidjson;
+
+using Vec3d = Vec3<double>;
+using Quatd = Quat<double>;
+
+[[noreturn]] void fail(const std::string& where, const std::string& what) { throw FrameTreeError(where + ": " + what); }
+
+std::string shown(std::string_view s) {
+    std::string out = "'";
+    for (const char c : s.substr(0, 64)) out += c == '\0' ? std::string("\\0") : std::string(1, c);
+    return out + (s.size() > 64 ? "...'" : "'");
+}
+
+/// Every key of the object is one of `allowed`, and none appears twice.
+void check_keys(const rj::Value& object, std::initializer_list<std::string_view> allowed, const std::string& where) {
+    std::set<std::string, std::less<>> seen;
+    for (auto m = object.MemberBegin(); m != object.MemberEnd(); ++m) {
+        const std::string_view key(m->name.GetString(), m->name.GetStringLength());
+        if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+            std::string list;
+            for (const std::string_view a : allowed) list += (list.empty() ? "\"" : ", \"") + std::string(a) + "\"";
+            fail(where, "unknown key " + shown(key) + " (expected " + list + ")");
+        }
+        if (!seen.emplace(key).second) fail(where, "key " + shown(key) + " appears twice");
+    }
+}
+
+const rj::Value* member(const rj::Value& object, const char* key) {
+    const auto it = object.FindMember(key);
+    return it == object.MemberEnd() ? nullptr : &it->value;
+}
+
+std::string string_of(const rj::Value& v, const std::string& where, const char* key) {
+    if (!v.IsString()) fail(where, std::string("\"") + key + "\" must be a string");
+    return std::string(v.GetString(), v.GetStringLength());  // keeps a NUL, for the name check to see
+}
+
+std::vector<double> numbers_of(const rj::Value& v, std::size_t n, const std::string& where, const char* key,
+                               const char* meaning) {
+    if (!v.IsArray() || v.Size() != n)
+        fail(where, std::string("\"") + key + "\" must be an array of " + std::to_string(n) + " numbers " + meaning);
+    std::vector<double> out;
+    for (const auto& x : v.GetArray()) {
+        if (!x.IsNumber())
+            fail(where, std::string("\"") + key + "\" must be an array of " + std::to_string(n) + " numbers " + meaning);
+        const double d = x.GetDouble();
+        if (!std::isfinite(d)) fail(where, std::string("\"") + key + "\" holds a value that is not finite");
+        out.push_back(d);
+    }
+    return out;
+}
+
+Frame<double> frame_of(const rj::Value& f, const std::string& where) {
+    Vec3d pos = Vec3d::Zero();
+    if (const auto* p = member(f, "pos")) {
+        const auto v = numbers_of(*p, 3, where, "pos", "[x, y, z]");
+        pos = Vec3d(v[0], v[1], v[2]);
+    }
+    const rj::Value* rot = member(f, "rot");
+    const rj::Value* rpy = member(f, "rpy");
+    const rj::Value* aa = member(f, "axis_angle");
+    if (int(rot != nullptr) + int(rpy != nullptr) + int(aa != nullptr) > 1)
+        fail(where, "give at most one of \"rot\", \"rpy\" and \"axis_angle\"");
+    try {
+        Quatd q = Quatd::Identity();
+        if (rot) {
+            const auto v = numbers_of(*rot, 4, where, "rot", "[w, x, y, z]");
+            q = Quatd(v[0], v[1], v[2], v[3]);
+        } else if (rpy) {
+            const auto v = numbers_of(*rpy, 3, where, "rpy", "[roll, pitch, yaw] (radians)");
+            q = quat_from_rpy(v[0], v[1], v[2]);
+        } else if (aa) {
+            const auto v = numbers_of(*aa, 4, where, "axis_angle", "[x, y, z, degrees]");
+            q = quat_from_axis_angle_degrees(Vec3d(v[0], v[1], v[2]), v[3]);
+        }
+        return Frame<double>(pos, q);
+    } catch (const std::invalid_argument& e) {
+        fail(where, e.what());
+    }
+}
+
+}  // namespace
+
+ChainFile parse_chain(std::string_view text, const std::string& source) {
+    if (text.size() > kMaxChainFileBytes)
+        fail(source, "the chain file has " + std::to_string(text.size()) + " bytes (at most " +
+                         std::to_string(kMaxChainFileBytes) + ")");
+    std::optional<ScreenedJson> screened;
+    try {
+        screened = screen_json(text);
+    } catch (const JsonScreenError& e) {
+        fail(source, e.what());
+    }
+    rj::Document doc;
+    doc.Parse<rj::kParseFullPrecisionFlag>(screened->text().data(), screened->text().size());
+    if (doc.HasParseError())
+        fail(source, "byte offset " + std::to_string(screened->original_offset(doc.GetErrorOffset())) + ": " +
+                         rj::GetParseError_En(doc.GetParseError()));
+    if (!doc.IsObject()) fail(source, "expected an object with a \"frames\" array");
+    check_keys(doc, {"frames", "from", "to", "comment"}, source);
+    const rj::Value* frames = member(doc, "frames");
+    if (!frames || !frames->IsArray()) fail(source, "expected an object with a \"frames\" array");
+
+    ChainFile chain;
+    std::size_t index = 0;
+    for (const auto& f : frames->GetArray()) {
+        // Messages read "rig.json: frames[3]: <what> (frame 'scanner')".
+        const std::string where = source + ": frames[" + std::to_string(index++) + "]";
+        std::string label;
+        try {
+            if (!f.IsObject()) fail(where, "expected an object {\"name\": ..., \"parent\": ..., ...}");
+            const rj::Value* name = member(f, "name");
+            if (name && name->IsString())
+                label = " (frame " + shown(std::string_view(name->GetString(), name->GetStringLength())) + ")";
+            check_keys(f, {"name", "parent", "pos", "rot", "rpy", "axis_angle", "comment"}, where);
+            const rj::Value* parent = member(f, "parent");
+            if (!name || !parent) fail(where, "expected \"name\" and \"parent\" strings");
+            const std::string child_name = string_of(*name, where, "name");
+            const std::string parent_name = string_of(*parent, where, "parent");
+            const Frame<double> frame = frame_of(f, where);
+            try {
+                chain.tree.add(child_name, parent_name, frame);
+            } catch (const FrameTreeError& e) {
+                fail(where, e.what());
+            }
+        } catch (const FrameTreeError& e) {
+            throw FrameTreeError(e.what() + label);
+        }
+    }
+    for (const char* key : {"from", "to"})
+        if (const rj::Value* v = member(doc, key)) {
+            std::string s = string_of(*v, source, key);
+            if (s.empty() || s.size() > kMaxFrameNameBytes || s.find('\0') != std::string::npos)
+                fail(source, std::string("\"") + key + "\" " + shown(s) + " is not a frame name (1 to " +
+                                 std::to_string(kMaxFrameNameBytes) + " bytes, no NUL)");
+            (key[0] == 'f' ? chain.from : chain.to) = std::move(s);
+        }
+    chain.tree.set_source(source);
+    return chain;
+}
+
+ChainFile load_chain(const std::string& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) fail(path, "is a directory, not a chain file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) fail(path, std::string("cannot open the chain file: ") + std::strerror(errno));
+    std::string text;
+    char buffer[1 << 16];
+    while (in) {
+        in.read(buffer, sizeof buffer);
+        text.append(buffer, std::size_t(in.gcount()));
+        if (text.size() > kMaxChainFileBytes)
+            fail(path, "the chain file is larger than " + std::to_string(kMaxChainFileBytes >> 20) + " MiB");
+    }
+    if (in.bad()) fail(path, "cannot read the chain file");
+    return parse_chain(text, path);
+}
+
+}  // namespace tframe
