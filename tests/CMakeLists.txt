@@ -112,13 +112,21 @@ target_link_libraries(tframe_serialize_tests PRIVATE tframe::tframe cereal::cere
 tframe_warnings(tframe_serialize_tests)
 gtest_discover_tests(tframe_serialize_tests DISCOVERY_TIMEOUT 60)
 
+# The frame tree, chain files, the JSON screen and the robust rotations.
+add_executable(tframe_frame_tree_tests frame_tree_test.cpp)
+target_include_directories(tframe_frame_tree_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tframe_frame_tree_tests PRIVATE tframe::tframe cereal::cereal GTest::gtest_main)
+target_compile_definitions(tframe_frame_tree_tests PRIVATE TFRAME_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
+tframe_warnings(tframe_frame_tree_tests)
+gtest_discover_tests(tframe_frame_tree_tests DISCOVERY_TIMEOUT 60)
+
 # Fuzzing: each target replays its corpus (seeds and every crash input ever found,
 # kept in tests/fuzz/corpus/) as a regression test, then fuzzes for a bounded time
 # from a copy of it. -malloc_limit_mb makes an allocation the input does not justify
 # a failure.
 if(TFRAME_FUZZ)
   find_package(cereal 1.3 CONFIG REQUIRED)
-  foreach(target ply archive_binary archive_json)
+  foreach(target ply archive_binary archive_json chain)
     string(REGEX REPLACE "_(binary|json)$" "" source ${target})
     add_executable(${target}_fuzz fuzz/${source}_fuzz.cpp)
     if(target STREQUAL archive_json)

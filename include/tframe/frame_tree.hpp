@@ -89,10 +89,10 @@ public:
         const FrameId c = existing ? *existing : create(name);
         const FrameId p = node(parent);
         if (set_of(c) == set_of(p)) {  // c is a root (no parent yet), and p lies below it
-            std::string cycle = "'" + names_[c] + "'";
-            for (FrameId n = p; n != c; n = parent_[n]) cycle = "'" + names_[n] + "' -> " + cycle;
-            throw error("frame '" + names_[c] + "' with parent '" + names_[p] + "' closes a cycle: '" + names_[c] +
-                        "' -> " + cycle);
+            std::string cycle = "'" + names_[c] + "'";  // each frame, then its parent
+            for (FrameId n = p; n != c; n = parent_[n]) cycle += " -> '" + names_[n] + "'";
+            throw error("frame '" + names_[c] + "' with parent '" + names_[p] + "' closes a cycle: " + cycle + " -> '" +
+                        names_[c] + "'");
         }
         unite(c, p);
         parent_[c] = p;

@@ -242,10 +242,10 @@ inline bool json_exact_integer(std::string_view token) {
                 double x = 0;
                 const auto r = std::from_chars(token.data(), token.data() + token.size(), x);
                 if (r.ec == std::errc::result_out_of_range)
-                    throw JsonScreenError(i, "number '" + shown + "' is out of range for a double (" +
+                    throw JsonScreenError(i, "number out of range for a double ('" + shown + "'): " +
                                                  (detail::json_decimal_order(token) < 0
-                                                      ? "not zero, but below half of the smallest, 4.9e-324)"
-                                                      : "above the largest, 1.8e308)"));
+                                                      ? "not zero, but below half of the smallest, 4.9e-324"
+                                                      : "above the largest, 1.8e308"));
                 if (r.ec != std::errc() || r.ptr != token.data() + token.size())
                     throw JsonScreenError(i, "malformed number '" + shown + "'");
                 char buf[32];
