@@ -254,5 +254,40 @@ TEST_F(Cli, UsageErrorsExitWithTwo) {
     EXPECT_EQ(cli("--help").code, 0);
 }
 
+TEST_F(Cli, ChainFileErrorsExitWithOneAndNameTheFrame) {
+    write("chain.json", R"({"frames": [{"name": "a", "parent": "b"}]})");
+    const auto run = [&](const std::string& file, const std::string& ends) {
+        return cli("transform " + bunny() + " " + path("x.ply") + " --chain " + path(file) + " " + ends);
+    };
+    const CliResult same = run("chain.json", "--from nosuch --to nosuch");  // was the identity
+    EXPECT_EQ(same.code, 1);
+    EXPECT_NE(same.output.find("chain.json: no frame 'nosuch' in the chain file"), std::string::npos) << same.output;
+    const CliResult to = run("chain.json", "--from a --to x");  // was "'x' leads up to 'x'"
+    EXPECT_EQ(to.code, 1);
+    EXPECT_NE(to.output.find("no frame 'x' in the chain file"), std::string::npos) << to.output;
+    write("zero.json", R"({"frames": [{"name": "a", "parent": "b", "axis_angle": [0, 0, 0, 90]}]})");
+    const CliResult zero = run("zero.json", "--from a --to b");  // was 2, the usage code
+    EXPECT_EQ(zero.code, 1);
+    EXPECT_NE(zero.output.find("zero.json: frames[0]: tframe::quat_from_axis_angle: rotation axis (0, 0, 0) is zero"),
+              std::string::npos)
+        << zero.output;
+    write("deep.json", std::string(200000, '['));
+    const CliResult deep = run("deep.json", "--from a --to b");
+    EXPECT_EQ(deep.code, 1);
+    EXPECT_NE(deep.output.find("deep.json: byte offset 64: nesting deeper than 64 levels"), std::string::npos)
+        << deep.output;
+    write("far.json", R"({"frames": [{"name": "a", "parent": "b", "pos": [1e308, 0, 0]},
+                                      {"name": "b", "parent": "c", "pos": [1e308, 0, 0]}]})");
+    const CliResult far = run("far.json", "--from a --to c");
+    EXPECT_EQ(far.code, 1);
+    EXPECT_NE(far.output.find("is not finite"), std::string::npos) << far.output;
+    EXPECT_FALSE(fs::exists(path("x.ply")));
+    // The inline axis is normalized robustly: 1e154·(1, 1, 1) is (1, 1, 1), not the identity.
+    ASSERT_EQ(cli("transform " + bunny() + " " + path("h.ply") + " --axis-angle 1e154,1e154,1e154,120 --quiet").code, 0);
+    const auto in = ply::read_ply(bunny()), out = ply::read_ply(path("h.ply"));
+    EXPECT_NEAR(out.elements[0].columns[1][0], in.elements[0].columns[0][0], 1e-6);  // x -> y
+    EXPECT_NEAR(out.elements[0].columns[2][0], in.elements[0].columns[1][0], 1e-6);  // y -> z
+}
+
 }  // namespace
 }  // namespace tframe::test
