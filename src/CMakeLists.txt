@@ -3,6 +3,7 @@
 # flags) picks one at run time.
 add_library(tframe
   dispatch.cpp
+  frame_tree.cpp
   io/ply.cpp
   io/output_file.cpp
   arch/scalar.cpp
