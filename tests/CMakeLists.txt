@@ -208,4 +208,4 @@ set_tests_properties(robustness.cli_memory_follows_the_file PROPERTIES
 set_tests_properties(robustness.corpus.make robustness.cli_on_every_corpus_file_within_limits
   robustness.cli_touches_nothing_but_its_output robustness.cli_concurrent_runs_and_signals
   robustness.large.make robustness.cli_memory_follows_the_file robustness.large.remove
-  PROPERTIES LABELS "robustness;issue10")
+  PROPERTIES LABELS "robustness")

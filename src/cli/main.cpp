@@ -284,7 +284,8 @@ bool all_finite(const T* x, const T* y, const T* z, std::size_t n) {
     constexpr T kMax = std::numeric_limits<T>::max();
     unsigned char ok = 1;
     for (std::size_t i = 0; i < n; ++i)
-        ok &= static_cast<unsigned char>((std::abs(x[i]) <= kMax) & (std::abs(y[i]) <= kMax) & (std::abs(z[i]) <= kMax));
+        ok &= static_cast<unsigned char>(int(std::abs(x[i]) <= kMax) & int(std::abs(y[i]) <= kMax) &
+                                         int(std::abs(z[i]) <= kMax));
     return ok != 0;
 }
 
