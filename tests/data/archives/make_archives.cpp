@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
     write("moving_point", moving_point());
     write("points", points());
     write("moving_frames", moving_frames());
+    write("frames", frames());
+    write("named_frame", named_frame());
     write("named", named());
     return 0;
 }

@@ -39,6 +39,15 @@ inline MovingFrameBatch<double> moving_frames() {
     return b;
 }
 
+inline FrameBatch<float> frames() {
+    FrameBatch<float> b(2);
+    b.set(0, frame().cast<float>());
+    b.set(1, moving_frame_float().frame());
+    return b;
+}
+
+inline Named<Frame<double>> named_frame() { return Named<Frame<double>>(frame(), "scanner", "tripod"); }
+
 inline Named<MovingFrame<double>> named() { return Named<MovingFrame<double>>(moving_frame_double(), "tool", "flange"); }
 
 }  // namespace tframe::samples
