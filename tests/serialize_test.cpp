@@ -6,6 +6,7 @@
 #include <cereal/archives/json.hpp>
 #include <cereal/archives/portable_binary.hpp>
 
+#include <algorithm>
 #include <cstring>
 #include <limits>
 #include <sstream>
@@ -150,9 +151,13 @@ TEST(SerializeFormat, BigEndianArchivesReallyAreBigEndian) {
     const std::string le = save_to(f, Kind::little), be = save_to(f, Kind::big);
     ASSERT_EQ(le.size(), be.size());
     EXPECT_NE(le, be);
-    // The version field (1) right after the archive's endianness byte.
-    EXPECT_EQ(le.substr(1, 4), std::string("\x01\x00\x00\x00", 4));
-    EXPECT_EQ(be.substr(1, 4), std::string("\x00\x00\x00\x01", 4));
+    // The version field (2) right after the archive's endianness byte; the checksum, of
+    // the values in one canonical byte order, is the same number in both.
+    EXPECT_EQ(le.substr(1, 4), std::string("\x02\x00\x00\x00", 4));
+    EXPECT_EQ(be.substr(1, 4), std::string("\x00\x00\x00\x02", 4));
+    std::string tail = be.substr(be.size() - 4);
+    std::reverse(tail.begin(), tail.end());
+    EXPECT_EQ(le.substr(le.size() - 4), tail);
 }
 
 TEST(SerializeErrors, TruncatedArchivesThrowAtEveryLength) {

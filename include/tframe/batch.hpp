@@ -98,7 +98,7 @@ inline typename ElementOf<T, K>::type get(const T* const* c, std::size_t i) {
     if constexpr (K == 3) {
         return get3(c, i);
     } else if constexpr (K == 9) {
-        return MovingPoint<T>(get3(c, i), get3(c + 3, i), get3(c + 6, i));
+        return MovingPoint<T>::from_parts(Unchecked{}, get3(c, i), get3(c + 3, i), get3(c + 6, i));
     } else if constexpr (K == 7) {
         return Frame<T>::from_unit(get3(c + layout::pos, i), get4(c + layout::rot, i));
     } else {

@@ -42,7 +42,8 @@ public:
           rot_dtdt_(0, 0, 0, 0) {}
 
     /// χ = {pos, rot, vel, ω_local, acc, α_local}. Throws std::invalid_argument if any
-    /// vector is not finite or rot is zero or not finite; a non-unit rot is normalized.
+    /// vector is not finite, rot is zero or not finite, or the stored q̇, q̈ they give are
+    /// not finite (|ω|² overflows); a non-unit rot is normalized.
     MovingFrame(const Vec3<T>& pos, const Quat<T>& rot, const Vec3<T>& vel = Vec3<T>::Zero(),
                 const Vec3<T>& ang_vel_local = Vec3<T>::Zero(), const Vec3<T>& acc = Vec3<T>::Zero(),
                 const Vec3<T>& ang_acc_local = Vec3<T>::Zero())
@@ -51,7 +52,8 @@ public:
           vel_(detail::checked_finite(vel, "tframe::MovingFrame", "velocity")),
           acc_(detail::checked_finite(acc, "tframe::MovingFrame", "acceleration")) {
         set_angular(detail::checked_finite(ang_vel_local, "tframe::MovingFrame", "angular velocity"),
-                    detail::checked_finite(ang_acc_local, "tframe::MovingFrame", "angular acceleration"));
+                    detail::checked_finite(ang_acc_local, "tframe::MovingFrame", "angular acceleration"),
+                    "tframe::MovingFrame");
     }
 
     /// The frame f, at rest.
@@ -100,41 +102,46 @@ public:
     void set_rot(const Quat<T>& rot) {
         const Quat<T> unit = detail::checked_unit(rot, "tframe::MovingFrame::set_rot");
         const Vec3<T> w = ang_vel_local(), a = ang_acc_local();
+        const detail::Rates<T> r = detail::rates_from(unit, w, a, "tframe::MovingFrame::set_rot");
         pose_ = Frame<T>::from_unit(pos(), unit);
-        set_angular(w, a);
+        rot_dt_ = r.rot_dt, rot_dtdt_ = r.rot_dtdt;
     }
     void set_vel(const Vec3<T>& vel) { vel_ = detail::checked_finite(vel, "tframe::MovingFrame::set_vel", "velocity"); }
     void set_acc(const Vec3<T>& acc) { acc_ = detail::checked_finite(acc, "tframe::MovingFrame::set_acc", "acceleration"); }
     /// Keeps α.
     void set_ang_vel_local(const Vec3<T>& w) {
-        set_angular(detail::checked_finite(w, "tframe::MovingFrame::set_ang_vel_local", "angular velocity"),
-                    ang_acc_local());
+        constexpr const char* where = "tframe::MovingFrame::set_ang_vel_local";
+        set_angular(detail::checked_finite(w, where, "angular velocity"), ang_acc_local(), where);
     }
     /// Keeps α.
     void set_ang_vel_parent(const Vec3<T>& w) {
-        set_ang_vel_local(rotmat().transpose() *
-                          detail::checked_finite(w, "tframe::MovingFrame::set_ang_vel_parent", "angular velocity"));
+        constexpr const char* where = "tframe::MovingFrame::set_ang_vel_parent";
+        set_angular(rotmat().transpose() * detail::checked_finite(w, where, "angular velocity"), ang_acc_local(), where);
     }
     /// Keeps ω.
     void set_ang_acc_local(const Vec3<T>& a) {
-        set_angular(ang_vel_local(),
-                    detail::checked_finite(a, "tframe::MovingFrame::set_ang_acc_local", "angular acceleration"));
+        constexpr const char* where = "tframe::MovingFrame::set_ang_acc_local";
+        set_angular(ang_vel_local(), detail::checked_finite(a, where, "angular acceleration"), where);
     }
     /// Keeps ω.
     void set_ang_acc_parent(const Vec3<T>& a) {
-        set_ang_acc_local(rotmat().transpose() *
-                          detail::checked_finite(a, "tframe::MovingFrame::set_ang_acc_parent", "angular acceleration"));
+        constexpr const char* where = "tframe::MovingFrame::set_ang_acc_parent";
+        set_angular(ang_vel_local(), rotmat().transpose() * detail::checked_finite(a, where, "angular acceleration"),
+                    where);
     }
     /// Sets ω_local = vec(2 q* q̇) and keeps α. The component of q̇ along q (which would
     /// change |q|, not the rotation) is dropped, so the invariants hold.
     void set_rot_dt(const Quat<T>& rot_dt) {
-        set_ang_vel_local(detail::eigen(detail::ang_vel_local(
-            q(), detail::lanes(detail::checked_finite(rot_dt, "tframe::MovingFrame::set_rot_dt", "rot_dt")))));
+        constexpr const char* where = "tframe::MovingFrame::set_rot_dt";
+        set_angular(detail::eigen(detail::ang_vel_local(q(), detail::lanes(detail::checked_finite(rot_dt, where, "rot_dt")))),
+                    ang_acc_local(), where);
     }
     /// Sets α_local = vec(2 q* q̈) and keeps ω (the part of q̈ fixed by ω is recomputed).
     void set_rot_dtdt(const Quat<T>& rot_dtdt) {
-        set_ang_acc_local(detail::eigen(detail::ang_acc_local(
-            q(), detail::lanes(detail::checked_finite(rot_dtdt, "tframe::MovingFrame::set_rot_dtdt", "rot_dtdt")))));
+        constexpr const char* where = "tframe::MovingFrame::set_rot_dtdt";
+        set_angular(ang_vel_local(),
+                    detail::eigen(detail::ang_acc_local(q(), detail::lanes(detail::checked_finite(rot_dtdt, where, "rot_dtdt")))),
+                    where);
     }
 
     /// The same frame in another floating-point type.
@@ -147,9 +154,10 @@ public:
 
 private:
     detail::Q4<T> q() const { return detail::lanes(pose_.rot()); }
-    void set_angular(const Vec3<T>& w_loc, const Vec3<T>& a_loc) {
-        rot_dt_ = detail::eigen(detail::rot_dt_from(q(), detail::lanes(w_loc)));
-        rot_dtdt_ = detail::eigen(detail::rot_dtdt_from(q(), detail::lanes(w_loc), detail::lanes(a_loc)));
+    /// q̇, q̈ from ω_loc, α_loc; nothing changes when they are not finite (rates_from throws).
+    void set_angular(const Vec3<T>& w_loc, const Vec3<T>& a_loc, const char* where) {
+        const detail::Rates<T> r = detail::rates_from(rot(), w_loc, a_loc, where);
+        rot_dt_ = r.rot_dt, rot_dtdt_ = r.rot_dtdt;
     }
 
     Frame<T> pose_;

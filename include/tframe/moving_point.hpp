@@ -5,6 +5,7 @@
 #include <ostream>
 
 #include "tframe/detail/eigen_bridge.hpp"
+#include "tframe/detail/validate.hpp"
 #include "tframe/frame.hpp"
 #include "tframe/moving_frame.hpp"
 #include "tframe/types.hpp"
@@ -13,7 +14,9 @@ namespace tframe {
 
 /// A point P moving in some frame a: pos, vel and acc are P's position, velocity and
 /// acceleration measured in a (from a's origin, derivatives taken in a) and expressed
-/// in a coordinates.
+/// in a coordinates. The constructor checks its arguments (std::invalid_argument naming
+/// a value that is not finite), as the frames' constructors do; the members themselves
+/// are plain data, and from_parts, cast() and the operators' results check nothing.
 template <class T>
 struct MovingPoint {
     using Scalar = T;
@@ -24,11 +27,21 @@ struct MovingPoint {
 
     MovingPoint() = default;
     explicit MovingPoint(const Vec3<T>& p, const Vec3<T>& v = Vec3<T>::Zero(), const Vec3<T>& a = Vec3<T>::Zero())
-        : pos(p), vel(v), acc(a) {}
+        : pos(detail::checked_finite(p, "tframe::MovingPoint", "position")),
+          vel(detail::checked_finite(v, "tframe::MovingPoint", "velocity")),
+          acc(detail::checked_finite(a, "tframe::MovingPoint", "acceleration")) {}
+
+    /// Assembles a point without checks (for the operators and the batch containers).
+    static MovingPoint from_parts(detail::Unchecked, const Vec3<T>& p, const Vec3<T>& v, const Vec3<T>& a) {
+        MovingPoint m;
+        m.pos = p, m.vel = v, m.acc = a;
+        return m;
+    }
 
     template <class U>
     MovingPoint<U> cast() const {
-        return MovingPoint<U>(pos.template cast<U>(), vel.template cast<U>(), acc.template cast<U>());
+        return MovingPoint<U>::from_parts(detail::Unchecked{}, pos.template cast<U>(), vel.template cast<U>(),
+                                          acc.template cast<U>());
     }
 };
 
@@ -39,7 +52,7 @@ inline PointState<T> lanes(const MovingPoint<T>& p) {
 }
 template <class T>
 inline MovingPoint<T> eigen(const PointState<T>& p) {
-    return MovingPoint<T>(eigen(p.p), eigen(p.v), eigen(p.a));
+    return MovingPoint<T>::from_parts(Unchecked{}, eigen(p.p), eigen(p.v), eigen(p.a));
 }
 }  // namespace detail
 

@@ -22,9 +22,14 @@
 #include <cereal/types/string.hpp>
 #include <cereal/types/vector.hpp>
 
+#include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <limits>
 #include <istream>
 #include <iterator>
 #include <ostream>
@@ -32,6 +37,8 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "tframe/batch.hpp"
@@ -48,34 +55,164 @@ public:
 
 namespace detail {
 
-inline constexpr std::uint32_t kArchiveVersion = 1;
+/// The format version save writes, and the oldest one load still reads.
+///   1: the values as held, no checksum.
+///   2: every object ends with a CRC-32C of its values ("checksum"), and what save
+///      writes meets the invariants to within a few ε (see "Invariants on load" above).
+inline constexpr std::uint32_t kArchiveVersion = 2;
+inline constexpr std::uint32_t kOldestArchiveVersion = 1;
 
-inline void check_version(std::uint32_t version, const char* type);
+using Crc32cTable = std::array<std::array<std::uint32_t, 256>, 8>;
+/// t[0][b] is the CRC of byte b; t[s][b] that of b followed by s zero bytes.
+constexpr Crc32cTable make_crc32c_table() {
+    Crc32cTable t{};
+    for (std::uint32_t i = 0; i < 256; ++i) {
+        std::uint32_t c = i;
+        for (int k = 0; k < 8; ++k) c = (c & 1) ? (c >> 1) ^ 0x82F63B78u : c >> 1;
+        t[0][i] = c;
+    }
+    for (std::size_t s = 1; s < 8; ++s)
+        for (std::size_t i = 0; i < 256; ++i) t[s][i] = (t[s - 1][i] >> 8) ^ t[0][t[s - 1][i] & 0xFF];
+    return t;
+}
+inline constexpr Crc32cTable kCrc32cTable = make_crc32c_table();
 
-/// Every object starts with its format version, checked on reading.
+/// CRC-32C (Castagnoli polynomial 0x1EDC6F41, reflected 0x82F63B78; the checksum of
+/// iSCSI, ext4 and SSE4.2's crc32 instruction), eight bytes per step ("slicing by 8").
+/// It detects every error of up to 3 bits and every burst of up to 32 bits in the
+/// archives tframe writes. crc32c("123456789") = 0xE3069283.
+class Crc32c {
+public:
+    void bytes(const unsigned char* p, std::size_t n) {
+        const Crc32cTable& t = kCrc32cTable;
+        std::uint32_t c = crc_;
+        for (; n >= 8; n -= 8, p += 8) {
+            c ^= std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 | std::uint32_t(p[3]) << 24;
+            c = t[7][c & 0xFF] ^ t[6][(c >> 8) & 0xFF] ^ t[5][(c >> 16) & 0xFF] ^ t[4][c >> 24] ^ t[3][p[4]] ^
+                t[2][p[5]] ^ t[1][p[6]] ^ t[0][p[7]];
+        }
+        for (; n > 0; --n, ++p) c = t[0][(c ^ *p) & 0xFF] ^ (c >> 8);
+        crc_ = c;
+    }
+    std::uint32_t value() const { return ~crc_; }
+
+private:
+    std::uint32_t crc_ = 0xFFFFFFFFu;
+};
+
+/// The checksum of an object's values, each fed as its little-endian bytes: one value
+/// has one checksum whatever the archive's or the machine's byte order (and the JSON
+/// archive, which holds the same values, carries the same number).
+class Checksum {
+public:
+    template <class T>
+    void add(const T* values, std::size_t n) {
+        static_assert(std::is_arithmetic_v<T>);
+        if constexpr (std::endian::native == std::endian::little || sizeof(T) == 1) {
+            crc_.bytes(reinterpret_cast<const unsigned char*>(values), n * sizeof(T));
+        } else {
+            for (std::size_t i = 0; i < n; ++i) {
+                unsigned char b[sizeof(T)];
+                std::memcpy(b, values + i, sizeof(T));
+                std::reverse(b, b + sizeof(T));
+                crc_.bytes(b, sizeof(T));
+            }
+        }
+    }
+    template <class T>
+    void add(const T& value) {
+        add(&value, 1);
+    }
+    std::uint32_t value() const { return crc_.value(); }
+
+private:
+    Crc32c crc_;
+};
+
+/// Writes one object: its version first, its checksum last (every field between goes
+/// through field() or is added to sum()).
 template <class Archive>
-void save_version(Archive& ar) {
-    ar(cereal::make_nvp("tframe_version", kArchiveVersion));
-}
+class ObjectWriter {
+public:
+    explicit ObjectWriter(Archive& ar) : ar_(ar) {
+        ar_(cereal::make_nvp("tframe_version", kArchiveVersion));
+        sum_.add(kArchiveVersion);
+    }
+    template <class V>
+    void field(const char* name, const V& v) {
+        if constexpr (std::is_arithmetic_v<V>)
+            sum_.add(v);
+        else
+            sum_.add(v.data(), v.size());
+        ar_(cereal::make_nvp(name, v));
+    }
+    Archive& archive() { return ar_; }
+    Checksum& sum() { return sum_; }
+    void finish() { ar_(cereal::make_nvp("checksum", sum_.value())); }
+
+private:
+    Archive& ar_;
+    Checksum sum_;
+};
+
+/// Reads one object written by ObjectWriter (any version from kOldestArchiveVersion):
+/// finish() compares the checksum (version 2) before the caller validates any value, so
+/// a corrupted archive says so. In JSON the checksum may be left out (a file edited by
+/// hand); in binary it is required.
 template <class Archive>
-void load_version(Archive& ar, const char* type) {
-    std::uint32_t version = 0;
-    ar(cereal::make_nvp("tframe_version", version));
-    check_version(version, type);
-}
+class ObjectReader {
+public:
+    ObjectReader(Archive& ar, const char* type) : ar_(ar), type_(type) {
+        ar_(cereal::make_nvp("tframe_version", version_));
+        if (version_ < kOldestArchiveVersion || version_ > kArchiveVersion)
+            throw ArchiveError("tframe: unsupported archive version " + std::to_string(version_) + " for " + type +
+                               " (this build reads versions " + std::to_string(kOldestArchiveVersion) + " to " +
+                               std::to_string(kArchiveVersion) + ")");
+        sum_.add(version_);
+    }
+    std::uint32_t version() const { return version_; }
+    template <class V>
+    V field(const char* name) {
+        V v{};
+        ar_(cereal::make_nvp(name, v));
+        if constexpr (std::is_arithmetic_v<V>)
+            sum_.add(v);
+        else
+            sum_.add(v.data(), v.size());
+        return v;
+    }
+    Archive& archive() { return ar_; }
+    Checksum& sum() { return sum_; }
+    void finish() {
+        if (version_ < 2) return;
+        if constexpr (std::is_same_v<Archive, cereal::JSONInputArchive>) {
+            const char* next = ar_.getNodeName();
+            if (next == nullptr || std::string_view(next) != "checksum") return;
+        }
+        std::uint32_t stored = 0;
+        ar_(cereal::make_nvp("checksum", stored));
+        if (stored != sum_.value()) {
+            char text[64];
+            std::snprintf(text, sizeof text, "stored 0x%08x, computed 0x%08x", unsigned(stored), unsigned(sum_.value()));
+            throw ArchiveError(std::string("tframe: checksum mismatch in a ") + type_ + " archive (" + text +
+                               "): the archive is corrupted");
+        }
+    }
+    /// ||q|² − 1| a stored rotation may show: version 1 wrote frames as held (a composed
+    /// frame's q drifts), so it keeps the bound it always had, 1e-3; version 2 writes
+    /// them within 4ε, and allows 8ε.
+    template <class T>
+    T unit_tolerance() const {
+        return version_ < 2 ? T(1e-3) : kInvariantTolerance<T>;
+    }
 
-inline void check_version(std::uint32_t version, const char* type) {
-    if (version != kArchiveVersion)
-        throw ArchiveError(std::string("tframe: unsupported archive version ") + std::to_string(version) + " for " +
-                           type + " (this build reads version " + std::to_string(kArchiveVersion) + ")");
-}
+private:
+    Archive& ar_;
+    const char* type_;
+    std::uint32_t version_ = 0;
+    Checksum sum_;
+};
 
-template <class T, std::size_t N>
-std::array<T, N> to_array(const T* p) {
-    std::array<T, N> a;
-    for (std::size_t i = 0; i < N; ++i) a[i] = p[i];
-    return a;
-}
 template <class T>
 std::array<T, 3> arr(const Vec3<T>& v) {
     return {v.x(), v.y(), v.z()};
@@ -86,24 +223,28 @@ std::array<T, 4> arr(const Quat<T>& q) {
 }
 template <class T>
 Vec3<T> vec(const std::array<T, 3>& a, const char* what) {
-    for (T x : a)
-        if (!std::isfinite(x)) throw ArchiveError(std::string("tframe: archive holds a non-finite ") + what);
-    return {a[0], a[1], a[2]};
+    const Vec3<T> v(a[0], a[1], a[2]);
+    return checked_finite<T, ArchiveError>(v, "tframe: archive", what);
 }
 template <class T>
-Quat<T> quat(const std::array<T, 4>& a, const char* what) {
-    for (T x : a)
-        if (!std::isfinite(x)) throw ArchiveError(std::string("tframe: archive holds a non-finite ") + what);
+Quat<T> quat(const std::array<T, 4>& a) {
     return {a[0], a[1], a[2], a[3]};
 }
-/// A stored rotation must be unit (to rounding): anything else is corruption.
+
+inline constexpr const char* kWhere = "tframe: archive";
+inline constexpr const char* kSaving = "tframe: saving";
+
+/// What save writes for a frame: the rule of stored_motion with no bound on |q|
+/// (a drifted q is normalized, an inconsistent q̇ or q̈ re-projected); bit for bit the
+/// frame itself when it meets the invariants, as every frame from the constructors and
+/// setters does. So a saved frame loads bit-exact, and loads the same in any version.
 template <class T>
-Quat<T> unit_quat(const std::array<T, 4>& a) {
-    const Quat<T> q = quat(a, "rotation");
-    if (!(std::abs(q.squaredNorm() - T(1)) <= T(1e-3)))
-        throw ArchiveError("tframe: archive holds a rotation that is not a unit quaternion (|q|² = " +
-                           std::to_string(double(q.squaredNorm())) + ")");
-    return q;
+Quat<T> archived_rot(const Quat<T>& q) {
+    return stored_unit<T, ArchiveError>(q, std::numeric_limits<T>::infinity(), kSaving);
+}
+template <class T>
+std::pair<Quat<T>, Rates<T>> archived_motion(const Quat<T>& q, const Quat<T>& q_dt, const Quat<T>& q_dtdt) {
+    return stored_motion<T, ArchiveError>(q, q_dt, q_dtdt, std::numeric_limits<T>::infinity(), kSaving);
 }
 
 }  // namespace detail
@@ -112,50 +253,71 @@ Quat<T> unit_quat(const std::array<T, 4>& a) {
 
 template <class Archive, class T>
 void save(Archive& ar, const Frame<T>& f) {
-    detail::save_version(ar);
-    ar(cereal::make_nvp("pos", detail::arr(f.pos())), cereal::make_nvp("rot", detail::arr(f.rot())));
+    detail::ObjectWriter<Archive> w(ar);
+    w.field("pos", detail::arr(f.pos()));
+    w.field("rot", detail::arr(detail::archived_rot(f.rot())));
+    w.finish();
 }
 template <class Archive, class T>
 void load(Archive& ar, Frame<T>& f) {
-    detail::load_version(ar, "Frame");
-    std::array<T, 3> p;
-    std::array<T, 4> q;
-    ar(cereal::make_nvp("pos", p), cereal::make_nvp("rot", q));
-    f = Frame<T>::from_unit(detail::vec(p, "position"), detail::unit_quat(q));
+    detail::ObjectReader<Archive> r(ar, "Frame");
+    const auto p = r.template field<std::array<T, 3>>("pos");
+    const auto q = r.template field<std::array<T, 4>>("rot");
+    r.finish();
+    f = Frame<T>::from_unit(detail::vec(p, "position"),
+                            detail::stored_unit<T, ArchiveError>(detail::quat(q), r.template unit_tolerance<T>(),
+                                                                 detail::kWhere));
 }
 
 template <class Archive, class T>
 void save(Archive& ar, const MovingFrame<T>& f) {
-    detail::save_version(ar);
     using detail::arr;
-    ar(cereal::make_nvp("pos", arr(f.pos())), cereal::make_nvp("rot", arr(f.rot())),
-       cereal::make_nvp("vel", arr(f.vel())), cereal::make_nvp("rot_dt", arr(f.rot_dt())),
-       cereal::make_nvp("acc", arr(f.acc())), cereal::make_nvp("rot_dtdt", arr(f.rot_dtdt())));
+    const auto [q, rates] = detail::archived_motion(f.rot(), f.rot_dt(), f.rot_dtdt());
+    detail::ObjectWriter<Archive> w(ar);
+    w.field("pos", arr(f.pos()));
+    w.field("rot", arr(q));
+    w.field("vel", arr(f.vel()));
+    w.field("rot_dt", arr(rates.rot_dt));
+    w.field("acc", arr(f.acc()));
+    w.field("rot_dtdt", arr(rates.rot_dtdt));
+    w.finish();
 }
 template <class Archive, class T>
 void load(Archive& ar, MovingFrame<T>& f) {
-    detail::load_version(ar, "MovingFrame");
-    std::array<T, 3> p, v, a;
-    std::array<T, 4> q, qd, qdd;
-    ar(cereal::make_nvp("pos", p), cereal::make_nvp("rot", q), cereal::make_nvp("vel", v),
-       cereal::make_nvp("rot_dt", qd), cereal::make_nvp("acc", a), cereal::make_nvp("rot_dtdt", qdd));
-    f = MovingFrame<T>::from_parts(detail::Unchecked{},
-                                   Frame<T>::from_unit(detail::vec(p, "position"), detail::unit_quat(q)),
-                                   detail::vec(v, "velocity"), detail::quat(qd, "rot_dt"),
-                                   detail::vec(a, "acceleration"), detail::quat(qdd, "rot_dtdt"));
+    using A3 = std::array<T, 3>;
+    using A4 = std::array<T, 4>;
+    detail::ObjectReader<Archive> r(ar, "MovingFrame");
+    const auto p = r.template field<A3>("pos");
+    const auto q = r.template field<A4>("rot");
+    const auto v = r.template field<A3>("vel");
+    const auto qd = r.template field<A4>("rot_dt");
+    const auto a = r.template field<A3>("acc");
+    const auto qdd = r.template field<A4>("rot_dtdt");
+    r.finish();
+    using detail::quat;
+    using detail::vec;
+    const auto [unit, rates] = detail::stored_motion<T, ArchiveError>(quat(q), quat(qd), quat(qdd),
+                                                                      r.template unit_tolerance<T>(), detail::kWhere);
+    f = MovingFrame<T>::from_parts(detail::Unchecked{}, Frame<T>::from_unit(vec(p, "position"), unit),
+                                   vec(v, "velocity"), rates.rot_dt, vec(a, "acceleration"), rates.rot_dtdt);
 }
 
 template <class Archive, class T>
 void save(Archive& ar, const MovingPoint<T>& p) {
-    detail::save_version(ar);
-    ar(cereal::make_nvp("pos", detail::arr(p.pos)), cereal::make_nvp("vel", detail::arr(p.vel)),
-       cereal::make_nvp("acc", detail::arr(p.acc)));
+    detail::ObjectWriter<Archive> w(ar);
+    w.field("pos", detail::arr(p.pos));
+    w.field("vel", detail::arr(p.vel));
+    w.field("acc", detail::arr(p.acc));
+    w.finish();
 }
 template <class Archive, class T>
 void load(Archive& ar, MovingPoint<T>& p) {
-    detail::load_version(ar, "MovingPoint");
-    std::array<T, 3> x, v, a;
-    ar(cereal::make_nvp("pos", x), cereal::make_nvp("vel", v), cereal::make_nvp("acc", a));
+    using A3 = std::array<T, 3>;
+    detail::ObjectReader<Archive> r(ar, "MovingPoint");
+    const auto x = r.template field<A3>("pos");
+    const auto v = r.template field<A3>("vel");
+    const auto a = r.template field<A3>("acc");
+    r.finish();
     p = MovingPoint<T>(detail::vec(x, "position"), detail::vec(v, "velocity"), detail::vec(a, "acceleration"));
 }
 
@@ -173,28 +335,73 @@ inline const char* column_name(std::size_t k) {
                                               "c14", "c15", "c16", "c17", "c18", "c19", "c20"};
     return names[k];
 }
-}  // namespace detail
 
-template <class Archive, class T, std::size_t K>
-void save(Archive& ar, const Soa<T, K>& b) {
-    detail::save_version(ar);
-    const std::uint64_t n = b.size();
-    ar(cereal::make_nvp("size", n));
-    for (std::size_t k = 0; k < K; ++k) {
-        if constexpr (cereal::traits::is_text_archive<Archive>::value) {
-            std::vector<T> column(b.component(k), b.component(k) + b.size());
-            ar(cereal::make_nvp(detail::column_name(k), column));
-        } else {
-            ar(cereal::binary_data(b.component(k), b.size() * sizeof(T)));
-        }
+/// Applies a frame rule to element i of a batch of frames (K = 7 or 21): `rot` for the
+/// rotation, `motion` for {q, q̇, q̈}. Returns whether it changes anything, and writes
+/// the result back when `write`.
+template <class T, std::size_t K, class RotRule, class MotionRule>
+bool apply_frame_rule(T* const* c, std::size_t i, RotRule rot, MotionRule motion, bool write = true) {
+    const Quat<T> q = get4(c + layout::rot, i);
+    if constexpr (K == 7) {
+        const Quat<T> u = rot(q);
+        if (u.coeffs() == q.coeffs()) return false;
+        if (write) put4(c + layout::rot, i, u);
+        return true;
+    } else {
+        const Quat<T> qd = get4(c + layout::rot_dt, i), qdd = get4(c + layout::rot_dtdt, i);
+        const auto [u, rates] = motion(q, qd, qdd);
+        if (u.coeffs() == q.coeffs() && rates.rot_dt.coeffs() == qd.coeffs() && rates.rot_dtdt.coeffs() == qdd.coeffs())
+            return false;
+        if (write)
+            put4(c + layout::rot, i, u), put4(c + layout::rot_dt, i, rates.rot_dt),
+                put4(c + layout::rot_dtdt, i, rates.rot_dtdt);
+        return true;
     }
 }
+}  // namespace detail
 
+/// Batches: the size, then each component array (in binary one block, in JSON an array
+/// "c<k>"), then the checksum over all of them. A batch of frames is written as
+/// archived_motion / archived_rot would write each element (a copy is made only when
+/// some element needs it).
+template <class Archive, class T, std::size_t K>
+void save(Archive& ar, const Soa<T, K>& b) {
+    const Soa<T, K>* out = &b;
+    Soa<T, K> projected;
+    if constexpr (K == 7 || K == 21) {
+        for (std::size_t i = 0; i < b.size(); ++i) {
+            const bool copied = out != &b;
+            if (!detail::apply_frame_rule<T, K>(out->components(), i, detail::archived_rot<T>,
+                                                detail::archived_motion<T>, copied) ||
+                copied)
+                continue;
+            projected = b;  // the first element that changes: from here on, work on a copy
+            out = &projected;
+            detail::apply_frame_rule<T, K>(projected.components(), i, detail::archived_rot<T>,
+                                           detail::archived_motion<T>);
+        }
+    }
+    detail::ObjectWriter<Archive> w(ar);
+    const std::uint64_t n = out->size();
+    w.field("size", n);
+    for (std::size_t k = 0; k < K; ++k) {
+        w.sum().add(out->component(k), out->size());
+        if constexpr (cereal::traits::is_text_archive<Archive>::value) {
+            std::vector<T> column(out->component(k), out->component(k) + out->size());
+            ar(cereal::make_nvp(detail::column_name(k), column));
+        } else {
+            ar(cereal::binary_data(out->component(k), out->size() * sizeof(T)));
+        }
+    }
+    w.finish();
+}
+
+/// Reads a batch; every value must be finite, and a batch of frames follows the rule
+/// of the scalar frames element by element (an error names the element).
 template <class Archive, class T, std::size_t K>
 void load(Archive& ar, Soa<T, K>& b) {
-    detail::load_version(ar, "batch");
-    std::uint64_t n = 0;
-    ar(cereal::make_nvp("size", n));
+    detail::ObjectReader<Archive> r(ar, "batch");
+    const auto n = r.template field<std::uint64_t>("size");
     std::vector<std::vector<T>> columns(K);
     for (std::size_t k = 0; k < K; ++k) {
         if constexpr (cereal::traits::is_text_archive<Archive>::value) {
@@ -210,17 +417,36 @@ void load(Archive& ar, Soa<T, K>& b) {
                 done += m;
             }
         }
-        for (T x : columns[k])
-            if (!std::isfinite(x)) throw ArchiveError("tframe: batch archive holds a non-finite value");
+        r.sum().add(columns[k].data(), columns[k].size());
     }
+    r.finish();
+    for (std::size_t k = 0; k < K; ++k)
+        for (std::size_t i = 0; i < columns[k].size(); ++i)
+            if (!std::isfinite(columns[k][i]))
+                throw ArchiveError("tframe: batch archive holds a non-finite value (component " + std::to_string(k) +
+                                   " of element " + std::to_string(i) + ")");
     Soa<T, K> fresh(static_cast<std::size_t>(n));
-    for (std::size_t k = 0; k < K; ++k) std::copy(columns[k].begin(), columns[k].end(), fresh.component(k));
-    if constexpr (K == 7 || K == 21)
+    for (std::size_t k = 0; k < K; ++k) {
+        std::copy(columns[k].begin(), columns[k].end(), fresh.component(k));
+        std::vector<T>().swap(columns[k]);
+    }
+    if constexpr (K == 7 || K == 21) {
+        const T tol = r.template unit_tolerance<T>();
+        const auto rot = [tol](const Quat<T>& q) {
+            return detail::stored_unit<T, ArchiveError>(q, tol, "tframe: batch archive");
+        };
+        const auto motion = [tol](const Quat<T>& q, const Quat<T>& qd, const Quat<T>& qdd) {
+            return detail::stored_motion<T, ArchiveError>(q, qd, qdd, tol, "tframe: batch archive");
+        };
         for (std::size_t i = 0; i < fresh.size(); ++i) {
-            std::array<T, 4> q;
-            for (std::size_t c = 0; c < 4; ++c) q[c] = fresh.component(detail::layout::rot + c)[i];
-            (void)detail::unit_quat(q);
+            try {
+                detail::apply_frame_rule<T, K>(fresh.components(), i, rot, motion);
+            } catch (const ArchiveError& e) {
+                throw ArchiveError(std::string(e.what()) + " (element " + std::to_string(i) + " of " +
+                                   std::to_string(n) + ")");
+            }
         }
+    }
     b = std::move(fresh);
 }
 
@@ -228,50 +454,58 @@ void load(Archive& ar, Soa<T, K>& b) {
 
 namespace detail {
 /// Frame names: a JSON string, or in binary a length and the bytes. The length is
-/// checked before anything is allocated (cereal's own string loader trusts it).
+/// checked before anything is allocated (cereal's own string loader trusts it). Both
+/// go into the object's checksum.
 inline constexpr std::uint64_t kMaxFrameName = 4096;
 template <class Archive>
-void save_name(Archive& ar, const char* key, std::string_view name) {
+void save_name(ObjectWriter<Archive>& w, const char* key, std::string_view name) {
+    w.sum().add(static_cast<std::uint64_t>(name.size()));
+    w.sum().add(name.data(), name.size());
     if constexpr (cereal::traits::is_text_archive<Archive>::value) {
-        ar(cereal::make_nvp(key, std::string(name)));
+        w.archive()(cereal::make_nvp(key, std::string(name)));
     } else {
-        ar(static_cast<std::uint64_t>(name.size()));
-        ar(cereal::binary_data(name.data(), name.size()));
+        w.archive()(static_cast<std::uint64_t>(name.size()));
+        w.archive()(cereal::binary_data(name.data(), name.size()));
     }
 }
 template <class Archive>
-std::string load_name(Archive& ar, const char* key) {
+std::string load_name(ObjectReader<Archive>& r, const char* key) {
     std::string name;
     if constexpr (cereal::traits::is_text_archive<Archive>::value) {
-        ar(cereal::make_nvp(key, name));
+        r.archive()(cereal::make_nvp(key, name));
     } else {
         std::uint64_t n = 0;
-        ar(n);
+        r.archive()(n);
         if (n > kMaxFrameName)
             throw ArchiveError("tframe: archive holds a frame name of " + std::to_string(n) + " bytes (at most " +
                                std::to_string(kMaxFrameName) + ")");
         name.resize(static_cast<std::size_t>(n));
-        ar(cereal::binary_data(name.data(), name.size()));
+        r.archive()(cereal::binary_data(name.data(), name.size()));
     }
     if (name.size() > kMaxFrameName) throw ArchiveError("tframe: archive holds a frame name that is too long");
+    r.sum().add(static_cast<std::uint64_t>(name.size()));
+    r.sum().add(name.data(), name.size());
     return name;
 }
 }  // namespace detail
 
+/// Named: the names (in the checksum), then the value as its own object.
 template <class Archive, class F>
 void save(Archive& ar, const Named<F>& x) {
-    detail::save_version(ar);
-    detail::save_name(ar, "child", x.child());
-    detail::save_name(ar, "parent", x.parent());
+    detail::ObjectWriter<Archive> w(ar);
+    detail::save_name(w, "child", x.child());
+    detail::save_name(w, "parent", x.parent());
     ar(cereal::make_nvp("value", x.value()));
+    w.finish();
 }
 template <class Archive, class F>
 void load(Archive& ar, Named<F>& x) {
-    detail::load_version(ar, "Named");
-    const std::string child = detail::load_name(ar, "child");
-    const std::string parent = detail::load_name(ar, "parent");
+    detail::ObjectReader<Archive> r(ar, "Named");
+    const std::string child = detail::load_name(r, "child");
+    const std::string parent = detail::load_name(r, "parent");
     F value;
     ar(cereal::make_nvp("value", value));
+    r.finish();
     if constexpr (Named<F>::is_point)
         x = Named<F>(std::move(value), child);
     else
@@ -280,13 +514,15 @@ void load(Archive& ar, Named<F>& x) {
 
 template <class Archive, class F, class C, class P>
 void save(Archive& ar, const Typed<F, C, P>& x) {
-    detail::save_version(ar);
+    detail::ObjectWriter<Archive> w(ar);
     ar(cereal::make_nvp("value", x.value()));
+    w.finish();
 }
 template <class Archive, class F, class C, class P>
 void load(Archive& ar, Typed<F, C, P>& x) {
-    detail::load_version(ar, "Typed");
+    detail::ObjectReader<Archive> r(ar, "Typed");
     ar(cereal::make_nvp("value", x.value()));
+    r.finish();
 }
 
 // ---- entry points ----
