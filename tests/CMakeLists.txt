@@ -109,6 +109,7 @@ find_package(cereal 1.3 CONFIG REQUIRED)
 add_executable(tframe_serialize_tests serialize_test.cpp)
 target_include_directories(tframe_serialize_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tframe_serialize_tests PRIVATE tframe::tframe cereal::cereal GTest::gtest_main)
+target_compile_definitions(tframe_serialize_tests PRIVATE TFRAME_ARCHIVE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/archives")
 tframe_warnings(tframe_serialize_tests)
 gtest_discover_tests(tframe_serialize_tests DISCOVERY_TIMEOUT 60)
 

@@ -12,6 +12,11 @@
 #include <sstream>
 #include <string>
 
+#include <fstream>
+#include <iterator>
+
+#include "data/archives/samples.hpp"
+#include "support/compare.hpp"
 #include "support/random.hpp"
 #include "tframe/serialize.hpp"
 
@@ -212,6 +217,328 @@ TEST(SerializeErrors, JsonNumbersNoDoubleCanHoldAreScreened) {
     EXPECT_TRUE(same(out, f));
 }
 
+/// The stored values of a moving frame, written as an archive field by field, with no
+/// check: version 2 with a correct checksum (what a foreign writer might produce), or
+/// version 1 (no checksum), in the archive kind asked for.
+template <class T>
+struct Stored {
+    Vec3<T> pos = Vec3<T>::Zero(), vel = Vec3<T>::Zero(), acc = Vec3<T>::Zero();
+    Quat<T> rot = Quat<T>::Identity(), rot_dt{0, 0, 0, 0}, rot_dtdt{0, 0, 0, 0};
+
+    explicit Stored(const MovingFrame<T>& f)
+        : pos(f.pos()), vel(f.vel()), acc(f.acc()), rot(f.rot()), rot_dt(f.rot_dt()), rot_dtdt(f.rot_dtdt()) {}
+
+    template <class Archive>
+    void write(Archive& ar, std::uint32_t version) const {
+        using detail::arr;
+        if (version == 1) {
+            ar(cereal::make_nvp("tframe_version", version), cereal::make_nvp("pos", arr(pos)),
+               cereal::make_nvp("rot", arr(rot)), cereal::make_nvp("vel", arr(vel)),
+               cereal::make_nvp("rot_dt", arr(rot_dt)), cereal::make_nvp("acc", arr(acc)),
+               cereal::make_nvp("rot_dtdt", arr(rot_dtdt)));
+            return;
+        }
+        detail::ObjectWriter<Archive> w(ar);
+        w.field("pos", arr(pos)), w.field("rot", arr(rot)), w.field("vel", arr(vel));
+        w.field("rot_dt", arr(rot_dt)), w.field("acc", arr(acc)), w.field("rot_dtdt", arr(rot_dtdt));
+        w.finish();
+    }
+    std::string archive(std::uint32_t version, Kind kind = Kind::little) const {
+        std::ostringstream os;
+        if (kind == Kind::json) {
+            cereal::JSONOutputArchive ar(os);
+            ar.setNextName("x");
+            ar.startNode();
+            write(ar, version);
+            ar.finishNode();
+        } else {
+            cereal::PortableBinaryOutputArchive ar(
+                os, kind == Kind::big ? cereal::PortableBinaryOutputArchive::Options::BigEndian()
+                                      : cereal::PortableBinaryOutputArchive::Options::LittleEndian());
+            write(ar, version);
+        }
+        return os.str();
+    }
+};
+
+template <class F>
+std::string archive_error(F&& f) {
+    try {
+        f();
+    } catch (const ArchiveError& e) {
+        return e.what();
+    } catch (const std::exception& e) {
+        return std::string("<not an ArchiveError: ") + e.what() + ">";
+    }
+    return "<no exception>";
+}
+
+template <class T>
+T unit_error(const Quat<T>& q) {
+    return std::abs(q.squaredNorm() - T(1));
+}
+
+TYPED_TEST(Serialize, LoadedRotationsAreUnitWithinAFewUlpOrRejected) {
+    using T = TypeParam;
+    const T eps = std::numeric_limits<T>::epsilon();
+    for (int i = 0; i < 50; ++i) {
+        const MovingFrame<T> f = this->rnd.moving_frame(2, 10);
+        for (Kind kind : {Kind::little, Kind::big, Kind::json}) {
+            Stored<T> s(f);
+            // Off by about 6ε: accepted and normalized as the constructors do, keeping ω and α.
+            s.rot = Quat<T>(f.rot().coeffs() * (T(1) + T(3) * eps));
+            MovingFrame<T> g;
+            load_from(s.archive(2, kind), g, kind);
+            EXPECT_LE(unit_error(g.rot()), T(4) * eps);
+            EXPECT_TRUE(close_vec(g.ang_vel_local(), f.ang_vel_local(), 1000 * double(eps) * 10, "ω"));
+            EXPECT_TRUE(close_vec(g.ang_acc_local(), f.ang_acc_local(), 1000 * double(eps) * 100, "α"));
+            // Off by 1e-4 (float: 1e-3 / 2): rejected in version 2, naming the value...
+            const T off = std::is_same_v<T, float> ? T(5e-4) : T(1e-4);
+            s.rot = Quat<T>(f.rot().coeffs() * std::sqrt(T(1) + off));
+            const std::string msg = archive_error([&] { load_from(s.archive(2, kind), g, kind); });
+            EXPECT_NE(msg.find("tframe: archive: rotation quaternion (w, x, y, z) = ("), std::string::npos) << msg;
+            EXPECT_NE(msg.find("is not a unit quaternion: |q|² = 1.000"), std::string::npos) << msg;
+            // ...normalized in version 1, which wrote composed frames as they were.
+            load_from(s.archive(1, kind), g, kind);
+            EXPECT_LE(unit_error(g.rot()), T(4) * eps);
+            // Further off, or zero: rejected in both.
+            s.rot = Quat<T>(f.rot().coeffs() * T(1.01));
+            for (std::uint32_t v : {1u, 2u})
+                EXPECT_NE(archive_error([&] { load_from(s.archive(v, kind), g, kind); }).find("is not a unit quaternion"),
+                          std::string::npos);
+            s.rot = Quat<T>(0, 0, 0, 0);
+            EXPECT_NE(archive_error([&] { load_from(s.archive(1, kind), g, kind); }).find("is not a unit quaternion"),
+                      std::string::npos);
+        }
+    }
+}
+
+TYPED_TEST(Serialize, LoadedRatesMeetTheirInvariantsAndKeepOmegaAndAlpha) {
+    using T = TypeParam;
+    const double tol = std::is_same_v<T, float> ? 1e-5 : 1e-13;
+    for (int i = 0; i < 50; ++i) {
+        const MovingFrame<T> f = this->rnd.moving_frame(2, 10);
+        Stored<T> s(f);
+        // q̇ with a component along q (q·q̇ ≠ 0), q̈ whose real part disagrees with ω.
+        s.rot_dt = Quat<T>(f.rot_dt().coeffs() + T(0.5) * f.rot().coeffs());
+        s.rot_dtdt = Quat<T>(f.rot_dtdt().coeffs() - T(2) * f.rot().coeffs());
+        for (std::uint32_t v : {1u, 2u}) {
+            MovingFrame<T> g;
+            load_from(s.archive(v), g, Kind::little);
+            EXPECT_TRUE(same(g.frame(), f.frame()));
+            // The loaded frame is the one the setters build from the stored values.
+            MovingFrame<T> h = f;
+            h.set_rot_dt(s.rot_dt);
+            h.set_rot_dtdt(s.rot_dtdt);
+            EXPECT_TRUE(close_quat(g.rot_dt(), h.rot_dt(), tol, "q̇"));
+            EXPECT_TRUE(close_quat(g.rot_dtdt(), h.rot_dtdt(), tol, "q̈"));
+            EXPECT_LE(std::abs(double(g.rot().coeffs().dot(g.rot_dt().coeffs()))), tol * double(g.rot_dt().norm()));
+            EXPECT_TRUE(close_vec(g.ang_vel_local(), f.ang_vel_local(), tol * 10, "ω"));
+            EXPECT_TRUE(close_vec(g.ang_acc_local(), f.ang_acc_local(), tol * 100, "α"));
+        }
+    }
+    // A finite q̇ whose ω overflows, or whose q̈ would: rejected, naming the values.
+    const T big = std::numeric_limits<T>::max() / 2;
+    Stored<T> s{MovingFrame<T>()};
+    s.rot_dt = Quat<T>(0, big, big, 0);
+    const std::string msg = archive_error([&] {
+        MovingFrame<T> g;
+        load_from(s.archive(2), g, Kind::little);
+    });
+    EXPECT_NE(msg.find("tframe: archive: angular velocity (local) ("), std::string::npos) << msg;
+    EXPECT_NE(msg.find("not all finite"), std::string::npos) << msg;
+    s.rot_dt = Quat<T>(0, std::sqrt(big), 0, 0);  // ω fine, −¼|ω|² overflows
+    EXPECT_NE(archive_error([&] {
+                  MovingFrame<T> g;
+                  load_from(s.archive(1), g, Kind::little);
+              }).find("not all finite"),
+              std::string::npos);
+}
+
+TYPED_TEST(Serialize, SaveWritesDriftedFramesNormalizedAndTheyLoadBitExact) {
+    using T = TypeParam;
+    MovingFrame<T> chain = this->rnd.moving_frame();
+    for (int i = 0; i < 1000; ++i) chain = chain >> this->rnd.moving_frame(1, 1);
+    MovingFrameBatch<T> batch(3);
+    batch.set(0, this->rnd.moving_frame()), batch.set(1, chain), batch.set(2, chain >> !chain);
+    for (Kind kind : {Kind::little, Kind::big, Kind::json}) {
+        MovingFrame<T> once, twice;
+        load_from(save_to(chain, kind), once, kind);
+        load_from(save_to(once, kind), twice, kind);
+        EXPECT_TRUE(same(once, twice));
+        EXPECT_LE(unit_error(once.rot()), T(4) * std::numeric_limits<T>::epsilon());
+        MovingFrameBatch<T> b1, b2;
+        load_from(save_to(batch, kind), b1, kind);
+        load_from(save_to(b1, kind), b2, kind);
+        EXPECT_TRUE(same(b1, b2));
+        EXPECT_TRUE(same(b1.get(1), once));
+        EXPECT_TRUE(same(b1.get(0), batch.get(0)));  // a constructed frame is kept as it is
+    }
+}
+
+TYPED_TEST(Serialize, BatchesFollowTheFrameRuleElementByElement) {
+    using T = TypeParam;
+    MovingFrameBatch<T> b(4);
+    for (std::size_t i = 0; i < 4; ++i) b.set(i, this->rnd.moving_frame());
+    // Forge element 2 in a version 1 archive (no checksum): q̇ along q, then q off by 1 %.
+    std::string bytes = save_to(b, Kind::little);
+    bytes[1] = 1;                                      // version 1 ...
+    bytes.resize(bytes.size() - 4);                    // ... has no checksum
+    const std::size_t column = 5 + 8, n = 4;           // endianness, version, size
+    auto at = [&](std::size_t k, std::size_t i) { return column + (k * n + i) * sizeof(T); };
+    T x;
+    std::memcpy(&x, &bytes[at(detail::layout::rot_dt, 2)], sizeof(T));
+    x += T(0.25);
+    std::memcpy(&bytes[at(detail::layout::rot_dt, 2)], &x, sizeof(T));
+    MovingFrameBatch<T> out;
+    load_from(bytes, out, Kind::little);
+    const MovingFrame<T> e = out.get(2);
+    EXPECT_LE(std::abs(double(e.rot().coeffs().dot(e.rot_dt().coeffs()))), 1e-5 * double(e.rot_dt().norm()));
+    EXPECT_TRUE(same(out.get(1), b.get(1)));
+    std::memcpy(&x, &bytes[at(detail::layout::rot, 2)], sizeof(T));
+    x = T(x * 1.5 + 0.5);
+    std::memcpy(&bytes[at(detail::layout::rot, 2)], &x, sizeof(T));
+    const std::string msg = archive_error([&] { load_from(bytes, out, Kind::little); });
+    EXPECT_NE(msg.find("is not a unit quaternion"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("(element 2 of 4)"), std::string::npos) << msg;
+}
+
+TEST(SerializeChecksum, IsCrc32cOfTheValuesInOneByteOrder) {
+    detail::Crc32c crc;
+    crc.bytes(reinterpret_cast<const unsigned char*>("123456789"), 9);
+    EXPECT_EQ(crc.value(), 0xE3069283u);  // the standard check value
+    detail::Crc32c split;                 // any split of the bytes gives the same sum
+    split.bytes(reinterpret_cast<const unsigned char*>("1234"), 4);
+    split.bytes(reinterpret_cast<const unsigned char*>("56789"), 5);
+    EXPECT_EQ(split.value(), crc.value());
+    // Little-endian, big-endian and JSON archives of one value carry one checksum.
+    const MovingFrame<double> f = samples::moving_frame_double();
+    const std::string le = save_to(f, Kind::little), json = save_to(f, Kind::json);
+    std::uint32_t sum;
+    std::memcpy(&sum, &le[le.size() - 4], 4);
+    EXPECT_NE(json.find("\"checksum\": " + std::to_string(sum)), std::string::npos) << json;
+}
+
+/// Flips every bit of an archive in turn: each copy must fail to load through
+/// load_binary, with a message that says what is wrong (the checksum, or the version for
+/// a flip there or in the endianness byte).
+template <class X>
+void every_bit_flip_is_rejected(const X& x, bool big_endian, const char* what) {
+    std::ostringstream os;
+    save_binary(os, x, big_endian);
+    const std::string bytes = os.str();
+    int checksum = 0, version = 0, other = 0;
+    for (std::size_t i = 0; i < bytes.size(); ++i)
+        for (int bit = 0; bit < 8; ++bit) {
+            std::string flipped = bytes;
+            flipped[i] = char(flipped[i] ^ (1 << bit));
+            X y = x;
+            try {
+                std::istringstream is(flipped);
+                load_binary(is, y);
+                ADD_FAILURE() << what << ": flip of bit " << bit << " of byte " << i << " loads";
+            } catch (const ArchiveError& e) {
+                const std::string m = e.what();
+                if (m.find("checksum mismatch") != std::string::npos || m.find("first byte") != std::string::npos)
+                    ++checksum;
+                else if (m.find("unsupported archive version") != std::string::npos)
+                    ++version;
+                else
+                    ++other;
+            } catch (const cereal::Exception&) {
+                ++other;  // a size that runs past the end of the data
+            }
+        }
+    EXPECT_GT(checksum, 0) << what;
+    EXPECT_GE(version, 4 * 8) << what;  // the version field at least
+    EXPECT_LE(other, 8 * 16) << what;   // only length fields may fail otherwise
+}
+
+TEST(SerializeChecksum, EverySingleBitFlipOfABinaryArchiveIsRejected) {
+    for (bool big : {false, true}) {
+        every_bit_flip_is_rejected(samples::frame(), big, "Frame<double>");
+        every_bit_flip_is_rejected(samples::moving_frame_float(), big, "MovingFrame<float>");
+        every_bit_flip_is_rejected(samples::moving_point(), big, "MovingPoint<double>");
+        every_bit_flip_is_rejected(samples::points(), big, "Points<float>");
+        every_bit_flip_is_rejected(samples::frames(), big, "FrameBatch<float>");
+        every_bit_flip_is_rejected(samples::named_frame(), big, "Named<Frame<double>>");
+        struct A {};
+        struct B {};
+        every_bit_flip_is_rejected(Typed<MovingFrame<float>, A, B>(samples::moving_frame_float()), big, "Typed");
+    }
+}
+
+TEST(SerializeChecksum, JsonChecksIfPresentAndMayLeaveItOut) {
+    const Frame<double> f = samples::frame();
+    std::string json = save_to(f, Kind::json);
+    const std::size_t at = json.find("3.5");
+    ASSERT_NE(at, std::string::npos);
+    std::string edited = json;
+    edited.replace(at, 3, "3.25");
+    Frame<double> out;
+    EXPECT_NE(archive_error([&] { load_from(edited, out, Kind::json); }).find("checksum mismatch in a Frame archive"),
+              std::string::npos);
+    // Without its checksum (written by hand, or edited and the checksum removed) it loads.
+    const std::size_t c = edited.find(",\n        \"checksum\"");
+    ASSERT_NE(c, std::string::npos) << edited;
+    edited.erase(c, edited.find('\n', c + 2) - c);
+    load_from(edited, out, Kind::json);
+    EXPECT_EQ(out.pos(), Vec3<double>(1, -2, 3.25));
+    // The binary archive requires it.
+    std::string bin = save_to(f, Kind::little);
+    bin.resize(bin.size() - 4);
+    EXPECT_THROW(load_from(bin, out, Kind::little), cereal::Exception);
+}
+
+std::string read_file(const std::string& path) {
+    std::ifstream is(path, std::ios::binary);
+    EXPECT_TRUE(is.good()) << path;
+    return std::string((std::istreambuf_iterator<char>(is)), std::istreambuf_iterator<char>());
+}
+
+/// Every sample archive of every version loads as the value the current code saves and
+/// loads back (bit for bit); version 2 files are what the current code writes, byte for
+/// byte.
+template <class X>
+void sample_loads(const char* name, const X& x) {
+    X expected = x;
+    load_from(save_to(x, Kind::little), expected, Kind::little);
+    for (std::uint32_t v : {1u, 2u})
+        for (auto [kind, ext] : {std::pair{Kind::little, "le"}, std::pair{Kind::big, "be"}, std::pair{Kind::json, "json"}}) {
+            const std::string file = std::string(TFRAME_ARCHIVE_DIR) + "/" + name + ".v" + std::to_string(v) + "." + ext;
+            const std::string bytes = read_file(file);
+            X y = x;
+            if (kind == Kind::json) {
+                std::istringstream is(bytes);
+                load_json(is, y);
+            } else {
+                std::istringstream is(bytes);
+                load_binary(is, y);
+            }
+            if constexpr (requires { y.value(); })
+                EXPECT_TRUE(same(y.value(), expected.value())) << file;
+            else
+                EXPECT_TRUE(same(y, expected)) << file;
+            if (v == detail::kArchiveVersion && kind != Kind::json) {
+                std::ostringstream os;
+                save_binary(os, x, kind == Kind::big);
+                EXPECT_EQ(os.str(), bytes) << file;
+            }
+        }
+}
+
+TEST(SampleArchives, EveryVersionStillLoads) {
+    sample_loads("frame", samples::frame());
+    sample_loads("moving_frame_double", samples::moving_frame_double());
+    sample_loads("moving_frame_float", samples::moving_frame_float());
+    sample_loads("moving_point", samples::moving_point());
+    sample_loads("points", samples::points());
+    sample_loads("frames", samples::frames());
+    sample_loads("moving_frames", samples::moving_frames());
+    sample_loads("named_frame", samples::named_frame());
+    sample_loads("named", samples::named());
+}
+
 TEST(SerializeErrors, WrongVersionAndCorruptValuesAreNamed) {
     const Frame<double> f;
     std::string bytes = save_to(f, Kind::little);
@@ -223,15 +550,21 @@ TEST(SerializeErrors, WrongVersionAndCorruptValuesAreNamed) {
     } catch (const ArchiveError& e) {
         EXPECT_NE(std::string(e.what()).find("unsupported archive version 7 for Frame"), std::string::npos) << e.what();
     }
-    // A rotation that is not unit, and a NaN.
+    // A rotation that is not unit, and a NaN: in version 2 the checksum says so first,
+    // in version 1 (no checksum) the values do.
     std::string q = save_to(f, Kind::little);
     const double two = 2;
     std::memcpy(&q[5 + 3 * 8], &two, 8);  // w
-    EXPECT_THROW(load_from(q, out, Kind::little), ArchiveError);
+    EXPECT_NE(archive_error([&] { load_from(q, out, Kind::little); }).find("checksum mismatch"), std::string::npos);
+    q[1] = 1, q.resize(q.size() - 4);
+    EXPECT_NE(archive_error([&] { load_from(q, out, Kind::little); }).find("(2, 0, 0, 0) is not a unit quaternion"),
+              std::string::npos);
     std::string n = save_to(f, Kind::little);
     const double nan = std::numeric_limits<double>::quiet_NaN();
     std::memcpy(&n[5], &nan, 8);
-    EXPECT_THROW(load_from(n, out, Kind::little), ArchiveError);
+    n[1] = 1, n.resize(n.size() - 4);
+    EXPECT_NE(archive_error([&] { load_from(n, out, Kind::little); }).find("position (nan, 0, 0) is not finite"),
+              std::string::npos);
     EXPECT_THROW(load_from(std::string("{\"x\": {\"tframe_version\": 1, \"pos\": [1, 2]}}"), out, Kind::json),
                  std::exception);
 }

@@ -587,9 +587,17 @@ void save_binary(std::ostream& os, const X& x, bool big_endian = false) {
                                                           : cereal::PortableBinaryOutputArchive::Options::LittleEndian());
     ar(x);
 }
-/// Reads x from a portable binary archive of either endianness.
+/// Reads x from a portable binary archive of either endianness. The archive's first
+/// byte must say little (1) or big (0) endian: cereal's own archive reads any other
+/// value as one of them, so a flipped bit there would go unnoticed.
 template <class X>
 void load_binary(std::istream& is, X& x) {
+    const auto first = is.peek();
+    if (first != 0 && first != 1)
+        throw ArchiveError(first == std::istream::traits_type::eof()
+                               ? std::string("tframe: empty archive")
+                               : "tframe: not a portable binary archive: its first byte, " + std::to_string(first) +
+                                     ", should be 1 (little endian) or 0 (big endian)");
     cereal::PortableBinaryInputArchive ar(is);
     ar(x);
 }

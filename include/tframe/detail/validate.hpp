@@ -154,7 +154,7 @@ template <class T>
 inline bool rot_dtdt_is_consistent(const Quat<T>& q, const Vec3<T>& w_loc, const Quat<T>& rot_dtdt) {
     const T quarter_w2 = T(0.25) * w_loc.squaredNorm();
     const T scale = rot_dtdt.coeffs().cwiseAbs().maxCoeff() + quarter_w2;
-    return std::abs(q.coeffs().dot(rot_dtdt.coeffs()) + quarter_w2) <= kInvariantTolerance<T> * scale;
+    return std::isfinite(scale) && std::abs(q.coeffs().dot(rot_dtdt.coeffs()) + quarter_w2) <= kInvariantTolerance<T> * scale;
 }
 
 /// The rule for stored {q, q̇, q̈} (archive loaders, and save before writing):
