@@ -88,6 +88,79 @@ TYPED_TEST(Api, ZeroOrNonFiniteInputIsRejectedWithTheValue) {
     EXPECT_TRUE(close_frame(m, before, 0.0, "after rejected setters"));
 }
 
+TYPED_TEST(Api, MovingPointRejectsNonFiniteInputWithTheValue) {
+    using T = TypeParam;
+    const T nan = std::numeric_limits<T>::quiet_NaN(), inf = std::numeric_limits<T>::infinity();
+    const Vec3<T> z = Vec3<T>::Zero();
+    EXPECT_EQ(invalid_argument_message([&] { MovingPoint<T>(Vec3<T>(nan, 0, 0)); }),
+              "tframe::MovingPoint: position (nan, 0, 0) is not finite");
+    EXPECT_EQ(invalid_argument_message([&] { MovingPoint<T>(z, Vec3<T>(0, -inf, 0)); }),
+              "tframe::MovingPoint: velocity (0, -inf, 0) is not finite");
+    EXPECT_EQ(invalid_argument_message([&] { MovingPoint<T>(z, z, Vec3<T>(0, 0, inf)); }),
+              "tframe::MovingPoint: acceleration (0, 0, inf) is not finite");
+    // Results of the operators are not checked: a point that overflows still comes out.
+    const T big = std::numeric_limits<T>::max();
+    const MovingPoint<T> far(Vec3<T>(big, 0, 0));
+    const MovingFrame<T> shift(Vec3<T>(big, 0, 0), Quat<T>::Identity());
+    EXPECT_FALSE((far >> shift).pos.allFinite());
+}
+
+TYPED_TEST(Api, RatesWhoseStoredDerivativesOverflowAreRejectedAndLeaveTheFrame) {
+    using T = TypeParam;
+    const Vec3<T> z = Vec3<T>::Zero();
+    const T max = std::numeric_limits<T>::max();
+    const T fast = T(2) * std::sqrt(max);  // ω: finite, but ¼|ω|² in q̈ is not
+    const T fine = T(0.5) * std::sqrt(max);
+    EXPECT_NO_THROW(MovingFrame<T>(z, Quat<T>::Identity(), z, Vec3<T>(fine, 0, 0)));
+    const std::string msg = invalid_argument_message([&] { MovingFrame<T>(z, Quat<T>::Identity(), z, Vec3<T>(fast, 0, 0)); });
+    EXPECT_EQ(msg.rfind("tframe::MovingFrame: angular velocity (local) (", 0), 0u) << msg;
+    EXPECT_NE(msg.find("that are not all finite"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("rot_dtdt (-inf"), std::string::npos) << msg;
+    // Every setter that changes q̇ or q̈, named; a failed call changes nothing.
+    const Quat<T> turned(T(0.5), T(0.5), T(0.5), T(0.5));
+    MovingFrame<T> m(Vec3<T>(1, 2, 3), turned, z, Vec3<T>(1, -1, 2), z, Vec3<T>(0.5, 0, 1));
+    const MovingFrame<T> before = m;
+    const auto rejected = [&](const char* where, auto&& call) {
+        const std::string e = invalid_argument_message(call);
+        EXPECT_EQ(e.rfind(std::string(where) + ": ", 0), 0u) << e;
+        EXPECT_NE(e.find("finite"), std::string::npos) << e;
+        EXPECT_EQ(m.rot_dt().coeffs(), before.rot_dt().coeffs()) << where;
+        EXPECT_EQ(m.rot_dtdt().coeffs(), before.rot_dtdt().coeffs()) << where;
+        EXPECT_EQ(m.rot().coeffs(), before.rot().coeffs()) << where;
+    };
+    rejected("tframe::MovingFrame::set_ang_vel_local", [&] { m.set_ang_vel_local(Vec3<T>(0, fast, 0)); });
+    rejected("tframe::MovingFrame::set_ang_vel_parent", [&] { m.set_ang_vel_parent(Vec3<T>(0, 0, -fast)); });
+    rejected("tframe::MovingFrame::set_ang_vel_parent", [&] { m.set_ang_vel_parent(Vec3<T>(max, max, max)); });
+    rejected("tframe::MovingFrame::set_rot_dt", [&] { m.set_rot_dt(Quat<T>(0, fast, 0, 0)); });
+    rejected("tframe::MovingFrame::set_rot_dt", [&] { m.set_rot_dt(Quat<T>(0, max, max, max)); });
+    // Whatever a setter is given, it either throws or leaves stored values and getters
+    // finite; q̈ holds ½α, so the largest α is fine.
+    const Vec3<T> hostile[] = {{max, max, max}, {-max, max, -max}, {fast, 0, 0}, {fine, fine, fine}};
+    for (const Vec3<T>& v : hostile) {
+        const Quat<T> qv(v.x(), v.y(), v.z(), -v.x());
+        for (int setter = 0; setter < 6; ++setter) {
+            MovingFrame<T> g(Vec3<T>(1, 2, 3), turned, z, Vec3<T>(1, -1, 2), z, Vec3<T>(0.5, 0, 1));
+            try {
+                switch (setter) {
+                    case 0: g.set_ang_vel_local(v); break;
+                    case 1: g.set_ang_vel_parent(v); break;
+                    case 2: g.set_ang_acc_local(v); break;
+                    case 3: g.set_ang_acc_parent(v); break;
+                    case 4: g.set_rot_dt(qv); break;
+                    default: g.set_rot_dtdt(qv); break;
+                }
+            } catch (const std::invalid_argument&) {
+            }
+            EXPECT_TRUE(g.rot_dt().coeffs().allFinite() && g.rot_dtdt().coeffs().allFinite() &&
+                        g.ang_vel_local().allFinite() && g.ang_acc_local().allFinite() &&
+                        g.ang_vel_parent().allFinite() && g.ang_acc_parent().allFinite())
+                << "setter " << setter << ": " << g;
+        }
+    }
+    EXPECT_NO_THROW(m.set_ang_acc_local(Vec3<T>(max, max, max)));
+    EXPECT_NO_THROW(m.set_rot(Quat<T>(0, 1, 0, 0)));  // ω and α kept: nothing new can overflow
+}
+
 TYPED_TEST(Api, AngularSettersCommuteAndSetRotKeepsRates) {
     using T = TypeParam;
     for (int i = 0; i < 50; ++i) {

@@ -105,15 +105,19 @@ struct Rates {
 };
 
 /// q̇ = ½ q ⊗ (0, ω_loc) and q̈ = q ⊗ (−¼|ω_loc|², ½ α_loc) on a unit q: the setters'
-/// formulas (kinematics.hpp). Throws Error naming ω_loc and α_loc when they, or the
-/// values they give, are not finite (|ω_loc|² overflows beyond about 1.3e154 in double,
+/// formulas (kinematics.hpp). Throws Error naming ω_loc and α_loc when they, the values
+/// they give, or ω and α read back from those, are not finite (|ω_loc|² overflows beyond about 1.3e154 in double,
 /// 1.8e19 in float).
 template <class T, class Error = std::invalid_argument>
 inline Rates<T> rates_from(const Quat<T>& q, const Vec3<T>& w_loc, const Vec3<T>& a_loc, const char* where) {
     checked_finite<T, Error>(w_loc, where, "angular velocity (local)");
     checked_finite<T, Error>(a_loc, where, "angular acceleration (local)");
     const Rates<T> r{eigen(rot_dt_from(lanes(q), lanes(w_loc))), eigen(rot_dtdt_from(lanes(q), lanes(w_loc), lanes(a_loc)))};
-    if (!r.rot_dt.coeffs().allFinite() || !r.rot_dtdt.coeffs().allFinite()) {
+    // The getters must be finite too: ω and α read back from q̇, q̈ (near the largest
+    // finite values they can round up to infinity).
+    if (!r.rot_dt.coeffs().allFinite() || !r.rot_dtdt.coeffs().allFinite() ||
+        !eigen(ang_vel_local(lanes(q), lanes(r.rot_dt))).allFinite() ||
+        !eigen(ang_acc_local(lanes(q), lanes(r.rot_dtdt))).allFinite()) {
         std::ostringstream value;
         value.precision(std::numeric_limits<double>::max_digits10);
         value << text(w_loc) << " with angular acceleration (local) " << text(a_loc) << " gives rot_dt "
