@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "support/compare.hpp"
 #include "support/random.hpp"
@@ -155,6 +157,72 @@ TEST(Typed, ChainsAndSwapsAtCompileTimeWithNoOverhead) {
     const Typed<Points<double>, World> in_world = cloud >> tb >> bw;
     EXPECT_EQ(in_world.value().size(), 10u);
     std::printf("%s -> %s\n", Tool::name, World::name);
+}
+
+}  // namespace
+}  // namespace tframe::test
+
+namespace tframe::test {
+namespace {
+
+TEST(FrameNames, ANameLivesAsLongAsANamedUsesIt) {
+    auto& names = detail::FrameNames::instance();
+    const std::size_t base = names.size();
+    {
+        const Named f(Frame<double>(), "names-test-child", "names-test-parent");
+        EXPECT_EQ(names.size(), base + 2);
+        Named g = f;                       // copies share the names
+        const Named h(Frame<double>(), "names-test-child", "names-test-parent");
+        EXPECT_EQ(names.size(), base + 2);  // and so does the same text
+        EXPECT_NO_THROW((void)(h >> !g));
+        g = Named(Frame<double>(), "names-test-other", "names-test-parent");
+        EXPECT_EQ(names.size(), base + 3);
+        const auto inv = !f;
+        EXPECT_EQ(inv.child(), "names-test-parent");
+        EXPECT_EQ(inv.parent(), "names-test-child");
+    }
+    EXPECT_EQ(names.size(), base);  // all gone with their last user
+    // A name used again after it was freed comes back, equal to itself.
+    const Named a(Frame<double>(), "names-test-child", "names-test-parent");
+    const Named b(Frame<double>(), "names-test-parent", "names-test-world");
+    const auto c = a >> b;
+    EXPECT_EQ(c.child(), "names-test-child");
+    EXPECT_EQ(c.parent(), "names-test-world");
+    EXPECT_EQ(mismatch_message([&] { (void)(b >> a); }),
+              "cannot compose χ_{names-test-parent,(names-test-world)} >> χ_{names-test-child,(names-test-parent)}: "
+              "'names-test-world' is not 'names-test-child'");
+}
+
+TEST(FrameNames, AMillionDistinctNamesCreatedAndDestroyedLeaveTheTableSmall) {
+    auto& names = detail::FrameNames::instance();
+    const std::size_t base = names.size();
+    const Named keep(Frame<double>(), "names-test-kept", "names-test-root");
+    for (int i = 0; i < 1000000; ++i) {
+        const Named f(Frame<double>(), "names-test-" + std::to_string(i), "names-test-root");
+        if (i % 250000 == 0) {
+            EXPECT_EQ(names.size(), base + 3);
+        }
+    }
+    EXPECT_EQ(names.size(), base + 2);
+    EXPECT_EQ(keep.child(), "names-test-kept");
+}
+
+TEST(FrameNames, ThreadsSharingNamesKeepTheCountsRight) {
+    auto& names = detail::FrameNames::instance();
+    const std::size_t base = names.size();
+    const Named shared(Frame<double>(), "names-test-shared", "names-test-base");
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 4; ++t)
+        threads.emplace_back([&shared, t] {
+            for (int i = 0; i < 20000; ++i) {
+                Named copy = shared;                                   // lock-free increments
+                const Named own(Frame<double>(), "names-test-t" + std::to_string(t * 7 + i % 7), "names-test-shared");
+                const auto composed = own >> copy;                     // the same names, many threads
+                if (composed.parent() != "names-test-base") std::abort();
+            }
+        });
+    for (auto& th : threads) th.join();
+    EXPECT_EQ(names.size(), base + 2);
 }
 
 }  // namespace

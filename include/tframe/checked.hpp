@@ -23,8 +23,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <deque>
 #include <initializer_list>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -58,32 +58,80 @@ enum class MismatchPolicy { throw_exception, abort, warn };
 
 namespace detail {
 
-/// Frame names, interned: each distinct name gets a small integer once, so a check is
-/// one integer compare and carrying names costs no string work on the hot path.
+/// One interned name: its text and the number of FrameName handles that hold it.
+struct NameNode {
+    std::string text;
+    std::atomic<std::size_t> refs{0};
+};
+
+/// Frame names, interned and reference-counted: one node per distinct name in use, so
+/// two names are equal exactly when their nodes are (a check is one pointer compare),
+/// and a name is freed when the last Named using it is gone (memory is bounded by the
+/// names alive, not by every name ever used). Thread-safe: the table is guarded by a
+/// mutex, taken to intern a name and to drop its last handle; copying a handle is one
+/// atomic increment.
 class FrameNames {
 public:
+    /// Never destroyed, so Named objects with static storage may outlive main.
     static FrameNames& instance() {
-        static FrameNames names;
-        return names;
+        static FrameNames* names = new FrameNames;
+        return *names;
     }
-    std::uint32_t intern(std::string_view name) {
+    /// The node of `name`, with one more reference.
+    NameNode* acquire(std::string_view name) {
         std::lock_guard<std::mutex> lock(mutex_);
-        auto it = ids_.find(std::string(name));
-        if (it != ids_.end()) return it->second;
-        const auto id = std::uint32_t(names_.size());
-        names_.emplace_back(name);
-        ids_.emplace(names_.back(), id);
-        return id;
+        if (auto it = nodes_.find(name); it != nodes_.end()) {
+            it->second->refs.fetch_add(1, std::memory_order_relaxed);
+            return it->second.get();
+        }
+        auto node = std::make_unique<NameNode>();
+        node->text.assign(name.data(), name.size());
+        node->refs.store(1, std::memory_order_relaxed);
+        NameNode* raw = node.get();
+        nodes_.emplace(std::string_view(raw->text), std::move(node));
+        return raw;
     }
-    std::string_view name(std::uint32_t id) {
+    /// Drops one reference; the last one removes the name. Only a holder can copy a
+    /// handle, so a count of 1 cannot grow behind our back except through acquire,
+    /// which takes the lock: the last decrement happens under it.
+    void release(NameNode* node) {
+        std::size_t r = node->refs.load(std::memory_order_relaxed);
+        while (r > 1)
+            if (node->refs.compare_exchange_weak(r, r - 1, std::memory_order_acq_rel, std::memory_order_relaxed)) return;
         std::lock_guard<std::mutex> lock(mutex_);
-        return names_[id];  // a deque never moves its elements
+        if (node->refs.fetch_sub(1, std::memory_order_acq_rel) == 1) nodes_.erase(nodes_.find(std::string_view(node->text)));
+    }
+    /// How many distinct names are in use (for tests and diagnostics).
+    std::size_t size() {
+        std::lock_guard<std::mutex> lock(mutex_);
+        return nodes_.size();
     }
 
 private:
+    FrameNames() = default;
     std::mutex mutex_;
-    std::deque<std::string> names_;
-    std::unordered_map<std::string, std::uint32_t> ids_;
+    std::unordered_map<std::string_view, std::unique_ptr<NameNode>> nodes_;  // keys view node->text
+};
+
+/// A handle on an interned name (a counted reference): equal handles are equal names.
+class FrameName {
+public:
+    explicit FrameName(std::string_view name) : node_(FrameNames::instance().acquire(name)) {}
+    FrameName(const FrameName& other) noexcept : node_(other.node_) { node_->refs.fetch_add(1, std::memory_order_relaxed); }
+    FrameName& operator=(const FrameName& other) noexcept {
+        if (node_ != other.node_) {
+            other.node_->refs.fetch_add(1, std::memory_order_relaxed);
+            FrameNames::instance().release(node_);
+            node_ = other.node_;
+        }
+        return *this;
+    }
+    ~FrameName() { FrameNames::instance().release(node_); }
+    std::string_view view() const { return node_->text; }
+    bool operator==(const FrameName& other) const { return node_ == other.node_; }
+
+private:
+    NameNode* node_;  // never null: a moved-from handle is a copy, so it stays usable
 };
 
 inline std::atomic<MismatchPolicy>& mismatch_policy() {
@@ -97,12 +145,11 @@ inline std::string cat(std::initializer_list<std::string_view> parts) {
     for (std::string_view p : parts) s.append(p.data(), p.size());
     return s;
 }
-inline std::string chi(std::uint32_t child, std::uint32_t parent) {
-    auto& n = FrameNames::instance();
-    return cat({"χ_{", n.name(child), ",(", n.name(parent), ")}"});
+inline std::string chi(const FrameName& child, const FrameName& parent) {
+    return cat({"χ_{", child.view(), ",(", parent.view(), ")}"});
 }
-inline std::string point_in(std::uint32_t frame) { return cat({"p_{", FrameNames::instance().name(frame), "}"}); }
-inline std::string quoted(std::uint32_t id) { return cat({"'", FrameNames::instance().name(id), "'"}); }
+inline std::string point_in(const FrameName& frame) { return cat({"p_{", frame.view(), "}"}); }
+inline std::string quoted(const FrameName& name) { return cat({"'", name.view(), "'"}); }
 
 [[gnu::cold]] inline void mismatch(const std::string& message) {
     switch (mismatch_policy().load(std::memory_order_relaxed)) {
@@ -136,11 +183,11 @@ public:
     /// A frame χ_{child,(parent)}.
     Named(F value, std::string_view child, std::string_view parent)
         requires(!is_point)
-        : value_(std::move(value)), child_(intern(child)), parent_(intern(parent)) {}
+        : value_(std::move(value)), child_(child), parent_(parent) {}
     /// A point expressed in `frame`.
     Named(F value, std::string_view frame)
         requires is_point
-        : value_(std::move(value)), child_(intern(frame)), parent_(child_) {}
+        : value_(std::move(value)), child_(frame), parent_(child_) {}
 
     /// From another Named whose value converts (e.g. a batch expression into a batch).
     template <class U>
@@ -160,8 +207,8 @@ public:
 
     const F& value() const { return value_; }
     F& value() { return value_; }
-    std::string_view child() const { return detail::FrameNames::instance().name(child_); }
-    std::string_view parent() const { return detail::FrameNames::instance().name(parent_); }
+    std::string_view child() const { return child_.view(); }
+    std::string_view parent() const { return parent_.view(); }
     /// The frame a point is expressed in.
     std::string_view frame() const
         requires is_point
@@ -179,11 +226,12 @@ public:
         return assign(*this << f);
     }
 
-    std::uint32_t child_id() const { return child_; }
-    std::uint32_t parent_id() const { return parent_; }
+    /// The interned names (compared by the operators: one pointer compare).
+    const detail::FrameName& child_id() const { return child_; }
+    const detail::FrameName& parent_id() const { return parent_; }
 
-    /// Builds from interned ids (for the operators).
-    static Named from_ids(F value, std::uint32_t child, std::uint32_t parent) {
+    /// Builds from interned names (for the operators).
+    static Named from_ids(F value, const detail::FrameName& child, const detail::FrameName& parent) {
         return Named(std::move(value), child, parent, 0);
     }
 
@@ -195,11 +243,11 @@ private:
         parent_ = r.parent_id();
         return *this;
     }
-    Named(F value, std::uint32_t child, std::uint32_t parent, int) : value_(std::move(value)), child_(child), parent_(parent) {}
-    static std::uint32_t intern(std::string_view name) { return detail::FrameNames::instance().intern(name); }
+    Named(F value, const detail::FrameName& child, const detail::FrameName& parent, int)
+        : value_(std::move(value)), child_(child), parent_(parent) {}
 
     F value_;
-    std::uint32_t child_, parent_;
+    detail::FrameName child_, parent_;
 };
 
 template <class F>
