@@ -9,10 +9,21 @@
 //   tframe::load_binary(is, back);                // load_json screens untrusted JSON first
 //
 // Round trips are bit-exact for float and double (q̇ and q̈ are stored as the classes hold
-// them). Every object carries its format version (1); reading a truncated, corrupted or
-// wrong-version archive throws (cereal::Exception or tframe::ArchiveError, both
-// std::runtime_error) and never allocates more than the archive's own data justifies:
-// batches are read in blocks, growing only as data arrives.
+// them). Every object carries its format version (save writes 2; 1 and 2 are read) and,
+// from version 2, ends with a CRC-32C of its values in one canonical byte order
+// ("checksum": the same number in little- and big-endian archives and in JSON). Binary
+// archives must carry it; in JSON it is checked when present and may be left out, so a
+// file written or edited by hand loads. Reading a truncated, corrupted ("checksum
+// mismatch"), or wrong-version archive throws (cereal::Exception or
+// tframe::ArchiveError, both std::runtime_error) and never allocates more than the
+// archive's own data justifies: batches are read in blocks, growing only as data
+// arrives.
+//
+// Invariants on load (docs/notation.md §2, detail::stored_motion): a stored rotation
+// must be unit within 8ε (version 1: 1e-3) and is normalized as the constructors do; a
+// stored q̇ or q̈ that misses its invariant (q·q̇ = 0, q·q̈ = −¼|ω|²) beyond 8ε is
+// re-projected as set_rot_dt / set_rot_dtdt do, keeping ω and α; save writes frames by
+// the same rule, so every saved frame loads bit-exact.
 #pragma once
 
 #include <cereal/archives/json.hpp>
