@@ -37,10 +37,17 @@ std::string scratch(const std::string& name) {
     return (std::filesystem::path(t != nullptr && *t != '\0' ? t : "/tmp") / ("tframe_bench_" + std::to_string(::getpid()) + "_" + name)).string();
 }
 
-/// A binary PLY of n float vertices, written once per run.
+/// A binary PLY of n float vertices, written once per run (removed at exit).
 const std::string& cloud_file(std::size_t n) {
     static std::string path;
     static std::size_t made = 0;
+    static const bool cleanup = [] {
+        std::atexit([] {
+            if (!path.empty()) std::filesystem::remove(path);
+        });
+        return true;
+    }();
+    (void)cleanup;
     if (made == n) return path;
     if (!path.empty()) std::filesystem::remove(path);
     path = scratch("in_" + std::to_string(n) + ".ply");
@@ -124,7 +131,7 @@ void register_io() {
             }
             std::filesystem::remove(a);
             std::filesystem::remove(b);
-        })->MinTime(2.0)->UseRealTime();
+        })->MinTime(n >= 10'000'000 ? 8.0 : 2.0)->UseRealTime();  // (at least 5 rounds of Open3D's 1.3 s)
     }
 }
 
