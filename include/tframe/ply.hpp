@@ -209,6 +209,8 @@ private:
     std::uint64_t line_ = 1;          ///< ascii: the line being read
     std::uint64_t data_start_ = 0;
     bool in_data_ = false;
+    bool keep_lists_ = true;  ///< false while skipping: list items are checked, not kept
+    bool keep_items_ = true;  ///< ascii: whether read_ascii_value keeps its value
 };
 
 /// Writes a PLY file: the header, then records element by element in header order.

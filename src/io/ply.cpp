@@ -626,7 +626,8 @@ void PlyReader::read_binary(Chunk& chunk, std::size_t n, std::size_t max_bytes) 
                         if (got == 0)
                             fail("the file ends inside a " + std::string(type_name(prop.type)) + " value of '" +
                                  prop.name + "' (truncated)");
-                        for (std::size_t i = 0; i < got; ++i) v.push_back(load<V>(in_->data() + i * sizeof(V), swap));
+                        if (keep_lists_ || !prop.is_list)
+                            for (std::size_t i = 0; i < got; ++i) v.push_back(load<V>(in_->data() + i * sizeof(V), swap));
                         in_->consume(got * sizeof(V));
                         k += got;
                     }
@@ -745,7 +746,7 @@ void PlyReader::read_ascii_value(Column& column, Type t, std::size_t record, std
                     fail("expected a " + std::string(type_name(t)) + " value, " + found +
                          (result == Parsed::out_of_range ? " (out of range for " + std::string(type_name(t)) + ")" : ""));
             }
-            v.push_back(x);
+            if (keep_items_) v.push_back(x);
         },
         column.values);
 }
@@ -807,7 +808,9 @@ void PlyReader::read_ascii(Chunk& chunk, std::size_t n, std::size_t max_bytes) {
             }
             const std::uint64_t items = read_ascii_count(prop, r);
             ++value_index;
+            keep_items_ = keep_lists_;
             for (std::uint64_t k = 0; k < items; ++k) read_ascii_value(c, prop.type, r, value_index++);
+            keep_items_ = true;
             c.offsets.push_back(c.offsets.back() + items);
             bytes += std::size_t(items) * info(prop.type).size + sizeof(std::uint64_t);
         }
@@ -856,7 +859,16 @@ void PlyReader::skip_element() {
     if (done()) return;
     const std::size_t e = element_;
     Chunk scratch;
-    while (!done() && element_ == e) read(scratch, 1 << 16, kBufferBytes);
+    // Every value is read and checked; list items are not kept (a list of 4·10⁸ items
+    // costs a buffer, not 4·10⁸ values).
+    keep_lists_ = false;
+    try {
+        while (!done() && element_ == e) read(scratch, 1 << 16, kBufferBytes);
+    } catch (...) {
+        keep_lists_ = true;
+        throw;
+    }
+    keep_lists_ = true;
 }
 
 // ---- writing ----
