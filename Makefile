@@ -6,7 +6,7 @@ BUILD_DIR ?= build
 JOBS ?= 2
 CMAKE_ARGS ?=
 
-# Debian 12 packages the build needs (see docs/building.md).
+# Debian 12 packages the build needs (docs/building.md says which part needs which).
 PACKAGES := cmake g++ make libeigen3-dev libxsimd-dev libtbb-dev libgtest-dev libgmock-dev \
             libbenchmark-dev libcereal-dev rapidjson-dev qemu-user clang-14 libfuzzer-14-dev
 
