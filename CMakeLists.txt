@@ -38,6 +38,8 @@ include(TframeWarnings)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(xsimd 8 CONFIG REQUIRED)
 find_package(TBB 2021 CONFIG REQUIRED)
+# Header-only: the installed tframe/serialize.hpp includes it, so tframe carries it.
+find_package(cereal 1.3 CONFIG REQUIRED)
 # Debian's xsimd export names an `xtl` target it never defines.
 if(NOT TARGET xtl)
   add_library(xtl INTERFACE IMPORTED)

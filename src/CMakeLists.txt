@@ -22,7 +22,7 @@ target_include_directories(tframe
     ${PROJECT_SOURCE_DIR})
 target_compile_features(tframe PUBLIC cxx_std_20)
 target_link_libraries(tframe
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen cereal::cereal
   PRIVATE TBB::tbb $<BUILD_INTERFACE:xsimd>)
 set_target_properties(tframe PROPERTIES POSITION_INDEPENDENT_CODE ON)
 tframe_warnings(tframe)

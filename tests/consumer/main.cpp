@@ -1,7 +1,10 @@
-// Uses the installed headers: the Fig. 1 chain χ_{3,(0)} = χ_{3,(2)} >> χ_{2,(1)} >> χ_{1,(0)}.
+// Uses the installed headers: the Fig. 1 chain χ_{3,(0)} = χ_{3,(2)} >> χ_{2,(1)} >> χ_{1,(0)},
+// and a round trip through an archive (the package brings cereal along).
+#include <tframe/serialize.hpp>
 #include <tframe/tframe.hpp>
 
 #include <cstdio>
+#include <sstream>
 
 int main() {
     using namespace tframe;
@@ -12,6 +15,14 @@ int main() {
     const auto back = f30 >> !f10 >> !f21;
     if (!approx_equal(back, f32)) {
         std::puts("consumer: chain does not invert");
+        return 1;
+    }
+    std::stringstream archive;
+    save_binary(archive, f30);
+    MovingFrame<double> loaded;
+    load_binary(archive, loaded);
+    if (!approx_equal(loaded, f30)) {
+        std::puts("consumer: archive round trip differs");
         return 1;
     }
     std::printf("consumer: r_30 = (%.3f, %.3f, %.3f)\n", f30.pos().x(), f30.pos().y(), f30.pos().z());
