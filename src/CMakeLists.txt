@@ -1,18 +1,37 @@
 # The library: header-only scalar algebra plus the compiled batch kernels. One portable
-# binary: each file in arch/ is compiled for its instruction set, dispatch.cpp (baseline
+# binary: arch/kernels.cpp is compiled once per instruction set, dispatch.cpp (baseline
 # flags) picks one at run time.
 add_library(tframe
   dispatch.cpp
   frame_tree.cpp
   io/ply.cpp
-  io/output_file.cpp
-  arch/scalar.cpp
-  arch/sse2.cpp
-  arch/avx2.cpp
-  arch/avx512.cpp)
+  io/output_file.cpp)
 add_library(tframe::tframe ALIAS tframe)
-set_source_files_properties(arch/avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
-set_source_files_properties(arch/avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
+
+# The instruction sets: the entries of TFRAME_ISA_LIST in include/tframe/isa.hpp, each
+# compiled with its flags below (an entry without flags is baseline code).
+set(tframe_isa_flags_avx2 -mavx2 -mfma)
+set(tframe_isa_flags_avx512 -mavx512f -mfma)
+file(READ ${PROJECT_SOURCE_DIR}/include/tframe/isa.hpp tframe_isa_header)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/tframe/isa.hpp)
+string(REGEX MATCHALL "\n    X\\([a-z0-9_]+," tframe_isa_entries "${tframe_isa_header}")
+foreach(entry IN LISTS tframe_isa_entries)
+  string(REGEX REPLACE "\n    X\\(([a-z0-9_]+)," "\\1" isa "${entry}")
+  add_library(tframe_isa_${isa} OBJECT arch/kernels.cpp)
+  target_compile_definitions(tframe_isa_${isa} PRIVATE TFRAME_ARCH_ISA=${isa})
+  target_compile_options(tframe_isa_${isa} PRIVATE ${tframe_isa_flags_${isa}})
+  target_include_directories(tframe_isa_${isa} PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR})
+  target_link_libraries(tframe_isa_${isa} PRIVATE Eigen3::Eigen xsimd)
+  target_compile_features(tframe_isa_${isa} PRIVATE cxx_std_20)
+  set_target_properties(tframe_isa_${isa} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  tframe_warnings(tframe_isa_${isa})
+  target_sources(tframe PRIVATE $<TARGET_OBJECTS:tframe_isa_${isa}>)
+  list(APPEND tframe_isas ${isa})
+endforeach()
+if(NOT tframe_isas)
+  message(FATAL_ERROR "no instruction set found in include/tframe/isa.hpp's TFRAME_ISA_LIST")
+endif()
+message(STATUS "tframe: kernels for ${tframe_isas}")
 
 target_include_directories(tframe
   PUBLIC

@@ -30,18 +30,20 @@ namespace tframe {
 
 namespace {
 
-constexpr Isa kAllIsas[] = {Isa::scalar, Isa::sse2, Isa::avx2, Isa::avx512};
+#define TFRAME_ISA_VALUE(name, lanes, check) Isa::name,
+constexpr Isa kAllIsas[] = {TFRAME_ISA_LIST(TFRAME_ISA_VALUE)};
+#undef TFRAME_ISA_VALUE
 
 bool cpu_supports(Isa isa) {
     // __builtin_cpu_supports checks the OS saves the wider registers too. xsimd's own
     // detection is consulted as a second opinion (valgrind, for one, hides AVX-512 from
     // both).
-    const auto& xs = xsimd::available_architectures();
+    [[maybe_unused]] const auto& xs = xsimd::available_architectures();
     switch (isa) {
-        case Isa::scalar: return true;
-        case Isa::sse2: return __builtin_cpu_supports("sse2");
-        case Isa::avx2: return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && xs.fma3_avx2;
-        case Isa::avx512: return __builtin_cpu_supports("avx512f") && xs.avx512f;
+#define TFRAME_ISA_CHECK(name, lanes, check) \
+    case Isa::name: return check;
+        TFRAME_ISA_LIST(TFRAME_ISA_CHECK)
+#undef TFRAME_ISA_CHECK
     }
     return false;
 }
@@ -81,10 +83,10 @@ Isa initial_isa() {
 
 std::string_view isa_name(Isa isa) {
     switch (isa) {
-        case Isa::scalar: return "scalar";
-        case Isa::sse2: return "sse2";
-        case Isa::avx2: return "avx2";
-        case Isa::avx512: return "avx512";
+#define TFRAME_ISA_NAME(name, lanes, check) \
+    case Isa::name: return #name;
+        TFRAME_ISA_LIST(TFRAME_ISA_NAME)
+#undef TFRAME_ISA_NAME
     }
     return "unknown";
 }
@@ -92,8 +94,10 @@ std::string_view isa_name(Isa isa) {
 Isa parse_isa(std::string_view name) {
     for (Isa isa : kAllIsas)
         if (name == isa_name(isa)) return isa;
-    throw std::invalid_argument("unknown instruction set '" + std::string(name) +
-                                "' (expected scalar, sse2, avx2 or avx512)");
+    std::string expected;
+    for (Isa isa : kAllIsas) expected += (expected.empty() ? "" : ", ") + std::string(isa_name(isa));
+    throw std::invalid_argument("unknown instruction set '" + std::string(name) + "' (expected one of " + expected +
+                                ")");
 }
 
 bool isa_available(Isa isa) { return cpu_supports(isa); }
@@ -127,28 +131,14 @@ namespace detail {
 namespace {
 
 template <class T>
-const KernelTable<T>& table_for(Isa isa);
-
-template <>
-const KernelTable<float>& table_for<float>(Isa isa) {
+const KernelTable<T>& table_for(Isa isa) {
     switch (isa) {
-        case Isa::sse2: return sse2_kernels_float();
-        case Isa::avx2: return avx2_kernels_float();
-        case Isa::avx512: return avx512_kernels_float();
-        case Isa::scalar: break;
+#define TFRAME_ISA_TABLE(name, lanes, check) \
+    case Isa::name: return kernels_for<T, Isa::name>();
+        TFRAME_ISA_LIST(TFRAME_ISA_TABLE)
+#undef TFRAME_ISA_TABLE
     }
-    return scalar_kernels_float();
-}
-
-template <>
-const KernelTable<double>& table_for<double>(Isa isa) {
-    switch (isa) {
-        case Isa::sse2: return sse2_kernels_double();
-        case Isa::avx2: return avx2_kernels_double();
-        case Isa::avx512: return avx512_kernels_double();
-        case Isa::scalar: break;
-    }
-    return scalar_kernels_double();
+    return kernels_for<T, Isa::scalar>();
 }
 
 /// Elements per parallel block: a multiple of every register width (16 floats), so

@@ -1,5 +1,6 @@
-// src/kernel_table.hpp - one ISA's set of kernels, as plain function pointers. Each
-// src/arch/*.cpp defines one table per scalar type; src/dispatch.cpp picks one.
+// src/kernel_table.hpp - one ISA's set of kernels, as plain function pointers. The
+// translation unit of each ISA (src/arch/kernels.cpp, compiled once per entry of
+// TFRAME_ISA_LIST) defines its table per scalar type; src/dispatch.cpp picks one.
 #pragma once
 
 #include <cstddef>
@@ -24,14 +25,8 @@ struct KernelTable {
                                 std::size_t end);
 };
 
-// Defined in src/arch/<isa>.cpp.
-const KernelTable<float>& scalar_kernels_float();
-const KernelTable<double>& scalar_kernels_double();
-const KernelTable<float>& sse2_kernels_float();
-const KernelTable<double>& sse2_kernels_double();
-const KernelTable<float>& avx2_kernels_float();
-const KernelTable<double>& avx2_kernels_double();
-const KernelTable<float>& avx512_kernels_float();
-const KernelTable<double>& avx512_kernels_double();
+/// The kernels of instruction set I, defined by src/arch/kernels.cpp compiled for I.
+template <class T, Isa I>
+const KernelTable<T>& kernels_for();
 
 }  // namespace tframe::detail

@@ -1,5 +1,5 @@
 // src/lanes.hpp - lane policies for src/kernels.hpp: how W consecutive elements of one
-// component are loaded, stored and broadcast. Included only by src/arch/*.cpp.
+// component are loaded, stored and broadcast. Included only by src/arch/kernels.cpp.
 #pragma once
 
 #include <cstddef>
@@ -43,4 +43,18 @@ struct SimdLanes {
 };
 
 }  // namespace
+
+/// The lane architecture of the scalar entry of TFRAME_ISA_LIST.
+struct scalar_lanes {};
+
+/// The lane policy of an entry's lane architecture: ScalarLanes, or xsimd registers.
+template <class T, class Arch>
+struct LanesOf {
+    using type = SimdLanes<T, Arch>;
+};
+template <class T>
+struct LanesOf<T, scalar_lanes> {
+    using type = ScalarLanes<T>;
+};
+
 }  // namespace tframe::detail

@@ -10,11 +10,27 @@
 #include <string_view>
 #include <vector>
 
+/// The one list of instruction sets, from least to most preferred:
+/// X(name, lane architecture, CPU check). Everything else is generated from it: the
+/// enum and its names here; in src/, the CPU detection (the check may use `xs`, xsimd's
+/// available_architectures(), as a second opinion: valgrind hides AVX-512 from the
+/// CPUID-based check only sometimes), the kernel tables and their dispatch, and one
+/// translation unit per entry (src/arch/kernels.cpp, compiled with the flags
+/// src/CMakeLists.txt gives that name). Adding an instruction set is a line here and
+/// its compiler flags there.
+#define TFRAME_ISA_LIST(X)                                                                                  \
+    X(scalar, ::tframe::detail::scalar_lanes, true)                                                         \
+    X(sse2, ::xsimd::sse2, __builtin_cpu_supports("sse2"))                                                  \
+    X(avx2, ::xsimd::fma3<::xsimd::avx2>, __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && xs.fma3_avx2) \
+    X(avx512, ::xsimd::avx512f, __builtin_cpu_supports("avx512f") && xs.avx512f)
+
 namespace tframe {
 
-enum class Isa { scalar, sse2, avx2, avx512 };
+#define TFRAME_ISA_ENUM_ENTRY(name, lanes, check) name,
+enum class Isa { TFRAME_ISA_LIST(TFRAME_ISA_ENUM_ENTRY) };
+#undef TFRAME_ISA_ENUM_ENTRY
 
-/// "scalar", "sse2", "avx2" or "avx512".
+/// The name of an entry of TFRAME_ISA_LIST: "scalar", "sse2", "avx2" or "avx512".
 std::string_view isa_name(Isa isa);
 
 /// Parses a name as isa_name prints it; throws std::invalid_argument naming the text.

@@ -1,0 +1,47 @@
+// src/arch/kernels.cpp - the kernel tables of one instruction set. CMake compiles this
+// file once per entry of TFRAME_ISA_LIST (include/tframe/isa.hpp), with
+// -DTFRAME_ARCH_ISA=<name> and that entry's -m flags (src/CMakeLists.txt); it only
+// instantiates src/kernels.hpp with the entry's lanes, so no code for this ISA leaks
+// into a symbol another translation unit could link to.
+#include "src/kernels.hpp"
+#include "src/lanes.hpp"
+
+#ifndef TFRAME_ARCH_ISA
+#error "compile with -DTFRAME_ARCH_ISA=<an entry of TFRAME_ISA_LIST>"
+#endif
+
+namespace tframe::detail {
+
+namespace {
+
+constexpr Isa kIsa = Isa::TFRAME_ARCH_ISA;
+
+/// The lane architecture of entry I.
+template <Isa I>
+struct ArchOf;
+#define TFRAME_ISA_ARCH(name, lanes, check) \
+    template <>                             \
+    struct ArchOf<Isa::name> {              \
+        using type = lanes;                 \
+    };
+TFRAME_ISA_LIST(TFRAME_ISA_ARCH)
+#undef TFRAME_ISA_ARCH
+
+template <class T>
+using Lanes = typename LanesOf<T, typename ArchOf<kIsa>::type>::type;
+
+}  // namespace
+
+template <>
+const KernelTable<float>& kernels_for<float, kIsa>() {
+    static const KernelTable<float> table = Kernels<float, Lanes<float>>::table(kIsa);
+    return table;
+}
+
+template <>
+const KernelTable<double>& kernels_for<double, kIsa>() {
+    static const KernelTable<double> table = Kernels<double, Lanes<double>>::table(kIsa);
+    return table;
+}
+
+}  // namespace tframe::detail
