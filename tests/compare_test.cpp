@@ -9,6 +9,7 @@
 #include "support/compare.hpp"
 #include "support/random.hpp"
 #include "support/refdata.hpp"
+#include "tframe/batch.hpp"
 #include "tframe/tframe.hpp"
 
 namespace tframe::test {
@@ -129,6 +130,35 @@ TEST(RefTableTest, MissingColumnOrFileIsAnError) {
     const RefTable t("frames_compose.csv");
     EXPECT_THROW((void)t.num(0, "no_such_column"), std::runtime_error);
     EXPECT_EQ(t.text(1, "tag"), "spin_z");
+}
+
+TEST(ApproxEqual, BatchesDifferInOneElementOrInSize) {
+    std::vector<MovingFrame<double>> frames;
+    for (int i = 0; i < 37; ++i)
+        frames.emplace_back(Vec3<double>(i, 0, 1), Quat<double>(1, 0.1 * i, 0, 0), Vec3<double>(0, 1, 0),
+                            Vec3<double>(0, 0, 0.5));
+    const MovingFrameBatch<double> a(frames);
+    MovingFrameBatch<double> b(frames);
+    EXPECT_TRUE(approx_equal(a, b));
+    EXPECT_EQ(first_mismatch(a, b), std::nullopt);
+    // q and −q are the same rotation, element by element.
+    for (std::size_t k = 3; k < 7; ++k) b.component(k)[5] = -b.component(k)[5];
+    for (std::size_t k = 10; k < 14; ++k) b.component(k)[5] = -b.component(k)[5];
+    for (std::size_t k = 17; k < 21; ++k) b.component(k)[5] = -b.component(k)[5];
+    EXPECT_TRUE(approx_equal(a, b));
+    // One component of one element off.
+    b.component(8)[29] += 1e-9;  // ṙ.y of element 29
+    EXPECT_FALSE(approx_equal(a, b));
+    EXPECT_EQ(first_mismatch(a, b), std::optional<std::size_t>(29));
+    EXPECT_TRUE(approx_equal(a, b, 1e-8));
+    // Sizes.
+    MovingFrameBatch<double> shorter(frames);
+    shorter.resize(36);
+    EXPECT_FALSE(approx_equal(a, shorter));
+    EXPECT_EQ(first_mismatch(a, shorter), std::optional<std::size_t>(36));
+    Points<float> p(std::vector<Vec3<float>>{{1, 2, 3}}), q(std::vector<Vec3<float>>{{1, 2, 3.001f}});
+    EXPECT_FALSE(approx_equal(p, q));
+    EXPECT_TRUE(approx_equal(p, q, 1e-3f));
 }
 
 }  // namespace

@@ -21,11 +21,13 @@
 #include <cstring>
 #include <memory>
 #include <new>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
 
+#include "tframe/approx.hpp"
 #include "tframe/detail/batch_kernels.hpp"
 #include "tframe/frame.hpp"
 #include "tframe/isa.hpp"
@@ -1120,6 +1122,27 @@ Points<T> outer(const SoaRef<T, KF>& frames, const SoaRef<T, 3>& points) {
     Points<T> out(m * n);
     outer(frames, points, out);
     return out;
+}
+
+// ---- comparing batches ----
+
+/// The index of the first element where a and b are not approx_equal (tframe/approx.hpp:
+/// each component within tol · max(1, |a|, |b|), q and −q the same rotation); the
+/// smaller size when the sizes differ; nullopt when every element matches.
+template <class T, std::size_t K>
+std::optional<std::size_t> first_mismatch(const SoaRef<T, K>& a, const SoaRef<T, K>& b,
+                                          std::type_identity_t<T> tol = default_tolerance<T>()) {
+    const std::size_t n = std::min(a.size(), b.size());
+    for (std::size_t i = 0; i < n; ++i)
+        if (!approx_equal(a.get(i), b.get(i), tol)) return i;
+    if (a.size() != b.size()) return n;
+    return std::nullopt;
+}
+
+/// Element-wise approx_equal of two batches of one kind: false when the sizes differ.
+template <class T, std::size_t K>
+bool approx_equal(const SoaRef<T, K>& a, const SoaRef<T, K>& b, std::type_identity_t<T> tol = default_tolerance<T>()) {
+    return !first_mismatch(a, b, tol).has_value();
 }
 
 }  // namespace tframe
