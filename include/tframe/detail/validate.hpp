@@ -12,32 +12,10 @@
 #include <utility>
 
 #include "tframe/detail/eigen_bridge.hpp"
+#include "tframe/detail/messages.hpp"
 #include "tframe/types.hpp"
 
 namespace tframe::detail {
-
-/// Throws Error("<where>: <what> <value> <why>"), the value printed to round-trip.
-template <class Error = std::invalid_argument, class Printable>
-[[noreturn]] inline void throw_invalid(const char* where, const char* what, const Printable& value,
-                                       const char* why) {
-    std::ostringstream msg;
-    msg.precision(std::numeric_limits<double>::max_digits10);
-    msg << where << ": " << what << ' ' << value << ' ' << why;
-    throw Error(msg.str());
-}
-
-struct QuatText {
-    double w, x, y, z;
-};
-inline std::ostream& operator<<(std::ostream& os, const QuatText& q) {
-    return os << '(' << q.w << ", " << q.x << ", " << q.y << ", " << q.z << ')';
-}
-struct VecText {
-    double x, y, z;
-};
-inline std::ostream& operator<<(std::ostream& os, const VecText& v) {
-    return os << '(' << v.x << ", " << v.y << ", " << v.z << ')';
-}
 
 /// Returns q scaled to unit norm. Throws std::invalid_argument naming the value when q
 /// is zero or not finite. A q that is already unit to within a few ulp is returned
