@@ -8,6 +8,7 @@
 
 #include "support/compare.hpp"
 #include "support/random.hpp"
+#include "tframe/batch.hpp"
 #include "tframe/checked.hpp"
 #include "tframe/tframe.hpp"
 

@@ -29,6 +29,7 @@
 
 #include "tframe/approx.hpp"
 #include "tframe/detail/batch_kernels.hpp"
+#include "tframe/detail/kinds.hpp"
 #include "tframe/frame.hpp"
 #include "tframe/isa.hpp"
 #include "tframe/moving_frame.hpp"
@@ -887,59 +888,6 @@ private:
 };
 
 // ---- operand classification for the operators ----
-
-template <class X>
-struct BatchKind {
-    static constexpr std::size_t k = 0;  // not a batch
-    static constexpr bool expr = false;
-};
-template <class T, std::size_t K>
-struct BatchKind<SoaRef<T, K>> {
-    using scalar = T;
-    static constexpr std::size_t k = K;
-    static constexpr bool expr = false;
-};
-template <class T, std::size_t K>
-struct BatchKind<Soa<T, K>> : BatchKind<SoaRef<T, K>> {};
-template <class T, std::size_t K>
-struct BatchKind<SoaView<T, K>> : BatchKind<SoaRef<T, K>> {};
-template <class T, std::size_t K>
-struct BatchKind<Expr<T, K>> : BatchKind<SoaRef<T, K>> {
-    static constexpr bool expr = true;
-};
-template <class T>
-struct BatchKind<RigidPointsExpr<T>> : BatchKind<Expr<T, 3>> {};
-
-template <class X>
-struct SingleKind {
-    static constexpr int kind = 0;
-};
-template <class T>
-struct SingleKind<Frame<T>> {
-    using scalar = T;
-    static constexpr int kind = 7;
-};
-template <class T>
-struct SingleKind<MovingFrame<T>> {
-    using scalar = T;
-    static constexpr int kind = 21;
-};
-template <class T>
-struct SingleKind<Eigen::Matrix<T, 3, 1>> {
-    using scalar = T;
-    static constexpr int kind = 3;
-};
-template <class T>
-struct SingleKind<MovingPoint<T>> {
-    using scalar = T;
-    static constexpr int kind = 9;
-};
-
-/// 3, 9, 7 or 21 for a batch, batch expression or single value of that kind; else 0.
-template <class X>
-inline constexpr std::size_t kind_of = BatchKind<X>::k != 0 ? BatchKind<X>::k : std::size_t(SingleKind<X>::kind);
-template <class X>
-inline constexpr bool is_batch = BatchKind<X>::k != 0;
 
 template <class X>
 struct ScalarOf {

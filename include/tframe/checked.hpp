@@ -17,6 +17,9 @@
 //   Typed<Frame<double>, Flange, World> g10(frame10);
 //   auto g20 = g21 >> g10;                 // Typed<Frame<double>, Tool, World>
 //   g10 >> g21;                            // does not compile (static_assert)
+//
+// Both wrap batches too (Named<Points<float>>, Typed<MovingFrameBatch<double>, …>): this
+// header classifies them without the batch engine; include tframe/batch.hpp to use them.
 #pragma once
 
 #include <atomic>
@@ -33,7 +36,7 @@
 #include <unordered_map>
 #include <utility>
 
-#include "tframe/batch.hpp"
+#include "tframe/detail/kinds.hpp"
 #include "tframe/frame.hpp"
 #include "tframe/moving_frame.hpp"
 #include "tframe/moving_point.hpp"
