@@ -129,15 +129,7 @@ std::vector<T*> out_arrays(const SoaRef<T, K>& b) {
     return std::vector<T*>(b.components(), b.components() + K);
 }
 
-/// {R row-major, t}: the argument of the point-transform kernel.
-template <class T>
-std::array<T, 12> rigid_transform(const Frame<T>& f) {
-    std::array<T, 12> rt;
-    for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) rt[std::size_t(3 * a + b)] = f.rotmat()(a, b);
-    rt[9] = f.pos().x(), rt[10] = f.pos().y(), rt[11] = f.pos().z();
-    return rt;
-}
+using detail::rigid_transform;  // {R row-major, t}: the argument of the point-transform kernel
 
 std::string tname(float) { return "float"; }
 std::string tname(double) { return "double"; }

@@ -494,6 +494,11 @@ inline std::array<T, 12> rigid_transform(const Pose<T>& p) {
     rt[9] = p.r.x, rt[10] = p.r.y, rt[11] = p.r.z;
     return rt;
 }
+/// The same of a frame (its cached rotmat() is this very matrix).
+template <class T>
+inline std::array<T, 12> rigid_transform(const Frame<T>& f) {
+    return rigid_transform(pose(f));
+}
 
 /// One operand of a chain: a batch (pointers to its arrays), or one frame broadcast
 /// (its components stored here). Applied as >> (inverted: >> its inverse).
@@ -1054,10 +1059,8 @@ void outer(const SoaRef<T, KF>& frames, const SoaRef<T, 3>& points, SoaRef<T, 3>
     }
     std::vector<T> rt(12 * m);
     for (std::size_t f = 0; f < m; ++f) {
-        const Frame<T> fr = detail::get<T, 7>(frames.components(), f);
-        for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b) rt[12 * f + std::size_t(3 * a + b)] = fr.rotmat()(a, b);
-        rt[12 * f + 9] = fr.pos().x(), rt[12 * f + 10] = fr.pos().y(), rt[12 * f + 11] = fr.pos().z();
+        const auto one = detail::rigid_transform(detail::get<T, 7>(frames.components(), f));
+        std::copy(one.begin(), one.end(), rt.begin() + std::ptrdiff_t(12 * f));
     }
     detail::run_outer_points(rt.data(), m, points.components(), n, out.components());
 }

@@ -277,19 +277,18 @@ TFRAME_FORMULA RotationState<S> compose_rotation(const RotationState<S>& ab, con
 
 /// χ_{a,(b)} = χ_{a,(c)} << χ_{b,(c)} = χ_{a,(c)} >> !χ_{b,(c)}: q_ab = q_bc* ⊗ q_ac,
 /// differentiated as a product (d/dt q* = q̇* for a unit q).
-template <class S>
-TFRAME_FORMULA RotationState<S> relative_rotation(const RotationState<S>& ac, const RotationState<S>& bc) {
-    const S two(2.0f);
-    const Q4<S> c = conj(bc.q), c_dt = conj(bc.q_dt), c_dtdt = conj(bc.q_dtdt);
-    return {qmul(c, ac.q), qmul(c_dt, ac.q) + qmul(c, ac.q_dt),
-            qmul(c_dtdt, ac.q) + two * qmul(c_dt, ac.q_dt) + qmul(c, ac.q_dtdt)};
-}
-
 /// !χ_{a,(b)} = χ_{b,(a)}: q' = q*  (Eq. 20). For a unit q, Eq. 22 (−q* q̇ q*) equals q̇*,
 /// and the second derivative of q* is q̈* (the paper's Eq. 23 carries a sign typo).
 template <class S>
 TFRAME_FORMULA RotationState<S> invert_rotation(const RotationState<S>& ab) {
     return {conj(ab.q), conj(ab.q_dt), conj(ab.q_dtdt)};
+}
+
+/// The rotation part of a << b: compose_rotation with the inverted rotation (the same
+/// operations in the same order as building !b first, without storing it).
+template <class S>
+TFRAME_FORMULA RotationState<S> relative_rotation(const RotationState<S>& ac, const RotationState<S>& bc) {
+    return compose_rotation(ac, invert_rotation(bc));
 }
 
 // ---------------------------------------------------------------------------------
