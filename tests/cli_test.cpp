@@ -383,6 +383,13 @@ TEST_F(Cli, OutputsThatAreNotRegularFilesAreRefused) {
         << m.output;
 }
 
+TEST_F(Cli, AnOutputNameAtTheFileSystemsLimitWorks) {
+    write("in.ply", kAsciiHead + "1 2 3\n4 5 6\n");
+    const std::string name = std::string(251, 'n') + ".ply";  // 255 bytes
+    ASSERT_EQ(cli("transform " + path("in.ply") + " " + path(name) + " --quiet").code, 0);
+    EXPECT_TRUE(fs::exists(path(name)));
+}
+
 TEST_F(Cli, InputsThatAreNotRegularFilesAreRefusedWithoutWaiting) {
     ASSERT_EQ(::mkfifo(path("fifo").c_str(), 0600), 0);
     const CliResult f = cli("info " + path("fifo"));

@@ -59,7 +59,7 @@ constexpr const char* kUsage =
     "  tframe transform IN.ply OUT.ply [--pos x,y,z] [--rot w,x,y,z | --rpy roll,pitch,yaw | --axis-angle x,y,z,deg]\n"
     "  tframe transform IN.ply OUT.ply --chain CHAIN.json [--from FRAME] [--to FRAME]\n"
     "options: --ascii (write ascii; default binary_little_endian), --threads N, --chunk N (at most N vertices\n"
-    "         per chunk; chunks are at most 16 MiB of values either way), --quiet (no progress bar)\n"
+    "         per chunk; a chunk holds at most 256 KiB of values either way), --quiet (no progress bar)\n"
     "Angles: --rpy in radians, R = Rz(yaw) Ry(pitch) Rx(roll); --axis-angle in degrees.\n";
 
 std::vector<double> numbers(const std::string& what, const std::string& text, std::size_t count) {

@@ -100,8 +100,9 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
         fail("cannot inspect the output", errno);
     }
     if (!replace_mode_known_) mode_ = default_mode();
-    // A hidden name in the same directory (so rename is atomic), unique per run.
-    std::string name = directory_of(path_) + "/." + base_of(path_) + ".tframe-XXXXXX";
+    // A hidden name in the same directory (so rename is atomic), unique per run; the
+    // output's name is cut to 200 bytes in it, so a name near the 255-byte limit works.
+    std::string name = directory_of(path_) + "/." + base_of(path_).substr(0, 200) + ".tframe-XXXXXX";
     BlockSignals block;
     fd_ = ::mkostemp(name.data(), O_CLOEXEC);
     if (fd_ < 0) fail("cannot create a temporary file in its directory", errno);
