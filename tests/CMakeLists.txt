@@ -7,6 +7,7 @@ add_executable(tframe_scalar_tests
   refdata_test.cpp
   properties_test.cpp
   finite_difference_test.cpp
+  group_axioms_test.cpp
   api_test.cpp)
 target_include_directories(tframe_scalar_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tframe_scalar_tests PRIVATE tframe::tframe GTest::gtest_main)

@@ -1,6 +1,7 @@
 // Group properties of the T algebra (paper §3), typed over float and double, on random
 // frames and on the regimes where quaternion code breaks: near identity, near 180°,
-// negated quaternions.
+// negated quaternions; each check's largest error is printed at exit. The same axioms
+// for every kind of frame, batches included, are tests/group_axioms_test.cpp.
 #include <gtest/gtest.h>
 
 #include <numbers>
