@@ -45,9 +45,9 @@ TYPED_TEST(Api, DefaultsAreTheIdentityAtRest) {
     EXPECT_TRUE(m.rot_dt().coeffs().isZero(0));
     EXPECT_TRUE(m.rot_dtdt().coeffs().isZero(0));
     const MovingPoint<T> p;
-    EXPECT_EQ(p.pos, Vec3<T>::Zero());
-    EXPECT_EQ(p.vel, Vec3<T>::Zero());
-    EXPECT_EQ(p.acc, Vec3<T>::Zero());
+    EXPECT_EQ(p.pos(), Vec3<T>::Zero());
+    EXPECT_EQ(p.vel(), Vec3<T>::Zero());
+    EXPECT_EQ(p.acc(), Vec3<T>::Zero());
 }
 
 TYPED_TEST(Api, NonUnitQuaternionIsNormalizedAndUnitOneKeptExactly) {
@@ -102,7 +102,7 @@ TYPED_TEST(Api, MovingPointRejectsNonFiniteInputWithTheValue) {
     const T big = std::numeric_limits<T>::max();
     const MovingPoint<T> far(Vec3<T>(big, 0, 0));
     const MovingFrame<T> shift(Vec3<T>(big, 0, 0), Quat<T>::Identity());
-    EXPECT_FALSE((far >> shift).pos.allFinite());
+    EXPECT_FALSE((far >> shift).pos().allFinite());
 }
 
 TYPED_TEST(Api, RatesWhoseStoredDerivativesOverflowAreRejectedAndLeaveTheFrame) {
@@ -324,8 +324,8 @@ TEST(PaperExamples, SpinningFrameCarriesAPoint) {
     EXPECT_TRUE(close_vec(c.acc(), Vec3<double>(-4, 0, 0), 1e-15, "a"));
     // A point moving at 1 m/s along B's x, seen from the ground: Coriolis doubles.
     const auto p = MovingPoint<double>(Vec3<double>(1, 0, 0), Vec3<double>(1, 0, 0)) >> b;
-    EXPECT_TRUE(close_vec(p.vel, Vec3<double>(1, 2, 0), 1e-15, "v"));
-    EXPECT_TRUE(close_vec(p.acc, Vec3<double>(-4, 4, 0), 1e-15, "a"));
+    EXPECT_TRUE(close_vec(p.vel(), Vec3<double>(1, 2, 0), 1e-15, "v"));
+    EXPECT_TRUE(close_vec(p.acc(), Vec3<double>(-4, 4, 0), 1e-15, "a"));
 }
 
 }  // namespace
@@ -347,7 +347,7 @@ TEST(PaperExamples, ReadmeExample) {
     const Vec3<double> p0 = p2 >> f21 >> f10;
     EXPECT_TRUE(close_vec(p0, Vec3<double>(1, 1, 1), 1e-15, "p0"));
     const MovingPoint<double> m0 = MovingPoint<double>(p2) >> f20;
-    EXPECT_TRUE(close_vec(m0.vel, Vec3<double>(0.5 - 2, 2, 0), 1e-15, "m0.vel"));
+    EXPECT_TRUE(close_vec(m0.vel(), Vec3<double>(0.5 - 2, 2, 0), 1e-15, "m0.vel"));
 }
 
 }  // namespace

@@ -540,11 +540,11 @@ TYPED_TEST(Batch, ChronoReferenceThroughBatches) {
             EXPECT_TRUE(close_frame(ai.get(i), want(inv, "Ainv"), tol, at + " !A", this->log("refdata")));
             EXPECT_TRUE(close_frame(d.get(i), want(shift, "D"), tol, at + " A << B", this->log("refdata")));
             EXPECT_TRUE(
-                close_vec(abs.get(i).vel, kin.vec3(i, "spd_moving_l2p"), tol, at + " point vel", this->log("refdata")));
+                close_vec(abs.get(i).vel(), kin.vec3(i, "spd_moving_l2p"), tol, at + " point vel", this->log("refdata")));
             EXPECT_TRUE(
-                close_vec(abs.get(i).acc, kin.vec3(i, "acc_moving_l2p"), tol, at + " point acc", this->log("refdata")));
-            EXPECT_TRUE(close_vec(rel.get(i).vel, kin.vec3(i, "spd_p2l"), tol, at + " p2l vel", this->log("refdata")));
-            EXPECT_TRUE(close_vec(rel.get(i).acc, kin.vec3(i, "acc_p2l"), tol, at + " p2l acc", this->log("refdata")));
+                close_vec(abs.get(i).acc(), kin.vec3(i, "acc_moving_l2p"), tol, at + " point acc", this->log("refdata")));
+            EXPECT_TRUE(close_vec(rel.get(i).vel(), kin.vec3(i, "spd_p2l"), tol, at + " p2l vel", this->log("refdata")));
+            EXPECT_TRUE(close_vec(rel.get(i).acc(), kin.vec3(i, "acc_p2l"), tol, at + " p2l acc", this->log("refdata")));
         }
     });
 }

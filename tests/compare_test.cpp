@@ -109,7 +109,10 @@ TEST(ApproxEqual, VectorsPointsAndNaN) {
     const MovingPoint<double> p(Vec3<double>(1, 2, 3), Vec3<double>(4, 5, 6), Vec3<double>(7, 8, 9));
     for (int f = 0; f < 3; ++f) {
         MovingPoint<double> q = p;
-        (f == 0 ? q.pos : f == 1 ? q.vel : q.acc).y() += 1e-6;
+        const Vec3<double> dy(0, 1e-6, 0);
+        if (f == 0) q.set_pos(q.pos() + dy);
+        if (f == 1) q.set_vel(q.vel() + dy);
+        if (f == 2) q.set_acc(q.acc() + dy);
         EXPECT_FALSE(approx_equal(q, p, 1e-9)) << f;
     }
     EXPECT_TRUE(approx_equal(p, p, 0.0));

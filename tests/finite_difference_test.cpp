@@ -36,7 +36,7 @@ Pose pose_at(const MovingFrame<LD>& f, LD t) {
 }
 
 MovingPoint<LD> point_at(const MovingPoint<LD>& p, LD t) {
-    return MovingPoint<LD>(p.pos + p.vel * t + p.acc * (t * t / 2));
+    return MovingPoint<LD>(p.pos() + p.vel() * t + p.acc() * (t * t / 2));
 }
 
 /// The default step: truncation (h⁶) and rounding (eps/h²) errors both stay below 1e-11
@@ -86,9 +86,9 @@ void expect_matches_differences(const std::function<Vec3<LD>(LD)>& pos, const Mo
     const double tol = 2e-10;  // observed maximum 2.7e-11 (wide ranges)
     const std::string log = "long double finite differences " + what.substr(0, what.find(", case"));
     const auto [v, a] = derivatives<Vec3<LD>>(pos);
-    EXPECT_TRUE(close_vec(analytic.pos, pos(0), tol, what + " pos", log));
-    EXPECT_TRUE(close_vec(analytic.vel, v, tol, what + " vel", log));
-    EXPECT_TRUE(close_vec(analytic.acc, a, tol, what + " acc", log));
+    EXPECT_TRUE(close_vec(analytic.pos(), pos(0), tol, what + " pos", log));
+    EXPECT_TRUE(close_vec(analytic.vel(), v, tol, what + " vel", log));
+    EXPECT_TRUE(close_vec(analytic.acc(), a, tol, what + " acc", log));
 }
 
 class FiniteDifferences : public ::testing::Test {
@@ -146,7 +146,7 @@ TEST_F(FiniteDifferences, MovingPointToParent) {
     for (int i = 0; i < kCases; ++i) {
         const auto b = rnd.moving_frame();
         const auto p = rnd.moving_point();
-        expect_matches_differences([&](LD t) { return Vec3<LD>(point_at(p, t).pos >> pose_at(b, t)); }, p >> b,
+        expect_matches_differences([&](LD t) { return Vec3<LD>(point_at(p, t).pos() >> pose_at(b, t)); }, p >> b,
                                    "point >> b, case " + std::to_string(i));
     }
 }
@@ -155,7 +155,7 @@ TEST_F(FiniteDifferences, MovingPointToLocal) {
     for (int i = 0; i < kCases; ++i) {
         const auto b = rnd.moving_frame();
         const auto p = rnd.moving_point();
-        expect_matches_differences([&](LD t) { return Vec3<LD>(point_at(p, t).pos << pose_at(b, t)); }, p << b,
+        expect_matches_differences([&](LD t) { return Vec3<LD>(point_at(p, t).pos() << pose_at(b, t)); }, p << b,
                                    "point << b, case " + std::to_string(i));
     }
 }

@@ -128,12 +128,12 @@ TYPED_TEST(GroupProperties, PointsThroughChains) {
         EXPECT_TRUE(approx_equal((mp >> a) << a, mp, T(this->tol))) << at;
         EXPECT_TRUE(approx_equal(mp << a, mp >> !a, T(this->tol))) << at;
         // A moving point is the origin of a moving frame with any rotation.
-        const MovingFrame<T> as_frame(mp.pos, this->rnd.rotation(), mp.vel, Vec3<T>::Zero(), mp.acc);
+        const MovingFrame<T> as_frame(mp.pos(), this->rnd.rotation(), mp.vel(), Vec3<T>::Zero(), mp.acc());
         const auto through = as_frame >> a;
         const auto mpa = mp >> a;
-        EXPECT_TRUE(close_vec(mpa.pos, through.pos(), this->tol, at + " point as frame pos", log));
-        EXPECT_TRUE(close_vec(mpa.vel, through.vel(), this->tol, at + " point as frame vel", log));
-        EXPECT_TRUE(close_vec(mpa.acc, through.acc(), this->tol, at + " point as frame acc", log));
+        EXPECT_TRUE(close_vec(mpa.pos(), through.pos(), this->tol, at + " point as frame pos", log));
+        EXPECT_TRUE(close_vec(mpa.vel(), through.vel(), this->tol, at + " point as frame vel", log));
+        EXPECT_TRUE(close_vec(mpa.acc(), through.acc(), this->tol, at + " point as frame acc", log));
     }
 }
 

@@ -136,16 +136,16 @@ TYPED_TEST(ChronoReference, PointKinematics) {
         const auto fixed = MovingPoint<T>(p) >> b;
         const auto moving = MovingPoint<T>(p, v, a) >> b;
         const auto rel = MovingPoint<T>(p, v, a) << b;
-        EXPECT_TRUE(close_vec(fixed.pos, Vec3<T>(p >> b.frame()), tol, at + " fixed pos", log));
-        EXPECT_TRUE(close_vec(fixed.vel, t.vec3(i, "spd_fixed_l2p"), tol, at + " spd_fixed_l2p", log));
-        EXPECT_TRUE(close_vec(fixed.acc, t.vec3(i, "acc_fixed_l2p"), tol, at + " acc_fixed_l2p", log));
-        EXPECT_TRUE(close_vec((MovingPoint<T>(p, v) >> b).vel, t.vec3(i, "spd_moving_l2p"), tol,
+        EXPECT_TRUE(close_vec(fixed.pos(), Vec3<T>(p >> b.frame()), tol, at + " fixed pos", log));
+        EXPECT_TRUE(close_vec(fixed.vel(), t.vec3(i, "spd_fixed_l2p"), tol, at + " spd_fixed_l2p", log));
+        EXPECT_TRUE(close_vec(fixed.acc(), t.vec3(i, "acc_fixed_l2p"), tol, at + " acc_fixed_l2p", log));
+        EXPECT_TRUE(close_vec((MovingPoint<T>(p, v) >> b).vel(), t.vec3(i, "spd_moving_l2p"), tol,
                               at + " spd_moving_l2p", log));
-        EXPECT_TRUE(close_vec(moving.vel, t.vec3(i, "spd_moving_l2p"), tol, at + " spd_moving_l2p", log));
-        EXPECT_TRUE(close_vec(moving.acc, t.vec3(i, "acc_moving_l2p"), tol, at + " acc_moving_l2p", log));
-        EXPECT_TRUE(close_vec(rel.pos, Vec3<T>(p << b.frame()), tol, at + " p2l pos", log));
-        EXPECT_TRUE(close_vec(rel.vel, t.vec3(i, "spd_p2l"), tol, at + " spd_p2l", log));
-        EXPECT_TRUE(close_vec(rel.acc, t.vec3(i, "acc_p2l"), tol, at + " acc_p2l", log));
+        EXPECT_TRUE(close_vec(moving.vel(), t.vec3(i, "spd_moving_l2p"), tol, at + " spd_moving_l2p", log));
+        EXPECT_TRUE(close_vec(moving.acc(), t.vec3(i, "acc_moving_l2p"), tol, at + " acc_moving_l2p", log));
+        EXPECT_TRUE(close_vec(rel.pos(), Vec3<T>(p << b.frame()), tol, at + " p2l pos", log));
+        EXPECT_TRUE(close_vec(rel.vel(), t.vec3(i, "spd_p2l"), tol, at + " spd_p2l", log));
+        EXPECT_TRUE(close_vec(rel.acc(), t.vec3(i, "acc_p2l"), tol, at + " acc_p2l", log));
     }
 }
 
@@ -255,8 +255,8 @@ TYPED_TEST(ChronoChain, RobotAndConveyorThreeWays) {
         EXPECT_TRUE(close_vec(p6, t.vec3(c, "p8_in6_vecchain"), tol, at + " p8 vector chain", log));
         EXPECT_TRUE(close_vec(Vec3<T>(p8 >> r), t.vec3(c, "p8_in6"), tol, at + " p8 >> R", log));
         const auto mp = MovingPoint<T>(p8) >> r;
-        EXPECT_TRUE(close_vec(mp.vel, t.vec3(c, "p8_spd_in6"), tol, at + " p8 speed", log));
-        EXPECT_TRUE(close_vec(mp.acc, t.vec3(c, "p8_acc_in6"), tol, at + " p8 acceleration", log));
+        EXPECT_TRUE(close_vec(mp.vel(), t.vec3(c, "p8_spd_in6"), tol, at + " p8 speed", log));
+        EXPECT_TRUE(close_vec(mp.acc(), t.vec3(c, "p8_acc_in6"), tol, at + " p8 acceleration", log));
     }
 }
 

@@ -69,8 +69,8 @@ bool same(const MovingFrame<T>& a, const MovingFrame<T>& b) {
 }
 template <class T>
 bool same(const MovingPoint<T>& a, const MovingPoint<T>& b) {
-    return same_bits(a.pos.data(), b.pos.data(), 3) && same_bits(a.vel.data(), b.vel.data(), 3) &&
-           same_bits(a.acc.data(), b.acc.data(), 3);
+    return same_bits(a.pos().data(), b.pos().data(), 3) && same_bits(a.vel().data(), b.vel().data(), 3) &&
+           same_bits(a.acc().data(), b.acc().data(), 3);
 }
 template <class T, std::size_t K>
 bool same(const Soa<T, K>& a, const Soa<T, K>& b) {

@@ -70,7 +70,7 @@ bool approx_equal(const MovingFrame<T>& a, const MovingFrame<T>& b,
 template <class T>
 bool approx_equal(const MovingPoint<T>& a, const MovingPoint<T>& b,
                   std::type_identity_t<T> tol = default_tolerance<T>()) {
-    return detail::close(a.pos, b.pos, tol) && detail::close(a.vel, b.vel, tol) && detail::close(a.acc, b.acc, tol);
+    return detail::close(a.pos(), b.pos(), tol) && detail::close(a.vel(), b.vel(), tol) && detail::close(a.acc(), b.acc(), tol);
 }
 
 }  // namespace tframe

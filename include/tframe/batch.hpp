@@ -83,7 +83,7 @@ inline void put(T* const* c, std::size_t i, const Vec3<T>& v) {
 }
 template <class T>
 inline void put(T* const* c, std::size_t i, const MovingPoint<T>& p) {
-    put3(c, i, p.pos), put3(c + 3, i, p.vel), put3(c + 6, i, p.acc);
+    put3(c, i, p.pos()), put3(c + 3, i, p.vel()), put3(c + 6, i, p.acc());
 }
 template <class T>
 inline void put(T* const* c, std::size_t i, const Frame<T>& f) {
@@ -611,9 +611,9 @@ public:
     static Expr from_point(const MovingPoint<T>& p) {
         Expr e;
         e.src_single_ = true;
-        std::copy(p.pos.data(), p.pos.data() + 3, e.src_value_);
-        std::copy(p.vel.data(), p.vel.data() + 3, e.src_value_ + 3);
-        std::copy(p.acc.data(), p.acc.data() + 3, e.src_value_ + 6);
+        std::copy(p.pos().data(), p.pos().data() + 3, e.src_value_);
+        std::copy(p.vel().data(), p.vel().data() + 3, e.src_value_ + 3);
+        std::copy(p.acc().data(), p.acc().data() + 3, e.src_value_ + 6);
         return e;
     }
 

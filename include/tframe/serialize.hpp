@@ -318,9 +318,9 @@ void load(Archive& ar, MovingFrame<T>& f) {
 template <class Archive, class T>
 void save(Archive& ar, const MovingPoint<T>& p) {
     detail::ObjectWriter<Archive> w(ar);
-    w.field("pos", detail::arr(p.pos));
-    w.field("vel", detail::arr(p.vel));
-    w.field("acc", detail::arr(p.acc));
+    w.field("pos", detail::arr(p.pos()));
+    w.field("vel", detail::arr(p.vel()));
+    w.field("acc", detail::arr(p.acc()));
     w.finish();
 }
 template <class Archive, class T>

@@ -16,7 +16,7 @@ class Frame;
 template <class T>
 class MovingFrame;
 template <class T>
-struct MovingPoint;
+class MovingPoint;
 template <class T, std::size_t K>
 class SoaRef;
 template <class T, std::size_t K>
