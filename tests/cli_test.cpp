@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cmath>
@@ -221,7 +222,7 @@ TEST_F(Cli, MalformedFilesAreErrorsThatSayWhereAndLoseNothing) {
          "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
          "element face 1\nproperty list uint int vertex_indices\nend_header\n" +
              std::string(12, '\0') + std::string("\xff\xff\xff\x7f", 4),
-         "list 'vertex_indices' of element 'face' claims 2147483647 items"},
+         "list 'vertex_indices' of record 0 of element 'face' claims 2147483647 items of 4 bytes, but only 0 bytes are left"},
         {"intrange.ply",
          head.substr(0, head.find("element")) +
              "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
@@ -438,6 +439,37 @@ TEST_F(Cli, MissingPointsPassAsNaNAndInfinitiesAreRefused) {
     EXPECT_EQ(cli("transform " + path("big.ply") + " " + path("o3.ply")).code, 1);
 }
 
+TEST_F(Cli, LargeFiniteCoordinatesAreNeverMistakenForInfinities) {
+    // |x| + |y| + |z| overflows float here; every component and every result is finite.
+    write("big.ply", kAsciiHead + "3e38 3e38 3e38\nnan 0 0\n");
+    for (const char* chunk : {"", " --chunk 1"})
+        EXPECT_EQ(cli("transform " + path("big.ply") + " " + path("o.ply") + " --quiet" + chunk).code, 0) << chunk;
+    write("b4.ply", kAsciiHead + "1e38 1e38 1e38\nnan 0 0\n");
+    EXPECT_EQ(cli("transform " + path("b4.ply") + " " + path("o.ply") + " --pos 2.3e38,2.3e38,2.3e38 --quiet").code, 0);
+}
+
+TEST_F(Cli, AMissingPointCannotBeWrittenIntoIntegerCoordinates) {
+    write("i1.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty uchar x\nproperty uchar y\nproperty float z\n"
+                    "end_header\n250 0 1\n3 4 nan\n");
+    const CliResult r = cli("transform " + path("i1.ply") + " " + path("o.ply") + " --pos 0.5,0,0");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("vertex 1: a missing point (a NaN coordinate) cannot be written: x is an integer property"),
+              std::string::npos)
+        << r.output;
+}
+
+TEST_F(Cli, AReplacedOutputKeepsItsOwnerAndGroup) {
+    if (::geteuid() != 0) GTEST_SKIP() << "needs root to give a file to another owner";
+    write("in.ply", kAsciiHead + "1 2 3\n4 5 6\n");
+    write("own.ply", "old");
+    ASSERT_EQ(::chown(path("own.ply").c_str(), 65534, 65534), 0);
+    ASSERT_EQ(cli("transform " + path("in.ply") + " " + path("own.ply") + " --quiet").code, 0);
+    struct stat st;
+    ASSERT_EQ(::stat(path("own.ply").c_str(), &st), 0);
+    EXPECT_EQ(st.st_uid, 65534u);
+    EXPECT_EQ(st.st_gid, 65534u);
+}
+
 TEST_F(Cli, DoubleOutputIsTheSameForEveryChunkSizeAndThreadCount) {
     std::ostringstream s;
     s << "ply\nformat binary_little_endian 1.0\nelement vertex 2000\nproperty double x\nproperty double y\n"
@@ -482,6 +514,7 @@ TEST_F(Cli, OptionsAreStrict) {
     EXPECT_EQ(twice.code, 2);
     EXPECT_NE(twice.output.find("--pos is given twice"), std::string::npos) << twice.output;
     EXPECT_EQ(cli(t + " --quiet --quiet").code, 2);
+    EXPECT_EQ(cli("info " + path("in.ply") + " --ascii").code, 2);
     const CliResult from = cli(t + " --from a --to b");
     EXPECT_EQ(from.code, 2);
     EXPECT_NE(from.output.find("--from and --to need --chain"), std::string::npos) << from.output;

@@ -266,12 +266,20 @@ TEST_F(Ply, AsciiValuesAsWritersSpellThem) {
 
 TEST_F(Ply, ValuesBeyondTheirTypeAreErrors) {
     const std::string head = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float a\nproperty uchar b\nend_header\n";
-    EXPECT_NE(error_of(head + "1e39 1\n").find("line 7: expected a float value, found '1e39' (out of range for float)"),
+    EXPECT_NE(error_of(head + "1e39 1\n").find("line 7: expected a float value, found '1e39' (out of range for float; value 1 of record 0 of element 'vertex')"),
               std::string::npos)
         << error_of(head + "1e39 1\n");
     EXPECT_NE(error_of(head + "1 256\n").find("expected an integer in the range of uchar, found '256'"), std::string::npos);
     EXPECT_NE(error_of(head + "1 -1\n").find("expected an integer in the range of uchar, found '-1'"), std::string::npos);
-    EXPECT_NE(error_of(head + "1 1.5\n").find("found '1.5'"), std::string::npos);
+    EXPECT_NE(error_of(head + "1 1.5\n").find("found '1.5' (value 2 of record 0 of element 'vertex')"), std::string::npos)
+        << error_of(head + "1 1.5\n");
+    EXPECT_EQ(error_of(head + "1 2.0\n"), "");
+    EXPECT_EQ(error_of(head + "1 2e1\n"), "");
+    // Not whole, though a double rounds it to a whole number.
+    EXPECT_NE(error_of(head + "1 254.99999999999999999\n").find("expected an integer in the range of uchar"),
+              std::string::npos);
+    // Control bytes in a value are not echoed raw.
+    EXPECT_NE(error_of(head + "1\x01\x02 1\n").find("found '1\?\?'"), std::string::npos) << error_of(head + "1\x01\x02 1\n");
     EXPECT_NE(error_of(head + "0x10 1\n").find("expected a float value, found '0x10'"), std::string::npos);
     EXPECT_NE(error_of(head + std::string(5000, '1') + " 1\n").find("a value longer than 4096 characters"), std::string::npos);
 }
@@ -285,6 +293,10 @@ TEST_F(Ply, AsciiHasOneRecordPerLine) {
         << error_of(head + "end_header\n1 2 3 99\n4 5 6\n");
     EXPECT_NE(error_of(head + "end_header\n1 2\n3 4 5 6\n").find("line 8: the line ends where value 3 of record 0"),
               std::string::npos);
+    // However long the spaces at a record's end, the next record may not start there.
+    EXPECT_NE(error_of(head + "end_header\n1 2 3" + std::string(3 << 20, ' ') + "4 5 6\n").find("holds more than the 3 values"),
+              std::string::npos);
+    EXPECT_EQ(error_of(head + "end_header\n1 2 3" + std::string(3 << 20, ' ') + "\n4 5 6\n"), "");
     // Blank lines, \r\n and tabs are fine.
     EXPECT_EQ(error_of(head + "end_header\r\n\n1\t2 3\r\n\n  \n4 5 6"), "");
     // A face whose count disagrees with its line.
@@ -326,7 +338,7 @@ TEST_F(Ply, ListLengthsMustBeBackedByData) {
     const std::string bin = "ply\nformat binary_little_endian 1.0\nelement f 1\nproperty list char int v\nend_header\n";
     EXPECT_NE(error_of(bin + "\xff").find("has a negative length -1"), std::string::npos) << error_of(bin + "\xff");
     const std::string big = "ply\nformat binary_little_endian 1.0\nelement f 1\nproperty list uint uchar v\nend_header\n";
-    EXPECT_NE(error_of(big + std::string("\x00\x00\x00\x10", 4) + "abc").find("claims 268435456 items, more than the 3 bytes left"),
+    EXPECT_NE(error_of(big + std::string("\x00\x00\x00\x10", 4) + "abc").find("byte offset 86: list 'v' of record 0 of element 'f' claims 268435456 items of 1 bytes, but only 3 bytes are left"),
               std::string::npos)
         << error_of(big + std::string("\x00\x00\x00\x10", 4) + "abc");
     const std::string ascii = "ply\nformat ascii 1.0\nelement f 1\nproperty list uchar int v\nend_header\n";

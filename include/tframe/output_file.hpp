@@ -6,18 +6,21 @@
 //   // (an exception, or destruction without commit(), removes the temporary)
 //
 // The rules (docs/robustness.md):
-//   - The temporary is created in the output's directory with O_CREAT | O_EXCL under a
-//     name no other run uses (mkstemp), so it never follows a symbolic link, never
-//     opens an existing file, and concurrent runs never share one.
-//   - commit() gives the file the mode of the file it replaces (or 0666 minus the
-//     umask for a new one), then rename(2)s it over the path: readers see the old
-//     file or the complete new one. A symbolic link at the path is replaced by the
-//     file; what it pointed to is left alone (as rename(2) and `sed -i` do).
+//   - The temporary is created in the output's directory with O_CREAT | O_EXCL |
+//     O_NOFOLLOW under a random name no other run uses, so it never follows a symbolic
+//     link, never opens an existing file, and concurrent runs never share one. It is
+//     created with mode 0666, so the umask and the directory's default ACL apply.
+//   - commit() gives the file the mode, owner and group of the file it replaces (as
+//     `sed -i`; set-user/group-ID bits are dropped when the owner cannot be kept), then
+//     rename(2)s it over the path: readers see the old file or the complete new one. A
+//     symbolic link at the path is replaced by the file; what it pointed to is left
+//     alone (as rename(2) and `sed -i` do). The path is inspected again just before.
 //   - A path that exists and is not a regular file or a symbolic link (a directory, a
 //     FIFO, a device) is an error before anything is written.
 //   - Errors (std::runtime_error) name the output path and the system's reason.
 //   - remove_temporaries() unlinks every live temporary and is async-signal-safe: a
-//     program's SIGINT/SIGTERM handler calls it (the tframe tool does).
+//     program's SIGINT/SIGTERM handler calls it (the tframe tool does). At most 64
+//     outputs are open at once in a program (more is an error, not a leak).
 #pragma once
 
 #include <cstddef>
@@ -54,8 +57,6 @@ private:
     std::string temp_;
     int fd_ = -1;
     int slot_ = -1;
-    bool replace_mode_known_ = false;
-    unsigned mode_ = 0;
 };
 
 }  // namespace tframe

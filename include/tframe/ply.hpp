@@ -183,6 +183,11 @@ public:
     std::size_t read(Chunk& chunk, std::size_t max_records, std::size_t max_bytes = SIZE_MAX);
     /// Reads and checks the rest of the current element without keeping it.
     void skip_element();
+    /// Whether read() keeps the items of list properties (the default). Without, every
+    /// item is still read and checked, but a list column holds only its offsets (each
+    /// record's length), so memory follows the chunk, not the lists; such a chunk cannot
+    /// be written.
+    void keep_list_items(bool keep) { keep_lists_ = keep; }
 
 private:
     class Source;
@@ -193,9 +198,9 @@ private:
     [[noreturn]] void fail(const std::string& what) const;
     void read_binary(Chunk& chunk, std::size_t n, std::size_t max_bytes);
     void read_ascii(Chunk& chunk, std::size_t n, std::size_t max_bytes);
-    void read_ascii_value(Column& column, Type t, std::size_t record, std::size_t value_index);
+    void read_ascii_value(Column& column, Type t, std::size_t record, std::size_t value_index, bool keep = true);
     std::uint64_t read_ascii_count(const Property& p, std::size_t record);
-    std::uint64_t read_binary_count(const Property& p);
+    std::uint64_t read_binary_count(const Property& p, std::size_t record);
     std::string_view ascii_token(std::size_t record, std::size_t value_index);
     [[noreturn]] void record_ends_early(std::size_t record, std::size_t value_index);
 
@@ -209,8 +214,7 @@ private:
     std::uint64_t line_ = 1;          ///< ascii: the line being read
     std::uint64_t data_start_ = 0;
     bool in_data_ = false;
-    bool keep_lists_ = true;  ///< false while skipping: list items are checked, not kept
-    bool keep_items_ = true;  ///< ascii: whether read_ascii_value keeps its value
+    bool keep_lists_ = true;
 };
 
 /// Writes a PLY file: the header, then records element by element in header order.

@@ -8,7 +8,8 @@
 // transform maps every vertex position p (given in the input frame) to the output frame,
 // p' = p >> χ_{in,(out)}; normals (nx, ny, nz) rotate with it; every other element and
 // property is copied unchanged. The file streams through in chunks (bounded memory);
-// OUT is written to OUT.tmp and renamed only when complete, so nothing is lost on error.
+// OUT appears only when complete (tframe::OutputFile), so nothing is lost on error. The
+// rules for files and their tests: docs/robustness.md.
 #include <signal.h>
 #include <tbb/global_control.h>
 #include <unistd.h>
@@ -143,7 +144,6 @@ std::optional<VertexColumns> find_vertex_columns(const tframe::ply::Header& h, s
     VertexColumns c{*v, *x, *y, *z, std::nullopt};
     const auto nx = e.find("nx"), ny = e.find("ny"), nz = e.find("nz");
     if (nx && ny && nz) {
-        std::string ignored;
         const auto sx = scalar("nx", true), sy = scalar("ny", true), sz = scalar("nz", true);
         if (!sx || !sy || !sz) return std::nullopt;
         c.normal = std::array<std::size_t, 3>{*sx, *sy, *sz};
@@ -153,8 +153,9 @@ std::optional<VertexColumns> find_vertex_columns(const tframe::ply::Header& h, s
 
 int info(const Options& o) {
     if (o.positional.size() != 1) throw Usage("info takes one file");
-    if (!o.values.empty()) throw Usage("info takes no options but --quiet");
+    if (!o.values.empty() || o.ascii) throw Usage("info takes no options but --quiet");
     tframe::ply::PlyReader r(o.positional[0]);
+    r.keep_list_items(false);  // every value is checked; only the coordinates are kept
     const auto& h = r.header();
     std::printf("%s: PLY %s, %zu element(s)\n", o.positional[0].c_str(), tframe::ply::format_name(h.format),
                 h.elements.size());
@@ -295,8 +296,7 @@ std::vector<std::size_t> check_inputs(const T* x, const T* y, const T* z, std::s
     std::vector<std::size_t> missing;
     if (all_finite(x, y, z, n)) return missing;
     for (std::size_t i = 0; i < n; ++i) {
-        const T m = std::abs(x[i]) + std::abs(y[i]) + std::abs(z[i]);  // inf or NaN iff one of them is
-        if (!std::isfinite(m)) [[unlikely]] {
+        if (!(std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(z[i]))) [[unlikely]] {
             if (std::isnan(x[i]) || std::isnan(y[i]) || std::isnan(z[i]))
                 missing.push_back(i);
             else
@@ -316,15 +316,13 @@ void check_outputs(T* x, T* y, T* z, std::size_t n, const std::vector<std::size_
     if (all_finite(x, y, z, n)) return;
     std::size_t next = 0;
     for (std::size_t i = 0; i < n; ++i) {
-        const T m = std::abs(x[i]) + std::abs(y[i]) + std::abs(z[i]);
-        if (std::isfinite(m)) [[likely]] continue;
+        if (std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(z[i])) [[likely]]
+            continue;
         while (next < missing.size() && missing[next] < i) ++next;
         if (next < missing.size() && missing[next] == i) {
             x[i] = y[i] = z[i] = std::numeric_limits<T>::quiet_NaN();
             continue;
         }
-        if (std::isfinite(std::abs(x[i]) * T(0.5) + std::abs(y[i]) * T(0.5) + std::abs(z[i]) * T(0.5)))
-            continue;  // the sum above overflowed, not a component
         vertex_error(at, i, std::string("the transformed point overflows ") + type + ": " +
                                 triple(double(x[i]), double(y[i]), double(z[i])));
     }
@@ -348,6 +346,10 @@ void store_back(tframe::ply::Column& c, const std::vector<double>& v, std::size_
     for (std::size_t i = 0; i < n; ++i) {
         const double d = v[i];
         if constexpr (std::is_integral_v<V>) {
+            if (std::isnan(d))
+                vertex_error(at, i, std::string("a missing point (a NaN coordinate) cannot be written: ") +
+                                        at.names[k] + " is an integer property (" +
+                                        tframe::ply::type_name(tframe::ply::type_of<V>()) + "), which holds no NaN");
             const double r = std::nearbyint(d);
             if (!(r >= double(std::numeric_limits<V>::min()) && r <= double(std::numeric_limits<V>::max())))
                 vertex_error(at, i, std::string("the transformed ") + at.names[k] + " = " + number(d) +
@@ -402,12 +404,18 @@ void on_signal(int sig) {
     ::raise(sig);
 }
 
-/// Removes the output's temporary on the signals that end a program.
+/// Removes the output's temporary on every signal whose default action ends the program
+/// (and that can be caught: not SIGKILL); a signal the caller set to be ignored stays so.
 void remove_temporaries_on_signals() {
     struct sigaction sa {};
     sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE, SIGXFSZ}) ::sigaction(sig, &sa, nullptr);
+    sigfillset(&sa.sa_mask);  // one handler at a time
+    for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE, SIGXFSZ, SIGXCPU, SIGUSR1, SIGUSR2, SIGALRM,
+                    SIGVTALRM, SIGPROF, SIGPWR, SIGSTKFLT, SIGIO}) {
+        struct sigaction old {};
+        if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+        ::sigaction(sig, &sa, nullptr);
+    }
 }
 
 int transform(const Options& o) {
@@ -488,8 +496,13 @@ int main(int argc, char** argv) {
             return 0;
         }
         const Options o = parse(argc, argv);
-        if (cmd == "info") return info(o);
-        if (cmd == "transform") return transform(o);
+        try {
+            if (cmd == "info") return info(o);
+            if (cmd == "transform") return transform(o);
+        } catch (const std::bad_alloc&) {
+            throw std::runtime_error((o.positional.empty() ? std::string("tframe") : o.positional[0]) +
+                                     ": out of memory (a single record larger than the memory left?)");
+        }
         throw Usage("unknown command '" + cmd + "'");
     } catch (const Usage& e) {
         std::fprintf(stderr, "tframe: %s\n%s", e.what(), kUsage);

@@ -9,8 +9,12 @@
 
 #include <atomic>
 #include <cerrno>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <mutex>
+#include <random>
+#include <string>
 #include <stdexcept>
 
 namespace tframe {
@@ -73,41 +77,72 @@ std::string base_of(const std::string& path) {
     return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
-unsigned default_mode() {
-    // The umask can only be read by setting it; put it straight back.
-    const mode_t mask = ::umask(0);
-    ::umask(mask);
-    return 0666u & ~unsigned(mask);
+/// A suffix no other run picks: 16 random hex digits.
+std::string random_suffix() {
+    static std::atomic<std::uint64_t> counter{0};
+    thread_local std::mt19937_64 rng = [] {
+        std::random_device rd;
+        return std::mt19937_64((std::uint64_t(rd()) << 32) ^ rd() ^ std::uint64_t(::getpid()));
+    }();
+    const std::uint64_t x = rng() ^ (counter.fetch_add(1) * 0x9E3779B97F4A7C15ull);
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(x));
+    return buf;
 }
 
+/// What replace() must keep of the file it replaces, read just before it does.
+struct Existing {
+    bool regular = false;
+    struct stat st {};
+};
+
 }  // namespace
+
+/// The file at the output path now: nothing, a regular file (kept: its mode and owner)
+/// or a symbolic link (replaced); anything else is an error.
+static Existing inspect(const std::string& path) {
+    Existing e;
+    if (::lstat(path.c_str(), &e.st) == 0) {
+        if (S_ISDIR(e.st.st_mode)) throw std::runtime_error(path + ": is a directory");
+        if (!S_ISREG(e.st.st_mode) && !S_ISLNK(e.st.st_mode))
+            throw std::runtime_error(path +
+                                     ": exists and is not a regular file (a FIFO, socket or device); tframe "
+                                     "replaces only regular files");
+        e.regular = S_ISREG(e.st.st_mode);
+    } else if (errno != ENOENT) {
+        throw std::runtime_error(path + ": cannot inspect the output: " + std::strerror(errno));
+    }
+    return e;
+}
 
 OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
     if (path_.empty()) throw std::runtime_error("output path is empty");
     if (path_.back() == '/') throw std::runtime_error(path_ + ": is a directory name, not a file name");
-    struct stat st;
-    if (::lstat(path_.c_str(), &st) == 0) {
-        if (S_ISDIR(st.st_mode)) throw std::runtime_error(path_ + ": is a directory");
-        if (S_ISREG(st.st_mode)) {
-            mode_ = unsigned(st.st_mode & 07777);
-            replace_mode_known_ = true;
-        } else if (!S_ISLNK(st.st_mode)) {
-            throw std::runtime_error(path_ +
-                                     ": exists and is not a regular file (a FIFO, socket or device); tframe "
-                                     "replaces only regular files");
-        }
-    } else if (errno != ENOENT) {
-        fail("cannot inspect the output", errno);
-    }
-    if (!replace_mode_known_) mode_ = default_mode();
+    (void)inspect(path_);
     // A hidden name in the same directory (so rename is atomic), unique per run; the
     // output's name is cut to 200 bytes in it, so a name near the 255-byte limit works.
-    std::string name = directory_of(path_) + "/." + base_of(path_).substr(0, 200) + ".tframe-XXXXXX";
-    BlockSignals block;
-    fd_ = ::mkostemp(name.data(), O_CLOEXEC);
-    if (fd_ < 0) fail("cannot create a temporary file in its directory", errno);
-    temp_ = std::move(name);
-    slot_ = claim_slot(temp_);
+    // Created with O_EXCL (never an existing file, never through a link) and mode 0666,
+    // so the umask and the directory's default ACL apply as to any new file. The name
+    // is registered for removal before the file exists, with signals blocked.
+    const std::string stem = directory_of(path_) + "/." + base_of(path_).substr(0, 200) + ".tframe-";
+    for (int attempt = 0; attempt < 100 && fd_ < 0; ++attempt) {
+        std::string name = stem + random_suffix();
+        BlockSignals block;
+        slot_ = claim_slot(name);
+        if (slot_ < 0)
+            throw std::runtime_error(path_ + ": cannot create a temporary: " + std::to_string(kSlots) +
+                                     " outputs are already open in this program");
+        fd_ = ::open(name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+        if (fd_ >= 0) {
+            temp_ = std::move(name);
+            break;
+        }
+        const int err = errno;
+        release_slot(slot_);
+        slot_ = -1;
+        if (err != EEXIST) fail("cannot create a temporary file in its directory", err);
+    }
+    if (fd_ < 0) fail("cannot create a temporary file in its directory", EEXIST);
 }
 
 OutputFile::~OutputFile() { discard(); }
@@ -141,6 +176,7 @@ void OutputFile::write(const void* data, std::size_t n) {
             if (errno == EINTR) continue;
             fail("cannot write", errno);
         }
+        if (w == 0) fail("cannot write", EIO);  // (no progress: never loop on it)
         p += w;
         n -= std::size_t(w);
     }
@@ -148,7 +184,21 @@ void OutputFile::write(const void* data, std::size_t n) {
 
 void OutputFile::commit(bool sync) {
     if (fd_ < 0) throw std::runtime_error(path_ + ": commit after commit or failure");
-    if (::fchmod(fd_, mode_t(mode_)) != 0) fail("cannot set the file's mode", errno);
+    // The file replaced, as it is now: its mode, owner and group carry over (as sed -i
+    // keeps them); when the owner cannot be kept, set-user/group-ID bits are dropped.
+    Existing old;
+    try {
+        old = inspect(path_);
+    } catch (const std::exception& e) {
+        const std::string message = e.what();
+        discard();
+        throw std::runtime_error(message + " (it changed while the output was written)");
+    }
+    if (old.regular) {
+        mode_t mode = old.st.st_mode & 07777;
+        if (::fchown(fd_, old.st.st_uid, old.st.st_gid) != 0) mode &= ~mode_t(S_ISUID | S_ISGID);
+        if (::fchmod(fd_, mode) != 0) fail("cannot set the file's mode", errno);
+    }
     if (sync && ::fsync(fd_) != 0) fail("cannot flush the file to its device", errno);
     if (::close(fd_) != 0) {
         fd_ = -1;

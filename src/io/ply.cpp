@@ -204,6 +204,14 @@ void interleave(const std::vector<Column>& columns, std::size_t at, std::size_t 
         for (std::size_t k = 0; k < K; ++k) store<V>(records + (i * K + k) * sizeof(V), c[k][i], Swap);
 }
 
+/// Text from a file, fit for a one-line message: control bytes shown as '?'.
+std::string printable(std::string_view text) {
+    std::string out(text.substr(0, 80));
+    for (char& c : out)
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+    return out;
+}
+
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
 }  // namespace
@@ -536,26 +544,27 @@ void PlyReader::check_end() {
 
 // -- binary --
 
-std::uint64_t PlyReader::read_binary_count(const Property& p) {
+std::uint64_t PlyReader::read_binary_count(const Property& p, std::size_t record) {
     const std::size_t s = info(p.count_type).size;
-    if (in_->fill(s) < s)
-        fail("the file ends inside a list count of '" + p.name + "' (truncated)");
+    const std::string which = "list '" + p.name + "' of record " + std::to_string(record_index_ + record) +
+                              " of element '" + header_.elements[element_].name + "'";
+    if (in_->fill(s) < s) fail("the file ends inside the length of " + which + " (truncated)");
     const std::uint64_t count = with_type(p.count_type, [&](auto v) -> std::uint64_t {
         using C = decltype(v);
         const C c = load<C>(in_->data(), needs_swap(header_.format));
         if constexpr (std::is_signed_v<C>)
-            if (c < 0)
-                fail("list '" + p.name + "' of element '" + header_.elements[element_].name +
-                     "' has a negative length " + std::to_string(c));
+            if (c < 0) fail(which + " has a negative length " + std::to_string(c));
         return std::uint64_t(c);
     });
-    in_->consume(s);
     // Every item takes info(type).size bytes: a count the rest of the file cannot hold is
-    // an error, not an allocation.
-    const std::uint64_t left = file_size_ > position() ? file_size_ - position() : 0;
-    if (count > left / info(p.type).size)
-        fail("list '" + p.name + "' of element '" + header_.elements[element_].name + "' claims " +
-             std::to_string(count) + " items, more than the " + std::to_string(left) + " bytes left");
+    // an error (reported at the count), not an allocation.
+    const std::uint64_t end = position() + s;
+    const std::uint64_t left = file_size_ > end ? file_size_ - end : 0;
+    const std::size_t item = info(p.type).size;
+    if (count > left / item)
+        fail(which + " claims " + std::to_string(count) + " items of " + std::to_string(item) +
+             " bytes, but only " + std::to_string(left) + " bytes are left");
+    in_->consume(s);
     return count;
 }
 
@@ -616,7 +625,7 @@ void PlyReader::read_binary(Chunk& chunk, std::size_t n, std::size_t max_bytes) 
         for (std::size_t p = 0; p < e.properties.size(); ++p) {
             const Property& prop = e.properties[p];
             Column& c = chunk.columns[p];
-            const std::uint64_t items = prop.is_list ? read_binary_count(prop) : 1;
+            const std::uint64_t items = prop.is_list ? read_binary_count(prop, r) : 1;
             std::visit(
                 [&](auto& v) {
                     using V = typename std::decay_t<decltype(v)>::value_type;
@@ -697,10 +706,19 @@ Parsed parse_ascii(std::string_view tok, V& out) {
             out = V(v);
             return Parsed::ok;
         }
-        // An integral value written with a fraction or exponent ("3.0", "1e2").
+        // An integral value written with a fraction or exponent ("3.0", "1e2"), with at
+        // most 15 significant digits: a double holds those exactly, so a text that is
+        // not whole ("4294967294.9999999") never reads as a whole number.
+        int digits = 0;
+        bool leading = true;
+        for (const char* c = b; c != e && *c != 'e' && *c != 'E'; ++c) {
+            if (*c < '0' || *c > '9') continue;
+            leading = leading && *c == '0';
+            digits += leading ? 0 : 1;
+        }
         double d;
         r = std::from_chars(b, e, d);
-        if (r.ec != std::errc() || r.ptr != e || !(d == std::floor(d))) return Parsed::malformed;
+        if (r.ec != std::errc() || r.ptr != e || digits > 15 || !(d == std::floor(d))) return Parsed::malformed;
         if (d < double(std::numeric_limits<V>::min()) || d > double(std::numeric_limits<V>::max()))
             return Parsed::out_of_range;
         out = V(d);
@@ -731,7 +749,7 @@ Parsed parse_ascii(std::string_view tok, V& out) {
 
 }  // namespace
 
-void PlyReader::read_ascii_value(Column& column, Type t, std::size_t record, std::size_t value_index) {
+void PlyReader::read_ascii_value(Column& column, Type t, std::size_t record, std::size_t value_index, bool keep) {
     const std::string_view tok = ascii_token(record, value_index);
     std::visit(
         [&](auto& v) {
@@ -739,14 +757,19 @@ void PlyReader::read_ascii_value(Column& column, Type t, std::size_t record, std
             V x{};
             const Parsed result = parse_ascii(tok, x);
             if (result != Parsed::ok) {
-                const std::string found = "found '" + std::string(tok.substr(0, 80)) + "'";
+                const std::string place = "value " + std::to_string(value_index + 1) + " of record " +
+                                          std::to_string(record_index_ + record) + " of element '" +
+                                          header_.elements[element_].name + "'";
+                const std::string found = "found '" + printable(tok) + "'";
                 if constexpr (std::is_integral_v<V>)
-                    fail("expected an integer in the range of " + std::string(type_name(t)) + ", " + found);
+                    fail("expected an integer in the range of " + std::string(type_name(t)) + ", " + found + " (" +
+                         place + ")");
                 else
-                    fail("expected a " + std::string(type_name(t)) + " value, " + found +
-                         (result == Parsed::out_of_range ? " (out of range for " + std::string(type_name(t)) + ")" : ""));
+                    fail("expected a " + std::string(type_name(t)) + " value, " + found + " (" +
+                         (result == Parsed::out_of_range ? "out of range for " + std::string(type_name(t)) + "; " : "") +
+                         place + ")");
             }
-            if (keep_items_) v.push_back(x);
+            if (keep) v.push_back(x);
         },
         column.values);
 }
@@ -765,12 +788,14 @@ std::uint64_t PlyReader::read_ascii_count(const Property& p, std::size_t record)
     });
     if (!ok)
         fail("expected a list length (" + std::string(type_name(p.count_type)) + ", not negative) for '" + p.name +
-             "', found '" + std::string(tok.substr(0, 80)) + "'");
+             "', found '" + printable(tok) + "' (record " + std::to_string(record_index_ + record) + " of element '" +
+             header_.elements[element_].name + "')");
     // Every item takes at least two bytes (a digit and a separator), but the last one.
     const std::uint64_t left = file_size_ > position() ? file_size_ - position() : 0;
     if (count > left / 2 + 1)
-        fail("list '" + p.name + "' of element '" + header_.elements[element_].name + "' claims " +
-             std::to_string(count) + " items, more than the " + std::to_string(left) + " bytes left");
+        fail("list '" + p.name + "' of record " + std::to_string(record_index_ + record) + " of element '" +
+             header_.elements[element_].name + "' claims " + std::to_string(count) +
+             " items (at least 2 bytes each), but only " + std::to_string(left) + " bytes are left");
     return count;
 }
 
@@ -808,27 +833,31 @@ void PlyReader::read_ascii(Chunk& chunk, std::size_t n, std::size_t max_bytes) {
             }
             const std::uint64_t items = read_ascii_count(prop, r);
             ++value_index;
-            keep_items_ = keep_lists_;
-            for (std::uint64_t k = 0; k < items; ++k) read_ascii_value(c, prop.type, r, value_index++);
-            keep_items_ = true;
+            for (std::uint64_t k = 0; k < items; ++k) read_ascii_value(c, prop.type, r, value_index++, keep_lists_);
             c.offsets.push_back(c.offsets.back() + items);
             bytes += std::size_t(items) * info(prop.type).size + sizeof(std::uint64_t);
         }
-        // The record must end its line.
-        const std::size_t avail = in_->fill(kMaxToken + 1);
-        const char* p = in_->data();
-        std::size_t i = 0;
-        while (i < avail && is_space(p[i])) ++i;
-        if (i < avail && p[i] != '\n') {
+        // The record must end its line: spaces (any number of them), then a line end or
+        // the end of the file.
+        while (true) {
+            const std::size_t avail = in_->fill(kMaxToken + 1);
+            const char* p = in_->data();
+            std::size_t i = 0;
+            while (i < avail && is_space(p[i])) ++i;
             in_->consume(i);
+            if (i == avail && avail > 0) continue;  // only spaces so far: read on
+            if (i == avail) break;                  // the end of the file
+            if (p[i] == '\n') {
+                in_->consume(1);
+                ++line_;
+                break;
+            }
             std::size_t len = 0;
             while (len < in_->available() && !is_space(p[i + len]) && p[i + len] != '\n' && len < 40) ++len;
             fail("the line holds more than the " + std::to_string(value_index) + " values of record " +
                  std::to_string(record_index_ + r) + " of element '" + e.name + "' (one record per line): found '" +
-                 std::string(p + i, len) + "'");
+                 printable(std::string_view(p + i, len)) + "'");
         }
-        in_->consume(i < avail ? i + 1 : i);
-        if (i < avail) ++line_;
     }
     chunk.size = r;
 }
@@ -861,14 +890,15 @@ void PlyReader::skip_element() {
     Chunk scratch;
     // Every value is read and checked; list items are not kept (a list of 4·10⁸ items
     // costs a buffer, not 4·10⁸ values).
+    const bool keep = keep_lists_;
     keep_lists_ = false;
     try {
         while (!done() && element_ == e) read(scratch, 1 << 16, kBufferBytes);
     } catch (...) {
-        keep_lists_ = true;
+        keep_lists_ = keep;
         throw;
     }
-    keep_lists_ = true;
+    keep_lists_ = keep;
 }
 
 // ---- writing ----
