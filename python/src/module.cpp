@@ -1,0 +1,871 @@
+// python/src/module.cpp - the tframe Python module (tframe._tframe): frames, moving
+// frames, moving points, their batches and zero-copy point views, over numpy arrays.
+//
+// Rules (docs/python.md): bulk inputs are read where they are, through their strides
+// (a wrong dtype is a TypeError, never a silent conversion); in-place operations and
+// views never copy (memory they cannot use as it is is a ValueError); float32 stays
+// float32; outputs are new arrays unless out= is given; the GIL is released around
+// every kernel; every type pickles.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <variant>
+
+#include "tframe/batch.hpp"
+#include "tframe/detail/validate.hpp"
+#include "tframe/tframe.hpp"
+
+namespace py = pybind11;
+
+namespace {
+
+using tframe::Frame;
+using tframe::MovingFrame;
+using tframe::MovingPoint;
+using tframe::Quat;
+using tframe::Soa;
+using tframe::Vec3;
+using FB64 = tframe::FrameBatch<double>;
+
+template <class T>
+std::string sfx() {
+    return std::is_same_v<T, float> ? "32" : "";
+}
+template <class T>
+const char* dtype_name() {
+    return std::is_same_v<T, float> ? "float32" : "float64";
+}
+
+std::string shape_text(const py::array& a) {
+    std::string s = "(";
+    for (py::ssize_t d = 0; d < a.ndim(); ++d) {
+        if (d > 0) s += ", ";
+        s += std::to_string(a.shape(d));
+    }
+    if (a.ndim() == 1) s += ",";
+    return s + ")";
+}
+
+py::module_& numpy() {
+    // Never destroyed: a static py::object would be released after the interpreter ends.
+    static auto* np = new py::module_(py::module_::import("numpy"));
+    return *np;
+}
+
+/// A small value (a 3-vector, a quaternion) from any sequence of numbers.
+template <std::size_t N>
+std::array<double, N> small(py::handle h, const std::string& where, const char* name) {
+    py::array a = numpy().attr("asarray")(h, "float64");
+    if (a.ndim() != 1 || a.shape(0) != py::ssize_t(N))
+        throw py::value_error(where + ": " + name + " must have shape (" + std::to_string(N) + ",), got shape " +
+                              shape_text(a));
+    std::array<double, N> v{};
+    const auto* base = static_cast<const char*>(a.data());
+    for (std::size_t i = 0; i < N; ++i) std::memcpy(&v[i], base + py::ssize_t(i) * a.strides(0), sizeof(double));
+    return v;
+}
+template <class T>
+Vec3<T> vec3(py::handle h, const std::string& where, const char* name) {
+    if (h.is_none()) return Vec3<T>::Zero();
+    const auto v = small<3>(h, where, name);
+    return Vec3<T>(T(v[0]), T(v[1]), T(v[2]));
+}
+template <class T>
+Quat<T> quat(py::handle h, const std::string& where, const char* name) {
+    if (h.is_none()) return Quat<T>::Identity();
+    const auto v = small<4>(h, where, name);
+    return Quat<T>(T(v[0]), T(v[1]), T(v[2]), T(v[3]));
+}
+
+/// A new read-only array of the given shape, filled by fill(pointer).
+template <class T, class Fill>
+py::array new_array(std::vector<py::ssize_t> shape, Fill fill, bool writeable = false) {
+    py::array a = py::array_t<T>(shape);
+    fill(static_cast<T*>(a.mutable_data()));
+    if (!writeable) a.attr("flags").attr("writeable") = false;
+    return a;
+}
+template <class T>
+py::array arr3(const Vec3<T>& v) {
+    return new_array<T>({3}, [&](T* p) { p[0] = v.x(), p[1] = v.y(), p[2] = v.z(); });
+}
+template <class T>
+py::array arr4(const Quat<T>& q) {
+    return new_array<T>({4}, [&](T* p) { p[0] = q.w(), p[1] = q.x(), p[2] = q.y(), p[3] = q.z(); });
+}
+
+std::string num(double v) { return py::repr(py::float_(v)).cast<std::string>(); }
+template <class T>
+std::string text(const Vec3<T>& v) {
+    return "(" + num(double(v.x())) + ", " + num(double(v.y())) + ", " + num(double(v.z())) + ")";
+}
+template <class T>
+std::string text(const Quat<T>& q) {
+    return "(" + num(double(q.w())) + ", " + num(double(q.x())) + ", " + num(double(q.y())) + ", " +
+           num(double(q.z())) + ")";
+}
+
+template <class T>
+py::tuple tup(const Vec3<T>& v) {
+    return py::make_tuple(double(v.x()), double(v.y()), double(v.z()));
+}
+template <class T>
+py::tuple tup(const Quat<T>& q) {
+    return py::make_tuple(double(q.w()), double(q.x()), double(q.y()), double(q.z()));
+}
+
+/// A 2-D array of T read in place through its strides (the array is kept alive).
+template <class T>
+struct Rows {
+    py::array array;
+    const char* base = nullptr;
+    py::ssize_t n = 0, s0 = 0, s1 = 0;
+    T at(py::ssize_t i, py::ssize_t j) const {
+        T v;
+        std::memcpy(&v, base + i * s0 + j * s1, sizeof(T));
+        return v;
+    }
+};
+
+/// obj as an (M, cols) array of T: an ndarray of another dtype is a TypeError (no silent
+/// conversion); anything else (a list) is converted, as it has no memory of its own.
+template <class T>
+Rows<T> rows(py::handle obj, const std::string& where, const char* name, py::ssize_t cols) {
+    py::array a;
+    if (py::isinstance<py::array>(obj)) {
+        a = py::reinterpret_borrow<py::array>(obj);
+        if (!py::isinstance<py::array_t<T>>(a))
+            throw py::type_error(where + ": " + name + " must be " + dtype_name<T>() + ", got " +
+                                 std::string(py::str(a.dtype())));
+    } else {
+        a = numpy().attr("asarray")(obj, dtype_name<T>());
+    }
+    if (a.ndim() != 2 || a.shape(1) != cols)
+        throw py::value_error(where + ": " + name + " must have shape (M, " + std::to_string(cols) + "), got shape " +
+                              shape_text(a));
+    return {a, static_cast<const char*>(a.data()), a.shape(0), a.strides(0), a.strides(1)};
+}
+
+// ---- frames of either precision, for the operations that take "any frame" ----
+
+template <class T>
+using AnyFrame = std::variant<Frame<T>, MovingFrame<T>, Soa<T, 7>, Soa<T, 21>>;
+
+template <class U, class T, std::size_t K>
+Soa<U, K> cast_batch(const Soa<T, K>& b) {
+    if constexpr (std::is_same_v<U, T>) {
+        return b;
+    } else {
+        Soa<U, K> out(b.size());
+        for (std::size_t i = 0; i < b.size(); ++i) out.set(i, b.get(i).template cast<U>());
+        return out;
+    }
+}
+
+/// h as a frame or batch in precision U (a single frame is cast exactly as C++'s cast()
+/// does; a batch of the other precision is cast element by element into a new batch).
+/// Batches of the same precision are copied too: use batch_ptr for the zero-copy case.
+template <class U, class T>
+bool try_frame(py::handle h, std::optional<AnyFrame<U>>& out) {
+    if (py::isinstance<Frame<T>>(h)) return out = h.cast<const Frame<T>&>().template cast<U>(), true;
+    if (py::isinstance<MovingFrame<T>>(h)) return out = h.cast<const MovingFrame<T>&>().template cast<U>(), true;
+    if (py::isinstance<Soa<T, 7>>(h)) return out = cast_batch<U>(h.cast<const Soa<T, 7>&>()), true;
+    if (py::isinstance<Soa<T, 21>>(h)) return out = cast_batch<U>(h.cast<const Soa<T, 21>&>()), true;
+    return false;
+}
+template <class U>
+AnyFrame<U> any_frame(py::handle h, const char* where) {
+    std::optional<AnyFrame<U>> f;
+    if (!try_frame<U, double>(h, f) && !try_frame<U, float>(h, f))
+        throw py::type_error(std::string(where) + ": expected a tframe Frame, MovingFrame, FrameBatch or "
+                                                  "MovingFrameBatch, got " +
+                             std::string(py::str(py::type::handle_of(h).attr("__name__"))));
+    return std::move(*f);
+}
+
+// ---- points (N, 3) or (3,) through frames ----
+
+template <class U>
+void transform_rows(const Rows<U>& in, U* out, py::ssize_t o0, py::ssize_t o1, const Frame<U>& f, bool inverse) {
+    const auto n = std::size_t(in.n);
+    const auto body = [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) {
+            const auto k = py::ssize_t(i);
+            const Vec3<U> p(in.at(k, 0), in.at(k, 1), in.at(k, 2));
+            const Vec3<U> q = inverse ? Vec3<U>(p << f) : Vec3<U>(p >> f);
+            char* o = reinterpret_cast<char*>(out) + k * o0;
+            for (py::ssize_t j = 0; j < 3; ++j) std::memcpy(o + j * o1, &q[j], sizeof(U));
+        }
+    };
+    py::gil_scoped_release release;
+    if (n < (std::size_t(1) << 15)) body(0, n);
+    else tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) { body(r.begin(), r.end()); });
+}
+
+/// The output array: new, or out= (same shape and dtype, writeable; it may be the
+/// input itself, element for element).
+template <class U>
+py::array output_for(const py::array& in, py::object out, const char* where) {
+    std::vector<py::ssize_t> shape(in.shape(), in.shape() + in.ndim());
+    if (out.is_none()) return py::array_t<U>(shape);
+    if (!py::isinstance<py::array_t<U>>(out))
+        throw py::type_error(std::string(where) + ": out must be a " + dtype_name<U>() + " array");
+    auto o = py::reinterpret_borrow<py::array>(out);
+    if (o.ndim() != in.ndim() || !std::equal(shape.begin(), shape.end(), o.shape()))
+        throw py::value_error(std::string(where) + ": out must have shape " + shape_text(in) + ", got shape " +
+                              shape_text(o));
+    if (!o.writeable()) throw py::value_error(std::string(where) + ": out is read-only");
+    const bool same = o.data() == in.data() && std::equal(o.strides(), o.strides() + o.ndim(), in.strides());
+    if (!same && py::bool_(numpy().attr("may_share_memory")(o, in)))
+        throw py::value_error(std::string(where) + ": out overlaps the input points without being the same array");
+    return o;
+}
+
+template <class U>
+py::array apply_typed(const AnyFrame<U>& frame, py::array P, py::object out, bool inverse, const char* where) {
+    if (P.ndim() != 1 && P.ndim() != 2)
+        throw py::value_error(std::string(where) + ": points must have shape (N, 3) or (3,), got shape " +
+                              shape_text(P));
+    if ((P.ndim() == 1 && P.shape(0) != 3) || (P.ndim() == 2 && P.shape(1) != 3))
+        throw py::value_error(std::string(where) + ": points must have shape (N, 3) or (3,), got shape " +
+                              shape_text(P));
+    const bool single = P.ndim() == 1;
+    Rows<U> in{P, static_cast<const char*>(P.data()), single ? 1 : P.shape(0), single ? 0 : P.strides(0),
+               P.strides(P.ndim() - 1)};
+    return std::visit(
+        [&](const auto& f) -> py::array {
+            using F = std::decay_t<decltype(f)>;
+            if constexpr (std::is_same_v<F, Frame<U>> || std::is_same_v<F, MovingFrame<U>>) {
+                const Frame<U>* pose;
+                if constexpr (std::is_same_v<F, Frame<U>>) pose = &f;
+                else pose = &f.frame();
+                py::array o = output_for<U>(P, out, where);
+                auto* data = static_cast<U*>(o.mutable_data());
+                transform_rows(in, data, single ? 0 : o.strides(0), o.strides(o.ndim() - 1), *pose, inverse);
+                return o;
+            } else {
+                // A batch: element i of the points through element i of the batch (one
+                // point broadcasts to every frame), by the batch engine.
+                const std::size_t m = f.size();
+                if (!single && std::size_t(in.n) != m)
+                    throw py::value_error(std::string("tframe: ") + (inverse ? "<<" : ">>") +
+                                          ": batch sizes differ (" + std::to_string(in.n) + " and " +
+                                          std::to_string(m) + ")");
+                py::array o;
+                if (single) {
+                    if (!out.is_none())
+                        throw py::value_error(std::string(where) + ": out= needs points of shape (M, 3)");
+                    o = py::array_t<U>(std::vector<py::ssize_t>{py::ssize_t(m), 3});
+                } else {
+                    o = output_for<U>(P, out, where);
+                }
+                auto* data = static_cast<char*>(o.mutable_data());
+                const py::ssize_t o0 = o.strides(0), o1 = o.strides(1);
+                py::gil_scoped_release release;
+                tframe::Points<U> pts(m);
+                if (single) {
+                    const Vec3<U> p(in.at(0, 0), in.at(0, 1), in.at(0, 2));
+                    pts = inverse ? tframe::Points<U>(p << f) : tframe::Points<U>(p >> f);
+                } else {
+                    for (std::size_t i = 0; i < m; ++i)
+                        for (std::size_t c = 0; c < 3; ++c)
+                            pts.component(c)[i] = in.at(py::ssize_t(i), py::ssize_t(c));
+                    if (inverse) pts <<= f;
+                    else pts >>= f;
+                }
+                for (std::size_t i = 0; i < m; ++i)
+                    for (std::size_t c = 0; c < 3; ++c)
+                        std::memcpy(data + py::ssize_t(i) * o0 + py::ssize_t(c) * o1, &pts.component(c)[i], sizeof(U));
+                return o;
+            }
+        },
+        frame);
+}
+
+/// points through any frame or batch, in the points' own precision.
+py::array apply_any(py::handle frame, py::handle points, py::object out, bool inverse) {
+    const char* where = inverse ? "tframe apply_inverse" : "tframe apply";
+    py::array P;
+    if (py::isinstance<py::array>(points)) {
+        P = py::reinterpret_borrow<py::array>(points);
+    } else {
+        P = numpy().attr("asarray")(points, "float64");
+    }
+    if (py::isinstance<py::array_t<double>>(P)) return apply_typed<double>(any_frame<double>(frame, where), P, out, inverse, where);
+    if (py::isinstance<py::array_t<float>>(P)) return apply_typed<float>(any_frame<float>(frame, where), P, out, inverse, where);
+    throw py::type_error(std::string(where) + ": points must be float32 or float64, got " + std::string(py::str(P.dtype())));
+}
+
+// ---- zero-copy views of (3, N) arrays ----
+
+template <class T>
+struct PointsRef {
+    py::array owner;  // keeps the memory alive
+    tframe::PointsView<T> view;
+    bool writeable;
+};
+
+template <class T>
+PointsRef<T> make_view(py::array a) {
+    if (a.ndim() != 2 || a.shape(0) != 3)
+        throw py::value_error("tframe.Points.view: the array must have shape (3, N), got shape " + shape_text(a));
+    if (!(a.flags() & py::array::c_style))
+        throw py::value_error("tframe.Points.view: the array must be C-contiguous (a view never copies; "
+                              "np.ascontiguousarray(a) makes a copy you can view)");
+    if (!py::bool_(a.attr("flags").attr("aligned")))
+        throw py::value_error("tframe.Points.view: the array is not aligned to its dtype");
+    const auto n = std::size_t(a.shape(1));
+    T* data = static_cast<T*>(const_cast<void*>(a.data()));
+    return PointsRef<T>{a, tframe::view_points_rows(data, n), a.writeable()};
+}
+
+py::object view_any(py::handle h) {
+    if (!py::isinstance<py::array>(h))
+        throw py::type_error("tframe.Points.view: expected a numpy array of shape (3, N), got " +
+                             std::string(py::str(py::type::handle_of(h).attr("__name__"))));
+    auto a = py::reinterpret_borrow<py::array>(h);
+    if (py::isinstance<py::array_t<double>>(a)) return py::cast(make_view<double>(a));
+    if (py::isinstance<py::array_t<float>>(a)) return py::cast(make_view<float>(a));
+    throw py::type_error("tframe.Points.view: the array must be float32 or float64, got " +
+                         std::string(py::str(a.dtype())));
+}
+
+template <class T>
+void inplace(PointsRef<T>& v, py::handle frame, bool inverse) {
+    const char* where = inverse ? "tframe.Points <<=" : "tframe.Points >>=";
+    AnyFrame<T> f = any_frame<T>(frame, where);
+    if (!v.writeable) throw py::value_error(std::string(where) + ": the viewed array is read-only");
+    std::visit(
+        [&](const auto& x) {
+            if constexpr (std::is_same_v<std::decay_t<decltype(x)>, Frame<T>> ||
+                          std::is_same_v<std::decay_t<decltype(x)>, MovingFrame<T>>) {
+                py::gil_scoped_release release;
+                if (inverse) v.view <<= x;
+                else v.view >>= x;
+            } else {
+                if (x.size() != v.view.size())
+                    throw py::value_error(std::string("tframe: ") + (inverse ? "<<" : ">>") +
+                                          ": batch sizes differ (" + std::to_string(v.view.size()) + " and " +
+                                          std::to_string(x.size()) + ")");
+                py::gil_scoped_release release;
+                if (inverse) v.view <<= x;
+                else v.view >>= x;
+            }
+        },
+        f);
+}
+
+template <class T>
+py::array view_out(const PointsRef<T>& v, py::handle frame, bool inverse) {
+    py::array out = py::array_t<T>(std::vector<py::ssize_t>{3, py::ssize_t(v.view.size())});
+    PointsRef<T> o{out, tframe::view_points_rows(static_cast<T*>(out.mutable_data()), v.view.size()), true};
+    {
+        py::gil_scoped_release release;
+        o.view = v.view;
+    }
+    inplace(o, frame, inverse);
+    return out;
+}
+
+// ---- pickling of moving frames: the stored values, loaded by the archive rule ----
+
+template <class T>
+MovingFrame<T> moving_from_stored(const Vec3<T>& p, const Quat<T>& q, const Vec3<T>& v, const Quat<T>& qd,
+                                  const Vec3<T>& a, const Quat<T>& qdd) {
+    constexpr const char* where = "tframe: unpickling a MovingFrame";
+    const auto [unit, rates] = tframe::detail::stored_motion<T, std::invalid_argument>(
+        q, qd, qdd, tframe::detail::kInvariantTolerance<T>, where);
+    return MovingFrame<T>::from_parts(tframe::detail::Unchecked{},
+                                      Frame<T>::from_unit(tframe::detail::checked_finite(p, where, "position"), unit),
+                                      tframe::detail::checked_finite(v, where, "velocity"), rates.rot_dt,
+                                      tframe::detail::checked_finite(a, where, "acceleration"), rates.rot_dtdt);
+}
+
+template <class T>
+Vec3<T> tv(py::handle h) {
+    return vec3<T>(h, "tframe: unpickling", "a vector");
+}
+template <class T>
+Quat<T> tq(py::handle h) {
+    return quat<T>(h, "tframe: unpickling", "a quaternion");
+}
+
+// ---- scalar classes ----
+
+template <class T>
+void bind_scalars(py::module_& m) {
+    using F = Frame<T>;
+    using MF = MovingFrame<T>;
+    using MP = MovingPoint<T>;
+    const std::string s = sfx<T>();
+    const std::string fname = "Frame" + s, mname = "MovingFrame" + s, pname = "MovingPoint" + s;
+
+    py::class_<F> f(m, fname.c_str(),
+                    ("The pose of a frame a relative to its parent b, {r, q} (" + std::string(dtype_name<T>()) +
+                     "). quat_wxyz is w first.")
+                        .c_str());
+    f.def(py::init([fname](py::object pos, py::object q) {
+              return F(vec3<T>(pos, "tframe." + fname, "pos"), quat<T>(q, "tframe." + fname, "quat_wxyz"));
+          }),
+          py::arg("pos") = py::none(), py::arg("quat_wxyz") = py::none())
+        .def_property(
+            "pos", [](const F& x) { return arr3(x.pos()); },
+            [fname](F& x, py::object v) { x.set_pos(vec3<T>(v, "tframe." + fname + ".pos", "pos")); })
+        .def_property(
+            "quat_wxyz", [](const F& x) { return arr4(x.rot()); },
+            [fname](F& x, py::object v) { x.set_rot(quat<T>(v, "tframe." + fname + ".quat_wxyz", "quat_wxyz")); })
+        .def_property_readonly("rotmat", [](const F& x) {
+            return new_array<T>({3, 3}, [&](T* p) {
+                for (int i = 0; i < 3; ++i)
+                    for (int j = 0; j < 3; ++j) p[3 * i + j] = x.rotmat()(i, j);
+            });
+        })
+        .def("__rshift__", [](const F& a, const F& b) { return a >> b; }, py::is_operator())
+        .def("__rshift__", [](const F& a, const MF& b) { return a >> b; }, py::is_operator())
+        .def("__lshift__", [](const F& a, const F& b) { return a << b; }, py::is_operator())
+        .def("__lshift__", [](const F& a, const MF& b) { return a << b; }, py::is_operator())
+        .def("__invert__", [](const F& a) { return !a; })
+        .def("inverse", [](const F& a) { return !a; }, "!χ: the parent seen from this frame")
+        .def("__repr__", [fname](const F& x) {
+            return "tframe." + fname + "(pos=" + text(x.pos()) + ", quat_wxyz=" + text(x.rot()) + ")";
+        })
+        .def(py::pickle([](const F& x) { return py::make_tuple(tup(x.pos()), tup(x.rot())); },
+                        [](py::tuple t) {
+                            if (t.size() != 2) throw py::value_error("tframe: unpickling a Frame: bad state");
+                            return F(tv<T>(t[0]), tq<T>(t[1]));
+                        }))
+        .def("cast", [](const F& x, py::object dtype) -> py::object {
+            const std::string d = py::str(numpy().attr("dtype")(dtype));
+            if (d == "float32") return py::cast(x.template cast<float>());
+            if (d == "float64") return py::cast(x.template cast<double>());
+            throw py::type_error("tframe: cast: dtype must be float32 or float64, got " + d);
+        });
+
+    py::class_<MF> mf(m, mname.c_str(),
+                      ("A frame a moving relative to its parent b, {r, q, ṙ, ω, r̈, α} (" +
+                       std::string(dtype_name<T>()) + ").")
+                          .c_str());
+    mf.def(py::init([mname](py::object pos, py::object q, py::object vel, py::object w, py::object acc, py::object a) {
+               const std::string w0 = "tframe." + mname;
+               return MF(vec3<T>(pos, w0, "pos"), quat<T>(q, w0, "quat_wxyz"), vec3<T>(vel, w0, "vel"),
+                         vec3<T>(w, w0, "ang_vel_local"), vec3<T>(acc, w0, "acc"), vec3<T>(a, w0, "ang_acc_local"));
+           }),
+           py::arg("pos") = py::none(), py::arg("quat_wxyz") = py::none(), py::arg("vel") = py::none(),
+           py::arg("ang_vel_local") = py::none(), py::arg("acc") = py::none(), py::arg("ang_acc_local") = py::none())
+        .def(py::init([](const F& x) { return MF(x); }), py::arg("frame"), "The frame at rest.")
+        .def_property_readonly("frame", [](const MF& x) { return x.frame(); })
+        .def_property_readonly("rotmat", [](const MF& x) { return py::cast(x.frame()).attr("rotmat"); })
+        .def_property_readonly("rot_dt", [](const MF& x) { return arr4(x.rot_dt()); })
+        .def_property_readonly("rot_dtdt", [](const MF& x) { return arr4(x.rot_dtdt()); });
+#define TFRAME_PY_PROP(name, get, set, conv)                                                             \
+    mf.def_property(                                                                                     \
+        name, [](const MF& x) { return get; },                                                           \
+        [mname](MF& x, py::object v) { x.set(conv<T>(v, "tframe." + mname + "." + name, name)); })
+    TFRAME_PY_PROP("pos", arr3(x.pos()), set_pos, vec3);
+    TFRAME_PY_PROP("quat_wxyz", arr4(x.rot()), set_rot, quat);
+    TFRAME_PY_PROP("vel", arr3(x.vel()), set_vel, vec3);
+    TFRAME_PY_PROP("ang_vel_local", arr3(x.ang_vel_local()), set_ang_vel_local, vec3);
+    TFRAME_PY_PROP("ang_vel_parent", arr3(x.ang_vel_parent()), set_ang_vel_parent, vec3);
+    TFRAME_PY_PROP("acc", arr3(x.acc()), set_acc, vec3);
+    TFRAME_PY_PROP("ang_acc_local", arr3(x.ang_acc_local()), set_ang_acc_local, vec3);
+    TFRAME_PY_PROP("ang_acc_parent", arr3(x.ang_acc_parent()), set_ang_acc_parent, vec3);
+#undef TFRAME_PY_PROP
+    mf.def("__rshift__", [](const MF& a, const MF& b) { return a >> b; }, py::is_operator())
+        .def("__rshift__", [](const MF& a, const F& b) { return a >> b; }, py::is_operator())
+        .def("__lshift__", [](const MF& a, const MF& b) { return a << b; }, py::is_operator())
+        .def("__lshift__", [](const MF& a, const F& b) { return a << b; }, py::is_operator())
+        .def("__invert__", [](const MF& a) { return !a; })
+        .def("inverse", [](const MF& a) { return !a; }, "!χ: the parent seen from this frame")
+        .def("__repr__", [mname](const MF& x) {
+            return "tframe." + mname + "(pos=" + text(x.pos()) + ", quat_wxyz=" + text(x.rot()) +
+                   ", vel=" + text(x.vel()) + ", ang_vel_local=" + text(x.ang_vel_local()) + ", acc=" +
+                   text(x.acc()) + ", ang_acc_local=" + text(x.ang_acc_local()) + ")";
+        })
+        .def(py::pickle(
+            [](const MF& x) {
+                return py::make_tuple(tup(x.pos()), tup(x.rot()), tup(x.vel()), tup(x.rot_dt()), tup(x.acc()),
+                                      tup(x.rot_dtdt()));
+            },
+            [](py::tuple t) {
+                if (t.size() != 6) throw py::value_error("tframe: unpickling a MovingFrame: bad state");
+                return moving_from_stored<T>(tv<T>(t[0]), tq<T>(t[1]), tv<T>(t[2]), tq<T>(t[3]), tv<T>(t[4]),
+                                             tq<T>(t[5]));
+            }))
+        .def("cast", [](const MF& x, py::object dtype) -> py::object {
+            const std::string d = py::str(numpy().attr("dtype")(dtype));
+            if (d == "float32") return py::cast(x.template cast<float>());
+            if (d == "float64") return py::cast(x.template cast<double>());
+            throw py::type_error("tframe: cast: dtype must be float32 or float64, got " + d);
+        });
+
+    py::class_<MP> mp(m, pname.c_str(),
+                      "A point moving in some frame a: pos, vel, acc measured in a and expressed in a.");
+    mp.def(py::init([pname](py::object p, py::object v, py::object a) {
+               const std::string w0 = "tframe." + pname;
+               return MP(vec3<T>(p, w0, "pos"), vec3<T>(v, w0, "vel"), vec3<T>(a, w0, "acc"));
+           }),
+           py::arg("pos") = py::none(), py::arg("vel") = py::none(), py::arg("acc") = py::none())
+        .def_property(
+            "pos", [](const MP& x) { return arr3(x.pos); },
+            [pname](MP& x, py::object v) {
+                x.pos = tframe::detail::checked_finite(vec3<T>(v, "tframe." + pname + ".pos", "pos"),
+                                                       "tframe::MovingPoint", "position");
+            })
+        .def_property(
+            "vel", [](const MP& x) { return arr3(x.vel); },
+            [pname](MP& x, py::object v) {
+                x.vel = tframe::detail::checked_finite(vec3<T>(v, "tframe." + pname + ".vel", "vel"),
+                                                       "tframe::MovingPoint", "velocity");
+            })
+        .def_property(
+            "acc", [](const MP& x) { return arr3(x.acc); },
+            [pname](MP& x, py::object v) {
+                x.acc = tframe::detail::checked_finite(vec3<T>(v, "tframe." + pname + ".acc", "acc"),
+                                                       "tframe::MovingPoint", "acceleration");
+            })
+        .def("__rshift__", [](const MP& p, const MF& x) { return p >> x; }, py::is_operator())
+        .def("__rshift__", [](const MP& p, const F& x) { return p >> x; }, py::is_operator())
+        .def("__lshift__", [](const MP& p, const MF& x) { return p << x; }, py::is_operator())
+        .def("__lshift__", [](const MP& p, const F& x) { return p << x; }, py::is_operator())
+        .def("__repr__", [pname](const MP& x) {
+            return "tframe." + pname + "(pos=" + text(x.pos) + ", vel=" + text(x.vel) + ", acc=" + text(x.acc) + ")";
+        })
+        .def(py::pickle([](const MP& x) { return py::make_tuple(tup(x.pos), tup(x.vel), tup(x.acc)); },
+                        [](py::tuple t) {
+                            if (t.size() != 3) throw py::value_error("tframe: unpickling a MovingPoint: bad state");
+                            return MP(tv<T>(t[0]), tv<T>(t[1]), tv<T>(t[2]));
+                        }));
+
+    // Points through a single frame: f.apply(P), P >> f, f.apply_inverse(P), P << f.
+    // A MovingPoint goes through with its velocity and acceleration.
+    const auto add_apply = [](auto& cls) {
+        using C = typename std::decay_t<decltype(cls)>::type;
+        cls.def("apply", [](const C& x, const MP& p) { return p >> x; }, py::arg("point"))
+            .def("apply_inverse", [](const C& x, const MP& p) { return p << x; }, py::arg("point"))
+            .def(
+                "apply", [](py::object self, py::object P, py::object out) { return apply_any(self, P, out, false); },
+                py::arg("points"), py::arg("out") = py::none(),
+                "Points (N, 3) or (3,) given in this frame, expressed in its parent: same shape and dtype.")
+            .def(
+                "apply_inverse",
+                [](py::object self, py::object P, py::object out) { return apply_any(self, P, out, true); },
+                py::arg("points"), py::arg("out") = py::none(),
+                "Points (N, 3) or (3,) given in the parent, expressed in this frame.")
+            .def(
+                "__rrshift__", [](py::object self, py::object P) { return apply_any(self, P, py::none(), false); },
+                py::is_operator())
+            .def(
+                "__rlshift__", [](py::object self, py::object P) { return apply_any(self, P, py::none(), true); },
+                py::is_operator());
+        cls.attr("__array_ufunc__") = py::none();
+    };
+    add_apply(f);
+    add_apply(mf);
+}
+
+// ---- batches ----
+
+template <class T, std::size_t K>
+void bind_batch(py::module_& m) {
+    using B = Soa<T, K>;
+    using F = Frame<T>;
+    using MF = MovingFrame<T>;
+    using E = std::conditional_t<K == 7, F, MF>;
+    using FB = Soa<T, 7>;
+    using MFB = Soa<T, 21>;
+    const std::string name = std::string(K == 7 ? "FrameBatch" : "MovingFrameBatch") + sfx<T>();
+    const std::string where = "tframe." + name;
+
+    py::class_<B> b(m, name.c_str(),
+                    ("A batch of " + std::string(K == 7 ? "frames" : "moving frames") + " (" + dtype_name<T>() +
+                     "), one array per component; the algebra element by element, a single frame broadcasts.")
+                        .c_str());
+    b.def(py::init([](std::size_t n) { return B(n); }), py::arg("n"), "n identity frames at rest.");
+    if constexpr (K == 7) {
+        b.def(py::init([where](py::object pos, py::object q) {
+                  if (pos.is_none() && q.is_none())
+                      throw py::value_error(where + ": give pos (M, 3) and/or quat_wxyz (M, 4), or a size");
+                  std::optional<Rows<T>> p, r;
+                  if (!pos.is_none()) p = rows<T>(pos, where, "pos", 3);
+                  if (!q.is_none()) r = rows<T>(q, where, "quat_wxyz", 4);
+                  if (p && r && p->n != r->n)
+                      throw py::value_error(where + ": pos has " + std::to_string(p->n) + " rows and quat_wxyz " +
+                                            std::to_string(r->n) + ": both need M rows");
+                  const auto n = std::size_t(p ? p->n : r->n);
+                  B out(n);
+                  for (std::size_t i = 0; i < n; ++i) {
+                      const auto k = py::ssize_t(i);
+                      try {
+                          out.set(i, F(p ? Vec3<T>(p->at(k, 0), p->at(k, 1), p->at(k, 2)) : Vec3<T>::Zero(),
+                                       r ? Quat<T>(r->at(k, 0), r->at(k, 1), r->at(k, 2), r->at(k, 3))
+                                         : Quat<T>::Identity()));
+                      } catch (const std::invalid_argument& e) {
+                          throw py::value_error(where + ": row " + std::to_string(i) + ": " + e.what());
+                      }
+                  }
+                  return out;
+              }),
+              py::kw_only(), py::arg("pos") = py::none(), py::arg("quat_wxyz") = py::none());
+    } else {
+        b.def(py::init([where](py::object pos, py::object q, py::object vel, py::object w, py::object acc,
+                               py::object a) {
+                  const std::array<py::object, 6> in{pos, q, vel, w, acc, a};
+                  const std::array<const char*, 6> names{"pos", "quat_wxyz", "vel", "ang_vel_local", "acc",
+                                                         "ang_acc_local"};
+                  std::array<std::optional<Rows<T>>, 6> r;
+                  py::ssize_t n = -1;
+                  const char* first = nullptr;
+                  for (std::size_t j = 0; j < 6; ++j) {
+                      if (in[j].is_none()) continue;
+                      r[j] = rows<T>(in[j], where, names[j], j == 1 ? 4 : 3);
+                      if (n >= 0 && r[j]->n != n)
+                          throw py::value_error(where + ": " + first + " has " + std::to_string(n) + " rows and " +
+                                                names[j] + " " + std::to_string(r[j]->n) + ": every array needs M rows");
+                      if (n < 0) n = r[j]->n, first = names[j];
+                  }
+                  if (n < 0) throw py::value_error(where + ": give at least one of pos, quat_wxyz, ... (M rows), or a size");
+                  const auto v3 = [&](std::size_t j, py::ssize_t k) {
+                      return r[j] ? Vec3<T>(r[j]->at(k, 0), r[j]->at(k, 1), r[j]->at(k, 2)) : Vec3<T>::Zero();
+                  };
+                  B out{std::size_t(n)};
+                  for (py::ssize_t k = 0; k < n; ++k) {
+                      try {
+                          const Quat<T> qk = r[1] ? Quat<T>(r[1]->at(k, 0), r[1]->at(k, 1), r[1]->at(k, 2), r[1]->at(k, 3))
+                                                  : Quat<T>::Identity();
+                          out.set(std::size_t(k), MF(v3(0, k), qk, v3(2, k), v3(3, k), v3(4, k), v3(5, k)));
+                      } catch (const std::invalid_argument& e) {
+                          throw py::value_error(where + ": row " + std::to_string(k) + ": " + e.what());
+                      }
+                  }
+                  return out;
+              }),
+              py::kw_only(), py::arg("pos") = py::none(), py::arg("quat_wxyz") = py::none(),
+              py::arg("vel") = py::none(), py::arg("ang_vel_local") = py::none(), py::arg("acc") = py::none(),
+              py::arg("ang_acc_local") = py::none());
+    }
+    b.def_static(
+        "from_frames",
+        [](const std::vector<E>& v) { return B(v); }, py::arg("frames"));
+    b.def("__len__", [](const B& x) { return x.size(); })
+        .def("__getitem__",
+             [](const B& x, py::ssize_t i) {
+                 const auto n = py::ssize_t(x.size());
+                 if (i < 0) i += n;
+                 if (i < 0 || i >= n)
+                     throw py::index_error("tframe: index " + std::to_string(i) + " out of range for a batch of size " +
+                                           std::to_string(n));
+                 return x.get(std::size_t(i));
+             })
+        .def("__setitem__", [](B& x, py::ssize_t i, const E& e) {
+            const auto n = py::ssize_t(x.size());
+            if (i < 0) i += n;
+            if (i < 0 || i >= n)
+                throw py::index_error("tframe: index " + std::to_string(i) + " out of range for a batch of size " +
+                                      std::to_string(n));
+            x.set(std::size_t(i), e);
+        });
+
+    // Component arrays (M, 3) / (M, 4): new read-only arrays.
+    const auto comp = [&b](const char* prop, std::size_t first, std::size_t cols) {
+        b.def_property_readonly(prop, [first, cols](const B& x) {
+            const auto n = x.size();
+            return new_array<T>({py::ssize_t(n), py::ssize_t(cols)}, [&](T* p) {
+                for (std::size_t i = 0; i < n; ++i)
+                    for (std::size_t c = 0; c < cols; ++c) p[i * cols + c] = x.component(first + c)[i];
+            });
+        });
+    };
+    namespace L = tframe::detail::layout;
+    comp("pos", L::pos, 3);
+    comp("quat_wxyz", L::rot, 4);
+    if constexpr (K == 21) {
+        comp("vel", L::vel, 3);
+        comp("rot_dt", L::rot_dt, 4);
+        comp("acc", L::acc, 3);
+        comp("rot_dtdt", L::rot_dtdt, 4);
+        const auto derived = [&b](const char* prop, auto get_fn) {
+            b.def_property_readonly(prop, [get_fn](const B& x) {
+                const auto n = x.size();
+                return new_array<T>({py::ssize_t(n), 3}, [&](T* p) {
+                    for (std::size_t i = 0; i < n; ++i) {
+                        const Vec3<T> v = get_fn(x.get(i));
+                        p[3 * i] = v.x(), p[3 * i + 1] = v.y(), p[3 * i + 2] = v.z();
+                    }
+                });
+            });
+        };
+        derived("ang_vel_local", [](const MF& e) { return e.ang_vel_local(); });
+        derived("ang_vel_parent", [](const MF& e) { return e.ang_vel_parent(); });
+        derived("ang_acc_local", [](const MF& e) { return e.ang_acc_local(); });
+        derived("ang_acc_parent", [](const MF& e) { return e.ang_acc_parent(); });
+    }
+
+    // The algebra: the result moves when either side does.
+    const auto run = [](auto&& expr_fn) {
+        py::gil_scoped_release release;
+        return expr_fn();
+    };
+#define TFRAME_PY_OP(pyname, A, Bt, R, expr)                                                         \
+    b.def(pyname, [run](const A& x, const Bt& y) { return run([&] { return R(expr); }); }, py::is_operator())
+    if constexpr (K == 7) {
+        TFRAME_PY_OP("__rshift__", FB, FB, FB, x >> y);
+        TFRAME_PY_OP("__rshift__", FB, MFB, MFB, x >> y);
+        TFRAME_PY_OP("__rshift__", FB, F, FB, x >> y);
+        TFRAME_PY_OP("__rshift__", FB, MF, MFB, x >> y);
+        TFRAME_PY_OP("__lshift__", FB, FB, FB, x << y);
+        TFRAME_PY_OP("__lshift__", FB, MFB, MFB, x << y);
+        TFRAME_PY_OP("__lshift__", FB, F, FB, x << y);
+        TFRAME_PY_OP("__lshift__", FB, MF, MFB, x << y);
+        TFRAME_PY_OP("__rrshift__", FB, F, FB, y >> x);
+        TFRAME_PY_OP("__rrshift__", FB, MF, MFB, y >> x);
+        TFRAME_PY_OP("__rlshift__", FB, F, FB, y << x);
+        TFRAME_PY_OP("__rlshift__", FB, MF, MFB, y << x);
+    } else {
+        TFRAME_PY_OP("__rshift__", MFB, MFB, MFB, x >> y);
+        TFRAME_PY_OP("__rshift__", MFB, FB, MFB, x >> y);
+        TFRAME_PY_OP("__rshift__", MFB, F, MFB, x >> y);
+        TFRAME_PY_OP("__rshift__", MFB, MF, MFB, x >> y);
+        TFRAME_PY_OP("__lshift__", MFB, MFB, MFB, x << y);
+        TFRAME_PY_OP("__lshift__", MFB, FB, MFB, x << y);
+        TFRAME_PY_OP("__lshift__", MFB, F, MFB, x << y);
+        TFRAME_PY_OP("__lshift__", MFB, MF, MFB, x << y);
+        TFRAME_PY_OP("__rrshift__", MFB, F, MFB, y >> x);
+        TFRAME_PY_OP("__rrshift__", MFB, MF, MFB, y >> x);
+        TFRAME_PY_OP("__rlshift__", MFB, F, MFB, y << x);
+        TFRAME_PY_OP("__rlshift__", MFB, MF, MFB, y << x);
+    }
+#undef TFRAME_PY_OP
+    b.def("__invert__", [run](const B& x) { return run([&] { return B(!x); }); })
+        .def("inverse", [run](const B& x) { return run([&] { return B(!x); }); })
+        .def(
+            "apply", [](py::object self, py::object P, py::object out) { return apply_any(self, P, out, false); },
+            py::arg("points"), py::arg("out") = py::none(),
+            "Point i (N = M rows, or one (3,) point broadcast) through frame i: (M, 3), the points' dtype.")
+        .def(
+            "apply_inverse",
+            [](py::object self, py::object P, py::object out) { return apply_any(self, P, out, true); },
+            py::arg("points"), py::arg("out") = py::none())
+        .def(
+            "__rrshift__", [](py::object self, py::object P) { return apply_any(self, P, py::none(), false); },
+            py::is_operator())
+        .def(
+            "__rlshift__", [](py::object self, py::object P) { return apply_any(self, P, py::none(), true); },
+            py::is_operator())
+        .def("__repr__", [name](const B& x) { return "<tframe." + name + " of " + std::to_string(x.size()) + ">"; });
+    b.attr("__array_ufunc__") = py::none();
+
+    // Pickled as its stored component arrays, loaded element by element by the rules of
+    // the constructors (frames) and of the archives (moving frames).
+    b.def(py::pickle(
+        [](const B& x) {
+            const auto n = x.size();
+            return new_array<T>({py::ssize_t(K), py::ssize_t(n)}, [&](T* p) {
+                for (std::size_t k = 0; k < K; ++k) std::memcpy(p + k * n, x.component(k), n * sizeof(T));
+            });
+        },
+        [where](py::array a) {
+            if (!py::isinstance<py::array_t<T>>(a) || a.ndim() != 2 || a.shape(0) != py::ssize_t(K) ||
+                !(a.flags() & py::array::c_style))
+                throw py::value_error(where + ": unpickling: bad state");
+            const auto n = std::size_t(a.shape(1));
+            const T* p = static_cast<const T*>(a.data());
+            B out(n);
+            const auto c = [&](std::size_t k, std::size_t i) { return p[k * n + i]; };
+            const auto v = [&](std::size_t k, std::size_t i) { return Vec3<T>(c(k, i), c(k + 1, i), c(k + 2, i)); };
+            const auto q = [&](std::size_t k, std::size_t i) {
+                return Quat<T>(c(k, i), c(k + 1, i), c(k + 2, i), c(k + 3, i));
+            };
+            for (std::size_t i = 0; i < n; ++i) {
+                if constexpr (K == 7) out.set(i, F(v(L::pos, i), q(L::rot, i)));
+                else
+                    out.set(i, moving_from_stored<T>(v(L::pos, i), q(L::rot, i), v(L::vel, i), q(L::rot_dt, i),
+                                                     v(L::acc, i), q(L::rot_dtdt, i)));
+            }
+            return out;
+        }));
+}
+
+template <class T>
+void bind_points(py::module_& m) {
+    using V = PointsRef<T>;
+    const std::string name = "Points" + sfx<T>();
+    py::class_<V> v(m, name.c_str(),
+                    ("A zero-copy view of a (3, N) C-contiguous " + std::string(dtype_name<T>()) +
+                     " array: rows x, y, z. Made by tframe.Points.view(a).")
+                        .c_str());
+    v.def_static("view", &view_any, py::arg("array"),
+                 "A view of a (3, N) C-contiguous float32 or float64 array, without copying it.")
+        .def("__len__", [](const V& x) { return x.view.size(); })
+        .def_property_readonly("array", [](const V& x) { return x.owner; }, "The viewed array itself.")
+        .def_property_readonly("x", [](const V& x) { return x.owner[py::int_(0)]; })
+        .def_property_readonly("y", [](const V& x) { return x.owner[py::int_(1)]; })
+        .def_property_readonly("z", [](const V& x) { return x.owner[py::int_(2)]; })
+        .def_property_readonly("dtype", [](const V& x) { return x.owner.dtype(); })
+        .def("__irshift__", [](py::object self, py::object f) {
+            inplace(self.cast<V&>(), f, false);
+            return self;
+        })
+        .def("__ilshift__", [](py::object self, py::object f) {
+            inplace(self.cast<V&>(), f, true);
+            return self;
+        })
+        .def("__rshift__", [](const V& x, py::object f) { return view_out(x, f, false); }, py::is_operator())
+        .def("__lshift__", [](const V& x, py::object f) { return view_out(x, f, true); }, py::is_operator())
+        .def("__array__", [](const V& x, py::args) { return x.owner; })
+        .def("__repr__", [name](const V& x) {
+            return "<tframe." + name + " view of " + std::to_string(x.view.size()) + " points>";
+        })
+        .def(py::pickle([](const V& x) { return py::array(numpy().attr("array")(x.owner)); },
+                        [](py::array a) { return make_view<T>(a); }));
+}
+
+std::unique_ptr<tbb::global_control> g_threads;
+
+}  // namespace
+
+PYBIND11_MODULE(_tframe, m) {
+    m.doc() = "tframe: the kinematics of moving frames (the T algebra), scalar and batch, over numpy.";
+    // float64 first, so that Python numbers and lists pick the double overloads.
+    bind_scalars<double>(m);
+    bind_scalars<float>(m);
+    bind_batch<double, 7>(m);
+    bind_batch<double, 21>(m);
+    bind_batch<float, 7>(m);
+    bind_batch<float, 21>(m);
+    bind_points<double>(m);
+    bind_points<float>(m);
+    m.attr("Points32").attr("view") = m.attr("Points").attr("view");
+
+    m.def(
+        "set_num_threads",
+        [](py::object n) {
+            if (n.is_none()) {
+                g_threads.reset();
+                return;
+            }
+            const auto k = n.cast<long>();
+            if (k < 1) throw py::value_error("tframe.set_num_threads: n must be at least 1, got " + std::to_string(k));
+            g_threads.reset();
+            g_threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                              std::size_t(k));
+        },
+        py::arg("n"), "Caps tframe's TBB threads at n for the whole process (None: TBB's default).");
+    m.def("get_num_threads", [] {
+        return tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+    });
+    m.def("active_isa", [] { return std::string(tframe::isa_name(tframe::active_isa())); },
+          "The instruction set the batch kernels run on.");
+}
