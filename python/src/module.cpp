@@ -107,6 +107,14 @@ py::array arr4(const Quat<T>& q) {
     return new_array<T>({4}, [&](T* p) { p[0] = q.w(), p[1] = q.x(), p[2] = q.y(), p[3] = q.z(); });
 }
 
+template <class T>
+py::array arr33(const tframe::Mat3<T>& R) {
+    return new_array<T>({3, 3}, [&](T* p) {
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) p[3 * i + j] = R(i, j);
+    });
+}
+
 std::string num(double v) { return py::repr(py::float_(v)).cast<std::string>(); }
 template <class T>
 std::string text(const Vec3<T>& v) {
@@ -295,6 +303,14 @@ py::array apply_typed(const AnyFrame<U>& frame, py::array P, py::object out, boo
         frame);
 }
 
+/// For the reflected operators (P >> f calls f.__rrshift__(P)): only arrays, lists and
+/// tuples are points; anything else (a frame of the other precision) is NotImplemented,
+/// so Python raises its usual "unsupported operand type(s)" TypeError.
+bool is_point_data(py::handle h) {
+    return py::isinstance<py::array>(h) || py::isinstance<py::list>(h) || py::isinstance<py::tuple>(h);
+}
+py::object not_implemented() { return py::reinterpret_borrow<py::object>(Py_NotImplemented); }
+
 /// points through any frame or batch, in the points' own precision.
 py::array apply_any(py::handle frame, py::handle points, py::object out, bool inverse) {
     const char* where = inverse ? "tframe apply_inverse" : "tframe apply";
@@ -427,12 +443,7 @@ void bind_scalars(py::module_& m) {
         .def_property(
             "quat_wxyz", [](const F& x) { return arr4(x.rot()); },
             [fname](F& x, py::object v) { x.set_rot(quat<T>(v, "tframe." + fname + ".quat_wxyz", "quat_wxyz")); })
-        .def_property_readonly("rotmat", [](const F& x) {
-            return new_array<T>({3, 3}, [&](T* p) {
-                for (int i = 0; i < 3; ++i)
-                    for (int j = 0; j < 3; ++j) p[3 * i + j] = x.rotmat()(i, j);
-            });
-        })
+        .def_property_readonly("rotmat", [](const F& x) { return arr33(x.rotmat()); })
         .def("__rshift__", [](const F& a, const F& b) { return a >> b; }, py::is_operator())
         .def("__rshift__", [](const F& a, const MF& b) { return a >> b; }, py::is_operator())
         .def("__lshift__", [](const F& a, const F& b) { return a << b; }, py::is_operator())
@@ -467,7 +478,7 @@ void bind_scalars(py::module_& m) {
            py::arg("ang_vel_local") = py::none(), py::arg("acc") = py::none(), py::arg("ang_acc_local") = py::none())
         .def(py::init([](const F& x) { return MF(x); }), py::arg("frame"), "The frame at rest.")
         .def_property_readonly("frame", [](const MF& x) { return x.frame(); })
-        .def_property_readonly("rotmat", [](const MF& x) { return py::cast(x.frame()).attr("rotmat"); })
+        .def_property_readonly("rotmat", [](const MF& x) { return arr33(x.rotmat()); })
         .def_property_readonly("rot_dt", [](const MF& x) { return arr4(x.rot_dt()); })
         .def_property_readonly("rot_dtdt", [](const MF& x) { return arr4(x.rot_dtdt()); });
 #define TFRAME_PY_PROP(name, get, set, conv)                                                             \
@@ -565,10 +576,16 @@ void bind_scalars(py::module_& m) {
                 py::arg("points"), py::arg("out") = py::none(),
                 "Points (N, 3) or (3,) given in the parent, expressed in this frame.")
             .def(
-                "__rrshift__", [](py::object self, py::object P) { return apply_any(self, P, py::none(), false); },
+                "__rrshift__",
+                [](py::object self, py::object P) -> py::object {
+                    return is_point_data(P) ? py::object(apply_any(self, P, py::none(), false)) : not_implemented();
+                },
                 py::is_operator())
             .def(
-                "__rlshift__", [](py::object self, py::object P) { return apply_any(self, P, py::none(), true); },
+                "__rlshift__",
+                [](py::object self, py::object P) -> py::object {
+                    return is_point_data(P) ? py::object(apply_any(self, P, py::none(), true)) : not_implemented();
+                },
                 py::is_operator());
         cls.attr("__array_ufunc__") = py::none();
     };
@@ -759,10 +776,16 @@ void bind_batch(py::module_& m) {
             [](py::object self, py::object P, py::object out) { return apply_any(self, P, out, true); },
             py::arg("points"), py::arg("out") = py::none())
         .def(
-            "__rrshift__", [](py::object self, py::object P) { return apply_any(self, P, py::none(), false); },
+            "__rrshift__",
+                [](py::object self, py::object P) -> py::object {
+                    return is_point_data(P) ? py::object(apply_any(self, P, py::none(), false)) : not_implemented();
+                },
             py::is_operator())
         .def(
-            "__rlshift__", [](py::object self, py::object P) { return apply_any(self, P, py::none(), true); },
+            "__rlshift__",
+                [](py::object self, py::object P) -> py::object {
+                    return is_point_data(P) ? py::object(apply_any(self, P, py::none(), true)) : not_implemented();
+                },
             py::is_operator())
         .def("__repr__", [name](const B& x) { return "<tframe." + name + " of " + std::to_string(x.size()) + ">"; });
     b.attr("__array_ufunc__") = py::none();
