@@ -68,6 +68,8 @@ py::module_& numpy() {
 /// A small value (a 3-vector, a quaternion) from any sequence of numbers.
 template <std::size_t N>
 std::array<double, N> small(py::handle h, const std::string& where, const char* name) {
+    if (py::isinstance<py::str>(h) || py::isinstance<py::bytes>(h))
+        throw py::type_error(where + ": " + name + " must be " + std::to_string(N) + " numbers, got a string");
     py::array a = numpy().attr("asarray")(h, "float64");
     if (a.ndim() != 1 || a.shape(0) != py::ssize_t(N))
         throw py::value_error(where + ": " + name + " must have shape (" + std::to_string(N) + ",), got shape " +
@@ -675,7 +677,12 @@ void bind_batch(py::module_& m) {
     }
     b.def_static(
         "from_frames",
-        [](const std::vector<E>& v) { return B(v); }, py::arg("frames"));
+        [](py::iterable frames) {
+            std::vector<E> v;
+            for (py::handle h : frames) v.push_back(h.cast<E>());
+            return B(v);
+        },
+        py::arg("frames"), "A batch holding these frames.");
     b.def("__len__", [](const B& x) { return x.size(); })
         .def("__getitem__",
              [](const B& x, py::ssize_t i) {
