@@ -26,6 +26,7 @@
 
 #include "tframe/batch.hpp"
 #include "tframe/detail/validate.hpp"
+#include "tframe/ply.hpp"
 #include "tframe/tframe.hpp"
 
 namespace py = pybind11;
@@ -862,6 +863,167 @@ void bind_points(py::module_& m) {
                         [](py::array a) { return make_view<T>(a); }));
 }
 
+
+// ---- PLY files: every element and property as numpy arrays ----
+
+namespace ply = tframe::ply;
+
+/// The numpy dtype name of a PLY type (the enum is in numpy's order of names).
+const char* numpy_name(ply::Type t) {
+    static constexpr std::array<const char*, 8> names{"int8",  "uint8",  "int16",   "uint16",
+                                                      "int32", "uint32", "float32", "float64"};
+    return names[std::size_t(t)];
+}
+
+/// A column's values as an array that owns them (moved, not copied).
+py::array values_array(ply::Values&& values) {
+    return std::visit(
+        [](auto& v) -> py::array {
+            using V = typename std::decay_t<decltype(v)>::value_type;
+            auto* held = new std::vector<V>(std::move(v));
+            py::capsule owner(held, [](void* p) { delete static_cast<std::vector<V>*>(p); });
+            return py::array_t<V>({py::ssize_t(held->size())}, {py::ssize_t(sizeof(V))}, held->data(), owner);
+        },
+        values);
+}
+
+py::dict read_ply_py(const std::string& path) {
+    ply::Cloud cloud;
+    {
+        py::gil_scoped_release release;
+        cloud = ply::read_ply(path);
+    }
+    py::dict out;
+    for (std::size_t e = 0; e < cloud.header.elements.size(); ++e) {
+        const ply::Element& el = cloud.header.elements[e];
+        py::dict props;
+        for (std::size_t k = 0; k < el.properties.size(); ++k) {
+            ply::Column& c = cloud.elements[e].columns[k];
+            const ply::Property& pr = el.properties[k];
+            if (pr.is_list) {
+                auto* offs = new std::vector<std::uint64_t>(std::move(c.offsets));
+                py::capsule owner(offs, [](void* p) { delete static_cast<std::vector<std::uint64_t>*>(p); });
+                py::array offsets = py::array_t<std::uint64_t>({py::ssize_t(offs->size())},
+                                                                {py::ssize_t(sizeof(std::uint64_t))}, offs->data(), owner);
+                props[pr.name.c_str()] =
+                    py::make_tuple(values_array(std::move(c.values)), offsets, py::dtype(numpy_name(pr.count_type)));
+            } else {
+                props[pr.name.c_str()] = values_array(std::move(c.values));
+            }
+        }
+        out[el.name.c_str()] = props;
+    }
+    return out;
+}
+
+ply::Type ply_type(const py::dtype& d, const std::string& what) {
+    const std::string n = py::str(d.attr("name"));
+    if (d.byteorder() != '>' || d.itemsize() == 1)
+        for (std::size_t t = 0; t < 8; ++t)
+            if (n == numpy_name(ply::Type(t))) return ply::Type(t);
+    throw py::type_error("tframe.write_ply: " + what + " has dtype " + n + ", which PLY has no type for");
+}
+
+template <class V>
+std::vector<V> copy_values(const py::array& a) {
+    std::vector<V> v(std::size_t(a.shape(0)));
+    const auto* base = static_cast<const char*>(a.data());
+    for (std::size_t i = 0; i < v.size(); ++i) std::memcpy(&v[i], base + py::ssize_t(i) * a.strides(0), sizeof(V));
+    return v;
+}
+
+ply::Values to_values(const py::array& a, ply::Type t) {
+    switch (t) {
+        case ply::Type::int8: return copy_values<std::int8_t>(a);
+        case ply::Type::uint8: return copy_values<std::uint8_t>(a);
+        case ply::Type::int16: return copy_values<std::int16_t>(a);
+        case ply::Type::uint16: return copy_values<std::uint16_t>(a);
+        case ply::Type::int32: return copy_values<std::int32_t>(a);
+        case ply::Type::uint32: return copy_values<std::uint32_t>(a);
+        case ply::Type::float32: return copy_values<float>(a);
+        case ply::Type::float64: return copy_values<double>(a);
+    }
+    throw std::logic_error("tframe: unknown PLY type");
+}
+
+py::array one_d(py::handle h, const std::string& what) {
+    if (!py::isinstance<py::array>(h))
+        throw py::type_error("tframe.write_ply: " + what + " must be a numpy array");
+    auto a = py::reinterpret_borrow<py::array>(h);
+    if (a.ndim() != 1)
+        throw py::value_error("tframe.write_ply: " + what + " must have shape (N,), got shape " + shape_text(a));
+    return a;
+}
+
+void write_ply_py(const std::string& path, py::dict elements, const std::string& format, py::object comments) {
+    ply::Cloud cloud;
+    if (format == "ascii") cloud.header.format = ply::Format::ascii;
+    else if (format == "binary_little_endian") cloud.header.format = ply::Format::binary_little_endian;
+    else if (format == "binary_big_endian") cloud.header.format = ply::Format::binary_big_endian;
+    else
+        throw py::value_error("tframe.write_ply: format must be ascii, binary_little_endian or binary_big_endian, got " +
+                              format);
+    if (!comments.is_none())
+        for (py::handle c : comments) {
+            std::string line = py::str(c);
+            if (line.find('\n') != std::string::npos || line.find('\r') != std::string::npos)
+                throw py::value_error("tframe.write_ply: a comment must be one line");
+            if (line.rfind("comment ", 0) != 0 && line.rfind("obj_info ", 0) != 0) line = "comment " + line;
+            cloud.header.comments.push_back(line);
+        }
+    for (auto [ename, props] : elements) {
+        ply::Element el;
+        el.name = py::str(ename);
+        ply::Chunk chunk;
+        std::optional<std::size_t> count;
+        for (auto [pname, value] : props.cast<py::dict>()) {
+            ply::Property pr;
+            pr.name = py::str(pname);
+            const std::string what = el.name + "." + pr.name;
+            ply::Column col;
+            std::size_t n;
+            if (py::isinstance<py::tuple>(value)) {
+                auto t = value.cast<py::tuple>();
+                if (t.size() != 2 && t.size() != 3)
+                    throw py::value_error("tframe.write_ply: list property " + what +
+                                          " must be (items, offsets) or (items, offsets, count_dtype)");
+                py::array items = one_d(t[0], what + " items");
+                py::array offsets = numpy().attr("asarray")(one_d(t[1], what + " offsets"), "uint64");
+                pr.is_list = true;
+                pr.type = ply_type(items.dtype(), what + " items");
+                pr.count_type = t.size() == 3 ? ply_type(py::dtype::from_args(t[2]), what + " count_dtype")
+                                              : ply::Type::uint8;
+                col.values = to_values(items, pr.type);
+                col.offsets = copy_values<std::uint64_t>(offsets);
+                if (col.offsets.empty() || col.offsets.front() != 0 || col.offsets.back() != std::size_t(items.shape(0)))
+                    throw py::value_error("tframe.write_ply: " + what +
+                                          " offsets must start at 0 and end at the number of items");
+                for (std::size_t i = 1; i < col.offsets.size(); ++i)
+                    if (col.offsets[i] < col.offsets[i - 1])
+                        throw py::value_error("tframe.write_ply: " + what + " offsets must not decrease");
+                n = col.offsets.size() - 1;
+            } else {
+                py::array a = one_d(value, what);
+                pr.type = ply_type(a.dtype(), what);
+                col.values = to_values(a, pr.type);
+                n = std::size_t(a.shape(0));
+            }
+            if (count && *count != n)
+                throw py::value_error("tframe.write_ply: " + what + " has " + std::to_string(n) + " records, " +
+                                      el.name + "'s other properties " + std::to_string(*count));
+            count = n;
+            el.properties.push_back(pr);
+            chunk.columns.push_back(std::move(col));
+        }
+        el.count = count.value_or(0);
+        chunk.size = std::size_t(el.count);
+        cloud.header.elements.push_back(std::move(el));
+        cloud.elements.push_back(std::move(chunk));
+    }
+    py::gil_scoped_release release;
+    ply::write_ply(path, cloud);
+}
+
 std::unique_ptr<tbb::global_control> g_threads;
 
 }  // namespace
@@ -893,6 +1055,14 @@ PYBIND11_MODULE(_tframe, m) {
                                                               std::size_t(k));
         },
         py::arg("n"), "Caps tframe's TBB threads at n for the whole process (None: TBB's default).");
+    py::register_exception<ply::Error>(m, "PlyError", PyExc_ValueError);
+    m.def("read_ply", &read_ply_py, py::arg("path"),
+          "Every element of a PLY file: {element: {property: array}}, a list property as (items, offsets, "
+          "count_dtype); the arrays own the values read (no copy).");
+    m.def("write_ply", &write_ply_py, py::arg("path"), py::arg("elements"), py::arg("format") = "binary_little_endian",
+          py::arg("comments") = py::none(),
+          "Writes {element: {property: 1-D array or (items, offsets[, count_dtype])}} in the arrays' own types; the "
+          "file appears complete or not at all.");
     m.def("get_num_threads", [] {
         return tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
     });

@@ -1,0 +1,63 @@
+"""PLY files as numpy arrays: every element and property, in its own type, round trips."""
+import pathlib
+
+import numpy as np
+import pytest
+import tframe
+
+BUNNY = pathlib.Path(__file__).resolve().parents[2] / "examples" / "data" / "bunny.ply"
+
+
+def test_read_bunny_and_transform():
+    d = tframe.read_ply(str(BUNNY))
+    v = d["vertex"]
+    assert list(d) == ["vertex", "face"] and list(v) == ["x", "y", "z"]
+    assert v["x"].dtype == np.float32 and v["x"].shape == (1839,)
+    items, offsets, count_dtype = d["face"]["vertex_indices"]
+    assert items.dtype == np.int32 and offsets.shape == (3675,) and count_dtype == np.uint8
+    assert offsets[0] == 0 and offsets[-1] == items.size
+    P = np.stack([v["x"], v["y"], v["z"]])  # (3, N) float32
+    view = tframe.Points.view(P)
+    view >>= tframe.Frame(pos=(1, 0, 0))
+    np.testing.assert_allclose(P[0], v["x"] + 1, rtol=1e-6)
+
+
+@pytest.mark.parametrize("fmt", ["ascii", "binary_little_endian", "binary_big_endian"])
+def test_round_trip_every_type(tmp_path, fmt):
+    rng = np.random.default_rng(7)
+    n = 17
+    props = {name: (rng.normal(size=n) * 100).astype(name) for name in
+             ("int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64")}
+    lengths = rng.integers(0, 5, size=n)
+    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.uint64)
+    props["faces"] = (rng.integers(0, 100, size=int(offsets[-1])).astype(np.uint32), offsets, np.uint16)
+    path = tmp_path / "all.ply"
+    tframe.write_ply(str(path), {"vertex": props, "empty": {}}, format=fmt, comments=["made by a test"])
+    assert b"comment made by a test" in path.read_bytes()[:400]
+    back = tframe.read_ply(str(path))
+    for name, a in props.items():
+        if isinstance(a, tuple):
+            items, offs, count = back["vertex"][name]
+            np.testing.assert_array_equal(items, a[0])
+            np.testing.assert_array_equal(offs, a[1])
+            assert items.dtype == a[0].dtype and count == np.uint16
+        else:
+            assert back["vertex"][name].dtype == a.dtype
+            np.testing.assert_array_equal(back["vertex"][name], a)
+
+
+def test_errors(tmp_path):
+    bad = tmp_path / "bad.ply"
+    bad.write_bytes(b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nend_header\n1\n")
+    with pytest.raises(tframe.PlyError, match="bad.ply"):
+        tframe.read_ply(str(bad))
+    assert issubclass(tframe.PlyError, ValueError)
+    with pytest.raises(tframe.PlyError, match="cannot open"):
+        tframe.read_ply(str(tmp_path / "missing.ply"))
+    with pytest.raises(TypeError, match="int64, which PLY has no type for"):
+        tframe.write_ply(str(tmp_path / "o.ply"), {"v": {"x": np.zeros(3, np.int64)}})
+    with pytest.raises(ValueError, match="has 4 records, v's other properties 3"):
+        tframe.write_ply(str(tmp_path / "o.ply"), {"v": {"x": np.zeros(3, np.float32), "y": np.zeros(4, np.float32)}})
+    with pytest.raises(ValueError, match="format must be"):
+        tframe.write_ply(str(tmp_path / "o.ply"), {}, format="binary")
+    assert not (tmp_path / "o.ply").exists()
