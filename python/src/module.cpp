@@ -25,6 +25,7 @@
 #include <variant>
 
 #include "tframe/batch.hpp"
+#include "tframe/checked.hpp"
 #include "tframe/detail/validate.hpp"
 #include "tframe/ply.hpp"
 #include "tframe/tframe.hpp"
@@ -1024,6 +1025,17 @@ void write_ply_py(const std::string& path, py::dict elements, const std::string&
     ply::write_ply(path, cloud);
 }
 
+// ---- checked names: the C++ rules and messages of tframe::Named, for tframe.Named ----
+//
+// The Python class (python/tframe/__init__.py) holds any value; these apply the C++
+// operators to Named identities carrying the names, so the rule, the message and the
+// mismatch policy are the library's own. Each returns the result's (child, parent).
+
+using NamedFrame = tframe::Named<Frame<double>>;
+using NamedPoint = tframe::Named<Vec3<double>>;
+
+py::tuple names_of(const NamedFrame& n) { return py::make_tuple(std::string(n.child()), std::string(n.parent())); }
+
 std::unique_ptr<tbb::global_control> g_threads;
 
 }  // namespace
@@ -1063,6 +1075,30 @@ PYBIND11_MODULE(_tframe, m) {
           py::arg("comments") = py::none(),
           "Writes {element: {property: 1-D array or (items, offsets[, count_dtype])}} in the arrays' own types; the "
           "file appears complete or not at all.");
+    py::register_exception<tframe::FrameMismatch>(m, "FrameMismatch", PyExc_ValueError);
+    m.def("_named_compose", [](const std::string& ac, const std::string& ap, const std::string& bc, const std::string& bp) {
+        return names_of(NamedFrame(Frame<double>(), ac, ap) >> NamedFrame(Frame<double>(), bc, bp));
+    });
+    m.def("_named_lshift", [](const std::string& ac, const std::string& ap, const std::string& bc, const std::string& bp) {
+        return names_of(NamedFrame(Frame<double>(), ac, ap) << NamedFrame(Frame<double>(), bc, bp));
+    });
+    m.def("_named_invert", [](const std::string& c, const std::string& p) {
+        return names_of(!NamedFrame(Frame<double>(), c, p));
+    });
+    m.def("_named_point", [](const std::string& in, const std::string& bc, const std::string& bp, bool inverse) {
+        const NamedPoint p(Vec3<double>::Zero(), in);
+        const NamedFrame f(Frame<double>(), bc, bp);
+        return std::string(inverse ? (p << f).frame() : (p >> f).frame());
+    });
+    m.def(
+        "set_mismatch_policy",
+        [](const std::string& policy) {
+            if (policy == "throw") tframe::set_mismatch_policy(tframe::MismatchPolicy::throw_exception);
+            else if (policy == "warn") tframe::set_mismatch_policy(tframe::MismatchPolicy::warn);
+            else if (policy == "abort") tframe::set_mismatch_policy(tframe::MismatchPolicy::abort);
+            else throw py::value_error("tframe.set_mismatch_policy: policy must be throw, warn or abort, got " + policy);
+        },
+        py::arg("policy"), "What a Named mismatch does: 'throw' (FrameMismatch, the default), 'warn' or 'abort'.");
     m.def("get_num_threads", [] {
         return tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
     });

@@ -25,3 +25,85 @@ __all__ = [
     "Points", "Points32",
     "set_num_threads", "get_num_threads", "active_isa",
 ]
+
+from . import _tframe
+from ._tframe import FrameMismatch, set_mismatch_policy  # noqa: F401
+
+__all__ += ["Named", "FrameMismatch", "set_mismatch_policy"]
+
+_FRAME_TYPES = (Frame, MovingFrame, Frame32, MovingFrame32,
+                FrameBatch, MovingFrameBatch, FrameBatch32, MovingFrameBatch32)
+
+
+class Named:
+    """A value with the names of its frames, checked as tframe::Named checks them.
+
+    Named(frame_or_batch, child, parent) is χ_{child,(parent)}; Named(points, frame) is
+    points (an (N, 3) or (3,) array, a MovingPoint, a Points view) expressed in frame.
+
+        f21 = tframe.Named(frame21, "tool", "flange")
+        f10 = tframe.Named(frame10, "flange", "world")
+        f20 = f21 >> f10                 # χ_{tool,(world)}
+        f10 >> f21                       # raises tframe.FrameMismatch (a ValueError)
+
+    The rules, the messages and the mismatch policy (tframe.set_mismatch_policy) are the
+    C++ library's own.
+    """
+
+    __array_ufunc__ = None
+    __slots__ = ("value", "child", "parent")
+
+    def __init__(self, value, child, parent=None):
+        is_frame = isinstance(value, _FRAME_TYPES)
+        if is_frame and parent is None:
+            raise TypeError("tframe.Named: a frame needs a child and a parent name")
+        if not is_frame and parent is not None:
+            raise TypeError("tframe.Named: points take one name, the frame they are expressed in")
+        self.value = value
+        self.child = str(child)
+        self.parent = str(child if parent is None else parent)
+
+    @property
+    def is_point(self):
+        return not isinstance(self.value, _FRAME_TYPES)
+
+    @property
+    def frame(self):
+        """The frame a point is expressed in."""
+        if not self.is_point:
+            raise TypeError("tframe.Named.frame: a frame has a child and a parent, not one frame")
+        return self.child
+
+    def _frame_operand(self, other, op):
+        if not isinstance(other, Named) or other.is_point:
+            raise TypeError(f"tframe.Named: the right operand of {op} is a Named frame")
+        return other
+
+    def __rshift__(self, other):
+        other = self._frame_operand(other, ">>")
+        if self.is_point:
+            frame = _tframe._named_point(self.child, other.child, other.parent, False)
+            return Named(self.value >> other.value, frame)
+        child, parent = _tframe._named_compose(self.child, self.parent, other.child, other.parent)
+        return Named(self.value >> other.value, child, parent)
+
+    def __lshift__(self, other):
+        other = self._frame_operand(other, "<<")
+        if self.is_point:
+            frame = _tframe._named_point(self.child, other.child, other.parent, True)
+            return Named(self.value << other.value, frame)
+        child, parent = _tframe._named_lshift(self.child, self.parent, other.child, other.parent)
+        return Named(self.value << other.value, child, parent)
+
+    def __invert__(self):
+        if self.is_point:
+            raise TypeError("tframe.Named: a point has no inverse")
+        child, parent = _tframe._named_invert(self.child, self.parent)
+        return Named(~self.value, child, parent)
+
+    def __reduce__(self):
+        return (Named, (self.value, self.child) if self.is_point else (self.value, self.child, self.parent))
+
+    def __repr__(self):
+        names = repr(self.child) if self.is_point else f"{self.child!r}, {self.parent!r}"
+        return f"tframe.Named({self.value!r}, {names})"
