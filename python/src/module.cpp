@@ -213,6 +213,34 @@ AnyFrame<U> any_frame(py::handle h, const char* where) {
 template <class U>
 void transform_rows(const Rows<U>& in, U* out, py::ssize_t o0, py::ssize_t o1, const Frame<U>& f, bool inverse) {
     const auto n = std::size_t(in.n);
+    // Packed (N, 3) rows in and out (the usual case): the library's point formula on
+    // plain pointers, which the compiler vectorizes; anything else through the strides.
+    const bool packed = in.s1 == py::ssize_t(sizeof(U)) && (in.n <= 1 || in.s0 == py::ssize_t(3 * sizeof(U))) &&
+                        o1 == py::ssize_t(sizeof(U)) && (in.n <= 1 || o0 == py::ssize_t(3 * sizeof(U)));
+    if (packed) {
+        const U* src = reinterpret_cast<const U*>(in.base);
+        const tframe::detail::M3<U> R = tframe::detail::lanes(f.rotmat());
+        const tframe::detail::V3<U> r = tframe::detail::lanes(f.pos());
+        const auto run = [&](std::size_t b, std::size_t e) {
+            if (inverse) {
+                for (std::size_t i = b; i < e; ++i) {
+                    const tframe::detail::V3<U> q =
+                        tframe::detail::point_to_local(tframe::detail::V3<U>{src[3 * i], src[3 * i + 1], src[3 * i + 2]}, r, R);
+                    out[3 * i] = q.x, out[3 * i + 1] = q.y, out[3 * i + 2] = q.z;
+                }
+            } else {
+                for (std::size_t i = b; i < e; ++i) {
+                    const tframe::detail::V3<U> q =
+                        tframe::detail::point_to_parent(tframe::detail::V3<U>{src[3 * i], src[3 * i + 1], src[3 * i + 2]}, r, R);
+                    out[3 * i] = q.x, out[3 * i + 1] = q.y, out[3 * i + 2] = q.z;
+                }
+            }
+        };
+        py::gil_scoped_release release;
+        if (n < (std::size_t(1) << 15)) run(0, n);
+        else tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& rg) { run(rg.begin(), rg.end()); });
+        return;
+    }
     const auto body = [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) {
             const auto k = py::ssize_t(i);
