@@ -9,7 +9,7 @@ CMAKE_ARGS ?=
 # Debian 12 packages the build needs (see docs/building.md).
 PACKAGES := cmake g++ make libeigen3-dev libxsimd-dev libtbb-dev libgtest-dev libgmock-dev \
             libbenchmark-dev libcereal-dev rapidjson-dev qemu-user clang-14 libfuzzer-14-dev \
-            pybind11-dev python3-dev python3-numpy python3-pytest
+            pybind11-dev python3-dev python3-numpy python3-pytest python3-dask python3-distributed
 
 .PHONY: demo test deps configure build clean
 
