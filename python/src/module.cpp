@@ -884,7 +884,12 @@ void bind_points(py::module_& m) {
         })
         .def("__rshift__", [](const V& x, py::object f) { return view_out(x, f, false); }, py::is_operator())
         .def("__lshift__", [](const V& x, py::object f) { return view_out(x, f, true); }, py::is_operator())
-        .def("__array__", [](const V& x, py::args) { return x.owner; })
+        .def(
+            "__array__",
+            [](const V& x, py::object dtype) -> py::object {
+                return dtype.is_none() ? py::object(x.owner) : py::object(x.owner.attr("astype")(dtype));
+            },
+            py::arg("dtype") = py::none())
         .def("__repr__", [name](const V& x) {
             return "<tframe." + name + " view of " + std::to_string(x.view.size()) + " points>";
         })
