@@ -39,4 +39,11 @@ if(TFRAME_BUILD_TESTS)
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python.pytest PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;TFRAME_CHRONO_DIR=${PROJECT_SOURCE_DIR}/tests/data/chrono;PYTHONDONTWRITEBYTECODE=1")
+  # The install rule: the package lands in the site-packages layout under a scratch
+  # prefix and imports from there.
+  set(_prefix ${PROJECT_BINARY_DIR}/python-install-test)
+  add_test(NAME python.install
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONDONTWRITEBYTECODE=1
+            sh -c "rm -rf '${_prefix}' && '${CMAKE_COMMAND}' -DCMAKE_INSTALL_PREFIX='${_prefix}' -P '${CMAKE_CURRENT_BINARY_DIR}/cmake_install.cmake' >/dev/null && cd / && PYTHONPATH='${_prefix}/${TFRAME_PYTHON_INSTALL_DIR}' '${Python_EXECUTABLE}' -c \"import tframe, tframe.dask; assert tframe.__file__.startswith('${_prefix}/'), tframe.__file__; print((tframe.Frame(pos=(1, 2, 3)) >> tframe.Frame()).pos)\"")
+  set_tests_properties(python.install PROPERTIES PASS_REGULAR_EXPRESSION "\\[1\\. 2\\. 3\\.\\]")
 endif()
