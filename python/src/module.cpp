@@ -40,7 +40,6 @@ using tframe::MovingPoint;
 using tframe::Quat;
 using tframe::Soa;
 using tframe::Vec3;
-using FB64 = tframe::FrameBatch<double>;
 
 template <class T>
 std::string sfx() {
