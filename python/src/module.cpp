@@ -561,31 +561,28 @@ void bind_scalars(py::module_& m) {
            }),
            py::arg("pos") = py::none(), py::arg("vel") = py::none(), py::arg("acc") = py::none())
         .def_property(
-            "pos", [](const MP& x) { return arr3(x.pos); },
+            "pos", [](const MP& x) { return arr3(x.pos()); },
             [pname](MP& x, py::object v) {
-                x.pos = tframe::detail::checked_finite(vec3<T>(v, "tframe." + pname + ".pos", "pos"),
-                                                       "tframe::MovingPoint", "position");
+                x.set_pos(vec3<T>(v, "tframe." + pname + ".pos", "pos"));
             })
         .def_property(
-            "vel", [](const MP& x) { return arr3(x.vel); },
+            "vel", [](const MP& x) { return arr3(x.vel()); },
             [pname](MP& x, py::object v) {
-                x.vel = tframe::detail::checked_finite(vec3<T>(v, "tframe." + pname + ".vel", "vel"),
-                                                       "tframe::MovingPoint", "velocity");
+                x.set_vel(vec3<T>(v, "tframe." + pname + ".vel", "vel"));
             })
         .def_property(
-            "acc", [](const MP& x) { return arr3(x.acc); },
+            "acc", [](const MP& x) { return arr3(x.acc()); },
             [pname](MP& x, py::object v) {
-                x.acc = tframe::detail::checked_finite(vec3<T>(v, "tframe." + pname + ".acc", "acc"),
-                                                       "tframe::MovingPoint", "acceleration");
+                x.set_acc(vec3<T>(v, "tframe." + pname + ".acc", "acc"));
             })
         .def("__rshift__", [](const MP& p, const MF& x) { return p >> x; }, py::is_operator())
         .def("__rshift__", [](const MP& p, const F& x) { return p >> x; }, py::is_operator())
         .def("__lshift__", [](const MP& p, const MF& x) { return p << x; }, py::is_operator())
         .def("__lshift__", [](const MP& p, const F& x) { return p << x; }, py::is_operator())
         .def("__repr__", [pname](const MP& x) {
-            return "tframe." + pname + "(pos=" + text(x.pos) + ", vel=" + text(x.vel) + ", acc=" + text(x.acc) + ")";
+            return "tframe." + pname + "(pos=" + text(x.pos()) + ", vel=" + text(x.vel()) + ", acc=" + text(x.acc()) + ")";
         })
-        .def(py::pickle([](const MP& x) { return py::make_tuple(tup(x.pos), tup(x.vel), tup(x.acc)); },
+        .def(py::pickle([](const MP& x) { return py::make_tuple(tup(x.pos()), tup(x.vel()), tup(x.acc())); },
                         [](py::tuple t) {
                             if (t.size() != 3) throw py::value_error("tframe: unpickling a MovingPoint: bad state");
                             return MP(tv<T>(t[0]), tv<T>(t[1]), tv<T>(t[2]));
