@@ -38,6 +38,8 @@ include(TframeWarnings)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(xsimd 8 CONFIG REQUIRED)
 find_package(TBB 2021 CONFIG REQUIRED)
+# URDF files (robot.hpp): Debian's liburdfdom-dev.
+find_package(urdfdom CONFIG REQUIRED)
 # Debian's xsimd export names an `xtl` target it never defines.
 if(NOT TARGET xtl)
   add_library(xtl INTERFACE IMPORTED)

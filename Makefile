@@ -8,7 +8,8 @@ CMAKE_ARGS ?=
 
 # Debian 12 packages the build needs (see docs/building.md).
 PACKAGES := cmake g++ make libeigen3-dev libxsimd-dev libtbb-dev libgtest-dev libgmock-dev \
-            libbenchmark-dev libcereal-dev rapidjson-dev qemu-user clang-14 libfuzzer-14-dev
+            libbenchmark-dev libcereal-dev rapidjson-dev qemu-user clang-14 libfuzzer-14-dev \
+            liburdfdom-dev liborocos-kdl-dev
 
 .PHONY: demo test deps configure build clean
 

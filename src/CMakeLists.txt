@@ -4,6 +4,8 @@
 add_library(tframe
   dispatch.cpp
   frame_tree.cpp
+  robot/robot.cpp
+  robot/urdf.cpp
   io/ply.cpp
   io/output_file.cpp
   arch/scalar.cpp
@@ -23,7 +25,7 @@ target_include_directories(tframe
 target_compile_features(tframe PUBLIC cxx_std_20)
 target_link_libraries(tframe
   PUBLIC Eigen3::Eigen
-  PRIVATE TBB::tbb $<BUILD_INTERFACE:xsimd>)
+  PRIVATE TBB::tbb $<BUILD_INTERFACE:xsimd> urdfdom::urdfdom_model)
 set_target_properties(tframe PROPERTIES POSITION_INDEPENDENT_CODE ON)
 tframe_warnings(tframe)
 

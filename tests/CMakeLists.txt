@@ -210,3 +210,14 @@ set_tests_properties(robustness.corpus.make robustness.cli_on_every_corpus_file_
   robustness.cli_touches_nothing_but_its_output robustness.cli_concurrent_runs_and_signals
   robustness.large.make robustness.cli_memory_follows_the_file robustness.large.remove
   PROPERTIES LABELS "robustness")
+
+# Robots (robot.hpp) against Orocos KDL, a long-double reference with finite-difference
+# accelerations, and the paper's Fig. 2 example.
+find_package(orocos_kdl CONFIG REQUIRED)
+add_executable(tframe_robot_tests robot_test.cpp)
+target_include_directories(tframe_robot_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}
+  ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(tframe_robot_tests PRIVATE tframe::tframe TBB::tbb ${orocos_kdl_LIBRARIES} GTest::gtest_main)
+target_compile_definitions(tframe_robot_tests PRIVATE TFRAME_ROBOT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/robots")
+tframe_warnings(tframe_robot_tests)
+gtest_discover_tests(tframe_robot_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,319 @@
+// tframe/robot.hpp - robots: kinematic trees whose edges are frames (fixed frames, and
+// joints whose frame is a function of the joint's q, q̇, q̈), evaluated for M samples at
+// once with the batch engine (docs/robots.md).
+//
+//   tframe::Robot<double> r = tframe::load_urdf<double>("ur5.urdf");
+//   tframe::JointStates<double> s(r, M);          // M samples, all zero
+//   s.q("elbow_joint")[i] = 0.3;                  // std::span<T> of M values per joint
+//   tframe::MovingFrameBatch<double> tool = r.forward(s, "tool0");         // χ_{tool0,(root)}
+//   r.forward(s, "tool0", tool);                                          // into tool's storage
+//   tframe::MovingFrameBatch<double> rel = r.forward(s, "tool0", "link3"); // χ_{tool0,(link3)}
+//
+// The model. Every link is a node of a FrameTree (frame_tree.hpp); the edge of a link c
+// with parent p is its joint,
+//
+//   χ_{c,(p)} = tip >> J(θ, θ̇, θ̈)        J = χ_{joint frame moved by θ,(p)}
+//
+// where J is a MovingFrame built from the joint's value: for a revolute (or continuous)
+// joint with unit axis n (in the joint frame) and origin o = χ_{joint frame,(p)},
+// J = MovingFrame(r_o, q_o ⊗ (cos θ/2, sin θ/2 n), 0, θ̇ n, 0, θ̈ n) (ω and α local);
+// for a prismatic one J = MovingFrame(r_o + θ R_o n, q_o, θ̇ R_o n, 0, θ̈ R_o n, 0); for a
+// fixed one J = o at rest. `tip` is a fixed frame (the identity for URDF joints; the
+// x-offset and twist of a standard DH row). Evaluating a frame is the batch engine's >>
+// along the tree: χ_{c,(root)} = χ_{c,(p)} >> χ_{p,(root)}, one fused pass per link over
+// the samples (in blocks that stay in cache), with every velocity and acceleration term.
+// Accelerations are classical (docs/notation.md), as everywhere in tframe.
+//
+// Mimic joints (θ = multiplier · θ_master + offset, and the rates scaled by the
+// multiplier) are not columns of JointStates. Errors are RobotError, naming the source
+// (file), the joint or frame and what was expected.
+#pragma once
+
+#include <cstddef>
+#include <initializer_list>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "tframe/batch.hpp"
+#include "tframe/checked.hpp"
+#include "tframe/frame.hpp"
+#include "tframe/frame_tree.hpp"
+#include "tframe/moving_frame.hpp"
+
+namespace tframe {
+
+/// A robot model that cannot be built or a request it cannot answer: a file that does
+/// not parse, an unsupported joint type, a cycle, two roots, an unknown link or joint,
+/// joint states of another robot.
+class RobotError : public FrameTreeError {
+public:
+    using FrameTreeError::FrameTreeError;
+};
+
+enum class JointType { revolute, continuous, prismatic, fixed };
+
+/// "revolute", "continuous", "prismatic" or "fixed".
+std::string_view joint_type_name(JointType type);
+
+/// One joint: the edge from `parent` to `child`,
+/// χ_{child,(parent)} = tip >> (motion by θ along/about `axis` in the joint frame) >> origin.
+struct JointDescription {
+    std::string name;
+    JointType type = JointType::fixed;
+    std::string parent, child;
+    /// χ_{joint frame,(parent)} (URDF: the joint's <origin xyz rpy>).
+    Frame<double> origin;
+    /// The joint axis in the joint frame (any non-zero finite length; normalized).
+    Vec3<double> axis = Vec3<double>::UnitZ();
+    /// χ_{child,(moved joint frame)}: the identity in URDF, Tx(a)·Rx(α) in a standard DH row.
+    Frame<double> tip;
+    /// For a mimic joint: the joint it follows, θ = multiplier·θ_master + offset.
+    std::string mimic;
+    double multiplier = 1, offset = 0;
+};
+
+/// A robot as lists of links and joints, in any order (URDF, DH tables, or by hand).
+struct RobotDescription {
+    std::string name;
+    /// Where it came from, for messages ("ur5.urdf"); may be empty.
+    std::string source;
+    std::vector<std::string> links;
+    std::vector<JointDescription> joints;
+};
+
+/// DH conventions (docs/robots.md). Row i gives frame i relative to frame i−1:
+///   standard (Denavit–Hartenberg):   T_i = Rz(θ_i) · Tz(d_i) · Tx(a_i) · Rx(α_i)
+///   modified (Craig 1989):           T_i = Rx(α_{i−1}) · Tx(a_{i−1}) · Rz(θ_i) · Tz(d_i)
+/// A modified row holds (a_{i−1}, α_{i−1}, d_i, θ_i). The joint variable adds to θ
+/// (revolute) or d (prismatic); a fixed row is a constant frame.
+enum class DhConvention { standard, modified };
+struct DhRow {
+    double a = 0, alpha = 0, d = 0, theta = 0;
+    JointType type = JointType::revolute;
+};
+
+/// Parses URDF text with urdfdom; `source` names it in messages. Floating and planar
+/// joints are a RobotError naming the joint.
+RobotDescription parse_urdf_description(const std::string& xml, const std::string& source = "<urdf>");
+/// Reads a URDF file (the messages start with the path).
+RobotDescription load_urdf_description(const std::string& path);
+
+template <class T>
+class JointStates;
+
+/// The 6 × n geometric Jacobian of one frame's origin for M samples: J(i) maps the joint
+/// rates of sample i to (ṙ, ω_par) of the frame relative to the base, both in base
+/// coordinates: rows 0–2 linear, rows 3–5 angular; column j is joint j of JointStates
+/// (a mimic joint adds its multiplier times its own column to its master's).
+template <class T>
+class JacobianBatch {
+public:
+    JacobianBatch() = default;
+    JacobianBatch(std::size_t samples, std::size_t joints) { resize(samples, joints); }
+    void resize(std::size_t samples, std::size_t joints) {
+        m_ = samples, n_ = joints;
+        data_.assign(6 * joints * samples, T(0));
+    }
+    std::size_t samples() const { return m_; }
+    std::size_t joints() const { return n_; }
+    /// Entry (row, col) for every sample: M values.
+    std::span<T> entry(std::size_t row, std::size_t col) { return {data_.data() + (row * n_ + col) * m_, m_}; }
+    std::span<const T> entry(std::size_t row, std::size_t col) const {
+        return {data_.data() + (row * n_ + col) * m_, m_};
+    }
+    /// The matrix of sample i.
+    Eigen::Matrix<T, 6, Eigen::Dynamic> get(std::size_t i) const {
+        Eigen::Matrix<T, 6, Eigen::Dynamic> J(6, Eigen::Index(n_));
+        for (std::size_t r = 0; r < 6; ++r)
+            for (std::size_t c = 0; c < n_; ++c) J(Eigen::Index(r), Eigen::Index(c)) = entry(r, c)[i];
+        return J;
+    }
+
+private:
+    std::size_t m_ = 0, n_ = 0;
+    std::vector<T> data_;
+};
+
+namespace detail {
+/// The names of a robot's moving joints, shared by the robot and its JointStates.
+struct JointIndex {
+    std::vector<std::string> names;
+    std::string source;
+    /// Mimic joints, by name: a clear message when one is given a value.
+    std::vector<std::string> mimics;
+    std::size_t index(std::string_view name) const;
+};
+}  // namespace detail
+
+/// A kinematic tree of links evaluated over many samples; T is float or double.
+template <class T>
+class Robot {
+public:
+    using Scalar = T;
+
+    /// Builds the model; throws RobotError for a joint whose parent or child is not a
+    /// link, a link with two parents, a cycle, no root or two roots, a zero or
+    /// non-finite axis, a non-finite origin, a mimic joint whose master is unknown, fixed
+    /// or a mimic cycle.
+    explicit Robot(const RobotDescription& description);
+
+    /// A serial chain from a DH table: frames "link0" (the base) … "linkN", joints
+    /// "joint1" … "jointN" (fixed rows are fixed joints and are not in joint_names()).
+    static Robot from_dh(std::span<const DhRow> rows, DhConvention convention, std::string name = "dh");
+    static Robot from_dh(std::initializer_list<DhRow> rows, DhConvention convention, std::string name = "dh") {
+        return from_dh(std::span<const DhRow>(rows.begin(), rows.size()), convention, std::move(name));
+    }
+
+    const std::string& name() const { return description_.name; }
+    const RobotDescription& description() const { return description_; }
+    /// The moving joints that are not mimics, in the order of JointStates' columns: a
+    /// joint comes after the joints on its path from the root; siblings by name.
+    const std::vector<std::string>& joint_names() const { return index_->names; }
+    /// Every link, in FrameTree id order.
+    std::vector<std::string> frame_names() const;
+    std::size_t joint_count() const { return index_->names.size(); }
+    std::size_t frame_count() const { return tree_.size(); }
+    /// The column of a joint; throws RobotError naming it (and saying so for a mimic).
+    std::size_t joint_index(std::string_view joint) const { return index_->index(joint); }
+    /// Throws RobotError "no link 'x' in the robot 'name'".
+    FrameId frame_id(std::string_view frame) const;
+    FrameId root() const { return root_; }
+    const std::string& root_name() const { return tree_.name(root_); }
+    /// The topology (its edges are the joints' origins; the motion is the robot's).
+    const FrameTree<T>& tree() const { return tree_; }
+
+    /// χ_{frame,(root)} for every sample. Cost ∝ the length of frame's path.
+    MovingFrameBatch<T> forward(const JointStates<T>& s, std::string_view frame) const;
+    /// The same into out (resized only when its size is not s.samples(): otherwise no
+    /// allocation of the result).
+    void forward(const JointStates<T>& s, std::string_view frame, MovingFrameBatch<T>& out) const;
+    /// χ_{frame,(base)}, base any link (moving or not): the two paths from their lowest
+    /// common ancestor, then χ_{frame,(c)} << χ_{base,(c)}.
+    MovingFrameBatch<T> forward(const JointStates<T>& s, std::string_view frame, std::string_view base) const;
+    void forward(const JointStates<T>& s, std::string_view frame, std::string_view base,
+                 MovingFrameBatch<T>& out) const;
+    /// Several frames relative to base (the root when empty) in one sweep: every link on
+    /// their paths is evaluated once.
+    std::vector<MovingFrameBatch<T>> forward(const JointStates<T>& s, const std::vector<std::string>& frames,
+                                             std::string_view base = {}) const;
+    std::vector<MovingFrameBatch<T>> forward(const JointStates<T>& s, std::initializer_list<std::string_view> frames,
+                                             std::string_view base = {}) const;
+    /// The general form: out[k] = χ_{frames[k],(base)}, each resized to s.samples() if needed.
+    void forward(const JointStates<T>& s, std::span<const FrameId> frames, FrameId base,
+                 std::span<MovingFrameBatch<T>* const> out) const;
+    /// χ_{link,(root)} for every link (index = FrameId; the root's is the identity), in
+    /// one sweep that shares every parent's result: cost ∝ the number of links.
+    std::vector<MovingFrameBatch<T>> forward_all(const JointStates<T>& s) const;
+    void forward_all(const JointStates<T>& s, std::vector<MovingFrameBatch<T>>& out) const;
+    /// χ_{frame,(base)} carrying the two names, for the checked algebra (checked.hpp).
+    Named<MovingFrameBatch<T>> forward_named(const JointStates<T>& s, std::string_view frame,
+                                             std::string_view base = {}) const;
+
+    /// The geometric Jacobian of frame's origin relative to base (root when empty), in
+    /// base coordinates (see JacobianBatch).
+    JacobianBatch<T> jacobian(const JointStates<T>& s, std::string_view frame, std::string_view base = {}) const;
+    void jacobian(const JointStates<T>& s, std::string_view frame, std::string_view base, JacobianBatch<T>& out) const;
+
+    /// Samples per block of the evaluation (fixed, so results do not depend on threads).
+    static constexpr std::size_t kBlock = 1024;
+
+    /// One edge as evaluated (for tests and tools).
+    struct Edge {
+        bool moving = false;
+        JointType type = JointType::fixed;
+        std::string joint;
+        /// JointStates column of the joint (of the master for a mimic); -1 when fixed.
+        std::ptrdiff_t column = -1;
+        T multiplier = 1, offset = 0;
+        Frame<T> origin;  ///< χ_{joint frame,(parent)}
+        Vec3<T> axis = Vec3<T>::UnitZ();  ///< unit, in the joint frame
+        Vec3<T> axis_parent = Vec3<T>::UnitZ();  ///< R_o axis
+        bool has_tip = false;
+        Frame<T> tip;
+    };
+    const Edge& edge(FrameId n) const { return edges_.at(n); }
+
+private:
+    friend class JointStates<T>;
+    struct Plan;
+    Plan plan(std::span<const FrameId> frames, FrameId base) const;
+    void run(const JointStates<T>& s, const Plan& p, std::span<MovingFrameBatch<T>* const> out) const;
+    void check_states(const JointStates<T>& s) const;
+    void fill_joint(const Edge& e, const JointStates<T>& s, std::size_t i0, std::size_t n,
+                    SoaRef<T, 21>& out) const;
+
+    RobotDescription description_;
+    FrameTree<T> tree_;
+    FrameId root_ = 0;
+    std::vector<Edge> edges_;             // by FrameId (the root's is unused)
+    std::vector<std::uint32_t> depth_;    // by FrameId
+    std::shared_ptr<const detail::JointIndex> index_;
+};
+
+/// Joint positions, velocities and accelerations of one robot for M samples: one array
+/// of M values per joint and quantity (zero on construction). Values are not checked: a
+/// NaN gives NaN results.
+template <class T>
+class JointStates {
+public:
+    JointStates(const Robot<T>& robot, std::size_t samples)
+        : index_(robot.index_), m_(samples), data_(3 * robot.joint_count() * samples, T(0)) {}
+
+    std::size_t samples() const { return m_; }
+    std::size_t joint_count() const { return index_->names.size(); }
+    const std::vector<std::string>& joint_names() const { return index_->names; }
+    /// The column of a joint; throws RobotError naming it.
+    std::size_t index(std::string_view joint) const { return index_->index(joint); }
+
+    std::span<T> q(std::size_t j) { return column(0, j); }
+    std::span<T> qd(std::size_t j) { return column(1, j); }
+    std::span<T> qdd(std::size_t j) { return column(2, j); }
+    std::span<const T> q(std::size_t j) const { return column(0, j); }
+    std::span<const T> qd(std::size_t j) const { return column(1, j); }
+    std::span<const T> qdd(std::size_t j) const { return column(2, j); }
+    std::span<T> q(std::string_view joint) { return q(index(joint)); }
+    std::span<T> qd(std::string_view joint) { return qd(index(joint)); }
+    std::span<T> qdd(std::string_view joint) { return qdd(index(joint)); }
+    std::span<const T> q(std::string_view joint) const { return q(index(joint)); }
+    std::span<const T> qd(std::string_view joint) const { return qd(index(joint)); }
+    std::span<const T> qdd(std::string_view joint) const { return qdd(index(joint)); }
+
+    /// Whether these are states of robot r (the same joints).
+    bool belongs_to(const Robot<T>& r) const { return index_ == r.index_ || index_->names == r.index_->names; }
+
+private:
+    std::span<T> column(std::size_t k, std::size_t j) {
+        check(j);
+        return {data_.data() + (k * joint_count() + j) * m_, m_};
+    }
+    std::span<const T> column(std::size_t k, std::size_t j) const {
+        check(j);
+        return {data_.data() + (k * joint_count() + j) * m_, m_};
+    }
+    void check(std::size_t j) const;
+
+    std::shared_ptr<const detail::JointIndex> index_;
+    std::size_t m_;
+    std::vector<T> data_;
+};
+
+/// A robot from a URDF file / URDF text (urdfdom).
+template <class T>
+Robot<T> load_urdf(const std::string& path) {
+    return Robot<T>(load_urdf_description(path));
+}
+template <class T>
+Robot<T> parse_urdf(const std::string& xml, const std::string& source = "<urdf>") {
+    return Robot<T>(parse_urdf_description(xml, source));
+}
+
+extern template class Robot<float>;
+extern template class Robot<double>;
+extern template class JointStates<float>;
+extern template class JointStates<double>;
+
+}  // namespace tframe

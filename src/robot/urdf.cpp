@@ -1,0 +1,114 @@
+// src/robot/urdf.cpp - URDF text to a RobotDescription, through urdfdom.
+//
+// urdfdom reports what it rejects through console_bridge's log; the messages are
+// collected here (under a lock: the log handler is process-wide) and become the
+// RobotError's text. The structure rules (one parent per link, no cycle, one root) are
+// checked again by Robot's constructor, which names the links involved.
+#include <urdf_model/model.h>
+#include <urdf_parser/urdf_parser.h>
+#include <console_bridge/console.h>
+
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tframe/robot.hpp"
+
+namespace tframe {
+namespace {
+
+class Collect : public console_bridge::OutputHandler {
+public:
+    void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+        if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages.push_back(text);
+    }
+    std::vector<std::string> messages;
+};
+
+std::mutex& log_lock() {
+    static std::mutex m;
+    return m;
+}
+
+Frame<double> to_frame(const urdf::Pose& p) {
+    double x, y, z, w;
+    p.rotation.getQuaternion(x, y, z, w);
+    const Vec3<double> r(p.position.x, p.position.y, p.position.z);
+    const Quat<double> q(w, x, y, z);
+    if (!r.allFinite() || !q.coeffs().allFinite() || q.coeffs().isZero(0))
+        throw std::invalid_argument("origin is not finite");
+    return Frame<double>(r, q);
+}
+
+}  // namespace
+
+RobotDescription parse_urdf_description(const std::string& xml, const std::string& source) {
+    urdf::ModelInterfaceSharedPtr model;
+    std::vector<std::string> messages;
+    {
+        const std::lock_guard<std::mutex> lock(log_lock());
+        Collect collect;
+        console_bridge::useOutputHandler(&collect);
+        try {
+            model = urdf::parseURDF(xml);
+        } catch (...) {
+            console_bridge::restorePreviousOutputHandler();
+            throw;
+        }
+        console_bridge::restorePreviousOutputHandler();
+        messages = std::move(collect.messages);
+    }
+    if (!model) {
+        std::string why;
+        for (const std::string& m : messages) why += (why.empty() ? "" : "; ") + m;
+        throw RobotError(source + ": the URDF does not parse" + (why.empty() ? std::string() : ": " + why));
+    }
+    RobotDescription d;
+    d.name = model->getName();
+    d.source = source;
+    for (const auto& [name, link] : model->links_) d.links.push_back(name);
+    for (const auto& [name, j] : model->joints_) {
+        JointDescription jd;
+        jd.name = name;
+        jd.parent = j->parent_link_name;
+        jd.child = j->child_link_name;
+        switch (j->type) {
+            case urdf::Joint::REVOLUTE: jd.type = JointType::revolute; break;
+            case urdf::Joint::CONTINUOUS: jd.type = JointType::continuous; break;
+            case urdf::Joint::PRISMATIC: jd.type = JointType::prismatic; break;
+            case urdf::Joint::FIXED: jd.type = JointType::fixed; break;
+            case urdf::Joint::FLOATING:
+                throw RobotError(source + ": joint '" + name + "' is floating: floating joints are not supported");
+            case urdf::Joint::PLANAR:
+                throw RobotError(source + ": joint '" + name + "' is planar: planar joints are not supported");
+            default: throw RobotError(source + ": joint '" + name + "' has an unknown type");
+        }
+        try {
+            jd.origin = to_frame(j->parent_to_joint_origin_transform);
+        } catch (const std::invalid_argument&) {
+            throw RobotError(source + ": joint '" + name + "': its origin is not finite");
+        }
+        jd.axis = Vec3<double>(j->axis.x, j->axis.y, j->axis.z);
+        if (jd.type == JointType::fixed) jd.axis = Vec3<double>::UnitZ();
+        if (j->mimic) {
+            jd.mimic = j->mimic->joint_name;
+            jd.multiplier = j->mimic->multiplier;
+            jd.offset = j->mimic->offset;
+        }
+        d.joints.push_back(std::move(jd));
+    }
+    return d;
+}
+
+RobotDescription load_urdf_description(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw RobotError(path + ": cannot open the URDF file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) throw RobotError(path + ": cannot read the URDF file");
+    return parse_urdf_description(text.str(), path);
+}
+
+}  // namespace tframe

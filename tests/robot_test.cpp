@@ -1,0 +1,744 @@
+// Robots (robot.hpp): URDF and DH models evaluated over many samples, checked against
+// independent references:
+//   - Orocos KDL (ChainFkSolverPos_recursive, ChainFkSolverVel_recursive,
+//     ChainJntToJacSolver) on chains built from the same DH tables;
+//   - a long-double forward kinematics written here from the URDF rules (4×4 transforms,
+//     velocities as Σ joint rate × twist), and long-double central finite differences of
+//     its velocities along q(t) = q + q̇t + q̈t²/2 for the accelerations;
+//   - the paper's Fig. 2 robot composed with the scalar algebra (examples/robot_model.hpp).
+// Every typed test runs over float and double; the observed maximum errors are printed.
+#include <gtest/gtest.h>
+
+#include <kdl/chain.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainfksolvervel_recursive.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
+#include <kdl/frames.hpp>
+#include <kdl/jacobian.hpp>
+#include <kdl/jntarray.hpp>
+#include <kdl/jntarrayvel.hpp>
+#include <kdl/segment.hpp>
+
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <array>
+#include <map>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "examples/robot_model.hpp"
+#include "tframe/robot.hpp"
+
+namespace tframe::test {
+namespace {
+
+constexpr double pi = std::numbers::pi;
+const std::string kData = TFRAME_ROBOT_DATA_DIR;
+
+template <class E = RobotError, class F>
+std::string error_of(F&& f) {
+    try {
+        f();
+    } catch (const E& e) {
+        return e.what();
+    } catch (const std::exception& e) {
+        return std::string("wrong exception type: ") + e.what();
+    }
+    return "no exception";
+}
+#define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
+
+// ---------------------------------------------------------------------------------
+// Published DH tables and KDL chains built from them
+
+const std::vector<DhRow> kUr5 = {{0, pi / 2, 0.089159, 0},   {-0.425, 0, 0, 0},         {-0.39225, 0, 0, 0},
+                                 {0, pi / 2, 0.10915, 0},    {0, -pi / 2, 0.09465, 0},  {0, 0, 0.0823, 0}};
+const std::vector<DhRow> kPanda = {{0, 0, 0.333, 0},        {0, -pi / 2, 0, 0},       {0, pi / 2, 0.316, 0},
+                                   {0.0825, pi / 2, 0, 0},  {-0.0825, -pi / 2, 0.384, 0}, {0, pi / 2, 0, 0},
+                                   {0.088, pi / 2, 0, 0},   {0, 0, 0.107, 0, JointType::fixed}};
+
+KDL::Chain kdl_standard(const std::vector<DhRow>& rows) {
+    KDL::Chain c;
+    for (const DhRow& r : rows)
+        c.addSegment(KDL::Segment(KDL::Joint(r.type == JointType::prismatic ? KDL::Joint::TransZ : KDL::Joint::RotZ),
+                                  KDL::Frame::DH(r.a, r.alpha, r.d, r.theta)));
+    return c;
+}
+/// Modified DH: T = C_1 · M(q_1) · C_2 · M(q_2) …, with C_i = Rx(α) Tx(a) Rz(θ) Tz(d) of row
+/// i: a segment without a joint for C_1, then each joint followed by the next row's C.
+KDL::Chain kdl_modified(const std::vector<DhRow>& rows) {
+    KDL::Chain c;
+    KDL::Joint::JointType pending = KDL::Joint::None;
+    for (const DhRow& r : rows) {
+        c.addSegment(KDL::Segment(KDL::Joint(pending), KDL::Frame::DH_Craig1989(r.a, r.alpha, r.d, r.theta)));
+        pending = r.type == JointType::fixed       ? KDL::Joint::None
+                  : r.type == JointType::prismatic ? KDL::Joint::TransZ
+                                                   : KDL::Joint::RotZ;
+    }
+    if (pending != KDL::Joint::None) c.addSegment(KDL::Segment(KDL::Joint(pending), KDL::Frame::Identity()));
+    return c;
+}
+
+/// Random joint states (fixed seed): q in ±π, q̇ in ±2, q̈ in ±5.
+template <class T>
+void randomize(JointStates<T>& s, unsigned seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (std::size_t j = 0; j < s.joint_count(); ++j)
+        for (std::size_t i = 0; i < s.samples(); ++i) {
+            s.q(j)[i] = T(pi * u(rng));
+            s.qd(j)[i] = T(2 * u(rng));
+            s.qdd(j)[i] = T(5 * u(rng));
+        }
+}
+
+/// The largest error seen per check, printed at exit (budgets can be tightened).
+struct Observed {
+    std::map<std::string, double> max;
+    void note(const std::string& what, double e) { max[what] = std::max(max[what], e); }
+    ~Observed() {
+        for (const auto& [k, v] : max) std::printf("observed max error %-52s %.3g\n", k.c_str(), v);
+    }
+};
+Observed observed;
+
+template <class T>
+std::string tname() {
+    return std::is_same_v<T, float> ? "float" : "double";
+}
+/// Relative-to-one error budget: a few hundred ulp of the scalar type, times the chain.
+template <class T>
+double budget(double ulps) {
+    return ulps * double(std::numeric_limits<T>::epsilon());
+}
+
+template <class T>
+Vec3<double> vec(const MovingFrameBatch<T>& b, std::size_t k, std::size_t i) {
+    return Vec3<double>(double(b.component(k)[i]), double(b.component(k + 1)[i]), double(b.component(k + 2)[i]));
+}
+Vec3<double> vec(const KDL::Vector& v) { return Vec3<double>(v.x(), v.y(), v.z()); }
+Eigen::Matrix3d mat(const KDL::Rotation& r) {
+    Eigen::Matrix3d m;
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) m(a, b) = r(a, b);
+    return m;
+}
+
+// ---------------------------------------------------------------------------------
+// The long-double reference: the URDF rules written out with 4×4 transforms
+
+using LD = long double;
+using V3L = Eigen::Matrix<LD, 3, 1>;
+using M3L = Eigen::Matrix<LD, 3, 3>;
+
+struct RefLink {
+    M3L R = M3L::Identity();
+    V3L p = V3L::Zero();
+    V3L v = V3L::Zero(), w = V3L::Zero();  // in root coordinates
+};
+
+/// Every link of `d` relative to the root, for joint values by name (θ, θ̇ of the
+/// master; mimics applied here), in long double.
+struct Reference {
+    const RobotDescription& d;
+    std::string root;
+
+    std::map<std::string, RefLink> eval(const std::map<std::string, std::pair<LD, LD>>& joints) const {
+        std::map<std::string, const JointDescription*> by_child, by_name;
+        for (const auto& j : d.joints) by_child[j.child] = &j, by_name[j.name] = &j;
+        std::map<std::string, RefLink> out;
+        out[root] = RefLink{};
+        std::function<const RefLink&(const std::string&)> link = [&](const std::string& name) -> const RefLink& {
+            if (const auto it = out.find(name); it != out.end()) return it->second;
+            const JointDescription& j = *by_child.at(name);
+            const RefLink P = link(j.parent);
+            LD th = 0, thd = 0;
+            if (j.type != JointType::fixed) {
+                const JointDescription* m = &j;
+                LD mult = 1, off = 0;
+                while (!m->mimic.empty()) {
+                    off += mult * LD(m->offset);
+                    mult *= LD(m->multiplier);
+                    m = by_name.at(m->mimic);
+                }
+                const auto [q, qd] = joints.at(m->name);
+                th = mult * q + off, thd = mult * qd;
+            }
+            const auto rot = [](const Quat<double>& q) { return q.cast<LD>().normalized().toRotationMatrix(); };
+            const M3L Ro = rot(j.origin.rot());
+            const V3L ro = j.origin.pos().cast<LD>();
+            const V3L n = j.axis.cast<LD>().normalized();
+            M3L Rm = M3L::Identity();
+            V3L rm = V3L::Zero();
+            if (j.type == JointType::revolute || j.type == JointType::continuous)
+                Rm = Eigen::AngleAxis<LD>(th, n).toRotationMatrix();
+            else if (j.type == JointType::prismatic)
+                rm = th * n;
+            const M3L Rt = rot(j.tip.rot());
+            const V3L rt = j.tip.pos().cast<LD>();
+            // child = parent · origin · motion · tip
+            RefLink c;
+            const M3L Rj = P.R * Ro * Rm;           // the moved joint frame in the root
+            const V3L pj = P.p + P.R * (ro + Ro * rm);  // its origin (on the axis)
+            c.R = Rj * Rt;
+            c.p = pj + Rj * rt;
+            const V3L a = P.R * Ro * n;  // the axis in the root
+            // Velocity: the parent's motion carried to c's origin, plus the joint's own.
+            c.w = P.w;
+            c.v = P.v + P.w.cross(c.p - P.p);
+            if (j.type == JointType::prismatic) {
+                c.v += thd * a;
+            } else if (j.type != JointType::fixed) {
+                c.w += thd * a;
+                c.v += thd * a.cross(c.p - pj);
+            }
+            return out[name] = c;
+        };
+        for (const auto& l : d.links) link(l);
+        return out;
+    }
+
+    /// Links at time t along q(t) = q + q̇t + q̈t²/2 (velocity q̇ + q̈t).
+    std::map<std::string, RefLink> at(const std::map<std::string, std::array<LD, 3>>& s, LD t) const {
+        std::map<std::string, std::pair<LD, LD>> j;
+        for (const auto& [k, v] : s) j[k] = {v[0] + v[1] * t + v[2] * t * t / 2, v[1] + v[2] * t};
+        return eval(j);
+    }
+};
+
+struct RefState {
+    RefLink x;
+    V3L a, alpha;  // classical: d²p/dt², dω/dt (root coordinates)
+};
+
+/// χ_{link,(root)} of sample i with accelerations by central differences of velocities.
+std::map<std::string, RefState> reference(const Reference& ref, const std::map<std::string, std::array<LD, 3>>& s) {
+    const LD h = 1e-6L;
+    const auto x0 = ref.at(s, 0), xp = ref.at(s, h), xm = ref.at(s, -h);
+    std::map<std::string, RefState> out;
+    for (const auto& [k, v] : x0) out[k] = {v, (xp.at(k).v - xm.at(k).v) / (2 * h), (xp.at(k).w - xm.at(k).w) / (2 * h)};
+    return out;
+}
+
+template <class T>
+std::map<std::string, std::array<LD, 3>> sample(const Robot<T>& r, const JointStates<T>& s, std::size_t i) {
+    std::map<std::string, std::array<LD, 3>> out;
+    for (std::size_t j = 0; j < r.joint_count(); ++j)
+        out[r.joint_names()[j]] = {LD(s.q(j)[i]), LD(s.qd(j)[i]), LD(s.qdd(j)[i])};
+    return out;
+}
+
+/// Largest difference between χ (batch element i) and the reference, by quantity,
+/// relative to max(1, |reference|).
+template <class T>
+void compare(const std::string& what, const MovingFrameBatch<T>& b, std::size_t i, const RefState& r, double tol) {
+    const MovingFrame<T> f = b.get(i);
+    const auto err = [](const Vec3<double>& x, const V3L& y) {
+        return double((x.cast<LD>() - y).cwiseAbs().maxCoeff() / std::max<LD>(1, y.cwiseAbs().maxCoeff()));
+    };
+    const Eigen::Matrix3d R = f.rotmat().template cast<double>();
+    const double e_pos = err(f.pos().template cast<double>(), r.x.p);
+    const double e_rot = double((R.cast<LD>() - r.x.R).cwiseAbs().maxCoeff());
+    const double e_vel = err(f.vel().template cast<double>(), r.x.v);
+    const double e_w = err(f.ang_vel_parent().template cast<double>(), r.x.w);
+    const double e_acc = err(f.acc().template cast<double>(), r.a);
+    const double e_al = err(f.ang_acc_parent().template cast<double>(), r.alpha);
+    observed.note(what + " pos/rot " + tname<T>(), std::max(e_pos, e_rot));
+    observed.note(what + " vel/ang_vel " + tname<T>(), std::max(e_vel, e_w));
+    observed.note(what + " acc/ang_acc " + tname<T>(), std::max(e_acc, e_al));
+    EXPECT_LE(e_pos, tol) << what << " sample " << i;
+    EXPECT_LE(e_rot, tol) << what << " sample " << i;
+    EXPECT_LE(e_vel, tol) << what << " sample " << i;
+    EXPECT_LE(e_w, tol) << what << " sample " << i;
+    EXPECT_LE(e_acc, tol) << what << " sample " << i;
+    EXPECT_LE(e_al, tol) << what << " sample " << i;
+}
+
+template <class T>
+class RobotTyped : public ::testing::Test {};
+using Scalars = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(RobotTyped, Scalars);
+
+// ---------------------------------------------------------------------------------
+// Against KDL
+
+/// χ_{tool,(base)} of every sample equals KDL's pose and velocity (twist of the tool's
+/// origin, in base coordinates) for the chain built from the same table.
+template <class T>
+void expect_matches_kdl(const Robot<T>& r, const std::string& tool, const KDL::Chain& chain, const std::string& what,
+                        std::size_t m) {
+    ASSERT_EQ(chain.getNrOfJoints(), r.joint_count());
+    JointStates<T> s(r, m);
+    randomize(s, 7);
+    const MovingFrameBatch<T> x = r.forward(s, tool);
+    KDL::ChainFkSolverPos_recursive pos(chain);
+    KDL::ChainFkSolverVel_recursive vel(chain);
+    const unsigned n = chain.getNrOfJoints();
+    KDL::JntArray q(n), qd(n);
+    double e_pose = 0, e_vel = 0;
+    for (std::size_t i = 0; i < m; ++i) {
+        for (unsigned j = 0; j < n; ++j) q(j) = double(s.q(j)[i]), qd(j) = double(s.qd(j)[i]);
+        KDL::Frame f;
+        KDL::FrameVel fv;
+        ASSERT_GE(pos.JntToCart(q, f), 0);
+        ASSERT_GE(vel.JntToCart(KDL::JntArrayVel(q, qd), fv), 0);
+        const MovingFrame<T> g = x.get(i);
+        e_pose = std::max({e_pose, (g.pos().template cast<double>() - vec(f.p)).cwiseAbs().maxCoeff(),
+                           (g.rotmat().template cast<double>() - mat(f.M)).cwiseAbs().maxCoeff()});
+        const KDL::Twist t = fv.GetTwist();
+        const double sv = std::max(1.0, vec(t.vel).cwiseAbs().maxCoeff());
+        e_vel = std::max({e_vel, (g.vel().template cast<double>() - vec(t.vel)).cwiseAbs().maxCoeff() / sv,
+                          (g.ang_vel_parent().template cast<double>() - vec(t.rot)).cwiseAbs().maxCoeff() / sv});
+    }
+    observed.note(what + " vs KDL pose " + tname<T>(), e_pose);
+    observed.note(what + " vs KDL velocity " + tname<T>(), e_vel);
+    EXPECT_LE(e_pose, budget<T>(64)) << what;
+    EXPECT_LE(e_vel, budget<T>(128)) << what;
+}
+
+TYPED_TEST(RobotTyped, Ur5FromStandardDhMatchesKdl) {
+    const auto r = Robot<TypeParam>::from_dh(kUr5, DhConvention::standard, "ur5");
+    EXPECT_EQ(r.joint_count(), 6u);
+    EXPECT_EQ(r.joint_names().front(), "joint1");
+    expect_matches_kdl(r, "link6", kdl_standard(kUr5), "ur5 DH", 2500);
+}
+
+TYPED_TEST(RobotTyped, Ur5UrdfMatchesKdl) {
+    const auto r = load_urdf<TypeParam>(kData + "/ur5.urdf");
+    EXPECT_EQ(r.joint_names(), (std::vector<std::string>{"shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
+                                                         "wrist_1_joint", "wrist_2_joint", "wrist_3_joint"}));
+    EXPECT_EQ(r.root_name(), "base_link");
+    expect_matches_kdl(r, "tool0", kdl_standard(kUr5), "ur5 URDF", 1100);
+}
+
+TYPED_TEST(RobotTyped, PandaFromModifiedDhMatchesKdl) {
+    const auto r = Robot<TypeParam>::from_dh(kPanda, DhConvention::modified, "panda");
+    EXPECT_EQ(r.joint_count(), 7u);
+    expect_matches_kdl(r, "link8", kdl_modified(kPanda), "panda DH", 2049);
+}
+
+TYPED_TEST(RobotTyped, PandaUrdfMatchesKdl) {
+    const auto r = load_urdf<TypeParam>(kData + "/panda.urdf");
+    EXPECT_EQ(r.joint_count(), 7u);
+    expect_matches_kdl(r, "panda_link8", kdl_modified(kPanda), "panda URDF", 700);
+}
+
+TYPED_TEST(RobotTyped, PrismaticAndOffsetDhRowsMatchKdl) {
+    const std::vector<DhRow> rows = {{0.1, 0.3, 0.2, 0.4},
+                                     {0.2, -0.7, 0.15, -0.2, JointType::prismatic},
+                                     {-0.3, 1.1, 0.05, 0.9},
+                                     {0.05, 0.2, -0.1, 0.3, JointType::prismatic}};
+    expect_matches_kdl(Robot<TypeParam>::from_dh(rows, DhConvention::standard), "link4", kdl_standard(rows),
+                       "prismatic DH standard", 300);
+    expect_matches_kdl(Robot<TypeParam>::from_dh(rows, DhConvention::modified), "link4", kdl_modified(rows),
+                       "prismatic DH modified", 300);
+}
+
+/// Every link of a standard DH model: link i is the tip of KDL's segment i (its joint,
+/// then its DH frame).
+TYPED_TEST(RobotTyped, EveryDhLinkMatchesKdlSegments) {
+    using T = TypeParam;
+    const auto r = Robot<T>::from_dh(kUr5, DhConvention::standard);
+    JointStates<T> s(r, 50);
+    randomize(s, 3);
+    const auto all = r.forward_all(s);
+    const KDL::Chain chain = kdl_standard(kUr5);
+    KDL::ChainFkSolverPos_recursive pos(chain);
+    KDL::JntArray q(6);
+    for (std::size_t i = 0; i < 50; ++i) {
+        for (unsigned j = 0; j < 6; ++j) q(j) = double(s.q(j)[i]);
+        for (int link = 1; link <= 6; ++link) {
+            KDL::Frame f;
+            ASSERT_GE(pos.JntToCart(q, f, link), 0);
+            const MovingFrame<T> g = all[r.frame_id("link" + std::to_string(link))].get(i);
+            EXPECT_LE((g.pos().template cast<double>() - vec(f.p)).cwiseAbs().maxCoeff(), budget<T>(64));
+            EXPECT_LE((g.rotmat().template cast<double>() - mat(f.M)).cwiseAbs().maxCoeff(), budget<T>(64));
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------
+// Against the long-double reference: positions, velocities and finite-difference
+// accelerations, every link
+
+template <class T>
+void expect_matches_reference(const Robot<T>& r, const std::string& what, std::size_t m, double tol) {
+    JointStates<T> s(r, m);
+    randomize(s, 11);
+    const auto all = r.forward_all(s);
+    const Reference ref{r.description(), r.root_name()};
+    for (std::size_t i = 0; i < m; i += std::max<std::size_t>(1, m / 40)) {
+        const auto x = reference(ref, sample(r, s, i));
+        for (FrameId n = 0; n < r.frame_count(); ++n) compare(what, all[n], i, x.at(r.tree().name(n)), tol);
+    }
+}
+
+TYPED_TEST(RobotTyped, BranchedUrdfMatchesTheReferenceWithFiniteDifferenceAccelerations) {
+    using T = TypeParam;
+    const auto r = load_urdf<T>(kData + "/branched.urdf");
+    EXPECT_EQ(r.root_name(), "base");
+    EXPECT_EQ(r.frame_count(), 11u);
+    // Depth-first from the root, siblings by joint name; fixed and mimic joints have no column.
+    EXPECT_EQ(r.joint_names(), (std::vector<std::string>{"pan", "slide", "shoulder", "elbow", "wrist", "finger_left"}));
+    expect_matches_reference(r, "branched", 1500, std::is_same_v<T, float> ? 2e-5 : 1e-9);
+}
+
+TYPED_TEST(RobotTyped, ArmsMatchTheReferenceWithFiniteDifferenceAccelerations) {
+    using T = TypeParam;
+    const double tol = std::is_same_v<T, float> ? 2e-5 : 1e-9;
+    expect_matches_reference(load_urdf<T>(kData + "/ur5.urdf"), "ur5 URDF", 1030, tol);
+    expect_matches_reference(Robot<T>::from_dh(kUr5, DhConvention::standard), "ur5 DH (with tips)", 300, tol);
+    expect_matches_reference(Robot<T>::from_dh(kPanda, DhConvention::modified), "panda DH", 300, tol);
+}
+
+TYPED_TEST(RobotTyped, MimicFollowsItsMasterWithMultiplierAndOffset) {
+    using T = TypeParam;
+    const auto r = load_urdf<T>(kData + "/branched.urdf");
+    JointStates<T> s(r, 3);
+    s.q("finger_left")[1] = T(0.02);
+    s.qd("finger_left")[1] = T(0.5);
+    const auto left = r.forward(s, "finger_r", "palm");
+    // θ_r = −1.5·0.02 + 0.01 = −0.02 along the unit axis (0, −1, 0) of the joint frame:
+    // the finger sits 0.02 along +y of the joint frame, moving at +0.75·(−(−1)) …
+    const auto& e = r.edge(r.frame_id("finger_r"));
+    EXPECT_EQ(e.column, std::ptrdiff_t(r.joint_index("finger_left")));
+    EXPECT_NEAR(double(e.multiplier), -1.5, 0);
+    EXPECT_NEAR(double(e.offset), 0.01, 1e-7);
+    const Vec3<double> o = e.origin.pos().template cast<double>();
+    const Vec3<double> ap = e.axis_parent.template cast<double>();
+    const MovingFrame<T> f = left.get(1);
+    EXPECT_LE((f.pos().template cast<double>() - (o + (-1.5 * 0.02 + 0.01) * ap)).norm(), budget<T>(16));
+    EXPECT_LE((f.vel().template cast<double>() - (-1.5 * 0.5) * ap).norm(), budget<T>(16));
+    EXPECT_CONTAINS(error_of([&] { (void)s.q("finger_right"); }), "'finger_right' is a mimic joint");
+}
+
+// ---------------------------------------------------------------------------------
+// The paper's Fig. 2 robot
+
+TEST(Robot, PaperFigure2RobotMatchesTheExample) {
+    const RobotAndConveyor m;
+    RobotDescription d;
+    d.name = "fig2";
+    d.links = {"0", "1", "2", "3", "4", "5", "6"};
+    const auto joint = [&](const char* name, const char* parent, const char* child, const Vec3<double>& offset,
+                           const Vec3<double>& axis) {
+        JointDescription j;
+        j.name = name, j.parent = parent, j.child = child, j.type = JointType::revolute;
+        j.origin = Frame<double>(offset, Quat<double>::Identity());
+        j.axis = axis;
+        d.joints.push_back(j);
+    };
+    // Listed from the tool down, as in the paper's chain.
+    d.joints.push_back({"tool", JointType::fixed, "5", "6", m.x65.frame(), Vec3<double>::UnitZ(), {}, "", 1, 0});
+    d.joints.push_back({"flange", JointType::fixed, "4", "5", m.x54.frame(), Vec3<double>::UnitZ(), {}, "", 1, 0});
+    joint("wrist", "3", "4", {0.70, 0, 0}, RobotAndConveyor::Y);
+    joint("elbow", "2", "3", {0.80, 0, 0}, RobotAndConveyor::Y);
+    joint("shoulder", "1", "2", {0, 0, 0.30}, RobotAndConveyor::Y);
+    joint("turret", "0", "1", {0, 0, 0.40}, RobotAndConveyor::Z);
+    const Robot<double> r(d);
+    JointStates<double> s(r, 1);
+    const double deg = RobotAndConveyor::deg;
+    const std::map<std::string, std::array<double, 3>> q = {{"turret", {30 * deg, 0.8, 0.5}},
+                                                            {"shoulder", {-40 * deg, -0.6, 1.2}},
+                                                            {"elbow", {65 * deg, 1.1, -0.4}},
+                                                            {"wrist", {-25 * deg, 0.3, 0.9}}};
+    for (const auto& [name, v] : q) s.q(name)[0] = v[0], s.qd(name)[0] = v[1], s.qdd(name)[0] = v[2];
+    const MovingFrame<double> x60 = m.x65 >> m.x54 >> m.x43 >> m.x32 >> m.x21 >> m.x10;
+    EXPECT_TRUE(approx_equal(r.forward(s, "6").get(0), x60, 1e-13)) << r.forward(s, "6").get(0) << "\n" << x60;
+    // The example's answer, χ_{8,(6)} = χ_{8,(0)} << χ_{6,(0)}, from the robot's χ_{6,(0)}.
+    const MovingFrame<double> x80 = m.x87 >> m.x70;
+    EXPECT_TRUE(approx_equal(x80 << r.forward(s, "6").get(0), x80 << x60, 1e-13));
+    // And a link relative to another: χ_{6,(2)} = χ_{6,(5)} >> … >> χ_{3,(2)}.
+    EXPECT_TRUE(approx_equal(r.forward(s, "6", "2").get(0), m.x65 >> m.x54 >> m.x43 >> m.x32, 1e-13));
+    EXPECT_TRUE(approx_equal(r.forward(s, "2", "6").get(0), !(m.x65 >> m.x54 >> m.x43 >> m.x32), 1e-13));
+}
+
+// ---------------------------------------------------------------------------------
+// Evaluation rules
+
+TYPED_TEST(RobotTyped, OneFrameListsAndAllLinksAgreeBitForBit) {
+    using T = TypeParam;
+    const auto r = load_urdf<T>(kData + "/branched.urdf");
+    JointStates<T> s(r, 2 * Robot<T>::kBlock + 77);
+    randomize(s, 5);
+    const auto all = r.forward_all(s);
+    const auto list = r.forward(s, {"finger_r", "camera", "finger_r", "base", "elbow_mount"});
+    const auto same = [](const MovingFrameBatch<T>& a, const MovingFrameBatch<T>& b) {
+        if (a.size() != b.size()) return false;
+        for (std::size_t k = 0; k < 21; ++k)
+            if (!std::equal(a.component(k), a.component(k) + a.size(), b.component(k))) return false;
+        return true;
+    };
+    for (FrameId n = 0; n < r.frame_count(); ++n) EXPECT_TRUE(same(r.forward(s, r.tree().name(n)), all[n])) << n;
+    EXPECT_TRUE(same(list[0], all[r.frame_id("finger_r")]));
+    EXPECT_TRUE(same(list[1], all[r.frame_id("camera")]));
+    EXPECT_TRUE(same(list[2], all[r.frame_id("finger_r")]));
+    EXPECT_TRUE(same(list[3], all[r.frame_id("base")]));
+    EXPECT_TRUE(same(list[4], all[r.frame_id("elbow_mount")]));
+    EXPECT_EQ(all[r.root()].get(0).pos(), Vec3<T>::Zero());
+}
+
+TYPED_TEST(RobotTyped, RelativeFramesAreTheScalarAlgebraOfTheLinks) {
+    using T = TypeParam;
+    const auto r = load_urdf<T>(kData + "/branched.urdf");
+    const std::size_t m = 1100;
+    JointStates<T> s(r, m);
+    randomize(s, 9);
+    const auto all = r.forward_all(s);
+    const std::vector<std::pair<std::string, std::string>> pairs = {
+        {"finger_r", "finger_l"}, {"finger_r", "camera"}, {"camera", "finger_l"}, {"forearm", "upper"},
+        {"upper", "forearm"},     {"base", "palm"},       {"palm", "palm"},       {"camera", "mast"}};
+    for (const auto& [f, b] : pairs) {
+        const auto x = r.forward(s, f, b);
+        const auto named = r.forward_named(s, f, b);
+        EXPECT_EQ(named.child(), f);
+        EXPECT_EQ(named.parent(), b);
+        double e = 0;
+        for (std::size_t i = 0; i < m; i += 7) {
+            const MovingFrame<T> want = all[r.frame_id(f)].get(i) << all[r.frame_id(b)].get(i);
+            const MovingFrame<T> got = x.get(i);
+            const auto d = [](const Vec3<T>& a, const Vec3<T>& c) {
+                return double((a - c).cwiseAbs().maxCoeff()) / std::max(1.0, double(c.cwiseAbs().maxCoeff()));
+            };
+            e = std::max({e, d(got.pos(), want.pos()), d(got.vel(), want.vel()), d(got.acc(), want.acc()),
+                          d(got.ang_vel_local(), want.ang_vel_local()), d(got.ang_acc_local(), want.ang_acc_local())});
+        }
+        observed.note("relative vs scalar << of links " + tname<T>(), e);
+        EXPECT_LE(e, budget<T>(4096)) << f << " in " << b;
+    }
+    // The checked algebra: χ_{finger_r,(palm)} >> χ_{palm,(base)} is χ_{finger_r,(base)}.
+    const auto chained = MovingFrameBatch<T>(
+        (r.forward_named(s, "finger_r", "palm") >> r.forward_named(s, "palm", "base")).value());
+    EXPECT_LE(double((chained.get(5).pos() - all[r.frame_id("finger_r")].get(5).pos()).norm()), budget<T>(64));
+    EXPECT_THROW((void)(r.forward_named(s, "finger_r", "palm") >> r.forward_named(s, "upper", "base")), FrameMismatch);
+}
+
+TYPED_TEST(RobotTyped, ResultsAreBitIdenticalForOneAndTwoThreads) {
+    using T = TypeParam;
+    const auto r = load_urdf<T>(kData + "/ur5.urdf");
+    JointStates<T> s(r, 10007);
+    randomize(s, 1);
+    MovingFrameBatch<T> one, two;
+    {
+        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+        one = r.forward(s, "tool0", "upper_arm_link");
+    }
+    {
+        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+        two = r.forward(s, "tool0", "upper_arm_link");
+    }
+    for (std::size_t k = 0; k < 21; ++k)
+        EXPECT_TRUE(std::equal(one.component(k), one.component(k) + one.size(), two.component(k))) << k;
+}
+
+TYPED_TEST(RobotTyped, IntoExistingStorageKeepsIt) {
+    using T = TypeParam;
+    const auto r = load_urdf<T>(kData + "/ur5.urdf");
+    JointStates<T> s(r, 3000);
+    randomize(s, 2);
+    MovingFrameBatch<T> out(3000);
+    const T* before = out.component(0);
+    r.forward(s, "tool0", out);
+    EXPECT_EQ(out.component(0), before);
+    const auto fresh = r.forward(s, "tool0");
+    EXPECT_TRUE(std::equal(fresh.component(9), fresh.component(9) + 3000, out.component(9)));
+    MovingFrameBatch<T> wrong(5);
+    r.forward(s, "tool0", wrong);  // resized to the samples
+    EXPECT_EQ(wrong.size(), 3000u);
+}
+
+TYPED_TEST(RobotTyped, SizesAroundTheBlockAndTheRegister) {
+    using T = TypeParam;
+    const auto r = load_urdf<T>(kData + "/panda.urdf");
+    for (const std::size_t m : {std::size_t(0), std::size_t(1), std::size_t(7), std::size_t(17), Robot<T>::kBlock - 1,
+                                Robot<T>::kBlock, Robot<T>::kBlock + 1, 3 * Robot<T>::kBlock - 1}) {
+        JointStates<T> s(r, m);
+        randomize(s, unsigned(m));
+        const auto x = r.forward(s, "panda_link8", "panda_link2");
+        ASSERT_EQ(x.size(), m);
+        const auto all = r.forward_all(s);
+        for (std::size_t i = 0; i < m; i += std::max<std::size_t>(1, m / 9)) {
+            const MovingFrame<T> want = all[r.frame_id("panda_link8")].get(i) << all[r.frame_id("panda_link2")].get(i);
+            EXPECT_LE(double((x.get(i).pos() - want.pos()).norm()), budget<T>(256)) << m << " " << i;
+            EXPECT_LE(double((x.get(i).acc() - want.acc()).norm()), budget<T>(4096)) << m << " " << i;
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------
+// Jacobians
+
+TYPED_TEST(RobotTyped, JacobianMatchesKdlAndTheVelocities) {
+    using T = TypeParam;
+    for (const bool panda : {false, true}) {
+        const auto r = panda ? load_urdf<T>(kData + "/panda.urdf") : load_urdf<T>(kData + "/ur5.urdf");
+        const KDL::Chain chain = panda ? kdl_modified(kPanda) : kdl_standard(kUr5);
+        const std::string tool = panda ? "panda_link8" : "tool0";
+        const std::size_t m = 1500;
+        JointStates<T> s(r, m);
+        randomize(s, 4);
+        const JacobianBatch<T> J = r.jacobian(s, tool);
+        const auto x = r.forward(s, tool);
+        KDL::ChainJntToJacSolver solver(chain);
+        const unsigned n = chain.getNrOfJoints();
+        KDL::JntArray q(n);
+        KDL::Jacobian jk(n);
+        double e_kdl = 0, e_vel = 0;
+        for (std::size_t i = 0; i < m; i += 3) {
+            for (unsigned j = 0; j < n; ++j) q(j) = double(s.q(j)[i]);
+            ASSERT_GE(solver.JntToJac(q, jk), 0);
+            const Eigen::MatrixXd mine = J.get(i).template cast<double>();
+            e_kdl = std::max(e_kdl, (mine - jk.data).cwiseAbs().maxCoeff());
+            Eigen::VectorXd qd(n);
+            for (unsigned j = 0; j < n; ++j) qd(j) = double(s.qd(j)[i]);
+            const Eigen::Matrix<double, 6, 1> twist = mine * qd;
+            const MovingFrame<T> f = x.get(i);
+            e_vel = std::max({e_vel, (twist.head<3>() - f.vel().template cast<double>()).cwiseAbs().maxCoeff(),
+                              (twist.tail<3>() - f.ang_vel_parent().template cast<double>()).cwiseAbs().maxCoeff()});
+        }
+        observed.note(std::string(panda ? "panda" : "ur5") + " Jacobian vs KDL " + tname<T>(), e_kdl);
+        observed.note(std::string(panda ? "panda" : "ur5") + " J q̇ vs forward velocity " + tname<T>(), e_vel);
+        EXPECT_LE(e_kdl, budget<T>(64));
+        EXPECT_LE(e_vel, budget<T>(256));
+    }
+}
+
+/// Relative to a moving base, with mimic and prismatic joints on both sides: J q̇ is the
+/// velocity of χ_{f,(b)} (in b), and J matches central differences of its pose.
+TYPED_TEST(RobotTyped, RelativeJacobianIsTheRelativeVelocityAndTheDerivativeOfThePose) {
+    using T = TypeParam;
+    const auto r = load_urdf<T>(kData + "/branched.urdf");
+    const std::size_t m = 40;
+    JointStates<T> s(r, m);
+    randomize(s, 8);
+    for (const auto& [f, b] : std::vector<std::pair<std::string, std::string>>{
+             {"finger_r", "base"}, {"finger_r", "camera"}, {"finger_l", "finger_r"}, {"camera", "forearm"}}) {
+        const auto J = r.jacobian(s, f, b);
+        const auto x = r.forward(s, f, b);
+        double e = 0, e_fd = 0;
+        for (std::size_t i = 0; i < m; ++i) {
+            Eigen::Matrix<double, Eigen::Dynamic, 1> qd(r.joint_count());
+            for (std::size_t j = 0; j < r.joint_count(); ++j) qd(Eigen::Index(j)) = double(s.qd(j)[i]);
+            const Eigen::Matrix<double, 6, 1> tw = J.get(i).template cast<double>() * qd;
+            const MovingFrame<T> g = x.get(i);
+            e = std::max({e, (tw.head<3>() - g.vel().template cast<double>()).cwiseAbs().maxCoeff(),
+                          (tw.tail<3>() - g.ang_vel_parent().template cast<double>()).cwiseAbs().maxCoeff()});
+        }
+        // Central differences of the position, in double, of column 0 (a joint nudged).
+        if constexpr (std::is_same_v<T, double>) {
+            for (std::size_t j = 0; j < r.joint_count(); ++j) {
+                JointStates<double> a(r, 1), c(r, 1);
+                for (std::size_t k = 0; k < r.joint_count(); ++k) a.q(k)[0] = c.q(k)[0] = s.q(k)[0];
+                const double h = 1e-6;
+                a.q(j)[0] += h, c.q(j)[0] -= h;
+                const Vec3<double> d = (r.forward(a, f, b).get(0).pos() -
+                                        r.forward(c, f, b).get(0).pos()) / (2 * h);
+                e_fd = std::max(e_fd, (d - J.get(0).col(Eigen::Index(j)).template head<3>()).cwiseAbs().maxCoeff());
+            }
+            observed.note("relative Jacobian vs central differences double", e_fd);
+            EXPECT_LE(e_fd, 1e-8) << f << " in " << b;
+        }
+        observed.note("relative J q̇ vs forward velocity " + tname<T>(), e);
+        EXPECT_LE(e, budget<T>(512)) << f << " in " << b;
+    }
+}
+
+// ---------------------------------------------------------------------------------
+// Bad models and requests
+
+std::string urdf_with(const std::string& body) {
+    return "<?xml version=\"1.0\"?><robot name=\"bad\">" + body + "</robot>";
+}
+std::string link(const std::string& n) { return "<link name=\"" + n + "\"/>"; }
+std::string joint(const std::string& n, const std::string& type, const std::string& p, const std::string& c,
+                  const std::string& extra = "") {
+    return "<joint name=\"" + n + "\" type=\"" + type + "\"><parent link=\"" + p + "\"/><child link=\"" + c +
+           "\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>" + extra +
+           "</joint>";
+}
+
+TEST(RobotErrors, UnsupportedJointTypesNameTheJoint) {
+    EXPECT_CONTAINS(error_of([] { parse_urdf<double>(urdf_with(link("a") + link("b") + joint("free", "floating", "a", "b")), "f.urdf"); }),
+                    "f.urdf: joint 'free' is floating");
+    EXPECT_CONTAINS(error_of([] { parse_urdf<double>(urdf_with(link("a") + link("b") + joint("flat", "planar", "a", "b"))); }),
+                    "joint 'flat' is planar");
+}
+
+TEST(RobotErrors, StructureErrorsNameWhatIsWrong) {
+    // Two roots.
+    EXPECT_CONTAINS(error_of([] { parse_urdf<double>(urdf_with(link("a") + link("b") + link("c") + joint("j", "fixed", "a", "b")), "two.urdf"); }),
+                    "two.urdf: the URDF does not parse");
+    RobotDescription d;
+    d.name = "r";
+    d.source = "by hand";
+    d.links = {"a", "b", "c"};
+    d.joints = {{"j", JointType::fixed, "a", "b", {}, Vec3<double>::UnitZ(), {}, "", 1, 0}};
+    EXPECT_CONTAINS(error_of([&] { Robot<double> r(d); }), "by hand: two roots: links 'a' and 'c'");
+    // A cycle beside a proper root (urdfdom accepts it: a link with two parents).
+    d.links = {"base", "a", "b"};
+    d.joints = {{"j0", JointType::fixed, "base", "a", {}, Vec3<double>::UnitZ(), {}, "", 1, 0},
+                {"j1", JointType::revolute, "a", "b", {}, Vec3<double>::UnitZ(), {}, "", 1, 0},
+                {"j2", JointType::revolute, "b", "a", {}, Vec3<double>::UnitZ(), {}, "", 1, 0}};
+    EXPECT_CONTAINS(error_of([&] { Robot<double> r(d); }), "joint 'j2'");
+    d.joints = {{"j1", JointType::revolute, "a", "b", {}, Vec3<double>::UnitZ(), {}, "", 1, 0},
+                {"j2", JointType::revolute, "b", "a", {}, Vec3<double>::UnitZ(), {}, "", 1, 0}};
+    EXPECT_CONTAINS(error_of([&] { Robot<double> r(d); }), "closes a cycle");
+    // Unknown links, zero axis, unknown master, fixed master, mimic cycle.
+    d.joints = {{"j1", JointType::revolute, "base", "nowhere", {}, Vec3<double>::UnitZ(), {}, "", 1, 0}};
+    EXPECT_CONTAINS(error_of([&] { Robot<double> r(d); }), "joint 'j1' names child link 'nowhere', which is not in the model");
+    d.joints = {{"j1", JointType::revolute, "base", "a", {}, Vec3<double>::Zero(), {}, "", 1, 0},
+                {"j2", JointType::revolute, "a", "b", {}, Vec3<double>::UnitZ(), {}, "", 1, 0}};
+    EXPECT_CONTAINS(error_of([&] { Robot<double> r(d); }), "joint 'j1': its axis (0.000000, 0.000000, 0.000000) is zero");
+    d.joints[0].axis = Vec3<double>(0, 0, 1e300);
+    d.joints[1].mimic = "ghost";
+    EXPECT_CONTAINS(error_of([&] { Robot<double> r(d); }), "mimic joint 'j2' follows joint 'ghost', which is not in the model");
+    d.joints[1].mimic = "j2";
+    EXPECT_CONTAINS(error_of([&] { Robot<double> r(d); }), "mimic joint 'j2': its masters form a cycle");
+    d.joints[0].type = JointType::fixed;
+    d.joints[1].mimic = "j1";
+    EXPECT_CONTAINS(error_of([&] { Robot<double> r(d); }), "mimic joint 'j2' follows fixed joint 'j1'");
+    d.joints[1].mimic.clear();
+    d.joints[1].multiplier = std::nan("");
+    EXPECT_NO_THROW({ Robot<double> r(d); });  // (the multiplier of a joint that mimics nothing is unused)
+}
+
+TEST(RobotErrors, FilesAndTextThatDoNotParse) {
+    EXPECT_CONTAINS(error_of([] { load_urdf<double>("/nonexistent/robot.urdf"); }),
+                    "/nonexistent/robot.urdf: cannot open the URDF file");
+    EXPECT_CONTAINS(error_of([] { parse_urdf<float>("<robot", "broken.urdf"); }), "broken.urdf: the URDF does not parse");
+    EXPECT_CONTAINS(error_of([] { parse_urdf<float>(urdf_with(link("a") + joint("j", "revolute", "a", "zz")), "x.urdf"); }),
+                    "x.urdf: the URDF does not parse");
+}
+
+TEST(RobotErrors, UnknownFramesJointsAndForeignStates) {
+    const auto r = load_urdf<double>(kData + "/ur5.urdf");
+    const auto p = load_urdf<double>(kData + "/panda.urdf");
+    JointStates<double> s(r, 4);
+    EXPECT_CONTAINS(error_of([&] { (void)r.forward(s, "tool9"); }), "no link 'tool9' in the robot 'ur5'");
+    EXPECT_CONTAINS(error_of([&] { (void)r.forward(s, "tool0", "moon"); }), "no link 'moon'");
+    EXPECT_CONTAINS(error_of([&] { (void)s.q("knee_joint"); }), "no moving joint 'knee_joint'");
+    EXPECT_CONTAINS(error_of([&] { (void)s.q("wrist_3_tool0"); }), "no moving joint 'wrist_3_tool0'");
+    EXPECT_CONTAINS(error_of([&] { (void)p.forward(s, "panda_link8"); }), "joint states of another robot");
+    EXPECT_THROW((void)s.q(6), std::out_of_range);
+}
+
+TEST(RobotErrors, NonFiniteJointValuesGiveNonFiniteResultsOnlyWhereTheyAct) {
+    const auto r = load_urdf<double>(kData + "/ur5.urdf");
+    JointStates<double> s(r, 3);
+    s.q("elbow_joint")[1] = std::nan("");
+    const auto all = r.forward_all(s);
+    EXPECT_TRUE(std::isnan(all[r.frame_id("tool0")].get(1).pos().x()));
+    EXPECT_TRUE(all[r.frame_id("tool0")].get(0).pos().allFinite());
+    EXPECT_TRUE(all[r.frame_id("upper_arm_link")].get(1).pos().allFinite());
+}
+
+}  // namespace
+}  // namespace tframe::test
