@@ -1,12 +1,15 @@
 find_package(benchmark 1.7 CONFIG REQUIRED)
 find_package(TBB 2021 CONFIG REQUIRED)
 
-add_executable(tframe_bench bench_main.cpp probes_avx512.cpp native_kernel.cpp io_bench.cpp open3d_peer.cpp)
+add_executable(tframe_bench bench_main.cpp probes_avx512.cpp native_kernel.cpp io_bench.cpp open3d_peer.cpp robot_bench.cpp)
 set_source_files_properties(probes_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
 # The same kernel built for this machine only, to measure the portable binary's cost.
 set_source_files_properties(native_kernel.cpp PROPERTIES COMPILE_OPTIONS "-march=native")
 target_include_directories(tframe_bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(tframe_bench PRIVATE tframe::tframe TBB::tbb xsimd benchmark::benchmark)
+# Orocos KDL, the robots' peer (Debian liborocos-kdl-dev).
+find_package(orocos_kdl CONFIG REQUIRED)
+target_include_directories(tframe_bench PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(tframe_bench PRIVATE tframe::tframe TBB::tbb xsimd benchmark::benchmark ${orocos_kdl_LIBRARIES})
 tframe_warnings(tframe_bench)
 target_compile_definitions(tframe_bench PRIVATE TFRAME_BENCH_CLI="$<TARGET_FILE:tframe_cli>")
 add_dependencies(tframe_bench tframe_cli)

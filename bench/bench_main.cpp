@@ -708,6 +708,7 @@ int main(int argc, char** argv) {
     using namespace tframe::bench;
     register_fma_peak();
     register_io();
+    register_robots();
     register_checked();
     register_stride_study();
     register_paired();

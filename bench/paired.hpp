@@ -62,5 +62,7 @@ void paired(benchmark::State& st, std::size_t work, double scale, Base&& base, S
 
 /// The file and command-line benchmarks (bench/io_bench.cpp).
 void register_io();
+/// The robot benchmarks (bench/robot_bench.cpp).
+void register_robots();
 
 }  // namespace tframe::bench

@@ -6,6 +6,10 @@ add_library(tframe
   frame_tree.cpp
   robot/robot.cpp
   robot/urdf.cpp
+  robot/fill_scalar.cpp
+  robot/fill_sse2.cpp
+  robot/fill_avx2.cpp
+  robot/fill_avx512.cpp
   io/ply.cpp
   io/output_file.cpp
   arch/scalar.cpp
@@ -15,6 +19,8 @@ add_library(tframe
 add_library(tframe::tframe ALIAS tframe)
 set_source_files_properties(arch/avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 set_source_files_properties(arch/avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
+set_source_files_properties(robot/fill_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+set_source_files_properties(robot/fill_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
 
 target_include_directories(tframe
   PUBLIC

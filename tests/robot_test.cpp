@@ -464,26 +464,40 @@ TEST(Robot, PaperFigure2RobotMatchesTheExample) {
 // ---------------------------------------------------------------------------------
 // Evaluation rules
 
-TYPED_TEST(RobotTyped, OneFrameListsAndAllLinksAgreeBitForBit) {
+/// One frame, a list (with a repeat and the root) and all links give the same frames: a
+/// path whose intermediate links nobody reads is one fused chain, so they agree to
+/// rounding (associativity), and a request repeated gives the same bits.
+TYPED_TEST(RobotTyped, OneFrameListsAndAllLinksAgree) {
     using T = TypeParam;
     const auto r = load_urdf<T>(kData + "/branched.urdf");
     JointStates<T> s(r, 2 * Robot<T>::kBlock + 77);
     randomize(s, 5);
     const auto all = r.forward_all(s);
     const auto list = r.forward(s, {"finger_r", "camera", "finger_r", "base", "elbow_mount"});
-    const auto same = [](const MovingFrameBatch<T>& a, const MovingFrameBatch<T>& b) {
+    const auto close = [](const MovingFrameBatch<T>& a, const MovingFrameBatch<T>& b) {
         if (a.size() != b.size()) return false;
+        double e = 0;
+        for (std::size_t k = 0; k < 21; ++k)
+            for (std::size_t i = 0; i < a.size(); ++i)
+                e = std::max(e, std::abs(double(a.component(k)[i]) - double(b.component(k)[i])) /
+                                    std::max(1.0, std::abs(double(b.component(k)[i]))));
+        observed.note("one frame vs all links " + tname<T>(), e);
+        return e <= budget<T>(1024);
+    };
+    const auto same = [](const MovingFrameBatch<T>& a, const MovingFrameBatch<T>& b) {
         for (std::size_t k = 0; k < 21; ++k)
             if (!std::equal(a.component(k), a.component(k) + a.size(), b.component(k))) return false;
-        return true;
+        return a.size() == b.size();
     };
-    for (FrameId n = 0; n < r.frame_count(); ++n) EXPECT_TRUE(same(r.forward(s, r.tree().name(n)), all[n])) << n;
-    EXPECT_TRUE(same(list[0], all[r.frame_id("finger_r")]));
-    EXPECT_TRUE(same(list[1], all[r.frame_id("camera")]));
-    EXPECT_TRUE(same(list[2], all[r.frame_id("finger_r")]));
+    for (FrameId n = 0; n < r.frame_count(); ++n) {
+        EXPECT_TRUE(close(r.forward(s, r.tree().name(n)), all[n])) << r.tree().name(n);
+        EXPECT_TRUE(same(r.forward(s, r.tree().name(n)), r.forward(s, r.tree().name(n)))) << r.tree().name(n);
+    }
+    EXPECT_TRUE(same(list[0], list[2]));
+    EXPECT_TRUE(close(list[1], all[r.frame_id("camera")]));
     EXPECT_TRUE(same(list[3], all[r.frame_id("base")]));
-    EXPECT_TRUE(same(list[4], all[r.frame_id("elbow_mount")]));
-    EXPECT_EQ(all[r.root()].get(0).pos(), Vec3<T>::Zero());
+    EXPECT_TRUE(close(list[4], all[r.frame_id("elbow_mount")]));
+    EXPECT_TRUE(approx_equal(all[r.root()].get(0), MovingFrame<T>(), T(0)));
 }
 
 TYPED_TEST(RobotTyped, RelativeFramesAreTheScalarAlgebraOfTheLinks) {

@@ -219,7 +219,7 @@ public:
     void jacobian(const JointStates<T>& s, std::string_view frame, std::string_view base, JacobianBatch<T>& out) const;
 
     /// Samples per block of the evaluation (fixed, so results do not depend on threads).
-    static constexpr std::size_t kBlock = 1024;
+    static constexpr std::size_t kBlock = 256;
 
     /// One edge as evaluated (for tests and tools).
     struct Edge {

@@ -25,6 +25,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "src/robot/fill.hpp"
 #include "tframe/detail/kinematics.hpp"
 #include "tframe/robot.hpp"
 
@@ -85,12 +86,11 @@ void fill_constant(SoaRef<T, 21>& out, const MovingFrame<T>& f) {
 /// call that writes into existing storage allocates nothing after the first).
 template <class T>
 struct Scratch {
-    MovingFrameBatch<T> joint;
-    std::vector<MovingFrameBatch<T>> slots;
-    std::vector<MovingFrameBatchView<T>> views;
-    void ensure(std::size_t n_slots, std::size_t block) {
-        if (joint.size() != block) joint = MovingFrameBatch<T>(block);
+    std::vector<MovingFrameBatch<T>> joints, slots;
+    std::vector<MovingFrameBatchView<T>> views, joint_views;
+    void ensure(std::size_t n_slots, std::size_t n_joints, std::size_t block) {
         while (slots.size() < n_slots) slots.emplace_back(block);
+        while (joints.size() < n_joints) joints.emplace_back(block);
     }
 };
 template <class T>
@@ -291,49 +291,17 @@ void Robot<T>::check_states(const JointStates<T>& s) const {
 template <class T>
 void Robot<T>::fill_joint(const Edge& e, const JointStates<T>& s, std::size_t i0, std::size_t n,
                           SoaRef<T, 21>& out) const {
-    using namespace detail;
+    // The joint's frame J from (θ, θ̇, θ̈) (src/robot/fill.hpp), on the batch engine's path.
+    detail::JointFill<T> j;
+    for (int k = 0; k < 3; ++k)
+        j.r[k] = e.origin.pos()[k], j.axis[k] = e.axis[k], j.axis_parent[k] = e.axis_parent[k];
+    j.qo[0] = e.origin.rot().w(), j.qo[1] = e.origin.rot().x(), j.qo[2] = e.origin.rot().y(),
+    j.qo[3] = e.origin.rot().z();
+    j.mult = e.multiplier, j.off = e.offset;
+    j.prismatic = e.type == JointType::prismatic;
     const auto col = std::size_t(e.column);
-    const T* q = s.q(col).data() + i0;
-    const T* qd = s.qd(col).data() + i0;
-    const T* qdd = s.qdd(col).data() + i0;
-    T* const* o = out.components();
-    const T mult = e.multiplier, off = e.offset;
-    const V3<T> r = lanes(e.origin.pos());
-    const Q4<T> qo = lanes(e.origin.rot());
-    if (e.type == JointType::prismatic) {
-        const V3<T> ap = lanes(e.axis_parent);
-        for (std::size_t i = 0; i < n; ++i) {
-            const T th = mult * q[i] + off, thd = mult * qd[i], thdd = mult * qdd[i];
-            o[layout::pos][i] = r.x + th * ap.x, o[layout::pos + 1][i] = r.y + th * ap.y,
-                          o[layout::pos + 2][i] = r.z + th * ap.z;
-            o[layout::rot][i] = qo.w, o[layout::rot + 1][i] = qo.x, o[layout::rot + 2][i] = qo.y,
-                          o[layout::rot + 3][i] = qo.z;
-            o[layout::vel][i] = thd * ap.x, o[layout::vel + 1][i] = thd * ap.y, o[layout::vel + 2][i] = thd * ap.z;
-            o[layout::acc][i] = thdd * ap.x, o[layout::acc + 1][i] = thdd * ap.y, o[layout::acc + 2][i] = thdd * ap.z;
-            for (std::size_t k = 0; k < 4; ++k) o[layout::rot_dt + k][i] = T(0), o[layout::rot_dtdt + k][i] = T(0);
-        }
-        return;
-    }
-    const V3<T> ax = lanes(e.axis);
-    for (std::size_t i = 0; i < n; ++i) {
-        const T th = mult * q[i] + off, thd = mult * qd[i], thdd = mult * qdd[i];
-        const T h = th / T(2);
-        const T c = std::cos(h), sn = std::sin(h);
-        // q = q_o ⊗ (cos θ/2, sin θ/2 n); ω_loc = θ̇ n, α_loc = θ̈ n (the axis is fixed in
-        // the child); q̇, q̈ from them by the constructors' formulas.
-        const Q4<T> qq = qmul(qo, Q4<T>{c, sn * ax.x, sn * ax.y, sn * ax.z});
-        const V3<T> w = thd * ax, a = thdd * ax;
-        const Q4<T> qdt = rot_dt_from(qq, w), qdtdt = rot_dtdt_from(qq, w, a);
-        o[layout::pos][i] = r.x, o[layout::pos + 1][i] = r.y, o[layout::pos + 2][i] = r.z;
-        o[layout::rot][i] = qq.w, o[layout::rot + 1][i] = qq.x, o[layout::rot + 2][i] = qq.y,
-                      o[layout::rot + 3][i] = qq.z;
-        o[layout::vel][i] = T(0), o[layout::vel + 1][i] = T(0), o[layout::vel + 2][i] = T(0);
-        o[layout::acc][i] = T(0), o[layout::acc + 1][i] = T(0), o[layout::acc + 2][i] = T(0);
-        o[layout::rot_dt][i] = qdt.w, o[layout::rot_dt + 1][i] = qdt.x, o[layout::rot_dt + 2][i] = qdt.y,
-                         o[layout::rot_dt + 3][i] = qdt.z;
-        o[layout::rot_dtdt][i] = qdtdt.w, o[layout::rot_dtdt + 1][i] = qdtdt.x, o[layout::rot_dtdt + 2][i] = qdtdt.y,
-                           o[layout::rot_dtdt + 3][i] = qdtdt.z;
-    }
+    detail::fill_for<T>(active_isa())(j, s.q(col).data() + i0, s.qd(col).data() + i0, s.qdd(col).data() + i0, n,
+                                      out.components());
 }
 
 // ---------------------------------------------------------------------------------
@@ -341,11 +309,14 @@ void Robot<T>::fill_joint(const Edge& e, const JointStates<T>& s, std::size_t i0
 
 template <class T>
 struct Robot<T>::Plan {
+    /// One pass: X of `nodes[0]` = edge(nodes[0]) >> edge(nodes[1]) >> … >> X of step
+    /// `base` (or of top): a run of links whose intermediate frames nobody reads is one
+    /// fused expression of the batch engine.
     struct Step {
-        FrameId node;
-        std::ptrdiff_t parent;  ///< index of the parent's step, or kTop
-        std::ptrdiff_t slot;    ///< scratch slot, or -1 when written to an output
-        std::ptrdiff_t out;     ///< output written directly, or -1
+        std::vector<FrameId> nodes;  ///< the link, then its fused ancestors, upwards
+        std::ptrdiff_t base;         ///< the step read last, or kTop
+        std::ptrdiff_t slot;         ///< scratch slot, or -1 when written to an output
+        std::ptrdiff_t out;          ///< output written directly, or -1
     };
     enum class Kind { identity, direct, copy, relative, inverse };
     struct Output {
@@ -356,7 +327,13 @@ struct Robot<T>::Plan {
     std::vector<Step> steps;
     std::vector<Output> outputs;
     std::size_t slots = 0;
+    std::size_t joints = 0;  ///< joint scratch batches (the most moving links in one step)
 };
+
+namespace {
+/// The most links one fused step holds (each gives at most two operands: tip and J).
+constexpr std::size_t kMaxRun = (detail::kMaxOperands - 1) / 2;
+}  // namespace
 
 template <class T>
 typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId base) const {
@@ -371,13 +348,12 @@ typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId 
         top = a;
     }
     p.top = top;
-    // The links below top on the paths, in depth-first order (by depth, then id: a
-    // parent before its children).
-    std::unordered_map<FrameId, std::ptrdiff_t> step_of;
+    // The links below top on the paths, parents first (by depth, then id).
+    std::unordered_map<FrameId, std::size_t> index_of;
     std::vector<FrameId> nodes;
     const auto collect = [&](FrameId n) {
-        for (; n != top && !step_of.count(n); n = *tree_.parent(n)) {
-            step_of.emplace(n, 0);
+        for (; n != top && !index_of.count(n); n = *tree_.parent(n)) {
+            index_of.emplace(n, 0);
             nodes.push_back(n);
         }
     };
@@ -385,53 +361,87 @@ typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId 
     for (const FrameId f : frames) collect(f);
     std::sort(nodes.begin(), nodes.end(),
               [&](FrameId a, FrameId b) { return depth_[a] != depth_[b] ? depth_[a] < depth_[b] : a < b; });
-    for (std::size_t k = 0; k < nodes.size(); ++k) step_of[nodes[k]] = std::ptrdiff_t(k);
-    // Which outputs each step writes directly (base == top: χ_{f,(top)} is the answer).
+    for (std::size_t k = 0; k < nodes.size(); ++k) index_of[nodes[k]] = k;
+    const std::size_t none = ~std::size_t(0);
+    const auto parent_of = [&](std::size_t k) {
+        const FrameId par = *tree_.parent(nodes[k]);
+        return par == top ? none : index_of.at(par);
+    };
+    // Outputs; which links are written directly (base == top: χ_{f,(top)} is the answer)
+    // and which are read after the sweep (pinned).
     std::vector<std::ptrdiff_t> direct(nodes.size(), -1);
-    std::vector<bool> pinned(nodes.size(), false);  // read after the sweep
+    std::vector<bool> pinned(nodes.size(), false);
     p.outputs.resize(frames.size());
+    std::vector<std::size_t> out_node(frames.size(), none), base_node(frames.size(), none);
     for (std::size_t k = 0; k < frames.size(); ++k) {
         const FrameId f = frames[k];
         auto& o = p.outputs[k];
         if (base == top) {
             if (f == top) {
                 o.kind = Plan::Kind::identity;
-            } else if (direct[std::size_t(step_of[f])] < 0) {
-                direct[std::size_t(step_of[f])] = std::ptrdiff_t(k);
+            } else if (direct[index_of[f]] < 0) {
+                direct[index_of[f]] = std::ptrdiff_t(k);
                 o.kind = Plan::Kind::direct;
             } else {
                 o.kind = Plan::Kind::copy;
-                o.a = direct[std::size_t(step_of[f])];
+                o.a = direct[index_of[f]];
             }
         } else if (f == base) {
             o.kind = Plan::Kind::identity;
         } else if (f == top) {
             o.kind = Plan::Kind::inverse;
-            o.b = step_of[base];
-            pinned[std::size_t(o.b)] = true;
+            base_node[k] = index_of[base];
+            pinned[index_of[base]] = true;
         } else {
             o.kind = Plan::Kind::relative;
-            o.a = step_of[f], o.b = step_of[base];
-            pinned[std::size_t(o.a)] = pinned[std::size_t(o.b)] = true;
+            out_node[k] = index_of[f], base_node[k] = index_of[base];
+            pinned[index_of[f]] = pinned[index_of[base]] = true;
         }
     }
-    // Slots: a step's slot is free once its last child has run; a last child not
-    // written to an output takes its parent's slot over (in place: X = J >> X).
-    std::vector<std::size_t> children(nodes.size(), 0);
-    for (const FrameId n : nodes)
-        if (const FrameId par = *tree_.parent(n); par != top) ++children[std::size_t(step_of[par])];
-    std::vector<std::ptrdiff_t> free_slots, slot_of(nodes.size(), -1);
+    // Fusion: a link nobody reads but its only child goes into the child's pass.
+    std::vector<std::size_t> children(nodes.size(), 0), run(nodes.size(), 1);
+    for (std::size_t k = 0; k < nodes.size(); ++k)
+        if (const std::size_t par = parent_of(k); par != none) ++children[par];
+    std::vector<bool> fused(nodes.size(), false);
     for (std::size_t k = 0; k < nodes.size(); ++k) {
-        const FrameId n = nodes[k];
-        const FrameId par = *tree_.parent(n);
-        const std::ptrdiff_t ps = par == top ? kTop : step_of[par];
-        std::ptrdiff_t freed = -1;  // the parent's slot, once its last child runs
-        if (ps != kTop && --children[std::size_t(ps)] == 0 && !pinned[std::size_t(ps)] && direct[std::size_t(ps)] < 0)
-            freed = slot_of[std::size_t(ps)];
+        const std::size_t par = parent_of(k);
+        run[k] = par != none && fused[par] ? run[par] + 1 : 1;
+        fused[k] = direct[k] < 0 && !pinned[k] && children[k] == 1 && run[k] < kMaxRun;
+    }
+    // The steps (materialized links), each reading its first unfused ancestor; slots
+    // are freed after their last reader, and a last reader not written to an output
+    // takes the slot over (in place: X = … >> X).
+    std::vector<std::size_t> readers(nodes.size(), 0), base_of(nodes.size(), none);
+    for (std::size_t k = 0; k < nodes.size(); ++k) {
+        std::size_t b = parent_of(k);
+        while (b != none && fused[b]) b = parent_of(b);
+        base_of[k] = b;
+        if (!fused[k] && b != none) ++readers[b];
+    }
+    std::vector<std::ptrdiff_t> free_slots, slot_of(nodes.size(), -1), step_of(nodes.size(), -1);
+    for (std::size_t k = 0; k < nodes.size(); ++k) {
+        if (fused[k]) continue;
+        typename Plan::Step st;
+        for (std::size_t n = k;; n = parent_of(n)) {
+            st.nodes.push_back(nodes[n]);
+            if (n != k && !fused[n]) {  // (not reached: the loop stops at base_of)
+                st.nodes.pop_back();
+                break;
+            }
+            const std::size_t up = parent_of(n);
+            if (up == none || up == base_of[k]) break;
+        }
+        std::size_t moving = 0;
+        for (const FrameId n : st.nodes) moving += edges_[n].moving ? 1 : 0;
+        p.joints = std::max(p.joints, moving);
+        const std::size_t b = base_of[k];
+        st.base = b == none ? kTop : step_of[b];
+        std::ptrdiff_t freed = -1;
+        if (b != none && --readers[b] == 0 && !pinned[b] && direct[b] < 0) freed = slot_of[b];
         std::ptrdiff_t s = -1;
-        if (direct[k] < 0) {  // (such a step is read later: it has children or is pinned)
+        if (direct[k] < 0) {
             if (freed >= 0) {
-                s = freed, freed = -1;  // in place: X = J >> X
+                s = freed, freed = -1;
             } else if (!free_slots.empty()) {
                 s = free_slots.back(), free_slots.pop_back();
             } else {
@@ -440,10 +450,44 @@ typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId 
         }
         if (freed >= 0) free_slots.push_back(freed);
         slot_of[k] = s;
-        p.steps.push_back({n, ps, s, direct[k]});
+        st.slot = s;
+        st.out = direct[k];
+        step_of[k] = std::ptrdiff_t(p.steps.size());
+        p.steps.push_back(std::move(st));
+    }
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+        if (out_node[k] != none) p.outputs[k].a = step_of[out_node[k]];
+        if (base_node[k] != none) p.outputs[k].b = step_of[base_node[k]];
     }
     return p;
 }
+
+namespace {
+
+/// One operand of a step's expression: a fixed frame, a joint's scratch batch or the
+/// X of an earlier step.
+template <class T>
+struct Operand {
+    bool single = false;
+    Frame<T> frame;
+    std::ptrdiff_t joint = -1;  ///< joint scratch index
+    bool base = false;          ///< the step's base
+};
+
+/// dst = e >> ops[0] >> ops[1] >> …: one expression of the batch engine.
+template <class T, class E, class Get>
+void finish(E&& e, const Operand<T>* ops, std::size_t n, MovingFrameBatchView<T>& dst, const Get& batch) {
+    if (n == 0) {
+        dst = e;
+        return;
+    }
+    if (ops[0].single)
+        finish(std::move(e) >> ops[0].frame, ops + 1, n - 1, dst, batch);
+    else
+        finish(std::move(e) >> batch(ops[0]), ops + 1, n - 1, dst, batch);
+}
+
+}  // namespace
 
 template <class T>
 void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrameBatch<T>* const> out) const {
@@ -452,43 +496,73 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
     for (MovingFrameBatch<T>* o : out)
         if (o->size() != m) *o = MovingFrameBatch<T>(m);
     if (m == 0) return;
+    // Each step's operands, consecutive fixed frames folded into one (once per call).
+    std::vector<std::vector<Operand<T>>> ops(p.steps.size());
+    for (std::size_t k = 0; k < p.steps.size(); ++k) {
+        std::ptrdiff_t joint = 0;
+        const auto push_single = [&](const Frame<T>& f) {
+            if (!ops[k].empty() && ops[k].back().single)
+                ops[k].back().frame = ops[k].back().frame >> f;
+            else
+                ops[k].push_back({true, f, -1, false});
+        };
+        for (const FrameId n : p.steps[k].nodes) {
+            const Edge& e = edges_[n];
+            if (!e.moving) {
+                push_single(e.origin);
+                continue;
+            }
+            if (e.has_tip) push_single(e.tip);
+            ops[k].push_back({false, Frame<T>(), joint++, false});
+        }
+        if (p.steps[k].base != kTop) ops[k].push_back({false, Frame<T>(), -1, true});
+    }
     const std::size_t blocks = std::max<std::size_t>(1, m / kBlock);
     const std::size_t block = std::min(m, kBlock);
     const auto run_block = [&](std::size_t b) {
         Scratch<T>& sc = scratch<T>();
-        sc.ensure(p.slots, kBlock);
+        sc.ensure(p.slots, p.joints, kBlock);
         const std::size_t i0 = b * kBlock;
         const std::size_t n = b + 1 == blocks ? m - i0 : kBlock;
-        // The last block may be longer than a slot (up to 2·kBlock − 1): in halves.
+        // The last block may be longer than the scratch (up to 2·kBlock − 1): in parts.
         for (std::size_t j0 = 0; j0 < n; j0 += block) {
             const std::size_t len = std::min(block, n - j0);
             const std::size_t at = i0 + j0;
             std::vector<MovingFrameBatchView<T>>& x = sc.views;  // one per step (capacity kept)
             x.clear();
-            for (const auto& st : p.steps) {
+            for (std::size_t k = 0; k < p.steps.size(); ++k) {
+                const auto& st = p.steps[k];
                 x.push_back(st.out >= 0 ? sub<T>(*out[std::size_t(st.out)], at, len)
                                         : sub<T>(sc.slots[std::size_t(st.slot)], 0, len));
                 MovingFrameBatchView<T>& dst = x.back();
-                const Edge& e = edges_[st.node];
-                if (!e.moving) {
-                    if (st.parent == kTop)
-                        fill_constant<T>(dst, MovingFrame<T>(e.origin));
-                    else
-                        dst = e.origin >> x[std::size_t(st.parent)];
+                const std::vector<Operand<T>>& o = ops[k];
+                if (o.size() == 1 && o[0].single) {  // a fixed link of top
+                    fill_constant<T>(dst, MovingFrame<T>(o[0].frame));
                     continue;
                 }
-                if (st.parent == kTop && !e.has_tip) {
-                    fill_joint(e, s, at, len, dst);
+                if (o.size() == 1) {  // a joint of top: its frame is the result
+                    fill_joint(edges_[st.nodes[0]], s, at, len, dst);
                     continue;
                 }
-                MovingFrameBatchView<T> j = sub<T>(sc.joint, 0, len);
-                fill_joint(e, s, at, len, j);
-                if (st.parent == kTop)
-                    dst = e.tip >> j;
-                else if (e.has_tip)
-                    dst = e.tip >> j >> x[std::size_t(st.parent)];
+                std::size_t jn = 0;
+                for (const FrameId node : st.nodes)
+                    if (edges_[node].moving) {
+                        MovingFrameBatchView<T> j = sub<T>(sc.joints[jn++], 0, len);
+                        fill_joint(edges_[node], s, at, len, j);
+                    }
+                std::vector<MovingFrameBatchView<T>>& jv = sc.joint_views;
+                jv.clear();
+                for (std::size_t q = 0; q < jn; ++q) jv.push_back(sub<T>(sc.joints[q], 0, len));
+                const std::ptrdiff_t base = st.base;
+                const auto batch = [&](const Operand<T>& op) -> const MovingFrameBatchView<T>& {
+                    return op.base ? x[std::size_t(base)] : jv[std::size_t(op.joint)];
+                };
+                if (o[0].single)
+                    finish(o[0].frame >> batch(o[1]), o.data() + 2, o.size() - 2, dst, batch);
+                else if (o[1].single)
+                    finish(batch(o[0]) >> o[1].frame, o.data() + 2, o.size() - 2, dst, batch);
                 else
-                    dst = j >> x[std::size_t(st.parent)];
+                    finish(batch(o[0]) >> batch(o[1]), o.data() + 2, o.size() - 2, dst, batch);
             }
             for (std::size_t k = 0; k < p.outputs.size(); ++k) {
                 const auto& o = p.outputs[k];

@@ -1,0 +1,161 @@
+// bench/robot_bench.cpp - robots (robot.hpp): the UR5's tool frame with velocity and
+// acceleration over M samples, paired (bench/paired.hpp) against
+//   - Orocos KDL's ChainFkSolverVel_recursive, one call per sample (pose and velocity
+//     only: KDL has no acceleration solver), on the chain of the same DH table;
+//   - a loop of tframe's scalar algebra per sample (each joint's MovingFrame, composed);
+// and every link against the tool frame alone. Names:
+//   pair/robot_ur5_tool_of_kdl/<type>/t<threads>/M:<m>        ratio = t_KDL / t_tframe
+//   pair/robot_ur5_tool_of_scalar_loop/<type>/t<threads>/M:<m> ratio = t_loop / t_tframe
+//   pair/robot_ur5_all_links_per_tool/<type>/t1/M:<m>          ratio = t_all / t_tool
+// Counters: base_ns, subject_ns, ratio, and samples_per_s of the subject.
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+
+#include <kdl/chain.hpp>
+#include <kdl/chainfksolvervel_recursive.hpp>
+#include <kdl/frames.hpp>
+#include <kdl/jntarrayvel.hpp>
+#include <kdl/segment.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "bench/paired.hpp"
+#include "tframe/robot.hpp"
+
+namespace tframe::bench {
+namespace {
+
+constexpr double pi = std::numbers::pi;
+const std::vector<DhRow> kUr5 = {{0, pi / 2, 0.089159, 0}, {-0.425, 0, 0, 0},        {-0.39225, 0, 0, 0},
+                                 {0, pi / 2, 0.10915, 0},  {0, -pi / 2, 0.09465, 0}, {0, 0, 0.0823, 0}};
+
+KDL::Chain kdl_ur5() {
+    KDL::Chain c;
+    for (const DhRow& r : kUr5) c.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame::DH(r.a, r.alpha, r.d, r.theta)));
+    return c;
+}
+
+/// The UR5 as URDF joints (origin Tx(a_{i−1}) Rx(α_{i−1}) Tz(d_i), axis z) and a tool0.
+RobotDescription ur5() {
+    RobotDescription d;
+    d.name = "ur5";
+    d.links = {"base_link", "l1", "l2", "l3", "l4", "l5", "l6", "tool0"};
+    for (std::size_t i = 0; i < 6; ++i) {
+        const double a = i == 0 ? 0 : kUr5[i - 1].a, al = i == 0 ? 0 : kUr5[i - 1].alpha, dd = kUr5[i].d;
+        JointDescription j;
+        j.name = "j" + std::to_string(i + 1);
+        j.type = JointType::revolute;
+        j.parent = d.links[i], j.child = d.links[i + 1];
+        j.origin = Frame<double>(Vec3<double>(a, -std::sin(al) * dd, std::cos(al) * dd),
+                                 Quat<double>(std::cos(al / 2), std::sin(al / 2), 0, 0));
+        d.joints.push_back(j);
+    }
+    JointDescription t;
+    t.name = "tool", t.type = JointType::fixed, t.parent = "l6", t.child = "tool0";
+    t.origin = Frame<double>(Vec3<double>(0, 0, 0.05), Quat<double>::Identity());
+    d.joints.push_back(t);
+    return d;
+}
+
+template <class T>
+struct Setup {
+    Robot<T> robot{ur5()};
+    JointStates<T> s;
+    MovingFrameBatch<T> out;
+    std::vector<MovingFrameBatch<T>> all;
+    explicit Setup(std::size_t m) : s(robot, m), out(m) {
+        std::mt19937_64 rng(17);
+        std::uniform_real_distribution<double> u(-1, 1);
+        for (std::size_t j = 0; j < 6; ++j)
+            for (std::size_t i = 0; i < m; ++i)
+                s.q(j)[i] = T(pi * u(rng)), s.qd(j)[i] = T(2 * u(rng)), s.qdd(j)[i] = T(5 * u(rng));
+        robot.forward_all(s, all);
+    }
+};
+
+template <class T>
+std::string tname() {
+    return std::is_same_v<T, float> ? "float" : "double";
+}
+
+template <class T>
+void register_type() {
+    const auto reg = [](const std::string& name, auto fn) {
+        benchmark::RegisterBenchmark(("pair/" + name).c_str(), fn)->MinTime(0.3)->UseRealTime();
+    };
+    for (const std::size_t m : {std::size_t(1'000), std::size_t(10'000), std::size_t(100'000), std::size_t(1'000'000)})
+        for (const int threads : {1, 2}) {
+            const std::string tag = tname<T>() + "/t" + std::to_string(threads) + "/M:" + std::to_string(m);
+            reg("robot_ur5_tool_of_kdl/" + tag, [=](benchmark::State& st) {
+                Setup<T> x(m);
+                const KDL::Chain chain = kdl_ur5();
+                KDL::ChainFkSolverVel_recursive fk(chain);
+                KDL::JntArrayVel q(6);
+                KDL::FrameVel f;
+                double sink = 0;
+                tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+                paired(st, 20 * m, 1.0,
+                       [&] {
+                           for (std::size_t i = 0; i < m; ++i) {
+                               for (unsigned j = 0; j < 6; ++j)
+                                   q.q(j) = double(x.s.q(j)[i]), q.qdot(j) = double(x.s.qd(j)[i]);
+                               fk.JntToCart(q, f);
+                               sink += f.p.p.x();
+                           }
+                       },
+                       [&] { x.robot.forward(x.s, "tool0", x.out); });
+                benchmark::DoNotOptimize(sink);
+                st.counters["samples_per_s"] = double(m) / (st.counters["subject_ns"] * 1e-9);
+            });
+            reg("robot_ur5_tool_of_scalar_loop/" + tag, [=](benchmark::State& st) {
+                Setup<T> x(m);
+                std::vector<MovingFrame<T>> loop(m);
+                std::vector<typename Robot<T>::Edge> e;
+                for (FrameId n = 1; n <= 7; ++n) e.push_back(x.robot.edge(x.robot.frame_id(x.robot.description().links[n])));
+                tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+                paired(st, 20 * m, 1.0,
+                       [&] {
+                           // What a user writes with the scalar algebra: each joint's frame
+                           // built from (q, q̇, q̈), composed from the tool down.
+                           for (std::size_t i = 0; i < m; ++i) {
+                               MovingFrame<T> acc;
+                               for (std::size_t j = 0; j < 6; ++j) {
+                                   const T th = x.s.q(j)[i], h = th / 2;
+                                   const Vec3<T>& n = e[j].axis;
+                                   const MovingFrame<T> jf(e[j].origin.pos(),
+                                                           e[j].origin.rot() * Quat<T>(std::cos(h), std::sin(h) * n.x(),
+                                                                                       std::sin(h) * n.y(), std::sin(h) * n.z()),
+                                                           Vec3<T>::Zero(), x.s.qd(j)[i] * n, Vec3<T>::Zero(),
+                                                           x.s.qdd(j)[i] * n);
+                                   acc = j == 0 ? jf : jf >> acc;
+                               }
+                               loop[i] = e[6].origin >> acc;
+                           }
+                       },
+                       [&] { x.robot.forward(x.s, "tool0", x.out); });
+                benchmark::DoNotOptimize(loop.data());
+                st.counters["samples_per_s"] = double(m) / (st.counters["subject_ns"] * 1e-9);
+            });
+            if (threads == 1)
+                reg("robot_ur5_all_links_per_tool/" + tag, [=](benchmark::State& st) {
+                    Setup<T> x(m);
+                    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+                    paired(st, 20 * m, 1.0, [&] { x.robot.forward_all(x.s, x.all); },
+                           [&] { x.robot.forward(x.s, "tool0", x.out); });
+                    st.counters["samples_per_s"] = double(m) / (st.counters["subject_ns"] * 1e-9);
+                });
+        }
+}
+
+}  // namespace
+
+void register_robots() {
+    register_type<float>();
+    register_type<double>();
+}
+
+}  // namespace tframe::bench

@@ -1,0 +1,57 @@
+// src/robot/fill.hpp - the joint's frame J(θ, θ̇, θ̈) for n samples, in the moving-frame
+// layout of the batches (detail/batch_kernels.hpp), on every ISA path. Plain pointers
+// and PODs only: the per-ISA files (fill_*.cpp) are compiled with their own -m flags
+// and must share no Eigen type with the rest (docs/batch.md, "Instruction sets").
+#pragma once
+
+#include <cstddef>
+
+#include "tframe/isa.hpp"
+
+namespace tframe::detail {
+
+/// One joint: θ = mult·q + off (likewise θ̇ = mult·q̇, θ̈ = mult·q̈), origin {r, q_o},
+/// unit axis n in the joint frame and R_o n in the parent.
+template <class T>
+struct JointFill {
+    T r[3];
+    T qo[4];  // w, x, y, z
+    T axis[3];
+    T axis_parent[3];
+    T mult, off;
+    bool prismatic;
+};
+
+/// Writes the 21 components of J for samples 0..n-1: revolute
+///   J = {r_o, q_o ⊗ (cos θ/2, sin θ/2 n), 0, q̇ = ½ q ⊗ (0, θ̇ n), 0, q̈ = q ⊗ (−¼θ̇², ½θ̈ n)}
+/// (ω = θ̇ n and α = θ̈ n local, the constructors' formulas of detail/kinematics.hpp);
+/// prismatic J = {r_o + θ R_o n, q_o, θ̇ R_o n, 0, θ̈ R_o n, 0}.
+template <class T>
+using FillFn = void (*)(const JointFill<T>& j, const T* q, const T* qd, const T* qdd, std::size_t n, T* const* out);
+
+void fill_joint_scalar(const JointFill<float>&, const float*, const float*, const float*, std::size_t, float* const*);
+void fill_joint_scalar(const JointFill<double>&, const double*, const double*, const double*, std::size_t,
+                       double* const*);
+void fill_joint_sse2(const JointFill<float>&, const float*, const float*, const float*, std::size_t, float* const*);
+void fill_joint_sse2(const JointFill<double>&, const double*, const double*, const double*, std::size_t,
+                     double* const*);
+void fill_joint_avx2(const JointFill<float>&, const float*, const float*, const float*, std::size_t, float* const*);
+void fill_joint_avx2(const JointFill<double>&, const double*, const double*, const double*, std::size_t,
+                     double* const*);
+void fill_joint_avx512(const JointFill<float>&, const float*, const float*, const float*, std::size_t, float* const*);
+void fill_joint_avx512(const JointFill<double>&, const double*, const double*, const double*, std::size_t,
+                       double* const*);
+
+/// The fill of the batch engine's active path.
+template <class T>
+inline FillFn<T> fill_for(Isa isa) {
+    switch (isa) {
+        case Isa::avx512: return &fill_joint_avx512;
+        case Isa::avx2: return &fill_joint_avx2;
+        case Isa::sse2: return &fill_joint_sse2;
+        case Isa::scalar: break;
+    }
+    return &fill_joint_scalar;
+}
+
+}  // namespace tframe::detail
