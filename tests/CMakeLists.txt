@@ -221,3 +221,10 @@ target_link_libraries(tframe_robot_tests PRIVATE tframe::tframe TBB::tbb ${oroco
 target_compile_definitions(tframe_robot_tests PRIVATE TFRAME_ROBOT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/robots")
 tframe_warnings(tframe_robot_tests)
 gtest_discover_tests(tframe_robot_tests DISCOVERY_TIMEOUT 60)
+add_executable(tframe_robot_cli_tests robot_cli_test.cpp)
+target_link_libraries(tframe_robot_cli_tests PRIVATE tframe::tframe GTest::gtest_main)
+target_compile_definitions(tframe_robot_cli_tests PRIVATE TFRAME_CLI="$<TARGET_FILE:tframe_cli>"
+  TFRAME_ROBOT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/robots")
+add_dependencies(tframe_robot_cli_tests tframe_cli)
+tframe_warnings(tframe_robot_cli_tests)
+gtest_discover_tests(tframe_robot_cli_tests DISCOVERY_TIMEOUT 60)

@@ -58,6 +58,7 @@ constexpr const char* kUsage =
     "  tframe info IN.ply\n"
     "  tframe transform IN.ply OUT.ply [--pos x,y,z] [--rot w,x,y,z | --rpy roll,pitch,yaw | --axis-angle x,y,z,deg]\n"
     "  tframe transform IN.ply OUT.ply --chain CHAIN.json [--from FRAME] [--to FRAME]\n"
+    "  tframe fk ROBOT.urdf --joints TRAJ.csv --frames F1,F2,... [--base LINK] [--float] [--out OUT.csv]\n"
     "options: --ascii (write ascii; default binary_little_endian), --threads N, --chunk N (at most N vertices\n"
     "         per chunk; chunks are at most 16 MiB of values either way), --quiet (no progress bar)\n"
     "Angles: --rpy in radians, R = Rz(yaw) Ry(pitch) Rx(roll); --axis-angle in degrees.\n";
@@ -478,6 +479,8 @@ int transform(const Options& o) {
 
 }  // namespace
 
+int fk_command(int argc, char** argv);  // src/cli/fk.cpp
+
 int main(int argc, char** argv) {
     remove_temporaries_on_signals();
     try {
@@ -487,6 +490,7 @@ int main(int argc, char** argv) {
             std::fputs(kUsage, stdout);
             return 0;
         }
+        if (cmd == "fk") return fk_command(argc, argv);
         const Options o = parse(argc, argv);
         if (cmd == "info") return info(o);
         if (cmd == "transform") return transform(o);

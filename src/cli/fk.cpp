@@ -1,0 +1,337 @@
+// src/cli/fk.cpp - `tframe fk`: the frames of a robot along a joint trajectory.
+//
+//   tframe fk ROBOT.urdf --joints TRAJ.csv --frames tool0,link3 [--base LINK] [--float]
+//             [--out OUT.csv] [--threads N] [--chunk ROWS] [--quiet]
+//
+// TRAJ.csv: a header row; an optional `t` column (copied to the output as written); a
+// column per moving joint named as in the URDF (its position), and optional `<joint>.vel`
+// and `<joint>.acc` columns (absent: zero). Output: `t` if given, then per frame F the 19
+// columns F.px … F.alphaz of χ_{F,(BASE)}: every vector relative to BASE and in BASE
+// coordinates (ω and α too), the quaternion w first; 17 significant digits.
+//
+// Rows stream through in chunks (bounded memory); with --out the file appears complete
+// or not at all (OutputFile). On stdout the first 64 MiB are held back, so a bad value
+// in a shorter trajectory leaves stdout empty too. Bad input: exit 1 and a message naming
+// the file, line, column and text; usage errors: exit 2.
+#include <tbb/global_control.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "tframe/output_file.hpp"
+#include "tframe/robot.hpp"
+
+namespace {
+
+struct FkUsage : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+struct FkError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+constexpr const char* kFkUsage =
+    "usage: tframe fk ROBOT.urdf --joints TRAJ.csv --frames F1,F2,... [--base LINK] [--float] [--out OUT.csv]\n"
+    "                 [--threads N] [--chunk ROWS] [--quiet]\n";
+
+struct FkOptions {
+    std::string urdf, joints, out, base;
+    std::vector<std::string> frames;
+    bool use_float = false, quiet = false;
+    std::optional<std::size_t> threads;
+    std::size_t chunk = 8192;
+};
+
+std::vector<std::string> split(std::string_view s, char sep) {
+    std::vector<std::string> out;
+    std::size_t b = 0;
+    for (;;) {
+        const std::size_t e = s.find(sep, b);
+        out.emplace_back(s.substr(b, e == std::string_view::npos ? std::string_view::npos : e - b));
+        if (e == std::string_view::npos) return out;
+        b = e + 1;
+    }
+}
+
+std::string_view trim(std::string_view s) {
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+    return s;
+}
+
+std::size_t whole(const std::string& opt, const std::string& text, std::size_t lo, std::size_t hi) {
+    std::size_t v = 0;
+    const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (r.ec != std::errc() || r.ptr != text.data() + text.size() || v < lo || v > hi)
+        throw FkUsage(opt + ": expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) +
+                      ", got '" + text + "'");
+    return v;
+}
+
+FkOptions parse_fk(int argc, char** argv) {
+    FkOptions o;
+    std::map<std::string, std::string> v;
+    for (int i = 2; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--float" || a == "--quiet") {
+            bool& flag = a == "--float" ? o.use_float : o.quiet;
+            if (flag) throw FkUsage(a + " is given twice");
+            flag = true;
+        } else if (a == "--joints" || a == "--frames" || a == "--base" || a == "--out" || a == "--threads" ||
+                   a == "--chunk") {
+            if (i + 1 >= argc) throw FkUsage(a + " needs a value");
+            if (v.count(a)) throw FkUsage(a + " is given twice");
+            v[a] = argv[++i];
+        } else if (a.size() > 1 && a[0] == '-') {
+            throw FkUsage("unknown option '" + a + "'");
+        } else {
+            if (!o.urdf.empty()) throw FkUsage("fk takes one URDF file (got '" + o.urdf + "' and '" + a + "')");
+            o.urdf = a;
+        }
+    }
+    if (o.urdf.empty()) throw FkUsage("fk needs a URDF file");
+    if (!v.count("--joints")) throw FkUsage("fk needs --joints TRAJ.csv");
+    if (!v.count("--frames")) throw FkUsage("fk needs --frames F1,F2,...");
+    o.joints = v["--joints"];
+    for (const std::string& f : split(v["--frames"], ','))
+        if (trim(f).empty())
+            throw FkUsage("--frames: an empty frame name in '" + v["--frames"] + "'");
+        else
+            o.frames.emplace_back(trim(f));
+    if (v.count("--base")) o.base = v["--base"];
+    if (v.count("--out")) o.out = v["--out"];
+    if (v.count("--threads")) o.threads = whole("--threads", v["--threads"], 1, 1024);
+    if (v.count("--chunk")) o.chunk = whole("--chunk", v["--chunk"], 1, 100'000'000);
+    return o;
+}
+
+/// What each input column is.
+struct Column {
+    enum Kind { time, q, qd, qdd } kind;
+    std::size_t joint = 0;
+};
+
+/// Output bytes: to the OutputFile, or held back on stdout up to kHold.
+class Sink {
+public:
+    explicit Sink(const std::string& path) {
+        if (!path.empty()) file_.emplace(path);
+    }
+    void write(const std::string& s) {
+        if (file_) return file_->write(s.data(), s.size());
+        held_ += s;
+        if (held_.size() >= kHold) flush();
+    }
+    void finish() {
+        if (file_) return file_->commit();
+        flush();
+        if (std::fflush(stdout) != 0) throw FkError("cannot write to stdout");
+    }
+
+private:
+    static constexpr std::size_t kHold = std::size_t(64) << 20;
+    void flush() {
+        if (!held_.empty() && std::fwrite(held_.data(), 1, held_.size(), stdout) != held_.size())
+            throw FkError("cannot write to stdout");
+        held_.clear();
+    }
+    std::optional<tframe::OutputFile> file_;
+    std::string held_;
+};
+
+void put(std::string& s, double v) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
+    s.append(buf, r.ptr);
+}
+
+template <class T>
+int run_fk(const FkOptions& o) {
+    const tframe::Robot<T> robot = tframe::load_urdf<T>(o.urdf);
+    std::vector<tframe::FrameId> frames;
+    for (const std::string& f : o.frames) frames.push_back(robot.frame_id(f));
+    const tframe::FrameId base = o.base.empty() ? robot.root() : robot.frame_id(o.base);
+
+    std::ifstream in(o.joints, std::ios::binary);
+    if (!in) throw FkError(o.joints + ": cannot open the trajectory file");
+    in.seekg(0, std::ios::end);
+    const auto size = std::streamoff(in.tellg());
+    in.seekg(0);
+    std::string line;
+    std::size_t line_no = 1;
+    if (!std::getline(in, line)) throw FkError(o.joints + ": the file is empty (expected a header row)");
+    // The header.
+    std::vector<std::string> names;
+    for (const std::string& h : split(line, ',')) names.emplace_back(trim(h));
+    std::vector<Column> cols;
+    std::vector<bool> seen_q(robot.joint_count(), false);
+    std::map<std::string, std::size_t> seen;
+    bool has_t = false;
+    const auto& mimics = robot.description().joints;
+    for (std::size_t c = 0; c < names.size(); ++c) {
+        const std::string& h = names[c];
+        const std::string where = o.joints + ":1: column " + std::to_string(c + 1) + " '" + h + "'";
+        if (h.empty()) throw FkError(where + ": an empty column name");
+        if (!seen.emplace(h, c).second) throw FkError(where + ": the column appears twice");
+        if (h == "t") {
+            cols.push_back({Column::time, 0}), has_t = true;
+            continue;
+        }
+        Column::Kind kind = Column::q;
+        std::string joint = h;
+        if (h.size() > 4 && h.compare(h.size() - 4, 4, ".vel") == 0) kind = Column::qd, joint = h.substr(0, h.size() - 4);
+        if (h.size() > 4 && h.compare(h.size() - 4, 4, ".acc") == 0) kind = Column::qdd, joint = h.substr(0, h.size() - 4);
+        const auto& jn = robot.joint_names();
+        const auto it = std::find(jn.begin(), jn.end(), joint);
+        if (it == jn.end()) {
+            for (const auto& j : mimics)
+                if (j.name == joint && !j.mimic.empty())
+                    throw FkError(where + ": joint '" + joint + "' is a mimic joint (it follows '" + j.mimic +
+                                  "'): it takes no column");
+            for (const auto& j : mimics)
+                if (j.name == joint && j.type == tframe::JointType::fixed)
+                    throw FkError(where + ": joint '" + joint + "' is fixed: it takes no column");
+            throw FkError(where + ": unknown column (not 't', a moving joint of " + o.urdf +
+                          ", or <joint>.vel / <joint>.acc)");
+        }
+        const auto j = std::size_t(it - jn.begin());
+        if (kind == Column::q) seen_q[j] = true;
+        cols.push_back({kind, j});
+    }
+    for (std::size_t j = 0; j < robot.joint_count(); ++j)
+        if (!seen_q[j])
+            throw FkError(o.joints + ":1: no column for joint '" + robot.joint_names()[j] + "' (its position)");
+
+    Sink sink(o.out);
+    {
+        std::string header;
+        if (has_t) header += "t";
+        static constexpr const char* kSuffix[19] = {"px", "py", "pz", "qw",     "qx",     "qy",    "qz",
+                                                    "vx", "vy", "vz", "wx",     "wy",     "wz",    "ax",
+                                                    "ay", "az", "alphax", "alphay", "alphaz"};
+        for (const std::string& f : o.frames)
+            for (const char* s : kSuffix) header += (header.empty() ? "" : ",") + f + "." + s;
+        sink.write(header + "\n");
+    }
+    const bool progress = !o.quiet && isatty(2);
+    int last_pct = -1;
+    std::vector<tframe::MovingFrameBatch<T>> results(frames.size());
+    std::vector<tframe::MovingFrameBatch<T>*> ptrs;
+    for (auto& r : results) ptrs.push_back(&r);
+    std::vector<std::string> times;
+    std::optional<tframe::JointStates<T>> states;
+    std::string text;
+    bool done = false;
+    while (!done) {
+        // Read up to `chunk` rows.
+        std::size_t rows = 0;
+        if (!states || states->samples() != o.chunk) states.emplace(robot, o.chunk);
+        tframe::JointStates<T>& s = *states;
+        for (std::size_t j = 0; j < robot.joint_count(); ++j) {
+            std::fill(s.qd(j).begin(), s.qd(j).end(), T(0));
+            std::fill(s.qdd(j).begin(), s.qdd(j).end(), T(0));
+        }
+        times.clear();
+        while (rows < o.chunk) {
+            if (!std::getline(in, line)) {
+                done = true;
+                break;
+            }
+            ++line_no;
+            if (trim(line).empty()) continue;
+            const std::vector<std::string> fields = split(line, ',');
+            if (fields.size() != cols.size())
+                throw FkError(o.joints + ":" + std::to_string(line_no) + ": expected " + std::to_string(cols.size()) +
+                              " values, got " + std::to_string(fields.size()));
+            for (std::size_t c = 0; c < cols.size(); ++c) {
+                const std::string_view f = trim(fields[c]);
+                double v = 0;
+                const auto r = std::from_chars(f.data(), f.data() + f.size(), v);
+                if (r.ec != std::errc() || r.ptr != f.data() + f.size() || f.empty() || !std::isfinite(v) ||
+                    !std::isfinite(T(v)))
+                    throw FkError(o.joints + ":" + std::to_string(line_no) + ": column " + std::to_string(c + 1) +
+                                  " '" + names[c] + "': '" + std::string(f.substr(0, 64)) + "' is not " +
+                                  (r.ec == std::errc() && r.ptr == f.data() + f.size() && !f.empty()
+                                       ? "a finite value" + std::string(std::is_same_v<T, float> ? " in float" : "")
+                                       : "a number"));
+                switch (cols[c].kind) {
+                    case Column::time: times.emplace_back(f); break;
+                    case Column::q: s.q(cols[c].joint)[rows] = T(v); break;
+                    case Column::qd: s.qd(cols[c].joint)[rows] = T(v); break;
+                    case Column::qdd: s.qdd(cols[c].joint)[rows] = T(v); break;
+                }
+            }
+            ++rows;
+        }
+        if (rows == 0) break;
+        if (rows < s.samples()) {  // the last chunk: states of its own size
+            tframe::JointStates<T> last(robot, rows);
+            for (std::size_t j = 0; j < robot.joint_count(); ++j) {
+                std::copy_n(s.q(j).begin(), rows, last.q(j).begin());
+                std::copy_n(s.qd(j).begin(), rows, last.qd(j).begin());
+                std::copy_n(s.qdd(j).begin(), rows, last.qdd(j).begin());
+            }
+            states.emplace(std::move(last));
+        }
+        robot.forward(*states, frames, base, ptrs);
+        text.clear();
+        for (std::size_t i = 0; i < rows; ++i) {
+            bool first = true;
+            const auto sep = [&] {
+                if (!first) text += ',';
+                first = false;
+            };
+            if (has_t) sep(), text += times[i];
+            for (const auto& b : results) {
+                const tframe::MovingFrame<T> f = b.get(i);
+                const tframe::Vec3<T> w = f.ang_vel_parent(), al = f.ang_acc_parent();
+                const T v[19] = {f.pos().x(), f.pos().y(), f.pos().z(), f.rot().w(), f.rot().x(), f.rot().y(),
+                                 f.rot().z(), f.vel().x(), f.vel().y(), f.vel().z(), w.x(),       w.y(),
+                                 w.z(),       f.acc().x(), f.acc().y(), f.acc().z(), al.x(),      al.y(), al.z()};
+                for (const T x : v) sep(), put(text, double(x));
+            }
+            text += '\n';
+        }
+        sink.write(text);
+        if (progress && size > 0) {
+            const auto pos = in.tellg();
+            const int pct = pos < 0 ? 100 : int(100 * double(pos) / double(size));
+            if (pct != last_pct)
+                std::fprintf(stderr, "\r[%-40s] %3d %%", std::string(std::size_t(pct * 40 / 100), '#').c_str(), pct);
+            last_pct = pct;
+        }
+    }
+    if (in.bad()) throw FkError(o.joints + ": cannot read the file");
+    sink.finish();
+    if (progress) std::fprintf(stderr, "\r[%-40s] 100 %%\n", std::string(40, '#').c_str());
+    return 0;
+}
+
+}  // namespace
+
+/// `tframe fk …` (argv[1] is "fk"); returns the exit code.
+int fk_command(int argc, char** argv) {
+    try {
+        const FkOptions o = parse_fk(argc, argv);
+        std::optional<tbb::global_control> limit;
+        if (o.threads) limit.emplace(tbb::global_control::max_allowed_parallelism, *o.threads);
+        return o.use_float ? run_fk<float>(o) : run_fk<double>(o);
+    } catch (const FkUsage& e) {
+        std::fprintf(stderr, "tframe fk: %s\n%s", e.what(), kFkUsage);
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "tframe fk: %s\n", e.what());
+        return 1;
+    }
+}

@@ -1,0 +1,231 @@
+// `tframe fk` (src/cli/fk.cpp) as a user runs it: its output against the library, its
+// columns and formats, thread counts, and every bad input (exit 1, a message naming the
+// problem, no output file).
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tframe/robot.hpp"
+
+namespace tframe::test {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kData = TFRAME_ROBOT_DATA_DIR;
+const std::string kCli = TFRAME_CLI;
+
+struct CliRun {
+    int code;
+    std::string out, err;
+};
+
+fs::path work_dir() {
+    static const fs::path d = [] {
+        const fs::path p = fs::temp_directory_path() / ("tframe_fk_test_" + std::to_string(::getpid()));
+        fs::create_directories(p);
+        return p;
+    }();
+    return d;
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+CliRun run(const std::string& args) {
+    const fs::path out = work_dir() / "stdout", err = work_dir() / "stderr";
+    const std::string cmd = kCli + " " + args + " > " + out.string() + " 2> " + err.string();
+    const int status = std::system(cmd.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+std::string write(const std::string& name, const std::string& text) {
+    const fs::path p = work_dir() / name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p.string();
+}
+
+std::vector<std::vector<std::string>> csv(const std::string& text) {
+    std::vector<std::vector<std::string>> rows;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+        std::vector<std::string> r;
+        std::istringstream l(line);
+        std::string f;
+        while (std::getline(l, f, ',')) r.push_back(f);
+        rows.push_back(r);
+    }
+    return rows;
+}
+
+const std::vector<std::string> kUr5Joints = {"shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
+                                             "wrist_1_joint",      "wrist_2_joint",       "wrist_3_joint"};
+
+/// A UR5 trajectory of n rows with t, every position, and velocities and accelerations
+/// of some joints (the others absent: zero).
+std::string trajectory(std::size_t n, JointStates<double>* s = nullptr) {
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(-2, 2);
+    std::ostringstream o;
+    o.precision(17);
+    o << "t";
+    for (const auto& j : kUr5Joints) o << "," << j;
+    o << ",elbow_joint.vel,wrist_1_joint.acc,shoulder_pan_joint.vel,shoulder_pan_joint.acc\n";
+    for (std::size_t i = 0; i < n; ++i) {
+        o << "  " << double(i) * 0.004 << " ";  // spaces around values are allowed
+        double v[10];
+        for (double& x : v) x = u(rng);
+        for (int k = 0; k < 10; ++k) o << "," << v[k];
+        o << "\n";
+        if (s) {
+            for (std::size_t j = 0; j < 6; ++j) s->q(kUr5Joints[j])[i] = v[j];
+            s->qd("elbow_joint")[i] = v[6], s->qdd("wrist_1_joint")[i] = v[7];
+            s->qd("shoulder_pan_joint")[i] = v[8], s->qdd("shoulder_pan_joint")[i] = v[9];
+        }
+    }
+    return o.str();
+}
+
+TEST(FkCommand, OutputIsTheLibrarysFramesRelativeToTheBase) {
+    const auto r = load_urdf<double>(kData + "/ur5.urdf");
+    const std::size_t n = 3000;
+    JointStates<double> s(r, n);
+    const std::string traj = write("traj.csv", trajectory(n, &s));
+    const std::string out = (work_dir() / "fk.csv").string();
+    const CliRun x = run("fk " + kData + "/ur5.urdf --joints " + traj + " --frames tool0,forearm_link --base upper_arm_link --out " +
+                      out + " --quiet");
+    ASSERT_EQ(x.code, 0) << x.err;
+    EXPECT_EQ(x.out, "");
+    const auto rows = csv(slurp(out));
+    ASSERT_EQ(rows.size(), n + 1);
+    ASSERT_EQ(rows[0].size(), 1u + 2 * 19);
+    EXPECT_EQ(rows[0][0], "t");
+    EXPECT_EQ(rows[0][1], "tool0.px");
+    EXPECT_EQ(rows[0][11], "tool0.wx");
+    EXPECT_EQ(rows[0][19], "tool0.alphaz");
+    EXPECT_EQ(rows[0][20], "forearm_link.px");
+    const auto want = r.forward(s, {"tool0", "forearm_link"}, "upper_arm_link");
+    double e = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        EXPECT_EQ(std::stod(rows[i + 1][0]), double(i) * 0.004);
+        for (std::size_t f = 0; f < 2; ++f) {
+            const MovingFrame<double> m = want[f].get(i);
+            const Vec3<double> w = m.ang_vel_parent(), a = m.ang_acc_parent();
+            const double v[19] = {m.pos().x(), m.pos().y(), m.pos().z(), m.rot().w(), m.rot().x(), m.rot().y(), m.rot().z(),
+                                  m.vel().x(), m.vel().y(), m.vel().z(), w.x(),       w.y(),       w.z(),       m.acc().x(),
+                                  m.acc().y(), m.acc().z(), a.x(),       a.y(),       a.z()};
+            for (std::size_t k = 0; k < 19; ++k)
+                e = std::max(e, std::abs(std::stod(rows[i + 1][1 + 19 * f + k]) - v[k]) / std::max(1.0, std::abs(v[k])));
+        }
+    }
+    EXPECT_LE(e, 1e-13);  // the same computation, in chunks of other sizes
+}
+
+TEST(FkCommand, StdoutFloatThreadsAndChunks) {
+    const std::string traj = write("traj2.csv", trajectory(500));
+    const CliRun a = run("fk " + kData + "/ur5.urdf --joints " + traj + " --frames tool0 --threads 1 --chunk 100");
+    const CliRun b = run("fk " + kData + "/ur5.urdf --joints " + traj + " --frames tool0 --threads 2 --chunk 100");
+    ASSERT_EQ(a.code, 0) << a.err;
+    EXPECT_EQ(a.out, b.out);  // bit-identical for any thread count
+    const auto rows = csv(a.out);
+    ASSERT_EQ(rows.size(), 501u);
+    EXPECT_EQ(rows[1][0], "0");  // t copied as written (trimmed)
+    // 17 significant digits: every double round-trips.
+    EXPECT_NE(rows[1][1].find_first_of("0123456789"), std::string::npos);
+    const CliRun f = run("fk " + kData + "/ur5.urdf --joints " + traj + " --frames tool0 --float");
+    ASSERT_EQ(f.code, 0) << f.err;
+    const auto fr = csv(f.out);
+    ASSERT_EQ(fr.size(), 501u);
+    for (std::size_t k = 1; k < 20; ++k) EXPECT_NEAR(std::stod(fr[7][k]), std::stod(rows[7][k]), 2e-5) << k;
+    // Without t and without rate columns.
+    std::string plain = "shoulder_pan_joint,shoulder_lift_joint,elbow_joint,wrist_1_joint,wrist_2_joint,wrist_3_joint\n"
+                        "0.1,0.2,0.3,0.4,0.5,0.6\n";
+    const CliRun p = run("fk " + kData + "/ur5.urdf --joints " + write("plain.csv", plain) + " --frames tool0,base_link");
+    ASSERT_EQ(p.code, 0) << p.err;
+    const auto pr = csv(p.out);
+    ASSERT_EQ(pr.size(), 2u);
+    EXPECT_EQ(pr[0][0], "tool0.px");
+    for (std::size_t k = 8; k < 20; ++k) EXPECT_EQ(pr[1][k], "0") << k;  // at rest
+    EXPECT_EQ(pr[1][19 + 3], "1");  // base_link: the identity
+}
+
+void expect_error(const std::string& args, const std::string& message) {
+    const fs::path out = work_dir() / "never.csv";
+    fs::remove(out);
+    const CliRun x = run("fk " + args + " --out " + out.string());
+    EXPECT_EQ(x.code, 1) << args << "\n" << x.err;
+    EXPECT_NE(x.err.find(message), std::string::npos) << x.err;
+    EXPECT_FALSE(fs::exists(out)) << args;
+    std::size_t temporaries = 0;
+    for (const auto& e : fs::directory_iterator(work_dir()))
+        if (e.path().filename().string().rfind("never.csv", 0) == 0) ++temporaries;
+    EXPECT_EQ(temporaries, 0u) << "a temporary was left behind";
+}
+
+TEST(FkCommand, BadInputIsExitOneNamingTheProblemAndWritesNothing) {
+    const std::string ur5 = kData + "/ur5.urdf";
+    const std::string head = "t,shoulder_pan_joint,shoulder_lift_joint,elbow_joint,wrist_1_joint,wrist_2_joint,wrist_3_joint";
+    const std::string row = "0,1,2,3,4,5,6\n";
+    expect_error(ur5 + " --joints " + write("m.csv", "t,shoulder_pan_joint\n0,1\n") + " --frames tool0",
+                 "m.csv:1: no column for joint 'shoulder_lift_joint'");
+    expect_error(ur5 + " --joints " + write("u.csv", head + ",knee\n" + "0,1,2,3,4,5,6,7\n") + " --frames tool0",
+                 "column 8 'knee': unknown column");
+    expect_error(ur5 + " --joints " + write("d.csv", head + ",elbow_joint\n") + " --frames tool0",
+                 "column 8 'elbow_joint': the column appears twice");
+    expect_error(ur5 + " --joints " + write("n.csv", head + "\n" + row + "0,1,2,x3,4,5,6\n") + " --frames tool0",
+                 "n.csv:3: column 4 'elbow_joint': 'x3' is not a number");
+    expect_error(ur5 + " --joints " + write("i.csv", head + "\n" + "0,1,2,inf,4,5,6\n") + " --frames tool0",
+                 "i.csv:2: column 4 'elbow_joint': 'inf' is not a finite value");
+    expect_error(ur5 + " --joints " + write("f.csv", head + "\n" + "0,1,2,1e39,4,5,6\n") + " --frames tool0 --float",
+                 "'1e39' is not a finite value in float");
+    expect_error(ur5 + " --joints " + write("c.csv", head + "\n" + "0,1,2\n") + " --frames tool0",
+                 "c.csv:2: expected 7 values, got 3");
+    expect_error(ur5 + " --joints " + write("e.csv", "") + " --frames tool0", "e.csv: the file is empty");
+    expect_error(ur5 + " --joints " + (work_dir() / "missing.csv").string() + " --frames tool0",
+                 "missing.csv: cannot open the trajectory file");
+    const std::string ok = write("ok.csv", head + "\n" + row);
+    expect_error(ur5 + " --joints " + ok + " --frames tool0,moon", "no link 'moon' in the robot 'ur5'");
+    expect_error(ur5 + " --joints " + ok + " --frames tool0 --base moon", "no link 'moon'");
+    expect_error(write("bad.urdf", "<robot name='x'><link name='a'/>") + " --joints " + ok + " --frames a",
+                 "bad.urdf: the URDF does not parse");
+    expect_error(write("two.urdf", "<robot name='x'><link name='a'/><link name='b'/></robot>") + " --joints " + ok +
+                     " --frames a",
+                 "two.urdf: the URDF does not parse");
+    expect_error(write("float.urdf", "<robot name='x'><link name='a'/><link name='b'/><joint name='free' type='floating'>"
+                                     "<parent link='a'/><child link='b'/></joint></robot>") +
+                     " --joints " + ok + " --frames a",
+                 "joint 'free' is floating");
+    // Mimic and fixed joints take no column.
+    const std::string br = kData + "/branched.urdf";
+    const std::string bhead = "pan,slide,shoulder,elbow,wrist,finger_left";
+    expect_error(br + " --joints " + write("mi.csv", bhead + ",finger_right\n") + " --frames palm",
+                 "joint 'finger_right' is a mimic joint (it follows 'finger_left'): it takes no column");
+    expect_error(br + " --joints " + write("fx.csv", bhead + ",camera_mount\n") + " --frames palm",
+                 "joint 'camera_mount' is fixed: it takes no column");
+    EXPECT_EQ(run("fk " + br + " --joints " + write("b.csv", bhead + "\n1,2,3,4,5,6\n") + " --frames finger_r --base camera").code, 0);
+}
+
+TEST(FkCommand, UsageErrorsAreExitTwo) {
+    EXPECT_EQ(run("fk").code, 2);
+    EXPECT_EQ(run("fk " + kData + "/ur5.urdf --frames tool0").code, 2);
+    EXPECT_EQ(run("fk " + kData + "/ur5.urdf --joints x.csv").code, 2);
+    EXPECT_EQ(run("fk " + kData + "/ur5.urdf --joints x.csv --frames tool0 --bogus").code, 2);
+    EXPECT_EQ(run("fk " + kData + "/ur5.urdf --joints x.csv --frames tool0 --threads 0").code, 2);
+    EXPECT_EQ(run("fk " + kData + "/ur5.urdf --joints x.csv --frames tool0,,x").code, 2);
+}
+
+}  // namespace
+}  // namespace tframe::test
