@@ -16,6 +16,8 @@ PACKAGES := cmake g++ make libeigen3-dev libxsimd-dev libtbb-dev libgtest-dev li
 demo: build
 	$(BUILD_DIR)/examples/robot_conveyor
 	@echo
+	$(BUILD_DIR)/examples/ur5_trajectory
+	@echo
 	$(BUILD_DIR)/src/tframe info examples/data/bunny.ply
 	$(BUILD_DIR)/src/tframe transform examples/data/bunny.ply $(BUILD_DIR)/bunny_in_world.ply \
 	    --chain examples/data/scanner_chain.json --from scanner --to world

@@ -399,6 +399,20 @@ TYPED_TEST(RobotTyped, ArmsMatchTheReferenceWithFiniteDifferenceAccelerations) {
     expect_matches_reference(Robot<T>::from_dh(kPanda, DhConvention::modified), "panda DH", 300, tol);
 }
 
+/// Every ISA path of this CPU (the joint fill and the batch kernels): the same
+/// reference, and the paths agree with each other to rounding.
+TYPED_TEST(RobotTyped, EveryIsaPathMatchesTheReference) {
+    using T = TypeParam;
+    const Isa before = active_isa();
+    const auto r = load_urdf<T>(kData + "/branched.urdf");
+    for (const Isa isa : available_isas()) {
+        set_isa(isa);
+        expect_matches_reference(r, std::string("branched on ") + std::string(isa_name(isa)), 300,
+                                 std::is_same_v<T, float> ? 2e-5 : 1e-9);
+    }
+    set_isa(before);
+}
+
 TYPED_TEST(RobotTyped, MimicFollowsItsMasterWithMultiplierAndOffset) {
     using T = TypeParam;
     const auto r = load_urdf<T>(kData + "/branched.urdf");
