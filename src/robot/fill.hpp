@@ -20,6 +20,8 @@ struct JointFill {
     T axis_parent[3];
     T mult, off;
     bool prismatic;
+    /// The revolute fill leaves pos, vel and acc alone (the caller wrote r_o, 0, 0 before).
+    bool constants_there;
 };
 
 /// Writes the 21 components of J for samples 0..n-1: revolute

@@ -41,7 +41,9 @@ void fill_impl(const JointFill<T>& j, const T* q, const T* qd, const T* qdd, std
         const Q4<S> qq = qmul(Q4<S>{S(j.qo[0]), S(j.qo[1]), S(j.qo[2]), S(j.qo[3])}, Q4<S>{c, s * n3.x, s * n3.y, s * n3.z});
         const V3<S> w = thd * n3, a = thdd * n3;
         const Q4<S> qdt = rot_dt_from(qq, w), qdtdt = rot_dtdt_from(qq, w, a);
-        for (std::size_t k = 0; k < 3; ++k) st(layout::pos + k, S(j.r[k])), st(layout::vel + k, zero), st(layout::acc + k, zero);
+        if (!j.constants_there)
+            for (std::size_t k = 0; k < 3; ++k)
+                st(layout::pos + k, S(j.r[k])), st(layout::vel + k, zero), st(layout::acc + k, zero);
         st(layout::rot, qq.w), st(layout::rot + 1, qq.x), st(layout::rot + 2, qq.y), st(layout::rot + 3, qq.z);
         st(layout::rot_dt, qdt.w), st(layout::rot_dt + 1, qdt.x), st(layout::rot_dt + 2, qdt.y),
             st(layout::rot_dt + 3, qdt.z);
@@ -58,7 +60,11 @@ void fill_impl(const JointFill<T>& j, const T* q, const T* qd, const T* qdd, std
         for (std::size_t k = 0; k < 21; ++k) outp[k] = res[k];
         std::copy(q + i, q + n, in[0]), std::copy(qd + i, qd + n, in[1]), std::copy(qdd + i, qdd + n, in[2]);
         one(in[0], in[1], in[2], outp, 0);
-        for (std::size_t k = 0; k < 21; ++k) std::copy(res[k], res[k] + r, o[k] + i);
+        for (std::size_t k = 0; k < 21; ++k) {
+            const bool constant = k < layout::rot || (k >= layout::vel && k < layout::rot_dt) ||
+                                  (k >= layout::acc && k < layout::rot_dtdt);
+            if (!(constant && j.constants_there && !j.prismatic)) std::copy(res[k], res[k] + r, o[k] + i);
+        }
     }
 }
 

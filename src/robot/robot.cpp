@@ -17,6 +17,7 @@
 #include <tbb/partitioner.h>
 
 #include <algorithm>
+#include <atomic>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -88,9 +89,13 @@ template <class T>
 struct Scratch {
     std::vector<MovingFrameBatch<T>> joints, slots;
     std::vector<MovingFrameBatchView<T>> views, joint_views;
+    /// The revolute joint (robot uid, link) whose constant components (pos = r_o, vel =
+    /// acc = 0) joints[k] holds over its whole length, so its fills write only q, q̇, q̈.
+    std::vector<std::pair<std::uint64_t, FrameId>> constants_of;
     void ensure(std::size_t n_slots, std::size_t n_joints, std::size_t block) {
         while (slots.size() < n_slots) slots.emplace_back(block);
         while (joints.size() < n_joints) joints.emplace_back(block);
+        constants_of.resize(joints.size(), {0, 0});
     }
 };
 template <class T>
@@ -106,8 +111,15 @@ constexpr std::ptrdiff_t kTop = -1;
 // ---------------------------------------------------------------------------------
 // The model
 
+namespace {
+std::uint64_t next_uid() {
+    static std::atomic<std::uint64_t> uid{0};
+    return ++uid;
+}
+}  // namespace
+
 template <class T>
-Robot<T>::Robot(const RobotDescription& d) : description_(d) {
+Robot<T>::Robot(const RobotDescription& d) : description_(d), uid_(next_uid()) {
     const std::string where = d.source.empty() ? "robot '" + d.name + "': " : d.source + ": ";
     const auto fail = [&](const std::string& what) { return RobotError(where + what); };
     if (d.links.empty()) throw fail("the robot has no links");
@@ -290,7 +302,7 @@ void Robot<T>::check_states(const JointStates<T>& s) const {
 
 template <class T>
 void Robot<T>::fill_joint(const Edge& e, const JointStates<T>& s, std::size_t i0, std::size_t n,
-                          SoaRef<T, 21>& out) const {
+                          SoaRef<T, 21>& out, bool constants_there) const {
     // The joint's frame J from (θ, θ̇, θ̈) (src/robot/fill.hpp), on the batch engine's path.
     detail::JointFill<T> j;
     for (int k = 0; k < 3; ++k)
@@ -299,6 +311,7 @@ void Robot<T>::fill_joint(const Edge& e, const JointStates<T>& s, std::size_t i0
     j.qo[3] = e.origin.rot().z();
     j.mult = e.multiplier, j.off = e.offset;
     j.prismatic = e.type == JointType::prismatic;
+    j.constants_there = constants_there && !j.prismatic;
     const auto col = std::size_t(e.column);
     detail::fill_for<T>(active_isa())(j, s.q(col).data() + i0, s.qd(col).data() + i0, s.qdd(col).data() + i0, n,
                                       out.components());
@@ -547,8 +560,23 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
                 std::size_t jn = 0;
                 for (const FrameId node : st.nodes)
                     if (edges_[node].moving) {
-                        MovingFrameBatchView<T> j = sub<T>(sc.joints[jn++], 0, len);
-                        fill_joint(edges_[node], s, at, len, j);
+                        const Edge& e = edges_[node];
+                        MovingFrameBatch<T>& scratch_j = sc.joints[jn];
+                        auto& key = sc.constants_of[jn++];
+                        const bool there = key == std::pair<std::uint64_t, FrameId>(uid_, node);
+                        if (!there && e.type != JointType::prismatic) {  // once per joint and thread
+                            for (std::size_t c = 0; c < 3; ++c) {
+                                std::fill_n(scratch_j.component(detail::layout::pos + c), scratch_j.size(),
+                                            e.origin.pos()[Eigen::Index(c)]);
+                                std::fill_n(scratch_j.component(detail::layout::vel + c), scratch_j.size(), T(0));
+                                std::fill_n(scratch_j.component(detail::layout::acc + c), scratch_j.size(), T(0));
+                            }
+                            key = {uid_, node};
+                        } else if (e.type == JointType::prismatic) {
+                            key = {0, 0};
+                        }
+                        MovingFrameBatchView<T> j = sub<T>(scratch_j, 0, len);
+                        fill_joint(e, s, at, len, j, e.type != JointType::prismatic);
                     }
                 std::vector<MovingFrameBatchView<T>>& jv = sc.joint_views;
                 jv.clear();
