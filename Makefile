@@ -9,12 +9,15 @@ CMAKE_ARGS ?=
 # Debian 12 packages the build needs (docs/building.md says which part needs which).
 PACKAGES := cmake g++ make libeigen3-dev libxsimd-dev libtbb-dev libgtest-dev libgmock-dev \
             libbenchmark-dev libcereal-dev rapidjson-dev qemu-user clang-14 libfuzzer-14-dev \
-            pybind11-dev python3-dev python3-numpy python3-pytest python3-dask python3-distributed
+            pybind11-dev python3-dev python3-numpy python3-pytest python3-dask python3-distributed \
+            liburdfdom-dev liborocos-kdl-dev
 
 .PHONY: demo test deps configure build clean
 
 demo: build
 	$(BUILD_DIR)/examples/robot_conveyor
+	@echo
+	$(BUILD_DIR)/examples/ur5_trajectory
 	@echo
 	$(BUILD_DIR)/src/tframe info examples/data/bunny.ply
 	$(BUILD_DIR)/src/tframe transform examples/data/bunny.ply $(BUILD_DIR)/bunny_in_world.ply \

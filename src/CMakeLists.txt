@@ -4,6 +4,12 @@
 add_library(tframe
   dispatch.cpp
   frame_tree.cpp
+  robot/robot.cpp
+  robot/urdf.cpp
+  robot/fill_scalar.cpp
+  robot/fill_sse2.cpp
+  robot/fill_avx2.cpp
+  robot/fill_avx512.cpp
   io/ply.cpp
   io/output_file.cpp)
 add_library(tframe::tframe ALIAS tframe)
@@ -32,6 +38,9 @@ if(NOT tframe_isas)
   message(FATAL_ERROR "no instruction set found in include/tframe/isa.hpp's TFRAME_ISA_LIST")
 endif()
 message(STATUS "tframe: kernels for ${tframe_isas}")
+# The robot joint fills (src/robot/fill_*.cpp): one file per instruction set for now.
+set_source_files_properties(robot/fill_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+set_source_files_properties(robot/fill_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
 
 target_include_directories(tframe
   PUBLIC
@@ -42,12 +51,12 @@ target_include_directories(tframe
 target_compile_features(tframe PUBLIC cxx_std_20)
 target_link_libraries(tframe
   PUBLIC Eigen3::Eigen cereal::cereal
-  PRIVATE TBB::tbb $<BUILD_INTERFACE:xsimd>)
+  PRIVATE TBB::tbb $<BUILD_INTERFACE:xsimd> urdfdom::urdfdom_model)
 set_target_properties(tframe PROPERTIES POSITION_INDEPENDENT_CODE ON)
 tframe_warnings(tframe)
 
 # The command-line tool (point-cloud files).
-add_executable(tframe_cli cli/main.cpp)
+add_executable(tframe_cli cli/main.cpp cli/fk.cpp)
 set_target_properties(tframe_cli PROPERTIES OUTPUT_NAME tframe)
 target_link_libraries(tframe_cli PRIVATE tframe TBB::tbb)
 tframe_warnings(tframe_cli)
