@@ -9,10 +9,17 @@ add_library(tframe
   arch/scalar.cpp
   arch/sse2.cpp
   arch/avx2.cpp
-  arch/avx512.cpp)
+  arch/avx512.cpp
+  trajectory/trajectory.cpp
+  trajectory/scalar.cpp
+  trajectory/sse2.cpp
+  trajectory/avx2.cpp
+  trajectory/avx512.cpp)
 add_library(tframe::tframe ALIAS tframe)
 set_source_files_properties(arch/avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 set_source_files_properties(arch/avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
+set_source_files_properties(trajectory/avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+set_source_files_properties(trajectory/avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
 
 target_include_directories(tframe
   PUBLIC

@@ -210,3 +210,12 @@ set_tests_properties(robustness.corpus.make robustness.cli_on_every_corpus_file_
   robustness.cli_touches_nothing_but_its_output robustness.cli_concurrent_runs_and_signals
   robustness.large.make robustness.cli_memory_follows_the_file robustness.large.remove
   PROPERTIES LABELS "robustness")
+
+# Trajectories and deskew (issue 13): against SciPy's values in data/trajectories
+# (make_reference.py), closed forms and finite differences.
+add_executable(tframe_trajectory_tests trajectory_test.cpp)
+target_include_directories(tframe_trajectory_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tframe_trajectory_tests PRIVATE tframe::tframe TBB::tbb GTest::gtest_main)
+target_compile_definitions(tframe_trajectory_tests PRIVATE TFRAME_TRAJ_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/trajectories")
+tframe_warnings(tframe_trajectory_tests)
+gtest_discover_tests(tframe_trajectory_tests DISCOVERY_TIMEOUT 60)

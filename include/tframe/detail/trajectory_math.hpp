@@ -1,0 +1,213 @@
+// tframe/detail/trajectory_math.hpp - the one source of the formulas of trajectories
+// (tframe/trajectory.hpp): the SO(3) exponential and logarithm, the right Jacobian of
+// the exponential, its inverse and its time derivative, and the evaluation of one
+// trajectory segment into a moving frame.
+//
+// As in detail/kinematics.hpp, the lane functions are templated on the lane type S (a
+// plain float/double, or an xsimd::batch in src/trajectory/*.cpp) and on a math policy
+// M that supplies what +, -, * do not:
+//   M::Scalar                  float or double
+//   M::sqrt(S), M::sincos(S, S& sin, S& cos)
+//   M::less(S, S) -> mask, M::select(mask, S if_true, S if_false)
+// Functions whose name ends in _d are construction-time helpers in double.
+//
+// Notation. A rotation vector θ (angle |θ| about θ/|θ|) gives the rotation Exp(θ); as a
+// quaternion Exp(θ) = (cos(|θ|/2), sin(|θ|/2)/|θ| · θ). [θ]× is the cross-product matrix.
+// For R(t) = R₀ Exp(θ(t)) the angular velocity in the rotating (body, "local") frame is
+//     ω = J(θ) θ̇,   J(θ) = I − k₁(x)[θ]× + k₂(x)[θ]×²,   x = |θ|,
+//     k₁ = (1 − cos x)/x²,  k₂ = (x − sin x)/x³
+// (J is the right Jacobian of Exp, e.g. Chirikjian, Stochastic Models, Information
+// Theory, and Lie Groups, vol. 2, Eq. 10.86; Sola et al., A micro Lie theory, Eq. 143).
+// Its derivative, the local angular acceleration (the derivative of ω's components):
+//     α = dω/dt = J(θ) θ̈ + (θ·θ̇)(c₁ θ×θ̇ + c₂ θ×(θ×θ̇)) + k₂ θ̇×(θ×θ̇),
+//     c₁ = −k₁'(x)/x = (2(1 − cos x) − x sin x)/x⁴,  c₂ = k₂'(x)/x = (3 sin x − 2x − x cos x)/x⁵,
+// from d/dt [θ]× θ̇ = θ̇×θ̇ = 0, d/dt [θ]×² θ̇ = θ̇×(θ×θ̇) + θ×(θ̇×θ̇), dx/dt = θ·θ̇/x.
+// The inverse J⁻¹(θ) = I + ½[θ]× + k₃[θ]×², k₃ = (1 − (x/2)cot(x/2))/x² (Sola Eq. 144).
+// Below x = 1 every coefficient is its Maclaurin series (10 terms, exact to rounding
+// there), where the closed forms lose digits to cancellation.
+#pragma once
+
+#include <cmath>
+
+#include "tframe/detail/kinematics.hpp"
+
+namespace tframe::detail::traj {
+
+/// Series coefficients in powers of x² (lowest first), computed from factorials:
+///   k₁ = Σ (−1)ⁿ x²ⁿ/(2n+2)!          k₂ = Σ (−1)ⁿ x²ⁿ/(2n+3)!
+///   c₁ = Σ (−1)ⁿ (2n+2) x²ⁿ/(2n+4)!   c₂ = Σ (−1)ⁿ⁺¹ (2n+2) x²ⁿ/(2n+5)!
+///   h  = sin(x/2)/x = Σ (−1)ⁿ x²ⁿ/(2²ⁿ⁺¹ (2n+1)!)
+inline constexpr int kSeriesTerms = 10;
+struct So3Series {
+    double k1[kSeriesTerms], k2[kSeriesTerms], c1[kSeriesTerms], c2[kSeriesTerms], h[kSeriesTerms];
+};
+constexpr So3Series so3_series() {
+    So3Series s{};
+    double fact[32]{};
+    fact[0] = 1;
+    for (int i = 1; i < 32; ++i) fact[i] = fact[i - 1] * i;
+    for (int n = 0; n < kSeriesTerms; ++n) {
+        const double sign = n % 2 == 0 ? 1.0 : -1.0;
+        s.k1[n] = sign / fact[2 * n + 2];
+        s.k2[n] = sign / fact[2 * n + 3];
+        s.c1[n] = sign * (2 * n + 2) / fact[2 * n + 4];
+        s.c2[n] = -sign * (2 * n + 2) / fact[2 * n + 5];
+        double pow2 = 2;
+        for (int i = 0; i < n; ++i) pow2 *= 4;
+        s.h[n] = sign / (pow2 * fact[2 * n + 1]);
+    }
+    return s;
+}
+inline constexpr So3Series kSo3Series = so3_series();
+
+template <class M, class S>
+TFRAME_FORMULA S horner(const double (&c)[kSeriesTerms], const S& x2) {
+    using T = typename M::Scalar;
+    S r(static_cast<T>(c[kSeriesTerms - 1]));
+    for (int i = kSeriesTerms - 2; i >= 0; --i) r = r * x2 + S(static_cast<T>(c[i]));
+    return r;
+}
+
+/// The coefficients above at one rotation vector, and the half-angle terms of Exp(θ).
+template <class S>
+struct So3Coeffs {
+    S cos_half;  ///< cos(x/2)
+    S sinc_half; ///< sin(x/2)/x
+    S k1, k2, c1, c2;
+};
+
+template <class M, class S>
+TFRAME_FORMULA So3Coeffs<S> so3_coeffs(const V3<S>& th) {
+    using T = typename M::Scalar;
+    const S one(T(1)), two(T(2)), three(T(3));
+    const S x2 = dot(th, th);
+    const S x = M::sqrt(x2);
+    const auto small = M::less(x2, one);
+    S sh, ch;
+    M::sincos(S(T(0.5)) * x, sh, ch);
+    // Closed forms, evaluated at x ≥ 1 only (the small lanes divide by 1 instead of x).
+    const S xs = M::select(small, one, x);
+    const S ix = one / xs;
+    const S ix2 = ix * ix;
+    const S sinx = two * sh * ch;
+    const S one_minus_cos = two * sh * sh;
+    const S cosx = one - one_minus_cos;
+    So3Coeffs<S> c;
+    c.cos_half = ch;
+    c.sinc_half = M::select(small, horner<M>(kSo3Series.h, x2), sh * ix);
+    c.k1 = M::select(small, horner<M>(kSo3Series.k1, x2), one_minus_cos * ix2);
+    c.k2 = M::select(small, horner<M>(kSo3Series.k2, x2), (xs - sinx) * ix2 * ix);
+    c.c1 = M::select(small, horner<M>(kSo3Series.c1, x2), (two * one_minus_cos - xs * sinx) * ix2 * ix2);
+    c.c2 = M::select(small, horner<M>(kSo3Series.c2, x2), (three * sinx - two * xs - xs * cosx) * ix2 * ix2 * ix);
+    return c;
+}
+
+/// J(θ) v = v − k₁ θ×v + k₂ θ×(θ×v)
+template <class S>
+TFRAME_FORMULA V3<S> jacobian_apply(const So3Coeffs<S>& c, const V3<S>& th, const V3<S>& v) {
+    const V3<S> tv = cross(th, v);
+    return v - c.k1 * tv + c.k2 * cross(th, tv);
+}
+
+/// The part of α = d(J(θ)θ̇)/dt that is not J(θ)θ̈:
+///   (θ·θ̇)(c₁ θ×θ̇ + c₂ θ×(θ×θ̇)) + k₂ θ̇×(θ×θ̇)
+template <class S>
+TFRAME_FORMULA V3<S> jacobian_rate_term(const So3Coeffs<S>& c, const V3<S>& th, const V3<S>& thd) {
+    const V3<S> tv = cross(th, thd);
+    return dot(th, thd) * (c.c1 * tv + c.c2 * cross(th, tv)) + c.k2 * cross(thd, tv);
+}
+
+/// Exp(θ) as a unit quaternion.
+template <class S>
+TFRAME_FORMULA Q4<S> exp_quat(const So3Coeffs<S>& c, const V3<S>& th) {
+    return {c.cos_half, c.sinc_half * th.x, c.sinc_half * th.y, c.sinc_half * th.z};
+}
+
+/// What one segment [t_k, t_k+1] of a trajectory stores, with s = t − t_k:
+///   r(s) = p0 + p1 s + p2 s² + p3 s³
+///   q(s) = q0 ⊗ Exp(θ(s)),  θ(s) = r1 s + r2 s² + r3 s³
+/// (a linear segment has p2 = p3 = r2 = r3 = 0; a clamped end, every term but p0, q0 zero).
+template <class S>
+struct Segment {
+    V3<S> p0, p1, p2, p3;
+    Q4<S> q0;
+    V3<S> r1, r2, r3;
+};
+/// Scalars per segment, in the order of Segment's members.
+inline constexpr int kSegmentScalars = 25;
+
+enum class SampleKind {
+    linear_pose,    ///< pose only, θ linear in s
+    linear_motion,  ///< with derivatives: ω = r1, α = 0 exactly
+    cubic_pose,
+    cubic_motion,   ///< ω = J(θ)θ̇, α as above
+};
+
+/// χ_{body,(world)} at s on a segment: r, ṙ, r̈ as the derivatives of r(s); q as above,
+/// with ω and α local (docs/notation.md), stored as q̇ = ½ q ⊗ (0, ω),
+/// q̈ = q ⊗ (−¼|ω|², ½ α) (kinematics.hpp). For the pose kinds only origin.p and rot.q
+/// are set.
+template <class M, SampleKind Kind, class S>
+TFRAME_FORMULA MovingState<S> eval_segment(const Segment<S>& g, const S& s) {
+    using T = typename M::Scalar;
+    constexpr bool cubic = Kind == SampleKind::cubic_pose || Kind == SampleKind::cubic_motion;
+    constexpr bool motion = Kind == SampleKind::linear_motion || Kind == SampleKind::cubic_motion;
+    const S two(T(2)), three(T(3)), six(T(6));
+    MovingState<S> out;
+    out.origin.p = g.p0 + s * (g.p1 + s * (g.p2 + s * g.p3));
+    const V3<S> th = cubic ? s * (g.r1 + s * (g.r2 + s * g.r3)) : s * g.r1;
+    const So3Coeffs<S> c = so3_coeffs<M>(th);
+    out.rot.q = qmul(g.q0, exp_quat(c, th));
+    if constexpr (motion) {
+        out.origin.v = g.p1 + s * (two * g.p2 + (three * s) * g.p3);
+        out.origin.a = two * g.p2 + (six * s) * g.p3;
+        V3<S> w, a;
+        if constexpr (cubic) {
+            const V3<S> thd = g.r1 + s * (two * g.r2 + (three * s) * g.r3);
+            const V3<S> thdd = two * g.r2 + (six * s) * g.r3;
+            w = jacobian_apply(c, th, thd);
+            a = jacobian_apply(c, th, thdd) + jacobian_rate_term(c, th, thd);
+        } else {
+            const S zero(T(0));
+            w = g.r1;  // θ ∥ θ̇: J(θ)θ̇ = θ̇ and the rate term vanishes
+            a = {zero, zero, zero};
+        }
+        out.rot.q_dt = rot_dt_from(out.rot.q, w);
+        out.rot.q_dtdt = rot_dtdt_from(out.rot.q, w, a);
+    }
+    return out;
+}
+
+/// The scalar math policy (std:: functions, branches as ?:).
+template <class T>
+struct ScalarMath {
+    using Scalar = T;
+    static T sqrt(T x) { return std::sqrt(x); }
+    static void sincos(T x, T& s, T& c) { s = std::sin(x), c = std::cos(x); }
+    static bool less(T a, T b) { return a < b; }
+    static T select(bool m, T a, T b) { return m ? a : b; }
+};
+
+// ---- construction-time helpers (double) ----
+
+/// Log(q) of a unit quaternion: the rotation vector of angle in [0, π] (q and −q give
+/// the same θ): θ = 2 atan2(|v|, |w|)/|v| · sign(w) v.
+inline V3<double> log_quat_d(const Q4<double>& q) {
+    const double sign = q.w < 0 ? -1.0 : 1.0;
+    const V3<double> v{sign * q.x, sign * q.y, sign * q.z};
+    const double n = std::sqrt(dot(v, v));
+    const double f = n > 0 ? 2 * std::atan2(n, sign * q.w) / n : 2 / (sign * q.w);
+    return f * v;
+}
+
+/// J⁻¹(θ) v = v + ½ θ×v + k₃ θ×(θ×v), k₃ = 1/x² − cot(x/2)/(2x) (series
+/// 1/12 + x²/720 + x⁴/30240 + x⁶/1209600 below x = 0.1). For |θ| ≤ π (a logarithm).
+inline V3<double> jacobian_inverse_apply_d(const V3<double>& th, const V3<double>& v) {
+    const double x2 = dot(th, th), x = std::sqrt(x2);
+    const double k3 = x < 0.1 ? 1.0 / 12 + x2 * (1.0 / 720 + x2 * (1.0 / 30240 + x2 / 1209600))
+                              : 1 / x2 - std::cos(x / 2) / (2 * x * std::sin(x / 2));
+    const V3<double> tv = cross(th, v);
+    return v + 0.5 * tv + k3 * cross(th, tv);
+}
+
+}  // namespace tframe::detail::traj

@@ -1,0 +1,173 @@
+// tframe/trajectory.hpp - a body's motion given as time-stamped poses, evaluated in batch
+// with velocity and acceleration, and LiDAR motion compensation (deskew).
+//
+//   auto traj = tframe::Trajectory<double>::read_tum("poses.tum", tframe::Interp::cubic);
+//   tframe::MovingFrameBatch<double> m = traj.eval(times);   // χ_{body,(world)}(t_i)
+//   traj.eval(times, m);                                      // into existing storage
+//   tframe::Points<float> fixed = tframe::deskew(scan, point_times, traj_f, sensor_in_body, t_ref);
+//
+// Conventions (docs/trajectories.md, docs/notation.md):
+//   - pose i is χ_{body,(world)}(t_i): position of the body's origin in world, and the
+//     rotation taking body coordinates to world coordinates;
+//   - times are double seconds everywhere, also for float frames (absolute Unix times
+//     ~1.7e9 need it); every evaluation is relative to its segment's start, s = t − t_k,
+//     computed in double;
+//   - an evaluated sample is a MovingFrame: ṙ, r̈ in world, ω and α local (in the body),
+//     accelerations classical (second derivatives).
+//
+// Interpolation:
+//   linear  positions linear, rotations R_k Exp(s/h_k · Log(R_kᵀ R_k+1)) (slerp); ṙ and ω
+//           constant on a segment, r̈ = α = 0.
+//   cubic   C² in position and rotation: positions are the natural cubic spline
+//           (scipy.interpolate.CubicSpline(t, p, bc_type='natural')); rotations are
+//           SciPy's RotationSpline(t, R): R_k Exp(θ_k(s)), θ_k cubic, with the angular
+//           rate and angular acceleration continuous at the poses and the first and last
+//           rates the chord rates of the end segments (ω = SciPy's rate, α = SciPy's
+//           angular acceleration: both are body-frame quantities).
+// Sign of the quaternion: on segment k, q(t) starts at the given q_k (no sign is
+// flipped); where consecutive given quaternions lie in opposite hemispheres, q jumps from
+// −q_k+1 to q_k+1 at t_k+1 (the same rotation).
+#pragma once
+
+#include <cstddef>
+#include <iosfwd>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "tframe/batch.hpp"
+#include "tframe/frame.hpp"
+#include "tframe/moving_frame.hpp"
+
+namespace tframe {
+
+enum class Interp { linear, cubic };
+
+/// What evaluation does at a time outside [first time, last time].
+enum class Extrapolation {
+    none,   ///< std::out_of_range naming the first such time and the range
+    clamp,  ///< the end pose, at rest (every derivative zero)
+    extend, ///< the end segment's polynomials continued (for linear: constant velocity)
+};
+
+/// "linear" / "cubic"; parse_interp throws std::invalid_argument naming the text.
+const char* interp_name(Interp i);
+Interp parse_interp(const std::string& name);
+
+template <class T>
+class Trajectory {
+public:
+    static_assert(std::is_same_v<T, float> || std::is_same_v<T, double>, "tframe trajectories hold float or double");
+
+    /// Poses at strictly increasing, finite times (at least 2). Throws
+    /// std::invalid_argument naming the offending index and times, or the sizes.
+    Trajectory(std::vector<double> times, const std::vector<Frame<T>>& poses, Interp interp = Interp::cubic,
+               Extrapolation extrapolation = Extrapolation::none);
+    Trajectory(std::vector<double> times, const SoaRef<T, 7>& poses, Interp interp = Interp::cubic,
+               Extrapolation extrapolation = Extrapolation::none);
+
+    /// A TUM trajectory file: `timestamp tx ty tz qx qy qz qw` per line (scalar-last
+    /// quaternion), `#` comments and blank lines skipped. The spline is built in double
+    /// from the file's values. Throws std::runtime_error naming the file and line for a
+    /// short, long or non-numeric line, a non-finite value, a zero quaternion, a time
+    /// not greater than the one before; or fewer than 2 poses.
+    static Trajectory read_tum(const std::string& path, Interp interp = Interp::cubic,
+                               Extrapolation extrapolation = Extrapolation::none);
+    /// The same from a stream; `name` is the file name used in messages.
+    static Trajectory parse_tum(std::istream& in, const std::string& name, Interp interp = Interp::cubic,
+                                Extrapolation extrapolation = Extrapolation::none);
+
+    /// χ_{body,(world)}(t_i) for every time, in any order. Throws std::out_of_range
+    /// naming the first time outside the range (and the range) unless the extrapolation
+    /// policy covers it, or the first NaN (always), before anything is written.
+    MovingFrameBatch<T> eval(std::span<const double> times) const;
+    /// Into existing storage of times.size() elements (a container is resized to it; a
+    /// view must have that size: std::invalid_argument otherwise).
+    void eval(std::span<const double> times, SoaRef<T, 21>& out) const;
+    void eval(std::span<const double> times, MovingFrameBatch<T>& out) const;
+    /// Poses only (r, q), cheaper: what positions need.
+    FrameBatch<T> eval_poses(std::span<const double> times) const;
+    void eval_poses(std::span<const double> times, SoaRef<T, 7>& out) const;
+    void eval_poses(std::span<const double> times, FrameBatch<T>& out) const;
+
+    /// Throws as eval would for these times (out of range, NaN); writes nothing.
+    void check_times(std::span<const double> times) const { check_times(times, "tframe::Trajectory::eval"); }
+
+    /// One sample, computed by the scalar code (the same formulas); the same checks.
+    MovingFrame<T> at(double t) const;
+
+    std::size_t size() const { return times_.size(); }  ///< number of poses
+    const std::vector<double>& times() const { return times_; }
+    double start_time() const { return times_.front(); }
+    double end_time() const { return times_.back(); }
+    Frame<T> pose(std::size_t i) const;  ///< the given pose i (std::out_of_range past size())
+    Interp interp() const { return interp_; }
+    Extrapolation extrapolation() const { return extrapolation_; }
+    void set_extrapolation(Extrapolation e) { extrapolation_ = e; }
+
+private:
+    Trajectory(std::vector<double> times, const std::vector<Frame<double>>& poses, Interp interp,
+               Extrapolation extrapolation, int);
+    void build(const std::vector<Frame<double>>& poses);
+    void check_times(std::span<const double> times, const char* fn) const;
+    void run(std::span<const double> times, T* const* out, bool motion) const;
+
+    std::vector<double> times_;
+    std::vector<Frame<T>> poses_;
+    // Per segment (and two more: at rest at the first and at the last pose), the
+    // detail::traj::Segment scalars, kSegmentScalars per record.
+    std::vector<T> segments_;
+    // Segment lookup: the segment containing the start of each of lookup_.size() − 1
+    // equal time buckets, and that of the end.
+    std::vector<std::size_t> lookup_;
+    double bucket_scale_ = 0;
+    Interp interp_;
+    Extrapolation extrapolation_;
+
+    template <class U>
+    friend struct TrajectoryAccess;
+};
+
+extern template class Trajectory<float>;
+extern template class Trajectory<double>;
+
+// ---- deskew (LiDAR motion compensation) ----
+//
+// Point i, measured in the sensor frame s at time t_i, expressed in the sensor frame at
+// t_ref:
+//     p'_i = p_i >> χ_{s,(w)}(t_i) << χ_{s,(w)}(t_ref),   χ_{s,(w)}(t) = χ_{s,(b)} >> χ_{b,(w)}(t)
+// where the trajectory gives χ_{b,(w)} (the body in the world) and sensor_in_body is
+// χ_{s,(b)} (the extrinsic). To world: p'_i = p_i >> χ_{s,(w)}(t_i). Evaluated in chunks
+// of 4096 points (the frames never leave the cache), over TBB's threads; bit-identical
+// for any thread count. point_times.size() must equal points.size() (std::invalid_argument);
+// times outside the trajectory follow its extrapolation policy (Trajectory::eval). The
+// output may be the input (in place).
+
+template <class T>
+void deskew(const SoaRef<T, 3>& points, std::span<const double> point_times, const Trajectory<T>& traj,
+            const Frame<T>& sensor_in_body, double t_ref, SoaRef<T, 3>& out);
+template <class T>
+Points<T> deskew(const SoaRef<T, 3>& points, std::span<const double> point_times, const Trajectory<T>& traj,
+                 const Frame<T>& sensor_in_body, double t_ref);
+
+/// To world coordinates: p_i >> χ_{s,(w)}(t_i).
+template <class T>
+void deskew_to_world(const SoaRef<T, 3>& points, std::span<const double> point_times, const Trajectory<T>& traj,
+                     const Frame<T>& sensor_in_body, SoaRef<T, 3>& out);
+template <class T>
+Points<T> deskew_to_world(const SoaRef<T, 3>& points, std::span<const double> point_times,
+                          const Trajectory<T>& traj, const Frame<T>& sensor_in_body);
+
+/// With velocities: each point as a point fixed in the sensor at p_i (at rest there),
+/// through the same chain with every term, MovingPoint(p_i) >> χ_{s,(w)}(t_i)
+/// [<< χ_{s,(w)}(t_ref)]: its position, and the velocity and acceleration at t_i of the
+/// sensor-fixed point there, measured in the output frame (world, or the sensor frame
+/// at t_ref moving as it moves at t_ref), from the same evaluation's ṙ, ω, r̈, α.
+template <class T>
+MovingPoints<T> deskew_moving(const SoaRef<T, 3>& points, std::span<const double> point_times,
+                              const Trajectory<T>& traj, const Frame<T>& sensor_in_body, double t_ref);
+template <class T>
+MovingPoints<T> deskew_moving_to_world(const SoaRef<T, 3>& points, std::span<const double> point_times,
+                                       const Trajectory<T>& traj, const Frame<T>& sensor_in_body);
+
+}  // namespace tframe

@@ -1,0 +1,38 @@
+// src/trajectory/kernel.hpp - the interface between Trajectory (trajectory.cpp, baseline
+// flags) and its per-ISA evaluation kernels (src/trajectory/{scalar,sse2,avx2,avx512}.cpp,
+// each compiled with its own -m flags from kernel_impl.hpp). Plain pointers only.
+#pragma once
+
+#include <cstddef>
+
+#include "tframe/detail/trajectory_math.hpp"
+#include "tframe/isa.hpp"
+
+namespace tframe::detail::traj {
+
+/// Samples per kernel call: a multiple of every register width.
+inline constexpr std::size_t kBlock = 64;
+
+/// Evaluates kBlock samples: sample i has s[i] (time since its segment's start) and the
+/// Segment scalars c[j * kBlock + i], j < kSegmentScalars, in Segment's member order.
+/// Writes component k of sample i to out[k][i] in the moving-frame layout
+/// (detail/batch_kernels.hpp); the pose kinds write pos and rot only.
+template <class T>
+using BlockFn = void (*)(const T* s, const T* c, T* const* out);
+
+/// One kernel per SampleKind.
+template <class T>
+struct BlockKernels {
+    BlockFn<T> fn[4];
+};
+
+const BlockKernels<float>& traj_kernels_scalar_float();
+const BlockKernels<double>& traj_kernels_scalar_double();
+const BlockKernels<float>& traj_kernels_sse2_float();
+const BlockKernels<double>& traj_kernels_sse2_double();
+const BlockKernels<float>& traj_kernels_avx2_float();
+const BlockKernels<double>& traj_kernels_avx2_double();
+const BlockKernels<float>& traj_kernels_avx512_float();
+const BlockKernels<double>& traj_kernels_avx512_double();
+
+}  // namespace tframe::detail::traj

@@ -1,0 +1,659 @@
+// src/trajectory/trajectory.cpp - Trajectory<T>: construction (the splines, in double),
+// TUM files, the batched evaluation driver (segment lookup, staging, ISA dispatch, TBB)
+// and deskew. The formulas are detail/trajectory_math.hpp's.
+#include "tframe/trajectory.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "src/trajectory/kernel.hpp"
+#include "tframe/detail/eigen_bridge.hpp"
+
+namespace tframe {
+
+using detail::Q4;
+using detail::V3;
+namespace tr = detail::traj;
+
+const char* interp_name(Interp i) { return i == Interp::linear ? "linear" : "cubic"; }
+
+Interp parse_interp(const std::string& name) {
+    if (name == "linear") return Interp::linear;
+    if (name == "cubic") return Interp::cubic;
+    throw std::invalid_argument("tframe: unknown interpolation '" + name + "' (expected linear or cubic)");
+}
+
+namespace {
+
+std::string num(double v) {
+    std::ostringstream o;
+    o << std::setprecision(17) << v;
+    return o.str();
+}
+
+const char* extrapolation_name(Extrapolation e) {
+    switch (e) {
+        case Extrapolation::none: return "none";
+        case Extrapolation::clamp: return "clamp";
+        case Extrapolation::extend: return "extend";
+    }
+    return "?";
+}
+
+template <class T>
+const tr::BlockKernels<T>& kernels_for(Isa isa) {
+    if constexpr (std::is_same_v<T, float>) {
+        switch (isa) {
+            case Isa::avx512: return tr::traj_kernels_avx512_float();
+            case Isa::avx2: return tr::traj_kernels_avx2_float();
+            case Isa::sse2: return tr::traj_kernels_sse2_float();
+            default: return tr::traj_kernels_scalar_float();
+        }
+    } else {
+        switch (isa) {
+            case Isa::avx512: return tr::traj_kernels_avx512_double();
+            case Isa::avx2: return tr::traj_kernels_avx2_double();
+            case Isa::sse2: return tr::traj_kernels_sse2_double();
+            default: return tr::traj_kernels_scalar_double();
+        }
+    }
+}
+
+/// 3x3 matrix of the linear map v -> f(v).
+template <class F>
+Eigen::Matrix3d matrix_of(F f) {
+    Eigen::Matrix3d m;
+    for (int c = 0; c < 3; ++c) {
+        V3<double> e{c == 0 ? 1.0 : 0.0, c == 1 ? 1.0 : 0.0, c == 2 ? 1.0 : 0.0};
+        const V3<double> r = f(e);
+        m(0, c) = r.x, m(1, c) = r.y, m(2, c) = r.z;
+    }
+    return m;
+}
+
+Eigen::Vector3d ev(const V3<double>& v) { return {v.x, v.y, v.z}; }
+V3<double> lv(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+/// Body angular rates at the poses of SciPy's RotationSpline (the C² rotation spline):
+/// on segment k, θ_k(s) is the cubic Hermite curve with θ(0) = 0, θ'(0) = ω_k,
+/// θ(h_k) = Δ_k = Log(R_kᵀR_k+1), θ'(h_k) = J⁻¹(Δ_k) ω_k+1; ω_0 and ω_N are the chord
+/// rates Δ/h of the end segments; at each inner pose k the angular acceleration at the
+/// end of segment k−1, J(Δ)θ''(h) + (rate term), equals θ_k''(0) (J(0) = I, no rate
+/// term at θ = 0). With θ''(0) = (6Δ − 4hω_k − 2hb)/h², θ''(h) = (−6Δ + 2hω_k + 4hb)/h²,
+/// J(Δ)Δ = Δ and J J⁻¹ = I, this is the block-tridiagonal system
+///   (2/h_k−1) J(Δ_k−1) ω_k−1 + (4/h_k−1 + 4/h_k) ω_k + (2/h_k) J⁻¹(Δ_k) ω_k+1
+///       = 6Δ_k−1/h_k−1² + 6Δ_k/h_k² − n(Δ_k−1, J⁻¹(Δ_k−1) ω_k)
+/// (n: detail::traj::jacobian_rate_term), nonlinear through n only: solved by fixed-point
+/// iteration on n (as SciPy does), each step by block Gaussian elimination (the blocks are
+/// diagonally dominant: ‖J‖ ≤ 1, ‖J⁻¹‖ ≤ π/2 for |Δ| ≤ π), until the rates stop changing.
+std::vector<V3<double>> rotation_spline_rates(const std::vector<double>& h, const std::vector<V3<double>>& d) {
+    const std::size_t N = h.size();
+    std::vector<V3<double>> w(N + 1);
+    for (std::size_t k = 0; k < N; ++k) w[k] = (1.0 / h[k]) * d[k];
+    w[N] = (1.0 / h[N - 1]) * d[N - 1];
+    if (N < 2) return w;
+    const std::size_t m = N - 1;  // unknowns ω_1 .. ω_N−1
+    std::vector<Eigen::Matrix3d> L(m), U(m), Binv(N);
+    std::vector<double> D(m);
+    for (std::size_t k = 0; k < N; ++k)
+        Binv[k] = matrix_of([&](const V3<double>& v) { return tr::jacobian_inverse_apply_d(d[k], v); });
+    std::vector<tr::So3Coeffs<double>> coeffs(N);
+    for (std::size_t k = 0; k < N; ++k) coeffs[k] = tr::so3_coeffs<tr::ScalarMath<double>>(d[k]);
+    for (std::size_t i = 0; i < m; ++i) {
+        const std::size_t k = i + 1;
+        L[i] = (2 / h[k - 1]) * matrix_of([&](const V3<double>& v) { return tr::jacobian_apply(coeffs[k - 1], d[k - 1], v); });
+        U[i] = (2 / h[k]) * Binv[k];
+        D[i] = 4 / h[k - 1] + 4 / h[k];
+    }
+    std::vector<Eigen::Vector3d> rhs(m), x(m);
+    std::vector<Eigen::Matrix3d> Dp(m), Cp(m);
+    double last_change = std::numeric_limits<double>::infinity();
+    for (int iter = 0; iter < 100; ++iter) {
+        for (std::size_t i = 0; i < m; ++i) {
+            const std::size_t k = i + 1;
+            const V3<double> b_end = lv(Binv[k - 1] * ev(w[k]));
+            const V3<double> n = tr::jacobian_rate_term(coeffs[k - 1], d[k - 1], b_end);
+            rhs[i] = ev((6 / (h[k - 1] * h[k - 1])) * d[k - 1] + (6 / (h[k] * h[k])) * d[k] - n);
+        }
+        rhs[0] -= L[0] * ev(w[0]);
+        rhs[m - 1] -= U[m - 1] * ev(w[N]);
+        // Block Thomas: forward elimination, then back substitution.
+        for (std::size_t i = 0; i < m; ++i) {
+            Eigen::Matrix3d Di = D[i] * Eigen::Matrix3d::Identity();
+            Eigen::Vector3d ri = rhs[i];
+            if (i > 0) {
+                Di -= L[i] * Cp[i - 1];
+                ri -= L[i] * x[i - 1];
+            }
+            const Eigen::PartialPivLU<Eigen::Matrix3d> lu(Di);
+            Cp[i] = lu.solve(U[i]);
+            x[i] = lu.solve(ri);
+        }
+        for (std::size_t i = m - 1; i-- > 0;) x[i] -= Cp[i] * x[i + 1];
+        double change = 0;
+        for (std::size_t i = 0; i < m; ++i) {
+            const Eigen::Vector3d old = ev(w[i + 1]);
+            change = std::max(change, (x[i] - old).cwiseAbs().maxCoeff() / (1 + old.cwiseAbs().maxCoeff()));
+            w[i + 1] = lv(x[i]);
+        }
+        if (change <= 4 * std::numeric_limits<double>::epsilon() || (iter > 10 && change >= last_change)) break;
+        last_change = change;
+    }
+    return w;
+}
+
+}  // namespace
+
+template <class T>
+Trajectory<T>::Trajectory(std::vector<double> times, const std::vector<Frame<T>>& poses, Interp interp,
+                          Extrapolation extrapolation)
+    : Trajectory(std::move(times),
+                 [&] {
+                     std::vector<Frame<double>> d;
+                     d.reserve(poses.size());
+                     for (const auto& p : poses) d.push_back(p.template cast<double>());
+                     return d;
+                 }(),
+                 interp, extrapolation, 0) {}
+
+template <class T>
+Trajectory<T>::Trajectory(std::vector<double> times, const SoaRef<T, 7>& poses, Interp interp,
+                          Extrapolation extrapolation)
+    : Trajectory(std::move(times), poses.to_vector(), interp, extrapolation) {}
+
+template <class T>
+Trajectory<T>::Trajectory(std::vector<double> times, const std::vector<Frame<double>>& poses, Interp interp,
+                          Extrapolation extrapolation, int)
+    : times_(std::move(times)), interp_(interp), extrapolation_(extrapolation) {
+    const char* fn = "tframe::Trajectory";
+    if (times_.size() != poses.size())
+        throw std::invalid_argument(std::string(fn) + ": " + std::to_string(times_.size()) + " times but " +
+                                    std::to_string(poses.size()) + " poses");
+    if (times_.size() < 2)
+        throw std::invalid_argument(std::string(fn) + ": a trajectory needs at least 2 poses, got " +
+                                    std::to_string(times_.size()));
+    for (std::size_t i = 0; i < times_.size(); ++i) {
+        if (!std::isfinite(times_[i]))
+            throw std::invalid_argument(std::string(fn) + ": time " + std::to_string(i) + " is " + num(times_[i]));
+        if (i > 0 && !(times_[i] > times_[i - 1]))
+            throw std::invalid_argument(std::string(fn) + ": times are not increasing: time " + std::to_string(i) +
+                                        " = " + num(times_[i]) + " follows " + num(times_[i - 1]));
+    }
+    if (!std::isfinite(times_.back() - times_.front()))
+        throw std::invalid_argument(std::string(fn) + ": the time range overflows");
+    build(poses);
+}
+
+template <class T>
+void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
+    const std::size_t n = poses.size(), N = n - 1;
+    poses_.clear();
+    for (const auto& p : poses) poses_.push_back(p.template cast<T>());
+    std::vector<double> h(N);
+    for (std::size_t k = 0; k < N; ++k) h[k] = times_[k + 1] - times_[k];
+    std::vector<V3<double>> P(n);
+    std::vector<Q4<double>> Q(n);
+    for (std::size_t k = 0; k < n; ++k) P[k] = detail::lanes(poses[k].pos()), Q[k] = detail::lanes(poses[k].rot());
+
+    std::vector<tr::Segment<double>> seg(N + 2);
+    const V3<double> zero{0, 0, 0};
+    // Positions. Natural cubic spline: second derivatives M_k with M_0 = M_N = 0 and
+    //   h_k−1 M_k−1 + 2(h_k−1 + h_k) M_k + h_k M_k+1 = 6 (d_k/h_k − d_k−1/h_k−1), d_k = P_k+1 − P_k
+    // (tridiagonal, diagonally dominant: Thomas algorithm); on segment k
+    //   p1 = d_k/h_k − h_k (2M_k + M_k+1)/6, p2 = M_k/2, p3 = (M_k+1 − M_k)/(6 h_k).
+    std::vector<V3<double>> M(n, zero);
+    if (interp_ == Interp::cubic && n > 2) {
+        const std::size_t m = n - 2;
+        std::vector<double> cp(m);
+        std::vector<V3<double>> rp(m);
+        for (std::size_t i = 0; i < m; ++i) {
+            const std::size_t k = i + 1;
+            const V3<double> r = 6.0 * ((1 / h[k]) * (P[k + 1] - P[k]) - (1 / h[k - 1]) * (P[k] - P[k - 1]));
+            double diag = 2 * (h[k - 1] + h[k]);
+            V3<double> ri = r;
+            if (i > 0) {
+                diag -= h[k - 1] * cp[i - 1];
+                ri = ri - h[k - 1] * rp[i - 1];
+            }
+            cp[i] = h[k] / diag;
+            rp[i] = (1 / diag) * ri;
+        }
+        M[m] = rp[m - 1];
+        for (std::size_t i = m - 1; i-- > 0;) M[i + 1] = rp[i] - cp[i] * M[i + 2];
+    }
+    for (std::size_t k = 0; k < N; ++k) {
+        const V3<double> dk = P[k + 1] - P[k];
+        seg[k].p0 = P[k];
+        seg[k].p1 = (1 / h[k]) * dk - (h[k] / 6) * (2.0 * M[k] + M[k + 1]);
+        seg[k].p2 = 0.5 * M[k];
+        seg[k].p3 = (1 / (6 * h[k])) * (M[k + 1] - M[k]);
+        seg[k].q0 = Q[k];
+    }
+    // Rotations: Δ_k = Log(q_k* ⊗ q_k+1); linear: θ = s Δ/h; cubic: the Hermite cubic of
+    // rotation_spline_rates, θ = a s + (3Δ − 2ha − hb)/h² s² + (−2Δ + ha + hb)/h³ s³ with
+    // a = ω_k, b = J⁻¹(Δ_k) ω_k+1.
+    std::vector<V3<double>> d(N);
+    for (std::size_t k = 0; k < N; ++k) d[k] = tr::log_quat_d(detail::qmul(detail::conj(Q[k]), Q[k + 1]));
+    if (interp_ == Interp::linear) {
+        for (std::size_t k = 0; k < N; ++k) seg[k].r1 = (1 / h[k]) * d[k], seg[k].r2 = zero, seg[k].r3 = zero;
+    } else {
+        const std::vector<V3<double>> w = rotation_spline_rates(h, d);
+        for (std::size_t k = 0; k < N; ++k) {
+            const V3<double> a = w[k], b = tr::jacobian_inverse_apply_d(d[k], w[k + 1]);
+            seg[k].r1 = a;
+            seg[k].r2 = (1 / (h[k] * h[k])) * (3.0 * d[k] - (2 * h[k]) * a - h[k] * b);
+            seg[k].r3 = (1 / (h[k] * h[k] * h[k])) * ((-2.0) * d[k] + h[k] * a + h[k] * b);
+        }
+    }
+    // At rest at the ends (clamp).
+    for (std::size_t e = 0; e < 2; ++e) {
+        tr::Segment<double>& g = seg[N + e];
+        const std::size_t k = e == 0 ? 0 : N;
+        g.p0 = P[k], g.q0 = Q[k];
+        g.p1 = g.p2 = g.p3 = g.r1 = g.r2 = g.r3 = zero;
+    }
+    segments_.assign((N + 2) * tr::kSegmentScalars, T(0));
+    for (std::size_t k = 0; k < N + 2; ++k) {
+        const tr::Segment<double>& g = seg[k];
+        const double v[tr::kSegmentScalars] = {g.p0.x, g.p0.y, g.p0.z, g.p1.x, g.p1.y, g.p1.z, g.p2.x,
+                                               g.p2.y, g.p2.z, g.p3.x, g.p3.y, g.p3.z, g.q0.w, g.q0.x,
+                                               g.q0.y, g.q0.z, g.r1.x, g.r1.y, g.r1.z, g.r2.x, g.r2.y,
+                                               g.r2.z, g.r3.x, g.r3.y, g.r3.z};
+        for (std::size_t j = 0; j < std::size_t(tr::kSegmentScalars); ++j)
+            segments_[k * tr::kSegmentScalars + j] = static_cast<T>(v[j]);
+    }
+    // Lookup: 2 buckets per segment.
+    const std::size_t buckets = std::min<std::size_t>(2 * N, std::size_t(1) << 24);
+    bucket_scale_ = double(buckets) / (times_.back() - times_.front());
+    lookup_.resize(buckets + 1);
+    for (std::size_t b = 0; b < buckets; ++b) {
+        const double t = times_.front() + double(b) / bucket_scale_;
+        const auto it = std::upper_bound(times_.begin(), times_.end(), t);
+        lookup_[b] = std::min<std::size_t>(std::size_t(std::max<std::ptrdiff_t>(it - times_.begin() - 1, 0)), N - 1);
+    }
+    lookup_[buckets] = N - 1;
+}
+
+namespace {
+
+/// Record index and s for time t (t checked: not NaN, in range or covered by the policy).
+struct Resolved {
+    std::size_t record;
+    double s;
+};
+
+template <class T>
+struct Resolver {
+    const double* t;
+    std::size_t n;  // poses
+    const std::size_t* lookup;
+    std::size_t buckets;
+    double scale;
+    Extrapolation ex;
+
+    Resolved operator()(double x) const {
+        const std::size_t N = n - 1;
+        if (x < t[0]) return ex == Extrapolation::clamp ? Resolved{N, 0.0} : Resolved{0, x - t[0]};
+        if (x > t[N]) return ex == Extrapolation::clamp ? Resolved{N + 1, 0.0} : Resolved{N - 1, x - t[N - 1]};
+        const double fb = (x - t[0]) * scale;
+        const std::size_t b = fb >= double(buckets) ? buckets - 1 : std::size_t(fb);
+        const std::size_t lo = lookup[b], hi = lookup[b + 1];
+        std::size_t k = std::size_t(std::upper_bound(t + lo + 1, t + hi + 1, x) - t) - 1;
+        while (k > 0 && x < t[k]) --k;  // rounding of the bucket index
+        while (k + 1 < N && x >= t[k + 1]) ++k;
+        return {k, x - t[k]};
+    }
+};
+
+}  // namespace
+
+template <class T>
+void Trajectory<T>::check_times(std::span<const double> times, const char* fn) const {
+    const double t0 = times_.front(), t1 = times_.back();
+    for (std::size_t i = 0; i < times.size(); ++i) {
+        const double x = times[i];
+        if (x >= t0 && x <= t1) continue;
+        const std::string where = std::string(fn) + ": time " + num(x) + " (index " + std::to_string(i) + ")";
+        if (std::isnan(x)) throw std::out_of_range(where + " is not a number");
+        if (extrapolation_ == Extrapolation::none)
+            throw std::out_of_range(where + " is outside the trajectory's time range [" + num(t0) + ", " + num(t1) +
+                                    "] (extrapolation: " + extrapolation_name(extrapolation_) + ")");
+        if (std::isinf(x) && extrapolation_ == Extrapolation::extend)
+            throw std::out_of_range(where + " cannot be extrapolated (extrapolation: " + extrapolation_name(extrapolation_) + ")");
+    }
+}
+
+template <class T>
+void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motion) const {
+    const std::size_t n = times.size();
+    if (n == 0) return;
+    const int kind = (interp_ == Interp::cubic ? 2 : 0) + (motion ? 1 : 0);
+    const tr::BlockFn<T> fn = kernels_for<T>(active_isa()).fn[kind];
+    const std::size_t ncomp = motion ? 21 : 7;
+    const Resolver<T> resolve{times_.data(), times_.size(), lookup_.data(), lookup_.size() - 1, bucket_scale_,
+                              extrapolation_};
+    const T* rec = segments_.data();
+    constexpr std::size_t B = tr::kBlock, C = tr::kSegmentScalars;
+    // One contiguous range of whole blocks of 4096 samples per task: every sample is
+    // computed by the same instructions whatever the split (bit-identical for any
+    // thread count).
+    const auto body = [&](std::size_t begin, std::size_t end) {
+        alignas(64) T s[B];
+        alignas(64) T c[C * B];
+        alignas(64) T tmp[21 * B];
+        for (std::size_t b = begin; b < end; b += B) {
+            const std::size_t count = std::min(B, end - b);
+            for (std::size_t i = 0; i < B; ++i) {
+                const Resolved r = resolve(times[b + std::min(i, count - 1)]);
+                s[i] = static_cast<T>(r.s);
+                const T* g = rec + r.record * C;
+                for (std::size_t j = 0; j < C; ++j) c[j * B + i] = g[j];
+            }
+            T* o[21];
+            if (count == B) {
+                for (std::size_t k = 0; k < ncomp; ++k) o[k] = out[k] + b;
+                fn(s, c, o);
+            } else {
+                for (std::size_t k = 0; k < ncomp; ++k) o[k] = tmp + k * B;
+                fn(s, c, o);
+                for (std::size_t k = 0; k < ncomp; ++k) std::copy_n(tmp + k * B, count, out[k] + b);
+            }
+        }
+    };
+    constexpr std::size_t chunk = 4096;
+    const std::size_t chunks = (n + chunk - 1) / chunk;
+    if (chunks < 2) return body(0, n);
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, chunks),
+        [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin() * chunk, std::min(n, r.end() * chunk)); },
+        tbb::static_partitioner());
+}
+
+template <class T>
+MovingFrameBatch<T> Trajectory<T>::eval(std::span<const double> times) const {
+    check_times(times, "tframe::Trajectory::eval");
+    MovingFrameBatch<T> out(times.size());
+    run(times, out.components(), true);
+    return out;
+}
+
+template <class T>
+void Trajectory<T>::eval(std::span<const double> times, SoaRef<T, 21>& out) const {
+    if (out.size() != times.size()) detail::throw_size_mismatch("tframe::Trajectory::eval output", out.size(), times.size());
+    check_times(times, "tframe::Trajectory::eval");
+    run(times, out.components(), true);
+}
+
+template <class T>
+void Trajectory<T>::eval(std::span<const double> times, MovingFrameBatch<T>& out) const {
+    check_times(times, "tframe::Trajectory::eval");
+    if (out.size() != times.size()) out = MovingFrameBatch<T>(times.size());
+    run(times, out.components(), true);
+}
+
+template <class T>
+FrameBatch<T> Trajectory<T>::eval_poses(std::span<const double> times) const {
+    check_times(times, "tframe::Trajectory::eval_poses");
+    FrameBatch<T> out(times.size());
+    run(times, out.components(), false);
+    return out;
+}
+
+template <class T>
+void Trajectory<T>::eval_poses(std::span<const double> times, SoaRef<T, 7>& out) const {
+    if (out.size() != times.size())
+        detail::throw_size_mismatch("tframe::Trajectory::eval_poses output", out.size(), times.size());
+    check_times(times, "tframe::Trajectory::eval_poses");
+    run(times, out.components(), false);
+}
+
+template <class T>
+void Trajectory<T>::eval_poses(std::span<const double> times, FrameBatch<T>& out) const {
+    check_times(times, "tframe::Trajectory::eval_poses");
+    if (out.size() != times.size()) out = FrameBatch<T>(times.size());
+    run(times, out.components(), false);
+}
+
+template <class T>
+MovingFrame<T> Trajectory<T>::at(double t) const {
+    check_times(std::span<const double>(&t, 1), "tframe::Trajectory::at");
+    const Resolver<T> resolve{times_.data(), times_.size(), lookup_.data(), lookup_.size() - 1, bucket_scale_,
+                              extrapolation_};
+    const Resolved r = resolve(t);
+    const T* v = segments_.data() + r.record * tr::kSegmentScalars;
+    const tr::Segment<T> g{{v[0], v[1], v[2]},    {v[3], v[4], v[5]},     {v[6], v[7], v[8]},
+                           {v[9], v[10], v[11]},  {v[12], v[13], v[14], v[15]},
+                           {v[16], v[17], v[18]}, {v[19], v[20], v[21]}, {v[22], v[23], v[24]}};
+    const T s = static_cast<T>(r.s);
+    using M = tr::ScalarMath<T>;
+    const detail::MovingState<T> st = interp_ == Interp::cubic
+                                          ? tr::eval_segment<M, tr::SampleKind::cubic_motion>(g, s)
+                                          : tr::eval_segment<M, tr::SampleKind::linear_motion>(g, s);
+    return detail::to_moving_frame(st);
+}
+
+template <class T>
+Frame<T> Trajectory<T>::pose(std::size_t i) const {
+    if (i >= poses_.size())
+        throw std::out_of_range("tframe::Trajectory::pose: index " + std::to_string(i) + " out of range for " +
+                                std::to_string(poses_.size()) + " poses");
+    return poses_[i];
+}
+
+// ---- TUM files ----
+
+template <class T>
+Trajectory<T> Trajectory<T>::read_tum(const std::string& path, Interp interp, Extrapolation extrapolation) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error(path + ": cannot open the trajectory file");
+    return parse_tum(in, path, interp, extrapolation);
+}
+
+template <class T>
+Trajectory<T> Trajectory<T>::parse_tum(std::istream& in, const std::string& name, Interp interp,
+                                       Extrapolation extrapolation) {
+    std::vector<double> times;
+    std::vector<Frame<double>> poses;
+    std::string line;
+    std::size_t lineno = 0;
+    while (std::getline(in, line)) {
+        ++lineno;
+        const auto fail = [&](const std::string& what) -> std::runtime_error {
+            return std::runtime_error(name + ":" + std::to_string(lineno) + ": " + what);
+        };
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        std::size_t p = line.find_first_not_of(" \t");
+        if (p == std::string::npos || line[p] == '#') continue;
+        double v[8];
+        std::size_t count = 0;
+        while (p != std::string::npos && p < line.size()) {
+            std::size_t e = line.find_first_of(" \t,", p);
+            if (e == std::string::npos) e = line.size();
+            if (count == 8) throw fail("more than 8 values (expected: timestamp tx ty tz qx qy qz qw)");
+            const char* b = line.data() + p;
+            const char* f = line.data() + e;
+            if (*b == '+') ++b;
+            const auto res = std::from_chars(b, f, v[count]);
+            if (res.ec != std::errc() || res.ptr != f)
+                throw fail("'" + line.substr(p, e - p) + "' is not a number");
+            if (!std::isfinite(v[count])) throw fail("value " + std::to_string(count + 1) + " is not finite");
+            ++count;
+            p = line.find_first_not_of(" \t,", e);
+        }
+        if (count < 8)
+            throw fail(std::to_string(count) + " values, expected 8 (timestamp tx ty tz qx qy qz qw)");
+        if (!times.empty() && !(v[0] > times.back()))
+            throw fail("time " + num(v[0]) + " is not greater than the previous " + num(times.back()));
+        try {
+            poses.emplace_back(Vec3<double>(v[1], v[2], v[3]), Quat<double>(v[7], v[4], v[5], v[6]));
+        } catch (const std::invalid_argument& e) {
+            throw fail(e.what());
+        }
+        times.push_back(v[0]);
+    }
+    if (in.bad()) throw std::runtime_error(name + ": read error");
+    if (times.size() < 2)
+        throw std::runtime_error(name + ": " + std::to_string(times.size()) +
+                                 " poses; a trajectory needs at least 2");
+    return Trajectory(std::move(times), poses, interp, extrapolation, 0);
+}
+
+template class Trajectory<float>;
+template class Trajectory<double>;
+
+// ---- deskew ----
+
+namespace {
+
+constexpr std::size_t kDeskewChunk = 4096;
+
+template <class F>
+void for_chunks(std::size_t n, F f) {
+    const std::size_t chunks = (n + kDeskewChunk - 1) / kDeskewChunk;
+    if (chunks < 2) {
+        if (n > 0) f(0, n);
+        return;
+    }
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, chunks),
+        [&](const tbb::blocked_range<std::size_t>& r) { f(r.begin() * kDeskewChunk, std::min(n, r.end() * kDeskewChunk)); },
+        tbb::static_partitioner());
+}
+
+template <class T, std::size_t K>
+SoaView<T, K> sub(const SoaRef<T, K>& a, std::size_t b, std::size_t len) {
+    std::array<T*, K> p;
+    for (std::size_t k = 0; k < K; ++k) p[k] = a.component(k) + b;
+    return SoaView<T, K>(p, len);
+}
+
+template <class T>
+void check_deskew(const SoaRef<T, 3>& points, std::span<const double> times, const Trajectory<T>& traj,
+                  std::size_t out_size, const char* fn) {
+    if (points.size() != times.size())
+        throw std::invalid_argument(std::string(fn) + ": " + std::to_string(points.size()) + " points but " +
+                                    std::to_string(times.size()) + " point times");
+    if (out_size != points.size()) detail::throw_size_mismatch(fn, out_size, points.size());
+    traj.check_times(times);
+}
+
+/// p_i >> χ_{s,(b)} >> χ_{b,(w)}(t_i) [<< ref], chunk by chunk (the frames stay in cache).
+template <class T>
+void deskew_impl(const SoaRef<T, 3>& points, std::span<const double> times, const Trajectory<T>& traj,
+                 const Frame<T>& sensor_in_body, const Frame<T>* ref, SoaRef<T, 3>& out) {
+    for_chunks(points.size(), [&](std::size_t begin, std::size_t end) {
+        FrameBatch<T> body(std::min(kDeskewChunk, end - begin));
+        for (std::size_t b = begin; b < end; b += kDeskewChunk) {
+            const std::size_t len = std::min(kDeskewChunk, end - b);
+            if (body.size() != len) body = FrameBatch<T>(len);
+            traj.eval_poses(times.subspan(b, len), body);
+            const SoaView<T, 3> in = sub(points, b, len);
+            SoaView<T, 3> o = sub(out, b, len);
+            if (ref != nullptr) o = in >> sensor_in_body >> body << *ref;
+            else o = in >> sensor_in_body >> body;
+        }
+    });
+}
+
+template <class T>
+MovingPoints<T> deskew_moving_impl(const SoaRef<T, 3>& points, std::span<const double> times,
+                                   const Trajectory<T>& traj, const Frame<T>& sensor_in_body,
+                                   const MovingFrame<T>* ref, const char* fn) {
+    MovingPoints<T> out(points.size());
+    check_deskew(points, times, traj, points.size(), fn);
+    const std::vector<T> zeros(kDeskewChunk, T(0));
+    T* z = const_cast<T*>(zeros.data());  // read only: the points' velocity and acceleration
+    for_chunks(points.size(), [&](std::size_t begin, std::size_t end) {
+        MovingFrameBatch<T> body(std::min(kDeskewChunk, end - begin));
+        for (std::size_t b = begin; b < end; b += kDeskewChunk) {
+            const std::size_t len = std::min(kDeskewChunk, end - b);
+            if (body.size() != len) body = MovingFrameBatch<T>(len);
+            traj.eval(times.subspan(b, len), body);
+            const SoaView<T, 9> in({points.component(0) + b, points.component(1) + b, points.component(2) + b, z, z, z,
+                                    z, z, z},
+                                   len);
+            SoaView<T, 9> o = sub(static_cast<const SoaRef<T, 9>&>(out), b, len);
+            if (ref != nullptr) o = in >> sensor_in_body >> body << *ref;
+            else o = in >> sensor_in_body >> body;
+        }
+    });
+    return out;
+}
+
+}  // namespace
+
+template <class T>
+void deskew(const SoaRef<T, 3>& points, std::span<const double> point_times, const Trajectory<T>& traj,
+            const Frame<T>& sensor_in_body, double t_ref, SoaRef<T, 3>& out) {
+    check_deskew(points, point_times, traj, out.size(), "tframe::deskew");
+    const Frame<T> ref = (MovingFrame<T>(sensor_in_body) >> traj.at(t_ref)).frame();
+    deskew_impl(points, point_times, traj, sensor_in_body, &ref, out);
+}
+
+template <class T>
+Points<T> deskew(const SoaRef<T, 3>& points, std::span<const double> point_times, const Trajectory<T>& traj,
+                 const Frame<T>& sensor_in_body, double t_ref) {
+    Points<T> out(points.size());
+    deskew(points, point_times, traj, sensor_in_body, t_ref, out);
+    return out;
+}
+
+template <class T>
+void deskew_to_world(const SoaRef<T, 3>& points, std::span<const double> point_times, const Trajectory<T>& traj,
+                     const Frame<T>& sensor_in_body, SoaRef<T, 3>& out) {
+    check_deskew(points, point_times, traj, out.size(), "tframe::deskew_to_world");
+    deskew_impl<T>(points, point_times, traj, sensor_in_body, nullptr, out);
+}
+
+template <class T>
+Points<T> deskew_to_world(const SoaRef<T, 3>& points, std::span<const double> point_times,
+                          const Trajectory<T>& traj, const Frame<T>& sensor_in_body) {
+    Points<T> out(points.size());
+    deskew_to_world(points, point_times, traj, sensor_in_body, out);
+    return out;
+}
+
+template <class T>
+MovingPoints<T> deskew_moving(const SoaRef<T, 3>& points, std::span<const double> point_times,
+                              const Trajectory<T>& traj, const Frame<T>& sensor_in_body, double t_ref) {
+    const MovingFrame<T> ref = MovingFrame<T>(sensor_in_body) >> traj.at(t_ref);
+    return deskew_moving_impl(points, point_times, traj, sensor_in_body, &ref, "tframe::deskew_moving");
+}
+
+template <class T>
+MovingPoints<T> deskew_moving_to_world(const SoaRef<T, 3>& points, std::span<const double> point_times,
+                                       const Trajectory<T>& traj, const Frame<T>& sensor_in_body) {
+    return deskew_moving_impl<T>(points, point_times, traj, sensor_in_body, nullptr,
+                                 "tframe::deskew_moving_to_world");
+}
+
+#define TFRAME_DESKEW(T)                                                                                         \
+    template void deskew<T>(const SoaRef<T, 3>&, std::span<const double>, const Trajectory<T>&, const Frame<T>&, \
+                            double, SoaRef<T, 3>&);                                                              \
+    template Points<T> deskew<T>(const SoaRef<T, 3>&, std::span<const double>, const Trajectory<T>&,             \
+                                 const Frame<T>&, double);                                                       \
+    template void deskew_to_world<T>(const SoaRef<T, 3>&, std::span<const double>, const Trajectory<T>&,         \
+                                     const Frame<T>&, SoaRef<T, 3>&);                                            \
+    template Points<T> deskew_to_world<T>(const SoaRef<T, 3>&, std::span<const double>, const Trajectory<T>&,    \
+                                          const Frame<T>&);                                                      \
+    template MovingPoints<T> deskew_moving<T>(const SoaRef<T, 3>&, std::span<const double>,                      \
+                                              const Trajectory<T>&, const Frame<T>&, double);                    \
+    template MovingPoints<T> deskew_moving_to_world<T>(const SoaRef<T, 3>&, std::span<const double>,             \
+                                                       const Trajectory<T>&, const Frame<T>&);
+TFRAME_DESKEW(float)
+TFRAME_DESKEW(double)
+#undef TFRAME_DESKEW
+
+}  // namespace tframe

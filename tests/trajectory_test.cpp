@@ -1,0 +1,575 @@
+// tests/trajectory_test.cpp - Trajectory<T> and deskew, as specifications:
+//   - cubic against SciPy (tests/data/trajectories, make_reference.py): CubicSpline
+//     natural for positions, RotationSpline for rotations, rates and accelerations;
+//   - linear against its closed form (long double, Eigen's slerp);
+//   - both against 7-point central finite differences, in long double, of the
+//     evaluated poses;
+//   - the batched path against the scalar one on every ISA, sorted and unsorted, 1 and
+//     2 threads bit for bit; hostile inputs (times, TUM lines, evaluation times);
+//   - deskew against an independent per-point computation with Eigen isometries.
+#include "tframe/trajectory.hpp"
+
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numeric>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "support/compare.hpp"
+
+namespace {
+
+using namespace tframe;
+using tframe::test::close_to;
+using tframe::test::ErrorLog;
+
+const std::string kData = TFRAME_TRAJ_DATA_DIR;
+
+template <class T>
+class TrajectoryTyped : public ::testing::Test {};
+using Scalars = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(TrajectoryTyped, Scalars);
+
+template <class T>
+std::string tname() {
+    return std::is_same_v<T, float> ? "float" : "double";
+}
+
+/// One row of NAME_at.csv: t, then 19 values (see make_reference.py).
+struct RefRow {
+    double t;
+    double v[19];
+};
+
+std::vector<RefRow> read_ref(const std::string& name) {
+    std::ifstream in(kData + "/" + name + "_at.csv");
+    EXPECT_TRUE(in.good()) << name;
+    std::string line;
+    std::getline(in, line);
+    std::vector<RefRow> rows;
+    while (std::getline(in, line)) {
+        std::istringstream ls(line);
+        RefRow r{};
+        char comma;
+        ls >> r.t;
+        for (double& x : r.v) ls >> comma >> x;
+        rows.push_back(r);
+    }
+    return rows;
+}
+
+std::vector<double> times_of(const std::vector<RefRow>& rows) {
+    std::vector<double> t;
+    for (const auto& r : rows) t.push_back(r.t);
+    return t;
+}
+
+/// Tolerances against SciPy, relative to max(1, |value|) (double; float: see below).
+/// The references are SciPy's converged spline (make_reference.py explains why); the
+/// budgets are about 10x the observed maxima (printed at exit).
+struct Tol {
+    double pos, vel, acc, rot, rate, ang_acc;
+};
+template <class T>
+Tol scipy_tol() {
+    if constexpr (std::is_same_v<T, double>) return {1e-14, 1e-13, 1e-12, 3e-14, 1e-12, 2e-12};
+    else return {4e-7, 5e-5, 1e-4, 5e-6, 1e-4, 2e-4};
+}
+
+template <class T>
+void compare_with_scipy(const std::string& name) {
+    const auto rows = read_ref(name);
+    ASSERT_FALSE(rows.empty());
+    const auto traj = Trajectory<T>::read_tum(kData + "/" + name + ".tum", Interp::cubic);
+    const std::vector<double> times = times_of(rows);
+    const MovingFrameBatch<T> m = traj.eval(times);
+    const Tol tol = scipy_tol<T>();
+    const std::string log = "scipy." + name + "." + tname<T>();
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const RefRow& r = rows[i];
+        const MovingFrame<T> f = m.get(i);
+        const std::string at = name + " t=" + std::to_string(r.t) + " (row " + std::to_string(i) + ")";
+        // The same rotation: q or −q.
+        const double sign = f.rot().w() * r.v[9] + f.rot().x() * r.v[10] + f.rot().y() * r.v[11] +
+                                        f.rot().z() * r.v[12] <
+                                    0
+                                ? -1.0
+                                : 1.0;
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_TRUE(close_to(f.pos()[k], r.v[k], tol.pos, at + " position", log + ".position"));
+            EXPECT_TRUE(close_to(f.vel()[k], r.v[3 + k], tol.vel, at + " velocity", log + ".velocity"));
+            EXPECT_TRUE(close_to(f.acc()[k], r.v[6 + k], tol.acc, at + " acceleration", log + ".acceleration"));
+            EXPECT_TRUE(close_to(f.ang_vel_local()[k], r.v[13 + k], tol.rate, at + " angular rate (body)",
+                                 log + ".angular_rate"));
+            EXPECT_TRUE(close_to(f.ang_acc_local()[k], r.v[16 + k], tol.ang_acc, at + " angular acceleration (body)",
+                                 log + ".angular_acceleration"));
+        }
+        const T q[4] = {f.rot().w(), f.rot().x(), f.rot().y(), f.rot().z()};
+        for (int k = 0; k < 4; ++k)
+            EXPECT_TRUE(close_to(sign * q[k], r.v[9 + k], tol.rot, at + " quaternion", log + ".quaternion"));
+    }
+}
+
+TYPED_TEST(TrajectoryTyped, CubicMatchesScipyAtAbsoluteUnixTimesFarFromTheOrigin) {
+    compare_with_scipy<TypeParam>("unix");
+}
+TYPED_TEST(TrajectoryTyped, CubicMatchesScipyForTinyRotations) { compare_with_scipy<TypeParam>("small"); }
+TYPED_TEST(TrajectoryTyped, CubicMatchesScipyWithTwoPoses) { compare_with_scipy<TypeParam>("two"); }
+
+// ---- the poses of a TUM file, read independently ----
+
+struct TumPose {
+    double t;
+    Eigen::Matrix<long double, 3, 1> p;
+    Eigen::Quaternion<long double> q;
+};
+std::vector<TumPose> read_tum_ld(const std::string& path) {
+    std::ifstream in(path);
+    std::string line;
+    std::vector<TumPose> out;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        std::istringstream ls(line);
+        double v[8];
+        for (double& x : v) ls >> x;
+        out.push_back({v[0], {v[1], v[2], v[3]}, Eigen::Quaternion<long double>(v[7], v[4], v[5], v[6]).normalized()});
+    }
+    return out;
+}
+
+TYPED_TEST(TrajectoryTyped, LinearIsTheClosedFormSlerp) {
+    using T = TypeParam;
+    const std::string path = kData + "/unix.tum";
+    const auto poses = read_tum_ld(path);
+    const auto traj = Trajectory<T>::read_tum(path, Interp::linear);
+    const std::vector<double> times = times_of(read_ref("unix"));
+    const MovingFrameBatch<T> m = traj.eval(times);
+    using LD = long double;
+    const double tp = std::is_same_v<T, double> ? 1e-12 : 2e-7, tr = std::is_same_v<T, double> ? 1e-12 : 4e-5;
+    const std::string log = "linear_closed_form." + tname<T>();
+    for (std::size_t i = 0; i < times.size(); ++i) {
+        const double t = times[i];
+        std::size_t k = std::size_t(std::upper_bound(poses.begin(), poses.end(), t, [](double x, const TumPose& p) {
+                                        return x < p.t;
+                                    }) - poses.begin()) - 1;
+        k = std::min(k, poses.size() - 2);
+        const LD h = LD(poses[k + 1].t) - LD(poses[k].t), u = (LD(t) - LD(poses[k].t)) / h;
+        const auto p = poses[k].p + u * (poses[k + 1].p - poses[k].p);
+        const auto v = (poses[k + 1].p - poses[k].p) / h;
+        Eigen::Quaternion<LD> rel = poses[k].q.conjugate() * poses[k + 1].q;
+        if (rel.w() < 0) rel.coeffs() = -rel.coeffs();
+        const Eigen::AngleAxis<LD> aa(rel);
+        const Eigen::Matrix<LD, 3, 1> w = aa.axis() * aa.angle() / h;
+        const Eigen::Quaternion<LD> q = poses[k].q * Eigen::Quaternion<LD>(Eigen::AngleAxis<LD>(u * aa.angle(), aa.axis()));
+        const MovingFrame<T> f = m.get(i);
+        const std::string at = "t=" + std::to_string(t);
+        for (int c = 0; c < 3; ++c) {
+            EXPECT_TRUE(close_to(f.pos()[c], double(p[c]), tp, at + " position", log + ".position"));
+            EXPECT_TRUE(close_to(f.vel()[c], double(v[c]), 64 * tr, at + " velocity", log + ".velocity"));
+            EXPECT_TRUE(close_to(f.ang_vel_local()[c], double(w[c]), 64 * tr, at + " angular velocity", log + ".angular_velocity"));
+            EXPECT_EQ(f.acc()[c], T(0)) << at;
+            // α = 0 is stored as q̈ = q ⊗ (−¼|ω|², 0): read back, rounding of |ω|² size
+            const double w2 = f.ang_vel_local().squaredNorm();
+            EXPECT_NEAR(f.ang_acc_local()[c], 0.0, 8 * std::numeric_limits<T>::epsilon() * (1 + w2)) << at;
+        }
+        const double sign = double(q.w()) * f.rot().w() + double(q.vec().dot(f.rot().vec().template cast<LD>())) < 0 ? -1 : 1;
+        EXPECT_TRUE(close_to(sign * f.rot().w(), double(q.w()), tr, at + " q.w", log + ".quaternion"));
+        for (int c = 0; c < 3; ++c)
+            EXPECT_TRUE(close_to(sign * f.rot().vec()[c], double(q.vec()[c]), tr, at + " q.vec", log + ".quaternion"));
+    }
+}
+
+// ---- finite differences of the evaluated poses (long double) ----
+
+/// Checks ṙ, r̈, ω, α of eval at t against 7-point central differences of the poses
+/// evaluated at t + jδ (δ = 2⁻¹⁰ s: a multiple of the time's ulp at 1.7e9, so every
+/// t + jδ is exact). The budgets cover the stencil's truncation (δ⁶ f⁽⁷⁾/140 with rates of
+/// up to 100 rad/s here) and the rounding of double poses (ε/δ²).
+void check_finite_differences(const Trajectory<double>& traj, double t, const std::string& log) {
+    using LD = long double;
+    const double delta = std::ldexp(1.0, -10);
+    std::vector<double> ts;
+    for (int j = -3; j <= 3; ++j) ts.push_back(t + j * delta);
+    const MovingFrameBatch<double> m = traj.eval(ts);
+    std::vector<Eigen::Matrix<LD, 3, 1>> p;
+    std::vector<Eigen::Matrix<LD, 4, 1>> q;
+    for (std::size_t j = 0; j < ts.size(); ++j) {
+        const MovingFrame<double> f = m.get(j);
+        p.push_back(f.pos().cast<LD>());
+        Eigen::Matrix<LD, 4, 1> qq(f.rot().w(), f.rot().x(), f.rot().y(), f.rot().z());
+        if (!q.empty() && qq.dot(q.front()) < 0) qq = -qq;
+        q.push_back(qq);
+    }
+    const LD d = delta;
+    const auto d1 = [&](const auto& x) {
+        return ((x[6] - x[0]) / 60 - 3 * (x[5] - x[1]) / 20 + 3 * (x[4] - x[2]) / 4) / d;
+    };
+    const auto d2 = [&](const auto& x) {
+        return ((x[6] + x[0]) / 90 - 3 * (x[5] + x[1]) / 20 + 3 * (x[4] + x[2]) / 2 - 49 * x[3] / 18) / (d * d);
+    };
+    const MovingFrame<double> f = m.get(3);
+    const Eigen::Matrix<LD, 3, 1> v = d1(p), a = d2(p);
+    const Eigen::Matrix<LD, 4, 1> qd = d1(q), qdd = d2(q);
+    const Eigen::Quaternion<LD> q0(q[3][0], q[3][1], q[3][2], q[3][3]);
+    const Eigen::Quaternion<LD> qdq(qd[0], qd[1], qd[2], qd[3]), qddq(qdd[0], qdd[1], qdd[2], qdd[3]);
+    const Eigen::Matrix<LD, 3, 1> w = LD(2) * (q0.conjugate() * qdq).vec();      // ω_loc = vec(2 q* q̇)
+    const Eigen::Matrix<LD, 3, 1> al = LD(2) * (q0.conjugate() * qddq).vec();    // α_loc = vec(2 q* q̈)
+    const std::string at = log + " t=" + std::to_string(t);
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_TRUE(close_to(f.vel()[c], double(v[c]), 5e-9, at + " velocity", log + ".velocity"));
+        EXPECT_TRUE(close_to(f.acc()[c], double(a[c]), 2e-8, at + " acceleration", log + ".acceleration"));
+        EXPECT_TRUE(close_to(f.ang_vel_local()[c], double(w[c]), 5e-9, at + " angular velocity", log + ".angular_velocity"));
+        EXPECT_TRUE(close_to(f.ang_acc_local()[c], double(al[c]), 2e-8, at + " angular acceleration",
+                             log + ".angular_acceleration"));
+    }
+}
+
+TEST(Trajectory, BothInterpolationsMatchFiniteDifferencesOfTheirPoses) {
+    // The unix times and rotations; positions moved near the origin, so that the
+    // differences of double positions carry the digits.
+    const auto poses = read_tum_ld(kData + "/unix.tum");
+    std::vector<double> times;
+    std::vector<Frame<double>> frames;
+    for (const auto& p : poses) {
+        times.push_back(p.t);
+        const Eigen::Matrix<long double, 3, 1> r = p.p - poses.front().p;
+        frames.emplace_back(Vec3<double>(double(r.x()), double(r.y()), double(r.z())),
+                            Quat<double>(double(p.q.w()), double(p.q.x()), double(p.q.y()), double(p.q.z())));
+    }
+    std::mt19937_64 rng(13);
+    for (Interp interp : {Interp::linear, Interp::cubic}) {
+        const Trajectory<double> traj(times, frames, interp);
+        for (std::size_t k = 0; k + 1 < times.size(); ++k) {
+            // two times per segment, 4δ from its ends (the stencil stays inside)
+            const double margin = 4 * std::ldexp(1.0, -10);
+            if (times[k + 1] - times[k] < 3 * margin) continue;
+            std::uniform_real_distribution<double> u(times[k] + margin, times[k + 1] - margin);
+            for (int j = 0; j < 2; ++j) check_finite_differences(traj, u(rng), std::string("fd.") + interp_name(interp));
+        }
+    }
+}
+
+TEST(Trajectory, CubicIsTwiceContinuouslyDifferentiableAtThePoses) {
+    // Large rotations, uneven steps, near t = 0 where 1e-12 s is resolvable.
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> g(0, 1);
+    std::vector<double> times{0};
+    std::vector<Frame<double>> poses;
+    Quat<double> q = Quat<double>::Identity();
+    for (int i = 0; i < 15; ++i) {
+        if (i > 0) times.push_back(times.back() + 0.05 + 0.5 * std::abs(g(rng)));
+        const Vec3<double> axis = Vec3<double>(g(rng), g(rng), g(rng)).normalized();
+        q = q * Quat<double>(Eigen::AngleAxisd(1.0 + std::abs(g(rng)), axis));
+        poses.emplace_back(Vec3<double>(g(rng), g(rng), g(rng)), q);
+    }
+    const Trajectory<double> traj(times, poses, Interp::cubic);
+    for (std::size_t k = 1; k + 1 < times.size(); ++k) {
+        const std::vector<double> ts{times[k] - 1e-12, times[k]};
+        const MovingFrameBatch<double> m = traj.eval(ts);
+        const MovingFrame<double> a = m.get(0), b = m.get(1);
+        for (int c = 0; c < 3; ++c) {
+            EXPECT_TRUE(close_to(a.ang_vel_local()[c], b.ang_vel_local()[c], 1e-9, "ω at pose " + std::to_string(k), "c2.angular_velocity"));
+            EXPECT_TRUE(close_to(a.ang_acc_local()[c], b.ang_acc_local()[c], 1e-7, "α at pose " + std::to_string(k), "c2.angular_acceleration"));
+            EXPECT_TRUE(close_to(a.acc()[c], b.acc()[c], 1e-7, "r̈ at pose " + std::to_string(k), "c2.acceleration"));
+        }
+        EXPECT_TRUE(approx_equal(b.frame(), poses[k]));  // passes through the poses
+    }
+}
+
+// ---- the batched path ----
+
+template <class T>
+Trajectory<T> random_trajectory(Interp interp, std::size_t n = 50, Extrapolation ex = Extrapolation::none) {
+    std::mt19937_64 rng(42);
+    std::normal_distribution<double> g(0, 1);
+    std::vector<double> times{1.7e9};
+    std::vector<Frame<T>> poses;
+    Quat<double> q = Quat<double>::Identity();
+    for (std::size_t i = 0; i < n; ++i) {
+        if (i > 0) times.push_back(times.back() + 0.01 + 0.1 * std::abs(g(rng)));
+        q = q * Quat<double>(Eigen::AngleAxisd(0.8 * g(rng), Vec3<double>(g(rng), g(rng), g(rng)).normalized()));
+        poses.push_back(Frame<double>(Vec3<double>(5 * g(rng), 5 * g(rng), g(rng)), q).template cast<T>());
+    }
+    return Trajectory<T>(times, poses, interp, ex);
+}
+
+std::vector<double> random_times(const std::vector<double>& knots, std::size_t n, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(knots.front(), knots.back());
+    std::vector<double> t(n);
+    for (auto& x : t) x = u(rng);
+    return t;
+}
+
+template <class T>
+bool bit_equal(const SoaRef<T, 21>& a, const SoaRef<T, 21>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t k = 0; k < 21; ++k)
+        if (a.size() > 0 && std::memcmp(a.component(k), b.component(k), a.size() * sizeof(T)) != 0) return false;
+    return true;
+}
+
+TYPED_TEST(TrajectoryTyped, EveryIsaAgreesWithTheScalarEvaluationInAnyOrder) {
+    using T = TypeParam;
+    for (Interp interp : {Interp::linear, Interp::cubic}) {
+        const auto traj = random_trajectory<T>(interp);
+        // sizes around every register width, and a few blocks
+        for (std::size_t n : {0u, 1u, 3u, 15u, 16u, 17u, 63u, 64u, 65u, 1000u}) {
+            const std::vector<double> times = random_times(traj.times(), n, n);
+            for (Isa isa : available_isas()) {
+                set_isa(isa);
+                const MovingFrameBatch<T> m = traj.eval(times);
+                ASSERT_EQ(m.size(), n);
+                for (std::size_t i = 0; i < n; ++i) {
+                    const MovingFrame<T> want = traj.at(times[i]);
+                    const MovingFrame<T> got = m.get(i);
+                    const T tol = std::is_same_v<T, float> ? T(2e-3) : T(1e-10);
+                    EXPECT_TRUE(approx_equal(got, want, tol))
+                        << isa_name(isa) << " " << interp_name(interp) << " n=" << n << " i=" << i << "\n"
+                        << got << "\n"
+                        << want;
+                }
+            }
+            set_isa(available_isas().back());
+        }
+    }
+}
+
+TYPED_TEST(TrajectoryTyped, SortedAndUnsortedTimesGiveTheSameSamplesBitForBit) {
+    using T = TypeParam;
+    const auto traj = random_trajectory<T>(Interp::cubic);
+    std::vector<double> times = random_times(traj.times(), 20000, 5);
+    std::vector<double> sorted = times;
+    std::sort(sorted.begin(), sorted.end());
+    const MovingFrameBatch<T> a = traj.eval(times), b = traj.eval(sorted);
+    std::vector<std::size_t> order(times.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return times[i] < times[j]; });
+    for (std::size_t i = 0; i < times.size(); i += 97) {
+        const MovingFrame<T> x = a.get(order[i]), y = b.get(i);
+        EXPECT_EQ(x.pos(), y.pos());
+        EXPECT_EQ(x.rot().coeffs(), y.rot().coeffs());
+        EXPECT_EQ(x.rot_dtdt().coeffs(), y.rot_dtdt().coeffs());
+    }
+}
+
+TYPED_TEST(TrajectoryTyped, OneAndTwoThreadsGiveTheSameBits) {
+    using T = TypeParam;
+    const auto traj = random_trajectory<T>(Interp::cubic);
+    const std::vector<double> times = random_times(traj.times(), 100003, 9);
+    MovingFrameBatch<T> one, two;
+    tbb::task_arena(1).execute([&] { one = traj.eval(times); });
+    tbb::task_arena(2).execute([&] { two = traj.eval(times); });
+    EXPECT_TRUE(bit_equal<T>(one, two));
+    // into existing storage, and into a view of it
+    MovingFrameBatch<T> again(times.size());
+    traj.eval(times, again);
+    EXPECT_TRUE(bit_equal<T>(one, again));
+    SoaView<T, 21> view(again);
+    traj.eval(times, view);
+    EXPECT_TRUE(bit_equal<T>(one, again));
+    // poses only: the same r and q
+    const FrameBatch<T> poses = traj.eval_poses(times);
+    for (std::size_t k = 0; k < 7; ++k)
+        EXPECT_EQ(std::memcmp(poses.component(k), one.component(k), times.size() * sizeof(T)), 0) << k;
+}
+
+// ---- hostile inputs ----
+
+template <class F>
+std::string message_of(F f) {
+    try {
+        f();
+    } catch (const std::exception& e) {
+        return e.what();
+    }
+    return "(no exception)";
+}
+
+TYPED_TEST(TrajectoryTyped, RejectsBadPoseTimes) {
+    using T = TypeParam;
+    const std::vector<Frame<T>> three(3), two(2);
+    EXPECT_THROW(Trajectory<T>({0.0, 1.0, 1.0}, three), std::invalid_argument);
+    const std::string m = message_of([&] { Trajectory<T>({0.0, 2.0, 1.0}, three); });
+    EXPECT_NE(m.find("time 2 = 1 follows 2"), std::string::npos) << m;
+    EXPECT_THROW(Trajectory<T>({0.0, std::nan(""), 2.0}, three), std::invalid_argument);
+    EXPECT_THROW(Trajectory<T>({0.0, 1.0}, three), std::invalid_argument);
+    EXPECT_THROW(Trajectory<T>({0.0}, std::vector<Frame<T>>(1)), std::invalid_argument);
+    EXPECT_THROW(Trajectory<T>({-1e308, 1e308}, two), std::invalid_argument);  // the range overflows
+    const FrameBatch<T> batch(2);
+    EXPECT_NO_THROW(Trajectory<T>({0.0, 1.0}, batch, Interp::linear));
+}
+
+TYPED_TEST(TrajectoryTyped, OutOfRangeTimesThrowNamingTheFirstAndTheRange) {
+    using T = TypeParam;
+    const auto traj = Trajectory<T>::read_tum(kData + "/two.tum", Interp::cubic);
+    const std::vector<double> times{10.1, 9.5, 11.0, 10.2};
+    const std::string m = message_of([&] { traj.eval(times); });
+    EXPECT_NE(m.find("time 9.5 (index 1) is outside the trajectory's time range [10, 10.75]"), std::string::npos) << m;
+    EXPECT_THROW(traj.eval(times), std::out_of_range);
+    EXPECT_THROW(traj.at(10.75000001), std::out_of_range);
+    EXPECT_NO_THROW(traj.at(10.75));
+    EXPECT_NO_THROW(traj.at(10.0));
+    // NaN: always an error, also with a policy
+    const std::vector<double> nan{10.1, std::nan("")};
+    EXPECT_NE(message_of([&] { traj.eval(nan); }).find("(index 1) is not a number"), std::string::npos);
+    auto clamped = traj;
+    clamped.set_extrapolation(Extrapolation::clamp);
+    EXPECT_THROW(clamped.eval(nan), std::out_of_range);
+    // nothing written on error
+    MovingFrameBatch<T> out(2);
+    const MovingFrameBatch<T> before = out;
+    EXPECT_THROW(traj.eval(nan, out), std::out_of_range);
+    EXPECT_TRUE(bit_equal<T>(out, before));
+    SoaView<T, 21> wrong(out);
+    EXPECT_THROW(traj.eval(std::vector<double>{10.1}, wrong), std::invalid_argument);
+}
+
+TYPED_TEST(TrajectoryTyped, ClampHoldsTheEndPosesAtRestAndExtendContinuesTheEndSegments) {
+    using T = TypeParam;
+    auto traj = Trajectory<T>::read_tum(kData + "/two.tum", Interp::linear, Extrapolation::clamp);
+    const MovingFrame<T> before = traj.at(9.0), after = traj.at(std::numeric_limits<double>::infinity());
+    EXPECT_TRUE(approx_equal(before.frame(), traj.pose(0)));
+    EXPECT_TRUE(approx_equal(after.frame(), traj.pose(1)));
+    EXPECT_EQ(before.vel(), Vec3<T>::Zero());
+    EXPECT_EQ(after.ang_vel_local(), Vec3<T>::Zero());
+    EXPECT_EQ(after.ang_acc_local(), Vec3<T>::Zero());
+    traj.set_extrapolation(Extrapolation::extend);
+    // linear: constant velocity beyond the ends
+    const MovingFrame<T> e = traj.at(11.5), end = traj.at(10.75);
+    EXPECT_TRUE(approx_equal(e.vel(), end.vel()));
+    const Vec3<T> expect = end.pos() + T(0.75) * end.vel();
+    EXPECT_TRUE(approx_equal(e.pos(), expect, T(1e-4)));
+    EXPECT_THROW(traj.at(std::numeric_limits<double>::infinity()), std::out_of_range);
+}
+
+std::string tum_error(const std::string& text) {
+    std::istringstream in(text);
+    return message_of([&] { Trajectory<double>::parse_tum(in, "poses.tum"); });
+}
+
+TEST(Trajectory, TumFilesAreReadStrictlyWithTheLineOfEveryError) {
+    const std::string good = "# comment\n\n  1.0 0 0 0 0 0 0 1\r\n2.5 1 2 3 0 0 0.7071067811865476 0.7071067811865476\n";
+    std::istringstream in(good);
+    const auto traj = Trajectory<double>::parse_tum(in, "poses.tum", Interp::linear);
+    ASSERT_EQ(traj.size(), 2u);
+    EXPECT_EQ(traj.times()[1], 2.5);
+    EXPECT_TRUE(approx_equal(traj.pose(1).rot(), Quat<double>(0.7071067811865476, 0, 0, 0.7071067811865476)));
+    EXPECT_EQ(traj.pose(1).pos(), Vec3<double>(1, 2, 3));
+    EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n2 0 0 0 0 0 1\n"), "poses.tum:2: 7 values, expected 8 (timestamp tx ty tz qx qy qz qw)");
+    EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n2 0 0 x 0 0 0 1\n"), "poses.tum:2: 'x' is not a number");
+    EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n2 0 0 0 0 0 0 1 9\n"),
+              "poses.tum:2: more than 8 values (expected: timestamp tx ty tz qx qy qz qw)");
+    EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n# c\n1 0 0 0 0 0 0 1\n"), "poses.tum:3: time 1 is not greater than the previous 1");
+    EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n2 nan 0 0 0 0 0 1\n"), "poses.tum:2: value 2 is not finite");
+    EXPECT_NE(tum_error("1 0 0 0 0 0 0 0\n").find("poses.tum:1: tframe::Frame: rotation quaternion"), std::string::npos);
+    EXPECT_EQ(tum_error("# only\n1 0 0 0 0 0 0 1\n"), "poses.tum: 1 poses; a trajectory needs at least 2");
+    EXPECT_NE(message_of([] { Trajectory<float>::read_tum("/nonexistent/p.tum"); }).find("/nonexistent/p.tum"),
+              std::string::npos);
+}
+
+// ---- deskew ----
+
+template <class T>
+struct Scan {
+    Points<T> pts;
+    std::vector<double> times;
+};
+
+template <class T>
+Scan<T> random_scan(const Trajectory<T>& traj, std::size_t n, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> g(0, 10);
+    std::uniform_real_distribution<double> u(traj.start_time(), traj.end_time());
+    Scan<T> s{Points<T>(n), std::vector<double>(n)};
+    for (std::size_t i = 0; i < n; ++i) {
+        s.pts.set(i, Vec3<T>(T(g(rng)), T(g(rng)), T(g(rng))));
+        s.times[i] = u(rng);
+    }
+    return s;
+}
+
+/// χ as an Eigen isometry in double (the independent path).
+template <class T>
+Eigen::Isometry3d iso(const Frame<T>& f) {
+    Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+    x.linear() = f.rot().template cast<double>().normalized().toRotationMatrix();
+    x.translation() = f.pos().template cast<double>();
+    return x;
+}
+
+TYPED_TEST(TrajectoryTyped, DeskewExpressesEveryPointInTheSensorFrameAtTheReferenceTime) {
+    using T = TypeParam;
+    const auto traj = random_trajectory<T>(Interp::cubic);
+    const Frame<T> sensor_in_body(Vec3<T>(T(0.3), T(-0.1), T(1.2)), Quat<T>(T(0.9), T(0.1), T(-0.3), T(0.2)));
+    for (std::size_t n : {0u, 1u, 17u, 5000u, 20001u}) {
+        const Scan<T> scan = random_scan(traj, n, n + 1);
+        const double t_ref = 0.5 * (traj.start_time() + traj.end_time());
+        const Points<T> out = deskew(scan.pts, scan.times, traj, sensor_in_body, t_ref);
+        const Points<T> world = deskew_to_world(scan.pts, scan.times, traj, sensor_in_body);
+        const Eigen::Isometry3d ref = iso(traj.at(t_ref).frame()) * iso(sensor_in_body);  // sensor at t_ref in world
+        const double tol = std::is_same_v<T, float> ? 1e-4 : 1e-12;
+        for (std::size_t i = 0; i < n; ++i) {
+            const Eigen::Isometry3d s_w = iso(traj.at(scan.times[i]).frame()) * iso(sensor_in_body);
+            const Eigen::Vector3d pw = s_w * scan.pts.get(i).template cast<double>();
+            const Eigen::Vector3d pr = ref.inverse() * pw;
+            for (int c = 0; c < 3; ++c) {
+                EXPECT_TRUE(close_to(out.get(i)[c], pr[c], tol, "deskew i=" + std::to_string(i), "deskew.ref." + tname<T>()));
+                EXPECT_TRUE(close_to(world.get(i)[c], pw[c], tol, "deskew to world i=" + std::to_string(i),
+                                     "deskew.world." + tname<T>()));
+            }
+        }
+        // in place
+        Points<T> inplace = scan.pts;
+        deskew(inplace, scan.times, traj, sensor_in_body, t_ref, inplace);
+        for (std::size_t k = 0; k < 3 && n > 0; ++k)
+            EXPECT_EQ(std::memcmp(inplace.component(k), out.component(k), n * sizeof(T)), 0);
+    }
+}
+
+TYPED_TEST(TrajectoryTyped, DeskewWithVelocitiesMatchesTheScalarChainPerPoint) {
+    using T = TypeParam;
+    const auto traj = random_trajectory<T>(Interp::cubic);
+    const Frame<T> sensor_in_body(Vec3<T>(T(0.3), T(-0.1), T(1.2)), Quat<T>(T(0.9), T(0.1), T(-0.3), T(0.2)));
+    const Scan<T> scan = random_scan(traj, 9000, 3);
+    const double t_ref = traj.start_time() + 0.3;
+    const MovingPoints<T> out = deskew_moving(scan.pts, scan.times, traj, sensor_in_body, t_ref);
+    const MovingPoints<T> world = deskew_moving_to_world(scan.pts, scan.times, traj, sensor_in_body);
+    const MovingFrame<T> ref = MovingFrame<T>(sensor_in_body) >> traj.at(t_ref);
+    const T tol = std::is_same_v<T, float> ? T(2e-3) : T(1e-10);
+    for (std::size_t i = 0; i < scan.pts.size(); i += 7) {
+        const MovingFrame<T> s_w = MovingFrame<T>(sensor_in_body) >> traj.at(scan.times[i]);
+        const MovingPoint<T> p(scan.pts.get(i));
+        const MovingPoint<T> pw = p >> s_w, pr = p >> s_w << ref;
+        EXPECT_TRUE(approx_equal(world.get(i).pos, pw.pos, tol) && approx_equal(world.get(i).vel, pw.vel, tol) &&
+                    approx_equal(world.get(i).acc, pw.acc, tol))
+            << i;
+        EXPECT_TRUE(approx_equal(out.get(i).pos, pr.pos, tol) && approx_equal(out.get(i).vel, pr.vel, tol) &&
+                    approx_equal(out.get(i).acc, pr.acc, tol))
+            << i;
+    }
+}
+
+TYPED_TEST(TrajectoryTyped, DeskewChecksEverythingBeforeWriting) {
+    using T = TypeParam;
+    const auto traj = random_trajectory<T>(Interp::linear);
+    Scan<T> scan = random_scan(traj, 10000, 4);
+    Points<T> out = scan.pts;
+    scan.times[9000] = traj.end_time() + 1;
+    const std::string m = message_of([&] { deskew(scan.pts, scan.times, traj, Frame<T>(), traj.start_time(), out); });
+    EXPECT_NE(m.find("(index 9000) is outside the trajectory's time range"), std::string::npos) << m;
+    for (std::size_t k = 0; k < 3; ++k)
+        EXPECT_EQ(std::memcmp(out.component(k), scan.pts.component(k), out.size() * sizeof(T)), 0);
+    scan.times.pop_back();
+    EXPECT_THROW(deskew(scan.pts, scan.times, traj, Frame<T>(), traj.start_time()), std::invalid_argument);
+    EXPECT_THROW(deskew(scan.pts, scan.times, traj, Frame<T>(), traj.end_time() + 1), std::invalid_argument);
+}
+
+}  // namespace
