@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <numeric>
 #include <random>
 #include <sstream>
@@ -514,16 +515,25 @@ TYPED_TEST(TrajectoryTyped, DeskewExpressesEveryPointInTheSensorFrameAtTheRefere
         const double t_ref = 0.5 * (traj.start_time() + traj.end_time());
         const Points<T> out = deskew(scan.pts, scan.times, traj, sensor_in_body, t_ref);
         const Points<T> world = deskew_to_world(scan.pts, scan.times, traj, sensor_in_body);
+        Points<T> dirs(n), dirs_world(n);  // the points taken as directions (normals)
+        deskew_directions(scan.pts, scan.times, traj, sensor_in_body, t_ref, dirs);
+        deskew_directions_to_world(scan.pts, scan.times, traj, sensor_in_body, dirs_world);
         const Eigen::Isometry3d ref = iso(traj.at(t_ref).frame()) * iso(sensor_in_body);  // sensor at t_ref in world
         const double tol = std::is_same_v<T, float> ? 1e-4 : 1e-12;
         for (std::size_t i = 0; i < n; ++i) {
             const Eigen::Isometry3d s_w = iso(traj.at(scan.times[i]).frame()) * iso(sensor_in_body);
             const Eigen::Vector3d pw = s_w * scan.pts.get(i).template cast<double>();
             const Eigen::Vector3d pr = ref.inverse() * pw;
+            const Eigen::Vector3d dw = s_w.linear() * scan.pts.get(i).template cast<double>();
+            const Eigen::Vector3d dr = ref.linear().transpose() * dw;
             for (int c = 0; c < 3; ++c) {
                 EXPECT_TRUE(close_to(out.get(i)[c], pr[c], tol, "deskew i=" + std::to_string(i), "deskew.ref." + tname<T>()));
                 EXPECT_TRUE(close_to(world.get(i)[c], pw[c], tol, "deskew to world i=" + std::to_string(i),
                                      "deskew.world." + tname<T>()));
+                EXPECT_TRUE(close_to(dirs.get(i)[c], dr[c], tol, "direction i=" + std::to_string(i),
+                                     "deskew.directions." + tname<T>()));
+                EXPECT_TRUE(close_to(dirs_world.get(i)[c], dw[c], tol, "direction to world i=" + std::to_string(i),
+                                     "deskew.directions_world." + tname<T>()));
             }
         }
         // in place
@@ -543,17 +553,18 @@ TYPED_TEST(TrajectoryTyped, DeskewWithVelocitiesMatchesTheScalarChainPerPoint) {
     const MovingPoints<T> out = deskew_moving(scan.pts, scan.times, traj, sensor_in_body, t_ref);
     const MovingPoints<T> world = deskew_moving_to_world(scan.pts, scan.times, traj, sensor_in_body);
     const MovingFrame<T> ref = MovingFrame<T>(sensor_in_body) >> traj.at(t_ref);
-    const T tol = std::is_same_v<T, float> ? T(2e-3) : T(1e-10);
+    const T tol = std::is_same_v<T, float> ? T(1e-5) : T(1e-12);
     for (std::size_t i = 0; i < scan.pts.size(); i += 7) {
         const MovingFrame<T> s_w = MovingFrame<T>(sensor_in_body) >> traj.at(scan.times[i]);
         const MovingPoint<T> p(scan.pts.get(i));
         const MovingPoint<T> pw = p >> s_w, pr = p >> s_w << ref;
-        EXPECT_TRUE(approx_equal(world.get(i).pos, pw.pos, tol) && approx_equal(world.get(i).vel, pw.vel, tol) &&
-                    approx_equal(world.get(i).acc, pw.acc, tol))
-            << i;
-        EXPECT_TRUE(approx_equal(out.get(i).pos, pr.pos, tol) && approx_equal(out.get(i).vel, pr.vel, tol) &&
-                    approx_equal(out.get(i).acc, pr.acc, tol))
-            << i;
+        // each vector within tol of its own size (accelerations of 1e4 m/s² carry
+        // components of 0.3 m/s² computed from cancelling terms)
+        const auto near = [&](const Vec3<T>& a, const Vec3<T>& b) { return (a - b).norm() <= tol * std::max(T(1), b.norm()); };
+        EXPECT_TRUE(near(world.get(i).pos, pw.pos) && near(world.get(i).vel, pw.vel) && near(world.get(i).acc, pw.acc))
+            << i << "\n" << world.get(i) << "\n" << pw;
+        EXPECT_TRUE(near(out.get(i).pos, pr.pos) && near(out.get(i).vel, pr.vel) && near(out.get(i).acc, pr.acc))
+            << i << "\n" << out.get(i) << "\n" << pr;
     }
 }
 
@@ -570,6 +581,44 @@ TYPED_TEST(TrajectoryTyped, DeskewChecksEverythingBeforeWriting) {
     scan.times.pop_back();
     EXPECT_THROW(deskew(scan.pts, scan.times, traj, Frame<T>(), traj.start_time()), std::invalid_argument);
     EXPECT_THROW(deskew(scan.pts, scan.times, traj, Frame<T>(), traj.end_time() + 1), std::invalid_argument);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Trajectory, FloatDeskewFarFromTheOriginKeepsTheDigitsOfTheSensorFrame) {
+    // unix.tum sits at (4.2e5, -3.1e5) m, where a float's step is 3 cm: the float
+    // deskew to the sensor frame evaluates relative to origin() and agrees with double.
+    const auto tf = Trajectory<float>::read_tum(kData + "/unix.tum");
+    const auto td = Trajectory<double>::read_tum(kData + "/unix.tum");
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(tf.origin()[k], double(float(td.origin()[k]))) << std::setprecision(17) << tf.origin()[k];
+    const std::size_t n = 5000;
+    std::mt19937_64 rng(8);
+    std::normal_distribution<double> g(0, 20);
+    std::uniform_real_distribution<double> u(tf.start_time(), tf.start_time() + 0.1);
+    Points<float> pf(n);
+    Points<double> pd(n);
+    std::vector<double> t(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec3<float> p(float(g(rng)), float(g(rng)), float(g(rng)));
+        pf.set(i, p), pd.set(i, p.cast<double>()), t[i] = u(rng);
+    }
+    const Frame<double> sb(Vec3<double>(0.1, 0.2, 0.3), Quat<double>(0.9, 0.1, 0.2, 0.3));
+    const double t_ref = tf.start_time() + 0.05;
+    const Points<float> f = deskew(pf, t, tf, sb.cast<float>(), t_ref);
+    const Points<double> d = deskew(pd, t, td, sb, t_ref);
+    const Points<float> fw = deskew_to_world(pf, t, tf, sb.cast<float>());
+    const Points<double> dw = deskew_to_world(pd, t, td, sb);
+    double worst = 0, worst_world = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        worst = std::max(worst, (f.get(i).cast<double>() - d.get(i)).cwiseAbs().maxCoeff());
+        worst_world = std::max(worst_world, (fw.get(i).cast<double>() - dw.get(i)).cwiseAbs().maxCoeff());
+    }
+    ErrorLog::instance().record("deskew.float_far_from_origin.sensor [m]", worst);
+    ErrorLog::instance().record("deskew.float_far_from_origin.world [m]", worst_world);
+    EXPECT_LT(worst, 1e-4);        // points ~20 m away: float's own rounding there
+    EXPECT_LT(worst_world, 0.04);  // world coordinates at 4e5 m: one float step
 }
 
 }  // namespace

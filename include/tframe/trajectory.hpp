@@ -90,6 +90,15 @@ public:
     void eval_poses(std::span<const double> times, SoaRef<T, 7>& out) const;
     void eval_poses(std::span<const double> times, FrameBatch<T>& out) const;
 
+    /// The same in the world translated to origin(), χ_{body,(world')} with
+    /// r' = r − origin(): for a float trajectory far from the world's origin (a float
+    /// at 4e5 m has a 3 cm step) these keep the digits; deskew uses them.
+    void eval_local(std::span<const double> times, SoaRef<T, 21>& out) const;
+    void eval_poses_local(std::span<const double> times, SoaRef<T, 7>& out) const;
+    MovingFrame<T> at_local(double t) const;
+    /// The first pose's position rounded to T (exactly representable in T).
+    const Vec3<double>& origin() const { return origin_; }
+
     /// Throws as eval would for these times (out of range, NaN); writes nothing.
     void check_times(std::span<const double> times) const { check_times(times, "tframe::Trajectory::eval"); }
 
@@ -110,10 +119,12 @@ private:
                Extrapolation extrapolation, int);
     void build(const std::vector<Frame<double>>& poses);
     void check_times(std::span<const double> times, const char* fn) const;
-    void run(std::span<const double> times, T* const* out, bool motion) const;
+    void run(std::span<const double> times, T* const* out, bool motion, bool local) const;
+    MovingFrame<T> at_impl(double t, bool local) const;
 
     std::vector<double> times_;
     std::vector<Frame<T>> poses_;
+    Vec3<double> origin_ = Vec3<double>::Zero();
     // Per segment (and two more: at rest at the first and at the last pose), the
     // detail::traj::Segment scalars, kSegmentScalars per record.
     std::vector<T> segments_;
@@ -124,8 +135,6 @@ private:
     Interp interp_;
     Extrapolation extrapolation_;
 
-    template <class U>
-    friend struct TrajectoryAccess;
 };
 
 extern template class Trajectory<float>;
@@ -157,6 +166,15 @@ void deskew_to_world(const SoaRef<T, 3>& points, std::span<const double> point_t
 template <class T>
 Points<T> deskew_to_world(const SoaRef<T, 3>& points, std::span<const double> point_times,
                           const Trajectory<T>& traj, const Frame<T>& sensor_in_body);
+
+/// Directions (normals) measured in the sensor at t_i, turned as their points are: by
+/// the rotations of the same chain alone (R_ref(w)ᵀ R_s(w)(t_i) n_i; to world R_s(w)(t_i) n_i).
+template <class T>
+void deskew_directions(const SoaRef<T, 3>& dirs, std::span<const double> point_times, const Trajectory<T>& traj,
+                       const Frame<T>& sensor_in_body, double t_ref, SoaRef<T, 3>& out);
+template <class T>
+void deskew_directions_to_world(const SoaRef<T, 3>& dirs, std::span<const double> point_times,
+                                const Trajectory<T>& traj, const Frame<T>& sensor_in_body, SoaRef<T, 3>& out);
 
 /// With velocities: each point as a point fixed in the sensor at p_i (at rest there),
 /// through the same chain with every term, MovingPoint(p_i) >> χ_{s,(w)}(t_i)

@@ -30,6 +30,7 @@
 #include <variant>
 #include <vector>
 
+#include "commands.hpp"
 #include "tframe/batch.hpp"
 #include "tframe/checked.hpp"
 #include "tframe/frame_tree.hpp"
@@ -58,6 +59,10 @@ constexpr const char* kUsage =
     "  tframe info IN.ply\n"
     "  tframe transform IN.ply OUT.ply [--pos x,y,z] [--rot w,x,y,z | --rpy roll,pitch,yaw | --axis-angle x,y,z,deg]\n"
     "  tframe transform IN.ply OUT.ply --chain CHAIN.json [--from FRAME] [--to FRAME]\n"
+    "  tframe trajectory POSES.tum --at TIMES.csv [--interp linear|cubic] [--float] [--out OUT.csv]\n"
+    "  tframe deskew IN.ply OUT.ply --trajectory POSES.tum [--time-field NAME] [--time-unit s|ms|us|ns]\n"
+    "         [--time-offset SECONDS] [--ref start|mid|end|SECONDS | --to world] [--interp linear|cubic]\n"
+    "         [--extrinsic-pos x,y,z --extrinsic-rot w,x,y,z | --chain FILE --from SENSOR --to BODY [--to world]]\n"
     "options: --ascii (write ascii; default binary_little_endian), --threads N, --chunk N (at most N vertices\n"
     "         per chunk; chunks are at most 16 MiB of values either way), --quiet (no progress bar)\n"
     "Angles: --rpy in radians, R = Rz(yaw) Ry(pitch) Rx(roll); --axis-angle in degrees.\n";
@@ -487,6 +492,8 @@ int main(int argc, char** argv) {
             std::fputs(kUsage, stdout);
             return 0;
         }
+        if (cmd == "trajectory") return tframe::cli::trajectory_command(argc, argv);  // src/cli/trajectory.cpp
+        if (cmd == "deskew") return tframe::cli::deskew_command(argc, argv);          // src/cli/deskew.cpp
         const Options o = parse(argc, argv);
         if (cmd == "info") return info(o);
         if (cmd == "transform") return transform(o);

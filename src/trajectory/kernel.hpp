@@ -14,11 +14,12 @@ namespace tframe::detail::traj {
 inline constexpr std::size_t kBlock = 64;
 
 /// Evaluates kBlock samples: sample i has s[i] (time since its segment's start) and the
-/// Segment scalars c[j * kBlock + i], j < kSegmentScalars, in Segment's member order.
+/// Segment scalars c[j * kBlock + i], j < kSegmentScalars, in Segment's member order;
+/// origin[0..2] is added to every position (eval_segment).
 /// Writes component k of sample i to out[k][i] in the moving-frame layout
 /// (detail/batch_kernels.hpp); the pose kinds write pos and rot only.
 template <class T>
-using BlockFn = void (*)(const T* s, const T* c, T* const* out);
+using BlockFn = void (*)(const T* s, const T* c, const T* origin, T* const* out);
 
 /// One kernel per SampleKind.
 template <class T>

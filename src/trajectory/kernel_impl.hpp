@@ -33,18 +33,19 @@ struct SimdPolicy {
 };
 
 template <class T, class P, tframe::detail::traj::SampleKind Kind>
-void eval_block(const T* s, const T* c, T* const* out) {
+void eval_block(const T* s, const T* c, const T* origin, T* const* out) {
     using namespace tframe::detail;
     using namespace tframe::detail::traj;
     using S = typename P::S;
     constexpr bool motion = Kind == SampleKind::linear_motion || Kind == SampleKind::cubic_motion;
+    const V3<S> o{S(origin[0]), S(origin[1]), S(origin[2])};
     for (std::size_t i = 0; i < kBlock; i += P::width) {
         S v[kSegmentScalars];
         for (std::size_t j = 0; j < std::size_t(kSegmentScalars); ++j) v[j] = P::load(c + j * kBlock + i);
         const Segment<S> g{{v[0], v[1], v[2]},    {v[3], v[4], v[5]},     {v[6], v[7], v[8]},
                            {v[9], v[10], v[11]},  {v[12], v[13], v[14], v[15]},
                            {v[16], v[17], v[18]}, {v[19], v[20], v[21]}, {v[22], v[23], v[24]}};
-        const MovingState<S> st = eval_segment<P, Kind>(g, P::load(s + i));
+        const MovingState<S> st = eval_segment<P, Kind>(g, P::load(s + i), o);
         const auto put3 = [&](std::size_t k, const V3<S>& x) {
             P::store(out[k] + i, x.x), P::store(out[k + 1] + i, x.y), P::store(out[k + 2] + i, x.z);
         };

@@ -71,6 +71,14 @@ const tr::BlockKernels<T>& kernels_for(Isa isa) {
     }
 }
 
+/// x rounded to T. Out of line: inlined into build(), GCC 12 -O3 dropped the round
+/// trip double(static_cast<float>(x)) (tests/trajectory_test.cpp checks the result).
+template <class T>
+[[gnu::noinline]] double rounded_to(double x) {
+    const T y = static_cast<T>(x);
+    return double(y);
+}
+
 /// 3x3 matrix of the linear map v -> f(v).
 template <class F>
 Eigen::Matrix3d matrix_of(F f) {
@@ -207,6 +215,10 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
     std::vector<Q4<double>> Q(n);
     for (std::size_t k = 0; k < n; ++k) P[k] = detail::lanes(poses[k].pos()), Q[k] = detail::lanes(poses[k].rot());
 
+    // Positions relative to the first, rounded to T (exact in T, so adding it back rounds
+    // once): a float trajectory at 4e5 m keeps millimetres in local evaluations.
+    origin_ = Vec3<double>(rounded_to<T>(P[0].x), rounded_to<T>(P[0].y), rounded_to<T>(P[0].z));
+    const V3<double> o = detail::lanes(origin_);
     std::vector<tr::Segment<double>> seg(N + 2);
     const V3<double> zero{0, 0, 0};
     // Positions. Natural cubic spline: second derivatives M_k with M_0 = M_N = 0 and
@@ -235,7 +247,7 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
     }
     for (std::size_t k = 0; k < N; ++k) {
         const V3<double> dk = P[k + 1] - P[k];
-        seg[k].p0 = P[k];
+        seg[k].p0 = P[k] - o;
         seg[k].p1 = (1 / h[k]) * dk - (h[k] / 6) * (2.0 * M[k] + M[k + 1]);
         seg[k].p2 = 0.5 * M[k];
         seg[k].p3 = (1 / (6 * h[k])) * (M[k + 1] - M[k]);
@@ -261,7 +273,7 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
     for (std::size_t e = 0; e < 2; ++e) {
         tr::Segment<double>& g = seg[N + e];
         const std::size_t k = e == 0 ? 0 : N;
-        g.p0 = P[k], g.q0 = Q[k];
+        g.p0 = P[k] - o, g.q0 = Q[k];
         g.p1 = g.p2 = g.p3 = g.r1 = g.r2 = g.r3 = zero;
     }
     segments_.assign((N + 2) * tr::kSegmentScalars, T(0));
@@ -336,7 +348,7 @@ void Trajectory<T>::check_times(std::span<const double> times, const char* fn) c
 }
 
 template <class T>
-void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motion) const {
+void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motion, bool local) const {
     const std::size_t n = times.size();
     if (n == 0) return;
     const int kind = (interp_ == Interp::cubic ? 2 : 0) + (motion ? 1 : 0);
@@ -345,6 +357,8 @@ void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motio
     const Resolver<T> resolve{times_.data(), times_.size(), lookup_.data(), lookup_.size() - 1, bucket_scale_,
                               extrapolation_};
     const T* rec = segments_.data();
+    const T origin[3] = {local ? T(0) : static_cast<T>(origin_.x()), local ? T(0) : static_cast<T>(origin_.y()),
+                         local ? T(0) : static_cast<T>(origin_.z())};
     constexpr std::size_t B = tr::kBlock, C = tr::kSegmentScalars;
     // One contiguous range of whole blocks of 4096 samples per task: every sample is
     // computed by the same instructions whatever the split (bit-identical for any
@@ -364,10 +378,10 @@ void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motio
             T* o[21];
             if (count == B) {
                 for (std::size_t k = 0; k < ncomp; ++k) o[k] = out[k] + b;
-                fn(s, c, o);
+                fn(s, c, origin, o);
             } else {
                 for (std::size_t k = 0; k < ncomp; ++k) o[k] = tmp + k * B;
-                fn(s, c, o);
+                fn(s, c, origin, o);
                 for (std::size_t k = 0; k < ncomp; ++k) std::copy_n(tmp + k * B, count, out[k] + b);
             }
         }
@@ -385,7 +399,7 @@ template <class T>
 MovingFrameBatch<T> Trajectory<T>::eval(std::span<const double> times) const {
     check_times(times, "tframe::Trajectory::eval");
     MovingFrameBatch<T> out(times.size());
-    run(times, out.components(), true);
+    run(times, out.components(), true, false);
     return out;
 }
 
@@ -393,21 +407,21 @@ template <class T>
 void Trajectory<T>::eval(std::span<const double> times, SoaRef<T, 21>& out) const {
     if (out.size() != times.size()) detail::throw_size_mismatch("tframe::Trajectory::eval output", out.size(), times.size());
     check_times(times, "tframe::Trajectory::eval");
-    run(times, out.components(), true);
+    run(times, out.components(), true, false);
 }
 
 template <class T>
 void Trajectory<T>::eval(std::span<const double> times, MovingFrameBatch<T>& out) const {
     check_times(times, "tframe::Trajectory::eval");
     if (out.size() != times.size()) out = MovingFrameBatch<T>(times.size());
-    run(times, out.components(), true);
+    run(times, out.components(), true, false);
 }
 
 template <class T>
 FrameBatch<T> Trajectory<T>::eval_poses(std::span<const double> times) const {
     check_times(times, "tframe::Trajectory::eval_poses");
     FrameBatch<T> out(times.size());
-    run(times, out.components(), false);
+    run(times, out.components(), false, false);
     return out;
 }
 
@@ -416,18 +430,43 @@ void Trajectory<T>::eval_poses(std::span<const double> times, SoaRef<T, 7>& out)
     if (out.size() != times.size())
         detail::throw_size_mismatch("tframe::Trajectory::eval_poses output", out.size(), times.size());
     check_times(times, "tframe::Trajectory::eval_poses");
-    run(times, out.components(), false);
+    run(times, out.components(), false, false);
 }
 
 template <class T>
 void Trajectory<T>::eval_poses(std::span<const double> times, FrameBatch<T>& out) const {
     check_times(times, "tframe::Trajectory::eval_poses");
     if (out.size() != times.size()) out = FrameBatch<T>(times.size());
-    run(times, out.components(), false);
+    run(times, out.components(), false, false);
+}
+
+template <class T>
+void Trajectory<T>::eval_local(std::span<const double> times, SoaRef<T, 21>& out) const {
+    if (out.size() != times.size()) detail::throw_size_mismatch("tframe::Trajectory::eval_local output", out.size(), times.size());
+    check_times(times, "tframe::Trajectory::eval_local");
+    run(times, out.components(), true, true);
+}
+
+template <class T>
+void Trajectory<T>::eval_poses_local(std::span<const double> times, SoaRef<T, 7>& out) const {
+    if (out.size() != times.size())
+        detail::throw_size_mismatch("tframe::Trajectory::eval_poses_local output", out.size(), times.size());
+    check_times(times, "tframe::Trajectory::eval_poses_local");
+    run(times, out.components(), false, true);
 }
 
 template <class T>
 MovingFrame<T> Trajectory<T>::at(double t) const {
+    return at_impl(t, false);
+}
+
+template <class T>
+MovingFrame<T> Trajectory<T>::at_local(double t) const {
+    return at_impl(t, true);
+}
+
+template <class T>
+MovingFrame<T> Trajectory<T>::at_impl(double t, bool local) const {
     check_times(std::span<const double>(&t, 1), "tframe::Trajectory::at");
     const Resolver<T> resolve{times_.data(), times_.size(), lookup_.data(), lookup_.size() - 1, bucket_scale_,
                               extrapolation_};
@@ -438,9 +477,10 @@ MovingFrame<T> Trajectory<T>::at(double t) const {
                            {v[16], v[17], v[18]}, {v[19], v[20], v[21]}, {v[22], v[23], v[24]}};
     const T s = static_cast<T>(r.s);
     using M = tr::ScalarMath<T>;
+    const V3<T> o = local ? V3<T>{T(0), T(0), T(0)} : detail::lanes(Vec3<T>(origin_.cast<T>()));
     const detail::MovingState<T> st = interp_ == Interp::cubic
-                                          ? tr::eval_segment<M, tr::SampleKind::cubic_motion>(g, s)
-                                          : tr::eval_segment<M, tr::SampleKind::linear_motion>(g, s);
+                                          ? tr::eval_segment<M, tr::SampleKind::cubic_motion>(g, s, o)
+                                          : tr::eval_segment<M, tr::SampleKind::linear_motion>(g, s, o);
     return detail::to_moving_frame(st);
 }
 
@@ -550,19 +590,30 @@ void check_deskew(const SoaRef<T, 3>& points, std::span<const double> times, con
 }
 
 /// p_i >> χ_{s,(b)} >> χ_{b,(w)}(t_i) [<< ref], chunk by chunk (the frames stay in cache).
+/// For directions, every frame by its rotation alone.
 template <class T>
 void deskew_impl(const SoaRef<T, 3>& points, std::span<const double> times, const Trajectory<T>& traj,
-                 const Frame<T>& sensor_in_body, const Frame<T>* ref, SoaRef<T, 3>& out) {
+                 const Frame<T>& sensor_in_body, const Frame<T>* ref, SoaRef<T, 3>& out, bool directions) {
+    const Vec3<T> zero = Vec3<T>::Zero();
+    const Frame<T> sb = directions ? Frame<T>::from_unit(zero, sensor_in_body.rot()) : sensor_in_body;
+    // In the world translated to traj.origin() (exact in T): float keeps its digits; to
+    // world, the translation back is the chain's last step.
+    const Frame<T> r = ref == nullptr ? Frame<T>::from_unit(directions ? zero : traj.origin().template cast<T>(),
+                                                            Quat<T>::Identity())
+                       : directions ? Frame<T>::from_unit(zero, ref->rot())
+                                    : *ref;
     for_chunks(points.size(), [&](std::size_t begin, std::size_t end) {
         FrameBatch<T> body(std::min(kDeskewChunk, end - begin));
         for (std::size_t b = begin; b < end; b += kDeskewChunk) {
             const std::size_t len = std::min(kDeskewChunk, end - b);
             if (body.size() != len) body = FrameBatch<T>(len);
-            traj.eval_poses(times.subspan(b, len), body);
+            traj.eval_poses_local(times.subspan(b, len), body);
+            if (directions)
+                for (std::size_t k = 0; k < 3; ++k) std::fill_n(body.component(k), len, T(0));
             const SoaView<T, 3> in = sub(points, b, len);
             SoaView<T, 3> o = sub(out, b, len);
-            if (ref != nullptr) o = in >> sensor_in_body >> body << *ref;
-            else o = in >> sensor_in_body >> body;
+            if (ref != nullptr) o = in >> sb >> body << r;
+            else o = in >> sb >> body >> r;
         }
     });
 }
@@ -573,6 +624,7 @@ MovingPoints<T> deskew_moving_impl(const SoaRef<T, 3>& points, std::span<const d
                                    const MovingFrame<T>* ref, const char* fn) {
     MovingPoints<T> out(points.size());
     check_deskew(points, times, traj, points.size(), fn);
+    const Frame<T> to_world = Frame<T>::from_unit(traj.origin().template cast<T>(), Quat<T>::Identity());
     const std::vector<T> zeros(kDeskewChunk, T(0));
     T* z = const_cast<T*>(zeros.data());  // read only: the points' velocity and acceleration
     for_chunks(points.size(), [&](std::size_t begin, std::size_t end) {
@@ -580,13 +632,13 @@ MovingPoints<T> deskew_moving_impl(const SoaRef<T, 3>& points, std::span<const d
         for (std::size_t b = begin; b < end; b += kDeskewChunk) {
             const std::size_t len = std::min(kDeskewChunk, end - b);
             if (body.size() != len) body = MovingFrameBatch<T>(len);
-            traj.eval(times.subspan(b, len), body);
+            traj.eval_local(times.subspan(b, len), body);
             const SoaView<T, 9> in({points.component(0) + b, points.component(1) + b, points.component(2) + b, z, z, z,
                                     z, z, z},
                                    len);
             SoaView<T, 9> o = sub(static_cast<const SoaRef<T, 9>&>(out), b, len);
             if (ref != nullptr) o = in >> sensor_in_body >> body << *ref;
-            else o = in >> sensor_in_body >> body;
+            else o = in >> sensor_in_body >> body >> to_world;
         }
     });
     return out;
@@ -598,8 +650,8 @@ template <class T>
 void deskew(const SoaRef<T, 3>& points, std::span<const double> point_times, const Trajectory<T>& traj,
             const Frame<T>& sensor_in_body, double t_ref, SoaRef<T, 3>& out) {
     check_deskew(points, point_times, traj, out.size(), "tframe::deskew");
-    const Frame<T> ref = (MovingFrame<T>(sensor_in_body) >> traj.at(t_ref)).frame();
-    deskew_impl(points, point_times, traj, sensor_in_body, &ref, out);
+    const Frame<T> ref = (MovingFrame<T>(sensor_in_body) >> traj.at_local(t_ref)).frame();
+    deskew_impl(points, point_times, traj, sensor_in_body, &ref, out, false);
 }
 
 template <class T>
@@ -614,7 +666,7 @@ template <class T>
 void deskew_to_world(const SoaRef<T, 3>& points, std::span<const double> point_times, const Trajectory<T>& traj,
                      const Frame<T>& sensor_in_body, SoaRef<T, 3>& out) {
     check_deskew(points, point_times, traj, out.size(), "tframe::deskew_to_world");
-    deskew_impl<T>(points, point_times, traj, sensor_in_body, nullptr, out);
+    deskew_impl<T>(points, point_times, traj, sensor_in_body, nullptr, out, false);
 }
 
 template <class T>
@@ -628,7 +680,7 @@ Points<T> deskew_to_world(const SoaRef<T, 3>& points, std::span<const double> po
 template <class T>
 MovingPoints<T> deskew_moving(const SoaRef<T, 3>& points, std::span<const double> point_times,
                               const Trajectory<T>& traj, const Frame<T>& sensor_in_body, double t_ref) {
-    const MovingFrame<T> ref = MovingFrame<T>(sensor_in_body) >> traj.at(t_ref);
+    const MovingFrame<T> ref = MovingFrame<T>(sensor_in_body) >> traj.at_local(t_ref);
     return deskew_moving_impl(points, point_times, traj, sensor_in_body, &ref, "tframe::deskew_moving");
 }
 
@@ -637,6 +689,21 @@ MovingPoints<T> deskew_moving_to_world(const SoaRef<T, 3>& points, std::span<con
                                        const Trajectory<T>& traj, const Frame<T>& sensor_in_body) {
     return deskew_moving_impl<T>(points, point_times, traj, sensor_in_body, nullptr,
                                  "tframe::deskew_moving_to_world");
+}
+
+template <class T>
+void deskew_directions(const SoaRef<T, 3>& dirs, std::span<const double> times, const Trajectory<T>& traj,
+                       const Frame<T>& sensor_in_body, double t_ref, SoaRef<T, 3>& out) {
+    check_deskew(dirs, times, traj, out.size(), "tframe::deskew_directions");
+    const Frame<T> ref = (MovingFrame<T>(sensor_in_body) >> traj.at_local(t_ref)).frame();
+    deskew_impl(dirs, times, traj, sensor_in_body, &ref, out, true);
+}
+
+template <class T>
+void deskew_directions_to_world(const SoaRef<T, 3>& dirs, std::span<const double> times, const Trajectory<T>& traj,
+                                const Frame<T>& sensor_in_body, SoaRef<T, 3>& out) {
+    check_deskew(dirs, times, traj, out.size(), "tframe::deskew_directions_to_world");
+    deskew_impl<T>(dirs, times, traj, sensor_in_body, nullptr, out, true);
 }
 
 #define TFRAME_DESKEW(T)                                                                                         \
@@ -651,7 +718,11 @@ MovingPoints<T> deskew_moving_to_world(const SoaRef<T, 3>& points, std::span<con
     template MovingPoints<T> deskew_moving<T>(const SoaRef<T, 3>&, std::span<const double>,                      \
                                               const Trajectory<T>&, const Frame<T>&, double);                    \
     template MovingPoints<T> deskew_moving_to_world<T>(const SoaRef<T, 3>&, std::span<const double>,             \
-                                                       const Trajectory<T>&, const Frame<T>&);
+                                                       const Trajectory<T>&, const Frame<T>&);      \
+    template void deskew_directions<T>(const SoaRef<T, 3>&, std::span<const double>, const Trajectory<T>&,       \
+                                       const Frame<T>&, double, SoaRef<T, 3>&);                                  \
+    template void deskew_directions_to_world<T>(const SoaRef<T, 3>&, std::span<const double>,                    \
+                                                const Trajectory<T>&, const Frame<T>&, SoaRef<T, 3>&);
 TFRAME_DESKEW(float)
 TFRAME_DESKEW(double)
 #undef TFRAME_DESKEW

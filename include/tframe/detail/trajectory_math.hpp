@@ -143,18 +143,20 @@ enum class SampleKind {
     cubic_motion,   ///< ω = J(θ)θ̇, α as above
 };
 
-/// χ_{body,(world)} at s on a segment: r, ṙ, r̈ as the derivatives of r(s); q as above,
+/// χ_{body,(world)} at s on a segment, with the segment's positions relative to `origin`
+/// (added last: r = origin + r(s), so a float trajectory far from the world's origin
+/// keeps its digits until the final rounding): r, ṙ, r̈ as the derivatives of r(s); q as above,
 /// with ω and α local (docs/notation.md), stored as q̇ = ½ q ⊗ (0, ω),
 /// q̈ = q ⊗ (−¼|ω|², ½ α) (kinematics.hpp). For the pose kinds only origin.p and rot.q
 /// are set.
 template <class M, SampleKind Kind, class S>
-TFRAME_FORMULA MovingState<S> eval_segment(const Segment<S>& g, const S& s) {
+TFRAME_FORMULA MovingState<S> eval_segment(const Segment<S>& g, const S& s, const V3<S>& origin) {
     using T = typename M::Scalar;
     constexpr bool cubic = Kind == SampleKind::cubic_pose || Kind == SampleKind::cubic_motion;
     constexpr bool motion = Kind == SampleKind::linear_motion || Kind == SampleKind::cubic_motion;
     const S two(T(2)), three(T(3)), six(T(6));
     MovingState<S> out;
-    out.origin.p = g.p0 + s * (g.p1 + s * (g.p2 + s * g.p3));
+    out.origin.p = origin + (g.p0 + s * (g.p1 + s * (g.p2 + s * g.p3)));
     const V3<S> th = cubic ? s * (g.r1 + s * (g.r2 + s * g.r3)) : s * g.r1;
     const So3Coeffs<S> c = so3_coeffs<M>(th);
     out.rot.q = qmul(g.q0, exp_quat(c, th));

@@ -1,0 +1,331 @@
+// src/cli/deskew.cpp - `tframe deskew`: LiDAR motion compensation of a PLY scan whose
+// vertices carry their own time.
+//
+//   tframe deskew IN.ply OUT.ply --trajectory POSES.tum [--time-field NAME] [--time-unit s|ms|us|ns]
+//          [--time-offset SECONDS] [--ref start|mid|end|SECONDS | --to world] [--interp linear|cubic]
+//          [--extrinsic-pos x,y,z --extrinsic-rot w,x,y,z | --chain FILE --from SENSOR --to BODY]
+//          [--threads N] [--chunk N] [--ascii] [--quiet]
+//
+// Vertex i, measured in the sensor frame at t_i = offset + value × unit, goes to the
+// sensor frame at t_ref: p' = p >> χ_{s,(w)}(t_i) << χ_{s,(w)}(t_ref) (tframe::deskew), or
+// to the world with --to world (with --chain, whose --to names the body, a second
+// `--to world`). --ref start/mid/end: the earliest point time, the midpoint of earliest
+// and latest, the latest (a first pass over the time column); default mid. Normals turn
+// with their points; every other property, the time field included, is written back
+// unchanged. Streams in chunks (bounded memory); the output appears only when complete.
+#include <tbb/global_control.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <array>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "options.hpp"
+#include "tframe/frame_tree.hpp"
+#include "tframe/ply.hpp"
+#include "tframe/trajectory.hpp"
+
+namespace tframe::cli {
+
+const char* const kDeskewUsage =
+    "  tframe deskew IN.ply OUT.ply --trajectory POSES.tum [--time-field NAME] [--time-unit s|ms|us|ns]\n"
+    "         [--time-offset SECONDS] [--ref start|mid|end|SECONDS | --to world] [--interp linear|cubic]\n"
+    "         [--extrinsic-pos x,y,z --extrinsic-rot w,x,y,z | --chain FILE --from SENSOR --to BODY [--to world]]\n"
+    "         [--threads N] [--chunk N] [--ascii] [--quiet]\n";
+
+namespace {
+
+constexpr std::size_t kChunkBytes = std::size_t(256) << 10;
+
+std::string num(double v) {
+    std::ostringstream o;
+    o.precision(17);
+    o << v;
+    return o.str();
+}
+
+struct Setup {
+    std::string in, out, poses;
+    Interp interp = Interp::cubic;
+    std::optional<std::string> time_field;
+    double unit = 1, offset = 0;
+    bool to_world = false;
+    std::string ref = "mid";  ///< start, mid, end or a number
+    Frame<double> sensor_in_body;
+    bool ascii = false, quiet = false;
+    std::size_t chunk_records = kChunkBytes;
+};
+
+/// The vertex element's columns that deskew reads.
+struct Columns {
+    std::size_t element = 0, x = 0, y = 0, z = 0, time = 0;
+    std::optional<std::array<std::size_t, 3>> normal;
+    std::string time_name;
+};
+
+Columns find_columns(const ply::Header& h, const Setup& s) {
+    const auto v = h.find("vertex");
+    if (!v) throw std::runtime_error(s.in + ": no 'vertex' element");
+    const ply::Element& e = h.elements[*v];
+    const auto scalar = [&](const std::string& name) -> std::optional<std::size_t> {
+        const auto i = e.find(name);
+        if (i && e.properties[*i].is_list)
+            throw std::runtime_error(s.in + ": the vertex property '" + name + "' is a list; it must be a single value");
+        return i;
+    };
+    Columns c;
+    c.element = *v;
+    const auto x = scalar("x"), y = scalar("y"), z = scalar("z");
+    if (!x || !y || !z) throw std::runtime_error(s.in + ": the vertex element needs x, y and z");
+    c.x = *x, c.y = *y, c.z = *z;
+    const auto nx = scalar("nx"), ny = scalar("ny"), nz = scalar("nz");
+    if (nx && ny && nz) c.normal = std::array<std::size_t, 3>{*nx, *ny, *nz};
+    std::optional<std::size_t> t;
+    if (s.time_field) {
+        c.time_name = *s.time_field;
+        t = scalar(c.time_name);
+    } else {
+        for (const char* name : {"t", "time", "timestamp"})
+            if ((t = scalar(name))) {
+                c.time_name = name;
+                break;
+            }
+    }
+    if (!t) {
+        std::string props;
+        for (const auto& p : e.properties) props += (props.empty() ? "" : ", ") + p.name;
+        throw std::runtime_error(s.in + ": no time field " +
+                                 (s.time_field ? "'" + *s.time_field + "'" : std::string("(none of t, time, timestamp)")) +
+                                 " in the vertex element; its properties: " + props +
+                                 " (choose one with --time-field NAME)");
+    }
+    c.time = *t;
+    return c;
+}
+
+class Progress {
+public:
+    Progress(bool enabled, std::uint64_t total) : enabled_(enabled && isatty(2)), total_(total) {}
+    void update(std::uint64_t done) {
+        if (!enabled_ || total_ == 0) return;
+        const int pct = int(100 * done / total_);
+        if (pct == last_) return;
+        last_ = pct;
+        std::fprintf(stderr, "\r[%-40s] %3d %%", std::string(std::size_t(pct * 40 / 100), '#').c_str(), pct);
+        if (pct == 100) std::fprintf(stderr, "\n");
+    }
+
+private:
+    bool enabled_;
+    std::uint64_t total_;
+    int last_ = -1;
+};
+
+/// The point times of a chunk, each checked: a number, inside the trajectory.
+template <class T>
+void chunk_times(const ply::Column& col, std::size_t n, const Setup& s, std::uint64_t first, const Trajectory<T>* traj,
+                 std::vector<double>& t) {
+    t.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        t[i] = s.offset + col.get(i) * s.unit;
+        if (!std::isfinite(t[i]))
+            throw std::runtime_error(s.in + ": vertex " + std::to_string(first + i) + ": time " + num(t[i]) + " is not finite");
+        if (traj && !(t[i] >= traj->start_time() && t[i] <= traj->end_time()))
+            throw std::runtime_error(s.in + ": vertex " + std::to_string(first + i) + ": time " + num(t[i]) +
+                                     " s is outside the trajectory's time range [" + num(traj->start_time()) + ", " +
+                                     num(traj->end_time()) + "] (" + s.poses + ")");
+    }
+}
+
+/// The earliest and latest point time (a first pass over the time column).
+template <class T>
+std::pair<double, double> time_range(const Setup& s, const Columns& c, const Trajectory<T>& traj) {
+    ply::PlyReader r(s.in);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    std::uint64_t first = 0;
+    ply::Chunk chunk;
+    std::vector<double> t;
+    while (const auto e = r.current_element()) {
+        if (*e != c.element) {
+            r.skip_element();
+            continue;
+        }
+        r.read(chunk, s.chunk_records, kChunkBytes);
+        chunk_times<T>(chunk.columns[c.time], chunk.size, s, first, &traj, t);
+        for (double x : t) lo = std::min(lo, x), hi = std::max(hi, x);
+        first += chunk.size;
+    }
+    if (first == 0) throw std::runtime_error(s.in + ": no vertices: --ref " + s.ref + " has no point times");
+    return {lo, hi};
+}
+
+template <class T>
+int run(const Setup& s, const Columns& c) {
+    const Trajectory<T> traj = Trajectory<T>::read_tum(s.poses, s.interp);
+    double t_ref = 0;
+    if (!s.to_world) {
+        if (s.ref == "start" || s.ref == "mid" || s.ref == "end") {
+            const auto [lo, hi] = time_range<T>(s, c, traj);
+            t_ref = s.ref == "start" ? lo : s.ref == "end" ? hi : lo + 0.5 * (hi - lo);
+        } else {
+            t_ref = parse_numbers("--ref", s.ref, 1)[0];
+        }
+        if (!(t_ref >= traj.start_time() && t_ref <= traj.end_time()))
+            throw std::runtime_error("the reference time " + num(t_ref) + " s (--ref " + s.ref +
+                                     ") is outside the trajectory's time range [" + num(traj.start_time()) + ", " +
+                                     num(traj.end_time()) + "] (" + s.poses + ")");
+    }
+    const Frame<T> sb = s.sensor_in_body.cast<T>();
+    ply::PlyReader reader(s.in);
+    ply::Header header = reader.header();
+    header.format = s.ascii ? ply::Format::ascii : ply::Format::binary_little_endian;
+    ply::PlyWriter writer(s.out, header);
+    Progress progress(!s.quiet, reader.file_size());
+    ply::Chunk chunk;
+    std::vector<double> t;
+    std::uint64_t vertices = 0;
+    while (const auto e = reader.current_element()) {
+        const bool is_vertex = *e == c.element;
+        reader.read(chunk, s.chunk_records, kChunkBytes);
+        if (is_vertex && chunk.size > 0) {
+            const std::size_t n = chunk.size;
+            chunk_times<T>(chunk.columns[c.time], n, s, vertices, &traj, t);
+            const auto view = [&](std::size_t a, std::size_t b, std::size_t d, const char* what) {
+                auto& ca = chunk.columns[a];
+                auto& cb = chunk.columns[b];
+                auto& cd = chunk.columns[d];
+                if (ca.type() != ply::type_of<T>() || cb.type() != ply::type_of<T>() || cd.type() != ply::type_of<T>())
+                    throw std::runtime_error(s.in + ": the vertex " + what + " must be all float or all double");
+                return view_points(ca.as<T>().data(), cb.as<T>().data(), cd.as<T>().data(), n);
+            };
+            auto p = view(c.x, c.y, c.z, "coordinates x, y, z");
+            for (std::size_t i = 0; i < n; ++i)
+                if (std::isinf(p.component(0)[i]) || std::isinf(p.component(1)[i]) || std::isinf(p.component(2)[i]))
+                    throw std::runtime_error(s.in + ": vertex " + std::to_string(vertices + i) +
+                                             ": a coordinate is infinite (NaN marks a missing point; infinity is refused)");
+            if (s.to_world) deskew_to_world(p, t, traj, sb, p);
+            else deskew(p, t, traj, sb, t_ref, p);
+            if (c.normal) {
+                auto nv = view((*c.normal)[0], (*c.normal)[1], (*c.normal)[2], "normals nx, ny, nz");
+                if (s.to_world) deskew_directions_to_world(nv, t, traj, sb, nv);
+                else deskew_directions(nv, t, traj, sb, t_ref, nv);
+            }
+            vertices += n;
+        }
+        writer.write(chunk);
+        progress.update(reader.position());
+    }
+    writer.close();
+    if (!s.quiet) {
+        const std::string to = s.to_world ? std::string("world") : "the sensor frame at t = " + num(t_ref) + " s";
+        std::fprintf(stderr, "tframe: %llu vertices of %s deskewed along %s (%s, time field '%s') to %s -> %s\n",
+                     static_cast<unsigned long long>(vertices), s.in.c_str(), s.poses.c_str(), interp_name(s.interp),
+                     c.time_name.c_str(), to.c_str(), s.out.c_str());
+    }
+    return 0;
+}
+
+Setup parse_setup(const ParsedArgs& a) {
+    Setup s;
+    if (a.positional.size() != 2) throw UsageError("deskew takes an input and an output file");
+    s.in = a.positional[0], s.out = a.positional[1];
+    if (!a.has("--trajectory")) throw UsageError("deskew needs --trajectory POSES.tum");
+    s.poses = a.one("--trajectory");
+    if (a.has("--interp")) {
+        try {
+            s.interp = parse_interp(a.one("--interp"));
+        } catch (const std::invalid_argument& e) {
+            throw UsageError(std::string("--interp: ") + e.what());
+        }
+    }
+    if (a.has("--time-field")) s.time_field = a.one("--time-field");
+    if (a.has("--time-unit")) {
+        const std::string& u = a.one("--time-unit");
+        if (u == "s") s.unit = 1;
+        else if (u == "ms") s.unit = 1e-3;
+        else if (u == "us") s.unit = 1e-6;
+        else if (u == "ns") s.unit = 1e-9;
+        else throw UsageError("--time-unit: expected s, ms, us or ns, got '" + u + "'");
+    }
+    if (a.has("--time-offset")) s.offset = parse_numbers("--time-offset", a.one("--time-offset"), 1)[0];
+    std::vector<std::string> to = a.has("--to") ? a.values.at("--to") : std::vector<std::string>{};
+    if (a.has("--chain")) {
+        if (a.has("--extrinsic-pos") || a.has("--extrinsic-rot"))
+            throw UsageError("give either --chain or --extrinsic-pos/--extrinsic-rot, not both");
+        if (!a.has("--from") || to.empty()) throw UsageError("--chain needs --from SENSOR and --to BODY");
+        if (to.size() > 2 || (to.size() == 2 && to[1] != "world"))
+            throw UsageError("with --chain, --to names the body frame; a second --to can only be 'world'");
+        const ChainFile chain = load_chain(a.one("--chain"));
+        s.sensor_in_body = chain.tree.resolve(a.one("--from"), to[0]).value();
+        s.to_world = to.size() == 2;
+    } else {
+        if (a.has("--from")) throw UsageError("--from needs --chain");
+        if (to.size() > 1) throw UsageError("--to is given twice");
+        if (to.size() == 1 && to[0] != "world")
+            throw UsageError("--to: without --chain the only target is 'world', got '" + to[0] + "'");
+        s.to_world = to.size() == 1;
+        Vec3<double> pos = Vec3<double>::Zero();
+        Quat<double> rot = Quat<double>::Identity();
+        if (a.has("--extrinsic-pos")) {
+            const auto p = parse_numbers("--extrinsic-pos", a.one("--extrinsic-pos"), 3);
+            pos = Vec3<double>(p[0], p[1], p[2]);
+        }
+        if (a.has("--extrinsic-rot")) {
+            const auto q = parse_numbers("--extrinsic-rot", a.one("--extrinsic-rot"), 4);
+            try {
+                rot = Frame<double>(pos, Quat<double>(q[0], q[1], q[2], q[3])).rot();
+            } catch (const std::invalid_argument& e) {
+                throw UsageError(std::string("--extrinsic-rot: ") + e.what());
+            }
+        }
+        s.sensor_in_body = Frame<double>(pos, rot);
+    }
+    if (a.has("--ref")) {
+        if (s.to_world) throw UsageError("give either --ref or --to world, not both");
+        s.ref = a.one("--ref");
+        if (s.ref != "start" && s.ref != "mid" && s.ref != "end") parse_numbers("--ref", s.ref, 1);
+    }
+    if (a.has("--chunk")) {
+        const double n = parse_numbers("--chunk", a.one("--chunk"), 1)[0];
+        if (!(n >= 1 && n <= 1e9 && n == std::floor(n))) throw UsageError("--chunk: expected a whole number from 1 to 10^9");
+        s.chunk_records = std::size_t(n);
+    }
+    s.ascii = a.flags.count("--ascii") != 0;
+    s.quiet = a.flags.count("--quiet") != 0;
+    return s;
+}
+
+}  // namespace
+
+int deskew_command(int argc, char** argv) {
+    try {
+        const ParsedArgs a = parse_args(argc, argv,
+                                        {"--trajectory", "--time-field", "--time-unit", "--time-offset", "--ref", "--to",
+                                         "--interp", "--extrinsic-pos", "--extrinsic-rot", "--chain", "--from",
+                                         "--threads", "--chunk"},
+                                        {"--ascii", "--quiet"}, {"--to"});
+        const Setup s = parse_setup(a);
+        std::optional<tbb::global_control> threads;
+        if (a.has("--threads"))
+            threads.emplace(tbb::global_control::max_allowed_parallelism, parse_threads(a.one("--threads")));
+        ply::PlyReader probe(s.in);
+        const ply::Header header = probe.header();
+        const Columns c = find_columns(header, s);
+        const ply::Type xt = header.elements[c.element].properties[c.x].type;
+        return xt == ply::Type::float32 ? run<float>(s, c) : run<double>(s, c);
+    } catch (const UsageError& e) {
+        std::fprintf(stderr, "tframe: %s\nusage:\n%s", e.what(), kDeskewUsage);
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "tframe: %s\n", e.what());
+        return 1;
+    }
+}
+
+}  // namespace tframe::cli

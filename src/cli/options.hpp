@@ -1,0 +1,83 @@
+// src/cli/options.hpp - option parsing shared by the commands in their own files
+// (trajectory.cpp, deskew.cpp): `--name value` options, `--flag` flags, positionals.
+#pragma once
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tframe::cli {
+
+/// A usage error: exit code 2 with the command's usage text.
+struct UsageError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+struct ParsedArgs {
+    std::vector<std::string> positional;
+    std::map<std::string, std::vector<std::string>> values;  ///< every value given, in order
+    std::set<std::string> flags;
+
+    bool has(const std::string& k) const { return values.count(k) != 0; }
+    /// The one value of k (a second one is a usage error unless repeatable).
+    const std::string& one(const std::string& k) const {
+        const auto& v = values.at(k);
+        if (v.size() != 1) throw UsageError(k + " is given twice");
+        return v.front();
+    }
+};
+
+/// argv[2..]: options from `with_value`, flags from `flags`; `repeatable` options may
+/// be given more than once.
+inline ParsedArgs parse_args(int argc, char** argv, const std::set<std::string>& with_value,
+                             const std::set<std::string>& flags, const std::set<std::string>& repeatable = {}) {
+    ParsedArgs p;
+    for (int i = 2; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (flags.count(a)) {
+            if (!p.flags.insert(a).second) throw UsageError(a + " is given twice");
+        } else if (a.size() > 2 && a.rfind("--", 0) == 0) {
+            if (!with_value.count(a)) throw UsageError("unknown option '" + a + "'");
+            if (i + 1 >= argc) throw UsageError(a + " needs a value");
+            auto& v = p.values[a];
+            if (!v.empty() && !repeatable.count(a)) throw UsageError(a + " is given twice");
+            v.push_back(argv[++i]);
+        } else {
+            p.positional.push_back(a);
+        }
+    }
+    return p;
+}
+
+/// `count` comma-separated finite numbers (a usage error otherwise).
+inline std::vector<double> parse_numbers(const std::string& what, const std::string& text, std::size_t count) {
+    std::vector<double> v;
+    std::size_t start = 0;
+    while (start <= text.size()) {
+        const std::size_t end = std::min(text.find(',', start), text.size());
+        const std::size_t plus = start < end && text[start] == '+' ? 1 : 0;
+        double x = 0;
+        const auto r = std::from_chars(text.data() + start + plus, text.data() + end, x);
+        if (r.ec != std::errc() || r.ptr != text.data() + end || !std::isfinite(x) || end == start + plus)
+            throw UsageError(what + ": expected " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
+        v.push_back(x);
+        start = end + 1;
+    }
+    if (v.size() != count)
+        throw UsageError(what + ": expected " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
+    return v;
+}
+
+/// --threads N: a whole number from 1 to 1024.
+inline std::size_t parse_threads(const std::string& text) {
+    const double n = parse_numbers("--threads", text, 1)[0];
+    if (!(n >= 1 && n <= 1024 && n == std::floor(n))) throw UsageError("--threads: expected a whole number from 1 to 1024");
+    return std::size_t(n);
+}
+
+}  // namespace tframe::cli

@@ -1,0 +1,277 @@
+// tests/trajectory_cli_test.cpp - `tframe trajectory` and `tframe deskew` as a user runs
+// them (TFRAME_CLI): outputs against the library, exit codes, messages, and outputs
+// that appear only when complete.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tframe/ply.hpp"
+#include "tframe/trajectory.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace tframe;
+
+const std::string kData = TFRAME_TRAJ_DATA_DIR;
+
+struct ToolRun {
+    int code;
+    std::string output;
+};
+
+ToolRun tool(const std::string& args) {
+    const std::string cmd = std::string(TFRAME_CLI) + " " + args + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    if (p == nullptr) return {-1, "popen failed"};
+    std::string out;
+    char buf[4096];
+    while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+    const int status = pclose(p);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+class Dir {
+public:
+    Dir() : path_(fs::temp_directory_path() / ("tframe_traj_cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter()++))) {
+        fs::create_directories(path_);
+    }
+    ~Dir() { fs::remove_all(path_); }
+    std::string operator/(const std::string& name) const { return (path_ / name).string(); }
+
+private:
+    static int& counter() {
+        static int c = 0;
+        return c;
+    }
+    fs::path path_;
+};
+
+void write_text(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+std::string read_text(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+ToolRun trajectory(const std::string& args) { return tool("trajectory " + args); }
+ToolRun deskew_cmd(const std::string& args) { return tool("deskew " + args); }
+
+std::vector<std::vector<double>> read_csv(const std::string& path, std::string& header) {
+    std::ifstream in(path);
+    std::getline(in, header);
+    std::vector<std::vector<double>> rows;
+    std::string line;
+    while (std::getline(in, line)) {
+        std::vector<double> row;
+        std::istringstream ls(line);
+        std::string cell;
+        while (std::getline(ls, cell, ',')) row.push_back(std::stod(cell));
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+TEST(TrajectoryCli, EvaluatesAtTheTimesOfACsvFile) {
+    Dir d;
+    const std::string poses = kData + "/unix.tum";
+    write_text(d / "at.csv", "t\n1700000000.123\n1700000001.5\r\n\n1700000003.25\n");
+    for (const char* interp : {"linear", "cubic"}) {
+        const ToolRun r = trajectory(poses + " --at " + (d / "at.csv") + " --interp " + interp + " --out " + (d / "out.csv"));
+        ASSERT_EQ(r.code, 0) << r.output;
+        std::string header;
+        const auto rows = read_csv(d / "out.csv", header);
+        EXPECT_EQ(header, "t,px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,ax,ay,az,alphax,alphay,alphaz");
+        ASSERT_EQ(rows.size(), 3u);
+        const auto traj = Trajectory<double>::read_tum(poses, parse_interp(interp));
+        for (const auto& row : rows) {
+            ASSERT_EQ(row.size(), 20u);
+            const MovingFrame<double> f = traj.at(row[0]);
+            const Vec3<double> w = f.ang_vel_parent(), a = f.ang_acc_parent();
+            const double want[20] = {row[0],      f.pos().x(), f.pos().y(), f.pos().z(), f.rot().w(),
+                                     f.rot().x(), f.rot().y(), f.rot().z(), f.vel().x(), f.vel().y(),
+                                     f.vel().z(), w.x(),       w.y(),       w.z(),       f.acc().x(),
+                                     f.acc().y(), f.acc().z(), a.x(),       a.y(),       a.z()};
+            for (int k = 0; k < 20; ++k)
+                EXPECT_NEAR(row[k], want[k], 1e-9 * std::max(1.0, std::abs(want[k]))) << interp << " column " << k;
+        }
+    }
+    // --float: the float trajectory, to stdout
+    const ToolRun f = trajectory(poses + " --at " + (d / "at.csv") + " --float");
+    ASSERT_EQ(f.code, 0) << f.output;
+    EXPECT_EQ(f.output.rfind("t,px,", 0), 0u);
+    EXPECT_EQ(std::count(f.output.begin(), f.output.end(), '\n'), 4);
+}
+
+TEST(TrajectoryCli, BadInputIsAnErrorAndLeavesTheOutputAlone) {
+    Dir d;
+    const std::string poses = kData + "/two.tum";
+    write_text(d / "out.csv", "precious\n");
+    write_text(d / "late.csv", "t\n10.1\n11\n");
+    ToolRun r = trajectory(poses + " --at " + (d / "late.csv") + " --out " + (d / "out.csv"));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("late.csv: tframe::Trajectory::eval: time 11 (index 1) is outside the trajectory's time range [10, 10.75]"),
+              std::string::npos)
+        << r.output;
+    write_text(d / "nohead.csv", "10.1\n");
+    r = trajectory(poses + " --at " + (d / "nohead.csv") + " --out " + (d / "out.csv"));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("nohead.csv:1: expected the header 't'"), std::string::npos) << r.output;
+    write_text(d / "word.csv", "t\n10.1\nsoon\n");
+    r = trajectory(poses + " --at " + (d / "word.csv") + " --out " + (d / "out.csv"));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("word.csv:3: 'soon' is not a number"), std::string::npos) << r.output;
+    write_text(d / "short.tum", "1 0 0 0 0 0 0 1\n2 0 0 0 0 0 1\n");
+    write_text(d / "ok.csv", "t\n1.5\n");
+    r = trajectory((d / "short.tum") + " --at " + (d / "ok.csv") + " --out " + (d / "out.csv"));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("short.tum:2: 7 values, expected 8"), std::string::npos) << r.output;
+    write_text(d / "back.tum", "1 0 0 0 0 0 0 1\n0.5 0 0 0 0 0 0 1\n");
+    r = trajectory((d / "back.tum") + " --at " + (d / "ok.csv") + " --out " + (d / "out.csv"));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("back.tum:2: time 0.5 is not greater than the previous 1"), std::string::npos) << r.output;
+    write_text(d / "one.tum", "1 0 0 0 0 0 0 1\n");
+    r = trajectory((d / "one.tum") + " --at " + (d / "ok.csv") + " --out " + (d / "out.csv"));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("1 poses; a trajectory needs at least 2"), std::string::npos) << r.output;
+    EXPECT_EQ(read_text(d / "out.csv"), "precious\n");
+    EXPECT_EQ(trajectory(poses + " --at " + (d / "ok.csv") + " --interp quintic").code, 2);
+    EXPECT_EQ(trajectory(poses).code, 2);
+}
+
+// ---- deskew ----
+
+/// A binary PLY scan: x, y, z float, normals, a time property of type TimeT, a color,
+/// and a face element after the vertices.
+template <class TimeT>
+void write_scan(const std::string& path, const std::vector<Vec3<float>>& p, const std::vector<TimeT>& t,
+                const char* time_name) {
+    ply::Cloud c;
+    c.header.format = ply::Format::binary_little_endian;
+    ply::Element v{"vertex", p.size(), {}};
+    for (const char* n : {"x", "y", "z", "nx", "ny", "nz"}) v.properties.push_back({n, ply::Type::float32, false, ply::Type::uint8});
+    v.properties.push_back({time_name, ply::type_of<TimeT>(), false, ply::Type::uint8});
+    v.properties.push_back({"red", ply::Type::uint8, false, ply::Type::uint8});
+    c.header.elements.push_back(v);
+    c.header.elements.push_back({"face", 1, {{"vertex_indices", ply::Type::int32, true, ply::Type::uint8}}});
+    ply::Chunk vc;
+    vc.size = p.size();
+    for (int k = 0; k < 6; ++k) vc.columns.push_back(ply::Column::of(ply::Type::float32));
+    vc.columns.push_back(ply::Column::of(ply::type_of<TimeT>()));
+    vc.columns.push_back(ply::Column::of(ply::Type::uint8));
+    for (int k = 0; k < 3; ++k) {
+        auto& xs = std::get<std::vector<float>>(vc.columns[std::size_t(k)].values);
+        auto& ns = std::get<std::vector<float>>(vc.columns[std::size_t(k + 3)].values);
+        for (std::size_t i = 0; i < p.size(); ++i) xs.push_back(p[i][k]), ns.push_back(k == 2 ? 1.0f : 0.0f);
+    }
+    std::get<std::vector<TimeT>>(vc.columns[6].values) = t;
+    auto& red = std::get<std::vector<std::uint8_t>>(vc.columns[7].values);
+    for (std::size_t i = 0; i < p.size(); ++i) red.push_back(std::uint8_t(i % 251));
+    ply::Chunk fc;
+    fc.size = 1;
+    fc.columns.push_back(ply::Column::of(ply::Type::int32, true));
+    fc.columns[0].offsets = {0, 3};
+    std::get<std::vector<std::int32_t>>(fc.columns[0].values) = {0, 1, 2};
+    c.elements = {vc, fc};
+    ply::write_ply(path, c);
+}
+
+TEST(DeskewCli, MatchesTheLibraryAndKeepsEveryOtherProperty) {
+    Dir d;
+    const std::string poses = kData + "/unix.tum";
+    const auto traj = Trajectory<float>::read_tum(poses, Interp::cubic);
+    const std::size_t n = 30000;
+    std::mt19937 rng(3);
+    std::normal_distribution<float> g(0, 10);
+    std::vector<Vec3<float>> p(n);
+    std::vector<double> t_abs(n);
+    std::vector<double> t_ms(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        p[i] = Vec3<float>(g(rng), g(rng), g(rng));
+        t_ms[i] = 1500.0 + 100.0 * double(i) / double(n);  // a 0.1 s sweep, in ms after an offset
+        t_abs[i] = 1700000000.0 + t_ms[i] * 1e-3;
+    }
+    write_scan<double>(d / "scan.ply", p, t_ms, "timestamp");
+    const Frame<float> sb(Vec3<float>(0.1f, 0.2f, 0.3f), Quat<float>(0.9f, 0.1f, 0.2f, 0.3f));
+    const std::string common = (d / "scan.ply") + " " + (d / "out.ply") + " --trajectory " + poses +
+                               " --time-unit ms --time-offset 1700000000 --extrinsic-pos 0.1,0.2,0.3 --extrinsic-rot " +
+                               "0.9,0.1,0.2,0.3 --quiet --chunk 7000";
+    const std::vector<Vec3<float>> in = p;
+    const Points<float> pts(in);
+    for (const std::string ref : {"mid", "start", "end", "1700000001.52", "world"}) {
+        const ToolRun r = deskew_cmd(common + (ref == "world" ? std::string(" --to world") : " --ref " + ref));
+        ASSERT_EQ(r.code, 0) << r.output;
+        const ply::Cloud out = ply::read_ply(d / "out.ply");
+        ASSERT_EQ(out.elements.size(), 2u);
+        ASSERT_EQ(out.elements[0].size, n);
+        const double t_ref = ref == "mid" ? t_abs.front() + 0.5 * (t_abs.back() - t_abs.front())
+                             : ref == "start" ? t_abs.front()
+                             : ref == "end"   ? t_abs.back()
+                                              : 1700000001.52;
+        const Points<float> want = ref == "world" ? deskew_to_world(pts, t_abs, traj, sb) : deskew(pts, t_abs, traj, sb, t_ref);
+        const auto& cols = out.elements[0].columns;
+        for (std::size_t i = 0; i < n; i += 13)
+            for (int k = 0; k < 3; ++k)
+                ASSERT_NEAR(cols[std::size_t(k)].get(i), want.get(i)[k], 1e-3 * std::max(1.0, double(std::abs(want.get(i)[k]))))
+                    << ref << " vertex " << i;
+        // the time field and the color unchanged; the normals still unit; the face kept
+        EXPECT_EQ(std::get<std::vector<double>>(cols[6].values), t_ms);
+        EXPECT_EQ(cols[7].get(n - 1), double((n - 1) % 251));
+        const double nn = cols[3].get(5) * cols[3].get(5) + cols[4].get(5) * cols[4].get(5) + cols[5].get(5) * cols[5].get(5);
+        EXPECT_NEAR(nn, 1.0, 1e-5);
+        EXPECT_EQ(out.elements[1].columns[0].items(0), (std::vector<double>{0, 1, 2}));
+    }
+}
+
+TEST(DeskewCli, BadInputIsAnErrorNamingWhatAndWhere) {
+    Dir d;
+    const std::string poses = kData + "/two.tum";  // [10, 10.75]
+    std::vector<Vec3<float>> p{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    write_scan<float>(d / "scan.ply", p, {10.1f, 10.2f, 10.3f}, "t");
+    write_scan<float>(d / "late.ply", p, {10.1f, 12.5f, 10.3f}, "t");
+    write_scan<float>(d / "when.ply", p, {10.1f, 10.2f, 10.3f}, "when");
+    write_text(d / "out.ply", "precious\n");
+    std::string out = " ";  // (built by append: GCC 12 -Wrestrict misfires on " " + string)
+    out.append(d / "out.ply").append(" --trajectory ").append(poses);
+    ToolRun r = deskew_cmd((d / "late.ply") + out);
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("late.ply: vertex 1: time 12.5 s is outside the trajectory's time range [10, 10.75]"),
+              std::string::npos)
+        << r.output;
+    r = deskew_cmd((d / "when.ply") + out);
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("no time field (none of t, time, timestamp) in the vertex element; its properties: x, y, z, "
+                            "nx, ny, nz, when, red"),
+              std::string::npos)
+        << r.output;
+    r = deskew_cmd((d / "when.ply") + out + " --time-field stamp");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("no time field 'stamp'"), std::string::npos) << r.output;
+    EXPECT_EQ(deskew_cmd((d / "when.ply") + out + " --time-field when --quiet").code, 0);
+    write_text(d / "out.ply", "precious\n");
+    r = deskew_cmd((d / "scan.ply") + out + " --ref 11");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("the reference time 11 s (--ref 11) is outside"), std::string::npos) << r.output;
+    write_text(d / "one.tum", "1 0 0 0 0 0 0 1\n");
+    r = deskew_cmd((d / "scan.ply") + " " + (d / "out.ply") + " --trajectory " + (d / "one.tum"));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(read_text(d / "out.ply"), "precious\n");
+    EXPECT_EQ(deskew_cmd((d / "scan.ply") + out + " --time-unit min").code, 2);
+    EXPECT_EQ(deskew_cmd((d / "scan.ply") + out + " --to world --ref mid").code, 2);
+    EXPECT_EQ(deskew_cmd((d / "scan.ply") + out + " --to body").code, 2);
+    EXPECT_EQ(deskew_cmd((d / "scan.ply") + " " + (d / "out.ply")).code, 2);
+    EXPECT_EQ(read_text(d / "out.ply"), "precious\n");
+}
+
+}  // namespace
