@@ -1,7 +1,8 @@
 find_package(benchmark 1.7 CONFIG REQUIRED)
 find_package(TBB 2021 CONFIG REQUIRED)
 
-add_executable(tframe_bench bench_main.cpp probes_avx512.cpp native_kernel.cpp io_bench.cpp open3d_peer.cpp)
+add_executable(tframe_bench bench_main.cpp probes_avx512.cpp native_kernel.cpp io_bench.cpp open3d_peer.cpp
+  trajectory_bench.cpp)
 set_source_files_properties(probes_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
 # The same kernel built for this machine only, to measure the portable binary's cost.
 set_source_files_properties(native_kernel.cpp PROPERTIES COMPILE_OPTIONS "-march=native")

@@ -129,7 +129,7 @@ private:
     // detail::traj::Segment scalars, kSegmentScalars per record.
     std::vector<T> segments_;
     // Segment lookup: the segment containing the start of each of lookup_.size() − 1
-    // equal time buckets, and that of the end.
+    // equal time buckets (4 per segment), and that of the end.
     std::vector<std::size_t> lookup_;
     double bucket_scale_ = 0;
     Interp interp_;

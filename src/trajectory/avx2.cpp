@@ -1,6 +1,9 @@
 // src/trajectory/avx2.cpp - the avx2 trajectory kernels (compiled with this ISA's flags;
 // see src/CMakeLists.txt). Only instantiates kernel_impl.hpp.
+#include <immintrin.h>
 #include <xsimd/xsimd.hpp>
+
+#include <type_traits>
 
 #include "src/trajectory/kernel.hpp"
 #include "tframe/detail/batch_kernels.hpp"

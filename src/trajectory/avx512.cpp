@@ -6,7 +6,10 @@
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
+#include <immintrin.h>
 #include <xsimd/xsimd.hpp>
+
+#include <type_traits>
 
 #include "src/trajectory/kernel.hpp"
 #include "tframe/detail/batch_kernels.hpp"

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <type_traits>
 
 #include "tframe/detail/trajectory_math.hpp"
 #include "tframe/isa.hpp"
@@ -13,13 +15,18 @@ namespace tframe::detail::traj {
 /// Samples per kernel call: a multiple of every register width.
 inline constexpr std::size_t kBlock = 64;
 
-/// Evaluates kBlock samples: sample i has s[i] (time since its segment's start) and the
-/// Segment scalars c[j * kBlock + i], j < kSegmentScalars, in Segment's member order;
-/// origin[0..2] is added to every position (eval_segment).
+/// The index type of the record offsets: as wide as T, so that a register of offsets
+/// has as many lanes as one of T (the gathers take them).
+template <class T>
+using RecordIndex = std::conditional_t<std::is_same_v<T, float>, std::int32_t, std::int64_t>;
+
+/// Evaluates kBlock samples: sample i has s[i] (time since its segment's start) and its
+/// segment's record at records + idx[i]: the kSegmentScalars Segment scalars in member
+/// order (gathered per register); origin[0..2] is added to every position (eval_segment).
 /// Writes component k of sample i to out[k][i] in the moving-frame layout
 /// (detail/batch_kernels.hpp); the pose kinds write pos and rot only.
 template <class T>
-using BlockFn = void (*)(const T* s, const T* c, const T* origin, T* const* out);
+using BlockFn = void (*)(const T* s, const RecordIndex<T>* idx, const T* records, const T* origin, T* const* out);
 
 /// One kernel per SampleKind.
 template <class T>

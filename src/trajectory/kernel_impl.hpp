@@ -3,17 +3,20 @@
 // there, so no code compiled with one ISA's flags is shared with another.
 //
 // Lane notation: every register holds one quantity of W consecutive samples (W = 1 for
-// the scalar path): s, then the 25 Segment scalars of each sample's own segment (gathered
-// into the block by trajectory.cpp), and the 21 (or 7) output components.
+// the scalar path): s, the record offsets, then the 25 Segment scalars of each sample's
+// own segment (gathered from the records), and the 21 (or 7) output components.
 
 // (no #pragma once: included once per file, inside its anonymous namespace)
 
 template <class T>
 struct ScalarPolicy : tframe::detail::traj::ScalarMath<T> {
     using S = T;
+    using I = tframe::detail::traj::RecordIndex<T>;
     static constexpr std::size_t width = 1;
     static S load(const T* p) { return *p; }
     static void store(T* p, S v) { *p = v; }
+    static I load_index(const I* p) { return *p; }
+    static S gather(const T* base, I idx) { return base[idx]; }
 };
 
 template <class T, class Arch>
@@ -21,8 +24,27 @@ struct SimdPolicy {
     using Scalar = T;
     using S = xsimd::batch<T, Arch>;
     static constexpr std::size_t width = S::size;
+    using I = xsimd::batch<tframe::detail::traj::RecordIndex<T>, Arch>;
     static S load(const T* p) { return S::load_unaligned(p); }
     static void store(T* p, const S& v) { v.store_unaligned(p); }
+    static I load_index(const tframe::detail::traj::RecordIndex<T>* p) { return I::load_unaligned(p); }
+    /// The hardware gathers where there are some (xsimd 8.1's gather is element by
+    /// element, out of line: 28 % of an evaluation); SSE2 has none.
+    static S gather(const T* base, const I& idx) {
+#if defined(__AVX512F__)
+        if constexpr (std::is_same_v<Arch, xsimd::avx512f>) {
+            if constexpr (std::is_same_v<T, float>) return S(_mm512_i32gather_ps(idx, base, 4));
+            else return S(_mm512_i64gather_pd(idx, base, 8));
+        }
+#endif
+#if defined(__AVX2__)
+        if constexpr (std::is_same_v<Arch, xsimd::fma3<xsimd::avx2>>) {
+            if constexpr (std::is_same_v<T, float>) return S(_mm256_i32gather_ps(base, idx, 4));
+            else return S(_mm256_i64gather_pd(base, idx, 8));
+        }
+#endif
+        return S::gather(base, idx);
+    }
     static S sqrt(const S& x) { return xsimd::sqrt(x); }
     static void sincos(const S& x, S& s, S& c) {
         const auto sc = xsimd::sincos(x);
@@ -33,7 +55,8 @@ struct SimdPolicy {
 };
 
 template <class T, class P, tframe::detail::traj::SampleKind Kind>
-void eval_block(const T* s, const T* c, const T* origin, T* const* out) {
+void eval_block(const T* s, const tframe::detail::traj::RecordIndex<T>* idx, const T* records, const T* origin,
+                T* const* out) {
     using namespace tframe::detail;
     using namespace tframe::detail::traj;
     using S = typename P::S;
@@ -41,7 +64,8 @@ void eval_block(const T* s, const T* c, const T* origin, T* const* out) {
     const V3<S> o{S(origin[0]), S(origin[1]), S(origin[2])};
     for (std::size_t i = 0; i < kBlock; i += P::width) {
         S v[kSegmentScalars];
-        for (std::size_t j = 0; j < std::size_t(kSegmentScalars); ++j) v[j] = P::load(c + j * kBlock + i);
+        const auto at = P::load_index(idx + i);
+        for (std::size_t j = 0; j < std::size_t(kSegmentScalars); ++j) v[j] = P::gather(records + j, at);
         const Segment<S> g{{v[0], v[1], v[2]},    {v[3], v[4], v[5]},     {v[6], v[7], v[8]},
                            {v[9], v[10], v[11]},  {v[12], v[13], v[14], v[15]},
                            {v[16], v[17], v[18]}, {v[19], v[20], v[21]}, {v[22], v[23], v[24]}};

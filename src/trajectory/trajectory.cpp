@@ -276,6 +276,8 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
         g.p0 = P[k] - o, g.q0 = Q[k];
         g.p1 = g.p2 = g.p3 = g.r1 = g.r2 = g.r3 = zero;
     }
+    if (N + 2 > std::size_t(std::numeric_limits<std::int32_t>::max()) / tr::kSegmentScalars)
+        throw std::length_error("tframe::Trajectory: more than 85 million poses");
     segments_.assign((N + 2) * tr::kSegmentScalars, T(0));
     for (std::size_t k = 0; k < N + 2; ++k) {
         const tr::Segment<double>& g = seg[k];
@@ -286,8 +288,8 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
         for (std::size_t j = 0; j < std::size_t(tr::kSegmentScalars); ++j)
             segments_[k * tr::kSegmentScalars + j] = static_cast<T>(v[j]);
     }
-    // Lookup: 2 buckets per segment.
-    const std::size_t buckets = std::min<std::size_t>(2 * N, std::size_t(1) << 24);
+    // Lookup: 4 buckets per segment.
+    const std::size_t buckets = std::min<std::size_t>(4 * N, std::size_t(1) << 24);
     bucket_scale_ = double(buckets) / (times_.back() - times_.front());
     lookup_.resize(buckets + 1);
     for (std::size_t b = 0; b < buckets; ++b) {
@@ -321,10 +323,14 @@ struct Resolver {
         if (x > t[N]) return ex == Extrapolation::clamp ? Resolved{N + 1, 0.0} : Resolved{N - 1, x - t[N - 1]};
         const double fb = (x - t[0]) * scale;
         const std::size_t b = fb >= double(buckets) ? buckets - 1 : std::size_t(fb);
-        const std::size_t lo = lookup[b], hi = lookup[b + 1];
-        std::size_t k = std::size_t(std::upper_bound(t + lo + 1, t + hi + 1, x) - t) - 1;
-        while (k > 0 && x < t[k]) --k;  // rounding of the bucket index
-        while (k + 1 < N && x >= t[k + 1]) ++k;
+        // A bucket is a quarter of the mean segment: the segment is the bucket's first one
+        // or mostly the next (one step without a branch: unsorted times mispredict).
+        std::size_t k = lookup[b];
+        k += std::size_t(k + 1 < N) & std::size_t(x >= t[std::min(k + 1, N - 1)]);
+        while (k + 1 < N && x >= t[k + 1]) [[unlikely]]
+            ++k;
+        while (k > 0 && x < t[k]) [[unlikely]]  // rounding of the bucket index
+            --k;
         return {k, x - t[k]};
     }
 };
@@ -365,23 +371,22 @@ void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motio
     // thread count).
     const auto body = [&](std::size_t begin, std::size_t end) {
         alignas(64) T s[B];
-        alignas(64) T c[C * B];
+        alignas(64) tr::RecordIndex<T> idx[B];
         alignas(64) T tmp[21 * B];
         for (std::size_t b = begin; b < end; b += B) {
             const std::size_t count = std::min(B, end - b);
             for (std::size_t i = 0; i < B; ++i) {
                 const Resolved r = resolve(times[b + std::min(i, count - 1)]);
                 s[i] = static_cast<T>(r.s);
-                const T* g = rec + r.record * C;
-                for (std::size_t j = 0; j < C; ++j) c[j * B + i] = g[j];
+                idx[i] = static_cast<tr::RecordIndex<T>>(r.record * C);
             }
             T* o[21];
             if (count == B) {
                 for (std::size_t k = 0; k < ncomp; ++k) o[k] = out[k] + b;
-                fn(s, c, origin, o);
+                fn(s, idx, rec, origin, o);
             } else {
                 for (std::size_t k = 0; k < ncomp; ++k) o[k] = tmp + k * B;
-                fn(s, c, origin, o);
+                fn(s, idx, rec, origin, o);
                 for (std::size_t k = 0; k < ncomp; ++k) std::copy_n(tmp + k * B, count, out[k] + b);
             }
         }

@@ -28,6 +28,7 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 
 #include "tframe/detail/kinematics.hpp"
 
@@ -60,11 +61,14 @@ constexpr So3Series so3_series() {
 }
 inline constexpr So3Series kSo3Series = so3_series();
 
+/// The series at x² < 1: 10 terms for double, 6 for float (the 7th is below 1e-10 of
+/// the first there).
 template <class M, class S>
 TFRAME_FORMULA S horner(const double (&c)[kSeriesTerms], const S& x2) {
     using T = typename M::Scalar;
-    S r(static_cast<T>(c[kSeriesTerms - 1]));
-    for (int i = kSeriesTerms - 2; i >= 0; --i) r = r * x2 + S(static_cast<T>(c[i]));
+    constexpr int n = std::is_same_v<T, float> ? 6 : kSeriesTerms;
+    S r(static_cast<T>(c[n - 1]));
+    for (int i = n - 2; i >= 0; --i) r = r * x2 + S(static_cast<T>(c[i]));
     return r;
 }
 
