@@ -8,7 +8,7 @@ CMAKE_ARGS ?=
 
 # Debian 12 packages the build needs (see docs/building.md).
 PACKAGES := cmake g++ make libeigen3-dev libxsimd-dev libtbb-dev libgtest-dev libgmock-dev \
-            libbenchmark-dev libcereal-dev rapidjson-dev qemu-user clang-14 libfuzzer-14-dev
+            libbenchmark-dev libcereal-dev rapidjson-dev qemu-user clang-14 libfuzzer-14-dev python3-scipy
 
 .PHONY: demo test deps configure build clean
 
@@ -19,6 +19,8 @@ demo: build
 	$(BUILD_DIR)/src/tframe transform examples/data/bunny.ply $(BUILD_DIR)/bunny_in_world.ply \
 	    --chain examples/data/scanner_chain.json --from scanner --to world
 	$(BUILD_DIR)/src/tframe info $(BUILD_DIR)/bunny_in_world.ply
+	@echo
+	$(BUILD_DIR)/examples/deskew_scan
 
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)

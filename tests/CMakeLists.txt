@@ -226,3 +226,13 @@ target_compile_definitions(tframe_trajectory_cli_tests PRIVATE TFRAME_CLI="$<TAR
 add_dependencies(tframe_trajectory_cli_tests tframe_cli)
 tframe_warnings(tframe_trajectory_cli_tests)
 gtest_discover_tests(tframe_trajectory_cli_tests DISCOVERY_TIMEOUT 60)
+# The SciPy references are reproducible: make_reference.py (Debian's python3-scipy) run
+# again gives the committed files byte for byte.
+if(EXISTS /usr/bin/python3)
+  set(traj_ref_work ${CMAKE_CURRENT_BINARY_DIR}/trajectories_ref)
+  add_test(NAME trajectory.scipy_references_reproduce
+    COMMAND sh -c "rm -rf '${traj_ref_work}' && mkdir -p '${traj_ref_work}' && cd '${traj_ref_work}' && \
+                   /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/data/trajectories/make_reference.py' && \
+                   for f in unix small two; do for e in .tum _at.csv; do \
+                     cmp \"$f$e\" '${CMAKE_CURRENT_SOURCE_DIR}/data/trajectories/'\"$f$e\" || exit 1; done; done")
+endif()
