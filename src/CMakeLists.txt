@@ -11,7 +11,12 @@ add_library(tframe
   robot/fill_avx2.cpp
   robot/fill_avx512.cpp
   io/ply.cpp
-  io/output_file.cpp)
+  io/output_file.cpp
+  trajectory/trajectory.cpp
+  trajectory/scalar.cpp
+  trajectory/sse2.cpp
+  trajectory/avx2.cpp
+  trajectory/avx512.cpp)
 add_library(tframe::tframe ALIAS tframe)
 
 # The instruction sets: the entries of TFRAME_ISA_LIST in include/tframe/isa.hpp, each
@@ -41,6 +46,9 @@ message(STATUS "tframe: kernels for ${tframe_isas}")
 # The robot joint fills (src/robot/fill_*.cpp): one file per instruction set for now.
 set_source_files_properties(robot/fill_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 set_source_files_properties(robot/fill_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
+# The trajectory kernels (src/trajectory/<isa>.cpp): one file per instruction set for now.
+set_source_files_properties(trajectory/avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+set_source_files_properties(trajectory/avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
 
 target_include_directories(tframe
   PUBLIC
@@ -56,7 +64,7 @@ set_target_properties(tframe PROPERTIES POSITION_INDEPENDENT_CODE ON)
 tframe_warnings(tframe)
 
 # The command-line tool (point-cloud files).
-add_executable(tframe_cli cli/main.cpp cli/fk.cpp)
+add_executable(tframe_cli cli/main.cpp cli/fk.cpp cli/trajectory.cpp cli/deskew.cpp)
 set_target_properties(tframe_cli PROPERTIES OUTPUT_NAME tframe)
 target_link_libraries(tframe_cli PRIVATE tframe TBB::tbb)
 tframe_warnings(tframe_cli)

@@ -1,0 +1,46 @@
+// src/trajectory/kernel.hpp - the interface between Trajectory (trajectory.cpp, baseline
+// flags) and its per-ISA evaluation kernels (src/trajectory/{scalar,sse2,avx2,avx512}.cpp,
+// each compiled with its own -m flags from kernel_impl.hpp). Plain pointers only.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+
+#include "tframe/detail/trajectory_math.hpp"
+#include "tframe/isa.hpp"
+
+namespace tframe::detail::traj {
+
+/// Samples per kernel call: a multiple of every register width.
+inline constexpr std::size_t kBlock = 64;
+
+/// The index type of the record offsets: as wide as T, so that a register of offsets
+/// has as many lanes as one of T (the gathers take them).
+template <class T>
+using RecordIndex = std::conditional_t<std::is_same_v<T, float>, std::int32_t, std::int64_t>;
+
+/// Evaluates kBlock samples: sample i has s[i] (time since its segment's start) and its
+/// segment's record at records + idx[i]: the kSegmentScalars Segment scalars in member
+/// order (gathered per register); origin[0..2] is added to every position (eval_segment).
+/// Writes component k of sample i to out[k][i] in the moving-frame layout
+/// (detail/batch_kernels.hpp); the pose kinds write pos and rot only.
+template <class T>
+using BlockFn = void (*)(const T* s, const RecordIndex<T>* idx, const T* records, const T* origin, T* const* out);
+
+/// One kernel per SampleKind.
+template <class T>
+struct BlockKernels {
+    BlockFn<T> fn[4];
+};
+
+const BlockKernels<float>& traj_kernels_scalar_float();
+const BlockKernels<double>& traj_kernels_scalar_double();
+const BlockKernels<float>& traj_kernels_sse2_float();
+const BlockKernels<double>& traj_kernels_sse2_double();
+const BlockKernels<float>& traj_kernels_avx2_float();
+const BlockKernels<double>& traj_kernels_avx2_double();
+const BlockKernels<float>& traj_kernels_avx512_float();
+const BlockKernels<double>& traj_kernels_avx512_double();
+
+}  // namespace tframe::detail::traj
