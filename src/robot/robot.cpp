@@ -327,6 +327,7 @@ struct Robot<T>::Plan {
     /// fused expression of the batch engine.
     struct Step {
         std::vector<FrameId> nodes;  ///< the link, then its fused ancestors, upwards
+        std::vector<std::size_t> joints;  ///< the joint scratch of each moving one (in order)
         std::ptrdiff_t base;         ///< the step read last, or kTop
         std::ptrdiff_t slot;         ///< scratch slot, or -1 when written to an output
         std::ptrdiff_t out;          ///< output written directly, or -1
@@ -346,6 +347,8 @@ struct Robot<T>::Plan {
 namespace {
 /// The most links one fused step holds (each gives at most two operands: tip and J).
 constexpr std::size_t kMaxRun = (detail::kMaxOperands - 1) / 2;
+/// The most joint scratch batches per thread (beyond, joints share them).
+constexpr std::size_t kMaxJointScratch = 64;
 }  // namespace
 
 template <class T>
@@ -361,6 +364,7 @@ typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId 
         top = a;
     }
     p.top = top;
+    p.joints = 0;
     // The links below top on the paths, parents first (by depth, then id).
     std::unordered_map<FrameId, std::size_t> index_of;
     std::vector<FrameId> nodes;
@@ -444,9 +448,10 @@ typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId 
             const std::size_t up = parent_of(n);
             if (up == none || up == base_of[k]) break;
         }
-        std::size_t moving = 0;
-        for (const FrameId n : st.nodes) moving += edges_[n].moving ? 1 : 0;
-        p.joints = std::max(p.joints, moving);
+        // Each moving link its own joint scratch (up to kMaxJointScratch, then shared), so
+        // the constant components written there stay valid from block to block.
+        for (const FrameId n : st.nodes)
+            if (edges_[n].moving) st.joints.push_back(p.joints++ % kMaxJointScratch);
         const std::size_t b = base_of[k];
         st.base = b == none ? kTop : step_of[b];
         std::ptrdiff_t freed = -1;
@@ -534,7 +539,7 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
     const std::size_t block = std::min(m, kBlock);
     const auto run_block = [&](std::size_t b) {
         Scratch<T>& sc = scratch<T>();
-        sc.ensure(p.slots, p.joints, kBlock);
+        sc.ensure(p.slots, std::min(p.joints, kMaxJointScratch), kBlock);
         const std::size_t i0 = b * kBlock;
         const std::size_t n = b + 1 == blocks ? m - i0 : kBlock;
         // The last block may be longer than the scratch (up to 2·kBlock − 1): in parts.
@@ -561,8 +566,9 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
                 for (const FrameId node : st.nodes)
                     if (edges_[node].moving) {
                         const Edge& e = edges_[node];
-                        MovingFrameBatch<T>& scratch_j = sc.joints[jn];
-                        auto& key = sc.constants_of[jn++];
+                        const std::size_t js = st.joints[jn++];
+                        MovingFrameBatch<T>& scratch_j = sc.joints[js];
+                        auto& key = sc.constants_of[js];
                         const bool there = key == std::pair<std::uint64_t, FrameId>(uid_, node);
                         if (!there && e.type != JointType::prismatic) {  // once per joint and thread
                             for (std::size_t c = 0; c < 3; ++c) {
@@ -580,7 +586,7 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
                     }
                 std::vector<MovingFrameBatchView<T>>& jv = sc.joint_views;
                 jv.clear();
-                for (std::size_t q = 0; q < jn; ++q) jv.push_back(sub<T>(sc.joints[q], 0, len));
+                for (std::size_t q = 0; q < jn; ++q) jv.push_back(sub<T>(sc.joints[st.joints[q]], 0, len));
                 const std::ptrdiff_t base = st.base;
                 const auto batch = [&](const Operand<T>& op) -> const MovingFrameBatchView<T>& {
                     return op.base ? x[std::size_t(base)] : jv[std::size_t(op.joint)];
