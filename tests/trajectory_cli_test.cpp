@@ -103,7 +103,7 @@ TEST(TrajectoryCli, EvaluatesAtTheTimesOfACsvFile) {
                                      f.rot().x(), f.rot().y(), f.rot().z(), f.vel().x(), f.vel().y(),
                                      f.vel().z(), w.x(),       w.y(),       w.z(),       f.acc().x(),
                                      f.acc().y(), f.acc().z(), a.x(),       a.y(),       a.z()};
-            for (int k = 0; k < 20; ++k)
+            for (std::size_t k = 0; k < 20; ++k)
                 EXPECT_NEAR(row[k], want[k], 1e-9 * std::max(1.0, std::abs(want[k]))) << interp << " column " << k;
         }
     }
