@@ -27,6 +27,7 @@
 
 #include "commands.hpp"
 #include "options.hpp"
+#include "progress.hpp"
 #include "tframe/frame_tree.hpp"
 #include "tframe/ply.hpp"
 #include "tframe/trajectory.hpp"
@@ -108,24 +109,6 @@ Columns find_columns(const ply::Header& h, const Setup& s) {
     c.time = *t;
     return c;
 }
-
-class Progress {
-public:
-    Progress(bool enabled, std::uint64_t total) : enabled_(enabled && isatty(2)), total_(total) {}
-    void update(std::uint64_t done) {
-        if (!enabled_ || total_ == 0) return;
-        const int pct = int(100 * done / total_);
-        if (pct == last_) return;
-        last_ = pct;
-        std::fprintf(stderr, "\r[%-40s] %3d %%", std::string(std::size_t(pct * 40 / 100), '#').c_str(), pct);
-        if (pct == 100) std::fprintf(stderr, "\n");
-    }
-
-private:
-    bool enabled_;
-    std::uint64_t total_;
-    int last_ = -1;
-};
 
 /// The point times of a chunk, each checked: a number, inside the trajectory.
 template <class T>

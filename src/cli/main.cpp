@@ -39,6 +39,7 @@
 #include "tframe/ply.hpp"
 #include "tframe/rotations.hpp"
 #include "tframe/tframe.hpp"
+#include "progress.hpp"
 
 namespace {
 
@@ -239,23 +240,7 @@ Frame<double> inline_frame(const Options& o) {
     return Frame<double>(pos, rot);
 }
 
-class Progress {
-public:
-    Progress(bool enabled, std::uint64_t total) : enabled_(enabled && isatty(2)), total_(total) {}
-    void update(std::uint64_t done) {
-        if (!enabled_ || total_ == 0) return;
-        const int pct = int(100 * done / total_);
-        if (pct == last_) return;
-        last_ = pct;
-        std::fprintf(stderr, "\r[%-40s] %3d %%", std::string(std::size_t(pct * 40 / 100), '#').c_str(), pct);
-        if (pct == 100) std::fprintf(stderr, "\n");
-    }
-
-private:
-    bool enabled_;
-    std::uint64_t total_;
-    int last_ = -1;
-};
+using tframe::cli::Progress;
 
 // ---- moving the coordinates of one chunk ----
 //
