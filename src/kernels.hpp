@@ -28,20 +28,20 @@ struct Kernels {
     using S = typename L::S;
     static constexpr std::size_t W = L::width;
 
-    TFRAME_FORMULA static S load(const Operand<T>& op, std::size_t k, std::size_t i) { return L::load(op.comp[k] + (i & op.index_mask)); }
-    TFRAME_FORMULA static V3<S> load3(const Operand<T>& op, std::size_t k, std::size_t i) {
+    TFRAME_DETAIL_FORCE_INLINE static S load(const Operand<T>& op, std::size_t k, std::size_t i) { return L::load(op.comp[k] + (i & op.index_mask)); }
+    TFRAME_DETAIL_FORCE_INLINE static V3<S> load3(const Operand<T>& op, std::size_t k, std::size_t i) {
         return {load(op, k, i), load(op, k + 1, i), load(op, k + 2, i)};
     }
-    TFRAME_FORMULA static Q4<S> load4(const Operand<T>& op, std::size_t k, std::size_t i) {
+    TFRAME_DETAIL_FORCE_INLINE static Q4<S> load4(const Operand<T>& op, std::size_t k, std::size_t i) {
         return {load(op, k, i), load(op, k + 1, i), load(op, k + 2, i), load(op, k + 3, i)};
     }
-    TFRAME_FORMULA static V3<S> load3(const T* const* c, std::size_t i) { return {L::load(c[0] + i), L::load(c[1] + i), L::load(c[2] + i)}; }
-    TFRAME_FORMULA static void store3(T* const* c, std::size_t i, const V3<S>& v) {
+    TFRAME_DETAIL_FORCE_INLINE static V3<S> load3(const T* const* c, std::size_t i) { return {L::load(c[0] + i), L::load(c[1] + i), L::load(c[2] + i)}; }
+    TFRAME_DETAIL_FORCE_INLINE static void store3(T* const* c, std::size_t i, const V3<S>& v) {
         L::store(c[0] + i, v.x);
         L::store(c[1] + i, v.y);
         L::store(c[2] + i, v.z);
     }
-    TFRAME_FORMULA static void store4(T* const* c, std::size_t i, const Q4<S>& q) {
+    TFRAME_DETAIL_FORCE_INLINE static void store4(T* const* c, std::size_t i, const Q4<S>& q) {
         L::store(c[0] + i, q.w);
         L::store(c[1] + i, q.x);
         L::store(c[2] + i, q.y);
@@ -49,7 +49,7 @@ struct Kernels {
     }
 
     template <bool Moving>
-    TFRAME_FORMULA static MovingState<S> state(const Operand<T>& op, std::size_t i) {
+    TFRAME_DETAIL_FORCE_INLINE static MovingState<S> state(const Operand<T>& op, std::size_t i) {
         // Built in one expression: GCC 12 keeps an aggregate that copies a named local
         // V3/Q4 of registers in memory (stores and reloads in every iteration).
         if constexpr (!Moving) {
@@ -61,14 +61,14 @@ struct Kernels {
                     {load4(op, layout::rot, i), load4(op, layout::rot_dt, i), load4(op, layout::rot_dtdt, i)}};
         }
     }
-    TFRAME_FORMULA static Pose<S> pose(const Operand<T>& op, std::size_t i) {
+    TFRAME_DETAIL_FORCE_INLINE static Pose<S> pose(const Operand<T>& op, std::size_t i) {
         return {load3(op, layout::pos, i), load4(op, layout::rot, i)};
     }
-    TFRAME_FORMULA static void store_state(T* const* out, std::size_t i, const Pose<S>& p) {
+    TFRAME_DETAIL_FORCE_INLINE static void store_state(T* const* out, std::size_t i, const Pose<S>& p) {
         store3(out + layout::pos, i, p.r);
         store4(out + layout::rot, i, p.q);
     }
-    TFRAME_FORMULA static void store_state(T* const* out, std::size_t i, const MovingState<S>& m) {
+    TFRAME_DETAIL_FORCE_INLINE static void store_state(T* const* out, std::size_t i, const MovingState<S>& m) {
         store3(out + layout::pos, i, m.origin.p);
         store4(out + layout::rot, i, m.rot.q);
         store3(out + layout::vel, i, m.origin.v);
@@ -114,7 +114,7 @@ struct Kernels {
     static std::size_t frame_comps(const Operand<T>& op) { return op.moving ? 21 : 7; }
 
     template <bool Moving>
-    TFRAME_FORMULA static PointState<S> origin(const Operand<T>& op, std::size_t i) {
+    TFRAME_DETAIL_FORCE_INLINE static PointState<S> origin(const Operand<T>& op, std::size_t i) {
         if constexpr (!Moving) {
             const S z(0.0f);
             return {load3(op, layout::pos, i), {z, z, z}, {z, z, z}};
@@ -123,7 +123,7 @@ struct Kernels {
         }
     }
     template <bool Moving>
-    TFRAME_FORMULA static RotationState<S> rotation(const Operand<T>& op, std::size_t i) {
+    TFRAME_DETAIL_FORCE_INLINE static RotationState<S> rotation(const Operand<T>& op, std::size_t i) {
         if constexpr (!Moving) {
             const S z(0.0f);
             return {load4(op, layout::rot, i), {z, z, z, z}, {z, z, z, z}};

@@ -625,7 +625,7 @@ public:
     /// Appends x (a frame, a batch or a frame expression) as `>> x`, or as `>> !x`
     /// (that is, `<< x`) when inverted. `op` names the operator in error messages.
     template <class X>
-    TFRAME_FORMULA void append(const X& x, bool inverted, const char* op) {  // (inlined: see tail_)
+    TFRAME_DETAIL_FORCE_INLINE void append(const X& x, bool inverted, const char* op) {  // (inlined: see tail_)
         if constexpr (std::is_same_v<X, Frame<T>>) {
             push_rigid(pose(x), lanes(x.rotmat()), inverted);  // the common `pts >> f1 >> f2 ...`
         } else if constexpr (std::is_same_v<X, MovingFrame<T>>) {
@@ -754,7 +754,7 @@ private:
     /// Appends one rigid frame f (R its rotation matrix) as >> f, or >> !f when inverted.
     /// Every rigid single frame comes here: it folds into the tail, or, when the last
     /// step is a single (moving) frame and there is no tail, into that frame.
-    TFRAME_FORMULA void push_rigid(const Pose<T>& f, const M3<T>& R, bool inverted) {
+    TFRAME_DETAIL_FORCE_INLINE void push_rigid(const Pose<T>& f, const M3<T>& R, bool inverted) {
         if (has_tail_) {
             tail_ = inverted ? relative(tail_, f, R) : compose(tail_, f, R);
         } else {
@@ -856,12 +856,12 @@ public:
     static constexpr bool is_points = true;
 
     /// pts >> f, or pts << f when inverted.
-    TFRAME_FORMULA static RigidPointsExpr start(const SoaRef<T, 3>& pts, const Frame<T>& f, bool inverted) {
+    TFRAME_DETAIL_FORCE_INLINE static RigidPointsExpr start(const SoaRef<T, 3>& pts, const Frame<T>& f, bool inverted) {
         const T* xyz[3] = {pts.component(0), pts.component(1), pts.component(2)};
         return {xyz, pts.size(), inverted ? invert(pose(f), lanes(f.rotmat())) : pose(f)};
     }
     /// This chain continued by >> f, or by << f when inverted.
-    TFRAME_FORMULA RigidPointsExpr then(const Frame<T>& f, bool inverted) const {
+    TFRAME_DETAIL_FORCE_INLINE RigidPointsExpr then(const Frame<T>& f, bool inverted) const {
         const M3<T> R = lanes(f.rotmat());
         return {src_, n_, inverted ? relative(pose_, pose(f), R) : compose(pose_, pose(f), R)};
     }
@@ -884,7 +884,7 @@ public:
     Expr<T, 3> expr() const { return Expr<T, 3>::from_points_through(src_, n_, pose_); }
 
 private:
-    TFRAME_FORMULA RigidPointsExpr(const T* const* xyz, std::size_t n, const Pose<T>& p)
+    TFRAME_DETAIL_FORCE_INLINE RigidPointsExpr(const T* const* xyz, std::size_t n, const Pose<T>& p)
         : src_{xyz[0], xyz[1], xyz[2]}, n_(n), pose_(p) {}
 
     const T* src_[3];
@@ -932,7 +932,7 @@ concept RigidPointsStep = (std::is_same_v<F, Frame<typename ScalarOf<P>::type>> 
                            (kind_of<P> == 3 && is_batch<P> && !BatchKind<P>::expr));
 
 template <class P, class F>
-TFRAME_FORMULA RigidPointsExpr<typename ScalarOf<P>::type> rigid_points(const P& p, const F& f, bool inverted) {
+TFRAME_DETAIL_FORCE_INLINE RigidPointsExpr<typename ScalarOf<P>::type> rigid_points(const P& p, const F& f, bool inverted) {
     using T = typename ScalarOf<P>::type;
     const Frame<T>& pose_of_f = [&]() -> const Frame<T>& {
         if constexpr (std::is_same_v<F, MovingFrame<T>>) return f.frame();
@@ -944,7 +944,7 @@ TFRAME_FORMULA RigidPointsExpr<typename ScalarOf<P>::type> rigid_points(const P&
 
 /// p >> f, or p << f when inverted (`op` names the operator in error messages).
 template <class P, class F>
-TFRAME_FORMULA auto points_through(const P& p, const F& f, bool inverted, const char* op) {
+TFRAME_DETAIL_FORCE_INLINE auto points_through(const P& p, const F& f, bool inverted, const char* op) {
     if constexpr (RigidPointsStep<P, F>) {
         return rigid_points(p, f, inverted);
     } else {
@@ -975,13 +975,13 @@ inline auto frames_chain(const A& a, bool invert_a, const B* b, bool invert_b, c
 
 template <class P, class F>
     requires detail::PointSide<P> && detail::FrameSide<F> && detail::BatchPair<P, F>
-TFRAME_FORMULA auto operator>>(const P& p, const F& f) {  // (inlined: see RigidPointsExpr)
+TFRAME_DETAIL_FORCE_INLINE auto operator>>(const P& p, const F& f) {  // (inlined: see RigidPointsExpr)
     return detail::points_through(p, f, false, ">>");
 }
 
 template <class P, class F>
     requires detail::PointSide<P> && detail::FrameSide<F> && detail::BatchPair<P, F>
-TFRAME_FORMULA auto operator<<(const P& p, const F& f) {  // (inlined: see RigidPointsExpr)
+TFRAME_DETAIL_FORCE_INLINE auto operator<<(const P& p, const F& f) {  // (inlined: see RigidPointsExpr)
     return detail::points_through(p, f, true, "<<");
 }
 

@@ -13,13 +13,13 @@
 // Quaternions are w,x,y,z with Hamilton's product (i j = k).
 #pragma once
 
-// Every formula is forced inline: in the batch kernels a call that returns a struct of
-// 21 registers through memory costs more than the formula (GCC otherwise declines to
-// inline the larger ones).
+// Private to the library (not for use outside tframe): forces a formula inline. In the batch
+// kernels a call that returns a struct of 21 registers through memory costs more than the
+// formula, and GCC otherwise declines to inline the larger ones.
 #if defined(__GNUC__)
-#define TFRAME_FORMULA inline __attribute__((always_inline))
+#define TFRAME_DETAIL_FORCE_INLINE inline __attribute__((always_inline))
 #else
-#define TFRAME_FORMULA inline
+#define TFRAME_DETAIL_FORCE_INLINE inline
 #endif
 
 namespace tframe::detail {
@@ -41,46 +41,46 @@ struct M3 {
 };
 
 template <class S>
-TFRAME_FORMULA V3<S> operator+(const V3<S>& a, const V3<S>& b) {
+TFRAME_DETAIL_FORCE_INLINE V3<S> operator+(const V3<S>& a, const V3<S>& b) {
     return {a.x + b.x, a.y + b.y, a.z + b.z};
 }
 template <class S>
-TFRAME_FORMULA V3<S> operator-(const V3<S>& a, const V3<S>& b) {
+TFRAME_DETAIL_FORCE_INLINE V3<S> operator-(const V3<S>& a, const V3<S>& b) {
     return {a.x - b.x, a.y - b.y, a.z - b.z};
 }
 template <class S>
-TFRAME_FORMULA V3<S> operator-(const V3<S>& a) {
+TFRAME_DETAIL_FORCE_INLINE V3<S> operator-(const V3<S>& a) {
     return {-a.x, -a.y, -a.z};
 }
 template <class S>
-TFRAME_FORMULA V3<S> operator*(const S& s, const V3<S>& a) {
+TFRAME_DETAIL_FORCE_INLINE V3<S> operator*(const S& s, const V3<S>& a) {
     return {s * a.x, s * a.y, s * a.z};
 }
 template <class S>
-TFRAME_FORMULA V3<S> cross(const V3<S>& a, const V3<S>& b) {
+TFRAME_DETAIL_FORCE_INLINE V3<S> cross(const V3<S>& a, const V3<S>& b) {
     return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 template <class S>
-TFRAME_FORMULA S dot(const V3<S>& a, const V3<S>& b) {
+TFRAME_DETAIL_FORCE_INLINE S dot(const V3<S>& a, const V3<S>& b) {
     return a.x * b.x + a.y * b.y + a.z * b.z;
 }
 
 template <class S>
-TFRAME_FORMULA Q4<S> operator+(const Q4<S>& a, const Q4<S>& b) {
+TFRAME_DETAIL_FORCE_INLINE Q4<S> operator+(const Q4<S>& a, const Q4<S>& b) {
     return {a.w + b.w, a.x + b.x, a.y + b.y, a.z + b.z};
 }
 template <class S>
-TFRAME_FORMULA Q4<S> operator*(const S& s, const Q4<S>& a) {
+TFRAME_DETAIL_FORCE_INLINE Q4<S> operator*(const S& s, const Q4<S>& a) {
     return {s * a.w, s * a.x, s * a.y, s * a.z};
 }
 template <class S>
-TFRAME_FORMULA Q4<S> conj(const Q4<S>& q) {
+TFRAME_DETAIL_FORCE_INLINE Q4<S> conj(const Q4<S>& q) {
     return {q.w, -q.x, -q.y, -q.z};
 }
 
 /// Hamilton product a ⊗ b.
 template <class S>
-TFRAME_FORMULA Q4<S> qmul(const Q4<S>& a, const Q4<S>& b) {
+TFRAME_DETAIL_FORCE_INLINE Q4<S> qmul(const Q4<S>& a, const Q4<S>& b) {
     return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z,
             a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
             a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
@@ -89,7 +89,7 @@ TFRAME_FORMULA Q4<S> qmul(const Q4<S>& a, const Q4<S>& b) {
 
 /// Vector part of a ⊗ b*.
 template <class S>
-TFRAME_FORMULA V3<S> vec_mul_conj(const Q4<S>& a, const Q4<S>& b) {
+TFRAME_DETAIL_FORCE_INLINE V3<S> vec_mul_conj(const Q4<S>& a, const Q4<S>& b) {
     return {a.x * b.w - a.w * b.x - a.y * b.z + a.z * b.y,
             a.y * b.w - a.w * b.y - a.z * b.x + a.x * b.z,
             a.z * b.w - a.w * b.z - a.x * b.y + a.y * b.x};
@@ -97,7 +97,7 @@ TFRAME_FORMULA V3<S> vec_mul_conj(const Q4<S>& a, const Q4<S>& b) {
 
 /// Vector part of a* ⊗ b.
 template <class S>
-TFRAME_FORMULA V3<S> vec_conj_mul(const Q4<S>& a, const Q4<S>& b) {
+TFRAME_DETAIL_FORCE_INLINE V3<S> vec_conj_mul(const Q4<S>& a, const Q4<S>& b) {
     return {a.w * b.x - a.x * b.w - a.y * b.z + a.z * b.y,
             a.w * b.y - a.y * b.w - a.z * b.x + a.x * b.z,
             a.w * b.z - a.z * b.w - a.x * b.y + a.y * b.x};
@@ -105,7 +105,7 @@ TFRAME_FORMULA V3<S> vec_conj_mul(const Q4<S>& a, const Q4<S>& b) {
 
 /// Rotation matrix A(q) of a unit quaternion (paper Eq. 5): A(q) v = vec(q ⊗ (0,v) ⊗ q*).
 template <class S>
-TFRAME_FORMULA M3<S> rotmat(const Q4<S>& q) {
+TFRAME_DETAIL_FORCE_INLINE M3<S> rotmat(const Q4<S>& q) {
     const S one(1.0f);
     const S two(2.0f);
     const S xx = q.x * q.x, yy = q.y * q.y, zz = q.z * q.z;
@@ -118,7 +118,7 @@ TFRAME_FORMULA M3<S> rotmat(const Q4<S>& q) {
 
 /// R v
 template <class S>
-TFRAME_FORMULA V3<S> rotate(const M3<S>& R, const V3<S>& v) {
+TFRAME_DETAIL_FORCE_INLINE V3<S> rotate(const M3<S>& R, const V3<S>& v) {
     return {R.m[0][0] * v.x + R.m[0][1] * v.y + R.m[0][2] * v.z,
             R.m[1][0] * v.x + R.m[1][1] * v.y + R.m[1][2] * v.z,
             R.m[2][0] * v.x + R.m[2][1] * v.y + R.m[2][2] * v.z};
@@ -126,7 +126,7 @@ TFRAME_FORMULA V3<S> rotate(const M3<S>& R, const V3<S>& v) {
 
 /// Rᵀ v
 template <class S>
-TFRAME_FORMULA V3<S> rotate_back(const M3<S>& R, const V3<S>& v) {
+TFRAME_DETAIL_FORCE_INLINE V3<S> rotate_back(const M3<S>& R, const V3<S>& v) {
     return {R.m[0][0] * v.x + R.m[1][0] * v.y + R.m[2][0] * v.z,
             R.m[0][1] * v.x + R.m[1][1] * v.y + R.m[2][1] * v.z,
             R.m[0][2] * v.x + R.m[1][2] * v.y + R.m[2][2] * v.z};
@@ -139,35 +139,35 @@ TFRAME_FORMULA V3<S> rotate_back(const M3<S>& R, const V3<S>& v) {
 
 /// ω_loc = vec(2 q* ⊗ q̇)   (paper Eq. 9)
 template <class S>
-TFRAME_FORMULA V3<S> ang_vel_local(const Q4<S>& q, const Q4<S>& q_dt) {
+TFRAME_DETAIL_FORCE_INLINE V3<S> ang_vel_local(const Q4<S>& q, const Q4<S>& q_dt) {
     const S two(2.0f);
     return two * vec_conj_mul(q, q_dt);
 }
 
 /// ω_par = vec(2 q̇ ⊗ q*) = R ω_loc
 template <class S>
-TFRAME_FORMULA V3<S> ang_vel_parent(const Q4<S>& q, const Q4<S>& q_dt) {
+TFRAME_DETAIL_FORCE_INLINE V3<S> ang_vel_parent(const Q4<S>& q, const Q4<S>& q_dt) {
     const S two(2.0f);
     return two * vec_mul_conj(q_dt, q);
 }
 
 /// α_loc = vec(2 q̇* ⊗ q̇ + 2 q* ⊗ q̈) = vec(2 q* ⊗ q̈)   (paper Eq. 12; q̇* ⊗ q̇ is real)
 template <class S>
-TFRAME_FORMULA V3<S> ang_acc_local(const Q4<S>& q, const Q4<S>& q_dtdt) {
+TFRAME_DETAIL_FORCE_INLINE V3<S> ang_acc_local(const Q4<S>& q, const Q4<S>& q_dtdt) {
     const S two(2.0f);
     return two * vec_conj_mul(q, q_dtdt);
 }
 
 /// α_par = d(ω_par)/dt = vec(2 q̈ ⊗ q* + 2 q̇ ⊗ q̇*) = vec(2 q̈ ⊗ q*) = R α_loc
 template <class S>
-TFRAME_FORMULA V3<S> ang_acc_parent(const Q4<S>& q, const Q4<S>& q_dtdt) {
+TFRAME_DETAIL_FORCE_INLINE V3<S> ang_acc_parent(const Q4<S>& q, const Q4<S>& q_dtdt) {
     const S two(2.0f);
     return two * vec_mul_conj(q_dtdt, q);
 }
 
 /// q̇ = ½ q ⊗ (0, ω_loc)   (inverse of Eq. 9)
 template <class S>
-TFRAME_FORMULA Q4<S> rot_dt_from(const Q4<S>& q, const V3<S>& w_loc) {
+TFRAME_DETAIL_FORCE_INLINE Q4<S> rot_dt_from(const Q4<S>& q, const V3<S>& w_loc) {
     const S half(0.5f);
     const S zero(0.0f);
     return half * qmul(q, Q4<S>{zero, w_loc.x, w_loc.y, w_loc.z});
@@ -175,7 +175,7 @@ TFRAME_FORMULA Q4<S> rot_dt_from(const Q4<S>& q, const V3<S>& w_loc) {
 
 /// q̈ = q̇ ⊗ q* ⊗ q̇ + ½ q ⊗ (0, α_loc) = q ⊗ (−¼|ω_loc|², ½ α_loc)   (inverse of Eq. 12)
 template <class S>
-TFRAME_FORMULA Q4<S> rot_dtdt_from(const Q4<S>& q, const V3<S>& w_loc, const V3<S>& a_loc) {
+TFRAME_DETAIL_FORCE_INLINE Q4<S> rot_dtdt_from(const Q4<S>& q, const V3<S>& w_loc, const V3<S>& a_loc) {
     const S half(0.5f);
     const S quarter(0.25f);
     return qmul(q, Q4<S>{-(quarter * dot(w_loc, w_loc)), half * a_loc.x, half * a_loc.y,
@@ -217,13 +217,13 @@ struct MovingState {
 
 /// A point given in b coordinates, expressed in c: r + R p   (paper Eq. 5).
 template <class S>
-TFRAME_FORMULA V3<S> point_to_parent(const V3<S>& p, const V3<S>& r, const M3<S>& R) {
+TFRAME_DETAIL_FORCE_INLINE V3<S> point_to_parent(const V3<S>& p, const V3<S>& r, const M3<S>& R) {
     return r + rotate(R, p);
 }
 
 /// A point given in c coordinates, expressed in b: Rᵀ (p − r)   (Eq. 5 solved for p).
 template <class S>
-TFRAME_FORMULA V3<S> point_to_local(const V3<S>& p, const V3<S>& r, const M3<S>& R) {
+TFRAME_DETAIL_FORCE_INLINE V3<S> point_to_local(const V3<S>& p, const V3<S>& r, const M3<S>& R) {
     return rotate_back(R, p - r);
 }
 
@@ -237,7 +237,7 @@ TFRAME_FORMULA V3<S> point_to_local(const V3<S>& p, const V3<S>& r, const M3<S>&
 ///   a_c = r̈ + α×d + ω×(ω×d) + 2 ω×(R v) + R a     (Eq. 10)
 /// with ω, α the angular velocity and acceleration of b in c, expressed in c.
 template <class S>
-TFRAME_FORMULA PointState<S> moving_point_to_parent(const PointState<S>& pt, const MovingState<S>& f, const M3<S>& R) {
+TFRAME_DETAIL_FORCE_INLINE PointState<S> moving_point_to_parent(const PointState<S>& pt, const MovingState<S>& f, const M3<S>& R) {
     const V3<S> w = ang_vel_parent(f.rot.q, f.rot.q_dt);
     const V3<S> al = ang_acc_parent(f.rot.q, f.rot.q_dtdt);
     const V3<S> d = rotate(R, pt.p);
@@ -252,7 +252,7 @@ TFRAME_FORMULA PointState<S> moving_point_to_parent(const PointState<S>& pt, con
 ///   d = p − r,   v_rel = v − ṙ − ω×d,   a_rel = a − r̈ − α×d − ω×(ω×d) − 2 ω×v_rel
 ///   result = {Rᵀ d, Rᵀ v_rel, Rᵀ a_rel}
 template <class S>
-TFRAME_FORMULA PointState<S> moving_point_to_local(const PointState<S>& pt, const MovingState<S>& f, const M3<S>& R) {
+TFRAME_DETAIL_FORCE_INLINE PointState<S> moving_point_to_local(const PointState<S>& pt, const MovingState<S>& f, const M3<S>& R) {
     const V3<S> w = ang_vel_parent(f.rot.q, f.rot.q_dt);
     const V3<S> al = ang_acc_parent(f.rot.q, f.rot.q_dtdt);
     const V3<S> d = pt.p - f.origin.p;
@@ -269,7 +269,7 @@ TFRAME_FORMULA PointState<S> moving_point_to_local(const PointState<S>& pt, cons
 /// q̇_ac = q̇_bc ⊗ q_ab + q_bc ⊗ q̇_ab   (Eq. 8)
 /// q̈_ac = q̈_bc ⊗ q_ab + 2 q̇_bc ⊗ q̇_ab + q_bc ⊗ q̈_ab   (Eq. 11)
 template <class S>
-TFRAME_FORMULA RotationState<S> compose_rotation(const RotationState<S>& ab, const RotationState<S>& bc) {
+TFRAME_DETAIL_FORCE_INLINE RotationState<S> compose_rotation(const RotationState<S>& ab, const RotationState<S>& bc) {
     const S two(2.0f);
     return {qmul(bc.q, ab.q), qmul(bc.q_dt, ab.q) + qmul(bc.q, ab.q_dt),
             qmul(bc.q_dtdt, ab.q) + two * qmul(bc.q_dt, ab.q_dt) + qmul(bc.q, ab.q_dtdt)};
@@ -280,14 +280,14 @@ TFRAME_FORMULA RotationState<S> compose_rotation(const RotationState<S>& ab, con
 /// !χ_{a,(b)} = χ_{b,(a)}: q' = q*  (Eq. 20). For a unit q, Eq. 22 (−q* q̇ q*) equals q̇*,
 /// and the second derivative of q* is q̈* (the paper's Eq. 23 carries a sign typo).
 template <class S>
-TFRAME_FORMULA RotationState<S> invert_rotation(const RotationState<S>& ab) {
+TFRAME_DETAIL_FORCE_INLINE RotationState<S> invert_rotation(const RotationState<S>& ab) {
     return {conj(ab.q), conj(ab.q_dt), conj(ab.q_dtdt)};
 }
 
 /// The rotation part of a << b: compose_rotation with the inverted rotation (the same
 /// operations in the same order as building !b first, without storing it).
 template <class S>
-TFRAME_FORMULA RotationState<S> relative_rotation(const RotationState<S>& ac, const RotationState<S>& bc) {
+TFRAME_DETAIL_FORCE_INLINE RotationState<S> relative_rotation(const RotationState<S>& ac, const RotationState<S>& bc) {
     return compose_rotation(ac, invert_rotation(bc));
 }
 
@@ -297,19 +297,19 @@ TFRAME_FORMULA RotationState<S> relative_rotation(const RotationState<S>& ac, co
 
 /// χ_{a,(c)} = χ_{a,(b)} >> χ_{b,(c)}: r_ac = r_bc + R_bc r_ab (Eq. 5), q_ac = q_bc q_ab (Eq. 6).
 template <class S>
-TFRAME_FORMULA Pose<S> compose(const Pose<S>& ab, const Pose<S>& bc, const M3<S>& R_bc) {
+TFRAME_DETAIL_FORCE_INLINE Pose<S> compose(const Pose<S>& ab, const Pose<S>& bc, const M3<S>& R_bc) {
     return {point_to_parent(ab.r, bc.r, R_bc), qmul(bc.q, ab.q)};
 }
 
 /// χ_{a,(b)} = χ_{a,(c)} << χ_{b,(c)}: r_ab = R_bcᵀ (r_ac − r_bc), q_ab = q_bc* q_ac.
 template <class S>
-TFRAME_FORMULA Pose<S> relative(const Pose<S>& ac, const Pose<S>& bc, const M3<S>& R_bc) {
+TFRAME_DETAIL_FORCE_INLINE Pose<S> relative(const Pose<S>& ac, const Pose<S>& bc, const M3<S>& R_bc) {
     return {point_to_local(ac.r, bc.r, R_bc), qmul(conj(bc.q), ac.q)};
 }
 
 /// !χ_{a,(b)} = χ_{b,(a)}: r' = −R_abᵀ r (Eq. 19), q' = q* (Eq. 20).
 template <class S>
-TFRAME_FORMULA Pose<S> invert(const Pose<S>& ab, const M3<S>& R_ab) {
+TFRAME_DETAIL_FORCE_INLINE Pose<S> invert(const Pose<S>& ab, const M3<S>& R_ab) {
     const S zero(0.0f);
     return {point_to_local(V3<S>{zero, zero, zero}, ab.r, R_ab), conj(ab.q)};
 }
@@ -317,21 +317,21 @@ TFRAME_FORMULA Pose<S> invert(const Pose<S>& ab, const M3<S>& R_ab) {
 /// χ_{a,(c)} = χ_{a,(b)} >> χ_{b,(c)} with every velocity and acceleration term: the
 /// origin of a goes through χ_{b,(c)} by Eq. 5, 7 and 10; q, q̇, q̈ by Eq. 6, 8 and 11.
 template <class S>
-TFRAME_FORMULA MovingState<S> compose(const MovingState<S>& ab, const MovingState<S>& bc, const M3<S>& R_bc) {
+TFRAME_DETAIL_FORCE_INLINE MovingState<S> compose(const MovingState<S>& ab, const MovingState<S>& bc, const M3<S>& R_bc) {
     return {moving_point_to_parent(ab.origin, bc, R_bc), compose_rotation(ab.rot, bc.rot)};
 }
 
 /// χ_{a,(b)} = χ_{a,(c)} << χ_{b,(c)}: the origin of a seen from b, and q_bc* q_ac
 /// differentiated as a product.
 template <class S>
-TFRAME_FORMULA MovingState<S> relative(const MovingState<S>& ac, const MovingState<S>& bc, const M3<S>& R_bc) {
+TFRAME_DETAIL_FORCE_INLINE MovingState<S> relative(const MovingState<S>& ac, const MovingState<S>& bc, const M3<S>& R_bc) {
     return {moving_point_to_local(ac.origin, bc, R_bc), relative_rotation(ac.rot, bc.rot)};
 }
 
 /// !χ_{a,(b)} = χ_{b,(a)} (Eq. 19–23): the motion of b's origin seen from a, and q*
 /// with its derivatives q̇*, q̈*.
 template <class S>
-TFRAME_FORMULA MovingState<S> invert(const MovingState<S>& ab, const M3<S>& R_ab) {
+TFRAME_DETAIL_FORCE_INLINE MovingState<S> invert(const MovingState<S>& ab, const M3<S>& R_ab) {
     const S z(0.0f);
     return {moving_point_to_local(PointState<S>{{z, z, z}, {z, z, z}, {z, z, z}}, ab, R_ab), invert_rotation(ab.rot)};
 }

@@ -64,7 +64,7 @@ inline constexpr So3Series kSo3Series = so3_series();
 /// The series at x² < 1: 10 terms for double, 6 for float (the 7th is below 1e-10 of
 /// the first there).
 template <class M, class S>
-TFRAME_FORMULA S horner(const double (&c)[kSeriesTerms], const S& x2) {
+TFRAME_DETAIL_FORCE_INLINE S horner(const double (&c)[kSeriesTerms], const S& x2) {
     using T = typename M::Scalar;
     constexpr int n = std::is_same_v<T, float> ? 6 : kSeriesTerms;
     S r(static_cast<T>(c[n - 1]));
@@ -81,7 +81,7 @@ struct So3Coeffs {
 };
 
 template <class M, class S>
-TFRAME_FORMULA So3Coeffs<S> so3_coeffs(const V3<S>& th) {
+TFRAME_DETAIL_FORCE_INLINE So3Coeffs<S> so3_coeffs(const V3<S>& th) {
     using T = typename M::Scalar;
     const S one(T(1)), two(T(2)), three(T(3));
     const S x2 = dot(th, th);
@@ -108,7 +108,7 @@ TFRAME_FORMULA So3Coeffs<S> so3_coeffs(const V3<S>& th) {
 
 /// J(θ) v = v − k₁ θ×v + k₂ θ×(θ×v)
 template <class S>
-TFRAME_FORMULA V3<S> jacobian_apply(const So3Coeffs<S>& c, const V3<S>& th, const V3<S>& v) {
+TFRAME_DETAIL_FORCE_INLINE V3<S> jacobian_apply(const So3Coeffs<S>& c, const V3<S>& th, const V3<S>& v) {
     const V3<S> tv = cross(th, v);
     return v - c.k1 * tv + c.k2 * cross(th, tv);
 }
@@ -116,14 +116,14 @@ TFRAME_FORMULA V3<S> jacobian_apply(const So3Coeffs<S>& c, const V3<S>& th, cons
 /// The part of α = d(J(θ)θ̇)/dt that is not J(θ)θ̈:
 ///   (θ·θ̇)(c₁ θ×θ̇ + c₂ θ×(θ×θ̇)) + k₂ θ̇×(θ×θ̇)
 template <class S>
-TFRAME_FORMULA V3<S> jacobian_rate_term(const So3Coeffs<S>& c, const V3<S>& th, const V3<S>& thd) {
+TFRAME_DETAIL_FORCE_INLINE V3<S> jacobian_rate_term(const So3Coeffs<S>& c, const V3<S>& th, const V3<S>& thd) {
     const V3<S> tv = cross(th, thd);
     return dot(th, thd) * (c.c1 * tv + c.c2 * cross(th, tv)) + c.k2 * cross(thd, tv);
 }
 
 /// Exp(θ) as a unit quaternion.
 template <class S>
-TFRAME_FORMULA Q4<S> exp_quat(const So3Coeffs<S>& c, const V3<S>& th) {
+TFRAME_DETAIL_FORCE_INLINE Q4<S> exp_quat(const So3Coeffs<S>& c, const V3<S>& th) {
     return {c.cos_half, c.sinc_half * th.x, c.sinc_half * th.y, c.sinc_half * th.z};
 }
 
@@ -154,7 +154,7 @@ enum class SampleKind {
 /// q̈ = q ⊗ (−¼|ω|², ½ α) (kinematics.hpp). For the pose kinds only origin.p and rot.q
 /// are set.
 template <class M, SampleKind Kind, class S>
-TFRAME_FORMULA MovingState<S> eval_segment(const Segment<S>& g, const S& s, const V3<S>& origin) {
+TFRAME_DETAIL_FORCE_INLINE MovingState<S> eval_segment(const Segment<S>& g, const S& s, const V3<S>& origin) {
     using T = typename M::Scalar;
     constexpr bool cubic = Kind == SampleKind::cubic_pose || Kind == SampleKind::cubic_motion;
     constexpr bool motion = Kind == SampleKind::linear_motion || Kind == SampleKind::cubic_motion;
