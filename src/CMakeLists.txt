@@ -20,7 +20,9 @@ add_library(tframe
 add_library(tframe::tframe ALIAS tframe)
 
 # The instruction sets: the entries of TFRAME_ISA_LIST in include/tframe/isa.hpp, each
-# compiled with its flags below (an entry without flags is baseline code).
+# compiled with its flags below (an entry without flags is baseline code). Every file of
+# tframe_per_isa_sources is compiled once per entry with -DTFRAME_ARCH_ISA=<name>.
+set(tframe_per_isa_sources arch/kernels.cpp)
 set(tframe_isa_flags_avx2 -mavx2 -mfma)
 set(tframe_isa_flags_avx512 -mavx512f -mfma)
 file(READ ${PROJECT_SOURCE_DIR}/include/tframe/isa.hpp tframe_isa_header)
@@ -28,7 +30,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_
 string(REGEX MATCHALL "\n    X\\([a-z0-9_]+," tframe_isa_entries "${tframe_isa_header}")
 foreach(entry IN LISTS tframe_isa_entries)
   string(REGEX REPLACE "\n    X\\(([a-z0-9_]+)," "\\1" isa "${entry}")
-  add_library(tframe_isa_${isa} OBJECT arch/kernels.cpp)
+  add_library(tframe_isa_${isa} OBJECT ${tframe_per_isa_sources})
   target_compile_definitions(tframe_isa_${isa} PRIVATE TFRAME_ARCH_ISA=${isa})
   target_compile_options(tframe_isa_${isa} PRIVATE ${tframe_isa_flags_${isa}})
   target_include_directories(tframe_isa_${isa} PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR})
