@@ -1,5 +1,6 @@
 // The comparison helpers and approx_equal must be able to fail: a check that cannot
 // fail is a defect. Each helper is shown a value that is wrong in exactly one place.
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +8,7 @@
 #include <stdexcept>
 
 #include "support/compare.hpp"
+#include "support/errors.hpp"
 #include "support/random.hpp"
 #include "support/refdata.hpp"
 #include "tframe/batch.hpp"
@@ -162,6 +164,19 @@ TEST(ApproxEqual, BatchesDifferInOneElementOrInSize) {
     Points<float> p(std::vector<Vec3<float>>{{1, 2, 3}}), q(std::vector<Vec3<float>>{{1, 2, 3.001f}});
     EXPECT_FALSE(approx_equal(p, q));
     EXPECT_TRUE(approx_equal(p, q, 1e-3f));
+}
+
+// error_of reports what happened instead of the expected exception, so a comparison of
+// its result with the expected message cannot pass by accident.
+TEST(ErrorOf, ReturnsTheMessageOfTheExpectedExceptionAndNamesEveryOtherOutcome) {
+    EXPECT_EQ(error_of<std::invalid_argument>([] { throw std::invalid_argument("bad frame"); }), "bad frame");
+    EXPECT_EQ(error_of<std::invalid_argument>([] { throw std::out_of_range("far"); }), "wrong exception type: far");
+    EXPECT_EQ(error_of<std::invalid_argument>([] {}), "no exception");
+}
+
+TEST(ExpectContains, FailsWhenThePartIsMissing) {
+    EXPECT_CONTAINS("no frame 'x' in the tree", "frame 'x'");
+    EXPECT_NONFATAL_FAILURE(EXPECT_CONTAINS("no frame 'x' in the tree", "frame 'y'"), "no frame 'x' in the tree");
 }
 
 }  // namespace

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "support/errors.hpp"
 #include "support/random.hpp"
 #include "tframe/frame_tree.hpp"
 #include "tframe/json_screen.hpp"
@@ -41,19 +42,11 @@ namespace fs = std::filesystem;
 // Helpers
 // ---------------------------------------------------------------------------------
 
-/// Runs f, which must throw E; returns the message.
+/// The message of the FrameTreeError that f must throw (tests/support/errors.hpp).
 template <class E = FrameTreeError, class F>
 std::string error_of(F&& f) {
-    try {
-        f();
-    } catch (const E& e) {
-        return e.what();
-    } catch (const std::exception& e) {
-        return std::string("wrong exception type: ") + e.what();
-    }
-    return "no exception";
+    return tframe::test::error_of<E>(f);
 }
-#define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
 
 double from_chars_double(const std::string& s) {
     double x = 0;

@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "examples/robot_model.hpp"
+#include "support/errors.hpp"
 #include "tframe/robot.hpp"
 
 namespace tframe::test {
@@ -43,18 +44,11 @@ namespace {
 constexpr double pi = std::numbers::pi;
 const std::string kData = TFRAME_ROBOT_DATA_DIR;
 
+/// The message of the RobotError that f must throw (tests/support/errors.hpp).
 template <class E = RobotError, class F>
 std::string error_of(F&& f) {
-    try {
-        f();
-    } catch (const E& e) {
-        return e.what();
-    } catch (const std::exception& e) {
-        return std::string("wrong exception type: ") + e.what();
-    }
-    return "no exception";
+    return tframe::test::error_of<E>(f);
 }
-#define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
 
 // ---------------------------------------------------------------------------------
 // Published DH tables and KDL chains built from them
