@@ -521,6 +521,21 @@ TEST_F(Cli, OptionsAreStrict) {
     // Numbers as people write them.
     EXPECT_EQ(cli(t + " --pos +1,-2,0." + std::string(67, '0') + "1 --quiet").code, 0);
     EXPECT_EQ(cli(t + " --pos +-1,0,0").code, 2);
+    EXPECT_EQ(cli(t + " --pos ++1,0,0").code, 2);
+    EXPECT_EQ(cli(t + " --pos 1,,0").code, 2);
+    // Counts are whole numbers in decimal digits, in their range.
+    for (const char* bad : {"0", "1.5", "1e3", "-1", "+2", "", "2000"}) {
+        const CliResult r = cli(t + " --threads '" + bad + "'");
+        EXPECT_EQ(r.code, 2) << bad;
+        EXPECT_NE(r.output.find(std::string("--threads: expected a whole number from 1 to 1024, got '") + bad + "'"),
+                  std::string::npos)
+            << r.output;
+    }
+    EXPECT_EQ(cli(t + " --threads 2 --chunk 7 --quiet").code, 0);
+    // A word starting with '-' is an option, also with one dash.
+    const CliResult dash = cli(t + " -x");
+    EXPECT_EQ(dash.code, 2);
+    EXPECT_NE(dash.output.find("unknown option '-x'"), std::string::npos) << dash.output;
 }
 
 }  // namespace

@@ -31,12 +31,15 @@
 
 #include "tframe/output_file.hpp"
 #include "tframe/robot.hpp"
+#include "options.hpp"
 
 namespace {
 
-struct FkUsage : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
+using tframe::cli::ParsedArgs;
+using tframe::cli::parse_args;
+using tframe::cli::parse_threads;
+using tframe::cli::parse_whole;
+using tframe::cli::UsageError;
 struct FkError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
@@ -70,49 +73,29 @@ std::string_view trim(std::string_view s) {
     return s;
 }
 
-std::size_t whole(const std::string& opt, const std::string& text, std::size_t lo, std::size_t hi) {
-    std::size_t v = 0;
-    const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (r.ec != std::errc() || r.ptr != text.data() + text.size() || v < lo || v > hi)
-        throw FkUsage(opt + ": expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) +
-                      ", got '" + text + "'");
-    return v;
-}
-
 FkOptions parse_fk(int argc, char** argv) {
+    const ParsedArgs a =
+        parse_args(argc, argv, {"--joints", "--frames", "--base", "--out", "--threads", "--chunk"}, {"--float", "--quiet"});
     FkOptions o;
-    std::map<std::string, std::string> v;
-    for (int i = 2; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "--float" || a == "--quiet") {
-            bool& flag = a == "--float" ? o.use_float : o.quiet;
-            if (flag) throw FkUsage(a + " is given twice");
-            flag = true;
-        } else if (a == "--joints" || a == "--frames" || a == "--base" || a == "--out" || a == "--threads" ||
-                   a == "--chunk") {
-            if (i + 1 >= argc) throw FkUsage(a + " needs a value");
-            if (v.count(a)) throw FkUsage(a + " is given twice");
-            v[a] = argv[++i];
-        } else if (a.size() > 1 && a[0] == '-') {
-            throw FkUsage("unknown option '" + a + "'");
-        } else {
-            if (!o.urdf.empty()) throw FkUsage("fk takes one URDF file (got '" + o.urdf + "' and '" + a + "')");
-            o.urdf = a;
-        }
-    }
-    if (o.urdf.empty()) throw FkUsage("fk needs a URDF file");
-    if (!v.count("--joints")) throw FkUsage("fk needs --joints TRAJ.csv");
-    if (!v.count("--frames")) throw FkUsage("fk needs --frames F1,F2,...");
-    o.joints = v["--joints"];
-    for (const std::string& f : split(v["--frames"], ','))
+    o.use_float = a.flags.count("--float") != 0;
+    o.quiet = a.flags.count("--quiet") != 0;
+    if (a.positional.size() > 1)
+        throw UsageError("fk takes one URDF file (got '" + a.positional[0] + "' and '" + a.positional[1] + "')");
+    if (a.positional.empty()) throw UsageError("fk needs a URDF file");
+    o.urdf = a.positional[0];
+    if (!a.has("--joints")) throw UsageError("fk needs --joints TRAJ.csv");
+    if (!a.has("--frames")) throw UsageError("fk needs --frames F1,F2,...");
+    const auto v = [&](const char* k) { return a.one(k); };
+    o.joints = v("--joints");
+    for (const std::string& f : split(v("--frames"), ','))
         if (trim(f).empty())
-            throw FkUsage("--frames: an empty frame name in '" + v["--frames"] + "'");
+            throw UsageError("--frames: an empty frame name in '" + v("--frames") + "'");
         else
             o.frames.emplace_back(trim(f));
-    if (v.count("--base")) o.base = v["--base"];
-    if (v.count("--out")) o.out = v["--out"];
-    if (v.count("--threads")) o.threads = whole("--threads", v["--threads"], 1, 1024);
-    if (v.count("--chunk")) o.chunk = whole("--chunk", v["--chunk"], 1, 100'000'000);
+    if (a.has("--base")) o.base = v("--base");
+    if (a.has("--out")) o.out = v("--out");
+    if (a.has("--threads")) o.threads = parse_threads(v("--threads"));
+    if (a.has("--chunk")) o.chunk = parse_whole("--chunk", v("--chunk"), 1, 100'000'000);
     return o;
 }
 
@@ -327,7 +310,7 @@ int fk_command(int argc, char** argv) {
         std::optional<tbb::global_control> limit;
         if (o.threads) limit.emplace(tbb::global_control::max_allowed_parallelism, *o.threads);
         return o.use_float ? run_fk<float>(o) : run_fk<double>(o);
-    } catch (const FkUsage& e) {
+    } catch (const UsageError& e) {
         std::fprintf(stderr, "tframe fk: %s\n%s", e.what(), kFkUsage);
         return 2;
     } catch (const std::exception& e) {

@@ -39,6 +39,7 @@
 #include "tframe/ply.hpp"
 #include "tframe/rotations.hpp"
 #include "tframe/tframe.hpp"
+#include "options.hpp"
 #include "progress.hpp"
 
 namespace {
@@ -48,10 +49,10 @@ using tframe::Named;
 using Quatd = tframe::Quat<double>;
 using Vec3d = tframe::Vec3<double>;
 
-/// A usage error: exit code 2 with the usage text.
-struct Usage : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
+using tframe::cli::ParsedArgs;
+using tframe::cli::parse_numbers;
+using tframe::cli::parse_whole;
+using tframe::cli::UsageError;
 
 /// Values held per chunk while a file streams through (its records in their own types).
 constexpr std::size_t kChunkBytes = std::size_t(256) << 10;
@@ -69,55 +70,6 @@ constexpr const char* kUsage =
     "options: --ascii (write ascii; default binary_little_endian), --threads N, --chunk N (at most N vertices\n"
     "         per chunk; a chunk holds at most 256 KiB of values either way), --quiet (no progress bar)\n"
     "Angles: --rpy in radians, R = Rz(yaw) Ry(pitch) Rx(roll); --axis-angle in degrees.\n";
-
-std::vector<double> numbers(const std::string& what, const std::string& text, std::size_t count) {
-    std::vector<double> v;
-    std::size_t start = 0;
-    while (start <= text.size()) {
-        const std::size_t end = std::min(text.find(',', start), text.size());
-        double x;
-        const std::size_t sign = text.compare(start, 1, "+") == 0 && end > start + 1 && text[start + 1] != '-' ? 1 : 0;
-        const auto r = std::from_chars(text.data() + start + sign, text.data() + end, x);
-        if (r.ec != std::errc() || r.ptr != text.data() + end || !std::isfinite(x))
-            throw Usage(what + ": expected " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
-        v.push_back(x);
-        start = end + 1;
-    }
-    if (v.size() != count)
-        throw Usage(what + ": expected " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
-    return v;
-}
-
-// ---- the commands ----
-
-struct Options {
-    std::vector<std::string> positional;
-    std::map<std::string, std::string> values;
-    bool ascii = false, quiet = false;
-};
-
-Options parse(int argc, char** argv) {
-    Options o;
-    for (int i = 2; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "--ascii" || a == "--quiet") {
-            bool& flag = a == "--ascii" ? o.ascii : o.quiet;
-            if (flag) throw Usage(a + " is given twice");
-            flag = true;
-        } else if (a.rfind("--", 0) == 0) {
-            static const char* known[] = {"--pos", "--rot", "--rpy", "--axis-angle", "--chain",
-                                          "--from", "--to", "--threads", "--chunk"};
-            if (std::find(std::begin(known), std::end(known), a) == std::end(known))
-                throw Usage("unknown option '" + a + "'");
-            if (i + 1 >= argc) throw Usage(a + " needs a value");
-            if (o.values.count(a)) throw Usage(a + " is given twice");
-            o.values[a] = argv[++i];
-        } else {
-            o.positional.push_back(a);
-        }
-    }
-    return o;
-}
 
 /// The vertex element and its x, y, z (and nx, ny, nz, when all three are there).
 struct VertexColumns {
@@ -158,9 +110,9 @@ std::optional<VertexColumns> find_vertex_columns(const tframe::ply::Header& h, s
     return c;
 }
 
-int info(const Options& o) {
-    if (o.positional.size() != 1) throw Usage("info takes one file");
-    if (!o.values.empty() || o.ascii) throw Usage("info takes no options but --quiet");
+int info(const ParsedArgs& o) {
+    if (o.positional.size() != 1) throw UsageError("info takes one file");
+    if (!o.values.empty() || o.flags.count("--ascii")) throw UsageError("info takes no options but --quiet");
     tframe::ply::PlyReader r(o.positional[0]);
     r.keep_list_items(false);  // every value is checked; only the coordinates are kept
     const auto& h = r.header();
@@ -209,32 +161,32 @@ int info(const Options& o) {
     return 0;
 }
 
-Frame<double> inline_frame(const Options& o) {
+Frame<double> inline_frame(const ParsedArgs& o) {
     Vec3d pos = Vec3d::Zero();
     Quatd rot = Quatd::Identity();
-    const auto has = [&](const char* k) { return o.values.count(k) != 0; };
+    const auto has = [&](const char* k) { return o.has(k); };
     if (has("--pos")) {
-        const auto p = numbers("--pos", o.values.at("--pos"), 3);
+        const auto p = parse_numbers("--pos", o.one("--pos"), 3);
         pos = Vec3d(p[0], p[1], p[2]);
     }
     if (int(has("--rot")) + int(has("--rpy")) + int(has("--axis-angle")) > 1)
-        throw Usage("give at most one of --rot, --rpy, --axis-angle");
+        throw UsageError("give at most one of --rot, --rpy, --axis-angle");
     if (has("--rot")) {
-        const auto q = numbers("--rot", o.values.at("--rot"), 4);
+        const auto q = parse_numbers("--rot", o.one("--rot"), 4);
         try {
             rot = tframe::Frame<double>(Vec3d::Zero(), Quatd(q[0], q[1], q[2], q[3])).rot();
         } catch (const std::invalid_argument& e) {
-            throw Usage(std::string("--rot: ") + e.what());
+            throw UsageError(std::string("--rot: ") + e.what());
         }
     } else if (has("--rpy")) {
-        const auto r = numbers("--rpy", o.values.at("--rpy"), 3);
+        const auto r = parse_numbers("--rpy", o.one("--rpy"), 3);
         rot = tframe::quat_from_rpy(r[0], r[1], r[2]);
     } else if (has("--axis-angle")) {
-        const auto a = numbers("--axis-angle", o.values.at("--axis-angle"), 4);
+        const auto a = parse_numbers("--axis-angle", o.one("--axis-angle"), 4);
         try {
             rot = tframe::quat_from_axis_angle_degrees(Vec3d(a[0], a[1], a[2]), a[3]);
         } catch (const std::invalid_argument& e) {
-            throw Usage(std::string("--axis-angle: ") + e.what());
+            throw UsageError(std::string("--axis-angle: ") + e.what());
         }
     }
     return Frame<double>(pos, rot);
@@ -409,52 +361,46 @@ void remove_temporaries_on_signals() {
     }
 }
 
-int transform(const Options& o) {
-    if (o.positional.size() != 2) throw Usage("transform takes an input and an output file");
+int transform(const ParsedArgs& o) {
+    if (o.positional.size() != 2) throw UsageError("transform takes an input and an output file");
     const std::string& in_path = o.positional[0];
     const std::string& out_path = o.positional[1];
     Frame<double> f;
     std::string description;
-    if (o.values.count("--chain")) {
-        if (o.values.count("--pos") || o.values.count("--rot") || o.values.count("--rpy") || o.values.count("--axis-angle"))
-            throw Usage("give either --chain or an inline transform, not both");
-        const tframe::ChainFile chain = tframe::load_chain(o.values.at("--chain"));
-        const std::string from = o.values.count("--from") ? o.values.at("--from") : chain.from.value_or("");
-        const std::string to = o.values.count("--to") ? o.values.at("--to") : chain.to.value_or("");
-        if (from.empty() || to.empty()) throw Usage("the chain needs --from and --to (or \"from\" and \"to\" in the file)");
+    if (o.has("--chain")) {
+        if (o.has("--pos") || o.has("--rot") || o.has("--rpy") || o.has("--axis-angle"))
+            throw UsageError("give either --chain or an inline transform, not both");
+        const tframe::ChainFile chain = tframe::load_chain(o.one("--chain"));
+        const std::string from = o.has("--from") ? o.one("--from") : chain.from.value_or("");
+        const std::string to = o.has("--to") ? o.one("--to") : chain.to.value_or("");
+        if (from.empty() || to.empty()) throw UsageError("the chain needs --from and --to (or \"from\" and \"to\" in the file)");
         const auto named = chain.tree.resolve(from, to);
         f = named.value();
         description = "chi_{" + std::string(named.child()) + ",(" + std::string(named.parent()) + ")}";
     } else {
-        if (o.values.count("--from") || o.values.count("--to")) throw Usage("--from and --to need --chain");
+        if (o.has("--from") || o.has("--to")) throw UsageError("--from and --to need --chain");
         f = inline_frame(o);
         description = "the inline frame";
     }
     if (!f.pos().allFinite())
         throw std::runtime_error("the frame " + description + " is not finite (its position overflows a double)");
     std::optional<tbb::global_control> threads;
-    if (o.values.count("--threads")) {
-        const auto n = numbers("--threads", o.values.at("--threads"), 1)[0];
-        if (!(n >= 1 && n <= 1024 && n == std::floor(n))) throw Usage("--threads: expected a whole number from 1 to 1024");
-        threads.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(n));
-    }
+    if (o.has("--threads"))
+        threads.emplace(tbb::global_control::max_allowed_parallelism, tframe::cli::parse_threads(o.one("--threads")));
     std::size_t chunk_records = kChunkBytes;  // (the byte budget binds first)
-    if (o.values.count("--chunk")) {
-        const auto n = numbers("--chunk", o.values.at("--chunk"), 1)[0];
-        if (!(n >= 1 && n <= 1e9 && n == std::floor(n))) throw Usage("--chunk: expected a whole number from 1 to 10^9");
-        chunk_records = std::size_t(n);
-    }
+    if (o.has("--chunk")) chunk_records = parse_whole("--chunk", o.one("--chunk"), 1, 1'000'000'000);
 
     tframe::ply::PlyReader reader(in_path);
     tframe::ply::Header header = reader.header();
-    header.format = o.ascii ? tframe::ply::Format::ascii : tframe::ply::Format::binary_little_endian;
+    header.format = o.flags.count("--ascii") ? tframe::ply::Format::ascii : tframe::ply::Format::binary_little_endian;
     std::string why;
     const auto cols = find_vertex_columns(header, why);
     if (!cols) throw std::runtime_error(in_path + ": nothing to transform: " + why);
 
     std::uint64_t vertices = 0;
     tframe::ply::PlyWriter writer(out_path, header);
-    Progress progress(!o.quiet, reader.file_size());
+    const bool quiet = o.flags.count("--quiet") != 0;
+    Progress progress(!quiet, reader.file_size());
     const Frame<double> rotation_only(Vec3d::Zero(), f.rot());
     tframe::ply::Chunk chunk;
     while (const auto e = reader.current_element()) {
@@ -469,7 +415,7 @@ int transform(const Options& o) {
         progress.update(reader.position());
     }
     writer.close();
-    if (!o.quiet)
+    if (!quiet)
         std::fprintf(stderr, "tframe: %llu vertices of %s through %s -> %s (%s)\n", static_cast<unsigned long long>(vertices),
                      in_path.c_str(), description.c_str(), out_path.c_str(), tframe::ply::format_name(header.format));
     return 0;
@@ -482,7 +428,7 @@ int fk_command(int argc, char** argv);  // src/cli/fk.cpp
 int main(int argc, char** argv) {
     remove_temporaries_on_signals();
     try {
-        if (argc < 2) throw Usage("no command");
+        if (argc < 2) throw UsageError("no command");
         const std::string cmd = argv[1];
         if (cmd == "-h" || cmd == "--help" || cmd == "help") {
             std::fputs(kUsage, stdout);
@@ -491,7 +437,10 @@ int main(int argc, char** argv) {
         if (cmd == "fk") return fk_command(argc, argv);
         if (cmd == "trajectory") return tframe::cli::trajectory_command(argc, argv);  // src/cli/trajectory.cpp
         if (cmd == "deskew") return tframe::cli::deskew_command(argc, argv);          // src/cli/deskew.cpp
-        const Options o = parse(argc, argv);
+        const ParsedArgs o =
+            tframe::cli::parse_args(argc, argv, {"--pos", "--rot", "--rpy", "--axis-angle", "--chain", "--from", "--to",
+                                                 "--threads", "--chunk"},
+                                    {"--ascii", "--quiet"});
         try {
             if (cmd == "info") return info(o);
             if (cmd == "transform") return transform(o);
@@ -499,8 +448,8 @@ int main(int argc, char** argv) {
             throw std::runtime_error((o.positional.empty() ? std::string("tframe") : o.positional[0]) +
                                      ": out of memory (a single record larger than the memory left?)");
         }
-        throw Usage("unknown command '" + cmd + "'");
-    } catch (const Usage& e) {
+        throw UsageError("unknown command '" + cmd + "'");
+    } catch (const UsageError& e) {
         std::fprintf(stderr, "tframe: %s\n%s", e.what(), kUsage);
         return 2;
     } catch (const std::exception& e) {

@@ -1,5 +1,6 @@
-// src/cli/options.hpp - option parsing shared by the commands in their own files
-// (trajectory.cpp, deskew.cpp): `--name value` options, `--flag` flags, positionals.
+// src/cli/options.hpp - option parsing shared by every command (main.cpp: info and
+// transform; fk.cpp, trajectory.cpp, deskew.cpp): `--name value` options, `--flag` flags,
+// positionals, and the number formats of option values.
 #pragma once
 
 #include <algorithm>
@@ -41,7 +42,7 @@ inline ParsedArgs parse_args(int argc, char** argv, const std::set<std::string>&
         const std::string a = argv[i];
         if (flags.count(a)) {
             if (!p.flags.insert(a).second) throw UsageError(a + " is given twice");
-        } else if (a.size() > 2 && a.rfind("--", 0) == 0) {
+        } else if (a.size() > 1 && a[0] == '-') {
             if (!with_value.count(a)) throw UsageError("unknown option '" + a + "'");
             if (i + 1 >= argc) throw UsageError(a + " needs a value");
             auto& v = p.values[a];
@@ -54,13 +55,15 @@ inline ParsedArgs parse_args(int argc, char** argv, const std::set<std::string>&
     return p;
 }
 
-/// `count` comma-separated finite numbers (a usage error otherwise).
+/// `count` comma-separated finite numbers, each optionally with one leading '+' (a usage
+/// error otherwise).
 inline std::vector<double> parse_numbers(const std::string& what, const std::string& text, std::size_t count) {
     std::vector<double> v;
     std::size_t start = 0;
     while (start <= text.size()) {
         const std::size_t end = std::min(text.find(',', start), text.size());
-        const std::size_t plus = start < end && text[start] == '+' ? 1 : 0;
+        const std::size_t plus =
+            start + 1 < end && text[start] == '+' && text[start + 1] != '-' && text[start + 1] != '+' ? 1 : 0;
         double x = 0;
         const auto r = std::from_chars(text.data() + start + plus, text.data() + end, x);
         if (r.ec != std::errc() || r.ptr != text.data() + end || !std::isfinite(x) || end == start + plus)
@@ -73,11 +76,17 @@ inline std::vector<double> parse_numbers(const std::string& what, const std::str
     return v;
 }
 
-/// --threads N: a whole number from 1 to 1024.
-inline std::size_t parse_threads(const std::string& text) {
-    const double n = parse_numbers("--threads", text, 1)[0];
-    if (!(n >= 1 && n <= 1024 && n == std::floor(n))) throw UsageError("--threads: expected a whole number from 1 to 1024");
-    return std::size_t(n);
+/// A whole number from lo to hi, in decimal digits (a usage error otherwise).
+inline std::size_t parse_whole(const std::string& what, const std::string& text, std::size_t lo, std::size_t hi) {
+    std::size_t v = 0;
+    const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size() || v < lo || v > hi)
+        throw UsageError(what + ": expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) +
+                         ", got '" + text + "'");
+    return v;
 }
+
+/// --threads N: a whole number from 1 to 1024.
+inline std::size_t parse_threads(const std::string& text) { return parse_whole("--threads", text, 1, 1024); }
 
 }  // namespace tframe::cli
