@@ -193,6 +193,13 @@ TEST(FkCommand, BadInputIsExitOneNamingTheProblemAndWritesNothing) {
                  "'1e39' is not a finite value in float");
     expect_error(ur5 + " --joints " + write("c.csv", head + "\n" + "0,1,2\n") + " --frames tool0",
                  "c.csv:2: expected 7 values, got 3");
+    // Finite inputs whose products a T cannot hold: the row (its line) and the quantity.
+    const std::string vel = ",shoulder_pan_joint.vel,shoulder_lift_joint.vel,elbow_joint.vel";
+    expect_error(ur5 + " --joints " + write("o.csv", head + vel + "\n" + "0,1,2,3,4,5,6,0,0,0\n\n" + "0,1,2,3,4,5,6,1e200,1e200,1e200\n") +
+                     " --frames tool0",
+                 "o.csv:4: the acceleration of frame 'tool0' overflows a double (the joint values are too large)");
+    expect_error(ur5 + " --joints " + write("of.csv", head + vel + "\n" + "0,1,2,3,4,5,6,1e30,1e30,1e30\n") + " --frames tool0 --float",
+                 "of.csv:2: the acceleration of frame 'tool0' overflows a float");
     expect_error(ur5 + " --joints " + write("e.csv", "") + " --frames tool0", "e.csv: the file is empty");
     expect_error(ur5 + " --joints " + (work_dir() / "missing.csv").string() + " --frames tool0",
                  "missing.csv: cannot open the trajectory file");

@@ -32,6 +32,7 @@
 #include "tframe/output_file.hpp"
 #include "tframe/robot.hpp"
 #include "options.hpp"
+#include "progress.hpp"
 
 namespace {
 
@@ -98,6 +99,14 @@ FkOptions parse_fk(int argc, char** argv) {
     if (a.has("--chunk")) o.chunk = parse_whole("--chunk", v("--chunk"), 1, 100'000'000);
     return o;
 }
+
+/// The quantity that output column c of a frame (of its 19) belongs to.
+constexpr const char* quantity_of(std::size_t c) {
+    return c < 3 ? "position" : c < 7 ? "rotation" : c < 10 ? "velocity" : c < 13 ? "angular velocity"
+                              : c < 16 ? "acceleration" : "angular acceleration";
+}
+template <class T>
+constexpr const char* kScalarName = std::is_same_v<T, float> ? "float" : "double";
 
 /// What each input column is.
 struct Column {
@@ -207,12 +216,12 @@ int run_fk(const FkOptions& o) {
             for (const char* s : kSuffix) header += (header.empty() ? "" : ",") + f + "." + s;
         sink.write(header + "\n");
     }
-    const bool progress = !o.quiet && isatty(2);
-    int last_pct = -1;
+    tframe::cli::Progress progress(!o.quiet, size > 0 ? std::uint64_t(size) : 0);
     std::vector<tframe::MovingFrameBatch<T>> results(frames.size());
     std::vector<tframe::MovingFrameBatch<T>*> ptrs;
     for (auto& r : results) ptrs.push_back(&r);
     std::vector<std::string> times;
+    std::vector<std::size_t> row_lines;  // the line of each row of the chunk
     std::optional<tframe::JointStates<T>> states;
     std::string text;
     bool done = false;
@@ -226,6 +235,7 @@ int run_fk(const FkOptions& o) {
             std::fill(s.qdd(j).begin(), s.qdd(j).end(), T(0));
         }
         times.clear();
+        row_lines.clear();
         while (rows < o.chunk) {
             if (!std::getline(in, line)) {
                 done = true;
@@ -255,6 +265,7 @@ int run_fk(const FkOptions& o) {
                     case Column::qdd: s.qdd(cols[c].joint)[rows] = T(v); break;
                 }
             }
+            row_lines.push_back(line_no);
             ++rows;
         }
         if (rows == 0) break;
@@ -276,28 +287,28 @@ int run_fk(const FkOptions& o) {
                 first = false;
             };
             if (has_t) sep(), text += times[i];
-            for (const auto& b : results) {
-                const tframe::MovingFrame<T> f = b.get(i);
+            for (std::size_t k = 0; k < results.size(); ++k) {
+                const tframe::MovingFrame<T> f = results[k].get(i);
                 const tframe::Vec3<T> w = f.ang_vel_parent(), al = f.ang_acc_parent();
                 const T v[19] = {f.pos().x(), f.pos().y(), f.pos().z(), f.rot().w(), f.rot().x(), f.rot().y(),
                                  f.rot().z(), f.vel().x(), f.vel().y(), f.vel().z(), w.x(),       w.y(),
                                  w.z(),       f.acc().x(), f.acc().y(), f.acc().z(), al.x(),      al.y(), al.z()};
+                for (std::size_t q = 0; q < 19; ++q)
+                    if (!std::isfinite(v[q]))  // finite inputs whose products overflow T
+                        throw FkError(o.joints + ":" + std::to_string(row_lines[i]) + ": the " + quantity_of(q) +
+                                      " of frame '" + o.frames[k] + "' overflows a " + kScalarName<T> +
+                                      " (the joint values are too large)");
                 for (const T x : v) sep(), put(text, double(x));
             }
             text += '\n';
         }
         sink.write(text);
-        if (progress && size > 0) {
-            const auto pos = in.tellg();
-            const int pct = pos < 0 ? 100 : int(100 * double(pos) / double(size));
-            if (pct != last_pct)
-                std::fprintf(stderr, "\r[%-40s] %3d %%", std::string(std::size_t(pct * 40 / 100), '#').c_str(), pct);
-            last_pct = pct;
-        }
+        const auto pos = in.tellg();
+        progress.update(pos < 0 ? std::uint64_t(size) : std::uint64_t(pos));
     }
     if (in.bad()) throw FkError(o.joints + ": cannot read the file");
     sink.finish();
-    if (progress) std::fprintf(stderr, "\r[%-40s] 100 %%\n", std::string(40, '#').c_str());
+    progress.update(std::uint64_t(std::max<std::streamoff>(size, 0)));
     return 0;
 }
 
