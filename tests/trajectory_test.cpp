@@ -408,6 +408,33 @@ TYPED_TEST(TrajectoryTyped, RejectsBadPoseTimes) {
     EXPECT_NO_THROW(Trajectory<T>({0.0, 1.0}, batch, Interp::linear));
 }
 
+// A dense stretch of poses beside a long gap (segments from 1 µs to 1000 s): every time
+// finds its own segment, in at most log N steps (the lookup falls back to a binary search).
+TYPED_TEST(TrajectoryTyped, FindsTheSegmentOfEveryTimeWhateverTheSpacingOfThePoses) {
+    using T = TypeParam;
+    const std::size_t dense = 4000;
+    std::vector<double> t;
+    std::vector<Frame<T>> poses;
+    for (std::size_t i = 0; i < dense; ++i) t.push_back(double(i) * 1e-6);  // 4 ms of poses
+    t.push_back(1000.0);
+    for (std::size_t i = 1; i <= dense; ++i) t.push_back(1000.0 + double(i) * 1e-6);  // and 4 ms more
+    for (std::size_t k = 0; k < t.size(); ++k) poses.emplace_back(Vec3<T>(T(k), 0, 0), Quat<T>::Identity());
+    const Trajectory<T> traj(t, poses, Interp::linear);
+    // Every pose time, the midpoint of every segment, and the double just below every pose.
+    std::vector<double> q;
+    std::vector<double> expected;  // x = k + s/h on segment k
+    for (std::size_t k = 0; k + 1 < t.size(); ++k) {
+        q.push_back(t[k]), expected.push_back(double(k));
+        q.push_back(0.5 * (t[k] + t[k + 1])), expected.push_back(double(k) + 0.5);
+        const double below = std::nextafter(t[k + 1], 0.0);
+        q.push_back(below), expected.push_back(double(k) + (below - t[k]) / (t[k + 1] - t[k]));
+    }
+    const MovingFrameBatch<T> m = traj.eval(q);
+    const double tol = std::is_same_v<T, float> ? 2e-3 : 1e-6;  // x up to 8000; the gap's 1 µs steps
+    for (std::size_t i = 0; i < q.size(); ++i)
+        ASSERT_NEAR(double(m.get(i).pos().x()), expected[i], tol) << "t = " << q[i];
+}
+
 TYPED_TEST(TrajectoryTyped, OutOfRangeTimesThrowNamingTheFirstAndTheRange) {
     using T = TypeParam;
     const auto traj = Trajectory<T>::read_tum(kData + "/two.tum", Interp::cubic);

@@ -327,10 +327,11 @@ struct Resolver {
         // or mostly the next (one step without a branch: unsorted times mispredict).
         std::size_t k = lookup[b];
         k += std::size_t(k + 1 < N) & std::size_t(x >= t[std::min(k + 1, N - 1)]);
-        while (k + 1 < N && x >= t[k + 1]) [[unlikely]]
-            ++k;
-        while (k > 0 && x < t[k]) [[unlikely]]  // rounding of the bucket index
-            --k;
+        // Segments much shorter than the mean (a dense stretch beside a long gap), or the
+        // rounding of the bucket index: a binary search, so that no time costs more than
+        // log N steps whatever the spacing of the poses.
+        if ((k + 1 < N && x >= t[k + 1]) || (k > 0 && x < t[k])) [[unlikely]]
+            k = std::size_t(std::upper_bound(t + 1, t + N, x) - (t + 1));
         return {k, x - t[k]};
     }
 };
