@@ -406,6 +406,13 @@ TYPED_TEST(TrajectoryTyped, RejectsBadPoseTimes) {
     EXPECT_THROW(Trajectory<T>({-1e308, 1e308}, two), std::invalid_argument);  // the range overflows
     const FrameBatch<T> batch(2);
     EXPECT_NO_THROW(Trajectory<T>({0.0, 1.0}, batch, Interp::linear));
+    // Finite poses whose rates overflow T: an error naming the segment, not NaN samples.
+    const T far = std::is_same_v<T, float> ? T(1e30) : T(1e300);
+    const std::vector<Frame<T>> apart{Frame<T>(), Frame<T>(Vec3<T>(far, 0, 0), Quat<T>::Identity()), Frame<T>()};
+    for (const Interp i : {Interp::linear, Interp::cubic}) {
+        const std::string o = message_of([&] { Trajectory<T>({0.0, 1e-300, 2e-300}, apart, i); });
+        EXPECT_NE(o.find("the position spline of segment 0 (t = 0 to 1e-300) overflows a " + tname<T>()), std::string::npos) << o;
+    }
 }
 
 // A dense stretch of poses beside a long gap (segments from 1 µs to 1000 s): every time
@@ -499,6 +506,9 @@ TEST(Trajectory, TumFilesAreReadStrictlyWithTheLineOfEveryError) {
     EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n2 nan 0 0 0 0 0 1\n"), "poses.tum:2: value 2 is not finite");
     EXPECT_NE(tum_error("1 0 0 0 0 0 0 0\n").find("poses.tum:1: tframe::Frame: rotation quaternion"), std::string::npos);
     EXPECT_EQ(tum_error("# only\n1 0 0 0 0 0 0 1\n"), "poses.tum: 1 poses; a trajectory needs at least 2");
+    EXPECT_EQ(tum_error("0 0 0 0 0 0 0 1\n1e-300 1e300 0 0 0 0 0 1\n"),
+              "poses.tum: the position spline of segment 0 (t = 0 to 1e-300) overflows a double: the poses are too far "
+              "apart for their time step");
     EXPECT_NE(message_of([] { Trajectory<float>::read_tum("/nonexistent/p.tum"); }).find("/nonexistent/p.tum"),
               std::string::npos);
 }

@@ -285,8 +285,17 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
                                                g.p2.y, g.p2.z, g.p3.x, g.p3.y, g.p3.z, g.q0.w, g.q0.x,
                                                g.q0.y, g.q0.z, g.r1.x, g.r1.y, g.r1.z, g.r2.x, g.r2.y,
                                                g.r2.z, g.r3.x, g.r3.y, g.r3.z};
-        for (std::size_t j = 0; j < std::size_t(tr::kSegmentScalars); ++j)
+        for (std::size_t j = 0; j < std::size_t(tr::kSegmentScalars); ++j) {
             segments_[k * tr::kSegmentScalars + j] = static_cast<T>(v[j]);
+            // Finite poses and times whose rates a T cannot hold (poses far apart for their
+            // time step): an error here, not NaN in every evaluation of the segment.
+            if (!std::isfinite(segments_[k * tr::kSegmentScalars + j]))
+                throw std::invalid_argument(
+                    "tframe::Trajectory: the " + std::string(j < 12 ? "position" : "rotation") + " spline of segment " +
+                    std::to_string(std::min(k, N - 1)) + " (t = " + num(times_[std::min(k, N - 1)]) + " to " +
+                    num(times_[std::min(k, N - 1) + 1]) + ") overflows a " + (std::is_same_v<T, float> ? "float" : "double") +
+                    ": the poses are too far apart for their time step");
+        }
     }
     // Lookup: 4 buckets per segment.
     const std::size_t buckets = std::min<std::size_t>(4 * N, std::size_t(1) << 24);
@@ -553,7 +562,14 @@ Trajectory<T> Trajectory<T>::parse_tum(std::istream& in, const std::string& name
     if (times.size() < 2)
         throw std::runtime_error(name + ": " + std::to_string(times.size()) +
                                  " poses; a trajectory needs at least 2");
-    return Trajectory(std::move(times), poses, interp, extrapolation, 0);
+    try {
+        return Trajectory(std::move(times), poses, interp, extrapolation, 0);
+    } catch (const std::invalid_argument& e) {  // what the poses give (their rates): name the file
+        std::string what = e.what();
+        const std::string prefix = "tframe::Trajectory: ";
+        if (what.rfind(prefix, 0) == 0) what.erase(0, prefix.size());
+        throw std::runtime_error(name + ": " + what);
+    }
 }
 
 template class Trajectory<float>;
