@@ -125,7 +125,7 @@ std::vector<const T*> in_arrays(const SoaRef<T, K>& b) {
     return std::vector<const T*>(b.components(), b.components() + K);
 }
 template <class T, std::size_t K>
-std::vector<T*> out_arrays(const SoaRef<T, K>& b) {
+std::vector<T*> out_arrays(SoaRef<T, K>& b) {
     return std::vector<T*>(b.components(), b.components() + K);
 }
 
@@ -389,7 +389,7 @@ struct ProbeIo {
 
 /// The arrays an element-wise operation reads (`in`, in order) and writes (`out`).
 template <class T, std::size_t KO, class... In>
-std::pair<std::vector<const T*>, std::vector<T*>> reads_writes(const SoaRef<T, KO>& out, const In&... in) {
+std::pair<std::vector<const T*>, std::vector<T*>> reads_writes(SoaRef<T, KO>& out, const In&... in) {
     std::vector<const T*> r;
     (..., [&] { for (auto p : in_arrays(in)) r.push_back(p); }());
     return {r, out_arrays(out)};

@@ -17,7 +17,7 @@ gtest_discover_tests(tframe_scalar_tests DISCOVERY_TIMEOUT 60)
 
 # The batch engine against the scalar algebra, every ISA path this CPU has.
 find_package(TBB 2021 CONFIG REQUIRED)
-add_executable(tframe_batch_tests batch_test.cpp)
+add_executable(tframe_batch_tests batch/operations_test.cpp batch/expressions_test.cpp batch/containers_test.cpp)
 target_include_directories(tframe_batch_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tframe_batch_tests PRIVATE tframe::tframe TBB::tbb GTest::gtest_main)
 target_compile_definitions(tframe_batch_tests PRIVATE TFRAME_REFDATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/chrono")
@@ -95,6 +95,12 @@ foreach(case compose inverse point shift point_shift typed_kind)
     PASS_REGULAR_EXPRESSION "frames do not chain|is a frame \\(F a frame or batch of frames\\)" RUN_SERIAL TRUE)
 endforeach()
 add_test(NAME compile.ok_chains COMMAND compile_ok_chains)
+# A read-only batch view cannot be written (batch/containers.hpp).
+add_executable(compile_fail_const_view EXCLUDE_FROM_ALL compile/fail_const_view.cpp)
+target_link_libraries(compile_fail_const_view PRIVATE tframe::tframe)
+add_test(NAME compile.fail_const_view
+  COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target compile_fail_const_view)
+set_tests_properties(compile.fail_const_view PROPERTIES PASS_REGULAR_EXPRESSION "deleted" RUN_SERIAL TRUE)
 
 # PLY files and the command-line tool on real files.
 add_executable(tframe_cli_tests cli_test.cpp)

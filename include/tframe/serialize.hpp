@@ -351,23 +351,26 @@ inline const char* column_name(std::size_t k) {
 
 /// Applies a frame rule to element i of a batch of frames (K = 7 or 21): `rot` for the
 /// rotation, `motion` for {q, q̇, q̈}. Returns whether it changes anything, and writes
-/// the result back when `write`.
-template <class T, std::size_t K, class RotRule, class MotionRule>
-bool apply_frame_rule(T* const* c, std::size_t i, RotRule rot, MotionRule motion, bool write = true) {
+/// the result back when `write` (never through read-only arrays, P = const T*).
+template <class T, std::size_t K, class RotRule, class MotionRule, class P>
+bool apply_frame_rule(P const* c, std::size_t i, RotRule rot, MotionRule motion, bool write = true) {
+    constexpr bool writable = std::is_same_v<P, T*>;
     const Quat<T> q = get4(c + layout::rot, i);
     if constexpr (K == 7) {
         const Quat<T> u = rot(q);
         if (u.coeffs() == q.coeffs()) return false;
-        if (write) put4(c + layout::rot, i, u);
+        if constexpr (writable)
+            if (write) put4(c + layout::rot, i, u);
         return true;
     } else {
         const Quat<T> qd = get4(c + layout::rot_dt, i), qdd = get4(c + layout::rot_dtdt, i);
         const auto [u, rates] = motion(q, qd, qdd);
         if (u.coeffs() == q.coeffs() && rates.rot_dt.coeffs() == qd.coeffs() && rates.rot_dtdt.coeffs() == qdd.coeffs())
             return false;
-        if (write)
-            put4(c + layout::rot, i, u), put4(c + layout::rot_dt, i, rates.rot_dt),
-                put4(c + layout::rot_dtdt, i, rates.rot_dtdt);
+        if constexpr (writable)
+            if (write)
+                put4(c + layout::rot, i, u), put4(c + layout::rot_dt, i, rates.rot_dt),
+                    put4(c + layout::rot_dtdt, i, rates.rot_dtdt);
         return true;
     }
 }
@@ -383,13 +386,13 @@ void save(Archive& ar, const Soa<T, K>& b) {
     Soa<T, K> projected;
     if constexpr (K == 7 || K == 21) {
         for (std::size_t i = 0; i < b.size(); ++i) {
-            const bool copied = out != &b;
-            if (!detail::apply_frame_rule<T, K>(out->components(), i, detail::archived_rot<T>,
-                                                detail::archived_motion<T>, copied) ||
-                copied)
-                continue;
-            projected = b;  // the first element that changes: from here on, work on a copy
-            out = &projected;
+            if (out == &b) {  // b itself is only read
+                if (!detail::apply_frame_rule<T, K>(b.components(), i, detail::archived_rot<T>,
+                                                    detail::archived_motion<T>, false))
+                    continue;
+                projected = b;  // the first element that changes: from here on, work on a copy
+                out = &projected;
+            }
             detail::apply_frame_rule<T, K>(projected.components(), i, detail::archived_rot<T>,
                                            detail::archived_motion<T>);
         }

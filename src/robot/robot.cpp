@@ -68,7 +68,7 @@ bool is_identity(const Frame<double>& f) {
 }
 
 template <class T>
-MovingFrameBatchView<T> sub(const SoaRef<T, 21>& b, std::size_t i0, std::size_t n) {
+MovingFrameBatchView<T> sub(SoaRef<T, 21>& b, std::size_t i0, std::size_t n) {
     std::array<T*, 21> a;
     for (std::size_t k = 0; k < 21; ++k) a[k] = b.component(k) + i0;
     return MovingFrameBatchView<T>(a, n);

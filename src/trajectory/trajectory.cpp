@@ -577,13 +577,6 @@ void for_chunks(std::size_t n, F f) {
         tbb::static_partitioner());
 }
 
-template <class T, std::size_t K>
-SoaView<T, K> sub(const SoaRef<T, K>& a, std::size_t b, std::size_t len) {
-    std::array<T*, K> p;
-    for (std::size_t k = 0; k < K; ++k) p[k] = a.component(k) + b;
-    return SoaView<T, K>(p, len);
-}
-
 template <class T>
 void check_deskew(const SoaRef<T, 3>& points, std::span<const double> times, const Trajectory<T>& traj,
                   std::size_t out_size, const char* fn) {
@@ -615,8 +608,8 @@ void deskew_impl(const SoaRef<T, 3>& points, std::span<const double> times, cons
             traj.eval_poses_local(times.subspan(b, len), body);
             if (directions)
                 for (std::size_t k = 0; k < 3; ++k) std::fill_n(body.component(k), len, T(0));
-            const SoaView<T, 3> in = sub(points, b, len);
-            SoaView<T, 3> o = sub(out, b, len);
+            const PointsView<const T> in = subview(points, b, len);
+            PointsView<T> o = subview(out, b, len);
             if (ref != nullptr) o = in >> sb >> body << r;
             else o = in >> sb >> body >> r;
         }
@@ -631,17 +624,17 @@ MovingPoints<T> deskew_moving_impl(const SoaRef<T, 3>& points, std::span<const d
     check_deskew(points, times, traj, points.size(), fn);
     const Frame<T> to_world = Frame<T>::from_unit(traj.origin().template cast<T>(), Quat<T>::Identity());
     const std::vector<T> zeros(kDeskewChunk, T(0));
-    T* z = const_cast<T*>(zeros.data());  // read only: the points' velocity and acceleration
+    const T* z = zeros.data();  // the points' velocity and acceleration
     for_chunks(points.size(), [&](std::size_t begin, std::size_t end) {
         MovingFrameBatch<T> body(std::min(kDeskewChunk, end - begin));
         for (std::size_t b = begin; b < end; b += kDeskewChunk) {
             const std::size_t len = std::min(kDeskewChunk, end - b);
             if (body.size() != len) body = MovingFrameBatch<T>(len);
             traj.eval_local(times.subspan(b, len), body);
-            const SoaView<T, 9> in({points.component(0) + b, points.component(1) + b, points.component(2) + b, z, z, z,
+            const MovingPointsView<const T> in({points.component(0) + b, points.component(1) + b, points.component(2) + b, z, z, z,
                                     z, z, z},
                                    len);
-            SoaView<T, 9> o = sub(static_cast<const SoaRef<T, 9>&>(out), b, len);
+            MovingPointsView<T> o = subview(out, b, len);
             if (ref != nullptr) o = in >> sensor_in_body >> body << *ref;
             else o = in >> sensor_in_body >> body >> to_world;
         }
