@@ -6,10 +6,6 @@ add_library(tframe
   frame_tree.cpp
   robot/robot.cpp
   robot/urdf.cpp
-  robot/fill_scalar.cpp
-  robot/fill_sse2.cpp
-  robot/fill_avx2.cpp
-  robot/fill_avx512.cpp
   io/ply.cpp
   io/output_file.cpp
   trajectory/trajectory.cpp
@@ -22,7 +18,7 @@ add_library(tframe::tframe ALIAS tframe)
 # The instruction sets: the entries of TFRAME_ISA_LIST in include/tframe/isa.hpp, each
 # compiled with its flags below (an entry without flags is baseline code). Every file of
 # tframe_per_isa_sources is compiled once per entry with -DTFRAME_ARCH_ISA=<name>.
-set(tframe_per_isa_sources arch/kernels.cpp)
+set(tframe_per_isa_sources arch/kernels.cpp robot/fill_kernels.cpp)
 set(tframe_isa_flags_avx2 -mavx2 -mfma)
 set(tframe_isa_flags_avx512 -mavx512f -mfma)
 file(READ ${PROJECT_SOURCE_DIR}/include/tframe/isa.hpp tframe_isa_header)
@@ -45,9 +41,6 @@ if(NOT tframe_isas)
   message(FATAL_ERROR "no instruction set found in include/tframe/isa.hpp's TFRAME_ISA_LIST")
 endif()
 message(STATUS "tframe: kernels for ${tframe_isas}")
-# The robot joint fills (src/robot/fill_*.cpp): one file per instruction set for now.
-set_source_files_properties(robot/fill_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
-set_source_files_properties(robot/fill_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
 # The trajectory kernels (src/trajectory/<isa>.cpp): one file per instruction set for now.
 set_source_files_properties(trajectory/avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 set_source_files_properties(trajectory/avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")

@@ -1,10 +1,13 @@
 // src/lanes.hpp - lane policies for src/kernels.hpp: how W consecutive elements of one
-// component are loaded, stored and broadcast. Included only by src/arch/kernels.cpp.
+// component are loaded, stored and broadcast. Included only by the files compiled once
+// per entry of TFRAME_ISA_LIST (tframe_per_isa_sources in src/CMakeLists.txt).
 #pragma once
 
 #include <cstddef>
 
 #include <xsimd/xsimd.hpp>
+
+#include "tframe/isa.hpp"
 
 namespace tframe::detail {
 namespace {
@@ -56,5 +59,20 @@ template <class T>
 struct LanesOf<T, scalar_lanes> {
     using type = ScalarLanes<T>;
 };
+
+/// The lane architecture of entry I of TFRAME_ISA_LIST.
+template <Isa I>
+struct ArchOf;
+#define TFRAME_ISA_ARCH(name, lanes, check) \
+    template <>                             \
+    struct ArchOf<Isa::name> {              \
+        using type = lanes;                 \
+    };
+TFRAME_ISA_LIST(TFRAME_ISA_ARCH)
+#undef TFRAME_ISA_ARCH
+
+/// The lane policy of entry I (the one a per-ISA file compiled for I uses).
+template <class T, Isa I>
+using LanesFor = typename LanesOf<T, typename ArchOf<I>::type>::type;
 
 }  // namespace tframe::detail

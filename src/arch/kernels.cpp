@@ -16,19 +16,8 @@ namespace {
 
 constexpr Isa kIsa = Isa::TFRAME_ARCH_ISA;
 
-/// The lane architecture of entry I.
-template <Isa I>
-struct ArchOf;
-#define TFRAME_ISA_ARCH(name, lanes, check) \
-    template <>                             \
-    struct ArchOf<Isa::name> {              \
-        using type = lanes;                 \
-    };
-TFRAME_ISA_LIST(TFRAME_ISA_ARCH)
-#undef TFRAME_ISA_ARCH
-
 template <class T>
-using Lanes = typename LanesOf<T, typename ArchOf<kIsa>::type>::type;
+using Lanes = LanesFor<T, kIsa>;
 
 }  // namespace
 

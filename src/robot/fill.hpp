@@ -1,7 +1,8 @@
 // src/robot/fill.hpp - the joint's frame J(θ, θ̇, θ̈) for n samples, in the moving-frame
 // layout of the batches (detail/batch_kernels.hpp), on every ISA path. Plain pointers
-// and PODs only: the per-ISA files (fill_*.cpp) are compiled with their own -m flags
-// and must share no Eigen type with the rest (docs/batch.md, "Instruction sets").
+// and PODs only: src/robot/fill_kernels.cpp is compiled once per entry of
+// TFRAME_ISA_LIST with that entry's -m flags and must share no Eigen type with the rest
+// (docs/batch.md, "Instruction sets").
 #pragma once
 
 #include <cstddef>
@@ -31,29 +32,20 @@ struct JointFill {
 template <class T>
 using FillFn = void (*)(const JointFill<T>& j, const T* q, const T* qd, const T* qdd, std::size_t n, T* const* out);
 
-void fill_joint_scalar(const JointFill<float>&, const float*, const float*, const float*, std::size_t, float* const*);
-void fill_joint_scalar(const JointFill<double>&, const double*, const double*, const double*, std::size_t,
-                       double* const*);
-void fill_joint_sse2(const JointFill<float>&, const float*, const float*, const float*, std::size_t, float* const*);
-void fill_joint_sse2(const JointFill<double>&, const double*, const double*, const double*, std::size_t,
-                     double* const*);
-void fill_joint_avx2(const JointFill<float>&, const float*, const float*, const float*, std::size_t, float* const*);
-void fill_joint_avx2(const JointFill<double>&, const double*, const double*, const double*, std::size_t,
-                     double* const*);
-void fill_joint_avx512(const JointFill<float>&, const float*, const float*, const float*, std::size_t, float* const*);
-void fill_joint_avx512(const JointFill<double>&, const double*, const double*, const double*, std::size_t,
-                       double* const*);
+/// The fill of instruction set I, defined by src/robot/fill_kernels.cpp compiled for I.
+template <class T, Isa I>
+FillFn<T> fill_kernel();
 
-/// The fill of the batch engine's active path.
+/// The fill of a path (the batch engine's active one, for the robots).
 template <class T>
 inline FillFn<T> fill_for(Isa isa) {
     switch (isa) {
-        case Isa::avx512: return &fill_joint_avx512;
-        case Isa::avx2: return &fill_joint_avx2;
-        case Isa::sse2: return &fill_joint_sse2;
-        case Isa::scalar: break;
+#define TFRAME_ISA_FILL(name, lanes, check) \
+    case Isa::name: return fill_kernel<T, Isa::name>();
+        TFRAME_ISA_LIST(TFRAME_ISA_FILL)
+#undef TFRAME_ISA_FILL
     }
-    return &fill_joint_scalar;
+    return fill_kernel<T, Isa::scalar>();
 }
 
 }  // namespace tframe::detail

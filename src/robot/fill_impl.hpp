@@ -1,5 +1,5 @@
 // src/robot/fill_impl.hpp - the fill of fill.hpp on a lane type S (a scalar, or an
-// xsimd batch of W elements), included only by the fill_*.cpp files.
+// xsimd batch of W elements), included only by src/robot/fill_kernels.cpp.
 //
 // Lanes: element i of a register holds sample i0 + i; the formulas are those of
 // detail/kinematics.hpp (qmul, rot_dt_from, rot_dtdt_from). The last n mod W samples
