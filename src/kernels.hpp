@@ -132,30 +132,83 @@ struct Kernels {
         }
     }
 
-    /// dst[0, n) = acc >> op (or acc << op when Inv). This is compose() (relative())
-    /// of kinematics.hpp evaluated as its two independent halves, the origin and the
-    /// rotation, each loading only what it needs: with all 42 inputs live at once the
-    /// formulas spill registers. The origin half writes only origin components, so a
-    /// rotation component read by the second half is never one just written.
-    template <bool AccMoving, bool OpMoving, bool Inv>
-    static void moving_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
-        // Two loops over the block (it is in L1): each iteration is short enough that
-        // the out-of-order window holds several, and their dependency chains overlap.
-        for (std::size_t i = 0; i < n; i += W) {
-            const MovingState<S> f = state<OpMoving>(op, i);
-            const PointState<S> a = origin<AccMoving>(acc, i);
-            const M3<S> R = rotmat(f.rot.q);
-            const PointState<S> o = Inv ? moving_point_to_local(a, f, R) : moving_point_to_parent(a, f, R);
-            store3(dst + layout::pos, i, o.p);
-            store3(dst + layout::vel, i, o.v);
-            store3(dst + layout::acc, i, o.a);
+    /// The rates form of a chain's running result: the buffer holds it in the slots of
+    /// the moving-frame layout, ω and α in the first three of q̇'s and q̈'s.
+    TFRAME_DETAIL_FORCE_INLINE static MovingRates<S> load_rates(const Operand<T>& op, std::size_t i) {
+        return {{load3(op, layout::pos, i), load3(op, layout::vel, i), load3(op, layout::acc, i)},
+                {load4(op, layout::rot, i), load3(op, layout::rot_dt, i), load3(op, layout::rot_dtdt, i)}};
+    }
+    TFRAME_DETAIL_FORCE_INLINE static void store_rates(T* const* out, std::size_t i, const MovingRates<S>& m) {
+        store3(out + layout::pos, i, m.origin.p);
+        store4(out + layout::rot, i, m.rot.q);
+        store3(out + layout::vel, i, m.origin.v);
+        store3(out + layout::rot_dt, i, m.rot.w);
+        store3(out + layout::acc, i, m.origin.a);
+        store3(out + layout::rot_dtdt, i, m.rot.al);
+    }
+
+    /// The running result of a chain: a rigid operand (at rest: ω = α = 0), a moving
+    /// operand (q̇, q̈, converted), or the block buffer in rates form.
+    enum class Acc { rigid, moving, rates };
+    template <Acc K>
+    TFRAME_DETAIL_FORCE_INLINE static MovingRates<S> running(const Operand<T>& op, std::size_t i) {
+        if constexpr (K == Acc::rates) {
+            return load_rates(op, i);
+        } else if constexpr (K == Acc::moving) {
+            return rates(state<true>(op, i));
+        } else {
+            const S z(0.0f);
+            return {{load3(op, layout::pos, i), {z, z, z}, {z, z, z}}, {load4(op, layout::rot, i), {z, z, z}, {z, z, z}}};
         }
-        for (std::size_t i = 0; i < n; i += W) {
-            const RotationState<S> a = rotation<AccMoving>(acc, i), f = rotation<OpMoving>(op, i);
-            const RotationState<S> r = Inv ? relative_rotation(a, f) : compose_rotation(a, f);
-            store4(dst + layout::rot, i, r.q);
-            store4(dst + layout::rot_dt, i, r.q_dt);
-            store4(dst + layout::rot_dtdt, i, r.q_dtdt);
+    }
+
+    /// dst[0, n) = acc >> op (or acc << op when Inv).
+    ///
+    /// A single composition (an operand in, q̇, q̈ out) is compose() (relative()) of
+    /// kinematics.hpp on MovingStates, the scalar classes' formula, evaluated as its two
+    /// independent halves, the origin and the rotation, each loading only what it needs:
+    /// with all 42 inputs live at once the formulas spill registers. The origin half
+    /// writes only origin components, so a rotation component read by the second half is
+    /// never one just written.
+    ///
+    /// In a chain, the running result is in rates form (compose_rates: ω, α compose in
+    /// less than half the operations of q̇, q̈): written so into the block buffer
+    /// (OutRates), read so from it (K = rates), converted back (derivatives()) after the
+    /// last operand. Each element's inputs are all read before its outputs are written,
+    /// so dst may be exactly an input.
+    template <Acc K, bool OpMoving, bool Inv, bool OutRates>
+    static void moving_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
+        if constexpr (K != Acc::rates && !OutRates) {
+            constexpr bool AccMoving = K == Acc::moving;
+            // Two loops over the block (it is in L1): each iteration is short enough that
+            // the out-of-order window holds several, and their dependency chains overlap.
+            for (std::size_t i = 0; i < n; i += W) {
+                const MovingState<S> f = state<OpMoving>(op, i);
+                const PointState<S> a = origin<AccMoving>(acc, i);
+                const M3<S> R = rotmat(f.rot.q);
+                const PointState<S> o = Inv ? moving_point_to_local(a, f, R) : moving_point_to_parent(a, f, R);
+                store3(dst + layout::pos, i, o.p);
+                store3(dst + layout::vel, i, o.v);
+                store3(dst + layout::acc, i, o.a);
+            }
+            for (std::size_t i = 0; i < n; i += W) {
+                const RotationState<S> a = rotation<AccMoving>(acc, i), f = rotation<OpMoving>(op, i);
+                const RotationState<S> r = Inv ? relative_rotation(a, f) : compose_rotation(a, f);
+                store4(dst + layout::rot, i, r.q);
+                store4(dst + layout::rot_dt, i, r.q_dt);
+                store4(dst + layout::rot_dtdt, i, r.q_dtdt);
+            }
+        } else {
+            for (std::size_t i = 0; i < n; i += W) {
+                const MovingState<S> f = state<OpMoving>(op, i);
+                const M3<S> R = rotmat(f.rot.q);
+                const MovingRates<S> a = running<K>(acc, i);
+                const MovingRates<S> r = Inv ? relative(a, f, R) : compose(a, f, R);
+                if constexpr (OutRates)
+                    store_rates(dst, i, r);
+                else
+                    store_state(dst, i, derivatives(r));
+            }
         }
     }
 
@@ -168,16 +221,23 @@ struct Kernels {
         }
     }
 
-    template <bool AccMoving>
+    template <Acc K, bool OutRates>
     static void moving_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
         if (op.moving)
-            op.inverted ? moving_pass<AccMoving, true, true>(acc, op, dst, n)
-                        : moving_pass<AccMoving, true, false>(acc, op, dst, n);
+            op.inverted ? moving_pass<K, true, true, OutRates>(acc, op, dst, n)
+                        : moving_pass<K, true, false, OutRates>(acc, op, dst, n);
         else
-            op.inverted ? moving_pass<AccMoving, false, true>(acc, op, dst, n)
-                        : moving_pass<AccMoving, false, false>(acc, op, dst, n);
+            op.inverted ? moving_pass<K, false, true, OutRates>(acc, op, dst, n)
+                        : moving_pass<K, false, false, OutRates>(acc, op, dst, n);
+    }
+    template <Acc K>
+    static void moving_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n, bool last) {
+        last ? moving_pass<K, false>(acc, op, dst, n) : moving_pass<K, true>(acc, op, dst, n);
     }
 
+    /// A chain of moving frames: the running result stays in the block buffer in rates
+    /// form (RotationRates: ω, α compose with fewer operations than q̇, q̈) from the
+    /// first pass to the last, which converts back.
     static void chain_moving_frames(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t begin,
                                     std::size_t end) {
         T buf[21][kMovingBlock];
@@ -190,9 +250,10 @@ struct Kernels {
             T* dst_out[21];
             for (std::size_t k = 0; k < 21; ++k) dst_out[k] = out[k] + blk;
             const Operand<T> first = at(ops[0], blk, frame_comps(ops[0]));
-            // The running result starts as the first operand itself, unless it is inverted.
+            // The running result starts as the first operand itself, unless it is inverted
+            // (then !first is written to the buffer, as q̇, q̈).
             const Operand<T>* acc = &first;
-            bool acc_from_first = !first.inverted;
+            Acc kind = first.moving ? Acc::moving : Acc::rigid;
             if (first.inverted || count == 1) {
                 T* const* dst = count == 1 ? dst_out : buf_out;
                 if (first.moving)
@@ -200,17 +261,19 @@ struct Kernels {
                 else
                     first.inverted ? moving_first<false, true>(first, dst, n) : moving_first<false, false>(first, dst, n);
                 acc = &acc_buf;
-                acc_from_first = false;
+                kind = Acc::moving;
             }
             for (std::size_t k = 1; k < count; ++k) {
                 const Operand<T> op = at(ops[k], blk, frame_comps(ops[k]));
-                T* const* dst = k + 1 == count ? dst_out : buf_out;
-                if (acc_from_first && !first.moving)
-                    moving_pass<false>(*acc, op, dst, n);
-                else
-                    moving_pass<true>(*acc, op, dst, n);
+                const bool last = k + 1 == count;
+                T* const* dst = last ? dst_out : buf_out;
+                switch (kind) {
+                    case Acc::rigid: moving_pass<Acc::rigid>(*acc, op, dst, n, last); break;
+                    case Acc::moving: moving_pass<Acc::moving>(*acc, op, dst, n, last); break;
+                    case Acc::rates: moving_pass<Acc::rates>(*acc, op, dst, n, last); break;
+                }
                 acc = &acc_buf;
-                acc_from_first = false;
+                kind = Acc::rates;
             }
         }
     }

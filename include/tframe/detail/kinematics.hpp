@@ -116,6 +116,12 @@ TFRAME_DETAIL_FORCE_INLINE M3<S> rotmat(const Q4<S>& q) {
              {two * (xz - wy), two * (yz + wx), one - two * (xx + yy)}}};
 }
 
+/// Rᵀ
+template <class S>
+TFRAME_DETAIL_FORCE_INLINE M3<S> transpose(const M3<S>& R) {
+    return {{{R.m[0][0], R.m[1][0], R.m[2][0]}, {R.m[0][1], R.m[1][1], R.m[2][1]}, {R.m[0][2], R.m[1][2], R.m[2][2]}}};
+}
+
 /// R v
 template <class S>
 TFRAME_DETAIL_FORCE_INLINE V3<S> rotate(const M3<S>& R, const V3<S>& v) {
@@ -182,6 +188,22 @@ TFRAME_DETAIL_FORCE_INLINE Q4<S> rot_dtdt_from(const Q4<S>& q, const V3<S>& w_lo
                          half * a_loc.z});
 }
 
+/// q̇ = ½ (0, ω_par) ⊗ q   (the parent form of the same relation)
+template <class S>
+TFRAME_DETAIL_FORCE_INLINE Q4<S> rot_dt_from_parent(const Q4<S>& q, const V3<S>& w_par) {
+    const S half(0.5f);
+    const S zero(0.0f);
+    return half * qmul(Q4<S>{zero, w_par.x, w_par.y, w_par.z}, q);
+}
+
+/// q̈ = ½ (0, α_par) ⊗ q + ½ (0, ω_par) ⊗ q̇ = (−¼|ω_par|², ½ α_par) ⊗ q   (ω_par × ω_par = 0)
+template <class S>
+TFRAME_DETAIL_FORCE_INLINE Q4<S> rot_dtdt_from_parent(const Q4<S>& q, const V3<S>& w_par, const V3<S>& a_par) {
+    const S half(0.5f);
+    const S quarter(0.25f);
+    return qmul(Q4<S>{-(quarter * dot(w_par, w_par)), half * a_par.x, half * a_par.y, half * a_par.z}, q);
+}
+
 // ---------------------------------------------------------------------------------
 // States. A frame's pose is {r, q}; a moving frame adds {ṙ, q̇, r̈, q̈}. The rotation
 // matrix R = rotmat(q) is passed alongside: the scalar classes cache it (paper §4), the
@@ -212,6 +234,41 @@ struct MovingState {
     RotationState<S> rot;
 };
 
+/// A rotation in rates form: q with the angular velocity and acceleration ω, α of the
+/// rotating frame, both expressed in the parent (ω_par, α_par). The same information as
+/// a RotationState (q̇ = ½ (0,ω) ⊗ q, q̈ = (−¼|ω|², ½ α) ⊗ q for a unit q), with fewer
+/// operations to compose (compose_rates): the form of a chain's running result in the
+/// batch kernels.
+template <class S>
+struct RotationRates {
+    Q4<S> q;
+    V3<S> w, al;
+};
+
+/// A moving frame with its rotation in rates form (the running result of a chain).
+template <class S>
+struct MovingRates {
+    PointState<S> origin;
+    RotationRates<S> rot;
+};
+
+template <class S>
+TFRAME_DETAIL_FORCE_INLINE RotationRates<S> rates(const RotationState<S>& r) {
+    return {r.q, ang_vel_parent(r.q, r.q_dt), ang_acc_parent(r.q, r.q_dtdt)};
+}
+template <class S>
+TFRAME_DETAIL_FORCE_INLINE MovingRates<S> rates(const MovingState<S>& f) {
+    return {f.origin, rates(f.rot)};
+}
+template <class S>
+TFRAME_DETAIL_FORCE_INLINE RotationState<S> derivatives(const RotationRates<S>& r) {
+    return {r.q, rot_dt_from_parent(r.q, r.w), rot_dtdt_from_parent(r.q, r.w, r.al)};
+}
+template <class S>
+TFRAME_DETAIL_FORCE_INLINE MovingState<S> derivatives(const MovingRates<S>& f) {
+    return {f.origin, derivatives(f.rot)};
+}
+
 // ---------------------------------------------------------------------------------
 // Points.
 
@@ -236,15 +293,18 @@ TFRAME_DETAIL_FORCE_INLINE V3<S> point_to_local(const V3<S>& p, const V3<S>& r, 
 ///   v_c = ṙ + ω×d + R v                           (Eq. 7: vec(2 q̇ p q*) = ω×d)
 ///   a_c = r̈ + α×d + ω×(ω×d) + 2 ω×(R v) + R a     (Eq. 10)
 /// with ω, α the angular velocity and acceleration of b in c, expressed in c.
+/// Here the frame is given as the motion of its origin o and its rotation's rates f.
 template <class S>
-TFRAME_DETAIL_FORCE_INLINE PointState<S> moving_point_to_parent(const PointState<S>& pt, const MovingState<S>& f, const M3<S>& R) {
-    const V3<S> w = ang_vel_parent(f.rot.q, f.rot.q_dt);
-    const V3<S> al = ang_acc_parent(f.rot.q, f.rot.q_dtdt);
+TFRAME_DETAIL_FORCE_INLINE PointState<S> moving_point_to_parent(const PointState<S>& pt, const PointState<S>& o,
+                                                                 const RotationRates<S>& f, const M3<S>& R) {
     const V3<S> d = rotate(R, pt.p);
     const V3<S> Rv = rotate(R, pt.v);
-    const V3<S> wxd = cross(w, d);
-    return {f.origin.p + d, f.origin.v + wxd + Rv,
-            f.origin.a + cross(al, d) + cross(w, wxd + Rv + Rv) + rotate(R, pt.a)};
+    const V3<S> wxd = cross(f.w, d);
+    return {o.p + d, o.v + wxd + Rv, o.a + cross(f.al, d) + cross(f.w, wxd + Rv + Rv) + rotate(R, pt.a)};
+}
+template <class S>
+TFRAME_DETAIL_FORCE_INLINE PointState<S> moving_point_to_parent(const PointState<S>& pt, const MovingState<S>& f, const M3<S>& R) {
+    return moving_point_to_parent(pt, f.origin, rates(f.rot), R);
 }
 
 /// The inverse of moving_point_to_parent: a point moving in c, seen from b (relative
@@ -252,14 +312,17 @@ TFRAME_DETAIL_FORCE_INLINE PointState<S> moving_point_to_parent(const PointState
 ///   d = p − r,   v_rel = v − ṙ − ω×d,   a_rel = a − r̈ − α×d − ω×(ω×d) − 2 ω×v_rel
 ///   result = {Rᵀ d, Rᵀ v_rel, Rᵀ a_rel}
 template <class S>
-TFRAME_DETAIL_FORCE_INLINE PointState<S> moving_point_to_local(const PointState<S>& pt, const MovingState<S>& f, const M3<S>& R) {
-    const V3<S> w = ang_vel_parent(f.rot.q, f.rot.q_dt);
-    const V3<S> al = ang_acc_parent(f.rot.q, f.rot.q_dtdt);
-    const V3<S> d = pt.p - f.origin.p;
-    const V3<S> wxd = cross(w, d);
-    const V3<S> v_rel = pt.v - f.origin.v - wxd;
-    const V3<S> a_rel = pt.a - f.origin.a - cross(al, d) - cross(w, wxd + v_rel + v_rel);
+TFRAME_DETAIL_FORCE_INLINE PointState<S> moving_point_to_local(const PointState<S>& pt, const PointState<S>& o,
+                                                                const RotationRates<S>& f, const M3<S>& R) {
+    const V3<S> d = pt.p - o.p;
+    const V3<S> wxd = cross(f.w, d);
+    const V3<S> v_rel = pt.v - o.v - wxd;
+    const V3<S> a_rel = pt.a - o.a - cross(f.al, d) - cross(f.w, wxd + v_rel + v_rel);
     return {rotate_back(R, d), rotate_back(R, v_rel), rotate_back(R, a_rel)};
+}
+template <class S>
+TFRAME_DETAIL_FORCE_INLINE PointState<S> moving_point_to_local(const PointState<S>& pt, const MovingState<S>& f, const M3<S>& R) {
+    return moving_point_to_local(pt, f.origin, rates(f.rot), R);
 }
 
 // ---------------------------------------------------------------------------------
@@ -273,6 +336,24 @@ TFRAME_DETAIL_FORCE_INLINE RotationState<S> compose_rotation(const RotationState
     const S two(2.0f);
     return {qmul(bc.q, ab.q), qmul(bc.q_dt, ab.q) + qmul(bc.q, ab.q_dt),
             qmul(bc.q_dtdt, ab.q) + two * qmul(bc.q_dt, ab.q_dt) + qmul(bc.q, ab.q_dtdt)};
+}
+
+/// The same composition in rates form, R = R_bc, all vectors in c:
+///   q_ac = q_bc ⊗ q_ab   (Eq. 6)
+///   ω_ac = ω_bc + R ω_ab
+///   α_ac = α_bc + R α_ab + ω_bc × R ω_ab   (d/dt of ω_ac: Ṙ v = ω_bc × R v)
+/// This is compose_rotation with q̇ = ½ (0,ω) ⊗ q and q̈ = (−¼|ω|², ½ α) ⊗ q substituted
+/// (differentiate q_ac = q_bc ⊗ q_ab), in about 45 multiplications and additions against
+/// about 100. It is the form of a chain's running result in the batch kernels, which
+/// convert once at each end (src/kernels.hpp). A single composition keeps Eq. 8 and 11:
+/// converting in (rates, ~30) and out (derivatives, ~38) would cost as much as it saves,
+/// and recovering α from q̈ at every step loses digits when |ω|² is large (measured on
+/// the Chrono 8-frame chain of tests/refdata_test.cpp composed pairwise in double: 2.5×
+/// the error of Eq. 8 and 11 against long double).
+template <class S>
+TFRAME_DETAIL_FORCE_INLINE RotationRates<S> compose_rates(const RotationRates<S>& ab, const RotationRates<S>& bc, const M3<S>& R_bc) {
+    const V3<S> Rw = rotate(R_bc, ab.w);
+    return {qmul(bc.q, ab.q), bc.w + Rw, bc.al + rotate(R_bc, ab.al) + cross(bc.w, Rw)};
 }
 
 /// χ_{a,(b)} = χ_{a,(c)} << χ_{b,(c)} = χ_{a,(c)} >> !χ_{b,(c)}: q_ab = q_bc* ⊗ q_ac,
@@ -312,6 +393,24 @@ template <class S>
 TFRAME_DETAIL_FORCE_INLINE Pose<S> invert(const Pose<S>& ab, const M3<S>& R_ab) {
     const S zero(0.0f);
     return {point_to_local(V3<S>{zero, zero, zero}, ab.r, R_ab), conj(ab.q)};
+}
+
+/// χ_{a,(c)} = χ_{a,(b)} >> χ_{b,(c)} with every velocity and acceleration term, the
+/// running frame χ_{a,(b)} in rates form (a chain keeps its intermediates so): the
+/// origin of a goes through χ_{b,(c)} by Eq. 5, 7 and 10; the rotation by compose_rates.
+template <class S>
+TFRAME_DETAIL_FORCE_INLINE MovingRates<S> compose(const MovingRates<S>& ab, const MovingState<S>& bc, const M3<S>& R_bc) {
+    const RotationRates<S> f = rates(bc.rot);
+    return {moving_point_to_parent(ab.origin, bc.origin, f, R_bc), compose_rates(ab.rot, f, R_bc)};
+}
+
+/// χ_{a,(b)} = χ_{a,(c)} << χ_{b,(c)} = χ_{a,(c)} >> !χ_{b,(c)}, χ_{a,(c)} in rates form:
+/// the origin of a seen from b, and the rotation composed with the inverted one
+/// (q_bc*, q̇_bc*, q̈_bc*, whose matrix is R_bcᵀ) without building !χ_{b,(c)}.
+template <class S>
+TFRAME_DETAIL_FORCE_INLINE MovingRates<S> relative(const MovingRates<S>& ac, const MovingState<S>& bc, const M3<S>& R_bc) {
+    return {moving_point_to_local(ac.origin, bc.origin, rates(bc.rot), R_bc),
+            compose_rates(ac.rot, rates(invert_rotation(bc.rot)), transpose(R_bc))};
 }
 
 /// χ_{a,(c)} = χ_{a,(b)} >> χ_{b,(c)} with every velocity and acceleration term: the
