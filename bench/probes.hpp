@@ -25,4 +25,12 @@ void native_transform_points(const float* rt, const float* const* in, float* con
 /// And the moving-frame composition a >> b (21-component layout), n a multiple of 16.
 void native_compose_moving(const float* const* a, const float* const* b, float* const* out, std::size_t n);
 
+/// A loop of the scalar algebra compiled with -march=native: c[i] = a[i] >> b[i], one
+/// frame at a time, as `MovingFrame<float>`'s >> (kinematics.hpp's compose with the right
+/// operand's cached rotation matrix, then the result's matrix cached). Records of
+/// kNativeRecord floats, as a MovingFrame holds them: the 21 components in the batch
+/// layout (pos, rot, vel, rot_dt, acc, rot_dtdt), then R row by row.
+inline constexpr std::size_t kNativeRecord = 30;
+void native_scalar_compose_moving(const float* a, const float* b, float* c, std::size_t n);
+
 }  // namespace tframe::bench
