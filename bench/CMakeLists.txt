@@ -2,7 +2,7 @@ find_package(benchmark 1.7 CONFIG REQUIRED)
 find_package(TBB 2021 CONFIG REQUIRED)
 
 add_executable(tframe_bench bench_main.cpp probes_avx512.cpp native_kernel.cpp io_bench.cpp open3d_peer.cpp robot_bench.cpp
-  trajectory_bench.cpp)
+  trajectory_bench.cpp peer_bench.cpp pcl_peer.cpp)
 set_source_files_properties(probes_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
 # The same kernel built for this machine only, to measure the portable binary's cost.
 set_source_files_properties(native_kernel.cpp PROPERTIES COMPILE_OPTIONS "-march=native")
@@ -15,12 +15,25 @@ tframe_warnings(tframe_bench)
 target_compile_definitions(tframe_bench PRIVATE TFRAME_BENCH_CLI="$<TARGET_FILE:tframe_cli>")
 add_dependencies(tframe_bench tframe_cli)
 
-# Peers, each skipped (and said so in the output) when its Debian package is absent.
+# Peers, each skipped (and said so in the output) when its Debian package is absent; each
+# in its own translation unit, the only one that sees its headers.
 find_package(Open3D QUIET)
-if(Open3D_FOUND)
+find_package(OpenMP QUIET COMPONENTS CXX)  # Open3D's threads: the rows cap them
+if(Open3D_FOUND AND OpenMP_CXX_FOUND)
   message(STATUS "tframe bench: Open3D ${Open3D_VERSION} found, its peer rows are built")
-  target_link_libraries(tframe_bench PRIVATE Open3D::Open3D)
+  target_link_libraries(tframe_bench PRIVATE Open3D::Open3D OpenMP::OpenMP_CXX)
   set_source_files_properties(open3d_peer.cpp PROPERTIES COMPILE_DEFINITIONS TFRAME_BENCH_OPEN3D=1)
 else()
-  message(STATUS "tframe bench: Open3D not found (Debian libopen3d-dev): its peer rows say so")
+  message(STATUS "tframe bench: Open3D (with OpenMP) not found (Debian libopen3d-dev): its peer rows say so")
+endif()
+find_package(PCL 1.10 QUIET COMPONENTS common)
+if(PCL_FOUND)
+  message(STATUS "tframe bench: PCL ${PCL_VERSION} found, its peer rows are built")
+  target_link_libraries(tframe_bench PRIVATE ${PCL_COMMON_LIBRARIES})
+  set(pcl_includes ${PCL_INCLUDE_DIRS})
+  list(REMOVE_ITEM pcl_includes /usr/include)  # (as -I it breaks the C++ headers' #include_next)
+  set_source_files_properties(pcl_peer.cpp PROPERTIES COMPILE_DEFINITIONS "TFRAME_BENCH_PCL=1;${PCL_DEFINITIONS}"
+                              INCLUDE_DIRECTORIES "${pcl_includes}")
+else()
+  message(STATUS "tframe bench: PCL not found (Debian libpcl-dev): its peer rows say so")
 endif()

@@ -16,13 +16,16 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cstdlib>
 #include <cstdint>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "bench/flops.hpp"
 #include "bench/paired.hpp"
 #include "bench/probes.hpp"
 #include "src/kernel_table.hpp"
@@ -80,6 +83,20 @@ B& cached(const std::string& key, std::size_t n, unsigned seed) {
 void rates(benchmark::State& st, std::size_t n, std::size_t bytes_per_item) {
     st.SetItemsProcessed(std::int64_t(st.iterations()) * std::int64_t(n));
     st.SetBytesProcessed(std::int64_t(st.iterations()) * std::int64_t(n * bytes_per_item));
+}
+
+/// Registers a row <operation>/<variant>/... and gives it the work counters the roofline
+/// needs (bench/plot.py): flop_per_item (bench/flops.hpp; 0 for a probe, whose additions
+/// are not the operation's) and bytes_per_item (every array read or written).
+template <class Fn>
+void row(const std::string& name, Fn fn) {
+    const double flops = name.find("/probe_") != std::string::npos ? 0.0 : flop_per_item(name.substr(0, name.find('/')));
+    benchmark::RegisterBenchmark(name.c_str(), [fn, flops](benchmark::State& st) {
+        fn(st);
+        if (st.items_processed() <= 0) return;
+        st.counters["flop_per_item"] = flops;
+        st.counters["bytes_per_item"] = double(st.bytes_processed()) / double(st.items_processed());
+    });
 }
 
 /// Runs body with the ISA forced and the thread count capped.
@@ -140,7 +157,7 @@ void register_transform() {
     const Frame<T> f = some_frame<T>(1);
     for (std::size_t n : kSizes) {
         const std::string sfx = "/" + ty + "/N:" + std::to_string(n);
-        const auto reg = [&](const std::string& name, auto fn) { benchmark::RegisterBenchmark(name.c_str(), fn); };
+        const auto reg = [&](const std::string& name, auto fn) { row(name, fn); };
         for (Isa isa : available_isas())
             reg("transform/tframe_" + std::string(isa_name(isa)) + "_t1" + sfx, [=](benchmark::State& st) {
                 auto& in = cached<Points<T>>("pts", n, 1);
@@ -250,7 +267,7 @@ void register_compose(const std::string& op) {
     for (std::size_t n : kSizes) {
         if (moving && n > 1'000'000 && std::is_same_v<T, double>) continue;  // 5 GB of batches
         const std::string sfx = "/" + ty + "/N:" + std::to_string(n);
-        const auto reg = [&](const std::string& name, auto fn) { benchmark::RegisterBenchmark(name.c_str(), fn); };
+        const auto reg = [&](const std::string& name, auto fn) { row(name, fn); };
         const std::size_t bytes = 3 * K * sizeof(T);
         std::vector<std::pair<Isa, int>> configs;
         for (Isa isa : available_isas()) configs.push_back({isa, 1});
@@ -325,7 +342,7 @@ void register_compose(const std::string& op) {
 template <class T, class Call, class ProbeIo, class Loop>
 void register_op(const std::string& op, std::size_t n, std::size_t bytes, Call call, ProbeIo probe_io, Loop loop) {
     const std::string sfx = "/" + tname(T()) + "/N:" + std::to_string(n);
-    const auto reg = [&](const std::string& name, auto fn) { benchmark::RegisterBenchmark(name.c_str(), fn); };
+    const auto reg = [&](const std::string& name, auto fn) { row(name, fn); };
     const Isa best = available_isas().back();
     for (Isa isa : available_isas())
         reg(op + "/tframe_" + std::string(isa_name(isa)) + "_t1" + sfx, [=](benchmark::State& st) {
@@ -693,11 +710,46 @@ void register_fma_peak() {
     });
 }
 
+/// The first line of a small file, or "" when it cannot be read.
+std::string first_line(const std::string& path) {
+    std::ifstream f(path);
+    std::string line;
+    std::getline(f, line);
+    return line;
+}
+
+/// What the figures need to know about the measuring machine, in the JSON context:
+/// cache_<level><type> = bytes of each cache of CPU 0 (sysfs; Google Benchmark 1.7
+/// leaves its own "caches" empty in this VM), cpu_model, best_isa, and each peer's
+/// version or why it is absent.
+void add_machine_context() {
+    for (int index = 0; index < 16; ++index) {
+        const std::string dir = "/sys/devices/system/cpu/cpu0/cache/index" + std::to_string(index) + "/";
+        const std::string level = first_line(dir + "level"), type = first_line(dir + "type"), size = first_line(dir + "size");
+        if (level.empty() || size.empty()) continue;
+        if (type == "Instruction") continue;
+        // "48K", "2048K", "32M"
+        double bytes = std::atof(size.c_str());
+        if (size.back() == 'K') bytes *= 1024;
+        if (size.back() == 'M') bytes *= 1024 * 1024;
+        benchmark::AddCustomContext("cache_L" + level + (type == "Data" ? "d" : ""), std::to_string(std::int64_t(bytes)));
+    }
+    std::ifstream cpuinfo("/proc/cpuinfo");
+    for (std::string line; std::getline(cpuinfo, line);)
+        if (line.rfind("model name", 0) == 0 && line.find(':') != std::string::npos) {
+            benchmark::AddCustomContext("cpu_model", line.substr(line.find(':') + 2));
+            break;
+        }
+    benchmark::AddCustomContext("best_isa", std::string(isa_name(available_isas().back())));
+    for (const auto& [peer, version] : peer_versions()) benchmark::AddCustomContext("peer_" + peer, version);
+}
+
 }  // namespace
 }  // namespace tframe::bench
 
 int main(int argc, char** argv) {
     using namespace tframe::bench;
+    add_machine_context();
     register_fma_peak();
     register_io();
     register_robots();
@@ -712,6 +764,7 @@ int main(int argc, char** argv) {
     register_compose<double, 21>("compose_moving");
     register_operations<float>();
     register_operations<double>();
+    register_peers();
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     benchmark::RunSpecifiedBenchmarks();

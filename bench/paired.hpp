@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstddef>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace tframe::bench {
@@ -64,5 +66,9 @@ void paired(benchmark::State& st, std::size_t work, double scale, Base&& base, S
 void register_io();
 /// The robot benchmarks (bench/robot_bench.cpp).
 void register_robots();
+/// The point-cloud libraries beside tframe, paired on the same data (bench/peer_bench.cpp).
+void register_peers();
+/// Each peer's name and version, or why it is absent (for the JSON context).
+std::vector<std::pair<std::string, std::string>> peer_versions();
 
 }  // namespace tframe::bench
