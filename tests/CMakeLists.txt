@@ -255,3 +255,10 @@ if(EXISTS /usr/bin/python3)
                    for f in unix small two; do for e in .tum _at.csv; do \
                      cmp \"$f$e\" '${CMAKE_CURRENT_SOURCE_DIR}/data/trajectories/'\"$f$e\" || exit 1; done; done")
 endif()
+
+# The figures of a performance study (bench/plot.py, Debian's python3-matplotlib) on a
+# small stored run: it draws, marks the caches, refuses malformed files, and the committed
+# docs/figures regenerate byte for byte from the newest bench/results/*.json.
+foreach(part Draws MarksTheCaches RefusesMalformedFiles CommittedFigures)
+  add_test(NAME plot.${part} COMMAND ${TFRAME_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.py -k ${part})
+endforeach()
