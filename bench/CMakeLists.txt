@@ -37,3 +37,8 @@ if(PCL_FOUND)
 else()
   message(STATUS "tframe bench: PCL not found (Debian libpcl-dev): its peer rows say so")
 endif()
+
+# A study without the source tree: the benchmark and the plotting script, installed as
+# tframe-bench and tframe-plot (docs/performance.md, "Your own machine").
+install(PROGRAMS $<TARGET_FILE:tframe_bench> DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME tframe-bench)
+install(PROGRAMS plot.py DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME tframe-plot)

@@ -10,7 +10,7 @@
 // 30–700 ms measured), Open3D in this process (legacy PointCloud, double: it has no tool
 // for this). The input is a binary little-endian PLY of N float x, y, z vertices (12 N
 // bytes) in $TMPDIR, warm in the page cache; each side writes its own output there.
-// TFRAME_CLI names the tool (default: the build tree's).
+// TFRAME_CLI names the tool (default: the build tree's, else the `tframe` beside this program).
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -88,9 +88,15 @@ void run(const std::vector<std::string>& argv) {
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw std::runtime_error(argv[0] + " failed");
 }
 
+/// $TFRAME_CLI, else the build tree's tool, else (an installed tframe-bench) the `tframe`
+/// beside this program.
 std::string cli() {
     const char* env = std::getenv("TFRAME_CLI");
-    return env != nullptr && *env != '\0' ? env : TFRAME_BENCH_CLI;
+    if (env != nullptr && *env != '\0') return env;
+    if (std::filesystem::exists(TFRAME_BENCH_CLI)) return TFRAME_BENCH_CLI;
+    std::error_code ec;
+    const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    return ec ? std::string("tframe") : (self.parent_path() / "tframe").string();
 }
 
 constexpr double kPos[3] = {1, 2, 3};
