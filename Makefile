@@ -1,6 +1,10 @@
 # The two commands of the README:
 #   make demo   installs what is missing, builds (Release) and runs the demo
 #   make test   installs what is missing, builds (Release) and runs the whole suite
+# and the third, a performance study of this machine (docs/performance.md):
+#   make bench  installs the peers, builds and runs the benchmark suite, writes
+#               bench/results/<date>-<cpu>.json and the figures in docs/figures/
+#   make bench-compare BASE=a.json NEW=b.json   compares two runs (Google Benchmark's compare.py)
 # BUILD_DIR, JOBS and CMAKE_ARGS can be overridden: make test CMAKE_ARGS=-DTFRAME_WERROR=ON
 BUILD_DIR ?= build
 JOBS ?= 2
@@ -10,9 +14,19 @@ CMAKE_ARGS ?=
 PACKAGES := cmake g++ make libeigen3-dev libxsimd-dev libtbb-dev libgtest-dev libgmock-dev \
             libbenchmark-dev libcereal-dev rapidjson-dev qemu-user clang-14 libfuzzer-14-dev \
             pybind11-dev python3-dev python3-numpy python3-pytest python3-dask python3-distributed \
-            liburdfdom-dev liborocos-kdl-dev python3-scipy
+            liburdfdom-dev liborocos-kdl-dev python3-scipy python3-matplotlib
+# What `make bench` adds: the peers measured beside tframe and Google Benchmark's tools.
+BENCH_PACKAGES := libpcl-dev libopen3d-dev python3-matplotlib libbenchmark-tools
+# A run of the whole suite, about 5 minutes here: each row at least 0.05 s (the paired
+# rows fix their own rounds). Override: make bench BENCH_ARGS=--benchmark_filter=^pair/
+BENCH_ARGS ?= --benchmark_min_time=0.05
+# <date>-<cpu>: "2026-12-15-intel-xeon" from /proc/cpuinfo's model name.
+BENCH_CPU = $(shell sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -n 1 | \
+              sed -e 's/(R)//g' -e 's/(TM)//g' -e 's/@.*//' -e 's/ [Pp]rocessor//' -e 's/ CPU//' | tr 'A-Z' 'a-z' | \
+              sed -e 's/[^a-z0-9][^a-z0-9]*/-/g' -e 's/^-//' -e 's/-$$//')
+BENCH_JSON = bench/results/$(shell date -u +%F)-$(or $(BENCH_CPU),cpu).json
 
-.PHONY: demo test deps configure build clean
+.PHONY: demo test deps configure build clean bench bench-deps bench-compare
 
 demo: build
 	$(BUILD_DIR)/examples/robot_conveyor
@@ -35,22 +49,44 @@ build: configure
 configure: deps
 	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release $(CMAKE_ARGS)
 
-# Installs missing packages with apt-get when run as root; otherwise prints the command.
+# Installs the missing packages of a list with apt-get when run as root; otherwise prints
+# the command.
+define install_missing
+@missing=$$(for p in $(1); do \
+    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed' || echo $$p; \
+  done); \
+if [ -n "$$missing" ]; then \
+  if [ "$$(id -u)" = 0 ]; then \
+    echo "tframe: installing $$missing"; \
+    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
+  else \
+    echo "tframe: missing Debian packages:$$(printf ' %s' $$missing)"; \
+    echo "Install them as root, then run make again:"; \
+    echo "  sudo apt-get install -y --no-install-recommends$$(printf ' %s' $$missing)"; \
+    exit 1; \
+  fi; \
+fi
+endef
+
 deps:
-	@missing=$$(for p in $(PACKAGES); do \
-	    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed' || echo $$p; \
-	  done); \
-	if [ -n "$$missing" ]; then \
-	  if [ "$$(id -u)" = 0 ]; then \
-	    echo "tframe: installing $$missing"; \
-	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
-	  else \
-	    echo "tframe: missing Debian packages:$$(printf ' %s' $$missing)"; \
-	    echo "Install them as root, then run make again:"; \
-	    echo "  sudo apt-get install -y --no-install-recommends$$(printf ' %s' $$missing)"; \
-	    exit 1; \
-	  fi; \
-	fi
+	$(call install_missing,$(PACKAGES))
+
+bench-deps:
+	$(call install_missing,$(sort $(PACKAGES) $(BENCH_PACKAGES)))
+
+# Configures again (CMake then finds the peers just installed), builds the benchmark only.
+bench: bench-deps
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release $(CMAKE_ARGS)
+	cmake --build $(BUILD_DIR) --target tframe_bench -j $(JOBS)
+	@mkdir -p bench/results
+	$(BUILD_DIR)/bench/tframe_bench $(BENCH_ARGS) --benchmark_out_format=json --benchmark_out=$(BENCH_JSON)
+	/usr/bin/python3 bench/plot.py $(BENCH_JSON)
+	@echo "tframe: results in $(BENCH_JSON), figures in docs/figures/"
+
+bench-compare:
+	@if [ -z "$(BASE)" ] || [ -z "$(NEW)" ]; then echo "usage: make bench-compare BASE=a.json NEW=b.json"; exit 1; fi
+	$(call install_missing,libbenchmark-tools)
+	/usr/bin/python3 /usr/share/benchmark/compare.py benchmarks $(BASE) $(NEW)
 
 clean:
 	rm -rf $(BUILD_DIR)
