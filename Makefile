@@ -24,7 +24,10 @@ BENCH_ARGS ?= --benchmark_min_time=0.05
 BENCH_CPU = $(shell sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -n 1 | \
               sed -e 's/(R)//g' -e 's/(TM)//g' -e 's/@.*//' -e 's/ [Pp]rocessor//' -e 's/ CPU//' | tr 'A-Z' 'a-z' | \
               sed -e 's/[^a-z0-9][^a-z0-9]*/-/g' -e 's/^-//' -e 's/-$$//')
-BENCH_JSON = bench/results/$(shell date -u +%F)-$(or $(BENCH_CPU),cpu).json
+# (evaluated once, so a run across midnight writes and plots one file; override BENCH_JSON=…)
+ifndef BENCH_JSON
+BENCH_JSON := bench/results/$(shell date -u +%F)-$(or $(BENCH_CPU),cpu).json
+endif
 
 .PHONY: demo test deps configure build clean bench bench-deps bench-compare
 

@@ -28,17 +28,18 @@
 namespace tframe::bench {
 namespace {
 
-/// n points (and unit normals) in [-50, 50]³, the same for every peer.
+/// n points in [-50, 50]³ (and, if asked, unit normals), the same for every peer.
 template <class T>
 struct Cloud {
     Points<T> pts, out, nrm, nout;
-    explicit Cloud(std::size_t n) : pts(n), out(n), nrm(n), nout(n) {
+    explicit Cloud(std::size_t n, bool normals = false)
+        : pts(n), out(n), nrm(normals ? n : 0), nout(normals ? n : 0) {
         std::mt19937 rng(21);
         std::uniform_real_distribution<double> u(-50, 50);
         for (std::size_t i = 0; i < n; ++i) {
             const Vec3<T> p(T(u(rng)), T(u(rng)), T(u(rng)));
             pts.set(i, p);
-            nrm.set(i, Vec3<T>(p.normalized()));
+            if (normals) nrm.set(i, Vec3<T>(p.normalized()));
         }
     }
 };
@@ -99,7 +100,7 @@ void register_pcl() {
                  "padding), copies the cloud, then R p + t and R n; tframe: positions and normals, two SoA passes "
                  "(out = pts >> f; nout = nrm >> rotation), as tframe transform does",
                  n, present, why, [n](benchmark::State& st) {
-                     Cloud<float> c(n);
+                     Cloud<float> c(n, true);
                      const Frame<float> f = peer_frame<float>();
                      const Frame<float> rot(Vec3<float>::Zero(), f.rot());
                      const auto rt = detail::rigid_transform(f);
@@ -134,7 +135,7 @@ void register_open3d() {
                      "Open3D geometry::PointCloud::Transform with normals (legacy, 1 OpenMP thread): AoS, points "
                      "and normals through a homogeneous 4x4, in place; tframe: pts >>= f; nrm >>= rotation (SoA double)",
                      n, present, why, [n](benchmark::State& st) {
-                         Cloud<double> c(n);
+                         Cloud<double> c(n, true);
                          const Frame<double> f = peer_frame<double>();
                          const Frame<double> rot(Vec3<double>::Zero(), f.rot());
                          const auto rt = detail::rigid_transform(f);
