@@ -30,182 +30,11 @@
 #include "tframe/ply.hpp"
 #include "tframe/tframe.hpp"
 
-namespace py = pybind11;
+#include "common.hpp"
 
 namespace {
 
-using tframe::Frame;
-using tframe::MovingFrame;
-using tframe::MovingPoint;
-using tframe::Quat;
-using tframe::Soa;
-using tframe::Vec3;
-
-template <class T>
-std::string sfx() {
-    return std::is_same_v<T, float> ? "32" : "";
-}
-template <class T>
-const char* dtype_name() {
-    return std::is_same_v<T, float> ? "float32" : "float64";
-}
-
-std::string shape_text(const py::array& a) {
-    std::string s = "(";
-    for (py::ssize_t d = 0; d < a.ndim(); ++d) {
-        if (d > 0) s += ", ";
-        s += std::to_string(a.shape(d));
-    }
-    if (a.ndim() == 1) s += ",";
-    return s + ")";
-}
-
-py::module_& numpy() {
-    // Never destroyed: a static py::object would be released after the interpreter ends.
-    static auto* np = new py::module_(py::module_::import("numpy"));
-    return *np;
-}
-
-/// A small value (a 3-vector, a quaternion) from any sequence of numbers.
-template <std::size_t N>
-std::array<double, N> small(py::handle h, const std::string& where, const char* name) {
-    if (py::isinstance<py::str>(h) || py::isinstance<py::bytes>(h))
-        throw py::type_error(where + ": " + name + " must be " + std::to_string(N) + " numbers, got a string");
-    py::array a = numpy().attr("asarray")(h, "float64");
-    if (a.ndim() != 1 || a.shape(0) != py::ssize_t(N))
-        throw py::value_error(where + ": " + name + " must have shape (" + std::to_string(N) + ",), got shape " +
-                              shape_text(a));
-    std::array<double, N> v{};
-    const auto* base = static_cast<const char*>(a.data());
-    for (std::size_t i = 0; i < N; ++i) std::memcpy(&v[i], base + py::ssize_t(i) * a.strides(0), sizeof(double));
-    return v;
-}
-template <class T>
-Vec3<T> vec3(py::handle h, const std::string& where, const char* name) {
-    if (h.is_none()) return Vec3<T>::Zero();
-    const auto v = small<3>(h, where, name);
-    return Vec3<T>(T(v[0]), T(v[1]), T(v[2]));
-}
-template <class T>
-Quat<T> quat(py::handle h, const std::string& where, const char* name) {
-    if (h.is_none()) return Quat<T>::Identity();
-    const auto v = small<4>(h, where, name);
-    return Quat<T>(T(v[0]), T(v[1]), T(v[2]), T(v[3]));
-}
-
-/// A new read-only array of the given shape, filled by fill(pointer).
-template <class T, class Fill>
-py::array new_array(std::vector<py::ssize_t> shape, Fill fill, bool writeable = false) {
-    py::array a = py::array_t<T>(shape);
-    fill(static_cast<T*>(a.mutable_data()));
-    if (!writeable) a.attr("flags").attr("writeable") = false;
-    return a;
-}
-template <class T>
-py::array arr3(const Vec3<T>& v) {
-    return new_array<T>({3}, [&](T* p) { p[0] = v.x(), p[1] = v.y(), p[2] = v.z(); });
-}
-template <class T>
-py::array arr4(const Quat<T>& q) {
-    return new_array<T>({4}, [&](T* p) { p[0] = q.w(), p[1] = q.x(), p[2] = q.y(), p[3] = q.z(); });
-}
-
-template <class T>
-py::array arr33(const tframe::Mat3<T>& R) {
-    return new_array<T>({3, 3}, [&](T* p) {
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) p[3 * i + j] = R(i, j);
-    });
-}
-
-std::string num(double v) { return py::repr(py::float_(v)).cast<std::string>(); }
-template <class T>
-std::string text(const Vec3<T>& v) {
-    return "(" + num(double(v.x())) + ", " + num(double(v.y())) + ", " + num(double(v.z())) + ")";
-}
-template <class T>
-std::string text(const Quat<T>& q) {
-    return "(" + num(double(q.w())) + ", " + num(double(q.x())) + ", " + num(double(q.y())) + ", " +
-           num(double(q.z())) + ")";
-}
-
-template <class T>
-py::tuple tup(const Vec3<T>& v) {
-    return py::make_tuple(double(v.x()), double(v.y()), double(v.z()));
-}
-template <class T>
-py::tuple tup(const Quat<T>& q) {
-    return py::make_tuple(double(q.w()), double(q.x()), double(q.y()), double(q.z()));
-}
-
-/// A 2-D array of T read in place through its strides (the array is kept alive).
-template <class T>
-struct Rows {
-    py::array array;
-    const char* base = nullptr;
-    py::ssize_t n = 0, s0 = 0, s1 = 0;
-    T at(py::ssize_t i, py::ssize_t j) const {
-        T v;
-        std::memcpy(&v, base + i * s0 + j * s1, sizeof(T));
-        return v;
-    }
-};
-
-/// obj as an (M, cols) array of T: an ndarray of another dtype is a TypeError (no silent
-/// conversion); anything else (a list) is converted, as it has no memory of its own.
-template <class T>
-Rows<T> rows(py::handle obj, const std::string& where, const char* name, py::ssize_t cols) {
-    py::array a;
-    if (py::isinstance<py::array>(obj)) {
-        a = py::reinterpret_borrow<py::array>(obj);
-        if (!py::isinstance<py::array_t<T>>(a))
-            throw py::type_error(where + ": " + name + " must be " + dtype_name<T>() + ", got " +
-                                 std::string(py::str(a.dtype())));
-    } else {
-        a = numpy().attr("asarray")(obj, dtype_name<T>());
-    }
-    if (a.ndim() != 2 || a.shape(1) != cols)
-        throw py::value_error(where + ": " + name + " must have shape (M, " + std::to_string(cols) + "), got shape " +
-                              shape_text(a));
-    return {a, static_cast<const char*>(a.data()), a.shape(0), a.strides(0), a.strides(1)};
-}
-
-// ---- frames of either precision, for the operations that take "any frame" ----
-
-template <class T>
-using AnyFrame = std::variant<Frame<T>, MovingFrame<T>, Soa<T, 7>, Soa<T, 21>>;
-
-template <class U, class T, std::size_t K>
-Soa<U, K> cast_batch(const Soa<T, K>& b) {
-    if constexpr (std::is_same_v<U, T>) {
-        return b;
-    } else {
-        Soa<U, K> out(b.size());
-        for (std::size_t i = 0; i < b.size(); ++i) out.set(i, b.get(i).template cast<U>());
-        return out;
-    }
-}
-
-/// h as a frame or batch in precision U (a single frame is cast exactly as C++'s cast()
-/// does; a batch of the other precision is cast element by element into a new batch).
-/// Batches of the same precision are copied too: use batch_ptr for the zero-copy case.
-template <class U, class T>
-bool try_frame(py::handle h, std::optional<AnyFrame<U>>& out) {
-    if (py::isinstance<Frame<T>>(h)) return out = h.cast<const Frame<T>&>().template cast<U>(), true;
-    if (py::isinstance<MovingFrame<T>>(h)) return out = h.cast<const MovingFrame<T>&>().template cast<U>(), true;
-    if (py::isinstance<Soa<T, 7>>(h)) return out = cast_batch<U>(h.cast<const Soa<T, 7>&>()), true;
-    if (py::isinstance<Soa<T, 21>>(h)) return out = cast_batch<U>(h.cast<const Soa<T, 21>&>()), true;
-    return false;
-}
-template <class U>
-AnyFrame<U> any_frame(py::handle h, const char* where) {
-    std::optional<AnyFrame<U>> f;
-    if (!try_frame<U, double>(h, f) && !try_frame<U, float>(h, f))
-        throw py::type_error(std::string(where) + ": expected a tframe Frame, MovingFrame, FrameBatch or "
-                                                  "MovingFrameBatch, got " +
-                             std::string(py::str(py::type::handle_of(h).attr("__name__"))));
-    return std::move(*f);
-}
+using namespace tframe_py;
 
 // ---- points (N, 3) or (3,) through frames ----
 
@@ -356,6 +185,121 @@ py::array apply_any(py::handle frame, py::handle points, py::object out, bool in
     throw py::type_error(std::string(where) + ": points must be float32 or float64, got " + std::string(py::str(P.dtype())));
 }
 
+/// Moving points (pos, vel, acc: (M, 3) each, in the dtype of pos) through any frame or
+/// batch with every term (MovingPoints >> f): the three (M, 3) arrays of the result.
+template <class U>
+py::tuple moving_typed(const AnyFrame<U>& frame, py::handle pos, py::handle vel, py::handle acc, bool inverse,
+                       const std::string& where) {
+    const Rows<U> p = rows<U>(pos, where, "pos", 3);
+    std::optional<Rows<U>> v, a;
+    if (!vel.is_none()) v = rows<U>(vel, where, "vel", 3);
+    if (!acc.is_none()) a = rows<U>(acc, where, "acc", 3);
+    for (const auto* r : {&v, &a})
+        if (*r && (*r)->n != p.n)
+            throw py::value_error(where + ": pos has " + std::to_string(p.n) + " rows and " +
+                                  (r == &v ? "vel " : "acc ") + std::to_string((*r)->n) + ": every array needs M rows");
+    const auto m = std::size_t(p.n);
+    tframe::MovingPoints<U> pts(m);
+    const std::array<const Rows<U>*, 3> in{&p, v ? &*v : nullptr, a ? &*a : nullptr};
+    for (std::size_t j = 0; j < 3; ++j)
+        for (std::size_t c = 0; c < 3; ++c) {
+            U* dst = pts.component(3 * j + c);
+            for (std::size_t i = 0; i < m; ++i) {
+                dst[i] = in[j] ? in[j]->at(py::ssize_t(i), py::ssize_t(c)) : U(0);
+                if (!std::isfinite(dst[i]))
+                    throw py::value_error(where + ": row " + std::to_string(i) + ": " +
+                                          (j == 0 ? "pos" : j == 1 ? "vel" : "acc") + " is not finite");
+            }
+        }
+    std::visit(
+        [&](const auto& f) {
+            using F = std::decay_t<decltype(f)>;
+            if constexpr (!std::is_same_v<F, Frame<U>> && !std::is_same_v<F, MovingFrame<U>>)
+                if (f.size() != m)
+                    throw py::value_error(std::string("tframe: ") + (inverse ? "<<" : ">>") + ": batch sizes differ (" +
+                                          std::to_string(m) + " and " + std::to_string(f.size()) + ")");
+            py::gil_scoped_release release;
+            if (inverse) pts <<= f;
+            else pts >>= f;
+        },
+        frame);
+    const auto out = [&](std::size_t j) {
+        return new_array<U>(
+            {py::ssize_t(m), 3},
+            [&](U* o) {
+                for (std::size_t i = 0; i < m; ++i)
+                    for (std::size_t c = 0; c < 3; ++c) o[3 * i + c] = pts.component(3 * j + c)[i];
+            },
+            true);
+    };
+    return py::make_tuple(out(0), out(1), out(2));
+}
+
+py::tuple moving_any(py::handle frame, py::handle pos, py::handle vel, py::handle acc, bool inverse) {
+    const std::string where = inverse ? "tframe apply_moving_inverse" : "tframe apply_moving";
+    if (py::isinstance<py::array_t<float>>(pos) && py::isinstance<py::array>(pos))
+        return moving_typed<float>(any_frame<float>(frame, where.c_str()), pos, vel, acc, inverse, where);
+    return moving_typed<double>(any_frame<double>(frame, where.c_str()), pos, vel, acc, inverse, where);
+}
+
+/// apply_moving / apply_moving_inverse on a frame or batch class.
+template <class Cls>
+void add_apply_moving(Cls& cls) {
+    cls.def(
+           "apply_moving",
+           [](py::object self, py::object pos, py::object vel, py::object acc) {
+               return moving_any(self, pos, vel, acc, false);
+           },
+           py::arg("pos"), py::kw_only(), py::arg("vel") = py::none(), py::arg("acc") = py::none(),
+           "Moving points given in this frame (pos, vel, acc: (M, 3), measured in it), expressed in its parent "
+           "with every term: (pos, vel, acc), (M, 3) each, in the dtype of pos. For a batch, point i goes "
+           "through frame i.")
+        .def(
+            "apply_moving_inverse",
+            [](py::object self, py::object pos, py::object vel, py::object acc) {
+                return moving_any(self, pos, vel, acc, true);
+            },
+            py::arg("pos"), py::kw_only(), py::arg("vel") = py::none(), py::arg("acc") = py::none(),
+            "Moving points given in the parent, expressed in this frame: as apply_moving.");
+}
+
+/// outer(frames, points): every frame applied to every point, (M, N, 3) (C++ tframe::outer).
+template <class U>
+py::array outer_typed(const AnyFrame<U>& frame, const py::array& P) {
+    const char* where = "tframe.outer";
+    const Rows<U> in = rows<U>(P, where, "points", 3);
+    const auto n = std::size_t(in.n);
+    return std::visit(
+        [&](const auto& f) -> py::array {
+            using F = std::decay_t<decltype(f)>;
+            if constexpr (std::is_same_v<F, Frame<U>> || std::is_same_v<F, MovingFrame<U>>) {
+                throw py::type_error(std::string(where) + ": frames must be a FrameBatch or MovingFrameBatch "
+                                                          "(for one frame, f.apply(points))");
+            } else {
+                const std::size_t m = f.size();
+                py::array out = py::array_t<U>(std::vector<py::ssize_t>{py::ssize_t(m), py::ssize_t(n), 3});
+                U* o = static_cast<U*>(out.mutable_data());
+                tframe::Points<U> pts(n);
+                for (std::size_t i = 0; i < n; ++i)
+                    for (std::size_t c = 0; c < 3; ++c) pts.component(c)[i] = in.at(py::ssize_t(i), py::ssize_t(c));
+                py::gil_scoped_release release;
+                const tframe::Points<U> r = tframe::outer(f, pts);
+                for (std::size_t i = 0; i < m * n; ++i)
+                    for (std::size_t c = 0; c < 3; ++c) o[3 * i + c] = r.component(c)[i];
+                return out;
+            }
+        },
+        frame);
+}
+
+py::array outer_any(py::handle frames, py::handle points) {
+    const py::array P = py::isinstance<py::array>(points) ? py::reinterpret_borrow<py::array>(points)
+                                                           : py::array(numpy().attr("asarray")(points, "float64"));
+    if (py::isinstance<py::array_t<double>>(P)) return outer_typed<double>(any_frame<double>(frames, "tframe.outer"), P);
+    if (py::isinstance<py::array_t<float>>(P)) return outer_typed<float>(any_frame<float>(frames, "tframe.outer"), P);
+    throw py::type_error("tframe.outer: points must be float32 or float64, got " + std::string(py::str(P.dtype())));
+}
+
 // ---- zero-copy views of (3, N) arrays ----
 
 template <class T>
@@ -427,19 +371,7 @@ py::array view_out(const PointsRef<T>& v, py::handle frame, bool inverse) {
     return out;
 }
 
-// ---- pickling of moving frames: the stored values, loaded by the archive rule ----
-
-template <class T>
-MovingFrame<T> moving_from_stored(const Vec3<T>& p, const Quat<T>& q, const Vec3<T>& v, const Quat<T>& qd,
-                                  const Vec3<T>& a, const Quat<T>& qdd) {
-    constexpr const char* where = "tframe: unpickling a MovingFrame";
-    const auto [unit, rates] = tframe::detail::stored_motion<T, std::invalid_argument>(
-        q, qd, qdd, tframe::detail::kInvariantTolerance<T>, where);
-    return MovingFrame<T>::from_parts(tframe::detail::Unchecked{},
-                                      Frame<T>::from_unit(tframe::detail::checked_finite(p, where, "position"), unit),
-                                      tframe::detail::checked_finite(v, where, "velocity"), rates.rot_dt,
-                                      tframe::detail::checked_finite(a, where, "acceleration"), rates.rot_dtdt);
-}
+// ---- pickling: small values by the unpickling rule ----
 
 template <class T>
 Vec3<T> tv(py::handle h) {
@@ -544,7 +476,7 @@ void bind_scalars(py::module_& m) {
             [](py::tuple t) {
                 if (t.size() != 6) throw py::value_error("tframe: unpickling a MovingFrame: bad state");
                 return moving_from_stored<T>(tv<T>(t[0]), tq<T>(t[1]), tv<T>(t[2]), tq<T>(t[3]), tv<T>(t[4]),
-                                             tq<T>(t[5]));
+                                             tq<T>(t[5]), "tframe: unpickling a MovingFrame");
             }))
         .def("cast", [](const MF& x, py::object dtype) -> py::object {
             const std::string d = py::str(numpy().attr("dtype")(dtype));
@@ -616,12 +548,49 @@ void bind_scalars(py::module_& m) {
                 },
                 py::is_operator());
         cls.attr("__array_ufunc__") = py::none();
+        add_apply_moving(cls);
     };
     add_apply(f);
     add_apply(mf);
 }
 
 // ---- batches ----
+
+/// Index i of a batch of n (negative from the end), or IndexError.
+inline std::size_t batch_index(py::ssize_t i, std::size_t n) {
+    const auto m = py::ssize_t(n);
+    if (i < 0) i += m;
+    if (i < 0 || i >= m)
+        throw py::index_error("tframe: index " + std::to_string(i < 0 ? i - m : i) + " out of range for a batch of size " +
+                              std::to_string(n));
+    return std::size_t(i);
+}
+
+/// A batch from its stored components, c(i, k) = component k of element i, loaded
+/// element by element by the rules of the constructors (frames) and of the archives
+/// (moving frames); an error names the element.
+template <class T, std::size_t K, class C>
+Soa<T, K> batch_from_stored(C c, std::size_t n, const std::string& where) {
+    namespace L = tframe::detail::layout;
+    Soa<T, K> out(n);
+    const auto v = [&](std::size_t i, std::size_t k) { return Vec3<T>(c(i, k), c(i, k + 1), c(i, k + 2)); };
+    const auto q = [&](std::size_t i, std::size_t k) {
+        return Quat<T>(c(i, k), c(i, k + 1), c(i, k + 2), c(i, k + 3));
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+        try {
+            if constexpr (K == 7)
+                out.set(i, Frame<T>(v(i, L::pos), q(i, L::rot)));
+            else
+                out.set(i, moving_from_stored<T>(v(i, L::pos), q(i, L::rot), v(i, L::vel), q(i, L::rot_dt),
+                                                 v(i, L::acc), q(i, L::rot_dtdt), "tframe::MovingFrame"));
+        } catch (const std::invalid_argument& e) {
+            throw py::value_error(where + ": row " + std::to_string(i) + ": " + e.what());
+        }
+    }
+    return out;
+}
+
 
 template <class T, std::size_t K>
 void bind_batch(py::module_& m) {
@@ -710,23 +679,48 @@ void bind_batch(py::module_& m) {
         },
         py::arg("frames"), "A batch holding these frames.");
     b.def("__len__", [](const B& x) { return x.size(); })
-        .def("__getitem__",
-             [](const B& x, py::ssize_t i) {
-                 const auto n = py::ssize_t(x.size());
-                 if (i < 0) i += n;
-                 if (i < 0 || i >= n)
-                     throw py::index_error("tframe: index " + std::to_string(i) + " out of range for a batch of size " +
-                                           std::to_string(n));
-                 return x.get(std::size_t(i));
-             })
-        .def("__setitem__", [](B& x, py::ssize_t i, const E& e) {
-            const auto n = py::ssize_t(x.size());
-            if (i < 0) i += n;
-            if (i < 0 || i >= n)
-                throw py::index_error("tframe: index " + std::to_string(i) + " out of range for a batch of size " +
-                                      std::to_string(n));
-            x.set(std::size_t(i), e);
-        });
+        .def("__getitem__", [](const B& x, py::ssize_t i) { return x.get(batch_index(i, x.size())); })
+        .def(
+            "__getitem__",
+            [](const B& x, const py::slice& sl) {
+                std::size_t start = 0, stop = 0, step = 0, count = 0;
+                if (!sl.compute(x.size(), &start, &stop, &step, &count)) throw py::error_already_set();
+                B out(count);
+                for (std::size_t k = 0; k < K; ++k) {
+                    const T* src = x.component(k);
+                    T* dst = out.component(k);
+                    for (std::size_t i = 0; i < count; ++i) dst[i] = src[start + i * step];
+                }
+                return out;
+            },
+            "A new batch of the elements of a slice (b[a:b], b[::2], b[::-1]).")
+        .def("__setitem__", [](B& x, py::ssize_t i, const E& e) { x.set(batch_index(i, x.size()), e); });
+
+    // The stored components as one (M, K) array (K = 7: r, q; K = 21: r, q, ṙ, q̇, r̈, q̈),
+    // and back by the unpickling rules: a round trip is bit for bit.
+    b.def(
+         "to_array",
+         [](const B& x) {
+             const auto n = x.size();
+             return new_array<T>(
+                 {py::ssize_t(n), py::ssize_t(K)},
+                 [&](T* p) {
+                     for (std::size_t k = 0; k < K; ++k)
+                         for (std::size_t i = 0; i < n; ++i) p[i * K + k] = x.component(k)[i];
+                 },
+                 true);
+         },
+         ("The stored components, (M, " + std::to_string(K) + "), columns " +
+          (K == 7 ? "pos, quat_wxyz" : "pos, quat_wxyz, vel, rot_dt, acc, rot_dtdt") + ".")
+             .c_str())
+        .def_static(
+            "from_array",
+            [where](py::object a) {
+                const Rows<T> r = rows<T>(a, where + ".from_array", "the array", py::ssize_t(K));
+                return batch_from_stored<T, K>([&](std::size_t i, std::size_t k) { return r.at(py::ssize_t(i), py::ssize_t(k)); },
+                                               std::size_t(r.n), where + ".from_array");
+            },
+            py::arg("array"), "The batch of to_array()'s (M, K) array.");
 
     // Component arrays (M, 3) / (M, 4): new read-only arrays.
     const auto comp = [&b](const char* prop, std::size_t first, std::size_t cols) {
@@ -822,6 +816,7 @@ void bind_batch(py::module_& m) {
             py::is_operator())
         .def("__repr__", [name](const B& x) { return "<tframe." + name + " of " + std::to_string(x.size()) + ">"; });
     b.attr("__array_ufunc__") = py::none();
+    add_apply_moving(b);
 
     // Pickled as its stored component arrays, loaded element by element by the rules of
     // the constructors (frames) and of the archives (moving frames).
@@ -838,19 +833,8 @@ void bind_batch(py::module_& m) {
                 throw py::value_error(where + ": unpickling: bad state");
             const auto n = std::size_t(a.shape(1));
             const T* p = static_cast<const T*>(a.data());
-            B out(n);
-            const auto c = [&](std::size_t k, std::size_t i) { return p[k * n + i]; };
-            const auto v = [&](std::size_t k, std::size_t i) { return Vec3<T>(c(k, i), c(k + 1, i), c(k + 2, i)); };
-            const auto q = [&](std::size_t k, std::size_t i) {
-                return Quat<T>(c(k, i), c(k + 1, i), c(k + 2, i), c(k + 3, i));
-            };
-            for (std::size_t i = 0; i < n; ++i) {
-                if constexpr (K == 7) out.set(i, F(v(L::pos, i), q(L::rot, i)));
-                else
-                    out.set(i, moving_from_stored<T>(v(L::pos, i), q(L::rot, i), v(L::vel, i), q(L::rot_dt, i),
-                                                     v(L::acc, i), q(L::rot_dtdt, i)));
-            }
-            return out;
+            return batch_from_stored<T, K>([&](std::size_t i, std::size_t k) { return p[k * n + i]; }, n,
+                                           where + ": unpickling");
         }));
 }
 
@@ -1082,6 +1066,12 @@ PYBIND11_MODULE(_tframe, m) {
     bind_points<float>(m);
     m.attr("Points32").attr("view") = m.attr("Points").attr("view");
 
+    m.def("outer", &outer_any, py::arg("frames"), py::arg("points"),
+          "Every frame of a batch (M) applied to every point (N, 3): (M, N, 3), out[m, i] = points[i] >> "
+          "frames[m], in the points' dtype.");
+    bind_archives(m);
+    bind_robots(m);
+    bind_trajectories(m);
     m.def(
         "set_num_threads",
         [](py::object n) {

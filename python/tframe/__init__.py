@@ -16,6 +16,9 @@ from ._tframe import (  # noqa: F401
     FrameBatch, MovingFrameBatch, FrameBatch32, MovingFrameBatch32,
     Points, Points32,
     set_num_threads, get_num_threads, active_isa,
+    outer, ArchiveError,
+    Robot, Robot32, RobotError, FrameTreeError, load_urdf, parse_urdf, robot_from_dh,
+    Trajectory, Trajectory32, deskew,
 )
 
 __all__ = [
@@ -24,7 +27,16 @@ __all__ = [
     "FrameBatch", "MovingFrameBatch", "FrameBatch32", "MovingFrameBatch32",
     "Points", "Points32",
     "set_num_threads", "get_num_threads", "active_isa",
+    "outer", "ArchiveError",
+    "Robot", "Robot32", "RobotError", "FrameTreeError", "load_urdf", "parse_urdf", "robot_from_dh",
+    "Trajectory", "Trajectory32", "deskew",
 ]
+
+import functools as _functools
+
+# Robot.from_dh(rows, convention="standard", name="dh"), as in C++ (Robot32 for float32).
+Robot.from_dh = staticmethod(_functools.partial(robot_from_dh, dtype="float64"))
+Robot32.from_dh = staticmethod(_functools.partial(robot_from_dh, dtype="float32"))
 
 from . import _tframe
 from ._tframe import FrameMismatch, set_mismatch_policy  # noqa: F401
@@ -100,6 +112,31 @@ class Named:
             raise TypeError("tframe.Named: a point has no inverse")
         child, parent = _tframe._named_invert(self.child, self.parent)
         return Named(~self.value, child, parent)
+
+    def to_bytes(self, big_endian=False):
+        """The C++ archive of tframe::Named (names, then the value): frames, moving frames,
+        moving points and their batches. Named.from_bytes(data, type(value)) reads it."""
+        return _tframe._named_save(self.value, self.child, self.parent, False, big_endian)
+
+    def to_json(self):
+        """The JSON archive of tframe::Named; Named.from_json(text, type(value)) reads it."""
+        return _tframe._named_save(self.value, self.child, self.parent, True, False)
+
+    @staticmethod
+    def _from_archive(data, value_type, json):
+        value, child, parent = _tframe._named_load(data, value_type, json)
+        return Named(value, child) if not isinstance(value, _FRAME_TYPES) else Named(value, child, parent)
+
+    @staticmethod
+    def from_bytes(data, value_type):
+        """A Named read from to_bytes()'s archive; value_type is the class of its value
+        (e.g. tframe.Frame): the archive does not say it."""
+        return Named._from_archive(data, value_type, False)
+
+    @staticmethod
+    def from_json(text, value_type):
+        """A Named read from to_json()'s text (screened first: safe on untrusted text)."""
+        return Named._from_archive(text, value_type, True)
 
     def __reduce__(self):
         return (Named, (self.value, self.child) if self.is_point else (self.value, self.child, self.parent))

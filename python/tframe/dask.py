@@ -3,6 +3,8 @@
     import dask.array as da, tframe, tframe.dask
     x = da.from_zarr(...)                 # (N, 3), chunked along its first axis
     y = tframe.dask.apply(x, f)           # lazy; y.compute() equals f.apply(x.compute()) bit for bit
+    z = tframe.dask.deskew(x, t, traj, t_ref=t0)            # = tframe.deskew(...) bit for bit
+    c = tframe.dask.forward(robot, q, frame="tool0")        # (M, 21) = robot.forward(...).to_array()
 
 Each chunk goes through the same kernel as f.apply (one formula per point, so the
 result does not depend on the chunking). On a distributed worker, tframe caps its
@@ -12,7 +14,7 @@ import numpy as np
 
 from . import _tframe
 
-__all__ = ["apply", "apply_inverse"]
+__all__ = ["apply", "apply_inverse", "deskew", "forward"]
 
 _SINGLE = (_tframe.Frame, _tframe.MovingFrame, _tframe.Frame32, _tframe.MovingFrame32)
 _capped = None
@@ -35,17 +37,22 @@ def _block(block, frame, inverse):
     return frame.apply_inverse(block) if inverse else frame.apply(block)
 
 
-def _check(x, frame, where):
+def _check_rows(x, where, cols=3, name="the array"):
     import dask.array as da
     if not isinstance(x, da.Array):
         raise TypeError(f"{where}: expected a dask array, got {type(x).__name__}")
-    if x.ndim != 2 or x.shape[1] != 3:
-        raise ValueError(f"{where}: the array must have shape (N, 3), got shape {x.shape}")
+    if x.ndim != 2 or (cols is not None and x.shape[1] != cols):
+        want = f"(N, {cols})" if cols is not None else "(N, n)"
+        raise ValueError(f"{where}: {name} must have shape {want}, got shape {x.shape}")
     if len(x.chunks[1]) != 1:
-        raise ValueError(f"{where}: the array must be chunked along its first axis only "
-                         f"(chunks {x.chunks[1]} along the second; x.rechunk({{1: 3}}) merges them)")
+        raise ValueError(f"{where}: {name} must be chunked along its first axis only "
+                         f"(chunks {x.chunks[1]} along the second; x.rechunk({{1: -1}}) merges them)")
     if x.dtype not in (np.float32, np.float64):
-        raise TypeError(f"{where}: the array must be float32 or float64, got {x.dtype}")
+        raise TypeError(f"{where}: {name} must be float32 or float64, got {x.dtype}")
+
+
+def _check(x, frame, where):
+    _check_rows(x, where)
     if not isinstance(frame, _SINGLE):
         raise TypeError(f"{where}: expected a tframe Frame or MovingFrame (either precision), "
                         f"got {type(frame).__name__}")
@@ -62,3 +69,79 @@ def apply_inverse(x, frame):
     """Points (N, 3) given in frame's parent, expressed in the frame: lazy, as apply."""
     _check(x, frame, "tframe.dask.apply_inverse")
     return x.map_blocks(_block, frame, True, dtype=x.dtype, meta=np.empty((0, 3), dtype=x.dtype))
+
+
+def _aligned(a, chunks, where, name, ndim):
+    """a (a dask or numpy array) as a dask array chunked as `chunks` along its first axis."""
+    import dask.array as da
+    if not isinstance(a, da.Array):
+        a = da.from_array(np.asarray(a), chunks=(chunks,) + (-1,) * (np.ndim(a) - 1))
+    if a.ndim != ndim or a.shape[0] != sum(chunks):
+        raise ValueError(f"{where}: {name} must have {sum(chunks)} rows (one per row of the first array), "
+                         f"got shape {a.shape}")
+    if a.chunks[0] != chunks or (ndim == 2 and len(a.chunks[1]) != 1):
+        a = a.rechunk((chunks,) + (-1,) * (ndim - 1))
+    return a
+
+
+def _deskew_block(points, times, traj, sensor_in_body, t_ref, to_world):
+    _cap_threads_to_worker()
+    return _tframe.deskew(points, times, traj, sensor_in_body=sensor_in_body, t_ref=t_ref, to_world=to_world)
+
+
+def deskew(points, point_times, traj, sensor_in_body=None, t_ref=None, to_world=False):
+    """tframe.deskew chunk by chunk: points (N, 3) a dask array chunked along its first
+    axis, point_times (N,) float64 (dask or numpy; rechunked to the points' chunks). A
+    lazy (N, 3) array of the points' chunks, equal bit for bit to tframe.deskew on the
+    whole (each point's result depends on its own time only)."""
+    import dask.array as da
+    where = "tframe.dask.deskew"
+    _check_rows(points, where, name="points")
+    if not isinstance(traj, (_tframe.Trajectory, _tframe.Trajectory32)):
+        raise TypeError(f"{where}: traj must be a tframe.Trajectory or Trajectory32, got {type(traj).__name__}")
+    if points.dtype != traj.dtype:
+        raise TypeError(f"{where}: points must be {traj.dtype} (the trajectory's dtype), got {points.dtype}")
+    if not to_world and t_ref is None:
+        raise TypeError(f"{where}: t_ref is needed (or to_world=True)")
+    times = _aligned(point_times, points.chunks[0], where, "point_times", 1)
+    if times.dtype != np.float64:
+        raise TypeError(f"{where}: point_times must be float64 (seconds), got {times.dtype}")
+    return da.blockwise(_deskew_block, "ij", points, "ij", times, "i", traj=traj, sensor_in_body=sensor_in_body,
+                        t_ref=t_ref, to_world=to_world, dtype=points.dtype,
+                        meta=np.empty((0, 3), dtype=points.dtype))
+
+
+def _forward_block(q, qd, qdd, robot, frame, base):
+    _cap_threads_to_worker()
+    return robot.forward(q, qd, qdd, frame=frame, base=base).to_array()
+
+
+def forward(robot, q, qd=None, qdd=None, frame=None, base=None):
+    """Robot forward kinematics chunk by chunk: q (M, n) a dask array chunked along its
+    first axis (qd, qdd likewise, or None). A lazy (M, 21) array of the stored components
+    of χ_{frame,(base)} (MovingFrameBatch.to_array() columns: pos, quat_wxyz, vel, rot_dt,
+    acc, rot_dtdt), equal bit for bit to robot.forward(q, qd, qdd, frame=frame,
+    base=base).to_array(); MovingFrameBatch.from_array(result) is the batch."""
+    import dask.array as da
+    where = "tframe.dask.forward"
+    if not isinstance(robot, (_tframe.Robot, _tframe.Robot32)):
+        raise TypeError(f"{where}: expected a tframe.Robot or Robot32, got {type(robot).__name__}")
+    if not isinstance(frame, str):
+        raise TypeError(f"{where}: frame must be the name of a link")
+    n = len(robot.joint_names)
+    _check_rows(q, where, cols=n, name="q")
+    if q.dtype != robot.dtype:
+        raise TypeError(f"{where}: q must be {robot.dtype} (the robot's dtype), got {q.dtype}")
+    robot.forward(np.zeros((0, n), robot.dtype), frame=frame, base=base)  # an unknown link: RobotError now
+    args = [q, "ij"]
+    for name, a in (("qd", qd), ("qdd", qdd)):
+        if a is None:
+            args += [None, None]
+        else:
+            a = _aligned(a, q.chunks[0], where, name, 2)
+            if a.shape[1] != n or a.dtype != q.dtype:
+                raise ValueError(f"{where}: {name} must be ({q.shape[0]}, {n}) {q.dtype}, got {a.shape} {a.dtype}")
+            args += [a, "ij"]
+    return da.blockwise(_forward_block, "ik", *args, robot=robot, frame=frame, base=base,
+                        new_axes={"k": 21}, concatenate=True, dtype=q.dtype,
+                        meta=np.empty((0, 21), dtype=q.dtype))

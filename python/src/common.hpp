@@ -1,0 +1,222 @@
+// python/src/common.hpp - what every translation unit of the Python module shares:
+// numpy arrays read in place (Rows), small values from any sequence, new read-only
+// arrays, messages naming shapes and dtypes, frames of either precision (AnyFrame).
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>  // in every translation unit: one set of type casters
+
+#include <array>
+#include <cstddef>
+#include <cstring>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "tframe/batch.hpp"
+#include "tframe/detail/validate.hpp"
+#include "tframe/tframe.hpp"
+
+namespace tframe_py {
+
+namespace py = pybind11;
+
+using tframe::Frame;
+using tframe::MovingFrame;
+using tframe::MovingPoint;
+using tframe::Quat;
+using tframe::Soa;
+using tframe::Vec3;
+
+template <class T>
+std::string sfx() {
+    return std::is_same_v<T, float> ? "32" : "";
+}
+template <class T>
+const char* dtype_name() {
+    return std::is_same_v<T, float> ? "float32" : "float64";
+}
+
+inline std::string shape_text(const py::array& a) {
+    std::string s = "(";
+    for (py::ssize_t d = 0; d < a.ndim(); ++d) {
+        if (d > 0) s += ", ";
+        s += std::to_string(a.shape(d));
+    }
+    if (a.ndim() == 1) s += ",";
+    return s + ")";
+}
+
+inline py::module_& numpy() {
+    // Never destroyed: a static py::object would be released after the interpreter ends.
+    static auto* np = new py::module_(py::module_::import("numpy"));
+    return *np;
+}
+
+/// A small value (a 3-vector, a quaternion) from any sequence of numbers.
+template <std::size_t N>
+std::array<double, N> small(py::handle h, const std::string& where, const char* name) {
+    if (py::isinstance<py::str>(h) || py::isinstance<py::bytes>(h))
+        throw py::type_error(where + ": " + name + " must be " + std::to_string(N) + " numbers, got a string");
+    py::array a = numpy().attr("asarray")(h, "float64");
+    if (a.ndim() != 1 || a.shape(0) != py::ssize_t(N))
+        throw py::value_error(where + ": " + name + " must have shape (" + std::to_string(N) + ",), got shape " +
+                              shape_text(a));
+    std::array<double, N> v{};
+    const auto* base = static_cast<const char*>(a.data());
+    for (std::size_t i = 0; i < N; ++i) std::memcpy(&v[i], base + py::ssize_t(i) * a.strides(0), sizeof(double));
+    return v;
+}
+template <class T>
+Vec3<T> vec3(py::handle h, const std::string& where, const char* name) {
+    if (h.is_none()) return Vec3<T>::Zero();
+    const auto v = small<3>(h, where, name);
+    return Vec3<T>(T(v[0]), T(v[1]), T(v[2]));
+}
+template <class T>
+Quat<T> quat(py::handle h, const std::string& where, const char* name) {
+    if (h.is_none()) return Quat<T>::Identity();
+    const auto v = small<4>(h, where, name);
+    return Quat<T>(T(v[0]), T(v[1]), T(v[2]), T(v[3]));
+}
+
+/// A new read-only array of the given shape, filled by fill(pointer).
+template <class T, class Fill>
+py::array new_array(std::vector<py::ssize_t> shape, Fill fill, bool writeable = false) {
+    py::array a = py::array_t<T>(shape);
+    fill(static_cast<T*>(a.mutable_data()));
+    if (!writeable) a.attr("flags").attr("writeable") = false;
+    return a;
+}
+template <class T>
+py::array arr3(const Vec3<T>& v) {
+    return new_array<T>({3}, [&](T* p) { p[0] = v.x(), p[1] = v.y(), p[2] = v.z(); });
+}
+template <class T>
+py::array arr4(const Quat<T>& q) {
+    return new_array<T>({4}, [&](T* p) { p[0] = q.w(), p[1] = q.x(), p[2] = q.y(), p[3] = q.z(); });
+}
+
+template <class T>
+py::array arr33(const tframe::Mat3<T>& R) {
+    return new_array<T>({3, 3}, [&](T* p) {
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) p[3 * i + j] = R(i, j);
+    });
+}
+
+inline std::string num(double v) { return py::repr(py::float_(v)).cast<std::string>(); }
+template <class T>
+std::string text(const Vec3<T>& v) {
+    return "(" + num(double(v.x())) + ", " + num(double(v.y())) + ", " + num(double(v.z())) + ")";
+}
+template <class T>
+std::string text(const Quat<T>& q) {
+    return "(" + num(double(q.w())) + ", " + num(double(q.x())) + ", " + num(double(q.y())) + ", " +
+           num(double(q.z())) + ")";
+}
+
+template <class T>
+py::tuple tup(const Vec3<T>& v) {
+    return py::make_tuple(double(v.x()), double(v.y()), double(v.z()));
+}
+template <class T>
+py::tuple tup(const Quat<T>& q) {
+    return py::make_tuple(double(q.w()), double(q.x()), double(q.y()), double(q.z()));
+}
+
+/// A 2-D array of T read in place through its strides (the array is kept alive).
+template <class T>
+struct Rows {
+    py::array array;
+    const char* base = nullptr;
+    py::ssize_t n = 0, s0 = 0, s1 = 0;
+    T at(py::ssize_t i, py::ssize_t j) const {
+        T v;
+        std::memcpy(&v, base + i * s0 + j * s1, sizeof(T));
+        return v;
+    }
+};
+
+/// obj as an (M, cols) array of T: an ndarray of another dtype is a TypeError (no silent
+/// conversion); anything else (a list) is converted, as it has no memory of its own.
+template <class T>
+Rows<T> rows(py::handle obj, const std::string& where, const char* name, py::ssize_t cols) {
+    py::array a;
+    if (py::isinstance<py::array>(obj)) {
+        a = py::reinterpret_borrow<py::array>(obj);
+        if (!py::isinstance<py::array_t<T>>(a))
+            throw py::type_error(where + ": " + name + " must be " + dtype_name<T>() + ", got " +
+                                 std::string(py::str(a.dtype())));
+    } else {
+        a = numpy().attr("asarray")(obj, dtype_name<T>());
+    }
+    if (a.ndim() != 2 || a.shape(1) != cols)
+        throw py::value_error(where + ": " + name + " must have shape (M, " + std::to_string(cols) + "), got shape " +
+                              shape_text(a));
+    return {a, static_cast<const char*>(a.data()), a.shape(0), a.strides(0), a.strides(1)};
+}
+
+// ---- frames of either precision, for the operations that take "any frame" ----
+
+template <class T>
+using AnyFrame = std::variant<Frame<T>, MovingFrame<T>, Soa<T, 7>, Soa<T, 21>>;
+
+template <class U, class T, std::size_t K>
+Soa<U, K> cast_batch(const Soa<T, K>& b) {
+    if constexpr (std::is_same_v<U, T>) {
+        return b;
+    } else {
+        Soa<U, K> out(b.size());
+        for (std::size_t i = 0; i < b.size(); ++i) out.set(i, b.get(i).template cast<U>());
+        return out;
+    }
+}
+
+/// h as a frame or batch in precision U (a single frame is cast exactly as C++'s cast()
+/// does; a batch of the other precision is cast element by element into a new batch).
+/// Batches of the same precision are copied too: use batch_ptr for the zero-copy case.
+template <class U, class T>
+bool try_frame(py::handle h, std::optional<AnyFrame<U>>& out) {
+    if (py::isinstance<Frame<T>>(h)) return out = h.cast<const Frame<T>&>().template cast<U>(), true;
+    if (py::isinstance<MovingFrame<T>>(h)) return out = h.cast<const MovingFrame<T>&>().template cast<U>(), true;
+    if (py::isinstance<Soa<T, 7>>(h)) return out = cast_batch<U>(h.cast<const Soa<T, 7>&>()), true;
+    if (py::isinstance<Soa<T, 21>>(h)) return out = cast_batch<U>(h.cast<const Soa<T, 21>&>()), true;
+    return false;
+}
+template <class U>
+AnyFrame<U> any_frame(py::handle h, const char* where) {
+    std::optional<AnyFrame<U>> f;
+    if (!try_frame<U, double>(h, f) && !try_frame<U, float>(h, f))
+        throw py::type_error(std::string(where) + ": expected a tframe Frame, MovingFrame, FrameBatch or "
+                                                  "MovingFrameBatch, got " +
+                             std::string(py::str(py::type::handle_of(h).attr("__name__"))));
+    return std::move(*f);
+}
+
+
+// ---- moving frames from their stored values (pickles, component arrays), by the archive rule ----
+
+template <class T>
+MovingFrame<T> moving_from_stored(const Vec3<T>& p, const Quat<T>& q, const Vec3<T>& v, const Quat<T>& qd,
+                                  const Vec3<T>& a, const Quat<T>& qdd, const char* where) {
+    const auto [unit, rates] = tframe::detail::stored_motion<T, std::invalid_argument>(
+        q, qd, qdd, tframe::detail::kInvariantTolerance<T>, where);
+    return MovingFrame<T>::from_parts(tframe::detail::Unchecked{},
+                                      Frame<T>::from_unit(tframe::detail::checked_finite(p, where, "position"), unit),
+                                      tframe::detail::checked_finite(v, where, "velocity"), rates.rot_dt,
+                                      tframe::detail::checked_finite(a, where, "acceleration"), rates.rot_dtdt);
+}
+
+// ---- the other translation units ----
+
+void bind_archives(py::module_& m);
+void bind_robots(py::module_& m);
+void bind_trajectories(py::module_& m);
+
+}  // namespace tframe_py

@@ -1,0 +1,244 @@
+// python/src/robots.cpp - robots (tframe/robot.hpp): tframe.load_urdf(path),
+// tframe.parse_urdf(xml), tframe.Robot.from_dh(rows); robot.forward(q, qd, qdd,
+// frame=..., base=...) -> MovingFrameBatch of the robot's dtype, robot.jacobian(...).
+//
+// Joint values are (M, n) arrays (n = len(robot.joint_names), columns in that order)
+// of the robot's dtype, read in place through their strides into the C++ JointStates.
+// Robots pickle as their description (links and joints), from which the C++ model is
+// rebuilt exactly as load_urdf built it: results on a worker are bit for bit the same.
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common.hpp"
+#include "tframe/robot.hpp"
+
+namespace tframe_py {
+namespace {
+
+using tframe::JointType;
+using tframe::Robot;
+using tframe::RobotDescription;
+
+JointType joint_type(const std::string& name, const std::string& where) {
+    for (JointType t : {JointType::revolute, JointType::continuous, JointType::prismatic, JointType::fixed})
+        if (name == tframe::joint_type_name(t)) return t;
+    throw py::value_error(where + ": joint type must be revolute, continuous, prismatic or fixed, got '" + name + "'");
+}
+
+// ---- pickling: the description as plain values ----
+
+py::tuple frame_state(const Frame<double>& f) { return py::make_tuple(tup(f.pos()), tup(f.rot())); }
+Frame<double> frame_from_state(py::handle h) {
+    const auto t = h.cast<py::tuple>();
+    return Frame<double>(vec3<double>(t[0], "tframe: unpickling a Robot", "a position"),
+                         quat<double>(t[1], "tframe: unpickling a Robot", "a quaternion"));
+}
+
+py::tuple description_state(const RobotDescription& d) {
+    py::list joints;
+    for (const auto& j : d.joints)
+        joints.append(py::make_tuple(j.name, std::string(tframe::joint_type_name(j.type)), j.parent, j.child,
+                                     frame_state(j.origin), tup(j.axis), frame_state(j.tip), j.mimic, j.multiplier,
+                                     j.offset));
+    return py::make_tuple(d.name, d.source, d.links, joints);
+}
+RobotDescription description_from_state(const py::tuple& t) {
+    if (t.size() != 4) throw py::value_error("tframe: unpickling a Robot: bad state");
+    RobotDescription d;
+    d.name = t[0].cast<std::string>();
+    d.source = t[1].cast<std::string>();
+    d.links = t[2].cast<std::vector<std::string>>();
+    for (py::handle h : t[3].cast<py::list>()) {
+        const auto j = h.cast<py::tuple>();
+        if (j.size() != 10) throw py::value_error("tframe: unpickling a Robot: bad joint state");
+        tframe::JointDescription jd;
+        jd.name = j[0].cast<std::string>();
+        jd.type = joint_type(j[1].cast<std::string>(), "tframe: unpickling a Robot");
+        jd.parent = j[2].cast<std::string>();
+        jd.child = j[3].cast<std::string>();
+        jd.origin = frame_from_state(j[4]);
+        jd.axis = vec3<double>(j[5], "tframe: unpickling a Robot", "an axis");
+        jd.tip = frame_from_state(j[6]);
+        jd.mimic = j[7].cast<std::string>();
+        jd.multiplier = j[8].cast<double>();
+        jd.offset = j[9].cast<double>();
+        d.joints.push_back(std::move(jd));
+    }
+    return d;
+}
+
+// ---- joint states from (M, n) arrays ----
+
+template <class T>
+tframe::JointStates<T> joint_states(const Robot<T>& r, py::handle q, py::handle qd, py::handle qdd,
+                                    const std::string& where) {
+    const auto n = py::ssize_t(r.joint_count());
+    const std::array<py::handle, 3> in{q, qd, qdd};
+    const std::array<const char*, 3> names{"q", "qd", "qdd"};
+    std::array<std::optional<Rows<T>>, 3> a;
+    for (std::size_t k = 0; k < 3; ++k) {
+        if (in[k].is_none()) continue;
+        a[k] = rows<T>(in[k], where, names[k], n);
+        if (a[k]->n != a[0]->n)
+            throw py::value_error(where + ": q has " + std::to_string(a[0]->n) + " rows and " + names[k] + " " +
+                                  std::to_string(a[k]->n) + ": every array needs M rows");
+    }
+    const auto m = std::size_t(a[0]->n);
+    tframe::JointStates<T> s(r, m);
+    for (std::size_t j = 0; j < std::size_t(n); ++j)
+        for (std::size_t k = 0; k < 3; ++k) {
+            if (!a[k]) continue;
+            const std::span<T> col = k == 0 ? s.q(j) : k == 1 ? s.qd(j) : s.qdd(j);
+            for (std::size_t i = 0; i < m; ++i) col[i] = a[k]->at(py::ssize_t(i), py::ssize_t(j));
+        }
+    return s;
+}
+
+template <class T>
+void bind_robot(py::module_& m) {
+    using R = Robot<T>;
+    const std::string name = "Robot" + sfx<T>();
+    const std::string where = "tframe." + name;
+    py::class_<R> r(m, name.c_str(),
+                    ("A kinematic tree of links (" + std::string(dtype_name<T>()) +
+                     "), evaluated for M joint samples at once (tframe/robot.hpp, docs/robots.md).")
+                        .c_str());
+    r.def_property_readonly("name", &R::name)
+        .def_property_readonly("source", [](const R& x) { return x.description().source; })
+        .def_property_readonly("dtype", [](const R&) { return numpy().attr("dtype")(dtype_name<T>()); })
+        .def_property_readonly("joint_names", &R::joint_names,
+                               "The moving joints (not mimics), in the order of the columns of q, qd, qdd.")
+        .def_property_readonly("frame_names", &R::frame_names, "Every link.")
+        .def_property_readonly("root_name", &R::root_name)
+        .def("__repr__", [name](const R& x) {
+            return "<tframe." + name + " '" + x.name() + "': " + std::to_string(x.joint_count()) + " joints, " +
+                   std::to_string(x.frame_count()) + " links>";
+        })
+        .def(
+            "forward",
+            [where](const R& x, py::object q, py::object qd, py::object qdd, py::object frame,
+                    py::object base) -> py::object {
+                const auto s = joint_states(x, q, qd, qdd, where + ".forward");
+                const std::string b = base.is_none() ? std::string() : base.cast<std::string>();
+                if (py::isinstance<py::str>(frame)) {
+                    const auto f = frame.cast<std::string>();
+                    py::gil_scoped_release release;
+                    tframe::MovingFrameBatch<T> out;
+                    if (b.empty()) x.forward(s, f, out);
+                    else x.forward(s, f, b, out);
+                    py::gil_scoped_acquire acquire;
+                    return py::cast(std::move(out));
+                }
+                const auto frames = frame.cast<std::vector<std::string>>();
+                std::vector<tframe::MovingFrameBatch<T>> out;
+                {
+                    py::gil_scoped_release release;
+                    out = x.forward(s, frames, b);
+                }
+                return py::cast(std::move(out));
+            },
+            py::arg("q"), py::arg("qd") = py::none(), py::arg("qdd") = py::none(), py::kw_only(), py::arg("frame"),
+            py::arg("base") = py::none(),
+            "χ_{frame,(base)} (base: the root when None) for every row of q (M, n), with qd, qdd (zero when None): "
+            "a MovingFrameBatch of M; a list of frame names gives a list of batches, in one sweep.")
+        .def(
+            "jacobian",
+            [where](const R& x, py::object q, py::object frame, py::object base) {
+                const auto s = joint_states(x, q, py::none(), py::none(), where + ".jacobian");
+                const std::string f = frame.cast<std::string>();
+                const std::string b = base.is_none() ? std::string() : base.cast<std::string>();
+                tframe::JacobianBatch<T> J;
+                {
+                    py::gil_scoped_release release;
+                    x.jacobian(s, f, b, J);
+                }
+                const std::size_t ms = J.samples(), nj = J.joints();
+                return new_array<T>(
+                    {py::ssize_t(ms), 6, py::ssize_t(nj)},
+                    [&](T* p) {
+                        for (std::size_t row = 0; row < 6; ++row)
+                            for (std::size_t c = 0; c < nj; ++c) {
+                                const auto e = J.entry(row, c);
+                                for (std::size_t i = 0; i < ms; ++i) p[(i * 6 + row) * nj + c] = e[i];
+                            }
+                    },
+                    true);
+            },
+            py::arg("q"), py::kw_only(), py::arg("frame"), py::arg("base") = py::none(),
+            "The geometric Jacobian of frame's origin relative to base, in base coordinates: (M, 6, n), rows "
+            "0-2 linear, 3-5 angular.")
+        .def(py::pickle([](const R& x) { return description_state(x.description()); },
+                        [](const py::tuple& t) { return R(description_from_state(t)); }));
+}
+
+template <class T>
+py::object robot_of(const RobotDescription& d) {
+    return py::cast(Robot<T>(d));
+}
+py::object robot_in(const std::string& dtype, const RobotDescription& d, const char* where) {
+    if (dtype == "float64") return robot_of<double>(d);
+    if (dtype == "float32") return robot_of<float>(d);
+    throw py::type_error(std::string(where) + ": dtype must be float32 or float64, got " + dtype);
+}
+std::string dtype_text(py::handle dtype) { return py::str(numpy().attr("dtype")(dtype)); }
+
+}  // namespace
+
+void bind_robots(py::module_& m) {
+    py::register_exception<tframe::FrameTreeError>(m, "FrameTreeError", PyExc_ValueError);
+    py::register_exception<tframe::RobotError>(m, "RobotError", m.attr("FrameTreeError"));
+    bind_robot<double>(m);
+    bind_robot<float>(m);
+
+    m.def(
+        "load_urdf",
+        [](const std::string& path, py::object dtype) {
+            const std::string d = dtype_text(dtype);
+            RobotDescription desc;
+            {
+                py::gil_scoped_release release;
+                desc = tframe::load_urdf_description(path);
+            }
+            return robot_in(d, desc, "tframe.load_urdf");
+        },
+        py::arg("path"), py::arg("dtype") = "float64",
+        "A Robot (float64) or Robot32 (dtype=np.float32) from a URDF file; errors are RobotError.");
+    m.def(
+        "parse_urdf",
+        [](const std::string& xml, const std::string& source, py::object dtype) {
+            return robot_in(dtype_text(dtype), tframe::parse_urdf_description(xml, source), "tframe.parse_urdf");
+        },
+        py::arg("xml"), py::arg("source") = "<urdf>", py::arg("dtype") = "float64", "A Robot from URDF text.");
+    m.def(
+        "robot_from_dh",
+        [](py::iterable rows, const std::string& convention, const std::string& name, py::object dtype) {
+            constexpr const char* where = "tframe.robot_from_dh";
+            tframe::DhConvention c;
+            if (convention == "standard") c = tframe::DhConvention::standard;
+            else if (convention == "modified") c = tframe::DhConvention::modified;
+            else throw py::value_error(std::string(where) + ": convention must be standard or modified, got " + convention);
+            std::vector<tframe::DhRow> dh;
+            for (py::handle h : rows) {
+                const auto t = py::reinterpret_borrow<py::sequence>(h);
+                if (t.size() != 4 && t.size() != 5)
+                    throw py::value_error(std::string(where) + ": row " + std::to_string(dh.size()) +
+                                          " must be (a, alpha, d, theta) or (a, alpha, d, theta, type), got " +
+                                          std::to_string(t.size()) + " values");
+                tframe::DhRow row{t[0].cast<double>(), t[1].cast<double>(), t[2].cast<double>(), t[3].cast<double>()};
+                if (t.size() == 5) row.type = joint_type(t[4].cast<std::string>(), where);
+                dh.push_back(row);
+            }
+            const std::string d = dtype_text(dtype);
+            // From the description of the double model: Robot<T>(description) is what
+            // from_dh builds, for either precision.
+            return robot_in(d, Robot<double>::from_dh(dh, c, name).description(), where);
+        },
+        py::arg("rows"), py::arg("convention") = "standard", py::arg("name") = "dh", py::arg("dtype") = "float64",
+        "A serial chain from DH rows (a, alpha, d, theta[, 'revolute'|'prismatic'|'fixed']): frames link0 "
+        "(the base) ... linkN, joints joint1 ... jointN.");
+}
+
+}  // namespace tframe_py
