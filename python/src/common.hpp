@@ -8,6 +8,7 @@
 #include <pybind11/stl.h>  // in every translation unit: one set of type casters
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstring>
 #include <optional>
@@ -200,17 +201,36 @@ AnyFrame<U> any_frame(py::handle h, const char* where) {
 }
 
 
-// ---- moving frames from their stored values (pickles, component arrays), by the archive rule ----
+// ---- frames from their stored values (pickles, to_array), bit for bit ----
+//
+// Values the library computes (chains of >>, robot forward kinematics) meet the
+// invariants to a few ε per operation, not exactly: 64 compositions deep, |q|² is 1e-14
+// (double) or 3e-6 (float) from 1, beyond the 8ε the archives accept. A pickle or a
+// to_array() result is a transport of such values, so loading one keeps every stored
+// value bit for bit after checking that they are finite and that q is a unit quaternion
+// within kStoredUnitTolerance (the archive format 1 bound); a q further from unit is the
+// error the archives give, naming it. q̇ and q̈ are kept as given (not re-projected).
+inline constexpr double kStoredUnitTolerance = 1e-3;
+
+template <class T>
+Quat<T> stored_rotation(const Quat<T>& q, const char* where) {
+    tframe::detail::stored_unit<T, std::invalid_argument>(q, T(kStoredUnitTolerance), where);
+    return q;
+}
+
+template <class T>
+Frame<T> frame_from_stored(const Vec3<T>& p, const Quat<T>& q, const char* where) {
+    return Frame<T>::from_unit(tframe::detail::checked_finite(p, where, "position"), stored_rotation(q, where));
+}
 
 template <class T>
 MovingFrame<T> moving_from_stored(const Vec3<T>& p, const Quat<T>& q, const Vec3<T>& v, const Quat<T>& qd,
                                   const Vec3<T>& a, const Quat<T>& qdd, const char* where) {
-    const auto [unit, rates] = tframe::detail::stored_motion<T, std::invalid_argument>(
-        q, qd, qdd, tframe::detail::kInvariantTolerance<T>, where);
-    return MovingFrame<T>::from_parts(tframe::detail::Unchecked{},
-                                      Frame<T>::from_unit(tframe::detail::checked_finite(p, where, "position"), unit),
-                                      tframe::detail::checked_finite(v, where, "velocity"), rates.rot_dt,
-                                      tframe::detail::checked_finite(a, where, "acceleration"), rates.rot_dtdt);
+    return MovingFrame<T>::from_parts(tframe::detail::Unchecked{}, frame_from_stored(p, q, where),
+                                      tframe::detail::checked_finite(v, where, "velocity"),
+                                      tframe::detail::checked_finite(qd, where, "rot_dt"),
+                                      tframe::detail::checked_finite(a, where, "acceleration"),
+                                      tframe::detail::checked_finite(qdd, where, "rot_dtdt"));
 }
 
 // ---- the other translation units ----

@@ -419,7 +419,7 @@ void bind_scalars(py::module_& m) {
         .def(py::pickle([](const F& x) { return py::make_tuple(tup(x.pos()), tup(x.rot())); },
                         [](py::tuple t) {
                             if (t.size() != 2) throw py::value_error("tframe: unpickling a Frame: bad state");
-                            return F(tv<T>(t[0]), tq<T>(t[1]));
+                            return frame_from_stored<T>(tv<T>(t[0]), tq<T>(t[1]), "tframe: unpickling a Frame");
                         }))
         .def("cast", [](const F& x, py::object dtype) -> py::object {
             const std::string d = py::str(numpy().attr("dtype")(dtype));
@@ -580,7 +580,7 @@ Soa<T, K> batch_from_stored(C c, std::size_t n, const std::string& where) {
     for (std::size_t i = 0; i < n; ++i) {
         try {
             if constexpr (K == 7)
-                out.set(i, Frame<T>(v(i, L::pos), q(i, L::rot)));
+                out.set(i, frame_from_stored<T>(v(i, L::pos), q(i, L::rot), "tframe::Frame"));
             else
                 out.set(i, moving_from_stored<T>(v(i, L::pos), q(i, L::rot), v(i, L::vel), q(i, L::rot_dt),
                                                  v(i, L::acc), q(i, L::rot_dtdt), "tframe::MovingFrame"));

@@ -55,3 +55,19 @@ def close(actual, expected, tol=1e-12):
     assert actual.shape == expected.shape, (actual.shape, expected.shape)
     err = np.abs(actual - expected) / np.maximum(1.0, np.abs(expected))
     assert np.all(err <= tol), f"largest relative error {err.max():.3g} > {tol:g}"
+
+
+DATA = CHRONO.parent  # tests/data: archives, robots, trajectories
+
+
+@pytest.fixture(scope="session")
+def client():
+    """One real 2-process Dask cluster for the whole session (frames, robots and
+    trajectories are pickled to the workers)."""
+    distributed = pytest.importorskip("distributed")
+    cluster = distributed.LocalCluster(processes=True, n_workers=2, threads_per_worker=1,
+                                       dashboard_address=None, host="127.0.0.1")
+    c = distributed.Client(cluster)
+    yield c
+    c.close()
+    cluster.close()

@@ -75,10 +75,12 @@ def _aligned(a, chunks, where, name, ndim):
     """a (a dask or numpy array) as a dask array chunked as `chunks` along its first axis."""
     import dask.array as da
     if not isinstance(a, da.Array):
-        a = da.from_array(np.asarray(a), chunks=(chunks,) + (-1,) * (np.ndim(a) - 1))
+        a = np.asarray(a)
     if a.ndim != ndim or a.shape[0] != sum(chunks):
         raise ValueError(f"{where}: {name} must have {sum(chunks)} rows (one per row of the first array), "
                          f"got shape {a.shape}")
+    if not isinstance(a, da.Array):
+        a = da.from_array(a, chunks=(chunks,) + (-1,) * (ndim - 1))
     if a.chunks[0] != chunks or (ndim == 2 and len(a.chunks[1]) != 1):
         a = a.rechunk((chunks,) + (-1,) * (ndim - 1))
     return a

@@ -1,0 +1,155 @@
+"""Trajectories and deskew from Python: cubic against SciPy's spline values
+(tests/data/trajectories/small_at.csv), linear against SciPy's Slerp, deskew against the
+scalar algebra; float32 stays float32, times are float64."""
+import csv
+import pickle
+
+import numpy as np
+import pytest
+import tframe
+from conftest import DATA
+
+transform = pytest.importorskip("scipy.spatial.transform")
+TRAJ = DATA / "trajectories"
+SMALL = str(TRAJ / "small.tum")
+rng = np.random.default_rng(3)
+
+
+def reference(name):
+    with open(TRAJ / f"{name}_at.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    col = lambda *k: np.array([[float(r[c]) for c in k] for r in rows])  # noqa: E731
+    return {"t": col("t")[:, 0], "pos": col("px", "py", "pz"), "vel": col("vx", "vy", "vz"),
+            "acc": col("ax", "ay", "az"), "quat_wxyz": col("qw", "qx", "qy", "qz"),
+            "ang_vel_local": col("wx", "wy", "wz"), "ang_acc_local": col("alx", "aly", "alz")}
+
+
+# budgets relative to max(1, |value|), as tests/trajectory_test.cpp's (double, float)
+TOL = {np.float64: dict(pos=1e-14, vel=1e-13, acc=1e-12, quat_wxyz=3e-14, ang_vel_local=1e-12, ang_acc_local=2e-12),
+       np.float32: dict(pos=4e-7, vel=5e-5, acc=1e-4, quat_wxyz=5e-6, ang_vel_local=1e-4, ang_acc_local=2e-4)}
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_cubic_is_scipys_spline(dtype):
+    cls = tframe.Trajectory32 if dtype == np.float32 else tframe.Trajectory
+    traj = cls.read_tum(SMALL, interp="cubic")
+    assert traj.interp == "cubic" and traj.extrapolation == "none" and traj.dtype == dtype
+    ref = reference("small")
+    M = traj.eval(ref["t"])
+    assert type(M) is (tframe.MovingFrameBatch32 if dtype == np.float32 else tframe.MovingFrameBatch)
+    for name, tol in TOL[dtype].items():
+        got = getattr(M, name).astype(np.float64)
+        want = ref[name]
+        if name == "quat_wxyz":  # q and -q are the same rotation
+            got = got * np.sign(np.sum(got * want, axis=1))[:, None]
+        err = np.abs(got - want) / np.maximum(1, np.abs(want))
+        assert err.max() <= tol, (name, err.max())
+    # one sample by the scalar code
+    np.testing.assert_allclose(traj.at(ref["t"][5]).pos, M[5].pos, rtol=0, atol=1e-6)
+
+
+def test_linear_is_slerp_and_constructor_from_poses():
+    tum = np.loadtxt(SMALL)
+    times, pos, xyzw = tum[:, 0], tum[:, 1:4], tum[:, 4:8]
+    poses = tframe.FrameBatch(pos=pos, quat_wxyz=xyzw[:, [3, 0, 1, 2]])
+    traj = tframe.Trajectory(times, poses, interp="linear")
+    ts = rng.uniform(times[0], times[-1], 50)
+    M = traj.eval(ts)
+    np.testing.assert_allclose(M.pos, np.stack([np.interp(ts, times, pos[:, c]) for c in range(3)], 1), atol=1e-15)
+    R = transform.Slerp(times, transform.Rotation.from_quat(xyzw))(ts)
+    q = R.as_quat()[:, [3, 0, 1, 2]]
+    np.testing.assert_allclose(np.abs(np.sum(M.quat_wxyz * q, axis=1)), 1, atol=1e-14)
+    np.testing.assert_array_equal(M.acc, 0)
+    # the same from a list of Frames, and from the TUM file
+    same = tframe.Trajectory(times, [poses[i] for i in range(len(poses))], interp="linear")
+    np.testing.assert_array_equal(same.eval(ts).to_array(), M.to_array())
+    np.testing.assert_array_equal(tframe.Trajectory.read_tum(SMALL, interp="linear").eval_poses(ts).to_array(),
+                                  traj.eval_poses(ts).to_array())
+
+
+def test_extrapolation_policies():
+    traj = tframe.Trajectory.read_tum(SMALL)
+    t0, t1 = traj.start_time, traj.end_time
+    with pytest.raises(ValueError, match=r"is outside the trajectory's time range"):
+        traj.eval([t0, t1 + 1])
+    with pytest.raises(ValueError, match="NaN|nan"):
+        traj.eval([np.nan])
+    traj.extrapolation = "clamp"
+    M = traj.eval([t1 + 5, -np.inf])
+    np.testing.assert_array_equal(M[0].pos, traj.eval([t1])[0].pos)
+    np.testing.assert_array_equal(M[0].vel, 0)
+    ext = tframe.Trajectory.read_tum(SMALL, interp="linear", extrapolation="extend")
+    a, b = ext.eval([t1, t1 + 0.5])
+    np.testing.assert_allclose(b.pos, a.pos + 0.5 * a.vel, atol=1e-14)
+    with pytest.raises(ValueError, match="extrapolation must be none, clamp or extend"):
+        traj.extrapolation = "wrap"
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_deskew_is_the_chain_of_the_scalar_algebra(dtype):
+    cls = tframe.Trajectory32 if dtype == np.float32 else tframe.Trajectory
+    F = tframe.Frame32 if dtype == np.float32 else tframe.Frame
+    traj = cls.read_tum(SMALL)
+    sensor = F(pos=(0.1, -0.2, 0.3), quat_wxyz=(0.9, 0.1, 0.3, -0.2))
+    n = 101
+    P = rng.normal(size=(n, 3)).astype(dtype) * 10
+    ts = rng.uniform(traj.start_time, traj.end_time, n)
+    t_ref = 0.6
+    out = tframe.deskew(P, ts, traj, sensor_in_body=sensor, t_ref=t_ref)
+    world = tframe.deskew(P, ts, traj, sensor_in_body=sensor, to_world=True)
+    assert out.dtype == dtype and out.shape == (n, 3)
+    ref_frame = sensor >> traj.at(t_ref).frame
+    tol = 1e-4 if dtype == np.float32 else 1e-12
+    for i in range(0, n, 7):
+        s = sensor >> traj.at(ts[i]).frame
+        np.testing.assert_allclose(world[i], s.apply(P[i]), atol=tol)
+        np.testing.assert_allclose(out[i], ref_frame.apply_inverse(s.apply(P[i])), atol=tol)
+    # the default extrinsic is the identity
+    np.testing.assert_array_equal(tframe.deskew(P, ts, traj, t_ref=t_ref),
+                                  tframe.deskew(P, ts, traj, sensor_in_body=F(), t_ref=t_ref))
+
+
+def test_pickling_rebuilds_the_same_spline():
+    tum32 = tframe.Trajectory32.read_tum(SMALL)   # a float32 spline built in double from the file's text
+    built = tframe.Trajectory(np.array([0.0, 1, 2.5]), [tframe.Frame(), tframe.Frame(pos=(1, 0, 0)),
+                                                         tframe.Frame(quat_wxyz=(0, 0, 0, 1))],
+                              extrapolation="clamp")
+    for t in (tframe.Trajectory.read_tum(SMALL), tum32, built):
+        back = pickle.loads(pickle.dumps(t))
+        ts = np.linspace(t.start_time, t.end_time, 33)
+        np.testing.assert_array_equal(back.eval(ts).to_array(), t.eval(ts).to_array())
+        assert (back.interp, back.extrapolation, len(back)) == (t.interp, t.extrapolation, len(t))
+
+
+def test_bad_trajectory_inputs():
+    traj = tframe.Trajectory.read_tum(SMALL)
+    with pytest.raises(TypeError, match="times must be float64 \\(seconds\\), got float32"):
+        traj.eval(np.zeros(3, np.float32))
+    with pytest.raises(ValueError, match=r"times must have shape \(N,\), got shape \(2, 2\)"):
+        traj.eval(np.zeros((2, 2)))
+    with pytest.raises(ValueError, match="cannot open the trajectory file"):
+        tframe.Trajectory.read_tum("/nonexistent.tum")
+    with pytest.raises(ValueError, match=r"bad.tum:2: "):
+        tframe.Trajectory.parse_tum("0 0 0 0 0 0 0 1\n1 0 0 0 0 0 0 0\n", "bad.tum")   # a zero quaternion
+    with pytest.raises(ValueError, match=r"bad.tum:2: "):
+        tframe.Trajectory.parse_tum("1 0 0 0 0 0 0 1\n0.5 0 0 0 0 0 0 1\n", "bad.tum")  # time goes back
+    with pytest.raises(ValueError, match="unknown interpolation 'spline'"):
+        tframe.Trajectory.read_tum(SMALL, interp="spline")
+    with pytest.raises(ValueError):
+        tframe.Trajectory([0.0, 0.0], [tframe.Frame(), tframe.Frame()])
+    with pytest.raises(ValueError):
+        tframe.Trajectory([0.0, 1.0, 2.0], [tframe.Frame(), tframe.Frame()])
+    P = np.zeros((4, 3))
+    ts = np.full(4, 0.5)
+    with pytest.raises(ValueError, match="4 points and 3 point_times"):
+        tframe.deskew(P, ts[:3], traj, t_ref=0.5)
+    with pytest.raises(TypeError, match="points must be float64, got float32"):
+        tframe.deskew(P.astype(np.float32), ts, traj, t_ref=0.5)
+    with pytest.raises(TypeError, match="t_ref is needed"):
+        tframe.deskew(P, ts, traj)
+    with pytest.raises(TypeError, match="sensor_in_body must be a Frame"):
+        tframe.deskew(P, ts, traj, sensor_in_body=tframe.MovingFrame(), t_ref=0.5)
+    with pytest.raises(TypeError, match="traj must be a tframe.Trajectory"):
+        tframe.deskew(P, ts, "traj", t_ref=0.5)
+    with pytest.raises(ValueError, match="outside the trajectory's time range"):
+        tframe.deskew(P, ts + 100, traj, t_ref=0.5)
