@@ -12,7 +12,9 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -38,49 +40,55 @@ using namespace tframe_py;
 
 // ---- points (N, 3) or (3,) through frames ----
 
+/// Points per block of the (N, 3) path (3 × 4 KiB of float scratch, 3 × 8 KiB double).
+inline constexpr std::size_t kAosBlock = 1024;
+
+/// Points (N, 3) through one frame, in blocks of kAosBlock points: deinterleaved into SoA
+/// scratch that stays in L1, run through the library's SIMD batch kernel (view >>= f on
+/// the dispatched ISA), and interleaved into the output. The (N, 3) layout costs two
+/// in-cache copies instead of a scalar loop over strided points (that loop measured
+/// 4.8 ns/point, 1 thread, float32). Every layout takes this path, so a point's result
+/// does not depend on the strides, its position in the array or the thread count.
 template <class U>
 void transform_rows(const Rows<U>& in, U* out, py::ssize_t o0, py::ssize_t o1, const Frame<U>& f, bool inverse) {
     const auto n = std::size_t(in.n);
-    // Packed (N, 3) rows in and out (the usual case): the library's point formula on
-    // plain pointers, which the compiler vectorizes; anything else through the strides.
     const bool packed = in.s1 == py::ssize_t(sizeof(U)) && (in.n <= 1 || in.s0 == py::ssize_t(3 * sizeof(U))) &&
                         o1 == py::ssize_t(sizeof(U)) && (in.n <= 1 || o0 == py::ssize_t(3 * sizeof(U)));
-    if (packed) {
-        const U* src = reinterpret_cast<const U*>(in.base);
-        const tframe::detail::M3<U> R = tframe::detail::lanes(f.rotmat());
-        const tframe::detail::V3<U> r = tframe::detail::lanes(f.pos());
-        const auto run = [&](std::size_t b, std::size_t e) {
-            if (inverse) {
-                for (std::size_t i = b; i < e; ++i) {
-                    const tframe::detail::V3<U> q =
-                        tframe::detail::point_to_local(tframe::detail::V3<U>{src[3 * i], src[3 * i + 1], src[3 * i + 2]}, r, R);
-                    out[3 * i] = q.x, out[3 * i + 1] = q.y, out[3 * i + 2] = q.z;
-                }
+    const U* src = reinterpret_cast<const U*>(in.base);
+    char* dst = reinterpret_cast<char*>(out);
+    const auto run = [&](std::size_t b, std::size_t e) {
+        alignas(64) U x[kAosBlock], y[kAosBlock], z[kAosBlock];
+        for (std::size_t i = b; i < e; i += kAosBlock) {
+            const std::size_t m = std::min(kAosBlock, e - i);
+            if (packed) {
+                const U* s3 = src + 3 * i;
+                for (std::size_t j = 0; j < m; ++j) x[j] = s3[3 * j], y[j] = s3[3 * j + 1], z[j] = s3[3 * j + 2];
             } else {
-                for (std::size_t i = b; i < e; ++i) {
-                    const tframe::detail::V3<U> q =
-                        tframe::detail::point_to_parent(tframe::detail::V3<U>{src[3 * i], src[3 * i + 1], src[3 * i + 2]}, r, R);
-                    out[3 * i] = q.x, out[3 * i + 1] = q.y, out[3 * i + 2] = q.z;
+                for (std::size_t j = 0; j < m; ++j) {
+                    const auto k = py::ssize_t(i + j);
+                    x[j] = in.at(k, 0), y[j] = in.at(k, 1), z[j] = in.at(k, 2);
                 }
             }
-        };
-        py::gil_scoped_release release;
-        if (n < (std::size_t(1) << 15)) run(0, n);
-        else tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& rg) { run(rg.begin(), rg.end()); });
-        return;
-    }
-    const auto body = [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) {
-            const auto k = py::ssize_t(i);
-            const Vec3<U> p(in.at(k, 0), in.at(k, 1), in.at(k, 2));
-            const Vec3<U> q = inverse ? Vec3<U>(p << f) : Vec3<U>(p >> f);
-            char* o = reinterpret_cast<char*>(out) + k * o0;
-            for (py::ssize_t j = 0; j < 3; ++j) std::memcpy(o + j * o1, &q[j], sizeof(U));
+            tframe::PointsView<U> v = tframe::view_points(x, y, z, m);
+            if (inverse) v <<= f;
+            else v >>= f;
+            if (packed) {
+                U* o3 = out + 3 * i;
+                for (std::size_t j = 0; j < m; ++j) o3[3 * j] = x[j], o3[3 * j + 1] = y[j], o3[3 * j + 2] = z[j];
+            } else {
+                for (std::size_t j = 0; j < m; ++j) {
+                    char* o = dst + py::ssize_t(i + j) * o0;
+                    std::memcpy(o, &x[j], sizeof(U)), std::memcpy(o + o1, &y[j], sizeof(U)),
+                        std::memcpy(o + 2 * o1, &z[j], sizeof(U));
+                }
+            }
         }
     };
     py::gil_scoped_release release;
-    if (n < (std::size_t(1) << 15)) body(0, n);
-    else tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) { body(r.begin(), r.end()); });
+    if (n < (std::size_t(1) << 15)) run(0, n);
+    else
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4 * kAosBlock),
+                          [&](const auto& rg) { run(rg.begin(), rg.end()); });
 }
 
 /// The output array: new, or out= (same shape and dtype, writeable; it may be the
@@ -1066,6 +1074,22 @@ PYBIND11_MODULE(_tframe, m) {
     bind_points<float>(m);
     m.attr("Points32").attr("view") = m.attr("Points").attr("view");
 
+    m.def(
+        "_bench_inplace",
+        [](py::array a, py::object frame, int reps) {
+            // For bench/python_bench.py: `reps` calls of the C++ view >>= f on the memory of a
+            // (3, N) float32 array, timed in C++; seconds per call.
+            if (!py::isinstance<py::array_t<float>>(a) || a.ndim() != 2 || a.shape(0) != 3 ||
+                !(a.flags() & py::array::c_style) || !a.writeable())
+                throw py::value_error("tframe._bench_inplace: a writeable C-contiguous (3, N) float32 array");
+            const Frame<float> f = frame.cast<Frame<float>>();
+            auto view = tframe::view_points_rows(static_cast<float*>(a.mutable_data()), std::size_t(a.shape(1)));
+            py::gil_scoped_release release;
+            const auto t0 = std::chrono::steady_clock::now();
+            for (int k = 0; k < reps; ++k) view >>= f;
+            return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / std::max(reps, 1);
+        },
+        py::arg("array"), py::arg("frame"), py::arg("reps"));
     m.def("outer", &outer_any, py::arg("frames"), py::arg("points"),
           "Every frame of a batch (M) applied to every point (N, 3): (M, N, 3), out[m, i] = points[i] >> "
           "frames[m], in the points' dtype.");

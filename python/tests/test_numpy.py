@@ -151,3 +151,20 @@ def test_threads_give_identical_results():
     np.testing.assert_allclose(v1.T, one, atol=1e-5)
     with pytest.raises(ValueError):
         tframe.set_num_threads(0)
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_a_points_result_does_not_depend_on_layout_or_position(dtype):
+    """One kernel for every layout (packed, strided, single point) and every offset: the
+    property the Dask results rest on (a chunk is a slice at any offset)."""
+    rng = np.random.default_rng(12)
+    P = rng.normal(size=(5_003, 3)).astype(dtype)
+    f = tframe.MovingFrame(pos=(1, 2, 3), quat_wxyz=(0.3, -0.1, 0.5, 0.2))
+    ref = f.apply(P)
+    for k in (1, 3, 15, 17, 1023, 1025):
+        np.testing.assert_array_equal(f.apply(P[k:]), ref[k:])
+    np.testing.assert_array_equal(f.apply(np.asfortranarray(P)), ref)
+    np.testing.assert_array_equal(f.apply(P[::2]), ref[::2])
+    for i in (0, 17, 5_002):
+        np.testing.assert_array_equal(f.apply(P[i]), ref[i])
+    np.testing.assert_array_equal(f.apply_inverse(ref[7:]), f.apply_inverse(ref)[7:])

@@ -1,0 +1,152 @@
+#!/usr/bin/python3
+"""The Python targets of issue 14, paired as bench/paired.hpp pairs C++ rows: the two
+sides alternate (base, subject, then subject, base) in rounds, and each round gives one
+ratio t_base / t_subject; the report is the median and the range of those ratios, so
+both sides see the same (shared, noisy) machine.
+
+    PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py [--rounds 9] [--dask]
+
+1 TBB thread unless said (tframe.set_num_threads(1)); numpy's BLAS is capped to 1
+thread too (OPENBLAS_NUM_THREADS etc. are set before numpy is imported).
+"""
+import argparse
+import os
+import time
+
+for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_v, "1")
+
+import numpy as np  # noqa: E402
+import tframe  # noqa: E402
+
+
+def per_call(fn, min_time=0.05):
+    """Seconds per call of fn: as many calls as fill min_time (at least 1)."""
+    reps, t = 0, 0.0
+    t0 = time.perf_counter()
+    while True:
+        fn()
+        reps += 1
+        t = time.perf_counter() - t0
+        if t >= min_time:
+            return t / reps
+
+
+def paired(base, subject, rounds, min_time=0.05):
+    base(), subject()  # warm up (first touch, caches)
+    tb, ts, r = [], [], []
+    for k in range(rounds):
+        if k % 2:
+            s = per_call(subject, min_time)
+            b = per_call(base, min_time)
+        else:
+            b = per_call(base, min_time)
+            s = per_call(subject, min_time)
+        tb.append(b), ts.append(s), r.append(b / s)
+    return {"base_s": float(np.median(tb)), "subject_s": float(np.median(ts)), "ratio": float(np.median(r)),
+            "min": float(min(r)), "max": float(max(r))}
+
+
+def show(name, res, target=None, unit="x"):
+    t = f"  (target >= {target}{unit})" if target is not None else ""
+    print(f"{name:<58} ratio {res['ratio']:6.2f}  [{res['min']:.2f}, {res['max']:.2f}]  "
+          f"base {res['base_s'] * 1e3:9.3f} ms  subject {res['subject_s'] * 1e3:9.3f} ms{t}", flush=True)
+
+
+def frame32():
+    return tframe.Frame32(pos=(0.5, -1.0, 2.0), quat_wxyz=(0.9, 0.1, -0.3, 0.2))
+
+
+def bench_apply(n, rounds):
+    rng = np.random.default_rng(1)
+    P = rng.normal(size=(n, 3)).astype(np.float32)
+    f = frame32()
+    R, t = f.rotmat, f.pos
+    out = np.empty_like(P)
+    show(f"numpy P @ R.T + t  vs  f.apply(P), (N, 3) float32, N={n:.0e}",
+         paired(lambda: P @ R.T + t, lambda: f.apply(P), rounds), 3)
+    show(f"numpy P @ R.T + t  vs  f.apply(P, out=Q), N={n:.0e}",
+         paired(lambda: P @ R.T + t, lambda: f.apply(P, out=out), rounds))
+
+
+def bench_inplace(n, rounds):
+    rng = np.random.default_rng(2)
+    P = rng.normal(size=(n, 3)).astype(np.float32)
+    A = np.ascontiguousarray(P.T)           # (3, N)
+    v = tframe.Points.view(A)
+    f = frame32()
+    R, t = f.rotmat, f.pos
+
+    def inplace():
+        nonlocal v
+        v >>= f
+
+    show(f"numpy P @ R.T + t  vs  v >>= f on a (3, N) view, N={n:.0e}", paired(lambda: P @ R.T + t, inplace, rounds), 8)
+    # The same C++ call on the same memory, timed in C++ (tframe._bench_inplace: one call
+    # of view >>= f per repetition, no Python in between).
+    cpp = lambda: tframe._tframe._bench_inplace(A, f, 1)  # noqa: E731
+    show(f"C++ view >>= f  vs  Python v >>= f, same memory, N={n:.0e}", paired(cpp, inplace, rounds), "1/1.2 = 0.83")
+
+
+def bench_rotations(m, rounds):
+    from scipy.spatial.transform import Rotation
+    rng = np.random.default_rng(3)
+    qa, qb = rng.normal(size=(m, 4)), rng.normal(size=(m, 4))
+    A = tframe.MovingFrameBatch(pos=rng.normal(size=(m, 3)), quat_wxyz=qa, vel=rng.normal(size=(m, 3)),
+                                ang_vel_local=rng.normal(size=(m, 3)))
+    B = tframe.MovingFrameBatch(pos=rng.normal(size=(m, 3)), quat_wxyz=qb, vel=rng.normal(size=(m, 3)),
+                                ang_vel_local=rng.normal(size=(m, 3)))
+    ra = [Rotation.from_quat(q[[1, 2, 3, 0]]) for q in qa]
+    rb = [Rotation.from_quat(q[[1, 2, 3, 0]]) for q in qb]
+    RA, RB = Rotation.from_quat(qa[:, [1, 2, 3, 0]]), Rotation.from_quat(qb[:, [1, 2, 3, 0]])
+    show(f"Python loop of SciPy Rotation products  vs  A >> B (moving, float64), M={m:.0e}",
+         paired(lambda: [b * a for a, b in zip(ra, rb)], lambda: A >> B, rounds), 20)
+    show(f"SciPy vectorized RB * RA (rotations only)  vs  A >> B (moving), M={m:.0e}",
+         paired(lambda: RB * RA, lambda: A >> B, rounds))
+
+
+def bench_dask(n, rounds):
+    import dask.array as da
+    import distributed
+    import tframe.dask
+    f = frame32()
+    chunk = 2_000_000
+    # chunks made by the workers (no transfer of the input), reduced there: the measured
+    # time is the transform, the chunk fill and the scheduler
+    x = da.random.RandomState(4).standard_normal(size=(n, 3), chunks=(chunk, 3)).astype(np.float32)
+    y = tframe.dask.apply(x, f).sum(axis=0)
+    fill = x.sum(axis=0)
+    clusters = {}
+    for k in (1, 2):
+        clusters[k] = distributed.Client(distributed.LocalCluster(
+            processes=True, n_workers=k, threads_per_worker=1, dashboard_address=None, host="127.0.0.1"),
+            set_as_default=False)
+    run = {k: (lambda c=c: c.compute(y).result()) for k, c in clusters.items()}
+    show(f"Dask 1 worker  vs  2 workers: tframe.dask.apply, N={n:.0e}", paired(run[1], run[2], rounds, 0.0), 1.5)
+    runf = {k: (lambda c=c: c.compute(fill).result()) for k, c in clusters.items()}
+    show(f"Dask 1 worker  vs  2 workers: the chunk fill alone, N={n:.0e}", paired(runf[1], runf[2], rounds, 0.0))
+    for c in clusters.values():
+        c.cluster.close()
+        c.close()
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--rounds", type=int, default=9)
+    ap.add_argument("--n", type=float, default=1e7)
+    ap.add_argument("--dask", action="store_true", help="also the Dask rows (10^8 points, two clusters)")
+    ap.add_argument("--dask-n", type=float, default=1e8)
+    a = ap.parse_args()
+    tframe.set_num_threads(1)
+    print(f"tframe {tframe.active_isa()}, 1 TBB thread, {a.rounds} rounds; ratio = t_base / t_subject, "
+          f"median [min, max] over rounds", flush=True)
+    bench_apply(int(a.n), a.rounds)
+    bench_inplace(int(a.n), a.rounds)
+    bench_rotations(10_000, a.rounds)
+    if a.dask:
+        tframe.set_num_threads(None)
+        bench_dask(int(a.dask_n), max(3, a.rounds // 3))
+
+
+if __name__ == "__main__":
+    main()
