@@ -379,6 +379,47 @@ py::array view_out(const PointsRef<T>& v, py::handle frame, bool inverse) {
     return out;
 }
 
+// ---- what every frame and batch class has ----
+
+/// Points through the frame or batch: apply / apply_inverse (arrays, out=), P >> x and
+/// P << x (numpy defers: __array_ufunc__ = None), and apply_moving.
+template <class Cls>
+void add_point_ops(Cls& cls, const char* apply_doc, const char* inverse_doc) {
+    cls.def(
+           "apply", [](py::object self, py::object P, py::object out) { return apply_any(self, P, out, false); },
+           py::arg("points"), py::arg("out") = py::none(), apply_doc)
+        .def(
+            "apply_inverse",
+            [](py::object self, py::object P, py::object out) { return apply_any(self, P, out, true); },
+            py::arg("points"), py::arg("out") = py::none(), inverse_doc)
+        .def(
+            "__rrshift__",
+            [](py::object self, py::object P) -> py::object {
+                return is_point_data(P) ? py::object(apply_any(self, P, py::none(), false)) : not_implemented();
+            },
+            py::is_operator())
+        .def(
+            "__rlshift__",
+            [](py::object self, py::object P) -> py::object {
+                return is_point_data(P) ? py::object(apply_any(self, P, py::none(), true)) : not_implemented();
+            },
+            py::is_operator());
+    cls.attr("__array_ufunc__") = py::none();
+    add_apply_moving(cls);
+}
+
+/// x.cast(np.float32 / np.float64): the C++ cast<U>().
+template <class Cls>
+void add_cast(Cls& cls) {
+    using C = typename Cls::type;
+    cls.def("cast", [](const C& x, py::object dtype) -> py::object {
+        const std::string d = py::str(numpy().attr("dtype")(dtype));
+        if (d == "float32") return py::cast(x.template cast<float>());
+        if (d == "float64") return py::cast(x.template cast<double>());
+        throw py::type_error("tframe: cast: dtype must be float32 or float64, got " + d);
+    });
+}
+
 // ---- pickling: small values by the unpickling rule ----
 
 template <class T>
@@ -428,13 +469,7 @@ void bind_scalars(py::module_& m) {
                         [](py::tuple t) {
                             if (t.size() != 2) throw py::value_error("tframe: unpickling a Frame: bad state");
                             return frame_from_stored<T>(tv<T>(t[0]), tq<T>(t[1]), "tframe: unpickling a Frame");
-                        }))
-        .def("cast", [](const F& x, py::object dtype) -> py::object {
-            const std::string d = py::str(numpy().attr("dtype")(dtype));
-            if (d == "float32") return py::cast(x.template cast<float>());
-            if (d == "float64") return py::cast(x.template cast<double>());
-            throw py::type_error("tframe: cast: dtype must be float32 or float64, got " + d);
-        });
+                        }));
 
     py::class_<MF> mf(m, mname.c_str(),
                       ("A frame a moving relative to its parent b, {r, q, ṙ, ω, r̈, α} (" +
@@ -485,13 +520,7 @@ void bind_scalars(py::module_& m) {
                 if (t.size() != 6) throw py::value_error("tframe: unpickling a MovingFrame: bad state");
                 return moving_from_stored<T>(tv<T>(t[0]), tq<T>(t[1]), tv<T>(t[2]), tq<T>(t[3]), tv<T>(t[4]),
                                              tq<T>(t[5]), "tframe: unpickling a MovingFrame");
-            }))
-        .def("cast", [](const MF& x, py::object dtype) -> py::object {
-            const std::string d = py::str(numpy().attr("dtype")(dtype));
-            if (d == "float32") return py::cast(x.template cast<float>());
-            if (d == "float64") return py::cast(x.template cast<double>());
-            throw py::type_error("tframe: cast: dtype must be float32 or float64, got " + d);
-        });
+            }));
 
     py::class_<MP> mp(m, pname.c_str(),
                       "A point moving in some frame a: pos, vel, acc measured in a and expressed in a.");
@@ -528,38 +557,18 @@ void bind_scalars(py::module_& m) {
                             return MP(tv<T>(t[0]), tv<T>(t[1]), tv<T>(t[2]));
                         }));
 
-    // Points through a single frame: f.apply(P), P >> f, f.apply_inverse(P), P << f.
-    // A MovingPoint goes through with its velocity and acceleration.
-    const auto add_apply = [](auto& cls) {
+    // Points through a single frame; a MovingPoint goes through with its velocity and
+    // acceleration.
+    const auto add_frame_ops = [](auto& cls) {
         using C = typename std::decay_t<decltype(cls)>::type;
         cls.def("apply", [](const C& x, const MP& p) { return p >> x; }, py::arg("point"))
-            .def("apply_inverse", [](const C& x, const MP& p) { return p << x; }, py::arg("point"))
-            .def(
-                "apply", [](py::object self, py::object P, py::object out) { return apply_any(self, P, out, false); },
-                py::arg("points"), py::arg("out") = py::none(),
-                "Points (N, 3) or (3,) given in this frame, expressed in its parent: same shape and dtype.")
-            .def(
-                "apply_inverse",
-                [](py::object self, py::object P, py::object out) { return apply_any(self, P, out, true); },
-                py::arg("points"), py::arg("out") = py::none(),
-                "Points (N, 3) or (3,) given in the parent, expressed in this frame.")
-            .def(
-                "__rrshift__",
-                [](py::object self, py::object P) -> py::object {
-                    return is_point_data(P) ? py::object(apply_any(self, P, py::none(), false)) : not_implemented();
-                },
-                py::is_operator())
-            .def(
-                "__rlshift__",
-                [](py::object self, py::object P) -> py::object {
-                    return is_point_data(P) ? py::object(apply_any(self, P, py::none(), true)) : not_implemented();
-                },
-                py::is_operator());
-        cls.attr("__array_ufunc__") = py::none();
-        add_apply_moving(cls);
+            .def("apply_inverse", [](const C& x, const MP& p) { return p << x; }, py::arg("point"));
+        add_point_ops(cls, "Points (N, 3) or (3,) given in this frame, expressed in its parent: same shape and dtype.",
+                      "Points (N, 3) or (3,) given in the parent, expressed in this frame.");
+        add_cast(cls);
     };
-    add_apply(f);
-    add_apply(mf);
+    add_frame_ops(f);
+    add_frame_ops(mf);
 }
 
 // ---- batches ----
@@ -770,61 +779,31 @@ void bind_batch(py::module_& m) {
         py::gil_scoped_release release;
         return expr_fn();
     };
-#define TFRAME_PY_OP(pyname, A, Bt, R, expr)                                                         \
-    b.def(pyname, [run](const A& x, const Bt& y) { return run([&] { return R(expr); }); }, py::is_operator())
-    if constexpr (K == 7) {
-        TFRAME_PY_OP("__rshift__", FB, FB, FB, x >> y);
-        TFRAME_PY_OP("__rshift__", FB, MFB, MFB, x >> y);
-        TFRAME_PY_OP("__rshift__", FB, F, FB, x >> y);
-        TFRAME_PY_OP("__rshift__", FB, MF, MFB, x >> y);
-        TFRAME_PY_OP("__lshift__", FB, FB, FB, x << y);
-        TFRAME_PY_OP("__lshift__", FB, MFB, MFB, x << y);
-        TFRAME_PY_OP("__lshift__", FB, F, FB, x << y);
-        TFRAME_PY_OP("__lshift__", FB, MF, MFB, x << y);
-        TFRAME_PY_OP("__rrshift__", FB, F, FB, y >> x);
-        TFRAME_PY_OP("__rrshift__", FB, MF, MFB, y >> x);
-        TFRAME_PY_OP("__rlshift__", FB, F, FB, y << x);
-        TFRAME_PY_OP("__rlshift__", FB, MF, MFB, y << x);
-    } else {
-        TFRAME_PY_OP("__rshift__", MFB, MFB, MFB, x >> y);
-        TFRAME_PY_OP("__rshift__", MFB, FB, MFB, x >> y);
-        TFRAME_PY_OP("__rshift__", MFB, F, MFB, x >> y);
-        TFRAME_PY_OP("__rshift__", MFB, MF, MFB, x >> y);
-        TFRAME_PY_OP("__lshift__", MFB, MFB, MFB, x << y);
-        TFRAME_PY_OP("__lshift__", MFB, FB, MFB, x << y);
-        TFRAME_PY_OP("__lshift__", MFB, F, MFB, x << y);
-        TFRAME_PY_OP("__lshift__", MFB, MF, MFB, x << y);
-        TFRAME_PY_OP("__rrshift__", MFB, F, MFB, y >> x);
-        TFRAME_PY_OP("__rrshift__", MFB, MF, MFB, y >> x);
-        TFRAME_PY_OP("__rlshift__", MFB, F, MFB, y << x);
-        TFRAME_PY_OP("__rlshift__", MFB, MF, MFB, y << x);
-    }
-#undef TFRAME_PY_OP
+    // b >> y, b << y for y any frame or batch of the same precision, and f >> b, f << b
+    // for a single frame f; the result is moving when either side is.
+    const auto ops = [&b, run](auto tag) {
+        using Y = typename decltype(tag)::type;
+        constexpr bool moving = K == 21 || std::is_same_v<Y, MF> || std::is_same_v<Y, MFB>;
+        using R = std::conditional_t<moving, MFB, FB>;
+        b.def("__rshift__", [run](const B& x, const Y& y) { return run([&] { return R(x >> y); }); }, py::is_operator())
+            .def("__lshift__", [run](const B& x, const Y& y) { return run([&] { return R(x << y); }); },
+                 py::is_operator());
+        if constexpr (std::is_same_v<Y, F> || std::is_same_v<Y, MF>)
+            b.def("__rrshift__", [run](const B& x, const Y& y) { return run([&] { return R(y >> x); }); },
+                  py::is_operator())
+                .def("__rlshift__", [run](const B& x, const Y& y) { return run([&] { return R(y << x); }); },
+                     py::is_operator());
+    };
+    // (the same kind first: pybind11 tries overloads in order)
+    if constexpr (K == 7) ops(std::type_identity<FB>{}), ops(std::type_identity<MFB>{});
+    else ops(std::type_identity<MFB>{}), ops(std::type_identity<FB>{});
+    ops(std::type_identity<F>{});
+    ops(std::type_identity<MF>{});
     b.def("__invert__", [run](const B& x) { return run([&] { return B(!x); }); })
         .def("inverse", [run](const B& x) { return run([&] { return B(!x); }); })
-        .def(
-            "apply", [](py::object self, py::object P, py::object out) { return apply_any(self, P, out, false); },
-            py::arg("points"), py::arg("out") = py::none(),
-            "Point i (N = M rows, or one (3,) point broadcast) through frame i: (M, 3), the points' dtype.")
-        .def(
-            "apply_inverse",
-            [](py::object self, py::object P, py::object out) { return apply_any(self, P, out, true); },
-            py::arg("points"), py::arg("out") = py::none())
-        .def(
-            "__rrshift__",
-                [](py::object self, py::object P) -> py::object {
-                    return is_point_data(P) ? py::object(apply_any(self, P, py::none(), false)) : not_implemented();
-                },
-            py::is_operator())
-        .def(
-            "__rlshift__",
-                [](py::object self, py::object P) -> py::object {
-                    return is_point_data(P) ? py::object(apply_any(self, P, py::none(), true)) : not_implemented();
-                },
-            py::is_operator())
         .def("__repr__", [name](const B& x) { return "<tframe." + name + " of " + std::to_string(x.size()) + ">"; });
-    b.attr("__array_ufunc__") = py::none();
-    add_apply_moving(b);
+    add_point_ops(b, "Point i (N = M rows, or one (3,) point broadcast) through frame i: (M, 3), the points' dtype.",
+                  "Point i given in the parent of frame i, expressed in frame i.");
 
     // Pickled as its stored component arrays, loaded element by element by the rules of
     // the constructors (frames) and of the archives (moving frames).
