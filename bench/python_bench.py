@@ -111,23 +111,30 @@ def bench_dask(n, rounds):
     import tframe.dask
     f = frame32()
     chunk = 2_000_000
-    # chunks made by the workers (no transfer of the input), reduced there: the measured
-    # time is the transform, the chunk fill and the scheduler
-    x = da.random.RandomState(4).standard_normal(size=(n, 3), chunks=(chunk, 3)).astype(np.float32)
-    y = tframe.dask.apply(x, f).sum(axis=0)
-    fill = x.sum(axis=0)
+    # chunks made by the workers (no transfer of the input: a materialized fill, not
+    # da.ones' zero-stride trick), reduced there: the measured time is the fill, the
+    # transform and the scheduler; the second row is the fill and reduction alone
+    calls = iter(range(1, 1 << 30))
+
+    def graphs():
+        # a new fill value per call gives new task keys: nothing is served from a
+        # worker's memory of the previous call
+        x = da.zeros((n, 3), chunks=(chunk, 3), dtype=np.float32) + np.float32(next(calls))
+        return tframe.dask.apply(x, f).sum(axis=0), x.sum(axis=0)
+
     clusters = {}
     for k in (1, 2):
         clusters[k] = distributed.Client(distributed.LocalCluster(
             processes=True, n_workers=k, threads_per_worker=1, dashboard_address=None, host="127.0.0.1"),
             set_as_default=False)
-    run = {k: (lambda c=c: c.compute(y).result()) for k, c in clusters.items()}
+    run = {k: (lambda c=c: c.compute(graphs()[0]).result()) for k, c in clusters.items()}
     show(f"Dask 1 worker  vs  2 workers: tframe.dask.apply, N={n:.0e}", paired(run[1], run[2], rounds, 0.0), 1.5)
-    runf = {k: (lambda c=c: c.compute(fill).result()) for k, c in clusters.items()}
+    runf = {k: (lambda c=c: c.compute(graphs()[1]).result()) for k, c in clusters.items()}
     show(f"Dask 1 worker  vs  2 workers: the chunk fill alone, N={n:.0e}", paired(runf[1], runf[2], rounds, 0.0))
     for c in clusters.values():
-        c.cluster.close()
+        cluster = c.cluster
         c.close()
+        cluster.close()
 
 
 def main():
@@ -136,16 +143,18 @@ def main():
     ap.add_argument("--n", type=float, default=1e7)
     ap.add_argument("--dask", action="store_true", help="also the Dask rows (10^8 points, two clusters)")
     ap.add_argument("--dask-n", type=float, default=1e8)
+    ap.add_argument("--only-dask", action="store_true")
     a = ap.parse_args()
     tframe.set_num_threads(1)
     print(f"tframe {tframe.active_isa()}, 1 TBB thread, {a.rounds} rounds; ratio = t_base / t_subject, "
           f"median [min, max] over rounds", flush=True)
-    bench_apply(int(a.n), a.rounds)
-    bench_inplace(int(a.n), a.rounds)
-    bench_rotations(10_000, a.rounds)
-    if a.dask:
+    if not a.only_dask:
+        bench_apply(int(a.n), a.rounds)
+        bench_inplace(int(a.n), a.rounds)
+        bench_rotations(10_000, a.rounds)
+    if a.dask or a.only_dask:
         tframe.set_num_threads(None)
-        bench_dask(int(a.dask_n), max(3, a.rounds // 3))
+        bench_dask(int(a.dask_n), max(5, a.rounds // 2))
 
 
 if __name__ == "__main__":
