@@ -406,6 +406,40 @@ TYPED_TEST(TrajectoryTyped, RejectsBadPoseTimes) {
     EXPECT_THROW(Trajectory<T>({-1e308, 1e308}, two), std::invalid_argument);  // the range overflows
     const FrameBatch<T> batch(2);
     EXPECT_NO_THROW(Trajectory<T>({0.0, 1.0}, batch, Interp::linear));
+    // Finite poses whose rates overflow T: an error naming the segment, not NaN samples.
+    const T far = std::is_same_v<T, float> ? T(1e30) : T(1e300);
+    const std::vector<Frame<T>> apart{Frame<T>(), Frame<T>(Vec3<T>(far, 0, 0), Quat<T>::Identity()), Frame<T>()};
+    for (const Interp i : {Interp::linear, Interp::cubic}) {
+        const std::string o = message_of([&] { Trajectory<T>({0.0, 1e-300, 2e-300}, apart, i); });
+        EXPECT_NE(o.find("the position spline of segment 0 (t = 0 to 1e-300) overflows a " + tname<T>()), std::string::npos) << o;
+    }
+}
+
+// A dense stretch of poses beside a long gap (segments from 1 µs to 1000 s): every time
+// finds its own segment, in at most log N steps (the lookup falls back to a binary search).
+TYPED_TEST(TrajectoryTyped, FindsTheSegmentOfEveryTimeWhateverTheSpacingOfThePoses) {
+    using T = TypeParam;
+    const std::size_t dense = 4000;
+    std::vector<double> t;
+    std::vector<Frame<T>> poses;
+    for (std::size_t i = 0; i < dense; ++i) t.push_back(double(i) * 1e-6);  // 4 ms of poses
+    t.push_back(1000.0);
+    for (std::size_t i = 1; i <= dense; ++i) t.push_back(1000.0 + double(i) * 1e-6);  // and 4 ms more
+    for (std::size_t k = 0; k < t.size(); ++k) poses.emplace_back(Vec3<T>(T(k), 0, 0), Quat<T>::Identity());
+    const Trajectory<T> traj(t, poses, Interp::linear);
+    // Every pose time, the midpoint of every segment, and the double just below every pose.
+    std::vector<double> q;
+    std::vector<double> expected;  // x = k + s/h on segment k
+    for (std::size_t k = 0; k + 1 < t.size(); ++k) {
+        q.push_back(t[k]), expected.push_back(double(k));
+        q.push_back(0.5 * (t[k] + t[k + 1])), expected.push_back(double(k) + 0.5);
+        const double below = std::nextafter(t[k + 1], 0.0);
+        q.push_back(below), expected.push_back(double(k) + (below - t[k]) / (t[k + 1] - t[k]));
+    }
+    const MovingFrameBatch<T> m = traj.eval(q);
+    const double tol = std::is_same_v<T, float> ? 2e-3 : 1e-6;  // x up to 8000; the gap's 1 µs steps
+    for (std::size_t i = 0; i < q.size(); ++i)
+        ASSERT_NEAR(double(m.get(i).pos().x()), expected[i], tol) << "t = " << q[i];
 }
 
 TYPED_TEST(TrajectoryTyped, OutOfRangeTimesThrowNamingTheFirstAndTheRange) {
@@ -472,6 +506,9 @@ TEST(Trajectory, TumFilesAreReadStrictlyWithTheLineOfEveryError) {
     EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n2 nan 0 0 0 0 0 1\n"), "poses.tum:2: value 2 is not finite");
     EXPECT_NE(tum_error("1 0 0 0 0 0 0 0\n").find("poses.tum:1: tframe::Frame: rotation quaternion"), std::string::npos);
     EXPECT_EQ(tum_error("# only\n1 0 0 0 0 0 0 1\n"), "poses.tum: 1 poses; a trajectory needs at least 2");
+    EXPECT_EQ(tum_error("0 0 0 0 0 0 0 1\n1e-300 1e300 0 0 0 0 0 1\n"),
+              "poses.tum: the position spline of segment 0 (t = 0 to 1e-300) overflows a double: the poses are too far "
+              "apart for their time step");
     EXPECT_NE(message_of([] { Trajectory<float>::read_tum("/nonexistent/p.tum"); }).find("/nonexistent/p.tum"),
               std::string::npos);
 }

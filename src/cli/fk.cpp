@@ -31,12 +31,16 @@
 
 #include "tframe/output_file.hpp"
 #include "tframe/robot.hpp"
+#include "options.hpp"
+#include "progress.hpp"
 
 namespace {
 
-struct FkUsage : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
+using tframe::cli::ParsedArgs;
+using tframe::cli::parse_args;
+using tframe::cli::parse_threads;
+using tframe::cli::parse_whole;
+using tframe::cli::UsageError;
 struct FkError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
@@ -70,51 +74,39 @@ std::string_view trim(std::string_view s) {
     return s;
 }
 
-std::size_t whole(const std::string& opt, const std::string& text, std::size_t lo, std::size_t hi) {
-    std::size_t v = 0;
-    const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (r.ec != std::errc() || r.ptr != text.data() + text.size() || v < lo || v > hi)
-        throw FkUsage(opt + ": expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) +
-                      ", got '" + text + "'");
-    return v;
-}
-
 FkOptions parse_fk(int argc, char** argv) {
+    const ParsedArgs a =
+        parse_args(argc, argv, {"--joints", "--frames", "--base", "--out", "--threads", "--chunk"}, {"--float", "--quiet"});
     FkOptions o;
-    std::map<std::string, std::string> v;
-    for (int i = 2; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "--float" || a == "--quiet") {
-            bool& flag = a == "--float" ? o.use_float : o.quiet;
-            if (flag) throw FkUsage(a + " is given twice");
-            flag = true;
-        } else if (a == "--joints" || a == "--frames" || a == "--base" || a == "--out" || a == "--threads" ||
-                   a == "--chunk") {
-            if (i + 1 >= argc) throw FkUsage(a + " needs a value");
-            if (v.count(a)) throw FkUsage(a + " is given twice");
-            v[a] = argv[++i];
-        } else if (a.size() > 1 && a[0] == '-') {
-            throw FkUsage("unknown option '" + a + "'");
-        } else {
-            if (!o.urdf.empty()) throw FkUsage("fk takes one URDF file (got '" + o.urdf + "' and '" + a + "')");
-            o.urdf = a;
-        }
-    }
-    if (o.urdf.empty()) throw FkUsage("fk needs a URDF file");
-    if (!v.count("--joints")) throw FkUsage("fk needs --joints TRAJ.csv");
-    if (!v.count("--frames")) throw FkUsage("fk needs --frames F1,F2,...");
-    o.joints = v["--joints"];
-    for (const std::string& f : split(v["--frames"], ','))
+    o.use_float = a.flags.count("--float") != 0;
+    o.quiet = a.flags.count("--quiet") != 0;
+    if (a.positional.size() > 1)
+        throw UsageError("fk takes one URDF file (got '" + a.positional[0] + "' and '" + a.positional[1] + "')");
+    if (a.positional.empty()) throw UsageError("fk needs a URDF file");
+    o.urdf = a.positional[0];
+    if (!a.has("--joints")) throw UsageError("fk needs --joints TRAJ.csv");
+    if (!a.has("--frames")) throw UsageError("fk needs --frames F1,F2,...");
+    const auto v = [&](const char* k) { return a.one(k); };
+    o.joints = v("--joints");
+    for (const std::string& f : split(v("--frames"), ','))
         if (trim(f).empty())
-            throw FkUsage("--frames: an empty frame name in '" + v["--frames"] + "'");
+            throw UsageError("--frames: an empty frame name in '" + v("--frames") + "'");
         else
             o.frames.emplace_back(trim(f));
-    if (v.count("--base")) o.base = v["--base"];
-    if (v.count("--out")) o.out = v["--out"];
-    if (v.count("--threads")) o.threads = whole("--threads", v["--threads"], 1, 1024);
-    if (v.count("--chunk")) o.chunk = whole("--chunk", v["--chunk"], 1, 100'000'000);
+    if (a.has("--base")) o.base = v("--base");
+    if (a.has("--out")) o.out = v("--out");
+    if (a.has("--threads")) o.threads = parse_threads(v("--threads"));
+    if (a.has("--chunk")) o.chunk = parse_whole("--chunk", v("--chunk"), 1, 100'000'000);
     return o;
 }
+
+/// The quantity that output column c of a frame (of its 19) belongs to.
+constexpr const char* quantity_of(std::size_t c) {
+    return c < 3 ? "position" : c < 7 ? "rotation" : c < 10 ? "velocity" : c < 13 ? "angular velocity"
+                              : c < 16 ? "acceleration" : "angular acceleration";
+}
+template <class T>
+constexpr const char* kScalarName = std::is_same_v<T, float> ? "float" : "double";
 
 /// What each input column is.
 struct Column {
@@ -224,12 +216,12 @@ int run_fk(const FkOptions& o) {
             for (const char* s : kSuffix) header += (header.empty() ? "" : ",") + f + "." + s;
         sink.write(header + "\n");
     }
-    const bool progress = !o.quiet && isatty(2);
-    int last_pct = -1;
+    tframe::cli::Progress progress(!o.quiet, size > 0 ? std::uint64_t(size) : 0);
     std::vector<tframe::MovingFrameBatch<T>> results(frames.size());
     std::vector<tframe::MovingFrameBatch<T>*> ptrs;
     for (auto& r : results) ptrs.push_back(&r);
     std::vector<std::string> times;
+    std::vector<std::size_t> row_lines;  // the line of each row of the chunk
     std::optional<tframe::JointStates<T>> states;
     std::string text;
     bool done = false;
@@ -243,6 +235,7 @@ int run_fk(const FkOptions& o) {
             std::fill(s.qdd(j).begin(), s.qdd(j).end(), T(0));
         }
         times.clear();
+        row_lines.clear();
         while (rows < o.chunk) {
             if (!std::getline(in, line)) {
                 done = true;
@@ -272,6 +265,7 @@ int run_fk(const FkOptions& o) {
                     case Column::qdd: s.qdd(cols[c].joint)[rows] = T(v); break;
                 }
             }
+            row_lines.push_back(line_no);
             ++rows;
         }
         if (rows == 0) break;
@@ -293,28 +287,28 @@ int run_fk(const FkOptions& o) {
                 first = false;
             };
             if (has_t) sep(), text += times[i];
-            for (const auto& b : results) {
-                const tframe::MovingFrame<T> f = b.get(i);
+            for (std::size_t k = 0; k < results.size(); ++k) {
+                const tframe::MovingFrame<T> f = results[k].get(i);
                 const tframe::Vec3<T> w = f.ang_vel_parent(), al = f.ang_acc_parent();
                 const T v[19] = {f.pos().x(), f.pos().y(), f.pos().z(), f.rot().w(), f.rot().x(), f.rot().y(),
                                  f.rot().z(), f.vel().x(), f.vel().y(), f.vel().z(), w.x(),       w.y(),
                                  w.z(),       f.acc().x(), f.acc().y(), f.acc().z(), al.x(),      al.y(), al.z()};
+                for (std::size_t q = 0; q < 19; ++q)
+                    if (!std::isfinite(v[q]))  // finite inputs whose products overflow T
+                        throw FkError(o.joints + ":" + std::to_string(row_lines[i]) + ": the " + quantity_of(q) +
+                                      " of frame '" + o.frames[k] + "' overflows a " + kScalarName<T> +
+                                      " (the joint values are too large)");
                 for (const T x : v) sep(), put(text, double(x));
             }
             text += '\n';
         }
         sink.write(text);
-        if (progress && size > 0) {
-            const auto pos = in.tellg();
-            const int pct = pos < 0 ? 100 : int(100 * double(pos) / double(size));
-            if (pct != last_pct)
-                std::fprintf(stderr, "\r[%-40s] %3d %%", std::string(std::size_t(pct * 40 / 100), '#').c_str(), pct);
-            last_pct = pct;
-        }
+        const auto pos = in.tellg();
+        progress.update(pos < 0 ? std::uint64_t(size) : std::uint64_t(pos));
     }
     if (in.bad()) throw FkError(o.joints + ": cannot read the file");
     sink.finish();
-    if (progress) std::fprintf(stderr, "\r[%-40s] 100 %%\n", std::string(40, '#').c_str());
+    progress.update(std::uint64_t(std::max<std::streamoff>(size, 0)));
     return 0;
 }
 
@@ -327,7 +321,7 @@ int fk_command(int argc, char** argv) {
         std::optional<tbb::global_control> limit;
         if (o.threads) limit.emplace(tbb::global_control::max_allowed_parallelism, *o.threads);
         return o.use_float ? run_fk<float>(o) : run_fk<double>(o);
-    } catch (const FkUsage& e) {
+    } catch (const UsageError& e) {
         std::fprintf(stderr, "tframe fk: %s\n%s", e.what(), kFkUsage);
         return 2;
     } catch (const std::exception& e) {

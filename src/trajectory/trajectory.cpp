@@ -285,8 +285,17 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
                                                g.p2.y, g.p2.z, g.p3.x, g.p3.y, g.p3.z, g.q0.w, g.q0.x,
                                                g.q0.y, g.q0.z, g.r1.x, g.r1.y, g.r1.z, g.r2.x, g.r2.y,
                                                g.r2.z, g.r3.x, g.r3.y, g.r3.z};
-        for (std::size_t j = 0; j < std::size_t(tr::kSegmentScalars); ++j)
+        for (std::size_t j = 0; j < std::size_t(tr::kSegmentScalars); ++j) {
             segments_[k * tr::kSegmentScalars + j] = static_cast<T>(v[j]);
+            // Finite poses and times whose rates a T cannot hold (poses far apart for their
+            // time step): an error here, not NaN in every evaluation of the segment.
+            if (!std::isfinite(segments_[k * tr::kSegmentScalars + j]))
+                throw std::invalid_argument(
+                    "tframe::Trajectory: the " + std::string(j < 12 ? "position" : "rotation") + " spline of segment " +
+                    std::to_string(std::min(k, N - 1)) + " (t = " + num(times_[std::min(k, N - 1)]) + " to " +
+                    num(times_[std::min(k, N - 1) + 1]) + ") overflows a " + (std::is_same_v<T, float> ? "float" : "double") +
+                    ": the poses are too far apart for their time step");
+        }
     }
     // Lookup: 4 buckets per segment.
     const std::size_t buckets = std::min<std::size_t>(4 * N, std::size_t(1) << 24);
@@ -327,10 +336,11 @@ struct Resolver {
         // or mostly the next (one step without a branch: unsorted times mispredict).
         std::size_t k = lookup[b];
         k += std::size_t(k + 1 < N) & std::size_t(x >= t[std::min(k + 1, N - 1)]);
-        while (k + 1 < N && x >= t[k + 1]) [[unlikely]]
-            ++k;
-        while (k > 0 && x < t[k]) [[unlikely]]  // rounding of the bucket index
-            --k;
+        // Segments much shorter than the mean (a dense stretch beside a long gap), or the
+        // rounding of the bucket index: a binary search, so that no time costs more than
+        // log N steps whatever the spacing of the poses.
+        if ((k + 1 < N && x >= t[k + 1]) || (k > 0 && x < t[k])) [[unlikely]]
+            k = std::size_t(std::upper_bound(t + 1, t + N, x) - (t + 1));
         return {k, x - t[k]};
     }
 };
@@ -552,7 +562,14 @@ Trajectory<T> Trajectory<T>::parse_tum(std::istream& in, const std::string& name
     if (times.size() < 2)
         throw std::runtime_error(name + ": " + std::to_string(times.size()) +
                                  " poses; a trajectory needs at least 2");
-    return Trajectory(std::move(times), poses, interp, extrapolation, 0);
+    try {
+        return Trajectory(std::move(times), poses, interp, extrapolation, 0);
+    } catch (const std::invalid_argument& e) {  // what the poses give (their rates): name the file
+        std::string what = e.what();
+        const std::string prefix = "tframe::Trajectory: ";
+        if (what.rfind(prefix, 0) == 0) what.erase(0, prefix.size());
+        throw std::runtime_error(name + ": " + what);
+    }
 }
 
 template class Trajectory<float>;
@@ -575,13 +592,6 @@ void for_chunks(std::size_t n, F f) {
         tbb::blocked_range<std::size_t>(0, chunks),
         [&](const tbb::blocked_range<std::size_t>& r) { f(r.begin() * kDeskewChunk, std::min(n, r.end() * kDeskewChunk)); },
         tbb::static_partitioner());
-}
-
-template <class T, std::size_t K>
-SoaView<T, K> sub(const SoaRef<T, K>& a, std::size_t b, std::size_t len) {
-    std::array<T*, K> p;
-    for (std::size_t k = 0; k < K; ++k) p[k] = a.component(k) + b;
-    return SoaView<T, K>(p, len);
 }
 
 template <class T>
@@ -615,8 +625,8 @@ void deskew_impl(const SoaRef<T, 3>& points, std::span<const double> times, cons
             traj.eval_poses_local(times.subspan(b, len), body);
             if (directions)
                 for (std::size_t k = 0; k < 3; ++k) std::fill_n(body.component(k), len, T(0));
-            const SoaView<T, 3> in = sub(points, b, len);
-            SoaView<T, 3> o = sub(out, b, len);
+            const PointsView<const T> in = subview(points, b, len);
+            PointsView<T> o = subview(out, b, len);
             if (ref != nullptr) o = in >> sb >> body << r;
             else o = in >> sb >> body >> r;
         }
@@ -631,17 +641,17 @@ MovingPoints<T> deskew_moving_impl(const SoaRef<T, 3>& points, std::span<const d
     check_deskew(points, times, traj, points.size(), fn);
     const Frame<T> to_world = Frame<T>::from_unit(traj.origin().template cast<T>(), Quat<T>::Identity());
     const std::vector<T> zeros(kDeskewChunk, T(0));
-    T* z = const_cast<T*>(zeros.data());  // read only: the points' velocity and acceleration
+    const T* z = zeros.data();  // the points' velocity and acceleration
     for_chunks(points.size(), [&](std::size_t begin, std::size_t end) {
         MovingFrameBatch<T> body(std::min(kDeskewChunk, end - begin));
         for (std::size_t b = begin; b < end; b += kDeskewChunk) {
             const std::size_t len = std::min(kDeskewChunk, end - b);
             if (body.size() != len) body = MovingFrameBatch<T>(len);
             traj.eval_local(times.subspan(b, len), body);
-            const SoaView<T, 9> in({points.component(0) + b, points.component(1) + b, points.component(2) + b, z, z, z,
+            const MovingPointsView<const T> in({points.component(0) + b, points.component(1) + b, points.component(2) + b, z, z, z,
                                     z, z, z},
                                    len);
-            SoaView<T, 9> o = sub(static_cast<const SoaRef<T, 9>&>(out), b, len);
+            MovingPointsView<T> o = subview(out, b, len);
             if (ref != nullptr) o = in >> sensor_in_body >> body << *ref;
             else o = in >> sensor_in_body >> body >> to_world;
         }
