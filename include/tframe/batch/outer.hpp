@@ -23,18 +23,19 @@ inline void check_outer_size(std::size_t m, std::size_t n) {
 /// not overlap the points (the frames are read before it is written). frames and points may be read-only views.
 template <class UF, std::size_t KF, class UP, class T>
     requires(is_frame_kind(detail::kind_with<KF>) && detail::ReadableAs<UF, T> && detail::ReadableAs<UP, T>)
-void outer(const SoaRef<UF, KF>& frames, const SoaRef<UP, 3>& points, SoaRef<T, 3>& out) {
+void outer(const SoaRef<UF, KF>& frames, const SoaRef<UP, components(Kind::point)>& points,
+           SoaRef<T, components(Kind::point)>& out) {
     const std::size_t m = frames.size(), n = points.size();
     detail::check_outer_size(m, n);
     if (out.size() != m * n) detail::throw_size_mismatch("tframe::outer output (M·N)", out.size(), m * n);
     if (n > 0 && m > 0) {
-        const detail::OutputSpan<T, 3> span(out.components(), m * n);
-        for (std::size_t c = 0; c < 3; ++c)
+        const detail::OutputSpan<T, components(Kind::point)> span(out.components(), m * n);
+        for (std::size_t c = 0; c < components(Kind::point); ++c)
             if (span.overlaps_any(points.component(c), n)) detail::throw_bad_aliasing("tframe::outer: the output");
     }
     std::vector<T> rt(12 * m);
     for (std::size_t f = 0; f < m; ++f) {
-        const auto one = detail::rigid_transform(detail::get<T, 7>(frames.components(), f));
+        const auto one = detail::rigid_transform(detail::get<T, components(Kind::frame)>(frames.components(), f));
         std::copy(one.begin(), one.end(), rt.begin() + std::ptrdiff_t(12 * f));
     }
     detail::run_outer_points(rt.data(), m, points.components(), n, out.components());
@@ -42,7 +43,7 @@ void outer(const SoaRef<UF, KF>& frames, const SoaRef<UP, 3>& points, SoaRef<T, 
 
 template <class UF, std::size_t KF, class UP, class T = std::remove_const_t<UF>>
     requires(is_frame_kind(detail::kind_with<KF>) && detail::ReadableAs<UP, T>)
-Points<T> outer(const SoaRef<UF, KF>& frames, const SoaRef<UP, 3>& points) {
+Points<T> outer(const SoaRef<UF, KF>& frames, const SoaRef<UP, components(Kind::point)>& points) {
     detail::check_outer_size(frames.size(), points.size());
     Points<T> out(frames.size() * points.size());
     outer(frames, points, out);

@@ -25,10 +25,11 @@ class RigidPointsExpr {
 public:
     static constexpr Kind kind = Kind::point;
     static constexpr bool is_points = true;
+    static constexpr std::size_t K = components(kind);
 
     /// pts >> f, or pts << f when inverted.
     template <class U>
-    TFRAME_DETAIL_FORCE_INLINE static RigidPointsExpr start(const SoaRef<U, 3>& pts, const Frame<T>& f,
+    TFRAME_DETAIL_FORCE_INLINE static RigidPointsExpr start(const SoaRef<U, K>& pts, const Frame<T>& f,
                                                               bool inverted) {
         const T* xyz[3] = {pts.component(0), pts.component(1), pts.component(2)};
         return {xyz, pts.size(), detail::fold_first(detail::pose(f), detail::lanes(f.rotmat()), inverted)};
@@ -40,24 +41,24 @@ public:
 
     std::size_t size() const { return n_; }
     /// The result in a new container.
-    Soa<T, 3> eval() const { return Soa<T, 3>(*this); }
+    Points<T> eval() const { return Points<T>(*this); }
     /// Writes the result into out, which must have size() elements (the checks of
     /// BatchExpr::eval_into, without building one).
     template <std::size_t KO>
     void eval_into(SoaRef<T, KO>& out) const {
-        static_assert(KO == 3, "the result kind differs from the batch assigned to");
+        static_assert(KO == K, "the result kind differs from the batch assigned to");
         if (out.size() != n_) detail::throw_size_mismatch("evaluation into a batch", out.size(), n_);
-        if (detail::OutputSpan<T, 3>(out.components(), n_).overlaps(src_, 3)) detail::throw_bad_aliasing();
+        if (detail::OutputSpan<T, K>(out.components(), n_).overlaps(src_, K)) detail::throw_bad_aliasing();
         if (n_ > 0) detail::run_transform_points(detail::rigid_transform(pose_).data(), src_, out.components(), n_);
     }
     /// The same chain as a general expression (to append batches or moving frames to).
-    BatchExpr<T, 3> expr() const { return BatchExpr<T, 3>::from_points_through(src_, n_, pose_); }
+    BatchExpr<T, K> expr() const { return BatchExpr<T, K>::from_points_through(src_, n_, pose_); }
 
 private:
     TFRAME_DETAIL_FORCE_INLINE RigidPointsExpr(const T* const* xyz, std::size_t n, const detail::Pose<T>& p)
         : src_{xyz[0], xyz[1], xyz[2]}, n_(n), pose_(p) {}
 
-    const T* src_[3];
+    const T* src_[K];
     std::size_t n_;
     detail::Pose<T> pose_;
 };
