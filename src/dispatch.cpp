@@ -247,8 +247,7 @@ void run(std::size_t n, std::size_t cost, std::size_t k_out, T* const* out, cons
     } else {
         // One contiguous range per thread (static partitioning): each thread streams
         // one range, as the bandwidth probes do, instead of 4096-element blocks handed
-        // out in any order. (In place at 10⁷ points, 2 threads: 74 % of the probe
-        // before, 81–102 % after, in paired runs; the machine's noise is of that order.)
+        // out in any order (measured: docs/performance.md, "What moved the numbers").
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, (n_simd + kBlock - 1) / kBlock),
                           [&](const tbb::blocked_range<std::size_t>& r) {
                               body(simd, r.begin() * kBlock, std::min(r.end() * kBlock, n_simd), 0, out);

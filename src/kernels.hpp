@@ -90,7 +90,7 @@ struct Kernels {
 
     // Block lengths, in elements: 1 KiB per array for moving frames (a pass streams 63
     // arrays; their blocks must stay in L1), 4 KiB for the others (fewer arrays; longer
-    // blocks spread the per-block set-up: +3–7 % for a rigid a >> b, measured).
+    // blocks spread the per-block set-up; docs/performance.md, "What moved the numbers").
     static constexpr std::size_t kMovingBlock = 1024 / sizeof(T);
     static constexpr std::size_t kBlock = 4096 / sizeof(T);
 
