@@ -43,6 +43,12 @@ namespace tframe {
 
 enum class Interp { linear, cubic };
 
+namespace detail::traj {
+struct Access;  // deskew's way in (src/trajectory/trajectory.cpp)
+template <class T>
+struct RecordMap;
+}  // namespace detail::traj
+
 /// What evaluation does at a time outside [first time, last time].
 enum class Extrapolation {
     none,   ///< std::out_of_range naming the first such time and the range
@@ -119,7 +125,11 @@ private:
                Extrapolation extrapolation, int);
     void build(const std::vector<Frame<double>>& poses);
     void check_times(std::span<const double> times, const char* fn) const;
-    void run(std::span<const double> times, T* const* out, bool motion, bool local) const;
+    /// Evaluates into out[0..20] (or [0..6]); `records`: other segment records than
+    /// segments_ (deskew's folded ones), laid out as it says.
+    void run(std::span<const double> times, T* const* out, bool motion, bool local,
+             const detail::traj::RecordMap<T>* records = nullptr) const;
+    friend struct detail::traj::Access;
     MovingFrame<T> at_impl(double t, bool local) const;
 
     std::vector<double> times_;

@@ -28,10 +28,12 @@ using RecordIndex = std::conditional_t<std::is_same_v<T, float>, std::int32_t, s
 template <class T>
 using BlockFn = void (*)(const T* s, const RecordIndex<T>* idx, const T* records, const T* origin, T* const* out);
 
-/// One kernel per SampleKind.
+/// One kernel per SampleKind; `uniform` ones take every sample's segment to be the
+/// first's (idx[0]; the other offsets are not read).
 template <class T>
 struct BlockKernels {
     BlockFn<T> fn[4];
+    BlockFn<T> uniform[4];
 };
 
 const BlockKernels<float>& traj_kernels_scalar_float();

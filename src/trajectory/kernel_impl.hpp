@@ -52,9 +52,12 @@ struct SimdPolicy {
     }
     static auto less(const S& a, const S& b) { return a < b; }
     static S select(const xsimd::batch_bool<T, Arch>& m, const S& a, const S& b) { return xsimd::select(m, a, b); }
+    static bool all(const xsimd::batch_bool<T, Arch>& m) { return xsimd::all(m); }
 };
 
-template <class T, class P, tframe::detail::traj::SampleKind Kind>
+/// Uniform: every sample of the block lies on the segment at records + idx[0] (sorted,
+/// dense times): its scalars are broadcast once instead of gathered per register.
+template <class T, class P, tframe::detail::traj::SampleKind Kind, bool Uniform>
 void eval_block(const T* s, const tframe::detail::traj::RecordIndex<T>* idx, const T* records, const T* origin,
                 T* const* out) {
     using namespace tframe::detail;
@@ -62,13 +65,18 @@ void eval_block(const T* s, const tframe::detail::traj::RecordIndex<T>* idx, con
     using S = typename P::S;
     constexpr bool motion = Kind == SampleKind::linear_motion || Kind == SampleKind::cubic_motion;
     const V3<S> o{S(origin[0]), S(origin[1]), S(origin[2])};
+    S u[Uniform ? kSegmentScalars : 1];
+    if constexpr (Uniform)
+        for (std::size_t j = 0; j < std::size_t(kSegmentScalars); ++j) u[j] = S(records[idx[0] + RecordIndex<T>(j)]);
     for (std::size_t i = 0; i < kBlock; i += P::width) {
         S v[kSegmentScalars];
-        const auto at = P::load_index(idx + i);
-        for (std::size_t j = 0; j < std::size_t(kSegmentScalars); ++j) v[j] = P::gather(records + j, at);
-        const Segment<S> g{{v[0], v[1], v[2]},    {v[3], v[4], v[5]},     {v[6], v[7], v[8]},
-                           {v[9], v[10], v[11]},  {v[12], v[13], v[14], v[15]},
-                           {v[16], v[17], v[18]}, {v[19], v[20], v[21]}, {v[22], v[23], v[24]}};
+        if constexpr (Uniform) {
+            for (std::size_t j = 0; j < std::size_t(kSegmentScalars); ++j) v[j] = u[j];
+        } else {
+            const auto at = P::load_index(idx + i);
+            for (std::size_t j = 0; j < std::size_t(kSegmentScalars); ++j) v[j] = P::gather(records + j, at);
+        }
+        const Segment<S> g = segment_from<S>(v);
         const MovingState<S> st = eval_segment<P, Kind>(g, P::load(s + i), o);
         const auto put3 = [&](std::size_t k, const V3<S>& x) {
             P::store(out[k] + i, x.x), P::store(out[k + 1] + i, x.y), P::store(out[k + 2] + i, x.z);
@@ -91,6 +99,8 @@ void eval_block(const T* s, const tframe::detail::traj::RecordIndex<T>* idx, con
 template <class T, class P>
 tframe::detail::traj::BlockKernels<T> make_kernels() {
     using tframe::detail::traj::SampleKind;
-    return {{&eval_block<T, P, SampleKind::linear_pose>, &eval_block<T, P, SampleKind::linear_motion>,
-             &eval_block<T, P, SampleKind::cubic_pose>, &eval_block<T, P, SampleKind::cubic_motion>}};
+    return {{&eval_block<T, P, SampleKind::linear_pose, false>, &eval_block<T, P, SampleKind::linear_motion, false>,
+             &eval_block<T, P, SampleKind::cubic_pose, false>, &eval_block<T, P, SampleKind::cubic_motion, false>},
+            {&eval_block<T, P, SampleKind::linear_pose, true>, &eval_block<T, P, SampleKind::linear_motion, true>,
+             &eval_block<T, P, SampleKind::cubic_pose, true>, &eval_block<T, P, SampleKind::cubic_motion, true>}};
 }

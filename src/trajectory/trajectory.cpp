@@ -21,6 +21,20 @@
 #include "src/trajectory/kernel.hpp"
 #include "tframe/detail/eigen_bridge.hpp"
 
+namespace tframe::detail::traj {
+
+/// Segment records other than a trajectory's own (deskew's folded ones): the interior
+/// segments first .. first + interior − 1, then the two records at rest at the ends.
+template <class T>
+struct RecordMap {
+    const T* data;
+    std::size_t first, interior;
+    /// Which record of data stands for record r of the trajectory (N segments).
+    std::size_t index(std::size_t r, std::size_t N) const { return r < N ? r - first : interior + (r - N); }
+};
+
+}  // namespace tframe::detail::traj
+
 namespace tframe {
 
 using detail::Q4;
@@ -279,15 +293,7 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
     if (N + 2 > std::size_t(std::numeric_limits<std::int32_t>::max()) / tr::kSegmentScalars)
         throw std::length_error("tframe::Trajectory: more than 85 million poses");
     segments_.assign((N + 2) * tr::kSegmentScalars, T(0));
-    for (std::size_t k = 0; k < N + 2; ++k) {
-        const tr::Segment<double>& g = seg[k];
-        const double v[tr::kSegmentScalars] = {g.p0.x, g.p0.y, g.p0.z, g.p1.x, g.p1.y, g.p1.z, g.p2.x,
-                                               g.p2.y, g.p2.z, g.p3.x, g.p3.y, g.p3.z, g.q0.w, g.q0.x,
-                                               g.q0.y, g.q0.z, g.r1.x, g.r1.y, g.r1.z, g.r2.x, g.r2.y,
-                                               g.r2.z, g.r3.x, g.r3.y, g.r3.z};
-        for (std::size_t j = 0; j < std::size_t(tr::kSegmentScalars); ++j)
-            segments_[k * tr::kSegmentScalars + j] = static_cast<T>(v[j]);
-    }
+    for (std::size_t k = 0; k < N + 2; ++k) tr::segment_to(seg[k], segments_.data() + k * tr::kSegmentScalars);
     // Lookup: 4 buckets per segment.
     const std::size_t buckets = std::min<std::size_t>(4 * N, std::size_t(1) << 24);
     bucket_scale_ = double(buckets) / (times_.back() - times_.front());
@@ -301,6 +307,25 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
 }
 
 namespace {
+
+struct TimeRange {
+    double lo, hi;
+};
+
+/// The earliest and the latest of n ≥ 1 times (not NaN), in 8 independent lanes (one
+/// chain of min/max would take a latency per time).
+TimeRange time_range(const double* t, std::size_t n) {
+    double lo[8], hi[8];
+    for (std::size_t j = 0; j < 8; ++j) lo[j] = hi[j] = t[0];
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8)
+        for (std::size_t j = 0; j < 8; ++j)
+            lo[j] = t[i + j] < lo[j] ? t[i + j] : lo[j], hi[j] = t[i + j] > hi[j] ? t[i + j] : hi[j];
+    for (; i < n; ++i) lo[0] = t[i] < lo[0] ? t[i] : lo[0], hi[0] = t[i] > hi[0] ? t[i] : hi[0];
+    TimeRange r{lo[0], hi[0]};
+    for (std::size_t j = 1; j < 8; ++j) r.lo = std::min(r.lo, lo[j]), r.hi = std::max(r.hi, hi[j]);
+    return r;
+}
 
 /// Record index and s for time t (t checked: not NaN, in range or covered by the policy).
 struct Resolved {
@@ -340,6 +365,9 @@ struct Resolver {
 template <class T>
 void Trajectory<T>::check_times(std::span<const double> times, const char* fn) const {
     const double t0 = times_.front(), t1 = times_.back();
+    bool inside = true;  // one branch-free pass (vectorized); the loop below finds the culprit
+    for (const double x : times) inside &= (x >= t0) & (x <= t1);
+    if (inside) return;
     for (std::size_t i = 0; i < times.size(); ++i) {
         const double x = times[i];
         if (x >= t0 && x <= t1) continue;
@@ -354,18 +382,24 @@ void Trajectory<T>::check_times(std::span<const double> times, const char* fn) c
 }
 
 template <class T>
-void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motion, bool local) const {
+void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motion, bool local,
+                        const tr::RecordMap<T>* records) const {
     const std::size_t n = times.size();
     if (n == 0) return;
     const int kind = (interp_ == Interp::cubic ? 2 : 0) + (motion ? 1 : 0);
-    const tr::BlockFn<T> fn = kernels_for<T>(active_isa()).fn[kind];
+    const tr::BlockKernels<T>& kernels = kernels_for<T>(active_isa());
+    const tr::BlockFn<T> fn = kernels.fn[kind], uniform = kernels.uniform[kind];
     const std::size_t ncomp = motion ? 21 : 7;
+    const std::size_t N = times_.size() - 1;
     const Resolver<T> resolve{times_.data(), times_.size(), lookup_.data(), lookup_.size() - 1, bucket_scale_,
                               extrapolation_};
-    const T* rec = segments_.data();
+    const T* rec = records != nullptr ? records->data : segments_.data();
+    const auto offset = [&](std::size_t r) {
+        return static_cast<tr::RecordIndex<T>>((records != nullptr ? records->index(r, N) : r) * tr::kSegmentScalars);
+    };
     const T origin[3] = {local ? T(0) : static_cast<T>(origin_.x()), local ? T(0) : static_cast<T>(origin_.y()),
                          local ? T(0) : static_cast<T>(origin_.z())};
-    constexpr std::size_t B = tr::kBlock, C = tr::kSegmentScalars;
+    constexpr std::size_t B = tr::kBlock;
     // One contiguous range of whole blocks of 4096 samples per task: every sample is
     // computed by the same instructions whatever the split (bit-identical for any
     // thread count).
@@ -375,18 +409,43 @@ void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motio
         alignas(64) T tmp[21 * B];
         for (std::size_t b = begin; b < end; b += B) {
             const std::size_t count = std::min(B, end - b);
-            for (std::size_t i = 0; i < B; ++i) {
-                const Resolved r = resolve(times[b + std::min(i, count - 1)]);
-                s[i] = static_cast<T>(r.s);
-                idx[i] = static_cast<tr::RecordIndex<T>>(r.record * C);
+            const double* tb = times.data() + b;
+            // A block whose earliest and latest times share a segment lies on it (the
+            // segment of a time is monotonic in it): one record, broadcast, and
+            // s = t − t_k for every sample, exactly as resolve() gives it.
+            // (The first and the last time first: unsorted blocks stop there.)
+            Resolved rl = resolve(tb[0]);
+            bool one_segment = rl.record == resolve(tb[count - 1]).record;
+            if (one_segment) {
+                const TimeRange range = time_range(tb, count);
+                rl = resolve(range.lo);
+                one_segment = rl.record == resolve(range.hi).record;
+            }
+            tr::BlockFn<T> f = fn;
+            if (one_segment) {
+                f = uniform;
+                idx[0] = offset(rl.record);
+                if (rl.record < N) {
+                    const double tk = times_[rl.record];
+                    for (std::size_t i = 0; i < count; ++i) s[i] = static_cast<T>(tb[i] - tk);
+                } else {
+                    std::fill_n(s, count, T(0));  // clamped: at rest at an end
+                }
+                std::fill(s + count, s + B, s[count - 1]);
+            } else {
+                for (std::size_t i = 0; i < B; ++i) {
+                    const Resolved r = resolve(tb[std::min(i, count - 1)]);
+                    s[i] = static_cast<T>(r.s);
+                    idx[i] = offset(r.record);
+                }
             }
             T* o[21];
             if (count == B) {
                 for (std::size_t k = 0; k < ncomp; ++k) o[k] = out[k] + b;
-                fn(s, idx, rec, origin, o);
+                f(s, idx, rec, origin, o);
             } else {
                 for (std::size_t k = 0; k < ncomp; ++k) o[k] = tmp + k * B;
-                fn(s, idx, rec, origin, o);
+                f(s, idx, rec, origin, o);
                 for (std::size_t k = 0; k < ncomp; ++k) std::copy_n(tmp + k * B, count, out[k] + b);
             }
         }
@@ -476,10 +535,7 @@ MovingFrame<T> Trajectory<T>::at_impl(double t, bool local) const {
     const Resolver<T> resolve{times_.data(), times_.size(), lookup_.data(), lookup_.size() - 1, bucket_scale_,
                               extrapolation_};
     const Resolved r = resolve(t);
-    const T* v = segments_.data() + r.record * tr::kSegmentScalars;
-    const tr::Segment<T> g{{v[0], v[1], v[2]},    {v[3], v[4], v[5]},     {v[6], v[7], v[8]},
-                           {v[9], v[10], v[11]},  {v[12], v[13], v[14], v[15]},
-                           {v[16], v[17], v[18]}, {v[19], v[20], v[21]}, {v[22], v[23], v[24]}};
+    const tr::Segment<T> g = tr::segment_from<T>(segments_.data() + r.record * tr::kSegmentScalars);
     const T s = static_cast<T>(r.s);
     using M = tr::ScalarMath<T>;
     const V3<T> o = local ? V3<T>{T(0), T(0), T(0)} : detail::lanes(Vec3<T>(origin_.cast<T>()));
@@ -594,31 +650,91 @@ void check_deskew(const SoaRef<T, 3>& points, std::span<const double> times, con
     traj.check_times(times);
 }
 
-/// p_i >> χ_{s,(b)} >> χ_{b,(w)}(t_i) [<< ref], chunk by chunk (the frames stay in cache).
-/// For directions, every frame by its rotation alone.
+}  // namespace
+
+namespace detail::traj {
+
+/// Deskew's access to a trajectory: its segments folded with fixed frames, evaluated.
+struct Access {
+    /// The records of the segments the times in [lo, hi] fall on (and the two at rest),
+    /// each folded by fold_segment_d with (q_l, r_l) and q_r; map describes them.
+    template <class T>
+    static std::vector<T> fold(const Trajectory<T>& traj, double lo, double hi, const Q4<double>& q_l,
+                               const V3<double>& r_l, const Q4<double>& q_r, RecordMap<T>& map) {
+        const std::size_t N = traj.times_.size() - 1;
+        const Resolver<T> resolve{traj.times_.data(), traj.times_.size(), traj.lookup_.data(),
+                                  traj.lookup_.size() - 1, traj.bucket_scale_, traj.extrapolation_};
+        const std::size_t kl = resolve(lo).record, kh = resolve(hi).record;  // N, N + 1: clamped
+        const std::size_t a = kl < N ? kl : kl == N ? 0 : N - 1;
+        const std::size_t b = std::max(a, kh < N ? kh : kh == N + 1 ? N - 1 : 0);
+        std::vector<T> rec((b - a + 3) * kSegmentScalars);
+        T* o = rec.data();
+        const auto put = [&](std::size_t k) {
+            const Segment<double> g = segment_from<double>(traj.segments_.data() + k * kSegmentScalars);
+            segment_to(fold_segment_d(g, q_l, r_l, q_r), o);
+            o += kSegmentScalars;
+        };
+        for (std::size_t k = a; k <= b; ++k) put(k);
+        put(N), put(N + 1);
+        map = {nullptr, a, b - a + 1};
+        return rec;
+    }
+    template <class T>
+    static void eval_poses(const Trajectory<T>& traj, std::span<const double> times, SoaRef<T, 7>& out,
+                           const RecordMap<T>& map) {
+        traj.run(times, out.components(), false, true, &map);
+    }
+};
+
+}  // namespace detail::traj
+
+namespace {
+
+/// Deskew, every point through χ_{s,(w)}(t_i) = χ_{s,(b)} >> χ_{b,(w')}(t_i) and then
+/// `<< ref` (or back to world). With χ_{s,(b)} = (c, I) >> (0, q_sb), c = R_sbᵀ t_sb,
+/// everything but the shift by c is folded into the trajectory's segment records once
+/// (fold_segment_d: the segments of (0, q_sb) >> χ_{b,(w')}(t) >> !ref), so per point
+/// there is one pose evaluation and the batch chain `p >> (c, I) >> χ'(t_i)`.
+/// Chunk by chunk: the frames stay in cache. For directions, rotations alone.
 template <class T>
 void deskew_impl(const SoaRef<T, 3>& points, std::span<const double> times, const Trajectory<T>& traj,
                  const Frame<T>& sensor_in_body, const Frame<T>* ref, SoaRef<T, 3>& out, bool directions) {
-    const Vec3<T> zero = Vec3<T>::Zero();
-    const Frame<T> sb = directions ? Frame<T>::from_unit(zero, sensor_in_body.rot()) : sensor_in_body;
-    // In the world translated to traj.origin() (exact in T): float keeps its digits; to
-    // world, the translation back is the chain's last step.
-    const Frame<T> r = ref == nullptr ? Frame<T>::from_unit(directions ? zero : traj.origin().template cast<T>(),
-                                                            Quat<T>::Identity())
-                       : directions ? Frame<T>::from_unit(zero, ref->rot())
-                                    : *ref;
-    for_chunks(points.size(), [&](std::size_t begin, std::size_t end) {
-        FrameBatch<T> body(std::min(kDeskewChunk, end - begin));
+    const std::size_t n = points.size();
+    if (n == 0) return;
+    const TimeRange range = time_range(times.data(), n);
+    const Frame<double> sb = sensor_in_body.template cast<double>();
+    const Q4<double> q_r = detail::lanes(sb.rot());
+    const V3<double> t_sb = detail::lanes(sb.pos());
+    const V3<double> c = detail::rotate_back(detail::rotmat(q_r), t_sb);
+    Q4<double> q_l{1, 0, 0, 0};
+    V3<double> r_l{0, 0, 0};
+    if (ref != nullptr) {
+        const Frame<double> inv = !ref->template cast<double>();
+        q_l = detail::lanes(inv.rot()), r_l = detail::lanes(inv.pos());
+    }
+    tr::RecordMap<T> map{};
+    const std::vector<T> rec = tr::Access::fold(traj, range.lo, range.hi, q_l, r_l, q_r, map);
+    map.data = rec.data();
+    const Frame<T> shift = Frame<T>::from_unit(Vec3<T>(T(c.x), T(c.y), T(c.z)), Quat<T>::Identity());
+    const bool shifted = !directions && shift.pos() != Vec3<T>::Zero();
+    // To world: in the world translated to traj.origin() (exact in T, float keeps its
+    // digits), and the translation back last.
+    const Frame<T> to_world = Frame<T>::from_unit(traj.origin().template cast<T>(), Quat<T>::Identity());
+    const bool back = ref == nullptr && !directions;
+    for_chunks(n, [&](std::size_t begin, std::size_t end) {
+        FrameBatch<T> frames(std::min(kDeskewChunk, end - begin));
         for (std::size_t b = begin; b < end; b += kDeskewChunk) {
             const std::size_t len = std::min(kDeskewChunk, end - b);
-            if (body.size() != len) body = FrameBatch<T>(len);
-            traj.eval_poses_local(times.subspan(b, len), body);
+            if (frames.size() != len) frames = FrameBatch<T>(len);
+            tr::Access::eval_poses(traj, times.subspan(b, len), frames, map);
             if (directions)
-                for (std::size_t k = 0; k < 3; ++k) std::fill_n(body.component(k), len, T(0));
+                for (std::size_t k = 0; k < 3; ++k) std::fill_n(frames.component(k), len, T(0));
             const SoaView<T, 3> in = sub(points, b, len);
             SoaView<T, 3> o = sub(out, b, len);
-            if (ref != nullptr) o = in >> sb >> body << r;
-            else o = in >> sb >> body >> r;
+            if (shifted && back) o = in >> shift >> frames >> to_world;
+            else if (shifted) o = in >> shift >> frames;
+            else if (back) o = in >> frames >> to_world;
+            else o = in >> frames;
         }
     });
 }

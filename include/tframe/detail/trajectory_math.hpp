@@ -8,7 +8,9 @@
 // M that supplies what +, -, * do not:
 //   M::Scalar                  float or double
 //   M::sqrt(S), M::sincos(S, S& sin, S& cos)
-//   M::less(S, S) -> mask, M::select(mask, S if_true, S if_false)
+//   M::less(S, S) -> mask, M::select(mask, S if_true, S if_false),
+//   M::all(mask) -> bool (every lane set: lets a register of small angles skip the
+//                  closed forms; each lane's value is the same either way)
 // Functions whose name ends in _d are construction-time helpers in double.
 //
 // Notation. A rotation vector θ (angle |θ| about θ/|θ|) gives the rotation Exp(θ); as a
@@ -38,9 +40,11 @@ namespace tframe::detail::traj {
 ///   k₁ = Σ (−1)ⁿ x²ⁿ/(2n+2)!          k₂ = Σ (−1)ⁿ x²ⁿ/(2n+3)!
 ///   c₁ = Σ (−1)ⁿ (2n+2) x²ⁿ/(2n+4)!   c₂ = Σ (−1)ⁿ⁺¹ (2n+2) x²ⁿ/(2n+5)!
 ///   h  = sin(x/2)/x = Σ (−1)ⁿ x²ⁿ/(2²ⁿ⁺¹ (2n+1)!)
+///   ch = cos(x/2)   = Σ (−1)ⁿ x²ⁿ/(2²ⁿ (2n)!)
 inline constexpr int kSeriesTerms = 10;
 struct So3Series {
-    double k1[kSeriesTerms], k2[kSeriesTerms], c1[kSeriesTerms], c2[kSeriesTerms], h[kSeriesTerms];
+    double k1[kSeriesTerms], k2[kSeriesTerms], c1[kSeriesTerms], c2[kSeriesTerms], h[kSeriesTerms],
+        ch[kSeriesTerms];
 };
 constexpr So3Series so3_series() {
     So3Series s{};
@@ -56,6 +60,7 @@ constexpr So3Series so3_series() {
         double pow2 = 2;
         for (int i = 0; i < n; ++i) pow2 *= 4;
         s.h[n] = sign / (pow2 * fact[2 * n + 1]);
+        s.ch[n] = sign / (pow2 / 2 * fact[2 * n]);
     }
     return s;
 }
@@ -80,29 +85,41 @@ struct So3Coeffs {
     S k1, k2, c1, c2;
 };
 
+/// The coefficients at θ: below x = 1 (x² < 1) the series, above the closed forms. A
+/// register whose lanes are all below skips the closed forms (no sqrt, sincos or
+/// division: the common case of a trajectory sampled finely enough); a mixed register
+/// computes both and selects per lane, so every lane's value is the same either way.
+/// The pose kinds use cos_half and sinc_half only (the rest is dead code there).
 template <class M, class S>
 TFRAME_DETAIL_FORCE_INLINE So3Coeffs<S> so3_coeffs(const V3<S>& th) {
     using T = typename M::Scalar;
     const S one(T(1)), two(T(2)), three(T(3));
     const S x2 = dot(th, th);
-    const S x = M::sqrt(x2);
     const auto small = M::less(x2, one);
+    So3Coeffs<S> c;
+    c.cos_half = horner<M>(kSo3Series.ch, x2);
+    c.sinc_half = horner<M>(kSo3Series.h, x2);
+    c.k1 = horner<M>(kSo3Series.k1, x2);
+    c.k2 = horner<M>(kSo3Series.k2, x2);
+    c.c1 = horner<M>(kSo3Series.c1, x2);
+    c.c2 = horner<M>(kSo3Series.c2, x2);
+    if (M::all(small)) return c;
+    const S x = M::sqrt(x2);
     S sh, ch;
     M::sincos(S(T(0.5)) * x, sh, ch);
-    // Closed forms, evaluated at x ≥ 1 only (the small lanes divide by 1 instead of x).
+    // Closed forms, used at x ≥ 1 only (the small lanes divide by 1 instead of x).
     const S xs = M::select(small, one, x);
     const S ix = one / xs;
     const S ix2 = ix * ix;
     const S sinx = two * sh * ch;
     const S one_minus_cos = two * sh * sh;
     const S cosx = one - one_minus_cos;
-    So3Coeffs<S> c;
-    c.cos_half = ch;
-    c.sinc_half = M::select(small, horner<M>(kSo3Series.h, x2), sh * ix);
-    c.k1 = M::select(small, horner<M>(kSo3Series.k1, x2), one_minus_cos * ix2);
-    c.k2 = M::select(small, horner<M>(kSo3Series.k2, x2), (xs - sinx) * ix2 * ix);
-    c.c1 = M::select(small, horner<M>(kSo3Series.c1, x2), (two * one_minus_cos - xs * sinx) * ix2 * ix2);
-    c.c2 = M::select(small, horner<M>(kSo3Series.c2, x2), (three * sinx - two * xs - xs * cosx) * ix2 * ix2 * ix);
+    c.cos_half = M::select(small, c.cos_half, ch);
+    c.sinc_half = M::select(small, c.sinc_half, sh * ix);
+    c.k1 = M::select(small, c.k1, one_minus_cos * ix2);
+    c.k2 = M::select(small, c.k2, (xs - sinx) * ix2 * ix);
+    c.c1 = M::select(small, c.c1, (two * one_minus_cos - xs * sinx) * ix2 * ix2);
+    c.c2 = M::select(small, c.c2, (three * sinx - two * xs - xs * cosx) * ix2 * ix2 * ix);
     return c;
 }
 
@@ -139,6 +156,39 @@ struct Segment {
 };
 /// Scalars per segment, in the order of Segment's members.
 inline constexpr int kSegmentScalars = 25;
+
+/// A segment from its kSegmentScalars scalars v[0..24] (member order), each as S.
+template <class S, class Src>
+TFRAME_DETAIL_FORCE_INLINE Segment<S> segment_from(const Src* v) {
+    const auto e = [&](int j) { return S(v[j]); };
+    return {{e(0), e(1), e(2)},    {e(3), e(4), e(5)},     {e(6), e(7), e(8)},
+            {e(9), e(10), e(11)},  {e(12), e(13), e(14), e(15)},
+            {e(16), e(17), e(18)}, {e(19), e(20), e(21)}, {e(22), e(23), e(24)}};
+}
+
+/// The scalars of a segment, in member order, rounded to T.
+template <class T, class S>
+void segment_to(const Segment<S>& g, T* v) {
+    const S w[kSegmentScalars] = {g.p0.x, g.p0.y, g.p0.z, g.p1.x, g.p1.y, g.p1.z, g.p2.x, g.p2.y, g.p2.z,
+                                  g.p3.x, g.p3.y, g.p3.z, g.q0.w, g.q0.x, g.q0.y, g.q0.z, g.r1.x, g.r1.y,
+                                  g.r1.z, g.r2.x, g.r2.y, g.r2.z, g.r3.x, g.r3.y, g.r3.z};
+    for (int j = 0; j < kSegmentScalars; ++j) v[j] = static_cast<T>(w[j]);
+}
+
+/// A segment seen through fixed frames on both sides: given the segment of
+/// χ_{b,(w)}(s) = (r(s), R_k Exp(θ(s))), that of
+///     χ'(s) = χ_{c,(b)} >> χ_{b,(w)}(s) >> χ_{w,(d)},   χ_{c,(b)} = (0, q_r),  χ_{w,(d)} = (r_l, q_l)
+/// (a frame c turned by q_r on the body, seen from a frame d). Its rotation is
+///     R_l R_k Exp(θ(s)) R_r = (R_l R_k R_r) Exp(R_rᵀ θ(s))      (Exp(θ) R = R Exp(Rᵀθ))
+/// and its position R_l r(s) + r_l: the same polynomials with q0' = q_l ⊗ q0 ⊗ q_r, the
+/// θ coefficients turned by R_rᵀ, the position coefficients by R_l (and p0 moved by r_l).
+/// Deskew evaluates every point's frame from these (once per segment, not per point).
+inline Segment<double> fold_segment_d(const Segment<double>& g, const Q4<double>& q_l, const V3<double>& r_l,
+                                      const Q4<double>& q_r) {
+    const M3<double> L = rotmat(q_l), R = rotmat(q_r);
+    return {rotate(L, g.p0) + r_l, rotate(L, g.p1),       rotate(L, g.p2),       rotate(L, g.p3),
+            qmul(qmul(q_l, g.q0), q_r), rotate_back(R, g.r1), rotate_back(R, g.r2), rotate_back(R, g.r3)};
+}
 
 enum class SampleKind {
     linear_pose,    ///< pose only, θ linear in s
@@ -192,6 +242,7 @@ struct ScalarMath {
     static void sincos(T x, T& s, T& c) { s = std::sin(x), c = std::cos(x); }
     static bool less(T a, T b) { return a < b; }
     static T select(bool m, T a, T b) { return m ? a : b; }
+    static bool all(bool m) { return m; }
 };
 
 // ---- construction-time helpers (double) ----
