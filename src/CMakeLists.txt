@@ -12,17 +12,13 @@ add_library(tframe
   robot/fill_avx512.cpp
   io/ply.cpp
   io/output_file.cpp
-  trajectory/trajectory.cpp
-  trajectory/scalar.cpp
-  trajectory/sse2.cpp
-  trajectory/avx2.cpp
-  trajectory/avx512.cpp)
+  trajectory/trajectory.cpp)
 add_library(tframe::tframe ALIAS tframe)
 
 # The instruction sets: the entries of TFRAME_ISA_LIST in include/tframe/isa.hpp, each
 # compiled with its flags below (an entry without flags is baseline code). Every file of
 # tframe_per_isa_sources is compiled once per entry with -DTFRAME_ARCH_ISA=<name>.
-set(tframe_per_isa_sources arch/kernels.cpp)
+set(tframe_per_isa_sources arch/kernels.cpp trajectory/kernels.cpp)
 set(tframe_isa_flags_avx2 -mavx2 -mfma)
 set(tframe_isa_flags_avx512 -mavx512f -mfma)
 file(READ ${PROJECT_SOURCE_DIR}/include/tframe/isa.hpp tframe_isa_header)
@@ -48,9 +44,6 @@ message(STATUS "tframe: kernels for ${tframe_isas}")
 # The robot joint fills (src/robot/fill_*.cpp): one file per instruction set for now.
 set_source_files_properties(robot/fill_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 set_source_files_properties(robot/fill_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
-# The trajectory kernels (src/trajectory/<isa>.cpp): one file per instruction set for now.
-set_source_files_properties(trajectory/avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
-set_source_files_properties(trajectory/avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
 
 target_include_directories(tframe
   PUBLIC

@@ -1,6 +1,6 @@
 // src/trajectory/kernel.hpp - the interface between Trajectory (trajectory.cpp, baseline
-// flags) and its per-ISA evaluation kernels (src/trajectory/{scalar,sse2,avx2,avx512}.cpp,
-// each compiled with its own -m flags from kernel_impl.hpp). Plain pointers only.
+// flags) and its per-ISA evaluation kernels (src/trajectory/kernels.cpp,
+// compiled once per entry of TFRAME_ISA_LIST with its -m flags). Plain pointers only.
 #pragma once
 
 #include <cstddef>
@@ -36,13 +36,8 @@ struct BlockKernels {
     BlockFn<T> uniform[4];
 };
 
-const BlockKernels<float>& traj_kernels_scalar_float();
-const BlockKernels<double>& traj_kernels_scalar_double();
-const BlockKernels<float>& traj_kernels_sse2_float();
-const BlockKernels<double>& traj_kernels_sse2_double();
-const BlockKernels<float>& traj_kernels_avx2_float();
-const BlockKernels<double>& traj_kernels_avx2_double();
-const BlockKernels<float>& traj_kernels_avx512_float();
-const BlockKernels<double>& traj_kernels_avx512_double();
+/// The kernels of instruction set I, defined by src/trajectory/kernels.cpp compiled for I.
+template <class T, Isa I>
+const BlockKernels<T>& traj_kernels_for();
 
 }  // namespace tframe::detail::traj

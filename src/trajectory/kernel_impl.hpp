@@ -1,5 +1,5 @@
 // src/trajectory/kernel_impl.hpp - the trajectory evaluation kernel on lanes. Included
-// only by src/trajectory/{scalar,sse2,avx2,avx512}.cpp, inside an anonymous namespace
+// only by src/trajectory/kernels.cpp (compiled once per ISA), inside an anonymous namespace
 // there, so no code compiled with one ISA's flags is shared with another.
 //
 // Lane notation: every register holds one quantity of W consecutive samples (W = 1 for

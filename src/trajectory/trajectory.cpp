@@ -66,23 +66,16 @@ const char* extrapolation_name(Extrapolation e) {
     return "?";
 }
 
+/// The kernels of the active path: every entry of TFRAME_ISA_LIST has a table.
 template <class T>
 const tr::BlockKernels<T>& kernels_for(Isa isa) {
-    if constexpr (std::is_same_v<T, float>) {
-        switch (isa) {
-            case Isa::avx512: return tr::traj_kernels_avx512_float();
-            case Isa::avx2: return tr::traj_kernels_avx2_float();
-            case Isa::sse2: return tr::traj_kernels_sse2_float();
-            default: return tr::traj_kernels_scalar_float();
-        }
-    } else {
-        switch (isa) {
-            case Isa::avx512: return tr::traj_kernels_avx512_double();
-            case Isa::avx2: return tr::traj_kernels_avx2_double();
-            case Isa::sse2: return tr::traj_kernels_sse2_double();
-            default: return tr::traj_kernels_scalar_double();
-        }
+    switch (isa) {
+#define TFRAME_TRAJ_CASE(name, lanes, check) \
+    case Isa::name: return tr::traj_kernels_for<T, Isa::name>();
+        TFRAME_ISA_LIST(TFRAME_TRAJ_CASE)
+#undef TFRAME_TRAJ_CASE
     }
+    return tr::traj_kernels_for<T, Isa::scalar>();
 }
 
 /// x rounded to T. Out of line: inlined into build(), GCC 12 -O3 dropped the round

@@ -1,0 +1,67 @@
+// src/trajectory/kernels.cpp - the trajectory evaluation kernels of one instruction set.
+// CMake compiles this file once per entry of TFRAME_ISA_LIST (include/tframe/isa.hpp),
+// with -DTFRAME_ARCH_ISA=<name> and that entry's -m flags (src/CMakeLists.txt's
+// tframe_per_isa_sources); it only instantiates kernel_impl.hpp with the entry's lanes.
+// GCC 12 warns that _mm512_undefined_*() values inside its own avx512fintrin.h (reached
+// through xsimd's sin/cos) are used uninitialized: a known false positive of the header.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__AVX512F__)
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+#include <immintrin.h>
+#include <xsimd/xsimd.hpp>
+
+#include <type_traits>
+
+#include "src/lanes.hpp"
+#include "src/trajectory/kernel.hpp"
+#include "tframe/detail/batch_kernels.hpp"
+
+#ifndef TFRAME_ARCH_ISA
+#error "compile with -DTFRAME_ARCH_ISA=<an entry of TFRAME_ISA_LIST>"
+#endif
+
+namespace {
+#include "src/trajectory/kernel_impl.hpp"
+
+constexpr tframe::Isa kIsa = tframe::Isa::TFRAME_ARCH_ISA;
+
+/// The lane architecture of entry I, and the policy of the kernel on it.
+template <tframe::Isa I>
+struct ArchOf;
+#define TFRAME_ISA_ARCH(name, lanes, check)  \
+    template <>                              \
+    struct ArchOf<tframe::Isa::name> {       \
+        using type = lanes;                  \
+    };
+TFRAME_ISA_LIST(TFRAME_ISA_ARCH)
+#undef TFRAME_ISA_ARCH
+
+template <class T, class Arch>
+struct PolicyOf {
+    using type = SimdPolicy<T, Arch>;
+};
+template <class T>
+struct PolicyOf<T, tframe::detail::scalar_lanes> {
+    using type = ScalarPolicy<T>;
+};
+template <class T>
+using Policy = typename PolicyOf<T, typename ArchOf<kIsa>::type>::type;
+
+}  // namespace
+
+namespace tframe::detail::traj {
+
+template <>
+const BlockKernels<float>& traj_kernels_for<float, kIsa>() {
+    static const BlockKernels<float> k = make_kernels<float, Policy<float>>();
+    return k;
+}
+
+template <>
+const BlockKernels<double>& traj_kernels_for<double, kIsa>() {
+    static const BlockKernels<double> k = make_kernels<double, Policy<double>>();
+    return k;
+}
+
+}  // namespace tframe::detail::traj
