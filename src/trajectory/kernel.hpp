@@ -28,12 +28,29 @@ using RecordIndex = std::conditional_t<std::is_same_v<T, float>, std::int32_t, s
 template <class T>
 using BlockFn = void (*)(const T* s, const RecordIndex<T>* idx, const T* records, const T* origin, T* const* out);
 
+/// What a vectorized segment lookup needs (Trajectory's lookup, as plain values).
+struct LookupArgs {
+    const double* t;                ///< the N + 1 pose times
+    const std::uint64_t* buckets;   ///< the segment at the start of each bucket (std::size_t)
+    std::size_t nbuckets, N, first; ///< first: subtracted from every segment (a RecordMap)
+    double scale;                   ///< buckets per second
+};
+
+/// Looks up kBlock times at once: where every time lies in [t_0, t_N] and the bucket's
+/// segment or the next one holds it (t_k ≤ x < t_k+1, or x = t_N on the last), writes
+/// s[i] = T(x − t_k) and idx[i] = (k − first)·kSegmentScalars, exactly what the scalar
+/// lookup gives, and returns true; otherwise writes nothing useful and returns false
+/// (the caller looks the block up time by time). Paths without gathers always say false.
+template <class T>
+using LookupFn = bool (*)(const double* times, const LookupArgs& a, T* s, RecordIndex<T>* idx);
+
 /// One kernel per SampleKind; `uniform` ones take every sample's segment to be the
 /// first's (idx[0]; the other offsets are not read).
 template <class T>
 struct BlockKernels {
     BlockFn<T> fn[4];
     BlockFn<T> uniform[4];
+    LookupFn<T> lookup;
 };
 
 /// The kernels of instruction set I, defined by src/trajectory/kernels.cpp compiled for I.

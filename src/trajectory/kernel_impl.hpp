@@ -96,11 +96,58 @@ void eval_block(const T* s, const tframe::detail::traj::RecordIndex<T>* idx, con
     }
 }
 
+/// The vectorized segment lookup (kernel.hpp's LookupFn) on AVX-512: 8 times per
+/// register, in double. Lane notation: x (times), b (bucket, int32), k (segment, int64),
+/// t[k], t[k+1] gathered. Every other path answers false.
+template <class T, class P>
+bool lookup_block(const double* times, const tframe::detail::traj::LookupArgs& a, T* s,
+                  tframe::detail::traj::RecordIndex<T>* idx) {
+    using namespace tframe::detail::traj;
+#if defined(__AVX512F__)
+    if constexpr (P::width > 1 && std::is_same_v<typename P::S::arch_type, xsimd::avx512f>) {
+        const __m512d t0 = _mm512_set1_pd(a.t[0]), tN = _mm512_set1_pd(a.t[a.N]), scale = _mm512_set1_pd(a.scale);
+        const __m256i last_bucket = _mm256_set1_epi32(int(a.nbuckets - 1));
+        const __m512i one = _mm512_set1_epi64(1), last = _mm512_set1_epi64(std::int64_t(a.N - 1));
+        const __m512i first = _mm512_set1_epi64(std::int64_t(a.first));
+        const __m512i C = _mm512_set1_epi64(kSegmentScalars);
+        for (std::size_t i = 0; i < kBlock; i += 8) {
+            const __m512d x = _mm512_loadu_pd(times + i);
+            if (_mm512_cmp_pd_mask(x, t0, _CMP_GE_OQ) != 0xff || _mm512_cmp_pd_mask(x, tN, _CMP_LE_OQ) != 0xff)
+                return false;
+            const __m256i b = _mm256_min_epi32(_mm512_cvttpd_epi32(_mm512_mul_pd(_mm512_sub_pd(x, t0), scale)), last_bucket);
+            __m512i k = _mm512_i32gather_epi64(b, a.buckets, 8);
+            const __m512i k1 = _mm512_min_epi64(_mm512_add_epi64(k, one), last);
+            const __mmask8 step = _mm512_cmp_pd_mask(x, _mm512_i64gather_pd(k1, a.t, 8), _CMP_GE_OQ) &
+                                  _mm512_cmplt_epi64_mask(k, last);
+            k = _mm512_mask_add_epi64(k, step, k, one);
+            const __m512d tk = _mm512_i64gather_pd(k, a.t, 8);
+            const __m512d tk1 = _mm512_i64gather_pd(_mm512_add_epi64(k, one), a.t, 8);
+            const __mmask8 ok = _mm512_cmp_pd_mask(x, tk, _CMP_GE_OQ) &
+                                (_mm512_cmp_pd_mask(x, tk1, _CMP_LT_OQ) | _mm512_cmpeq_epi64_mask(k, last));
+            if (ok != 0xff) return false;
+            const __m512d sd = _mm512_sub_pd(x, tk);
+            const __m512i off = _mm512_mul_epu32(_mm512_sub_epi64(k, first), C);  // k < 2³¹
+            if constexpr (std::is_same_v<T, float>) {
+                _mm256_storeu_ps(s + i, _mm512_cvtpd_ps(sd));
+                _mm256_storeu_si256(reinterpret_cast<__m256i*>(idx + i), _mm512_cvtepi64_epi32(off));
+            } else {
+                _mm512_storeu_pd(s + i, sd);
+                _mm512_storeu_si512(idx + i, off);
+            }
+        }
+        return true;
+    }
+#endif
+    (void)times, (void)a, (void)s, (void)idx;
+    return false;
+}
+
 template <class T, class P>
 tframe::detail::traj::BlockKernels<T> make_kernels() {
     using tframe::detail::traj::SampleKind;
     return {{&eval_block<T, P, SampleKind::linear_pose, false>, &eval_block<T, P, SampleKind::linear_motion, false>,
              &eval_block<T, P, SampleKind::cubic_pose, false>, &eval_block<T, P, SampleKind::cubic_motion, false>},
             {&eval_block<T, P, SampleKind::linear_pose, true>, &eval_block<T, P, SampleKind::linear_motion, true>,
-             &eval_block<T, P, SampleKind::cubic_pose, true>, &eval_block<T, P, SampleKind::cubic_motion, true>}};
+             &eval_block<T, P, SampleKind::cubic_pose, true>, &eval_block<T, P, SampleKind::cubic_motion, true>},
+            &lookup_block<T, P>};
 }

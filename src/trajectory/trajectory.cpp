@@ -7,6 +7,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
+#include <emmintrin.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
@@ -358,9 +360,20 @@ struct Resolver {
 template <class T>
 void Trajectory<T>::check_times(std::span<const double> times, const char* fn) const {
     const double t0 = times_.front(), t1 = times_.back();
-    bool inside = true;  // one branch-free pass (vectorized); the loop below finds the culprit
-    for (const double x : times) inside &= (x >= t0) & (x <= t1);
-    if (inside) return;
+    // One branch-free pass (SSE2, the baseline: GCC does not vectorize this reduction);
+    // the loop below finds the culprit. NaN compares as outside.
+    const std::size_t n = times.size();
+    const __m128d lo = _mm_set1_pd(t0), hi = _mm_set1_pd(t1);
+    __m128d out_a = _mm_setzero_pd(), out_b = _mm_setzero_pd();
+    std::size_t j = 0;
+    for (; j + 4 <= n; j += 4) {
+        const __m128d a = _mm_loadu_pd(times.data() + j), b = _mm_loadu_pd(times.data() + j + 2);
+        out_a = _mm_or_pd(out_a, _mm_or_pd(_mm_cmpnge_pd(a, lo), _mm_cmpnle_pd(a, hi)));
+        out_b = _mm_or_pd(out_b, _mm_or_pd(_mm_cmpnge_pd(b, lo), _mm_cmpnle_pd(b, hi)));
+    }
+    int any = _mm_movemask_pd(_mm_or_pd(out_a, out_b));
+    for (; j < n; ++j) any |= !(times[j] >= t0 && times[j] <= t1);
+    if (any == 0) return;
     for (std::size_t i = 0; i < times.size(); ++i) {
         const double x = times[i];
         if (x >= t0 && x <= t1) continue;
@@ -390,6 +403,9 @@ void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motio
     const auto offset = [&](std::size_t r) {
         return static_cast<tr::RecordIndex<T>>((records != nullptr ? records->index(r, N) : r) * tr::kSegmentScalars);
     };
+    static_assert(sizeof(std::size_t) == sizeof(std::uint64_t));
+    const tr::LookupArgs lookup{times_.data(), reinterpret_cast<const std::uint64_t*>(lookup_.data()),
+                                lookup_.size() - 1, N, records != nullptr ? records->first : 0, bucket_scale_};
     const T origin[3] = {local ? T(0) : static_cast<T>(origin_.x()), local ? T(0) : static_cast<T>(origin_.y()),
                          local ? T(0) : static_cast<T>(origin_.z())};
     constexpr std::size_t B = tr::kBlock;
@@ -425,7 +441,7 @@ void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motio
                     std::fill_n(s, count, T(0));  // clamped: at rest at an end
                 }
                 std::fill(s + count, s + B, s[count - 1]);
-            } else {
+            } else if (count < B || !kernels.lookup(tb, lookup, s, idx)) {
                 for (std::size_t i = 0; i < B; ++i) {
                     const Resolved r = resolve(tb[std::min(i, count - 1)]);
                     s[i] = static_cast<T>(r.s);
