@@ -274,4 +274,52 @@ TEST(DeskewCli, BadInputIsAnErrorNamingWhatAndWhere) {
     EXPECT_EQ(read_text(d / "out.ply"), "precious\n");
 }
 
+TEST(DeskewCli, TheOutputFrameIsNamedOnceAndContradictionsAreUsageErrors) {
+    Dir d;
+    const std::string poses = kData + "/two.tum";  // [10, 10.75]
+    write_scan<float>(d / "scan.ply", {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {10.1f, 10.2f, 10.3f}, "t");
+    write_text(d / "rig.json", R"({"frames": [{"name": "lidar", "parent": "base", "pos": [0.1, 0.2, 0.3],
+                                               "axis_angle": [0, 0, 1, 30]}]})");
+    const std::string chain = " --chain " + (d / "rig.json") + " --from lidar";
+    const std::string inline_rig = " --extrinsic-pos 0.1,0.2,0.3 --extrinsic-rot 0.96592582628906831,0,0,0.25881904510252074";
+    const auto run = [&](const std::string& name, const std::string& options) {
+        return deskew_cmd((d / "scan.ply") + " " + (d / name) + " --trajectory " + poses + " --quiet" + options);
+    };
+    const auto same = [&](const std::string& a, const std::string& b) {
+        const ply::Cloud x = ply::read_ply(d / a), y = ply::read_ply(d / b);
+        for (std::size_t k = 0; k < 3; ++k)
+            for (std::size_t i = 0; i < 3; ++i)
+                EXPECT_NEAR(x.elements[0].columns[k].get(i), y.elements[0].columns[k].get(i), 1e-6) << a << " " << b;
+    };
+    // World coordinates: --out-frame world, or the issue's --to world without --chain.
+    ASSERT_EQ(run("w1.ply", inline_rig + " --out-frame world").code, 0);
+    ASSERT_EQ(run("w2.ply", inline_rig + " --to world").code, 0);
+    ASSERT_EQ(run("w3.ply", chain + " --body base --out-frame world").code, 0);
+    same("w1.ply", "w2.ply");
+    same("w1.ply", "w3.ply");
+    // The sensor at t_ref (the default): with --chain the body is --body, or the issue's --to.
+    ASSERT_EQ(run("s1.ply", inline_rig + " --out-frame sensor --ref start").code, 0);
+    ASSERT_EQ(run("s2.ply", chain + " --body base --ref start").code, 0);
+    ASSERT_EQ(run("s3.ply", chain + " --to base --ref start").code, 0);
+    same("s1.ply", "s2.ply");
+    same("s1.ply", "s3.ply");
+    // Contradictions and the old double --to: exit 2, a message that says what to write, no output.
+    const std::vector<std::pair<std::string, std::string>> bad = {
+        {chain + " --to base --to world", "for world coordinates use --out-frame world"},
+        {chain + " --to base --body base", "--body and --to both name the body frame"},
+        {chain, "--chain needs --from SENSOR and --body BODY"},
+        {" --to world --out-frame sensor", "--to world and --out-frame sensor contradict each other"},
+        {" --out-frame world --ref mid", "--ref picks the sensor frame's time"},
+        {" --to world --ref mid", "--ref picks the sensor frame's time"},
+        {" --body base", "--body needs --chain"},
+        {" --out-frame up", "--out-frame: expected sensor or world, got 'up'"},
+    };
+    for (const auto& [options, message] : bad) {
+        const ToolRun r = run("never.ply", options);
+        EXPECT_EQ(r.code, 2) << options;
+        EXPECT_NE(r.output.find(message), std::string::npos) << options << ": " << r.output;
+        EXPECT_FALSE(std::filesystem::exists(d / "never.ply")) << options;
+    }
+}
+
 }  // namespace

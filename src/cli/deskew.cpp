@@ -2,17 +2,20 @@
 // vertices carry their own time.
 //
 //   tframe deskew IN.ply OUT.ply --trajectory POSES.tum [--time-field NAME] [--time-unit s|ms|us|ns]
-//          [--time-offset SECONDS] [--ref start|mid|end|SECONDS | --to world] [--interp linear|cubic]
-//          [--extrinsic-pos x,y,z --extrinsic-rot w,x,y,z | --chain FILE --from SENSOR --to BODY]
+//          [--time-offset SECONDS] [--out-frame sensor|world] [--ref start|mid|end|SECONDS]
+//          [--interp linear|cubic]
+//          [--extrinsic-pos x,y,z --extrinsic-rot w,x,y,z | --chain FILE --from SENSOR --body BODY]
 //          [--threads N] [--chunk N] [--ascii] [--quiet]
 //
 // Vertex i, measured in the sensor frame at t_i = offset + value × unit, goes to the
 // sensor frame at t_ref: p' = p >> χ_{s,(w)}(t_i) << χ_{s,(w)}(t_ref) (tframe::deskew), or
-// to the world with --to world (with --chain, whose --to names the body, a second
-// `--to world`). --ref start/mid/end: the earliest point time, the midpoint of earliest
-// and latest, the latest (a first pass over the time column); default mid. Normals turn
-// with their points; every other property, the time field included, is written back
-// unchanged. Streams in chunks (bounded memory); the output appears only when complete.
+// to the world with --out-frame world. The spellings are kept where they are
+// unambiguous: without --chain, `--to world` means --out-frame world; with --chain,
+// `--to BODY` means --body BODY (and a second --to is an error pointing at --out-frame).
+// --ref start/mid/end: the earliest point time, the midpoint of earliest and latest, the
+// latest (a first pass over the time column); default mid. Normals turn with their
+// points; every other property, the time field included, is written back unchanged.
+// Streams in chunks (bounded memory); the output appears only when complete.
 #include <tbb/global_control.h>
 #include <unistd.h>
 
@@ -36,9 +39,10 @@ namespace tframe::cli {
 
 const char* const kDeskewUsage =
     "  tframe deskew IN.ply OUT.ply --trajectory POSES.tum [--time-field NAME] [--time-unit s|ms|us|ns]\n"
-    "         [--time-offset SECONDS] [--ref start|mid|end|SECONDS | --to world] [--interp linear|cubic]\n"
-    "         [--extrinsic-pos x,y,z --extrinsic-rot w,x,y,z | --chain FILE --from SENSOR --to BODY [--to world]]\n"
-    "         [--threads N] [--chunk N] [--ascii] [--quiet]\n";
+    "         [--time-offset SECONDS] [--out-frame sensor|world] [--ref start|mid|end|SECONDS] [--interp linear|cubic]\n"
+    "         [--extrinsic-pos x,y,z --extrinsic-rot w,x,y,z | --chain FILE --from SENSOR --body BODY]\n"
+    "         [--threads N] [--chunk N] [--ascii] [--quiet]\n"
+    "         (--to world is --out-frame world; with --chain, --to BODY is --body BODY)\n";
 
 namespace {
 
@@ -237,22 +241,38 @@ Setup parse_setup(const ParsedArgs& a) {
         else throw UsageError("--time-unit: expected s, ms, us or ns, got '" + u + "'");
     }
     if (a.has("--time-offset")) s.offset = parse_numbers("--time-offset", a.one("--time-offset"), 1)[0];
-    std::vector<std::string> to = a.has("--to") ? a.values.at("--to") : std::vector<std::string>{};
+    // The output frame: --out-frame sensor|world (default sensor: the sensor at t_ref).
+    // The spellings stay where they say one thing: without --chain, `--to world`
+    // is --out-frame world; with --chain, `--to BODY` is --body BODY.
+    std::optional<std::string> out_frame;
+    if (a.has("--out-frame")) {
+        out_frame = a.one("--out-frame");
+        if (*out_frame != "sensor" && *out_frame != "world")
+            throw UsageError("--out-frame: expected sensor or world, got '" + *out_frame + "'");
+    }
+    const std::vector<std::string> to = a.has("--to") ? a.values.at("--to") : std::vector<std::string>{};
     if (a.has("--chain")) {
         if (a.has("--extrinsic-pos") || a.has("--extrinsic-rot"))
             throw UsageError("give either --chain or --extrinsic-pos/--extrinsic-rot, not both");
-        if (!a.has("--from") || to.empty()) throw UsageError("--chain needs --from SENSOR and --to BODY");
-        if (to.size() > 2 || (to.size() == 2 && to[1] != "world"))
-            throw UsageError("with --chain, --to names the body frame; a second --to can only be 'world'");
+        if (to.size() > 1)
+            throw UsageError("with --chain, --to names the body frame (once); for world coordinates use --out-frame world");
+        if (a.has("--body") && !to.empty())
+            throw UsageError("--body and --to both name the body frame; give one (--body)");
+        if (!a.has("--from") || (to.empty() && !a.has("--body")))
+            throw UsageError("--chain needs --from SENSOR and --body BODY");
+        const std::string body = a.has("--body") ? a.one("--body") : to[0];
         const ChainFile chain = load_chain(a.one("--chain"));
-        s.sensor_in_body = chain.tree.resolve(a.one("--from"), to[0]).value();
-        s.to_world = to.size() == 2;
+        s.sensor_in_body = chain.tree.resolve(a.one("--from"), body).value();
+        s.to_world = out_frame == "world";
     } else {
         if (a.has("--from")) throw UsageError("--from needs --chain");
+        if (a.has("--body")) throw UsageError("--body needs --chain");
         if (to.size() > 1) throw UsageError("--to is given twice");
         if (to.size() == 1 && to[0] != "world")
             throw UsageError("--to: without --chain the only target is 'world', got '" + to[0] + "'");
-        s.to_world = to.size() == 1;
+        if (to.size() == 1 && out_frame == "sensor")
+            throw UsageError("--to world and --out-frame sensor contradict each other");
+        s.to_world = to.size() == 1 || out_frame == "world";
         Vec3<double> pos = Vec3<double>::Zero();
         Quat<double> rot = Quat<double>::Identity();
         if (a.has("--extrinsic-pos")) {
@@ -270,7 +290,7 @@ Setup parse_setup(const ParsedArgs& a) {
         s.sensor_in_body = Frame<double>(pos, rot);
     }
     if (a.has("--ref")) {
-        if (s.to_world) throw UsageError("give either --ref or --to world, not both");
+        if (s.to_world) throw UsageError("--ref picks the sensor frame's time; world coordinates (--out-frame world) have none: give one");
         s.ref = a.one("--ref");
         if (s.ref != "start" && s.ref != "mid" && s.ref != "end") parse_numbers("--ref", s.ref, 1);
     }
@@ -290,7 +310,8 @@ int deskew_command(int argc, char** argv) {
     try {
         const ParsedArgs a = parse_args(argc, argv,
                                         {"--trajectory", "--time-field", "--time-unit", "--time-offset", "--ref", "--to",
-                                         "--interp", "--extrinsic-pos", "--extrinsic-rot", "--chain", "--from",
+                                         "--out-frame", "--body", "--interp", "--extrinsic-pos", "--extrinsic-rot",
+                                         "--chain", "--from",
                                          "--threads", "--chunk"},
                                         {"--ascii", "--quiet"}, {"--to"});
         const Setup s = parse_setup(a);

@@ -64,8 +64,8 @@ constexpr const char* kUsage =
     "  tframe fk ROBOT.urdf --joints TRAJ.csv --frames F1,F2,... [--base LINK] [--float] [--out OUT.csv]\n"
     "  tframe trajectory POSES.tum --at TIMES.csv [--interp linear|cubic] [--float] [--out OUT.csv]\n"
     "  tframe deskew IN.ply OUT.ply --trajectory POSES.tum [--time-field NAME] [--time-unit s|ms|us|ns]\n"
-    "         [--time-offset SECONDS] [--ref start|mid|end|SECONDS | --to world] [--interp linear|cubic]\n"
-    "         [--extrinsic-pos x,y,z --extrinsic-rot w,x,y,z | --chain FILE --from SENSOR --to BODY [--to world]]\n"
+    "         [--time-offset SECONDS] [--out-frame sensor|world] [--ref start|mid|end|SECONDS] [--interp linear|cubic]\n"
+    "         [--extrinsic-pos x,y,z --extrinsic-rot w,x,y,z | --chain FILE --from SENSOR --body BODY]\n"
     "options: --ascii (write ascii; default binary_little_endian), --threads N, --chunk N (at most N vertices\n"
     "         per chunk; a chunk holds at most 256 KiB of values either way), --quiet (no progress bar)\n"
     "Angles: --rpy in radians, R = Rz(yaw) Ry(pitch) Rx(roll); --axis-angle in degrees.\n";
