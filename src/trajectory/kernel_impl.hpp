@@ -1,5 +1,5 @@
 // src/trajectory/kernel_impl.hpp - the trajectory evaluation kernel on lanes. Included
-// only by src/trajectory/{scalar,sse2,avx2,avx512}.cpp, inside an anonymous namespace
+// only by src/trajectory/kernels.cpp (compiled once per ISA), inside an anonymous namespace
 // there, so no code compiled with one ISA's flags is shared with another.
 //
 // Lane notation: every register holds one quantity of W consecutive samples (W = 1 for
@@ -52,9 +52,12 @@ struct SimdPolicy {
     }
     static auto less(const S& a, const S& b) { return a < b; }
     static S select(const xsimd::batch_bool<T, Arch>& m, const S& a, const S& b) { return xsimd::select(m, a, b); }
+    static bool all(const xsimd::batch_bool<T, Arch>& m) { return xsimd::all(m); }
 };
 
-template <class T, class P, tframe::detail::traj::SampleKind Kind>
+/// Uniform: every sample of the block lies on the segment at records + idx[0] (sorted,
+/// dense times): its scalars are broadcast once instead of gathered per register.
+template <class T, class P, tframe::detail::traj::SampleKind Kind, bool Uniform>
 void eval_block(const T* s, const tframe::detail::traj::RecordIndex<T>* idx, const T* records, const T* origin,
                 T* const* out) {
     using namespace tframe::detail;
@@ -62,13 +65,18 @@ void eval_block(const T* s, const tframe::detail::traj::RecordIndex<T>* idx, con
     using S = typename P::S;
     constexpr bool motion = Kind == SampleKind::linear_motion || Kind == SampleKind::cubic_motion;
     const V3<S> o{S(origin[0]), S(origin[1]), S(origin[2])};
+    S u[Uniform ? kSegmentScalars : 1];
+    if constexpr (Uniform)
+        for (std::size_t j = 0; j < std::size_t(kSegmentScalars); ++j) u[j] = S(records[idx[0] + RecordIndex<T>(j)]);
     for (std::size_t i = 0; i < kBlock; i += P::width) {
         S v[kSegmentScalars];
-        const auto at = P::load_index(idx + i);
-        for (std::size_t j = 0; j < std::size_t(kSegmentScalars); ++j) v[j] = P::gather(records + j, at);
-        const Segment<S> g{{v[0], v[1], v[2]},    {v[3], v[4], v[5]},     {v[6], v[7], v[8]},
-                           {v[9], v[10], v[11]},  {v[12], v[13], v[14], v[15]},
-                           {v[16], v[17], v[18]}, {v[19], v[20], v[21]}, {v[22], v[23], v[24]}};
+        if constexpr (Uniform) {
+            for (std::size_t j = 0; j < std::size_t(kSegmentScalars); ++j) v[j] = u[j];
+        } else {
+            const auto at = P::load_index(idx + i);
+            for (std::size_t j = 0; j < std::size_t(kSegmentScalars); ++j) v[j] = P::gather(records + j, at);
+        }
+        const Segment<S> g = segment_from<S>(v);
         const MovingState<S> st = eval_segment<P, Kind>(g, P::load(s + i), o);
         const auto put3 = [&](std::size_t k, const V3<S>& x) {
             P::store(out[k] + i, x.x), P::store(out[k + 1] + i, x.y), P::store(out[k + 2] + i, x.z);
@@ -88,9 +96,58 @@ void eval_block(const T* s, const tframe::detail::traj::RecordIndex<T>* idx, con
     }
 }
 
+/// The vectorized segment lookup (kernel.hpp's LookupFn) on AVX-512: 8 times per
+/// register, in double. Lane notation: x (times), b (bucket, int32), k (segment, int64),
+/// t[k], t[k+1] gathered. Every other path answers false.
+template <class T, class P>
+bool lookup_block(const double* times, const tframe::detail::traj::LookupArgs& a, T* s,
+                  tframe::detail::traj::RecordIndex<T>* idx) {
+    using namespace tframe::detail::traj;
+#if defined(__AVX512F__)
+    if constexpr (P::width > 1 && std::is_same_v<typename P::S::arch_type, xsimd::avx512f>) {
+        const __m512d t0 = _mm512_set1_pd(a.t[0]), tN = _mm512_set1_pd(a.t[a.N]), scale = _mm512_set1_pd(a.scale);
+        const __m256i last_bucket = _mm256_set1_epi32(int(a.nbuckets - 1));
+        const __m512i one = _mm512_set1_epi64(1), last = _mm512_set1_epi64(std::int64_t(a.N - 1));
+        const __m512i first = _mm512_set1_epi64(std::int64_t(a.first));
+        const __m512i C = _mm512_set1_epi64(kSegmentScalars);
+        for (std::size_t i = 0; i < kBlock; i += 8) {
+            const __m512d x = _mm512_loadu_pd(times + i);
+            if (_mm512_cmp_pd_mask(x, t0, _CMP_GE_OQ) != 0xff || _mm512_cmp_pd_mask(x, tN, _CMP_LE_OQ) != 0xff)
+                return false;
+            const __m256i b = _mm256_min_epi32(_mm512_cvttpd_epi32(_mm512_mul_pd(_mm512_sub_pd(x, t0), scale)), last_bucket);
+            __m512i k = _mm512_i32gather_epi64(b, a.buckets, 8);
+            const __m512i k1 = _mm512_min_epi64(_mm512_add_epi64(k, one), last);
+            const __mmask8 step = _mm512_cmp_pd_mask(x, _mm512_i64gather_pd(k1, a.t, 8), _CMP_GE_OQ) &
+                                  _mm512_cmplt_epi64_mask(k, last);
+            k = _mm512_mask_add_epi64(k, step, k, one);
+            const __m512d tk = _mm512_i64gather_pd(k, a.t, 8);
+            const __m512d tk1 = _mm512_i64gather_pd(_mm512_add_epi64(k, one), a.t, 8);
+            const __mmask8 ok = _mm512_cmp_pd_mask(x, tk, _CMP_GE_OQ) &
+                                (_mm512_cmp_pd_mask(x, tk1, _CMP_LT_OQ) | _mm512_cmpeq_epi64_mask(k, last));
+            if (ok != 0xff) return false;
+            const __m512d sd = _mm512_sub_pd(x, tk);
+            const __m512i off = _mm512_mul_epu32(_mm512_sub_epi64(k, first), C);  // k < 2³¹
+            if constexpr (std::is_same_v<T, float>) {
+                _mm256_storeu_ps(s + i, _mm512_cvtpd_ps(sd));
+                _mm256_storeu_si256(reinterpret_cast<__m256i*>(idx + i), _mm512_cvtepi64_epi32(off));
+            } else {
+                _mm512_storeu_pd(s + i, sd);
+                _mm512_storeu_si512(idx + i, off);
+            }
+        }
+        return true;
+    }
+#endif
+    (void)times, (void)a, (void)s, (void)idx;
+    return false;
+}
+
 template <class T, class P>
 tframe::detail::traj::BlockKernels<T> make_kernels() {
     using tframe::detail::traj::SampleKind;
-    return {{&eval_block<T, P, SampleKind::linear_pose>, &eval_block<T, P, SampleKind::linear_motion>,
-             &eval_block<T, P, SampleKind::cubic_pose>, &eval_block<T, P, SampleKind::cubic_motion>}};
+    return {{&eval_block<T, P, SampleKind::linear_pose, false>, &eval_block<T, P, SampleKind::linear_motion, false>,
+             &eval_block<T, P, SampleKind::cubic_pose, false>, &eval_block<T, P, SampleKind::cubic_motion, false>},
+            {&eval_block<T, P, SampleKind::linear_pose, true>, &eval_block<T, P, SampleKind::linear_motion, true>,
+             &eval_block<T, P, SampleKind::cubic_pose, true>, &eval_block<T, P, SampleKind::cubic_motion, true>},
+            &lookup_block<T, P>};
 }
