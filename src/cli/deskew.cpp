@@ -294,11 +294,7 @@ Setup parse_setup(const ParsedArgs& a) {
         s.ref = a.one("--ref");
         if (s.ref != "start" && s.ref != "mid" && s.ref != "end") parse_numbers("--ref", s.ref, 1);
     }
-    if (a.has("--chunk")) {
-        const double n = parse_numbers("--chunk", a.one("--chunk"), 1)[0];
-        if (!(n >= 1 && n <= 1e9 && n == std::floor(n))) throw UsageError("--chunk: expected a whole number from 1 to 10^9");
-        s.chunk_records = std::size_t(n);
-    }
+    if (a.has("--chunk")) s.chunk_records = parse_whole("--chunk", a.one("--chunk"), 1, 1'000'000'000);
     s.ascii = a.flags.count("--ascii") != 0;
     s.quiet = a.flags.count("--quiet") != 0;
     return s;

@@ -50,7 +50,7 @@ std::vector<double> read_times(const std::string& path) {
             continue;
         }
         double x = 0;
-        const char* f = v.data() + (v[0] == '+' ? 1 : 0);
+        const char* f = v.data() + (v[0] == '+' && v.size() > 1 && v[1] != '-' && v[1] != '+' ? 1 : 0);
         const auto r = std::from_chars(f, v.data() + v.size(), x);
         if (r.ec != std::errc() || r.ptr != v.data() + v.size())
             throw std::runtime_error(path + ":" + std::to_string(lineno) + ": '" + v + "' is not a number");
@@ -90,6 +90,16 @@ void write_rows(const Trajectory<T>& traj, const std::vector<double>& times, con
                                     f.rot().x(),  f.rot().y(),  f.rot().z(),  f.vel().x(),  f.vel().y(),
                                     f.vel().z(),  w.x(),        w.y(),        w.z(),        f.acc().x(),
                                     f.acc().y(),  f.acc().z(),  a.x(),        a.y(),        a.z()};
+            for (int k = 1; k < 20; ++k)
+                if (!std::isfinite(row[k]))  // finite poses, times in range: the rates overflow T
+                    throw std::runtime_error(times_path + ": at t = " + std::to_string(part[i]) + ": the " +
+                                             (k < 4    ? "position"
+                                              : k < 8  ? "rotation"
+                                              : k < 11 ? "velocity"
+                                              : k < 14 ? "angular velocity"
+                                              : k < 17 ? "acceleration"
+                                                       : "angular acceleration") +
+                                             " overflows a " + (std::is_same_v<T, float> ? "float" : "double"));
             for (int k = 0; k < 20; ++k) {
                 put(text, row[k]);
                 text.push_back(k == 19 ? '\n' : ',');
