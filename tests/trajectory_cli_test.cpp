@@ -121,9 +121,20 @@ TEST(TrajectoryCli, BadInputIsAnErrorAndLeavesTheOutputAlone) {
     write_text(d / "late.csv", "t\n10.1\n11\n");
     ToolRun r = trajectory(poses + " --at " + (d / "late.csv") + " --out " + (d / "out.csv"));
     EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.output.find("late.csv: tframe::Trajectory::eval: time 11 (index 1) is outside the trajectory's time range [10, 10.75]"),
+    EXPECT_NE(r.output.find("late.csv:3: time 11 is outside the trajectory's time range [10, 10.75]"),
               std::string::npos)
         << r.output;
+    // Times stream through in chunks: a bad time far down the file is named by its line,
+    // and the output is still untouched.
+    std::string many = "t\n";
+    for (int i = 0; i < 40000; ++i) many += "10.5\n";
+    write_text(d / "many.csv", many + "\n10.9\n");
+    r = trajectory(poses + " --at " + (d / "many.csv") + " --out " + (d / "out.csv"));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("many.csv:40003: time 10.9 is outside the trajectory's time range [10, 10.75]"),
+              std::string::npos)
+        << r.output.substr(0, 300);
+    EXPECT_EQ(read_text(d / "out.csv"), "precious\n");
     write_text(d / "nohead.csv", "10.1\n");
     r = trajectory(poses + " --at " + (d / "nohead.csv") + " --out " + (d / "out.csv"));
     EXPECT_EQ(r.code, 1);

@@ -33,6 +33,7 @@
 #include "tframe/robot.hpp"
 #include "options.hpp"
 #include "progress.hpp"
+#include "text_output.hpp"
 
 namespace {
 
@@ -114,40 +115,6 @@ struct Column {
     std::size_t joint = 0;
 };
 
-/// Output bytes: to the OutputFile, or held back on stdout up to kHold.
-class Sink {
-public:
-    explicit Sink(const std::string& path) {
-        if (!path.empty()) file_.emplace(path);
-    }
-    void write(const std::string& s) {
-        if (file_) return file_->write(s.data(), s.size());
-        held_ += s;
-        if (held_.size() >= kHold) flush();
-    }
-    void finish() {
-        if (file_) return file_->commit();
-        flush();
-        if (std::fflush(stdout) != 0) throw FkError("cannot write to stdout");
-    }
-
-private:
-    static constexpr std::size_t kHold = std::size_t(64) << 20;
-    void flush() {
-        if (!held_.empty() && std::fwrite(held_.data(), 1, held_.size(), stdout) != held_.size())
-            throw FkError("cannot write to stdout");
-        held_.clear();
-    }
-    std::optional<tframe::OutputFile> file_;
-    std::string held_;
-};
-
-void put(std::string& s, double v) {
-    char buf[32];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
-    s.append(buf, r.ptr);
-}
-
 template <class T>
 int run_fk(const FkOptions& o) {
     const tframe::Robot<T> robot = tframe::load_urdf<T>(o.urdf);
@@ -205,7 +172,7 @@ int run_fk(const FkOptions& o) {
         if (!seen_q[j])
             throw FkError(o.joints + ":1: no column for joint '" + robot.joint_names()[j] + "' (its position)");
 
-    Sink sink(o.out);
+    tframe::cli::TextSink sink(o.out);
     {
         std::string header;
         if (has_t) header += "t";
@@ -298,7 +265,7 @@ int run_fk(const FkOptions& o) {
                         throw FkError(o.joints + ":" + std::to_string(row_lines[i]) + ": the " + quantity_of(q) +
                                       " of frame '" + o.frames[k] + "' overflows a " + kScalarName<T> +
                                       " (the joint values are too large)");
-                for (const T x : v) sep(), put(text, double(x));
+                for (const T x : v) sep(), tframe::cli::put_number(text, double(x));
             }
             text += '\n';
         }

@@ -6,83 +6,121 @@
 // TIMES.csv: a header line `t`, then one time (seconds, the trajectory's time base) per
 // line. OUT.csv (or standard output): t,px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,ax,ay,az,
 // alphax,alphay,alphaz, χ_{body,(world)} with every vector in world coordinates (ω and α
-// as ang_vel_parent / ang_acc_parent), 17 significant digits. The output file appears only
-// when complete (tframe::OutputFile).
+// as ang_vel_parent / ang_acc_parent), 17 significant digits. The times stream through in
+// chunks (bounded memory, a progress bar on a terminal with --out); the output file appears
+// only when complete (tframe::OutputFile), standard output is held back up to 64 MiB.
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <functional>
-#include <memory>
+#include <algorithm>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
 #include "options.hpp"
+#include "progress.hpp"
+#include "text_output.hpp"
 #include "tframe/output_file.hpp"
 #include "tframe/trajectory.hpp"
 
 namespace tframe::cli {
 
 const char* const kTrajectoryUsage =
-    "  tframe trajectory POSES.tum --at TIMES.csv [--interp linear|cubic] [--float] [--out OUT.csv]\n";
+    "  tframe trajectory POSES.tum --at TIMES.csv [--interp linear|cubic] [--float] [--out OUT.csv] [--quiet]\n";
 
 namespace {
 
-/// Times from a CSV file with the header `t` (blank lines skipped).
-std::vector<double> read_times(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error(path + ": cannot open the times file");
-    std::vector<double> t;
-    std::string line;
-    std::size_t lineno = 0;
-    bool header = false;
-    while (std::getline(in, line)) {
-        ++lineno;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        const auto b = line.find_first_not_of(" \t"), e = line.find_last_not_of(" \t");
-        if (b == std::string::npos) continue;
-        const std::string v = line.substr(b, e - b + 1);
-        if (!header) {
-            if (v != "t") throw std::runtime_error(path + ":" + std::to_string(lineno) + ": expected the header 't', got '" + v + "'");
-            header = true;
-            continue;
+/// The times of a CSV file with the header `t` (blank lines skipped), a chunk at a time,
+/// each with its line number.
+class TimesReader {
+public:
+    explicit TimesReader(const std::string& path) : path_(path), in_(path, std::ios::binary) {
+        if (!in_) throw std::runtime_error(path + ": cannot open the times file");
+        in_.seekg(0, std::ios::end);
+        size_ = std::uint64_t(std::max<std::streamoff>(in_.tellg(), 0));
+        in_.seekg(0);
+        std::string v;
+        if (!next_value(v)) throw std::runtime_error(path + ": no header line 't'");
+        if (v != "t") throw std::runtime_error(at() + ": expected the header 't', got '" + v.substr(0, 64) + "'");
+    }
+    /// Up to `max` times into t (and their lines); false at the end of the file.
+    bool read(std::vector<double>& t, std::vector<std::uint64_t>& lines, std::size_t max) {
+        t.clear(), lines.clear();
+        std::string v;
+        while (t.size() < max && next_value(v)) {
+            double x = 0;
+            const char* f = v.data() + (v[0] == '+' && v.size() > 1 && v[1] != '-' && v[1] != '+' ? 1 : 0);
+            const auto r = std::from_chars(f, v.data() + v.size(), x);
+            if (r.ec != std::errc() || r.ptr != v.data() + v.size())
+                throw std::runtime_error(at() + ": '" + v.substr(0, 64) + "' is not a number");
+            if (!std::isfinite(x)) throw std::runtime_error(at() + ": time " + v + " is not finite");
+            t.push_back(x), lines.push_back(line_);
         }
-        double x = 0;
-        const char* f = v.data() + (v[0] == '+' && v.size() > 1 && v[1] != '-' && v[1] != '+' ? 1 : 0);
-        const auto r = std::from_chars(f, v.data() + v.size(), x);
-        if (r.ec != std::errc() || r.ptr != v.data() + v.size())
-            throw std::runtime_error(path + ":" + std::to_string(lineno) + ": '" + v + "' is not a number");
-        if (!std::isfinite(x)) throw std::runtime_error(path + ":" + std::to_string(lineno) + ": time " + v + " is not finite");
-        t.push_back(x);
+        if (in_.bad()) throw std::runtime_error(path_ + ": read error");
+        return !t.empty();
     }
-    if (in.bad()) throw std::runtime_error(path + ": read error");
-    if (!header) throw std::runtime_error(path + ": no header line 't'");
-    return t;
+    std::uint64_t size() const { return size_; }
+    std::uint64_t position() {
+        const auto p = in_.tellg();
+        return p < 0 ? size_ : std::uint64_t(p);
+    }
+    std::string at() const { return at(line_); }
+    std::string at(std::uint64_t line) const { return path_ + ":" + std::to_string(line); }
+
+private:
+    /// The next non-blank line, trimmed.
+    bool next_value(std::string& v) {
+        while (std::getline(in_, line_text_)) {
+            ++line_;
+            const auto b = line_text_.find_first_not_of(" \t\r"), e = line_text_.find_last_not_of(" \t\r");
+            if (b == std::string::npos) continue;
+            v.assign(line_text_, b, e - b + 1);
+            return true;
+        }
+        return false;
+    }
+    std::string path_;
+    std::ifstream in_;
+    std::string line_text_;
+    std::uint64_t line_ = 0, size_ = 0;
+};
+
+/// The quantity that column k (of the 20, after t) belongs to.
+constexpr const char* quantity_of(int k) {
+    return k < 4 ? "position" : k < 8 ? "rotation" : k < 11 ? "velocity" : k < 14 ? "angular velocity"
+                              : k < 17 ? "acceleration" : "angular acceleration";
 }
 
-/// Appends v with 17 significant digits.
-void put(std::string& s, double v) {
-    char buf[32];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
-    s.append(buf, r.ptr);
-}
-
+/// Streams the times through the trajectory, a chunk at a time, into the sink.
 template <class T>
-void write_rows(const Trajectory<T>& traj, const std::vector<double>& times, const std::string& times_path,
-                const std::function<void(const std::string&)>& sink) {
+void write_rows(const Trajectory<T>& traj, TimesReader& times, TextSink& sink, Progress& progress) {
     constexpr std::size_t kRows = 1 << 14;
-    std::string text = "t,px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,ax,ay,az,alphax,alphay,alphaz\n";
-    try {
-        traj.check_times(times);  // every error before any output
-    } catch (const std::out_of_range& e) {
-        throw std::runtime_error(times_path + ": " + e.what());
-    }
+    sink.write("t,px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,ax,ay,az,alphax,alphay,alphaz\n");
+    std::vector<double> part;
+    std::vector<std::uint64_t> lines;
+    std::string text;
     MovingFrameBatch<T> m;
-    for (std::size_t b = 0; b < times.size(); b += kRows) {
-        const std::span<const double> part = std::span<const double>(times).subspan(b, std::min(kRows, times.size() - b));
+    while (times.read(part, lines, kRows)) {
+        try {
+            traj.check_times(part);
+        } catch (const std::out_of_range&) {  // the first bad time, by its line
+            for (std::size_t i = 0; i < part.size(); ++i)
+                if (!(part[i] >= traj.start_time() && part[i] <= traj.end_time())) {
+                    std::string msg = times.at(lines[i]) + ": time ";
+                    put_number(msg, part[i]);
+                    msg += " is outside the trajectory's time range [";
+                    put_number(msg, traj.start_time());
+                    msg += ", ";
+                    put_number(msg, traj.end_time());
+                    throw std::runtime_error(msg + "]");
+                }
+            throw;
+        }
         traj.eval(part, m);
+        text.clear();
         for (std::size_t i = 0; i < part.size(); ++i) {
             const MovingFrame<T> f = m.get(i);
             const Vec3<T> w = f.ang_vel_parent(), a = f.ang_acc_parent();
@@ -92,30 +130,24 @@ void write_rows(const Trajectory<T>& traj, const std::vector<double>& times, con
                                     f.acc().y(),  f.acc().z(),  a.x(),        a.y(),        a.z()};
             for (int k = 1; k < 20; ++k)
                 if (!std::isfinite(row[k]))  // finite poses, times in range: the rates overflow T
-                    throw std::runtime_error(times_path + ": at t = " + std::to_string(part[i]) + ": the " +
-                                             (k < 4    ? "position"
-                                              : k < 8  ? "rotation"
-                                              : k < 11 ? "velocity"
-                                              : k < 14 ? "angular velocity"
-                                              : k < 17 ? "acceleration"
-                                                       : "angular acceleration") +
+                    throw std::runtime_error(times.at(lines[i]) + ": the " + quantity_of(k) + " at t = " + std::to_string(part[i]) +
                                              " overflows a " + (std::is_same_v<T, float> ? "float" : "double"));
             for (int k = 0; k < 20; ++k) {
-                put(text, row[k]);
+                put_number(text, row[k]);
                 text.push_back(k == 19 ? '\n' : ',');
             }
         }
-        sink(text);
-        text.clear();
+        sink.write(text);
+        progress.update(times.position());
     }
-    if (!text.empty()) sink(text);
+    progress.update(times.size());
 }
 
 }  // namespace
 
 int trajectory_command(int argc, char** argv) {
     try {
-        const ParsedArgs a = parse_args(argc, argv, {"--at", "--interp", "--out"}, {"--float"});
+        const ParsedArgs a = parse_args(argc, argv, {"--at", "--interp", "--out"}, {"--float", "--quiet"});
         if (a.positional.size() != 1) throw UsageError("trajectory takes one trajectory file (TUM)");
         if (!a.has("--at")) throw UsageError("trajectory needs --at TIMES.csv");
         Interp interp = Interp::cubic;
@@ -126,18 +158,13 @@ int trajectory_command(int argc, char** argv) {
                 throw UsageError(std::string("--interp: ") + e.what());
             }
         }
-        const std::vector<double> times = read_times(a.one("--at"));
-        std::unique_ptr<OutputFile> file;
-        if (a.has("--out")) file = std::make_unique<OutputFile>(a.one("--out"));
-        const auto sink = [&](const std::string& s) {
-            if (file) file->write(s.data(), s.size());
-            else if (std::fwrite(s.data(), 1, s.size(), stdout) != s.size()) throw std::runtime_error("cannot write the output");
-        };
+        TimesReader times(a.one("--at"));
+        TextSink sink(a.has("--out") ? a.one("--out") : std::string());
+        Progress progress(!a.flags.count("--quiet"), times.size());
         const std::string& poses = a.positional[0];
-        if (a.flags.count("--float")) write_rows(Trajectory<float>::read_tum(poses, interp), times, a.one("--at"), sink);
-        else write_rows(Trajectory<double>::read_tum(poses, interp), times, a.one("--at"), sink);
-        if (file) file->commit();
-        else if (std::fflush(stdout) != 0) throw std::runtime_error("cannot write the output");
+        if (a.flags.count("--float")) write_rows(Trajectory<float>::read_tum(poses, interp), times, sink, progress);
+        else write_rows(Trajectory<double>::read_tum(poses, interp), times, sink, progress);
+        sink.finish();
         return 0;
     } catch (const UsageError& e) {
         std::fprintf(stderr, "tframe: %s\nusage:\n%s", e.what(), kTrajectoryUsage);
