@@ -201,6 +201,11 @@ set_tests_properties(robustness.cli_touches_nothing_but_its_output PROPERTIES TI
 add_test(NAME robustness.cli_concurrent_runs_and_signals
   COMMAND ${TFRAME_TEST_PYTHON} ${robustness}/cli_concurrency_test.py $<TARGET_FILE:tframe_cli> ${robustness_limit})
 set_tests_properties(robustness.cli_concurrent_runs_and_signals PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+# fk, trajectory and deskew on hostile inputs (TUM, times, joint tables, URDF, scans).
+add_test(NAME robustness.commands_on_hostile_inputs_within_limits
+  COMMAND ${TFRAME_TEST_PYTHON} ${robustness}/commands_sandbox_test.py $<TARGET_FILE:tframe_cli> --timeout 60
+          ${robustness_limit})
+set_tests_properties(robustness.commands_on_hostile_inputs_within_limits PROPERTIES TIMEOUT 600)
 # Item 12: two files of about 150 MB, written at test time and removed after.
 add_test(NAME robustness.large.make
   COMMAND ${TFRAME_TEST_PYTHON} ${robustness}/make_corpus.py ${robustness_work}/large --large)
@@ -215,6 +220,7 @@ set_tests_properties(robustness.cli_memory_follows_the_file PROPERTIES
 # The file rules of docs/robustness.md (issue 10): `ctest -L robustness` runs them alone.
 set_tests_properties(robustness.corpus.make robustness.cli_on_every_corpus_file_within_limits
   robustness.cli_touches_nothing_but_its_output robustness.cli_concurrent_runs_and_signals
+  robustness.commands_on_hostile_inputs_within_limits
   robustness.large.make robustness.cli_memory_follows_the_file robustness.large.remove
   PROPERTIES LABELS "robustness")
 

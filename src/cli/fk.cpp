@@ -29,6 +29,7 @@
 #include <string_view>
 #include <vector>
 
+#include "tframe/detail/messages.hpp"
 #include "tframe/output_file.hpp"
 #include "tframe/robot.hpp"
 #include "options.hpp"
@@ -140,7 +141,7 @@ int run_fk(const FkOptions& o) {
     const auto& mimics = robot.description().joints;
     for (std::size_t c = 0; c < names.size(); ++c) {
         const std::string& h = names[c];
-        const std::string where = o.joints + ":1: column " + std::to_string(c + 1) + " '" + h + "'";
+        const std::string where = o.joints + ":1: column " + std::to_string(c + 1) + " '" + tframe::detail::excerpt(h) + "'";
         if (h.empty()) throw FkError(where + ": an empty column name");
         if (!seen.emplace(h, c).second) throw FkError(where + ": the column appears twice");
         if (h == "t") {
@@ -221,7 +222,7 @@ int run_fk(const FkOptions& o) {
                 if (r.ec != std::errc() || r.ptr != f.data() + f.size() || f.empty() || !std::isfinite(v) ||
                     !std::isfinite(T(v)))
                     throw FkError(o.joints + ":" + std::to_string(line_no) + ": column " + std::to_string(c + 1) +
-                                  " '" + names[c] + "': '" + std::string(f.substr(0, 64)) + "' is not " +
+                                  " '" + tframe::detail::excerpt(names[c]) + "': '" + tframe::detail::excerpt(f) + "' is not " +
                                   (r.ec == std::errc() && r.ptr == f.data() + f.size() && !f.empty()
                                        ? "a finite value" + std::string(std::is_same_v<T, float> ? " in float" : "")
                                        : "a number"));
@@ -292,7 +293,7 @@ int fk_command(int argc, char** argv) {
         std::fprintf(stderr, "tframe fk: %s\n%s", e.what(), kFkUsage);
         return 2;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "tframe fk: %s\n", e.what());
+        std::fprintf(stderr, "tframe: %s\n", e.what());
         return 1;
     }
 }

@@ -9,12 +9,12 @@
 // as ang_vel_parent / ang_acc_parent), 17 significant digits. The times stream through in
 // chunks (bounded memory, a progress bar on a terminal with --out); the output file appears
 // only when complete (tframe::OutputFile), standard output is held back up to 64 MiB.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
-#include <algorithm>
-#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -23,6 +23,7 @@
 #include "options.hpp"
 #include "progress.hpp"
 #include "text_output.hpp"
+#include "tframe/detail/messages.hpp"
 #include "tframe/output_file.hpp"
 #include "tframe/trajectory.hpp"
 
@@ -44,7 +45,7 @@ public:
         in_.seekg(0);
         std::string v;
         if (!next_value(v)) throw std::runtime_error(path + ": no header line 't'");
-        if (v != "t") throw std::runtime_error(at() + ": expected the header 't', got '" + v.substr(0, 64) + "'");
+        if (v != "t") throw std::runtime_error(at() + ": expected the header 't', got '" + detail::excerpt(v) + "'");
     }
     /// Up to `max` times into t (and their lines); false at the end of the file.
     bool read(std::vector<double>& t, std::vector<std::uint64_t>& lines, std::size_t max) {
@@ -55,8 +56,8 @@ public:
             const char* f = v.data() + (v[0] == '+' && v.size() > 1 && v[1] != '-' && v[1] != '+' ? 1 : 0);
             const auto r = std::from_chars(f, v.data() + v.size(), x);
             if (r.ec != std::errc() || r.ptr != v.data() + v.size())
-                throw std::runtime_error(at() + ": '" + v.substr(0, 64) + "' is not a number");
-            if (!std::isfinite(x)) throw std::runtime_error(at() + ": time " + v + " is not finite");
+                throw std::runtime_error(at() + ": '" + detail::excerpt(v) + "' is not a number");
+            if (!std::isfinite(x)) throw std::runtime_error(at() + ": time " + detail::excerpt(v) + " is not finite");
             t.push_back(x), lines.push_back(line_);
         }
         if (in_.bad()) throw std::runtime_error(path_ + ": read error");

@@ -8,12 +8,15 @@
 #include <urdf_parser/urdf_parser.h>
 #include <console_bridge/console.h>
 
+#include <algorithm>
 #include <fstream>
 #include <mutex>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "tframe/detail/messages.hpp"
 #include "tframe/robot.hpp"
 
 namespace tframe {
@@ -44,7 +47,35 @@ Frame<double> to_frame(const urdf::Pose& p) {
 
 }  // namespace
 
+namespace {
+
+/// The deepest nesting of XML elements in text (an upper bound: comments and CDATA are
+/// not told apart). The XML parser under urdfdom recurses once per level, so a hostile file
+/// nested 10⁵ deep would overflow the stack; URDF itself nests 4 deep.
+std::size_t xml_depth(std::string_view text) {
+    std::size_t depth = 0, deepest = 0;
+    for (std::size_t i = 0; i + 1 < text.size(); ++i) {
+        if (text[i] != '<') continue;
+        const char next = text[i + 1];
+        if (next == '/') {
+            depth -= depth > 0;
+        } else if (next != '?' && next != '!') {
+            const std::size_t close = text.find('>', i);
+            if (close == std::string_view::npos) break;
+            if (text[close - 1] != '/') deepest = std::max(deepest, ++depth);
+            i = close;
+        }
+    }
+    return deepest;
+}
+
+}  // namespace
+
 RobotDescription parse_urdf_description(const std::string& xml, const std::string& source) {
+    constexpr std::size_t kMaxDepth = 256;
+    if (xml_depth(xml) > kMaxDepth)
+        throw RobotError(source + ": the URDF does not parse: its XML elements nest more than " +
+                         std::to_string(kMaxDepth) + " deep");
     urdf::ModelInterfaceSharedPtr model;
     std::vector<std::string> messages;
     {
@@ -62,7 +93,7 @@ RobotDescription parse_urdf_description(const std::string& xml, const std::strin
     }
     if (!model) {
         std::string why;
-        for (const std::string& m : messages) why += (why.empty() ? "" : "; ") + m;
+        for (const std::string& m : messages) why += (why.empty() ? "" : "; ") + detail::excerpt(m, 300);
         throw RobotError(source + ": the URDF does not parse" + (why.empty() ? std::string() : ": " + why));
     }
     RobotDescription d;

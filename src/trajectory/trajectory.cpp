@@ -1,6 +1,7 @@
 // src/trajectory/trajectory.cpp - Trajectory<T>: construction (the splines, in double),
 // TUM files, the batched evaluation driver (segment lookup, staging, ISA dispatch, TBB)
 // and deskew. The formulas are detail/trajectory_math.hpp's.
+#include "tframe/detail/messages.hpp"
 #include "tframe/trajectory.hpp"
 
 #include <tbb/blocked_range.h>
@@ -609,7 +610,7 @@ Trajectory<T> Trajectory<T>::parse_tum(std::istream& in, const std::string& name
             if (*b == '+') ++b;
             const auto res = std::from_chars(b, f, v[count]);
             if (res.ec != std::errc() || res.ptr != f)
-                throw fail("'" + line.substr(p, e - p) + "' is not a number");
+                throw fail("'" + detail::excerpt(std::string_view(line).substr(p, e - p)) + "' is not a number");
             if (!std::isfinite(v[count])) throw fail("value " + std::to_string(count + 1) + " is not finite");
             ++count;
             p = line.find_first_not_of(" \t,", e);

@@ -3,12 +3,35 @@
 // the notation uses (w first).
 #pragma once
 
+#include <cstddef>
 #include <limits>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <string_view>
 
 namespace tframe::detail {
+
+/// Text taken from an input, for a message: at most `max` bytes, each byte outside
+/// printable ASCII written as \xHH, and "..." when cut, so that a message stays one short
+/// readable line whatever the input holds.
+inline std::string excerpt(std::string_view text, std::size_t max = 64) {
+    static constexpr char kHex[] = "0123456789abcdef";
+    std::string out;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        if (i == max) return out + "...";
+        const auto c = static_cast<unsigned char>(text[i]);
+        if (c >= 0x20 && c < 0x7f) {
+            out += char(c);
+        } else {
+            out += "\\x";
+            out += kHex[c >> 4];
+            out += kHex[c & 15];
+        }
+    }
+    return out;
+}
 
 /// Throws Error("<where>: <what> <value> <why>"), the value printed to round-trip.
 template <class Error = std::invalid_argument, class Printable>
