@@ -12,6 +12,7 @@
 #include "support/random.hpp"
 #include "support/refdata.hpp"
 #include "tframe/batch.hpp"
+#include "tframe/detail/messages.hpp"
 #include "tframe/tframe.hpp"
 
 namespace tframe::test {
@@ -164,6 +165,15 @@ TEST(ApproxEqual, BatchesDifferInOneElementOrInSize) {
     Points<float> p(std::vector<Vec3<float>>{{1, 2, 3}}), q(std::vector<Vec3<float>>{{1, 2, 3.001f}});
     EXPECT_FALSE(approx_equal(p, q));
     EXPECT_TRUE(approx_equal(p, q, 1e-3f));
+}
+
+// Input text in a message: short, printable, one line.
+TEST(Excerpt, CutsLongTextAndEscapesEveryByteOutsidePrintableAscii) {
+    EXPECT_EQ(detail::excerpt("1.5e3"), "1.5e3");
+    EXPECT_EQ(detail::excerpt(std::string(70, '9')), std::string(64, '9') + "...");
+    EXPECT_EQ(detail::excerpt(std::string(64, '9')), std::string(64, '9'));
+    EXPECT_EQ(detail::excerpt(std::string("a\x00\xff\n\x7f b", 7)), "a\\x00\\xff\\x0a\\x7f b");
+    EXPECT_EQ(detail::excerpt("abcdef", 3), "abc...");
 }
 
 // error_of reports what happened instead of the expected exception, so a comparison of

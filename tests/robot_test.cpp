@@ -694,6 +694,20 @@ TEST(RobotErrors, UnsupportedJointTypesNameTheJoint) {
                     "joint 'flat' is planar");
 }
 
+// The XML parser under urdfdom recurses once per element level: nesting is bounded before
+// it runs (10⁵ levels overflowed the stack), while the deepest real URDF nests 4 deep.
+TEST(RobotErrors, DeeplyNestedXmlIsRefusedBeforeTheParser) {
+    std::string deep;
+    for (int i = 0; i < 100000; ++i) deep += "<a>";
+    for (int i = 0; i < 100000; ++i) deep += "</a>";
+    EXPECT_EQ(error_of([&] { parse_urdf<double>(urdf_with(link("a") + deep), "deep.urdf"); }),
+              "deep.urdf: the URDF does not parse: its XML elements nest more than 256 deep");
+    std::string shallow;  // 250 levels of an unknown element: the parser's to judge, no crash
+    for (int i = 0; i < 250; ++i) shallow += "<a>";
+    for (int i = 0; i < 250; ++i) shallow += "</a>";
+    EXPECT_NO_THROW(parse_urdf<double>(urdf_with(link("a") + shallow)));
+}
+
 TEST(RobotErrors, StructureErrorsNameWhatIsWrong) {
     // Two roots.
     EXPECT_CONTAINS(error_of([] { parse_urdf<double>(urdf_with(link("a") + link("b") + link("c") + joint("j", "fixed", "a", "b")), "two.urdf"); }),
