@@ -76,6 +76,7 @@ template <class T>
 tframe::JointStates<T> joint_states(const Robot<T>& r, py::handle q, py::handle qd, py::handle qdd,
                                     const std::string& where) {
     const auto n = py::ssize_t(r.joint_count());
+    if (q.is_none()) throw py::type_error(where + ": q is required, an (M, " + std::to_string(n) + ") array");
     const std::array<py::handle, 3> in{q, qd, qdd};
     const std::array<const char*, 3> names{"q", "qd", "qdd"};
     std::array<std::optional<Rows<T>>, 3> a;

@@ -7,6 +7,7 @@
 // trajectory (Trajectory32) gives float32 frames and deskews float32 points. A
 // trajectory pickles as what built it (the TUM file's text, or its times and poses), so
 // a worker rebuilds the same spline and evaluates it bit for bit as the caller would.
+#include <cstdint>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -95,7 +96,8 @@ Times times_of(py::handle h, const std::string& where, const char* name = "times
         throw py::value_error(where + ": " + name + " must have shape (N,), got shape " + shape_text(t.array));
     const auto n = std::size_t(t.array.shape(0));
     const auto* base = static_cast<const char*>(t.array.data());
-    if (n <= 1 || t.array.strides(0) == py::ssize_t(sizeof(double))) {
+    const bool aligned = reinterpret_cast<std::uintptr_t>(base) % alignof(double) == 0;
+    if (n == 0 || (aligned && (n == 1 || t.array.strides(0) == py::ssize_t(sizeof(double))))) {
         t.span = {reinterpret_cast<const double*>(base), n};
     } else {
         t.copy.resize(n);

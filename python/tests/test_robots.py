@@ -134,6 +134,10 @@ def test_bad_robot_inputs():
         r.forward(q.astype(np.float32), frame="tool0")
     with pytest.raises(ValueError, match="q has 3 rows and qd 2"):
         r.forward(q, q[:2], frame="tool0")
+    with pytest.raises(TypeError, match=r"q is required, an \(M, 6\) array"):
+        r.forward(None, q, frame="tool0")
+    with pytest.raises(TypeError, match="q is required"):
+        r.jacobian(None, frame="tool0")
     with pytest.raises(tframe.RobotError, match="no link 'nope' in the robot 'ur5'"):
         r.forward(q, frame="nope")
     assert issubclass(tframe.RobotError, tframe.FrameTreeError) and issubclass(tframe.RobotError, ValueError)

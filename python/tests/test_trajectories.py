@@ -65,6 +65,12 @@ def test_linear_is_slerp_and_constructor_from_poses():
     np.testing.assert_array_equal(same.eval(ts).to_array(), M.to_array())
     np.testing.assert_array_equal(tframe.Trajectory.read_tum(SMALL, interp="linear").eval_poses(ts).to_array(),
                                   traj.eval_poses(ts).to_array())
+    # times in memory that is not aligned for float64 are copied, with the same results
+    raw = np.zeros(len(ts) * 8 + 1, np.uint8)
+    unaligned = np.frombuffer(raw.data, np.float64, count=len(ts), offset=1)
+    raw[1:] = np.frombuffer(ts.tobytes(), np.uint8)
+    assert unaligned.ctypes.data % 8 != 0
+    np.testing.assert_array_equal(traj.eval(unaligned).to_array(), M.to_array())
 
 
 def test_extrapolation_policies():

@@ -131,8 +131,11 @@ void write_rows(const Trajectory<T>& traj, TimesReader& times, TextSink& sink, P
                                     f.acc().y(),  f.acc().z(),  a.x(),        a.y(),        a.z()};
             for (int k = 1; k < 20; ++k)
                 if (!std::isfinite(row[k]))  // finite poses, times in range: the rates overflow T
-                    throw std::runtime_error(times.at(lines[i]) + ": the " + quantity_of(k) + " at t = " + std::to_string(part[i]) +
-                                             " overflows a " + (std::is_same_v<T, float> ? "float" : "double"));
+                {
+                    std::string msg = times.at(lines[i]) + ": the " + quantity_of(k) + " at t = ";
+                    put_number(msg, part[i]);
+                    throw std::runtime_error(msg + " overflows a " + (std::is_same_v<T, float> ? "float" : "double"));
+                }
             for (int k = 0; k < 20; ++k) {
                 put_number(text, row[k]);
                 text.push_back(k == 19 ? '\n' : ',');

@@ -26,17 +26,8 @@ namespace {
 
 constexpr tframe::Isa kIsa = tframe::Isa::TFRAME_ARCH_ISA;
 
-/// The lane architecture of entry I, and the policy of the kernel on it.
-template <tframe::Isa I>
-struct ArchOf;
-#define TFRAME_ISA_ARCH(name, lanes, check)  \
-    template <>                              \
-    struct ArchOf<tframe::Isa::name> {       \
-        using type = lanes;                  \
-    };
-TFRAME_ISA_LIST(TFRAME_ISA_ARCH)
-#undef TFRAME_ISA_ARCH
-
+/// The policy of the kernel on a lane architecture (src/lanes.hpp's ArchOf gives entry
+/// I's architecture).
 template <class T, class Arch>
 struct PolicyOf {
     using type = SimdPolicy<T, Arch>;
@@ -46,7 +37,7 @@ struct PolicyOf<T, tframe::detail::scalar_lanes> {
     using type = ScalarPolicy<T>;
 };
 template <class T>
-using Policy = typename PolicyOf<T, typename ArchOf<kIsa>::type>::type;
+using Policy = typename PolicyOf<T, typename tframe::detail::ArchOf<kIsa>::type>::type;
 
 }  // namespace
 

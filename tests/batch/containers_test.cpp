@@ -183,6 +183,14 @@ void expect_every_interop_round_trips(RandomFrames<T>& rnd) {
     EXPECT_EQ(records[K], T(42)) << what;
     EXPECT_EQ(records[(K + 2) + 1], batch.component(1)[1]) << what;
     EXPECT_TRUE(approx_equal(import_strided<kind>(records.data(), n, stride), batch, T(0))) << what;
+    // A stride shorter than one record (say, given in elements instead of bytes) would
+    // read overlapping records and write over the previous ones: refused.
+    EXPECT_THROW((void)import_strided<kind>(records.data(), n, K + 2), std::invalid_argument) << what;
+    EXPECT_THROW(export_strided(batch, records.data(), K * sizeof(T) - 1), std::invalid_argument) << what;
+    EXPECT_THROW((void)import_strided<kind>(records.data(), 3, std::numeric_limits<std::size_t>::max() / 2),
+                 std::invalid_argument)
+        << what;
+    EXPECT_NO_THROW((void)import_strided<kind>(records.data(), 1, 0)) << what;  // one record: any stride
     // A K×N matrix (one element per column) and back.
     const Eigen::Matrix<T, int(K), Eigen::Dynamic> m = export_matrix(batch);
     EXPECT_EQ(m(Eigen::Index(K - 1), 5), batch.component(K - 1)[5]) << what;

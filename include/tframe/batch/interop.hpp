@@ -11,6 +11,7 @@
 #include <array>
 #include <cstddef>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -86,12 +87,26 @@ SoaView<const std::remove_const_t<T>, K> subview(const SoaRef<T, K>& batch, std:
 
 // ---- array-of-structs records ----
 
+namespace detail {
+/// Records `stride` bytes apart must not overlap (a stride in elements instead of bytes
+/// would read or write garbage), and n of them must fit the address space.
+inline void check_stride(const char* fn, std::size_t n, std::size_t stride, std::size_t record) {
+    if (n > 1 && stride < record)
+        throw std::invalid_argument(std::string(fn) + ": stride_bytes " + std::to_string(stride) +
+                                    " is shorter than one record (" + std::to_string(record) + " bytes)");
+    if (n > 1 && stride > (std::numeric_limits<std::size_t>::max() - record) / (n - 1))
+        throw std::invalid_argument(std::string(fn) + ": " + std::to_string(n) + " records " + std::to_string(stride) +
+                                    " bytes apart overflow the address space");
+}
+}  // namespace detail
+
 /// Imports n elements of a kind from records `stride_bytes` apart whose first
 /// components(kind) values of type T are the element's components (e.g. PCL's 16-byte
 /// PointXYZ: points, stride 16).
 template <Kind kind = Kind::point, class T>
 Soa<T, components(kind)> import_strided(const T* first, std::size_t n, std::size_t stride_bytes) {
     constexpr std::size_t K = components(kind);
+    detail::check_stride("tframe::import_strided", n, stride_bytes, K * sizeof(T));
     Soa<T, K> out(n);
     const auto* base = reinterpret_cast<const unsigned char*>(first);
     for (std::size_t i = 0; i < n; ++i) {
@@ -105,6 +120,7 @@ Soa<T, components(kind)> import_strided(const T* first, std::size_t n, std::size
 /// other bytes alone.
 template <class U, std::size_t K, class T = std::remove_const_t<U>>
 void export_strided(const SoaRef<U, K>& batch, T* first, std::size_t stride_bytes) {
+    detail::check_stride("tframe::export_strided", batch.size(), stride_bytes, K * sizeof(T));
     auto* base = reinterpret_cast<unsigned char*>(first);
     for (std::size_t i = 0; i < batch.size(); ++i) {
         T record[K];
