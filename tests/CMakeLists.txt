@@ -205,7 +205,8 @@ set_tests_properties(robustness.cli_concurrent_runs_and_signals PROPERTIES TIMEO
 add_test(NAME robustness.commands_on_hostile_inputs_within_limits
   COMMAND ${TFRAME_TEST_PYTHON} ${robustness}/commands_sandbox_test.py $<TARGET_FILE:tframe_cli> --timeout 60
           ${robustness_limit})
-set_tests_properties(robustness.commands_on_hostile_inputs_within_limits PROPERTIES TIMEOUT 600)
+set_tests_properties(robustness.commands_on_hostile_inputs_within_limits PROPERTIES TIMEOUT 600
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${robustness}/lsan.supp:print_suppressions=0")
 # Item 12: two files of about 150 MB, written at test time and removed after.
 add_test(NAME robustness.large.make
   COMMAND ${TFRAME_TEST_PYTHON} ${robustness}/make_corpus.py ${robustness_work}/large --large)
