@@ -23,6 +23,26 @@
 namespace tframe::detail {
 namespace {
 
+/// A value known at compile time, as a function argument (std::integral_constant, which
+/// this file may not use): converts to V wherever a constant is needed.
+template <auto V>
+struct Constant {
+    constexpr operator decltype(V)() const { return V; }
+};
+
+/// Calls f(Constant<b_0>{}, Constant<b_1>{}, ...) for the run-time flags b_0, b_1, ...:
+/// the flags are tested here, once per call, so the loop f picks (`pass<b_0, b_1>(...)`)
+/// is specialized on them and has no branch.
+template <class F>
+TFRAME_DETAIL_FORCE_INLINE void with_flags(const F& f) {
+    f();
+}
+template <class F, class... Flags>
+TFRAME_DETAIL_FORCE_INLINE void with_flags(const F& f, bool flag, Flags... flags) {
+    const auto bind = [&](auto c) { with_flags([&](auto... cs) { f(c, cs...); }, flags...); };
+    flag ? bind(Constant<true>{}) : bind(Constant<false>{});
+}
+
 template <class T, class L>
 struct Kernels {
     using S = typename L::S;
@@ -77,9 +97,33 @@ struct Kernels {
         store4(out + layout::rot_dtdt, i, m.rot.q_dtdt);
     }
 
+    // ---- one rigid transform × many points: the bandwidth-bound workhorse ----
+    static void transform_points(const T* rt, const T* const* in, T* const* out, std::size_t begin,
+                                 std::size_t end) {
+        M3<S> R;
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) R.m[a][b] = L::broadcast(rt[3 * a + b]);
+        const V3<S> t{L::broadcast(rt[9]), L::broadcast(rt[10]), L::broadcast(rt[11])};
+        const T *x = in[0], *y = in[1], *z = in[2];
+        T *ox = out[0], *oy = out[1], *oz = out[2];
+        const auto one = [&](std::size_t i) {
+            const V3<S> p = point_to_parent(V3<S>{L::load_once(x + i), L::load_once(y + i), L::load_once(z + i)}, t, R);
+            L::store(ox + i, p.x);
+            L::store(oy + i, p.y);
+            L::store(oz + i, p.z);
+        };
+        // Two registers per iteration: half the loop overhead, where it shows (in L1).
+        std::size_t i = begin;
+        for (; i + 2 * W <= end; i += 2 * W) {
+            one(i);
+            one(i + W);
+        }
+        if (i < end) one(i);
+    }
+
     // ---- chains: X_0 >> X_1 >> ... with X_k = inverted_k ? !s_k : s_k ----
     //
-    // A chain runs in blocks (below), one pass per operand: each pass is a
+    // A chain runs in blocks (chain() below), one pass per operand: each pass is a
     // straight-line loop specialized (by template) on the operand's kind, combining the
     // running result (the first operand, or a block buffer in cache) with the next operand,
     // and writing the buffer, or the output after the last operand. A single loop over a
@@ -94,16 +138,6 @@ struct Kernels {
     static constexpr std::size_t kMovingBlock = 1024 / sizeof(T);
     static constexpr std::size_t kBlock = 4096 / sizeof(T);
 
-    /// The running result of a chain as an operand over the block buffer.
-    template <std::size_t N>
-    static Operand<T> buffer_operand(T (*buf)[N], std::size_t comps, bool moving) {
-        Operand<T> op{};
-        for (std::size_t k = 0; k < comps; ++k) op.comp[k] = buf[k];
-        op.moving = moving;
-        op.index_mask = ~std::size_t(0);
-        return op;
-    }
-
     /// An operand moved on by `shift` elements (broadcasts stay), for one block; its
     /// first `comps` components are the ones used (all set).
     static Operand<T> at(Operand<T> op, std::size_t shift, std::size_t comps) {
@@ -112,6 +146,132 @@ struct Kernels {
         return op;
     }
     static std::size_t frame_comps(const Operand<T>& op) { return op.moving ? 21 : 7; }
+
+    /// What a pass reads as the running result: an operand at rest (ω = α = 0), a
+    /// moving operand or the buffer as a chain's first step wrote it (q̇, q̈), or the
+    /// buffer as a pass wrote it (moving frames: in rates form, ω and α).
+    enum class Acc { rigid, moving, rates };
+
+    /// The one driver of the four chains. Per block of Chain::block elements: the running
+    /// result starts as the source (Chain::from_source: points) or as the first operand,
+    /// read in place unless it is inverted or alone (then Chain::first writes !X_0 or X_0
+    /// into the buffer, or into the output when it is alone); every further operand is
+    /// one Chain::pass from the running result into the buffer, the last one into the
+    /// output. Chain::comps is the number of arrays of the running result and the output,
+    /// Chain::op_comps(op) those an operand's passes read.
+    template <class Chain>
+    static void chain(const Operand<T>* src, const Operand<T>* ops, std::size_t count, T* const* out,
+                      std::size_t begin, std::size_t end) {
+        constexpr std::size_t C = Chain::comps, B = Chain::block;
+        T buf[C][B];
+        T* buf_out[C];
+        Operand<T> acc_buf{};
+        for (std::size_t k = 0; k < C; ++k) acc_buf.comp[k] = buf_out[k] = buf[k];
+        acc_buf.index_mask = ~std::size_t(0);
+        for (std::size_t blk = begin; blk < end; blk += B) {
+            const std::size_t n = end - blk < B ? end - blk : B;
+            T* dst_out[C];
+            for (std::size_t k = 0; k < C; ++k) dst_out[k] = out[k] + blk;
+            const Operand<T>* rest = ops;
+            std::size_t passes = count;
+            Operand<T> first;
+            if constexpr (Chain::from_source) {
+                first = at(*src, blk, C);
+            } else {
+                first = at(ops[0], blk, Chain::op_comps(ops[0]));
+                ++rest, --passes;
+            }
+            const Operand<T>* acc = &first;
+            Acc kind = first.moving ? Acc::moving : Acc::rigid;
+            if constexpr (!Chain::from_source) {
+                if (first.inverted || passes == 0) {
+                    Chain::first(first, passes == 0 ? dst_out : buf_out, n);
+                    acc = &acc_buf;
+                    kind = Acc::moving;
+                }
+            }
+            for (std::size_t k = 0; k < passes; ++k) {
+                const Operand<T> op = at(rest[k], blk, Chain::op_comps(rest[k]));
+                const bool last = k + 1 == passes;
+                Chain::pass(kind, *acc, op, last ? dst_out : buf_out, n, last);
+                acc = &acc_buf;
+                kind = Acc::rates;
+            }
+        }
+    }
+
+    // ---- the passes of each chain ----
+
+    /// Points through frames: dst = acc >> op (position only).
+    template <bool Inv>
+    static void point_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
+        for (std::size_t i = 0; i < n; i += W) {
+            const V3<S> p = load3(acc, 0, i);
+            const Pose<S> f = pose(op, i);
+            const M3<S> R = rotmat(f.q);
+            store3(dst, i, Inv ? point_to_local(p, f.r, R) : point_to_parent(p, f.r, R));
+        }
+    }
+    struct PointChain {
+        static constexpr std::size_t comps = 3, block = kBlock;
+        static constexpr bool from_source = true;
+        static std::size_t op_comps(const Operand<T>&) { return 7; }
+        static void pass(Acc, const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n, bool) {
+            with_flags([&](auto inv) { point_pass<inv>(acc, op, dst, n); }, op.inverted);
+        }
+    };
+
+    /// Moving points through moving frames: dst = acc >> op (position, velocity,
+    /// acceleration).
+    template <bool OpMoving, bool Inv>
+    static void moving_point_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
+        for (std::size_t i = 0; i < n; i += W) {
+            const PointState<S> p{load3(acc, 0, i), load3(acc, 3, i), load3(acc, 6, i)};
+            const MovingState<S> f = state<OpMoving>(op, i);
+            const M3<S> R = rotmat(f.rot.q);
+            const PointState<S> r = Inv ? moving_point_to_local(p, f, R) : moving_point_to_parent(p, f, R);
+            store3(dst, i, r.p);
+            store3(dst + 3, i, r.v);
+            store3(dst + 6, i, r.a);
+        }
+    }
+    struct MovingPointChain {
+        static constexpr std::size_t comps = 9, block = kMovingBlock;
+        static constexpr bool from_source = true;
+        static std::size_t op_comps(const Operand<T>& op) { return frame_comps(op); }
+        static void pass(Acc, const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n, bool) {
+            with_flags([&](auto moving, auto inv) { moving_point_pass<moving, inv>(acc, op, dst, n); }, op.moving,
+                       op.inverted);
+        }
+    };
+
+    /// Frames: dst = acc >> op, or dst = op or !op for the first.
+    template <bool Inv>
+    static void pose_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
+        for (std::size_t i = 0; i < n; i += W) {
+            const Pose<S> a = pose(acc, i), f = pose(op, i);
+            const M3<S> R = rotmat(f.q);
+            store_state(dst, i, Inv ? relative(a, f, R) : compose(a, f, R));
+        }
+    }
+    template <bool Inv>
+    static void pose_first(const Operand<T>& op, T* const* dst, std::size_t n) {
+        for (std::size_t i = 0; i < n; i += W) {
+            const Pose<S> f = pose(op, i);
+            store_state(dst, i, Inv ? invert(f, rotmat(f.q)) : f);
+        }
+    }
+    struct FrameChain {
+        static constexpr std::size_t comps = 7, block = kBlock;
+        static constexpr bool from_source = false;
+        static std::size_t op_comps(const Operand<T>&) { return 7; }
+        static void first(const Operand<T>& op, T* const* dst, std::size_t n) {
+            with_flags([&](auto inv) { pose_first<inv>(op, dst, n); }, op.inverted);
+        }
+        static void pass(Acc, const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n, bool) {
+            with_flags([&](auto inv) { pose_pass<inv>(acc, op, dst, n); }, op.inverted);
+        }
+    };
 
     template <bool Moving>
     TFRAME_DETAIL_FORCE_INLINE static PointState<S> origin(const Operand<T>& op, std::size_t i) {
@@ -147,9 +307,7 @@ struct Kernels {
         store3(out + layout::rot_dtdt, i, m.rot.al);
     }
 
-    /// The running result of a chain: a rigid operand (at rest: ω = α = 0), a moving
-    /// operand (q̇, q̈, converted), or the block buffer in rates form.
-    enum class Acc { rigid, moving, rates };
+    /// The running result of a moving-frame chain in rates form, whatever Acc it is.
     template <Acc K>
     TFRAME_DETAIL_FORCE_INLINE static MovingRates<S> running(const Operand<T>& op, std::size_t i) {
         if constexpr (K == Acc::rates) {
@@ -162,7 +320,7 @@ struct Kernels {
         }
     }
 
-    /// dst[0, n) = acc >> op (or acc << op when Inv).
+    /// Moving frames: dst[0, n) = acc >> op (or acc << op when Inv).
     ///
     /// A single composition (an operand in, q̇, q̈ out) is compose() (relative()) of
     /// kinematics.hpp on MovingStates, the scalar classes' formula, evaluated as its two
@@ -221,195 +379,48 @@ struct Kernels {
         }
     }
 
-    template <Acc K, bool OutRates>
-    static void moving_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
-        if (op.moving)
-            op.inverted ? moving_pass<K, true, true, OutRates>(acc, op, dst, n)
-                        : moving_pass<K, true, false, OutRates>(acc, op, dst, n);
-        else
-            op.inverted ? moving_pass<K, false, true, OutRates>(acc, op, dst, n)
-                        : moving_pass<K, false, false, OutRates>(acc, op, dst, n);
-    }
-    template <Acc K>
-    static void moving_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n, bool last) {
-        last ? moving_pass<K, false>(acc, op, dst, n) : moving_pass<K, true>(acc, op, dst, n);
-    }
-
     /// A chain of moving frames: the running result stays in the block buffer in rates
-    /// form (RotationRates: ω, α compose with fewer operations than q̇, q̈) from the
-    /// first pass to the last, which converts back.
-    static void chain_moving_frames(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t begin,
-                                    std::size_t end) {
-        T buf[21][kMovingBlock];
-        const Operand<T> acc_buf = buffer_operand(buf, 21, true);
-        T* const buf_out[21] = {buf[0],  buf[1],  buf[2],  buf[3],  buf[4],  buf[5],  buf[6],
-                                buf[7],  buf[8],  buf[9],  buf[10], buf[11], buf[12], buf[13],
-                                buf[14], buf[15], buf[16], buf[17], buf[18], buf[19], buf[20]};
-        for (std::size_t blk = begin; blk < end; blk += kMovingBlock) {
-            const std::size_t n = end - blk < kMovingBlock ? end - blk : kMovingBlock;
-            T* dst_out[21];
-            for (std::size_t k = 0; k < 21; ++k) dst_out[k] = out[k] + blk;
-            const Operand<T> first = at(ops[0], blk, frame_comps(ops[0]));
-            // The running result starts as the first operand itself, unless it is inverted
-            // (then !first is written to the buffer, as q̇, q̈).
-            const Operand<T>* acc = &first;
-            Acc kind = first.moving ? Acc::moving : Acc::rigid;
-            if (first.inverted || count == 1) {
-                T* const* dst = count == 1 ? dst_out : buf_out;
-                if (first.moving)
-                    first.inverted ? moving_first<true, true>(first, dst, n) : moving_first<true, false>(first, dst, n);
-                else
-                    first.inverted ? moving_first<false, true>(first, dst, n) : moving_first<false, false>(first, dst, n);
-                acc = &acc_buf;
-                kind = Acc::moving;
-            }
-            for (std::size_t k = 1; k < count; ++k) {
-                const Operand<T> op = at(ops[k], blk, frame_comps(ops[k]));
-                const bool last = k + 1 == count;
-                T* const* dst = last ? dst_out : buf_out;
-                switch (kind) {
-                    case Acc::rigid: moving_pass<Acc::rigid>(*acc, op, dst, n, last); break;
-                    case Acc::moving: moving_pass<Acc::moving>(*acc, op, dst, n, last); break;
-                    case Acc::rates: moving_pass<Acc::rates>(*acc, op, dst, n, last); break;
-                }
-                acc = &acc_buf;
-                kind = Acc::rates;
+    /// form from the first pass to the last, which converts back (moving_pass).
+    struct MovingFrameChain {
+        static constexpr std::size_t comps = 21, block = kMovingBlock;
+        static constexpr bool from_source = false;
+        static std::size_t op_comps(const Operand<T>& op) { return frame_comps(op); }
+        static void first(const Operand<T>& op, T* const* dst, std::size_t n) {
+            with_flags([&](auto moving, auto inv) { moving_first<moving, inv>(op, dst, n); }, op.moving,
+                       op.inverted);
+        }
+        static void pass(Acc kind, const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n,
+                         bool last) {
+            const auto with_kind = [&](auto k) {
+                with_flags([&](auto moving, auto inv, auto out_rates) {
+                    moving_pass<k, moving, inv, out_rates>(acc, op, dst, n);
+                }, op.moving, op.inverted, !last);
+            };
+            switch (kind) {
+                case Acc::rigid: return with_kind(Constant<Acc::rigid>{});
+                case Acc::moving: return with_kind(Constant<Acc::moving>{});
+                case Acc::rates: return with_kind(Constant<Acc::rates>{});
             }
         }
-    }
+    };
 
-    template <bool Inv>
-    static void pose_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
-        for (std::size_t i = 0; i < n; i += W) {
-            const Pose<S> a = pose(acc, i), f = pose(op, i);
-            const M3<S> R = rotmat(f.q);
-            store_state(dst, i, Inv ? relative(a, f, R) : compose(a, f, R));
-        }
-    }
-    template <bool Inv>
-    static void pose_first(const Operand<T>& op, T* const* dst, std::size_t n) {
-        for (std::size_t i = 0; i < n; i += W) {
-            const Pose<S> f = pose(op, i);
-            store_state(dst, i, Inv ? invert(f, rotmat(f.q)) : f);
-        }
-    }
-
-    static void chain_frames(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t begin,
-                             std::size_t end) {
-        T buf[7][kBlock];
-        const Operand<T> acc_buf = buffer_operand(buf, 7, false);
-        T* const buf_out[7] = {buf[0], buf[1], buf[2], buf[3], buf[4], buf[5], buf[6]};
-        for (std::size_t blk = begin; blk < end; blk += kBlock) {
-            const std::size_t n = end - blk < kBlock ? end - blk : kBlock;
-            T* dst_out[7];
-            for (std::size_t k = 0; k < 7; ++k) dst_out[k] = out[k] + blk;
-            const Operand<T> first = at(ops[0], blk, 7);
-            const Operand<T>* acc = &first;
-            if (first.inverted || count == 1) {
-                T* const* dst = count == 1 ? dst_out : buf_out;
-                first.inverted ? pose_first<true>(first, dst, n) : pose_first<false>(first, dst, n);
-                acc = &acc_buf;
-            }
-            for (std::size_t k = 1; k < count; ++k) {
-                const Operand<T> op = at(ops[k], blk, 7);
-                T* const* dst = k + 1 == count ? dst_out : buf_out;
-                op.inverted ? pose_pass<true>(*acc, op, dst, n) : pose_pass<false>(*acc, op, dst, n);
-                acc = &acc_buf;
-            }
-        }
-    }
-
-    // ---- one rigid transform × many points: the bandwidth-bound workhorse ----
-    static void transform_points(const T* rt, const T* const* in, T* const* out, std::size_t begin,
-                                 std::size_t end) {
-        M3<S> R;
-        for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b) R.m[a][b] = L::broadcast(rt[3 * a + b]);
-        const V3<S> t{L::broadcast(rt[9]), L::broadcast(rt[10]), L::broadcast(rt[11])};
-        const T *x = in[0], *y = in[1], *z = in[2];
-        T *ox = out[0], *oy = out[1], *oz = out[2];
-        const auto one = [&](std::size_t i) {
-            const V3<S> p = point_to_parent(V3<S>{L::load_once(x + i), L::load_once(y + i), L::load_once(z + i)}, t, R);
-            L::store(ox + i, p.x);
-            L::store(oy + i, p.y);
-            L::store(oz + i, p.z);
-        };
-        // Two registers per iteration: half the loop overhead, where it shows (in L1).
-        std::size_t i = begin;
-        for (; i + 2 * W <= end; i += 2 * W) {
-            one(i);
-            one(i + W);
-        }
-        if (i < end) one(i);
-    }
-
-    // ---- points through chains (blocked passes, as for frames) ----
-
-    template <bool Inv>
-    static void point_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
-        for (std::size_t i = 0; i < n; i += W) {
-            const V3<S> p = load3(acc, 0, i);
-            const Pose<S> f = pose(op, i);
-            const M3<S> R = rotmat(f.q);
-            store3(dst, i, Inv ? point_to_local(p, f.r, R) : point_to_parent(p, f.r, R));
-        }
-    }
+    // ---- the entry points (KernelTable) ----
 
     static void chain_points(const Operand<T>& src, const Operand<T>* ops, std::size_t count, T* const* out,
                              std::size_t begin, std::size_t end) {
-        T buf[3][kBlock];
-        const Operand<T> acc_buf = buffer_operand(buf, 3, false);
-        T* const buf_out[3] = {buf[0], buf[1], buf[2]};
-        for (std::size_t blk = begin; blk < end; blk += kBlock) {
-            const std::size_t n = end - blk < kBlock ? end - blk : kBlock;
-            T* const dst_out[3] = {out[0] + blk, out[1] + blk, out[2] + blk};
-            const Operand<T> first = at(src, blk, 3);
-            const Operand<T>* acc = &first;
-            for (std::size_t k = 0; k < count; ++k) {
-                const Operand<T> op = at(ops[k], blk, 7);
-                T* const* dst = k + 1 == count ? dst_out : buf_out;
-                op.inverted ? point_pass<true>(*acc, op, dst, n) : point_pass<false>(*acc, op, dst, n);
-                acc = &acc_buf;
-            }
-        }
+        chain<PointChain>(&src, ops, count, out, begin, end);
     }
-
-    template <bool OpMoving, bool Inv>
-    static void moving_point_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
-        for (std::size_t i = 0; i < n; i += W) {
-            const PointState<S> p{load3(acc, 0, i), load3(acc, 3, i), load3(acc, 6, i)};
-            const MovingState<S> f = state<OpMoving>(op, i);
-            const M3<S> R = rotmat(f.rot.q);
-            const PointState<S> r = Inv ? moving_point_to_local(p, f, R) : moving_point_to_parent(p, f, R);
-            store3(dst, i, r.p);
-            store3(dst + 3, i, r.v);
-            store3(dst + 6, i, r.a);
-        }
-    }
-
     static void chain_moving_points(const Operand<T>& src, const Operand<T>* ops, std::size_t count,
                                     T* const* out, std::size_t begin, std::size_t end) {
-        T buf[9][kMovingBlock];
-        const Operand<T> acc_buf = buffer_operand(buf, 9, false);
-        T* const buf_out[9] = {buf[0], buf[1], buf[2], buf[3], buf[4], buf[5], buf[6], buf[7], buf[8]};
-        for (std::size_t blk = begin; blk < end; blk += kMovingBlock) {
-            const std::size_t n = end - blk < kMovingBlock ? end - blk : kMovingBlock;
-            T* dst_out[9];
-            for (std::size_t k = 0; k < 9; ++k) dst_out[k] = out[k] + blk;
-            const Operand<T> first = at(src, blk, 9);
-            const Operand<T>* acc = &first;
-            for (std::size_t k = 0; k < count; ++k) {
-                const Operand<T> op = at(ops[k], blk, frame_comps(ops[k]));
-                T* const* dst = k + 1 == count ? dst_out : buf_out;
-                if (op.moving)
-                    op.inverted ? moving_point_pass<true, true>(*acc, op, dst, n)
-                                : moving_point_pass<true, false>(*acc, op, dst, n);
-                else
-                    op.inverted ? moving_point_pass<false, true>(*acc, op, dst, n)
-                                : moving_point_pass<false, false>(*acc, op, dst, n);
-                acc = &acc_buf;
-            }
-        }
+        chain<MovingPointChain>(&src, ops, count, out, begin, end);
+    }
+    static void chain_frames(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t begin,
+                             std::size_t end) {
+        chain<FrameChain>(nullptr, ops, count, out, begin, end);
+    }
+    static void chain_moving_frames(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t begin,
+                                    std::size_t end) {
+        chain<MovingFrameChain>(nullptr, ops, count, out, begin, end);
     }
 
     static KernelTable<T> table(Isa isa) {
