@@ -4,22 +4,9 @@
 // instantiates src/kernels.hpp with the entry's lanes, so no code for this ISA leaks
 // into a symbol another translation unit could link to.
 #include "src/kernels.hpp"
-#include "src/lanes.hpp"
-
-#ifndef TFRAME_ARCH_ISA
-#error "compile with -DTFRAME_ARCH_ISA=<an entry of TFRAME_ISA_LIST>"
-#endif
+#include "src/per_isa.hpp"
 
 namespace tframe::detail {
-
-namespace {
-
-constexpr Isa kIsa = Isa::TFRAME_ARCH_ISA;
-
-template <class T>
-using Lanes = LanesFor<T, kIsa>;
-
-}  // namespace
 
 template <>
 const KernelTable<float>& kernels_for<float, kIsa>() {

@@ -11,24 +11,18 @@
 #include <cmath>
 #include <type_traits>
 
-#include "src/lanes.hpp"
+#include "src/per_isa.hpp"
 #include "src/robot/fill_impl.hpp"
-
-#ifndef TFRAME_ARCH_ISA
-#error "compile with -DTFRAME_ARCH_ISA=<an entry of TFRAME_ISA_LIST>"
-#endif
 
 namespace tframe::detail {
 
 namespace {
 
-constexpr Isa kIsa = Isa::TFRAME_ARCH_ISA;
-
 /// The entry's lanes (load, store, width) and sin/cos: std:: on plain T, xsimd's on
 /// registers.
 template <class T>
-struct FillOps : LanesFor<T, kIsa> {
-    using S = typename LanesFor<T, kIsa>::S;
+struct FillOps : Lanes<T> {
+    using S = typename Lanes<T>::S;
     static void sincos(const S& x, S& s, S& c) {
         if constexpr (std::is_same_v<S, T>) {
             s = std::sin(x), c = std::cos(x);

@@ -13,18 +13,12 @@
 
 #include <type_traits>
 
-#include "src/lanes.hpp"
+#include "src/per_isa.hpp"
 #include "src/trajectory/kernel.hpp"
 #include "tframe/detail/batch_kernels.hpp"
 
-#ifndef TFRAME_ARCH_ISA
-#error "compile with -DTFRAME_ARCH_ISA=<an entry of TFRAME_ISA_LIST>"
-#endif
-
 namespace {
 #include "src/trajectory/kernel_impl.hpp"
-
-constexpr tframe::Isa kIsa = tframe::Isa::TFRAME_ARCH_ISA;
 
 /// The policy of the kernel on a lane architecture (src/lanes.hpp's ArchOf gives entry
 /// I's architecture).
@@ -37,7 +31,7 @@ struct PolicyOf<T, tframe::detail::scalar_lanes> {
     using type = ScalarPolicy<T>;
 };
 template <class T>
-using Policy = typename PolicyOf<T, typename tframe::detail::ArchOf<kIsa>::type>::type;
+using Policy = typename PolicyOf<T, typename tframe::detail::ArchOf<tframe::detail::kIsa>::type>::type;
 
 }  // namespace
 
