@@ -303,7 +303,7 @@ Setup parse_setup(const ParsedArgs& a) {
 }  // namespace
 
 int deskew_command(int argc, char** argv) {
-    try {
+    return run_command(kDeskewUsage, [&] {
         const ParsedArgs a = parse_args(argc, argv,
                                         {"--trajectory", "--time-field", "--time-unit", "--time-offset", "--ref", "--to",
                                          "--out-frame", "--body", "--interp", "--extrinsic-pos", "--extrinsic-rot",
@@ -319,13 +319,7 @@ int deskew_command(int argc, char** argv) {
         const Columns c = find_columns(header, s);
         const ply::Type xt = header.elements[c.element].properties[c.x].type;
         return xt == ply::Type::float32 ? run<float>(s, c) : run<double>(s, c);
-    } catch (const UsageError& e) {
-        std::fprintf(stderr, "tframe: %s\nusage:\n%s", e.what(), kDeskewUsage);
-        return 2;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "tframe: %s\n", e.what());
-        return 1;
-    }
+    });
 }
 
 }  // namespace tframe::cli

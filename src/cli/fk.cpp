@@ -32,6 +32,7 @@
 #include "tframe/detail/messages.hpp"
 #include "tframe/output_file.hpp"
 #include "tframe/robot.hpp"
+#include "commands.hpp"
 #include "options.hpp"
 #include "progress.hpp"
 #include "text_output.hpp"
@@ -46,10 +47,6 @@ using tframe::cli::UsageError;
 struct FkError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
-
-constexpr const char* kFkUsage =
-    "usage: tframe fk ROBOT.urdf --joints TRAJ.csv --frames F1,F2,... [--base LINK] [--float] [--out OUT.csv]\n"
-    "                 [--threads N] [--chunk ROWS] [--quiet]\n";
 
 struct FkOptions {
     std::string urdf, joints, out, base;
@@ -282,18 +279,16 @@ int run_fk(const FkOptions& o) {
 
 }  // namespace
 
+const char* const tframe::cli::kFkUsage =
+    "  tframe fk ROBOT.urdf --joints TRAJ.csv --frames F1,F2,... [--base LINK] [--float] [--out OUT.csv]\n"
+    "         [--threads N] [--chunk ROWS] [--quiet]\n";
+
 /// `tframe fk …` (argv[1] is "fk"); returns the exit code.
-int fk_command(int argc, char** argv) {
-    try {
+int tframe::cli::fk_command(int argc, char** argv) {
+    return run_command(kFkUsage, [&] {
         const FkOptions o = parse_fk(argc, argv);
         std::optional<tbb::global_control> limit;
         if (o.threads) limit.emplace(tbb::global_control::max_allowed_parallelism, *o.threads);
         return o.use_float ? run_fk<float>(o) : run_fk<double>(o);
-    } catch (const UsageError& e) {
-        std::fprintf(stderr, "tframe fk: %s\n%s", e.what(), kFkUsage);
-        return 2;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "tframe: %s\n", e.what());
-        return 1;
-    }
+    });
 }

@@ -57,16 +57,12 @@ using tframe::cli::UsageError;
 /// Values held per chunk while a file streams through (its records in their own types).
 constexpr std::size_t kChunkBytes = std::size_t(256) << 10;
 
-constexpr const char* kUsage =
-    "usage:\n"
-    "  tframe info IN.ply\n"
-    "  tframe transform IN.ply OUT.ply [--pos x,y,z] [--rot w,x,y,z | --rpy roll,pitch,yaw | --axis-angle x,y,z,deg]\n"
-    "  tframe transform IN.ply OUT.ply --chain CHAIN.json [--from FRAME] [--to FRAME]\n"
-    "  tframe fk ROBOT.urdf --joints TRAJ.csv --frames F1,F2,... [--base LINK] [--float] [--out OUT.csv]\n"
-    "  tframe trajectory POSES.tum --at TIMES.csv [--interp linear|cubic] [--float] [--out OUT.csv]\n"
-    "  tframe deskew IN.ply OUT.ply --trajectory POSES.tum [--time-field NAME] [--time-unit s|ms|us|ns]\n"
-    "         [--time-offset SECONDS] [--out-frame sensor|world] [--ref start|mid|end|SECONDS] [--interp linear|cubic]\n"
-    "         [--extrinsic-pos x,y,z --extrinsic-rot w,x,y,z | --chain FILE --from SENSOR --body BODY]\n"
+/// The usage of every command: info and transform here, the others from their files.
+const std::string kUsage =
+    std::string("  tframe info IN.ply\n"
+                "  tframe transform IN.ply OUT.ply [--pos x,y,z] [--rot w,x,y,z | --rpy roll,pitch,yaw | --axis-angle x,y,z,deg]\n"
+                "  tframe transform IN.ply OUT.ply --chain CHAIN.json [--from FRAME] [--to FRAME]\n") +
+    tframe::cli::kFkUsage + tframe::cli::kTrajectoryUsage + tframe::cli::kDeskewUsage +
     "options: --ascii (write ascii; default binary_little_endian), --threads N, --chunk N (at most N vertices\n"
     "         per chunk; a chunk holds at most 256 KiB of values either way), --quiet (no progress bar)\n"
     "Angles: --rpy in radians, R = Rz(yaw) Ry(pitch) Rx(roll); --axis-angle in degrees.\n";
@@ -423,20 +419,18 @@ int transform(const ParsedArgs& o) {
 
 }  // namespace
 
-int fk_command(int argc, char** argv);  // src/cli/fk.cpp
-
 int main(int argc, char** argv) {
     remove_temporaries_on_signals();
-    try {
+    return tframe::cli::run_command(kUsage.c_str(), [&] {
         if (argc < 2) throw UsageError("no command");
         const std::string cmd = argv[1];
         if (cmd == "-h" || cmd == "--help" || cmd == "help") {
-            std::fputs(kUsage, stdout);
+            std::printf("usage:\n%s", kUsage.c_str());
             return 0;
         }
-        if (cmd == "fk") return fk_command(argc, argv);
-        if (cmd == "trajectory") return tframe::cli::trajectory_command(argc, argv);  // src/cli/trajectory.cpp
-        if (cmd == "deskew") return tframe::cli::deskew_command(argc, argv);          // src/cli/deskew.cpp
+        if (cmd == "fk") return tframe::cli::fk_command(argc, argv);
+        if (cmd == "trajectory") return tframe::cli::trajectory_command(argc, argv);
+        if (cmd == "deskew") return tframe::cli::deskew_command(argc, argv);
         const ParsedArgs o =
             tframe::cli::parse_args(argc, argv, {"--pos", "--rot", "--rpy", "--axis-angle", "--chain", "--from", "--to",
                                                  "--threads", "--chunk"},
@@ -449,11 +443,5 @@ int main(int argc, char** argv) {
                                      ": out of memory (a single record larger than the memory left?)");
         }
         throw UsageError("unknown command '" + cmd + "'");
-    } catch (const UsageError& e) {
-        std::fprintf(stderr, "tframe: %s\n%s", e.what(), kUsage);
-        return 2;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "tframe: %s\n", e.what());
-        return 1;
-    }
+    });
 }

@@ -150,7 +150,7 @@ void write_rows(const Trajectory<T>& traj, TimesReader& times, TextSink& sink, P
 }  // namespace
 
 int trajectory_command(int argc, char** argv) {
-    try {
+    return run_command(kTrajectoryUsage, [&] {
         const ParsedArgs a = parse_args(argc, argv, {"--at", "--interp", "--out"}, {"--float", "--quiet"});
         if (a.positional.size() != 1) throw UsageError("trajectory takes one trajectory file (TUM)");
         if (!a.has("--at")) throw UsageError("trajectory needs --at TIMES.csv");
@@ -170,13 +170,7 @@ int trajectory_command(int argc, char** argv) {
         else write_rows(Trajectory<double>::read_tum(poses, interp), times, sink, progress);
         sink.finish();
         return 0;
-    } catch (const UsageError& e) {
-        std::fprintf(stderr, "tframe: %s\nusage:\n%s", e.what(), kTrajectoryUsage);
-        return 2;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "tframe: %s\n", e.what());
-        return 1;
-    }
+    });
 }
 
 }  // namespace tframe::cli
