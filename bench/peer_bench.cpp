@@ -1,8 +1,10 @@
 // bench/peer_bench.cpp - the libraries a user transforms point clouds with today, beside
 // tframe in the same binary, on the same points, by the paired method (paired.hpp):
 //
-//   pair/points_vs_<peer>/<type>/t1/N:<n>   ratio = t(peer) / t(tframe): how many times
-//                                           faster tframe's call is than the peer's
+//   pair/points_vs_<peer>/<type>/t<k>/N:<n>   ratio = t(peer) / t(tframe): how many times
+//                                             faster tframe's call is than the peer's,
+//                                             both sides with k threads (a peer without
+//                                             threads runs its one; the label says so)
 //
 // base = the peer's call, subject = tframe's call computing the same result (the points
 // are copied into the peer's own layout once, outside the timing). Each row's label says
@@ -60,34 +62,52 @@ void counters(benchmark::State& st, std::size_t n) {
     st.counters["tframe_per_s"] = double(n) / (st.counters["subject_ns"] * 1e-9);
 }
 
-/// A peer row: skip with `why` when the peer is absent, else run body and add counters.
+/// "pair/<family>/<type>/t<threads>/N:<n>", the rows' names.
+std::string row_name(const std::string& family, const char* type, int threads, std::size_t n) {
+    return "pair/" + family + "/" + type + "/t" + std::to_string(threads) + "/N:" + std::to_string(n);
+}
+
+/// A peer row with tframe on `threads` TBB threads: skip with `why` when the peer is
+/// absent, else run body and add counters.
 template <class Body>
-void peer_row(const std::string& name, const std::string& label, std::size_t n, bool present, const std::string& why,
-              Body body) {
-    benchmark::RegisterBenchmark(("pair/" + name).c_str(), [=](benchmark::State& st) {
+void peer_row(const std::string& name, const std::string& label, std::size_t n, int threads, bool present,
+              const std::string& why, Body body) {
+    benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& st) {
         if (!present) {
             st.SkipWithError(why.c_str());
             return;
         }
         st.SetLabel(label);
         set_isa(available_isas().back());
-        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
         body(st);
         counters(st, n);
     })->MinTime(0.3);
 }
 
 const std::vector<std::size_t> kPeerSizes = {1'000, 100'000, 1'000'000, 10'000'000};
+/// The sizes of the 2-thread rows: those where a second thread can pay (out of cache).
+const std::vector<std::size_t> kTwoThreadSizes = {1'000'000, 10'000'000};
+
+/// (n, threads) of every peer row: each size on 1 thread, the large ones on 2 too.
+std::vector<std::pair<std::size_t, int>> peer_runs() {
+    std::vector<std::pair<std::size_t, int>> runs;
+    for (std::size_t n : kPeerSizes) runs.emplace_back(n, 1);
+    for (std::size_t n : kTwoThreadSizes) runs.emplace_back(n, 2);
+    return runs;
+}
 
 void register_pcl() {
     const bool present = !pcl_version().empty();
     const std::string why = "PCL was not found when the benchmark was built (Debian libpcl-dev)";
-    for (std::size_t n : kPeerSizes) {
-        const std::string sz = "/float/t1/N:" + std::to_string(n);
-        peer_row("points_vs_pcl" + sz,
-                 "PCL transformPointCloud: AoS PointXYZ (16 B a point), copies the cloud into out, then R p + t; "
-                 "tframe: out = pts >> f, SoA (12 B a point each way)",
-                 n, present, why, [n](benchmark::State& st) {
+    for (const auto& [size, thread_count] : peer_runs()) {
+        const std::size_t n = size;  // (named copies: a lambda cannot capture a binding before clang 16)
+        const int threads = thread_count;
+        const std::string alone = threads > 1 ? " (PCL's call has no threads: it runs on one)" : "";
+        peer_row(row_name("points_vs_pcl", "float", threads, n),
+                 "PCL transformPointCloud: AoS PointXYZ (16 B a point), copies the cloud into out, then R p + t" +
+                     alone + "; tframe: out = pts >> f, SoA (12 B a point each way)",
+                 n, threads, present, why, [n](benchmark::State& st) {
                      Cloud<float> c(n);
                      const Frame<float> f = peer_frame<float>();
                      const auto rt = detail::rigid_transform(f);
@@ -95,11 +115,13 @@ void register_pcl() {
                      paired(st, n, 1.0, [&] { pcl.transform(rt.data()); }, [&] { c.out = c.pts >> f; });
                  });
         if (n > 1'000'000) continue;  // (1 GB of PointNormal clouds)
-        peer_row("points_normals_vs_pcl" + sz,
+        peer_row(row_name("points_normals_vs_pcl", "float", threads, n),
                  "PCL transformPointCloudWithNormals: AoS PointNormal (48 B a point: xyz, normal, curvature, "
-                 "padding), copies the cloud, then R p + t and R n; tframe: positions and normals, two SoA passes "
-                 "(out = pts >> f; nout = nrm >> rotation), as tframe transform does",
-                 n, present, why, [n](benchmark::State& st) {
+                 "padding), copies the cloud, then R p + t and R n" +
+                     alone +
+                     "; tframe: positions and normals, two SoA passes (out = pts >> f; nout = nrm >> rotation), as "
+                     "tframe transform does",
+                 n, threads, present, why, [n](benchmark::State& st) {
                      Cloud<float> c(n, true);
                      const Frame<float> f = peer_frame<float>();
                      const Frame<float> rot(Vec3<float>::Zero(), f.rot());
@@ -117,52 +139,58 @@ void register_pcl() {
 void register_open3d() {
     const bool present = !open3d_version().empty();
     const std::string why = "Open3D was not found when the benchmark was built (Debian libopen3d-dev)";
-    for (std::size_t n : kPeerSizes) {
+    for (const auto& [size, thread_count] : peer_runs()) {
+        const std::size_t n = size;  // (named copies: a lambda cannot capture a binding before clang 16)
+        const int threads = thread_count;
+        const std::string omp = std::to_string(threads) + " OpenMP thread" + (threads > 1 ? "s" : "");
         // In place on both sides: Open3D's Transform has no out-of-place form. The frame is
         // a rotation and a millimetre step, applied again in every call (values stay bounded).
-        peer_row("points_inplace_vs_open3d_legacy/double/t1/N:" + std::to_string(n),
-                 "Open3D geometry::PointCloud::Transform (legacy, 1 OpenMP thread): AoS Eigen::Vector3d, a "
-                 "homogeneous 4x4 product per point, in place; tframe: pts >>= f, SoA double",
-                 n, present, why, [n](benchmark::State& st) {
+        peer_row(row_name("points_inplace_vs_open3d_legacy", "double", threads, n),
+                 "Open3D geometry::PointCloud::Transform (legacy, " + omp +
+                     "): AoS Eigen::Vector3d, a homogeneous 4x4 product per point, in place; tframe: pts >>= f, SoA "
+                     "double",
+                 n, threads, present, why, [n, threads](benchmark::State& st) {
                      Cloud<double> c(n);
                      const Frame<double> f = peer_frame<double>();
                      const auto rt = detail::rigid_transform(f);
                      Open3dClouds o3d(arrays(c.pts).data(), nullptr, n);
-                     paired(st, n, 1.0, [&] { o3d.transform_legacy(rt.data(), 1); }, [&] { c.pts >>= f; });
+                     paired(st, n, 1.0, [&] { o3d.transform_legacy(rt.data(), threads); }, [&] { c.pts >>= f; });
                  });
         if (n <= 1'000'000)
-            peer_row("points_normals_inplace_vs_open3d_legacy/double/t1/N:" + std::to_string(n),
-                     "Open3D geometry::PointCloud::Transform with normals (legacy, 1 OpenMP thread): AoS, points "
-                     "and normals through a homogeneous 4x4, in place; tframe: pts >>= f; nrm >>= rotation (SoA double)",
-                     n, present, why, [n](benchmark::State& st) {
+            peer_row(row_name("points_normals_inplace_vs_open3d_legacy", "double", threads, n),
+                     "Open3D geometry::PointCloud::Transform with normals (legacy, " + omp +
+                         "): AoS, points and normals through a homogeneous 4x4, in place; tframe: pts >>= f; "
+                         "nrm >>= rotation (SoA double)",
+                     n, threads, present, why, [n, threads](benchmark::State& st) {
                          Cloud<double> c(n, true);
                          const Frame<double> f = peer_frame<double>();
                          const Frame<double> rot(Vec3<double>::Zero(), f.rot());
                          const auto rt = detail::rigid_transform(f);
                          Open3dClouds o3d(arrays(c.pts).data(), arrays(c.nrm).data(), n);
-                         paired(st, n, 1.0, [&] { o3d.transform_legacy(rt.data(), 1); },
+                         paired(st, n, 1.0, [&] { o3d.transform_legacy(rt.data(), threads); },
                                 [&] {
                                     c.pts >>= f;
                                     c.nrm >>= rot;
                                 });
                      });
-        peer_row("points_inplace_vs_open3d_tensor/float/t1/N:" + std::to_string(n),
-                 "Open3D t::geometry::PointCloud::Transform (tensor, float32, CPU, 1 OpenMP thread): an (N, 3) "
-                 "row-major tensor, in place, with its dispatch per call; tframe: pts >>= f, SoA float",
-                 n, present, why, [n](benchmark::State& st) {
+        peer_row(row_name("points_inplace_vs_open3d_tensor", "float", threads, n),
+                 "Open3D t::geometry::PointCloud::Transform (tensor, float32, CPU, " + omp +
+                     "): an (N, 3) row-major tensor, in place, with its dispatch per call; tframe: pts >>= f, SoA "
+                     "float",
+                 n, threads, present, why, [n, threads](benchmark::State& st) {
                      Cloud<float> c(n);
                      const Frame<float> f = peer_frame<float>();
                      const auto rt = detail::rigid_transform(f);
                      Open3dClouds o3d(arrays(c.pts).data(), n);
-                     paired(st, n, 1.0, [&] { o3d.transform_tensor(rt.data(), 1); }, [&] { c.pts >>= f; });
+                     paired(st, n, 1.0, [&] { o3d.transform_tensor(rt.data(), threads); }, [&] { c.pts >>= f; });
                  });
     }
 }
 
-/// Eigen 3.4 on a Matrix3Xf (the idioms of the transform rows), paired.
+/// Eigen 3.4 on a Matrix3Xf (the idioms of the transform rows), paired; 1 thread only
+/// (Eigen's products are single-threaded without OpenMP).
 void register_eigen() {
     for (std::size_t n : kPeerSizes) {
-        const std::string sz = "/float/t1/N:" + std::to_string(n);
         const auto eigen = [n](bool noalias) {
             return [n, noalias](benchmark::State& st) {
                 Cloud<float> c(n);
@@ -182,14 +210,14 @@ void register_eigen() {
                        [&] { c.out = c.pts >> f; });
             };
         };
-        peer_row("points_vs_eigen_colwise" + sz,
+        peer_row(row_name("points_vs_eigen_colwise", "float", 1, n),
                  "Eigen Q = (R * P).colwise() + t on a Matrix3Xf: AoS columns, a temporary per call; "
                  "tframe: out = pts >> f, SoA",
-                 n, true, "", eigen(false));
-        peer_row("points_vs_eigen_noalias" + sz,
+                 n, 1, true, "", eigen(false));
+        peer_row(row_name("points_vs_eigen_noalias", "float", 1, n),
                  "Eigen Q.noalias() = R * P; Q.colwise() += t on a Matrix3Xf: AoS columns, two passes; "
                  "tframe: out = pts >> f, SoA",
-                 n, true, "", eigen(true));
+                 n, 1, true, "", eigen(true));
     }
 }
 
