@@ -973,6 +973,27 @@ std::uint64_t max_count(Type t) {
     return with_type(t, [](auto v) { return std::uint64_t(std::numeric_limits<decltype(v)>::max()); });
 }
 
+/// The writers' walk over record r of a chunk, in file order: on_count(n, property)
+/// before the n values of a list, on_value(x) for every value (of its column's type).
+template <class OnCount, class OnValue>
+void for_each_value(const Element& e, const Chunk& chunk, std::size_t r, OnCount on_count, OnValue on_value) {
+    for (std::size_t p = 0; p < e.properties.size(); ++p) {
+        const Property& prop = e.properties[p];
+        const Column& c = chunk.columns[p];
+        std::uint64_t begin = r, end = r + 1;
+        if (prop.is_list) {
+            begin = c.offsets[r];
+            end = c.offsets[r + 1];
+            on_count(end - begin, prop);
+        }
+        std::visit(
+            [&](const auto& v) {
+                for (std::uint64_t k = begin; k < end; ++k) on_value(v[std::size_t(k)]);
+            },
+            c.values);
+    }
+}
+
 }  // namespace
 
 void PlyWriter::write(const Chunk& chunk) {
@@ -1053,29 +1074,14 @@ void PlyWriter::write_binary(const Element& e, const Chunk& chunk) {
         return;
     }
     char tmp[8];
-    for (std::size_t r = 0; r < chunk.size; ++r)
-        for (std::size_t p = 0; p < e.properties.size(); ++p) {
-            const Property& prop = e.properties[p];
-            const Column& c = chunk.columns[p];
-            std::uint64_t begin = r, end = r + 1;
-            if (prop.is_list) {
-                begin = c.offsets[r];
-                end = c.offsets[r + 1];
-                with_type(prop.count_type, [&](auto v) {
-                    store<decltype(v)>(tmp, decltype(v)(end - begin), swap);
-                    put(tmp, sizeof v);
-                });
-            }
-            std::visit(
-                [&](const auto& v) {
-                    using V = typename std::decay_t<decltype(v)>::value_type;
-                    for (std::uint64_t k = begin; k < end; ++k) {
-                        store<V>(tmp, v[std::size_t(k)], swap);
-                        put(tmp, sizeof(V));
-                    }
-                },
-                c.values);
-        }
+    const auto value = [&](auto x) {
+        store<decltype(x)>(tmp, x, swap);
+        put(tmp, sizeof x);
+    };
+    const auto count = [&](std::uint64_t n, const Property& prop) {
+        with_type(prop.count_type, [&](auto v) { value(decltype(v)(n)); });
+    };
+    for (std::size_t r = 0; r < chunk.size; ++r) for_each_value(e, chunk, r, count, value);
 }
 
 void PlyWriter::write_ascii(const Element& e, const Chunk& chunk) {
@@ -1094,25 +1100,11 @@ void PlyWriter::write_ascii(const Element& e, const Chunk& chunk) {
     if (e.properties.empty()) return;  // such records take no line (as the reader reads them)
     for (std::size_t r = 0; r < chunk.size; ++r) {
         bool first = true;
-        for (std::size_t p = 0; p < e.properties.size(); ++p) {
-            const Property& prop = e.properties[p];
-            const Column& c = chunk.columns[p];
-            std::uint64_t begin = r, end = r + 1;
-            if (prop.is_list) {
-                begin = c.offsets[r];
-                end = c.offsets[r + 1];
-                value(end - begin, first);
-                first = false;
-            }
-            std::visit(
-                [&](const auto& v) {
-                    for (std::uint64_t k = begin; k < end; ++k) {
-                        value(v[std::size_t(k)], first);
-                        first = false;
-                    }
-                },
-                c.values);
-        }
+        const auto next = [&](auto x) {
+            value(x, first);
+            first = false;
+        };
+        for_each_value(e, chunk, r, [&](std::uint64_t n, const Property&) { next(n); }, next);
         if (buffer_.size() - used_ < 1) flush();
         buffer_[used_++] = '\n';
     }
