@@ -166,7 +166,8 @@ inline std::string quoted(const FrameName& name) { return cat({"'", name.view(),
 
 /// Points, moving points and their batches (and batch expressions) carry one frame.
 template <class F>
-inline constexpr bool is_point_like = kind_of<F> == 3 || kind_of<F> == 9;
+inline constexpr bool is_point_like =
+    kind_of<F> == components(Kind::point) || kind_of<F> == components(Kind::moving_point);
 
 }  // namespace detail
 

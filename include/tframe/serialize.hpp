@@ -356,7 +356,7 @@ template <class T, std::size_t K, class RotRule, class MotionRule, class P>
 bool apply_frame_rule(P const* c, std::size_t i, RotRule rot, MotionRule motion, bool write = true) {
     constexpr bool writable = std::is_same_v<P, T*>;
     const Quat<T> q = get4(c + layout::rot, i);
-    if constexpr (K == 7) {
+    if constexpr (K == components(Kind::frame)) {
         const Quat<T> u = rot(q);
         if (u.coeffs() == q.coeffs()) return false;
         if constexpr (writable)
@@ -384,7 +384,7 @@ template <class Archive, class T, std::size_t K>
 void save(Archive& ar, const Soa<T, K>& b) {
     const Soa<T, K>* out = &b;
     Soa<T, K> projected;
-    if constexpr (K == 7 || K == 21) {
+    if constexpr (is_frame_kind(detail::kind_with<K>)) {
         for (std::size_t i = 0; i < b.size(); ++i) {
             if (out == &b) {  // b itself is only read
                 if (!detail::apply_frame_rule<T, K>(b.components(), i, detail::archived_rot<T>,
@@ -446,7 +446,7 @@ void load(Archive& ar, Soa<T, K>& b) {
         std::copy(columns[k].begin(), columns[k].end(), fresh.component(k));
         std::vector<T>().swap(columns[k]);
     }
-    if constexpr (K == 7 || K == 21) {
+    if constexpr (is_frame_kind(detail::kind_with<K>)) {
         const T tol = r.template unit_tolerance<T>();
         const auto rot = [tol](const Quat<T>& q) {
             return detail::stored_unit<T, ArchiveError>(q, tol, "tframe: batch archive");

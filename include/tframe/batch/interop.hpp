@@ -44,12 +44,12 @@ PointsView<T> view_points_rows(T* data, std::size_t n) {
 }
 /// An N×K column-major Eigen matrix (each column one component) of a kind's elements.
 template <class T, int K>
-    requires(K == 3 || K == 9 || K == 7 || K == 21)
+    requires detail::counts_a_kind<std::size_t(K)>
 SoaView<T, std::size_t(K)> view_columns(Eigen::Matrix<T, Eigen::Dynamic, K>& m) {
     return view_rows<detail::kind_with<std::size_t(K)>>(m.data(), std::size_t(m.rows()));
 }
 template <class T, int K>
-    requires(K == 3 || K == 9 || K == 7 || K == 21)
+    requires detail::counts_a_kind<std::size_t(K)>
 SoaView<const T, std::size_t(K)> view_columns(const Eigen::Matrix<T, Eigen::Dynamic, K>& m) {
     return view_rows<detail::kind_with<std::size_t(K)>>(m.data(), std::size_t(m.rows()));
 }
@@ -130,7 +130,7 @@ void export_strided(const SoaRef<U, K>& batch, T* first, std::size_t stride_byte
 }
 /// From / to a K×N Eigen matrix (one element per column, array-of-structs).
 template <class T, int K>
-    requires(K == 3 || K == 9 || K == 7 || K == 21)
+    requires detail::counts_a_kind<std::size_t(K)>
 Soa<T, std::size_t(K)> import_matrix(const Eigen::Matrix<T, K, Eigen::Dynamic>& m) {
     return import_strided<detail::kind_with<std::size_t(K)>>(m.data(), std::size_t(m.cols()), K * sizeof(T));
 }

@@ -40,9 +40,14 @@ constexpr bool is_moving_kind(Kind k) { return k == Kind::moving_point || k == K
 
 namespace detail {
 
-/// The kind whose elements have K components (K one of 3, 9, 7, 21).
+/// Whether K is the component count of a kind (3, 9, 7 or 21).
 template <std::size_t K>
-    requires(K == 3 || K == 9 || K == 7 || K == 21)
+inline constexpr bool counts_a_kind = K == components(Kind::point) || K == components(Kind::moving_point) ||
+                                      K == components(Kind::frame) || K == components(Kind::moving_frame);
+
+/// The kind whose elements have K components.
+template <std::size_t K>
+    requires counts_a_kind<K>
 inline constexpr Kind kind_with = static_cast<Kind>(K);
 
 // The names the expressions had before they were public.
@@ -75,32 +80,32 @@ struct BatchKind<RigidPointsExpr<T>> : BatchKind<BatchExpr<T, 3>> {};
 
 template <class X>
 struct SingleKind {
-    static constexpr int kind = 0;
+    static constexpr std::size_t kind = 0;  // not a single value of a kind
 };
 template <class T>
 struct SingleKind<Frame<T>> {
     using scalar = T;
-    static constexpr int kind = 7;
+    static constexpr std::size_t kind = components(Kind::frame);
 };
 template <class T>
 struct SingleKind<MovingFrame<T>> {
     using scalar = T;
-    static constexpr int kind = 21;
+    static constexpr std::size_t kind = components(Kind::moving_frame);
 };
 template <class T>
 struct SingleKind<Eigen::Matrix<T, 3, 1>> {
     using scalar = T;
-    static constexpr int kind = 3;
+    static constexpr std::size_t kind = components(Kind::point);
 };
 template <class T>
 struct SingleKind<MovingPoint<T>> {
     using scalar = T;
-    static constexpr int kind = 9;
+    static constexpr std::size_t kind = components(Kind::moving_point);
 };
 
 /// 3, 9, 7 or 21 for a batch, batch expression or single value of that kind; else 0.
 template <class X>
-inline constexpr std::size_t kind_of = BatchKind<X>::k != 0 ? BatchKind<X>::k : std::size_t(SingleKind<X>::kind);
+inline constexpr std::size_t kind_of = BatchKind<X>::k != 0 ? BatchKind<X>::k : SingleKind<X>::kind;
 template <class X>
 inline constexpr bool is_batch = BatchKind<X>::k != 0;
 
