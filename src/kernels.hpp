@@ -148,8 +148,18 @@ struct Kernels {
     }
 
     /// The running result of a chain: a rigid operand (at rest: ω = α = 0), a moving
-    /// operand (q̇, q̈, converted), or the block buffer in rates form.
+    /// operand (q̇, q̈, converted), or the block buffer (or an operand) in rates form.
+    /// The same three kinds describe a pass's right operand (kind_of).
     enum class Acc { rigid, moving, rates };
+    static Acc kind_of(const Operand<T>& op) { return op.rates ? Acc::rates : op.moving ? Acc::moving : Acc::rigid; }
+    /// An operand of kind K as q̇, q̈ (rates form converted: derivatives()).
+    template <Acc K>
+    TFRAME_DETAIL_FORCE_INLINE static MovingState<S> moving_state(const Operand<T>& op, std::size_t i) {
+        if constexpr (K == Acc::rates)
+            return derivatives(load_rates(op, i));
+        else
+            return state<K == Acc::moving>(op, i);
+    }
     template <Acc K>
     TFRAME_DETAIL_FORCE_INLINE static MovingRates<S> running(const Operand<T>& op, std::size_t i) {
         if constexpr (K == Acc::rates) {
@@ -174,12 +184,14 @@ struct Kernels {
     /// In a chain, the running result is in rates form (compose_rates: ω, α compose in
     /// less than half the operations of q̇, q̈): written so into the block buffer
     /// (OutRates), read so from it (K = rates), converted back (derivatives()) after the
-    /// last operand. Each element's inputs are all read before its outputs are written,
-    /// so dst may be exactly an input.
-    template <Acc K, bool OpMoving, bool Inv, bool OutRates>
+    /// last operand. A right operand in rates form (Op = rates: a robot's joint) is
+    /// composed as it is (no conversion); inverted, it is converted to q̇, q̈ first. Each
+    /// element's inputs are all read before its outputs are written, so dst may be
+    /// exactly an input.
+    template <Acc K, Acc Op, bool Inv, bool OutRates>
     static void moving_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
-        if constexpr (K != Acc::rates && !OutRates) {
-            constexpr bool AccMoving = K == Acc::moving;
+        if constexpr (K != Acc::rates && Op != Acc::rates && !OutRates) {
+            constexpr bool AccMoving = K == Acc::moving, OpMoving = Op == Acc::moving;
             // Two loops over the block (it is in L1): each iteration is short enough that
             // the out-of-order window holds several, and their dependency chains overlap.
             for (std::size_t i = 0; i < n; i += W) {
@@ -200,10 +212,7 @@ struct Kernels {
             }
         } else {
             for (std::size_t i = 0; i < n; i += W) {
-                const MovingState<S> f = state<OpMoving>(op, i);
-                const M3<S> R = rotmat(f.rot.q);
-                const MovingRates<S> a = running<K>(acc, i);
-                const MovingRates<S> r = Inv ? relative(a, f, R) : compose(a, f, R);
+                const MovingRates<S> r = chain_step<K, Op, Inv>(acc, op, i);
                 if constexpr (OutRates)
                     store_rates(dst, i, r);
                 else
@@ -211,24 +220,48 @@ struct Kernels {
             }
         }
     }
+    template <Acc K, Acc Op, bool Inv>
+    TFRAME_DETAIL_FORCE_INLINE static MovingRates<S> chain_step(const Operand<T>& acc, const Operand<T>& op, std::size_t i) {
+        if constexpr (Op == Acc::rates && !Inv) {
+            const MovingRates<S> f = load_rates(op, i);
+            return compose(running<K>(acc, i), f, rotmat(f.rot.q));
+        } else {
+            const MovingState<S> f = moving_state<Op>(op, i);
+            const M3<S> R = rotmat(f.rot.q);
+            const MovingRates<S> a = running<K>(acc, i);
+            return Inv ? relative(a, f, R) : compose(a, f, R);
+        }
+    }
 
     /// dst[0, n) = !op or op.
-    template <bool OpMoving, bool Inv>
+    template <Acc Op, bool Inv>
     static void moving_first(const Operand<T>& op, T* const* dst, std::size_t n) {
         for (std::size_t i = 0; i < n; i += W) {
-            const MovingState<S> f = state<OpMoving>(op, i);
+            const MovingState<S> f = moving_state<Op>(op, i);
             store_state(dst, i, Inv ? invert(f, rotmat(f.rot.q)) : f);
         }
+    }
+    template <Acc Op>
+    static void moving_first(const Operand<T>& op, T* const* dst, std::size_t n) {
+        op.inverted ? moving_first<Op, true>(op, dst, n) : moving_first<Op, false>(op, dst, n);
     }
 
     template <Acc K, bool OutRates>
     static void moving_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
-        if (op.moving)
-            op.inverted ? moving_pass<K, true, true, OutRates>(acc, op, dst, n)
-                        : moving_pass<K, true, false, OutRates>(acc, op, dst, n);
-        else
-            op.inverted ? moving_pass<K, false, true, OutRates>(acc, op, dst, n)
-                        : moving_pass<K, false, false, OutRates>(acc, op, dst, n);
+        switch (kind_of(op)) {
+            case Acc::rates:
+                op.inverted ? moving_pass<K, Acc::rates, true, OutRates>(acc, op, dst, n)
+                            : moving_pass<K, Acc::rates, false, OutRates>(acc, op, dst, n);
+                break;
+            case Acc::moving:
+                op.inverted ? moving_pass<K, Acc::moving, true, OutRates>(acc, op, dst, n)
+                            : moving_pass<K, Acc::moving, false, OutRates>(acc, op, dst, n);
+                break;
+            case Acc::rigid:
+                op.inverted ? moving_pass<K, Acc::rigid, true, OutRates>(acc, op, dst, n)
+                            : moving_pass<K, Acc::rigid, false, OutRates>(acc, op, dst, n);
+                break;
+        }
     }
     template <Acc K>
     static void moving_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n, bool last) {
@@ -253,13 +286,14 @@ struct Kernels {
             // The running result starts as the first operand itself, unless it is inverted
             // (then !first is written to the buffer, as q̇, q̈).
             const Operand<T>* acc = &first;
-            Acc kind = first.moving ? Acc::moving : Acc::rigid;
+            Acc kind = kind_of(first);
             if (first.inverted || count == 1) {
                 T* const* dst = count == 1 ? dst_out : buf_out;
-                if (first.moving)
-                    first.inverted ? moving_first<true, true>(first, dst, n) : moving_first<true, false>(first, dst, n);
-                else
-                    first.inverted ? moving_first<false, true>(first, dst, n) : moving_first<false, false>(first, dst, n);
+                switch (kind) {
+                    case Acc::rates: moving_first<Acc::rates>(first, dst, n); break;
+                    case Acc::moving: moving_first<Acc::moving>(first, dst, n); break;
+                    case Acc::rigid: moving_first<Acc::rigid>(first, dst, n); break;
+                }
                 acc = &acc_buf;
                 kind = Acc::moving;
             }

@@ -244,7 +244,7 @@ private:
     void run(const JointStates<T>& s, const Plan& p, std::span<MovingFrameBatch<T>* const> out) const;
     void check_states(const JointStates<T>& s) const;
     void fill_joint(const Edge& e, const JointStates<T>& s, std::size_t i0, std::size_t n, SoaRef<T, 21>& out,
-                    bool constants_there = false) const;
+                    bool constants_there = false, bool rates = false) const;
 
     RobotDescription description_;
     FrameTree<T> tree_;

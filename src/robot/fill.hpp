@@ -23,12 +23,17 @@ struct JointFill {
     bool prismatic;
     /// The revolute fill leaves pos, vel and acc alone (the caller wrote r_o, 0, 0 before).
     bool constants_there;
+    /// J in rates form (Operand::rates, detail/batch_kernels.hpp), for a chain's operand:
+    /// ω = θ̇ R_o n and α = θ̈ R_o n (J relative to its parent, in the parent's axes) in
+    /// the first three components of rot_dt and rot_dtdt, instead of q̇ and q̈.
+    bool rates = false;
 };
 
 /// Writes the 21 components of J for samples 0..n-1: revolute
 ///   J = {r_o, q_o ⊗ (cos θ/2, sin θ/2 n), 0, q̇ = ½ q ⊗ (0, θ̇ n), 0, q̈ = q ⊗ (−¼θ̇², ½θ̈ n)}
-/// (ω = θ̇ n and α = θ̈ n local, the constructors' formulas of detail/kinematics.hpp);
-/// prismatic J = {r_o + θ R_o n, q_o, θ̇ R_o n, 0, θ̈ R_o n, 0}.
+/// (ω = θ̇ n and α = θ̈ n local, the constructors' formulas of detail/kinematics.hpp), or
+/// in rates form J = {r_o, q, 0, ω = θ̇ R_o n, 0, α = θ̈ R_o n} (R_o n = R n: the rotation
+/// about n keeps n); prismatic J = {r_o + θ R_o n, q_o, θ̇ R_o n, 0, θ̈ R_o n, 0}.
 template <class T>
 using FillFn = void (*)(const JointFill<T>& j, const T* q, const T* qd, const T* qdd, std::size_t n, T* const* out);
 

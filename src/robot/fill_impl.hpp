@@ -39,16 +39,19 @@ void fill_impl(const JointFill<T>& j, const T* q, const T* qd, const T* qdd, std
         Ops::sincos(half * th, s, c);
         const V3<S> n3{S(j.axis[0]), S(j.axis[1]), S(j.axis[2])};
         const Q4<S> qq = qmul(Q4<S>{S(j.qo[0]), S(j.qo[1]), S(j.qo[2]), S(j.qo[3])}, Q4<S>{c, s * n3.x, s * n3.y, s * n3.z});
-        const V3<S> w = thd * n3, a = thdd * n3;
-        const Q4<S> qdt = rot_dt_from(qq, w), qdtdt = rot_dtdt_from(qq, w, a);
         if (!j.constants_there)
             for (std::size_t k = 0; k < 3; ++k)
                 st(layout::pos + k, S(j.r[k])), st(layout::vel + k, zero), st(layout::acc + k, zero);
         st(layout::rot, qq.w), st(layout::rot + 1, qq.x), st(layout::rot + 2, qq.y), st(layout::rot + 3, qq.z);
-        st(layout::rot_dt, qdt.w), st(layout::rot_dt + 1, qdt.x), st(layout::rot_dt + 2, qdt.y),
-            st(layout::rot_dt + 3, qdt.z);
-        st(layout::rot_dtdt, qdtdt.w), st(layout::rot_dtdt + 1, qdtdt.x), st(layout::rot_dtdt + 2, qdtdt.y),
-            st(layout::rot_dtdt + 3, qdtdt.z);
+        const auto st4 = [&](std::size_t k, const Q4<S>& v) { st(k, v.w), st(k + 1, v.x), st(k + 2, v.y), st(k + 3, v.z); };
+        const auto st3 = [&](std::size_t k, const V3<S>& v) { st(k, v.x), st(k + 1, v.y), st(k + 2, v.z); };
+        if (j.rates) {
+            const V3<S> np{S(j.axis_parent[0]), S(j.axis_parent[1]), S(j.axis_parent[2])};
+            st3(layout::rot_dt, thd * np), st3(layout::rot_dtdt, thdd * np);
+        } else {
+            const V3<S> w = thd * n3, a = thdd * n3;
+            st4(layout::rot_dt, rot_dt_from(qq, w)), st4(layout::rot_dtdt, rot_dtdt_from(qq, w, a));
+        }
     };
     std::size_t i = 0;
     for (; i + W <= n; i += W) one(q, qd, qdd, o, i);
@@ -63,7 +66,8 @@ void fill_impl(const JointFill<T>& j, const T* q, const T* qd, const T* qdd, std
         for (std::size_t k = 0; k < 21; ++k) {
             const bool constant = k < layout::rot || (k >= layout::vel && k < layout::rot_dt) ||
                                   (k >= layout::acc && k < layout::rot_dtdt);
-            if (!(constant && j.constants_there && !j.prismatic)) std::copy(res[k], res[k] + r, o[k] + i);
+            const bool unused = j.rates && !j.prismatic && (k == layout::rot_dt + 3 || k == layout::rot_dtdt + 3);
+            if (!(constant && j.constants_there && !j.prismatic) && !unused) std::copy(res[k], res[k] + r, o[k] + i);
         }
     }
 }

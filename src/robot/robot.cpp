@@ -88,7 +88,7 @@ void fill_constant(SoaRef<T, 21>& out, const MovingFrame<T>& f) {
 template <class T>
 struct Scratch {
     std::vector<MovingFrameBatch<T>> joints, slots;
-    std::vector<MovingFrameBatchView<T>> views, joint_views;
+    std::vector<MovingFrameBatchView<T>> views;
     /// The revolute joint (robot uid, link) whose constant components (pos = r_o, vel =
     /// acc = 0) joints[k] holds over its whole length, so its fills write only q, q̇, q̈.
     std::vector<std::pair<std::uint64_t, FrameId>> constants_of;
@@ -302,7 +302,7 @@ void Robot<T>::check_states(const JointStates<T>& s) const {
 
 template <class T>
 void Robot<T>::fill_joint(const Edge& e, const JointStates<T>& s, std::size_t i0, std::size_t n,
-                          SoaRef<T, 21>& out, bool constants_there) const {
+                          SoaRef<T, 21>& out, bool constants_there, bool rates) const {
     // The joint's frame J from (θ, θ̇, θ̈) (src/robot/fill.hpp), on the batch engine's path.
     detail::JointFill<T> j;
     for (int k = 0; k < 3; ++k)
@@ -312,6 +312,7 @@ void Robot<T>::fill_joint(const Edge& e, const JointStates<T>& s, std::size_t i0
     j.mult = e.multiplier, j.off = e.offset;
     j.prismatic = e.type == JointType::prismatic;
     j.constants_there = constants_there && !j.prismatic;
+    j.rates = rates;
     const auto col = std::size_t(e.column);
     detail::fill_for<T>(active_isa())(j, s.q(col).data() + i0, s.qd(col).data() + i0, s.qdd(col).data() + i0, n,
                                       out.components());
@@ -482,28 +483,16 @@ typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId 
 
 namespace {
 
-/// One operand of a step's expression: a fixed frame, a joint's scratch batch or the
-/// X of an earlier step.
+/// One operand of a step's chain: a fixed frame, a joint's scratch batch or the X of an
+/// earlier step.
 template <class T>
 struct Operand {
     bool single = false;
     Frame<T> frame;
     std::ptrdiff_t joint = -1;  ///< joint scratch index
     bool base = false;          ///< the step's base
+    detail::Step<T> step{};     ///< a fixed frame as the batch engine holds it
 };
-
-/// dst = e >> ops[0] >> ops[1] >> …: one expression of the batch engine.
-template <class T, class E, class Get>
-void finish(E&& e, const Operand<T>* ops, std::size_t n, MovingFrameBatchView<T>& dst, const Get& batch) {
-    if (n == 0) {
-        dst = e;
-        return;
-    }
-    if (ops[0].single)
-        finish(std::move(e) >> ops[0].frame, ops + 1, n - 1, dst, batch);
-    else
-        finish(std::move(e) >> batch(ops[0]), ops + 1, n - 1, dst, batch);
-}
 
 }  // namespace
 
@@ -522,7 +511,8 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
             if (!ops[k].empty() && ops[k].back().single)
                 ops[k].back().frame = ops[k].back().frame >> f;
             else
-                ops[k].push_back({true, f, -1, false});
+                ops[k].push_back({true, f, -1, false, {}});
+            ops[k].back().step = detail::step_of(detail::pose(ops[k].back().frame));
         };
         for (const FrameId n : p.steps[k].nodes) {
             const Edge& e = edges_[n];
@@ -531,9 +521,9 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
                 continue;
             }
             if (e.has_tip) push_single(e.tip);
-            ops[k].push_back({false, Frame<T>(), joint++, false});
+            ops[k].push_back({false, Frame<T>(), joint++, false, {}});
         }
-        if (p.steps[k].base != kTop) ops[k].push_back({false, Frame<T>(), -1, true});
+        if (p.steps[k].base != kTop) ops[k].push_back({false, Frame<T>(), -1, true, {}});
     }
     const std::size_t blocks = std::max<std::size_t>(1, m / kBlock);
     const std::size_t block = std::min(m, kBlock);
@@ -582,21 +572,24 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
                             key = {0, 0};
                         }
                         MovingFrameBatchView<T> j = sub<T>(scratch_j, 0, len);
-                        fill_joint(e, s, at, len, j, e.type != JointType::prismatic);
+                        fill_joint(e, s, at, len, j, e.type != JointType::prismatic, true);
                     }
-                std::vector<MovingFrameBatchView<T>>& jv = sc.joint_views;
-                jv.clear();
-                for (std::size_t q = 0; q < jn; ++q) jv.push_back(sub<T>(sc.joints[st.joints[q]], 0, len));
-                const std::ptrdiff_t base = st.base;
-                const auto batch = [&](const Operand<T>& op) -> const MovingFrameBatchView<T>& {
-                    return op.base ? x[std::size_t(base)] : jv[std::size_t(op.joint)];
-                };
-                if (o[0].single)
-                    finish(o[0].frame >> batch(o[1]), o.data() + 2, o.size() - 2, dst, batch);
-                else if (o[1].single)
-                    finish(batch(o[0]) >> o[1].frame, o.data() + 2, o.size() - 2, dst, batch);
-                else
-                    finish(batch(o[0]) >> batch(o[1]), o.data() + 2, o.size() - 2, dst, batch);
+                // dst = o[0] >> o[1] >> …: one chain of the batch engine (the kernel of its
+                // >>), the joints given in rates form (ω, α: no q̇, q̈ to fill and convert).
+                // dst may be exactly the base (in place), which the chain allows.
+                detail::Operand<T> chain[detail::kMaxOperands];
+                std::size_t joint = 0;
+                for (std::size_t q = 0; q < o.size(); ++q) {
+                    if (o[q].single) {
+                        chain[q] = detail::to_operand(o[q].step);
+                    } else if (o[q].base) {
+                        chain[q] = detail::to_operand(detail::step_of(x[std::size_t(st.base)]));
+                    } else {
+                        chain[q] = detail::to_operand(detail::step_of(sub<T>(sc.joints[st.joints[joint++]], 0, len)));
+                        chain[q].rates = true;
+                    }
+                }
+                detail::run_chain_moving_frames(chain, o.size(), dst.components(), len);
             }
             for (std::size_t k = 0; k < p.outputs.size(); ++k) {
                 const auto& o = p.outputs[k];

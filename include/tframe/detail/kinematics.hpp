@@ -404,6 +404,12 @@ TFRAME_DETAIL_FORCE_INLINE MovingRates<S> compose(const MovingRates<S>& ab, cons
     return {moving_point_to_parent(ab.origin, bc.origin, f, R_bc), compose_rates(ab.rot, f, R_bc)};
 }
 
+/// The same with χ_{b,(c)} in rates form too (a robot's joint frame is given so: ω = θ̇ R_o n).
+template <class S>
+TFRAME_DETAIL_FORCE_INLINE MovingRates<S> compose(const MovingRates<S>& ab, const MovingRates<S>& bc, const M3<S>& R_bc) {
+    return {moving_point_to_parent(ab.origin, bc.origin, bc.rot, R_bc), compose_rates(ab.rot, bc.rot, R_bc)};
+}
+
 /// χ_{a,(b)} = χ_{a,(c)} << χ_{b,(c)} = χ_{a,(c)} >> !χ_{b,(c)}, χ_{a,(c)} in rates form:
 /// the origin of a seen from b, and the rotation composed with the inverted one
 /// (q_bc*, q̇_bc*, q̈_bc*, whose matrix is R_bcᵀ) without building !χ_{b,(c)}.
