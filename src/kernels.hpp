@@ -147,10 +147,21 @@ struct Kernels {
     }
     static std::size_t frame_comps(const Operand<T>& op) { return op.moving ? 21 : 7; }
 
-    /// What a pass reads as the running result: an operand at rest (ω = α = 0), a
-    /// moving operand or the buffer as a chain's first step wrote it (q̇, q̈), or the
-    /// buffer as a pass wrote it (moving frames: in rates form, ω and α).
+    /// What a pass reads as the running result, or as its right operand: an operand at
+    /// rest (ω = α = 0), a moving operand or the buffer as a chain's first step wrote it
+    /// (q̇, q̈), or the buffer as a pass wrote it, or an operand given so (Operand::rates:
+    /// a robot's joint), in rates form (ω and α).
     enum class Acc { rigid, moving, rates };
+    static Acc kind_of(const Operand<T>& op) { return op.rates ? Acc::rates : op.moving ? Acc::moving : Acc::rigid; }
+    /// Calls f(Constant<k>{}): the kind as a template argument.
+    template <class F>
+    TFRAME_DETAIL_FORCE_INLINE static void with_kind(Acc k, const F& f) {
+        switch (k) {
+            case Acc::rigid: return f(Constant<Acc::rigid>{});
+            case Acc::moving: return f(Constant<Acc::moving>{});
+            case Acc::rates: return f(Constant<Acc::rates>{});
+        }
+    }
 
     /// The one driver of the four chains. Per block of Chain::block elements: the running
     /// result starts as the source (Chain::from_source: points) or as the first operand,
@@ -182,7 +193,7 @@ struct Kernels {
                 ++rest, --passes;
             }
             const Operand<T>* acc = &first;
-            Acc kind = first.moving ? Acc::moving : Acc::rigid;
+            Acc kind = kind_of(first);
             if constexpr (!Chain::from_source) {
                 if (first.inverted || passes == 0) {
                     Chain::first(first, passes == 0 ? dst_out : buf_out, n);
@@ -307,6 +318,14 @@ struct Kernels {
         store3(out + layout::rot_dtdt, i, m.rot.al);
     }
 
+    /// An operand of kind K as q̇, q̈ (rates form converted: derivatives()).
+    template <Acc K>
+    TFRAME_DETAIL_FORCE_INLINE static MovingState<S> moving_state(const Operand<T>& op, std::size_t i) {
+        if constexpr (K == Acc::rates)
+            return derivatives(load_rates(op, i));
+        else
+            return state<K == Acc::moving>(op, i);
+    }
     /// The running result of a moving-frame chain in rates form, whatever Acc it is.
     template <Acc K>
     TFRAME_DETAIL_FORCE_INLINE static MovingRates<S> running(const Operand<T>& op, std::size_t i) {
@@ -332,12 +351,14 @@ struct Kernels {
     /// In a chain, the running result is in rates form (compose_rates: ω, α compose in
     /// less than half the operations of q̇, q̈): written so into the block buffer
     /// (OutRates), read so from it (K = rates), converted back (derivatives()) after the
-    /// last operand. Each element's inputs are all read before its outputs are written,
-    /// so dst may be exactly an input.
-    template <Acc K, bool OpMoving, bool Inv, bool OutRates>
+    /// last operand. A right operand in rates form (Op = rates: a robot's joint) is
+    /// composed as it is (no conversion); inverted, it is converted to q̇, q̈ first. Each
+    /// element's inputs are all read before its outputs are written, so dst may be
+    /// exactly an input.
+    template <Acc K, Acc Op, bool Inv, bool OutRates>
     static void moving_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
-        if constexpr (K != Acc::rates && !OutRates) {
-            constexpr bool AccMoving = K == Acc::moving;
+        if constexpr (K != Acc::rates && Op != Acc::rates && !OutRates) {
+            constexpr bool AccMoving = K == Acc::moving, OpMoving = Op == Acc::moving;
             // Two loops over the block (it is in L1): each iteration is short enough that
             // the out-of-order window holds several, and their dependency chains overlap.
             for (std::size_t i = 0; i < n; i += W) {
@@ -358,10 +379,7 @@ struct Kernels {
             }
         } else {
             for (std::size_t i = 0; i < n; i += W) {
-                const MovingState<S> f = state<OpMoving>(op, i);
-                const M3<S> R = rotmat(f.rot.q);
-                const MovingRates<S> a = running<K>(acc, i);
-                const MovingRates<S> r = Inv ? relative(a, f, R) : compose(a, f, R);
+                const MovingRates<S> r = chain_step<K, Op, Inv>(acc, op, i);
                 if constexpr (OutRates)
                     store_rates(dst, i, r);
                 else
@@ -369,12 +387,24 @@ struct Kernels {
             }
         }
     }
+    template <Acc K, Acc Op, bool Inv>
+    TFRAME_DETAIL_FORCE_INLINE static MovingRates<S> chain_step(const Operand<T>& acc, const Operand<T>& op, std::size_t i) {
+        if constexpr (Op == Acc::rates && !Inv) {
+            const MovingRates<S> f = load_rates(op, i);
+            return compose(running<K>(acc, i), f, rotmat(f.rot.q));
+        } else {
+            const MovingState<S> f = moving_state<Op>(op, i);
+            const M3<S> R = rotmat(f.rot.q);
+            const MovingRates<S> a = running<K>(acc, i);
+            return Inv ? relative(a, f, R) : compose(a, f, R);
+        }
+    }
 
     /// dst[0, n) = !op or op.
-    template <bool OpMoving, bool Inv>
+    template <Acc Op, bool Inv>
     static void moving_first(const Operand<T>& op, T* const* dst, std::size_t n) {
         for (std::size_t i = 0; i < n; i += W) {
-            const MovingState<S> f = state<OpMoving>(op, i);
+            const MovingState<S> f = moving_state<Op>(op, i);
             store_state(dst, i, Inv ? invert(f, rotmat(f.rot.q)) : f);
         }
     }
@@ -386,21 +416,19 @@ struct Kernels {
         static constexpr bool from_source = false;
         static std::size_t op_comps(const Operand<T>& op) { return frame_comps(op); }
         static void first(const Operand<T>& op, T* const* dst, std::size_t n) {
-            with_flags([&](auto moving, auto inv) { moving_first<moving, inv>(op, dst, n); }, op.moving,
-                       op.inverted);
+            with_kind(kind_of(op), [&](auto op_kind) {
+                with_flags([&](auto inv) { moving_first<op_kind, inv>(op, dst, n); }, op.inverted);
+            });
         }
         static void pass(Acc kind, const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n,
                          bool last) {
-            const auto with_kind = [&](auto k) {
-                with_flags([&](auto moving, auto inv, auto out_rates) {
-                    moving_pass<k, moving, inv, out_rates>(acc, op, dst, n);
-                }, op.moving, op.inverted, !last);
-            };
-            switch (kind) {
-                case Acc::rigid: return with_kind(Constant<Acc::rigid>{});
-                case Acc::moving: return with_kind(Constant<Acc::moving>{});
-                case Acc::rates: return with_kind(Constant<Acc::rates>{});
-            }
+            with_kind(kind, [&](auto acc_kind) {
+                with_kind(kind_of(op), [&](auto op_kind) {
+                    with_flags([&](auto inv, auto out_rates) {
+                        moving_pass<acc_kind, op_kind, inv, out_rates>(acc, op, dst, n);
+                    }, op.inverted, !last);
+                });
+            });
         }
     };
 
