@@ -233,6 +233,32 @@ MovingFrame<T> moving_from_stored(const Vec3<T>& p, const Quat<T>& q, const Vec3
                                       tframe::detail::checked_finite(qdd, where, "rot_dtdt"));
 }
 
+// ---- zero-copy views of (3, N) arrays ----
+
+/// A Points view (tframe.Points / Points32): a (3, N) C-contiguous array seen as x, y, z
+/// rows, without a copy; the array is kept alive. Shared by every translation unit (it
+/// is a bound class: one type for all of them).
+template <class T>
+struct PointsRef {
+    py::array owner;  // keeps the memory alive
+    tframe::PointsView<T> view;
+    bool writeable;
+};
+
+template <class T>
+PointsRef<T> make_view(py::array a) {
+    if (a.ndim() != 2 || a.shape(0) != 3)
+        throw py::value_error("tframe.Points.view: the array must have shape (3, N), got shape " + shape_text(a));
+    if (!(a.flags() & py::array::c_style))
+        throw py::value_error("tframe.Points.view: the array must be C-contiguous (a view never copies; "
+                              "np.ascontiguousarray(a) makes a copy you can view)");
+    if (!py::bool_(a.attr("flags").attr("aligned")))
+        throw py::value_error("tframe.Points.view: the array is not aligned to its dtype");
+    const auto n = std::size_t(a.shape(1));
+    T* data = static_cast<T*>(const_cast<void*>(a.data()));
+    return PointsRef<T>{a, tframe::view_points_rows(data, n), a.writeable()};
+}
+
 // ---- the other translation units ----
 
 void bind_archives(py::module_& m);

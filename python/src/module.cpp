@@ -310,27 +310,6 @@ py::array outer_any(py::handle frames, py::handle points) {
 
 // ---- zero-copy views of (3, N) arrays ----
 
-template <class T>
-struct PointsRef {
-    py::array owner;  // keeps the memory alive
-    tframe::PointsView<T> view;
-    bool writeable;
-};
-
-template <class T>
-PointsRef<T> make_view(py::array a) {
-    if (a.ndim() != 2 || a.shape(0) != 3)
-        throw py::value_error("tframe.Points.view: the array must have shape (3, N), got shape " + shape_text(a));
-    if (!(a.flags() & py::array::c_style))
-        throw py::value_error("tframe.Points.view: the array must be C-contiguous (a view never copies; "
-                              "np.ascontiguousarray(a) makes a copy you can view)");
-    if (!py::bool_(a.attr("flags").attr("aligned")))
-        throw py::value_error("tframe.Points.view: the array is not aligned to its dtype");
-    const auto n = std::size_t(a.shape(1));
-    T* data = static_cast<T*>(const_cast<void*>(a.data()));
-    return PointsRef<T>{a, tframe::view_points_rows(data, n), a.writeable()};
-}
-
 py::object view_any(py::handle h) {
     if (!py::isinstance<py::array>(h))
         throw py::type_error("tframe.Points.view: expected a numpy array of shape (3, N), got " +

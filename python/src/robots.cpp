@@ -70,13 +70,24 @@ RobotDescription description_from_state(const py::tuple& t) {
     return d;
 }
 
-// ---- joint states from (M, n) arrays ----
+// ---- joint states: tframe.JointStates (the C++ JointStates), or (M, n) arrays ----
 
+/// A JointStates and the Robot object it was made for (kept for pickling).
+template <class T>
+struct PyJointStates {
+    py::object robot;
+    tframe::JointStates<T> s;
+};
+
+/// Joint states from (M, n) arrays (columns in the order of joint_names), read in place
+/// through their strides into a new C++ JointStates.
 template <class T>
 tframe::JointStates<T> joint_states(const Robot<T>& r, py::handle q, py::handle qd, py::handle qdd,
                                     const std::string& where) {
     const auto n = py::ssize_t(r.joint_count());
-    if (q.is_none()) throw py::type_error(where + ": q is required, an (M, " + std::to_string(n) + ") array");
+    if (q.is_none())
+        throw py::type_error(where + ": q is required, an (M, " + std::to_string(n) + ") array or a JointStates" +
+                             sfx<T>());
     const std::array<py::handle, 3> in{q, qd, qdd};
     const std::array<const char*, 3> names{"q", "qd", "qdd"};
     std::array<std::optional<Rows<T>>, 3> a;
@@ -96,6 +107,126 @@ tframe::JointStates<T> joint_states(const Robot<T>& r, py::handle q, py::handle 
             for (std::size_t i = 0; i < m; ++i) col[i] = a[k]->at(py::ssize_t(i), py::ssize_t(j));
         }
     return s;
+}
+
+/// The states a call reads: a JointStates as it is (no copy), or new ones from arrays.
+template <class T>
+struct StatesArg {
+    std::optional<tframe::JointStates<T>> owned;
+    const tframe::JointStates<T>* states = nullptr;
+    const tframe::JointStates<T>& operator*() const { return *states; }
+};
+template <class T>
+StatesArg<T> states_arg(const Robot<T>& r, py::handle q, py::handle qd, py::handle qdd, const std::string& where) {
+    StatesArg<T> out;
+    if (py::isinstance<PyJointStates<T>>(q)) {
+        if (!qd.is_none() || !qdd.is_none())
+            throw py::type_error(where + ": q is a JointStates" + sfx<T>() + ", which holds qd and qdd: give none");
+        out.states = &q.cast<const PyJointStates<T>&>().s;
+        return out;
+    }
+    using Other = std::conditional_t<std::is_same_v<T, float>, double, float>;
+    if (py::isinstance<PyJointStates<Other>>(q))
+        throw py::type_error(where + ": q is a JointStates" + sfx<Other>() + " (" + dtype_name<Other>() +
+                             "); this robot needs JointStates" + sfx<T>() + " (" + dtype_name<T>() + ")");
+    out.owned.emplace(joint_states(r, q, qd, qdd, where));
+    out.states = &*out.owned;
+    return out;
+}
+
+/// A joint's column: an int (negative from the end) or a name, by the C++ index rules.
+template <class T>
+std::size_t joint_column(const tframe::JointStates<T>& s, py::handle joint) {
+    if (py::isinstance<py::str>(joint)) return s.index(joint.cast<std::string>());
+    if (!py::isinstance<py::int_>(joint))
+        throw py::type_error("tframe.JointStates: a joint is a name (str) or a column (int), got " +
+                             std::string(py::str(py::type::handle_of(joint).attr("__name__"))));
+    const auto given = joint.cast<py::ssize_t>();
+    const py::ssize_t j = given < 0 ? given + py::ssize_t(s.joint_count()) : given;
+    if (j < 0)  // (the C++ check's message, for an index it cannot be given)
+        throw std::out_of_range("tframe::JointStates: joint index " + std::to_string(given) + " out of range for " +
+                                std::to_string(s.joint_count()) + " joints");
+    return std::size_t(j);
+}
+
+/// Quantity k (0: q, 1: qd, 2: qdd) as a writeable numpy view of the storage, owned by
+/// self: one joint's (M,) column, or every joint as (M, n) (columns in joint_names order).
+template <class T>
+py::array states_view(py::object self, std::size_t k, py::handle joint) {
+    auto& st = self.cast<PyJointStates<T>&>().s;
+    const auto column = [&](std::size_t j) { return k == 0 ? st.q(j) : k == 1 ? st.qd(j) : st.qdd(j); };
+    const auto m = py::ssize_t(st.samples());
+    const auto sz = py::ssize_t(sizeof(T));
+    if (!joint.is_none()) {
+        const std::span<T> c = column(joint_column(st, joint));
+        return py::array_t<T>({m}, {sz}, c.data(), self);
+    }
+    const auto n = py::ssize_t(st.joint_count());
+    if (n == 0) return py::array_t<T>(std::vector<py::ssize_t>{m, 0});
+    return py::array_t<T>({m, n}, {sz, m * sz}, column(0).data(), self);
+}
+
+/// JointStates(robot, samples): zero, for a robot of T.
+template <class T>
+PyJointStates<T> new_states(py::object r, py::ssize_t samples) {
+    const std::string where = "tframe.JointStates" + sfx<T>();
+    if (!py::isinstance<Robot<T>>(r))
+        throw py::type_error(where + ": robot must be a tframe.Robot" + sfx<T>() + " (" + dtype_name<T>() + "), got " +
+                             std::string(py::str(py::type::handle_of(r).attr("__name__"))));
+    if (samples < 0) throw py::value_error(where + ": samples must be at least 0, got " + std::to_string(samples));
+    return PyJointStates<T>{r, tframe::JointStates<T>(r.cast<const Robot<T>&>(), std::size_t(samples))};
+}
+
+template <class T>
+void bind_joint_states(py::module_& m) {
+    using S = PyJointStates<T>;
+    const std::string name = "JointStates" + sfx<T>();
+    const std::string robot = "Robot" + sfx<T>();
+    py::class_<S> c(m, name.c_str(),
+                    ("Joint positions, velocities and accelerations of one " + robot + " for M samples (" +
+                     dtype_name<T>() + ", zero on construction): s.q(joint), s.qd(joint), s.qdd(joint) are "
+                     "writeable views of the storage, a joint by name or column; s.q() is every joint, (M, n).")
+                        .c_str());
+    c.def(py::init(&new_states<T>),
+          py::arg("robot"), py::arg("samples"))
+        .def_property_readonly("samples", [](const S& x) { return x.s.samples(); })
+        .def_property_readonly("joint_names", [](const S& x) { return x.s.joint_names(); })
+        .def_property_readonly("robot", [](const S& x) { return x.robot; })
+        .def_property_readonly("dtype", [](const S&) { return numpy().attr("dtype")(dtype_name<T>()); })
+        .def("__len__", [](const S& x) { return x.s.samples(); })
+        .def("joint_count", [](const S& x) { return x.s.joint_count(); })
+        .def("index", [](const S& x, const std::string& j) { return x.s.index(j); }, py::arg("joint"),
+             "The column of a joint (RobotError naming it when there is none).")
+        .def("belongs_to", [](const S& x, const Robot<T>& r) { return x.s.belongs_to(r); }, py::arg("robot"));
+    const std::array<const char*, 3> names{"q", "qd", "qdd"};
+    for (std::size_t k = 0; k < 3; ++k)
+        c.def(
+            names[k], [k](py::object self, py::object joint) { return states_view<T>(self, k, joint); },
+            py::arg("joint") = py::none(),
+            "A writeable view of the storage: joint's (M,) values, or (M, n) for every joint when None.");
+    c.def("__repr__", [name](const S& x) {
+        return "<tframe." + name + ": " + std::to_string(x.s.samples()) + " samples of " +
+               std::to_string(x.s.joint_count()) + " joints>";
+    });
+    // Pickled as the robot and copies of the three (M, n) arrays.
+    c.def(py::pickle(
+        [](py::object self) {
+            const auto copy = [&](std::size_t k) { return numpy().attr("array")(states_view<T>(self, k, py::none())); };
+            return py::make_tuple(self.cast<const S&>().robot, copy(0), copy(1), copy(2));
+        },
+        [name](const py::tuple& t) {
+            if (t.size() != 4 || !py::isinstance<Robot<T>>(t[0]))
+                throw py::value_error("tframe." + name + ": unpickling: bad state");
+            const auto& r = t[0].cast<const Robot<T>&>();
+            return S{t[0], joint_states(r, t[1], t[2], t[3], "tframe." + name + ": unpickling")};
+        }));
+}
+
+/// tframe.Named(batch, frame, base) for the checked algebra (python/tframe/__init__.py).
+template <class T>
+py::object named(tframe::Named<tframe::MovingFrameBatch<T>>&& n) {
+    return py::module_::import("tframe").attr("Named")(py::cast(std::move(n.value())), std::string(n.child()),
+                                                        std::string(n.parent()));
 }
 
 template <class T>
@@ -120,41 +251,93 @@ void bind_robot(py::module_& m) {
         })
         .def(
             "forward",
-            [where](const R& x, py::object q, py::object qd, py::object qdd, py::object frame,
-                    py::object base) -> py::object {
-                const auto s = joint_states(x, q, qd, qdd, where + ".forward");
+            [where](const R& x, py::object q, py::object qd, py::object qdd, py::object frame, py::object base,
+                    bool as_named) -> py::object {
+                const auto s = states_arg(x, q, qd, qdd, where + ".forward");
                 const std::string b = base.is_none() ? std::string() : base.cast<std::string>();
                 if (py::isinstance<py::str>(frame)) {
                     const auto f = frame.cast<std::string>();
-                    py::gil_scoped_release release;
+                    if (as_named) {
+                        std::optional<tframe::Named<tframe::MovingFrameBatch<T>>> out;
+                        {
+                            py::gil_scoped_release release;
+                            out.emplace(x.forward_named(*s, f, b));
+                        }
+                        return named<T>(std::move(*out));
+                    }
                     tframe::MovingFrameBatch<T> out;
-                    if (b.empty()) x.forward(s, f, out);
-                    else x.forward(s, f, b, out);
-                    py::gil_scoped_acquire acquire;
+                    {
+                        py::gil_scoped_release release;
+                        if (b.empty()) x.forward(*s, f, out);
+                        else x.forward(*s, f, b, out);
+                    }
                     return py::cast(std::move(out));
                 }
+                if (frame.is_none() || !py::isinstance<py::sequence>(frame))
+                    throw py::type_error(where + ".forward: frame must be a link name or a list of link names");
                 const auto frames = frame.cast<std::vector<std::string>>();
                 std::vector<tframe::MovingFrameBatch<T>> out;
                 {
                     py::gil_scoped_release release;
-                    out = x.forward(s, frames, b);
+                    out = x.forward(*s, frames, b);
                 }
-                return py::cast(std::move(out));
+                if (!as_named) return py::cast(std::move(out));
+                py::list list;
+                const std::string parent = b.empty() ? x.root_name() : b;
+                for (std::size_t k = 0; k < out.size(); ++k)
+                    list.append(named<T>(tframe::Named<tframe::MovingFrameBatch<T>>(std::move(out[k]), frames[k],
+                                                                                     parent)));
+                return list;
+            },
+            py::arg("q"), py::arg("qd") = py::none(), py::arg("qdd") = py::none(), py::kw_only(), py::arg("frame"),
+            py::arg("base") = py::none(), py::arg("named") = false,
+            "χ_{frame,(base)} (base: the root when None) for every row of q (M, n), with qd, qdd (zero when None), "
+            "or for a JointStates: a MovingFrameBatch of M; a list of frame names gives a list of batches, in one "
+            "sweep. named=True: tframe.Named results carrying (frame, base), as forward_named.")
+        .def(
+            "forward_named",
+            [where](const R& x, py::object q, py::object qd, py::object qdd, const std::string& frame,
+                    py::object base) {
+                const auto s = states_arg(x, q, qd, qdd, where + ".forward_named");
+                const std::string b = base.is_none() ? std::string() : base.cast<std::string>();
+                std::optional<tframe::Named<tframe::MovingFrameBatch<T>>> out;
+                {
+                    py::gil_scoped_release release;
+                    out.emplace(x.forward_named(*s, frame, b));
+                }
+                return named<T>(std::move(*out));
             },
             py::arg("q"), py::arg("qd") = py::none(), py::arg("qdd") = py::none(), py::kw_only(), py::arg("frame"),
             py::arg("base") = py::none(),
-            "χ_{frame,(base)} (base: the root when None) for every row of q (M, n), with qd, qdd (zero when None): "
-            "a MovingFrameBatch of M; a list of frame names gives a list of batches, in one sweep.")
+            "χ_{frame,(base)} as tframe.Named(batch, frame, base): the checked algebra refuses a mismatch "
+            "(tframe.FrameMismatch).")
+        .def(
+            "forward_all",
+            [where](const R& x, py::object q, py::object qd, py::object qdd) {
+                const auto s = states_arg(x, q, qd, qdd, where + ".forward_all");
+                std::vector<tframe::MovingFrameBatch<T>> out;
+                {
+                    py::gil_scoped_release release;
+                    x.forward_all(*s, out);
+                }
+                const std::vector<std::string> names = x.frame_names();
+                py::dict d;
+                for (std::size_t k = 0; k < out.size(); ++k) d[py::str(names[k])] = py::cast(std::move(out[k]));
+                return d;
+            },
+            py::arg("q"), py::arg("qd") = py::none(), py::arg("qdd") = py::none(),
+            "χ_{link,(root)} for every link in one sweep that shares every parent's result: a dict name -> "
+            "MovingFrameBatch, in frame_names order (the root's is the identity).")
         .def(
             "jacobian",
             [where](const R& x, py::object q, py::object frame, py::object base) {
-                const auto s = joint_states(x, q, py::none(), py::none(), where + ".jacobian");
+                const auto s = states_arg(x, q, py::none(), py::none(), where + ".jacobian");
                 const std::string f = frame.cast<std::string>();
                 const std::string b = base.is_none() ? std::string() : base.cast<std::string>();
                 tframe::JacobianBatch<T> J;
                 {
                     py::gil_scoped_release release;
-                    x.jacobian(s, f, b, J);
+                    x.jacobian(*s, f, b, J);
                 }
                 const std::size_t ms = J.samples(), nj = J.joints();
                 return new_array<T>(
@@ -170,7 +353,13 @@ void bind_robot(py::module_& m) {
             },
             py::arg("q"), py::kw_only(), py::arg("frame"), py::arg("base") = py::none(),
             "The geometric Jacobian of frame's origin relative to base, in base coordinates: (M, 6, n), rows "
-            "0-2 linear, 3-5 angular.")
+            "0-2 linear, 3-5 angular. q: (M, n) or a JointStates (its q).")
+        .def(
+            "joint_states", [](py::object self, py::ssize_t samples) {
+                return new_states<T>(self, samples);
+            },
+            py::arg("samples"), "JointStates(self, samples) of this robot's dtype: zero for M samples.")
+        .def("joint_index", [](const R& x, const std::string& j) { return x.joint_index(j); }, py::arg("joint"))
         .def(py::pickle([](const R& x) { return description_state(x.description()); },
                         [](const py::tuple& t) { return R(description_from_state(t)); }));
 }
@@ -193,6 +382,8 @@ void bind_robots(py::module_& m) {
     py::register_exception<tframe::RobotError>(m, "RobotError", m.attr("FrameTreeError"));
     bind_robot<double>(m);
     bind_robot<float>(m);
+    bind_joint_states<double>(m);
+    bind_joint_states<float>(m);
 
     m.def(
         "load_urdf",

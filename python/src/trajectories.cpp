@@ -139,34 +139,182 @@ py::array rows_of(const tframe::SoaRef<T, 3>& p) {
         true);
 }
 
+// ---- deskew: points, directions and moving points, (N, 3) arrays or (3, N) views ----
+
+enum class Deskew { points, directions, moving };
+const char* deskew_name(Deskew op) {
+    return op == Deskew::points ? "tframe.deskew" : op == Deskew::directions ? "tframe.deskew_directions"
+                                                                              : "tframe.deskew_moving";
+}
+
+/// The sensor chain of one deskew call: χ_{s,(b)}, t_ref or to world.
 template <class T>
-py::array deskew_typed(const PyTrajectory<T>& t, py::handle points, py::handle point_times, py::handle sensor,
-                       py::handle t_ref, bool to_world) {
-    const std::string where = "tframe.deskew";
-    const Rows<T> r = rows<T>(points, where, "points", 3);
-    const Times times = times_of(point_times, where, "point_times");
-    if (times.span.size() != std::size_t(r.n))
-        throw py::value_error(where + ": " + std::to_string(r.n) + " points and " +
-                              std::to_string(times.span.size()) + " point_times: one time per point");
-    Frame<T> s;
+struct Chain {
+    Frame<T> sensor;
+    double t_ref = 0;
+    bool to_world = false;
+};
+template <class T>
+Chain<T> chain_of(py::handle sensor, py::handle t_ref, bool to_world, const std::string& where) {
+    Chain<T> c;
     if (!sensor.is_none()) {
         const AnyFrame<T> f = any_frame<T>(sensor, where.c_str());
         if (!std::holds_alternative<Frame<T>>(f))
             throw py::type_error(where + ": sensor_in_body must be a Frame (the fixed extrinsic χ_{s,(b)})");
-        s = std::get<Frame<T>>(f);
+        c.sensor = std::get<Frame<T>>(f);
     }
     if (!to_world && t_ref.is_none()) throw py::type_error(where + ": t_ref is needed (or to_world=True)");
-    const double tr = to_world ? 0.0 : t_ref.cast<double>();
-    tframe::Points<T> p = points_of(r);
+    if (to_world && !t_ref.is_none()) throw py::type_error(where + ": give t_ref or to_world=True, not both");
+    c.to_world = to_world;
+    if (!to_world) c.t_ref = t_ref.cast<double>();
+    return c;
+}
+
+/// The input points: a Points view read where it is, or (N, 3) rows deinterleaved into
+/// SoA (the kernels' layout) once.
+template <class T>
+struct DeskewInput {
+    const PointsRef<T>* view = nullptr;
+    std::optional<Rows<T>> rows;
+    tframe::Points<T> soa;
+    const tframe::SoaRef<T, 3>& points() const {
+        if (view) return view->view;
+        return soa;
+    }
+    std::size_t size() const { return points().size(); }
+};
+template <class T>
+DeskewInput<T> deskew_input(py::handle h, const std::string& where, const char* name) {
+    DeskewInput<T> in;
+    if (py::isinstance<PointsRef<T>>(h)) {
+        in.view = &h.cast<const PointsRef<T>&>();
+        return in;
+    }
+    using Other = std::conditional_t<std::is_same_v<T, float>, double, float>;
+    if (py::isinstance<PointsRef<Other>>(h))
+        throw py::type_error(where + ": " + name + " must be " + dtype_name<T>() + " (the trajectory's dtype), got a "
+                             "Points" + sfx<Other>() + " view");
+    in.rows = rows<T>(h, where, name, 3);
+    in.soa = points_of(*in.rows);
+    return in;
+}
+
+/// Where the result goes: out= or a new array, in the input's layout (a (3, N) array
+/// for a view, (N, 3) otherwise). out may be the input itself (in place), not a shifted
+/// overlap; it is never a silent copy.
+template <class T>
+struct DeskewOutput {
+    py::object result;                          // what the call returns
+    std::optional<PointsRef<T>> view;           // the (3, N) memory written directly
+    py::array rows;                             // or (N, 3) rows filled from the SoA result
+};
+template <class T>
+DeskewOutput<T> deskew_output(const DeskewInput<T>& in, py::handle out, const std::string& where) {
+    DeskewOutput<T> o;
+    const auto n = in.size();
+    if (in.view) {
+        if (out.is_none()) {
+            py::array a = py::array_t<T>(std::vector<py::ssize_t>{3, py::ssize_t(n)});
+            o.view = make_view<T>(a);
+            o.result = a;
+            return o;
+        }
+        if (py::isinstance<PointsRef<T>>(out)) o.view = out.cast<PointsRef<T>>();
+        else if (py::isinstance<py::array_t<T>>(out) && py::isinstance<py::array>(out))
+            o.view = make_view<T>(py::reinterpret_borrow<py::array>(out));
+        else
+            throw py::type_error(where + ": out must be a Points" + sfx<T>() + " view or a (3, N) " + dtype_name<T>() +
+                                 " array, as the points are");
+        if (o.view->view.size() != n)
+            throw py::value_error(where + ": out holds " + std::to_string(o.view->view.size()) + " points, the input " +
+                                  std::to_string(n));
+        if (!o.view->writeable) throw py::value_error(where + ": out is read-only");
+        const bool same = o.view->owner.data() == in.view->owner.data();
+        if (!same && py::bool_(numpy().attr("may_share_memory")(o.view->owner, in.view->owner)))
+            throw py::value_error(where + ": out overlaps the input points without being the same array");
+        o.result = py::reinterpret_borrow<py::object>(out);
+        return o;
+    }
+    const py::array& P = in.rows->array;
+    if (out.is_none()) {
+        o.rows = py::array_t<T>(std::vector<py::ssize_t>{py::ssize_t(n), 3});
+    } else {
+        if (!py::isinstance<py::array_t<T>>(out) || !py::isinstance<py::array>(out))
+            throw py::type_error(where + ": out must be a " + std::string(dtype_name<T>()) + " array");
+        o.rows = py::reinterpret_borrow<py::array>(out);
+        if (o.rows.ndim() != 2 || o.rows.shape(0) != P.shape(0) || o.rows.shape(1) != 3)
+            throw py::value_error(where + ": out must have shape " + shape_text(P) + ", got shape " +
+                                  shape_text(o.rows));
+        if (!o.rows.writeable()) throw py::value_error(where + ": out is read-only");
+        // (the input was read into SoA already: out may overlap it in any way)
+    }
+    o.result = o.rows;
+    return o;
+}
+
+/// SoA points into (N, 3) rows through their strides.
+template <class T>
+void put_rows(const tframe::SoaRef<T, 3>& p, py::array& out) {
+    auto* base = static_cast<char*>(out.mutable_data());
+    const py::ssize_t s0 = out.strides(0), s1 = out.strides(1);
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::size_t c = 0; c < 3; ++c)
+            std::memcpy(base + py::ssize_t(i) * s0 + py::ssize_t(c) * s1, &p.component(c)[i], sizeof(T));
+}
+
+template <class T>
+py::object deskew_typed(Deskew op, const PyTrajectory<T>& t, py::handle points, py::handle point_times,
+                        py::handle sensor, py::handle t_ref, bool to_world, py::handle out) {
+    const std::string where = deskew_name(op);
+    const char* name = op == Deskew::directions ? "dirs" : "points";
+    DeskewInput<T> in = deskew_input<T>(points, where, name);
+    const Times times = times_of(point_times, where, "point_times");
+    if (times.span.size() != in.size())
+        throw py::value_error(where + ": " + std::to_string(in.size()) + " " + name + " and " +
+                              std::to_string(times.span.size()) + " point_times: one time per point");
+    const Chain<T> c = chain_of<T>(sensor, t_ref, to_world, where);
+    if (op == Deskew::moving) {
+        if (!out.is_none()) throw py::type_error(where + ": out= is not taken (the result is three arrays)");
+        tframe::MovingPoints<T> r;
+        {
+            py::gil_scoped_release release;
+            value_errors([&] {
+                r = c.to_world ? tframe::deskew_moving_to_world<T>(in.points(), times.span, t.traj, c.sensor)
+                               : tframe::deskew_moving<T>(in.points(), times.span, t.traj, c.sensor, c.t_ref);
+                return 0;
+            });
+        }
+        const auto n = r.size();
+        const auto part = [&](std::size_t j) {
+            return new_array<T>(
+                in.view ? std::vector<py::ssize_t>{3, py::ssize_t(n)} : std::vector<py::ssize_t>{py::ssize_t(n), 3},
+                [&](T* o) {
+                    for (std::size_t k = 0; k < 3; ++k)
+                        for (std::size_t i = 0; i < n; ++i)
+                            (in.view ? o[k * n + i] : o[3 * i + k]) = r.component(3 * j + k)[i];
+                },
+                true);
+        };
+        return py::make_tuple(part(0), part(1), part(2));
+    }
+    DeskewOutput<T> o = deskew_output<T>(in, out, where);
     {
         py::gil_scoped_release release;
         value_errors([&] {
-            if (to_world) tframe::deskew_to_world<T>(p, times.span, t.traj, s, p);
-            else tframe::deskew<T>(p, times.span, t.traj, s, tr, p);
+            // A view is written where it is; (N, 3) rows go through the SoA copy in place.
+            tframe::SoaRef<T, 3>& dst = o.view ? static_cast<tframe::SoaRef<T, 3>&>(o.view->view) : in.soa;
+            if (op == Deskew::points) {
+                if (c.to_world) tframe::deskew_to_world<T>(in.points(), times.span, t.traj, c.sensor, dst);
+                else tframe::deskew<T>(in.points(), times.span, t.traj, c.sensor, c.t_ref, dst);
+            } else {
+                if (c.to_world) tframe::deskew_directions_to_world<T>(in.points(), times.span, t.traj, c.sensor, dst);
+                else tframe::deskew_directions<T>(in.points(), times.span, t.traj, c.sensor, c.t_ref, dst);
+            }
             return 0;
         });
     }
-    return rows_of<T>(p);
+    if (!o.view) put_rows<T>(in.soa, o.rows);
+    return o.result;
 }
 
 template <class T>
@@ -268,15 +416,15 @@ void bind_trajectory(py::module_& m) {
             }));
 }
 
-py::array deskew_any(py::handle points, py::handle point_times, py::handle traj, py::handle sensor,
-                     py::handle t_ref, bool to_world) {
+py::object deskew_any(Deskew op, py::handle points, py::handle point_times, py::handle traj, py::handle sensor,
+                      py::handle t_ref, bool to_world, py::handle out) {
     if (py::isinstance<PyTrajectory<double>>(traj))
-        return deskew_typed<double>(traj.cast<const PyTrajectory<double>&>(), points, point_times, sensor, t_ref,
-                                    to_world);
+        return deskew_typed<double>(op, traj.cast<const PyTrajectory<double>&>(), points, point_times, sensor, t_ref,
+                                    to_world, out);
     if (py::isinstance<PyTrajectory<float>>(traj))
-        return deskew_typed<float>(traj.cast<const PyTrajectory<float>&>(), points, point_times, sensor, t_ref,
-                                   to_world);
-    throw py::type_error("tframe.deskew: traj must be a tframe.Trajectory or Trajectory32, got " +
+        return deskew_typed<float>(op, traj.cast<const PyTrajectory<float>&>(), points, point_times, sensor, t_ref,
+                                   to_world, out);
+    throw py::type_error(std::string(deskew_name(op)) + ": traj must be a tframe.Trajectory or Trajectory32, got " +
                          std::string(py::str(py::type::handle_of(traj).attr("__name__"))));
 }
 
@@ -285,16 +433,42 @@ py::array deskew_any(py::handle points, py::handle point_times, py::handle traj,
 void bind_trajectories(py::module_& m) {
     bind_trajectory<double>(m);
     bind_trajectory<float>(m);
-    m.def(
-        "deskew",
-        [](py::object points, py::object point_times, py::object traj, py::object sensor_in_body, py::object t_ref,
-           bool to_world) { return deskew_any(points, point_times, traj, sensor_in_body, t_ref, to_world); },
-        py::arg("points"), py::arg("point_times"), py::arg("traj"), py::kw_only(),
-        py::arg("sensor_in_body") = py::none(), py::arg("t_ref") = py::none(), py::arg("to_world") = false,
-        "LiDAR motion compensation (C++ tframe::deskew): point i (N, 3), measured in the sensor s at "
-        "point_times[i] (float64), expressed in the sensor at t_ref, p_i >> χ_{s,(w)}(t_i) << χ_{s,(w)}(t_ref) "
-        "with χ_{s,(w)}(t) = sensor_in_body >> traj(t); to_world=True gives p_i >> χ_{s,(w)}(t_i). Points in the "
-        "trajectory's dtype; a new (N, 3) array.");
+    const auto def = [&m](const char* name, Deskew op, const char* doc) {
+        if (op == Deskew::moving)
+            m.def(
+                name,
+                [op](py::object points, py::object point_times, py::object traj, py::object sensor_in_body,
+                     py::object t_ref, bool to_world) {
+                    return deskew_any(op, points, point_times, traj, sensor_in_body, t_ref, to_world, py::none());
+                },
+                py::arg("points"), py::arg("point_times"), py::arg("traj"), py::kw_only(),
+                py::arg("sensor_in_body") = py::none(), py::arg("t_ref") = py::none(), py::arg("to_world") = false,
+                doc);
+        else
+            m.def(
+                name,
+                [op](py::object points, py::object point_times, py::object traj, py::object sensor_in_body,
+                     py::object t_ref, bool to_world, py::object out) {
+                    return deskew_any(op, points, point_times, traj, sensor_in_body, t_ref, to_world, out);
+                },
+                py::arg(op == Deskew::points ? "points" : "dirs"), py::arg("point_times"), py::arg("traj"),
+                py::kw_only(), py::arg("sensor_in_body") = py::none(), py::arg("t_ref") = py::none(),
+                py::arg("to_world") = false, py::arg("out") = py::none(), doc);
+    };
+    def("deskew", Deskew::points,
+        "LiDAR motion compensation (C++ tframe::deskew): point i, measured in the sensor s at point_times[i] "
+        "(float64), expressed in the sensor at t_ref, p_i >> χ_{s,(w)}(t_i) << χ_{s,(w)}(t_ref) with "
+        "χ_{s,(w)}(t) = sensor_in_body >> traj(t); to_world=True gives p_i >> χ_{s,(w)}(t_i). Points in the "
+        "trajectory's dtype: (N, 3) rows give (N, 3), a Points view gives a (3, N) array (read in place); out= "
+        "(the same layout, may be the input) is written instead of a new array.");
+    def("deskew_directions", Deskew::directions,
+        "Directions (normals) turned as their points are, by the rotations of the deskew chain alone (C++ "
+        "tframe::deskew_directions): R_ref(w)ᵀ R_s(w)(t_i) n_i, to world R_s(w)(t_i) n_i. Layouts and out= as "
+        "deskew.");
+    def("deskew_moving", Deskew::moving,
+        "Each point as a point fixed in the sensor, through the deskew chain with every term (C++ "
+        "tframe::deskew_moving): (pos, vel, acc), each (N, 3) (or (3, N) for a Points view); vel and acc are "
+        "those of the sensor-fixed point at t_i, measured in the output frame.");
 }
 
 }  // namespace tframe_py

@@ -155,3 +155,107 @@ def test_bad_robot_inputs():
         tframe.Robot.from_dh([(np.nan, 0, 0, 0)])
     with pytest.raises(ValueError, match=r"row 0 must be \(a, alpha, d, theta\)"):
         tframe.Robot.from_dh([(0, 0, 0)])
+
+
+# ---- JointStates, forward_all, several frames, Named results ----
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_joint_states_are_views_of_their_storage_and_zero_by_default(dtype):
+    robot = tframe.load_urdf(str(UR5), dtype=dtype)
+    cls = tframe.JointStates32 if dtype == np.float32 else tframe.JointStates
+    m, n = 9, len(robot.joint_names)
+    s = cls(robot, m)
+    assert type(robot.joint_states(m)) is cls and len(s) == s.samples == m and s.joint_names == robot.joint_names
+    for k in ("q", "qd", "qdd"):
+        assert getattr(s, k)().shape == (m, n) and getattr(s, k)().dtype == dtype
+        np.testing.assert_array_equal(getattr(s, k)(), 0)
+    # by name, by column, from the end: writeable views of one storage
+    s.q("elbow_joint")[:] = 0.5
+    assert np.shares_memory(s.q("elbow_joint"), s.q()) and np.shares_memory(s.q(-1), s.q())
+    np.testing.assert_array_equal(s.q()[:, s.index("elbow_joint")], 0.5)
+    q, qd, qdd = (rng.uniform(-2, 2, size=(m, n)).astype(dtype) for _ in range(3))
+    s.q()[:], s.qd()[:], s.qdd()[:] = q, qd, qdd
+    np.testing.assert_array_equal(s.qd(2), qd[:, 2])
+    np.testing.assert_array_equal(s.qdd(robot.joint_names[-1]), qdd[:, -1])
+    # forward and jacobian read the states as the arrays give them
+    np.testing.assert_array_equal(robot.forward(s, frame="tool0").to_array(),
+                                  robot.forward(q, qd, qdd, frame="tool0").to_array())
+    np.testing.assert_array_equal(robot.jacobian(s, frame="tool0"), robot.jacobian(q, frame="tool0"))
+    # a view outlives its JointStates; the states pickle with their robot
+    col = s.q(0)
+    back = pickle.loads(pickle.dumps(s))
+    del s
+    np.testing.assert_array_equal(col, q[:, 0])
+    np.testing.assert_array_equal(back.qdd(), qdd)
+    assert back.robot.joint_names == robot.joint_names
+
+
+@pytest.mark.parametrize("path", [UR5, DATA / "robots" / "branched.urdf"], ids=["ur5", "branched"])
+def test_forward_all_is_every_link_of_one_sweep(path):
+    robot = tframe.load_urdf(str(path))
+    m, n = 11, len(robot.joint_names)
+    q, qd, qdd = (rng.uniform(-2, 2, size=(m, n)) for _ in range(3))
+    every = robot.forward_all(q, qd, qdd)
+    assert list(every) == robot.frame_names
+    np.testing.assert_array_equal(every[robot.root_name].to_array(), tframe.MovingFrameBatch(m).to_array())
+    listed = robot.forward(q, qd, qdd, frame=robot.frame_names)
+    for name, b in zip(robot.frame_names, listed):
+        # one sweep shares the parents' results: equal to a path's own evaluation to rounding (a few ε)
+        np.testing.assert_allclose(every[name].to_array(), b.to_array(), rtol=0, atol=1e-13)
+        np.testing.assert_allclose(every[name].to_array(), robot.forward(q, qd, qdd, frame=name).to_array(),
+                                   rtol=0, atol=1e-13)
+        if path == UR5:  # (the oracle knows revolute joints only)
+            ref = oracle(UR5, name, q[3], qd[3], qdd[3])
+            np.testing.assert_allclose(every[name][3].pos, ref.pos, atol=1e-12)
+            np.testing.assert_allclose(every[name][3].acc, ref.acc, atol=1e-11)
+            np.testing.assert_allclose(every[name][3].ang_vel_local, ref.ang_vel_local, atol=1e-12)
+
+
+def test_named_results_carry_frame_and_base_and_refuse_mismatches():
+    robot = tframe.load_urdf(str(UR5))
+    s = robot.joint_states(4)
+    s.q()[:] = rng.uniform(-2, 2, size=(4, 6))
+    tool = robot.forward_named(s, frame="tool0")
+    assert isinstance(tool, tframe.Named) and (tool.child, tool.parent) == ("tool0", robot.root_name)
+    np.testing.assert_array_equal(tool.value.to_array(), robot.forward(s, frame="tool0").to_array())
+    fore = robot.forward(s, frame="forearm_link", named=True)
+    assert (fore.child, fore.parent) == ("forearm_link", robot.root_name)
+    rel = robot.forward(s, frame="tool0", base="forearm_link", named=True)
+    assert (rel.child, rel.parent) == ("tool0", "forearm_link")
+    both = robot.forward(s, frame=["tool0", "forearm_link"], base="shoulder_link", named=True)
+    assert [(x.child, x.parent) for x in both] == [("tool0", "shoulder_link"), ("forearm_link", "shoulder_link")]
+    # χ_{tool0,(forearm)} >> χ_{forearm,(root)} is χ_{tool0,(root)}; the other order is refused
+    chained = rel >> fore
+    assert (chained.child, chained.parent) == ("tool0", robot.root_name)
+    np.testing.assert_allclose(chained.value.to_array(), tool.value.to_array(), atol=1e-12)
+    with pytest.raises(tframe.FrameMismatch, match=r"χ_\{forearm_link,\(base_link\)\} >> χ_\{tool0,\(forearm_link\)\}"):
+        fore >> rel
+
+
+def test_bad_joint_states():
+    robot = tframe.load_urdf(str(UR5))
+    s = robot.joint_states(3)
+    with pytest.raises(tframe.RobotError, match="no moving joint 'wrist_9' in the robot"):
+        s.q("wrist_9")
+    with pytest.raises(tframe.RobotError, match="no moving joint 'wrist_9'"):
+        s.index("wrist_9")
+    with pytest.raises(IndexError, match="joint index 6 out of range for 6 joints"):
+        s.qd(6)
+    with pytest.raises(IndexError, match="joint index -7 out of range for 6 joints"):
+        s.qdd(-7)
+    with pytest.raises(TypeError, match=r"a joint is a name \(str\) or a column \(int\), got float"):
+        s.q(1.0)
+    with pytest.raises(ValueError, match="samples must be at least 0, got -1"):
+        tframe.JointStates(robot, -1)
+    with pytest.raises(TypeError, match=r"robot must be a tframe.Robot32 \(float32\), got Robot"):
+        tframe.JointStates32(robot, 3)
+    with pytest.raises(TypeError, match="q is a JointStates, which holds qd and qdd"):
+        robot.forward(s, s.qd(), frame="tool0")
+    with pytest.raises(TypeError, match=r"q is a JointStates32 \(float32\); this robot needs JointStates"):
+        robot.forward(tframe.load_urdf(str(UR5), dtype=np.float32).joint_states(3), frame="tool0")
+    with pytest.raises(tframe.RobotError, match="joint states of another robot"):
+        robot.forward(tframe.Robot.from_dh([(1, 0, 0, 0)]).joint_states(3), frame="tool0")
+    with pytest.raises(TypeError, match="frame must be a link name or a list of link names"):
+        robot.forward(s, frame=3)
+    with pytest.raises(tframe.RobotError, match="no link 'hand'"):
+        robot.forward_named(s, frame="hand")

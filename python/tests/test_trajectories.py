@@ -159,3 +159,114 @@ def test_bad_trajectory_inputs():
         tframe.deskew(P, ts, "traj", t_ref=0.5)
     with pytest.raises(ValueError, match="outside the trajectory's time range"):
         tframe.deskew(P, ts + 100, traj, t_ref=0.5)
+
+
+# ---- deskew of (3, N) views, directions and moving points ----
+
+def deskew_setup(dtype, n=203):
+    traj = (tframe.Trajectory32 if dtype == np.float32 else tframe.Trajectory).read_tum(SMALL)
+    F = tframe.Frame32 if dtype == np.float32 else tframe.Frame
+    sensor = F(pos=(0.1, -0.2, 0.3), quat_wxyz=(0.9, 0.1, 0.3, -0.2))
+    P = (rng.normal(size=(n, 3)) * 10).astype(dtype)
+    ts = rng.uniform(traj.start_time, traj.end_time, n)
+    return traj, sensor, P, ts
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_deskew_of_a_view_is_in_place_or_a_new_3_by_n_array(dtype):
+    traj, sensor, P, ts = deskew_setup(dtype)
+    kw = dict(sensor_in_body=sensor, t_ref=0.6)
+    rows = tframe.deskew(P, ts, traj, **kw)
+    a = np.ascontiguousarray(P.T)
+    v = tframe.Points.view(a)
+    new = tframe.deskew(v, ts, traj, **kw)                      # a new (3, N) array; a is untouched
+    assert new.shape == (3, len(P)) and new.dtype == dtype and not np.shares_memory(new, a)
+    np.testing.assert_array_equal(new.T, rows)
+    np.testing.assert_array_equal(a.T, P)
+    other = np.empty_like(a)
+    assert tframe.deskew(v, ts, traj, out=other, **kw) is other  # out= a (3, N) array
+    np.testing.assert_array_equal(other, new)
+    assert tframe.deskew(v, ts, traj, out=v, **kw) is v          # in place: a itself
+    np.testing.assert_array_equal(a, new)
+    # (N, 3) rows with out=, also in place
+    out = np.empty_like(P)
+    assert tframe.deskew(P, ts, traj, out=out, **kw) is out
+    np.testing.assert_array_equal(out, rows)
+    Q = P.copy()
+    tframe.deskew(Q, ts, traj, out=Q, to_world=True, sensor_in_body=sensor)
+    np.testing.assert_array_equal(Q, tframe.deskew(P, ts, traj, sensor_in_body=sensor, to_world=True))
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_deskew_directions_turn_by_the_rotations_alone(dtype):
+    traj, sensor, N, ts = deskew_setup(dtype)
+    kw = dict(sensor_in_body=sensor, t_ref=0.6)
+    D = tframe.deskew_directions(N, ts, traj, **kw)
+    W = tframe.deskew_directions(N, ts, traj, sensor_in_body=sensor, to_world=True)
+    ref = (sensor >> traj.at(0.6).frame)
+    tol = 2e-4 if dtype == np.float32 else 1e-12
+    for i in range(0, len(N), 11):
+        s = sensor >> traj.at(ts[i]).frame
+        np.testing.assert_allclose(W[i], s.rotmat @ N[i], atol=tol)
+        np.testing.assert_allclose(D[i], ref.rotmat.T @ (s.rotmat @ N[i]), atol=tol)
+    # a view, in place
+    a = np.ascontiguousarray(N.T)
+    tframe.deskew_directions(tframe.Points.view(a), ts, traj, out=tframe.Points.view(a), **kw)
+    np.testing.assert_array_equal(a.T, D)
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_deskew_moving_is_the_sensor_fixed_point_through_the_chain(dtype):
+    traj, sensor, P, ts = deskew_setup(dtype, n=41)
+    MP = tframe.MovingPoint32 if dtype == np.float32 else tframe.MovingPoint
+    pos, vel, acc = tframe.deskew_moving(P, ts, traj, sensor_in_body=sensor, to_world=True)
+    rel = tframe.deskew_moving(P, ts, traj, sensor_in_body=sensor, t_ref=0.6)
+    assert pos.shape == vel.shape == acc.shape == (41, 3) and pos.dtype == dtype
+    tol = 1e-3 if dtype == np.float32 else 1e-11
+    # the positions are deskew's, to rounding
+    np.testing.assert_allclose(pos, tframe.deskew(P, ts, traj, sensor_in_body=sensor, to_world=True), atol=tol)
+    ref = sensor >> traj.at(0.6)
+    for i in range(0, 41, 5):
+        s = sensor >> traj.at(ts[i])                         # χ_{s,(w)}(t_i), moving
+        w = MP(pos=P[i]) >> s
+        np.testing.assert_allclose(vel[i], w.vel, atol=tol * 10)
+        np.testing.assert_allclose(acc[i], w.acc, atol=tol * 100)
+        r = w << ref
+        np.testing.assert_allclose(rel[0][i], r.pos, atol=tol)
+        np.testing.assert_allclose(rel[1][i], r.vel, atol=tol * 10)
+        np.testing.assert_allclose(rel[2][i], r.acc, atol=tol * 100)
+    # a view gives (3, N) arrays
+    vp, vv, va = tframe.deskew_moving(tframe.Points.view(np.ascontiguousarray(P.T)), ts, traj,
+                                      sensor_in_body=sensor, to_world=True)
+    np.testing.assert_array_equal(vp.T, pos)
+    np.testing.assert_array_equal(va.T, acc)
+
+
+def test_bad_deskew_views_and_variants():
+    traj, sensor, P, ts = deskew_setup(np.float64, n=8)
+    a = np.ascontiguousarray(P.T)
+    v = tframe.Points.view(a)
+    with pytest.raises(ValueError, match="out holds 7 points, the input 8"):
+        tframe.deskew(v, ts, traj, t_ref=0.6, out=np.zeros((3, 7)))
+    with pytest.raises(TypeError, match=r"out must be a Points view or a \(3, N\) float64 array"):
+        tframe.deskew(v, ts, traj, t_ref=0.6, out=np.zeros((3, 8), np.float32))
+    with pytest.raises(ValueError, match="C-contiguous"):
+        tframe.deskew(v, ts, traj, t_ref=0.6, out=np.zeros((3, 16))[:, ::2])
+    flat = np.zeros(25)
+    with pytest.raises(ValueError, match="out overlaps the input points without being the same array"):
+        tframe.deskew(tframe.Points.view(flat[:24].reshape(3, 8)), ts, traj, t_ref=0.6,
+                      out=tframe.Points.view(flat[1:].reshape(3, 8)))
+    ro = a.copy()
+    ro.flags.writeable = False
+    with pytest.raises(ValueError, match="out is read-only"):
+        tframe.deskew(tframe.Points.view(ro), ts, traj, t_ref=0.6, out=tframe.Points.view(ro))
+    with pytest.raises(TypeError, match=r"points must be float64 \(the trajectory's dtype\), got a Points32 view"):
+        tframe.deskew(tframe.Points.view(a.astype(np.float32)), ts, traj, t_ref=0.6)
+    with pytest.raises(ValueError, match="8 dirs and 7 point_times"):
+        tframe.deskew_directions(P, ts[:7], traj, t_ref=0.6)
+    with pytest.raises(TypeError, match="give t_ref or to_world=True, not both"):
+        tframe.deskew_moving(P, ts, traj, t_ref=0.6, to_world=True)
+    with pytest.raises(ValueError, match="outside the trajectory's time range"):
+        tframe.deskew_moving(P, ts + 100, traj, t_ref=0.6)
+    with pytest.raises(ValueError, match=r"out must have shape \(8, 3\), got shape \(7, 3\)"):
+        tframe.deskew(P, ts, traj, t_ref=0.6, out=np.zeros((7, 3)))

@@ -18,7 +18,8 @@ from ._tframe import (  # noqa: F401
     set_num_threads, get_num_threads, active_isa,
     outer, ArchiveError,
     Robot, Robot32, RobotError, FrameTreeError, load_urdf, parse_urdf, robot_from_dh,
-    Trajectory, Trajectory32, deskew,
+    JointStates, JointStates32,
+    Trajectory, Trajectory32, deskew, deskew_directions, deskew_moving,
 )
 
 __all__ = [
@@ -29,7 +30,8 @@ __all__ = [
     "set_num_threads", "get_num_threads", "active_isa",
     "outer", "ArchiveError",
     "Robot", "Robot32", "RobotError", "FrameTreeError", "load_urdf", "parse_urdf", "robot_from_dh",
-    "Trajectory", "Trajectory32", "deskew",
+    "JointStates", "JointStates32",
+    "Trajectory", "Trajectory32", "deskew", "deskew_directions", "deskew_moving",
 ]
 
 import functools as _functools
