@@ -13,8 +13,11 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tframe/ply.hpp"
@@ -213,6 +216,90 @@ TEST_F(Ply, AnyChunkSizeReadsTheSameRecords) {
             EXPECT_EQ(seen, reference) << ply::format_name(f) << " max " << max;
         }
     }
+}
+
+TEST_F(Ply, SeekReadsAnyRangeOfFixedSizeRecordsAsTheStreamDoes) {
+    // every_type_vertices: 26-byte records (no lists), then faces (lists).
+    ply::Cloud c{every_type_header(Format::binary_big_endian, 1000, 30), {every_type_vertices(1000), faces(30)}};
+    for (Format f : {Format::binary_little_endian, Format::binary_big_endian}) {
+        c.header.format = f;
+        ply::write_ply(path("c.ply"), c);
+        const auto range = [&](ply::PlyReader& r, std::uint64_t start, std::size_t n) {
+            r.seek(0, start);
+            EXPECT_EQ(r.current_element(), std::optional<std::size_t>(0));
+            EXPECT_EQ(r.remaining(), 1000 - start);
+            Chunk chunk;
+            EXPECT_EQ(r.read(chunk, n), n);
+            return chunk;
+        };
+        for (const bool stream : {false, true}) {
+            std::ifstream file(path("c.ply"), std::ios::binary);
+            const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+            auto r = stream ? std::make_unique<ply::PlyReader>("memory", std::make_unique<std::istringstream>(bytes))
+                            : std::make_unique<ply::PlyReader>(path("c.ply"));
+            // forward, back, the first and the last records: the stream's values bit for bit
+            for (const auto& [start, n] : {std::pair<std::uint64_t, std::size_t>{517, 100}, {3, 7}, {0, 1}, {999, 1}}) {
+                const Chunk got = range(*r, start, n);
+                for (std::size_t k = 0; k < got.columns.size(); ++k)
+                    std::visit(
+                        [&](const auto& v) {
+                            using V = typename std::decay_t<decltype(v)>::value_type;
+                            const auto& all = std::get<std::vector<V>>(c.elements[0].columns[k].values);
+                            ASSERT_EQ(v.size(), n);
+                            EXPECT_EQ(std::memcmp(v.data(), all.data() + start, n * sizeof(V)), 0)
+                                << ply::format_name(f) << " start " << start << " column " << k;
+                        },
+                        got.columns[k].values);
+            }
+            // reading on past the element's end goes on to the faces, as the stream does
+            range(*r, 990, 10);
+            ASSERT_EQ(r->current_element(), std::optional<std::size_t>(1));
+            Chunk rest;
+            EXPECT_EQ(r->read(rest, 100), 30u);
+            EXPECT_TRUE(same_bits(rest.columns[0], c.elements[1].columns[0]));
+            EXPECT_TRUE(r->done());
+            // seeking to the count: nothing left of the element
+            r->seek(0, 1000);
+            EXPECT_EQ(r->current_element(), std::optional<std::size_t>(1));
+        }
+    }
+    ply::PlyReader r(path("c.ply"));
+    const auto error = [&](std::size_t e, std::uint64_t record) -> std::string {
+        try {
+            r.seek(e, record);
+        } catch (const ply::Error& x) {
+            return x.what();
+        }
+        return "";
+    };
+    EXPECT_NE(std::string(error(1, 0)).find("element 'face' has list properties"), std::string::npos) << error(1, 0);
+    EXPECT_NE(std::string(error(0, 1001)).find("the element has 1000 records"), std::string::npos) << error(0, 1001);
+    EXPECT_NE(std::string(error(2, 0)).find("seek: no element 2"), std::string::npos) << error(2, 0);
+    c.header.format = Format::ascii;
+    ply::write_ply(path("a.ply"), c);
+    ply::PlyReader a(path("a.ply"));
+    EXPECT_THROW(
+        {
+            try {
+                a.seek(0, 1);
+            } catch (const ply::Error& x) {
+                EXPECT_NE(std::string(x.what()).find("an ascii file has no record offsets"), std::string::npos) << x.what();
+                throw;
+            }
+        },
+        ply::Error);
+}
+
+TEST_F(Ply, HeaderTextIsWhatTheWriterWrites) {
+    ply::Cloud c{every_type_header(Format::binary_little_endian, 4, 2), {every_type_vertices(4), faces(2)}};
+    ply::write_ply(path("c.ply"), c);
+    std::ifstream in(path("c.ply"), std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string h = ply::header_text(c.header, "c.ply");
+    EXPECT_EQ(bytes.substr(0, h.size()), h);
+    EXPECT_EQ(h.substr(h.size() - 11), "end_header\n");
+    c.header.comments.push_back("comment two\nlines");
+    EXPECT_THROW(ply::header_text(c.header, "c.ply"), ply::Error);
 }
 
 TEST_F(Ply, ByteBudgetBoundsAChunkButAlwaysReadsOneRecord) {

@@ -183,6 +183,13 @@ public:
     std::size_t read(Chunk& chunk, std::size_t max_records, std::size_t max_bytes = SIZE_MAX);
     /// Reads and checks the rest of the current element without keeping it.
     void skip_element();
+    /// Random access (binary files): moves to record `record` of element `element`
+    /// (forward or back), which then becomes the current element, with count − record
+    /// records remaining. The offset is computed, not read: the element and every element
+    /// before it must hold fixed-size records (no list properties). An ascii file, such
+    /// an element, or record > count is an Error saying so (checked before it moves).
+    /// This is how a worker reads its range of a file far larger than memory.
+    void seek(std::size_t element, std::uint64_t record);
     /// Whether read() keeps the items of list properties (the default). Without, every
     /// item is still read and checked, but a list column holds only its offsets (each
     /// record's length), so memory follows the chunk, not the lists; such a chunk cannot
@@ -216,6 +223,10 @@ private:
     bool in_data_ = false;
     bool keep_lists_ = true;
 };
+
+/// The header's text as PlyWriter writes it (up to and including "end_header\n"); a
+/// comment holding a line break is an Error naming `name`.
+std::string header_text(const Header& header, const std::string& name);
 
 /// Writes a PLY file: the header, then records element by element in header order.
 /// Chunks hold columns of the header's types (a mismatch is an Error).

@@ -867,6 +867,27 @@ py::array values_array(ply::Values&& values) {
         values);
 }
 
+/// One element's records as {property: array} (a list property: (items, offsets,
+/// count_dtype)); the arrays take the chunk's values over (no copy).
+py::dict records_dict(const ply::Element& el, ply::Chunk& chunk) {
+    py::dict props;
+    for (std::size_t k = 0; k < el.properties.size(); ++k) {
+        ply::Column& c = chunk.columns[k];
+        const ply::Property& pr = el.properties[k];
+        if (pr.is_list) {
+            auto* offs = new std::vector<std::uint64_t>(std::move(c.offsets));
+            py::capsule owner(offs, [](void* p) { delete static_cast<std::vector<std::uint64_t>*>(p); });
+            py::array offsets = py::array_t<std::uint64_t>({py::ssize_t(offs->size())},
+                                                            {py::ssize_t(sizeof(std::uint64_t))}, offs->data(), owner);
+            props[pr.name.c_str()] =
+                py::make_tuple(values_array(std::move(c.values)), offsets, py::dtype(numpy_name(pr.count_type)));
+        } else {
+            props[pr.name.c_str()] = values_array(std::move(c.values));
+        }
+    }
+    return props;
+}
+
 py::dict read_ply_py(const std::string& path) {
     ply::Cloud cloud;
     {
@@ -874,26 +895,59 @@ py::dict read_ply_py(const std::string& path) {
         cloud = ply::read_ply(path);
     }
     py::dict out;
-    for (std::size_t e = 0; e < cloud.header.elements.size(); ++e) {
-        const ply::Element& el = cloud.header.elements[e];
-        py::dict props;
-        for (std::size_t k = 0; k < el.properties.size(); ++k) {
-            ply::Column& c = cloud.elements[e].columns[k];
-            const ply::Property& pr = el.properties[k];
-            if (pr.is_list) {
-                auto* offs = new std::vector<std::uint64_t>(std::move(c.offsets));
-                py::capsule owner(offs, [](void* p) { delete static_cast<std::vector<std::uint64_t>*>(p); });
-                py::array offsets = py::array_t<std::uint64_t>({py::ssize_t(offs->size())},
-                                                                {py::ssize_t(sizeof(std::uint64_t))}, offs->data(), owner);
-                props[pr.name.c_str()] =
-                    py::make_tuple(values_array(std::move(c.values)), offsets, py::dtype(numpy_name(pr.count_type)));
-            } else {
-                props[pr.name.c_str()] = values_array(std::move(c.values));
-            }
-        }
-        out[el.name.c_str()] = props;
-    }
+    for (std::size_t e = 0; e < cloud.header.elements.size(); ++e)
+        out[cloud.header.elements[e].name.c_str()] = records_dict(cloud.header.elements[e], cloud.elements[e]);
     return out;
+}
+
+/// The header as plain values: {"format", "comments", "elements": [{"name", "count",
+/// "properties": [(name, dtype, is_list)]}]} (a list's dtype is its items').
+py::dict header_dict(const ply::Header& h) {
+    py::list elements;
+    for (const auto& e : h.elements) {
+        py::list props;
+        for (const auto& p : e.properties) props.append(py::make_tuple(p.name, numpy_name(p.type), p.is_list));
+        py::dict d;
+        d["name"] = e.name, d["count"] = e.count, d["properties"] = props;
+        elements.append(d);
+    }
+    py::dict out;
+    out["format"] = ply::format_name(h.format), out["comments"] = h.comments, out["elements"] = elements;
+    return out;
+}
+
+py::dict read_ply_header_py(const std::string& path) {
+    std::optional<ply::PlyReader> r;
+    {
+        py::gil_scoped_release release;
+        r.emplace(path);
+    }
+    return header_dict(r->header());
+}
+
+/// Records [start, stop) of one element of a binary file, read by seeking to them (the
+/// C++ PlyReader::seek): the element and those before it must have no list properties.
+py::dict read_ply_records_py(const std::string& path, const std::string& element, std::uint64_t start,
+                             std::optional<std::uint64_t> stop) {
+    ply::Chunk chunk;
+    std::optional<ply::PlyReader> r;
+    std::size_t e = 0;
+    {
+        py::gil_scoped_release release;
+        r.emplace(path);
+        const auto found = r->header().find(element);
+        if (!found) throw ply::Error(path + ": no element '" + element + "' in the header");
+        e = *found;
+        const ply::Element& el = r->header().elements[e];
+        const std::uint64_t end = stop.value_or(el.count);
+        if (start > end || end > el.count)
+            throw ply::Error(path + ": records [" + std::to_string(start) + ", " + std::to_string(end) +
+                             ") of element '" + element + "', which has " + std::to_string(el.count));
+        r->seek(e, start);
+        for (const auto& p : el.properties) chunk.columns.push_back(ply::Column::of(p.type, p.is_list));
+        if (end > start) r->read(chunk, std::size_t(end - start));
+    }
+    return records_dict(r->header().elements[e], chunk);
 }
 
 ply::Type ply_type(const py::dtype& d, const std::string& what) {
@@ -1072,6 +1126,45 @@ PYBIND11_MODULE(_tframe, m) {
     m.def("read_ply", &read_ply_py, py::arg("path"),
           "Every element of a PLY file: {element: {property: array}}, a list property as (items, offsets, "
           "count_dtype); the arrays own the values read (no copy).");
+    m.def("read_ply_header", &read_ply_header_py, py::arg("path"),
+          "The header of a PLY file: {'format', 'comments', 'elements': [{'name', 'count', 'properties': "
+          "[(name, dtype, is_list)]}]}; the data is not read (only checked to be long enough).");
+    m.def("read_ply_records", &read_ply_records_py, py::arg("path"), py::arg("element"), py::arg("start") = 0,
+          py::arg("stop") = py::none(),
+          "Records [start, stop) of one element of a binary PLY file, as read_ply gives an element ({property: "
+          "array}), read by seeking to them: memory and time follow the range, not the file. The element and "
+          "those before it must have no list properties (PlyError otherwise, and for an ascii file).");
+    m.def(
+        "_ply_header_text",
+        [](py::dict h, const std::string& name) {
+            ply::Header header;
+            const std::string format = py::str(h["format"]);
+            if (format == "ascii") header.format = ply::Format::ascii;
+            else if (format == "binary_big_endian") header.format = ply::Format::binary_big_endian;
+            else if (format == "binary_little_endian") header.format = ply::Format::binary_little_endian;
+            else throw py::value_error(name + ": unknown PLY format '" + format + "'");
+            for (py::handle c : h["comments"]) {
+                std::string line = py::str(c);
+                if (line.rfind("comment ", 0) != 0 && line.rfind("obj_info ", 0) != 0) line = "comment " + line;
+                header.comments.push_back(line);
+            }
+            for (py::handle eh : h["elements"]) {
+                const auto ed = eh.cast<py::dict>();
+                ply::Element el;
+                el.name = py::str(ed["name"]);
+                el.count = ed["count"].cast<std::uint64_t>();
+                for (py::handle ph : ed["properties"]) {
+                    const auto t = ph.cast<py::tuple>();
+                    ply::Property pr;
+                    pr.name = py::str(t[0]);
+                    pr.type = ply_type(py::dtype::from_args(t[1]), el.name + "." + pr.name);
+                    el.properties.push_back(pr);
+                }
+                header.elements.push_back(el);
+            }
+            return py::bytes(ply::header_text(header, name));
+        },
+        py::arg("header"), py::arg("name"));
     m.def("write_ply", &write_ply_py, py::arg("path"), py::arg("elements"), py::arg("format") = "binary_little_endian",
           py::arg("comments") = py::none(),
           "Writes {element: {property: 1-D array or (items, offsets[, count_dtype])}} in the arrays' own types; the "

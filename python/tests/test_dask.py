@@ -101,3 +101,108 @@ def test_bad_deskew_and_forward_inputs():
         tframe.dask.forward(robot, q, frame="hand")
     with pytest.raises(TypeError, match="Robot or Robot32"):
         tframe.dask.forward(traj, q, frame="tool0")
+
+
+# ---- PLY files read and written chunk by chunk ----
+
+def _example():
+    import importlib.util
+    path = DATA.parents[1] / "examples" / "dask_deskew_ply.py"
+    spec = importlib.util.spec_from_file_location("dask_deskew_ply", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def write_cloud(path, n, fmt="binary_little_endian", seed=11):
+    """vertex: float32 x, y, z, float64 t, uint8 intensity; then a face element (lists)."""
+    rng = np.random.default_rng(seed)
+    p = (rng.normal(size=(n, 3)) * 20).astype(np.float32)
+    t = np.sort(rng.uniform(0.05, 1.15, n))
+    faces = (np.arange(6, dtype=np.int32), np.array([0, 3, 6], np.uint64))
+    tframe.write_ply(str(path), {"vertex": {"x": p[:, 0], "y": p[:, 1], "z": p[:, 2], "t": t,
+                                            "i": rng.integers(0, 255, n, dtype=np.uint8)},
+                                 "face": {"vertex_indices": faces}}, format=fmt)
+    return p, t
+
+
+@pytest.mark.parametrize("fmt", ["binary_little_endian", "binary_big_endian"])
+def test_read_ply_records_seeks_to_a_range(tmp_path, fmt):
+    P, t = write_cloud(tmp_path / "c.ply", 1001, fmt)
+    h = tframe.read_ply_header(str(tmp_path / "c.ply"))
+    assert h["format"] == fmt and [e["name"] for e in h["elements"]] == ["vertex", "face"]
+    assert h["elements"][0]["count"] == 1001 and h["elements"][0]["properties"][3] == ("t", "float64", False)
+    r = tframe.read_ply_records(str(tmp_path / "c.ply"), "vertex", 517, 620)
+    np.testing.assert_array_equal(r["y"], P[517:620, 1])
+    np.testing.assert_array_equal(r["t"], t[517:620])
+    assert r["x"].dtype == np.float32 and r["i"].dtype == np.uint8
+    assert len(tframe.read_ply_records(str(tmp_path / "c.ply"), "vertex", 1001)["x"]) == 0
+    with pytest.raises(tframe.PlyError, match="element 'face' has list properties"):
+        tframe.read_ply_records(str(tmp_path / "c.ply"), "face", 0, 1)
+    with pytest.raises(tframe.PlyError, match=r"records \[5, 1002\) of element 'vertex', which has 1001"):
+        tframe.read_ply_records(str(tmp_path / "c.ply"), "vertex", 5, 1002)
+    with pytest.raises(tframe.PlyError, match="no element 'edge'"):
+        tframe.read_ply_records(str(tmp_path / "c.ply"), "edge")
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_ply_chunk_by_chunk_on_cluster_is_the_single_process_file(client, tmp_path, dtype):
+    n = 20_011
+    src, one, many = (str(tmp_path / f) for f in ("c.ply", "one.ply", "many.ply"))
+    P, _ = write_cloud(src, n)
+    if dtype == np.float64:   # a float64 cloud: rewrite x, y, z as doubles
+        tframe.write_ply(src, {"vertex": {"x": P[:, 0].astype(dtype), "y": P[:, 1].astype(dtype),
+                                          "z": P[:, 2].astype(dtype)}})
+    d = tframe.read_ply(src)["vertex"]
+    whole = np.stack([d["x"], d["y"], d["z"]], axis=1)
+    x = tframe.dask.read_ply(src, chunk_records=3_001)              # odd chunks: tails of every width
+    assert x.dtype == dtype and x.shape == (n, 3) and x.chunks[0][0] == 3_001 and len(x.chunks[0]) == 7
+    np.testing.assert_array_equal(client.compute(x).result(), whole)
+    f = tframe.MovingFrame(pos=(1, 2, 3), quat_wxyz=(0.3, -0.1, 0.5, 0.2), vel=(1, 0, 0))
+    Q = f.apply(whole)
+    tframe.write_ply(one, {"vertex": {"x": Q[:, 0], "y": Q[:, 1], "z": Q[:, 2]}}, comments=["moved"])
+    assert tframe.dask.to_ply(many, tframe.dask.apply(x, f), comments=["moved"]) == many
+    assert open(many, "rb").read() == open(one, "rb").read()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.ply", "many.ply", "one.ply"]  # no temporary left
+
+
+def test_the_dask_deskew_example_writes_the_single_process_result(client, tmp_path):
+    ex = _example()
+    traj = tframe.Trajectory32.read_tum(str(DATA / "trajectories" / "small.tum"))
+    src, one, many = (str(tmp_path / f) for f in ("scan.ply", "one.ply", "many.ply"))
+    ex.synthetic_scan(src, traj, 12_345)
+    sensor = tframe.Frame32(pos=(0.1, 0, 0.2), quat_wxyz=(1, 0.1, 0, 0))
+    ex.deskew_ply(src, many, traj, 0.6, sensor_in_body=sensor, chunk_records=2_000)
+    d = tframe.read_ply(src)["vertex"]
+    Q = tframe.deskew(np.stack([d["x"], d["y"], d["z"]], axis=1), d["t"], traj, sensor_in_body=sensor, t_ref=0.6)
+    tframe.write_ply(one, {"vertex": {"x": Q[:, 0], "y": Q[:, 1], "z": Q[:, 2]}},
+                     comments=["deskewed by tframe into the sensor at t = 0.6 s"])
+    assert open(many, "rb").read() == open(one, "rb").read()
+
+
+def test_bad_ply_chunk_inputs(tmp_path):
+    src = str(tmp_path / "c.ply")
+    write_cloud(src, 10)
+    with pytest.raises(TypeError, match=r"the properties x, t have different types \(float32, float64\)"):
+        tframe.dask.read_ply(src, ("x", "t"))
+    with pytest.raises(ValueError, match="element 'vertex' has no property 'w'"):
+        tframe.dask.read_ply(src, ("x", "w"))
+    with pytest.raises(TypeError, match="'face.vertex_indices' is a list property"):
+        tframe.dask.read_ply(src, "vertex_indices", element="face")
+    with pytest.raises(ValueError, match="no element 'edge'"):
+        tframe.dask.read_ply(src, element="edge")
+    with pytest.raises(ValueError, match="chunk_records must be at least 1"):
+        tframe.dask.read_ply(src, chunk_records=0)
+    write_cloud(tmp_path / "a.ply", 10, fmt="ascii")
+    with pytest.raises(tframe.PlyError, match="an ascii file has no record offsets"):
+        tframe.dask.read_ply(str(tmp_path / "a.ply"))
+    x = tframe.dask.read_ply(src)
+    with pytest.raises(ValueError, match=r"x must have shape \(N,\) for one property or \(N, 2\) for 2"):
+        tframe.dask.to_ply(str(tmp_path / "o.ply"), x, properties=("x", "y"))
+    with pytest.raises(TypeError, match="PLY has no type for"):
+        tframe.dask.to_ply(str(tmp_path / "o.ply"), x.astype(np.int64))
+    with pytest.raises(TypeError, match="expected a dask array"):
+        tframe.dask.to_ply(str(tmp_path / "o.ply"), np.zeros((3, 3)))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.ply", "c.ply"]   # nothing written
+    t = tframe.dask.read_ply(src, "t", chunk_records=3)
+    assert t.shape == (10,) and t.dtype == np.float64 and t.chunks == ((3, 3, 3, 1),)

@@ -5,16 +5,21 @@
     y = tframe.dask.apply(x, f)           # lazy; y.compute() equals f.apply(x.compute()) bit for bit
     z = tframe.dask.deskew(x, t, traj, t_ref=t0)            # = tframe.deskew(...) bit for bit
     c = tframe.dask.forward(robot, q, frame="tool0")        # (M, 21) = robot.forward(...).to_array()
+    x = tframe.dask.read_ply("big.ply", ("x", "y", "z"))   # a binary PLY, one range of records per task
+    tframe.dask.to_ply("out.ply", tframe.dask.apply(x, f))  # each task writes its records in place
 
 Each chunk goes through the same kernel as f.apply (one formula per point, so the
 result does not depend on the chunking). On a distributed worker, tframe caps its
 TBB threads at the worker's thread budget (the nanny caps OpenMP and MKL, not TBB).
 """
+import os
+import uuid
+
 import numpy as np
 
 from . import _tframe
 
-__all__ = ["apply", "apply_inverse", "deskew", "forward"]
+__all__ = ["apply", "apply_inverse", "deskew", "forward", "read_ply", "to_ply"]
 
 _SINGLE = (_tframe.Frame, _tframe.MovingFrame, _tframe.Frame32, _tframe.MovingFrame32)
 _capped = None
@@ -147,3 +152,120 @@ def forward(robot, q, qd=None, qdd=None, frame=None, base=None):
     return da.blockwise(_forward_block, "ik", *args, robot=robot, frame=frame, base=base,
                         new_axes={"k": 21}, concatenate=True, dtype=q.dtype,
                         meta=np.empty((0, 21), dtype=q.dtype))
+
+
+# ---- PLY files far larger than memory: a range of records per task ----
+
+def _ply_columns(header, path, element, names, where):
+    """The element's record count and the common dtype of the named scalar properties."""
+    elements = {e["name"]: e for e in header["elements"]}
+    if element not in elements:
+        raise ValueError(f"{where}: {path}: no element '{element}' (the file has {', '.join(elements) or 'none'})")
+    props = {name: (dtype, is_list) for name, dtype, is_list in elements[element]["properties"]}
+    dtypes = []
+    for n in names:
+        if n not in props:
+            raise ValueError(f"{where}: {path}: element '{element}' has no property '{n}' "
+                             f"(it has {', '.join(props) or 'none'})")
+        if props[n][1]:
+            raise TypeError(f"{where}: {path}: '{element}.{n}' is a list property: only scalar properties make "
+                            "an array")
+        dtypes.append(props[n][0])
+    if len(set(dtypes)) > 1:
+        raise TypeError(f"{where}: {path}: the properties {', '.join(names)} have different types "
+                        f"({', '.join(dtypes)}): read them as separate arrays")
+    return elements[element]["count"], np.dtype(dtypes[0])
+
+
+def _read_block(path, element, names, start, stop, single):
+    records = _tframe.read_ply_records(path, element, start, stop)
+    return records[names[0]] if single else np.stack([records[n] for n in names], axis=1)
+
+
+def read_ply(path, properties=("x", "y", "z"), element="vertex", chunk_records=4_000_000):
+    """Scalar properties of one element of a binary PLY file as a lazy dask array: (N, k)
+    for k names (one dtype), (N,) for one name given as a string. One task per chunk of
+    chunk_records records, each reading only its range (tframe.read_ply_records, the C++
+    PlyReader::seek): the file may be far larger than memory. The element and those
+    before it must have no list properties; an ascii file is a PlyError. The values are
+    tframe.read_ply's, bit for bit."""
+    import dask.array as da
+    from dask.base import tokenize
+    from dask.highlevelgraph import HighLevelGraph
+    where = "tframe.dask.read_ply"
+    path = os.fspath(path)
+    single = isinstance(properties, str)
+    names = (properties,) if single else tuple(properties)
+    if not names:
+        raise ValueError(f"{where}: give at least one property")
+    if int(chunk_records) < 1:
+        raise ValueError(f"{where}: chunk_records must be at least 1, got {chunk_records}")
+    chunk_records = int(chunk_records)
+    header = _tframe.read_ply_header(path)
+    count, dtype = _ply_columns(header, path, element, names, where)
+    _tframe.read_ply_records(path, element, 0, 0)   # ascii, or lists before the element: PlyError now
+    starts = list(range(0, count, chunk_records)) or [0]
+    sizes = tuple(min(chunk_records, count - s) for s in starts)
+    st = os.stat(path)
+    name = "tframe-read-ply-" + tokenize(path, st.st_size, st.st_mtime_ns, element, names, chunk_records)
+    dsk = {}
+    for i, (s, n) in enumerate(zip(starts, sizes)):
+        key = (name, i) if single else (name, i, 0)
+        dsk[key] = (_read_block, path, element, names, s, s + n, single)
+    chunks = (sizes,) if single else (sizes, (len(names),))
+    meta = np.empty((0,) if single else (0, len(names)), dtype=dtype)
+    return da.Array(HighLevelGraph.from_collections(name, dsk, dependencies=()), name, chunks, dtype=dtype, meta=meta)
+
+
+def _write_block(block, path, offset):
+    data = np.ascontiguousarray(block, dtype=block.dtype.newbyteorder("<"))
+    with open(path, "r+b") as f:
+        f.seek(offset)
+        f.write(memoryview(data).cast("B"))
+    return data.nbytes
+
+
+def to_ply(path, x, properties=("x", "y", "z"), element="vertex", comments=None):
+    """Writes a dask array, (N, k) with one property name per column or (N,) with one
+    name, as a binary_little_endian PLY file of one element, computing it chunk by chunk:
+    each task writes its records at their offset in the file (no chunk is gathered), on
+    any scheduler whose workers see the same file system. The file is
+    tframe.write_ply(path, {element: {name: column}}, comments=comments) byte for byte,
+    and appears complete or not at all (written under a temporary name, then renamed).
+    Returns the path."""
+    import dask
+    import dask.array as da
+    where = "tframe.dask.to_ply"
+    path = os.fspath(path)
+    if not isinstance(x, da.Array):
+        raise TypeError(f"{where}: expected a dask array, got {type(x).__name__}")
+    names = (properties,) if isinstance(properties, str) else tuple(properties)
+    k = 1 if x.ndim == 1 else (x.shape[1] if x.ndim == 2 else None)
+    if k is None or len(names) != k:
+        raise ValueError(f"{where}: x must have shape (N,) for one property or (N, {len(names)}) for "
+                         f"{len(names)}, got shape {x.shape}")
+    if x.ndim == 2 and len(x.chunks[1]) != 1:
+        x = x.rechunk({1: -1})
+    header = {"format": "binary_little_endian", "comments": list(comments or []),
+              "elements": [{"name": element, "count": int(x.shape[0]),
+                            "properties": [(n, x.dtype.name) for n in names]}]}
+    head = _tframe._ply_header_text(header, path)   # the C++ writer's header; a dtype PLY lacks: TypeError
+    record = x.dtype.itemsize * k
+    tmp = os.path.join(os.path.dirname(os.path.abspath(path)),
+                       f".{os.path.basename(path)}.{uuid.uuid4().hex}.part")
+    try:
+        with open(tmp, "wb") as f:
+            f.write(head)
+            f.truncate(len(head) + record * int(x.shape[0]))
+        offsets = np.concatenate([[0], np.cumsum(x.chunks[0])])[:-1]
+        blocks = x.to_delayed().ravel()
+        dask.compute(*[dask.delayed(_write_block)(b, tmp, len(head) + record * int(o))
+                       for b, o in zip(blocks, offsets)])
+        with open(tmp, "rb+") as f:
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path

@@ -302,6 +302,19 @@ public:
         return available();
     }
     bool at_end() { return fill(1) == 0; }
+    /// The next byte read is the one at file offset `to` (the buffer is dropped).
+    void seek(std::uint64_t to) {
+        if (stream_) {
+            stream_->clear();
+            stream_->seekg(std::streamoff(to));
+            if (!*stream_) error_ = EIO;
+        } else if (::lseek(fd_, off_t(to), SEEK_SET) < 0) {
+            error_ = errno;
+        }
+        begin_ = end_ = 0;
+        offset_ = to;
+        eof_ = false;
+    }
     int error() const { return error_; }
 
 private:
@@ -901,7 +914,51 @@ void PlyReader::skip_element() {
     keep_lists_ = keep;
 }
 
+void PlyReader::seek(std::size_t element, std::uint64_t record) {
+    const std::string where = path_ + ": seek to record " + std::to_string(record) + " of element ";
+    if (element >= header_.elements.size())
+        throw Error(path_ + ": seek: no element " + std::to_string(element) + " (the header declares " +
+                    std::to_string(header_.elements.size()) + ")");
+    const Element& e = header_.elements[element];
+    if (header_.format == Format::ascii)
+        throw Error(where + "'" + e.name + "': an ascii file has no record offsets (records are lines of any length)");
+    std::uint64_t offset = data_start_;
+    for (std::size_t k = 0; k <= element; ++k) {
+        const Element& before = header_.elements[k];
+        if (has_lists(before))
+            throw Error(where + "'" + e.name + "': element '" + before.name +
+                        "' has list properties, so record offsets are not fixed");
+        if (k < element) offset = mul_add(before.count, fixed_bytes(before), offset);
+    }
+    if (record > e.count)
+        throw Error(where + "'" + e.name + "': the element has " + std::to_string(e.count) + " records");
+    in_->seek(mul_add(record, fixed_bytes(e), offset));
+    if (in_->error() != 0) fail("cannot seek");
+    element_ = element;
+    record_index_ = record;
+    remaining_ = e.count - record;
+    if (remaining_ == 0) next_element();  // past it, and past the empty ones after it
+}
+
 // ---- writing ----
+
+std::string header_text(const Header& header, const std::string& name) {
+    std::string h = "ply\nformat " + std::string(format_name(header.format)) + " 1.0\n";
+    for (const auto& c : header.comments) {
+        if (c.find('\n') != std::string::npos) throw Error(name + ": a header comment holds a line break");
+        h += c + '\n';
+    }
+    for (const auto& e : header.elements) {
+        h += "element " + e.name + ' ' + std::to_string(e.count) + '\n';
+        for (const auto& p : e.properties) {
+            if (p.is_list)
+                h += "property list " + std::string(type_name(p.count_type)) + ' ' + type_name(p.type) + ' ' + p.name + '\n';
+            else
+                h += "property " + std::string(type_name(p.type)) + ' ' + p.name + '\n';
+        }
+    }
+    return h + "end_header\n";
+}
 
 PlyWriter::PlyWriter(const std::string& path, const Header& header)
     : name_(path), file_(std::make_unique<OutputFile>(path)), header_(header), buffer_(kBufferBytes) {
@@ -940,21 +997,7 @@ void PlyWriter::put(const char* data, std::size_t n) {
 }
 
 void PlyWriter::write_header() {
-    std::string h = "ply\nformat " + std::string(format_name(header_.format)) + " 1.0\n";
-    for (const auto& c : header_.comments) {
-        if (c.find('\n') != std::string::npos) throw Error(name_ + ": a header comment holds a line break");
-        h += c + '\n';
-    }
-    for (const auto& e : header_.elements) {
-        h += "element " + e.name + ' ' + std::to_string(e.count) + '\n';
-        for (const auto& p : e.properties) {
-            if (p.is_list)
-                h += "property list " + std::string(type_name(p.count_type)) + ' ' + type_name(p.type) + ' ' + p.name + '\n';
-            else
-                h += "property " + std::string(type_name(p.type)) + ' ' + p.name + '\n';
-        }
-    }
-    h += "end_header\n";
+    const std::string h = header_text(header_, name_);
     put(h.data(), h.size());
     skip_empty_elements();
 }
