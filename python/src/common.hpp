@@ -14,6 +14,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 #include <variant>
@@ -129,6 +130,108 @@ py::tuple tup(const Vec3<T>& v) {
 template <class T>
 py::tuple tup(const Quat<T>& q) {
     return py::make_tuple(double(q.w()), double(q.x()), double(q.y()), double(q.z()));
+}
+
+/// A new (n, cols) array, element (i, c) = at(i, c).
+template <class T, class At>
+py::array new_rows(std::size_t n, std::size_t cols, At at, bool writeable = false) {
+    return new_array<T>(
+        {py::ssize_t(n), py::ssize_t(cols)},
+        [&](T* p) {
+            for (std::size_t i = 0; i < n; ++i)
+                for (std::size_t c = 0; c < cols; ++c) p[i * cols + c] = at(i, c);
+        },
+        writeable);
+}
+
+/// The other precision (float for double, double for float).
+template <class T>
+using other_t = std::conditional_t<std::is_same_v<T, float>, double, float>;
+
+// ---- the binder shapes every small-valued class shares ----
+//
+// A scalar class (Frame, MovingFrame, MovingPoint) is a few small values (3-vectors and
+// quaternions): each is a property (a read-only numpy copy; assignment calls the C++
+// setter), the repr lists them, and the pickle state is a tuple of them. These give the
+// three shapes once; V is Vec3<T> or Quat<T>.
+
+template <class T>
+py::array array_of(const Vec3<T>& v) {
+    return arr3(v);
+}
+template <class T>
+py::array array_of(const Quat<T>& q) {
+    return arr4(q);
+}
+template <class V>
+V value_of(py::handle h, const std::string& where, const char* name) {
+    using T = typename V::Scalar;
+    if constexpr (std::is_same_v<V, Quat<T>>) return quat<T>(h, where, name);
+    else return vec3<T>(h, where, name);
+}
+
+/// cls.name: get(x) as an array; assigning calls set(x, value) with the value converted
+/// (its errors name where.name).
+template <class Cls, class Get, class Set>
+void add_value_property(Cls& cls, const char* name, const std::string& where, Get get, Set set) {
+    using C = typename Cls::type;
+    using V = std::decay_t<decltype(get(std::declval<const C&>()))>;
+    cls.def_property(
+        name, [get](const C& x) { return array_of(get(x)); },
+        [where, name, set](C& x, py::object v) { set(x, value_of<V>(v, where + "." + name, name)); });
+}
+
+/// repr: "tframe.Name(n0=(...), n1=(...), ...)", values(x) a tuple of the named values.
+template <class Cls, std::size_t N, class Values>
+void add_value_repr(Cls& cls, const std::string& name, std::array<const char*, N> names, Values values) {
+    using C = typename Cls::type;
+    cls.def("__repr__", [name, names, values](const C& x) {
+        std::string s = "tframe." + name + "(";
+        std::size_t k = 0;
+        std::apply([&](const auto&... v) { ((s += (k ? ", " : "") + std::string(names[k]) + "=" + text(v), ++k), ...); },
+                   values(x));
+        return s + ")";
+    });
+}
+
+template <class Tuple, class Make, std::size_t... I>
+auto from_state(const py::tuple& t, Make make, std::index_sequence<I...>) {
+    const auto kind = [](auto tag) {
+        using V = typename decltype(tag)::type;
+        return std::is_same_v<V, Quat<typename V::Scalar>> ? "a quaternion" : "a vector";
+    };
+    return make(value_of<std::tuple_element_t<I, Tuple>>(
+        t[I], "tframe: unpickling", kind(std::type_identity<std::tuple_element_t<I, Tuple>>{}))...);
+}
+
+/// Pickled as state(x), a tuple of small values (as tuples of numbers); loaded by
+/// make(values...) after checking the state's length.
+template <class Cls, class State, class Make>
+void add_value_pickle(Cls& cls, const std::string& what, State state, Make make) {
+    using C = typename Cls::type;
+    using Tuple = std::decay_t<decltype(state(std::declval<const C&>()))>;
+    constexpr std::size_t n = std::tuple_size_v<Tuple>;
+    cls.def(py::pickle(
+        [state](const C& x) { return std::apply([](const auto&... v) { return py::make_tuple(tup(v)...); }, state(x)); },
+        [what, make](const py::tuple& t) {
+            if (t.size() != n) throw py::value_error("tframe: unpickling a " + what + ": bad state");
+            return from_state<Tuple>(t, make, std::make_index_sequence<n>{});
+        }));
+}
+
+/// cls.dtype: numpy's dtype of T.
+template <class T, class Cls>
+void add_dtype(Cls& cls) {
+    cls.def_property_readonly("dtype", [](const typename Cls::type&) { return numpy().attr("dtype")(dtype_name<T>()); });
+}
+
+/// x >> y and x << y for each operand type Y (pybind11 tries the overloads in order).
+template <class... Y, class Cls>
+void add_compose(Cls& cls) {
+    using C = typename Cls::type;
+    (cls.def("__rshift__", [](const C& a, const Y& b) { return a >> b; }, py::is_operator())
+         .def("__lshift__", [](const C& a, const Y& b) { return a << b; }, py::is_operator()),
+     ...);
 }
 
 /// A 2-D array of T read in place through its strides (the array is kept alive).

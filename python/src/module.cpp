@@ -232,13 +232,7 @@ py::tuple moving_typed(const AnyFrame<U>& frame, py::handle pos, py::handle vel,
         },
         frame);
     const auto out = [&](std::size_t j) {
-        return new_array<U>(
-            {py::ssize_t(m), 3},
-            [&](U* o) {
-                for (std::size_t i = 0; i < m; ++i)
-                    for (std::size_t c = 0; c < 3; ++c) o[3 * i + c] = pts.component(3 * j + c)[i];
-            },
-            true);
+        return new_rows<U>(m, 3, [&](std::size_t i, std::size_t c) { return pts.component(3 * j + c)[i]; }, true);
     };
     return py::make_tuple(out(0), out(1), out(2));
 }
@@ -399,17 +393,6 @@ void add_cast(Cls& cls) {
     });
 }
 
-// ---- pickling: small values by the unpickling rule ----
-
-template <class T>
-Vec3<T> tv(py::handle h) {
-    return vec3<T>(h, "tframe: unpickling", "a vector");
-}
-template <class T>
-Quat<T> tq(py::handle h) {
-    return quat<T>(h, "tframe: unpickling", "a quaternion");
-}
-
 // ---- scalar classes ----
 
 template <class T>
@@ -428,27 +411,19 @@ void bind_scalars(py::module_& m) {
               return F(vec3<T>(pos, "tframe." + fname, "pos"), quat<T>(q, "tframe." + fname, "quat_wxyz"));
           }),
           py::arg("pos") = py::none(), py::arg("quat_wxyz") = py::none())
-        .def_property(
-            "pos", [](const F& x) { return arr3(x.pos()); },
-            [fname](F& x, py::object v) { x.set_pos(vec3<T>(v, "tframe." + fname + ".pos", "pos")); })
-        .def_property(
-            "quat_wxyz", [](const F& x) { return arr4(x.rot()); },
-            [fname](F& x, py::object v) { x.set_rot(quat<T>(v, "tframe." + fname + ".quat_wxyz", "quat_wxyz")); })
-        .def_property_readonly("rotmat", [](const F& x) { return arr33(x.rotmat()); })
-        .def("__rshift__", [](const F& a, const F& b) { return a >> b; }, py::is_operator())
-        .def("__rshift__", [](const F& a, const MF& b) { return a >> b; }, py::is_operator())
-        .def("__lshift__", [](const F& a, const F& b) { return a << b; }, py::is_operator())
-        .def("__lshift__", [](const F& a, const MF& b) { return a << b; }, py::is_operator())
-        .def("__invert__", [](const F& a) { return !a; })
-        .def("inverse", [](const F& a) { return !a; }, "!χ: the parent seen from this frame")
-        .def("__repr__", [fname](const F& x) {
-            return "tframe." + fname + "(pos=" + text(x.pos()) + ", quat_wxyz=" + text(x.rot()) + ")";
-        })
-        .def(py::pickle([](const F& x) { return py::make_tuple(tup(x.pos()), tup(x.rot())); },
-                        [](py::tuple t) {
-                            if (t.size() != 2) throw py::value_error("tframe: unpickling a Frame: bad state");
-                            return frame_from_stored<T>(tv<T>(t[0]), tq<T>(t[1]), "tframe: unpickling a Frame");
-                        }));
+        .def_property_readonly("rotmat", [](const F& x) { return arr33(x.rotmat()); });
+    const std::string fw = "tframe." + fname, mw = "tframe." + mname, pw = "tframe." + pname;
+    add_value_property(f, "pos", fw, [](const F& x) { return x.pos(); }, [](F& x, const Vec3<T>& v) { x.set_pos(v); });
+    add_value_property(f, "quat_wxyz", fw, [](const F& x) { return x.rot(); },
+                       [](F& x, const Quat<T>& q) { x.set_rot(q); });
+    const auto pose = [](const F& x) { return std::tuple(x.pos(), x.rot()); };
+    add_value_repr(f, fname, std::array{"pos", "quat_wxyz"}, pose);
+    add_value_pickle(f, "Frame", pose, [](const Vec3<T>& p, const Quat<T>& q) {
+        return frame_from_stored<T>(p, q, "tframe: unpickling a Frame");
+    });
+    add_compose<F, MF>(f);
+    f.def("__invert__", [](const F& a) { return !a; })
+        .def("inverse", [](const F& a) { return !a; }, "!χ: the parent seen from this frame");
 
     py::class_<MF> mf(m, mname.c_str(),
                       ("A frame a moving relative to its parent b, {r, q, ṙ, ω, r̈, α} (" +
@@ -466,40 +441,30 @@ void bind_scalars(py::module_& m) {
         .def_property_readonly("rotmat", [](const MF& x) { return arr33(x.rotmat()); })
         .def_property_readonly("rot_dt", [](const MF& x) { return arr4(x.rot_dt()); })
         .def_property_readonly("rot_dtdt", [](const MF& x) { return arr4(x.rot_dtdt()); });
-#define TFRAME_PY_PROP(name, get, set, conv)                                                             \
-    mf.def_property(                                                                                     \
-        name, [](const MF& x) { return get; },                                                           \
-        [mname](MF& x, py::object v) { x.set(conv<T>(v, "tframe." + mname + "." + name, name)); })
-    TFRAME_PY_PROP("pos", arr3(x.pos()), set_pos, vec3);
-    TFRAME_PY_PROP("quat_wxyz", arr4(x.rot()), set_rot, quat);
-    TFRAME_PY_PROP("vel", arr3(x.vel()), set_vel, vec3);
-    TFRAME_PY_PROP("ang_vel_local", arr3(x.ang_vel_local()), set_ang_vel_local, vec3);
-    TFRAME_PY_PROP("ang_vel_parent", arr3(x.ang_vel_parent()), set_ang_vel_parent, vec3);
-    TFRAME_PY_PROP("acc", arr3(x.acc()), set_acc, vec3);
-    TFRAME_PY_PROP("ang_acc_local", arr3(x.ang_acc_local()), set_ang_acc_local, vec3);
-    TFRAME_PY_PROP("ang_acc_parent", arr3(x.ang_acc_parent()), set_ang_acc_parent, vec3);
+#define TFRAME_PY_PROP(name, getter, setter) \
+    add_value_property(mf, name, mw, [](const MF& x) { return x.getter(); }, [](MF& x, const auto& v) { x.setter(v); })
+    TFRAME_PY_PROP("pos", pos, set_pos);
+    TFRAME_PY_PROP("quat_wxyz", rot, set_rot);
+    TFRAME_PY_PROP("vel", vel, set_vel);
+    TFRAME_PY_PROP("ang_vel_local", ang_vel_local, set_ang_vel_local);
+    TFRAME_PY_PROP("ang_vel_parent", ang_vel_parent, set_ang_vel_parent);
+    TFRAME_PY_PROP("acc", acc, set_acc);
+    TFRAME_PY_PROP("ang_acc_local", ang_acc_local, set_ang_acc_local);
+    TFRAME_PY_PROP("ang_acc_parent", ang_acc_parent, set_ang_acc_parent);
 #undef TFRAME_PY_PROP
-    mf.def("__rshift__", [](const MF& a, const MF& b) { return a >> b; }, py::is_operator())
-        .def("__rshift__", [](const MF& a, const F& b) { return a >> b; }, py::is_operator())
-        .def("__lshift__", [](const MF& a, const MF& b) { return a << b; }, py::is_operator())
-        .def("__lshift__", [](const MF& a, const F& b) { return a << b; }, py::is_operator())
-        .def("__invert__", [](const MF& a) { return !a; })
-        .def("inverse", [](const MF& a) { return !a; }, "!χ: the parent seen from this frame")
-        .def("__repr__", [mname](const MF& x) {
-            return "tframe." + mname + "(pos=" + text(x.pos()) + ", quat_wxyz=" + text(x.rot()) +
-                   ", vel=" + text(x.vel()) + ", ang_vel_local=" + text(x.ang_vel_local()) + ", acc=" +
-                   text(x.acc()) + ", ang_acc_local=" + text(x.ang_acc_local()) + ")";
-        })
-        .def(py::pickle(
-            [](const MF& x) {
-                return py::make_tuple(tup(x.pos()), tup(x.rot()), tup(x.vel()), tup(x.rot_dt()), tup(x.acc()),
-                                      tup(x.rot_dtdt()));
-            },
-            [](py::tuple t) {
-                if (t.size() != 6) throw py::value_error("tframe: unpickling a MovingFrame: bad state");
-                return moving_from_stored<T>(tv<T>(t[0]), tq<T>(t[1]), tv<T>(t[2]), tq<T>(t[3]), tv<T>(t[4]),
-                                             tq<T>(t[5]), "tframe: unpickling a MovingFrame");
-            }));
+    add_compose<MF, F>(mf);
+    mf.def("__invert__", [](const MF& a) { return !a; })
+        .def("inverse", [](const MF& a) { return !a; }, "!χ: the parent seen from this frame");
+    add_value_repr(mf, mname, std::array{"pos", "quat_wxyz", "vel", "ang_vel_local", "acc", "ang_acc_local"},
+                   [](const MF& x) {
+                       return std::tuple(x.pos(), x.rot(), x.vel(), x.ang_vel_local(), x.acc(), x.ang_acc_local());
+                   });
+    // (the stored values: q̇, q̈ rather than ω, α, so that a round trip is bit for bit)
+    add_value_pickle(
+        mf, "MovingFrame",
+        [](const MF& x) { return std::tuple(x.pos(), x.rot(), x.vel(), x.rot_dt(), x.acc(), x.rot_dtdt()); },
+        [](const Vec3<T>& p, const Quat<T>& q, const Vec3<T>& v, const Quat<T>& qd, const Vec3<T>& a,
+           const Quat<T>& qdd) { return moving_from_stored<T>(p, q, v, qd, a, qdd, "tframe: unpickling a MovingFrame"); });
 
     py::class_<MP> mp(m, pname.c_str(),
                       "A point moving in some frame a: pos, vel, acc measured in a and expressed in a.");
@@ -507,34 +472,15 @@ void bind_scalars(py::module_& m) {
                const std::string w0 = "tframe." + pname;
                return MP(vec3<T>(p, w0, "pos"), vec3<T>(v, w0, "vel"), vec3<T>(a, w0, "acc"));
            }),
-           py::arg("pos") = py::none(), py::arg("vel") = py::none(), py::arg("acc") = py::none())
-        .def_property(
-            "pos", [](const MP& x) { return arr3(x.pos()); },
-            [pname](MP& x, py::object v) {
-                x.set_pos(vec3<T>(v, "tframe." + pname + ".pos", "pos"));
-            })
-        .def_property(
-            "vel", [](const MP& x) { return arr3(x.vel()); },
-            [pname](MP& x, py::object v) {
-                x.set_vel(vec3<T>(v, "tframe." + pname + ".vel", "vel"));
-            })
-        .def_property(
-            "acc", [](const MP& x) { return arr3(x.acc()); },
-            [pname](MP& x, py::object v) {
-                x.set_acc(vec3<T>(v, "tframe." + pname + ".acc", "acc"));
-            })
-        .def("__rshift__", [](const MP& p, const MF& x) { return p >> x; }, py::is_operator())
-        .def("__rshift__", [](const MP& p, const F& x) { return p >> x; }, py::is_operator())
-        .def("__lshift__", [](const MP& p, const MF& x) { return p << x; }, py::is_operator())
-        .def("__lshift__", [](const MP& p, const F& x) { return p << x; }, py::is_operator())
-        .def("__repr__", [pname](const MP& x) {
-            return "tframe." + pname + "(pos=" + text(x.pos()) + ", vel=" + text(x.vel()) + ", acc=" + text(x.acc()) + ")";
-        })
-        .def(py::pickle([](const MP& x) { return py::make_tuple(tup(x.pos()), tup(x.vel()), tup(x.acc())); },
-                        [](py::tuple t) {
-                            if (t.size() != 3) throw py::value_error("tframe: unpickling a MovingPoint: bad state");
-                            return MP(tv<T>(t[0]), tv<T>(t[1]), tv<T>(t[2]));
-                        }));
+           py::arg("pos") = py::none(), py::arg("vel") = py::none(), py::arg("acc") = py::none());
+    add_value_property(mp, "pos", pw, [](const MP& x) { return x.pos(); }, [](MP& x, const Vec3<T>& v) { x.set_pos(v); });
+    add_value_property(mp, "vel", pw, [](const MP& x) { return x.vel(); }, [](MP& x, const Vec3<T>& v) { x.set_vel(v); });
+    add_value_property(mp, "acc", pw, [](const MP& x) { return x.acc(); }, [](MP& x, const Vec3<T>& v) { x.set_acc(v); });
+    add_compose<MF, F>(mp);
+    const auto point = [](const MP& x) { return std::tuple(x.pos(), x.vel(), x.acc()); };
+    add_value_repr(mp, pname, std::array{"pos", "vel", "acc"}, point);
+    add_value_pickle(mp, "MovingPoint", point,
+                     [](const Vec3<T>& p, const Vec3<T>& v, const Vec3<T>& a) { return MP(p, v, a); });
 
     // Points through a single frame; a MovingPoint goes through with its velocity and
     // acceleration.
@@ -697,14 +643,7 @@ void bind_batch(py::module_& m) {
     b.def(
          "to_array",
          [](const B& x) {
-             const auto n = x.size();
-             return new_array<T>(
-                 {py::ssize_t(n), py::ssize_t(K)},
-                 [&](T* p) {
-                     for (std::size_t k = 0; k < K; ++k)
-                         for (std::size_t i = 0; i < n; ++i) p[i * K + k] = x.component(k)[i];
-                 },
-                 true);
+             return new_rows<T>(x.size(), K, [&](std::size_t i, std::size_t k) { return x.component(k)[i]; }, true);
          },
          ("The stored components, (M, " + std::to_string(K) + "), columns " +
           (K == 7 ? "pos, quat_wxyz" : "pos, quat_wxyz, vel, rot_dt, acc, rot_dtdt") + ".")
@@ -721,11 +660,7 @@ void bind_batch(py::module_& m) {
     // Component arrays (M, 3) / (M, 4): new read-only arrays.
     const auto comp = [&b](const char* prop, std::size_t first, std::size_t cols) {
         b.def_property_readonly(prop, [first, cols](const B& x) {
-            const auto n = x.size();
-            return new_array<T>({py::ssize_t(n), py::ssize_t(cols)}, [&](T* p) {
-                for (std::size_t i = 0; i < n; ++i)
-                    for (std::size_t c = 0; c < cols; ++c) p[i * cols + c] = x.component(first + c)[i];
-            });
+            return new_rows<T>(x.size(), cols, [&](std::size_t i, std::size_t c) { return x.component(first + c)[i]; });
         });
     };
     namespace L = tframe::detail::layout;
@@ -738,13 +673,9 @@ void bind_batch(py::module_& m) {
         comp("rot_dtdt", L::rot_dtdt, 4);
         const auto derived = [&b](const char* prop, auto get_fn) {
             b.def_property_readonly(prop, [get_fn](const B& x) {
-                const auto n = x.size();
-                return new_array<T>({py::ssize_t(n), 3}, [&](T* p) {
-                    for (std::size_t i = 0; i < n; ++i) {
-                        const Vec3<T> v = get_fn(x.get(i));
-                        p[3 * i] = v.x(), p[3 * i + 1] = v.y(), p[3 * i + 2] = v.z();
-                    }
-                });
+                std::vector<Vec3<T>> v(x.size());
+                for (std::size_t i = 0; i < v.size(); ++i) v[i] = get_fn(x.get(i));
+                return new_rows<T>(v.size(), 3, [&](std::size_t i, std::size_t c) { return v[i][Eigen::Index(c)]; });
             });
         };
         derived("ang_vel_local", [](const MF& e) { return e.ang_vel_local(); });

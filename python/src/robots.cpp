@@ -125,7 +125,7 @@ StatesArg<T> states_arg(const Robot<T>& r, py::handle q, py::handle qd, py::hand
         out.states = &q.cast<const PyJointStates<T>&>().s;
         return out;
     }
-    using Other = std::conditional_t<std::is_same_v<T, float>, double, float>;
+    using Other = other_t<T>;
     if (py::isinstance<PyJointStates<Other>>(q))
         throw py::type_error(where + ": q is a JointStates" + sfx<Other>() + " (" + dtype_name<Other>() +
                              "); this robot needs JointStates" + sfx<T>() + " (" + dtype_name<T>() + ")");
@@ -192,12 +192,12 @@ void bind_joint_states(py::module_& m) {
         .def_property_readonly("samples", [](const S& x) { return x.s.samples(); })
         .def_property_readonly("joint_names", [](const S& x) { return x.s.joint_names(); })
         .def_property_readonly("robot", [](const S& x) { return x.robot; })
-        .def_property_readonly("dtype", [](const S&) { return numpy().attr("dtype")(dtype_name<T>()); })
         .def("__len__", [](const S& x) { return x.s.samples(); })
         .def("joint_count", [](const S& x) { return x.s.joint_count(); })
         .def("index", [](const S& x, const std::string& j) { return x.s.index(j); }, py::arg("joint"),
              "The column of a joint (RobotError naming it when there is none).")
         .def("belongs_to", [](const S& x, const Robot<T>& r) { return x.s.belongs_to(r); }, py::arg("robot"));
+    add_dtype<T>(c);
     const std::array<const char*, 3> names{"q", "qd", "qdd"};
     for (std::size_t k = 0; k < 3; ++k)
         c.def(
@@ -240,7 +240,6 @@ void bind_robot(py::module_& m) {
                         .c_str());
     r.def_property_readonly("name", &R::name)
         .def_property_readonly("source", [](const R& x) { return x.description().source; })
-        .def_property_readonly("dtype", [](const R&) { return numpy().attr("dtype")(dtype_name<T>()); })
         .def_property_readonly("joint_names", &R::joint_names,
                                "The moving joints (not mimics), in the order of the columns of q, qd, qdd.")
         .def_property_readonly("frame_names", &R::frame_names, "Every link.")
@@ -362,6 +361,7 @@ void bind_robot(py::module_& m) {
         .def("joint_index", [](const R& x, const std::string& j) { return x.joint_index(j); }, py::arg("joint"))
         .def(py::pickle([](const R& x) { return description_state(x.description()); },
                         [](const py::tuple& t) { return R(description_from_state(t)); }));
+    add_dtype<T>(r);
 }
 
 template <class T>

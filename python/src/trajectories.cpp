@@ -120,23 +120,13 @@ std::vector<Frame<T>> poses_of(py::handle h) {
     return v;
 }
 
-/// Points (N, 3) of T into a SoA batch, and back.
+/// Points (N, 3) of T into a SoA batch.
 template <class T>
 tframe::Points<T> points_of(const Rows<T>& r) {
     tframe::Points<T> p(std::size_t(r.n));
     for (std::size_t i = 0; i < p.size(); ++i)
         for (std::size_t c = 0; c < 3; ++c) p.component(c)[i] = r.at(py::ssize_t(i), py::ssize_t(c));
     return p;
-}
-template <class T>
-py::array rows_of(const tframe::SoaRef<T, 3>& p) {
-    return new_array<T>(
-        {py::ssize_t(p.size()), 3},
-        [&](T* o) {
-            for (std::size_t i = 0; i < p.size(); ++i)
-                for (std::size_t c = 0; c < 3; ++c) o[3 * i + c] = p.component(c)[i];
-        },
-        true);
 }
 
 // ---- deskew: points, directions and moving points, (N, 3) arrays or (3, N) views ----
@@ -190,7 +180,7 @@ DeskewInput<T> deskew_input(py::handle h, const std::string& where, const char* 
         in.view = &h.cast<const PointsRef<T>&>();
         return in;
     }
-    using Other = std::conditional_t<std::is_same_v<T, float>, double, float>;
+    using Other = other_t<T>;
     if (py::isinstance<PointsRef<Other>>(h))
         throw py::type_error(where + ": " + name + " must be " + dtype_name<T>() + " (the trajectory's dtype), got a "
                              "Points" + sfx<Other>() + " view");
@@ -384,7 +374,6 @@ void bind_trajectory(py::module_& m) {
             "extrapolation", [](const PT& x) { return std::string(extrapolation_name(x.traj.extrapolation())); },
             [](PT& x, const std::string& e) { x.traj.set_extrapolation(parse_extrapolation(e)); },
             "What eval does outside [start_time, end_time]: 'none' (ValueError), 'clamp' or 'extend'.")
-        .def_property_readonly("dtype", [](const PT&) { return numpy().attr("dtype")(dtype_name<T>()); })
         .def(
             "pose", [](const PT& x, py::ssize_t i) { return value_errors([&] {
                 if (i < 0) i += py::ssize_t(x.traj.size());
@@ -414,6 +403,7 @@ void bind_trajectory(py::module_& m) {
                     return from_tum_text<T>(t[1].cast<std::string>(), t[2].cast<std::string>(), interp, ex);
                 return from_poses<T>(t[1].cast<std::vector<double>>(), poses_of<T>(t[2]), interp, ex);
             }));
+    add_dtype<T>(c);
 }
 
 py::object deskew_any(Deskew op, py::handle points, py::handle point_times, py::handle traj, py::handle sensor,
