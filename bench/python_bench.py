@@ -8,6 +8,11 @@ both sides see the same (shared, noisy) machine.
 
 1 TBB thread unless said (tframe.set_num_threads(1)); numpy's BLAS is capped to 1
 thread too (OPENBLAS_NUM_THREADS etc. are set before numpy is imported).
+
+Every tframe row also has its roof: a numpy copy moving the same bytes per element
+(read + written, as the row's call must move them; a fresh output where the call makes
+one, so both pay its first touch), paired with the call in the same run. Its ratio
+t_copy / t_call is the fraction of the memory roof the call reaches ("of roof").
 """
 import argparse
 import os
@@ -53,6 +58,22 @@ def show(name, res, target=None, unit="x"):
           f"base {res['base_s'] * 1e3:9.3f} ms  subject {res['subject_s'] * 1e3:9.3f} ms{t}", flush=True)
 
 
+def roof(n, bytes_per_item, fresh, dtype=np.float32):
+    """A copy moving bytes_per_item per item (half read, half written) for n items: into
+    a new array when fresh (as a call that returns a new array), else into a fixed one."""
+    k = max(1, bytes_per_item // (2 * np.dtype(dtype).itemsize))
+    src = np.ones((n, k), dtype)
+    dst = np.empty_like(src)
+    return (lambda: src.copy()) if fresh else (lambda: np.copyto(dst, src))
+
+
+def show_roof(name, bytes_per_item, res, roof_is=None):
+    roof_is = roof_is or f"a copy of {bytes_per_item} B/item read + written"
+    print(f"  roof of {name} ({roof_is}): the call at "
+          f"{100 * res['ratio']:.0f} % of it [{100 * res['min']:.0f}, {100 * res['max']:.0f}] "
+          f"(roof {res['base_s'] * 1e3:.3f} ms, call {res['subject_s'] * 1e3:.3f} ms)", flush=True)
+
+
 def frame32():
     return tframe.Frame32(pos=(0.5, -1.0, 2.0), quat_wxyz=(0.9, 0.1, -0.3, 0.2))
 
@@ -67,6 +88,8 @@ def bench_apply(n, rounds):
          paired(lambda: P @ R.T + t, lambda: f.apply(P), rounds), 3)
     show(f"numpy P @ R.T + t  vs  f.apply(P, out=Q), N={n:.0e}",
          paired(lambda: P @ R.T + t, lambda: f.apply(P, out=out), rounds))
+    show_roof("f.apply(P) (new output)", 24, paired(roof(n, 24, True), lambda: f.apply(P), rounds))
+    show_roof("f.apply(P, out=Q)", 24, paired(roof(n, 24, False), lambda: f.apply(P, out=out), rounds))
 
 
 def bench_inplace(n, rounds):
@@ -86,6 +109,8 @@ def bench_inplace(n, rounds):
     # of view >>= f per repetition, no Python in between).
     cpp = lambda: tframe._tframe._bench_inplace(A, f, 1)  # noqa: E731
     show(f"C++ view >>= f  vs  Python v >>= f, same memory, N={n:.0e}", paired(cpp, inplace, rounds), "1/1.2 = 0.83")
+    # in place: 12 B read and 12 B written per point, as numpy's in-place multiply moves them
+    show_roof("v >>= f (in place)", 24, paired(lambda: np.multiply(A, np.float32(1), out=A), inplace, rounds))
 
 
 def bench_rotations(m, rounds):
@@ -103,6 +128,36 @@ def bench_rotations(m, rounds):
          paired(lambda: [b * a for a, b in zip(ra, rb)], lambda: A >> B, rounds), 20)
     show(f"SciPy vectorized RB * RA (rotations only)  vs  A >> B (moving), M={m:.0e}",
          paired(lambda: RB * RA, lambda: A >> B, rounds))
+    # two batches of 21 float64 components read, one written (new): 504 B per element
+    show_roof("A >> B (moving, float64)", 504, paired(roof(m, 504, True, np.float64), lambda: A >> B, rounds))
+
+
+def bench_trajectory(knots, n, rounds):
+    """Cubic trajectory eval against SciPy at the same times: CubicSpline (natural) for
+    position, velocity, acceleration and RotationSpline for rotation, angular rate and
+    acceleration (body frame, as tframe's ω, α local) — six SciPy evaluations against one
+    eval, which returns a MovingFrameBatch (float64, 1 thread)."""
+    from scipy.interpolate import CubicSpline
+    from scipy.spatial.transform import Rotation, RotationSpline
+    rng = np.random.default_rng(4)
+    t = np.cumsum(rng.uniform(0.05, 0.15, knots))
+    pos = np.cumsum(rng.normal(size=(knots, 3)) * 0.1, axis=0)
+    rv = np.cumsum(rng.normal(size=(knots, 3)) * 0.05, axis=0)
+    R = Rotation.from_rotvec(rv)
+    xyzw = R.as_quat()
+    traj = tframe.Trajectory(t, tframe.FrameBatch(pos=pos, quat_wxyz=xyzw[:, [3, 0, 1, 2]]), interp="cubic")
+    times = np.sort(rng.uniform(t[0], t[-1], n))
+    cs, rs = CubicSpline(t, pos, bc_type="natural"), RotationSpline(t, R)
+
+    def scipy_all():
+        return cs(times), cs(times, 1), cs(times, 2), rs(times), rs(times, 1), rs(times, 2)
+
+    show(f"SciPy CubicSpline + RotationSpline (6 evals)  vs  traj.eval(t), {knots} knots, N={n:.0e}",
+         paired(scipy_all, lambda: traj.eval(times), rounds))
+    show(f"SciPy cs(t) + rs(t) (poses only)  vs  traj.eval_poses(t), N={n:.0e}",
+         paired(lambda: (cs(times), rs(times)), lambda: traj.eval_poses(times), rounds))
+    # a time read (8 B) and 21 float64 components written (168 B) per sample
+    show_roof("traj.eval(t) (float64)", 176, paired(roof(n, 176, True, np.float64), lambda: traj.eval(times), rounds))
 
 
 def bench_dask(n, rounds):
@@ -131,6 +186,9 @@ def bench_dask(n, rounds):
     show(f"Dask 1 worker  vs  2 workers: tframe.dask.apply, N={n:.0e}", paired(run[1], run[2], rounds, 0.0), 1.5)
     runf = {k: (lambda c=c: c.compute(graphs()[1]).result()) for k, c in clusters.items()}
     show(f"Dask 1 worker  vs  2 workers: the chunk fill alone, N={n:.0e}", paired(runf[1], runf[2], rounds, 0.0))
+    # the roof of the 2-worker row: the same graph without the transform
+    show_roof("tframe.dask.apply on 2 workers", 24, paired(runf[2], run[2], rounds, 0.0),
+              "the same graph without the transform: fill and sum")
     for c in clusters.values():
         cluster = c.cluster
         c.close()
@@ -152,6 +210,7 @@ def main():
         bench_apply(int(a.n), a.rounds)
         bench_inplace(int(a.n), a.rounds)
         bench_rotations(10_000, a.rounds)
+        bench_trajectory(1_000, 100_000, a.rounds)
     if a.dask or a.only_dask:
         tframe.set_num_threads(None)
         bench_dask(int(a.dask_n), max(5, a.rounds // 2))
