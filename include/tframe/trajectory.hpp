@@ -47,6 +47,8 @@ namespace detail::traj {
 struct Access;  // deskew's way in (src/trajectory/trajectory.cpp)
 template <class T>
 struct RecordMap;
+template <class T>
+struct PointJob;
 }  // namespace detail::traj
 
 /// What evaluation does at a time outside [first time, last time].
@@ -126,9 +128,11 @@ private:
     void build(const std::vector<Frame<double>>& poses);
     void check_times(std::span<const double> times, const char* fn) const;
     /// Evaluates into out[0..20] (or [0..6]); `records`: other segment records than
-    /// segments_ (deskew's folded ones), laid out as it says.
+    /// segments_ (deskew's folded ones), laid out as it says; `points`: instead of
+    /// storing the poses, takes the job's points through them (deskew; out unused).
     void run(std::span<const double> times, T* const* out, bool motion, bool local,
-             const detail::traj::RecordMap<T>* records = nullptr) const;
+             const detail::traj::RecordMap<T>* records = nullptr,
+             const detail::traj::PointJob<T>* points = nullptr) const;
     friend struct detail::traj::Access;
     MovingFrame<T> at_impl(double t, bool local) const;
 

@@ -28,6 +28,16 @@ using RecordIndex = std::conditional_t<std::is_same_v<T, float>, std::int32_t, s
 template <class T>
 using BlockFn = void (*)(const T* s, const RecordIndex<T>* idx, const T* records, const T* origin, T* const* out);
 
+/// Deskew's kernel (fused: no frame is stored): kBlock points in[0..2][i] taken at the
+/// samples' times (s, idx as for BlockFn), each through the pose of its sample:
+///     out = back + point_to_parent(in + shift, r(s), A(q(s)))     (positions)
+///     out = A(q(s)) in                                             (directions)
+/// with shift_back[0..2] = shift, [3..5] = back (kinematics.hpp's point formula, the
+/// batch engine's). The output may be the input.
+template <class T>
+using PointBlockFn = void (*)(const T* s, const RecordIndex<T>* idx, const T* records, const T* const* in,
+                              T* const* out, const T* shift_back);
+
 /// What a vectorized segment lookup needs (Trajectory's lookup, as plain values).
 struct LookupArgs {
     const double* t;                ///< the N + 1 pose times
@@ -46,11 +56,14 @@ using LookupFn = bool (*)(const double* times, const LookupArgs& a, T* s, Record
 
 /// One kernel per SampleKind; `uniform` ones take every sample's segment to be the
 /// first's (idx[0]; the other offsets are not read).
+/// The point kernels are indexed by (cubic ? 2 : 0) + (directions ? 1 : 0).
 template <class T>
 struct BlockKernels {
     BlockFn<T> fn[4];
     BlockFn<T> uniform[4];
     LookupFn<T> lookup;
+    PointBlockFn<T> points[4];
+    PointBlockFn<T> points_uniform[4];
 };
 
 /// The kernels of instruction set I, defined by src/trajectory/kernels.cpp compiled for I.

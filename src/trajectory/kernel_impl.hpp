@@ -4,7 +4,8 @@
 //
 // Lane notation: every register holds one quantity of W consecutive samples (W = 1 for
 // the scalar path): s, the record offsets, then the 25 Segment scalars of each sample's
-// own segment (gathered from the records), and the 21 (or 7) output components.
+// own segment (gathered from the records, or broadcast), and the 21 (or 7) output
+// components; in the point kernels, a point's x, y, z in and out.
 
 // (no #pragma once: included once per file, inside its anonymous namespace)
 
@@ -55,8 +56,35 @@ struct SimdPolicy {
     static bool all(const xsimd::batch_bool<T, Arch>& m) { return xsimd::all(m); }
 };
 
-/// Uniform: every sample of the block lies on the segment at records + idx[0] (sorted,
-/// dense times): its scalars are broadcast once instead of gathered per register.
+/// The segments of a block's samples, register by register. Uniform: every sample of the
+/// block lies on the segment at records + idx[0] (sorted, dense times), whose scalars are
+/// broadcast once instead of gathered per register.
+template <class T, class P, bool Uniform>
+struct BlockSegments {
+    using S = typename P::S;
+    using Index = tframe::detail::traj::RecordIndex<T>;
+    static constexpr std::size_t C = std::size_t(tframe::detail::traj::kSegmentScalars);
+    const T* records;
+    const Index* idx;
+    S u[Uniform ? C : 1];
+    TFRAME_DETAIL_FORCE_INLINE BlockSegments(const T* r, const Index* ix) : records(r), idx(ix) {
+        if constexpr (Uniform)
+            for (std::size_t j = 0; j < C; ++j) u[j] = S(records[idx[0] + Index(j)]);
+    }
+    /// The segments of samples i .. i + W − 1.
+    TFRAME_DETAIL_FORCE_INLINE tframe::detail::traj::Segment<S> at(std::size_t i) const {
+        S v[C];
+        if constexpr (Uniform) {
+            for (std::size_t j = 0; j < C; ++j) v[j] = u[j];
+        } else {
+            const auto at = P::load_index(idx + i);
+            for (std::size_t j = 0; j < C; ++j) v[j] = P::gather(records + j, at);
+        }
+        return tframe::detail::traj::segment_from<S>(v);
+    }
+};
+
+/// kernel.hpp's BlockFn: kBlock samples into the moving-frame layout.
 template <class T, class P, tframe::detail::traj::SampleKind Kind, bool Uniform>
 void eval_block(const T* s, const tframe::detail::traj::RecordIndex<T>* idx, const T* records, const T* origin,
                 T* const* out) {
@@ -65,19 +93,9 @@ void eval_block(const T* s, const tframe::detail::traj::RecordIndex<T>* idx, con
     using S = typename P::S;
     constexpr bool motion = Kind == SampleKind::linear_motion || Kind == SampleKind::cubic_motion;
     const V3<S> o{S(origin[0]), S(origin[1]), S(origin[2])};
-    S u[Uniform ? kSegmentScalars : 1];
-    if constexpr (Uniform)
-        for (std::size_t j = 0; j < std::size_t(kSegmentScalars); ++j) u[j] = S(records[idx[0] + RecordIndex<T>(j)]);
+    const BlockSegments<T, P, Uniform> segments(records, idx);
     for (std::size_t i = 0; i < kBlock; i += P::width) {
-        S v[kSegmentScalars];
-        if constexpr (Uniform) {
-            for (std::size_t j = 0; j < std::size_t(kSegmentScalars); ++j) v[j] = u[j];
-        } else {
-            const auto at = P::load_index(idx + i);
-            for (std::size_t j = 0; j < std::size_t(kSegmentScalars); ++j) v[j] = P::gather(records + j, at);
-        }
-        const Segment<S> g = segment_from<S>(v);
-        const MovingState<S> st = eval_segment<P, Kind>(g, P::load(s + i), o);
+        const MovingState<S> st = eval_segment<P, Kind>(segments.at(i), P::load(s + i), o);
         const auto put3 = [&](std::size_t k, const V3<S>& x) {
             P::store(out[k] + i, x.x), P::store(out[k + 1] + i, x.y), P::store(out[k + 2] + i, x.z);
         };
@@ -93,6 +111,27 @@ void eval_block(const T* s, const tframe::detail::traj::RecordIndex<T>* idx, con
             put3(layout::acc, st.origin.a);
             put4(layout::rot_dtdt, st.rot.q_dtdt);
         }
+    }
+}
+
+/// kernel.hpp's PointBlockFn: kBlock points, each through its sample's pose (evaluated
+/// in registers, never stored), by the batch engine's point formula (point_to_parent).
+template <class T, class P, tframe::detail::traj::SampleKind Kind, bool Directions, bool Uniform>
+void points_block(const T* s, const tframe::detail::traj::RecordIndex<T>* idx, const T* records, const T* const* in,
+                  T* const* out, const T* shift_back) {
+    using namespace tframe::detail;
+    using namespace tframe::detail::traj;
+    using S = typename P::S;
+    const V3<S> zero{S(T(0)), S(T(0)), S(T(0))};
+    const V3<S> shift{S(shift_back[0]), S(shift_back[1]), S(shift_back[2])};
+    const V3<S> back{S(shift_back[3]), S(shift_back[4]), S(shift_back[5])};
+    const BlockSegments<T, P, Uniform> segments(records, idx);
+    for (std::size_t i = 0; i < kBlock; i += P::width) {
+        const MovingState<S> st = eval_segment<P, Kind>(segments.at(i), P::load(s + i), zero);
+        const M3<S> R = rotmat(st.rot.q);
+        const V3<S> p{P::load(in[0] + i), P::load(in[1] + i), P::load(in[2] + i)};
+        const V3<S> q = Directions ? rotate(R, p) : back + point_to_parent(p + shift, st.origin.p, R);
+        P::store(out[0] + i, q.x), P::store(out[1] + i, q.y), P::store(out[2] + i, q.z);
     }
 }
 
@@ -149,5 +188,13 @@ tframe::detail::traj::BlockKernels<T> make_kernels() {
              &eval_block<T, P, SampleKind::cubic_pose, false>, &eval_block<T, P, SampleKind::cubic_motion, false>},
             {&eval_block<T, P, SampleKind::linear_pose, true>, &eval_block<T, P, SampleKind::linear_motion, true>,
              &eval_block<T, P, SampleKind::cubic_pose, true>, &eval_block<T, P, SampleKind::cubic_motion, true>},
-            &lookup_block<T, P>};
+            &lookup_block<T, P>,
+            {&points_block<T, P, SampleKind::linear_pose, false, false>,
+             &points_block<T, P, SampleKind::linear_pose, true, false>,
+             &points_block<T, P, SampleKind::cubic_pose, false, false>,
+             &points_block<T, P, SampleKind::cubic_pose, true, false>},
+            {&points_block<T, P, SampleKind::linear_pose, false, true>,
+             &points_block<T, P, SampleKind::linear_pose, true, true>,
+             &points_block<T, P, SampleKind::cubic_pose, false, true>,
+             &points_block<T, P, SampleKind::cubic_pose, true, true>}};
 }

@@ -5,8 +5,10 @@
 #include "tframe/trajectory.hpp"
 
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
 
 #include <emmintrin.h>
 
@@ -25,6 +27,16 @@
 #include "tframe/detail/eigen_bridge.hpp"
 
 namespace tframe::detail::traj {
+
+/// Deskew's points through the evaluated poses (kernel.hpp's PointBlockFn): in and out
+/// hold n points each (out may be in); shift_back as PointBlockFn says.
+template <class T>
+struct PointJob {
+    const T* in[3];
+    T* out[3];
+    T shift_back[6];
+    bool directions;
+};
 
 /// Segment records other than a trajectory's own (deskew's folded ones): the interior
 /// segments first .. first + interior − 1, then the two records at rest at the ends.
@@ -53,6 +65,8 @@ Interp parse_interp(const std::string& name) {
 }
 
 namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string num(double v) {
     std::ostringstream o;
@@ -319,19 +333,49 @@ struct TimeRange {
     double lo, hi;
 };
 
-/// The earliest and the latest of n ≥ 1 times (not NaN), in 8 independent lanes (one
-/// chain of min/max would take a latency per time).
-TimeRange time_range(const double* t, std::size_t n) {
-    double lo[8], hi[8];
-    for (std::size_t j = 0; j < 8; ++j) lo[j] = hi[j] = t[0];
-    std::size_t i = 0;
-    for (; i + 8 <= n; i += 8)
-        for (std::size_t j = 0; j < 8; ++j)
-            lo[j] = t[i + j] < lo[j] ? t[i + j] : lo[j], hi[j] = t[i + j] > hi[j] ? t[i + j] : hi[j];
-    for (; i < n; ++i) lo[0] = t[i] < lo[0] ? t[i] : lo[0], hi[0] = t[i] > hi[0] ? t[i] : hi[0];
-    TimeRange r{lo[0], hi[0]};
-    for (std::size_t j = 1; j < 8; ++j) r.lo = std::min(r.lo, lo[j]), r.hi = std::max(r.hi, hi[j]);
-    return r;
+/// Whether every one of n times lies in [lo, hi) (NaN does not): one branch-free pass
+/// (SSE2, the baseline; GCC does not vectorize this reduction).
+bool all_within(const double* t, std::size_t n, double lo, double hi) {
+    const __m128d l = _mm_set1_pd(lo), h = _mm_set1_pd(hi);
+    __m128d out_a = _mm_setzero_pd(), out_b = _mm_setzero_pd();
+    std::size_t j = 0;
+    for (; j + 4 <= n; j += 4) {
+        const __m128d a = _mm_loadu_pd(t + j), b = _mm_loadu_pd(t + j + 2);
+        out_a = _mm_or_pd(out_a, _mm_or_pd(_mm_cmpnge_pd(a, l), _mm_cmpnlt_pd(a, h)));
+        out_b = _mm_or_pd(out_b, _mm_or_pd(_mm_cmpnge_pd(b, l), _mm_cmpnlt_pd(b, h)));
+    }
+    int any = _mm_movemask_pd(_mm_or_pd(out_a, out_b));
+    for (; j < n; ++j) any |= !(t[j] >= lo && t[j] < hi);
+    return any == 0;
+}
+
+/// The times a deskew is given, in one pass: their range and whether every one lies in
+/// [t0, t1] (none NaN). n ≥ 1.
+struct TimeScan {
+    TimeRange range;
+    bool inside;
+};
+TimeScan scan_times(const double* t, std::size_t n, double t0, double t1) {
+    // 4 independent accumulators of 2 lanes: one chain of min/max would wait a latency
+    // per register.
+    constexpr std::size_t A = 4;
+    __m128d lo[A], hi[A], nan[A];
+    for (std::size_t k = 0; k < A; ++k) lo[k] = hi[k] = _mm_set1_pd(t[0]), nan[k] = _mm_setzero_pd();
+    std::size_t j = 0;
+    for (; j + 2 * A <= n; j += 2 * A)
+        for (std::size_t k = 0; k < A; ++k) {
+            const __m128d a = _mm_loadu_pd(t + j + 2 * k);
+            lo[k] = _mm_min_pd(a, lo[k]), hi[k] = _mm_max_pd(a, hi[k]);  // a NaN keeps the second operand
+            nan[k] = _mm_or_pd(nan[k], _mm_cmpunord_pd(a, a));
+        }
+    for (std::size_t k = 1; k < A; ++k)
+        lo[0] = _mm_min_pd(lo[k], lo[0]), hi[0] = _mm_max_pd(hi[k], hi[0]), nan[0] = _mm_or_pd(nan[k], nan[0]);
+    alignas(16) double l[2], h[2];
+    _mm_store_pd(l, lo[0]), _mm_store_pd(h, hi[0]);
+    TimeRange r{std::min(l[0], l[1]), std::max(h[0], h[1])};
+    bool any_nan = _mm_movemask_pd(nan[0]) != 0;
+    for (; j < n; ++j) r.lo = std::min(r.lo, t[j]), r.hi = std::max(r.hi, t[j]), any_nan |= std::isnan(t[j]);
+    return {r, !any_nan && r.lo >= t0 && r.hi <= t1};
 }
 
 /// Record index and s for time t (t checked: not NaN, in range or covered by the policy).
@@ -373,20 +417,8 @@ struct Resolver {
 template <class T>
 void Trajectory<T>::check_times(std::span<const double> times, const char* fn) const {
     const double t0 = times_.front(), t1 = times_.back();
-    // One branch-free pass (SSE2, the baseline: GCC does not vectorize this reduction);
-    // the loop below finds the culprit. NaN compares as outside.
-    const std::size_t n = times.size();
-    const __m128d lo = _mm_set1_pd(t0), hi = _mm_set1_pd(t1);
-    __m128d out_a = _mm_setzero_pd(), out_b = _mm_setzero_pd();
-    std::size_t j = 0;
-    for (; j + 4 <= n; j += 4) {
-        const __m128d a = _mm_loadu_pd(times.data() + j), b = _mm_loadu_pd(times.data() + j + 2);
-        out_a = _mm_or_pd(out_a, _mm_or_pd(_mm_cmpnge_pd(a, lo), _mm_cmpnle_pd(a, hi)));
-        out_b = _mm_or_pd(out_b, _mm_or_pd(_mm_cmpnge_pd(b, lo), _mm_cmpnle_pd(b, hi)));
-    }
-    int any = _mm_movemask_pd(_mm_or_pd(out_a, out_b));
-    for (; j < n; ++j) any |= !(times[j] >= t0 && times[j] <= t1);
-    if (any == 0) return;
+    // One pass; the loop below finds the culprit. NaN is outside.
+    if (all_within(times.data(), times.size(), t0, std::nextafter(t1, kInf))) return;
     for (std::size_t i = 0; i < times.size(); ++i) {
         const double x = times[i];
         if (x >= t0 && x <= t1) continue;
@@ -400,14 +432,25 @@ void Trajectory<T>::check_times(std::span<const double> times, const char* fn) c
     }
 }
 
+namespace {
+/// The threads a parallel loop may use here: the current arena's, capped by
+/// tbb::global_control (as in src/dispatch.cpp). With one, TBB is skipped altogether.
+int threads_available() {
+    const auto cap = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+    return std::min(tbb::this_task_arena::max_concurrency(), static_cast<int>(std::min<std::size_t>(cap, 1024)));
+}
+}  // namespace
+
 template <class T>
 void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motion, bool local,
-                        const tr::RecordMap<T>* records) const {
+                        const tr::RecordMap<T>* records, const tr::PointJob<T>* points) const {
     const std::size_t n = times.size();
     if (n == 0) return;
     const int kind = (interp_ == Interp::cubic ? 2 : 0) + (motion ? 1 : 0);
     const tr::BlockKernels<T>& kernels = kernels_for<T>(active_isa());
     const tr::BlockFn<T> fn = kernels.fn[kind], uniform = kernels.uniform[kind];
+    const int point_kind = (interp_ == Interp::cubic ? 2 : 0) + (points != nullptr && points->directions ? 1 : 0);
+    const tr::PointBlockFn<T> point_fn = kernels.points[point_kind], point_uniform = kernels.points_uniform[point_kind];
     const std::size_t ncomp = motion ? 21 : 7;
     const std::size_t N = times_.size() - 1;
     const Resolver<T> resolve{times_.data(), times_.size(), lookup_.data(), lookup_.size() - 1, bucket_scale_,
@@ -419,6 +462,14 @@ void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motio
     static_assert(sizeof(std::size_t) == sizeof(std::uint64_t));
     const tr::LookupArgs lookup{times_.data(), reinterpret_cast<const std::uint64_t*>(lookup_.data()),
                                 lookup_.size() - 1, N, records != nullptr ? records->first : 0, bucket_scale_};
+    // The times resolve() gives record r for: [lo, hi).
+    const bool extend = extrapolation_ == Extrapolation::extend;
+    const double after_end = std::nextafter(times_[N], kInf);
+    const auto times_of = [&](std::size_t r) -> TimeRange {
+        if (r == N) return {-kInf, times_[0]};  // clamped at the start
+        if (r == N + 1) return {after_end, kInf};
+        return {r == 0 && extend ? -kInf : times_[r], r + 1 < N ? times_[r + 1] : extend ? kInf : after_end};
+    };
     const T origin[3] = {local ? T(0) : static_cast<T>(origin_.x()), local ? T(0) : static_cast<T>(origin_.y()),
                          local ? T(0) : static_cast<T>(origin_.z())};
     constexpr std::size_t B = tr::kBlock;
@@ -432,20 +483,15 @@ void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motio
         for (std::size_t b = begin; b < end; b += B) {
             const std::size_t count = std::min(B, end - b);
             const double* tb = times.data() + b;
-            // A block whose earliest and latest times share a segment lies on it (the
-            // segment of a time is monotonic in it): one record, broadcast, and
-            // s = t − t_k for every sample, exactly as resolve() gives it.
-            // (The first and the last time first: unsorted blocks stop there.)
-            Resolved rl = resolve(tb[0]);
-            bool one_segment = rl.record == resolve(tb[count - 1]).record;
+            // A block whose times all lie where the first one's record holds (sorted,
+            // dense times: a scan) takes that record, broadcast, and s = t − t_k for
+            // every sample, exactly as resolve() gives it. (The last time first:
+            // unsorted blocks stop there.)
+            const Resolved rl = resolve(tb[0]);
+            const TimeRange span = times_of(rl.record);
+            const double last = tb[count - 1];
+            const bool one_segment = last >= span.lo && last < span.hi && all_within(tb, count, span.lo, span.hi);
             if (one_segment) {
-                const TimeRange range = time_range(tb, count);
-                rl = resolve(range.lo);
-                one_segment = rl.record == resolve(range.hi).record;
-            }
-            tr::BlockFn<T> f = fn;
-            if (one_segment) {
-                f = uniform;
                 idx[0] = offset(rl.record);
                 if (rl.record < N) {
                     const double tk = times_[rl.record];
@@ -461,20 +507,35 @@ void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motio
                     idx[i] = offset(r.record);
                 }
             }
-            T* o[21];
-            if (count == B) {
-                for (std::size_t k = 0; k < ncomp; ++k) o[k] = out[k] + b;
-                f(s, idx, rec, origin, o);
-            } else {
-                for (std::size_t k = 0; k < ncomp; ++k) o[k] = tmp + k * B;
-                f(s, idx, rec, origin, o);
-                for (std::size_t k = 0; k < ncomp; ++k) std::copy_n(tmp + k * B, count, out[k] + b);
+            // A short last block goes through scratch (points padded with zeros).
+            if (points != nullptr) {
+                const tr::PointBlockFn<T> f = one_segment ? point_uniform : point_fn;
+                const T* in[3];
+                T* o[3];
+                for (std::size_t k = 0; k < 3; ++k) {
+                    in[k] = points->in[k] + b, o[k] = points->out[k] + b;
+                    if (count < B) {
+                        std::copy_n(in[k], count, tmp + k * B);
+                        std::fill(tmp + k * B + count, tmp + (k + 1) * B, T(0));
+                        in[k] = o[k] = tmp + k * B;
+                    }
+                }
+                f(s, idx, rec, in, o, points->shift_back);
+                if (count < B)
+                    for (std::size_t k = 0; k < 3; ++k) std::copy_n(tmp + k * B, count, points->out[k] + b);
+                continue;
             }
+            const tr::BlockFn<T> f = one_segment ? uniform : fn;
+            T* o[21];
+            for (std::size_t k = 0; k < ncomp; ++k) o[k] = count == B ? out[k] + b : tmp + k * B;
+            f(s, idx, rec, origin, o);
+            if (count < B)
+                for (std::size_t k = 0; k < ncomp; ++k) std::copy_n(tmp + k * B, count, out[k] + b);
         }
     };
     constexpr std::size_t chunk = 4096;
     const std::size_t chunks = (n + chunk - 1) / chunk;
-    if (chunks < 2) return body(0, n);
+    if (chunks < 2 || threads_available() == 1) return body(0, n);
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, chunks),
         [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin() * chunk, std::min(n, r.end() * chunk)); },
@@ -662,14 +723,20 @@ void for_chunks(std::size_t n, F f) {
         tbb::static_partitioner());
 }
 
+/// The sizes, then the times (one pass: their range, and whether all lie inside the
+/// trajectory; if not, check_times names the first culprit unless the policy covers it).
+/// Returns the times' range ({0, 0} for none).
 template <class T>
-void check_deskew(const SoaRef<T, 3>& points, std::span<const double> times, const Trajectory<T>& traj,
-                  std::size_t out_size, const char* fn) {
+TimeRange check_deskew(const SoaRef<T, 3>& points, std::span<const double> times, const Trajectory<T>& traj,
+                       std::size_t out_size, const char* fn) {
     if (points.size() != times.size())
         throw std::invalid_argument(std::string(fn) + ": " + std::to_string(points.size()) + " points but " +
                                     std::to_string(times.size()) + " point times");
     if (out_size != points.size()) detail::throw_size_mismatch(fn, out_size, points.size());
-    traj.check_times(times);
+    if (times.empty()) return {0, 0};
+    const TimeScan scan = scan_times(times.data(), times.size(), traj.start_time(), traj.end_time());
+    if (!scan.inside) traj.check_times(times);
+    return scan.range;
 }
 
 }  // namespace
@@ -701,10 +768,11 @@ struct Access {
         map = {nullptr, a, b - a + 1};
         return rec;
     }
+    /// The job's points through the poses of the folded records, evaluated locally.
     template <class T>
-    static void eval_poses(const Trajectory<T>& traj, std::span<const double> times, SoaRef<T, 7>& out,
-                           const RecordMap<T>& map) {
-        traj.run(times, out.components(), false, true, &map);
+    static void eval_points(const Trajectory<T>& traj, std::span<const double> times, const PointJob<T>& job,
+                            const RecordMap<T>& map) {
+        traj.run(times, nullptr, false, true, &map, &job);
     }
 };
 
@@ -716,14 +784,14 @@ namespace {
 /// `<< ref` (or back to world). With χ_{s,(b)} = (c, I) >> (0, q_sb), c = R_sbᵀ t_sb,
 /// everything but the shift by c is folded into the trajectory's segment records once
 /// (fold_segment_d: the segments of (0, q_sb) >> χ_{b,(w')}(t) >> !ref), so per point
-/// there is one pose evaluation and the batch chain `p >> (c, I) >> χ'(t_i)`.
-/// Chunk by chunk: the frames stay in cache. For directions, rotations alone.
+/// there is one pose evaluation and the chain `p >> (c, I) >> χ'(t_i) [>> (origin, I)]`,
+/// both in registers (kernel.hpp's PointBlockFn: the pose is never stored). For
+/// directions, rotations alone.
 template <class T>
-void deskew_impl(const SoaRef<T, 3>& points, std::span<const double> times, const Trajectory<T>& traj,
-                 const Frame<T>& sensor_in_body, const Frame<T>* ref, SoaRef<T, 3>& out, bool directions) {
-    const std::size_t n = points.size();
-    if (n == 0) return;
-    const TimeRange range = time_range(times.data(), n);
+void deskew_impl(const SoaRef<T, 3>& points, std::span<const double> times, const TimeRange& range,
+                 const Trajectory<T>& traj, const Frame<T>& sensor_in_body, const Frame<T>* ref, SoaRef<T, 3>& out,
+                 bool directions) {
+    if (points.size() == 0) return;
     const Frame<double> sb = sensor_in_body.template cast<double>();
     const Q4<double> q_r = detail::lanes(sb.rot());
     const V3<double> t_sb = detail::lanes(sb.pos());
@@ -737,28 +805,16 @@ void deskew_impl(const SoaRef<T, 3>& points, std::span<const double> times, cons
     tr::RecordMap<T> map{};
     const std::vector<T> rec = tr::Access::fold(traj, range.lo, range.hi, q_l, r_l, q_r, map);
     map.data = rec.data();
-    const Frame<T> shift = Frame<T>::from_unit(Vec3<T>(T(c.x), T(c.y), T(c.z)), Quat<T>::Identity());
-    const bool shifted = !directions && shift.pos() != Vec3<T>::Zero();
     // To world: in the world translated to traj.origin() (exact in T, float keeps its
     // digits), and the translation back last.
-    const Frame<T> to_world = Frame<T>::from_unit(traj.origin().template cast<T>(), Quat<T>::Identity());
     const bool back = ref == nullptr && !directions;
-    for_chunks(n, [&](std::size_t begin, std::size_t end) {
-        FrameBatch<T> frames(std::min(kDeskewChunk, end - begin));
-        for (std::size_t b = begin; b < end; b += kDeskewChunk) {
-            const std::size_t len = std::min(kDeskewChunk, end - b);
-            if (frames.size() != len) frames = FrameBatch<T>(len);
-            tr::Access::eval_poses(traj, times.subspan(b, len), frames, map);
-            if (directions)
-                for (std::size_t k = 0; k < 3; ++k) std::fill_n(frames.component(k), len, T(0));
-            const PointsView<const T> in = subview(points, b, len);
-            PointsView<T> o = subview(out, b, len);
-            if (shifted && back) o = in >> shift >> frames >> to_world;
-            else if (shifted) o = in >> shift >> frames;
-            else if (back) o = in >> frames >> to_world;
-            else o = in >> frames;
-        }
-    });
+    const Vec3<T> o = traj.origin().template cast<T>();
+    tr::PointJob<T> job{{points.component(0), points.component(1), points.component(2)},
+                        {out.component(0), out.component(1), out.component(2)},
+                        {directions ? T(0) : T(c.x), directions ? T(0) : T(c.y), directions ? T(0) : T(c.z),
+                         back ? o.x() : T(0), back ? o.y() : T(0), back ? o.z() : T(0)},
+                        directions};
+    tr::Access::eval_points(traj, times, job, map);
 }
 
 template <class T>
@@ -791,9 +847,9 @@ MovingPoints<T> deskew_moving_impl(const SoaRef<T, 3>& points, std::span<const d
 template <class T>
 void deskew(const SoaRef<T, 3>& points, std::span<const double> point_times, const Trajectory<T>& traj,
             const Frame<T>& sensor_in_body, double t_ref, SoaRef<T, 3>& out) {
-    check_deskew(points, point_times, traj, out.size(), "tframe::deskew");
+    const TimeRange range = check_deskew(points, point_times, traj, out.size(), "tframe::deskew");
     const Frame<T> ref = (MovingFrame<T>(sensor_in_body) >> traj.at_local(t_ref)).frame();
-    deskew_impl(points, point_times, traj, sensor_in_body, &ref, out, false);
+    deskew_impl(points, point_times, range, traj, sensor_in_body, &ref, out, false);
 }
 
 template <class T>
@@ -807,8 +863,8 @@ Points<T> deskew(const SoaRef<T, 3>& points, std::span<const double> point_times
 template <class T>
 void deskew_to_world(const SoaRef<T, 3>& points, std::span<const double> point_times, const Trajectory<T>& traj,
                      const Frame<T>& sensor_in_body, SoaRef<T, 3>& out) {
-    check_deskew(points, point_times, traj, out.size(), "tframe::deskew_to_world");
-    deskew_impl<T>(points, point_times, traj, sensor_in_body, nullptr, out, false);
+    const TimeRange range = check_deskew(points, point_times, traj, out.size(), "tframe::deskew_to_world");
+    deskew_impl<T>(points, point_times, range, traj, sensor_in_body, nullptr, out, false);
 }
 
 template <class T>
@@ -836,16 +892,16 @@ MovingPoints<T> deskew_moving_to_world(const SoaRef<T, 3>& points, std::span<con
 template <class T>
 void deskew_directions(const SoaRef<T, 3>& dirs, std::span<const double> times, const Trajectory<T>& traj,
                        const Frame<T>& sensor_in_body, double t_ref, SoaRef<T, 3>& out) {
-    check_deskew(dirs, times, traj, out.size(), "tframe::deskew_directions");
+    const TimeRange range = check_deskew(dirs, times, traj, out.size(), "tframe::deskew_directions");
     const Frame<T> ref = (MovingFrame<T>(sensor_in_body) >> traj.at_local(t_ref)).frame();
-    deskew_impl(dirs, times, traj, sensor_in_body, &ref, out, true);
+    deskew_impl(dirs, times, range, traj, sensor_in_body, &ref, out, true);
 }
 
 template <class T>
 void deskew_directions_to_world(const SoaRef<T, 3>& dirs, std::span<const double> times, const Trajectory<T>& traj,
                                 const Frame<T>& sensor_in_body, SoaRef<T, 3>& out) {
-    check_deskew(dirs, times, traj, out.size(), "tframe::deskew_directions_to_world");
-    deskew_impl<T>(dirs, times, traj, sensor_in_body, nullptr, out, true);
+    const TimeRange range = check_deskew(dirs, times, traj, out.size(), "tframe::deskew_directions_to_world");
+    deskew_impl<T>(dirs, times, range, traj, sensor_in_body, nullptr, out, true);
 }
 
 #define TFRAME_DESKEW(T)                                                                                         \
