@@ -543,6 +543,62 @@ Eigen::Isometry3d iso(const Frame<T>& f) {
     return x;
 }
 
+/// What the four deskews give for a scan, computed independently per point: the scalar
+/// evaluation `at` and Eigen isometries in double.
+struct DeskewOracle {
+    std::vector<Eigen::Vector3d> ref, world, dirs, dirs_world;
+};
+
+template <class T>
+DeskewOracle deskew_oracle(const Trajectory<T>& traj, const Scan<T>& scan, const Frame<T>& sensor_in_body,
+                           double t_ref) {
+    const Eigen::Isometry3d ref = iso(traj.at(t_ref).frame()) * iso(sensor_in_body);  // sensor at t_ref in world
+    DeskewOracle o;
+    for (std::size_t i = 0; i < scan.pts.size(); ++i) {
+        const Eigen::Isometry3d s_w = iso(traj.at(scan.times[i]).frame()) * iso(sensor_in_body);
+        const Eigen::Vector3d p = scan.pts.get(i).template cast<double>();
+        o.world.push_back(s_w * p);
+        o.ref.push_back(ref.inverse() * o.world.back());
+        o.dirs_world.push_back(s_w.linear() * p);
+        o.dirs.push_back(ref.linear().transpose() * o.dirs_world.back());
+    }
+    return o;
+}
+
+/// The four deskews of the scan agree with the oracle; returns the first (to the sensor
+/// frame at t_ref).
+template <class T>
+Points<T> expect_deskews_match(const Trajectory<T>& traj, const Scan<T>& scan, const Frame<T>& sensor_in_body,
+                               double t_ref, const DeskewOracle& want, const std::string& what) {
+    const std::size_t n = scan.pts.size();
+    const Points<T> out = deskew(scan.pts, scan.times, traj, sensor_in_body, t_ref);
+    const Points<T> world = deskew_to_world(scan.pts, scan.times, traj, sensor_in_body);
+    Points<T> dirs(n), dirs_world(n);  // the points taken as directions (normals)
+    deskew_directions(scan.pts, scan.times, traj, sensor_in_body, t_ref, dirs);
+    deskew_directions_to_world(scan.pts, scan.times, traj, sensor_in_body, dirs_world);
+    const double tol = std::is_same_v<T, float> ? 1e-4 : 1e-12;
+    for (std::size_t i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c) {
+            const std::string at = what + " i=" + std::to_string(i);
+            EXPECT_TRUE(close_to(out.get(i)[c], want.ref[i][c], tol, "deskew " + at, "deskew.ref." + tname<T>()));
+            EXPECT_TRUE(close_to(world.get(i)[c], want.world[i][c], tol, "deskew to world " + at,
+                                 "deskew.world." + tname<T>()));
+            EXPECT_TRUE(close_to(dirs.get(i)[c], want.dirs[i][c], tol, "direction " + at,
+                                 "deskew.directions." + tname<T>()));
+            EXPECT_TRUE(close_to(dirs_world.get(i)[c], want.dirs_world[i][c], tol, "direction to world " + at,
+                                 "deskew.directions_world." + tname<T>()));
+        }
+    return out;
+}
+
+template <class T>
+bool bit_equal3(const SoaRef<T, 3>& a, const SoaRef<T, 3>& b) {
+    for (std::size_t k = 0; k < 3; ++k)
+        if (a.size() != b.size() || (a.size() > 0 && std::memcmp(a.component(k), b.component(k), a.size() * sizeof(T)) != 0))
+            return false;
+    return true;
+}
+
 TYPED_TEST(TrajectoryTyped, DeskewExpressesEveryPointInTheSensorFrameAtTheReferenceTime) {
     using T = TypeParam;
     const auto traj = random_trajectory<T>(Interp::cubic);
@@ -550,35 +606,36 @@ TYPED_TEST(TrajectoryTyped, DeskewExpressesEveryPointInTheSensorFrameAtTheRefere
     for (std::size_t n : {0u, 1u, 17u, 5000u, 20001u}) {
         const Scan<T> scan = random_scan(traj, n, n + 1);
         const double t_ref = 0.5 * (traj.start_time() + traj.end_time());
-        const Points<T> out = deskew(scan.pts, scan.times, traj, sensor_in_body, t_ref);
-        const Points<T> world = deskew_to_world(scan.pts, scan.times, traj, sensor_in_body);
-        Points<T> dirs(n), dirs_world(n);  // the points taken as directions (normals)
-        deskew_directions(scan.pts, scan.times, traj, sensor_in_body, t_ref, dirs);
-        deskew_directions_to_world(scan.pts, scan.times, traj, sensor_in_body, dirs_world);
-        const Eigen::Isometry3d ref = iso(traj.at(t_ref).frame()) * iso(sensor_in_body);  // sensor at t_ref in world
-        const double tol = std::is_same_v<T, float> ? 1e-4 : 1e-12;
-        for (std::size_t i = 0; i < n; ++i) {
-            const Eigen::Isometry3d s_w = iso(traj.at(scan.times[i]).frame()) * iso(sensor_in_body);
-            const Eigen::Vector3d pw = s_w * scan.pts.get(i).template cast<double>();
-            const Eigen::Vector3d pr = ref.inverse() * pw;
-            const Eigen::Vector3d dw = s_w.linear() * scan.pts.get(i).template cast<double>();
-            const Eigen::Vector3d dr = ref.linear().transpose() * dw;
-            for (int c = 0; c < 3; ++c) {
-                EXPECT_TRUE(close_to(out.get(i)[c], pr[c], tol, "deskew i=" + std::to_string(i), "deskew.ref." + tname<T>()));
-                EXPECT_TRUE(close_to(world.get(i)[c], pw[c], tol, "deskew to world i=" + std::to_string(i),
-                                     "deskew.world." + tname<T>()));
-                EXPECT_TRUE(close_to(dirs.get(i)[c], dr[c], tol, "direction i=" + std::to_string(i),
-                                     "deskew.directions." + tname<T>()));
-                EXPECT_TRUE(close_to(dirs_world.get(i)[c], dw[c], tol, "direction to world i=" + std::to_string(i),
-                                     "deskew.directions_world." + tname<T>()));
-            }
-        }
+        const Points<T> out = expect_deskews_match(traj, scan, sensor_in_body, t_ref,
+                                                   deskew_oracle(traj, scan, sensor_in_body, t_ref), "");
         // in place
         Points<T> inplace = scan.pts;
         deskew(inplace, scan.times, traj, sensor_in_body, t_ref, inplace);
-        for (std::size_t k = 0; k < 3 && n > 0; ++k)
-            EXPECT_EQ(std::memcmp(inplace.component(k), out.component(k), n * sizeof(T)), 0);
+        EXPECT_TRUE(bit_equal3<T>(inplace, out));
     }
+}
+
+TYPED_TEST(TrajectoryTyped, DeskewOnEveryIsaAndThreadCountMatchesTheIndependentChain) {
+    using T = TypeParam;
+    const Frame<T> sensor_in_body(Vec3<T>(T(-0.2), T(0.4), T(0.9)), Quat<T>(T(0.5), T(-0.4), T(0.6), T(0.1)));
+    for (Interp interp : {Interp::linear, Interp::cubic})
+        for (bool sorted : {false, true}) {  // sorted: a sweep, blocks on one segment (broadcast records)
+            const auto traj = random_trajectory<T>(interp);
+            Scan<T> scan = random_scan(traj, 8257, 21);  // 2 chunks of 4096 and a short block
+            if (sorted) std::sort(scan.times.begin(), scan.times.end());
+            const double t_ref = traj.start_time() + 0.7;
+            const DeskewOracle want = deskew_oracle(traj, scan, sensor_in_body, t_ref);
+            for (Isa isa : available_isas()) {
+                set_isa(isa);
+                const std::string what = std::string(isa_name(isa)) + " " + interp_name(interp) + (sorted ? " sorted" : "");
+                expect_deskews_match(traj, scan, sensor_in_body, t_ref, want, what);
+                Points<T> one(scan.pts.size()), two(scan.pts.size());
+                tbb::task_arena(1).execute([&] { deskew(scan.pts, scan.times, traj, sensor_in_body, t_ref, one); });
+                tbb::task_arena(2).execute([&] { deskew(scan.pts, scan.times, traj, sensor_in_body, t_ref, two); });
+                EXPECT_TRUE(bit_equal3<T>(one, two)) << what;
+            }
+            set_isa(available_isas().back());
+        }
 }
 
 TYPED_TEST(TrajectoryTyped, DeskewWithVelocitiesMatchesTheScalarChainPerPoint) {
