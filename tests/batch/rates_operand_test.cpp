@@ -32,7 +32,8 @@ MovingFrameBatch<T> rates_form(const MovingFrameBatch<T>& b) {
     for (std::size_t i = 0; i < b.size(); ++i) {
         const MovingFrame<T> f = b.get(i);
         const Vec3<T> w = f.ang_vel_parent(), a = f.ang_acc_parent();
-        for (int k = 0; k < 3; ++k) r.component(rot_dt + k)[i] = w[k], r.component(rot_dtdt + k)[i] = a[k];
+        for (std::size_t k = 0; k < 3; ++k)
+            r.component(rot_dt + k)[i] = w[Eigen::Index(k)], r.component(rot_dtdt + k)[i] = a[Eigen::Index(k)];
         r.component(rot_dt + 3)[i] = r.component(rot_dtdt + 3)[i] = std::numeric_limits<T>::quiet_NaN();
     }
     return r;
