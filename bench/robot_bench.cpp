@@ -7,7 +7,9 @@
 //   pair/robot_ur5_tool_of_kdl/<type>/t<threads>/M:<m>        ratio = t_KDL / t_tframe
 //   pair/robot_ur5_tool_of_scalar_loop/<type>/t<threads>/M:<m> ratio = t_loop / t_tframe
 //   pair/robot_ur5_all_links_per_tool/<type>/t1/M:<m>          ratio = t_all / t_tool
-// Counters: base_ns, subject_ns, ratio, and samples_per_s of the subject.
+// Counters: base_ns, subject_ns, ratio, samples_per_s of the subject, and on the rows of
+// KDL and all links flop_per_sample (bench/flops.hpp: the subject's; all links also
+// base_flop_per_sample) and gflop_per_s = flop_per_sample × samples_per_s, for the roof.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
@@ -23,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/flops.hpp"
 #include "bench/paired.hpp"
 #include "tframe/robot.hpp"
 
@@ -110,6 +113,8 @@ void register_type() {
                        [&] { x.robot.forward(x.s, "tool0", x.out); });
                 benchmark::DoNotOptimize(sink);
                 st.counters["samples_per_s"] = double(m) / (st.counters["subject_ns"] * 1e-9);
+                st.counters["flop_per_sample"] = robot_flop_per_sample(6, false);
+                st.counters["gflop_per_s"] = st.counters["flop_per_sample"] * st.counters["samples_per_s"] * 1e-9;
             });
             reg("robot_ur5_tool_of_scalar_loop/" + tag, [=](benchmark::State& st) {
                 Setup<T> x(m);
@@ -147,6 +152,8 @@ void register_type() {
                     paired(st, 20 * m, 1.0, [&] { x.robot.forward_all(x.s, x.all); },
                            [&] { x.robot.forward(x.s, "tool0", x.out); });
                     st.counters["samples_per_s"] = double(m) / (st.counters["subject_ns"] * 1e-9);
+                    st.counters["flop_per_sample"] = robot_flop_per_sample(6, false);
+                    st.counters["base_flop_per_sample"] = robot_flop_per_sample(6, true);
                 });
         }
 }
