@@ -14,6 +14,7 @@
 #include <string>
 
 #include "tframe/detail/kinematics.hpp"
+#include "tframe/detail/trajectory_math.hpp"
 
 namespace tframe::bench {
 
@@ -28,9 +29,11 @@ inline std::size_t& counter() {
 struct Counted {
     Counted() = default;
     Counted(float) {}  // the formulas' constants: S one(1.0f)
+    Counted(double) {}
     friend Counted operator+(Counted, Counted) { return ++counter(), Counted(); }
     friend Counted operator-(Counted, Counted) { return ++counter(), Counted(); }
     friend Counted operator*(Counted, Counted) { return ++counter(), Counted(); }
+    friend Counted operator/(Counted, Counted) { return ++counter(), Counted(); }  // closed forms only
     friend Counted operator-(Counted) { return {}; }
 };
 
@@ -40,6 +43,18 @@ std::size_t count(F&& f) {
     f();
     return counter();
 }
+
+/// trajectory_math.hpp's math policy on counted lanes, on the small-angle path (every
+/// lane's |θ| < 1: the series alone, as in a finely sampled trajectory).
+template <class T>
+struct CountedMath {
+    using Scalar = T;
+    static bool less(Counted, Counted) { return true; }
+    static bool all(bool m) { return m; }
+    static Counted select(bool, Counted a, Counted) { return a; }
+    static Counted sqrt(Counted) { return {}; }
+    static void sincos(Counted, Counted&, Counted&) {}
+};
 
 }  // namespace flops_detail
 
@@ -72,6 +87,30 @@ inline double flop_per_item(const std::string& op) {
     if (op == "invert_moving") return double(count([&] { invert(ms, rotmat(q)); }));
     if (op == "relative_moving") return double(count([&] { relative(ms, ms, rotmat(q)); }));
     return 0.0;
+}
+
+/// FLOPs per sample of the trajectory kernels (src/trajectory/kernel_impl.hpp) in T's
+/// series length: `eval` of a cubic trajectory (eval_segment with every derivative), or
+/// deskew's fused kernel (the pose alone, its rotation matrix, the point through it).
+/// The segment lookup (double compares, s = t − t_k) is not counted; in the pose kinds
+/// the k₁, k₂, c₁, c₂ series are dead code (the compiler drops them), so not counted.
+template <class T>
+double traj_flop_per_sample(bool deskew) {
+    using namespace tframe::detail;
+    using namespace tframe::detail::traj;
+    using S = flops_detail::Counted;
+    using M = flops_detail::CountedMath<T>;
+    using flops_detail::count;
+    const Segment<S> g{};
+    const S s{};
+    const V3<S> v{};
+    if (!deskew) return double(count([&] { eval_segment<M, SampleKind::cubic_motion>(g, s, v); }));
+    const std::size_t dead = 4 * count([&] { horner<M>(kSo3Series.k1, s); });
+    return double(count([&] {
+                      const MovingState<S> st = eval_segment<M, SampleKind::cubic_pose>(g, s, v);
+                      (void)(v + point_to_parent(v + v, st.origin.p, rotmat(st.rot.q)));
+                  }) -
+                  dead);
 }
 
 }  // namespace tframe::bench

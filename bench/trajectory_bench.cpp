@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/flops.hpp"
 #include "bench/paired.hpp"
 #include "tframe/trajectory.hpp"
 
@@ -65,6 +66,16 @@ Points<T> scan_points(std::size_t n) {
     return p;
 }
 
+/// Items (samples), and what the roofline needs (docs/performance.md): FLOPs per sample
+/// (bench/flops.hpp) and bytes per sample: its double time read, then 21 components
+/// written (eval) or a point read and written (deskew).
+template <class T>
+void work_counters(benchmark::State& st, std::size_t n, bool deskew) {
+    st.SetItemsProcessed(std::int64_t(st.iterations()) * std::int64_t(n));
+    st.counters["flop_per_item"] = traj_flop_per_sample<T>(deskew);
+    st.counters["bytes_per_item"] = double(sizeof(double) + (deskew ? 6 : 21) * sizeof(T));
+}
+
 template <class T>
 void eval_bench(benchmark::State& st, std::size_t n, bool sorted, int threads) {
     const auto& traj = cubic_trajectory<T>();
@@ -75,7 +86,7 @@ void eval_bench(benchmark::State& st, std::size_t n, bool sorted, int threads) {
         traj.eval(t, out);
         benchmark::ClobberMemory();
     }
-    st.SetItemsProcessed(std::int64_t(st.iterations()) * std::int64_t(n));
+    work_counters<T>(st, n, false);
 }
 
 template <class T>
@@ -92,7 +103,7 @@ void deskew_bench(benchmark::State& st, std::size_t n, int threads) {
         deskew(pts, t, traj, sb, t0 + 0.05, out);
         benchmark::ClobberMemory();
     }
-    st.SetItemsProcessed(std::int64_t(st.iterations()) * std::int64_t(n));
+    work_counters<T>(st, n, true);
 }
 
 const char* tn(bool is_float) { return is_float ? "float" : "double"; }

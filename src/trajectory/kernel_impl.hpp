@@ -18,6 +18,9 @@ struct ScalarPolicy : tframe::detail::traj::ScalarMath<T> {
     static void store(T* p, S v) { *p = v; }
     static I load_index(const I* p) { return *p; }
     static S gather(const T* base, I idx) { return base[idx]; }
+    static void gather_record(const T* records, I idx, S* v) {
+        for (std::size_t j = 0; j < std::size_t(tframe::detail::traj::kSegmentScalars); ++j) v[j] = records[idx + I(j)];
+    }
 };
 
 template <class T, class Arch>
@@ -45,6 +48,28 @@ struct SimdPolicy {
         }
 #endif
         return S::gather(base, idx);
+    }
+    /// v[j] = the scalar j of each lane's record (records + idx), j < kSegmentScalars.
+    /// AVX-512 float: two scalars per 64-bit gather (8 lanes each: half the elements of
+    /// the 16-lane gathers), split into even and odd by one permute each.
+    static void gather_record(const T* records, const I& idx, S* v) {
+        constexpr std::size_t C = std::size_t(tframe::detail::traj::kSegmentScalars);
+        std::size_t j = 0;
+#if defined(__AVX512F__)
+        if constexpr (std::is_same_v<Arch, xsimd::avx512f> && std::is_same_v<T, float>) {
+            const __m512i ix = idx;
+            const __m256i lo = _mm512_castsi512_si256(ix), hi = _mm512_extracti64x4_epi64(ix, 1);
+            const __m512i even = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
+            const __m512i odd = _mm512_setr_epi32(1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31);
+            for (; j + 1 < C; j += 2) {
+                const __m512 a = _mm512_castpd_ps(_mm512_i32gather_pd(lo, records + j, 4));
+                const __m512 b = _mm512_castpd_ps(_mm512_i32gather_pd(hi, records + j, 4));
+                v[j] = S(_mm512_permutex2var_ps(a, even, b));
+                v[j + 1] = S(_mm512_permutex2var_ps(a, odd, b));
+            }
+        }
+#endif
+        for (; j < C; ++j) v[j] = gather(records + j, idx);
     }
     static S sqrt(const S& x) { return xsimd::sqrt(x); }
     static void sincos(const S& x, S& s, S& c) {
@@ -77,8 +102,7 @@ struct BlockSegments {
         if constexpr (Uniform) {
             for (std::size_t j = 0; j < C; ++j) v[j] = u[j];
         } else {
-            const auto at = P::load_index(idx + i);
-            for (std::size_t j = 0; j < C; ++j) v[j] = P::gather(records + j, at);
+            P::gather_record(records, P::load_index(idx + i), v);
         }
         return tframe::detail::traj::segment_from<S>(v);
     }
