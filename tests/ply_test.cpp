@@ -238,7 +238,9 @@ TEST_F(Ply, SeekReadsAnyRangeOfFixedSizeRecordsAsTheStreamDoes) {
             auto r = stream ? std::make_unique<ply::PlyReader>("memory", std::make_unique<std::istringstream>(bytes))
                             : std::make_unique<ply::PlyReader>(path("c.ply"));
             // forward, back, the first and the last records: the stream's values bit for bit
-            for (const auto& [start, n] : {std::pair<std::uint64_t, std::size_t>{517, 100}, {3, 7}, {0, 1}, {999, 1}}) {
+            for (const auto& want : {std::pair<std::uint64_t, std::size_t>{517, 100}, {3, 7}, {0, 1}, {999, 1}}) {
+                const std::uint64_t start = want.first;
+                const std::size_t n = want.second;
                 const Chunk got = range(*r, start, n);
                 for (std::size_t k = 0; k < got.columns.size(); ++k)
                     std::visit(
