@@ -247,22 +247,17 @@ py::tuple moving_any(py::handle frame, py::handle pos, py::handle vel, py::handl
 /// apply_moving / apply_moving_inverse on a frame or batch class.
 template <class Cls>
 void add_apply_moving(Cls& cls) {
-    cls.def(
-           "apply_moving",
-           [](py::object self, py::object pos, py::object vel, py::object acc) {
-               return moving_any(self, pos, vel, acc, false);
-           },
-           py::arg("pos"), py::kw_only(), py::arg("vel") = py::none(), py::arg("acc") = py::none(),
-           "Moving points given in this frame (pos, vel, acc: (M, 3), measured in it), expressed in its parent "
-           "with every term: (pos, vel, acc), (M, 3) each, in the dtype of pos. For a batch, point i goes "
-           "through frame i.")
-        .def(
-            "apply_moving_inverse",
-            [](py::object self, py::object pos, py::object vel, py::object acc) {
-                return moving_any(self, pos, vel, acc, true);
+    for (const bool inverse : {false, true})
+        cls.def(
+            inverse ? "apply_moving_inverse" : "apply_moving",
+            [inverse](py::object self, py::object pos, py::object vel, py::object acc) {
+                return moving_any(self, pos, vel, acc, inverse);
             },
             py::arg("pos"), py::kw_only(), py::arg("vel") = py::none(), py::arg("acc") = py::none(),
-            "Moving points given in the parent, expressed in this frame: as apply_moving.");
+            inverse ? "Moving points given in the parent, expressed in this frame: as apply_moving."
+                    : "Moving points given in this frame (pos, vel, acc: (M, 3), measured in it), expressed in its "
+                      "parent with every term: (pos, vel, acc), (M, 3) each, in the dtype of pos. For a batch, point i "
+                      "goes through frame i.");
 }
 
 /// outer(frames, points): every frame applied to every point, (M, N, 3) (C++ tframe::outer).
@@ -358,25 +353,17 @@ py::array view_out(const PointsRef<T>& v, py::handle frame, bool inverse) {
 /// P << x (numpy defers: __array_ufunc__ = None), and apply_moving.
 template <class Cls>
 void add_point_ops(Cls& cls, const char* apply_doc, const char* inverse_doc) {
-    cls.def(
-           "apply", [](py::object self, py::object P, py::object out) { return apply_any(self, P, out, false); },
-           py::arg("points"), py::arg("out") = py::none(), apply_doc)
-        .def(
-            "apply_inverse",
-            [](py::object self, py::object P, py::object out) { return apply_any(self, P, out, true); },
-            py::arg("points"), py::arg("out") = py::none(), inverse_doc)
-        .def(
-            "__rrshift__",
-            [](py::object self, py::object P) -> py::object {
-                return is_point_data(P) ? py::object(apply_any(self, P, py::none(), false)) : not_implemented();
-            },
-            py::is_operator())
-        .def(
-            "__rlshift__",
-            [](py::object self, py::object P) -> py::object {
-                return is_point_data(P) ? py::object(apply_any(self, P, py::none(), true)) : not_implemented();
-            },
-            py::is_operator());
+    for (const bool inverse : {false, true})
+        cls.def(
+               inverse ? "apply_inverse" : "apply",
+               [inverse](py::object self, py::object P, py::object out) { return apply_any(self, P, out, inverse); },
+               py::arg("points"), py::arg("out") = py::none(), inverse ? inverse_doc : apply_doc)
+            .def(
+                inverse ? "__rlshift__" : "__rrshift__",
+                [inverse](py::object self, py::object P) -> py::object {
+                    return is_point_data(P) ? py::object(apply_any(self, P, py::none(), inverse)) : not_implemented();
+                },
+                py::is_operator());
     cls.attr("__array_ufunc__") = py::none();
     add_apply_moving(cls);
 }
@@ -751,16 +738,6 @@ void bind_points(py::module_& m) {
         .def_property_readonly("y", [](const V& x) { return x.owner[py::int_(1)]; })
         .def_property_readonly("z", [](const V& x) { return x.owner[py::int_(2)]; })
         .def_property_readonly("dtype", [](const V& x) { return x.owner.dtype(); })
-        .def("__irshift__", [](py::object self, py::object f) {
-            inplace(self.cast<V&>(), f, false);
-            return self;
-        })
-        .def("__ilshift__", [](py::object self, py::object f) {
-            inplace(self.cast<V&>(), f, true);
-            return self;
-        })
-        .def("__rshift__", [](const V& x, py::object f) { return view_out(x, f, false); }, py::is_operator())
-        .def("__lshift__", [](const V& x, py::object f) { return view_out(x, f, true); }, py::is_operator())
         .def(
             "__array__",
             [](const V& x, py::object dtype) -> py::object {
@@ -772,6 +749,16 @@ void bind_points(py::module_& m) {
         })
         .def(py::pickle([](const V& x) { return py::array(numpy().attr("array")(x.owner)); },
                         [](py::array a) { return make_view<T>(a); }));
+    // v >>= f, v <<= f in place; v >> f, v << f into a new (3, N) array
+    for (const bool inverse : {false, true})
+        v.def(inverse ? "__ilshift__" : "__irshift__",
+              [inverse](py::object self, py::object f) {
+                  inplace(self.cast<V&>(), f, inverse);
+                  return self;
+              })
+            .def(
+                inverse ? "__lshift__" : "__rshift__",
+                [inverse](const V& x, py::object f) { return view_out(x, f, inverse); }, py::is_operator());
 }
 
 
