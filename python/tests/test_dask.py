@@ -204,5 +204,10 @@ def test_bad_ply_chunk_inputs(tmp_path):
     with pytest.raises(TypeError, match="expected a dask array"):
         tframe.dask.to_ply(str(tmp_path / "o.ply"), np.zeros((3, 3)))
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.ply", "c.ply"]   # nothing written
+    cut = tmp_path / "cut.ply"
+    cut.write_bytes((tmp_path / "c.ply").read_bytes()[:-40])
+    with pytest.raises(tframe.PlyError, match="records of at least .* bytes each, but only"):
+        tframe.dask.read_ply(str(cut))   # a truncated file: refused when the graph is made
+    cut.unlink()
     t = tframe.dask.read_ply(src, "t", chunk_records=3)
     assert t.shape == (10,) and t.dtype == np.float64 and t.chunks == ((3, 3, 3, 1),)

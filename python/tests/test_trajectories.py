@@ -270,3 +270,10 @@ def test_bad_deskew_views_and_variants():
         tframe.deskew_moving(P, ts + 100, traj, t_ref=0.6)
     with pytest.raises(ValueError, match=r"out must have shape \(8, 3\), got shape \(7, 3\)"):
         tframe.deskew(P, ts, traj, t_ref=0.6, out=np.zeros((7, 3)))
+    bad = ts.copy()
+    bad[1] = np.nan
+    for fn in (tframe.deskew, tframe.deskew_directions, tframe.deskew_moving):
+        with pytest.raises(ValueError, match=r"time nan \(index 1\) is not a number"):
+            fn(v, bad, traj, t_ref=0.6)
+    with pytest.raises(ValueError, match="is not a number"):
+        tframe.deskew(v, ts, traj, t_ref=np.nan)
