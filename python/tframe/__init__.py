@@ -11,25 +11,27 @@
 Names ending in 32 are the float32 variants. See docs/python.md.
 """
 from ._tframe import (  # noqa: F401
-    Frame, MovingFrame, MovingPoint, read_ply, write_ply, PlyError,
+    Frame, MovingFrame, MovingPoint, read_ply, write_ply, PlyError, read_ply_header, read_ply_records,
     Frame32, MovingFrame32, MovingPoint32,
     FrameBatch, MovingFrameBatch, FrameBatch32, MovingFrameBatch32,
     Points, Points32,
     set_num_threads, get_num_threads, active_isa,
     outer, ArchiveError,
     Robot, Robot32, RobotError, FrameTreeError, load_urdf, parse_urdf, robot_from_dh,
-    Trajectory, Trajectory32, deskew,
+    JointStates, JointStates32,
+    Trajectory, Trajectory32, deskew, deskew_directions, deskew_moving,
 )
 
 __all__ = [
-    "Frame", "MovingFrame", "MovingPoint", "read_ply", "write_ply", "PlyError",
+    "Frame", "MovingFrame", "MovingPoint", "read_ply", "write_ply", "PlyError", "read_ply_header", "read_ply_records",
     "Frame32", "MovingFrame32", "MovingPoint32",
     "FrameBatch", "MovingFrameBatch", "FrameBatch32", "MovingFrameBatch32",
     "Points", "Points32",
     "set_num_threads", "get_num_threads", "active_isa",
     "outer", "ArchiveError",
     "Robot", "Robot32", "RobotError", "FrameTreeError", "load_urdf", "parse_urdf", "robot_from_dh",
-    "Trajectory", "Trajectory32", "deskew",
+    "JointStates", "JointStates32",
+    "Trajectory", "Trajectory32", "deskew", "deskew_directions", "deskew_moving",
 ]
 
 import functools as _functools
