@@ -348,8 +348,9 @@ TFRAME_DETAIL_FORCE_INLINE RotationState<S> compose_rotation(const RotationState
 /// convert once at each end (src/kernels.hpp). A single composition keeps Eq. 8 and 11:
 /// converting in (rates, ~30) and out (derivatives, ~38) would cost as much as it saves,
 /// and recovering α from q̈ at every step loses digits when |ω|² is large (measured on
-/// the Chrono 8-frame chain of tests/refdata_test.cpp composed pairwise in double: 2.5×
-/// the error of Eq. 8 and 11 against long double).
+/// the Chrono 8-frame chains of tests/refdata_test.cpp composed pairwise in double: about
+/// 2× the error of Eq. 8 and 11 against long double, 3.9e-13 against 2.0e-13; and 7.4×
+/// the scalar loop against 8.8× for a single composition: docs/performance.md).
 template <class S>
 TFRAME_DETAIL_FORCE_INLINE RotationRates<S> compose_rates(const RotationRates<S>& ab, const RotationRates<S>& bc, const M3<S>& R_bc) {
     const V3<S> Rw = rotate(R_bc, ab.w);
