@@ -321,8 +321,8 @@ TYPED_TEST(TrajectoryTyped, EveryIsaAgreesWithTheScalarEvaluationInAnyOrder) {
     using T = TypeParam;
     for (Interp interp : {Interp::linear, Interp::cubic}) {
         const auto traj = random_trajectory<T>(interp);
-        // sizes around every register width, and a few blocks
-        for (std::size_t n : {0u, 1u, 3u, 15u, 16u, 17u, 63u, 64u, 65u, 1000u}) {
+        // sizes around every register width, a few blocks, and many chunks of 4096
+        for (std::size_t n : {0u, 1u, 3u, 15u, 16u, 17u, 63u, 64u, 65u, 1000u, 30011u}) {
             const std::vector<double> times = random_times(traj.times(), n, n);
             for (Isa isa : available_isas()) {
                 set_isa(isa);

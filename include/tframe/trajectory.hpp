@@ -160,10 +160,10 @@ extern template class Trajectory<double>;
 // t_ref:
 //     p'_i = p_i >> χ_{s,(w)}(t_i) << χ_{s,(w)}(t_ref),   χ_{s,(w)}(t) = χ_{s,(b)} >> χ_{b,(w)}(t)
 // where the trajectory gives χ_{b,(w)} (the body in the world) and sensor_in_body is
-// χ_{s,(b)} (the extrinsic). To world: p'_i = p_i >> χ_{s,(w)}(t_i). Evaluated in chunks
-// of 4096 points (the frames never leave the cache), over TBB's threads; bit-identical
-// for any thread count. point_times.size() must equal points.size() (std::invalid_argument);
-// times outside the trajectory follow its extrapolation policy (Trajectory::eval). The
+// χ_{s,(b)} (the extrinsic). To world: p'_i = p_i >> χ_{s,(w)}(t_i). Each point goes
+// through its pose in registers (the poses are never stored), in chunks of 4096 points
+// over TBB's threads; bit-identical for any thread count. point_times.size() must
+// equal points.size() (std::invalid_argument); times outside the trajectory follow its extrapolation policy (Trajectory::eval). The
 // output may be the input (in place).
 
 template <class T>
