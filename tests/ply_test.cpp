@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "support/errors.hpp"
 #include "tframe/ply.hpp"
 
 namespace tframe::test {
@@ -300,8 +301,25 @@ TEST_F(Ply, HeaderTextIsWhatTheWriterWrites) {
     const std::string h = ply::header_text(c.header, "c.ply");
     EXPECT_EQ(bytes.substr(0, h.size()), h);
     EXPECT_EQ(h.substr(h.size() - 11), "end_header\n");
-    c.header.comments.push_back("comment two\nlines");
-    EXPECT_THROW(ply::header_text(c.header, "c.ply"), ply::Error);
+    // What the reader could not read back is refused, naming it: a comment of two lines,
+    // an element or property name that is not one word.
+    const auto refused = [](const ply::Header& bad_header, const std::string& message) {
+        const std::string got =
+            tframe::test::error_of<ply::Error>([&] { (void)ply::header_text(bad_header, "c.ply"); });
+        EXPECT_CONTAINS(got, message);
+        EXPECT_CONTAINS(got, "c.ply: ");
+    };
+    ply::Header two_lines = c.header;
+    two_lines.comments.push_back("comment two\nlines");
+    refused(two_lines, "a header comment holds a line break");
+    for (const std::string bad : {"x y", "", "x\ny", "tab\tbed"}) {
+        ply::Header bad_name = c.header;
+        bad_name.elements[0].properties[0].name = bad;
+        refused(bad_name, "the property name '");
+        bad_name = c.header;
+        bad_name.elements[1].name = bad;
+        refused(bad_name, "the element name '");
+    }
 }
 
 TEST_F(Ply, ByteBudgetBoundsAChunkButAlwaysReadsOneRecord) {

@@ -764,6 +764,9 @@ TEST(RobotErrors, UnknownFramesJointsAndForeignStates) {
     EXPECT_CONTAINS(error_of([&] { (void)s.q("wrist_3_tool0"); }), "no moving joint 'wrist_3_tool0'");
     EXPECT_CONTAINS(error_of([&] { (void)p.forward(s, "panda_link8"); }), "joint states of another robot");
     EXPECT_THROW((void)s.q(6), std::out_of_range);
+    // 3 × 6 joints × M values overflow a size_t: refused, never a wrapped-around buffer.
+    const std::size_t huge = std::numeric_limits<std::size_t>::max() / 16;
+    EXPECT_CONTAINS(error_of([&] { (void)JointStates<double>(r, huge); }), "samples of 6 joints are more values than memory");
 }
 
 TEST(RobotErrors, NonFiniteJointValuesGiveNonFiniteResultsOnlyWhereTheyAct) {

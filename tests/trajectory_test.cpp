@@ -670,6 +670,10 @@ TYPED_TEST(TrajectoryTyped, DeskewChecksEverythingBeforeWriting) {
     scan.times[9000] = traj.end_time() + 1;
     const std::string m = message_of([&] { deskew(scan.pts, scan.times, traj, Frame<T>(), traj.start_time(), out); });
     EXPECT_NE(m.find("(index 9000) is outside the trajectory's time range"), std::string::npos) << m;
+    EXPECT_EQ(m.rfind("tframe::deskew: ", 0), 0u) << m;  // named by the call the user made
+    scan.times[9000] = std::numeric_limits<double>::quiet_NaN();
+    const std::string w = message_of([&] { deskew_to_world(scan.pts, scan.times, traj, Frame<T>(), out); });
+    EXPECT_EQ(w.rfind("tframe::deskew_to_world: ", 0), 0u) << w;
     for (std::size_t k = 0; k < 3; ++k)
         EXPECT_EQ(std::memcmp(out.component(k), scan.pts.component(k), out.size() * sizeof(T)), 0);
     scan.times.pop_back();

@@ -31,6 +31,7 @@
 
 #include <cstddef>
 #include <initializer_list>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -262,8 +263,10 @@ private:
 template <class T>
 class JointStates {
 public:
+    /// Throws RobotError when 3 × joints × samples values cannot be counted in a size_t
+    /// (std::bad_alloc when they cannot be allocated).
     JointStates(const Robot<T>& robot, std::size_t samples)
-        : index_(robot.index_), m_(samples), data_(3 * robot.joint_count() * samples, T(0)) {}
+        : index_(robot.index_), m_(samples), data_(storage_size(robot.joint_count(), samples), T(0)) {}
 
     std::size_t samples() const { return m_; }
     std::size_t joint_count() const { return index_->names.size(); }
@@ -288,6 +291,13 @@ public:
     bool belongs_to(const Robot<T>& r) const { return index_ == r.index_ || index_->names == r.index_->names; }
 
 private:
+    static std::size_t storage_size(std::size_t joints, std::size_t samples) {
+        const std::size_t per_sample = 3 * joints;
+        if (per_sample != 0 && samples > std::numeric_limits<std::size_t>::max() / sizeof(T) / per_sample)
+            throw RobotError("JointStates: " + std::to_string(samples) + " samples of " + std::to_string(joints) +
+                             " joints are more values than memory can address");
+        return per_sample * samples;
+    }
     std::span<T> column(std::size_t k, std::size_t j) {
         check(j);
         return {data_.data() + (k * joint_count() + j) * m_, m_};

@@ -348,15 +348,16 @@ struct PointsRef {
     bool writeable;
 };
 
+/// `where` names the array in the messages (the call and the argument).
 template <class T>
-PointsRef<T> make_view(py::array a) {
+PointsRef<T> make_view(py::array a, const std::string& where = "tframe.Points.view: the array") {
     if (a.ndim() != 2 || a.shape(0) != 3)
-        throw py::value_error("tframe.Points.view: the array must have shape (3, N), got shape " + shape_text(a));
+        throw py::value_error(where + " must have shape (3, N), got shape " + shape_text(a));
     if (!(a.flags() & py::array::c_style))
-        throw py::value_error("tframe.Points.view: the array must be C-contiguous (a view never copies; "
+        throw py::value_error(where + " must be C-contiguous (a view never copies; "
                               "np.ascontiguousarray(a) makes a copy you can view)");
     if (!py::bool_(a.attr("flags").attr("aligned")))
-        throw py::value_error("tframe.Points.view: the array is not aligned to its dtype");
+        throw py::value_error(where + " is not aligned to its dtype");
     const auto n = std::size_t(a.shape(1));
     T* data = static_cast<T*>(const_cast<void*>(a.data()));
     return PointsRef<T>{a, tframe::view_points_rows(data, n), a.writeable()};

@@ -211,7 +211,7 @@ DeskewOutput<T> deskew_output(const DeskewInput<T>& in, py::handle out, const st
         }
         if (py::isinstance<PointsRef<T>>(out)) o.view = out.cast<PointsRef<T>>();
         else if (py::isinstance<py::array_t<T>>(out) && py::isinstance<py::array>(out))
-            o.view = make_view<T>(py::reinterpret_borrow<py::array>(out));
+            o.view = make_view<T>(py::reinterpret_borrow<py::array>(out), where + ": out");
         else
             throw py::type_error(where + ": out must be a Points" + sfx<T>() + " view or a (3, N) " + dtype_name<T>() +
                                  " array, as the points are");

@@ -203,6 +203,14 @@ def test_bad_ply_chunk_inputs(tmp_path):
         tframe.dask.to_ply(str(tmp_path / "o.ply"), x.astype(np.int64))
     with pytest.raises(TypeError, match="expected a dask array"):
         tframe.dask.to_ply(str(tmp_path / "o.ply"), np.zeros((3, 3)))
+    with pytest.raises(tframe.PlyError, match="the property name 'x y' is not one word"):
+        tframe.dask.to_ply(str(tmp_path / "o.ply"), x, properties=("x y", "y", "z"))
+    other = np.float64 if x.dtype == np.float32 else np.float32
+    lying = x.map_blocks(lambda b: b.astype(other), dtype=x.dtype, meta=np.empty((0, 3), x.dtype))
+    with pytest.raises(ValueError, match=r"a chunk computed to shape \(10, 3\) and dtype float64, the array declares"):
+        tframe.dask.to_ply(str(tmp_path / "o.ply"), lying)   # never bytes of another layout
+    with pytest.raises(ValueError, match=r"x has unknown chunk sizes \(call x.compute_chunk_sizes\(\) first\)"):
+        tframe.dask.to_ply(str(tmp_path / "o.ply"), x[x[:, 0] > 0])
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.ply", "c.ply"]   # nothing written
     cut = tmp_path / "cut.ply"
     cut.write_bytes((tmp_path / "c.ply").read_bytes()[:-40])

@@ -247,6 +247,10 @@ def test_bad_joint_states():
         s.q(1.0)
     with pytest.raises(ValueError, match="samples must be at least 0, got -1"):
         tframe.JointStates(robot, -1)
+    with pytest.raises(tframe.RobotError, match="878416384462359601 samples of 6 joints are more values than"):
+        tframe.JointStates(robot, 878416384462359601)   # 3·6·8·M bytes overflow: refused, not wrapped
+    with pytest.raises(MemoryError):
+        robot.joint_states(2**58 // 18)                  # countable, not allocatable
     with pytest.raises(TypeError, match=r"robot must be a tframe.Robot32 \(float32\), got Robot"):
         tframe.JointStates32(robot, 3)
     with pytest.raises(TypeError, match="q is a JointStates, which holds qd and qdd"):

@@ -250,8 +250,10 @@ def test_bad_deskew_views_and_variants():
         tframe.deskew(v, ts, traj, t_ref=0.6, out=np.zeros((3, 7)))
     with pytest.raises(TypeError, match=r"out must be a Points view or a \(3, N\) float64 array"):
         tframe.deskew(v, ts, traj, t_ref=0.6, out=np.zeros((3, 8), np.float32))
-    with pytest.raises(ValueError, match="C-contiguous"):
+    with pytest.raises(ValueError, match="^tframe.deskew: out must be C-contiguous"):
         tframe.deskew(v, ts, traj, t_ref=0.6, out=np.zeros((3, 16))[:, ::2])
+    with pytest.raises(ValueError, match=r"^tframe.deskew: out must have shape \(3, N\), got shape \(8, 3\)"):
+        tframe.deskew(v, ts, traj, t_ref=0.6, out=np.zeros((8, 3)))
     flat = np.zeros(25)
     with pytest.raises(ValueError, match="out overlaps the input points without being the same array"):
         tframe.deskew(tframe.Points.view(flat[:24].reshape(3, 8)), ts, traj, t_ref=0.6,
@@ -273,7 +275,10 @@ def test_bad_deskew_views_and_variants():
     bad = ts.copy()
     bad[1] = np.nan
     for fn in (tframe.deskew, tframe.deskew_directions, tframe.deskew_moving):
-        with pytest.raises(ValueError, match=r"time nan \(index 1\) is not a number"):
+        # named by the call made (not by the trajectory's eval it goes through)
+        with pytest.raises(ValueError, match=rf"^tframe::{fn.__name__}: time nan \(index 1\) is not a number"):
             fn(v, bad, traj, t_ref=0.6)
+        with pytest.raises(ValueError, match=rf"^tframe::{fn.__name__}_to_world: time nan \(index 1\)"):
+            fn(v, bad, traj, to_world=True)
     with pytest.raises(ValueError, match="is not a number"):
         tframe.deskew(v, ts, traj, t_ref=np.nan)

@@ -217,8 +217,13 @@ def read_ply(path, properties=("x", "y", "z"), element="vertex", chunk_records=4
     return da.Array(HighLevelGraph.from_collections(name, dsk, dependencies=()), name, chunks, dtype=dtype, meta=meta)
 
 
-def _write_block(block, path, offset):
-    data = np.ascontiguousarray(block, dtype=block.dtype.newbyteorder("<"))
+def _write_block(block, path, offset, dtype, shape):
+    # The header promised dtype and this chunk's shape: a block that computes to anything
+    # else (a map_blocks with a wrong meta) is an error, never bytes of another layout.
+    if tuple(block.shape) != tuple(shape) or block.dtype != dtype:
+        raise ValueError(f"tframe.dask.to_ply: a chunk computed to shape {tuple(block.shape)} and dtype "
+                         f"{block.dtype}, the array declares {tuple(shape)} and {dtype}")
+    data = np.ascontiguousarray(block, dtype=np.dtype(dtype).newbyteorder("<"))
     with open(path, "r+b") as f:
         f.seek(offset)
         f.write(memoryview(data).cast("B"))
@@ -244,6 +249,8 @@ def to_ply(path, x, properties=("x", "y", "z"), element="vertex", comments=None)
     if k is None or len(names) != k:
         raise ValueError(f"{where}: x must have shape (N,) for one property or (N, {len(names)}) for "
                          f"{len(names)}, got shape {x.shape}")
+    if any(np.isnan(c) for c in x.chunks[0]):
+        raise ValueError(f"{where}: x has unknown chunk sizes (call x.compute_chunk_sizes() first)")
     if x.ndim == 2 and len(x.chunks[1]) != 1:
         x = x.rechunk({1: -1})
     header = {"format": "binary_little_endian", "comments": list(comments or []),
@@ -259,8 +266,9 @@ def to_ply(path, x, properties=("x", "y", "z"), element="vertex", comments=None)
             f.truncate(len(head) + record * int(x.shape[0]))
         offsets = np.concatenate([[0], np.cumsum(x.chunks[0])])[:-1]
         blocks = x.to_delayed().ravel()
-        dask.compute(*[dask.delayed(_write_block)(b, tmp, len(head) + record * int(o))
-                       for b, o in zip(blocks, offsets)])
+        shapes = [(n,) if x.ndim == 1 else (n, k) for n in x.chunks[0]]
+        dask.compute(*[dask.delayed(_write_block)(b, tmp, len(head) + record * int(o), x.dtype, sh)
+                       for b, o, sh in zip(blocks, offsets, shapes)])
         with open(tmp, "rb+") as f:
             os.fsync(f.fileno())
         os.replace(tmp, path)

@@ -18,6 +18,7 @@
 #include <cstring>
 #include <limits>
 
+#include "tframe/detail/messages.hpp"
 #include "tframe/output_file.hpp"
 
 namespace tframe::ply {
@@ -942,6 +943,19 @@ void PlyReader::seek(std::size_t element, std::uint64_t record) {
 
 // ---- writing ----
 
+namespace {
+/// An element or property name the header can hold: one word (no space, no control
+/// character), else an Error naming it, which the reader could not read back.
+void check_word(const std::string& name, const char* what, const std::string& word) {
+    const bool ok = !word.empty() && std::none_of(word.begin(), word.end(), [](char c) {
+        return static_cast<unsigned char>(c) <= ' ' || c == '\x7f';
+    });
+    if (!ok)
+        throw Error(name + ": the " + what + " name '" + detail::excerpt(word) +
+                    "' is not one word (empty, or holds a space or a control character)");
+}
+}  // namespace
+
 std::string header_text(const Header& header, const std::string& name) {
     std::string h = "ply\nformat " + std::string(format_name(header.format)) + " 1.0\n";
     for (const auto& c : header.comments) {
@@ -949,8 +963,10 @@ std::string header_text(const Header& header, const std::string& name) {
         h += c + '\n';
     }
     for (const auto& e : header.elements) {
+        check_word(name, "element", e.name);
         h += "element " + e.name + ' ' + std::to_string(e.count) + '\n';
         for (const auto& p : e.properties) {
+            check_word(name, "property", p.name);
             if (p.is_list)
                 h += "property list " + std::string(type_name(p.count_type)) + ' ' + type_name(p.type) + ' ' + p.name + '\n';
             else

@@ -723,28 +723,17 @@ void for_chunks(std::size_t n, F f) {
         tbb::static_partitioner());
 }
 
-/// The sizes, then the times (one pass: their range, and whether all lie inside the
-/// trajectory; if not, check_times names the first culprit unless the policy covers it).
-/// Returns the times' range ({0, 0} for none).
-template <class T>
-TimeRange check_deskew(const SoaRef<T, 3>& points, std::span<const double> times, const Trajectory<T>& traj,
-                       std::size_t out_size, const char* fn) {
-    if (points.size() != times.size())
-        throw std::invalid_argument(std::string(fn) + ": " + std::to_string(points.size()) + " points but " +
-                                    std::to_string(times.size()) + " point times");
-    if (out_size != points.size()) detail::throw_size_mismatch(fn, out_size, points.size());
-    if (times.empty()) return {0, 0};
-    const TimeScan scan = scan_times(times.data(), times.size(), traj.start_time(), traj.end_time());
-    if (!scan.inside) traj.check_times(times);
-    return scan.range;
-}
-
 }  // namespace
 
 namespace detail::traj {
 
 /// Deskew's access to a trajectory: its segments folded with fixed frames, evaluated.
 struct Access {
+    /// Trajectory::check_times under the name of the deskew entry point `fn`.
+    template <class T>
+    static void check_times(const Trajectory<T>& traj, std::span<const double> times, const char* fn) {
+        traj.check_times(times, fn);
+    }
     /// The records of the segments the times in [lo, hi] fall on (and the two at rest),
     /// each folded by fold_segment_d with (q_l, r_l) and q_r; map describes them.
     template <class T>
@@ -779,6 +768,23 @@ struct Access {
 }  // namespace detail::traj
 
 namespace {
+
+/// The sizes, then the times (one pass: their range, and whether all lie inside the
+/// trajectory; if not, check_times names the first culprit unless the policy covers it).
+/// Returns the times' range ({0, 0} for none).
+template <class T>
+TimeRange check_deskew(const SoaRef<T, 3>& points, std::span<const double> times, const Trajectory<T>& traj,
+                       std::size_t out_size, const char* fn) {
+    if (points.size() != times.size())
+        throw std::invalid_argument(std::string(fn) + ": " + std::to_string(points.size()) + " points but " +
+                                    std::to_string(times.size()) + " point times");
+    if (out_size != points.size()) detail::throw_size_mismatch(fn, out_size, points.size());
+    if (times.empty()) return {0, 0};
+    const TimeScan scan = scan_times(times.data(), times.size(), traj.start_time(), traj.end_time());
+    if (!scan.inside) detail::traj::Access::check_times(traj, times, fn);
+    return scan.range;
+}
+
 
 /// Deskew, every point through χ_{s,(w)}(t_i) = χ_{s,(b)} >> χ_{b,(w')}(t_i) and then
 /// `<< ref` (or back to world). With χ_{s,(b)} = (c, I) >> (0, q_sb), c = R_sbᵀ t_sb,
