@@ -180,11 +180,16 @@ bool lookup_block(const double* times, const tframe::detail::traj::LookupArgs& a
             const __m256i b = _mm256_min_epi32(_mm512_cvttpd_epi32(_mm512_mul_pd(_mm512_sub_pd(x, t0), scale)), last_bucket);
             __m512i k = _mm512_i32gather_epi64(b, a.buckets, 8);
             const __m512i k1 = _mm512_min_epi64(_mm512_add_epi64(k, one), last);
-            const __mmask8 step = _mm512_cmp_pd_mask(x, _mm512_i64gather_pd(k1, a.t, 8), _CMP_GE_OQ) &
-                                  _mm512_cmplt_epi64_mask(k, last);
+            const __m512d t_k1 = _mm512_i64gather_pd(k1, a.t, 8);
+            const __mmask8 step = _mm512_cmp_pd_mask(x, t_k1, _CMP_GE_OQ) & _mm512_cmplt_epi64_mask(k, last);
+            // Three gathers, not four: a lane that steps (k + 1 = k1) has t_k = t[k1]
+            // already and needs t[k + 2]; one that does not needs t[k] and has t_{k+1} =
+            // t[k1] (k = N − 1 lanes take t[k1] = t[N − 1] there, which the k == last test
+            // below makes irrelevant).
+            const __m512d g = _mm512_i64gather_pd(_mm512_mask_add_epi64(k, step, k, _mm512_set1_epi64(2)), a.t, 8);
             k = _mm512_mask_add_epi64(k, step, k, one);
-            const __m512d tk = _mm512_i64gather_pd(k, a.t, 8);
-            const __m512d tk1 = _mm512_i64gather_pd(_mm512_add_epi64(k, one), a.t, 8);
+            const __m512d tk = _mm512_mask_blend_pd(step, g, t_k1);
+            const __m512d tk1 = _mm512_mask_blend_pd(step, t_k1, g);
             const __mmask8 ok = _mm512_cmp_pd_mask(x, tk, _CMP_GE_OQ) &
                                 (_mm512_cmp_pd_mask(x, tk1, _CMP_LT_OQ) | _mm512_cmpeq_epi64_mask(k, last));
             if (ok != 0xff) return false;
