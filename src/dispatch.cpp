@@ -7,10 +7,8 @@
 // calls: blocks are multiples of the register width, and every element, wherever it
 // lies, is computed by the same instructions of the active path.
 #include <tbb/blocked_range.h>
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
@@ -23,6 +21,7 @@
 #include <xsimd/xsimd.hpp>
 
 #include "src/kernel_table.hpp"
+#include "src/threads.hpp"
 #include "tframe/detail/batch_kernels.hpp"
 #include "tframe/isa.hpp"
 
@@ -209,13 +208,6 @@ struct Prepared {
         return op;
     }
 };
-
-/// The threads a parallel loop may use here: the current arena's, capped by
-/// tbb::global_control. With one, TBB's loop machinery is skipped altogether.
-inline int threads_available() {
-    const auto cap = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
-    return std::min(tbb::this_task_arena::max_concurrency(), static_cast<int>(std::min<std::size_t>(cap, 1024)));
-}
 
 /// Runs body(table, begin, end, shift, out) over [0, n) writing `k_out` output arrays:
 /// whole registers on the active path (in parallel for large work, with shift = 0). The

@@ -5,10 +5,8 @@
 #include "tframe/trajectory.hpp"
 
 #include <tbb/blocked_range.h>
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
-#include <tbb/task_arena.h>
 
 #include <emmintrin.h>
 
@@ -23,6 +21,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "src/threads.hpp"
 #include "src/trajectory/kernel.hpp"
 #include "tframe/detail/eigen_bridge.hpp"
 
@@ -432,15 +431,6 @@ void Trajectory<T>::check_times(std::span<const double> times, const char* fn) c
     }
 }
 
-namespace {
-/// The threads a parallel loop may use here: the current arena's, capped by
-/// tbb::global_control (as in src/dispatch.cpp). With one, TBB is skipped altogether.
-int threads_available() {
-    const auto cap = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
-    return std::min(tbb::this_task_arena::max_concurrency(), static_cast<int>(std::min<std::size_t>(cap, 1024)));
-}
-}  // namespace
-
 template <class T>
 void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motion, bool local,
                         const tr::RecordMap<T>* records, const tr::PointJob<T>* points) const {
@@ -535,7 +525,7 @@ void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motio
     };
     constexpr std::size_t chunk = 4096;
     const std::size_t chunks = (n + chunk - 1) / chunk;
-    if (chunks < 2 || threads_available() == 1) return body(0, n);
+    if (chunks < 2 || detail::threads_available() == 1) return body(0, n);
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, chunks),
         [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin() * chunk, std::min(n, r.end() * chunk)); },
