@@ -59,6 +59,10 @@ const std::vector<DhRow> kPanda = {{0, 0, 0.333, 0},        {0, -pi / 2, 0, 0}, 
                                    {0.0825, pi / 2, 0, 0},  {-0.0825, -pi / 2, 0.384, 0}, {0, pi / 2, 0, 0},
                                    {0.088, pi / 2, 0, 0},   {0, 0, 0.107, 0, JointType::fixed}};
 
+/// KUKA LBR iiwa 14 R820, standard DH (a = 0): also tests/data/robots/iiwa14.urdf.
+const std::vector<DhRow> kIiwa14 = {{0, -pi / 2, 0.36, 0}, {0, pi / 2, 0, 0},  {0, pi / 2, 0.42, 0}, {0, -pi / 2, 0, 0},
+                                    {0, -pi / 2, 0.4, 0},  {0, pi / 2, 0, 0},  {0, 0, 0.126, 0}};
+
 KDL::Chain kdl_standard(const std::vector<DhRow>& rows) {
     KDL::Chain c;
     for (const DhRow& r : rows)
@@ -257,6 +261,9 @@ void compare(const std::string& what, const MovingFrameBatch<T>& b, std::size_t 
 }
 
 template <class T>
+void expect_matches_reference(const Robot<T>& r, const std::string& what, std::size_t m, double tol);
+
+template <class T>
 class RobotTyped : public ::testing::Test {};
 using Scalars = ::testing::Types<float, double>;
 TYPED_TEST_SUITE(RobotTyped, Scalars);
@@ -336,6 +343,23 @@ TYPED_TEST(RobotTyped, PrismaticAndOffsetDhRowsMatchKdl) {
                        "prismatic DH modified", 300);
 }
 
+/// A third arm, from its DH table and from a URDF written from the same table with the
+/// joints listed from the tool down: both are KDL's chain, and every link is the
+/// long-double reference's.
+TYPED_TEST(RobotTyped, Iiwa14FromStandardDhAndFromUrdfMatchKdlAndTheReference) {
+    using T = TypeParam;
+    const auto dh = Robot<T>::from_dh(kIiwa14, DhConvention::standard, "iiwa14");
+    const auto urdf = load_urdf<T>(kData + "/iiwa14.urdf");
+    EXPECT_EQ(urdf.root_name(), "iiwa_link_0");
+    EXPECT_EQ(urdf.joint_names().front(), "iiwa_joint_1");
+    EXPECT_EQ(urdf.joint_names().back(), "iiwa_joint_7");
+    expect_matches_kdl(dh, "link7", kdl_standard(kIiwa14), "iiwa14 DH", 700);
+    expect_matches_kdl(urdf, "tool0", kdl_standard(kIiwa14), "iiwa14 URDF", 700);
+    const double tol = std::is_same_v<T, float> ? 2e-5 : 1e-9;
+    expect_matches_reference(dh, "iiwa14 DH", 300, tol);
+    expect_matches_reference(urdf, "iiwa14 URDF", 300, tol);
+}
+
 /// Every link of a standard DH model: link i is the tip of KDL's segment i (its joint,
 /// then its DH frame).
 TYPED_TEST(RobotTyped, EveryDhLinkMatchesKdlSegments) {
@@ -391,6 +415,52 @@ TYPED_TEST(RobotTyped, ArmsMatchTheReferenceWithFiniteDifferenceAccelerations) {
     expect_matches_reference(load_urdf<T>(kData + "/ur5.urdf"), "ur5 URDF", 1030, tol);
     expect_matches_reference(Robot<T>::from_dh(kUr5, DhConvention::standard), "ur5 DH (with tips)", 300, tol);
     expect_matches_reference(Robot<T>::from_dh(kPanda, DhConvention::modified), "panda DH", 300, tol);
+}
+
+/// A serial chain of `links` links whose joints cycle through revolute, prismatic,
+/// continuous and fixed, with general origins and axes of any length and direction
+/// (seeded), listed from the tip down.
+std::string long_chain_urdf(std::size_t links, unsigned seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const char* types[] = {"revolute", "prismatic", "continuous", "fixed"};
+    std::ostringstream o;
+    o.precision(17);
+    o << "<?xml version=\"1.0\"?><robot name=\"chain\">";
+    for (std::size_t i = links; i-- > 0;) {
+        o << "<joint name=\"j" << i << "\" type=\"" << types[i % 4] << "\"><parent link=\"l" << i
+          << "\"/><child link=\"l" << i + 1 << "\"/><origin xyz=\"" << 0.2 * u(rng) << " " << 0.2 * u(rng) << " "
+          << 0.2 * u(rng) << "\" rpy=\"" << u(rng) << " " << u(rng) << " " << u(rng) << "\"/><axis xyz=\""
+          << 3 * u(rng) << " " << 3 * u(rng) << " " << 3 * u(rng)
+          << "\"/><limit lower=\"-3\" upper=\"3\" effort=\"1\" velocity=\"1\"/></joint>";
+    }
+    for (std::size_t i = 0; i <= links; ++i) o << "<link name=\"l" << i << "\"/>";
+    return o.str() + "</robot>";
+}
+
+/// Longer than one fused run of the plan (a run holds at most 7 links) and with more
+/// moving joints than the per-thread joint scratch (64, then shared): the tip alone (one
+/// path of fused runs), a list and every link match the long-double reference.
+TYPED_TEST(RobotTyped, LongChainsMatchTheReferenceThroughFusedRunsAndSharedScratch) {
+    using T = TypeParam;
+    const auto r = parse_urdf<T>(long_chain_urdf(100, 21), "chain100.urdf");
+    ASSERT_EQ(r.joint_count(), 75u);
+    const std::size_t m = Robot<T>::kBlock + 45;
+    JointStates<T> s(r, m);
+    randomize(s, 13);
+    const auto tip = r.forward(s, "l100");
+    const auto list = r.forward(s, {"l37", "l100"});
+    const auto all = r.forward_all(s);
+    const Reference ref{r.description(), r.root_name()};
+    const double tol = std::is_same_v<T, float> ? 3e-4 : 1e-9;
+    for (std::size_t i = 0; i < m; i += 13) {
+        const auto x = reference(ref, sample(r, s, i));
+        compare("100-link chain, tip", tip, i, x.at("l100"), tol);
+        compare("100-link chain, list", list[0], i, x.at("l37"), tol);
+        compare("100-link chain, list", list[1], i, x.at("l100"), tol);
+        compare("100-link chain, all", all[r.frame_id("l100")], i, x.at("l100"), tol);
+        compare("100-link chain, all", all[r.frame_id("l64")], i, x.at("l64"), tol);
+    }
 }
 
 /// Every ISA path of this CPU (the joint fill and the batch kernels): the same
@@ -744,6 +814,29 @@ TEST(RobotErrors, StructureErrorsNameWhatIsWrong) {
     d.joints[1].mimic.clear();
     d.joints[1].multiplier = std::nan("");
     EXPECT_NO_THROW({ Robot<double> r(d); });  // (the multiplier of a joint that mimics nothing is unused)
+}
+
+/// Values finite in the description but not in T (or once composed) are refused when the
+/// robot is built, never turned into infinite frames.
+TEST(RobotErrors, OriginsAndMimicFactorsBeyondTheScalarTypeAreRefused) {
+    const std::string far = urdf_with(link("a") + link("b") + link("c") +
+                                      joint("j1", "revolute", "a", "b", "<origin xyz=\"1e39 0 0\"/>") +
+                                      joint("j2", "fixed", "b", "c", "<origin xyz=\"0 -1e39 0\"/>"));
+    EXPECT_CONTAINS(error_of([&] { parse_urdf<float>(far, "far.urdf"); }), "far.urdf: joint 'j1': its origin overflows a float");
+    const auto in_double = parse_urdf<double>(far);
+    EXPECT_TRUE(in_double.forward(JointStates<double>(in_double, 1), "c").get(0).pos() == Vec3<double>(1e39, -1e39, 0));
+    const std::string fixed = urdf_with(link("a") + link("b") + joint("f", "fixed", "a", "b", "<origin xyz=\"0 0 3e38\"/>"));
+    EXPECT_NO_THROW(parse_urdf<float>(fixed));
+    // Three mimics, each ×1e120: the composed multiplier 1e360 overflows a double.
+    const std::string m = " multiplier=\"1e120\"/>";
+    const std::string mimics = urdf_with(link("a") + link("b") + link("c") + link("d") + link("e") +
+                                         joint("j1", "revolute", "a", "b") +
+                                         joint("j2", "revolute", "b", "c", "<mimic joint=\"j1\"" + m) +
+                                         joint("j3", "revolute", "c", "d", "<mimic joint=\"j2\"" + m) +
+                                         joint("j4", "prismatic", "d", "e", "<mimic joint=\"j3\"" + m));
+    EXPECT_CONTAINS(error_of([&] { parse_urdf<double>(mimics, "m.urdf"); }),
+                    "m.urdf: mimic joint 'j4': its multiplier and offset, composed along its masters, overflow a double");
+    EXPECT_CONTAINS(error_of([&] { parse_urdf<float>(mimics, "m.urdf"); }), "mimic joint 'j2': its multiplier and offset");
 }
 
 TEST(RobotErrors, FilesAndTextThatDoNotParse) {

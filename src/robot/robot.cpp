@@ -106,6 +106,11 @@ Scratch<T>& scratch() {
 
 constexpr std::ptrdiff_t kTop = -1;
 
+template <class T>
+std::string scalar_name() {
+    return std::is_same_v<T, float> ? "float" : "double";
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------
@@ -177,6 +182,9 @@ Robot<T>::Robot(const RobotDescription& d) : description_(d), uid_(next_uid()) {
             if (!j.mimic.empty()) throw fail("fixed joint '" + j.name + "' cannot mimic '" + j.mimic + "'");
             e.origin = (j.tip >> j.origin).template cast<T>();  // a constant edge: tip >> origin
         }
+        // Finite in double, but maybe not in T (or composed: tip >> origin): never inf frames.
+        if (!e.origin.pos().allFinite() || !e.tip.pos().allFinite())
+            throw fail("joint '" + j.name + "': its origin overflows a " + scalar_name<T>());
     }
     // One root.
     std::vector<FrameId> roots;
@@ -237,6 +245,9 @@ Robot<T>::Robot(const RobotDescription& d) : description_(d), uid_(next_uid()) {
         edges_[n].column = std::ptrdiff_t(column_of.at(j->name));
         edges_[n].multiplier = T(mult);
         edges_[n].offset = T(off);
+        if (!std::isfinite(edges_[n].multiplier) || !std::isfinite(edges_[n].offset))
+            throw fail("mimic joint '" + edges_[n].joint + "': its multiplier and offset, composed along its masters, overflow a " +
+                       scalar_name<T>());
     }
     index_ = std::move(index);
 }
