@@ -84,11 +84,42 @@ Tol scipy_tol() {
     else return {4e-7, 5e-5, 1e-4, 5e-6, 1e-4, 2e-4};
 }
 
+/// The text of tests/data/trajectories/NAME.tum with every second pose's quaternion
+/// negated: q and −q are the same rotation, so the curve must be the same (never the long
+/// way round from q_k to −q_{k+1}).
+std::string tum_with_alternating_signs(const std::string& name) {
+    std::ifstream in(kData + "/" + name + ".tum");
+    std::ostringstream out;
+    out.precision(17);
+    std::string line;
+    bool flip = false;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#') {
+            out << line << "\n";
+            continue;
+        }
+        std::istringstream ls(line);
+        double v[8];
+        for (double& x : v) ls >> x;
+        for (int k = 4; k < 8 && flip; ++k) v[k] = -v[k];
+        for (int k = 0; k < 8; ++k) out << v[k] << (k == 7 ? "\n" : " ");
+        flip = !flip;
+    }
+    return out.str();
+}
+
 template <class T>
-void compare_with_scipy(const std::string& name) {
+Trajectory<T> read_case(const std::string& name, Interp interp, bool alternating_signs) {
+    if (!alternating_signs) return Trajectory<T>::read_tum(kData + "/" + name + ".tum", interp);
+    std::istringstream in(tum_with_alternating_signs(name));
+    return Trajectory<T>::parse_tum(in, name + " (alternating signs)", interp);
+}
+
+template <class T>
+void compare_with_scipy(const std::string& name, bool alternating_signs = false) {
     const auto rows = read_ref(name);
     ASSERT_FALSE(rows.empty());
-    const auto traj = Trajectory<T>::read_tum(kData + "/" + name + ".tum", Interp::cubic);
+    const auto traj = read_case<T>(name, Interp::cubic, alternating_signs);
     const std::vector<double> times = times_of(rows);
     const MovingFrameBatch<T> m = traj.eval(times);
     const Tol tol = scipy_tol<T>();
@@ -123,6 +154,10 @@ TYPED_TEST(TrajectoryTyped, CubicMatchesScipyAtAbsoluteUnixTimesFarFromTheOrigin
 }
 TYPED_TEST(TrajectoryTyped, CubicMatchesScipyForTinyRotations) { compare_with_scipy<TypeParam>("small"); }
 TYPED_TEST(TrajectoryTyped, CubicMatchesScipyWithTwoPoses) { compare_with_scipy<TypeParam>("two"); }
+TYPED_TEST(TrajectoryTyped, CubicMatchesScipyWhenConsecutiveQuaternionsAlternateInSign) {
+    compare_with_scipy<TypeParam>("unix", true);
+    compare_with_scipy<TypeParam>("small", true);
+}
 
 // ---- the poses of a TUM file, read independently ----
 
@@ -146,10 +181,11 @@ std::vector<TumPose> read_tum_ld(const std::string& path) {
 }
 
 TYPED_TEST(TrajectoryTyped, LinearIsTheClosedFormSlerp) {
+  for (const bool alternating_signs : {false, true}) {
     using T = TypeParam;
     const std::string path = kData + "/unix.tum";
     const auto poses = read_tum_ld(path);
-    const auto traj = Trajectory<T>::read_tum(path, Interp::linear);
+    const auto traj = read_case<T>("unix", Interp::linear, alternating_signs);
     const std::vector<double> times = times_of(read_ref("unix"));
     const MovingFrameBatch<T> m = traj.eval(times);
     using LD = long double;
@@ -185,6 +221,7 @@ TYPED_TEST(TrajectoryTyped, LinearIsTheClosedFormSlerp) {
         for (int c = 0; c < 3; ++c)
             EXPECT_TRUE(close_to(sign * f.rot().vec()[c], double(q.vec()[c]), tr, at + " q.vec", log + ".quaternion"));
     }
+  }
 }
 
 // ---- finite differences of the evaluated poses (long double) ----
@@ -483,6 +520,19 @@ TYPED_TEST(TrajectoryTyped, ClampHoldsTheEndPosesAtRestAndExtendContinuesTheEndS
     const Vec3<T> expect = end.pos() + T(0.75) * end.vel();
     EXPECT_TRUE(approx_equal(e.pos(), expect, T(1e-4)));
     EXPECT_THROW(traj.at(std::numeric_limits<double>::infinity()), std::out_of_range);
+    // Far enough out the continued segments overflow T (the rotation angle's square first):
+    // an error naming the farthest time, never NaN samples; nearer times are fine.
+    const std::string far = message_of([&] { traj.eval(std::vector<double>{11.0, -1e300, 1e6}); });
+    EXPECT_NE(far.find("tframe::Trajectory::eval: time -1.0000000000000001e+300 (index 1) cannot be extrapolated: the end "
+                       "segment continued that far overflows a " + tname<T>() + " (extrapolation: extend)"),
+              std::string::npos) << far;
+    EXPECT_THROW(traj.at(1e300), std::out_of_range);
+    const MovingFrame<T> million = traj.at(1e6);
+    EXPECT_TRUE(million.pos().allFinite() && million.rot().coeffs().allFinite()) << million;
+    auto cubic = Trajectory<T>::read_tum(kData + "/unix.tum", Interp::cubic, Extrapolation::extend);
+    const double beyond = cubic.end_time() + (std::is_same_v<T, float> ? 1e13 : 1e105);  // s³ overflows T
+    EXPECT_NE(message_of([&] { (void)cubic.eval(std::vector<double>{beyond}); }).find("cannot be extrapolated"), std::string::npos);
+    EXPECT_NO_THROW((void)cubic.eval(std::vector<double>{cubic.end_time() + 10, cubic.start_time() - 10}));
 }
 
 std::string tum_error(const std::string& text) {
@@ -679,6 +729,19 @@ TYPED_TEST(TrajectoryTyped, DeskewChecksEverythingBeforeWriting) {
     scan.times.pop_back();
     EXPECT_THROW(deskew(scan.pts, scan.times, traj, Frame<T>(), traj.start_time()), std::invalid_argument);
     EXPECT_THROW(deskew(scan.pts, scan.times, traj, Frame<T>(), traj.end_time() + 1), std::invalid_argument);
+    // The reference time is named as such, by the call the user made.
+    scan.times.push_back(traj.start_time());
+    scan.times[9000] = traj.start_time();
+    const std::string r = message_of([&] { deskew(scan.pts, scan.times, traj, Frame<T>(), traj.end_time() + 1, out); });
+    EXPECT_EQ(r.rfind("tframe::deskew: the reference time t_ref = ", 0), 0u) << r;
+    EXPECT_NE(r.find(" is outside the trajectory's time range ["), std::string::npos) << r;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_EQ(message_of([&] { deskew_moving(scan.pts, scan.times, traj, Frame<T>(), nan); }),
+              "tframe::deskew_moving: the reference time t_ref = nan is not a number");
+    EXPECT_EQ(message_of([&] { deskew_directions(scan.pts, scan.times, traj, Frame<T>(), nan, out); }),
+              "tframe::deskew_directions: the reference time t_ref = nan is not a number");
+    for (std::size_t k = 0; k < 3; ++k)
+        EXPECT_EQ(std::memcmp(out.component(k), scan.pts.component(k), out.size() * sizeof(T)), 0);
 }
 
 }  // namespace

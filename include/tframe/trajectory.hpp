@@ -126,7 +126,9 @@ private:
     Trajectory(std::vector<double> times, const std::vector<Frame<double>>& poses, Interp interp,
                Extrapolation extrapolation, int);
     void build(const std::vector<Frame<double>>& poses);
-    void check_times(std::span<const double> times, const char* fn) const;
+    /// `what` names a single time in messages ("the reference time t_ref =") instead of
+    /// "time x (index i)".
+    void check_times(std::span<const double> times, const char* fn, const char* what = nullptr) const;
     /// Evaluates into out[0..20] (or [0..6]); `records`: other segment records than
     /// segments_ (deskew's folded ones), laid out as it says; `points`: instead of
     /// storing the poses, takes the job's points through them (deskew; out unused).
@@ -135,6 +137,7 @@ private:
              const detail::traj::PointJob<T>* points = nullptr) const;
     friend struct detail::traj::Access;
     MovingFrame<T> at_impl(double t, bool local) const;
+    MovingFrame<T> sample_at(double t, bool local) const;  ///< at_impl without the checks
 
     std::vector<double> times_;
     std::vector<Frame<T>> poses_;

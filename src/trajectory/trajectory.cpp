@@ -414,21 +414,42 @@ struct Resolver {
 }  // namespace
 
 template <class T>
-void Trajectory<T>::check_times(std::span<const double> times, const char* fn) const {
+void Trajectory<T>::check_times(std::span<const double> times, const char* fn, const char* what) const {
     const double t0 = times_.front(), t1 = times_.back();
     // One pass; the loop below finds the culprit. NaN is outside.
     if (all_within(times.data(), times.size(), t0, std::nextafter(t1, kInf))) return;
+    const auto where = [&](std::size_t i) {
+        return std::string(fn) + ": " +
+               (what ? std::string(what) + " " + num(times[i])
+                     : "time " + num(times[i]) + " (index " + std::to_string(i) + ")");
+    };
+    const char* policy = extrapolation_name(extrapolation_);
+    const std::size_t none = times.size();
+    std::size_t earliest = none, latest = none;  // the times extended farthest (extend)
     for (std::size_t i = 0; i < times.size(); ++i) {
         const double x = times[i];
         if (x >= t0 && x <= t1) continue;
-        const std::string where = std::string(fn) + ": time " + num(x) + " (index " + std::to_string(i) + ")";
-        if (std::isnan(x)) throw std::out_of_range(where + " is not a number");
+        if (std::isnan(x)) throw std::out_of_range(where(i) + " is not a number");
         if (extrapolation_ == Extrapolation::none)
-            throw std::out_of_range(where + " is outside the trajectory's time range [" + num(t0) + ", " + num(t1) +
-                                    "] (extrapolation: " + extrapolation_name(extrapolation_) + ")");
+            throw std::out_of_range(where(i) + " is outside the trajectory's time range [" + num(t0) + ", " + num(t1) +
+                                    "] (extrapolation: " + policy + ")");
         if (std::isinf(x) && extrapolation_ == Extrapolation::extend)
-            throw std::out_of_range(where + " cannot be extrapolated (extrapolation: " + extrapolation_name(extrapolation_) + ")");
+            throw std::out_of_range(where(i) + " cannot be extrapolated (extrapolation: " + policy + ")");
+        if (x < t0 && (earliest == none || x < times[earliest])) earliest = i;
+        if (x > t1 && (latest == none || x > times[latest])) latest = i;
     }
+    if (extrapolation_ != Extrapolation::extend) return;
+    // The end segments' polynomials, continued, grow as s³: far enough out a sample
+    // overflows T (NaN rotations). The farthest time on each side decides, by the
+    // scalar evaluation (the same formulas).
+    const auto finite = [](const MovingFrame<T>& f) {
+        return f.pos().allFinite() && f.rot().coeffs().allFinite() && f.vel().allFinite() &&
+               f.ang_vel_local().allFinite() && f.acc().allFinite() && f.ang_acc_local().allFinite();
+    };
+    for (const std::size_t i : {earliest, latest})
+        if (i != none && !(finite(sample_at(times[i], false)) && finite(sample_at(times[i], true))))
+            throw std::out_of_range(where(i) + " cannot be extrapolated: the end segment continued that far overflows a " +
+                                    (std::is_same_v<T, float> ? "float" : "double") + " (extrapolation: " + policy + ")");
 }
 
 template <class T>
@@ -605,6 +626,11 @@ MovingFrame<T> Trajectory<T>::at_local(double t) const {
 template <class T>
 MovingFrame<T> Trajectory<T>::at_impl(double t, bool local) const {
     check_times(std::span<const double>(&t, 1), "tframe::Trajectory::at");
+    return sample_at(t, local);
+}
+
+template <class T>
+MovingFrame<T> Trajectory<T>::sample_at(double t, bool local) const {
     const Resolver<T> resolve{times_.data(), times_.size(), lookup_.data(), lookup_.size() - 1, bucket_scale_,
                               extrapolation_};
     const Resolved r = resolve(t);
@@ -723,6 +749,14 @@ struct Access {
     template <class T>
     static void check_times(const Trajectory<T>& traj, std::span<const double> times, const char* fn) {
         traj.check_times(times, fn);
+    }
+    /// χ_{s,(w')}(t_ref) = sensor_in_body >> χ_{b,(w')}(t_ref) (local), its time checked
+    /// under the name of the deskew entry point `fn`.
+    template <class T>
+    static MovingFrame<T> reference(const Trajectory<T>& traj, const Frame<T>& sensor_in_body, double t_ref,
+                                    const char* fn) {
+        traj.check_times(std::span<const double>(&t_ref, 1), fn, "the reference time t_ref =");
+        return MovingFrame<T>(sensor_in_body) >> traj.sample_at(t_ref, true);
     }
     /// The records of the segments the times in [lo, hi] fall on (and the two at rest),
     /// each folded by fold_segment_d with (q_l, r_l) and q_r; map describes them.
@@ -844,7 +878,7 @@ template <class T>
 void deskew(const SoaRef<T, 3>& points, std::span<const double> point_times, const Trajectory<T>& traj,
             const Frame<T>& sensor_in_body, double t_ref, SoaRef<T, 3>& out) {
     const TimeRange range = check_deskew(points, point_times, traj, out.size(), "tframe::deskew");
-    const Frame<T> ref = (MovingFrame<T>(sensor_in_body) >> traj.at_local(t_ref)).frame();
+    const Frame<T> ref = detail::traj::Access::reference(traj, sensor_in_body, t_ref, "tframe::deskew").frame();
     deskew_impl(points, point_times, range, traj, sensor_in_body, &ref, out, false);
 }
 
@@ -874,7 +908,7 @@ Points<T> deskew_to_world(const SoaRef<T, 3>& points, std::span<const double> po
 template <class T>
 MovingPoints<T> deskew_moving(const SoaRef<T, 3>& points, std::span<const double> point_times,
                               const Trajectory<T>& traj, const Frame<T>& sensor_in_body, double t_ref) {
-    const MovingFrame<T> ref = MovingFrame<T>(sensor_in_body) >> traj.at_local(t_ref);
+    const MovingFrame<T> ref = detail::traj::Access::reference(traj, sensor_in_body, t_ref, "tframe::deskew_moving");
     return deskew_moving_impl(points, point_times, traj, sensor_in_body, &ref, "tframe::deskew_moving");
 }
 
@@ -889,7 +923,8 @@ template <class T>
 void deskew_directions(const SoaRef<T, 3>& dirs, std::span<const double> times, const Trajectory<T>& traj,
                        const Frame<T>& sensor_in_body, double t_ref, SoaRef<T, 3>& out) {
     const TimeRange range = check_deskew(dirs, times, traj, out.size(), "tframe::deskew_directions");
-    const Frame<T> ref = (MovingFrame<T>(sensor_in_body) >> traj.at_local(t_ref)).frame();
+    const Frame<T> ref =
+        detail::traj::Access::reference(traj, sensor_in_body, t_ref, "tframe::deskew_directions").frame();
     deskew_impl(dirs, times, range, traj, sensor_in_body, &ref, out, true);
 }
 
