@@ -271,6 +271,16 @@ TEST(DeskewCli, BadInputIsAnErrorNamingWhatAndWhere) {
     EXPECT_NE(r.output.find("no time field 'stamp'"), std::string::npos) << r.output;
     EXPECT_EQ(deskew_cmd((d / "when.ply") + out + " --time-field when --quiet").code, 0);
     write_text(d / "out.ply", "precious\n");
+    // The time field is written back as it is: it cannot be a coordinate or a normal that turns.
+    r = deskew_cmd((d / "when.ply") + out + " --time-field y");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("when.ply: the time field 'y' is a coordinate of the vertices, which deskew turns"),
+              std::string::npos)
+        << r.output;
+    r = deskew_cmd((d / "when.ply") + out + " --time-field nz");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("the time field 'nz' is a normal component of the vertices"), std::string::npos) << r.output;
+    EXPECT_EQ(read_text(d / "out.ply"), "precious\n");
     r = deskew_cmd((d / "scan.ply") + out + " --ref 11");
     EXPECT_EQ(r.code, 1);
     EXPECT_NE(r.output.find("the reference time 11 s (--ref 11) is outside"), std::string::npos) << r.output;
@@ -283,6 +293,20 @@ TEST(DeskewCli, BadInputIsAnErrorNamingWhatAndWhere) {
     EXPECT_EQ(deskew_cmd((d / "scan.ply") + out + " --to body").code, 2);
     EXPECT_EQ(deskew_cmd((d / "scan.ply") + " " + (d / "out.ply")).code, 2);
     EXPECT_EQ(read_text(d / "out.ply"), "precious\n");
+}
+
+/// No points, no point times: whatever --ref says, there is nothing to turn, and the
+/// output is the scan as it is (an occluded sensor's empty sweep is not an error).
+TEST(DeskewCli, AScanWithoutPointsGivesTheEmptyScanWhateverTheReference) {
+    Dir d;
+    const std::string poses = kData + "/two.tum";
+    write_scan<float>(d / "empty.ply", {}, {}, "t");
+    for (const std::string how : {"", " --ref start", " --ref end", " --ref 10.5", " --out-frame world"}) {
+        std::remove((d / "out.ply").c_str());
+        const ToolRun r = deskew_cmd((d / "empty.ply") + " " + (d / "out.ply") + " --trajectory " + poses + how);
+        ASSERT_EQ(r.code, 0) << how << ": " << r.output;
+        EXPECT_EQ(ply::read_ply(d / "out.ply").elements[0].size, 0u) << how;
+    }
 }
 
 TEST(DeskewCli, TheOutputFrameIsNamedOnceAndContradictionsAreUsageErrors) {

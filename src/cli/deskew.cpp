@@ -19,6 +19,7 @@
 #include <tbb/global_control.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -111,6 +112,14 @@ Columns find_columns(const ply::Header& h, const Setup& s) {
                                  " (choose one with --time-field NAME)");
     }
     c.time = *t;
+    // The time field is written back unchanged: it cannot also be a coordinate that turns.
+    const bool coordinate = c.time == c.x || c.time == c.y || c.time == c.z;
+    const bool normal = c.normal && std::find(c.normal->begin(), c.normal->end(), c.time) != c.normal->end();
+    if (coordinate || normal)
+        throw std::runtime_error(s.in + ": the time field '" + c.time_name + "' is a " +
+                                 (coordinate ? "coordinate" : "normal component") +
+                                 " of the vertices, which deskew turns; the time field is kept as it is (choose "
+                                 "another with --time-field NAME)");
     return c;
 }
 
@@ -130,9 +139,10 @@ void chunk_times(const ply::Column& col, std::size_t n, const Setup& s, std::uin
     }
 }
 
-/// The earliest and latest point time (a first pass over the time column).
+/// The earliest and latest point time (a first pass over the time column); none for a
+/// scan without vertices.
 template <class T>
-std::pair<double, double> time_range(const Setup& s, const Columns& c, const Trajectory<T>& traj) {
+std::optional<std::pair<double, double>> time_range(const Setup& s, const Columns& c, const Trajectory<T>& traj) {
     ply::PlyReader r(s.in);
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     std::uint64_t first = 0;
@@ -148,17 +158,20 @@ std::pair<double, double> time_range(const Setup& s, const Columns& c, const Tra
         for (double x : t) lo = std::min(lo, x), hi = std::max(hi, x);
         first += chunk.size;
     }
-    if (first == 0) throw std::runtime_error(s.in + ": no vertices: --ref " + s.ref + " has no point times");
-    return {lo, hi};
+    if (first == 0) return std::nullopt;
+    return std::pair{lo, hi};
 }
 
 template <class T>
 int run(const Setup& s, const Columns& c) {
     const Trajectory<T> traj = Trajectory<T>::read_tum(s.poses, s.interp);
     double t_ref = 0;
+    bool no_points = false;  // --ref start|mid|end of a scan without vertices: no time, nothing to turn
     if (!s.to_world) {
         if (s.ref == "start" || s.ref == "mid" || s.ref == "end") {
-            const auto [lo, hi] = time_range<T>(s, c, traj);
+            const auto range = time_range<T>(s, c, traj);
+            no_points = !range;
+            const auto [lo, hi] = range.value_or(std::pair{traj.start_time(), traj.start_time()});
             t_ref = s.ref == "start" ? lo : s.ref == "end" ? hi : lo + 0.5 * (hi - lo);
         } else {
             t_ref = parse_numbers("--ref", s.ref, 1)[0];
@@ -210,7 +223,9 @@ int run(const Setup& s, const Columns& c) {
     }
     writer.close();
     if (!s.quiet) {
-        const std::string to = s.to_world ? std::string("world") : "the sensor frame at t = " + num(t_ref) + " s";
+        const std::string to = s.to_world    ? std::string("world")
+                               : no_points ? "the sensor frame at --ref " + s.ref + " (none: no points)"
+                                           : "the sensor frame at t = " + num(t_ref) + " s";
         std::fprintf(stderr, "tframe: %llu vertices of %s deskewed along %s (%s, time field '%s') to %s -> %s\n",
                      static_cast<unsigned long long>(vertices), s.in.c_str(), s.poses.c_str(), interp_name(s.interp),
                      c.time_name.c_str(), to.c_str(), s.out.c_str());
