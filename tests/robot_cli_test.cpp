@@ -162,6 +162,21 @@ TEST(FkCommand, StdoutFloatThreadsAndChunks) {
     EXPECT_EQ(pr[1][19 + 3], "1");  // base_link: the identity
 }
 
+/// What spreadsheets write: a UTF-8 byte-order mark before the header and CRLF line
+/// ends. The rows are read as written: the same output as the plain file.
+TEST(FkCommand, ASpreadsheetsCsvWithByteOrderMarkAndCrlfReadsAsWritten) {
+    const std::string plain = trajectory(40);
+    std::string excel = "\xEF\xBB\xBF";
+    for (const char c : plain) excel += c == '\n' ? std::string("\r\n") : std::string(1, c);
+    const std::string args = " --frames tool0,wrist_2_link --base shoulder_link";
+    const CliRun a = run("fk " + kData + "/ur5.urdf --joints " + write("plain3.csv", plain) + args);
+    const CliRun b = run("fk " + kData + "/ur5.urdf --joints " + write("excel.csv", excel) + args);
+    ASSERT_EQ(a.code, 0) << a.err;
+    ASSERT_EQ(b.code, 0) << b.err;
+    EXPECT_EQ(a.out, b.out);
+    EXPECT_EQ(b.out.find('\r'), std::string::npos);
+}
+
 void expect_error(const std::string& args, const std::string& message) {
     const fs::path out = work_dir() / "never.csv";
     fs::remove(out);
@@ -193,6 +208,13 @@ TEST(FkCommand, BadInputIsExitOneNamingTheProblemAndWritesNothing) {
                  "'1e39' is not a finite value in float");
     expect_error(ur5 + " --joints " + write("c.csv", head + "\n" + "0,1,2\n") + " --frames tool0",
                  "c.csv:2: expected 7 values, got 3");
+    expect_error(ur5 + " --joints " + write("r.csv", head + "\n" + "0,1,2,1e400,4,5,6\n") + " --frames tool0",
+                 "r.csv:2: column 4 'elbow_joint': '1e400' is not within the range of a double");
+    expect_error(ur5 + " --joints " + write("v.csv", head + ",knee_joint.vel\n" + "0,1,2,3,4,5,6,7\n") + " --frames tool0",
+                 "v.csv:1: column 8 'knee_joint.vel': unknown column");
+    expect_error(ur5 + " --joints " + write("p.csv", "t,shoulder_pan_joint,shoulder_lift_joint,elbow_joint.vel,wrist_1_joint,"
+                                                     "wrist_2_joint,wrist_3_joint\n0,1,2,3,4,5,6\n") + " --frames tool0",
+                 "p.csv:1: no column for joint 'elbow_joint' (its position)");
     // Finite inputs whose products a T cannot hold: the row (its line) and the quantity.
     const std::string vel = ",shoulder_pan_joint.vel,shoulder_lift_joint.vel,elbow_joint.vel";
     expect_error(ur5 + " --joints " + write("o.csv", head + vel + "\n" + "0,1,2,3,4,5,6,0,0,0\n\n" + "0,1,2,3,4,5,6,1e200,1e200,1e200\n") +
@@ -232,6 +254,9 @@ TEST(FkCommand, UsageErrorsAreExitTwo) {
     EXPECT_EQ(run("fk " + kData + "/ur5.urdf --joints x.csv --frames tool0 --bogus").code, 2);
     EXPECT_EQ(run("fk " + kData + "/ur5.urdf --joints x.csv --frames tool0 --threads 0").code, 2);
     EXPECT_EQ(run("fk " + kData + "/ur5.urdf --joints x.csv --frames tool0,,x").code, 2);
+    const CliRun twice = run("fk " + kData + "/ur5.urdf --joints x.csv --frames tool0,base_link,tool0");
+    EXPECT_EQ(twice.code, 2);
+    EXPECT_NE(twice.err.find("--frames names 'tool0' twice"), std::string::npos) << twice.err;
 }
 
 }  // namespace

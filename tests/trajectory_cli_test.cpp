@@ -114,6 +114,21 @@ TEST(TrajectoryCli, EvaluatesAtTheTimesOfACsvFile) {
     EXPECT_EQ(std::count(f.output.begin(), f.output.end(), '\n'), 4);
 }
 
+/// What spreadsheets write: a UTF-8 byte-order mark before the header and CRLF line
+/// ends; the times are read as written.
+TEST(TrajectoryCli, TimesWithAByteOrderMarkAndCrlfReadAsWritten) {
+    Dir d;
+    const std::string poses = kData + "/two.tum";
+    write_text(d / "plain.csv", "t\n10\n10.3\n10.75\n");
+    write_text(d / "excel.csv", "\xEF\xBB\xBFt\r\n10\r\n10.3\r\n10.75\r\n");
+    const ToolRun a = trajectory(poses + " --at " + (d / "plain.csv"));
+    const ToolRun b = trajectory(poses + " --at " + (d / "excel.csv"));
+    ASSERT_EQ(a.code, 0) << a.output;
+    ASSERT_EQ(b.code, 0) << b.output;
+    EXPECT_EQ(a.output, b.output);
+    EXPECT_EQ(std::count(b.output.begin(), b.output.end(), '\n'), 4);
+}
+
 TEST(TrajectoryCli, BadInputIsAnErrorAndLeavesTheOutputAlone) {
     Dir d;
     const std::string poses = kData + "/two.tum";

@@ -92,6 +92,9 @@ FkOptions parse_fk(int argc, char** argv) {
             throw UsageError("--frames: an empty frame name in '" + v("--frames") + "'");
         else
             o.frames.emplace_back(trim(f));
+    for (auto f = o.frames.begin(); f != o.frames.end(); ++f)
+        if (std::find(o.frames.begin(), f, *f) != f)
+            throw UsageError("--frames names '" + *f + "' twice (its columns would appear twice)");
     if (a.has("--base")) o.base = v("--base");
     if (a.has("--out")) o.out = v("--out");
     if (a.has("--threads")) o.threads = parse_threads(v("--threads"));
@@ -128,6 +131,7 @@ int run_fk(const FkOptions& o) {
     std::string line;
     std::size_t line_no = 1;
     if (!std::getline(in, line)) throw FkError(o.joints + ": the file is empty (expected a header row)");
+    tframe::cli::drop_utf8_bom(line);
     // The header.
     std::vector<std::string> names;
     for (const std::string& h : split(line, ',')) names.emplace_back(trim(h));
@@ -222,7 +226,8 @@ int run_fk(const FkOptions& o) {
                                   " '" + tframe::detail::excerpt(names[c]) + "': '" + tframe::detail::excerpt(f) + "' is not " +
                                   (r.ec == std::errc() && r.ptr == f.data() + f.size() && !f.empty()
                                        ? "a finite value" + std::string(std::is_same_v<T, float> ? " in float" : "")
-                                       : "a number"));
+                                   : r.ec == std::errc::result_out_of_range ? "within the range of a double"
+                                                                             : "a number"));
                 switch (cols[c].kind) {
                     case Column::time: times.emplace_back(f); break;
                     case Column::q: s.q(cols[c].joint)[rows] = T(v); break;

@@ -1,6 +1,6 @@
 // src/cli/options.hpp - option parsing shared by every command (main.cpp: info and
 // transform; fk.cpp, trajectory.cpp, deskew.cpp): `--name value` options, `--flag` flags,
-// positionals, and the number formats of option values.
+// positionals, the number formats of option values, and the first line of a CSV table.
 #pragma once
 
 #include <algorithm>
@@ -55,9 +55,17 @@ inline ParsedArgs parse_args(int argc, char** argv, const std::set<std::string>&
     return p;
 }
 
+/// Drops a UTF-8 byte-order mark from the first line of a CSV table (spreadsheets write
+/// one): the header's first name is then read as written.
+inline void drop_utf8_bom(std::string& first_line) {
+    if (first_line.rfind("\xEF\xBB\xBF", 0) == 0) first_line.erase(0, 3);
+}
+
 /// `count` comma-separated finite numbers, each optionally with one leading '+' (a usage
 /// error otherwise).
 inline std::vector<double> parse_numbers(const std::string& what, const std::string& text, std::size_t count) {
+    const std::string expected =
+        count == 1 ? std::string("a finite number") : std::to_string(count) + " comma-separated numbers";
     std::vector<double> v;
     std::size_t start = 0;
     while (start <= text.size()) {
@@ -67,12 +75,11 @@ inline std::vector<double> parse_numbers(const std::string& what, const std::str
         double x = 0;
         const auto r = std::from_chars(text.data() + start + plus, text.data() + end, x);
         if (r.ec != std::errc() || r.ptr != text.data() + end || !std::isfinite(x) || end == start + plus)
-            throw UsageError(what + ": expected " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
+            throw UsageError(what + ": expected " + expected + ", got '" + text + "'");
         v.push_back(x);
         start = end + 1;
     }
-    if (v.size() != count)
-        throw UsageError(what + ": expected " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
+    if (v.size() != count) throw UsageError(what + ": expected " + expected + ", got '" + text + "'");
     return v;
 }
 

@@ -45,6 +45,7 @@ public:
         in_.seekg(0);
         std::string v;
         if (!next_value(v)) throw std::runtime_error(path + ": no header line 't'");
+        drop_utf8_bom(v);
         if (v != "t") throw std::runtime_error(at() + ": expected the header 't', got '" + detail::excerpt(v) + "'");
     }
     /// Up to `max` times into t (and their lines); false at the end of the file.
