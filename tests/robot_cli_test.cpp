@@ -177,6 +177,44 @@ TEST(FkCommand, ASpreadsheetsCsvWithByteOrderMarkAndCrlfReadsAsWritten) {
     EXPECT_EQ(b.out.find('\r'), std::string::npos);
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
+/// The rows of a chunk take the joint states' memory: for a robot of 6000 joints the
+/// default 8192 rows would be 1.2 GB of states; the chunk shrinks to fit 32 MiB, so the
+/// run fits in 600 MB of address space (not checked under AddressSanitizer, whose shadow
+/// memory reserves terabytes).
+TEST(FkCommand, ARobotOfThousandsOfJointsStreamsInBoundedMemory) {
+    if (kSanitized) GTEST_SKIP() << "address-space limits do not apply under AddressSanitizer";
+    const std::size_t n = 6000;
+    std::ostringstream urdf, joints;
+    urdf << "<robot name='wide'><link name='l0'/>";
+    for (std::size_t i = 0; i < n; ++i)
+        urdf << "<link name='l" << i + 1 << "'/><joint name='j" << i << "' type='continuous'><parent link='l" << i
+             << "'/><child link='l" << i + 1 << "'/><origin xyz='0 0 0.001'/><axis xyz='0 0 1'/></joint>";
+    urdf << "</robot>";
+    for (std::size_t i = 0; i < n; ++i) joints << (i ? "," : "") << "j" << i;
+    for (int r = 0; r < 3; ++r) {
+        joints << "\n";
+        for (std::size_t i = 0; i < n; ++i) joints << (i ? "," : "") << "0.001";
+    }
+    const std::string cmd = "ulimit -v 600000 && " + kCli + " fk " + write("wide.urdf", urdf.str()) + " --joints " +
+                            write("wide.csv", joints.str() + "\n") + " --frames l6000 --quiet --out " +
+                            (work_dir() / "wide_out.csv").string();
+    const int status = std::system(("sh -c '" + cmd + "' 2> " + (work_dir() / "wide_err").string()).c_str());
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << slurp(work_dir() / "wide_err");
+    EXPECT_EQ(csv(slurp(work_dir() / "wide_out.csv")).size(), 4u);
+}
+
 void expect_error(const std::string& args, const std::string& message) {
     const fs::path out = work_dir() / "never.csv";
     fs::remove(out);

@@ -19,6 +19,7 @@
 #include <kdl/jntarrayvel.hpp>
 #include <kdl/segment.hpp>
 
+#include <pthread.h>
 #include <tbb/global_control.h>
 
 #include <algorithm>
@@ -837,6 +838,53 @@ TEST(RobotErrors, OriginsAndMimicFactorsBeyondTheScalarTypeAreRefused) {
     EXPECT_CONTAINS(error_of([&] { parse_urdf<double>(mimics, "m.urdf"); }),
                     "m.urdf: mimic joint 'j4': its multiplier and offset, composed along its masters, overflow a double");
     EXPECT_CONTAINS(error_of([&] { parse_urdf<float>(mimics, "m.urdf"); }), "mimic joint 'j2': its multiplier and offset");
+}
+
+/// f() on a thread of its own with `stack` bytes of stack (a crash, not a failure, if
+/// the stack overflows).
+template <class F>
+void on_small_stack(std::size_t stack, F f) {
+    pthread_attr_t attr;
+    pthread_attr_init(&attr);
+    ASSERT_EQ(pthread_attr_setstacksize(&attr, stack), 0);
+    pthread_t thread;
+    ASSERT_EQ(pthread_create(&thread, &attr, [](void* job) -> void* { (*static_cast<F*>(job))(); return nullptr; }, &f), 0);
+    pthread_join(thread, nullptr);
+    pthread_attr_destroy(&attr);
+}
+
+/// urdfdom's links own their children, so freeing its model of a chain recursed once per
+/// link (64 bytes of stack each: a 1.5·10⁵-link chain overflowed the main thread). tframe
+/// frees them flat, and refuses more joints than urdfdom's own recursion on a model it
+/// rejects (two roots) could take in 2 MiB.
+TEST(RobotErrors, LongChainsNeedNoStackAndTooManyJointsAreRefused) {
+    const auto name = [](const char* prefix, std::size_t i) {  // (no `"l" + …`: GCC 12's -Wrestrict misfires)
+        std::string s = prefix;
+        return s.append(std::to_string(i));
+    };
+    std::string chain;
+    const std::size_t n = 30000;  // 1.9 MiB of recursion, on a thread of 512 KiB
+    for (std::size_t i = 0; i <= n; ++i) chain += link(name("l", i));
+    for (std::size_t i = 0; i + 1 < n; ++i)
+        chain += joint(name("j", i), i % 100 ? "fixed" : "continuous", name("l", i), name("l", i + 1));
+    std::size_t links = 0;
+    std::string error;
+    on_small_stack(std::size_t(512) << 10, [&] {
+        try {
+            links = parse_urdf<double>(urdf_with(chain + joint("last", "fixed", name("l", n - 1), name("l", n))))
+                        .frame_count();
+            (void)parse_urdf<float>(urdf_with(chain + joint("free", "floating", name("l", n - 1), name("l", n))));
+        } catch (const RobotError& e) {
+            error = e.what();
+        }
+    });
+    EXPECT_EQ(links, n + 1);
+    EXPECT_EQ(error, "<urdf>: joint 'free' is floating: floating joints are not supported");
+    std::string many;
+    for (std::size_t i = 0; i <= std::size_t(1) << 15; ++i) many += "<joint/>";
+    EXPECT_EQ(error_of([&] { parse_urdf<double>(urdf_with(many), "many.urdf"); }),
+              "many.urdf: the URDF has more than 32768 joints (tframe's limit: urdfdom releases a chain of links "
+              "recursively)");
 }
 
 TEST(RobotErrors, FilesAndTextThatDoNotParse) {

@@ -53,7 +53,7 @@ struct FkOptions {
     std::vector<std::string> frames;
     bool use_float = false, quiet = false;
     std::optional<std::size_t> threads;
-    std::size_t chunk = 8192;
+    std::optional<std::size_t> chunk;  ///< rows per chunk (default: kChunkRows within kChunkBytes)
 };
 
 std::vector<std::string> split(std::string_view s, char sep) {
@@ -174,6 +174,12 @@ int run_fk(const FkOptions& o) {
         if (!seen_q[j])
             throw FkError(o.joints + ":1: no column for joint '" + robot.joint_names()[j] + "' (its position)");
 
+    // Rows per chunk: --chunk, else up to 8192 whose joint states and results fit 32 MiB
+    // (a robot of thousands of joints takes fewer rows, not gigabytes).
+    constexpr std::size_t kChunkRows = 8192, kChunkBytes = std::size_t(32) << 20;
+    const std::size_t row_bytes = (3 * robot.joint_count() + 21 * frames.size()) * sizeof(T);
+    const std::size_t chunk = o.chunk.value_or(std::clamp<std::size_t>(kChunkBytes / std::max<std::size_t>(row_bytes, 1), 1, kChunkRows));
+
     tframe::cli::TextSink sink(o.out);
     {
         std::string header;
@@ -197,7 +203,7 @@ int run_fk(const FkOptions& o) {
     while (!done) {
         // Read up to `chunk` rows.
         std::size_t rows = 0;
-        if (!states || states->samples() != o.chunk) states.emplace(robot, o.chunk);
+        if (!states || states->samples() != chunk) states.emplace(robot, chunk);
         tframe::JointStates<T>& s = *states;
         for (std::size_t j = 0; j < robot.joint_count(); ++j) {
             std::fill(s.qd(j).begin(), s.qd(j).end(), T(0));
@@ -205,7 +211,7 @@ int run_fk(const FkOptions& o) {
         }
         times.clear();
         row_lines.clear();
-        while (rows < o.chunk) {
+        while (rows < chunk) {
             if (!std::getline(in, line)) {
                 done = true;
                 break;

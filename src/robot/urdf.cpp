@@ -45,6 +45,22 @@ Frame<double> to_frame(const urdf::Pose& p) {
     return Frame<double>(r, q);
 }
 
+/// urdfdom's links hold their children by shared_ptr, so releasing a model frees a chain
+/// of links recursively, one level of the stack per link: a 1.5·10⁵-link chain overflowed
+/// the main thread's 8 MiB (and far fewer links a thread's smaller stack). Cutting every
+/// child list first leaves each link owned by the model's map alone, freed in a loop.
+struct ReleaseFlat {
+    urdf::ModelInterfaceSharedPtr& model;
+    ~ReleaseFlat() {
+        if (!model) return;
+        for (auto& [name, link] : model->links_) {
+            link->child_links.clear();
+            link->child_joints.clear();
+        }
+        model.reset();
+    }
+};
+
 }  // namespace
 
 namespace {
@@ -69,6 +85,13 @@ std::size_t xml_depth(std::string_view text) {
     return deepest;
 }
 
+/// How many `<joint` tags text holds (an upper bound on the joints: comments count too).
+std::size_t joint_tags(std::string_view text) {
+    std::size_t n = 0;
+    for (std::size_t i = text.find("<joint"); i != std::string_view::npos; i = text.find("<joint", i + 6)) ++n;
+    return n;
+}
+
 }  // namespace
 
 RobotDescription parse_urdf_description(const std::string& xml, const std::string& source) {
@@ -76,7 +99,15 @@ RobotDescription parse_urdf_description(const std::string& xml, const std::strin
     if (xml_depth(xml) > kMaxDepth)
         throw RobotError(source + ": the URDF does not parse: its XML elements nest more than " +
                          std::to_string(kMaxDepth) + " deep");
+    // When urdfdom refuses a model whose tree it has built (two roots, say), it frees the
+    // links recursively itself, 64 bytes of stack per link of a chain: bounded here (2 MiB
+    // at most), since no robot has this many joints.
+    constexpr std::size_t kMaxJoints = std::size_t(1) << 15;
+    if (joint_tags(xml) > kMaxJoints)
+        throw RobotError(source + ": the URDF has more than " + std::to_string(kMaxJoints) +
+                         " joints (tframe's limit: urdfdom releases a chain of links recursively)");
     urdf::ModelInterfaceSharedPtr model;
+    const ReleaseFlat release{model};
     std::vector<std::string> messages;
     {
         const std::lock_guard<std::mutex> lock(log_lock());
