@@ -222,6 +222,14 @@ void bind_joint_states(py::module_& m) {
         }));
 }
 
+/// A link name: a str, else a TypeError naming the argument (not pybind11's cast error).
+std::string link_name(const py::handle& o, const std::string& what) {
+    if (!py::isinstance<py::str>(o))
+        throw py::type_error(what + " must be a link name (str), got " +
+                             py::str(py::type::handle_of(o).attr("__name__")).cast<std::string>());
+    return o.cast<std::string>();
+}
+
 /// tframe.Named(batch, frame, base) for the checked algebra (python/tframe/__init__.py).
 template <class T>
 py::object named(tframe::Named<tframe::MovingFrameBatch<T>>&& n) {
@@ -253,7 +261,7 @@ void bind_robot(py::module_& m) {
             [where](const R& x, py::object q, py::object qd, py::object qdd, py::object frame, py::object base,
                     bool as_named) -> py::object {
                 const auto s = states_arg(x, q, qd, qdd, where + ".forward");
-                const std::string b = base.is_none() ? std::string() : base.cast<std::string>();
+                const std::string b = base.is_none() ? std::string() : link_name(base, where + ".forward: base");
                 if (py::isinstance<py::str>(frame)) {
                     const auto f = frame.cast<std::string>();
                     if (as_named) {
@@ -272,9 +280,11 @@ void bind_robot(py::module_& m) {
                     }
                     return py::cast(std::move(out));
                 }
-                if (frame.is_none() || !py::isinstance<py::sequence>(frame))
+                if (!py::isinstance<py::list>(frame) && !py::isinstance<py::tuple>(frame))
                     throw py::type_error(where + ".forward: frame must be a link name or a list of link names");
-                const auto frames = frame.cast<std::vector<std::string>>();
+                std::vector<std::string> frames;
+                for (const py::handle f : frame)
+                    frames.push_back(link_name(f, where + ".forward: frame[" + std::to_string(frames.size()) + "]"));
                 std::vector<tframe::MovingFrameBatch<T>> out;
                 {
                     py::gil_scoped_release release;
@@ -298,7 +308,7 @@ void bind_robot(py::module_& m) {
             [where](const R& x, py::object q, py::object qd, py::object qdd, const std::string& frame,
                     py::object base) {
                 const auto s = states_arg(x, q, qd, qdd, where + ".forward_named");
-                const std::string b = base.is_none() ? std::string() : base.cast<std::string>();
+                const std::string b = base.is_none() ? std::string() : link_name(base, where + ".forward_named: base");
                 std::optional<tframe::Named<tframe::MovingFrameBatch<T>>> out;
                 {
                     py::gil_scoped_release release;
@@ -331,8 +341,8 @@ void bind_robot(py::module_& m) {
             "jacobian",
             [where](const R& x, py::object q, py::object frame, py::object base) {
                 const auto s = states_arg(x, q, py::none(), py::none(), where + ".jacobian");
-                const std::string f = frame.cast<std::string>();
-                const std::string b = base.is_none() ? std::string() : base.cast<std::string>();
+                const std::string f = link_name(frame, where + ".jacobian: frame");
+                const std::string b = base.is_none() ? std::string() : link_name(base, where + ".jacobian: base");
                 tframe::JacobianBatch<T> J;
                 {
                     py::gil_scoped_release release;

@@ -263,3 +263,32 @@ def test_bad_joint_states():
         robot.forward(s, frame=3)
     with pytest.raises(tframe.RobotError, match="no link 'hand'"):
         robot.forward_named(s, frame="hand")
+
+
+def test_arrays_of_any_layout_are_read_as_they_are_and_bad_names_are_type_errors():
+    """q in Fortran order, strided, reversed or read-only gives the bits of the
+    C-contiguous call; other dtypes are refused; names must be str."""
+    robot = tframe.load_urdf(str(UR5))
+    q, qd = rng.uniform(-2, 2, size=(2, 40, 6))
+    want = robot.forward(q, qd, frame="tool0", base="upper_arm_link").to_array()
+    wide = np.zeros((80, 12))
+    wide[::2, ::2] = q
+    backwards = q[::-1].copy()[::-1]
+    frozen = q.copy()
+    frozen.flags.writeable = False
+    for layout in (np.asfortranarray(q), wide[::2, ::2], backwards, frozen):
+        got = robot.forward(layout, np.asfortranarray(qd), frame="tool0", base="upper_arm_link").to_array()
+        np.testing.assert_array_equal(got, want)
+    np.testing.assert_array_equal(robot.jacobian(np.asfortranarray(q), frame="tool0"), robot.jacobian(q, frame="tool0"))
+    for dtype in (np.float16, np.int64, np.complex128):
+        with pytest.raises(TypeError, match=f"q must be float64, got {np.dtype(dtype).name}"):
+            robot.forward(q.astype(dtype), frame="tool0")
+    assert len(robot.forward(np.zeros((0, 6)), frame="tool0")) == 0
+    with pytest.raises(TypeError, match=r"forward: frame must be a link name or a list of link names"):
+        robot.forward(q, frame=b"tool0")
+    with pytest.raises(TypeError, match=r"forward: frame\[1\] must be a link name \(str\), got int"):
+        robot.forward(q, frame=["tool0", 3])
+    with pytest.raises(TypeError, match=r"forward: base must be a link name \(str\), got bytes"):
+        robot.forward(q, frame="tool0", base=b"base_link")
+    with pytest.raises(TypeError, match=r"jacobian: frame must be a link name \(str\), got int"):
+        robot.jacobian(q, frame=7)

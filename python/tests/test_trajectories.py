@@ -282,3 +282,45 @@ def test_bad_deskew_views_and_variants():
             fn(v, bad, traj, to_world=True)
     with pytest.raises(ValueError, match="is not a number"):
         tframe.deskew(v, ts, traj, t_ref=np.nan)
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_deskew_reads_rows_of_any_layout_as_they_are(dtype):
+    """(N, 3) points and their times in Fortran order, strided or reversed give the bits of
+    the C-contiguous call; unsorted times give the sorted call's points, permuted."""
+    cls = tframe.Trajectory32 if dtype == np.float32 else tframe.Trajectory
+    traj = cls.read_tum(SMALL)
+    n = 5000
+    P = (rng.normal(size=(n, 3)) * 10).astype(dtype)
+    ts = rng.uniform(traj.start_time, traj.end_time, n)
+    want = tframe.deskew(P, ts, traj, t_ref=0.6)
+    wide = np.zeros((n, 6), dtype=dtype)
+    wide[:, ::2] = P
+    times = np.zeros(2 * n)
+    times[::2] = ts
+    for points, t in ((np.asfortranarray(P), ts), (wide[:, ::2], times[::2]), (P[::-1].copy()[::-1], ts[::-1].copy()[::-1])):
+        np.testing.assert_array_equal(tframe.deskew(points, t, traj, t_ref=0.6), want)
+    order = np.argsort(ts)
+    np.testing.assert_array_equal(tframe.deskew(P[order], ts[order], traj, t_ref=0.6), want[order])
+    frozen = np.empty_like(P)
+    frozen.flags.writeable = False
+    with pytest.raises(ValueError, match="out is read-only"):
+        tframe.deskew(P, ts, traj, t_ref=0.6, out=frozen)
+    with pytest.raises(TypeError, match=f"points must be {np.dtype(dtype).name}, got float16"):
+        tframe.deskew(P.astype(np.float16), ts, traj, t_ref=0.6)
+    assert tframe.deskew(np.zeros((0, 3), dtype=dtype), np.zeros(0), traj, t_ref=0.6).shape == (0, 3)
+
+
+def test_a_bad_reference_time_is_named_and_extend_refuses_what_overflows():
+    traj = tframe.Trajectory.read_tum(SMALL)
+    P, ts = np.zeros((4, 3)), np.full(4, traj.start_time)
+    for fn in (tframe.deskew, tframe.deskew_directions, tframe.deskew_moving):
+        with pytest.raises(ValueError, match=rf"^tframe::{fn.__name__}: the reference time t_ref = nan is not a number"):
+            fn(P, ts, traj, t_ref=np.nan)
+        with pytest.raises(ValueError, match=rf"^tframe::{fn.__name__}: the reference time t_ref = 1000000000 is outside"):
+            fn(P, ts, traj, t_ref=1e9)
+    traj.extrapolation = "extend"
+    assert np.isfinite(traj.eval([traj.end_time + 100]).to_array()).all()
+    with pytest.raises(ValueError, match=r"time 1.0000000000000001e\+300 \(index 1\) cannot be extrapolated: the end segment continued "
+                                         r"that far overflows a double"):
+        traj.eval([traj.end_time, 1e300])
