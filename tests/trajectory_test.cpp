@@ -553,6 +553,10 @@ TEST(Trajectory, TumFilesAreReadStrictlyWithTheLineOfEveryError) {
     EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n2 0 0 0 0 0 0 1 9\n"),
               "poses.tum:2: more than 8 values (expected: timestamp tx ty tz qx qy qz qw)");
     EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n# c\n1 0 0 0 0 0 0 1\n"), "poses.tum:3: time 1 is not greater than the previous 1");
+    // Unix times written to the nanosecond, 1 ns apart: one double (its step there is 2.4e-7 s).
+    EXPECT_EQ(tum_error("1700000000.000000001 0 0 0 0 0 0 1\n1700000000.000000002 0 0 0 0 0 0 1\n"),
+              "poses.tum:2: time 1700000000 is not greater than the previous 1700000000 (1700000000.000000002 and "
+              "1700000000.000000001 are the same double; its step at this time is 2.384185791015625e-07 s)");
     EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n2 nan 0 0 0 0 0 1\n"), "poses.tum:2: value 2 is not finite");
     EXPECT_NE(tum_error("1 0 0 0 0 0 0 0\n").find("poses.tum:1: tframe::Frame: rotation quaternion"), std::string::npos);
     EXPECT_EQ(tum_error("# only\n1 0 0 0 0 0 0 1\n"), "poses.tum: 1 poses; a trajectory needs at least 2");

@@ -666,7 +666,7 @@ Trajectory<T> Trajectory<T>::parse_tum(std::istream& in, const std::string& name
                                        Extrapolation extrapolation) {
     std::vector<double> times;
     std::vector<Frame<double>> poses;
-    std::string line;
+    std::string line, time_text, previous_text;
     std::size_t lineno = 0;
     while (std::getline(in, line)) {
         ++lineno;
@@ -689,13 +689,24 @@ Trajectory<T> Trajectory<T>::parse_tum(std::istream& in, const std::string& name
             if (res.ec != std::errc() || res.ptr != f)
                 throw fail("'" + detail::excerpt(std::string_view(line).substr(p, e - p)) + "' is not a number");
             if (!std::isfinite(v[count])) throw fail("value " + std::to_string(count + 1) + " is not finite");
+            if (count == 0) time_text.assign(line, p, e - p);
             ++count;
             p = line.find_first_not_of(" \t,", e);
         }
         if (count < 8)
             throw fail(std::to_string(count) + " values, expected 8 (timestamp tx ty tz qx qy qz qw)");
-        if (!times.empty() && !(v[0] > times.back()))
-            throw fail("time " + num(v[0]) + " is not greater than the previous " + num(times.back()));
+        if (!times.empty() && !(v[0] > times.back())) {
+            // Times written apart that round to one double (ns digits of a Unix time):
+            // say so, with the text, rather than print the same number twice.
+            const std::string same =
+                v[0] == times.back() && time_text != previous_text
+                    ? " (" + detail::excerpt(time_text) + " and " + detail::excerpt(previous_text) +
+                          " are the same double; its step at this time is " +
+                          num(std::nextafter(v[0], kInf) - v[0]) + " s)"
+                    : std::string();
+            throw fail("time " + num(v[0]) + " is not greater than the previous " + num(times.back()) + same);
+        }
+        previous_text = time_text;
         try {
             poses.emplace_back(Vec3<double>(v[1], v[2], v[3]), Quat<double>(v[7], v[4], v[5], v[6]));
         } catch (const std::invalid_argument& e) {
