@@ -182,9 +182,9 @@ TEST(TrajectoryCli, BadInputIsAnErrorAndLeavesTheOutputAlone) {
 /// and a face element after the vertices.
 template <class TimeT>
 void write_scan(const std::string& path, const std::vector<Vec3<float>>& p, const std::vector<TimeT>& t,
-                const char* time_name) {
+                const char* time_name, ply::Format format = ply::Format::binary_little_endian) {
     ply::Cloud c;
-    c.header.format = ply::Format::binary_little_endian;
+    c.header.format = format;
     ply::Element v{"vertex", p.size(), {}};
     for (const char* n : {"x", "y", "z", "nx", "ny", "nz"}) v.properties.push_back({n, ply::Type::float32, false, ply::Type::uint8});
     v.properties.push_back({time_name, ply::type_of<TimeT>(), false, ply::Type::uint8});
@@ -308,6 +308,57 @@ TEST(DeskewCli, BadInputIsAnErrorNamingWhatAndWhere) {
     EXPECT_EQ(deskew_cmd((d / "scan.ply") + out + " --to body").code, 2);
     EXPECT_EQ(deskew_cmd((d / "scan.ply") + " " + (d / "out.ply")).code, 2);
     EXPECT_EQ(read_text(d / "out.ply"), "precious\n");
+}
+
+/// A time field of an integer type, in each unit after an offset, and ascii and
+/// big-endian scans: the points of the library's deskew at the times offset + value × unit.
+TEST(DeskewCli, IntegerTimeFieldsInEveryUnitAndEveryPlyFormatGiveTheLibrarysPoints) {
+    Dir d;
+    const std::string poses = kData + "/two.tum";  // [10, 10.75]
+    const auto traj = Trajectory<float>::read_tum(poses, Interp::cubic);
+    std::mt19937 rng(11);
+    std::normal_distribution<float> g(0, 5);
+    const std::size_t n = 200;
+    std::vector<Vec3<float>> p(n);
+    for (auto& x : p) x = Vec3<float>(g(rng), g(rng), g(rng));
+    const Points<float> pts(p);
+    const auto check = [&](const std::string& scan, const std::string& unit, double offset, const std::vector<double>& t) {
+        const ToolRun r = deskew_cmd((d / scan) + " " + (d / "out.ply") + " --trajectory " + poses + " --time-unit " + unit +
+                                     " --time-offset " + std::to_string(offset) + " --ref 10.3 --quiet");
+        ASSERT_EQ(r.code, 0) << scan << ": " << r.output;
+        const Points<float> want = deskew(pts, t, traj, Frame<float>(), 10.3);
+        const ply::Cloud out = ply::read_ply(d / "out.ply");
+        const auto& cols = out.elements[0].columns;
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t k = 0; k < 3; ++k)
+                ASSERT_NEAR(cols[k].get(i), want.get(i)[Eigen::Index(k)], 2e-5 * std::max(1.0, std::abs(cols[k].get(i))))
+                    << scan << " vertex " << i;
+    };
+    const auto times = [&](const auto& values, double unit, double offset) {
+        std::vector<double> t;
+        for (const auto v : values) t.push_back(offset + double(v) * unit);
+        return t;
+    };
+    std::vector<std::uint8_t> u8(n);
+    std::vector<std::int16_t> i16(n);
+    std::vector<std::uint16_t> u16(n);
+    std::vector<std::int32_t> i32(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        u8[i] = std::uint8_t(i % 251);                             // ms after 10.2 s
+        i16[i] = std::int16_t(int(i * 3) - 300);                   // ms around 10.4 s
+        u16[i] = std::uint16_t(i * 327);                           // µs after 10.1 s
+        i32[i] = std::int32_t(i * 3'500'000);                      // ns after 10 s
+    }
+    write_scan(d / "u8.ply", p, u8, "t");
+    check("u8.ply", "ms", 10.2, times(u8, 1e-3, 10.2));
+    write_scan(d / "i16.ply", p, i16, "t");
+    check("i16.ply", "ms", 10.4, times(i16, 1e-3, 10.4));
+    write_scan(d / "i32.ply", p, i32, "t");
+    check("i32.ply", "ns", 10, times(i32, 1e-9, 10));
+    for (const ply::Format f : {ply::Format::binary_little_endian, ply::Format::binary_big_endian, ply::Format::ascii}) {
+        write_scan(d / "u16.ply", p, u16, "time", f);
+        check("u16.ply", "us", 10.1, times(u16, 1e-6, 10.1));
+    }
 }
 
 /// No points, no point times: whatever --ref says, there is nothing to turn, and the
