@@ -758,6 +758,22 @@ std::string joint(const std::string& n, const std::string& type, const std::stri
            "</joint>";
 }
 
+/// A mimic of a mimic composes: θ3 = 3·(2·θ1 + 0.1) + 0.2, driving a prismatic joint after
+/// a continuous one, listed before its masters; every link against the reference.
+TYPED_TEST(RobotTyped, AMimicOfAMimicComposesMultipliersAndOffsets) {
+    using T = TypeParam;
+    const auto r = parse_urdf<T>(
+        urdf_with(joint("j3", "prismatic", "c", "d", "<origin xyz='0.1 0 0.2' rpy='0.3 0 0'/><mimic joint='j2' multiplier='3' offset='0.2'/>") +
+                  joint("j2", "continuous", "b", "c", "<origin xyz='0 0.3 0' rpy='0 0.4 0'/><mimic joint='j1' multiplier='2' offset='0.1'/>") +
+                  joint("j1", "continuous", "a", "b", "<origin xyz='0 0 0.5'/>") + link("d") + link("c") + link("b") + link("a")),
+        "mimics.urdf");
+    ASSERT_EQ(r.joint_names(), std::vector<std::string>{"j1"});
+    const auto& e = r.edge(r.frame_id("d"));
+    EXPECT_EQ(double(e.multiplier), 6.0);
+    EXPECT_NEAR(double(e.offset), 3 * 0.1 + 0.2, 1e-7);
+    expect_matches_reference(r, "mimic of a mimic", 300, std::is_same_v<T, float> ? 2e-5 : 1e-9);
+}
+
 TEST(RobotErrors, UnsupportedJointTypesNameTheJoint) {
     EXPECT_CONTAINS(error_of([] { parse_urdf<double>(urdf_with(link("a") + link("b") + joint("free", "floating", "a", "b")), "f.urdf"); }),
                     "f.urdf: joint 'free' is floating");
