@@ -215,6 +215,17 @@ TEST(FkCommand, ARobotOfThousandsOfJointsStreamsInBoundedMemory) {
     EXPECT_EQ(csv(slurp(work_dir() / "wide_out.csv")).size(), 4u);
 }
 
+/// --out naming the joint table itself: the table is read to its end before the output
+/// replaces it (docs/robustness.md: as `sed -i` does), so the result is the same.
+TEST(FkCommand, AnOutputThatIsTheInputReplacesItByTheCompleteResult) {
+    const std::string table = trajectory(300);
+    const std::string in = write("self.csv", table), other = (work_dir() / "other.csv").string();
+    const std::string args = "fk " + kData + "/ur5.urdf --frames tool0 --quiet --chunk 64 --joints " + in + " --out ";
+    ASSERT_EQ(run(args + other).code, 0);
+    ASSERT_EQ(run(args + in).code, 0);
+    EXPECT_EQ(slurp(in), slurp(other));
+}
+
 void expect_error(const std::string& args, const std::string& message) {
     const fs::path out = work_dir() / "never.csv";
     fs::remove(out);

@@ -361,6 +361,20 @@ TEST(DeskewCli, IntegerTimeFieldsInEveryUnitAndEveryPlyFormatGiveTheLibrarysPoin
     }
 }
 
+/// OUT.ply naming IN.ply: --ref mid reads the scan twice, then the output replaces it
+/// (docs/robustness.md: as `sed -i` does); the result is the same as written elsewhere.
+TEST(DeskewCli, AnOutputThatIsTheInputReplacesItByTheCompleteResult) {
+    Dir d;
+    std::vector<Vec3<float>> p;
+    std::vector<double> t;
+    for (int i = 0; i < 5000; ++i) p.emplace_back(float(i % 7), float(i % 11), 1.0f), t.push_back(10.0 + 0.75 * i / 5000);
+    write_scan(d / "self.ply", p, t, "t");
+    const std::string args = " --trajectory " + kData + "/two.tum --quiet --chunk 999";
+    ASSERT_EQ(deskew_cmd((d / "self.ply") + " " + (d / "other.ply") + args).code, 0);
+    ASSERT_EQ(deskew_cmd((d / "self.ply") + " " + (d / "self.ply") + args).code, 0);
+    EXPECT_EQ(read_text(d / "self.ply"), read_text(d / "other.ply"));
+}
+
 /// No points, no point times: whatever --ref says, there is nothing to turn, and the
 /// output is the scan as it is (an occluded sensor's empty sweep is not an error).
 TEST(DeskewCli, AScanWithoutPointsGivesTheEmptyScanWhateverTheReference) {
