@@ -259,10 +259,14 @@ TEST(FkCommand, BadInputIsExitOneNamingTheProblemAndWritesNothing) {
                  "c.csv:2: expected 7 values, got 3");
     expect_error(ur5 + " --joints " + write("r.csv", head + "\n" + "0,1,2,1e400,4,5,6\n") + " --frames tool0",
                  "r.csv:2: column 4 'elbow_joint': '1e400' is not within the range of a double");
-    expect_error(ur5 + " --joints " + write("v.csv", head + ",knee_joint.vel\n" + "0,1,2,3,4,5,6,7\n") + " --frames tool0",
-                 "v.csv:1: column 8 'knee_joint.vel': unknown column");
-    expect_error(ur5 + " --joints " + write("p.csv", "t,shoulder_pan_joint,shoulder_lift_joint,elbow_joint.vel,wrist_1_joint,"
-                                                     "wrist_2_joint,wrist_3_joint\n0,1,2,3,4,5,6\n") + " --frames tool0",
+    expect_error(
+        ur5 + " --joints " + write("v.csv", head + ",knee_joint.vel\n" + "0,1,2,3,4,5,6,7\n") + " --frames tool0",
+        "v.csv:1: column 8 'knee_joint.vel': unknown column");
+    expect_error(ur5 + " --joints " +
+                     write("p.csv",
+                           "t,shoulder_pan_joint,shoulder_lift_joint,elbow_joint.vel,wrist_1_joint,"
+                           "wrist_2_joint,wrist_3_joint\n0,1,2,3,4,5,6\n") +
+                     " --frames tool0",
                  "p.csv:1: no column for joint 'elbow_joint' (its position)");
     // Finite inputs whose products a T cannot hold: the row (its line) and the quantity.
     const std::string vel = ",shoulder_pan_joint.vel,shoulder_lift_joint.vel,elbow_joint.vel";

@@ -763,9 +763,12 @@ std::string joint(const std::string& n, const std::string& type, const std::stri
 TYPED_TEST(RobotTyped, AMimicOfAMimicComposesMultipliersAndOffsets) {
     using T = TypeParam;
     const auto r = parse_urdf<T>(
-        urdf_with(joint("j3", "prismatic", "c", "d", "<origin xyz='0.1 0 0.2' rpy='0.3 0 0'/><mimic joint='j2' multiplier='3' offset='0.2'/>") +
-                  joint("j2", "continuous", "b", "c", "<origin xyz='0 0.3 0' rpy='0 0.4 0'/><mimic joint='j1' multiplier='2' offset='0.1'/>") +
-                  joint("j1", "continuous", "a", "b", "<origin xyz='0 0 0.5'/>") + link("d") + link("c") + link("b") + link("a")),
+        urdf_with(joint("j3", "prismatic", "c", "d",
+                        "<origin xyz='0.1 0 0.2' rpy='0.3 0 0'/><mimic joint='j2' multiplier='3' offset='0.2'/>") +
+                  joint("j2", "continuous", "b", "c",
+                        "<origin xyz='0 0.3 0' rpy='0 0.4 0'/><mimic joint='j1' multiplier='2' offset='0.1'/>") +
+                  joint("j1", "continuous", "a", "b", "<origin xyz='0 0 0.5'/>") + link("d") + link("c") + link("b") +
+                  link("a")),
         "mimics.urdf");
     ASSERT_EQ(r.joint_names(), std::vector<std::string>{"j1"});
     const auto& e = r.edge(r.frame_id("d"));
@@ -839,10 +842,12 @@ TEST(RobotErrors, OriginsAndMimicFactorsBeyondTheScalarTypeAreRefused) {
     const std::string far = urdf_with(link("a") + link("b") + link("c") +
                                       joint("j1", "revolute", "a", "b", "<origin xyz=\"1e39 0 0\"/>") +
                                       joint("j2", "fixed", "b", "c", "<origin xyz=\"0 -1e39 0\"/>"));
-    EXPECT_CONTAINS(error_of([&] { parse_urdf<float>(far, "far.urdf"); }), "far.urdf: joint 'j1': its origin overflows a float");
+    EXPECT_CONTAINS(error_of([&] { parse_urdf<float>(far, "far.urdf"); }),
+                    "far.urdf: joint 'j1': its origin overflows a float");
     const auto in_double = parse_urdf<double>(far);
     EXPECT_TRUE(in_double.forward(JointStates<double>(in_double, 1), "c").get(0).pos() == Vec3<double>(1e39, -1e39, 0));
-    const std::string fixed = urdf_with(link("a") + link("b") + joint("f", "fixed", "a", "b", "<origin xyz=\"0 0 3e38\"/>"));
+    const std::string fixed =
+        urdf_with(link("a") + link("b") + joint("f", "fixed", "a", "b", "<origin xyz=\"0 0 3e38\"/>"));
     EXPECT_NO_THROW(parse_urdf<float>(fixed));
     // Three mimics, each ×1e120: the composed multiplier 1e360 overflows a double.
     const std::string m = " multiplier=\"1e120\"/>";
@@ -852,8 +857,10 @@ TEST(RobotErrors, OriginsAndMimicFactorsBeyondTheScalarTypeAreRefused) {
                                          joint("j3", "revolute", "c", "d", "<mimic joint=\"j2\"" + m) +
                                          joint("j4", "prismatic", "d", "e", "<mimic joint=\"j3\"" + m));
     EXPECT_CONTAINS(error_of([&] { parse_urdf<double>(mimics, "m.urdf"); }),
-                    "m.urdf: mimic joint 'j4': its multiplier and offset, composed along its masters, overflow a double");
-    EXPECT_CONTAINS(error_of([&] { parse_urdf<float>(mimics, "m.urdf"); }), "mimic joint 'j2': its multiplier and offset");
+                    "m.urdf: mimic joint 'j4': its multiplier and offset, composed along its masters, overflow a "
+                    "double");
+    EXPECT_CONTAINS(error_of([&] { parse_urdf<float>(mimics, "m.urdf"); }),
+                    "mimic joint 'j2': its multiplier and offset");
 }
 
 /// f() on a thread of its own with `stack` bytes of stack (a crash, not a failure, if
@@ -864,7 +871,11 @@ void on_small_stack(std::size_t stack, F f) {
     pthread_attr_init(&attr);
     ASSERT_EQ(pthread_attr_setstacksize(&attr, stack), 0);
     pthread_t thread;
-    ASSERT_EQ(pthread_create(&thread, &attr, [](void* job) -> void* { (*static_cast<F*>(job))(); return nullptr; }, &f), 0);
+    const auto body = [](void* job) -> void* {
+        (*static_cast<F*>(job))();
+        return nullptr;
+    };
+    ASSERT_EQ(pthread_create(&thread, &attr, body, &f), 0);
     pthread_join(thread, nullptr);
     pthread_attr_destroy(&attr);
 }

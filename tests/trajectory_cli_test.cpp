@@ -294,7 +294,8 @@ TEST(DeskewCli, BadInputIsAnErrorNamingWhatAndWhere) {
         << r.output;
     r = deskew_cmd((d / "when.ply") + out + " --time-field nz");
     EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.output.find("the time field 'nz' is a normal component of the vertices"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("the time field 'nz' is a normal component of the vertices"), std::string::npos)
+        << r.output;
     EXPECT_EQ(read_text(d / "out.ply"), "precious\n");
     r = deskew_cmd((d / "scan.ply") + out + " --ref 11");
     EXPECT_EQ(r.code, 1);
@@ -322,16 +323,18 @@ TEST(DeskewCli, IntegerTimeFieldsInEveryUnitAndEveryPlyFormatGiveTheLibrarysPoin
     std::vector<Vec3<float>> p(n);
     for (auto& x : p) x = Vec3<float>(g(rng), g(rng), g(rng));
     const Points<float> pts(p);
-    const auto check = [&](const std::string& scan, const std::string& unit, double offset, const std::vector<double>& t) {
-        const ToolRun r = deskew_cmd((d / scan) + " " + (d / "out.ply") + " --trajectory " + poses + " --time-unit " + unit +
-                                     " --time-offset " + std::to_string(offset) + " --ref 10.3 --quiet");
+    const auto check = [&](const std::string& scan, const std::string& unit, double offset,
+                           const std::vector<double>& t) {
+        const ToolRun r = deskew_cmd((d / scan) + " " + (d / "out.ply") + " --trajectory " + poses + " --time-unit " +
+                                     unit + " --time-offset " + std::to_string(offset) + " --ref 10.3 --quiet");
         ASSERT_EQ(r.code, 0) << scan << ": " << r.output;
         const Points<float> want = deskew(pts, t, traj, Frame<float>(), 10.3);
         const ply::Cloud out = ply::read_ply(d / "out.ply");
         const auto& cols = out.elements[0].columns;
         for (std::size_t i = 0; i < n; ++i)
             for (std::size_t k = 0; k < 3; ++k)
-                ASSERT_NEAR(cols[k].get(i), want.get(i)[Eigen::Index(k)], 2e-5 * std::max(1.0, std::abs(cols[k].get(i))))
+                ASSERT_NEAR(cols[k].get(i), want.get(i)[Eigen::Index(k)],
+                            2e-5 * std::max(1.0, std::abs(cols[k].get(i))))
                     << scan << " vertex " << i;
     };
     const auto times = [&](const auto& values, double unit, double offset) {
@@ -344,10 +347,10 @@ TEST(DeskewCli, IntegerTimeFieldsInEveryUnitAndEveryPlyFormatGiveTheLibrarysPoin
     std::vector<std::uint16_t> u16(n);
     std::vector<std::int32_t> i32(n);
     for (std::size_t i = 0; i < n; ++i) {
-        u8[i] = std::uint8_t(i % 251);                             // ms after 10.2 s
-        i16[i] = std::int16_t(int(i * 3) - 300);                   // ms around 10.4 s
-        u16[i] = std::uint16_t(i * 327);                           // µs after 10.1 s
-        i32[i] = std::int32_t(i * 3'500'000);                      // ns after 10 s
+        u8[i] = std::uint8_t(i % 251);            // ms after 10.2 s
+        i16[i] = std::int16_t(int(i * 3) - 300);  // ms around 10.4 s
+        u16[i] = std::uint16_t(i * 327);          // µs after 10.1 s
+        i32[i] = std::int32_t(i * 3'500'000);     // ns after 10 s
     }
     write_scan(d / "u8.ply", p, u8, "t");
     check("u8.ply", "ms", 10.2, times(u8, 1e-3, 10.2));
@@ -355,7 +358,8 @@ TEST(DeskewCli, IntegerTimeFieldsInEveryUnitAndEveryPlyFormatGiveTheLibrarysPoin
     check("i16.ply", "ms", 10.4, times(i16, 1e-3, 10.4));
     write_scan(d / "i32.ply", p, i32, "t");
     check("i32.ply", "ns", 10, times(i32, 1e-9, 10));
-    for (const ply::Format f : {ply::Format::binary_little_endian, ply::Format::binary_big_endian, ply::Format::ascii}) {
+    for (const ply::Format f :
+         {ply::Format::binary_little_endian, ply::Format::binary_big_endian, ply::Format::ascii}) {
         write_scan(d / "u16.ply", p, u16, "time", f);
         check("u16.ply", "us", 10.1, times(u16, 1e-6, 10.1));
     }
@@ -367,7 +371,8 @@ TEST(DeskewCli, AnOutputThatIsTheInputReplacesItByTheCompleteResult) {
     Dir d;
     std::vector<Vec3<float>> p;
     std::vector<double> t;
-    for (int i = 0; i < 5000; ++i) p.emplace_back(float(i % 7), float(i % 11), 1.0f), t.push_back(10.0 + 0.75 * i / 5000);
+    for (int i = 0; i < 5000; ++i)
+        p.emplace_back(float(i % 7), float(i % 11), 1.0f), t.push_back(10.0 + 0.75 * i / 5000);
     write_scan(d / "self.ply", p, t, "t");
     const std::string args = " --trajectory " + kData + "/two.tum --quiet --chunk 999";
     ASSERT_EQ(deskew_cmd((d / "self.ply") + " " + (d / "other.ply") + args).code, 0);

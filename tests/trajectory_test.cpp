@@ -180,9 +180,8 @@ std::vector<TumPose> read_tum_ld(const std::string& path) {
     return out;
 }
 
-TYPED_TEST(TrajectoryTyped, LinearIsTheClosedFormSlerp) {
-  for (const bool alternating_signs : {false, true}) {
-    using T = TypeParam;
+template <class T>
+void expect_linear_closed_form(bool alternating_signs) {
     const std::string path = kData + "/unix.tum";
     const auto poses = read_tum_ld(path);
     const auto traj = read_case<T>("unix", Interp::linear, alternating_signs);
@@ -221,7 +220,11 @@ TYPED_TEST(TrajectoryTyped, LinearIsTheClosedFormSlerp) {
         for (int c = 0; c < 3; ++c)
             EXPECT_TRUE(close_to(sign * f.rot().vec()[c], double(q.vec()[c]), tr, at + " q.vec", log + ".quaternion"));
     }
-  }
+}
+
+TYPED_TEST(TrajectoryTyped, LinearIsTheClosedFormSlerp) {
+    expect_linear_closed_form<TypeParam>(false);
+    expect_linear_closed_form<TypeParam>(true);  // q and −q alternating between the poses
 }
 
 // ---- finite differences of the evaluated poses (long double) ----
@@ -523,15 +526,19 @@ TYPED_TEST(TrajectoryTyped, ClampHoldsTheEndPosesAtRestAndExtendContinuesTheEndS
     // Far enough out the continued segments overflow T (the rotation angle's square first):
     // an error naming the farthest time, never NaN samples; nearer times are fine.
     const std::string far = message_of([&] { traj.eval(std::vector<double>{11.0, -1e300, 1e6}); });
-    EXPECT_NE(far.find("tframe::Trajectory::eval: time -1.0000000000000001e+300 (index 1) cannot be extrapolated: the end "
-                       "segment continued that far overflows a " + tname<T>() + " (extrapolation: extend)"),
-              std::string::npos) << far;
+    EXPECT_NE(
+        far.find("tframe::Trajectory::eval: time -1.0000000000000001e+300 (index 1) cannot be extrapolated: the end "
+                 "segment continued that far overflows a " +
+                 tname<T>() + " (extrapolation: extend)"),
+        std::string::npos)
+        << far;
     EXPECT_THROW(traj.at(1e300), std::out_of_range);
     const MovingFrame<T> million = traj.at(1e6);
     EXPECT_TRUE(million.pos().allFinite() && million.rot().coeffs().allFinite()) << million;
     auto cubic = Trajectory<T>::read_tum(kData + "/unix.tum", Interp::cubic, Extrapolation::extend);
     const double beyond = cubic.end_time() + (std::is_same_v<T, float> ? 1e13 : 1e105);  // s³ overflows T
-    EXPECT_NE(message_of([&] { (void)cubic.eval(std::vector<double>{beyond}); }).find("cannot be extrapolated"), std::string::npos);
+    EXPECT_NE(message_of([&] { (void)cubic.eval(std::vector<double>{beyond}); }).find("cannot be extrapolated"),
+              std::string::npos);
     EXPECT_NO_THROW((void)cubic.eval(std::vector<double>{cubic.end_time() + 10, cubic.start_time() - 10}));
 }
 

@@ -20,11 +20,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <optional>
-#include <array>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -223,7 +223,7 @@ int run(const Setup& s, const Columns& c) {
     }
     writer.close();
     if (!s.quiet) {
-        const std::string to = s.to_world    ? std::string("world")
+        const std::string to = s.to_world  ? std::string("world")
                                : no_points ? "the sensor frame at --ref " + s.ref + " (none: no points)"
                                            : "the sensor frame at t = " + num(t_ref) + " s";
         std::fprintf(stderr, "tframe: %llu vertices of %s deskewed along %s (%s, time field '%s') to %s -> %s\n",

@@ -178,7 +178,8 @@ int run_fk(const FkOptions& o) {
     // (a robot of thousands of joints takes fewer rows, not gigabytes).
     constexpr std::size_t kChunkRows = 8192, kChunkBytes = std::size_t(32) << 20;
     const std::size_t row_bytes = (3 * robot.joint_count() + 21 * frames.size()) * sizeof(T);
-    const std::size_t chunk = o.chunk.value_or(std::clamp<std::size_t>(kChunkBytes / std::max<std::size_t>(row_bytes, 1), 1, kChunkRows));
+    const std::size_t chunk =
+        o.chunk.value_or(std::clamp<std::size_t>(kChunkBytes / std::max<std::size_t>(row_bytes, 1), 1, kChunkRows));
 
     tframe::cli::TextSink sink(o.out);
     {
@@ -229,11 +230,12 @@ int run_fk(const FkOptions& o) {
                 if (r.ec != std::errc() || r.ptr != f.data() + f.size() || f.empty() || !std::isfinite(v) ||
                     !std::isfinite(T(v)))
                     throw FkError(o.joints + ":" + std::to_string(line_no) + ": column " + std::to_string(c + 1) +
-                                  " '" + tframe::detail::excerpt(names[c]) + "': '" + tframe::detail::excerpt(f) + "' is not " +
+                                  " '" + tframe::detail::excerpt(names[c]) + "': '" + tframe::detail::excerpt(f) +
+                                  "' is not " +
                                   (r.ec == std::errc() && r.ptr == f.data() + f.size() && !f.empty()
                                        ? "a finite value" + std::string(std::is_same_v<T, float> ? " in float" : "")
                                    : r.ec == std::errc::result_out_of_range ? "within the range of a double"
-                                                                             : "a number"));
+                                                                            : "a number"));
                 switch (cols[c].kind) {
                     case Column::time: times.emplace_back(f); break;
                     case Column::q: s.q(cols[c].joint)[rows] = T(v); break;

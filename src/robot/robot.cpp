@@ -246,8 +246,8 @@ Robot<T>::Robot(const RobotDescription& d) : description_(d), uid_(next_uid()) {
         edges_[n].multiplier = T(mult);
         edges_[n].offset = T(off);
         if (!std::isfinite(edges_[n].multiplier) || !std::isfinite(edges_[n].offset))
-            throw fail("mimic joint '" + edges_[n].joint + "': its multiplier and offset, composed along its masters, overflow a " +
-                       scalar_name<T>());
+            throw fail("mimic joint '" + edges_[n].joint +
+                       "': its multiplier and offset, composed along its masters, overflow a " + scalar_name<T>());
     }
     index_ = std::move(index);
 }

@@ -448,8 +448,9 @@ void Trajectory<T>::check_times(std::span<const double> times, const char* fn, c
     };
     for (const std::size_t i : {earliest, latest})
         if (i != none && !(finite(sample_at(times[i], false)) && finite(sample_at(times[i], true))))
-            throw std::out_of_range(where(i) + " cannot be extrapolated: the end segment continued that far overflows a " +
-                                    (std::is_same_v<T, float> ? "float" : "double") + " (extrapolation: " + policy + ")");
+            throw std::out_of_range(
+                where(i) + " cannot be extrapolated: the end segment continued that far overflows a " +
+                (std::is_same_v<T, float> ? "float" : "double") + " (extrapolation: " + policy + ")");
 }
 
 template <class T>
@@ -698,12 +699,12 @@ Trajectory<T> Trajectory<T>::parse_tum(std::istream& in, const std::string& name
         if (!times.empty() && !(v[0] > times.back())) {
             // Times written apart that round to one double (ns digits of a Unix time):
             // say so, with the text, rather than print the same number twice.
-            const std::string same =
-                v[0] == times.back() && time_text != previous_text
-                    ? " (" + detail::excerpt(time_text) + " and " + detail::excerpt(previous_text) +
-                          " are the same double; its step at this time is " +
-                          num(std::nextafter(v[0], kInf) - v[0]) + " s)"
-                    : std::string();
+            const std::string same = v[0] == times.back() && time_text != previous_text
+                                         ? " (" + detail::excerpt(time_text) + " and " +
+                                               detail::excerpt(previous_text) +
+                                               " are the same double; its step at this time is " +
+                                               num(std::nextafter(v[0], kInf) - v[0]) + " s)"
+                                         : std::string();
             throw fail("time " + num(v[0]) + " is not greater than the previous " + num(times.back()) + same);
         }
         previous_text = time_text;
