@@ -292,6 +292,14 @@ TEST(DeskewCli, BadInputIsAnErrorNamingWhatAndWhere) {
     EXPECT_NE(r.output.find("when.ply: the time field 'y' is a coordinate of the vertices, which deskew turns"),
               std::string::npos)
         << r.output;
+    // Normals turn in the coordinates' type: float normals beside double coordinates say so.
+    write_text(d / "mixed.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty double x\nproperty double y\n"
+                                "property double z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+                                "property double t\nend_header\n1 2 3 0 0 1 10.5\n");
+    r = deskew_cmd((d / "mixed.ply") + out);
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("mixed.ply: the vertex normals nx, ny, nz must be double, as x, y, z are"), std::string::npos)
+        << r.output;
     r = deskew_cmd((d / "when.ply") + out + " --time-field nz");
     EXPECT_EQ(r.code, 1);
     EXPECT_NE(r.output.find("the time field 'nz' is a normal component of the vertices"), std::string::npos)

@@ -201,10 +201,10 @@ int run(const Setup& s, const Columns& c) {
                 auto& cb = chunk.columns[b];
                 auto& cd = chunk.columns[d];
                 if (ca.type() != ply::type_of<T>() || cb.type() != ply::type_of<T>() || cd.type() != ply::type_of<T>())
-                    throw std::runtime_error(s.in + ": the vertex " + what + " must be all float or all double");
+                    throw std::runtime_error(s.in + ": the vertex " + what);
                 return view_points(ca.as<T>().data(), cb.as<T>().data(), cd.as<T>().data(), n);
             };
-            auto p = view(c.x, c.y, c.z, "coordinates x, y, z");
+            auto p = view(c.x, c.y, c.z, "coordinates x, y, z must be all float or all double");
             for (std::size_t i = 0; i < n; ++i)
                 if (std::isinf(p.component(0)[i]) || std::isinf(p.component(1)[i]) || std::isinf(p.component(2)[i]))
                     throw std::runtime_error(s.in + ": vertex " + std::to_string(vertices + i) +
@@ -212,7 +212,9 @@ int run(const Setup& s, const Columns& c) {
             if (s.to_world) deskew_to_world(p, t, traj, sb, p);
             else deskew(p, t, traj, sb, t_ref, p);
             if (c.normal) {
-                auto nv = view((*c.normal)[0], (*c.normal)[1], (*c.normal)[2], "normals nx, ny, nz");
+                auto nv = view((*c.normal)[0], (*c.normal)[1], (*c.normal)[2],
+                               std::is_same_v<T, float> ? "normals nx, ny, nz must be float, as x, y, z are"
+                                                        : "normals nx, ny, nz must be double, as x, y, z are");
                 if (s.to_world) deskew_directions_to_world(nv, t, traj, sb, nv);
                 else deskew_directions(nv, t, traj, sb, t_ref, nv);
             }
