@@ -555,6 +555,12 @@ TEST(Trajectory, TumFilesAreReadStrictlyWithTheLineOfEveryError) {
     EXPECT_EQ(traj.times()[1], 2.5);
     EXPECT_TRUE(approx_equal(traj.pose(1).rot(), Quat<double>(0.7071067811865476, 0, 0, 0.7071067811865476)));
     EXPECT_EQ(traj.pose(1).pos(), Vec3<double>(1, 2, 3));
+    // Tabs and commas separate values as spaces do.
+    std::istringstream apart("1.0\t0\t0\t0\t0\t0\t0\t1\n2.5,1,2,3,0,0,0.7071067811865476,0.7071067811865476\n");
+    const auto same = Trajectory<double>::parse_tum(apart, "apart.tum", Interp::linear);
+    EXPECT_EQ(same.times(), traj.times());
+    EXPECT_EQ(same.pose(1).pos(), traj.pose(1).pos());
+    EXPECT_TRUE(approx_equal(same.pose(1).rot(), traj.pose(1).rot()));
     EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n2 0 0 0 0 0 1\n"), "poses.tum:2: 7 values, expected 8 (timestamp tx ty tz qx qy qz qw)");
     EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n2 0 0 x 0 0 0 1\n"), "poses.tum:2: 'x' is not a number");
     EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n2 0 0 0 0 0 0 1 9\n"),
