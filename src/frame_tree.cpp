@@ -14,7 +14,6 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <set>
@@ -22,6 +21,7 @@
 #include <string_view>
 #include <vector>
 
+#include "src/input_file.hpp"
 #include "tframe/frame_tree.hpp"
 #include "tframe/json_screen.hpp"
 #include "tframe/rotations.hpp"
@@ -171,8 +171,7 @@ ChainFile parse_chain(std::string_view text, const std::string& source) {
 }
 
 ChainFile load_chain(const std::string& path) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) fail(path, "is a directory, not a chain file");
+    if (const std::string why = detail::not_a_regular_file(path); !why.empty()) fail(path, why + ", not a chain file");
     std::ifstream in(path, std::ios::binary);
     if (!in) fail(path, std::string("cannot open the chain file: ") + std::strerror(errno));
     std::string text;

@@ -3,6 +3,7 @@
 // problem, no output file).
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <cmath>
@@ -44,12 +45,13 @@ std::string slurp(const fs::path& p) {
     return s.str();
 }
 
-CliRun run(const std::string& args) {
+CliRun run_command(const std::string& command) {
     const fs::path out = work_dir() / "stdout", err = work_dir() / "stderr";
-    const std::string cmd = kCli + " " + args + " > " + out.string() + " 2> " + err.string();
+    const std::string cmd = command + " > " + out.string() + " 2> " + err.string();
     const int status = std::system(cmd.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
 }
+CliRun run(const std::string& args) { return run_command(kCli + " " + args); }
 
 std::string write(const std::string& name, const std::string& text) {
     const fs::path p = work_dir() / name;
@@ -298,6 +300,28 @@ TEST(FkCommand, BadInputIsExitOneNamingTheProblemAndWritesNothing) {
     expect_error(br + " --joints " + write("fx.csv", bhead + ",camera_mount\n") + " --frames palm",
                  "joint 'camera_mount' is fixed: it takes no column");
     EXPECT_EQ(run("fk " + br + " --joints " + write("b.csv", bhead + "\n1,2,3,4,5,6\n") + " --frames finger_r --base camera").code, 0);
+}
+
+/// Inputs that are not regular files are refused at once (docs/robustness.md): opening a
+/// FIFO waited for a writer forever, /dev/zero never ended, a directory read as empty.
+TEST(FkCommand, InputsThatAreNotRegularFilesAreRefusedAtOnce) {
+    const std::string fifo = (work_dir() / "fifo").string();
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    const std::string ur5 = kData + "/ur5.urdf", dir = work_dir().string();
+    const std::string ok = write("ok4.csv", "shoulder_pan_joint,shoulder_lift_joint,elbow_joint,wrist_1_joint,"
+                                            "wrist_2_joint,wrist_3_joint\n0,0,0,0,0,0\n");
+    const std::pair<std::string, std::string> cases[] = {
+        {fifo + " --joints " + ok, fifo + ": is not a regular file (a pipe, FIFO, socket or device), not a URDF file"},
+        {dir + " --joints " + ok, dir + ": is a directory, not a URDF file"},
+        {ur5 + " --joints " + fifo, fifo + ": is not a regular file (a pipe, FIFO, socket or device), not a joint"},
+        {ur5 + " --joints /dev/zero", "/dev/zero: is not a regular file"},
+        {ur5 + " --joints " + dir, dir + ": is a directory, not a joint trajectory file"}};
+    for (const auto& [args, message] : cases) {
+        const CliRun x = run_command("timeout 20 " + kCli + " fk " + args + " --frames tool0");
+        EXPECT_EQ(x.code, 1) << args << "\n" << x.err;
+        EXPECT_NE(x.err.find(message), std::string::npos) << x.err;
+    }
+    std::filesystem::remove(fifo);
 }
 
 TEST(FkCommand, UsageErrorsAreExitTwo) {

@@ -2,6 +2,7 @@
 // them (TFRAME_CLI): outputs against the library, exit codes, messages, and outputs
 // that appear only when complete.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -30,8 +31,8 @@ struct ToolRun {
     std::string output;
 };
 
-ToolRun tool(const std::string& args) {
-    const std::string cmd = std::string(TFRAME_CLI) + " " + args + " 2>&1";
+ToolRun tool(const std::string& args, const std::string& prefix = "") {
+    const std::string cmd = prefix + std::string(TFRAME_CLI) + " " + args + " 2>&1";
     FILE* p = popen(cmd.c_str(), "r");
     if (p == nullptr) return {-1, "popen failed"};
     std::string out;
@@ -66,6 +67,8 @@ std::string read_text(const std::string& path) {
 }
 
 ToolRun trajectory(const std::string& args) { return tool("trajectory " + args); }
+/// A run that cannot hang the suite: killed after 20 s (exit 124).
+ToolRun tool_limited(const std::string& args) { return tool(args, "timeout 20 "); }
 ToolRun deskew_cmd(const std::string& args) { return tool("deskew " + args); }
 
 std::vector<std::vector<double>> read_csv(const std::string& path, std::string& header) {
@@ -386,6 +389,33 @@ TEST(DeskewCli, AnOutputThatIsTheInputReplacesItByTheCompleteResult) {
     ASSERT_EQ(deskew_cmd((d / "self.ply") + " " + (d / "other.ply") + args).code, 0);
     ASSERT_EQ(deskew_cmd((d / "self.ply") + " " + (d / "self.ply") + args).code, 0);
     EXPECT_EQ(read_text(d / "self.ply"), read_text(d / "other.ply"));
+}
+
+/// Inputs that are not regular files are refused at once (docs/robustness.md): opening a
+/// FIFO as the poses, the times or the chain file waited for a writer forever.
+TEST(DeskewCli, TrajectoryTimesAndChainFilesThatAreNotRegularFilesAreRefusedAtOnce) {
+    Dir d;
+    const std::string fifo = d / "fifo";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    const std::string poses = kData + "/two.tum", dir = d / "";
+    write_text(d / "at.csv", "t\n10.5\n");
+    write_scan<float>(d / "scan.ply", {{1, 2, 3}}, {10.5f}, "t");
+    const std::string fifo_is = fifo + ": is not a regular file (a pipe, FIFO, socket or device), not a ";
+    const std::pair<std::string, std::string> cases[] = {
+        {"trajectory " + fifo + " --at " + (d / "at.csv"), fifo_is + "trajectory file"},
+        {"trajectory " + poses + " --at " + fifo, fifo_is + "times file"},
+        {"trajectory " + dir + " --at " + (d / "at.csv"), "is a directory, not a trajectory file"},
+        {"trajectory " + poses + " --at /dev/zero", "/dev/zero: is not a regular file"},
+        {"deskew " + (d / "scan.ply") + " " + (d / "out.ply") + " --trajectory " + fifo, fifo_is + "trajectory file"},
+        {"deskew " + (d / "scan.ply") + " " + (d / "out.ply") + " --trajectory " + poses + " --chain " + fifo +
+             " --from a --body b",
+         fifo_is + "chain file"}};
+    for (const auto& [args, message] : cases) {
+        const ToolRun r = tool_limited(args);
+        EXPECT_EQ(r.code, 1) << args << "\n" << r.output;
+        EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+    }
+    std::remove(fifo.c_str());
 }
 
 /// No points, no point times: whatever --ref says, there is nothing to turn, and the

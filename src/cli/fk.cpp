@@ -32,6 +32,7 @@
 #include "tframe/detail/messages.hpp"
 #include "tframe/output_file.hpp"
 #include "tframe/robot.hpp"
+#include "../input_file.hpp"
 #include "commands.hpp"
 #include "options.hpp"
 #include "progress.hpp"
@@ -123,6 +124,8 @@ int run_fk(const FkOptions& o) {
     for (const std::string& f : o.frames) frames.push_back(robot.frame_id(f));
     const tframe::FrameId base = o.base.empty() ? robot.root() : robot.frame_id(o.base);
 
+    if (const std::string why = tframe::detail::not_a_regular_file(o.joints); !why.empty())
+        throw FkError(o.joints + ": " + why + ", not a joint trajectory file");
     std::ifstream in(o.joints, std::ios::binary);
     if (!in) throw FkError(o.joints + ": cannot open the trajectory file");
     in.seekg(0, std::ios::end);

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "../input_file.hpp"
 #include "commands.hpp"
 #include "options.hpp"
 #include "progress.hpp"
@@ -38,7 +39,7 @@ namespace {
 /// each with its line number.
 class TimesReader {
 public:
-    explicit TimesReader(const std::string& path) : path_(path), in_(path, std::ios::binary) {
+    explicit TimesReader(const std::string& path) : path_(path), in_(open(path)) {
         if (!in_) throw std::runtime_error(path + ": cannot open the times file");
         in_.seekg(0, std::ios::end);
         size_ = std::uint64_t(std::max<std::streamoff>(in_.tellg(), 0));
@@ -73,6 +74,11 @@ public:
     std::string at(std::uint64_t line) const { return path_ + ":" + std::to_string(line); }
 
 private:
+    static std::ifstream open(const std::string& path) {
+        if (const std::string why = detail::not_a_regular_file(path); !why.empty())
+            throw std::runtime_error(path + ": " + why + ", not a times file");
+        return std::ifstream(path, std::ios::binary);
+    }
     /// The next non-blank line, trimmed.
     bool next_value(std::string& v) {
         while (std::getline(in_, line_text_)) {

@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "src/input_file.hpp"
 #include "tframe/detail/messages.hpp"
 #include "tframe/robot.hpp"
 
@@ -165,6 +166,8 @@ RobotDescription parse_urdf_description(const std::string& xml, const std::strin
 }
 
 RobotDescription load_urdf_description(const std::string& path) {
+    if (const std::string why = detail::not_a_regular_file(path); !why.empty())
+        throw RobotError(path + ": " + why + ", not a URDF file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw RobotError(path + ": cannot open the URDF file");
     std::ostringstream text;

@@ -21,6 +21,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "src/input_file.hpp"
 #include "src/threads.hpp"
 #include "src/trajectory/kernel.hpp"
 #include "tframe/detail/eigen_bridge.hpp"
@@ -657,6 +658,8 @@ Frame<T> Trajectory<T>::pose(std::size_t i) const {
 
 template <class T>
 Trajectory<T> Trajectory<T>::read_tum(const std::string& path, Interp interp, Extrapolation extrapolation) {
+    if (const std::string why = detail::not_a_regular_file(path); !why.empty())
+        throw std::runtime_error(path + ": " + why + ", not a trajectory file");
     std::ifstream in(path);
     if (!in) throw std::runtime_error(path + ": cannot open the trajectory file");
     return parse_tum(in, path, interp, extrapolation);
