@@ -115,8 +115,17 @@ std::vector<Frame<T>> poses_of(py::handle h) {
         for (std::size_t i = 0; i < b.size(); ++i) v[i] = b.get(i);
         return v;
     }
+    const std::string frame = "tframe.Frame" + sfx<T>();
+    if (!py::isinstance<py::iterable>(h))
+        throw py::type_error("tframe.Trajectory" + sfx<T>() + ": poses must be a " + frame + "Batch or a list of " +
+                             frame + ", got " + py::str(py::type::handle_of(h).attr("__name__")).cast<std::string>());
     std::vector<Frame<T>> v;
-    for (py::handle f : py::reinterpret_borrow<py::iterable>(h)) v.push_back(f.cast<Frame<T>>());
+    for (py::handle f : py::reinterpret_borrow<py::iterable>(h)) {
+        if (!py::isinstance<Frame<T>>(f))  // (pybind11's cast error would say nothing of which or why)
+            throw py::type_error("tframe.Trajectory" + sfx<T>() + ": poses[" + std::to_string(v.size()) + "] must be a " +
+                                 frame + ", got " + py::str(py::type::handle_of(f).attr("__name__")).cast<std::string>());
+        v.push_back(f.cast<Frame<T>>());
+    }
     return v;
 }
 

@@ -324,3 +324,13 @@ def test_a_bad_reference_time_is_named_and_extend_refuses_what_overflows():
     with pytest.raises(ValueError, match=r"time 1.0000000000000001e\+300 \(index 1\) cannot be extrapolated: the end segment continued "
                                          r"that far overflows a double"):
         traj.eval([traj.end_time, 1e300])
+
+
+def test_poses_of_another_class_are_a_type_error_naming_the_pose():
+    times = [0.0, 1.0, 2.0]
+    with pytest.raises(TypeError, match=r"tframe.Trajectory: poses\[1\] must be a tframe.Frame, got Frame32"):
+        tframe.Trajectory(times, [tframe.Frame(), tframe.Frame32(), tframe.Frame()])
+    with pytest.raises(TypeError, match=r"tframe.Trajectory32: poses\[2\] must be a tframe.Frame32, got str"):
+        tframe.Trajectory32(times, [tframe.Frame32(), tframe.Frame32(), "x"])
+    with pytest.raises(TypeError, match=r"poses must be a tframe.FrameBatch or a list of tframe.Frame, got int"):
+        tframe.Trajectory(times, 3)
