@@ -44,6 +44,17 @@ const char* dtype_name() {
     return std::is_same_v<T, float> ? "float32" : "float64";
 }
 
+/// A Python number as a double, else a TypeError naming `what` (pybind11's own cast error
+/// names neither the argument nor the type).
+inline double number_arg(py::handle h, const std::string& what) {
+    try {
+        return h.cast<double>();
+    } catch (const py::cast_error&) {
+        throw py::type_error(what + " must be a number, got " +
+                             py::str(py::type::handle_of(h).attr("__name__")).cast<std::string>());
+    }
+}
+
 inline std::string shape_text(const py::array& a) {
     std::string s = "(";
     for (py::ssize_t d = 0; d < a.ndim(); ++d) {

@@ -429,7 +429,11 @@ void bind_robots(py::module_& m) {
                     throw py::value_error(std::string(where) + ": row " + std::to_string(dh.size()) +
                                           " must be (a, alpha, d, theta) or (a, alpha, d, theta, type), got " +
                                           std::to_string(t.size()) + " values");
-                tframe::DhRow row{t[0].cast<double>(), t[1].cast<double>(), t[2].cast<double>(), t[3].cast<double>()};
+                const auto value = [&](std::size_t k) {
+                    return number_arg(t[k], std::string(where) + ": row " + std::to_string(dh.size()) + " value " +
+                                                std::to_string(k));
+                };
+                tframe::DhRow row{value(0), value(1), value(2), value(3)};
                 if (t.size() == 5) row.type = joint_type(t[4].cast<std::string>(), where);
                 dh.push_back(row);
             }

@@ -165,7 +165,7 @@ Chain<T> chain_of(py::handle sensor, py::handle t_ref, bool to_world, const std:
     if (!to_world && t_ref.is_none()) throw py::type_error(where + ": t_ref is needed (or to_world=True)");
     if (to_world && !t_ref.is_none()) throw py::type_error(where + ": give t_ref or to_world=True, not both");
     c.to_world = to_world;
-    if (!to_world) c.t_ref = t_ref.cast<double>();
+    if (!to_world) c.t_ref = number_arg(t_ref, where + ": t_ref");
     return c;
 }
 

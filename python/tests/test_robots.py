@@ -155,6 +155,8 @@ def test_bad_robot_inputs():
         tframe.Robot.from_dh([(np.nan, 0, 0, 0)])
     with pytest.raises(ValueError, match=r"row 0 must be \(a, alpha, d, theta\)"):
         tframe.Robot.from_dh([(0, 0, 0)])
+    with pytest.raises(TypeError, match=r"robot_from_dh: row 1 value 2 must be a number, got str"):
+        tframe.Robot.from_dh([(0, 0, 0, 0), (0, 0, "0.3", 0)])
 
 
 # ---- JointStates, forward_all, several frames, Named results ----

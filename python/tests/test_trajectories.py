@@ -326,7 +326,7 @@ def test_a_bad_reference_time_is_named_and_extend_refuses_what_overflows():
         traj.eval([traj.end_time, 1e300])
 
 
-def test_poses_of_another_class_are_a_type_error_naming_the_pose():
+def test_poses_and_times_of_another_type_are_a_type_error_naming_them():
     times = [0.0, 1.0, 2.0]
     with pytest.raises(TypeError, match=r"tframe.Trajectory: poses\[1\] must be a tframe.Frame, got Frame32"):
         tframe.Trajectory(times, [tframe.Frame(), tframe.Frame32(), tframe.Frame()])
@@ -334,3 +334,5 @@ def test_poses_of_another_class_are_a_type_error_naming_the_pose():
         tframe.Trajectory32(times, [tframe.Frame32(), tframe.Frame32(), "x"])
     with pytest.raises(TypeError, match=r"poses must be a tframe.FrameBatch or a list of tframe.Frame, got int"):
         tframe.Trajectory(times, 3)
+    with pytest.raises(TypeError, match=r"tframe.deskew: t_ref must be a number, got str"):
+        tframe.deskew(np.zeros((1, 3)), [0.5], tframe.Trajectory.read_tum(SMALL), t_ref="0.5")
