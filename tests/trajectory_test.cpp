@@ -382,6 +382,43 @@ TYPED_TEST(TrajectoryTyped, OneAndTwoThreadsGiveTheSameBits) {
         EXPECT_EQ(std::memcmp(poses.component(k), one.component(k), times.size() * sizeof(T)), 0) << k;
 }
 
+// The block lookup (AVX-512: 8 times per register, from one bucket entry each) gives every
+// time the segment and s = t − t_k that the time-by-time lookup gives, at the edges too:
+// every pose time, the doubles on either side of it, t_0 and t_N, shuffled (so that no
+// block lies on one segment). Evenly spread poses with jitter keep every bucket within one
+// step of its segment (the block path is taken, not its fallback). A time evaluated alone
+// takes the time-by-time lookup; the two must give the same bits on every path.
+TYPED_TEST(TrajectoryTyped, TheBlockLookupFindsTheSegmentOfEveryPoseTimeAndItsNeighbours) {
+    using T = TypeParam;
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<double> t{1.7e9};
+    std::vector<Frame<T>> poses;
+    for (std::size_t k = 0; k < 300; ++k) {
+        if (k > 0) t.push_back(t.back() + 0.01 + 0.002 * u(rng));
+        poses.emplace_back(Vec3<T>(T(k), T(0), T(1)), Quat<T>(Eigen::AngleAxis<T>(T(0.01 * double(k)), Vec3<T>::UnitZ())));
+    }
+    const Trajectory<T> traj(t, poses, Interp::cubic);
+    std::vector<double> q;
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        q.push_back(t[k]);
+        if (k > 0) q.push_back(std::nextafter(t[k], 0.0));
+        if (k + 1 < t.size()) q.push_back(std::nextafter(t[k], 2 * t[k]));
+    }
+    std::shuffle(q.begin(), q.end(), rng);
+    for (Isa isa : available_isas()) {
+        set_isa(isa);
+        const MovingFrameBatch<T> all = traj.eval(q);
+        for (std::size_t i = 0; i < q.size(); ++i) {
+            const MovingFrameBatch<T> one = traj.eval(std::span<const double>(&q[i], 1));
+            for (std::size_t c = 0; c < 21; ++c)
+                ASSERT_EQ(std::memcmp(all.component(c) + i, one.component(c), sizeof(T)), 0)
+                    << isa_name(isa) << " t = " << std::setprecision(17) << q[i] << " component " << c;
+        }
+    }
+    set_isa(available_isas().back());
+}
+
 // ---- hostile inputs ----
 
 template <class F>

@@ -49,6 +49,14 @@ template <class T>
 struct RecordMap;
 template <class T>
 struct PointJob;
+/// One time bucket of the vectorized segment lookup (src/trajectory/kernel_impl.hpp,
+/// lookup_block): the segment k holding the bucket's start and the times t_k, t_k+1,
+/// t_k+2 (t_N where k + 2 > N), so that a lane reads everything it needs from one bucket
+/// at once (one aligned 32-byte entry: one cache line) instead of a chain of reads.
+struct alignas(32) LookupBucket {
+    double t_k, t_k1, t_k2;
+    double k;  ///< exact in a double (k < 2³¹)
+};
 }  // namespace detail::traj
 
 /// What evaluation does at a time outside [first time, last time].
@@ -145,6 +153,8 @@ private:
     // Segment lookup: the segment containing the start of each of lookup_.size() − 1
     // equal time buckets (4 per segment), and that of the end.
     std::vector<std::size_t> lookup_;
+    // The same buckets for the vectorized lookup (lookup_.size() − 1 of them).
+    std::vector<detail::traj::LookupBucket> lookup_buckets_;
     double bucket_scale_ = 0;
     Interp interp_;
     Extrapolation extrapolation_;

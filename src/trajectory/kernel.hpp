@@ -41,7 +41,9 @@ using PointBlockFn = void (*)(const T* s, const RecordIndex<T>* idx, const T* re
 /// What a vectorized segment lookup needs (Trajectory's lookup, as plain values).
 struct LookupArgs {
     const double* t;                ///< the N + 1 pose times
-    const std::uint64_t* buckets;   ///< the segment at the start of each bucket (std::size_t)
+    /// Per bucket, 4 doubles (a 32-byte-aligned LookupBucket of tframe/trajectory.hpp):
+    /// t_k, t_k+1, t_k+2 (t_N past the end) and k, for the segment k at the bucket's start.
+    const double* buckets;
     std::size_t nbuckets, N, first; ///< first: subtracted from every segment (a RecordMap)
     double scale;                   ///< buckets per second
 };

@@ -160,8 +160,9 @@ void points_block(const T* s, const tframe::detail::traj::RecordIndex<T>* idx, c
 }
 
 /// The vectorized segment lookup (kernel.hpp's LookupFn) on AVX-512: 8 times per
-/// register, in double. Lane notation: x (times), b (bucket, int32), k (segment, int64),
-/// t[k], t[k+1] gathered. Every other path answers false.
+/// register, in double. Lane notation: x (times), b (bucket, int32), then the bucket's
+/// t_k, t_k+1, t_k+2 and k (a LookupBucket), k and the segment's times after the step.
+/// Every other path answers false.
 template <class T, class P>
 bool lookup_block(const double* times, const tframe::detail::traj::LookupArgs& a, T* s,
                   tframe::detail::traj::RecordIndex<T>* idx) {
@@ -170,37 +171,34 @@ bool lookup_block(const double* times, const tframe::detail::traj::LookupArgs& a
     if constexpr (P::width > 1 && std::is_same_v<typename P::S::arch_type, xsimd::avx512f>) {
         const __m512d t0 = _mm512_set1_pd(a.t[0]), tN = _mm512_set1_pd(a.t[a.N]), scale = _mm512_set1_pd(a.scale);
         const __m256i last_bucket = _mm256_set1_epi32(int(a.nbuckets - 1));
-        const __m512i one = _mm512_set1_epi64(1), last = _mm512_set1_epi64(std::int64_t(a.N - 1));
-        const __m512i first = _mm512_set1_epi64(std::int64_t(a.first));
-        const __m512i C = _mm512_set1_epi64(kSegmentScalars);
+        const __m512d one = _mm512_set1_pd(1), last = _mm512_set1_pd(double(a.N - 1));
+        const __m512d first = _mm512_set1_pd(double(a.first)), C = _mm512_set1_pd(kSegmentScalars);
         for (std::size_t i = 0; i < kBlock; i += 8) {
             const __m512d x = _mm512_loadu_pd(times + i);
             if (_mm512_cmp_pd_mask(x, t0, _CMP_GE_OQ) != 0xff || _mm512_cmp_pd_mask(x, tN, _CMP_LE_OQ) != 0xff)
                 return false;
             const __m256i b = _mm256_min_epi32(_mm512_cvttpd_epi32(_mm512_mul_pd(_mm512_sub_pd(x, t0), scale)), last_bucket);
-            __m512i k = _mm512_i32gather_epi64(b, a.buckets, 8);
-            const __m512i k1 = _mm512_min_epi64(_mm512_add_epi64(k, one), last);
-            const __m512d t_k1 = _mm512_i64gather_pd(k1, a.t, 8);
-            const __mmask8 step = _mm512_cmp_pd_mask(x, t_k1, _CMP_GE_OQ) & _mm512_cmplt_epi64_mask(k, last);
-            // Three gathers, not four: a lane that steps (k + 1 = k1) has t_k = t[k1]
-            // already and needs t[k + 2]; one that does not needs t[k] and has t_{k+1} =
-            // t[k1] (k = N − 1 lanes take t[k1] = t[N − 1] there, which the k == last test
-            // below makes irrelevant).
-            const __m512d g = _mm512_i64gather_pd(_mm512_mask_add_epi64(k, step, k, _mm512_set1_epi64(2)), a.t, 8);
-            k = _mm512_mask_add_epi64(k, step, k, one);
-            const __m512d tk = _mm512_mask_blend_pd(step, g, t_k1);
-            const __m512d tk1 = _mm512_mask_blend_pd(step, t_k1, g);
+            // The four reads of a lane hit one 32-byte entry and depend on b alone (no
+            // chain of reads: the lookup's latency is one read's).
+            const __m256i e = _mm256_slli_epi32(b, 2);
+            const __m512d bk0 = _mm512_i32gather_pd(e, a.buckets, 8), bk1 = _mm512_i32gather_pd(e, a.buckets + 1, 8);
+            const __m512d bk2 = _mm512_i32gather_pd(e, a.buckets + 2, 8), bk = _mm512_i32gather_pd(e, a.buckets + 3, 8);
+            // One step: x past t_k+1 lies on k + 1 (unless k is the last segment).
+            const __mmask8 step = _mm512_cmp_pd_mask(x, bk1, _CMP_GE_OQ) & _mm512_cmp_pd_mask(bk, last, _CMP_LT_OQ);
+            const __m512d k = _mm512_mask_add_pd(bk, step, bk, one);
+            const __m512d tk = _mm512_mask_blend_pd(step, bk0, bk1);
+            const __m512d tk1 = _mm512_mask_blend_pd(step, bk1, bk2);
             const __mmask8 ok = _mm512_cmp_pd_mask(x, tk, _CMP_GE_OQ) &
-                                (_mm512_cmp_pd_mask(x, tk1, _CMP_LT_OQ) | _mm512_cmpeq_epi64_mask(k, last));
+                                (_mm512_cmp_pd_mask(x, tk1, _CMP_LT_OQ) | _mm512_cmp_pd_mask(k, last, _CMP_EQ_OQ));
             if (ok != 0xff) return false;
             const __m512d sd = _mm512_sub_pd(x, tk);
-            const __m512i off = _mm512_mul_epu32(_mm512_sub_epi64(k, first), C);  // k < 2³¹
+            const __m256i off = _mm512_cvttpd_epi32(_mm512_mul_pd(_mm512_sub_pd(k, first), C));  // exact: < 2³¹
             if constexpr (std::is_same_v<T, float>) {
                 _mm256_storeu_ps(s + i, _mm512_cvtpd_ps(sd));
-                _mm256_storeu_si256(reinterpret_cast<__m256i*>(idx + i), _mm512_cvtepi64_epi32(off));
+                _mm256_storeu_si256(reinterpret_cast<__m256i*>(idx + i), off);
             } else {
                 _mm512_storeu_pd(s + i, sd);
-                _mm512_storeu_si512(idx + i, off);
+                _mm512_storeu_si512(idx + i, _mm512_cvtepi32_epi64(off));
             }
         }
         return true;

@@ -324,6 +324,11 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
         lookup_[b] = std::min<std::size_t>(std::size_t(std::max<std::ptrdiff_t>(it - times_.begin() - 1, 0)), N - 1);
     }
     lookup_[buckets] = N - 1;
+    lookup_buckets_.resize(buckets);
+    for (std::size_t b = 0; b < buckets; ++b) {
+        const std::size_t k = lookup_[b];
+        lookup_buckets_[b] = {times_[k], times_[k + 1], times_[std::min(k + 2, N)], double(k)};
+    }
 }
 
 namespace {
@@ -449,9 +454,9 @@ void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motio
     const auto offset = [&](std::size_t r) {
         return static_cast<tr::RecordIndex<T>>((records != nullptr ? records->index(r, N) : r) * tr::kSegmentScalars);
     };
-    static_assert(sizeof(std::size_t) == sizeof(std::uint64_t));
-    const tr::LookupArgs lookup{times_.data(), reinterpret_cast<const std::uint64_t*>(lookup_.data()),
-                                lookup_.size() - 1, N, records != nullptr ? records->first : 0, bucket_scale_};
+    static_assert(sizeof(tr::LookupBucket) == 4 * sizeof(double));
+    const tr::LookupArgs lookup{times_.data(), &lookup_buckets_.data()->t_k, lookup_buckets_.size(), N,
+                                records != nullptr ? records->first : 0, bucket_scale_};
     // The times resolve() gives record r for: [lo, hi).
     const bool extend = extrapolation_ == Extrapolation::extend;
     const double after_end = std::nextafter(times_[N], kInf);
