@@ -17,6 +17,7 @@ struct ScalarPolicy : tframe::detail::traj::ScalarMath<T> {
     static S load(const T* p) { return *p; }
     static void store(T* p, S v) { *p = v; }
     static I load_index(const I* p) { return *p; }
+    static void prefetch(const T*) {}
     static S gather(const T* base, I idx) { return base[idx]; }
     static void gather_record(const T* records, I idx, S* v) {
         for (std::size_t j = 0; j < std::size_t(tframe::detail::traj::kSegmentScalars); ++j) v[j] = records[idx + I(j)];
@@ -32,6 +33,8 @@ struct SimdPolicy {
     static S load(const T* p) { return S::load_unaligned(p); }
     static void store(T* p, const S& v) { v.store_unaligned(p); }
     static I load_index(const tframe::detail::traj::RecordIndex<T>* p) { return I::load_unaligned(p); }
+    /// A hint: p's line into the caches (no fault past the end of an array).
+    static void prefetch(const T* p) { _mm_prefetch(reinterpret_cast<const char*>(p), _MM_HINT_T0); }
     /// The hardware gathers where there are some (xsimd 8.1's gather is element by
     /// element, out of line: 28 % of an evaluation); SSE2 has none.
     static S gather(const T* base, const I& idx) {
@@ -127,6 +130,10 @@ void eval_block(const T* s, const tframe::detail::traj::RecordIndex<T>* idx, con
             P::store(out[k] + i, q.w), P::store(out[k + 1] + i, q.x), P::store(out[k + 2] + i, q.y),
                 P::store(out[k + 3] + i, q.z);
         };
+        // The next block's output lines, requested a block ahead (kBlock samples ≈ 4
+        // registers on AVX-512): beyond L2 the 21 stores per register otherwise wait
+        // for their lines' reads, one after another.
+        for (std::size_t k = 0; k < (motion ? 21 : 7); ++k) P::prefetch(out[k] + i + kBlock);
         put3(layout::pos, st.origin.p);
         put4(layout::rot, st.rot.q);
         if constexpr (motion) {
