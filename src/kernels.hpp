@@ -446,20 +446,17 @@ struct Kernels {
     /// (Operand::rates): the robots keep every parent so (src/robot/robot.cpp). Output
     /// arrays: [0, 21) the result as MovingFrameChain writes it (bit for bit), or all null
     /// (not written); [21, 42) the same result in rates form (store_rates; 21 + 13 and
-    /// 21 + 20 are unused: not written, may be null). Where the q̇ form is written, the
-    /// components the two forms share (r, q, ṙ, r̈) may be null in the rates form: then
-    /// only ω and α are written there (a reader takes the rest from the q̇ form). Only the
-    /// last pass (or the first, when it is alone) differs from MovingFrameChain's: it
-    /// stores the rates it computes as well as their conversion, or, after a single
-    /// composition of two operands in q̇ form (Eq. 8, 11: no rates computed), converts
-    /// what it wrote (rates()).
+    /// 21 + 20 are unused: not written, may be null). Only the last pass (or the first,
+    /// when it is alone) differs from MovingFrameChain's: it stores the rates it computes
+    /// as well as their conversion, or, after a single composition of two operands in
+    /// q̇ form (Eq. 8, 11: no rates computed), converts what it wrote (rates()).
     struct MovingFrameRatesChain : MovingFrameChain {
         static constexpr std::size_t outs = 42;
         static void first(const Operand<T>& op, T* const* dst, std::size_t n, bool alone) {
             if (!alone) return MovingFrameChain::first(op, dst, n, false);
             with_kind(kind_of(op), [&](auto op_kind) {
-                with_flags([&](auto inv, auto state, auto full) { rates_first<op_kind, inv, state, full>(op, dst, n); },
-                           op.inverted, dst[0] != nullptr, dst[21] != nullptr);
+                with_flags([&](auto inv, auto state) { rates_first<op_kind, inv, state>(op, dst, n); }, op.inverted,
+                           dst[0] != nullptr);
             });
         }
         static void pass(Acc kind, const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n,
@@ -467,53 +464,41 @@ struct Kernels {
             if (!last) return MovingFrameChain::pass(kind, acc, op, dst, n, false);
             if (dst[0] != nullptr && kind != Acc::rates && !op.rates) {
                 MovingFrameChain::pass(kind, acc, op, dst, n, true);
-                return with_flags([&](auto full) { to_rates<full>(dst, n); }, dst[21] != nullptr);
+                return to_rates(dst, n);
             }
             with_kind(kind, [&](auto acc_kind) {
                 with_kind(kind_of(op), [&](auto op_kind) {
-                    with_flags([&](auto inv, auto state,
-                                   auto full) { rates_pass<acc_kind, op_kind, inv, state, full>(acc, op, dst, n); },
-                               op.inverted, dst[0] != nullptr, dst[21] != nullptr);
+                    with_flags([&](auto inv, auto state) { rates_pass<acc_kind, op_kind, inv, state>(acc, op, dst, n); },
+                               op.inverted, dst[0] != nullptr);
                 });
             });
         }
     };
-    /// The rates form into out (the moving-frame layout): all of it, or only ω and α.
-    template <bool Full>
-    TFRAME_DETAIL_FORCE_INLINE static void keep_rates(T* const* out, std::size_t i, const MovingRates<S>& m) {
-        if constexpr (Full) {
-            store_rates(out, i, m);
-        } else {
-            store3(out + layout::rot_dt, i, m.rot.w);
-            store3(out + layout::rot_dtdt, i, m.rot.al);
-        }
-    }
     /// dst[21 + ·] = the rates form of the running result after op, dst[0, 21) its q̇, q̈ (State).
-    template <Acc K, Acc Op, bool Inv, bool State, bool Full>
+    template <Acc K, Acc Op, bool Inv, bool State>
     static void rates_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
         for (std::size_t i = 0; i < n; i += W) {
             const MovingRates<S> r = chain_step<K, Op, Inv>(acc, op, i);
-            keep_rates<Full>(dst + 21, i, r);
+            store_rates(dst + 21, i, r);
             if constexpr (State) store_state(dst, i, derivatives(r));
         }
     }
     /// dst[0, 21) = op or !op as moving_first writes it (State), dst[21 + ·] its rates form.
-    template <Acc Op, bool Inv, bool State, bool Full>
+    template <Acc Op, bool Inv, bool State>
     static void rates_first(const Operand<T>& op, T* const* dst, std::size_t n) {
         for (std::size_t i = 0; i < n; i += W) {
             const MovingState<S> f = moving_state<Op>(op, i);
             const MovingState<S> x = Inv ? invert(f, rotmat(f.rot.q)) : f;
             if constexpr (State) store_state(dst, i, x);
-            keep_rates<Full>(dst + 21, i, Op == Acc::rates && !Inv ? load_rates(op, i) : rates(x));
+            store_rates(dst + 21, i, Op == Acc::rates && !Inv ? load_rates(op, i) : rates(x));
         }
     }
     /// dst[21 + ·] = the rates form of the q̇, q̈ in dst[0, 21).
-    template <bool Full>
     static void to_rates(T* const* dst, std::size_t n) {
         Operand<T> x{};
         for (std::size_t k = 0; k < 21; ++k) x.comp[k] = dst[k];
         x.index_mask = ~std::size_t(0);
-        for (std::size_t i = 0; i < n; i += W) keep_rates<Full>(dst + 21, i, running<Acc::moving>(x, i));
+        for (std::size_t i = 0; i < n; i += W) store_rates(dst + 21, i, running<Acc::moving>(x, i));
     }
 
     // ---- the entry points (KernelTable) ----

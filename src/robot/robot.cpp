@@ -11,12 +11,7 @@
 //   X_c = [tip >>] J_c >> X_p          (X_top = identity: X_c = [tip >>] J_c)
 //
 // with the batch engine's >> on views of the block (one fused pass, the block in
-// cache). A link whose X later steps read also keeps X in rates form (ω, α: the form the
-// chain composes in, Operand::rates) in a block scratch, written by the same pass that
-// writes its q̇, q̈ form (run_chain_moving_frames_rates), and read so by its children:
-// X_p is never converted back from q̇, q̈, and a link that is neither a result nor read
-// after the sweep is kept in rates form only. Blocks run on TBB's threads, each with
-// thread-local scratch batches.
+// cache). Blocks run on TBB's threads, each with thread-local scratch batches.
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
@@ -92,16 +87,13 @@ void fill_constant(SoaRef<T, 21>& out, const MovingFrame<T>& f) {
 /// call that writes into existing storage allocates nothing after the first).
 template <class T>
 struct Scratch {
-    /// Joint frames, links kept in q̇, q̈ form (read after the sweep) and in rates form
-    /// (read by later steps), and the views of one block's steps in both forms.
-    std::vector<MovingFrameBatch<T>> joints, slots, rates;
-    std::vector<MovingFrameBatchView<T>> views, rate_views;
+    std::vector<MovingFrameBatch<T>> joints, slots;
+    std::vector<MovingFrameBatchView<T>> views;
     /// The revolute joint (robot uid, link) whose constant components (pos = r_o, vel =
     /// acc = 0) joints[k] holds over its whole length, so its fills write only q, q̇, q̈.
     std::vector<std::pair<std::uint64_t, FrameId>> constants_of;
-    void ensure(std::size_t n_slots, std::size_t n_rates, std::size_t n_joints, std::size_t block) {
+    void ensure(std::size_t n_slots, std::size_t n_joints, std::size_t block) {
         while (slots.size() < n_slots) slots.emplace_back(block);
-        while (rates.size() < n_rates) rates.emplace_back(block);
         while (joints.size() < n_joints) joints.emplace_back(block);
         constants_of.resize(joints.size(), {0, 0});
     }
@@ -337,10 +329,9 @@ struct Robot<T>::Plan {
     struct Step {
         std::vector<FrameId> nodes;  ///< the link, then its fused ancestors, upwards
         std::vector<std::size_t> joints;  ///< the joint scratch of each moving one (in order)
-        std::ptrdiff_t base;         ///< the step read last (in rates form), or kTop
-        std::ptrdiff_t slot;         ///< scratch slot of the q̇ form when read after the sweep, or -1
+        std::ptrdiff_t base;         ///< the step read last, or kTop
+        std::ptrdiff_t slot;         ///< scratch slot, or -1 when written to an output
         std::ptrdiff_t out;          ///< output written directly, or -1
-        std::ptrdiff_t rates_slot;   ///< scratch slot of the rates form when later steps read it, or -1
     };
     enum class Kind { identity, direct, copy, relative, inverse };
     struct Output {
@@ -350,7 +341,7 @@ struct Robot<T>::Plan {
     FrameId top = 0;
     std::vector<Step> steps;
     std::vector<Output> outputs;
-    std::size_t slots = 0, rates_slots = 0;
+    std::size_t slots = 0;
     std::size_t joints = 0;  ///< joint scratch batches (the most moving links in one step)
 };
 
@@ -435,10 +426,9 @@ typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId 
         run[k] = par != none && fused[par] ? run[par] + 1 : 1;
         fused[k] = direct[k] < 0 && !pinned[k] && children[k] == 1 && run[k] < kMaxRun;
     }
-    // The steps (materialized links), each reading its first unfused ancestor in rates
-    // form. A step read after the sweep (pinned, not an output) has a q̇ slot of its own;
-    // a step later steps read has a rates slot, freed after its last reader, which takes
-    // it over when it needs one (in place: X = … >> X).
+    // The steps (materialized links), each reading its first unfused ancestor; slots
+    // are freed after their last reader, and a last reader not written to an output
+    // takes the slot over (in place: X = … >> X).
     std::vector<std::size_t> readers(nodes.size(), 0), base_of(nodes.size(), none);
     for (std::size_t k = 0; k < nodes.size(); ++k) {
         std::size_t b = parent_of(k);
@@ -446,7 +436,7 @@ typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId 
         base_of[k] = b;
         if (!fused[k] && b != none) ++readers[b];
     }
-    std::vector<std::ptrdiff_t> free_slots, rates_of(nodes.size(), -1), step_of(nodes.size(), -1);
+    std::vector<std::ptrdiff_t> free_slots, slot_of(nodes.size(), -1), step_of(nodes.size(), -1);
     for (std::size_t k = 0; k < nodes.size(); ++k) {
         if (fused[k]) continue;
         typename Plan::Step st;
@@ -466,21 +456,20 @@ typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId 
         const std::size_t b = base_of[k];
         st.base = b == none ? kTop : step_of[b];
         std::ptrdiff_t freed = -1;
-        if (b != none && --readers[b] == 0) freed = rates_of[b];
-        std::ptrdiff_t r = -1;
-        if (readers[k] > 0) {
+        if (b != none && --readers[b] == 0 && !pinned[b] && direct[b] < 0) freed = slot_of[b];
+        std::ptrdiff_t s = -1;
+        if (direct[k] < 0) {
             if (freed >= 0) {
-                r = freed, freed = -1;
+                s = freed, freed = -1;
             } else if (!free_slots.empty()) {
-                r = free_slots.back(), free_slots.pop_back();
+                s = free_slots.back(), free_slots.pop_back();
             } else {
-                r = std::ptrdiff_t(p.rates_slots++);
+                s = std::ptrdiff_t(p.slots++);
             }
         }
         if (freed >= 0) free_slots.push_back(freed);
-        rates_of[k] = r;
-        st.rates_slot = r;
-        st.slot = pinned[k] && direct[k] < 0 ? std::ptrdiff_t(p.slots++) : -1;
+        slot_of[k] = s;
+        st.slot = s;
         st.out = direct[k];
         step_of[k] = std::ptrdiff_t(p.steps.size());
         p.steps.push_back(std::move(st));
@@ -540,56 +529,27 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
     const std::size_t block = std::min(m, kBlock);
     const auto run_block = [&](std::size_t b) {
         Scratch<T>& sc = scratch<T>();
-        sc.ensure(p.slots, p.rates_slots, std::min(p.joints, kMaxJointScratch), kBlock);
+        sc.ensure(p.slots, std::min(p.joints, kMaxJointScratch), kBlock);
         const std::size_t i0 = b * kBlock;
         const std::size_t n = b + 1 == blocks ? m - i0 : kBlock;
         // The last block may be longer than the scratch (up to 2·kBlock − 1): in parts.
         for (std::size_t j0 = 0; j0 < n; j0 += block) {
             const std::size_t len = std::min(block, n - j0);
             const std::size_t at = i0 + j0;
-            // Per step (capacity kept): X in q̇, q̈ form (an output or a slot) and in rates
-            // form (a rates slot), each an empty view when the step has none.
-            std::vector<MovingFrameBatchView<T>>&x = sc.views, &xr = sc.rate_views;
-            x.clear(), xr.clear();
-            const MovingFrameBatchView<T> none(std::array<T*, 21>{}, 0);
+            std::vector<MovingFrameBatchView<T>>& x = sc.views;  // one per step (capacity kept)
+            x.clear();
             for (std::size_t k = 0; k < p.steps.size(); ++k) {
                 const auto& st = p.steps[k];
-                x.push_back(st.out >= 0    ? sub<T>(*out[std::size_t(st.out)], at, len)
-                            : st.slot >= 0 ? sub<T>(sc.slots[std::size_t(st.slot)], 0, len)
-                                           : none);
-                const bool qdot = st.out >= 0 || st.slot >= 0, keep = st.rates_slot >= 0;
+                x.push_back(st.out >= 0 ? sub<T>(*out[std::size_t(st.out)], at, len)
+                                        : sub<T>(sc.slots[std::size_t(st.slot)], 0, len));
+                MovingFrameBatchView<T>& dst = x.back();
                 const std::vector<Operand<T>>& o = ops[k];
-                // The rates form: where the chain also writes the q̇ form, only ω and α of
-                // its own (r, q, ṙ, r̈ are the q̇ form's); otherwise all of it.
-                const bool lean = keep && qdot && o.size() > 1;
-                std::array<T*, 21> rates_arrays{};
-                if (keep)
-                    for (std::size_t c = 0; c < 21; ++c)
-                        rates_arrays[c] = lean && !detail::layout::rates_own(c)
-                                              ? x.back().component(c)
-                                              : sc.rates[std::size_t(st.rates_slot)].component(c);
-                xr.push_back(keep ? MovingFrameBatchView<T>(rates_arrays, len) : none);
-                MovingFrameBatchView<T>&dst = x.back(), &dst_rates = xr.back();
-                if (!qdot && !keep) continue;  // (nobody reads it: not planned)
-                if (o.size() == 1 && o[0].single) {  // a fixed link of top: at rest, ω = α = 0 in both forms
-                    const MovingFrame<T> f(o[0].frame);
-                    if (qdot) fill_constant<T>(dst, f);
-                    if (keep) fill_constant<T>(dst_rates, f);
+                if (o.size() == 1 && o[0].single) {  // a fixed link of top
+                    fill_constant<T>(dst, MovingFrame<T>(o[0].frame));
                     continue;
                 }
                 if (o.size() == 1) {  // a joint of top: its frame is the result
-                    const Edge& e = edges_[st.nodes[0]];
-                    if (!keep) {
-                        fill_joint(e, s, at, len, dst);
-                        continue;
-                    }
-                    // In rates form, and converted by the chain kernel (one operand) when wanted.
-                    fill_joint(e, s, at, len, dst_rates, false, true);
-                    if (qdot) {
-                        detail::Operand<T> j = detail::to_operand(detail::step_of(dst_rates));
-                        j.rates = true;
-                        detail::run_chain_moving_frames(&j, 1, dst.components(), len);
-                    }
+                    fill_joint(edges_[st.nodes[0]], s, at, len, dst);
                     continue;
                 }
                 std::size_t jn = 0;
@@ -615,31 +575,21 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
                         fill_joint(e, s, at, len, j, e.type != JointType::prismatic, true);
                     }
                 // dst = o[0] >> o[1] >> …: one chain of the batch engine (the kernel of its
-                // >>), the joints and the base given in rates form (ω, α: no q̇, q̈ to fill
-                // and convert). dst_rates may be exactly the base's (in place), which the
-                // chain allows.
+                // >>), the joints given in rates form (ω, α: no q̇, q̈ to fill and convert).
+                // dst may be exactly the base (in place), which the chain allows.
                 detail::Operand<T> chain[detail::kMaxOperands];
                 std::size_t joint = 0;
                 for (std::size_t q = 0; q < o.size(); ++q) {
                     if (o[q].single) {
                         chain[q] = detail::to_operand(o[q].step);
                     } else if (o[q].base) {
-                        chain[q] = detail::to_operand(detail::step_of(xr[std::size_t(st.base)]));
-                        chain[q].rates = true;
+                        chain[q] = detail::to_operand(detail::step_of(x[std::size_t(st.base)]));
                     } else {
                         chain[q] = detail::to_operand(detail::step_of(sub<T>(sc.joints[st.joints[joint++]], 0, len)));
                         chain[q].rates = true;
                     }
                 }
-                if (!keep) {
-                    detail::run_chain_moving_frames(chain, o.size(), dst.components(), len);
-                    continue;
-                }
-                T* both[42];
-                for (std::size_t c = 0; c < 21; ++c)
-                    both[c] = qdot ? dst.component(c) : nullptr,
-                    both[21 + c] = lean && !detail::layout::rates_own(c) ? nullptr : dst_rates.component(c);
-                detail::run_chain_moving_frames_rates(chain, o.size(), both, len);
+                detail::run_chain_moving_frames(chain, o.size(), dst.components(), len);
             }
             for (std::size_t k = 0; k < p.outputs.size(); ++k) {
                 const auto& o = p.outputs[k];

@@ -7,9 +7,7 @@
 // - the rates output is the rates form of that result, to rounding, and so is the rates
 //   output written alone (the q̇ output null);
 // - read back as a rates operand, it gives what the q̇ output gives as an operand;
-// - the two slots the form leaves unused are never written (they keep their NaN);
-// - with the q̇ output written, a rates output given only its ω and α arrays gets the
-//   same ω and α, and nothing else is written there.
+// - the two slots the form leaves unused are never written (they keep their NaN).
 // Every ISA path, 1 and 2 threads, float and double, sizes around the register widths,
 // the kernel's block (1 KiB per array) and the dispatcher's parallel split.
 #include <gtest/gtest.h>
@@ -75,29 +73,15 @@ template <class T>
     return matches(g, w, budget, log);
 }
 
-/// The 42 output arrays of run_chain_moving_frames_rates: q̇ form (or null), rates form
-/// (all of it, or only ω and α).
+/// The 42 output arrays of run_chain_moving_frames_rates: q̇ form (or null), rates form.
 template <class T>
-std::vector<T*> outputs(MovingFrameBatch<T>* qdot, MovingFrameBatch<T>& rates, bool full = true) {
+std::vector<T*> outputs(MovingFrameBatch<T>* qdot, MovingFrameBatch<T>& rates) {
     std::vector<T*> o(42, nullptr);
     for (std::size_t k = 0; k < 21; ++k) {
         if (qdot != nullptr) o[k] = qdot->component(k);
-        if (full || detail::layout::rates_own(k)) o[21 + k] = rates.component(k);
+        o[21 + k] = rates.component(k);
     }
     return o;
-}
-
-/// ω and α of two rates-form batches the same bits, and nothing else written in `lean`.
-template <class T>
-::testing::AssertionResult same_rates_only(const MovingFrameBatch<T>& lean, const MovingFrameBatch<T>& rates) {
-    for (std::size_t k = 0; k < 21; ++k)
-        for (std::size_t i = 0; i < rates.size(); ++i) {
-            const T g = lean.component(k)[i], w = rates.component(k)[i];
-            if (detail::layout::rates_own(k) ? std::memcmp(&g, &w, sizeof(T)) != 0 : !std::isnan(g))
-                return ::testing::AssertionFailure() << "element " << i << " component " << k << ": got " << g
-                                                     << (detail::layout::rates_own(k) ? ", want " + std::to_string(w) : ", want it unwritten");
-        }
-    return ::testing::AssertionSuccess();
 }
 
 TYPED_TEST(RatesOutput, GivesThePlainChainAndItsRatesForm) {
@@ -136,16 +120,12 @@ TYPED_TEST(RatesOutput, GivesThePlainChainAndItsRatesForm) {
             SCOPED_TRACE(c.name);
             const double u = kUlpPerMovingOperation * double(std::max<std::size_t>(c.ops, 1));
             for_each_config([&](Isa) {
-                B plain(n), got(n), got_lean(n), rates = nans<T>(n), alone = nans<T>(n), lean = nans<T>(n);
+                B plain(n), got(n), rates = nans<T>(n), alone = nans<T>(n);
                 detail::run_chain_moving_frames(c.chain.data(), c.chain.size(), plain.components(), n);
-                const std::vector<T*> both = outputs(&got, rates), only = outputs<T>(nullptr, alone),
-                                      thin = outputs(&got_lean, lean, false);
+                const std::vector<T*> both = outputs(&got, rates), only = outputs<T>(nullptr, alone);
                 detail::run_chain_moving_frames_rates(c.chain.data(), c.chain.size(), both.data(), n);
                 detail::run_chain_moving_frames_rates(c.chain.data(), c.chain.size(), only.data(), n);
-                detail::run_chain_moving_frames_rates(c.chain.data(), c.chain.size(), thin.data(), n);
                 EXPECT_TRUE(identical<T>(got, plain));
-                EXPECT_TRUE(identical<T>(got_lean, plain));
-                EXPECT_TRUE(same_rates_only(lean, rates));
                 EXPECT_TRUE(unused_untouched(rates));
                 EXPECT_TRUE(unused_untouched(alone));
                 const B want = rates_form(plain);
@@ -172,9 +152,6 @@ TYPED_TEST(RatesOutput, GivesThePlainChainAndItsRatesForm) {
             B written = nans<T>(n);
             written.component(rot_dt + 3)[n - 1] = T(0);
             EXPECT_FALSE(unused_untouched(written));
-            EXPECT_FALSE(same_rates_only(written, nans<T>(n)));  // a shared component written
-            written = nans<T>(n);
-            EXPECT_FALSE(same_rates_only(written, a));  // ω not the same
         }
     }
 }

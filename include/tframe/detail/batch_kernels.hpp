@@ -18,11 +18,6 @@ namespace tframe::detail {
 /// (a moving point is laid out like the origin part of a moving frame: pos, vel, acc).
 namespace layout {
 inline constexpr std::size_t pos = 0, rot = 3, vel = 7, rot_dt = 10, acc = 14, rot_dtdt = 17;
-/// Whether component k of the rates form (Operand::rates) is one of ω, α, which it does
-/// not share with the q̇, q̈ form (the others are r, q, ṙ, r̈, or unused).
-inline constexpr bool rates_own(std::size_t k) {
-    return (k >= rot_dt && k < rot_dt + 3) || (k >= rot_dtdt && k < rot_dtdt + 3);
-}
 }
 
 /// The most operands one chain (one fused pass) takes.
@@ -76,11 +71,8 @@ void run_chain_moving_frames(const Operand<T>* ops, std::size_t count, T* const*
 /// The same chain, its result also in rates form (as Operand::rates reads it), for a
 /// chain that later chains read: out[0..20] the result as run_chain_moving_frames writes
 /// it, bit for bit (all null: not written), out[21..41] the result in rates form
-/// (out[21 + 13] and out[21 + 20] unused: not written, may be null). With the q̇ form
-/// written, the components both forms share (r, q, ṙ, r̈: out[21 + k] for k < 10 and
-/// 14 <= k < 17) may all be null: then only ω and α are written in the rates form (a
-/// reader takes the rest from the q̇ form). Each output is disjoint from the inputs or
-/// exactly one of them.
+/// (out[21 + 13] and out[21 + 20] unused: not written, may be null). Each output is
+/// disjoint from the inputs or exactly one of them.
 template <class T>
 void run_chain_moving_frames_rates(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t n);
 
