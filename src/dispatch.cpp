@@ -151,9 +151,6 @@ constexpr std::size_t kSerialWork = std::size_t(1) << 16;
 /// The widest register in elements of any path (AVX-512 floats).
 constexpr std::size_t kMaxLanes = 16;
 
-/// The most output arrays of a kernel (a moving-frame chain with its rates form).
-constexpr std::size_t kMaxOutputs = 42;
-
 /// The inputs of a kernel call moved `shift` elements on (broadcast operands stay).
 template <class T>
 Operand<T> shifted(Operand<T> op, std::size_t shift) {
@@ -220,21 +217,19 @@ struct Prepared {
 /// elements the main pass did not cover are copied out after it. A batch shorter than
 /// one register (0 < n < W) is one register too: pad(n) points the body's inputs at
 /// padded copies, and the first n results are copied out. Every element is thus
-/// computed by the same instructions wherever it lies. A null output array is not
-/// written (the kernel is told so by a null array too).
+/// computed by the same instructions wherever it lies.
 template <class T, class Body, class Pad>
 void run(std::size_t n, std::size_t cost, std::size_t k_out, T* const* out, const Body& body, const Pad& pad) {
     const KernelTable<T>& simd = table_for<T>(active_isa());
     const std::size_t W = simd.lanes;
-    T scratch[kMaxOutputs][kMaxLanes];
-    T* tail_out[kMaxOutputs];
-    for (std::size_t k = 0; k < k_out; ++k) tail_out[k] = out[k] == nullptr ? nullptr : scratch[k];
+    T scratch[21][kMaxLanes];
+    T* tail_out[21];
+    for (std::size_t k = 0; k < k_out; ++k) tail_out[k] = scratch[k];
     if (n < W) {
         if (n == 0) return;
         pad(n);
         body(simd, 0, W, 0, tail_out);
-        for (std::size_t k = 0; k < k_out; ++k)
-            if (out[k] != nullptr) std::copy(scratch[k], scratch[k] + n, out[k]);
+        for (std::size_t k = 0; k < k_out; ++k) std::copy(scratch[k], scratch[k] + n, out[k]);
         return;
     }
     const std::size_t n_simd = n - n % W;
@@ -254,7 +249,7 @@ void run(std::size_t n, std::size_t cost, std::size_t k_out, T* const* out, cons
     if (n_simd < n) {
         const std::size_t first = n_simd - (n - W);  // scratch index of element n_simd
         for (std::size_t k = 0; k < k_out; ++k)
-            if (out[k] != nullptr) std::copy(scratch[k] + first, scratch[k] + W, out[k] + n_simd);
+            std::copy(scratch[k] + first, scratch[k] + W, out[k] + n_simd);
     }
 }
 
@@ -341,14 +336,6 @@ void run_chain_moving_frames(const Operand<T>* operands, std::size_t count, T* c
     run_chain(operands, count, nullptr, 16, 21, out, n, &KernelTable<T>::chain_moving_frames);
 }
 
-template <class T>
-void run_chain_moving_frames_rates(const Operand<T>* operands, std::size_t count, T* const* out, std::size_t n) {
-    T* o[42];
-    std::copy(out, out + 42, o);
-    o[21 + layout::rot_dt + 3] = o[21 + layout::rot_dtdt + 3] = nullptr;  // unused by the rates form: not written
-    run_chain(operands, count, nullptr, 16, 42, o, n, &KernelTable<T>::chain_moving_frames_rates);
-}
-
 #define TFRAME_INSTANTIATE_RUNNERS(T)                                                                        \
     template void run_transform_points<T>(const T*, const T* const*, T* const*, std::size_t);               \
     template void run_chain_points<T>(const Operand<T>&, const Operand<T>*, std::size_t, T* const*,         \
@@ -357,8 +344,7 @@ void run_chain_moving_frames_rates(const Operand<T>* operands, std::size_t count
                                              std::size_t);                                                  \
     template void run_outer_points<T>(const T*, std::size_t, const T* const*, std::size_t, T* const*);      \
     template void run_chain_frames<T>(const Operand<T>*, std::size_t, T* const*, std::size_t);              \
-    template void run_chain_moving_frames<T>(const Operand<T>*, std::size_t, T* const*, std::size_t);       \
-    template void run_chain_moving_frames_rates<T>(const Operand<T>*, std::size_t, T* const*, std::size_t);
+    template void run_chain_moving_frames<T>(const Operand<T>*, std::size_t, T* const*, std::size_t);
 TFRAME_INSTANTIATE_RUNNERS(float)
 TFRAME_INSTANTIATE_RUNNERS(double)
 

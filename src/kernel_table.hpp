@@ -23,9 +23,6 @@ struct KernelTable {
                          std::size_t end);
     void (*chain_moving_frames)(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t begin,
                                 std::size_t end);
-    /// chain_moving_frames also writing the result in rates form (run_chain_moving_frames_rates).
-    void (*chain_moving_frames_rates)(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t begin,
-                                      std::size_t end);
 };
 
 /// The kernels of instruction set I, defined by src/arch/kernels.cpp compiled for I.

@@ -163,27 +163,17 @@ struct Kernels {
         }
     }
 
-    /// The output arrays of a chain: Chain::outs where the policy gives it (a null one is
-    /// not written), else Chain::comps.
-    template <class Chain>
-    static constexpr std::size_t outs_of() {
-        if constexpr (requires { Chain::outs; })
-            return Chain::outs;
-        else
-            return Chain::comps;
-    }
-
-    /// The one driver of the chains. Per block of Chain::block elements: the running
+    /// The one driver of the four chains. Per block of Chain::block elements: the running
     /// result starts as the source (Chain::from_source: points) or as the first operand,
     /// read in place unless it is inverted or alone (then Chain::first writes !X_0 or X_0
-    /// into the buffer, or into the output when it is alone: last); every further operand is
+    /// into the buffer, or into the output when it is alone); every further operand is
     /// one Chain::pass from the running result into the buffer, the last one into the
-    /// output. Chain::comps is the number of arrays of the running result and the output
-    /// (outs_of: of the output), Chain::op_comps(op) those an operand's passes read.
+    /// output. Chain::comps is the number of arrays of the running result and the output,
+    /// Chain::op_comps(op) those an operand's passes read.
     template <class Chain>
     static void chain(const Operand<T>* src, const Operand<T>* ops, std::size_t count, T* const* out,
                       std::size_t begin, std::size_t end) {
-        constexpr std::size_t C = Chain::comps, B = Chain::block, O = outs_of<Chain>();
+        constexpr std::size_t C = Chain::comps, B = Chain::block;
         T buf[C][B];
         T* buf_out[C];
         Operand<T> acc_buf{};
@@ -191,8 +181,8 @@ struct Kernels {
         acc_buf.index_mask = ~std::size_t(0);
         for (std::size_t blk = begin; blk < end; blk += B) {
             const std::size_t n = end - blk < B ? end - blk : B;
-            T* dst_out[O];
-            for (std::size_t k = 0; k < O; ++k) dst_out[k] = out[k] == nullptr ? nullptr : out[k] + blk;
+            T* dst_out[C];
+            for (std::size_t k = 0; k < C; ++k) dst_out[k] = out[k] + blk;
             const Operand<T>* rest = ops;
             std::size_t passes = count;
             Operand<T> first;
@@ -206,7 +196,7 @@ struct Kernels {
             Acc kind = kind_of(first);
             if constexpr (!Chain::from_source) {
                 if (first.inverted || passes == 0) {
-                    Chain::first(first, passes == 0 ? dst_out : buf_out, n, passes == 0);
+                    Chain::first(first, passes == 0 ? dst_out : buf_out, n);
                     acc = &acc_buf;
                     kind = Acc::moving;
                 }
@@ -286,7 +276,7 @@ struct Kernels {
         static constexpr std::size_t comps = 7, block = kBlock;
         static constexpr bool from_source = false;
         static std::size_t op_comps(const Operand<T>&) { return 7; }
-        static void first(const Operand<T>& op, T* const* dst, std::size_t n, bool) {
+        static void first(const Operand<T>& op, T* const* dst, std::size_t n) {
             with_flags([&](auto inv) { pose_first<inv>(op, dst, n); }, op.inverted);
         }
         static void pass(Acc, const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n, bool) {
@@ -425,7 +415,7 @@ struct Kernels {
         static constexpr std::size_t comps = 21, block = kMovingBlock;
         static constexpr bool from_source = false;
         static std::size_t op_comps(const Operand<T>& op) { return frame_comps(op); }
-        static void first(const Operand<T>& op, T* const* dst, std::size_t n, bool) {
+        static void first(const Operand<T>& op, T* const* dst, std::size_t n) {
             with_kind(kind_of(op), [&](auto op_kind) {
                 with_flags([&](auto inv) { moving_first<op_kind, inv>(op, dst, n); }, op.inverted);
             });
@@ -441,65 +431,6 @@ struct Kernels {
             });
         }
     };
-
-    /// The same chain, also giving its result in rates form, as a later chain reads it
-    /// (Operand::rates): the robots keep every parent so (src/robot/robot.cpp). Output
-    /// arrays: [0, 21) the result as MovingFrameChain writes it (bit for bit), or all null
-    /// (not written); [21, 42) the same result in rates form (store_rates; 21 + 13 and
-    /// 21 + 20 are unused: not written, may be null). Only the last pass (or the first,
-    /// when it is alone) differs from MovingFrameChain's: it stores the rates it computes
-    /// as well as their conversion, or, after a single composition of two operands in
-    /// q̇ form (Eq. 8, 11: no rates computed), converts what it wrote (rates()).
-    struct MovingFrameRatesChain : MovingFrameChain {
-        static constexpr std::size_t outs = 42;
-        static void first(const Operand<T>& op, T* const* dst, std::size_t n, bool alone) {
-            if (!alone) return MovingFrameChain::first(op, dst, n, false);
-            with_kind(kind_of(op), [&](auto op_kind) {
-                with_flags([&](auto inv, auto state) { rates_first<op_kind, inv, state>(op, dst, n); }, op.inverted,
-                           dst[0] != nullptr);
-            });
-        }
-        static void pass(Acc kind, const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n,
-                         bool last) {
-            if (!last) return MovingFrameChain::pass(kind, acc, op, dst, n, false);
-            if (dst[0] != nullptr && kind != Acc::rates && !op.rates) {
-                MovingFrameChain::pass(kind, acc, op, dst, n, true);
-                return to_rates(dst, n);
-            }
-            with_kind(kind, [&](auto acc_kind) {
-                with_kind(kind_of(op), [&](auto op_kind) {
-                    with_flags([&](auto inv, auto state) { rates_pass<acc_kind, op_kind, inv, state>(acc, op, dst, n); },
-                               op.inverted, dst[0] != nullptr);
-                });
-            });
-        }
-    };
-    /// dst[21 + ·] = the rates form of the running result after op, dst[0, 21) its q̇, q̈ (State).
-    template <Acc K, Acc Op, bool Inv, bool State>
-    static void rates_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
-        for (std::size_t i = 0; i < n; i += W) {
-            const MovingRates<S> r = chain_step<K, Op, Inv>(acc, op, i);
-            store_rates(dst + 21, i, r);
-            if constexpr (State) store_state(dst, i, derivatives(r));
-        }
-    }
-    /// dst[0, 21) = op or !op as moving_first writes it (State), dst[21 + ·] its rates form.
-    template <Acc Op, bool Inv, bool State>
-    static void rates_first(const Operand<T>& op, T* const* dst, std::size_t n) {
-        for (std::size_t i = 0; i < n; i += W) {
-            const MovingState<S> f = moving_state<Op>(op, i);
-            const MovingState<S> x = Inv ? invert(f, rotmat(f.rot.q)) : f;
-            if constexpr (State) store_state(dst, i, x);
-            store_rates(dst + 21, i, Op == Acc::rates && !Inv ? load_rates(op, i) : rates(x));
-        }
-    }
-    /// dst[21 + ·] = the rates form of the q̇, q̈ in dst[0, 21).
-    static void to_rates(T* const* dst, std::size_t n) {
-        Operand<T> x{};
-        for (std::size_t k = 0; k < 21; ++k) x.comp[k] = dst[k];
-        x.index_mask = ~std::size_t(0);
-        for (std::size_t i = 0; i < n; i += W) store_rates(dst + 21, i, running<Acc::moving>(x, i));
-    }
 
     // ---- the entry points (KernelTable) ----
 
@@ -519,14 +450,10 @@ struct Kernels {
                                     std::size_t end) {
         chain<MovingFrameChain>(nullptr, ops, count, out, begin, end);
     }
-    static void chain_moving_frames_rates(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t begin,
-                                          std::size_t end) {
-        chain<MovingFrameRatesChain>(nullptr, ops, count, out, begin, end);
-    }
 
     static KernelTable<T> table(Isa isa) {
         return {isa, W, &transform_points, &chain_points, &chain_moving_points, &chain_frames,
-                &chain_moving_frames, &chain_moving_frames_rates};
+                &chain_moving_frames};
     }
 };
 

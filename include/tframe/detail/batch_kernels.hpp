@@ -34,8 +34,8 @@ struct Operand {
     bool inverted;
     /// A moving operand in rates form: comp[10..12] hold ω and comp[17..19] α of the frame
     /// relative to its parent, in the parent's axes (RotationRates of detail/kinematics.hpp),
-    /// instead of q̇ and q̈ (comp[13], comp[20] unused). Read by run_chain_moving_frames(_rates)
-    /// only; the robots' joint frames, and the parents they keep, are given so (src/robot/).
+    /// instead of q̇ and q̈ (comp[13], comp[20] unused). Read by run_chain_moving_frames
+    /// only; the robots' joint frames are given so (src/robot/).
     bool rates = false;
     /// Set by the dispatcher: element i of component k is comp[k][i & index_mask]; a
     /// broadcast operand is expanded to a register's width with index_mask = 0, so the
@@ -68,13 +68,6 @@ void run_chain_frames(const Operand<T>* ops, std::size_t count, T* const* out, s
 /// A chain of moving frames (21 output components).
 template <class T>
 void run_chain_moving_frames(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t n);
-/// The same chain, its result also in rates form (as Operand::rates reads it), for a
-/// chain that later chains read: out[0..20] the result as run_chain_moving_frames writes
-/// it, bit for bit (all null: not written), out[21..41] the result in rates form
-/// (out[21 + 13] and out[21 + 20] unused: not written, may be null). Each output is
-/// disjoint from the inputs or exactly one of them.
-template <class T>
-void run_chain_moving_frames_rates(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t n);
 
 #define TFRAME_DECLARE_RUNNERS(T)                                                                              \
     extern template void run_transform_points<T>(const T*, const T* const*, T* const*, std::size_t);          \
@@ -84,8 +77,7 @@ void run_chain_moving_frames_rates(const Operand<T>* ops, std::size_t count, T* 
                                                     T* const*, std::size_t);                                  \
     extern template void run_outer_points<T>(const T*, std::size_t, const T* const*, std::size_t, T* const*); \
     extern template void run_chain_frames<T>(const Operand<T>*, std::size_t, T* const*, std::size_t);         \
-    extern template void run_chain_moving_frames<T>(const Operand<T>*, std::size_t, T* const*, std::size_t);  \
-    extern template void run_chain_moving_frames_rates<T>(const Operand<T>*, std::size_t, T* const*, std::size_t);
+    extern template void run_chain_moving_frames<T>(const Operand<T>*, std::size_t, T* const*, std::size_t);
 TFRAME_DECLARE_RUNNERS(float)
 TFRAME_DECLARE_RUNNERS(double)
 #undef TFRAME_DECLARE_RUNNERS
