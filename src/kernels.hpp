@@ -135,8 +135,13 @@ struct Kernels {
     // Block lengths, in elements: 1 KiB per array for moving frames (a pass streams 63
     // arrays; their blocks must stay in L1), 4 KiB for the others (fewer arrays; longer
     // blocks spread the per-block set-up; docs/performance.md, "What moved the numbers").
+    // A chain that needs no block buffer (one pass, its first operand read in place) takes
+    // Chain::unbuffered_block: 16 KiB per array for a single moving composition, whose two
+    // loops each then stream their arrays four times longer before switching (+5–9 % at
+    // N = 10³, +20–30 % at 10⁵–10⁶ over 1 KiB; docs/performance.md, "The composition target").
     static constexpr std::size_t kMovingBlock = 1024 / sizeof(T);
     static constexpr std::size_t kBlock = 4096 / sizeof(T);
+    static constexpr std::size_t kLongBlock = 16384 / sizeof(T);
 
     /// An operand moved on by `shift` elements (broadcasts stay), for one block; its
     /// first `comps` components are the ones used (all set).
@@ -168,8 +173,9 @@ struct Kernels {
     /// read in place unless it is inverted or alone (then Chain::first writes !X_0 or X_0
     /// into the buffer, or into the output when it is alone); every further operand is
     /// one Chain::pass from the running result into the buffer, the last one into the
-    /// output. Chain::comps is the number of arrays of the running result and the output,
-    /// Chain::op_comps(op) those an operand's passes read.
+    /// output. A chain that never writes the buffer runs in blocks of
+    /// Chain::unbuffered_block elements. Chain::comps is the number of arrays of the
+    /// running result and the output, Chain::op_comps(op) those an operand's passes read.
     template <class Chain>
     static void chain(const Operand<T>* src, const Operand<T>* ops, std::size_t count, T* const* out,
                       std::size_t begin, std::size_t end) {
@@ -179,8 +185,12 @@ struct Kernels {
         Operand<T> acc_buf{};
         for (std::size_t k = 0; k < C; ++k) acc_buf.comp[k] = buf_out[k] = buf[k];
         acc_buf.index_mask = ~std::size_t(0);
-        for (std::size_t blk = begin; blk < end; blk += B) {
-            const std::size_t n = end - blk < B ? end - blk : B;
+        // The buffer is written by every pass but the last, and by an inverted first operand
+        // that is not alone.
+        const bool buffered = Chain::from_source ? count > 1 : count > 2 || (count == 2 && ops[0].inverted);
+        const std::size_t len = buffered ? B : Chain::unbuffered_block;
+        for (std::size_t blk = begin; blk < end; blk += len) {
+            const std::size_t n = end - blk < len ? end - blk : len;
             T* dst_out[C];
             for (std::size_t k = 0; k < C; ++k) dst_out[k] = out[k] + blk;
             const Operand<T>* rest = ops;
@@ -224,7 +234,7 @@ struct Kernels {
         }
     }
     struct PointChain {
-        static constexpr std::size_t comps = 3, block = kBlock;
+        static constexpr std::size_t comps = 3, block = kBlock, unbuffered_block = kBlock;
         static constexpr bool from_source = true;
         static std::size_t op_comps(const Operand<T>&) { return 7; }
         static void pass(Acc, const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n, bool) {
@@ -247,7 +257,7 @@ struct Kernels {
         }
     }
     struct MovingPointChain {
-        static constexpr std::size_t comps = 9, block = kMovingBlock;
+        static constexpr std::size_t comps = 9, block = kMovingBlock, unbuffered_block = kMovingBlock;
         static constexpr bool from_source = true;
         static std::size_t op_comps(const Operand<T>& op) { return frame_comps(op); }
         static void pass(Acc, const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n, bool) {
@@ -273,7 +283,7 @@ struct Kernels {
         }
     }
     struct FrameChain {
-        static constexpr std::size_t comps = 7, block = kBlock;
+        static constexpr std::size_t comps = 7, block = kBlock, unbuffered_block = kBlock;
         static constexpr bool from_source = false;
         static std::size_t op_comps(const Operand<T>&) { return 7; }
         static void first(const Operand<T>& op, T* const* dst, std::size_t n) {
@@ -359,8 +369,9 @@ struct Kernels {
     static void moving_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
         if constexpr (K != Acc::rates && Op != Acc::rates && !OutRates) {
             constexpr bool AccMoving = K == Acc::moving, OpMoving = Op == Acc::moving;
-            // Two loops over the block (it is in L1): each iteration is short enough that
-            // the out-of-order window holds several, and their dependency chains overlap.
+            // Two loops over the block (in L2 at 16 KiB per array: the second loop reads the
+            // right operand's rotation again): each iteration is short enough that the
+            // out-of-order window holds several, and their dependency chains overlap.
             for (std::size_t i = 0; i < n; i += W) {
                 const MovingState<S> f = state<OpMoving>(op, i);
                 const PointState<S> a = origin<AccMoving>(acc, i);
@@ -412,7 +423,7 @@ struct Kernels {
     /// A chain of moving frames: the running result stays in the block buffer in rates
     /// form from the first pass to the last, which converts back (moving_pass).
     struct MovingFrameChain {
-        static constexpr std::size_t comps = 21, block = kMovingBlock;
+        static constexpr std::size_t comps = 21, block = kMovingBlock, unbuffered_block = kLongBlock;
         static constexpr bool from_source = false;
         static std::size_t op_comps(const Operand<T>& op) { return frame_comps(op); }
         static void first(const Operand<T>& op, T* const* dst, std::size_t n) {

@@ -88,6 +88,7 @@ std::vector<std::size_t> all_sizes() {
             if (std::find(s.begin(), s.end(), n) == s.end()) s.push_back(n);
     s.push_back(1003);
     s.push_back(4099);  // several kernel blocks (1 KiB and 4 KiB per array) and a tail
+    s.push_back(4149);  // a 16 KiB block per array (the single moving composition's), part of another, a tail
     if (large_sizes()) s.push_back(1'000'003);
     return s;
 }
