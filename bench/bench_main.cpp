@@ -674,27 +674,29 @@ void register_paired() {
         }
         if (avx512 && n == 1000) {
             // The composition target's base (issue 15): the scalar algebra, one frame at a
-            // time, compiled with -march=native (bench/native_kernel.cpp).
-            reg("compose_moving_of_native_scalar_loop/t1" + sz(n), [=](benchmark::State& st) {
-                auto& a = cached<MovingFrameBatch<T>>("a", n, 4);
-                auto& b = cached<MovingFrameBatch<T>>("b", n, 5);
-                auto& c = cached<MovingFrameBatch<T>>("c", n, 6);
-                std::vector<float> ra(kNativeRecord * n), rb(kNativeRecord * n), rc(kNativeRecord * n);
-                for (std::size_t i = 0; i < n; ++i)
-                    for (std::size_t k = 0; k < 21; ++k)
-                        ra[kNativeRecord * i + k] = a.component(k)[i], rb[kNativeRecord * i + k] = b.component(k)[i];
-                for (std::size_t i = 0; i < n; ++i) {
-                    const Mat3<float> Ra = a.get(i).rotmat(), Rb = b.get(i).rotmat();
-                    for (Eigen::Index k = 0; k < 9; ++k)
-                        ra[kNativeRecord * i + 21 + std::size_t(k)] = Ra(k / 3, k % 3),
-                                                       rb[kNativeRecord * i + 21 + std::size_t(k)] = Rb(k / 3, k % 3);
-                }
-                set_isa(best);
-                tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-                paired(st, 10 * n, 1.0, [&] { native_scalar_compose_moving(ra.data(), rb.data(), rc.data(), n); },
-                       [&] { c = a >> b; });
-                benchmark::DoNotOptimize(rc.data());
-            });
+            // time, compiled with -march=native (bench/native_kernel.cpp); also at N = 128,
+            // where a, b and c (32 KB) fit in L1 (not a target row).
+            for (std::size_t m : {std::size_t(128), n})
+                reg("compose_moving_of_native_scalar_loop/t1" + sz(m), [=](benchmark::State& st) {
+                    auto& a = cached<MovingFrameBatch<T>>("a", m, 4);
+                    auto& b = cached<MovingFrameBatch<T>>("b", m, 5);
+                    auto& c = cached<MovingFrameBatch<T>>("c", m, 6);
+                    std::vector<float> ra(kNativeRecord * m), rb(kNativeRecord * m), rc(kNativeRecord * m);
+                    for (std::size_t i = 0; i < m; ++i)
+                        for (std::size_t k = 0; k < 21; ++k)
+                            ra[kNativeRecord * i + k] = a.component(k)[i], rb[kNativeRecord * i + k] = b.component(k)[i];
+                    for (std::size_t i = 0; i < m; ++i) {
+                        const Mat3<float> Ra = a.get(i).rotmat(), Rb = b.get(i).rotmat();
+                        for (Eigen::Index k = 0; k < 9; ++k)
+                            ra[kNativeRecord * i + 21 + std::size_t(k)] = Ra(k / 3, k % 3),
+                                                           rb[kNativeRecord * i + 21 + std::size_t(k)] = Rb(k / 3, k % 3);
+                    }
+                    set_isa(best);
+                    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+                    paired(st, 10 * m, 1.0, [&] { native_scalar_compose_moving(ra.data(), rb.data(), rc.data(), m); },
+                           [&] { c = a >> b; });
+                    benchmark::DoNotOptimize(rc.data());
+                });
         }
         if (avx512) {
             reg("points_portable_of_native" + sz(n), [=](benchmark::State& st) {
