@@ -156,7 +156,6 @@ private:
     // The same buckets for the vectorized lookup (lookup_.size() − 1 of them).
     std::vector<detail::traj::LookupBucket> lookup_buckets_;
     double bucket_scale_ = 0;
-    double longest_segment_ = 0;  // the largest t_k+1 − t_k
     Interp interp_;
     Extrapolation extrapolation_;
 

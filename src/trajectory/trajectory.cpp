@@ -324,7 +324,6 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
         lookup_[b] = std::min<std::size_t>(std::size_t(std::max<std::ptrdiff_t>(it - times_.begin() - 1, 0)), N - 1);
     }
     lookup_[buckets] = N - 1;
-    longest_segment_ = *std::max_element(h.begin(), h.end());
     lookup_buckets_.resize(buckets);
     for (std::size_t b = 0; b < buckets; ++b) {
         const std::size_t k = lookup_[b];
@@ -482,16 +481,11 @@ void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motio
             // A block whose times all lie where the first one's record holds (sorted,
             // dense times: a scan) takes that record, broadcast, and s = t − t_k for
             // every sample, exactly as resolve() gives it. (The last time first:
-            // unsorted blocks stop there; before that, without reading memory, first
-            // and last times inside the trajectory and farther apart than its longest
-            // segment. Either way of going on gives the same bits.)
-            const double first_t = tb[0], last = tb[count - 1];
-            const bool apart = std::abs(last - first_t) > longest_segment_ && first_t >= times_[0] &&
-                               first_t <= times_[N] && last >= times_[0] && last <= times_[N];
-            const Resolved rl = apart ? Resolved{0, 0.0} : resolve(first_t);
+            // unsorted blocks stop there.)
+            const Resolved rl = resolve(tb[0]);
             const TimeRange span = times_of(rl.record);
-            const bool one_segment =
-                !apart && last >= span.lo && last < span.hi && all_within(tb, count, span.lo, span.hi);
+            const double last = tb[count - 1];
+            const bool one_segment = last >= span.lo && last < span.hi && all_within(tb, count, span.lo, span.hi);
             if (one_segment) {
                 idx[0] = offset(rl.record);
                 if (rl.record < N) {
