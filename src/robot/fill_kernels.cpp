@@ -19,6 +19,13 @@ namespace tframe::detail {
 
 namespace {
 
+/// (−1)^⌊n/2⌋ / n!: the n-th Taylor coefficient of sin (n odd) or cos (n even) at 0.
+constexpr double taylor(int n) {
+    double f = 1;
+    for (int k = 2; k <= n; ++k) f *= k;
+    return ((n / 2) % 2 == 0 ? 1.0 : -1.0) / f;
+}
+
 /// The entry's lanes (load, store, width) and sin/cos: std:: on plain T; on registers, for
 /// x = θ/2 within ±π/2 (a joint within ±180°), sin and cos of h = x/2 (within ±π/4) by
 /// their Taylor series to the first term below half an ulp (h¹⁷ and h¹⁶ in double, h⁹ and
@@ -30,12 +37,6 @@ namespace {
 template <class T>
 struct FillOps : Lanes<T> {
     using S = typename Lanes<T>::S;
-    /// (−1)^⌊n/2⌋ / n!: the n-th Taylor coefficient of sin (n odd) or cos (n even) at 0.
-    static constexpr double taylor(int n) {
-        double f = 1;
-        for (int k = 2; k <= n; ++k) f *= k;
-        return ((n / 2) % 2 == 0 ? 1.0 : -1.0) / f;
-    }
     static void sincos(const S& x, S& s, S& c) {
         if constexpr (std::is_same_v<S, T>) {
             s = std::sin(x), c = std::cos(x);
