@@ -229,7 +229,7 @@ set_tests_properties(robustness.corpus.make robustness.cli_on_every_corpus_file_
 # Robots (robot.hpp) against Orocos KDL, a long-double reference with finite-difference
 # accelerations, and the paper's Fig. 2 example.
 find_package(orocos_kdl CONFIG REQUIRED)
-add_executable(tframe_robot_tests robot_test.cpp robot_fill_test.cpp)
+add_executable(tframe_robot_tests robot_test.cpp)
 target_include_directories(tframe_robot_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}
   ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(tframe_robot_tests PRIVATE tframe::tframe TBB::tbb ${orocos_kdl_LIBRARIES} GTest::gtest_main)

@@ -9,7 +9,6 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 #include <cmath>
-#include <numbers>
 #include <type_traits>
 
 #include "src/per_isa.hpp"
@@ -19,21 +18,8 @@ namespace tframe::detail {
 
 namespace {
 
-/// (−1)^⌊n/2⌋ / n!: the n-th Taylor coefficient of sin (n odd) or cos (n even) at 0.
-constexpr double taylor(int n) {
-    double f = 1;
-    for (int k = 2; k <= n; ++k) f *= k;
-    return ((n / 2) % 2 == 0 ? 1.0 : -1.0) / f;
-}
-
-/// The entry's lanes (load, store, width) and sin/cos: std:: on plain T; on registers, for
-/// x = θ/2 within ±π/2 (a joint within ±180°), sin and cos of h = x/2 (within ±π/4) by
-/// their Taylor series to the first term below half an ulp (h¹⁷ and h¹⁶ in double, h⁹ and
-/// h¹⁰ in float), then the double angle: sin x = 2 sin h cos h, cos x = cos²h − sin²h
-/// (about 25 instructions against xsimd's 63 per AVX2 register of doubles). A lane beyond
-/// ±π/2 (or a register with one) takes xsimd's sincos, lane by lane, so a sample's result
-/// does not depend on its neighbours. Accuracy against long double, every path:
-/// tests/robot_fill_test.cpp.
+/// The entry's lanes (load, store, width) and sin/cos: std:: on plain T, xsimd's on
+/// registers.
 template <class T>
 struct FillOps : Lanes<T> {
     using S = typename Lanes<T>::S;
@@ -41,19 +27,8 @@ struct FillOps : Lanes<T> {
         if constexpr (std::is_same_v<S, T>) {
             s = std::sin(x), c = std::cos(x);
         } else {
-            constexpr int odd = sizeof(T) == 4 ? 9 : 17, even = sizeof(T) == 4 ? 10 : 16;
-            const S h = x * S(T(0.5)), z = h * h;
-            S ps(T(taylor(odd))), pc(T(taylor(even)));
-            for (int n = odd - 2; n >= 3; n -= 2) ps = ps * z + S(T(taylor(n)));
-            for (int n = even - 2; n >= 2; n -= 2) pc = pc * z + S(T(taylor(n)));
-            const S sh = (h * z) * ps + h, ch = z * pc + S(T(1));
-            s = (sh + sh) * ch;
-            c = ch * ch - sh * sh;
-            const auto far = !(xsimd::abs(x) <= S(T(std::numbers::pi / 2)));
-            if (xsimd::any(far)) {
-                const auto sc = xsimd::sincos(x);
-                s = xsimd::select(far, sc.first, s), c = xsimd::select(far, sc.second, c);
-            }
+            const auto sc = xsimd::sincos(x);
+            s = sc.first, c = sc.second;
         }
     }
 };
