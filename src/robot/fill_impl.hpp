@@ -17,48 +17,46 @@
 namespace tframe::detail {
 namespace {
 
-/// The fill of one kind of joint (prismatic, or revolute with its constant components
-/// there or not, in rates form or not: template arguments, so the loop has no branch and
-/// its constants are broadcast once). Ops gives the lane type's width, load, store and
-/// sincos.
-template <class T, class S, class Ops, bool Prismatic, bool ConstantsThere, bool Rates>
-void fill_as(const JointFill<T>& j, const T* q, const T* qd, const T* qdd, std::size_t n, T* const* o) {
+/// Loads, stores and sin/cos of a lane type: Ops::width, load, store, sincos.
+template <class T, class S, class Ops>
+void fill_impl(const JointFill<T>& j, const T* q, const T* qd, const T* qdd, std::size_t n, T* const* o) {
     constexpr std::size_t W = Ops::width;
     const S mult(j.mult), off(j.off), half(T(0.5)), zero(T(0));
-    const V3<S> r{S(j.r[0]), S(j.r[1]), S(j.r[2])}, n3{S(j.axis[0]), S(j.axis[1]), S(j.axis[2])},
-        np{S(j.axis_parent[0]), S(j.axis_parent[1]), S(j.axis_parent[2])};
-    const Q4<S> qo{S(j.qo[0]), S(j.qo[1]), S(j.qo[2]), S(j.qo[3])};
     const auto one = [&](const T* pq, const T* pqd, const T* pqdd, T* const* out, std::size_t at) {
         const S th = mult * Ops::load(pq + at) + off, thd = mult * Ops::load(pqd + at), thdd = mult * Ops::load(pqdd + at);
         const auto st = [&](std::size_t k, const S& v) { Ops::store(out[k] + at, v); };
-        const auto st3 = [&](std::size_t k, const V3<S>& v) { st(k, v.x), st(k + 1, v.y), st(k + 2, v.z); };
-        const auto st4 = [&](std::size_t k, const Q4<S>& v) { st(k, v.w), st(k + 1, v.x), st(k + 2, v.y), st(k + 3, v.z); };
-        if constexpr (Prismatic) {
-            st3(layout::pos, r + th * np);
-            st4(layout::rot, qo);
-            st3(layout::vel, thd * np), st3(layout::acc, thdd * np);
+        if (j.prismatic) {
+            const S ax(j.axis_parent[0]), ay(j.axis_parent[1]), az(j.axis_parent[2]);
+            st(layout::pos, S(j.r[0]) + th * ax), st(layout::pos + 1, S(j.r[1]) + th * ay),
+                st(layout::pos + 2, S(j.r[2]) + th * az);
+            for (std::size_t k = 0; k < 4; ++k) st(layout::rot + k, S(j.qo[k]));
+            st(layout::vel, thd * ax), st(layout::vel + 1, thd * ay), st(layout::vel + 2, thd * az);
+            st(layout::acc, thdd * ax), st(layout::acc + 1, thdd * ay), st(layout::acc + 2, thdd * az);
             for (std::size_t k = 0; k < 4; ++k) st(layout::rot_dt + k, zero), st(layout::rot_dtdt + k, zero);
+            return;
+        }
+        S s, c;
+        Ops::sincos(half * th, s, c);
+        const V3<S> n3{S(j.axis[0]), S(j.axis[1]), S(j.axis[2])};
+        const Q4<S> qq = qmul(Q4<S>{S(j.qo[0]), S(j.qo[1]), S(j.qo[2]), S(j.qo[3])}, Q4<S>{c, s * n3.x, s * n3.y, s * n3.z});
+        if (!j.constants_there)
+            for (std::size_t k = 0; k < 3; ++k)
+                st(layout::pos + k, S(j.r[k])), st(layout::vel + k, zero), st(layout::acc + k, zero);
+        st(layout::rot, qq.w), st(layout::rot + 1, qq.x), st(layout::rot + 2, qq.y), st(layout::rot + 3, qq.z);
+        const auto st4 = [&](std::size_t k, const Q4<S>& v) { st(k, v.w), st(k + 1, v.x), st(k + 2, v.y), st(k + 3, v.z); };
+        const auto st3 = [&](std::size_t k, const V3<S>& v) { st(k, v.x), st(k + 1, v.y), st(k + 2, v.z); };
+        if (j.rates) {
+            const V3<S> np{S(j.axis_parent[0]), S(j.axis_parent[1]), S(j.axis_parent[2])};
+            st3(layout::rot_dt, thd * np), st3(layout::rot_dtdt, thdd * np);
         } else {
-            S s, c;
-            Ops::sincos(half * th, s, c);
-            const Q4<S> qq = qmul(qo, Q4<S>{c, s * n3.x, s * n3.y, s * n3.z});
-            if constexpr (!ConstantsThere) {
-                const V3<S> z3{zero, zero, zero};
-                st3(layout::pos, r), st3(layout::vel, z3), st3(layout::acc, z3);
-            }
-            st4(layout::rot, qq);
-            if constexpr (Rates) {
-                st3(layout::rot_dt, thd * np), st3(layout::rot_dtdt, thdd * np);
-            } else {
-                const V3<S> w = thd * n3, a = thdd * n3;
-                st4(layout::rot_dt, rot_dt_from(qq, w)), st4(layout::rot_dtdt, rot_dtdt_from(qq, w, a));
-            }
+            const V3<S> w = thd * n3, a = thdd * n3;
+            st4(layout::rot_dt, rot_dt_from(qq, w)), st4(layout::rot_dtdt, rot_dtdt_from(qq, w, a));
         }
     };
     std::size_t i = 0;
     for (; i + W <= n; i += W) one(q, qd, qdd, o, i);
     if (i < n) {  // the tail, padded to one register
-        const std::size_t rest = n - i;
+        const std::size_t r = n - i;
         alignas(64) T in[3][W] = {};
         alignas(64) T res[21][W];
         T* outp[21];
@@ -68,21 +66,10 @@ void fill_as(const JointFill<T>& j, const T* q, const T* qd, const T* qdd, std::
         for (std::size_t k = 0; k < 21; ++k) {
             const bool constant = k < layout::rot || (k >= layout::vel && k < layout::rot_dt) ||
                                   (k >= layout::acc && k < layout::rot_dtdt);
-            const bool unused = Rates && !Prismatic && (k == layout::rot_dt + 3 || k == layout::rot_dtdt + 3);
-            if (!(constant && ConstantsThere && !Prismatic) && !unused) std::copy(res[k], res[k] + rest, o[k] + i);
+            const bool unused = j.rates && !j.prismatic && (k == layout::rot_dt + 3 || k == layout::rot_dtdt + 3);
+            if (!(constant && j.constants_there && !j.prismatic) && !unused) std::copy(res[k], res[k] + r, o[k] + i);
         }
     }
-}
-
-/// fill.hpp's fill on lane type S: the joint's kind picks its loop.
-template <class T, class S, class Ops>
-void fill_impl(const JointFill<T>& j, const T* q, const T* qd, const T* qdd, std::size_t n, T* const* o) {
-    if (j.prismatic) return fill_as<T, S, Ops, true, false, false>(j, q, qd, qdd, n, o);
-    if (j.constants_there)
-        return j.rates ? fill_as<T, S, Ops, false, true, true>(j, q, qd, qdd, n, o)
-                       : fill_as<T, S, Ops, false, true, false>(j, q, qd, qdd, n, o);
-    return j.rates ? fill_as<T, S, Ops, false, false, true>(j, q, qd, qdd, n, o)
-                   : fill_as<T, S, Ops, false, false, false>(j, q, qd, qdd, n, o);
 }
 
 }  // namespace
