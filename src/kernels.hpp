@@ -137,8 +137,8 @@ struct Kernels {
     // blocks spread the per-block set-up; docs/performance.md, "What moved the numbers").
     // A chain that needs no block buffer (one pass, its first operand read in place) takes
     // Chain::unbuffered_block: 16 KiB per array for a single moving composition, whose two
-    // loops each then stream their arrays four times longer before switching (+5–9 % at
-    // N = 10³, +20–30 % at 10⁵–10⁶ over 1 KiB; docs/performance.md, "The composition target").
+    // loops each then stream their arrays 16 times longer before switching (against 1 KiB:
+    // +5–9 % at N = 10³, +30–36 % at 10⁵–10⁶; docs/performance.md, "The composition target").
     static constexpr std::size_t kMovingBlock = 1024 / sizeof(T);
     static constexpr std::size_t kBlock = 4096 / sizeof(T);
     static constexpr std::size_t kLongBlock = 16384 / sizeof(T);
