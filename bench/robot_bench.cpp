@@ -7,6 +7,10 @@
 //   pair/robot_ur5_tool_of_kdl/<type>/t<threads>/M:<m>        ratio = t_KDL / t_tframe
 //   pair/robot_ur5_tool_of_scalar_loop/<type>/t<threads>/M:<m> ratio = t_loop / t_tframe
 //   pair/robot_ur5_all_links_per_tool/<type>/t1/M:<m>          ratio = t_all / t_tool
+//   pair/robot_ur5_all_links_stores_per_tool/<type>/t1/M:<m>   ratio = t(the 8 links' 168
+//                                               output arrays rewritten in place by the
+//                                               memory probe, no arithmetic) / t_tool: the
+//                                               store roof of the row above (AVX-512 only)
 // Counters: base_ns, subject_ns, ratio, samples_per_s of the subject, and on the rows of
 // KDL and all links flop_per_sample (bench/flops.hpp: the subject's; all links also
 // base_flop_per_sample) and gflop_per_s = flop_per_sample × samples_per_s, for the roof.
@@ -27,6 +31,7 @@
 
 #include "bench/flops.hpp"
 #include "bench/paired.hpp"
+#include "bench/probes.hpp"
 #include "tframe/robot.hpp"
 
 namespace tframe::bench {
@@ -154,6 +159,19 @@ void register_type() {
                     st.counters["samples_per_s"] = double(m) / (st.counters["subject_ns"] * 1e-9);
                     st.counters["flop_per_sample"] = robot_flop_per_sample(6, false);
                     st.counters["base_flop_per_sample"] = robot_flop_per_sample(6, true);
+                });
+            // The store roof of all links: the 8 links' 168 arrays rewritten in place
+            // by the AVX-512 memory probe (no arithmetic), against the tool frame.
+            if (threads == 1 && isa_available(Isa::avx512))
+                reg("robot_ur5_all_links_stores_per_tool/" + tag, [=](benchmark::State& st) {
+                    Setup<T> x(m);
+                    std::vector<T*> arrays;
+                    for (MovingFrameBatch<T>& b : x.all)
+                        for (std::size_t k = 0; k < 21; ++k) arrays.push_back(b.component(k));
+                    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+                    paired(st, 20 * m, 1.0,
+                           [&] { probe_stream(arrays.data(), arrays.size(), arrays.data(), arrays.size(), m); },
+                           [&] { x.robot.forward(x.s, "tool0", x.out); });
                 });
         }
 }
