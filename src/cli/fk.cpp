@@ -108,8 +108,6 @@ constexpr const char* quantity_of(std::size_t c) {
     return c < 3 ? "position" : c < 7 ? "rotation" : c < 10 ? "velocity" : c < 13 ? "angular velocity"
                               : c < 16 ? "acceleration" : "angular acceleration";
 }
-template <class T>
-constexpr const char* kScalarName = std::is_same_v<T, float> ? "float" : "double";
 
 /// What each input column is.
 struct Column {
@@ -277,7 +275,7 @@ int run_fk(const FkOptions& o) {
                 for (std::size_t q = 0; q < 19; ++q)
                     if (!std::isfinite(v[q]))  // finite inputs whose products overflow T
                         throw FkError(o.joints + ":" + std::to_string(row_lines[i]) + ": the " + quantity_of(q) +
-                                      " of frame '" + o.frames[k] + "' overflows a " + kScalarName<T> +
+                                      " of frame '" + o.frames[k] + "' overflows a " + tframe::detail::scalar_name<T>() +
                                       " (the joint values are too large)");
                 for (const T x : v) sep(), tframe::cli::put_number(text, double(x));
             }

@@ -141,7 +141,7 @@ void write_rows(const Trajectory<T>& traj, TimesReader& times, TextSink& sink, P
                 {
                     std::string msg = times.at(lines[i]) + ": the " + quantity_of(k) + " at t = ";
                     put_number(msg, part[i]);
-                    throw std::runtime_error(msg + " overflows a " + (std::is_same_v<T, float> ? "float" : "double"));
+                    throw std::runtime_error(msg + " overflows a " + detail::scalar_name<T>());
                 }
             for (int k = 0; k < 20; ++k) {
                 put_number(text, row[k]);

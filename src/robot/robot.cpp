@@ -106,11 +106,6 @@ Scratch<T>& scratch() {
 
 constexpr std::ptrdiff_t kTop = -1;
 
-template <class T>
-std::string scalar_name() {
-    return std::is_same_v<T, float> ? "float" : "double";
-}
-
 }  // namespace
 
 // ---------------------------------------------------------------------------------
@@ -184,7 +179,7 @@ Robot<T>::Robot(const RobotDescription& d) : description_(d), uid_(next_uid()) {
         }
         // Finite in double, but maybe not in T (or composed: tip >> origin): never inf frames.
         if (!e.origin.pos().allFinite() || !e.tip.pos().allFinite())
-            throw fail("joint '" + j.name + "': its origin overflows a " + scalar_name<T>());
+            throw fail("joint '" + j.name + "': its origin overflows a " + detail::scalar_name<T>());
     }
     // One root.
     std::vector<FrameId> roots;
@@ -247,7 +242,7 @@ Robot<T>::Robot(const RobotDescription& d) : description_(d), uid_(next_uid()) {
         edges_[n].offset = T(off);
         if (!std::isfinite(edges_[n].multiplier) || !std::isfinite(edges_[n].offset))
             throw fail("mimic joint '" + edges_[n].joint +
-                       "': its multiplier and offset, composed along its masters, overflow a " + scalar_name<T>());
+                       "': its multiplier and offset, composed along its masters, overflow a " + detail::scalar_name<T>());
     }
     index_ = std::move(index);
 }

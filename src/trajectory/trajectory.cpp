@@ -312,7 +312,7 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
             throw std::invalid_argument("tframe::Trajectory: the " + std::string(j < 12 ? "position" : "rotation") +
                                         " spline of segment " + std::to_string(k) + " (t = " + num(times_[k]) + " to " +
                                         num(times_[k + 1]) + ") overflows a " +
-                                        (std::is_same_v<T, float> ? "float" : "double") +
+                                        detail::scalar_name<T>() +
                                         ": the poses are too far apart for their time step");
         }
     // Lookup: 4 buckets per segment.
@@ -456,7 +456,7 @@ void Trajectory<T>::check_times(std::span<const double> times, const char* fn, c
         if (i != none && !(finite(sample_at(times[i], false)) && finite(sample_at(times[i], true))))
             throw std::out_of_range(
                 where(i) + " cannot be extrapolated: the end segment continued that far overflows a " +
-                (std::is_same_v<T, float> ? "float" : "double") + " (extrapolation: " + policy + ")");
+                detail::scalar_name<T>() + " (extrapolation: " + policy + ")");
 }
 
 template <class T>

@@ -10,8 +10,15 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 namespace tframe::detail {
+
+/// "float" or "double": the scalar type T as messages name it.
+template <class T>
+constexpr const char* scalar_name() {
+    return std::is_same_v<T, float> ? "float" : "double";
+}
 
 /// Text taken from an input, for a message: at most `max` bytes, each byte outside
 /// printable ASCII written as \xHH, and "..." when cut, so that a message stays one short
