@@ -179,7 +179,8 @@ Robot<T>::Robot(const RobotDescription& d) : description_(d), uid_(next_uid()) {
         }
         // Finite in double, but maybe not in T (or composed: tip >> origin): never inf frames.
         if (!e.origin.pos().allFinite() || !e.tip.pos().allFinite())
-            throw fail("joint '" + j.name + "': its origin overflows a " + detail::scalar_name<T>());
+            throw fail("joint '" + j.name + "': its " + (e.origin.pos().allFinite() ? "tip" : "origin") +
+                       " overflows a " + detail::scalar_name<T>());
     }
     // One root.
     std::vector<FrameId> roots;
