@@ -44,6 +44,9 @@ const char* dtype_name() {
     return std::is_same_v<T, float> ? "float32" : "float64";
 }
 
+/// The name of h's Python type, for a TypeError's message.
+inline std::string type_name(py::handle h) { return py::str(py::type::handle_of(h).attr("__name__")); }
+
 /// A Python number as a double, else a TypeError naming `what` (pybind11's own cast error
 /// names neither the argument nor the type).
 inline double number_arg(py::handle h, const std::string& what) {
@@ -51,7 +54,7 @@ inline double number_arg(py::handle h, const std::string& what) {
         return h.cast<double>();
     } catch (const py::cast_error&) {
         throw py::type_error(what + " must be a number, got " +
-                             py::str(py::type::handle_of(h).attr("__name__")).cast<std::string>());
+                             type_name(h));
     }
 }
 
@@ -310,7 +313,7 @@ AnyFrame<U> any_frame(py::handle h, const char* where) {
     if (!try_frame<U, double>(h, f) && !try_frame<U, float>(h, f))
         throw py::type_error(std::string(where) + ": expected a tframe Frame, MovingFrame, FrameBatch or "
                                                   "MovingFrameBatch, got " +
-                             std::string(py::str(py::type::handle_of(h).attr("__name__"))));
+                             type_name(h));
     return std::move(*f);
 }
 

@@ -302,7 +302,7 @@ py::array outer_any(py::handle frames, py::handle points) {
 py::object view_any(py::handle h) {
     if (!py::isinstance<py::array>(h))
         throw py::type_error("tframe.Points.view: expected a numpy array of shape (3, N), got " +
-                             std::string(py::str(py::type::handle_of(h).attr("__name__"))));
+                             type_name(h));
     auto a = py::reinterpret_borrow<py::array>(h);
     if (py::isinstance<py::array_t<double>>(a)) return py::cast(make_view<double>(a));
     if (py::isinstance<py::array_t<float>>(a)) return py::cast(make_view<float>(a));

@@ -140,7 +140,7 @@ std::size_t joint_column(const tframe::JointStates<T>& s, py::handle joint) {
     if (py::isinstance<py::str>(joint)) return s.index(joint.cast<std::string>());
     if (!py::isinstance<py::int_>(joint))
         throw py::type_error("tframe.JointStates: a joint is a name (str) or a column (int), got " +
-                             std::string(py::str(py::type::handle_of(joint).attr("__name__"))));
+                             type_name(joint));
     const auto given = joint.cast<py::ssize_t>();
     const py::ssize_t j = given < 0 ? given + py::ssize_t(s.joint_count()) : given;
     if (j < 0)  // (the C++ check's message, for an index it cannot be given)
@@ -172,7 +172,7 @@ PyJointStates<T> new_states(py::object r, py::ssize_t samples) {
     const std::string where = "tframe.JointStates" + sfx<T>();
     if (!py::isinstance<Robot<T>>(r))
         throw py::type_error(where + ": robot must be a tframe.Robot" + sfx<T>() + " (" + dtype_name<T>() + "), got " +
-                             std::string(py::str(py::type::handle_of(r).attr("__name__"))));
+                             type_name(r));
     if (samples < 0) throw py::value_error(where + ": samples must be at least 0, got " + std::to_string(samples));
     return PyJointStates<T>{r, tframe::JointStates<T>(r.cast<const Robot<T>&>(), std::size_t(samples))};
 }
@@ -226,7 +226,7 @@ void bind_joint_states(py::module_& m) {
 std::string link_name(const py::handle& o, const std::string& what) {
     if (!py::isinstance<py::str>(o))
         throw py::type_error(what + " must be a link name (str), got " +
-                             py::str(py::type::handle_of(o).attr("__name__")).cast<std::string>());
+                             type_name(o));
     return o.cast<std::string>();
 }
 

@@ -118,12 +118,12 @@ std::vector<Frame<T>> poses_of(py::handle h) {
     const std::string frame = "tframe.Frame" + sfx<T>();
     if (!py::isinstance<py::iterable>(h))
         throw py::type_error("tframe.Trajectory" + sfx<T>() + ": poses must be a " + frame + "Batch or a list of " +
-                             frame + ", got " + py::str(py::type::handle_of(h).attr("__name__")).cast<std::string>());
+                             frame + ", got " + type_name(h));
     std::vector<Frame<T>> v;
     for (py::handle f : py::reinterpret_borrow<py::iterable>(h)) {
         if (!py::isinstance<Frame<T>>(f))  // (pybind11's cast error would say nothing of which or why)
             throw py::type_error("tframe.Trajectory" + sfx<T>() + ": poses[" + std::to_string(v.size()) + "] must be a " +
-                                 frame + ", got " + py::str(py::type::handle_of(f).attr("__name__")).cast<std::string>());
+                                 frame + ", got " + type_name(f));
         v.push_back(f.cast<Frame<T>>());
     }
     return v;
@@ -424,7 +424,7 @@ py::object deskew_any(Deskew op, py::handle points, py::handle point_times, py::
         return deskew_typed<float>(op, traj.cast<const PyTrajectory<float>&>(), points, point_times, sensor, t_ref,
                                    to_world, out);
     throw py::type_error(std::string(deskew_name(op)) + ": traj must be a tframe.Trajectory or Trajectory32, got " +
-                         std::string(py::str(py::type::handle_of(traj).attr("__name__"))));
+                         type_name(traj));
 }
 
 }  // namespace
