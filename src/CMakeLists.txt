@@ -14,7 +14,7 @@ add_library(tframe::tframe ALIAS tframe)
 # The instruction sets: the entries of TFRAME_ISA_LIST in include/tframe/isa.hpp, each
 # compiled with its flags below (an entry without flags is baseline code). Every file of
 # tframe_per_isa_sources is compiled once per entry with -DTFRAME_ARCH_ISA=<name>.
-set(tframe_per_isa_sources arch/kernels.cpp robot/fill_kernels.cpp trajectory/kernels.cpp)
+set(tframe_per_isa_sources arch/kernels.cpp robot/sweep_kernels.cpp trajectory/kernels.cpp)
 set(tframe_isa_flags_avx2 -mavx2 -mfma)
 set(tframe_isa_flags_avx512 -mavx512f -mfma)
 file(READ ${PROJECT_SOURCE_DIR}/include/tframe/isa.hpp tframe_isa_header)

@@ -392,11 +392,21 @@ template <class T>
 void expect_matches_reference(const Robot<T>& r, const std::string& what, std::size_t m, double tol) {
     JointStates<T> s(r, m);
     randomize(s, 11);
+    // Every link at once (each read back from its parent's output or kept in a slot), and
+    // each alone (its path in registers), relative to the root.
     const auto all = r.forward_all(s);
+    std::vector<MovingFrameBatch<T>> alone;
+    for (FrameId n = 0; n < r.frame_count(); ++n) alone.push_back(r.forward(s, r.tree().name(n)));
     const Reference ref{r.description(), r.root_name()};
-    for (std::size_t i = 0; i < m; i += std::max<std::size_t>(1, m / 40)) {
+    std::vector<std::size_t> at;
+    for (std::size_t i = 0; i < m; i += std::max<std::size_t>(1, m / 40)) at.push_back(i);
+    for (std::size_t i = m - std::min<std::size_t>(m, 3); i < m; ++i) at.push_back(i);  // the last register's tail
+    for (const std::size_t i : at) {
         const auto x = reference(ref, sample(r, s, i));
-        for (FrameId n = 0; n < r.frame_count(); ++n) compare(what, all[n], i, x.at(r.tree().name(n)), tol);
+        for (FrameId n = 0; n < r.frame_count(); ++n) {
+            compare(what + ", all links", all[n], i, x.at(r.tree().name(n)), tol);
+            compare(what + ", " + r.tree().name(n) + " alone", alone[n], i, x.at(r.tree().name(n)), tol);
+        }
     }
 }
 
@@ -439,10 +449,10 @@ std::string long_chain_urdf(std::size_t links, unsigned seed) {
     return o.str() + "</robot>";
 }
 
-/// Longer than one fused run of the plan (a run holds at most 7 links) and with more
-/// moving joints than the per-thread joint scratch (64, then shared): the tip alone (one
-/// path of fused runs), a list and every link match the long-double reference.
-TYPED_TEST(RobotTyped, LongChainsMatchTheReferenceThroughFusedRunsAndSharedScratch) {
+/// A 100-link chain (75 moving joints): the tip alone (one run of 100 links in
+/// registers), a list (a run read back from its first output) and every link (each read
+/// back from its parent's output) match the long-double reference.
+TYPED_TEST(RobotTyped, LongChainsMatchTheReferenceInOneRunAndLinkByLink) {
     using T = TypeParam;
     const auto r = parse_urdf<T>(long_chain_urdf(100, 21), "chain100.urdf");
     ASSERT_EQ(r.joint_count(), 75u);
@@ -464,8 +474,8 @@ TYPED_TEST(RobotTyped, LongChainsMatchTheReferenceThroughFusedRunsAndSharedScrat
     }
 }
 
-/// Every ISA path of this CPU (the joint fill and the batch kernels): the same
-/// reference, and the paths agree with each other to rounding.
+/// Every ISA path of this CPU (the sweep and the batch kernels): the same reference, for
+/// 300 samples (a block, whole registers and a partial last one on every path).
 TYPED_TEST(RobotTyped, EveryIsaPathMatchesTheReference) {
     using T = TypeParam;
     const Isa before = active_isa();

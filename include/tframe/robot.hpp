@@ -244,8 +244,6 @@ private:
     Plan plan(std::span<const FrameId> frames, FrameId base) const;
     void run(const JointStates<T>& s, const Plan& p, std::span<MovingFrameBatch<T>* const> out) const;
     void check_states(const JointStates<T>& s) const;
-    void fill_joint(const Edge& e, const JointStates<T>& s, std::size_t i0, std::size_t n, SoaRef<T, 21>& out,
-                    bool constants_there = false, bool rates = false) const;
 
     RobotDescription description_;
     FrameTree<T> tree_;
@@ -253,8 +251,6 @@ private:
     std::vector<Edge> edges_;             // by FrameId (the root's is unused)
     std::vector<std::uint32_t> depth_;    // by FrameId
     std::shared_ptr<const detail::JointIndex> index_;
-    /// Identifies this model's edges in the per-thread scratch (copies share it).
-    std::uint64_t uid_ = 0;
 };
 
 /// Joint positions, velocities and accelerations of one robot for M samples: one array

@@ -2,22 +2,25 @@
 // and the evaluation of frames over M samples with the batch engine.
 //
 // Evaluation. A request (frames relative to a base) becomes a Plan: the links on the
-// paths from the frames and the base up to their lowest common ancestor `top`, in
-// depth-first order, each with a scratch slot or an output. The samples are cut into
-// blocks of kBlock (fixed, so no result depends on the thread count; the last block
-// takes the remainder); for each block and link c with parent p:
+// paths from the frames and the base up to their lowest common ancestor `top`, depth
+// first, each written to an output, to a pinned scratch batch or nowhere. The samples
+// are cut into blocks of kBlock (fixed, so no result depends on the thread count; the
+// last block takes the remainder); for each block, one sweep (src/robot/sweep.hpp)
+// takes every register of samples through every link c with parent p:
 //
-//   J_c = the joint's MovingFrame for the block's samples (fill_joint)
 //   X_c = [tip >>] J_c >> X_p          (X_top = identity: X_c = [tip >>] J_c)
 //
-// with the batch engine's >> on views of the block (one fused pass, the block in
-// cache). Blocks run on TBB's threads, each with thread-local scratch batches.
+// J_c the joint's frame (or the fixed frame of a fixed joint), X_p in registers or in a
+// slot, every >> the batch chains' composition in rates form (compose() of
+// detail/kinematics.hpp). Frames relative to a base other than top are then the batch
+// engine's X_f << X_base on the pinned blocks. Blocks run on TBB's threads, each with
+// thread-local scratch.
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
 #include <algorithm>
-#include <atomic>
+#include <cstdint>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -26,7 +29,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include "src/robot/fill.hpp"
+#include "src/robot/sweep.hpp"
 #include "tframe/detail/kinematics.hpp"
 #include "tframe/robot.hpp"
 
@@ -83,19 +86,28 @@ void fill_constant(SoaRef<T, 21>& out, const MovingFrame<T>& f) {
     for (std::size_t k = 0; k < 21; ++k) std::fill_n(out.component(k), out.size(), v[k]);
 }
 
-/// Scratch batches of kBlock elements, one set per thread, kept between calls (so a
-/// call that writes into existing storage allocates nothing after the first).
+/// Per-thread scratch, kept between calls (so a call that writes into existing storage
+/// allocates nothing after the first): the sweep's slots (one register of rates each)
+/// and the pinned links of relative requests (kBlock elements each).
 template <class T>
 struct Scratch {
-    std::vector<MovingFrameBatch<T>> joints, slots;
-    std::vector<MovingFrameBatchView<T>> views;
-    /// The revolute joint (robot uid, link) whose constant components (pos = r_o, vel =
-    /// acc = 0) joints[k] holds over its whole length, so its fills write only q, q̇, q̈.
-    std::vector<std::pair<std::uint64_t, FrameId>> constants_of;
-    void ensure(std::size_t n_slots, std::size_t n_joints, std::size_t block) {
-        while (slots.size() < n_slots) slots.emplace_back(block);
-        while (joints.size() < n_joints) joints.emplace_back(block);
-        constants_of.resize(joints.size(), {0, 0});
+    std::vector<T> slot_values;
+    T* slots = nullptr;  // slot_values, 64-byte aligned
+    std::vector<MovingFrameBatch<T>> pins;
+    std::vector<T*> pin_arrays;  // 21 per pin
+    void ensure(std::size_t n_slots, std::size_t n_pins, std::size_t block) {
+        constexpr std::size_t align = 64 / sizeof(T);
+        if (slot_values.size() < n_slots * 19 * detail::kSweepChunk<T> + align) {
+            slot_values.assign(n_slots * 19 * detail::kSweepChunk<T> + align, T(0));
+            const auto at = reinterpret_cast<std::uintptr_t>(slot_values.data());
+            slots = slot_values.data() + (align - at / sizeof(T) % align) % align;
+        }
+        if (pins.size() < n_pins) {
+            while (pins.size() < n_pins) pins.emplace_back(block);
+            pin_arrays.clear();
+            for (MovingFrameBatch<T>& b : pins)
+                for (std::size_t c = 0; c < 21; ++c) pin_arrays.push_back(b.component(c));
+        }
     }
 };
 template <class T>
@@ -104,22 +116,13 @@ Scratch<T>& scratch() {
     return s;
 }
 
-constexpr std::ptrdiff_t kTop = -1;
-
 }  // namespace
 
 // ---------------------------------------------------------------------------------
 // The model
 
-namespace {
-std::uint64_t next_uid() {
-    static std::atomic<std::uint64_t> uid{0};
-    return ++uid;
-}
-}  // namespace
-
 template <class T>
-Robot<T>::Robot(const RobotDescription& d) : description_(d), uid_(next_uid()) {
+Robot<T>::Robot(const RobotDescription& d) : description_(d) {
     const std::string where = d.source.empty() ? "robot '" + d.name + "': " : d.source + ": ";
     const auto fail = [&](const std::string& what) { return RobotError(where + what); };
     if (d.links.empty()) throw fail("the robot has no links");
@@ -305,59 +308,31 @@ void Robot<T>::check_states(const JointStates<T>& s) const {
 }
 
 // ---------------------------------------------------------------------------------
-// The joint's frame, for samples [i0, i0 + n)
-
-template <class T>
-void Robot<T>::fill_joint(const Edge& e, const JointStates<T>& s, std::size_t i0, std::size_t n,
-                          SoaRef<T, 21>& out, bool constants_there, bool rates) const {
-    // The joint's frame J from (θ, θ̇, θ̈) (src/robot/fill.hpp), on the batch engine's path.
-    detail::JointFill<T> j;
-    for (int k = 0; k < 3; ++k)
-        j.r[k] = e.origin.pos()[k], j.axis[k] = e.axis[k], j.axis_parent[k] = e.axis_parent[k];
-    j.qo[0] = e.origin.rot().w(), j.qo[1] = e.origin.rot().x(), j.qo[2] = e.origin.rot().y(),
-    j.qo[3] = e.origin.rot().z();
-    j.mult = e.multiplier, j.off = e.offset;
-    j.prismatic = e.type == JointType::prismatic;
-    j.constants_there = constants_there && !j.prismatic;
-    j.rates = rates;
-    const auto col = std::size_t(e.column);
-    detail::fill_for<T>(active_isa())(j, s.q(col).data() + i0, s.qd(col).data() + i0, s.qdd(col).data() + i0, n,
-                                      out.components());
-}
-
-// ---------------------------------------------------------------------------------
 // Plans and their evaluation
 
 template <class T>
 struct Robot<T>::Plan {
-    /// One pass: X of `nodes[0]` = edge(nodes[0]) >> edge(nodes[1]) >> … >> X of step
-    /// `base` (or of top): a run of links whose intermediate frames nobody reads is one
-    /// fused expression of the batch engine.
-    struct Step {
-        std::vector<FrameId> nodes;  ///< the link, then its fused ancestors, upwards
-        std::vector<std::size_t> joints;  ///< the joint scratch of each moving one (in order)
-        std::ptrdiff_t base;         ///< the step read last, or kTop
-        std::ptrdiff_t slot;         ///< scratch slot, or -1 when written to an output
-        std::ptrdiff_t out;          ///< output written directly, or -1
+    /// A link of the sweep (src/robot/sweep.hpp), parents before children: X = its edge
+    /// >> B, with B the previous node's X (in registers), the parent's output, a slot,
+    /// or the identity (a link of top).
+    struct Node {
+        FrameId id = 0;
+        int base = detail::SweepStep<T>::kTop;
+        int save = -1;             ///< slot for a later child, or -1
+        std::ptrdiff_t out = -1;   ///< output written directly, or -1
+        int pin = -1;              ///< pinned scratch (read after the sweep), or -1
+        std::size_t from = 0;      ///< base == kOutput: the node whose output is read
     };
     enum class Kind { identity, direct, copy, relative, inverse };
     struct Output {
         Kind kind;
-        std::ptrdiff_t a = -1, b = -1;  ///< steps (relative: a << b; inverse: !b), or the output copied
+        std::ptrdiff_t a = -1, b = -1;  ///< pins (relative: a << b; inverse: !b), or the output copied
     };
     FrameId top = 0;
-    std::vector<Step> steps;
+    std::vector<Node> nodes;
     std::vector<Output> outputs;
-    std::size_t slots = 0;
-    std::size_t joints = 0;  ///< joint scratch batches (the most moving links in one step)
+    std::size_t slots = 0, pins = 0;
 };
-
-namespace {
-/// The most links one fused step holds (each gives at most two operands: tip and J).
-constexpr std::size_t kMaxRun = (detail::kMaxOperands - 1) / 2;
-/// The most joint scratch batches per thread (beyond, joints share them).
-constexpr std::size_t kMaxJointScratch = 64;
-}  // namespace
 
 template <class T>
 typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId base) const {
@@ -372,136 +347,101 @@ typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId 
         top = a;
     }
     p.top = top;
-    p.joints = 0;
-    // The links below top on the paths, parents first (by depth, then id).
-    std::unordered_map<FrameId, std::size_t> index_of;
-    std::vector<FrameId> nodes;
-    const auto collect = [&](FrameId n) {
-        for (; n != top && !index_of.count(n); n = *tree_.parent(n)) {
-            index_of.emplace(n, 0);
-            nodes.push_back(n);
-        }
+    // The links below top on the paths, and their children among them.
+    std::unordered_map<FrameId, std::vector<FrameId>> children;
+    std::unordered_set<FrameId> needed;
+    const auto collect = [&](FrameId f) {
+        for (FrameId n = f; n != top && needed.insert(n).second; n = *tree_.parent(n))
+            children[*tree_.parent(n)].push_back(n);
     };
     collect(base);
     for (const FrameId f : frames) collect(f);
-    std::sort(nodes.begin(), nodes.end(),
-              [&](FrameId a, FrameId b) { return depth_[a] != depth_[b] ? depth_[a] < depth_[b] : a < b; });
-    for (std::size_t k = 0; k < nodes.size(); ++k) index_of[nodes[k]] = k;
-    const std::size_t none = ~std::size_t(0);
-    const auto parent_of = [&](std::size_t k) {
-        const FrameId par = *tree_.parent(nodes[k]);
-        return par == top ? none : index_of.at(par);
+    // The links whose frames are written: outputs, or pinned for a relative frame.
+    std::unordered_set<FrameId> written(frames.begin(), frames.end()), pinned;
+    if (base != top) written.insert(base), pinned.swap(written);
+    // Depth first from top (children by id): each node's first child follows it and takes
+    // its X from registers; a node with more children, or written out, saves X in a slot,
+    // which its last child frees (a slot is read before the step that reads it saves its
+    // own X, so that step may take the same slot: in place).
+    std::unordered_map<FrameId, std::size_t> index_of;
+    std::vector<int> free_slots;
+    std::unordered_map<FrameId, int> slot_of;
+    std::unordered_map<FrameId, std::size_t> pending;  // children not yet visited
+    std::vector<FrameId> stack;
+    const auto push_children = [&](FrameId n) {
+        auto it = children.find(n);
+        if (it == children.end()) return;
+        std::vector<FrameId>& c = it->second;
+        std::sort(c.begin(), c.end());
+        pending[n] = c.size();
+        for (auto k = c.rbegin(); k != c.rend(); ++k) stack.push_back(*k);
     };
-    // Outputs; which links are written directly (base == top: χ_{f,(top)} is the answer)
-    // and which are read after the sweep (pinned).
-    std::vector<std::ptrdiff_t> direct(nodes.size(), -1);
-    std::vector<bool> pinned(nodes.size(), false);
+    push_children(top);
+    while (!stack.empty()) {
+        const FrameId n = stack.back();
+        stack.pop_back();
+        const FrameId par = *tree_.parent(n);
+        typename Plan::Node node;
+        node.id = n;
+        if (par == top) {
+            node.base = detail::SweepStep<T>::kTop;
+        } else if (!p.nodes.empty() && p.nodes.back().id == par && p.nodes.back().save < 0 && !written.count(par)) {
+            node.base = detail::SweepStep<T>::kPrevious;
+        } else if (written.count(par) && !pinned.count(par) && children.at(par).size() == 1) {
+            node.base = detail::SweepStep<T>::kOutput;  // read back from the parent's output
+            node.from = index_of.at(par);
+        } else {
+            node.base = slot_of.at(par);
+        }
+        if (par != top && --pending[par] == 0 && node.base >= 0) free_slots.push_back(node.base);
+        // A link written out ends its segment: its children read it from a slot, so each
+        // segment's outputs stream alone (src/robot/sweep_kernels.cpp).
+        if (auto it = children.find(n); it != children.end() && (it->second.size() > 1 || pinned.count(n))) {
+            if (free_slots.empty()) {
+                node.save = int(p.slots++);
+            } else {
+                node.save = free_slots.back();
+                free_slots.pop_back();
+            }
+            slot_of[n] = node.save;
+        }
+        index_of[n] = p.nodes.size();
+        p.nodes.push_back(node);
+        push_children(n);
+    }
+    // Outputs: a link of the top is written directly (base == top: χ_{f,(top)} is the
+    // answer); relative frames read pinned links after the sweep.
     p.outputs.resize(frames.size());
-    std::vector<std::size_t> out_node(frames.size(), none), base_node(frames.size(), none);
+    const auto pin = [&](FrameId n) {
+        typename Plan::Node& node = p.nodes[index_of.at(n)];
+        if (node.pin < 0) node.pin = int(p.pins++);
+        return std::ptrdiff_t(node.pin);
+    };
     for (std::size_t k = 0; k < frames.size(); ++k) {
         const FrameId f = frames[k];
         auto& o = p.outputs[k];
         if (base == top) {
             if (f == top) {
                 o.kind = Plan::Kind::identity;
-            } else if (direct[index_of[f]] < 0) {
-                direct[index_of[f]] = std::ptrdiff_t(k);
+            } else if (typename Plan::Node& node = p.nodes[index_of.at(f)]; node.out < 0) {
+                node.out = std::ptrdiff_t(k);
                 o.kind = Plan::Kind::direct;
             } else {
                 o.kind = Plan::Kind::copy;
-                o.a = direct[index_of[f]];
+                o.a = node.out;
             }
         } else if (f == base) {
             o.kind = Plan::Kind::identity;
         } else if (f == top) {
             o.kind = Plan::Kind::inverse;
-            base_node[k] = index_of[base];
-            pinned[index_of[base]] = true;
+            o.b = pin(base);
         } else {
             o.kind = Plan::Kind::relative;
-            out_node[k] = index_of[f], base_node[k] = index_of[base];
-            pinned[index_of[f]] = pinned[index_of[base]] = true;
+            o.a = pin(f), o.b = pin(base);
         }
-    }
-    // Fusion: a link nobody reads but its only child goes into the child's pass.
-    std::vector<std::size_t> children(nodes.size(), 0), run(nodes.size(), 1);
-    for (std::size_t k = 0; k < nodes.size(); ++k)
-        if (const std::size_t par = parent_of(k); par != none) ++children[par];
-    std::vector<bool> fused(nodes.size(), false);
-    for (std::size_t k = 0; k < nodes.size(); ++k) {
-        const std::size_t par = parent_of(k);
-        run[k] = par != none && fused[par] ? run[par] + 1 : 1;
-        fused[k] = direct[k] < 0 && !pinned[k] && children[k] == 1 && run[k] < kMaxRun;
-    }
-    // The steps (materialized links), each reading its first unfused ancestor; slots
-    // are freed after their last reader, and a last reader not written to an output
-    // takes the slot over (in place: X = … >> X).
-    std::vector<std::size_t> readers(nodes.size(), 0), base_of(nodes.size(), none);
-    for (std::size_t k = 0; k < nodes.size(); ++k) {
-        std::size_t b = parent_of(k);
-        while (b != none && fused[b]) b = parent_of(b);
-        base_of[k] = b;
-        if (!fused[k] && b != none) ++readers[b];
-    }
-    std::vector<std::ptrdiff_t> free_slots, slot_of(nodes.size(), -1), step_of(nodes.size(), -1);
-    for (std::size_t k = 0; k < nodes.size(); ++k) {
-        if (fused[k]) continue;
-        typename Plan::Step st;
-        for (std::size_t n = k;; n = parent_of(n)) {
-            st.nodes.push_back(nodes[n]);
-            if (n != k && !fused[n]) {  // (not reached: the loop stops at base_of)
-                st.nodes.pop_back();
-                break;
-            }
-            const std::size_t up = parent_of(n);
-            if (up == none || up == base_of[k]) break;
-        }
-        // Each moving link its own joint scratch (up to kMaxJointScratch, then shared), so
-        // the constant components written there stay valid from block to block.
-        for (const FrameId n : st.nodes)
-            if (edges_[n].moving) st.joints.push_back(p.joints++ % kMaxJointScratch);
-        const std::size_t b = base_of[k];
-        st.base = b == none ? kTop : step_of[b];
-        std::ptrdiff_t freed = -1;
-        if (b != none && --readers[b] == 0 && !pinned[b] && direct[b] < 0) freed = slot_of[b];
-        std::ptrdiff_t s = -1;
-        if (direct[k] < 0) {
-            if (freed >= 0) {
-                s = freed, freed = -1;
-            } else if (!free_slots.empty()) {
-                s = free_slots.back(), free_slots.pop_back();
-            } else {
-                s = std::ptrdiff_t(p.slots++);
-            }
-        }
-        if (freed >= 0) free_slots.push_back(freed);
-        slot_of[k] = s;
-        st.slot = s;
-        st.out = direct[k];
-        step_of[k] = std::ptrdiff_t(p.steps.size());
-        p.steps.push_back(std::move(st));
-    }
-    for (std::size_t k = 0; k < frames.size(); ++k) {
-        if (out_node[k] != none) p.outputs[k].a = step_of[out_node[k]];
-        if (base_node[k] != none) p.outputs[k].b = step_of[base_node[k]];
     }
     return p;
 }
-
-namespace {
-
-/// One operand of a step's chain: a fixed frame, a joint's scratch batch or the X of an
-/// earlier step.
-template <class T>
-struct Operand {
-    bool single = false;
-    Frame<T> frame;
-    std::ptrdiff_t joint = -1;  ///< joint scratch index
-    bool base = false;          ///< the step's base
-    detail::Step<T> step{};     ///< a fixed frame as the batch engine holds it
-};
-
-}  // namespace
 
 template <class T>
 void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrameBatch<T>* const> out) const {
@@ -510,103 +450,58 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
     for (MovingFrameBatch<T>* o : out)
         if (o->size() != m) *o = MovingFrameBatch<T>(m);
     if (m == 0) return;
-    // Each step's operands, consecutive fixed frames folded into one (once per call).
-    std::vector<std::vector<Operand<T>>> ops(p.steps.size());
-    for (std::size_t k = 0; k < p.steps.size(); ++k) {
-        std::ptrdiff_t joint = 0;
-        const auto push_single = [&](const Frame<T>& f) {
-            if (!ops[k].empty() && ops[k].back().single)
-                ops[k].back().frame = ops[k].back().frame >> f;
-            else
-                ops[k].push_back({true, f, -1, false, {}});
-            ops[k].back().step = detail::step_of(detail::pose(ops[k].back().frame));
-        };
-        for (const FrameId n : p.steps[k].nodes) {
-            const Edge& e = edges_[n];
-            if (!e.moving) {
-                push_single(e.origin);
-                continue;
+    // The sweep's steps (src/robot/sweep.hpp), once per call.
+    using Step = detail::SweepStep<T>;
+    std::vector<Step> steps(p.nodes.size());
+    for (std::size_t k = 0; k < p.nodes.size(); ++k) {
+        const auto& node = p.nodes[k];
+        const Edge& e = edges_[node.id];
+        Step& st = steps[k];
+        st.base = node.base, st.save = node.save, st.pin = node.pin;
+        for (int c = 0; c < 3; ++c) st.r[c] = e.origin.pos()[c];
+        st.qo[0] = e.origin.rot().w(), st.qo[1] = e.origin.rot().x(), st.qo[2] = e.origin.rot().y(),
+        st.qo[3] = e.origin.rot().z();
+        if (e.moving) {
+            st.kind = e.type == JointType::prismatic ? Step::Kind::prismatic : Step::Kind::revolute;
+            for (int c = 0; c < 3; ++c) st.axis[c] = e.axis[c], st.axis_parent[c] = e.axis_parent[c];
+            st.mult = e.multiplier, st.off = e.offset;
+            const auto col = std::size_t(e.column);
+            st.q = s.q(col).data(), st.qd = s.qd(col).data(), st.qdd = s.qdd(col).data();
+            if (e.has_tip) {
+                st.has_tip = true;
+                for (int c = 0; c < 3; ++c) st.tip_r[c] = e.tip.pos()[c];
+                st.tip_q[0] = e.tip.rot().w(), st.tip_q[1] = e.tip.rot().x(), st.tip_q[2] = e.tip.rot().y(),
+                st.tip_q[3] = e.tip.rot().z();
             }
-            if (e.has_tip) push_single(e.tip);
-            ops[k].push_back({false, Frame<T>(), joint++, false, {}});
         }
-        if (p.steps[k].base != kTop) ops[k].push_back({false, Frame<T>(), -1, true, {}});
+        if (node.out >= 0)
+            for (std::size_t c = 0; c < 21; ++c) st.out[c] = out[std::size_t(node.out)]->component(c);
     }
+    for (std::size_t k = 0; k < p.nodes.size(); ++k)
+        if (steps[k].base == Step::kOutput)
+            for (std::size_t c = 0; c < 21; ++c) steps[k].in[c] = steps[p.nodes[k].from].out[c];
+    const detail::SweepFn<T> sweep = detail::sweep_for<T>(active_isa());
     const std::size_t blocks = std::max<std::size_t>(1, m / kBlock);
-    const std::size_t block = std::min(m, kBlock);
     const auto run_block = [&](std::size_t b) {
         Scratch<T>& sc = scratch<T>();
-        sc.ensure(p.slots, std::min(p.joints, kMaxJointScratch), kBlock);
+        sc.ensure(p.slots, p.pins, kBlock);
         const std::size_t i0 = b * kBlock;
         const std::size_t n = b + 1 == blocks ? m - i0 : kBlock;
         // The last block may be longer than the scratch (up to 2·kBlock − 1): in parts.
-        for (std::size_t j0 = 0; j0 < n; j0 += block) {
-            const std::size_t len = std::min(block, n - j0);
+        for (std::size_t j0 = 0; j0 < n; j0 += kBlock) {
+            const std::size_t len = std::min(kBlock, n - j0);
             const std::size_t at = i0 + j0;
-            std::vector<MovingFrameBatchView<T>>& x = sc.views;  // one per step (capacity kept)
-            x.clear();
-            for (std::size_t k = 0; k < p.steps.size(); ++k) {
-                const auto& st = p.steps[k];
-                x.push_back(st.out >= 0 ? sub<T>(*out[std::size_t(st.out)], at, len)
-                                        : sub<T>(sc.slots[std::size_t(st.slot)], 0, len));
-                MovingFrameBatchView<T>& dst = x.back();
-                const std::vector<Operand<T>>& o = ops[k];
-                if (o.size() == 1 && o[0].single) {  // a fixed link of top
-                    fill_constant<T>(dst, MovingFrame<T>(o[0].frame));
-                    continue;
-                }
-                if (o.size() == 1) {  // a joint of top: its frame is the result
-                    fill_joint(edges_[st.nodes[0]], s, at, len, dst);
-                    continue;
-                }
-                std::size_t jn = 0;
-                for (const FrameId node : st.nodes)
-                    if (edges_[node].moving) {
-                        const Edge& e = edges_[node];
-                        const std::size_t js = st.joints[jn++];
-                        MovingFrameBatch<T>& scratch_j = sc.joints[js];
-                        auto& key = sc.constants_of[js];
-                        const bool there = key == std::pair<std::uint64_t, FrameId>(uid_, node);
-                        if (!there && e.type != JointType::prismatic) {  // once per joint and thread
-                            for (std::size_t c = 0; c < 3; ++c) {
-                                std::fill_n(scratch_j.component(detail::layout::pos + c), scratch_j.size(),
-                                            e.origin.pos()[Eigen::Index(c)]);
-                                std::fill_n(scratch_j.component(detail::layout::vel + c), scratch_j.size(), T(0));
-                                std::fill_n(scratch_j.component(detail::layout::acc + c), scratch_j.size(), T(0));
-                            }
-                            key = {uid_, node};
-                        } else if (e.type == JointType::prismatic) {
-                            key = {0, 0};
-                        }
-                        MovingFrameBatchView<T> j = sub<T>(scratch_j, 0, len);
-                        fill_joint(e, s, at, len, j, e.type != JointType::prismatic, true);
-                    }
-                // dst = o[0] >> o[1] >> …: one chain of the batch engine (the kernel of its
-                // >>), the joints given in rates form (ω, α: no q̇, q̈ to fill and convert).
-                // dst may be exactly the base (in place), which the chain allows.
-                detail::Operand<T> chain[detail::kMaxOperands];
-                std::size_t joint = 0;
-                for (std::size_t q = 0; q < o.size(); ++q) {
-                    if (o[q].single) {
-                        chain[q] = detail::to_operand(o[q].step);
-                    } else if (o[q].base) {
-                        chain[q] = detail::to_operand(detail::step_of(x[std::size_t(st.base)]));
-                    } else {
-                        chain[q] = detail::to_operand(detail::step_of(sub<T>(sc.joints[st.joints[joint++]], 0, len)));
-                        chain[q].rates = true;
-                    }
-                }
-                detail::run_chain_moving_frames(chain, o.size(), dst.components(), len);
-            }
+            sweep(steps.data(), steps.size(), at, len, sc.slots, sc.pin_arrays.data());
             for (std::size_t k = 0; k < p.outputs.size(); ++k) {
                 const auto& o = p.outputs[k];
                 if (o.kind == Plan::Kind::direct) continue;
                 MovingFrameBatchView<T> dst = sub<T>(*out[k], at, len);
+                const auto pinned = [&](std::ptrdiff_t q) { return sub<T>(sc.pins[std::size_t(q)], 0, len); };
                 switch (o.kind) {
                     case Plan::Kind::identity: fill_constant<T>(dst, MovingFrame<T>()); break;
                     case Plan::Kind::copy: dst = sub<T>(*out[std::size_t(o.a)], at, len); break;
-                    case Plan::Kind::relative: dst = x[std::size_t(o.a)] << x[std::size_t(o.b)]; break;
-                    case Plan::Kind::inverse: dst = !x[std::size_t(o.b)]; break;
+                    case Plan::Kind::relative: dst = pinned(o.a) << pinned(o.b); break;
+                    case Plan::Kind::inverse: dst = !pinned(o.b); break;
                     case Plan::Kind::direct: break;
                 }
             }

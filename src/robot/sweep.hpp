@@ -1,0 +1,95 @@
+// src/robot/sweep.hpp - a robot's links evaluated for n samples in one sweep per
+// register: the frames of the links, each from its parent's, in the moving-frame layout
+// of the batches (detail/batch_kernels.hpp), on every ISA path. Plain pointers and PODs
+// only: src/robot/sweep_kernels.cpp is compiled once per entry of TFRAME_ISA_LIST with
+// that entry's -m flags and must share no Eigen type with the rest (docs/batch.md,
+// "Instruction sets").
+//
+// A sweep is a list of steps, parents before children (src/robot/robot.cpp plans it).
+// For a register of W samples, each step computes its link's frame relative to the top
+// of the request,
+//
+//   X = [tip >>] L >> B          (B = identity at the top: X = [tip >>] L)
+//
+// where L is the step's own frame (a joint's J(θ, θ̇, θ̈) or a fixed frame) and B the
+// frame of its parent: the previous step's X, still in registers; or the parent's
+// output, read back; or a slot (a parent with several children). Every X is in rates
+// form (ω, α: compose() of detail/kinematics.hpp on MovingRates, the form of the batch
+// chains' running result) and is converted to q̇, q̈ (derivatives()) only where a step
+// writes its frame out. A link nobody reads costs its composition and nothing else: no
+// scratch batch is written or read back.
+#pragma once
+
+#include <cstddef>
+
+#include "tframe/isa.hpp"
+
+namespace tframe::detail {
+
+template <class T>
+struct SweepStep {
+    enum class Kind : unsigned char { fixed, revolute, prismatic };
+    /// Where B comes from: the previous step's X, the identity (the step is a link of
+    /// the top), or slot `base` (>= 0) saved by an earlier step.
+    /// Or kOutput: the parent's output arrays `in` (q̇, q̈ form), just written.
+    static constexpr int kPrevious = -1, kTop = -2, kOutput = -3;
+
+    Kind kind = Kind::fixed;
+    int base = kTop;
+    int save = -1;        ///< the slot X is saved into for a later step, or -1
+    bool has_tip = false;
+    /// The joint's origin (fixed: the frame): r, q_o (w, x, y, z).
+    T r[3] = {};
+    T qo[4] = {1, 0, 0, 0};
+    /// Unit axis n in the joint frame and R_o n in the parent's axes.
+    T axis[3] = {0, 0, 1};
+    T axis_parent[3] = {0, 0, 1};
+    /// θ = mult·q + off, θ̇ = mult·q̇, θ̈ = mult·q̈ (a mimic joint reads its master's columns).
+    T mult = 1, off = 0;
+    /// The fixed frame after the joint: X = tip >> J >> B.
+    T tip_r[3] = {};
+    T tip_q[4] = {1, 0, 0, 0};
+    /// The joint's columns (sample i at q[i]).
+    const T* q = nullptr;
+    const T* qd = nullptr;
+    const T* qdd = nullptr;
+    /// The 21 arrays X is written to in q̇, q̈ form (sample i at out[k][i]), or none.
+    T* out[21] = {};
+    /// The parent's output arrays, for base == kOutput.
+    const T* in[21] = {};
+    /// Or the pinned scratch X is written to (pins[21·pin + k], from the sweep's first
+    /// sample), or -1.
+    int pin = -1;
+};
+
+/// Samples per chunk: the sweep runs chunk by chunk, each segment over a whole chunk,
+/// so each output is written in runs of a chunk (512 samples: every block of
+/// Robot::kBlock = 256 samples, and the longer last one, is one chunk; shorter chunks
+/// of 128 and 256 doubles measured 20–35 % slower for all links of the UR5 at M = 10⁴).
+template <class T>
+inline constexpr std::size_t kSweepChunk = 512;
+
+/// Evaluates steps[0, count) for samples [begin, begin + n). slots holds 19 ·
+/// kSweepChunk<T> values per slot the steps save into (a chunk of frames in rates form);
+/// pins[21·p + k] is component k of pinned scratch p, for samples begin… (n long).
+template <class T>
+using SweepFn = void (*)(const SweepStep<T>* steps, std::size_t count, std::size_t begin, std::size_t n, T* slots,
+                         T* const* pins);
+
+/// The sweep of instruction set I, defined by src/robot/sweep_kernels.cpp compiled for I.
+template <class T, Isa I>
+SweepFn<T> sweep_kernel();
+
+/// The sweep of a path (the batch engine's active one, for the robots).
+template <class T>
+inline SweepFn<T> sweep_for(Isa isa) {
+    switch (isa) {
+#define TFRAME_ISA_SWEEP(name, lanes, check) \
+    case Isa::name: return sweep_kernel<T, Isa::name>();
+        TFRAME_ISA_LIST(TFRAME_ISA_SWEEP)
+#undef TFRAME_ISA_SWEEP
+    }
+    return sweep_kernel<T, Isa::scalar>();
+}
+
+}  // namespace tframe::detail

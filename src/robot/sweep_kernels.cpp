@@ -1,0 +1,195 @@
+// src/robot/sweep_kernels.cpp - the sweep of src/robot/sweep.hpp on one instruction set.
+// CMake compiles this file once per entry of TFRAME_ISA_LIST (tframe_per_isa_sources in
+// src/CMakeLists.txt), with -DTFRAME_ARCH_ISA=<name> and that entry's -m flags, like
+// src/arch/kernels.cpp. No standard-library templates are used: an instantiation
+// compiled with these flags could be picked by the linker for baseline code.
+//
+// Lanes: element i of a register holds sample i0 + i. A register's samples go through
+// every step before the next register starts, so a link's frame stays in registers
+// for its children and only the outputs are written. The last n mod W samples are one
+// padded register (read into a register through a copy, written out through one), so
+// every sample goes through the same instructions.
+
+// GCC 12 flags its own avx512fintrin.h (the __Y of _mm512_undefined_*) as maybe
+// uninitialized inside xsimd's sin/cos range reduction: a false positive of the header.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+#include <cmath>
+#include <type_traits>
+
+#include "src/per_isa.hpp"
+#include "src/robot/sweep.hpp"
+#include "tframe/detail/batch_kernels.hpp"
+#include "tframe/detail/kinematics.hpp"
+
+namespace tframe::detail {
+namespace {
+
+template <class T>
+struct Sweep {
+    using L = Lanes<T>;
+    using S = typename L::S;
+    static constexpr std::size_t W = L::width;
+    using Step = SweepStep<T>;
+
+    /// Whole registers: plain loads and stores.
+    struct Full {
+        TFRAME_DETAIL_FORCE_INLINE S load(const T* p) const { return L::load(p); }
+        TFRAME_DETAIL_FORCE_INLINE void store(T* p, const S& v) const { L::store(p, v); }
+    };
+    /// The last r < W samples: through a register-wide copy (the lanes past r repeat the
+    /// first sample, so they hold ordinary values; they are never written).
+    struct Part {
+        std::size_t r;
+        TFRAME_DETAIL_FORCE_INLINE S load(const T* p) const {
+            alignas(64) T v[W];
+            for (std::size_t k = 0; k < W; ++k) v[k] = p[k < r ? k : 0];
+            return L::load(v);
+        }
+        TFRAME_DETAIL_FORCE_INLINE void store(T* p, const S& v) const {
+            alignas(64) T o[W];
+            L::store(o, v);
+            for (std::size_t k = 0; k < r; ++k) p[k] = o[k];
+        }
+    };
+
+    static void sincos(const S& x, S& s, S& c) {
+        if constexpr (std::is_same_v<S, T>) {
+            s = std::sin(x), c = std::cos(x);
+        } else {
+            const auto sc = xsimd::sincos(x);
+            s = sc.first, c = sc.second;
+        }
+    }
+    TFRAME_DETAIL_FORCE_INLINE static V3<S> vec(const T* v) { return {S(v[0]), S(v[1]), S(v[2])}; }
+    TFRAME_DETAIL_FORCE_INLINE static Q4<S> quat(const T* q) { return {S(q[0]), S(q[1]), S(q[2]), S(q[3])}; }
+
+    /// A fixed frame in rates form: at rest.
+    TFRAME_DETAIL_FORCE_INLINE static MovingRates<S> fixed(const T* r, const T* q) {
+        const S z(T(0));
+        return {{vec(r), {z, z, z}, {z, z, z}}, {quat(q), {z, z, z}, {z, z, z}}};
+    }
+
+    /// The step's own frame L for the samples at p + i: the joint's J relative to its
+    /// parent in rates form (the parent's axes; R_o n = R n, since the rotation about n
+    /// keeps n):
+    ///   revolute   J = {r_o, q_o ⊗ (cos θ/2, sin θ/2 n), 0, ω = θ̇ R_o n, 0, α = θ̈ R_o n}
+    ///   prismatic  J = {r_o + θ R_o n, q_o, θ̇ R_o n, 0, θ̈ R_o n, 0}
+    /// (ω = θ̇ n and α = θ̈ n in the joint frame, as the scalar constructors take them).
+    template <class IO>
+    TFRAME_DETAIL_FORCE_INLINE static MovingRates<S> local(const Step& st, std::size_t i, const IO& io) {
+        if (st.kind == Step::Kind::fixed) return fixed(st.r, st.qo);
+        const S mult(st.mult);
+        const S th = mult * io.load(st.q + i) + S(st.off), thd = mult * io.load(st.qd + i),
+                thdd = mult * io.load(st.qdd + i);
+        const V3<S> np = vec(st.axis_parent);
+        const S z(T(0));
+        if (st.kind == Step::Kind::prismatic)
+            return {{vec(st.r) + th * np, thd * np, thdd * np}, {quat(st.qo), {z, z, z}, {z, z, z}}};
+        S s, c;
+        sincos(S(T(0.5)) * th, s, c);
+        const V3<S> n = vec(st.axis);
+        return {{vec(st.r), {z, z, z}, {z, z, z}},
+                {qmul(quat(st.qo), Q4<S>{c, s * n.x, s * n.y, s * n.z}), thd * np, thdd * np}};
+    }
+
+    /// A slot holds 19 arrays of kSweepChunk samples: X in rates form at chunk index i.
+    static constexpr std::size_t C = kSweepChunk<T>;
+    TFRAME_DETAIL_FORCE_INLINE static void save(T* slot, std::size_t i, const MovingRates<S>& x) {
+        const S v[19] = {x.origin.p.x, x.origin.p.y, x.origin.p.z, x.origin.v.x, x.origin.v.y, x.origin.v.z,
+                         x.origin.a.x, x.origin.a.y, x.origin.a.z, x.rot.q.w,    x.rot.q.x,    x.rot.q.y,
+                         x.rot.q.z,    x.rot.w.x,    x.rot.w.y,    x.rot.w.z,    x.rot.al.x,   x.rot.al.y,
+                         x.rot.al.z};
+        for (std::size_t k = 0; k < 19; ++k) L::store(slot + k * C + i, v[k]);
+    }
+    TFRAME_DETAIL_FORCE_INLINE static MovingRates<S> restore(const T* slot, std::size_t i) {
+        const auto g = [&](std::size_t k) { return L::load(slot + k * C + i); };
+        return {{{g(0), g(1), g(2)}, {g(3), g(4), g(5)}, {g(6), g(7), g(8)}},
+                {{g(9), g(10), g(11), g(12)}, {g(13), g(14), g(15)}, {g(16), g(17), g(18)}}};
+    }
+
+    /// A frame in q̇, q̈ form from the 21 arrays of the moving-frame layout, at p + i.
+    template <class IO>
+    TFRAME_DETAIL_FORCE_INLINE static MovingState<S> read(const T* const* in, std::size_t i, const IO& io) {
+        const auto g = [&](std::size_t k) { return io.load(in[k] + i); };
+        return {{{g(layout::pos), g(layout::pos + 1), g(layout::pos + 2)},
+                 {g(layout::vel), g(layout::vel + 1), g(layout::vel + 2)},
+                 {g(layout::acc), g(layout::acc + 1), g(layout::acc + 2)}},
+                {{g(layout::rot), g(layout::rot + 1), g(layout::rot + 2), g(layout::rot + 3)},
+                 {g(layout::rot_dt), g(layout::rot_dt + 1), g(layout::rot_dt + 2), g(layout::rot_dt + 3)},
+                 {g(layout::rot_dtdt), g(layout::rot_dtdt + 1), g(layout::rot_dtdt + 2), g(layout::rot_dtdt + 3)}}};
+    }
+
+    /// X in q̇, q̈ form into the 21 arrays of the moving-frame layout, at p + i.
+    template <class IO>
+    TFRAME_DETAIL_FORCE_INLINE static void put(T* const* out, std::size_t i, const MovingRates<S>& x, const IO& io) {
+        const MovingState<S> m = derivatives(x);
+        const auto st3 = [&](std::size_t k, const V3<S>& v) {
+            io.store(out[k] + i, v.x), io.store(out[k + 1] + i, v.y), io.store(out[k + 2] + i, v.z);
+        };
+        const auto st4 = [&](std::size_t k, const Q4<S>& q) {
+            io.store(out[k] + i, q.w), io.store(out[k + 1] + i, q.x), io.store(out[k + 2] + i, q.y),
+                io.store(out[k + 3] + i, q.z);
+        };
+        st3(layout::pos, m.origin.p), st4(layout::rot, m.rot.q), st3(layout::vel, m.origin.v);
+        st4(layout::rot_dt, m.rot.q_dt), st3(layout::acc, m.origin.a), st4(layout::rot_dtdt, m.rot.q_dtdt);
+    }
+
+    /// One register of samples through a segment: steps[0] reads its B from a slot (or
+    /// starts at the top), every further step from the step before it, in registers.
+    /// at: the chunk's first sample; i: the register's index in the chunk; c0: the
+    /// chunk's index in the pinned scratch.
+    template <class IO>
+    TFRAME_DETAIL_FORCE_INLINE static void segment(const Step* steps, std::size_t count, std::size_t at,
+                                                   std::size_t c0, std::size_t i, T* slots, T* const* pins,
+                                                   const IO& io) {
+        MovingRates<S> x{};
+        for (std::size_t k = 0; k < count; ++k) {
+            const Step& st = steps[k];
+            const MovingRates<S> l = local(st, at + i, io);
+            if (st.base == Step::kTop) {
+                x = l;
+            } else {
+                const MovingRates<S> b = st.base == Step::kPrevious ? x
+                                         : st.base == Step::kOutput ? rates(read(st.in, at + i, io))
+                                                                    : restore(slots + std::size_t(st.base) * 19 * C, i);
+                x = compose(l, b, rotmat(b.rot.q));
+            }
+            if (st.has_tip) x = compose(fixed(st.tip_r, st.tip_q), x, rotmat(x.rot.q));
+            if (st.save >= 0) save(slots + std::size_t(st.save) * 19 * C, i, x);
+            if (st.out[0] != nullptr) put(st.out, at + i, x, io);
+            if (st.pin >= 0) put(pins + 21 * std::size_t(st.pin), c0 + i, x, io);
+        }
+    }
+
+    /// Chunk by chunk, segment by segment (a segment is a step that reads a slot or the
+    /// top and the steps after it that read their predecessor), register by register:
+    /// each segment's outputs are 21 streams of one chunk (which the hardware prefetchers
+    /// follow), its slots stay in L1, and the links inside a segment stay in registers.
+    static void run(const Step* steps, std::size_t count, std::size_t begin, std::size_t n, T* slots,
+                    T* const* pins) {
+        for (std::size_t c0 = 0; c0 < n; c0 += C) {
+            const std::size_t len = n - c0 < C ? n - c0 : C;
+            for (std::size_t g = 0, end = 0; g < count; g = end) {
+                for (end = g + 1; end < count && steps[end].base == Step::kPrevious;) ++end;
+                std::size_t i = 0;
+                for (; i + W <= len; i += W) segment(steps + g, end - g, begin + c0, c0, i, slots, pins, Full{});
+                if (i < len) segment(steps + g, end - g, begin + c0, c0, i, slots, pins, Part{len - i});
+            }
+        }
+    }
+};
+}  // namespace
+
+template <>
+SweepFn<float> sweep_kernel<float, kIsa>() {
+    return &Sweep<float>::run;
+}
+
+template <>
+SweepFn<double> sweep_kernel<double, kIsa>() {
+    return &Sweep<double>::run;
+}
+
+}  // namespace tframe::detail
