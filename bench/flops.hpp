@@ -90,11 +90,12 @@ inline double flop_per_item(const std::string& op) {
 }
 
 /// FLOPs per sample of a serial chain of `joints` revolute joints and a fixed tool frame
-/// (the UR5 rows of bench/robot_bench.cpp), in the call sequence of src/robot/ and
-/// src/kernels.hpp; sin and cos of the half angles are not counted (xsimd's polynomials,
-/// not formulas of kinematics.hpp). `all`: every link (forward_all: the first joint's
-/// frame in q̇ form, then X_k = J_k >> X_{k−1}, and tool >> X_n) instead of the tool frame
-/// alone (tool >> J_n >> … >> J_1, the joints in rates form).
+/// (the UR5 rows of bench/robot_bench.cpp), in the call sequence of the sweep
+/// (src/robot/sweep_kernels.cpp); sin and cos of the half angles are not counted (xsimd's
+/// polynomials, not formulas of kinematics.hpp). The tool frame alone: X_1 = J_1, then
+/// X_k = J_k >> X_{k−1} and tool >> X_n in registers, converted to q̇, q̈ once. `all`:
+/// every link written (each converted to q̇, q̈) and read back by its child (converted
+/// to ω, α).
 inline double robot_flop_per_sample(std::size_t joints, bool all) {
     using namespace tframe::detail;
     using S = flops_detail::Counted;
@@ -105,39 +106,24 @@ inline double robot_flop_per_sample(std::size_t joints, bool all) {
     const PointState<S> pt{v, v, v};
     const MovingRates<S> mr{pt, {q, v, v}};
     const MovingState<S> ms{pt, {q, q, q}};
-    const RotationState<S> rigid{q, q, q};
-    // One joint's frame: θ = m q + o, θ̇ = m q̇, θ̈ = m q̈, θ/2; q = q_o ⊗ (cos, sin n); then
-    // ω = θ̇ R_o n, α = θ̈ R_o n (rates form) or q̇, q̈ (rot_dt_from, rot_dtdt_from of θ̇ n, θ̈ n).
-    const auto fill = [&](bool rates) {
+    // One joint's frame in rates form: θ = m q + o, θ̇ = m q̇, θ̈ = m q̈, θ/2;
+    // q = q_o ⊗ (cos, sin n), ω = θ̇ R_o n, α = θ̈ R_o n.
+    const auto fill = [&] {
         S th = x * x + x, thd = x * x, thdd = x * x, half = x * th;
         (void)half;
-        const Q4<S> qq = qmul(q, Q4<S>{x, x * v.x, x * v.y, x * v.z});
-        if (rates) {
-            (void)(thd * v), (void)(thdd * v);
-        } else {
-            const V3<S> w = thd * v, a = thdd * v;
-            rot_dt_from(qq, w), rot_dtdt_from(qq, w, a);
-        }
+        (void)qmul(q, Q4<S>{x, x * v.x, x * v.y, x * v.z});
+        (void)(thd * v), (void)(thdd * v);
     };
     const std::size_t n = joints;
-    if (!all)
-        return double(count([&] {
-            for (std::size_t k = 0; k < n; ++k) fill(true);
-            // tool (rigid, first) >> J_n >> … >> J_1, each pass: J's matrix, compose; the last converts.
-            for (std::size_t k = 0; k < n; ++k) compose(mr, mr, rotmat(q));
-            derivatives(mr);
-        }));
     return double(count([&] {
-        fill(false);  // X_1 = J_1, written as it is
-        for (std::size_t k = 1; k < n; ++k) {
-            fill(true);
-            compose(mr, ms, rotmat(q));  // J_k (rates) >> X_{k−1} (q̇, converted)
-            derivatives(mr);
+        fill();  // X_1 = J_1
+        if (all) derivatives(mr);
+        for (std::size_t k = 1; k <= n; ++k) {  // J_2 … J_n, then the tool (no fill)
+            if (k < n) fill();
+            if (all) (void)rates(ms);  // the parent read back
+            compose(mr, mr, rotmat(q));
+            if (all || k == n) derivatives(mr);
         }
-        // tool >> X_n: a single composition (the kernel's two halves)
-        const M3<S> R = rotmat(q);
-        moving_point_to_parent(pt, ms, R);
-        compose_rotation(rigid, ms.rot);
     }));
 }
 

@@ -16,6 +16,7 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 #include <cmath>
+#include <cstdint>
 #include <type_traits>
 
 #include "src/per_isa.hpp"
@@ -125,6 +126,17 @@ struct Sweep {
     template <class IO>
     TFRAME_DETAIL_FORCE_INLINE static void put(T* const* out, std::size_t i, const MovingRates<S>& x, const IO& io) {
         const MovingState<S> m = derivatives(x);
+        // The outputs leave L2 beyond a few thousand samples (the UR5's 8 links: 13 MB of
+        // doubles at M = 10⁴): each line 4 lines ahead is asked for, for writing, when a
+        // register starts a line. All links of the UR5 at M = 10⁴: 0.84–0.86 ms against
+        // 0.93–1.08 (double), 0.39–0.53 against 0.50–0.51 (float); 8 and 16 lines ahead
+        // gave less (docs/robots.md, "Speed"). Integer arithmetic: the address may lie
+        // past the array (a prefetch never faults).
+        if constexpr (std::is_same_v<IO, Full>)
+            if (i * sizeof(T) % 64 == 0)
+                for (std::size_t k = 0; k < 21; ++k)
+                    __builtin_prefetch(reinterpret_cast<const void*>(reinterpret_cast<std::uintptr_t>(out[k] + i) + 4 * 64),
+                                       1, 3);
         const auto st3 = [&](std::size_t k, const V3<S>& v) {
             io.store(out[k] + i, v.x), io.store(out[k + 1] + i, v.y), io.store(out[k + 2] + i, v.z);
         };
