@@ -431,7 +431,9 @@ TYPED_TEST(RobotTyped, ArmsMatchTheReferenceWithFiniteDifferenceAccelerations) {
 /// A serial chain of `links` links whose joints cycle through revolute, prismatic,
 /// continuous and fixed, with general origins and axes of any length and direction
 /// (seeded), listed from the tip down.
-std::string long_chain_urdf(std::size_t links, unsigned seed) {
+/// A serial chain l0 … l<links> with random origins, axes and joint types; with `comb`,
+/// every chain link l<i> also carries a leaf f<i> on a revolute joint k<i>.
+std::string long_chain_urdf(std::size_t links, unsigned seed, bool comb = false) {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(-1, 1);
     const char* types[] = {"revolute", "prismatic", "continuous", "fixed"};
@@ -446,7 +448,41 @@ std::string long_chain_urdf(std::size_t links, unsigned seed) {
           << "\"/><limit lower=\"-3\" upper=\"3\" effort=\"1\" velocity=\"1\"/></joint>";
     }
     for (std::size_t i = 0; i <= links; ++i) o << "<link name=\"l" << i << "\"/>";
+    if (comb)
+        for (std::size_t i = 0; i <= links; ++i)
+            o << "<link name=\"f" << i << "\"/><joint name=\"k" << i << "\" type=\"revolute\"><parent link=\"l" << i
+              << "\"/><child link=\"f" << i << "\"/><origin xyz=\"0.1 " << 0.1 * u(rng) << " 0\" rpy=\"" << u(rng)
+              << " 0 0\"/><axis xyz=\"0 1 0\"/><limit lower=\"-3\" upper=\"3\" effort=\"1\" velocity=\"1\"/></joint>";
     return o.str() + "</robot>";
+}
+
+/// A comb: a 300-link chain with a leaf on every link. Every link at once (a slot per
+/// branch point, each freed by its last child), a frame relative to a leaf (pinned
+/// links) and the last leaf alone all match the long-double reference; the leaves go
+/// first (the smaller subtree), so the chain holds one slot at a time, not 300.
+TYPED_TEST(RobotTyped, ACombOfBranchesMatchesTheReference) {
+    using T = TypeParam;
+    const auto r = parse_urdf<T>(long_chain_urdf(300, 5, true), "comb.urdf");
+    ASSERT_EQ(r.frame_count(), 602u);
+    const std::size_t m = 40;
+    JointStates<T> s(r, m);
+    randomize(s, 3);
+    const auto all = r.forward_all(s);
+    const auto leaf = r.forward(s, "f300");
+    const auto rel = r.forward(s, "f250", "f7");
+    const Reference ref{r.description(), r.root_name()};
+    const double tol = std::is_same_v<T, float> ? 2e-3 : 1e-9;
+    for (std::size_t i = 0; i < m; i += 7) {
+        const auto x = reference(ref, sample(r, s, i));
+        for (const char* f : {"l1", "f1", "l150", "f150", "l300", "f300"})
+            compare(std::string("comb, all: ") + f, all[r.frame_id(f)], i, x.at(f), tol);
+        compare("comb, f300 alone", leaf, i, x.at("f300"), tol);
+        const MovingFrame<T> want = all[r.frame_id("f250")].get(i) << all[r.frame_id("f7")].get(i);
+        EXPECT_LE(double((rel.get(i).pos() - want.pos()).norm()), (std::is_same_v<T, float> ? 1e-3 : 1e-9)) << i;
+        EXPECT_LE(double((rel.get(i).acc() - want.acc()).norm() / std::max<T>(1, want.acc().norm())),
+                  (std::is_same_v<T, float> ? 1e-2 : 1e-9))
+            << i;
+    }
 }
 
 /// A 100-link chain (75 moving joints): the tip alone (one run of 100 links in

@@ -359,10 +359,32 @@ typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId 
     // The links whose frames are written: outputs, or pinned for a relative frame.
     std::unordered_set<FrameId> written(frames.begin(), frames.end()), pinned;
     if (base != top) written.insert(base), pinned.swap(written);
-    // Depth first from top (children by id): each node's first child follows it and takes
-    // its X from registers; a node with more children, or written out, saves X in a slot,
-    // which its last child frees (a slot is read before the step that reads it saves its
-    // own X, so that step may take the same slot: in place).
+    // Depth first from top: each node's first child follows it and takes its X from
+    // registers; a node with more children, or written out, saves X in a slot, which its
+    // last child frees (a slot is read before the step that reads it saves its own X, so
+    // that step may take the same slot: in place). Children go smallest subtree first (then
+    // by id): a slot stays taken only while its node's smaller subtrees run, so at most
+    // log2(links) slots are taken at once (a comb of n links and n leaves takes one, where
+    // the long branch first would keep n).
+    std::unordered_map<FrameId, std::size_t> size;  // links in the needed subtree
+    {
+        std::vector<std::pair<FrameId, bool>> todo{{top, false}};
+        while (!todo.empty()) {
+            const auto [n, done] = todo.back();
+            todo.pop_back();
+            const auto it = children.find(n);
+            if (!done) {
+                todo.push_back({n, true});
+                if (it != children.end())
+                    for (const FrameId c : it->second) todo.push_back({c, false});
+                continue;
+            }
+            std::size_t k = 1;
+            if (it != children.end())
+                for (const FrameId c : it->second) k += size[c];
+            size[n] = k;
+        }
+    }
     std::unordered_map<FrameId, std::size_t> index_of;
     std::vector<int> free_slots;
     std::unordered_map<FrameId, int> slot_of;
@@ -372,7 +394,7 @@ typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId 
         auto it = children.find(n);
         if (it == children.end()) return;
         std::vector<FrameId>& c = it->second;
-        std::sort(c.begin(), c.end());
+        std::sort(c.begin(), c.end(), [&](FrameId a, FrameId b) { return std::pair(size[a], a) < std::pair(size[b], b); });
         pending[n] = c.size();
         for (auto k = c.rbegin(); k != c.rend(); ++k) stack.push_back(*k);
     };
