@@ -20,9 +20,9 @@
 #include <tbb/partitioner.h>
 
 #include <algorithm>
-#include <cstdint>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -87,8 +87,8 @@ void fill_constant(SoaRef<T, 21>& out, const MovingFrame<T>& f) {
 }
 
 /// Per-thread scratch, kept between calls (so a call that writes into existing storage
-/// allocates nothing after the first): the sweep's slots (one register of rates each)
-/// and the pinned links of relative requests (kBlock elements each).
+/// allocates nothing after the first): the sweep's slots (a chunk of frames in rates
+/// form each) and the pinned links of relative requests (kBlock elements each).
 template <class T>
 struct Scratch {
     std::vector<T> slot_values;
@@ -394,7 +394,7 @@ typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId 
         auto it = children.find(n);
         if (it == children.end()) return;
         std::vector<FrameId>& c = it->second;
-        std::sort(c.begin(), c.end(), [&](FrameId a, FrameId b) { return std::pair(size[a], a) < std::pair(size[b], b); });
+        std::sort(c.begin(), c.end(), [&](FrameId a, FrameId b) { return std::pair(size.at(a), a) < std::pair(size.at(b), b); });
         pending[n] = c.size();
         for (auto k = c.rbegin(); k != c.rend(); ++k) stack.push_back(*k);
     };
@@ -416,8 +416,9 @@ typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId 
             node.base = slot_of.at(par);
         }
         if (par != top && --pending[par] == 0 && node.base >= 0) free_slots.push_back(node.base);
-        // A link written out ends its segment: its children read it from a slot, so each
-        // segment's outputs stream alone (src/robot/sweep_kernels.cpp).
+        // A link written to an output ends its run: its only child reads it back from there
+        // (so each run's outputs stream alone, src/robot/sweep_kernels.cpp); a pinned one,
+        // or one with several children, keeps it in a slot.
         if (auto it = children.find(n); it != children.end() && (it->second.size() > 1 || pinned.count(n))) {
             if (free_slots.empty()) {
                 node.save = int(p.slots++);
