@@ -235,5 +235,120 @@ TEST(BatchAliasing, AnOutputArrayAliasingAnotherComponentIsRejected) {
     EXPECT_TRUE(matches(p, before, 0, "untouched"));
 }
 
+// ---- the aliasing rule's first comparison: the address ranges of whole batches ----
+//
+// The check compares an input batch's whole address range with the output's first, and
+// looks at the arrays one by one only when the ranges meet (batch/output_span.hpp,
+// Extent). These cases sit on the edges of that first comparison; each must give the
+// answer of the array-by-array rule.
+
+/// One buffer holding frame batches as K×n rows at chosen element offsets, so that
+/// their arrays can touch, overlap or interleave.
+template <class T>
+struct FrameMemory {
+    static constexpr std::size_t K = components(Kind::frame);
+    std::size_t n;
+    std::vector<T> mem;
+    FrameMemory(RandomFrames<T>& rnd, std::size_t n_, std::size_t elements) : n(n_), mem(elements) {
+        for (std::size_t e = 0; e + K * n <= elements; e += K * n) {
+            const auto b = random_batch<T, K>(rnd, n);
+            for (std::size_t k = 0; k < K; ++k) std::copy_n(b.component(k), n, mem.begin() + std::ptrdiff_t(e + k * n));
+        }
+    }
+    /// The batch whose array k starts at element first + k·step.
+    FrameBatchView<T> at(std::size_t first, std::size_t step = 0) {
+        std::array<T*, K> arrays;
+        for (std::size_t k = 0; k < K; ++k) arrays[k] = mem.data() + first + k * (step == 0 ? n : step);
+        return FrameBatchView<T>(arrays, n);
+    }
+};
+
+TYPED_TEST(BatchExpressions, TheAliasingRuleGivesTheSameAnswersAtTheEdgesOfTheAddressRanges) {
+    using T = TypeParam;
+    constexpr std::size_t K = components(Kind::frame);
+    const std::size_t n = 37;
+    FrameMemory<T> m(this->rnd, n, 6 * K * n);
+    // Whether c = a >> b writes c as the rule says: when allowed, exactly what a fresh
+    // container gets; when refused, with the rule's message and nothing written.
+    const auto expect = [&](FrameBatchView<T> c, FrameBatchView<T> a, FrameBatchView<T> b, bool allowed,
+                            const char* what) {
+        SCOPED_TRACE(what);
+        const FrameBatch<T> want = a >> b;
+        const std::vector<T> before = m.mem;
+        if (allowed) {
+            c = a >> b;
+            EXPECT_TRUE(matches(c, want, 0, what));
+            return;
+        }
+        try {
+            c = a >> b;
+            ADD_FAILURE() << "not refused";
+        } catch (const std::invalid_argument& e) {
+            EXPECT_NE(std::string(e.what()).find("overlaps an input other than exactly, component for component"),
+                      std::string::npos)
+                << e.what();
+        }
+        EXPECT_TRUE(m.mem == before) << "written although refused";
+    };
+    const std::size_t row = K * n;  // one batch's rows
+    const auto b = m.at(5 * row);
+    // Ranges that touch but do not overlap: c right after a, or right before it.
+    expect(m.at(row), m.at(0), b, true, "c starts where a ends");
+    expect(m.at(0), m.at(row), b, true, "c ends where a starts");
+    // Ranges that overlap by one element: refused.
+    expect(m.at(row - 1), m.at(0), b, false, "c's first element is a's last");
+    expect(m.at(1), m.at(row), b, false, "c's last element is a's first");
+    // Ranges that meet, arrays that do not: a's arrays on even rows, c's on odd ones.
+    expect(m.at(2 * row + n, 2 * n), m.at(2 * row, 2 * n), b, true, "interleaved arrays");
+    // Interleaved, one element too close: c's array k ends inside a's array k + 1.
+    expect(m.at(2 * row + n + 1, 2 * n), m.at(2 * row, 2 * n), b, false, "interleaved, one element over");
+    // One component shared exactly (the same array as the same component): allowed; as
+    // another component: refused.
+    auto shared = m.at(3 * row);
+    std::array<T*, K> arrays;
+    for (std::size_t k = 0; k < K; ++k) arrays[k] = shared.component(k);
+    arrays[3] = m.at(0).component(3);
+    expect(FrameBatchView<T>(arrays, n), m.at(0), b, true, "c's component 3 is a's");
+    arrays[3] = shared.component(3);
+    arrays[4] = m.at(0).component(3);
+    expect(FrameBatchView<T>(arrays, n), m.at(0), b, false, "c's component 4 is a's component 3");
+    // Exactly in place, on either side; and in place with two of c's arrays the same
+    // (the output's arrays overlap each other): refused.
+    expect(m.at(0), m.at(0), b, true, "c is a");
+    expect(b, m.at(0), b, true, "c is b");
+    for (std::size_t k = 0; k < K; ++k) arrays[k] = m.at(0).component(k);
+    arrays[2] = arrays[1];
+    expect(FrameBatchView<T>(arrays, n), m.at(0), b, false, "c is a with two arrays the same");
+}
+
+TEST(BatchAliasing, PointSourcesAndCopiesFollowTheRuleAtTheEdgesOfTheAddressRanges) {
+    RandomFrames<float> rnd;
+    const std::size_t n = 29;
+    std::vector<float> mem(9 * n);
+    for (float& x : mem) x = rnd.vec(1).x();
+    const auto rows = [&](std::size_t first) { return view_points_rows(mem.data() + first, n); };
+    const Frame<float> f = rnd.frame();
+    const FrameBatch<float> frames = random_batch<float, 7>(rnd, n);
+    const std::vector<float> original = mem;
+    // Touching ranges: allowed, for a point cloud through one frame (its own small
+    // expression), through a batch of frames, and for a copy.
+    Points<float> want = rows(0) >> f;
+    auto out = rows(3 * n);
+    out = rows(0) >> f;
+    EXPECT_TRUE(matches(out, want, 0, "pts >> f, touching"));
+    want = rows(0) >> frames;
+    out = rows(0) >> frames;
+    EXPECT_TRUE(matches(out, want, 0, "pts >> frames, touching"));
+    out = rows(0);
+    EXPECT_TRUE(matches(out, Points<float>(rows(0)), 0, "copy, touching"));
+    // Overlapping by one element: refused, nothing written.
+    mem = original;
+    auto over = rows(3 * n - 1);
+    EXPECT_THROW(over = rows(0) >> f, std::invalid_argument);
+    EXPECT_THROW(over = rows(0) >> frames, std::invalid_argument);
+    EXPECT_THROW(over = rows(0), std::invalid_argument);
+    EXPECT_TRUE(mem == original);
+}
+
 }  // namespace
 }  // namespace tframe::test

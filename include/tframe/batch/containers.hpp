@@ -72,6 +72,9 @@ public:
     const Scalar* component(std::size_t k) const { return c_[k]; }
     T* const* components() { return c_; }
     const Scalar* const* components() const { return c_; }
+    /// The addresses its arrays occupy (batch/output_span.hpp): what the aliasing rule
+    /// compares first. Kept with the arrays: set wherever they are.
+    const detail::Extent& extent() const { return extent_; }
 
     /// Every element, as scalar values.
     std::vector<Element> to_vector() const {
@@ -98,14 +101,22 @@ protected:
         requires(!read_only && detail::ReadableAs<U, Scalar>)
     void copy_from(const SoaRef<U, K>& src) {
         if (n_ == 0) return;
-        if (detail::OutputSpan<Scalar, K>(c_, n_).overlaps(src.components(), K))
+        if (detail::OutputSpan<Scalar, K>(c_, n_, extent_).overlaps(src.components(), K, src.extent()))
             detail::throw_bad_aliasing("a copy's destination");
         for (std::size_t k = 0; k < K; ++k)
             if (c_[k] != src.component(k)) std::memcpy(c_[k], src.component(k), n_ * sizeof(T));
     }
 
+    /// Points the batch at K arrays of n elements each.
+    void set_arrays(T* const* arrays, std::size_t n) {
+        std::copy(arrays, arrays + K, c_);
+        n_ = n;
+        extent_ = detail::extent_of(c_, K, n_);
+    }
+
     T* c_[K] = {};
     std::size_t n_ = 0;
+    detail::Extent extent_{0, 0, true};
 };
 
 /// A batch that owns its storage: one 64-byte-aligned array per component, each padded
@@ -187,6 +198,7 @@ public:
         std::swap(storage_, other.storage_);
         std::swap(stride_, other.stride_);
         std::swap(this->n_, other.n_);
+        std::swap(this->extent_, other.extent_);
         for (std::size_t k = 0; k < K; ++k) std::swap(this->c_[k], other.c_[k]);
     }
 
@@ -213,13 +225,12 @@ private:
         }
         storage_ = std::move(mem);
         stride_ = stride;
-        this->n_ = n;
+        T* arrays[K];
         for (std::size_t k = 0; k < K; ++k) {
-            this->c_[k] = storage_.get() + k * stride;
-            std::fill_n(this->c_[k], stride, detail::initial_component<T, K>(k));
+            arrays[k] = stride == 0 ? nullptr : storage_.get() + k * stride;
+            std::fill_n(arrays[k], stride, detail::initial_component<T, K>(k));
         }
-        if (stride == 0)
-            for (std::size_t k = 0; k < K; ++k) this->c_[k] = nullptr;
+        this->set_arrays(arrays, n);
     }
 
     std::unique_ptr<T[], Free> storage_;
@@ -239,10 +250,7 @@ public:
     using SoaRef<T, K>::read_only;
 
     /// K component arrays of n elements each.
-    SoaView(const std::array<T*, K>& arrays, std::size_t n) {
-        for (std::size_t k = 0; k < K; ++k) this->c_[k] = arrays[k];
-        this->n_ = n;
-    }
+    SoaView(const std::array<T*, K>& arrays, std::size_t n) { this->set_arrays(arrays.data(), n); }
     /// The storage of a writable container or view.
     explicit SoaView(SoaRef<Scalar, K>& batch) : SoaView(to_array(batch.components()), batch.size()) {}
     /// The storage of any batch, read only.

@@ -13,12 +13,12 @@ namespace tframe {
 template <class T, std::size_t K>
 template <std::size_t KO>
 void BatchExpr<T, K>::check_aliasing(SoaRef<T, KO>& out) const {
-    const detail::OutputSpan<T, KO> span(out.components(), n_);
+    const detail::OutputSpan<T, KO> span(out.components(), n_, out.extent());
     bool bad = false;
     if constexpr (is_points)
-        if (!src_single_) bad = span.overlaps(src_ptr_, K);
+        if (!src_single_) bad = span.overlaps(src_ptr_, K, src_extent_);
     for (std::size_t s = 0; s < count_; ++s)
-        if (!steps_[s].single) bad = bad || span.overlaps(steps_[s].comp, components(steps_[s].kind));
+        if (!steps_[s].single) bad = bad || span.overlaps(steps_[s].comp, components(steps_[s].kind), steps_[s].extent);
     if (bad) detail::throw_bad_aliasing();
 }
 

@@ -53,6 +53,7 @@ public:
         BatchExpr e;
         std::copy(p.components(), p.components() + K, e.src_ptr_);
         std::fill(e.src_ptr_ + K, e.src_ptr_ + kSourceComponents, nullptr);
+        e.src_extent_ = p.extent();
         e.n_ = p.size();
         e.sized_ = true;
         return e;
@@ -64,6 +65,7 @@ public:
         BatchExpr e;
         std::copy(xyz, xyz + 3, e.src_ptr_);
         std::fill(e.src_ptr_ + 3, e.src_ptr_ + kSourceComponents, nullptr);
+        e.src_extent_ = detail::extent_of(xyz, 3, n);
         e.n_ = n;
         e.sized_ = true;
         e.has_tail_ = true;
@@ -154,10 +156,12 @@ private:
     template <std::size_t KO>
     void copy(const BatchExpr<T, KO>& o) {
         if constexpr (is_points) {
-            if (o.src_single_)
+            if (o.src_single_) {
                 std::copy(o.src_value_, o.src_value_ + kSourceComponents, src_value_);
-            else
+            } else {
                 std::copy(o.src_ptr_, o.src_ptr_ + kSourceComponents, src_ptr_);
+                src_extent_ = o.src_extent_;
+            }
         }
         src_single_ = o.src_single_;
         std::copy(o.steps_, o.steps_ + o.count_, steps_);
@@ -239,6 +243,7 @@ private:
     void check_aliasing(SoaRef<T, KO>& out) const;
 
     const T* src_ptr_[kSourceComponents];  // set by from_points (read only then)
+    detail::Extent src_extent_;            // (their addresses)
     T src_value_[kSourceComponents];       // set by from_point (read only then)
     bool src_single_ = false;
     detail::Step<T> steps_[kMaxSteps];

@@ -28,6 +28,7 @@ struct Step {
         T value[max_components];        ///< a single frame's components (only the first 7 when rigid)
     };
     std::size_t n;  ///< batch size; 0 for a single frame
+    Extent extent;  ///< a batch's addresses (its SoaRef's extent()), for the aliasing check
     Kind kind;      ///< Kind::frame or Kind::moving_frame
     bool single;
     bool inverted;
@@ -68,6 +69,7 @@ inline Step<T> step_of(const SoaRef<U, K>& b) {
     Step<T> s;
     for (std::size_t k = 0; k < Step<T>::max_components; ++k) s.comp[k] = k < K ? b.component(k) : nullptr;
     s.n = b.size();
+    s.extent = b.extent();
     s.kind = kind_with<K>;
     s.single = false;
     s.inverted = false;
