@@ -58,6 +58,28 @@ Isa best_available() {
 std::atomic<int> g_active{-1};
 std::once_flag g_init;
 
+template <class T>
+const detail::KernelTable<T>& table_of(Isa isa) {
+    switch (isa) {
+#define TFRAME_ISA_TABLE(name, lanes, check) \
+    case Isa::name: return detail::kernels_for<T, Isa::name>();
+        TFRAME_ISA_LIST(TFRAME_ISA_TABLE)
+#undef TFRAME_ISA_TABLE
+    }
+    return detail::kernels_for<T, Isa::scalar>();
+}
+
+/// The active path's kernel tables, one load per batch operation (null until the path
+/// is chosen).
+template <class T>
+std::atomic<const detail::KernelTable<T>*> g_table{nullptr};
+
+void activate(Isa isa) {
+    g_active.store(int(isa));
+    g_table<float>.store(&table_of<float>(isa), std::memory_order_release);
+    g_table<double>.store(&table_of<double>(isa), std::memory_order_release);
+}
+
 Isa initial_isa() {
     const char* env = std::getenv("TFRAME_ISA");
     if (env == nullptr || *env == '\0') return best_available();
@@ -112,7 +134,7 @@ Isa active_isa() {
     const int isa = g_active.load(std::memory_order_relaxed);
     if (isa >= 0) return Isa(isa);  // the hot path: one load per batch operation
     std::call_once(g_init, [] {
-        if (g_active.load() < 0) g_active.store(int(initial_isa()));
+        if (g_active.load() < 0) activate(initial_isa());
     });
     return Isa(g_active.load());
 }
@@ -122,22 +144,19 @@ void set_isa(Isa isa) {
         throw std::invalid_argument("tframe::set_isa: this CPU cannot run the " + std::string(isa_name(isa)) +
                                     " path");
     std::call_once(g_init, [] {});  // TFRAME_ISA no longer matters once a path is forced
-    g_active.store(int(isa));
+    activate(isa);
 }
 
 namespace detail {
 
 namespace {
 
+/// The active path's kernels.
 template <class T>
-const KernelTable<T>& table_for(Isa isa) {
-    switch (isa) {
-#define TFRAME_ISA_TABLE(name, lanes, check) \
-    case Isa::name: return kernels_for<T, Isa::name>();
-        TFRAME_ISA_LIST(TFRAME_ISA_TABLE)
-#undef TFRAME_ISA_TABLE
-    }
-    return kernels_for<T, Isa::scalar>();
+const KernelTable<T>& active_table() {
+    const KernelTable<T>* t = g_table<T>.load(std::memory_order_acquire);
+    if (t != nullptr) return *t;       // the hot path
+    return table_of<T>(active_isa());  // (chooses the path on first use)
 }
 
 /// Elements per parallel block: a multiple of every register width (16 floats), so
@@ -219,8 +238,8 @@ struct Prepared {
 /// padded copies, and the first n results are copied out. Every element is thus
 /// computed by the same instructions wherever it lies.
 template <class T, class Body, class Pad>
-void run(std::size_t n, std::size_t cost, std::size_t k_out, T* const* out, const Body& body, const Pad& pad) {
-    const KernelTable<T>& simd = table_for<T>(active_isa());
+void run(const KernelTable<T>& simd, std::size_t n, std::size_t cost, std::size_t k_out, T* const* out,
+         const Body& body, const Pad& pad) {
     const std::size_t W = simd.lanes;
     T scratch[21][kMaxLanes];
     T* tail_out[21];
@@ -267,7 +286,7 @@ void run_transform_points(const T* rt, const T* const* in, T* const* out, std::s
         }
     };
     run<T>(
-        n, 1, 3, out,
+        active_table<T>(), n, 1, 3, out,
         [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
             const T* src[3] = {base[0] + shift, base[1] + shift, base[2] + shift};
             k.transform_points(rt, src, o, b, e);
@@ -290,28 +309,39 @@ void run_outer_points(const T* rt, std::size_t m, const T* const* in, std::size_
 }
 
 /// A chain kernel (one KernelTable entry: with a points source, or a frame chain) over
-/// [0, n): its operands prepared once, shifted for the tail register. cost is the work
-/// per element and operand, k_out the number of output arrays.
+/// [0, n), its operands shifted for the tail register. When every operand is a batch
+/// (index_mask ~0, as to_operand gives it) and n fills a register, the kernel reads
+/// them as they are; otherwise they are prepared once (broadcasts expanded, a short
+/// batch padded). cost is the work per element and operand, k_out the number of output
+/// arrays.
 template <class T, class Entry>
 void run_chain(const Operand<T>* operands, std::size_t count, std::type_identity_t<const Operand<T>*> source,
                std::size_t cost, std::size_t k_out, T* const* out, std::size_t n, Entry KernelTable<T>::*entry) {
-    Prepared<T> p(operands, count, source);
-    const auto call = [&](const KernelTable<T>& k, const Operand<T>& src, const Operand<T>* ops, T* const* o,
+    const KernelTable<T>& simd = active_table<T>();
+    const auto call = [&](const KernelTable<T>& k, const Operand<T>* src, const Operand<T>* ops, T* const* o,
                           std::size_t b, std::size_t e) {
         if constexpr (std::is_invocable_v<Entry, const Operand<T>&, const Operand<T>*, std::size_t, T* const*,
                                           std::size_t, std::size_t>)
-            (k.*entry)(src, ops, count, o, b, e);
+            (k.*entry)(*src, ops, count, o, b, e);
         else
             (k.*entry)(ops, count, o, b, e);
     };
-    run<T>(
-        n, cost * count, k_out, out,
-        [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
-            if (shift == 0) return call(k, p.src, p.ops, o, b, e);
-            const Shifted<T> s(p.ops, count, shift);
-            call(k, shifted(p.src, shift), s.ops, o, b, e);
-        },
-        [&](std::size_t m) { p.pad(m); });
+    const auto over = [&](const Operand<T>* ops, const Operand<T>* src, const auto& pad) {
+        run<T>(
+            simd, n, cost * count, k_out, out,
+            [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
+                if (shift == 0) return call(k, src, ops, o, b, e);
+                const Shifted<T> s(ops, count, shift);
+                const Operand<T> shifted_src = src != nullptr ? shifted(*src, shift) : Operand<T>{};
+                call(k, &shifted_src, s.ops, o, b, e);
+            },
+            pad);
+    };
+    bool plain = n >= simd.lanes && (source == nullptr || !source->broadcast);
+    for (std::size_t k = 0; k < count; ++k) plain = plain && !operands[k].broadcast;
+    if (plain) return over(operands, source, [](std::size_t) {});
+    Prepared<T> p(operands, count, source);
+    over(p.ops, source != nullptr ? &p.src : nullptr, [&](std::size_t m) { p.pad(m); });
 }
 
 template <class T>
@@ -350,7 +380,7 @@ TFRAME_INSTANTIATE_RUNNERS(double)
 
 }  // namespace detail
 
-std::size_t active_lanes_float() { return detail::table_for<float>(active_isa()).lanes; }
-std::size_t active_lanes_double() { return detail::table_for<double>(active_isa()).lanes; }
+std::size_t active_lanes_float() { return detail::active_table<float>().lanes; }
+std::size_t active_lanes_double() { return detail::active_table<double>().lanes; }
 
 }  // namespace tframe

@@ -183,38 +183,47 @@ struct Kernels {
         T buf[C][B];
         T* buf_out[C];
         Operand<T> acc_buf{};
-        for (std::size_t k = 0; k < C; ++k) acc_buf.comp[k] = buf_out[k] = buf[k];
-        acc_buf.index_mask = ~std::size_t(0);
         // The buffer is written by every pass but the last, and by an inverted first operand
         // that is not alone.
         const bool buffered = Chain::from_source ? count > 1 : count > 2 || (count == 2 && ops[0].inverted);
+        if (buffered) {
+            for (std::size_t k = 0; k < C; ++k) acc_buf.comp[k] = buf_out[k] = buf[k];
+            acc_buf.index_mask = ~std::size_t(0);
+        }
         const std::size_t len = buffered ? B : Chain::unbuffered_block;
+        const Operand<T>* rest = Chain::from_source ? ops : ops + 1;
+        const std::size_t passes = Chain::from_source ? count : count - 1;
+        // Each block's operands and output, moved on to it; the first block of a call at
+        // 0 (the usual case: one block, or one thread's first) takes them as they are.
+        T* moved_out[C];
+        Operand<T> moved_first, moved_op;
         for (std::size_t blk = begin; blk < end; blk += len) {
             const std::size_t n = end - blk < len ? end - blk : len;
-            T* dst_out[C];
-            for (std::size_t k = 0; k < C; ++k) dst_out[k] = out[k] + blk;
-            const Operand<T>* rest = ops;
-            std::size_t passes = count;
-            Operand<T> first;
-            if constexpr (Chain::from_source) {
-                first = at(*src, blk, C);
-            } else {
-                first = at(ops[0], blk, Chain::op_comps(ops[0]));
-                ++rest, --passes;
+            T* const* dst_out = out;
+            const Operand<T>* first = Chain::from_source ? src : ops;
+            if (blk != 0) {
+                for (std::size_t k = 0; k < C; ++k) moved_out[k] = out[k] + blk;
+                dst_out = moved_out;
+                moved_first = at(*first, blk, Chain::from_source ? C : Chain::op_comps(*first));
+                first = &moved_first;
             }
-            const Operand<T>* acc = &first;
-            Acc kind = kind_of(first);
+            const Operand<T>* acc = first;
+            Acc kind = kind_of(*first);
             if constexpr (!Chain::from_source) {
-                if (first.inverted || passes == 0) {
-                    Chain::first(first, passes == 0 ? dst_out : buf_out, n);
+                if (first->inverted || passes == 0) {
+                    Chain::first(*first, passes == 0 ? dst_out : buf_out, n);
                     acc = &acc_buf;
                     kind = Acc::moving;
                 }
             }
             for (std::size_t k = 0; k < passes; ++k) {
-                const Operand<T> op = at(rest[k], blk, Chain::op_comps(rest[k]));
+                const Operand<T>* op = &rest[k];
+                if (blk != 0) {
+                    moved_op = at(*op, blk, Chain::op_comps(*op));
+                    op = &moved_op;
+                }
                 const bool last = k + 1 == passes;
-                Chain::pass(kind, *acc, op, last ? dst_out : buf_out, n, last);
+                Chain::pass(kind, *acc, *op, last ? dst_out : buf_out, n, last);
                 acc = &acc_buf;
                 kind = Acc::rates;
             }

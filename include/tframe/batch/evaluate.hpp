@@ -39,6 +39,7 @@ void BatchExpr<T, K>::eval_into(SoaRef<T, KO>& out) const {
         detail::Operand<T> src{};
         for (std::size_t k = 0; k < kSourceComponents; ++k) src.comp[k] = src_single_ ? &src_value_[k] : src_ptr_[k];
         src.broadcast = src_single_;
+        src.index_mask = src_single_ ? 0 : ~std::size_t(0);
         if constexpr (kind == Kind::point)
             detail::run_chain_points(src, ops, count, o, n_);
         else

@@ -97,12 +97,16 @@ inline MovingFrame<T> value_of(const Step<T>& s) {
 template <class T>
 inline Operand<T> to_operand(const Step<T>& s) {
     Operand<T> op;
-    const std::size_t valid = components(s.kind);  // a rigid step holds no motion
-    for (std::size_t k = 0; k < Step<T>::max_components; ++k)
-        op.comp[k] = k >= valid ? nullptr : s.single ? &s.value[k] : s.comp[k];
+    if (s.single) {
+        const std::size_t valid = components(s.kind);  // a rigid step holds no motion
+        for (std::size_t k = 0; k < Step<T>::max_components; ++k) op.comp[k] = k < valid ? &s.value[k] : nullptr;
+    } else {
+        std::copy(s.comp, s.comp + Step<T>::max_components, op.comp);  // (null beyond its kind's: step_of)
+    }
     op.broadcast = s.single;
     op.moving = s.moving();
     op.inverted = s.inverted;
+    op.index_mask = s.single ? 0 : ~std::size_t(0);
     return op;
 }
 

@@ -37,8 +37,9 @@ struct Operand {
     /// instead of q̇ and q̈ (comp[13], comp[20] unused). Read by run_chain_moving_frames
     /// only; the robots' joint frames are given so (src/robot/).
     bool rates = false;
-    /// Set by the dispatcher: element i of component k is comp[k][i & index_mask]; a
-    /// broadcast operand is expanded to a register's width with index_mask = 0, so the
+    /// Element i of component k is comp[k][i & index_mask]: ~0 for a batch (as
+    /// to_operand gives it; the kernels then read its arrays as they are), 0 for a
+    /// broadcast operand, which the dispatcher expands to a register's width, so the
     /// kernels load every operand the same way, without a branch.
     std::size_t index_mask;
 };
