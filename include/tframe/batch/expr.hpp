@@ -135,6 +135,11 @@ private:
         } else if constexpr (std::is_same_v<X, MovingFrame<T>>) {
             push(detail::step_of(x), inverted, op);
         } else if constexpr (!detail::BatchKind<X>::expr) {  // a batch of frames
+            if (!inverted && !has_tail_) {  // the common case: the step written in place
+                sized_as(x.size(), op);
+                if (count_ == kMaxSteps) throw_too_many();
+                return detail::set_step(steps_[count_++], x);
+            }
             push(detail::step_of(x), inverted, op);
         } else {  // a frame expression; >> !(X0 >> X1) is >> !X1 >> !X0
             static_assert(!X::is_points, "a points expression cannot be applied to points");
@@ -214,9 +219,7 @@ private:
             store(tail_step());
         }
         if (!invert && !step.single) {  // the common cases first: no copy beyond the one into steps_
-            if (sized_ && step.n != n_) detail::throw_size_mismatch(op, n_, step.n);
-            n_ = step.n;
-            sized_ = true;
+            sized_as(step.n, op);
             return store(step);
         }
         if (!invert && step.single && (count_ == 0 || !steps_[count_ - 1].single)) return store(step);
@@ -226,11 +229,16 @@ private:
             if (count_ > 0 && steps_[count_ - 1].single) return fold_into_last(s);
             if (s.inverted) s = detail::step_of(detail::value_of(s));
         } else {
-            if (sized_ && s.n != n_) detail::throw_size_mismatch(op, n_, s.n);
-            n_ = s.n;
-            sized_ = true;
+            sized_as(s.n, op);
         }
         store(s);
+    }
+
+    /// The expression's size becomes n, that of a batch operand, unless it has another.
+    void sized_as(std::size_t n, const char* op) {
+        if (sized_ && n != n_) detail::throw_size_mismatch(op, n_, n);
+        n_ = n;
+        sized_ = true;
     }
 
     void store(const detail::Step<T>& s) {

@@ -62,17 +62,22 @@ inline Step<T> step_of(const MovingFrame<T>& f) {
     s.inverted = false;
     return s;
 }
-/// A batch of frames or moving frames (writable or read-only).
-template <class U, std::size_t K, class T = std::remove_const_t<U>>
-inline Step<T> step_of(const SoaRef<U, K>& b) {
+/// s becomes the step of a batch of frames or moving frames (writable or read-only).
+template <class U, std::size_t K, class T>
+inline void set_step(Step<T>& s, const SoaRef<U, K>& b) {
     static_assert(is_frame_kind(kind_with<K>), "an operand of a chain is a frame or a batch of frames");
-    Step<T> s;
     for (std::size_t k = 0; k < Step<T>::max_components; ++k) s.comp[k] = k < K ? b.component(k) : nullptr;
     s.n = b.size();
     s.extent = b.extent();
     s.kind = kind_with<K>;
     s.single = false;
     s.inverted = false;
+}
+/// The step of a batch of frames or moving frames.
+template <class U, std::size_t K, class T = std::remove_const_t<U>>
+inline Step<T> step_of(const SoaRef<U, K>& b) {
+    Step<T> s;
+    set_step(s, b);
     return s;
 }
 
