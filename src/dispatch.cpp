@@ -231,28 +231,38 @@ struct Prepared {
 /// Runs body(table, begin, end, shift, out) over [0, n) writing `k_out` output arrays:
 /// whole registers on the active path (in parallel for large work, with shift = 0). The
 /// last n mod W elements, when n >= W, are computed on the same path as part of the
-/// last full register [n − W, n): its inputs shifted by n − W, into a scratch buffer,
-/// before the main pass (so in-place calls read the original values), and only the
-/// elements the main pass did not cover are copied out after it. A batch shorter than
-/// one register (0 < n < W) is one register too: pad(n) points the body's inputs at
-/// padded copies, and the first n results are copied out. Every element is thus
-/// computed by the same instructions wherever it lies.
+/// last full register [n − W, n). When no output array is an input (`apart`), that
+/// register is computed after the main pass, straight into the output: its first
+/// W − n mod W elements are written again with the values they already hold. Otherwise
+/// its inputs are shifted by n − W and it is computed into a scratch buffer before the
+/// main pass (so in-place calls read the original values), and only the elements the
+/// main pass did not cover are copied out after it. A batch shorter than one register
+/// (0 < n < W) is one register too: pad(n) points the body's inputs at padded copies,
+/// and the first n results are copied out. Every element is thus computed by the same
+/// instructions wherever it lies.
 template <class T, class Body, class Pad>
-void run(const KernelTable<T>& simd, std::size_t n, std::size_t cost, std::size_t k_out, T* const* out,
+void run(const KernelTable<T>& simd, std::size_t n, std::size_t cost, std::size_t k_out, T* const* out, bool apart,
          const Body& body, const Pad& pad) {
     const std::size_t W = simd.lanes;
     T scratch[21][kMaxLanes];
     T* tail_out[21];
-    for (std::size_t k = 0; k < k_out; ++k) tail_out[k] = scratch[k];
+    const auto to_scratch = [&] {
+        for (std::size_t k = 0; k < k_out; ++k) tail_out[k] = scratch[k];
+    };
     if (n < W) {
         if (n == 0) return;
         pad(n);
+        to_scratch();
         body(simd, 0, W, 0, tail_out);
         for (std::size_t k = 0; k < k_out; ++k) std::copy(scratch[k], scratch[k] + n, out[k]);
         return;
     }
     const std::size_t n_simd = n - n % W;
-    if (n_simd < n) body(simd, 0, W, n - W, tail_out);
+    const bool tail_first = n_simd < n && !apart;
+    if (tail_first) {
+        to_scratch();
+        body(simd, 0, W, n - W, tail_out);
+    }
     if (n_simd * cost < kSerialWork || n_simd <= kBlock || threads_available() <= 1) {
         body(simd, 0, n_simd, 0, out);
     } else {
@@ -265,17 +275,19 @@ void run(const KernelTable<T>& simd, std::size_t n, std::size_t cost, std::size_
                           },
                           tbb::static_partitioner());
     }
-    if (n_simd < n) {
+    if (tail_first) {
         const std::size_t first = n_simd - (n - W);  // scratch index of element n_simd
         for (std::size_t k = 0; k < k_out; ++k)
             std::copy(scratch[k] + first, scratch[k] + W, out[k] + n_simd);
+    } else if (n_simd < n) {
+        body(simd, n - W, n, 0, out);
     }
 }
 
 }  // namespace
 
 template <class T>
-void run_transform_points(const T* rt, const T* const* in, T* const* out, std::size_t n) {
+void run_transform_points(const T* rt, const T* const* in, T* const* out, std::size_t n, bool apart) {
     const T* base[3] = {in[0], in[1], in[2]};
     T padded[3][kMaxLanes];
     const auto pad = [&](std::size_t m) {
@@ -286,7 +298,7 @@ void run_transform_points(const T* rt, const T* const* in, T* const* out, std::s
         }
     };
     run<T>(
-        active_table<T>(), n, 1, 3, out,
+        active_table<T>(), n, 1, 3, out, apart,
         [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
             const T* src[3] = {base[0] + shift, base[1] + shift, base[2] + shift};
             k.transform_points(rt, src, o, b, e);
@@ -299,7 +311,7 @@ void run_outer_points(const T* rt, std::size_t m, const T* const* in, std::size_
     // Parallel over frames when each frame's pass is small, else inside each pass.
     const auto one = [&](std::size_t f) {
         T* o[3] = {out[0] + f * n, out[1] + f * n, out[2] + f * n};
-        run_transform_points(rt + 12 * f, in, o, n);
+        run_transform_points(rt + 12 * f, in, o, n, true);  // (outer's output overlaps no point)
     };
     if (n >= kSerialWork || m * n < kSerialWork) {
         for (std::size_t f = 0; f < m; ++f) one(f);
@@ -316,7 +328,8 @@ void run_outer_points(const T* rt, std::size_t m, const T* const* in, std::size_
 /// arrays.
 template <class T, class Entry>
 void run_chain(const Operand<T>* operands, std::size_t count, std::type_identity_t<const Operand<T>*> source,
-               std::size_t cost, std::size_t k_out, T* const* out, std::size_t n, Entry KernelTable<T>::*entry) {
+               std::size_t cost, std::size_t k_out, T* const* out, std::size_t n, bool apart,
+               Entry KernelTable<T>::*entry) {
     const KernelTable<T>& simd = active_table<T>();
     const auto call = [&](const KernelTable<T>& k, const Operand<T>* src, const Operand<T>* ops, T* const* o,
                           std::size_t b, std::size_t e) {
@@ -328,7 +341,7 @@ void run_chain(const Operand<T>* operands, std::size_t count, std::type_identity
     };
     const auto over = [&](const Operand<T>* ops, const Operand<T>* src, const auto& pad) {
         run<T>(
-            simd, n, cost * count, k_out, out,
+            simd, n, cost * count, k_out, out, apart,
             [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
                 if (shift == 0) return call(k, src, ops, o, b, e);
                 const Shifted<T> s(ops, count, shift);
@@ -346,35 +359,35 @@ void run_chain(const Operand<T>* operands, std::size_t count, std::type_identity
 
 template <class T>
 void run_chain_points(const Operand<T>& source, const Operand<T>* operands, std::size_t count, T* const* out,
-                      std::size_t n) {
-    run_chain(operands, count, &source, 2, 3, out, n, &KernelTable<T>::chain_points);
+                      std::size_t n, bool apart) {
+    run_chain(operands, count, &source, 2, 3, out, n, apart, &KernelTable<T>::chain_points);
 }
 
 template <class T>
 void run_chain_moving_points(const Operand<T>& source, const Operand<T>* operands, std::size_t count, T* const* out,
-                             std::size_t n) {
-    run_chain(operands, count, &source, 8, 9, out, n, &KernelTable<T>::chain_moving_points);
+                             std::size_t n, bool apart) {
+    run_chain(operands, count, &source, 8, 9, out, n, apart, &KernelTable<T>::chain_moving_points);
 }
 
 template <class T>
-void run_chain_frames(const Operand<T>* operands, std::size_t count, T* const* out, std::size_t n) {
-    run_chain(operands, count, nullptr, 4, 7, out, n, &KernelTable<T>::chain_frames);
+void run_chain_frames(const Operand<T>* operands, std::size_t count, T* const* out, std::size_t n, bool apart) {
+    run_chain(operands, count, nullptr, 4, 7, out, n, apart, &KernelTable<T>::chain_frames);
 }
 
 template <class T>
-void run_chain_moving_frames(const Operand<T>* operands, std::size_t count, T* const* out, std::size_t n) {
-    run_chain(operands, count, nullptr, 16, 21, out, n, &KernelTable<T>::chain_moving_frames);
+void run_chain_moving_frames(const Operand<T>* operands, std::size_t count, T* const* out, std::size_t n, bool apart) {
+    run_chain(operands, count, nullptr, 16, 21, out, n, apart, &KernelTable<T>::chain_moving_frames);
 }
 
 #define TFRAME_INSTANTIATE_RUNNERS(T)                                                                        \
-    template void run_transform_points<T>(const T*, const T* const*, T* const*, std::size_t);               \
+    template void run_transform_points<T>(const T*, const T* const*, T* const*, std::size_t, bool);         \
     template void run_chain_points<T>(const Operand<T>&, const Operand<T>*, std::size_t, T* const*,         \
-                                      std::size_t);                                                         \
+                                      std::size_t, bool);                                                   \
     template void run_chain_moving_points<T>(const Operand<T>&, const Operand<T>*, std::size_t, T* const*,  \
-                                             std::size_t);                                                  \
+                                             std::size_t, bool);                                            \
     template void run_outer_points<T>(const T*, std::size_t, const T* const*, std::size_t, T* const*);      \
-    template void run_chain_frames<T>(const Operand<T>*, std::size_t, T* const*, std::size_t);              \
-    template void run_chain_moving_frames<T>(const Operand<T>*, std::size_t, T* const*, std::size_t);
+    template void run_chain_frames<T>(const Operand<T>*, std::size_t, T* const*, std::size_t, bool);        \
+    template void run_chain_moving_frames<T>(const Operand<T>*, std::size_t, T* const*, std::size_t, bool);
 TFRAME_INSTANTIATE_RUNNERS(float)
 TFRAME_INSTANTIATE_RUNNERS(double)
 

@@ -301,6 +301,48 @@ TYPED_TEST(BatchOperations, ChronoReferenceThroughBatches) {
     });
 }
 
+// The last n mod W elements are computed as part of the last full register: after the
+// main pass straight into an output that shares no address with the inputs, before it
+// into scratch when the output is an input (in place). Both give every element the bits
+// it gets anywhere else, e.g. alone (a batch of one, padded to a register).
+template <class T, std::size_t K>
+::testing::AssertionResult same_bits(const SoaRef<T, K>& got, const SoaRef<T, K>& want, std::size_t at = 0) {
+    for (std::size_t k = 0; k < K; ++k)
+        if (std::memcmp(got.component(k), want.component(k) + at, got.size() * sizeof(T)) != 0)
+            return ::testing::AssertionFailure() << "component " << k << " differs";
+    return ::testing::AssertionSuccess();
+}
+
+TYPED_TEST(BatchOperations, TheLastPartialRegisterHasTheBitsOfInPlaceAndOfTheElementAlone) {
+    using T = TypeParam;
+    const Frame<T> f = this->rnd.frame();
+    for (std::size_t n : {std::size_t(17), std::size_t(31), std::size_t(33), std::size_t(1000), std::size_t(1003)}) {
+        SCOPED_TRACE("n = " + std::to_string(n));
+        const auto a = random_batch<T, 21>(this->rnd, n), b = random_batch<T, 21>(this->rnd, n);
+        const auto pts = random_batch<T, 3>(this->rnd, n);
+        const auto frames = random_batch<T, 7>(this->rnd, n);
+        for_each_config([&](Isa) {
+            const MovingFrameBatch<T> apart = a >> b;
+            MovingFrameBatch<T> in_place(a);
+            in_place >>= b;
+            EXPECT_TRUE(same_bits(in_place, apart)) << "moving frames";
+            const MovingFrameBatch<T> alone = subview(a, n - 1, 1) >> subview(b, n - 1, 1);
+            EXPECT_TRUE(same_bits(alone, apart, n - 1)) << "moving frames, the last alone";
+            const Points<T> moved = pts >> f;
+            Points<T> moved_in_place(pts);
+            moved_in_place >>= f;
+            EXPECT_TRUE(same_bits(moved_in_place, moved)) << "points through a frame";
+            EXPECT_TRUE(same_bits(Points<T>(subview(pts, n - 1, 1) >> f), moved, n - 1)) << "... the last alone";
+            const Points<T> through = pts >> frames;
+            Points<T> through_in_place(pts);
+            through_in_place >>= frames;
+            EXPECT_TRUE(same_bits(through_in_place, through)) << "points through frames";
+            EXPECT_TRUE(same_bits(Points<T>(subview(pts, n - 1, 1) >> subview(frames, n - 1, 1)), through, n - 1))
+                << "... the last alone";
+        });
+    }
+}
+
 TEST(Isa, NamesParseAndUnavailablePathsAreErrors) {
     for (Isa isa : {Isa::scalar, Isa::sse2, Isa::avx2, Isa::avx512}) EXPECT_EQ(parse_isa(isa_name(isa)), isa);
     EXPECT_THROW(parse_isa("neon"), std::invalid_argument);

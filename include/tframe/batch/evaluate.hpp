@@ -12,14 +12,19 @@ namespace tframe {
 
 template <class T, std::size_t K>
 template <std::size_t KO>
-void BatchExpr<T, K>::check_aliasing(SoaRef<T, KO>& out) const {
+bool BatchExpr<T, K>::check_aliasing(SoaRef<T, KO>& out) const {
     const detail::OutputSpan<T, KO> span(out.components(), n_, out.extent());
-    bool bad = false;
+    bool bad = false, apart = true;
+    const auto input = [&](const T* const* arrays, std::size_t count, const detail::Extent& e) {
+        bad = bad || span.overlaps(arrays, count, e);
+        apart = apart && !e.meets(out.extent());
+    };
     if constexpr (is_points)
-        if (!src_single_) bad = span.overlaps(src_ptr_, K, src_extent_);
+        if (!src_single_) input(src_ptr_, K, src_extent_);
     for (std::size_t s = 0; s < count_; ++s)
-        if (!steps_[s].single) bad = bad || span.overlaps(steps_[s].comp, components(steps_[s].kind), steps_[s].extent);
+        if (!steps_[s].single) input(steps_[s].comp, components(steps_[s].kind), steps_[s].extent);
     if (bad) detail::throw_bad_aliasing();
+    return apart;
 }
 
 template <class T, std::size_t K>
@@ -27,7 +32,7 @@ template <std::size_t KO>
 void BatchExpr<T, K>::eval_into(SoaRef<T, KO>& out) const {
     static_assert(KO == K, "the result kind differs from the batch assigned to");
     if (out.size() != n_) detail::throw_size_mismatch("evaluation into a batch", out.size(), n_);
-    check_aliasing(out);
+    const bool apart = check_aliasing(out);
     if (n_ == 0) return;
     T* const* o = out.components();
     detail::Operand<T> ops[kMaxSteps];
@@ -41,13 +46,13 @@ void BatchExpr<T, K>::eval_into(SoaRef<T, KO>& out) const {
         src.broadcast = src_single_;
         src.index_mask = src_single_ ? 0 : ~std::size_t(0);
         if constexpr (kind == Kind::point)
-            detail::run_chain_points(src, ops, count, o, n_);
+            detail::run_chain_points(src, ops, count, o, n_, apart);
         else
-            detail::run_chain_moving_points(src, ops, count, o, n_);
+            detail::run_chain_moving_points(src, ops, count, o, n_, apart);
     } else if constexpr (kind == Kind::frame) {
-        detail::run_chain_frames(ops, count, o, n_);
+        detail::run_chain_frames(ops, count, o, n_, apart);
     } else {
-        detail::run_chain_moving_frames(ops, count, o, n_);
+        detail::run_chain_moving_frames(ops, count, o, n_, apart);
     }
 }
 

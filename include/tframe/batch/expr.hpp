@@ -246,9 +246,10 @@ private:
         steps_[count_++] = s;
     }
 
-    /// Throws unless out may be written while this expression reads its operands.
+    /// Throws unless out may be written while this expression reads its operands;
+    /// returns whether out is apart from every input batch (shares no address with any).
     template <std::size_t KO>
-    void check_aliasing(SoaRef<T, KO>& out) const;
+    bool check_aliasing(SoaRef<T, KO>& out) const;
 
     const T* src_ptr_[kSourceComponents];  // set by from_points (read only then)
     detail::Extent src_extent_;            // (their addresses)

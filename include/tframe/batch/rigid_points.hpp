@@ -48,9 +48,12 @@ public:
     void eval_into(SoaRef<T, KO>& out) const {
         static_assert(KO == K, "the result kind differs from the batch assigned to");
         if (out.size() != n_) detail::throw_size_mismatch("evaluation into a batch", out.size(), n_);
-        if (detail::OutputSpan<T, K>(out.components(), n_, out.extent()).overlaps(src_, K, detail::extent_of(src_, K, n_)))
+        const detail::Extent src = detail::extent_of(src_, K, n_);
+        if (detail::OutputSpan<T, K>(out.components(), n_, out.extent()).overlaps(src_, K, src))
             detail::throw_bad_aliasing();
-        if (n_ > 0) detail::run_transform_points(detail::rigid_transform(pose_).data(), src_, out.components(), n_);
+        if (n_ > 0)
+            detail::run_transform_points(detail::rigid_transform(pose_).data(), src_, out.components(), n_,
+                                         !src.meets(out.extent()));
     }
     /// The same chain as a general expression (to append batches or moving frames to).
     BatchExpr<T, K> expr() const { return BatchExpr<T, K>::from_points_through(src_, n_, pose_); }

@@ -47,38 +47,44 @@ struct Operand {
 // Entry points (src/dispatch.cpp). They run the active ISA's kernel over n elements,
 // in parallel above a size cutoff, and check nothing: the containers check sizes and
 // aliasing before calling. Output arrays may alias input arrays element for element.
+// `apart` says that no output array is an input array (the caller knows it from the
+// arrays' extents: batch/output_span.hpp); the last n mod W elements are then computed
+// after the main pass straight into the output, else before it, into scratch.
 
 /// out[i] = R in[i] + t, with rt = {R row-major (9), t (3)}.
 template <class T>
-void run_transform_points(const T* rt, const T* const* in, T* const* out, std::size_t n);
+void run_transform_points(const T* rt, const T* const* in, T* const* out, std::size_t n, bool apart = false);
 /// Points through a chain of frames (position only). The source is an Operand whose
 /// comp[0..2] are x, y, z (a batch, or one point broadcast).
 template <class T>
-void run_chain_points(const Operand<T>& src, const Operand<T>* ops, std::size_t count, T* const* out, std::size_t n);
+void run_chain_points(const Operand<T>& src, const Operand<T>* ops, std::size_t count, T* const* out, std::size_t n,
+                      bool apart = false);
 /// Moving points through a chain of moving frames; src comp[0..8] = pos, vel, acc.
 template <class T>
 void run_chain_moving_points(const Operand<T>& src, const Operand<T>* ops, std::size_t count, T* const* out,
-                             std::size_t n);
+                             std::size_t n, bool apart = false);
 /// Every frame applied to every point: out[m·n + i] = in[i] >> frame m, with frames as
 /// m rigid transforms rt[12·m ..] = {R row-major, t}.
 template <class T>
 void run_outer_points(const T* rt, std::size_t m, const T* const* in, std::size_t n, T* const* out);
 /// A chain of frames (poses, 7 output components).
 template <class T>
-void run_chain_frames(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t n);
+void run_chain_frames(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t n, bool apart = false);
 /// A chain of moving frames (21 output components).
 template <class T>
-void run_chain_moving_frames(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t n);
+void run_chain_moving_frames(const Operand<T>* ops, std::size_t count, T* const* out, std::size_t n,
+                             bool apart = false);
 
 #define TFRAME_DECLARE_RUNNERS(T)                                                                              \
-    extern template void run_transform_points<T>(const T*, const T* const*, T* const*, std::size_t);          \
+    extern template void run_transform_points<T>(const T*, const T* const*, T* const*, std::size_t, bool);    \
     extern template void run_chain_points<T>(const Operand<T>&, const Operand<T>*, std::size_t, T* const*,    \
-                                             std::size_t);                                                    \
+                                             std::size_t, bool);                                              \
     extern template void run_chain_moving_points<T>(const Operand<T>&, const Operand<T>*, std::size_t,        \
-                                                    T* const*, std::size_t);                                  \
+                                                    T* const*, std::size_t, bool);                            \
     extern template void run_outer_points<T>(const T*, std::size_t, const T* const*, std::size_t, T* const*); \
-    extern template void run_chain_frames<T>(const Operand<T>*, std::size_t, T* const*, std::size_t);         \
-    extern template void run_chain_moving_frames<T>(const Operand<T>*, std::size_t, T* const*, std::size_t);
+    extern template void run_chain_frames<T>(const Operand<T>*, std::size_t, T* const*, std::size_t, bool);   \
+    extern template void run_chain_moving_frames<T>(const Operand<T>*, std::size_t, T* const*, std::size_t,   \
+                                                    bool);
 TFRAME_DECLARE_RUNNERS(float)
 TFRAME_DECLARE_RUNNERS(double)
 #undef TFRAME_DECLARE_RUNNERS
