@@ -232,8 +232,10 @@ struct Prepared {
 /// whole registers on the active path (in parallel for large work, with shift = 0). The
 /// last n mod W elements, when n >= W, are computed on the same path as part of the
 /// last full register [n − W, n). When no output array is an input (`apart`), that
-/// register is computed after the main pass, straight into the output: its first
-/// W − n mod W elements are written again with the values they already hold. Otherwise
+/// register is computed straight into the output, overlapping the one before it, whose
+/// elements it writes again with the values they already hold: by the kernel itself, as
+/// the end of the range it is given (src/kernels.hpp), or, after a parallel pass, by one
+/// more call. Otherwise
 /// its inputs are shifted by n − W and it is computed into a scratch buffer before the
 /// main pass (so in-place calls read the original values), and only the elements the
 /// main pass did not cover are copied out after it. A batch shorter than one register
@@ -264,7 +266,9 @@ void run(const KernelTable<T>& simd, std::size_t n, std::size_t cost, std::size_
         body(simd, 0, W, n - W, tail_out);
     }
     if (n_simd * cost < kSerialWork || n_simd <= kBlock || threads_available() <= 1) {
-        body(simd, 0, n_simd, 0, out);
+        // Apart, the whole range in one call: the kernel ends it with the last register.
+        body(simd, 0, apart ? n : n_simd, 0, out);
+        if (apart) return;
     } else {
         // One contiguous range per thread (static partitioning): each thread streams
         // one range, as the bandwidth probes do, instead of 4096-element blocks handed

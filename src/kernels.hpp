@@ -8,8 +8,11 @@
 // position) of W consecutive elements i, i+1, ..., i+W-1. Each kernel loads every
 // component of those W elements, evaluates the same formulas as the scalar classes
 // (tframe/detail/kinematics.hpp) on W lanes at once, and stores W results.
-// [begin, end) must be a multiple of W long; the dispatcher (src/dispatch.cpp) computes
-// the remainder as part of the last full register. No standard-library templates are
+// [begin, end) is at least W long. When its length is not a multiple of W (the dispatcher,
+// src/dispatch.cpp, asks so only when no output array is an input), the remainder is
+// computed as part of the last full register [end − W, end), which overlaps the one
+// before it: its first elements are computed again, into the same values (see chain()).
+// No standard-library templates are
 // used here: an instantiation compiled with AVX-512 flags could be picked by the
 // linker for baseline code.
 #pragma once
@@ -47,6 +50,13 @@ template <class T, class L>
 struct Kernels {
     using S = typename L::S;
     static constexpr std::size_t W = L::width;
+
+    /// The register after the one at i in a pass over [0, n), n >= W: i + W, or the last
+    /// register n − W when fewer than W elements would be left after i + W.
+    TFRAME_DETAIL_FORCE_INLINE static std::size_t next(std::size_t i, std::size_t n) {
+        const std::size_t j = i + W;
+        return j < n && n - j < W ? n - W : j;
+    }
 
     TFRAME_DETAIL_FORCE_INLINE static S load(const Operand<T>& op, std::size_t k, std::size_t i) { return L::load(op.comp[k] + (i & op.index_mask)); }
     TFRAME_DETAIL_FORCE_INLINE static V3<S> load3(const Operand<T>& op, std::size_t k, std::size_t i) {
@@ -118,7 +128,8 @@ struct Kernels {
             one(i);
             one(i + W);
         }
-        if (i < end) one(i);
+        for (; i + W <= end; i += W) one(i);
+        if (i < end) one(end - W);  // (the overlapping last register of an uneven range)
     }
 
     // ---- chains: X_0 >> X_1 >> ... with X_k = inverted_k ? !s_k : s_k ----
@@ -197,8 +208,7 @@ struct Kernels {
         // 0 (the usual case: one block, or one thread's first) takes them as they are.
         T* moved_out[C];
         Operand<T> moved_first, moved_op;
-        for (std::size_t blk = begin; blk < end; blk += len) {
-            const std::size_t n = end - blk < len ? end - blk : len;
+        const auto block = [&](std::size_t blk, std::size_t n) {
             T* const* dst_out = out;
             const Operand<T>* first = Chain::from_source ? src : ops;
             if (blk != 0) {
@@ -227,7 +237,21 @@ struct Kernels {
                 acc = &acc_buf;
                 kind = Acc::rates;
             }
+        };
+        // An uneven range (not a multiple of W long: no output array is an input) ends in
+        // the register [end − W, end), which overlaps the one before it. Without a buffer
+        // every pass reads operands and writes the output only, so the last block takes
+        // it (its passes' last register: next()), the block before it kept short enough to
+        // leave it a register. A pass over the buffer reads what it writes, so there the
+        // register is a block of its own.
+        const std::size_t even = end - (end - begin) % W;
+        const std::size_t stop = buffered ? even : end;
+        for (std::size_t blk = begin, n = 0; blk < stop; blk += n) {
+            n = stop - blk < len ? stop - blk : len;
+            if (stop - blk > n && stop - blk - n < W) n -= W;
+            block(blk, n);
         }
+        if (stop < end) block(end - W, W);
     }
 
     // ---- the passes of each chain ----
@@ -235,7 +259,7 @@ struct Kernels {
     /// Points through frames: dst = acc >> op (position only).
     template <bool Inv>
     static void point_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
-        for (std::size_t i = 0; i < n; i += W) {
+        for (std::size_t i = 0; i < n; i = next(i, n)) {
             const V3<S> p = load3(acc, 0, i);
             const Pose<S> f = pose(op, i);
             const M3<S> R = rotmat(f.q);
@@ -255,7 +279,7 @@ struct Kernels {
     /// acceleration).
     template <bool OpMoving, bool Inv>
     static void moving_point_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
-        for (std::size_t i = 0; i < n; i += W) {
+        for (std::size_t i = 0; i < n; i = next(i, n)) {
             const PointState<S> p{load3(acc, 0, i), load3(acc, 3, i), load3(acc, 6, i)};
             const MovingState<S> f = state<OpMoving>(op, i);
             const M3<S> R = rotmat(f.rot.q);
@@ -278,7 +302,7 @@ struct Kernels {
     /// Frames: dst = acc >> op, or dst = op or !op for the first.
     template <bool Inv>
     static void pose_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
-        for (std::size_t i = 0; i < n; i += W) {
+        for (std::size_t i = 0; i < n; i = next(i, n)) {
             const Pose<S> a = pose(acc, i), f = pose(op, i);
             const M3<S> R = rotmat(f.q);
             store_state(dst, i, Inv ? relative(a, f, R) : compose(a, f, R));
@@ -286,7 +310,7 @@ struct Kernels {
     }
     template <bool Inv>
     static void pose_first(const Operand<T>& op, T* const* dst, std::size_t n) {
-        for (std::size_t i = 0; i < n; i += W) {
+        for (std::size_t i = 0; i < n; i = next(i, n)) {
             const Pose<S> f = pose(op, i);
             store_state(dst, i, Inv ? invert(f, rotmat(f.q)) : f);
         }
@@ -381,7 +405,7 @@ struct Kernels {
             // Two loops over the block (in L2 at 16 KiB per array: the second loop reads the
             // right operand's rotation again): each iteration is short enough that the
             // out-of-order window holds several, and their dependency chains overlap.
-            for (std::size_t i = 0; i < n; i += W) {
+            for (std::size_t i = 0; i < n; i = next(i, n)) {
                 const MovingState<S> f = state<OpMoving>(op, i);
                 const PointState<S> a = origin<AccMoving>(acc, i);
                 const M3<S> R = rotmat(f.rot.q);
@@ -390,7 +414,7 @@ struct Kernels {
                 store3(dst + layout::vel, i, o.v);
                 store3(dst + layout::acc, i, o.a);
             }
-            for (std::size_t i = 0; i < n; i += W) {
+            for (std::size_t i = 0; i < n; i = next(i, n)) {
                 const RotationState<S> a = rotation<AccMoving>(acc, i), f = rotation<OpMoving>(op, i);
                 const RotationState<S> r = Inv ? relative_rotation(a, f) : compose_rotation(a, f);
                 store4(dst + layout::rot, i, r.q);
@@ -398,7 +422,7 @@ struct Kernels {
                 store4(dst + layout::rot_dtdt, i, r.q_dtdt);
             }
         } else {
-            for (std::size_t i = 0; i < n; i += W) {
+            for (std::size_t i = 0; i < n; i = next(i, n)) {
                 const MovingRates<S> r = chain_step<K, Op, Inv>(acc, op, i);
                 if constexpr (OutRates)
                     store_rates(dst, i, r);
@@ -423,7 +447,7 @@ struct Kernels {
     /// dst[0, n) = !op or op.
     template <Acc Op, bool Inv>
     static void moving_first(const Operand<T>& op, T* const* dst, std::size_t n) {
-        for (std::size_t i = 0; i < n; i += W) {
+        for (std::size_t i = 0; i < n; i = next(i, n)) {
             const MovingState<S> f = moving_state<Op>(op, i);
             store_state(dst, i, Inv ? invert(f, rotmat(f.rot.q)) : f);
         }
