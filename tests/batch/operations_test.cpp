@@ -316,7 +316,10 @@ template <class T, std::size_t K>
 TYPED_TEST(BatchOperations, TheLastPartialRegisterHasTheBitsOfInPlaceAndOfTheElementAlone) {
     using T = TypeParam;
     const Frame<T> f = this->rnd.frame();
-    for (std::size_t n : {std::size_t(17), std::size_t(31), std::size_t(33), std::size_t(1000), std::size_t(1003)}) {
+    // (within one block; several blocks, the last few elements short of a register; on
+    // 2 threads, in parallel)
+    for (std::size_t n : {std::size_t(17), std::size_t(31), std::size_t(33), std::size_t(1000), std::size_t(1003),
+                          std::size_t(4099), std::size_t(4149), std::size_t(20011)}) {
         SCOPED_TRACE("n = " + std::to_string(n));
         const auto a = random_batch<T, 21>(this->rnd, n), b = random_batch<T, 21>(this->rnd, n);
         const auto pts = random_batch<T, 3>(this->rnd, n);
@@ -328,6 +331,12 @@ TYPED_TEST(BatchOperations, TheLastPartialRegisterHasTheBitsOfInPlaceAndOfTheEle
             EXPECT_TRUE(same_bits(in_place, apart)) << "moving frames";
             const MovingFrameBatch<T> alone = subview(a, n - 1, 1) >> subview(b, n - 1, 1);
             EXPECT_TRUE(same_bits(alone, apart, n - 1)) << "moving frames, the last alone";
+            const MovingFrameBatch<T> chain = a >> b << a;  // (through the block buffer)
+            MovingFrameBatch<T> chain_in_place(a);
+            chain_in_place = chain_in_place >> b << a;
+            EXPECT_TRUE(same_bits(chain_in_place, chain)) << "a moving chain";
+            const MovingFrameBatch<T> chain_alone = subview(a, n - 1, 1) >> subview(b, n - 1, 1) << subview(a, n - 1, 1);
+            EXPECT_TRUE(same_bits(chain_alone, chain, n - 1)) << "a moving chain, the last alone";
             const Points<T> moved = pts >> f;
             Points<T> moved_in_place(pts);
             moved_in_place >>= f;
