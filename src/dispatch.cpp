@@ -234,8 +234,12 @@ struct Prepared {
 /// last full register [n − W, n). When no output array is an input (`apart`), that
 /// register is computed straight into the output, overlapping the one before it, whose
 /// elements it writes again with the values they already hold: by the kernel itself, as
-/// the end of the range it is given (src/kernels.hpp), or, after a parallel pass, by one
-/// more call. Otherwise
+/// the end of the range it is given, when it takes uneven ranges (`uneven`: the chains,
+/// src/kernels.hpp), else (and after a parallel pass) by one more call after the main
+/// pass. (Measured, docs/performance.md "The composition target": a one-register call
+/// of the moving composition costs 135–140 ns at N = 10³; the point transform's last
+/// register inside its kernel made `pts >> f1 >> … >> f8` 6 % slower, one pass no faster.)
+/// Otherwise
 /// its inputs are shifted by n − W and it is computed into a scratch buffer before the
 /// main pass (so in-place calls read the original values), and only the elements the
 /// main pass did not cover are copied out after it. A batch shorter than one register
@@ -244,7 +248,7 @@ struct Prepared {
 /// instructions wherever it lies.
 template <class T, class Body, class Pad>
 void run(const KernelTable<T>& simd, std::size_t n, std::size_t cost, std::size_t k_out, T* const* out, bool apart,
-         const Body& body, const Pad& pad) {
+         bool uneven, const Body& body, const Pad& pad) {
     const std::size_t W = simd.lanes;
     T scratch[21][kMaxLanes];
     T* tail_out[21];
@@ -266,9 +270,9 @@ void run(const KernelTable<T>& simd, std::size_t n, std::size_t cost, std::size_
         body(simd, 0, W, n - W, tail_out);
     }
     if (n_simd * cost < kSerialWork || n_simd <= kBlock || threads_available() <= 1) {
-        // Apart, the whole range in one call: the kernel ends it with the last register.
-        body(simd, 0, apart ? n : n_simd, 0, out);
-        if (apart) return;
+        const bool whole = apart && uneven;  // the kernel ends the range with the last register
+        body(simd, 0, whole ? n : n_simd, 0, out);
+        if (whole) return;
     } else {
         // One contiguous range per thread (static partitioning): each thread streams
         // one range, as the bandwidth probes do, instead of 4096-element blocks handed
@@ -302,7 +306,7 @@ void run_transform_points(const T* rt, const T* const* in, T* const* out, std::s
         }
     };
     run<T>(
-        active_table<T>(), n, 1, 3, out, apart,
+        active_table<T>(), n, 1, 3, out, apart, false,
         [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
             const T* src[3] = {base[0] + shift, base[1] + shift, base[2] + shift};
             k.transform_points(rt, src, o, b, e);
@@ -345,7 +349,7 @@ void run_chain(const Operand<T>* operands, std::size_t count, std::type_identity
     };
     const auto over = [&](const Operand<T>* ops, const Operand<T>* src, const auto& pad) {
         run<T>(
-            simd, n, cost * count, k_out, out, apart,
+            simd, n, cost * count, k_out, out, apart, true,
             [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
                 if (shift == 0) return call(k, src, ops, o, b, e);
                 const Shifted<T> s(ops, count, shift);

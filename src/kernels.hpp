@@ -8,10 +8,11 @@
 // position) of W consecutive elements i, i+1, ..., i+W-1. Each kernel loads every
 // component of those W elements, evaluates the same formulas as the scalar classes
 // (tframe/detail/kinematics.hpp) on W lanes at once, and stores W results.
-// [begin, end) is at least W long. When its length is not a multiple of W (the dispatcher,
-// src/dispatch.cpp, asks so only when no output array is an input), the remainder is
+// [begin, end) is a multiple of W long, except for the chains (chain()): there it is at
+// least W long, and when its length is not a multiple of W (the dispatcher,
+// src/dispatch.cpp, asks so only when no output array is an input) the remainder is
 // computed as part of the last full register [end − W, end), which overlaps the one
-// before it: its first elements are computed again, into the same values (see chain()).
+// before it: its first elements are computed again, into the same values.
 // No standard-library templates are
 // used here: an instantiation compiled with AVX-512 flags could be picked by the
 // linker for baseline code.
@@ -128,8 +129,7 @@ struct Kernels {
             one(i);
             one(i + W);
         }
-        for (; i + W <= end; i += W) one(i);
-        if (i < end) one(end - W);  // (the overlapping last register of an uneven range)
+        if (i < end) one(i);
     }
 
     // ---- chains: X_0 >> X_1 >> ... with X_k = inverted_k ? !s_k : s_k ----
