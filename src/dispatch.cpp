@@ -236,7 +236,7 @@ struct Prepared {
 /// elements it writes again with the values they already hold: by the kernel itself, as
 /// the end of the range it is given, when it takes uneven ranges (`uneven`: the chains,
 /// src/kernels.hpp), else (and after a parallel pass) by one more call after the main
-/// pass. (Measured, docs/performance.md "The composition target": a one-register call
+/// pass. (Measured, docs/performance.md "The call's fixed cost": a one-register call
 /// of the moving composition costs 135–140 ns at N = 10³; the point transform's last
 /// register inside its kernel made `pts >> f1 >> … >> f8` 6 % slower, one pass no faster.)
 /// Otherwise
