@@ -58,6 +58,28 @@ Isa best_available() {
 std::atomic<int> g_active{-1};
 std::once_flag g_init;
 
+template <class T>
+const detail::KernelTable<T>& table_of(Isa isa) {
+    switch (isa) {
+#define TFRAME_ISA_TABLE(name, lanes, check) \
+    case Isa::name: return detail::kernels_for<T, Isa::name>();
+        TFRAME_ISA_LIST(TFRAME_ISA_TABLE)
+#undef TFRAME_ISA_TABLE
+    }
+    return detail::kernels_for<T, Isa::scalar>();
+}
+
+/// The active path's kernel tables, one load per batch operation (null until the path
+/// is chosen).
+template <class T>
+std::atomic<const detail::KernelTable<T>*> g_table{nullptr};
+
+void activate(Isa isa) {
+    g_active.store(int(isa));
+    g_table<float>.store(&table_of<float>(isa), std::memory_order_release);
+    g_table<double>.store(&table_of<double>(isa), std::memory_order_release);
+}
+
 Isa initial_isa() {
     const char* env = std::getenv("TFRAME_ISA");
     if (env == nullptr || *env == '\0') return best_available();
@@ -112,7 +134,7 @@ Isa active_isa() {
     const int isa = g_active.load(std::memory_order_relaxed);
     if (isa >= 0) return Isa(isa);  // the hot path: one load per batch operation
     std::call_once(g_init, [] {
-        if (g_active.load() < 0) g_active.store(int(initial_isa()));
+        if (g_active.load() < 0) activate(initial_isa());
     });
     return Isa(g_active.load());
 }
@@ -122,22 +144,19 @@ void set_isa(Isa isa) {
         throw std::invalid_argument("tframe::set_isa: this CPU cannot run the " + std::string(isa_name(isa)) +
                                     " path");
     std::call_once(g_init, [] {});  // TFRAME_ISA no longer matters once a path is forced
-    g_active.store(int(isa));
+    activate(isa);
 }
 
 namespace detail {
 
 namespace {
 
+/// The active path's kernels.
 template <class T>
-const KernelTable<T>& table_for(Isa isa) {
-    switch (isa) {
-#define TFRAME_ISA_TABLE(name, lanes, check) \
-    case Isa::name: return kernels_for<T, Isa::name>();
-        TFRAME_ISA_LIST(TFRAME_ISA_TABLE)
-#undef TFRAME_ISA_TABLE
-    }
-    return kernels_for<T, Isa::scalar>();
+const KernelTable<T>& active_table() {
+    const KernelTable<T>* t = g_table<T>.load(std::memory_order_acquire);
+    if (t != nullptr) return *t;       // the hot path
+    return table_of<T>(active_isa());  // (chooses the path on first use)
 }
 
 /// Elements per parallel block: a multiple of every register width (16 floats), so
@@ -212,30 +231,48 @@ struct Prepared {
 /// Runs body(table, begin, end, shift, out) over [0, n) writing `k_out` output arrays:
 /// whole registers on the active path (in parallel for large work, with shift = 0). The
 /// last n mod W elements, when n >= W, are computed on the same path as part of the
-/// last full register [n − W, n): its inputs shifted by n − W, into a scratch buffer,
-/// before the main pass (so in-place calls read the original values), and only the
-/// elements the main pass did not cover are copied out after it. A batch shorter than
-/// one register (0 < n < W) is one register too: pad(n) points the body's inputs at
-/// padded copies, and the first n results are copied out. Every element is thus
-/// computed by the same instructions wherever it lies.
+/// last full register [n − W, n). When no output array is an input (`apart`), that
+/// register is computed straight into the output, overlapping the one before it, whose
+/// elements it writes again with the values they already hold: by the kernel itself, as
+/// the end of the range it is given, when it takes uneven ranges (`uneven`: the chains,
+/// src/kernels.hpp), else (and after a parallel pass) by one more call after the main
+/// pass. (Measured, docs/performance.md "The call's fixed cost": a one-register call
+/// of the moving composition costs 135–140 ns at N = 10³; the point transform's last
+/// register inside its kernel made `pts >> f1 >> … >> f8` 6 % slower, one pass no faster.)
+/// Otherwise
+/// its inputs are shifted by n − W and it is computed into a scratch buffer before the
+/// main pass (so in-place calls read the original values), and only the elements the
+/// main pass did not cover are copied out after it. A batch shorter than one register
+/// (0 < n < W) is one register too: pad(n) points the body's inputs at padded copies,
+/// and the first n results are copied out. Every element is thus computed by the same
+/// instructions wherever it lies.
 template <class T, class Body, class Pad>
-void run(std::size_t n, std::size_t cost, std::size_t k_out, T* const* out, const Body& body, const Pad& pad) {
-    const KernelTable<T>& simd = table_for<T>(active_isa());
+void run(const KernelTable<T>& simd, std::size_t n, std::size_t cost, std::size_t k_out, T* const* out, bool apart,
+         bool uneven, const Body& body, const Pad& pad) {
     const std::size_t W = simd.lanes;
     T scratch[21][kMaxLanes];
     T* tail_out[21];
-    for (std::size_t k = 0; k < k_out; ++k) tail_out[k] = scratch[k];
+    const auto to_scratch = [&] {
+        for (std::size_t k = 0; k < k_out; ++k) tail_out[k] = scratch[k];
+    };
     if (n < W) {
         if (n == 0) return;
         pad(n);
+        to_scratch();
         body(simd, 0, W, 0, tail_out);
         for (std::size_t k = 0; k < k_out; ++k) std::copy(scratch[k], scratch[k] + n, out[k]);
         return;
     }
     const std::size_t n_simd = n - n % W;
-    if (n_simd < n) body(simd, 0, W, n - W, tail_out);
+    const bool tail_first = n_simd < n && !apart;
+    if (tail_first) {
+        to_scratch();
+        body(simd, 0, W, n - W, tail_out);
+    }
     if (n_simd * cost < kSerialWork || n_simd <= kBlock || threads_available() <= 1) {
-        body(simd, 0, n_simd, 0, out);
+        const bool whole = apart && uneven;  // the kernel ends the range with the last register
+        body(simd, 0, whole ? n : n_simd, 0, out);
+        if (whole) return;
     } else {
         // One contiguous range per thread (static partitioning): each thread streams
         // one range, as the bandwidth probes do, instead of 4096-element blocks handed
@@ -246,17 +283,19 @@ void run(std::size_t n, std::size_t cost, std::size_t k_out, T* const* out, cons
                           },
                           tbb::static_partitioner());
     }
-    if (n_simd < n) {
+    if (tail_first) {
         const std::size_t first = n_simd - (n - W);  // scratch index of element n_simd
         for (std::size_t k = 0; k < k_out; ++k)
             std::copy(scratch[k] + first, scratch[k] + W, out[k] + n_simd);
+    } else if (n_simd < n) {
+        body(simd, n - W, n, 0, out);
     }
 }
 
 }  // namespace
 
 template <class T>
-void run_transform_points(const T* rt, const T* const* in, T* const* out, std::size_t n) {
+void run_transform_points(const T* rt, const T* const* in, T* const* out, std::size_t n, bool apart) {
     const T* base[3] = {in[0], in[1], in[2]};
     T padded[3][kMaxLanes];
     const auto pad = [&](std::size_t m) {
@@ -267,7 +306,7 @@ void run_transform_points(const T* rt, const T* const* in, T* const* out, std::s
         }
     };
     run<T>(
-        n, 1, 3, out,
+        active_table<T>(), n, 1, 3, out, apart, false,
         [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
             const T* src[3] = {base[0] + shift, base[1] + shift, base[2] + shift};
             k.transform_points(rt, src, o, b, e);
@@ -280,7 +319,7 @@ void run_outer_points(const T* rt, std::size_t m, const T* const* in, std::size_
     // Parallel over frames when each frame's pass is small, else inside each pass.
     const auto one = [&](std::size_t f) {
         T* o[3] = {out[0] + f * n, out[1] + f * n, out[2] + f * n};
-        run_transform_points(rt + 12 * f, in, o, n);
+        run_transform_points(rt + 12 * f, in, o, n, true);  // (outer's output overlaps no point)
     };
     if (n >= kSerialWork || m * n < kSerialWork) {
         for (std::size_t f = 0; f < m; ++f) one(f);
@@ -290,67 +329,79 @@ void run_outer_points(const T* rt, std::size_t m, const T* const* in, std::size_
 }
 
 /// A chain kernel (one KernelTable entry: with a points source, or a frame chain) over
-/// [0, n): its operands prepared once, shifted for the tail register. cost is the work
-/// per element and operand, k_out the number of output arrays.
+/// [0, n), its operands shifted for the tail register. When every operand is a batch
+/// (index_mask ~0, as to_operand gives it) and n fills a register, the kernel reads
+/// them as they are; otherwise they are prepared once (broadcasts expanded, a short
+/// batch padded). cost is the work per element and operand, k_out the number of output
+/// arrays.
 template <class T, class Entry>
 void run_chain(const Operand<T>* operands, std::size_t count, std::type_identity_t<const Operand<T>*> source,
-               std::size_t cost, std::size_t k_out, T* const* out, std::size_t n, Entry KernelTable<T>::*entry) {
-    Prepared<T> p(operands, count, source);
-    const auto call = [&](const KernelTable<T>& k, const Operand<T>& src, const Operand<T>* ops, T* const* o,
+               std::size_t cost, std::size_t k_out, T* const* out, std::size_t n, bool apart,
+               Entry KernelTable<T>::*entry) {
+    const KernelTable<T>& simd = active_table<T>();
+    const auto call = [&](const KernelTable<T>& k, const Operand<T>* src, const Operand<T>* ops, T* const* o,
                           std::size_t b, std::size_t e) {
         if constexpr (std::is_invocable_v<Entry, const Operand<T>&, const Operand<T>*, std::size_t, T* const*,
                                           std::size_t, std::size_t>)
-            (k.*entry)(src, ops, count, o, b, e);
+            (k.*entry)(*src, ops, count, o, b, e);
         else
             (k.*entry)(ops, count, o, b, e);
     };
-    run<T>(
-        n, cost * count, k_out, out,
-        [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
-            if (shift == 0) return call(k, p.src, p.ops, o, b, e);
-            const Shifted<T> s(p.ops, count, shift);
-            call(k, shifted(p.src, shift), s.ops, o, b, e);
-        },
-        [&](std::size_t m) { p.pad(m); });
+    const auto over = [&](const Operand<T>* ops, const Operand<T>* src, const auto& pad) {
+        run<T>(
+            simd, n, cost * count, k_out, out, apart, true,
+            [&](const KernelTable<T>& k, std::size_t b, std::size_t e, std::size_t shift, T* const* o) {
+                if (shift == 0) return call(k, src, ops, o, b, e);
+                const Shifted<T> s(ops, count, shift);
+                const Operand<T> shifted_src = src != nullptr ? shifted(*src, shift) : Operand<T>{};
+                call(k, &shifted_src, s.ops, o, b, e);
+            },
+            pad);
+    };
+    bool plain = n >= simd.lanes && (source == nullptr || !source->broadcast);
+    for (std::size_t k = 0; k < count; ++k) plain = plain && !operands[k].broadcast;
+    if (plain) return over(operands, source, [](std::size_t) {});
+    Prepared<T> p(operands, count, source);
+    over(p.ops, source != nullptr ? &p.src : nullptr, [&](std::size_t m) { p.pad(m); });
 }
 
 template <class T>
 void run_chain_points(const Operand<T>& source, const Operand<T>* operands, std::size_t count, T* const* out,
-                      std::size_t n) {
-    run_chain(operands, count, &source, 2, 3, out, n, &KernelTable<T>::chain_points);
+                      std::size_t n, bool apart) {
+    run_chain(operands, count, &source, 2, 3, out, n, apart, &KernelTable<T>::chain_points);
 }
 
 template <class T>
 void run_chain_moving_points(const Operand<T>& source, const Operand<T>* operands, std::size_t count, T* const* out,
-                             std::size_t n) {
-    run_chain(operands, count, &source, 8, 9, out, n, &KernelTable<T>::chain_moving_points);
+                             std::size_t n, bool apart) {
+    run_chain(operands, count, &source, 8, 9, out, n, apart, &KernelTable<T>::chain_moving_points);
 }
 
 template <class T>
-void run_chain_frames(const Operand<T>* operands, std::size_t count, T* const* out, std::size_t n) {
-    run_chain(operands, count, nullptr, 4, 7, out, n, &KernelTable<T>::chain_frames);
+void run_chain_frames(const Operand<T>* operands, std::size_t count, T* const* out, std::size_t n, bool apart) {
+    run_chain(operands, count, nullptr, 4, 7, out, n, apart, &KernelTable<T>::chain_frames);
 }
 
 template <class T>
-void run_chain_moving_frames(const Operand<T>* operands, std::size_t count, T* const* out, std::size_t n) {
-    run_chain(operands, count, nullptr, 16, 21, out, n, &KernelTable<T>::chain_moving_frames);
+void run_chain_moving_frames(const Operand<T>* operands, std::size_t count, T* const* out, std::size_t n, bool apart) {
+    run_chain(operands, count, nullptr, 16, 21, out, n, apart, &KernelTable<T>::chain_moving_frames);
 }
 
 #define TFRAME_INSTANTIATE_RUNNERS(T)                                                                        \
-    template void run_transform_points<T>(const T*, const T* const*, T* const*, std::size_t);               \
+    template void run_transform_points<T>(const T*, const T* const*, T* const*, std::size_t, bool);         \
     template void run_chain_points<T>(const Operand<T>&, const Operand<T>*, std::size_t, T* const*,         \
-                                      std::size_t);                                                         \
+                                      std::size_t, bool);                                                   \
     template void run_chain_moving_points<T>(const Operand<T>&, const Operand<T>*, std::size_t, T* const*,  \
-                                             std::size_t);                                                  \
+                                             std::size_t, bool);                                            \
     template void run_outer_points<T>(const T*, std::size_t, const T* const*, std::size_t, T* const*);      \
-    template void run_chain_frames<T>(const Operand<T>*, std::size_t, T* const*, std::size_t);              \
-    template void run_chain_moving_frames<T>(const Operand<T>*, std::size_t, T* const*, std::size_t);
+    template void run_chain_frames<T>(const Operand<T>*, std::size_t, T* const*, std::size_t, bool);        \
+    template void run_chain_moving_frames<T>(const Operand<T>*, std::size_t, T* const*, std::size_t, bool);
 TFRAME_INSTANTIATE_RUNNERS(float)
 TFRAME_INSTANTIATE_RUNNERS(double)
 
 }  // namespace detail
 
-std::size_t active_lanes_float() { return detail::table_for<float>(active_isa()).lanes; }
-std::size_t active_lanes_double() { return detail::table_for<double>(active_isa()).lanes; }
+std::size_t active_lanes_float() { return detail::active_table<float>().lanes; }
+std::size_t active_lanes_double() { return detail::active_table<double>().lanes; }
 
 }  // namespace tframe

@@ -53,6 +53,7 @@ public:
         BatchExpr e;
         std::copy(p.components(), p.components() + K, e.src_ptr_);
         std::fill(e.src_ptr_ + K, e.src_ptr_ + kSourceComponents, nullptr);
+        e.src_extent_ = p.extent();
         e.n_ = p.size();
         e.sized_ = true;
         return e;
@@ -64,6 +65,7 @@ public:
         BatchExpr e;
         std::copy(xyz, xyz + 3, e.src_ptr_);
         std::fill(e.src_ptr_ + 3, e.src_ptr_ + kSourceComponents, nullptr);
+        e.src_extent_ = detail::extent_of(xyz, 3, n);
         e.n_ = n;
         e.sized_ = true;
         e.has_tail_ = true;
@@ -133,6 +135,11 @@ private:
         } else if constexpr (std::is_same_v<X, MovingFrame<T>>) {
             push(detail::step_of(x), inverted, op);
         } else if constexpr (!detail::BatchKind<X>::expr) {  // a batch of frames
+            if (!inverted && !has_tail_) {  // the common case: the step written in place
+                sized_as(x.size(), op);
+                if (count_ == kMaxSteps) throw_too_many();
+                return detail::set_step(steps_[count_++], x);
+            }
             push(detail::step_of(x), inverted, op);
         } else {  // a frame expression; >> !(X0 >> X1) is >> !X1 >> !X0
             static_assert(!X::is_points, "a points expression cannot be applied to points");
@@ -154,10 +161,12 @@ private:
     template <std::size_t KO>
     void copy(const BatchExpr<T, KO>& o) {
         if constexpr (is_points) {
-            if (o.src_single_)
+            if (o.src_single_) {
                 std::copy(o.src_value_, o.src_value_ + kSourceComponents, src_value_);
-            else
+            } else {
                 std::copy(o.src_ptr_, o.src_ptr_ + kSourceComponents, src_ptr_);
+                src_extent_ = o.src_extent_;
+            }
         }
         src_single_ = o.src_single_;
         std::copy(o.steps_, o.steps_ + o.count_, steps_);
@@ -210,9 +219,7 @@ private:
             store(tail_step());
         }
         if (!invert && !step.single) {  // the common cases first: no copy beyond the one into steps_
-            if (sized_ && step.n != n_) detail::throw_size_mismatch(op, n_, step.n);
-            n_ = step.n;
-            sized_ = true;
+            sized_as(step.n, op);
             return store(step);
         }
         if (!invert && step.single && (count_ == 0 || !steps_[count_ - 1].single)) return store(step);
@@ -222,11 +229,16 @@ private:
             if (count_ > 0 && steps_[count_ - 1].single) return fold_into_last(s);
             if (s.inverted) s = detail::step_of(detail::value_of(s));
         } else {
-            if (sized_ && s.n != n_) detail::throw_size_mismatch(op, n_, s.n);
-            n_ = s.n;
-            sized_ = true;
+            sized_as(s.n, op);
         }
         store(s);
+    }
+
+    /// The expression's size becomes n, that of a batch operand, unless it has another.
+    void sized_as(std::size_t n, const char* op) {
+        if (sized_ && n != n_) detail::throw_size_mismatch(op, n_, n);
+        n_ = n;
+        sized_ = true;
     }
 
     void store(const detail::Step<T>& s) {
@@ -234,11 +246,13 @@ private:
         steps_[count_++] = s;
     }
 
-    /// Throws unless out may be written while this expression reads its operands.
+    /// Throws unless out may be written while this expression reads its operands;
+    /// returns whether out is apart from every input batch (shares no address with any).
     template <std::size_t KO>
-    void check_aliasing(SoaRef<T, KO>& out) const;
+    bool check_aliasing(SoaRef<T, KO>& out) const;
 
     const T* src_ptr_[kSourceComponents];  // set by from_points (read only then)
+    detail::Extent src_extent_;            // (their addresses)
     T src_value_[kSourceComponents];       // set by from_point (read only then)
     bool src_single_ = false;
     detail::Step<T> steps_[kMaxSteps];

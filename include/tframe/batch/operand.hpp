@@ -28,6 +28,7 @@ struct Step {
         T value[max_components];        ///< a single frame's components (only the first 7 when rigid)
     };
     std::size_t n;  ///< batch size; 0 for a single frame
+    Extent extent;  ///< a batch's addresses (its SoaRef's extent()), for the aliasing check
     Kind kind;      ///< Kind::frame or Kind::moving_frame
     bool single;
     bool inverted;
@@ -61,16 +62,22 @@ inline Step<T> step_of(const MovingFrame<T>& f) {
     s.inverted = false;
     return s;
 }
-/// A batch of frames or moving frames (writable or read-only).
-template <class U, std::size_t K, class T = std::remove_const_t<U>>
-inline Step<T> step_of(const SoaRef<U, K>& b) {
+/// s becomes the step of a batch of frames or moving frames (writable or read-only).
+template <class U, std::size_t K, class T>
+inline void set_step(Step<T>& s, const SoaRef<U, K>& b) {
     static_assert(is_frame_kind(kind_with<K>), "an operand of a chain is a frame or a batch of frames");
-    Step<T> s;
     for (std::size_t k = 0; k < Step<T>::max_components; ++k) s.comp[k] = k < K ? b.component(k) : nullptr;
     s.n = b.size();
+    s.extent = b.extent();
     s.kind = kind_with<K>;
     s.single = false;
     s.inverted = false;
+}
+/// The step of a batch of frames or moving frames.
+template <class U, std::size_t K, class T = std::remove_const_t<U>>
+inline Step<T> step_of(const SoaRef<U, K>& b) {
+    Step<T> s;
+    set_step(s, b);
     return s;
 }
 
@@ -95,12 +102,16 @@ inline MovingFrame<T> value_of(const Step<T>& s) {
 template <class T>
 inline Operand<T> to_operand(const Step<T>& s) {
     Operand<T> op;
-    const std::size_t valid = components(s.kind);  // a rigid step holds no motion
-    for (std::size_t k = 0; k < Step<T>::max_components; ++k)
-        op.comp[k] = k >= valid ? nullptr : s.single ? &s.value[k] : s.comp[k];
+    if (s.single) {
+        const std::size_t valid = components(s.kind);  // a rigid step holds no motion
+        for (std::size_t k = 0; k < Step<T>::max_components; ++k) op.comp[k] = k < valid ? &s.value[k] : nullptr;
+    } else {
+        std::copy(s.comp, s.comp + Step<T>::max_components, op.comp);  // (null beyond its kind's: step_of)
+    }
     op.broadcast = s.single;
     op.moving = s.moving();
     op.inverted = s.inverted;
+    op.index_mask = s.single ? 0 : ~std::size_t(0);
     return op;
 }
 
