@@ -165,10 +165,10 @@ struct Kernels {
 
     /// What a pass reads as the running result, or as its right operand: an operand at
     /// rest (ω = α = 0), a moving operand or the buffer as a chain's first step wrote it
-    /// (q̇, q̈), or the buffer as a pass wrote it, or an operand given so (Operand::rates:
-    /// a robot's joint), in rates form (ω and α).
+    /// (q̇, q̈), or (the running result only) the buffer as a pass wrote it, in rates form
+    /// (ω and α).
     enum class Acc { rigid, moving, rates };
-    static Acc kind_of(const Operand<T>& op) { return op.rates ? Acc::rates : op.moving ? Acc::moving : Acc::rigid; }
+    static Acc kind_of(const Operand<T>& op) { return op.moving ? Acc::moving : Acc::rigid; }
     /// Calls f(Constant<k>{}): the kind as a template argument.
     template <class F>
     TFRAME_DETAIL_FORCE_INLINE static void with_kind(Acc k, const F& f) {
@@ -177,6 +177,11 @@ struct Kernels {
             case Acc::moving: return f(Constant<Acc::moving>{});
             case Acc::rates: return f(Constant<Acc::rates>{});
         }
+    }
+    /// The same for an operand's kind (rigid or moving: operands are never in rates form).
+    template <class F>
+    TFRAME_DETAIL_FORCE_INLINE static void with_operand_kind(const Operand<T>& op, const F& f) {
+        op.moving ? f(Constant<Acc::moving>{}) : f(Constant<Acc::rigid>{});
     }
 
     /// The one driver of the four chains. Per block of Chain::block elements: the running
@@ -361,13 +366,11 @@ struct Kernels {
         store3(out + layout::rot_dtdt, i, m.rot.al);
     }
 
-    /// An operand of kind K as q̇, q̈ (rates form converted: derivatives()).
+    /// An operand of kind K (rigid or moving) as q̇, q̈.
     template <Acc K>
     TFRAME_DETAIL_FORCE_INLINE static MovingState<S> moving_state(const Operand<T>& op, std::size_t i) {
-        if constexpr (K == Acc::rates)
-            return derivatives(load_rates(op, i));
-        else
-            return state<K == Acc::moving>(op, i);
+        static_assert(K != Acc::rates, "operands are never in rates form");
+        return state<K == Acc::moving>(op, i);
     }
     /// The running result of a moving-frame chain in rates form, whatever Acc it is.
     template <Acc K>
@@ -394,13 +397,11 @@ struct Kernels {
     /// In a chain, the running result is in rates form (compose_rates: ω, α compose in
     /// less than half the operations of q̇, q̈): written so into the block buffer
     /// (OutRates), read so from it (K = rates), converted back (derivatives()) after the
-    /// last operand. A right operand in rates form (Op = rates: a robot's joint) is
-    /// composed as it is (no conversion); inverted, it is converted to q̇, q̈ first. Each
-    /// element's inputs are all read before its outputs are written, so dst may be
-    /// exactly an input.
+    /// last operand. Each element's inputs are all read before its outputs are written, so
+    /// dst may be exactly an input.
     template <Acc K, Acc Op, bool Inv, bool OutRates>
     static void moving_pass(const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n) {
-        if constexpr (K != Acc::rates && Op != Acc::rates && !OutRates) {
+        if constexpr (K != Acc::rates && !OutRates) {
             constexpr bool AccMoving = K == Acc::moving, OpMoving = Op == Acc::moving;
             // Two loops over the block (in L2 at 16 KiB per array: the second loop reads the
             // right operand's rotation again): each iteration is short enough that the
@@ -433,15 +434,10 @@ struct Kernels {
     }
     template <Acc K, Acc Op, bool Inv>
     TFRAME_DETAIL_FORCE_INLINE static MovingRates<S> chain_step(const Operand<T>& acc, const Operand<T>& op, std::size_t i) {
-        if constexpr (Op == Acc::rates && !Inv) {
-            const MovingRates<S> f = load_rates(op, i);
-            return compose(running<K>(acc, i), f, rotmat(f.rot.q));
-        } else {
-            const MovingState<S> f = moving_state<Op>(op, i);
-            const M3<S> R = rotmat(f.rot.q);
-            const MovingRates<S> a = running<K>(acc, i);
-            return Inv ? relative(a, f, R) : compose(a, f, R);
-        }
+        const MovingState<S> f = moving_state<Op>(op, i);
+        const M3<S> R = rotmat(f.rot.q);
+        const MovingRates<S> a = running<K>(acc, i);
+        return Inv ? relative(a, f, R) : compose(a, f, R);
     }
 
     /// dst[0, n) = !op or op.
@@ -460,14 +456,14 @@ struct Kernels {
         static constexpr bool from_source = false;
         static std::size_t op_comps(const Operand<T>& op) { return frame_comps(op); }
         static void first(const Operand<T>& op, T* const* dst, std::size_t n) {
-            with_kind(kind_of(op), [&](auto op_kind) {
+            with_operand_kind(op, [&](auto op_kind) {
                 with_flags([&](auto inv) { moving_first<op_kind, inv>(op, dst, n); }, op.inverted);
             });
         }
         static void pass(Acc kind, const Operand<T>& acc, const Operand<T>& op, T* const* dst, std::size_t n,
                          bool last) {
             with_kind(kind, [&](auto acc_kind) {
-                with_kind(kind_of(op), [&](auto op_kind) {
+                with_operand_kind(op, [&](auto op_kind) {
                     with_flags([&](auto inv, auto out_rates) {
                         moving_pass<acc_kind, op_kind, inv, out_rates>(acc, op, dst, n);
                     }, op.inverted, !last);

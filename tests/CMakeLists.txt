@@ -17,8 +17,7 @@ gtest_discover_tests(tframe_scalar_tests DISCOVERY_TIMEOUT 60)
 
 # The batch engine against the scalar algebra, every ISA path this CPU has.
 find_package(TBB 2021 CONFIG REQUIRED)
-add_executable(tframe_batch_tests batch/operations_test.cpp batch/expressions_test.cpp batch/containers_test.cpp
-  batch/rates_operand_test.cpp)
+add_executable(tframe_batch_tests batch/operations_test.cpp batch/expressions_test.cpp batch/containers_test.cpp)
 target_include_directories(tframe_batch_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tframe_batch_tests PRIVATE tframe::tframe TBB::tbb GTest::gtest_main)
 target_compile_definitions(tframe_batch_tests PRIVATE TFRAME_REFDATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/chrono")

@@ -32,11 +32,6 @@ struct Operand {
     bool broadcast;     ///< comp[k][0] serves every element
     bool moving;        ///< comp[7..20] hold the motion; otherwise the frame is at rest
     bool inverted;
-    /// A moving operand in rates form: comp[10..12] hold ω and comp[17..19] α of the frame
-    /// relative to its parent, in the parent's axes (RotationRates of detail/kinematics.hpp),
-    /// instead of q̇ and q̈ (comp[13], comp[20] unused). Read by run_chain_moving_frames
-    /// only; the robots' joint frames are given so (src/robot/).
-    bool rates = false;
     /// Element i of component k is comp[k][i & index_mask]: ~0 for a batch (as
     /// to_operand gives it; the kernels then read its arrays as they are), 0 for a
     /// broadcast operand, which the dispatcher expands to a register's width, so the
