@@ -393,10 +393,13 @@ void expect_matches_reference(const Robot<T>& r, const std::string& what, std::s
     JointStates<T> s(r, m);
     randomize(s, 11);
     // Every link at once (each read back from its parent's output or kept in a slot), and
-    // each alone (its path in registers), relative to the root.
+    // each alone (its path in registers), relative to the root; the last link relative to
+    // the first below the root (both pinned), against the scalar algebra of the two.
     const auto all = r.forward_all(s);
     std::vector<MovingFrameBatch<T>> alone;
     for (FrameId n = 0; n < r.frame_count(); ++n) alone.push_back(r.forward(s, r.tree().name(n)));
+    const FrameId last = FrameId(r.frame_count() - 1), first = r.root() == 0 ? 1 : 0;
+    const auto rel = r.forward(s, r.tree().name(last), r.tree().name(first));
     const Reference ref{r.description(), r.root_name()};
     std::vector<std::size_t> at;
     for (std::size_t i = 0; i < m; i += std::max<std::size_t>(1, m / 40)) at.push_back(i);
@@ -407,6 +410,9 @@ void expect_matches_reference(const Robot<T>& r, const std::string& what, std::s
             compare(what + ", all links", all[n], i, x.at(r.tree().name(n)), tol);
             compare(what + ", " + r.tree().name(n) + " alone", alone[n], i, x.at(r.tree().name(n)), tol);
         }
+        const MovingFrame<T> want = all[last].get(i) << all[first].get(i);
+        EXPECT_LE(double((rel.get(i).pos() - want.pos()).norm()), budget<T>(256)) << what << ", relative, " << i;
+        EXPECT_LE(double((rel.get(i).acc() - want.acc()).norm()), budget<T>(4096)) << what << ", relative, " << i;
     }
 }
 
@@ -458,8 +464,9 @@ std::string long_chain_urdf(std::size_t links, unsigned seed, bool comb = false)
 
 /// A comb: a 300-link chain with a leaf on every link. Every link at once (a slot per
 /// branch point, each freed by its last child), a frame relative to a leaf (pinned
-/// links) and the last leaf alone all match the long-double reference; the leaves go
-/// first (the smaller subtree), so the chain holds one slot at a time, not 300.
+/// links) and the last leaf alone all match the long-double reference. (The leaves go
+/// first, the smaller subtree, so the chain holds one slot at a time, not 300: a
+/// property of the plan this test does not see.)
 TYPED_TEST(RobotTyped, ACombOfBranchesMatchesTheReference) {
     using T = TypeParam;
     const auto r = parse_urdf<T>(long_chain_urdf(300, 5, true), "comb.urdf");
@@ -511,14 +518,15 @@ TYPED_TEST(RobotTyped, LongChainsMatchTheReferenceInOneRunAndLinkByLink) {
 }
 
 /// Every ISA path of this CPU (the sweep and the batch kernels): the same reference, for
-/// 300 samples (a block, whole registers and a partial last one on every path).
+/// 301 samples (a block, whole registers and a partial last one on every path: 301 − 256
+/// = 45 is odd), every link at once, each alone, and one relative to another.
 TYPED_TEST(RobotTyped, EveryIsaPathMatchesTheReference) {
     using T = TypeParam;
     const Isa before = active_isa();
     const auto r = load_urdf<T>(kData + "/branched.urdf");
     for (const Isa isa : available_isas()) {
         set_isa(isa);
-        expect_matches_reference(r, std::string("branched on ") + std::string(isa_name(isa)), 300,
+        expect_matches_reference(r, std::string("branched on ") + std::string(isa_name(isa)), 301,
                                  std::is_same_v<T, float> ? 2e-5 : 1e-9);
     }
     set_isa(before);
@@ -590,8 +598,8 @@ TEST(Robot, PaperFigure2RobotMatchesTheExample) {
 // Evaluation rules
 
 /// One frame, a list (with a repeat and the root) and all links give the same frames: a
-/// path whose intermediate links nobody reads is one fused chain, so they agree to
-/// rounding (associativity), and a request repeated gives the same bits.
+/// link nobody asked for stays in registers where a written one is read back through
+/// q̇, q̈, so they agree to rounding, and a request repeated gives the same bits.
 TYPED_TEST(RobotTyped, OneFrameListsAndAllLinksAgree) {
     using T = TypeParam;
     const auto r = load_urdf<T>(kData + "/branched.urdf");
@@ -692,6 +700,35 @@ TYPED_TEST(RobotTyped, IntoExistingStorageKeepsIt) {
     MovingFrameBatch<T> wrong(5);
     r.forward(s, "tool0", wrong);  // resized to the samples
     EXPECT_EQ(wrong.size(), 3000u);
+}
+
+/// A sample gives the same bits in the last, partial register of a call as in a whole
+/// register of a longer call, on every ISA path: 37 samples end in a partial register on
+/// every width (16, 8, 4, 2), 53 take the same samples through whole ones.
+TYPED_TEST(RobotTyped, ThePartialRegisterGivesTheBitsOfAWholeOne) {
+    using T = TypeParam;
+    const Isa before = active_isa();
+    const auto r = load_urdf<T>(kData + "/branched.urdf");
+    JointStates<T> s(r, 53), t(r, 37);
+    randomize(s, 9);
+    for (std::size_t j = 0; j < s.joint_count(); ++j)
+        for (std::size_t i = 0; i < 37; ++i)
+            t.q(j)[i] = s.q(j)[i], t.qd(j)[i] = s.qd(j)[i], t.qdd(j)[i] = s.qdd(j)[i];
+    const std::string tip = r.tree().name(FrameId(r.frame_count() - 1));
+    for (const Isa isa : available_isas()) {
+        set_isa(isa);
+        const auto long_all = r.forward_all(s), short_all = r.forward_all(t);
+        const auto long_tip = r.forward(s, tip), short_tip = r.forward(t, tip);
+        for (std::size_t c = 0; c < 21; ++c) {
+            for (FrameId n = 0; n < r.frame_count(); ++n)
+                EXPECT_TRUE(std::equal(short_all[n].component(c), short_all[n].component(c) + 37,
+                                       long_all[n].component(c)))
+                    << isa_name(isa) << " " << r.tree().name(n) << " component " << c;
+            EXPECT_TRUE(std::equal(short_tip.component(c), short_tip.component(c) + 37, long_tip.component(c)))
+                << isa_name(isa) << " " << tip << " alone, component " << c;
+        }
+    }
+    set_isa(before);
 }
 
 TYPED_TEST(RobotTyped, SizesAroundTheBlockAndTheRegister) {

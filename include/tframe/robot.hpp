@@ -14,15 +14,17 @@
 //
 //   χ_{c,(p)} = tip >> J(θ, θ̇, θ̈)        J = χ_{joint frame moved by θ,(p)}
 //
-// where J is a MovingFrame built from the joint's value: for a revolute (or continuous)
-// joint with unit axis n (in the joint frame) and origin o = χ_{joint frame,(p)},
+// where J is the moving frame of the joint's value: for a revolute (or continuous) joint
+// with unit axis n (in the joint frame) and origin o = χ_{joint frame,(p)},
 // J = MovingFrame(r_o, q_o ⊗ (cos θ/2, sin θ/2 n), 0, θ̇ n, 0, θ̈ n) (ω and α local);
 // for a prismatic one J = MovingFrame(r_o + θ R_o n, q_o, θ̇ R_o n, 0, θ̈ R_o n, 0); for a
 // fixed one J = o at rest. `tip` is a fixed frame (the identity for URDF joints; the
-// x-offset and twist of a standard DH row). Evaluating a frame is the batch engine's >>
-// along the tree: χ_{c,(root)} = χ_{c,(p)} >> χ_{p,(root)}, one fused pass per link over
-// the samples (in blocks that stay in cache), with every velocity and acceleration term.
-// Accelerations are classical (docs/notation.md), as everywhere in tframe.
+// x-offset and twist of a standard DH row). Evaluating a frame is >> along the tree:
+// χ_{c,(root)} = χ_{c,(p)} >> χ_{p,(root)}, with every velocity and acceleration term,
+// the batch chains' composition in rates form evaluated in one SIMD sweep per block of
+// samples that keeps the links nobody asked for in registers (docs/robots.md,
+// "Evaluation and cost"). Accelerations are classical (docs/notation.md), as everywhere
+// in tframe.
 //
 // Mimic joints (θ = multiplier · θ_master + offset, and the rates scaled by the
 // multiplier) are not columns of JointStates. Errors are RobotError, naming the source

@@ -10,8 +10,9 @@
 //
 //   X_c = [tip >>] J_c >> X_p          (X_top = identity: X_c = [tip >>] J_c)
 //
-// J_c the joint's frame (or the fixed frame of a fixed joint), X_p in registers or in a
-// slot, every >> the batch chains' composition in rates form (compose() of
+// J_c the joint's frame (or the fixed frame of a fixed joint), X_p in registers, read
+// back from p's output or kept in a slot, every >> the batch chains' composition in
+// rates form (compose() of
 // detail/kinematics.hpp). Frames relative to a base other than top are then the batch
 // engine's X_f << X_base on the pinned blocks. Blocks run on TBB's threads, each with
 // thread-local scratch.
@@ -88,22 +89,27 @@ void fill_constant(SoaRef<T, 21>& out, const MovingFrame<T>& f) {
 
 /// Per-thread scratch, kept between calls (so a call that writes into existing storage
 /// allocates nothing after the first): the sweep's slots (a chunk of frames in rates
-/// form each) and the pinned links of relative requests (kBlock elements each).
+/// form each) and the pinned links of relative requests (a block's length each).
 template <class T>
 struct Scratch {
     std::vector<T> slot_values;
     T* slots = nullptr;  // slot_values, 64-byte aligned
     std::vector<MovingFrameBatch<T>> pins;
     std::vector<T*> pin_arrays;  // 21 per pin
+    /// n_pins batches of at least `block` elements (the block's length, at most kBlock:
+    /// a relative request over few samples keeps little).
     void ensure(std::size_t n_slots, std::size_t n_pins, std::size_t block) {
         constexpr std::size_t align = 64 / sizeof(T);
-        if (slot_values.size() < n_slots * 19 * detail::kSweepChunk<T> + align) {
-            slot_values.assign(n_slots * 19 * detail::kSweepChunk<T> + align, T(0));
+        if (slot_values.size() < n_slots * 19 * detail::kSweepSlotStride<T> + align) {
+            slot_values.assign(n_slots * 19 * detail::kSweepSlotStride<T> + align, T(0));
             const auto at = reinterpret_cast<std::uintptr_t>(slot_values.data());
             slots = slot_values.data() + (align - at / sizeof(T) % align) % align;
         }
-        if (pins.size() < n_pins) {
-            while (pins.size() < n_pins) pins.emplace_back(block);
+        bool moved = pins.size() < n_pins;
+        while (pins.size() < n_pins) pins.emplace_back(block);
+        for (std::size_t k = 0; k < n_pins; ++k)
+            if (pins[k].size() < block) pins[k] = MovingFrameBatch<T>(block), moved = true;
+        if (moved) {
             pin_arrays.clear();
             for (MovingFrameBatch<T>& b : pins)
                 for (std::size_t c = 0; c < 21; ++c) pin_arrays.push_back(b.component(c));
@@ -507,7 +513,7 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
     const std::size_t blocks = std::max<std::size_t>(1, m / kBlock);
     const auto run_block = [&](std::size_t b) {
         Scratch<T>& sc = scratch<T>();
-        sc.ensure(p.slots, p.pins, kBlock);
+        sc.ensure(p.slots, p.pins, std::min(m, kBlock));
         const std::size_t i0 = b * kBlock;
         const std::size_t n = b + 1 == blocks ? m - i0 : kBlock;
         // The last block may be longer than the scratch (up to 2·kBlock − 1): in parts.

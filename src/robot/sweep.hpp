@@ -16,8 +16,8 @@
 // output, read back; or a slot (a parent with several children). Every X is in rates
 // form (ω, α: compose() of detail/kinematics.hpp on MovingRates, the form of the batch
 // chains' running result) and is converted to q̇, q̈ (derivatives()) only where a step
-// writes its frame out. A link nobody reads costs its composition and nothing else: no
-// scratch batch is written or read back.
+// writes its frame out. A link nobody reads, with one child, costs its composition and
+// nothing else: no scratch batch is written or read back.
 #pragma once
 
 #include <cstddef>
@@ -62,15 +62,18 @@ struct SweepStep {
     int pin = -1;
 };
 
-/// Samples per chunk: the sweep runs chunk by chunk, each segment over a whole chunk,
-/// so each output is written in runs of a chunk (512 samples: every block of
-/// Robot::kBlock = 256 samples, and the longer last one, is one chunk; shorter chunks
-/// of 128 and 256 doubles measured 20–35 % slower for all links of the UR5 at M = 10⁴).
+/// Samples per chunk: the sweep runs chunk by chunk, each segment over a whole chunk
+/// (Robot::kBlock = 256 samples, so a robot's block is one chunk: each output is written
+/// in runs of a block).
+inline constexpr std::size_t kSweepChunk = 256;
+/// Values between the arrays of a slot: a chunk padded to an odd number of cache lines,
+/// so the 19 arrays do not all fall in the same L1 set (as the containers pad theirs).
 template <class T>
-inline constexpr std::size_t kSweepChunk = 512;
+inline constexpr std::size_t kSweepSlotStride = ((kSweepChunk * sizeof(T) / 64) | 1) * 64 / sizeof(T);
 
 /// Evaluates steps[0, count) for samples [begin, begin + n). slots holds 19 ·
-/// kSweepChunk<T> values per slot the steps save into (a chunk of frames in rates form);
+/// kSweepSlotStride<T> values per slot the steps save into (a chunk of frames in rates
+/// form);
 /// pins[21·p + k] is component k of pinned scratch p, for samples begin… (n long).
 template <class T>
 using SweepFn = void (*)(const SweepStep<T>* steps, std::size_t count, std::size_t begin, std::size_t n, T* slots,

@@ -95,17 +95,18 @@ struct Sweep {
                 {qmul(quat(st.qo), Q4<S>{c, s * n.x, s * n.y, s * n.z}), thd * np, thdd * np}};
     }
 
-    /// A slot holds 19 arrays of kSweepChunk samples: X in rates form at chunk index i.
-    static constexpr std::size_t C = kSweepChunk<T>;
+    /// A slot holds 19 arrays (kSweepSlotStride apart) of a chunk: X in rates form at chunk
+    /// index i.
+    static constexpr std::size_t C = kSweepChunk, P = kSweepSlotStride<T>;
     TFRAME_DETAIL_FORCE_INLINE static void save(T* slot, std::size_t i, const MovingRates<S>& x) {
         const S v[19] = {x.origin.p.x, x.origin.p.y, x.origin.p.z, x.origin.v.x, x.origin.v.y, x.origin.v.z,
                          x.origin.a.x, x.origin.a.y, x.origin.a.z, x.rot.q.w,    x.rot.q.x,    x.rot.q.y,
                          x.rot.q.z,    x.rot.w.x,    x.rot.w.y,    x.rot.w.z,    x.rot.al.x,   x.rot.al.y,
                          x.rot.al.z};
-        for (std::size_t k = 0; k < 19; ++k) L::store(slot + k * C + i, v[k]);
+        for (std::size_t k = 0; k < 19; ++k) L::store(slot + k * P + i, v[k]);
     }
     TFRAME_DETAIL_FORCE_INLINE static MovingRates<S> restore(const T* slot, std::size_t i) {
-        const auto g = [&](std::size_t k) { return L::load(slot + k * C + i); };
+        const auto g = [&](std::size_t k) { return L::load(slot + k * P + i); };
         return {{{g(0), g(1), g(2)}, {g(3), g(4), g(5)}, {g(6), g(7), g(8)}},
                 {{g(9), g(10), g(11), g(12)}, {g(13), g(14), g(15)}, {g(16), g(17), g(18)}}};
     }
@@ -165,11 +166,11 @@ struct Sweep {
             } else {
                 const MovingRates<S> b = st.base == Step::kPrevious ? x
                                          : st.base == Step::kOutput ? rates(read(st.in, at + i, io))
-                                                                    : restore(slots + std::size_t(st.base) * 19 * C, i);
+                                                                    : restore(slots + std::size_t(st.base) * 19 * P, i);
                 x = compose(l, b, rotmat(b.rot.q));
             }
             if (st.has_tip) x = compose(fixed(st.tip_r, st.tip_q), x, rotmat(x.rot.q));
-            if (st.save >= 0) save(slots + std::size_t(st.save) * 19 * C, i, x);
+            if (st.save >= 0) save(slots + std::size_t(st.save) * 19 * P, i, x);
             if (st.out[0] != nullptr) put(st.out, at + i, x, io);
             if (st.pin >= 0) put(pins + 21 * std::size_t(st.pin), c0 + i, x, io);
         }

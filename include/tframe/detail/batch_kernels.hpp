@@ -44,7 +44,8 @@ struct Operand {
 // aliasing before calling. Output arrays may alias input arrays element for element.
 // `apart` says that no output array is an input array (the caller knows it from the
 // arrays' extents: batch/output_span.hpp); the last n mod W elements are then computed
-// after the main pass straight into the output, else before it, into scratch.
+// straight into the output (by the chain kernels inside their last block, by the point
+// transform after the main pass), else before the main pass, into scratch.
 
 /// out[i] = R in[i] + t, with rt = {R row-major (9), t (3)}.
 template <class T>
