@@ -129,9 +129,9 @@ struct Sweep {
         const MovingState<S> m = derivatives(x);
         // The outputs leave L2 beyond a few thousand samples (the UR5's 8 links: 13 MB of
         // doubles at M = 10⁴): each line 4 lines ahead is asked for, for writing, when a
-        // register starts a line. All links of the UR5 at M = 10⁴: 0.84–0.86 ms against
-        // 0.93–1.08 (double), 0.39–0.53 against 0.50–0.51 (float); 8 and 16 lines ahead
-        // gave less (docs/robots.md, "Speed"). Integer arithmetic: the address may lie
+        // register starts a line. All links of the UR5 at M = 10⁴, idle, alternating
+        // binaries: 0.76–0.78 ms against 0.86–0.88 (double), 0.37–0.38 against 0.47–0.48
+        // (float); 8 and 16 lines ahead gave less (docs/robots.md, "Speed"). Integer arithmetic: the address may lie
         // past the array (a prefetch never faults).
         if constexpr (std::is_same_v<IO, Full>)
             if (i * sizeof(T) % 64 == 0)
