@@ -60,13 +60,9 @@ std::once_flag g_init;
 
 template <class T>
 const detail::KernelTable<T>& table_of(Isa isa) {
-    switch (isa) {
-#define TFRAME_ISA_TABLE(name, lanes, check) \
-    case Isa::name: return detail::kernels_for<T, Isa::name>();
-        TFRAME_ISA_LIST(TFRAME_ISA_TABLE)
-#undef TFRAME_ISA_TABLE
-    }
-    return detail::kernels_for<T, Isa::scalar>();
+    return detail::with_isa(isa, [](auto i) -> const detail::KernelTable<T>& {
+        return detail::kernels_for<T, decltype(i)::value>();
+    });
 }
 
 /// The active path's kernel tables, one load per batch operation (null until the path

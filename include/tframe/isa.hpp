@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 /// The one list of instruction sets, from least to most preferred:
@@ -53,5 +54,20 @@ void set_isa(Isa isa);
 /// Lanes per register of the active path for float / double (1 for scalar).
 std::size_t active_lanes_float();
 std::size_t active_lanes_double();
+
+namespace detail {
+/// f(std::integral_constant<Isa, I>{}) for the entry I == isa: the one switch over
+/// TFRAME_ISA_LIST that picks a per-ISA function (kernel tables, fills, sweeps).
+template <class F>
+decltype(auto) with_isa(Isa isa, const F& f) {
+    switch (isa) {
+#define TFRAME_ISA_CALL(name, lanes, check) \
+    case Isa::name: return f(std::integral_constant<Isa, Isa::name>{});
+        TFRAME_ISA_LIST(TFRAME_ISA_CALL)
+#undef TFRAME_ISA_CALL
+    }
+    return f(std::integral_constant<Isa, Isa::scalar>{});
+}
+}  // namespace detail
 
 }  // namespace tframe

@@ -86,13 +86,7 @@ SweepFn<T> sweep_kernel();
 /// The sweep of a path (the batch engine's active one, for the robots).
 template <class T>
 inline SweepFn<T> sweep_for(Isa isa) {
-    switch (isa) {
-#define TFRAME_ISA_SWEEP(name, lanes, check) \
-    case Isa::name: return sweep_kernel<T, Isa::name>();
-        TFRAME_ISA_LIST(TFRAME_ISA_SWEEP)
-#undef TFRAME_ISA_SWEEP
-    }
-    return sweep_kernel<T, Isa::scalar>();
+    return with_isa(isa, [](auto i) { return sweep_kernel<T, decltype(i)::value>(); });
 }
 
 }  // namespace tframe::detail

@@ -86,13 +86,9 @@ const char* extrapolation_name(Extrapolation e) {
 /// The kernels of the active path: every entry of TFRAME_ISA_LIST has a table.
 template <class T>
 const tr::BlockKernels<T>& kernels_for(Isa isa) {
-    switch (isa) {
-#define TFRAME_TRAJ_CASE(name, lanes, check) \
-    case Isa::name: return tr::traj_kernels_for<T, Isa::name>();
-        TFRAME_ISA_LIST(TFRAME_TRAJ_CASE)
-#undef TFRAME_TRAJ_CASE
-    }
-    return tr::traj_kernels_for<T, Isa::scalar>();
+    return detail::with_isa(isa, [](auto i) -> const tr::BlockKernels<T>& {
+        return tr::traj_kernels_for<T, decltype(i)::value>();
+    });
 }
 
 /// x rounded to T. Out of line: inlined into build(), GCC 12 -O3 dropped the round
