@@ -43,8 +43,10 @@ demo: build
 	@echo
 	$(BUILD_DIR)/examples/deskew_scan
 
+# A test that hangs (a FIFO read, say) is stopped after 15 minutes (the longest takes
+# about 2, under qemu); tests/CMakeLists.txt gives the fuzzers and corpora their own.
 test: build
-	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
+	ctest --test-dir $(BUILD_DIR) --output-on-failure --timeout 900 -j $(JOBS)
 
 build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)

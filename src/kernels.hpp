@@ -21,6 +21,7 @@
 #include <cstddef>
 
 #include "src/kernel_table.hpp"
+#include "src/state_io.hpp"
 #include "tframe/detail/batch_kernels.hpp"
 #include "tframe/detail/kinematics.hpp"
 
@@ -79,33 +80,25 @@ struct Kernels {
         L::store(c[3] + i, q.z);
     }
 
+    /// Element i's components as registers, and back (src/state_io.hpp).
     template <bool Moving>
     TFRAME_DETAIL_FORCE_INLINE static MovingState<S> state(const Operand<T>& op, std::size_t i) {
-        // Built in one expression: GCC 12 keeps an aggregate that copies a named local
-        // V3/Q4 of registers in memory (stores and reloads in every iteration).
         if constexpr (!Moving) {
             const S z(0.0f);
             return {{load3(op, layout::pos, i), {z, z, z}, {z, z, z}},
                     {load4(op, layout::rot, i), {z, z, z, z}, {z, z, z, z}}};
         } else {
-            return {{load3(op, layout::pos, i), load3(op, layout::vel, i), load3(op, layout::acc, i)},
-                    {load4(op, layout::rot, i), load4(op, layout::rot_dt, i), load4(op, layout::rot_dtdt, i)}};
+            return load_moving<S>([&](std::size_t k) { return load(op, k, i); });
         }
     }
     TFRAME_DETAIL_FORCE_INLINE static Pose<S> pose(const Operand<T>& op, std::size_t i) {
-        return {load3(op, layout::pos, i), load4(op, layout::rot, i)};
+        return load_pose<S>([&](std::size_t k) { return load(op, k, i); });
     }
     TFRAME_DETAIL_FORCE_INLINE static void store_state(T* const* out, std::size_t i, const Pose<S>& p) {
-        store3(out + layout::pos, i, p.r);
-        store4(out + layout::rot, i, p.q);
+        store_pose<S>([&](std::size_t k, const S& v) { L::store(out[k] + i, v); }, p);
     }
     TFRAME_DETAIL_FORCE_INLINE static void store_state(T* const* out, std::size_t i, const MovingState<S>& m) {
-        store3(out + layout::pos, i, m.origin.p);
-        store4(out + layout::rot, i, m.rot.q);
-        store3(out + layout::vel, i, m.origin.v);
-        store4(out + layout::rot_dt, i, m.rot.q_dt);
-        store3(out + layout::acc, i, m.origin.a);
-        store4(out + layout::rot_dtdt, i, m.rot.q_dtdt);
+        store_moving<S>([&](std::size_t k, const S& v) { L::store(out[k] + i, v); }, m);
     }
 
     // ---- one rigid transform × many points: the bandwidth-bound workhorse ----

@@ -1,8 +1,9 @@
 // src/lanes.hpp - lane policies for src/kernels.hpp: how W consecutive elements of one
-// component are loaded, stored and broadcast. Included only by the files compiled once
+// component are loaded, stored and broadcast, and their sin and cos. Included only by the files compiled once
 // per entry of TFRAME_ISA_LIST (tframe_per_isa_sources in src/CMakeLists.txt).
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 
 #include <xsimd/xsimd.hpp>
@@ -21,6 +22,7 @@ struct ScalarLanes {
     static S load_once(const T* p) { return *p; }
     static void store(T* p, S v) { *p = v; }
     static S broadcast(T v) { return v; }
+    static void sincos(S x, S& s, S& c) { s = std::sin(x), c = std::cos(x); }
 };
 
 /// xsimd registers of architecture Arch. Containers are 64-byte aligned, views need
@@ -43,6 +45,13 @@ struct SimdLanes {
     }
     static void store(T* p, const S& v) { v.store_unaligned(p); }
     static S broadcast(T v) { return S(v); }
+    /// sin x and cos x lane by lane (xsimd's range reduction: within a few ulps, the
+    /// same on every path; the files that call it silence GCC 12's false
+    /// maybe-uninitialized warning inside avx512fintrin.h, which it reaches).
+    static void sincos(const S& x, S& s, S& c) {
+        const auto sc = xsimd::sincos(x);
+        s = sc.first, c = sc.second;
+    }
 };
 
 }  // namespace

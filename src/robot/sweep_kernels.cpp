@@ -15,12 +15,12 @@
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
-#include <cmath>
 #include <cstdint>
 #include <type_traits>
 
 #include "src/per_isa.hpp"
 #include "src/robot/sweep.hpp"
+#include "src/state_io.hpp"
 #include "tframe/detail/batch_kernels.hpp"
 #include "tframe/detail/kinematics.hpp"
 
@@ -55,14 +55,6 @@ struct Sweep {
         }
     };
 
-    static void sincos(const S& x, S& s, S& c) {
-        if constexpr (std::is_same_v<S, T>) {
-            s = std::sin(x), c = std::cos(x);
-        } else {
-            const auto sc = xsimd::sincos(x);
-            s = sc.first, c = sc.second;
-        }
-    }
     TFRAME_DETAIL_FORCE_INLINE static V3<S> vec(const T* v) { return {S(v[0]), S(v[1]), S(v[2])}; }
     TFRAME_DETAIL_FORCE_INLINE static Q4<S> quat(const T* q) { return {S(q[0]), S(q[1]), S(q[2]), S(q[3])}; }
 
@@ -89,7 +81,7 @@ struct Sweep {
         if (st.kind == Step::Kind::prismatic)
             return {{vec(st.r) + th * np, thd * np, thdd * np}, {quat(st.qo), {z, z, z}, {z, z, z}}};
         S s, c;
-        sincos(S(T(0.5)) * th, s, c);
+        L::sincos(S(T(0.5)) * th, s, c);
         const V3<S> n = vec(st.axis);
         return {{vec(st.r), {z, z, z}, {z, z, z}},
                 {qmul(quat(st.qo), Q4<S>{c, s * n.x, s * n.y, s * n.z}), thd * np, thdd * np}};
@@ -114,19 +106,12 @@ struct Sweep {
     /// A frame in q̇, q̈ form from the 21 arrays of the moving-frame layout, at p + i.
     template <class IO>
     TFRAME_DETAIL_FORCE_INLINE static MovingState<S> read(const T* const* in, std::size_t i, const IO& io) {
-        const auto g = [&](std::size_t k) { return io.load(in[k] + i); };
-        return {{{g(layout::pos), g(layout::pos + 1), g(layout::pos + 2)},
-                 {g(layout::vel), g(layout::vel + 1), g(layout::vel + 2)},
-                 {g(layout::acc), g(layout::acc + 1), g(layout::acc + 2)}},
-                {{g(layout::rot), g(layout::rot + 1), g(layout::rot + 2), g(layout::rot + 3)},
-                 {g(layout::rot_dt), g(layout::rot_dt + 1), g(layout::rot_dt + 2), g(layout::rot_dt + 3)},
-                 {g(layout::rot_dtdt), g(layout::rot_dtdt + 1), g(layout::rot_dtdt + 2), g(layout::rot_dtdt + 3)}}};
+        return load_moving<S>([&](std::size_t k) { return io.load(in[k] + i); });
     }
 
     /// X in q̇, q̈ form into the 21 arrays of the moving-frame layout, at p + i.
     template <class IO>
     TFRAME_DETAIL_FORCE_INLINE static void put(T* const* out, std::size_t i, const MovingRates<S>& x, const IO& io) {
-        const MovingState<S> m = derivatives(x);
         // The outputs leave L2 beyond a few thousand samples (the UR5's 8 links: 13 MB of
         // doubles at M = 10⁴): each line 4 lines ahead is asked for, for writing, when a
         // register starts a line. All links of the UR5 at M = 10⁴, idle, alternating
@@ -138,15 +123,7 @@ struct Sweep {
                 for (std::size_t k = 0; k < 21; ++k)
                     __builtin_prefetch(reinterpret_cast<const void*>(reinterpret_cast<std::uintptr_t>(out[k] + i) + 4 * 64),
                                        1, 3);
-        const auto st3 = [&](std::size_t k, const V3<S>& v) {
-            io.store(out[k] + i, v.x), io.store(out[k + 1] + i, v.y), io.store(out[k + 2] + i, v.z);
-        };
-        const auto st4 = [&](std::size_t k, const Q4<S>& q) {
-            io.store(out[k] + i, q.w), io.store(out[k + 1] + i, q.x), io.store(out[k + 2] + i, q.y),
-                io.store(out[k + 3] + i, q.z);
-        };
-        st3(layout::pos, m.origin.p), st4(layout::rot, m.rot.q), st3(layout::vel, m.origin.v);
-        st4(layout::rot_dt, m.rot.q_dt), st3(layout::acc, m.origin.a), st4(layout::rot_dtdt, m.rot.q_dtdt);
+        store_moving<S>([&](std::size_t k, const S& v) { io.store(out[k] + i, v); }, derivatives(x));
     }
 
     /// One register of samples through a segment: steps[0] reads its B from a slot (or

@@ -24,14 +24,13 @@ struct ScalarPolicy : tframe::detail::traj::ScalarMath<T> {
     }
 };
 
+/// The lanes of src/lanes.hpp (load, store, sincos) with the rest of trajectory_math.hpp's
+/// math policy, the record indices and the gathers.
 template <class T, class Arch>
-struct SimdPolicy {
+struct SimdPolicy : tframe::detail::SimdLanes<T, Arch> {
     using Scalar = T;
     using S = xsimd::batch<T, Arch>;
-    static constexpr std::size_t width = S::size;
     using I = xsimd::batch<tframe::detail::traj::RecordIndex<T>, Arch>;
-    static S load(const T* p) { return S::load_unaligned(p); }
-    static void store(T* p, const S& v) { v.store_unaligned(p); }
     static I load_index(const tframe::detail::traj::RecordIndex<T>* p) { return I::load_unaligned(p); }
     /// A hint: p's line into the caches (no fault past the end of an array).
     static void prefetch(const T* p) { _mm_prefetch(reinterpret_cast<const char*>(p), _MM_HINT_T0); }
@@ -75,10 +74,6 @@ struct SimdPolicy {
         for (; j < C; ++j) v[j] = gather(records + j, idx);
     }
     static S sqrt(const S& x) { return xsimd::sqrt(x); }
-    static void sincos(const S& x, S& s, S& c) {
-        const auto sc = xsimd::sincos(x);
-        s = sc.first, c = sc.second;
-    }
     static auto less(const S& a, const S& b) { return a < b; }
     static S select(const xsimd::batch_bool<T, Arch>& m, const S& a, const S& b) { return xsimd::select(m, a, b); }
     static bool all(const xsimd::batch_bool<T, Arch>& m) { return xsimd::all(m); }
@@ -123,25 +118,17 @@ void eval_block(const T* s, const tframe::detail::traj::RecordIndex<T>* idx, con
     const BlockSegments<T, P, Uniform> segments(records, idx);
     for (std::size_t i = 0; i < kBlock; i += P::width) {
         const MovingState<S> st = eval_segment<P, Kind>(segments.at(i), P::load(s + i), o);
-        const auto put3 = [&](std::size_t k, const V3<S>& x) {
-            P::store(out[k] + i, x.x), P::store(out[k + 1] + i, x.y), P::store(out[k + 2] + i, x.z);
-        };
-        const auto put4 = [&](std::size_t k, const Q4<S>& q) {
-            P::store(out[k] + i, q.w), P::store(out[k + 1] + i, q.x), P::store(out[k + 2] + i, q.y),
-                P::store(out[k + 3] + i, q.z);
-        };
         // The next block's output lines, requested a block ahead (kBlock samples ≈ 4
         // registers on AVX-512): beyond L2 the 21 stores per register otherwise wait
-        // for their lines' reads, one after another.
-        for (std::size_t k = 0; k < (motion ? 21 : 7); ++k) P::prefetch(out[k] + i + kBlock);
-        put3(layout::pos, st.origin.p);
-        put4(layout::rot, st.rot.q);
-        if constexpr (motion) {
-            put3(layout::vel, st.origin.v);
-            put4(layout::rot_dt, st.rot.q_dt);
-            put3(layout::acc, st.origin.a);
-            put4(layout::rot_dtdt, st.rot.q_dtdt);
-        }
+        // for their lines' reads, one after another. Integer arithmetic: the last block's
+        // addresses lie past the arrays (a prefetch never faults).
+        for (std::size_t k = 0; k < (motion ? 21 : 7); ++k)
+            P::prefetch(reinterpret_cast<const T*>(reinterpret_cast<std::uintptr_t>(out[k] + i) + kBlock * sizeof(T)));
+        const auto put = [&](std::size_t k, const S& v) { P::store(out[k] + i, v); };
+        if constexpr (motion)
+            store_moving<S>(put, st);
+        else
+            store_pose<S>(put, Pose<S>{st.origin.p, st.rot.q});
     }
 }
 

@@ -11,9 +11,11 @@
 #include <immintrin.h>
 #include <xsimd/xsimd.hpp>
 
+#include <cstdint>
 #include <type_traits>
 
 #include "src/per_isa.hpp"
+#include "src/state_io.hpp"
 #include "src/trajectory/kernel.hpp"
 #include "tframe/detail/batch_kernels.hpp"
 
