@@ -280,8 +280,10 @@ void bind_robot(py::module_& m) {
                     }
                     return py::cast(std::move(out));
                 }
-                if (!py::isinstance<py::list>(frame) && !py::isinstance<py::tuple>(frame))
-                    throw py::type_error(where + ".forward: frame must be a link name or a list of link names");
+                // Any iterable of names: a list, a tuple, a numpy array of str, dict keys, a generator.
+                if (frame.is_none() || !py::isinstance<py::iterable>(frame) || py::isinstance<py::bytes>(frame))
+                    throw py::type_error(where + ".forward: frame must be a link name or an iterable of link names, got " +
+                                         type_name(frame));
                 std::vector<std::string> frames;
                 for (const py::handle f : frame)
                     frames.push_back(link_name(f, where + ".forward: frame[" + std::to_string(frames.size()) + "]"));
@@ -301,7 +303,7 @@ void bind_robot(py::module_& m) {
             py::arg("q"), py::arg("qd") = py::none(), py::arg("qdd") = py::none(), py::kw_only(), py::arg("frame"),
             py::arg("base") = py::none(), py::arg("named") = false,
             "χ_{frame,(base)} (base: the root when None) for every row of q (M, n), with qd, qdd (zero when None), "
-            "or for a JointStates: a MovingFrameBatch of M; a list of frame names gives a list of batches, in one "
+            "or for a JointStates: a MovingFrameBatch of M; a list (any iterable) of frame names gives a list of batches, in one "
             "sweep. named=True: tframe.Named results carrying (frame, base), as forward_named.")
         .def(
             "forward_named",

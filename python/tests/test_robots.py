@@ -100,6 +100,14 @@ def test_jacobian_maps_rates_to_velocities_and_base_works():
     # rounding, not bit for bit)
     both = robot.forward(q, qd, frame=["tool0", "forearm_link"])
     np.testing.assert_allclose(both[0].to_array(), B.to_array(), rtol=0, atol=1e-14)
+    # the names from any iterable, in its order: the same batches bit for bit
+    for names in (("tool0", "forearm_link"), np.array(["tool0", "forearm_link"]),
+                  dict.fromkeys(["tool0", "forearm_link"]).keys(), (n for n in ["tool0", "forearm_link"])):
+        got = robot.forward(q, qd, frame=names)
+        assert len(got) == 2
+        for g, w in zip(got, both):
+            np.testing.assert_array_equal(g.to_array(), w.to_array())
+    assert robot.forward(q, qd, frame=iter([])) == []
 
 
 def test_urdf_text_dh_and_pickling():
@@ -261,7 +269,7 @@ def test_bad_joint_states():
         robot.forward(tframe.load_urdf(str(UR5), dtype=np.float32).joint_states(3), frame="tool0")
     with pytest.raises(tframe.RobotError, match="joint states of another robot"):
         robot.forward(tframe.Robot.from_dh([(1, 0, 0, 0)]).joint_states(3), frame="tool0")
-    with pytest.raises(TypeError, match="frame must be a link name or a list of link names"):
+    with pytest.raises(TypeError, match="frame must be a link name or an iterable of link names, got int"):
         robot.forward(s, frame=3)
     with pytest.raises(tframe.RobotError, match="no link 'hand'"):
         robot.forward_named(s, frame="hand")
@@ -286,8 +294,10 @@ def test_arrays_of_any_layout_are_read_as_they_are_and_bad_names_are_type_errors
         with pytest.raises(TypeError, match=f"q must be float64, got {np.dtype(dtype).name}"):
             robot.forward(q.astype(dtype), frame="tool0")
     assert len(robot.forward(np.zeros((0, 6)), frame="tool0")) == 0
-    with pytest.raises(TypeError, match=r"forward: frame must be a link name or a list of link names"):
+    with pytest.raises(TypeError, match=r"forward: frame must be a link name or an iterable of link names, got bytes"):
         robot.forward(q, frame=b"tool0")
+    with pytest.raises(TypeError, match=r"forward: frame must be a link name or an iterable of link names, got NoneType"):
+        robot.forward(q, frame=None)
     with pytest.raises(TypeError, match=r"forward: frame\[1\] must be a link name \(str\), got int"):
         robot.forward(q, frame=["tool0", 3])
     with pytest.raises(TypeError, match=r"forward: base must be a link name \(str\), got bytes"):
