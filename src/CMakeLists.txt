@@ -56,3 +56,4 @@ add_executable(tframe_cli cli/main.cpp cli/fk.cpp cli/trajectory.cpp cli/deskew.
 set_target_properties(tframe_cli PROPERTIES OUTPUT_NAME tframe)
 target_link_libraries(tframe_cli PRIVATE tframe TBB::tbb)
 tframe_warnings(tframe_cli)
+target_include_directories(tframe_cli PRIVATE ${PROJECT_SOURCE_DIR})

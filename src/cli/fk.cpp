@@ -32,7 +32,7 @@
 #include "tframe/detail/messages.hpp"
 #include "tframe/output_file.hpp"
 #include "tframe/robot.hpp"
-#include "../input_file.hpp"
+#include "src/input_file.hpp"
 #include "commands.hpp"
 #include "options.hpp"
 #include "progress.hpp"

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "../input_file.hpp"
+#include "src/input_file.hpp"
 #include "commands.hpp"
 #include "options.hpp"
 #include "progress.hpp"
