@@ -5,6 +5,8 @@
 //   - a loop of tframe's scalar algebra per sample (each joint's MovingFrame, composed);
 // and every link against the tool frame alone. Names:
 //   pair/robot_ur5_tool_of_kdl/<type>/t<threads>/M:<m>        ratio = t_KDL / t_tframe
+//                                               (also M = 1 and 16 on 1 thread: a call's
+//                                               fixed cost, a control loop's tick)
 //   pair/robot_ur5_tool_of_scalar_loop/<type>/t<threads>/M:<m> ratio = t_loop / t_tframe
 //   pair/robot_ur5_all_links_per_tool/<type>/t1/M:<m>          ratio = t_all / t_tool
 //   pair/robot_ur5_all_links_stores_per_tool/<type>/t1/M:<m>   ratio = t(the 8 links' 168
@@ -95,8 +97,11 @@ void register_type() {
     const auto reg = [](const std::string& name, auto fn) {
         benchmark::RegisterBenchmark(("pair/" + name).c_str(), fn)->MinTime(0.3)->UseRealTime();
     };
-    for (const std::size_t m : {std::size_t(1'000), std::size_t(10'000), std::size_t(100'000), std::size_t(1'000'000)})
+    for (const std::size_t m : {std::size_t(1), std::size_t(16), std::size_t(1'000), std::size_t(10'000), std::size_t(100'000), std::size_t(1'000'000)})
         for (const int threads : {1, 2}) {
+            // A few samples a call (a control loop's tick): the call's fixed cost, against KDL only.
+            const bool few = m < 1'000;
+            if (few && threads == 2) continue;
             const std::string tag = tname<T>() + "/t" + std::to_string(threads) + "/M:" + std::to_string(m);
             reg("robot_ur5_tool_of_kdl/" + tag, [=](benchmark::State& st) {
                 Setup<T> x(m);
@@ -121,6 +126,7 @@ void register_type() {
                 st.counters["flop_per_sample"] = robot_flop_per_sample(6, false);
                 st.counters["gflop_per_s"] = st.counters["flop_per_sample"] * st.counters["samples_per_s"] * 1e-9;
             });
+            if (few) continue;
             reg("robot_ur5_tool_of_scalar_loop/" + tag, [=](benchmark::State& st) {
                 Setup<T> x(m);
                 std::vector<MovingFrame<T>> loop(m);

@@ -21,6 +21,7 @@
 
 #include <pthread.h>
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -29,10 +30,12 @@
 #include <functional>
 #include <array>
 #include <map>
+#include <memory>
 #include <numbers>
 #include <random>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "examples/robot_model.hpp"
@@ -751,6 +754,79 @@ TYPED_TEST(RobotTyped, SizesAroundTheBlockAndTheRegister) {
 
 // ---------------------------------------------------------------------------------
 // Jacobians
+
+/// Each thread keeps the plan of its last request (Robot::last_plan): it is used again
+/// only for the same frames and base of the same model. Requests that alternate, two
+/// robots whose link ids mean different links, robots made where others were destroyed,
+/// and calls nested on a thread while run() waits for TBB all give the bits of a call
+/// on a fresh thread (whose first call makes its plan).
+TYPED_TEST(RobotTyped, AThreadsLastPlanServesOnlyTheSameRequestOfTheSameModel) {
+    using T = TypeParam;
+    const std::string branched = kData + "/branched.urdf";
+    const auto make = [&](int k) {
+        return k == 0 ? load_urdf<T>(branched) : Robot<T>::from_dh(kUr5, DhConvention::standard, "ur5");
+    };
+    struct Request {
+        std::vector<FrameId> frames;
+        FrameId base;
+    };
+    const std::vector<Request> requests = {{{3}, 0}, {{5}, 0}, {{5}, 2}, {{3, 5}, 0}, {{5, 3}, 0}, {{5, 3}, 1}, {{6}, 4}};
+    const std::size_t m = 3 * Robot<T>::kBlock + 5;
+    const auto eval = [&](const Robot<T>& r, const JointStates<T>& s, const Request& q) {
+        std::vector<MovingFrameBatch<T>> out(q.frames.size());
+        std::vector<MovingFrameBatch<T>*> ptr;
+        for (auto& o : out) ptr.push_back(&o);
+        r.forward(s, q.frames, q.base, ptr);
+        return out;
+    };
+    const auto same = [](const std::vector<MovingFrameBatch<T>>& a, const std::vector<MovingFrameBatch<T>>& b) {
+        if (a.size() != b.size()) return false;
+        for (std::size_t j = 0; j < a.size(); ++j)
+            for (std::size_t k = 0; k < 21; ++k)
+                if (a[j].size() != b[j].size() ||
+                    !std::equal(a[j].component(k), a[j].component(k) + a[j].size(), b[j].component(k)))
+                    return false;
+        return true;
+    };
+    std::vector<Robot<T>> robots = {make(0), make(1)};
+    std::vector<JointStates<T>> states;
+    for (const auto& r : robots) {
+        ASSERT_GE(r.frame_count(), 7u);
+        states.emplace_back(r, m);
+        randomize(states.back(), 11);
+    }
+    // The reference: every request's first call on a thread of its own.
+    std::vector<std::vector<std::vector<MovingFrameBatch<T>>>> want(2);
+    for (int k = 0; k < 2; ++k)
+        for (const Request& q : requests)
+            std::thread([&] { want[std::size_t(k)].push_back(eval(robots[std::size_t(k)], states[std::size_t(k)], q)); }).join();
+    // The same thread: one robot, the requests in turn (the next differs in its base, or in
+    // its frames' order, or in its frames); then both robots, each request in turn.
+    for (int round = 0; round < 2; ++round) {
+        for (std::size_t k = 0; k < 2; ++k)
+            for (std::size_t j = 0; j < requests.size(); ++j)
+                EXPECT_TRUE(same(eval(robots[k], states[k], requests[j]), want[k][j])) << k << " " << j;
+        for (std::size_t j = 0; j < requests.size(); ++j)
+            for (std::size_t k = 0; k < 2; ++k)
+                EXPECT_TRUE(same(eval(robots[k], states[k], requests[j]), want[k][j])) << k << " " << j;
+    }
+    // Robots made where others were destroyed, asked what the last one was asked.
+    for (int round = 0; round < 6; ++round) {
+        const std::size_t k = std::size_t(round % 2);
+        auto r = std::make_unique<Robot<T>>(make(int(k)));
+        JointStates<T> s(*r, m);
+        randomize(s, 11);
+        EXPECT_TRUE(same(eval(*r, s, requests[2]), want[k][2])) << round;
+    }
+    // Nested: outer tasks whose calls run blocks on TBB's threads; a thread that waits may
+    // run another outer task, with another request, in between.
+    std::vector<std::vector<MovingFrameBatch<T>>> got(64);
+    tbb::parallel_for(std::size_t(0), got.size(), [&](std::size_t t) {
+        got[t] = eval(robots[t % 2], states[t % 2], requests[(t / 2) % requests.size()]);
+    });
+    for (std::size_t t = 0; t < got.size(); ++t)
+        EXPECT_TRUE(same(got[t], want[t % 2][(t / 2) % requests.size()])) << t;
+}
 
 TYPED_TEST(RobotTyped, JacobianMatchesKdlAndTheVelocities) {
     using T = TypeParam;

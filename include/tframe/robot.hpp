@@ -244,6 +244,8 @@ private:
     friend class JointStates<T>;
     struct Plan;
     Plan plan(std::span<const FrameId> frames, FrameId base) const;
+    /// plan(frames, base), or the same request's plan this thread made last for this model.
+    std::shared_ptr<const Plan> last_plan(std::span<const FrameId> frames, FrameId base) const;
     void run(const JointStates<T>& s, const Plan& p, std::span<MovingFrameBatch<T>* const> out) const;
     void check_states(const JointStates<T>& s) const;
 

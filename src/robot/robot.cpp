@@ -23,7 +23,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <memory_resource>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -353,18 +355,36 @@ typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId 
         top = a;
     }
     p.top = top;
-    // The links below top on the paths, and their children among them.
-    std::unordered_map<FrameId, std::vector<FrameId>> children;
-    std::unordered_set<FrameId> needed;
+    // The links on the paths from top to the base and to every frame, top first: each
+    // has a local index (local[id]; -1 off the paths), a parent's (-1 for top) and its
+    // children among them (kids, by parent: children[k] .. children[k + 1]). Flat arrays
+    // in a stack arena, not maps on the heap: a call for a few samples costs about what
+    // its plan costs (the UR5's tool frame at M = 1: 2.7 µs a call with maps).
+    std::array<std::byte, 16384> buffer;
+    std::pmr::monotonic_buffer_resource arena(buffer.data(), buffer.size());
+    std::pmr::vector<int> local(frame_count(), -1, &arena);
+    std::pmr::vector<FrameId> ids({top}, &arena);
+    local[top] = 0;
     const auto collect = [&](FrameId f) {
-        for (FrameId n = f; n != top && needed.insert(n).second; n = *tree_.parent(n))
-            children[*tree_.parent(n)].push_back(n);
+        for (FrameId n = f; local[n] < 0; n = *tree_.parent(n)) local[n] = int(ids.size()), ids.push_back(n);
     };
     collect(base);
     for (const FrameId f : frames) collect(f);
+    const std::size_t K = ids.size();
+    std::pmr::vector<int> parent(K, -1, &arena);
+    std::pmr::vector<std::size_t> children(K + 1, 0, &arena);
+    for (std::size_t k = 1; k < K; ++k) ++children[std::size_t(parent[k] = local[*tree_.parent(ids[k])]) + 1];
+    for (std::size_t k = 0; k < K; ++k) children[k + 1] += children[k];
+    std::pmr::vector<int> kids(K - 1, &arena);
+    {
+        std::pmr::vector<std::size_t> fill(children.begin(), children.end() - 1, &arena);
+        for (std::size_t k = 1; k < K; ++k) kids[fill[std::size_t(parent[k])]++] = int(k);
+    }
+    const auto n_children = [&](int k) { return children[std::size_t(k) + 1] - children[std::size_t(k)]; };
     // The links whose frames are written: outputs, or pinned for a relative frame.
-    std::unordered_set<FrameId> written(frames.begin(), frames.end()), pinned;
-    if (base != top) written.insert(base), pinned.swap(written);
+    std::pmr::vector<char> written(K, 0, &arena), pinned(K, 0, &arena);
+    for (const FrameId f : frames) (base == top ? written : pinned)[std::size_t(local[f])] = 1;
+    if (base != top) pinned[std::size_t(local[base])] = 1;
     // Depth first from top: each node's first child follows it and takes its X from
     // registers; a node with more children, or written out, saves X in a slot, which its
     // last child frees (a slot is read before the step that reads it saves its own X, so
@@ -372,77 +392,74 @@ typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId 
     // by id): a slot stays taken only while its node's smaller subtrees run, so at most
     // log2(links) slots are taken at once (a comb of n links and n leaves takes one, where
     // the long branch first would keep n).
-    std::unordered_map<FrameId, std::size_t> size;  // links in the needed subtree
+    std::pmr::vector<std::size_t> size(K, 1, &arena);  // links in the subtree on the paths
     {
-        std::vector<std::pair<FrameId, bool>> todo{{top, false}};
+        std::pmr::vector<std::pair<int, bool>> todo({{0, false}}, &arena);
         while (!todo.empty()) {
-            const auto [n, done] = todo.back();
+            const auto [k, done] = todo.back();
             todo.pop_back();
-            const auto it = children.find(n);
             if (!done) {
-                todo.push_back({n, true});
-                if (it != children.end())
-                    for (const FrameId c : it->second) todo.push_back({c, false});
-                continue;
+                todo.push_back({k, true});
+                for (std::size_t c = children[std::size_t(k)]; c < children[std::size_t(k) + 1]; ++c)
+                    todo.push_back({kids[c], false});
+            } else if (k > 0) {
+                size[std::size_t(parent[std::size_t(k)])] += size[std::size_t(k)];
             }
-            std::size_t k = 1;
-            if (it != children.end())
-                for (const FrameId c : it->second) k += size[c];
-            size[n] = k;
         }
     }
-    std::unordered_map<FrameId, std::size_t> index_of;
-    std::vector<int> free_slots;
-    std::unordered_map<FrameId, int> slot_of;
-    std::unordered_map<FrameId, std::size_t> pending;  // children not yet visited
-    std::vector<FrameId> stack;
-    const auto push_children = [&](FrameId n) {
-        auto it = children.find(n);
-        if (it == children.end()) return;
-        std::vector<FrameId>& c = it->second;
-        std::sort(c.begin(), c.end(), [&](FrameId a, FrameId b) { return std::pair(size.at(a), a) < std::pair(size.at(b), b); });
-        pending[n] = c.size();
-        for (auto k = c.rbegin(); k != c.rend(); ++k) stack.push_back(*k);
+    std::pmr::vector<std::size_t> node_of(K, 0, &arena);
+    std::pmr::vector<int> free_slots(&arena), slot_of(K, -1, &arena);
+    std::pmr::vector<std::size_t> pending(K, 0, &arena);  // children not yet visited
+    std::pmr::vector<int> stack(&arena);
+    const auto push_children = [&](int k) {
+        const auto first = kids.begin() + std::ptrdiff_t(children[std::size_t(k)]);
+        const auto last = kids.begin() + std::ptrdiff_t(children[std::size_t(k) + 1]);
+        std::sort(first, last, [&](int a, int b) {
+            return std::pair(size[std::size_t(a)], ids[std::size_t(a)]) < std::pair(size[std::size_t(b)], ids[std::size_t(b)]);
+        });
+        pending[std::size_t(k)] = n_children(k);
+        for (auto c = last; c != first;) stack.push_back(*--c);
     };
-    push_children(top);
+    push_children(0);
     while (!stack.empty()) {
-        const FrameId n = stack.back();
+        const int k = stack.back();
         stack.pop_back();
-        const FrameId par = *tree_.parent(n);
+        const int par = parent[std::size_t(k)];
+        const std::size_t pu = std::size_t(par);
         typename Plan::Node node;
-        node.id = n;
-        if (par == top) {
+        node.id = ids[std::size_t(k)];
+        if (par == 0) {
             node.base = detail::SweepStep<T>::kTop;
-        } else if (!p.nodes.empty() && p.nodes.back().id == par && p.nodes.back().save < 0 && !written.count(par)) {
+        } else if (!p.nodes.empty() && p.nodes.back().id == ids[pu] && p.nodes.back().save < 0 && !written[pu]) {
             node.base = detail::SweepStep<T>::kPrevious;
-        } else if (written.count(par) && !pinned.count(par) && children.at(par).size() == 1) {
+        } else if (written[pu] && !pinned[pu] && n_children(par) == 1) {
             node.base = detail::SweepStep<T>::kOutput;  // read back from the parent's output
-            node.from = index_of.at(par);
+            node.from = node_of[pu];
         } else {
-            node.base = slot_of.at(par);
+            node.base = slot_of[pu];
         }
-        if (par != top && --pending[par] == 0 && node.base >= 0) free_slots.push_back(node.base);
+        if (par != 0 && --pending[pu] == 0 && node.base >= 0) free_slots.push_back(node.base);
         // A link written to an output ends its run: its only child reads it back from there
         // (so each run's outputs stream alone, src/robot/sweep_kernels.cpp); a pinned one,
         // or one with several children, keeps it in a slot.
-        if (auto it = children.find(n); it != children.end() && (it->second.size() > 1 || pinned.count(n))) {
+        if (n_children(k) > 1 || (n_children(k) > 0 && pinned[std::size_t(k)])) {
             if (free_slots.empty()) {
                 node.save = int(p.slots++);
             } else {
                 node.save = free_slots.back();
                 free_slots.pop_back();
             }
-            slot_of[n] = node.save;
+            slot_of[std::size_t(k)] = node.save;
         }
-        index_of[n] = p.nodes.size();
+        node_of[std::size_t(k)] = p.nodes.size();
         p.nodes.push_back(node);
-        push_children(n);
+        push_children(k);
     }
     // Outputs: a link of the top is written directly (base == top: χ_{f,(top)} is the
     // answer); relative frames read pinned links after the sweep.
     p.outputs.resize(frames.size());
     const auto pin = [&](FrameId n) {
-        typename Plan::Node& node = p.nodes[index_of.at(n)];
+        typename Plan::Node& node = p.nodes[node_of[std::size_t(local[n])]];
         if (node.pin < 0) node.pin = int(p.pins++);
         return std::ptrdiff_t(node.pin);
     };
@@ -452,7 +469,7 @@ typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId 
         if (base == top) {
             if (f == top) {
                 o.kind = Plan::Kind::identity;
-            } else if (typename Plan::Node& node = p.nodes[index_of.at(f)]; node.out < 0) {
+            } else if (typename Plan::Node& node = p.nodes[node_of[std::size_t(local[f])]]; node.out < 0) {
                 node.out = std::ptrdiff_t(k);
                 o.kind = Plan::Kind::direct;
             } else {
@@ -481,7 +498,9 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
     if (m == 0) return;
     // The sweep's steps (src/robot/sweep.hpp), once per call.
     using Step = detail::SweepStep<T>;
-    std::vector<Step> steps(p.nodes.size());
+    std::array<std::byte, 8192> buffer;  // 14 steps; more from the heap
+    std::pmr::monotonic_buffer_resource arena(buffer.data(), buffer.size());
+    std::pmr::vector<Step> steps(p.nodes.size(), &arena);
     for (std::size_t k = 0; k < p.nodes.size(); ++k) {
         const auto& node = p.nodes[k];
         const Edge& e = edges_[node.id];
@@ -560,7 +579,33 @@ void Robot<T>::forward(const JointStates<T>& s, std::span<const FrameId> frames,
     for (const FrameId f : frames)
         if (f >= tree_.size()) throw RobotError("tframe::Robot::forward: no frame with id " + std::to_string(f));
     if (base >= tree_.size()) throw RobotError("tframe::Robot::forward: no frame with id " + std::to_string(base));
-    run(s, plan(frames, base), out);
+    run(s, *last_plan(frames, base), out);
+}
+
+template <class T>
+std::shared_ptr<const typename Robot<T>::Plan> Robot<T>::last_plan(std::span<const FrameId> frames,
+                                                                  FrameId base) const {
+    // A control loop asks for the same frames every tick: the plan costs about as much as
+    // a call for one sample, so each thread keeps its last one. The model is told by its
+    // joint index's control block, which the weak_ptr keeps alive: a robot made later
+    // cannot take its address (copies of a robot share it, and have the same links).
+    // Held by shared_ptr: a call nested on this thread while run() waits for TBB may
+    // replace it.
+    struct Last {
+        std::weak_ptr<const detail::JointIndex> model;
+        FrameId base = 0;
+        std::vector<FrameId> frames;
+        std::shared_ptr<const Plan> plan;
+    };
+    thread_local Last last;
+    const bool same_model = !last.model.owner_before(index_) && !index_.owner_before(last.model);
+    if (!same_model || last.base != base || !std::equal(frames.begin(), frames.end(), last.frames.begin(), last.frames.end())) {
+        auto p = std::make_shared<const Plan>(plan(frames, base));
+        std::vector<FrameId> f(frames.begin(), frames.end());
+        // Nothing below throws: the entry never pairs one request with another's plan.
+        last.model = index_, last.base = base, last.frames.swap(f), last.plan = std::move(p);
+    }
+    return last.plan;
 }
 
 template <class T>
