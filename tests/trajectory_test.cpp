@@ -383,6 +383,31 @@ TYPED_TEST(TrajectoryTyped, EveryIsaAgreesWithTheScalarEvaluationInAnyOrder) {
     }
 }
 
+/// A call computes whole registers of a block only up to its last sample (a call for one
+/// time costs one register, not a block): each sample's bits are those of the same time
+/// in a call of a whole block or more, on every path, sorted times (one segment a block,
+/// broadcast) or not (looked up time by time).
+TYPED_TEST(TrajectoryTyped, ASamplesBitsDoNotDependOnHowManyAreEvaluatedWithIt) {
+    using T = TypeParam;
+    const auto traj = random_trajectory<T>(Interp::cubic);
+    std::vector<double> scattered = random_times(traj.times(), 200, 21), dense(200);
+    for (std::size_t i = 0; i < dense.size(); ++i) dense[i] = traj.times()[1] + 1e-6 * double(i);
+    for (Isa isa : available_isas()) {
+        set_isa(isa);
+        for (const std::vector<double>* times : {&scattered, &dense}) {
+            const MovingFrameBatch<T> all = traj.eval(*times);
+            for (std::size_t n : {1u, 2u, 7u, 9u, 15u, 17u, 33u, 63u}) {
+                const std::vector<double> few(times->begin() + 64, times->begin() + 64 + std::ptrdiff_t(n));
+                const MovingFrameBatch<T> part = traj.eval(few);
+                for (std::size_t k = 0; k < 21; ++k)
+                    EXPECT_EQ(std::memcmp(part.component(k), all.component(k) + 64, n * sizeof(T)), 0)
+                        << isa_name(isa) << " n=" << n << " component " << k << (times == &dense ? " dense" : "");
+            }
+        }
+    }
+    set_isa(available_isas().back());
+}
+
 TYPED_TEST(TrajectoryTyped, SortedAndUnsortedTimesGiveTheSameSamplesBitForBit) {
     using T = TypeParam;
     const auto traj = random_trajectory<T>(Interp::cubic);

@@ -20,23 +20,28 @@ inline constexpr std::size_t kBlock = 64;
 template <class T>
 using RecordIndex = std::conditional_t<std::is_same_v<T, float>, std::int32_t, std::int64_t>;
 
-/// Evaluates kBlock samples: sample i has s[i] (time since its segment's start) and its
-/// segment's record at records + idx[i]: the kSegmentScalars Segment scalars in member
-/// order (gathered per register); origin[0..2] is added to every position (eval_segment).
-/// Writes component k of sample i to out[k][i] in the moving-frame layout
-/// (detail/batch_kernels.hpp); the pose kinds write pos and rot only.
+/// Evaluates the samples [0, count) of a block (count ≤ kBlock), in whole registers: the
+/// lanes up to the next multiple of the register width are computed and written too, so
+/// s, idx (and out) hold kBlock entries and those past count must be ordinary values.
+/// Sample i has s[i] (time since its segment's start) and its segment's record at
+/// records + idx[i]: the kSegmentScalars Segment scalars in member order (gathered per
+/// register); origin[0..2] is added to every position (eval_segment). Writes component k
+/// of sample i to out[k][i] in the moving-frame layout (detail/batch_kernels.hpp); the
+/// pose kinds write pos and rot only.
 template <class T>
-using BlockFn = void (*)(const T* s, const RecordIndex<T>* idx, const T* records, const T* origin, T* const* out);
+using BlockFn = void (*)(std::size_t count, const T* s, const RecordIndex<T>* idx, const T* records, const T* origin,
+                         T* const* out);
 
-/// Deskew's kernel (fused: no frame is stored): kBlock points in[0..2][i] taken at the
+/// Deskew's kernel (fused: no frame is stored): the points [0, count) of a block (whole
+/// registers, as BlockFn), in[0..2][i] taken at the
 /// samples' times (s, idx as for BlockFn), each through the pose of its sample:
 ///     out = back + point_to_parent(in + shift, r(s), A(q(s)))     (positions)
 ///     out = A(q(s)) in                                             (directions)
 /// with shift_back[0..2] = shift, [3..5] = back (kinematics.hpp's point formula, the
 /// batch engine's). The output may be the input.
 template <class T>
-using PointBlockFn = void (*)(const T* s, const RecordIndex<T>* idx, const T* records, const T* const* in,
-                              T* const* out, const T* shift_back);
+using PointBlockFn = void (*)(std::size_t count, const T* s, const RecordIndex<T>* idx, const T* records,
+                              const T* const* in, T* const* out, const T* shift_back);
 
 /// What a vectorized segment lookup needs (Trajectory's lookup, as plain values).
 struct LookupArgs {

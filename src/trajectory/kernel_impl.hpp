@@ -106,17 +106,17 @@ struct BlockSegments {
     }
 };
 
-/// kernel.hpp's BlockFn: kBlock samples into the moving-frame layout.
+/// kernel.hpp's BlockFn: the block's first count samples into the moving-frame layout.
 template <class T, class P, tframe::detail::traj::SampleKind Kind, bool Uniform>
-void eval_block(const T* s, const tframe::detail::traj::RecordIndex<T>* idx, const T* records, const T* origin,
-                T* const* out) {
+void eval_block(std::size_t count, const T* s, const tframe::detail::traj::RecordIndex<T>* idx, const T* records,
+                const T* origin, T* const* out) {
     using namespace tframe::detail;
     using namespace tframe::detail::traj;
     using S = typename P::S;
     constexpr bool motion = Kind == SampleKind::linear_motion || Kind == SampleKind::cubic_motion;
     const V3<S> o{S(origin[0]), S(origin[1]), S(origin[2])};
     const BlockSegments<T, P, Uniform> segments(records, idx);
-    for (std::size_t i = 0; i < kBlock; i += P::width) {
+    for (std::size_t i = 0; i < count; i += P::width) {
         const MovingState<S> st = eval_segment<P, Kind>(segments.at(i), P::load(s + i), o);
         // The next block's output lines, requested a block ahead (kBlock samples ≈ 4
         // registers on AVX-512): beyond L2 the 21 stores per register otherwise wait
@@ -132,11 +132,11 @@ void eval_block(const T* s, const tframe::detail::traj::RecordIndex<T>* idx, con
     }
 }
 
-/// kernel.hpp's PointBlockFn: kBlock points, each through its sample's pose (evaluated
+/// kernel.hpp's PointBlockFn: the block's first count points, each through its sample's pose (evaluated
 /// in registers, never stored), by the batch engine's point formula (point_to_parent).
 template <class T, class P, tframe::detail::traj::SampleKind Kind, bool Directions, bool Uniform>
-void points_block(const T* s, const tframe::detail::traj::RecordIndex<T>* idx, const T* records, const T* const* in,
-                  T* const* out, const T* shift_back) {
+void points_block(std::size_t count, const T* s, const tframe::detail::traj::RecordIndex<T>* idx, const T* records,
+                  const T* const* in, T* const* out, const T* shift_back) {
     using namespace tframe::detail;
     using namespace tframe::detail::traj;
     using S = typename P::S;
@@ -144,7 +144,7 @@ void points_block(const T* s, const tframe::detail::traj::RecordIndex<T>* idx, c
     const V3<S> shift{S(shift_back[0]), S(shift_back[1]), S(shift_back[2])};
     const V3<S> back{S(shift_back[3]), S(shift_back[4]), S(shift_back[5])};
     const BlockSegments<T, P, Uniform> segments(records, idx);
-    for (std::size_t i = 0; i < kBlock; i += P::width) {
+    for (std::size_t i = 0; i < count; i += P::width) {
         const MovingState<S> st = eval_segment<P, Kind>(segments.at(i), P::load(s + i), zero);
         const M3<S> R = rotmat(st.rot.q);
         const V3<S> p{P::load(in[0] + i), P::load(in[1] + i), P::load(in[2] + i)};

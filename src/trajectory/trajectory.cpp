@@ -515,11 +515,14 @@ void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motio
                 }
                 std::fill(s + count, s + B, s[count - 1]);
             } else if (count < B || !kernels.lookup(tb, lookup, s, idx)) {
-                for (std::size_t i = 0; i < B; ++i) {
-                    const Resolved r = resolve(tb[std::min(i, count - 1)]);
+                for (std::size_t i = 0; i < count; ++i) {
+                    const Resolved r = resolve(tb[i]);
                     s[i] = static_cast<T>(r.s);
                     idx[i] = offset(r.record);
                 }
+                // The lanes past count repeat the last sample (the kernel's last register).
+                std::fill(s + count, s + B, s[count - 1]);
+                std::fill(idx + count, idx + B, idx[count - 1]);
             }
             // A short last block goes through scratch (points padded with zeros).
             if (points != nullptr) {
@@ -534,7 +537,7 @@ void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motio
                         in[k] = o[k] = tmp + k * B;
                     }
                 }
-                f(s, idx, rec, in, o, points->shift_back);
+                f(count, s, idx, rec, in, o, points->shift_back);
                 if (count < B)
                     for (std::size_t k = 0; k < 3; ++k) std::copy_n(tmp + k * B, count, points->out[k] + b);
                 continue;
@@ -542,7 +545,7 @@ void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motio
             const tr::BlockFn<T> f = one_segment ? uniform : fn;
             T* o[21];
             for (std::size_t k = 0; k < ncomp; ++k) o[k] = count == B ? out[k] + b : tmp + k * B;
-            f(s, idx, rec, origin, o);
+            f(count, s, idx, rec, origin, o);
             if (count < B)
                 for (std::size_t k = 0; k < ncomp; ++k) std::copy_n(tmp + k * B, count, out[k] + b);
         }
