@@ -26,10 +26,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <array>
 #include <map>
+#include <new>
 #include <memory>
 #include <numbers>
 #include <random>
@@ -41,6 +43,20 @@
 #include "examples/robot_model.hpp"
 #include "support/errors.hpp"
 #include "tframe/robot.hpp"
+
+/// Heap allocations made by operator new on this thread: this test binary replaces the
+/// global operator new to count them (ARepeatedCallIntoExistingStorageAllocatesNothing).
+namespace {
+thread_local std::size_t t_allocations = 0;
+}  // namespace
+void* operator new(std::size_t n) {
+    ++t_allocations;
+    if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+    throw std::bad_alloc();
+}
+// Out of line: inlined, GCC 12 takes free() for a mismatch with operator new.
+__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
+__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace tframe::test {
 namespace {
@@ -687,6 +703,29 @@ TYPED_TEST(RobotTyped, ResultsAreBitIdenticalForOneAndTwoThreads) {
     }
     for (std::size_t k = 0; k < 21; ++k)
         EXPECT_TRUE(std::equal(one.component(k), one.component(k) + one.size(), two.component(k))) << k;
+}
+
+/// A control loop's tick: the same request into the same storage again allocates nothing
+/// (no plan, no steps, no scratch, no result), for one sample and for a block, for a
+/// link of the root and for a frame relative to a link of another branch.
+TYPED_TEST(RobotTyped, ARepeatedCallIntoExistingStorageAllocatesNothing) {
+    using T = TypeParam;
+    const auto r = load_urdf<T>(kData + "/branched.urdf");
+    for (const std::size_t m : {std::size_t(1), std::size_t(100)})
+        for (const std::string& base : {r.root_name(), std::string("camera")}) {
+            JointStates<T> s(r, m);
+            randomize(s, 4);
+            MovingFrameBatch<T> out(m);
+            r.forward(s, "finger_r", base, out);  // plans, and sizes the thread's scratch
+            const std::size_t before = t_allocations;
+            for (int k = 0; k < 10; ++k) r.forward(s, "finger_r", base, out);
+            EXPECT_EQ(t_allocations - before, 0u) << "M = " << m << ", base '" << base << "'";
+        }
+    // The counter counts: a result that is not given its storage is allocated.
+    JointStates<T> s(r, 10);
+    const std::size_t before = t_allocations;
+    (void)r.forward(s, "finger_r");
+    EXPECT_GT(t_allocations, before);
 }
 
 TYPED_TEST(RobotTyped, IntoExistingStorageKeepsIt) {
