@@ -322,6 +322,38 @@ TEST(DeskewCli, BadInputIsAnErrorNamingWhatAndWhere) {
     EXPECT_EQ(read_text(d / "out.ply"), "precious\n");
 }
 
+/// The rules of transform (src/cli/vertex_checks.hpp): a point or normal that overflows
+/// the coordinates' type, an infinite normal and an extrinsic beyond the type are errors
+/// naming the vertex (or the extrinsic); a NaN point is a missing point and stays NaN.
+TEST(DeskewCli, OverflowsAndInfiniteNormalsAreErrorsAndMissingPointsStayMissing) {
+    Dir d;
+    const std::string poses = kData + "/two.tum";  // [10, 10.75]
+    const std::string head = "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                             "property float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+                             "property double t\nend_header\n";
+    write_text(d / "big.ply", head + "1 2 3 0 0 1 10.5\n3e38 3e38 3e38 0 0 1 10.5\n");
+    write_text(d / "inf_normal.ply", head + "1 2 3 inf 0 0 10.5\n1 2 3 0 0 1 10.5\n");
+    write_text(d / "big_normal.ply", head + "1 2 3 3e38 3e38 3e38 10.5\n1 2 3 0 0 1 10.5\n");
+    write_text(d / "missing.ply", head + "nan 2 3 nan 0 1 10.5\n1 2 3 0 0 1 10.5\n");
+    write_text(d / "out.ply", "precious\n");
+    std::string out = " ";  // (built by append: GCC 12 -Wrestrict misfires on " " + string)
+    out.append(d / "out.ply").append(" --trajectory ").append(poses).append(" --quiet --ascii");
+    const auto fails = [&](const std::string& args, const std::string& message) {
+        const ToolRun r = deskew_cmd(args);
+        EXPECT_EQ(r.code, 1) << args << "\n" << r.output;
+        EXPECT_NE(r.output.find(message), std::string::npos) << args << "\n" << r.output;
+        EXPECT_EQ(read_text(d / "out.ply"), "precious\n") << args;
+    };
+    fails((d / "big.ply") + out + " --to world", "big.ply: vertex 1: the deskewed point overflows float: (");
+    fails((d / "inf_normal.ply") + out, "inf_normal.ply: vertex 0: (nx, ny, nz) = (inf, 0, 0) is infinite");
+    fails((d / "big_normal.ply") + out + " --to world", "big_normal.ply: vertex 0: the deskewed normal overflows float");
+    fails((d / "missing.ply") + out + " --extrinsic-pos 1e39,0,0 --extrinsic-rot 1,0,0,0",
+          "the sensor's position in the body (9.9999999999999994e+38, 0, 0) overflows float");
+    ASSERT_EQ(deskew_cmd((d / "missing.ply") + out).code, 0);
+    const std::string text = read_text(d / "out.ply");
+    EXPECT_NE(text.find("\nnan nan nan nan nan nan 10.5\n"), std::string::npos) << text;
+}
+
 /// A time field of an integer type, in each unit after an offset, and ascii and
 /// big-endian scans: the points of the library's deskew at the times offset + value × unit.
 TEST(DeskewCli, IntegerTimeFieldsInEveryUnitAndEveryPlyFormatGiveTheLibrarysPoints) {

@@ -32,6 +32,8 @@
 #include "commands.hpp"
 #include "options.hpp"
 #include "progress.hpp"
+#include "vertex_checks.hpp"
+#include "tframe/detail/messages.hpp"
 #include "tframe/frame_tree.hpp"
 #include "tframe/ply.hpp"
 #include "tframe/trajectory.hpp"
@@ -182,6 +184,10 @@ int run(const Setup& s, const Columns& c) {
                                      num(traj.end_time()) + "] (" + s.poses + ")");
     }
     const Frame<T> sb = s.sensor_in_body.cast<T>();
+    if (!sb.pos().allFinite())
+        throw std::runtime_error("the sensor's position in the body " + triple(s.sensor_in_body.pos().x(), s.sensor_in_body.pos().y(),
+                                                                            s.sensor_in_body.pos().z()) +
+                                 " overflows " + detail::scalar_name<T>() + ", the type of the points");
     ply::PlyReader reader(s.in);
     ply::Header header = reader.header();
     header.format = s.ascii ? ply::Format::ascii : ply::Format::binary_little_endian;
@@ -204,19 +210,29 @@ int run(const Setup& s, const Columns& c) {
                     throw std::runtime_error(s.in + ": the vertex " + what);
                 return view_points(ca.as<T>().data(), cb.as<T>().data(), cd.as<T>().data(), n);
             };
+            // The rules of src/cli/vertex_checks.hpp: NaN marks a missing point, infinity
+            // in or out (an overflow) is an error naming the vertex.
+            const auto checked = [&](auto& v, const Place& at, auto&& move) {
+                T* x = v.component(0);
+                T* y = v.component(1);
+                T* z = v.component(2);
+                const auto missing = check_inputs(x, y, z, n, at);
+                move();
+                check_outputs(x, y, z, n, missing, at, "deskewed", detail::scalar_name<T>());
+            };
             auto p = view(c.x, c.y, c.z, "coordinates x, y, z must be all float or all double");
-            for (std::size_t i = 0; i < n; ++i)
-                if (std::isinf(p.component(0)[i]) || std::isinf(p.component(1)[i]) || std::isinf(p.component(2)[i]))
-                    throw std::runtime_error(s.in + ": vertex " + std::to_string(vertices + i) +
-                                             ": a coordinate is infinite (NaN marks a missing point; infinity is refused)");
-            if (s.to_world) deskew_to_world(p, t, traj, sb, p);
-            else deskew(p, t, traj, sb, t_ref, p);
+            checked(p, Place{s.in, vertices, {"x", "y", "z"}, "point"}, [&] {
+                if (s.to_world) deskew_to_world(p, t, traj, sb, p);
+                else deskew(p, t, traj, sb, t_ref, p);
+            });
             if (c.normal) {
                 auto nv = view((*c.normal)[0], (*c.normal)[1], (*c.normal)[2],
                                std::is_same_v<T, float> ? "normals nx, ny, nz must be float, as x, y, z are"
                                                         : "normals nx, ny, nz must be double, as x, y, z are");
-                if (s.to_world) deskew_directions_to_world(nv, t, traj, sb, nv);
-                else deskew_directions(nv, t, traj, sb, t_ref, nv);
+                checked(nv, Place{s.in, vertices, {"nx", "ny", "nz"}, "normal"}, [&] {
+                    if (s.to_world) deskew_directions_to_world(nv, t, traj, sb, nv);
+                    else deskew_directions(nv, t, traj, sb, t_ref, nv);
+                });
             }
             vertices += n;
         }

@@ -41,6 +41,7 @@
 #include "tframe/tframe.hpp"
 #include "options.hpp"
 #include "progress.hpp"
+#include "vertex_checks.hpp"
 
 namespace {
 
@@ -189,83 +190,17 @@ Frame<double> inline_frame(const ParsedArgs& o) {
 }
 
 using tframe::cli::Progress;
+using tframe::cli::Place;
+using tframe::cli::vertex_error;
+using tframe::cli::number;
 
 // ---- moving the coordinates of one chunk ----
 //
-// The rules (docs/robustness.md): a point with a NaN coordinate is a missing point (as in
-// organized scans) and is written as NaN, NaN, NaN; an infinite input coordinate is an
-// error; so is a result the property's type cannot hold (a float beyond ±3.4e38, an
-// integer out of its range after rounding to nearest). Each error names the vertex.
-// Float columns go through the float kernels, double columns through the double ones,
-// anything else (integers, mixed types) through double and back.
-
-struct Place {
-    const std::string& file;
-    std::uint64_t first_vertex;  ///< the index of the chunk's first vertex in the file
-    const char* names[3];        ///< the three properties
-};
-
-[[noreturn]] void vertex_error(const Place& at, std::size_t i, const std::string& what) {
-    throw std::runtime_error(at.file + ": vertex " + std::to_string(at.first_vertex + i) + ": " + what);
-}
-
-std::string number(double a) {
-    std::ostringstream s;
-    s.precision(17);
-    s << a;
-    return s.str();
-}
-std::string triple(double a, double b, double c) { return '(' + number(a) + ", " + number(b) + ", " + number(c) + ')'; }
-
-/// Whether every coordinate is finite (one vectorized pass; the detailed checks below
-/// run only when not).
-template <class T>
-bool all_finite(const T* x, const T* y, const T* z, std::size_t n) {
-    constexpr T kMax = std::numeric_limits<T>::max();
-    unsigned char ok = 1;
-    for (std::size_t i = 0; i < n; ++i)
-        ok &= static_cast<unsigned char>(int(std::abs(x[i]) <= kMax) & int(std::abs(y[i]) <= kMax) &
-                                         int(std::abs(z[i]) <= kMax));
-    return ok != 0;
-}
-
-/// Refuses infinite inputs; returns the indices of missing (NaN) points.
-template <class T>
-std::vector<std::size_t> check_inputs(const T* x, const T* y, const T* z, std::size_t n, const Place& at) {
-    std::vector<std::size_t> missing;
-    if (all_finite(x, y, z, n)) return missing;
-    for (std::size_t i = 0; i < n; ++i) {
-        if (!(std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(z[i]))) [[unlikely]] {
-            if (std::isnan(x[i]) || std::isnan(y[i]) || std::isnan(z[i]))
-                missing.push_back(i);
-            else
-                vertex_error(at, i, std::string("(") + at.names[0] + ", " + at.names[1] + ", " + at.names[2] +
-                                        ") = " + triple(double(x[i]), double(y[i]), double(z[i])) +
-                                        " is infinite (NaN marks a missing point; infinity is refused)");
-        }
-    }
-    return missing;
-}
-
-/// After the transform: missing points become NaN, NaN, NaN; any other non-finite result
-/// overflowed.
-template <class T>
-void check_outputs(T* x, T* y, T* z, std::size_t n, const std::vector<std::size_t>& missing, const Place& at,
-                   const char* type) {
-    if (all_finite(x, y, z, n)) return;
-    std::size_t next = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        if (std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(z[i])) [[likely]]
-            continue;
-        while (next < missing.size() && missing[next] < i) ++next;
-        if (next < missing.size() && missing[next] == i) {
-            x[i] = y[i] = z[i] = std::numeric_limits<T>::quiet_NaN();
-            continue;
-        }
-        vertex_error(at, i, std::string("the transformed point overflows ") + type + ": " +
-                                triple(double(x[i]), double(y[i]), double(z[i])));
-    }
-}
+// The rules (docs/robustness.md, src/cli/vertex_checks.hpp): a NaN coordinate marks a
+// missing point, written back as NaN, NaN, NaN; an infinite input or a result the
+// property's type cannot hold is an error naming the vertex. Float columns go through the
+// float kernels, double columns through the double ones, anything else (integers, mixed
+// types) through double and back.
 
 template <class T>
 void move(T* x, T* y, T* z, std::size_t n, const Frame<double>& f, const Place& at, const char* type) {
@@ -275,7 +210,7 @@ void move(T* x, T* y, T* z, std::size_t n, const Frame<double>& f, const Place& 
         pts >>= f;  // p' = p >> χ_{in,(out)}
     else
         pts >>= f.cast<T>();
-    check_outputs(x, y, z, n, missing, at, type);
+    check_outputs(x, y, z, n, missing, at, "transformed", type);
 }
 
 /// Stores a double result into a column of another type, or names the vertex it does not fit.
@@ -403,8 +338,8 @@ int transform(const ParsedArgs& o) {
         const bool is_vertex = *e == cols->element;
         reader.read(chunk, chunk_records, kChunkBytes);
         if (is_vertex) {
-            move_columns(chunk, {cols->x, cols->y, cols->z}, f, Place{in_path, vertices, {"x", "y", "z"}});
-            if (cols->normal) move_columns(chunk, *cols->normal, rotation_only, Place{in_path, vertices, {"nx", "ny", "nz"}});
+            move_columns(chunk, {cols->x, cols->y, cols->z}, f, Place{in_path, vertices, {"x", "y", "z"}, "point"});
+            if (cols->normal) move_columns(chunk, *cols->normal, rotation_only, Place{in_path, vertices, {"nx", "ny", "nz"}, "normal"});
             vertices += chunk.size;
         }
         writer.write(chunk);
