@@ -161,6 +161,10 @@ TEST(TrajectoryCli, BadInputIsAnErrorAndLeavesTheOutputAlone) {
     r = trajectory(poses + " --at " + (d / "word.csv") + " --out " + (d / "out.csv"));
     EXPECT_EQ(r.code, 1);
     EXPECT_NE(r.output.find("word.csv:3: 'soon' is not a number"), std::string::npos) << r.output;
+    write_text(d / "tiny.csv", "t\n10.1\n1e-400\n");
+    r = trajectory(poses + " --at " + (d / "tiny.csv") + " --out " + (d / "out.csv"));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("tiny.csv:3: '1e-400' is not within the range of a double"), std::string::npos) << r.output;
     write_text(d / "short.tum", "1 0 0 0 0 0 0 1\n2 0 0 0 0 0 1\n");
     write_text(d / "ok.csv", "t\n1.5\n");
     r = trajectory((d / "short.tum") + " --at " + (d / "ok.csv") + " --out " + (d / "out.csv"));

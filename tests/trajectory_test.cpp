@@ -625,6 +625,17 @@ TEST(Trajectory, TumFilesAreReadStrictlyWithTheLineOfEveryError) {
     EXPECT_TRUE(approx_equal(same.pose(1).rot(), traj.pose(1).rot()));
     EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n2 0 0 0 0 0 1\n"), "poses.tum:2: 7 values, expected 8 (timestamp tx ty tz qx qy qz qw)");
     EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n2 0 0 x 0 0 0 1\n"), "poses.tum:2: 'x' is not a number");
+    // One comma (with blanks around it, or none) between values; an empty value would shift the rest.
+    std::istringstream spaced("1.0 , 0, 0 ,0,0,0,0,1\n2.5,1,2,3,0,0,0.7071067811865476,0.7071067811865476\n");
+    EXPECT_EQ(Trajectory<double>::parse_tum(spaced, "spaced.tum", Interp::linear).times(), traj.times());
+    EXPECT_EQ(tum_error("0,1,,0,0,0,0,0,1\n1,1,0,0,0,0,0,1\n"),
+              "poses.tum:1: an empty value after value 2 (values are apart by blanks or by one comma)");
+    EXPECT_EQ(tum_error("0,1, ,0,0,0,0,1\n1,1,0,0,0,0,0,1\n"),
+              "poses.tum:1: an empty value after value 2 (values are apart by blanks or by one comma)");
+    EXPECT_EQ(tum_error("0,0,0,0,0,0,0,1,\n1,1,0,0,0,0,0,1\n"),
+              "poses.tum:1: an empty value after value 8 (values are apart by blanks or by one comma)");
+    EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n2 1e-400 0 0 0 0 0 1\n"), "poses.tum:2: '1e-400' is not within the range of a double");
+    EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n2 1e999 0 0 0 0 0 1\n"), "poses.tum:2: '1e999' is not within the range of a double");
     EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n2 0 0 0 0 0 0 1 9\n"),
               "poses.tum:2: more than 8 values (expected: timestamp tx ty tz qx qy qz qw)");
     EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n# c\n1 0 0 0 0 0 0 1\n"), "poses.tum:3: time 1 is not greater than the previous 1");

@@ -57,6 +57,8 @@ public:
             double x = 0;
             const char* f = v.data() + (v[0] == '+' && v.size() > 1 && v[1] != '-' && v[1] != '+' ? 1 : 0);
             const auto r = std::from_chars(f, v.data() + v.size(), x);
+            if (r.ec == std::errc::result_out_of_range && r.ptr == v.data() + v.size())
+                throw std::runtime_error(at() + ": '" + detail::excerpt(v) + "' is not within the range of a double");
             if (r.ec != std::errc() || r.ptr != v.data() + v.size())
                 throw std::runtime_error(at() + ": '" + detail::excerpt(v) + "' is not a number");
             if (!std::isfinite(x)) throw std::runtime_error(at() + ": time " + detail::excerpt(v) + " is not finite");

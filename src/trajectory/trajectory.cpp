@@ -694,12 +694,23 @@ Trajectory<T> Trajectory<T>::parse_tum(std::istream& in, const std::string& name
             const char* f = line.data() + e;
             if (*b == '+') ++b;
             const auto res = std::from_chars(b, f, v[count]);
-            if (res.ec != std::errc() || res.ptr != f)
-                throw fail("'" + detail::excerpt(std::string_view(line).substr(p, e - p)) + "' is not a number");
+            std::string text(1, '\'');  // (appended: GCC 12 -Wrestrict misfires on "'" + string)
+            text.append(detail::excerpt(std::string_view(line).substr(p, e - p))).push_back('\'');
+            if (res.ec == std::errc::result_out_of_range && res.ptr == f)
+                throw fail(text + " is not within the range of a double");
+            if (res.ec != std::errc() || res.ptr != f) throw fail(text + " is not a number");
             if (!std::isfinite(v[count])) throw fail("value " + std::to_string(count + 1) + " is not finite");
             if (count == 0) time_text.assign(line, p, e - p);
             ++count;
-            p = line.find_first_not_of(" \t,", e);
+            // Values are apart by blanks, or by one comma with blanks around it: two commas
+            // in a row (an empty value) or a comma at the end would shift or drop a value.
+            p = line.find_first_not_of(" \t", e);
+            if (p != std::string::npos && line[p] == ',') {
+                p = line.find_first_not_of(" \t", p + 1);
+                if (p == std::string::npos || line[p] == ',')
+                    throw fail("an empty value after value " + std::to_string(count) +
+                               " (values are apart by blanks or by one comma)");
+            }
         }
         if (count < 8)
             throw fail(std::to_string(count) + " values, expected 8 (timestamp tx ty tz qx qy qz qw)");
