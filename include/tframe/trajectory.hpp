@@ -83,7 +83,7 @@ public:
                Extrapolation extrapolation = Extrapolation::none);
 
     /// A TUM trajectory file: `timestamp tx ty tz qx qy qz qw` per line (scalar-last
-    /// quaternion, normalized; values apart by spaces, tabs or commas; CRLF line ends),
+    /// quaternion, normalized; values apart by blanks or by one comma; CRLF line ends),
     /// `#` comments and blank lines skipped. The spline is built in double
     /// from the file's values. Throws std::runtime_error naming the file and line for a
     /// short, long or non-numeric line, a non-finite value, a zero quaternion, a time
