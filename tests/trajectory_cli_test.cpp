@@ -233,7 +233,7 @@ TEST(DeskewCli, MatchesTheLibraryAndKeepsEveryOtherProperty) {
     for (std::size_t i = 0; i < n; ++i) {
         p[i] = Vec3<float>(g(rng), g(rng), g(rng));
         t_ms[i] = 1500.0 + 100.0 * double(i) / double(n);  // a 0.1 s sweep, in ms after an offset
-        t_abs[i] = 1700000000.0 + t_ms[i] * 1e-3;
+        t_abs[i] = 1700000000.0 + t_ms[i] / 1e3;
     }
     write_scan<double>(d / "scan.ply", p, t_ms, "timestamp");
     const Frame<float> sb(Vec3<float>(0.1f, 0.2f, 0.3f), Quat<float>(0.9f, 0.1f, 0.2f, 0.3f));
@@ -358,8 +358,25 @@ TEST(DeskewCli, OverflowsAndInfiniteNormalsAreErrorsAndMissingPointsStayMissing)
     EXPECT_NE(text.find("\nnan nan nan nan nan nan 10.5\n"), std::string::npos) << text;
 }
 
+/// A time in ms, µs or ns is the double nearest value / 10³ (10⁶, 10⁹) s: a scan whose
+/// last point is taken at the last pose's time 0.009 s, written as 9 ms (or 9000 µs,
+/// 9000000 ns), lies inside the trajectory (9 × 1e-3 is one step above 0.009).
+TEST(DeskewCli, TimesInMsUsAndNsAreTheValueDividedByItsUnitsPerSecond) {
+    Dir d;
+    write_text(d / "short.tum", "0 0 0 0 0 0 0 1\n0.009 1 0 0 0 0 0 1\n");
+    for (const auto& [unit, value] : {std::pair{"ms", "9"}, {"us", "9000"}, {"ns", "9000000"}}) {
+        write_text(d / "scan.ply", std::string("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                                               "property float y\nproperty float z\nproperty int t\nend_header\n1 0 0 ") +
+                                       value + "\n");
+        const ToolRun r = deskew_cmd((d / "scan.ply") + " " + (d / "out.ply") + " --trajectory " + (d / "short.tum") +
+                                     " --time-unit " + unit + " --to world --ascii --quiet");
+        EXPECT_EQ(r.code, 0) << unit << ": " << r.output;
+        EXPECT_NE(read_text(d / "out.ply").find("\n2 0 0 " + std::string(value) + "\n"), std::string::npos) << unit;
+    }
+}
+
 /// A time field of an integer type, in each unit after an offset, and ascii and
-/// big-endian scans: the points of the library's deskew at the times offset + value × unit.
+/// big-endian scans: the points of the library's deskew at the times offset + value / (values per second).
 TEST(DeskewCli, IntegerTimeFieldsInEveryUnitAndEveryPlyFormatGiveTheLibrarysPoints) {
     Dir d;
     const std::string poses = kData + "/two.tum";  // [10, 10.75]
@@ -384,9 +401,9 @@ TEST(DeskewCli, IntegerTimeFieldsInEveryUnitAndEveryPlyFormatGiveTheLibrarysPoin
                             2e-5 * std::max(1.0, std::abs(cols[k].get(i))))
                     << scan << " vertex " << i;
     };
-    const auto times = [&](const auto& values, double unit, double offset) {
+    const auto times = [&](const auto& values, double per_second, double offset) {
         std::vector<double> t;
-        for (const auto v : values) t.push_back(offset + double(v) * unit);
+        for (const auto v : values) t.push_back(offset + double(v) / per_second);
         return t;
     };
     std::vector<std::uint8_t> u8(n);
@@ -400,15 +417,15 @@ TEST(DeskewCli, IntegerTimeFieldsInEveryUnitAndEveryPlyFormatGiveTheLibrarysPoin
         i32[i] = std::int32_t(i * 3'500'000);     // ns after 10 s
     }
     write_scan(d / "u8.ply", p, u8, "t");
-    check("u8.ply", "ms", 10.2, times(u8, 1e-3, 10.2));
+    check("u8.ply", "ms", 10.2, times(u8, 1e3, 10.2));
     write_scan(d / "i16.ply", p, i16, "t");
-    check("i16.ply", "ms", 10.4, times(i16, 1e-3, 10.4));
+    check("i16.ply", "ms", 10.4, times(i16, 1e3, 10.4));
     write_scan(d / "i32.ply", p, i32, "t");
-    check("i32.ply", "ns", 10, times(i32, 1e-9, 10));
+    check("i32.ply", "ns", 10, times(i32, 1e9, 10));
     for (const ply::Format f :
          {ply::Format::binary_little_endian, ply::Format::binary_big_endian, ply::Format::ascii}) {
         write_scan(d / "u16.ply", p, u16, "time", f);
-        check("u16.ply", "us", 10.1, times(u16, 1e-6, 10.1));
+        check("u16.ply", "us", 10.1, times(u16, 1e6, 10.1));
     }
 }
 

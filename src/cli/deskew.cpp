@@ -7,7 +7,7 @@
 //          [--extrinsic-pos x,y,z --extrinsic-rot w,x,y,z | --chain FILE --from SENSOR --body BODY]
 //          [--threads N] [--chunk N] [--ascii] [--quiet]
 //
-// Vertex i, measured in the sensor frame at t_i = offset + value × unit, goes to the
+// Vertex i, measured in the sensor frame at t_i = offset + value / (values per second), goes to the
 // sensor frame at t_ref: p' = p >> χ_{s,(w)}(t_i) << χ_{s,(w)}(t_ref) (tframe::deskew), or
 // to the world with --out-frame world. The spellings are kept where they are
 // unambiguous: without --chain, `--to world` means --out-frame world; with --chain,
@@ -62,7 +62,7 @@ struct Setup {
     std::string in, out, poses;
     Interp interp = Interp::cubic;
     std::optional<std::string> time_field;
-    double unit = 1, offset = 0;
+    double per_second = 1, offset = 0;  ///< --time-unit as values per second (1, 10³, 10⁶, 10⁹)
     bool to_world = false;
     std::string ref = "mid";  ///< start, mid, end or a number
     Frame<double> sensor_in_body;
@@ -131,7 +131,9 @@ void chunk_times(const ply::Column& col, std::size_t n, const Setup& s, std::uin
                  std::vector<double>& t) {
     t.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-        t[i] = s.offset + col.get(i) * s.unit;
+        // Divided, not multiplied by 1e-3 (which is not 1/1000 in binary): 9 ms is the
+        // double nearest 0.009 s, so a scan's last time can equal the last pose's.
+        t[i] = s.offset + col.get(i) / s.per_second;
         if (!std::isfinite(t[i]))
             throw std::runtime_error(s.in + ": vertex " + std::to_string(first + i) + ": time " + num(t[i]) + " is not finite");
         if (traj && !(t[i] >= traj->start_time() && t[i] <= traj->end_time()))
@@ -267,10 +269,10 @@ Setup parse_setup(const ParsedArgs& a) {
     if (a.has("--time-field")) s.time_field = a.one("--time-field");
     if (a.has("--time-unit")) {
         const std::string& u = a.one("--time-unit");
-        if (u == "s") s.unit = 1;
-        else if (u == "ms") s.unit = 1e-3;
-        else if (u == "us") s.unit = 1e-6;
-        else if (u == "ns") s.unit = 1e-9;
+        if (u == "s") s.per_second = 1;
+        else if (u == "ms") s.per_second = 1e3;
+        else if (u == "us") s.per_second = 1e6;
+        else if (u == "ns") s.per_second = 1e9;
         else throw UsageError("--time-unit: expected s, ms, us or ns, got '" + u + "'");
     }
     if (a.has("--time-offset")) s.offset = parse_numbers("--time-offset", a.one("--time-offset"), 1)[0];
