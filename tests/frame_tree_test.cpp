@@ -343,8 +343,16 @@ TEST(Rotations, AxisAngleRejectsZeroAndNonFiniteInput) {
     EXPECT_THROW((void)quat_from_axis_angle(Vec3d(inf, 0, 0), 1.0), std::invalid_argument);
     EXPECT_THROW((void)quat_from_axis_angle(Vec3d(nan, 1, 0), 1.0), std::invalid_argument);
     EXPECT_THROW((void)quat_from_axis_angle(Vec3d(1, 0, 0), inf), std::invalid_argument);
-    EXPECT_CONTAINS(error_of<std::invalid_argument>([] { (void)quat_from_axis_angle_degrees(Vec3d(1, 0, 0), 1e308); }),
-                    "too large");
+    // Degrees are reduced exactly modulo 720 (the quaternion's period) before the product
+    // in radians: 3.6e18° is exactly 10¹⁶ turns (the identity), 1e308° is 1e308 mod 720.
+    EXPECT_EQ(quat_from_axis_angle_degrees(Vec3d(0, 0, 1), 3.6e18).coeffs(), Quatd::Identity().coeffs());
+    EXPECT_EQ(quat_from_axis_angle_degrees(Vec3d(0, 0, 1), 3.6e18 + 720 * 1024.0 + 1024.0).coeffs(),
+              quat_from_axis_angle_degrees(Vec3d(0, 0, 1), 1024.0).coeffs());
+    EXPECT_EQ(quat_from_axis_angle_degrees(Vec3d(1, 0, 0), 1e308).coeffs(),
+              quat_from_axis_angle_degrees(Vec3d(1, 0, 0), std::fmod(1e308, 720.0)).coeffs());
+    EXPECT_EQ(quat_from_axis_angle_degrees(Vec3d(1, 0, 0), -1e308).coeffs(),
+              quat_from_axis_angle_degrees(Vec3d(1, 0, 0), std::fmod(-1e308, 720.0)).coeffs());
+    EXPECT_THROW((void)quat_from_axis_angle_degrees(Vec3d(1, 0, 0), inf), std::invalid_argument);
     EXPECT_TRUE(approx_equal(quat_from_axis_angle_degrees(Vec3d(0, 0, 1), 90.0),
                              Quatd(std::sqrt(0.5), 0, 0, std::sqrt(0.5)), 4e-16));
     // float too.
@@ -588,7 +596,6 @@ TEST(ChainFile, EveryMalformedFrameIsAnErrorNamingTheFileTheFrameAndWhatWasExpec
          "rig.json: frames[1]: \"pos\" must be an array of 3 numbers [x, y, z] (frame 'a')"},
         {frame(R"({"name": "a", "parent": "w", "pos": [1, 2, "3"]})"), "\"pos\" must be an array of 3 numbers"},
         {frame(R"({"name": "a", "parent": "w", "rot": [1, 0, 0]})"), "\"rot\" must be an array of 4 numbers [w, x, y, z]"},
-        {frame(R"({"name": "a", "parent": "w", "axis_angle": [1, 0, 0, 1e308]})"), "(degrees) is too large"},
         {frame(R"({"name": "a"})"), "rig.json: frames[1]: expected \"name\" and \"parent\" strings (frame 'a')"},
         {frame(R"({"name": 5, "parent": "w"})"), "rig.json: frames[1]: \"name\" must be a string"},
         {frame(R"([1, 2])"), "rig.json: frames[1]: expected an object"},

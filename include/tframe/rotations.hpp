@@ -42,14 +42,13 @@ Quat<T> quat_from_axis_angle(const Vec3<T>& axis, T angle) {
 }
 
 /// The same with the angle in degrees (as the chain files and the command line take it):
-/// θ = degrees · π / 180. Also throws if that product overflows.
+/// θ = degrees · π / 180, the degrees first reduced exactly modulo 720 (the quaternion's
+/// period: 3.6e18° is 10¹⁶ turns, the identity, where the product in radians would keep
+/// no digit of the angle). A non-finite angle throws as quat_from_axis_angle does.
 template <class T>
 Quat<T> quat_from_axis_angle_degrees(const Vec3<T>& axis, T degrees) {
-    const T radians = degrees * std::numbers::pi_v<T> / T(180);
-    if (std::isfinite(degrees) && !std::isfinite(radians))
-        detail::throw_invalid("tframe::quat_from_axis_angle_degrees", "rotation angle", double(degrees),
-                              "(degrees) is too large");
-    return quat_from_axis_angle(axis, std::isfinite(degrees) ? radians : degrees);
+    const T reduced = std::isfinite(degrees) ? std::fmod(degrees, T(720)) : degrees;
+    return quat_from_axis_angle(axis, std::isfinite(reduced) ? reduced * std::numbers::pi_v<T> / T(180) : reduced);
 }
 
 /// Roll-pitch-yaw (fixed axes x, then y, then z; radians): R = Rz(yaw) Ry(pitch) Rx(roll),
