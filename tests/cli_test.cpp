@@ -66,6 +66,33 @@ TEST_F(Cli, InfoOnTheBunny) {
     EXPECT_NE(r.output.find("bounding box: x ["), std::string::npos) << r.output;
 }
 
+/// info prints its report once the whole file has been read: a file with an error prints
+/// the error alone; a report that cannot be written (a full device, a closed stdout) is an
+/// error.
+TEST_F(Cli, InfoPrintsNothingButTheErrorOfABadFileAndFailsWhenStdoutFails) {
+    write("tail.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                      "property float z\nend_header\n1 2 3\n4 5 6\n");
+    const CliResult bad = cli("info " + path("tail.ply"));
+    EXPECT_EQ(bad.code, 1);
+    EXPECT_EQ(bad.output.find("element vertex"), std::string::npos) << bad.output;
+    EXPECT_NE(bad.output.find("data after the last element"), std::string::npos) << bad.output;
+    // stderr to the pipe, stdout to where the test says.
+    const auto info_to = [&](const std::string& stdout_to) {
+        const std::string cmd = std::string(TFRAME_CLI) + " info " + bunny() + " 2>&1 " + stdout_to;
+        FILE* p = popen(cmd.c_str(), "r");
+        std::string out;
+        char buf[4096];
+        for (std::size_t n; p != nullptr && (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+        const int status = p == nullptr ? -1 : pclose(p);
+        return CliResult{WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+    };
+    for (const char* to : {">/dev/full", ">&-"}) {
+        const CliResult r = info_to(to);
+        EXPECT_EQ(r.code, 1) << to << ": " << r.output;
+        EXPECT_NE(r.output.find("tframe: cannot write to stdout"), std::string::npos) << to << ": " << r.output;
+    }
+}
+
 TEST_F(Cli, TransformKeepsFacesAndMovesEveryVertex) {
     const CliResult r = cli("transform " + bunny() + " " + path("out.ply") + " --pos 1,2,3 --rot 0.5,0.5,0.5,0.5 --quiet");
     ASSERT_EQ(r.code, 0) << r.output;

@@ -41,6 +41,7 @@
 #include "tframe/tframe.hpp"
 #include "options.hpp"
 #include "progress.hpp"
+#include "text_output.hpp"
 #include "vertex_checks.hpp"
 
 namespace {
@@ -107,22 +108,37 @@ std::optional<VertexColumns> find_vertex_columns(const tframe::ply::Header& h, s
     return c;
 }
 
+/// printf into a string.
+template <class... A>
+void appendf(std::string& out, const char* format, A... args) {
+    const int n = std::snprintf(nullptr, 0, format, args...);
+    if (n <= 0) return;
+    const std::size_t at = out.size();
+    out.resize(at + std::size_t(n) + 1);
+    std::snprintf(out.data() + at, std::size_t(n) + 1, format, args...);
+    out.resize(at + std::size_t(n));
+}
+
 int info(const ParsedArgs& o) {
     if (o.positional.size() != 1) throw UsageError("info takes one file");
     if (!o.values.empty() || o.flags.count("--ascii")) throw UsageError("info takes no options but --quiet");
     tframe::ply::PlyReader r(o.positional[0]);
     r.keep_list_items(false);  // every value is checked; only the coordinates are kept
     const auto& h = r.header();
-    std::printf("%s: PLY %s, %zu element(s)\n", o.positional[0].c_str(), tframe::ply::format_name(h.format),
-                h.elements.size());
+    // The report is printed once the whole file has been read: a file with an error
+    // prints the error alone (src/cli/text_output.hpp), and a failed write to stdout is
+    // an error.
+    std::string report;
+    appendf(report, "%s: PLY %s, %zu element(s)\n", o.positional[0].c_str(), tframe::ply::format_name(h.format),
+            h.elements.size());
     for (const auto& e : h.elements) {
-        std::printf("  element %s: %llu\n", e.name.c_str(), static_cast<unsigned long long>(e.count));
+        appendf(report, "  element %s: %llu\n", e.name.c_str(), static_cast<unsigned long long>(e.count));
         for (const auto& p : e.properties) {
             if (p.is_list)
-                std::printf("    list %s %s %s\n", tframe::ply::type_name(p.count_type), tframe::ply::type_name(p.type),
-                            p.name.c_str());
+                appendf(report, "    list %s %s %s\n", tframe::ply::type_name(p.count_type), tframe::ply::type_name(p.type),
+                        p.name.c_str());
             else
-                std::printf("    %s %s\n", tframe::ply::type_name(p.type), p.name.c_str());
+                appendf(report, "    %s %s\n", tframe::ply::type_name(p.type), p.name.c_str());
         }
     }
     // The whole file is read (and checked), a chunk at a time; only the vertex
@@ -149,12 +165,16 @@ int info(const ParsedArgs& o) {
         }
     }
     if (!cols) {
-        std::printf("  (no bounding box: %s)\n", why.c_str());
+        appendf(report, "  (no bounding box: %s)\n", why.c_str());
     } else if (lo.x() <= hi.x()) {
-        std::printf("  bounding box: x [%g, %g], y [%g, %g], z [%g, %g]\n", lo.x(), hi.x(), lo.y(), hi.y(), lo.z(),
-                    hi.z());
+        appendf(report, "  bounding box: x [%g, %g], y [%g, %g], z [%g, %g]\n", lo.x(), hi.x(), lo.y(), hi.y(), lo.z(),
+                hi.z());
     }
-    if (missing > 0) std::printf("  %llu vertices with NaN coordinates (missing points)\n", static_cast<unsigned long long>(missing));
+    if (missing > 0)
+        appendf(report, "  %llu vertices with NaN coordinates (missing points)\n", static_cast<unsigned long long>(missing));
+    tframe::cli::TextSink out("");
+    out.write(report);
+    out.finish();
     return 0;
 }
 
