@@ -49,12 +49,13 @@
 namespace {
 thread_local std::size_t t_allocations = 0;
 }  // namespace
-void* operator new(std::size_t n) {
+// Out of line, as the deletes: inlined, GCC 12 takes malloc() and free() for a mismatch
+// with operator new and delete.
+__attribute__((noinline)) void* operator new(std::size_t n) {
     ++t_allocations;
     if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
     throw std::bad_alloc();
 }
-// Out of line: inlined, GCC 12 takes free() for a mismatch with operator new.
 __attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
 __attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
@@ -994,6 +995,12 @@ TEST(RobotErrors, DeeplyNestedXmlIsRefusedBeforeTheParser) {
     for (int i = 0; i < 250; ++i) shallow += "<a>";
     for (int i = 0; i < 250; ++i) shallow += "</a>";
     EXPECT_NO_THROW(parse_urdf<double>(urdf_with(link("a") + shallow)));
+    // What is not an element does not nest: comments, CDATA, a '>' or "<a>" in a quoted value.
+    std::string text;
+    for (int i = 0; i < 300; ++i) text += "<a>";
+    EXPECT_NO_THROW(parse_urdf<double>(urdf_with(link("a") + "<!-- " + text + " -->")));
+    EXPECT_NO_THROW(parse_urdf<double>(urdf_with(link("a") + "<gazebo><![CDATA[" + text + "]]></gazebo>")));
+    EXPECT_NO_THROW(parse_urdf<double>(urdf_with(link("a") + "<gazebo note=\"" + text + " > \"/>")));
 }
 
 TEST(RobotErrors, StructureErrorsNameWhatIsWrong) {
@@ -1110,6 +1117,16 @@ TEST(RobotErrors, LongChainsNeedNoStackAndTooManyJointsAreRefused) {
     EXPECT_EQ(error_of([&] { parse_urdf<double>(urdf_with(many), "many.urdf"); }),
               "many.urdf: the URDF has more than 32768 joints (tframe's limit: urdfdom releases a chain of links "
               "recursively)");
+    // Only the robot's own <joint> elements count: not "<joint" in a comment, nor a
+    // <joint> of a <transmission> or <gazebo> block, nor <joint_extra>.
+    std::string words;
+    for (std::size_t i = 0; i <= std::size_t(1) << 15; ++i) words += "<joint ";
+    std::string nested = "<transmission name=\"t\">";
+    for (std::size_t i = 0; i <= std::size_t(1) << 15; ++i) nested += "<joint name=\"j\"/><joint_extra/>";
+    nested += "</transmission>";
+    const std::string one = link("a") + link("b") + joint("j", "fixed", "a", "b");
+    EXPECT_EQ(parse_urdf<double>(urdf_with(one + "<!-- " + words + " -->")).frame_count(), 2u);
+    EXPECT_EQ(parse_urdf<double>(urdf_with(one + nested)).frame_count(), 2u);
 }
 
 TEST(RobotErrors, FilesAndTextThatDoNotParse) {

@@ -66,45 +66,69 @@ struct ReleaseFlat {
 
 namespace {
 
-/// The deepest nesting of XML elements in text (an upper bound: comments and CDATA are
-/// not told apart). The XML parser under urdfdom recurses once per level, so a hostile file
-/// nested 10⁵ deep would overflow the stack; URDF itself nests 4 deep.
-std::size_t xml_depth(std::string_view text) {
-    std::size_t depth = 0, deepest = 0;
-    for (std::size_t i = 0; i + 1 < text.size(); ++i) {
-        if (text[i] != '<') continue;
-        const char next = text[i + 1];
-        if (next == '/') {
+/// What the checks before the XML parser need of a text: how deep its elements nest, and
+/// how many `<joint>` elements the root element holds (a URDF's joints; a `<joint>` inside
+/// a `<transmission>` or a `<gazebo>` block is not one). Comments, CDATA sections,
+/// processing instructions and declarations are skipped, and a `>` inside a quoted
+/// attribute value does not end its tag. The XML parser under urdfdom recurses once per
+/// level, so a hostile file nested 10⁵ deep would overflow the stack; URDF nests 4 deep.
+struct XmlShape {
+    std::size_t deepest = 0, joints = 0;
+};
+XmlShape xml_shape(std::string_view text) {
+    XmlShape shape;
+    std::size_t depth = 0;
+    const auto skip_past = [&](std::size_t from, std::string_view end) {
+        const std::size_t e = text.find(end, from);
+        return e == std::string_view::npos ? text.size() : e + end.size();
+    };
+    for (std::size_t i = text.find('<'); i != std::string_view::npos && i + 1 < text.size(); i = text.find('<', i)) {
+        const std::string_view rest = text.substr(i);
+        if (rest.starts_with("<!--")) {
+            i = skip_past(i + 4, "-->");
+        } else if (rest.starts_with("<![CDATA[")) {
+            i = skip_past(i + 9, "]]>");
+        } else if (rest.starts_with("<?")) {
+            i = skip_past(i + 2, "?>");
+        } else if (rest.starts_with("<!")) {  // a declaration (DOCTYPE): to its '>' outside brackets
+            std::size_t k = i + 2;
+            for (int brackets = 0; k < text.size() && (text[k] != '>' || brackets > 0); ++k)
+                brackets += text[k] == '[' ? 1 : text[k] == ']' ? -1 : 0;
+            i = k + 1;
+        } else if (rest.starts_with("</")) {
             depth -= depth > 0;
-        } else if (next != '?' && next != '!') {
-            const std::size_t close = text.find('>', i);
-            if (close == std::string_view::npos) break;
-            if (text[close - 1] != '/') deepest = std::max(deepest, ++depth);
-            i = close;
+            i = skip_past(i + 2, ">");
+        } else {
+            std::size_t k = i + 1;
+            while (k < text.size() && text[k] != '>' && text[k] != '/' && text[k] != ' ' && text[k] != '\t' &&
+                   text[k] != '\n' && text[k] != '\r')
+                ++k;
+            const std::string_view name = text.substr(i + 1, k - i - 1);
+            for (char quote = 0; k < text.size() && (quote != 0 || text[k] != '>'); ++k)
+                if (quote == 0 && (text[k] == '"' || text[k] == '\'')) quote = text[k];
+                else if (text[k] == quote) quote = 0;
+            if (k >= text.size()) break;  // an unclosed tag: the parser says so
+            if (depth == 1 && name == "joint") ++shape.joints;
+            if (text[k - 1] != '/') shape.deepest = std::max(shape.deepest, ++depth);
+            i = k + 1;
         }
     }
-    return deepest;
-}
-
-/// How many `<joint` tags text holds (an upper bound on the joints: comments count too).
-std::size_t joint_tags(std::string_view text) {
-    std::size_t n = 0;
-    for (std::size_t i = text.find("<joint"); i != std::string_view::npos; i = text.find("<joint", i + 6)) ++n;
-    return n;
+    return shape;
 }
 
 }  // namespace
 
 RobotDescription parse_urdf_description(const std::string& xml, const std::string& source) {
     constexpr std::size_t kMaxDepth = 256;
-    if (xml_depth(xml) > kMaxDepth)
+    const XmlShape shape = xml_shape(xml);
+    if (shape.deepest > kMaxDepth)
         throw RobotError(source + ": the URDF does not parse: its XML elements nest more than " +
                          std::to_string(kMaxDepth) + " deep");
     // When urdfdom refuses a model whose tree it has built (two roots, say), it frees the
     // links recursively itself, 64 bytes of stack per link of a chain: bounded here (2 MiB
     // at most), since no robot has this many joints.
     constexpr std::size_t kMaxJoints = std::size_t(1) << 15;
-    if (joint_tags(xml) > kMaxJoints)
+    if (shape.joints > kMaxJoints)
         throw RobotError(source + ": the URDF has more than " + std::to_string(kMaxJoints) +
                          " joints (tframe's limit: urdfdom releases a chain of links recursively)");
     urdf::ModelInterfaceSharedPtr model;
