@@ -177,6 +177,14 @@ TEST(FkCommand, ASpreadsheetsCsvWithByteOrderMarkAndCrlfReadsAsWritten) {
     ASSERT_EQ(b.code, 0) << b.err;
     EXPECT_EQ(a.out, b.out);
     EXPECT_EQ(b.out.find('\r'), std::string::npos);
+    // Values written with a leading '+' (as some exporters do) read as without it.
+    const std::size_t body = plain.find('\n') + 1;  // the header as it is
+    std::string plus = plain.substr(0, body);
+    for (std::size_t i = body; i < plain.size(); ++i)
+        plus += (plain[i] == ',' && i + 1 < plain.size() && plain[i + 1] != '-') ? ",+" : std::string(1, plain[i]);
+    const CliRun c = run("fk " + kData + "/ur5.urdf --joints " + write("plus.csv", plus) + args);
+    ASSERT_EQ(c.code, 0) << c.err;
+    EXPECT_EQ(a.out, c.out);
 }
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -253,6 +261,9 @@ TEST(FkCommand, BadInputIsExitOneNamingTheProblemAndWritesNothing) {
                  "column 8 'elbow_joint': the column appears twice");
     expect_error(ur5 + " --joints " + write("n.csv", head + "\n" + row + "0,1,2,x3,4,5,6\n") + " --frames tool0",
                  "n.csv:3: column 4 'elbow_joint': 'x3' is not a number");
+    // A leading '+' reads as in the other numeric inputs (but one sign only).
+    expect_error(ur5 + " --joints " + write("pm.csv", head + "\n" + "0,1,2,+-3,4,5,6\n") + " --frames tool0",
+                 "pm.csv:2: column 4 'elbow_joint': '+-3' is not a number");
     expect_error(ur5 + " --joints " + write("i.csv", head + "\n" + "0,1,2,inf,4,5,6\n") + " --frames tool0",
                  "i.csv:2: column 4 'elbow_joint': 'inf' is not a finite value");
     expect_error(ur5 + " --joints " + write("f.csv", head + "\n" + "0,1,2,1e39,4,5,6\n") + " --frames tool0 --float",
@@ -274,12 +285,12 @@ TEST(FkCommand, BadInputIsExitOneNamingTheProblemAndWritesNothing) {
     const std::string vel = ",shoulder_pan_joint.vel,shoulder_lift_joint.vel,elbow_joint.vel";
     expect_error(ur5 + " --joints " + write("o.csv", head + vel + "\n" + "0,1,2,3,4,5,6,0,0,0\n\n" + "0,1,2,3,4,5,6,1e200,1e200,1e200\n") +
                      " --frames tool0",
-                 "o.csv:4: the acceleration of frame 'tool0' overflows a double (the joint values are too large)");
+                 "o.csv:4: the acceleration of frame 'tool0' overflows a double (the joint values, or the robot's origins, are too large)");
     expect_error(ur5 + " --joints " + write("of.csv", head + vel + "\n" + "0,1,2,3,4,5,6,1e30,1e30,1e30\n") + " --frames tool0 --float",
                  "of.csv:2: the acceleration of frame 'tool0' overflows a float");
     expect_error(ur5 + " --joints " + write("e.csv", "") + " --frames tool0", "e.csv: the file is empty");
     expect_error(ur5 + " --joints " + (work_dir() / "missing.csv").string() + " --frames tool0",
-                 "missing.csv: cannot open the trajectory file");
+                 "missing.csv: cannot open the joint trajectory file");
     const std::string ok = write("ok.csv", head + "\n" + row);
     expect_error(ur5 + " --joints " + ok + " --frames tool0,moon", "no link 'moon' in the robot 'ur5'");
     expect_error(ur5 + " --joints " + ok + " --frames tool0 --base moon", "no link 'moon'");

@@ -125,7 +125,7 @@ int run_fk(const FkOptions& o) {
     if (const std::string why = tframe::detail::not_a_regular_file(o.joints); !why.empty())
         throw FkError(o.joints + ": " + why + ", not a joint trajectory file");
     std::ifstream in(o.joints, std::ios::binary);
-    if (!in) throw FkError(o.joints + ": cannot open the trajectory file");
+    if (!in) throw FkError(o.joints + ": cannot open the joint trajectory file");
     in.seekg(0, std::ios::end);
     const auto size = std::streamoff(in.tellg());
     in.seekg(0);
@@ -227,13 +227,16 @@ int run_fk(const FkOptions& o) {
             for (std::size_t c = 0; c < cols.size(); ++c) {
                 const std::string_view f = trim(fields[c]);
                 double v = 0;
-                const auto r = std::from_chars(f.data(), f.data() + f.size(), v);
-                if (r.ec != std::errc() || r.ptr != f.data() + f.size() || f.empty() || !std::isfinite(v) ||
+                // A leading '+' is read as the other numeric inputs read it ("+1"; not "+-1").
+                const std::string_view digits =
+                    f.size() > 1 && f[0] == '+' && f[1] != '+' && f[1] != '-' ? f.substr(1) : f;
+                const auto r = std::from_chars(digits.data(), digits.data() + digits.size(), v);
+                if (r.ec != std::errc() || r.ptr != digits.data() + digits.size() || f.empty() || !std::isfinite(v) ||
                     !std::isfinite(T(v)))
                     throw FkError(o.joints + ":" + std::to_string(line_no) + ": column " + std::to_string(c + 1) +
                                   " '" + tframe::detail::excerpt(names[c]) + "': '" + tframe::detail::excerpt(f) +
                                   "' is not " +
-                                  (r.ec == std::errc() && r.ptr == f.data() + f.size() && !f.empty()
+                                  (r.ec == std::errc() && r.ptr == digits.data() + digits.size() && !f.empty()
                                        ? "a finite value" + std::string(std::is_same_v<T, float> ? " in float" : "")
                                    : r.ec == std::errc::result_out_of_range ? "within the range of a double"
                                                                             : "a number"));
@@ -276,7 +279,7 @@ int run_fk(const FkOptions& o) {
                     if (!std::isfinite(v[q]))  // finite inputs whose products overflow T
                         throw FkError(o.joints + ":" + std::to_string(row_lines[i]) + ": the " + quantity_of(q) +
                                       " of frame '" + o.frames[k] + "' overflows a " + tframe::detail::scalar_name<T>() +
-                                      " (the joint values are too large)");
+                                      " (the joint values, or the robot's origins, are too large)");
                 for (const T x : v) sep(), tframe::cli::put_number(text, double(x));
             }
             text += '\n';
