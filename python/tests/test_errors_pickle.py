@@ -136,3 +136,66 @@ def test_repr_evaluates_back():
     np.testing.assert_array_equal(g.pos, f.pos)
     assert repr(f) == "tframe.Frame(pos=(0.1, 2.0, 3.0), quat_wxyz=(0.0, 0.0, 0.0, 1.0))"
     assert "MovingFrameBatch of 3" in repr(tframe.MovingFrameBatch(3))
+
+
+# ---- every pickle protocol, 0 to 5 ----
+
+def picklable_values():
+    """One value of every picklable tframe type (both precisions; a trajectory of each
+    kind of state), by name."""
+    from conftest import DATA
+    values = {type(o).__name__: o for o in objects()}
+    values["Points"] = tframe.Points.view(np.arange(12, dtype=np.float64).reshape(3, 4))
+    values["Points32"] = tframe.Points.view(np.arange(12, dtype=np.float32).reshape(3, 4))
+    urdf = str(DATA / "robots" / "ur5.urdf")
+    for robot in (tframe.load_urdf(urdf), tframe.load_urdf(urdf, dtype=np.float32)):
+        values[type(robot).__name__] = robot
+        s = robot.joint_states(3)
+        s.q()[:] = np.arange(3 * len(robot.joint_names)).reshape(3, -1) / 7
+        values[type(s).__name__] = s
+    tum = str(DATA / "trajectories" / "small.tum")
+    values["Trajectory32"] = tframe.Trajectory32.read_tum(tum, interp="cubic")
+    values["Trajectory"] = tframe.Trajectory([0.0, 0.5, 2.0], [tframe.Frame(pos=(0, 0, 0)),
+                                             tframe.Frame(pos=(1, 0, 0), quat_wxyz=(0.9, 0.1, 0, 0)),
+                                             tframe.Frame(pos=(1, 2, 0))], interp="linear", extrapolation="clamp")
+    values["Named frame"] = tframe.Named(values["MovingFrame"], "tool", "flange")
+    values["Named points"] = tframe.Named(np.arange(6.0).reshape(2, 3), "camera")
+    return values
+
+
+PICKLABLE = picklable_values()
+
+
+def same_state(a, b):
+    """a and b are the same value: their types, and their pickled states bit for bit."""
+    assert type(a) is type(b)
+    if isinstance(a, tframe.Named):
+        same_state(a.value, b.value)
+        assert (a.child, a.parent) == (b.child, b.parent)
+    elif isinstance(a, np.ndarray):
+        assert a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes()
+    elif isinstance(a, (tuple, list)):
+        assert len(a) == len(b)
+        for x, y in zip(a, b):
+            same_state(x, y)
+    elif hasattr(type(a), "__getstate__") and type(a).__module__ == "tframe._tframe":
+        same_state(a.__getstate__(), b.__getstate__())
+    else:
+        assert a == b
+
+
+def test_the_protocol_test_covers_every_picklable_type():
+    pickled = {name for name, t in vars(tframe._tframe).items()
+               if isinstance(t, type) and "__setstate__" in vars(t)}
+    assert pickled == {type(v).__name__ for v in PICKLABLE.values()} - {"Named"}
+
+
+@pytest.mark.parametrize("protocol", range(pickle.HIGHEST_PROTOCOL + 1))
+@pytest.mark.parametrize("name", sorted(PICKLABLE))
+def test_every_type_pickles_with_every_protocol(name, protocol):
+    # protocols 0 and 1 once aborted the interpreter (pybind11's base class cannot be
+    # made by copyreg); every protocol gives the same value back
+    obj = PICKLABLE[name]
+    back = pickle.loads(pickle.dumps(obj, protocol=protocol))
+    same_state(back, obj)
+    assert repr(back) == repr(obj)

@@ -36,11 +36,25 @@ __all__ = [
 
 import functools as _functools
 
+
+def _reduce_ex(self, protocol):
+    # Protocols 0 and 1 reduce through copyreg._reduce_ex, which makes an instance of
+    # pybind11's base class: a C++ exception that aborts the interpreter. Protocol 2's
+    # reduction (copyreg.__newobj__ and the py::pickle state) pickles in every protocol.
+    return object.__reduce_ex__(self, max(protocol, 2))
+
+
+from . import _tframe
+
+for _cls in vars(_tframe).values():
+    if isinstance(_cls, type) and "__getstate__" in vars(_cls):   # the py::pickle classes
+        _cls.__reduce_ex__ = _reduce_ex
+del _cls
+
 # Robot.from_dh(rows, convention="standard", name="dh"), as in C++ (Robot32 for float32).
 Robot.from_dh = staticmethod(_functools.partial(robot_from_dh, dtype="float64"))
 Robot32.from_dh = staticmethod(_functools.partial(robot_from_dh, dtype="float32"))
 
-from . import _tframe
 from ._tframe import FrameMismatch, set_mismatch_policy  # noqa: F401
 
 __all__ += ["Named", "FrameMismatch", "set_mismatch_policy"]
