@@ -1,8 +1,10 @@
 """tframe.dask on a real 2-process distributed cluster (frames are pickled to the workers)."""
+
 import numpy as np
 import pytest
 import tframe
 
+dask = pytest.importorskip("dask")
 da = pytest.importorskip("dask.array")
 distributed = pytest.importorskip("distributed")
 import tframe.dask  # noqa: E402
@@ -219,3 +221,112 @@ def test_bad_ply_chunk_inputs(tmp_path):
     cut.unlink()
     t = tframe.dask.read_ply(src, "t", chunk_records=3)
     assert t.shape == (10,) and t.dtype == np.float64 and t.chunks == ((3, 3, 3, 1),)
+
+
+# ---- tframe.dask.to_ply follows the C++ OutputFile's rules (docs/robustness.md §1) ----
+
+def cloud_columns(n, dtype=np.float32):
+    P = np.arange(3 * n, dtype=dtype).reshape(n, 3) / 8
+    return P, da.from_array(P, chunks=(max(1, n // 3), 3))
+
+
+def single_process_file(path, P, comments=None):
+    """The bytes tframe.write_ply writes for the columns of P, at path."""
+    tframe.write_ply(str(path), {"vertex": {n: np.ascontiguousarray(P[:, i]) for i, n in enumerate("xyz")}},
+                     comments=comments)
+    return open(path, "rb").read()
+
+
+def cpp_message(path, **kwargs):
+    with pytest.raises(RuntimeError) as e:
+        tframe.write_ply(str(path), {"vertex": {"x": np.zeros(3, np.float32)}}, **kwargs)
+    return str(e.value)
+
+
+def never_computed(block):
+    raise AssertionError("a chunk was computed for an output that is refused")
+
+
+def test_to_ply_refuses_an_output_that_is_not_a_regular_file_before_computing_anything(tmp_path):
+    import os
+    _, x = cloud_columns(30)
+    x = x.map_blocks(never_computed, dtype=x.dtype, meta=np.empty((0, 3), x.dtype))
+    os.mkfifo(tmp_path / "fifo")
+    (tmp_path / "dir").mkdir()
+    with dask.config.set(scheduler="synchronous"):
+        for out in (tmp_path / "fifo", tmp_path / "dir", "/dev/null", f"{tmp_path}/dir/"):
+            message = cpp_message(out)   # the C++ writer's: ": exists and is not a regular file", ...
+            with pytest.raises(RuntimeError) as e:
+                tframe.dask.to_ply(out, x)
+            assert str(e.value) == message, out
+    assert cpp_message(tmp_path / "fifo").startswith(f"{tmp_path}/fifo: exists and is not a regular file")
+    assert cpp_message(tmp_path / "dir") == f"{tmp_path}/dir: is a directory"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["dir", "fifo"] and not any((tmp_path / "dir").iterdir())
+
+
+def test_to_ply_keeps_an_existing_outputs_permission_bits(tmp_path):
+    import os
+    import stat
+    P, x = cloud_columns(50)
+    out = tmp_path / "out.ply"
+    out.write_bytes(b"old")
+    out.chmod(0o604)
+    with dask.config.set(scheduler="synchronous"):
+        tframe.dask.to_ply(str(out), x)
+    assert stat.S_IMODE(os.stat(out).st_mode) == 0o604
+    assert out.read_bytes() == single_process_file(tmp_path / "one.ply", P)
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_to_ply_of_zero_rows_writes_a_ply_of_zero_records(tmp_path, dtype):
+    P, _ = cloud_columns(0, dtype)
+    with dask.config.set(scheduler="synchronous"):
+        for x in (da.zeros((0, 3), dtype=dtype, chunks=(5, 3)), da.from_array(P, chunks=(1, 3))):
+            tframe.dask.to_ply(str(tmp_path / "empty.ply"), x)
+            assert (tmp_path / "empty.ply").read_bytes() == single_process_file(tmp_path / "one.ply", P)
+            assert len(tframe.read_ply(str(tmp_path / "empty.ply"))["vertex"]["x"]) == 0
+
+
+def test_to_ply_refuses_a_property_named_twice(tmp_path):
+    _, x = cloud_columns(10)
+    with pytest.raises(ValueError, match="tframe.dask.to_ply: property 'x' appears twice in element 'vertex'"):
+        tframe.dask.to_ply(str(tmp_path / "o.ply"), x, properties=("x", "y", "x"))
+    assert not any(tmp_path.iterdir())
+
+
+def test_to_ply_writes_a_file_name_of_255_bytes(tmp_path):
+    P, x = cloud_columns(40)
+    name = "é" * 60 + "p" * 131 + ".ply"   # 255 bytes in UTF-8: the temporary's name must stay within NAME_MAX
+    assert len(name.encode()) == 255
+    with dask.config.set(scheduler="synchronous"):
+        assert tframe.dask.to_ply(str(tmp_path / name), x) == str(tmp_path / name)
+        assert (tmp_path / name).read_bytes() == single_process_file(tmp_path / "one.ply", P)
+        too_long = str(tmp_path / ("q" * 256))
+        with pytest.raises(RuntimeError) as e:
+            tframe.dask.to_ply(too_long, x)
+        assert str(e.value) == cpp_message(too_long)   # ": cannot inspect the output: File name too long"
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted([name, "one.ply"])
+
+
+def test_a_write_error_names_the_output_and_leaves_no_temporary(tmp_path):
+    # A file size limit (RLIMIT_FSIZE, SIGXFSZ ignored) makes write(2) fail as a full disk
+    # does, in the tasks that write the records.
+    import resource
+    import signal
+    P, x = cloud_columns(3_000)
+    out = str(tmp_path / "out.ply")
+    limit = 4_000
+    old_limit = resource.getrlimit(resource.RLIMIT_FSIZE)
+    old_handler = signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+    try:
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, old_limit[1]))
+        with dask.config.set(scheduler="synchronous"):
+            with pytest.raises(RuntimeError) as e:
+                tframe.dask.to_ply(out, x)
+        with pytest.raises(RuntimeError) as cpp:
+            tframe.write_ply(out, {"vertex": {n: np.ascontiguousarray(P[:, i]) for i, n in enumerate("xyz")}})
+    finally:
+        resource.setrlimit(resource.RLIMIT_FSIZE, old_limit)
+        signal.signal(signal.SIGXFSZ, old_handler)
+    assert str(e.value) == f"{out}: cannot write: File too large" == str(cpp.value)   # the C++ writer's message
+    assert not any(tmp_path.iterdir())

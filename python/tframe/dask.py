@@ -12,8 +12,10 @@ Each chunk goes through the same kernel as f.apply (one formula per point, so th
 result does not depend on the chunking). On a distributed worker, tframe caps its
 TBB threads at the worker's thread budget (the nanny caps OpenMP and MKL, not TBB).
 """
+import errno
 import os
-import uuid
+import secrets
+import stat
 
 import numpy as np
 
@@ -217,16 +219,105 @@ def read_ply(path, properties=("x", "y", "z"), element="vertex", chunk_records=4
     return da.Array(HighLevelGraph.from_collections(name, dsk, dependencies=()), name, chunks, dtype=dtype, meta=meta)
 
 
-def _write_block(block, path, offset, dtype, shape):
+# ---- the output file: the rules of the C++ OutputFile (docs/robustness.md §1) ----
+
+def _inspect_output(path, changed=""):
+    """The output path's lstat now (None: no file): a regular file or a symbolic link is
+    replaced, anything else is the C++ OutputFile's RuntimeError."""
+    try:
+        st = os.lstat(path)
+    except FileNotFoundError:
+        return None
+    except OSError as e:
+        raise RuntimeError(f"{path}: cannot inspect the output: {e.strerror}{changed}") from e
+    if stat.S_ISDIR(st.st_mode):
+        raise RuntimeError(f"{path}: is a directory{changed}")
+    if not stat.S_ISREG(st.st_mode) and not stat.S_ISLNK(st.st_mode):
+        raise RuntimeError(f"{path}: exists and is not a regular file (a FIFO, socket or device); tframe "
+                           f"replaces only regular files{changed}")
+    return st
+
+
+def _check_output(path):
+    if not path:
+        raise RuntimeError("output path is empty")
+    if path.endswith("/"):
+        raise RuntimeError(f"{path}: is a directory name, not a file name")
+    _inspect_output(path)
+
+
+def _create_temporary(path):
+    """A new hidden file next to the output, as the C++ OutputFile makes it: the output's
+    name cut to 200 bytes (so a name up to NAME_MAX works), 16 random hex digits,
+    O_EXCL and O_NOFOLLOW (never an existing file or a link), mode 0666 (the umask
+    applies). Returns (its name as bytes, an fd open for writing)."""
+    raw = os.fsencode(path)
+    slash = raw.rfind(b"/")
+    directory = raw[:slash] if slash > 0 else (b"/" if slash == 0 else b".")
+    stem = directory + b"/." + raw[slash + 1:][:200] + b".tframe-"
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | os.O_CLOEXEC
+    for _ in range(100):
+        name = stem + secrets.token_hex(8).encode()
+        try:
+            return name, os.open(name, flags, 0o666)
+        except FileExistsError:
+            continue
+        except OSError as e:
+            raise RuntimeError(f"{path}: cannot create a temporary file in its directory: {e.strerror}") from e
+    raise RuntimeError(f"{path}: cannot create a temporary file in its directory: {os.strerror(errno.EEXIST)}")
+
+
+def _write_all(fd, data, offset, path):
+    """data at offset of fd; an OSError is the C++ writer's message, naming the output."""
+    view = memoryview(data).cast("B") if data.nbytes else b""
+    try:
+        while len(view):
+            n = os.pwrite(fd, view, offset)
+            if n == 0:
+                raise OSError(errno.EIO, os.strerror(errno.EIO))
+            view, offset = view[n:], offset + n
+    except OSError as e:
+        raise RuntimeError(f"{path}: cannot write: {e.strerror}") from e
+
+
+def _commit(fd, tmp, path, size):
+    """The temporary, of size bytes, in place of the output: the replaced file's mode,
+    owner and group carried over (set-user/group-ID bits dropped if the owner cannot
+    be kept), flushed to its device, renamed over the output."""
+    old = _inspect_output(path, " (it changed while the output was written)")
+    try:
+        os.ftruncate(fd, size)
+        if old is not None and stat.S_ISREG(old.st_mode):
+            mode = stat.S_IMODE(old.st_mode)
+            try:
+                os.fchown(fd, old.st_uid, old.st_gid)
+            except OSError:
+                mode &= ~(stat.S_ISUID | stat.S_ISGID)
+            os.fchmod(fd, mode)
+        os.fsync(fd)
+    except OSError as e:
+        raise RuntimeError(f"{path}: cannot write: {e.strerror}") from e
+    try:
+        os.replace(tmp, path)
+    except OSError as e:
+        raise RuntimeError(f"{path}: cannot put the file in place: {e.strerror}") from e
+
+
+def _write_block(block, tmp, path, offset, dtype, shape):
     # The header promised dtype and this chunk's shape: a block that computes to anything
     # else (a map_blocks with a wrong meta) is an error, never bytes of another layout.
     if tuple(block.shape) != tuple(shape) or block.dtype != dtype:
         raise ValueError(f"tframe.dask.to_ply: a chunk computed to shape {tuple(block.shape)} and dtype "
                          f"{block.dtype}, the array declares {tuple(shape)} and {dtype}")
     data = np.ascontiguousarray(block, dtype=np.dtype(dtype).newbyteorder("<"))
-    with open(path, "r+b") as f:
-        f.seek(offset)
-        f.write(memoryview(data).cast("B"))
+    try:
+        fd = os.open(tmp, os.O_WRONLY | os.O_NOFOLLOW | os.O_CLOEXEC)
+    except OSError as e:
+        raise RuntimeError(f"{path}: cannot write: {e.strerror}") from e
+    try:
+        _write_all(fd, data, offset, path)
+    finally:
+        os.close(fd)
     return data.nbytes
 
 
@@ -236,7 +327,9 @@ def to_ply(path, x, properties=("x", "y", "z"), element="vertex", comments=None)
     each task writes its records at their offset in the file (no chunk is gathered), on
     any scheduler whose workers see the same file system. The file is
     tframe.write_ply(path, {element: {name: column}}, comments=comments) byte for byte,
-    and appears complete or not at all (written under a temporary name, then renamed).
+    and follows the C++ OutputFile's rules: it appears complete or not at all (written
+    under a temporary name, then renamed), an existing output keeps its mode, and an
+    output that is not a regular file is refused before anything is computed.
     Returns the path."""
     import dask
     import dask.array as da
@@ -249,6 +342,9 @@ def to_ply(path, x, properties=("x", "y", "z"), element="vertex", comments=None)
     if k is None or len(names) != k:
         raise ValueError(f"{where}: x must have shape (N,) for one property or (N, {len(names)}) for "
                          f"{len(names)}, got shape {x.shape}")
+    for i, n in enumerate(names):
+        if n in names[:i]:
+            raise ValueError(f"{where}: property '{n}' appears twice in element '{element}'")
     if any(np.isnan(c) for c in x.chunks[0]):
         raise ValueError(f"{where}: x has unknown chunk sizes (call x.compute_chunk_sizes() first)")
     if x.ndim == 2 and len(x.chunks[1]) != 1:
@@ -257,23 +353,25 @@ def to_ply(path, x, properties=("x", "y", "z"), element="vertex", comments=None)
               "elements": [{"name": element, "count": int(x.shape[0]),
                             "properties": [(n, x.dtype.name) for n in names]}]}
     head = _tframe._ply_header_text(header, path)   # the C++ writer's header; a dtype PLY lacks: TypeError
+    _check_output(path)                             # before anything is computed or written
     record = x.dtype.itemsize * k
-    tmp = os.path.join(os.path.dirname(os.path.abspath(path)),
-                       f".{os.path.basename(path)}.{uuid.uuid4().hex}.part")
+    size = len(head) + record * int(x.shape[0])
+    tmp, fd = _create_temporary(path)
     try:
-        with open(tmp, "wb") as f:
-            f.write(head)
-            f.truncate(len(head) + record * int(x.shape[0]))
-        offsets = np.concatenate([[0], np.cumsum(x.chunks[0])])[:-1]
-        blocks = x.to_delayed().ravel()
-        shapes = [(n,) if x.ndim == 1 else (n, k) for n in x.chunks[0]]
-        dask.compute(*[dask.delayed(_write_block)(b, tmp, len(head) + record * int(o), x.dtype, sh)
-                       for b, o, sh in zip(blocks, offsets, shapes)])
-        with open(tmp, "rb+") as f:
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
+        try:
+            _write_all(fd, np.frombuffer(head, np.uint8), 0, path)
+            offsets = np.concatenate([[0], np.cumsum(x.chunks[0])])[:-1]
+            blocks = x.to_delayed().ravel()
+            shapes = [(n,) if x.ndim == 1 else (n, k) for n in x.chunks[0]]
+            dask.compute(*[dask.delayed(_write_block)(b, tmp, path, len(head) + record * int(o), x.dtype, sh)
+                           for b, o, sh in zip(blocks, offsets, shapes)])
+            _commit(fd, tmp, path, size)
+        finally:
+            os.close(fd)
     except BaseException:
-        if os.path.exists(tmp):
+        try:
             os.unlink(tmp)
+        except FileNotFoundError:
+            pass
         raise
     return path
