@@ -940,11 +940,20 @@ void write_ply_py(const std::string& path, py::dict elements, const std::string&
                     throw py::value_error("tframe.write_ply: list property " + what +
                                           " must be (items, offsets) or (items, offsets, count_dtype)");
                 py::array items = one_d(t[0], what + " items");
-                py::array offsets = numpy().attr("asarray")(one_d(t[1], what + " offsets"), "uint64");
+                py::array given = one_d(t[1], what + " offsets");
+                const char kind = given.dtype().kind();
+                if (kind != 'i' && kind != 'u')  // a float offset would be truncated
+                    throw py::type_error("tframe.write_ply: " + what + " offsets must be integers, got " +
+                                         std::string(py::str(given.dtype())));
+                py::array offsets = numpy().attr("asarray")(given, "uint64");
                 pr.is_list = true;
                 pr.type = ply_type(items.dtype(), what + " items");
                 pr.count_type = t.size() == 3 ? ply_type(py::dtype::from_args(t[2]), what + " count_dtype")
                                               : ply::Type::uint8;
+                if (pr.count_type == ply::Type::float32 || pr.count_type == ply::Type::float64)  // unreadable
+                    throw py::type_error("tframe.write_ply: " + what +
+                                         " count_dtype must be an integer type (int8 to uint32), got " +
+                                         numpy_name(pr.count_type));
                 col.values = to_values(items, pr.type);
                 col.offsets = copy_values<std::uint64_t>(offsets);
                 if (col.offsets.empty() || col.offsets.front() != 0 || col.offsets.back() != std::size_t(items.shape(0)))

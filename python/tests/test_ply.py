@@ -61,3 +61,22 @@ def test_errors(tmp_path):
     with pytest.raises(ValueError, match="format must be"):
         tframe.write_ply(str(tmp_path / "o.ply"), {}, format="binary")
     assert not (tmp_path / "o.ply").exists()
+
+
+def test_a_list_property_needs_integer_offsets_and_an_integer_count_type(tmp_path):
+    out = tmp_path / "o.ply"
+    items = np.arange(5, dtype=np.int32)
+    with pytest.raises(TypeError, match=r"tframe.write_ply: face.vi offsets must be integers, got float64"):
+        tframe.write_ply(str(out), {"face": {"vi": (items, np.array([0.0, 2.5, 5.0]))}})   # never truncated to 2
+    with pytest.raises(TypeError, match=r"tframe.write_ply: face.vi count_dtype must be an integer type "
+                                        r"\(int8 to uint32\), got float32"):
+        tframe.write_ply(str(out), {"face": {"vi": (items, np.array([0, 2, 5]), np.float32)}})   # unreadable
+    assert not out.exists()
+    # integer offsets of any integer dtype, and every integer count type, write what read_ply reads back
+    for offsets in (np.array([0, 2, 5]), np.array([0, 2, 5], np.uint32), np.array([0, 2, 5], np.int8)):
+        for count in ("int8", "uint8", "int16", "uint16", "int32", "uint32"):
+            tframe.write_ply(str(out), {"face": {"vi": (items, offsets, count)}})
+            back_items, back_offsets, back_count = tframe.read_ply(str(out))["face"]["vi"]
+            np.testing.assert_array_equal(back_items, items)
+            np.testing.assert_array_equal(back_offsets, [0, 2, 5])
+            assert back_count == np.dtype(count)
