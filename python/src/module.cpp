@@ -773,6 +773,26 @@ const char* numpy_name(ply::Type t) {
     return names[std::size_t(t)];
 }
 
+/// Header text (a name, a comment) as a str. Bytes that are not UTF-8 (Latin-1 comments
+/// of old scanners) come through as lone surrogates, Python's 'surrogateescape' (as for
+/// file names): s.encode("utf-8", "surrogateescape") is the bytes, and header_bytes
+/// (write_ply) writes them back as they were.
+py::str header_str(const std::string& s) {
+    PyObject* o = PyUnicode_DecodeUTF8(s.data(), py::ssize_t(s.size()), "surrogateescape");
+    if (!o) throw py::error_already_set();
+    return py::reinterpret_steal<py::str>(o);
+}
+
+/// str(h) as the bytes of header text: UTF-8, lone surrogates back to the bytes they stand
+/// for (bytes as they are).
+std::string header_bytes(py::handle h) {
+    if (py::isinstance<py::bytes>(h)) return h.cast<std::string>();
+    const py::str s(h);
+    const auto b = py::reinterpret_steal<py::object>(PyUnicode_AsEncodedString(s.ptr(), "utf-8", "surrogateescape"));
+    if (!b) throw py::error_already_set();
+    return std::string(PyBytes_AS_STRING(b.ptr()), std::size_t(PyBytes_GET_SIZE(b.ptr())));
+}
+
 /// A column's values as an array that owns them (moved, not copied).
 py::array values_array(ply::Values&& values) {
     return std::visit(
@@ -797,10 +817,10 @@ py::dict records_dict(const ply::Element& el, ply::Chunk& chunk) {
             py::capsule owner(offs, [](void* p) { delete static_cast<std::vector<std::uint64_t>*>(p); });
             py::array offsets = py::array_t<std::uint64_t>({py::ssize_t(offs->size())},
                                                             {py::ssize_t(sizeof(std::uint64_t))}, offs->data(), owner);
-            props[pr.name.c_str()] =
+            props[header_str(pr.name)] =
                 py::make_tuple(values_array(std::move(c.values)), offsets, py::dtype(numpy_name(pr.count_type)));
         } else {
-            props[pr.name.c_str()] = values_array(std::move(c.values));
+            props[header_str(pr.name)] = values_array(std::move(c.values));
         }
     }
     return props;
@@ -814,7 +834,7 @@ py::dict read_ply_py(const std::string& path) {
     }
     py::dict out;
     for (std::size_t e = 0; e < cloud.header.elements.size(); ++e)
-        out[cloud.header.elements[e].name.c_str()] = records_dict(cloud.header.elements[e], cloud.elements[e]);
+        out[header_str(cloud.header.elements[e].name)] = records_dict(cloud.header.elements[e], cloud.elements[e]);
     return out;
 }
 
@@ -824,13 +844,15 @@ py::dict header_dict(const ply::Header& h) {
     py::list elements;
     for (const auto& e : h.elements) {
         py::list props;
-        for (const auto& p : e.properties) props.append(py::make_tuple(p.name, numpy_name(p.type), p.is_list));
+        for (const auto& p : e.properties) props.append(py::make_tuple(header_str(p.name), numpy_name(p.type), p.is_list));
         py::dict d;
-        d["name"] = e.name, d["count"] = e.count, d["properties"] = props;
+        d["name"] = header_str(e.name), d["count"] = e.count, d["properties"] = props;
         elements.append(d);
     }
+    py::list comments;
+    for (const auto& c : h.comments) comments.append(header_str(c));
     py::dict out;
-    out["format"] = ply::format_name(h.format), out["comments"] = h.comments, out["elements"] = elements;
+    out["format"] = ply::format_name(h.format), out["comments"] = comments, out["elements"] = elements;
     return out;
 }
 
@@ -845,8 +867,9 @@ py::dict read_ply_header_py(const std::string& path) {
 
 /// Records [start, stop) of one element of a binary file, read by seeking to them (the
 /// C++ PlyReader::seek): the element and those before it must have no list properties.
-py::dict read_ply_records_py(const std::string& path, const std::string& element, std::uint64_t start,
+py::dict read_ply_records_py(const std::string& path, py::handle element_name, std::uint64_t start,
                              std::optional<std::uint64_t> stop) {
+    const std::string element = header_bytes(element_name);
     ply::Chunk chunk;
     std::optional<ply::PlyReader> r;
     std::size_t e = 0;
@@ -917,7 +940,7 @@ void write_ply_py(const std::string& path, py::dict elements, const std::string&
                               format);
     if (!comments.is_none())
         for (py::handle c : comments) {
-            std::string line = py::str(c);
+            std::string line = header_bytes(c);
             if (line.find('\n') != std::string::npos || line.find('\r') != std::string::npos)
                 throw py::value_error("tframe.write_ply: a comment must be one line");
             if (line.rfind("comment ", 0) != 0 && line.rfind("obj_info ", 0) != 0) line = "comment " + line;
@@ -925,12 +948,12 @@ void write_ply_py(const std::string& path, py::dict elements, const std::string&
         }
     for (auto [ename, props] : elements) {
         ply::Element el;
-        el.name = py::str(ename);
+        el.name = header_bytes(ename);
         ply::Chunk chunk;
         std::optional<std::size_t> count;
         for (auto [pname, value] : props.cast<py::dict>()) {
             ply::Property pr;
-            pr.name = py::str(pname);
+            pr.name = header_bytes(pname);
             const std::string what = el.name + "." + pr.name;
             ply::Column col;
             std::size_t n;
@@ -1050,6 +1073,19 @@ PYBIND11_MODULE(_tframe, m) {
         },
         py::arg("n"), "Caps tframe's TBB threads at n for the whole process (None: TBB's default).");
     py::register_exception<ply::Error>(m, "PlyError", PyExc_ValueError);
+    // (tried before register_exception's own translator) the message may quote header
+    // bytes that are not UTF-8: shown as \xNN ('backslashreplace'), never an empty error
+    static PyObject* ply_error_type = m.attr("PlyError").ptr();  // the module holds it
+    py::register_exception_translator([](std::exception_ptr p) {
+        try {
+            if (p) std::rethrow_exception(p);
+        } catch (const ply::Error& e) {
+            const std::string what = e.what();
+            const auto message = py::reinterpret_steal<py::object>(
+                PyUnicode_DecodeUTF8(what.data(), py::ssize_t(what.size()), "backslashreplace"));
+            if (message) PyErr_SetObject(ply_error_type, message.ptr());
+        }
+    });
     m.def("read_ply", &read_ply_py, py::arg("path"),
           "Every element of a PLY file: {element: {property: array}}, a list property as (items, offsets, "
           "count_dtype); the arrays own the values read (no copy).");
@@ -1071,19 +1107,19 @@ PYBIND11_MODULE(_tframe, m) {
             else if (format == "binary_little_endian") header.format = ply::Format::binary_little_endian;
             else throw py::value_error(name + ": unknown PLY format '" + format + "'");
             for (py::handle c : h["comments"]) {
-                std::string line = py::str(c);
+                std::string line = header_bytes(c);
                 if (line.rfind("comment ", 0) != 0 && line.rfind("obj_info ", 0) != 0) line = "comment " + line;
                 header.comments.push_back(line);
             }
             for (py::handle eh : h["elements"]) {
                 const auto ed = eh.cast<py::dict>();
                 ply::Element el;
-                el.name = py::str(ed["name"]);
+                el.name = header_bytes(ed["name"]);
                 el.count = ed["count"].cast<std::uint64_t>();
                 for (py::handle ph : ed["properties"]) {
                     const auto t = ph.cast<py::tuple>();
                     ply::Property pr;
-                    pr.name = py::str(t[0]);
+                    pr.name = header_bytes(t[0]);
                     pr.type = ply_type(py::dtype::from_args(t[1]), el.name + "." + pr.name);
                     el.properties.push_back(pr);
                 }

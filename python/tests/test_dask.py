@@ -330,3 +330,11 @@ def test_a_write_error_names_the_output_and_leaves_no_temporary(tmp_path):
         signal.signal(signal.SIGXFSZ, old_handler)
     assert str(e.value) == f"{out}: cannot write: File too large" == str(cpp.value)   # the C++ writer's message
     assert not any(tmp_path.iterdir())
+
+
+def test_dask_read_ply_reads_a_header_that_is_not_utf8(tmp_path):
+    from test_ply import DEGREES, latin1_ply
+    path = latin1_ply(tmp_path / "nu.ply", "binary_little_endian")
+    with dask.config.set(scheduler="synchronous"):
+        np.testing.assert_array_equal(tframe.dask.read_ply(path, DEGREES, chunk_records=1).compute(), [20, 21])
+        np.testing.assert_array_equal(tframe.dask.read_ply(path, ("x", DEGREES)).compute(), [[1, 20], [4, 21]])

@@ -80,3 +80,43 @@ def test_a_list_property_needs_integer_offsets_and_an_integer_count_type(tmp_pat
             np.testing.assert_array_equal(back_items, items)
             np.testing.assert_array_equal(back_offsets, [0, 2, 5])
             assert back_count == np.dtype(count)
+
+
+def latin1_ply(path, fmt="ascii"):
+    """A header that is not UTF-8, as old scanners write it: Latin-1 in a comment
+    ('café') and in a property name ('°t', a degree sign)."""
+    head = (b"ply\nformat " + fmt.encode() + b" 1.0\ncomment caf\xe9\nelement vertex 2\nproperty float x\n"
+            b"property float y\nproperty float z\nproperty float \xb0t\nend_header\n")
+    body = b"1 2 3 20\n4 5 6 21\n" if fmt == "ascii" else np.array([1, 2, 3, 20, 4, 5, 6, 21], "<f4").tobytes()
+    path.write_bytes(head + body)
+    return str(path)
+
+
+DEGREES = b"\xb0t".decode("utf-8", "surrogateescape")   # '\udcb0t'
+
+
+@pytest.mark.parametrize("fmt", ["ascii", "binary_little_endian"])
+def test_a_header_that_is_not_utf8_reads_with_its_bytes_surrogate_escaped(tmp_path, fmt):
+    path = latin1_ply(tmp_path / "nu.ply", fmt)
+    h = tframe.read_ply_header(path)
+    assert h["comments"] == ["comment caf\udce9"]      # 'surrogateescape': the byte 0xe9 as U+DCE9
+    assert h["comments"][0].encode("utf-8", "surrogateescape") == b"comment caf\xe9"
+    assert [p[0] for p in h["elements"][0]["properties"]] == ["x", "y", "z", DEGREES]
+    d = tframe.read_ply(path)
+    np.testing.assert_array_equal(d["vertex"][DEGREES], [20, 21])   # a name is a dict key
+    np.testing.assert_array_equal(d["vertex"]["y"], [2, 5])
+    # write_ply writes the names and comments back as the bytes they were
+    out = tmp_path / "back.ply"
+    tframe.write_ply(str(out), d, format=fmt, comments=h["comments"])
+    assert tframe.read_ply_header(str(out)) == h
+    assert b"comment caf\xe9\n" in out.read_bytes() and b"property float \xb0t\n" in out.read_bytes()
+    if fmt != "ascii":
+        assert out.read_bytes() == (tmp_path / "nu.ply").read_bytes()
+        np.testing.assert_array_equal(tframe.read_ply_records(path, "vertex", 1)[DEGREES], [21])
+
+
+def test_an_error_in_a_header_that_is_not_utf8_names_the_file_and_line(tmp_path):
+    bad = tmp_path / "bad.ply"
+    bad.write_bytes(b"ply\nformat ascii 1.0\nelement vertex 1\nproperty flo\xe9t x\nend_header\n1\n")
+    with pytest.raises(tframe.PlyError, match=r"bad.ply: line 4: unknown property type 'flo\\xe9t'"):
+        tframe.read_ply(str(bad))
