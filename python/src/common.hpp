@@ -58,6 +58,15 @@ inline double number_arg(py::handle h, const std::string& what) {
     }
 }
 
+/// A path argument: a str, bytes or any os.PathLike (pathlib.Path), as the bytes the
+/// file system sees (os.fsencode), else a TypeError naming `what`.
+inline std::string path_arg(py::handle h, const std::string& what) {
+    static auto* os = new py::module_(py::module_::import("os"));  // never destroyed (see numpy())
+    if (!py::isinstance<py::str>(h) && !py::isinstance<py::bytes>(h) && !py::hasattr(h, "__fspath__"))
+        throw py::type_error(what + " must be a str, bytes or os.PathLike, got " + type_name(h));
+    return os->attr("fsencode")(h).cast<std::string>();
+}
+
 inline std::string shape_text(const py::array& a) {
     std::string s = "(";
     for (py::ssize_t d = 0; d < a.ndim(); ++d) {

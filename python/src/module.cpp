@@ -826,7 +826,8 @@ py::dict records_dict(const ply::Element& el, ply::Chunk& chunk) {
     return props;
 }
 
-py::dict read_ply_py(const std::string& path) {
+py::dict read_ply_py(py::handle path_obj) {
+    const std::string path = path_arg(path_obj, "tframe.read_ply: path");
     ply::Cloud cloud;
     {
         py::gil_scoped_release release;
@@ -856,7 +857,8 @@ py::dict header_dict(const ply::Header& h) {
     return out;
 }
 
-py::dict read_ply_header_py(const std::string& path) {
+py::dict read_ply_header_py(py::handle path_obj) {
+    const std::string path = path_arg(path_obj, "tframe.read_ply_header: path");
     std::optional<ply::PlyReader> r;
     {
         py::gil_scoped_release release;
@@ -867,8 +869,9 @@ py::dict read_ply_header_py(const std::string& path) {
 
 /// Records [start, stop) of one element of a binary file, read by seeking to them (the
 /// C++ PlyReader::seek): the element and those before it must have no list properties.
-py::dict read_ply_records_py(const std::string& path, py::handle element_name, std::uint64_t start,
+py::dict read_ply_records_py(py::handle path_obj, py::handle element_name, std::uint64_t start,
                              std::optional<std::uint64_t> stop) {
+    const std::string path = path_arg(path_obj, "tframe.read_ply_records: path");
     const std::string element = header_bytes(element_name);
     ply::Chunk chunk;
     std::optional<ply::PlyReader> r;
@@ -930,7 +933,8 @@ py::array one_d(py::handle h, const std::string& what) {
     return a;
 }
 
-void write_ply_py(const std::string& path, py::dict elements, const std::string& format, py::object comments) {
+void write_ply_py(py::handle path_obj, py::dict elements, const std::string& format, py::object comments) {
+    const std::string path = path_arg(path_obj, "tframe.write_ply: path");
     ply::Cloud cloud;
     if (format == "ascii") cloud.header.format = ply::Format::ascii;
     else if (format == "binary_little_endian") cloud.header.format = ply::Format::binary_little_endian;

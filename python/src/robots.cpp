@@ -399,7 +399,8 @@ void bind_robots(py::module_& m) {
 
     m.def(
         "load_urdf",
-        [](const std::string& path, py::object dtype) {
+        [](py::handle path_obj, py::object dtype) {
+            const std::string path = path_arg(path_obj, "tframe.load_urdf: path");
             const std::string d = dtype_text(dtype);
             RobotDescription desc;
             {

@@ -336,7 +336,8 @@ void bind_trajectory(py::module_& m) {
               .c_str())
         .def_static(
             "read_tum",
-            [](const std::string& path, const std::string& interp, const std::string& ex) {
+            [where](py::handle path_obj, const std::string& interp, const std::string& ex) {
+                const std::string path = path_arg(path_obj, where + ".read_tum: path");
                 std::ifstream in(path, std::ios::binary);
                 if (!in) throw py::value_error(path + ": cannot open the trajectory file");
                 std::ostringstream text;

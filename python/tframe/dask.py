@@ -195,7 +195,7 @@ def read_ply(path, properties=("x", "y", "z"), element="vertex", chunk_records=4
     from dask.base import tokenize
     from dask.highlevelgraph import HighLevelGraph
     where = "tframe.dask.read_ply"
-    path = os.fspath(path)
+    path = os.fsdecode(path)   # a str, bytes or os.PathLike
     single = isinstance(properties, str)
     names = (properties,) if single else tuple(properties)
     if not names:
@@ -334,7 +334,7 @@ def to_ply(path, x, properties=("x", "y", "z"), element="vertex", comments=None)
     import dask
     import dask.array as da
     where = "tframe.dask.to_ply"
-    path = os.fspath(path)
+    path = os.fsdecode(path)   # a str, bytes or os.PathLike
     if not isinstance(x, da.Array):
         raise TypeError(f"{where}: expected a dask array, got {type(x).__name__}")
     names = (properties,) if isinstance(properties, str) else tuple(properties)
