@@ -1103,7 +1103,8 @@ PYBIND11_MODULE(_tframe, m) {
           "those before it must have no list properties (PlyError otherwise, and for an ascii file).");
     m.def(
         "_ply_header_text",
-        [](py::dict h, const std::string& name) {
+        [](py::dict h, py::handle name_obj) {
+            const std::string name = path_arg(name_obj, "tframe._ply_header_text: name");
             ply::Header header;
             const std::string format = py::str(h["format"]);
             if (format == "ascii") header.format = ply::Format::ascii;

@@ -68,3 +68,19 @@ def test_dask_ply_files_take_any_path(tmp_path):
 def test_a_path_that_is_not_a_path_is_a_type_error_naming_the_argument(call):
     with pytest.raises(TypeError, match=r"^tframe\.[A-Za-z_.]+: path must be a str, bytes or os.PathLike, got "):
         call()
+
+
+def test_a_file_name_that_is_not_utf8_works_as_os_fsdecode_gives_it(tmp_path):
+    import os
+    dask = pytest.importorskip("dask")
+    import dask.array as da
+    import tframe.dask
+    name = os.path.join(str(tmp_path), os.fsdecode(b"caf\xe9.ply"))   # 'caf\udce9.ply'
+    P = np.arange(12, dtype=np.float32).reshape(4, 3)
+    tframe.write_ply(name, {"vertex": {n: P[:, i].copy() for i, n in enumerate("xyz")}})
+    one = open(name, "rb").read()
+    assert os.listdir(os.fsencode(str(tmp_path))) == [b"caf\xe9.ply"]
+    with dask.config.set(scheduler="synchronous"):
+        tframe.dask.to_ply(name, da.from_array(P, chunks=(3, 3)))
+        np.testing.assert_array_equal(tframe.dask.read_ply(name).compute(), P)
+    assert open(name, "rb").read() == one and os.listdir(os.fsencode(str(tmp_path))) == [b"caf\xe9.ply"]
