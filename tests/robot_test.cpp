@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -44,20 +45,52 @@
 #include "support/errors.hpp"
 #include "tframe/robot.hpp"
 
-/// Heap allocations made by operator new on this thread: this test binary replaces the
-/// global operator new to count them (ARepeatedCallIntoExistingStorageAllocatesNothing).
+/// Heap allocations made through operator new on this thread: this test binary replaces
+/// every form of the global operator new and delete (plain, array, nothrow, aligned) to
+/// count them, on malloc/aligned_alloc and free, so that no pair is ever mixed (also
+/// under AddressSanitizer). For ARepeatedCallIntoExistingStorageAllocatesNothing.
 namespace {
 thread_local std::size_t t_allocations = 0;
-}  // namespace
-// Out of line, as the deletes: inlined, GCC 12 takes malloc() and free() for a mismatch
-// with operator new and delete.
-__attribute__((noinline)) void* operator new(std::size_t n) {
+void* counted(std::size_t n, std::size_t align) noexcept {
     ++t_allocations;
-    if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-    throw std::bad_alloc();
+    if (n == 0) n = 1;
+    if (align <= alignof(std::max_align_t)) return std::malloc(n);
+    return std::aligned_alloc(align, (n + align - 1) / align * align);
 }
-__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
-__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void* counted_or_throw(std::size_t n, std::size_t align) {
+    for (;;) {
+        if (void* p = counted(n, align)) return p;
+        const std::new_handler h = std::get_new_handler();
+        if (h == nullptr) throw std::bad_alloc();
+        h();
+    }
+}
+}  // namespace
+// Out of line: inlined, GCC 12 takes malloc() and free() for a mismatch with new and delete.
+#define TFRAME_TEST_NEW(...) __attribute__((noinline)) void* operator __VA_ARGS__
+#define TFRAME_TEST_DELETE(...) __attribute__((noinline)) void operator __VA_ARGS__ noexcept { std::free(p); }
+TFRAME_TEST_NEW(new(std::size_t n)) { return counted_or_throw(n, 0); }
+TFRAME_TEST_NEW(new[](std::size_t n)) { return counted_or_throw(n, 0); }
+TFRAME_TEST_NEW(new(std::size_t n, const std::nothrow_t&) noexcept) { return counted(n, 0); }
+TFRAME_TEST_NEW(new[](std::size_t n, const std::nothrow_t&) noexcept) { return counted(n, 0); }
+TFRAME_TEST_NEW(new(std::size_t n, std::align_val_t a)) { return counted_or_throw(n, std::size_t(a)); }
+TFRAME_TEST_NEW(new[](std::size_t n, std::align_val_t a)) { return counted_or_throw(n, std::size_t(a)); }
+TFRAME_TEST_NEW(new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept) { return counted(n, std::size_t(a)); }
+TFRAME_TEST_NEW(new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept) { return counted(n, std::size_t(a)); }
+TFRAME_TEST_DELETE(delete(void* p))
+TFRAME_TEST_DELETE(delete[](void* p))
+TFRAME_TEST_DELETE(delete(void* p, std::size_t))
+TFRAME_TEST_DELETE(delete[](void* p, std::size_t))
+TFRAME_TEST_DELETE(delete(void* p, const std::nothrow_t&))
+TFRAME_TEST_DELETE(delete[](void* p, const std::nothrow_t&))
+TFRAME_TEST_DELETE(delete(void* p, std::align_val_t))
+TFRAME_TEST_DELETE(delete[](void* p, std::align_val_t))
+TFRAME_TEST_DELETE(delete(void* p, std::size_t, std::align_val_t))
+TFRAME_TEST_DELETE(delete[](void* p, std::size_t, std::align_val_t))
+TFRAME_TEST_DELETE(delete(void* p, std::align_val_t, const std::nothrow_t&))
+TFRAME_TEST_DELETE(delete[](void* p, std::align_val_t, const std::nothrow_t&))
+#undef TFRAME_TEST_NEW
+#undef TFRAME_TEST_DELETE
 
 namespace tframe::test {
 namespace {
@@ -722,6 +755,15 @@ TYPED_TEST(RobotTyped, ARepeatedCallIntoExistingStorageAllocatesNothing) {
             for (int k = 0; k < 10; ++k) r.forward(s, "finger_r", base, out);
             EXPECT_EQ(t_allocations - before, 0u) << "M = " << m << ", base '" << base << "'";
         }
+    // A request of more links than a stack buffer would hold (41 on a 40-link chain).
+    const auto chain = parse_urdf<T>(long_chain_urdf(40, 3));
+    JointStates<T> cs(chain, 50);
+    randomize(cs, 4);
+    MovingFrameBatch<T> tip(50);
+    chain.forward(cs, "l40", tip);
+    const std::size_t before_chain = t_allocations;
+    for (int k = 0; k < 10; ++k) chain.forward(cs, "l40", tip);
+    EXPECT_EQ(t_allocations - before_chain, 0u) << "a chain of 40 links";
     // The counter counts: a result that is not given its storage is allocated.
     JointStates<T> s(r, 10);
     const std::size_t before = t_allocations;
@@ -1001,6 +1043,11 @@ TEST(RobotErrors, DeeplyNestedXmlIsRefusedBeforeTheParser) {
     EXPECT_NO_THROW(parse_urdf<double>(urdf_with(link("a") + "<!-- " + text + " -->")));
     EXPECT_NO_THROW(parse_urdf<double>(urdf_with(link("a") + "<gazebo><![CDATA[" + text + "]]></gazebo>")));
     EXPECT_NO_THROW(parse_urdf<double>(urdf_with(link("a") + "<gazebo note=\"" + text + " > \"/>")));
+    // A declaration ends at its first '>', as the parser ends it: what follows is counted.
+    for (const char* declaration : {"<!x [>", "<?x>", "<!DOCTYPE r [<!ELEMENT r ANY>]>"})
+        EXPECT_EQ(error_of([&] { parse_urdf<double>(urdf_with(link("a") + declaration + deep), "deep.urdf"); }),
+                  "deep.urdf: the URDF does not parse: its XML elements nest more than 256 deep")
+            << declaration;
 }
 
 TEST(RobotErrors, StructureErrorsNameWhatIsWrong) {

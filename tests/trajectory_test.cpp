@@ -634,6 +634,12 @@ TEST(Trajectory, TumFilesAreReadStrictlyWithTheLineOfEveryError) {
               "poses.tum:1: an empty value after value 2 (values are apart by blanks or by one comma)");
     EXPECT_EQ(tum_error("0,0,0,0,0,0,0,1,\n1,1,0,0,0,0,0,1\n"),
               "poses.tum:1: an empty value after value 8 (values are apart by blanks or by one comma)");
+    EXPECT_EQ(tum_error(",0,0,0,0,0,0,0,1\n1,1,0,0,0,0,0,1\n"),
+              "poses.tum:1: an empty value before value 1 (values are apart by blanks or by one comma)");
+    EXPECT_EQ(tum_error(",,,,,,,\n"), "poses.tum:1: an empty value before value 1 (values are apart by blanks or by one comma)");
+    EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n2 +-0 0 0 0 0 0 1\n"), "poses.tum:2: '+-0' is not a number");
+    std::istringstream plus("+1.0 +0 0 0 0 0 0 +1\n2.5 1 2 3 0 0 0.7071067811865476 0.7071067811865476\n");
+    EXPECT_EQ(Trajectory<double>::parse_tum(plus, "plus.tum", Interp::linear).times(), traj.times());
     EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n2 1e-400 0 0 0 0 0 1\n"), "poses.tum:2: '1e-400' is not within the range of a double");
     EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n2 1e999 0 0 0 0 0 1\n"), "poses.tum:2: '1e999' is not within the range of a double");
     EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n2 0 0 0 0 0 0 1 9\n"),

@@ -361,7 +361,7 @@ typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId 
     // in a stack arena, not maps on the heap: a call for a few samples costs about what
     // its plan costs (the UR5's tool frame at M = 1: 2.7 µs a call with maps).
     std::array<std::byte, 16384> buffer;
-    std::pmr::monotonic_buffer_resource arena(buffer.data(), buffer.size());
+    std::pmr::monotonic_buffer_resource arena(buffer.data(), buffer.size(), std::pmr::new_delete_resource());
     std::pmr::vector<int> local(frame_count(), -1, &arena);
     std::pmr::vector<FrameId> ids({top}, &arena);
     local[top] = 0;
@@ -437,6 +437,7 @@ typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId 
             node.from = node_of[pu];
         } else {
             node.base = slot_of[pu];
+            if (node.base < 0) throw std::logic_error("tframe::Robot: internal error: a parent without a slot");
         }
         if (par != 0 && --pending[pu] == 0 && node.base >= 0) free_slots.push_back(node.base);
         // A link written to an output ends its run: its only child reads it back from there
@@ -496,11 +497,23 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
     for (MovingFrameBatch<T>* o : out)
         if (o->size() != m) *o = MovingFrameBatch<T>(m);
     if (m == 0) return;
-    // The sweep's steps (src/robot/sweep.hpp), once per call.
+    // The sweep's steps (src/robot/sweep.hpp), once per call, in a buffer this thread keeps
+    // for its calls: each call takes one and gives it back, so a call nested on this
+    // thread while TBB waits takes another, and a repeated call allocates nothing.
     using Step = detail::SweepStep<T>;
-    std::array<std::byte, 8192> buffer;  // 14 steps; more from the heap
-    std::pmr::monotonic_buffer_resource arena(buffer.data(), buffer.size());
-    std::pmr::vector<Step> steps(p.nodes.size(), &arena);
+    thread_local std::vector<std::vector<Step>> free_buffers;
+    std::vector<Step> steps;
+    if (!free_buffers.empty()) steps.swap(free_buffers.back()), free_buffers.pop_back();
+    struct GiveBack {
+        std::vector<Step>& steps;
+        ~GiveBack() {
+            try {
+                free_buffers.push_back(std::move(steps));
+            } catch (...) {  // out of memory: the buffer is freed instead
+            }
+        }
+    } give_back{steps};
+    steps.assign(p.nodes.size(), Step{});
     for (std::size_t k = 0; k < p.nodes.size(); ++k) {
         const auto& node = p.nodes[k];
         const Edge& e = edges_[node.id];
@@ -598,6 +611,7 @@ std::shared_ptr<const typename Robot<T>::Plan> Robot<T>::last_plan(std::span<con
         std::shared_ptr<const Plan> plan;
     };
     thread_local Last last;
+    if (last.model.expired()) last = Last{};  // its robot is gone: so is its plan
     const bool same_model = !last.model.owner_before(index_) && !index_.owner_before(last.model);
     if (!same_model || last.base != base || !std::equal(frames.begin(), frames.end(), last.frames.begin(), last.frames.end())) {
         auto p = std::make_shared<const Plan>(plan(frames, base));

@@ -68,9 +68,9 @@ namespace {
 
 /// What the checks before the XML parser need of a text: how deep its elements nest, and
 /// how many `<joint>` elements the root element holds (a URDF's joints; a `<joint>` inside
-/// a `<transmission>` or a `<gazebo>` block is not one). Comments, CDATA sections,
-/// processing instructions and declarations are skipped, and a `>` inside a quoted
-/// attribute value does not end its tag. The XML parser under urdfdom recurses once per
+/// a `<transmission>` or a `<gazebo>` block is not one). Comments and CDATA sections are
+/// skipped to their ends, declarations (`<?…`, `<!…`) to their first `>`, as the parser
+/// ends them, and a `>` inside a quoted attribute value does not end its tag. The XML parser under urdfdom recurses once per
 /// level, so a hostile file nested 10⁵ deep would overflow the stack; URDF nests 4 deep.
 struct XmlShape {
     std::size_t deepest = 0, joints = 0;
@@ -88,13 +88,10 @@ XmlShape xml_shape(std::string_view text) {
             i = skip_past(i + 4, "-->");
         } else if (rest.starts_with("<![CDATA[")) {
             i = skip_past(i + 9, "]]>");
-        } else if (rest.starts_with("<?")) {
-            i = skip_past(i + 2, "?>");
-        } else if (rest.starts_with("<!")) {  // a declaration (DOCTYPE): to its '>' outside brackets
-            std::size_t k = i + 2;
-            for (int brackets = 0; k < text.size() && (text[k] != '>' || brackets > 0); ++k)
-                brackets += text[k] == '[' ? 1 : text[k] == ']' ? -1 : 0;
-            i = k + 1;
+        } else if (rest.starts_with("<?") || rest.starts_with("<!")) {
+            // A declaration, a DOCTYPE or anything else unknown: to the first '>', where
+            // the parser (TinyXML) ends it too; ending later would hide what follows.
+            i = skip_past(i + 2, ">");
         } else if (rest.starts_with("</")) {
             depth -= depth > 0;
             i = skip_past(i + 2, ">");

@@ -686,19 +686,22 @@ Trajectory<T> Trajectory<T>::parse_tum(std::istream& in, const std::string& name
         if (p == std::string::npos || line[p] == '#') continue;
         double v[8];
         std::size_t count = 0;
+        if (line[p] == ',') throw fail("an empty value before value 1 (values are apart by blanks or by one comma)");
         while (p != std::string::npos && p < line.size()) {
             std::size_t e = line.find_first_of(" \t,", p);
             if (e == std::string::npos) e = line.size();
             if (count == 8) throw fail("more than 8 values (expected: timestamp tx ty tz qx qy qz qw)");
             const char* b = line.data() + p;
             const char* f = line.data() + e;
-            if (*b == '+') ++b;
+            if (f - b > 1 && *b == '+' && b[1] != '+' && b[1] != '-') ++b;  // "+1", not "+-1"
             const auto res = std::from_chars(b, f, v[count]);
-            std::string text(1, '\'');  // (appended: GCC 12 -Wrestrict misfires on "'" + string)
-            text.append(detail::excerpt(std::string_view(line).substr(p, e - p))).push_back('\'');
+            const auto quoted = [&] {
+                std::string text(1, '\'');  // (appended: GCC 12 -Wrestrict misfires on "'" + string)
+                return text.append(detail::excerpt(std::string_view(line).substr(p, e - p))).append(1, '\'');
+            };
             if (res.ec == std::errc::result_out_of_range && res.ptr == f)
-                throw fail(text + " is not within the range of a double");
-            if (res.ec != std::errc() || res.ptr != f) throw fail(text + " is not a number");
+                throw fail(quoted() + " is not within the range of a double");
+            if (res.ec != std::errc() || res.ptr != f) throw fail(quoted() + " is not a number");
             if (!std::isfinite(v[count])) throw fail("value " + std::to_string(count + 1) + " is not finite");
             if (count == 0) time_text.assign(line, p, e - p);
             ++count;
