@@ -1069,13 +1069,18 @@ PYBIND11_MODULE(_tframe, m) {
                 g_threads.reset();
                 return;
             }
+            // A whole number from 1 to 1024, as the command line's --threads.
+            if (!py::isinstance<py::int_>(n) || py::isinstance<py::bool_>(n))
+                throw py::type_error("tframe.set_num_threads: n must be an int or None, got " + type_name(n));
+            const std::string text = py::str(n);
+            if (n < py::int_(1) || n > py::int_(1024))
+                throw py::value_error("tframe.set_num_threads: n must be from 1 to 1024, got " + text);
             const auto k = n.cast<long>();
-            if (k < 1) throw py::value_error("tframe.set_num_threads: n must be at least 1, got " + std::to_string(k));
             g_threads.reset();
             g_threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                               std::size_t(k));
         },
-        py::arg("n"), "Caps tframe's TBB threads at n for the whole process (None: TBB's default).");
+        py::arg("n"), "Caps tframe's TBB threads at n (1 to 1024) for the whole process (None: TBB's default).");
     py::register_exception<ply::Error>(m, "PlyError", PyExc_ValueError);
     // (tried before register_exception's own translator) the message may quote header
     // bytes that are not UTF-8: shown as \xNN ('backslashreplace'), never an empty error

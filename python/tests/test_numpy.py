@@ -149,8 +149,15 @@ def test_threads_give_identical_results():
     np.testing.assert_array_equal(one, two)
     np.testing.assert_array_equal(v1, v2)
     np.testing.assert_allclose(v1.T, one, atol=1e-5)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="n must be from 1 to 1024, got 0"):
         tframe.set_num_threads(0)
+    with pytest.raises(ValueError, match="n must be from 1 to 1024, got 1000000"):
+        tframe.set_num_threads(10**6)
+    with pytest.raises(ValueError, match="got 1000000000000000000000000000000"):
+        tframe.set_num_threads(10**30)
+    for bad, name in (("2", "str"), (2.5, "float"), (True, "bool")):
+        with pytest.raises(TypeError, match=f"n must be an int or None, got {name}"):
+            tframe.set_num_threads(bad)
 
 
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
