@@ -18,7 +18,6 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -30,6 +29,7 @@
 #include <vector>
 
 #include "tframe/detail/messages.hpp"
+#include "tframe/detail/read_number.hpp"
 #include "tframe/output_file.hpp"
 #include "tframe/robot.hpp"
 #include "src/input_file.hpp"
@@ -227,19 +227,14 @@ int run_fk(const FkOptions& o) {
             for (std::size_t c = 0; c < cols.size(); ++c) {
                 const std::string_view f = trim(fields[c]);
                 double v = 0;
-                // A leading '+' is read as the other numeric inputs read it ("+1"; not "+-1").
-                const std::string_view digits =
-                    f.size() > 1 && f[0] == '+' && f[1] != '+' && f[1] != '-' ? f.substr(1) : f;
-                const auto r = std::from_chars(digits.data(), digits.data() + digits.size(), v);
-                if (r.ec != std::errc() || r.ptr != digits.data() + digits.size() || f.empty() || !std::isfinite(v) ||
-                    !std::isfinite(T(v)))
+                const auto read = tframe::detail::read_number(f, v);
+                if (read != tframe::detail::NumberText::number || !std::isfinite(v) || !std::isfinite(T(v)))
                     throw FkError(o.joints + ":" + std::to_string(line_no) + ": column " + std::to_string(c + 1) +
                                   " '" + tframe::detail::excerpt(names[c]) + "': '" + tframe::detail::excerpt(f) +
                                   "' is not " +
-                                  (r.ec == std::errc() && r.ptr == digits.data() + digits.size() && !f.empty()
+                                  (read == tframe::detail::NumberText::number
                                        ? "a finite value" + std::string(std::is_same_v<T, float> ? " in float" : "")
-                                   : r.ec == std::errc::result_out_of_range ? "within the range of a double"
-                                                                            : "a number"));
+                                       : tframe::detail::number_problem(read)));
                 switch (cols[c].kind) {
                     case Column::time: times.emplace_back(f); break;
                     case Column::q: s.q(cols[c].joint)[rows] = T(v); break;

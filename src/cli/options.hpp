@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "tframe/detail/read_number.hpp"
+
 namespace tframe::cli {
 
 /// A usage error: exit code 2 with the command's usage text.
@@ -70,11 +72,9 @@ inline std::vector<double> parse_numbers(const std::string& what, const std::str
     std::size_t start = 0;
     while (start <= text.size()) {
         const std::size_t end = std::min(text.find(',', start), text.size());
-        const std::size_t plus =
-            start + 1 < end && text[start] == '+' && text[start + 1] != '-' && text[start + 1] != '+' ? 1 : 0;
         double x = 0;
-        const auto r = std::from_chars(text.data() + start + plus, text.data() + end, x);
-        if (r.ec != std::errc() || r.ptr != text.data() + end || !std::isfinite(x) || end == start + plus)
+        if (detail::read_number(std::string_view(text).substr(start, end - start), x) != detail::NumberText::number ||
+            !std::isfinite(x))
             throw UsageError(what + ": expected " + expected + ", got '" + text + "'");
         v.push_back(x);
         start = end + 1;

@@ -10,7 +10,6 @@
 // chunks (bounded memory, a progress bar on a terminal with --out); the output file appears
 // only when complete (tframe::OutputFile), standard output is held back up to 64 MiB.
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -25,6 +24,7 @@
 #include "progress.hpp"
 #include "text_output.hpp"
 #include "tframe/detail/messages.hpp"
+#include "tframe/detail/read_number.hpp"
 #include "tframe/output_file.hpp"
 #include "tframe/trajectory.hpp"
 
@@ -55,12 +55,8 @@ public:
         std::string v;
         while (t.size() < max && next_value(v)) {
             double x = 0;
-            const char* f = v.data() + (v[0] == '+' && v.size() > 1 && v[1] != '-' && v[1] != '+' ? 1 : 0);
-            const auto r = std::from_chars(f, v.data() + v.size(), x);
-            if (r.ec == std::errc::result_out_of_range && r.ptr == v.data() + v.size())
-                throw std::runtime_error(at() + ": '" + detail::excerpt(v) + "' is not within the range of a double");
-            if (r.ec != std::errc() || r.ptr != v.data() + v.size())
-                throw std::runtime_error(at() + ": '" + detail::excerpt(v) + "' is not a number");
+            if (const auto read = detail::read_number(v, x); read != detail::NumberText::number)
+                throw std::runtime_error(at() + ": '" + detail::excerpt(v) + "' is not " + detail::number_problem(read));
             if (!std::isfinite(x)) throw std::runtime_error(at() + ": time " + detail::excerpt(v) + " is not finite");
             t.push_back(x), lines.push_back(line_);
         }

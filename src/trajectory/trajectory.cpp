@@ -2,6 +2,7 @@
 // TUM files, the batched evaluation driver (segment lookup, staging, ISA dispatch, TBB)
 // and deskew. The formulas are detail/trajectory_math.hpp's.
 #include "tframe/detail/messages.hpp"
+#include "tframe/detail/read_number.hpp"
 #include "tframe/trajectory.hpp"
 
 #include <tbb/blocked_range.h>
@@ -13,7 +14,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -691,17 +691,11 @@ Trajectory<T> Trajectory<T>::parse_tum(std::istream& in, const std::string& name
             std::size_t e = line.find_first_of(" \t,", p);
             if (e == std::string::npos) e = line.size();
             if (count == 8) throw fail("more than 8 values (expected: timestamp tx ty tz qx qy qz qw)");
-            const char* b = line.data() + p;
-            const char* f = line.data() + e;
-            if (f - b > 1 && *b == '+' && b[1] != '+' && b[1] != '-') ++b;  // "+1", not "+-1"
-            const auto res = std::from_chars(b, f, v[count]);
-            const auto quoted = [&] {
+            const std::string_view field = std::string_view(line).substr(p, e - p);
+            if (const auto read = detail::read_number(field, v[count]); read != detail::NumberText::number) {
                 std::string text(1, '\'');  // (appended: GCC 12 -Wrestrict misfires on "'" + string)
-                return text.append(detail::excerpt(std::string_view(line).substr(p, e - p))).append(1, '\'');
-            };
-            if (res.ec == std::errc::result_out_of_range && res.ptr == f)
-                throw fail(quoted() + " is not within the range of a double");
-            if (res.ec != std::errc() || res.ptr != f) throw fail(quoted() + " is not a number");
+                throw fail(text.append(detail::excerpt(field)).append("' is not ").append(detail::number_problem(read)));
+            }
             if (!std::isfinite(v[count])) throw fail("value " + std::to_string(count + 1) + " is not finite");
             if (count == 0) time_text.assign(line, p, e - p);
             ++count;
