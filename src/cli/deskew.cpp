@@ -214,13 +214,9 @@ int run(const Setup& s, const Columns& c) {
             };
             // The rules of src/cli/vertex_checks.hpp: NaN marks a missing point, infinity
             // in or out (an overflow) is an error naming the vertex.
-            const auto checked = [&](auto& v, const Place& at, auto&& move) {
-                T* x = v.component(0);
-                T* y = v.component(1);
-                T* z = v.component(2);
-                const auto missing = check_inputs(x, y, z, n, at);
-                move();
-                check_outputs(x, y, z, n, missing, at, "deskewed", detail::scalar_name<T>());
+            const auto checked = [&](auto& v, const Place& at, const auto& move) {
+                checked_move(v.component(0), v.component(1), v.component(2), n, at, "deskewed",
+                             detail::scalar_name<T>(), move);
             };
             auto p = view(c.x, c.y, c.z, "coordinates x, y, z must be all float or all double");
             checked(p, Place{s.in, vertices, {"x", "y", "z"}, "point"}, [&] {

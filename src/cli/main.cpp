@@ -224,13 +224,13 @@ using tframe::cli::number;
 
 template <class T>
 void move(T* x, T* y, T* z, std::size_t n, const Frame<double>& f, const Place& at, const char* type) {
-    const auto missing = check_inputs(x, y, z, n, at);
-    auto pts = tframe::view_points(x, y, z, n);
-    if constexpr (std::is_same_v<T, double>)
-        pts >>= f;  // p' = p >> χ_{in,(out)}
-    else
-        pts >>= f.cast<T>();
-    check_outputs(x, y, z, n, missing, at, "transformed", type);
+    tframe::cli::checked_move(x, y, z, n, at, "transformed", type, [&] {
+        auto pts = tframe::view_points(x, y, z, n);
+        if constexpr (std::is_same_v<T, double>)
+            pts >>= f;  // p' = p >> χ_{in,(out)}
+        else
+            pts >>= f.cast<T>();
+    });
 }
 
 /// Stores a double result into a column of another type, or names the vertex it does not fit.

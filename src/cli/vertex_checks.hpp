@@ -89,4 +89,15 @@ void check_outputs(T* x, T* y, T* z, std::size_t n, const std::vector<std::size_
     }
 }
 
+/// move() on the columns x, y, z (n each, in place) between the two checks: infinite
+/// inputs refused, missing points kept missing, overflows (`done`: "transformed",
+/// "deskewed"; `type`: "float", "double") refused.
+template <class T, class Move>
+void checked_move(T* x, T* y, T* z, std::size_t n, const Place& at, const char* done, const char* type,
+                  const Move& move) {
+    const auto missing = check_inputs(x, y, z, n, at);
+    move();
+    check_outputs(x, y, z, n, missing, at, done, type);
+}
+
 }  // namespace tframe::cli
