@@ -4,6 +4,8 @@
 add_library(tframe
   dispatch.cpp
   frame_tree.cpp
+  graph/frame_graph.cpp
+  graph/joint_trajectory.cpp
   robot/robot.cpp
   robot/urdf.cpp
   io/ply.cpp

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "src/input_file.hpp"
+#include "tframe/frame_graph.hpp"
 #include "tframe/frame_tree.hpp"
 #include "tframe/json_screen.hpp"
 #include "tframe/rotations.hpp"
@@ -112,7 +113,51 @@ Frame<double> frame_of(const rj::Value& f, const std::string& where) {
 
 }  // namespace
 
-ChainFile parse_chain(std::string_view text, const std::string& source) {
+namespace {
+
+Interp interp_of(const rj::Value& entry, const std::string& where) {
+    const rj::Value* v = member(entry, "interp");
+    if (!v) return Interp::cubic;
+    const std::string s = string_of(*v, where, "interp");
+    if (s == "linear") return Interp::linear;
+    if (s == "cubic") return Interp::cubic;
+    fail(where, "\"interp\" is " + shown(s) + " (expected \"linear\" or \"cubic\")");
+}
+
+Extrapolation extrapolation_of(const rj::Value& entry, const std::string& where) {
+    const rj::Value* v = member(entry, "extrapolation");
+    if (!v) return Extrapolation::none;
+    const std::string s = string_of(*v, where, "extrapolation");
+    if (s == "none") return Extrapolation::none;
+    if (s == "clamp") return Extrapolation::clamp;
+    if (s == "extend") return Extrapolation::extend;
+    fail(where, "\"extrapolation\" is " + shown(s) + " (expected \"none\", \"clamp\" or \"extend\")");
+}
+
+/// A required (or optional) string of an entry: a path or a frame name, 1 to 4096 bytes, no NUL.
+std::string text_of(const rj::Value& entry, const char* key, const std::string& where, bool required = true) {
+    const rj::Value* v = member(entry, key);
+    if (!v) {
+        if (required) fail(where, std::string("expected \"") + key + "\" (a string)");
+        return {};
+    }
+    std::string s = string_of(*v, where, key);
+    if ((required && s.empty()) || s.size() > 4096 || s.find('\0') != std::string::npos)
+        fail(where, std::string("\"") + key + "\" " + shown(s) + " must be 1 to 4096 bytes without NUL");
+    return s;
+}
+
+const rj::Value* entries_of(const rj::Value& doc, const char* key, const std::string& source) {
+    const rj::Value* v = member(doc, key);
+    if (!v) return nullptr;
+    if (!v->IsArray()) fail(source, std::string("\"") + key + "\" must be an array of objects");
+    if (v->Size() > kMaxGraphEntries)
+        fail(source, std::string("\"") + key + "\" has " + std::to_string(v->Size()) + " entries (at most " +
+                         std::to_string(kMaxGraphEntries) + ")");
+    return v;
+}
+
+GraphFile parse_file(std::string_view text, const std::string& source, bool graph) {
     if (text.size() > kMaxChainFileBytes)
         fail(source, "the chain file has " + std::to_string(text.size()) + " bytes (at most " +
                          std::to_string(kMaxChainFileBytes) + ")");
@@ -128,13 +173,20 @@ ChainFile parse_chain(std::string_view text, const std::string& source) {
         fail(source, "byte offset " + std::to_string(screened->original_offset(doc.GetErrorOffset())) + ": " +
                          rj::GetParseError_En(doc.GetParseError()));
     if (!doc.IsObject()) fail(source, "expected an object with a \"frames\" array");
-    check_keys(doc, {"frames", "from", "to", "comment"}, source);
+    if (graph)
+        check_keys(doc, {"frames", "robots", "trajectories", "from", "to", "comment"}, source);
+    else
+        check_keys(doc, {"frames", "from", "to", "comment"}, source);
     const rj::Value* frames = member(doc, "frames");
-    if (!frames || !frames->IsArray()) fail(source, "expected an object with a \"frames\" array");
+    // (a graph file may have robots or trajectories and no frames)
+    if (frames ? !frames->IsArray() : !(graph && (member(doc, "robots") || member(doc, "trajectories"))))
+        fail(source, "expected an object with a \"frames\" array");
 
-    ChainFile chain;
+    GraphFile file;
+    ChainFile& chain = file.chain;
     std::size_t index = 0;
-    for (const auto& f : frames->GetArray()) {
+    const rj::Value no_frames(rj::kArrayType);
+    for (const auto& f : (frames ? *frames : no_frames).GetArray()) {
         // Messages read "rig.json: frames[3]: <what> (frame 'scanner')".
         const std::string where = source + ": frames[" + std::to_string(index++) + "]";
         std::string label;
@@ -166,11 +218,57 @@ ChainFile parse_chain(std::string_view text, const std::string& source) {
                                  std::to_string(kMaxFrameNameBytes) + " bytes, no NUL)");
             (key[0] == 'f' ? chain.from : chain.to) = std::move(s);
         }
+    if (graph) {
+        index = 0;
+        if (const rj::Value* robots = entries_of(doc, "robots", source))
+            for (const auto& r : robots->GetArray()) {
+                const std::string where = source + ": robots[" + std::to_string(index++) + "]";
+                if (!r.IsObject()) fail(where, "expected an object {\"urdf\": ..., \"parent\": ..., \"joints\": ...}");
+                check_keys(r, {"urdf", "parent", "joints", "interp", "extrapolation", "prefix", "pos", "rot", "rpy",
+                               "axis_angle", "comment"},
+                           where);
+                GraphRobotEntry e;
+                e.where = where;
+                e.urdf = text_of(r, "urdf", where);
+                e.parent = text_of(r, "parent", where);
+                e.joints = text_of(r, "joints", where);
+                e.prefix = text_of(r, "prefix", where, false);
+                e.interp = interp_of(r, where);
+                e.extrapolation = extrapolation_of(r, where);
+                e.mount = frame_of(r, where);
+                file.robots.push_back(std::move(e));
+            }
+        index = 0;
+        if (const rj::Value* trajs = entries_of(doc, "trajectories", source))
+            for (const auto& r : trajs->GetArray()) {
+                const std::string where = source + ": trajectories[" + std::to_string(index++) + "]";
+                if (!r.IsObject()) fail(where, "expected an object {\"tum\": ..., \"frame\": ..., \"parent\": ...}");
+                check_keys(r, {"tum", "frame", "parent", "interp", "extrapolation", "comment"}, where);
+                GraphTrajectoryEntry e;
+                e.where = where;
+                e.tum = text_of(r, "tum", where);
+                e.frame = text_of(r, "frame", where);
+                e.parent = text_of(r, "parent", where);
+                e.interp = interp_of(r, where);
+                e.extrapolation = extrapolation_of(r, where);
+                file.trajectories.push_back(std::move(e));
+            }
+    }
     chain.tree.set_source(source);
-    return chain;
+    return file;
 }
 
-ChainFile load_chain(const std::string& path) {
+}  // namespace
+
+ChainFile parse_chain(std::string_view text, const std::string& source) {
+    return std::move(parse_file(text, source, false).chain);
+}
+
+GraphFile parse_graph_file(std::string_view text, const std::string& source) { return parse_file(text, source, true); }
+
+
+
+std::string read_graph_text(const std::string& path) {
     if (const std::string why = detail::not_a_regular_file(path); !why.empty()) fail(path, why + ", not a chain file");
     std::ifstream in(path, std::ios::binary);
     if (!in) fail(path, std::string("cannot open the chain file: ") + std::strerror(errno));
@@ -183,7 +281,9 @@ ChainFile load_chain(const std::string& path) {
             fail(path, "the chain file is larger than " + std::to_string(kMaxChainFileBytes >> 20) + " MiB");
     }
     if (in.bad()) fail(path, "cannot read the chain file");
-    return parse_chain(text, path);
+    return text;
 }
+
+ChainFile load_chain(const std::string& path) { return parse_chain(read_graph_text(path), path); }
 
 }  // namespace tframe

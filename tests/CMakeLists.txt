@@ -275,3 +275,14 @@ endif()
 foreach(part Draws MarksTheCaches RefusesMalformedFiles CommittedFigures)
   add_test(NAME plot.${part} COMMAND ${TFRAME_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.py -k ${part})
 endforeach()
+
+# The frame graph and joint tables (tests/data/graph: SciPy references, make_reference.py).
+add_executable(tframe_frame_graph_tests frame_graph_test.cpp)
+target_include_directories(tframe_frame_graph_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tframe_frame_graph_tests PRIVATE tframe::tframe GTest::gtest_main)
+target_compile_definitions(tframe_frame_graph_tests PRIVATE
+  TFRAME_ROBOT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/robots"
+  TFRAME_GRAPH_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/graph"
+  TFRAME_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
+tframe_warnings(tframe_frame_graph_tests)
+gtest_discover_tests(tframe_frame_graph_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,388 @@
+// src/graph/joint_trajectory.cpp - joint tables: the splines (natural cubic, as SciPy's
+// CubicSpline(bc_type="natural"), or linear), their evaluation, and the CSV reader.
+#include "tframe/joint_trajectory.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <istream>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+#include "src/input_file.hpp"
+#include "tframe/detail/messages.hpp"
+#include "tframe/detail/read_number.hpp"
+
+namespace tframe {
+
+namespace {
+
+std::string number_text(double x) {
+    std::string s(32, '\0');
+    s.resize(std::size_t(std::snprintf(s.data(), s.size(), "%.17g", x)));
+    return s;
+}
+
+std::string_view trim(std::string_view s) {
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+    return s;
+}
+
+}  // namespace
+
+template <class T>
+JointTrajectory<T>::JointTrajectory(std::vector<double> times, std::vector<Column> columns, Interp interp,
+                                    Extrapolation extrapolation)
+    : times_(std::move(times)), interp_(interp), extrapolation_(extrapolation) {
+    const std::size_t n = times_.size();
+    if (n < 2) throw std::invalid_argument("tframe::JointTrajectory: " + std::to_string(n) + " rows (at least 2)");
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!std::isfinite(times_[i]))
+            throw std::invalid_argument("tframe::JointTrajectory: time " + std::to_string(i) + " is not finite");
+        if (i > 0 && !(times_[i] > times_[i - 1]))
+            throw std::invalid_argument("tframe::JointTrajectory: time " + std::to_string(i) + " (" +
+                                        number_text(times_[i]) + ") is not greater than time " +
+                                        std::to_string(i - 1) + " (" + number_text(times_[i - 1]) + ")");
+    }
+    if (columns.size() > kMaxJointTableColumns)
+        throw std::invalid_argument("tframe::JointTrajectory: " + std::to_string(columns.size()) +
+                                    " coordinates (at most " + std::to_string(kMaxJointTableColumns) + ")");
+    const auto check = [&](const Column& c, const std::vector<double>& v, const char* what) {
+        if (v.size() != n)
+            throw std::invalid_argument("tframe::JointTrajectory: the " + std::string(what) + " of '" + c.name +
+                                        "' has " + std::to_string(v.size()) + " values for " + std::to_string(n) +
+                                        " times");
+        for (std::size_t i = 0; i < n; ++i)
+            if (!std::isfinite(v[i]))
+                throw std::invalid_argument("tframe::JointTrajectory: the " + std::string(what) + " of '" + c.name +
+                                            "' at time " + std::to_string(i) + " is not finite");
+    };
+    for (const Column& c : columns) {
+        if (c.name.empty()) throw std::invalid_argument("tframe::JointTrajectory: a coordinate without a name");
+        if (std::find(names_.begin(), names_.end(), c.name) != names_.end())
+            throw std::invalid_argument("tframe::JointTrajectory: the coordinate '" + c.name + "' appears twice");
+        check(c, c.pos, "position");
+        names_.push_back(c.name);
+    }
+    // Channels: every position first (channels_[c] is coordinate c), then the given rates.
+    for (const Column& c : columns) channels_.push_back(build_channel(c.pos));
+    for (const Column& c : columns) {
+        vel_.push_back(kNone), acc_.push_back(kNone);
+        if (!c.vel.empty()) {
+            check(c, c.vel, "velocity");
+            vel_.back() = channels_.size();
+            channels_.push_back(build_channel(c.vel));
+        }
+        if (!c.acc.empty()) {
+            check(c, c.acc, "acceleration");
+            acc_.back() = channels_.size();
+            channels_.push_back(build_channel(c.acc));
+        }
+    }
+}
+
+template <class T>
+std::vector<double> JointTrajectory<T>::build_channel(const std::vector<double>& y) const {
+    const std::size_t n = times_.size(), segs = n - 1;
+    std::vector<double> c(4 * segs, 0.0);
+    if (interp_ == Interp::linear || n == 2) {  // (a natural spline through two points is their line)
+        for (std::size_t k = 0; k < segs; ++k) {
+            c[4 * k] = y[k];
+            c[4 * k + 1] = (y[k + 1] - y[k]) / (times_[k + 1] - times_[k]);
+        }
+        return c;
+    }
+    // The natural cubic spline: second derivatives m_0 = m_{n−1} = 0 and, inside,
+    // h_{k−1} m_{k−1} + 2 (h_{k−1} + h_k) m_k + h_k m_{k+1} = 6 (d_k − d_{k−1}),
+    // d_k = (y_{k+1} − y_k) / h_k: a tridiagonal system, solved by the Thomas algorithm
+    // (diagonally dominant: no pivoting needed).
+    std::vector<double> h(segs), d(segs);
+    for (std::size_t k = 0; k < segs; ++k) {
+        h[k] = times_[k + 1] - times_[k];
+        d[k] = (y[k + 1] - y[k]) / h[k];
+    }
+    const std::size_t m_inner = n - 2;
+    std::vector<double> diag(m_inner), upper(m_inner), rhs(m_inner), m(n, 0.0);
+    for (std::size_t i = 0; i < m_inner; ++i) {  // row i is knot i + 1
+        diag[i] = 2 * (h[i] + h[i + 1]);
+        upper[i] = h[i + 1];
+        rhs[i] = 6 * (d[i + 1] - d[i]);
+    }
+    for (std::size_t i = 1; i < m_inner; ++i) {  // lower[i] = h[i]
+        const double w = h[i] / diag[i - 1];
+        diag[i] -= w * upper[i - 1];
+        rhs[i] -= w * rhs[i - 1];
+    }
+    for (std::size_t i = m_inner; i-- > 0;)
+        m[i + 1] = (rhs[i] - (i + 1 < m_inner ? upper[i] * m[i + 2] : 0.0)) / diag[i];
+    for (std::size_t k = 0; k < segs; ++k) {
+        c[4 * k] = y[k];
+        c[4 * k + 1] = d[k] - h[k] * (2 * m[k] + m[k + 1]) / 6;
+        c[4 * k + 2] = m[k] / 2;
+        c[4 * k + 3] = (m[k + 1] - m[k]) / (6 * h[k]);
+    }
+    return c;
+}
+
+template <class T>
+std::size_t JointTrajectory<T>::index(std::string_view name) const {
+    const auto it = std::find(names_.begin(), names_.end(), name);
+    if (it == names_.end())
+        throw std::invalid_argument((source_.empty() ? std::string("the joint table") : source_) + ": no column '" +
+                                    std::string(name) + "'");
+    return std::size_t(it - names_.begin());
+}
+
+template <class T>
+void JointTrajectory<T>::check_times(std::span<const double> times) const {
+    const std::string where = source_.empty() ? std::string("tframe::JointTrajectory::eval") : source_;
+    for (std::size_t i = 0; i < times.size(); ++i) {
+        const double t = times[i];
+        if (std::isnan(t)) throw std::out_of_range(where + ": time " + std::to_string(i) + " is NaN");
+        if (extrapolation_ == Extrapolation::none && !(t >= times_.front() && t <= times_.back()))
+            throw std::out_of_range(where + ": time " + number_text(t) + " (index " + std::to_string(i) +
+                                    ") is outside the joint table's time range [" + number_text(times_.front()) +
+                                    ", " + number_text(times_.back()) + "]");
+    }
+}
+
+template <class T>
+template <bool Rates>
+void JointTrajectory<T>::run(std::span<const double> times, std::size_t ncols, T* const* q, T* const* qd,
+                             T* const* qdd, const std::size_t* coords) const {
+    const std::size_t n = times_.size(), last = n - 2;
+    const double t0 = times_.front(), tn = times_.back();
+    std::size_t k = 0;  // the segment of the time before: sorted times find theirs at once
+    for (std::size_t i = 0; i < times.size(); ++i) {
+        const double t = times[i];
+        bool at_rest = false;
+        double s;
+        if (t >= times_[k] && t < times_[k + 1]) {
+        } else if (k < last && t >= times_[k + 1] && t < times_[k + 2]) {
+            ++k;
+        } else if (t < t0 || t >= tn) {
+            k = t < t0 ? 0 : last;
+            at_rest = extrapolation_ == Extrapolation::clamp && t != tn;
+        } else {
+            k = std::size_t(std::upper_bound(times_.begin(), times_.end(), t) - times_.begin()) - 1;
+        }
+        if (at_rest)
+            s = t < t0 ? 0.0 : tn - times_[k];
+        else
+            s = t - times_[k];
+        for (std::size_t j = 0; j < ncols; ++j) {
+            const std::size_t c = coords[j];
+            const double* p = channels_[c].data() + 4 * k;
+            const double pos = p[0] + s * (p[1] + s * (p[2] + s * p[3]));
+            q[j][i] = T(pos);
+            if constexpr (Rates) {
+                if (at_rest) {
+                    qd[j][i] = T(0), qdd[j][i] = T(0);
+                    continue;
+                }
+                double v, a;
+                if (vel_[c] == kNone) {
+                    v = p[1] + s * (2 * p[2] + 3 * s * p[3]);
+                    a = 2 * p[2] + 6 * s * p[3];
+                } else {
+                    const double* pv = channels_[vel_[c]].data() + 4 * k;
+                    v = pv[0] + s * (pv[1] + s * (pv[2] + s * pv[3]));
+                    a = pv[1] + s * (2 * pv[2] + 3 * s * pv[3]);
+                }
+                if (acc_[c] != kNone) {
+                    const double* pa = channels_[acc_[c]].data() + 4 * k;
+                    a = pa[0] + s * (pa[1] + s * (pa[2] + s * pa[3]));
+                }
+                qd[j][i] = T(v), qdd[j][i] = T(a);
+            }
+        }
+    }
+}
+
+template <class T>
+void JointTrajectory<T>::eval(std::span<const double> times, std::size_t c, std::span<T> q, std::span<T> qd,
+                              std::span<T> qdd) const {
+    if (c >= names_.size())
+        throw std::out_of_range("tframe::JointTrajectory::eval: coordinate " + std::to_string(c) + " of " +
+                                std::to_string(names_.size()));
+    for (const std::span<T>* x : {&q, &qd, &qdd})
+        if (!x->empty() && x->size() != times.size())
+            throw std::invalid_argument("tframe::JointTrajectory::eval: a span of " + std::to_string(x->size()) +
+                                        " values for " + std::to_string(times.size()) + " times");
+    check_times(times);
+    if (q.empty() && qd.empty() && qdd.empty()) return;
+    // Unwanted outputs go to a scratch column.
+    std::vector<T> scratch;
+    const auto ptr = [&](std::span<T> x) -> T* {
+        if (!x.empty()) return x.data();
+        if (scratch.empty()) scratch.resize(times.size());
+        return scratch.data();
+    };
+    T* qp = ptr(q);
+    T* qdp = ptr(qd);
+    T* qddp = ptr(qdd);
+    if (qd.empty() && qdd.empty())
+        run<false>(times, 1, &qp, nullptr, nullptr, &c);
+    else
+        run<true>(times, 1, &qp, &qdp, &qddp, &c);
+}
+
+template <class T>
+void JointTrajectory<T>::eval(std::span<const double> times, JointStates<T>& s,
+                              std::span<const std::size_t> column_of, bool rates) const {
+    if (s.samples() != times.size())
+        throw std::invalid_argument("tframe::JointTrajectory::eval: joint states of " + std::to_string(s.samples()) +
+                                    " samples for " + std::to_string(times.size()) + " times");
+    if (!column_of.empty() && column_of.size() != names_.size())
+        throw std::invalid_argument("tframe::JointTrajectory::eval: " + std::to_string(column_of.size()) +
+                                    " columns for " + std::to_string(names_.size()) + " coordinates");
+    check_times(times);
+    // A few coordinates at a time, so that the pointers stay on the stack.
+    constexpr std::size_t kAtOnce = 16;
+    T* q[kAtOnce];
+    T* qd[kAtOnce];
+    T* qdd[kAtOnce];
+    std::size_t coords[kAtOnce];
+    for (std::size_t c0 = 0; c0 < names_.size(); c0 += kAtOnce) {
+        const std::size_t m = std::min(kAtOnce, names_.size() - c0);
+        for (std::size_t j = 0; j < m; ++j) {
+            const std::size_t c = c0 + j;
+            const std::size_t col = column_of.empty() ? s.index(names_[c]) : column_of[c];
+            coords[j] = c;
+            q[j] = s.q(col).data(), qd[j] = s.qd(col).data(), qdd[j] = s.qdd(col).data();
+        }
+        if (rates)
+            run<true>(times, m, q, qd, qdd, coords);
+        else
+            run<false>(times, m, q, nullptr, nullptr, coords);
+    }
+}
+
+// ---- the CSV reader ----
+
+template <class T>
+JointTrajectory<T> JointTrajectory<T>::read_csv(const std::string& path, Interp interp, Extrapolation extrapolation) {
+    if (const std::string why = detail::not_a_regular_file(path); !why.empty())
+        throw std::runtime_error(path + ": " + why + ", not a joint table");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::runtime_error(path + ": cannot open the joint table");
+    return parse_csv(in, path, interp, extrapolation);
+}
+
+template <class T>
+JointTrajectory<T> JointTrajectory<T>::parse_csv(std::istream& in, const std::string& name, Interp interp,
+                                                 Extrapolation extrapolation) {
+    std::string line;
+    std::size_t line_no = 0;
+    const auto at = [&](std::size_t l) { return name + ":" + std::to_string(l); };
+    const auto next = [&]() -> bool {
+        while (std::getline(in, line)) {
+            ++line_no;
+            if (line_no == 1 && line.size() >= 3 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
+            const std::string_view v = trim(line);
+            if (v.empty() || v.front() == '#') continue;
+            return true;
+        }
+        return false;
+    };
+    const auto split = [](std::string_view s, std::vector<std::string_view>& out) {
+        out.clear();
+        std::size_t b = 0;
+        for (;;) {
+            const std::size_t e = s.find(',', b);
+            out.push_back(trim(s.substr(b, e == std::string_view::npos ? std::string_view::npos : e - b)));
+            if (e == std::string_view::npos) return;
+            b = e + 1;
+        }
+    };
+    if (!next()) throw std::runtime_error(name + ": no header line (expected 't,<joint>,...')");
+    std::vector<std::string_view> cells;
+    split(line, cells);
+    const std::size_t header_line = line_no;
+    if (cells.size() - 1 > 3 * kMaxJointTableColumns)
+        throw std::runtime_error(at(header_line) + ": " + std::to_string(cells.size()) + " columns (at most " +
+                                 std::to_string(3 * kMaxJointTableColumns + 1) + ")");
+    if (cells[0] != "t")
+        throw std::runtime_error(at(header_line) + ": the first column must be 't' (got '" +
+                                 detail::excerpt(cells[0]) + "')");
+    // What each column is: (coordinate, 0 pos / 1 vel / 2 acc).
+    std::vector<Column> columns;
+    std::map<std::string, std::size_t, std::less<>> coord_of;
+    std::vector<std::pair<std::size_t, int>> role(cells.size());
+    std::vector<std::string> header(cells.begin(), cells.end());
+    for (std::size_t k = 1; k < header.size(); ++k) {
+        std::string base = header[k];
+        int kind = 0;
+        for (const auto& [suffix, kd] : {std::pair<const char*, int>{".vel", 1}, {".acc", 2}})
+            if (base.size() > 4 && base.compare(base.size() - 4, 4, suffix) == 0) {
+                base.resize(base.size() - 4);
+                kind = kd;
+            }
+        if (base.empty())
+            throw std::runtime_error(at(header_line) + ": column " + std::to_string(k + 1) + " has no name");
+        if (base == "t") throw std::runtime_error(at(header_line) + ": the column 't' appears twice");
+        auto it = coord_of.find(base);
+        if (it == coord_of.end()) {
+            it = coord_of.emplace(base, columns.size()).first;
+            columns.push_back(Column{base, {}, {}, {}});
+        }
+        role[k] = {it->second, kind};
+        for (std::size_t j = 1; j < k; ++j)
+            if (role[j] == role[k])
+                throw std::runtime_error(at(header_line) + ": the column '" + detail::excerpt(header[k]) +
+                                         "' appears twice");
+    }
+    std::vector<bool> has(3 * columns.size(), false);
+    for (std::size_t k = 1; k < header.size(); ++k) has[3 * role[k].first + std::size_t(role[k].second)] = true;
+    for (std::size_t c = 0; c < columns.size(); ++c)
+        if (!has[3 * c])
+            throw std::runtime_error(at(header_line) + ": '" + detail::excerpt(columns[c].name) +
+                                     ".vel' or '.acc' without the position column '" +
+                                     detail::excerpt(columns[c].name) + "'");
+    if (columns.size() > kMaxJointTableColumns)
+        throw std::runtime_error(at(header_line) + ": " + std::to_string(columns.size()) + " joints (at most " +
+                                 std::to_string(kMaxJointTableColumns) + ")");
+    std::vector<double> times;
+    while (next()) {
+        split(line, cells);
+        if (cells.size() != header.size())
+            throw std::runtime_error(at(line_no) + ": " + std::to_string(cells.size()) + " values (the header has " +
+                                     std::to_string(header.size()) + " columns)");
+        if (times.size() >= kMaxJointTableRows)
+            throw std::runtime_error(at(line_no) + ": more than " + std::to_string(kMaxJointTableRows) + " rows");
+        for (std::size_t k = 0; k < cells.size(); ++k) {
+            double x = 0;
+            const auto r = detail::read_number(cells[k], x);
+            const std::string where = at(line_no) + ": column '" + detail::excerpt(header[k]) + "'";
+            if (r != detail::NumberText::number)
+                throw std::runtime_error(where + ": '" + detail::excerpt(cells[k]) + "' is not " +
+                                         detail::number_problem(r));
+            if (!std::isfinite(x)) throw std::runtime_error(where + ": a value that is not finite");
+            if (k == 0) {
+                if (!times.empty() && !(x > times.back()))
+                    throw std::runtime_error(where + ": time " + number_text(x) +
+                                             " is not greater than the one before (" + number_text(times.back()) +
+                                             ")");
+                times.push_back(x);
+                continue;
+            }
+            Column& col = columns[role[k].first];
+            (role[k].second == 0 ? col.pos : role[k].second == 1 ? col.vel : col.acc).push_back(x);
+        }
+    }
+    if (in.bad()) throw std::runtime_error(name + ": read error");
+    if (times.size() < 2)
+        throw std::runtime_error(name + ": " + std::to_string(times.size()) + " rows of joint values (at least 2)");
+    JointTrajectory j(std::move(times), std::move(columns), interp, extrapolation);
+    j.set_source(name);
+    return j;
+}
+
+template class JointTrajectory<float>;
+template class JointTrajectory<double>;
+
+}  // namespace tframe

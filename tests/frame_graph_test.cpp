@@ -1,0 +1,567 @@
+// The frame graph and joint tables: each rule of frame_graph.hpp and joint_trajectory.hpp.
+// Lookups are checked against an independent composition (the scalar algebra per time:
+// MovingFrame >> sample by sample, each joint's moving frame built from the robot's
+// description, each trajectory edge by Trajectory::at), joint tables against SciPy's
+// CubicSpline(bc_type="natural") (tests/data/graph/make_reference.py), rates against
+// finite differences, and every error rule.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "support/errors.hpp"
+#include "support/random.hpp"
+#include "tframe/frame_graph.hpp"
+
+namespace tframe::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A fresh folder for the files of one test.
+fs::path temp_dir(const std::string& name) {
+    const fs::path d = fs::temp_directory_path() / ("tframe_graph_" + name + "_" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+void write(const fs::path& p, const std::string& text) {
+    std::ofstream out(p, std::ios::binary);
+    out << text;
+}
+
+const std::string kRobots = TFRAME_ROBOT_DATA_DIR;
+const std::string kGraphData = TFRAME_GRAPH_DATA_DIR;
+
+template <class T>
+class JointTableTest : public ::testing::Test {};
+template <class T>
+class FrameGraphTest : public ::testing::Test {};
+using Scalars = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(JointTableTest, Scalars);
+TYPED_TEST_SUITE(FrameGraphTest, Scalars);
+
+template <class T>
+T tol(double d, double f) {
+    return T(std::is_same_v<T, float> ? f : d);
+}
+
+// ---------------------------------------------------------------------------------
+// Joint tables
+// ---------------------------------------------------------------------------------
+
+std::vector<std::vector<double>> read_table(const std::string& path) {
+    std::ifstream in(path);
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::vector<double>> rows;
+    while (std::getline(in, line)) {
+        std::vector<double> r;
+        std::stringstream s(line);
+        std::string cell;
+        while (std::getline(s, cell, ',')) r.push_back(std::stod(cell));
+        rows.push_back(r);
+    }
+    return rows;
+}
+
+TYPED_TEST(JointTableTest, CubicEqualsScipysNaturalSplineAndItsDerivatives) {
+    using T = TypeParam;
+    const auto j = JointTrajectory<T>::read_csv(kGraphData + "/joints.csv", Interp::cubic);
+    ASSERT_EQ(j.names(), (std::vector<std::string>{"a", "b", "c"}));
+    EXPECT_FALSE(j.has_velocity(0));
+    EXPECT_TRUE(j.has_velocity(2));
+    const auto ref = read_table(kGraphData + "/joints_ref.csv");
+    std::vector<double> t;
+    for (const auto& r : ref) t.push_back(r[0]);
+    double worst = 0;
+    for (std::size_t c = 0; c < 3; ++c) {
+        std::vector<T> q(t.size()), qd(t.size()), qdd(t.size());
+        j.eval(t, c, q, qd, qdd);
+        for (std::size_t i = 0; i < t.size(); ++i)
+            for (std::size_t k = 0; k < 3; ++k) {
+                const double got = double((k == 0 ? q : k == 1 ? qd : qdd)[i]), want = ref[i][1 + 3 * c + k];
+                worst = std::max(worst, std::abs(got - want) / (1 + std::abs(want)));
+                EXPECT_NEAR(got, want, tol<T>(1e-11, 2e-6) * (1 + std::abs(want)))
+                    << "coordinate " << c << " quantity " << k << " at t = " << t[i];
+            }
+    }
+    std::cout << "  worst relative difference to SciPy: " << worst << "\n";
+}
+
+TYPED_TEST(JointTableTest, LinearIsTheChordWithItsSlopeAndNoAcceleration) {
+    using T = TypeParam;
+    std::istringstream in("t,x\n0,1\n2,5\n3,2\n");
+    const auto j = JointTrajectory<T>::parse_csv(in, "lin.csv", Interp::linear);
+    const std::vector<double> t{0, 0.5, 2, 2.25, 3};
+    std::vector<T> q(5), qd(5), qdd(5);
+    j.eval(t, 0, q, qd, qdd);
+    const double wq[] = {1, 2, 5, 4.25, 2}, wqd[] = {2, 2, -3, -3, -3};
+    for (std::size_t i = 0; i < 5; ++i) {
+        EXPECT_NEAR(double(q[i]), wq[i], 1e-6) << i;
+        EXPECT_NEAR(double(qd[i]), wqd[i], 1e-6) << i;
+        EXPECT_EQ(qdd[i], T(0)) << i;
+    }
+}
+
+TYPED_TEST(JointTableTest, RatesMatchFiniteDifferencesOfThePositions) {
+    const auto j = JointTrajectory<double>::read_csv(kGraphData + "/joints.csv", Interp::cubic);
+    const long double h = 1e-5L;
+    for (double t = j.start_time() + 0.01; t < j.end_time() - 0.01; t += 0.0371) {
+        const std::vector<double> ts{double(t - h), t, double(t + h)};
+        std::vector<double> q(3), qd(3), qdd(3);
+        j.eval(ts, 0, q, qd, qdd);
+        EXPECT_NEAR(double((q[2] - q[0]) / (2 * h)), qd[1], 1e-6) << t;
+        EXPECT_NEAR(double((qd[2] - qd[0]) / (2 * h)), qdd[1], 1e-5) << t;
+    }
+    (void)sizeof(TypeParam);
+}
+
+TYPED_TEST(JointTableTest, ExtrapolationNoneClampExtend) {
+    using T = TypeParam;
+    std::istringstream in("t,x\n0,0\n1,1\n2,4\n");
+    auto j = JointTrajectory<T>::parse_csv(in, "ex.csv", Interp::cubic);
+    std::vector<T> q(1), qd(1), qdd(1);
+    const std::vector<double> late{2.5}, early{-1};
+    EXPECT_CONTAINS(error_of<std::out_of_range>([&] { j.eval(late, 0, q, qd, qdd); }),
+                    "ex.csv: time 2.5 (index 0) is outside the joint table's time range [0, 2]");
+    j.set_extrapolation(Extrapolation::clamp);
+    j.eval(late, 0, q, qd, qdd);
+    EXPECT_NEAR(double(q[0]), 4, 1e-6);
+    EXPECT_EQ(qd[0], T(0));
+    EXPECT_EQ(qdd[0], T(0));
+    j.set_extrapolation(Extrapolation::extend);
+    j.eval(early, 0, q, qd, qdd);  // the first segment's cubic continued: continuous at t_0
+    const std::vector<double> just_before{-1e-7};
+    std::vector<T> q0(1), qd0(1), qdd0(1);
+    j.eval(just_before, 0, q0, qd0, qdd0);
+    EXPECT_NEAR(double(q0[0]), 0, 1e-6);
+    EXPECT_NEAR(double(qdd0[0]), 0, 1e-5);  // natural: q''(t_0) = 0
+    EXPECT_NE(double(qdd[0]), 0);           // and a cubic, not a line, before it
+    std::istringstream lin("t,x\n0,0\n1,1\n2,4\n");
+    const auto l = JointTrajectory<T>::parse_csv(lin, "lin.csv", Interp::linear, Extrapolation::extend);
+    l.eval(late, 0, q, qd, qdd);
+    EXPECT_NEAR(double(q[0]), 5.5, 1e-5);  // constant velocity
+    EXPECT_NEAR(double(qd[0]), 3, 1e-5);
+    const std::vector<double> nan{std::nan("")};
+    EXPECT_CONTAINS(error_of<std::out_of_range>([&] { j.eval(nan, 0, q, qd, qdd); }), "is NaN");
+}
+
+TEST(JointTableErrors, EachNamesTheFileLineAndColumn) {
+    const auto err = [](const std::string& text) {
+        return error_of<std::runtime_error>([&] {
+            std::istringstream in(text);
+            (void)JointTrajectory<double>::parse_csv(in, "arm.csv");
+        });
+    };
+    EXPECT_EQ(err(""), "arm.csv: no header line (expected 't,<joint>,...')");
+    EXPECT_EQ(err("time,a\n0,1\n1,2\n"), "arm.csv:1: the first column must be 't' (got 'time')");
+    EXPECT_EQ(err("t,a,a\n0,1,1\n1,2,2\n"), "arm.csv:1: the column 'a' appears twice");
+    EXPECT_EQ(err("t,a.vel\n0,1\n1,2\n"), "arm.csv:1: 'a.vel' or '.acc' without the position column 'a'");
+    EXPECT_EQ(err("t,a\n0,1\n1,x\n"), "arm.csv:3: column 'a': 'x' is not a number");
+    EXPECT_EQ(err("t,a\n0,1\n1\n"), "arm.csv:3: 1 values (the header has 2 columns)");
+    EXPECT_EQ(err("t,a\n1,1\n0.5,2\n"), "arm.csv:3: column 't': time 0.5 is not greater than the one before (1)");
+    EXPECT_EQ(err("t,a\n0,inf\n1,2\n"), "arm.csv:2: column 'a': a value that is not finite");
+    EXPECT_EQ(err("t,a\n0,1\n"), "arm.csv: 1 rows of joint values (at least 2)");
+    EXPECT_EQ(err("t,a\n0,1e999\n1,2\n"), "arm.csv:2: column 'a': '1e999' is not within the range of a double");
+    // Comments, blank lines, CRLF and blanks around values are fine.
+    std::istringstream ok("# log\r\nt , a\r\n\r\n0, 1\r\n# pause\n1 ,2\n");
+    EXPECT_EQ(JointTrajectory<double>::parse_csv(ok, "ok.csv").size(), 2u);
+}
+
+// ---------------------------------------------------------------------------------
+// The graph: a mobile manipulator (world -> base by a cubic trajectory, a UR5 on it, a
+// wrist LiDAR, a second UR5 as "left/") and an independent reference.
+// ---------------------------------------------------------------------------------
+
+/// A smooth TUM trajectory of n poses over [0, 10].
+std::string tum_text(std::size_t n) {
+    std::string s = "# test base\n";
+    for (std::size_t i = 0; i < n; ++i) {
+        const double t = 10.0 * double(i) / double(n - 1);
+        const double yaw = 0.3 * t + 0.2 * std::sin(t), pitch = 0.05 * std::sin(2 * t);
+        const Quat<double> q = Quat<double>(Eigen::AngleAxisd(yaw, Vec3<double>::UnitZ())) *
+                               Quat<double>(Eigen::AngleAxisd(pitch, Vec3<double>::UnitY()));
+        char line[256];
+        std::snprintf(line, sizeof line, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", t, 2 * std::cos(0.4 * t),
+                      std::sin(0.3 * t), 0.1 * t, q.x(), q.y(), q.z(), q.w());
+        s += line;
+    }
+    return s;
+}
+
+/// A joint table of the UR5's six joints over [0, 10].
+std::string joints_text(std::size_t n, double phase) {
+    const char* names[] = {"shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
+                           "wrist_1_joint",      "wrist_2_joint",       "wrist_3_joint"};
+    std::string s = "t";
+    for (const char* j : names) s += std::string(",") + j;
+    s += "\n";
+    for (std::size_t i = 0; i < n; ++i) {
+        const double t = 10.0 * double(i) / double(n - 1);
+        char cell[64];
+        std::snprintf(cell, sizeof cell, "%.17g", t);
+        s += cell;
+        for (int k = 0; k < 6; ++k) {
+            std::snprintf(cell, sizeof cell, ",%.17g", std::sin(0.5 * t * (k + 1) + phase + k));
+            s += cell;
+        }
+        s += "\n";
+    }
+    return s;
+}
+
+const char* kGraphJson = R"({
+  "comment": "a mobile manipulator with a wrist LiDAR and a second arm",
+  "frames": [
+    {"name": "arm_mount", "parent": "base", "pos": [0.3, 0, 0.5], "rpy": [0, 0, 0.1]},
+    {"name": "wrist_bracket", "parent": "tool0", "pos": [0, 0.05, 0.02], "axis_angle": [1, 0, 0, 30]},
+    {"name": "lidar", "parent": "wrist_bracket", "pos": [0.01, 0, 0.07], "rpy": [0.1, 0.2, 0.3]},
+    {"name": "map", "parent": "world", "pos": [100, -50, 0], "rpy": [0, 0, 1.0]},
+    {"name": "left_mount", "parent": "base", "pos": [-0.3, 0.2, 0.5]}
+  ],
+  "robots": [
+    {"urdf": "ur5.urdf", "parent": "arm_mount", "joints": "arm.csv", "interp": "cubic"},
+    {"urdf": "ur5.urdf", "parent": "left_mount", "joints": "left.csv", "interp": "linear", "prefix": "left/",
+     "rpy": [0, 0, 3.14159]}
+  ],
+  "trajectories": [
+    {"tum": "odom.tum", "frame": "base", "parent": "world", "interp": "cubic"}
+  ],
+  "from": "lidar", "to": "world"
+})";
+
+fs::path write_graph(const std::string& name) {
+    const fs::path d = temp_dir(name);
+    write(d / "graph.json", kGraphJson);
+    fs::copy_file(kRobots + "/ur5.urdf", d / "ur5.urdf");
+    write(d / "arm.csv", joints_text(201, 0));
+    write(d / "left.csv", joints_text(101, 0.7));
+    write(d / "odom.tum", tum_text(101));
+    return d;
+}
+
+/// χ_{n,(parent of n)}(t) by the scalar algebra alone.
+template <class T>
+MovingFrame<T> reference_edge(const FrameGraph<T>& g, FrameId n, double t) {
+    const std::string& name = g.name(n);
+    switch (g.edge_kind(name)) {
+        case EdgeKind::root: return MovingFrame<T>();
+        case EdgeKind::fixed: return MovingFrame<T>(g.tree().edge(n));
+        case EdgeKind::trajectory: {
+            for (std::size_t i = 0; i < g.trajectory_count(); ++i)
+                if (name == g.trajectory_frame(i)) return g.trajectory(i).at(t);
+            ADD_FAILURE() << "no trajectory for " << name;
+            return MovingFrame<T>();
+        }
+        case EdgeKind::robot: break;
+    }
+    std::size_t r = 0;  // the robot whose prefix the name has (the longest)
+    for (std::size_t i = 0; i < g.robot_count(); ++i)
+        if (name.rfind(g.robot_prefix(i), 0) == 0 && g.robot_prefix(i).size() >= g.robot_prefix(r).size()) r = i;
+    const Robot<T>& robot = g.robot(r);
+    const JointTrajectory<T>& j = g.joints(r);
+    const FrameId l = robot.frame_id(name.substr(g.robot_prefix(r).size()));
+    const auto& e = robot.edge(l);
+    if (!e.moving) return MovingFrame<T>(e.origin);
+    // The joint's value from the table, one coordinate at a time.
+    const std::size_t c = j.index(e.joint);
+    T q, qd, qdd;
+    const std::vector<double> ts{t};
+    j.eval(ts, c, std::span<T>(&q, 1), std::span<T>(&qd, 1), std::span<T>(&qdd, 1));
+    const Vec3<T> n_ = e.axis;
+    MovingFrame<T> J;
+    if (e.type == JointType::prismatic) {
+        const Vec3<T> d = e.origin.rot() * n_;
+        J = MovingFrame<T>(e.origin.pos() + q * d, e.origin.rot(), qd * d, Vec3<T>::Zero(), qdd * d, Vec3<T>::Zero());
+    } else {
+        const Quat<T> turn(std::cos(q / 2), std::sin(q / 2) * n_.x(), std::sin(q / 2) * n_.y(), std::sin(q / 2) * n_.z());
+        J = MovingFrame<T>(e.origin.pos(), e.origin.rot() * turn, Vec3<T>::Zero(), qd * n_, Vec3<T>::Zero(), qdd * n_);
+    }
+    return e.has_tip ? MovingFrame<T>(e.tip) >> J : J;
+}
+
+/// χ_{a,(b)}(t): the path's edges composed one by one with the scalar MovingFrame algebra.
+template <class T>
+MovingFrame<T> reference_lookup(const FrameGraph<T>& g, const std::string& a, const std::string& b, double t) {
+    const FramePath p = g.tree().path(g.id(a), g.id(b));
+    MovingFrame<T> x;
+    for (const FrameId n : p.up) x = x >> reference_edge(g, n, t);
+    for (const FrameId n : p.down) x = x >> !reference_edge(g, n, t);
+    return x;
+}
+
+template <class T>
+void expect_close(const MovingFrame<T>& got, const MovingFrame<T>& want, double tol, const std::string& what) {
+    const auto near = [&](const Vec3<T>& x, const Vec3<T>& y, const char* q) {
+        EXPECT_LE(double((x - y).norm()), tol * (1 + double(y.norm()))) << what << " " << q << ": " << x.transpose()
+                                                                         << " vs " << y.transpose();
+    };
+    near(got.pos(), want.pos(), "position");
+    EXPECT_LE(double(std::min((got.rot().coeffs() - want.rot().coeffs()).norm(),
+                              (got.rot().coeffs() + want.rot().coeffs()).norm())),
+              tol)
+        << what << " rotation";
+    near(got.vel(), want.vel(), "velocity");
+    near(got.ang_vel_local(), want.ang_vel_local(), "angular velocity");
+    near(got.acc(), want.acc(), "acceleration");
+    near(got.ang_acc_local(), want.ang_acc_local(), "angular acceleration");
+}
+
+const std::vector<std::pair<std::string, std::string>> kPairs = {
+    {"lidar", "world"},          {"world", "lidar"},         {"lidar", "left/tool0"},
+    {"left/wrist_2_link", "lidar"}, {"wrist_2_link", "shoulder_link"}, {"shoulder_link", "wrist_3_link"},
+    {"lidar", "map"},            {"base", "world"},          {"world", "base"},
+    {"arm_mount", "world"},      {"lidar", "tool0"},         {"lidar", "lidar"},
+    {"tool0", "base_link"},      {"map", "world"},
+};
+
+TYPED_TEST(FrameGraphTest, LookupEqualsTheScalarCompositionTimeByTime) {
+    using T = TypeParam;
+    const fs::path d = write_graph(std::string("ref_") + (sizeof(T) == 4 ? "f" : "d"));
+    const auto g = FrameGraph<T>::load((d / "graph.json").string());
+    std::vector<double> times;
+    for (int i = 0; i <= 300; ++i) times.push_back(10.0 * std::pow(double(i) / 300, 1.3));
+    times.push_back(3.3), times.push_back(0.1);  // any order
+    for (const auto& [a, b] : kPairs) {
+        const MovingFrameBatch<T> m = g.lookup(a, b, times);
+        ASSERT_EQ(m.size(), times.size());
+        const FrameBatch<T> p = g.lookup_poses(a, b, times);
+        for (std::size_t i = 0; i < times.size(); i += 7) {
+            const MovingFrame<T> want = reference_lookup(g, a, b, times[i]);
+            const std::string what = a + " in " + b + " at t = " + std::to_string(times[i]) + " (" + g.describe(a, b) + ")";
+            expect_close(m.get(i), want, tol<T>(1e-9, 2e-3), what);
+            expect_close(MovingFrame<T>(p.get(i)), MovingFrame<T>(want.frame()), tol<T>(1e-9, 2e-3), what + " poses");
+        }
+    }
+}
+
+TYPED_TEST(FrameGraphTest, PlansFoldStaticRunsAndMergeRobotRuns) {
+    using T = TypeParam;
+    const fs::path d = write_graph(std::string("plan_") + (sizeof(T) == 4 ? "f" : "d"));
+    const auto g = FrameGraph<T>::load((d / "graph.json").string());
+    EXPECT_EQ(g.describe("lidar", "world"), "static >> robot(ur5: tool0 -> base_link) >> static >> trajectory(base)");
+    EXPECT_EQ(g.describe("world", "lidar"), "! trajectory(base) >> static >> robot(ur5: base_link -> tool0) >> static");
+    EXPECT_EQ(g.describe("wrist_2_link", "shoulder_link"), "robot(ur5: wrist_2_link -> shoulder_link)");
+    EXPECT_EQ(g.describe("lidar", "left/tool0"),
+              "static >> robot(ur5: tool0 -> base_link) >> static >> robot(left/ur5: base_link -> tool0)");
+    EXPECT_EQ(g.describe("map", "world"), "static");
+    EXPECT_EQ(g.describe("lidar", "lidar"), "identity");
+    EXPECT_EQ(g.edge_kind("base"), EdgeKind::trajectory);
+    EXPECT_EQ(g.edge_kind("base_link"), EdgeKind::fixed);
+    EXPECT_EQ(g.edge_kind("left/wrist_1_link"), EdgeKind::robot);
+    EXPECT_EQ(g.edge_kind("world"), EdgeKind::root);
+    EXPECT_EQ(g.parent("left/base_link"), "left_mount");
+    EXPECT_EQ(*g.default_from(), "lidar");
+    const auto f = g.frames();
+    EXPECT_NE(std::find(f.begin(), f.end(), "left/tool0"), f.end());
+    EXPECT_EQ(f.size(), 7u + 2 * 8u);  // world, base + 5 static; two UR5s of 8 links (the URDF's)
+}
+
+TYPED_TEST(FrameGraphTest, RatesMatchFiniteDifferencesOfThePoses) {
+    using T = TypeParam;
+    if constexpr (std::is_same_v<T, double>) {
+        const fs::path d = write_graph("fd");
+        const auto g = FrameGraph<double>::load((d / "graph.json").string());
+        const double h = 1e-5;
+        for (const auto& [a, b] : kPairs) {
+            for (double t = 0.517; t < 9.5; t += 1.13) {  // (not at a knot: left/ is linear)
+                const std::vector<double> ts{t - h, t, t + h};
+                const MovingFrameBatch<double> m = g.lookup(a, b, ts);
+                const MovingFrame<double> f0 = m.get(0), f1 = m.get(1), f2 = m.get(2);
+                const Vec3<double> v = (f2.pos() - f0.pos()) / (2 * h), acc = (f2.vel() - f0.vel()) / (2 * h);
+                EXPECT_LE((v - f1.vel()).norm(), 1e-5 * (1 + v.norm())) << a << " in " << b << " at " << t;
+                EXPECT_LE((acc - f1.acc()).norm(), 1e-4 * (1 + acc.norm())) << a << " in " << b << " at " << t;
+                // ω_par from the rotations: R(t+h) R(t−h)ᵀ ≈ Exp(2h ω_par).
+                const Eigen::AngleAxisd aa(f2.rot() * f0.rot().conjugate());
+                const Vec3<double> w = aa.axis() * aa.angle() / (2 * h);
+                EXPECT_LE((w - f1.ang_vel_parent()).norm(), 1e-5 * (1 + w.norm())) << a << " in " << b << " at " << t;
+                const Vec3<double> alpha = (f2.ang_vel_parent() - f0.ang_vel_parent()) / (2 * h);
+                EXPECT_LE((alpha - f1.ang_acc_parent()).norm(), 1e-4 * (1 + alpha.norm()))
+                    << a << " in " << b << " at " << t;
+            }
+        }
+    }
+}
+
+TYPED_TEST(FrameGraphTest, IntoExistingStorageAndAnySize) {
+    using T = TypeParam;
+    const fs::path d = write_graph(std::string("into_") + (sizeof(T) == 4 ? "f" : "d"));
+    const auto g = FrameGraph<T>::load((d / "graph.json").string());
+    for (const std::size_t n : {0u, 1u, 7u, 8u, 9u, 255u, 256u, 257u, 1000u}) {
+        std::vector<double> ts(n);
+        for (std::size_t i = 0; i < n; ++i) ts[i] = 10.0 * double(i) / double(std::max<std::size_t>(n, 2) - 1);
+        MovingFrameBatch<T> out(n);
+        const T* before = out.component(0);
+        g.lookup("lidar", "world", ts, out);
+        EXPECT_EQ(out.component(0), before) << n;
+        const MovingFrameBatch<T> fresh = g.lookup("lidar", "world", ts);
+        for (std::size_t i = 0; i < n; ++i) EXPECT_TRUE(approx_equal(out.get(i), fresh.get(i))) << i;
+        MovingFrameBatch<T> wrong(3);
+        g.lookup("lidar", "world", ts, wrong);
+        EXPECT_EQ(wrong.size(), n);
+        if (n > 0) {
+            EXPECT_TRUE(approx_equal(g.lookup("lidar", "world", ts[n / 2]), fresh.get(n / 2)));
+        }
+    }
+}
+
+TYPED_TEST(FrameGraphTest, ALongPathOfManyBatchesIsEvaluatedInParts) {
+    using T = TypeParam;
+    // 20 trajectories in a row, each a static frame apart: more operands than one chain holds.
+    FrameGraph<T> g;
+    RandomFrames<T> rnd;
+    std::vector<Frame<T>> poses;
+    for (int i = 0; i < 5; ++i) poses.push_back(rnd.frame(1));
+    const auto traj = std::make_shared<const Trajectory<T>>(std::vector<double>{0, 1, 2, 3, 4}, poses, Interp::cubic);
+    std::string parent = "f0";
+    for (int i = 1; i <= 20; ++i) {
+        std::string mid = std::to_string(i), f = mid;  // (not "m" + …: GCC 12's false -Wrestrict)
+        mid.insert(0, 1, 'm'), f.insert(0, 1, 'f');
+        g.add_trajectory(mid, parent, traj);
+        g.add_static(f, mid, rnd.frame(1));
+        parent = f;
+    }
+    const std::vector<double> ts{0.5, 1.7, 3.9};
+    const MovingFrameBatch<T> m = g.lookup("f20", "f0", ts);
+    for (std::size_t i = 0; i < ts.size(); ++i)
+        expect_close(m.get(i), reference_lookup(g, "f20", "f0", ts[i]), tol<T>(1e-8, 5e-2), "f20 in f0");
+    const MovingFrameBatch<T> back = g.lookup("f0", "f20", ts);
+    for (std::size_t i = 0; i < ts.size(); ++i)
+        expect_close(back.get(i), reference_lookup(g, "f0", "f20", ts[i]), tol<T>(1e-8, 5e-2), "f0 in f20");
+}
+
+// ---------------------------------------------------------------------------------
+// Errors
+// ---------------------------------------------------------------------------------
+
+TEST(FrameGraphErrors, BuildingByHand) {
+    FrameGraph<double> g("rig");
+    g.add_static("a", "world", Frame<double>());
+    EXPECT_EQ(error_of<FrameGraphError>([&] { g.add_static("a", "other", Frame<double>()); }),
+              "rig: frame 'a' is defined twice (its parent is already 'world')");
+    EXPECT_EQ(error_of<FrameGraphError>([&] { g.add_static("world", "a", Frame<double>()); }),
+              "rig: frame 'world' with parent 'a' closes a cycle: 'world' -> 'a' -> 'world'");
+    EXPECT_EQ(error_of<FrameGraphError>([&] { (void)g.lookup("nope", "world", 0.0); }),
+              "rig: no frame 'nope' in the frame graph");
+    g.add_static("b", "elsewhere", Frame<double>());
+    EXPECT_CONTAINS(error_of<FrameGraphError>([&] { (void)g.lookup("a", "b", 0.0); }),
+                    "does not connect 'a' to 'b'");
+    auto robot = std::make_shared<const Robot<double>>(load_urdf<double>(kRobots + "/ur5.urdf"));
+    std::istringstream five("t,shoulder_pan_joint,shoulder_lift_joint,elbow_joint,wrist_1_joint,wrist_2_joint\n0,0,0,0,0,0\n1,0,0,0,0,0\n");
+    auto missing = std::make_shared<const JointTrajectory<double>>(JointTrajectory<double>::parse_csv(five, "five.csv"));
+    EXPECT_CONTAINS(error_of<FrameGraphError>([&] { g.add_robot(robot, "a", missing); }),
+                    "rig: five.csv: no column for the joint 'wrist_3_joint' of the robot");
+    std::istringstream extra(
+        "t,shoulder_pan_joint,shoulder_lift_joint,elbow_joint,wrist_1_joint,wrist_2_joint,wrist_3_joint,gripper\n"
+        "0,0,0,0,0,0,0,0\n1,0,0,0,0,0,0,0\n");
+    auto extra_j = std::make_shared<const JointTrajectory<double>>(JointTrajectory<double>::parse_csv(extra, "x.csv"));
+    EXPECT_CONTAINS(error_of<FrameGraphError>([&] { g.add_robot(robot, "a", extra_j); }),
+                    "rig: x.csv: the column 'gripper' is not a moving joint of the robot");
+    std::istringstream six_ok(
+        "t,shoulder_pan_joint,shoulder_lift_joint,elbow_joint,wrist_1_joint,wrist_2_joint,wrist_3_joint\n"
+        "0,0,0,0,0,0,0\n1,0,0,0,0,0,0\n");
+    auto j = std::make_shared<const JointTrajectory<double>>(JointTrajectory<double>::parse_csv(six_ok, "six.csv"));
+    g.add_robot(robot, "a", j);
+    const std::size_t before = g.size();
+    // The same robot again without a prefix: its links clash; the graph is left as it was.
+    EXPECT_CONTAINS(error_of<FrameGraphError>([&] { g.add_robot(robot, "b", j); }),
+                    "frame 'base_link' is defined twice (its parent is already 'a') (adding the robot 'ur5'");
+    EXPECT_EQ(g.size(), before);
+    g.add_robot(robot, "b", j, Frame<double>(), "two/");
+    EXPECT_EQ(*g.parent("two/base_link"), "b");
+}
+
+TEST(FrameGraphErrors, ACycleThroughARobot) {
+    FrameGraph<double> g("rig");
+    g.add_static("world", "wrist_3_link", Frame<double>());
+    auto robot = std::make_shared<const Robot<double>>(load_urdf<double>(kRobots + "/ur5.urdf"));
+    std::istringstream six(
+        "t,shoulder_pan_joint,shoulder_lift_joint,elbow_joint,wrist_1_joint,wrist_2_joint,wrist_3_joint\n"
+        "0,0,0,0,0,0,0\n1,0,0,0,0,0,0\n");
+    auto j = std::make_shared<const JointTrajectory<double>>(JointTrajectory<double>::parse_csv(six, "six.csv"));
+    EXPECT_CONTAINS(error_of<FrameGraphError>([&] { g.add_robot(robot, "world", j); }), "closes a cycle");
+}
+
+TEST(FrameGraphErrors, TimesOutsideAnEdgeNameTheFrameAndTheFile) {
+    const fs::path d = write_graph("times");
+    const auto g = FrameGraph<double>::load((d / "graph.json").string());
+    const std::vector<double> late{11};
+    const std::string msg = error_of<std::out_of_range>([&] { (void)g.lookup("lidar", "world", late); });
+    EXPECT_CONTAINS(msg, "graph.json: ");
+    EXPECT_CONTAINS(msg, "outside");
+    const std::string arm = error_of<std::out_of_range>([&] { (void)g.lookup("lidar", "base", late); });
+    EXPECT_CONTAINS(arm, "arm.csv: time 11 (index 0) is outside the joint table's time range [0, 10]");
+    const std::string traj = error_of<std::out_of_range>([&] { (void)g.lookup("base", "world", late); });
+    EXPECT_CONTAINS(traj, "the trajectory of frame 'base'");
+}
+
+TEST(FrameGraphErrors, TheFile) {
+    const fs::path d = write_graph("file");
+    const auto err = [&](const std::string& json) {
+        write(d / "bad.json", json);
+        return error_of<FrameTreeError>([&] { (void)FrameGraph<double>::load((d / "bad.json").string()); });
+    };
+    const std::string bad = (d / "bad.json").string();
+    EXPECT_EQ(err(R"({"robots": [{"urdf": "ur5.urdf", "parent": "x", "joints": "arm.csv", "speed": 1}]})"),
+              bad + ": robots[0]: unknown key 'speed' (expected \"urdf\", \"parent\", \"joints\", \"interp\", "
+                    "\"extrapolation\", \"prefix\", \"pos\", \"rot\", \"rpy\", \"axis_angle\", \"comment\")");
+    EXPECT_EQ(err(R"({"robots": [{"urdf": "ur5.urdf", "parent": "x"}]})"),
+              bad + ": robots[0]: expected \"joints\" (a string)");
+    EXPECT_EQ(err(R"({"robots": [{"urdf": "ur5.urdf", "parent": "x", "joints": "arm.csv", "interp": "quintic"}]})"),
+              bad + ": robots[0]: \"interp\" is 'quintic' (expected \"linear\" or \"cubic\")");
+    EXPECT_EQ(err(R"({"trajectories": [{"tum": "odom.tum", "frame": "b", "parent": "w", "extrapolation": "far"}]})"),
+              bad + ": trajectories[0]: \"extrapolation\" is 'far' (expected \"none\", \"clamp\" or \"extend\")");
+    EXPECT_EQ(err(R"({"trajectories": {"tum": "odom.tum"}})"), bad + ": \"trajectories\" must be an array of objects");
+    EXPECT_EQ(err(R"({"trajectories": [{"tum": "none.tum", "frame": "b", "parent": "w"}]})"),
+              bad + ": trajectories[0]: cannot open a TUM trajectory " + (d / "none.tum").string());
+    EXPECT_CONTAINS(err(R"({"trajectories": [{"tum": "arm.csv", "frame": "b", "parent": "w"}]})"),
+                    bad + ": trajectories[0] (" + (d / "arm.csv").string() + "): ");
+    EXPECT_CONTAINS(err(R"({"frames": [{"name": "base", "parent": "world"}],
+                            "trajectories": [{"tum": "odom.tum", "frame": "base", "parent": "world"}]})"),
+                    bad + ": trajectories[0] (" + (d / "odom.tum").string() +
+                        "): frame 'base' is defined twice (its parent is already 'world')");
+    EXPECT_CONTAINS(err(R"({"robots": [{"urdf": "odom.tum", "parent": "x", "joints": "arm.csv"}]})"),
+                    bad + ": robots[0]: ");
+    EXPECT_CONTAINS(err(R"({"robots": [{"urdf": "ur5.urdf", "parent": "x", "joints": "left.csv", "prefix": "l/"},
+                                       {"urdf": "ur5.urdf", "parent": "l/tool0", "joints": "arm.csv", "prefix": "l/"}]})"),
+                    bad + ": robots[1]: frame 'l/base_link' is defined twice (its parent is already 'x')");
+    EXPECT_CONTAINS(err(R"({"frames": [{"name": "a", "parent": "b"}], "robots": [], "extra": 1})"),
+                    "unknown key 'extra'");
+    // A plain chain file is a graph file; a chain file holds no robots.
+    EXPECT_EQ(FrameGraph<double>::load(TFRAME_DATA_DIR "/scanner_chain.json").robot_count(), 0u);
+    EXPECT_CONTAINS(error_of<FrameTreeError>([] { (void)parse_chain(R"({"frames": [], "robots": []})", "c.json"); }),
+                    "c.json: unknown key 'robots'");
+}
+
+TYPED_TEST(FrameGraphTest, APlainChainFileLooksUpAsItsTreeResolves) {
+    using T = TypeParam;
+    const auto g = FrameGraph<T>::load(TFRAME_DATA_DIR "/scanner_chain.json");
+    const ChainFile c = load_chain(TFRAME_DATA_DIR "/scanner_chain.json");
+    const Frame<double> want = c.tree.resolve(*c.from, *c.to).value();
+    const MovingFrame<T> got = g.lookup(*c.from, *c.to, 0.0);
+    expect_close(got, MovingFrame<T>(want.template cast<T>()), tol<T>(1e-12, 1e-5), "chain");
+}
+
+TYPED_TEST(FrameGraphTest, FromSourcesRebuildsTheSameGraph) {
+    using T = TypeParam;
+    const fs::path d = write_graph(std::string("src_") + (sizeof(T) == 4 ? "f" : "d"));
+    const auto g = FrameGraph<T>::load((d / "graph.json").string());
+    GraphSources s = g.sources();
+    EXPECT_EQ(s.files.size(), 4u);
+    fs::remove_all(d);  // the texts are all it needs
+    const auto h = FrameGraph<T>::from_sources(s);
+    EXPECT_EQ(h.frames(), g.frames());
+    const std::vector<double> ts{0.25, 5, 9.75};
+    const MovingFrameBatch<T> a = g.lookup("lidar", "left/tool0", ts), b = h.lookup("lidar", "left/tool0", ts);
+    for (std::size_t i = 0; i < ts.size(); ++i) EXPECT_TRUE(approx_equal(a.get(i), b.get(i), T(0)));
+}
+
+}  // namespace
+}  // namespace tframe::test
