@@ -16,7 +16,7 @@ PACKAGES := cmake g++ make libeigen3-dev libxsimd-dev libtbb-dev libgtest-dev li
             pybind11-dev python3-dev python3-numpy python3-pytest python3-dask python3-distributed \
             liburdfdom-dev liborocos-kdl-dev python3-scipy python3-matplotlib
 # What `make bench` adds: the peers measured beside tframe and Google Benchmark's tools.
-BENCH_PACKAGES := libpcl-dev libopen3d-dev python3-matplotlib libbenchmark-tools
+BENCH_PACKAGES := libpcl-dev libopen3d-dev python3-matplotlib libbenchmark-tools libtf2-dev
 # A run of the whole suite, about 5 minutes here: each row at least 0.05 s (the paired
 # rows fix their own rounds). Override: make bench BENCH_ARGS=--benchmark_filter=^pair/
 BENCH_ARGS ?= --benchmark_min_time=0.05
@@ -42,6 +42,10 @@ demo: build
 	$(BUILD_DIR)/src/tframe info $(BUILD_DIR)/bunny_in_world.ply
 	@echo
 	$(BUILD_DIR)/examples/deskew_scan
+	@echo
+	@echo "A mobile manipulator's wrist LiDAR in the world, with its velocity (docs/frame_graph.md):"
+	$(BUILD_DIR)/src/tframe lookup examples/data/manipulator.json --frame lidar --base world \
+	    --at examples/data/lidar_times.csv --quiet | cut -d, -f1-4,9-11
 
 # A test that hangs (a FIFO read, say) is stopped after 15 minutes (the longest takes
 # about 2, under qemu); tests/CMakeLists.txt gives the fuzzers and corpora their own.

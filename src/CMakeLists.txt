@@ -54,7 +54,7 @@ set_target_properties(tframe PROPERTIES POSITION_INDEPENDENT_CODE ON)
 tframe_warnings(tframe)
 
 # The command-line tool (point-cloud files).
-add_executable(tframe_cli cli/main.cpp cli/fk.cpp cli/trajectory.cpp cli/deskew.cpp)
+add_executable(tframe_cli cli/main.cpp cli/fk.cpp cli/trajectory.cpp cli/lookup.cpp cli/deskew.cpp)
 set_target_properties(tframe_cli PROPERTIES OUTPUT_NAME tframe)
 target_link_libraries(tframe_cli PRIVATE tframe TBB::tbb)
 tframe_warnings(tframe_cli)

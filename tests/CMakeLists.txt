@@ -286,3 +286,11 @@ target_compile_definitions(tframe_frame_graph_tests PRIVATE
   TFRAME_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
 tframe_warnings(tframe_frame_graph_tests)
 gtest_discover_tests(tframe_frame_graph_tests DISCOVERY_TIMEOUT 60)
+add_executable(tframe_graph_cli_tests graph_cli_test.cpp)
+target_include_directories(tframe_graph_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tframe_graph_cli_tests PRIVATE tframe::tframe GTest::gtest_main)
+target_compile_definitions(tframe_graph_cli_tests PRIVATE TFRAME_CLI="$<TARGET_FILE:tframe_cli>"
+  TFRAME_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
+add_dependencies(tframe_graph_cli_tests tframe_cli)
+tframe_warnings(tframe_graph_cli_tests)
+gtest_discover_tests(tframe_graph_cli_tests DISCOVERY_TIMEOUT 60)

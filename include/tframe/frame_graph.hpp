@@ -184,6 +184,10 @@ public:
     /// One time.
     MovingFrame<T> lookup(std::string_view frame, std::string_view base, double t) const;
 
+    /// The times a lookup of χ_{frame,(base)} answers: the intersection of the time ranges
+    /// of its edges whose extrapolation is none ([−∞, ∞] when there are none).
+    std::pair<double, double> time_range(std::string_view frame, std::string_view base) const;
+
     /// How a lookup is composed (for tests and tools): its pieces in order, e.g.
     /// "trajectory(base) >> static(2) >> robot(ur5: wrist_3_link -> base_link) ...".
     std::string describe(std::string_view frame, std::string_view base) const;

@@ -16,6 +16,8 @@ namespace tframe::cli {
 int fk_command(int argc, char** argv);
 /// tframe trajectory POSES.tum --at TIMES.csv [...] (src/cli/trajectory.cpp)
 int trajectory_command(int argc, char** argv);
+/// tframe lookup GRAPH.json --frame A --base B --at TIMES.csv [...] (src/cli/lookup.cpp)
+int lookup_command(int argc, char** argv);
 /// tframe deskew IN.ply OUT.ply --trajectory POSES.tum [...] (src/cli/deskew.cpp)
 int deskew_command(int argc, char** argv);
 
@@ -23,6 +25,7 @@ int deskew_command(int argc, char** argv);
 extern const char* const kFkUsage;
 extern const char* const kTrajectoryUsage;
 extern const char* const kDeskewUsage;
+extern const char* const kLookupUsage;
 
 /// Runs a command's body and returns its exit code. What it throws ends as one line on
 /// stderr, "tframe: " and the message: a UsageError returns 2 and prints `usage` after

@@ -64,7 +64,7 @@ const std::string kUsage =
     std::string("  tframe info IN.ply\n"
                 "  tframe transform IN.ply OUT.ply [--pos x,y,z] [--rot w,x,y,z | --rpy roll,pitch,yaw | --axis-angle x,y,z,deg]\n"
                 "  tframe transform IN.ply OUT.ply --chain CHAIN.json [--from FRAME] [--to FRAME]\n") +
-    tframe::cli::kFkUsage + tframe::cli::kTrajectoryUsage + tframe::cli::kDeskewUsage +
+    tframe::cli::kFkUsage + tframe::cli::kTrajectoryUsage + tframe::cli::kLookupUsage + tframe::cli::kDeskewUsage +
     "options: --ascii (write ascii; default binary_little_endian), --threads N, --chunk N (at most N vertices\n"
     "         per chunk; a chunk holds at most 256 KiB of values either way), --quiet (no progress bar)\n"
     "Angles: --rpy in radians, R = Rz(yaw) Ry(pitch) Rx(roll); --axis-angle in degrees.\n";
@@ -385,6 +385,7 @@ int main(int argc, char** argv) {
         }
         if (cmd == "fk") return tframe::cli::fk_command(argc, argv);
         if (cmd == "trajectory") return tframe::cli::trajectory_command(argc, argv);
+        if (cmd == "lookup") return tframe::cli::lookup_command(argc, argv);
         if (cmd == "deskew") return tframe::cli::deskew_command(argc, argv);
         const ParsedArgs o =
             tframe::cli::parse_args(argc, argv, {"--pos", "--rot", "--rpy", "--axis-angle", "--chain", "--from", "--to",

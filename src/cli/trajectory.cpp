@@ -21,6 +21,7 @@
 #include "src/input_file.hpp"
 #include "commands.hpp"
 #include "options.hpp"
+#include "pose_rows.hpp"
 #include "progress.hpp"
 #include "text_output.hpp"
 #include "tframe/detail/messages.hpp"
@@ -35,121 +36,29 @@ const char* const kTrajectoryUsage =
 
 namespace {
 
-/// The times of a CSV file with the header `t` (blank lines skipped), a chunk at a time,
-/// each with its line number.
-class TimesReader {
-public:
-    explicit TimesReader(const std::string& path) : path_(path), in_(open(path)) {
-        if (!in_) throw std::runtime_error(path + ": cannot open the times file");
-        in_.seekg(0, std::ios::end);
-        size_ = std::uint64_t(std::max<std::streamoff>(in_.tellg(), 0));
-        in_.seekg(0);
-        std::string v;
-        if (!next_value(v)) throw std::runtime_error(path + ": no header line 't'");
-        drop_utf8_bom(v);
-        if (v != "t") throw std::runtime_error(at() + ": expected the header 't', got '" + detail::excerpt(v) + "'");
-    }
-    /// Up to `max` times into t (and their lines); false at the end of the file.
-    bool read(std::vector<double>& t, std::vector<std::uint64_t>& lines, std::size_t max) {
-        t.clear(), lines.clear();
-        std::string v;
-        while (t.size() < max && next_value(v)) {
-            double x = 0;
-            if (const auto read = detail::read_number(v, x); read != detail::NumberText::number)
-                throw std::runtime_error(at() + ": '" + detail::excerpt(v) + "' is not " + detail::number_problem(read));
-            if (!std::isfinite(x)) throw std::runtime_error(at() + ": time " + detail::excerpt(v) + " is not finite");
-            t.push_back(x), lines.push_back(line_);
-        }
-        if (in_.bad()) throw std::runtime_error(path_ + ": read error");
-        return !t.empty();
-    }
-    std::uint64_t size() const { return size_; }
-    std::uint64_t position() {
-        const auto p = in_.tellg();
-        return p < 0 ? size_ : std::uint64_t(p);
-    }
-    std::string at() const { return at(line_); }
-    std::string at(std::uint64_t line) const { return path_ + ":" + std::to_string(line); }
-
-private:
-    static std::ifstream open(const std::string& path) {
-        if (const std::string why = detail::not_a_regular_file(path); !why.empty())
-            throw std::runtime_error(path + ": " + why + ", not a times file");
-        return std::ifstream(path, std::ios::binary);
-    }
-    /// The next non-blank line, trimmed.
-    bool next_value(std::string& v) {
-        while (std::getline(in_, line_text_)) {
-            ++line_;
-            const auto b = line_text_.find_first_not_of(" \t\r"), e = line_text_.find_last_not_of(" \t\r");
-            if (b == std::string::npos) continue;
-            v.assign(line_text_, b, e - b + 1);
-            return true;
-        }
-        return false;
-    }
-    std::string path_;
-    std::ifstream in_;
-    std::string line_text_;
-    std::uint64_t line_ = 0, size_ = 0;
-};
-
-/// The quantity that column k (of the 20, after t) belongs to.
-constexpr const char* quantity_of(int k) {
-    return k < 4 ? "position" : k < 8 ? "rotation" : k < 11 ? "velocity" : k < 14 ? "angular velocity"
-                              : k < 17 ? "acceleration" : "angular acceleration";
-}
-
 /// Streams the times through the trajectory, a chunk at a time, into the sink.
 template <class T>
 void write_rows(const Trajectory<T>& traj, TimesReader& times, TextSink& sink, Progress& progress) {
-    constexpr std::size_t kRows = 1 << 14;
-    sink.write("t,px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,ax,ay,az,alphax,alphay,alphaz\n");
-    std::vector<double> part;
-    std::vector<std::uint64_t> lines;
-    std::string text;
-    MovingFrameBatch<T> m;
-    while (times.read(part, lines, kRows)) {
-        try {
-            traj.check_times(part);
-        } catch (const std::out_of_range&) {  // the first bad time, by its line
-            for (std::size_t i = 0; i < part.size(); ++i)
-                if (!(part[i] >= traj.start_time() && part[i] <= traj.end_time())) {
-                    std::string msg = times.at(lines[i]) + ": time ";
-                    put_number(msg, part[i]);
-                    msg += " is outside the trajectory's time range [";
-                    put_number(msg, traj.start_time());
-                    msg += ", ";
-                    put_number(msg, traj.end_time());
-                    throw std::runtime_error(msg + "]");
-                }
-            throw;
-        }
-        traj.eval(part, m);
-        text.clear();
-        for (std::size_t i = 0; i < part.size(); ++i) {
-            const MovingFrame<T> f = m.get(i);
-            const Vec3<T> w = f.ang_vel_parent(), a = f.ang_acc_parent();
-            const double row[20] = {part[i],      f.pos().x(),  f.pos().y(),  f.pos().z(),  f.rot().w(),
-                                    f.rot().x(),  f.rot().y(),  f.rot().z(),  f.vel().x(),  f.vel().y(),
-                                    f.vel().z(),  w.x(),        w.y(),        w.z(),        f.acc().x(),
-                                    f.acc().y(),  f.acc().z(),  a.x(),        a.y(),        a.z()};
-            for (int k = 1; k < 20; ++k)
-                if (!std::isfinite(row[k]))  // finite poses, times in range: the rates overflow T
-                {
-                    std::string msg = times.at(lines[i]) + ": the " + quantity_of(k) + " at t = ";
-                    put_number(msg, part[i]);
-                    throw std::runtime_error(msg + " overflows a " + detail::scalar_name<T>());
-                }
-            for (int k = 0; k < 20; ++k) {
-                put_number(text, row[k]);
-                text.push_back(k == 19 ? '\n' : ',');
+    write_pose_rows<T>(
+        times, sink, progress,
+        [&](const std::vector<double>& part, const std::vector<std::uint64_t>& lines) {
+            try {
+                traj.check_times(part);
+            } catch (const std::out_of_range&) {  // the first bad time, by its line
+                for (std::size_t i = 0; i < part.size(); ++i)
+                    if (!(part[i] >= traj.start_time() && part[i] <= traj.end_time())) {
+                        std::string msg = times.at(lines[i]) + ": time ";
+                        put_number(msg, part[i]);
+                        msg += " is outside the trajectory's time range [";
+                        put_number(msg, traj.start_time());
+                        msg += ", ";
+                        put_number(msg, traj.end_time());
+                        throw std::runtime_error(msg + "]");
+                    }
+                throw;
             }
-        }
-        sink.write(text);
-        progress.update(times.position());
-    }
-    progress.update(times.size());
+        },
+        [&](const std::vector<double>& part, MovingFrameBatch<T>& m) { traj.eval(part, m); });
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -54,8 +55,8 @@ struct Workspace {
     std::vector<std::unique_ptr<MovingFrameBatch<T>>> moving;
     std::vector<std::unique_ptr<FrameBatch<T>>> poses;
     std::vector<std::unique_ptr<JointStates<T>>> states;
-    MovingFrameBatch<T> partial_moving[2];
-    FrameBatch<T> partial_poses[2];
+    std::vector<std::unique_ptr<MovingFrameBatch<T>>> partial_moving;
+    std::vector<std::unique_ptr<FrameBatch<T>>> partial_poses;
 
     template <class B>
     static B& slot(std::vector<std::unique_ptr<B>>& v, std::size_t k, std::size_t n) {
@@ -300,6 +301,24 @@ std::string FrameGraph<T>::describe(std::string_view frame, std::string_view bas
     return out.empty() ? "identity" : out;
 }
 
+template <class T>
+std::pair<double, double> FrameGraph<T>::time_range(std::string_view frame, std::string_view base) const {
+    const auto p = plan(id(frame), id(base));
+    std::pair<double, double> r{-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+    for (const auto& x : p->pieces) {
+        if (x.kind == Plan::Piece::trajectory) {
+            const Trajectory<T>& t = *trajectories_[x.source].traj;
+            if (t.extrapolation() == Extrapolation::none)
+                r = {std::max(r.first, t.start_time()), std::min(r.second, t.end_time())};
+        } else if (x.kind == Plan::Piece::robot) {
+            const JointTrajectory<T>& j = *robots_[x.source].joints;
+            if (j.extrapolation() == Extrapolation::none)
+                r = {std::max(r.first, j.start_time()), std::min(r.second, j.end_time())};
+        }
+    }
+    return r;
+}
+
 // ---- running a plan ----
 
 template <class T>
@@ -319,77 +338,90 @@ void FrameGraph<T>::run(const Plan& p, std::span<const double> times, Out& out) 
         }
         return;
     }
-    Workspace<T>& ws = workspace<T>();
-    const bool direct = p.pieces.size() == 1 && !p.pieces[0].inverted && (Moving || p.pieces[0].kind != Piece::robot);
-    // Each batch piece, evaluated at the times.
-    const auto evaluate = [&](const Piece& x, std::size_t k, auto& into) {
-        const std::string& frame_name = x.kind == Piece::trajectory ? tree_.name(trajectories_[x.source].node)
-                                                                     : tree_.name(p.from);
+    // Every edge's times first (before anything is written), naming the frame and the file.
+    for (const Piece& x : p.pieces) {
+        if (x.kind == Piece::fixed) continue;
         try {
-            using B = std::decay_t<decltype(into)>;
-            if (x.kind == Piece::trajectory) {
-                const Trajectory<T>& tr = *trajectories_[x.source].traj;
-                if constexpr (std::is_same_v<B, MovingFrameBatch<T>>)
-                    tr.eval(times, into);
-                else
-                    tr.eval_poses(times, into);
-            } else {
-                const RobotEdge& re = robots_[x.source];
-                JointStates<T>& s = ws.states_for(k, *re.robot, n);
-                re.joints->eval(times, s, re.column_of, Moving);
-                if constexpr (std::is_same_v<B, MovingFrameBatch<T>>)
-                    re.robot->forward(s, x.from_link, x.to_link, into);
-            }
+            if (x.kind == Piece::trajectory)
+                trajectories_[x.source].traj->check_times(times);
+            else
+                robots_[x.source].joints->check_times(times);
         } catch (const std::out_of_range& e) {
             const std::string what = x.kind == Piece::trajectory
-                                         ? "the trajectory of frame '" + frame_name + "'"
+                                         ? "the trajectory of frame '" + tree_.name(trajectories_[x.source].node) + "'"
                                          : "the joints of '" + robots_[x.source].prefix + x.from_link + "'";
             throw std::out_of_range((source().empty() ? std::string() : source() + ": ") + what + ": " + e.what());
         }
+    }
+    Workspace<T>& ws = workspace<T>();
+    // Each batch piece at the times ts (a chunk), into its slot (a container of ts.size()).
+    const auto evaluate = [&](const Piece& x, std::size_t slot, std::span<const double> ts, auto& into) {
+        using B = std::decay_t<decltype(into)>;
+        if (x.kind == Piece::trajectory) {
+            const Trajectory<T>& tr = *trajectories_[x.source].traj;
+            if constexpr (std::is_same_v<B, MovingFrameBatch<T>>)
+                tr.eval(ts, into);
+            else
+                tr.eval_poses(ts, into);
+        } else {
+            const RobotEdge& re = robots_[x.source];
+            JointStates<T>& s = ws.states_for(slot, *re.robot, ts.size());
+            re.joints->eval(ts, s, re.column_of, Moving);
+            if constexpr (std::is_same_v<B, MovingFrameBatch<T>>) re.robot->forward(s, x.from_link, x.to_link, into);
+        }
     };
-    if (direct) {
-        evaluate(p.pieces[0], 0, out);
+    if (p.pieces.size() == 1 && !p.pieces[0].inverted && (Moving || p.pieces[0].kind != Piece::robot)) {
+        evaluate(p.pieces[0], 0, times, out);  // one piece: straight into the result
         return;
     }
-    // The pieces as operands of one chain: batches into the workspace, static runs by value.
-    const auto batch_slot = [&](std::size_t k) -> Soa<T, K>& {
-        if constexpr (Moving) return Workspace<T>::slot(ws.moving, k, n);
-        else return Workspace<T>::slot(ws.poses, k, n);
-    };
-    const auto partial_slot = [&](std::size_t k) -> Soa<T, K>& {
-        if constexpr (Moving) return ws.partial_moving[k];
-        else return ws.partial_poses[k];
-    };
-    std::optional<BatchExpr<T, K>> e;
-    e.emplace();
-    std::size_t ops = 0, partial = 0;
-    for (std::size_t k = 0; k < p.pieces.size(); ++k) {
-        const Piece& x = p.pieces[k];
-        if (ops + 1 >= BatchExpr<T, K>::kMaxSteps && k + 1 < p.pieces.size()) {  // (a long path: part of it first)
-            Soa<T, K>& part = partial_slot(partial);
-            if (part.size() != n) part = Soa<T, K>(n);
-            e->eval_into(part);
-            e.emplace();
-            e->append(part, false, ">>");
-            partial ^= 1;
-            ops = 1;
+    // Chunks of kChunk times: every piece of a chunk evaluated into the workspace (which
+    // then stays in the cache), then the chunk's pieces as operands of one chain (the
+    // batch engine's >>, << and !), into the chunk's part of the result.
+    constexpr std::size_t kChunk = 512;
+    for (std::size_t c0 = 0; c0 < n; c0 += kChunk) {
+        const std::size_t m = std::min(kChunk, n - c0);
+        const std::span<const double> ts = times.subspan(c0, m);
+        const std::size_t tail = m == kChunk ? 0 : 1;  // (a last short chunk has slots of its own)
+        std::array<T*, K> oc;
+        for (std::size_t k = 0; k < K; ++k) oc[k] = out.component(k) + c0;
+        SoaView<T, K> out_chunk(oc, m);
+        const auto batch_slot = [&](std::size_t k) -> Soa<T, K>& {
+            if constexpr (Moving) return Workspace<T>::slot(ws.moving, 2 * k + tail, m);
+            else return Workspace<T>::slot(ws.poses, 2 * k + tail, m);
+        };
+        std::optional<BatchExpr<T, K>> e;
+        e.emplace();
+        std::size_t ops = 0, partial = 0;
+        for (std::size_t k = 0; k < p.pieces.size(); ++k) {
+            const Piece& x = p.pieces[k];
+            if (ops + 1 >= BatchExpr<T, K>::kMaxSteps && k + 1 < p.pieces.size()) {  // (a long path: part of it first)
+                Soa<T, K>& part = [&]() -> Soa<T, K>& {
+                    if constexpr (Moving) return Workspace<T>::slot(ws.partial_moving, 2 * partial + tail, m);
+                    else return Workspace<T>::slot(ws.partial_poses, 2 * partial + tail, m);
+                }();
+                e->eval_into(part);
+                e.emplace();
+                e->append(part, false, ">>");
+                partial ^= 1;
+                ops = 1;
+            }
+            if (x.kind == Piece::fixed) {
+                e->append(x.frame, false, ">>");
+            } else if (Moving || x.kind == Piece::trajectory) {
+                Soa<T, K>& b = batch_slot(k);
+                evaluate(x, 2 * k + tail, ts, b);
+                e->append(b, x.inverted, x.inverted ? "<<" : ">>");
+            } else {  // a robot's poses: the pose components of its moving frames
+                MovingFrameBatch<T>& b = Workspace<T>::slot(ws.moving, 2 * k + tail, m);
+                evaluate(x, 2 * k + tail, ts, b);
+                std::array<const T*, components(Kind::frame)> c;
+                for (std::size_t i = 0; i < c.size(); ++i) c[i] = b.component(i);
+                e->append(FrameBatchView<const T>(c, m), x.inverted, x.inverted ? "<<" : ">>");
+            }
+            ++ops;
         }
-        if (x.kind == Piece::fixed) {
-            e->append(x.frame, false, ">>");
-        } else if (Moving || x.kind == Piece::trajectory) {
-            Soa<T, K>& b = batch_slot(k);
-            evaluate(x, k, b);
-            e->append(b, x.inverted, x.inverted ? "<<" : ">>");
-        } else {  // a robot's poses: the pose components of its moving frames
-            MovingFrameBatch<T>& b = Workspace<T>::slot(ws.moving, k, n);
-            evaluate(x, k, b);
-            std::array<const T*, components(Kind::frame)> c;
-            for (std::size_t i = 0; i < c.size(); ++i) c[i] = b.component(i);
-            e->append(FrameBatchView<const T>(c, n), x.inverted, x.inverted ? "<<" : ">>");
-        }
-        ++ops;
+        e->eval_into(out_chunk);
     }
-    e->eval_into(out);
 }
 
 template <class T>

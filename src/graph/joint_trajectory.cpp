@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <istream>
@@ -40,6 +41,9 @@ JointTrajectory<T>::JointTrajectory(std::vector<double> times, std::vector<Colum
     : times_(std::move(times)), interp_(interp), extrapolation_(extrapolation) {
     const std::size_t n = times_.size();
     if (n < 2) throw std::invalid_argument("tframe::JointTrajectory: " + std::to_string(n) + " rows (at least 2)");
+    if (n > kMaxJointTableRows)
+        throw std::invalid_argument("tframe::JointTrajectory: " + std::to_string(n) + " rows (at most " +
+                                    std::to_string(kMaxJointTableRows) + ")");
     for (std::size_t i = 0; i < n; ++i) {
         if (!std::isfinite(times_[i]))
             throw std::invalid_argument("tframe::JointTrajectory: time " + std::to_string(i) + " is not finite");
@@ -156,48 +160,71 @@ void JointTrajectory<T>::run(std::span<const double> times, std::size_t ncols, T
                              T* const* qdd, const std::size_t* coords) const {
     const std::size_t n = times_.size(), last = n - 2;
     const double t0 = times_.front(), tn = times_.back();
+    // A block of times at a time: first each time's segment k and offset s (shared by every
+    // coordinate), then each coordinate's polynomials over the block in a tight loop.
+    constexpr std::size_t kBlock = 256;
+    std::uint32_t seg[kBlock];
+    double off[kBlock];
+    bool rest[kBlock];
+    bool any_rest = false;
     std::size_t k = 0;  // the segment of the time before: sorted times find theirs at once
-    for (std::size_t i = 0; i < times.size(); ++i) {
-        const double t = times[i];
-        bool at_rest = false;
-        double s;
-        if (t >= times_[k] && t < times_[k + 1]) {
-        } else if (k < last && t >= times_[k + 1] && t < times_[k + 2]) {
-            ++k;
-        } else if (t < t0 || t >= tn) {
-            k = t < t0 ? 0 : last;
-            at_rest = extrapolation_ == Extrapolation::clamp && t != tn;
-        } else {
-            k = std::size_t(std::upper_bound(times_.begin(), times_.end(), t) - times_.begin()) - 1;
+    for (std::size_t b = 0; b < times.size(); b += kBlock) {
+        const std::size_t m = std::min(kBlock, times.size() - b);
+        any_rest = false;
+        for (std::size_t i = 0; i < m; ++i) {
+            const double t = times[b + i];
+            bool at_rest = false;
+            if (t >= times_[k] && t < times_[k + 1]) {
+            } else if (k < last && t >= times_[k + 1] && t < times_[k + 2]) {
+                ++k;
+            } else if (t < t0 || t >= tn) {
+                k = t < t0 ? 0 : last;
+                at_rest = extrapolation_ == Extrapolation::clamp && t != tn;
+            } else {
+                k = std::size_t(std::upper_bound(times_.begin(), times_.end(), t) - times_.begin()) - 1;
+            }
+            seg[i] = std::uint32_t(4 * k);
+            off[i] = at_rest ? (t < t0 ? 0.0 : tn - times_[k]) : t - times_[k];
+            rest[i] = at_rest;
+            any_rest = any_rest || at_rest;
         }
-        if (at_rest)
-            s = t < t0 ? 0.0 : tn - times_[k];
-        else
-            s = t - times_[k];
+        // Runs of times in one segment (sorted times: long runs), so that a run's
+        // coefficients are read once and its loop is plain arithmetic.
+        std::uint32_t run_end[kBlock + 1];
+        std::size_t runs = 0;
+        for (std::size_t i = 1; i <= m; ++i)
+            if (i == m || seg[i] != seg[i - 1]) run_end[runs++] = std::uint32_t(i);
+        const auto poly = [&](const double* P, T* o, int d) {  // the d-th derivative of a channel
+            std::size_t i = 0;
+            for (std::size_t r = 0; r < runs; ++r) {
+                const double* p = P + seg[i];
+                const double c0 = p[0], c1 = p[1], c2 = p[2], c3 = p[3];
+                const std::size_t e = run_end[r];
+                if (d == 0)
+                    for (; i < e; ++i) o[i] = T(c0 + off[i] * (c1 + off[i] * (c2 + off[i] * c3)));
+                else if (d == 1)
+                    for (; i < e; ++i) o[i] = T(c1 + off[i] * (2 * c2 + 3 * off[i] * c3));
+                else
+                    for (; i < e; ++i) o[i] = T(2 * c2 + 6 * off[i] * c3);
+            }
+        };
         for (std::size_t j = 0; j < ncols; ++j) {
             const std::size_t c = coords[j];
-            const double* p = channels_[c].data() + 4 * k;
-            const double pos = p[0] + s * (p[1] + s * (p[2] + s * p[3]));
-            q[j][i] = T(pos);
+            poly(channels_[c].data(), q[j] + b, 0);
             if constexpr (Rates) {
-                if (at_rest) {
-                    qd[j][i] = T(0), qdd[j][i] = T(0);
-                    continue;
-                }
-                double v, a;
+                T* vo = qd[j] + b;
+                T* ao = qdd[j] + b;
                 if (vel_[c] == kNone) {
-                    v = p[1] + s * (2 * p[2] + 3 * s * p[3]);
-                    a = 2 * p[2] + 6 * s * p[3];
+                    poly(channels_[c].data(), vo, 1);
+                    if (acc_[c] == kNone) poly(channels_[c].data(), ao, 2);
                 } else {
-                    const double* pv = channels_[vel_[c]].data() + 4 * k;
-                    v = pv[0] + s * (pv[1] + s * (pv[2] + s * pv[3]));
-                    a = pv[1] + s * (2 * pv[2] + 3 * s * pv[3]);
+                    poly(channels_[vel_[c]].data(), vo, 0);
+                    if (acc_[c] == kNone) poly(channels_[vel_[c]].data(), ao, 1);
                 }
-                if (acc_[c] != kNone) {
-                    const double* pa = channels_[acc_[c]].data() + 4 * k;
-                    a = pa[0] + s * (pa[1] + s * (pa[2] + s * pa[3]));
-                }
-                qd[j][i] = T(v), qdd[j][i] = T(a);
+                if (acc_[c] != kNone) poly(channels_[acc_[c]].data(), ao, 0);
+                if (any_rest)
+                    for (std::size_t i = 0; i < m; ++i)
+                        if (rest[i]) vo[i] = T(0), ao[i] = T(0);
             }
         }
     }
