@@ -391,5 +391,6 @@ PointsRef<T> make_view(py::array a, const std::string& where = "tframe.Points.vi
 void bind_archives(py::module_& m);
 void bind_robots(py::module_& m);
 void bind_trajectories(py::module_& m);
+void bind_graphs(py::module_& m);
 
 }  // namespace tframe_py

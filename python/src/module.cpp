@@ -1062,6 +1062,7 @@ PYBIND11_MODULE(_tframe, m) {
     bind_archives(m);
     bind_robots(m);
     bind_trajectories(m);
+    bind_graphs(m);
     m.def(
         "set_num_threads",
         [](py::object n) {

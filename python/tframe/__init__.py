@@ -20,6 +20,7 @@ from ._tframe import (  # noqa: F401
     Robot, Robot32, RobotError, FrameTreeError, load_urdf, parse_urdf, robot_from_dh,
     JointStates, JointStates32,
     Trajectory, Trajectory32, deskew, deskew_directions, deskew_moving,
+    FrameGraph, FrameGraph32, FrameGraphError,
 )
 
 __all__ = [
@@ -32,6 +33,7 @@ __all__ = [
     "Robot", "Robot32", "RobotError", "FrameTreeError", "load_urdf", "parse_urdf", "robot_from_dh",
     "JointStates", "JointStates32",
     "Trajectory", "Trajectory32", "deskew", "deskew_directions", "deskew_moving",
+    "FrameGraph", "FrameGraph32", "FrameGraphError",
 ]
 
 import functools as _functools
