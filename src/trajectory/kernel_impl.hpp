@@ -3,7 +3,7 @@
 // there, so no code compiled with one ISA's flags is shared with another.
 //
 // Lane notation: every register holds one quantity of W consecutive samples (W = 1 for
-// the scalar path): s, the record offsets, then the 25 Segment scalars of each sample's
+// the scalar path): s, the record offsets, then the 26 Segment scalars of each sample's
 // own segment (gathered from the records, or broadcast), and the 21 (or 7) output
 // components; in the point kernels, a point's x, y, z in and out.
 

@@ -114,72 +114,230 @@ Eigen::Matrix3d matrix_of(F f) {
 Eigen::Vector3d ev(const V3<double>& v) { return {v.x, v.y, v.z}; }
 V3<double> lv(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-/// Body angular rates at the poses of SciPy's RotationSpline (the C² rotation spline):
-/// on segment k, θ_k(s) is the cubic Hermite curve with θ(0) = 0, θ'(0) = ω_k,
-/// θ(h_k) = Δ_k = Log(R_kᵀR_k+1), θ'(h_k) = J⁻¹(Δ_k) ω_k+1; ω_0 and ω_N are the chord
-/// rates Δ/h of the end segments; at each inner pose k the angular acceleration at the
-/// end of segment k−1, J(Δ)θ''(h) + (rate term), equals θ_k''(0) (J(0) = I, no rate
-/// term at θ = 0). With θ''(0) = (6Δ − 4hω_k − 2hb)/h², θ''(h) = (−6Δ + 2hω_k + 4hb)/h²,
-/// J(Δ)Δ = Δ and J J⁻¹ = I, this is the block-tridiagonal system
-///   (2/h_k−1) J(Δ_k−1) ω_k−1 + (4/h_k−1 + 4/h_k) ω_k + (2/h_k) J⁻¹(Δ_k) ω_k+1
-///       = 6Δ_k−1/h_k−1² + 6Δ_k/h_k² − n(Δ_k−1, J⁻¹(Δ_k−1) ω_k)
-/// (n: detail::traj::jacobian_rate_term), nonlinear through n only: solved by fixed-point
-/// iteration on n (as SciPy does), each step by block Gaussian elimination (the blocks are
-/// diagonally dominant: ‖J‖ ≤ 1, ‖J⁻¹‖ ≤ π/2 for |Δ| ≤ π), until the rates stop changing.
-std::vector<V3<double>> rotation_spline_rates(const std::vector<double>& h, const std::vector<V3<double>>& d) {
-    const std::size_t N = h.size();
-    std::vector<V3<double>> w(N + 1);
-    for (std::size_t k = 0; k < N; ++k) w[k] = (1.0 / h[k]) * d[k];
-    w[N] = (1.0 / h[N - 1]) * d[N - 1];
-    if (N < 2) return w;
-    const std::size_t m = N - 1;  // unknowns ω_1 .. ω_N−1
-    std::vector<Eigen::Matrix3d> L(m), U(m), Binv(N);
-    std::vector<double> D(m);
-    for (std::size_t k = 0; k < N; ++k)
-        Binv[k] = matrix_of([&](const V3<double>& v) { return tr::jacobian_inverse_apply_d(d[k], v); });
-    std::vector<tr::So3Coeffs<double>> coeffs(N);
-    for (std::size_t k = 0; k < N; ++k) coeffs[k] = tr::so3_coeffs<tr::ScalarMath<double>>(d[k]);
+/// Solves the block-tridiagonal system of m 3x3 blocks, L_i x_i−1 + D_i x_i + U_i x_i+1 = r_i
+/// (L_0, U_m−1 unused), by block Gaussian elimination (block Thomas) with a pivoted LU of
+/// each 3x3 pivot. Returns false where a pivot is singular or a result not finite.
+bool solve_block_tridiagonal(const std::vector<Eigen::Matrix3d>& L, std::vector<Eigen::Matrix3d> D,
+                             const std::vector<Eigen::Matrix3d>& U, std::vector<Eigen::Vector3d> r,
+                             std::vector<Eigen::Vector3d>& x) {
+    const std::size_t m = D.size();
+    std::vector<Eigen::Matrix3d> C(m);
+    x.resize(m);
     for (std::size_t i = 0; i < m; ++i) {
-        const std::size_t k = i + 1;
-        L[i] = (2 / h[k - 1]) * matrix_of([&](const V3<double>& v) { return tr::jacobian_apply(coeffs[k - 1], d[k - 1], v); });
-        U[i] = (2 / h[k]) * Binv[k];
-        D[i] = 4 / h[k - 1] + 4 / h[k];
+        if (i > 0) {
+            D[i] -= L[i] * C[i - 1];
+            r[i] -= L[i] * x[i - 1];
+        }
+        const Eigen::FullPivLU<Eigen::Matrix3d> lu(D[i]);
+        if (!lu.isInvertible()) return false;
+        if (i + 1 < m) C[i] = lu.solve(U[i]);
+        x[i] = lu.solve(r[i]);
     }
-    std::vector<Eigen::Vector3d> rhs(m), x(m);
-    std::vector<Eigen::Matrix3d> Dp(m), Cp(m);
-    double last_change = std::numeric_limits<double>::infinity();
-    for (int iter = 0; iter < 100; ++iter) {
+    for (std::size_t i = m - 1; i-- > 0;) x[i] -= C[i] * x[i + 1];
+    for (const auto& v : x)
+        if (!v.allFinite()) return false;
+    return true;
+}
+
+/// The rotation spline's C² conditions (SciPy's RotationSpline). On segment k, θ_k(s) is
+/// the cubic Hermite curve with θ(0) = 0, θ'(0) = ω_k, θ(h_k) = Δ_k = Log(R_kᵀR_k+1),
+/// θ'(h_k) = J⁻¹(Δ_k) ω_k+1; ω_0 and ω_N are the chord rates Δ/h of the end segments. At
+/// each inner pose k the angular acceleration at the end of segment k−1,
+/// J(Δ)θ''(h) + n(Δ, θ'(h)) (n: detail::traj::jacobian_rate_term), must equal θ_k''(0)
+/// (J(0) = I, no rate term at θ = 0). With θ''(0) = (6Δ − 4hω_k − 2hb)/h²,
+/// θ''(h) = (−6Δ + 2hω_k + 4hb)/h², J(Δ)Δ = Δ and J J⁻¹ = I, the jump of α at pose k is
+///   F_k = (2/h_k−1) J(Δ_k−1) ω_k−1 + (4/h_k−1 + 4/h_k) ω_k + (2/h_k) J⁻¹(Δ_k) ω_k+1
+///         + n(Δ_k−1, J⁻¹(Δ_k−1) ω_k) − 6Δ_k−1/h_k−1² − 6Δ_k/h_k²,
+/// block-tridiagonal in the rates ω_1 .. ω_N−1, nonlinear through n alone (which depends
+/// on ω_k only: the Jacobian's diagonal blocks are (4/h_k−1 + 4/h_k) I + ∂n/∂v J⁻¹(Δ_k−1),
+/// analytic, detail::traj::jacobian_rate_term_derivative).
+struct RotationSplineSystem {
+    const std::vector<double>& h;
+    const std::vector<V3<double>>& d;
+    std::vector<Eigen::Matrix3d> J, Jinv;
+    std::vector<tr::So3Coeffs<double>> coeffs;
+    std::vector<Eigen::Matrix3d> L, U;  // the linear blocks, unknown i = pose i + 1
+    std::vector<double> diag;
+
+    RotationSplineSystem(const std::vector<double>& h_, const std::vector<V3<double>>& d_) : h(h_), d(d_) {
+        const std::size_t N = h.size(), m = N - 1;
+        J.resize(N), Jinv.resize(N), coeffs.resize(N);
+        for (std::size_t k = 0; k < N; ++k) {
+            coeffs[k] = tr::so3_coeffs<tr::ScalarMath<double>>(d[k]);
+            J[k] = matrix_of([&](const V3<double>& v) { return tr::jacobian_apply(coeffs[k], d[k], v); });
+            Jinv[k] = matrix_of([&](const V3<double>& v) { return tr::jacobian_inverse_apply_d(d[k], v); });
+        }
+        L.resize(m), U.resize(m), diag.resize(m);
         for (std::size_t i = 0; i < m; ++i) {
             const std::size_t k = i + 1;
-            const V3<double> b_end = lv(Binv[k - 1] * ev(w[k]));
-            const V3<double> n = tr::jacobian_rate_term(coeffs[k - 1], d[k - 1], b_end);
-            rhs[i] = ev((6 / (h[k - 1] * h[k - 1])) * d[k - 1] + (6 / (h[k] * h[k])) * d[k] - n);
+            L[i] = (2 / h[k - 1]) * J[k - 1];
+            U[i] = (2 / h[k]) * Jinv[k];
+            diag[i] = 4 / h[k - 1] + 4 / h[k];
         }
-        rhs[0] -= L[0] * ev(w[0]);
-        rhs[m - 1] -= U[m - 1] * ev(w[N]);
-        // Block Thomas: forward elimination, then back substitution.
+    }
+    /// F_k at the rates w (w[0], w[N] the end rates) with λ times the nonlinear term (λ = 1:
+    /// the spline's conditions), and the size of its terms (the α scale at the pose: F_k
+    /// is zero to rounding when |F_k| is ε of it).
+    void residual(const std::vector<Eigen::Vector3d>& w, double lambda, std::vector<Eigen::Vector3d>& F,
+                  std::vector<double>& scale) const {
+        const std::size_t m = diag.size();
+        F.resize(m), scale.resize(m);
         for (std::size_t i = 0; i < m; ++i) {
-            Eigen::Matrix3d Di = D[i] * Eigen::Matrix3d::Identity();
-            Eigen::Vector3d ri = rhs[i];
-            if (i > 0) {
-                Di -= L[i] * Cp[i - 1];
-                ri -= L[i] * x[i - 1];
-            }
-            const Eigen::PartialPivLU<Eigen::Matrix3d> lu(Di);
-            Cp[i] = lu.solve(U[i]);
-            x[i] = lu.solve(ri);
+            const std::size_t k = i + 1;
+            const Eigen::Vector3d b = Jinv[k - 1] * w[k];
+            const Eigen::Vector3d terms[6] = {L[i] * w[k - 1],
+                                              diag[i] * w[k],
+                                              U[i] * w[k + 1],
+                                              lambda * ev(tr::jacobian_rate_term(coeffs[k - 1], d[k - 1], lv(b))),
+                                              (-6 / h[k - 1]) * ev(d[k - 1]) / h[k - 1],
+                                              (-6 / h[k]) * ev(d[k]) / h[k]};
+            F[i].setZero();
+            scale[i] = 0;
+            for (const auto& t : terms) F[i] += t, scale[i] += t.norm();
         }
-        for (std::size_t i = m - 1; i-- > 0;) x[i] -= Cp[i] * x[i + 1];
-        double change = 0;
-        for (std::size_t i = 0; i < m; ++i) {
-            const Eigen::Vector3d old = ev(w[i + 1]);
-            change = std::max(change, (x[i] - old).cwiseAbs().maxCoeff() / (1 + old.cwiseAbs().maxCoeff()));
-            w[i + 1] = lv(x[i]);
+    }
+    /// The Jacobian's diagonal blocks at w (λ times the nonlinear term's).
+    std::vector<Eigen::Matrix3d> diagonal(const std::vector<Eigen::Vector3d>& w, double lambda) const {
+        std::vector<Eigen::Matrix3d> D(diag.size());
+        for (std::size_t i = 0; i < D.size(); ++i) {
+            const std::size_t k = i + 1;
+            const V3<double> b = lv(Jinv[k - 1] * w[k]);
+            const Eigen::Matrix3d dn = matrix_of([&](const V3<double>& v) {
+                return tr::jacobian_rate_term_derivative(coeffs[k - 1], d[k - 1], b, v);
+            });
+            D[i] = diag[i] * Eigen::Matrix3d::Identity() + lambda * dn * Jinv[k - 1];
         }
-        if (change <= 4 * std::numeric_limits<double>::epsilon() || (iter > 10 && change >= last_change)) break;
-        last_change = change;
+        return D;
+    }
+};
+
+/// The largest relative residual max_k |F_k|/scale_k, and its pose k (1-based; NaN: any
+/// non-finite residual gives +inf).
+struct Worst {
+    double rel;
+    std::size_t pose;
+};
+Worst worst_of(const std::vector<Eigen::Vector3d>& F, const std::vector<double>& scale) {
+    Worst w{0, 1};
+    for (std::size_t i = 0; i < F.size(); ++i) {
+        const double n = F[i].norm();
+        const double r = !std::isfinite(n) || !std::isfinite(scale[i]) ? kInf : scale[i] > 0 ? n / scale[i] : n;
+        if (!(r <= w.rel)) w = {r, i + 1};
     }
     return w;
+}
+
+/// The tolerance of the solve: every pose's α jump within this fraction of its α scale.
+constexpr double kRateTolerance = 1e-12;
+
+/// Newton's method on F(w) (with λ), from w, with a backtracking line search on
+/// Σ |F_k|²/scale_k² (the scales of the step's start). Stops at rounding level, or when a
+/// step no longer helps; returns the worst relative residual reached (w holds its rates).
+Worst newton(const RotationSplineSystem& sys, std::vector<Eigen::Vector3d>& w, double lambda, int max_steps) {
+    const std::size_t m = sys.diag.size();
+    std::vector<Eigen::Vector3d> F, F2, step, trial;
+    std::vector<double> scale, scale2;
+    sys.residual(w, lambda, F, scale);
+    Worst now = worst_of(F, scale);
+    for (int it = 0; it < max_steps && std::isfinite(now.rel); ++it) {
+        if (now.rel <= 4 * std::numeric_limits<double>::epsilon()) break;
+        std::vector<Eigen::Vector3d> rhs(m);
+        for (std::size_t i = 0; i < m; ++i) rhs[i] = -F[i];
+        if (!solve_block_tridiagonal(sys.L, sys.diagonal(w, lambda), sys.U, rhs, step)) break;
+        const auto merit = [&](const std::vector<Eigen::Vector3d>& G) {
+            double phi = 0;
+            for (std::size_t i = 0; i < m; ++i) phi += G[i].squaredNorm() / (scale[i] * scale[i]);
+            return phi;
+        };
+        const double phi = merit(F);
+        double t = 1;
+        bool moved = false;
+        for (int halvings = 0; halvings < 40; ++halvings, t /= 2) {
+            trial = w;
+            for (std::size_t i = 0; i < m; ++i) trial[i + 1] += t * step[i];
+            sys.residual(trial, lambda, F2, scale2);
+            const double phi2 = merit(F2);
+            if (std::isfinite(phi2) && phi2 < (1 - 1e-4 * t) * phi) {
+                moved = true;
+                break;
+            }
+        }
+        if (!moved) break;
+        const Worst next = worst_of(F2, scale2);
+        // Below the tolerance, a step that does not halve the residual is rounding.
+        if (now.rel <= kRateTolerance && !(next.rel < 0.5 * now.rel)) break;
+        w = trial, F = F2, scale = scale2, now = next;
+    }
+    return now;
+}
+
+/// Body angular rates at the poses of SciPy's RotationSpline (the C² rotation spline),
+/// F_k = 0 above, solved to |F_k| ≤ kRateTolerance · scale_k at every inner pose:
+///   1. SciPy's own start and iteration (the chord rates of the segments before the poses,
+///      then 10 fixed-point steps: the linear part solved with n at the previous rates),
+///      keeping the best iterate: where SciPy's iteration converges, this is its spline;
+///   2. Newton's method from there (block-tridiagonal Jacobian, block Thomas, line search);
+///   3. where that stalls (a minimum of |F| that is not a root: large rotations between
+///      poses), continuation in the nonlinear term, λ from 0 (the linear system) to 1,
+///      Newton at each λ from the previous solution.
+/// Throws std::invalid_argument naming the pose and its segments where none converges.
+std::vector<V3<double>> rotation_spline_rates(const std::vector<double>& h, const std::vector<V3<double>>& d,
+                                              const std::vector<double>& times) {
+    const std::size_t N = h.size();
+    std::vector<V3<double>> out(N + 1);
+    out[0] = (1.0 / h[0]) * d[0];
+    out[N] = (1.0 / h[N - 1]) * d[N - 1];
+    if (N < 2) return out;
+    const std::size_t m = N - 1;
+    const RotationSplineSystem sys(h, d);
+    std::vector<Eigen::Vector3d> w(N + 1), F, step;
+    std::vector<double> scale;
+    w[0] = ev(out[0]), w[N] = ev(out[N]);
+    for (std::size_t k = 1; k < N; ++k) w[k] = (1.0 / h[k - 1]) * ev(d[k - 1]);
+    std::vector<Eigen::Vector3d> best = w;
+    sys.residual(w, 1, F, scale);
+    Worst best_res = worst_of(F, scale);
+    std::vector<Eigen::Matrix3d> D(m);
+    for (std::size_t i = 0; i < m; ++i) D[i] = sys.diag[i] * Eigen::Matrix3d::Identity();
+    for (int iter = 0; iter < 10 && best_res.rel > kRateTolerance; ++iter) {
+        std::vector<Eigen::Vector3d> rhs(m);
+        for (std::size_t i = 0; i < m; ++i) rhs[i] = -F[i];
+        if (!solve_block_tridiagonal(sys.L, D, sys.U, rhs, step)) break;
+        for (std::size_t i = 0; i < m; ++i) w[i + 1] += step[i];
+        sys.residual(w, 1, F, scale);
+        const Worst r = worst_of(F, scale);
+        if (!std::isfinite(r.rel)) break;
+        if (r.rel < best_res.rel) best = w, best_res = r;
+    }
+    w = best;
+    Worst res = newton(sys, w, 1, 50);
+    if (!(res.rel <= kRateTolerance)) {
+        std::vector<Eigen::Vector3d> c(N + 1, Eigen::Vector3d::Zero());
+        c[0] = w[0], c[N] = w[N];
+        Worst r{kInf, 1};
+        constexpr int kSteps = 64;
+        for (int j = 0; j <= kSteps; ++j) {
+            r = newton(sys, c, double(j) / kSteps, 30);
+            if (!(r.rel <= kRateTolerance)) break;
+        }
+        if (r.rel <= kRateTolerance) w = c, res = r;
+    }
+    if (!(res.rel <= kRateTolerance)) {
+        sys.residual(w, 1, F, scale);
+        const std::size_t k = res.pose;
+        std::ostringstream o;
+        o << std::setprecision(3) << "tframe::Trajectory: the cubic rotation spline has no solution within its "
+          << "tolerance at pose " << k << " (t = " << num(times[k]) << ", between segment " << k - 1 << " from t = "
+          << num(times[k - 1]) << " and segment " << k << " to t = " << num(times[k + 1])
+          << "): the angular acceleration jumps there by " << F[k - 1].norm() << " rad/s² (" << res.rel
+          << " of the size of its terms; the tolerance is " << kRateTolerance
+          << "); the rotations between the poses are too large for their time steps "
+          << "(angles " << std::sqrt(dot(d[k - 1], d[k - 1])) << " and " << std::sqrt(dot(d[k], d[k]))
+          << " rad): add poses between them or use Interp::linear";
+        throw std::invalid_argument(o.str());
+    }
+    for (std::size_t k = 0; k <= N; ++k) out[k] = lv(w[k]);
+    return out;
 }
 
 }  // namespace
@@ -265,29 +423,78 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
         M[m] = rp[m - 1];
         for (std::size_t i = m - 1; i-- > 0;) M[i + 1] = rp[i] - cp[i] * M[i + 2];
     }
+    // In u = s/h (detail::traj::Segment): the coefficients in s times h, h², h³.
     for (std::size_t k = 0; k < N; ++k) {
         const V3<double> dk = P[k + 1] - P[k];
+        const double h2 = h[k] * h[k];
         seg[k].p0 = P[k] - o;
-        seg[k].p1 = (1 / h[k]) * dk - (h[k] / 6) * (2.0 * M[k] + M[k + 1]);
-        seg[k].p2 = 0.5 * M[k];
-        seg[k].p3 = (1 / (6 * h[k])) * (M[k + 1] - M[k]);
+        seg[k].p1 = dk - (h2 / 6) * (2.0 * M[k] + M[k + 1]);
+        seg[k].p2 = (h2 / 2) * M[k];
+        seg[k].p3 = (h2 / 6) * (M[k + 1] - M[k]);
         seg[k].q0 = Q[k];
+        seg[k].inv_h = 1 / h[k];
     }
-    // Rotations: Δ_k = Log(q_k* ⊗ q_k+1); linear: θ = s Δ/h; cubic: the Hermite cubic of
-    // rotation_spline_rates, θ = a s + (3Δ − 2ha − hb)/h² s² + (−2Δ + ha + hb)/h³ s³ with
+    // Rotations: Δ_k = Log(q_k* ⊗ q_k+1); linear: θ = u Δ; cubic: the Hermite cubic of
+    // rotation_spline_rates, θ = ha u + (3Δ − 2ha − hb) u² + (−2Δ + ha + hb) u³ with
     // a = ω_k, b = J⁻¹(Δ_k) ω_k+1.
     std::vector<V3<double>> d(N);
     for (std::size_t k = 0; k < N; ++k) d[k] = tr::log_quat_d(detail::qmul(detail::conj(Q[k]), Q[k + 1]));
+    const auto fail = [&](std::size_t k, const std::string& what, const std::string& why) {
+        return std::invalid_argument("tframe::Trajectory: the " + what + " spline of segment " + std::to_string(k) +
+                                     " (t = " + num(times_[k]) + " to " + num(times_[k + 1]) + ") overflows a " +
+                                     detail::scalar_name<T>() + why);
+    };
+    const std::string too_far = ": the poses are too far apart for their time step";
     if (interp_ == Interp::linear) {
-        for (std::size_t k = 0; k < N; ++k) seg[k].r1 = (1 / h[k]) * d[k], seg[k].r2 = zero, seg[k].r3 = zero;
+        for (std::size_t k = 0; k < N; ++k) seg[k].r1 = d[k], seg[k].r2 = zero, seg[k].r3 = zero;
     } else {
-        const std::vector<V3<double>> w = rotation_spline_rates(h, d);
+        // The rates' equations hold terms of size |Δ|/h²: where that overflows, so do the
+        // spline's angular accelerations (an error naming the segment, not a failed solve).
+        for (std::size_t k = 0; k < N; ++k)
+            if (!std::isfinite(6 / h[k] * std::sqrt(dot(d[k], d[k])) / h[k]))
+                throw fail(k, "rotation", too_far);
+        const std::vector<V3<double>> w = rotation_spline_rates(h, d, times_);
         for (std::size_t k = 0; k < N; ++k) {
-            const V3<double> a = w[k], b = tr::jacobian_inverse_apply_d(d[k], w[k + 1]);
+            const V3<double> a = h[k] * w[k], b = h[k] * tr::jacobian_inverse_apply_d(d[k], w[k + 1]);
             seg[k].r1 = a;
-            seg[k].r2 = (1 / (h[k] * h[k])) * (3.0 * d[k] - (2 * h[k]) * a - h[k] * b);
-            seg[k].r3 = (1 / (h[k] * h[k] * h[k])) * ((-2.0) * d[k] + h[k] * a + h[k] * b);
+            seg[k].r2 = 3.0 * d[k] - 2.0 * a - b;
+            seg[k].r3 = (-2.0) * d[k] + a + b;
         }
+    }
+    // Every sample within the time range must fit T. Bounds over u ∈ [0, 1], in double:
+    // |r| ≤ |o| + Σ|p_j|, |ṙ| ≤ (|p1| + 2|p2| + 3|p3|)/h, |r̈| ≤ (2|p2| + 6|p3|)/h², the
+    // same for θ̇, θ̈, |ω| ≤ |θ̇| (‖J‖ ≤ 1), |ω|² (q̈ stores it), and
+    // |α| ≤ |θ̈| + 1.2|θ̇|² (|rate term| ≤ (|c₁|x² + |c₂|x³ + k₂x)|θ̇|², whose factor is
+    // at most 1.18 for every x). A constant segment (every rate zero) stores inv_h = 0, so
+    // that a segment too short for T's 1/h (10⁻³⁹ s in float) is no error then.
+    const double big = double(std::numeric_limits<T>::max());
+    const auto norm = [](const V3<double>& v) { return std::sqrt(dot(v, v)); };
+    for (std::size_t k = 0; k < N; ++k) {
+        tr::Segment<double>& g = seg[k];
+        const double ih = g.inv_h;
+        const double p1 = norm(g.p1), p2 = norm(g.p2), p3 = norm(g.p3);
+        const double r1 = norm(g.r1), r2 = norm(g.r2), r3 = norm(g.r3);
+        if (p1 == 0 && p2 == 0 && p3 == 0 && r1 == 0 && r2 == 0 && r3 == 0) {
+            g.inv_h = 0;
+            continue;
+        }
+        const double pos = norm(o) + norm(g.p0) + p1 + p2 + p3;
+        const double vel = (p1 + 2 * p2 + 3 * p3) * ih, acc = (2 * p2 + 6 * p3) * ih * ih;
+        const double rate = (r1 + 2 * r2 + 3 * r3) * ih;
+        const double ang_acc = (2 * r2 + 6 * r3) * ih * ih + 1.2 * rate * rate;
+        if (!(pos < big && vel < big && acc < big)) throw fail(k, "position", too_far);
+        if (!(rate * rate < big)) {
+            std::ostringstream why;
+            why << std::setprecision(3) << ": its angular velocity reaches " << rate
+                << " rad/s, whose square (in the quaternion's second derivative) a " << detail::scalar_name<T>()
+                << " cannot hold; the poses turn too far for their time step";
+            throw fail(k, "rotation", why.str());
+        }
+        if (!(ang_acc < big)) throw fail(k, "rotation", too_far);
+        if (!(ih < big))
+            throw std::invalid_argument("tframe::Trajectory: segment " + std::to_string(k) + " (t = " +
+                                        num(times_[k]) + " to " + num(times_[k + 1]) + ", " + num(h[k]) +
+                                        " s) is too short for a " + detail::scalar_name<T>() + ": 1/h overflows it");
     }
     // At rest at the ends (clamp).
     for (std::size_t e = 0; e < 2; ++e) {
@@ -295,21 +502,17 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
         const std::size_t k = e == 0 ? 0 : N;
         g.p0 = P[k] - o, g.q0 = Q[k];
         g.p1 = g.p2 = g.p3 = g.r1 = g.r2 = g.r3 = zero;
+        g.inv_h = 0;
     }
     if (N + 2 > std::size_t(std::numeric_limits<std::int32_t>::max()) / tr::kSegmentScalars)
-        throw std::length_error("tframe::Trajectory: more than 85 million poses");
+        throw std::length_error("tframe::Trajectory: more than 82 million poses");
     segments_.assign((N + 2) * tr::kSegmentScalars, T(0));
     for (std::size_t k = 0; k < N + 2; ++k) tr::segment_to(seg[k], segments_.data() + k * tr::kSegmentScalars);
-    // Finite poses and times whose rates a T cannot hold (poses far apart for their time
-    // step): an error here, not NaN in every evaluation of the segment.
+    // (The bounds above keep every scalar finite in T; a last guard all the same.)
     for (std::size_t i = 0; i < segments_.size(); ++i)
         if (!std::isfinite(segments_[i])) {
             const std::size_t k = std::min(i / tr::kSegmentScalars, N - 1), j = i % tr::kSegmentScalars;
-            throw std::invalid_argument("tframe::Trajectory: the " + std::string(j < 12 ? "position" : "rotation") +
-                                        " spline of segment " + std::to_string(k) + " (t = " + num(times_[k]) + " to " +
-                                        num(times_[k + 1]) + ") overflows a " +
-                                        detail::scalar_name<T>() +
-                                        ": the poses are too far apart for their time step");
+            throw fail(k, j < 12 ? "position" : "rotation", too_far);
         }
     // Lookup: 4 buckets per segment.
     const std::size_t buckets = std::min<std::size_t>(4 * N, std::size_t(1) << 24);
@@ -682,6 +885,8 @@ Trajectory<T> Trajectory<T>::parse_tum(std::istream& in, const std::string& name
             return std::runtime_error(name + ":" + std::to_string(lineno) + ": " + what);
         };
         if (!line.empty() && line.back() == '\r') line.pop_back();
+        // A UTF-8 byte-order mark before the first line (as the CSV readers take it).
+        if (lineno == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
         std::size_t p = line.find_first_not_of(" \t");
         if (p == std::string::npos || line[p] == '#') continue;
         double v[8];

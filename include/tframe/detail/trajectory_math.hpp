@@ -138,32 +138,50 @@ TFRAME_DETAIL_FORCE_INLINE V3<S> jacobian_rate_term(const So3Coeffs<S>& c, const
     return dot(th, thd) * (c.c1 * tv + c.c2 * cross(th, tv)) + c.k2 * cross(thd, tv);
 }
 
+/// The derivative of the rate term in its second argument, applied to δ (θ fixed):
+///   (θ·δ)(c₁ θ×v + c₂ θ×(θ×v)) + (θ·v)(c₁ θ×δ + c₂ θ×(θ×δ)) + k₂ (δ×(θ×v) + v×(θ×δ))
+/// (the rate term is quadratic in v; the Newton solve of the rotation spline's rates).
+template <class S>
+TFRAME_DETAIL_FORCE_INLINE V3<S> jacobian_rate_term_derivative(const So3Coeffs<S>& c, const V3<S>& th, const V3<S>& v,
+                                                               const V3<S>& delta) {
+    const V3<S> tv = cross(th, v), td = cross(th, delta);
+    return dot(th, delta) * (c.c1 * tv + c.c2 * cross(th, tv)) + dot(th, v) * (c.c1 * td + c.c2 * cross(th, td)) +
+           c.k2 * (cross(delta, tv) + cross(v, td));
+}
+
 /// Exp(θ) as a unit quaternion.
 template <class S>
 TFRAME_DETAIL_FORCE_INLINE Q4<S> exp_quat(const So3Coeffs<S>& c, const V3<S>& th) {
     return {c.cos_half, c.sinc_half * th.x, c.sinc_half * th.y, c.sinc_half * th.z};
 }
 
-/// What one segment [t_k, t_k+1] of a trajectory stores, with s = t − t_k:
-///   r(s) = p0 + p1 s + p2 s² + p3 s³
-///   q(s) = q0 ⊗ Exp(θ(s)),  θ(s) = r1 s + r2 s² + r3 s³
-/// (a linear segment has p2 = p3 = r2 = r3 = 0; a clamped end, every term but p0, q0 zero).
+/// What one segment [t_k, t_k+1] of a trajectory stores, in the normalized segment
+/// parameter u = s/h_k ∈ [0, 1] (s = t − t_k, h_k = t_k+1 − t_k):
+///   r(u) = p0 + p1 u + p2 u² + p3 u³
+///   q(u) = q0 ⊗ Exp(θ(u)),  θ(u) = r1 u + r2 u² + r3 u³
+/// and inv_h = 1/h_k. Every coefficient has the size of a position or an angle step,
+/// whatever h_k (the coefficients in s, ~Δ/h³, underflow a float on a segment of 10¹⁶ s);
+/// the derivatives in t are those in u times inv_h, once per order (ṙ = r'(u)·inv_h,
+/// r̈ = (r''(u)·inv_h)·inv_h: no 1/h² that could overflow or underflow on its own).
+/// A linear segment has p2 = p3 = r2 = r3 = 0; a clamped end, every term but p0, q0 zero
+/// (inv_h = 0 too: u = 0 at any s).
 template <class S>
 struct Segment {
     V3<S> p0, p1, p2, p3;
     Q4<S> q0;
     V3<S> r1, r2, r3;
+    S inv_h;
 };
 /// Scalars per segment, in the order of Segment's members.
-inline constexpr int kSegmentScalars = 25;
+inline constexpr int kSegmentScalars = 26;
 
-/// A segment from its kSegmentScalars scalars v[0..24] (member order), each as S.
+/// A segment from its kSegmentScalars scalars v[0..25] (member order), each as S.
 template <class S, class Src>
 TFRAME_DETAIL_FORCE_INLINE Segment<S> segment_from(const Src* v) {
     const auto e = [&](int j) { return S(v[j]); };
     return {{e(0), e(1), e(2)},    {e(3), e(4), e(5)},     {e(6), e(7), e(8)},
             {e(9), e(10), e(11)},  {e(12), e(13), e(14), e(15)},
-            {e(16), e(17), e(18)}, {e(19), e(20), e(21)}, {e(22), e(23), e(24)}};
+            {e(16), e(17), e(18)}, {e(19), e(20), e(21)}, {e(22), e(23), e(24)}, e(25)};
 }
 
 /// The scalars of a segment, in member order, rounded to T.
@@ -171,7 +189,7 @@ template <class T, class S>
 void segment_to(const Segment<S>& g, T* v) {
     const S w[kSegmentScalars] = {g.p0.x, g.p0.y, g.p0.z, g.p1.x, g.p1.y, g.p1.z, g.p2.x, g.p2.y, g.p2.z,
                                   g.p3.x, g.p3.y, g.p3.z, g.q0.w, g.q0.x, g.q0.y, g.q0.z, g.r1.x, g.r1.y,
-                                  g.r1.z, g.r2.x, g.r2.y, g.r2.z, g.r3.x, g.r3.y, g.r3.z};
+                                  g.r1.z, g.r2.x, g.r2.y, g.r2.z, g.r3.x, g.r3.y, g.r3.z, g.inv_h};
     for (int j = 0; j < kSegmentScalars; ++j) v[j] = static_cast<T>(w[j]);
 }
 
@@ -186,8 +204,9 @@ void segment_to(const Segment<S>& g, T* v) {
 inline Segment<double> fold_segment_d(const Segment<double>& g, const Q4<double>& q_l, const V3<double>& r_l,
                                       const Q4<double>& q_r) {
     const M3<double> L = rotmat(q_l), R = rotmat(q_r);
-    return {rotate(L, g.p0) + r_l, rotate(L, g.p1),       rotate(L, g.p2),       rotate(L, g.p3),
-            qmul(qmul(q_l, g.q0), q_r), rotate_back(R, g.r1), rotate_back(R, g.r2), rotate_back(R, g.r3)};
+    return {rotate(L, g.p0) + r_l,       rotate(L, g.p1),      rotate(L, g.p2),      rotate(L, g.p3),
+            qmul(qmul(q_l, g.q0), q_r), rotate_back(R, g.r1), rotate_back(R, g.r2), rotate_back(R, g.r3),
+            g.inv_h};
 }
 
 enum class SampleKind {
@@ -197,10 +216,12 @@ enum class SampleKind {
     cubic_motion,   ///< ω = J(θ)θ̇, α as above
 };
 
-/// χ_{body,(world)} at s on a segment, with the segment's positions relative to `origin`
-/// (added last: r = origin + r(s), so a float trajectory far from the world's origin
-/// keeps its digits until the final rounding): r, ṙ, r̈ as the derivatives of r(s); q as above,
-/// with ω and α local (docs/notation.md), stored as q̇ = ½ q ⊗ (0, ω),
+/// χ_{body,(world)} at s on a segment (at u = s·inv_h), with the segment's positions
+/// relative to `origin` (added last: r = origin + r(u), so a float trajectory far from the
+/// world's origin keeps its digits until the final rounding): r, ṙ, r̈ as the derivatives
+/// of r in t; q as above, with ω and α local (docs/notation.md):
+///     ω = J(θ) θ'(u) · inv_h,   α = (J(θ) θ''(u) + rate term(θ, θ'(u))) · inv_h · inv_h
+/// (the rate term is quadratic in θ̇ = θ'(u)·inv_h), stored as q̇ = ½ q ⊗ (0, ω),
 /// q̈ = q ⊗ (−¼|ω|², ½ α) (kinematics.hpp). For the pose kinds only origin.p and rot.q
 /// are set.
 template <class M, SampleKind Kind, class S>
@@ -209,23 +230,24 @@ TFRAME_DETAIL_FORCE_INLINE MovingState<S> eval_segment(const Segment<S>& g, cons
     constexpr bool cubic = Kind == SampleKind::cubic_pose || Kind == SampleKind::cubic_motion;
     constexpr bool motion = Kind == SampleKind::linear_motion || Kind == SampleKind::cubic_motion;
     const S two(T(2)), three(T(3)), six(T(6));
+    const S u = s * g.inv_h;
     MovingState<S> out;
-    out.origin.p = origin + (g.p0 + s * (g.p1 + s * (g.p2 + s * g.p3)));
-    const V3<S> th = cubic ? s * (g.r1 + s * (g.r2 + s * g.r3)) : s * g.r1;
+    out.origin.p = origin + (g.p0 + u * (g.p1 + u * (g.p2 + u * g.p3)));
+    const V3<S> th = cubic ? u * (g.r1 + u * (g.r2 + u * g.r3)) : u * g.r1;
     const So3Coeffs<S> c = so3_coeffs<M>(th);
     out.rot.q = qmul(g.q0, exp_quat(c, th));
     if constexpr (motion) {
-        out.origin.v = g.p1 + s * (two * g.p2 + (three * s) * g.p3);
-        out.origin.a = two * g.p2 + (six * s) * g.p3;
+        out.origin.v = g.inv_h * (g.p1 + u * (two * g.p2 + (three * u) * g.p3));
+        out.origin.a = g.inv_h * (g.inv_h * (two * g.p2 + (six * u) * g.p3));
         V3<S> w, a;
         if constexpr (cubic) {
-            const V3<S> thd = g.r1 + s * (two * g.r2 + (three * s) * g.r3);
-            const V3<S> thdd = two * g.r2 + (six * s) * g.r3;
-            w = jacobian_apply(c, th, thd);
-            a = jacobian_apply(c, th, thdd) + jacobian_rate_term(c, th, thd);
+            const V3<S> thd = g.r1 + u * (two * g.r2 + (three * u) * g.r3);
+            const V3<S> thdd = two * g.r2 + (six * u) * g.r3;
+            w = g.inv_h * jacobian_apply(c, th, thd);
+            a = g.inv_h * (g.inv_h * (jacobian_apply(c, th, thdd) + jacobian_rate_term(c, th, thd)));
         } else {
             const S zero(T(0));
-            w = g.r1;  // θ ∥ θ̇: J(θ)θ̇ = θ̇ and the rate term vanishes
+            w = g.inv_h * g.r1;  // θ ∥ θ̇: J(θ)θ̇ = θ̇ and the rate term vanishes
             a = {zero, zero, zero};
         }
         out.rot.q_dt = rot_dt_from(out.rot.q, w);
