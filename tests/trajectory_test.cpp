@@ -14,7 +14,9 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <numeric>
@@ -324,6 +326,200 @@ TEST(Trajectory, CubicIsTwiceContinuouslyDifferentiableAtThePoses) {
     }
 }
 
+// ---- the rotation spline's rates: solved to a tolerance, or an error naming the pose ----
+
+template <class F>
+std::string message_of(F f) {
+    try {
+        f();
+    } catch (const std::exception& e) {
+        return e.what();
+    }
+    return "(no exception)";
+}
+
+
+/// The relative jump of α across inner pose k: |α(t_k) − α(t_k − δ)| / max(|α⁻|, |α⁺|),
+/// δ = 1e-10 h_k−1 (the jerk's share of the difference: about 1e-10 of α).
+double alpha_jump(const Trajectory<double>& traj, std::size_t k) {
+    const std::vector<double>& t = traj.times();
+    const std::vector<double> ts{t[k] - 1e-10 * (t[k] - t[k - 1]), t[k]};
+    const MovingFrameBatch<double> m = traj.eval(ts);
+    const Vec3<double> a = m.get(0).ang_acc_local(), b = m.get(1).ang_acc_local();
+    return (a - b).norm() / std::max({a.norm(), b.norm(), 1e-300});
+}
+
+/// The angle between two rotations (rad).
+double angle_between(const Quat<double>& a, const Quat<double>& b) { return a.angularDistance(b); }
+
+/// A TUM text of poses at the origin.
+std::string tum_of(const std::vector<double>& t, const std::vector<Quat<double>>& q) {
+    std::ostringstream o;
+    o << std::setprecision(17);
+    for (std::size_t i = 0; i < t.size(); ++i)
+        o << t[i] << " 0 0 0 " << q[i].x() << " " << q[i].y() << " " << q[i].z() << " " << q[i].w() << "\n";
+    return o.str();
+}
+
+// Issue 23's poses: the fixed-point iteration (SciPy's, and this library's former one with
+// a stall test) stops 0.27 rad from the spline. The reference is SciPy's RotationSpline
+// iterated to convergence (MAX_ITER = 1000, TOL = 1e-15; scalar-last input, body rates).
+TEST(Trajectory, TheRotationSplineIsSolvedToItsToleranceWhereTheFixedPointIterationStalls) {
+    std::istringstream in(
+        "0.0 0 0 0 0 0 0 1\n"
+        "1.872 0 0 0 0.546325906191483 -0.08164468586402858 -0.8195121101500906 0.1525190178684772\n"
+        "2.682 0 0 0 0.6282358515771748 -0.0717455434321545 -0.7494069744721822 0.19637076769004394\n"
+        "2.763 0 0 0 0.4012395333804597 -0.9151625480583535 0.025661590582188414 0.028737262443816407\n");
+    const auto traj = Trajectory<double>::parse_tum(in, "issue23.tum", Interp::cubic);
+    const double rates[4][3] = {{0.8372690551432621, -0.12512415797263055, -1.255939215709343},
+                                {-8.68229661176027, -0.6068715191339821, 0.1443965181446762},
+                                {22.803374504821743, 3.6441989858375186, 16.972090213301044},
+                                {24.47578562460861, 4.551184774048567, 18.73030626747293}};
+    const MovingFrameBatch<double> at_poses = traj.eval(traj.times());
+    for (std::size_t k = 0; k < 4; ++k)
+        for (int c = 0; c < 3; ++c)
+            EXPECT_TRUE(close_to(at_poses.get(k).ang_vel_local()[c], rates[k][c], 1e-9, "ω at pose " + std::to_string(k),
+                                 "issue23.angular_velocity"));
+    const std::vector<double> ts{0.9, 2.3, 2.72};
+    const double quats[3][4] = {{-0.24550417713869832, 0.5342837321894421, -0.6526677816277319, -0.4778005434805476},
+                                {0.1129370145314571, -0.3626811008509177, 0.9224877474337734, 0.06873140234893221},
+                                {0.14453469510738548, 0.64496076327563, -0.5736837795656848, -0.48375846949522505}};
+    const MovingFrameBatch<double> m = traj.eval(ts);
+    for (std::size_t i = 0; i < ts.size(); ++i)
+        EXPECT_LE(angle_between(m.get(i).rot(), Quat<double>(quats[i][0], quats[i][1], quats[i][2], quats[i][3])), 1e-9)
+            << "t = " << ts[i];
+    for (std::size_t k = 1; k + 1 < traj.size(); ++k) EXPECT_LE(alpha_jump(traj, k), 1e-6) << "pose " << k;
+}
+
+// Random trajectories of 3 to 6 poses with rotations of up to π − 10⁻³ between poses and
+// uneven steps: every one is built (no error) and is C² at every inner pose, and passes
+// through its poses. (python/tests/test_trajectories.py compares the same kind with
+// SciPy's converged spline.)
+TEST(Trajectory, CubicIsTwiceContinuouslyDifferentiableWithRotationsUpToPiBetweenPoses) {
+    std::mt19937_64 rng(2312);
+    std::normal_distribution<double> g(0, 1);
+    std::uniform_real_distribution<double> step(0.05, 2), angle(0, 3.14159265358979 - 1e-3);
+    std::uniform_int_distribution<int> count(3, 6);
+    double worst = 0;
+    for (int c = 0; c < 300; ++c) {
+        const int n = count(rng);
+        std::vector<double> times{0};
+        std::vector<Frame<double>> poses{Frame<double>()};
+        Quat<double> q = Quat<double>::Identity();
+        for (int i = 1; i < n; ++i) {
+            times.push_back(times.back() + step(rng));
+            q = q * Quat<double>(Eigen::AngleAxisd(angle(rng), Vec3<double>(g(rng), g(rng), g(rng)).normalized()));
+            poses.emplace_back(Vec3<double>::Zero(), q);
+        }
+        const Trajectory<double> traj(times, poses, Interp::cubic);
+        for (std::size_t k = 1; k + 1 < times.size(); ++k) {
+            const double j = alpha_jump(traj, k);
+            worst = std::max(worst, j);
+            EXPECT_LE(j, 1e-6) << "case " << c << " pose " << k;
+        }
+        for (std::size_t k = 0; k < times.size(); ++k)
+            EXPECT_LE(angle_between(traj.at(times[k]).rot(), poses[k].rot()), 1e-12) << "case " << c << " pose " << k;
+    }
+    std::printf("largest relative jump of α at a pose: %.3g\n", worst);
+}
+
+// Poses whose rates have no solution that the solve finds (rotations of 3.1 rad between
+// poses 6.5 µs and 1.4 s apart): an error naming the pose and its two segments, with the
+// jump left; never "overflows", never a time of the evaluation.
+TEST(Trajectory, ARotationSplineWithoutASolutionIsAnErrorNamingThePoseAndItsSegments) {
+    const std::vector<double> t{0.0,
+                                38.65387201539252,
+                                68.17984788513496,
+                                96.65011683843804,
+                                96.6689695604251,
+                                98.10631337581661,
+                                98.10631987786623,
+                                98.10632215803956};
+    const double xyzw[8][4] = {{0.0, 0.0, 0.0, 1.0},
+                               {-0.39519637698553794, -0.2997561663979186, -0.8681891431827803, 0.014617659986397032},
+                               {0.30971223867859354, -0.87182671174997, 0.15004629552196708, -0.3485435741655028},
+                               {0.6808096501683459, 0.2342156592252161, 0.6329979928963791, 0.2845255457784197},
+                               {-0.1271904129346655, 0.015365488856162013, 0.5235347420507974, -0.8423169679375607},
+                               {-0.6338493747999168, 0.39326322952971604, -0.6011340887259826, -0.286734737583703},
+                               {-0.24109767063844084, 0.662668105383767, 0.3884271580645831, 0.5931839834298276},
+                               {0.6148209492053279, -0.18241775561137677, 0.7665096492528332, -0.03437907006110647}};
+    std::vector<Quat<double>> q;
+    std::vector<Frame<double>> poses;
+    for (const auto& v : xyzw) {
+        q.emplace_back(v[3], v[0], v[1], v[2]);
+        poses.emplace_back(Vec3<double>::Zero(), q.back());
+    }
+    const std::string m = message_of([&] { Trajectory<double>(t, poses, Interp::cubic); });
+    EXPECT_NE(m.find("tframe::Trajectory: the cubic rotation spline has no solution within its tolerance at pose 5 "
+                     "(t = 98.106313375816612, between segment 4 from t = 96.668969560425097 and segment 5 to t = "
+                     "98.106319877866227): the angular acceleration jumps there by "),
+              std::string::npos)
+        << m;
+    EXPECT_EQ(m.find("overflow"), std::string::npos) << m;
+    // From a file: the file's name first (the poses are the cause).
+    std::istringstream in(tum_of(t, q));
+    const std::string f = message_of([&] { Trajectory<float>::parse_tum(in, "turns.tum", Interp::cubic); });
+    EXPECT_EQ(f.rfind("turns.tum: the cubic rotation spline has no solution within its tolerance at pose 5", 0), 0u) << f;
+    // Linear interpolation of the same poses needs no solve.
+    EXPECT_NO_THROW(Trajectory<double>(t, poses, Interp::linear));
+}
+
+// ---- float evaluation on any segment length ----
+
+// Segments of 1 µs to 10¹⁶ s (issue 23: at 2e16 s the float coefficients ~Δ/h³ underflowed
+// and px was 0.5333 for 0.5250): float samples within 1e-5 of the double ones, each
+// quantity relative to its scale (its largest magnitude over the samples).
+TEST(Trajectory, FloatEvaluationOnAnySegmentLengthIsWithinFloatPrecisionOfDouble) {
+    for (const double h : {1e-6, 1e-3, 1.0, 1e3, 1e8, 1e12, 1e16}) {
+        const std::vector<double> times{0, 2 * h, 5 * h, 6 * h};
+        const Quat<double> a(Eigen::AngleAxisd(0.4, Vec3<double>(1, 2, 3).normalized()));
+        const Quat<double> b(Eigen::AngleAxisd(-0.7, Vec3<double>(-1, 0, 2).normalized()));
+        const std::vector<Frame<float>> poses{Frame<float>(),
+                                              Frame<float>(Vec3<float>(1, 0, 0), a.cast<float>()),
+                                              Frame<float>(Vec3<float>(2, 0.5f, -1), (a * b).cast<float>()),
+                                              Frame<float>(Vec3<float>(2.5f, 1, -1), (a * b * a).cast<float>())};
+        std::vector<Frame<double>> posesd;
+        for (const auto& p : poses) posesd.push_back(p.cast<double>());
+        std::vector<double> ts;
+        for (int i = 0; i <= 120; ++i) ts.push_back(times.back() * i / 120);
+        ts.push_back(1e-5 * h);
+        for (const Interp interp : {Interp::cubic, Interp::linear}) {
+            const MovingFrameBatch<float> f = Trajectory<float>(times, poses, interp).eval(ts);
+            const MovingFrameBatch<double> d = Trajectory<double>(times, posesd, interp).eval(ts);
+            double scale[5] = {0, 0, 0, 0, 0};
+            const auto parts = [](const auto& x) {
+                return std::array<Vec3<double>, 5>{x.pos().template cast<double>(), x.vel().template cast<double>(),
+                                                   x.acc().template cast<double>(),
+                                                   x.ang_vel_local().template cast<double>(),
+                                                   x.ang_acc_local().template cast<double>()};
+            };
+            for (std::size_t i = 0; i < ts.size(); ++i) {
+                const auto p = parts(d.get(i));
+                for (int j = 0; j < 5; ++j) scale[j] = std::max(scale[j], p[std::size_t(j)].norm());
+            }
+            const char* names[5] = {"position", "velocity", "acceleration", "angular velocity", "angular acceleration"};
+            for (std::size_t i = 0; i < ts.size(); ++i) {
+                const auto pf = parts(f.get(i)), pd = parts(d.get(i));
+                // (Linear: α = 0, read back from q̈ = q ⊗ (−¼|ω|², 0) to rounding of |ω|² size.)
+                for (int j = 0; j < (interp == Interp::linear ? 4 : 5); ++j) {
+                    if (scale[j] == 0) {
+                        EXPECT_EQ(pf[std::size_t(j)].norm(), 0.0) << names[j];
+                        continue;
+                    }
+                    EXPECT_LE((pf[std::size_t(j)] - pd[std::size_t(j)]).norm(), 1e-5 * scale[j])
+                        << names[j] << " h = " << h << " t = " << ts[i] << " " << interp_name(interp);
+                }
+                EXPECT_LE(angle_between(f.get(i).rot().cast<double>(), d.get(i).rot()), 1e-5) << "h = " << h;
+            }
+        }
+    }
+    // The issue's numbers.
+    const std::vector<Frame<float>> three{Frame<float>(), Frame<float>(Vec3<float>(1, 0, 0), Quat<float>::Identity()),
+                                          Frame<float>(Vec3<float>(2, 0, 0), Quat<float>::Identity())};
+    const Trajectory<float> traj({0, 2e16, 5e16}, three, Interp::cubic);
+    EXPECT_NEAR(traj.at(1e16).pos().x(), 0.525, 1e-6);
+}
+
 // ---- the batched path ----
 
 template <class T>
@@ -486,16 +682,6 @@ TYPED_TEST(TrajectoryTyped, TheBlockLookupFindsTheSegmentOfEveryPoseTimeAndItsNe
 
 // ---- hostile inputs ----
 
-template <class F>
-std::string message_of(F f) {
-    try {
-        f();
-    } catch (const std::exception& e) {
-        return e.what();
-    }
-    return "(no exception)";
-}
-
 TYPED_TEST(TrajectoryTyped, RejectsBadPoseTimes) {
     using T = TypeParam;
     const std::vector<Frame<T>> three(3), two(2);
@@ -515,6 +701,21 @@ TYPED_TEST(TrajectoryTyped, RejectsBadPoseTimes) {
         const std::string o = message_of([&] { Trajectory<T>({0.0, 1e-300, 2e-300}, apart, i); });
         EXPECT_NE(o.find("the position spline of segment 0 (t = 0 to 1e-300) overflows a " + tname<T>()), std::string::npos) << o;
     }
+    // A turn of 1 rad in 1e-20 s (float) or 1e-160 s (double): ω fits T but |ω|², which q̈
+    // stores, does not. Linear interpolation's α is 0: the error is the angular velocity's.
+    const double fast = std::is_same_v<T, float> ? 1e-20 : 1e-160;
+    const std::vector<Frame<T>> turn{Frame<T>(), Frame<T>(Vec3<T>::Zero(), Quat<T>(Eigen::AngleAxis<T>(T(1), Vec3<T>::UnitX())))};
+    for (const Interp i : {Interp::linear, Interp::cubic}) {
+        const std::string w = message_of([&] { Trajectory<T>({0.0, fast}, turn, i); });
+        EXPECT_NE(w.find("the rotation spline of segment 0 (t = 0 to " + std::string(std::is_same_v<T, float> ? "9.9999999999999995e-21" : "9.9999999999999999e-161") +
+                         ") overflows a " + tname<T>() + ": its angular velocity reaches 1e+"),
+                  std::string::npos)
+            << w;
+        EXPECT_EQ(w.find("acceleration"), std::string::npos) << w;
+    }
+    // A constant pose over a segment too short for T's 1/h: no rate, no error.
+    const std::vector<Frame<T>> still(2);
+    EXPECT_EQ(Trajectory<T>({0.0, 1e-300}, still).at(5e-301).pos(), Vec3<T>::Zero());
 }
 
 // A dense stretch of poses beside a long gap (segments from 1 µs to 1000 s): every time
@@ -652,6 +853,14 @@ TEST(Trajectory, TumFilesAreReadStrictlyWithTheLineOfEveryError) {
     EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n2 nan 0 0 0 0 0 1\n"), "poses.tum:2: value 2 is not finite");
     EXPECT_NE(tum_error("1 0 0 0 0 0 0 0\n").find("poses.tum:1: tframe::Frame: rotation quaternion"), std::string::npos);
     EXPECT_EQ(tum_error("# only\n1 0 0 0 0 0 0 1\n"), "poses.tum: 1 poses; a trajectory needs at least 2");
+    // A UTF-8 byte-order mark before the first line is read as the CSV readers read it
+    // (before a comment too); anywhere else it is text that is not a number.
+    for (const std::string first : {"1 0 0 0 0 0 0 1\n", "# poses\n1 0 0 0 0 0 0 1\n"}) {
+        std::istringstream bom("\xEF\xBB\xBF" + first + "2 1 0 0 0 0 0 1\n");
+        const auto b = Trajectory<double>::parse_tum(bom, "bom.tum", Interp::linear);
+        EXPECT_EQ(b.times(), (std::vector<double>{1, 2}));
+    }
+    EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n\xEF\xBB\xBF" "2 1 0 0 0 0 0 1\n").rfind("poses.tum:2: '", 0), 0u);
     EXPECT_EQ(tum_error("0 0 0 0 0 0 0 1\n1e-300 1e300 0 0 0 0 0 1\n"),
               "poses.tum: the position spline of segment 0 (t = 0 to 1e-300) overflows a double: the poses are too far "
               "apart for their time step");

@@ -80,6 +80,16 @@ def test_forward_on_cluster_is_bit_for_bit(client, dtype):
     np.testing.assert_array_equal(type(ref).from_array(out).to_array(), ref.to_array())
 
 
+def test_deskew_names_a_bad_time_by_its_index_in_the_whole_array():
+    traj = tframe.Trajectory.read_tum(str(DATA / "trajectories" / "small.tum"))
+    ts = np.full(1000, traj.start_time)
+    ts[500] = traj.end_time + 1
+    x = da.zeros((1000, 3), chunks=(112, 3))   # point 500 is point 52 of the fifth chunk
+    for y in (tframe.dask.deskew(x, ts, traj, t_ref=traj.start_time), tframe.dask.deskew(x, ts, traj, to_world=True)):
+        with pytest.raises(ValueError, match=r"time 2\.15\d* \(index 500\) is outside"):
+            y.compute(scheduler="synchronous")
+
+
 def test_bad_deskew_and_forward_inputs():
     traj = tframe.Trajectory.read_tum(str(DATA / "trajectories" / "small.tum"))
     x = da.zeros((10, 3), chunks=(5, 3))

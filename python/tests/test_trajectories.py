@@ -82,7 +82,7 @@ def test_extrapolation_policies():
         traj.eval([np.nan])
     traj.extrapolation = "clamp"
     M = traj.eval([t1 + 5, -np.inf])
-    np.testing.assert_array_equal(M[0].pos, traj.eval([t1])[0].pos)
+    np.testing.assert_allclose(M[0].pos, traj.eval([t1])[0].pos, rtol=0, atol=1e-15)  # the end pose, to rounding
     np.testing.assert_array_equal(M[0].vel, 0)
     ext = tframe.Trajectory.read_tum(SMALL, interp="linear", extrapolation="extend")
     a, b = ext.eval([t1, t1 + 0.5])
@@ -336,3 +336,92 @@ def test_poses_and_times_of_another_type_are_a_type_error_naming_them():
         tframe.Trajectory(times, 3)
     with pytest.raises(TypeError, match=r"tframe.deskew: t_ref must be a number, got str"):
         tframe.deskew(np.zeros((1, 3)), [0.5], tframe.Trajectory.read_tum(SMALL), t_ref="0.5")
+
+
+# ---- the cubic rotation spline against SciPy's RotationSpline iterated to convergence ----
+
+class _ConvergedRotationSpline(transform.RotationSpline):
+    """SciPy's spline with its fixed-point iteration run to convergence (SciPy 1.10 stops
+    after 10 steps or a change of 1e-9, without a warning)."""
+    MAX_ITER = 1000
+    TOL = 1e-15
+
+
+def _alpha_jumps(alpha_at, times):
+    """The relative jump of α at each inner pose: α(t_k) against α(t_k − 1e-10 h_k−1)."""
+    jumps = []
+    for k in range(1, len(times) - 1):
+        a = alpha_at(np.array([times[k] - 1e-10 * (times[k] - times[k - 1]), times[k]]))
+        jumps.append(np.linalg.norm(a[0] - a[1]) / max(np.linalg.norm(a[0]), np.linalg.norm(a[1]), 1e-300))
+    return np.array(jumps)
+
+
+def test_cubic_rotations_are_scipys_converged_spline_for_steps_up_to_pi():
+    """Random trajectories of 3 to 6 poses, rotations of up to π − 1e-3 between poses,
+    uneven steps: tframe's spline is C² at every pose (relative jump of α ≤ 1e-6) and, where
+    SciPy's iteration converges (its own spline C² to 1e-9: it does not for about 1 in 100
+    of these, and raises for some), equal to SciPy's within 1e-9: the orientation (angle)
+    and the body rates (relative to their largest)."""
+    rng = np.random.default_rng(2323)
+    compared = 0
+    cases = 150
+    worst = 0.0
+    for case in range(cases):
+        n = int(rng.integers(3, 7))
+        times = np.concatenate([[0.0], np.cumsum(rng.uniform(0.05, 2, n - 1))])
+        rots = [transform.Rotation.identity()]
+        for _ in range(n - 1):
+            axis = rng.normal(size=3)
+            rots.append(rots[-1] * transform.Rotation.from_rotvec(axis / np.linalg.norm(axis) *
+                                                                  rng.uniform(0, np.pi - 1e-3)))
+        R = transform.Rotation.concatenate(rots)
+        xyzw = R.as_quat()
+        traj = tframe.Trajectory(times, tframe.FrameBatch(pos=np.zeros((n, 3)), quat_wxyz=xyzw[:, [3, 0, 1, 2]]),
+                                 interp="cubic")
+        jumps = _alpha_jumps(lambda t: traj.eval(t).ang_acc_local, times)
+        assert jumps.max(initial=0) <= 1e-6, (case, jumps)
+        with np.errstate(all="ignore"):
+            try:
+                ref = _ConvergedRotationSpline(times, R)
+                converged = _alpha_jumps(lambda t: ref(t, 2), times).max(initial=0) <= 1e-9
+            except ValueError:   # its iteration diverged to inf
+                converged = False
+        if not converged:
+            continue
+        compared += 1
+        ts = np.concatenate([times, rng.uniform(times[0], times[-1], 40)])
+        M = traj.eval(ts)
+        got = transform.Rotation.from_quat(M.quat_wxyz[:, [1, 2, 3, 0]])
+        angle = (got.inv() * ref(ts)).magnitude().max()
+        w = ref(ts, 1)
+        rate = np.abs(M.ang_vel_local - w).max() / max(1.0, np.abs(w).max())
+        worst = max(worst, angle, rate)
+        assert angle <= 1e-9 and rate <= 1e-9, (case, angle, rate)
+    assert compared >= 0.9 * cases, compared
+    print(f"{compared} of {cases} compared with SciPy; largest difference {worst:.3g}")
+
+
+def test_the_fixed_point_iterations_stall_is_solved():
+    """Issue 23's poses: α continuous at the poses and the spline SciPy's converged one."""
+    tum = np.array([[0.0, 0, 0, 0, 0, 0, 0, 1],
+                    [1.872, 0, 0, 0, 0.546325906191483, -0.08164468586402858, -0.8195121101500906, 0.1525190178684772],
+                    [2.682, 0, 0, 0, 0.6282358515771748, -0.0717455434321545, -0.7494069744721822, 0.19637076769004394],
+                    [2.763, 0, 0, 0, 0.4012395333804597, -0.9151625480583535, 0.025661590582188414,
+                     0.028737262443816407]])
+    times, xyzw = tum[:, 0], tum[:, 4:8]
+    traj = tframe.Trajectory(times, tframe.FrameBatch(pos=tum[:, 1:4], quat_wxyz=xyzw[:, [3, 0, 1, 2]]))
+    assert _alpha_jumps(lambda t: traj.eval(t).ang_acc_local, times).max() <= 1e-6
+    ref = _ConvergedRotationSpline(times, transform.Rotation.from_quat(xyzw))
+    ts = np.linspace(times[0], times[-1], 500)
+    M = traj.eval(ts)
+    assert (transform.Rotation.from_quat(M.quat_wxyz[:, [1, 2, 3, 0]]).inv() * ref(ts)).magnitude().max() <= 1e-9
+    np.testing.assert_allclose(M.ang_vel_local, ref(ts, 1), rtol=0, atol=1e-9 * np.abs(ref(ts, 1)).max())
+
+
+def test_a_tum_file_with_a_byte_order_mark_reads_as_without(tmp_path):
+    plain = open(SMALL, "rb").read()
+    (tmp_path / "bom.tum").write_bytes(b"\xef\xbb\xbf" + plain)
+    a = tframe.Trajectory.read_tum(SMALL)
+    b = tframe.Trajectory.read_tum(str(tmp_path / "bom.tum"))
+    ts = np.linspace(a.start_time, a.end_time, 20)
+    np.testing.assert_array_equal(a.eval(ts).to_array(), b.eval(ts).to_array())

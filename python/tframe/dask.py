@@ -14,6 +14,7 @@ TBB threads at the worker's thread budget (the nanny caps OpenMP and MKL, not TB
 """
 import errno
 import os
+import re
 import secrets
 import stat
 
@@ -93,9 +94,21 @@ def _aligned(a, chunks, where, name, ndim):
     return a
 
 
-def _deskew_block(points, times, traj, sensor_in_body, t_ref, to_world):
+_INDEX = re.compile(r"\(index (\d+)\)")
+
+
+def _deskew_block(points, times, traj, sensor_in_body, t_ref, to_world, block_info=None):
     _cap_threads_to_worker()
-    return _tframe.deskew(points, times, traj, sensor_in_body=sensor_in_body, t_ref=t_ref, to_world=to_world)
+    try:
+        return _tframe.deskew(points, times.reshape(-1), traj, sensor_in_body=sensor_in_body, t_ref=t_ref,
+                              to_world=to_world)
+    except ValueError as e:
+        # The C++ message names the point by its index in this chunk: name it in the array.
+        start = block_info[0]["array-location"][0][0] if block_info else 0
+        message = _INDEX.sub(lambda m: f"(index {int(m.group(1)) + start})", str(e), count=1)
+        if message == str(e):
+            raise
+        raise type(e)(message) from None
 
 
 def deskew(points, point_times, traj, sensor_in_body=None, t_ref=None, to_world=False):
@@ -115,9 +128,11 @@ def deskew(points, point_times, traj, sensor_in_body=None, t_ref=None, to_world=
     times = _aligned(point_times, points.chunks[0], where, "point_times", 1)
     if times.dtype != np.float64:
         raise TypeError(f"{where}: point_times must be float64 (seconds), got {times.dtype}")
-    return da.blockwise(_deskew_block, "ij", points, "ij", times, "i", traj=traj, sensor_in_body=sensor_in_body,
-                        t_ref=t_ref, to_world=to_world, dtype=points.dtype,
-                        meta=np.empty((0, 3), dtype=points.dtype))
+    # map_blocks, for block_info (the chunk's place: errors name a point by its index in
+    # the whole array); the times as (N, 1), broadcast against the points' columns.
+    return da.map_blocks(_deskew_block, points, times[:, None], traj=traj, sensor_in_body=sensor_in_body,
+                         t_ref=t_ref, to_world=to_world, dtype=points.dtype,
+                         meta=np.empty((0, 3), dtype=points.dtype))
 
 
 def _forward_block(q, qd, qdd, robot, frame, base):

@@ -156,14 +156,18 @@ struct RotationSplineSystem {
     const std::vector<V3<double>>& d;
     std::vector<Eigen::Matrix3d> J, Jinv;
     std::vector<tr::So3Coeffs<double>> coeffs;
+    std::vector<tr::So3Coeffs<long double>> coeffs_ld;
+    std::vector<V3<long double>> d_ld;
     std::vector<Eigen::Matrix3d> L, U;  // the linear blocks, unknown i = pose i + 1
     std::vector<double> diag;
 
     RotationSplineSystem(const std::vector<double>& h_, const std::vector<V3<double>>& d_) : h(h_), d(d_) {
         const std::size_t N = h.size(), m = N - 1;
-        J.resize(N), Jinv.resize(N), coeffs.resize(N);
+        J.resize(N), Jinv.resize(N), coeffs.resize(N), coeffs_ld.resize(N), d_ld.resize(N);
         for (std::size_t k = 0; k < N; ++k) {
             coeffs[k] = tr::so3_coeffs<tr::ScalarMath<double>>(d[k]);
+            d_ld[k] = {d[k].x, d[k].y, d[k].z};
+            coeffs_ld[k] = tr::so3_coeffs<tr::ScalarMath<long double>>(d_ld[k]);
             J[k] = matrix_of([&](const V3<double>& v) { return tr::jacobian_apply(coeffs[k], d[k], v); });
             Jinv[k] = matrix_of([&](const V3<double>& v) { return tr::jacobian_inverse_apply_d(d[k], v); });
         }
@@ -177,23 +181,34 @@ struct RotationSplineSystem {
     }
     /// F_k at the rates w (w[0], w[N] the end rates) with λ times the nonlinear term (λ = 1:
     /// the spline's conditions), and the size of its terms (the α scale at the pose: F_k
-    /// is zero to rounding when |F_k| is ε of it).
+    /// is zero to rounding when |F_k| is ε of it). In long double: the terms of a pose
+    /// beside a segment much shorter than its neighbours (1e-5 s beside 10 s) are 10⁶
+    /// times its α, and their rounding in double alone would exceed the tolerance (the
+    /// Newton steps are iterative refinement: as accurate as the residual).
     void residual(const std::vector<Eigen::Vector3d>& w, double lambda, std::vector<Eigen::Vector3d>& F,
                   std::vector<double>& scale) const {
+        using LD = long double;
+        using V = Eigen::Matrix<LD, 3, 1>;
         const std::size_t m = diag.size();
         F.resize(m), scale.resize(m);
+        const auto vd = [](const V3<double>& v) { return V(v.x, v.y, v.z); };
         for (std::size_t i = 0; i < m; ++i) {
             const std::size_t k = i + 1;
-            const Eigen::Vector3d b = Jinv[k - 1] * w[k];
-            const Eigen::Vector3d terms[6] = {L[i] * w[k - 1],
-                                              diag[i] * w[k],
-                                              U[i] * w[k + 1],
-                                              lambda * ev(tr::jacobian_rate_term(coeffs[k - 1], d[k - 1], lv(b))),
-                                              (-6 / h[k - 1]) * ev(d[k - 1]) / h[k - 1],
-                                              (-6 / h[k]) * ev(d[k]) / h[k]};
-            F[i].setZero();
-            scale[i] = 0;
-            for (const auto& t : terms) F[i] += t, scale[i] += t.norm();
+            const V wl = w[k - 1].cast<LD>(), wk = w[k].cast<LD>(), wr = w[k + 1].cast<LD>();
+            const V b = Jinv[k - 1].cast<LD>() * wk;
+            const V3<LD> n = tr::jacobian_rate_term(coeffs_ld[k - 1], d_ld[k - 1], V3<LD>{b.x(), b.y(), b.z()});
+            const LD hl = h[k - 1], hr = h[k];
+            const V terms[6] = {(LD(2) / hl) * (J[k - 1].cast<LD>() * wl),
+                                (LD(4) / hl + LD(4) / hr) * wk,
+                                (LD(2) / hr) * (Jinv[k].cast<LD>() * wr),
+                                LD(lambda) * V(n.x, n.y, n.z),
+                                (LD(-6) / hl) * vd(d[k - 1]) / hl,
+                                (LD(-6) / hr) * vd(d[k]) / hr};
+            V f = V::Zero();
+            LD sc = 0;
+            for (const auto& t : terms) f += t, sc += t.norm();
+            F[i] = f.cast<double>();
+            scale[i] = double(sc);
         }
     }
     /// The Jacobian's diagonal blocks at w (λ times the nonlinear term's).
@@ -445,6 +460,16 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
                                      detail::scalar_name<T>() + why);
     };
     const std::string too_far = ": the poses are too far apart for their time step";
+    const double big = double(std::numeric_limits<T>::max());
+    // A rotation whose rate r (a bound, rad/s) overflows: its |ω|² first (q̈ holds it).
+    const auto rotation_overflow = [&](std::size_t k, double rate) {
+        if (rate * rate < big) return fail(k, "rotation", too_far);
+        std::ostringstream why;
+        why << std::setprecision(3) << ": its angular velocity reaches " << rate
+            << " rad/s, whose square (in the quaternion's second derivative) a " << detail::scalar_name<T>()
+            << " cannot hold; the poses turn too far for their time step";
+        return fail(k, "rotation", why.str());
+    };
     if (interp_ == Interp::linear) {
         for (std::size_t k = 0; k < N; ++k) seg[k].r1 = d[k], seg[k].r2 = zero, seg[k].r3 = zero;
     } else {
@@ -452,7 +477,7 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
         // spline's angular accelerations (an error naming the segment, not a failed solve).
         for (std::size_t k = 0; k < N; ++k)
             if (!std::isfinite(6 / h[k] * std::sqrt(dot(d[k], d[k])) / h[k]))
-                throw fail(k, "rotation", too_far);
+                throw rotation_overflow(k, std::sqrt(dot(d[k], d[k])) / h[k]);
         const std::vector<V3<double>> w = rotation_spline_rates(h, d, times_);
         for (std::size_t k = 0; k < N; ++k) {
             const V3<double> a = h[k] * w[k], b = h[k] * tr::jacobian_inverse_apply_d(d[k], w[k + 1]);
@@ -467,7 +492,6 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
     // |α| ≤ |θ̈| + 1.2|θ̇|² (|rate term| ≤ (|c₁|x² + |c₂|x³ + k₂x)|θ̇|², whose factor is
     // at most 1.18 for every x). A constant segment (every rate zero) stores inv_h = 0, so
     // that a segment too short for T's 1/h (10⁻³⁹ s in float) is no error then.
-    const double big = double(std::numeric_limits<T>::max());
     const auto norm = [](const V3<double>& v) { return std::sqrt(dot(v, v)); };
     for (std::size_t k = 0; k < N; ++k) {
         tr::Segment<double>& g = seg[k];
@@ -483,14 +507,7 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
         const double rate = (r1 + 2 * r2 + 3 * r3) * ih;
         const double ang_acc = (2 * r2 + 6 * r3) * ih * ih + 1.2 * rate * rate;
         if (!(pos < big && vel < big && acc < big)) throw fail(k, "position", too_far);
-        if (!(rate * rate < big)) {
-            std::ostringstream why;
-            why << std::setprecision(3) << ": its angular velocity reaches " << rate
-                << " rad/s, whose square (in the quaternion's second derivative) a " << detail::scalar_name<T>()
-                << " cannot hold; the poses turn too far for their time step";
-            throw fail(k, "rotation", why.str());
-        }
-        if (!(ang_acc < big)) throw fail(k, "rotation", too_far);
+        if (!(rate * rate < big && ang_acc < big)) throw rotation_overflow(k, rate);
         if (!(ih < big))
             throw std::invalid_argument("tframe::Trajectory: segment " + std::to_string(k) + " (t = " +
                                         num(times_[k]) + " to " + num(times_[k + 1]) + ", " + num(h[k]) +
