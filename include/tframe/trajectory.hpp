@@ -11,7 +11,8 @@
 //     rotation taking body coordinates to world coordinates;
 //   - times are double seconds everywhere, also for float frames (absolute Unix times
 //     ~1.7e9 need it); every evaluation is relative to its segment's start, s = t − t_k,
-//     computed in double;
+//     computed in double, and runs in u = s/h_k (coefficients scaled to u, derivatives
+//     times 1/h_k per order: float is float-accurate on any segment length);
 //   - an evaluated sample is a MovingFrame: ṙ, r̈ in world, ω and α local (in the body),
 //     accelerations classical (second derivatives).
 //
@@ -23,7 +24,9 @@
 //           SciPy's RotationSpline(t, R): R_k Exp(θ_k(s)), θ_k cubic, with the angular
 //           rate and angular acceleration continuous at the poses and the first and last
 //           rates the chord rates of the end segments (ω = SciPy's rate, α = SciPy's
-//           angular acceleration: both are body-frame quantities).
+//           angular acceleration: both are body-frame quantities). The rates are solved
+//           (Newton) until α's jump at every pose is within 1e-12 of its equation's
+//           terms, or the constructor throws naming the pose and its segments.
 // Sign of the quaternion: on segment k, q(t) starts at the given q_k (no sign is
 // flipped); where consecutive given quaternions lie in opposite hemispheres, q jumps from
 // −q_k+1 to q_k+1 at t_k+1 (the same rotation).
@@ -76,14 +79,17 @@ public:
     static_assert(std::is_same_v<T, float> || std::is_same_v<T, double>, "tframe trajectories hold float or double");
 
     /// Poses at strictly increasing, finite times (at least 2). Throws
-    /// std::invalid_argument naming the offending index and times, or the sizes.
+    /// std::invalid_argument naming the offending index and times, or the sizes; naming
+    /// the segment whose rates T cannot hold (|ω|² included); for cubic, naming the pose
+    /// where the rotation spline's rates reach no solution within the tolerance.
     Trajectory(std::vector<double> times, const std::vector<Frame<T>>& poses, Interp interp = Interp::cubic,
                Extrapolation extrapolation = Extrapolation::none);
     Trajectory(std::vector<double> times, const SoaRef<T, 7>& poses, Interp interp = Interp::cubic,
                Extrapolation extrapolation = Extrapolation::none);
 
     /// A TUM trajectory file: `timestamp tx ty tz qx qy qz qw` per line (scalar-last
-    /// quaternion, normalized; values apart by blanks or by one comma; CRLF line ends),
+    /// quaternion, normalized; values apart by blanks or by one comma; CRLF line ends; a
+    /// UTF-8 byte-order mark before the first line),
     /// `#` comments and blank lines skipped. The spline is built in double
     /// from the file's values. Throws std::runtime_error naming the file and line for a
     /// short, long or non-numeric line, a non-finite value, a zero quaternion, a time
