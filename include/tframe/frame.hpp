@@ -2,7 +2,12 @@
 // parent b, χ_{a,(b)} = {r, q} (paper §2.1 and §4).
 #pragma once
 
+#include <cmath>
 #include <ostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
 
 #include "tframe/detail/eigen_bridge.hpp"
 #include "tframe/detail/validate.hpp"
@@ -48,6 +53,64 @@ public:
         return Frame<U>::from_unit(pos_.template cast<U>(), rot_.template cast<U>());
     }
 
+    /// The homogeneous matrix of the pose, [A(q) r; 0 0 0 1]: v_b = A(q) v_a + r, the
+    /// convention of Eigen's Isometry3, KDL's Frame, SciPy's as_matrix, Open3D and PCL.
+    Eigen::Matrix<T, 4, 4> matrix() const {
+        Eigen::Matrix<T, 4, 4> m = Eigen::Matrix<T, 4, 4>::Identity();
+        m.template topLeftCorner<3, 3>() = rotmat_;
+        m.template topRightCorner<3, 1>() = pos_;
+        return m;
+    }
+    /// The pose as an Eigen isometry (linear() = A(q), translation() = r).
+    Eigen::Transform<T, 3, Eigen::Isometry> isometry() const {
+        Eigen::Transform<T, 3, Eigen::Isometry> x;
+        x.matrix() = matrix();
+        return x;
+    }
+
+    /// How far a matrix may be from rigid and still be read as a pose: max |RᵀR − I| and
+    /// the last row's distance from (0, 0, 0, 1). Loose enough for matrices printed with
+    /// 7 significant digits (float) or copied from a text file; a shear, a scale or a
+    /// reflection is far beyond it.
+    static constexpr T rigid_tolerance() { return std::is_same_v<T, float> ? T(1e-5) : T(1e-6); }
+
+    /// The frame of a homogeneous matrix [R t; 0 0 0 1] (v_b = R v_a + t): r = t, q the
+    /// unit quaternion of R. Throws std::invalid_argument, naming what is wrong, for a
+    /// non-finite entry, a last row other than (0, 0, 0, 1), a block R that is not
+    /// orthonormal within `tolerance` (its error max |RᵀR − I| is named), or det R < 0 (a
+    /// reflection). A matrix within the tolerance gives the rotation nearest to it.
+    static Frame from_matrix(const Eigen::Matrix<T, 4, 4>& m, T tolerance = rigid_tolerance()) {
+        constexpr const char* where = "tframe::Frame::from_matrix";
+        if (!m.allFinite()) throw std::invalid_argument(std::string(where) + ": the matrix is not finite");
+        const Eigen::Matrix<T, 1, 4> last = m.template bottomRows<1>();
+        const T row_error = (last - Eigen::Matrix<T, 1, 4>(0, 0, 0, 1)).cwiseAbs().maxCoeff();
+        if (!(row_error <= tolerance))
+            throw std::invalid_argument(std::string(where) + ": not a rigid transform: the last row is (" +
+                                        short_text(last(0)) + ", " + short_text(last(1)) + ", " +
+                                        short_text(last(2)) + ", " + short_text(last(3)) +
+                                        "), not (0, 0, 0, 1)");
+        const Mat3<T> R = m.template topLeftCorner<3, 3>();
+        const T error = (R.transpose() * R - Mat3<T>::Identity()).cwiseAbs().maxCoeff();
+        if (!(error <= tolerance))
+            throw std::invalid_argument(std::string(where) +
+                                        ": not a rigid transform: the rotation block is not orthonormal, "
+                                        "max |RᵀR − I| = " +
+                                        short_text(error) + " (tolerance " + short_text(tolerance) +
+                                        ")");
+        if (R.determinant() < 0)
+            throw std::invalid_argument(std::string(where) +
+                                        ": not a rigid transform: the rotation block is a reflection (det R = " +
+                                        short_text(R.determinant()) + ")");
+        return Frame(Vec3<T>(m.template topRightCorner<3, 1>()), Quat<T>(R));
+    }
+    /// The frame of an Eigen isometry (or affine transform: Affine3f from PCL, say), by the
+    /// rules of from_matrix: Eigen does not check that an Isometry3 is rigid.
+    template <int Mode, int Options>
+        requires(Mode != int(Eigen::AffineCompact))
+    static Frame from_isometry(const Eigen::Transform<T, 3, Mode, Options>& x, T tolerance = rigid_tolerance()) {
+        return from_matrix(x.matrix(), tolerance);
+    }
+
     /// Builds a frame from a rotation already known to be unit, without checks. This is
     /// what the operators use for their results.
     static Frame from_unit(const Vec3<T>& pos, const Quat<T>& unit_rot) {
@@ -58,6 +121,12 @@ public:
     }
 
 private:
+    static std::string short_text(T v) {
+        std::ostringstream os;
+        os.precision(3);
+        os << double(v);
+        return os.str();
+    }
     void assign_rot(const Quat<T>& unit_rot) {
         rot_ = unit_rot;
         rotmat_ = detail::eigen(detail::rotmat(detail::lanes(rot_)));

@@ -14,7 +14,9 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <span>
 #include <type_traits>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -139,6 +141,42 @@ Eigen::Matrix<T, int(K), Eigen::Dynamic> export_matrix(const SoaRef<U, K>& batch
     Eigen::Matrix<T, int(K), Eigen::Dynamic> m(static_cast<Eigen::Index>(K), Eigen::Index(batch.size()));
     export_strided(batch, m.data(), K * sizeof(T));
     return m;
+}
+
+
+// ---- homogeneous matrices ----
+
+/// Frames from 4×4 homogeneous matrices [R t; 0 0 0 1] (v_b = R v_a + t): element i is
+/// Frame<T>::from_matrix(m[i], tolerance), its rules and errors, the index named.
+template <class T>
+FrameBatch<T> frames_from_matrices(std::span<const Eigen::Matrix<T, 4, 4>> m,
+                                   T tolerance = Frame<T>::rigid_tolerance()) {
+    FrameBatch<T> out(m.size());
+    for (std::size_t i = 0; i < m.size(); ++i) {
+        try {
+            out.set(i, Frame<T>::from_matrix(m[i], tolerance));
+        } catch (const std::invalid_argument& e) {
+            throw std::invalid_argument("tframe::frames_from_matrices: matrix " + std::to_string(i) + ": " + e.what());
+        }
+    }
+    return out;
+}
+template <class T>
+FrameBatch<T> frames_from_matrices(const std::vector<Eigen::Matrix<T, 4, 4>>& m,
+                                   T tolerance = Frame<T>::rigid_tolerance()) {
+    return frames_from_matrices(std::span<const Eigen::Matrix<T, 4, 4>>(m), tolerance);
+}
+
+/// The homogeneous matrices of a batch's poses (of a moving batch too: its poses).
+template <class U, std::size_t K, class T = std::remove_const_t<U>>
+    requires(K == components(Kind::frame) || K == components(Kind::moving_frame))
+std::vector<Eigen::Matrix<T, 4, 4>> to_matrices(const SoaRef<U, K>& batch) {
+    std::vector<Eigen::Matrix<T, 4, 4>> out(batch.size());
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+        if constexpr (K == components(Kind::frame)) out[i] = batch.get(i).matrix();
+        else out[i] = batch.get(i).frame().matrix();
+    }
+    return out;
 }
 
 }  // namespace tframe
