@@ -103,11 +103,47 @@ Vec3<T> vec3(py::handle h, const std::string& where, const char* name) {
     const auto v = small<3>(h, where, name);
     return Vec3<T>(T(v[0]), T(v[1]), T(v[2]));
 }
+/// A SciPy Rotation (or anything with as_quat() and as_matrix() that is not an array):
+/// accepted wherever a rotation is expected, whatever the quaternion order the argument names.
+inline bool is_rotation_object(py::handle h) {
+    return !py::isinstance<py::array>(h) && py::hasattr(h, "as_quat") && py::hasattr(h, "as_matrix");
+}
 template <class T>
 Quat<T> quat(py::handle h, const std::string& where, const char* name) {
     if (h.is_none()) return Quat<T>::Identity();
+    if (is_rotation_object(h)) {
+        const auto v = small<4>(h.attr("as_quat")(), where, name);  // x, y, z, w
+        return Quat<T>(T(v[3]), T(v[0]), T(v[1]), T(v[2]));
+    }
     const auto v = small<4>(h, where, name);
     return Quat<T>(T(v[0]), T(v[1]), T(v[2]), T(v[3]));
+}
+/// The rotation of a constructor given by at most one of quat_wxyz=, quat_xyzw= and
+/// rotation= (a SciPy Rotation); none is the identity.
+template <class T>
+Quat<T> rotation_arg(py::handle wxyz, py::handle xyzw, py::handle rotation, const std::string& where) {
+    const int given = int(!wxyz.is_none()) + int(!xyzw.is_none()) + int(!rotation.is_none());
+    if (given > 1)
+        throw py::type_error(where + ": give the rotation once: quat_wxyz=, quat_xyzw= or rotation=, not " +
+                             std::to_string(given) + " of them");
+    if (!rotation.is_none()) {
+        if (!is_rotation_object(rotation))
+            throw py::type_error(where + ": rotation must be a scipy.spatial.transform.Rotation, got " +
+                                 type_name(rotation) + " (for a quaternion give quat_wxyz= or quat_xyzw=)");
+        return quat<T>(rotation, where, "rotation");
+    }
+    if (!xyzw.is_none()) {
+        if (is_rotation_object(xyzw)) return quat<T>(xyzw, where, "quat_xyzw");
+        const auto v = small<4>(xyzw, where, "quat_xyzw");
+        return Quat<T>(T(v[3]), T(v[0]), T(v[1]), T(v[2]));
+    }
+    return quat<T>(wxyz, where, "quat_wxyz");
+}
+/// What a positional quaternion gets: a TypeError naming both orders.
+inline void refuse_positional_rotation(const std::string& where) {
+    throw py::type_error(where +
+                         ": the rotation is keyword-only, so that its order cannot be misread: quat_wxyz=(w, x, y, z) "
+                         "(w first), quat_xyzw=(x, y, z, w) (SciPy's as_quat(), ROS), or rotation=a SciPy Rotation");
 }
 
 /// A new read-only array of the given shape, filled by fill(pointer).

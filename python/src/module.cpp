@@ -394,11 +394,53 @@ void bind_scalars(py::module_& m) {
                     ("The pose of a frame a relative to its parent b, {r, q} (" + std::string(dtype_name<T>()) +
                      "). quat_wxyz is w first.")
                         .c_str());
-    f.def(py::init([fname](py::object pos, py::object q) {
-              return F(vec3<T>(pos, "tframe." + fname, "pos"), quat<T>(q, "tframe." + fname, "quat_wxyz"));
+    f.def(py::init([fname](py::object pos, py::object wxyz, py::object xyzw, py::object rotation) {
+              const std::string w0 = "tframe." + fname;
+              return F(vec3<T>(pos, w0, "pos"), rotation_arg<T>(wxyz, xyzw, rotation, w0));
           }),
-          py::arg("pos") = py::none(), py::arg("quat_wxyz") = py::none())
-        .def_property_readonly("rotmat", [](const F& x) { return arr33(x.rotmat()); });
+          py::arg("pos") = py::none(), py::kw_only(), py::arg("quat_wxyz") = py::none(),
+          py::arg("quat_xyzw") = py::none(), py::arg("rotation") = py::none(),
+          "Frame(pos=(x, y, z), *, quat_wxyz=(w, x, y, z) | quat_xyzw=(x, y, z, w) | rotation=scipy Rotation): "
+          "χ_{a,(b)}, pos the origin of a measured from b's origin and expressed in b, the rotation taking "
+          "a-coordinates to b-coordinates. No rotation is the identity.")
+        .def(py::init([fname](py::object, py::object, py::args, py::kwargs) -> F {
+                 refuse_positional_rotation("tframe." + fname);
+                 return F();
+             }),
+             "(a positional rotation: a TypeError naming both quaternion orders)")
+        .def_property_readonly("rotmat", [](const F& x) { return arr33(x.rotmat()); },
+                               "A(q), (3, 3): v_b = rotmat @ v_a.")
+        .def_static(
+            "from_matrix",
+            [fname](py::object matrix) {
+                const std::string w0 = "tframe." + fname + ".from_matrix";
+                py::array a = numpy().attr("asarray")(matrix, "float64");
+                if (a.ndim() != 2 || a.shape(0) != 4 || a.shape(1) != 4)
+                    throw py::value_error(w0 + ": the matrix must have shape (4, 4), got shape " + shape_text(a));
+                Eigen::Matrix<T, 4, 4> M;
+                const auto* base = static_cast<const char*>(a.data());
+                for (py::ssize_t i = 0; i < 4; ++i)
+                    for (py::ssize_t j = 0; j < 4; ++j) {
+                        double v;
+                        std::memcpy(&v, base + i * a.strides(0) + j * a.strides(1), sizeof v);
+                        M(i, j) = T(v);
+                    }
+                try {
+                    return F::from_matrix(M);
+                } catch (const std::invalid_argument& e) {
+                    throw py::value_error(std::string(e.what()));
+                }
+            },
+            py::arg("matrix"),
+            "The frame of a 4x4 homogeneous matrix [R t; 0 0 0 1] (v_b = R v_a + t), the convention of SciPy's "
+            "as_matrix, Open3D and PCL. A matrix that is not rigid is a ValueError naming its error.")
+        .def(
+            "as_matrix", [](const F& x) { return new_array<T>({4, 4}, [&](T* p) {
+                const Eigen::Matrix<T, 4, 4> M = x.matrix();
+                for (int i = 0; i < 4; ++i)
+                    for (int j = 0; j < 4; ++j) p[4 * i + j] = M(i, j);
+            }, true); },
+            "The 4x4 homogeneous matrix [A(q) pos; 0 0 0 1] (a new array): v_b = M @ (v_a, 1).");
     const std::string fw = "tframe." + fname, mw = "tframe." + mname, pw = "tframe." + pname;
     add_value_property(f, "pos", fw, [](const F& x) { return x.pos(); }, [](F& x, const Vec3<T>& v) { x.set_pos(v); });
     add_value_property(f, "quat_wxyz", fw, [](const F& x) { return x.rot(); },
@@ -416,14 +458,30 @@ void bind_scalars(py::module_& m) {
                       ("A frame a moving relative to its parent b, {r, q, ṙ, ω, r̈, α} (" +
                        std::string(dtype_name<T>()) + ").")
                           .c_str());
-    mf.def(py::init([mname](py::object pos, py::object q, py::object vel, py::object w, py::object acc, py::object a) {
+    mf.def(py::init([mname](py::object pos, py::object wxyz, py::object xyzw, py::object rotation, py::object vel,
+                            py::object w, py::object acc, py::object a) {
                const std::string w0 = "tframe." + mname;
-               return MF(vec3<T>(pos, w0, "pos"), quat<T>(q, w0, "quat_wxyz"), vec3<T>(vel, w0, "vel"),
+               return MF(vec3<T>(pos, w0, "pos"), rotation_arg<T>(wxyz, xyzw, rotation, w0), vec3<T>(vel, w0, "vel"),
                          vec3<T>(w, w0, "ang_vel_local"), vec3<T>(acc, w0, "acc"), vec3<T>(a, w0, "ang_acc_local"));
            }),
-           py::arg("pos") = py::none(), py::arg("quat_wxyz") = py::none(), py::arg("vel") = py::none(),
-           py::arg("ang_vel_local") = py::none(), py::arg("acc") = py::none(), py::arg("ang_acc_local") = py::none())
+           py::arg("pos") = py::none(), py::kw_only(), py::arg("quat_wxyz") = py::none(),
+           py::arg("quat_xyzw") = py::none(), py::arg("rotation") = py::none(), py::arg("vel") = py::none(),
+           py::arg("ang_vel_local") = py::none(), py::arg("acc") = py::none(), py::arg("ang_acc_local") = py::none(),
+           "MovingFrame(pos, *, quat_wxyz= | quat_xyzw= | rotation=, vel, ang_vel_local, acc, ang_acc_local): "
+           "χ_{a,(b)} = {r, q, ṙ, ω, r̈, α}; pos, vel, acc of a's origin measured from b and expressed in b, "
+           "ang_vel_local and ang_acc_local expressed in a (docs/notation.md). Absent values are zero.")
         .def(py::init([](const F& x) { return MF(x); }), py::arg("frame"), "The frame at rest.")
+        .def(py::init([mname](py::object, py::object, py::args, py::kwargs) -> MF {
+                 refuse_positional_rotation("tframe." + mname);
+                 return MF();
+             }),
+             "(a positional rotation: a TypeError naming both quaternion orders)")
+        .def("as_matrix", [](const MF& x) { return new_array<T>({4, 4}, [&](T* p) {
+                const Eigen::Matrix<T, 4, 4> M = x.frame().matrix();
+                for (int i = 0; i < 4; ++i)
+                    for (int j = 0; j < 4; ++j) p[4 * i + j] = M(i, j);
+            }, true); },
+             "The 4x4 homogeneous matrix of the pose (a new array); the motion is not in it.")
         .def_property_readonly("frame", [](const MF& x) { return x.frame(); })
         .def_property_readonly("rotmat", [](const MF& x) { return arr33(x.rotmat()); })
         .def_property_readonly("rot_dt", [](const MF& x) { return arr4(x.rot_dt()); })
@@ -521,6 +579,46 @@ Soa<T, K> batch_from_stored(C c, std::size_t n, const std::string& where) {
 }
 
 
+/// The rotations of a batch constructor: at most one of quat_wxyz= (M, 4), quat_xyzw=
+/// (M, 4) and rotation= (a SciPy Rotation holding M rotations); rows is empty when none.
+template <class T>
+struct BatchRotation {
+    std::optional<Rows<T>> rows;
+    bool xyzw = false;
+    std::string name = "quat_wxyz";
+    BatchRotation(py::handle wxyz, py::handle q_xyzw, py::handle rotation, const std::string& where) {
+        const int given = int(!wxyz.is_none()) + int(!q_xyzw.is_none()) + int(!rotation.is_none());
+        if (given > 1)
+            throw py::type_error(where + ": give the rotations once: quat_wxyz=, quat_xyzw= or rotation=, not " +
+                                 std::to_string(given) + " of them");
+        py::handle given_as = !rotation.is_none() ? rotation : !q_xyzw.is_none() ? q_xyzw : wxyz;
+        if (given_as.is_none()) return;
+        if (!rotation.is_none()) name = "rotation";
+        else if (!q_xyzw.is_none()) name = "quat_xyzw";
+        py::object from = py::reinterpret_borrow<py::object>(given_as);
+        if (is_rotation_object(given_as)) {
+            // A Rotation's as_quat() is float64 (x, y, z, w): converted to T here, as a
+            // rotation object has no dtype of its own.
+            from = numpy().attr("asarray")(given_as.attr("as_quat")(), dtype_name<T>());
+            xyzw = true;
+            if (py::reinterpret_borrow<py::array>(from).ndim() == 1)
+                throw py::value_error(where + ": " + name + " is a single Rotation: a batch needs a Rotation of M "
+                                      "rotations, or (M, 4) quaternions");
+        } else if (!rotation.is_none()) {
+            throw py::type_error(where + ": rotation must be a scipy.spatial.transform.Rotation, got " +
+                                 type_name(rotation) + " (for quaternions give quat_wxyz= or quat_xyzw=)");
+        } else {
+            xyzw = name == "quat_xyzw";
+        }
+        rows = tframe_py::rows<T>(from, where, name.c_str(), 4);
+    }
+    Quat<T> at(py::ssize_t k) const {
+        if (!rows) return Quat<T>::Identity();
+        if (xyzw) return Quat<T>(rows->at(k, 3), rows->at(k, 0), rows->at(k, 1), rows->at(k, 2));
+        return Quat<T>(rows->at(k, 0), rows->at(k, 1), rows->at(k, 2), rows->at(k, 3));
+    }
+};
+
 template <class T, std::size_t K>
 void bind_batch(py::module_& m) {
     using B = Soa<T, K>;
@@ -538,33 +636,61 @@ void bind_batch(py::module_& m) {
                         .c_str());
     b.def(py::init([](std::size_t n) { return B(n); }), py::arg("n"), "n identity frames at rest.");
     if constexpr (K == 7) {
-        b.def(py::init([where](py::object pos, py::object q) {
-                  if (pos.is_none() && q.is_none())
-                      throw py::value_error(where + ": give pos (M, 3) and/or quat_wxyz (M, 4), or a size");
-                  std::optional<Rows<T>> p, r;
+        b.def(py::init([where](py::object pos, py::object wxyz, py::object xyzw, py::object rotation) {
+                  const BatchRotation<T> r(wxyz, xyzw, rotation, where);
+                  if (pos.is_none() && !r.rows)
+                      throw py::value_error(where + ": give pos (M, 3) and/or a rotation (quat_wxyz=, quat_xyzw= or "
+                                                    "rotation=, M rows), or a size");
+                  std::optional<Rows<T>> p;
                   if (!pos.is_none()) p = rows<T>(pos, where, "pos", 3);
-                  if (!q.is_none()) r = rows<T>(q, where, "quat_wxyz", 4);
-                  if (p && r && p->n != r->n)
-                      throw py::value_error(where + ": pos has " + std::to_string(p->n) + " rows and quat_wxyz " +
-                                            std::to_string(r->n) + ": both need M rows");
-                  const auto n = std::size_t(p ? p->n : r->n);
+                  if (p && r.rows && p->n != r.rows->n)
+                      throw py::value_error(where + ": pos has " + std::to_string(p->n) + " rows and " + r.name + " " +
+                                            std::to_string(r.rows->n) + ": both need M rows");
+                  const auto n = std::size_t(p ? p->n : r.rows->n);
                   B out(n);
                   for (std::size_t i = 0; i < n; ++i) {
                       const auto k = py::ssize_t(i);
                       try {
-                          out.set(i, F(p ? Vec3<T>(p->at(k, 0), p->at(k, 1), p->at(k, 2)) : Vec3<T>::Zero(),
-                                       r ? Quat<T>(r->at(k, 0), r->at(k, 1), r->at(k, 2), r->at(k, 3))
-                                         : Quat<T>::Identity()));
+                          out.set(i, F(p ? Vec3<T>(p->at(k, 0), p->at(k, 1), p->at(k, 2)) : Vec3<T>::Zero(), r.at(k)));
                       } catch (const std::invalid_argument& e) {
                           throw py::value_error(where + ": row " + std::to_string(i) + ": " + e.what());
                       }
                   }
                   return out;
               }),
-              py::kw_only(), py::arg("pos") = py::none(), py::arg("quat_wxyz") = py::none());
+              py::kw_only(), py::arg("pos") = py::none(), py::arg("quat_wxyz") = py::none(),
+              py::arg("quat_xyzw") = py::none(), py::arg("rotation") = py::none(),
+              "FrameBatch(*, pos=(M, 3), quat_wxyz=(M, 4) | quat_xyzw=(M, 4) | rotation=a SciPy Rotation of M): "
+              "M frames χ_{a_i,(b_i)}, as Frame's arguments row by row.");
+        b.def_static(
+             "from_matrices",
+             [where](py::object matrices) {
+                 const std::string w0 = where + ".from_matrices";
+                 py::array a = py::isinstance<py::array>(matrices) ? py::reinterpret_borrow<py::array>(matrices)
+                                                            : py::array(numpy().attr("asarray")(matrices, dtype_name<T>()));
+                 if (a.ndim() != 3 || a.shape(1) != 4 || a.shape(2) != 4)
+                     throw py::value_error(w0 + ": the matrices must have shape (M, 4, 4), got shape " + shape_text(a));
+                 const Rows<T> r = rows<T>(a.attr("reshape")(a.shape(0), 16), w0, "the matrices", 16);
+                 B out(std::size_t(r.n));
+                 for (py::ssize_t i = 0; i < r.n; ++i) {
+                     Eigen::Matrix<T, 4, 4> M;
+                     for (int e = 0; e < 16; ++e) M(e / 4, e % 4) = r.at(i, e);
+                     try {
+                         out.set(std::size_t(i), F::from_matrix(M));
+                     } catch (const std::invalid_argument& e) {
+                         throw py::value_error(w0 + ": matrix " + std::to_string(i) + ": " + e.what());
+                     }
+                 }
+                 return out;
+             },
+             py::arg("matrices"),
+             "The batch of an (M, 4, 4) array of homogeneous matrices (SciPy's as_matrix layout), each read as "
+             "Frame.from_matrix reads one.");
     } else {
-        b.def(py::init([where](py::object pos, py::object q, py::object vel, py::object w, py::object acc,
-                               py::object a) {
+        b.def(py::init([where](py::object pos, py::object q, py::object xyzw, py::object rotation, py::object vel,
+                               py::object w, py::object acc, py::object a) {
+                  const BatchRotation<T> rot(q, xyzw, rotation, where);
+                  q = py::none();
                   const std::array<py::object, 6> in{pos, q, vel, w, acc, a};
                   const std::array<const char*, 6> names{"pos", "quat_wxyz", "vel", "ang_vel_local", "acc",
                                                          "ang_acc_local"};
@@ -579,15 +705,19 @@ void bind_batch(py::module_& m) {
                                                 names[j] + " " + std::to_string(r[j]->n) + ": every array needs M rows");
                       if (n < 0) n = r[j]->n, first = names[j];
                   }
-                  if (n < 0) throw py::value_error(where + ": give at least one of pos, quat_wxyz, ... (M rows), or a size");
+                  if (rot.rows && n >= 0 && rot.rows->n != n)
+                      throw py::value_error(where + ": " + first + " has " + std::to_string(n) + " rows and " +
+                                            rot.name + " " + std::to_string(rot.rows->n) + ": every array needs M rows");
+                  if (rot.rows && n < 0) n = rot.rows->n;
+                  if (n < 0)
+                      throw py::value_error(where + ": give at least one of pos, quat_wxyz, ... (M rows), or a size");
                   const auto v3 = [&](std::size_t j, py::ssize_t k) {
                       return r[j] ? Vec3<T>(r[j]->at(k, 0), r[j]->at(k, 1), r[j]->at(k, 2)) : Vec3<T>::Zero();
                   };
                   B out{std::size_t(n)};
                   for (py::ssize_t k = 0; k < n; ++k) {
                       try {
-                          const Quat<T> qk = r[1] ? Quat<T>(r[1]->at(k, 0), r[1]->at(k, 1), r[1]->at(k, 2), r[1]->at(k, 3))
-                                                  : Quat<T>::Identity();
+                          const Quat<T> qk = rot.rows ? rot.at(k) : Quat<T>::Identity();
                           out.set(std::size_t(k), MF(v3(0, k), qk, v3(2, k), v3(3, k), v3(4, k), v3(5, k)));
                       } catch (const std::invalid_argument& e) {
                           throw py::value_error(where + ": row " + std::to_string(k) + ": " + e.what());
@@ -596,9 +726,21 @@ void bind_batch(py::module_& m) {
                   return out;
               }),
               py::kw_only(), py::arg("pos") = py::none(), py::arg("quat_wxyz") = py::none(),
-              py::arg("vel") = py::none(), py::arg("ang_vel_local") = py::none(), py::arg("acc") = py::none(),
-              py::arg("ang_acc_local") = py::none());
+              py::arg("quat_xyzw") = py::none(), py::arg("rotation") = py::none(), py::arg("vel") = py::none(),
+              py::arg("ang_vel_local") = py::none(), py::arg("acc") = py::none(), py::arg("ang_acc_local") = py::none(),
+              "MovingFrameBatch(*, pos, quat_wxyz= | quat_xyzw= | rotation=, vel, ang_vel_local, acc, ang_acc_local): "
+              "M moving frames, as MovingFrame's arguments row by row ((M, 3) arrays; quaternions (M, 4)).");
     }
+    b.def("as_matrices", [](const B& x) {
+        return new_array<T>({py::ssize_t(x.size()), 4, 4}, [&](T* p) {
+            for (std::size_t i = 0; i < x.size(); ++i) {
+                Eigen::Matrix<T, 4, 4> M;
+                if constexpr (K == 7) M = x.get(i).matrix();
+                else M = x.get(i).frame().matrix();
+                for (int e = 0; e < 16; ++e) p[16 * i + std::size_t(e)] = M(e / 4, e % 4);
+            }
+        }, true);
+    }, "The (M, 4, 4) homogeneous matrices of the poses (a new array; SciPy's as_matrix layout).");
     b.def_static(
         "from_frames",
         [](py::iterable frames) {

@@ -160,3 +160,43 @@ class Named:
     def __repr__(self):
         names = repr(self.child) if self.is_point else f"{self.child!r}, {self.parent!r}"
         return f"tframe.Named({self.value!r}, {names})"
+
+
+# ---- the other quaternion order, and SciPy rotations ----
+#
+# tframe stores quaternions w first (quat_wxyz); SciPy, ROS and Eigen's coeffs() put w
+# last. Both orders are spelled out wherever a quaternion enters or leaves, and a SciPy
+# Rotation is accepted wherever a rotation is (rotation=, or as either quat_ keyword).
+
+def _scipy_rotation():
+    try:
+        from scipy.spatial.transform import Rotation
+    except ImportError as e:   # pragma: no cover - SciPy is a test dependency
+        raise ImportError("tframe: as_scipy / from_scipy need SciPy (Debian: python3-scipy)") from e
+    return Rotation
+
+
+def _xyzw(self):
+    """The rotation quaternion x, y, z, w (w last: SciPy's as_quat() order), a new array."""
+    import numpy as _np
+    return _np.roll(self.quat_wxyz, -1, axis=-1)
+
+
+def _as_scipy(self):
+    """The rotation as a scipy.spatial.transform.Rotation (of M rotations for a batch)."""
+    return _scipy_rotation().from_quat(_xyzw(self))
+
+
+def _from_scipy(cls, rotation, pos=None):
+    """from_scipy(rotation, pos=None): the frame(s) of a scipy.spatial.transform.Rotation (one, or M for a
+    batch) and positions (3,) or (M, 3)."""
+    return cls(pos=pos, rotation=rotation)
+
+
+for _cls in (Frame, MovingFrame, Frame32, MovingFrame32,
+             FrameBatch, MovingFrameBatch, FrameBatch32, MovingFrameBatch32):
+    _cls.quat_xyzw = property(_xyzw, doc=_xyzw.__doc__)
+    _cls.as_scipy = _as_scipy
+for _cls in (Frame, Frame32, FrameBatch, FrameBatch32):
+    _cls.from_scipy = classmethod(_from_scipy)
+del _cls
