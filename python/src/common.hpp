@@ -253,6 +253,44 @@ void add_value_repr(Cls& cls, const std::string& name, std::array<const char*, N
     });
 }
 
+template <class T>
+bool same_values(const Vec3<T>& a, const Vec3<T>& b) {
+    return a == b;
+}
+template <class T>
+bool same_values(const Quat<T>& a, const Quat<T>& b) {
+    return a.coeffs() == b.coeffs();
+}
+
+/// == and != (exact: the same stored values, stored(x) a tuple of them; q and −q
+/// differ), unhashable (the values are mutable), and approx_equal(other, tol) by the C++
+/// rule (tframe/approx.hpp: relative tol, q and −q the same rotation).
+template <class Cls, class Stored>
+void add_value_equality(Cls& cls, Stored stored) {
+    using C = typename Cls::type;
+    using T = typename C::Scalar;
+    const auto equal = [stored](const C& a, const C& b) {
+        bool same = true;
+        std::apply([&](const auto&... u) {
+            std::apply([&](const auto&... v) { ((same = same && same_values(u, v)), ...); }, stored(b));
+        }, stored(a));
+        return same;
+    };
+    cls.def("__eq__", equal, py::arg("other"), "Exact equality of the stored values (q and −q differ: see approx_equal).")
+        .def("__eq__", [](const C&, py::object) { return py::reinterpret_borrow<py::object>(Py_NotImplemented); })
+        .def("__ne__", [equal](const C& a, const C& b) { return !equal(a, b); }, py::arg("other"))
+        .def("__ne__", [](const C&, py::object) { return py::reinterpret_borrow<py::object>(Py_NotImplemented); })
+        .def(
+            "approx_equal",
+            [](const C& a, const C& b, py::object tol) {
+                return tframe::approx_equal(a, b, tol.is_none() ? tframe::default_tolerance<T>() : tol.cast<T>());
+            },
+            py::arg("other"), py::arg("tol") = py::none(),
+            "Equal within tol relative to max(1, |value|), every component (default 1000 ulp of 1); q and −q are "
+            "the same rotation.");
+    cls.attr("__hash__") = py::none();
+}
+
 template <class Tuple, class Make, std::size_t... I>
 auto from_state(const py::tuple& t, Make make, std::index_sequence<I...>) {
     const auto kind = [](auto tag) {

@@ -382,6 +382,16 @@ void add_cast(Cls& cls) {
 
 // ---- scalar classes ----
 
+/// Every class is registered (declare_classes) before any function is bound, so that
+/// every signature names Python types (FrameBatch, not tframe::Soa<double, 21ul>): a
+/// binder takes its class here and gives it its docstring.
+template <class C>
+py::class_<C> declared(py::module_& m, const std::string& name, const std::string& doc) {
+    auto c = py::reinterpret_borrow<py::class_<C>>(m.attr(name.c_str()));
+    c.attr("__doc__") = doc;
+    return c;
+}
+
 template <class T>
 void bind_scalars(py::module_& m) {
     using F = Frame<T>;
@@ -390,10 +400,10 @@ void bind_scalars(py::module_& m) {
     const std::string s = sfx<T>();
     const std::string fname = "Frame" + s, mname = "MovingFrame" + s, pname = "MovingPoint" + s;
 
-    py::class_<F> f(m, fname.c_str(),
+    auto f = declared<F>(m, fname,
                     ("The pose of a frame a relative to its parent b, {r, q} (" + std::string(dtype_name<T>()) +
                      "). quat_wxyz is w first.")
-                        .c_str());
+                        );
     f.def(py::init([fname](py::object pos, py::object wxyz, py::object xyzw, py::object rotation) {
               const std::string w0 = "tframe." + fname;
               return F(vec3<T>(pos, w0, "pos"), rotation_arg<T>(wxyz, xyzw, rotation, w0));
@@ -447,6 +457,7 @@ void bind_scalars(py::module_& m) {
                        [](F& x, const Quat<T>& q) { x.set_rot(q); });
     const auto pose = [](const F& x) { return std::tuple(x.pos(), x.rot()); };
     add_value_repr(f, fname, std::array{"pos", "quat_wxyz"}, pose);
+    add_value_equality(f, pose);
     add_value_pickle(f, "Frame", pose, [](const Vec3<T>& p, const Quat<T>& q) {
         return frame_from_stored<T>(p, q, "tframe: unpickling a Frame");
     });
@@ -454,10 +465,10 @@ void bind_scalars(py::module_& m) {
     f.def("__invert__", [](const F& a) { return !a; })
         .def("inverse", [](const F& a) { return !a; }, "!χ: the parent seen from this frame");
 
-    py::class_<MF> mf(m, mname.c_str(),
+    auto mf = declared<MF>(m, mname,
                       ("A frame a moving relative to its parent b, {r, q, ṙ, ω, r̈, α} (" +
                        std::string(dtype_name<T>()) + ").")
-                          .c_str());
+                          );
     mf.def(py::init([mname](py::object pos, py::object wxyz, py::object xyzw, py::object rotation, py::object vel,
                             py::object w, py::object acc, py::object a) {
                const std::string w0 = "tframe." + mname;
@@ -505,13 +516,16 @@ void bind_scalars(py::module_& m) {
                        return std::tuple(x.pos(), x.rot(), x.vel(), x.ang_vel_local(), x.acc(), x.ang_acc_local());
                    });
     // (the stored values: q̇, q̈ rather than ω, α, so that a round trip is bit for bit)
+    add_value_equality(mf, [](const MF& x) {
+        return std::tuple(x.pos(), x.rot(), x.vel(), x.rot_dt(), x.acc(), x.rot_dtdt());
+    });
     add_value_pickle(
         mf, "MovingFrame",
         [](const MF& x) { return std::tuple(x.pos(), x.rot(), x.vel(), x.rot_dt(), x.acc(), x.rot_dtdt()); },
         [](const Vec3<T>& p, const Quat<T>& q, const Vec3<T>& v, const Quat<T>& qd, const Vec3<T>& a,
            const Quat<T>& qdd) { return moving_from_stored<T>(p, q, v, qd, a, qdd, "tframe: unpickling a MovingFrame"); });
 
-    py::class_<MP> mp(m, pname.c_str(),
+    auto mp = declared<MP>(m, pname,
                       "A point moving in some frame a: pos, vel, acc measured in a and expressed in a.");
     mp.def(py::init([pname](py::object p, py::object v, py::object a) {
                const std::string w0 = "tframe." + pname;
@@ -524,6 +538,7 @@ void bind_scalars(py::module_& m) {
     add_compose<MF, F>(mp);
     const auto point = [](const MP& x) { return std::tuple(x.pos(), x.vel(), x.acc()); };
     add_value_repr(mp, pname, std::array{"pos", "vel", "acc"}, point);
+    add_value_equality(mp, point);
     add_value_pickle(mp, "MovingPoint", point,
                      [](const Vec3<T>& p, const Vec3<T>& v, const Vec3<T>& a) { return MP(p, v, a); });
 
@@ -630,10 +645,10 @@ void bind_batch(py::module_& m) {
     const std::string name = std::string(K == 7 ? "FrameBatch" : "MovingFrameBatch") + sfx<T>();
     const std::string where = "tframe." + name;
 
-    py::class_<B> b(m, name.c_str(),
+    auto b = declared<B>(m, name,
                     ("A batch of " + std::string(K == 7 ? "frames" : "moving frames") + " (" + dtype_name<T>() +
                      "), one array per component; the algebra element by element, a single frame broadcasts.")
-                        .c_str());
+                        );
     b.def(py::init([](std::size_t n) { return B(n); }), py::arg("n"), "n identity frames at rest.");
     if constexpr (K == 7) {
         b.def(py::init([where](py::object pos, py::object wxyz, py::object xyzw, py::object rotation) {
@@ -868,10 +883,10 @@ template <class T>
 void bind_points(py::module_& m) {
     using V = PointsRef<T>;
     const std::string name = "Points" + sfx<T>();
-    py::class_<V> v(m, name.c_str(),
+    auto v = declared<V>(m, name,
                     ("A zero-copy view of a (3, N) C-contiguous " + std::string(dtype_name<T>()) +
                      " array: rows x, y, z. Made by tframe.Points.view(a).")
-                        .c_str());
+                        );
     v.def_static("view", &view_any, py::arg("array"),
                  "A view of a (3, N) C-contiguous float32 or float64 array, without copying it.")
         .def("__len__", [](const V& x) { return x.view.size(); })
@@ -1169,8 +1184,22 @@ std::unique_ptr<tbb::global_control> g_threads;
 
 }  // namespace
 
+/// Registers the value classes of both precisions (no methods yet: see declared()).
+template <class T>
+void declare_classes(py::module_& m) {
+    const std::string s = sfx<T>();
+    py::class_<Frame<T>>(m, ("Frame" + s).c_str());
+    py::class_<MovingFrame<T>>(m, ("MovingFrame" + s).c_str());
+    py::class_<MovingPoint<T>>(m, ("MovingPoint" + s).c_str());
+    py::class_<Soa<T, 7>>(m, ("FrameBatch" + s).c_str());
+    py::class_<Soa<T, 21>>(m, ("MovingFrameBatch" + s).c_str());
+    py::class_<PointsRef<T>>(m, ("Points" + s).c_str());
+}
+
 PYBIND11_MODULE(_tframe, m) {
     m.doc() = "tframe: the kinematics of moving frames (the T algebra), scalar and batch, over numpy.";
+    declare_classes<double>(m);
+    declare_classes<float>(m);
     // float64 first, so that Python numbers and lists pick the double overloads.
     bind_scalars<double>(m);
     bind_scalars<float>(m);

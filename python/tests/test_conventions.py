@@ -118,3 +118,27 @@ def test_scipy_round_trip():
     np.testing.assert_allclose(tframe.FrameBatch(quat_xyzw=Rs.as_quat()).quat_xyzw, b.quat_xyzw, atol=1e-15)
     with pytest.raises(ValueError, match=r"single Rotation"):
         tframe.FrameBatch(rotation=R)
+
+
+@pytest.mark.parametrize("F", [tframe.Frame, tframe.Frame32])
+def test_frames_compare_exactly_with_eq_and_within_a_tolerance_with_approx_equal(F):
+    a = F((1, 2, 3), quat_wxyz=(0, 1, 0, 0))
+    assert a == F((1, 2, 3), quat_wxyz=(0, 1, 0, 0)) and not (a != F((1, 2, 3), quat_wxyz=(0, 1, 0, 0)))
+    assert a != F((1, 2, 3.00001), quat_wxyz=(0, 1, 0, 0))
+    assert a.approx_equal(F((1, 2, 3.00001), quat_wxyz=(0, 1, 0, 0)), tol=1e-5)
+    assert not a.approx_equal(F((1, 2, 3.1), quat_wxyz=(0, 1, 0, 0)))
+    minus = F((1, 2, 3), quat_wxyz=(0, -1, 0, 0))     # the same rotation, other stored values
+    assert a != minus and a.approx_equal(minus)
+    assert a != "a frame" and (a == 3) is False
+    with pytest.raises(TypeError):
+        hash(a)
+    m = tframe.MovingFrame((1, 2, 3), vel=(1, 0, 0))
+    assert m == tframe.MovingFrame((1, 2, 3), vel=(1, 0, 0)) and m != tframe.MovingFrame((1, 2, 3))
+    assert tframe.MovingPoint((1, 2, 3)) == tframe.MovingPoint((1, 2, 3))
+
+
+def test_signatures_name_python_types():
+    import pydoc
+    text = pydoc.render_doc(tframe._tframe, renderer=pydoc.plaintext)
+    leaks = [line for line in text.splitlines() if "->" in line and ("tframe::" in line or "std::" in line)]
+    assert not leaks, leaks[:5]
