@@ -66,6 +66,28 @@ TEST_F(Cli, InfoOnTheBunny) {
     EXPECT_NE(r.output.find("bounding box: x ["), std::string::npos) << r.output;
 }
 
+/// `tframe --version`, and `tframe CMD --help` for every command: its usage on stdout, exit 0
+/// (it was "unknown option", exit 2); an unknown command's --help is still a usage error.
+TEST_F(Cli, VersionAndEveryCommandsHelp) {
+    const CliResult v = cli("--version 2>/dev/null");
+    EXPECT_EQ(v.code, 0);
+    EXPECT_EQ(v.output.rfind("tframe ", 0), 0u) << v.output;
+    EXPECT_NE(v.output.find('.'), std::string::npos) << v.output;
+    for (const std::string cmd : {"info", "transform", "fk", "trajectory", "deskew"}) {
+        for (const std::string flag : {"--help", "-h"}) {
+            const CliResult r = cli(cmd + " " + flag + " 2>/dev/null");  // stdout alone
+            EXPECT_EQ(r.code, 0) << cmd << " " << flag << ": " << r.output;
+            EXPECT_EQ(r.output.rfind("usage:\n  tframe " + cmd, 0), 0u) << r.output;
+        }
+    }
+    const CliResult late = cli("transform a.ply b.ply --pos 1,2,3 --help 2>/dev/null");
+    EXPECT_EQ(late.code, 0) << late.output;
+    EXPECT_NE(late.output.find("--chain CHAIN.json"), std::string::npos) << late.output;
+    const CliResult unknown = cli("nosuch --help");
+    EXPECT_EQ(unknown.code, 2) << unknown.output;
+    EXPECT_NE(unknown.output.find("unknown command 'nosuch'"), std::string::npos) << unknown.output;
+}
+
 /// info prints its report once the whole file has been read: a file with an error prints
 /// the error alone; a report that cannot be written (a full device, a closed stdout) is an
 /// error.

@@ -28,6 +28,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -60,14 +61,16 @@ using tframe::cli::UsageError;
 constexpr std::size_t kChunkBytes = std::size_t(256) << 10;
 
 /// The usage of every command: info and transform here, the others from their files.
-const std::string kUsage =
-    std::string("  tframe info IN.ply\n"
-                "  tframe transform IN.ply OUT.ply [--pos x,y,z] [--rot w,x,y,z | --rpy roll,pitch,yaw | --axis-angle x,y,z,deg]\n"
-                "  tframe transform IN.ply OUT.ply --chain CHAIN.json [--from FRAME] [--to FRAME]\n") +
-    tframe::cli::kFkUsage + tframe::cli::kTrajectoryUsage + tframe::cli::kDeskewUsage +
+const std::string kTransformUsage =
+    "  tframe transform IN.ply OUT.ply [--pos x,y,z] [--rot w,x,y,z | --rpy roll,pitch,yaw | --axis-angle x,y,z,deg]\n"
+    "  tframe transform IN.ply OUT.ply --chain CHAIN.json [--from FRAME] [--to FRAME]\n";
+const std::string kCommonOptions =
     "options: --ascii (write ascii; default binary_little_endian), --threads N, --chunk N (at most N vertices\n"
     "         per chunk; a chunk holds at most 256 KiB of values either way), --quiet (no progress bar)\n"
     "Angles: --rpy in radians, R = Rz(yaw) Ry(pitch) Rx(roll); --axis-angle in degrees.\n";
+const std::string kUsage = std::string("  tframe info IN.ply\n") + kTransformUsage + tframe::cli::kFkUsage +
+                           tframe::cli::kTrajectoryUsage + tframe::cli::kDeskewUsage +
+                           "  tframe --version; tframe CMD --help\n" + kCommonOptions;
 
 /// The vertex element and its x, y, z (and nx, ny, nz, when all three are there).
 struct VertexColumns {
@@ -383,6 +386,26 @@ int main(int argc, char** argv) {
             std::printf("usage:\n%s", kUsage.c_str());
             return 0;
         }
+        if (cmd == "--version" || cmd == "-V") {
+            std::printf("tframe %s\n", TFRAME_VERSION);
+            return 0;
+        }
+        // `tframe CMD --help` (or -h anywhere after CMD): that command's usage on stdout, exit 0.
+        for (int i = 2; i < argc; ++i)
+            if (std::string_view(argv[i]) == "--help" || std::string_view(argv[i]) == "-h") {
+                const std::string* usage = nullptr;
+                static const std::map<std::string, std::string> kCommandUsage = {
+                    {"info", "  tframe info IN.ply\n"},
+                    {"transform", kTransformUsage + kCommonOptions},
+                    {"fk", std::string(tframe::cli::kFkUsage)},
+                    {"trajectory", std::string(tframe::cli::kTrajectoryUsage)},
+                    {"deskew", std::string(tframe::cli::kDeskewUsage) + kCommonOptions},
+                };
+                if (const auto it = kCommandUsage.find(cmd); it != kCommandUsage.end()) usage = &it->second;
+                if (!usage) throw UsageError("unknown command '" + cmd + "'");
+                std::printf("usage:\n%s", usage->c_str());
+                return 0;
+            }
         if (cmd == "fk") return tframe::cli::fk_command(argc, argv);
         if (cmd == "trajectory") return tframe::cli::trajectory_command(argc, argv);
         if (cmd == "deskew") return tframe::cli::deskew_command(argc, argv);
