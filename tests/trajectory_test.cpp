@@ -855,8 +855,8 @@ TEST(Trajectory, TumFilesAreReadStrictlyWithTheLineOfEveryError) {
     EXPECT_EQ(tum_error("# only\n1 0 0 0 0 0 0 1\n"), "poses.tum: 1 poses; a trajectory needs at least 2");
     // A UTF-8 byte-order mark before the first line is read as the CSV readers read it
     // (before a comment too); anywhere else it is text that is not a number.
-    for (const std::string first : {"1 0 0 0 0 0 0 1\n", "# poses\n1 0 0 0 0 0 0 1\n"}) {
-        std::istringstream bom("\xEF\xBB\xBF" + first + "2 1 0 0 0 0 0 1\n");
+    for (const char* first : {"1 0 0 0 0 0 0 1\n", "# poses\n1 0 0 0 0 0 0 1\n"}) {
+        std::istringstream bom(std::string("\xEF\xBB\xBF") + first + "2 1 0 0 0 0 0 1\n");
         const auto b = Trajectory<double>::parse_tum(bom, "bom.tum", Interp::linear);
         EXPECT_EQ(b.times(), (std::vector<double>{1, 2}));
     }
