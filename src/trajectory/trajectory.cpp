@@ -507,7 +507,7 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
         const double rate = (r1 + 2 * r2 + 3 * r3) * ih;
         const double ang_acc = (2 * r2 + 6 * r3) * ih * ih + 1.2 * rate * rate;
         if (!(pos < big && vel < big && acc < big)) throw fail(k, "position", too_far);
-        if (!(rate * rate < big && ang_acc < big)) throw rotation_overflow(k, rate);
+        if (!(rate * rate < big && ang_acc < big && r1 + r2 + r3 < big)) throw rotation_overflow(k, rate);
         if (!(ih < big))
             throw std::invalid_argument("tframe::Trajectory: segment " + std::to_string(k) + " (t = " +
                                         num(times_[k]) + " to " + num(times_[k + 1]) + ", " + num(h[k]) +
@@ -525,7 +525,8 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
         throw std::length_error("tframe::Trajectory: more than 82 million poses");
     segments_.assign((N + 2) * tr::kSegmentScalars, T(0));
     for (std::size_t k = 0; k < N + 2; ++k) tr::segment_to(seg[k], segments_.data() + k * tr::kSegmentScalars);
-    // (The bounds above keep every scalar finite in T; a last guard all the same.)
+    // (The bounds above keep every scalar within T's range, so that rounding to T is
+    // defined; a last guard all the same.)
     for (std::size_t i = 0; i < segments_.size(); ++i)
         if (!std::isfinite(segments_[i])) {
             const std::size_t k = std::min(i / tr::kSegmentScalars, N - 1), j = i % tr::kSegmentScalars;
