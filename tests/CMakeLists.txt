@@ -102,6 +102,12 @@ target_link_libraries(compile_fail_const_view PRIVATE tframe::tframe)
 add_test(NAME compile.fail_const_view
   COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target compile_fail_const_view)
 set_tests_properties(compile.fail_const_view PROPERTIES PASS_REGULAR_EXPRESSION "deleted" RUN_SERIAL TRUE)
+# A batch and a frame of the other precision: one message that says so (batch/operators.hpp).
+add_executable(compile_fail_mixed_precision EXCLUDE_FROM_ALL compile/fail_mixed_precision.cpp)
+target_link_libraries(compile_fail_mixed_precision PRIVATE tframe::tframe)
+add_test(NAME compile.fail_mixed_precision
+  COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target compile_fail_mixed_precision)
+set_tests_properties(compile.fail_mixed_precision PROPERTIES PASS_REGULAR_EXPRESSION "the same scalar type" RUN_SERIAL TRUE)
 
 # PLY files and the command-line tool on real files.
 add_executable(tframe_cli_tests cli_test.cpp)
@@ -275,4 +281,36 @@ endif()
 # docs/figures regenerate byte for byte from the newest bench/results/*.json.
 foreach(part Draws MarksTheCaches RefusesMalformedFiles CommittedFigures)
   add_test(NAME plot.${part} COMMAND ${TFRAME_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.py -k ${part})
+endforeach()
+
+# Every C++ block of README.md and docs/*.md compiled and run, and the blocks that must
+# not compile refused with their message (tests/docs/snippets.py; the Python blocks are
+# run by python/tests/test_doc_snippets.py). Generated at configure time: editing a page
+# configures again.
+file(GLOB tframe_doc_pages ${PROJECT_SOURCE_DIR}/docs/*.md)
+list(APPEND tframe_doc_pages ${PROJECT_SOURCE_DIR}/README.md)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${tframe_doc_pages}
+             ${CMAKE_CURRENT_SOURCE_DIR}/docs/snippets.py)
+set(tframe_snippets ${CMAKE_CURRENT_BINARY_DIR}/doc_snippets.d)
+execute_process(COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/snippets.py cpp ${tframe_snippets}
+                RESULT_VARIABLE tframe_snippets_result)
+if(NOT tframe_snippets_result EQUAL 0)
+  message(FATAL_ERROR "tests/docs/snippets.py could not extract the documentation's code blocks")
+endif()
+add_executable(doc_snippets ${tframe_snippets}/ok.cpp)
+target_link_libraries(doc_snippets PRIVATE tframe::tframe TBB::tbb)
+file(MAKE_DIRECTORY ${tframe_snippets}/run)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/data/robots/ur5.urdf ${tframe_snippets}/run/ur5.urdf COPYONLY)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/data/trajectories/small.tum ${tframe_snippets}/run/poses.tum COPYONLY)
+add_test(NAME docs.cpp_snippets COMMAND doc_snippets WORKING_DIRECTORY ${tframe_snippets}/run)
+file(STRINGS ${tframe_snippets}/fail_list.txt tframe_snippet_fails)
+foreach(entry IN LISTS tframe_snippet_fails)
+  string(REGEX REPLACE "^([0-9]+)\\|.*" "\\1" n "${entry}")
+  string(REGEX REPLACE "^[0-9]+\\|[^|]*\\|" "" expected "${entry}")
+  add_executable(doc_snippet_fail_${n} EXCLUDE_FROM_ALL ${tframe_snippets}/fail_${n}.cpp)
+  target_link_libraries(doc_snippet_fail_${n} PRIVATE tframe::tframe)
+  add_test(NAME docs.cpp_snippet_fails_${n}
+    COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target doc_snippet_fail_${n})
+  set_tests_properties(docs.cpp_snippet_fails_${n} PROPERTIES
+    PASS_REGULAR_EXPRESSION "${expected}" RUN_SERIAL TRUE)
 endforeach()

@@ -147,6 +147,31 @@ auto operator!(const A& a) {
     return detail::frames_chain<A, A>(a, true, nullptr, false, "!");
 }
 
+// A batch meeting a frame, a point or a batch of the other precision: one readable error
+// instead of the overload set's (a single frame converts with f.cast<float>()).
+namespace detail {
+template <class A, class B>
+concept MixedPrecision = kind_of<A> != 0 && kind_of<B> != 0 && (is_batch<A> || is_batch<B>) &&
+                         !std::is_same_v<typename ScalarOf<A>::type, typename ScalarOf<B>::type>;
+template <class A, class B>
+inline constexpr bool mixed_precision = false;
+}  // namespace detail
+
+template <class A, class B>
+    requires detail::MixedPrecision<A, B>
+void operator>>(const A&, const B&) {
+    static_assert(detail::mixed_precision<A, B>,
+                  "tframe: the operands of a batch operator must have the same scalar type (float or double): "
+                  "convert a single frame with f.cast<float>() or f.cast<double>()");
+}
+template <class A, class B>
+    requires detail::MixedPrecision<A, B>
+void operator<<(const A&, const B&) {
+    static_assert(detail::mixed_precision<A, B>,
+                  "tframe: the operands of a batch operator must have the same scalar type (float or double): "
+                  "convert a single frame with f.cast<float>() or f.cast<double>()");
+}
+
 /// In place: x = x >> f, writing into x's storage (x and f may share storage exactly).
 /// A read-only view is not a candidate.
 template <class T, std::size_t K, class F>
