@@ -91,6 +91,20 @@ if(NOT TARGET xtl)
   add_library(xtl INTERFACE IMPORTED)
 endif()
 
+# Eigen's alignment for everything that is compiled, whatever its -m flags: the values
+# include/tframe/abi.hpp checks (read from it). tframe::tframe carries them as PUBLIC
+# definitions, so every consumer gets them (docs/building.md).
+file(READ ${PROJECT_SOURCE_DIR}/include/tframe/abi.hpp tframe_abi_header)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/tframe/abi.hpp)
+set(TFRAME_EIGEN_DEFINITIONS "")
+foreach(macro EIGEN_MAX_ALIGN_BYTES EIGEN_MAX_STATIC_ALIGN_BYTES)
+  if(NOT tframe_abi_header MATCHES "#define TFRAME_${macro} ([0-9]+)")
+    message(FATAL_ERROR "include/tframe/abi.hpp defines no TFRAME_${macro}")
+  endif()
+  list(APPEND TFRAME_EIGEN_DEFINITIONS ${macro}=${CMAKE_MATCH_1})
+endforeach()
+message(STATUS "tframe: Eigen pinned to ${TFRAME_EIGEN_DEFINITIONS}")
+
 add_subdirectory(src)
 
 include(TframeInstall)

@@ -2,6 +2,7 @@
 # binary: arch/kernels.cpp is compiled once per instruction set, dispatch.cpp (baseline
 # flags) picks one at run time.
 add_library(tframe
+  abi.cpp
   dispatch.cpp
   frame_tree.cpp
   robot/robot.cpp
@@ -23,7 +24,7 @@ string(REGEX MATCHALL "\n    X\\([a-z0-9_]+," tframe_isa_entries "${tframe_isa_h
 foreach(entry IN LISTS tframe_isa_entries)
   string(REGEX REPLACE "\n    X\\(([a-z0-9_]+)," "\\1" isa "${entry}")
   add_library(tframe_isa_${isa} OBJECT ${tframe_per_isa_sources})
-  target_compile_definitions(tframe_isa_${isa} PRIVATE TFRAME_ARCH_ISA=${isa})
+  target_compile_definitions(tframe_isa_${isa} PRIVATE TFRAME_ARCH_ISA=${isa} ${TFRAME_EIGEN_DEFINITIONS})
   target_compile_options(tframe_isa_${isa} PRIVATE ${tframe_isa_flags_${isa}})
   target_include_directories(tframe_isa_${isa} PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR})
   target_link_libraries(tframe_isa_${isa} PRIVATE Eigen3::Eigen xsimd)
@@ -45,6 +46,9 @@ target_include_directories(tframe
   PRIVATE
     ${PROJECT_SOURCE_DIR})
 target_compile_features(tframe PUBLIC cxx_std_20)
+# Eigen's alignment, pinned for the library and for every file that links it, whatever
+# its -m flags (include/tframe/abi.hpp, docs/building.md).
+target_compile_definitions(tframe PUBLIC ${TFRAME_EIGEN_DEFINITIONS})
 target_link_libraries(tframe
   PUBLIC Eigen3::Eigen cereal::cereal
   PRIVATE TBB::tbb $<BUILD_INTERFACE:xsimd> urdfdom::urdfdom_model)

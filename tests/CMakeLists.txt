@@ -25,7 +25,10 @@ tframe_warnings(tframe_batch_tests)
 gtest_discover_tests(tframe_batch_tests DISCOVERY_TIMEOUT 60)
 
 # find_package(tframe) from an installed copy, built and run as a test (not in the
-# sanitizer build, whose library needs the sanitizer runtime to link).
+# sanitizer build, whose library needs the sanitizer runtime to link): the consumer
+# compiled with default flags, -march=native, -mavx2 -mfma and -mavx512f -mfma, a program
+# mixing two sets of flags, and files that must fail to compile or link with tframe's
+# message about Eigen's alignment (tests/consumer/run.cmake, docs/building.md).
 if(NOT TFRAME_SANITIZE)
 add_test(NAME consumer.find_package
   COMMAND ${CMAKE_COMMAND}
@@ -33,6 +36,7 @@ add_test(NAME consumer.find_package
     -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
     -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 endif()
 

@@ -1,6 +1,8 @@
 // tframe/types.hpp - the vector and quaternion types of the public API.
 #pragma once
 
+#include "tframe/abi.hpp"  // first: checks Eigen's settings against the library's
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
