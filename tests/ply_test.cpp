@@ -15,12 +15,14 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <random>
 #include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "support/errors.hpp"
+#include "tframe/detail/messages.hpp"
 #include "tframe/ply.hpp"
 
 namespace tframe::test {
@@ -311,7 +313,7 @@ TEST_F(Ply, HeaderTextIsWhatTheWriterWrites) {
     };
     ply::Header two_lines = c.header;
     two_lines.comments.push_back("comment two\nlines");
-    refused(two_lines, "a header comment holds a line break");
+    refused(two_lines, "c.ply: the comment 'comment two\\x0alines' (comments[2]) holds a line break (LF)");
     for (const std::string bad : {"x y", "", "x\ny", "tab\tbed"}) {
         ply::Header bad_name = c.header;
         bad_name.elements[0].properties[0].name = bad;
@@ -481,6 +483,309 @@ TEST_F(Ply, OnlyRegularFilesAreRead) {
         EXPECT_NE(std::string(e.what()).find("cannot open for reading: No such file or directory"), std::string::npos)
             << e.what();
     }
+}
+
+// ---- one definition of a valid header, for the reader and the writer ----
+
+/// Two headers that say the same (format, comments verbatim, elements, properties).
+std::string header_difference(const ply::Header& a, const ply::Header& b) {
+    if (a.format != b.format) return "format";
+    if (a.comments != b.comments) return "comments";
+    if (a.elements.size() != b.elements.size()) return "element count";
+    for (std::size_t e = 0; e < a.elements.size(); ++e) {
+        const auto &x = a.elements[e], &y = b.elements[e];
+        if (x.name != y.name || x.count != y.count || x.properties.size() != y.properties.size())
+            return "element " + std::to_string(e);
+        for (std::size_t p = 0; p < x.properties.size(); ++p) {
+            const auto &u = x.properties[p], &v = y.properties[p];
+            if (u.name != v.name || u.type != v.type || u.is_list != v.is_list || (u.is_list && u.count_type != v.count_type))
+                return "element " + std::to_string(e) + " property " + std::to_string(p);
+        }
+    }
+    return "";
+}
+
+/// The header as raw text, written without any check (what a careless writer writes).
+std::string raw_header(const ply::Header& h, const std::string& eol = "\n") {
+    std::string t = "ply" + eol + "format " + ply::format_name(h.format) + " 1.0" + eol;
+    for (const auto& c : h.comments) t += c + eol;
+    for (const auto& e : h.elements) {
+        t += "element " + e.name + " " + std::to_string(e.count) + eol;
+        for (const auto& p : e.properties)
+            t += p.is_list ? "property list " + std::string(ply::type_name(p.count_type)) + " " + ply::type_name(p.type) +
+                                 " " + p.name + eol
+                           : "property " + std::string(ply::type_name(p.type)) + " " + p.name + eol;
+    }
+    return t + "end_header" + eol;
+}
+
+/// The header the reader reads from `bytes`, or nullopt (with its message) if it refuses.
+std::optional<ply::Header> read_header(const std::string& bytes, std::string* error = nullptr) {
+    try {
+        return ply::PlyReader("h.ply", std::make_unique<std::istringstream>(bytes)).header();
+    } catch (const ply::Error& e) {
+        if (error) *error = e.what();
+        return std::nullopt;
+    }
+}
+
+/// A header with one vertex element (x, y, z) and comments that bring header_text to
+/// exactly `bytes` bytes in format f (a last comment of the right length).
+ply::Header header_of_size(std::size_t bytes, Format f) {
+    ply::Header h;
+    h.format = f;
+    h.elements.push_back({"vertex", 1, {{"x", Type::float32}, {"y", Type::float32}, {"z", Type::float32}}});
+    h.comments.push_back("comment ");
+    const std::size_t base = ply::header_text(h, "h").size();
+    h.comments.back() += std::string(bytes - base, 'c');
+    return h;
+}
+
+TEST_F(Ply, NamesAreOneWordWithoutControlBytesForTheReaderAndTheWriter) {
+    const std::string head = "ply\nformat ascii 1.0\n";
+    for (const std::string good : {"x", "vertex_indices", "caf\xe9", "\xc2\xb0t", "a.b-c", "list", "comment",
+                                   "end_header", "\x80\xff"}) {
+        EXPECT_FALSE(ply::name_problem(good)) << good;
+        ply::Header h;
+        h.format = Format::ascii;
+        h.elements.push_back({good, 0, {{good, Type::float32}}});
+        const auto back = read_header(ply::header_text(h, "h"));
+        ASSERT_TRUE(back) << good;
+        EXPECT_EQ(header_difference(*back, h), "") << good;
+    }
+    // A control byte: refused by the reader (naming the line, the element and the byte)
+    // and by the writer, before anything exists.
+    for (const std::string bad : {"ve\x01rtex", "x\x7f", "x\x0b", "x\x0c", "x\x1b[1m", "\x7f"}) {
+        const std::string shown = ply::name_problem(bad).value_or("accepted");
+        EXPECT_CONTAINS(shown, "holds the control byte \\x");
+        std::string error;
+        EXPECT_FALSE(read_header(head + "element " + bad + " 0\nend_header\n", &error)) << bad;
+        EXPECT_CONTAINS(error, "h.ply: line 3: the element name '");
+        EXPECT_CONTAINS(error, "holds the control byte \\x");
+        EXPECT_FALSE(read_header(head + "element v 0\nproperty float " + bad + "\nend_header\n", &error)) << bad;
+        EXPECT_CONTAINS(error, "h.ply: line 4: element 'v': the property name '");
+        ply::Header h;
+        h.elements.push_back({"v", 0, {{bad, Type::float32}}});
+        EXPECT_CONTAINS(tframe::test::error_of<ply::Error>([&] { ply::PlyWriter w(path("out.ply"), h); }),
+                        "out.ply: not written: element 'v': the property name '");
+        h.elements[0] = {bad, 0, {}};
+        EXPECT_CONTAINS(tframe::test::error_of<ply::Error>([&] { ply::PlyWriter w(path("out.ply"), h); }),
+                        "out.ply: not written: the element name '");
+        EXPECT_EQ(files(), std::vector<std::string>()) << "no output, no temporary";
+    }
+    // A name ending in CR would lose it as the line end: refused.
+    std::string error;
+    EXPECT_FALSE(read_header(head + "element v\r 0\nend_header\n", &error));
+    EXPECT_CONTAINS(error, "line 3: the element name 'v\\x0d' holds the control byte \\x0d");
+    EXPECT_CONTAINS(ply::name_problem("x y").value_or(""), "is not one word (it holds a space)");
+    EXPECT_CONTAINS(ply::name_problem("x\ty").value_or(""), "is not one word (it holds a tab)");
+    EXPECT_EQ(ply::name_problem("").value_or(""), "is empty");
+    EXPECT_CONTAINS(ply::name_problem(std::string(ply::max_header_bytes + 1, 'n')).value_or(""),
+                    "is 1048577 bytes long, more than a whole PLY header may hold (1048576 bytes)");
+    // Names are unique: refused by both (the writer's was not checked).
+    ply::Header twice;
+    twice.elements = {{"v", 0, {{"x", Type::float32}, {"x", Type::int8}}}};
+    EXPECT_CONTAINS(tframe::test::error_of<ply::Error>([&] { ply::check_header(twice, "in.ply"); }),
+                    "in.ply: element 'v': the property name 'x' appears twice");
+    EXPECT_FALSE(read_header(raw_header(twice), &error));
+    EXPECT_CONTAINS(error, "property 'x' appears twice in element 'v'");
+    twice.elements = {{"v", 0, {}}, {"v", 0, {}}};
+    EXPECT_CONTAINS(tframe::test::error_of<ply::Error>([&] { ply::check_header(twice, "in.ply"); }),
+                    "in.ply: the element name 'v' appears twice");
+    // A list's count type is an integer type (the reader refuses a float one).
+    ply::Header float_count;
+    float_count.elements = {{"f", 0, {{"v", Type::int32, true, Type::float32}}}};
+    EXPECT_CONTAINS(tframe::test::error_of<ply::Error>([&] { ply::check_header(float_count, "in.ply"); }),
+                    "in.ply: element 'f': the property 'v' is a list whose count type is float, not an integer type");
+    EXPECT_FALSE(read_header(raw_header(float_count), &error));
+}
+
+TEST_F(Ply, CommentsHoldNoNulCrOrLfForTheReaderAndTheWriter) {
+    const std::string head = "ply\nformat ascii 1.0\n";
+    for (const std::string good : {"comment", "comment made by hand", "obj_info scanner 7", "  comment indented",
+                                   "\tobj_info\ttabbed", "comment caf\xe9", "comment \x1b[31m red", "comment end_header",
+                                   "comment  two  spaces "}) {
+        EXPECT_FALSE(ply::comment_problem(good)) << good;
+        ply::Header h;
+        h.comments = {good};
+        const auto back = read_header(ply::header_text(h, "h"));
+        ASSERT_TRUE(back) << good;
+        EXPECT_EQ(back->comments, h.comments) << "kept verbatim";
+        const auto crlf = read_header(raw_header(h, "\r\n"));  // a CR LF line end is a line end
+        ASSERT_TRUE(crlf) << good;
+        EXPECT_EQ(crlf->comments, h.comments);
+    }
+    const std::pair<std::string, std::string> bad[] = {
+        {"comment a\0b"s, "holds a NUL byte"},
+        {"comment a\rb", "holds a carriage return (CR), a line break to many readers"},
+        {"comment a\r", "holds a carriage return (CR), a line break to many readers"},  // (read back without it)
+        {"comment a\nb", "holds a line break (LF)"},
+        {"", "does not start with the word 'comment' or 'obj_info'"},  // (a blank line: not kept)
+        {"commentary", "does not start with the word 'comment' or 'obj_info'"},
+        {"element x 0", "does not start with the word 'comment' or 'obj_info'"},
+        {"comment " + std::string(ply::max_header_bytes, 'c'), "is 1048584 bytes long, more than a whole PLY header may hold (1048576 bytes)"},
+    };
+    for (const auto& [line, why] : bad) {
+        EXPECT_EQ(ply::comment_problem(line).value_or("accepted"), why);
+        ply::Header h;
+        h.comments = {"comment fine", line};
+        EXPECT_CONTAINS(tframe::test::error_of<ply::Error>([&] { ply::PlyWriter w(path("out.ply"), h); }),
+                        "out.ply: not written: the comment '" + detail::excerpt(line) + "' (comments[1]) " + why);
+        EXPECT_EQ(files(), std::vector<std::string>()) << "no output, no temporary";
+        // What the careless writer would write is refused by the reader, or read as
+        // another header: never the same.
+        const auto back = read_header(raw_header(h));
+        if (back) {
+            EXPECT_NE(header_difference(*back, h), "") << detail::excerpt(line);
+        }
+    }
+    std::string error;
+    EXPECT_FALSE(read_header(head + "comment a\rb\nend_header\n", &error));
+    EXPECT_CONTAINS(error, "h.ply: line 3: the comment 'comment a\\x0db' holds a carriage return (CR)");
+    EXPECT_FALSE(read_header(head + "comment a\r\r\nend_header\n", &error));  // one CR is the line end
+    EXPECT_CONTAINS(error, "h.ply: line 3: the comment 'comment a\\x0d' holds a carriage return (CR)");
+    EXPECT_FALSE(read_header(head + "comment a\0b\nend_header\n"s, &error));
+    EXPECT_CONTAINS(error, "h.ply: line 3: the header holds a NUL byte");
+}
+
+TEST_F(Ply, TheHeaderSizeLimitIsTheBytesTheWriterWritesAndTheReaderReads) {
+    for (const Format f : kFormats) {
+        // Exactly 1 MiB: written and read back.
+        const ply::Header at = header_of_size(ply::max_header_bytes, f);
+        ASSERT_EQ(ply::header_text(at, "h").size(), ply::max_header_bytes);
+        ply::Chunk xyz;
+        xyz.size = 1;
+        for (int k = 0; k < 3; ++k) {
+            xyz.columns.push_back(Column::of(Type::float32));
+            std::get<std::vector<float>>(xyz.columns.back().values).push_back(float(k));
+        }
+        ply::write_ply(path("at.ply"), {at, {xyz}});
+        const ply::Cloud back = ply::read_ply(path("at.ply"));
+        EXPECT_EQ(header_difference(back.header, at), "");
+        fs::remove(path("at.ply"));
+        // One byte more: the writer refuses it before anything exists, naming the source,
+        // the format and the sizes; the reader refuses the same bytes.
+        const ply::Header over = header_of_size(ply::max_header_bytes + 1, f);
+        const std::string message = tframe::test::error_of<ply::Error>([&] { ply::check_header(over, "in.ply"); });
+        EXPECT_CONTAINS(message, "in.ply: the header written as " + std::string(ply::format_name(f)) +
+                                     " would be 1048577 bytes, more than the 1048576 bytes (1 MiB) a PLY header "
+                                     "may hold (its comments take ");
+        EXPECT_CONTAINS(tframe::test::error_of<ply::Error>([&] { ply::write_ply(path("over.ply"), {over, {xyz}}); }),
+                        "over.ply: not written: the header written as");
+        EXPECT_EQ(files(), std::vector<std::string>()) << "no output, no temporary";
+        std::string error;
+        EXPECT_FALSE(read_header(raw_header(over) + std::string(12, '\0'), &error));
+        EXPECT_CONTAINS(error, "header longer than 1 MiB");
+    }
+    // The same header in another format is another size: the format line of ascii is 15
+    // bytes shorter than binary_little_endian's, binary_big_endian's 3 bytes longer. A
+    // header that reads is checked as it will be written.
+    ply::Header ascii = header_of_size(ply::max_header_bytes, Format::ascii);
+    ASSERT_TRUE(read_header(ply::header_text(ascii, "h") + "1 2 3\n"));
+    ascii.format = Format::binary_little_endian;
+    EXPECT_CONTAINS(tframe::test::error_of<ply::Error>([&] { ply::check_header(ascii, "in.ply"); }), "would be 1048591 bytes");
+    ply::Header big = header_of_size(ply::max_header_bytes - 2, Format::binary_big_endian);
+    big.format = Format::binary_little_endian;
+    EXPECT_CONTAINS(tframe::test::error_of<ply::Error>([&] { ply::check_header(big, "in.ply"); }), "would be 1048577 bytes");
+    big = header_of_size(ply::max_header_bytes - 3, Format::binary_big_endian);
+    big.format = Format::binary_little_endian;
+    EXPECT_NO_THROW(ply::check_header(big, "in.ply"));
+}
+
+/// Random header parts, hostile bytes included: names and comments from an alphabet of
+/// letters, spaces, tabs, control bytes (NUL, CR, LF, VT, FF, ESC, DEL) and bytes >= 0x80.
+class RandomHeaders {
+public:
+    explicit RandomHeaders(unsigned seed) : rng_(seed) {}
+    std::size_t pick(std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng_); }
+    std::string text(std::size_t max_len) {
+        static const char alphabet[] = {'a', 'b', 'x', '_', '.', ' ', '\t', '\0', '\r', '\n', '\x0b', '\x0c',
+                                        '\x1b', '\x7f', '\x01', '\x80', '\xe9', '\xff'};
+        std::string s;
+        const std::size_t n = pick(max_len + 1);
+        for (std::size_t i = 0; i < n; ++i) s += pick(3) == 0 ? alphabet[pick(std::size(alphabet))] : 'a' + char(pick(3));
+        return s;
+    }
+    std::string name() { return pick(4) == 0 ? text(4) : std::string(1, char('a' + pick(3))) + text(2); }
+    std::string comment() {
+        static const char* starts[] = {"comment ", "obj_info ", "comment", "  comment\t", "commentary ", "", "element "};
+        return starts[pick(std::size(starts))] + text(6);
+    }
+    ply::Header header() {
+        ply::Header h;
+        h.format = kFormats[pick(3)];
+        for (std::size_t i = pick(3); i > 0; --i) h.comments.push_back(comment());
+        for (std::size_t e = pick(3); e > 0; --e) {
+            ply::Element el{name(), pick(3) == 0 ? 0 : pick(1000), {}};
+            for (std::size_t p = pick(4); p > 0; --p)
+                el.properties.push_back({name(), kTypes[pick(8)], pick(3) == 0, kTypes[pick(pick(6) == 0 ? 8 : 6)]});
+            h.elements.push_back(el);
+        }
+        return h;
+    }
+
+private:
+    std::mt19937 rng_;
+};
+
+TEST_F(Ply, TheWriterWritesExactlyTheHeadersTheReaderReadsBackAsTheyWere) {
+    // The differential: for any header, check_header accepts it if and only if the text
+    // a writer without checks would write reads back as the same header. So the writer
+    // never writes what the reader refuses or reads otherwise, and refuses nothing the
+    // reader would have read.
+    RandomHeaders gen(20261223);
+    int accepted = 0, refused = 0;
+    for (int i = 0; i < 20000; ++i) {
+        ply::Header h = gen.header();
+        // (records need data: elements with properties have none, to be read as text alone)
+        for (auto& e : h.elements) e.count = e.properties.empty() ? e.count : 0;
+        if (i % 200 == 0) {  // near the size limit, in every format
+            h.comments.push_back("comment ");
+            const std::size_t n = raw_header(h).size();
+            const std::size_t target = ply::max_header_bytes - 20 + gen.pick(40);
+            if (n < target) h.comments.back() += std::string(target - n, 'c');
+        }
+        std::string error;
+        bool checked = true;
+        try {
+            ply::check_header(h, "in.ply");
+        } catch (const ply::Error& e) {
+            checked = false;
+            error = e.what();
+        }
+        const auto back = read_header(raw_header(h));
+        const bool same = back && header_difference(*back, h).empty();
+        ASSERT_EQ(checked, same) << "case " << i << ": check_header " << (checked ? "accepts" : "refuses (" + error + ")")
+                                 << ", the reader " << (back ? "reads " + header_difference(*back, h) : "refuses")
+                                 << "\n" << detail::excerpt(raw_header(h), 400);
+        if (checked) {
+            EXPECT_EQ(ply::header_text(h, "h"), raw_header(h)) << "case " << i;
+            ++accepted;
+        } else {
+            EXPECT_CONTAINS(error, "in.ply: ");
+            ++refused;
+        }
+        // And a header the reader read, in every format: written as checked, or refused
+        // by check_header only for its size (which changes with the format line).
+        if (back) {
+            for (const Format f : kFormats) {
+                ply::Header g = *back;
+                g.format = f;
+                const std::string text = raw_header(g);
+                if (text.size() <= ply::max_header_bytes) {
+                    EXPECT_NO_THROW(ply::check_header(g, "in.ply")) << "case " << i;
+                    const auto again = read_header(ply::header_text(g, "h"));
+                    ASSERT_TRUE(again) << "case " << i;
+                    EXPECT_EQ(header_difference(*again, g), "") << "case " << i;
+                } else {
+                    EXPECT_CONTAINS(tframe::test::error_of<ply::Error>([&] { ply::check_header(g, "in.ply"); }),
+                                    "in.ply: the header written as");
+                }
+            }
+        }
+    }
+    EXPECT_GT(accepted, 2000);
+    EXPECT_GT(refused, 2000);
 }
 
 TEST_F(Ply, StreamsReadAndWriteToo) {

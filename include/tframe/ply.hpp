@@ -13,10 +13,11 @@
 //     that ends early or has values left over on its line is an error;
 //   - binary: records are packed, in the byte order the format line names;
 //   - after the last element nothing may follow (whitespace only, in ascii);
-//   - element names are unique, and property names unique within their element.
+//   - the header follows the rules of a valid header below, which the writer checks too.
 //
 // Writing goes through tframe::OutputFile (tframe/output_file.hpp) when given a path:
-// the file appears complete, or not at all.
+// the file appears complete, or not at all; a header the reader would refuse is an
+// Error before the file is created.
 #pragma once
 
 #include <cstddef>
@@ -224,15 +225,52 @@ private:
     bool keep_lists_ = true;
 };
 
-/// The header's text as PlyWriter writes it (up to and including "end_header\n"); a
-/// comment holding a line break is an Error naming `name`.
+// ---- A valid header: one definition, for the reader and the writer ----
+//
+// PlyReader refuses a header that breaks one of these rules, and the writer refuses to
+// write one (before its output exists), so whatever the writer writes reads back as it
+// was written (docs/robustness.md, "A valid PLY header"):
+//   - the header, from "ply" through "end_header" and its line end, is at most
+//     max_header_bytes (1 MiB): the bytes of the file for the reader, the exact bytes
+//     it will write (header_text, in the header's own format) for the writer. So no
+//     name or comment is longer than that either;
+//   - it holds no NUL byte; its lines end in LF or CR LF;
+//   - an element or property name is one word: at least one byte, and no space, tab or
+//     other control byte (0x00-0x1f, 0x7f); every other byte (UTF-8, Latin-1) is kept as
+//     it is. Element names are unique, and property names within their element;
+//   - a comment is a line whose first word is `comment` or `obj_info`, kept verbatim
+//     (leading spaces and tabs included); it holds no NUL, CR or LF (a CR is a line
+//     break to many readers); tabs and every other byte are its text;
+//   - a list's count type is an integer type (char to uint).
+
+/// The most bytes a PLY header may take (1 MiB), for the reader and the writer alike.
+inline constexpr std::size_t max_header_bytes = std::size_t(1) << 20;
+
+/// Why `name` cannot be an element or property name ("is empty", "holds the control
+/// byte \x01 ..."), to follow the quoted name in a message; nullopt if it can be one.
+std::optional<std::string> name_problem(std::string_view name);
+/// Why `line` cannot be a comment line of a header (a Header::comments entry, as
+/// "comment made by hand"), to follow the quoted line in a message; nullopt if it can.
+std::optional<std::string> comment_problem(std::string_view line);
+
+/// Checks `header` against the rules above as the writer would write it (its names,
+/// comments and count types, names unique, and the size of header_text(header) in the
+/// header's format), so that a caller can refuse it before creating any output. The
+/// Error starts with `source`, the file or argument the header came from (the input
+/// file when a tool copies one), and names the element, property or comment.
+void check_header(const Header& header, const std::string& source);
+
+/// The header's text as PlyWriter writes it (up to and including "end_header\n"),
+/// after check_header(header, name).
 std::string header_text(const Header& header, const std::string& name);
 
 /// Writes a PLY file: the header, then records element by element in header order.
 /// Chunks hold columns of the header's types (a mismatch is an Error).
 class PlyWriter {
 public:
-    /// Writes to path through an OutputFile: the file appears at close(), complete.
+    /// Writes to path through an OutputFile: the file appears at close(), complete. A
+    /// header the reader would refuse is an Error ("PATH: not written: ...") before the
+    /// file or its temporary is created.
     PlyWriter(const std::string& path, const Header& header);
     /// Writes to a stream; `name` stands for it in messages.
     PlyWriter(std::ostream& out, const std::string& name, const Header& header);
@@ -249,7 +287,7 @@ public:
 private:
     void put(const char* data, std::size_t n);
     void flush();
-    void write_header();
+    void write_header(const std::string& text);
     void write_binary(const Element& e, const Chunk& chunk);
     void write_ascii(const Element& e, const Chunk& chunk);
     void skip_empty_elements();

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <unordered_set>
 
 #include "tframe/detail/messages.hpp"
 #include "tframe/output_file.hpp"
@@ -25,7 +26,6 @@ namespace tframe::ply {
 
 namespace {
 
-constexpr std::size_t kMaxHeaderBytes = 1 << 20;
 constexpr std::size_t kBufferBytes = std::size_t(1) << 20;
 constexpr std::size_t kMaxToken = 4096;  ///< longest ascii value (a 70-digit number is fine)
 
@@ -53,6 +53,16 @@ bool parse_type(const std::string& s, Type& t) {
     return false;
 }
 
+/// The first word of a header line (as words() splits it).
+std::string_view first_word(std::string_view line) {
+    std::size_t i = 0;
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    std::size_t j = i;
+    while (j < line.size() && line[j] != ' ' && line[j] != '\t') ++j;
+    return line.substr(i, j - i);
+}
+
+/// The words of a header line: split at spaces and tabs (and only there).
 std::vector<std::string> words(std::string_view line) {
     std::vector<std::string> w;
     std::size_t i = 0;
@@ -215,7 +225,123 @@ std::string printable(std::string_view text) {
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
+bool is_control(char c) { return static_cast<unsigned char>(c) < 0x20 || c == '\x7f'; }
+
+/// A name or comment from a header, quoted for a message (bytes outside printable
+/// ASCII as \xHH, cut at 64 bytes).
+std::string quoted(std::string_view text) {
+    std::string q(1, '\'');  // (built in steps: GCC 12 warns of "'" + std::string&& falsely, -Wrestrict)
+    q += detail::excerpt(text);
+    q += '\'';
+    return q;
+}
+
+std::string too_long(std::size_t n) {
+    return "is " + std::to_string(n) + " bytes long, more than a whole PLY header may hold (" +
+           std::to_string(max_header_bytes) + " bytes)";
+}
+
 }  // namespace
+
+// ---- a valid header: the rules of both the reader and the writer ----
+
+std::optional<std::string> name_problem(std::string_view name) {
+    if (name.empty()) return "is empty";
+    if (name.size() > max_header_bytes) return too_long(name.size());
+    for (char c : name)
+        if (c == ' ' || c == '\t')
+            return std::string("is not one word (it holds a ") + (c == ' ' ? "space" : "tab") + ")";
+    for (char c : name)
+        if (is_control(c))
+            return "holds the control byte " + detail::excerpt(std::string_view(&c, 1)) +
+                   " (a name is one word of bytes that are not control bytes)";
+    return std::nullopt;
+}
+
+std::optional<std::string> comment_problem(std::string_view line) {
+    if (line.size() > max_header_bytes) return too_long(line.size());
+    if (line.find('\0') != std::string_view::npos) return std::string("holds a NUL byte");
+    if (line.find('\n') != std::string_view::npos) return std::string("holds a line break (LF)");
+    if (line.find('\r') != std::string_view::npos)
+        return std::string("holds a carriage return (CR), a line break to many readers");
+    const std::string_view w = first_word(line);
+    if (w != "comment" && w != "obj_info")
+        return std::string("does not start with the word 'comment' or 'obj_info'");
+    return std::nullopt;
+}
+
+namespace {
+
+/// Text with a cap: counts every byte added, keeps them only while the total is within
+/// max_header_bytes (a header over the limit is measured, never built).
+struct CappedText {
+    std::string text;
+    std::uint64_t size = 0;
+    void add(std::string_view s) {
+        size += s.size();
+        if (size <= max_header_bytes) text += s;
+    }
+};
+
+/// The header's text (header_text), every rule of a valid header checked first; an
+/// Error starts with `source`.
+std::string checked_header_text(const Header& header, const std::string& source) {
+    const auto fail = [&](const std::string& what) { throw Error(source + ": " + what); };
+    CappedText h;
+    h.add("ply\nformat ");
+    h.add(format_name(header.format));
+    h.add(" 1.0\n");
+    std::uint64_t comment_bytes = 0;
+    for (std::size_t i = 0; i < header.comments.size(); ++i) {
+        const std::string& c = header.comments[i];
+        if (const auto why = comment_problem(c))
+            fail("the comment " + quoted(c) + " (comments[" + std::to_string(i) + "]) " + *why);
+        h.add(c);
+        h.add("\n");
+        comment_bytes += c.size() + 1;
+    }
+    std::unordered_set<std::string_view> elements, properties;
+    for (const auto& e : header.elements) {
+        if (const auto why = name_problem(e.name)) fail("the element name " + quoted(e.name) + " " + *why);
+        if (!elements.insert(e.name).second) fail("the element name " + quoted(e.name) + " appears twice");
+        h.add("element ");
+        h.add(e.name);
+        h.add(" " + std::to_string(e.count) + "\n");
+        properties.clear();
+        for (const auto& p : e.properties) {
+            const std::string where = "element " + quoted(e.name) + ": the property ";
+            if (const auto why = name_problem(p.name)) fail(where + "name " + quoted(p.name) + " " + *why);
+            if (!properties.insert(p.name).second) fail(where + "name " + quoted(p.name) + " appears twice");
+            if (p.is_list && !is_integer(p.count_type))
+                fail(where + quoted(p.name) + " is a list whose count type is " + type_name(p.count_type) +
+                     ", not an integer type");
+            if (p.is_list) {
+                h.add("property list ");
+                h.add(type_name(p.count_type));
+                h.add(" ");
+            } else {
+                h.add("property ");
+            }
+            h.add(type_name(p.type));
+            h.add(" ");
+            h.add(p.name);
+            h.add("\n");
+        }
+    }
+    h.add("end_header\n");
+    if (h.size > max_header_bytes)
+        fail("the header written as " + std::string(format_name(header.format)) + " would be " +
+             std::to_string(h.size) + " bytes, more than the " + std::to_string(max_header_bytes) +
+             " bytes (1 MiB) a PLY header may hold (its comments take " + std::to_string(comment_bytes) +
+             " of them)");
+    return std::move(h.text);
+}
+
+}  // namespace
+
+void check_header(const Header& header, const std::string& source) { (void)checked_header_text(header, source); }
+
+std::string header_text(const Header& header, const std::string& name) { return checked_header_text(header, name); }
 
 const char* type_name(Type t) { return info(t).name; }
 std::size_t type_size(Type t) { return info(t).size; }
@@ -410,6 +536,7 @@ void PlyReader::fail(const std::string& what) const {
 
 void PlyReader::parse_header() {
     bool have_format = false;
+    std::unordered_set<std::string> element_names, property_names;  // (linear in the header, however many)
     std::uint64_t bytes = 0;
     line_ = 0;
     while (true) {
@@ -423,7 +550,7 @@ void PlyReader::parse_header() {
                 n = std::size_t(static_cast<const char*>(nl) - in_->data());
                 break;
             }
-            if (avail <= n || avail >= kMaxHeaderBytes) {
+            if (avail <= n || avail >= max_header_bytes) {
                 n = avail;
                 break;
             }
@@ -432,7 +559,8 @@ void PlyReader::parse_header() {
         const bool has_newline = n < in_->available() && in_->data()[n] == '\n';
         if (!has_newline && n == 0) fail(line_ == 1 ? "expected 'ply' (empty file)" : "expected 'end_header' before the end of the file");
         bytes += n + 1;
-        if (bytes > kMaxHeaderBytes) fail("header longer than 1 MiB: expected 'end_header'");
+        if (bytes > max_header_bytes)
+            fail("header longer than 1 MiB (" + std::to_string(max_header_bytes) + " bytes): expected 'end_header'");
         if (!has_newline) fail("expected 'end_header' before the end of the file");
         std::string line(in_->data(), n);
         in_->consume(n + 1);
@@ -449,6 +577,7 @@ void PlyReader::parse_header() {
             break;
         }
         if (w[0] == "comment" || w[0] == "obj_info") {
+            if (const auto why = comment_problem(line)) fail("the comment " + quoted(line) + " " + *why);
             header_.comments.push_back(line);
         } else if (w[0] == "format") {
             if (have_format) fail("a second 'format' line");
@@ -466,7 +595,9 @@ void PlyReader::parse_header() {
         } else if (w[0] == "element") {
             std::uint64_t count;
             if (w.size() != 3 || !parse_count(w[2], count)) fail("expected 'element <name> <count>'");
-            if (header_.find(w[1])) fail("element '" + w[1] + "' appears twice in the header");
+            if (const auto why = name_problem(w[1])) fail("the element name " + quoted(w[1]) + " " + *why);
+            if (!element_names.insert(w[1]).second) fail("element " + quoted(w[1]) + " appears twice in the header");
+            property_names.clear();
             Element e;
             e.name = w[1];
             e.count = count;
@@ -487,7 +618,10 @@ void PlyReader::parse_header() {
                 fail("expected 'property <type> <name>' or 'property list <count type> <type> <name>'");
             }
             auto& e = header_.elements.back();
-            if (e.find(p.name)) fail("property '" + p.name + "' appears twice in element '" + e.name + "'");
+            if (const auto why = name_problem(p.name))
+                fail("element " + quoted(e.name) + ": the property name " + quoted(p.name) + " " + *why);
+            if (!property_names.insert(p.name).second)
+                fail("property " + quoted(p.name) + " appears twice in element " + quoted(e.name));
             e.properties.push_back(p);
         } else {
             fail("unknown header keyword '" + w[0] + "'");
@@ -943,47 +1077,16 @@ void PlyReader::seek(std::size_t element, std::uint64_t record) {
 
 // ---- writing ----
 
-namespace {
-/// An element or property name the header can hold: one word (no space, no control
-/// character), else an Error naming it, which the reader could not read back.
-void check_word(const std::string& name, const char* what, const std::string& word) {
-    const bool ok = !word.empty() && std::none_of(word.begin(), word.end(), [](char c) {
-        return static_cast<unsigned char>(c) <= ' ' || c == '\x7f';
-    });
-    if (!ok)
-        throw Error(name + ": the " + what + " name '" + detail::excerpt(word) +
-                    "' is not one word (empty, or holds a space or a control character)");
-}
-}  // namespace
-
-std::string header_text(const Header& header, const std::string& name) {
-    std::string h = "ply\nformat " + std::string(format_name(header.format)) + " 1.0\n";
-    for (const auto& c : header.comments) {
-        if (c.find('\n') != std::string::npos) throw Error(name + ": a header comment holds a line break");
-        h += c + '\n';
-    }
-    for (const auto& e : header.elements) {
-        check_word(name, "element", e.name);
-        h += "element " + e.name + ' ' + std::to_string(e.count) + '\n';
-        for (const auto& p : e.properties) {
-            check_word(name, "property", p.name);
-            if (p.is_list)
-                h += "property list " + std::string(type_name(p.count_type)) + ' ' + type_name(p.type) + ' ' + p.name + '\n';
-            else
-                h += "property " + std::string(type_name(p.type)) + ' ' + p.name + '\n';
-        }
-    }
-    return h + "end_header\n";
-}
-
 PlyWriter::PlyWriter(const std::string& path, const Header& header)
-    : name_(path), file_(std::make_unique<OutputFile>(path)), header_(header), buffer_(kBufferBytes) {
-    write_header();
+    : name_(path), header_(header), buffer_(kBufferBytes) {
+    const std::string text = header_text(header_, name_ + ": not written");  // before the file exists
+    file_ = std::make_unique<OutputFile>(path);
+    write_header(text);
 }
 
 PlyWriter::PlyWriter(std::ostream& out, const std::string& name, const Header& header)
     : name_(name), stream_(&out), header_(header), buffer_(kBufferBytes) {
-    write_header();
+    write_header(header_text(header_, name_ + ": not written"));
 }
 
 PlyWriter::~PlyWriter() = default;
@@ -1012,9 +1115,8 @@ void PlyWriter::put(const char* data, std::size_t n) {
     used_ += n;
 }
 
-void PlyWriter::write_header() {
-    const std::string h = header_text(header_, name_);
-    put(h.data(), h.size());
+void PlyWriter::write_header(const std::string& text) {
+    put(text.data(), text.size());
     skip_empty_elements();
 }
 
