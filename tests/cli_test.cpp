@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cmath>
 #include <cstring>
@@ -13,6 +14,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tframe/ply.hpp"
@@ -563,6 +565,138 @@ TEST_F(Cli, OptionsAreStrict) {
     const CliResult dash = cli(t + " -x");
     EXPECT_EQ(dash.code, 2);
     EXPECT_NE(dash.output.find("unknown option '-x'"), std::string::npos) << dash.output;
+}
+
+/// A cloud of one vertex (x, y, z float, t double) whose header takes exactly
+/// `header_bytes` bytes in format f (a comment of the right length).
+tframe::ply::Cloud cloud_with_header_of(std::size_t header_bytes, tframe::ply::Format f) {
+    using tframe::ply::Type;
+    tframe::ply::Cloud c;
+    c.header.format = f;
+    c.header.elements.push_back(
+        {"vertex", 1, {{"x", Type::float32}, {"y", Type::float32}, {"z", Type::float32}, {"t", Type::float64}}});
+    c.header.comments.push_back("comment ");
+    c.header.comments.back() += std::string(header_bytes - tframe::ply::header_text(c.header, "c").size(), 'c');
+    tframe::ply::Chunk v;
+    v.size = 1;
+    for (float x : {1.0f, 2.0f, 3.0f}) {
+        v.columns.push_back(tframe::ply::Column::of(Type::float32));
+        std::get<std::vector<float>>(v.columns.back().values).push_back(x);
+    }
+    v.columns.push_back(tframe::ply::Column::of(Type::float64));
+    std::get<std::vector<double>>(v.columns.back().values).push_back(0.5);
+    c.elements.push_back(v);
+    return c;
+}
+
+TEST_F(Cli, AnOutputHeaderTheReaderWouldRefuseIsAnErrorNamingTheInputAndNothingIsWritten) {
+    // The output's header is the input's in the output's format: 15 bytes longer from
+    // ascii to binary_little_endian ("format ascii 1.0" is shorter), 3 from big to little
+    // endian. It is checked as it will be written, against the reader's 1 MiB, before
+    // anything is written: an input that would give an unreadable output is an error
+    // naming the input, for transform and deskew alike.
+    using tframe::ply::Format;
+    constexpr std::size_t MiB = tframe::ply::max_header_bytes;
+    write("poses.tum", "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n");
+    const std::string commands[] = {"transform IN OUT --pos 1,2,3 --quiet",
+                                    "deskew IN OUT --trajectory " + path("poses.tum") + " --quiet"};
+    struct Case {
+        std::size_t bytes;
+        Format in;
+        const char* flags;
+        std::size_t written;  ///< the output's header, 0 if refused
+    };
+    const Case cases[] = {
+        {MiB, Format::ascii, "", 0},                                   // 1048591 bytes as binary
+        {MiB - 14, Format::ascii, "", 0},                              // 1048577
+        {MiB - 15, Format::ascii, "", MiB},                            // exactly 1 MiB: fine
+        {MiB, Format::ascii, "--ascii", MiB},                          // the same format line
+        {MiB - 2, Format::binary_big_endian, "", 0},                   // 1048577
+        {MiB - 3, Format::binary_big_endian, "", MiB},
+        {MiB, Format::binary_little_endian, "", MiB},
+        {MiB - 12, Format::binary_little_endian, "--ascii", MiB - 27},  // shorter
+    };
+    for (const std::string& command : commands) {
+        for (const Case& c : cases) {
+            fs::remove_all(dir);
+            fs::create_directories(dir);
+            write("poses.tum", "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n");
+            const tframe::ply::Cloud cloud = cloud_with_header_of(c.bytes, c.in);
+            tframe::ply::write_ply(path("in.ply"), cloud);
+            write("out.ply", "precious");
+            ASSERT_EQ(cli("info " + path("in.ply")).code, 0) << "the input reads";
+            std::string args = command;
+            args.replace(args.find("IN"), 2, path("in.ply"));
+            args.replace(args.find("OUT"), 3, path("out.ply"));
+            const CliResult r = cli(args + " " + c.flags);
+            const std::string what = args + " " + c.flags + " (header " + std::to_string(c.bytes) + " bytes, " +
+                                     tframe::ply::format_name(c.in) + ")";
+            std::vector<std::string> names;
+            for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+            std::sort(names.begin(), names.end());
+            EXPECT_EQ(names, (std::vector<std::string>{"in.ply", "out.ply", "poses.tum"})) << what;
+            std::ifstream out(path("out.ply"), std::ios::binary);
+            const std::string bytes((std::istreambuf_iterator<char>(out)), std::istreambuf_iterator<char>());
+            if (c.written == 0) {
+                EXPECT_EQ(r.code, 1) << what << ": " << r.output;
+                const std::size_t grows = c.in == Format::ascii ? 15 : 3;
+                EXPECT_EQ(r.output, "tframe: " + path("in.ply") + ": the header written as binary_little_endian would be " +
+                                        std::to_string(c.bytes + grows) +
+                                        " bytes, more than the 1048576 bytes (1 MiB) a PLY header may hold (its comments "
+                                        "take " + std::to_string(cloud.header.comments[0].size() + 1) + " of them)\n")
+                    << what;
+                EXPECT_EQ(bytes, "precious") << what << ": the output is left alone";
+            } else {
+                EXPECT_EQ(r.code, 0) << what << ": " << r.output;
+                const CliResult back = cli("info " + path("out.ply"));
+                EXPECT_EQ(back.code, 0) << what << ": the output reads back: " << back.output;
+                EXPECT_EQ(bytes.find("end_header\n") + 11, c.written) << what;
+            }
+        }
+    }
+}
+
+TEST_F(Cli, AHeaderNameWithAControlByteIsRefusedByInfoAndTransformNamingTheInput) {
+    const std::string head = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n";
+    write("ctl.ply", head + "element f\x01 0\nend_header\n1 2 3\n");
+    write("ctlprop.ply", head + "property uchar re\x7f" "d\nend_header\n1 2 3 4\n");
+    for (const auto& [file, message] :
+         {std::pair<std::string, std::string>{"ctl.ply", "ctl.ply: line 7: the element name 'f\\x01' holds the control byte \\x01"},
+          {"ctlprop.ply", "ctlprop.ply: line 7: element 'vertex': the property name 're\\x7fd' holds the control byte \\x7f"}}) {
+        const CliResult info = cli("info " + path(file));
+        EXPECT_EQ(info.code, 1);
+        EXPECT_NE(info.output.find(message), std::string::npos) << info.output;
+        const CliResult t = cli("transform " + path(file) + " " + path("out.ply") + " --quiet");
+        EXPECT_EQ(t.code, 1);
+        EXPECT_NE(t.output.find("tframe: " + path(file) + ": line 7: "), std::string::npos) << t.output;
+        EXPECT_FALSE(fs::exists(path("out.ply")));
+    }
+}
+
+TEST_F(Cli, MessagesCarryTheToolsPrefixOnce) {
+    // The tool prints "tframe: " before every message; a message of the library quoted
+    // in an option's error keeps neither its own "tframe: " nor its function's name.
+    write("in.ply", kAsciiHead + "1 2 3\n4 5 6\n");
+    write("poses.tum", "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n");
+    write("at.csv", "t\n0.5\n");
+    const std::string in = path("in.ply") + " " + path("o.ply") + " ";
+    const std::string deskew = "deskew " + in + "--trajectory " + path("poses.tum") + " ";
+    const std::pair<std::string, std::string> runs[] = {
+        {deskew + "--interp quintic", "tframe: --interp: unknown interpolation 'quintic' (expected linear or cubic)"},
+        {"trajectory " + path("poses.tum") + " --at " + path("at.csv") + " --interp quintic",
+         "tframe: --interp: unknown interpolation 'quintic' (expected linear or cubic)"},
+        {"transform " + in + "--rot 0,0,0,0", "tframe: --rot: rotation quaternion (w, x, y, z) = (0, 0, 0, 0) is zero"},
+        {"transform " + in + "--axis-angle 0,0,0,90", "tframe: --axis-angle: rotation axis (0, 0, 0) is zero"},
+        {deskew + "--extrinsic-rot 0,0,0,0", "tframe: --extrinsic-rot: rotation quaternion (w, x, y, z) = (0, 0, 0, 0) is zero"},
+    };
+    for (const auto& [args, first_line] : runs) {
+        const CliResult r = cli(args);
+        EXPECT_EQ(r.code, 2) << args;
+        const std::string line = r.output.substr(0, r.output.find('\n'));
+        EXPECT_EQ(line.rfind(first_line, 0), 0u) << args << "\n" << r.output;
+        EXPECT_EQ(line.find("tframe", 1), std::string::npos) << args << ": " << line;
+    }
+    EXPECT_FALSE(fs::exists(path("o.ply")));
 }
 
 }  // namespace

@@ -5,8 +5,11 @@
 #pragma once
 
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <new>
+#include <string>
+#include <string_view>
 
 #include "options.hpp"
 
@@ -24,21 +27,46 @@ extern const char* const kFkUsage;
 extern const char* const kTrajectoryUsage;
 extern const char* const kDeskewUsage;
 
+/// A message of the library for the tool's stderr: without the "tframe: " some of the
+/// library's messages start with, since the tool prints its own (run_command); a message
+/// quoted inside another one (option_error) must not carry a second either.
+inline const char* without_prefix(const char* message) {
+    return std::strncmp(message, "tframe: ", 8) == 0 ? message + 8 : message;
+}
+
+/// The usage error of an option whose value the library refused: "OPTION: " and what the
+/// library said, without its "tframe: " or the name of the function it came from
+/// ("tframe::Frame: "): the option is the place ("--rot: rotation quaternion ... is zero",
+/// "--interp: unknown interpolation 'x' ...").
+inline UsageError option_error(const std::string& option, const std::exception& e) {
+    std::string_view m = without_prefix(e.what());
+    if (m.rfind("tframe::", 0) == 0) {
+        const std::size_t end = m.find(": ");
+        const auto name = m.substr(0, end);
+        if (end != std::string_view::npos &&
+            name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_:") ==
+                std::string_view::npos)
+            m.remove_prefix(end + 2);
+    }
+    return UsageError(option + ": " + std::string(m));
+}
+
 /// Runs a command's body and returns its exit code. What it throws ends as one line on
-/// stderr, "tframe: " and the message: a UsageError returns 2 and prints `usage` after
-/// it; std::bad_alloc returns 1 ("out of memory"); any other exception returns 1.
+/// stderr, "tframe: " and the message (without a "tframe: " of its own): a UsageError
+/// returns 2 and prints `usage` after it; std::bad_alloc returns 1 ("out of memory"); any
+/// other exception returns 1.
 template <class Body>
 int run_command(const char* usage, Body&& body) {
     try {
         return body();
     } catch (const UsageError& e) {
-        std::fprintf(stderr, "tframe: %s\nusage:\n%s", e.what(), usage);
+        std::fprintf(stderr, "tframe: %s\nusage:\n%s", without_prefix(e.what()), usage);
         return 2;
     } catch (const std::bad_alloc&) {
         std::fprintf(stderr, "tframe: out of memory\n");
         return 1;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "tframe: %s\n", e.what());
+        std::fprintf(stderr, "tframe: %s\n", without_prefix(e.what()));
         return 1;
     }
 }

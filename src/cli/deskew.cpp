@@ -166,6 +166,13 @@ std::optional<std::pair<double, double>> time_range(const Setup& s, const Column
     return std::pair{lo, hi};
 }
 
+/// The output's header: the input's in the output's format.
+ply::Header output_header(const ply::Header& in, const Setup& s) {
+    ply::Header h = in;
+    h.format = s.ascii ? ply::Format::ascii : ply::Format::binary_little_endian;
+    return h;
+}
+
 template <class T>
 int run(const Setup& s, const Columns& c) {
     const Trajectory<T> traj = Trajectory<T>::read_tum(s.poses, s.interp);
@@ -191,9 +198,7 @@ int run(const Setup& s, const Columns& c) {
                                                                             s.sensor_in_body.pos().z()) +
                                  " overflows " + detail::scalar_name<T>() + ", the type of the points");
     ply::PlyReader reader(s.in);
-    ply::Header header = reader.header();
-    header.format = s.ascii ? ply::Format::ascii : ply::Format::binary_little_endian;
-    ply::PlyWriter writer(s.out, header);
+    ply::PlyWriter writer(s.out, output_header(reader.header(), s));
     Progress progress(!s.quiet, reader.file_size());
     ply::Chunk chunk;
     std::vector<double> t;
@@ -259,7 +264,7 @@ Setup parse_setup(const ParsedArgs& a) {
         try {
             s.interp = parse_interp(a.one("--interp"));
         } catch (const std::invalid_argument& e) {
-            throw UsageError(std::string("--interp: ") + e.what());
+            throw option_error("--interp", e);
         }
     }
     if (a.has("--time-field")) s.time_field = a.one("--time-field");
@@ -315,7 +320,7 @@ Setup parse_setup(const ParsedArgs& a) {
             try {
                 rot = Frame<double>(pos, Quat<double>(q[0], q[1], q[2], q[3])).rot();
             } catch (const std::invalid_argument& e) {
-                throw UsageError(std::string("--extrinsic-rot: ") + e.what());
+                throw option_error("--extrinsic-rot", e);
             }
         }
         s.sensor_in_body = Frame<double>(pos, rot);
@@ -348,6 +353,10 @@ int deskew_command(int argc, char** argv) {
         ply::PlyReader probe(s.in);
         const ply::Header header = probe.header();
         const Columns c = find_columns(header, s);
+        // The output's header is the input's in another format: checked against the
+        // reader's rules (its size changes with the format line) before the poses are
+        // read or the output exists, an error naming the input.
+        ply::check_header(output_header(header, s), s.in);
         const ply::Type xt = header.elements[c.element].properties[c.x].type;
         return xt == ply::Type::float32 ? run<float>(s, c) : run<double>(s, c);
     });

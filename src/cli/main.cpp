@@ -193,7 +193,7 @@ Frame<double> inline_frame(const ParsedArgs& o) {
         try {
             rot = tframe::Frame<double>(Vec3d::Zero(), Quatd(q[0], q[1], q[2], q[3])).rot();
         } catch (const std::invalid_argument& e) {
-            throw UsageError(std::string("--rot: ") + e.what());
+            throw tframe::cli::option_error("--rot", e);
         }
     } else if (has("--rpy")) {
         const auto r = parse_numbers("--rpy", o.one("--rpy"), 3);
@@ -203,7 +203,7 @@ Frame<double> inline_frame(const ParsedArgs& o) {
         try {
             rot = tframe::quat_from_axis_angle_degrees(Vec3d(a[0], a[1], a[2]), a[3]);
         } catch (const std::invalid_argument& e) {
-            throw UsageError(std::string("--axis-angle: ") + e.what());
+            throw tframe::cli::option_error("--axis-angle", e);
         }
     }
     return Frame<double>(pos, rot);
@@ -347,6 +347,10 @@ int transform(const ParsedArgs& o) {
     std::string why;
     const auto cols = find_vertex_columns(header, why);
     if (!cols) throw std::runtime_error(in_path + ": nothing to transform: " + why);
+    // The output's header is the input's in another format: checked against the
+    // reader's rules (its size changes with the format line) before the output exists,
+    // an error naming the input.
+    tframe::ply::check_header(header, in_path);
 
     std::uint64_t vertices = 0;
     tframe::ply::PlyWriter writer(out_path, header);

@@ -164,7 +164,7 @@ int trajectory_command(int argc, char** argv) {
             try {
                 interp = parse_interp(a.one("--interp"));
             } catch (const std::invalid_argument& e) {
-                throw UsageError(std::string("--interp: ") + e.what());
+                throw option_error("--interp", e);
             }
         }
         TimesReader times(a.one("--at"));
