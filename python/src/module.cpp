@@ -28,6 +28,7 @@
 
 #include "tframe/batch.hpp"
 #include "tframe/checked.hpp"
+#include "tframe/detail/messages.hpp"
 #include "tframe/detail/validate.hpp"
 #include "tframe/ply.hpp"
 #include "tframe/tframe.hpp"
@@ -894,19 +895,28 @@ py::dict read_ply_records_py(py::handle path_obj, py::handle element_name, std::
     return records_dict(r->header().elements[e], chunk);
 }
 
+/// The PLY type of a numpy dtype in either byte order: a '>f4' array (from a big-endian
+/// file, np.fromfile, another reader) holds float32 values, which are written as such, in
+/// the byte order of the file's format (the dtype's byte order is how numpy stores them).
 ply::Type ply_type(const py::dtype& d, const std::string& what) {
     const std::string n = py::str(d.attr("name"));
-    if (d.byteorder() != '>' || d.itemsize() == 1)
-        for (std::size_t t = 0; t < 8; ++t)
-            if (n == numpy_name(ply::Type(t))) return ply::Type(t);
+    for (std::size_t t = 0; t < 8; ++t)
+        if (n == numpy_name(ply::Type(t))) return ply::Type(t);
     throw py::type_error("tframe.write_ply: " + what + " has dtype " + n + ", which PLY has no type for");
 }
 
+/// The values of a 1-D array (any stride) in this machine's byte order.
 template <class V>
 std::vector<V> copy_values(const py::array& a) {
     std::vector<V> v(std::size_t(a.shape(0)));
     const auto* base = static_cast<const char*>(a.data());
-    for (std::size_t i = 0; i < v.size(); ++i) std::memcpy(&v[i], base + py::ssize_t(i) * a.strides(0), sizeof(V));
+    const bool swap = sizeof(V) > 1 && !a.dtype().attr("isnative").cast<bool>();
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        char bytes[sizeof(V)];
+        std::memcpy(bytes, base + py::ssize_t(i) * a.strides(0), sizeof(V));
+        if (swap) std::reverse(bytes, bytes + sizeof(V));
+        std::memcpy(&v[i], bytes, sizeof(V));
+    }
     return v;
 }
 
@@ -922,6 +932,20 @@ ply::Values to_values(const py::array& a, ply::Type t) {
         case ply::Type::float64: return copy_values<double>(a);
     }
     throw std::logic_error("tframe: unknown PLY type");
+}
+
+/// Comment `index` of a comments= argument as a header line: "comment " put before it
+/// unless it starts with "comment " or "obj_info "; refused by the header's rules
+/// (ply::comment_problem: no NUL, CR or LF, within 1 MiB) with a PlyError naming
+/// `where`'s comments[index], before anything is written.
+std::string comment_line(py::handle c, std::size_t index, const std::string& where) {
+    const std::string given = header_bytes(c);
+    std::string line = given;
+    if (line.rfind("comment ", 0) != 0 && line.rfind("obj_info ", 0) != 0) line = "comment " + line;
+    if (const auto why = ply::comment_problem(line))
+        throw ply::Error(where + ": comments[" + std::to_string(index) + "] '" + tframe::detail::excerpt(given) + "' " +
+                         *why);
+    return line;
 }
 
 py::array one_d(py::handle h, const std::string& what) {
@@ -943,13 +967,8 @@ void write_ply_py(py::handle path_obj, py::dict elements, const std::string& for
         throw py::value_error("tframe.write_ply: format must be ascii, binary_little_endian or binary_big_endian, got " +
                               format);
     if (!comments.is_none())
-        for (py::handle c : comments) {
-            std::string line = header_bytes(c);
-            if (line.find('\n') != std::string::npos || line.find('\r') != std::string::npos)
-                throw py::value_error("tframe.write_ply: a comment must be one line");
-            if (line.rfind("comment ", 0) != 0 && line.rfind("obj_info ", 0) != 0) line = "comment " + line;
-            cloud.header.comments.push_back(line);
-        }
+        for (py::handle c : comments)
+            cloud.header.comments.push_back(comment_line(c, cloud.header.comments.size(), "tframe.write_ply"));
     for (auto [ename, props] : elements) {
         ply::Element el;
         el.name = header_bytes(ename);
@@ -1008,6 +1027,9 @@ void write_ply_py(py::handle path_obj, py::dict elements, const std::string& for
         cloud.header.elements.push_back(std::move(el));
         cloud.elements.push_back(std::move(chunk));
     }
+    // The rules of a valid header (names, comments, its size as written), with errors
+    // naming the arguments, before the file is created.
+    ply::check_header(cloud.header, "tframe.write_ply");
     py::gil_scoped_release release;
     ply::write_ply(path, cloud);
 }
@@ -1116,11 +1138,9 @@ PYBIND11_MODULE(_tframe, m) {
             else if (format == "binary_big_endian") header.format = ply::Format::binary_big_endian;
             else if (format == "binary_little_endian") header.format = ply::Format::binary_little_endian;
             else throw py::value_error(name + ": unknown PLY format '" + format + "'");
-            for (py::handle c : h["comments"]) {
-                std::string line = header_bytes(c);
-                if (line.rfind("comment ", 0) != 0 && line.rfind("obj_info ", 0) != 0) line = "comment " + line;
-                header.comments.push_back(line);
-            }
+            // (the header of tframe.dask.to_ply, its only caller: errors name its arguments)
+            const std::string where = "tframe.dask.to_ply";
+            for (py::handle c : h["comments"]) header.comments.push_back(comment_line(c, header.comments.size(), where));
             for (py::handle eh : h["elements"]) {
                 const auto ed = eh.cast<py::dict>();
                 ply::Element el;
@@ -1135,6 +1155,7 @@ PYBIND11_MODULE(_tframe, m) {
                 }
                 header.elements.push_back(el);
             }
+            ply::check_header(header, where);
             return py::bytes(ply::header_text(header, name));
         },
         py::arg("header"), py::arg("name"));

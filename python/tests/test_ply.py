@@ -120,3 +120,101 @@ def test_an_error_in_a_header_that_is_not_utf8_names_the_file_and_line(tmp_path)
     bad.write_bytes(b"ply\nformat ascii 1.0\nelement vertex 1\nproperty flo\xe9t x\nend_header\n1\n")
     with pytest.raises(tframe.PlyError, match=r"bad.ply: line 4: unknown property type 'flo\\xe9t'"):
         tframe.read_ply(str(bad))
+
+
+MIB = 1 << 20
+
+
+def xyz(n=2, dtype=np.float32):
+    return {"x": np.arange(n, dtype=dtype), "y": np.ones(n, dtype), "z": np.zeros(n, dtype)}
+
+
+def test_write_ply_refuses_what_read_ply_would_refuse_naming_the_argument(tmp_path):
+    """One definition of a valid header (C++ tframe::ply::check_header): what write_ply
+    writes, read_ply reads back; what it would not, is a PlyError naming the argument,
+    before the file exists."""
+    out = tmp_path / "o.ply"
+    refused = [
+        (dict(comments=["a\0b"]), r"tframe.write_ply: comments\[0\] 'a\\x00b' holds a NUL byte"),
+        (dict(comments=["ok", "two\nlines"]), r"comments\[1\] 'two\\x0alines' holds a line break \(LF\)"),
+        (dict(comments=["a\rb"]), r"comments\[0\] 'a\\x0db' holds a carriage return \(CR\)"),
+        (dict(comments=["x" * (2 * MIB)]),
+         r"comments\[0\] 'xxx.*\.\.\.' is 2097160 bytes long, more than a whole PLY header may hold \(1048576 bytes\)"),
+        (dict(comments=["x" * (MIB - 100)]),
+         r"tframe.write_ply: the header written as binary_little_endian would be 1048\d\d\d bytes, more than the "
+         r"1048576 bytes \(1 MiB\) a PLY header may hold \(its comments take 1048485 of them\)"),
+    ]
+    for kwargs, message in refused:
+        with pytest.raises(tframe.PlyError, match=message):
+            tframe.write_ply(out, {"vertex": xyz()}, **kwargs)
+        assert list(tmp_path.iterdir()) == [], kwargs   # no file, no temporary
+    names = [
+        ({"ve\x01rtex": xyz()}, r"tframe.write_ply: the element name 've\\x01rtex' holds the control byte \\x01"),
+        ({"vertex": {"x\x7f": np.zeros(2, np.float32)}},
+         r"tframe.write_ply: element 'vertex': the property name 'x\\x7f' holds the control byte \\x7f"),
+        ({"vertex": {"x y": np.zeros(2, np.float32)}}, r"the property name 'x y' is not one word \(it holds a space\)"),
+        ({"": xyz()}, r"the element name '' is empty"),
+        ({"vertex": {"x": np.zeros(2, np.float32), b"x": np.zeros(2, np.float32)}},
+         r"element 'vertex': the property name 'x' appears twice"),
+    ]
+    for elements, message in names:
+        with pytest.raises(tframe.PlyError, match=message):
+            tframe.write_ply(out, elements)
+        assert list(tmp_path.iterdir()) == []
+    assert issubclass(tframe.PlyError, ValueError)
+
+
+@pytest.mark.parametrize("fmt", ["ascii", "binary_little_endian", "binary_big_endian"])
+def test_a_header_of_exactly_1_mib_is_written_and_read_one_byte_more_is_refused(tmp_path, fmt):
+    out = tmp_path / "o.ply"
+    tframe.write_ply(out, {"vertex": xyz()}, format=fmt, comments=["c"])
+    base = out.read_bytes().index(b"end_header\n") + 11   # the header with a comment of one byte
+    tframe.write_ply(out, {"vertex": xyz()}, format=fmt, comments=["c" * (1 + MIB - base)])
+    assert out.read_bytes().index(b"end_header\n") + 11 == MIB
+    np.testing.assert_array_equal(tframe.read_ply(out)["vertex"]["x"], [0, 1])
+    out.unlink()
+    with pytest.raises(tframe.PlyError, match=f"the header written as {fmt} would be 1048577 bytes"):
+        tframe.write_ply(out, {"vertex": xyz()}, format=fmt, comments=["c" * (2 + MIB - base)])
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_read_ply_refuses_a_name_with_a_control_byte_naming_the_line(tmp_path):
+    bad = tmp_path / "bad.ply"
+    bad.write_bytes(b"ply\nformat ascii 1.0\nelement ve\x01rtex 1\nproperty float x\nend_header\n1\n")
+    with pytest.raises(tframe.PlyError, match=r"bad.ply: line 3: the element name 've\\x01rtex' holds the control byte"):
+        tframe.read_ply(bad)
+
+
+@pytest.mark.parametrize("fmt", ["ascii", "binary_little_endian", "binary_big_endian"])
+def test_arrays_in_either_byte_order_are_written_as_their_values(tmp_path, fmt):
+    """A big-endian array ('>f4', as np.fromfile or another reader gives it) holds float32
+    values like any other: write_ply writes those values in the file's byte order."""
+    rng = np.random.default_rng(23)
+    props = {}
+    for name in ("int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"):
+        values = (rng.normal(size=7) * 100).astype(name)
+        for order in "<>":
+            props[f"{name}{order}"] = values.astype(np.dtype(name).newbyteorder(order))
+    strided = np.arange(14, dtype=">f8")[::2]                       # a stride, swapped too
+    props["strided"] = strided
+    items = np.array([1, 2, 3, 70000], ">u4")
+    props["list"] = (items, np.array([0, 1, 1, 4, 4, 4, 4, 4], ">i8"), np.dtype(">u2"))
+    out = tmp_path / "o.ply"
+    tframe.write_ply(out, {"vertex": props}, format=fmt)
+    back = tframe.read_ply(out)["vertex"]
+    for key, a in props.items():
+        if key == "list":
+            got_items, got_offsets, count = back[key]
+            np.testing.assert_array_equal(got_items, items)
+            np.testing.assert_array_equal(got_offsets, [0, 1, 1, 4, 4, 4, 4, 4])
+            assert got_items.dtype == np.uint32 and count == np.uint16
+        else:
+            np.testing.assert_array_equal(back[key], a)
+            assert back[key].dtype == a.dtype.newbyteorder("=")
+    # the file is the one written from the same values in native order, byte for byte
+    native = {k: (v if isinstance(v, tuple) else v.astype(v.dtype.newbyteorder("="))) for k, v in props.items()}
+    native["list"] = (items.astype(np.uint32), np.array([0, 1, 1, 4, 4, 4, 4, 4]), np.uint16)
+    tframe.write_ply(tmp_path / "n.ply", {"vertex": native}, format=fmt)
+    assert (tmp_path / "n.ply").read_bytes() == out.read_bytes()
+    with pytest.raises(TypeError, match="has dtype int64, which PLY has no type for"):
+        tframe.write_ply(out, {"vertex": {"x": np.zeros(3, ">i8")}})
