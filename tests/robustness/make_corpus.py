@@ -180,6 +180,17 @@ def valid_files(c):
             c.add("any_header_1mib_%s_%s.ply" % (tag, short(fmt)), p, "any", "any", "a header of about 1 MiB")
         p = Ply(fmt, [("vertex", 3, XYZ)], [[list(q) for q in PTS]], comments=["comment " + "L" * (1 << 20)])
         c.add("any_header_long_line_%s.ply" % short(fmt), p, "any", "any", "one header line of 1 MiB")
+        # Headers of 1 MiB and a few bytes less: they read, but the output's header is the
+        # input's in another format (ascii to binary_little_endian adds 15 bytes, big to
+        # little endian 3), which may not fit: an exit 1 naming the input, or an output
+        # that reads back, never an output the reader refuses.
+        for under in (0, 1, 2, 3, 4, 14, 15, 16):
+            p = Ply(fmt, [("vertex", 3, XYZ)], [[list(q) for q in PTS]], comments=["comment "])
+            p.comments = ["comment " + "w" * ((1 << 20) - under - len(p.header()))]
+            assert len(p.header()) == (1 << 20) - under
+            c.add("any_header_1mib_minus_%d_%s.ply" % (under, short(fmt)), p, "ok", "any",
+                  "a header %d bytes under 1 MiB: the output's header in another format may not fit" % under,
+                  bbox=bbox(PTS))
         # sNaN and other NaN payloads in an untouched float property (item 14).
         if fmt != "ascii":
             end = "<" if fmt == "binary_little_endian" else ">"
@@ -330,6 +341,14 @@ def header_files(c):
         ("any_keyword_case.ply", "ply\nFORMAT ascii 1.0\n" + v + "end_header\n1 2 3\n", "any", "FORMAT upper case"),
         ("bad_nul_in_header.ply", "ply\nformat ascii 1.0\nelement ver\x00tex 1\nproperty float x\nproperty float y\n"
          "property float z\nend_header\n1 2 3\n", "any", "a NUL in an element name"),
+        ("bad_name_control_byte.ply", "ply\nformat ascii 1.0\nelement ver\x01tex 1\nproperty float x\n"
+         "property float y\nproperty float z\nend_header\n1 2 3\n", "bad", "a control byte in an element name"),
+        ("bad_property_name_del.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+         "property float z\nproperty uchar re\x7fd\nend_header\n1 2 3 4\n", "bad", "a DEL byte in a property name"),
+        ("bad_name_vertical_tab.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+         "property float z\nproperty uchar a\x0bb\nend_header\n1 2 3 4\n", "bad", "a vertical tab in a name"),
+        ("bad_comment_cr.ply", "ply\nformat ascii 1.0\ncomment a\rb\n" + v + "end_header\n1 2 3\n", "bad",
+         "a CR inside a comment (a line break to many readers)"),
         ("bad_header_binary_garbage.ply", "ply\n" + "".join(chr(i) for i in range(256)) * 8, "bad",
          "binary garbage after the magic"),
     ]
