@@ -20,6 +20,7 @@
 #include <kdl/segment.hpp>
 
 #include <pthread.h>
+#include <unistd.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
@@ -1025,31 +1026,6 @@ TEST(RobotErrors, UnsupportedJointTypesNameTheJoint) {
                     "joint 'flat' is planar");
 }
 
-// The XML parser under urdfdom recurses once per element level: nesting is bounded before
-// it runs (10⁵ levels overflowed the stack), while the deepest real URDF nests 4 deep.
-TEST(RobotErrors, DeeplyNestedXmlIsRefusedBeforeTheParser) {
-    std::string deep;
-    for (int i = 0; i < 100000; ++i) deep += "<a>";
-    for (int i = 0; i < 100000; ++i) deep += "</a>";
-    EXPECT_EQ(error_of([&] { parse_urdf<double>(urdf_with(link("a") + deep), "deep.urdf"); }),
-              "deep.urdf: the URDF does not parse: its XML elements nest more than 256 deep");
-    std::string shallow;  // 250 levels of an unknown element: the parser's to judge, no crash
-    for (int i = 0; i < 250; ++i) shallow += "<a>";
-    for (int i = 0; i < 250; ++i) shallow += "</a>";
-    EXPECT_NO_THROW(parse_urdf<double>(urdf_with(link("a") + shallow)));
-    // What is not an element does not nest: comments, CDATA, a '>' or "<a>" in a quoted value.
-    std::string text;
-    for (int i = 0; i < 300; ++i) text += "<a>";
-    EXPECT_NO_THROW(parse_urdf<double>(urdf_with(link("a") + "<!-- " + text + " -->")));
-    EXPECT_NO_THROW(parse_urdf<double>(urdf_with(link("a") + "<gazebo><![CDATA[" + text + "]]></gazebo>")));
-    EXPECT_NO_THROW(parse_urdf<double>(urdf_with(link("a") + "<gazebo note=\"" + text + " > \"/>")));
-    // A declaration ends at its first '>', as the parser ends it: what follows is counted.
-    for (const char* declaration : {"<!x [>", "<?x>", "<!DOCTYPE r [<!ELEMENT r ANY>]>"})
-        EXPECT_EQ(error_of([&] { parse_urdf<double>(urdf_with(link("a") + declaration + deep), "deep.urdf"); }),
-                  "deep.urdf: the URDF does not parse: its XML elements nest more than 256 deep")
-            << declaration;
-}
-
 TEST(RobotErrors, StructureErrorsNameWhatIsWrong) {
     // Two roots.
     EXPECT_CONTAINS(error_of([] { parse_urdf<double>(urdf_with(link("a") + link("b") + link("c") + joint("j", "fixed", "a", "b")), "two.urdf"); }),
@@ -1132,48 +1108,182 @@ void on_small_stack(std::size_t stack, F f) {
     pthread_attr_destroy(&attr);
 }
 
-/// urdfdom's links own their children, so freeing its model of a chain recursed once per
-/// link (64 bytes of stack each: a 1.5·10⁵-link chain overflowed the main thread). tframe
-/// frees them flat, and refuses more joints than urdfdom's own recursion on a model it
-/// rejects (two roots) could take in 2 MiB.
-TEST(RobotErrors, LongChainsNeedNoStackAndTooManyJointsAreRefused) {
-    const auto name = [](const char* prefix, std::size_t i) {  // (no `"l" + …`: GCC 12's -Wrestrict misfires)
-        std::string s = prefix;
-        return s.append(std::to_string(i));
-    };
-    std::string chain;
-    const std::size_t n = 30000;  // 1.9 MiB of recursion, on a thread of 512 KiB
-    for (std::size_t i = 0; i <= n; ++i) chain += link(name("l", i));
-    for (std::size_t i = 0; i + 1 < n; ++i)
-        chain += joint(name("j", i), i % 100 ? "fixed" : "continuous", name("l", i), name("l", i + 1));
-    std::size_t links = 0;
+/// Whether to include the slowest cases (TFRAME_TEST_LARGE=0 skips them, as under the
+/// sanitizers in CI).
+bool large_sizes() {
+    const char* env = std::getenv("TFRAME_TEST_LARGE");
+    return env == nullptr || std::string(env) != "0";
+}
+
+std::string repeat(const std::string& s, std::size_t n) {
+    std::string out;
+    out.reserve(s.size() * n);
+    for (std::size_t i = 0; i < n; ++i) out += s;
+    return out;
+}
+std::size_t count_of(const std::string& text, char c) { return std::size_t(std::count(text.begin(), text.end(), c)); }
+std::string numbered(const char* prefix, std::size_t i) {  // (no `"l" + …`: GCC 12's -Wrestrict misfires)
+    std::string s = prefix;
+    return s.append(std::to_string(i));
+}
+
+/// What parse_urdf<double>(text, source) does on a thread of 512 KiB of stack: "" and
+/// the robot's link count when it parses, else the RobotError's message.
+struct SmallStackParse {
     std::string error;
+    std::size_t links = 0, joints = 0;
+};
+SmallStackParse parse_on_512_kib(const std::string& text, const std::string& source = "<urdf>") {
+    SmallStackParse r;
     on_small_stack(std::size_t(512) << 10, [&] {
         try {
-            links = parse_urdf<double>(urdf_with(chain + joint("last", "fixed", name("l", n - 1), name("l", n))))
-                        .frame_count();
-            (void)parse_urdf<float>(urdf_with(chain + joint("free", "floating", name("l", n - 1), name("l", n))));
+            const auto robot = parse_urdf<double>(text, source);
+            r.links = robot.frame_count();
+            r.joints = robot.description().joints.size();
         } catch (const RobotError& e) {
-            error = e.what();
+            r.error = e.what();
         }
     });
-    EXPECT_EQ(links, n + 1);
-    EXPECT_EQ(error, "<urdf>: joint 'free' is floating: floating joints are not supported");
-    std::string many;
-    for (std::size_t i = 0; i <= std::size_t(1) << 15; ++i) many += "<joint/>";
-    EXPECT_EQ(error_of([&] { parse_urdf<double>(urdf_with(many), "many.urdf"); }),
-              "many.urdf: the URDF has more than 32768 joints (tframe's limit: urdfdom releases a chain of links "
-              "recursively)");
-    // Only the robot's own <joint> elements count: not "<joint" in a comment, nor a
-    // <joint> of a <transmission> or <gazebo> block, nor <joint_extra>.
-    std::string words;
-    for (std::size_t i = 0; i <= std::size_t(1) << 15; ++i) words += "<joint ";
-    std::string nested = "<transmission name=\"t\">";
-    for (std::size_t i = 0; i <= std::size_t(1) << 15; ++i) nested += "<joint name=\"j\"/><joint_extra/>";
-    nested += "</transmission>";
-    const std::string one = link("a") + link("b") + joint("j", "fixed", "a", "b");
-    EXPECT_EQ(parse_urdf<double>(urdf_with(one + "<!-- " + words + " -->")).frame_count(), 2u);
-    EXPECT_EQ(parse_urdf<double>(urdf_with(one + nested)).frame_count(), 2u);
+    return r;
+}
+
+/// A chain l0 - l1 - … - ln of fixed joints in the fewest '<' bytes (5 a joint with its
+/// child link), `ws` between a joint's name and its attributes, `extra` links after it.
+std::string fixed_chain(std::size_t n, const std::string& ws = " ", const std::string& extra = "") {
+    std::string text = "<robot name=\"r\"><link name=\"l0\"/>" + extra;
+    for (std::size_t i = 0; i < n; ++i)
+        text += "<link name=\"" + numbered("l", i + 1) + "\"/><joint" + ws + "name=\"" + numbered("j", i) + "\"" + ws +
+                "type=\"fixed\"" + ws + "><parent" + ws + "link=\"" + numbered("l", i) + "\"/><child" + ws + "link=\"" +
+                numbered("l", i + 1) + "\"" + ws + "/></joint" + ws + ">";
+    return text + "</robot>";
+}
+
+std::string too_many_tags(std::size_t n, const std::string& source = "<urdf>") {
+    return source + ": the URDF has " + std::to_string(n) +
+           " '<' bytes, more than tframe's limit of 16384 (XML tags: TinyXML's time and stack grow with their nesting)";
+}
+
+// What urdfdom is given is bounded by counting bytes, never by reading the XML
+// (src/robot/urdf.cpp): at most 16384 '<' (every tag starts at one, so no element nests
+// deeper and no robot has more joints), 32768 '=' (every attribute has one), 16 MiB;
+// and all of urdfdom's work runs on a thread of its own 16 MiB stack. Whatever TinyXML
+// makes of a declaration, a comment or a whitespace byte, the bounds hold; every test
+// here runs on a thread of 512 KiB.
+
+/// Issue 23's reproducers: a declaration whose quoted value holds '>' and "<!--" before
+/// 10⁵ open tags (a pre-scan that ended it at the first '>' let them through to the
+/// parser, which overflowed the stack), as <?xml and <?XML; 2·10⁵ joints written
+/// `<joint\f`; a refused (two roots) chain as long as the bound allows.
+TEST(UrdfBounds, TheReproducersOfIssue23EndInAnErrorOnA512KiBThread) {
+    const std::string deep = "<robot name=\"r\">" + repeat("<a>", 100000);
+    for (const char* prolog : {"<?xml version=\">\" <!-- ?>", "<?XML version=\">\" <!-- ?>"})
+        EXPECT_EQ(parse_on_512_kib(prolog + deep, "x1.urdf").error, too_many_tags(100003, "x1.urdf")) << prolog;
+    for (const char* ws : {"\f", "\v"}) {
+        std::string joints = "<robot name=\"r\"><link name=\"l0\"/>";
+        for (std::size_t i = 0; i < 200000; ++i)
+            joints += std::string("<joint") + ws + "name='" + std::to_string(i) + "' type='fixed'><parent link='l0'/>" +
+                      "<child link='" + std::to_string(i + 1) + "'/></joint>";
+        EXPECT_EQ(parse_on_512_kib(joints + "</robot>", "ff.urdf").error, too_many_tags(800003, "ff.urdf"));
+    }
+    // Two roots: urdfdom frees the chain it built recursively (64 bytes a link).
+    const std::string two_roots = fixed_chain(3276, " ", "<link name=\"other\"/>");
+    ASSERT_EQ(count_of(two_roots, '<'), 16384u);
+    EXPECT_CONTAINS(parse_on_512_kib(two_roots, "two.urdf").error, "two.urdf: the URDF does not parse");
+    const SmallStackParse one_root = parse_on_512_kib(fixed_chain(3276));
+    EXPECT_EQ(one_root.error, "");
+    EXPECT_EQ(one_root.links, 3277u);
+}
+
+/// Nesting to the bound: 16384 '<' in all, 16383 levels open (TinyXML's error) or 8190
+/// levels closed (parses); one '<' more is refused before TinyXML runs.
+TEST(UrdfBounds, NestingAsDeepAsTheBoundAllowsEndsInAResultOnA512KiBThread) {
+    const std::string head = "<robot name=\"r\"><link name=\"a\"/>";
+    const std::string open = head + repeat("<a>", 16382);
+    ASSERT_EQ(count_of(open, '<'), 16384u);
+    EXPECT_CONTAINS(parse_on_512_kib(open, "deep.urdf").error, "deep.urdf: the URDF does not parse");
+    const std::string closed = head + repeat("<a x='1'>", 8190) + repeat("</a>", 8190) + "</robot>";
+    ASSERT_EQ(count_of(closed, '<'), 16383u);
+    const SmallStackParse c = parse_on_512_kib(closed);
+    EXPECT_EQ(c.error, "");
+    EXPECT_EQ(c.links, 1u);
+    EXPECT_EQ(parse_on_512_kib(open + "<a>", "deep.urdf").error, too_many_tags(16385, "deep.urdf"));
+    // Every kind of tag counts, whatever it holds: comments, CDATA, declarations, DOCTYPE
+    // subsets, quoted values with '<' and '>' in them.
+    for (const std::string piece : {"<!-- <a> -->", "<![CDATA[<a>]]>", "<?x <a> ?>", "<!DOCTYPE r [<!ELEMENT r ANY>]>",
+                                     "<a v=\"<a>\" w='>'/>", "<?xml version='>'?>"}) {
+        const std::string body = head + repeat(piece, 16384 / count_of(piece, '<'));
+        EXPECT_EQ(parse_on_512_kib(body + "</robot>").error, too_many_tags(count_of(body, '<') + 1)) << piece;
+        // Far below the bound, each is TinyXML's to judge: an error or a robot, no crash.
+        const SmallStackParse few = parse_on_512_kib(head + repeat(piece, 100) + "</robot>");
+        EXPECT_TRUE(few.error.empty() || few.error.starts_with("<urdf>: the URDF does not parse")) << few.error;
+    }
+    // What is not an element does not nest: 300 "<a>" in a comment, CDATA or a quoted value.
+    const std::string text = repeat("<a>", 300);
+    EXPECT_EQ(parse_on_512_kib(head + "<!-- " + text + " --></robot>").error, "");
+    EXPECT_EQ(parse_on_512_kib(head + "<gazebo><![CDATA[" + text + "]]></gazebo></robot>").error, "");
+    EXPECT_EQ(parse_on_512_kib(head + "<gazebo note=\"" + text + " > \"/></robot>").error, "");
+}
+
+/// A joint is what TinyXML and urdfdom take for one, whatever byte of white space
+/// follows its name (C's isspace: space, \t, \n, \r, \f, \v): the bound on '<' holds for
+/// all of them alike, and a chain as long as it allows parses on a small stack.
+TEST(UrdfBounds, JointsWrittenWithAnyWhiteSpaceAreJointsWithinTheSameBound) {
+    for (const char* ws : {" ", "\t", "\n", "\r", "\f", "\v", "\r\n \f\v\t"}) {
+        const std::string chain = fixed_chain(3000, ws);
+        const SmallStackParse r = parse_on_512_kib(chain);
+        EXPECT_EQ(r.error, "") << int(ws[0]);
+        EXPECT_EQ(r.joints, 3000u) << int(ws[0]);
+        EXPECT_EQ(r.links, 3001u) << int(ws[0]);
+        const std::string longer = fixed_chain(3277, ws);
+        EXPECT_EQ(parse_on_512_kib(longer).error, too_many_tags(count_of(longer, '<'))) << int(ws[0]);
+    }
+}
+
+/// Attributes ('=' bytes, at most 32768: TinyXML checks each new one against the
+/// element's others) and the size (16 MiB, of a text or a file).
+TEST(UrdfBounds, AttributesAndSizeAreBounded) {
+    const auto attributes = [](std::size_t n) {  // n '=' in all, n - 2 of them in one element
+        std::string s = "<robot name=\"r\"><link name=\"a\"/><gazebo";
+        for (std::size_t i = 2; i < n; ++i) s += numbered(" a", i) + "=''";
+        return s + "/></robot>";
+    };
+    EXPECT_EQ(parse_on_512_kib(attributes(32769), "a.urdf").error,
+              "a.urdf: the URDF has 32769 '=' bytes, more than tframe's limit of 32768 (XML attributes: TinyXML's "
+              "time grows with the square of an element's attributes)");
+    if (large_sizes()) {
+        EXPECT_EQ(parse_on_512_kib(attributes(32768)).error, "");  // 4 s: TinyXML's worst
+    }
+    const std::string robot = "<robot name=\"r\"><link name=\"a\"/></robot>";
+    const std::string at_limit = robot + std::string((std::size_t(16) << 20) - robot.size(), '\n');
+    EXPECT_EQ(parse_on_512_kib(at_limit).links, 1u);
+    EXPECT_EQ(parse_on_512_kib(at_limit + " ", "big.urdf").error,
+              "big.urdf: the URDF has 16777217 bytes, more than tframe's limit of 16 MiB");
+    const std::string path = ::testing::TempDir() + "tframe_big_" + std::to_string(::getpid()) + ".urdf";
+    std::ofstream(path, std::ios::binary) << at_limit << ' ';
+    EXPECT_EQ(error_of([&] { (void)load_urdf<double>(path); }),
+              path + ": the URDF file is larger than tframe's limit of 16 MiB");
+    std::ofstream(path, std::ios::binary) << at_limit;
+    EXPECT_EQ(load_urdf<double>(path).frame_count(), 1u);
+    std::remove(path.c_str());
+}
+
+/// urdfdom's links own their children, so freeing its model of a chain recursed once per
+/// link; tframe frees them flat, and on its own thread: a chain as long as the bound on
+/// '<' allows needs nothing of the caller's stack, accepted or refused.
+TEST(RobotErrors, LongChainsNeedNoStack) {
+    std::string chain;
+    const std::size_t n = 2000;  // 7 '<' a joint with its link (joint() has an axis and limits)
+    for (std::size_t i = 0; i <= n; ++i) chain += link(numbered("l", i));
+    for (std::size_t i = 0; i + 1 < n; ++i)
+        chain += joint(numbered("j", i), i % 100 ? "fixed" : "continuous", numbered("l", i), numbered("l", i + 1));
+    const SmallStackParse ok =
+        parse_on_512_kib(urdf_with(chain + joint("last", "fixed", numbered("l", n - 1), numbered("l", n))));
+    EXPECT_EQ(ok.error, "");
+    EXPECT_EQ(ok.links, n + 1);
+    EXPECT_CONTAINS(parse_on_512_kib(urdf_with(chain + link("other") +
+                                               joint("last", "fixed", numbered("l", n - 1), numbered("l", n))))
+                        .error,
+                    "<urdf>: the URDF does not parse: Failed to find root link: Two root links found");
 }
 
 TEST(RobotErrors, FilesAndTextThatDoNotParse) {

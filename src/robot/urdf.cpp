@@ -11,12 +11,12 @@
 #include <algorithm>
 #include <fstream>
 #include <mutex>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "src/input_file.hpp"
+#include "src/stack_thread.hpp"
 #include "tframe/detail/messages.hpp"
 #include "tframe/robot.hpp"
 
@@ -62,72 +62,42 @@ struct ReleaseFlat {
     }
 };
 
-}  // namespace
+/// What urdfdom is given is bounded by counting bytes, not by reading XML: TinyXML (under
+/// urdfdom) starts every element, comment, declaration or end tag at a '<' byte and every
+/// attribute at an '=', so the counts bound what it builds, whatever it makes of the text;
+/// there is no second reading of the XML to disagree with it. Measured with TinyXML 2.6.2
+/// and urdfdom 3.0.1 (Debian 12, x86-64, g++ -O2 builds):
+/// - stack: TinyXML parses and frees an element by recursion, 224 bytes a level of
+///   nesting; urdfdom frees the links of a model it refuses (two roots, say) by recursion,
+///   64 bytes a link of a chain. At the limit of '<' bytes, 16384 levels: 3.7 MB. The parse
+///   runs on a thread of its own with kParseStack (4x that) whatever the caller's stack.
+/// - time: TinyXML walks from every element up to the document as it parses it, and
+///   searches an element's attributes for a duplicate one by one, so its time grows with
+///   the square of the nesting depth and of one element's attributes: 16384 levels take
+///   3 s, 32768 attributes of one element 4 s; 16 MiB of text, comments or attribute
+///   values 0.3 s at most.
+/// A large real URDF has a few thousand of each (PR2's 138 kB, about 3000 '<').
+constexpr std::size_t kMaxUrdfBytes = std::size_t(16) << 20;
+constexpr std::size_t kMaxTags = std::size_t(1) << 14;        // '<' bytes
+constexpr std::size_t kMaxAttributes = std::size_t(1) << 15;  // '=' bytes
+constexpr std::size_t kParseStack = std::size_t(16) << 20;
 
-namespace {
-
-/// What the checks before the XML parser need of a text: how deep its elements nest, and
-/// how many `<joint>` elements the root element holds (a URDF's joints; a `<joint>` inside
-/// a `<transmission>` or a `<gazebo>` block is not one). Comments and CDATA sections are
-/// skipped to their ends, declarations (`<?…`, `<!…`) to their first `>`, as the parser
-/// ends them, and a `>` inside a quoted attribute value does not end its tag. The XML parser under urdfdom recurses once per
-/// level, so a hostile file nested 10⁵ deep would overflow the stack; URDF nests 4 deep.
-struct XmlShape {
-    std::size_t deepest = 0, joints = 0;
-};
-XmlShape xml_shape(std::string_view text) {
-    XmlShape shape;
-    std::size_t depth = 0;
-    const auto skip_past = [&](std::size_t from, std::string_view end) {
-        const std::size_t e = text.find(end, from);
-        return e == std::string_view::npos ? text.size() : e + end.size();
-    };
-    for (std::size_t i = text.find('<'); i != std::string_view::npos && i + 1 < text.size(); i = text.find('<', i)) {
-        const std::string_view rest = text.substr(i);
-        if (rest.starts_with("<!--")) {
-            i = skip_past(i + 4, "-->");
-        } else if (rest.starts_with("<![CDATA[")) {
-            i = skip_past(i + 9, "]]>");
-        } else if (rest.starts_with("<?") || rest.starts_with("<!")) {
-            // A declaration, a DOCTYPE or anything else unknown: to the first '>', where
-            // the parser (TinyXML) ends it too; ending later would hide what follows.
-            i = skip_past(i + 2, ">");
-        } else if (rest.starts_with("</")) {
-            depth -= depth > 0;
-            i = skip_past(i + 2, ">");
-        } else {
-            std::size_t k = i + 1;
-            while (k < text.size() && text[k] != '>' && text[k] != '/' && text[k] != ' ' && text[k] != '\t' &&
-                   text[k] != '\n' && text[k] != '\r')
-                ++k;
-            const std::string_view name = text.substr(i + 1, k - i - 1);
-            for (char quote = 0; k < text.size() && (quote != 0 || text[k] != '>'); ++k)
-                if (quote == 0 && (text[k] == '"' || text[k] == '\'')) quote = text[k];
-                else if (text[k] == quote) quote = 0;
-            if (k >= text.size()) break;  // an unclosed tag: the parser says so
-            if (depth == 1 && name == "joint") ++shape.joints;
-            if (text[k - 1] != '/') shape.deepest = std::max(shape.deepest, ++depth);
-            i = k + 1;
-        }
-    }
-    return shape;
+void check_bounds(const std::string& xml, const std::string& source) {
+    if (xml.size() > kMaxUrdfBytes)
+        throw RobotError(source + ": the URDF has " + std::to_string(xml.size()) + " bytes, more than tframe's limit of " +
+                         std::to_string(kMaxUrdfBytes >> 20) + " MiB");
+    const auto count = [&](char c) { return std::size_t(std::count(xml.begin(), xml.end(), c)); };
+    if (const std::size_t n = count('<'); n > kMaxTags)
+        throw RobotError(source + ": the URDF has " + std::to_string(n) + " '<' bytes, more than tframe's limit of " +
+                         std::to_string(kMaxTags) + " (XML tags: TinyXML's time and stack grow with their nesting)");
+    if (const std::size_t n = count('='); n > kMaxAttributes)
+        throw RobotError(source + ": the URDF has " + std::to_string(n) + " '=' bytes, more than tframe's limit of " +
+                         std::to_string(kMaxAttributes) +
+                         " (XML attributes: TinyXML's time grows with the square of an element's attributes)");
 }
 
-}  // namespace
-
-RobotDescription parse_urdf_description(const std::string& xml, const std::string& source) {
-    constexpr std::size_t kMaxDepth = 256;
-    const XmlShape shape = xml_shape(xml);
-    if (shape.deepest > kMaxDepth)
-        throw RobotError(source + ": the URDF does not parse: its XML elements nest more than " +
-                         std::to_string(kMaxDepth) + " deep");
-    // When urdfdom refuses a model whose tree it has built (two roots, say), it frees the
-    // links recursively itself, 64 bytes of stack per link of a chain: bounded here (2 MiB
-    // at most), since no robot has this many joints.
-    constexpr std::size_t kMaxJoints = std::size_t(1) << 15;
-    if (shape.joints > kMaxJoints)
-        throw RobotError(source + ": the URDF has more than " + std::to_string(kMaxJoints) +
-                         " joints (tframe's limit: urdfdom releases a chain of links recursively)");
+/// The parse proper: on the thread of kParseStack bytes, with what the bounds allow.
+RobotDescription parse_on_this_thread(const std::string& xml, const std::string& source) {
     urdf::ModelInterfaceSharedPtr model;
     const ReleaseFlat release{model};
     std::vector<std::string> messages;
@@ -186,15 +156,33 @@ RobotDescription parse_urdf_description(const std::string& xml, const std::strin
     return d;
 }
 
+}  // namespace
+
+RobotDescription parse_urdf_description(const std::string& xml, const std::string& source) {
+    check_bounds(xml, source);
+    try {
+        return detail::run_with_stack(kParseStack, [&] { return parse_on_this_thread(xml, source); });
+    } catch (const detail::StackThreadError& e) {
+        throw RobotError(source + ": " + e.what() + " to parse the URDF");
+    }
+}
+
 RobotDescription load_urdf_description(const std::string& path) {
     if (const std::string why = detail::not_a_regular_file(path); !why.empty())
         throw RobotError(path + ": " + why + ", not a URDF file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw RobotError(path + ": cannot open the URDF file");
-    std::ostringstream text;
-    text << in.rdbuf();
+    std::string text;
+    char buffer[1 << 16];
+    while (in) {
+        in.read(buffer, sizeof buffer);
+        text.append(buffer, std::size_t(in.gcount()));
+        if (text.size() > kMaxUrdfBytes)
+            throw RobotError(path + ": the URDF file is larger than tframe's limit of " +
+                             std::to_string(kMaxUrdfBytes >> 20) + " MiB");
+    }
     if (in.bad()) throw RobotError(path + ": cannot read the URDF file");
-    return parse_urdf_description(text.str(), path);
+    return parse_urdf_description(text, path);
 }
 
 }  // namespace tframe
