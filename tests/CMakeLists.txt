@@ -135,13 +135,14 @@ tframe_warnings(tframe_frame_tree_tests)
 gtest_discover_tests(tframe_frame_tree_tests DISCOVERY_TIMEOUT 60)
 
 # Fuzzing (ply_structured: the PLY reader on files from tests/fuzz/ply_generator.hpp,
-# which reads the fuzzer's bytes as choices). Each target replays its corpus (seeds and every crash input ever found,
+# which reads the fuzzer's bytes as choices; urdf: URDF text from its own generator, on a
+# thread of 512 KiB). Each target replays its corpus (seeds and every crash input ever found,
 # kept in tests/fuzz/corpus/) as a regression test, then fuzzes for a bounded time
 # from a copy of it. -malloc_limit_mb makes an allocation the input does not justify
 # a failure.
 if(TFRAME_FUZZ)
   find_package(cereal 1.3 CONFIG REQUIRED)
-  foreach(target ply ply_structured archive_binary archive_json chain)
+  foreach(target ply ply_structured archive_binary archive_json chain urdf)
     string(REGEX REPLACE "_(binary|json)$" "" source ${target})
     add_executable(${target}_fuzz fuzz/${source}_fuzz.cpp)
     if(target STREQUAL archive_json)
@@ -150,7 +151,7 @@ if(TFRAME_FUZZ)
     target_compile_options(${target}_fuzz PRIVATE -fsanitize=fuzzer)
     target_link_options(${target}_fuzz PRIVATE -fsanitize=fuzzer)
     target_link_libraries(${target}_fuzz PRIVATE tframe::tframe cereal::cereal)
-    if(target STREQUAL ply_structured)
+    if(target STREQUAL ply_structured OR target STREQUAL urdf)
       tframe_warnings(${target}_fuzz)  # the generator is ours: warnings-clean
     endif()
     set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
@@ -161,6 +162,10 @@ if(TFRAME_FUZZ)
              $<TARGET_FILE:${target}_fuzz> -max_total_time=${TFRAME_FUZZ_SECONDS} -malloc_limit_mb=256 -rss_limit_mb=2048 \
              -timeout=10 -artifact_prefix='${work}/crashes/' '${work}/corpus'")
     set_tests_properties(fuzz.${target}.run PROPERTIES TIMEOUT 600)
+    if(target STREQUAL urdf)  # urdfdom's own leak of a refused model whose links form a cycle
+      set_tests_properties(fuzz.${target}.regressions fuzz.${target}.run PROPERTIES
+        ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/robustness/lsan.supp:print_suppressions=0")
+    endif()
   endforeach()
 endif()
 

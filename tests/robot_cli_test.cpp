@@ -199,26 +199,26 @@ constexpr bool kSanitized = false;
 constexpr bool kSanitized = false;
 #endif
 
-/// The rows of a chunk take the joint states' memory: for a robot of 6000 joints the
-/// default 8192 rows would be 1.2 GB of states; the chunk shrinks to fit 32 MiB, so the
-/// run fits in 600 MB of address space (not checked under AddressSanitizer, whose shadow
-/// memory reserves terabytes).
+/// The rows of a chunk take the joint states' memory: for a robot of 3200 joints (about
+/// as many as a URDF's 16384 '<' bytes hold) the default 8192 rows would be 630 MB of
+/// states; the chunk shrinks to fit 32 MiB, so the run fits in 400 MB of address space
+/// (not checked under AddressSanitizer, whose shadow memory reserves terabytes).
 TEST(FkCommand, ARobotOfThousandsOfJointsStreamsInBoundedMemory) {
     if (kSanitized) GTEST_SKIP() << "address-space limits do not apply under AddressSanitizer";
-    const std::size_t n = 6000;
+    const std::size_t n = 3200;
     std::ostringstream urdf, joints;
     urdf << "<robot name='wide'><link name='l0'/>";
     for (std::size_t i = 0; i < n; ++i)
         urdf << "<link name='l" << i + 1 << "'/><joint name='j" << i << "' type='continuous'><parent link='l" << i
-             << "'/><child link='l" << i + 1 << "'/><origin xyz='0 0 0.001'/><axis xyz='0 0 1'/></joint>";
+             << "'/><child link='l" << i + 1 << "'/></joint>";
     urdf << "</robot>";
     for (std::size_t i = 0; i < n; ++i) joints << (i ? "," : "") << "j" << i;
     for (int r = 0; r < 3; ++r) {
         joints << "\n";
         for (std::size_t i = 0; i < n; ++i) joints << (i ? "," : "") << "0.001";
     }
-    const std::string cmd = "ulimit -v 600000 && " + kCli + " fk " + write("wide.urdf", urdf.str()) + " --joints " +
-                            write("wide.csv", joints.str() + "\n") + " --frames l6000 --quiet --out " +
+    const std::string cmd = "ulimit -v 400000 && " + kCli + " fk " + write("wide.urdf", urdf.str()) + " --joints " +
+                            write("wide.csv", joints.str() + "\n") + " --frames l3200 --quiet --out " +
                             (work_dir() / "wide_out.csv").string();
     const int status = std::system(("sh -c '" + cmd + "' 2> " + (work_dir() / "wide_err").string()).c_str());
     ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << slurp(work_dir() / "wide_err");
@@ -303,6 +303,27 @@ TEST(FkCommand, BadInputIsExitOneNamingTheProblemAndWritesNothing) {
                                      "<parent link='a'/><child link='b'/></joint></robot>") +
                      " --joints " + ok + " --frames a",
                  "joint 'free' is floating");
+    // The URDF bounds (16384 '<', 32768 '=', 16 MiB; src/robot/urdf.cpp), whatever the
+    // XML around: issue 23's reproducers, which crashed the command (exit 139).
+    std::string x1 = "<?xml version=\">\" <!-- ?><robot name=\"r\">";
+    for (int i = 0; i < 100000; ++i) x1 += "<a>";
+    expect_error(write("x1.urdf", x1) + " --joints " + ok + " --frames a",
+                 "x1.urdf: the URDF has 100003 '<' bytes, more than tframe's limit of 16384 (XML tags: TinyXML's "
+                 "time and stack grow with their nesting)");
+    std::string ff = "<robot name='r'><link name='l0'/>";
+    for (int i = 0; i < 200000; ++i)
+        ff += "<joint\fname='" + std::to_string(i) + "' type='fixed'><parent link='l0'/><child link='" +
+              std::to_string(i + 1) + "'/></joint>";
+    expect_error(write("ff.urdf", ff + "</robot>") + " --joints " + ok + " --frames a",
+                 "ff.urdf: the URDF has 800003 '<' bytes, more than tframe's limit of 16384");
+    std::string deep = "<robot name='r'><link name='a'/>";
+    for (int i = 0; i < 16382; ++i) deep += "<a>";
+    expect_error(write("deep.urdf", deep) + " --joints " + ok + " --frames a", "deep.urdf: the URDF does not parse");
+    expect_error(write("big.urdf", "<robot name='r'><link name='a'/></robot>" + std::string(std::size_t(16) << 20, ' ')) +
+                     " --joints " + ok + " --frames a",
+                 "big.urdf: the URDF file is larger than tframe's limit of 16 MiB");
+    fs::remove(work_dir() / "big.urdf");
+    fs::remove(work_dir() / "ff.urdf");
     // Mimic and fixed joints take no column.
     const std::string br = kData + "/branched.urdf";
     const std::string bhead = "pan,slide,shoulder,elbow,wrist,finger_left";

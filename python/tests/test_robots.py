@@ -2,6 +2,7 @@
 the URDF text with the scalar algebra (joint origin, then the joint's motion), velocities
 and accelerations against finite differences, the Jacobian against the velocities."""
 import pickle
+import threading
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -165,6 +166,64 @@ def test_bad_robot_inputs():
         tframe.Robot.from_dh([(0, 0, 0)])
     with pytest.raises(TypeError, match=r"robot_from_dh: row 1 value 2 must be a number, got str"):
         tframe.Robot.from_dh([(0, 0, 0, 0), (0, 0, "0.3", 0)])
+
+
+def _on_thread_of_512_kib(f):
+    """f() on a Python thread under threading.stack_size(512 KiB): its result or exception
+    (a stack overflow would kill the interpreter, not fail the test)."""
+    out = {}
+
+    def run():
+        try:
+            out["value"] = f()
+        except BaseException as e:  # carried to the test's thread
+            out["error"] = e
+
+    before = threading.stack_size(512 * 1024)
+    try:
+        t = threading.Thread(target=run)
+        t.start()
+        t.join()
+    finally:
+        threading.stack_size(before)
+    if "error" in out:
+        raise out["error"]
+    return out["value"]
+
+
+def _fixed_chain(n, ws=" ", extra=""):
+    parts = ["<robot name='r'><link name='l0'/>", extra]
+    for i in range(n):
+        parts.append("<link name='l%d'/><joint%sname='j%d'%stype='fixed'><parent link='l%d'/><child link='l%d'/>"
+                     "</joint>" % (i + 1, ws, i, ws, i, i + 1))
+    return "".join(parts) + "</robot>"
+
+
+def test_urdf_bounds_hold_on_a_thread_of_512_kib():
+    """At most 16384 '<' and 32768 '=' bytes and 16 MiB, counted, not read as XML, and
+    urdfdom's work on a thread of its own stack (src/robot/urdf.cpp): issue 23's
+    reproducers end in a RobotError on a small Python thread, never a crash."""
+    x1 = "<?xml version=\">\" <!-- ?><robot name=\"r\">" + "<a>" * 100000
+    for prolog in ("<?xml", "<?XML"):
+        with pytest.raises(tframe.RobotError, match="x1: the URDF has 100003 '<' bytes, more than tframe's limit of 16384"):
+            _on_thread_of_512_kib(lambda: tframe.parse_urdf(x1.replace("<?xml", prolog), source="x1"))
+    ff = "<robot name='r'><link name='l0'/>" + "".join(
+        "<joint\fname='%d' type='fixed'><parent link='l0'/><child link='%d'/></joint>" % (i, i + 1)
+        for i in range(200000)) + "</robot>"
+    with pytest.raises(tframe.RobotError, match="the URDF has 800003 '<' bytes"):
+        _on_thread_of_512_kib(lambda: tframe.parse_urdf(ff))
+    deep = "<robot name='r'><link name='a'/>" + "<a>" * 16382  # 16384 '<': 16383 levels
+    with pytest.raises(tframe.RobotError, match="deep: the URDF does not parse"):
+        _on_thread_of_512_kib(lambda: tframe.parse_urdf(deep, source="deep"))
+    two_roots = _fixed_chain(3276, extra="<link name='other'/>")
+    assert two_roots.count("<") == 16384
+    with pytest.raises(tframe.RobotError, match="Two root links found"):
+        _on_thread_of_512_kib(lambda: tframe.parse_urdf(two_roots))
+    for ws in (" ", "\t", "\n", "\r", "\f", "\v"):
+        robot = _on_thread_of_512_kib(lambda: tframe.parse_urdf(_fixed_chain(3000, ws), dtype=np.float32))
+        assert len(robot.frame_names) == 3001, repr(ws)
+    with pytest.raises(tframe.RobotError, match="the URDF has 16777217 bytes, more than tframe's limit of 16 MiB"):
+        tframe.parse_urdf("<robot name='r'><link name='a'/></robot>".ljust((16 << 20) + 1))
 
 
 # ---- JointStates, forward_all, several frames, Named results ----

@@ -98,14 +98,25 @@ def cases():
                  "<joint name='j2' type='fixed'><parent link='b'/><child link='a'/></joint></robot>",
         "zero_axis": "<robot name='r'><link name='a'/><link name='b'/><joint name='j' type='continuous'>"
                      "<parent link='a'/><child link='b'/><axis xyz='0 0 0'/></joint></robot>",
-        "long_chain": "<robot name='r'>" + "".join("<link name='l%d'/>" % i for i in range(20001)) + "".join(
+        # As long as the URDF bound of 16384 '<' bytes allows (7 a joint and its link here).
+        "long_chain": "<robot name='r'>" + "".join("<link name='l%d'/>" % i for i in range(2001)) + "".join(
             "<joint name='j%d' type='%s'><parent link='l%d'/><child link='l%d'/><axis xyz='0 0 1'/>"
             "<origin xyz='0 0 0.001'/></joint>" % (i, "continuous" if i == 0 else "fixed", i, i + 1)
-            for i in range(20000)) + "</robot>",
+            for i in range(2000)) + "</robot>",
+        # Issue 23: a quoted '>' in a declaration, 16383 open levels, 2·10⁵ joints after a
+        # form feed, a refused chain at the bound.
+        "declaration_gt": "<?xml version=\">\" <!-- ?><robot name=\"r\">" + "<a>" * 100000,
+        "deep_at_bound": "<robot name='r'><link name='a'/>" + "<a>" * 16382,
+        "joints_form_feed": "<robot name='r'><link name='l0'/>" + "".join(
+            "<joint\fname='%d' type='fixed'><parent link='l0'/><child link='%d'/></joint>" % (i, i + 1)
+            for i in range(200000)) + "</robot>",
+        "two_roots_at_bound": "<robot name='r'><link name='l0'/><link name='other'/>" + "".join(
+            "<link name='l%d'/><joint name='j%d' type='fixed'><parent link='l%d'/><child link='l%d'/></joint>"
+            % (i + 1, i, i, i + 1) for i in range(3276)) + "</robot>",
     }
     for n, text in urdf_bad.items():
         must = n != "long_chain"
-        frame = "l20000" if n == "long_chain" else "b"
+        frame = "l2000" if n == "long_chain" else "b"
         joints = ("j0\n0\n" if n == "long_chain" else "j\n0\n")
         yield ("fk/urdf_" + n, ["fk", "robot.urdf", "--joints", "joints.csv", "--frames", frame, "--out", "out.csv"],
                {"robot.urdf": text, "joints.csv": joints}, "robot.urdf", must)
