@@ -103,11 +103,47 @@ Vec3<T> vec3(py::handle h, const std::string& where, const char* name) {
     const auto v = small<3>(h, where, name);
     return Vec3<T>(T(v[0]), T(v[1]), T(v[2]));
 }
+/// A SciPy Rotation (or anything with as_quat() and as_matrix() that is not an array):
+/// accepted wherever a rotation is expected, whatever the quaternion order the argument names.
+inline bool is_rotation_object(py::handle h) {
+    return !py::isinstance<py::array>(h) && py::hasattr(h, "as_quat") && py::hasattr(h, "as_matrix");
+}
 template <class T>
 Quat<T> quat(py::handle h, const std::string& where, const char* name) {
     if (h.is_none()) return Quat<T>::Identity();
+    if (is_rotation_object(h)) {
+        const auto v = small<4>(h.attr("as_quat")(), where, name);  // x, y, z, w
+        return Quat<T>(T(v[3]), T(v[0]), T(v[1]), T(v[2]));
+    }
     const auto v = small<4>(h, where, name);
     return Quat<T>(T(v[0]), T(v[1]), T(v[2]), T(v[3]));
+}
+/// The rotation of a constructor given by at most one of quat_wxyz=, quat_xyzw= and
+/// rotation= (a SciPy Rotation); none is the identity.
+template <class T>
+Quat<T> rotation_arg(py::handle wxyz, py::handle xyzw, py::handle rotation, const std::string& where) {
+    const int given = int(!wxyz.is_none()) + int(!xyzw.is_none()) + int(!rotation.is_none());
+    if (given > 1)
+        throw py::type_error(where + ": give the rotation once: quat_wxyz=, quat_xyzw= or rotation=, not " +
+                             std::to_string(given) + " of them");
+    if (!rotation.is_none()) {
+        if (!is_rotation_object(rotation))
+            throw py::type_error(where + ": rotation must be a scipy.spatial.transform.Rotation, got " +
+                                 type_name(rotation) + " (for a quaternion give quat_wxyz= or quat_xyzw=)");
+        return quat<T>(rotation, where, "rotation");
+    }
+    if (!xyzw.is_none()) {
+        if (is_rotation_object(xyzw)) return quat<T>(xyzw, where, "quat_xyzw");
+        const auto v = small<4>(xyzw, where, "quat_xyzw");
+        return Quat<T>(T(v[3]), T(v[0]), T(v[1]), T(v[2]));
+    }
+    return quat<T>(wxyz, where, "quat_wxyz");
+}
+/// What a positional quaternion gets: a TypeError naming both orders.
+inline void refuse_positional_rotation(const std::string& where) {
+    throw py::type_error(where +
+                         ": the rotation is keyword-only, so that its order cannot be misread: quat_wxyz=(w, x, y, z) "
+                         "(w first), quat_xyzw=(x, y, z, w) (SciPy's as_quat(), ROS), or rotation=a SciPy Rotation");
 }
 
 /// A new read-only array of the given shape, filled by fill(pointer).
@@ -215,6 +251,44 @@ void add_value_repr(Cls& cls, const std::string& name, std::array<const char*, N
                    values(x));
         return s + ")";
     });
+}
+
+template <class T>
+bool same_values(const Vec3<T>& a, const Vec3<T>& b) {
+    return a == b;
+}
+template <class T>
+bool same_values(const Quat<T>& a, const Quat<T>& b) {
+    return a.coeffs() == b.coeffs();
+}
+
+/// == and != (exact: the same stored values, stored(x) a tuple of them; q and −q
+/// differ), unhashable (the values are mutable), and approx_equal(other, tol) by the C++
+/// rule (tframe/approx.hpp: relative tol, q and −q the same rotation).
+template <class Cls, class Stored>
+void add_value_equality(Cls& cls, Stored stored) {
+    using C = typename Cls::type;
+    using T = typename C::Scalar;
+    const auto equal = [stored](const C& a, const C& b) {
+        bool same = true;
+        std::apply([&](const auto&... u) {
+            std::apply([&](const auto&... v) { ((same = same && same_values(u, v)), ...); }, stored(b));
+        }, stored(a));
+        return same;
+    };
+    cls.def("__eq__", equal, py::arg("other"), "Exact equality of the stored values (q and −q differ: see approx_equal).")
+        .def("__eq__", [](const C&, py::object) { return py::reinterpret_borrow<py::object>(Py_NotImplemented); })
+        .def("__ne__", [equal](const C& a, const C& b) { return !equal(a, b); }, py::arg("other"))
+        .def("__ne__", [](const C&, py::object) { return py::reinterpret_borrow<py::object>(Py_NotImplemented); })
+        .def(
+            "approx_equal",
+            [](const C& a, const C& b, py::object tol) {
+                return tframe::approx_equal(a, b, tol.is_none() ? tframe::default_tolerance<T>() : tol.cast<T>());
+            },
+            py::arg("other"), py::arg("tol") = py::none(),
+            "Equal within tol relative to max(1, |value|), every component (default 1000 ulp of 1); q and −q are "
+            "the same rotation.");
+    cls.attr("__hash__") = py::none();
 }
 
 template <class Tuple, class Make, std::size_t... I>
