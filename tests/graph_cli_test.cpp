@@ -68,7 +68,8 @@ void expect_rows_match(const std::string& csv, const std::string& frame, const s
                                  f.rot().z(), f.vel().x(), f.vel().y(), f.vel().z(), w.x(),       w.y(),
                                  w.z(),       f.acc().x(), f.acc().y(), f.acc().z(), a.x(),       a.y(),
                                  a.z()};
-        for (int k = 0; k < 19; ++k) EXPECT_NEAR(r[k + 1], want[k], tol * (1 + std::abs(want[k]))) << k << " at " << r[0];
+        for (std::size_t k = 0; k < 19; ++k)
+            EXPECT_NEAR(r[k + 1], want[k], tol * (1 + std::abs(want[k]))) << k << " at " << r[0];
     }
 }
 

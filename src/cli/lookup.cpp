@@ -34,7 +34,8 @@ void write_lookup(const std::string& path, const std::string& frame_arg, const s
     if (frame.empty()) throw UsageError("lookup needs --frame A (the file gives no \"from\")");
     if (base.empty()) throw UsageError("lookup needs --base B (the file gives no \"to\")");
     const FrameId a = g.id(frame), b = g.id(base);
-    const auto [lo, hi] = g.time_range(frame, base);
+    const std::pair<double, double> range = g.time_range(frame, base);
+    const double lo = range.first, hi = range.second;
     write_pose_rows<T>(
         times, sink, progress,
         [&](const std::vector<double>& part, const std::vector<std::uint64_t>& lines) {

@@ -28,7 +28,7 @@ const char* edge_kind_name(EdgeKind k) {
 template <class T>
 struct FrameGraph<T>::Plan {
     struct Piece {
-        enum Kind { fixed, robot, trajectory } kind = fixed;
+        enum Kind { fixed_run, robot_run, trajectory_edge } kind = fixed_run;
         bool inverted = false;         ///< trajectory: applied as << (its inverse)
         Frame<T> frame;                ///< fixed: the run's composition
         std::size_t source = 0;        ///< robot or trajectory index
@@ -45,8 +45,6 @@ struct FrameGraph<T>::PlanCache {
 };
 
 namespace {
-
-constexpr std::size_t kNoRobot = ~std::size_t(0);
 
 /// The batches a lookup's pieces are evaluated into, one set per thread and scalar type:
 /// a repeated lookup of the same size reuses them (no allocation).
@@ -249,10 +247,10 @@ std::shared_ptr<const typename FrameGraph<T>::Plan> FrameGraph<T>::plan(FrameId 
             case EdgeKind::root: throw error("frame '" + tree_.name(n) + "' has no edge");  // (not on a path)
             case EdgeKind::fixed: {
                 const Frame<T> f = up ? tree_.edge(n) : !tree_.edge(n);
-                if (!ps.empty() && ps.back().kind == Piece::fixed)
+                if (!ps.empty() && ps.back().kind == Piece::fixed_run)
                     ps.back().frame = ps.back().frame >> f;
                 else
-                    ps.push_back(Piece{Piece::fixed, false, f, 0, {}, {}});
+                    ps.push_back(Piece{Piece::fixed_run, false, f, 0, {}, {}});
                 return;
             }
             case EdgeKind::robot: {
@@ -261,21 +259,21 @@ std::shared_ptr<const typename FrameGraph<T>::Plan> FrameGraph<T>::plan(FrameId 
                 const FrameId link = e.link, parent_link = *r.tree().parent(link);
                 const std::string& a = r.tree().name(up ? link : parent_link);
                 const std::string& b = r.tree().name(up ? parent_link : link);
-                if (!ps.empty() && ps.back().kind == Piece::robot && ps.back().source == e.source)
+                if (!ps.empty() && ps.back().kind == Piece::robot_run && ps.back().source == e.source)
                     ps.back().to_link = b;
                 else
-                    ps.push_back(Piece{Piece::robot, false, Frame<T>(), e.source, a, b});
+                    ps.push_back(Piece{Piece::robot_run, false, Frame<T>(), e.source, a, b});
                 return;
             }
             case EdgeKind::trajectory:
-                ps.push_back(Piece{Piece::trajectory, !up, Frame<T>(), e.source, {}, {}});
+                ps.push_back(Piece{Piece::trajectory_edge, !up, Frame<T>(), e.source, {}, {}});
                 return;
         }
     };
     for (const FrameId n : path.up) step(n, true);
     for (const FrameId n : path.down) step(n, false);
     // A robot run that went up and came down to where it started is the identity.
-    std::erase_if(p->pieces, [](const Piece& x) { return x.kind == Piece::robot && x.from_link == x.to_link; });
+    std::erase_if(p->pieces, [](const Piece& x) { return x.kind == Piece::robot_run && x.from_link == x.to_link; });
     std::lock_guard<std::mutex> lock(cache_->mutex);
     return cache_->plans.emplace(std::pair{from, to}, std::move(p)).first->second;
 }
@@ -288,12 +286,12 @@ std::string FrameGraph<T>::describe(std::string_view frame, std::string_view bas
         if (!out.empty()) out += x.inverted ? " << " : " >> ";
         else if (x.inverted) out += "! ";
         switch (x.kind) {
-            case Plan::Piece::fixed: out += "static"; break;
-            case Plan::Piece::robot:
+            case Plan::Piece::fixed_run: out += "static"; break;
+            case Plan::Piece::robot_run:
                 out += "robot(" + robots_[x.source].prefix + robots_[x.source].robot->name() + ": " + x.from_link +
                        " -> " + x.to_link + ")";
                 break;
-            case Plan::Piece::trajectory:
+            case Plan::Piece::trajectory_edge:
                 out += "trajectory(" + tree_.name(trajectories_[x.source].node) + ")";
                 break;
         }
@@ -306,11 +304,11 @@ std::pair<double, double> FrameGraph<T>::time_range(std::string_view frame, std:
     const auto p = plan(id(frame), id(base));
     std::pair<double, double> r{-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
     for (const auto& x : p->pieces) {
-        if (x.kind == Plan::Piece::trajectory) {
+        if (x.kind == Plan::Piece::trajectory_edge) {
             const Trajectory<T>& t = *trajectories_[x.source].traj;
             if (t.extrapolation() == Extrapolation::none)
                 r = {std::max(r.first, t.start_time()), std::min(r.second, t.end_time())};
-        } else if (x.kind == Plan::Piece::robot) {
+        } else if (x.kind == Plan::Piece::robot_run) {
             const JointTrajectory<T>& j = *robots_[x.source].joints;
             if (j.extrapolation() == Extrapolation::none)
                 r = {std::max(r.first, j.start_time()), std::min(r.second, j.end_time())};
@@ -328,7 +326,7 @@ void FrameGraph<T>::run(const Plan& p, std::span<const double> times, Out& out) 
     constexpr std::size_t K = Moving ? components(Kind::moving_frame) : components(Kind::frame);
     const std::size_t n = times.size();
     if (out.size() != n) out = Out(n);
-    if (p.pieces.empty() || (p.pieces.size() == 1 && p.pieces[0].kind == Piece::fixed)) {
+    if (p.pieces.empty() || (p.pieces.size() == 1 && p.pieces[0].kind == Piece::fixed_run)) {
         const Frame<T> f = p.pieces.empty() ? Frame<T>() : p.pieces[0].frame;
         if constexpr (Moving) {
             const MovingFrame<T> m(f);
@@ -340,14 +338,14 @@ void FrameGraph<T>::run(const Plan& p, std::span<const double> times, Out& out) 
     }
     // Every edge's times first (before anything is written), naming the frame and the file.
     for (const Piece& x : p.pieces) {
-        if (x.kind == Piece::fixed) continue;
+        if (x.kind == Piece::fixed_run) continue;
         try {
-            if (x.kind == Piece::trajectory)
+            if (x.kind == Piece::trajectory_edge)
                 trajectories_[x.source].traj->check_times(times);
             else
                 robots_[x.source].joints->check_times(times);
         } catch (const std::out_of_range& e) {
-            const std::string what = x.kind == Piece::trajectory
+            const std::string what = x.kind == Piece::trajectory_edge
                                          ? "the trajectory of frame '" + tree_.name(trajectories_[x.source].node) + "'"
                                          : "the joints of '" + robots_[x.source].prefix + x.from_link + "'";
             throw std::out_of_range((source().empty() ? std::string() : source() + ": ") + what + ": " + e.what());
@@ -357,7 +355,7 @@ void FrameGraph<T>::run(const Plan& p, std::span<const double> times, Out& out) 
     // Each batch piece at the times ts (a chunk), into its slot (a container of ts.size()).
     const auto evaluate = [&](const Piece& x, std::size_t slot, std::span<const double> ts, auto& into) {
         using B = std::decay_t<decltype(into)>;
-        if (x.kind == Piece::trajectory) {
+        if (x.kind == Piece::trajectory_edge) {
             const Trajectory<T>& tr = *trajectories_[x.source].traj;
             if constexpr (std::is_same_v<B, MovingFrameBatch<T>>)
                 tr.eval(ts, into);
@@ -370,7 +368,7 @@ void FrameGraph<T>::run(const Plan& p, std::span<const double> times, Out& out) 
             if constexpr (std::is_same_v<B, MovingFrameBatch<T>>) re.robot->forward(s, x.from_link, x.to_link, into);
         }
     };
-    if (p.pieces.size() == 1 && !p.pieces[0].inverted && (Moving || p.pieces[0].kind != Piece::robot)) {
+    if (p.pieces.size() == 1 && !p.pieces[0].inverted && (Moving || p.pieces[0].kind != Piece::robot_run)) {
         evaluate(p.pieces[0], 0, times, out);  // one piece: straight into the result
         return;
     }
@@ -405,9 +403,9 @@ void FrameGraph<T>::run(const Plan& p, std::span<const double> times, Out& out) 
                 partial ^= 1;
                 ops = 1;
             }
-            if (x.kind == Piece::fixed) {
+            if (x.kind == Piece::fixed_run) {
                 e->append(x.frame, false, ">>");
-            } else if (Moving || x.kind == Piece::trajectory) {
+            } else if (Moving || x.kind == Piece::trajectory_edge) {
                 Soa<T, K>& b = batch_slot(k);
                 evaluate(x, 2 * k + tail, ts, b);
                 e->append(b, x.inverted, x.inverted ? "<<" : ">>");
