@@ -1,4 +1,5 @@
 """Bad inputs (ValueError/TypeError with the C++ message, never a crash) and pickling."""
+import pathlib
 import pickle
 
 import numpy as np
@@ -158,6 +159,9 @@ def picklable_values():
     values["Trajectory"] = tframe.Trajectory([0.0, 0.5, 2.0], [tframe.Frame(pos=(0, 0, 0)),
                                              tframe.Frame(pos=(1, 0, 0), quat_wxyz=(0.9, 0.1, 0, 0)),
                                              tframe.Frame(pos=(1, 2, 0))], interp="linear", extrapolation="clamp")
+    graph = str(pathlib.Path(__file__).resolve().parents[2] / "examples" / "data" / "manipulator.json")
+    values["FrameGraph"] = tframe.FrameGraph.load(graph)
+    values["FrameGraph32"] = tframe.FrameGraph32.load(graph)
     values["Named frame"] = tframe.Named(values["MovingFrame"], "tool", "flange")
     values["Named points"] = tframe.Named(np.arange(6.0).reshape(2, 3), "camera")
     return values
