@@ -151,4 +151,33 @@ double traj_flop_per_sample(bool deskew) {
                   dead);
 }
 
+
+/// FLOPs per sample of the Jacobian of a chain of `joints` revolute joints and a fixed
+/// tool (src/robot/sweep_kernels.cpp, jacobian_register; sin and cos not counted): per
+/// joint θ = m q + o, θ/2, q = cos·q_o + sin·qn, then (after the first) R_B, p_k, a_k
+/// and the pose's composition; the tool's composition; per column a_k × (p_f − p_k).
+inline double jacobian_flop_per_sample(std::size_t joints) {
+    using namespace tframe::detail;
+    using S = flops_detail::Counted;
+    using flops_detail::count;
+    const S x{};
+    const V3<S> v{};
+    const Q4<S> q{};
+    const Pose<S> p{v, q};
+    return double(count([&] {
+        for (std::size_t k = 0; k < joints; ++k) {
+            const S th = x * x + x, half = x * th;
+            (void)half;
+            (void)(x * q + x * q);
+            if (k > 0) {
+                const M3<S> R = rotmat(q);
+                (void)(v + rotate(R, v)), (void)rotate(R, v);
+                (void)compose(p, p, R);
+            }
+        }
+        (void)compose(p, p, rotmat(q));
+        for (std::size_t k = 0; k < joints; ++k) (void)cross(v, v - v);
+    }));
+}
+
 }  // namespace tframe::bench

@@ -7,6 +7,12 @@
 //   pair/robot_ur5_tool_of_kdl/<type>/t<threads>/M:<m>        ratio = t_KDL / t_tframe
 //                                               (also M = 1 and 16 on 1 thread: a call's
 //                                               fixed cost, a control loop's tick)
+//   pair/robot_ur5_jacobian_of_kdl/<type>/t1/M:<m>      ratio = t_KDL / t_tframe: the tool
+//                                               frame's 6 × 6 Jacobian into existing
+//                                               storage against ChainJntToJacSolver
+//   pair/robot_ur5_jacobian_stores_per_jacobian/<type>/t1/M:<m> ratio = t(the Jacobian's 36
+//                                               arrays rewritten in place by the memory
+//                                               probe) / t_jacobian: its store roof
 //   pair/robot_ur5_tool_of_scalar_loop/<type>/t<threads>/M:<m> ratio = t_loop / t_tframe
 //   pair/robot_ur5_all_links_per_tool/<type>/t1/M:<m>          ratio = t_all / t_tool
 //   pair/robot_ur5_all_links_stores_per_tool/<type>/t1/M:<m>   ratio = t(the 8 links' 168
@@ -21,6 +27,7 @@
 
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolvervel_recursive.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/frames.hpp>
 #include <kdl/jntarrayvel.hpp>
 #include <kdl/segment.hpp>
@@ -126,6 +133,46 @@ void register_type() {
                 st.counters["flop_per_sample"] = robot_flop_per_sample(6, false);
                 st.counters["gflop_per_s"] = st.counters["flop_per_sample"] * st.counters["samples_per_s"] * 1e-9;
             });
+            if (threads == 1)
+                reg("robot_ur5_jacobian_of_kdl/" + tag, [=](benchmark::State& st) {
+                    Setup<T> x(m);
+                    const KDL::Chain chain = kdl_ur5();
+                    KDL::ChainJntToJacSolver solver(chain);
+                    KDL::JntArray q(6);
+                    KDL::Jacobian jk(6);
+                    JacobianBatch<T> J;
+                    x.robot.jacobian(x.s, "tool0", {}, J);
+                    double sink = 0;
+                    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+                    paired(st, 20 * m, 1.0,
+                           [&] {
+                               for (std::size_t i = 0; i < m; ++i) {
+                                   for (unsigned j = 0; j < 6; ++j) q(j) = double(x.s.q(j)[i]);
+                                   solver.JntToJac(q, jk);
+                                   sink += jk(0, 0);
+                               }
+                           },
+                           [&] { x.robot.jacobian(x.s, "tool0", {}, J); });
+                    benchmark::DoNotOptimize(sink);
+                    st.counters["samples_per_s"] = double(m) / (st.counters["subject_ns"] * 1e-9);
+                    st.counters["flop_per_sample"] = jacobian_flop_per_sample(6);
+                    st.counters["gflop_per_s"] = st.counters["flop_per_sample"] * st.counters["samples_per_s"] * 1e-9;
+                });
+            // The store roof of the Jacobian: its 36 arrays rewritten in place by the
+            // AVX-512 memory probe (no arithmetic), against the Jacobian.
+            if (threads == 1 && isa_available(Isa::avx512))
+                reg("robot_ur5_jacobian_stores_per_jacobian/" + tag, [=](benchmark::State& st) {
+                    Setup<T> x(m);
+                    JacobianBatch<T> J;
+                    x.robot.jacobian(x.s, "tool0", {}, J);
+                    std::vector<T*> arrays;
+                    for (std::size_t r = 0; r < 6; ++r)
+                        for (std::size_t c = 0; c < 6; ++c) arrays.push_back(J.entry(r, c).data());
+                    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+                    paired(st, 20 * m, 1.0,
+                           [&] { probe_stream(arrays.data(), arrays.size(), arrays.data(), arrays.size(), m); },
+                           [&] { x.robot.jacobian(x.s, "tool0", {}, J); });
+                });
             if (few) continue;
             reg("robot_ur5_tool_of_scalar_loop/" + tag, [=](benchmark::State& st) {
                 Setup<T> x(m);

@@ -985,6 +985,128 @@ TYPED_TEST(RobotTyped, RelativeJacobianIsTheRelativeVelocityAndTheDerivativeOfTh
     }
 }
 
+/// Column j of the long-double Jacobian of χ_{f,(b)} by central differences of the
+/// reference's poses: d/dq_j of R_bᵀ(p_f − p_b) and vee(Ṙ_fb R_fbᵀ), in b's axes.
+Eigen::Matrix<LD, 6, Eigen::Dynamic> reference_jacobian(const Reference& ref, const std::vector<std::string>& joints,
+                                                        const std::map<std::string, std::array<LD, 3>>& at,
+                                                        const std::string& f, const std::string& b) {
+    Eigen::Matrix<LD, 6, Eigen::Dynamic> J(6, Eigen::Index(joints.size()));
+    const LD h = 1e-7L;
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+        const auto pose = [&](LD dq) {
+            std::map<std::string, std::pair<LD, LD>> v;
+            for (const auto& [k, x] : at) v[k] = {x[0] + (k == joints[j] ? dq : 0), 0};
+            const auto links = ref.eval(v);
+            const RefLink& F = links.at(f);
+            const RefLink& B = links.at(b);
+            return std::pair<V3L, M3L>(B.R.transpose() * (F.p - B.p), B.R.transpose() * F.R);
+        };
+        const auto [pp, Rp] = pose(h);
+        const auto [pm, Rm] = pose(-h);
+        const auto [p0, R0] = pose(0);
+        const M3L W = (Rp - Rm) / (2 * h) * R0.transpose();
+        J.col(Eigen::Index(j)).template head<3>() = (pp - pm) / (2 * h);
+        J.col(Eigen::Index(j)).template tail<3>() = V3L(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1)) / 2;
+    }
+    return J;
+}
+
+/// On every ISA path, over 37 samples (a partial last register on every width) and a
+/// block and a half: the Jacobian of a frame relative to the root and to links of other
+/// branches (mimic and prismatic joints on both sides, the base above the frame and the
+/// frame above the base) against central differences of the long-double reference.
+TYPED_TEST(RobotTyped, JacobianOnEveryIsaPathIsTheDerivativeOfTheLongDoublePose) {
+    using T = TypeParam;
+    const Isa before = active_isa();
+    const auto r = load_urdf<T>(kData + "/branched.urdf");
+    const Reference ref{r.description(), r.root_name()};
+    const double tol = std::is_same_v<T, float> ? 2e-5 : 1e-8;
+    for (const std::size_t m : {std::size_t(37), Robot<T>::kBlock + Robot<T>::kBlock / 2 + 3}) {
+        JointStates<T> s(r, m);
+        randomize(s, unsigned(m));
+        for (const Isa isa : available_isas()) {
+            set_isa(isa);
+            for (const auto& [f, b] : std::vector<std::pair<std::string, std::string>>{{"finger_r", "base"},
+                                                                                        {"finger_r", "camera"},
+                                                                                        {"finger_l", "finger_r"},
+                                                                                        {"upper", "finger_l"},
+                                                                                        {"base", "forearm"}}) {
+                const JacobianBatch<T> J = r.jacobian(s, f, b);
+                ASSERT_EQ(J.columns(), r.dof());
+                double e = 0;
+                for (std::size_t i = 0; i < m; i += (i + 5 < m ? 7 : 1)) {
+                    const auto want = reference_jacobian(ref, r.joint_names(), sample(r, s, i), f, b);
+                    const Eigen::Matrix<LD, 6, Eigen::Dynamic> got = J.get(i).template cast<LD>();
+                    e = std::max(e, double((got - want).cwiseAbs().maxCoeff()));
+                }
+                observed.note("Jacobian vs long-double differences " + tname<T>(), e);
+                EXPECT_LE(e, tol) << isa_name(isa) << " M = " << m << " " << f << " in " << b;
+            }
+        }
+    }
+    set_isa(before);
+}
+
+/// J̇ q̇ is the acceleration at q̈ = 0: forward's r̈ and α (in b's axes) at q̈ = 0 equal
+/// the central difference of J along q(t) = q + q̇ t, times q̇.
+TYPED_TEST(RobotTyped, JacobianRateTimesRatesIsTheAccelerationAtZeroJointAcceleration) {
+    using T = TypeParam;
+    const auto r = load_urdf<T>(kData + "/branched.urdf");
+    const std::size_t m = 20, n = r.dof();
+    JointStates<T> s(r, m), ahead(r, m), behind(r, m);
+    randomize(s, 6);
+    const double h = std::is_same_v<T, float> ? 1e-3 : 1e-6;
+    for (std::size_t j = 0; j < n; ++j)
+        for (std::size_t i = 0; i < m; ++i) {
+            s.qdd(j)[i] = 0;
+            ahead.q(j)[i] = T(double(s.q(j)[i]) + h * double(s.qd(j)[i]));
+            behind.q(j)[i] = T(double(s.q(j)[i]) - h * double(s.qd(j)[i]));
+        }
+    for (const auto& [f, b] : std::vector<std::pair<std::string, std::string>>{{"finger_r", "base"}, {"finger_l", "camera"}}) {
+        const auto x = r.forward(s, f, b);
+        const auto Ja = r.jacobian(ahead, f, b), Jb = r.jacobian(behind, f, b);
+        double e = 0;
+        for (std::size_t i = 0; i < m; ++i) {
+            Eigen::VectorXd qd{Eigen::Index(n)};
+            for (std::size_t j = 0; j < n; ++j) qd(Eigen::Index(j)) = double(s.qd(j)[i]);
+            const Eigen::Matrix<double, 6, 1> jdqd =
+                (Ja.get(i).template cast<double>() - Jb.get(i).template cast<double>()) / (2 * h) * qd;
+            const MovingFrame<T> g = x.get(i);
+            const double scale = std::max(1.0, jdqd.cwiseAbs().maxCoeff());
+            e = std::max({e, (jdqd.head<3>() - g.acc().template cast<double>()).cwiseAbs().maxCoeff() / scale,
+                          (jdqd.tail<3>() - g.ang_acc_parent().template cast<double>()).cwiseAbs().maxCoeff() / scale});
+        }
+        observed.note("J̇ q̇ vs acceleration at q̈ = 0 " + tname<T>(), e);
+        EXPECT_LE(e, (std::is_same_v<T, float> ? 2e-2 : 1e-7)) << f << " in " << b;
+    }
+}
+
+/// The same Jacobian request into the same storage again allocates nothing, for one
+/// sample and for several blocks, relative to the root and to another branch's link.
+TYPED_TEST(RobotTyped, ARepeatedJacobianIntoExistingStorageAllocatesNothing) {
+    using T = TypeParam;
+    const auto r = load_urdf<T>(kData + "/branched.urdf");
+    for (const std::size_t m : {std::size_t(1), std::size_t(1000)})
+        for (const std::string& base : {r.root_name(), std::string("camera")}) {
+            JointStates<T> s(r, m);
+            randomize(s, 4);
+            JacobianBatch<T> J;
+            r.jacobian(s, "finger_r", base, J);
+            const T* storage = J.entry(0, 0).data();
+            const std::size_t before = t_allocations;
+            for (int k = 0; k < 10; ++k) r.jacobian(s, "finger_r", base, J);
+            EXPECT_EQ(t_allocations - before, 0u) << "M = " << m << ", base '" << base << "'";
+            EXPECT_EQ(J.entry(0, 0).data(), storage);
+        }
+    // Storage of another shape is replaced (through aligned_alloc, which the counter does
+    // not see).
+    JointStates<T> s(r, 10);
+    JacobianBatch<T> wrong(5, 1);
+    r.jacobian(s, "finger_r", {}, wrong);
+    EXPECT_EQ(wrong.samples(), 10u);
+    EXPECT_EQ(wrong.columns(), r.dof());
+}
+
 // ---------------------------------------------------------------------------------
 // Bad models and requests
 

@@ -31,7 +31,10 @@
 // (file), the joint or frame and what was expected.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
+#include <cstdlib>
+#include <new>
 #include <initializer_list>
 #include <limits>
 #include <memory>
@@ -117,16 +120,44 @@ class JacobianBatch {
 public:
     JacobianBatch() = default;
     JacobianBatch(std::size_t samples, std::size_t joints) { resize(samples, joints); }
+    JacobianBatch(const JacobianBatch& o) : JacobianBatch(o.m_, o.n_) {
+        if (o.data_) std::copy(o.data_.get(), o.data_.get() + 6 * n_ * stride_, data_.get());
+    }
+    JacobianBatch(JacobianBatch&&) noexcept = default;
+    JacobianBatch& operator=(const JacobianBatch& o) {
+        if (this != &o) {
+            JacobianBatch c(o);
+            *this = std::move(c);
+        }
+        return *this;
+    }
+    JacobianBatch& operator=(JacobianBatch&&) noexcept = default;
+    /// New storage of zeros (each entry's M values 64-byte aligned, padded to an odd
+    /// number of cache lines, as the batches' arrays).
     void resize(std::size_t samples, std::size_t joints) {
-        m_ = samples, n_ = joints;
-        data_.assign(6 * joints * samples, T(0));
+        constexpr std::size_t per_line = 64 / sizeof(T);
+        std::size_t lines = (samples + per_line - 1) / per_line;
+        if (lines % 2 == 0 && lines > 0) ++lines;
+        const std::size_t stride = lines * per_line;
+        if (joints != 0 && stride > std::numeric_limits<std::size_t>::max() / sizeof(T) / 6 / joints)
+            throw std::bad_alloc();
+        std::unique_ptr<T[], Free> mem;
+        if (stride * joints > 0) {
+            mem.reset(static_cast<T*>(std::aligned_alloc(64, 6 * joints * stride * sizeof(T))));
+            if (!mem) throw std::bad_alloc();
+            std::fill_n(mem.get(), 6 * joints * stride, T(0));
+        }
+        data_ = std::move(mem);
+        m_ = samples, n_ = joints, stride_ = stride;
     }
     std::size_t samples() const { return m_; }
+    /// Columns: one per velocity coordinate of JointStates.
     std::size_t joints() const { return n_; }
+    std::size_t columns() const { return n_; }
     /// Entry (row, col) for every sample: M values.
-    std::span<T> entry(std::size_t row, std::size_t col) { return {data_.data() + (row * n_ + col) * m_, m_}; }
+    std::span<T> entry(std::size_t row, std::size_t col) { return {data_.get() + (row * n_ + col) * stride_, m_}; }
     std::span<const T> entry(std::size_t row, std::size_t col) const {
-        return {data_.data() + (row * n_ + col) * m_, m_};
+        return {data_.get() + (row * n_ + col) * stride_, m_};
     }
     /// The matrix of sample i.
     Eigen::Matrix<T, 6, Eigen::Dynamic> get(std::size_t i) const {
@@ -137,8 +168,11 @@ public:
     }
 
 private:
-    std::size_t m_ = 0, n_ = 0;
-    std::vector<T> data_;
+    struct Free {
+        void operator()(T* p) const { std::free(p); }
+    };
+    std::size_t m_ = 0, n_ = 0, stride_ = 0;
+    std::unique_ptr<T[], Free> data_;
 };
 
 namespace detail {
@@ -179,6 +213,9 @@ public:
     /// Every link, in FrameTree id order.
     std::vector<std::string> frame_names() const;
     std::size_t joint_count() const { return index_->names.size(); }
+    /// Degrees of freedom: the velocity coordinates of the moving joints, one column each
+    /// in a Jacobian.
+    std::size_t dof() const { return index_->names.size(); }
     std::size_t frame_count() const { return tree_.size(); }
     /// The column of a joint; throws RobotError naming it (and saying so for a mimic).
     std::size_t joint_index(std::string_view joint) const { return index_->index(joint); }

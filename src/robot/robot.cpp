@@ -698,6 +698,17 @@ Named<MovingFrameBatch<T>> Robot<T>::forward_named(const JointStates<T>& s, std:
 // ---------------------------------------------------------------------------------
 // Jacobians
 
+/// A Jacobian call's steps and columns (src/robot/sweep.hpp), in buffers a thread keeps
+/// for its calls, as run()'s steps: a repeated call allocates nothing, a call nested on
+/// the thread while TBB waits takes another set.
+template <class T>
+struct JacobianBuffers {
+    std::vector<detail::JacobianStep<T>> steps;
+    std::vector<detail::JacobianColumn<T>> columns;
+    std::vector<FrameId> ids;
+    std::vector<char> touched;
+};
+
 template <class T>
 void Robot<T>::jacobian(const JointStates<T>& s, std::string_view frame, std::string_view base,
                         JacobianBatch<T>& out) const {
@@ -705,62 +716,106 @@ void Robot<T>::jacobian(const JointStates<T>& s, std::string_view frame, std::st
     const FrameId f = frame_id(frame);
     const FrameId b = base.empty() ? root_ : frame_id(base);
     const std::size_t m = s.samples(), nj = joint_count();
-    // The joints between f and b; each moves f (relative to b) with the sign of its side.
-    const FramePath path = tree_.path(f, b);
-    struct Col {
-        FrameId link;  // the joint's child
-        T sign;        // +1 on f's side, −1 on b's side
-    };
-    std::vector<Col> cols;
-    for (const FrameId n : path.up)
-        if (edges_[n].moving) cols.push_back({n, T(1)});
-    for (const FrameId n : path.down)
-        if (edges_[n].moving) cols.push_back({n, T(-1)});
-    // The frames needed, relative to the root: f, b and every such joint's parent.
-    std::vector<FrameId> need{f, b};
-    for (const Col& c : cols) need.push_back(*tree_.parent(c.link));
-    std::vector<MovingFrameBatch<T>> x(need.size());
-    std::vector<MovingFrameBatch<T>*> ptr;
-    for (auto& v : x) ptr.push_back(&v);
-    forward(s, need, root_, ptr);
-    if (out.samples() != m || out.joints() != nj) out.resize(m, nj);
-    else
-        for (std::size_t r = 0; r < 6; ++r)
-            for (std::size_t c = 0; c < nj; ++c) std::fill(out.entry(r, c).begin(), out.entry(r, c).end(), T(0));
-    using namespace detail;
-    const auto get3 = [](const MovingFrameBatch<T>& v, std::size_t k, std::size_t i) {
-        return V3<T>{v.component(k)[i], v.component(k + 1)[i], v.component(k + 2)[i]};
-    };
-    const auto get4 = [](const MovingFrameBatch<T>& v, std::size_t k, std::size_t i) {
-        return Q4<T>{v.component(k)[i], v.component(k + 1)[i], v.component(k + 2)[i], v.component(k + 3)[i]};
-    };
-    for (std::size_t k = 0; k < cols.size(); ++k) {
-        const Edge& e = edges_[cols[k].link];
-        const MovingFrameBatch<T>& xp = x[2 + k];
-        const V3<T> ro = lanes(e.origin.pos()), ap = lanes(e.axis_parent);
-        const T w = cols[k].sign * e.multiplier;
-        const std::size_t c = std::size_t(e.column);
-        T* J[6];
-        for (std::size_t r = 0; r < 6; ++r) J[r] = out.entry(r, c).data();
-        for (std::size_t i = 0; i < m; ++i) {
-            // In root coordinates: the axis a = R_p (R_o n) and a point on it, p = r_p + R_p r_o.
-            const M3<T> Rp = rotmat(get4(xp, layout::rot, i));
-            const V3<T> a = rotate(Rp, ap);
-            const V3<T> pk = get3(xp, layout::pos, i) + rotate(Rp, ro);
-            const V3<T> pf = get3(x[0], layout::pos, i);
-            // Relative to b, in b coordinates: v = R_bᵀ(ṗ_f − ṗ_b − ω_b×(p_f − p_b)),
-            // ω = R_bᵀ(ω_f − ω_b). A joint on f's side moves f by (a×(p_f − p_k), a); one
-            // on b's side moves b, and −a×(p_b − p_k) − a×(p_f − p_b) = −a×(p_f − p_k): the
-            // same column with the sign −1 (joints above the common ancestor cancel).
-            const M3<T> Rb = rotmat(get4(x[1], layout::rot, i));
-            const V3<T> zero{T(0), T(0), T(0)};
-            const bool prismatic = e.type == JointType::prismatic;
-            const V3<T> lin = prismatic ? a : cross(a, pf - pk);
-            const V3<T> ang = prismatic ? zero : a;
-            const V3<T> lb = rotate_back(Rb, lin), ab = rotate_back(Rb, ang);
-            J[0][i] += w * lb.x, J[1][i] += w * lb.y, J[2][i] += w * lb.z;
-            J[3][i] += w * ab.x, J[4][i] += w * ab.y, J[5][i] += w * ab.z;
+    if (out.samples() != m || out.columns() != nj) out.resize(m, nj);
+    // The lowest common ancestor: the joints above it move f and b alike (no column).
+    FrameId top = f;
+    {
+        FrameId c = b;
+        while (depth_[top] > depth_[c]) top = *tree_.parent(top);
+        while (depth_[c] > depth_[top]) c = *tree_.parent(c);
+        while (top != c) top = *tree_.parent(top), c = *tree_.parent(c);
+    }
+    using Step = detail::JacobianStep<T>;
+    using Column = detail::JacobianColumn<T>;
+    thread_local std::vector<JacobianBuffers<T>> free_buffers;
+    JacobianBuffers<T> buf;
+    if (!free_buffers.empty()) std::swap(buf, free_buffers.back()), free_buffers.pop_back();
+    struct GiveBack {
+        JacobianBuffers<T>& buf;
+        ~GiveBack() {
+            try {
+                free_buffers.push_back(std::move(buf));
+            } catch (...) {  // out of memory: the buffers are freed instead
+            }
         }
+    } give_back{buf};
+    buf.steps.clear(), buf.columns.clear();
+    buf.touched.assign(nj, 0);
+    int slots = 0;
+    // The chain from top down to `to`: a joint on f's side moves f by (a×(p_f − p_k), a);
+    // one on b's side moves b, and −a×(p_b − p_k) − a×(p_f − p_b) = −a×(p_f − p_k): the
+    // same column with the sign −1 (in top coordinates, then rotated into b's axes).
+    const auto chain = [&](FrameId to, typename Step::Ends ends, T sign) {
+        buf.ids.clear();
+        for (FrameId n = to; n != top; n = *tree_.parent(n)) buf.ids.push_back(n);
+        for (std::size_t k = buf.ids.size(); k-- > 0;) {
+            const Edge& e = edges_[buf.ids[k]];
+            Step st;
+            st.base = k + 1 == buf.ids.size() ? Step::kTop : Step::kPrevious;
+            st.ends = k == 0 ? ends : Step::Ends::none;
+            for (int c = 0; c < 3; ++c) st.r[c] = e.origin.pos()[c];
+            const Quat<T>& qo = e.origin.rot();
+            st.qo[0] = qo.w(), st.qo[1] = qo.x(), st.qo[2] = qo.y(), st.qo[3] = qo.z();
+            if (e.moving) {
+                st.kind = e.type == JointType::prismatic ? Step::Kind::prismatic : Step::Kind::revolute;
+                const Quat<T> qn = qo * Quat<T>(T(0), e.axis.x(), e.axis.y(), e.axis.z());
+                st.qn[0] = qn.w(), st.qn[1] = qn.x(), st.qn[2] = qn.y(), st.qn[3] = qn.z();
+                for (int c = 0; c < 3; ++c) st.axis_parent[c] = e.axis_parent[c];
+                st.mult = e.multiplier, st.off = e.offset;
+                const auto col = std::size_t(e.column);
+                st.q = s.q(col).data();
+                if (e.has_tip) {
+                    st.has_tip = true;
+                    for (int c = 0; c < 3; ++c) st.tip_r[c] = e.tip.pos()[c];
+                    st.tip_q[0] = e.tip.rot().w(), st.tip_q[1] = e.tip.rot().x(), st.tip_q[2] = e.tip.rot().y(),
+                    st.tip_q[3] = e.tip.rot().z();
+                }
+                st.slot = slots++;
+                Column c;
+                c.slot = st.slot;
+                c.prismatic = st.kind == Step::Kind::prismatic;
+                c.w = sign * e.multiplier;
+                c.add = buf.touched[col] != 0;
+                buf.touched[col] = 1;
+                for (std::size_t r = 0; r < 6; ++r) c.out[r] = out.entry(r, col).data();
+                buf.columns.push_back(c);
+            }
+            buf.steps.push_back(st);
+        }
+    };
+    chain(f, Step::Ends::frame, T(1));
+    chain(b, Step::Ends::base, T(-1));
+    for (std::size_t c = 0; c < nj; ++c)
+        if (!buf.touched[c])
+            for (std::size_t r = 0; r < 6; ++r) std::fill(out.entry(r, c).begin(), out.entry(r, c).end(), T(0));
+    if (m == 0 || buf.columns.empty()) return;
+    detail::JacobianRequest<T> rq;
+    rq.steps = buf.steps.data(), rq.count = buf.steps.size();
+    rq.columns = buf.columns.data(), rq.n_cols = buf.columns.size();
+    rq.to_base = b != top;
+    const detail::JacobianFn<T> kernel = detail::jacobian_for<T>(active_isa());
+    const std::size_t blocks = std::max<std::size_t>(1, m / kBlock);
+    const std::size_t work_size = 6 * std::size_t(slots) * (64 / sizeof(T));
+    const auto run_block = [&](std::size_t k) {
+        // The kernel's scratch: 6 registers per joint, this thread's (64-byte aligned).
+        thread_local std::vector<T> work;
+        constexpr std::size_t align = 64 / sizeof(T);
+        if (work.size() < work_size + align) work.assign(work_size + align, T(0));
+        const auto at = reinterpret_cast<std::uintptr_t>(work.data());
+        detail::JacobianRequest<T> r = rq;
+        r.work = work.data() + (align - at / sizeof(T) % align) % align;
+        const std::size_t i0 = k * kBlock;
+        kernel(r, i0, k + 1 == blocks ? m - i0 : kBlock);
+    };
+    if (blocks == 1) {
+        run_block(0);
+    } else {
+        tbb::parallel_for(
+            tbb::blocked_range<std::size_t>(0, blocks, 1),
+            [&](const tbb::blocked_range<std::size_t>& r) {
+                for (std::size_t k = r.begin(); k != r.end(); ++k) run_block(k);
+            },
+            tbb::static_partitioner());
     }
 }
 

@@ -83,6 +83,72 @@ using SweepFn = void (*)(const SweepStep<T>* steps, std::size_t count, std::size
 template <class T, Isa I>
 SweepFn<T> sweep_kernel();
 
+/// One link of a Jacobian's chains (src/robot/robot.cpp plans them): the pose X of the
+/// link relative to the top of the request (the lowest common ancestor of the frame and
+/// the base), X = [tip >>] L >> B, B the previous step's X or the identity (kTop). Poses
+/// only: a Jacobian needs no rates. A moving step also keeps, in its slot of the
+/// per-register scratch, the point p_k and axis a_k of its joint in top coordinates:
+///   p_k = r_B + R_B r_o (the joint frame's origin, on the axis), a_k = R_B R_o n.
+template <class T>
+struct JacobianStep {
+    using Kind = typename SweepStep<T>::Kind;
+    static constexpr int kPrevious = -1, kTop = -2;
+    /// After this step X is the frame f (its origin p_f) or the base b (its rotation R_b).
+    enum class Ends : unsigned char { none, frame, base };
+    Kind kind = Kind::fixed;
+    int base = kTop;
+    Ends ends = Ends::none;
+    bool has_tip = false;
+    int slot = -1;  ///< where p_k, a_k are kept (moving steps), or -1
+    T r[3] = {};
+    T qo[4] = {1, 0, 0, 0};
+    /// q_o ⊗ (0, n): the revolute joint's rotation q_o ⊗ (cos θ/2, sin θ/2 n) is
+    /// cos θ/2 · q_o + sin θ/2 · qn.
+    T qn[4] = {};
+    T axis_parent[3] = {0, 0, 1};
+    T mult = 1, off = 0;
+    T tip_r[3] = {};
+    T tip_q[4] = {1, 0, 0, 0};
+    const T* q = nullptr;
+};
+
+/// One contribution to a column of the Jacobian: the joint of `slot` moves the frame f
+/// relative to the base b by w·(a_k × (p_f − p_k), a_k) (revolute) or w·(a_k, 0)
+/// (prismatic), rotated into b's axes (R_bᵀ), w = ±multiplier (− on b's side).
+/// `add`: added to what an earlier contribution wrote into the column (a mimic and its
+/// master on the path), else stored.
+template <class T>
+struct JacobianColumn {
+    int slot = 0;
+    bool prismatic = false;
+    bool add = false;
+    T w = 1;
+    T* out[6] = {};  ///< rows (linear x, y, z, angular x, y, z), sample i at out[r][i]
+};
+
+/// The Jacobian of src/robot/robot.cpp for samples [begin, begin + n): steps[0, count),
+/// then columns[0, n_cols). to_base: the base is not the top (rotate by R_bᵀ); at_top:
+/// the frame is the top (p_f = 0). work: 6 · slots · 64 / sizeof(T) values.
+template <class T>
+struct JacobianRequest {
+    const JacobianStep<T>* steps = nullptr;
+    std::size_t count = 0;
+    const JacobianColumn<T>* columns = nullptr;
+    std::size_t n_cols = 0;
+    bool to_base = false;
+    T* work = nullptr;
+};
+template <class T>
+using JacobianFn = void (*)(const JacobianRequest<T>& request, std::size_t begin, std::size_t n);
+
+template <class T, Isa I>
+JacobianFn<T> jacobian_kernel();
+
+template <class T>
+inline JacobianFn<T> jacobian_for(Isa isa) {
+    return with_isa(isa, [](auto i) { return jacobian_kernel<T, decltype(i)::value>(); });
+}
+
 /// The sweep of a path (the batch engine's active one, for the robots).
 template <class T>
 inline SweepFn<T> sweep_for(Isa isa) {

@@ -169,6 +169,85 @@ struct Sweep {
             }
         }
     }
+
+    // ---------------------------------------------------------------------------------
+    // Jacobians (JacobianStep, JacobianColumn of src/robot/sweep.hpp). Lanes as above: a
+    // register's samples go down the chains (poses only), each moving joint's p_k, a_k
+    // kept in the scratch (L1: 6 registers per joint), then every column is written.
+
+    TFRAME_DETAIL_FORCE_INLINE static void keep(T* work, int slot, std::size_t c, const S& v) {
+        L::store(work + (6 * std::size_t(slot) + c) * W, v);
+    }
+    TFRAME_DETAIL_FORCE_INLINE static S kept(const T* work, int slot, std::size_t c) {
+        return L::load(work + (6 * std::size_t(slot) + c) * W);
+    }
+
+    template <class IO>
+    TFRAME_DETAIL_FORCE_INLINE static void jacobian_register(const JacobianRequest<T>& rq, std::size_t i,
+                                                             const IO& io) {
+        using JStep = JacobianStep<T>;
+        const S z(T(0)), one(T(1));
+        Pose<S> x{{z, z, z}, {one, z, z, z}};
+        V3<S> pf{z, z, z};
+        M3<S> Rb{{{one, z, z}, {z, one, z}, {z, z, one}}};
+        for (std::size_t k = 0; k < rq.count; ++k) {
+            const JStep& st = rq.steps[k];
+            Pose<S> l{vec(st.r), quat(st.qo)};
+            const bool moving = st.kind != JStep::Kind::fixed;
+            if (moving) {
+                const S th = S(st.mult) * io.load(st.q + i) + S(st.off);
+                if (st.kind == JStep::Kind::prismatic) {
+                    l.r = l.r + th * vec(st.axis_parent);
+                } else {
+                    S sn, c;
+                    L::sincos(S(T(0.5)) * th, sn, c);
+                    l.q = c * l.q + sn * quat(st.qn);
+                }
+            }
+            V3<S> pk = vec(st.r), ak = vec(st.axis_parent);
+            if (st.base == JStep::kTop) {
+                x = l;
+            } else {
+                const M3<S> R = rotmat(x.q);
+                if (moving) {
+                    pk = x.r + rotate(R, pk);
+                    ak = rotate(R, ak);
+                }
+                x = compose(l, x, R);
+            }
+            if (moving) {
+                keep(rq.work, st.slot, 0, pk.x), keep(rq.work, st.slot, 1, pk.y), keep(rq.work, st.slot, 2, pk.z);
+                keep(rq.work, st.slot, 3, ak.x), keep(rq.work, st.slot, 4, ak.y), keep(rq.work, st.slot, 5, ak.z);
+            }
+            if (st.has_tip) x = compose(Pose<S>{vec(st.tip_r), quat(st.tip_q)}, x, rotmat(x.q));
+            if (st.ends == JStep::Ends::frame) pf = x.r;
+            if (st.ends == JStep::Ends::base) Rb = rotmat(x.q);
+        }
+        for (std::size_t c = 0; c < rq.n_cols; ++c) {
+            const JacobianColumn<T>& col = rq.columns[c];
+            const V3<S> ak{kept(rq.work, col.slot, 3), kept(rq.work, col.slot, 4), kept(rq.work, col.slot, 5)};
+            V3<S> lin = ak, ang{z, z, z};
+            if (!col.prismatic) {
+                const V3<S> pk{kept(rq.work, col.slot, 0), kept(rq.work, col.slot, 1), kept(rq.work, col.slot, 2)};
+                lin = cross(ak, pf - pk);
+                ang = ak;
+            }
+            if (rq.to_base) lin = rotate_back(Rb, lin), ang = rotate_back(Rb, ang);
+            if (col.w != T(1)) {
+                const S w(col.w);
+                lin = w * lin, ang = w * ang;
+            }
+            const S v[6] = {lin.x, lin.y, lin.z, ang.x, ang.y, ang.z};
+            for (std::size_t r = 0; r < 6; ++r)
+                io.store(col.out[r] + i, col.add ? io.load(col.out[r] + i) + v[r] : v[r]);
+        }
+    }
+
+    static void jacobian(const JacobianRequest<T>& rq, std::size_t begin, std::size_t n) {
+        std::size_t i = 0;
+        for (; i + W <= n; i += W) jacobian_register(rq, begin + i, Full{});
+        if (i < n) jacobian_register(rq, begin + i, Part{n - i});
+    }
 };
 }  // namespace
 
@@ -180,6 +259,16 @@ SweepFn<float> sweep_kernel<float, kIsa>() {
 template <>
 SweepFn<double> sweep_kernel<double, kIsa>() {
     return &Sweep<double>::run;
+}
+
+template <>
+JacobianFn<float> jacobian_kernel<float, kIsa>() {
+    return &Sweep<float>::jacobian;
+}
+
+template <>
+JacobianFn<double> jacobian_kernel<double, kIsa>() {
+    return &Sweep<double>::jacobian;
 }
 
 }  // namespace tframe::detail
