@@ -13,6 +13,8 @@
 //   pair/robot_ur5_jacobian_stores_per_jacobian/<type>/t1/M:<m> ratio = t(the Jacobian's 36
 //                                               arrays rewritten in place by the memory
 //                                               probe) / t_jacobian: its store roof
+//   pair/robot_floating_ur5_tool_of_kdl_fixed/<type>/t1/M:<m> ratio = t_KDL(fixed arm) /
+//                                               t_tframe(the arm under a floating joint)
 //   pair/robot_ur5_tool_of_scalar_loop/<type>/t<threads>/M:<m> ratio = t_loop / t_tframe
 //   pair/robot_ur5_all_links_per_tool/<type>/t1/M:<m>          ratio = t_all / t_tool
 //   pair/robot_ur5_all_links_stores_per_tool/<type>/t1/M:<m>   ratio = t(the 8 links' 168
@@ -75,6 +77,17 @@ RobotDescription ur5() {
     t.name = "tool", t.type = JointType::fixed, t.parent = "l6", t.child = "tool0";
     t.origin = Frame<double>(Vec3<double>(0, 0, 0.05), Quat<double>::Identity());
     d.joints.push_back(t);
+    return d;
+}
+
+/// The UR5 under a floating joint "base_joint" from a new root "world" (origin the
+/// identity): a mobile base carrying the arm.
+RobotDescription floating_ur5() {
+    RobotDescription d = ur5();
+    d.links.push_back("world");
+    JointDescription f;
+    f.name = "base_joint", f.type = JointType::floating, f.parent = "world", f.child = "base_link";
+    d.joints.push_back(f);
     return d;
 }
 
@@ -172,6 +185,45 @@ void register_type() {
                     paired(st, 20 * m, 1.0,
                            [&] { probe_stream(arrays.data(), arrays.size(), arrays.data(), arrays.size(), m); },
                            [&] { x.robot.jacobian(x.s, "tool0", {}, J); });
+                });
+            // A floating-base UR5's tool frame (the base's frame a state of 21 arrays)
+            // against KDL's fixed arm.
+            if (threads == 1)
+                reg("robot_floating_ur5_tool_of_kdl_fixed/" + tag, [=](benchmark::State& st) {
+                    Setup<T> x(m);
+                    const Robot<T> robot(floating_ur5());
+                    JointStates<T> s(robot, m);
+                    std::mt19937_64 rng(5);
+                    std::uniform_real_distribution<double> u(-1, 1);
+                    for (std::size_t j = 0; j < 6; ++j) {
+                        const std::size_t k = robot.joint_index(x.robot.joint_names()[j]);
+                        std::copy_n(x.s.q(j).begin(), m, s.q(k).begin());
+                        std::copy_n(x.s.qd(j).begin(), m, s.qd(k).begin());
+                        std::copy_n(x.s.qdd(j).begin(), m, s.qdd(k).begin());
+                    }
+                    for (std::size_t i = 0; i < m; ++i) {
+                        const auto v = [&] { return Vec3<T>(T(u(rng)), T(u(rng)), T(u(rng))); };
+                        s.frame("base_joint").set(
+                            i, MovingFrame<T>(v(), Quat<T>(T(u(rng)), T(u(rng)), T(u(rng)), T(1)).normalized(), v(), v(), v(), v()));
+                    }
+                    const KDL::Chain chain = kdl_ur5();
+                    KDL::ChainFkSolverVel_recursive fk(chain);
+                    KDL::JntArrayVel q(6);
+                    KDL::FrameVel f;
+                    double sink = 0;
+                    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+                    paired(st, 20 * m, 1.0,
+                           [&] {
+                               for (std::size_t i = 0; i < m; ++i) {
+                                   for (unsigned j = 0; j < 6; ++j)
+                                       q.q(j) = double(x.s.q(j)[i]), q.qdot(j) = double(x.s.qd(j)[i]);
+                                   fk.JntToCart(q, f);
+                                   sink += f.p.p.x();
+                               }
+                           },
+                           [&] { robot.forward(s, "tool0", x.out); });
+                    benchmark::DoNotOptimize(sink);
+                    st.counters["samples_per_s"] = double(m) / (st.counters["subject_ns"] * 1e-9);
                 });
             if (few) continue;
             reg("robot_ur5_tool_of_scalar_loop/" + tag, [=](benchmark::State& st) {

@@ -299,10 +299,6 @@ TEST(FkCommand, BadInputIsExitOneNamingTheProblemAndWritesNothing) {
     expect_error(write("two.urdf", "<robot name='x'><link name='a'/><link name='b'/></robot>") + " --joints " + ok +
                      " --frames a",
                  "two.urdf: the URDF does not parse");
-    expect_error(write("float.urdf", "<robot name='x'><link name='a'/><link name='b'/><joint name='free' type='floating'>"
-                                     "<parent link='a'/><child link='b'/></joint></robot>") +
-                     " --joints " + ok + " --frames a",
-                 "joint 'free' is floating");
     // Mimic and fixed joints take no column.
     const std::string br = kData + "/branched.urdf";
     const std::string bhead = "pan,slide,shoulder,elbow,wrist,finger_left";
@@ -345,6 +341,98 @@ TEST(FkCommand, UsageErrorsAreExitTwo) {
     const CliRun twice = run("fk " + kData + "/ur5.urdf --joints x.csv --frames tool0,base_link,tool0");
     EXPECT_EQ(twice.code, 2);
     EXPECT_NE(twice.err.find("--frames names 'tool0' twice"), std::string::npos) << twice.err;
+}
+
+
+/// A floating joint's 19 columns are those fk writes for a frame: the output of one run
+/// (a frame relative to its parent) is the input of the next, and gives it back; absent
+/// velocity and acceleration columns are zero; a planar joint takes x, y, theta (and their
+/// .vel, .acc); missing pose columns and a floating joint named bare say what is expected.
+TEST(FkCli, FloatingAndPlanarJointsTakeTheColumnsOfAFrameAndOfThePlane) {
+    const std::string urdf = write("free.urdf", R"(<robot name="free"><link name="world"/><link name="body"/>
+      <link name="cart"/><joint name="base_joint" type="floating"><parent link="world"/><child link="body"/></joint>
+      <joint name="slide" type="planar"><parent link="world"/><child link="cart"/><axis xyz="0 0 1"/></joint></robot>)");
+    const char* suffix[19] = {"px", "py", "pz", "qw", "qx", "qy", "qz", "vx", "vy", "vz",
+                              "wx", "wy", "wz", "ax", "ay", "az", "alphax", "alphay", "alphaz"};
+    std::string header = "slide.x,slide.y,slide.theta,slide.theta.vel";
+    for (const char* c : suffix) header += std::string(",base_joint.") + c;
+    const std::string row = "0.5,-0.25,0.5,2,1,2,3,0.5,0.5,0.5,0.5,0.1,0.2,0.3,-1,0.5,0.25,1,2,3,0.5,-0.5,1.5";
+    const CliRun a = run("fk " + urdf + " --joints " + write("free.csv", header + "\n" + row + "\n") +
+                         " --frames body,cart --quiet");
+    ASSERT_EQ(a.code, 0) << a.err;
+    const auto out = csv(a.out);
+    ASSERT_EQ(out.size(), 2u);
+    ASSERT_EQ(out[1].size(), 38u);
+    const auto in = csv(header + "\n" + row);
+    for (std::size_t c = 0; c < 19; ++c)
+        EXPECT_NEAR(std::stod(out[1][c]), std::stod(in[1][4 + c]), 1e-14) << "body." << suffix[c];
+    // The cart: (x, y) in the plane, turned by theta about z, turning at 2 rad/s.
+    EXPECT_NEAR(std::stod(out[1][19]), 0.5, 1e-15);
+    EXPECT_NEAR(std::stod(out[1][20]), -0.25, 1e-15);
+    EXPECT_NEAR(std::stod(out[1][22]), std::cos(0.25), 1e-15);
+    EXPECT_NEAR(std::stod(out[1][25]), std::sin(0.25), 1e-15);
+    EXPECT_NEAR(std::stod(out[1][19 + 12]), 2, 1e-15);
+    // fk's own output, renamed, is the next run's input.
+    std::string again = "slide.x,slide.y,slide.theta";
+    for (const char* c : suffix) again += std::string(",base_joint.") + c;
+    std::string values = "0,0,0";
+    for (std::size_t c = 0; c < 19; ++c) values += "," + out[1][c];
+    const CliRun b = run("fk " + urdf + " --joints " + write("again.csv", again + "\n" + values + "\n") + " --frames body --quiet");
+    ASSERT_EQ(b.code, 0) << b.err;
+    for (std::size_t k = 0; k < 19; ++k) EXPECT_NEAR(std::stod(csv(b.out)[1][k]), std::stod(out[1][k]), 1e-14) << suffix[k];
+    // Absent rates are zero; a missing pose column, a bare floating joint, a bare planar one.
+    const CliRun c = run("fk " + urdf + " --joints " +
+                         write("pose.csv", "slide.x,slide.y,slide.theta,base_joint.px,base_joint.py,base_joint.pz,"
+                                           "base_joint.qw,base_joint.qx,base_joint.qy,base_joint.qz\n0,0,0,1,2,3,1,0,0,0\n") +
+                         " --frames body --quiet");
+    ASSERT_EQ(c.code, 0) << c.err;
+    EXPECT_EQ(csv(c.out)[1][7], "0");
+    const CliRun d = run("fk " + urdf + " --joints " + write("nopose.csv", "slide.x,slide.y,slide.theta,base_joint.px\n0,0,0,1\n") +
+                         " --frames body --quiet");
+    EXPECT_EQ(d.code, 1);
+    EXPECT_NE(d.err.find("no column 'base_joint.py' for floating joint 'base_joint' (its pose: base_joint.px … base_joint.qz)"),
+              std::string::npos)
+        << d.err;
+    const CliRun e = run("fk " + urdf + " --joints " + write("bare.csv", "base_joint\n0\n") + " --frames body --quiet");
+    EXPECT_NE(e.err.find("joint 'base_joint' is floating: its columns are base_joint.px … base_joint.alphaz"),
+              std::string::npos)
+        << e.err;
+    const CliRun f = run("fk " + urdf + " --joints " + write("bare2.csv", "slide\n0\n") + " --frames body --quiet");
+    EXPECT_NE(f.err.find("joint 'slide' is planar: its columns are slide.x, slide.y, slide.theta (and .vel, .acc)"),
+              std::string::npos)
+        << f.err;
+}
+
+
+/// Joints named 't' or ending in .vel: without --joint-column the message says what is
+/// reserved; with it, their columns are read (a joint's own name first, then .vel, .acc).
+TEST(FkCli, JointsWithReservedNamesTakeTheirColumnsByJointColumn) {
+    const std::string urdf = write("reserved.urdf", R"(<robot name="r"><link name="a"/><link name="b"/><link name="c"/>
+      <joint name="t" type="prismatic"><parent link="a"/><child link="b"/><axis xyz="1 0 0"/>
+        <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+      <joint name="s.vel" type="prismatic"><parent link="b"/><child link="c"/><axis xyz="0 1 0"/>
+        <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>)");
+    const std::string plain = write("reserved.csv", "t,s.vel\n0.5,0.25\n");
+    const CliRun a = run("fk " + urdf + " --joints " + plain + " --frames c --quiet");
+    EXPECT_EQ(a.code, 1);
+    EXPECT_NE(a.err.find(": a column 't' is the time and names ending in .vel or .acc are rates; name its column with "
+                         "--joint-column COLUMN="),
+              std::string::npos)
+        << a.err;
+    const std::string named = write("named.csv", "time,q_t,q_s,v_t\n1.5,0.5,0.25,2\n");
+    const CliRun b = run("fk " + urdf + " --joints " + named +
+                         " --frames c --quiet --joint-column q_t=t --joint-column q_s=s.vel --joint-column v_t=t.vel"
+                         " --joint-column time=t.acc");
+    ASSERT_EQ(b.code, 0) << b.err;
+    const auto out = csv(b.out);
+    ASSERT_EQ(out.size(), 2u);
+    EXPECT_EQ(out[1][0], "0.5");   // c.px: joint t along x
+    EXPECT_EQ(out[1][1], "0.25");  // c.py: joint s.vel along y
+    EXPECT_EQ(out[1][7], "2");     // c.vx
+    EXPECT_EQ(out[1][13], "1.5");  // c.ax
+    const CliRun c = run("fk " + urdf + " --joints " + named + " --frames c --quiet --joint-column q_t");
+    EXPECT_EQ(c.code, 2);
+    EXPECT_NE(c.err.find("--joint-column takes COLUMN=JOINT"), std::string::npos) << c.err;
 }
 
 }  // namespace

@@ -39,6 +39,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "examples/robot_model.hpp"
@@ -144,12 +145,22 @@ template <class T>
 void randomize(JointStates<T>& s, unsigned seed) {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(-1, 1);
-    for (std::size_t j = 0; j < s.joint_count(); ++j)
-        for (std::size_t i = 0; i < s.samples(); ++i) {
-            s.q(j)[i] = T(pi * u(rng));
-            s.qd(j)[i] = T(2 * u(rng));
-            s.qdd(j)[i] = T(5 * u(rng));
+    for (std::size_t j = 0; j < s.joint_count(); ++j) {
+        if (s.type(j) == JointType::floating) {
+            for (std::size_t i = 0; i < s.samples(); ++i) {
+                const auto v = [&](double scale) { return Vec3<T>(T(scale * u(rng)), T(scale * u(rng)), T(scale * u(rng))); };
+                const Quat<T> q = Quat<T>(T(u(rng)), T(u(rng)), T(u(rng)), T(u(rng))).normalized();
+                s.frame(j).set(i, MovingFrame<T>(v(1), q, v(2), v(2), v(5), v(5)));
+            }
+            continue;
         }
+        for (std::size_t k = 0; k < joint_kind(s.type(j)).positions; ++k)
+            for (std::size_t i = 0; i < s.samples(); ++i) {
+                s.q(j, k)[i] = T(pi * u(rng));
+                s.qd(j, k)[i] = T(2 * u(rng));
+                s.qdd(j, k)[i] = T(5 * u(rng));
+            }
+    }
 }
 
 /// The largest error seen per check, printed at exit (budgets can be tightened).
@@ -213,7 +224,12 @@ struct Reference {
             const JointDescription& j = *by_child.at(name);
             const RefLink P = link(j.parent);
             LD th = 0, thd = 0;
-            if (j.type != JointType::fixed) {
+            LD x = 0, xd = 0, y = 0, yd = 0;
+            if (j.type == JointType::planar) {
+                std::tie(x, xd) = joints.at(j.name + ".x");
+                std::tie(y, yd) = joints.at(j.name + ".y");
+                std::tie(th, thd) = joints.at(j.name + ".theta");
+            } else if (j.type != JointType::fixed) {
                 const JointDescription* m = &j;
                 LD mult = 1, off = 0;
                 while (!m->mimic.empty()) {
@@ -230,7 +246,18 @@ struct Reference {
             const V3L n = j.axis.cast<LD>().normalized();
             M3L Rm = M3L::Identity();
             V3L rm = V3L::Zero();
-            if (j.type == JointType::revolute || j.type == JointType::continuous)
+            // A planar joint's plane axes: x and y turned by the rotation about z × n that
+            // takes z to n (about x by π when n = −z).
+            V3L pu = V3L::UnitX(), pv = V3L::UnitY();
+            if (j.type == JointType::planar) {
+                const V3L k = V3L::UnitZ().cross(n);
+                const M3L Rn = k.norm() < 1e-15L ? (n.z() > 0 ? M3L(M3L::Identity())
+                                                                : M3L(Eigen::AngleAxis<LD>(std::numbers::pi_v<LD>, V3L::UnitX())))
+                                                  : M3L(Eigen::AngleAxis<LD>(std::atan2(k.norm(), n.z()), k.normalized()));
+                pu = Rn * V3L::UnitX(), pv = Rn * V3L::UnitY();
+                rm = x * pu + y * pv;
+            }
+            if (j.type == JointType::revolute || j.type == JointType::continuous || j.type == JointType::planar)
                 Rm = Eigen::AngleAxis<LD>(th, n).toRotationMatrix();
             else if (j.type == JointType::prismatic)
                 rm = th * n;
@@ -246,6 +273,7 @@ struct Reference {
             // Velocity: the parent's motion carried to c's origin, plus the joint's own.
             c.w = P.w;
             c.v = P.v + P.w.cross(c.p - P.p);
+            if (j.type == JointType::planar) c.v += P.R * Ro * (xd * pu + yd * pv);
             if (j.type == JointType::prismatic) {
                 c.v += thd * a;
             } else if (j.type != JointType::fixed) {
@@ -280,11 +308,23 @@ std::map<std::string, RefState> reference(const Reference& ref, const std::map<s
     return out;
 }
 
+/// The reference's name of coordinate k of a joint: its name, or "name.x" … for planar.
+/// (Appended, not `"." + …`: GCC 12's -Wrestrict misfires.)
+std::string coordinate_key(const std::string& joint, const JointKind& kind, std::size_t k) {
+    std::string key = joint;
+    if (kind.positions != 1) key.append(".").append(kind.coordinates[k]);
+    return key;
+}
+
 template <class T>
 std::map<std::string, std::array<LD, 3>> sample(const Robot<T>& r, const JointStates<T>& s, std::size_t i) {
     std::map<std::string, std::array<LD, 3>> out;
-    for (std::size_t j = 0; j < r.joint_count(); ++j)
-        out[r.joint_names()[j]] = {LD(s.q(j)[i]), LD(s.qd(j)[i]), LD(s.qdd(j)[i])};
+    for (std::size_t j = 0; j < r.joint_count(); ++j) {
+        const JointKind& kind = joint_kind(r.joint_type(j));
+        for (std::size_t k = 0; k < kind.positions; ++k)
+            out[coordinate_key(r.joint_names()[j], kind, k)] = {
+                LD(s.q(j, k)[i]), LD(s.qd(j, k)[i]), LD(s.qdd(j, k)[i])};
+    }
     return out;
 }
 
@@ -450,9 +490,9 @@ void expect_matches_reference(const Robot<T>& r, const std::string& what, std::s
     // the first below the root (both pinned), against the scalar algebra of the two.
     const auto all = r.forward_all(s);
     std::vector<MovingFrameBatch<T>> alone;
-    for (FrameId n = 0; n < r.frame_count(); ++n) alone.push_back(r.forward(s, r.tree().name(n)));
+    for (FrameId n = 0; n < r.frame_count(); ++n) alone.push_back(r.forward(s, r.frame_name(n)));
     const FrameId last = FrameId(r.frame_count() - 1), first = r.root() == 0 ? 1 : 0;
-    const auto rel = r.forward(s, r.tree().name(last), r.tree().name(first));
+    const auto rel = r.forward(s, r.frame_name(last), r.frame_name(first));
     const Reference ref{r.description(), r.root_name()};
     std::vector<std::size_t> at;
     for (std::size_t i = 0; i < m; i += std::max<std::size_t>(1, m / 40)) at.push_back(i);
@@ -460,8 +500,8 @@ void expect_matches_reference(const Robot<T>& r, const std::string& what, std::s
     for (const std::size_t i : at) {
         const auto x = reference(ref, sample(r, s, i));
         for (FrameId n = 0; n < r.frame_count(); ++n) {
-            compare(what + ", all links", all[n], i, x.at(r.tree().name(n)), tol);
-            compare(what + ", " + r.tree().name(n) + " alone", alone[n], i, x.at(r.tree().name(n)), tol);
+            compare(what + ", all links", all[n], i, x.at(r.frame_name(n)), tol);
+            compare(what + ", " + r.frame_name(n) + " alone", alone[n], i, x.at(r.frame_name(n)), tol);
         }
         const MovingFrame<T> want = all[last].get(i) << all[first].get(i);
         EXPECT_LE(double((rel.get(i).pos() - want.pos()).norm()), budget<T>(256)) << what << ", relative, " << i;
@@ -676,8 +716,8 @@ TYPED_TEST(RobotTyped, OneFrameListsAndAllLinksAgree) {
         return a.size() == b.size();
     };
     for (FrameId n = 0; n < r.frame_count(); ++n) {
-        EXPECT_TRUE(close(r.forward(s, r.tree().name(n)), all[n])) << r.tree().name(n);
-        EXPECT_TRUE(same(r.forward(s, r.tree().name(n)), r.forward(s, r.tree().name(n)))) << r.tree().name(n);
+        EXPECT_TRUE(close(r.forward(s, r.frame_name(n)), all[n])) << r.frame_name(n);
+        EXPECT_TRUE(same(r.forward(s, r.frame_name(n)), r.forward(s, r.frame_name(n)))) << r.frame_name(n);
     }
     EXPECT_TRUE(same(list[0], list[2]));
     EXPECT_TRUE(close(list[1], all[r.frame_id("camera")]));
@@ -799,7 +839,7 @@ TYPED_TEST(RobotTyped, ThePartialRegisterGivesTheBitsOfAWholeOne) {
     for (std::size_t j = 0; j < s.joint_count(); ++j)
         for (std::size_t i = 0; i < 37; ++i)
             t.q(j)[i] = s.q(j)[i], t.qd(j)[i] = s.qd(j)[i], t.qdd(j)[i] = s.qdd(j)[i];
-    const std::string tip = r.tree().name(FrameId(r.frame_count() - 1));
+    const std::string tip = r.frame_name(FrameId(r.frame_count() - 1));
     for (const Isa isa : available_isas()) {
         set_isa(isa);
         const auto long_all = r.forward_all(s), short_all = r.forward_all(t);
@@ -808,7 +848,7 @@ TYPED_TEST(RobotTyped, ThePartialRegisterGivesTheBitsOfAWholeOne) {
             for (FrameId n = 0; n < r.frame_count(); ++n)
                 EXPECT_TRUE(std::equal(short_all[n].component(c), short_all[n].component(c) + 37,
                                        long_all[n].component(c)))
-                    << isa_name(isa) << " " << r.tree().name(n) << " component " << c;
+                    << isa_name(isa) << " " << r.frame_name(n) << " component " << c;
             EXPECT_TRUE(std::equal(short_tip.component(c), short_tip.component(c) + 37, long_tip.component(c)))
                 << isa_name(isa) << " " << tip << " alone, component " << c;
         }
@@ -985,6 +1025,18 @@ TYPED_TEST(RobotTyped, RelativeJacobianIsTheRelativeVelocityAndTheDerivativeOfTh
     }
 }
 
+/// The reference's names of the coordinates (sample()'s keys), in velocity order.
+template <class T>
+std::vector<std::string> coordinate_keys(const Robot<T>& r) {
+    std::vector<std::string> keys;
+    for (std::size_t j = 0; j < r.joint_count(); ++j) {
+        const JointKind& kind = joint_kind(r.joint_type(j));
+        for (std::size_t k = 0; k < kind.positions; ++k)
+            keys.push_back(coordinate_key(r.joint_names()[j], kind, k));
+    }
+    return keys;
+}
+
 /// Column j of the long-double Jacobian of χ_{f,(b)} by central differences of the
 /// reference's poses: d/dq_j of R_bᵀ(p_f − p_b) and vee(Ṙ_fb R_fbᵀ), in b's axes.
 Eigen::Matrix<LD, 6, Eigen::Dynamic> reference_jacobian(const Reference& ref, const std::vector<std::string>& joints,
@@ -1035,7 +1087,7 @@ TYPED_TEST(RobotTyped, JacobianOnEveryIsaPathIsTheDerivativeOfTheLongDoublePose)
                 ASSERT_EQ(J.columns(), r.dof());
                 double e = 0;
                 for (std::size_t i = 0; i < m; i += (i + 5 < m ? 7 : 1)) {
-                    const auto want = reference_jacobian(ref, r.joint_names(), sample(r, s, i), f, b);
+                    const auto want = reference_jacobian(ref, coordinate_keys(r), sample(r, s, i), f, b);
                     const Eigen::Matrix<LD, 6, Eigen::Dynamic> got = J.get(i).template cast<LD>();
                     e = std::max(e, double((got - want).cwiseAbs().maxCoeff()));
                 }
@@ -1108,6 +1160,235 @@ TYPED_TEST(RobotTyped, ARepeatedJacobianIntoExistingStorageAllocatesNothing) {
 }
 
 // ---------------------------------------------------------------------------------
+// Floating and planar joints
+
+/// A chain with two planar joints (normal x after a turned origin, and normal −z), a
+/// prismatic and two revolute joints.
+const std::string kPlanarChain = R"(<?xml version="1.0"?><robot name="planar">
+  <link name="base"/><link name="l1"/><link name="l2"/><link name="l3"/><link name="l4"/><link name="l5"/>
+  <joint name="turn" type="revolute"><parent link="base"/><child link="l1"/><origin xyz="0.1 0 0.2" rpy="0 0 0.3"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="wall" type="planar"><parent link="l1"/><child link="l2"/><origin xyz="0 0.2 0.1" rpy="0.4 -0.3 0.2"/>
+    <axis xyz="2 0 0"/></joint>
+  <joint name="slide" type="prismatic"><parent link="l2"/><child link="l3"/><origin xyz="0.3 0 0" rpy="0 0.5 0"/>
+    <axis xyz="0 1 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="floor" type="planar"><parent link="l3"/><child link="l4"/><origin xyz="0 0 0.1" rpy="0.1 0 0"/>
+    <axis xyz="0 0 -1"/></joint>
+  <joint name="wrist" type="revolute"><parent link="l4"/><child link="l5"/><origin xyz="0.05 0.1 0" rpy="0 0 0"/>
+    <axis xyz="1 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+</robot>)";
+
+/// ur5.urdf under a floating joint "base_joint" from a new root "world" (origin given).
+std::string floating_ur5(const std::string& origin) {
+    std::ifstream in(kData + "/ur5.urdf");
+    std::ostringstream text;
+    text << in.rdbuf();
+    std::string s = text.str();
+    const std::size_t end = s.rfind("</robot>");
+    return s.substr(0, end) + "<link name=\"world\"/><joint name=\"base_joint\" type=\"floating\"><parent link=\"world\"/>" +
+           "<child link=\"base_link\"/>" + origin + "</joint></robot>";
+}
+
+/// The velocity coordinates of sample i (Jacobian order): q̇, a planar joint's ẋ, ẏ, θ̇, a
+/// floating joint's ṙ and ω (parent axes) of its frame.
+template <class T>
+Eigen::VectorXd rates_of(const Robot<T>& r, const JointStates<T>& s, std::size_t i) {
+    Eigen::VectorXd v{Eigen::Index(r.dof())};
+    for (std::size_t j = 0; j < r.joint_count(); ++j) {
+        const auto at = Eigen::Index(r.velocity_index(j));
+        if (r.joint_type(j) == JointType::floating) {
+            const MovingFrame<T> f = s.frame(j).get(i);
+            v.segment<3>(at) = f.vel().template cast<double>();
+            v.segment<3>(at + 3) = f.ang_vel_parent().template cast<double>();
+        } else {
+            for (std::size_t k = 0; k < joint_kind(r.joint_type(j)).velocities; ++k)
+                v(at + Eigen::Index(k)) = double(s.qd(j, k)[i]);
+        }
+    }
+    return v;
+}
+
+/// Central differences in double of χ_{f,(b)}'s pose along each velocity coordinate of
+/// sample i: a coordinate moved by ±h, a floating joint's frame moved by ±h along (its
+/// linear columns) or turned by ±h about (its angular ones) its joint frame's axes.
+Eigen::Matrix<double, 6, Eigen::Dynamic> differenced_jacobian(const Robot<double>& r, const JointStates<double>& s,
+                                                              std::size_t i, const std::string& f, const std::string& b) {
+    Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, Eigen::Index(r.dof()));
+    const double h = 1e-6;
+    const auto pose = [&](std::size_t joint, std::size_t k, double d) {
+        JointStates<double> a(r, 1);
+        for (std::size_t j = 0; j < r.joint_count(); ++j) {
+            if (r.joint_type(j) == JointType::floating) {
+                MovingFrame<double> x = s.frame(j).get(i);
+                if (j == joint) {
+                    const Vec3<double> e = Vec3<double>::Unit(Eigen::Index(k % 3));
+                    x = k < 3 ? MovingFrame<double>(x.pos() + d * e, x.rot())
+                              : MovingFrame<double>(x.pos(), Quat<double>(Eigen::AngleAxisd(d, e)) * x.rot());
+                }
+                a.frame(j).set(0, x);
+            } else {
+                for (std::size_t c = 0; c < joint_kind(r.joint_type(j)).positions; ++c)
+                    a.q(j, c)[0] = s.q(j, c)[i] + (j == joint && c == k ? d : 0);
+            }
+        }
+        const MovingFrame<double> x = r.forward(a, f, b).get(0);
+        return std::pair<Vec3<double>, Eigen::Matrix3d>(x.pos(), x.rotmat());
+    };
+    for (std::size_t j = 0; j < r.joint_count(); ++j)
+        for (std::size_t k = 0; k < joint_kind(r.joint_type(j)).velocities; ++k) {
+            const auto [pp, Rp] = pose(j, k, h);
+            const auto [pm, Rm] = pose(j, k, -h);
+            const Eigen::Matrix3d W = (Rp - Rm) / (2 * h) * ((Rp + Rm) / 2).transpose();
+            const auto c = Eigen::Index(r.velocity_index(j) + k);
+            J.col(c).head<3>() = (pp - pm) / (2 * h);
+            J.col(c).tail<3>() = Vec3<double>(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1)) / 2;
+        }
+    return J;
+}
+
+/// Planar joints (normal x after a turned origin; normal −z) among revolute and
+/// prismatic ones: every link against the long-double reference (the plane's axes from
+/// the rotation about z × n, accelerations by central differences), on every ISA path;
+/// 3 coordinates and 3 Jacobian columns each, and the Jacobian against the reference's
+/// differences, relative to the root and to a link of the chain.
+TYPED_TEST(RobotTyped, PlanarJointsMatchTheLongDoubleReference) {
+    using T = TypeParam;
+    const Isa before = active_isa();
+    const auto r = parse_urdf<T>(kPlanarChain, "planar.urdf");
+    EXPECT_EQ(r.joint_names(), (std::vector<std::string>{"turn", "wall", "slide", "floor", "wrist"}));
+    EXPECT_EQ(r.dof(), 9u);
+    EXPECT_EQ(r.velocity_index(3), 5u);
+    const double tol = std::is_same_v<T, float> ? 2e-5 : 1e-9;
+    const Reference ref{r.description(), r.root_name()};
+    for (const Isa isa : available_isas()) {
+        set_isa(isa);
+        expect_matches_reference(r, std::string("planar on ") + std::string(isa_name(isa)), 301, tol);
+        JointStates<T> s(r, 37);
+        randomize(s, 12);
+        for (const auto& [f, b] : std::vector<std::pair<std::string, std::string>>{{"l5", "base"}, {"l5", "l2"}, {"l1", "l4"}}) {
+            const JacobianBatch<T> J = r.jacobian(s, f, b);
+            const auto x = r.forward(s, f, b);
+            double e = 0, e_v = 0;
+            for (std::size_t i = 0; i < 37; i += 4) {
+                const auto want = reference_jacobian(ref, coordinate_keys(r), sample(r, s, i), f, b);
+                e = std::max(e, double((J.get(i).template cast<LD>() - want).cwiseAbs().maxCoeff()));
+                const Eigen::Matrix<double, 6, 1> tw = J.get(i).template cast<double>() * rates_of(r, s, i);
+                const MovingFrame<T> g = x.get(i);
+                e_v = std::max({e_v, (tw.head<3>() - g.vel().template cast<double>()).cwiseAbs().maxCoeff(),
+                                (tw.tail<3>() - g.ang_vel_parent().template cast<double>()).cwiseAbs().maxCoeff()});
+            }
+            observed.note("planar Jacobian vs long-double differences " + tname<T>(), e);
+            observed.note("planar J q̇ vs forward velocity " + tname<T>(), e_v);
+            EXPECT_LE(e, (std::is_same_v<T, float> ? 2e-5 : 1e-8)) << isa_name(isa) << " " << f << " in " << b;
+            EXPECT_LE(e_v, budget<T>(512)) << isa_name(isa) << " " << f << " in " << b;
+        }
+    }
+    set_isa(before);
+}
+
+/// The plane of a planar joint (docs/robots.md): normal z gives x, y; normal x gives
+/// u = (0, 0, −1), v = (0, 1, 0) (z turned onto x about y); normal −z gives x, −y.
+TEST(Robot, ThePlaneOfAPlanarJoint) {
+    const auto plane = [](const std::string& axis) {
+        const auto r = parse_urdf<double>(
+            "<robot name=\"p\"><link name=\"a\"/><link name=\"b\"/><joint name=\"p\" type=\"planar\"><parent "
+            "link=\"a\"/><child link=\"b\"/><axis xyz=\"" + axis + "\"/></joint></robot>");
+        JointStates<double> s(r, 1);
+        s.q("p", 0)[0] = 1;  // x
+        const Vec3<double> u = r.forward(s, "b").get(0).pos();
+        s.q("p", 0)[0] = 0, s.q("p", 1)[0] = 1;  // y
+        const Vec3<double> v = r.forward(s, "b").get(0).pos();
+        return std::pair(u, v);
+    };
+    const auto near = [](const Vec3<double>& a, const Vec3<double>& b) { return (a - b).norm() < 1e-15; };
+    auto [u, v] = plane("0 0 1");
+    EXPECT_TRUE(near(u, Vec3<double>::UnitX()) && near(v, Vec3<double>::UnitY())) << u.transpose() << " " << v.transpose();
+    std::tie(u, v) = plane("3 0 0");
+    EXPECT_TRUE(near(u, -Vec3<double>::UnitZ()) && near(v, Vec3<double>::UnitY())) << u.transpose() << " " << v.transpose();
+    std::tie(u, v) = plane("0 0 -1");
+    EXPECT_TRUE(near(u, Vec3<double>::UnitX()) && near(v, -Vec3<double>::UnitY())) << u.transpose() << " " << v.transpose();
+}
+
+/// A floating joint under the UR5's base_link: every link is the arm's own χ_{link,(base_link)}
+/// composed by the scalar algebra with the joint's frame and origin, F >> o (a hand
+/// composition), with and without an origin, on every ISA path; its state is a frame view
+/// that forward reads and a batch can be assigned to; the Jacobian has 6 + 6 columns, maps
+/// the rates to forward's velocities, and matches central differences of the pose.
+TYPED_TEST(RobotTyped, AFloatingJointIsItsFrameComposedWithTheRestByTheScalarAlgebra) {
+    using T = TypeParam;
+    const Isa before = active_isa();
+    const auto arm = load_urdf<T>(kData + "/ur5.urdf");
+    for (const std::string& origin : {std::string(), std::string("<origin xyz=\"0.1 -0.2 0.3\" rpy=\"0.3 -0.2 0.5\"/>")}) {
+        const auto r = parse_urdf<T>(floating_ur5(origin), "floating_ur5.urdf");
+        ASSERT_EQ(r.joint_names()[0], "base_joint");
+        EXPECT_EQ(r.joint_type(0), JointType::floating);
+        EXPECT_EQ(r.dof(), 12u);
+        EXPECT_EQ(r.root_name(), "world");
+        const std::size_t m = 45;
+        JointStates<T> s(r, m), sa(arm, m);
+        randomize(s, 31);
+        for (std::size_t j = 0; j < arm.joint_count(); ++j) {
+            const std::size_t k = r.joint_index(arm.joint_names()[j]);
+            std::copy_n(s.q(k).begin(), m, sa.q(j).begin());
+            std::copy_n(s.qd(k).begin(), m, sa.qd(j).begin());
+            std::copy_n(s.qdd(k).begin(), m, sa.qdd(j).begin());
+        }
+        Frame<T> o;
+        for (const JointDescription& j : r.description().joints)
+            if (j.name == "base_joint") o = j.origin.template cast<T>();
+        const double tol = std::is_same_v<T, float> ? 5e-5 : 1e-12;
+        for (const Isa isa : available_isas()) {
+            set_isa(isa);
+            for (const char* link : {"base_link", "shoulder_link", "tool0"}) {
+                const auto got = r.forward(s, link);
+                const auto own = arm.forward(sa, link);
+                for (std::size_t i = 0; i < m; ++i) {
+                    const MovingFrame<T> want = own.get(i) >> (s.frame("base_joint").get(i) >> o);
+                    const MovingFrame<T> g = got.get(i);
+                    const auto err = [](const Vec3<T>& a, const Vec3<T>& b) {
+                        return double((a - b).norm()) / std::max(1.0, double(b.norm()));
+                    };
+                    const double e = std::max({err(g.pos(), want.pos()), double((g.rotmat() - want.rotmat()).norm()),
+                                               err(g.vel(), want.vel()), err(g.ang_vel_parent(), want.ang_vel_parent()),
+                                               err(g.acc(), want.acc()), err(g.ang_acc_parent(), want.ang_acc_parent())});
+                    observed.note("floating base vs hand composition " + tname<T>(), e);
+                    EXPECT_LE(e, tol) << isa_name(isa) << " " << link << " sample " << i;
+                }
+            }
+            const JacobianBatch<T> J = r.jacobian(s, "tool0");
+            const auto x = r.forward(s, "tool0");
+            for (std::size_t i = 0; i < m; i += 5) {
+                const Eigen::Matrix<double, 6, 1> tw = J.get(i).template cast<double>() * rates_of(r, s, i);
+                const MovingFrame<T> g = x.get(i);
+                const double e = std::max((tw.head<3>() - g.vel().template cast<double>()).cwiseAbs().maxCoeff(),
+                                          (tw.tail<3>() - g.ang_vel_parent().template cast<double>()).cwiseAbs().maxCoeff());
+                observed.note("floating J q̇ vs forward velocity " + tname<T>(), e);
+                EXPECT_LE(e, budget<T>(1024)) << isa_name(isa) << " sample " << i;
+            }
+        }
+        set_isa(before);
+        if constexpr (std::is_same_v<T, double>) {
+            for (const auto& [f, b] : std::vector<std::pair<std::string, std::string>>{
+                     {"tool0", "world"}, {"tool0", "forearm_link"}, {"world", "wrist_2_link"}}) {
+                const JacobianBatch<T> J = r.jacobian(s, f, b);
+                double e = 0;
+                for (std::size_t i = 0; i < m; i += 11)
+                    e = std::max(e, (J.get(i) - differenced_jacobian(r, s, i, f, b)).cwiseAbs().maxCoeff());
+                observed.note("floating Jacobian vs central differences double", e);
+                EXPECT_LE(e, 1e-8) << f << " in " << b;
+            }
+        }
+        // The state is a writable view: a batch assigned to it is what forward reads.
+        MovingFrameBatch<T> moved(m);
+        for (std::size_t i = 0; i < m; ++i)
+            moved.set(i, MovingFrame<T>(Vec3<T>(T(i), 0, 0), Quat<T>::Identity(), Vec3<T>(0, 1, 0)));
+        s.frame("base_joint") = moved;
+        const auto base = r.forward(s, "base_link");
+        EXPECT_EQ(base.get(7).pos().x(), (o.pos() + o.rotmat() * Vec3<T>(7, 0, 0)).x());
+    }
+}
+
+// ---------------------------------------------------------------------------------
 // Bad models and requests
 
 std::string urdf_with(const std::string& body) {
@@ -1140,11 +1421,31 @@ TYPED_TEST(RobotTyped, AMimicOfAMimicComposesMultipliersAndOffsets) {
     expect_matches_reference(r, "mimic of a mimic", 300, std::is_same_v<T, float> ? 2e-5 : 1e-9);
 }
 
-TEST(RobotErrors, UnsupportedJointTypesNameTheJoint) {
-    EXPECT_CONTAINS(error_of([] { parse_urdf<double>(urdf_with(link("a") + link("b") + joint("free", "floating", "a", "b")), "f.urdf"); }),
-                    "f.urdf: joint 'free' is floating");
-    EXPECT_CONTAINS(error_of([] { parse_urdf<double>(urdf_with(link("a") + link("b") + joint("flat", "planar", "a", "b"))); }),
-                    "joint 'flat' is planar");
+TEST(RobotErrors, MultiDofJointsRefuseMimicsAndSingleCoordinateAccess) {
+    const std::string two = link("a") + link("b") + link("c");
+    EXPECT_CONTAINS(error_of([&] {
+                        parse_urdf<double>(urdf_with(two + joint("free", "floating", "a", "b") +
+                                                     joint("m", "revolute", "b", "c", "<mimic joint=\"free\"/>")),
+                                           "f.urdf");
+                    }),
+                    "f.urdf: mimic joint 'm' follows floating joint 'free' (a mimic follows a joint of one coordinate)");
+    EXPECT_CONTAINS(error_of([&] {
+                        parse_urdf<double>(urdf_with(two + joint("j", "revolute", "a", "b") +
+                                                     joint("flat", "planar", "b", "c", "<mimic joint=\"j\"/>")));
+                    }),
+                    "planar joint 'flat' cannot mimic 'j'");
+    const auto r = parse_urdf<double>(urdf_with(two + joint("free", "floating", "a", "b") + joint("flat", "planar", "b", "c")),
+                                      "m.urdf");
+    JointStates<double> s(r, 2);
+    EXPECT_EQ(error_of([&] { (void)s.q("free"); }),
+              "m.urdf: joint 'free' is floating: its state is a moving frame, JointStates::frame(\"free\")");
+    EXPECT_EQ(error_of([&] { (void)s.q("flat"); }),
+              "m.urdf: joint 'flat' is planar: it has 3 coordinates (x, y, theta): q(joint, k) with k = 0, 1, 2");
+    EXPECT_EQ(error_of([&] { (void)s.q("flat", 3); }), "m.urdf: joint 'flat' (planar) has 3 coordinates, not 4");
+    EXPECT_EQ(error_of([&] { (void)s.frame("flat"); }),
+              "m.urdf: joint 'flat' is planar: only a floating joint's state is a frame");
+    EXPECT_EQ(error_of([] { (void)Robot<double>::from_dh({{0, 0, 0, 0, JointType::planar}}, DhConvention::standard); }),
+              "dh: DH row 1: a DH row is revolute, prismatic or fixed, not planar");
 }
 
 // The XML parser under urdfdom recurses once per element level: nesting is bounded before
@@ -1274,13 +1575,14 @@ TEST(RobotErrors, LongChainsNeedNoStackAndTooManyJointsAreRefused) {
         try {
             links = parse_urdf<double>(urdf_with(chain + joint("last", "fixed", name("l", n - 1), name("l", n))))
                         .frame_count();
-            (void)parse_urdf<float>(urdf_with(chain + joint("free", "floating", name("l", n - 1), name("l", n))));
+            links += parse_urdf<float>(urdf_with(chain + joint("free", "floating", name("l", n - 1), name("l", n))))
+                         .frame_count();
         } catch (const RobotError& e) {
             error = e.what();
         }
     });
-    EXPECT_EQ(links, n + 1);
-    EXPECT_EQ(error, "<urdf>: joint 'free' is floating: floating joints are not supported");
+    EXPECT_EQ(links, 2 * (n + 1));
+    EXPECT_EQ(error, "");
     std::string many;
     for (std::size_t i = 0; i <= std::size_t(1) << 15; ++i) many += "<joint/>";
     EXPECT_EQ(error_of([&] { parse_urdf<double>(urdf_with(many), "many.urdf"); }),
@@ -1313,7 +1615,9 @@ TEST(RobotErrors, UnknownFramesJointsAndForeignStates) {
     EXPECT_CONTAINS(error_of([&] { (void)r.forward(s, "tool9"); }), "no link 'tool9' in the robot 'ur5'");
     EXPECT_CONTAINS(error_of([&] { (void)r.forward(s, "tool0", "moon"); }), "no link 'moon'");
     EXPECT_CONTAINS(error_of([&] { (void)s.q("knee_joint"); }), "no moving joint 'knee_joint'");
-    EXPECT_CONTAINS(error_of([&] { (void)s.q("wrist_3_tool0"); }), "no moving joint 'wrist_3_tool0'");
+    EXPECT_CONTAINS(error_of([&] { (void)s.q("wrist_3_tool0"); }), "joint 'wrist_3_tool0' is fixed: it has no column");
+    EXPECT_FALSE(r.without_column("elbow_joint"));
+    EXPECT_TRUE(r.without_column("wrist_3_tool0") && r.without_column("wrist_3_tool0")->fixed);
     EXPECT_CONTAINS(error_of([&] { (void)p.forward(s, "panda_link8"); }), "joint states of another robot");
     EXPECT_THROW((void)s.q(6), std::out_of_range);
     // 3 × 6 joints × M values overflow a size_t: refused, never a wrapped-around buffer.

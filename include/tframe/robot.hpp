@@ -35,6 +35,7 @@
 #include <cstddef>
 #include <cstdlib>
 #include <new>
+#include <array>
 #include <initializer_list>
 #include <limits>
 #include <memory>
@@ -48,6 +49,7 @@
 #include "tframe/checked.hpp"
 #include "tframe/frame.hpp"
 #include "tframe/frame_tree.hpp"
+#include "tframe/joint_kind.hpp"
 #include "tframe/moving_frame.hpp"
 
 namespace tframe {
@@ -60,10 +62,8 @@ public:
     using FrameTreeError::FrameTreeError;
 };
 
-enum class JointType { revolute, continuous, prismatic, fixed };
-
-/// "revolute", "continuous", "prismatic" or "fixed".
-std::string_view joint_type_name(JointType type);
+/// "revolute", "continuous", "prismatic", "fixed", "floating" or "planar" (joint_kind.hpp).
+inline std::string_view joint_type_name(JointType type) { return joint_kind(type).name; }
 
 /// One joint: the edge from `parent` to `child`,
 /// χ_{child,(parent)} = tip >> (motion by θ along/about `axis` in the joint frame) >> origin.
@@ -73,7 +73,8 @@ struct JointDescription {
     std::string parent, child;
     /// χ_{joint frame,(parent)} (URDF: the joint's <origin xyz rpy>).
     Frame<double> origin;
-    /// The joint axis in the joint frame (any non-zero finite length; normalized).
+    /// The joint axis in the joint frame (any non-zero finite length; normalized); a
+    /// planar joint's normal.
     Vec3<double> axis = Vec3<double>::UnitZ();
     /// χ_{child,(moved joint frame)}: the identity in URDF, Tx(a)·Rx(α) in a standard DH row.
     Frame<double> tip;
@@ -102,8 +103,7 @@ struct DhRow {
     JointType type = JointType::revolute;
 };
 
-/// Parses URDF text with urdfdom; `source` names it in messages. Floating and planar
-/// joints are a RobotError naming the joint.
+/// Parses URDF text with urdfdom; `source` names it in messages.
 RobotDescription parse_urdf_description(const std::string& xml, const std::string& source = "<urdf>");
 /// Reads a URDF file (the messages start with the path).
 RobotDescription load_urdf_description(const std::string& path);
@@ -176,13 +176,36 @@ private:
 };
 
 namespace detail {
-/// The names of a robot's moving joints, shared by the robot and its JointStates.
+/// The joints with states (moving, not mimics), shared by the robot and its JointStates:
+/// names, kinds, each joint's first coordinate (or floating frame) and first velocity
+/// coordinate (Jacobian column). The storage holds M values per array: every coordinate's
+/// q (in joint order), then every q̇, then every q̈, then the floating joints' frames (21
+/// arrays each).
 struct JointIndex {
     std::vector<std::string> names;
+    std::vector<JointType> types;
+    std::vector<std::size_t> first, first_velocity;
+    std::size_t coordinates = 0, frames = 0, dof = 0;
     std::string source;
-    /// Mimic joints, by name: a clear message when one is given a value.
-    std::vector<std::string> mimics;
+    /// Mimic joints, by name, and the joints they follow (masters[k] of mimics[k]); fixed
+    /// joints: a clear message when one is given a value.
+    std::vector<std::string> mimics, masters, fixed;
     std::size_t index(std::string_view name) const;
+    void add(const std::string& name, JointType type) {
+        names.push_back(name);
+        types.push_back(type);
+        first.push_back(type == JointType::floating ? frames : coordinates);
+        first_velocity.push_back(dof);
+        (type == JointType::floating ? frames : coordinates) += type == JointType::floating ? 1 : joint_kind(type).positions;
+        dof += joint_kind(type).velocities;
+    }
+    std::size_t arrays() const { return 3 * coordinates + 21 * frames; }
+    /// The storage array of array k of joint j (joint_state_arrays' order: coordinate c's
+    /// q, q̇, q̈ at 3c, 3c + 1, 3c + 2; a frame's 21 components).
+    std::size_t array(std::size_t j, std::size_t k) const {
+        return types[j] == JointType::floating ? 3 * coordinates + 21 * first[j] + k
+                                               : (k % 3) * coordinates + first[j] + k / 3;
+    }
 };
 }  // namespace detail
 
@@ -215,7 +238,12 @@ public:
     std::size_t joint_count() const { return index_->names.size(); }
     /// Degrees of freedom: the velocity coordinates of the moving joints, one column each
     /// in a Jacobian.
-    std::size_t dof() const { return index_->names.size(); }
+    std::size_t dof() const { return index_->dof; }
+    /// The kind of the joint of column j.
+    JointType joint_type(std::size_t j) const { return index_->types.at(j); }
+    /// The first velocity coordinate (Jacobian column) of joint j: its columns are
+    /// velocity_index(j) … + joint_kind(joint_type(j)).velocities − 1.
+    std::size_t velocity_index(std::size_t j) const { return index_->first_velocity.at(j); }
     std::size_t frame_count() const { return tree_.size(); }
     /// The column of a joint; throws RobotError naming it (and saying so for a mimic).
     std::size_t joint_index(std::string_view joint) const { return index_->index(joint); }
@@ -223,8 +251,16 @@ public:
     FrameId frame_id(std::string_view frame) const;
     FrameId root() const { return root_; }
     const std::string& root_name() const { return tree_.name(root_); }
-    /// The topology (its edges are the joints' origins; the motion is the robot's).
-    const FrameTree<T>& tree() const { return tree_; }
+    /// The name of link n (FrameId order, as frame_names()).
+    const std::string& frame_name(FrameId n) const { return tree_.name(n); }
+    /// For a mimic joint, the joint it follows (its master); for a fixed joint, itself
+    /// with `fixed`; nothing for a joint with a column or no joint of that name: why a
+    /// joint has no column, from the joint index.
+    struct NoColumn {
+        bool fixed = false;
+        std::string master;
+    };
+    std::optional<NoColumn> without_column(std::string_view joint) const;
 
     /// χ_{frame,(root)} for every sample. Cost ∝ the length of frame's path.
     MovingFrameBatch<T> forward(const JointStates<T>& s, std::string_view frame) const;
@@ -272,6 +308,8 @@ public:
         Frame<T> origin;  ///< χ_{joint frame,(parent)}
         Vec3<T> axis = Vec3<T>::UnitZ();  ///< unit, in the joint frame
         Vec3<T> axis_parent = Vec3<T>::UnitZ();  ///< R_o axis
+        /// A planar joint's plane axes u, v in the joint frame (docs/robots.md).
+        Vec3<T> u = Vec3<T>::UnitX(), v = Vec3<T>::UnitY();
         bool has_tip = false;
         Frame<T> tip;
     };
@@ -295,55 +333,101 @@ private:
 };
 
 /// Joint positions, velocities and accelerations of one robot for M samples: one array
-/// of M values per joint and quantity (zero on construction). Values are not checked: a
-/// NaN gives NaN results.
+/// of M values per coordinate and quantity (zero on construction; a floating joint's
+/// frame the identity at rest). Values are not checked: a NaN gives NaN results.
+///
+/// A joint of one coordinate (revolute, continuous, prismatic) is q(j), qd(j), qdd(j); a
+/// planar one q(j, k), qd(j, k), qdd(j, k), k = 0, 1, 2 for x, y, θ; a floating one is the
+/// moving frame frame(j) = χ_{moved joint frame,(joint frame)} (writable, 21 arrays: a
+/// trajectory's eval or another robot's forward can write into it).
 template <class T>
 class JointStates {
 public:
-    /// Throws RobotError when 3 × joints × samples values cannot be counted in a size_t
-    /// (std::bad_alloc when they cannot be allocated).
+    /// Throws RobotError when the values cannot be counted in a size_t (std::bad_alloc
+    /// when they cannot be allocated).
     JointStates(const Robot<T>& robot, std::size_t samples)
-        : index_(robot.index_), m_(samples), data_(storage_size(robot.joint_count(), samples), T(0)) {}
+        : index_(robot.index_), m_(samples), data_(storage_size(*index_, samples), T(0)) {
+        for (std::size_t j = 0; j < joint_count(); ++j)
+            if (index_->types[j] == JointType::floating) std::fill_n(array(j, detail::layout::rot), m_, T(1));
+    }
 
     std::size_t samples() const { return m_; }
     std::size_t joint_count() const { return index_->names.size(); }
     const std::vector<std::string>& joint_names() const { return index_->names; }
     /// The column of a joint; throws RobotError naming it.
     std::size_t index(std::string_view joint) const { return index_->index(joint); }
+    JointType type(std::size_t j) const { return index_->types.at(j); }
 
-    std::span<T> q(std::size_t j) { return column(0, j); }
-    std::span<T> qd(std::size_t j) { return column(1, j); }
-    std::span<T> qdd(std::size_t j) { return column(2, j); }
-    std::span<const T> q(std::size_t j) const { return column(0, j); }
-    std::span<const T> qd(std::size_t j) const { return column(1, j); }
-    std::span<const T> qdd(std::size_t j) const { return column(2, j); }
+    std::span<T> q(std::size_t j) { return coordinate(j, 0, 0); }
+    std::span<T> qd(std::size_t j) { return coordinate(j, 0, 1); }
+    std::span<T> qdd(std::size_t j) { return coordinate(j, 0, 2); }
+    std::span<const T> q(std::size_t j) const { return coordinate(j, 0, 0); }
+    std::span<const T> qd(std::size_t j) const { return coordinate(j, 0, 1); }
+    std::span<const T> qdd(std::size_t j) const { return coordinate(j, 0, 2); }
     std::span<T> q(std::string_view joint) { return q(index(joint)); }
     std::span<T> qd(std::string_view joint) { return qd(index(joint)); }
     std::span<T> qdd(std::string_view joint) { return qdd(index(joint)); }
     std::span<const T> q(std::string_view joint) const { return q(index(joint)); }
     std::span<const T> qd(std::string_view joint) const { return qd(index(joint)); }
     std::span<const T> qdd(std::string_view joint) const { return qdd(index(joint)); }
+    /// Coordinate k of a joint (a planar one's x, y, θ: k = 0, 1, 2).
+    std::span<T> q(std::size_t j, std::size_t k) { return coordinate(j, k, 0, true); }
+    std::span<T> qd(std::size_t j, std::size_t k) { return coordinate(j, k, 1, true); }
+    std::span<T> qdd(std::size_t j, std::size_t k) { return coordinate(j, k, 2, true); }
+    std::span<const T> q(std::size_t j, std::size_t k) const { return coordinate(j, k, 0, true); }
+    std::span<const T> qd(std::size_t j, std::size_t k) const { return coordinate(j, k, 1, true); }
+    std::span<const T> qdd(std::size_t j, std::size_t k) const { return coordinate(j, k, 2, true); }
+    std::span<T> q(std::string_view joint, std::size_t k) { return q(index(joint), k); }
+    std::span<T> qd(std::string_view joint, std::size_t k) { return qd(index(joint), k); }
+    std::span<T> qdd(std::string_view joint, std::size_t k) { return qdd(index(joint), k); }
+    /// A floating joint's state χ_{moved joint frame,(joint frame)}: a view of its 21
+    /// arrays (writable; `s.frame("base_joint") = traj.eval(t)` writes into them).
+    MovingFrameBatchView<T> frame(std::size_t j) { return MovingFrameBatchView<T>(frame_arrays(j), m_); }
+    MovingFrameBatchView<const T> frame(std::size_t j) const {
+        std::array<const T*, 21> a;
+        const std::array<T*, 21> w = const_cast<JointStates*>(this)->frame_arrays(j);
+        for (std::size_t k = 0; k < 21; ++k) a[k] = w[k];
+        return MovingFrameBatchView<const T>(a, m_);
+    }
+    MovingFrameBatchView<T> frame(std::string_view joint) { return frame(index(joint)); }
+    MovingFrameBatchView<const T> frame(std::string_view joint) const { return frame(index(joint)); }
+
+    /// Array k of joint j's joint_state_arrays (its coordinates' q, q̇, q̈ in turn, or a
+    /// floating joint's 21 components), M values. Every joint's q are one block of
+    /// coordinates × M values (coordinates in joint order), then the q̇, the q̈, the frames.
+    T* array(std::size_t j, std::size_t k) { return data_.data() + index_->array(j, k) * m_; }
+    const T* array(std::size_t j, std::size_t k) const { return data_.data() + index_->array(j, k) * m_; }
 
     /// Whether these are states of robot r (the same joints).
-    bool belongs_to(const Robot<T>& r) const { return index_ == r.index_ || index_->names == r.index_->names; }
+    bool belongs_to(const Robot<T>& r) const {
+        return index_ == r.index_ || (index_->names == r.index_->names && index_->types == r.index_->types);
+    }
 
 private:
-    static std::size_t storage_size(std::size_t joints, std::size_t samples) {
-        const std::size_t per_sample = 3 * joints;
-        if (per_sample != 0 && samples > std::numeric_limits<std::size_t>::max() / sizeof(T) / per_sample)
-            throw RobotError("JointStates: " + std::to_string(samples) + " samples of " + std::to_string(joints) +
-                             " joints are more values than memory can address");
-        return per_sample * samples;
+    static std::size_t storage_size(const detail::JointIndex& index, std::size_t samples) {
+        const std::size_t arrays = index.arrays();
+        if (arrays != 0 && samples > std::numeric_limits<std::size_t>::max() / sizeof(T) / arrays)
+            throw RobotError("JointStates: " + std::to_string(samples) + " samples of " +
+                             std::to_string(index.names.size()) + " joints are more values than memory can address");
+        return arrays * samples;
     }
-    std::span<T> column(std::size_t k, std::size_t j) {
-        check(j);
-        return {data_.data() + (k * joint_count() + j) * m_, m_};
+    std::span<T> coordinate(std::size_t j, std::size_t k, std::size_t d, bool by_coordinate = false) {
+        check(j, k, by_coordinate);
+        return {array(j, 3 * k + d), m_};
     }
-    std::span<const T> column(std::size_t k, std::size_t j) const {
-        check(j);
-        return {data_.data() + (k * joint_count() + j) * m_, m_};
+    std::span<const T> coordinate(std::size_t j, std::size_t k, std::size_t d, bool by_coordinate = false) const {
+        check(j, k, by_coordinate);
+        return {array(j, 3 * k + d), m_};
     }
-    void check(std::size_t j) const;
+    std::array<T*, 21> frame_arrays(std::size_t j);
+    /// Throws std::out_of_range for a joint index past the end, RobotError for a
+    /// coordinate the joint does not have (naming it and what it has).
+    void check(std::size_t j, std::size_t k, bool by_coordinate) const {
+        if (j >= joint_count() || k >= joint_kind(index_->types[j]).positions ||
+            (!by_coordinate && joint_kind(index_->types[j]).positions != 1) || index_->types[j] == JointType::floating)
+            fail(j, k, by_coordinate);
+    }
+    [[noreturn]] void fail(std::size_t j, std::size_t k, bool by_coordinate) const;
 
     std::shared_ptr<const detail::JointIndex> index_;
     std::size_t m_;

@@ -22,10 +22,14 @@ using tframe::JointType;
 using tframe::Robot;
 using tframe::RobotDescription;
 
+/// A joint kind by its name (tframe/joint_kind.hpp: the one list of kinds).
 JointType joint_type(const std::string& name, const std::string& where) {
-    for (JointType t : {JointType::revolute, JointType::continuous, JointType::prismatic, JointType::fixed})
-        if (name == tframe::joint_type_name(t)) return t;
-    throw py::value_error(where + ": joint type must be revolute, continuous, prismatic or fixed, got '" + name + "'");
+    if (const auto t = tframe::joint_type_named(name)) return *t;
+    std::string kinds;
+    for (std::size_t k = 0; k < std::size(tframe::kJointKinds); ++k)
+        kinds += std::string(k == 0 ? "" : k + 1 == std::size(tframe::kJointKinds) ? " or " : ", ") +
+                 std::string(tframe::kJointKinds[k].name);
+    throw py::value_error(where + ": joint type must be " + kinds + ", got '" + name + "'");
 }
 
 // ---- pickling: the description as plain values ----

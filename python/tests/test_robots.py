@@ -157,7 +157,7 @@ def test_bad_robot_inputs():
         tframe.load_urdf(str(UR5), dtype=np.int32)
     with pytest.raises(ValueError, match="convention must be standard or modified"):
         tframe.Robot.from_dh([(0, 0, 0, 0)], convention="craig")
-    with pytest.raises(ValueError, match="joint type must be revolute, continuous, prismatic or fixed"):
+    with pytest.raises(ValueError, match="joint type must be revolute, continuous, prismatic, fixed, floating or planar"):
         tframe.Robot.from_dh([(0, 0, 0, 0, "ball")])
     with pytest.raises(tframe.RobotError, match="not finite"):
         tframe.Robot.from_dh([(np.nan, 0, 0, 0)])

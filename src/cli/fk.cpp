@@ -55,6 +55,8 @@ struct FkOptions {
     bool use_float = false, quiet = false;
     std::optional<std::size_t> threads;
     std::optional<std::size_t> chunk;  ///< rows per chunk (default: kChunkRows within kChunkBytes)
+    /// --joint-column COLUMN=QUANTITY (repeatable): what a column holds, by its name.
+    std::map<std::string, std::string> joint_columns;
 };
 
 std::vector<std::string> split(std::string_view s, char sep) {
@@ -76,7 +78,8 @@ std::string_view trim(std::string_view s) {
 
 FkOptions parse_fk(int argc, char** argv) {
     const ParsedArgs a =
-        parse_args(argc, argv, {"--joints", "--frames", "--base", "--out", "--threads", "--chunk"}, {"--float", "--quiet"});
+        parse_args(argc, argv, {"--joints", "--frames", "--base", "--out", "--threads", "--chunk", "--joint-column"},
+                   {"--float", "--quiet"}, {"--joint-column"});
     FkOptions o;
     o.use_float = a.flags.count("--float") != 0;
     o.quiet = a.flags.count("--quiet") != 0;
@@ -97,6 +100,14 @@ FkOptions parse_fk(int argc, char** argv) {
         if (std::find(o.frames.begin(), f, *f) != f)
             throw UsageError("--frames names '" + *f + "' twice (its columns would appear twice)");
     if (a.has("--base")) o.base = v("--base");
+    if (a.has("--joint-column"))
+        for (const std::string& m : a.values.at("--joint-column")) {
+            const std::size_t eq = m.find('=');
+            if (eq == std::string::npos || eq == 0 || eq + 1 == m.size())
+                throw UsageError("--joint-column takes COLUMN=JOINT (e.g. q_t=t, q_t_vel=t.vel), got '" + m + "'");
+            if (!o.joint_columns.emplace(m.substr(0, eq), m.substr(eq + 1)).second)
+                throw UsageError("--joint-column names column '" + m.substr(0, eq) + "' twice");
+        }
     if (a.has("--out")) o.out = v("--out");
     if (a.has("--threads")) o.threads = parse_threads(v("--threads"));
     if (a.has("--chunk")) o.chunk = parse_whole("--chunk", v("--chunk"), 1, 100'000'000);
@@ -109,10 +120,16 @@ constexpr const char* quantity_of(std::size_t c) {
                               : c < 16 ? "acceleration" : "angular acceleration";
 }
 
-/// What each input column is.
+/// The 19 columns of a frame, as fk writes them (and reads a floating joint's state).
+constexpr const char* kSuffix[19] = {"px", "py", "pz", "qw", "qx", "qy", "qz", "vx", "vy", "vz",
+                                     "wx", "wy", "wz", "ax", "ay", "az", "alphax", "alphay", "alphaz"};
+
+/// What each input column is: the time, array `index` of a joint's states
+/// (JointStates::array: coordinate k's q, q̇, q̈ at 3k, 3k + 1, 3k + 2), or component `index`
+/// (of kSuffix) of a floating joint's frame.
 struct Column {
-    enum Kind { time, q, qd, qdd } kind;
-    std::size_t joint = 0;
+    enum Kind { time, coordinate, frame } kind;
+    std::size_t joint = 0, index = 0;
 };
 
 template <class T>
@@ -137,48 +154,105 @@ int run_fk(const FkOptions& o) {
     std::vector<std::string> names;
     for (const std::string& h : split(line, ',')) names.emplace_back(trim(h));
     std::vector<Column> cols;
-    std::vector<bool> seen_q(robot.joint_count(), false);
+    std::vector<bool> seen_q(9 * robot.joint_count(), false);  // positions seen, by joint and coordinate (or component)
     std::map<std::string, std::size_t> seen;
     bool has_t = false;
-    const auto& mimics = robot.description().joints;
     for (std::size_t c = 0; c < names.size(); ++c) {
         const std::string& h = names[c];
         const std::string where = o.joints + ":1: column " + std::to_string(c + 1) + " '" + tframe::detail::excerpt(h) + "'";
         if (h.empty()) throw FkError(where + ": an empty column name");
         if (!seen.emplace(h, c).second) throw FkError(where + ": the column appears twice");
-        if (h == "t") {
+        // --joint-column COLUMN=QUANTITY: the column holds QUANTITY, named as a column
+        // would be, but a joint's own name first (a joint named 't', or ending in .vel
+        // or .acc, has its position there).
+        const auto mapped = o.joint_columns.find(h);
+        if (mapped == o.joint_columns.end() && h == "t") {
             cols.push_back({Column::time, 0}), has_t = true;
             continue;
         }
-        Column::Kind kind = Column::q;
-        std::string joint = h;
-        if (h.size() > 4 && h.compare(h.size() - 4, 4, ".vel") == 0) kind = Column::qd, joint = h.substr(0, h.size() - 4);
-        if (h.size() > 4 && h.compare(h.size() - 4, 4, ".acc") == 0) kind = Column::qdd, joint = h.substr(0, h.size() - 4);
+        const std::string& quantity = mapped == o.joint_columns.end() ? h : mapped->second;
+        // NAME, NAME.vel, NAME.acc for a joint of one coordinate; NAME.x, NAME.y,
+        // NAME.theta (and their .vel, .acc) for a planar one; NAME.px … NAME.alphaz for a
+        // floating one (kSuffix).
+        const std::string& q = quantity;
         const auto& jn = robot.joint_names();
-        const auto it = std::find(jn.begin(), jn.end(), joint);
-        if (it == jn.end()) {
-            for (const auto& j : mimics)
-                if (j.name == joint && !j.mimic.empty())
-                    throw FkError(where + ": joint '" + joint + "' is a mimic joint (it follows '" + j.mimic +
-                                  "'): it takes no column");
-            for (const auto& j : mimics)
-                if (j.name == joint && j.type == tframe::JointType::fixed)
-                    throw FkError(where + ": joint '" + joint + "' is fixed: it takes no column");
-            throw FkError(where + ": unknown column (not 't', a moving joint of " + o.urdf +
-                          ", or <joint>.vel / <joint>.acc)");
+        const auto find = [&](const std::string& name) {
+            return std::size_t(std::find(jn.begin(), jn.end(), name) - jn.begin());
+        };
+        std::size_t derivative = 0;
+        std::string joint = q;
+        const bool exact = mapped != o.joint_columns.end() && find(q) < jn.size();
+        if (!exact && q.size() > 4 && q.compare(q.size() - 4, 4, ".vel") == 0) derivative = 1, joint = q.substr(0, q.size() - 4);
+        if (!exact && q.size() > 4 && q.compare(q.size() - 4, 4, ".acc") == 0) derivative = 2, joint = q.substr(0, q.size() - 4);
+        std::size_t j = find(joint);
+        std::optional<Column> col;
+        if (j < jn.size() && tframe::joint_kind(robot.joint_type(j)).positions == 1) {
+            col = Column{Column::coordinate, j, derivative};
+        } else if (const std::size_t dot = joint.rfind('.'); dot != std::string::npos) {
+            const std::string owner = joint.substr(0, dot), part = joint.substr(dot + 1);
+            j = find(owner);
+            if (j < jn.size()) {
+                const tframe::JointKind& kind = tframe::joint_kind(robot.joint_type(j));
+                if (kind.type == tframe::JointType::floating && derivative == 0) {
+                    for (std::size_t k = 0; k < 19; ++k)
+                        if (part == kSuffix[k]) col = Column{Column::frame, j, k};
+                } else {
+                    for (std::size_t k = 0; k < kind.positions; ++k)
+                        if (part == kind.coordinates[k]) col = Column{Column::coordinate, j, 3 * k + derivative};
+                }
+            }
         }
-        const auto j = std::size_t(it - jn.begin());
-        if (kind == Column::q) seen_q[j] = true;
-        cols.push_back({kind, j});
+        if (!col) {
+            if (const auto why = robot.without_column(joint))
+                throw FkError(where + ": joint '" + joint + "' is " +
+                              (why->fixed ? std::string("fixed") : "a mimic joint (it follows '" + why->master + "')") +
+                              ": it takes no column");
+            if (j < jn.size() && robot.joint_type(j) == tframe::JointType::floating)
+                throw FkError(where + ": joint '" + joint + "' is floating: its columns are " + joint + ".px … " +
+                              joint + ".alphaz (as fk writes a frame)");
+            if (j < jn.size())
+                throw FkError(where + ": joint '" + joint + "' is " +
+                              std::string(tframe::joint_type_name(robot.joint_type(j))) + ": its columns are " + joint +
+                              ".x, " + joint + ".y, " + joint + ".theta (and .vel, .acc)");
+            if (mapped == o.joint_columns.end() && find(h) < jn.size())
+                throw FkError(where + ": joint '" + h +
+                              "' has a reserved name: a column 't' is the time and names ending in .vel or .acc are "
+                              "rates; name its column with --joint-column COLUMN=" + h);
+            throw FkError(where + ": unknown column (not 't', a moving joint of " + o.urdf +
+                          ", or <joint>.vel / <joint>.acc)" +
+                          (mapped == o.joint_columns.end() ? std::string() : " (--joint-column " + h + "=" + q + ")"));
+        }
+        if (col->kind == Column::coordinate ? col->index % 3 == 0 : col->index < 7) seen_q[col->joint * 9 + (col->kind == Column::coordinate ? col->index / 3 : col->index)] = true;
+        cols.push_back(*col);
     }
-    for (std::size_t j = 0; j < robot.joint_count(); ++j)
-        if (!seen_q[j])
-            throw FkError(o.joints + ":1: no column for joint '" + robot.joint_names()[j] + "' (its position)");
-
+    for (std::size_t j = 0; j < robot.joint_count(); ++j) {
+        const tframe::JointKind& kind = tframe::joint_kind(robot.joint_type(j));
+        const std::string& name = robot.joint_names()[j];
+        if (kind.type == tframe::JointType::floating) {
+            for (std::size_t c = 0; c < 7; ++c)
+                if (!seen_q[j * 9 + c])
+                    throw FkError(o.joints + ":1: no column '" + name + "." + kSuffix[c] + "' for floating joint '" +
+                                  name + "' (its pose: " + name + ".px … " + name + ".qz)");
+        } else {
+            for (std::size_t k = 0; k < kind.positions; ++k)
+                if (!seen_q[j * 9 + k]) {
+                    const bool reserved = name == "t" || (name.size() > 4 && (name.compare(name.size() - 4, 4, ".vel") == 0 ||
+                                                                              name.compare(name.size() - 4, 4, ".acc") == 0));
+                    throw FkError(o.joints + ":1: no column for joint '" + name + "'" +
+                                  (kind.positions == 1 ? std::string(" (its position)")
+                                                       : " ('" + name + "." + std::string(kind.coordinates[k]) + "')") +
+                                  (reserved ? ": a column 't' is the time and names ending in .vel or .acc are rates; "
+                                              "name its column with --joint-column COLUMN=" + name
+                                            : std::string()));
+                }
+        }
+    }
     // Rows per chunk: --chunk, else up to 8192 whose joint states and results fit 32 MiB
     // (a robot of thousands of joints takes fewer rows, not gigabytes).
     constexpr std::size_t kChunkRows = 8192, kChunkBytes = std::size_t(32) << 20;
-    const std::size_t row_bytes = (3 * robot.joint_count() + 21 * frames.size()) * sizeof(T);
+    std::size_t state_arrays = 0;
+    for (std::size_t j = 0; j < robot.joint_count(); ++j) state_arrays += tframe::joint_state_arrays(robot.joint_type(j));
+    const std::size_t row_bytes = (state_arrays + 21 * frames.size()) * sizeof(T);
     const std::size_t chunk =
         o.chunk.value_or(std::clamp<std::size_t>(kChunkBytes / std::max<std::size_t>(row_bytes, 1), 1, kChunkRows));
 
@@ -186,9 +260,6 @@ int run_fk(const FkOptions& o) {
     {
         std::string header;
         if (has_t) header += "t";
-        static constexpr const char* kSuffix[19] = {"px", "py", "pz", "qw",     "qx",     "qy",    "qz",
-                                                    "vx", "vy", "vz", "wx",     "wy",     "wz",    "ax",
-                                                    "ay", "az", "alphax", "alphay", "alphaz"};
         for (const std::string& f : o.frames)
             for (const char* s : kSuffix) header += (header.empty() ? "" : ",") + f + "." + s;
         sink.write(header + "\n");
@@ -200,6 +271,7 @@ int run_fk(const FkOptions& o) {
     std::vector<std::string> times;
     std::vector<std::size_t> row_lines;  // the line of each row of the chunk
     std::optional<tframe::JointStates<T>> states;
+    std::vector<double> frame_values(19 * robot.joint_count(), 0.0);
     std::string text;
     bool done = false;
     while (!done) {
@@ -207,10 +279,10 @@ int run_fk(const FkOptions& o) {
         std::size_t rows = 0;
         if (!states || states->samples() != chunk) states.emplace(robot, chunk);
         tframe::JointStates<T>& s = *states;
-        for (std::size_t j = 0; j < robot.joint_count(); ++j) {
-            std::fill(s.qd(j).begin(), s.qd(j).end(), T(0));
-            std::fill(s.qdd(j).begin(), s.qdd(j).end(), T(0));
-        }
+        for (std::size_t j = 0; j < robot.joint_count(); ++j)
+            if (robot.joint_type(j) != tframe::JointType::floating)  // (a floating joint's frame: set per row)
+                for (std::size_t k = 0; k < tframe::joint_state_arrays(robot.joint_type(j)); ++k)
+                    std::fill_n(s.array(j, k), s.samples(), T(0));
         times.clear();
         row_lines.clear();
         while (rows < chunk) {
@@ -237,10 +309,25 @@ int run_fk(const FkOptions& o) {
                                        : tframe::detail::number_problem(read)));
                 switch (cols[c].kind) {
                     case Column::time: times.emplace_back(f); break;
-                    case Column::q: s.q(cols[c].joint)[rows] = T(v); break;
-                    case Column::qd: s.qd(cols[c].joint)[rows] = T(v); break;
-                    case Column::qdd: s.qdd(cols[c].joint)[rows] = T(v); break;
+                    case Column::coordinate: s.array(cols[c].joint, cols[c].index)[rows] = T(v); break;
+                    case Column::frame: frame_values[cols[c].joint * 19 + cols[c].index] = v; break;
                 }
+            }
+            // Floating joints: the frame of the row's 19 values (ω, α in the parent's axes,
+            // as fk writes them; absent ones zero).
+            for (std::size_t j = 0; j < robot.joint_count(); ++j) {
+                if (robot.joint_type(j) != tframe::JointType::floating) continue;
+                const double* x = &frame_values[j * 19];
+                const auto vec = [&](std::size_t k) { return tframe::Vec3<double>(x[k], x[k + 1], x[k + 2]); };
+                const tframe::Quat<double> q(x[3], x[4], x[5], x[6]);
+                if (!(q.norm() > 0))
+                    throw FkError(o.joints + ":" + std::to_string(line_no) + ": the quaternion of floating joint '" +
+                                  robot.joint_names()[j] + "' is zero");
+                const tframe::Quat<double> u = q.normalized();
+                const tframe::MovingFrame<double> fr(vec(0), u, vec(7), u.conjugate() * vec(10), vec(13),
+                                                     u.conjugate() * vec(16));
+                s.frame(j).set(rows, fr.template cast<T>());
+                std::fill_n(&frame_values[j * 19], 19, 0.0);
             }
             row_lines.push_back(line_no);
             ++rows;
@@ -248,11 +335,9 @@ int run_fk(const FkOptions& o) {
         if (rows == 0) break;
         if (rows < s.samples()) {  // the last chunk: states of its own size
             tframe::JointStates<T> last(robot, rows);
-            for (std::size_t j = 0; j < robot.joint_count(); ++j) {
-                std::copy_n(s.q(j).begin(), rows, last.q(j).begin());
-                std::copy_n(s.qd(j).begin(), rows, last.qd(j).begin());
-                std::copy_n(s.qdd(j).begin(), rows, last.qdd(j).begin());
-            }
+            for (std::size_t j = 0; j < robot.joint_count(); ++j)
+                for (std::size_t k = 0; k < tframe::joint_state_arrays(robot.joint_type(j)); ++k)
+                    std::copy_n(s.array(j, k), rows, last.array(j, k));
             states.emplace(std::move(last));
         }
         robot.forward(*states, frames, base, ptrs);
@@ -293,7 +378,7 @@ int run_fk(const FkOptions& o) {
 
 const char* const tframe::cli::kFkUsage =
     "  tframe fk ROBOT.urdf --joints TRAJ.csv --frames F1,F2,... [--base LINK] [--float] [--out OUT.csv]\n"
-    "         [--threads N] [--chunk ROWS] [--quiet]\n";
+    "         [--threads N] [--chunk ROWS] [--joint-column COLUMN=JOINT ...] [--quiet]\n";
 
 /// `tframe fk …` (argv[1] is "fk"); returns the exit code.
 int tframe::cli::fk_command(int argc, char** argv) {

@@ -38,16 +38,6 @@
 
 namespace tframe {
 
-std::string_view joint_type_name(JointType type) {
-    switch (type) {
-        case JointType::revolute: return "revolute";
-        case JointType::continuous: return "continuous";
-        case JointType::prismatic: return "prismatic";
-        case JointType::fixed: return "fixed";
-    }
-    return "unknown";
-}
-
 namespace detail {
 std::size_t JointIndex::index(std::string_view name) const {
     for (std::size_t j = 0; j < names.size(); ++j)
@@ -56,15 +46,43 @@ std::size_t JointIndex::index(std::string_view name) const {
     if (std::find(mimics.begin(), mimics.end(), name) != mimics.end())
         throw RobotError(where + "joint '" + std::string(name) +
                          "' is a mimic joint: its value follows its master's, it has no column of its own");
+    if (std::find(fixed.begin(), fixed.end(), name) != fixed.end())
+        throw RobotError(where + "joint '" + std::string(name) + "' is fixed: it has no column");
     throw RobotError(where + "no moving joint '" + std::string(name) + "' in the robot");
 }
 }  // namespace detail
 
 template <class T>
-void JointStates<T>::check(std::size_t j) const {
+void JointStates<T>::fail(std::size_t j, std::size_t k, bool by_coordinate) const {
+    (void)by_coordinate;  // (check() tells the cases apart; the messages say what the joint has)
     if (j >= joint_count())
         throw std::out_of_range("tframe::JointStates: joint index " + std::to_string(j) + " out of range for " +
                                 std::to_string(joint_count()) + " joints");
+    const JointKind& kind = joint_kind(index_->types[j]);
+    const std::string where = index_->source.empty() ? std::string() : index_->source + ": ";
+    const std::string name = "joint '" + index_->names[j] + "'";
+    if (kind.type == JointType::floating)
+        throw RobotError(where + name + " is floating: its state is a moving frame, JointStates::frame(\"" +
+                         index_->names[j] + "\")");
+    if (k >= kind.positions)
+        throw RobotError(where + name + " (" + std::string(kind.name) + ") has " + std::to_string(kind.positions) +
+                         " coordinate" + (kind.positions == 1 ? "" : "s") + ", not " + std::to_string(k + 1));
+    throw RobotError(where + name + " is " + std::string(kind.name) + ": it has " + std::to_string(kind.positions) +
+                     " coordinates (x, y, theta): q(joint, k) with k = 0, 1, 2");
+}
+
+template <class T>
+std::array<T*, 21> JointStates<T>::frame_arrays(std::size_t j) {
+    if (j >= joint_count())
+        throw std::out_of_range("tframe::JointStates: joint index " + std::to_string(j) + " out of range for " +
+                                std::to_string(joint_count()) + " joints");
+    if (index_->types[j] != JointType::floating)
+        throw RobotError((index_->source.empty() ? std::string() : index_->source + ": ") + "joint '" +
+                         index_->names[j] + "' is " + std::string(joint_type_name(index_->types[j])) +
+                         ": only a floating joint's state is a frame");
+    std::array<T*, 21> a;
+    for (std::size_t k = 0; k < 21; ++k) a[k] = array(j, k);
+    return a;
 }
 
 namespace {
@@ -124,6 +142,36 @@ Scratch<T>& scratch() {
     return s;
 }
 
+/// A step's joint (src/robot/sweep.hpp, SweepStep or JacobianStep) from its edge: the
+/// constants of detail/joint_motion.hpp and the arrays of its state in s.
+template <class Step, class Edge, class T>
+void fill_step(Step& st, const Edge& e, const JointStates<T>& s) {
+    for (int c = 0; c < 3; ++c) st.r[c] = e.origin.pos()[c];
+    const Quat<T>& qo = e.origin.rot();
+    st.qo[0] = qo.w(), st.qo[1] = qo.x(), st.qo[2] = qo.y(), st.qo[3] = qo.z();
+    if (!e.moving) return;
+    st.kind = e.type;
+    const Quat<T> qn = qo * Quat<T>(T(0), e.axis.x(), e.axis.y(), e.axis.z());
+    st.qn[0] = qn.w(), st.qn[1] = qn.x(), st.qn[2] = qn.y(), st.qn[3] = qn.z();
+    const Eigen::Matrix<T, 3, 3> Ro = qo.toRotationMatrix();
+    const Vec3<T> u = Ro * e.u, v = Ro * e.v;
+    for (int c = 0; c < 3; ++c) st.n[c] = e.axis_parent[c], st.u[c] = u[c], st.v[c] = v[c];
+    st.mult = e.multiplier, st.off = e.offset;
+    const auto col = std::size_t(e.column);
+    if (e.type == JointType::floating) {
+        st.origin_identity = is_identity(e.origin.template cast<double>());
+        for (std::size_t k = 0; k < 21; ++k) st.frame[k] = s.array(col, k);
+    } else {
+        for (std::size_t k = 0; k < 3 * joint_kind(e.type).positions; ++k) st.c[k] = s.array(col, k);
+    }
+    if (e.has_tip) {
+        st.has_tip = true;
+        for (int c = 0; c < 3; ++c) st.tip_r[c] = e.tip.pos()[c];
+        st.tip_q[0] = e.tip.rot().w(), st.tip_q[1] = e.tip.rot().x(), st.tip_q[2] = e.tip.rot().y(),
+        st.tip_q[3] = e.tip.rot().z();
+    }
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------
@@ -171,16 +219,28 @@ Robot<T>::Robot(const RobotDescription& d) : description_(d) {
         e.joint = j.name;
         e.type = j.type;
         e.moving = j.type != JointType::fixed;
+        if (static_cast<std::size_t>(j.type) >= std::size(kJointKinds)) throw fail("joint '" + j.name + "' has an unknown type");
+        if ((j.type == JointType::floating || j.type == JointType::planar) && !j.mimic.empty())
+            throw fail(std::string(joint_type_name(j.type)) + " joint '" + j.name + "' cannot mimic '" + j.mimic +
+                       "' (a mimic follows one coordinate)");
         if (e.moving) {
-            const double s = j.axis.allFinite() ? j.axis.cwiseAbs().maxCoeff() : 0.0;
+            const Vec3<double> given = j.type == JointType::floating ? Vec3<double>::UnitZ() : j.axis;
+            const double s = given.allFinite() ? given.cwiseAbs().maxCoeff() : 0.0;
             if (!(s > 0))
                 throw fail("joint '" + j.name + "': its axis (" + std::to_string(j.axis.x()) + ", " +
                            std::to_string(j.axis.y()) + ", " + std::to_string(j.axis.z()) +
                            ") is zero or not finite");
-            const Vec3<double> u = j.axis / s;
+            const Vec3<double> u = given / s;
             const Vec3<double> n = u / u.norm();
             e.axis = n.template cast<T>();
             e.axis_parent = (j.origin.rotmat() * n).template cast<T>();
+            // A planar joint's plane: the joint frame's x and y turned by the shortest
+            // rotation that takes z to the normal n (about x by π when n = −z).
+            const Eigen::Matrix3d Rn =
+                n.z() < -1 + 1e-12 ? Eigen::Matrix3d(Eigen::AngleAxisd(std::numbers::pi, Vec3<double>::UnitX()))
+                                   : Eigen::Matrix3d(Eigen::Quaterniond::FromTwoVectors(Vec3<double>::UnitZ(), n));
+            e.u = (Rn * Vec3<double>::UnitX()).template cast<T>();
+            e.v = (Rn * Vec3<double>::UnitY()).template cast<T>();
             e.origin = j.origin.template cast<T>();
             e.has_tip = !is_identity(j.tip);
             e.tip = j.tip.template cast<T>();
@@ -219,10 +279,11 @@ Robot<T>::Robot(const RobotDescription& d) : description_(d) {
         if (n != root_) {
             depth_[n] = depth_[*tree_.parent(n)] + 1;
             const JointDescription& j = d.joints[joint_of.at(edges_[n].joint)];
+            if (!edges_[n].moving) index->fixed.push_back(j.name);
             if (edges_[n].moving && j.mimic.empty()) {
                 edges_[n].column = std::ptrdiff_t(index->names.size());
                 column_of.emplace(j.name, index->names.size());
-                index->names.push_back(j.name);
+                index->add(j.name, j.type);
             }
         }
         for (auto it = children[n].rbegin(); it != children[n].rend(); ++it) stack.push_back(*it);
@@ -233,6 +294,7 @@ Robot<T>::Robot(const RobotDescription& d) : description_(d) {
         const JointDescription* j = &d.joints[joint_of.at(edges_[n].joint)];
         if (j->mimic.empty()) continue;
         index->mimics.push_back(j->name);
+        index->masters.push_back(j->mimic);
         double mult = 1, off = 0;
         std::unordered_set<std::string> seen{j->name};
         while (!j->mimic.empty()) {
@@ -244,8 +306,10 @@ Robot<T>::Robot(const RobotDescription& d) : description_(d) {
             off = mult * j->offset + off;  // θ = mult·(m_j θ_master + o_j) + off
             mult = mult * j->multiplier;
             j = &d.joints[m->second];
-            if (j->type == JointType::fixed)
-                throw fail("mimic joint '" + edges_[n].joint + "' follows fixed joint '" + j->name + "'");
+            if (joint_kind(j->type).positions != 1)
+                throw fail("mimic joint '" + edges_[n].joint + "' follows " + std::string(joint_type_name(j->type)) +
+                           " joint '" + j->name + "'" +
+                           (j->type == JointType::fixed ? "" : " (a mimic follows a joint of one coordinate)"));
             if (!seen.insert(j->name).second)
                 throw fail("mimic joint '" + edges_[n].joint + "': its masters form a cycle through '" + j->name + "'");
         }
@@ -272,6 +336,9 @@ Robot<T> Robot<T>::from_dh(std::span<const DhRow> rows, DhConvention convention,
         if (!(std::isfinite(r.a) && std::isfinite(r.alpha) && std::isfinite(r.d) && std::isfinite(r.theta)))
             throw RobotError(name + ": " + at + " is not finite");
         if (r.type == JointType::continuous) throw RobotError(name + ": " + at + ": use revolute for DH rows");
+        if (joint_kind(r.type).velocities > 1)
+            throw RobotError(name + ": " + at + ": a DH row is revolute, prismatic or fixed, not " +
+                             std::string(joint_type_name(r.type)));
         JointDescription j;
         j.name = "joint" + std::to_string(i + 1);
         j.type = r.type;
@@ -299,6 +366,14 @@ std::vector<std::string> Robot<T>::frame_names() const {
     out.reserve(tree_.size());
     for (FrameId n = 0; n < tree_.size(); ++n) out.push_back(tree_.name(n));
     return out;
+}
+
+template <class T>
+std::optional<typename Robot<T>::NoColumn> Robot<T>::without_column(std::string_view joint) const {
+    for (std::size_t k = 0; k < index_->mimics.size(); ++k)
+        if (index_->mimics[k] == joint) return NoColumn{false, index_->masters[k]};
+    if (std::find(index_->fixed.begin(), index_->fixed.end(), joint) != index_->fixed.end()) return NoColumn{true, {}};
+    return std::nullopt;
 }
 
 template <class T>
@@ -519,22 +594,7 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
         const Edge& e = edges_[node.id];
         Step& st = steps[k];
         st.base = node.base, st.save = node.save, st.pin = node.pin;
-        for (int c = 0; c < 3; ++c) st.r[c] = e.origin.pos()[c];
-        st.qo[0] = e.origin.rot().w(), st.qo[1] = e.origin.rot().x(), st.qo[2] = e.origin.rot().y(),
-        st.qo[3] = e.origin.rot().z();
-        if (e.moving) {
-            st.kind = e.type == JointType::prismatic ? Step::Kind::prismatic : Step::Kind::revolute;
-            for (int c = 0; c < 3; ++c) st.axis[c] = e.axis[c], st.axis_parent[c] = e.axis_parent[c];
-            st.mult = e.multiplier, st.off = e.offset;
-            const auto col = std::size_t(e.column);
-            st.q = s.q(col).data(), st.qd = s.qd(col).data(), st.qdd = s.qdd(col).data();
-            if (e.has_tip) {
-                st.has_tip = true;
-                for (int c = 0; c < 3; ++c) st.tip_r[c] = e.tip.pos()[c];
-                st.tip_q[0] = e.tip.rot().w(), st.tip_q[1] = e.tip.rot().x(), st.tip_q[2] = e.tip.rot().y(),
-                st.tip_q[3] = e.tip.rot().z();
-            }
-        }
+        fill_step(st, e, s);
         if (node.out >= 0)
             for (std::size_t c = 0; c < 21; ++c) st.out[c] = out[std::size_t(node.out)]->component(c);
     }
@@ -715,7 +775,7 @@ void Robot<T>::jacobian(const JointStates<T>& s, std::string_view frame, std::st
     check_states(s);
     const FrameId f = frame_id(frame);
     const FrameId b = base.empty() ? root_ : frame_id(base);
-    const std::size_t m = s.samples(), nj = joint_count();
+    const std::size_t m = s.samples(), nj = dof();
     if (out.samples() != m || out.columns() != nj) out.resize(m, nj);
     // The lowest common ancestor: the joints above it move f and b alike (no column).
     FrameId top = f;
@@ -753,32 +813,31 @@ void Robot<T>::jacobian(const JointStates<T>& s, std::string_view frame, std::st
             Step st;
             st.base = k + 1 == buf.ids.size() ? Step::kTop : Step::kPrevious;
             st.ends = k == 0 ? ends : Step::Ends::none;
-            for (int c = 0; c < 3; ++c) st.r[c] = e.origin.pos()[c];
-            const Quat<T>& qo = e.origin.rot();
-            st.qo[0] = qo.w(), st.qo[1] = qo.x(), st.qo[2] = qo.y(), st.qo[3] = qo.z();
+            fill_step(st, e, s);
             if (e.moving) {
-                st.kind = e.type == JointType::prismatic ? Step::Kind::prismatic : Step::Kind::revolute;
-                const Quat<T> qn = qo * Quat<T>(T(0), e.axis.x(), e.axis.y(), e.axis.z());
-                st.qn[0] = qn.w(), st.qn[1] = qn.x(), st.qn[2] = qn.y(), st.qn[3] = qn.z();
-                for (int c = 0; c < 3; ++c) st.axis_parent[c] = e.axis_parent[c];
-                st.mult = e.multiplier, st.off = e.offset;
-                const auto col = std::size_t(e.column);
-                st.q = s.q(col).data();
-                if (e.has_tip) {
-                    st.has_tip = true;
-                    for (int c = 0; c < 3; ++c) st.tip_r[c] = e.tip.pos()[c];
-                    st.tip_q[0] = e.tip.rot().w(), st.tip_q[1] = e.tip.rot().x(), st.tip_q[2] = e.tip.rot().y(),
-                    st.tip_q[3] = e.tip.rot().z();
-                }
+                // One column per velocity coordinate (joint_kind.hpp), its axis in the
+                // joint's parent's axes.
                 st.slot = slots++;
-                Column c;
-                c.slot = st.slot;
-                c.prismatic = st.kind == Step::Kind::prismatic;
-                c.w = sign * e.multiplier;
-                c.add = buf.touched[col] != 0;
-                buf.touched[col] = 1;
-                for (std::size_t r = 0; r < 6; ++r) c.out[r] = out.entry(r, col).data();
-                buf.columns.push_back(c);
+                const JointKind& kind = joint_kind(e.type);
+                const std::size_t first = index_->first_velocity[std::size_t(e.column)];
+                const Eigen::Matrix<T, 3, 3> Ro = e.origin.rot().toRotationMatrix();
+                for (std::size_t v = 0; v < kind.velocities; ++v) {
+                    Column c;
+                    c.slot = st.slot;
+                    c.rotation = kind.columns[v].rotation;
+                    c.w = sign * e.multiplier;
+                    const char a = kind.columns[v].axis;
+                    const Vec3<T> axis = a == 'n' ? e.axis_parent
+                                         : a == 'u' ? Vec3<T>(Ro * e.u)
+                                         : a == 'v' ? Vec3<T>(Ro * e.v)
+                                                    : Vec3<T>(Ro.col(a - 'x'));
+                    for (int r = 0; r < 3; ++r) c.axis[r] = axis[r];
+                    const std::size_t col = first + v;
+                    c.add = buf.touched[col] != 0;
+                    buf.touched[col] = 1;
+                    for (std::size_t r = 0; r < 6; ++r) c.out[r] = out.entry(r, col).data();
+                    buf.columns.push_back(c);
+                }
             }
             buf.steps.push_back(st);
         }
@@ -795,7 +854,7 @@ void Robot<T>::jacobian(const JointStates<T>& s, std::string_view frame, std::st
     rq.to_base = b != top;
     const detail::JacobianFn<T> kernel = detail::jacobian_for<T>(active_isa());
     const std::size_t blocks = std::max<std::size_t>(1, m / kBlock);
-    const std::size_t work_size = 6 * std::size_t(slots) * (64 / sizeof(T));
+    const std::size_t work_size = 12 * std::size_t(slots) * (64 / sizeof(T));
     const auto run_block = [&](std::size_t k) {
         // The kernel's scratch: 6 registers per joint, this thread's (64-byte aligned).
         thread_local std::vector<T> work;

@@ -23,36 +23,41 @@
 #include <cstddef>
 
 #include "tframe/isa.hpp"
+#include "tframe/joint_kind.hpp"
 
 namespace tframe::detail {
 
 template <class T>
 struct SweepStep {
-    enum class Kind : unsigned char { fixed, revolute, prismatic };
     /// Where B comes from: the previous step's X, the identity (the step is a link of
     /// the top), or slot `base` (>= 0) saved by an earlier step.
     /// Or kOutput: the parent's output arrays `in` (q̇, q̈ form), just written.
     static constexpr int kPrevious = -1, kTop = -2, kOutput = -3;
 
-    Kind kind = Kind::fixed;
+    JointType kind = JointType::fixed;
     int base = kTop;
     int save = -1;        ///< the slot X is saved into for a later step, or -1
     bool has_tip = false;
-    /// The joint's origin (fixed: the frame): r, q_o (w, x, y, z).
+    /// A floating joint whose origin is the identity: J = F.
+    bool origin_identity = false;
+    /// The joint's constants (detail/joint_motion.hpp, JointConstants): its origin r, q_o
+    /// (w, x, y, z; fixed: the frame), qn = q_o ⊗ (0, n), and R_o n, R_o u, R_o v.
     T r[3] = {};
     T qo[4] = {1, 0, 0, 0};
-    /// Unit axis n in the joint frame and R_o n in the parent's axes.
-    T axis[3] = {0, 0, 1};
-    T axis_parent[3] = {0, 0, 1};
-    /// θ = mult·q + off, θ̇ = mult·q̇, θ̈ = mult·q̈ (a mimic joint reads its master's columns).
+    T qn[4] = {};
+    T n[3] = {0, 0, 1};
+    T u[3] = {1, 0, 0};
+    T v[3] = {0, 1, 0};
+    /// A coordinate θ = mult·c + off, θ̇ = mult·ċ, θ̈ = mult·c̈ (a mimic joint reads its
+    /// master's arrays; mult = 1, off = 0 otherwise).
     T mult = 1, off = 0;
     /// The fixed frame after the joint: X = tip >> J >> B.
     T tip_r[3] = {};
     T tip_q[4] = {1, 0, 0, 0};
-    /// The joint's columns (sample i at q[i]).
-    const T* q = nullptr;
-    const T* qd = nullptr;
-    const T* qdd = nullptr;
+    /// The coordinates' arrays (sample i at c[3k + d][i], d-th derivative of coordinate k),
+    /// or a floating joint's state F in the moving-frame layout (frame[k][i]).
+    const T* c[9] = {};
+    const T* frame[21] = {};
     /// The 21 arrays X is written to in q̇, q̈ form (sample i at out[k][i]), or none.
     T* out[21] = {};
     /// The parent's output arrays, for base == kOutput.
@@ -91,44 +96,50 @@ SweepFn<T> sweep_kernel();
 ///   p_k = r_B + R_B r_o (the joint frame's origin, on the axis), a_k = R_B R_o n.
 template <class T>
 struct JacobianStep {
-    using Kind = typename SweepStep<T>::Kind;
     static constexpr int kPrevious = -1, kTop = -2;
     /// After this step X is the frame f (its origin p_f) or the base b (its rotation R_b).
     enum class Ends : unsigned char { none, frame, base };
-    Kind kind = Kind::fixed;
+    JointType kind = JointType::fixed;
     int base = kTop;
     Ends ends = Ends::none;
     bool has_tip = false;
-    int slot = -1;  ///< where p_k, a_k are kept (moving steps), or -1
+    bool origin_identity = false;
+    int slot = -1;  ///< where p_k, R_B are kept (moving steps), or -1
+    /// As SweepStep's: the joint's constants, the coordinates' (position) arrays c[3k], or
+    /// a floating joint's state (frame[layout::pos …], frame[layout::rot …]).
     T r[3] = {};
     T qo[4] = {1, 0, 0, 0};
-    /// q_o ⊗ (0, n): the revolute joint's rotation q_o ⊗ (cos θ/2, sin θ/2 n) is
-    /// cos θ/2 · q_o + sin θ/2 · qn.
     T qn[4] = {};
-    T axis_parent[3] = {0, 0, 1};
+    T n[3] = {0, 0, 1};
+    T u[3] = {1, 0, 0};
+    T v[3] = {0, 1, 0};
     T mult = 1, off = 0;
     T tip_r[3] = {};
     T tip_q[4] = {1, 0, 0, 0};
-    const T* q = nullptr;
+    const T* c[9] = {};
+    const T* frame[21] = {};
 };
 
-/// One contribution to a column of the Jacobian: the joint of `slot` moves the frame f
-/// relative to the base b by w·(a_k × (p_f − p_k), a_k) (revolute) or w·(a_k, 0)
-/// (prismatic), rotated into b's axes (R_bᵀ), w = ±multiplier (− on b's side).
-/// `add`: added to what an earlier contribution wrote into the column (a mimic and its
-/// master on the path), else stored.
+/// One contribution to a column of the Jacobian: the velocity coordinate moves the frame
+/// f relative to the base b by w·(a × (p_f − p_k), a) (a rotation) or w·(a, 0) (a
+/// translation), a = R_B axis (axis in the joint's parent's axes, R_B and p_k of the
+/// step's slot: the parent in top coordinates and the moved joint frame's origin),
+/// rotated into b's axes (R_bᵀ), w = ±multiplier (− on b's side). `add`: added to what an
+/// earlier contribution wrote into the column (a mimic and its master on the path),
+/// else stored.
 template <class T>
 struct JacobianColumn {
     int slot = 0;
-    bool prismatic = false;
+    bool rotation = true;
     bool add = false;
     T w = 1;
+    T axis[3] = {0, 0, 1};
     T* out[6] = {};  ///< rows (linear x, y, z, angular x, y, z), sample i at out[r][i]
 };
 
 /// The Jacobian of src/robot/robot.cpp for samples [begin, begin + n): steps[0, count),
 /// then columns[0, n_cols). to_base: the base is not the top (rotate by R_bᵀ); at_top:
-/// the frame is the top (p_f = 0). work: 6 · slots · 64 / sizeof(T) values.
+/// the frame is the top (p_f = 0). work: 12 · slots · 64 / sizeof(T) values.
 template <class T>
 struct JacobianRequest {
     const JacobianStep<T>* steps = nullptr;

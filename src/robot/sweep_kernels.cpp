@@ -22,6 +22,7 @@
 #include "src/robot/sweep.hpp"
 #include "src/state_io.hpp"
 #include "tframe/detail/batch_kernels.hpp"
+#include "tframe/detail/joint_motion.hpp"
 #include "tframe/detail/kinematics.hpp"
 
 namespace tframe::detail {
@@ -64,27 +65,57 @@ struct Sweep {
         return {{vec(r), {z, z, z}, {z, z, z}}, {quat(q), {z, z, z}, {z, z, z}}};
     }
 
+    /// The step's constants in lanes (detail/joint_motion.hpp).
+    template <class Step>
+    TFRAME_DETAIL_FORCE_INLINE static JointConstants<S> constants(const Step& st) {
+        return {vec(st.r), quat(st.qo), quat(st.qn), vec(st.n), vec(st.u), vec(st.v)};
+    }
+
+    /// The coordinates of a step at p + i (the positions only, without `rates`), θ's sine
+    /// and cosine of half: what joint_motion takes.
+    template <class Step, class IO>
+    TFRAME_DETAIL_FORCE_INLINE static void coordinates(const Step& st, std::size_t i, const IO& io, bool rates,
+                                                       S* c, S& sh, S& ch) {
+        // Constant trip counts per kind, so that c stays in registers.
+        const S mult(st.mult);
+        const auto take = [&](std::size_t n) {
+            for (std::size_t k = 0; k < n; ++k) c[k] = rates || k % 3 == 0 ? mult * io.load(st.c[k] + i) : S(T(0));
+        };
+        if (st.kind == JointType::planar) {
+            take(9);
+            L::sincos(S(T(0.5)) * c[6], sh, ch);
+        } else {
+            take(3);
+            c[0] = c[0] + S(st.off);
+            if (st.kind != JointType::prismatic) L::sincos(S(T(0.5)) * c[0], sh, ch);
+        }
+    }
+
     /// The step's own frame L for the samples at p + i: the joint's J relative to its
-    /// parent in rates form (the parent's axes; R_o n = R n, since the rotation about n
-    /// keeps n):
-    ///   revolute   J = {r_o, q_o ⊗ (cos θ/2, sin θ/2 n), 0, ω = θ̇ R_o n, 0, α = θ̈ R_o n}
-    ///   prismatic  J = {r_o + θ R_o n, q_o, θ̇ R_o n, 0, θ̈ R_o n, 0}
-    /// (ω = θ̇ n and α = θ̈ n in the joint frame, as the scalar constructors take them).
+    /// parent in rates form (detail/joint_motion.hpp), or a fixed frame.
+    /// The joints of one coordinate inline with the kind a constant (the formula's switch
+    /// folds and c stays in registers); planar and floating joints out of line, so that
+    /// their code does not crowd the registers of the common case (inline, all kinds in
+    /// one body: the UR5's tool frame 1.5× slower).
     template <class IO>
     TFRAME_DETAIL_FORCE_INLINE static MovingRates<S> local(const Step& st, std::size_t i, const IO& io) {
-        if (st.kind == Step::Kind::fixed) return fixed(st.r, st.qo);
+        if (st.kind == JointType::fixed) return fixed(st.r, st.qo);
+        if (st.kind == JointType::planar || st.kind == JointType::floating) return local_multi(st, i, io);
         const S mult(st.mult);
-        const S th = mult * io.load(st.q + i) + S(st.off), thd = mult * io.load(st.qd + i),
-                thdd = mult * io.load(st.qdd + i);
-        const V3<S> np = vec(st.axis_parent);
-        const S z(T(0));
-        if (st.kind == Step::Kind::prismatic)
-            return {{vec(st.r) + th * np, thd * np, thdd * np}, {quat(st.qo), {z, z, z}, {z, z, z}}};
-        S s, c;
-        L::sincos(S(T(0.5)) * th, s, c);
-        const V3<S> n = vec(st.axis);
-        return {{vec(st.r), {z, z, z}, {z, z, z}},
-                {qmul(quat(st.qo), Q4<S>{c, s * n.x, s * n.y, s * n.z}), thd * np, thdd * np}};
+        const S c[3] = {mult * io.load(st.c[0] + i) + S(st.off), mult * io.load(st.c[1] + i),
+                        mult * io.load(st.c[2] + i)};
+        if (st.kind == JointType::prismatic) return joint_motion(JointType::prismatic, constants(st), c, c[0], c[0]);
+        S sh, ch;
+        L::sincos(S(T(0.5)) * c[0], sh, ch);
+        return joint_motion(JointType::revolute, constants(st), c, sh, ch);
+    }
+    template <class IO>
+    __attribute__((noinline)) static MovingRates<S> local_multi(const Step& st, std::size_t i, const IO& io) {
+        if (st.kind == JointType::floating)
+            return floating_motion(constants(st), rates(read(st.frame, i, io)), st.origin_identity);
+        S c[9], sh, ch;
+        coordinates(st, i, io, true, c, sh, ch);
+        return joint_motion(JointType::planar, constants(st), c, sh, ch);
     }
 
     /// A slot holds 19 arrays (kSweepSlotStride apart) of a chunk: X in rates form at chunk
@@ -176,10 +207,30 @@ struct Sweep {
     // kept in the scratch (L1: 6 registers per joint), then every column is written.
 
     TFRAME_DETAIL_FORCE_INLINE static void keep(T* work, int slot, std::size_t c, const S& v) {
-        L::store(work + (6 * std::size_t(slot) + c) * W, v);
+        L::store(work + (12 * std::size_t(slot) + c) * W, v);
     }
     TFRAME_DETAIL_FORCE_INLINE static S kept(const T* work, int slot, std::size_t c) {
-        return L::load(work + (6 * std::size_t(slot) + c) * W);
+        return L::load(work + (12 * std::size_t(slot) + c) * W);
+    }
+
+    /// The pose of a step's J (detail/joint_motion.hpp without the rates).
+    template <class IO>
+    TFRAME_DETAIL_FORCE_INLINE static Pose<S> local_pose(const JacobianStep<T>& st, std::size_t i, const IO& io) {
+        if (st.kind == JointType::fixed) return {vec(st.r), quat(st.qo)};
+        if (st.kind == JointType::floating) {
+            const auto g = [&](std::size_t k) { return io.load(st.frame[k] + i); };
+            const Pose<S> F{{g(layout::pos), g(layout::pos + 1), g(layout::pos + 2)},
+                            {g(layout::rot), g(layout::rot + 1), g(layout::rot + 2), g(layout::rot + 3)}};
+            return st.origin_identity ? F : compose(F, Pose<S>{vec(st.r), quat(st.qo)}, rotmat(quat(st.qo)));
+        }
+        S c[9], sh, ch;
+        coordinates(st, i, io, false, c, sh, ch);
+        const JointConstants<S> g = constants(st);
+        switch (st.kind) {
+            case JointType::prismatic: return {g.r + c[0] * g.n, g.q};
+            case JointType::planar: return {g.r + c[0] * g.u + c[3] * g.v, joint_rotation(g, sh, ch)};
+            default: return {g.r, joint_rotation(g, sh, ch)};
+        }
     }
 
     template <class IO>
@@ -189,35 +240,24 @@ struct Sweep {
         const S z(T(0)), one(T(1));
         Pose<S> x{{z, z, z}, {one, z, z, z}};
         V3<S> pf{z, z, z};
-        M3<S> Rb{{{one, z, z}, {z, one, z}, {z, z, one}}};
+        const M3<S> I{{{one, z, z}, {z, one, z}, {z, z, one}}};
+        M3<S> Rb = I;
         for (std::size_t k = 0; k < rq.count; ++k) {
             const JStep& st = rq.steps[k];
-            Pose<S> l{vec(st.r), quat(st.qo)};
-            const bool moving = st.kind != JStep::Kind::fixed;
-            if (moving) {
-                const S th = S(st.mult) * io.load(st.q + i) + S(st.off);
-                if (st.kind == JStep::Kind::prismatic) {
-                    l.r = l.r + th * vec(st.axis_parent);
-                } else {
-                    S sn, c;
-                    L::sincos(S(T(0.5)) * th, sn, c);
-                    l.q = c * l.q + sn * quat(st.qn);
-                }
-            }
-            V3<S> pk = vec(st.r), ak = vec(st.axis_parent);
+            const Pose<S> l = local_pose(st, i, io);
+            const bool moving = st.kind != JointType::fixed;
+            M3<S> R = I;
             if (st.base == JStep::kTop) {
                 x = l;
             } else {
-                const M3<S> R = rotmat(x.q);
-                if (moving) {
-                    pk = x.r + rotate(R, pk);
-                    ak = rotate(R, ak);
-                }
+                R = rotmat(x.q);
                 x = compose(l, x, R);
             }
             if (moving) {
-                keep(rq.work, st.slot, 0, pk.x), keep(rq.work, st.slot, 1, pk.y), keep(rq.work, st.slot, 2, pk.z);
-                keep(rq.work, st.slot, 3, ak.x), keep(rq.work, st.slot, 4, ak.y), keep(rq.work, st.slot, 5, ak.z);
+                // p_k: the moved joint frame's origin; R_B: its parent's axes.
+                keep(rq.work, st.slot, 0, x.r.x), keep(rq.work, st.slot, 1, x.r.y), keep(rq.work, st.slot, 2, x.r.z);
+                for (std::size_t a = 0; a < 3; ++a)
+                    for (std::size_t b = 0; b < 3; ++b) keep(rq.work, st.slot, 3 + 3 * a + b, R.m[a][b]);
             }
             if (st.has_tip) x = compose(Pose<S>{vec(st.tip_r), quat(st.tip_q)}, x, rotmat(x.q));
             if (st.ends == JStep::Ends::frame) pf = x.r;
@@ -225,9 +265,12 @@ struct Sweep {
         }
         for (std::size_t c = 0; c < rq.n_cols; ++c) {
             const JacobianColumn<T>& col = rq.columns[c];
-            const V3<S> ak{kept(rq.work, col.slot, 3), kept(rq.work, col.slot, 4), kept(rq.work, col.slot, 5)};
+            M3<S> R;
+            for (std::size_t a = 0; a < 3; ++a)
+                for (std::size_t b = 0; b < 3; ++b) R.m[a][b] = kept(rq.work, col.slot, 3 + 3 * a + b);
+            const V3<S> ak = rotate(R, vec(col.axis));
             V3<S> lin = ak, ang{z, z, z};
-            if (!col.prismatic) {
+            if (col.rotation) {
                 const V3<S> pk{kept(rq.work, col.slot, 0), kept(rq.work, col.slot, 1), kept(rq.work, col.slot, 2)};
                 lin = cross(ak, pf - pk);
                 ang = ak;

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -158,24 +159,25 @@ RobotDescription parse_urdf_description(const std::string& xml, const std::strin
         jd.name = name;
         jd.parent = j->parent_link_name;
         jd.child = j->child_link_name;
-        switch (j->type) {
-            case urdf::Joint::REVOLUTE: jd.type = JointType::revolute; break;
-            case urdf::Joint::CONTINUOUS: jd.type = JointType::continuous; break;
-            case urdf::Joint::PRISMATIC: jd.type = JointType::prismatic; break;
-            case urdf::Joint::FIXED: jd.type = JointType::fixed; break;
-            case urdf::Joint::FLOATING:
-                throw RobotError(source + ": joint '" + name + "' is floating: floating joints are not supported");
-            case urdf::Joint::PLANAR:
-                throw RobotError(source + ": joint '" + name + "' is planar: planar joints are not supported");
-            default: throw RobotError(source + ": joint '" + name + "' has an unknown type");
-        }
+        // urdfdom's enum to the URDF spelling, the spelling to the kind (joint_kind.hpp).
+        const char* spelling = j->type == urdf::Joint::REVOLUTE     ? "revolute"
+                               : j->type == urdf::Joint::CONTINUOUS ? "continuous"
+                               : j->type == urdf::Joint::PRISMATIC  ? "prismatic"
+                               : j->type == urdf::Joint::FIXED      ? "fixed"
+                               : j->type == urdf::Joint::FLOATING   ? "floating"
+                               : j->type == urdf::Joint::PLANAR     ? "planar"
+                                                                    : "";
+        const std::optional<JointType> type = joint_type_named(spelling);
+        if (!type) throw RobotError(source + ": joint '" + name + "' has an unknown type");
+        jd.type = *type;
         try {
             jd.origin = to_frame(j->parent_to_joint_origin_transform);
         } catch (const std::invalid_argument&) {
             throw RobotError(source + ": joint '" + name + "': its origin is not finite");
         }
         jd.axis = Vec3<double>(j->axis.x, j->axis.y, j->axis.z);
-        if (jd.type == JointType::fixed) jd.axis = Vec3<double>::UnitZ();
+        // The axis: a planar joint's normal; none for fixed and floating joints.
+        if (jd.type == JointType::fixed || jd.type == JointType::floating) jd.axis = Vec3<double>::UnitZ();
         if (j->mimic) {
             jd.mimic = j->mimic->joint_name;
             jd.multiplier = j->mimic->multiplier;
