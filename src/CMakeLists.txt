@@ -5,6 +5,8 @@ add_library(tframe
   abi.cpp
   dispatch.cpp
   frame_tree.cpp
+  graph/frame_graph.cpp
+  graph/joint_trajectory.cpp
   robot/robot.cpp
   robot/urdf.cpp
   io/ply.cpp
@@ -56,7 +58,7 @@ set_target_properties(tframe PROPERTIES POSITION_INDEPENDENT_CODE ON)
 tframe_warnings(tframe)
 
 # The command-line tool (point-cloud files).
-add_executable(tframe_cli cli/main.cpp cli/fk.cpp cli/trajectory.cpp cli/deskew.cpp)
+add_executable(tframe_cli cli/main.cpp cli/fk.cpp cli/trajectory.cpp cli/lookup.cpp cli/deskew.cpp)
 set_target_properties(tframe_cli PROPERTIES OUTPUT_NAME tframe)
 target_link_libraries(tframe_cli PRIVATE tframe TBB::tbb)
 tframe_warnings(tframe_cli)

@@ -311,6 +311,9 @@ target_link_libraries(doc_snippets PRIVATE tframe::tframe TBB::tbb)
 file(MAKE_DIRECTORY ${tframe_snippets}/run)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/data/robots/ur5.urdf ${tframe_snippets}/run/ur5.urdf COPYONLY)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/data/trajectories/small.tum ${tframe_snippets}/run/poses.tum COPYONLY)
+foreach(f manipulator.json mobile_base.tum arm_joints.csv)  # (docs/frame_graph.md's graph; ur5.urdf is above)
+  configure_file(${PROJECT_SOURCE_DIR}/examples/data/${f} ${tframe_snippets}/run/${f} COPYONLY)
+endforeach()
 add_test(NAME docs.cpp_snippets COMMAND doc_snippets WORKING_DIRECTORY ${tframe_snippets}/run)
 file(STRINGS ${tframe_snippets}/fail_list.txt tframe_snippet_fails)
 foreach(entry IN LISTS tframe_snippet_fails)
@@ -323,3 +326,22 @@ foreach(entry IN LISTS tframe_snippet_fails)
   set_tests_properties(docs.cpp_snippet_fails_${n} PROPERTIES
     PASS_REGULAR_EXPRESSION "${expected}" RUN_SERIAL TRUE)
 endforeach()
+
+# The frame graph and joint tables (tests/data/graph: SciPy references, make_reference.py).
+add_executable(tframe_frame_graph_tests frame_graph_test.cpp)
+target_include_directories(tframe_frame_graph_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tframe_frame_graph_tests PRIVATE tframe::tframe GTest::gtest_main)
+target_compile_definitions(tframe_frame_graph_tests PRIVATE
+  TFRAME_ROBOT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/robots"
+  TFRAME_GRAPH_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/graph"
+  TFRAME_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
+tframe_warnings(tframe_frame_graph_tests)
+gtest_discover_tests(tframe_frame_graph_tests DISCOVERY_TIMEOUT 60)
+add_executable(tframe_graph_cli_tests graph_cli_test.cpp)
+target_include_directories(tframe_graph_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tframe_graph_cli_tests PRIVATE tframe::tframe GTest::gtest_main)
+target_compile_definitions(tframe_graph_cli_tests PRIVATE TFRAME_CLI="$<TARGET_FILE:tframe_cli>"
+  TFRAME_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
+add_dependencies(tframe_graph_cli_tests tframe_cli)
+tframe_warnings(tframe_graph_cli_tests)
+gtest_discover_tests(tframe_graph_cli_tests DISCOVERY_TIMEOUT 60)

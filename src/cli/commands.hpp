@@ -19,6 +19,8 @@ namespace tframe::cli {
 int fk_command(int argc, char** argv);
 /// tframe trajectory POSES.tum --at TIMES.csv [...] (src/cli/trajectory.cpp)
 int trajectory_command(int argc, char** argv);
+/// tframe lookup GRAPH.json --frame A --base B --at TIMES.csv [...] (src/cli/lookup.cpp)
+int lookup_command(int argc, char** argv);
 /// tframe deskew IN.ply OUT.ply --trajectory POSES.tum [...] (src/cli/deskew.cpp)
 int deskew_command(int argc, char** argv);
 
@@ -26,6 +28,7 @@ int deskew_command(int argc, char** argv);
 extern const char* const kFkUsage;
 extern const char* const kTrajectoryUsage;
 extern const char* const kDeskewUsage;
+extern const char* const kLookupUsage;
 
 /// A message of the library for the tool's stderr: without the "tframe: " some of the
 /// library's messages start with, since the tool prints its own (run_command); a message

@@ -69,7 +69,7 @@ const std::string kCommonOptions =
     "         per chunk; a chunk holds at most 256 KiB of values either way), --quiet (no progress bar)\n"
     "Angles: --rpy in radians, R = Rz(yaw) Ry(pitch) Rx(roll); --axis-angle in degrees.\n";
 const std::string kUsage = std::string("  tframe info IN.ply\n") + kTransformUsage + tframe::cli::kFkUsage +
-                           tframe::cli::kTrajectoryUsage + tframe::cli::kDeskewUsage +
+                           tframe::cli::kTrajectoryUsage + tframe::cli::kLookupUsage + tframe::cli::kDeskewUsage +
                            "  tframe --version; tframe CMD --help\n" + kCommonOptions;
 
 /// The vertex element and its x, y, z (and nx, ny, nz, when all three are there).
@@ -403,6 +403,7 @@ int main(int argc, char** argv) {
                     {"transform", kTransformUsage + kCommonOptions},
                     {"fk", std::string(tframe::cli::kFkUsage)},
                     {"trajectory", std::string(tframe::cli::kTrajectoryUsage)},
+                    {"lookup", std::string(tframe::cli::kLookupUsage)},
                     {"deskew", std::string(tframe::cli::kDeskewUsage) + kCommonOptions},
                 };
                 if (const auto it = kCommandUsage.find(cmd); it != kCommandUsage.end()) usage = &it->second;
@@ -412,6 +413,7 @@ int main(int argc, char** argv) {
             }
         if (cmd == "fk") return tframe::cli::fk_command(argc, argv);
         if (cmd == "trajectory") return tframe::cli::trajectory_command(argc, argv);
+        if (cmd == "lookup") return tframe::cli::lookup_command(argc, argv);
         if (cmd == "deskew") return tframe::cli::deskew_command(argc, argv);
         const ParsedArgs o =
             tframe::cli::parse_args(argc, argv, {"--pos", "--rot", "--rpy", "--axis-angle", "--chain", "--from", "--to",
