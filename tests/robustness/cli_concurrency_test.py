@@ -109,8 +109,10 @@ def signals(tool, as_limit, root, failures):
             seen_tmp = False
             while time.monotonic() - start < 0.2 and p.poll() is None:
                 if set(os.listdir(d)) - set(before):
+                    # Sent at once: a binary output of this size is written in about 30 ms
+                    # on an idle machine (measured 2026-12-23), so waiting "to let it write
+                    # a little" raced the rename.
                     seen_tmp = True
-                    time.sleep(0.02)  # let it write a little
                     break
                 time.sleep(0.002)
             if p.poll() is not None:
