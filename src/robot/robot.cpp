@@ -172,6 +172,19 @@ void fill_step(Step& st, const Edge& e, const JointStates<T>& s) {
     }
 }
 
+/// run_block(b) for b in [0, blocks): on the calling thread for one block, else over TBB's
+/// threads, one contiguous range of blocks each (the sweep and the Jacobian alike).
+template <class F>
+void for_each_block(std::size_t blocks, const F& run_block) {
+    if (blocks == 1) return run_block(0);
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, blocks, 1),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t b = r.begin(); b != r.end(); ++b) run_block(b);
+        },
+        tbb::static_partitioner());
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------
@@ -628,16 +641,7 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
             }
         }
     };
-    if (blocks == 1) {
-        run_block(0);
-    } else {
-        tbb::parallel_for(
-            tbb::blocked_range<std::size_t>(0, blocks, 1),
-            [&](const tbb::blocked_range<std::size_t>& r) {
-                for (std::size_t b = r.begin(); b != r.end(); ++b) run_block(b);
-            },
-            tbb::static_partitioner());
-    }
+    for_each_block(blocks, run_block);
 }
 
 // ---------------------------------------------------------------------------------
@@ -866,16 +870,7 @@ void Robot<T>::jacobian(const JointStates<T>& s, std::string_view frame, std::st
         const std::size_t i0 = k * kBlock;
         kernel(r, i0, k + 1 == blocks ? m - i0 : kBlock);
     };
-    if (blocks == 1) {
-        run_block(0);
-    } else {
-        tbb::parallel_for(
-            tbb::blocked_range<std::size_t>(0, blocks, 1),
-            [&](const tbb::blocked_range<std::size_t>& r) {
-                for (std::size_t k = r.begin(); k != r.end(); ++k) run_block(k);
-            },
-            tbb::static_partitioner());
-    }
+    for_each_block(blocks, run_block);
 }
 
 template <class T>
