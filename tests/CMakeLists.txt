@@ -268,6 +268,7 @@ target_compile_definitions(tframe_trajectory_tests PRIVATE TFRAME_TRAJ_DATA_DIR=
 tframe_warnings(tframe_trajectory_tests)
 gtest_discover_tests(tframe_trajectory_tests DISCOVERY_TIMEOUT 60)
 add_executable(tframe_trajectory_cli_tests trajectory_cli_test.cpp)
+target_include_directories(tframe_trajectory_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tframe_trajectory_cli_tests PRIVATE tframe::tframe GTest::gtest_main)
 target_compile_definitions(tframe_trajectory_cli_tests PRIVATE TFRAME_CLI="$<TARGET_FILE:tframe_cli>"
   TFRAME_TRAJ_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/trajectories")

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "support/cli.hpp"
 #include "support/errors.hpp"
 #include "tframe/frame_graph.hpp"
 
@@ -23,35 +24,16 @@ using namespace tframe;
 const std::string kGraph = TFRAME_DATA_DIR "/manipulator.json";
 const std::string kTimes = TFRAME_DATA_DIR "/lidar_times.csv";
 
-struct ToolRun {
-    int code;
-    std::string output;
-};
+using tframe::test::ToolRun;
 
 ToolRun tool(const std::string& args) {
-    const std::string cmd = std::string(TFRAME_CLI) + " " + args + " 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    if (p == nullptr) return {-1, "popen failed"};
-    std::string out;
-    char buf[4096];
-    while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-    const int status = pclose(p);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+    return tframe::test::run_command_line(std::string(TFRAME_CLI) + " " + args + " 2>&1");
 }
 
 std::vector<std::vector<double>> rows_of(const std::string& csv) {
     std::istringstream in(csv);
-    std::string line;
-    std::getline(in, line);
-    std::vector<std::vector<double>> rows;
-    while (std::getline(in, line)) {
-        std::vector<double> r;
-        std::istringstream s(line);
-        std::string cell;
-        while (std::getline(s, cell, ',')) r.push_back(std::stod(cell));
-        rows.push_back(r);
-    }
-    return rows;
+    std::string header;
+    return tframe::test::csv_rows(in, header);
 }
 
 void expect_rows_match(const std::string& csv, const std::string& frame, const std::string& base, double tol) {

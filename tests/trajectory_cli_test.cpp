@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "support/cli.hpp"
 #include "tframe/ply.hpp"
 #include "tframe/trajectory.hpp"
 
@@ -26,20 +27,10 @@ using namespace tframe;
 
 const std::string kData = TFRAME_TRAJ_DATA_DIR;
 
-struct ToolRun {
-    int code;
-    std::string output;
-};
+using tframe::test::ToolRun;
 
 ToolRun tool(const std::string& args, const std::string& prefix = "") {
-    const std::string cmd = prefix + std::string(TFRAME_CLI) + " " + args + " 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    if (p == nullptr) return {-1, "popen failed"};
-    std::string out;
-    char buf[4096];
-    while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-    const int status = pclose(p);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+    return tframe::test::run_command_line(prefix + std::string(TFRAME_CLI) + " " + args + " 2>&1");
 }
 
 class Dir {
@@ -73,17 +64,7 @@ ToolRun deskew_cmd(const std::string& args) { return tool("deskew " + args); }
 
 std::vector<std::vector<double>> read_csv(const std::string& path, std::string& header) {
     std::ifstream in(path);
-    std::getline(in, header);
-    std::vector<std::vector<double>> rows;
-    std::string line;
-    while (std::getline(in, line)) {
-        std::vector<double> row;
-        std::istringstream ls(line);
-        std::string cell;
-        while (std::getline(ls, cell, ',')) row.push_back(std::stod(cell));
-        rows.push_back(row);
-    }
-    return rows;
+    return tframe::test::csv_rows(in, header);
 }
 
 TEST(TrajectoryCli, EvaluatesAtTheTimesOfACsvFile) {
