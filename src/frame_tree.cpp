@@ -165,7 +165,7 @@ GraphFile parse_file(std::string_view text, const std::string& source, bool grap
     try {
         screened = screen_json(text);
     } catch (const JsonScreenError& e) {
-        fail(source, e.what());
+        fail(source, e.message());
     }
     rj::Document doc;
     doc.Parse<rj::kParseFullPrecisionFlag>(screened->text().data(), screened->text().size());
@@ -204,7 +204,7 @@ GraphFile parse_file(std::string_view text, const std::string& source, bool grap
             try {
                 chain.tree.add(child_name, parent_name, frame);
             } catch (const FrameTreeError& e) {
-                fail(where, e.what());
+                fail(where, e.message());
             }
         } catch (const FrameTreeError& e) {
             throw FrameTreeError(e.what() + label);

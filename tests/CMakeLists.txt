@@ -9,7 +9,8 @@ add_executable(tframe_scalar_tests
   finite_difference_test.cpp
   group_axioms_test.cpp
   api_test.cpp
-  matrix_test.cpp)
+  matrix_test.cpp
+  error_test.cpp)
 target_include_directories(tframe_scalar_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tframe_scalar_tests PRIVATE tframe::tframe GTest::gtest_main)
 target_compile_definitions(tframe_scalar_tests PRIVATE TFRAME_REFDATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/chrono")

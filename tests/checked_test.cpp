@@ -27,7 +27,7 @@ std::string mismatch_message(F&& f) {
     try {
         f();
     } catch (const FrameMismatch& e) {
-        return e.what();
+        return e.message();  // what() without "tframe: " (FrameMismatchIsATframeError)
     }
     return "<no FrameMismatch>";
 }
@@ -127,9 +127,15 @@ TEST_F(Checked, AbortPolicyAborts) {
         "cannot compose");
 }
 
-TEST_F(Checked, FrameMismatchIsALogicError) {
+TEST_F(Checked, FrameMismatchIsATframeError) {
     const Named a(rnd.frame(), "a", "b");
-    EXPECT_THROW((void)(a >> a), std::logic_error);
+    EXPECT_THROW((void)(a >> a), Error);
+    EXPECT_THROW((void)(a >> a), std::runtime_error);
+    try {
+        (void)(a >> a);
+    } catch (const FrameMismatch& e) {
+        EXPECT_EQ(std::string(e.what()), "tframe: cannot compose χ_{a,(b)} >> χ_{a,(b)}: 'b' is not 'a'");
+    }
 }
 
 TFRAME_FRAME_TAG(World);

@@ -129,7 +129,7 @@ TYPED_TEST(JointTableTest, ExtrapolationNoneClampExtend) {
     auto j = JointTrajectory<T>::parse_csv(in, "ex.csv", Interp::cubic);
     std::vector<T> q(1), qd(1), qdd(1);
     const std::vector<double> late{2.5}, early{-1};
-    EXPECT_CONTAINS(error_of<std::out_of_range>([&] { j.eval(late, 0, q, qd, qdd); }),
+    EXPECT_CONTAINS(error_of<TrajectoryError>([&] { j.eval(late, 0, q, qd, qdd); }),
                     "ex.csv: time 2.5 (index 0) is outside the joint table's time range [0, 2]");
     j.set_extrapolation(Extrapolation::clamp);
     j.eval(late, 0, q, qd, qdd);
@@ -150,7 +150,7 @@ TYPED_TEST(JointTableTest, ExtrapolationNoneClampExtend) {
     EXPECT_NEAR(double(q[0]), 5.5, 1e-5);  // constant velocity
     EXPECT_NEAR(double(qd[0]), 3, 1e-5);
     const std::vector<double> nan{std::nan("")};
-    EXPECT_CONTAINS(error_of<std::out_of_range>([&] { j.eval(nan, 0, q, qd, qdd); }), "is NaN");
+    EXPECT_CONTAINS(error_of<TrajectoryError>([&] { j.eval(nan, 0, q, qd, qdd); }), "is NaN");
 }
 
 TEST(JointTableErrors, EachNamesTheFileLineAndColumn) {
@@ -493,12 +493,12 @@ TEST(FrameGraphErrors, TimesOutsideAnEdgeNameTheFrameAndTheFile) {
     const fs::path d = write_graph("times");
     const auto g = FrameGraph<double>::load((d / "graph.json").string());
     const std::vector<double> late{11};
-    const std::string msg = error_of<std::out_of_range>([&] { (void)g.lookup("lidar", "world", late); });
+    const std::string msg = error_of<TrajectoryError>([&] { (void)g.lookup("lidar", "world", late); });
     EXPECT_CONTAINS(msg, "graph.json: ");
     EXPECT_CONTAINS(msg, "outside");
-    const std::string arm = error_of<std::out_of_range>([&] { (void)g.lookup("lidar", "base", late); });
+    const std::string arm = error_of<TrajectoryError>([&] { (void)g.lookup("lidar", "base", late); });
     EXPECT_CONTAINS(arm, "arm.csv: time 11 (index 0) is outside the joint table's time range [0, 10]");
-    const std::string traj = error_of<std::out_of_range>([&] { (void)g.lookup("base", "world", late); });
+    const std::string traj = error_of<TrajectoryError>([&] { (void)g.lookup("base", "world", late); });
     EXPECT_CONTAINS(traj, "the trajectory of frame 'base'");
 }
 

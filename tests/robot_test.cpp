@@ -1564,7 +1564,7 @@ SmallStackParse parse_on_512_kib(const std::string& text, const std::string& sou
             r.links = robot.frame_count();
             r.joints = robot.description().joints.size();
         } catch (const RobotError& e) {
-            r.error = e.what();
+            r.error = e.message();
         }
     });
     return r;

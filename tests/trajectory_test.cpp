@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "support/compare.hpp"
+#include "support/errors.hpp"
 
 namespace {
 
@@ -328,12 +329,13 @@ TEST(Trajectory, CubicIsTwiceContinuouslyDifferentiableAtThePoses) {
 
 // ---- the rotation spline's rates: solved to a tolerance, or an error naming the pose ----
 
+/// The message of what f throws (a tframe::Error's without "tframe: ", support/errors.hpp).
 template <class F>
 std::string message_of(F f) {
     try {
         f();
     } catch (const std::exception& e) {
-        return e.what();
+        return tframe::test::message_text(e);
     }
     return "(no exception)";
 }
@@ -450,7 +452,7 @@ TEST(Trajectory, ARotationSplineWithoutASolutionIsAnErrorNamingThePoseAndItsSegm
         poses.emplace_back(Vec3<double>::Zero(), q.back());
     }
     const std::string m = message_of([&] { Trajectory<double>(t, poses, Interp::cubic); });
-    EXPECT_NE(m.find("tframe::Trajectory: the cubic rotation spline has no solution within its tolerance at pose 5 "
+    EXPECT_NE(m.find("Trajectory: the cubic rotation spline has no solution within its tolerance at pose 5 "
                      "(t = 98.106313375816612, between segment 4 from t = 96.668969560425097 and segment 5 to t = "
                      "98.106319877866227): the angular acceleration jumps there by "),
               std::string::npos)
@@ -685,13 +687,13 @@ TYPED_TEST(TrajectoryTyped, TheBlockLookupFindsTheSegmentOfEveryPoseTimeAndItsNe
 TYPED_TEST(TrajectoryTyped, RejectsBadPoseTimes) {
     using T = TypeParam;
     const std::vector<Frame<T>> three(3), two(2);
-    EXPECT_THROW(Trajectory<T>({0.0, 1.0, 1.0}, three), std::invalid_argument);
+    EXPECT_THROW(Trajectory<T>({0.0, 1.0, 1.0}, three), TrajectoryError);
     const std::string m = message_of([&] { Trajectory<T>({0.0, 2.0, 1.0}, three); });
     EXPECT_NE(m.find("time 2 = 1 follows 2"), std::string::npos) << m;
-    EXPECT_THROW(Trajectory<T>({0.0, std::nan(""), 2.0}, three), std::invalid_argument);
-    EXPECT_THROW(Trajectory<T>({0.0, 1.0}, three), std::invalid_argument);
-    EXPECT_THROW(Trajectory<T>({0.0}, std::vector<Frame<T>>(1)), std::invalid_argument);
-    EXPECT_THROW(Trajectory<T>({-1e308, 1e308}, two), std::invalid_argument);  // the range overflows
+    EXPECT_THROW(Trajectory<T>({0.0, std::nan(""), 2.0}, three), TrajectoryError);
+    EXPECT_THROW(Trajectory<T>({0.0, 1.0}, three), TrajectoryError);
+    EXPECT_THROW(Trajectory<T>({0.0}, std::vector<Frame<T>>(1)), TrajectoryError);
+    EXPECT_THROW(Trajectory<T>({-1e308, 1e308}, two), TrajectoryError);  // the range overflows
     const FrameBatch<T> batch(2);
     EXPECT_NO_THROW(Trajectory<T>({0.0, 1.0}, batch, Interp::linear));
     // Finite poses whose rates overflow T: an error naming the segment, not NaN samples.
@@ -751,8 +753,8 @@ TYPED_TEST(TrajectoryTyped, OutOfRangeTimesThrowNamingTheFirstAndTheRange) {
     const std::vector<double> times{10.1, 9.5, 11.0, 10.2};
     const std::string m = message_of([&] { traj.eval(times); });
     EXPECT_NE(m.find("time 9.5 (index 1) is outside the trajectory's time range [10, 10.75]"), std::string::npos) << m;
-    EXPECT_THROW(traj.eval(times), std::out_of_range);
-    EXPECT_THROW(traj.at(10.75000001), std::out_of_range);
+    EXPECT_THROW(traj.eval(times), TrajectoryError);
+    EXPECT_THROW(traj.at(10.75000001), TrajectoryError);
     EXPECT_NO_THROW(traj.at(10.75));
     EXPECT_NO_THROW(traj.at(10.0));
     // NaN: always an error, also with a policy
@@ -760,11 +762,11 @@ TYPED_TEST(TrajectoryTyped, OutOfRangeTimesThrowNamingTheFirstAndTheRange) {
     EXPECT_NE(message_of([&] { traj.eval(nan); }).find("(index 1) is not a number"), std::string::npos);
     auto clamped = traj;
     clamped.set_extrapolation(Extrapolation::clamp);
-    EXPECT_THROW(clamped.eval(nan), std::out_of_range);
+    EXPECT_THROW(clamped.eval(nan), TrajectoryError);
     // nothing written on error
     MovingFrameBatch<T> out(2);
     const MovingFrameBatch<T> before = out;
-    EXPECT_THROW(traj.eval(nan, out), std::out_of_range);
+    EXPECT_THROW(traj.eval(nan, out), TrajectoryError);
     EXPECT_TRUE(bit_equal<T>(out, before));
     SoaView<T, 21> wrong(out);
     EXPECT_THROW(traj.eval(std::vector<double>{10.1}, wrong), std::invalid_argument);
@@ -785,17 +787,17 @@ TYPED_TEST(TrajectoryTyped, ClampHoldsTheEndPosesAtRestAndExtendContinuesTheEndS
     EXPECT_TRUE(approx_equal(e.vel(), end.vel()));
     const Vec3<T> expect = end.pos() + T(0.75) * end.vel();
     EXPECT_TRUE(approx_equal(e.pos(), expect, T(1e-4)));
-    EXPECT_THROW(traj.at(std::numeric_limits<double>::infinity()), std::out_of_range);
+    EXPECT_THROW(traj.at(std::numeric_limits<double>::infinity()), TrajectoryError);
     // Far enough out the continued segments overflow T (the rotation angle's square first):
     // an error naming the farthest time, never NaN samples; nearer times are fine.
     const std::string far = message_of([&] { traj.eval(std::vector<double>{11.0, -1e300, 1e6}); });
     EXPECT_NE(
-        far.find("tframe::Trajectory::eval: time -1.0000000000000001e+300 (index 1) cannot be extrapolated: the end "
+        far.find("Trajectory::eval: time -1.0000000000000001e+300 (index 1) cannot be extrapolated: the end "
                  "segment continued that far overflows a " +
                  tname<T>() + " (extrapolation: extend)"),
         std::string::npos)
         << far;
-    EXPECT_THROW(traj.at(1e300), std::out_of_range);
+    EXPECT_THROW(traj.at(1e300), TrajectoryError);
     const MovingFrame<T> million = traj.at(1e6);
     EXPECT_TRUE(million.pos().allFinite() && million.rot().coeffs().allFinite()) << million;
     auto cubic = Trajectory<T>::read_tum(kData + "/unix.tum", Interp::cubic, Extrapolation::extend);
@@ -1025,10 +1027,10 @@ TYPED_TEST(TrajectoryTyped, DeskewChecksEverythingBeforeWriting) {
     scan.times[9000] = traj.end_time() + 1;
     const std::string m = message_of([&] { deskew(scan.pts, scan.times, traj, Frame<T>(), traj.start_time(), out); });
     EXPECT_NE(m.find("(index 9000) is outside the trajectory's time range"), std::string::npos) << m;
-    EXPECT_EQ(m.rfind("tframe::deskew: ", 0), 0u) << m;  // named by the call the user made
+    EXPECT_EQ(m.rfind("deskew: ", 0), 0u) << m;  // named by the call the user made
     scan.times[9000] = std::numeric_limits<double>::quiet_NaN();
     const std::string w = message_of([&] { deskew_to_world(scan.pts, scan.times, traj, Frame<T>(), out); });
-    EXPECT_EQ(w.rfind("tframe::deskew_to_world: ", 0), 0u) << w;
+    EXPECT_EQ(w.rfind("deskew_to_world: ", 0), 0u) << w;
     for (std::size_t k = 0; k < 3; ++k)
         EXPECT_EQ(std::memcmp(out.component(k), scan.pts.component(k), out.size() * sizeof(T)), 0);
     scan.times.pop_back();
@@ -1038,13 +1040,13 @@ TYPED_TEST(TrajectoryTyped, DeskewChecksEverythingBeforeWriting) {
     scan.times.push_back(traj.start_time());
     scan.times[9000] = traj.start_time();
     const std::string r = message_of([&] { deskew(scan.pts, scan.times, traj, Frame<T>(), traj.end_time() + 1, out); });
-    EXPECT_EQ(r.rfind("tframe::deskew: the reference time t_ref = ", 0), 0u) << r;
+    EXPECT_EQ(r.rfind("deskew: the reference time t_ref = ", 0), 0u) << r;
     EXPECT_NE(r.find(" is outside the trajectory's time range ["), std::string::npos) << r;
     const double nan = std::numeric_limits<double>::quiet_NaN();
     EXPECT_EQ(message_of([&] { deskew_moving(scan.pts, scan.times, traj, Frame<T>(), nan); }),
-              "tframe::deskew_moving: the reference time t_ref = nan is not a number");
+              "deskew_moving: the reference time t_ref = nan is not a number");
     EXPECT_EQ(message_of([&] { deskew_directions(scan.pts, scan.times, traj, Frame<T>(), nan, out); }),
-              "tframe::deskew_directions: the reference time t_ref = nan is not a number");
+              "deskew_directions: the reference time t_ref = nan is not a number");
     for (std::size_t k = 0; k < 3; ++k)
         EXPECT_EQ(std::memcmp(out.component(k), scan.pts.component(k), out.size() * sizeof(T)), 0);
 }

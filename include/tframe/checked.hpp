@@ -37,6 +37,7 @@
 #include <utility>
 
 #include "tframe/detail/kinds.hpp"
+#include "tframe/error.hpp"
 #include "tframe/frame.hpp"
 #include "tframe/moving_frame.hpp"
 #include "tframe/moving_point.hpp"
@@ -47,12 +48,9 @@ namespace tframe {
 // Run-time checking
 // =================================================================================
 
-/// Thrown when subscripts do not chain (the default policy). The message names the
-/// frames, e.g. "cannot compose χ_{tool,(flange)} >> χ_{belt,(world)}: 'flange' is not 'belt'".
-class FrameMismatch : public std::logic_error {
-public:
-    using std::logic_error::logic_error;
-};
+// FrameMismatch (tframe/error.hpp) is thrown when subscripts do not chain (the default
+// policy). The message names the frames, e.g. "tframe: cannot compose χ_{tool,(flange)} >>
+// χ_{belt,(world)}: 'flange' is not 'belt'".
 
 /// What a mismatch does: throw FrameMismatch (default); print the message and abort
 /// (an assert that also fires in release builds); or print a warning to stderr and

@@ -24,7 +24,7 @@
 // edge is one eval. The pieces are then composed by the batch engine's chain
 // (batch/expr.hpp: >>, << and !) in one pass; a lookup that is a single piece writes
 // straight into the result. Times: any order, double seconds; outside an edge's range
-// that edge's extrapolation policy applies (none: std::out_of_range naming the frame,
+// that edge's extrapolation policy applies (none: TrajectoryError naming the frame,
 // the file and the time). The batches the pieces are evaluated into are a workspace per
 // thread: a repeated lookup of the same size allocates nothing.
 #pragma once

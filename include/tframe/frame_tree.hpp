@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "tframe/checked.hpp"
+#include "tframe/error.hpp"
 #include "tframe/frame.hpp"
 
 namespace tframe {
@@ -40,9 +41,9 @@ namespace tframe {
 /// A frame tree that cannot be built or has no answer: unknown frame, a cycle, a frame
 /// defined twice, frames in different trees, a malformed chain file, an overflowing
 /// result. what() names the file (if any), the frame and what was expected.
-class FrameTreeError : public std::runtime_error {
+class FrameTreeError : public Error {
 public:
-    using std::runtime_error::runtime_error;
+    using Error::Error;
 };
 
 /// A node of a FrameTree.

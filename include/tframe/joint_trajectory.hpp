@@ -15,7 +15,7 @@
 // A given velocity or acceleration column is interpolated the same way; a missing one is
 // the derivative of the interpolant of the column below it (q̇ = dq/dt, q̈ = dq̇/dt).
 // Times outside [t_0, t_last] follow the Extrapolation policy as in Trajectory: none
-// throws std::out_of_range naming the first such time; clamp holds the end row at rest
+// throws TrajectoryError naming the first such time; clamp holds the end row at rest
 // (every rate zero); extend continues the end segments' polynomials (SciPy's
 // extrapolate=True).
 //

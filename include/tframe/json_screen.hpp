@@ -43,6 +43,8 @@
 #include <utility>
 #include <vector>
 
+#include "tframe/error.hpp"
+
 namespace tframe {
 
 /// The nesting depth screen_json allows by default: arrays and objects inside one
@@ -51,10 +53,10 @@ inline constexpr std::size_t kJsonMaxDepth = 64;
 
 /// Thrown by screen_json; what() names the byte offset (in the text given to it) and what
 /// was expected, e.g. "byte offset 64: nesting deeper than 64 levels".
-class JsonScreenError : public std::runtime_error {
+class JsonScreenError : public FormatError {
 public:
     JsonScreenError(std::size_t offset, const std::string& message)
-        : std::runtime_error("byte offset " + std::to_string(offset) + ": " + message), offset_(offset) {}
+        : FormatError("byte offset " + std::to_string(offset) + ": " + message), offset_(offset) {}
     /// Where in the original text.
     std::size_t offset() const { return offset_; }
 

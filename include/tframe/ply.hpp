@@ -34,6 +34,8 @@
 #include <variant>
 #include <vector>
 
+#include "tframe/error.hpp"
+
 namespace tframe {
 class OutputFile;
 }
@@ -41,9 +43,9 @@ class OutputFile;
 namespace tframe::ply {
 
 /// A malformed or unreadable file; the message says which file, where, and what.
-class Error : public std::runtime_error {
+class Error : public FormatError {
 public:
-    using std::runtime_error::runtime_error;
+    using FormatError::FormatError;
 };
 
 enum class Format { ascii, binary_little_endian, binary_big_endian };

@@ -55,15 +55,16 @@
 
 #include "tframe/batch.hpp"
 #include "tframe/checked.hpp"
+#include "tframe/error.hpp"
 #include "tframe/json_screen.hpp"
 #include "tframe/tframe.hpp"
 
 namespace tframe {
 
 /// A well-formed archive whose content is not a valid tframe value.
-class ArchiveError : public std::runtime_error {
+class ArchiveError : public FormatError {
 public:
-    using std::runtime_error::runtime_error;
+    using FormatError::FormatError;
 };
 
 namespace detail {
@@ -607,7 +608,7 @@ inline void check_json_numbers(std::string_view text) {
     try {
         (void)screen_json(text);
     } catch (const JsonScreenError& e) {
-        throw ArchiveError(std::string("tframe: JSON ") + e.what());
+        throw ArchiveError(std::string("JSON ") + e.message());
     }
 }
 
@@ -649,7 +650,7 @@ void load_json(std::istream& is, X& x) {
     try {
         checked = screen_json(text);
     } catch (const JsonScreenError& e) {
-        throw ArchiveError(std::string("tframe: JSON ") + e.what());
+        throw ArchiveError(std::string("JSON ") + e.message());
     }
     std::istringstream screened(checked->text());
     cereal::JSONInputArchive ar(screened);

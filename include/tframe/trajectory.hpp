@@ -39,6 +39,7 @@
 #include <vector>
 
 #include "tframe/batch.hpp"
+#include "tframe/error.hpp"
 #include "tframe/frame.hpp"
 #include "tframe/moving_frame.hpp"
 
@@ -64,12 +65,12 @@ struct alignas(32) LookupBucket {
 
 /// What evaluation does at a time outside [first time, last time].
 enum class Extrapolation {
-    none,   ///< std::out_of_range naming the first such time and the range
+    none,   ///< TrajectoryError naming the first such time and the range
     clamp,  ///< the end pose, at rest (every derivative zero)
     extend, ///< the end segment's polynomials continued (for linear: constant velocity)
 };
 
-/// "linear" / "cubic"; parse_interp throws std::invalid_argument naming the text.
+/// "linear" / "cubic"; parse_interp throws TrajectoryError naming the text.
 const char* interp_name(Interp i);
 Interp parse_interp(const std::string& name);
 
@@ -79,7 +80,7 @@ public:
     static_assert(std::is_same_v<T, float> || std::is_same_v<T, double>, "tframe trajectories hold float or double");
 
     /// Poses at strictly increasing, finite times (at least 2). Throws
-    /// std::invalid_argument naming the offending index and times, or the sizes; naming
+    /// TrajectoryError naming the offending index and times, or the sizes; naming
     /// the segment whose rates T cannot hold (|ω|² included); for cubic, naming the pose
     /// where the rotation spline's rates reach no solution within the tolerance.
     Trajectory(std::vector<double> times, const std::vector<Frame<T>>& poses, Interp interp = Interp::cubic,
@@ -91,16 +92,17 @@ public:
     /// quaternion, normalized; values apart by blanks or by one comma; CRLF line ends; a
     /// UTF-8 byte-order mark before the first line),
     /// `#` comments and blank lines skipped. The spline is built in double
-    /// from the file's values. Throws std::runtime_error naming the file and line for a
+    /// from the file's values. Throws TrajectoryError naming the file and line for a
     /// short, long or non-numeric line, a non-finite value, a zero quaternion, a time
-    /// not greater than the one before; or fewer than 2 poses.
+    /// not greater than the one before; or fewer than 2 poses; InputFileError for a path
+    /// that cannot be opened or read.
     static Trajectory read_tum(const std::string& path, Interp interp = Interp::cubic,
                                Extrapolation extrapolation = Extrapolation::none);
     /// The same from a stream; `name` is the file name used in messages.
     static Trajectory parse_tum(std::istream& in, const std::string& name, Interp interp = Interp::cubic,
                                 Extrapolation extrapolation = Extrapolation::none);
 
-    /// χ_{body,(world)}(t_i) for every time, in any order. Throws std::out_of_range
+    /// χ_{body,(world)}(t_i) for every time, in any order. Throws TrajectoryError
     /// naming the first time outside the range (and the range) unless the extrapolation
     /// policy covers it, or the first NaN (always), before anything is written.
     MovingFrameBatch<T> eval(std::span<const double> times) const;

@@ -130,7 +130,6 @@ py::object with_named_type(py::handle type, const char* where, Fn fn) {
 }  // namespace
 
 void bind_archives(py::module_& m) {
-    py::register_exception<tframe::ArchiveError>(m, "ArchiveError", PyExc_ValueError);
     add_archive_methods<Frame<double>>(m, "Frame");
     add_archive_methods<Frame<float>>(m, "Frame32");
     add_archive_methods<MovingFrame<double>>(m, "MovingFrame");

@@ -462,6 +462,7 @@ PointsRef<T> make_view(py::array a, const std::string& where = "tframe.Points.vi
 
 // ---- the other translation units ----
 
+void bind_errors(py::module_& m);
 void bind_archives(py::module_& m);
 void bind_robots(py::module_& m);
 void bind_trajectories(py::module_& m);

@@ -128,7 +128,6 @@ void bind_graph(py::module_& m) {
 }  // namespace
 
 void bind_graphs(py::module_& m) {
-    py::register_exception<FrameGraphError>(m, "FrameGraphError", m.attr("FrameTreeError"));
     bind_graph<double>(m);
     bind_graph<float>(m);
 }

@@ -1220,6 +1220,7 @@ void declare_classes(py::module_& m) {
 
 PYBIND11_MODULE(_tframe, m) {
     m.doc() = "tframe: the kinematics of moving frames (the T algebra), scalar and batch, over numpy.";
+    bind_errors(m);
     declare_classes<double>(m);
     declare_classes<float>(m);
     // float64 first, so that Python numbers and lists pick the double overloads.
@@ -1275,20 +1276,6 @@ PYBIND11_MODULE(_tframe, m) {
                                                               std::size_t(k));
         },
         py::arg("n"), "Caps tframe's TBB threads at n (1 to 1024) for the whole process (None: TBB's default).");
-    py::register_exception<ply::Error>(m, "PlyError", PyExc_ValueError);
-    // (tried before register_exception's own translator) the message may quote header
-    // bytes that are not UTF-8: shown as \xNN ('backslashreplace'), never an empty error
-    static PyObject* ply_error_type = m.attr("PlyError").ptr();  // the module holds it
-    py::register_exception_translator([](std::exception_ptr p) {
-        try {
-            if (p) std::rethrow_exception(p);
-        } catch (const ply::Error& e) {
-            const std::string what = e.what();
-            const auto message = py::reinterpret_steal<py::object>(
-                PyUnicode_DecodeUTF8(what.data(), py::ssize_t(what.size()), "backslashreplace"));
-            if (message) PyErr_SetObject(ply_error_type, message.ptr());
-        }
-    });
     m.def("read_ply", &read_ply_py, py::arg("path"),
           "Every element of a PLY file: {element: {property: array}}, a list property as (items, offsets, "
           "count_dtype); the arrays own the values read (no copy).");
@@ -1335,7 +1322,6 @@ PYBIND11_MODULE(_tframe, m) {
           py::arg("comments") = py::none(),
           "Writes {element: {property: 1-D array or (items, offsets[, count_dtype])}} in the arrays' own types; the "
           "file appears complete or not at all.");
-    py::register_exception<tframe::FrameMismatch>(m, "FrameMismatch", PyExc_ValueError);
     m.def("_named_compose", [](const std::string& ac, const std::string& ap, const std::string& bc, const std::string& bp) {
         return names_of(NamedFrame(Frame<double>(), ac, ap) >> NamedFrame(Frame<double>(), bc, bp));
     });

@@ -394,8 +394,6 @@ std::string dtype_text(py::handle dtype) { return py::str(numpy().attr("dtype")(
 }  // namespace
 
 void bind_robots(py::module_& m) {
-    py::register_exception<tframe::FrameTreeError>(m, "FrameTreeError", PyExc_ValueError);
-    py::register_exception<tframe::RobotError>(m, "RobotError", m.attr("FrameTreeError"));
     bind_robot<double>(m);
     bind_robot<float>(m);
     bind_joint_states<double>(m);

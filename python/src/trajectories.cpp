@@ -32,20 +32,16 @@ Extrapolation parse_extrapolation(const std::string& s) {
 const char* extrapolation_name(Extrapolation e) {
     return e == Extrapolation::none ? "none" : e == Extrapolation::clamp ? "clamp" : "extend";
 }
-Interp interp_of(const std::string& s) {
-    try {
-        return tframe::parse_interp(s);
-    } catch (const std::invalid_argument& e) {
-        throw py::value_error(e.what());
-    }
-}
+Interp interp_of(const std::string& s) { return tframe::parse_interp(s); }
 
-/// Runs fn, turning the C++ library's std::out_of_range (a time outside the
-/// trajectory) and std::runtime_error (a TUM file) into ValueError with their message.
+/// Runs fn, turning a std::out_of_range or std::runtime_error from outside tframe's
+/// error family into ValueError with its message (tframe::Error keeps its own class).
 template <class Fn>
 auto value_errors(Fn fn) {
     try {
         return fn();
+    } catch (const tframe::Error&) {
+        throw;
     } catch (const std::out_of_range& e) {
         throw py::value_error(e.what());
     } catch (const std::invalid_argument&) {
@@ -339,7 +335,7 @@ void bind_trajectory(py::module_& m) {
             [where](py::handle path_obj, const std::string& interp, const std::string& ex) {
                 const std::string path = path_arg(path_obj, where + ".read_tum: path");
                 std::ifstream in(path, std::ios::binary);
-                if (!in) throw py::value_error(path + ": cannot open the trajectory file");
+                if (!in) throw tframe::InputFileError(path + ": cannot open the trajectory file");
                 std::ostringstream text;
                 text << in.rdbuf();
                 return from_tum_text<T>(text.str(), path, interp_of(interp), parse_extrapolation(ex));

@@ -135,13 +135,13 @@ def test_write_ply_refuses_what_read_ply_would_refuse_naming_the_argument(tmp_pa
     before the file exists."""
     out = tmp_path / "o.ply"
     refused = [
-        (dict(comments=["a\0b"]), r"tframe.write_ply: comments\[0\] 'a\\x00b' holds a NUL byte"),
+        (dict(comments=["a\0b"]), r"tframe: write_ply: comments\[0\] 'a\\x00b' holds a NUL byte"),
         (dict(comments=["ok", "two\nlines"]), r"comments\[1\] 'two\\x0alines' holds a line break \(LF\)"),
         (dict(comments=["a\rb"]), r"comments\[0\] 'a\\x0db' holds a carriage return \(CR\)"),
         (dict(comments=["x" * (2 * MIB)]),
          r"comments\[0\] 'xxx.*\.\.\.' is 2097160 bytes long, more than a whole PLY header may hold \(1048576 bytes\)"),
         (dict(comments=["x" * (MIB - 100)]),
-         r"tframe.write_ply: the header written as binary_little_endian would be 1048\d\d\d bytes, more than the "
+         r"tframe: write_ply: the header written as binary_little_endian would be 1048\d\d\d bytes, more than the "
          r"1048576 bytes \(1 MiB\) a PLY header may hold \(its comments take 1048485 of them\)"),
     ]
     for kwargs, message in refused:
@@ -149,9 +149,9 @@ def test_write_ply_refuses_what_read_ply_would_refuse_naming_the_argument(tmp_pa
             tframe.write_ply(out, {"vertex": xyz()}, **kwargs)
         assert list(tmp_path.iterdir()) == [], kwargs   # no file, no temporary
     names = [
-        ({"ve\x01rtex": xyz()}, r"tframe.write_ply: the element name 've\\x01rtex' holds the control byte \\x01"),
+        ({"ve\x01rtex": xyz()}, r"tframe: write_ply: the element name 've\\x01rtex' holds the control byte \\x01"),
         ({"vertex": {"x\x7f": np.zeros(2, np.float32)}},
-         r"tframe.write_ply: element 'vertex': the property name 'x\\x7f' holds the control byte \\x7f"),
+         r"tframe: write_ply: element 'vertex': the property name 'x\\x7f' holds the control byte \\x7f"),
         ({"vertex": {"x y": np.zeros(2, np.float32)}}, r"the property name 'x y' is not one word \(it holds a space\)"),
         ({"": xyz()}, r"the element name '' is empty"),
         ({"vertex": {"x": np.zeros(2, np.float32), b"x": np.zeros(2, np.float32)}},

@@ -133,7 +133,7 @@ def test_bad_trajectory_inputs():
         traj.eval(np.zeros(3, np.float32))
     with pytest.raises(ValueError, match=r"times must have shape \(N,\), got shape \(2, 2\)"):
         traj.eval(np.zeros((2, 2)))
-    with pytest.raises(ValueError, match="cannot open the trajectory file"):
+    with pytest.raises(tframe.InputFileError, match="cannot open the trajectory file"):
         tframe.Trajectory.read_tum("/nonexistent.tum")
     with pytest.raises(ValueError, match=r"bad.tum:2: "):
         tframe.Trajectory.parse_tum("0 0 0 0 0 0 0 1\n1 0 0 0 0 0 0 0\n", "bad.tum")   # a zero quaternion
@@ -276,9 +276,9 @@ def test_bad_deskew_views_and_variants():
     bad[1] = np.nan
     for fn in (tframe.deskew, tframe.deskew_directions, tframe.deskew_moving):
         # named by the call made (not by the trajectory's eval it goes through)
-        with pytest.raises(ValueError, match=rf"^tframe::{fn.__name__}: time nan \(index 1\) is not a number"):
+        with pytest.raises(ValueError, match=rf"^tframe: {fn.__name__}: time nan \(index 1\) is not a number"):
             fn(v, bad, traj, t_ref=0.6)
-        with pytest.raises(ValueError, match=rf"^tframe::{fn.__name__}_to_world: time nan \(index 1\)"):
+        with pytest.raises(ValueError, match=rf"^tframe: {fn.__name__}_to_world: time nan \(index 1\)"):
             fn(v, bad, traj, to_world=True)
     with pytest.raises(ValueError, match="is not a number"):
         tframe.deskew(v, ts, traj, t_ref=np.nan)
@@ -315,9 +315,9 @@ def test_a_bad_reference_time_is_named_and_extend_refuses_what_overflows():
     traj = tframe.Trajectory.read_tum(SMALL)
     P, ts = np.zeros((4, 3)), np.full(4, traj.start_time)
     for fn in (tframe.deskew, tframe.deskew_directions, tframe.deskew_moving):
-        with pytest.raises(ValueError, match=rf"^tframe::{fn.__name__}: the reference time t_ref = nan is not a number"):
+        with pytest.raises(ValueError, match=rf"^tframe: {fn.__name__}: the reference time t_ref = nan is not a number"):
             fn(P, ts, traj, t_ref=np.nan)
-        with pytest.raises(ValueError, match=rf"^tframe::{fn.__name__}: the reference time t_ref = 1000000000 is outside"):
+        with pytest.raises(ValueError, match=rf"^tframe: {fn.__name__}: the reference time t_ref = 1000000000 is outside"):
             fn(P, ts, traj, t_ref=1e9)
     traj.extrapolation = "extend"
     assert np.isfinite(traj.eval([traj.end_time + 100]).to_array()).all()

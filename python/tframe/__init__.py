@@ -21,6 +21,7 @@ from ._tframe import (  # noqa: F401
     JointStates, JointStates32,
     Trajectory, Trajectory32, deskew, deskew_directions, deskew_moving,
     FrameGraph, FrameGraph32, FrameGraphError,
+    Error, InputFileError, FormatError, TrajectoryError,
 )
 
 __all__ = [
@@ -34,6 +35,7 @@ __all__ = [
     "JointStates", "JointStates32",
     "Trajectory", "Trajectory32", "deskew", "deskew_directions", "deskew_moving",
     "FrameGraph", "FrameGraph32", "FrameGraphError",
+    "Error", "InputFileError", "FormatError", "TrajectoryError",
 ]
 
 import functools as _functools

@@ -263,7 +263,7 @@ Setup parse_setup(const ParsedArgs& a) {
     if (a.has("--interp")) {
         try {
             s.interp = parse_interp(a.one("--interp"));
-        } catch (const std::invalid_argument& e) {
+        } catch (const TrajectoryError& e) {
             throw option_error("--interp", e);
         }
     }

@@ -44,7 +44,7 @@ void write_rows(const Trajectory<T>& traj, TimesReader& times, TextSink& sink, P
         [&](const std::vector<double>& part, const std::vector<std::uint64_t>& lines) {
             try {
                 traj.check_times(part);
-            } catch (const std::out_of_range&) {  // the first bad time, by its line
+            } catch (const TrajectoryError&) {  // the first bad time, by its line
                 for (std::size_t i = 0; i < part.size(); ++i)
                     if (!(part[i] >= traj.start_time() && part[i] <= traj.end_time())) {
                         std::string msg = times.at(lines[i]) + ": time ";
@@ -72,7 +72,7 @@ int trajectory_command(int argc, char** argv) {
         if (a.has("--interp")) {
             try {
                 interp = parse_interp(a.one("--interp"));
-            } catch (const std::invalid_argument& e) {
+            } catch (const TrajectoryError& e) {
                 throw option_error("--interp", e);
             }
         }

@@ -344,11 +344,11 @@ void FrameGraph<T>::run(const Plan& p, std::span<const double> times, Out& out) 
                 trajectories_[x.source].traj->check_times(times);
             else
                 robots_[x.source].joints->check_times(times);
-        } catch (const std::out_of_range& e) {
+        } catch (const TrajectoryError& e) {
             const std::string what = x.kind == Piece::trajectory_edge
                                          ? "the trajectory of frame '" + tree_.name(trajectories_[x.source].node) + "'"
                                          : "the joints of '" + robots_[x.source].prefix + x.from_link + "'";
-            throw std::out_of_range((source().empty() ? std::string() : source() + ": ") + what + ": " + e.what());
+            throw TrajectoryError((source().empty() ? std::string() : source() + ": ") + what + ": " + e.message());
         }
     }
     Workspace<T>& ws = workspace<T>();
@@ -544,9 +544,9 @@ FrameGraph<T> FrameGraph<T>::from_sources(const GraphSources& src) {
             }
             g.tree_.set_source(src.name);
         } catch (const FrameGraphError& e) {
-            throw FrameGraphError(r.where + ": " + e.what());
+            throw FrameGraphError(r.where + ": " + e.message());
         } catch (const std::exception& e) {
-            throw FrameGraphError(r.where + ": " + e.what());
+            throw FrameGraphError(r.where + ": " + detail::message_of(e));
         }
     }
     for (const GraphTrajectoryEntry& t : file.trajectories) {
@@ -564,7 +564,7 @@ FrameGraph<T> FrameGraph<T>::from_sources(const GraphSources& src) {
             }
             g.tree_.set_source(src.name);
         } catch (const std::exception& e) {
-            throw FrameGraphError(t.where + " (" + tum_path + "): " + e.what());
+            throw FrameGraphError(t.where + " (" + tum_path + "): " + detail::message_of(e));
         }
     }
     g.from_ = file.chain.from;

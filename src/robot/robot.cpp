@@ -201,7 +201,7 @@ Robot<T>::Robot(const RobotDescription& d) : description_(d) {
         try {
             tree_.add_root(l);
         } catch (const FrameTreeError& e) {
-            throw fail(std::string("link name: ") + e.what());
+            throw fail(std::string("link name: ") + e.message());
         }
     }
     std::unordered_map<std::string, std::size_t> joint_of;
@@ -225,7 +225,7 @@ Robot<T>::Robot(const RobotDescription& d) : description_(d) {
             const std::string other = tree_.find(j.child) && tree_.parent(*tree_.find(j.child))
                                           ? " (joint '" + joint_name_of[*tree_.find(j.child)] + "' already ends there)"
                                           : std::string();
-            throw fail("joint '" + j.name + "': " + e.what() + other);
+            throw fail("joint '" + j.name + "': " + e.message() + other);
         }
         joint_name_of[c] = j.name;
         Edge& e = edges_[c];

@@ -61,7 +61,7 @@ const char* interp_name(Interp i) { return i == Interp::linear ? "linear" : "cub
 Interp parse_interp(const std::string& name) {
     if (name == "linear") return Interp::linear;
     if (name == "cubic") return Interp::cubic;
-    throw std::invalid_argument("tframe: unknown interpolation '" + name + "' (expected linear or cubic)");
+    throw TrajectoryError("unknown interpolation '" + name + "' (expected linear or cubic)");
 }
 
 namespace {
@@ -295,7 +295,7 @@ Worst newton(const RotationSplineSystem& sys, std::vector<Eigen::Vector3d>& w, d
 ///   3. where that stalls (a minimum of |F| that is not a root: large rotations between
 ///      poses), continuation in the nonlinear term, λ from 0 (the linear system) to 1,
 ///      Newton at each λ from the previous solution.
-/// Throws std::invalid_argument naming the pose and its segments where none converges.
+/// Throws TrajectoryError naming the pose and its segments where none converges.
 std::vector<V3<double>> rotation_spline_rates(const std::vector<double>& h, const std::vector<V3<double>>& d,
                                               const std::vector<double>& times) {
     const std::size_t N = h.size();
@@ -349,7 +349,7 @@ std::vector<V3<double>> rotation_spline_rates(const std::vector<double>& h, cons
           << "); the rotations between the poses are too large for their time steps "
           << "(angles " << std::sqrt(dot(d[k - 1], d[k - 1])) << " and " << std::sqrt(dot(d[k], d[k]))
           << " rad): add poses between them or use Interp::linear";
-        throw std::invalid_argument(o.str());
+        throw TrajectoryError(o.str());
     }
     for (std::size_t k = 0; k <= N; ++k) out[k] = lv(w[k]);
     return out;
@@ -380,20 +380,20 @@ Trajectory<T>::Trajectory(std::vector<double> times, const std::vector<Frame<dou
     : times_(std::move(times)), interp_(interp), extrapolation_(extrapolation) {
     const char* fn = "tframe::Trajectory";
     if (times_.size() != poses.size())
-        throw std::invalid_argument(std::string(fn) + ": " + std::to_string(times_.size()) + " times but " +
-                                    std::to_string(poses.size()) + " poses");
+        throw TrajectoryError(std::string(fn) + ": " + std::to_string(times_.size()) + " times but " +
+                                std::to_string(poses.size()) + " poses");
     if (times_.size() < 2)
-        throw std::invalid_argument(std::string(fn) + ": a trajectory needs at least 2 poses, got " +
-                                    std::to_string(times_.size()));
+        throw TrajectoryError(std::string(fn) + ": a trajectory needs at least 2 poses, got " +
+                                std::to_string(times_.size()));
     for (std::size_t i = 0; i < times_.size(); ++i) {
         if (!std::isfinite(times_[i]))
-            throw std::invalid_argument(std::string(fn) + ": time " + std::to_string(i) + " is " + num(times_[i]));
+            throw TrajectoryError(std::string(fn) + ": time " + std::to_string(i) + " is " + num(times_[i]));
         if (i > 0 && !(times_[i] > times_[i - 1]))
-            throw std::invalid_argument(std::string(fn) + ": times are not increasing: time " + std::to_string(i) +
-                                        " = " + num(times_[i]) + " follows " + num(times_[i - 1]));
+            throw TrajectoryError(std::string(fn) + ": times are not increasing: time " + std::to_string(i) +
+                                    " = " + num(times_[i]) + " follows " + num(times_[i - 1]));
     }
     if (!std::isfinite(times_.back() - times_.front()))
-        throw std::invalid_argument(std::string(fn) + ": the time range overflows");
+        throw TrajectoryError(std::string(fn) + ": the time range overflows");
     build(poses);
 }
 
@@ -455,7 +455,7 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
     std::vector<V3<double>> d(N);
     for (std::size_t k = 0; k < N; ++k) d[k] = tr::log_quat_d(detail::qmul(detail::conj(Q[k]), Q[k + 1]));
     const auto fail = [&](std::size_t k, const std::string& what, const std::string& why) {
-        return std::invalid_argument("tframe::Trajectory: the " + what + " spline of segment " + std::to_string(k) +
+        return TrajectoryError("tframe::Trajectory: the " + what + " spline of segment " + std::to_string(k) +
                                      " (t = " + num(times_[k]) + " to " + num(times_[k + 1]) + ") overflows a " +
                                      detail::scalar_name<T>() + why);
     };
@@ -509,9 +509,9 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
         if (!(pos < big && vel < big && acc < big)) throw fail(k, "position", too_far);
         if (!(rate * rate < big && ang_acc < big && r1 + r2 + r3 < big)) throw rotation_overflow(k, rate);
         if (!(ih < big))
-            throw std::invalid_argument("tframe::Trajectory: segment " + std::to_string(k) + " (t = " +
-                                        num(times_[k]) + " to " + num(times_[k + 1]) + ", " + num(h[k]) +
-                                        " s) is too short for a " + detail::scalar_name<T>() + ": 1/h overflows it");
+            throw TrajectoryError("tframe::Trajectory: segment " + std::to_string(k) + " (t = " + num(times_[k]) +
+                                  " to " + num(times_[k + 1]) + ", " + num(h[k]) + " s) is too short for a " +
+                                  detail::scalar_name<T>() + ": 1/h overflows it");
     }
     // At rest at the ends (clamp).
     for (std::size_t e = 0; e < 2; ++e) {
@@ -522,7 +522,7 @@ void Trajectory<T>::build(const std::vector<Frame<double>>& poses) {
         g.inv_h = 0;
     }
     if (N + 2 > std::size_t(std::numeric_limits<std::int32_t>::max()) / tr::kSegmentScalars)
-        throw std::length_error("tframe::Trajectory: more than 82 million poses");
+        throw TrajectoryError("tframe::Trajectory: more than 82 million poses");
     segments_.assign((N + 2) * tr::kSegmentScalars, T(0));
     for (std::size_t k = 0; k < N + 2; ++k) tr::segment_to(seg[k], segments_.data() + k * tr::kSegmentScalars);
     // (The bounds above keep every scalar within T's range, so that rounding to T is
@@ -652,12 +652,12 @@ void Trajectory<T>::check_times(std::span<const double> times, const char* fn, c
     for (std::size_t i = 0; i < times.size(); ++i) {
         const double x = times[i];
         if (x >= t0 && x <= t1) continue;
-        if (std::isnan(x)) throw std::out_of_range(where(i) + " is not a number");
+        if (std::isnan(x)) throw TrajectoryError(where(i) + " is not a number");
         if (extrapolation_ == Extrapolation::none)
-            throw std::out_of_range(where(i) + " is outside the trajectory's time range [" + num(t0) + ", " + num(t1) +
-                                    "] (extrapolation: " + policy + ")");
+            throw TrajectoryError(where(i) + " is outside the trajectory's time range [" + num(t0) + ", " + num(t1) +
+                                  "] (extrapolation: " + policy + ")");
         if (std::isinf(x) && extrapolation_ == Extrapolation::extend)
-            throw std::out_of_range(where(i) + " cannot be extrapolated (extrapolation: " + policy + ")");
+            throw TrajectoryError(where(i) + " cannot be extrapolated (extrapolation: " + policy + ")");
         if (x < t0 && (earliest == none || x < times[earliest])) earliest = i;
         if (x > t1 && (latest == none || x > times[latest])) latest = i;
     }
@@ -671,7 +671,7 @@ void Trajectory<T>::check_times(std::span<const double> times, const char* fn, c
     };
     for (const std::size_t i : {earliest, latest})
         if (i != none && !(finite(sample_at(times[i], false)) && finite(sample_at(times[i], true))))
-            throw std::out_of_range(
+            throw TrajectoryError(
                 where(i) + " cannot be extrapolated: the end segment continued that far overflows a " +
                 detail::scalar_name<T>() + " (extrapolation: " + policy + ")");
 }
@@ -884,9 +884,9 @@ Frame<T> Trajectory<T>::pose(std::size_t i) const {
 template <class T>
 Trajectory<T> Trajectory<T>::read_tum(const std::string& path, Interp interp, Extrapolation extrapolation) {
     if (const std::string why = detail::not_a_regular_file(path); !why.empty())
-        throw std::runtime_error(path + ": " + why + ", not a trajectory file");
+        throw InputFileError(path + ": " + why + ", not a trajectory file");
     std::ifstream in(path);
-    if (!in) throw std::runtime_error(path + ": cannot open the trajectory file");
+    if (!in) throw InputFileError(path + ": cannot open the trajectory file");
     return parse_tum(in, path, interp, extrapolation);
 }
 
@@ -899,8 +899,8 @@ Trajectory<T> Trajectory<T>::parse_tum(std::istream& in, const std::string& name
     std::size_t lineno = 0;
     while (std::getline(in, line)) {
         ++lineno;
-        const auto fail = [&](const std::string& what) -> std::runtime_error {
-            return std::runtime_error(name + ":" + std::to_string(lineno) + ": " + what);
+        const auto fail = [&](const std::string& what) -> TrajectoryError {
+            return TrajectoryError(name + ":" + std::to_string(lineno) + ": " + what);
         };
         if (!line.empty() && line.back() == '\r') line.pop_back();
         // A UTF-8 byte-order mark before the first line (as the CSV readers take it).
@@ -953,17 +953,16 @@ Trajectory<T> Trajectory<T>::parse_tum(std::istream& in, const std::string& name
         }
         times.push_back(v[0]);
     }
-    if (in.bad()) throw std::runtime_error(name + ": read error");
+    if (in.bad()) throw InputFileError(name + ": read error");
     if (times.size() < 2)
-        throw std::runtime_error(name + ": " + std::to_string(times.size()) +
-                                 " poses; a trajectory needs at least 2");
+        throw TrajectoryError(name + ": " + std::to_string(times.size()) + " poses; a trajectory needs at least 2");
     try {
         return Trajectory(std::move(times), poses, interp, extrapolation, 0);
-    } catch (const std::invalid_argument& e) {  // what the poses give (their rates): name the file
-        std::string what = e.what();
-        const std::string prefix = "tframe::Trajectory: ";
+    } catch (const TrajectoryError& e) {  // what the poses give (their rates): name the file
+        std::string what = e.message();
+        const std::string prefix = "Trajectory: ";
         if (what.rfind(prefix, 0) == 0) what.erase(0, prefix.size());
-        throw std::runtime_error(name + ": " + what);
+        throw TrajectoryError(name + ": " + what);
     }
 }
 
