@@ -51,7 +51,7 @@ int main() {
     try {
         (void)(x87 >> x70 >> !x10 >> !x21 >> !x32 >> x43);
     } catch (const FrameMismatch& e) {
-        std::printf("A broken chain is caught: %s\n", e.what());
+        std::printf("A broken chain is caught: %s\n", e.message());
     }
     return approx_equal(typed.value(), named.value(), 1e-12) ? 0 : 1;
 }
