@@ -38,7 +38,7 @@ demo: build
 	@echo
 	$(BUILD_DIR)/src/tframe info examples/data/bunny.ply
 	$(BUILD_DIR)/src/tframe transform examples/data/bunny.ply $(BUILD_DIR)/bunny_in_world.ply \
-	    --chain examples/data/scanner_chain.json --from scanner --to world
+	    --chain examples/data/scanner_chain.json --frame scanner --base world
 	$(BUILD_DIR)/src/tframe info $(BUILD_DIR)/bunny_in_world.ply
 	@echo
 	$(BUILD_DIR)/examples/deskew_scan

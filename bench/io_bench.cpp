@@ -6,7 +6,7 @@
 //   pair/file_transform_vs_open3d/N:<n> ratio = t(Open3D) / t(tframe transform)
 //
 // Both tools run as the user runs them: `cp IN OUT` and `tframe transform IN OUT --pos
-// … --rot … --threads 1 --quiet` as child processes (a fork and exec cost ~1 ms of the
+// … --quat-wxyz … --threads 1 --quiet` as child processes (a fork and exec cost ~1 ms of the
 // 30–700 ms measured), Open3D in this process (legacy PointCloud, double: it has no tool
 // for this). The input is a binary little-endian PLY of N float x, y, z vertices (12 N
 // bytes) in $TMPDIR, warm in the page cache; each side writes its own output there.
@@ -103,7 +103,7 @@ constexpr double kPos[3] = {1, 2, 3};
 constexpr double kRot[4] = {0.5, 0.5, 0.5, 0.5};  // w, x, y, z
 
 void tframe_transform(const std::string& in, const std::string& out) {
-    run({cli(), "transform", in, out, "--pos", "1,2,3", "--rot", "0.5,0.5,0.5,0.5", "--threads", "1", "--quiet"});
+    run({cli(), "transform", in, out, "--pos", "1,2,3", "--quat-wxyz", "0.5,0.5,0.5,0.5", "--threads", "1", "--quiet"});
 }
 
 }  // namespace

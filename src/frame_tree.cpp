@@ -82,27 +82,53 @@ std::vector<double> numbers_of(const rj::Value& v, std::size_t n, const std::str
     return out;
 }
 
+/// The keys of a frame's rotation: the quaternion's order and the angle's unit in the name.
+constexpr std::string_view kRotationKeys[] = {"quat_wxyz", "quat_xyzw", "rpy", "axis_angle_rad",
+                                              "axis_angle_deg"};
+
+/// The spellings chain files no longer take, refused with the key that replaced them
+/// (before the unknown-key check, whose message would not say).
+void refuse_renamed_keys(const rj::Value& object, const std::string& where) {
+    if (member(object, "rot") || member(object, "quat"))
+        fail(where, std::string("the key \"") + (member(object, "rot") ? "rot" : "quat") +
+                        "\" is no longer read: the quaternion's order is in its name: \"quat_wxyz\": [w, x, y, z] or "
+                        "\"quat_xyzw\": [x, y, z, w]");
+    if (member(object, "axis_angle"))
+        fail(where, "the key \"axis_angle\" is no longer read: the angle's unit is in its name: \"axis_angle_deg\": "
+                    "[x, y, z, degrees] or \"axis_angle_rad\": [x, y, z, radians]");
+}
+
 Frame<double> frame_of(const rj::Value& f, const std::string& where) {
     Vec3d pos = Vec3d::Zero();
     if (const auto* p = member(f, "pos")) {
         const auto v = numbers_of(*p, 3, where, "pos", "[x, y, z]");
         pos = Vec3d(v[0], v[1], v[2]);
     }
-    const rj::Value* rot = member(f, "rot");
-    const rj::Value* rpy = member(f, "rpy");
-    const rj::Value* aa = member(f, "axis_angle");
-    if (int(rot != nullptr) + int(rpy != nullptr) + int(aa != nullptr) > 1)
-        fail(where, "give at most one of \"rot\", \"rpy\" and \"axis_angle\"");
+    const rj::Value* given = nullptr;
+    std::string_view key;
+    for (const std::string_view k : kRotationKeys)
+        if (const rj::Value* v = member(f, std::string(k).c_str())) {
+            if (given)
+                fail(where, "give at most one of \"quat_wxyz\", \"quat_xyzw\", \"rpy\", \"axis_angle_rad\" and "
+                            "\"axis_angle_deg\"");
+            given = v, key = k;
+        }
     try {
         Quatd q = Quatd::Identity();
-        if (rot) {
-            const auto v = numbers_of(*rot, 4, where, "rot", "[w, x, y, z]");
+        if (key == "quat_wxyz") {
+            const auto v = numbers_of(*given, 4, where, "quat_wxyz", "[w, x, y, z]");
             q = Quatd(v[0], v[1], v[2], v[3]);
-        } else if (rpy) {
-            const auto v = numbers_of(*rpy, 3, where, "rpy", "[roll, pitch, yaw] (radians)");
+        } else if (key == "quat_xyzw") {
+            const auto v = numbers_of(*given, 4, where, "quat_xyzw", "[x, y, z, w]");
+            q = Quatd(v[3], v[0], v[1], v[2]);
+        } else if (key == "rpy") {
+            const auto v = numbers_of(*given, 3, where, "rpy", "[roll, pitch, yaw] (radians)");
             q = quat_from_rpy(v[0], v[1], v[2]);
-        } else if (aa) {
-            const auto v = numbers_of(*aa, 4, where, "axis_angle", "[x, y, z, degrees]");
+        } else if (key == "axis_angle_rad") {
+            const auto v = numbers_of(*given, 4, where, "axis_angle_rad", "[x, y, z, radians]");
+            q = quat_from_axis_angle(Vec3d(v[0], v[1], v[2]), v[3]);
+        } else if (key == "axis_angle_deg") {
+            const auto v = numbers_of(*given, 4, where, "axis_angle_deg", "[x, y, z, degrees]");
             q = quat_from_axis_angle_degrees(Vec3d(v[0], v[1], v[2]), v[3]);
         }
         return Frame<double>(pos, q);
@@ -195,7 +221,10 @@ GraphFile parse_file(std::string_view text, const std::string& source, bool grap
             const rj::Value* name = member(f, "name");
             if (name && name->IsString())
                 label = " (frame " + shown(std::string_view(name->GetString(), name->GetStringLength())) + ")";
-            check_keys(f, {"name", "parent", "pos", "rot", "rpy", "axis_angle", "comment"}, where);
+            refuse_renamed_keys(f, where);
+            check_keys(f, {"name", "parent", "pos", "quat_wxyz", "quat_xyzw", "rpy", "axis_angle_rad", "axis_angle_deg",
+                           "comment"},
+                       where);
             const rj::Value* parent = member(f, "parent");
             if (!name || !parent) fail(where, "expected \"name\" and \"parent\" strings");
             const std::string child_name = string_of(*name, where, "name");
@@ -224,8 +253,9 @@ GraphFile parse_file(std::string_view text, const std::string& source, bool grap
             for (const auto& r : robots->GetArray()) {
                 const std::string where = source + ": robots[" + std::to_string(index++) + "]";
                 if (!r.IsObject()) fail(where, "expected an object {\"urdf\": ..., \"parent\": ..., \"joints\": ...}");
-                check_keys(r, {"urdf", "parent", "joints", "interp", "extrapolation", "prefix", "pos", "rot", "rpy",
-                               "axis_angle", "comment"},
+                refuse_renamed_keys(r, where);
+                check_keys(r, {"urdf", "parent", "joints", "interp", "extrapolation", "prefix", "pos", "quat_wxyz",
+                               "quat_xyzw", "rpy", "axis_angle_rad", "axis_angle_deg", "comment"},
                            where);
                 GraphRobotEntry e;
                 e.where = where;

@@ -118,7 +118,7 @@ TEST_F(Cli, InfoPrintsNothingButTheErrorOfABadFileAndFailsWhenStdoutFails) {
 }
 
 TEST_F(Cli, TransformKeepsFacesAndMovesEveryVertex) {
-    const CliResult r = cli("transform " + bunny() + " " + path("out.ply") + " --pos 1,2,3 --rot 0.5,0.5,0.5,0.5 --quiet");
+    const CliResult r = cli("transform " + bunny() + " " + path("out.ply") + " --pos 1,2,3 --quat-wxyz 0.5,0.5,0.5,0.5 --quiet");
     ASSERT_EQ(r.code, 0) << r.output;
     const auto in = ply::read_ply(bunny());
     const auto out = ply::read_ply(path("out.ply"));
@@ -141,7 +141,7 @@ TEST_F(Cli, TransformKeepsFacesAndMovesEveryVertex) {
 
 TEST_F(Cli, AsciiOutputAndTheRoundTripBack) {
     ASSERT_EQ(cli("transform " + bunny() + " " + path("a.ply") + " --rpy 0.1,0.2,0.3 --pos 1,0,0 --ascii --quiet").code, 0);
-    ASSERT_EQ(cli("transform " + path("a.ply") + " " + path("b.ply") + " --axis-angle 0,0,1,0 --quiet").code, 0);
+    ASSERT_EQ(cli("transform " + path("a.ply") + " " + path("b.ply") + " --axis-angle-deg 0,0,1,0 --quiet").code, 0);
     const auto a = ply::read_ply(path("a.ply"));
     EXPECT_EQ(a.header.format, ply::Format::ascii);
     const auto b = ply::read_ply(path("b.ply"));
@@ -154,10 +154,10 @@ TEST_F(Cli, AsciiOutputAndTheRoundTripBack) {
 TEST_F(Cli, ChainFileResolvesAndIsChecked) {
     write("chain.json", R"({"frames": [
         {"name": "scanner", "parent": "tripod", "pos": [0, 0, 1]},
-        {"name": "tripod", "parent": "world", "pos": [10, 0, 0], "axis_angle": [0, 0, 1, 90]},
+        {"name": "tripod", "parent": "world", "pos": [10, 0, 0], "axis_angle_deg": [0, 0, 1, 90]},
         {"name": "map", "parent": "earth"}]})");
     const CliResult ok = cli("transform " + bunny() + " " + path("w.ply") + " --chain " + path("chain.json") +
-                       " --from scanner --to world");
+                       " --frame scanner --base world");
     ASSERT_EQ(ok.code, 0) << ok.output;
     EXPECT_NE(ok.output.find("chi_{scanner,(world)}"), std::string::npos) << ok.output;
     const auto in = ply::read_ply(bunny()), out = ply::read_ply(path("w.ply"));
@@ -169,22 +169,22 @@ TEST_F(Cli, ChainFileResolvesAndIsChecked) {
     EXPECT_NEAR(o[2].get(0), c[2].get(0) + 1, 1e-5);
     // The reverse direction goes through inverses.
     ASSERT_EQ(cli("transform " + path("w.ply") + " " + path("back.ply") + " --chain " + path("chain.json") +
-                  " --from world --to scanner --quiet")
+                  " --frame world --base scanner --quiet")
                   .code,
               0);
     const auto back = ply::read_ply(path("back.ply"));
     EXPECT_NEAR(back.elements[0].columns[0].get(5), c[0].get(5), 1e-5);
     // A chain that does not connect names the break.
     const CliResult broken = cli("transform " + bunny() + " " + path("x.ply") + " --chain " + path("chain.json") +
-                           " --from scanner --to map");
+                           " --frame scanner --base map");
     EXPECT_EQ(broken.code, 1);
     EXPECT_NE(broken.output.find("does not connect 'scanner' to 'map': 'scanner' leads up to 'world', 'map' leads "
                                  "up to 'earth'"),
               std::string::npos)
         << broken.output;
     EXPECT_FALSE(fs::exists(path("x.ply")));
-    write("bad.json", R"({"frames": [{"name": "a", "parent": "b", "rot": [0, 0, 0, 0]}]})");
-    const CliResult zero = cli("transform " + bunny() + " " + path("x.ply") + " --chain " + path("bad.json") + " --from a --to b");
+    write("bad.json", R"({"frames": [{"name": "a", "parent": "b", "quat_wxyz": [0, 0, 0, 0]}]})");
+    const CliResult zero = cli("transform " + bunny() + " " + path("x.ply") + " --chain " + path("bad.json") + " --frame a --base b");
     EXPECT_EQ(zero.code, 1);
     EXPECT_NE(zero.output.find("frames[0]: tframe::Frame: rotation quaternion (w, x, y, z) = (0, 0, 0, 0) is zero"),
               std::string::npos)
@@ -301,7 +301,7 @@ TEST_F(Cli, UsageErrorsExitWithTwo) {
     const CliResult bad = cli("transform " + bunny() + " " + path("o.ply") + " --pos 1,2");
     EXPECT_EQ(bad.code, 2);
     EXPECT_NE(bad.output.find("--pos: expected 3 comma-separated numbers, got '1,2'"), std::string::npos) << bad.output;
-    const CliResult zero = cli("transform " + bunny() + " " + path("o.ply") + " --rot 0,0,0,0");
+    const CliResult zero = cli("transform " + bunny() + " " + path("o.ply") + " --quat-wxyz 0,0,0,0");
     EXPECT_EQ(zero.code, 2);
     EXPECT_NE(zero.output.find("is zero"), std::string::npos) << zero.output;
     EXPECT_EQ(cli("transform " + bunny() + " " + path("o.ply") + " --wat 3").code, 2);
@@ -314,31 +314,31 @@ TEST_F(Cli, ChainFileErrorsExitWithOneAndNameTheFrame) {
     const auto run = [&](const std::string& file, const std::string& ends) {
         return cli("transform " + bunny() + " " + path("x.ply") + " --chain " + path(file) + " " + ends);
     };
-    const CliResult same = run("chain.json", "--from nosuch --to nosuch");  // was the identity
+    const CliResult same = run("chain.json", "--frame nosuch --base nosuch");  // was the identity
     EXPECT_EQ(same.code, 1);
     EXPECT_NE(same.output.find("chain.json: no frame 'nosuch' in the chain file"), std::string::npos) << same.output;
-    const CliResult to = run("chain.json", "--from a --to x");  // was "'x' leads up to 'x'"
+    const CliResult to = run("chain.json", "--frame a --base x");  // was "'x' leads up to 'x'"
     EXPECT_EQ(to.code, 1);
     EXPECT_NE(to.output.find("no frame 'x' in the chain file"), std::string::npos) << to.output;
-    write("zero.json", R"({"frames": [{"name": "a", "parent": "b", "axis_angle": [0, 0, 0, 90]}]})");
-    const CliResult zero = run("zero.json", "--from a --to b");  // was 2, the usage code
+    write("zero.json", R"({"frames": [{"name": "a", "parent": "b", "axis_angle_deg": [0, 0, 0, 90]}]})");
+    const CliResult zero = run("zero.json", "--frame a --base b");  // was 2, the usage code
     EXPECT_EQ(zero.code, 1);
     EXPECT_NE(zero.output.find("zero.json: frames[0]: tframe::quat_from_axis_angle: rotation axis (0, 0, 0) is zero"),
               std::string::npos)
         << zero.output;
     write("deep.json", std::string(200000, '['));
-    const CliResult deep = run("deep.json", "--from a --to b");
+    const CliResult deep = run("deep.json", "--frame a --base b");
     EXPECT_EQ(deep.code, 1);
     EXPECT_NE(deep.output.find("deep.json: byte offset 64: nesting deeper than 64 levels"), std::string::npos)
         << deep.output;
     write("far.json", R"({"frames": [{"name": "a", "parent": "b", "pos": [1e308, 0, 0]},
                                       {"name": "b", "parent": "c", "pos": [1e308, 0, 0]}]})");
-    const CliResult far = run("far.json", "--from a --to c");
+    const CliResult far = run("far.json", "--frame a --base c");
     EXPECT_EQ(far.code, 1);
     EXPECT_NE(far.output.find("is not finite"), std::string::npos) << far.output;
     EXPECT_FALSE(fs::exists(path("x.ply")));
     // The inline axis is normalized robustly: 1e154·(1, 1, 1) is (1, 1, 1), not the identity.
-    ASSERT_EQ(cli("transform " + bunny() + " " + path("h.ply") + " --axis-angle 1e154,1e154,1e154,120 --quiet").code, 0);
+    ASSERT_EQ(cli("transform " + bunny() + " " + path("h.ply") + " --axis-angle-deg 1e154,1e154,1e154,120 --quiet").code, 0);
     const auto in = ply::read_ply(bunny()), out = ply::read_ply(path("h.ply"));
     EXPECT_NEAR(out.elements[0].columns[1].get(0), in.elements[0].columns[0].get(0), 1e-6);  // x -> y
     EXPECT_NEAR(out.elements[0].columns[2].get(0), in.elements[0].columns[1].get(0), 1e-6);  // y -> z
@@ -482,7 +482,7 @@ TEST_F(Cli, MissingPointsPassAsNaNAndInfinitiesAreRefused) {
     ASSERT_EQ(cli("transform " + path("nan.ply") + " " + path("o.ply") + " --pos 1,1,1 --ascii --quiet").code, 0);
     EXPECT_NE(read_all(path("o.ply")).find("end_header\nnan nan nan\n2 3 4\n"), std::string::npos) << read_all(path("o.ply"));
     write("inf.ply", kAsciiHead + "1 2 3\ninf 0 0\n");
-    const CliResult r = cli("transform " + path("inf.ply") + " " + path("o2.ply") + " --rot 0.5,0.5,0.5,0.5");
+    const CliResult r = cli("transform " + path("inf.ply") + " " + path("o2.ply") + " --quat-wxyz 0.5,0.5,0.5,0.5");
     EXPECT_EQ(r.code, 1);
     EXPECT_NE(r.output.find("vertex 1: (x, y, z) = (inf, 0, 0) is infinite"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(path("o2.ply")));
@@ -566,9 +566,9 @@ TEST_F(Cli, OptionsAreStrict) {
     EXPECT_NE(twice.output.find("--pos is given twice"), std::string::npos) << twice.output;
     EXPECT_EQ(cli(t + " --quiet --quiet").code, 2);
     EXPECT_EQ(cli("info " + path("in.ply") + " --ascii").code, 2);
-    const CliResult from = cli(t + " --from a --to b");
+    const CliResult from = cli(t + " --frame a --base b");
     EXPECT_EQ(from.code, 2);
-    EXPECT_NE(from.output.find("--from and --to need --chain"), std::string::npos) << from.output;
+    EXPECT_NE(from.output.find("--frame and --base need --chain"), std::string::npos) << from.output;
     // Numbers as people write them.
     EXPECT_EQ(cli(t + " --pos +1,-2,0." + std::string(67, '0') + "1 --quiet").code, 0);
     EXPECT_EQ(cli(t + " --pos +-1,0,0").code, 2);
@@ -707,9 +707,12 @@ TEST_F(Cli, MessagesCarryTheToolsPrefixOnce) {
         {deskew + "--interp quintic", "tframe: --interp: unknown interpolation 'quintic' (expected linear or cubic)"},
         {"trajectory " + path("poses.tum") + " --at " + path("at.csv") + " --interp quintic",
          "tframe: --interp: unknown interpolation 'quintic' (expected linear or cubic)"},
-        {"transform " + in + "--rot 0,0,0,0", "tframe: --rot: rotation quaternion (w, x, y, z) = (0, 0, 0, 0) is zero"},
-        {"transform " + in + "--axis-angle 0,0,0,90", "tframe: --axis-angle: rotation axis (0, 0, 0) is zero"},
-        {deskew + "--extrinsic-rot 0,0,0,0", "tframe: --extrinsic-rot: rotation quaternion (w, x, y, z) = (0, 0, 0, 0) is zero"},
+        {"transform " + in + "--quat-wxyz 0,0,0,0", "tframe: --quat-wxyz: rotation quaternion (w, x, y, z) = (0, 0, 0, 0) is zero"},
+        {"transform " + in + "--quat-xyzw 0,0,0,0", "tframe: --quat-xyzw: rotation quaternion (w, x, y, z) = (0, 0, 0, 0) is zero"},
+        {"transform " + in + "--axis-angle-deg 0,0,0,90", "tframe: --axis-angle-deg: rotation axis (0, 0, 0) is zero"},
+        {"transform " + in + "--axis-angle-rad 0,0,0,1", "tframe: --axis-angle-rad: rotation axis (0, 0, 0) is zero"},
+        {deskew + "--extrinsic-quat-wxyz 0,0,0,0",
+         "tframe: --extrinsic-quat-wxyz: rotation quaternion (w, x, y, z) = (0, 0, 0, 0) is zero"},
     };
     for (const auto& [args, first_line] : runs) {
         const CliResult r = cli(args);

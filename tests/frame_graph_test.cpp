@@ -221,7 +221,7 @@ const char* kGraphJson = R"({
   "comment": "a mobile manipulator with a wrist LiDAR and a second arm",
   "frames": [
     {"name": "arm_mount", "parent": "base", "pos": [0.3, 0, 0.5], "rpy": [0, 0, 0.1]},
-    {"name": "wrist_bracket", "parent": "tool0", "pos": [0, 0.05, 0.02], "axis_angle": [1, 0, 0, 30]},
+    {"name": "wrist_bracket", "parent": "tool0", "pos": [0, 0.05, 0.02], "axis_angle_deg": [1, 0, 0, 30]},
     {"name": "lidar", "parent": "wrist_bracket", "pos": [0.01, 0, 0.07], "rpy": [0.1, 0.2, 0.3]},
     {"name": "map", "parent": "world", "pos": [100, -50, 0], "rpy": [0, 0, 1.0]},
     {"name": "left_mount", "parent": "base", "pos": [-0.3, 0.2, 0.5]}
@@ -511,7 +511,11 @@ TEST(FrameGraphErrors, TheFile) {
     const std::string bad = (d / "bad.json").string();
     EXPECT_EQ(err(R"({"robots": [{"urdf": "ur5.urdf", "parent": "x", "joints": "arm.csv", "speed": 1}]})"),
               bad + ": robots[0]: unknown key 'speed' (expected \"urdf\", \"parent\", \"joints\", \"interp\", "
-                    "\"extrapolation\", \"prefix\", \"pos\", \"rot\", \"rpy\", \"axis_angle\", \"comment\")");
+                    "\"extrapolation\", \"prefix\", \"pos\", \"quat_wxyz\", \"quat_xyzw\", \"rpy\", \"axis_angle_rad\", "
+                    "\"axis_angle_deg\", \"comment\")");
+    EXPECT_EQ(err(R"({"robots": [{"urdf": "ur5.urdf", "parent": "x", "joints": "arm.csv", "axis_angle": [0, 0, 1, 9]}]})"),
+              bad + ": robots[0]: the key \"axis_angle\" is no longer read: the angle's unit is in its name: "
+                    "\"axis_angle_deg\": [x, y, z, degrees] or \"axis_angle_rad\": [x, y, z, radians]");
     EXPECT_EQ(err(R"({"robots": [{"urdf": "ur5.urdf", "parent": "x"}]})"),
               bad + ": robots[0]: expected \"joints\" (a string)");
     EXPECT_EQ(err(R"({"robots": [{"urdf": "ur5.urdf", "parent": "x", "joints": "arm.csv", "interp": "quintic"}]})"),

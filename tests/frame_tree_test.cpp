@@ -263,7 +263,7 @@ TEST(JsonScreen, LoadJsonRejectsDeepNestingAndBadNumbersWithArchiveError) {
     std::istringstream deep(std::string(200000, '['));
     EXPECT_CONTAINS(error_of<ArchiveError>([&] { load_json(deep, out); }), "nesting deeper than 64 levels");
     std::istringstream tiny(R"({"tframe": {"tframe_version": 1, "pos": [0.)" + std::string(324, '0') +
-                            R"(1, 0, 0], "rot": [1, 0, 0, 0]}})");
+                            R"(1, 0, 0], "quat_wxyz": [1, 0, 0, 0]}})");
     EXPECT_CONTAINS(error_of<ArchiveError>([&] { load_json(tiny, out); }), "out of range for a double");
     // The deprecated check still rejects what it did, and now 1e-325 too.
     EXPECT_THROW(check_json_numbers("[1e-325]"), ArchiveError);
@@ -274,7 +274,7 @@ TEST(JsonScreen, LoadJsonRejectsDeepNestingAndBadNumbersWithArchiveError) {
 TEST(JsonScreen, LoadJsonReadsLongAndSubnormalNumbersExactly) {
     const std::string x = "2.4895277582881589389272171182e-155", y = "1.5e-320", z = "-0";
     std::istringstream is(R"({"tframe": {"tframe_version": 1, "pos": [)" + x + ", " + y + ", " + z +
-                          R"(], "rot": [1, 0, 0, 0]}})");
+                          R"(], "quat_wxyz": [1, 0, 0, 0]}})");
     Frame<double> f;
     load_json(is, f);
     EXPECT_EQ(bits(f.pos().x()), bits(from_chars_double(x)));
@@ -553,16 +553,22 @@ TEST(ChainFile, TheExampleFileLoadsAndResolves) {
     EXPECT_EQ(c.tree.source(), TFRAME_DATA_DIR "/scanner_chain.json");
 }
 
-TEST(ChainFile, EachFrameTakesOneOfRotRpyAxisAngleOrNone) {
+TEST(ChainFile, EachFrameTakesOneRotationWhoseKeySaysItsOrderOrUnitOrNone) {
     const ChainFile c = parse_chain(R"({"frames": [
-        {"name": "q", "parent": "w", "pos": [1, 2, 3], "rot": [2, 0, 0, 2]},
+        {"name": "q", "parent": "w", "pos": [1, 2, 3], "quat_wxyz": [2, 0, 0, 2]},
+        {"name": "x", "parent": "w", "quat_xyzw": [0, 0, 2, 2]},
         {"name": "r", "parent": "w", "rpy": [0.1, 0.2, 0.3], "comment": "any"},
-        {"name": "s", "parent": "w", "axis_angle": [1e154, 1e154, 1e154, 120]},
+        {"name": "s", "parent": "w", "axis_angle_deg": [1e154, 1e154, 1e154, 120]},
+        {"name": "u", "parent": "w", "axis_angle_rad": [0, 0, 1, 1.5707963267948966]},
         {"name": "t", "parent": "w"}], "comment": {"nested": [1]}})");
     EXPECT_EQ(c.tree.edge(c.tree.id("q")).pos(), Vec3d(1, 2, 3));
     EXPECT_TRUE(approx_equal(c.tree.edge(c.tree.id("q")).rot(), Quatd(std::sqrt(0.5), 0, 0, std::sqrt(0.5)), 4e-16));
+    // x, y, z, w: the same 90° about z as q's w, x, y, z.
+    EXPECT_EQ(c.tree.edge(c.tree.id("x")).rot().coeffs(), c.tree.edge(c.tree.id("q")).rot().coeffs());
     EXPECT_EQ(c.tree.edge(c.tree.id("r")).rot().coeffs(), quat_from_rpy(0.1, 0.2, 0.3).coeffs());
     EXPECT_TRUE(approx_equal(c.tree.edge(c.tree.id("s")).rot(), Quatd(0.5, 0.5, 0.5, 0.5), 4e-16));
+    // radians: 1.5707963… is 90°, not 1.57°.
+    EXPECT_TRUE(approx_equal(c.tree.edge(c.tree.id("u")).rot(), Quatd(std::sqrt(0.5), 0, 0, std::sqrt(0.5)), 4e-16));
     EXPECT_TRUE(approx_equal(c.tree.edge(c.tree.id("t")), Frame<double>(), 0.0));
     EXPECT_FALSE(c.from);
     EXPECT_FALSE(c.to);
@@ -574,20 +580,31 @@ TEST(ChainFile, EveryMalformedFrameIsAnErrorNamingTheFileTheFrameAndWhatWasExpec
     const struct {
         std::string text, message;
     } cases[] = {
-        {frame(R"({"name": "a", "parent": "w", "rot": [1, 0, 0, 0], "rpy": [0, 0, 0]})"),
-         "rig.json: frames[1]: give at most one of \"rot\", \"rpy\" and \"axis_angle\" (frame 'a')"},
-        {frame(R"({"name": "a", "parent": "w", "rpy": [0, 0, 0], "axis_angle": [1, 0, 0, 5]})"), "give at most one of"},
+        {frame(R"({"name": "a", "parent": "w", "quat_wxyz": [1, 0, 0, 0], "rpy": [0, 0, 0]})"),
+         "rig.json: frames[1]: give at most one of \"quat_wxyz\", \"quat_xyzw\", \"rpy\", \"axis_angle_rad\" and "
+         "\"axis_angle_deg\" (frame 'a')"},
+        {frame(R"({"name": "a", "parent": "w", "rpy": [0, 0, 0], "axis_angle_deg": [1, 0, 0, 5]})"), "give at most one of"},
+        {frame(R"({"name": "a", "parent": "w", "quat_wxyz": [1, 0, 0, 0], "quat_xyzw": [0, 0, 0, 1]})"),
+         "give at most one of"},
+        // The old keys, which did not say the order or the unit: refused with the new ones.
+        {frame(R"({"name": "a", "parent": "w", "rot": [0, 0, 0, 1]})"),
+         "rig.json: frames[1]: the key \"rot\" is no longer read: the quaternion's order is in its name: "
+         "\"quat_wxyz\": [w, x, y, z] or \"quat_xyzw\": [x, y, z, w] (frame 'a')"},
+        {frame(R"({"name": "a", "parent": "w", "quat": [0, 0, 0, 1]})"), "the key \"quat\" is no longer read"},
+        {frame(R"({"name": "a", "parent": "w", "axis_angle": [0, 0, 1, 90]})"),
+         "rig.json: frames[1]: the key \"axis_angle\" is no longer read: the angle's unit is in its name: "
+         "\"axis_angle_deg\": [x, y, z, degrees] or \"axis_angle_rad\": [x, y, z, radians] (frame 'a')"},
         {frame(R"({"name": "a", "parent": "w", "rotation": [0, 0, 0, 1]})"),
-         "rig.json: frames[1]: unknown key 'rotation' (expected \"name\", \"parent\", \"pos\", \"rot\", \"rpy\", "
-         "\"axis_angle\", \"comment\") (frame 'a')"},
+         "rig.json: frames[1]: unknown key 'rotation' (expected \"name\", \"parent\", \"pos\", \"quat_wxyz\", "
+         "\"quat_xyzw\", \"rpy\", \"axis_angle_rad\", \"axis_angle_deg\", \"comment\") (frame 'a')"},
         {frame(R"({"name": "a", "parent": "w", "pos": [1, 2, 3], "pos": [4, 5, 6]})"),
          "rig.json: frames[1]: key 'pos' appears twice (frame 'a')"},
         {frame(R"({"name": "a\u0000b", "parent": "w"})"), "rig.json: frames[1]: frame name 'a\\0…' holds a NUL byte"},
         {frame(R"({"name": "a", "parent": "w\u0000"})"), "parent name 'w\\0…' holds a NUL byte"},
         {frame(R"({"name": "", "parent": "w"})"), "rig.json: frames[1]: empty frame name (frame '')"},
-        {frame(R"({"name": "a", "parent": "w", "axis_angle": [0, 0, 0, 90]})"),
+        {frame(R"({"name": "a", "parent": "w", "axis_angle_deg": [0, 0, 0, 90]})"),
          "rig.json: frames[1]: tframe::quat_from_axis_angle: rotation axis (0, 0, 0) is zero"},
-        {frame(R"({"name": "a", "parent": "w", "rot": [0, 0, 0, 0]})"),
+        {frame(R"({"name": "a", "parent": "w", "quat_xyzw": [0, 0, 0, 0]})"),
          "rig.json: frames[1]: tframe::Frame: rotation quaternion (w, x, y, z) = (0, 0, 0, 0) is zero"},
         {frame(R"({"name": "a", "parent": "w", "pos": [1e309, 0, 0]})"),
          "rig.json: byte offset 80: number out of range for a double ('1e309')"},
@@ -595,7 +612,10 @@ TEST(ChainFile, EveryMalformedFrameIsAnErrorNamingTheFileTheFrameAndWhatWasExpec
         {frame(R"({"name": "a", "parent": "w", "pos": [1, 2]})"),
          "rig.json: frames[1]: \"pos\" must be an array of 3 numbers [x, y, z] (frame 'a')"},
         {frame(R"({"name": "a", "parent": "w", "pos": [1, 2, "3"]})"), "\"pos\" must be an array of 3 numbers"},
-        {frame(R"({"name": "a", "parent": "w", "rot": [1, 0, 0]})"), "\"rot\" must be an array of 4 numbers [w, x, y, z]"},
+        {frame(R"({"name": "a", "parent": "w", "quat_wxyz": [1, 0, 0]})"),
+         "\"quat_wxyz\" must be an array of 4 numbers [w, x, y, z]"},
+        {frame(R"({"name": "a", "parent": "w", "quat_xyzw": [1, 0, 0]})"),
+         "\"quat_xyzw\" must be an array of 4 numbers [x, y, z, w]"},
         {frame(R"({"name": "a"})"), "rig.json: frames[1]: expected \"name\" and \"parent\" strings (frame 'a')"},
         {frame(R"({"name": 5, "parent": "w"})"), "rig.json: frames[1]: \"name\" must be a string"},
         {frame(R"([1, 2])"), "rig.json: frames[1]: expected an object"},

@@ -59,13 +59,13 @@ TEST(LookupCli, RowsAreTheLibrarysLookupInTheBasesCoordinates) {
     const ToolRun r = tool("lookup " + kGraph + " --frame lidar --base world --at " + kTimes + " --quiet");
     ASSERT_EQ(r.code, 0) << r.output;
     expect_rows_match(r.output, "lidar", "world", 1e-15);
-    const ToolRun d = tool("lookup " + kGraph + " --at " + kTimes);  // the file's "from" and "to"
+    const ToolRun d = tool("lookup " + kGraph + " --at " + kTimes + " --quiet");  // the file's "from" and "to"
     ASSERT_EQ(d.code, 0) << d.output;
     EXPECT_EQ(d.output, r.output);
-    const ToolRun back = tool("lookup " + kGraph + " --frame world --base wrist_1_link --at " + kTimes);
+    const ToolRun back = tool("lookup " + kGraph + " --frame world --base wrist_1_link --at " + kTimes + " --quiet");
     ASSERT_EQ(back.code, 0) << back.output;
     expect_rows_match(back.output, "world", "wrist_1_link", 1e-15);
-    const ToolRun f = tool("lookup " + kGraph + " --frame lidar --base world --at " + kTimes + " --float");
+    const ToolRun f = tool("lookup " + kGraph + " --frame lidar --base world --at " + kTimes + " --float" + " --quiet");
     ASSERT_EQ(f.code, 0) << f.output;
     expect_rows_match(f.output, "lidar", "world", 1e-4);
 }

@@ -361,7 +361,7 @@ TEST(FkCommand, UsageErrorsAreExitTwo) {
     EXPECT_EQ(run("fk " + kData + "/ur5.urdf --joints x.csv --frames tool0,,x").code, 2);
     const CliRun twice = run("fk " + kData + "/ur5.urdf --joints x.csv --frames tool0,base_link,tool0");
     EXPECT_EQ(twice.code, 2);
-    EXPECT_NE(twice.err.find("--frames names 'tool0' twice"), std::string::npos) << twice.err;
+    EXPECT_NE(twice.err.find("--frame names 'tool0' twice"), std::string::npos) << twice.err;
 }
 
 

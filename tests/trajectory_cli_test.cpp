@@ -57,7 +57,8 @@ std::string read_text(const std::string& path) {
     return s.str();
 }
 
-ToolRun trajectory(const std::string& args) { return tool("trajectory " + args); }
+/// `tframe trajectory ARGS --quiet` (stdout and stderr in one: the table, or the error).
+ToolRun trajectory(const std::string& args) { return tool("trajectory " + args + " --quiet"); }
 /// A run that cannot hang the suite: killed after 20 s (exit 124).
 ToolRun tool_limited(const std::string& args) { return tool(args, "timeout 20 "); }
 ToolRun deskew_cmd(const std::string& args) { return tool("deskew " + args); }
@@ -137,7 +138,7 @@ TEST(TrajectoryCli, BadInputIsAnErrorAndLeavesTheOutputAlone) {
     write_text(d / "nohead.csv", "10.1\n");
     r = trajectory(poses + " --at " + (d / "nohead.csv") + " --out " + (d / "out.csv"));
     EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.output.find("nohead.csv:1: expected the header 't'"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("nohead.csv:1: the first line '10.1' is not a header"), std::string::npos) << r.output;
     write_text(d / "word.csv", "t\n10.1\nsoon\n");
     r = trajectory(poses + " --at " + (d / "word.csv") + " --out " + (d / "out.csv"));
     EXPECT_EQ(r.code, 1);
@@ -219,12 +220,12 @@ TEST(DeskewCli, MatchesTheLibraryAndKeepsEveryOtherProperty) {
     write_scan<double>(d / "scan.ply", p, t_ms, "timestamp");
     const Frame<float> sb(Vec3<float>(0.1f, 0.2f, 0.3f), Quat<float>(0.9f, 0.1f, 0.2f, 0.3f));
     const std::string common = (d / "scan.ply") + " " + (d / "out.ply") + " --trajectory " + poses +
-                               " --time-unit ms --time-offset 1700000000 --extrinsic-pos 0.1,0.2,0.3 --extrinsic-rot " +
+                               " --time-unit ms --time-offset 1700000000 --extrinsic-pos 0.1,0.2,0.3 --extrinsic-quat-wxyz " +
                                "0.9,0.1,0.2,0.3 --quiet --chunk 7000";
     const std::vector<Vec3<float>> in = p;
     const Points<float> pts(in);
     for (const std::string ref : {"mid", "start", "end", "1700000001.52", "world"}) {
-        const ToolRun r = deskew_cmd(common + (ref == "world" ? std::string(" --to world") : " --ref " + ref));
+        const ToolRun r = deskew_cmd(common + (ref == "world" ? std::string(" --out-frame world") : " --ref " + ref));
         ASSERT_EQ(r.code, 0) << r.output;
         const ply::Cloud out = ply::read_ply(d / "out.ply");
         ASSERT_EQ(out.elements.size(), 2u);
@@ -301,8 +302,8 @@ TEST(DeskewCli, BadInputIsAnErrorNamingWhatAndWhere) {
     EXPECT_EQ(r.code, 1);
     EXPECT_EQ(read_text(d / "out.ply"), "precious\n");
     EXPECT_EQ(deskew_cmd((d / "scan.ply") + out + " --time-unit min").code, 2);
-    EXPECT_EQ(deskew_cmd((d / "scan.ply") + out + " --to world --ref mid").code, 2);
-    EXPECT_EQ(deskew_cmd((d / "scan.ply") + out + " --to body").code, 2);
+    EXPECT_EQ(deskew_cmd((d / "scan.ply") + out + " --out-frame world --ref mid").code, 2);
+    EXPECT_EQ(deskew_cmd((d / "scan.ply") + out + " --to world").code, 2);
     EXPECT_EQ(deskew_cmd((d / "scan.ply") + " " + (d / "out.ply")).code, 2);
     EXPECT_EQ(read_text(d / "out.ply"), "precious\n");
 }
@@ -329,10 +330,10 @@ TEST(DeskewCli, OverflowsAndInfiniteNormalsAreErrorsAndMissingPointsStayMissing)
         EXPECT_NE(r.output.find(message), std::string::npos) << args << "\n" << r.output;
         EXPECT_EQ(read_text(d / "out.ply"), "precious\n") << args;
     };
-    fails((d / "big.ply") + out + " --to world", "big.ply: vertex 1: the deskewed point overflows float: (");
+    fails((d / "big.ply") + out + " --out-frame world", "big.ply: vertex 1: the deskewed point overflows float: (");
     fails((d / "inf_normal.ply") + out, "inf_normal.ply: vertex 0: (nx, ny, nz) = (inf, 0, 0) is infinite");
-    fails((d / "big_normal.ply") + out + " --to world", "big_normal.ply: vertex 0: the deskewed normal overflows float");
-    fails((d / "missing.ply") + out + " --extrinsic-pos 1e39,0,0 --extrinsic-rot 1,0,0,0",
+    fails((d / "big_normal.ply") + out + " --out-frame world", "big_normal.ply: vertex 0: the deskewed normal overflows float");
+    fails((d / "missing.ply") + out + " --extrinsic-pos 1e39,0,0 --extrinsic-quat-wxyz 1,0,0,0",
           "the sensor's position in the body (9.9999999999999994e+38, 0, 0) overflows float");
     ASSERT_EQ(deskew_cmd((d / "missing.ply") + out).code, 0);
     const std::string text = read_text(d / "out.ply");
@@ -350,7 +351,7 @@ TEST(DeskewCli, TimesInMsUsAndNsAreTheValueDividedByItsUnitsPerSecond) {
                                                "property float y\nproperty float z\nproperty int t\nend_header\n1 0 0 ") +
                                        value + "\n");
         const ToolRun r = deskew_cmd((d / "scan.ply") + " " + (d / "out.ply") + " --trajectory " + (d / "short.tum") +
-                                     " --time-unit " + unit + " --to world --ascii --quiet");
+                                     " --time-unit " + unit + " --out-frame world --ascii --quiet");
         EXPECT_EQ(r.code, 0) << unit << ": " << r.output;
         EXPECT_NE(read_text(d / "out.ply").find("\n2 0 0 " + std::string(value) + "\n"), std::string::npos) << unit;
     }
@@ -442,7 +443,7 @@ TEST(DeskewCli, TrajectoryTimesAndChainFilesThatAreNotRegularFilesAreRefusedAtOn
         {"trajectory " + poses + " --at /dev/zero", "/dev/zero: is not a regular file"},
         {"deskew " + (d / "scan.ply") + " " + (d / "out.ply") + " --trajectory " + fifo, fifo_is + "trajectory file"},
         {"deskew " + (d / "scan.ply") + " " + (d / "out.ply") + " --trajectory " + poses + " --chain " + fifo +
-             " --from a --body b",
+             " --frame a --base b",
          fifo_is + "chain file"}};
     for (const auto& [args, message] : cases) {
         const ToolRun r = tool_limited(args);
@@ -471,9 +472,13 @@ TEST(DeskewCli, TheOutputFrameIsNamedOnceAndContradictionsAreUsageErrors) {
     const std::string poses = kData + "/two.tum";  // [10, 10.75]
     write_scan<float>(d / "scan.ply", {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {10.1f, 10.2f, 10.3f}, "t");
     write_text(d / "rig.json", R"({"frames": [{"name": "lidar", "parent": "base", "pos": [0.1, 0.2, 0.3],
-                                               "axis_angle": [0, 0, 1, 30]}]})");
-    const std::string chain = " --chain " + (d / "rig.json") + " --from lidar";
-    const std::string inline_rig = " --extrinsic-pos 0.1,0.2,0.3 --extrinsic-rot 0.96592582628906831,0,0,0.25881904510252074";
+                                               "axis_angle_deg": [0, 0, 1, 30]}]})");
+    const std::string chain = " --chain " + (d / "rig.json") + " --frame lidar";
+    // The same extrinsic, 30° about z, said four ways.
+    const std::string inline_rig = " --extrinsic-pos 0.1,0.2,0.3 --extrinsic-quat-wxyz 0.96592582628906831,0,0,0.25881904510252074";
+    const std::string inline_xyzw = " --extrinsic-pos 0.1,0.2,0.3 --extrinsic-quat-xyzw 0,0,0.25881904510252074,0.96592582628906831";
+    const std::string inline_rad = " --extrinsic-pos 0.1,0.2,0.3 --extrinsic-axis-angle-rad 0,0,1,0.52359877559829882";
+    const std::string inline_deg = " --extrinsic-pos 0.1,0.2,0.3 --extrinsic-axis-angle-deg 0,0,1,30";
     const auto run = [&](const std::string& name, const std::string& options) {
         return deskew_cmd((d / "scan.ply") + " " + (d / name) + " --trajectory " + poses + " --quiet" + options);
     };
@@ -483,28 +488,33 @@ TEST(DeskewCli, TheOutputFrameIsNamedOnceAndContradictionsAreUsageErrors) {
             for (std::size_t i = 0; i < 3; ++i)
                 EXPECT_NEAR(x.elements[0].columns[k].get(i), y.elements[0].columns[k].get(i), 1e-6) << a << " " << b;
     };
-    // World coordinates: --out-frame world, or the issue's --to world without --chain.
+    // World coordinates: --out-frame world; the extrinsic inline or from the chain (--base is the body).
     ASSERT_EQ(run("w1.ply", inline_rig + " --out-frame world").code, 0);
-    ASSERT_EQ(run("w2.ply", inline_rig + " --to world").code, 0);
-    ASSERT_EQ(run("w3.ply", chain + " --body base --out-frame world").code, 0);
-    same("w1.ply", "w2.ply");
-    same("w1.ply", "w3.ply");
-    // The sensor at t_ref (the default): with --chain the body is --body, or the issue's --to.
+    ASSERT_EQ(run("w2.ply", inline_xyzw + " --out-frame world").code, 0);
+    ASSERT_EQ(run("w3.ply", chain + " --base base --out-frame world").code, 0);
+    ASSERT_EQ(run("w4.ply", inline_rad + " --out-frame world").code, 0);
+    ASSERT_EQ(run("w5.ply", inline_deg + " --out-frame world").code, 0);
+    for (const char* w : {"w2.ply", "w3.ply", "w4.ply", "w5.ply"}) same("w1.ply", w);
+    // The sensor at t_ref (the default).
     ASSERT_EQ(run("s1.ply", inline_rig + " --out-frame sensor --ref start").code, 0);
-    ASSERT_EQ(run("s2.ply", chain + " --body base --ref start").code, 0);
-    ASSERT_EQ(run("s3.ply", chain + " --to base --ref start").code, 0);
+    ASSERT_EQ(run("s2.ply", chain + " --base base --ref start").code, 0);
     same("s1.ply", "s2.ply");
-    same("s1.ply", "s3.ply");
-    // Contradictions and the old double --to: exit 2, a message that says what to write, no output.
+    // Contradictions and the old spellings: exit 2, a message that says what to write, no output.
     const std::vector<std::pair<std::string, std::string>> bad = {
-        {chain + " --to base --to world", "for world coordinates use --out-frame world"},
-        {chain + " --to base --body base", "--body and --to both name the body frame"},
-        {chain, "--chain needs --from SENSOR and --body BODY"},
-        {" --to world --out-frame sensor", "--to world and --out-frame sensor contradict each other"},
+        {chain, "--chain (with --trajectory) needs --frame SENSOR and --base BODY"},
+        {chain + " --base base --extrinsic-pos 1,0,0", "give either --chain or --extrinsic-pos"},
         {" --out-frame world --ref mid", "--ref picks the sensor frame's time"},
-        {" --to world --ref mid", "--ref picks the sensor frame's time"},
-        {" --body base", "--body needs --chain"},
+        {" --base base", "--frame and --base need --chain"},
         {" --out-frame up", "--out-frame: expected sensor or world, got 'up'"},
+        {" --out-frame base", "along a trajectory, the output's frame is its world: --out-frame world"},
+        {inline_rig + " --extrinsic-rpy 0,0,1", "give one rotation, not both --extrinsic-quat-wxyz and --extrinsic-rpy"},
+        {" --to world", "--to is no longer an option: the frame it is relative to is --base NAME"},
+        {" --body base", "--body is no longer an option: the frame the sensor is mounted on is --base NAME"},
+        {" --from lidar", "--from is no longer an option: the frame looked up is --frame NAME"},
+        {" --extrinsic-rot 1,0,0,0", "--extrinsic-rot is no longer an option: the quaternion's order is in its name: "
+                                     "--extrinsic-quat-wxyz w,x,y,z or --extrinsic-quat-xyzw x,y,z,w"},
+        {" --extrapolation far", "--extrapolation: expected none, clamp or extend, got 'far'"},
+        {" --progress", "--quiet and --progress contradict each other"},
     };
     for (const auto& [options, message] : bad) {
         const ToolRun r = run("never.ply", options);

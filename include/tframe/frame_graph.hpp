@@ -69,7 +69,7 @@ const char* edge_kind_name(EdgeKind k);
 // Robots: "urdf", "parent" and "joints" (a JointTrajectory CSV naming every moving joint)
 // required; "interp" ("linear" | "cubic", default cubic), "extrapolation" ("none" |
 // "clamp" | "extend", default none), "prefix" (default none), the mount χ_{root link,
-// (parent)} as a frame's "pos" and one of "rot" / "rpy" / "axis_angle" (default the
+// (parent)} as a frame's "pos" and one rotation key ("quat_wxyz", "rpy", ...: frame_tree.hpp; default the
 // identity), "comment". Trajectories: "tum", "frame", "parent" required; "interp",
 // "extrapolation", "comment". Paths are relative to the graph file's folder. The rules of
 // chain files hold (screened JSON, at most 16 MiB, 64 levels, each key once, nothing

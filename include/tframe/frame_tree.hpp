@@ -271,16 +271,18 @@ private:
 
 // ---- chain files ----
 //
-//   {"frames": [{"name": "scanner", "parent": "tripod", "pos": [x, y, z], "rot": [w, x, y, z]},
+//   {"frames": [{"name": "scanner", "parent": "tripod", "pos": [x, y, z], "quat_wxyz": [w, x, y, z]},
 //               {"name": "tripod", "parent": "world", "rpy": [roll, pitch, yaw]},
-//               {"name": "table", "parent": "world", "axis_angle": [x, y, z, degrees]}],
+//               {"name": "table", "parent": "world", "axis_angle_deg": [x, y, z, degrees]}],
 //    "from": "scanner", "to": "world"}
 //
 // - "frames" is required; "from", "to" (strings) and "comment" (anything) are optional;
 //   a frame needs "name" and "parent" (strings) and may have "pos" (3 numbers, default 0),
-//   at most one of "rot" (w, x, y, z: normalized; not zero), "rpy" (radians,
-//   R = Rz(yaw) Ry(pitch) Rx(roll)) or "axis_angle" (x, y, z, degrees; the axis not zero)
-//   (default: the identity), and "comment".
+//   at most one rotation (default: the identity): "quat_wxyz" (w, x, y, z) or "quat_xyzw"
+//   (x, y, z, w; normalized; not zero), "rpy" (radians, R = Rz(yaw) Ry(pitch) Rx(roll)),
+//   "axis_angle_rad" or "axis_angle_deg" (x, y, z, the angle; the axis not zero); and
+//   "comment". The old keys "rot", "quat" and "axis_angle" (which did not say the order or
+//   the unit) are errors naming the new ones.
 // - Errors, each naming the file, the frame (frames[i] and its name) and what was
 //   expected: any other key (e.g. "rotation"), a key twice in one object, a value of the
 //   wrong type or count, a non-finite or out-of-range number, names as in

@@ -24,6 +24,12 @@ int lookup_command(int argc, char** argv);
 /// tframe deskew IN.ply OUT.ply --trajectory POSES.tum [...] (src/cli/deskew.cpp)
 int deskew_command(int argc, char** argv);
 
+/// The options each of these commands takes (its --help lists them).
+extern const Options kFkOptions;
+extern const Options kTrajectoryOptions;
+extern const Options kLookupOptions;
+extern const Options kDeskewOptions;
+
 /// The usage lines of these commands (main's usage text is made of them too).
 extern const char* const kFkUsage;
 extern const char* const kTrajectoryUsage;
@@ -38,20 +44,9 @@ inline const char* without_prefix(const char* message) {
 }
 
 /// The usage error of an option whose value the library refused: "OPTION: " and what the
-/// library said, without its "tframe: " or the name of the function it came from
-/// ("tframe::Frame: "): the option is the place ("--rot: rotation quaternion ... is zero",
-/// "--interp: unknown interpolation 'x' ...").
+/// library said (library_message: without its "tframe: " or its function's name).
 inline UsageError option_error(const std::string& option, const std::exception& e) {
-    std::string_view m = without_prefix(e.what());
-    if (m.rfind("tframe::", 0) == 0) {
-        const std::size_t end = m.find(": ");
-        const auto name = m.substr(0, end);
-        if (end != std::string_view::npos &&
-            name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_:") ==
-                std::string_view::npos)
-            m.remove_prefix(end + 2);
-    }
-    return UsageError(option + ": " + std::string(m));
+    return UsageError(option + ": " + library_message(e));
 }
 
 /// Runs a command's body and returns its exit code. What it throws ends as one line on

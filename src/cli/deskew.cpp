@@ -1,17 +1,21 @@
 // src/cli/deskew.cpp - `tframe deskew`: LiDAR motion compensation of a PLY scan whose
 // vertices carry their own time.
 //
-//   tframe deskew IN.ply OUT.ply --trajectory POSES.tum [--time-field NAME] [--time-unit s|ms|us|ns]
-//          [--time-offset SECONDS] [--out-frame sensor|world] [--ref start|mid|end|SECONDS]
-//          [--interp linear|cubic]
-//          [--extrinsic-pos x,y,z --extrinsic-rot w,x,y,z | --chain FILE --from SENSOR --body BODY]
-//          [--threads N] [--chunk N] [--ascii] [--quiet]
+//   tframe deskew IN.ply [--out] OUT.ply --trajectory POSES.tum [--interp linear|cubic]
+//          [--extrapolation none|clamp|extend] [--out-frame sensor|world]
+//          [--extrinsic-pos x,y,z --extrinsic-quat-wxyz w,x,y,z | ... | --chain FILE --frame SENSOR --base BODY]
+//   tframe deskew IN.ply [--out] OUT.ply --chain GRAPH.json [--frame SENSOR] [--base B] [--out-frame sensor|base]
+//   common: [--time-field NAME] [--time-unit s|ms|us|ns] [--time-offset SECONDS] [--ref start|mid|end|SECONDS]
+//          [--threads N] [--chunk N] [--ascii] [--quiet | --progress]
 //
-// Vertex i, measured in the sensor frame at t_i = offset + value / (values per second), goes to the
-// sensor frame at t_ref: p' = p >> χ_{s,(w)}(t_i) << χ_{s,(w)}(t_ref) (tframe::deskew), or
-// to the world with --out-frame world. The spellings are kept where they are
-// unambiguous: without --chain, `--to world` means --out-frame world; with --chain,
-// `--to BODY` means --body BODY (and a second --to is an error pointing at --out-frame).
+// Along a trajectory: vertex i, measured in the sensor frame at t_i = offset + value /
+// (values per second), goes to the sensor frame at t_ref: p' = p >> χ_{s,(w)}(t_i) <<
+// χ_{s,(w)}(t_ref) (tframe::deskew), or to the world with --out-frame world; χ_{s,(w)} =
+// χ_{s,(body)} >> χ_{body,(w)}(t), the extrinsic inline or from a static chain file.
+// Through a frame graph (--chain without --trajectory): χ_{s,(B)}(t_i) is the graph's
+// lookup of --frame in --base at each point's time (a LiDAR on a moving arm on a moving
+// base): p' = p >> χ_{s,(B)}(t_i) << χ_{s,(B)}(t_ref), or p >> χ_{s,(B)}(t_i) with
+// --out-frame base (B's coordinates).
 // --ref start/mid/end: the earliest point time, the midpoint of earliest and latest, the
 // latest (a first pass over the time column); default mid. Normals turn with their
 // points; every other property, the time field included, is written back unchanged.
@@ -34,6 +38,7 @@
 #include "progress.hpp"
 #include "vertex_checks.hpp"
 #include "tframe/detail/messages.hpp"
+#include "tframe/frame_graph.hpp"
 #include "tframe/frame_tree.hpp"
 #include "tframe/ply.hpp"
 #include "tframe/trajectory.hpp"
@@ -41,11 +46,28 @@
 namespace tframe::cli {
 
 const char* const kDeskewUsage =
-    "  tframe deskew IN.ply OUT.ply --trajectory POSES.tum [--time-field NAME] [--time-unit s|ms|us|ns]\n"
-    "         [--time-offset SECONDS] [--out-frame sensor|world] [--ref start|mid|end|SECONDS] [--interp linear|cubic]\n"
-    "         [--extrinsic-pos x,y,z --extrinsic-rot w,x,y,z | --chain FILE --from SENSOR --body BODY]\n"
-    "         [--threads N] [--chunk N] [--ascii] [--quiet]\n"
-    "         (--to world is --out-frame world; with --chain, --to BODY is --body BODY)\n";
+    "  tframe deskew IN.ply OUT.ply --trajectory POSES.tum [--interp linear|cubic] [--extrapolation none|clamp|extend]\n"
+    "         [--out-frame sensor|world] [--extrinsic-pos x,y,z] [--extrinsic-quat-wxyz w,x,y,z | --extrinsic-quat-xyzw\n"
+    "         x,y,z,w | --extrinsic-rpy r,p,y | --extrinsic-axis-angle-rad|-deg x,y,z,a | --chain FILE --frame SENSOR\n"
+    "         --base BODY]\n"
+    "  tframe deskew IN.ply OUT.ply --chain GRAPH.json [--frame SENSOR] [--base B] [--out-frame sensor|base]\n"
+    "         and either: [--time-field NAME] [--time-unit s|ms|us|ns] [--time-offset SECONDS]\n"
+    "         [--ref start|mid|end|SECONDS] [--threads N] [--chunk N] [--ascii] [--quiet | --progress]\n";
+
+namespace {
+const Option kTrajectory{"--trajectory", "POSES.tum", "the body's poses in the world (TUM: t x y z qx qy qz qw)"};
+const Option kTimeField{"--time-field", "NAME", "the vertex property holding the point times (default t, time or timestamp)"};
+const Option kTimeUnit{"--time-unit", "s|ms|us|ns", "the unit of the time field (default s)"};
+const Option kTimeOffset{"--time-offset", "SECONDS", "added to every point time (after the unit)"};
+const Option kOutFrame{"--out-frame", "sensor|world|base",
+                       "the output's frame: the sensor at --ref (default), the trajectory's world, the graph's --base"};
+const Option kRef{"--ref", "start|mid|end|SECONDS", "the time of the sensor frame the points go to (default mid)"};
+}  // namespace
+
+const Options kDeskewOptions =
+    Options{&opt::out_ply, &kTrajectory, &opt::chain, &opt::frame, &opt::base, &kTimeField, &kTimeUnit, &kTimeOffset,
+            &kOutFrame, &kRef, &opt::interp, &opt::extrapolation} +
+    extrinsic_options() + Options{&opt::ascii, &opt::threads, &opt::chunk, &opt::quiet, &opt::progress};
 
 namespace {
 
@@ -59,15 +81,26 @@ std::string num(double v) {
 }
 
 struct Setup {
-    std::string in, out, poses;
+    std::string in, out, poses;  ///< poses: the TUM trajectory (empty: through the graph)
+    std::string graph, frame, base;  ///< the frame graph and the lookup (graph mode)
     Interp interp = Interp::cubic;
+    Extrapolation extrapolation = Extrapolation::none;
     std::optional<std::string> time_field;
     double per_second = 1, offset = 0;  ///< --time-unit as values per second (1, 10³, 10⁶, 10⁹)
-    bool to_world = false;
-    std::string ref = "mid";  ///< start, mid, end or a number
+    bool to_world = false;              ///< the trajectory's world, or the graph's base
+    std::string ref = "mid";            ///< start, mid, end or a number
     Frame<double> sensor_in_body;
-    bool ascii = false, quiet = false;
+    Report report;
+    bool ascii = false;
     std::size_t chunk_records = kChunkBytes;
+};
+
+/// The times the point times must lie in (none to check: ±infinity) and what they are, for messages.
+struct TimeRange {
+    double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+    std::string what;  ///< "the trajectory's time range", ...
+    std::string file;
+    bool check = true;
 };
 
 /// The vertex element's columns that deskew reads.
@@ -125,10 +158,9 @@ Columns find_columns(const ply::Header& h, const Setup& s) {
     return c;
 }
 
-/// The point times of a chunk, each checked: a number, inside the trajectory.
-template <class T>
-void chunk_times(const ply::Column& col, std::size_t n, const Setup& s, std::uint64_t first, const Trajectory<T>* traj,
-                 std::vector<double>& t) {
+/// The point times of a chunk, each checked: a number, inside the range.
+inline void chunk_times(const ply::Column& col, std::size_t n, const Setup& s, std::uint64_t first, const TimeRange& range,
+                        std::vector<double>& t) {
     t.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
         // Divided, not multiplied by 1e-3 (which is not 1/1000 in binary): 9 ms is the
@@ -136,17 +168,16 @@ void chunk_times(const ply::Column& col, std::size_t n, const Setup& s, std::uin
         t[i] = s.offset + col.get(i) / s.per_second;
         if (!std::isfinite(t[i]))
             throw std::runtime_error(s.in + ": vertex " + std::to_string(first + i) + ": time " + num(t[i]) + " is not finite");
-        if (traj && !(t[i] >= traj->start_time() && t[i] <= traj->end_time()))
+        if (range.check && !(t[i] >= range.lo && t[i] <= range.hi))
             throw std::runtime_error(s.in + ": vertex " + std::to_string(first + i) + ": time " + num(t[i]) +
-                                     " s is outside the trajectory's time range [" + num(traj->start_time()) + ", " +
-                                     num(traj->end_time()) + "] (" + s.poses + ")");
+                                     " s is outside " + range.what + " [" + num(range.lo) + ", " + num(range.hi) +
+                                     "] (" + range.file + ")");
     }
 }
 
 /// The earliest and latest point time (a first pass over the time column); none for a
 /// scan without vertices.
-template <class T>
-std::optional<std::pair<double, double>> time_range(const Setup& s, const Columns& c, const Trajectory<T>& traj) {
+inline std::optional<std::pair<double, double>> time_range(const Setup& s, const Columns& c, const TimeRange& range) {
     ply::PlyReader r(s.in);
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     std::uint64_t first = 0;
@@ -158,12 +189,31 @@ std::optional<std::pair<double, double>> time_range(const Setup& s, const Column
             continue;
         }
         r.read(chunk, s.chunk_records, kChunkBytes);
-        chunk_times<T>(chunk.columns[c.time], chunk.size, s, first, &traj, t);
+        chunk_times(chunk.columns[c.time], chunk.size, s, first, range, t);
         for (double x : t) lo = std::min(lo, x), hi = std::max(hi, x);
         first += chunk.size;
     }
     if (first == 0) return std::nullopt;
     return std::pair{lo, hi};
+}
+
+/// The reference time of --ref (start, mid, end: from the scan's times), checked against
+/// the range; `no_points` when the scan has no vertices.
+inline double reference_time(const Setup& s, const Columns& c, const TimeRange& range, bool& no_points) {
+    double t_ref = 0;
+    if (s.ref == "start" || s.ref == "mid" || s.ref == "end") {
+        const auto times = time_range(s, c, range);
+        no_points = !times;
+        const double any = std::isfinite(range.lo) ? range.lo : std::isfinite(range.hi) ? range.hi : 0.0;
+        const auto [lo, hi] = times.value_or(std::pair{any, any});
+        t_ref = s.ref == "start" ? lo : s.ref == "end" ? hi : lo + 0.5 * (hi - lo);
+    } else {
+        t_ref = parse_numbers("--ref", s.ref, 1)[0];
+    }
+    if (range.check && !(t_ref >= range.lo && t_ref <= range.hi))
+        throw std::runtime_error("the reference time " + num(t_ref) + " s (--ref " + s.ref + ") is outside " +
+                                 range.what + " [" + num(range.lo) + ", " + num(range.hi) + "] (" + range.file + ")");
+    return t_ref;
 }
 
 /// The output's header: the input's in the output's format.
@@ -175,23 +225,12 @@ ply::Header output_header(const ply::Header& in, const Setup& s) {
 
 template <class T>
 int run(const Setup& s, const Columns& c) {
-    const Trajectory<T> traj = Trajectory<T>::read_tum(s.poses, s.interp);
+    const Trajectory<T> traj = Trajectory<T>::read_tum(s.poses, s.interp, s.extrapolation);
+    const TimeRange range{traj.start_time(), traj.end_time(), "the trajectory's time range", s.poses,
+                          s.extrapolation == Extrapolation::none};
     double t_ref = 0;
     bool no_points = false;  // --ref start|mid|end of a scan without vertices: no time, nothing to turn
-    if (!s.to_world) {
-        if (s.ref == "start" || s.ref == "mid" || s.ref == "end") {
-            const auto range = time_range<T>(s, c, traj);
-            no_points = !range;
-            const auto [lo, hi] = range.value_or(std::pair{traj.start_time(), traj.start_time()});
-            t_ref = s.ref == "start" ? lo : s.ref == "end" ? hi : lo + 0.5 * (hi - lo);
-        } else {
-            t_ref = parse_numbers("--ref", s.ref, 1)[0];
-        }
-        if (!(t_ref >= traj.start_time() && t_ref <= traj.end_time()))
-            throw std::runtime_error("the reference time " + num(t_ref) + " s (--ref " + s.ref +
-                                     ") is outside the trajectory's time range [" + num(traj.start_time()) + ", " +
-                                     num(traj.end_time()) + "] (" + s.poses + ")");
-    }
+    if (!s.to_world) t_ref = reference_time(s, c, range, no_points);
     const Frame<T> sb = s.sensor_in_body.cast<T>();
     if (!sb.pos().allFinite())
         throw std::runtime_error("the sensor's position in the body " + triple(s.sensor_in_body.pos().x(), s.sensor_in_body.pos().y(),
@@ -199,7 +238,7 @@ int run(const Setup& s, const Columns& c) {
                                  " overflows " + detail::scalar_name<T>() + ", the type of the points");
     ply::PlyReader reader(s.in);
     ply::PlyWriter writer(s.out, output_header(reader.header(), s));
-    Progress progress(!s.quiet, reader.file_size());
+    Progress progress(!s.report.quiet, reader.file_size(), s.report.force_bar);
     ply::Chunk chunk;
     std::vector<double> t;
     std::uint64_t vertices = 0;
@@ -208,7 +247,7 @@ int run(const Setup& s, const Columns& c) {
         reader.read(chunk, s.chunk_records, kChunkBytes);
         if (is_vertex && chunk.size > 0) {
             const std::size_t n = chunk.size;
-            chunk_times<T>(chunk.columns[c.time], n, s, vertices, &traj, t);
+            chunk_times(chunk.columns[c.time], n, s, vertices, range, t);
             const auto view = [&](std::size_t a, std::size_t b, std::size_t d, const char* what) {
                 auto& ca = chunk.columns[a];
                 auto& cb = chunk.columns[b];
@@ -243,30 +282,104 @@ int run(const Setup& s, const Columns& c) {
         progress.update(reader.position());
     }
     writer.close();
-    if (!s.quiet) {
-        const std::string to = s.to_world  ? std::string("world")
-                               : no_points ? "the sensor frame at --ref " + s.ref + " (none: no points)"
-                                           : "the sensor frame at t = " + num(t_ref) + " s";
-        std::fprintf(stderr, "tframe: %llu vertices of %s deskewed along %s (%s, time field '%s') to %s -> %s\n",
-                     static_cast<unsigned long long>(vertices), s.in.c_str(), s.poses.c_str(), interp_name(s.interp),
-                     c.time_name.c_str(), to.c_str(), s.out.c_str());
+    const std::string to = s.to_world  ? std::string("world")
+                           : no_points ? "the sensor frame at --ref " + s.ref + " (none: no points)"
+                                       : "the sensor frame at t = " + num(t_ref) + " s";
+    print_summary(s.report, vertices, "vertices", s.in,
+                  "deskewed along " + s.poses + " (" + interp_name(s.interp) + ", time field '" + c.time_name +
+                      "') to " + to,
+                  s.out);
+    return 0;
+}
+
+/// Deskew through a frame graph: χ_{s,(B)}(t_i) looked up at each point's time.
+template <class T>
+int run_graph(const Setup& s, const Columns& c) {
+    const FrameGraph<T> g = FrameGraph<T>::load(s.graph);
+    const std::string frame = !s.frame.empty() ? s.frame : g.default_from().value_or("");
+    const std::string base = !s.base.empty() ? s.base : g.default_to().value_or("");
+    if (frame.empty()) throw UsageError("deskew needs --frame SENSOR (" + s.graph + " gives no \"from\")");
+    if (base.empty()) throw UsageError("deskew needs --base B (" + s.graph + " gives no \"to\")");
+    const FrameId fa = g.id(frame), fb = g.id(base);
+    const auto [lo, hi] = g.time_range(frame, base);
+    const TimeRange range{lo, hi, "the time range of '" + frame + "' in '" + base + "'", s.graph, true};
+    double t_ref = 0;
+    bool no_points = false;
+    Frame<T> ref_inverse;  // χ_{s,(B)}(t_ref)⁻¹: B's coordinates to the sensor's at t_ref
+    if (!s.to_world) {
+        t_ref = reference_time(s, c, range, no_points);
+        const std::vector<double> at{t_ref};
+        FrameBatch<T> r;
+        g.lookup_poses(fa, fb, at, r);
+        ref_inverse = !r.get(0);
     }
+    const Frame<T> ref_rotation(Vec3<T>::Zero(), ref_inverse.rot());
+    ply::PlyReader reader(s.in);
+    ply::PlyWriter writer(s.out, output_header(reader.header(), s));
+    Progress progress(!s.report.quiet, reader.file_size(), s.report.force_bar);
+    ply::Chunk chunk;
+    std::vector<double> t;
+    FrameBatch<T> poses;
+    std::uint64_t vertices = 0;
+    while (const auto e = reader.current_element()) {
+        const bool is_vertex = *e == c.element;
+        reader.read(chunk, s.chunk_records, kChunkBytes);
+        if (is_vertex && chunk.size > 0) {
+            const std::size_t n = chunk.size;
+            chunk_times(chunk.columns[c.time], n, s, vertices, range, t);
+            g.lookup_poses(fa, fb, t, poses);
+            const auto view = [&](std::size_t x, std::size_t y, std::size_t z, const char* what) {
+                auto &cx = chunk.columns[x], &cy = chunk.columns[y], &cz = chunk.columns[z];
+                if (cx.type() != ply::type_of<T>() || cy.type() != ply::type_of<T>() || cz.type() != ply::type_of<T>())
+                    throw std::runtime_error(s.in + ": the vertex " + what);
+                return view_points(cx.as<T>().data(), cy.as<T>().data(), cz.as<T>().data(), n);
+            };
+            const auto checked = [&](auto& v, const Place& at, const auto& move) {
+                checked_move(v.component(0), v.component(1), v.component(2), n, at, "deskewed",
+                             detail::scalar_name<T>(), move);
+            };
+            auto p = view(c.x, c.y, c.z, "coordinates x, y, z must be all float or all double");
+            checked(p, Place{s.in, vertices, {"x", "y", "z"}, "point"}, [&] {
+                if (s.to_world) p = p >> poses;
+                else p = p >> poses >> ref_inverse;
+            });
+            if (c.normal) {
+                auto nv = view((*c.normal)[0], (*c.normal)[1], (*c.normal)[2],
+                               std::is_same_v<T, float> ? "normals nx, ny, nz must be float, as x, y, z are"
+                                                        : "normals nx, ny, nz must be double, as x, y, z are");
+                for (std::size_t k = 0; k < 3; ++k) std::fill_n(poses.component(k), n, T(0));  // directions: rotations only
+                checked(nv, Place{s.in, vertices, {"nx", "ny", "nz"}, "normal"}, [&] {
+                    if (s.to_world) nv = nv >> poses;
+                    else nv = nv >> poses >> ref_rotation;
+                });
+            }
+            vertices += n;
+        }
+        writer.write(chunk);
+        progress.update(reader.position());
+    }
+    writer.close();
+    const std::string to = s.to_world  ? "'" + base + "'"
+                           : no_points ? "the sensor frame at --ref " + s.ref + " (none: no points)"
+                                       : "the sensor frame at t = " + num(t_ref) + " s";
+    print_summary(s.report, vertices, "vertices", s.in,
+                  "deskewed through chi_{" + frame + ",(" + base + ")} of " + s.graph + " (time field '" + c.time_name +
+                      "') to " + to,
+                  s.out);
     return 0;
 }
 
 Setup parse_setup(const ParsedArgs& a) {
     Setup s;
-    if (a.positional.size() != 2) throw UsageError("deskew takes an input and an output file");
-    s.in = a.positional[0], s.out = a.positional[1];
-    if (!a.has("--trajectory")) throw UsageError("deskew needs --trajectory POSES.tum");
-    s.poses = a.one("--trajectory");
-    if (a.has("--interp")) {
-        try {
-            s.interp = parse_interp(a.one("--interp"));
-        } catch (const std::invalid_argument& e) {
-            throw option_error("--interp", e);
-        }
-    }
+    if (a.positional.size() == 2 && !a.has("--out")) s.in = a.positional[0], s.out = a.positional[1];
+    else if (a.positional.size() == 1 && a.has("--out")) s.in = a.positional[0], s.out = a.one("--out");
+    else if (a.positional.size() == 2)
+        throw UsageError("deskew: the output is given twice ('" + a.positional[1] + "' and --out " + a.one("--out") + ")");
+    else throw UsageError("deskew takes an input and an output file (IN.ply OUT.ply or IN.ply --out OUT.ply)");
+    s.report = report_option(a);
+    const bool graph = !a.has("--trajectory");
+    if (graph && !a.has("--chain"))
+        throw UsageError("deskew needs --trajectory POSES.tum, or --chain GRAPH.json (a frame graph)");
     if (a.has("--time-field")) s.time_field = a.one("--time-field");
     if (a.has("--time-unit")) {
         const std::string& u = a.one("--time-unit");
@@ -277,62 +390,52 @@ Setup parse_setup(const ParsedArgs& a) {
         else throw UsageError("--time-unit: expected s, ms, us or ns, got '" + u + "'");
     }
     if (a.has("--time-offset")) s.offset = parse_numbers("--time-offset", a.one("--time-offset"), 1)[0];
-    // The output frame: --out-frame sensor|world (default sensor: the sensor at t_ref).
-    // The spellings stay where they say one thing: without --chain, `--to world`
-    // is --out-frame world; with --chain, `--to BODY` is --body BODY.
-    std::optional<std::string> out_frame;
-    if (a.has("--out-frame")) {
-        out_frame = a.one("--out-frame");
-        if (*out_frame != "sensor" && *out_frame != "world")
-            throw UsageError("--out-frame: expected sensor or world, got '" + *out_frame + "'");
-    }
-    const std::vector<std::string> to = a.has("--to") ? a.values.at("--to") : std::vector<std::string>{};
-    if (a.has("--chain")) {
-        if (a.has("--extrinsic-pos") || a.has("--extrinsic-rot"))
-            throw UsageError("give either --chain or --extrinsic-pos/--extrinsic-rot, not both");
-        if (to.size() > 1)
-            throw UsageError("with --chain, --to names the body frame (once); for world coordinates use --out-frame world");
-        if (a.has("--body") && !to.empty())
-            throw UsageError("--body and --to both name the body frame; give one (--body)");
-        if (!a.has("--from") || (to.empty() && !a.has("--body")))
-            throw UsageError("--chain needs --from SENSOR and --body BODY");
-        const std::string body = a.has("--body") ? a.one("--body") : to[0];
-        const ChainFile chain = load_chain(a.one("--chain"));
-        s.sensor_in_body = chain.tree.resolve(a.one("--from"), body).value();
-        s.to_world = out_frame == "world";
+    // The output frame: the sensor at --ref (default); the trajectory's world, or the
+    // graph's --base.
+    const std::string out_frame = a.get("--out-frame").value_or("sensor");
+    const char* outside = graph ? "base" : "world";
+    if (out_frame != "sensor" && out_frame != outside)
+        throw UsageError("--out-frame: expected sensor or " + std::string(outside) + ", got '" + out_frame + "'" +
+                         (out_frame == "world" || out_frame == "base"
+                              ? (graph ? " (through a frame graph, the output's frame is --base: --out-frame base)"
+                                       : " (along a trajectory, the output's frame is its world: --out-frame world)")
+                              : ""));
+    s.to_world = out_frame != "sensor";
+    if (graph) {
+        if (has_inline_frame(a, "--extrinsic-"))
+            throw UsageError("--extrinsic-* need --trajectory; through a frame graph the sensor is a frame of the graph "
+                             "(--frame SENSOR)");
+        if (a.has("--interp") || a.has("--extrapolation"))
+            throw UsageError(std::string(a.has("--interp") ? "--interp" : "--extrapolation") +
+                             " needs --trajectory; a frame graph gives each edge its own (\"interp\", "
+                             "\"extrapolation\" in the file)");
+        s.graph = a.one("--chain");
+        s.frame = a.get("--frame").value_or("");
+        s.base = a.get("--base").value_or("");
     } else {
-        if (a.has("--from")) throw UsageError("--from needs --chain");
-        if (a.has("--body")) throw UsageError("--body needs --chain");
-        if (to.size() > 1) throw UsageError("--to is given twice");
-        if (to.size() == 1 && to[0] != "world")
-            throw UsageError("--to: without --chain the only target is 'world', got '" + to[0] + "'");
-        if (to.size() == 1 && out_frame == "sensor")
-            throw UsageError("--to world and --out-frame sensor contradict each other");
-        s.to_world = to.size() == 1 || out_frame == "world";
-        Vec3<double> pos = Vec3<double>::Zero();
-        Quat<double> rot = Quat<double>::Identity();
-        if (a.has("--extrinsic-pos")) {
-            const auto p = parse_numbers("--extrinsic-pos", a.one("--extrinsic-pos"), 3);
-            pos = Vec3<double>(p[0], p[1], p[2]);
+        s.poses = a.one("--trajectory");
+        s.interp = interp_option(a);
+        s.extrapolation = extrapolation_option(a);
+        if (a.has("--chain")) {
+            if (has_inline_frame(a, "--extrinsic-"))
+                throw UsageError("give either --chain or --extrinsic-pos/--extrinsic-quat-..., not both");
+            if (!a.has("--frame") || !a.has("--base"))
+                throw UsageError("--chain (with --trajectory) needs --frame SENSOR and --base BODY");
+            const ChainFile chain = load_chain(a.one("--chain"));
+            s.sensor_in_body = chain.tree.resolve(a.one("--frame"), a.one("--base")).value();
+        } else {
+            if (a.has("--frame") || a.has("--base")) throw UsageError("--frame and --base need --chain");
+            s.sensor_in_body = inline_frame(a, "--extrinsic-");
         }
-        if (a.has("--extrinsic-rot")) {
-            const auto q = parse_numbers("--extrinsic-rot", a.one("--extrinsic-rot"), 4);
-            try {
-                rot = Frame<double>(pos, Quat<double>(q[0], q[1], q[2], q[3])).rot();
-            } catch (const std::invalid_argument& e) {
-                throw option_error("--extrinsic-rot", e);
-            }
-        }
-        s.sensor_in_body = Frame<double>(pos, rot);
     }
     if (a.has("--ref")) {
-        if (s.to_world) throw UsageError("--ref picks the sensor frame's time; world coordinates (--out-frame world) have none: give one");
+        if (s.to_world)
+            throw UsageError("--ref picks the sensor frame's time; --out-frame " + out_frame + " has none: give one");
         s.ref = a.one("--ref");
         if (s.ref != "start" && s.ref != "mid" && s.ref != "end") parse_numbers("--ref", s.ref, 1);
     }
-    if (a.has("--chunk")) s.chunk_records = parse_whole("--chunk", a.one("--chunk"), 1, 1'000'000'000);
-    s.ascii = a.flags.count("--ascii") != 0;
-    s.quiet = a.flags.count("--quiet") != 0;
+    s.chunk_records = chunk_option(a, kChunkBytes);
+    s.ascii = a.flag("--ascii");
     return s;
 }
 
@@ -340,16 +443,9 @@ Setup parse_setup(const ParsedArgs& a) {
 
 int deskew_command(int argc, char** argv) {
     return run_command(kDeskewUsage, [&] {
-        const ParsedArgs a = parse_args(argc, argv,
-                                        {"--trajectory", "--time-field", "--time-unit", "--time-offset", "--ref", "--to",
-                                         "--out-frame", "--body", "--interp", "--extrinsic-pos", "--extrinsic-rot",
-                                         "--chain", "--from",
-                                         "--threads", "--chunk"},
-                                        {"--ascii", "--quiet"}, {"--to"});
+        const ParsedArgs a = parse_args(argc, argv, kDeskewOptions);
         const Setup s = parse_setup(a);
-        std::optional<tbb::global_control> threads;
-        if (a.has("--threads"))
-            threads.emplace(tbb::global_control::max_allowed_parallelism, parse_threads(a.one("--threads")));
+        const ThreadLimit threads(a);
         ply::PlyReader probe(s.in);
         const ply::Header header = probe.header();
         const Columns c = find_columns(header, s);
@@ -357,8 +453,9 @@ int deskew_command(int argc, char** argv) {
         // reader's rules (its size changes with the format line) before the poses are
         // read or the output exists, an error naming the input.
         ply::check_header(output_header(header, s), s.in);
-        const ply::Type xt = header.elements[c.element].properties[c.x].type;
-        return xt == ply::Type::float32 ? run<float>(s, c) : run<double>(s, c);
+        const bool single = header.elements[c.element].properties[c.x].type == ply::Type::float32;
+        if (!s.graph.empty()) return single ? run_graph<float>(s, c) : run_graph<double>(s, c);
+        return single ? run<float>(s, c) : run<double>(s, c);
     });
 }
 

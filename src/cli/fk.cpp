@@ -1,7 +1,7 @@
 // src/cli/fk.cpp - `tframe fk`: the frames of a robot along a joint trajectory.
 //
-//   tframe fk ROBOT.urdf --joints TRAJ.csv --frames tool0,link3 [--base LINK] [--float]
-//             [--out OUT.csv] [--threads N] [--chunk ROWS] [--quiet]
+//   tframe fk ROBOT.urdf --joints TRAJ.csv --frame tool0,link3 [--base LINK] [--float]
+//             [--out OUT.csv] [--threads N] [--chunk ROWS] [--quiet | --progress]
 //
 // TRAJ.csv: a header row; an optional `t` column (copied to the output as written); a
 // column per moving joint named as in the URDF (its position), and optional `<joint>.vel`
@@ -52,7 +52,8 @@ struct FkError : std::runtime_error {
 struct FkOptions {
     std::string urdf, joints, out, base;
     std::vector<std::string> frames;
-    bool use_float = false, quiet = false;
+    bool use_float = false;
+    tframe::cli::Report report;
     std::optional<std::size_t> threads;
     std::optional<std::size_t> chunk;  ///< rows per chunk (default: kChunkRows within kChunkBytes)
     /// --joint-column COLUMN=QUANTITY (repeatable): what a column holds, by its name.
@@ -77,28 +78,26 @@ std::string_view trim(std::string_view s) {
 }
 
 FkOptions parse_fk(int argc, char** argv) {
-    const ParsedArgs a =
-        parse_args(argc, argv, {"--joints", "--frames", "--base", "--out", "--threads", "--chunk", "--joint-column"},
-                   {"--float", "--quiet"}, {"--joint-column"});
+    const ParsedArgs a = parse_args(argc, argv, tframe::cli::kFkOptions, {{"--frames", "--frame"}});
     FkOptions o;
-    o.use_float = a.flags.count("--float") != 0;
-    o.quiet = a.flags.count("--quiet") != 0;
+    o.use_float = a.flag("--float");
+    o.report = tframe::cli::report_option(a);
     if (a.positional.size() > 1)
         throw UsageError("fk takes one URDF file (got '" + a.positional[0] + "' and '" + a.positional[1] + "')");
     if (a.positional.empty()) throw UsageError("fk needs a URDF file");
     o.urdf = a.positional[0];
     if (!a.has("--joints")) throw UsageError("fk needs --joints TRAJ.csv");
-    if (!a.has("--frames")) throw UsageError("fk needs --frames F1,F2,...");
+    if (!a.has("--frame")) throw UsageError("fk needs --frame F1,F2,... (the frames looked up)");
     const auto v = [&](const char* k) { return a.one(k); };
     o.joints = v("--joints");
-    for (const std::string& f : split(v("--frames"), ','))
+    for (const std::string& f : split(v("--frame"), ','))
         if (trim(f).empty())
-            throw UsageError("--frames: an empty frame name in '" + v("--frames") + "'");
+            throw UsageError("--frame: an empty frame name in '" + v("--frame") + "'");
         else
             o.frames.emplace_back(trim(f));
     for (auto f = o.frames.begin(); f != o.frames.end(); ++f)
         if (std::find(o.frames.begin(), f, *f) != f)
-            throw UsageError("--frames names '" + *f + "' twice (its columns would appear twice)");
+            throw UsageError("--frame names '" + *f + "' twice (its columns would appear twice)");
     if (a.has("--base")) o.base = v("--base");
     if (a.has("--joint-column"))
         for (const std::string& m : a.values.at("--joint-column")) {
@@ -264,7 +263,8 @@ int run_fk(const FkOptions& o) {
             for (const char* s : kSuffix) header += (header.empty() ? "" : ",") + f + "." + s;
         sink.write(header + "\n");
     }
-    tframe::cli::Progress progress(!o.quiet, size > 0 ? std::uint64_t(size) : 0);
+    tframe::cli::Progress progress(!o.report.quiet, size > 0 ? std::uint64_t(size) : 0, o.report.force_bar);
+    std::uint64_t row_count = 0;
     std::vector<tframe::MovingFrameBatch<T>> results(frames.size());
     std::vector<tframe::MovingFrameBatch<T>*> ptrs;
     for (auto& r : results) ptrs.push_back(&r);
@@ -341,6 +341,7 @@ int run_fk(const FkOptions& o) {
             states.emplace(std::move(last));
         }
         robot.forward(*states, frames, base, ptrs);
+        row_count += rows;
         text.clear();
         for (std::size_t i = 0; i < rows; ++i) {
             bool first = true;
@@ -371,14 +372,29 @@ int run_fk(const FkOptions& o) {
     if (in.bad()) throw FkError(o.joints + ": cannot read the file");
     sink.finish();
     progress.update(std::uint64_t(std::max<std::streamoff>(size, 0)));
+    std::string listed;
+    for (const std::string& f : o.frames) listed += (listed.empty() ? "" : ",") + f;
+    tframe::cli::print_summary(o.report, row_count, "rows", o.joints,
+                               "through " + o.urdf + ": " + listed + " in '" + robot.frame_name(base) + "' (" +
+                                   tframe::detail::scalar_name<T>() + ")",
+                               o.out);
     return 0;
 }
 
 }  // namespace
 
+namespace {
+const tframe::cli::Option kJoints{"--joints", "TRAJ.csv", "the joint trajectory: a header row, t, a column per joint"};
+const tframe::cli::Option kJointColumn{"--joint-column", "COLUMN=JOINT", "what a column holds, by its name", true};
+}  // namespace
+
+const tframe::cli::Options tframe::cli::kFkOptions = {
+    &kJoints,       &opt::frames, &opt::base,  &opt::out,   &opt::use_float, &opt::threads,
+    &opt::chunk,    &opt::quiet,  &opt::progress, &kJointColumn};
+
 const char* const tframe::cli::kFkUsage =
-    "  tframe fk ROBOT.urdf --joints TRAJ.csv --frames F1,F2,... [--base LINK] [--float] [--out OUT.csv]\n"
-    "         [--threads N] [--chunk ROWS] [--joint-column COLUMN=JOINT ...] [--quiet]\n";
+    "  tframe fk ROBOT.urdf --joints TRAJ.csv --frame F1,F2,... [--base LINK] [--float] [--out OUT.csv]\n"
+    "         [--threads N] [--chunk ROWS] [--joint-column COLUMN=JOINT ...] [--quiet | --progress]\n";
 
 /// `tframe fk …` (argv[1] is "fk"); returns the exit code.
 int tframe::cli::fk_command(int argc, char** argv) {

@@ -2,7 +2,8 @@
 // (static frames, robots driven by joint tables, pose trajectories: frame_graph.hpp) at
 // the times of a CSV file, with velocity and acceleration.
 //
-//   tframe lookup GRAPH.json --frame A --base B --at TIMES.csv [--float] [--out OUT.csv] [--quiet]
+//   tframe lookup GRAPH.json --frame A --base B --at TIMES.csv [--time-column NAME] [--float] [--out OUT.csv]
+//          [--threads N] [--chunk N] [--quiet | --progress]
 //
 // --frame and --base default to the file's "from" and "to". TIMES.csv and OUT.csv as in
 // `tframe trajectory` (src/cli/pose_rows.hpp): t,px,…,alphaz, χ_{A,(B)} with every vector
@@ -20,14 +21,19 @@
 
 namespace tframe::cli {
 
+const Options kLookupOptions = {&opt::frame,     &opt::base, &opt::at,      &opt::time_column, &opt::use_float,
+                                 &opt::out,       &opt::threads, &opt::chunk, &opt::quiet,      &opt::progress};
+
 const char* const kLookupUsage =
-    "  tframe lookup GRAPH.json --frame A --base B --at TIMES.csv [--float] [--out OUT.csv] [--quiet]\n";
+    "  tframe lookup GRAPH.json --frame A --base B --at TIMES.csv [--time-column NAME] [--float] [--out OUT.csv]\n"
+    "         [--threads N] [--chunk N]\n";
 
 namespace {
 
 template <class T>
-void write_lookup(const std::string& path, const std::string& frame_arg, const std::string& base_arg,
-                  TimesReader& times, TextSink& sink, Progress& progress) {
+std::string write_lookup(const std::string& path, const std::string& frame_arg, const std::string& base_arg,
+                         TimesReader& times, TextSink& sink, Progress& progress, std::size_t chunk,
+                         std::uint64_t& rows) {
     const FrameGraph<T> g = FrameGraph<T>::load(path);
     const std::string frame = !frame_arg.empty() ? frame_arg : g.default_from().value_or("");
     const std::string base = !base_arg.empty() ? base_arg : g.default_to().value_or("");
@@ -36,7 +42,7 @@ void write_lookup(const std::string& path, const std::string& frame_arg, const s
     const FrameId a = g.id(frame), b = g.id(base);
     const std::pair<double, double> range = g.time_range(frame, base);
     const double lo = range.first, hi = range.second;
-    write_pose_rows<T>(
+    rows = write_pose_rows<T>(
         times, sink, progress,
         [&](const std::vector<double>& part, const std::vector<std::uint64_t>& lines) {
             for (std::size_t i = 0; i < part.size(); ++i)
@@ -50,27 +56,36 @@ void write_lookup(const std::string& path, const std::string& frame_arg, const s
                     throw std::runtime_error(msg + "] (" + path + ")");
                 }
         },
-        [&](const std::vector<double>& part, MovingFrameBatch<T>& m) { g.lookup(a, b, part, m); });
+        [&](const std::vector<double>& part, MovingFrameBatch<T>& m) { g.lookup(a, b, part, m); }, chunk);
+    return "chi_{" + frame + ",(" + base + ")}";
 }
 
 }  // namespace
 
 int lookup_command(int argc, char** argv) {
     return run_command(kLookupUsage, [&] {
-        const ParsedArgs a =
-            parse_args(argc, argv, {"--frame", "--base", "--at", "--out"}, {"--float", "--quiet"});
-        if (a.positional.size() != 1) throw UsageError("lookup takes one frame graph file (JSON)");
+        const ParsedArgs a = parse_args(argc, argv, kLookupOptions);
+        if (a.positional.size() != 1)
+            throw UsageError("lookup takes one frame graph file (JSON); the output is --out FILE");
         if (!a.has("--at")) throw UsageError("lookup needs --at TIMES.csv");
-        TimesReader times(a.one("--at"));
-        TextSink sink(a.has("--out") ? a.one("--out") : std::string());
-        Progress progress(!a.flags.count("--quiet"), times.size());
-        const std::string frame = a.has("--frame") ? a.one("--frame") : std::string();
-        const std::string base = a.has("--base") ? a.one("--base") : std::string();
-        if (a.flags.count("--float"))
-            write_lookup<float>(a.positional[0], frame, base, times, sink, progress);
-        else
-            write_lookup<double>(a.positional[0], frame, base, times, sink, progress);
+        const Report report = report_option(a);
+        const std::size_t chunk = chunk_option(a, kPoseRows);
+        const ThreadLimit threads(a);
+        TimesReader times(a.one("--at"), a.get("--time-column").value_or(""));
+        const std::string out = a.get("--out").value_or("");
+        TextSink sink(out);
+        Progress progress(!report.quiet, times.size(), report.force_bar);
+        const std::string frame = a.get("--frame").value_or("");
+        const std::string base = a.get("--base").value_or("");
+        const bool use_float = a.flag("--float");
+        std::uint64_t rows = 0;
+        const std::string what =
+            use_float ? write_lookup<float>(a.positional[0], frame, base, times, sink, progress, chunk, rows)
+                      : write_lookup<double>(a.positional[0], frame, base, times, sink, progress, chunk, rows);
         sink.finish();
+        print_summary(report, rows, "times", a.one("--at"),
+                      "through " + what + " of " + a.positional[0] + " (" + (use_float ? "float" : "double") + ")",
+                      out);
         return 0;
     });
 }

@@ -1,9 +1,10 @@
 // src/cli/main.cpp - the `tframe` command-line tool.
 //
 //   tframe info IN.ply
-//   tframe transform IN.ply OUT.ply (--pos x,y,z) (--rot w,x,y,z | --rpy r,p,y | --axis-angle x,y,z,deg)
-//   tframe transform IN.ply OUT.ply --chain chain.json [--from FRAME --to FRAME]
-//       [--ascii] [--threads N] [--chunk N] [--quiet]
+//   tframe transform IN.ply [--out] OUT.ply [--pos x,y,z] [--quat-wxyz w,x,y,z | --quat-xyzw x,y,z,w | --rpy r,p,y
+//                    | --axis-angle-rad x,y,z,rad | --axis-angle-deg x,y,z,deg]
+//   tframe transform IN.ply [--out] OUT.ply --chain CHAIN.json [--frame FRAME] [--base FRAME] [--at SECONDS]
+//       [--ascii] [--threads N] [--chunk N] [--quiet | --progress]
 //
 // transform maps every vertex position p (given in the input frame) to the output frame,
 // p' = p >> χ_{in,(out)}; normals (nx, ny, nz) rotate with it; every other element and
@@ -35,6 +36,7 @@
 #include "commands.hpp"
 #include "tframe/batch.hpp"
 #include "tframe/checked.hpp"
+#include "tframe/frame_graph.hpp"
 #include "tframe/frame_tree.hpp"
 #include "tframe/output_file.hpp"
 #include "tframe/ply.hpp"
@@ -60,17 +62,25 @@ using tframe::cli::UsageError;
 /// Values held per chunk while a file streams through (its records in their own types).
 constexpr std::size_t kChunkBytes = std::size_t(256) << 10;
 
+/// The options of transform (src/cli/options.hpp).
+const tframe::cli::Options kTransformOptions =
+    tframe::cli::Options{&tframe::cli::opt::out_ply, &tframe::cli::opt::chain, &tframe::cli::opt::frame,
+                         &tframe::cli::opt::base, &tframe::cli::opt::at_time} +
+    tframe::cli::inline_frame_options() +
+    tframe::cli::Options{&tframe::cli::opt::ascii, &tframe::cli::opt::threads, &tframe::cli::opt::chunk,
+                         &tframe::cli::opt::quiet, &tframe::cli::opt::progress};
+
 /// The usage of every command: info and transform here, the others from their files.
 const std::string kTransformUsage =
-    "  tframe transform IN.ply OUT.ply [--pos x,y,z] [--rot w,x,y,z | --rpy roll,pitch,yaw | --axis-angle x,y,z,deg]\n"
-    "  tframe transform IN.ply OUT.ply --chain CHAIN.json [--from FRAME] [--to FRAME]\n";
-const std::string kCommonOptions =
-    "options: --ascii (write ascii; default binary_little_endian), --threads N, --chunk N (at most N vertices\n"
-    "         per chunk; a chunk holds at most 256 KiB of values either way), --quiet (no progress bar)\n"
-    "Angles: --rpy in radians, R = Rz(yaw) Ry(pitch) Rx(roll); --axis-angle in degrees.\n";
+    "  tframe transform IN.ply OUT.ply [--pos x,y,z] [--quat-wxyz w,x,y,z | --quat-xyzw x,y,z,w | --rpy r,p,y\n"
+    "                   | --axis-angle-rad x,y,z,radians | --axis-angle-deg x,y,z,degrees]\n"
+    "  tframe transform IN.ply OUT.ply --chain CHAIN.json [--frame FRAME] [--base FRAME] [--at SECONDS]\n";
+const std::string kCommonNote =
+    "Angles are in radians unless the option says -deg; quaternions say their order (-wxyz, -xyzw).\n"
+    "Every command: --out FILE, --quiet, --progress, --threads N, --chunk N; `tframe CMD --help` lists its options.\n";
 const std::string kUsage = std::string("  tframe info IN.ply\n") + kTransformUsage + tframe::cli::kFkUsage +
                            tframe::cli::kTrajectoryUsage + tframe::cli::kLookupUsage + tframe::cli::kDeskewUsage +
-                           "  tframe --version; tframe CMD --help\n" + kCommonOptions;
+                           "  tframe --version; tframe CMD --help\n" + kCommonNote;
 
 /// The vertex element and its x, y, z (and nx, ny, nz, when all three are there).
 struct VertexColumns {
@@ -124,7 +134,7 @@ void appendf(std::string& out, const char* format, A... args) {
 
 int info(const ParsedArgs& o) {
     if (o.positional.size() != 1) throw UsageError("info takes one file");
-    if (!o.values.empty() || o.flags.count("--ascii")) throw UsageError("info takes no options but --quiet");
+
     tframe::ply::PlyReader r(o.positional[0]);
     r.keep_list_items(false);  // every value is checked; only the coordinates are kept
     const auto& h = r.header();
@@ -179,37 +189,6 @@ int info(const ParsedArgs& o) {
     out.write(report);
     out.finish();
     return 0;
-}
-
-Frame<double> inline_frame(const ParsedArgs& o) {
-    Vec3d pos = Vec3d::Zero();
-    Quatd rot = Quatd::Identity();
-    const auto has = [&](const char* k) { return o.has(k); };
-    if (has("--pos")) {
-        const auto p = parse_numbers("--pos", o.one("--pos"), 3);
-        pos = Vec3d(p[0], p[1], p[2]);
-    }
-    if (int(has("--rot")) + int(has("--rpy")) + int(has("--axis-angle")) > 1)
-        throw UsageError("give at most one of --rot, --rpy, --axis-angle");
-    if (has("--rot")) {
-        const auto q = parse_numbers("--rot", o.one("--rot"), 4);
-        try {
-            rot = tframe::Frame<double>(Vec3d::Zero(), Quatd(q[0], q[1], q[2], q[3])).rot();
-        } catch (const std::invalid_argument& e) {
-            throw tframe::cli::option_error("--rot", e);
-        }
-    } else if (has("--rpy")) {
-        const auto r = parse_numbers("--rpy", o.one("--rpy"), 3);
-        rot = tframe::quat_from_rpy(r[0], r[1], r[2]);
-    } else if (has("--axis-angle")) {
-        const auto a = parse_numbers("--axis-angle", o.one("--axis-angle"), 4);
-        try {
-            rot = tframe::quat_from_axis_angle_degrees(Vec3d(a[0], a[1], a[2]), a[3]);
-        } catch (const std::invalid_argument& e) {
-            throw tframe::cli::option_error("--axis-angle", e);
-        }
-    }
-    return Frame<double>(pos, rot);
 }
 
 using tframe::cli::Progress;
@@ -315,34 +294,86 @@ void remove_temporaries_on_signals() {
     }
 }
 
+/// IN and OUT: `IN OUT` or `IN --out OUT` (one of them).
+std::pair<std::string, std::string> in_and_out(const ParsedArgs& o, const char* command) {
+    const auto out = o.get("--out");
+    if (o.positional.size() == 2 && !out) return {o.positional[0], o.positional[1]};
+    if (o.positional.size() == 1 && out) return {o.positional[0], *out};
+    if (o.positional.size() == 2 && out)
+        throw UsageError(std::string(command) + ": the output is given twice ('" + o.positional[1] + "' and --out " +
+                         *out + ")");
+    throw UsageError(std::string(command) + " takes an input and an output file (IN.ply OUT.ply or IN.ply --out OUT.ply)");
+}
+
+/// The path from `frame` up to the common ancestor and down to `base` holds a moving edge.
+std::optional<std::string> moving_edge(const tframe::FrameGraph<double>& g, const std::string& frame,
+                                       const std::string& base) {
+    const auto up = [&](const std::string& f) {
+        std::vector<std::string> v{f};
+        while (const auto p = g.parent(v.back())) v.push_back(*p);
+        return v;
+    };
+    const std::vector<std::string> a = up(frame), b = up(base);
+    for (const auto* side : {&a, &b})
+        for (const std::string& f : *side) {
+            if (std::find(a.begin(), a.end(), f) != a.end() && std::find(b.begin(), b.end(), f) != b.end()) break;
+            const tframe::EdgeKind k = g.edge_kind(f);
+            if (k == tframe::EdgeKind::robot || k == tframe::EdgeKind::trajectory)
+                return std::string(tframe::edge_kind_name(k)) + " edge of '" + f + "'";
+        }
+    return std::nullopt;
+}
+
 int transform(const ParsedArgs& o) {
-    if (o.positional.size() != 2) throw UsageError("transform takes an input and an output file");
-    const std::string& in_path = o.positional[0];
-    const std::string& out_path = o.positional[1];
+    const auto [in_path, out_path] = in_and_out(o, "transform");
+    const tframe::cli::Report report = tframe::cli::report_option(o);
     Frame<double> f;
     std::string description;
     if (o.has("--chain")) {
-        if (o.has("--pos") || o.has("--rot") || o.has("--rpy") || o.has("--axis-angle"))
-            throw UsageError("give either --chain or an inline transform, not both");
-        const tframe::ChainFile chain = tframe::load_chain(o.one("--chain"));
-        const std::string from = o.has("--from") ? o.one("--from") : chain.from.value_or("");
-        const std::string to = o.has("--to") ? o.one("--to") : chain.to.value_or("");
-        if (from.empty() || to.empty()) throw UsageError("the chain needs --from and --to (or \"from\" and \"to\" in the file)");
-        const auto named = chain.tree.resolve(from, to);
-        f = named.value();
-        description = "chi_{" + std::string(named.child()) + ",(" + std::string(named.parent()) + ")}";
+        if (tframe::cli::has_inline_frame(o, "--"))
+            throw UsageError("give either --chain or an inline transform (--pos, --quat-wxyz, ...), not both");
+        const std::string& path = o.one("--chain");
+        // A frame graph (robots, trajectories) is looked up at --at SECONDS; a chain file
+        // of static frames needs no time.
+        const tframe::FrameGraph<double> g = tframe::FrameGraph<double>::load(path);
+        const std::string from = o.has("--frame") ? o.one("--frame") : g.default_from().value_or("");
+        const std::string to = o.has("--base") ? o.one("--base") : g.default_to().value_or("");
+        if (from.empty() || to.empty())
+            throw UsageError("the chain needs --frame and --base (or \"from\" and \"to\" in the file)");
+        description = "chi_{" + from + ",(" + to + ")}";
+        if (g.robot_count() == 0 && g.trajectory_count() == 0) {
+            // Static frames: the chain file's checked composition (no time needed, --at ignored).
+            const auto named = tframe::load_chain(path).tree.resolve(from, to);
+            f = named.value();
+            description = "chi_{" + std::string(named.child()) + ",(" + std::string(named.parent()) + ")}";
+        } else {
+            (void)g.id(from), (void)g.id(to);  // (unknown frames: the graph's error, naming the file)
+            double t = 0;
+            if (o.has("--at")) {
+                t = parse_numbers("--at", o.one("--at"), 1)[0];
+                description += " at t = " + o.one("--at") + " s";
+            } else if (const auto moving = moving_edge(g, from, to)) {
+                throw UsageError(path + ": the path from '" + from + "' to '" + to + "' moves (the " + *moving +
+                                 "): give the time with --at SECONDS");
+            }
+            const std::vector<double> times{t};
+            try {
+                f = g.lookup_poses(from, to, times).get(0);
+            } catch (const std::out_of_range& e) {
+                throw std::runtime_error(std::string(tframe::cli::without_prefix(e.what())) + " (--at " +
+                                         o.get("--at").value_or("") + ")");
+            }
+        }
     } else {
-        if (o.has("--from") || o.has("--to")) throw UsageError("--from and --to need --chain");
-        f = inline_frame(o);
+        if (o.has("--frame") || o.has("--base")) throw UsageError("--frame and --base need --chain");
+        if (o.has("--at")) throw UsageError("--at needs --chain (a frame graph)");
+        f = tframe::cli::inline_frame(o, "--");
         description = "the inline frame";
     }
     if (!f.pos().allFinite())
         throw std::runtime_error("the frame " + description + " is not finite (its position overflows a double)");
-    std::optional<tbb::global_control> threads;
-    if (o.has("--threads"))
-        threads.emplace(tbb::global_control::max_allowed_parallelism, tframe::cli::parse_threads(o.one("--threads")));
-    std::size_t chunk_records = kChunkBytes;  // (the byte budget binds first)
-    if (o.has("--chunk")) chunk_records = parse_whole("--chunk", o.one("--chunk"), 1, 1'000'000'000);
+    const tframe::cli::ThreadLimit threads(o);
+    const std::size_t chunk_records = tframe::cli::chunk_option(o, kChunkBytes);  // (the byte budget binds first)
 
     tframe::ply::PlyReader reader(in_path);
     tframe::ply::Header header = reader.header();
@@ -357,8 +388,7 @@ int transform(const ParsedArgs& o) {
 
     std::uint64_t vertices = 0;
     tframe::ply::PlyWriter writer(out_path, header);
-    const bool quiet = o.flags.count("--quiet") != 0;
-    Progress progress(!quiet, reader.file_size());
+    Progress progress(!report.quiet, reader.file_size(), report.force_bar);
     const Frame<double> rotation_only(Vec3d::Zero(), f.rot());
     tframe::ply::Chunk chunk;
     while (const auto e = reader.current_element()) {
@@ -373,9 +403,8 @@ int transform(const ParsedArgs& o) {
         progress.update(reader.position());
     }
     writer.close();
-    if (!quiet)
-        std::fprintf(stderr, "tframe: %llu vertices of %s through %s -> %s (%s)\n", static_cast<unsigned long long>(vertices),
-                     in_path.c_str(), description.c_str(), out_path.c_str(), tframe::ply::format_name(header.format));
+    tframe::cli::print_summary(report, vertices, "vertices", in_path,
+                               "through " + description + " (" + tframe::ply::format_name(header.format) + ")", out_path);
     return 0;
 }
 
@@ -397,28 +426,27 @@ int main(int argc, char** argv) {
         // `tframe CMD --help` (or -h anywhere after CMD): that command's usage on stdout, exit 0.
         for (int i = 2; i < argc; ++i)
             if (std::string_view(argv[i]) == "--help" || std::string_view(argv[i]) == "-h") {
-                const std::string* usage = nullptr;
+                namespace cli = tframe::cli;
                 static const std::map<std::string, std::string> kCommandUsage = {
                     {"info", "  tframe info IN.ply\n"},
-                    {"transform", kTransformUsage + kCommonOptions},
-                    {"fk", std::string(tframe::cli::kFkUsage)},
-                    {"trajectory", std::string(tframe::cli::kTrajectoryUsage)},
-                    {"lookup", std::string(tframe::cli::kLookupUsage)},
-                    {"deskew", std::string(tframe::cli::kDeskewUsage) + kCommonOptions},
+                    {"transform", kTransformUsage + cli::options_help(kTransformOptions)},
+                    {"fk", std::string(cli::kFkUsage) + cli::options_help(cli::kFkOptions)},
+                    {"trajectory", std::string(cli::kTrajectoryUsage) + cli::options_help(cli::kTrajectoryOptions)},
+                    {"lookup", std::string(cli::kLookupUsage) + cli::options_help(cli::kLookupOptions)},
+                    {"deskew", std::string(cli::kDeskewUsage) + cli::options_help(cli::kDeskewOptions)},
                 };
-                if (const auto it = kCommandUsage.find(cmd); it != kCommandUsage.end()) usage = &it->second;
-                if (!usage) throw UsageError("unknown command '" + cmd + "'");
-                std::printf("usage:\n%s", usage->c_str());
+                const auto it = kCommandUsage.find(cmd);
+                if (it == kCommandUsage.end()) throw UsageError("unknown command '" + cmd + "'");
+                std::printf("usage:\n%s", it->second.c_str());
                 return 0;
             }
         if (cmd == "fk") return tframe::cli::fk_command(argc, argv);
         if (cmd == "trajectory") return tframe::cli::trajectory_command(argc, argv);
         if (cmd == "lookup") return tframe::cli::lookup_command(argc, argv);
         if (cmd == "deskew") return tframe::cli::deskew_command(argc, argv);
-        const ParsedArgs o =
-            tframe::cli::parse_args(argc, argv, {"--pos", "--rot", "--rpy", "--axis-angle", "--chain", "--from", "--to",
-                                                 "--threads", "--chunk"},
-                                    {"--ascii", "--quiet"});
+        if (cmd != "info" && cmd != "transform") throw UsageError("unknown command '" + cmd + "'");
+        const ParsedArgs o = tframe::cli::parse_args(
+            argc, argv, cmd == "info" ? tframe::cli::Options{&tframe::cli::opt::quiet} : kTransformOptions);
         try {
             if (cmd == "info") return info(o);
             if (cmd == "transform") return transform(o);

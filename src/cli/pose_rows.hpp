@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "options.hpp"
 #include "progress.hpp"
 #include "src/input_file.hpp"
 #include "text_output.hpp"
@@ -21,25 +22,56 @@
 
 namespace tframe::cli {
 
-/// The times of a CSV file with the header `t` (blank lines skipped), a chunk at a time,
-/// each with its line number.
+/// The times of a CSV file (blank lines skipped), a chunk at a time, each with its line
+/// number. The first line is the header: one column of any name, or several, of which
+/// `column` (or else 't') holds the times.
 class TimesReader {
 public:
-    explicit TimesReader(const std::string& path) : path_(path), in_(open(path)) {
+    explicit TimesReader(const std::string& path, const std::string& column = {}) : path_(path), in_(open(path)) {
         if (!in_) throw std::runtime_error(path + ": cannot open the times file");
         in_.seekg(0, std::ios::end);
         size_ = std::uint64_t(std::max<std::streamoff>(in_.tellg(), 0));
         in_.seekg(0);
         std::string v;
-        if (!next_value(v)) throw std::runtime_error(path + ": no header line 't'");
+        if (!next_value(v)) throw std::runtime_error(path + ": no header line (the name of the times' column)");
         drop_utf8_bom(v);
-        if (v != "t") throw std::runtime_error(at() + ": expected the header 't', got '" + detail::excerpt(v) + "'");
+        std::vector<std::string> names = split_fields(v);
+        for (std::size_t c = 0; c < names.size(); ++c) {
+            if (names[c].empty())
+                throw std::runtime_error(at() + ": column " + std::to_string(c + 1) + " of the header has no name");
+            double x = 0;
+            if (detail::read_number(names[c], x) == detail::NumberText::number)
+                throw std::runtime_error(at() + ": the first line '" + detail::excerpt(v) +
+                                         "' is not a header (it holds a number); name the times' column, e.g. 't'");
+        }
+        columns_ = names.size();
+        const std::string wanted = !column.empty() ? column : names.size() == 1 ? names[0] : "t";
+        const auto it = std::find(names.begin(), names.end(), wanted);
+        if (it == names.end()) {
+            std::string list;
+            for (const std::string& n : names) list += (list.empty() ? "'" : ", '") + detail::excerpt(n) + "'";
+            throw std::runtime_error(at() + ": no column '" + detail::excerpt(wanted) + "' in the header (" + list +
+                                     ")" + (column.empty() ? "; choose one with --time-column NAME" : ""));
+        }
+        if (std::find(it + 1, names.end(), wanted) != names.end())
+            throw std::runtime_error(at() + ": the column '" + detail::excerpt(wanted) + "' appears twice in the header");
+        column_ = std::size_t(it - names.begin());
+        name_ = wanted;
     }
+    /// The name of the times' column.
+    const std::string& column_name() const { return name_; }
     /// Up to `max` times into t (and their lines); false at the end of the file.
     bool read(std::vector<double>& t, std::vector<std::uint64_t>& lines, std::size_t max) {
         t.clear(), lines.clear();
         std::string v;
         while (t.size() < max && next_value(v)) {
+            if (columns_ > 1) {
+                std::vector<std::string> fields = split_fields(v);
+                if (fields.size() != columns_)
+                    throw std::runtime_error(at() + ": expected " + std::to_string(columns_) + " values, got " +
+                                             std::to_string(fields.size()));
+                v = fields[column_];
+            }
             double x = 0;
             if (const auto read = detail::read_number(v, x); read != detail::NumberText::number)
                 throw std::runtime_error(at() + ": '" + detail::excerpt(v) + "' is not " + detail::number_problem(read));
@@ -63,6 +95,19 @@ private:
             throw std::runtime_error(path + ": " + why + ", not a times file");
         return std::ifstream(path, std::ios::binary);
     }
+    /// The comma-separated fields of a line, each trimmed.
+    static std::vector<std::string> split_fields(const std::string& line) {
+        std::vector<std::string> out;
+        std::size_t b = 0;
+        for (;;) {
+            const std::size_t e = std::min(line.find(',', b), line.size());
+            const std::string f = line.substr(b, e - b);
+            const auto fb = f.find_first_not_of(" \t\r"), fe = f.find_last_not_of(" \t\r");
+            out.push_back(fb == std::string::npos ? std::string() : f.substr(fb, fe - fb + 1));
+            if (e == line.size()) return out;
+            b = e + 1;
+        }
+    }
     /// The next non-blank line, trimmed.
     bool next_value(std::string& v) {
         while (std::getline(in_, line_text_)) {
@@ -78,6 +123,8 @@ private:
     std::ifstream in_;
     std::string line_text_;
     std::uint64_t line_ = 0, size_ = 0;
+    std::size_t columns_ = 1, column_ = 0;
+    std::string name_;
 };
 
 /// The quantity that column k (of the 20, after t) belongs to.
@@ -88,15 +135,21 @@ constexpr const char* pose_quantity_of(int k) {
 
 /// Streams the times, a chunk at a time, through check(part, lines) (throws for a time it
 /// cannot answer, naming its line) and eval(part, m) (fills m), into the sink.
+/// The rows per chunk when --chunk does not say.
+constexpr std::size_t kPoseRows = 1 << 14;
+
+/// Returns the number of rows written.
 template <class T, class Check, class Eval>
-void write_pose_rows(TimesReader& times, TextSink& sink, Progress& progress, Check&& check, Eval&& eval) {
-    constexpr std::size_t kRows = 1 << 14;
+std::uint64_t write_pose_rows(TimesReader& times, TextSink& sink, Progress& progress, Check&& check, Eval&& eval,
+                              std::size_t rows_per_chunk = kPoseRows) {
+    std::uint64_t count = 0;
     sink.write("t,px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,ax,ay,az,alphax,alphay,alphaz\n");
     std::vector<double> part;
     std::vector<std::uint64_t> lines;
     std::string text;
     MovingFrameBatch<T> m;
-    while (times.read(part, lines, kRows)) {
+    while (times.read(part, lines, rows_per_chunk)) {
+        count += part.size();
         check(part, lines);
         eval(part, m);
         text.clear();
@@ -123,6 +176,7 @@ void write_pose_rows(TimesReader& times, TextSink& sink, Progress& progress, Che
         progress.update(times.position());
     }
     progress.update(times.size());
+    return count;
 }
 
 

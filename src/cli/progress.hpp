@@ -9,11 +9,12 @@
 
 namespace tframe::cli {
 
-/// A 40-column bar on stderr, redrawn when the percentage changes; silent unless enabled
-/// and stderr is a terminal.
+/// A 40-column bar on stderr, redrawn when the percentage changes: when enabled and
+/// stderr is a terminal, or when forced (--progress).
 class Progress {
 public:
-    Progress(bool enabled, std::uint64_t total) : enabled_(enabled && isatty(2)), total_(total) {}
+    Progress(bool enabled, std::uint64_t total, bool force = false)
+        : enabled_(force || (enabled && isatty(2))), total_(total) {}
     void update(std::uint64_t done) {
         if (!enabled_ || total_ == 0) return;
         const int pct = int(100 * done / total_);

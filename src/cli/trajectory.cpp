@@ -1,10 +1,12 @@
 // src/cli/trajectory.cpp - `tframe trajectory`: a TUM trajectory evaluated at the times
 // of a CSV file.
 //
-//   tframe trajectory POSES.tum --at TIMES.csv [--interp linear|cubic] [--float] [--out OUT.csv]
+//   tframe trajectory POSES.tum --at TIMES.csv [--time-column NAME] [--interp linear|cubic]
+//          [--extrapolation none|clamp|extend] [--float] [--out OUT.csv] [--threads N] [--chunk N]
+//          [--quiet | --progress]
 //
-// TIMES.csv: a header line `t`, then one time (seconds, the trajectory's time base) per
-// line. OUT.csv (or standard output): t,px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,ax,ay,az,
+// TIMES.csv: a header line, then the times (seconds, the trajectory's time base): its only
+// column (any name), or the column --time-column (default 't') of several. OUT.csv (or standard output): t,px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,ax,ay,az,
 // alphax,alphay,alphaz, χ_{body,(world)} with every vector in world coordinates (ω and α
 // as ang_vel_parent / ang_acc_parent), 17 significant digits. The times stream through in
 // chunks (bounded memory, a progress bar on a terminal with --out); the output file appears
@@ -31,17 +33,24 @@
 
 namespace tframe::cli {
 
+const Options kTrajectoryOptions = {&opt::at,      &opt::time_column, &opt::interp, &opt::extrapolation,
+                                     &opt::use_float, &opt::out,      &opt::threads, &opt::chunk,
+                                     &opt::quiet,   &opt::progress};
+
 const char* const kTrajectoryUsage =
-    "  tframe trajectory POSES.tum --at TIMES.csv [--interp linear|cubic] [--float] [--out OUT.csv] [--quiet]\n";
+    "  tframe trajectory POSES.tum --at TIMES.csv [--time-column NAME] [--interp linear|cubic]\n"
+    "         [--extrapolation none|clamp|extend] [--float] [--out OUT.csv] [--threads N] [--chunk N]\n";
 
 namespace {
 
 /// Streams the times through the trajectory, a chunk at a time, into the sink.
 template <class T>
-void write_rows(const Trajectory<T>& traj, TimesReader& times, TextSink& sink, Progress& progress) {
-    write_pose_rows<T>(
+std::uint64_t write_rows(const Trajectory<T>& traj, TimesReader& times, TextSink& sink, Progress& progress,
+                         std::size_t chunk) {
+    return write_pose_rows<T>(
         times, sink, progress,
         [&](const std::vector<double>& part, const std::vector<std::uint64_t>& lines) {
+            if (traj.extrapolation() != Extrapolation::none) return;
             try {
                 traj.check_times(part);
             } catch (const std::out_of_range&) {  // the first bad time, by its line
@@ -58,31 +67,36 @@ void write_rows(const Trajectory<T>& traj, TimesReader& times, TextSink& sink, P
                 throw;
             }
         },
-        [&](const std::vector<double>& part, MovingFrameBatch<T>& m) { traj.eval(part, m); });
+        [&](const std::vector<double>& part, MovingFrameBatch<T>& m) { traj.eval(part, m); }, chunk);
 }
 
 }  // namespace
 
 int trajectory_command(int argc, char** argv) {
     return run_command(kTrajectoryUsage, [&] {
-        const ParsedArgs a = parse_args(argc, argv, {"--at", "--interp", "--out"}, {"--float", "--quiet"});
-        if (a.positional.size() != 1) throw UsageError("trajectory takes one trajectory file (TUM)");
+        const ParsedArgs a = parse_args(argc, argv, kTrajectoryOptions);
+        if (a.positional.size() != 1)
+            throw UsageError("trajectory takes one trajectory file (TUM); the output is --out FILE");
         if (!a.has("--at")) throw UsageError("trajectory needs --at TIMES.csv");
-        Interp interp = Interp::cubic;
-        if (a.has("--interp")) {
-            try {
-                interp = parse_interp(a.one("--interp"));
-            } catch (const std::invalid_argument& e) {
-                throw option_error("--interp", e);
-            }
-        }
-        TimesReader times(a.one("--at"));
-        TextSink sink(a.has("--out") ? a.one("--out") : std::string());
-        Progress progress(!a.flags.count("--quiet"), times.size());
+        const Report report = report_option(a);
+        const Interp interp = interp_option(a);
+        const Extrapolation extrapolation = extrapolation_option(a);
+        const std::size_t chunk = chunk_option(a, kPoseRows);
+        const ThreadLimit threads(a);
+        TimesReader times(a.one("--at"), a.get("--time-column").value_or(""));
+        const std::string out = a.get("--out").value_or("");
+        TextSink sink(out);
+        Progress progress(!report.quiet, times.size(), report.force_bar);
         const std::string& poses = a.positional[0];
-        if (a.flags.count("--float")) write_rows(Trajectory<float>::read_tum(poses, interp), times, sink, progress);
-        else write_rows(Trajectory<double>::read_tum(poses, interp), times, sink, progress);
+        const bool use_float = a.flag("--float");
+        const std::uint64_t rows =
+            use_float ? write_rows(Trajectory<float>::read_tum(poses, interp, extrapolation), times, sink, progress, chunk)
+                      : write_rows(Trajectory<double>::read_tum(poses, interp, extrapolation), times, sink, progress, chunk);
         sink.finish();
+        print_summary(report, rows, "times", a.one("--at"),
+                      std::string("through ") + poses + " (" + interp_name(interp) + ", " +
+                          (use_float ? "float" : "double") + ")",
+                      out);
         return 0;
     });
 }

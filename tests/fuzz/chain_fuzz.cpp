@@ -41,7 +41,7 @@ private:
                 out += '{';
                 for (int n = 0; more() && n < 12 && (next() % 4) != 0; ++n) {
                     if (n) out += ", ";
-                    static const char* keys[] = {"frames", "name", "parent", "pos", "rot", "rpy", "axis_angle",
+                    static const char* keys[] = {"frames", "name", "parent", "pos", "quat_wxyz", "rpy", "axis_angle_deg",
                                                  "from", "to", "comment", "rotation", "name"};
                     out += '"';
                     out += keys[next() % 12];

@@ -26,7 +26,7 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from sandbox import diff, limits, run, snapshot  # noqa: E402
 
-MOVE = ["--pos", "1,2,3", "--rot", "0.5,0.5,0.5,0.5", "--quiet"]
+MOVE = ["--pos", "1,2,3", "--quat-wxyz", "0.5,0.5,0.5,0.5", "--quiet"]
 
 
 def cloud(n, seed):

@@ -8,7 +8,7 @@
              out is not transformed)
 
 corpus: for each file F (copied into a fresh scratch directory) `tframe info F`,
-`tframe transform F out.ply --pos 1,2,3 --rot 0.5,0.5,0.5,0.5 --quiet` and the same
+`tframe transform F out.ply --pos 1,2,3 --quat-wxyz 0.5,0.5,0.5,0.5 --quiet` and the same
 with --ascii, each under a 1 GiB address-space limit and a timeout. Always: exit 0 or
 1 (no signal, no hang, never the usage code 2). Exit 1: stderr is one line
 'tframe: F: ...', no out.ply, the directory exactly as before. Exit 0: out.ply exists,
@@ -30,7 +30,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from sandbox import (binary_columns, bbox_close, diff, element_counts, message_problems, parse_bbox, run,  # noqa
                      snapshot)
 
-MOVE = ["--pos", "1,2,3", "--rot", "0.5,0.5,0.5,0.5"]
+MOVE = ["--pos", "1,2,3", "--quat-wxyz", "0.5,0.5,0.5,0.5"]
 
 
 def moved(b):

@@ -88,7 +88,7 @@ def cases():
     }
     for n, text in joints_bad.items():
         must = n != "header_only"
-        yield ("fk/joints_" + n, ["fk", "ur5.urdf", "--joints", "joints.csv", "--frames", "tool0", "--out", "out.csv"],
+        yield ("fk/joints_" + n, ["fk", "ur5.urdf", "--joints", "joints.csv", "--frame", "tool0", "--out", "out.csv"],
                {"ur5.urdf": open(UR5, "rb").read(), "joints.csv": text}, "joints.csv", must)
     urdf_bad = {
         "empty": "", "not_xml": "robot", "garbage": b"\x00\xff" * 100,
@@ -118,7 +118,7 @@ def cases():
         must = n != "long_chain"
         frame = "l2000" if n == "long_chain" else "b"
         joints = ("j0\n0\n" if n == "long_chain" else "j\n0\n")
-        yield ("fk/urdf_" + n, ["fk", "robot.urdf", "--joints", "joints.csv", "--frames", frame, "--out", "out.csv"],
+        yield ("fk/urdf_" + n, ["fk", "robot.urdf", "--joints", "joints.csv", "--frame", frame, "--out", "out.csv"],
                {"robot.urdf": text, "joints.csv": joints}, "robot.urdf", must)
 
 
