@@ -724,5 +724,111 @@ TEST_F(Cli, MessagesCarryTheToolsPrefixOnce) {
     EXPECT_FALSE(fs::exists(path("o.ply")));
 }
 
+/// Units and quaternion orders said by name: the same rotation four ways gives the same
+/// cloud; the old spellings (which said neither) are usage errors naming the new ones.
+TEST_F(Cli, RotationsSayTheirOrderAndTheirUnit) {
+    write("in.ply", kAsciiHead + "1 2 3\n4 5 6\n");
+    const auto run = [&](const std::string& out, const std::string& rotation) {
+        const CliResult r = cli("transform " + path("in.ply") + " " + path(out) + " --pos 1,2,3 " + rotation + " --ascii --quiet");
+        EXPECT_EQ(r.code, 0) << rotation << ": " << r.output;
+        return ply::read_ply(path(out));
+    };
+    // 90° about z: w, x, y, z = (√½, 0, 0, √½); x, y, z, w = (0, 0, √½, √½).
+    const ply::Cloud a = run("a.ply", "--quat-wxyz 0.70710678118654757,0,0,0.70710678118654757");
+    const ply::Cloud b = run("b.ply", "--quat-xyzw 0,0,0.70710678118654757,0.70710678118654757");
+    const ply::Cloud c = run("c.ply", "--axis-angle-rad 0,0,1,1.5707963267948966");
+    const ply::Cloud d = run("d.ply", "--axis-angle-deg 0,0,1,90");
+    const ply::Cloud e = run("e.ply", "--rpy 0,0,1.5707963267948966");
+    for (const ply::Cloud* x : {&b, &c, &d, &e})
+        for (std::size_t k = 0; k < 3; ++k)
+            for (std::size_t i = 0; i < 2; ++i)
+                EXPECT_NEAR(x->elements[0].columns[k].get(i), a.elements[0].columns[k].get(i), 1e-6) << k << " " << i;
+    EXPECT_NEAR(a.elements[0].columns[0].get(0), 1 - 2, 1e-6);  // (1, 2, 3) turned: (-2, 1, 3), then + (1, 2, 3)
+    EXPECT_NEAR(a.elements[0].columns[1].get(0), 2 + 1, 1e-6);
+    const std::pair<std::string, std::string> old[] = {
+        {"--rot 1,0,0,0", "tframe: --rot is no longer an option: the quaternion's order is in its name: --quat-wxyz "
+                          "w,x,y,z or --quat-xyzw x,y,z,w"},
+        {"--axis-angle 0,0,1,90", "tframe: --axis-angle is no longer an option: the angle's unit is in its name: "
+                                  "--axis-angle-deg x,y,z,degrees or --axis-angle-rad x,y,z,radians"},
+        {"--quat 1,0,0,0", "tframe: --quat is no longer an option"},
+        {"--chain c.json --from a --to b", "tframe: --from is no longer an option: the frame looked up is --frame NAME"},
+        {"--chain c.json --frame a --to b", "tframe: --to is no longer an option: the frame it is relative to is --base NAME"},
+        {"--quat-wxyz 1,0,0,0 --rpy 0,0,1", "tframe: give one rotation, not both --quat-wxyz and --rpy"},
+        {"--quat-xyzw 1,0,0", "tframe: --quat-xyzw: expected 4 comma-separated numbers, got '1,0,0'"},
+        {"--bogus 1", "tframe: unknown option '--bogus' (transform --help lists its options)"},
+    };
+    for (const auto& [args, message] : old) {
+        const CliResult r = cli("transform " + path("in.ply") + " " + path("never.ply") + " " + args);
+        EXPECT_EQ(r.code, 2) << args;
+        EXPECT_EQ(r.output.rfind(message, 0), 0u) << args << "\n" << r.output;
+        EXPECT_FALSE(fs::exists(path("never.ply"))) << args;
+    }
+}
+
+/// One vocabulary: every command's --help lists the shared options it takes, in the same
+/// words; the output is --out everywhere (IN OUT still works for clouds, not both).
+TEST_F(Cli, EveryCommandSpeaksTheSameOptions) {
+    for (const char* cmd : {"transform", "fk", "trajectory", "lookup", "deskew"}) {
+        const CliResult h = cli(std::string(cmd) + " --help");
+        ASSERT_EQ(h.code, 0) << cmd;
+        for (const char* option : {"--out ", "--threads N", "--chunk N", "--quiet ", "--progress "})
+            EXPECT_NE(h.output.find("\n  " + std::string(option)), std::string::npos) << cmd << " " << option << "\n" << h.output;
+        EXPECT_NE(h.output.find("  --quiet                       no progress bar and no summary line on stderr\n"),
+                  std::string::npos) << cmd;
+    }
+    for (const char* cmd : {"transform", "fk", "lookup", "deskew"})
+        EXPECT_NE(cli(std::string(cmd) + " --help").output.find("\n  --base "), std::string::npos) << cmd;
+    for (const char* cmd : {"trajectory", "deskew"})
+        EXPECT_NE(cli(std::string(cmd) + " --help").output.find("\n  --extrapolation none|clamp|extend"), std::string::npos) << cmd;
+    write("in.ply", kAsciiHead + "1 2 3\n4 5 6\n");
+    const std::string in = path("in.ply");
+    ASSERT_EQ(cli("transform " + in + " --out " + path("a.ply") + " --pos 1,0,0 --quiet").code, 0);
+    ASSERT_EQ(cli("transform " + in + " " + path("b.ply") + " --pos 1,0,0 --quiet").code, 0);
+    EXPECT_EQ(ply::read_ply(path("a.ply")).elements[0].columns[0].get(1), 5.0);
+    EXPECT_EQ(ply::read_ply(path("b.ply")).elements[0].columns[0].get(1), 5.0);
+    const CliResult twice = cli("transform " + in + " " + path("c.ply") + " --out " + path("d.ply") + " --pos 1,0,0");
+    EXPECT_EQ(twice.code, 2);
+    EXPECT_NE(twice.output.find("transform: the output is given twice"), std::string::npos) << twice.output;
+    EXPECT_FALSE(fs::exists(path("c.ply")) || fs::exists(path("d.ply")));
+}
+
+/// Every command ends with one summary line on stderr, "tframe: N things of IN ... -> OUT"
+/// (none with --quiet); --progress draws the bar even when stderr is not a terminal.
+TEST_F(Cli, EveryCommandPrintsOneSummaryLineAndProgressOnRequest) {
+    const std::string data = TFRAME_DATA_DIR;
+    write("in.ply", kAsciiHead + "1 2 3\n4 5 6\n");
+    write("poses.tum", "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n");
+    write("at.csv", "time\n0.25\n0.5\n");
+    write("scan.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
+                      "property double t\nend_header\n1 2 3 0.25\n4 5 6 0.75\n");
+    write("joints.csv", "shoulder_pan_joint,shoulder_lift_joint,elbow_joint,wrist_1_joint,wrist_2_joint,wrist_3_joint\n"
+                        "0,0,0,0,0,0\n0.1,0.2,0.3,0.4,0.5,0.6\n");
+    const std::pair<std::string, std::string> runs[] = {
+        {"transform " + path("in.ply") + " " + path("o.ply") + " --pos 1,0,0",
+         "tframe: 2 vertices of " + path("in.ply") + " through the inline frame (binary_little_endian) -> " + path("o.ply")},
+        {"fk " + data + "/ur5.urdf --joints " + path("joints.csv") + " --frame tool0 --out " + path("fk.csv"),
+         "tframe: 2 rows of " + path("joints.csv") + " through " + data + "/ur5.urdf: tool0 in 'base_link' (double) -> " +
+             path("fk.csv")},
+        {"trajectory " + path("poses.tum") + " --at " + path("at.csv") + " --out " + path("t.csv"),
+         "tframe: 2 times of " + path("at.csv") + " through " + path("poses.tum") + " (cubic, double) -> " + path("t.csv")},
+        {"lookup " + data + "/manipulator.json --at " + path("at.csv") + " --out " + path("l.csv"),
+         "tframe: 2 times of " + path("at.csv") + " through chi_{lidar,(world)} of " + data +
+             "/manipulator.json (double) -> " + path("l.csv")},
+        {"deskew " + path("scan.ply") + " --out " + path("d.ply") + " --trajectory " + path("poses.tum"),
+         "tframe: 2 vertices of " + path("scan.ply") + " deskewed along " + path("poses.tum") +
+             " (cubic, time field 't') to the sensor frame at t = 0.5 s -> " + path("d.ply")},
+    };
+    for (const auto& [args, line] : runs) {
+        const CliResult r = cli(args);
+        ASSERT_EQ(r.code, 0) << args << "\n" << r.output;
+        EXPECT_EQ(r.output, line + "\n") << args;
+        const CliResult quiet = cli(args + " --quiet");
+        EXPECT_EQ(quiet.output, "") << args;
+        const CliResult bar = cli(args + " --progress");
+        EXPECT_NE(bar.output.find("] 100 %\n"), std::string::npos) << args << "\n" << bar.output;
+        EXPECT_NE(bar.output.find(line + "\n"), std::string::npos) << args << "\n" << bar.output;
+    }
+}
+
 }  // namespace
 }  // namespace tframe::test

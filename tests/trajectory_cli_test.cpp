@@ -101,6 +101,80 @@ TEST(TrajectoryCli, EvaluatesAtTheTimesOfACsvFile) {
 
 /// What spreadsheets write: a UTF-8 byte-order mark before the header and CRLF line
 /// ends; the times are read as written.
+/// The times file: one column of any name, or the column --time-column names (default 't')
+/// among several; a missing column, a first line that is a number: errors that say so.
+TEST(TrajectoryCli, TheTimesColumnHasAnyNameOrIsChosenByName) {
+    Dir d;
+    const std::string poses = kData + "/two.tum";  // [10, 10.75]
+    write_text(d / "t.csv", "t\n10.1\n10.5\n");
+    write_text(d / "stamp.csv", "stamp\n10.1\n10.5\n");
+    write_text(d / "wide.csv", "frame, when ,t\n1,10.1,0\n2,10.5,0\n");
+    write_text(d / "wide_t.csv", "when,t\n0,10.1\n0,10.5\n");
+    const ToolRun want = trajectory(poses + " --at " + (d / "t.csv"));
+    ASSERT_EQ(want.code, 0) << want.output;
+    EXPECT_EQ(trajectory(poses + " --at " + (d / "stamp.csv")).output, want.output);
+    EXPECT_EQ(trajectory(poses + " --at " + (d / "wide.csv") + " --time-column when").output, want.output);
+    EXPECT_EQ(trajectory(poses + " --at " + (d / "wide_t.csv")).output, want.output);
+    const std::pair<std::string, std::string> bad[] = {
+        {(d / "wide.csv") + " --time-column stamp", "wide.csv:1: no column 'stamp' in the header ('frame', 'when', 't')"},
+        {(d / "wide_t.csv") + " --time-column x", "wide_t.csv:1: no column 'x' in the header ('when', 't')"},
+        {(d / "stamp.csv") + " --time-column t", "stamp.csv:1: no column 't' in the header ('stamp')"},
+    };
+    for (const auto& [args, message] : bad) {
+        const ToolRun r = trajectory(poses + " --at " + args);
+        EXPECT_EQ(r.code, 1) << args;
+        EXPECT_NE(r.output.find(message), std::string::npos) << args << "\n" << r.output;
+    }
+    write_text(d / "nocol.csv", "when,stamp\n1,10.1\n");
+    ToolRun r = trajectory(poses + " --at " + (d / "nocol.csv"));
+    EXPECT_NE(r.output.find("no column 't' in the header ('when', 'stamp'); choose one with --time-column NAME"),
+              std::string::npos) << r.output;
+    write_text(d / "ragged.csv", "when,t\n1,10.1\n10.5\n");
+    r = trajectory(poses + " --at " + (d / "ragged.csv"));
+    EXPECT_NE(r.output.find("ragged.csv:3: expected 2 values, got 1"), std::string::npos) << r.output;
+}
+
+/// --extrapolation as a trajectory file's edge says it (none: an error; clamp: the end
+/// pose at rest; extend: the end segment continued); --threads and --chunk change nothing.
+TEST(TrajectoryCli, ExtrapolationThreadsAndChunks) {
+    Dir d;
+    const std::string poses = kData + "/two.tum";  // [10, 10.75]
+    write_text(d / "out.csv", "t\n9\n10.5\n11\n");
+    const ToolRun none = trajectory(poses + " --at " + (d / "out.csv"));
+    EXPECT_EQ(none.code, 1);
+    EXPECT_NE(none.output.find("out.csv:2: time 9 is outside the trajectory's time range [10, 10.75]"), std::string::npos)
+        << none.output;
+    for (const char* how : {"clamp", "extend"}) {
+        const ToolRun r = trajectory(poses + " --at " + (d / "out.csv") + " --extrapolation " + how);
+        ASSERT_EQ(r.code, 0) << how << ": " << r.output;
+        std::istringstream in(r.output);
+        std::string header;
+        const auto rows = tframe::test::csv_rows(in, header);
+        ASSERT_EQ(rows.size(), 3u);
+        const auto traj = Trajectory<double>::read_tum(poses, Interp::cubic,
+                                                      std::string(how) == "clamp" ? Extrapolation::clamp : Extrapolation::extend);
+        for (const auto& row : rows) {
+            const MovingFrame<double> f = traj.at(row[0]);
+            EXPECT_NEAR(row[1], f.pos().x(), 1e-12) << how << " " << row[0];
+            EXPECT_NEAR(row[8], f.vel().x(), 1e-12) << how << " " << row[0];
+        }
+        if (std::string(how) == "clamp") {
+            EXPECT_EQ(rows[2][8], 0.0);  // at rest
+        }
+    }
+    write_text(d / "many.csv", [] {
+        std::string t = "t\n";
+        for (int i = 0; i <= 1000; ++i) t += std::to_string(10 + 0.75 * i / 1000) + "\n";
+        return t;
+    }());
+    const ToolRun one = trajectory(poses + " --at " + (d / "many.csv") + " --threads 1");
+    ASSERT_EQ(one.code, 0);
+    EXPECT_EQ(trajectory(poses + " --at " + (d / "many.csv") + " --threads 2 --chunk 7").output, one.output);
+    EXPECT_EQ(trajectory(poses + " --at " + (d / "many.csv") + " --chunk 1").output, one.output);
+    EXPECT_EQ(trajectory(poses + " --at " + (d / "many.csv") + " --chunk 0").code, 2);
+    EXPECT_EQ(trajectory(poses + " --at " + (d / "many.csv") + " --extrapolation far").code, 2);
+}
+
 TEST(TrajectoryCli, TimesWithAByteOrderMarkAndCrlfReadAsWritten) {
     Dir d;
     const std::string poses = kData + "/two.tum";
