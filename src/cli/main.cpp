@@ -445,15 +445,18 @@ int main(int argc, char** argv) {
         if (cmd == "lookup") return tframe::cli::lookup_command(argc, argv);
         if (cmd == "deskew") return tframe::cli::deskew_command(argc, argv);
         if (cmd != "info" && cmd != "transform") throw UsageError("unknown command '" + cmd + "'");
-        const ParsedArgs o = tframe::cli::parse_args(
-            argc, argv, cmd == "info" ? tframe::cli::Options{&tframe::cli::opt::quiet} : kTransformOptions);
-        try {
-            if (cmd == "info") return info(o);
-            if (cmd == "transform") return transform(o);
-        } catch (const std::bad_alloc&) {
-            throw std::runtime_error((o.positional.empty() ? std::string("tframe") : o.positional[0]) +
-                                     ": out of memory (a single record larger than the memory left?)");
-        }
-        throw UsageError("unknown command '" + cmd + "'");
+        // A usage error of info or transform shows that command's usage.
+        static const std::string usage = cmd == "info" ? std::string("  tframe info IN.ply\n")
+                                                       : kTransformUsage + kCommonNote;
+        return tframe::cli::run_command(usage.c_str(), [&] {
+            const ParsedArgs o = tframe::cli::parse_args(
+                argc, argv, cmd == "info" ? tframe::cli::Options{&tframe::cli::opt::quiet} : kTransformOptions);
+            try {
+                return cmd == "info" ? info(o) : transform(o);
+            } catch (const std::bad_alloc&) {
+                throw std::runtime_error((o.positional.empty() ? std::string("tframe") : o.positional[0]) +
+                                         ": out of memory (a single record larger than the memory left?)");
+            }
+        });
     });
 }
