@@ -13,6 +13,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <map>
+#include <regex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -828,6 +830,38 @@ TEST_F(Cli, EveryCommandPrintsOneSummaryLineAndProgressOnRequest) {
         EXPECT_NE(bar.output.find("] 100 %\n"), std::string::npos) << args << "\n" << bar.output;
         EXPECT_NE(bar.output.find(line + "\n"), std::string::npos) << args << "\n" << bar.output;
     }
+}
+
+/// The docs cannot drift from the tool: every option written after `tframe CMD` on a line
+/// of README.md or docs/*.md is one that `tframe CMD --help` lists.
+TEST_F(Cli, EveryOptionTheDocsWriteIsOneTheCommandTakes) {
+    const fs::path root = fs::path(TFRAME_DATA_DIR).parent_path().parent_path();
+    std::vector<fs::path> pages{root / "README.md"};
+    for (const auto& e : fs::directory_iterator(root / "docs"))
+        if (e.path().extension() == ".md") pages.push_back(e.path());
+    std::map<std::string, std::string> help;
+    for (const char* cmd : {"info", "transform", "fk", "trajectory", "lookup", "deskew"})
+        help[cmd] = cli(std::string(cmd) + " --help").output;
+    const std::regex command(R"(tframe (info|transform|fk|trajectory|lookup|deskew)\b([^`]*))");
+    const std::regex option(R"((^|[^\w-])(--[a-z][a-z0-9-]*))");
+    std::size_t checked = 0;
+    for (const fs::path& page : pages) {
+        std::ifstream in(page);
+        std::string line;
+        for (int n = 1; std::getline(in, line); ++n)
+            for (auto m = std::sregex_iterator(line.begin(), line.end(), command); m != std::sregex_iterator(); ++m) {
+                const std::string cmd = (*m)[1], rest = (*m)[2];
+                for (auto o = std::sregex_iterator(rest.begin(), rest.end(), option); o != std::sregex_iterator(); ++o) {
+                    const std::string name = (*o)[2];
+                    if (name == "--help" || name == "--frames" || (cmd == "info" && name == "--quiet")) continue;
+                    ++checked;
+                    EXPECT_TRUE(help[cmd].find("\n  " + name + " ") != std::string::npos ||
+                                help[cmd].find("\n  " + name + "\n") != std::string::npos)
+                        << page.filename().string() << ":" << n << ": tframe " << cmd << " takes no " << name;
+                }
+            }
+    }
+    EXPECT_GT(checked, 50u);
 }
 
 }  // namespace
