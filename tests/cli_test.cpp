@@ -13,6 +13,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <map>
+#include <regex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -118,7 +120,7 @@ TEST_F(Cli, InfoPrintsNothingButTheErrorOfABadFileAndFailsWhenStdoutFails) {
 }
 
 TEST_F(Cli, TransformKeepsFacesAndMovesEveryVertex) {
-    const CliResult r = cli("transform " + bunny() + " " + path("out.ply") + " --pos 1,2,3 --rot 0.5,0.5,0.5,0.5 --quiet");
+    const CliResult r = cli("transform " + bunny() + " " + path("out.ply") + " --pos 1,2,3 --quat-wxyz 0.5,0.5,0.5,0.5 --quiet");
     ASSERT_EQ(r.code, 0) << r.output;
     const auto in = ply::read_ply(bunny());
     const auto out = ply::read_ply(path("out.ply"));
@@ -141,7 +143,7 @@ TEST_F(Cli, TransformKeepsFacesAndMovesEveryVertex) {
 
 TEST_F(Cli, AsciiOutputAndTheRoundTripBack) {
     ASSERT_EQ(cli("transform " + bunny() + " " + path("a.ply") + " --rpy 0.1,0.2,0.3 --pos 1,0,0 --ascii --quiet").code, 0);
-    ASSERT_EQ(cli("transform " + path("a.ply") + " " + path("b.ply") + " --axis-angle 0,0,1,0 --quiet").code, 0);
+    ASSERT_EQ(cli("transform " + path("a.ply") + " " + path("b.ply") + " --axis-angle-deg 0,0,1,0 --quiet").code, 0);
     const auto a = ply::read_ply(path("a.ply"));
     EXPECT_EQ(a.header.format, ply::Format::ascii);
     const auto b = ply::read_ply(path("b.ply"));
@@ -154,10 +156,10 @@ TEST_F(Cli, AsciiOutputAndTheRoundTripBack) {
 TEST_F(Cli, ChainFileResolvesAndIsChecked) {
     write("chain.json", R"({"frames": [
         {"name": "scanner", "parent": "tripod", "pos": [0, 0, 1]},
-        {"name": "tripod", "parent": "world", "pos": [10, 0, 0], "axis_angle": [0, 0, 1, 90]},
+        {"name": "tripod", "parent": "world", "pos": [10, 0, 0], "axis_angle_deg": [0, 0, 1, 90]},
         {"name": "map", "parent": "earth"}]})");
     const CliResult ok = cli("transform " + bunny() + " " + path("w.ply") + " --chain " + path("chain.json") +
-                       " --from scanner --to world");
+                       " --frame scanner --base world");
     ASSERT_EQ(ok.code, 0) << ok.output;
     EXPECT_NE(ok.output.find("chi_{scanner,(world)}"), std::string::npos) << ok.output;
     const auto in = ply::read_ply(bunny()), out = ply::read_ply(path("w.ply"));
@@ -169,22 +171,22 @@ TEST_F(Cli, ChainFileResolvesAndIsChecked) {
     EXPECT_NEAR(o[2].get(0), c[2].get(0) + 1, 1e-5);
     // The reverse direction goes through inverses.
     ASSERT_EQ(cli("transform " + path("w.ply") + " " + path("back.ply") + " --chain " + path("chain.json") +
-                  " --from world --to scanner --quiet")
+                  " --frame world --base scanner --quiet")
                   .code,
               0);
     const auto back = ply::read_ply(path("back.ply"));
     EXPECT_NEAR(back.elements[0].columns[0].get(5), c[0].get(5), 1e-5);
     // A chain that does not connect names the break.
     const CliResult broken = cli("transform " + bunny() + " " + path("x.ply") + " --chain " + path("chain.json") +
-                           " --from scanner --to map");
+                           " --frame scanner --base map");
     EXPECT_EQ(broken.code, 1);
     EXPECT_NE(broken.output.find("does not connect 'scanner' to 'map': 'scanner' leads up to 'world', 'map' leads "
                                  "up to 'earth'"),
               std::string::npos)
         << broken.output;
     EXPECT_FALSE(fs::exists(path("x.ply")));
-    write("bad.json", R"({"frames": [{"name": "a", "parent": "b", "rot": [0, 0, 0, 0]}]})");
-    const CliResult zero = cli("transform " + bunny() + " " + path("x.ply") + " --chain " + path("bad.json") + " --from a --to b");
+    write("bad.json", R"({"frames": [{"name": "a", "parent": "b", "quat_wxyz": [0, 0, 0, 0]}]})");
+    const CliResult zero = cli("transform " + bunny() + " " + path("x.ply") + " --chain " + path("bad.json") + " --frame a --base b");
     EXPECT_EQ(zero.code, 1);
     EXPECT_NE(zero.output.find("frames[0]: tframe::Frame: rotation quaternion (w, x, y, z) = (0, 0, 0, 0) is zero"),
               std::string::npos)
@@ -301,7 +303,7 @@ TEST_F(Cli, UsageErrorsExitWithTwo) {
     const CliResult bad = cli("transform " + bunny() + " " + path("o.ply") + " --pos 1,2");
     EXPECT_EQ(bad.code, 2);
     EXPECT_NE(bad.output.find("--pos: expected 3 comma-separated numbers, got '1,2'"), std::string::npos) << bad.output;
-    const CliResult zero = cli("transform " + bunny() + " " + path("o.ply") + " --rot 0,0,0,0");
+    const CliResult zero = cli("transform " + bunny() + " " + path("o.ply") + " --quat-wxyz 0,0,0,0");
     EXPECT_EQ(zero.code, 2);
     EXPECT_NE(zero.output.find("is zero"), std::string::npos) << zero.output;
     EXPECT_EQ(cli("transform " + bunny() + " " + path("o.ply") + " --wat 3").code, 2);
@@ -314,31 +316,31 @@ TEST_F(Cli, ChainFileErrorsExitWithOneAndNameTheFrame) {
     const auto run = [&](const std::string& file, const std::string& ends) {
         return cli("transform " + bunny() + " " + path("x.ply") + " --chain " + path(file) + " " + ends);
     };
-    const CliResult same = run("chain.json", "--from nosuch --to nosuch");  // was the identity
+    const CliResult same = run("chain.json", "--frame nosuch --base nosuch");  // was the identity
     EXPECT_EQ(same.code, 1);
     EXPECT_NE(same.output.find("chain.json: no frame 'nosuch' in the chain file"), std::string::npos) << same.output;
-    const CliResult to = run("chain.json", "--from a --to x");  // was "'x' leads up to 'x'"
+    const CliResult to = run("chain.json", "--frame a --base x");  // was "'x' leads up to 'x'"
     EXPECT_EQ(to.code, 1);
     EXPECT_NE(to.output.find("no frame 'x' in the chain file"), std::string::npos) << to.output;
-    write("zero.json", R"({"frames": [{"name": "a", "parent": "b", "axis_angle": [0, 0, 0, 90]}]})");
-    const CliResult zero = run("zero.json", "--from a --to b");  // was 2, the usage code
+    write("zero.json", R"({"frames": [{"name": "a", "parent": "b", "axis_angle_deg": [0, 0, 0, 90]}]})");
+    const CliResult zero = run("zero.json", "--frame a --base b");  // was 2, the usage code
     EXPECT_EQ(zero.code, 1);
     EXPECT_NE(zero.output.find("zero.json: frames[0]: tframe::quat_from_axis_angle: rotation axis (0, 0, 0) is zero"),
               std::string::npos)
         << zero.output;
     write("deep.json", std::string(200000, '['));
-    const CliResult deep = run("deep.json", "--from a --to b");
+    const CliResult deep = run("deep.json", "--frame a --base b");
     EXPECT_EQ(deep.code, 1);
     EXPECT_NE(deep.output.find("deep.json: byte offset 64: nesting deeper than 64 levels"), std::string::npos)
         << deep.output;
     write("far.json", R"({"frames": [{"name": "a", "parent": "b", "pos": [1e308, 0, 0]},
                                       {"name": "b", "parent": "c", "pos": [1e308, 0, 0]}]})");
-    const CliResult far = run("far.json", "--from a --to c");
+    const CliResult far = run("far.json", "--frame a --base c");
     EXPECT_EQ(far.code, 1);
     EXPECT_NE(far.output.find("is not finite"), std::string::npos) << far.output;
     EXPECT_FALSE(fs::exists(path("x.ply")));
     // The inline axis is normalized robustly: 1e154·(1, 1, 1) is (1, 1, 1), not the identity.
-    ASSERT_EQ(cli("transform " + bunny() + " " + path("h.ply") + " --axis-angle 1e154,1e154,1e154,120 --quiet").code, 0);
+    ASSERT_EQ(cli("transform " + bunny() + " " + path("h.ply") + " --axis-angle-deg 1e154,1e154,1e154,120 --quiet").code, 0);
     const auto in = ply::read_ply(bunny()), out = ply::read_ply(path("h.ply"));
     EXPECT_NEAR(out.elements[0].columns[1].get(0), in.elements[0].columns[0].get(0), 1e-6);  // x -> y
     EXPECT_NEAR(out.elements[0].columns[2].get(0), in.elements[0].columns[1].get(0), 1e-6);  // y -> z
@@ -482,7 +484,7 @@ TEST_F(Cli, MissingPointsPassAsNaNAndInfinitiesAreRefused) {
     ASSERT_EQ(cli("transform " + path("nan.ply") + " " + path("o.ply") + " --pos 1,1,1 --ascii --quiet").code, 0);
     EXPECT_NE(read_all(path("o.ply")).find("end_header\nnan nan nan\n2 3 4\n"), std::string::npos) << read_all(path("o.ply"));
     write("inf.ply", kAsciiHead + "1 2 3\ninf 0 0\n");
-    const CliResult r = cli("transform " + path("inf.ply") + " " + path("o2.ply") + " --rot 0.5,0.5,0.5,0.5");
+    const CliResult r = cli("transform " + path("inf.ply") + " " + path("o2.ply") + " --quat-wxyz 0.5,0.5,0.5,0.5");
     EXPECT_EQ(r.code, 1);
     EXPECT_NE(r.output.find("vertex 1: (x, y, z) = (inf, 0, 0) is infinite"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(path("o2.ply")));
@@ -566,9 +568,9 @@ TEST_F(Cli, OptionsAreStrict) {
     EXPECT_NE(twice.output.find("--pos is given twice"), std::string::npos) << twice.output;
     EXPECT_EQ(cli(t + " --quiet --quiet").code, 2);
     EXPECT_EQ(cli("info " + path("in.ply") + " --ascii").code, 2);
-    const CliResult from = cli(t + " --from a --to b");
+    const CliResult from = cli(t + " --frame a --base b");
     EXPECT_EQ(from.code, 2);
-    EXPECT_NE(from.output.find("--from and --to need --chain"), std::string::npos) << from.output;
+    EXPECT_NE(from.output.find("--frame and --base need --chain"), std::string::npos) << from.output;
     // Numbers as people write them.
     EXPECT_EQ(cli(t + " --pos +1,-2,0." + std::string(67, '0') + "1 --quiet").code, 0);
     EXPECT_EQ(cli(t + " --pos +-1,0,0").code, 2);
@@ -707,9 +709,12 @@ TEST_F(Cli, MessagesCarryTheToolsPrefixOnce) {
         {deskew + "--interp quintic", "tframe: --interp: unknown interpolation 'quintic' (expected linear or cubic)"},
         {"trajectory " + path("poses.tum") + " --at " + path("at.csv") + " --interp quintic",
          "tframe: --interp: unknown interpolation 'quintic' (expected linear or cubic)"},
-        {"transform " + in + "--rot 0,0,0,0", "tframe: --rot: rotation quaternion (w, x, y, z) = (0, 0, 0, 0) is zero"},
-        {"transform " + in + "--axis-angle 0,0,0,90", "tframe: --axis-angle: rotation axis (0, 0, 0) is zero"},
-        {deskew + "--extrinsic-rot 0,0,0,0", "tframe: --extrinsic-rot: rotation quaternion (w, x, y, z) = (0, 0, 0, 0) is zero"},
+        {"transform " + in + "--quat-wxyz 0,0,0,0", "tframe: --quat-wxyz: rotation quaternion (w, x, y, z) = (0, 0, 0, 0) is zero"},
+        {"transform " + in + "--quat-xyzw 0,0,0,0", "tframe: --quat-xyzw: rotation quaternion (w, x, y, z) = (0, 0, 0, 0) is zero"},
+        {"transform " + in + "--axis-angle-deg 0,0,0,90", "tframe: --axis-angle-deg: rotation axis (0, 0, 0) is zero"},
+        {"transform " + in + "--axis-angle-rad 0,0,0,1", "tframe: --axis-angle-rad: rotation axis (0, 0, 0) is zero"},
+        {deskew + "--extrinsic-quat-wxyz 0,0,0,0",
+         "tframe: --extrinsic-quat-wxyz: rotation quaternion (w, x, y, z) = (0, 0, 0, 0) is zero"},
     };
     for (const auto& [args, first_line] : runs) {
         const CliResult r = cli(args);
@@ -719,6 +724,144 @@ TEST_F(Cli, MessagesCarryTheToolsPrefixOnce) {
         EXPECT_EQ(line.find("tframe", 1), std::string::npos) << args << ": " << line;
     }
     EXPECT_FALSE(fs::exists(path("o.ply")));
+}
+
+/// Units and quaternion orders said by name: the same rotation four ways gives the same
+/// cloud; the old spellings (which said neither) are usage errors naming the new ones.
+TEST_F(Cli, RotationsSayTheirOrderAndTheirUnit) {
+    write("in.ply", kAsciiHead + "1 2 3\n4 5 6\n");
+    const auto run = [&](const std::string& out, const std::string& rotation) {
+        const CliResult r = cli("transform " + path("in.ply") + " " + path(out) + " --pos 1,2,3 " + rotation + " --ascii --quiet");
+        EXPECT_EQ(r.code, 0) << rotation << ": " << r.output;
+        return ply::read_ply(path(out));
+    };
+    // 90° about z: w, x, y, z = (√½, 0, 0, √½); x, y, z, w = (0, 0, √½, √½).
+    const ply::Cloud a = run("a.ply", "--quat-wxyz 0.70710678118654757,0,0,0.70710678118654757");
+    const ply::Cloud b = run("b.ply", "--quat-xyzw 0,0,0.70710678118654757,0.70710678118654757");
+    const ply::Cloud c = run("c.ply", "--axis-angle-rad 0,0,1,1.5707963267948966");
+    const ply::Cloud d = run("d.ply", "--axis-angle-deg 0,0,1,90");
+    const ply::Cloud e = run("e.ply", "--rpy 0,0,1.5707963267948966");
+    for (const ply::Cloud* x : {&b, &c, &d, &e})
+        for (std::size_t k = 0; k < 3; ++k)
+            for (std::size_t i = 0; i < 2; ++i)
+                EXPECT_NEAR(x->elements[0].columns[k].get(i), a.elements[0].columns[k].get(i), 1e-6) << k << " " << i;
+    EXPECT_NEAR(a.elements[0].columns[0].get(0), 1 - 2, 1e-6);  // (1, 2, 3) turned: (-2, 1, 3), then + (1, 2, 3)
+    EXPECT_NEAR(a.elements[0].columns[1].get(0), 2 + 1, 1e-6);
+    const std::pair<std::string, std::string> old[] = {
+        {"--rot 1,0,0,0", "tframe: --rot is no longer an option: the quaternion's order is in its name: --quat-wxyz "
+                          "w,x,y,z or --quat-xyzw x,y,z,w"},
+        {"--axis-angle 0,0,1,90", "tframe: --axis-angle is no longer an option: the angle's unit is in its name: "
+                                  "--axis-angle-deg x,y,z,degrees or --axis-angle-rad x,y,z,radians"},
+        {"--quat 1,0,0,0", "tframe: --quat is no longer an option"},
+        {"--chain c.json --from a --to b", "tframe: --from is no longer an option: the frame looked up is --frame NAME"},
+        {"--chain c.json --frame a --to b", "tframe: --to is no longer an option: the frame it is relative to is --base NAME"},
+        {"--quat-wxyz 1,0,0,0 --rpy 0,0,1", "tframe: give one rotation, not both --quat-wxyz and --rpy"},
+        {"--quat-xyzw 1,0,0", "tframe: --quat-xyzw: expected 4 comma-separated numbers, got '1,0,0'"},
+        {"--bogus 1", "tframe: unknown option '--bogus' (transform --help lists its options)"},
+    };
+    for (const auto& [args, message] : old) {
+        const CliResult r = cli("transform " + path("in.ply") + " " + path("never.ply") + " " + args);
+        EXPECT_EQ(r.code, 2) << args;
+        EXPECT_EQ(r.output.rfind(message, 0), 0u) << args << "\n" << r.output;
+        EXPECT_FALSE(fs::exists(path("never.ply"))) << args;
+    }
+}
+
+/// One vocabulary: every command's --help lists the shared options it takes, in the same
+/// words; the output is --out everywhere (IN OUT still works for clouds, not both).
+TEST_F(Cli, EveryCommandSpeaksTheSameOptions) {
+    for (const char* cmd : {"transform", "fk", "trajectory", "lookup", "deskew"}) {
+        const CliResult h = cli(std::string(cmd) + " --help");
+        ASSERT_EQ(h.code, 0) << cmd;
+        for (const char* option : {"--out ", "--threads N", "--chunk N", "--quiet ", "--progress "})
+            EXPECT_NE(h.output.find("\n  " + std::string(option)), std::string::npos) << cmd << " " << option << "\n" << h.output;
+        EXPECT_NE(h.output.find("  --quiet                       no progress bar and no summary line on stderr\n"),
+                  std::string::npos) << cmd;
+    }
+    for (const char* cmd : {"transform", "fk", "lookup", "deskew"})
+        EXPECT_NE(cli(std::string(cmd) + " --help").output.find("\n  --base "), std::string::npos) << cmd;
+    for (const char* cmd : {"trajectory", "deskew"})
+        EXPECT_NE(cli(std::string(cmd) + " --help").output.find("\n  --extrapolation none|clamp|extend"), std::string::npos) << cmd;
+    write("in.ply", kAsciiHead + "1 2 3\n4 5 6\n");
+    const std::string in = path("in.ply");
+    ASSERT_EQ(cli("transform " + in + " --out " + path("a.ply") + " --pos 1,0,0 --quiet").code, 0);
+    ASSERT_EQ(cli("transform " + in + " " + path("b.ply") + " --pos 1,0,0 --quiet").code, 0);
+    EXPECT_EQ(ply::read_ply(path("a.ply")).elements[0].columns[0].get(1), 5.0);
+    EXPECT_EQ(ply::read_ply(path("b.ply")).elements[0].columns[0].get(1), 5.0);
+    const CliResult twice = cli("transform " + in + " " + path("c.ply") + " --out " + path("d.ply") + " --pos 1,0,0");
+    EXPECT_EQ(twice.code, 2);
+    EXPECT_NE(twice.output.find("transform: the output is given twice"), std::string::npos) << twice.output;
+    EXPECT_FALSE(fs::exists(path("c.ply")) || fs::exists(path("d.ply")));
+}
+
+/// Every command ends with one summary line on stderr, "tframe: N things of IN ... -> OUT"
+/// (none with --quiet); --progress draws the bar even when stderr is not a terminal.
+TEST_F(Cli, EveryCommandPrintsOneSummaryLineAndProgressOnRequest) {
+    const std::string data = TFRAME_DATA_DIR;
+    write("in.ply", kAsciiHead + "1 2 3\n4 5 6\n");
+    write("poses.tum", "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n");
+    write("at.csv", "time\n0.25\n0.5\n");
+    write("scan.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
+                      "property double t\nend_header\n1 2 3 0.25\n4 5 6 0.75\n");
+    write("joints.csv", "shoulder_pan_joint,shoulder_lift_joint,elbow_joint,wrist_1_joint,wrist_2_joint,wrist_3_joint\n"
+                        "0,0,0,0,0,0\n0.1,0.2,0.3,0.4,0.5,0.6\n");
+    const std::pair<std::string, std::string> runs[] = {
+        {"transform " + path("in.ply") + " " + path("o.ply") + " --pos 1,0,0",
+         "tframe: 2 vertices of " + path("in.ply") + " through the inline frame (binary_little_endian) -> " + path("o.ply")},
+        {"fk " + data + "/ur5.urdf --joints " + path("joints.csv") + " --frame tool0 --out " + path("fk.csv"),
+         "tframe: 2 rows of " + path("joints.csv") + " through " + data + "/ur5.urdf: tool0 in 'base_link' (double) -> " +
+             path("fk.csv")},
+        {"trajectory " + path("poses.tum") + " --at " + path("at.csv") + " --out " + path("t.csv"),
+         "tframe: 2 times of " + path("at.csv") + " through " + path("poses.tum") + " (cubic, double) -> " + path("t.csv")},
+        {"lookup " + data + "/manipulator.json --at " + path("at.csv") + " --out " + path("l.csv"),
+         "tframe: 2 times of " + path("at.csv") + " through chi_{lidar,(world)} of " + data +
+             "/manipulator.json (double) -> " + path("l.csv")},
+        {"deskew " + path("scan.ply") + " --out " + path("d.ply") + " --trajectory " + path("poses.tum"),
+         "tframe: 2 vertices of " + path("scan.ply") + " deskewed along " + path("poses.tum") +
+             " (cubic, time field 't') to the sensor frame at t = 0.5 s -> " + path("d.ply")},
+    };
+    for (const auto& [args, line] : runs) {
+        const CliResult r = cli(args);
+        ASSERT_EQ(r.code, 0) << args << "\n" << r.output;
+        EXPECT_EQ(r.output, line + "\n") << args;
+        const CliResult quiet = cli(args + " --quiet");
+        EXPECT_EQ(quiet.output, "") << args;
+        const CliResult bar = cli(args + " --progress");
+        EXPECT_NE(bar.output.find("] 100 %\n"), std::string::npos) << args << "\n" << bar.output;
+        EXPECT_NE(bar.output.find(line + "\n"), std::string::npos) << args << "\n" << bar.output;
+    }
+}
+
+/// The docs cannot drift from the tool: every option written after `tframe CMD` on a line
+/// of README.md or docs/*.md is one that `tframe CMD --help` lists.
+TEST_F(Cli, EveryOptionTheDocsWriteIsOneTheCommandTakes) {
+    const fs::path root = fs::path(TFRAME_DATA_DIR).parent_path().parent_path();
+    std::vector<fs::path> pages{root / "README.md"};
+    for (const auto& e : fs::directory_iterator(root / "docs"))
+        if (e.path().extension() == ".md") pages.push_back(e.path());
+    std::map<std::string, std::string> help;
+    for (const char* cmd : {"info", "transform", "fk", "trajectory", "lookup", "deskew"})
+        help[cmd] = cli(std::string(cmd) + " --help").output;
+    const std::regex command(R"(tframe (info|transform|fk|trajectory|lookup|deskew)\b([^`]*))");
+    const std::regex option(R"((^|[^\w-])(--[a-z][a-z0-9-]*))");
+    std::size_t checked = 0;
+    for (const fs::path& page : pages) {
+        std::ifstream in(page);
+        std::string line;
+        for (int n = 1; std::getline(in, line); ++n)
+            for (auto m = std::sregex_iterator(line.begin(), line.end(), command); m != std::sregex_iterator(); ++m) {
+                const std::string cmd = (*m)[1], rest = (*m)[2];
+                for (auto o = std::sregex_iterator(rest.begin(), rest.end(), option); o != std::sregex_iterator(); ++o) {
+                    const std::string name = (*o)[2];
+                    if (name == "--help" || name == "--frames" || (cmd == "info" && name == "--quiet")) continue;
+                    ++checked;
+                    EXPECT_TRUE(help[cmd].find("\n  " + name + " ") != std::string::npos ||
+                                help[cmd].find("\n  " + name + "\n") != std::string::npos)
+                        << page.filename().string() << ":" << n << ": tframe " << cmd << " takes no " << name;
+                }
+            }
+    }
+    EXPECT_GT(checked, 50u);
 }
 
 }  // namespace
