@@ -209,6 +209,27 @@ struct RefLink {
     V3L v = V3L::Zero(), w = V3L::Zero();  // in root coordinates
 };
 
+/// The rotation Exp(φ) and the left Jacobian J_l(φ) (R(t) = Exp(φ(t)) R_0 turns at
+/// ω = J_l(φ) φ̇ in the parent's axes), in long double; series below |φ| = 1e-3, where
+/// 1 − cos |φ| would cancel.
+std::pair<M3L, M3L> exp_and_left_jacobian(const V3L& phi) {
+    const LD t = phi.norm();
+    M3L K;
+    K << 0, -phi.z(), phi.y(), phi.z(), 0, -phi.x(), -phi.y(), phi.x(), 0;
+    const LD t2 = t * t;
+    const LD a = t < 1e-3L ? 0.5L - t2 / 24 + t2 * t2 / 720 : (1 - std::cos(t)) / t2;
+    const LD b = t < 1e-3L ? 1.0L / 6 - t2 / 120 + t2 * t2 / 5040 : (t - std::sin(t)) / (t2 * t);
+    const LD c = t < 1e-3L ? 1 - t2 / 6 + t2 * t2 / 120 : std::sin(t) / t;
+    return {M3L::Identity() + c * K + a * K * K, M3L::Identity() + a * K + b * K * K};
+}
+
+/// A floating joint's coordinates in the reference (sample()'s keys): its position
+/// "J.r.x" … (path r + ṙt + r̈t²/2 by Reference::at like any coordinate), and its rotation
+/// Exp(φ) R_0 with φ "J.phi.x" … = 0 at the sample (path ωt + αt²/2: angular velocity ω and
+/// angular acceleration α there, in the joint frame's axes) and R_0 "J.q.w" … constant.
+const char* const kFloatingKeys[] = {"r.x", "r.y", "r.z", "phi.x", "phi.y", "phi.z"};
+const char* const kFloatingRotation[] = {"q.w", "q.x", "q.y", "q.z"};
+
 /// Every link of `d` relative to the root, for joint values by name (θ, θ̇ of the
 /// master; mimics applied here), in long double.
 struct Reference {
@@ -226,7 +247,21 @@ struct Reference {
             const RefLink P = link(j.parent);
             LD th = 0, thd = 0;
             LD x = 0, xd = 0, y = 0, yd = 0;
-            if (j.type == JointType::planar) {
+            // A floating joint's frame F: position and rotation, velocity and angular velocity.
+            M3L RF = M3L::Identity();
+            V3L rF = V3L::Zero(), vF = V3L::Zero(), wF = V3L::Zero();
+            if (j.type == JointType::floating) {
+                V3L phi, phid;
+                for (int k = 0; k < 3; ++k) {
+                    std::tie(rF[k], vF[k]) = joints.at(j.name + "." + kFloatingKeys[k]);
+                    std::tie(phi[k], phid[k]) = joints.at(j.name + "." + kFloatingKeys[3 + k]);
+                }
+                LD q[4];
+                for (int k = 0; k < 4; ++k) q[k] = joints.at(j.name + "." + kFloatingRotation[k]).first;
+                const auto [E, Jl] = exp_and_left_jacobian(phi);
+                RF = E * Eigen::Quaternion<LD>(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+                wF = Jl * phid;
+            } else if (j.type == JointType::planar) {
                 std::tie(x, xd) = joints.at(j.name + ".x");
                 std::tie(y, yd) = joints.at(j.name + ".y");
                 std::tie(th, thd) = joints.at(j.name + ".theta");
@@ -266,8 +301,8 @@ struct Reference {
             const V3L rt = j.tip.pos().cast<LD>();
             // child = parent · origin · motion · tip
             RefLink c;
-            const M3L Rj = P.R * Ro * Rm;           // the moved joint frame in the root
-            const V3L pj = P.p + P.R * (ro + Ro * rm);  // its origin (on the axis)
+            const M3L Rj = P.R * Ro * RF * Rm;      // the moved joint frame in the root
+            const V3L pj = P.p + P.R * (ro + Ro * (rF + rm));  // its origin (on the axis)
             c.R = Rj * Rt;
             c.p = pj + Rj * rt;
             const V3L a = P.R * Ro * n;  // the axis in the root
@@ -275,9 +310,13 @@ struct Reference {
             c.w = P.w;
             c.v = P.v + P.w.cross(c.p - P.p);
             if (j.type == JointType::planar) c.v += P.R * Ro * (xd * pu + yd * pv);
+            if (j.type == JointType::floating) {
+                c.w += P.R * Ro * wF;
+                c.v += P.R * Ro * (vF + wF.cross(Ro.transpose() * P.R.transpose() * (c.p - pj)));
+            }
             if (j.type == JointType::prismatic) {
                 c.v += thd * a;
-            } else if (j.type != JointType::fixed) {
+            } else if (j.type != JointType::fixed && j.type != JointType::floating) {
                 c.w += thd * a;
                 c.v += thd * a.cross(c.p - pj);
             }
@@ -322,6 +361,18 @@ std::map<std::string, std::array<LD, 3>> sample(const Robot<T>& r, const JointSt
     std::map<std::string, std::array<LD, 3>> out;
     for (std::size_t j = 0; j < r.joint_count(); ++j) {
         const JointKind& kind = joint_kind(r.joint_type(j));
+        if (kind.type == JointType::floating) {
+            const MovingFrame<T> f = s.frame(j).get(i);
+            const std::string& n = r.joint_names()[j];
+            const Vec3<T> w = f.ang_vel_parent(), al = f.ang_acc_parent();
+            for (int k = 0; k < 3; ++k) {
+                out[n + "." + kFloatingKeys[k]] = {LD(f.pos()[k]), LD(f.vel()[k]), LD(f.acc()[k])};
+                out[n + "." + kFloatingKeys[3 + k]] = {0, LD(w[k]), LD(al[k])};
+            }
+            const T q[4] = {f.rot().w(), f.rot().x(), f.rot().y(), f.rot().z()};
+            for (int k = 0; k < 4; ++k) out[n + "." + kFloatingRotation[k]] = {LD(q[k]), 0, 0};
+            continue;
+        }
         for (std::size_t k = 0; k < kind.positions; ++k)
             out[coordinate_key(r.joint_names()[j], kind, k)] = {
                 LD(s.q(j, k)[i]), LD(s.qd(j, k)[i]), LD(s.qdd(j, k)[i])};
@@ -1032,6 +1083,10 @@ std::vector<std::string> coordinate_keys(const Robot<T>& r) {
     std::vector<std::string> keys;
     for (std::size_t j = 0; j < r.joint_count(); ++j) {
         const JointKind& kind = joint_kind(r.joint_type(j));
+        if (kind.type == JointType::floating) {
+            for (const char* k : kFloatingKeys) keys.push_back(r.joint_names()[j] + "." + k);
+            continue;
+        }
         for (std::size_t k = 0; k < kind.positions; ++k)
             keys.push_back(coordinate_key(r.joint_names()[j], kind, k));
     }
@@ -1282,6 +1337,48 @@ TYPED_TEST(RobotTyped, PlanarJointsMatchTheLongDoubleReference) {
             observed.note("planar J q̇ vs forward velocity " + tname<T>(), e_v);
             EXPECT_LE(e, (std::is_same_v<T, float> ? 2e-5 : 1e-8)) << isa_name(isa) << " " << f << " in " << b;
             EXPECT_LE(e_v, budget<T>(512)) << isa_name(isa) << " " << f << " in " << b;
+        }
+    }
+    set_isa(before);
+}
+
+/// kPlanarChain under a floating joint "float" from a new root "world" (a turned origin).
+std::string floating_planar_chain() {
+    const std::size_t end = kPlanarChain.rfind("</robot>");
+    return kPlanarChain.substr(0, end) +
+           "<link name=\"world\"/><joint name=\"float\" type=\"floating\"><parent link=\"world\"/><child "
+           "link=\"base\"/><origin xyz=\"0.3 -0.1 0.2\" rpy=\"-0.2 0.4 0.1\"/></joint></robot>";
+}
+
+/// A floating joint above the planar chain: every link against the long-double reference,
+/// whose floating frame moves along r + ṙt + r̈t²/2 and Exp(ωt + αt²/2) R_0 (its angular
+/// velocity J_l(φ) φ̇ in closed form, the accelerations of every link by central
+/// differences of the velocities), on every ISA path; the Jacobian (6 + 9 columns)
+/// against central differences of the reference's poses, relative to the root, to a link
+/// below the floating joint, and for the root relative to a link.
+TYPED_TEST(RobotTyped, FloatingAndPlanarJointsMatchTheLongDoubleReference) {
+    using T = TypeParam;
+    const Isa before = active_isa();
+    const auto r = parse_urdf<T>(floating_planar_chain(), "floating_planar.urdf");
+    ASSERT_EQ(r.joint_names()[0], "float");
+    EXPECT_EQ(r.dof(), 15u);
+    const double tol = std::is_same_v<T, float> ? 5e-5 : 1e-9;
+    const Reference ref{r.description(), r.root_name()};
+    for (const Isa isa : available_isas()) {
+        set_isa(isa);
+        expect_matches_reference(r, std::string("floating above planar on ") + std::string(isa_name(isa)), 301, tol);
+        JointStates<T> s(r, 37);
+        randomize(s, 17);
+        for (const auto& [f, b] :
+             std::vector<std::pair<std::string, std::string>>{{"l5", "world"}, {"l5", "l2"}, {"world", "l4"}}) {
+            const JacobianBatch<T> J = r.jacobian(s, f, b);
+            double e = 0;
+            for (std::size_t i = 0; i < 37; i += 6) {
+                const auto want = reference_jacobian(ref, coordinate_keys(r), sample(r, s, i), f, b);
+                e = std::max(e, double((J.get(i).template cast<LD>() - want).cwiseAbs().maxCoeff()));
+            }
+            observed.note("floating Jacobian vs long-double differences " + tname<T>(), e);
+            EXPECT_LE(e, (std::is_same_v<T, float> ? 5e-5 : 1e-8)) << isa_name(isa) << " " << f << " in " << b;
         }
     }
     set_isa(before);
