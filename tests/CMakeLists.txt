@@ -251,6 +251,20 @@ target_link_libraries(tframe_robot_tests PRIVATE tframe::tframe TBB::tbb ${oroco
 target_compile_definitions(tframe_robot_tests PRIVATE TFRAME_ROBOT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/robots")
 tframe_warnings(tframe_robot_tests)
 gtest_discover_tests(tframe_robot_tests DISCOVERY_TIMEOUT 60)
+# Floating and planar joints against a second library, DART 6.12 (Debian libdart-dev and
+# libdart-utils-urdf-dev), when it is installed (not under the sanitizers: DART is not
+# instrumented).
+find_package(DART 6.12 CONFIG QUIET COMPONENTS utils-urdf)
+if(DART_FOUND AND NOT TFRAME_SANITIZE)
+  message(STATUS "tframe tests: DART ${DART_VERSION} found, floating and planar joints are checked against it")
+  add_executable(tframe_dart_tests dart_test.cpp)
+  target_link_libraries(tframe_dart_tests PRIVATE tframe::tframe dart dart-utils-urdf GTest::gtest_main)
+  target_compile_definitions(tframe_dart_tests PRIVATE TFRAME_ROBOT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/robots")
+  tframe_warnings(tframe_dart_tests)
+  gtest_discover_tests(tframe_dart_tests DISCOVERY_TIMEOUT 60)
+else()
+  message(STATUS "tframe tests: DART not found (libdart-dev, libdart-utils-urdf-dev), its cross-check is not built")
+endif()
 add_executable(tframe_robot_cli_tests robot_cli_test.cpp)
 target_link_libraries(tframe_robot_cli_tests PRIVATE tframe::tframe GTest::gtest_main)
 target_compile_definitions(tframe_robot_cli_tests PRIVATE TFRAME_CLI="$<TARGET_FILE:tframe_cli>"
