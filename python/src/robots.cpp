@@ -83,33 +83,99 @@ struct PyJointStates {
     tframe::JointStates<T> s;
 };
 
-/// Joint states from (M, n) arrays (columns in the order of joint_names), read in place
-/// through their strides into a new C++ JointStates.
+/// The q columns of joint j (its position coordinates) and its qd columns (velocity
+/// coordinates; qdd: the same, a floating joint's ax … alphaz), by name: "elbow", "wall.x",
+/// "wall.y", "wall.theta", "base.px" … "base.qz"; "elbow.vel", "wall.x.vel", "base.vx" …
+/// "base.wz" (the columns of `tframe fk`).
+constexpr std::array<const char*, 7> kFramePositions{"px", "py", "pz", "qw", "qx", "qy", "qz"};
+constexpr std::array<const char*, 6> kFrameVelocities{"vx", "vy", "vz", "wx", "wy", "wz"};
+constexpr std::array<const char*, 6> kFrameAccelerations{"ax", "ay", "az", "alphax", "alphay", "alphaz"};
+template <class T>
+std::vector<std::string> coordinate_names(const Robot<T>& r, std::size_t j, int derivative) {
+    const std::string& n = r.joint_names()[j];
+    const tframe::JointKind& kind = tframe::joint_kind(r.joint_type(j));
+    std::vector<std::string> out;
+    if (kind.type == JointType::floating) {
+        if (derivative == 0) for (const char* c : kFramePositions) out.push_back(n + "." + c);
+        else for (const char* c : derivative == 1 ? kFrameVelocities : kFrameAccelerations) out.push_back(n + "." + c);
+        return out;
+    }
+    const char* suffix = derivative == 0 ? "" : derivative == 1 ? ".vel" : ".acc";
+    for (std::size_t k = 0; k < kind.positions; ++k)
+        out.push_back(kind.positions == 1 ? n + suffix : n + "." + std::string(kind.coordinates[k]) + suffix);
+    return out;
+}
+template <class T>
+std::vector<std::string> column_names(const Robot<T>& r, int derivative) {
+    std::vector<std::string> out;
+    for (std::size_t j = 0; j < r.joint_count(); ++j)
+        for (std::string& c : coordinate_names(r, j, derivative)) out.push_back(std::move(c));
+    return out;
+}
+/// The position coordinates: q's columns (a floating joint's 7).
+template <class T>
+std::size_t positions(const Robot<T>& r) {
+    std::size_t n = 0;
+    for (std::size_t j = 0; j < r.joint_count(); ++j) n += tframe::joint_kind(r.joint_type(j)).positions;
+    return n;
+}
+
+/// Joint states from arrays, read in place through their strides into a new C++
+/// JointStates: q (M, positions) in the columns of q_names, qd and qdd (M, dof) in those
+/// of qd_names and qdd_names. A floating joint's columns are its frame F: px … qz (the
+/// quaternion normalized), ṙ and ω, r̈ and α, every vector in the joint frame's axes.
 template <class T>
 tframe::JointStates<T> joint_states(const Robot<T>& r, py::handle q, py::handle qd, py::handle qdd,
                                     const std::string& where) {
-    const auto n = py::ssize_t(r.joint_count());
+    const auto nq = py::ssize_t(positions(r)), nv = py::ssize_t(r.dof());
     if (q.is_none())
-        throw py::type_error(where + ": q is required, an (M, " + std::to_string(n) + ") array or a JointStates" +
+        throw py::type_error(where + ": q is required, an (M, " + std::to_string(nq) + ") array or a JointStates" +
                              sfx<T>());
     const std::array<py::handle, 3> in{q, qd, qdd};
     const std::array<const char*, 3> names{"q", "qd", "qdd"};
     std::array<std::optional<Rows<T>>, 3> a;
     for (std::size_t k = 0; k < 3; ++k) {
         if (in[k].is_none()) continue;
-        a[k] = rows<T>(in[k], where, names[k], n);
+        a[k] = rows<T>(in[k], where, names[k], k == 0 ? nq : nv);
         if (a[k]->n != a[0]->n)
             throw py::value_error(where + ": q has " + std::to_string(a[0]->n) + " rows and " + names[k] + " " +
                                   std::to_string(a[k]->n) + ": every array needs M rows");
     }
     const auto m = std::size_t(a[0]->n);
     tframe::JointStates<T> s(r, m);
-    for (std::size_t j = 0; j < std::size_t(n); ++j)
-        for (std::size_t k = 0; k < 3; ++k) {
-            if (!a[k]) continue;
-            const std::span<T> col = k == 0 ? s.q(j) : k == 1 ? s.qd(j) : s.qdd(j);
-            for (std::size_t i = 0; i < m; ++i) col[i] = a[k]->at(py::ssize_t(i), py::ssize_t(j));
+    py::ssize_t cq = 0, cv = 0;  // the joint's first columns in q and in qd, qdd
+    for (std::size_t j = 0; j < r.joint_count(); ++j) {
+        const tframe::JointKind& kind = tframe::joint_kind(r.joint_type(j));
+        if (kind.type == JointType::floating) {
+            const auto at = [&](std::size_t k, py::ssize_t i, py::ssize_t c) {
+                return a[k] ? a[k]->at(i, (k == 0 ? cq : cv) + c) : T(0);
+            };
+            const auto vec = [&](std::size_t k, py::ssize_t i, py::ssize_t c) {
+                return Vec3<T>(at(k, i, c), at(k, i, c + 1), at(k, i, c + 2));
+            };
+            auto view = s.frame(j);
+            for (std::size_t i = 0; i < m; ++i) {
+                const auto ii = py::ssize_t(i);
+                const Quat<T> rq(at(0, ii, 3), at(0, ii, 4), at(0, ii, 5), at(0, ii, 6));
+                if (!(rq.norm() > 0))
+                    throw py::value_error(where + ": row " + std::to_string(i) + ": the quaternion of floating joint '" +
+                                          r.joint_names()[j] + "' (" + names[0] + " columns " + std::to_string(cq + 3) +
+                                          "–" + std::to_string(cq + 6) + ") is zero or not finite");
+                const Quat<T> u = rq.normalized();
+                view.set(i, tframe::MovingFrame<T>(vec(0, ii, 0), u, vec(1, ii, 0), u.conjugate() * vec(1, ii, 3),
+                                                   vec(2, ii, 0), u.conjugate() * vec(2, ii, 3)));
+            }
+        } else {
+            for (std::size_t c = 0; c < kind.positions; ++c)
+                for (std::size_t k = 0; k < 3; ++k) {
+                    if (!a[k]) continue;
+                    const py::ssize_t col = (k == 0 ? cq : cv) + py::ssize_t(c);
+                    T* dst = s.array(j, 3 * c + k);
+                    for (std::size_t i = 0; i < m; ++i) dst[i] = a[k]->at(py::ssize_t(i), col);
+                }
         }
+        cq += py::ssize_t(kind.positions), cv += py::ssize_t(kind.velocities);
+    }
     return s;
 }
 
@@ -154,20 +220,42 @@ std::size_t joint_column(const tframe::JointStates<T>& s, py::handle joint) {
 }
 
 /// Quantity k (0: q, 1: qd, 2: qdd) as a writeable numpy view of the storage, owned by
-/// self: one joint's (M,) column, or every joint as (M, n) (columns in joint_names order).
+/// self: one joint's (M,) column (a planar joint's (M, 3): x, y, θ), or every joint as
+/// (M, n) (columns in the order of q_names / qd_names; not for a robot with a floating
+/// joint, whose state is a frame: s.frame(joint)).
 template <class T>
 py::array states_view(py::object self, std::size_t k, py::handle joint) {
     auto& st = self.cast<PyJointStates<T>&>().s;
-    const auto column = [&](std::size_t j) { return k == 0 ? st.q(j) : k == 1 ? st.qd(j) : st.qdd(j); };
     const auto m = py::ssize_t(st.samples());
     const auto sz = py::ssize_t(sizeof(T));
     if (!joint.is_none()) {
-        const std::span<T> c = column(joint_column(st, joint));
+        const std::size_t j = joint_column(st, joint);
+        if (j < st.joint_count() && st.type(j) == JointType::planar)
+            return py::array_t<T>({m, py::ssize_t(3)}, {sz, m * sz}, st.array(j, k), self);
+        const std::span<T> c = k == 0 ? st.q(j) : k == 1 ? st.qd(j) : st.qdd(j);
         return py::array_t<T>({m}, {sz}, c.data(), self);
     }
-    const auto n = py::ssize_t(st.joint_count());
+    py::ssize_t n = 0;
+    for (std::size_t j = 0; j < st.joint_count(); ++j) {
+        if (st.type(j) == JointType::floating)
+            throw tframe::RobotError("tframe.JointStates: joint '" + st.joint_names()[j] +
+                                     "' is floating: its state is a frame, s.frame(\"" + st.joint_names()[j] +
+                                     "\"); the other joints are s.q(joint)");
+        n += py::ssize_t(tframe::joint_kind(st.type(j)).positions);
+    }
     if (n == 0) return py::array_t<T>(std::vector<py::ssize_t>{m, 0});
-    return py::array_t<T>({m, n}, {sz, m * sz}, column(0).data(), self);
+    return py::array_t<T>({m, n}, {sz, m * sz}, st.array(0, k), self);
+}
+
+/// A floating joint's state F = χ_{moved joint frame,(joint frame)} as a writeable (M, 21)
+/// view of its storage, in the columns of MovingFrameBatch.to_array().
+template <class T>
+py::array frame_view(py::object self, py::handle joint) {
+    auto& st = self.cast<PyJointStates<T>&>().s;
+    const std::size_t j = joint_column(st, joint);
+    const auto view = st.frame(j);  // (throws for a joint that is not floating)
+    const auto m = py::ssize_t(st.samples()), sz = py::ssize_t(sizeof(T));
+    return py::array_t<T>({m, py::ssize_t(21)}, {sz, m * sz}, view.component(0), self);
 }
 
 /// JointStates(robot, samples): zero, for a robot of T.
@@ -189,7 +277,9 @@ void bind_joint_states(py::module_& m) {
     py::class_<S> c(m, name.c_str(),
                     ("Joint positions, velocities and accelerations of one " + robot + " for M samples (" +
                      dtype_name<T>() + ", zero on construction): s.q(joint), s.qd(joint), s.qdd(joint) are "
-                     "writeable views of the storage, a joint by name or column; s.q() is every joint, (M, n).")
+                     "writeable views of the storage, a joint by name or column (a planar joint's (M, 3): x, y, theta); s.q() "
+                     "is every joint, (M, n); a floating joint's state is a frame: s.frame(joint), s.frame_array(joint), "
+                     "s.set_frame(joint, batch).")
                         .c_str());
     c.def(py::init(&new_states<T>),
           py::arg("robot"), py::arg("samples"))
@@ -208,21 +298,67 @@ void bind_joint_states(py::module_& m) {
             names[k], [k](py::object self, py::object joint) { return states_view<T>(self, k, joint); },
             py::arg("joint") = py::none(),
             "A writeable view of the storage: joint's (M,) values, or (M, n) for every joint when None.");
+    c.def("frame_array", [](py::object self, py::object joint) { return frame_view<T>(self, joint); },
+          py::arg("joint"),
+          "A floating joint's state F = χ_{moved joint frame,(joint frame)}: a writeable (M, 21) view of its "
+          "storage, in the columns of MovingFrameBatch.to_array() (pos, quat_wxyz, vel, rot_dt, acc, rot_dtdt).");
+    c.def(
+        "frame",
+        [](py::object self, py::object joint) {
+            auto& st = self.cast<S&>().s;
+            return tframe::MovingFrameBatch<T>(st.frame(joint_column(st, joint)));
+        },
+        py::arg("joint"), "A floating joint's state F as a new MovingFrameBatch (a copy; frame_array is the view).");
+    c.def(
+        "set_frame",
+        [name](py::object self, py::object joint, const tframe::MovingFrameBatch<T>& f) {
+            auto& st = self.cast<S&>().s;
+            const std::size_t j = joint_column(st, joint);
+            if (st.type(j) == JointType::floating && f.size() != st.samples())
+                throw py::value_error("tframe." + name + ".set_frame: the batch has " + std::to_string(f.size()) +
+                                      " frames, the states " + std::to_string(st.samples()) + " samples");
+            st.frame(j) = f;  // (a joint that is not floating: RobotError)
+        },
+        py::arg("joint"), py::arg("frames"),
+        "Writes a MovingFrameBatch of M frames (a trajectory's eval, another robot's forward) as a floating "
+        "joint's state F.");
     c.def("__repr__", [name](const S& x) {
         return "<tframe." + name + ": " + std::to_string(x.s.samples()) + " samples of " +
                std::to_string(x.s.joint_count()) + " joints>";
     });
-    // Pickled as the robot and copies of the three (M, n) arrays.
+    // Pickled as the robot and a copy of each joint's stored arrays ((K, M), K its
+    // joint_state_arrays): the same bits back.
     c.def(py::pickle(
         [](py::object self) {
-            const auto copy = [&](std::size_t k) { return numpy().attr("array")(states_view<T>(self, k, py::none())); };
-            return py::make_tuple(self.cast<const S&>().robot, copy(0), copy(1), copy(2));
+            const auto& st = self.cast<const S&>().s;
+            const std::size_t ms = st.samples();
+            py::list arrays;
+            for (std::size_t j = 0; j < st.joint_count(); ++j) {
+                const std::size_t k = tframe::joint_state_arrays(st.type(j));
+                arrays.append(new_array<T>({py::ssize_t(k), py::ssize_t(ms)}, [&](T* p) {
+                    for (std::size_t a = 0; a < k; ++a) std::copy_n(st.array(j, a), ms, p + a * ms);
+                }));
+            }
+            return py::make_tuple(self.cast<const S&>().robot, py::ssize_t(ms), arrays);
         },
         [name](const py::tuple& t) {
-            if (t.size() != 4 || !py::isinstance<Robot<T>>(t[0]))
-                throw py::value_error("tframe." + name + ": unpickling: bad state");
+            const std::string where = "tframe." + name + ": unpickling";
+            if (t.size() != 3 || !py::isinstance<Robot<T>>(t[0])) throw py::value_error(where + ": bad state");
             const auto& r = t[0].cast<const Robot<T>&>();
-            return S{t[0], joint_states(r, t[1], t[2], t[3], "tframe." + name + ": unpickling")};
+            const auto ms = t[1].cast<std::size_t>();
+            const auto arrays = t[2].cast<py::list>();
+            S out{t[0], tframe::JointStates<T>(r, ms)};
+            if (arrays.size() != r.joint_count()) throw py::value_error(where + ": bad state");
+            for (std::size_t j = 0; j < r.joint_count(); ++j) {
+                const auto a = arrays[j].cast<py::array>();
+                const std::size_t k = tframe::joint_state_arrays(r.joint_type(j));
+                if (!py::isinstance<py::array_t<T>>(a) || a.ndim() != 2 || std::size_t(a.shape(0)) != k ||
+                    std::size_t(a.shape(1)) != ms || !(a.flags() & py::array::c_style))
+                    throw py::value_error(where + ": bad state");
+                const T* p = static_cast<const T*>(a.data());
+                for (std::size_t q = 0; q < k; ++q) std::copy_n(p + q * ms, ms, out.s.array(j, q));
+            }
+            return out;
         }));
 }
 
@@ -255,6 +391,30 @@ void bind_robot(py::module_& m) {
         .def_property_readonly("joint_names", &R::joint_names,
                                "The moving joints (not mimics), in the order of the columns of q, qd, qdd.")
         .def_property_readonly("frame_names", &R::frame_names, "Every link.")
+        .def_property_readonly("dof", &R::dof,
+                               "Degrees of freedom: the velocity coordinates (a floating joint 6, a planar one 3), "
+                               "the columns of qd, qdd and of a Jacobian.")
+        .def_property_readonly(
+            "joints",
+            [](const R& x) {
+                py::list out;
+                for (std::size_t j = 0; j < x.joint_count(); ++j) {
+                    const tframe::JointKind& kind = tframe::joint_kind(x.joint_type(j));
+                    const auto cols = coordinate_names(x, j, 0);
+                    out.append(py::make_tuple(x.joint_names()[j], std::string(kind.name),
+                                              py::tuple(py::cast(cols)), x.velocity_index(j)));
+                }
+                return out;
+            },
+            "The moving joints (not mimics) in column order: (name, type, its q column names, its first qd / "
+            "Jacobian column), e.g. ('wall', 'planar', ('wall.x', 'wall.y', 'wall.theta'), 4).")
+        .def_property_readonly("q_names", [](const R& x) { return column_names(x, 0); },
+                               "The columns of q: a joint's name, a planar joint's J.x, J.y, J.theta, a floating "
+                               "joint's J.px … J.qz (the columns of tframe fk).")
+        .def_property_readonly("qd_names", [](const R& x) { return column_names(x, 1); },
+                               "The columns of qd and of a Jacobian: J.vel, J.x.vel …, a floating joint's J.vx … J.wz.")
+        .def_property_readonly("qdd_names", [](const R& x) { return column_names(x, 2); },
+                               "The columns of qdd: J.acc, J.x.acc …, a floating joint's J.ax … J.alphaz.")
         .def_property_readonly("root_name", &R::root_name)
         .def("__repr__", [name](const R& x) {
             return "<tframe." + name + " '" + x.name() + "': " + std::to_string(x.joint_count()) + " joints, " +
@@ -306,7 +466,8 @@ void bind_robot(py::module_& m) {
             },
             py::arg("q"), py::arg("qd") = py::none(), py::arg("qdd") = py::none(), py::kw_only(), py::arg("frame"),
             py::arg("base") = py::none(), py::arg("named") = false,
-            "χ_{frame,(base)} (base: the root when None) for every row of q (M, n), with qd, qdd (zero when None), "
+            "χ_{frame,(base)} (base: the root when None) for every row of q (M, len(q_names)), with qd, qdd "
+            "(M, dof) (zero when None), "
             "or for a JointStates: a MovingFrameBatch of M; a list (any iterable) of frame names gives a list of batches, in one "
             "sweep. named=True: tframe.Named results carrying (frame, base), as forward_named.")
         .def(
@@ -368,7 +529,7 @@ void bind_robot(py::module_& m) {
             },
             py::arg("q"), py::kw_only(), py::arg("frame"), py::arg("base") = py::none(),
             "The geometric Jacobian of frame's origin relative to base, in base coordinates: (M, 6, n), rows "
-            "0-2 linear, 3-5 angular. q: (M, n) or a JointStates (its q).")
+            "0-2 linear, 3-5 angular; columns qd_names (dof). q: (M, len(q_names)) or a JointStates.")
         .def(
             "joint_states", [](py::object self, py::ssize_t samples) {
                 return new_states<T>(self, samples);

@@ -363,3 +363,112 @@ def test_arrays_of_any_layout_are_read_as_they_are_and_bad_names_are_type_errors
         robot.forward(q, frame="tool0", base=b"base_link")
     with pytest.raises(TypeError, match=r"jacobian: frame must be a link name \(str\), got int"):
         robot.jacobian(q, frame=7)
+
+
+# ---- floating and planar joints ----
+
+def mobile_ur5():
+    """ur5.urdf on a planar joint "deck" (normal z, a turned origin) on a floating joint
+    "base_joint" from a new root "world" (a general origin)."""
+    text = UR5.read_text()
+    return text[:text.rindex("</robot>")] + """
+  <link name="world"/><link name="cart"/>
+  <joint name="base_joint" type="floating"><parent link="world"/><child link="cart"/>
+    <origin xyz="0.3 -0.1 0.2" rpy="-0.2 0.4 0.1"/></joint>
+  <joint name="deck" type="planar"><parent link="cart"/><child link="base_link"/>
+    <origin xyz="0.1 0.2 0" rpy="0 0 0.5"/><axis xyz="0 0 1"/></joint>
+</robot>"""
+
+
+def unit_rows(m):
+    q = rng.normal(size=(m, 4))
+    return q / np.linalg.norm(q, axis=1, keepdims=True)
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_floating_and_planar_joints_from_arrays_and_joint_states(dtype):
+    """A floating joint's state is its frame F (q columns px … qz, qd ṙ and ω, qdd r̈ and
+    α, in the joint frame's axes); a planar joint's x, y, theta. forward from arrays equals
+    forward from JointStates written through the views and set_frame, and the hand
+    composition tool0-in-base_link >> deck >> F >> origin of the scalar algebra; J q̇ is
+    forward's velocity; the states pickle bit for bit."""
+    robot = tframe.parse_urdf(mobile_ur5(), dtype=dtype)
+    m = 13
+    assert robot.dof == 15 and robot.joint_names[:2] == ["base_joint", "deck"]
+    assert robot.joints[0] == ("base_joint", "floating", tuple("base_joint." + c for c in
+                                                               ("px", "py", "pz", "qw", "qx", "qy", "qz")), 0)
+    assert robot.joints[1] == ("deck", "planar", ("deck.x", "deck.y", "deck.theta"), 6)
+    assert robot.joints[2] == ("shoulder_pan_joint", "revolute", ("shoulder_pan_joint",), 9)
+    assert robot.q_names[7:10] == ["deck.x", "deck.y", "deck.theta"] and len(robot.q_names) == 16
+    assert robot.qd_names[:6] == ["base_joint." + c for c in ("vx", "vy", "vz", "wx", "wy", "wz")]
+    assert robot.qd_names[6] == "deck.x.vel" and robot.qdd_names[5] == "base_joint.alphaz"
+    assert robot.qdd_names[-1] == "wrist_3_joint.acc" and len(robot.qd_names) == len(robot.qdd_names) == 15
+    quat = unit_rows(m)
+    q = np.hstack([rng.uniform(-1, 1, (m, 3)), quat, rng.uniform(-3, 3, (m, 9))]).astype(dtype)
+    qd, qdd = (rng.uniform(-2, 2, (m, 15)).astype(dtype) for _ in range(2))
+    from_arrays = robot.forward(q, qd, qdd, frame="tool0")
+
+    s = robot.joint_states(m)
+    with pytest.raises(tframe.RobotError, match="joint 'base_joint' is floating: its state is a frame"):
+        s.q()
+    with pytest.raises(tframe.RobotError, match="'base_joint' is floating"):
+        s.q("base_joint")
+    with pytest.raises(tframe.RobotError, match="only a floating joint's state is a frame"):
+        s.frame_array("deck")
+    assert s.q("deck").shape == (m, 3) and s.frame_array(0).shape == (m, 21)
+    np.testing.assert_array_equal(s.frame(0).to_array(), tframe.MovingFrameBatch(m).to_array().astype(dtype))
+    R = Rotation.from_quat(quat[:, [1, 2, 3, 0]])
+    F = (tframe.MovingFrameBatch32 if dtype == np.float32 else tframe.MovingFrameBatch)(
+        pos=q[:, 0:3], quat_wxyz=q[:, 3:7], vel=qd[:, 0:3], ang_vel_local=R.inv().apply(qd[:, 3:6]).astype(dtype),
+        acc=qdd[:, 0:3], ang_acc_local=R.inv().apply(qdd[:, 3:6]).astype(dtype))
+    s.set_frame("base_joint", F)
+    view = s.frame_array("base_joint")
+    np.testing.assert_array_equal(view, F.to_array())
+    for k, a in ((0, q[:, 7:10]), (1, qd[:, 6:9]), (2, qdd[:, 6:9])):
+        getattr(s, ("q", "qd", "qdd")[k])("deck")[:] = a
+    for j, name in enumerate(robot.joint_names[2:]):
+        s.q(name)[:], s.qd(name)[:], s.qdd(name)[:] = q[:, 10 + j], qd[:, 9 + j], qdd[:, 9 + j]
+    tol = dict(rtol=0, atol=2e-4) if dtype == np.float32 else dict(rtol=0, atol=1e-12)
+    np.testing.assert_allclose(robot.forward(s, frame="tool0").to_array(), from_arrays.to_array(), **tol)
+
+    # the hand composition: χ_{tool0,(base_link)} of the arm >> deck (Tr(x, y, 0) Rz(θ) >> origin) >> F >> origin
+    # (in float64, from the same values)
+    q64, qd64, qdd64 = (a.astype(np.float64) for a in (q, qd, qdd))
+    tool_arm = tframe.load_urdf(str(UR5)).forward(q64[:, 10:], qd64[:, 9:], qdd64[:, 9:], frame="tool0")
+    F64 = tframe.MovingFrameBatch(pos=q64[:, 0:3], quat_wxyz=q64[:, 3:7], vel=qd64[:, 0:3],
+                                  ang_vel_local=R.inv().apply(qd64[:, 3:6]), acc=qdd64[:, 0:3],
+                                  ang_acc_local=R.inv().apply(qdd64[:, 3:6]))
+    cart_origin = tframe.Frame(pos=[0.3, -0.1, 0.2], quat_wxyz=wxyz(Rotation.from_euler("xyz", [-0.2, 0.4, 0.1])))
+    deck_origin = tframe.MovingFrame(pos=[0.1, 0.2, 0], quat_wxyz=wxyz(Rotation.from_euler("xyz", [0, 0, 0.5])))
+    for i in range(m):
+        x, y, th = q64[i, 7:10]
+        deck = tframe.MovingFrame(pos=[x, y, 0], quat_wxyz=wxyz(Rotation.from_rotvec([0, 0, th])),
+                                  vel=[qd64[i, 6], qd64[i, 7], 0], ang_vel_local=[0, 0, qd64[i, 8]],
+                                  acc=[qdd64[i, 6], qdd64[i, 7], 0], ang_acc_local=[0, 0, qdd64[i, 8]]) >> deck_origin
+        want = tool_arm[i] >> deck >> (F64[i] >> cart_origin)
+        got = from_arrays[i]
+        for a in ("pos", "vel", "acc", "ang_vel_parent", "ang_acc_parent"):
+            np.testing.assert_allclose(getattr(got, a), getattr(want, a), rtol=0,
+                                       atol=5e-4 if dtype == np.float32 else 1e-11, err_msg=f"{a} sample {i}")
+
+    # J q̇ is the velocity; the Jacobian's columns are qd_names
+    J = robot.jacobian(s, frame="tool0")
+    assert J.shape == (m, 6, 15)
+    tw = np.einsum("mrc,mc->mr", J.astype(np.float64), qd.astype(np.float64))
+    np.testing.assert_allclose(tw[:, :3], from_arrays.vel, rtol=0, atol=1e-3 if dtype == np.float32 else 1e-12)
+    np.testing.assert_allclose(tw[:, 3:], from_arrays.ang_vel_parent, rtol=0,
+                               atol=1e-3 if dtype == np.float32 else 1e-12)
+
+    back = pickle.loads(pickle.dumps(s))
+    np.testing.assert_array_equal(back.frame_array("base_joint"), view)
+    np.testing.assert_array_equal(back.qdd("deck"), s.qdd("deck"))
+    np.testing.assert_array_equal(robot.forward(back, frame="tool0").to_array(),
+                                  robot.forward(s, frame="tool0").to_array())
+    with pytest.raises(ValueError, match="the batch has 3 frames, the states 13 samples"):
+        s.set_frame("base_joint", tframe.MovingFrameBatch32(3) if dtype == np.float32 else tframe.MovingFrameBatch(3))
+    bad = q.copy()
+    bad[4, 3:7] = 0
+    with pytest.raises(ValueError, match="row 4: the quaternion of floating joint 'base_joint'"):
+        robot.forward(bad, frame="tool0")
+    with pytest.raises(ValueError, match=r"q must have shape \(M, 16\)"):
+        robot.forward(q[:, :15], frame="tool0")

@@ -152,7 +152,7 @@ def forward(robot, q, qd=None, qdd=None, frame=None, base=None):
         raise TypeError(f"{where}: expected a tframe.Robot or Robot32, got {type(robot).__name__}")
     if not isinstance(frame, str):
         raise TypeError(f"{where}: frame must be the name of a link")
-    n = len(robot.joint_names)
+    n, nv = len(robot.q_names), robot.dof  # q's columns; qd's and qdd's (a floating joint: 7 and 6)
     _check_rows(q, where, cols=n, name="q")
     if q.dtype != robot.dtype:
         raise TypeError(f"{where}: q must be {robot.dtype} (the robot's dtype), got {q.dtype}")
@@ -163,9 +163,9 @@ def forward(robot, q, qd=None, qdd=None, frame=None, base=None):
             args += [None, None]
         else:
             a = _aligned(a, q.chunks[0], where, name, 2)
-            if a.shape[1] != n or a.dtype != q.dtype:
-                raise ValueError(f"{where}: {name} must be ({q.shape[0]}, {n}) {q.dtype}, got {a.shape} {a.dtype}")
-            args += [a, "ij"]
+            if a.shape[1] != nv or a.dtype != q.dtype:
+                raise ValueError(f"{where}: {name} must be ({q.shape[0]}, {nv}) {q.dtype}, got {a.shape} {a.dtype}")
+            args += [a, "il"]
     return da.blockwise(_forward_block, "ik", *args, robot=robot, frame=frame, base=base,
                         new_axes={"k": 21}, concatenate=True, dtype=q.dtype,
                         meta=np.empty((0, 21), dtype=q.dtype))
