@@ -87,7 +87,7 @@ struct GraphSetup {
         joints->eval(joints->times(), s);
         const auto links = robot->frame_names();
         for (FrameId l = 0; l < FrameId(links.size()); ++l) {
-            const auto p = robot->tree().parent(l);
+            const auto p = robot->parent(l);
             if (!p) continue;
             const MovingFrameBatch<T> f = robot->forward(s, links[l], links[*p]);
             Tf2Edge x{links[l], links[*p], joints->times(), {}};

@@ -701,6 +701,21 @@ TYPED_TEST(RobotTyped, MimicFollowsItsMasterWithMultiplierAndOffset) {
 // ---------------------------------------------------------------------------------
 // The paper's Fig. 2 robot
 
+/// The robot exposes its topology (parents and names), not a tree of poses: a tree of the
+/// joints' origins without their motion (and without a DH row's tip) resolved a wrong pose.
+template <class R>
+concept HasTree = requires(const R& r) { r.tree(); };
+static_assert(!HasTree<Robot<double>>);
+TEST(Robot, TheTopologyIsParentsAndNames) {
+    const auto r = Robot<double>::from_dh(kUr5, DhConvention::standard);
+    EXPECT_FALSE(r.parent(r.root()));
+    for (std::size_t i = 1; i <= kUr5.size(); ++i) {
+        const FrameId n = r.frame_id("link" + std::to_string(i));
+        ASSERT_TRUE(r.parent(n));
+        EXPECT_EQ(r.frame_name(*r.parent(n)), "link" + std::to_string(i - 1));
+    }
+}
+
 TEST(Robot, PaperFigure2RobotMatchesTheExample) {
     const RobotAndConveyor m;
     RobotDescription d;

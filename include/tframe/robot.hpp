@@ -251,11 +251,9 @@ public:
     FrameId frame_id(std::string_view frame) const;
     FrameId root() const { return root_; }
     const std::string& root_name() const { return tree_.name(root_); }
-    /// The topology only: the links' names, parents and paths. Its edges are the joints'
-    /// origins without their motion (and without a DH row's tip), so its resolve() is not
-    /// a robot's pose: every frame of a robot comes from forward(). (Kept for the
-    /// FrameGraph, which reads names and parents from it.)
-    const FrameTree<T>& tree() const { return tree_; }
+    /// The parent link of link n (its joint's parent), none for the root: the topology.
+    /// (Every frame of a robot comes from forward(); the robot exposes no tree of poses.)
+    std::optional<FrameId> parent(FrameId n) const { return tree_.parent(n); }
     /// The name of link n (FrameId order, as frame_names()).
     const std::string& frame_name(FrameId n) const { return tree_.name(n); }
     /// For a mimic joint, the joint it follows (its master); for a fixed joint, itself

@@ -166,11 +166,10 @@ std::size_t FrameGraph<T>::add_robot(std::shared_ptr<const Robot<T>> robot, std:
     // The links, on a copy of the tree (an error leaves the graph as it was).
     FrameTree<T> t = tree_;
     const std::string pre(prefix);
-    const FrameTree<T>& rt = r.tree();
     const std::vector<std::string> links = r.frame_names();
     try {
         for (FrameId l = 0; l < FrameId(links.size()); ++l) {
-            const std::optional<FrameId> p = rt.parent(l);
+            const std::optional<FrameId> p = r.parent(l);
             if (!p)
                 t.add(pre + links[l], parent, mount);
             else
@@ -190,7 +189,7 @@ std::size_t FrameGraph<T>::add_robot(std::shared_ptr<const Robot<T>> robot, std:
     for (FrameId l = 0; l < FrameId(links.size()); ++l) {
         const FrameId n = tree_.id(pre + links[l]);
         re.node_of_link.push_back(n);
-        edges_[n] = rt.parent(l) ? Edge{EdgeKind::robot, index, l} : Edge{EdgeKind::fixed, 0, 0};
+        edges_[n] = r.parent(l) ? Edge{EdgeKind::robot, index, l} : Edge{EdgeKind::fixed, 0, 0};
     }
     robots_.push_back(std::move(re));
     return index;
@@ -256,9 +255,9 @@ std::shared_ptr<const typename FrameGraph<T>::Plan> FrameGraph<T>::plan(FrameId 
             case EdgeKind::robot: {
                 const RobotEdge& re = robots_[e.source];
                 const Robot<T>& r = *re.robot;
-                const FrameId link = e.link, parent_link = *r.tree().parent(link);
-                const std::string& a = r.tree().name(up ? link : parent_link);
-                const std::string& b = r.tree().name(up ? parent_link : link);
+                const FrameId link = e.link, parent_link = *r.parent(link);
+                const std::string& a = r.frame_name(up ? link : parent_link);
+                const std::string& b = r.frame_name(up ? parent_link : link);
                 if (!ps.empty() && ps.back().kind == Piece::robot_run && ps.back().source == e.source)
                     ps.back().to_link = b;
                 else
