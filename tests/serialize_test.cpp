@@ -52,6 +52,15 @@ void load_from(const std::string& bytes, X& x, Kind kind) {
     }
 }
 
+/// A little-endian binary archive of one scalar object (or batch) as version 1 wrote it:
+/// the version 1, no class, no checksum.
+std::string as_version_1(std::string bytes) {
+    bytes[1] = 1;
+    bytes.erase(5, 4);
+    bytes.resize(bytes.size() - 4);
+    return bytes;
+}
+
 /// Bit-exact equality of the stored components.
 template <class T>
 bool same_bits(const T* a, const T* b, std::size_t n) {
@@ -156,10 +165,11 @@ TEST(SerializeFormat, BigEndianArchivesReallyAreBigEndian) {
     const std::string le = save_to(f, Kind::little), be = save_to(f, Kind::big);
     ASSERT_EQ(le.size(), be.size());
     EXPECT_NE(le, be);
-    // The version field (2) right after the archive's endianness byte; the checksum, of
-    // the values in one canonical byte order, is the same number in both.
-    EXPECT_EQ(le.substr(1, 4), std::string("\x02\x00\x00\x00", 4));
-    EXPECT_EQ(be.substr(1, 4), std::string("\x00\x00\x00\x02", 4));
+    // The version field (3) right after the archive's endianness byte, then the class
+    // (Frame<double>: 0x12); the checksum, of the values in one canonical byte order, is
+    // the same number in both.
+    EXPECT_EQ(le.substr(1, 8), std::string("\x03\x00\x00\x00\x12\x00\x00\x00", 8));
+    EXPECT_EQ(be.substr(1, 8), std::string("\x00\x00\x00\x03\x00\x00\x00\x12", 8));
     std::string tail = be.substr(be.size() - 4);
     std::reverse(tail.begin(), tail.end());
     EXPECT_EQ(le.substr(le.size() - 4), tail);
@@ -185,7 +195,7 @@ TEST(SerializeErrors, AHugeSizeIsNotAnAllocation) {
     Points<float> p(10);
     std::string bytes = save_to(p, Kind::little);
     const std::uint64_t huge = std::uint64_t(1) << 60;  // 2^60 points claimed, 120 bytes present
-    std::memcpy(&bytes[5], &huge, 8);                   // after the endianness byte and the version
+    std::memcpy(&bytes[9], &huge, 8);                   // after the endianness byte, the version, the class
     Points<float> out;
     EXPECT_THROW(load_from(bytes, out, Kind::little), cereal::Exception);
     EXPECT_EQ(out.size(), 0u);  // untouched
@@ -238,7 +248,7 @@ struct Stored {
                cereal::make_nvp("rot_dtdt", arr(rot_dtdt)));
             return;
         }
-        detail::ObjectWriter<Archive> w(ar);
+        detail::ObjectWriter<Archive> w(ar, detail::ArchiveClassOf<MovingFrame<T>>::code);
         w.field("pos", arr(pos)), w.field("rot", arr(rot)), w.field("vel", arr(vel));
         w.field("rot_dt", arr(rot_dt)), w.field("acc", arr(acc)), w.field("rot_dtdt", arr(rot_dtdt));
         w.finish();
@@ -303,7 +313,7 @@ TYPED_TEST(Serialize, LoadedRotationsAreUnitWithinAFewUlpOrRejected) {
             EXPECT_LE(unit_error(g.rot()), T(4) * eps);
             // Further off, or zero: rejected in both.
             s.rot = Quat<T>(f.rot().coeffs() * T(1.01));
-            for (std::uint32_t v : {1u, 2u})
+            for (std::uint32_t v : {1u, 2u, 3u})
                 EXPECT_NE(archive_error([&] { load_from(s.archive(v, kind), g, kind); }).find("is not a unit quaternion"),
                           std::string::npos);
             s.rot = Quat<T>(0, 0, 0, 0);
@@ -381,9 +391,7 @@ TYPED_TEST(Serialize, BatchesFollowTheFrameRuleElementByElement) {
     MovingFrameBatch<T> b(4);
     for (std::size_t i = 0; i < 4; ++i) b.set(i, this->rnd.moving_frame());
     // Forge element 2 in a version 1 archive (no checksum): q̇ along q, then q off by 1 %.
-    std::string bytes = save_to(b, Kind::little);
-    bytes[1] = 1;                                      // version 1 ...
-    bytes.resize(bytes.size() - 4);                    // ... has no checksum
+    std::string bytes = as_version_1(save_to(b, Kind::little));
     const std::size_t column = 5 + 8, n = 4;           // endianness, version, size
     auto at = [&](std::size_t k, std::size_t i) { return column + (k * n + i) * sizeof(T); };
     T x;
@@ -427,7 +435,7 @@ void every_bit_flip_is_rejected(const X& x, bool big_endian, const char* what) {
     std::ostringstream os;
     save_binary(os, x, big_endian);
     const std::string bytes = os.str();
-    int checksum = 0, version = 0, other = 0;
+    int checksum = 0, version = 0, cls = 0, other = 0;
     for (std::size_t i = 0; i < bytes.size(); ++i)
         for (int bit = 0; bit < 8; ++bit) {
             std::string flipped = bytes;
@@ -443,6 +451,8 @@ void every_bit_flip_is_rejected(const X& x, bool big_endian, const char* what) {
                     ++checksum;
                 else if (m.find("unsupported archive version") != std::string::npos)
                     ++version;
+                else if (m.find("wrong class") != std::string::npos)
+                    ++cls;
                 else
                     ++other;
             } catch (const cereal::Exception&) {
@@ -450,7 +460,8 @@ void every_bit_flip_is_rejected(const X& x, bool big_endian, const char* what) {
             }
         }
     EXPECT_GT(checksum, 0) << what;
-    EXPECT_GE(version, 4 * 8) << what;  // the version field at least
+    EXPECT_GE(version, 4 * 8 - 1) << what;  // the version field (3 -> 2 reads on: its checksum fails)
+    EXPECT_GE(cls, 4 * 8) << what;      // and the class field
     EXPECT_LE(other, 8 * 16) << what;   // only length fields may fail otherwise
 }
 
@@ -476,7 +487,7 @@ TEST(SerializeChecksum, JsonChecksIfPresentAndMayLeaveItOut) {
     std::string edited = json;
     edited.replace(at, 3, "3.25");
     Frame<double> out;
-    EXPECT_NE(archive_error([&] { load_from(edited, out, Kind::json); }).find("checksum mismatch in a Frame archive"),
+    EXPECT_NE(archive_error([&] { load_from(edited, out, Kind::json); }).find("checksum mismatch in a Frame<double> archive"),
               std::string::npos);
     // Without its checksum (written by hand, or edited and the checksum removed) it loads.
     const std::size_t c = edited.find(",\n        \"checksum\"");
@@ -497,7 +508,7 @@ std::string read_file(const std::string& path) {
 }
 
 /// Every sample archive of every version loads as the value the current code saves and
-/// loads back (bit for bit); version 2 files are what the current code writes, byte for
+/// loads back (bit for bit); version 3 files are what the current code writes, byte for
 /// byte.
 template <class X>
 void sample_loads(const char* name, const X& x) {
@@ -554,19 +565,121 @@ TEST(SerializeErrors, WrongVersionAndCorruptValuesAreNamed) {
     // in version 1 (no checksum) the values do.
     std::string q = save_to(f, Kind::little);
     const double two = 2;
-    std::memcpy(&q[5 + 3 * 8], &two, 8);  // w
+    std::memcpy(&q[9 + 3 * 8], &two, 8);  // w
     EXPECT_NE(archive_error([&] { load_from(q, out, Kind::little); }).find("checksum mismatch"), std::string::npos);
-    q[1] = 1, q.resize(q.size() - 4);
+    q = as_version_1(q);
     EXPECT_NE(archive_error([&] { load_from(q, out, Kind::little); }).find("(2, 0, 0, 0) is not a unit quaternion"),
               std::string::npos);
     std::string n = save_to(f, Kind::little);
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    std::memcpy(&n[5], &nan, 8);
-    n[1] = 1, n.resize(n.size() - 4);
+    std::memcpy(&n[9], &nan, 8);
+    n = as_version_1(n);
     EXPECT_NE(archive_error([&] { load_from(n, out, Kind::little); }).find("position (nan, 0, 0) is not finite"),
               std::string::npos);
     EXPECT_THROW(load_from(std::string("{\"x\": {\"tframe_version\": 1, \"pos\": [1, 2]}}"), out, Kind::json),
                  std::exception);
+}
+
+
+// ---- what a failed load says: another class, a truncated input, trailing bytes, corruption ----
+
+template <class X>
+std::string binary_of(const X& x, bool big = false) {
+    std::ostringstream os;
+    save_binary(os, x, big);
+    return os.str();
+}
+template <class X>
+std::string json_of(const X& x) {
+    std::ostringstream os;
+    save_json(os, x);
+    return os.str();
+}
+template <class Y>
+std::string load_binary_error(const std::string& bytes) {
+    return archive_error([&] {
+        std::istringstream is(bytes);
+        Y y{};
+        load_binary(is, y);
+    });
+}
+template <class Y>
+std::string load_json_error(const std::string& text) {
+    return archive_error([&] {
+        std::istringstream is(text);
+        Y y{};
+        load_json(is, y);
+    });
+}
+
+TEST(SerializeErrors, AnArchiveOfAnotherClassSaysWhichItHolds) {
+    for (bool big : {false, true}) {
+        const std::string mf = binary_of(samples::moving_frame_double(), big);
+        EXPECT_EQ(load_binary_error<Frame<double>>(mf),
+                  "tframe: wrong class: the archive holds MovingFrame<double>, not Frame<double>");
+        EXPECT_EQ(load_binary_error<MovingFrame<double>>(binary_of(samples::frame(), big)),
+                  "tframe: wrong class: the archive holds Frame<double>, not MovingFrame<double>");
+        EXPECT_EQ(load_binary_error<MovingFrame<double>>(binary_of(samples::moving_frame_float(), big)),
+                  "tframe: wrong class: the archive holds MovingFrame<float>, not MovingFrame<double>");
+        EXPECT_EQ(load_binary_error<MovingFrameBatch<float>>(binary_of(samples::frames(), big)),
+                  "tframe: wrong class: the archive holds FrameBatch<float>, not MovingFrameBatch<float>");
+        EXPECT_EQ(load_binary_error<Points<float>>(binary_of(samples::named_frame(), big)),
+                  "tframe: wrong class: the archive holds Named, not Points<float>");
+    }
+    // JSON says it by the class, and in archives of every version by the fields: a
+    // moving frame is never read as a frame that drops its motion.
+    EXPECT_EQ(load_json_error<Frame<double>>(json_of(samples::moving_frame_double())),
+              "tframe: wrong class: the archive holds MovingFrame<double>, not Frame<double>");
+    EXPECT_EQ(load_json_error<Frame<double>>(R"({"tframe": {"tframe_version": 3, "class": "Frame", "pos": [0, 0, 0]}})"),
+              "tframe: wrong class: the archive holds 'Frame' (no tframe class), not Frame<double>");
+    for (const char* v : {"v1", "v2"}) {
+        const std::string old = read_file(std::string(TFRAME_ARCHIVE_DIR) + "/moving_frame_double." + v + ".json");
+        EXPECT_EQ(load_json_error<Frame<double>>(old),
+                  "tframe: wrong class: the Frame<double> archive has a field 'vel' after its values (an archive of "
+                  "another class?)")
+            << v;
+        const std::string frame = read_file(std::string(TFRAME_ARCHIVE_DIR) + "/frame." + v + ".json");
+        EXPECT_NE(load_json_error<MovingFrame<double>>(frame).find("tframe: JSON archive: not a MovingFrame<double> "
+                                                                   "archive ("),
+                  std::string::npos)
+            << v;
+    }
+    // Before version 3 a binary archive does not say its class: the checksum fails, and says so.
+    const std::string old = read_file(std::string(TFRAME_ARCHIVE_DIR) + "/moving_frame_double.v2.le");
+    EXPECT_NE(load_binary_error<Frame<double>>(old).find(
+                  "the archive is corrupted, or holds another class (version 2 archives do not say their class)"),
+              std::string::npos);
+}
+
+TEST(SerializeErrors, ATruncatedInputAndTrailingBytesAreNamedAsSuch) {
+    const std::string bytes = binary_of(samples::moving_frames());
+    EXPECT_EQ(load_binary_error<MovingFrameBatch<double>>(""), "tframe: empty archive");
+    for (std::size_t len = 1; len < bytes.size(); ++len) {
+        const std::string m = load_binary_error<MovingFrameBatch<double>>(bytes.substr(0, len));
+        EXPECT_EQ(m.rfind("tframe: truncated archive: the input ends inside the MovingFrameBatch<double> archive (", 0),
+                  0u)
+            << len << ": " << m;
+    }
+    EXPECT_EQ(load_binary_error<MovingFrameBatch<double>>(bytes + "x"),
+              "tframe: trailing bytes: 1 byte after the end of the MovingFrameBatch<double> archive (an input holds "
+              "one archive)");
+    EXPECT_EQ(load_binary_error<MovingFrameBatch<double>>(bytes + bytes),
+              "tframe: trailing bytes: " + std::to_string(bytes.size()) +
+                  " bytes after the end of the MovingFrameBatch<double> archive (an input holds one archive)");
+    // Corruption is the checksum's, and says nothing of truncation or classes.
+    std::string flipped = bytes;
+    flipped[bytes.size() / 2] = char(flipped[bytes.size() / 2] ^ 0x10);
+    const std::string m = load_binary_error<MovingFrameBatch<double>>(flipped);
+    EXPECT_NE(m.find("checksum mismatch in a MovingFrameBatch<double> archive"), std::string::npos) << m;
+    EXPECT_NE(m.find("): the archive is corrupted"), std::string::npos) << m;
+    EXPECT_EQ(m.find("class"), std::string::npos) << m;
+    // JSON: a text cut short, or a value after the document.
+    const std::string json = json_of(samples::moving_frame_double());
+    EXPECT_NE(load_json_error<MovingFrame<double>>(json.substr(0, json.size() / 2)).rfind("tframe: ", 0), std::string::npos);
+    EXPECT_EQ(load_json_error<MovingFrame<double>>(json.substr(0, json.size() / 2)).find("<not an ArchiveError"),
+              std::string::npos);
+    EXPECT_EQ(load_json_error<MovingFrame<double>>(json + "\n{}").find("<no exception>"), std::string::npos);
+    EXPECT_EQ(load_json_error<MovingFrame<double>>(json + "\n  \n"), "<no exception>");  // whitespace is no value
 }
 
 }  // namespace

@@ -9,14 +9,17 @@
 //   tframe::load_binary(is, back);                // load_json screens untrusted JSON first (json_screen.hpp)
 //
 // Round trips are bit-exact for float and double (q̇ and q̈ are stored as the classes hold
-// them). Every object carries its format version (save writes 2; 1 and 2 are read) and,
-// from version 2, ends with a CRC-32C of its values in one canonical byte order
-// ("checksum": the same number in little- and big-endian archives and in JSON). Binary
-// archives must carry it; in JSON it is checked when present and may be left out, so a
-// file written or edited by hand loads. Reading a truncated, corrupted ("checksum
-// mismatch"), or wrong-version archive throws (cereal::Exception or
-// tframe::ArchiveError, both std::runtime_error) and never allocates more than the
-// archive's own data justifies: batches are read in blocks, growing only as data
+// them). Every object carries its format version (save writes 3; 1 to 3 are read), from
+// version 3 its class ("class": "Frame<double>"; a code in binary archives), and from
+// version 2 ends with a CRC-32C of its values in one canonical byte order ("checksum":
+// the same number in little- and big-endian archives and in JSON). Binary archives must
+// carry it; in JSON it is checked when present and may be left out, so a file written or
+// edited by hand loads. load_binary and load_json throw tframe::ArchiveError
+// (docs/errors.md) and tell the failures apart: an archive of another class ("holds a
+// MovingFrame<double> archive, not a Frame<double>"; in JSON of any version, by its
+// fields), a truncated input ("truncated"), bytes after the archive ("trailing"), a
+// corrupted one ("checksum mismatch"), a wrong version; they never allocate more than
+// the archive's own data justifies: batches are read in blocks, growing only as data
 // arrives.
 //
 // Invariants on load (docs/notation.md §2, detail::stored_motion): a stored rotation
@@ -55,6 +58,7 @@
 
 #include "tframe/batch.hpp"
 #include "tframe/checked.hpp"
+#include "tframe/detail/messages.hpp"
 #include "tframe/error.hpp"
 #include "tframe/json_screen.hpp"
 #include "tframe/tframe.hpp"
@@ -73,8 +77,80 @@ namespace detail {
 ///   1: the values as held, no checksum.
 ///   2: every object ends with a CRC-32C of its values ("checksum"), and what save
 ///      writes meets the invariants to within a few ε (see "Invariants on load" above).
-inline constexpr std::uint32_t kArchiveVersion = 2;
+///   3: every object says its class after its version ("class", ArchiveClass).
+inline constexpr std::uint32_t kArchiveVersion = 3;
 inline constexpr std::uint32_t kOldestArchiveVersion = 1;
+
+/// The class of an archived object (version 3): in binary archives a code, 16 × the
+/// class + 1 for float or 2 for double (0 for the wrappers, whose value says its own),
+/// in JSON its name. The code is in the checksum in both.
+struct ArchiveClass {
+    std::uint32_t code;
+    const char* name;
+};
+inline constexpr ArchiveClass kArchiveClasses[] = {
+    {0x11, "Frame<float>"},        {0x12, "Frame<double>"},
+    {0x21, "MovingFrame<float>"},  {0x22, "MovingFrame<double>"},
+    {0x31, "MovingPoint<float>"},  {0x32, "MovingPoint<double>"},
+    {0x41, "Points<float>"},       {0x42, "Points<double>"},
+    {0x51, "MovingPoints<float>"}, {0x52, "MovingPoints<double>"},
+    {0x61, "FrameBatch<float>"},   {0x62, "FrameBatch<double>"},
+    {0x71, "MovingFrameBatch<float>"}, {0x72, "MovingFrameBatch<double>"},
+    {0x80, "Named"},               {0x90, "Typed"},
+};
+/// The name of a class code, or nullptr.
+inline const char* archive_class_name(std::uint32_t code) {
+    for (const ArchiveClass& c : kArchiveClasses)
+        if (c.code == code) return c.name;
+    return nullptr;
+}
+/// The code of a class name, or 0.
+inline std::uint32_t archive_class_code(std::string_view name) {
+    for (const ArchiveClass& c : kArchiveClasses)
+        if (name == c.name) return c.code;
+    return 0;
+}
+template <class T>
+inline constexpr std::uint32_t kScalarCode = std::is_same_v<T, float> ? 1 : 2;
+/// The class code of X (ArchiveClass), 0 for a type that is not archived.
+template <class X>
+struct ArchiveClassOf {
+    static constexpr std::uint32_t code = 0;
+};
+template <class T>
+struct ArchiveClassOf<Frame<T>> {
+    static constexpr std::uint32_t code = 0x10 | kScalarCode<T>;
+};
+template <class T>
+struct ArchiveClassOf<MovingFrame<T>> {
+    static constexpr std::uint32_t code = 0x20 | kScalarCode<T>;
+};
+template <class T>
+struct ArchiveClassOf<MovingPoint<T>> {
+    static constexpr std::uint32_t code = 0x30 | kScalarCode<T>;
+};
+template <class T, std::size_t K>
+struct ArchiveClassOf<Soa<T, K>> {
+    static constexpr std::uint32_t code = (K == components(Kind::point)          ? 0x40u
+                                           : K == components(Kind::moving_point) ? 0x50u
+                                           : K == components(Kind::frame)        ? 0x60u
+                                                                                 : 0x70u) |
+                                          kScalarCode<T>;
+};
+template <class F>
+struct ArchiveClassOf<Named<F>> {
+    static constexpr std::uint32_t code = 0x80;
+};
+template <class F, class C, class P>
+struct ArchiveClassOf<Typed<F, C, P>> {
+    static constexpr std::uint32_t code = 0x90;
+};
+/// "Frame<double>", … : what messages call the archive of X.
+template <class X>
+const char* archive_class_of() {
+    const char* name = archive_class_name(ArchiveClassOf<X>::code);
+    return name ? name : "tframe";
+}
 
 using Crc32cTable = std::array<std::array<std::uint32_t, 256>, 8>;
 /// t[0][b] is the CRC of byte b; t[s][b] that of b followed by s zero bytes.
@@ -148,9 +224,14 @@ private:
 template <class Archive>
 class ObjectWriter {
 public:
-    explicit ObjectWriter(Archive& ar) : ar_(ar) {
+    ObjectWriter(Archive& ar, std::uint32_t class_code) : ar_(ar) {
         ar_(cereal::make_nvp("tframe_version", kArchiveVersion));
         sum_.add(kArchiveVersion);
+        if constexpr (cereal::traits::is_text_archive<Archive>::value)
+            ar_(cereal::make_nvp("class", std::string(archive_class_name(class_code))));
+        else
+            ar_(cereal::make_nvp("class", class_code));
+        sum_.add(class_code);
     }
     template <class V>
     void field(const char* name, const V& v) {
@@ -170,19 +251,40 @@ private:
 };
 
 /// Reads one object written by ObjectWriter (any version from kOldestArchiveVersion):
-/// finish() compares the checksum (version 2) before the caller validates any value, so
-/// a corrupted archive says so. In JSON the checksum may be left out (a file edited by
-/// hand); in binary it is required.
+/// the class first (version 3), so that an archive of another class says so; finish()
+/// compares the checksum (version 2) before the caller validates any value, so a
+/// corrupted archive says so. In JSON the checksum may be left out (a file edited by
+/// hand), and a field after the values is an error of any version (the archive of
+/// another class: a MovingFrame read as a Frame); in binary the checksum is required.
 template <class Archive>
 class ObjectReader {
 public:
-    ObjectReader(Archive& ar, const char* type) : ar_(ar), type_(type) {
+    static constexpr bool kText = cereal::traits::is_text_archive<Archive>::value;
+
+    ObjectReader(Archive& ar, std::uint32_t class_code) : ar_(ar), type_(archive_class_name(class_code)) {
         ar_(cereal::make_nvp("tframe_version", version_));
         if (version_ < kOldestArchiveVersion || version_ > kArchiveVersion)
-            throw ArchiveError("tframe: unsupported archive version " + std::to_string(version_) + " for " + type +
+            throw ArchiveError("tframe: unsupported archive version " + std::to_string(version_) + " for " + type_ +
                                " (this build reads versions " + std::to_string(kOldestArchiveVersion) + " to " +
                                std::to_string(kArchiveVersion) + ")");
         sum_.add(version_);
+        if (version_ < 3) return;
+        std::uint32_t stored = 0;
+        std::string found;
+        if constexpr (kText) {
+            ar_(cereal::make_nvp("class", found));
+            stored = archive_class_code(found);
+            if (stored == 0) found = "'" + detail::excerpt(found) + "' (no tframe class)";
+        } else {
+            ar_(cereal::make_nvp("class", stored));
+            const char* name = archive_class_name(stored);
+            char code[16];
+            std::snprintf(code, sizeof code, "0x%x", unsigned(stored));
+            found = name ? name : std::string("class ") + code + " (no tframe class)";
+        }
+        if (stored != class_code)
+            throw ArchiveError("tframe: wrong class: the archive holds " + found + ", not " + type_);
+        sum_.add(stored);
     }
     std::uint32_t version() const { return version_; }
     template <class V>
@@ -198,18 +300,24 @@ public:
     Archive& archive() { return ar_; }
     Checksum& sum() { return sum_; }
     void finish() {
-        if (version_ < 2) return;
         if constexpr (std::is_same_v<Archive, cereal::JSONInputArchive>) {
             const char* next = ar_.getNodeName();
-            if (next == nullptr || std::string_view(next) != "checksum") return;
+            if (next == nullptr) return;  // the checksum left out
+            if (version_ < 2 || std::string_view(next) != "checksum")
+                throw ArchiveError(std::string("tframe: wrong class: the ") + type_ + " archive has a field '" +
+                                   detail::excerpt(next) + "' after its values (an archive of another class?)");
         }
+        if (version_ < 2) return;
         std::uint32_t stored = 0;
         ar_(cereal::make_nvp("checksum", stored));
         if (stored != sum_.value()) {
             char text[64];
             std::snprintf(text, sizeof text, "stored 0x%08x, computed 0x%08x", unsigned(stored), unsigned(sum_.value()));
             throw ArchiveError(std::string("tframe: checksum mismatch in a ") + type_ + " archive (" + text +
-                               "): the archive is corrupted");
+                               "): the archive is corrupted" +
+                               (version_ < 3 ? ", or holds another class (version " + std::to_string(version_) +
+                                                   " archives do not say their class)"
+                                             : std::string()));
         }
     }
     /// ||q|² − 1| a stored rotation may show: version 1 wrote frames as held (a composed
@@ -267,14 +375,14 @@ std::pair<Quat<T>, Rates<T>> archived_motion(const Quat<T>& q, const Quat<T>& q_
 
 template <class Archive, class T>
 void save(Archive& ar, const Frame<T>& f) {
-    detail::ObjectWriter<Archive> w(ar);
+    detail::ObjectWriter<Archive> w(ar, detail::ArchiveClassOf<Frame<T>>::code);
     w.field("pos", detail::arr(f.pos()));
     w.field("rot", detail::arr(detail::archived_rot(f.rot())));
     w.finish();
 }
 template <class Archive, class T>
 void load(Archive& ar, Frame<T>& f) {
-    detail::ObjectReader<Archive> r(ar, "Frame");
+    detail::ObjectReader<Archive> r(ar, detail::ArchiveClassOf<Frame<T>>::code);
     const auto p = r.template field<std::array<T, 3>>("pos");
     const auto q = r.template field<std::array<T, 4>>("rot");
     r.finish();
@@ -287,7 +395,7 @@ template <class Archive, class T>
 void save(Archive& ar, const MovingFrame<T>& f) {
     using detail::arr;
     const auto [q, rates] = detail::archived_motion(f.rot(), f.rot_dt(), f.rot_dtdt());
-    detail::ObjectWriter<Archive> w(ar);
+    detail::ObjectWriter<Archive> w(ar, detail::ArchiveClassOf<MovingFrame<T>>::code);
     w.field("pos", arr(f.pos()));
     w.field("rot", arr(q));
     w.field("vel", arr(f.vel()));
@@ -300,7 +408,7 @@ template <class Archive, class T>
 void load(Archive& ar, MovingFrame<T>& f) {
     using A3 = std::array<T, 3>;
     using A4 = std::array<T, 4>;
-    detail::ObjectReader<Archive> r(ar, "MovingFrame");
+    detail::ObjectReader<Archive> r(ar, detail::ArchiveClassOf<MovingFrame<T>>::code);
     const auto p = r.template field<A3>("pos");
     const auto q = r.template field<A4>("rot");
     const auto v = r.template field<A3>("vel");
@@ -318,7 +426,7 @@ void load(Archive& ar, MovingFrame<T>& f) {
 
 template <class Archive, class T>
 void save(Archive& ar, const MovingPoint<T>& p) {
-    detail::ObjectWriter<Archive> w(ar);
+    detail::ObjectWriter<Archive> w(ar, detail::ArchiveClassOf<MovingPoint<T>>::code);
     w.field("pos", detail::arr(p.pos()));
     w.field("vel", detail::arr(p.vel()));
     w.field("acc", detail::arr(p.acc()));
@@ -327,7 +435,7 @@ void save(Archive& ar, const MovingPoint<T>& p) {
 template <class Archive, class T>
 void load(Archive& ar, MovingPoint<T>& p) {
     using A3 = std::array<T, 3>;
-    detail::ObjectReader<Archive> r(ar, "MovingPoint");
+    detail::ObjectReader<Archive> r(ar, detail::ArchiveClassOf<MovingPoint<T>>::code);
     const auto x = r.template field<A3>("pos");
     const auto v = r.template field<A3>("vel");
     const auto a = r.template field<A3>("acc");
@@ -398,7 +506,7 @@ void save(Archive& ar, const Soa<T, K>& b) {
                                            detail::archived_motion<T>);
         }
     }
-    detail::ObjectWriter<Archive> w(ar);
+    detail::ObjectWriter<Archive> w(ar, detail::ArchiveClassOf<Soa<T, K>>::code);
     const std::uint64_t n = out->size();
     w.field("size", n);
     for (std::size_t k = 0; k < K; ++k) {
@@ -417,7 +525,7 @@ void save(Archive& ar, const Soa<T, K>& b) {
 /// of the scalar frames element by element (an error names the element).
 template <class Archive, class T, std::size_t K>
 void load(Archive& ar, Soa<T, K>& b) {
-    detail::ObjectReader<Archive> r(ar, "batch");
+    detail::ObjectReader<Archive> r(ar, detail::ArchiveClassOf<Soa<T, K>>::code);
     const auto n = r.template field<std::uint64_t>("size");
     std::vector<std::vector<T>> columns(K);
     for (std::size_t k = 0; k < K; ++k) {
@@ -509,7 +617,7 @@ std::string load_name(ObjectReader<Archive>& r, const char* key) {
 /// Named: the names (in the checksum), then the value as its own object.
 template <class Archive, class F>
 void save(Archive& ar, const Named<F>& x) {
-    detail::ObjectWriter<Archive> w(ar);
+    detail::ObjectWriter<Archive> w(ar, detail::ArchiveClassOf<Named<F>>::code);
     detail::save_name(w, "child", x.child());
     detail::save_name(w, "parent", x.parent());
     ar(cereal::make_nvp("value", x.value()));
@@ -517,7 +625,7 @@ void save(Archive& ar, const Named<F>& x) {
 }
 template <class Archive, class F>
 void load(Archive& ar, Named<F>& x) {
-    detail::ObjectReader<Archive> r(ar, "Named");
+    detail::ObjectReader<Archive> r(ar, detail::ArchiveClassOf<Named<F>>::code);
     const std::string child = detail::load_name(r, "child");
     const std::string parent = detail::load_name(r, "parent");
     F value;
@@ -531,13 +639,13 @@ void load(Archive& ar, Named<F>& x) {
 
 template <class Archive, class F, class C, class P>
 void save(Archive& ar, const Typed<F, C, P>& x) {
-    detail::ObjectWriter<Archive> w(ar);
+    detail::ObjectWriter<Archive> w(ar, detail::ArchiveClassOf<Typed<F, C, P>>::code);
     ar(cereal::make_nvp("value", x.value()));
     w.finish();
 }
 template <class Archive, class F, class C, class P>
 void load(Archive& ar, Typed<F, C, P>& x) {
-    detail::ObjectReader<Archive> r(ar, "Typed");
+    detail::ObjectReader<Archive> r(ar, detail::ArchiveClassOf<Typed<F, C, P>>::code);
     ar(cereal::make_nvp("value", x.value()));
     r.finish();
 }
@@ -619,19 +727,34 @@ void save_binary(std::ostream& os, const X& x, bool big_endian = false) {
                                                           : cereal::PortableBinaryOutputArchive::Options::LittleEndian());
     ar(x);
 }
-/// Reads x from a portable binary archive of either endianness. The archive's first
-/// byte must say little (1) or big (0) endian: cereal's own archive reads any other
-/// value as one of them, so a flipped bit there would go unnoticed.
+/// Reads x from a portable binary archive of either endianness: the whole input, which
+/// must hold exactly one archive. The archive's first byte must say little (1) or big
+/// (0) endian: cereal's own archive reads any other value as one of them, so a flipped
+/// bit there would go unnoticed. Throws ArchiveError for an input that ends inside the
+/// archive ("truncated"), bytes after it ("trailing"), an archive of another class, a
+/// corrupted one (checksum) or a wrong version.
 template <class X>
 void load_binary(std::istream& is, X& x) {
+    const char* what = detail::archive_class_of<X>();
     const auto first = is.peek();
     if (first != 0 && first != 1)
         throw ArchiveError(first == std::istream::traits_type::eof()
                                ? std::string("tframe: empty archive")
                                : "tframe: not a portable binary archive: its first byte, " + std::to_string(first) +
                                      ", should be 1 (little endian) or 0 (big endian)");
-    cereal::PortableBinaryInputArchive ar(is);
-    ar(x);
+    try {
+        cereal::PortableBinaryInputArchive ar(is);
+        ar(x);
+    } catch (const cereal::Exception& e) {
+        throw ArchiveError(std::string("tframe: truncated archive: the input ends inside the ") + what +
+                           " archive (" + e.what() + ")");
+    }
+    if (is.peek() != std::istream::traits_type::eof()) {
+        is.ignore(std::numeric_limits<std::streamsize>::max());
+        const auto n = is.gcount();
+        throw ArchiveError("tframe: trailing bytes: " + std::to_string(n) + (n == 1 ? " byte" : " bytes") +
+                           " after the end of the " + what + " archive (an input holds one archive)");
+    }
 }
 /// Writes x as JSON.
 template <class X>
@@ -642,7 +765,8 @@ void save_json(std::ostream& os, const X& x) {
 /// Reads x from JSON written by save_json: the safe way to read JSON from an untrusted
 /// source. The text is screened first (screen_json: nesting at most kJsonMaxDepth,
 /// every number read as its correctly rounded double, numbers out of double range
-/// rejected), which throws ArchiveError naming the byte offset.
+/// rejected), which throws ArchiveError naming the byte offset. A missing field, a field
+/// of another class, a value after the document: ArchiveError naming what was expected.
 template <class X>
 void load_json(std::istream& is, X& x) {
     const std::string text((std::istreambuf_iterator<char>(is)), std::istreambuf_iterator<char>());
@@ -653,8 +777,13 @@ void load_json(std::istream& is, X& x) {
         throw ArchiveError(std::string("JSON ") + e.message());
     }
     std::istringstream screened(checked->text());
-    cereal::JSONInputArchive ar(screened);
-    ar(cereal::make_nvp("tframe", x));
+    try {
+        cereal::JSONInputArchive ar(screened);
+        ar(cereal::make_nvp("tframe", x));
+    } catch (const cereal::Exception& e) {
+        throw ArchiveError(std::string("tframe: JSON archive: not a ") + detail::archive_class_of<X>() + " archive (" +
+                           e.what() + ")");
+    }
 }
 
 }  // namespace tframe

@@ -4,6 +4,7 @@
 #include <Python.h>
 
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "common.hpp"
@@ -30,7 +31,10 @@ std::vector<ErrorClass>& error_classes() {
 
 template <class E>
 bool is(const tframe::Error& e) {
-    return dynamic_cast<const E*>(&e) != nullptr;
+    if constexpr (std::is_same_v<E, tframe::Error>)
+        return true;  // (a dynamic_cast to its own type: g++'s -Wnonnull-compare)
+    else
+        return dynamic_cast<const E*>(&e) != nullptr;
 }
 
 /// Makes tframe.<name>(bases...) with its docstring and adds it to the module.

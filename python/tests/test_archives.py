@@ -92,7 +92,7 @@ def cpp_samples():
             "frames": frames, "moving_frames": moving}
 
 
-@pytest.mark.parametrize("version", ["v1", "v2"])
+@pytest.mark.parametrize("version", ["v1", "v2", "v3"])
 def test_the_sample_archives_written_by_cpp_load(version):
     for name, value in cpp_samples().items():
         cls = type(value)
@@ -113,8 +113,8 @@ def test_the_sample_archives_written_by_cpp_load(version):
 
 def test_python_writes_the_bytes_cpp_writes():
     for name, x in cpp_samples().items():
-        assert x.to_bytes() == (ARCHIVES / f"{name}.v2.le").read_bytes(), name
-        assert x.to_bytes(big_endian=True) == (ARCHIVES / f"{name}.v2.be").read_bytes(), name
+        assert x.to_bytes() == (ARCHIVES / f"{name}.v3.le").read_bytes(), name
+        assert x.to_bytes(big_endian=True) == (ARCHIVES / f"{name}.v3.be").read_bytes(), name
 
 
 def test_bad_archives_are_archive_errors():
@@ -144,6 +144,37 @@ def test_bad_archives_are_archive_errors():
         tframe.Named(np.zeros(3), "a").to_bytes()
     with pytest.raises(TypeError, match="bytes"):
         tframe.Frame.from_bytes("not bytes")
+
+
+
+def test_another_class_a_truncated_input_and_trailing_bytes_say_so():
+    m = tframe.MovingFrame(pos=(1, 2, 3), vel=(0, 1, 0), ang_vel_local=(0, 0, 1))
+    for to, load in (("to_bytes", "from_bytes"), ("to_json", "from_json")):
+        with pytest.raises(tframe.ArchiveError,
+                           match=r"^tframe: wrong class: the archive holds MovingFrame<double>, not Frame<double>$"):
+            getattr(tframe.Frame, load)(getattr(m, to)())
+        with pytest.raises(tframe.ArchiveError, match=r"holds MovingFrame<double>, not MovingFrame<float>"):
+            getattr(tframe.MovingFrame32, load)(getattr(m, to)())
+    # an old JSON archive (no class) of a moving frame is not a frame without its motion
+    old = (ARCHIVES / "moving_frame_double.v2.json").read_text()
+    with pytest.raises(tframe.ArchiveError, match=r"the Frame<double> archive has a field 'vel' after its values"):
+        tframe.Frame.from_json(old)
+    b = m.to_bytes()
+    for n in (1, 5, len(b) // 2, len(b) - 1):
+        with pytest.raises(tframe.ArchiveError,
+                           match=r"^tframe: truncated archive: the input ends inside the MovingFrame<double> archive"):
+            tframe.MovingFrame.from_bytes(b[:n])
+    with pytest.raises(tframe.ArchiveError, match=r"^tframe: trailing bytes: 2 bytes after the end of the "
+                                                  r"MovingFrame<double> archive"):
+        tframe.MovingFrame.from_bytes(b + b"\0\0")
+    corrupt = bytearray(b)
+    corrupt[len(b) // 2] ^= 0x01
+    with pytest.raises(tframe.ArchiveError, match=r"checksum mismatch .*: the archive is corrupted$"):
+        tframe.MovingFrame.from_bytes(bytes(corrupt))
+    # Named: its value's class too
+    n = tframe.Named(m, "tool", "flange")
+    with pytest.raises(tframe.ArchiveError, match=r"holds MovingFrame<double>, not Frame<double>"):
+        tframe.Named.from_bytes(n.to_bytes(), tframe.Frame)
 
 
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])

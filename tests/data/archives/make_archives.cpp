@@ -2,7 +2,8 @@
 // (see README.md): each value of samples.hpp, in the portable binary archive (little and
 // big endian) and JSON, named <value>.v<format version>.<le|be|json>.
 //
-//   g++ -std=c++20 -I include -I /usr/include/eigen3 tests/data/archives/make_archives.cpp -o /tmp/make_archives
+//   g++ -std=c++20 -I include -I /usr/include/eigen3 -DEIGEN_MAX_ALIGN_BYTES=16 -DEIGEN_MAX_STATIC_ALIGN_BYTES=16 \
+//       tests/data/archives/make_archives.cpp build/src/libtframe.a -ltbb -o /tmp/make_archives
 //   /tmp/make_archives tests/data/archives
 #include <fstream>
 #include <iostream>
