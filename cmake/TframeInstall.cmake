@@ -3,10 +3,17 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-install(TARGETS tframe EXPORT tframeTargets)
+# One export set per package component (cmake/tframeConfig.cmake.in loads the ones asked
+# for), and tframe::tframe (all of them) in its own.
+install(TARGETS tframe EXPORT tframeCoreTargets)
+install(TARGETS tframe_urdf EXPORT tframeUrdfTargets)
+install(TARGETS tframe_serialize EXPORT tframeSerializeTargets)
+install(TARGETS tframe_all EXPORT tframeTargets)
 install(TARGETS tframe_cli)
 install(DIRECTORY include/tframe DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT tframeTargets NAMESPACE tframe:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tframe)
+foreach(set tframeCoreTargets tframeUrdfTargets tframeSerializeTargets tframeTargets)
+  install(EXPORT ${set} NAMESPACE tframe:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tframe)
+endforeach()
 configure_package_config_file(cmake/tframeConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/tframeConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tframe)

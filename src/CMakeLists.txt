@@ -8,11 +8,10 @@ add_library(tframe
   graph/frame_graph.cpp
   graph/joint_trajectory.cpp
   robot/robot.cpp
-  robot/urdf.cpp
   io/ply.cpp
   io/output_file.cpp
   trajectory/trajectory.cpp)
-add_library(tframe::tframe ALIAS tframe)
+add_library(tframe::core ALIAS tframe)
 
 # The instruction sets: the entries of TFRAME_ISA_LIST in include/tframe/isa.hpp, each
 # compiled with its flags below (an entry without flags is baseline code). Every file of
@@ -52,15 +51,35 @@ target_compile_features(tframe PUBLIC cxx_std_20)
 # its -m flags (include/tframe/abi.hpp, docs/building.md).
 target_compile_definitions(tframe PUBLIC ${TFRAME_EIGEN_DEFINITIONS})
 target_link_libraries(tframe
-  PUBLIC Eigen3::Eigen cereal::cereal
-  PRIVATE TBB::tbb $<BUILD_INTERFACE:xsimd> urdfdom::urdfdom_model)
-set_target_properties(tframe PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  PUBLIC Eigen3::Eigen
+  PRIVATE TBB::tbb $<BUILD_INTERFACE:xsimd>)
+set_target_properties(tframe PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core)
 tframe_warnings(tframe)
+
+# The package components beside the core above (find_package(tframe COMPONENTS ...),
+# cmake/tframeConfig.cmake.in, docs/building.md): each adds one dependency.
+#   tframe::urdf       URDF files and the frame graph (its files name URDF robots): urdfdom
+#   tframe::serialize  the cereal archives (tframe/serialize.hpp, header-only): cereal
+#   tframe::tframe     all of them
+add_library(tframe_urdf robot/urdf.cpp graph/frame_graph.cpp)
+add_library(tframe::urdf ALIAS tframe_urdf)
+target_include_directories(tframe_urdf PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(tframe_urdf PUBLIC tframe PRIVATE TBB::tbb urdfdom::urdfdom_model)
+set_target_properties(tframe_urdf PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME urdf)
+tframe_warnings(tframe_urdf)
+add_library(tframe_serialize INTERFACE)
+add_library(tframe::serialize ALIAS tframe_serialize)
+target_link_libraries(tframe_serialize INTERFACE tframe cereal::cereal)
+set_target_properties(tframe_serialize PROPERTIES EXPORT_NAME serialize)
+add_library(tframe_all INTERFACE)
+add_library(tframe::tframe ALIAS tframe_all)
+target_link_libraries(tframe_all INTERFACE tframe tframe_urdf tframe_serialize)
+set_target_properties(tframe_all PROPERTIES EXPORT_NAME tframe)
 
 # The command-line tool (point-cloud files).
 add_executable(tframe_cli cli/main.cpp cli/fk.cpp cli/trajectory.cpp cli/lookup.cpp cli/deskew.cpp)
 set_target_properties(tframe_cli PROPERTIES OUTPUT_NAME tframe)
-target_link_libraries(tframe_cli PRIVATE tframe TBB::tbb)
+target_link_libraries(tframe_cli PRIVATE tframe_all TBB::tbb)
 tframe_warnings(tframe_cli)
 target_include_directories(tframe_cli PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(tframe_cli PRIVATE TFRAME_VERSION="${PROJECT_VERSION}")

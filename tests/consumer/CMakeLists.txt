@@ -22,7 +22,7 @@ target_link_libraries(mixed PRIVATE tframe::tframe)
 
 # As a project that does not use the package's target would compile (tframe's include
 # directory and Eigen's, none of its definitions): each must fail with tframe's message.
-get_target_property(tframe_includes tframe::tframe INTERFACE_INCLUDE_DIRECTORIES)
+get_target_property(tframe_includes tframe::core INTERFACE_INCLUDE_DIRECTORIES)
 add_library(wrong_align_64 OBJECT EXCLUDE_FROM_ALL wrong_align.cpp)
 target_compile_definitions(wrong_align_64 PRIVATE EIGEN_MAX_ALIGN_BYTES=64)
 add_library(eigen_first_avx512 OBJECT EXCLUDE_FROM_ALL eigen_first.cpp)

@@ -52,6 +52,14 @@ foreach(variant IN LISTS runs)
 endforeach()
 run(${WORK_DIR}/build/mixed)
 
+# A points-only project: find_package(tframe COMPONENTS core) with urdfdom and cereal out
+# of reach, built and run (docs/building.md, "Package components").
+run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE_DIR}/points -B ${WORK_DIR}/points -DCMAKE_BUILD_TYPE=Release
+    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} ${launcher}
+    -DCMAKE_DISABLE_FIND_PACKAGE_urdfdom=ON -DCMAKE_DISABLE_FIND_PACKAGE_cereal=ON)
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/points -j2)
+run(${WORK_DIR}/points/points_consumer)
+
 must_fail(wrong_align_64 "tframe: EIGEN_MAX_ALIGN_BYTES is 64 in this file, libtframe was built with 16[^\n]*-DEIGEN_MAX_ALIGN_BYTES=16 -DEIGEN_MAX_STATIC_ALIGN_BYTES=16")
 must_fail(eigen_first_avx512 "tframe: EIGEN_MAX_STATIC_ALIGN_BYTES is 64 in this file, libtframe was built with 16")
 must_fail(link_tag_32 "undefined [^\n]*tframe::detail::abi::eigen_max_align_bytes_32_static_32")
