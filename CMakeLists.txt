@@ -78,6 +78,8 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(TframeWarnings)
+# The kernel backends of the platform built for (TFRAME_PLATFORM, TFRAME_BACKENDS, ...).
+include(TframeBackends)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(xsimd 8 CONFIG REQUIRED)

@@ -1,3 +1,9 @@
+# The performance study of docs/performance.md is of x86-64 (its probes use AVX-512, its
+# peers are x86 packages): on another platform the benchmark is not built.
+if(NOT TFRAME_PLATFORM STREQUAL x86)
+  message(STATUS "tframe bench: not built for ${TFRAME_PLATFORM} (the study is of x86-64)")
+  return()
+endif()
 find_package(benchmark 1.7 CONFIG REQUIRED)
 find_package(TBB 2021 CONFIG REQUIRED)
 

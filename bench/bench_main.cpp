@@ -236,7 +236,7 @@ void register_transform() {
                             auto& in = cached<Points<T>>("pts", n, 1);
                             auto& out = cached<Points<T>>("out", n, 2);
                             const auto rt = rigid_transform(f);
-                            const auto& portable = detail::kernels_for<float, Isa::avx512>();
+                            const auto& portable = detail::batch_kernels<float>(Isa::avx512);
                             for (auto _ : st) {
                                 if (native)
                                     native_transform_points(rt.data(), in.components(), out.components(), n);
@@ -318,7 +318,7 @@ void register_compose(const std::string& op) {
                             for (std::size_t k = 0; k < 21; ++k) ops[0].comp[k] = a.component(k), ops[1].comp[k] = b.component(k);
                             ops[0].moving = ops[1].moving = true;
                             ops[0].index_mask = ops[1].index_mask = ~std::size_t(0);
-                            const auto& portable = detail::kernels_for<float, Isa::avx512>();
+                            const auto& portable = detail::batch_kernels<float>(Isa::avx512);
                             for (auto _ : st) {
                                 if (native)
                                     native_compose_moving(a.components(), b.components(), c.components(), n);
@@ -703,7 +703,7 @@ void register_paired() {
                 auto& in = cached<Points<T>>("pts", n, 1);
                 auto& out = cached<Points<T>>("out", n, 2);
                 const auto rt = rigid_transform(f);
-                const auto& portable = detail::kernels_for<float, Isa::avx512>();
+                const auto& portable = detail::batch_kernels<float>(Isa::avx512);
                 paired(st, n, 1.0, [&] { native_transform_points(rt.data(), in.components(), out.components(), n); },
                        [&] { portable.transform_points(rt.data(), in.components(), out.components(), 0, n); });
             });
@@ -716,7 +716,7 @@ void register_paired() {
                     for (std::size_t k = 0; k < 21; ++k) ops[0].comp[k] = a.component(k), ops[1].comp[k] = b.component(k);
                     ops[0].moving = ops[1].moving = true;
                     ops[0].index_mask = ops[1].index_mask = ~std::size_t(0);
-                    const auto& portable = detail::kernels_for<float, Isa::avx512>();
+                    const auto& portable = detail::batch_kernels<float>(Isa::avx512);
                     paired(st, 10 * n, 1.0, [&] { native_compose_moving(a.components(), b.components(), c.components(), n); },
                            [&] { portable.chain_moving_frames(ops, 2, c.components(), 0, n); });
                 });

@@ -1,6 +1,6 @@
-# The library: header-only scalar algebra plus the compiled batch kernels. One portable
-# binary: arch/kernels.cpp is compiled once per instruction set, dispatch.cpp (baseline
-# flags) picks one at run time.
+# The library: header-only scalar algebra plus the compiled kernels. One portable binary:
+# the kernel files are compiled once per backend of the platform, dispatch.cpp (baseline
+# flags) picks one at run time (src/backend.hpp).
 add_library(tframe
   abi.cpp
   dispatch.cpp
@@ -14,32 +14,30 @@ add_library(tframe
   trajectory/trajectory.cpp)
 add_library(tframe::tframe ALIAS tframe)
 
-# The instruction sets: the entries of TFRAME_ISA_LIST in include/tframe/isa.hpp, each
-# compiled with its flags below (an entry without flags is baseline code). Every file of
-# tframe_per_isa_sources is compiled once per entry with -DTFRAME_ARCH_ISA=<name>.
-set(tframe_per_isa_sources arch/kernels.cpp robot/sweep_kernels.cpp trajectory/kernels.cpp)
-set(tframe_isa_flags_avx2 -mavx2 -mfma)
-set(tframe_isa_flags_avx512 -mavx512f -mfma)
-file(READ ${PROJECT_SOURCE_DIR}/include/tframe/isa.hpp tframe_isa_header)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/tframe/isa.hpp)
-string(REGEX MATCHALL "\n    X\\([a-z0-9_]+," tframe_isa_entries "${tframe_isa_header}")
-foreach(entry IN LISTS tframe_isa_entries)
-  string(REGEX REPLACE "\n    X\\(([a-z0-9_]+)," "\\1" isa "${entry}")
-  add_library(tframe_isa_${isa} OBJECT ${tframe_per_isa_sources})
-  target_compile_definitions(tframe_isa_${isa} PRIVATE TFRAME_ARCH_ISA=${isa} ${TFRAME_EIGEN_DEFINITIONS})
-  target_compile_options(tframe_isa_${isa} PRIVATE ${tframe_isa_flags_${isa}})
-  target_include_directories(tframe_isa_${isa} PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR})
-  target_link_libraries(tframe_isa_${isa} PRIVATE Eigen3::Eigen xsimd)
-  target_compile_features(tframe_isa_${isa} PRIVATE cxx_std_20)
-  set_target_properties(tframe_isa_${isa} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  tframe_warnings(tframe_isa_${isa})
-  target_sources(tframe PRIVATE $<TARGET_OBJECTS:tframe_isa_${isa}>)
-  list(APPEND tframe_isas ${isa})
+# The kernel backends of the platform (cmake/TframeBackends.cmake, included by the top
+# CMakeLists.txt): every file of
+# tframe_per_backend_sources is compiled once per backend, with -DTFRAME_ARCH_ISA=<name>
+# and the backend's flags; the platform's CPU checks are baseline code.
+set(tframe_per_backend_sources arch/kernels.cpp robot/sweep_kernels.cpp trajectory/kernels.cpp)
+list(TRANSFORM TFRAME_BACKENDS PREPEND "tframe::Isa::" OUTPUT_VARIABLE tframe_backend_enums)
+list(JOIN tframe_backend_enums "," tframe_backend_enums)
+set(tframe_backend_definitions TFRAME_BACKENDS=${tframe_backend_enums}
+    TFRAME_MAX_REGISTER_BYTES=${TFRAME_MAX_REGISTER_BYTES})
+target_sources(tframe PRIVATE arch/${TFRAME_PLATFORM}/cpu.cpp)
+target_compile_definitions(tframe PRIVATE ${tframe_backend_definitions})
+foreach(backend IN LISTS TFRAME_BACKENDS)
+  add_library(tframe_backend_${backend} OBJECT ${tframe_per_backend_sources})
+  target_compile_definitions(tframe_backend_${backend} PRIVATE TFRAME_ARCH_ISA=${backend}
+    ${tframe_backend_definitions} ${TFRAME_EIGEN_DEFINITIONS})
+  target_compile_options(tframe_backend_${backend} PRIVATE ${TFRAME_BACKEND_FLAGS_${backend}})
+  target_include_directories(tframe_backend_${backend} PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR})
+  target_link_libraries(tframe_backend_${backend} PRIVATE Eigen3::Eigen xsimd)
+  target_compile_features(tframe_backend_${backend} PRIVATE cxx_std_20)
+  set_target_properties(tframe_backend_${backend} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  tframe_warnings(tframe_backend_${backend})
+  target_sources(tframe PRIVATE $<TARGET_OBJECTS:tframe_backend_${backend}>)
 endforeach()
-if(NOT tframe_isas)
-  message(FATAL_ERROR "no instruction set found in include/tframe/isa.hpp's TFRAME_ISA_LIST")
-endif()
-message(STATUS "tframe: kernels for ${tframe_isas}")
+message(STATUS "tframe: kernel backends for ${TFRAME_PLATFORM}: ${TFRAME_BACKENDS}")
 
 target_include_directories(tframe
   PUBLIC

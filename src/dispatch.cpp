@@ -18,9 +18,7 @@
 #include <string>
 #include <type_traits>
 
-#include <xsimd/xsimd.hpp>
-
-#include "src/kernel_table.hpp"
+#include "src/backend.hpp"
 #include "src/threads.hpp"
 #include "tframe/detail/batch_kernels.hpp"
 #include "tframe/isa.hpp"
@@ -29,28 +27,20 @@ namespace tframe {
 
 namespace {
 
-#define TFRAME_ISA_VALUE(name, lanes, check) Isa::name,
-constexpr Isa kAllIsas[] = {TFRAME_ISA_LIST(TFRAME_ISA_VALUE)};
-#undef TFRAME_ISA_VALUE
+/// Every path of the public enum, whatever the platform, with its name.
+struct Named {
+    Isa isa;
+    const char* name;
+};
+constexpr Named kNames[] = {{Isa::scalar, "scalar"}, {Isa::sse2, "sse2"}, {Isa::avx2, "avx2"},
+                            {Isa::avx512, "avx512"}, {Isa::neon, "neon"}};
 
-bool cpu_supports(Isa isa) {
-    // __builtin_cpu_supports checks the OS saves the wider registers too. xsimd's own
-    // detection is consulted as a second opinion (valgrind, for one, hides AVX-512 from
-    // both).
-    [[maybe_unused]] const auto& xs = xsimd::available_architectures();
-    switch (isa) {
-#define TFRAME_ISA_CHECK(name, lanes, check) \
-    case Isa::name: return check;
-        TFRAME_ISA_LIST(TFRAME_ISA_CHECK)
-#undef TFRAME_ISA_CHECK
-    }
-    return false;
-}
+bool runs_here(Isa isa) { return detail::carried(isa) && detail::cpu_runs(isa); }
 
 Isa best_available() {
     Isa best = Isa::scalar;
-    for (Isa isa : kAllIsas)
-        if (cpu_supports(isa)) best = isa;
+    for (Isa isa : detail::kBackends)
+        if (runs_here(isa)) best = isa;
     return best;
 }
 
@@ -58,22 +48,22 @@ Isa best_available() {
 std::atomic<int> g_active{-1};
 std::once_flag g_init;
 
-template <class T>
-const detail::KernelTable<T>& table_of(Isa isa) {
-    return detail::with_isa(isa, [](auto i) -> const detail::KernelTable<T>& {
-        return detail::kernels_for<T, decltype(i)::value>();
-    });
-}
-
-/// The active path's kernel tables, one load per batch operation (null until the path
+/// The active path's backend entries, one load per batch operation (null until the path
 /// is chosen).
 template <class T>
-std::atomic<const detail::KernelTable<T>*> g_table{nullptr};
+std::atomic<const detail::Backend<T>*> g_backend{nullptr};
 
 void activate(Isa isa) {
     g_active.store(int(isa));
-    g_table<float>.store(&table_of<float>(isa), std::memory_order_release);
-    g_table<double>.store(&table_of<double>(isa), std::memory_order_release);
+    g_backend<float>.store(&detail::backend<float>(isa), std::memory_order_release);
+    g_backend<double>.store(&detail::backend<double>(isa), std::memory_order_release);
+}
+
+std::string available_list() {
+    std::string s;
+    for (Isa i : detail::kBackends)
+        if (runs_here(i)) s += (s.empty() ? "" : ", ") + std::string(isa_name(i));
+    return s;
 }
 
 Isa initial_isa() {
@@ -85,44 +75,35 @@ Isa initial_isa() {
     } catch (const std::invalid_argument& e) {
         throw std::runtime_error(std::string("TFRAME_ISA: ") + e.what());
     }
-    if (!cpu_supports(isa))
-        throw std::runtime_error("TFRAME_ISA=" + std::string(env) +
-                                 " names a path this CPU cannot run; available: " + [] {
-                                     std::string s;
-                                     for (Isa i : kAllIsas)
-                                         if (cpu_supports(i)) s += (s.empty() ? "" : ", ") + std::string(isa_name(i));
-                                     return s;
-                                 }());
+    if (!runs_here(isa))
+        throw std::runtime_error("TFRAME_ISA=" + std::string(env) + " names a path this CPU cannot run; available: " +
+                                 available_list());
     return isa;
 }
 
 }  // namespace
 
 std::string_view isa_name(Isa isa) {
-    switch (isa) {
-#define TFRAME_ISA_NAME(name, lanes, check) \
-    case Isa::name: return #name;
-        TFRAME_ISA_LIST(TFRAME_ISA_NAME)
-#undef TFRAME_ISA_NAME
-    }
+    for (const Named& n : kNames)
+        if (n.isa == isa) return n.name;
     return "unknown";
 }
 
 Isa parse_isa(std::string_view name) {
-    for (Isa isa : kAllIsas)
-        if (name == isa_name(isa)) return isa;
+    for (const Named& n : kNames)
+        if (name == n.name) return n.isa;
     std::string expected;
-    for (Isa isa : kAllIsas) expected += (expected.empty() ? "" : ", ") + std::string(isa_name(isa));
+    for (const Named& n : kNames) expected += (expected.empty() ? "" : ", ") + std::string(n.name);
     throw std::invalid_argument("unknown instruction set '" + std::string(name) + "' (expected one of " + expected +
                                 ")");
 }
 
-bool isa_available(Isa isa) { return cpu_supports(isa); }
+bool isa_available(Isa isa) { return runs_here(isa); }
 
 std::vector<Isa> available_isas() {
     std::vector<Isa> out;
-    for (Isa isa : kAllIsas)
-        if (cpu_supports(isa)) out.push_back(isa);
+    for (Isa isa : detail::kBackends)
+        if (runs_here(isa)) out.push_back(isa);
     return out;
 }
 
@@ -136,35 +117,48 @@ Isa active_isa() {
 }
 
 void set_isa(Isa isa) {
-    if (!cpu_supports(isa))
+    if (!runs_here(isa))
         throw std::invalid_argument("tframe::set_isa: this CPU cannot run the " + std::string(isa_name(isa)) +
-                                    " path");
+                                    " path (available: " + available_list() + ")");
     std::call_once(g_init, [] {});  // TFRAME_ISA no longer matters once a path is forced
     activate(isa);
 }
 
 namespace detail {
 
+template <class T>
+const Backend<T>& active_backend() {
+    const Backend<T>* b = g_backend<T>.load(std::memory_order_acquire);
+    if (b != nullptr) return *b;      // the hot path
+    return backend<T>(active_isa());  // (chooses the path on first use)
+}
+template const Backend<float>& active_backend<float>();
+template const Backend<double>& active_backend<double>();
+
+template <class T>
+const KernelTable<T>& batch_kernels(Isa isa) {
+    if (!runs_here(isa))
+        throw std::invalid_argument("tframe: this CPU cannot run the " + std::string(isa_name(isa)) + " path");
+    return backend<T>(isa).batch;
+}
+template const KernelTable<float>& batch_kernels<float>(Isa);
+template const KernelTable<double>& batch_kernels<double>(Isa);
+
 namespace {
 
-/// The active path's kernels.
+/// The active path's batch kernels.
 template <class T>
 const KernelTable<T>& active_table() {
-    const KernelTable<T>* t = g_table<T>.load(std::memory_order_acquire);
-    if (t != nullptr) return *t;       // the hot path
-    return table_of<T>(active_isa());  // (chooses the path on first use)
+    return active_backend<T>().batch;
 }
 
-/// Elements per parallel block: a multiple of every register width (16 floats), so
+/// Elements per parallel block: a multiple of every register width (at most 64 bytes), so
 /// block starts stay 64-byte aligned in containers.
 constexpr std::size_t kBlock = 4096;
 
 /// Below this much work (elements × cost per element) a call stays on the calling
 /// thread: waking TBB's workers costs more than it saves.
 constexpr std::size_t kSerialWork = std::size_t(1) << 16;
-
-/// The widest register in elements of any path (AVX-512 floats).
-constexpr std::size_t kMaxLanes = 16;
 
 /// The inputs of a kernel call moved `shift` elements on (broadcast operands stay).
 template <class T>
@@ -186,7 +180,7 @@ struct Shifted {
 /// repeated across a register's width (index_mask 0), batches with index_mask ~0.
 template <class T>
 struct Prepared {
-    alignas(64) T values[kMaxOperands + 1][21][kMaxLanes];
+    alignas(64) T values[kMaxOperands + 1][21][kMaxLanes<T>];
     Operand<T> ops[kMaxOperands];
     Operand<T> src{};  // (none for frame chains)
 
@@ -196,7 +190,7 @@ struct Prepared {
         for (std::size_t k = 0; k < count; ++k) ops[k] = expand(in[k], k);
         if (source != nullptr) src = expand(*source, kMaxOperands);
     }
-    /// Points every batch operand at a copy of its first n (0 < n < kMaxLanes) elements,
+    /// Points every batch operand at a copy of its first n (0 < n < kMaxLanes<T>) elements,
     /// padded to a full register with copies of the first: a batch shorter than one
     /// register then runs through the same instructions as a long one.
     void pad(std::size_t n) {
@@ -208,7 +202,7 @@ struct Prepared {
         for (std::size_t c = 0; c < 21; ++c)
             if (op.comp[c] != nullptr) {
                 std::copy(op.comp[c], op.comp[c] + n, values[slot][c]);
-                std::fill(values[slot][c] + n, values[slot][c] + kMaxLanes, op.comp[c][0]);
+                std::fill(values[slot][c] + n, values[slot][c] + kMaxLanes<T>, op.comp[c][0]);
                 op.comp[c] = values[slot][c];
             }
     }
@@ -217,7 +211,7 @@ struct Prepared {
         if (op.broadcast)
             for (std::size_t c = 0; c < 21; ++c)
                 if (op.comp[c] != nullptr) {
-                    std::fill_n(values[slot][c], kMaxLanes, *op.comp[c]);
+                    std::fill_n(values[slot][c], kMaxLanes<T>, *op.comp[c]);
                     op.comp[c] = values[slot][c];
                 }
         return op;
@@ -246,7 +240,7 @@ template <class T, class Body, class Pad>
 void run(const KernelTable<T>& simd, std::size_t n, std::size_t cost, std::size_t k_out, T* const* out, bool apart,
          bool uneven, const Body& body, const Pad& pad) {
     const std::size_t W = simd.lanes;
-    T scratch[21][kMaxLanes];
+    T scratch[21][kMaxLanes<T>];
     T* tail_out[21];
     const auto to_scratch = [&] {
         for (std::size_t k = 0; k < k_out; ++k) tail_out[k] = scratch[k];
@@ -293,11 +287,11 @@ void run(const KernelTable<T>& simd, std::size_t n, std::size_t cost, std::size_
 template <class T>
 void run_transform_points(const T* rt, const T* const* in, T* const* out, std::size_t n, bool apart) {
     const T* base[3] = {in[0], in[1], in[2]};
-    T padded[3][kMaxLanes];
+    T padded[3][kMaxLanes<T>];
     const auto pad = [&](std::size_t m) {
         for (std::size_t c = 0; c < 3; ++c) {
             std::copy(in[c], in[c] + m, padded[c]);
-            std::fill(padded[c] + m, padded[c] + kMaxLanes, in[c][0]);
+            std::fill(padded[c] + m, padded[c] + kMaxLanes<T>, in[c][0]);
             base[c] = padded[c];
         }
     };
@@ -397,7 +391,7 @@ TFRAME_INSTANTIATE_RUNNERS(double)
 
 }  // namespace detail
 
-std::size_t active_lanes_float() { return detail::active_table<float>().lanes; }
-std::size_t active_lanes_double() { return detail::active_table<double>().lanes; }
+std::size_t active_lanes_float() { return detail::active_backend<float>().lanes; }
+std::size_t active_lanes_double() { return detail::active_backend<double>().lanes; }
 
 }  // namespace tframe

@@ -1,6 +1,7 @@
-// src/kernel_table.hpp - one ISA's set of kernels, as plain function pointers. The
-// translation unit of each ISA (src/arch/kernels.cpp, compiled once per entry of
-// TFRAME_ISA_LIST) defines its table per scalar type; src/dispatch.cpp picks one.
+// src/kernel_table.hpp - one backend's batch kernels, as plain function pointers: the
+// batch family of the registry (src/backend.hpp). src/arch/kernels.cpp, compiled once per
+// backend, fills its table per scalar type from src/kernels.hpp; src/dispatch.cpp runs
+// the active one's.
 #pragma once
 
 #include <cstddef>
@@ -25,8 +26,10 @@ struct KernelTable {
                                 std::size_t end);
 };
 
-/// The kernels of instruction set I, defined by src/arch/kernels.cpp compiled for I.
-template <class T, Isa I>
-const KernelTable<T>& kernels_for();
+/// The batch kernels of backend isa (one this build carries and the CPU runs: else
+/// std::invalid_argument), straight, without the dispatcher: for the benchmark's rows that
+/// time a kernel alone (bench/). The library itself reaches them through its registry.
+template <class T>
+const KernelTable<T>& batch_kernels(Isa isa);
 
 }  // namespace tframe::detail

@@ -41,19 +41,33 @@ add_test(NAME consumer.find_package
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 endif()
 
-# TFRAME_ISA: an unknown or unavailable path is a clear error.
+# TFRAME_ISA: an unknown path or another platform's is a clear error; every backend of
+# the platform can be forced (cmake/TframeBackends.cmake).
 add_test(NAME isa.env_unknown COMMAND tframe_batch_tests --gtest_filter=Isa.*)
-set_tests_properties(isa.env_unknown PROPERTIES ENVIRONMENT "TFRAME_ISA=neon"
-  PASS_REGULAR_EXPRESSION "TFRAME_ISA: unknown instruction set 'neon'")
-add_test(NAME isa.env_forced COMMAND tframe_batch_tests --gtest_filter=Isa.*)
-set_tests_properties(isa.env_forced PROPERTIES ENVIRONMENT "TFRAME_ISA=sse2"
-  PASS_REGULAR_EXPRESSION "active: sse2")
+set_tests_properties(isa.env_unknown PROPERTIES ENVIRONMENT "TFRAME_ISA=mmx"
+  PASS_REGULAR_EXPRESSION "TFRAME_ISA: unknown instruction set 'mmx'")
+if(TFRAME_PLATFORM STREQUAL x86)
+  set(tframe_foreign_isa neon)
+else()
+  set(tframe_foreign_isa avx2)
+endif()
+add_test(NAME isa.env_other_platform COMMAND tframe_batch_tests --gtest_filter=Isa.*)
+set_tests_properties(isa.env_other_platform PROPERTIES ENVIRONMENT "TFRAME_ISA=${tframe_foreign_isa}"
+  PASS_REGULAR_EXPRESSION "TFRAME_ISA=${tframe_foreign_isa} names a path this CPU cannot run; available: scalar")
+# Forced: scalar, and the platform's baseline SIMD backend (sse2, neon: every CPU of the
+# platform has it; the suite runs the others where the CPU has them).
+list(GET TFRAME_BACKENDS 0 1 tframe_forced_backends)
+foreach(backend IN LISTS tframe_forced_backends)
+  add_test(NAME isa.env_forced_${backend} COMMAND tframe_batch_tests --gtest_filter=Isa.*)
+  set_tests_properties(isa.env_forced_${backend} PROPERTIES ENVIRONMENT "TFRAME_ISA=${backend}"
+    PASS_REGULAR_EXPRESSION "active: ${backend}\\)")
+endforeach()
 
 # The portable binary on older CPUs, emulated: it must never execute an instruction
 # the CPU lacks (qemu stops with SIGILL if it does). Nehalem has SSE only, Haswell AVX2
 # and no AVX-512. Sizes beyond a million are skipped under emulation.
 find_program(QEMU_X86_64 qemu-x86_64)
-if(QEMU_X86_64 AND NOT TFRAME_SANITIZE)
+if(QEMU_X86_64 AND TFRAME_PLATFORM STREQUAL x86 AND NOT CMAKE_CROSSCOMPILING AND NOT TFRAME_SANITIZE)
   foreach(cpu Nehalem Haswell)
     add_test(NAME qemu.${cpu}.batch COMMAND ${QEMU_X86_64} -cpu ${cpu} $<TARGET_FILE:tframe_batch_tests>)
     add_test(NAME qemu.${cpu}.scalar COMMAND ${QEMU_X86_64} -cpu ${cpu} $<TARGET_FILE:tframe_scalar_tests>)

@@ -32,6 +32,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "src/backend.hpp"
 #include "src/robot/sweep.hpp"
 #include "tframe/detail/kinematics.hpp"
 #include "tframe/robot.hpp"
@@ -614,7 +615,7 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
     for (std::size_t k = 0; k < p.nodes.size(); ++k)
         if (steps[k].base == Step::kOutput)
             for (std::size_t c = 0; c < 21; ++c) steps[k].in[c] = steps[p.nodes[k].from].out[c];
-    const detail::SweepFn<T> sweep = detail::sweep_for<T>(active_isa());
+    const detail::SweepFn<T> sweep = detail::active_backend<T>().sweep;
     const std::size_t blocks = std::max<std::size_t>(1, m / kBlock);
     const auto run_block = [&](std::size_t b) {
         Scratch<T>& sc = scratch<T>();
@@ -856,7 +857,7 @@ void Robot<T>::jacobian(const JointStates<T>& s, std::string_view frame, std::st
     rq.steps = buf.steps.data(), rq.count = buf.steps.size();
     rq.columns = buf.columns.data(), rq.n_cols = buf.columns.size();
     rq.to_base = b != top;
-    const detail::JacobianFn<T> kernel = detail::jacobian_for<T>(active_isa());
+    const detail::JacobianFn<T> kernel = detail::active_backend<T>().jacobian;
     const std::size_t blocks = std::max<std::size_t>(1, m / kBlock);
     const std::size_t work_size = 12 * std::size_t(slots) * (64 / sizeof(T));
     const auto run_block = [&](std::size_t k) {

@@ -1,9 +1,9 @@
 // src/robot/sweep.hpp - a robot's links evaluated for n samples in one sweep per
 // register: the frames of the links, each from its parent's, in the moving-frame layout
-// of the batches (detail/batch_kernels.hpp), on every ISA path. Plain pointers and PODs
-// only: src/robot/sweep_kernels.cpp is compiled once per entry of TFRAME_ISA_LIST with
-// that entry's -m flags and must share no Eigen type with the rest (docs/batch.md,
-// "Instruction sets").
+// of the batches (detail/batch_kernels.hpp), on every backend: the sweep family of the
+// registry (src/backend.hpp). Plain pointers and PODs only: src/robot/sweep_kernels.cpp
+// is compiled once per backend with its flags and must share no Eigen type with the
+// rest (docs/batch.md, "Instruction sets").
 //
 // A sweep is a list of steps, parents before children (src/robot/robot.cpp plans it).
 // For a register of W samples, each step computes its link's frame relative to the top
@@ -84,7 +84,7 @@ template <class T>
 using SweepFn = void (*)(const SweepStep<T>* steps, std::size_t count, std::size_t begin, std::size_t n, T* slots,
                          T* const* pins);
 
-/// The sweep of instruction set I, defined by src/robot/sweep_kernels.cpp compiled for I.
+/// The sweep of backend I, defined by src/robot/sweep_kernels.cpp compiled for I.
 template <class T, Isa I>
 SweepFn<T> sweep_kernel();
 
@@ -152,18 +152,8 @@ struct JacobianRequest {
 template <class T>
 using JacobianFn = void (*)(const JacobianRequest<T>& request, std::size_t begin, std::size_t n);
 
+/// The Jacobian of backend I, defined by src/robot/sweep_kernels.cpp compiled for I.
 template <class T, Isa I>
 JacobianFn<T> jacobian_kernel();
-
-template <class T>
-inline JacobianFn<T> jacobian_for(Isa isa) {
-    return with_isa(isa, [](auto i) { return jacobian_kernel<T, decltype(i)::value>(); });
-}
-
-/// The sweep of a path (the batch engine's active one, for the robots).
-template <class T>
-inline SweepFn<T> sweep_for(Isa isa) {
-    return with_isa(isa, [](auto i) { return sweep_kernel<T, decltype(i)::value>(); });
-}
 
 }  // namespace tframe::detail

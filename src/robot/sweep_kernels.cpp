@@ -1,8 +1,8 @@
-// src/robot/sweep_kernels.cpp - the sweep of src/robot/sweep.hpp on one instruction set.
-// CMake compiles this file once per entry of TFRAME_ISA_LIST (tframe_per_isa_sources in
-// src/CMakeLists.txt), with -DTFRAME_ARCH_ISA=<name> and that entry's -m flags, like
-// src/arch/kernels.cpp. No standard-library templates are used: an instantiation
-// compiled with these flags could be picked by the linker for baseline code.
+// src/robot/sweep_kernels.cpp - the sweep of src/robot/sweep.hpp on one backend. CMake
+// compiles this file once per backend (tframe_per_backend_sources in src/CMakeLists.txt),
+// with -DTFRAME_ARCH_ISA=<name> and the backend's flags, like src/arch/kernels.cpp. No
+// standard-library templates are used: an instantiation compiled with these flags could
+// be picked by the linker for baseline code.
 //
 // Lanes: element i of a register holds sample i0 + i. A register's samples go through
 // every step before the next register starts, so a link's frame stays in registers

@@ -1,6 +1,7 @@
 // src/trajectory/kernel.hpp - the interface between Trajectory (trajectory.cpp, baseline
-// flags) and its per-ISA evaluation kernels (src/trajectory/kernels.cpp,
-// compiled once per entry of TFRAME_ISA_LIST with its -m flags). Plain pointers only.
+// flags) and its evaluation kernels (src/trajectory/kernels.cpp, compiled once per
+// backend with its flags): the trajectory family of the registry (src/backend.hpp).
+// Plain pointers only.
 #pragma once
 
 #include <cstddef>
@@ -73,7 +74,7 @@ struct BlockKernels {
     PointBlockFn<T> points_uniform[4];
 };
 
-/// The kernels of instruction set I, defined by src/trajectory/kernels.cpp compiled for I.
+/// The kernels of backend I, defined by src/trajectory/kernels.cpp compiled for I.
 template <class T, Isa I>
 const BlockKernels<T>& traj_kernels_for();
 

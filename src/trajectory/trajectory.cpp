@@ -21,6 +21,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "src/backend.hpp"
 #include "src/input_file.hpp"
 #include "src/threads.hpp"
 #include "src/trajectory/kernel.hpp"
@@ -81,14 +82,6 @@ const char* extrapolation_name(Extrapolation e) {
         case Extrapolation::extend: return "extend";
     }
     return "?";
-}
-
-/// The kernels of the active path: every entry of TFRAME_ISA_LIST has a table.
-template <class T>
-const tr::BlockKernels<T>& kernels_for(Isa isa) {
-    return detail::with_isa(isa, [](auto i) -> const tr::BlockKernels<T>& {
-        return tr::traj_kernels_for<T, decltype(i)::value>();
-    });
 }
 
 /// x rounded to T. Out of line: inlined into build(), GCC 12 -O3 dropped the round
@@ -682,7 +675,7 @@ void Trajectory<T>::run(std::span<const double> times, T* const* out, bool motio
     const std::size_t n = times.size();
     if (n == 0) return;
     const int kind = (interp_ == Interp::cubic ? 2 : 0) + (motion ? 1 : 0);
-    const tr::BlockKernels<T>& kernels = kernels_for<T>(active_isa());
+    const tr::BlockKernels<T>& kernels = *detail::active_backend<T>().trajectory;
     const tr::BlockFn<T> fn = kernels.fn[kind], uniform = kernels.uniform[kind];
     const int point_kind = (interp_ == Interp::cubic ? 2 : 0) + (points != nullptr && points->directions ? 1 : 0);
     const tr::PointBlockFn<T> point_fn = kernels.points[point_kind], point_uniform = kernels.points_uniform[point_kind];

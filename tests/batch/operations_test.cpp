@@ -353,13 +353,22 @@ TYPED_TEST(BatchOperations, TheLastPartialRegisterHasTheBitsOfInPlaceAndOfTheEle
 }
 
 TEST(Isa, NamesParseAndUnavailablePathsAreErrors) {
-    for (Isa isa : {Isa::scalar, Isa::sse2, Isa::avx2, Isa::avx512}) EXPECT_EQ(parse_isa(isa_name(isa)), isa);
-    EXPECT_THROW(parse_isa("neon"), std::invalid_argument);
+    // Every path of every platform has its name; the other platforms' are unavailable.
+    const Isa every[] = {Isa::scalar, Isa::sse2, Isa::avx2, Isa::avx512, Isa::neon};
+    for (Isa isa : every) EXPECT_EQ(parse_isa(isa_name(isa)), isa);
+    EXPECT_THROW(parse_isa("mmx"), std::invalid_argument);
+    EXPECT_THROW(parse_isa(""), std::invalid_argument);
     EXPECT_TRUE(isa_available(Isa::scalar));
     const auto all = available_isas();
     ASSERT_FALSE(all.empty());
     EXPECT_EQ(all.front(), Isa::scalar);
-    for (Isa isa : {Isa::scalar, Isa::sse2, Isa::avx2, Isa::avx512})
+#if defined(__x86_64__)
+    EXPECT_FALSE(isa_available(Isa::neon));
+#elif defined(__aarch64__)
+    EXPECT_TRUE(isa_available(Isa::neon));
+    for (Isa isa : {Isa::sse2, Isa::avx2, Isa::avx512}) EXPECT_FALSE(isa_available(isa));
+#endif
+    for (Isa isa : every)
         if (!isa_available(isa)) {
             EXPECT_THROW(set_isa(isa), std::invalid_argument);
         }
