@@ -27,6 +27,8 @@ set(TFRAME_PYTHON_WHY "")
 if(TFRAME_SANITIZE)
   # An instrumented extension module cannot load into an uninstrumented interpreter.
   set(TFRAME_PYTHON_WHY "not with TFRAME_SANITIZE (the interpreter is not instrumented)")
+elseif(CMAKE_CROSSCOMPILING)
+  set(TFRAME_PYTHON_WHY "cross-compiling (the interpreter found is the build machine's)")
 elseif(TFRAME_TOP_LEVEL OR TFRAME_BUILD_PYTHON)
   find_package(Python 3.7 QUIET COMPONENTS Interpreter Development.Module)
   if(NOT Python_FOUND)

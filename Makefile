@@ -29,7 +29,7 @@ ifndef BENCH_JSON
 BENCH_JSON := bench/results/$(shell date -u +%F)-$(or $(BENCH_CPU),cpu).json
 endif
 
-.PHONY: demo test deps configure build clean bench bench-deps bench-compare
+.PHONY: demo test deps configure build clean bench bench-deps bench-compare test-aarch64 deps-aarch64
 
 demo: build
 	$(BUILD_DIR)/examples/robot_conveyor
@@ -79,6 +79,31 @@ endef
 
 deps:
 	$(call install_missing,$(PACKAGES))
+
+# aarch64, cross-built and tested under qemu-aarch64 (docs/building.md, "Cross-building for
+# aarch64"): the cross compiler, and the arm64 builds of the libraries tframe links (the
+# architecture-free headers, Eigen, cereal, RapidJSON, come with `deps`).
+AARCH64_BUILD_DIR ?= build-aarch64
+AARCH64_PACKAGES := g++-aarch64-linux-gnu qemu-user libtbb-dev:arm64 libxsimd-dev:arm64 liburdfdom-dev:arm64 \
+                    libgtest-dev:arm64 liborocos-kdl-dev:arm64
+# What runs under qemu (ctest arguments): everything but the tests listed out in
+# docs/building.md (limits on the tool's address space and time, which under qemu bound
+# qemu's own; the consumer's x86 flags), sizes beyond a million skipped.
+AARCH64_CTEST_ARGS ?= -LE robustness -E '^consumer\.find_package$$|^FkCommand\.ARobotOfThousandsOfJointsStreamsInBoundedMemory$$'
+
+deps-aarch64: deps
+	@if ! dpkg --print-foreign-architectures | grep -qx arm64; then \
+	  if [ "$$(id -u)" = 0 ]; then echo "tframe: dpkg --add-architecture arm64"; dpkg --add-architecture arm64; \
+	  else echo "tframe: run as root: dpkg --add-architecture arm64, then make test-aarch64 again"; exit 1; fi; \
+	fi
+	$(call install_missing,$(AARCH64_PACKAGES))
+
+# The whole C++ suite on the NEON and scalar paths, the test programs and the tool run by
+# qemu-aarch64 (cmake/aarch64-linux-gnu.cmake's CMAKE_CROSSCOMPILING_EMULATOR).
+test-aarch64: deps-aarch64
+	cmake -S . -B $(AARCH64_BUILD_DIR) -DCMAKE_TOOLCHAIN_FILE=cmake/aarch64-linux-gnu.cmake -DCMAKE_BUILD_TYPE=Release $(CMAKE_ARGS)
+	cmake --build $(AARCH64_BUILD_DIR) -j $(JOBS)
+	TFRAME_TEST_LARGE=0 ctest --test-dir $(AARCH64_BUILD_DIR) --output-on-failure --timeout 600 -j $(JOBS) $(AARCH64_CTEST_ARGS)
 
 bench-deps:
 	$(call install_missing,$(sort $(PACKAGES) $(BENCH_PACKAGES)))

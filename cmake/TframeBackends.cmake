@@ -19,6 +19,12 @@ elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64|ARM64)$")
   set(TFRAME_PLATFORM aarch64)
   set(TFRAME_BACKENDS scalar neon)
   set(TFRAME_MAX_REGISTER_BYTES 16)
+  # Baseline code computes as on x86-64, whose baseline has no FMA: GCC would otherwise
+  # contract a*b+c into a fused multiply-add wherever the CPU has one, and two inlined
+  # copies of one formula could round differently. The NEON backend contracts, as the
+  # AVX2 and AVX-512 ones do.
+  add_compile_options(-ffp-contract=off)
+  set(TFRAME_BACKEND_FLAGS_neon -ffp-contract=fast)
 else()
   message(FATAL_ERROR "tframe: no kernel backends for the processor '${CMAKE_SYSTEM_PROCESSOR}': add its list "
                       "to cmake/TframeBackends.cmake and its folder src/arch/<platform>/ (docs/architecture.md)")

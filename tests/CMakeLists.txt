@@ -1,6 +1,14 @@
 find_package(GTest 1.12 CONFIG REQUIRED)
 include(GoogleTest)
 
+# The tool as the C++ suites run it (TFRAME_CLI): under the emulator when cross-compiling
+# (cmake/aarch64-linux-gnu.cmake), which ctest puts before every test program itself.
+set(tframe_cli_command "$<TARGET_FILE:tframe_cli>")
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+  list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " tframe_emulator)
+  set(tframe_cli_command "${tframe_emulator} $<TARGET_FILE:tframe_cli>")
+endif()
+
 # The scalar algebra's suite: one binary, one translation unit per concern.
 add_executable(tframe_scalar_tests
   compare_test.cpp
@@ -130,7 +138,7 @@ set_tests_properties(compile.fail_mixed_precision PROPERTIES PASS_REGULAR_EXPRES
 # PLY files and the command-line tool on real files.
 add_executable(tframe_cli_tests cli_test.cpp)
 target_link_libraries(tframe_cli_tests PRIVATE tframe::tframe GTest::gtest_main)
-target_compile_definitions(tframe_cli_tests PRIVATE TFRAME_CLI="$<TARGET_FILE:tframe_cli>"
+target_compile_definitions(tframe_cli_tests PRIVATE TFRAME_CLI="${tframe_cli_command}"
   TFRAME_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
 add_dependencies(tframe_cli_tests tframe_cli)
 tframe_warnings(tframe_cli_tests)
@@ -267,7 +275,7 @@ tframe_warnings(tframe_robot_tests)
 gtest_discover_tests(tframe_robot_tests DISCOVERY_TIMEOUT 60)
 add_executable(tframe_robot_cli_tests robot_cli_test.cpp)
 target_link_libraries(tframe_robot_cli_tests PRIVATE tframe::tframe GTest::gtest_main)
-target_compile_definitions(tframe_robot_cli_tests PRIVATE TFRAME_CLI="$<TARGET_FILE:tframe_cli>"
+target_compile_definitions(tframe_robot_cli_tests PRIVATE TFRAME_CLI="${tframe_cli_command}"
   TFRAME_ROBOT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/robots")
 add_dependencies(tframe_robot_cli_tests tframe_cli)
 tframe_warnings(tframe_robot_cli_tests)
@@ -284,7 +292,7 @@ gtest_discover_tests(tframe_trajectory_tests DISCOVERY_TIMEOUT 60)
 add_executable(tframe_trajectory_cli_tests trajectory_cli_test.cpp)
 target_include_directories(tframe_trajectory_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tframe_trajectory_cli_tests PRIVATE tframe::tframe GTest::gtest_main)
-target_compile_definitions(tframe_trajectory_cli_tests PRIVATE TFRAME_CLI="$<TARGET_FILE:tframe_cli>"
+target_compile_definitions(tframe_trajectory_cli_tests PRIVATE TFRAME_CLI="${tframe_cli_command}"
   TFRAME_TRAJ_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/trajectories")
 add_dependencies(tframe_trajectory_cli_tests tframe_cli)
 tframe_warnings(tframe_trajectory_cli_tests)
@@ -355,7 +363,7 @@ gtest_discover_tests(tframe_frame_graph_tests DISCOVERY_TIMEOUT 60)
 add_executable(tframe_graph_cli_tests graph_cli_test.cpp)
 target_include_directories(tframe_graph_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tframe_graph_cli_tests PRIVATE tframe::tframe GTest::gtest_main)
-target_compile_definitions(tframe_graph_cli_tests PRIVATE TFRAME_CLI="$<TARGET_FILE:tframe_cli>"
+target_compile_definitions(tframe_graph_cli_tests PRIVATE TFRAME_CLI="${tframe_cli_command}"
   TFRAME_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
 add_dependencies(tframe_graph_cli_tests tframe_cli)
 tframe_warnings(tframe_graph_cli_tests)

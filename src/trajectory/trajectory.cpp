@@ -9,7 +9,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
-#include <emmintrin.h>
+#include <xsimd/xsimd.hpp>
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -548,20 +548,41 @@ struct TimeRange {
     double lo, hi;
 };
 
+/// The baseline register of doubles (SSE2 on x86-64, NEON on aarch64: 2 lanes).
+using Doubles = xsimd::batch<double>;
+
+/// m lane by lane replaced where a is below (min_keep) or above (max_keep) it: a NaN in a
+/// keeps m (SSE2's minpd and maxpd; NEON's propagate NaN, hence the selects there).
+Doubles min_keep(const Doubles& a, const Doubles& m) {
+#if defined(__SSE2__)
+    return xsimd::min(a, m);
+#else
+    return xsimd::select(a < m, a, m);
+#endif
+}
+Doubles max_keep(const Doubles& a, const Doubles& m) {
+#if defined(__SSE2__)
+    return xsimd::max(a, m);
+#else
+    return xsimd::select(a > m, a, m);
+#endif
+}
+
 /// Whether every one of n times lies in [lo, hi) (NaN does not): one branch-free pass
-/// (SSE2, the baseline; GCC does not vectorize this reduction).
+/// (the baseline registers; GCC does not vectorize this reduction).
 bool all_within(const double* t, std::size_t n, double lo, double hi) {
-    const __m128d l = _mm_set1_pd(lo), h = _mm_set1_pd(hi);
-    __m128d out_a = _mm_setzero_pd(), out_b = _mm_setzero_pd();
+    constexpr std::size_t W = Doubles::size;
+    const Doubles l(lo), h(hi);
+    xsimd::batch_bool<double> in_a(true), in_b(true);
     std::size_t j = 0;
-    for (; j + 4 <= n; j += 4) {
-        const __m128d a = _mm_loadu_pd(t + j), b = _mm_loadu_pd(t + j + 2);
-        out_a = _mm_or_pd(out_a, _mm_or_pd(_mm_cmpnge_pd(a, l), _mm_cmpnlt_pd(a, h)));
-        out_b = _mm_or_pd(out_b, _mm_or_pd(_mm_cmpnge_pd(b, l), _mm_cmpnlt_pd(b, h)));
+    for (; j + 2 * W <= n; j += 2 * W) {
+        const Doubles a = Doubles::load_unaligned(t + j), b = Doubles::load_unaligned(t + j + W);
+        in_a = in_a & (a >= l) & (a < h);
+        in_b = in_b & (b >= l) & (b < h);
     }
-    int any = _mm_movemask_pd(_mm_or_pd(out_a, out_b));
-    for (; j < n; ++j) any |= !(t[j] >= lo && t[j] < hi);
-    return any == 0;
+    bool all = xsimd::all(in_a & in_b);
+    for (; j < n; ++j) all &= t[j] >= lo && t[j] < hi;
+    return all;
 }
 
 /// The times a deskew is given, in one pass: their range and whether every one lies in
@@ -571,24 +592,26 @@ struct TimeScan {
     bool inside;
 };
 TimeScan scan_times(const double* t, std::size_t n, double t0, double t1) {
-    // 4 independent accumulators of 2 lanes: one chain of min/max would wait a latency
-    // per register.
-    constexpr std::size_t A = 4;
-    __m128d lo[A], hi[A], nan[A];
-    for (std::size_t k = 0; k < A; ++k) lo[k] = hi[k] = _mm_set1_pd(t[0]), nan[k] = _mm_setzero_pd();
+    // 4 independent accumulators of a register: one chain of min/max would wait a
+    // latency per register.
+    constexpr std::size_t A = 4, W = Doubles::size;
+    Doubles lo[A], hi[A];
+    xsimd::batch_bool<double> nan[A];
+    for (std::size_t k = 0; k < A; ++k) lo[k] = hi[k] = Doubles(t[0]), nan[k] = xsimd::batch_bool<double>(false);
     std::size_t j = 0;
-    for (; j + 2 * A <= n; j += 2 * A)
+    for (; j + W * A <= n; j += W * A)
         for (std::size_t k = 0; k < A; ++k) {
-            const __m128d a = _mm_loadu_pd(t + j + 2 * k);
-            lo[k] = _mm_min_pd(a, lo[k]), hi[k] = _mm_max_pd(a, hi[k]);  // a NaN keeps the second operand
-            nan[k] = _mm_or_pd(nan[k], _mm_cmpunord_pd(a, a));
+            const Doubles a = Doubles::load_unaligned(t + j + W * k);
+            lo[k] = min_keep(a, lo[k]), hi[k] = max_keep(a, hi[k]);
+            nan[k] = nan[k] | xsimd::isnan(a);
         }
     for (std::size_t k = 1; k < A; ++k)
-        lo[0] = _mm_min_pd(lo[k], lo[0]), hi[0] = _mm_max_pd(hi[k], hi[0]), nan[0] = _mm_or_pd(nan[k], nan[0]);
-    alignas(16) double l[2], h[2];
-    _mm_store_pd(l, lo[0]), _mm_store_pd(h, hi[0]);
-    TimeRange r{std::min(l[0], l[1]), std::max(h[0], h[1])};
-    bool any_nan = _mm_movemask_pd(nan[0]) != 0;
+        lo[0] = min_keep(lo[k], lo[0]), hi[0] = max_keep(hi[k], hi[0]), nan[0] = nan[k] | nan[0];
+    alignas(64) double l[W], h[W];
+    lo[0].store_aligned(l), hi[0].store_aligned(h);
+    TimeRange r{l[0], h[0]};
+    for (std::size_t k = 1; k < W; ++k) r.lo = std::min(r.lo, l[k]), r.hi = std::max(r.hi, h[k]);
+    bool any_nan = xsimd::any(nan[0]);
     for (; j < n; ++j) r.lo = std::min(r.lo, t[j]), r.hi = std::max(r.hi, t[j]), any_nan |= std::isnan(t[j]);
     return {r, !any_nan && r.lo >= t0 && r.hi <= t1};
 }
