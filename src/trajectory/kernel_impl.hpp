@@ -11,17 +11,6 @@
 
 // (no #pragma once: included once per file, inside its anonymous namespace)
 
-/// v[j] = the scalar j of each lane's record (records + idx), j < kSegmentScalars: two
-/// neighbours per gather2 (AVX-512 float: one 64-bit gather for both).
-template <class P>
-TFRAME_DETAIL_FORCE_INLINE void gather_record(const typename P::Scalar* records, const typename P::I& idx,
-                                              typename P::S* v) {
-    constexpr std::size_t C = std::size_t(tframe::detail::traj::kSegmentScalars);
-    std::size_t j = 0;
-    for (; j + 1 < C; j += 2) P::gather2(records + j, idx, v[j], v[j + 1]);
-    for (; j < C; ++j) v[j] = P::gather(records + j, idx);
-}
-
 /// The segments of a block's samples, register by register. Uniform: every sample of the
 /// block lies on the segment at records + idx[0] (sorted, dense times), whose scalars are
 /// broadcast once instead of gathered per register.
@@ -43,7 +32,7 @@ struct BlockSegments {
         if constexpr (Uniform) {
             for (std::size_t j = 0; j < C; ++j) v[j] = u[j];
         } else {
-            gather_record<P>(records, P::load_index(idx + i), v);
+            P::gather_run(records, P::load_index(idx + i), v, C);
         }
         return tframe::detail::traj::segment_from<S>(v);
     }

@@ -18,14 +18,7 @@ namespace {
 /// is never folded, so load_once is a load), and NEON has no gather (xsimd's, element by
 /// element).
 template <class T, class Arch>
-struct SimdLanes : XsimdLanes<T, Arch> {
-    using S = typename XsimdLanes<T, Arch>::S;
-    using I = typename XsimdLanes<T, Arch>::I;
-    static void gather2(const T* base, const I& idx, S& a, S& b) {
-        a = S::gather(base, idx);
-        b = S::gather(base + 1, idx);
-    }
-};
+struct SimdLanes : XsimdLanes<T, Arch> {};
 
 }  // namespace
 }  // namespace tframe::detail
