@@ -1,6 +1,14 @@
 find_package(GTest 1.12 CONFIG REQUIRED)
 include(GoogleTest)
 
+# The tool as the C++ suites run it (TFRAME_CLI): under the emulator when cross-compiling
+# (cmake/aarch64-linux-gnu.cmake), which ctest puts before every test program itself.
+set(tframe_cli_command "$<TARGET_FILE:tframe_cli>")
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+  list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " tframe_emulator)
+  set(tframe_cli_command "${tframe_emulator} $<TARGET_FILE:tframe_cli>")
+endif()
+
 # The scalar algebra's suite: one binary, one translation unit per concern.
 add_executable(tframe_scalar_tests
   compare_test.cpp
@@ -42,19 +50,33 @@ add_test(NAME consumer.find_package
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 endif()
 
-# TFRAME_ISA: an unknown or unavailable path is a clear error.
+# TFRAME_ISA: an unknown path or another platform's is a clear error; every backend of
+# the platform can be forced (cmake/TframeBackends.cmake).
 add_test(NAME isa.env_unknown COMMAND tframe_batch_tests --gtest_filter=Isa.*)
-set_tests_properties(isa.env_unknown PROPERTIES ENVIRONMENT "TFRAME_ISA=neon"
-  PASS_REGULAR_EXPRESSION "TFRAME_ISA: unknown instruction set 'neon'")
-add_test(NAME isa.env_forced COMMAND tframe_batch_tests --gtest_filter=Isa.*)
-set_tests_properties(isa.env_forced PROPERTIES ENVIRONMENT "TFRAME_ISA=sse2"
-  PASS_REGULAR_EXPRESSION "active: sse2")
+set_tests_properties(isa.env_unknown PROPERTIES ENVIRONMENT "TFRAME_ISA=mmx"
+  PASS_REGULAR_EXPRESSION "TFRAME_ISA: unknown instruction set 'mmx'")
+if(TFRAME_PLATFORM STREQUAL x86)
+  set(tframe_foreign_isa neon)
+else()
+  set(tframe_foreign_isa avx2)
+endif()
+add_test(NAME isa.env_other_platform COMMAND tframe_batch_tests --gtest_filter=Isa.*)
+set_tests_properties(isa.env_other_platform PROPERTIES ENVIRONMENT "TFRAME_ISA=${tframe_foreign_isa}"
+  PASS_REGULAR_EXPRESSION "TFRAME_ISA=${tframe_foreign_isa} names a path this CPU cannot run; available: scalar")
+# Forced: scalar, and the platform's baseline SIMD backend (sse2, neon: every CPU of the
+# platform has it; the suite runs the others where the CPU has them).
+list(GET TFRAME_BACKENDS 0 1 tframe_forced_backends)
+foreach(backend IN LISTS tframe_forced_backends)
+  add_test(NAME isa.env_forced_${backend} COMMAND tframe_batch_tests --gtest_filter=Isa.*)
+  set_tests_properties(isa.env_forced_${backend} PROPERTIES ENVIRONMENT "TFRAME_ISA=${backend}"
+    PASS_REGULAR_EXPRESSION "active: ${backend}\\)")
+endforeach()
 
 # The portable binary on older CPUs, emulated: it must never execute an instruction
 # the CPU lacks (qemu stops with SIGILL if it does). Nehalem has SSE only, Haswell AVX2
 # and no AVX-512. Sizes beyond a million are skipped under emulation.
 find_program(QEMU_X86_64 qemu-x86_64)
-if(QEMU_X86_64 AND NOT TFRAME_SANITIZE)
+if(QEMU_X86_64 AND TFRAME_PLATFORM STREQUAL x86 AND NOT CMAKE_CROSSCOMPILING AND NOT TFRAME_SANITIZE)
   foreach(cpu Nehalem Haswell)
     add_test(NAME qemu.${cpu}.batch COMMAND ${QEMU_X86_64} -cpu ${cpu} $<TARGET_FILE:tframe_batch_tests>)
     add_test(NAME qemu.${cpu}.scalar COMMAND ${QEMU_X86_64} -cpu ${cpu} $<TARGET_FILE:tframe_scalar_tests>)
@@ -117,7 +139,7 @@ set_tests_properties(compile.fail_mixed_precision PROPERTIES PASS_REGULAR_EXPRES
 # PLY files and the command-line tool on real files.
 add_executable(tframe_cli_tests cli_test.cpp)
 target_link_libraries(tframe_cli_tests PRIVATE tframe::tframe GTest::gtest_main)
-target_compile_definitions(tframe_cli_tests PRIVATE TFRAME_CLI="$<TARGET_FILE:tframe_cli>"
+target_compile_definitions(tframe_cli_tests PRIVATE TFRAME_CLI="${tframe_cli_command}"
   TFRAME_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
 add_dependencies(tframe_cli_tests tframe_cli)
 tframe_warnings(tframe_cli_tests)
@@ -268,7 +290,7 @@ else()
 endif()
 add_executable(tframe_robot_cli_tests robot_cli_test.cpp)
 target_link_libraries(tframe_robot_cli_tests PRIVATE tframe::tframe GTest::gtest_main)
-target_compile_definitions(tframe_robot_cli_tests PRIVATE TFRAME_CLI="$<TARGET_FILE:tframe_cli>"
+target_compile_definitions(tframe_robot_cli_tests PRIVATE TFRAME_CLI="${tframe_cli_command}"
   TFRAME_ROBOT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/robots")
 add_dependencies(tframe_robot_cli_tests tframe_cli)
 tframe_warnings(tframe_robot_cli_tests)
@@ -285,7 +307,7 @@ gtest_discover_tests(tframe_trajectory_tests DISCOVERY_TIMEOUT 60)
 add_executable(tframe_trajectory_cli_tests trajectory_cli_test.cpp)
 target_include_directories(tframe_trajectory_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tframe_trajectory_cli_tests PRIVATE tframe::tframe GTest::gtest_main)
-target_compile_definitions(tframe_trajectory_cli_tests PRIVATE TFRAME_CLI="$<TARGET_FILE:tframe_cli>"
+target_compile_definitions(tframe_trajectory_cli_tests PRIVATE TFRAME_CLI="${tframe_cli_command}"
   TFRAME_TRAJ_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/trajectories")
 add_dependencies(tframe_trajectory_cli_tests tframe_cli)
 tframe_warnings(tframe_trajectory_cli_tests)
@@ -356,7 +378,7 @@ gtest_discover_tests(tframe_frame_graph_tests DISCOVERY_TIMEOUT 60)
 add_executable(tframe_graph_cli_tests graph_cli_test.cpp)
 target_include_directories(tframe_graph_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tframe_graph_cli_tests PRIVATE tframe::tframe GTest::gtest_main)
-target_compile_definitions(tframe_graph_cli_tests PRIVATE TFRAME_CLI="$<TARGET_FILE:tframe_cli>"
+target_compile_definitions(tframe_graph_cli_tests PRIVATE TFRAME_CLI="${tframe_cli_command}"
   TFRAME_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
 add_dependencies(tframe_graph_cli_tests tframe_cli)
 tframe_warnings(tframe_graph_cli_tests)
