@@ -263,7 +263,7 @@ TEST(JsonScreen, LoadJsonRejectsDeepNestingAndBadNumbersWithArchiveError) {
     std::istringstream deep(std::string(200000, '['));
     EXPECT_CONTAINS(error_of<ArchiveError>([&] { load_json(deep, out); }), "nesting deeper than 64 levels");
     std::istringstream tiny(R"({"tframe": {"tframe_version": 1, "pos": [0.)" + std::string(324, '0') +
-                            R"(1, 0, 0], "quat_wxyz": [1, 0, 0, 0]}})");
+                            R"(1, 0, 0], "rot": [1, 0, 0, 0]}})");
     EXPECT_CONTAINS(error_of<ArchiveError>([&] { load_json(tiny, out); }), "out of range for a double");
     // The deprecated check still rejects what it did, and now 1e-325 too.
     EXPECT_THROW(check_json_numbers("[1e-325]"), ArchiveError);
@@ -274,7 +274,7 @@ TEST(JsonScreen, LoadJsonRejectsDeepNestingAndBadNumbersWithArchiveError) {
 TEST(JsonScreen, LoadJsonReadsLongAndSubnormalNumbersExactly) {
     const std::string x = "2.4895277582881589389272171182e-155", y = "1.5e-320", z = "-0";
     std::istringstream is(R"({"tframe": {"tframe_version": 1, "pos": [)" + x + ", " + y + ", " + z +
-                          R"(], "quat_wxyz": [1, 0, 0, 0]}})");
+                          R"(], "rot": [1, 0, 0, 0]}})");
     Frame<double> f;
     load_json(is, f);
     EXPECT_EQ(bits(f.pos().x()), bits(from_chars_double(x)));

@@ -216,7 +216,10 @@ public:
                         std::to_string(p.length()) + " frames between them overflows");
         return f;
     }
-    Named<Frame<T>> resolve(std::string_view from, std::string_view to) const { return resolve(id(from), id(to)); }
+    Named<Frame<T>> resolve(std::string_view from, std::string_view to) const {
+        const FrameId a = id(from);  // `from` first: an error names the first unknown frame on every compiler
+        return resolve(a, id(to));
+    }
 
 private:
     static constexpr FrameId kNone = ~FrameId(0);

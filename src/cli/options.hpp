@@ -314,7 +314,9 @@ inline Frame<double> inline_frame(const ParsedArgs& a, const std::string& prefix
             const Vec3<double> axis(v[0], v[1], v[2]);
             rot = given == names[3] ? quat_from_axis_angle(axis, v[3]) : quat_from_axis_angle_degrees(axis, v[3]);
         }
-    } catch (const tframe::Error& e) {
+    } catch (const std::invalid_argument& e) {  // a zero or non-finite quaternion (Frame's precondition)
+        throw UsageError(given + ": " + library_message(e));
+    } catch (const tframe::Error& e) {  // a zero axis, a non-finite angle
         throw UsageError(given + ": " + library_message(e));
     }
     return Frame<double>(pos, rot);
