@@ -563,5 +563,257 @@ TYPED_TEST(FrameGraphTest, FromSourcesRebuildsTheSameGraph) {
     for (std::size_t i = 0; i < ts.size(); ++i) EXPECT_TRUE(approx_equal(a.get(i), b.get(i), T(0)));
 }
 
+
+// ---------------------------------------------------------------------------------
+// Joints of several coordinates: a floating base (a pose trajectory of its seven
+// columns), a planar joint (three coordinates), a revolute one.
+// ---------------------------------------------------------------------------------
+
+const std::string kMobileUrdf = R"(<?xml version="1.0"?><robot name="mobile">
+  <link name="world"/><link name="body"/><link name="carriage"/><link name="tip"/>
+  <joint name="base" type="floating"><parent link="world"/><child link="body"/>
+    <origin xyz="0.1 -0.2 0.3" rpy="0.2 0.1 -0.4"/></joint>
+  <joint name="slider" type="planar"><parent link="body"/><child link="carriage"/>
+    <origin xyz="0 0.1 0.05" rpy="0.3 0 0.2"/><axis xyz="0 1 1"/></joint>
+  <joint name="arm" type="revolute"><parent link="carriage"/><child link="tip"/>
+    <origin xyz="0.4 0 0.1" rpy="0 0.5 0"/><axis xyz="1 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+</robot>)";
+
+/// The floating joint's pose at t (a smooth motion; the quaternion's sign as it comes).
+Frame<double> base_pose(double t) {
+    const Quat<double> q = Quat<double>(Eigen::AngleAxisd(0.7 * t + 0.3 * std::sin(t), Vec3<double>::UnitZ())) *
+                           Quat<double>(Eigen::AngleAxisd(0.4 * std::sin(1.3 * t), Vec3<double>::UnitX()));
+    return Frame<double>(Vec3<double>(std::cos(t), 0.5 * std::sin(2 * t), 0.2 * t), q);
+}
+
+/// A table for kMobileUrdf over [0, 4] with n rows; with `theta_rate` the planar joint's
+/// θ̇ is a column of its own (the exact derivative, not the spline's).
+std::string mobile_table(std::size_t n, bool theta_rate = true) {
+    std::string s = "t,base.px,base.py,base.pz,base.qw,base.qx,base.qy,base.qz,slider.x,slider.y,slider.theta,"
+                    "slider.theta.vel,arm\n";
+    for (std::size_t i = 0; i < n; ++i) {
+        const double t = 4.0 * double(i) / double(n - 1);
+        const Frame<double> f = base_pose(t);
+        char line[512];
+        std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", t,
+                      f.pos().x(), f.pos().y(), f.pos().z(), f.rot().w(), f.rot().x(), f.rot().y(), f.rot().z(),
+                      0.3 * std::sin(t), 0.2 * t * t, std::cos(1.5 * t), -1.5 * std::sin(1.5 * t), 0.8 * std::sin(0.9 * t));
+        s += line;
+        s += "\n";
+    }
+    if (!theta_rate) {  // (the column dropped from every line)
+        std::string out;
+        std::istringstream in(s);
+        for (std::string line; std::getline(in, line);) {
+            std::size_t c = 0;
+            for (int k = 0; k < 11; ++k) c = line.find(',', c) + 1;
+            const std::size_t e = line.find(',', c);
+            out += line.substr(0, c) + line.substr(e + 1) + "\n";
+        }
+        s = out;
+    }
+    return s;
+}
+
+template <class T>
+FrameGraph<T> mobile_graph(const std::string& table, Interp interp = Interp::cubic) {
+    FrameGraph<T> g("mobile.json");
+    g.add_static("map", "earth", Frame<T>(Vec3<T>(T(1), T(2), T(0)), Quat<T>(T(0.9), T(0), T(0), T(0.1))));
+    auto robot = std::make_shared<const Robot<T>>(parse_urdf<T>(kMobileUrdf, "mobile.urdf"));
+    std::istringstream in(table);
+    auto j = std::make_shared<const JointTrajectory<T>>(JointTrajectory<T>::parse_csv(in, "mobile.csv", interp));
+    g.add_robot(robot, "map", j, Frame<T>(Vec3<T>(T(0.5), T(0), T(0)), Quat<T>::Identity()), "r/");
+    return g;
+}
+
+/// The robot's joint states at the times filled by hand: the floating joint by the
+/// Trajectory of its seven columns, every other coordinate by its own column.
+template <class T>
+JointStates<T> states_by_hand(const Robot<T>& r, const JointTrajectory<T>& j, const std::vector<double>& ts) {
+    JointStates<T> s(r, ts.size());
+    std::vector<Frame<T>> poses;
+    std::vector<std::vector<T>> cols(7, std::vector<T>(j.size()));
+    for (std::size_t k = 0; k < 7; ++k) {
+        const char* sfx[] = {"px", "py", "pz", "qw", "qx", "qy", "qz"};
+        j.eval(j.times(), j.index(std::string("base.") + sfx[k]), cols[k]);
+    }
+    for (std::size_t i = 0; i < j.size(); ++i)
+        poses.push_back(Frame<T>(Vec3<T>(cols[0][i], cols[1][i], cols[2][i]), Quat<T>(cols[3][i], cols[4][i], cols[5][i], cols[6][i])));
+    const Trajectory<T> base(j.times(), poses, j.interp());
+    for (std::size_t i = 0; i < ts.size(); ++i) s.frame("base").set(i, base.at(ts[i]));
+    const std::size_t slider = s.index("slider");
+    const char* coord[] = {"slider.x", "slider.y", "slider.theta"};
+    for (std::size_t k = 0; k < 3; ++k) j.eval(ts, j.index(coord[k]), s.q(slider, k), s.qd(slider, k), s.qdd(slider, k));
+    j.eval(ts, j.index("arm"), s.q("arm"), s.qd("arm"), s.qdd("arm"));
+    return s;
+}
+
+TYPED_TEST(FrameGraphTest, FloatingAndPlanarJointsEqualTheRobotsForwardOfTheSameStates) {
+    using T = TypeParam;
+    for (const Interp interp : {Interp::cubic, Interp::linear}) {
+        const FrameGraph<T> g = mobile_graph<T>(mobile_table(41), interp);
+        const Robot<T>& r = g.robot(0);
+        const JointTrajectory<T>& j = g.joints(0);
+        ASSERT_EQ(j.frame_groups(), 1u);
+        EXPECT_EQ(j.frame_group_name(0), "base");
+        std::vector<double> ts;
+        for (int i = 0; i <= 200; ++i) ts.push_back(4.0 * std::pow(double(i) / 200, 1.2));
+        const JointStates<T> s = states_by_hand(r, j, ts);
+        for (const char* link : {"body", "carriage", "tip"}) {
+            const MovingFrameBatch<T> want = r.forward(s, link);
+            const MovingFrameBatch<T> got = g.lookup(std::string("r/") + link, "r/world", ts);
+            const MovingFrameBatch<T> in_earth = g.lookup(std::string("r/") + link, "earth", ts);
+            const FrameBatch<T> poses = g.lookup_poses(std::string("r/") + link, "r/world", ts);
+            const Frame<T> mount = g.tree().resolve("r/world", "earth").value();
+            for (std::size_t i = 0; i < ts.size(); ++i) {
+                const std::string what = std::string(link) + " (" + interp_name(interp) + ") at t = " + std::to_string(ts[i]);
+                expect_close(got.get(i), want.get(i), tol<T>(1e-12, 1e-4), what);
+                expect_close(in_earth.get(i), want.get(i) >> MovingFrame<T>(mount), tol<T>(1e-12, 1e-4), what + " in earth");
+                expect_close(MovingFrame<T>(poses.get(i)), MovingFrame<T>(want.get(i).frame()), tol<T>(1e-12, 1e-4),
+                             what + " poses");
+            }
+        }
+        // At the rows the floating joint is the row's pose; between them (linear) the
+        // position's chord and the rotation's arc on the sphere.
+        const MovingFrameBatch<T> body = g.lookup("r/body", "r/world", j.times());
+        const Frame<double> origin = r.edge(r.frame_id("body")).origin.template cast<double>();
+        for (std::size_t i = 0; i < j.size(); i += 5) {
+            const Frame<double> want = base_pose(j.times()[i]) >> origin;
+            expect_close(MovingFrame<T>(body.get(i).frame()), MovingFrame<T>(want.template cast<T>()), tol<T>(1e-12, 1e-5),
+                         "row " + std::to_string(i));
+        }
+        if (interp == Interp::linear) {
+            const double t0 = j.times()[7], t1 = j.times()[8], t = t0 + 0.3 * (t1 - t0);
+            const Frame<double> a = base_pose(t0), b = base_pose(t1);
+            const Frame<double> want(a.pos() + 0.3 * (b.pos() - a.pos()), a.rot().slerp(0.3, b.rot()));
+            const std::vector<double> one{t};
+            JointStates<T> st(r, 1);
+            j.eval(one, st);
+            expect_close(MovingFrame<T>(st.frame("base").get(0).frame()), MovingFrame<T>(want.template cast<T>()),
+                         tol<T>(1e-12, 1e-5), "slerp");
+        }
+    }
+}
+
+TEST(FrameGraphMultiCoordinate, RatesMatchLongDoubleFiniteDifferences) {
+    const FrameGraph<double> g = mobile_graph<double>(mobile_table(41, false));  // (rates of the splines alone)
+    const long double h = 1e-5L;
+    double worst_v = 0, worst_w = 0;
+    for (const char* link : {"r/body", "r/carriage", "r/tip"})
+        for (double t = 0.213; t < 3.8; t += 0.377) {
+            const std::vector<double> ts{double(t - h), t, double(t + h)};
+            const MovingFrameBatch<double> m = g.lookup(link, "earth", ts);
+            const MovingFrame<double> a = m.get(0), f = m.get(1), b = m.get(2);
+            for (int k = 0; k < 3; ++k) {
+                const long double v = ((long double)b.pos()[k] - a.pos()[k]) / (2 * h);
+                const long double acc = ((long double)b.vel()[k] - a.vel()[k]) / (2 * h);
+                const long double al = ((long double)b.ang_vel_parent()[k] - a.ang_vel_parent()[k]) / (2 * h);
+                EXPECT_NEAR(double(v), f.vel()[k], 1e-7 * (1 + std::abs(f.vel()[k]))) << link << " t " << t;
+                EXPECT_NEAR(double(acc), f.acc()[k], 1e-6 * (1 + std::abs(f.acc()[k]))) << link << " t " << t;
+                EXPECT_NEAR(double(al), f.ang_acc_parent()[k], 1e-6 * (1 + std::abs(f.ang_acc_parent()[k])))
+                    << link << " t " << t;
+                worst_v = std::max(worst_v, double(std::abs(v - f.vel()[k])));
+            }
+            // ω_par: the vector part of q(t+h) q(t−h)* over h (long double Hamilton product).
+            const auto qa = a.rot(), qb = b.rot();
+            const long double w = (long double)qb.w() * qa.w() + (long double)qb.x() * qa.x() +
+                                  (long double)qb.y() * qa.y() + (long double)qb.z() * qa.z();
+            const long double vx = -(long double)qb.w() * qa.x() + (long double)qb.x() * qa.w() -
+                                   (long double)qb.y() * qa.z() + (long double)qb.z() * qa.y();
+            const long double vy = -(long double)qb.w() * qa.y() + (long double)qb.x() * qa.z() +
+                                   (long double)qb.y() * qa.w() - (long double)qb.z() * qa.x();
+            const long double vz = -(long double)qb.w() * qa.z() - (long double)qb.x() * qa.y() +
+                                   (long double)qb.y() * qa.x() + (long double)qb.z() * qa.w();
+            const long double sgn = w < 0 ? -1 : 1;
+            const long double wd[3] = {sgn * vx / h, sgn * vy / h, sgn * vz / h};
+            for (int k = 0; k < 3; ++k) {
+                EXPECT_NEAR(double(wd[k]), f.ang_vel_parent()[k], 1e-7 * (1 + std::abs(f.ang_vel_parent()[k])))
+                    << link << " t " << t;
+                worst_w = std::max(worst_w, double(std::abs(wd[k] - f.ang_vel_parent()[k])));
+            }
+        }
+    std::cout << "  worst |ṙ − Δr/Δt| " << worst_v << ", |ω − Δq| " << worst_w << "\n";
+}
+
+TYPED_TEST(FrameGraphTest, AFloatingJointsGivenRatesAreUsedInstead) {
+    using T = TypeParam;
+    // A motion whose rates are linear in t (the spline reproduces them): r = (t, t², 0),
+    // a turn about z by t²/2: ṙ = (1, 2t, 0), r̈ = (0, 2, 0), ω = (0, 0, t), α = (0, 0, 1).
+    std::string table = "t,j.px,j.py,j.pz,j.qw,j.qx,j.qy,j.qz,j.vx,j.vy,j.vz,j.wx,j.wy,j.wz\n";
+    for (int i = 0; i <= 10; ++i) {
+        const double t = 0.2 * i, a = t * t / 2;
+        char line[256];
+        std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,0,%.17g,0,0,%.17g,1,%.17g,0,0,0,%.17g\n", t, t, t * t,
+                      std::cos(a / 2), std::sin(a / 2), 2 * t, t);
+        table += line;
+    }
+    const std::string urdf = R"(<robot name="f"><link name="w"/><link name="b"/>
+      <joint name="j" type="floating"><parent link="w"/><child link="b"/></joint></robot>)";
+    FrameGraph<T> g;
+    std::istringstream in(table);
+    g.add_robot(std::make_shared<const Robot<T>>(parse_urdf<T>(urdf, "f.urdf")), "world",
+                std::make_shared<const JointTrajectory<T>>(JointTrajectory<T>::parse_csv(in, "f.csv")));
+    const std::vector<double> ts{0.1, 0.55, 1.0, 1.37, 2.0};
+    const MovingFrameBatch<T> m = g.lookup("b", "world", ts);
+    for (std::size_t i = 0; i < ts.size(); ++i) {
+        const double t = ts[i];
+        const MovingFrame<T> f = m.get(i);
+        const std::string what = "at t = " + std::to_string(t);
+        EXPECT_LE(double((f.vel() - Vec3<T>(T(1), T(2 * t), T(0))).norm()), tol<T>(1e-12, 1e-5)) << what;
+        EXPECT_LE(double((f.acc() - Vec3<T>(T(0), T(2), T(0))).norm()), tol<T>(1e-11, 1e-4)) << what;
+        EXPECT_LE(double((f.ang_vel_parent() - Vec3<T>(T(0), T(0), T(t))).norm()), tol<T>(1e-12, 1e-5)) << what;
+        EXPECT_LE(double((f.ang_acc_parent() - Vec3<T>(T(0), T(0), T(1))).norm()), tol<T>(1e-11, 1e-4)) << what;
+    }
+}
+
+TEST(FrameGraphMultiCoordinate, ErrorsNameTheTableTheColumnAndTheJoint) {
+    const auto robot = std::make_shared<const Robot<double>>(parse_urdf<double>(kMobileUrdf, "mobile.urdf"));
+    const auto add = [&](const std::string& table) {
+        return error_of<std::runtime_error>([&] {
+            std::istringstream in(table);
+            FrameGraph<double> g("rig.json");
+            g.add_robot(robot, "map",
+                        std::make_shared<const JointTrajectory<double>>(JointTrajectory<double>::parse_csv(in, "m.csv")));
+        });
+    };
+    const std::string row = "0,0,0,0,1,0,0,0,0,0,0,0\n1,0,0,0,1,0,0,0,0,0,0,0\n";
+    EXPECT_EQ(add("t,base.px,base.py,base.pz,base.qw,base.qx,base.qy,slider.x,slider.y,slider.theta,arm,x\n" + row),
+              "rig.json: m.csv: no column 'base.qz' for the floating joint 'base' of the robot 'mobile' (mobile.urdf) "
+              "(its pose: base.px, .py, .pz, .qw, .qx, .qy, .qz)");
+    EXPECT_EQ(add("t,base.px,base.py,base.pz,base.qw,base.qx,base.qy,base.qz,slider.x,slider.y,arm\n" +
+                  std::string("0,0,0,0,1,0,0,0,0,0,0\n1,0,0,0,1,0,0,0,0,0,0\n")),
+              "rig.json: m.csv: no column 'slider.theta' for the planar joint 'slider' of the robot 'mobile' (mobile.urdf)");
+    EXPECT_EQ(add("t,base.px,base.py,base.pz,base.qw,base.qx,base.qy,base.qz,slider.x,slider.y,slider,arm\n" + row),
+              "rig.json: m.csv: no column 'slider.theta' for the planar joint 'slider' of the robot 'mobile' (mobile.urdf)");
+    EXPECT_EQ(add("t,base.px,base.py,base.pz,base.qw,base.qx,base.qy,base.qz,slider.x,slider.y,slider.theta,arm,base.vx\n" +
+                  std::string("0,0,0,0,1,0,0,0,0,0,0,0,0\n1,0,0,0,1,0,0,0,0,0,0,0,0\n")),
+              "m.csv: the pose 'base': its velocity needs the three columns base.vx, .vy, .vz");
+    EXPECT_EQ(add("t,base.px,base.py,base.pz,base.qw,base.qx,base.qy,base.qz,slider.x,slider.y,slider.theta,base.qw.vel\n" +
+                  row),
+              "m.csv: the pose 'base': its column 'base.qw' has rates (a floating joint's rates are "
+              "the columns base.vx … base.alphaz)");
+    EXPECT_EQ(add("t,base.px,base.py,base.pz,base.qw,base.qx,base.qy,base.qz,slider.x,slider.y,slider.theta,arm\n"
+                  "0,0,0,0,1,0,0,0,0,0,0,0\n1,0,0,0,0,0,0,0,0,0,0,0\n"),
+              "m.csv: the pose 'base': the quaternion at time 1 (1) is zero");
+    EXPECT_EQ(add("t,base.px,base.py,base.pz,base.qw,base.qx,base.qy,base.qz,slider.x,slider.y,slider.theta,arm,slider.z\n" +
+                  std::string("0,0,0,0,1,0,0,0,0,0,0,0,0\n1,0,0,0,1,0,0,0,0,0,0,0,0\n")),
+              "rig.json: m.csv: the column 'slider.z' is not a moving joint of the robot 'mobile' (mobile.urdf)");
+}
+
+TEST(FrameGraphMultiCoordinate, AGraphFileDrivesThemFromAJointCsv) {
+    const fs::path d = temp_dir("multi");
+    write(d / "mobile.urdf", kMobileUrdf);
+    write(d / "mobile.csv", mobile_table(21));
+    write(d / "g.json", R"({"frames": [{"name": "map", "parent": "earth"}],
+      "robots": [{"urdf": "mobile.urdf", "parent": "map", "joints": "mobile.csv", "interp": "cubic"}]})");
+    const auto g = FrameGraph<double>::load((d / "g.json").string());
+    EXPECT_EQ(g.describe("tip", "earth"), "robot(mobile: tip -> world) >> static");
+    const std::vector<double> ts{0.5, 1.5, 3.5};
+    const JointStates<double> s = states_by_hand(g.robot(0), g.joints(0), ts);
+    const MovingFrameBatch<double> want = g.robot(0).forward(s, "tip");
+    const MovingFrameBatch<double> got = g.lookup("tip", "map", ts);
+    for (std::size_t i = 0; i < ts.size(); ++i) expect_close(got.get(i), want.get(i), 1e-12, "file");
+}
+
 }  // namespace
 }  // namespace tframe::test

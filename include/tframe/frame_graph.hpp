@@ -199,7 +199,7 @@ private:
     struct RobotEdge {
         std::shared_ptr<const Robot<T>> robot;
         std::shared_ptr<const JointTrajectory<T>> joints;
-        std::vector<std::size_t> column_of;  // table coordinate -> JointStates column
+        typename JointTrajectory<T>::Binding binding;  // table columns -> JointStates
         std::string prefix;
         std::vector<FrameId> node_of_link;   // robot FrameId -> graph FrameId
     };

@@ -23,6 +23,19 @@
 // columns (each after or before its position column, in any order), then one row per
 // time, values apart by one comma (blanks around them allowed, CRLF line ends), blank
 // lines and `#` comment lines skipped. Errors name the file, the line and the column.
+//
+// Joints of several coordinates (bind, eval into JointStates), named as `tframe fk`
+// names them:
+//   planar    J.x, J.y, J.theta (each with optional .vel, .acc): three coordinates,
+//             each interpolated as above;
+//   floating  J.px, J.py, J.pz, J.qw, J.qx, J.qy, J.qz: a pose trajectory, interpolated
+//             as Trajectory interpolates poses (the same code: linear is lerp and slerp,
+//             cubic the natural spline and SciPy's RotationSpline; the quaternion
+//             normalized, its sign as given), its rates from that interpolation; optional
+//             groups J.vx,J.vy,J.vz (ṙ), J.wx,J.wy,J.wz (ω), J.ax,… (r̈), J.alphax,… (α), all
+//             in the joint frame's axes as fk writes them, each interpolated per column
+//             and used instead (a given ṙ without r̈: r̈ = dṙ/dt; ω without α: α = dω/dt).
+// The pose and rate columns of a floating joint take no .vel or .acc columns.
 #pragma once
 
 #include <cstddef>
@@ -77,7 +90,10 @@ public:
     double end_time() const { return times_.back(); }
     Interp interp() const { return interp_; }
     Extrapolation extrapolation() const { return extrapolation_; }
-    void set_extrapolation(Extrapolation e) { extrapolation_ = e; }
+    void set_extrapolation(Extrapolation e) {
+        extrapolation_ = e;
+        for (FrameGroup& g : groups_) g.traj.set_extrapolation(e);
+    }
     /// Where it came from (the file name), for messages; may be empty.
     const std::string& source() const { return source_; }
     void set_source(std::string s) { source_ = std::move(s); }
@@ -89,11 +105,39 @@ public:
     /// times.size() values).
     void eval(std::span<const double> times, std::size_t c, std::span<T> q, std::span<T> qd = {},
               std::span<T> qdd = {}) const;
-    /// Every coordinate into the robot's joint states (s.samples() == times.size()):
-    /// coordinate c into column column_of[c] (of the robot's joints), or, when column_of is
-    /// empty, into the joint of c's name. With rates = false only positions are written.
-    void eval(std::span<const double> times, JointStates<T>& s, std::span<const std::size_t> column_of = {},
-              bool rates = true) const;
+    /// Which coordinates drive which joint states of a robot (bind): made and checked
+    /// once, then used by every eval into that robot's JointStates.
+    struct Binding {
+        struct Coordinate {
+            std::size_t coordinate, joint, k;  ///< table coordinate -> JointStates (joint, coordinate k)
+        };
+        struct Floating {
+            std::size_t group, joint;  ///< a pose group (frame_group) -> a floating joint's frame
+        };
+        std::vector<Coordinate> coordinates;
+        std::vector<Floating> floating;
+        std::vector<std::string> joint_names;  ///< of the robot bound to (checked by eval)
+    };
+    /// The binding of every column to the moving joints of `robot` (by name, see the
+    /// header comment). Throws std::invalid_argument naming the table, the column or the
+    /// joint: a column that is no coordinate of a moving joint, a joint without its
+    /// columns, a partial rate group, rates of a floating joint's columns.
+    Binding bind(const Robot<T>& robot) const;
+    /// Every coordinate into the robot's joint states (s.samples() == times.size()), as
+    /// bound by `b` (bind(robot) of s's robot). With rates = false only positions (a
+    /// floating joint's pose) are written. Allocates nothing.
+    void eval(std::span<const double> times, JointStates<T>& s, const Binding& b, bool rates = true) const;
+    /// The same, bound to s's joints by name on each call.
+    void eval(std::span<const double> times, JointStates<T>& s, bool rates = true) const;
+
+    /// The pose groups: every name P with all seven columns P.px … P.qz (a floating
+    /// joint's pose), and the trajectory they are interpolated by.
+    std::size_t frame_groups() const { return groups_.size(); }
+    const std::string& frame_group_name(std::size_t g) const { return groups_.at(g).name; }
+    const Trajectory<T>& frame_group_trajectory(std::size_t g) const { return groups_.at(g).traj; }
+    /// Group g's moving frame at every time (out of times.size() elements): the pose
+    /// interpolated as its Trajectory, the given rate groups instead of its rates.
+    void eval_frame(std::span<const double> times, std::size_t g, SoaRef<T, 21>& out, bool rates = true) const;
 
 private:
     static constexpr std::size_t kNone = ~std::size_t(0);
@@ -104,7 +148,20 @@ private:
     void run(std::span<const double> times, std::size_t ncols, T* const* q, T* const* qd, T* const* qdd,
              const std::size_t* coords) const;
 
+    // A floating joint's pose columns as one trajectory; the coordinates of its rate
+    // groups (vel, ang_vel, acc, ang_acc; kNone when not given), each 3 coordinates.
+    struct FrameGroup {
+        std::string name;
+        Trajectory<T> traj;
+        std::size_t pose[7];
+        std::size_t rates[4][3];
+    };
+    void build_groups(const std::vector<Column>& columns);
+    template <class Names, class Types>
+    Binding bind_to(const Names& names, const Types& type_of, const std::string& what) const;
+
     std::vector<double> times_;
+    std::vector<FrameGroup> groups_;
     std::vector<std::string> names_;
     std::vector<std::vector<double>> channels_;  // positions of c at channels_[c]; vel/acc after
     std::vector<std::size_t> vel_, acc_;         // the channel of c's given velocity / acceleration, or kNone

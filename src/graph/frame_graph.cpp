@@ -150,19 +150,14 @@ std::size_t FrameGraph<T>::add_robot(std::shared_ptr<const Robot<T>> robot, std:
     const std::string what = "the robot '" + r.name() + "'" +
                              (r.description().source.empty() ? std::string() : " (" + r.description().source + ")");
     if (!joints) throw error(what + " has no joint trajectory");
-    const std::string table = joints->source().empty() ? std::string("its joint table") : joints->source();
-    // The table's columns against the robot's joints.
+    // The table's columns against the robot's joints (by name; several columns for a
+    // planar or floating joint).
     RobotEdge re;
-    for (const std::string& c : joints->names()) {
-        const auto& names = r.joint_names();
-        const auto it = std::find(names.begin(), names.end(), c);
-        if (it == names.end())
-            throw error(table + ": the column '" + c + "' is not a moving joint of " + what);
-        re.column_of.push_back(std::size_t(it - names.begin()));
+    try {
+        re.binding = joints->bind(r);
+    } catch (const std::invalid_argument& e) {
+        throw error(e.what());
     }
-    for (const std::string& j : r.joint_names())
-        if (std::find(joints->names().begin(), joints->names().end(), j) == joints->names().end())
-            throw error(table + ": no column for the joint '" + j + "' of " + what);
     // The links, on a copy of the tree (an error leaves the graph as it was).
     FrameTree<T> t = tree_;
     const std::string pre(prefix);
@@ -364,7 +359,7 @@ void FrameGraph<T>::run(const Plan& p, std::span<const double> times, Out& out) 
         } else {
             const RobotEdge& re = robots_[x.source];
             JointStates<T>& s = ws.states_for(slot, *re.robot, ts.size());
-            re.joints->eval(ts, s, re.column_of, Moving);
+            re.joints->eval(ts, s, re.binding, Moving);
             if constexpr (std::is_same_v<B, MovingFrameBatch<T>>) re.robot->forward(s, x.from_link, x.to_link, into);
         }
     };

@@ -3,6 +3,7 @@
 #include "tframe/joint_trajectory.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -86,6 +87,76 @@ JointTrajectory<T>::JointTrajectory(std::vector<double> times, std::vector<Colum
             acc_.back() = channels_.size();
             channels_.push_back(build_channel(c.acc));
         }
+    }
+    build_groups(columns);
+}
+
+namespace {
+
+/// A floating joint's columns, as `tframe fk` names a frame's: the pose, then the rate groups.
+constexpr const char* kPoseSuffix[7] = {"px", "py", "pz", "qw", "qx", "qy", "qz"};
+constexpr const char* kRateSuffix[4][3] = {
+    {"vx", "vy", "vz"}, {"wx", "wy", "wz"}, {"ax", "ay", "az"}, {"alphax", "alphay", "alphaz"}};
+constexpr const char* kRateName[4] = {"velocity", "angular velocity", "acceleration", "angular acceleration"};
+
+/// "J" for "J.px" and so on: the owner of a name that ends in ".suffix", if it does.
+std::string_view owner_of(std::string_view name, std::string_view suffix) {
+    if (name.size() <= suffix.size() + 1 || name.substr(name.size() - suffix.size()) != suffix ||
+        name[name.size() - suffix.size() - 1] != '.')
+        return {};
+    return name.substr(0, name.size() - suffix.size() - 1);
+}
+
+}  // namespace
+
+template <class T>
+void JointTrajectory<T>::build_groups(const std::vector<Column>& columns) {
+    // Every P with all of P.px … P.qz: a pose trajectory of the rows (Trajectory's own
+    // interpolation of poses: one source of the formulas).
+    for (const std::string& name : names_) {
+        const std::string_view p = owner_of(name, "px");
+        if (p.empty()) continue;
+        std::size_t pose[7];
+        bool all = true;
+        for (std::size_t k = 0; k < 7 && all; ++k) {
+            const auto it = std::find(names_.begin(), names_.end(), std::string(p) + "." + kPoseSuffix[k]);
+            all = it != names_.end();
+            if (all) pose[k] = std::size_t(it - names_.begin());
+        }
+        if (!all) continue;
+        const std::string what = "tframe::JointTrajectory: the pose '" + std::string(p) + "'";
+        for (const std::size_t c : pose)
+            if (!columns[c].vel.empty() || !columns[c].acc.empty())
+                throw std::invalid_argument(what + ": its column '" + names_[c] +
+                                            "' has rates (a floating joint's rates are the columns " +
+                                            std::string(p) + ".vx … " + std::string(p) + ".alphaz)");
+        std::vector<Frame<T>> poses;
+        poses.reserve(times_.size());
+        for (std::size_t i = 0; i < times_.size(); ++i) {
+            const auto v = [&](std::size_t k) { return columns[pose[k]].pos[i]; };
+            const Quat<double> q(v(3), v(4), v(5), v(6));
+            if (!(q.norm() > 0))
+                throw std::invalid_argument(what + ": the quaternion at time " + std::to_string(i) + " (" +
+                                            number_text(times_[i]) + ") is zero");
+            poses.push_back(Frame<double>(Vec3<double>(v(0), v(1), v(2)), q.normalized()).template cast<T>());
+        }
+        FrameGroup g{std::string(p), Trajectory<T>(times_, poses, interp_, extrapolation_), {}, {}};
+        std::copy_n(pose, 7, g.pose);
+        for (std::size_t r = 0; r < 4; ++r) {
+            std::size_t found = 0;
+            for (std::size_t k = 0; k < 3; ++k) {
+                const auto it = std::find(names_.begin(), names_.end(), std::string(p) + "." + kRateSuffix[r][k]);
+                g.rates[r][k] = it == names_.end() ? kNone : std::size_t(it - names_.begin());
+                found += it != names_.end();
+                if (it != names_.end() && (!columns[g.rates[r][k]].vel.empty() || !columns[g.rates[r][k]].acc.empty()))
+                    throw std::invalid_argument(what + ": its column '" + *it + "' has rates of its own");
+            }
+            if (found != 0 && found != 3)
+                throw std::invalid_argument(what + ": its " + std::string(kRateName[r]) + " needs the three columns " +
+                                            std::string(p) + "." + kRateSuffix[r][0] + ", ." + kRateSuffix[r][1] +
+                                            ", ." + kRateSuffix[r][2]);
+        }
+        groups_.push_back(std::move(g));
     }
 }
 
@@ -259,14 +330,74 @@ void JointTrajectory<T>::eval(std::span<const double> times, std::size_t c, std:
 }
 
 template <class T>
-void JointTrajectory<T>::eval(std::span<const double> times, JointStates<T>& s,
-                              std::span<const std::size_t> column_of, bool rates) const {
+template <class Names, class Types>
+typename JointTrajectory<T>::Binding JointTrajectory<T>::bind_to(const Names& names, const Types& type_of,
+                                                                 const std::string& what) const {
+    const std::string table = source_.empty() ? std::string("the joint table") : source_;
+    Binding b;
+    b.joint_names.assign(names.begin(), names.end());
+    std::vector<bool> used(names_.size(), false);
+    const auto find = [&](const std::string& name) -> std::size_t {
+        const auto it = std::find(names_.begin(), names_.end(), name);
+        return it == names_.end() ? kNone : std::size_t(it - names_.begin());
+    };
+    for (std::size_t j = 0; j < b.joint_names.size(); ++j) {
+        const std::string& jn = b.joint_names[j];
+        const JointKind& kind = joint_kind(type_of(j));
+        if (kind.type == JointType::floating) {
+            std::size_t g = 0;
+            while (g < groups_.size() && groups_[g].name != jn) ++g;
+            if (g == groups_.size()) {
+                std::string missing;
+                for (const char* sfx : kPoseSuffix)
+                    if (find(jn + "." + sfx) == kNone) missing += (missing.empty() ? "'" : ", '") + jn + "." + sfx + "'";
+                throw std::invalid_argument(table + ": no column " + missing + " for the floating joint '" + jn +
+                                            "' of " + what + " (its pose: " + jn + ".px, .py, .pz, .qw, .qx, .qy, .qz)");
+            }
+            for (const std::size_t c : groups_[g].pose) used[c] = true;
+            for (const auto& r : groups_[g].rates)
+                for (const std::size_t c : r)
+                    if (c != kNone) used[c] = true;
+            b.floating.push_back({g, j});
+            continue;
+        }
+        for (std::size_t k = 0; k < kind.positions; ++k) {
+            const std::string name = kind.positions == 1 ? jn : jn + "." + std::string(kind.coordinates[k]);
+            const std::size_t c = find(name);
+            if (c == kNone)
+                throw std::invalid_argument(table + ": no column " +
+                                            (kind.positions == 1 ? std::string() : "'" + name + "' ") +
+                                            "for the " + (kind.positions == 1 ? std::string() : std::string(kind.name) + " ") +
+                                            "joint '" + jn + "' of " + what);
+            used[c] = true;
+            b.coordinates.push_back({c, j, k});
+        }
+    }
+    for (std::size_t c = 0; c < names_.size(); ++c)
+        if (!used[c])
+            throw std::invalid_argument(table + ": the column '" + names_[c] + "' is not a moving joint of " + what);
+    return b;
+}
+
+template <class T>
+typename JointTrajectory<T>::Binding JointTrajectory<T>::bind(const Robot<T>& r) const {
+    const std::string what = "the robot '" + r.name() + "'" +
+                             (r.description().source.empty() ? std::string() : " (" + r.description().source + ")");
+    return bind_to(r.joint_names(), [&](std::size_t j) { return r.joint_type(j); }, what);
+}
+
+template <class T>
+void JointTrajectory<T>::eval(std::span<const double> times, JointStates<T>& s, bool rates) const {
+    eval(times, s, bind_to(s.joint_names(), [&](std::size_t j) { return s.type(j); }, "the joint states"), rates);
+}
+
+template <class T>
+void JointTrajectory<T>::eval(std::span<const double> times, JointStates<T>& s, const Binding& b, bool rates) const {
     if (s.samples() != times.size())
         throw std::invalid_argument("tframe::JointTrajectory::eval: joint states of " + std::to_string(s.samples()) +
                                     " samples for " + std::to_string(times.size()) + " times");
-    if (!column_of.empty() && column_of.size() != names_.size())
-        throw std::invalid_argument("tframe::JointTrajectory::eval: " + std::to_string(column_of.size()) +
-                                    " columns for " + std::to_string(names_.size()) + " coordinates");
+    if (s.joint_names() != b.joint_names)
+        throw std::invalid_argument("tframe::JointTrajectory::eval: joint states of another robot than the binding's");
     check_times(times);
     // A few coordinates at a time, so that the pointers stay on the stack.
     constexpr std::size_t kAtOnce = 16;
@@ -274,18 +405,74 @@ void JointTrajectory<T>::eval(std::span<const double> times, JointStates<T>& s,
     T* qd[kAtOnce];
     T* qdd[kAtOnce];
     std::size_t coords[kAtOnce];
-    for (std::size_t c0 = 0; c0 < names_.size(); c0 += kAtOnce) {
-        const std::size_t m = std::min(kAtOnce, names_.size() - c0);
-        for (std::size_t j = 0; j < m; ++j) {
-            const std::size_t c = c0 + j;
-            const std::size_t col = column_of.empty() ? s.index(names_[c]) : column_of[c];
-            coords[j] = c;
-            q[j] = s.q(col).data(), qd[j] = s.qd(col).data(), qdd[j] = s.qdd(col).data();
+    for (std::size_t c0 = 0; c0 < b.coordinates.size(); c0 += kAtOnce) {
+        const std::size_t m = std::min(kAtOnce, b.coordinates.size() - c0);
+        for (std::size_t i = 0; i < m; ++i) {
+            const auto& x = b.coordinates[c0 + i];
+            coords[i] = x.coordinate;
+            q[i] = s.array(x.joint, 3 * x.k), qd[i] = s.array(x.joint, 3 * x.k + 1), qdd[i] = s.array(x.joint, 3 * x.k + 2);
         }
         if (rates)
             run<true>(times, m, q, qd, qdd, coords);
         else
             run<false>(times, m, q, nullptr, nullptr, coords);
+    }
+    for (const auto& f : b.floating) {
+        std::array<T*, 21> a;
+        for (std::size_t k = 0; k < 21; ++k) a[k] = s.array(f.joint, k);
+        SoaView<T, 21> view(a, times.size());
+        eval_frame(times, f.group, view, rates);
+    }
+}
+
+template <class T>
+void JointTrajectory<T>::eval_frame(std::span<const double> times, std::size_t g, SoaRef<T, 21>& out,
+                                    bool rates) const {
+    const FrameGroup& fg = groups_.at(g);
+    if (out.size() != times.size())
+        throw std::invalid_argument("tframe::JointTrajectory::eval_frame: " + std::to_string(out.size()) +
+                                    " frames for " + std::to_string(times.size()) + " times");
+    if (!rates) {
+        std::array<T*, 7> a;
+        for (std::size_t k = 0; k < 7; ++k) a[k] = out.component(k);
+        SoaView<T, 7> poses(a, times.size());
+        fg.traj.eval_poses(times, poses);
+        return;
+    }
+    fg.traj.eval(times, out);
+    bool given = false;
+    for (const auto& r : fg.rates) given = given || r[0] != kNone;
+    if (!given) return;
+    // The given rate groups instead of the trajectory's, a block of times at a time: each
+    // given column's value and derivative (its run), then the frames rebuilt with them
+    // (ω, α given in the joint frame's axes: turned into the moved frame's, as stored).
+    constexpr std::size_t kBlock = 128;
+    T value[4][3][kBlock], slope[4][3][kBlock], scratch[kBlock];
+    const double t0 = times_.front(), tn = times_.back();
+    for (std::size_t b0 = 0; b0 < times.size(); b0 += kBlock) {
+        const std::size_t m = std::min(kBlock, times.size() - b0);
+        const std::span<const double> ts = times.subspan(b0, m);
+        for (std::size_t r = 0; r < 4; ++r) {
+            if (fg.rates[r][0] == kNone) continue;
+            T* q[3] = {value[r][0], value[r][1], value[r][2]};
+            T* qd[3] = {slope[r][0], slope[r][1], slope[r][2]};
+            T* qdd[3] = {scratch, scratch, scratch};
+            run<true>(ts, 3, q, qd, qdd, fg.rates[r]);
+        }
+        const auto vec = [&](const T (&x)[3][kBlock], std::size_t i) { return Vec3<T>(x[0][i], x[1][i], x[2][i]); };
+        const bool v = fg.rates[0][0] != kNone, w = fg.rates[1][0] != kNone, a = fg.rates[2][0] != kNone,
+                   al = fg.rates[3][0] != kNone;
+        for (std::size_t i = 0; i < m; ++i) {
+            const double t = ts[i];
+            if (extrapolation_ == Extrapolation::clamp && (t < t0 || t > tn)) continue;  // (at rest: the trajectory's)
+            const MovingFrame<T> f = out.get(b0 + i);
+            const Quat<T>& R = f.rot();
+            const Vec3<T> vel = v ? vec(value[0], i) : f.vel();
+            const Vec3<T> acc = a ? vec(value[2], i) : v ? vec(slope[0], i) : f.acc();
+            const Vec3<T> w_par = w ? vec(value[1], i) : f.ang_vel_parent();
+            const Vec3<T> al_par = al ? vec(value[3], i) : w ? vec(slope[1], i) : f.ang_acc_parent();
+            out.set(b0 + i, MovingFrame<T>(f.pos(), R, vel, R.conjugate() * w_par, acc, R.conjugate() * al_par));
+        }
     }
 }
 
@@ -404,9 +591,16 @@ JointTrajectory<T> JointTrajectory<T>::parse_csv(std::istream& in, const std::st
     if (in.bad()) throw std::runtime_error(name + ": read error");
     if (times.size() < 2)
         throw std::runtime_error(name + ": " + std::to_string(times.size()) + " rows of joint values (at least 2)");
-    JointTrajectory j(std::move(times), std::move(columns), interp, extrapolation);
-    j.set_source(name);
-    return j;
+    try {
+        JointTrajectory j(std::move(times), std::move(columns), interp, extrapolation);
+        j.set_source(name);
+        return j;
+    } catch (const std::invalid_argument& e) {  // (what the rows give: a pose's quaternion, its rates)
+        std::string what = e.what();
+        for (const std::string prefix : {"tframe::JointTrajectory: ", "tframe::Trajectory: "})
+            if (what.rfind(prefix, 0) == 0) what.erase(0, prefix.size());
+        throw std::runtime_error(name + ": " + what);
+    }
 }
 
 template class JointTrajectory<float>;
