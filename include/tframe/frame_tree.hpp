@@ -27,6 +27,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <functional>
 #include <string_view>
 #include <unordered_map>
 #include <utility>
@@ -110,7 +111,7 @@ public:
     void set_source(std::string source) { source_ = std::move(source); }
 
     std::optional<FrameId> find(std::string_view name) const {
-        const auto it = ids_.find(std::string(name));
+        const auto it = ids_.find(name);  // (by the view: a lookup allocates nothing)
         if (it == ids_.end()) return std::nullopt;
         return it->second;
     }
@@ -262,7 +263,11 @@ private:
 
     std::string source_;
     std::vector<std::string> names_;
-    std::unordered_map<std::string, FrameId> ids_;
+    struct NameHash {
+        using is_transparent = void;
+        std::size_t operator()(std::string_view s) const noexcept { return std::hash<std::string_view>{}(s); }
+    };
+    std::unordered_map<std::string, FrameId, NameHash, std::equal_to<>> ids_;
     std::vector<FrameId> parent_;
     std::vector<Frame<T>> edges_;
     std::vector<FrameId> set_;

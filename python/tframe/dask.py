@@ -5,6 +5,7 @@
     y = tframe.dask.apply(x, f)           # lazy; y.compute() equals f.apply(x.compute()) bit for bit
     z = tframe.dask.deskew(x, t, traj, t_ref=t0)            # = tframe.deskew(...) bit for bit
     c = tframe.dask.forward(robot, q, frame="tool0")        # (M, 21) = robot.forward(...).to_array()
+    m = tframe.dask.lookup(graph, t, "lidar", "world")      # (N, 21) = graph.lookup(...).to_array()
     x = tframe.dask.read_ply("big.ply", ("x", "y", "z"))   # a binary PLY, one range of records per task
     tframe.dask.to_ply("out.ply", tframe.dask.apply(x, f))  # each task writes its records in place
 
@@ -14,6 +15,7 @@ TBB threads at the worker's thread budget (the nanny caps OpenMP and MKL, not TB
 """
 import errno
 import os
+import pickle
 import re
 import secrets
 import stat
@@ -22,7 +24,7 @@ import numpy as np
 
 from . import _tframe
 
-__all__ = ["apply", "apply_inverse", "deskew", "forward", "read_ply", "to_ply"]
+__all__ = ["apply", "apply_inverse", "deskew", "forward", "lookup", "read_ply", "to_ply"]
 
 _SINGLE = (_tframe.Frame, _tframe.MovingFrame, _tframe.Frame32, _tframe.MovingFrame32)
 _capped = None
@@ -169,6 +171,88 @@ def forward(robot, q, qd=None, qdd=None, frame=None, base=None):
     return da.blockwise(_forward_block, "ik", *args, robot=robot, frame=frame, base=base,
                         new_axes={"k": 21}, concatenate=True, dtype=q.dtype,
                         meta=np.empty((0, 21), dtype=q.dtype))
+
+
+_graphs_received = 0   # on a worker: the graphs it has rebuilt (tests)
+
+
+def _rebuild_graph(state):
+    global _graphs_received
+    _graphs_received += 1
+    return _Shipped(pickle.loads(state), state)
+
+
+class _Shipped:
+    """A graph as one value of a task graph: pickles as its pickled texts, rebuilt once
+    where it is received (a worker keeps the value for every task that needs it)."""
+
+    def __init__(self, graph, state):
+        self.graph, self.state = graph, state
+
+    def __reduce__(self):
+        return _rebuild_graph, (self.state,)
+
+
+def _lookup_block(shipped, times, frame, base, poses, start):
+    _cap_threads_to_worker()
+    graph = shipped.graph
+    try:
+        b = graph.lookup_poses(frame, base, times) if poses else graph.lookup(frame, base, times)
+    except ValueError as e:
+        # The C++ message names the time by its index in this chunk: name it in the array.
+        message = _INDEX.sub(lambda m: f"(index {int(m.group(1)) + start})", str(e), count=1)
+        if message == str(e):
+            raise
+        raise type(e)(message) from None
+    return b.to_array()
+
+
+def lookup(graph, times, frame=None, base=None, poses=False):
+    """FrameGraph.lookup chunk by chunk: times (N,) float64 seconds, a dask array (any
+    chunks along its one axis) or a numpy array (one chunk). A lazy (N, 21) array of the
+    stored components of χ_{frame,(base)}(t_i) (MovingFrameBatch.to_array() columns),
+    or with poses=True (N, 7) (FrameBatch.to_array(): pos, quat_wxyz), in the graph's
+    dtype, equal bit for bit to graph.lookup(frame, base, times).to_array() on the whole
+    (each time's result depends on that time alone). frame and base default to the
+    graph file's "from" and "to". The graph (a FrameGraph or FrameGraph32, or the path
+    of a graph file, loaded here) is one value of the task graph that every chunk's task
+    depends on: a distributed worker receives and rebuilds it once (it pickles as the
+    texts it was loaded from), however many chunks it computes."""
+    import dask.array as da
+    from dask.base import tokenize
+    from dask.highlevelgraph import HighLevelGraph
+    where = "tframe.dask.lookup"
+    if isinstance(graph, (str, bytes, os.PathLike)):
+        graph = _tframe.FrameGraph.load(os.fsdecode(graph))
+    if not isinstance(graph, (_tframe.FrameGraph, _tframe.FrameGraph32)):
+        raise TypeError(f"{where}: expected a tframe.FrameGraph or FrameGraph32 (or a graph file's path), "
+                        f"got {type(graph).__name__}")
+    frame = graph.default_from if frame is None else frame
+    base = graph.default_to if base is None else base
+    if not isinstance(frame, str) or not isinstance(base, str):
+        raise TypeError(f"{where}: frame and base must be frame names (the graph file gives no \"from\"/\"to\")")
+    if not isinstance(times, da.Array):
+        times = np.asarray(times)
+        if times.ndim == 1:
+            times = da.from_array(times, chunks=(max(1, times.shape[0]),))
+    if times.ndim != 1:
+        raise ValueError(f"{where}: times must have shape (N,), got shape {times.shape}")
+    if times.dtype != np.float64:
+        raise TypeError(f"{where}: times must be float64 (seconds), got {times.dtype}")
+    if any(np.isnan(c) for c in times.chunks[0]):
+        raise ValueError(f"{where}: times has unknown chunk sizes (call times.compute_chunk_sizes() first)")
+    graph.lookup_poses(frame, base, np.zeros(0))  # an unknown frame, two trees: FrameGraphError now
+    k = 7 if poses else 21
+    state = pickle.dumps(graph)  # (what a worker receives: once, as the graph's own key)
+    graph_key = "tframe-graph-" + tokenize(state)
+    name = "tframe-lookup-" + tokenize(graph_key, times.name, frame, base, bool(poses))
+    dsk = {graph_key: _Shipped(graph, state)}
+    start = 0
+    for i, n in enumerate(times.chunks[0]):
+        dsk[(name, i, 0)] = (_lookup_block, graph_key, (times.name, i), frame, base, bool(poses), start)
+        start += n
+    layer = HighLevelGraph.from_collections(name, dsk, dependencies=(times,))
+    return da.Array(layer, name, (times.chunks[0], (k,)), dtype=graph.dtype, meta=np.empty((0, k), dtype=graph.dtype))
 
 
 # ---- PLY files far larger than memory: a range of records per task ----

@@ -62,11 +62,15 @@ struct Workspace {
         if (v[k]->size() != n) *v[k] = B(n);
         return *v[k];
     }
+    std::unique_ptr<JointStates<T>> whole;  // a lookup that is one robot piece: at all its times
+    /// The joint states of slot k (kWhole: whole's), for n samples of robot r.
+    static constexpr std::size_t kWhole = ~std::size_t(0);
     JointStates<T>& states_for(std::size_t k, const Robot<T>& r, std::size_t n) {
-        while (states.size() <= k) states.emplace_back();
-        if (!states[k] || states[k]->samples() != n || !states[k]->belongs_to(r))
-            states[k] = std::make_unique<JointStates<T>>(r, n);
-        return *states[k];
+        if (k != kWhole)
+            while (states.size() <= k) states.emplace_back();
+        std::unique_ptr<JointStates<T>>& x = k == kWhole ? whole : states[k];
+        if (!x || x->samples() != n || !x->belongs_to(r)) x = std::make_unique<JointStates<T>>(r, n);
+        return *x;
     }
 };
 
@@ -364,7 +368,7 @@ void FrameGraph<T>::run(const Plan& p, std::span<const double> times, Out& out) 
         }
     };
     if (p.pieces.size() == 1 && !p.pieces[0].inverted && (Moving || p.pieces[0].kind != Piece::robot_run)) {
-        evaluate(p.pieces[0], 0, times, out);  // one piece: straight into the result
+        evaluate(p.pieces[0], Workspace<T>::kWhole, times, out);  // one piece: straight into the result
         return;
     }
     // Chunks of kChunk times: every piece of a chunk evaluated into the workspace (which

@@ -214,12 +214,13 @@ std::size_t JointTrajectory<T>::index(std::string_view name) const {
 
 template <class T>
 void JointTrajectory<T>::check_times(std::span<const double> times) const {
-    const std::string where = source_.empty() ? std::string("tframe::JointTrajectory::eval") : source_;
+    // (the message's text only when there is one: a lookup checks every chunk, allocating nothing)
+    const auto where = [&] { return source_.empty() ? std::string("tframe::JointTrajectory::eval") : source_; };
     for (std::size_t i = 0; i < times.size(); ++i) {
         const double t = times[i];
-        if (std::isnan(t)) throw std::out_of_range(where + ": time " + std::to_string(i) + " is NaN");
+        if (std::isnan(t)) throw std::out_of_range(where() + ": time " + std::to_string(i) + " is NaN");
         if (extrapolation_ == Extrapolation::none && !(t >= times_.front() && t <= times_.back()))
-            throw std::out_of_range(where + ": time " + number_text(t) + " (index " + std::to_string(i) +
+            throw std::out_of_range(where() + ": time " + number_text(t) + " (index " + std::to_string(i) +
                                     ") is outside the joint table's time range [" + number_text(times_.front()) +
                                     ", " + number_text(times_.back()) + "]");
     }

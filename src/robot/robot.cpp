@@ -663,26 +663,36 @@ template <class T>
 std::shared_ptr<const typename Robot<T>::Plan> Robot<T>::last_plan(std::span<const FrameId> frames,
                                                                   FrameId base) const {
     // A control loop asks for the same frames every tick: the plan costs about as much as
-    // a call for one sample, so each thread keeps its last one. The model is told by its
-    // joint index's control block, which the weak_ptr keeps alive: a robot made later
-    // cannot take its address (copies of a robot share it, and have the same links).
-    // Held by shared_ptr: a call nested on this thread while run() waits for TBB may
-    // replace it.
+    // a call for one sample, so each thread keeps its last few (a frame graph's lookup
+    // through two robots asks each in turn for every chunk of times). The model is told
+    // by its joint index's control block, which the weak_ptr keeps alive: a robot made
+    // later cannot take its address (copies of a robot share it, and have the same
+    // links). Held by shared_ptr: a call nested on this thread while run() waits for TBB
+    // may replace one.
     struct Last {
         std::weak_ptr<const detail::JointIndex> model;
         FrameId base = 0;
         std::vector<FrameId> frames;
         std::shared_ptr<const Plan> plan;
     };
-    thread_local Last last;
-    if (last.model.expired()) last = Last{};  // its robot is gone: so is its plan
-    const bool same_model = !last.model.owner_before(index_) && !index_.owner_before(last.model);
-    if (!same_model || last.base != base || !std::equal(frames.begin(), frames.end(), last.frames.begin(), last.frames.end())) {
-        auto p = std::make_shared<const Plan>(plan(frames, base));
-        std::vector<FrameId> f(frames.begin(), frames.end());
-        // Nothing below throws: the entry never pairs one request with another's plan.
-        last.model = index_, last.base = base, last.frames.swap(f), last.plan = std::move(p);
+    constexpr std::size_t kKept = 8;
+    thread_local std::array<Last, kKept> kept;
+    thread_local std::size_t next = 0;  // the entry replaced next (the oldest)
+    for (Last& last : kept) {
+        if (last.model.expired()) {  // its robot is gone: so is its plan
+            if (last.plan) last = Last{};
+            continue;
+        }
+        const bool same_model = !last.model.owner_before(index_) && !index_.owner_before(last.model);
+        if (same_model && last.base == base && std::equal(frames.begin(), frames.end(), last.frames.begin(), last.frames.end()))
+            return last.plan;
     }
+    auto p = std::make_shared<const Plan>(plan(frames, base));
+    std::vector<FrameId> f(frames.begin(), frames.end());
+    // Nothing below throws: an entry never pairs one request with another's plan.
+    Last& last = kept[next];
+    next = (next + 1) % kKept;
+    last.model = index_, last.base = base, last.frames.swap(f), last.plan = std::move(p);
     return last.plan;
 }
 
