@@ -805,11 +805,13 @@ TYPED_TEST(RobotTyped, ARepeatedCallIntoExistingStorageAllocatesNothing) {
     const std::size_t before_chain = t_allocations;
     for (int k = 0; k < 10; ++k) chain.forward(cs, "l40", tip);
     EXPECT_EQ(t_allocations - before_chain, 0u) << "a chain of 40 links";
-    // The counter counts: a result that is not given its storage is allocated.
+    // The counter counts: a request not planned yet allocates its plan (the batches'
+    // arrays come from aligned_alloc, which this counter does not see).
     JointStates<T> s(r, 10);
     const std::size_t before = t_allocations;
-    (void)r.forward(s, "finger_r");
-    EXPECT_GT(t_allocations, before);
+    (void)r.forward(s, "finger_l");
+    const std::size_t after = t_allocations;
+    EXPECT_GT(after, before);
 }
 
 TYPED_TEST(RobotTyped, IntoExistingStorageKeepsIt) {
