@@ -62,11 +62,15 @@ struct Workspace {
         if (v[k]->size() != n) *v[k] = B(n);
         return *v[k];
     }
+    std::unique_ptr<JointStates<T>> whole;  // a lookup that is one robot piece: at all its times
+    /// The joint states of slot k (kWhole: whole's), for n samples of robot r.
+    static constexpr std::size_t kWhole = ~std::size_t(0);
     JointStates<T>& states_for(std::size_t k, const Robot<T>& r, std::size_t n) {
-        while (states.size() <= k) states.emplace_back();
-        if (!states[k] || states[k]->samples() != n || !states[k]->belongs_to(r))
-            states[k] = std::make_unique<JointStates<T>>(r, n);
-        return *states[k];
+        if (k != kWhole)
+            while (states.size() <= k) states.emplace_back();
+        std::unique_ptr<JointStates<T>>& x = k == kWhole ? whole : states[k];
+        if (!x || x->samples() != n || !x->belongs_to(r)) x = std::make_unique<JointStates<T>>(r, n);
+        return *x;
     }
 };
 
@@ -150,19 +154,14 @@ std::size_t FrameGraph<T>::add_robot(std::shared_ptr<const Robot<T>> robot, std:
     const std::string what = "the robot '" + r.name() + "'" +
                              (r.description().source.empty() ? std::string() : " (" + r.description().source + ")");
     if (!joints) throw error(what + " has no joint trajectory");
-    const std::string table = joints->source().empty() ? std::string("its joint table") : joints->source();
-    // The table's columns against the robot's joints.
+    // The table's columns against the robot's joints (by name; several columns for a
+    // planar or floating joint).
     RobotEdge re;
-    for (const std::string& c : joints->names()) {
-        const auto& names = r.joint_names();
-        const auto it = std::find(names.begin(), names.end(), c);
-        if (it == names.end())
-            throw error(table + ": the column '" + c + "' is not a moving joint of " + what);
-        re.column_of.push_back(std::size_t(it - names.begin()));
+    try {
+        re.binding = joints->bind(r);
+    } catch (const std::invalid_argument& e) {
+        throw error(e.what());
     }
-    for (const std::string& j : r.joint_names())
-        if (std::find(joints->names().begin(), joints->names().end(), j) == joints->names().end())
-            throw error(table + ": no column for the joint '" + j + "' of " + what);
     // The links, on a copy of the tree (an error leaves the graph as it was).
     FrameTree<T> t = tree_;
     const std::string pre(prefix);
@@ -363,12 +362,12 @@ void FrameGraph<T>::run(const Plan& p, std::span<const double> times, Out& out) 
         } else {
             const RobotEdge& re = robots_[x.source];
             JointStates<T>& s = ws.states_for(slot, *re.robot, ts.size());
-            re.joints->eval(ts, s, re.column_of, Moving);
+            re.joints->eval(ts, s, re.binding, Moving);
             if constexpr (std::is_same_v<B, MovingFrameBatch<T>>) re.robot->forward(s, x.from_link, x.to_link, into);
         }
     };
     if (p.pieces.size() == 1 && !p.pieces[0].inverted && (Moving || p.pieces[0].kind != Piece::robot_run)) {
-        evaluate(p.pieces[0], 0, times, out);  // one piece: straight into the result
+        evaluate(p.pieces[0], Workspace<T>::kWhole, times, out);  // one piece: straight into the result
         return;
     }
     // Chunks of kChunk times: every piece of a chunk evaluated into the workspace (which
