@@ -87,7 +87,7 @@ TEST(Errors, EachPartOfTheLibraryThrowsItsClass) {
     Frame<double> f;
     EXPECT_NE(error_of<ArchiveError>([&] { load_json(json, f); }), "no exception");
     FrameTree<double> tree;
-    EXPECT_EQ(error_of<FrameTreeError>([&] { (void)tree.resolve("a", "b"); }), "no frame 'b' in the frame tree");
+    EXPECT_EQ(error_of<FrameTreeError>([&] { (void)tree.resolve("a", "b"); }), "no frame 'a' in the frame tree");
     const Named<Frame<double>> a(Frame<double>(), "a", "b");
     EXPECT_EQ(error_of<FrameMismatch>([&] { (void)(a >> a); }), "cannot compose χ_{a,(b)} >> χ_{a,(b)}: 'b' is not 'a'");
     EXPECT_EQ(error_of<RobotError>([&] { (void)parse_urdf_description("<robot", "r.urdf"); }).rfind("r.urdf: ", 0), 0u);

@@ -161,6 +161,12 @@ TYPED_TEST(GraphAllocationTest, AFirstLookupsAllocationsDoNotGrowWithTheTimes) {
     // step is made per time or per chunk: the plan once, the workspace's batches once.
     std::size_t counts[2] = {0, 0};
     const std::size_t sizes[2] = {600, 60000};
+    {  // the process's one-time state first (the kernel backend chosen, static tables)
+        const auto g = FrameGraph<T>::load(TFRAME_DATA_DIR "/manipulator.json");
+        const std::vector<double> ts = times_of(600);
+        MovingFrameBatch<T> out(ts.size());
+        std::thread([&] { g.lookup("lidar", "world", ts, out); }).join();
+    }
     for (std::size_t k = 0; k < 2; ++k) {
         const auto g = FrameGraph<T>::load(TFRAME_DATA_DIR "/manipulator.json");
         const std::vector<double> ts = times_of(sizes[k]);

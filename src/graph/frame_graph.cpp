@@ -278,7 +278,8 @@ std::shared_ptr<const typename FrameGraph<T>::Plan> FrameGraph<T>::plan(FrameId 
 
 template <class T>
 std::string FrameGraph<T>::describe(std::string_view frame, std::string_view base) const {
-    const auto p = plan(id(frame), id(base));
+    const FrameId f = id(frame);  // `frame` first: an error names the first unknown frame on every compiler
+    const auto p = plan(f, id(base));
     std::string out;
     for (const auto& x : p->pieces) {
         if (!out.empty()) out += x.inverted ? " << " : " >> ";
@@ -299,7 +300,8 @@ std::string FrameGraph<T>::describe(std::string_view frame, std::string_view bas
 
 template <class T>
 std::pair<double, double> FrameGraph<T>::time_range(std::string_view frame, std::string_view base) const {
-    const auto p = plan(id(frame), id(base));
+    const FrameId f = id(frame);  // `frame` first: an error names the first unknown frame on every compiler
+    const auto p = plan(f, id(base));
     std::pair<double, double> r{-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
     for (const auto& x : p->pieces) {
         if (x.kind == Plan::Piece::trajectory_edge) {
@@ -428,7 +430,8 @@ void FrameGraph<T>::lookup(FrameId frame, FrameId base, std::span<const double> 
 template <class T>
 void FrameGraph<T>::lookup(std::string_view frame, std::string_view base, std::span<const double> times,
                            MovingFrameBatch<T>& out) const {
-    lookup(id(frame), id(base), times, out);
+    const FrameId f = id(frame);
+    lookup(f, id(base), times, out);
 }
 template <class T>
 MovingFrameBatch<T> FrameGraph<T>::lookup(std::string_view frame, std::string_view base,
@@ -445,7 +448,8 @@ void FrameGraph<T>::lookup_poses(FrameId frame, FrameId base, std::span<const do
 template <class T>
 void FrameGraph<T>::lookup_poses(std::string_view frame, std::string_view base, std::span<const double> times,
                                  FrameBatch<T>& out) const {
-    lookup_poses(id(frame), id(base), times, out);
+    const FrameId f = id(frame);
+    lookup_poses(f, id(base), times, out);
 }
 template <class T>
 FrameBatch<T> FrameGraph<T>::lookup_poses(std::string_view frame, std::string_view base,
