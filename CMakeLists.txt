@@ -86,6 +86,13 @@ find_package(TBB 2021 CONFIG REQUIRED)
 find_package(cereal 1.3 CONFIG REQUIRED)
 # URDF files (robot.hpp): Debian's liburdfdom-dev.
 find_package(urdfdom CONFIG REQUIRED)
+# PCD's binary_compressed (LZF): Debian's liblzf-dev (a library and a header, no CMake
+# package).
+find_path(TFRAME_LZF_INCLUDE_DIR liblzf/lzf.h)
+find_library(TFRAME_LZF_LIBRARY lzf)
+if(NOT TFRAME_LZF_INCLUDE_DIR OR NOT TFRAME_LZF_LIBRARY)
+  message(FATAL_ERROR "tframe needs liblzf (Debian: liblzf-dev) for PCD's binary_compressed")
+endif()
 # Debian's xsimd export names an `xtl` target it never defines.
 if(NOT TARGET xtl)
   add_library(xtl INTERFACE IMPORTED)

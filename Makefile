@@ -14,7 +14,7 @@ CMAKE_ARGS ?=
 PACKAGES := cmake g++ make libeigen3-dev libxsimd-dev libtbb-dev libgtest-dev libgmock-dev \
             libbenchmark-dev libcereal-dev rapidjson-dev qemu-user clang-14 libfuzzer-14-dev \
             pybind11-dev python3-dev python3-numpy python3-pytest python3-dask python3-distributed \
-            liburdfdom-dev liborocos-kdl-dev python3-scipy python3-matplotlib
+            liburdfdom-dev liborocos-kdl-dev python3-scipy python3-matplotlib liblzf-dev
 # What `make bench` adds: the peers measured beside tframe and Google Benchmark's tools.
 BENCH_PACKAGES := libpcl-dev libopen3d-dev python3-matplotlib libbenchmark-tools libtf2-dev
 # A run of the whole suite, about 5 minutes here: each row at least 0.05 s (the paired

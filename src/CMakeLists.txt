@@ -9,6 +9,8 @@ add_library(tframe
   graph/joint_trajectory.cpp
   robot/robot.cpp
   robot/urdf.cpp
+  io/cloud.cpp
+  io/pcd.cpp
   io/ply.cpp
   io/output_file.cpp
   trajectory/trajectory.cpp)
@@ -53,7 +55,9 @@ target_compile_features(tframe PUBLIC cxx_std_20)
 target_compile_definitions(tframe PUBLIC ${TFRAME_EIGEN_DEFINITIONS})
 target_link_libraries(tframe
   PUBLIC Eigen3::Eigen cereal::cereal
-  PRIVATE TBB::tbb $<BUILD_INTERFACE:xsimd> urdfdom::urdfdom_model)
+  PRIVATE TBB::tbb $<BUILD_INTERFACE:xsimd> urdfdom::urdfdom_model ${TFRAME_LZF_LIBRARY})
+# PCD's binary_compressed: Debian's liblzf (liblzf-dev).
+target_include_directories(tframe SYSTEM PRIVATE ${TFRAME_LZF_INCLUDE_DIR})
 set_target_properties(tframe PROPERTIES POSITION_INDEPENDENT_CODE ON)
 tframe_warnings(tframe)
 

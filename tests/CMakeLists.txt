@@ -128,6 +128,19 @@ target_link_libraries(tframe_ply_tests PRIVATE tframe::tframe GTest::gtest_main)
 tframe_warnings(tframe_ply_tests)
 gtest_discover_tests(tframe_ply_tests DISCOVERY_TIMEOUT 60)
 
+# The PCD reader and writer, and the cloud model PLY shares; PCL reads what tframe
+# writes when pcl-tools is installed (make test-deps does not install it: the test skips).
+find_program(TFRAME_PCL_CONVERT pcl_convert_pcd_ascii_binary)
+add_executable(tframe_pcd_tests pcd_test.cpp)
+target_link_libraries(tframe_pcd_tests PRIVATE tframe::tframe GTest::gtest_main)
+target_include_directories(tframe_pcd_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(tframe_pcd_tests tframe_cli)
+target_compile_definitions(tframe_pcd_tests PRIVATE TFRAME_PCD_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/pcd"
+  TFRAME_CLI="$<TARGET_FILE:tframe_cli>" TFRAME_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples/data"
+  $<$<BOOL:${TFRAME_PCL_CONVERT}>:TFRAME_PCL_CONVERT="${TFRAME_PCL_CONVERT}">)
+tframe_warnings(tframe_pcd_tests)
+gtest_discover_tests(tframe_pcd_tests DISCOVERY_TIMEOUT 60)
+
 # Serialization (cereal: portable binary in both endiannesses, and JSON).
 find_package(cereal 1.3 CONFIG REQUIRED)
 add_executable(tframe_serialize_tests serialize_test.cpp)
@@ -145,7 +158,7 @@ target_compile_definitions(tframe_frame_tree_tests PRIVATE TFRAME_DATA_DIR="${PR
 tframe_warnings(tframe_frame_tree_tests)
 gtest_discover_tests(tframe_frame_tree_tests DISCOVERY_TIMEOUT 60)
 
-# Fuzzing (ply_structured: the PLY reader on files from tests/fuzz/ply_generator.hpp,
+# Fuzzing (pcd: the PCD reader on arbitrary bytes, from PCL's files; ply_structured: the PLY reader on files from tests/fuzz/ply_generator.hpp,
 # which reads the fuzzer's bytes as choices; urdf: URDF text from its own generator, on a
 # thread of 512 KiB). Each target replays its corpus (seeds and every crash input ever found,
 # kept in tests/fuzz/corpus/) as a regression test, then fuzzes for a bounded time
@@ -153,7 +166,7 @@ gtest_discover_tests(tframe_frame_tree_tests DISCOVERY_TIMEOUT 60)
 # a failure.
 if(TFRAME_FUZZ)
   find_package(cereal 1.3 CONFIG REQUIRED)
-  foreach(target ply ply_structured archive_binary archive_json chain urdf)
+  foreach(target ply ply_structured pcd archive_binary archive_json chain urdf)
     string(REGEX REPLACE "_(binary|json)$" "" source ${target})
     add_executable(${target}_fuzz fuzz/${source}_fuzz.cpp)
     if(target STREQUAL archive_json)

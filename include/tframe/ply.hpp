@@ -34,69 +34,38 @@
 #include <variant>
 #include <vector>
 
+#include "tframe/cloud.hpp"
+
 namespace tframe {
 class OutputFile;
+}
+namespace tframe::cloud::detail {
+class Source;
 }
 
 namespace tframe::ply {
 
-/// A malformed or unreadable file; the message says which file, where, and what.
-class Error : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
+/// A malformed or unreadable file; the message says which file, where, and what. It is
+/// the cloud model's error (tframe/cloud.hpp), which PCD's derives from too.
+using Error = cloud::Error;
 
 enum class Format { ascii, binary_little_endian, binary_big_endian };
-enum class Type { int8, uint8, int16, uint16, int32, uint32, float32, float64 };
-
-/// "char", "uchar", ... as PLY names them (the int8/float32 spellings are read too).
-const char* type_name(Type t);
-std::size_t type_size(Type t);
-bool is_integer(Type t);
 const char* format_name(Format f);
 
-/// The C++ type that holds a PLY type's values: value_t<Type::float32> is float.
-template <Type> struct ValueOf;
-template <> struct ValueOf<Type::int8> { using type = std::int8_t; };
-template <> struct ValueOf<Type::uint8> { using type = std::uint8_t; };
-template <> struct ValueOf<Type::int16> { using type = std::int16_t; };
-template <> struct ValueOf<Type::uint16> { using type = std::uint16_t; };
-template <> struct ValueOf<Type::int32> { using type = std::int32_t; };
-template <> struct ValueOf<Type::uint32> { using type = std::uint32_t; };
-template <> struct ValueOf<Type::float32> { using type = float; };
-template <> struct ValueOf<Type::float64> { using type = double; };
-template <Type t>
-using value_t = typename ValueOf<t>::type;
-/// The PLY type of a C++ value type: type_of<float>() is Type::float32.
-template <class V>
-constexpr Type type_of() {
-    if constexpr (std::is_same_v<V, std::int8_t>) return Type::int8;
-    else if constexpr (std::is_same_v<V, std::uint8_t>) return Type::uint8;
-    else if constexpr (std::is_same_v<V, std::int16_t>) return Type::int16;
-    else if constexpr (std::is_same_v<V, std::uint16_t>) return Type::uint16;
-    else if constexpr (std::is_same_v<V, std::int32_t>) return Type::int32;
-    else if constexpr (std::is_same_v<V, std::uint32_t>) return Type::uint32;
-    else if constexpr (std::is_same_v<V, float>) return Type::float32;
-    else {
-        static_assert(std::is_same_v<V, double>, "not a PLY value type");
-        return Type::float64;
-    }
-}
-
-struct Property {
-    std::string name;
-    Type type = Type::float32;  ///< the value type (of the items, for a list)
-    bool is_list = false;
-    Type count_type = Type::uint8;  ///< the list length's type
-};
-
-struct Element {
-    std::string name;
-    std::uint64_t count = 0;
-    std::vector<Property> properties;
-    /// The index of a property by name.
-    std::optional<std::size_t> find(std::string_view property) const;
-};
+// The typed model is the format-neutral one (tframe/cloud.hpp); PLY spells its types
+// "char", "uchar", ... (the int8/float32 spellings are read too).
+using cloud::Chunk;
+using cloud::Column;
+using cloud::Element;
+using cloud::is_integer;
+using cloud::Property;
+using cloud::Type;
+using cloud::type_name;
+using cloud::type_of;
+using cloud::type_size;
+using cloud::value_t;
+using cloud::ValueOf;
+using cloud::Values;
 
 struct Header {
     Format format = Format::binary_little_endian;
@@ -104,51 +73,6 @@ struct Header {
     std::vector<Element> elements;
     /// The index of an element by name.
     std::optional<std::size_t> find(std::string_view element) const;
-};
-
-/// The values of one property over the records of a chunk, in the property's own type.
-using Values = std::variant<std::vector<std::int8_t>, std::vector<std::uint8_t>, std::vector<std::int16_t>,
-                            std::vector<std::uint16_t>, std::vector<std::int32_t>, std::vector<std::uint32_t>,
-                            std::vector<float>, std::vector<double>>;
-
-/// One property's column: a value per record, or for a list property every record's
-/// items one after the other, record i's being items [offsets[i], offsets[i + 1]).
-struct Column {
-    Values values;
-    std::vector<std::uint64_t> offsets;  ///< lists only: size() + 1 entries, from 0
-
-    /// An empty column of values of type t (a list's items if list).
-    static Column of(Type t, bool list = false);
-    Type type() const { return Type(values.index()); }
-    bool is_list() const { return !offsets.empty(); }
-    /// Values (or items) held.
-    std::size_t value_count() const;
-    /// The values as V, which must be the column's type (else Error).
-    template <class V>
-    std::span<V> as() {
-        auto* v = std::get_if<std::vector<V>>(&values);
-        if (v == nullptr) wrong_type(type_of<std::remove_const_t<V>>());
-        return *v;
-    }
-    template <class V>
-    std::span<const V> as() const {
-        const auto* v = std::get_if<std::vector<V>>(&values);
-        if (v == nullptr) wrong_type(type_of<std::remove_const_t<V>>());
-        return *v;
-    }
-    /// Value (or item) i converted to double (exact for every PLY type).
-    double get(std::size_t i) const;
-    /// Record i's items converted to double (lists).
-    std::vector<double> items(std::size_t record) const;
-
-private:
-    [[noreturn]] void wrong_type(Type asked) const;
-};
-
-/// Records of one element, column by column (one Column per property, in header order).
-struct Chunk {
-    std::size_t size = 0;
-    std::vector<Column> columns;
 };
 
 /// Reads a PLY file element by element, in order. Memory: one chunk as the caller asks
@@ -198,7 +122,6 @@ public:
     void keep_list_items(bool keep) { keep_lists_ = keep; }
 
 private:
-    class Source;
     void parse_header();
     void check_sizes();
     void next_element();
@@ -213,7 +136,7 @@ private:
     [[noreturn]] void record_ends_early(std::size_t record, std::size_t value_index);
 
     std::string path_;
-    std::unique_ptr<Source> in_;
+    std::unique_ptr<cloud::detail::Source> in_;
     std::uint64_t file_size_ = 0;
     Header header_;
     std::size_t element_ = 0;

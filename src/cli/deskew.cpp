@@ -35,7 +35,7 @@
 #include "vertex_checks.hpp"
 #include "tframe/detail/messages.hpp"
 #include "tframe/frame_tree.hpp"
-#include "tframe/ply.hpp"
+#include "tframe/cloud.hpp"
 #include "tframe/trajectory.hpp"
 
 namespace tframe::cli {
@@ -74,46 +74,31 @@ struct Setup {
 struct Columns {
     std::size_t element = 0, x = 0, y = 0, z = 0, time = 0;
     std::optional<std::array<std::size_t, 3>> normal;
+    std::array<std::string, 3> normal_names;
     std::string time_name;
 };
 
-Columns find_columns(const ply::Header& h, const Setup& s) {
-    const auto v = h.find("vertex");
-    if (!v) throw std::runtime_error(s.in + ": no 'vertex' element");
-    const ply::Element& e = h.elements[*v];
-    const auto scalar = [&](const std::string& name) -> std::optional<std::size_t> {
-        const auto i = e.find(name);
-        if (i && e.properties[*i].is_list)
-            throw std::runtime_error(s.in + ": the vertex property '" + name + "' is a list; it must be a single value");
-        return i;
-    };
+Columns find_columns(const cloud::Header& h, const Setup& s) {
+    std::string why;
+    const std::vector<std::string> names =
+        s.time_field ? std::vector<std::string>{*s.time_field} : std::vector<std::string>{"t", "time", "timestamp"};
+    const auto v = cloud::find_vertex_columns(h, why, names);
+    if (!v) throw std::runtime_error(s.in + ": " + why);
     Columns c;
-    c.element = *v;
-    const auto x = scalar("x"), y = scalar("y"), z = scalar("z");
-    if (!x || !y || !z) throw std::runtime_error(s.in + ": the vertex element needs x, y and z");
-    c.x = *x, c.y = *y, c.z = *z;
-    const auto nx = scalar("nx"), ny = scalar("ny"), nz = scalar("nz");
-    if (nx && ny && nz) c.normal = std::array<std::size_t, 3>{*nx, *ny, *nz};
-    std::optional<std::size_t> t;
-    if (s.time_field) {
-        c.time_name = *s.time_field;
-        t = scalar(c.time_name);
-    } else {
-        for (const char* name : {"t", "time", "timestamp"})
-            if ((t = scalar(name))) {
-                c.time_name = name;
-                break;
-            }
-    }
-    if (!t) {
+    c.element = v->element;
+    c.x = v->x, c.y = v->y, c.z = v->z;
+    c.normal = v->normal;
+    c.normal_names = v->normal_names;
+    if (!v->time) {
         std::string props;
-        for (const auto& p : e.properties) props += (props.empty() ? "" : ", ") + p.name;
+        for (const auto& p : h.elements[v->element].properties) props += (props.empty() ? "" : ", ") + p.name;
         throw std::runtime_error(s.in + ": no time field " +
                                  (s.time_field ? "'" + *s.time_field + "'" : std::string("(none of t, time, timestamp)")) +
                                  " in the vertex element; its properties: " + props +
                                  " (choose one with --time-field NAME)");
     }
-    c.time = *t;
+    c.time = *v->time;
+    c.time_name = v->time_name;
     // The time field is written back unchanged: it cannot also be a coordinate that turns.
     const bool coordinate = c.time == c.x || c.time == c.y || c.time == c.z;
     const bool normal = c.normal && std::find(c.normal->begin(), c.normal->end(), c.time) != c.normal->end();
@@ -127,7 +112,7 @@ Columns find_columns(const ply::Header& h, const Setup& s) {
 
 /// The point times of a chunk, each checked: a number, inside the trajectory.
 template <class T>
-void chunk_times(const ply::Column& col, std::size_t n, const Setup& s, std::uint64_t first, const Trajectory<T>* traj,
+void chunk_times(const cloud::Column& col, std::size_t n, const Setup& s, std::uint64_t first, const Trajectory<T>* traj,
                  std::vector<double>& t) {
     t.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -147,10 +132,11 @@ void chunk_times(const ply::Column& col, std::size_t n, const Setup& s, std::uin
 /// scan without vertices.
 template <class T>
 std::optional<std::pair<double, double>> time_range(const Setup& s, const Columns& c, const Trajectory<T>& traj) {
-    ply::PlyReader r(s.in);
+    const auto in = cloud::open(s.in);
+    auto& r = *in;
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     std::uint64_t first = 0;
-    ply::Chunk chunk;
+    cloud::Chunk chunk;
     std::vector<double> t;
     while (const auto e = r.current_element()) {
         if (*e != c.element) {
@@ -166,11 +152,15 @@ std::optional<std::pair<double, double>> time_range(const Setup& s, const Column
     return std::pair{lo, hi};
 }
 
-/// The output's header: the input's in the output's format.
-ply::Header output_header(const ply::Header& in, const Setup& s) {
-    ply::Header h = in;
-    h.format = s.ascii ? ply::Format::ascii : ply::Format::binary_little_endian;
-    return h;
+/// The output's header: the input's in the output's format (its extension's: .ply, .pcd;
+/// any other, the input's). The viewpoint is kept as it is.
+cloud::Header output_header(const cloud::Header& in, const Setup& s) {
+    cloud::Format to = in.format;
+    try {
+        to = cloud::format_of_path(s.out);
+    } catch (const cloud::Error&) {
+    }
+    return cloud::convert(in, to, s.ascii ? "ascii" : "", s.in);
 }
 
 template <class T>
@@ -197,10 +187,11 @@ int run(const Setup& s, const Columns& c) {
         throw std::runtime_error("the sensor's position in the body " + triple(s.sensor_in_body.pos().x(), s.sensor_in_body.pos().y(),
                                                                             s.sensor_in_body.pos().z()) +
                                  " overflows " + detail::scalar_name<T>() + ", the type of the points");
-    ply::PlyReader reader(s.in);
-    ply::PlyWriter writer(s.out, output_header(reader.header(), s));
+    const auto in = cloud::open(s.in);
+    auto& reader = *in;
+    const auto writer = cloud::create(s.out, output_header(reader.header(), s));
     Progress progress(!s.quiet, reader.file_size());
-    ply::Chunk chunk;
+    cloud::Chunk chunk;
     std::vector<double> t;
     std::uint64_t vertices = 0;
     while (const auto e = reader.current_element()) {
@@ -213,7 +204,7 @@ int run(const Setup& s, const Columns& c) {
                 auto& ca = chunk.columns[a];
                 auto& cb = chunk.columns[b];
                 auto& cd = chunk.columns[d];
-                if (ca.type() != ply::type_of<T>() || cb.type() != ply::type_of<T>() || cd.type() != ply::type_of<T>())
+                if (ca.type() != cloud::type_of<T>() || cb.type() != cloud::type_of<T>() || cd.type() != cloud::type_of<T>())
                     throw std::runtime_error(s.in + ": the vertex " + what);
                 return view_points(ca.as<T>().data(), cb.as<T>().data(), cd.as<T>().data(), n);
             };
@@ -232,17 +223,18 @@ int run(const Setup& s, const Columns& c) {
                 auto nv = view((*c.normal)[0], (*c.normal)[1], (*c.normal)[2],
                                std::is_same_v<T, float> ? "normals nx, ny, nz must be float, as x, y, z are"
                                                         : "normals nx, ny, nz must be double, as x, y, z are");
-                checked(nv, Place{s.in, vertices, {"nx", "ny", "nz"}, "normal"}, [&] {
+                const auto& nn = c.normal_names;
+                checked(nv, Place{s.in, vertices, {nn[0].c_str(), nn[1].c_str(), nn[2].c_str()}, "normal"}, [&] {
                     if (s.to_world) deskew_directions_to_world(nv, t, traj, sb, nv);
                     else deskew_directions(nv, t, traj, sb, t_ref, nv);
                 });
             }
             vertices += n;
         }
-        writer.write(chunk);
+        writer->write(chunk);
         progress.update(reader.position());
     }
-    writer.close();
+    writer->close();
     if (!s.quiet) {
         const std::string to = s.to_world  ? std::string("world")
                                : no_points ? "the sensor frame at --ref " + s.ref + " (none: no points)"
@@ -350,15 +342,14 @@ int deskew_command(int argc, char** argv) {
         std::optional<tbb::global_control> threads;
         if (a.has("--threads"))
             threads.emplace(tbb::global_control::max_allowed_parallelism, parse_threads(a.one("--threads")));
-        ply::PlyReader probe(s.in);
-        const ply::Header header = probe.header();
+        const cloud::Header header = cloud::open(s.in)->header();
         const Columns c = find_columns(header, s);
         // The output's header is the input's in another format: checked against the
         // reader's rules (its size changes with the format line) before the poses are
         // read or the output exists, an error naming the input.
-        ply::check_header(output_header(header, s), s.in);
-        const ply::Type xt = header.elements[c.element].properties[c.x].type;
-        return xt == ply::Type::float32 ? run<float>(s, c) : run<double>(s, c);
+        cloud::check_header(output_header(header, s), s.in);
+        const cloud::Type xt = header.elements[c.element].properties[c.x].type;
+        return xt == cloud::Type::float32 ? run<float>(s, c) : run<double>(s, c);
     });
 }
 

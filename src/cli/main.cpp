@@ -35,8 +35,10 @@
 #include "commands.hpp"
 #include "tframe/batch.hpp"
 #include "tframe/checked.hpp"
+#include "tframe/cloud.hpp"
 #include "tframe/frame_tree.hpp"
 #include "tframe/output_file.hpp"
+#include "tframe/pcd.hpp"
 #include "tframe/ply.hpp"
 #include "tframe/rotations.hpp"
 #include "tframe/tframe.hpp"
@@ -72,45 +74,6 @@ const std::string kUsage = std::string("  tframe info IN.ply\n") + kTransformUsa
                            tframe::cli::kTrajectoryUsage + tframe::cli::kLookupUsage + tframe::cli::kDeskewUsage +
                            "  tframe --version; tframe CMD --help\n" + kCommonOptions;
 
-/// The vertex element and its x, y, z (and nx, ny, nz, when all three are there).
-struct VertexColumns {
-    std::size_t element = 0;
-    std::size_t x = 0, y = 0, z = 0;
-    std::optional<std::array<std::size_t, 3>> normal;
-};
-
-/// Finds the vertex element's coordinates; nullopt (with the reason) if there are none.
-std::optional<VertexColumns> find_vertex_columns(const tframe::ply::Header& h, std::string& why) {
-    const auto v = h.find("vertex");
-    if (!v) {
-        why = "no 'vertex' element";
-        return std::nullopt;
-    }
-    const auto& e = h.elements[*v];
-    const auto scalar = [&](const char* name, bool required) -> std::optional<std::size_t> {
-        const auto i = e.find(name);
-        if (!i) {
-            if (required) why = std::string("the vertex element has no property '") + name + "'";
-            return std::nullopt;
-        }
-        if (e.properties[*i].is_list) {
-            why = std::string("the vertex property '") + name + "' is a list; a coordinate must be a single value";
-            return std::nullopt;
-        }
-        return i;
-    };
-    const auto x = scalar("x", true), y = x ? scalar("y", true) : std::nullopt, z = y ? scalar("z", true) : std::nullopt;
-    if (!z) return std::nullopt;
-    VertexColumns c{*v, *x, *y, *z, std::nullopt};
-    const auto nx = e.find("nx"), ny = e.find("ny"), nz = e.find("nz");
-    if (nx && ny && nz) {
-        const auto sx = scalar("nx", true), sy = scalar("ny", true), sz = scalar("nz", true);
-        if (!sx || !sy || !sz) return std::nullopt;
-        c.normal = std::array<std::size_t, 3>{*sx, *sy, *sz};
-    }
-    return c;
-}
-
 /// printf into a string.
 template <class... A>
 void appendf(std::string& out, const char* format, A... args) {
@@ -125,32 +88,47 @@ void appendf(std::string& out, const char* format, A... args) {
 int info(const ParsedArgs& o) {
     if (o.positional.size() != 1) throw UsageError("info takes one file");
     if (!o.values.empty() || o.flags.count("--ascii")) throw UsageError("info takes no options but --quiet");
-    tframe::ply::PlyReader r(o.positional[0]);
+    const auto reader = tframe::cloud::open(o.positional[0]);
+    auto& r = *reader;
     r.keep_list_items(false);  // every value is checked; only the coordinates are kept
     const auto& h = r.header();
     // The report is printed once the whole file has been read: a file with an error
     // prints the error alone (src/cli/text_output.hpp), and a failed write to stdout is
     // an error.
     std::string report;
-    appendf(report, "%s: PLY %s, %zu element(s)\n", o.positional[0].c_str(), tframe::ply::format_name(h.format),
-            h.elements.size());
+    if (h.format == tframe::cloud::Format::ply) {
+        appendf(report, "%s: PLY %s, %zu element(s)\n", o.positional[0].c_str(), h.encoding.c_str(), h.elements.size());
+    } else {
+        const auto n = static_cast<unsigned long long>(h.elements[0].count);
+        appendf(report, "%s: PCD %s, %llu point(s)", o.positional[0].c_str(), h.encoding.c_str(), n);
+        if (h.height > 1)
+            appendf(report, ", organized: %llu x %llu\n", static_cast<unsigned long long>(h.width),
+                    static_cast<unsigned long long>(h.height));
+        else
+            appendf(report, ", unorganized\n");
+        const auto& v = h.viewpoint;
+        appendf(report, "  viewpoint: position (%.17g, %.17g, %.17g), rotation (w, x, y, z) (%.17g, %.17g, %.17g, %.17g)\n",
+                v[0], v[1], v[2], v[3], v[4], v[5], v[6]);
+    }
     for (const auto& e : h.elements) {
         appendf(report, "  element %s: %llu\n", e.name.c_str(), static_cast<unsigned long long>(e.count));
         for (const auto& p : e.properties) {
             if (p.is_list)
-                appendf(report, "    list %s %s %s\n", tframe::ply::type_name(p.count_type), tframe::ply::type_name(p.type),
+                appendf(report, "    list %s %s %s\n", tframe::cloud::type_name(p.count_type), tframe::cloud::type_name(p.type),
                         p.name.c_str());
+            else if (p.count != 1)
+                appendf(report, "    %s %s[%u]\n", tframe::cloud::type_name(p.type), p.name.c_str(), unsigned(p.count));
             else
-                appendf(report, "    %s %s\n", tframe::ply::type_name(p.type), p.name.c_str());
+                appendf(report, "    %s %s\n", tframe::cloud::type_name(p.type), p.name.c_str());
         }
     }
     // The whole file is read (and checked), a chunk at a time; only the vertex
     // coordinates are looked at.
     std::string why;
-    const auto cols = find_vertex_columns(h, why);
+    const auto cols = tframe::cloud::find_vertex_columns(h, why);
     Vec3d lo = Vec3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     std::uint64_t missing = 0;
-    tframe::ply::Chunk chunk;
+    tframe::cloud::Chunk chunk;
     while (const auto e = r.current_element()) {
         if (!cols || *e != cols->element) {
             r.skip_element();
@@ -238,7 +216,7 @@ void move(T* x, T* y, T* z, std::size_t n, const Frame<double>& f, const Place& 
 
 /// Stores a double result into a column of another type, or names the vertex it does not fit.
 template <class V>
-void store_back(tframe::ply::Column& c, const std::vector<double>& v, std::size_t n, const Place& at, std::size_t k) {
+void store_back(tframe::cloud::Column& c, const std::vector<double>& v, std::size_t n, const Place& at, std::size_t k) {
     auto out = c.as<V>();
     for (std::size_t i = 0; i < n; ++i) {
         const double d = v[i];
@@ -246,28 +224,28 @@ void store_back(tframe::ply::Column& c, const std::vector<double>& v, std::size_
             if (std::isnan(d))
                 vertex_error(at, i, std::string("a missing point (a NaN coordinate) cannot be written: ") +
                                         at.names[k] + " is an integer property (" +
-                                        tframe::ply::type_name(tframe::ply::type_of<V>()) + "), which holds no NaN");
+                                        tframe::cloud::type_name(tframe::cloud::type_of<V>()) + "), which holds no NaN");
             const double r = std::nearbyint(d);
             if (!(r >= double(std::numeric_limits<V>::min()) && r <= double(std::numeric_limits<V>::max())))
                 vertex_error(at, i, std::string("the transformed ") + at.names[k] + " = " + number(d) +
                                         " does not fit the property's type " +
-                                        tframe::ply::type_name(tframe::ply::type_of<V>()) + " (" +
+                                        tframe::cloud::type_name(tframe::cloud::type_of<V>()) + " (" +
                                         std::to_string(std::numeric_limits<V>::min() + 0) + " to " +
                                         std::to_string(std::numeric_limits<V>::max() + 0) + ")");
             out[i] = V(r);
         } else {
             if (std::isfinite(d) && !std::isfinite(V(d)))
                 vertex_error(at, i, std::string("the transformed ") + at.names[k] + " overflows " +
-                                        tframe::ply::type_name(tframe::ply::type_of<V>()));
+                                        tframe::cloud::type_name(tframe::cloud::type_of<V>()));
             out[i] = V(d);
         }
     }
 }
 
 /// Moves three columns of a chunk by f (a position) or its rotation (a direction).
-void move_columns(tframe::ply::Chunk& chunk, const std::array<std::size_t, 3>& cols, const Frame<double>& f,
+void move_columns(tframe::cloud::Chunk& chunk, const std::array<std::size_t, 3>& cols, const Frame<double>& f,
                   const Place& at) {
-    using tframe::ply::Type;
+    using tframe::cloud::Type;
     auto& cx = chunk.columns[cols[0]];
     auto& cy = chunk.columns[cols[1]];
     auto& cz = chunk.columns[cols[2]];
@@ -344,38 +322,60 @@ int transform(const ParsedArgs& o) {
     std::size_t chunk_records = kChunkBytes;  // (the byte budget binds first)
     if (o.has("--chunk")) chunk_records = parse_whole("--chunk", o.one("--chunk"), 1, 1'000'000'000);
 
-    tframe::ply::PlyReader reader(in_path);
-    tframe::ply::Header header = reader.header();
-    header.format = o.flags.count("--ascii") ? tframe::ply::Format::ascii : tframe::ply::Format::binary_little_endian;
+    const auto in = tframe::cloud::open(in_path);
+    auto& reader = *in;
+    // The output's format is its extension's (.ply, .pcd; any other: the input's).
+    tframe::cloud::Format out_format = reader.header().format;
+    try {
+        out_format = tframe::cloud::format_of_path(out_path);
+    } catch (const tframe::cloud::Error&) {
+    }
     std::string why;
-    const auto cols = find_vertex_columns(header, why);
+    const auto cols = tframe::cloud::find_vertex_columns(reader.header(), why);
     if (!cols) throw std::runtime_error(in_path + ": nothing to transform: " + why);
+    // The viewpoint (PCD: the sensor's pose in the cloud's frame) moves with the cloud.
+    tframe::cloud::Header moved = reader.header();
+    if (moved.viewpoint != tframe::cloud::kIdentityViewpoint || moved.format == tframe::cloud::Format::pcd) {
+        const auto& v = moved.viewpoint;
+        Quatd q(v[3], v[4], v[5], v[6]);
+        if (!(q.norm() > 0)) throw std::runtime_error(in_path + ": the VIEWPOINT's rotation is zero");
+        q.normalize();
+        const Frame<double> sensor = Frame<double>(Vec3d(v[0], v[1], v[2]), q) >> f;  // χ_{sensor,(out)}
+        const Quatd r = sensor.rot();
+        moved.viewpoint = {sensor.pos().x(), sensor.pos().y(), sensor.pos().z(), r.w(), r.x(), r.y(), r.z()};
+    }
+    const tframe::cloud::Header header =
+        tframe::cloud::convert(moved, out_format, o.flags.count("--ascii") ? "ascii" : "", in_path);
     // The output's header is the input's in another format: checked against the
     // reader's rules (its size changes with the format line) before the output exists,
     // an error naming the input.
-    tframe::ply::check_header(header, in_path);
+    tframe::cloud::check_header(header, in_path);
 
     std::uint64_t vertices = 0;
-    tframe::ply::PlyWriter writer(out_path, header);
+    const auto writer = tframe::cloud::create(out_path, header);
     const bool quiet = o.flags.count("--quiet") != 0;
     Progress progress(!quiet, reader.file_size());
     const Frame<double> rotation_only(Vec3d::Zero(), f.rot());
-    tframe::ply::Chunk chunk;
+    const auto& nn = cols->normal_names;
+    tframe::cloud::Chunk chunk;
     while (const auto e = reader.current_element()) {
         const bool is_vertex = *e == cols->element;
         reader.read(chunk, chunk_records, kChunkBytes);
         if (is_vertex) {
             move_columns(chunk, {cols->x, cols->y, cols->z}, f, Place{in_path, vertices, {"x", "y", "z"}, "point"});
-            if (cols->normal) move_columns(chunk, *cols->normal, rotation_only, Place{in_path, vertices, {"nx", "ny", "nz"}, "normal"});
+            if (cols->normal)
+                move_columns(chunk, *cols->normal, rotation_only,
+                             Place{in_path, vertices, {nn[0].c_str(), nn[1].c_str(), nn[2].c_str()}, "normal"});
             vertices += chunk.size;
         }
-        writer.write(chunk);
+        writer->write(chunk);
         progress.update(reader.position());
     }
-    writer.close();
+    writer->close();
     if (!quiet)
         std::fprintf(stderr, "tframe: %llu vertices of %s through %s -> %s (%s)\n", static_cast<unsigned long long>(vertices),
-                     in_path.c_str(), description.c_str(), out_path.c_str(), tframe::ply::format_name(header.format));
+                     in_path.c_str(), description.c_str(), out_path.c_str(),
+                     (std::string(tframe::cloud::format_name(header.format)) + " " + header.encoding).c_str());
     return 0;
 }
 

@@ -21,12 +21,15 @@
 
 #include "tframe/detail/messages.hpp"
 #include "tframe/output_file.hpp"
+#include "src/io/io_detail.hpp"
 
 namespace tframe::ply {
 
+using namespace cloud::detail;
+using cloud::detail::Source;
+
 namespace {
 
-constexpr std::size_t kBufferBytes = std::size_t(1) << 20;
 constexpr std::size_t kMaxToken = 4096;  ///< longest ascii value (a 70-digit number is fine)
 
 struct TypeInfo {
@@ -80,71 +83,10 @@ bool parse_count(const std::string& s, std::uint64_t& v) {
     return r.ec == std::errc() && r.ptr == s.data() + s.size();
 }
 
-/// a·b + c without overflow, saturating at the maximum.
-std::uint64_t mul_add(std::uint64_t a, std::uint64_t b, std::uint64_t c) {
-    std::uint64_t m;
-    if (__builtin_mul_overflow(a, b, &m)) return std::numeric_limits<std::uint64_t>::max();
-    std::uint64_t s;
-    if (__builtin_add_overflow(m, c, &s)) return std::numeric_limits<std::uint64_t>::max();
-    return s;
-}
-
 /// The one byte-order rule.
 bool needs_swap(Format f) {
     if (f == Format::ascii) return false;
     return (f == Format::binary_big_endian) != (std::endian::native == std::endian::big);
-}
-
-template <class U>
-U bswap(U u) {
-    if constexpr (sizeof(U) == 2) return __builtin_bswap16(u);
-    else if constexpr (sizeof(U) == 4) return __builtin_bswap32(u);
-    else return __builtin_bswap64(u);
-}
-
-template <class V>
-V load(const char* p, bool swap) {
-    if constexpr (sizeof(V) == 1) {
-        V v;
-        std::memcpy(&v, p, 1);
-        return v;
-    } else {
-        using U = std::conditional_t<sizeof(V) == 2, std::uint16_t,
-                                     std::conditional_t<sizeof(V) == 4, std::uint32_t, std::uint64_t>>;
-        U u;
-        std::memcpy(&u, p, sizeof u);
-        if (swap) u = bswap(u);
-        return std::bit_cast<V>(u);
-    }
-}
-
-template <class V>
-void store(char* p, V v, bool swap) {
-    if constexpr (sizeof(V) == 1) {
-        std::memcpy(p, &v, 1);
-    } else {
-        using U = std::conditional_t<sizeof(V) == 2, std::uint16_t,
-                                     std::conditional_t<sizeof(V) == 4, std::uint32_t, std::uint64_t>>;
-        U u = std::bit_cast<U>(v);
-        if (swap) u = bswap(u);
-        std::memcpy(p, &u, sizeof u);
-    }
-}
-
-/// Calls f(V{}) with V the value type of t.
-template <class F>
-decltype(auto) with_type(Type t, F&& f) {
-    switch (t) {
-        case Type::int8: return f(std::int8_t{});
-        case Type::uint8: return f(std::uint8_t{});
-        case Type::int16: return f(std::int16_t{});
-        case Type::uint16: return f(std::uint16_t{});
-        case Type::int32: return f(std::int32_t{});
-        case Type::uint32: return f(std::uint32_t{});
-        case Type::float32: return f(float{});
-        case Type::float64: break;
-    }
-    return f(double{});
 }
 
 /// Value bytes of one record held in memory (lists: their count only).
@@ -181,51 +123,6 @@ std::optional<Type> common_type(const Element& e) {
     return e.properties[0].type;
 }
 
-/// Calls f(std::integral_constant<std::size_t, K>{}) for k = K in 1..8; false otherwise.
-template <class F>
-bool with_count(std::size_t k, F&& f) {
-    switch (k) {
-        case 1: f(std::integral_constant<std::size_t, 1>{}); return true;
-        case 2: f(std::integral_constant<std::size_t, 2>{}); return true;
-        case 3: f(std::integral_constant<std::size_t, 3>{}); return true;
-        case 4: f(std::integral_constant<std::size_t, 4>{}); return true;
-        case 5: f(std::integral_constant<std::size_t, 5>{}); return true;
-        case 6: f(std::integral_constant<std::size_t, 6>{}); return true;
-        case 7: f(std::integral_constant<std::size_t, 7>{}); return true;
-        case 8: f(std::integral_constant<std::size_t, 8>{}); return true;
-        default: return false;
-    }
-}
-
-/// Records of K values of type V into K columns (starting at element `at`), in one pass:
-/// 3x faster than a pass per column for x, y, z floats.
-template <class V, std::size_t K, bool Swap>
-void deinterleave(const char* records, std::size_t n, std::vector<Column>& columns, std::size_t at) {
-    V* c[K];
-    for (std::size_t k = 0; k < K; ++k) c[k] = std::get<std::vector<V>>(columns[k].values).data() + at;
-    for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t k = 0; k < K; ++k) c[k][i] = load<V>(records + (i * K + k) * sizeof(V), Swap);
-}
-
-template <class V, std::size_t K, bool Swap>
-void interleave(const std::vector<Column>& columns, std::size_t at, std::size_t n, char* records) {
-    const V* c[K];
-    for (std::size_t k = 0; k < K; ++k) c[k] = std::get<std::vector<V>>(columns[k].values).data() + at;
-    for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t k = 0; k < K; ++k) store<V>(records + (i * K + k) * sizeof(V), c[k][i], Swap);
-}
-
-/// Text from a file, fit for a one-line message: control bytes shown as '?'.
-std::string printable(std::string_view text) {
-    std::string out(text.substr(0, 80));
-    for (char& c : out)
-        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
-    return out;
-}
-
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
-
-bool is_control(char c) { return static_cast<unsigned char>(c) < 0x20 || c == '\x7f'; }
 
 /// A name or comment from a header, quoted for a message (bytes outside printable
 /// ASCII as \xHH, cut at 64 bytes).
@@ -312,6 +209,9 @@ std::string checked_header_text(const Header& header, const std::string& source)
             const std::string where = "element " + quoted(e.name) + ": the property ";
             if (const auto why = name_problem(p.name)) fail(where + "name " + quoted(p.name) + " " + *why);
             if (!properties.insert(p.name).second) fail(where + "name " + quoted(p.name) + " appears twice");
+            if (!p.is_list && p.count != 1)
+                fail(where + quoted(p.name) + " holds " + std::to_string(p.count) +
+                     " values per record; a PLY property holds one (or a list)");
             if (p.is_list && !is_integer(p.count_type))
                 fail(where + quoted(p.name) + " is a list whose count type is " + type_name(p.count_type) +
                      ", not an integer type");
@@ -343,9 +243,6 @@ void check_header(const Header& header, const std::string& source) { (void)check
 
 std::string header_text(const Header& header, const std::string& name) { return checked_header_text(header, name); }
 
-const char* type_name(Type t) { return info(t).name; }
-std::size_t type_size(Type t) { return info(t).size; }
-bool is_integer(Type t) { return info(t).integer; }
 const char* format_name(Format f) {
     switch (f) {
         case Format::ascii: return "ascii";
@@ -355,148 +252,16 @@ const char* format_name(Format f) {
     return "?";
 }
 
-std::optional<std::size_t> Element::find(std::string_view property) const {
-    for (std::size_t i = 0; i < properties.size(); ++i)
-        if (properties[i].name == property) return i;
-    return std::nullopt;
-}
-
 std::optional<std::size_t> Header::find(std::string_view element) const {
     for (std::size_t i = 0; i < elements.size(); ++i)
         if (elements[i].name == element) return i;
     return std::nullopt;
 }
 
-// ---- columns ----
-
-Column Column::of(Type t, bool list) {
-    Column c;
-    with_type(t, [&](auto v) { c.values = std::vector<decltype(v)>(); });
-    if (list) c.offsets.push_back(0);
-    return c;
-}
-
-std::size_t Column::value_count() const {
-    return std::visit([](const auto& v) { return v.size(); }, values);
-}
-
-double Column::get(std::size_t i) const {
-    return std::visit([&](const auto& v) { return double(v.at(i)); }, values);
-}
-
-std::vector<double> Column::items(std::size_t record) const {
-    if (record + 1 >= offsets.size()) throw Error("tframe::ply::Column::items: no list record " + std::to_string(record));
-    std::vector<double> out;
-    for (std::uint64_t k = offsets[record]; k < offsets[record + 1]; ++k) out.push_back(get(std::size_t(k)));
-    return out;
-}
-
-void Column::wrong_type(Type asked) const {
-    throw Error(std::string("tframe::ply::Column: the column holds ") + type_name(type()) + " values, not " +
-                type_name(asked));
-}
-
-// ---- the input: a file descriptor or a stream, through one buffer ----
-
-class PlyReader::Source {
-public:
-    explicit Source(int fd) : fd_(fd), buf_(new char[kBufferBytes]) {}
-    explicit Source(std::unique_ptr<std::istream> in) : stream_(std::move(in)), buf_(new char[kBufferBytes]) {}
-    ~Source() {
-        if (fd_ >= 0) ::close(fd_);
-    }
-    Source(const Source&) = delete;
-    Source& operator=(const Source&) = delete;
-
-    const char* data() const { return buf_.get() + begin_; }
-    std::size_t available() const { return end_ - begin_; }
-    std::uint64_t position() const { return offset_ + begin_; }
-    void consume(std::size_t n) { begin_ += n; }
-    /// Makes at least n (≤ 1 MiB) bytes available unless the input ends first.
-    std::size_t fill(std::size_t n) {
-        if (available() >= n) return available();
-        if (begin_ > 0) {
-            std::memmove(buf_.get(), buf_.get() + begin_, available());
-            offset_ += begin_;
-            end_ -= begin_;
-            begin_ = 0;
-        }
-        while (end_ < n && !eof_) {
-            const std::size_t got = raw_read(buf_.get() + end_, kBufferBytes - end_);
-            if (got == 0) eof_ = true;
-            end_ += got;
-        }
-        return available();
-    }
-    bool at_end() { return fill(1) == 0; }
-    /// The next byte read is the one at file offset `to` (the buffer is dropped).
-    void seek(std::uint64_t to) {
-        if (stream_) {
-            stream_->clear();
-            stream_->seekg(std::streamoff(to));
-            if (!*stream_) error_ = EIO;
-        } else if (::lseek(fd_, off_t(to), SEEK_SET) < 0) {
-            error_ = errno;
-        }
-        begin_ = end_ = 0;
-        offset_ = to;
-        eof_ = false;
-    }
-    int error() const { return error_; }
-
-private:
-    std::size_t raw_read(char* p, std::size_t n) {
-        if (stream_) {
-            stream_->read(p, std::streamsize(n));
-            return std::size_t(stream_->gcount());
-        }
-        while (true) {
-            const ssize_t r = ::read(fd_, p, n);
-            if (r >= 0) return std::size_t(r);
-            if (errno == EINTR) continue;
-            error_ = errno;
-            return 0;
-        }
-    }
-
-    int fd_ = -1;
-    std::unique_ptr<std::istream> stream_;
-    std::unique_ptr<char[]> buf_;
-    std::size_t begin_ = 0, end_ = 0;
-    std::uint64_t offset_ = 0;  ///< file offset of buf_[0]
-    bool eof_ = false;
-    int error_ = 0;
-};
-
 // ---- reading ----
 
-namespace {
-
-int open_regular(const std::string& path, std::uint64_t& size) {
-    // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below.
-    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-    if (fd < 0) throw Error(path + ": cannot open for reading: " + std::strerror(errno));
-    struct stat st;
-    if (::fstat(fd, &st) != 0) {
-        const int err = errno;
-        ::close(fd);
-        throw Error(path + ": cannot inspect: " + std::strerror(err));
-    }
-    if (!S_ISREG(st.st_mode)) {
-        ::close(fd);
-        if (S_ISDIR(st.st_mode)) throw Error(path + ": is a directory, not a PLY file");
-        throw Error(path + ": is not a regular file (a pipe, FIFO, socket or device): the PLY reader needs a file "
-                           "whose size it can check");
-    }
-    ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
-    size = std::uint64_t(st.st_size);
-    return fd;
-}
-
-}  // namespace
-
 PlyReader::PlyReader(const std::string& path) : path_(path) {
-    const int fd = open_regular(path, file_size_);
+    const int fd = open_regular<Error>(path, file_size_, "a PLY file");
     in_ = std::make_unique<Source>(fd);
     parse_header();
     check_sizes();
@@ -831,71 +596,6 @@ void PlyReader::record_ends_early(std::size_t record, std::size_t value_index) {
     if (in_->available() == 0) fail("the file ends where " + what + " (truncated)");
     fail("the line ends where " + what + " (one record per line)");
 }
-
-namespace {
-
-enum class Parsed { ok, malformed, out_of_range };
-
-/// Parses an ascii value of type V: an optional sign ('+' too), then what
-/// std::from_chars reads (integers may be written "3.0" or "1e2"; floats may be inf or
-/// nan). A float value beyond the type's range is out_of_range; one below its smallest
-/// subnormal rounds to a signed zero.
-template <class V>
-Parsed parse_ascii(std::string_view tok, V& out) {
-    if (tok.size() > 1 && tok[0] == '+' && tok[1] != '-' && tok[1] != '+') tok.remove_prefix(1);
-    const char* b = tok.data();
-    const char* e = b + tok.size();
-    if constexpr (std::is_integral_v<V>) {
-        long long v;
-        auto r = std::from_chars(b, e, v);
-        if (r.ec == std::errc() && r.ptr == e) {
-            if (v < (long long)std::numeric_limits<V>::min() || v > (long long)std::numeric_limits<V>::max())
-                return Parsed::out_of_range;
-            out = V(v);
-            return Parsed::ok;
-        }
-        // An integral value written with a fraction or exponent ("3.0", "1e2"), with at
-        // most 15 significant digits: a double holds those exactly, so a text that is
-        // not whole ("4294967294.9999999") never reads as a whole number.
-        int digits = 0;
-        bool leading = true;
-        for (const char* c = b; c != e && *c != 'e' && *c != 'E'; ++c) {
-            if (*c < '0' || *c > '9') continue;
-            leading = leading && *c == '0';
-            digits += leading ? 0 : 1;
-        }
-        double d;
-        r = std::from_chars(b, e, d);
-        if (r.ec != std::errc() || r.ptr != e || digits > 15 || !(d == std::floor(d))) return Parsed::malformed;
-        if (d < double(std::numeric_limits<V>::min()) || d > double(std::numeric_limits<V>::max()))
-            return Parsed::out_of_range;
-        out = V(d);
-        return Parsed::ok;
-    } else {
-        auto r = std::from_chars(b, e, out);
-        if (r.ptr != e) return Parsed::malformed;
-        if (r.ec == std::errc()) return Parsed::ok;
-        if (r.ec != std::errc::result_out_of_range) return Parsed::malformed;
-        // Out of range: overflow is an error; a value below the smallest subnormal rounds
-        // to a signed zero, as a correctly rounded conversion would.
-        long double wide;
-        r = std::from_chars(b, e, wide);
-        if (r.ec == std::errc() && r.ptr == e) {
-            if (std::fabs(wide) > (long double)std::numeric_limits<V>::max()) return Parsed::out_of_range;
-            out = V(wide);
-            return Parsed::ok;
-        }
-        const std::string_view t(b, tok.size() - std::size_t(b - tok.data()));
-        const auto ex = t.find_first_of("eE");
-        if (ex != std::string_view::npos && ex + 1 < t.size() && t[ex + 1] == '-') {
-            out = t[0] == '-' ? -V(0) : V(0);
-            return Parsed::ok;
-        }
-        return Parsed::out_of_range;
-    }
-}
-
-}  // namespace
 
 void PlyReader::read_ascii_value(Column& column, Type t, std::size_t record, std::size_t value_index, bool keep) {
     const std::string_view tok = ascii_token(record, value_index);
