@@ -36,13 +36,15 @@
 #include <variant>
 #include <vector>
 
+#include "tframe/error.hpp"
+
 namespace tframe::cloud {
 
 /// A malformed or unreadable cloud file, or a model used wrongly; the message says which
 /// file, where, and what. PLY's Error is this one (ply::Error); PCD's derives from it.
-class Error : public std::runtime_error {
+class Error : public FormatError {
 public:
-    using std::runtime_error::runtime_error;
+    using FormatError::FormatError;
 };
 
 enum class Type { int8, uint8, int16, uint16, int32, uint32, float32, float64 };
