@@ -40,7 +40,7 @@
 #include "tframe/detail/messages.hpp"
 #include "tframe/frame_graph.hpp"
 #include "tframe/frame_tree.hpp"
-#include "tframe/ply.hpp"
+#include "tframe/cloud.hpp"
 #include "tframe/trajectory.hpp"
 
 namespace tframe::cli {
@@ -107,46 +107,31 @@ struct TimeRange {
 struct Columns {
     std::size_t element = 0, x = 0, y = 0, z = 0, time = 0;
     std::optional<std::array<std::size_t, 3>> normal;
+    std::array<std::string, 3> normal_names;
     std::string time_name;
 };
 
-Columns find_columns(const ply::Header& h, const Setup& s) {
-    const auto v = h.find("vertex");
-    if (!v) throw std::runtime_error(s.in + ": no 'vertex' element");
-    const ply::Element& e = h.elements[*v];
-    const auto scalar = [&](const std::string& name) -> std::optional<std::size_t> {
-        const auto i = e.find(name);
-        if (i && e.properties[*i].is_list)
-            throw std::runtime_error(s.in + ": the vertex property '" + name + "' is a list; it must be a single value");
-        return i;
-    };
+Columns find_columns(const cloud::Header& h, const Setup& s) {
+    std::string why;
+    const std::vector<std::string> names =
+        s.time_field ? std::vector<std::string>{*s.time_field} : std::vector<std::string>{"t", "time", "timestamp"};
+    const auto v = cloud::find_vertex_columns(h, why, names);
+    if (!v) throw std::runtime_error(s.in + ": " + why);
     Columns c;
-    c.element = *v;
-    const auto x = scalar("x"), y = scalar("y"), z = scalar("z");
-    if (!x || !y || !z) throw std::runtime_error(s.in + ": the vertex element needs x, y and z");
-    c.x = *x, c.y = *y, c.z = *z;
-    const auto nx = scalar("nx"), ny = scalar("ny"), nz = scalar("nz");
-    if (nx && ny && nz) c.normal = std::array<std::size_t, 3>{*nx, *ny, *nz};
-    std::optional<std::size_t> t;
-    if (s.time_field) {
-        c.time_name = *s.time_field;
-        t = scalar(c.time_name);
-    } else {
-        for (const char* name : {"t", "time", "timestamp"})
-            if ((t = scalar(name))) {
-                c.time_name = name;
-                break;
-            }
-    }
-    if (!t) {
+    c.element = v->element;
+    c.x = v->x, c.y = v->y, c.z = v->z;
+    c.normal = v->normal;
+    c.normal_names = v->normal_names;
+    if (!v->time) {
         std::string props;
-        for (const auto& p : e.properties) props += (props.empty() ? "" : ", ") + p.name;
+        for (const auto& p : h.elements[v->element].properties) props += (props.empty() ? "" : ", ") + p.name;
         throw std::runtime_error(s.in + ": no time field " +
                                  (s.time_field ? "'" + *s.time_field + "'" : std::string("(none of t, time, timestamp)")) +
                                  " in the vertex element; its properties: " + props +
                                  " (choose one with --time-field NAME)");
     }
-    c.time = *t;
+    c.time = *v->time;
+    c.time_name = v->time_name;
     // The time field is written back unchanged: it cannot also be a coordinate that turns.
     const bool coordinate = c.time == c.x || c.time == c.y || c.time == c.z;
     const bool normal = c.normal && std::find(c.normal->begin(), c.normal->end(), c.time) != c.normal->end();
@@ -159,7 +144,7 @@ Columns find_columns(const ply::Header& h, const Setup& s) {
 }
 
 /// The point times of a chunk, each checked: a number, inside the range.
-inline void chunk_times(const ply::Column& col, std::size_t n, const Setup& s, std::uint64_t first, const TimeRange& range,
+inline void chunk_times(const cloud::Column& col, std::size_t n, const Setup& s, std::uint64_t first, const TimeRange& range,
                         std::vector<double>& t) {
     t.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -178,10 +163,11 @@ inline void chunk_times(const ply::Column& col, std::size_t n, const Setup& s, s
 /// The earliest and latest point time (a first pass over the time column); none for a
 /// scan without vertices.
 inline std::optional<std::pair<double, double>> time_range(const Setup& s, const Columns& c, const TimeRange& range) {
-    ply::PlyReader r(s.in);
+    const auto in = cloud::open(s.in);
+    auto& r = *in;
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     std::uint64_t first = 0;
-    ply::Chunk chunk;
+    cloud::Chunk chunk;
     std::vector<double> t;
     while (const auto e = r.current_element()) {
         if (*e != c.element) {
@@ -216,11 +202,15 @@ inline double reference_time(const Setup& s, const Columns& c, const TimeRange& 
     return t_ref;
 }
 
-/// The output's header: the input's in the output's format.
-ply::Header output_header(const ply::Header& in, const Setup& s) {
-    ply::Header h = in;
-    h.format = s.ascii ? ply::Format::ascii : ply::Format::binary_little_endian;
-    return h;
+/// The output's header: the input's in the output's format (its extension's: .ply, .pcd;
+/// any other, the input's). The viewpoint is kept as it is.
+cloud::Header output_header(const cloud::Header& in, const Setup& s) {
+    cloud::Format to = in.format;
+    try {
+        to = cloud::format_of_path(s.out);
+    } catch (const cloud::Error&) {
+    }
+    return cloud::convert(in, to, s.ascii ? "ascii" : "", s.in);
 }
 
 template <class T>
@@ -236,10 +226,11 @@ int run(const Setup& s, const Columns& c) {
         throw std::runtime_error("the sensor's position in the body " + triple(s.sensor_in_body.pos().x(), s.sensor_in_body.pos().y(),
                                                                             s.sensor_in_body.pos().z()) +
                                  " overflows " + detail::scalar_name<T>() + ", the type of the points");
-    ply::PlyReader reader(s.in);
-    ply::PlyWriter writer(s.out, output_header(reader.header(), s));
+    const auto in = cloud::open(s.in);
+    auto& reader = *in;
+    const auto writer = cloud::create(s.out, output_header(reader.header(), s));
     Progress progress(!s.report.quiet, reader.file_size(), s.report.force_bar);
-    ply::Chunk chunk;
+    cloud::Chunk chunk;
     std::vector<double> t;
     std::uint64_t vertices = 0;
     while (const auto e = reader.current_element()) {
@@ -252,7 +243,7 @@ int run(const Setup& s, const Columns& c) {
                 auto& ca = chunk.columns[a];
                 auto& cb = chunk.columns[b];
                 auto& cd = chunk.columns[d];
-                if (ca.type() != ply::type_of<T>() || cb.type() != ply::type_of<T>() || cd.type() != ply::type_of<T>())
+                if (ca.type() != cloud::type_of<T>() || cb.type() != cloud::type_of<T>() || cd.type() != cloud::type_of<T>())
                     throw std::runtime_error(s.in + ": the vertex " + what);
                 return view_points(ca.as<T>().data(), cb.as<T>().data(), cd.as<T>().data(), n);
             };
@@ -271,17 +262,18 @@ int run(const Setup& s, const Columns& c) {
                 auto nv = view((*c.normal)[0], (*c.normal)[1], (*c.normal)[2],
                                std::is_same_v<T, float> ? "normals nx, ny, nz must be float, as x, y, z are"
                                                         : "normals nx, ny, nz must be double, as x, y, z are");
-                checked(nv, Place{s.in, vertices, {"nx", "ny", "nz"}, "normal"}, [&] {
+                const auto& nn = c.normal_names;
+                checked(nv, Place{s.in, vertices, {nn[0].c_str(), nn[1].c_str(), nn[2].c_str()}, "normal"}, [&] {
                     if (s.to_world) deskew_directions_to_world(nv, t, traj, sb, nv);
                     else deskew_directions(nv, t, traj, sb, t_ref, nv);
                 });
             }
             vertices += n;
         }
-        writer.write(chunk);
+        writer->write(chunk);
         progress.update(reader.position());
     }
-    writer.close();
+    writer->close();
     const std::string to = s.to_world  ? std::string("world")
                            : no_points ? "the sensor frame at --ref " + s.ref + " (none: no points)"
                                        : "the sensor frame at t = " + num(t_ref) + " s";
@@ -314,10 +306,11 @@ int run_graph(const Setup& s, const Columns& c) {
         ref_inverse = !r.get(0);
     }
     const Frame<T> ref_rotation(Vec3<T>::Zero(), ref_inverse.rot());
-    ply::PlyReader reader(s.in);
-    ply::PlyWriter writer(s.out, output_header(reader.header(), s));
+    const auto in = cloud::open(s.in);
+    auto& reader = *in;
+    const auto writer = cloud::create(s.out, output_header(reader.header(), s));
     Progress progress(!s.report.quiet, reader.file_size(), s.report.force_bar);
-    ply::Chunk chunk;
+    cloud::Chunk chunk;
     std::vector<double> t;
     FrameBatch<T> poses;
     std::uint64_t vertices = 0;
@@ -330,7 +323,7 @@ int run_graph(const Setup& s, const Columns& c) {
             g.lookup_poses(fa, fb, t, poses);
             const auto view = [&](std::size_t x, std::size_t y, std::size_t z, const char* what) {
                 auto &cx = chunk.columns[x], &cy = chunk.columns[y], &cz = chunk.columns[z];
-                if (cx.type() != ply::type_of<T>() || cy.type() != ply::type_of<T>() || cz.type() != ply::type_of<T>())
+                if (cx.type() != cloud::type_of<T>() || cy.type() != cloud::type_of<T>() || cz.type() != cloud::type_of<T>())
                     throw std::runtime_error(s.in + ": the vertex " + what);
                 return view_points(cx.as<T>().data(), cy.as<T>().data(), cz.as<T>().data(), n);
             };
@@ -348,17 +341,18 @@ int run_graph(const Setup& s, const Columns& c) {
                                std::is_same_v<T, float> ? "normals nx, ny, nz must be float, as x, y, z are"
                                                         : "normals nx, ny, nz must be double, as x, y, z are");
                 for (std::size_t k = 0; k < 3; ++k) std::fill_n(poses.component(k), n, T(0));  // directions: rotations only
-                checked(nv, Place{s.in, vertices, {"nx", "ny", "nz"}, "normal"}, [&] {
+                const auto& nn = c.normal_names;
+                checked(nv, Place{s.in, vertices, {nn[0].c_str(), nn[1].c_str(), nn[2].c_str()}, "normal"}, [&] {
                     if (s.to_world) nv = nv >> poses;
                     else nv = nv >> poses >> ref_rotation;
                 });
             }
             vertices += n;
         }
-        writer.write(chunk);
+        writer->write(chunk);
         progress.update(reader.position());
     }
-    writer.close();
+    writer->close();
     const std::string to = s.to_world  ? "'" + base + "'"
                            : no_points ? "the sensor frame at --ref " + s.ref + " (none: no points)"
                                        : "the sensor frame at t = " + num(t_ref) + " s";
@@ -446,14 +440,13 @@ int deskew_command(int argc, char** argv) {
         const ParsedArgs a = parse_args(argc, argv, kDeskewOptions);
         const Setup s = parse_setup(a);
         const ThreadLimit threads(a);
-        ply::PlyReader probe(s.in);
-        const ply::Header header = probe.header();
+        const cloud::Header header = cloud::open(s.in)->header();
         const Columns c = find_columns(header, s);
         // The output's header is the input's in another format: checked against the
         // reader's rules (its size changes with the format line) before the poses are
         // read or the output exists, an error naming the input.
-        ply::check_header(output_header(header, s), s.in);
-        const bool single = header.elements[c.element].properties[c.x].type == ply::Type::float32;
+        cloud::check_header(output_header(header, s), s.in);
+        const bool single = header.elements[c.element].properties[c.x].type == cloud::Type::float32;
         if (!s.graph.empty()) return single ? run_graph<float>(s, c) : run_graph<double>(s, c);
         return single ? run<float>(s, c) : run<double>(s, c);
     });
