@@ -500,7 +500,7 @@ TEST_F(Pcd, TransformKeepsAnOrganizedCloudOrganizedItsNanPointsInPlaceAndMovesTh
     for (const char* in : {"organized_binary.pcd", "organized_compressed.pcd", "organized_ascii.pcd"}) {
         SCOPED_TRACE(in);
         const auto r = run_command_line(tool("transform " + data_file(in) + " " + path("out.pcd") +
-                                             " --pos 1,2,3 --rot 0,0,0,1 --quiet"));  // a half turn about z
+                                             " --pos 1,2,3 --quat-wxyz 0,0,0,1 --quiet"));  // a half turn about z
         ASSERT_EQ(r.code, 0) << r.output;
         const Cloud a = cloud::read_cloud(data_file(in));
         const Cloud b = cloud::read_cloud(path("out.pcd"));
