@@ -390,7 +390,7 @@ tframe_warnings(tframe_frame_graph_tests)
 gtest_discover_tests(tframe_frame_graph_tests DISCOVERY_TIMEOUT 60)
 # A lookup's allocations (a replaced operator new and C allocator in this binary alone).
 add_executable(tframe_graph_allocation_tests graph_allocation_test.cpp)
-target_link_libraries(tframe_graph_allocation_tests PRIVATE tframe::tframe GTest::gtest_main)
+target_link_libraries(tframe_graph_allocation_tests PRIVATE tframe::tframe TBB::tbb GTest::gtest_main)
 target_compile_definitions(tframe_graph_allocation_tests PRIVATE TFRAME_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
 tframe_warnings(tframe_graph_allocation_tests)
 gtest_discover_tests(tframe_graph_allocation_tests DISCOVERY_TIMEOUT 60)

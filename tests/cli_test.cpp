@@ -807,7 +807,7 @@ TEST_F(Cli, EveryCommandPrintsOneSummaryLineAndProgressOnRequest) {
                         "0,0,0,0,0,0\n0.1,0.2,0.3,0.4,0.5,0.6\n");
     const std::pair<std::string, std::string> runs[] = {
         {"transform " + path("in.ply") + " " + path("o.ply") + " --pos 1,0,0",
-         "tframe: 2 vertices of " + path("in.ply") + " through the inline frame (binary_little_endian) -> " + path("o.ply")},
+         "tframe: 2 vertices of " + path("in.ply") + " through the inline frame (PLY binary_little_endian) -> " + path("o.ply")},
         {"fk " + data + "/ur5.urdf --joints " + path("joints.csv") + " --frame tool0 --out " + path("fk.csv"),
          "tframe: 2 rows of " + path("joints.csv") + " through " + data + "/ur5.urdf: tool0 in 'base_link' (double) -> " +
              path("fk.csv")},

@@ -5,6 +5,7 @@
 // and the C allocation functions in this test binary (not under sanitizers: they own
 // the allocator there).
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <atomic>
 #include <cstdlib>
@@ -159,6 +160,9 @@ TYPED_TEST(GraphAllocationTest, AFirstLookupsAllocationsDoNotGrowWithTheTimes) {
     // On a fresh thread each (a fresh workspace), a fresh graph (no plan yet): what a
     // first lookup allocates for 600 times and for 60000 (100 chunks) is the same, so no
     // step is made per time or per chunk: the plan once, the workspace's batches once.
+    // One thread: which TBB workers join a lookup of 100 chunks (each warming its own
+    // scratch once) depends on the machine's load, and this counts the lookup's own steps.
+    const tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
     std::size_t counts[2] = {0, 0};
     const std::size_t sizes[2] = {600, 60000};
     {  // the process's one-time state first (the kernel backend chosen, static tables)
