@@ -115,7 +115,7 @@ int info(const ParsedArgs& o) {
             appendf(report, ", organized: %llu x %llu\n", static_cast<unsigned long long>(h.width),
                     static_cast<unsigned long long>(h.height));
         else
-            appendf(report, ", unorganized\n");
+            report += ", unorganized\n";
         const auto& v = h.viewpoint;
         appendf(report, "  viewpoint: position (%.17g, %.17g, %.17g), rotation (w, x, y, z) (%.17g, %.17g, %.17g, %.17g)\n",
                 v[0], v[1], v[2], v[3], v[4], v[5], v[6]);
