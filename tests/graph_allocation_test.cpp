@@ -143,7 +143,9 @@ TYPED_TEST(GraphAllocationTest, ALookupIntoExistingStorageAllocatesNothingOnceWa
             g.lookup(a, b, ts, out);
             g.lookup_poses(a, b, ts, poses);
         }
-        for (const auto& [a, b] : pairs) {
+        for (const auto& pair : pairs) {  // (not a structured binding: clang 14 cannot capture one)
+            const char* a = pair.first;
+            const char* b = pair.second;
             EXPECT_EQ(allocations_of([&] { g.lookup(a, b, ts, out); }), 0u) << a << " in " << b << ", " << n << " times";
             EXPECT_EQ(allocations_of([&] { g.lookup_poses(a, b, ts, poses); }), 0u)
                 << a << " in " << b << ", " << n << " times (poses)";
