@@ -116,7 +116,11 @@ TEST(GraphAllocationCounter, CountsWhatItShould) {
               }),
               1u);
     EXPECT_EQ(allocations_of([] { std::vector<double> v(100); }), 1u);
-    EXPECT_EQ(allocations_of([] { std::free(std::aligned_alloc(64, 640)); }), 1u);
+    EXPECT_EQ(allocations_of([] {
+                  void* volatile p = std::aligned_alloc(64, 640);  // (volatile: clang elides the pair)
+                  std::free(p);
+              }),
+              1u);
     EXPECT_EQ(allocations_of([] { MovingFrameBatch<double> b(10); }), 1u);
     EXPECT_EQ(allocations_of([] {}), 0u);
 }
