@@ -159,7 +159,7 @@ target_link_libraries(tframe_pcd_tests PRIVATE tframe::tframe GTest::gtest_main)
 target_include_directories(tframe_pcd_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(tframe_pcd_tests tframe_cli)
 target_compile_definitions(tframe_pcd_tests PRIVATE TFRAME_PCD_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/pcd"
-  TFRAME_CLI="$<TARGET_FILE:tframe_cli>" TFRAME_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples/data"
+  TFRAME_CLI="${tframe_cli_command}" TFRAME_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples/data"
   $<$<BOOL:${TFRAME_PCL_CONVERT}>:TFRAME_PCL_CONVERT="${TFRAME_PCL_CONVERT}">)
 tframe_warnings(tframe_pcd_tests)
 gtest_discover_tests(tframe_pcd_tests DISCOVERY_TIMEOUT 60)

@@ -30,7 +30,7 @@ namespace {
 /// Allocations made by this thread while counting is on.
 thread_local bool counting = false;
 thread_local std::size_t allocations = 0;
-[[gnu::noinline]] void note() {
+[[gnu::noinline, maybe_unused]] void note() {
     if (counting) ++allocations;
 }
 }  // namespace
