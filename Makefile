@@ -85,7 +85,7 @@ deps:
 # aarch64"): the cross compiler, and the arm64 builds of the libraries tframe links (the
 # architecture-free headers, Eigen, cereal, RapidJSON, come with `deps`).
 AARCH64_BUILD_DIR ?= build-aarch64
-AARCH64_PACKAGES := g++-aarch64-linux-gnu qemu-user libtbb-dev:arm64 libxsimd-dev:arm64 liburdfdom-dev:arm64 \
+AARCH64_PACKAGES := g++-aarch64-linux-gnu qemu-user libtbb-dev:arm64 libxsimd-dev:arm64 liburdfdom-dev:arm64 liblzf-dev:arm64 \
                     libgtest-dev:arm64 liborocos-kdl-dev:arm64
 # What runs under qemu (ctest arguments): everything but the tests listed out in
 # docs/building.md (limits on the tool's address space and time, which under qemu bound
