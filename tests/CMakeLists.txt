@@ -289,9 +289,11 @@ tframe_warnings(tframe_robot_tests)
 gtest_discover_tests(tframe_robot_tests DISCOVERY_TIMEOUT 60)
 # Floating and planar joints against a second library, DART 6.12 (Debian libdart-dev and
 # libdart-utils-urdf-dev), when it is installed (not under the sanitizers: DART is not
-# instrumented).
-find_package(DART 6.12 CONFIG QUIET COMPONENTS utils-urdf)
-if(DART_FOUND AND NOT TFRAME_SANITIZE)
+# instrumented; not when cross-compiling: DART's config is the build machine's).
+if(NOT CMAKE_CROSSCOMPILING)
+  find_package(DART 6.12 CONFIG QUIET COMPONENTS utils-urdf)
+endif()
+if(DART_FOUND AND NOT TFRAME_SANITIZE AND NOT CMAKE_CROSSCOMPILING)
   message(STATUS "tframe tests: DART ${DART_VERSION} found, floating and planar joints are checked against it")
   add_executable(tframe_dart_tests dart_test.cpp)
   target_link_libraries(tframe_dart_tests PRIVATE tframe::tframe dart dart-utils-urdf GTest::gtest_main)
