@@ -54,6 +54,7 @@ struct Backend {
     std::size_t lanes;  ///< elements of T per register
     KernelTable<T> batch;
     SweepFn<T> sweep;
+    SweepFn<T> sweep_poses;  ///< the sweep's poses-only form
     JacobianFn<T> jacobian;
     const traj::BlockKernels<T>* trajectory;
 };

@@ -6,9 +6,11 @@
 // finite differences, and every error rule.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -500,6 +502,22 @@ TEST(FrameGraphErrors, TimesOutsideAnEdgeNameTheFrameAndTheFile) {
     EXPECT_CONTAINS(arm, "arm.csv: time 11 (index 0) is outside the joint table's time range [0, 10]");
     const std::string traj = error_of<TrajectoryError>([&] { (void)g.lookup("base", "world", late); });
     EXPECT_CONTAINS(traj, "the trajectory of frame 'base'");
+    // Every time is checked once, before any chunk is evaluated: a NaN in a later chunk
+    // names its index, and nothing is written.
+    std::vector<double> times(1000, 5.0);
+    times[700] = std::numeric_limits<double>::quiet_NaN();
+    MovingFrameBatch<double> out(times.size());
+    FrameBatch<double> poses(times.size());
+    const MovingFrameBatch<double> out_before = out;
+    const FrameBatch<double> poses_before = poses;
+    EXPECT_CONTAINS(error_of<TrajectoryError>([&] { g.lookup("lidar", "base", times, out); }),
+                    "arm.csv: time 700 is NaN");
+    EXPECT_CONTAINS(error_of<TrajectoryError>([&] { g.lookup_poses("lidar", "world", times, poses); }),
+                    "time 700 is NaN");
+    for (std::size_t k = 0; k < 21; ++k)
+        EXPECT_TRUE(std::equal(out.component(k), out.component(k) + out.size(), out_before.component(k))) << k;
+    for (std::size_t k = 0; k < 7; ++k)
+        EXPECT_TRUE(std::equal(poses.component(k), poses.component(k) + poses.size(), poses_before.component(k))) << k;
 }
 
 TEST(FrameGraphErrors, TheFile) {

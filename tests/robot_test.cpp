@@ -32,6 +32,7 @@
 #include <fstream>
 #include <functional>
 #include <array>
+#include <limits>
 #include <map>
 #include <new>
 #include <memory>
@@ -1396,6 +1397,62 @@ TYPED_TEST(RobotTyped, FloatingAndPlanarJointsMatchTheLongDoubleReference) {
             }
             observed.note("floating Jacobian vs long-double differences " + tname<T>(), e);
             EXPECT_LE(e, (std::is_same_v<T, float> ? 5e-5 : 1e-8)) << isa_name(isa) << " " << f << " in " << b;
+        }
+    }
+    set_isa(before);
+}
+
+/// forward_poses is forward's poses, bit for bit, on every ISA path: every link at once
+/// (slots, outputs read back by their children), each link alone, and every link relative
+/// to a link below the top (pinned links: relative, inverse, identity); 301 samples (a
+/// block, whole registers and a partial last one). It reads no rate: with every q̇, q̈
+/// and a floating joint's rates NaN, the poses do not change.
+TYPED_TEST(RobotTyped, ForwardPosesAreForwardsPosesBitForBitOnEveryIsaPath) {
+    using T = TypeParam;
+    const Isa before = active_isa();
+    const std::size_t m = 301;
+    const std::vector<std::pair<Robot<T>, std::string>> robots = {
+        {load_urdf<T>(kData + "/branched.urdf"), "palm"},
+        {parse_urdf<T>(floating_planar_chain(), "floating_planar.urdf"), "l3"}};
+    for (const auto& [r, below] : robots) {
+        JointStates<T> s(r, m);
+        randomize(s, 29);
+        JointStates<T> poses_only = s;
+        const T nan = std::numeric_limits<T>::quiet_NaN();
+        for (std::size_t j = 0; j < s.joint_count(); ++j) {
+            if (s.type(j) == JointType::floating) {
+                for (std::size_t k = detail::layout::vel; k < 21; ++k)
+                    if (k < detail::layout::rot || k >= detail::layout::rot + 4) std::fill_n(poses_only.array(j, k), m, nan);
+                continue;
+            }
+            for (std::size_t k = 0; k < joint_kind(s.type(j)).positions; ++k)
+                for (auto* a : {poses_only.array(j, 3 * k + 1), poses_only.array(j, 3 * k + 2)}) std::fill_n(a, m, nan);
+        }
+        std::vector<FrameId> ids(r.frame_count());
+        for (FrameId n = 0; n < r.frame_count(); ++n) ids[n] = n;
+        for (const Isa isa : available_isas()) {
+            set_isa(isa);
+            const std::string at = r.name() + " on " + std::string(isa_name(isa));
+            for (const FrameId base : {r.root(), r.frame_id(below)}) {
+                std::vector<MovingFrameBatch<T>> moving(ids.size());
+                std::vector<FrameBatch<T>> poses(ids.size());
+                std::vector<MovingFrameBatch<T>*> mp;
+                std::vector<FrameBatch<T>*> pp;
+                for (std::size_t k = 0; k < ids.size(); ++k) mp.push_back(&moving[k]), pp.push_back(&poses[k]);
+                r.forward(s, ids, base, mp);
+                r.forward_poses(poses_only, ids, base, pp);
+                for (FrameId n = 0; n < r.frame_count(); ++n) {
+                    const FrameBatch<T> alone = r.forward_poses(poses_only, r.frame_name(n), r.frame_name(base));
+                    const MovingFrameBatch<T> alone_moving = r.forward(s, r.frame_name(n), r.frame_name(base));
+                    for (std::size_t c = 0; c < 7; ++c) {
+                        ASSERT_EQ(poses[n].size(), m);
+                        EXPECT_TRUE(std::equal(poses[n].component(c), poses[n].component(c) + m, moving[n].component(c)))
+                            << at << ": " << r.frame_name(n) << " in " << r.frame_name(base) << " component " << c;
+                        EXPECT_TRUE(std::equal(alone.component(c), alone.component(c) + m, alone_moving.component(c)))
+                            << at << ": " << r.frame_name(n) << " alone in " << r.frame_name(base) << " component " << c;
+                    }
+                }
+            }
         }
     }
     set_isa(before);

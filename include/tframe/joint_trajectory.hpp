@@ -50,6 +50,9 @@
 
 namespace tframe {
 
+template <class T>
+class FrameGraph;
+
 /// The most coordinates (columns of positions) and rows a table may hold.
 inline constexpr std::size_t kMaxJointTableColumns = 4096;
 inline constexpr std::size_t kMaxJointTableRows = std::size_t(1) << 28;
@@ -140,6 +143,12 @@ public:
     void eval_frame(std::span<const double> times, std::size_t g, SoaRef<T, 21>& out, bool rates = true) const;
 
 private:
+    template <class U>
+    friend class FrameGraph;
+    /// eval into joint states without check_times: for a frame graph's lookup, which
+    /// checks all its times once, before evaluating any chunk of them.
+    void eval_at_checked_times(std::span<const double> times, JointStates<T>& s, const Binding& b, bool rates) const;
+
     static constexpr std::size_t kNone = ~std::size_t(0);
     // One interpolated channel: per segment k (s = t − t_k) the polynomial
     // c0 + c1 s + c2 s² + c3 s³, four doubles per segment.

@@ -288,6 +288,14 @@ public:
     /// one sweep that shares every parent's result: cost ∝ the number of links.
     std::vector<MovingFrameBatch<T>> forward_all(const JointStates<T>& s) const;
     void forward_all(const JointStates<T>& s, std::vector<MovingFrameBatch<T>>& out) const;
+    /// Poses only: forward's poses {r, q} of χ_{frame,(base)} (base the root when empty),
+    /// the same values (bit for bit on every ISA path), in a sweep that neither reads the
+    /// states' q̇, q̈ nor computes a rate (about half forward's work).
+    FrameBatch<T> forward_poses(const JointStates<T>& s, std::string_view frame, std::string_view base = {}) const;
+    void forward_poses(const JointStates<T>& s, std::string_view frame, std::string_view base,
+                       FrameBatch<T>& out) const;
+    void forward_poses(const JointStates<T>& s, std::span<const FrameId> frames, FrameId base,
+                       std::span<FrameBatch<T>* const> out) const;
     /// χ_{frame,(base)} carrying the two names, for the checked algebra (checked.hpp).
     Named<MovingFrameBatch<T>> forward_named(const JointStates<T>& s, std::string_view frame,
                                              std::string_view base = {}) const;
@@ -324,7 +332,9 @@ private:
     Plan plan(std::span<const FrameId> frames, FrameId base) const;
     /// plan(frames, base), or the same request's plan this thread made last for this model.
     std::shared_ptr<const Plan> last_plan(std::span<const FrameId> frames, FrameId base) const;
-    void run(const JointStates<T>& s, const Plan& p, std::span<MovingFrameBatch<T>* const> out) const;
+    /// B: MovingFrameBatch<T> (forward) or FrameBatch<T> (forward_poses).
+    template <class B>
+    void run(const JointStates<T>& s, const Plan& p, std::span<B* const> out) const;
     void check_states(const JointStates<T>& s) const;
 
     RobotDescription description_;

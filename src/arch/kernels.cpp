@@ -17,7 +17,7 @@ Backend<T> make_backend() {
     static_assert(Lanes<T>::width * sizeof(T) <= kMaxRegisterBytes,
                   "a register wider than TFRAME_MAX_REGISTER_BYTES (cmake/TframeBackends.cmake)");
     return {kIsa, Lanes<T>::width, Kernels<T, Lanes<T>>::table(kIsa), sweep_kernel<T, kIsa>(),
-            jacobian_kernel<T, kIsa>(), &traj::traj_kernels_for<T, kIsa>()};
+            sweep_poses_kernel<T, kIsa>(), jacobian_kernel<T, kIsa>(), &traj::traj_kernels_for<T, kIsa>()};
 }
 
 }  // namespace

@@ -364,11 +364,14 @@ void FrameGraph<T>::run(const Plan& p, std::span<const double> times, Out& out) 
         } else {
             const RobotEdge& re = robots_[x.source];
             JointStates<T>& s = ws.states_for(slot, *re.robot, ts.size());
-            re.joints->eval(ts, s, re.binding, Moving);
-            if constexpr (std::is_same_v<B, MovingFrameBatch<T>>) re.robot->forward(s, x.from_link, x.to_link, into);
+            re.joints->eval_at_checked_times(ts, s, re.binding, Moving);  // (checked above, once)
+            if constexpr (std::is_same_v<B, MovingFrameBatch<T>>)
+                re.robot->forward(s, x.from_link, x.to_link, into);
+            else
+                re.robot->forward_poses(s, x.from_link, x.to_link, into);
         }
     };
-    if (p.pieces.size() == 1 && !p.pieces[0].inverted && (Moving || p.pieces[0].kind != Piece::robot_run)) {
+    if (p.pieces.size() == 1 && !p.pieces[0].inverted) {
         evaluate(p.pieces[0], Workspace<T>::kWhole, times, out);  // one piece: straight into the result
         return;
     }
@@ -405,16 +408,10 @@ void FrameGraph<T>::run(const Plan& p, std::span<const double> times, Out& out) 
             }
             if (x.kind == Piece::fixed_run) {
                 e->append(x.frame, false, ">>");
-            } else if (Moving || x.kind == Piece::trajectory_edge) {
+            } else {
                 Soa<T, K>& b = batch_slot(k);
                 evaluate(x, 2 * k + tail, ts, b);
                 e->append(b, x.inverted, x.inverted ? "<<" : ">>");
-            } else {  // a robot's poses: the pose components of its moving frames
-                MovingFrameBatch<T>& b = Workspace<T>::slot(ws.moving, 2 * k + tail, m);
-                evaluate(x, 2 * k + tail, ts, b);
-                std::array<const T*, components(Kind::frame)> c;
-                for (std::size_t i = 0; i < c.size(); ++i) c[i] = b.component(i);
-                e->append(FrameBatchView<const T>(c, m), x.inverted, x.inverted ? "<<" : ">>");
             }
             ++ops;
         }

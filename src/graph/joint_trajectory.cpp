@@ -214,7 +214,7 @@ std::size_t JointTrajectory<T>::index(std::string_view name) const {
 
 template <class T>
 void JointTrajectory<T>::check_times(std::span<const double> times) const {
-    // (the message's text only when there is one: a lookup checks every chunk, allocating nothing)
+    // (the message's text only when there is one: a check allocates nothing)
     const auto where = [&] { return source_.empty() ? std::string("tframe::JointTrajectory::eval") : source_; };
     for (std::size_t i = 0; i < times.size(); ++i) {
         const double t = times[i];
@@ -400,6 +400,12 @@ void JointTrajectory<T>::eval(std::span<const double> times, JointStates<T>& s, 
     if (s.joint_names() != b.joint_names)
         throw std::invalid_argument("tframe::JointTrajectory::eval: joint states of another robot than the binding's");
     check_times(times);
+    eval_at_checked_times(times, s, b, rates);
+}
+
+template <class T>
+void JointTrajectory<T>::eval_at_checked_times(std::span<const double> times, JointStates<T>& s, const Binding& b,
+                                               bool rates) const {
     // A few coordinates at a time, so that the pointers stay on the stack.
     constexpr std::size_t kAtOnce = 16;
     T* q[kAtOnce];

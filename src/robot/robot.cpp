@@ -30,6 +30,7 @@
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
+#include <type_traits>
 #include <unordered_set>
 
 #include "src/backend.hpp"
@@ -92,20 +93,19 @@ bool is_identity(const Frame<double>& f) {
     return f.pos() == Vec3<double>::Zero() && f.rot().w() == 1 && f.rot().vec() == Vec3<double>::Zero();
 }
 
-template <class T>
-MovingFrameBatchView<T> sub(SoaRef<T, 21>& b, std::size_t i0, std::size_t n) {
-    std::array<T*, 21> a;
-    for (std::size_t k = 0; k < 21; ++k) a[k] = b.component(k) + i0;
-    return MovingFrameBatchView<T>(a, n);
+/// Elements [i0, i0 + n) of b's first K components (a moving frame's first 7: its pose).
+template <std::size_t K, class T, std::size_t N>
+SoaView<T, K> sub(SoaRef<T, N>& b, std::size_t i0, std::size_t n) {
+    static_assert(K <= N);
+    std::array<T*, K> a;
+    for (std::size_t k = 0; k < K; ++k) a[k] = b.component(k) + i0;
+    return SoaView<T, K>(a, n);
 }
 
-template <class T>
-void fill_constant(SoaRef<T, 21>& out, const MovingFrame<T>& f) {
-    T v[21];
-    T* p[21];
-    for (std::size_t k = 0; k < 21; ++k) p[k] = &v[k];
-    detail::put(p, 0, f);
-    for (std::size_t k = 0; k < 21; ++k) std::fill_n(out.component(k), out.size(), v[k]);
+/// The identity (at rest): every component 0 but the quaternion's w.
+template <class T, std::size_t K>
+void fill_identity(SoaRef<T, K>& out) {
+    for (std::size_t k = 0; k < K; ++k) std::fill_n(out.component(k), out.size(), T(k == detail::layout::rot ? 1 : 0));
 }
 
 /// Per-thread scratch, kept between calls (so a call that writes into existing storage
@@ -580,11 +580,15 @@ typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId 
 }
 
 template <class T>
-void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrameBatch<T>* const> out) const {
+template <class B>
+void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<B* const> out) const {
+    constexpr bool rates = std::is_same_v<B, MovingFrameBatch<T>>;
+    static_assert(rates || std::is_same_v<B, FrameBatch<T>>);
+    constexpr std::size_t K = B::component_count;
     check_states(s);
     const std::size_t m = s.samples();
-    for (MovingFrameBatch<T>* o : out)
-        if (o->size() != m) *o = MovingFrameBatch<T>(m);
+    for (B* o : out)
+        if (o->size() != m) *o = B(m);
     if (m == 0) return;
     // The sweep's steps (src/robot/sweep.hpp), once per call, in a buffer this thread keeps
     // for its calls: each call takes one and gives it back, so a call nested on this
@@ -610,12 +614,12 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
         st.base = node.base, st.save = node.save, st.pin = node.pin;
         fill_step(st, e, s);
         if (node.out >= 0)
-            for (std::size_t c = 0; c < 21; ++c) st.out[c] = out[std::size_t(node.out)]->component(c);
+            for (std::size_t c = 0; c < K; ++c) st.out[c] = out[std::size_t(node.out)]->component(c);
     }
     for (std::size_t k = 0; k < p.nodes.size(); ++k)
         if (steps[k].base == Step::kOutput)
-            for (std::size_t c = 0; c < 21; ++c) steps[k].in[c] = steps[p.nodes[k].from].out[c];
-    const detail::SweepFn<T> sweep = detail::active_backend<T>().sweep;
+            for (std::size_t c = 0; c < K; ++c) steps[k].in[c] = steps[p.nodes[k].from].out[c];
+    const detail::SweepFn<T> sweep = rates ? detail::active_backend<T>().sweep : detail::active_backend<T>().sweep_poses;
     const std::size_t blocks = std::max<std::size_t>(1, m / kBlock);
     const auto run_block = [&](std::size_t b) {
         Scratch<T>& sc = scratch<T>();
@@ -630,11 +634,11 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
             for (std::size_t k = 0; k < p.outputs.size(); ++k) {
                 const auto& o = p.outputs[k];
                 if (o.kind == Plan::Kind::direct) continue;
-                MovingFrameBatchView<T> dst = sub<T>(*out[k], at, len);
-                const auto pinned = [&](std::ptrdiff_t q) { return sub<T>(sc.pins[std::size_t(q)], 0, len); };
+                SoaView<T, K> dst = sub<K>(*out[k], at, len);
+                const auto pinned = [&](std::ptrdiff_t q) { return sub<K>(sc.pins[std::size_t(q)], 0, len); };
                 switch (o.kind) {
-                    case Plan::Kind::identity: fill_constant<T>(dst, MovingFrame<T>()); break;
-                    case Plan::Kind::copy: dst = sub<T>(*out[std::size_t(o.a)], at, len); break;
+                    case Plan::Kind::identity: fill_identity(dst); break;
+                    case Plan::Kind::copy: dst = sub<K>(*out[std::size_t(o.a)], at, len); break;
                     case Plan::Kind::relative: dst = pinned(o.a) << pinned(o.b); break;
                     case Plan::Kind::inverse: dst = !pinned(o.b); break;
                     case Plan::Kind::direct: break;
@@ -658,6 +662,34 @@ void Robot<T>::forward(const JointStates<T>& s, std::span<const FrameId> frames,
         if (f >= tree_.size()) throw RobotError("tframe::Robot::forward: no frame with id " + std::to_string(f));
     if (base >= tree_.size()) throw RobotError("tframe::Robot::forward: no frame with id " + std::to_string(base));
     run(s, *last_plan(frames, base), out);
+}
+
+template <class T>
+void Robot<T>::forward_poses(const JointStates<T>& s, std::span<const FrameId> frames, FrameId base,
+                             std::span<FrameBatch<T>* const> out) const {
+    if (out.size() != frames.size())
+        throw std::invalid_argument("tframe::Robot::forward_poses: " + std::to_string(frames.size()) + " frames and " +
+                                    std::to_string(out.size()) + " outputs");
+    for (const FrameId f : frames)
+        if (f >= tree_.size()) throw RobotError("tframe::Robot::forward_poses: no frame with id " + std::to_string(f));
+    if (base >= tree_.size()) throw RobotError("tframe::Robot::forward_poses: no frame with id " + std::to_string(base));
+    run(s, *last_plan(frames, base), out);
+}
+
+template <class T>
+void Robot<T>::forward_poses(const JointStates<T>& s, std::string_view frame, std::string_view base,
+                             FrameBatch<T>& out) const {
+    const FrameId f = frame_id(frame);
+    FrameBatch<T>* o = &out;
+    forward_poses(s, std::span<const FrameId>(&f, 1), base.empty() ? root_ : frame_id(base),
+                  std::span<FrameBatch<T>* const>(&o, 1));
+}
+
+template <class T>
+FrameBatch<T> Robot<T>::forward_poses(const JointStates<T>& s, std::string_view frame, std::string_view base) const {
+    FrameBatch<T> out(s.samples());
+    forward_poses(s, frame, base, out);
+    return out;
 }
 
 template <class T>

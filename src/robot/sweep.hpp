@@ -87,6 +87,11 @@ using SweepFn = void (*)(const SweepStep<T>* steps, std::size_t count, std::size
 /// The sweep of backend I, defined by src/robot/sweep_kernels.cpp compiled for I.
 template <class T, Isa I>
 SweepFn<T> sweep_kernel();
+/// Its poses-only form: the same steps with X a pose (no rate read, composed or
+/// written): out, in and the pins are read and written in their first 7 arrays (the pose
+/// layout), a slot holds 7 of its 19.
+template <class T, Isa I>
+SweepFn<T> sweep_poses_kernel();
 
 /// One link of a Jacobian's chains (src/robot/robot.cpp plans them): the pose X of the
 /// link relative to the top of the request (the lowest common ancestor of the frame and

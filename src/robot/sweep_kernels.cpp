@@ -9,6 +9,11 @@
 // for its children and only the outputs are written. The last n mod W samples are one
 // padded register (read into a register through a copy, written out through one), so
 // every sample goes through the same instructions.
+//
+// Two forms of one sweep (segment<X>): X = MovingRates<S> (forward: every rate) or
+// X = Pose<S> (forward_poses): the same steps, each joint's J from detail/joint_motion.hpp
+// (joint_motion, or its pose part joint_pose), the same compose() of
+// detail/kinematics.hpp on poses; no rate is read, computed or written.
 
 // GCC 12 flags its own avx512fintrin.h (the __Y of _mm512_undefined_*) as maybe
 // uninitialized inside xsimd's sin/cos range reduction: a false positive of the header.
@@ -65,6 +70,8 @@ struct Sweep {
         return {{vec(r), {z, z, z}, {z, z, z}}, {quat(q), {z, z, z}, {z, z, z}}};
     }
 
+    TFRAME_DETAIL_FORCE_INLINE static Pose<S> fixed_pose(const T* r, const T* q) { return {vec(r), quat(q)}; }
+
     /// The step's constants in lanes (detail/joint_motion.hpp).
     template <class Step>
     TFRAME_DETAIL_FORCE_INLINE static JointConstants<S> constants(const Step& st) {
@@ -118,8 +125,47 @@ struct Sweep {
         return joint_motion(JointType::planar, constants(st), c, sh, ch);
     }
 
+    /// The pose of the step's J for the samples at p + i (joint_pose, floating_pose of
+    /// detail/joint_motion.hpp: local() without the rates), or a fixed frame; laid out as
+    /// local() (the common kinds inline with the kind a constant). Any step type with the
+    /// joint's constants and arrays (SweepStep, JacobianStep).
+    template <class AnyStep, class IO>
+    TFRAME_DETAIL_FORCE_INLINE static Pose<S> local_pose(const AnyStep& st, std::size_t i, const IO& io) {
+        if (st.kind == JointType::fixed) return fixed_pose(st.r, st.qo);
+        if (st.kind == JointType::planar || st.kind == JointType::floating) return local_pose_multi(st, i, io);
+        const S z(T(0));
+        const S c[3] = {S(st.mult) * io.load(st.c[0] + i) + S(st.off), z, z};
+        if (st.kind == JointType::prismatic) return joint_pose(JointType::prismatic, constants(st), c, c[0], c[0]);
+        S sh, ch;
+        L::sincos(S(T(0.5)) * c[0], sh, ch);
+        return joint_pose(JointType::revolute, constants(st), c, sh, ch);
+    }
+    template <class AnyStep, class IO>
+    __attribute__((noinline)) static Pose<S> local_pose_multi(const AnyStep& st, std::size_t i, const IO& io) {
+        if (st.kind == JointType::floating)
+            return floating_pose(constants(st), load_pose<S>([&](std::size_t k) { return io.load(st.frame[k] + i); }),
+                                 st.origin_identity);
+        S c[9], sh, ch;
+        coordinates(st, i, io, false, c, sh, ch);
+        return joint_pose(JointType::planar, constants(st), c, sh, ch);
+    }
+
+    /// The two forms' parts, by X: the step's own frame, a fixed frame, X's rotation.
+    template <class X, class IO>
+    TFRAME_DETAIL_FORCE_INLINE static X own(const Step& st, std::size_t i, const IO& io) {
+        if constexpr (std::is_same_v<X, Pose<S>>) return local_pose(st, i, io);
+        else return local(st, i, io);
+    }
+    template <class X>
+    TFRAME_DETAIL_FORCE_INLINE static X fixed_as(const T* r, const T* q) {
+        if constexpr (std::is_same_v<X, Pose<S>>) return fixed_pose(r, q);
+        else return fixed(r, q);
+    }
+    TFRAME_DETAIL_FORCE_INLINE static const Q4<S>& rotation(const Pose<S>& x) { return x.q; }
+    TFRAME_DETAIL_FORCE_INLINE static const Q4<S>& rotation(const MovingRates<S>& x) { return x.rot.q; }
+
     /// A slot holds 19 arrays (kSweepSlotStride apart) of a chunk: X in rates form at chunk
-    /// index i.
+    /// index i (a pose: the first 7).
     static constexpr std::size_t C = kSweepChunk, P = kSweepSlotStride<T>;
     TFRAME_DETAIL_FORCE_INLINE static void save(T* slot, std::size_t i, const MovingRates<S>& x) {
         const S v[19] = {x.origin.p.x, x.origin.p.y, x.origin.p.z, x.origin.v.x, x.origin.v.y, x.origin.v.z,
@@ -128,16 +174,49 @@ struct Sweep {
                          x.rot.al.z};
         for (std::size_t k = 0; k < 19; ++k) L::store(slot + k * P + i, v[k]);
     }
-    TFRAME_DETAIL_FORCE_INLINE static MovingRates<S> restore(const T* slot, std::size_t i) {
+    TFRAME_DETAIL_FORCE_INLINE static void save(T* slot, std::size_t i, const Pose<S>& x) {
+        store_pose<S>([&](std::size_t k, const S& v) { L::store(slot + k * P + i, v); }, x);
+    }
+    template <class X>
+    TFRAME_DETAIL_FORCE_INLINE static X restore(const T* slot, std::size_t i) {
         const auto g = [&](std::size_t k) { return L::load(slot + k * P + i); };
-        return {{{g(0), g(1), g(2)}, {g(3), g(4), g(5)}, {g(6), g(7), g(8)}},
-                {{g(9), g(10), g(11), g(12)}, {g(13), g(14), g(15)}, {g(16), g(17), g(18)}}};
+        if constexpr (std::is_same_v<X, Pose<S>>) {
+            return load_pose<S>(g);
+        } else {
+            return {{{g(0), g(1), g(2)}, {g(3), g(4), g(5)}, {g(6), g(7), g(8)}},
+                    {{g(9), g(10), g(11), g(12)}, {g(13), g(14), g(15)}, {g(16), g(17), g(18)}}};
+        }
     }
 
     /// A frame in q̇, q̈ form from the 21 arrays of the moving-frame layout, at p + i.
     template <class IO>
     TFRAME_DETAIL_FORCE_INLINE static MovingState<S> read(const T* const* in, std::size_t i, const IO& io) {
         return load_moving<S>([&](std::size_t k) { return io.load(in[k] + i); });
+    }
+
+    /// The parent's output read back as X (a pose: its first 7 arrays).
+    template <class X, class IO>
+    TFRAME_DETAIL_FORCE_INLINE static X read_as(const T* const* in, std::size_t i, const IO& io) {
+        if constexpr (std::is_same_v<X, Pose<S>>) return load_pose<S>([&](std::size_t k) { return io.load(in[k] + i); });
+        else return rates(read(in, i, io));
+    }
+
+    /// Ahead of the stores of `count` arrays at p + i: each line 4 lines ahead is asked
+    /// for, for writing, when a register starts a line (see put).
+    template <class IO>
+    TFRAME_DETAIL_FORCE_INLINE static void prefetch_out(T* const* out, std::size_t count, std::size_t i) {
+        if constexpr (std::is_same_v<IO, Full>)
+            if (i * sizeof(T) % 64 == 0)
+                for (std::size_t k = 0; k < count; ++k)
+                    __builtin_prefetch(reinterpret_cast<const void*>(reinterpret_cast<std::uintptr_t>(out[k] + i) + 4 * 64),
+                                       1, 3);
+    }
+
+    /// A pose into the 7 arrays of the pose layout, at p + i.
+    template <class IO>
+    TFRAME_DETAIL_FORCE_INLINE static void put(T* const* out, std::size_t i, const Pose<S>& x, const IO& io) {
+        prefetch_out<IO>(out, 7, i);
+        store_pose<S>([&](std::size_t k, const S& v) { io.store(out[k] + i, v); }, x);
     }
 
     /// X in q̇, q̈ form into the 21 arrays of the moving-frame layout, at p + i.
@@ -149,11 +228,7 @@ struct Sweep {
         // binaries: 0.76–0.78 ms against 0.86–0.88 (double), 0.37–0.38 against 0.47–0.48
         // (float); 8 and 16 lines ahead gave less (docs/robots.md, "Speed"). Integer arithmetic: the address may lie
         // past the array (a prefetch never faults).
-        if constexpr (std::is_same_v<IO, Full>)
-            if (i * sizeof(T) % 64 == 0)
-                for (std::size_t k = 0; k < 21; ++k)
-                    __builtin_prefetch(reinterpret_cast<const void*>(reinterpret_cast<std::uintptr_t>(out[k] + i) + 4 * 64),
-                                       1, 3);
+        prefetch_out<IO>(out, 21, i);
         store_moving<S>([&](std::size_t k, const S& v) { io.store(out[k] + i, v); }, derivatives(x));
     }
 
@@ -161,23 +236,24 @@ struct Sweep {
     /// starts at the top), every further step from the step before it, in registers.
     /// at: the chunk's first sample; i: the register's index in the chunk; c0: the
     /// chunk's index in the pinned scratch.
-    template <class IO>
+    /// X: MovingRates<S> (every rate) or Pose<S> (poses only).
+    template <class X, class IO>
     TFRAME_DETAIL_FORCE_INLINE static void segment(const Step* steps, std::size_t count, std::size_t at,
                                                    std::size_t c0, std::size_t i, T* slots, T* const* pins,
                                                    const IO& io) {
-        MovingRates<S> x{};
+        X x{};
         for (std::size_t k = 0; k < count; ++k) {
             const Step& st = steps[k];
-            const MovingRates<S> l = local(st, at + i, io);
+            const X l = own<X>(st, at + i, io);
             if (st.base == Step::kTop) {
                 x = l;
             } else {
-                const MovingRates<S> b = st.base == Step::kPrevious ? x
-                                         : st.base == Step::kOutput ? rates(read(st.in, at + i, io))
-                                                                    : restore(slots + std::size_t(st.base) * 19 * P, i);
-                x = compose(l, b, rotmat(b.rot.q));
+                const X b = st.base == Step::kPrevious ? x
+                            : st.base == Step::kOutput ? read_as<X>(st.in, at + i, io)
+                                                       : restore<X>(slots + std::size_t(st.base) * 19 * P, i);
+                x = compose(l, b, rotmat(rotation(b)));
             }
-            if (st.has_tip) x = compose(fixed(st.tip_r, st.tip_q), x, rotmat(x.rot.q));
+            if (st.has_tip) x = compose(fixed_as<X>(st.tip_r, st.tip_q), x, rotmat(rotation(x)));
             if (st.save >= 0) save(slots + std::size_t(st.save) * 19 * P, i, x);
             if (st.out[0] != nullptr) put(st.out, at + i, x, io);
             if (st.pin >= 0) put(pins + 21 * std::size_t(st.pin), c0 + i, x, io);
@@ -188,6 +264,7 @@ struct Sweep {
     /// top and the steps after it that read their predecessor), register by register:
     /// each segment's outputs are 21 streams of one chunk (which the hardware prefetchers
     /// follow), its slots stay in L1, and the links inside a segment stay in registers.
+    template <class X>
     static void run(const Step* steps, std::size_t count, std::size_t begin, std::size_t n, T* slots,
                     T* const* pins) {
         for (std::size_t c0 = 0; c0 < n; c0 += C) {
@@ -195,8 +272,8 @@ struct Sweep {
             for (std::size_t g = 0, end = 0; g < count; g = end) {
                 for (end = g + 1; end < count && steps[end].base == Step::kPrevious;) ++end;
                 std::size_t i = 0;
-                for (; i + W <= len; i += W) segment(steps + g, end - g, begin + c0, c0, i, slots, pins, Full{});
-                if (i < len) segment(steps + g, end - g, begin + c0, c0, i, slots, pins, Part{len - i});
+                for (; i + W <= len; i += W) segment<X>(steps + g, end - g, begin + c0, c0, i, slots, pins, Full{});
+                if (i < len) segment<X>(steps + g, end - g, begin + c0, c0, i, slots, pins, Part{len - i});
             }
         }
     }
@@ -211,26 +288,6 @@ struct Sweep {
     }
     TFRAME_DETAIL_FORCE_INLINE static S kept(const T* work, int slot, std::size_t c) {
         return L::load(work + (12 * std::size_t(slot) + c) * W);
-    }
-
-    /// The pose of a step's J (detail/joint_motion.hpp without the rates).
-    template <class IO>
-    TFRAME_DETAIL_FORCE_INLINE static Pose<S> local_pose(const JacobianStep<T>& st, std::size_t i, const IO& io) {
-        if (st.kind == JointType::fixed) return {vec(st.r), quat(st.qo)};
-        if (st.kind == JointType::floating) {
-            const auto g = [&](std::size_t k) { return io.load(st.frame[k] + i); };
-            const Pose<S> F{{g(layout::pos), g(layout::pos + 1), g(layout::pos + 2)},
-                            {g(layout::rot), g(layout::rot + 1), g(layout::rot + 2), g(layout::rot + 3)}};
-            return st.origin_identity ? F : compose(F, Pose<S>{vec(st.r), quat(st.qo)}, rotmat(quat(st.qo)));
-        }
-        S c[9], sh, ch;
-        coordinates(st, i, io, false, c, sh, ch);
-        const JointConstants<S> g = constants(st);
-        switch (st.kind) {
-            case JointType::prismatic: return {g.r + c[0] * g.n, g.q};
-            case JointType::planar: return {g.r + c[0] * g.u + c[3] * g.v, joint_rotation(g, sh, ch)};
-            default: return {g.r, joint_rotation(g, sh, ch)};
-        }
     }
 
     template <class IO>
@@ -296,12 +353,22 @@ struct Sweep {
 
 template <>
 SweepFn<float> sweep_kernel<float, kIsa>() {
-    return &Sweep<float>::run;
+    return &Sweep<float>::run<MovingRates<Sweep<float>::S>>;
 }
 
 template <>
 SweepFn<double> sweep_kernel<double, kIsa>() {
-    return &Sweep<double>::run;
+    return &Sweep<double>::run<MovingRates<Sweep<double>::S>>;
+}
+
+template <>
+SweepFn<float> sweep_poses_kernel<float, kIsa>() {
+    return &Sweep<float>::run<Pose<Sweep<float>::S>>;
+}
+
+template <>
+SweepFn<double> sweep_poses_kernel<double, kIsa>() {
+    return &Sweep<double>::run<Pose<Sweep<double>::S>>;
 }
 
 template <>
