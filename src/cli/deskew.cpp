@@ -213,19 +213,15 @@ cloud::Header output_header(const cloud::Header& in, const Setup& s) {
     return cloud::convert(in, to, s.ascii ? "ascii" : "", s.in);
 }
 
-template <class T>
-int run(const Setup& s, const Columns& c) {
-    const Trajectory<T> traj = Trajectory<T>::read_tum(s.poses, s.interp, s.extrapolation);
-    const TimeRange range{traj.start_time(), traj.end_time(), "the trajectory's time range", s.poses,
-                          s.extrapolation == Extrapolation::none};
-    double t_ref = 0;
-    bool no_points = false;  // --ref start|mid|end of a scan without vertices: no time, nothing to turn
-    if (!s.to_world) t_ref = reference_time(s, c, range, no_points);
-    const Frame<T> sb = s.sensor_in_body.cast<T>();
-    if (!sb.pos().allFinite())
-        throw std::runtime_error("the sensor's position in the body " + triple(s.sensor_in_body.pos().x(), s.sensor_in_body.pos().y(),
-                                                                            s.sensor_in_body.pos().z()) +
-                                 " overflows " + detail::scalar_name<T>() + ", the type of the points");
+/// The one chunk loop of both deskews: the input, element by element, into the output;
+/// in each chunk of vertices their times (chunk_times), then the points moved by
+/// points(p, t) and the normals by directions(n, t) (p, n: views of the chunk's columns;
+/// t: the chunk's times), each between the checks of src/cli/vertex_checks.hpp (NaN marks
+/// a missing point, infinity in or out is an error naming the vertex). Returns the number
+/// of vertices.
+template <class T, class Points, class Directions>
+std::uint64_t deskew_chunks(const Setup& s, const Columns& c, const TimeRange& range, const Points& points,
+                            const Directions& directions) {
     const auto in = cloud::open(s.in);
     auto& reader = *in;
     const auto writer = cloud::create(s.out, output_header(reader.header(), s));
@@ -239,34 +235,25 @@ int run(const Setup& s, const Columns& c) {
         if (is_vertex && chunk.size > 0) {
             const std::size_t n = chunk.size;
             chunk_times(chunk.columns[c.time], n, s, vertices, range, t);
-            const auto view = [&](std::size_t a, std::size_t b, std::size_t d, const char* what) {
-                auto& ca = chunk.columns[a];
-                auto& cb = chunk.columns[b];
-                auto& cd = chunk.columns[d];
-                if (ca.type() != cloud::type_of<T>() || cb.type() != cloud::type_of<T>() || cd.type() != cloud::type_of<T>())
+            const auto view = [&](std::size_t x, std::size_t y, std::size_t z, const char* what) {
+                auto &cx = chunk.columns[x], &cy = chunk.columns[y], &cz = chunk.columns[z];
+                if (cx.type() != cloud::type_of<T>() || cy.type() != cloud::type_of<T>() || cz.type() != cloud::type_of<T>())
                     throw std::runtime_error(s.in + ": the vertex " + what);
-                return view_points(ca.as<T>().data(), cb.as<T>().data(), cd.as<T>().data(), n);
+                return view_points(cx.as<T>().data(), cy.as<T>().data(), cz.as<T>().data(), n);
             };
-            // The rules of src/cli/vertex_checks.hpp: NaN marks a missing point, infinity
-            // in or out (an overflow) is an error naming the vertex.
             const auto checked = [&](auto& v, const Place& at, const auto& move) {
                 checked_move(v.component(0), v.component(1), v.component(2), n, at, "deskewed",
                              detail::scalar_name<T>(), move);
             };
             auto p = view(c.x, c.y, c.z, "coordinates x, y, z must be all float or all double");
-            checked(p, Place{s.in, vertices, {"x", "y", "z"}, "point"}, [&] {
-                if (s.to_world) deskew_to_world(p, t, traj, sb, p);
-                else deskew(p, t, traj, sb, t_ref, p);
-            });
+            checked(p, Place{s.in, vertices, {"x", "y", "z"}, "point"}, [&] { points(p, t); });
             if (c.normal) {
                 auto nv = view((*c.normal)[0], (*c.normal)[1], (*c.normal)[2],
                                std::is_same_v<T, float> ? "normals nx, ny, nz must be float, as x, y, z are"
                                                         : "normals nx, ny, nz must be double, as x, y, z are");
                 const auto& nn = c.normal_names;
-                checked(nv, Place{s.in, vertices, {nn[0].c_str(), nn[1].c_str(), nn[2].c_str()}, "normal"}, [&] {
-                    if (s.to_world) deskew_directions_to_world(nv, t, traj, sb, nv);
-                    else deskew_directions(nv, t, traj, sb, t_ref, nv);
-                });
+                checked(nv, Place{s.in, vertices, {nn[0].c_str(), nn[1].c_str(), nn[2].c_str()}, "normal"},
+                        [&] { directions(nv, t); });
             }
             vertices += n;
         }
@@ -274,6 +261,32 @@ int run(const Setup& s, const Columns& c) {
         progress.update(reader.position());
     }
     writer->close();
+    return vertices;
+}
+
+template <class T>
+int run(const Setup& s, const Columns& c) {
+    const Trajectory<T> traj = Trajectory<T>::read_tum(s.poses, s.interp, s.extrapolation);
+    const TimeRange range{traj.start_time(), traj.end_time(), "the trajectory's time range", s.poses,
+                          s.extrapolation == Extrapolation::none};
+    double t_ref = 0;
+    bool no_points = false;  // --ref start|mid|end of a scan without vertices: no time, nothing to turn
+    if (!s.to_world) t_ref = reference_time(s, c, range, no_points);
+    const Frame<T> sb = s.sensor_in_body.cast<T>();
+    if (!sb.pos().allFinite())
+        throw std::runtime_error("the sensor's position in the body " + triple(s.sensor_in_body.pos().x(), s.sensor_in_body.pos().y(),
+                                                                            s.sensor_in_body.pos().z()) +
+                                 " overflows " + detail::scalar_name<T>() + ", the type of the points");
+    const std::uint64_t vertices = deskew_chunks<T>(
+        s, c, range,
+        [&](auto& p, const std::vector<double>& t) {
+            if (s.to_world) deskew_to_world(p, t, traj, sb, p);
+            else deskew(p, t, traj, sb, t_ref, p);
+        },
+        [&](auto& n, const std::vector<double>& t) {
+            if (s.to_world) deskew_directions_to_world(n, t, traj, sb, n);
+            else deskew_directions(n, t, traj, sb, t_ref, n);
+        });
     const std::string to = s.to_world  ? std::string("world")
                            : no_points ? "the sensor frame at --ref " + s.ref + " (none: no points)"
                                        : "the sensor frame at t = " + num(t_ref) + " s";
@@ -306,53 +319,19 @@ int run_graph(const Setup& s, const Columns& c) {
         ref_inverse = !r.get(0);
     }
     const Frame<T> ref_rotation(Vec3<T>::Zero(), ref_inverse.rot());
-    const auto in = cloud::open(s.in);
-    auto& reader = *in;
-    const auto writer = cloud::create(s.out, output_header(reader.header(), s));
-    Progress progress(!s.report.quiet, reader.file_size(), s.report.force_bar);
-    cloud::Chunk chunk;
-    std::vector<double> t;
     FrameBatch<T> poses;
-    std::uint64_t vertices = 0;
-    while (const auto e = reader.current_element()) {
-        const bool is_vertex = *e == c.element;
-        reader.read(chunk, s.chunk_records, kChunkBytes);
-        if (is_vertex && chunk.size > 0) {
-            const std::size_t n = chunk.size;
-            chunk_times(chunk.columns[c.time], n, s, vertices, range, t);
+    const std::uint64_t vertices = deskew_chunks<T>(
+        s, c, range,
+        [&](auto& p, const std::vector<double>& t) {
             g.lookup_poses(fa, fb, t, poses);
-            const auto view = [&](std::size_t x, std::size_t y, std::size_t z, const char* what) {
-                auto &cx = chunk.columns[x], &cy = chunk.columns[y], &cz = chunk.columns[z];
-                if (cx.type() != cloud::type_of<T>() || cy.type() != cloud::type_of<T>() || cz.type() != cloud::type_of<T>())
-                    throw std::runtime_error(s.in + ": the vertex " + what);
-                return view_points(cx.as<T>().data(), cy.as<T>().data(), cz.as<T>().data(), n);
-            };
-            const auto checked = [&](auto& v, const Place& at, const auto& move) {
-                checked_move(v.component(0), v.component(1), v.component(2), n, at, "deskewed",
-                             detail::scalar_name<T>(), move);
-            };
-            auto p = view(c.x, c.y, c.z, "coordinates x, y, z must be all float or all double");
-            checked(p, Place{s.in, vertices, {"x", "y", "z"}, "point"}, [&] {
-                if (s.to_world) p = p >> poses;
-                else p = p >> poses >> ref_inverse;
-            });
-            if (c.normal) {
-                auto nv = view((*c.normal)[0], (*c.normal)[1], (*c.normal)[2],
-                               std::is_same_v<T, float> ? "normals nx, ny, nz must be float, as x, y, z are"
-                                                        : "normals nx, ny, nz must be double, as x, y, z are");
-                for (std::size_t k = 0; k < 3; ++k) std::fill_n(poses.component(k), n, T(0));  // directions: rotations only
-                const auto& nn = c.normal_names;
-                checked(nv, Place{s.in, vertices, {nn[0].c_str(), nn[1].c_str(), nn[2].c_str()}, "normal"}, [&] {
-                    if (s.to_world) nv = nv >> poses;
-                    else nv = nv >> poses >> ref_rotation;
-                });
-            }
-            vertices += n;
-        }
-        writer->write(chunk);
-        progress.update(reader.position());
-    }
-    writer->close();
+            if (s.to_world) p = p >> poses;
+            else p = p >> poses >> ref_inverse;
+        },
+        [&](auto& n, const std::vector<double>&) {  // (after the points: their poses, rotations only)
+            for (std::size_t k = 0; k < 3; ++k) std::fill_n(poses.component(k), poses.size(), T(0));
+            if (s.to_world) n = n >> poses;
+            else n = n >> poses >> ref_rotation;
+        });
     const std::string to = s.to_world  ? "'" + base + "'"
                            : no_points ? "the sensor frame at --ref " + s.ref + " (none: no points)"
                                        : "the sensor frame at t = " + num(t_ref) + " s";

@@ -32,8 +32,7 @@ namespace {
 
 template <class T>
 std::string write_lookup(const std::string& path, const std::string& frame_arg, const std::string& base_arg,
-                         TimesReader& times, TextSink& sink, Progress& progress, std::size_t chunk,
-                         std::uint64_t& rows) {
+                         PoseRowsCommand& io, std::uint64_t& rows) {
     const FrameGraph<T> g = FrameGraph<T>::load(path);
     const std::string frame = !frame_arg.empty() ? frame_arg : g.default_from().value_or("");
     const std::string base = !base_arg.empty() ? base_arg : g.default_to().value_or("");
@@ -42,12 +41,11 @@ std::string write_lookup(const std::string& path, const std::string& frame_arg, 
     const FrameId a = g.id(frame), b = g.id(base);
     const std::pair<double, double> range = g.time_range(frame, base);
     const double lo = range.first, hi = range.second;
-    rows = write_pose_rows<T>(
-        times, sink, progress,
+    rows = io.write<T>(
         [&](const std::vector<double>& part, const std::vector<std::uint64_t>& lines) {
             for (std::size_t i = 0; i < part.size(); ++i)
                 if (!(part[i] >= lo && part[i] <= hi)) {
-                    std::string msg = times.at(lines[i]) + ": time ";
+                    std::string msg = io.times.at(lines[i]) + ": time ";
                     put_number(msg, part[i]);
                     msg += " is outside the time range of '" + frame + "' in '" + base + "' [";
                     put_number(msg, lo);
@@ -56,7 +54,7 @@ std::string write_lookup(const std::string& path, const std::string& frame_arg, 
                     throw std::runtime_error(msg + "] (" + path + ")");
                 }
         },
-        [&](const std::vector<double>& part, MovingFrameBatch<T>& m) { g.lookup(a, b, part, m); }, chunk);
+        [&](const std::vector<double>& part, MovingFrameBatch<T>& m) { g.lookup(a, b, part, m); });
     return "chi_{" + frame + ",(" + base + ")}";
 }
 
@@ -67,25 +65,14 @@ int lookup_command(int argc, char** argv) {
         const ParsedArgs a = parse_args(argc, argv, kLookupOptions);
         if (a.positional.size() != 1)
             throw UsageError("lookup takes one frame graph file (JSON); the output is --out FILE");
-        if (!a.has("--at")) throw UsageError("lookup needs --at TIMES.csv");
-        const Report report = report_option(a);
-        const std::size_t chunk = chunk_option(a, kPoseRows);
-        const ThreadLimit threads(a);
-        TimesReader times(a.one("--at"), a.get("--time-column").value_or(""));
-        const std::string out = a.get("--out").value_or("");
-        TextSink sink(out);
-        Progress progress(!report.quiet, times.size(), report.force_bar);
+        PoseRowsCommand io(a, "lookup");
         const std::string frame = a.get("--frame").value_or("");
         const std::string base = a.get("--base").value_or("");
         const bool use_float = a.flag("--float");
         std::uint64_t rows = 0;
-        const std::string what =
-            use_float ? write_lookup<float>(a.positional[0], frame, base, times, sink, progress, chunk, rows)
-                      : write_lookup<double>(a.positional[0], frame, base, times, sink, progress, chunk, rows);
-        sink.finish();
-        print_summary(report, rows, "times", a.one("--at"),
-                      "through " + what + " of " + a.positional[0] + " (" + (use_float ? "float" : "double") + ")",
-                      out);
+        const std::string what = use_float ? write_lookup<float>(a.positional[0], frame, base, io, rows)
+                                           : write_lookup<double>(a.positional[0], frame, base, io, rows);
+        io.finish(rows, "through " + what + " of " + a.positional[0] + " (" + (use_float ? "float" : "double") + ")");
         return 0;
     });
 }

@@ -1,5 +1,6 @@
-// src/cli/pose_rows.hpp - the times file of `tframe trajectory` and `tframe lookup`
-// (TimesReader) and the one writer of their rows: t,px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,
+// src/cli/pose_rows.hpp - what `tframe trajectory` and `tframe lookup` share: their
+// set-up from the options (PoseRowsCommand), the times file (TimesReader) and the one
+// writer of their rows: t,px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,
 // wz,ax,ay,az,alphax,alphay,alphaz (every vector in the base's coordinates, ω and α as
 // ang_vel_parent / ang_acc_parent), 17 significant digits, a chunk of times at a time.
 #pragma once
@@ -178,6 +179,48 @@ std::uint64_t write_pose_rows(TimesReader& times, TextSink& sink, Progress& prog
     progress.update(times.size());
     return count;
 }
+
+/// What `tframe trajectory` and `tframe lookup` set up alike from their options, in this
+/// order: --at (required), --quiet / --progress, --chunk, --threads (a limit for as long
+/// as this lives), the times file (--at, --time-column), the output (--out, or standard
+/// output) and the progress over the times file.
+struct PoseRowsCommand {
+    PoseRowsCommand(const ParsedArgs& a, const std::string& command)
+        : at(times_path(a, command)),
+          report(report_option(a)),
+          chunk(chunk_option(a, kPoseRows)),
+          threads(a),
+          times(at, a.get("--time-column").value_or("")),
+          out(a.get("--out").value_or("")),
+          sink(out),
+          progress(!report.quiet, times.size(), report.force_bar) {}
+
+    /// write_pose_rows over the times into the output; returns the number of rows.
+    template <class T, class Check, class Eval>
+    std::uint64_t write(Check&& check, Eval&& eval) {
+        return write_pose_rows<T>(times, sink, progress, check, eval, chunk);
+    }
+    /// Commits the output and prints the summary line (`how` the rows were made).
+    void finish(std::uint64_t rows, const std::string& how) {
+        sink.finish();
+        print_summary(report, rows, "times", at, how, out);
+    }
+
+    std::string at;
+    Report report;
+    std::size_t chunk;
+    ThreadLimit threads;
+    TimesReader times;
+    std::string out;
+    TextSink sink;
+    Progress progress;
+
+private:
+    static std::string times_path(const ParsedArgs& a, const std::string& command) {
+        if (!a.has("--at")) throw UsageError(command + " needs --at TIMES.csv");
+        return a.one("--at");
+    }
+};
 
 
 }  // namespace tframe::cli

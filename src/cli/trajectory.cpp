@@ -45,10 +45,8 @@ namespace {
 
 /// Streams the times through the trajectory, a chunk at a time, into the sink.
 template <class T>
-std::uint64_t write_rows(const Trajectory<T>& traj, TimesReader& times, TextSink& sink, Progress& progress,
-                         std::size_t chunk) {
-    return write_pose_rows<T>(
-        times, sink, progress,
+std::uint64_t write_rows(const Trajectory<T>& traj, PoseRowsCommand& io) {
+    return io.write<T>(
         [&](const std::vector<double>& part, const std::vector<std::uint64_t>& lines) {
             if (traj.extrapolation() != Extrapolation::none) return;
             try {
@@ -56,7 +54,7 @@ std::uint64_t write_rows(const Trajectory<T>& traj, TimesReader& times, TextSink
             } catch (const TrajectoryError&) {  // the first bad time, by its line
                 for (std::size_t i = 0; i < part.size(); ++i)
                     if (!(part[i] >= traj.start_time() && part[i] <= traj.end_time())) {
-                        std::string msg = times.at(lines[i]) + ": time ";
+                        std::string msg = io.times.at(lines[i]) + ": time ";
                         put_number(msg, part[i]);
                         msg += " is outside the trajectory's time range [";
                         put_number(msg, traj.start_time());
@@ -67,7 +65,7 @@ std::uint64_t write_rows(const Trajectory<T>& traj, TimesReader& times, TextSink
                 throw;
             }
         },
-        [&](const std::vector<double>& part, MovingFrameBatch<T>& m) { traj.eval(part, m); }, chunk);
+        [&](const std::vector<double>& part, MovingFrameBatch<T>& m) { traj.eval(part, m); });
 }
 
 }  // namespace
@@ -77,26 +75,15 @@ int trajectory_command(int argc, char** argv) {
         const ParsedArgs a = parse_args(argc, argv, kTrajectoryOptions);
         if (a.positional.size() != 1)
             throw UsageError("trajectory takes one trajectory file (TUM); the output is --out FILE");
-        if (!a.has("--at")) throw UsageError("trajectory needs --at TIMES.csv");
-        const Report report = report_option(a);
         const Interp interp = interp_option(a);
         const Extrapolation extrapolation = extrapolation_option(a);
-        const std::size_t chunk = chunk_option(a, kPoseRows);
-        const ThreadLimit threads(a);
-        TimesReader times(a.one("--at"), a.get("--time-column").value_or(""));
-        const std::string out = a.get("--out").value_or("");
-        TextSink sink(out);
-        Progress progress(!report.quiet, times.size(), report.force_bar);
+        PoseRowsCommand io(a, "trajectory");
         const std::string& poses = a.positional[0];
         const bool use_float = a.flag("--float");
-        const std::uint64_t rows =
-            use_float ? write_rows(Trajectory<float>::read_tum(poses, interp, extrapolation), times, sink, progress, chunk)
-                      : write_rows(Trajectory<double>::read_tum(poses, interp, extrapolation), times, sink, progress, chunk);
-        sink.finish();
-        print_summary(report, rows, "times", a.one("--at"),
-                      std::string("through ") + poses + " (" + interp_name(interp) + ", " +
-                          (use_float ? "float" : "double") + ")",
-                      out);
+        const std::uint64_t rows = use_float ? write_rows(Trajectory<float>::read_tum(poses, interp, extrapolation), io)
+                                             : write_rows(Trajectory<double>::read_tum(poses, interp, extrapolation), io);
+        io.finish(rows, std::string("through ") + poses + " (" + interp_name(interp) + ", " +
+                            (use_float ? "float" : "double") + ")");
         return 0;
     });
 }
