@@ -26,51 +26,41 @@ TFRAME_DETAIL_FORCE_INLINE Q4<S> joint_rotation(const JointConstants<S>& g, cons
     return cos_half * g.q + sin_half * g.qn;
 }
 
-/// J's pose for the kinds with coordinates (not floating): c[3k] is coordinate k
-/// (revolute, continuous, prismatic: k = 0, θ; planar: x, y, θ; c[3k + 1], c[3k + 2] are
-/// not read), and sin_half, cos_half the sine and cosine of θ/2 (θ the rotation's
-/// coordinate):
-///   revolute, continuous  {r_o, q_o ⊗ (cos θ/2, sin θ/2 n)}
-///   prismatic             {r_o + θ R_o n, q_o}
-///   planar                {r_o + x R_o u + y R_o v, q_o ⊗ (cos θ/2, sin θ/2 n)}
-///   fixed                 {r_o, q_o}
-template <class S>
-TFRAME_DETAIL_FORCE_INLINE Pose<S> joint_pose(JointType type, const JointConstants<S>& g, const S* c,
-                                              const S& sin_half, const S& cos_half) {
-    switch (type) {
-        case JointType::revolute:
-        case JointType::continuous: return {g.r, joint_rotation(g, sin_half, cos_half)};
-        case JointType::prismatic: return {g.r + c[0] * g.n, g.q};
-        case JointType::planar: return {g.r + c[0] * g.u + c[3] * g.v, joint_rotation(g, sin_half, cos_half)};
-        case JointType::fixed:
-        case JointType::floating: break;
-    }
-    return {g.r, g.q};
-}
-
-/// J in rates form for the kinds with coordinates: its pose (joint_pose) and its rates,
-/// c[3k + d] the d-th time derivative of coordinate k:
-///   revolute, continuous  ṙ = r̈ = 0,  ω = θ̇ R_o n, α = θ̈ R_o n
-///   prismatic             ṙ = θ̇ R_o n, r̈ = θ̈ R_o n,  ω = α = 0
-///   planar                ṙ = ẋ R_o u + ẏ R_o v, r̈ = ẍ R_o u + ÿ R_o v,  ω = θ̇ R_o n, α = θ̈ R_o n
-///   fixed                 at rest
+/// J for the kinds with coordinates (not floating): c[3k + d] is the d-th time derivative
+/// of coordinate k (revolute, continuous, prismatic: k = 0, θ; planar: x, y, θ), and
+/// sin_half, cos_half the sine and cosine of θ/2 (θ the rotation's coordinate):
+///   revolute, continuous  {r_o, 0, 0;  q_o ⊗ (cos θ/2, sin θ/2 n), θ̇ R_o n, θ̈ R_o n}
+///   prismatic             {r_o + θ R_o n, θ̇ R_o n, θ̈ R_o n;  q_o, 0, 0}
+///   planar                {r_o + x R_o u + y R_o v, ẋ R_o u + ẏ R_o v, ẍ R_o u + ÿ R_o v;
+///                          q_o ⊗ (cos θ/2, sin θ/2 n), θ̇ R_o n, θ̈ R_o n}
+///   fixed                 {r_o, 0, 0;  q_o, 0, 0}
 /// (a rotation about n keeps n: ω = θ̇ n in the moved frame is θ̇ R_o n in the parent).
 template <class S>
 TFRAME_DETAIL_FORCE_INLINE MovingRates<S> joint_motion(JointType type, const JointConstants<S>& g, const S* c,
                                                        const S& sin_half, const S& cos_half) {
     const S z(0.0f);
     const V3<S> zero{z, z, z};
-    const Pose<S> x = joint_pose(type, g, c, sin_half, cos_half);
     switch (type) {
         case JointType::revolute:
-        case JointType::continuous: return {{x.r, zero, zero}, {x.q, c[1] * g.n, c[2] * g.n}};
-        case JointType::prismatic: return {{x.r, c[1] * g.n, c[2] * g.n}, {x.q, zero, zero}};
+        case JointType::continuous:
+            return {{g.r, zero, zero}, {joint_rotation(g, sin_half, cos_half), c[1] * g.n, c[2] * g.n}};
+        case JointType::prismatic: return {{g.r + c[0] * g.n, c[1] * g.n, c[2] * g.n}, {g.q, zero, zero}};
         case JointType::planar:
-            return {{x.r, c[1] * g.u + c[4] * g.v, c[2] * g.u + c[5] * g.v}, {x.q, c[7] * g.n, c[8] * g.n}};
+            return {{g.r + c[0] * g.u + c[3] * g.v, c[1] * g.u + c[4] * g.v, c[2] * g.u + c[5] * g.v},
+                    {joint_rotation(g, sin_half, cos_half), c[7] * g.n, c[8] * g.n}};
         case JointType::fixed:
         case JointType::floating: break;
     }
-    return {{x.r, zero, zero}, {x.q, zero, zero}};
+    return {{g.r, zero, zero}, {g.q, zero, zero}};
+}
+
+/// J's pose {r, q}: joint_motion's, its rates unused (so, inlined, never computed). The
+/// rate entries c[3k + 1], c[3k + 2] are read but only feed the rates: zeros will do.
+template <class S>
+TFRAME_DETAIL_FORCE_INLINE Pose<S> joint_pose(JointType type, const JointConstants<S>& g, const S* c,
+                                              const S& sin_half, const S& cos_half) {
+    const MovingRates<S> m = joint_motion(type, g, c, sin_half, cos_half);
+    return {m.origin.p, m.rot.q};
 }
 
 /// J of a floating joint: its state F = χ_{moved joint frame,(joint frame)} (rates form)
@@ -83,12 +73,14 @@ TFRAME_DETAIL_FORCE_INLINE MovingRates<S> floating_motion(const JointConstants<S
     const V3<S> zero{z, z, z};
     return compose(F, MovingRates<S>{{g.r, zero, zero}, {g.q, zero, zero}}, rotmat(g.q));
 }
-/// Its pose: F's pose >> o (the pose part of floating_motion).
+/// Its pose: floating_motion's {r, q} for F's pose (F at rest: the rates unused, so,
+/// inlined, never computed).
 template <class S>
-TFRAME_DETAIL_FORCE_INLINE Pose<S> floating_pose(const JointConstants<S>& g, const Pose<S>& F,
-                                                 bool origin_is_identity) {
-    if (origin_is_identity) return F;
-    return compose(F, Pose<S>{g.r, g.q}, rotmat(g.q));
+TFRAME_DETAIL_FORCE_INLINE Pose<S> floating_pose(const JointConstants<S>& g, const Pose<S>& F, bool origin_is_identity) {
+    const S z(0.0f);
+    const V3<S> zero{z, z, z};
+    const MovingRates<S> m = floating_motion(g, MovingRates<S>{{F.r, zero, zero}, {F.q, zero, zero}}, origin_is_identity);
+    return {m.origin.p, m.rot.q};
 }
 
 /// The index of the coordinate whose sine and cosine of half joint_motion takes: θ's
