@@ -10,7 +10,9 @@ target_include_directories(tframe_bench PRIVATE ${PROJECT_SOURCE_DIR})
 # Orocos KDL, the robots' peer (Debian liborocos-kdl-dev).
 find_package(orocos_kdl CONFIG REQUIRED)
 target_include_directories(tframe_bench PRIVATE ${orocos_kdl_INCLUDE_DIRS})
-target_link_libraries(tframe_bench PRIVATE tframe::tframe TBB::tbb xsimd benchmark::benchmark ${orocos_kdl_LIBRARIES})
+target_link_libraries(tframe_bench PRIVATE tframe::tframe TBB::tbb xsimd benchmark::benchmark ${orocos_kdl_LIBRARIES}
+  ${TFRAME_LZF_LIBRARY})  # (raw LZF, the binary_compressed rows' probe)
+target_include_directories(tframe_bench SYSTEM PRIVATE ${TFRAME_LZF_INCLUDE_DIR})
 tframe_warnings(tframe_bench)
 target_compile_definitions(tframe_bench PRIVATE TFRAME_BENCH_CLI="$<TARGET_FILE:tframe_cli>"
   TFRAME_BENCH_ROBOTS="${PROJECT_SOURCE_DIR}/tests/data/robots")
@@ -28,9 +30,11 @@ else()
   message(STATUS "tframe bench: Open3D (with OpenMP) not found (Debian libopen3d-dev): its peer rows say so")
 endif()
 find_package(PCL 1.10 QUIET COMPONENTS common)
-if(PCL_FOUND)
+# (pcl_io found directly: PCL's io component pulls in VTK, whose CMake package needs MPI)
+find_library(tframe_pcl_io_lib pcl_io)
+if(PCL_FOUND AND tframe_pcl_io_lib)
   message(STATUS "tframe bench: PCL ${PCL_VERSION} found, its peer rows are built")
-  target_link_libraries(tframe_bench PRIVATE ${PCL_COMMON_LIBRARIES})
+  target_link_libraries(tframe_bench PRIVATE ${PCL_COMMON_LIBRARIES} ${tframe_pcl_io_lib})
   # As system headers (their warnings are not ours); not /usr/include itself, whose -isystem
   # breaks the C++ headers' #include_next.
   set(pcl_includes "")

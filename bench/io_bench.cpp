@@ -5,6 +5,15 @@
 //                                       speed as a fraction of a plain copy's
 //   pair/file_transform_vs_open3d/N:<n> ratio = t(Open3D) / t(tframe transform)
 //
+//   pair/pcd_transform_of_cp/N:<n>     the same for a binary PCD of N float x, y, z
+//   pair/pcd_transform_vs_pcl_tool/N:<n> ratio = t(pcl_transform_point_cloud) / t(tframe)
+//   pair/pcd_transform_vs_pcl_io/N:<n>  ratio = t(loadPCDFile + transformPointCloud +
+//                                       savePCDFileBinary, in this process) / t(tframe)
+//   pair/pcd_compressed_of_lzf/N:<n>    ratio = t(lzf_decompress + lzf_compress of the
+//                                       file's block, in this process) / t(tframe
+//                                       transform of the binary_compressed file): the
+//                                       tool's speed as a fraction of LZF's own
+//
 // Both tools run as the user runs them: `cp IN OUT` and `tframe transform IN OUT --pos
 // … --rot … --threads 1 --quiet` as child processes (a fork and exec cost ~1 ms of the
 // 30–700 ms measured), Open3D in this process (legacy PointCloud, double: it has no tool
@@ -17,14 +26,22 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include <liblzf/lzf.h>
+
+#include <fstream>
+#include <sstream>
+
 #include "bench/open3d_peer.hpp"
 #include "bench/paired.hpp"
+#include "bench/pcl_peer.hpp"
+#include "tframe/cloud.hpp"
 #include "tframe/ply.hpp"
 
 extern char** environ;
@@ -76,6 +93,48 @@ const std::string& cloud_file(std::size_t n) {
     return path;
 }
 
+/// The PLY cloud of n points as a PCD file of `data` (binary, binary_compressed), written
+/// once per run by tframe (removed at exit).
+const std::string& pcd_file(std::size_t n, const std::string& data) {
+    static std::string paths[2];
+    static std::size_t made[2] = {0, 0};
+    static const bool cleanup = [] {
+        std::atexit([] {
+            for (const auto& p : paths)
+                if (!p.empty()) std::filesystem::remove(p);
+        });
+        return true;
+    }();
+    (void)cleanup;
+    const int k = data == "binary" ? 0 : 1;
+    if (made[k] == n) return paths[k];
+    if (!paths[k].empty()) std::filesystem::remove(paths[k]);
+    paths[k] = scratch("in_" + std::to_string(n) + "_" + data + ".pcd");
+    const auto in = cloud::open(cloud_file(n));
+    const auto out = cloud::create(paths[k], cloud::convert(in->header(), cloud::Format::pcd, data, "bench"));
+    cloud::Chunk c;
+    while (in->current_element()) {
+        in->read(c, 1 << 16);
+        out->write(c);
+    }
+    out->close();
+    made[k] = n;
+    return paths[k];
+}
+
+/// The LZF block of a binary_compressed file (after "DATA binary_compressed\n" and its two sizes).
+std::pair<std::string, std::size_t> lzf_block(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    std::ostringstream s;
+    s << f.rdbuf();
+    const std::string all = s.str();
+    const std::string marker = "DATA binary_compressed\n";
+    const std::size_t at = all.find(marker) + marker.size();
+    std::uint32_t sizes[2];
+    std::memcpy(sizes, all.data() + at, 8);
+    return {all.substr(at + 8, sizes[0]), sizes[1]};
+}
+
 void run(const std::vector<std::string>& argv) {
     std::vector<char*> args;
     for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -122,6 +181,72 @@ void register_io() {
             std::filesystem::remove(a);
             std::filesystem::remove(b);
             st.counters["bytes"] = double(12 * n);
+        })->MinTime(2.0)->UseRealTime();
+        benchmark::RegisterBenchmark(("pair/pcd_transform_of_cp" + sz).c_str(), [n](benchmark::State& st) {
+            const std::string& in = pcd_file(n, "binary");
+            const std::string a = scratch("cp.pcd"), b = scratch("tframe.pcd");
+            try {
+                paired(st, n, 1.0, [&] { run({"cp", in, a}); }, [&] { tframe_transform(in, b); });
+            } catch (const std::exception& e) {
+                st.SkipWithError(e.what());
+            }
+            std::filesystem::remove(a);
+            std::filesystem::remove(b);
+        })->MinTime(2.0)->UseRealTime();
+        benchmark::RegisterBenchmark(("pair/pcd_transform_vs_pcl_tool" + sz).c_str(), [n](benchmark::State& st) {
+            if (pcl_version().empty()) {
+                st.SkipWithError("PCL was not found when the benchmark was built (Debian libpcl-dev, pcl-tools)");
+                return;
+            }
+            const std::string& in = pcd_file(n, "binary");
+            const std::string a = scratch("pcl.pcd"), b = scratch("tframe.pcd");
+            // (PCL's tool takes the quaternion x, y, z, w; it prints what it does: to /dev/null)
+            const std::string tool = "pcl_transform_point_cloud '" + in + "' '" + a +
+                                     "' -trans 1,2,3 -quat 0.5,0.5,0.5,0.5 > /dev/null 2>&1";
+            try {
+                paired(st, n, 1.0, [&] { run({"sh", "-c", tool}); }, [&] { tframe_transform(in, b); });
+            } catch (const std::exception& e) {
+                st.SkipWithError(e.what());
+            }
+            std::filesystem::remove(a);
+            std::filesystem::remove(b);
+        })->MinTime(n >= 10'000'000 ? 8.0 : 2.0)->UseRealTime();
+        benchmark::RegisterBenchmark(("pair/pcd_transform_vs_pcl_io" + sz).c_str(), [n](benchmark::State& st) {
+            if (pcl_version().empty()) {
+                st.SkipWithError("PCL was not found when the benchmark was built (Debian libpcl-dev)");
+                return;
+            }
+            const std::string& in = pcd_file(n, "binary");
+            const std::string a = scratch("pcl.pcd"), b = scratch("tframe.pcd");
+            // R of q = (0.5, 0.5, 0.5, 0.5) (w first): the cyclic permutation x -> y -> z.
+            const float rt[12] = {0, 0, 1, 1, 0, 0, 0, 1, 0, 1, 2, 3};
+            try {
+                paired(st, n, 1.0, [&] { pcl_transform_pcd_file(in, a, rt); }, [&] { tframe_transform(in, b); });
+            } catch (const std::exception& e) {
+                st.SkipWithError(e.what());
+            }
+            std::filesystem::remove(a);
+            std::filesystem::remove(b);
+        })->MinTime(n >= 10'000'000 ? 8.0 : 2.0)->UseRealTime();
+        benchmark::RegisterBenchmark(("pair/pcd_compressed_of_lzf" + sz).c_str(), [n](benchmark::State& st) {
+            const std::string& in = pcd_file(n, "binary_compressed");
+            const std::string b = scratch("tframe_c.pcd");
+            const auto [block, raw_size] = lzf_block(in);
+            std::vector<char> raw(raw_size), again(raw_size + raw_size / 16 + 64);
+            try {
+                paired(
+                    st, n, 1.0,
+                    [&] {
+                        if (lzf_decompress(block.data(), unsigned(block.size()), raw.data(), unsigned(raw.size())) != raw.size() ||
+                            lzf_compress(raw.data(), unsigned(raw.size()), again.data(), unsigned(again.size())) == 0)
+                            throw std::runtime_error("LZF failed");
+                    },
+                    [&] { tframe_transform(in, b); });
+            } catch (const std::exception& e) {
+                st.SkipWithError(e.what());
+            }
+            std::filesystem::remove(b);
+            st.counters["compressed_bytes"] = double(block.size());
         })->MinTime(2.0)->UseRealTime();
         benchmark::RegisterBenchmark(("pair/file_transform_vs_open3d" + sz).c_str(), [n](benchmark::State& st) {
             if (!open3d_available()) {

@@ -7,6 +7,7 @@
 
 #if TFRAME_BENCH_PCL
 #include <pcl/common/transforms.h>
+#include <pcl/io/pcd_io.h>
 #include <pcl/pcl_config.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -55,6 +56,13 @@ void PclClouds::transform_with_normals(const float* rt) {
     pcl::transformPointCloudWithNormals(impl_->nin, impl_->nout, affine(rt));
 }
 float PclClouds::out_x(std::size_t i) const { return impl_->out[i].x; }
+
+void pcl_transform_pcd_file(const std::string& in, const std::string& out, const float* rt) {
+    pcl::PointCloud<pcl::PointXYZ> cloud, moved;
+    if (pcl::io::loadPCDFile(in, cloud) != 0) throw std::runtime_error("PCL cannot read " + in);
+    pcl::transformPointCloud(cloud, moved, affine(rt));
+    if (pcl::io::savePCDFileBinary(out, moved) != 0) throw std::runtime_error("PCL cannot write " + out);
+}
 #else
 std::string pcl_version() { return ""; }
 
@@ -66,6 +74,9 @@ PclClouds::~PclClouds() = default;
 void PclClouds::transform(const float*) {}
 void PclClouds::transform_with_normals(const float*) {}
 float PclClouds::out_x(std::size_t) const { return 0; }
+void pcl_transform_pcd_file(const std::string&, const std::string&, const float*) {
+    throw std::runtime_error("PCL was not found when the benchmark was built (Debian libpcl-dev)");
+}
 #endif
 
 }  // namespace tframe::bench

@@ -11,6 +11,11 @@ namespace tframe::bench {
 /// PCL's version, or "" when the benchmark was built without it.
 std::string pcl_version();
 
+/// What a PCL program does to transform a PCD file: pcl::io::loadPCDFile into a
+/// pcl::PointCloud<pcl::PointXYZ>, pcl::transformPointCloud, pcl::io::savePCDFileBinary.
+/// rt = {R row-major, t}. Throws without PCL, or when PCL cannot read or write.
+void pcl_transform_pcd_file(const std::string& in, const std::string& out, const float* rt);
+
 /// Two PCL clouds of n points (pcl::PointXYZ, and pcl::PointNormal when normals are
 /// given), in and out, filled from SoA arrays; the transforms write out from in.
 class PclClouds {

@@ -10,6 +10,7 @@
 #include "tframe/error.hpp"
 #include "tframe/frame_graph.hpp"
 #include "tframe/frame_tree.hpp"
+#include "tframe/pcd.hpp"
 #include "tframe/ply.hpp"
 #include "tframe/robot.hpp"
 #include "tframe/serialize.hpp"
@@ -70,6 +71,9 @@ void bind_errors(py::module_& m) {
                              py::make_tuple(base, value_error));
     add<tframe::ply::Error>(m, "PlyError", "A malformed or unreadable PLY file, naming the file and where; a FormatError.",
                             py::make_tuple(m.attr("FormatError")));
+    add<tframe::pcd::Error>(m, "PcdError", "A malformed or unreadable PCD file, naming the file and where; a PlyError "
+                            "(both are the point-cloud model's errors).",
+                            py::make_tuple(m.attr("PlyError")));
     add<tframe::ArchiveError>(m, "ArchiveError",
                               "An archive (binary or JSON) that does not hold the value asked for: truncated, "
                               "trailing bytes, another class, a bad version, corrupted (checksum); a FormatError.",

@@ -12,6 +12,7 @@ Names ending in 32 are the float32 variants. See docs/python.md.
 """
 from ._tframe import (  # noqa: F401
     Frame, MovingFrame, MovingPoint, read_ply, write_ply, PlyError, read_ply_header, read_ply_records,
+    read_pcd, write_pcd, PcdError,
     Frame32, MovingFrame32, MovingPoint32,
     FrameBatch, MovingFrameBatch, FrameBatch32, MovingFrameBatch32,
     Points, Points32,
@@ -26,6 +27,7 @@ from ._tframe import (  # noqa: F401
 
 __all__ = [
     "Frame", "MovingFrame", "MovingPoint", "read_ply", "write_ply", "PlyError", "read_ply_header", "read_ply_records",
+    "read_pcd", "write_pcd", "PcdError",
     "Frame32", "MovingFrame32", "MovingPoint32",
     "FrameBatch", "MovingFrameBatch", "FrameBatch32", "MovingFrameBatch32",
     "Points", "Points32",
