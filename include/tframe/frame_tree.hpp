@@ -27,6 +27,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <functional>
 #include <string_view>
 #include <unordered_map>
 #include <utility>
@@ -111,7 +112,7 @@ public:
     void set_source(std::string source) { source_ = std::move(source); }
 
     std::optional<FrameId> find(std::string_view name) const {
-        const auto it = ids_.find(std::string(name));
+        const auto it = ids_.find(name);  // (by the view: a lookup allocates nothing)
         if (it == ids_.end()) return std::nullopt;
         return it->second;
     }
@@ -216,7 +217,10 @@ public:
                         std::to_string(p.length()) + " frames between them overflows");
         return f;
     }
-    Named<Frame<T>> resolve(std::string_view from, std::string_view to) const { return resolve(id(from), id(to)); }
+    Named<Frame<T>> resolve(std::string_view from, std::string_view to) const {
+        const FrameId a = id(from);  // `from` first: an error names the first unknown frame on every compiler
+        return resolve(a, id(to));
+    }
 
 private:
     static constexpr FrameId kNone = ~FrameId(0);
@@ -263,7 +267,11 @@ private:
 
     std::string source_;
     std::vector<std::string> names_;
-    std::unordered_map<std::string, FrameId> ids_;
+    struct NameHash {
+        using is_transparent = void;
+        std::size_t operator()(std::string_view s) const noexcept { return std::hash<std::string_view>{}(s); }
+    };
+    std::unordered_map<std::string, FrameId, NameHash, std::equal_to<>> ids_;
     std::vector<FrameId> parent_;
     std::vector<Frame<T>> edges_;
     std::vector<FrameId> set_;
@@ -272,16 +280,18 @@ private:
 
 // ---- chain files ----
 //
-//   {"frames": [{"name": "scanner", "parent": "tripod", "pos": [x, y, z], "rot": [w, x, y, z]},
+//   {"frames": [{"name": "scanner", "parent": "tripod", "pos": [x, y, z], "quat_wxyz": [w, x, y, z]},
 //               {"name": "tripod", "parent": "world", "rpy": [roll, pitch, yaw]},
-//               {"name": "table", "parent": "world", "axis_angle": [x, y, z, degrees]}],
+//               {"name": "table", "parent": "world", "axis_angle_deg": [x, y, z, degrees]}],
 //    "from": "scanner", "to": "world"}
 //
 // - "frames" is required; "from", "to" (strings) and "comment" (anything) are optional;
 //   a frame needs "name" and "parent" (strings) and may have "pos" (3 numbers, default 0),
-//   at most one of "rot" (w, x, y, z: normalized; not zero), "rpy" (radians,
-//   R = Rz(yaw) Ry(pitch) Rx(roll)) or "axis_angle" (x, y, z, degrees; the axis not zero)
-//   (default: the identity), and "comment".
+//   at most one rotation (default: the identity): "quat_wxyz" (w, x, y, z) or "quat_xyzw"
+//   (x, y, z, w; normalized; not zero), "rpy" (radians, R = Rz(yaw) Ry(pitch) Rx(roll)),
+//   "axis_angle_rad" or "axis_angle_deg" (x, y, z, the angle; the axis not zero); and
+//   "comment". The old keys "rot", "quat" and "axis_angle" (which did not say the order or
+//   the unit) are errors naming the new ones.
 // - Errors, each naming the file, the frame (frames[i] and its name) and what was
 //   expected: any other key (e.g. "rotation"), a key twice in one object, a value of the
 //   wrong type or count, a non-finite or out-of-range number, names as in

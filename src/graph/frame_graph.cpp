@@ -62,11 +62,15 @@ struct Workspace {
         if (v[k]->size() != n) *v[k] = B(n);
         return *v[k];
     }
+    std::unique_ptr<JointStates<T>> whole;  // a lookup that is one robot piece: at all its times
+    /// The joint states of slot k (kWhole: whole's), for n samples of robot r.
+    static constexpr std::size_t kWhole = ~std::size_t(0);
     JointStates<T>& states_for(std::size_t k, const Robot<T>& r, std::size_t n) {
-        while (states.size() <= k) states.emplace_back();
-        if (!states[k] || states[k]->samples() != n || !states[k]->belongs_to(r))
-            states[k] = std::make_unique<JointStates<T>>(r, n);
-        return *states[k];
+        if (k != kWhole)
+            while (states.size() <= k) states.emplace_back();
+        std::unique_ptr<JointStates<T>>& x = k == kWhole ? whole : states[k];
+        if (!x || x->samples() != n || !x->belongs_to(r)) x = std::make_unique<JointStates<T>>(r, n);
+        return *x;
     }
 };
 
@@ -150,27 +154,21 @@ std::size_t FrameGraph<T>::add_robot(std::shared_ptr<const Robot<T>> robot, std:
     const std::string what = "the robot '" + r.name() + "'" +
                              (r.description().source.empty() ? std::string() : " (" + r.description().source + ")");
     if (!joints) throw error(what + " has no joint trajectory");
-    const std::string table = joints->source().empty() ? std::string("its joint table") : joints->source();
-    // The table's columns against the robot's joints.
+    // The table's columns against the robot's joints (by name; several columns for a
+    // planar or floating joint).
     RobotEdge re;
-    for (const std::string& c : joints->names()) {
-        const auto& names = r.joint_names();
-        const auto it = std::find(names.begin(), names.end(), c);
-        if (it == names.end())
-            throw error(table + ": the column '" + c + "' is not a moving joint of " + what);
-        re.column_of.push_back(std::size_t(it - names.begin()));
+    try {
+        re.binding = joints->bind(r);
+    } catch (const std::invalid_argument& e) {
+        throw error(e.what());
     }
-    for (const std::string& j : r.joint_names())
-        if (std::find(joints->names().begin(), joints->names().end(), j) == joints->names().end())
-            throw error(table + ": no column for the joint '" + j + "' of " + what);
     // The links, on a copy of the tree (an error leaves the graph as it was).
     FrameTree<T> t = tree_;
     const std::string pre(prefix);
-    const FrameTree<T>& rt = r.tree();
     const std::vector<std::string> links = r.frame_names();
     try {
         for (FrameId l = 0; l < FrameId(links.size()); ++l) {
-            const std::optional<FrameId> p = rt.parent(l);
+            const std::optional<FrameId> p = r.parent(l);
             if (!p)
                 t.add(pre + links[l], parent, mount);
             else
@@ -190,7 +188,7 @@ std::size_t FrameGraph<T>::add_robot(std::shared_ptr<const Robot<T>> robot, std:
     for (FrameId l = 0; l < FrameId(links.size()); ++l) {
         const FrameId n = tree_.id(pre + links[l]);
         re.node_of_link.push_back(n);
-        edges_[n] = rt.parent(l) ? Edge{EdgeKind::robot, index, l} : Edge{EdgeKind::fixed, 0, 0};
+        edges_[n] = r.parent(l) ? Edge{EdgeKind::robot, index, l} : Edge{EdgeKind::fixed, 0, 0};
     }
     robots_.push_back(std::move(re));
     return index;
@@ -256,9 +254,9 @@ std::shared_ptr<const typename FrameGraph<T>::Plan> FrameGraph<T>::plan(FrameId 
             case EdgeKind::robot: {
                 const RobotEdge& re = robots_[e.source];
                 const Robot<T>& r = *re.robot;
-                const FrameId link = e.link, parent_link = *r.tree().parent(link);
-                const std::string& a = r.tree().name(up ? link : parent_link);
-                const std::string& b = r.tree().name(up ? parent_link : link);
+                const FrameId link = e.link, parent_link = *r.parent(link);
+                const std::string& a = r.frame_name(up ? link : parent_link);
+                const std::string& b = r.frame_name(up ? parent_link : link);
                 if (!ps.empty() && ps.back().kind == Piece::robot_run && ps.back().source == e.source)
                     ps.back().to_link = b;
                 else
@@ -280,7 +278,8 @@ std::shared_ptr<const typename FrameGraph<T>::Plan> FrameGraph<T>::plan(FrameId 
 
 template <class T>
 std::string FrameGraph<T>::describe(std::string_view frame, std::string_view base) const {
-    const auto p = plan(id(frame), id(base));
+    const FrameId f = id(frame);  // `frame` first: an error names the first unknown frame on every compiler
+    const auto p = plan(f, id(base));
     std::string out;
     for (const auto& x : p->pieces) {
         if (!out.empty()) out += x.inverted ? " << " : " >> ";
@@ -301,7 +300,8 @@ std::string FrameGraph<T>::describe(std::string_view frame, std::string_view bas
 
 template <class T>
 std::pair<double, double> FrameGraph<T>::time_range(std::string_view frame, std::string_view base) const {
-    const auto p = plan(id(frame), id(base));
+    const FrameId f = id(frame);  // `frame` first: an error names the first unknown frame on every compiler
+    const auto p = plan(f, id(base));
     std::pair<double, double> r{-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
     for (const auto& x : p->pieces) {
         if (x.kind == Plan::Piece::trajectory_edge) {
@@ -364,12 +364,12 @@ void FrameGraph<T>::run(const Plan& p, std::span<const double> times, Out& out) 
         } else {
             const RobotEdge& re = robots_[x.source];
             JointStates<T>& s = ws.states_for(slot, *re.robot, ts.size());
-            re.joints->eval(ts, s, re.column_of, Moving);
+            re.joints->eval(ts, s, re.binding, Moving);
             if constexpr (std::is_same_v<B, MovingFrameBatch<T>>) re.robot->forward(s, x.from_link, x.to_link, into);
         }
     };
     if (p.pieces.size() == 1 && !p.pieces[0].inverted && (Moving || p.pieces[0].kind != Piece::robot_run)) {
-        evaluate(p.pieces[0], 0, times, out);  // one piece: straight into the result
+        evaluate(p.pieces[0], Workspace<T>::kWhole, times, out);  // one piece: straight into the result
         return;
     }
     // Chunks of kChunk times: every piece of a chunk evaluated into the workspace (which
@@ -430,7 +430,8 @@ void FrameGraph<T>::lookup(FrameId frame, FrameId base, std::span<const double> 
 template <class T>
 void FrameGraph<T>::lookup(std::string_view frame, std::string_view base, std::span<const double> times,
                            MovingFrameBatch<T>& out) const {
-    lookup(id(frame), id(base), times, out);
+    const FrameId f = id(frame);
+    lookup(f, id(base), times, out);
 }
 template <class T>
 MovingFrameBatch<T> FrameGraph<T>::lookup(std::string_view frame, std::string_view base,
@@ -447,7 +448,8 @@ void FrameGraph<T>::lookup_poses(FrameId frame, FrameId base, std::span<const do
 template <class T>
 void FrameGraph<T>::lookup_poses(std::string_view frame, std::string_view base, std::span<const double> times,
                                  FrameBatch<T>& out) const {
-    lookup_poses(id(frame), id(base), times, out);
+    const FrameId f = id(frame);
+    lookup_poses(f, id(base), times, out);
 }
 template <class T>
 FrameBatch<T> FrameGraph<T>::lookup_poses(std::string_view frame, std::string_view base,
