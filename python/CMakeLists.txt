@@ -5,7 +5,7 @@ set(TFRAME_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/tframe)
 
 # NO_EXTRAS: no LTO (its serial link step of ~1 min on 2 cores buys nothing here: the
 # kernels are in the tframe library, compiled apart) and no strip.
-pybind11_add_module(_tframe NO_EXTRAS src/module.cpp src/archives.cpp src/robots.cpp src/trajectories.cpp src/graphs.cpp src/errors.cpp)
+pybind11_add_module(_tframe NO_EXTRAS src/module.cpp src/archives.cpp src/robots.cpp src/trajectories.cpp src/graphs.cpp src/clouds.cpp src/errors.cpp)
 target_link_libraries(_tframe PRIVATE tframe::tframe TBB::tbb)
 set_target_properties(_tframe PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${TFRAME_PYTHON_PACKAGE_DIR})
 tframe_warnings(_tframe)

@@ -30,10 +30,10 @@
 #include "tframe/checked.hpp"
 #include "tframe/detail/messages.hpp"
 #include "tframe/detail/validate.hpp"
-#include "tframe/pcd.hpp"
 #include "tframe/ply.hpp"
 #include "tframe/tframe.hpp"
 
+#include "cloud_values.hpp"
 #include "common.hpp"
 
 namespace {
@@ -921,6 +921,12 @@ void bind_points(py::module_& m) {
 }
 
 
+}  // namespace
+
+// (in tframe_py, not in this file's anonymous namespace: python/src/clouds.cpp uses
+// the typed-column helpers too; cloud_values.hpp declares them)
+namespace tframe_py {
+
 // ---- PLY files: every element and property as numpy arrays ----
 
 namespace ply = tframe::ply;
@@ -1092,6 +1098,10 @@ ply::Values to_values(const py::array& a, ply::Type t) {
     throw std::logic_error("tframe: unknown PLY type");
 }
 
+}  // namespace tframe_py
+
+namespace {
+
 /// Comment `index` of a comments= argument as a header line: "comment " put before it
 /// unless it starts with "comment " or "obj_info "; refused by the header's rules
 /// (ply::comment_problem: no NUL, CR or LF, within 1 MiB) with a PlyError naming
@@ -1192,99 +1202,6 @@ void write_ply_py(py::handle path_obj, py::dict elements, const std::string& for
     ply::write_ply(path, cloud);
 }
 
-// ---- PCD files: every field as a numpy array ----
-
-namespace cloud = tframe::cloud;
-
-/// A PCD file: {"fields": {name: array (N,), or (N, COUNT) for COUNT > 1}, "width",
-/// "height", "viewpoint", "data", "comments"}; padding fields "_" as "_0", "_1", ... The
-/// arrays own the values read (no copy).
-py::dict read_pcd_py(py::handle path_obj) {
-    const std::string path = path_arg(path_obj, "tframe.read_pcd: path");
-    cloud::Cloud c;
-    {
-        py::gil_scoped_release release;
-        tframe::pcd::PcdReader r(path);  // a PCD file (a PLY file is an error)
-        c = cloud::read_cloud(r);
-    }
-    const auto& el = c.header.elements[0];
-    auto& chunk = c.elements[0];
-    py::dict fields;
-    std::size_t padding = 0;
-    for (std::size_t k = 0; k < el.properties.size(); ++k) {
-        const auto& p = el.properties[k];
-        py::array a = values_array(std::move(chunk.columns[k].values));
-        if (p.count > 1) a = a.attr("reshape")(py::make_tuple(py::ssize_t(el.count), py::ssize_t(p.count)));
-        fields[header_str(p.name == "_" ? "_" + std::to_string(padding++) : p.name)] = a;
-    }
-    py::list comments;
-    for (const auto& line : c.header.comments) comments.append(header_str(line));
-    const auto& v = c.header.viewpoint;
-    py::dict out;
-    out["fields"] = fields, out["width"] = c.header.width, out["height"] = c.header.height;
-    out["viewpoint"] = py::make_tuple(v[0], v[1], v[2], v[3], v[4], v[5], v[6]);
-    out["data"] = c.header.encoding, out["comments"] = comments;
-    return out;
-}
-
-void write_pcd_py(py::handle path_obj, py::dict fields, std::optional<std::uint64_t> width, std::uint64_t height,
-                  std::optional<std::array<double, 7>> viewpoint, const std::string& data, py::object comments) {
-    const std::string path = path_arg(path_obj, "tframe.write_pcd: path");
-    const std::string where = "tframe.write_pcd";
-    cloud::Header h;
-    h.format = cloud::Format::pcd;
-    h.encoding = data;
-    h.comments.push_back("# .PCD v0.7 - Point Cloud Data file format");
-    if (!comments.is_none())
-        for (py::handle c : comments) {
-            std::string line = header_bytes(c);
-            if (line.empty() || line[0] != '#') line = "# " + line;
-            h.comments.push_back(line);
-        }
-    cloud::Element el{"vertex", 0, {}};
-    cloud::Chunk chunk;
-    std::optional<std::size_t> count;
-    for (auto [name, value] : fields) {
-        cloud::Property p;
-        p.name = header_bytes(name);
-        if (p.name.size() > 1 && p.name[0] == '_' &&
-            std::all_of(p.name.begin() + 1, p.name.end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
-            p.name = "_";
-        const std::string what = header_bytes(name);
-        if (!py::isinstance<py::array>(value)) throw py::type_error(where + ": field " + what + " must be a numpy array");
-        auto a = py::reinterpret_borrow<py::array>(value);
-        if (a.ndim() != 1 && a.ndim() != 2)
-            throw py::value_error(where + ": field " + what + " must have shape (N,) or (N, COUNT), got shape " + shape_text(a));
-        const std::size_t n = std::size_t(a.shape(0));
-        p.count = a.ndim() == 2 ? std::uint32_t(a.shape(1)) : 1;
-        if (p.count == 0) throw py::value_error(where + ": field " + what + " has COUNT 0");
-        try {
-            p.type = ply_type(a.dtype(), what);
-        } catch (const py::type_error&) {
-            throw py::type_error(where + ": field " + what + " has dtype " + std::string(py::str(a.dtype().attr("name"))) +
-                                 ", which PCD has no type for");
-        }
-        py::array flat = numpy().attr("ascontiguousarray")(a).attr("reshape")(-1);
-        cloud::Column col;
-        col.values = to_values(flat, p.type);
-        if (count && *count != n)
-            throw py::value_error(where + ": field " + what + " has " + std::to_string(n) + " points, the other fields " +
-                                  std::to_string(*count));
-        count = n;
-        el.properties.push_back(p);
-        chunk.columns.push_back(std::move(col));
-    }
-    el.count = count.value_or(0);
-    chunk.size = std::size_t(el.count);
-    h.elements.push_back(el);
-    h.height = height;
-    h.width = width.value_or(height > 0 ? el.count / height : 0);
-    if (viewpoint) h.viewpoint = *viewpoint;
-    cloud::check_header(h, where);
-    py::gil_scoped_release release;
-    cloud::write_cloud(path, {h, {std::move(chunk)}});
-}
-
 // ---- checked names: the C++ rules and messages of tframe::Named, for tframe.Named ----
 //
 // The Python class (python/tframe/__init__.py) holds any value; these apply the C++
@@ -1351,6 +1268,7 @@ PYBIND11_MODULE(_tframe, m) {
     bind_robots(m);
     bind_trajectories(m);
     bind_graphs(m);
+    bind_clouds(m);
     m.def(
         "set_num_threads",
         [](py::object n) {
@@ -1370,17 +1288,6 @@ PYBIND11_MODULE(_tframe, m) {
                                                               std::size_t(k));
         },
         py::arg("n"), "Caps tframe's TBB threads at n (1 to 1024) for the whole process (None: TBB's default).");
-    m.def("read_pcd", &read_pcd_py, py::arg("path"),
-          "A PCD file (ascii, binary, binary_compressed): {'fields': {name: array (N,) or (N, COUNT)}, 'width', "
-          "'height', 'viewpoint' (tx, ty, tz, qw, qx, qy, qz), 'data', 'comments'}; padding fields '_' as '_0', "
-          "'_1', ...; NaN points stay NaN (an organized cloud's points are height rows of width). The arrays own "
-          "the values read (no copy).");
-    m.def("write_pcd", &write_pcd_py, py::arg("path"), py::arg("fields"), py::arg("width") = py::none(),
-          py::arg("height") = 1, py::arg("viewpoint") = py::none(), py::arg("data") = "binary",
-          py::arg("comments") = py::none(),
-          "Writes {name: array (N,) or (N, COUNT)} as PCD in the arrays' own types (data: 'ascii', 'binary', "
-          "'binary_compressed'; width defaults to N / height; names '_0', '_1', ... are padding '_'); the file "
-          "appears complete or not at all.");
     m.def("read_ply", &read_ply_py, py::arg("path"),
           "Every element of a PLY file: {element: {property: array}}, a list property as (items, offsets, "
           "count_dtype); the arrays own the values read (no copy).");

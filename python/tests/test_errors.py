@@ -11,6 +11,7 @@ FAMILY = {
     "InputFileError": (tframe.Error, OSError),
     "FormatError": (tframe.Error, ValueError),
     "PlyError": (tframe.FormatError, ValueError),
+    "PcdError": (tframe.PlyError, ValueError),
     "ArchiveError": (tframe.FormatError, ValueError),
     "FrameMismatch": (tframe.Error, ValueError),
     "FrameTreeError": (tframe.Error, ValueError),
