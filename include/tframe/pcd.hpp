@@ -34,6 +34,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <istream>
 #include <memory>
 #include <string>
@@ -114,7 +115,9 @@ private:
     std::uint64_t line_ = 1;
     std::uint64_t data_start_ = 0;
     bool in_data_ = false;
-    std::vector<char> unpacked_;  ///< binary_compressed: the decompressed fields
+    /// binary_compressed: the decompressed fields (cloud::detail::big_buffer: neither
+    /// zero-filled nor in small pages; every byte is written before it is read)
+    std::unique_ptr<char[], void (*)(void*)> unpacked_{nullptr, &std::free};
 };
 
 class PcdWriter final : public cloud::Writer {
@@ -142,7 +145,8 @@ private:
     std::vector<char> buffer_;
     std::size_t used_ = 0;
     std::uint64_t written_ = 0;
-    std::vector<char> packed_;  ///< binary_compressed: the fields, until close()
+    /// binary_compressed: the fields, until close() (as PcdReader::unpacked_)
+    std::unique_ptr<char[], void (*)(void*)> packed_{nullptr, &std::free};
     bool closed_ = false;
 };
 

@@ -4,19 +4,23 @@
 #pragma once
 
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <istream>
 #include <limits>
 #include <memory>
+#include <new>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -27,6 +31,23 @@
 namespace tframe::cloud::detail {
 
 inline constexpr std::size_t kBufferBytes = std::size_t(1) << 20;
+
+/// n bytes for a whole block (PCD's binary_compressed data), freed with std::free: not
+/// zero-filled (a vector's resize wrote every byte once more: 30 % of a 10^7-point
+/// transform) and, from 2 MiB, in the kernel's huge pages where it gives them
+/// (madvise), so that first touching them faults 512 times less. Throws bad_alloc.
+inline std::unique_ptr<char[], void (*)(void*)> big_buffer(std::size_t n) {
+    constexpr std::size_t kHuge = std::size_t(2) << 20;
+    void* p = nullptr;
+    if (n >= kHuge) {
+        p = std::aligned_alloc(kHuge, (n + kHuge - 1) / kHuge * kHuge);
+        if (p != nullptr) (void)::madvise(p, (n + kHuge - 1) / kHuge * kHuge, MADV_HUGEPAGE);
+    } else {
+        p = std::malloc(std::max<std::size_t>(n, 1));
+    }
+    if (p == nullptr) throw std::bad_alloc();
+    return {static_cast<char*>(p), &std::free};
+}
 
 /// a·b + c without overflow, saturating at the maximum.
 inline std::uint64_t mul_add(std::uint64_t a, std::uint64_t b, std::uint64_t c) {

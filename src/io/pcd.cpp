@@ -434,18 +434,18 @@ void PcdReader::load_compressed() {
         fail("the compressed data claims " + std::to_string(compressed) + " bytes that expand to " +
              std::to_string(uncompressed) + ", more than LZF can (at most " + std::to_string(kMaxExpansion) + " times)");
     in_->consume(8);
-    std::vector<char> packed(compressed);
+    const auto packed = big_buffer(compressed);
     for (std::size_t got = 0; got < compressed;) {
         const std::size_t avail = in_->fill(1);
         if (avail == 0) fail("the file ends inside the compressed data (truncated)");
         const std::size_t k = std::min<std::size_t>(avail, compressed - got);
-        std::memcpy(packed.data() + got, in_->data(), k);
+        std::memcpy(packed.get() + got, in_->data(), k);
         in_->consume(k);
         got += k;
     }
-    unpacked_.resize(uncompressed);
+    unpacked_ = big_buffer(uncompressed);
     if (uncompressed > 0) {
-        const unsigned out = lzf_decompress(packed.data(), compressed, unpacked_.data(), uncompressed);
+        const unsigned out = lzf_decompress(packed.get(), compressed, unpacked_.get(), uncompressed);
         if (out != uncompressed)
             fail("the LZF data is corrupt: it " +
                  (out == 0 ? std::string(errno == E2BIG ? "expands to more than" : "does not decode to")
@@ -609,7 +609,7 @@ void PcdReader::read_compressed(Chunk& chunk, std::size_t n) {
         std::visit(
             [&](auto& v) {
                 using V = typename std::decay_t<decltype(v)>::value_type;
-                const char* src = unpacked_.data() + start + std::size_t(record_index_) * bytes;
+                const char* src = unpacked_.get() + start + std::size_t(record_index_) * bytes;
                 const std::size_t m = n * e.properties[p].count;
                 if constexpr (!kSwap) {
                     if (m > 0) std::memcpy(v.data(), src, m * sizeof(V));
@@ -757,14 +757,14 @@ void PcdWriter::write(const Chunk& chunk) {
                         std::to_string(chunk.size) + " points of COUNT " + std::to_string(prop.count));
     }
     if (data_ == Data::binary_compressed) {
-        if (packed_.empty()) packed_.resize(std::size_t(e.count) * record_bytes_);
+        if (!packed_) packed_ = big_buffer(std::size_t(e.count) * record_bytes_);
         std::size_t start = 0;
         for (std::size_t p = 0; p < e.properties.size(); ++p) {
             const std::size_t bytes = property_bytes(e.properties[p]);
             std::visit(
                 [&](const auto& v) {
                     using V = typename std::decay_t<decltype(v)>::value_type;
-                    char* dst = packed_.data() + start + std::size_t(written_) * bytes;
+                    char* dst = packed_.get() + start + std::size_t(written_) * bytes;
                     for (std::size_t i = 0; i < v.size(); ++i) store<V>(dst + i * sizeof(V), v[i], kSwap);
                 },
                 chunk.columns[p].values);
@@ -854,11 +854,12 @@ void PcdWriter::close() {
         throw Error(name_ + ": only " + std::to_string(written_) + " of the " + std::to_string(e.count) +
                     " points were written");
     if (data_ == Data::binary_compressed) {
-        const std::size_t in_len = packed_.size();
-        std::vector<char> out(in_len + in_len / 16 + 64);
+        const std::size_t in_len = packed_ ? std::size_t(e.count) * record_bytes_ : 0;
+        const std::size_t room = in_len + in_len / 16 + 64;
+        const auto out = big_buffer(room);
         unsigned compressed = 0;
         if (in_len > 0) {
-            compressed = lzf_compress(packed_.data(), unsigned(in_len), out.data(), unsigned(out.size()));
+            compressed = lzf_compress(packed_.get(), unsigned(in_len), out.get(), unsigned(room));
             if (compressed == 0) throw Error(name_ + ": LZF compression failed");
         }
         char sizes[8];
@@ -866,8 +867,8 @@ void PcdWriter::close() {
         store<std::uint32_t>(sizes + 4, std::uint32_t(in_len), kSwap);
         put(sizes, 8);
         flush();
-        if (compressed > 0) file_->write(out.data(), compressed);
-        std::vector<char>().swap(packed_);
+        if (compressed > 0) file_->write(out.get(), compressed);
+        packed_.reset();
     }
     flush();
     closed_ = true;
