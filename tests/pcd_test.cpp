@@ -34,6 +34,7 @@ using cloud::Type;
 
 constexpr Type kTypes[] = {Type::int8,   Type::uint8,  Type::int16,   Type::uint16,
                            Type::int32,  Type::uint32, Type::float32, Type::float64};
+constexpr Type k64BitTypes[] = {Type::int64, Type::uint64};  // (PCD's I8 and U8; PLY has none)
 const char* const kData[] = {"ascii", "binary", "binary_compressed"};
 
 std::string data_file(const std::string& name) { return std::string(TFRAME_PCD_DATA_DIR) + "/" + name; }
@@ -56,15 +57,17 @@ bool same_bits(const Column& a, const Column& b) {
         a.values);
 }
 
-/// A PCD header of one field per type (the float ones twice: COUNT 1 and COUNT 3), a
-/// padding field, organized width x height.
-Header every_type_header(const std::string& data, std::uint64_t width, std::uint64_t height) {
+/// A PCD header of one field per type (with_64_bit: int64 and uint64 too, which PLY
+/// cannot hold), a float array (COUNT 3), padding fields, organized width x height.
+Header every_type_header(const std::string& data, std::uint64_t width, std::uint64_t height, bool with_64_bit = false) {
     Header h;
     h.format = cloud::Format::pcd;
     h.encoding = data;
     h.comments = {"# .PCD v0.7 - Point Cloud Data file format", "# written by pcd_test"};
     cloud::Element e{"vertex", width * height, {}};
     for (Type t : kTypes) e.properties.push_back({std::string("p_") + cloud::type_alias(t), t, false, Type::uint8, 1});
+    if (with_64_bit)
+        for (Type t : k64BitTypes) e.properties.push_back({std::string("p_") + cloud::type_alias(t), t, false, Type::uint8, 2});
     e.properties.push_back({"_", Type::uint8, false, Type::uint8, 3});
     e.properties.push_back({"triple", Type::float32, false, Type::uint8, 3});
     e.properties.push_back({"_", Type::uint8, false, Type::uint8, 1});
@@ -192,13 +195,33 @@ TEST(PcdPcl, PackedColoursAreTheirBits) {
     EXPECT_TRUE(same_bits(bin.elements[0].columns[3], zip.elements[0].columns[3]));
 }
 
+TEST(PcdPcl, SixtyFourBitFieldsReadTheSameInEveryDataPclWrites) {
+    // int64_source.pcd's values, which PCL read (through a double: each one a double holds)
+    const std::vector<std::uint64_t> stamps{1700000000123456768u, 0u, 9223372036854775808u};
+    const std::vector<std::int64_t> ids{std::numeric_limits<std::int64_t>::min(), std::int64_t(1) << 62, -1,
+                                        std::int64_t(1) << 53, 0, -(std::int64_t(1) << 52)};
+    for (const char* name : {"int64_binary.pcd", "int64_compressed.pcd", "int64_ascii.pcd", "int64_source.pcd"}) {
+        SCOPED_TRACE(name);
+        const Cloud c = cloud::read_cloud(data_file(name));
+        const auto& e = c.header.elements[0];
+        ASSERT_EQ(e.properties.size(), 5u);
+        EXPECT_EQ(e.properties[3].type, Type::uint64);
+        EXPECT_EQ(e.properties[4].type, Type::int64);
+        EXPECT_EQ(e.properties[4].count, 2u);
+        const auto s = c.elements[0].columns[3].as<std::uint64_t>();
+        const auto i = c.elements[0].columns[4].as<std::int64_t>();
+        EXPECT_EQ(std::vector<std::uint64_t>(s.begin(), s.end()), stamps);
+        EXPECT_EQ(std::vector<std::int64_t>(i.begin(), i.end()), ids);
+    }
+}
+
 // ---- the model, bit for bit ----
 
 TEST_F(Pcd, EveryTypeRoundTripsBitForBitInEveryData) {
     for (const char* data : kData) {
         SCOPED_TRACE(data);
         const bool ascii = std::string(data) == "ascii";
-        const Header h = every_type_header(data, 7, 3);
+        const Header h = every_type_header(data, 7, 3, true);
         const Chunk c = every_type_points(h, ascii);
         cloud::write_cloud(path("out.pcd"), {h, {c}});
         const Cloud back = cloud::read_cloud(path("out.pcd"));
@@ -367,8 +390,14 @@ TEST_F(Pcd, HeaderRules) {
     EXPECT_CONTAINS(read_error("FIELDS x x\n"), "line 1: the field 'x' appears twice");
     EXPECT_CONTAINS(read_error("FIELDS x\nSIZE 4 4\n"), "line 2: 'SIZE' gives 2 values for the 1 fields");
     EXPECT_CONTAINS(read_error("SIZE 4\n"), "'SIZE' before 'FIELDS'");
-    EXPECT_CONTAINS(read_error("FIELDS x\nSIZE 8\nTYPE I\nCOUNT 1\nWIDTH 1\nDATA ascii\n1\n"),
-                    "field 'x': 64-bit integers (I8) are not supported");
+    EXPECT_EQ(read_error("FIELDS s\nSIZE 8\nTYPE U\nCOUNT 1\nWIDTH 2\nDATA ascii\n18446744073709551615\n0\n"), "");
+    EXPECT_CONTAINS(read_error("FIELDS s\nSIZE 8\nTYPE U\nWIDTH 1\nDATA ascii\n18446744073709551616\n"),
+                    "expected an integer in the range of U8, found '18446744073709551616' (point 0, field 's')");
+    EXPECT_CONTAINS(read_error("FIELDS s\nSIZE 8\nTYPE U\nWIDTH 1\nDATA ascii\n-1\n"), "in the range of U8, found '-1'");
+    EXPECT_CONTAINS(read_error("FIELDS s\nSIZE 8\nTYPE I\nWIDTH 1\nDATA ascii\n9223372036854775808\n"),
+                    "in the range of I8, found '9223372036854775808'");
+    EXPECT_CONTAINS(read_error("FIELDS x\nSIZE 16\nTYPE I\nWIDTH 1\nDATA ascii\n1\n"),
+                    "field 'x': TYPE 'I' with SIZE 16 is not a type (I1 I2 I4 I8 U1 U2 U4 U8 F4 F8)");
     EXPECT_CONTAINS(read_error("FIELDS x\nSIZE 3\nTYPE F\nWIDTH 1\nDATA ascii\n1\n"), "field 'x': TYPE 'F' with SIZE 3 is not a type");
     EXPECT_CONTAINS(read_error("FIELDS x\nSIZE 4\nTYPE F\nCOUNT 0\nWIDTH 1\nDATA ascii\n1\n"), "field 'x': COUNT '0'");
     EXPECT_CONTAINS(read_error("FIELDS x\nSIZE 4\nTYPE F\nWIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n"),
@@ -565,6 +594,51 @@ TEST_F(Pcd, TransformConvertsPlyToPcdAndBackByExtension) {
     EXPECT_CONTAINS(r.output, "4 vertices with NaN coordinates (missing points)");
 }
 
+TEST_F(Pcd, SixtyFourBitFieldsPassThroughAreRefusedByPlyAndAreNoCoordinates) {
+    // PCD to PCD: the 64-bit columns byte for byte, every value (also beyond 2^53)
+    auto r = run_command_line(tool("transform " + data_file("int64_binary.pcd") + " " + path("o.pcd") +
+                                   " --pos 1,2,3 --quiet"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const Cloud in = cloud::read_cloud(data_file("int64_binary.pcd")), out = cloud::read_cloud(path("o.pcd"));
+    EXPECT_TRUE(same_bits(in.elements[0].columns[3], out.elements[0].columns[3]));
+    EXPECT_TRUE(same_bits(in.elements[0].columns[4], out.elements[0].columns[4]));
+    Header h = in.header;
+    Chunk c = in.elements[0];
+    c.columns[3].as<std::uint64_t>()[0] = std::numeric_limits<std::uint64_t>::max();
+    c.columns[3].as<std::uint64_t>()[1] = (std::uint64_t(1) << 53) + 1;  // (no double holds it)
+    for (const char* data : kData) {
+        h.encoding = data;
+        cloud::write_cloud(path("w.pcd"), {h, {c}});
+        EXPECT_TRUE(same_bits(cloud::read_cloud(path("w.pcd")).elements[0].columns[3], c.columns[3])) << data;
+    }
+    // to PLY: an error naming the field, before the output exists
+    try {
+        cloud::convert(in.header, cloud::Format::ply, "", "int64_binary.pcd");
+        ADD_FAILURE() << "converted";
+    } catch (const cloud::Error& e) {
+        EXPECT_CONTAINS(e.what(), "int64_binary.pcd: cannot be written as PLY: the field 'stamp' is uint64 (TYPE U SIZE 8), "
+                                  "which PLY has no type for (its integers are 8 to 32 bits); write PCD");
+    }
+    r = run_command_line(tool("transform " + data_file("int64_binary.pcd") + " " + path("o.ply") + " --quiet"));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_CONTAINS(r.output, "the field 'stamp' is uint64 (TYPE U SIZE 8), which PLY has no type for");
+    EXPECT_FALSE(fs::exists(path("o.ply")));
+    ply::Header p;
+    p.elements.push_back({"vertex", 0, {{"t", Type::int64, false, Type::uint8, 1}}});
+    try {
+        ply::check_header(p, "mem");
+        ADD_FAILURE() << "accepted";
+    } catch (const ply::Error& e) {
+        EXPECT_CONTAINS(e.what(), "mem: element 'vertex': the property 't' is int64, which PLY has no type for");
+    }
+    // a coordinate must not be one (a double cannot hold its values)
+    write("i.pcd", "FIELDS x y z\nSIZE 8 4 4\nTYPE I F F\nWIDTH 1\nDATA ascii\n1 2 3\n");
+    r = run_command_line(tool("transform " + path("i.pcd") + " " + path("o2.pcd") + " --quiet"));
+    EXPECT_NE(r.code, 0);
+    EXPECT_CONTAINS(r.output, "the vertex property 'x' is int64; a coordinate must be float, double or an integer of at most 32 bits");
+    EXPECT_FALSE(fs::exists(path("o2.pcd")));
+}
+
 // ---- PCL reads what tframe writes ----
 
 TEST_F(Pcd, PclReadsWhatTframeWrites) {
@@ -574,7 +648,8 @@ TEST_F(Pcd, PclReadsWhatTframeWrites) {
     for (const char* data : kData) {
         SCOPED_TRACE(data);
         const bool ascii = std::string(data) == "ascii";
-        Header h = every_type_header(data, 4, 3);
+        // (64-bit fields from binary files: PCL reads ascii integers through a double)
+        Header h = every_type_header(data, 4, 3, !ascii);
         // (PCL drops padding in ascii and compressed output: none here)
         auto& props = h.elements[0].properties;
         props.erase(std::remove_if(props.begin(), props.end(), [](const auto& p) { return p.name == "_"; }), props.end());

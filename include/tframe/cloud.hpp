@@ -47,14 +47,20 @@ public:
     using FormatError::FormatError;
 };
 
-enum class Type { int8, uint8, int16, uint16, int32, uint32, float32, float64 };
+/// The value types. int64 and uint64 (PCD's I and U of SIZE 8) have no PLY type: PLY
+/// refuses them (ply::check_header, convert), and they cannot be coordinates
+/// (find_vertex_columns); every other column of theirs passes through byte for byte.
+enum class Type { int8, uint8, int16, uint16, int32, uint32, float32, float64, int64, uint64 };
 
-/// "char", "uchar", "short", "ushort", "int", "uint", "float", "double" (PLY's names).
+/// "char", "uchar", "short", "ushort", "int", "uint", "float", "double" (PLY's names);
+/// "int64", "uint64" (not PLY types).
 const char* type_name(Type t);
-/// "int8", ..., "float64" (PLY's other spelling).
+/// "int8", ..., "float64" (PLY's other spelling), "int64", "uint64".
 const char* type_alias(Type t);
 std::size_t type_size(Type t);
 bool is_integer(Type t);
+/// int64 or uint64: no PLY type holds them.
+inline bool is_64_bit_integer(Type t) { return t == Type::int64 || t == Type::uint64; }
 
 /// The C++ type that holds a type's values: value_t<Type::float32> is float.
 template <Type> struct ValueOf;
@@ -66,6 +72,8 @@ template <> struct ValueOf<Type::int32> { using type = std::int32_t; };
 template <> struct ValueOf<Type::uint32> { using type = std::uint32_t; };
 template <> struct ValueOf<Type::float32> { using type = float; };
 template <> struct ValueOf<Type::float64> { using type = double; };
+template <> struct ValueOf<Type::int64> { using type = std::int64_t; };
+template <> struct ValueOf<Type::uint64> { using type = std::uint64_t; };
 template <Type t>
 using value_t = typename ValueOf<t>::type;
 /// The type of a C++ value type: type_of<float>() is Type::float32.
@@ -78,6 +86,8 @@ constexpr Type type_of() {
     else if constexpr (std::is_same_v<V, std::int32_t>) return Type::int32;
     else if constexpr (std::is_same_v<V, std::uint32_t>) return Type::uint32;
     else if constexpr (std::is_same_v<V, float>) return Type::float32;
+    else if constexpr (std::is_same_v<V, std::int64_t>) return Type::int64;
+    else if constexpr (std::is_same_v<V, std::uint64_t>) return Type::uint64;
     else {
         static_assert(std::is_same_v<V, double>, "not a cloud value type");
         return Type::float64;
@@ -103,7 +113,8 @@ struct Element {
 /// The values of one property over the records of a chunk, in the property's own type.
 using Values = std::variant<std::vector<std::int8_t>, std::vector<std::uint8_t>, std::vector<std::int16_t>,
                             std::vector<std::uint16_t>, std::vector<std::int32_t>, std::vector<std::uint32_t>,
-                            std::vector<float>, std::vector<double>>;
+                            std::vector<float>, std::vector<double>, std::vector<std::int64_t>,
+                            std::vector<std::uint64_t>>;
 
 /// One property's column: `count` values per record, or for a list property every
 /// record's items one after the other, record i's being items [offsets[i], offsets[i + 1]).
@@ -130,7 +141,8 @@ struct Column {
         if (v == nullptr) wrong_type(type_of<std::remove_const_t<V>>());
         return *v;
     }
-    /// Value (or item) i converted to double (exact for every type).
+    /// Value (or item) i converted to double (exact for every type but 64-bit integers
+    /// beyond 2^53, which round to the nearest double).
     double get(std::size_t i) const;
     /// Record i's items converted to double (lists).
     std::vector<double> items(std::size_t record) const;

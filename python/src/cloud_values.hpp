@@ -17,8 +17,9 @@ py::str header_str(const std::string& s);
 std::string header_bytes(py::handle h);
 /// A column's values as a 1-D array that owns them (moved, not copied).
 py::array values_array(tframe::cloud::Values&& values);
-/// The cloud type of a numpy dtype in either byte order; a TypeError naming `what`.
-tframe::cloud::Type ply_type(const py::dtype& d, const std::string& what);
+/// The cloud type of a numpy dtype in either byte order (int64 and uint64 only if wide:
+/// PCD has them, PLY not); a TypeError naming `what`.
+tframe::cloud::Type ply_type(const py::dtype& d, const std::string& what, bool wide = false);
 /// The values of a 1-D array (any stride, either byte order) as type t, native order.
 tframe::cloud::Values to_values(const py::array& a, tframe::cloud::Type t);
 

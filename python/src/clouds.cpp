@@ -90,7 +90,7 @@ void write_pcd_py(py::handle path_obj, py::dict fields, py::object width, std::u
             throw py::value_error(where + ": " + what + " must have a COUNT from 1 to 2^32 - 1, got shape " + shape_text(a));
         p.count = a.ndim() == 2 ? std::uint32_t(a.shape(1)) : 1;
         try {
-            p.type = ply_type(a.dtype(), what);
+            p.type = ply_type(a.dtype(), what, true);
         } catch (const py::type_error&) {
             throw py::type_error(where + ": " + what + " has dtype " + std::string(py::str(a.dtype().attr("name"))) +
                                  ", which PCD has no type for");
@@ -129,7 +129,8 @@ void bind_clouds(py::module_& m) {
           "Reads a PCD file (PCL's format; VERSION 0.7 or 0.6; DATA ascii, binary or binary_compressed) whole.\n\n"
           "Returns {'fields': {name: numpy.ndarray}, 'width': int, 'height': int, 'viewpoint': tuple, "
           "'data': str, 'comments': list[str]}:\n"
-          "  fields: every field in its own dtype (I/U/F of SIZE 1, 2, 4, 8), shape (N,), or (N, COUNT) for a "
+          "  fields: every field in its own dtype (I and U of SIZE 1, 2, 4, 8 as int8 ... uint64, F of SIZE 4, 8 as "
+          "float32, float64), shape (N,), or (N, COUNT) for a "
           "field with COUNT > 1 (a descriptor); padding fields '_' as '_0', '_1', ... (kept byte for byte); the "
           "values are in the file's units and frame (x, y, z: the cloud's frame), untouched; NaN points stay NaN. "
           "The arrays own the values read (no copy).\n"
@@ -146,7 +147,7 @@ void bind_clouds(py::module_& m) {
           "write_pcd(path: str | bytes | os.PathLike, fields: dict[str, numpy.ndarray], *, width: int | None = None, "
           "height: int = 1, viewpoint: Sequence[float] | None = None, data: str = 'binary', "
           "comments: Sequence[str] | None = None) -> None\n\n"
-          "Writes a PCD file (VERSION 0.7) of the fields in their own dtypes (int8 to uint32, float32, float64; "
+          "Writes a PCD file (VERSION 0.7) of the fields in their own dtypes (int8 to uint64, float32, float64; "
           "either byte order), in the order given.\n"
           "  fields: {name: array (N,) or (N, COUNT)}, every field N points; names '_0', '_1', ... are written "
           "as padding fields '_'. Values are written as they are (units and frame as given).\n"

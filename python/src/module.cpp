@@ -931,10 +931,10 @@ namespace tframe_py {
 
 namespace ply = tframe::ply;
 
-/// The numpy dtype name of a PLY type (the enum is in numpy's order of names).
+/// The numpy dtype name of a cloud type (the enum is in numpy's order of names).
 const char* numpy_name(ply::Type t) {
-    static constexpr std::array<const char*, 8> names{"int8",  "uint8",  "int16",   "uint16",
-                                                      "int32", "uint32", "float32", "float64"};
+    static constexpr std::array<const char*, 10> names{"int8",  "uint8",  "int16",   "uint16", "int32",
+                                                       "uint32", "float32", "float64", "int64",  "uint64"};
     return names[std::size_t(t)];
 }
 
@@ -1062,9 +1062,9 @@ py::dict read_ply_records_py(py::handle path_obj, py::handle element_name, std::
 /// The PLY type of a numpy dtype in either byte order: a '>f4' array (from a big-endian
 /// file, np.fromfile, another reader) holds float32 values, which are written as such, in
 /// the byte order of the file's format (the dtype's byte order is how numpy stores them).
-ply::Type ply_type(const py::dtype& d, const std::string& what) {
+ply::Type ply_type(const py::dtype& d, const std::string& what, bool wide) {
     const std::string n = py::str(d.attr("name"));
-    for (std::size_t t = 0; t < 8; ++t)
+    for (std::size_t t = 0; t < (wide ? 10 : 8); ++t)  // (int64, uint64: PCD's, not PLY's)
         if (n == numpy_name(ply::Type(t))) return ply::Type(t);
     throw py::type_error("tframe.write_ply: " + what + " has dtype " + n + ", which PLY has no type for");
 }
@@ -1094,6 +1094,8 @@ ply::Values to_values(const py::array& a, ply::Type t) {
         case ply::Type::uint32: return copy_values<std::uint32_t>(a);
         case ply::Type::float32: return copy_values<float>(a);
         case ply::Type::float64: return copy_values<double>(a);
+        case ply::Type::int64: return copy_values<std::int64_t>(a);
+        case ply::Type::uint64: return copy_values<std::uint64_t>(a);
     }
     throw std::logic_error("tframe: unknown PLY type");
 }

@@ -13,7 +13,9 @@ DATA = ["ascii", "binary", "binary_compressed"]
 
 def fields_of_every_type(n, rng):
     f = {name: (rng.normal(size=n) * 100).astype(name) for name in
-         ("int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64")}
+         ("int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64", "int64", "uint64")}
+    f["uint64"][0] = np.iinfo(np.uint64).max         # (no double holds these: kept exactly)
+    f["int64"][0] = np.iinfo(np.int64).min + 1
     f["x"] = rng.normal(size=n).astype(np.float32)
     f["x"][1] = np.nan                              # a point without a return
     f["desc"] = rng.integers(-500, 500, size=(n, 5)).astype(np.int16)   # COUNT 5
@@ -28,8 +30,9 @@ def test_round_trip_every_type(tmp_path, data):
     tframe.write_pcd(path, f, height=3, data=data, viewpoint=(1, 2, 3, 0, 1, 0, 0), comments=["made by a test"])
     text = path.read_bytes()
     assert text.startswith(b"# made by a test\nVERSION 0.7\n")
-    assert b"FIELDS int8 uint8 int16 uint16 int32 uint32 float32 float64 x desc _\n" in text
-    assert b"COUNT 1 1 1 1 1 1 1 1 1 5 3\n" in text and b"WIDTH 4\nHEIGHT 3\n" in text
+    assert b"FIELDS int8 uint8 int16 uint16 int32 uint32 float32 float64 int64 uint64 x desc _\n" in text
+    assert b"TYPE I U I U I U F F I U F I U\n" in text and b"SIZE 1 1 2 2 4 4 4 8 8 8 4 2 1\n" in text
+    assert b"COUNT 1 1 1 1 1 1 1 1 1 1 1 5 3\n" in text and b"WIDTH 4\nHEIGHT 3\n" in text
     d = tframe.read_pcd(path)
     assert (d["width"], d["height"], d["data"]) == (4, 3, data)
     assert d["viewpoint"] == (1, 2, 3, 0, 1, 0, 0) and d["comments"] == ["# made by a test"]
@@ -75,6 +78,18 @@ def test_pcl_written_organized_cloud(kind):
     assert f["label"].dtype == np.uint8 and f["label"][6] == 255
     assert ("_0" in f) == (kind == "binary")   # PCL keeps the padding in binary only (tests/data/pcd/README.md)
     np.testing.assert_allclose(d["viewpoint"], (0.5, -1, 2, 0.70710678, 0, 0, 0.70710678), rtol=1e-6)
+
+
+def test_pcl_written_64_bit_fields():
+    for kind in ("binary", "compressed", "ascii"):
+        f = tframe.read_pcd(PCD / f"int64_{kind}.pcd")["fields"]
+        assert f["stamp"].dtype == np.uint64 and f["stamp"][0] == 1700000000123456768
+        assert f["id"].dtype == np.int64 and f["id"].shape == (3, 2) and f["id"][0, 0] == np.iinfo(np.int64).min
+
+
+def test_ply_has_no_64_bit_integers(tmp_path):
+    with pytest.raises(TypeError, match="int64, which PLY has no type for"):
+        tframe.write_ply(tmp_path / "o.ply", {"vertex": {"t": np.zeros(3, np.int64)}})
 
 
 def test_pcl_ascii_rgb_is_its_bits():

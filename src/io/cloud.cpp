@@ -27,7 +27,8 @@ struct TypeInfo {
 constexpr TypeInfo kTypes[] = {
     {"char", "int8", 1, true},     {"uchar", "uint8", 1, true},     {"short", "int16", 2, true},
     {"ushort", "uint16", 2, true}, {"int", "int32", 4, true},       {"uint", "uint32", 4, true},
-    {"float", "float32", 4, false}, {"double", "float64", 8, false},
+    {"float", "float32", 4, false}, {"double", "float64", 8, false}, {"int64", "int64", 8, true},
+    {"uint64", "uint64", 8, true},
 };
 
 }  // namespace
@@ -376,6 +377,12 @@ Header convert(const Header& in, Format to, const std::string& encoding, const s
         return out;
     }
     // to PLY
+    for (const auto& e : in.elements)
+        for (const auto& p : e.properties)
+            if (is_64_bit_integer(p.type))
+                throw Error(source + ": cannot be written as PLY: the field '" + p.name + "' is " + type_name(p.type) +
+                            " (TYPE " + (p.type == Type::int64 ? "I" : "U") +
+                            " SIZE 8), which PLY has no type for (its integers are 8 to 32 bits); write PCD");
     out.encoding = encoding.empty() ? "binary_little_endian" : encoding;
     for (const auto& c : in.comments) {
         if (c.compare(0, 6, "# .PCD") == 0) continue;  // the PCD magic line
@@ -414,7 +421,8 @@ std::optional<VertexColumns> find_vertex_columns(const Header& h, std::string& w
         return std::nullopt;
     }
     const auto& e = h.elements[*v];
-    const auto scalar = [&](const std::string& name, bool required) -> std::optional<std::size_t> {
+    // (wide: a 64-bit integer is fine, a time column read as double; not a coordinate)
+    const auto scalar = [&](const std::string& name, bool required, bool wide = false) -> std::optional<std::size_t> {
         const auto i = e.find(name);
         if (!i) {
             if (required) why = "the vertex element has no property '" + name + "'";
@@ -422,6 +430,11 @@ std::optional<VertexColumns> find_vertex_columns(const Header& h, std::string& w
         }
         if (e.properties[*i].is_list) {
             why = "the vertex property '" + name + "' is a list; a coordinate must be a single value";
+            return std::nullopt;
+        }
+        if (!wide && is_64_bit_integer(e.properties[*i].type)) {
+            why = "the vertex property '" + name + "' is " + type_name(e.properties[*i].type) +
+                  "; a coordinate must be float, double or an integer of at most 32 bits";
             return std::nullopt;
         }
         if (e.properties[*i].count != 1) {
@@ -449,7 +462,7 @@ std::optional<VertexColumns> find_vertex_columns(const Header& h, std::string& w
     }
     for (const auto& name : time_names) {
         if (!e.find(name)) continue;
-        const auto t = scalar(name, true);
+        const auto t = scalar(name, true, true);
         if (!t) return std::nullopt;
         c.time = t;
         c.time_name = name;

@@ -106,6 +106,8 @@ decltype(auto) with_type(Type t, F&& f) {
         case Type::int32: return f(std::int32_t{});
         case Type::uint32: return f(std::uint32_t{});
         case Type::float32: return f(float{});
+        case Type::int64: return f(std::int64_t{});
+        case Type::uint64: return f(std::uint64_t{});
         case Type::float64: break;
     }
     return f(double{});
@@ -265,6 +267,16 @@ Parsed parse_ascii(std::string_view tok, V& out) {
     if (tok.size() > 1 && tok[0] == '+' && tok[1] != '-' && tok[1] != '+') tok.remove_prefix(1);
     const char* b = tok.data();
     const char* e = b + tok.size();
+    if constexpr (std::is_integral_v<V> && sizeof(V) == 8) {
+        // (64-bit: every value, also beyond long long's range for uint64)
+        V v;
+        const auto r = std::from_chars(b, e, v);
+        if (r.ptr == e && r.ec == std::errc()) {
+            out = v;
+            return Parsed::ok;
+        }
+        if (r.ptr == e && r.ec == std::errc::result_out_of_range) return Parsed::out_of_range;
+    }
     if constexpr (std::is_integral_v<V>) {
         long long v;
         auto r = std::from_chars(b, e, v);

@@ -64,8 +64,8 @@ std::string quoted(std::string_view text) {
 
 std::optional<Type> type_from(char letter, unsigned size) {
     switch (letter) {
-        case 'I': return size == 1 ? Type::int8 : size == 2 ? Type::int16 : size == 4 ? std::optional(Type::int32) : std::nullopt;
-        case 'U': return size == 1 ? Type::uint8 : size == 2 ? Type::uint16 : size == 4 ? std::optional(Type::uint32) : std::nullopt;
+        case 'I': return size == 1 ? Type::int8 : size == 2 ? Type::int16 : size == 4 ? Type::int32 : size == 8 ? std::optional(Type::int64) : std::nullopt;
+        case 'U': return size == 1 ? Type::uint8 : size == 2 ? Type::uint16 : size == 4 ? Type::uint32 : size == 8 ? std::optional(Type::uint64) : std::nullopt;
         case 'F': return size == 4 ? Type::float32 : size == 8 ? std::optional(Type::float64) : std::nullopt;
         default: return std::nullopt;
     }
@@ -133,7 +133,7 @@ Data data_of(const Header& header, const std::string& source) {
 
 char type_letter(Type t) {
     if (t == Type::float32 || t == Type::float64) return 'F';
-    return t == Type::int8 || t == Type::int16 || t == Type::int32 ? 'I' : 'U';
+    return t == Type::int8 || t == Type::int16 || t == Type::int32 || t == Type::int64 ? 'I' : 'U';
 }
 
 // ---- a valid header ----
@@ -358,11 +358,9 @@ void PcdReader::parse_header() {
         if (!parse_uint(size_words[i], size)) fail(field + "SIZE " + quoted(size_words[i]) + " is not a whole number");
         if (type_words[i].size() != 1) fail(field + "TYPE " + quoted(type_words[i]) + " is not I, U or F");
         const char letter = type_words[i][0];
-        if ((letter == 'I' || letter == 'U') && size == 8)
-            fail(field + "64-bit integers (" + std::string(1, letter) + "8) are not supported");
         const auto t = type_from(letter, size);
         if (!t) fail(field + "TYPE " + quoted(type_words[i]) + " with SIZE " + std::to_string(size) +
-                     " is not a type (I1 I2 I4 U1 U2 U4 F4 F8)");
+                     " is not a type (I1 I2 I4 I8 U1 U2 U4 U8 F4 F8)");
         p.type = *t;
         if (!count_words.empty()) {
             if (!parse_uint(count_words[i], p.count) || p.count == 0)
@@ -833,7 +831,7 @@ void PcdWriter::write(const Chunk& chunk) {
                             } else if constexpr (std::is_floating_point_v<V>) {
                                 res = std::to_chars(out, buffer_.data() + buffer_.size(), x);
                             } else {
-                                res = std::to_chars(out, buffer_.data() + buffer_.size(), std::int64_t(x));
+                                res = std::to_chars(out, buffer_.data() + buffer_.size(), +x);  // (+: int8 as a number)
                             }
                             used_ = std::size_t(res.ptr - buffer_.data());
                         }

@@ -212,6 +212,9 @@ std::string checked_header_text(const Header& header, const std::string& source)
             if (!p.is_list && p.count != 1)
                 fail(where + quoted(p.name) + " holds " + std::to_string(p.count) +
                      " values per record; a PLY property holds one (or a list)");
+            if (cloud::is_64_bit_integer(p.type) || (p.is_list && cloud::is_64_bit_integer(p.count_type)))
+                fail(where + quoted(p.name) + " is " + type_name(p.is_list && cloud::is_64_bit_integer(p.count_type) ? p.count_type : p.type) +
+                     ", which PLY has no type for (its integers are 8 to 32 bits)");
             if (p.is_list && !is_integer(p.count_type))
                 fail(where + quoted(p.name) + " is a list whose count type is " + type_name(p.count_type) +
                      ", not an integer type");
