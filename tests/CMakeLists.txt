@@ -163,6 +163,23 @@ target_compile_definitions(tframe_pcd_tests PRIVATE TFRAME_PCD_DATA_DIR="${CMAKE
   $<$<BOOL:${TFRAME_PCL_CONVERT}>:TFRAME_PCL_CONVERT="${TFRAME_PCL_CONVERT}">)
 tframe_warnings(tframe_pcd_tests)
 gtest_discover_tests(tframe_pcd_tests DISCOVERY_TIMEOUT 60)
+# PCD against a second reader and writer, Open3D 0.16 (Debian libopen3d-dev), when it is
+# installed (CI does not install it; not under the sanitizers, not when cross-compiling:
+# as DART below). Its PointCloud IO needs OpenMP.
+if(NOT CMAKE_CROSSCOMPILING AND NOT TFRAME_SANITIZE)
+  find_package(Open3D QUIET)
+  find_package(OpenMP QUIET COMPONENTS CXX)
+endif()
+if(Open3D_FOUND AND OpenMP_CXX_FOUND AND NOT TFRAME_SANITIZE AND NOT CMAKE_CROSSCOMPILING)
+  message(STATUS "tframe tests: Open3D ${Open3D_VERSION} found, PCD is checked against it")
+  add_executable(tframe_open3d_tests open3d_test.cpp)
+  target_link_libraries(tframe_open3d_tests PRIVATE tframe::tframe Open3D::Open3D OpenMP::OpenMP_CXX GTest::gtest_main)
+  target_compile_definitions(tframe_open3d_tests PRIVATE TFRAME_PCD_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/pcd")
+  tframe_warnings(tframe_open3d_tests)
+  gtest_discover_tests(tframe_open3d_tests DISCOVERY_TIMEOUT 60)
+else()
+  message(STATUS "tframe tests: Open3D not found (libopen3d-dev), its PCD cross-check is not built")
+endif()
 
 # Serialization (cereal: portable binary in both endiannesses, and JSON).
 find_package(cereal 1.3 CONFIG REQUIRED)
