@@ -174,6 +174,7 @@ if(Open3D_FOUND AND OpenMP_CXX_FOUND AND NOT TFRAME_SANITIZE AND NOT CMAKE_CROSS
   message(STATUS "tframe tests: Open3D ${Open3D_VERSION} found, PCD is checked against it")
   add_executable(tframe_open3d_tests open3d_test.cpp)
   target_link_libraries(tframe_open3d_tests PRIVATE tframe::tframe Open3D::Open3D OpenMP::OpenMP_CXX GTest::gtest_main)
+  target_include_directories(tframe_open3d_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(tframe_open3d_tests PRIVATE TFRAME_PCD_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/pcd")
   tframe_warnings(tframe_open3d_tests)
   gtest_discover_tests(tframe_open3d_tests DISCOVERY_TIMEOUT 60)

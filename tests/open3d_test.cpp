@@ -7,7 +7,6 @@
 // it, and from ascii text rounds to the float tframe reads, so points and normals compare
 // exactly as floats; its colours are the packed rgb's bytes / 255.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/io/PointCloudIO.h>
@@ -15,19 +14,18 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <filesystem>
 #include <random>
 #include <string>
 #include <tuple>
 #include <vector>
 
+#include "support/cloud.hpp"
 #include "tframe/cloud.hpp"
 #include "tframe/pcd.hpp"
 
 namespace tframe::test {
 namespace {
 
-namespace fs = std::filesystem;
 using cloud::Chunk;
 using cloud::Cloud;
 using cloud::Column;
@@ -66,17 +64,9 @@ std::vector<double> column(const Cloud& c, const std::string& name) {
     return v;
 }
 
-class Open3d : public ::testing::Test {
+class Open3d : public ScratchDirTest {
 protected:
-    void SetUp() override {
-        dir = fs::temp_directory_path() / ("tframe_open3d_" + std::to_string(::getpid()) + "_" +
-                                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-    }
-    void TearDown() override { fs::remove_all(dir); }
-    std::string path(const std::string& name) const { return (dir / name).string(); }
-    fs::path dir;
+    Open3d() : ScratchDirTest("tframe_open3d_") {}
 };
 
 TEST_F(Open3d, ReadsWhatTframeWritesInEveryData) {

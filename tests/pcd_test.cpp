@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "support/cli.hpp"
+#include "support/cloud.hpp"
 #include "support/errors.hpp"
 #include "tframe/cloud.hpp"
 #include "tframe/pcd.hpp"
@@ -44,17 +45,6 @@ std::string slurp(const std::string& path) {
     std::ostringstream s;
     s << in.rdbuf();
     return s.str();
-}
-
-bool same_bits(const Column& a, const Column& b) {
-    if (a.type() != b.type() || a.value_count() != b.value_count()) return false;
-    return std::visit(
-        [&](const auto& va) {
-            using V = typename std::decay_t<decltype(va)>::value_type;
-            const auto& vb = std::get<std::vector<V>>(b.values);
-            return va.empty() || std::memcmp(va.data(), vb.data(), va.size() * sizeof(V)) == 0;
-        },
-        a.values);
 }
 
 /// A PCD header of one field per type (with_64_bit: int64 and uint64 too, which PLY
@@ -106,19 +96,9 @@ Chunk every_type_points(const Header& h, bool finite_only) {
     return c;
 }
 
-class Pcd : public ::testing::Test {
+class Pcd : public ScratchDirTest {
 protected:
-    void SetUp() override {
-        dir = fs::temp_directory_path() / ("tframe_pcd_" + std::to_string(::getpid()) + "_" +
-                                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-    }
-    void TearDown() override { fs::remove_all(dir); }
-    std::string path(const std::string& name) const { return (dir / name).string(); }
-    void write(const std::string& name, const std::string& bytes) const {
-        std::ofstream(path(name), std::ios::binary) << bytes;
-    }
+    Pcd() : ScratchDirTest("tframe_pcd_") {}
     /// The error reading `bytes` as a whole PCD file gives, or "" if it reads.
     std::string read_error(const std::string& bytes) const {
         write("in.pcd", bytes);
@@ -132,7 +112,6 @@ protected:
         }
         return "";
     }
-    fs::path dir;
 };
 
 const std::string kXyzHeader =
@@ -168,8 +147,8 @@ TEST(PcdPcl, OrganizedCloudsReadTheSameInEveryDataPclWrites) {
     EXPECT_EQ(e.properties[desc].count, 3u);
     for (std::size_t p = 0, q = 0; p < e.properties.size(); ++p) {
         if (e.properties[p].name == "_") continue;
-        EXPECT_TRUE(same_bits(bin.elements[0].columns[p], zip.elements[0].columns[q])) << e.properties[p].name;
-        EXPECT_TRUE(same_bits(bin.elements[0].columns[p], txt.elements[0].columns[q])) << e.properties[p].name;
+        EXPECT_TRUE(same_value_bits(bin.elements[0].columns[p], zip.elements[0].columns[q])) << e.properties[p].name;
+        EXPECT_TRUE(same_value_bits(bin.elements[0].columns[p], txt.elements[0].columns[q])) << e.properties[p].name;
         ++q;
     }
     // Every third point is "no return": NaN in every float field.
@@ -192,7 +171,7 @@ TEST(PcdPcl, PackedColoursAreTheirBits) {
     EXPECT_EQ(txt.header.elements[0].properties[3].type, Type::uint32);
     EXPECT_EQ(bin.elements[0].columns[3].as<float>()[0], 4278190335.0f);
     EXPECT_EQ(txt.elements[0].columns[3].as<std::uint32_t>()[0], std::bit_cast<std::uint32_t>(4278190335.0f));
-    EXPECT_TRUE(same_bits(bin.elements[0].columns[3], zip.elements[0].columns[3]));
+    EXPECT_TRUE(same_value_bits(bin.elements[0].columns[3], zip.elements[0].columns[3]));
 }
 
 TEST(PcdPcl, SixtyFourBitFieldsReadTheSameInEveryDataPclWrites) {
@@ -243,7 +222,7 @@ TEST_F(Pcd, EveryTypeRoundTripsBitForBitInEveryData) {
                     EXPECT_TRUE(a == b ? std::signbit(a) == std::signbit(b) : std::isnan(a) && std::isnan(b)) << p << " " << i;
                 }
             } else {
-                EXPECT_TRUE(same_bits(c.columns[p], back.elements[0].columns[p])) << want.name;
+                EXPECT_TRUE(same_value_bits(c.columns[p], back.elements[0].columns[p])) << want.name;
             }
         }
     }
@@ -327,7 +306,7 @@ TEST_F(Pcd, PlyAndPcdConvertBothWaysKeepingTheOrganizedLayoutAndEveryValue) {
         const auto& got = pcd_back.header.elements[0].properties[p];
         EXPECT_EQ(got.name, want.name);
         EXPECT_EQ(got.count, want.count);
-        EXPECT_TRUE(same_bits(pcl.elements[0].columns[p], pcd_back.elements[0].columns[p])) << want.name;
+        EXPECT_TRUE(same_value_bits(pcl.elements[0].columns[p], pcd_back.elements[0].columns[p])) << want.name;
     }
     EXPECT_EQ(pcd_back.header.width, 4u);
     EXPECT_EQ(pcd_back.header.height, 3u);
@@ -344,7 +323,7 @@ TEST_F(Pcd, PlyAndPcdConvertBothWaysKeepingTheOrganizedLayoutAndEveryValue) {
         EXPECT_EQ(back.header.height, 2u);
         EXPECT_EQ(back.header.viewpoint, h.viewpoint);
         for (std::size_t p = 0; p < c.columns.size(); ++p)
-            EXPECT_TRUE(same_bits(c.columns[p], back.elements[0].columns[p])) << p;
+            EXPECT_TRUE(same_value_bits(c.columns[p], back.elements[0].columns[p])) << p;
     }
 }
 
@@ -370,7 +349,7 @@ TEST_F(Pcd, PlyBecomesPcdWithItsVerticesAlone) {
     EXPECT_EQ(out.height, 1u);
     cloud::write_cloud(path("m.pcd"), {out, {in.elements[0]}});
     const Cloud back = cloud::read_cloud(path("m.pcd"));
-    EXPECT_TRUE(same_bits(back.elements[0].columns[2], v.columns[2]));
+    EXPECT_TRUE(same_value_bits(back.elements[0].columns[2], v.columns[2]));
     h.elements[1].count = 1;
     Chunk face{1, {Column::of(Type::int32, true)}};
     face.columns[0].offsets = {0, 0};
@@ -551,7 +530,7 @@ TEST_F(Pcd, TransformKeepsAnOrganizedCloudOrganizedItsNanPointsInPlaceAndMovesTh
             EXPECT_FLOAT_EQ(col(b, "normal_z")[i], col(a, "normal_z")[i]);
         }
         for (const char* untouched : {"curvature", "desc", "label"})
-            EXPECT_TRUE(same_bits(a.elements[0].columns[*e.find(untouched)], b.elements[0].columns[*e.find(untouched)]))
+            EXPECT_TRUE(same_value_bits(a.elements[0].columns[*e.find(untouched)], b.elements[0].columns[*e.find(untouched)]))
                 << untouched;
         // VIEWPOINT 0.5 -1 2, q = (0.707107, 0, 0, 0.707107): through the half turn and the shift.
         const auto& v = b.header.viewpoint;
@@ -585,7 +564,7 @@ TEST_F(Pcd, TransformConvertsPlyToPcdAndBackByExtension) {
     ASSERT_EQ(r.code, 0) << r.output;
     const Cloud back = cloud::read_cloud(path("back.ply"));
     EXPECT_EQ(back.header.format, cloud::Format::ply);
-    for (std::size_t p = 0; p < 3; ++p) EXPECT_TRUE(same_bits(back.elements[0].columns[p], vertices.elements[0].columns[p]));
+    for (std::size_t p = 0; p < 3; ++p) EXPECT_TRUE(same_value_bits(back.elements[0].columns[p], vertices.elements[0].columns[p]));
     r = run_command_line(tool("info " + path("v.PCD")));
     EXPECT_CONTAINS(r.output, "v.PCD: PCD ascii, 1839 point(s), unorganized");
     r = run_command_line(tool("info " + data_file("organized_compressed.pcd")));
@@ -600,8 +579,8 @@ TEST_F(Pcd, SixtyFourBitFieldsPassThroughAreRefusedByPlyAndAreNoCoordinates) {
                                    " --pos 1,2,3 --quiet"));
     ASSERT_EQ(r.code, 0) << r.output;
     const Cloud in = cloud::read_cloud(data_file("int64_binary.pcd")), out = cloud::read_cloud(path("o.pcd"));
-    EXPECT_TRUE(same_bits(in.elements[0].columns[3], out.elements[0].columns[3]));
-    EXPECT_TRUE(same_bits(in.elements[0].columns[4], out.elements[0].columns[4]));
+    EXPECT_TRUE(same_value_bits(in.elements[0].columns[3], out.elements[0].columns[3]));
+    EXPECT_TRUE(same_value_bits(in.elements[0].columns[4], out.elements[0].columns[4]));
     Header h = in.header;
     Chunk c = in.elements[0];
     c.columns[3].as<std::uint64_t>()[0] = std::numeric_limits<std::uint64_t>::max();
@@ -609,7 +588,7 @@ TEST_F(Pcd, SixtyFourBitFieldsPassThroughAreRefusedByPlyAndAreNoCoordinates) {
     for (const char* data : kData) {
         h.encoding = data;
         cloud::write_cloud(path("w.pcd"), {h, {c}});
-        EXPECT_TRUE(same_bits(cloud::read_cloud(path("w.pcd")).elements[0].columns[3], c.columns[3])) << data;
+        EXPECT_TRUE(same_value_bits(cloud::read_cloud(path("w.pcd")).elements[0].columns[3], c.columns[3])) << data;
     }
     // to PLY: an error naming the field, before the output exists
     try {
@@ -672,7 +651,7 @@ TEST_F(Pcd, PclReadsWhatTframeWrites) {
                         << props[p].name << " " << i << " " << a << " " << b;
                 }
             } else {
-                EXPECT_TRUE(same_bits(c.columns[p], back.elements[0].columns[p])) << props[p].name;
+                EXPECT_TRUE(same_value_bits(c.columns[p], back.elements[0].columns[p])) << props[p].name;
             }
         }
     }

@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "support/cloud.hpp"
 #include "support/errors.hpp"
 #include "tframe/detail/messages.hpp"
 #include "tframe/ply.hpp"
@@ -88,19 +89,9 @@ Chunk faces(std::size_t n) {
     return c;
 }
 
-class Ply : public ::testing::Test {
+class Ply : public ScratchDirTest {
 protected:
-    void SetUp() override {
-        dir = fs::temp_directory_path() / ("tframe_ply_" + std::to_string(::getpid()) + "_" +
-                                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-    }
-    void TearDown() override { fs::remove_all(dir); }
-    std::string path(const std::string& name) const { return (dir / name).string(); }
-    void write(const std::string& name, const std::string& bytes) const {
-        std::ofstream(path(name), std::ios::binary) << bytes;
-    }
+    Ply() : ScratchDirTest("tframe_ply_") {}
     /// The error reading `bytes` gives, or "" if it reads.
     std::string error_of(const std::string& bytes) const {
         write("in.ply", bytes);
@@ -117,20 +108,7 @@ protected:
         std::sort(names.begin(), names.end());
         return names;
     }
-    fs::path dir;
 };
-
-/// Bitwise equality of two columns (NaN payloads and signed zeros included).
-bool same_bits(const Column& a, const Column& b) {
-    if (a.type() != b.type() || a.offsets != b.offsets || a.value_count() != b.value_count()) return false;
-    return std::visit(
-        [&](const auto& va) {
-            using V = typename std::decay_t<decltype(va)>::value_type;
-            const auto& vb = std::get<std::vector<V>>(b.values);
-            return va.empty() || std::memcmp(va.data(), vb.data(), va.size() * sizeof(V)) == 0;
-        },
-        a.values);
-}
 
 TEST(PlyHelpers, SameBitsTellsNegativeZeroAndNaNPayloadsApart) {
     Column a = Column::of(Type::float32), b = Column::of(Type::float32);

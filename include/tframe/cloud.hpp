@@ -57,8 +57,11 @@ enum class Type { int8, uint8, int16, uint16, int32, uint32, float32, float64, i
 const char* type_name(Type t);
 /// "int8", ..., "float64" (PLY's other spelling), "int64", "uint64".
 const char* type_alias(Type t);
-std::size_t type_size(Type t);
-bool is_integer(Type t);
+inline std::size_t type_size(Type t) {
+    constexpr std::size_t sizes[] = {1, 1, 2, 2, 4, 4, 4, 8, 8, 8};
+    return sizes[int(t)];
+}
+inline bool is_integer(Type t) { return t != Type::float32 && t != Type::float64; }
 /// int64 or uint64: no PLY type holds them.
 inline bool is_64_bit_integer(Type t) { return t == Type::int64 || t == Type::uint64; }
 

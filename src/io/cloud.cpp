@@ -17,26 +17,22 @@ namespace tframe::cloud {
 
 namespace {
 
-struct TypeInfo {
+/// The types' names (their sizes are cloud.hpp's type_size): PLY's own and its other
+/// spelling; the 64-bit integers, which PLY has not, as PCD users name them.
+struct TypeNames {
     const char* name;
     const char* alias;
-    std::size_t size;
-    bool integer;
 };
 
-constexpr TypeInfo kTypes[] = {
-    {"char", "int8", 1, true},     {"uchar", "uint8", 1, true},     {"short", "int16", 2, true},
-    {"ushort", "uint16", 2, true}, {"int", "int32", 4, true},       {"uint", "uint32", 4, true},
-    {"float", "float32", 4, false}, {"double", "float64", 8, false}, {"int64", "int64", 8, true},
-    {"uint64", "uint64", 8, true},
+constexpr TypeNames kTypes[] = {
+    {"char", "int8"},    {"uchar", "uint8"},    {"short", "int16"},   {"ushort", "uint16"}, {"int", "int32"},
+    {"uint", "uint32"},  {"float", "float32"},  {"double", "float64"}, {"int64", "int64"},  {"uint64", "uint64"},
 };
 
 }  // namespace
 
 const char* type_name(Type t) { return kTypes[int(t)].name; }
 const char* type_alias(Type t) { return kTypes[int(t)].alias; }
-std::size_t type_size(Type t) { return kTypes[int(t)].size; }
-bool is_integer(Type t) { return kTypes[int(t)].integer; }
 
 const char* format_name(Format f) { return f == Format::ply ? "PLY" : "PCD"; }
 

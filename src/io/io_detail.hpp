@@ -24,6 +24,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "tframe/cloud.hpp"
@@ -231,6 +232,64 @@ private:
     int error_ = 0;
 };
 
+
+/// What a format says when its header ends badly (HeaderLineReader), each to follow
+/// "PATH: line N: ".
+struct HeaderMessages {
+    std::string empty_file;   ///< nothing at all: "expected 'ply' (empty file)"
+    std::string ends_early;   ///< nothing after line 1: "expected 'end_header' before the end of the file"
+    std::string too_long;     ///< beyond the header's size limit
+    std::string no_line_end;  ///< a last line without its LF
+    std::string nul_byte;     ///< a line holding a NUL byte
+};
+
+/// A text header line by line (PLY's, PCD's): up to '\n' (not kept; a '\r' before it
+/// dropped), within max_bytes for the whole header, no NUL byte. `line`, the reader's
+/// line number (which its messages name), counts the lines from 1; the input after the
+/// last line read is the data.
+class HeaderLineReader {
+public:
+    HeaderLineReader(Source& in, std::uint64_t& line, std::size_t max_bytes, HeaderMessages messages)
+        : in_(in), line_(line), max_bytes_(max_bytes), m_(std::move(messages)) {
+        line_ = 0;
+    }
+    /// The next line; `fail(what)` (which throws) when there is none as the rules want.
+    template <class Fail>
+    std::string next(Fail&& fail) {
+        ++line_;
+        std::size_t n = 0;
+        while (true) {
+            const std::size_t avail = in_.fill(n + 1);
+            const void* nl = avail > n ? std::memchr(in_.data() + n, '\n', avail - n) : nullptr;
+            if (nl != nullptr) {
+                n = std::size_t(static_cast<const char*>(nl) - in_.data());
+                break;
+            }
+            if (avail <= n || avail >= max_bytes_) {
+                n = avail;
+                break;
+            }
+            n = avail;
+        }
+        const bool has_newline = n < in_.available() && in_.data()[n] == '\n';
+        if (!has_newline && n == 0) fail(line_ == 1 ? m_.empty_file : m_.ends_early);
+        bytes_ += n + 1;
+        if (bytes_ > max_bytes_) fail(m_.too_long);
+        if (!has_newline) fail(m_.no_line_end);
+        std::string text(in_.data(), n);
+        in_.consume(n + 1);
+        if (!text.empty() && text.back() == '\r') text.pop_back();
+        if (text.find('\0') != std::string::npos) fail(m_.nul_byte);
+        return text;
+    }
+
+private:
+    Source& in_;
+    std::uint64_t& line_;
+    std::size_t max_bytes_;
+    HeaderMessages m_;
+    std::uint64_t bytes_ = 0;
+};
 
 /// Opens a regular file for reading, its size in `size`; an E naming the path otherwise
 /// (`kind`: "a PLY file", "a PCD file", "a PLY file or a PCD file": what is read).

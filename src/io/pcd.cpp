@@ -256,33 +256,13 @@ void PcdReader::parse_header() {
     std::unordered_set<std::string> seen;
     std::optional<std::uint64_t> width, height, points;
     bool have_fields = false;
-    std::uint64_t bytes = 0;
-    line_ = 0;
+    HeaderLineReader lines(*in_, line_, max_header_bytes,
+                           {"expected a PCD header (empty file)", "expected 'DATA' before the end of the file",
+                            "header longer than 1 MiB (" + std::to_string(max_header_bytes) + " bytes): expected 'DATA'",
+                            "expected 'DATA ...' and its line end before the end of the file",
+                            "the header holds a NUL byte (not a PCD header)"});
     while (true) {
-        ++line_;
-        std::size_t n = 0;
-        while (true) {
-            const std::size_t avail = in_->fill(n + 1);
-            const void* nl = avail > n ? std::memchr(in_->data() + n, '\n', avail - n) : nullptr;
-            if (nl != nullptr) {
-                n = std::size_t(static_cast<const char*>(nl) - in_->data());
-                break;
-            }
-            if (avail <= n || avail >= max_header_bytes) {
-                n = avail;
-                break;
-            }
-            n = avail;
-        }
-        const bool has_newline = n < in_->available() && in_->data()[n] == '\n';
-        if (!has_newline && n == 0) fail(line_ == 1 ? "expected a PCD header (empty file)" : "expected 'DATA' before the end of the file");
-        bytes += n + 1;
-        if (bytes > max_header_bytes) fail("header longer than 1 MiB (" + std::to_string(max_header_bytes) + " bytes): expected 'DATA'");
-        if (!has_newline) fail("expected 'DATA ...' and its line end before the end of the file");
-        std::string line(in_->data(), n);
-        in_->consume(n + 1);
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        if (line.find('\0') != std::string::npos) fail("the header holds a NUL byte (not a PCD header)");
+        const std::string line = lines.next([this](const std::string& what) { fail(what); });
         if (!line.empty() && line[0] == '#') {
             header_.comments.push_back(line);
             continue;

@@ -32,24 +32,17 @@ namespace {
 
 constexpr std::size_t kMaxToken = 4096;  ///< longest ascii value (a 70-digit number is fine)
 
+/// The types' sizes and names are the model's (src/io/cloud.cpp); PLY's are the first
+/// eight, char to double (int64 and uint64 are PCD's alone).
 struct TypeInfo {
-    const char* name;
-    const char* alias;
     std::size_t size;
     bool integer;
 };
-
-constexpr TypeInfo kTypes[] = {
-    {"char", "int8", 1, true},     {"uchar", "uint8", 1, true},     {"short", "int16", 2, true},
-    {"ushort", "uint16", 2, true}, {"int", "int32", 4, true},       {"uint", "uint32", 4, true},
-    {"float", "float32", 4, false}, {"double", "float64", 8, false},
-};
-
-const TypeInfo& info(Type t) { return kTypes[int(t)]; }
+TypeInfo info(Type t) { return {cloud::type_size(t), is_integer(t)}; }
 
 bool parse_type(const std::string& s, Type& t) {
-    for (std::size_t i = 0; i < std::size(kTypes); ++i)
-        if (s == kTypes[i].name || s == kTypes[i].alias) {
+    for (int i = 0; i <= int(Type::float64); ++i)
+        if (s == type_name(Type(i)) || s == cloud::type_alias(Type(i))) {
             t = Type(i);
             return true;
         }
@@ -305,35 +298,13 @@ void PlyReader::fail(const std::string& what) const {
 void PlyReader::parse_header() {
     bool have_format = false;
     std::unordered_set<std::string> element_names, property_names;  // (linear in the header, however many)
-    std::uint64_t bytes = 0;
-    line_ = 0;
+    HeaderLineReader lines(*in_, line_, max_header_bytes,
+                           {"expected 'ply' (empty file)", "expected 'end_header' before the end of the file",
+                            "header longer than 1 MiB (" + std::to_string(max_header_bytes) + " bytes): expected 'end_header'",
+                            "expected 'end_header' before the end of the file",
+                            "the header holds a NUL byte (not a PLY header)"});
     while (true) {
-        ++line_;
-        // One line: up to '\n' (not kept), within the header's size limit.
-        std::size_t n = 0;
-        while (true) {
-            const std::size_t avail = in_->fill(n + 1);
-            const void* nl = avail > n ? std::memchr(in_->data() + n, '\n', avail - n) : nullptr;
-            if (nl != nullptr) {
-                n = std::size_t(static_cast<const char*>(nl) - in_->data());
-                break;
-            }
-            if (avail <= n || avail >= max_header_bytes) {
-                n = avail;
-                break;
-            }
-            n = avail;
-        }
-        const bool has_newline = n < in_->available() && in_->data()[n] == '\n';
-        if (!has_newline && n == 0) fail(line_ == 1 ? "expected 'ply' (empty file)" : "expected 'end_header' before the end of the file");
-        bytes += n + 1;
-        if (bytes > max_header_bytes)
-            fail("header longer than 1 MiB (" + std::to_string(max_header_bytes) + " bytes): expected 'end_header'");
-        if (!has_newline) fail("expected 'end_header' before the end of the file");
-        std::string line(in_->data(), n);
-        in_->consume(n + 1);
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        if (line.find('\0') != std::string::npos) fail("the header holds a NUL byte (not a PLY header)");
+        const std::string line = lines.next([this](const std::string& what) { fail(what); });
         if (line_ == 1) {
             if (line != "ply") fail("expected 'ply', found '" + line.substr(0, 40) + "' (not a PLY file)");
             continue;
