@@ -207,6 +207,16 @@ py::array new_rows(std::size_t n, std::size_t cols, At at, bool writeable = fals
 template <class T>
 using other_t = std::conditional_t<std::is_same_v<T, float>, double, float>;
 
+/// Every class is registered (py::class_<C>(m, name), no methods) before any function
+/// that names it is bound, so that every signature names Python types (FrameBatch, not
+/// tframe::Soa<double, 21ul>): a binder takes its class here and gives it its docstring.
+template <class C>
+py::class_<C> declared(py::module_& m, const std::string& name, const std::string& doc) {
+    auto c = py::reinterpret_borrow<py::class_<C>>(m.attr(name.c_str()));
+    c.attr("__doc__") = doc;
+    return c;
+}
+
 // ---- the binder shapes every small-valued class shares ----
 //
 // A scalar class (Frame, MovingFrame, MovingPoint) is a few small values (3-vectors and
@@ -230,14 +240,14 @@ V value_of(py::handle h, const std::string& where, const char* name) {
 }
 
 /// cls.name: get(x) as an array; assigning calls set(x, value) with the value converted
-/// (its errors name where.name).
+/// (its errors name where.name); doc is the property's docstring.
 template <class Cls, class Get, class Set>
-void add_value_property(Cls& cls, const char* name, const std::string& where, Get get, Set set) {
+void add_value_property(Cls& cls, const char* name, const std::string& where, Get get, Set set, const char* doc) {
     using C = typename Cls::type;
     using V = std::decay_t<decltype(get(std::declval<const C&>()))>;
     cls.def_property(
         name, [get](const C& x) { return array_of(get(x)); },
-        [where, name, set](C& x, py::object v) { set(x, value_of<V>(v, where + "." + name, name)); });
+        [where, name, set](C& x, py::object v) { set(x, value_of<V>(v, where + "." + name, name)); }, doc);
 }
 
 /// repr: "tframe.Name(n0=(...), n1=(...), ...)", values(x) a tuple of the named values.
@@ -316,10 +326,12 @@ void add_value_pickle(Cls& cls, const std::string& what, State state, Make make)
         }));
 }
 
-/// cls.dtype: numpy's dtype of T.
+/// cls.dtype: numpy's dtype of T; what says what has it ("its frames and joint arrays").
 template <class T, class Cls>
-void add_dtype(Cls& cls) {
-    cls.def_property_readonly("dtype", [](const typename Cls::type&) { return numpy().attr("dtype")(dtype_name<T>()); });
+void add_dtype(Cls& cls, const std::string& what) {
+    cls.def_property_readonly(
+        "dtype", [](const typename Cls::type&) { return numpy().attr("dtype")(dtype_name<T>()); },
+        ("numpy." + std::string(dtype_name<T>()) + ": the dtype of " + what + ".").c_str());
 }
 
 /// x >> y and x << y for each operand type Y (pybind11 tries the overloads in order).

@@ -122,7 +122,7 @@ void bind_graph(py::module_& m) {
                 for (const auto& kv : files) s.files[py::cast<std::string>(kv.first)] = py::cast<std::string>(kv.second);
                 return G::from_sources(s);
             }));
-    add_dtype<T>(c);
+    add_dtype<T>(c, "its frames (lookups give batches of it; times are float64 seconds)");
 }
 
 }  // namespace

@@ -373,25 +373,66 @@ void add_point_ops(Cls& cls, const char* apply_doc, const char* inverse_doc) {
 template <class Cls>
 void add_cast(Cls& cls) {
     using C = typename Cls::type;
-    cls.def("cast", [](const C& x, py::object dtype) -> py::object {
-        const std::string d = py::str(numpy().attr("dtype")(dtype));
-        if (d == "float32") return py::cast(x.template cast<float>());
-        if (d == "float64") return py::cast(x.template cast<double>());
-        throw py::type_error("tframe: cast: dtype must be float32 or float64, got " + d);
-    });
+    cls.def(
+        "cast",
+        [](const C& x, py::object dtype) -> py::object {
+            const std::string d = py::str(numpy().attr("dtype")(dtype));
+            if (d == "float32") return py::cast(x.template cast<float>());
+            if (d == "float64") return py::cast(x.template cast<double>());
+            throw py::type_error("tframe: cast: dtype must be float32 or float64, got " + d);
+        },
+        py::arg("dtype"),
+        "The same value in another precision (C++ cast<U>()): numpy.float32 gives the class ending in 32, "
+        "numpy.float64 the one without.");
 }
 
 // ---- scalar classes ----
 
-/// Every class is registered (declare_classes) before any function is bound, so that
-/// every signature names Python types (FrameBatch, not tframe::Soa<double, 21ul>): a
-/// binder takes its class here and gives it its docstring.
-template <class C>
-py::class_<C> declared(py::module_& m, const std::string& name, const std::string& doc) {
-    auto c = py::reinterpret_borrow<py::class_<C>>(m.attr(name.c_str()));
-    c.attr("__doc__") = doc;
-    return c;
-}
+// The docstrings of the values every frame class shares, in docs/notation.md's terms:
+// χ_{a,(b)} is frame a (the child) relative to its parent b.
+constexpr const char* kDocPos =
+    "r: the position of a's origin, measured from b's origin and expressed in b (m), (3,).";
+constexpr const char* kDocQuat =
+    "q: the rotation taking a-coordinates to b-coordinates (v_b = A(q) v_a), unit, w first (w, x, y, z), (4,); "
+    "an assigned q is normalized.";
+constexpr const char* kDocQuatMoving =
+    "q: the rotation taking a-coordinates to b-coordinates (v_b = A(q) v_a), unit, w first (w, x, y, z), (4,); "
+    "an assigned q is normalized, ω and α (local) are kept.";
+constexpr const char* kDocRotmat = "A(q), (3, 3): v_b = rotmat @ v_a; its columns are a's axes expressed in b.";
+constexpr const char* kDocRotDt = "q̇ = dq/dt as stored, w first, (4,) (1/s); ω_loc = vec(2 q* ⊗ q̇).";
+constexpr const char* kDocRotDtDt = "q̈ = d²q/dt² as stored, w first, (4,) (1/s²); α_loc = vec(2 q* ⊗ q̈).";
+constexpr const char* kDocVel = "ṙ: the velocity of a's origin relative to b, expressed in b (m/s), (3,).";
+constexpr const char* kDocAngVelLocal =
+    "ω_loc: the angular velocity of a relative to b, expressed in a (rad/s), (3,); assigning it keeps α.";
+constexpr const char* kDocAngVelParent =
+    "ω_par = A(q) ω_loc: the angular velocity of a relative to b, expressed in b (rad/s), (3,); assigning it "
+    "keeps α.";
+constexpr const char* kDocAcc =
+    "r̈: the acceleration of a's origin relative to b, expressed in b (m/s², classical: d²r/dt²), (3,).";
+constexpr const char* kDocAngAccLocal =
+    "α_loc = dω_loc/dt: the angular acceleration of a relative to b, expressed in a (rad/s²), (3,); assigning "
+    "it keeps ω.";
+constexpr const char* kDocAngAccParent =
+    "α_par = A(q) α_loc = dω_par/dt: the angular acceleration of a relative to b, expressed in b (rad/s²), (3,); "
+    "assigning it keeps ω.";
+// The same for a batch, row i of frame i = χ_{a_i,(b_i)}: new read-only arrays.
+constexpr const char* kDocRowsPos = "(M, 3): row i is r_i, a_i's origin measured from b_i's origin, in b_i (m).";
+constexpr const char* kDocRowsQuat =
+    "(M, 4): row i is q_i, the unit rotation taking a_i- to b_i-coordinates, w first (w, x, y, z).";
+constexpr const char* kDocRowsRotDt = "(M, 4): row i is q̇_i = dq_i/dt as stored, w first (1/s).";
+constexpr const char* kDocRowsRotDtDt = "(M, 4): row i is q̈_i = d²q_i/dt² as stored, w first (1/s²).";
+constexpr const char* kDocRowsVel =
+    "(M, 3): row i is ṙ_i, the velocity of a_i's origin relative to b_i, in b_i (m/s).";
+constexpr const char* kDocRowsAcc =
+    "(M, 3): row i is r̈_i, the acceleration of a_i's origin relative to b_i, in b_i (m/s², classical).";
+constexpr const char* kDocRowsAngVelLocal =
+    "(M, 3): row i is ω_loc,i, the angular velocity of a_i relative to b_i, expressed in a_i (rad/s).";
+constexpr const char* kDocRowsAngVelParent =
+    "(M, 3): row i is ω_par,i = A(q_i) ω_loc,i, the angular velocity of a_i relative to b_i, expressed in b_i (rad/s).";
+constexpr const char* kDocRowsAngAccLocal =
+    "(M, 3): row i is α_loc,i = dω_loc,i/dt, the angular acceleration of a_i relative to b_i, in a_i (rad/s²).";
+constexpr const char* kDocRowsAngAccParent =
+    "(M, 3): row i is α_par,i = A(q_i) α_loc,i, the angular acceleration of a_i relative to b_i, in b_i (rad/s²).";
 
 template <class T>
 void bind_scalars(py::module_& m) {
@@ -402,9 +443,11 @@ void bind_scalars(py::module_& m) {
     const std::string fname = "Frame" + s, mname = "MovingFrame" + s, pname = "MovingPoint" + s;
 
     auto f = declared<F>(m, fname,
-                    ("The pose of a frame a relative to its parent b, {r, q} (" + std::string(dtype_name<T>()) +
-                     "). quat_wxyz is w first.")
-                        );
+                         "χ_{a,(b)}: the pose {r, q} of a frame a relative to its parent b (" +
+                             std::string(dtype_name<T>()) +
+                             "; docs/notation.md). f_ab >> f_bc is χ_{a,(c)}, f_ac << f_bc is χ_{a,(b)}, ~f_ab is "
+                             "χ_{b,(a)}; P >> f_ab takes points given in a to b, P << f_ab back; == compares the "
+                             "stored values exactly.");
     f.def(py::init([fname](py::object pos, py::object wxyz, py::object xyzw, py::object rotation) {
               const std::string w0 = "tframe." + fname;
               return F(vec3<T>(pos, w0, "pos"), rotation_arg<T>(wxyz, xyzw, rotation, w0));
@@ -419,8 +462,7 @@ void bind_scalars(py::module_& m) {
                  return F();
              }),
              "(a positional rotation: a TypeError naming both quaternion orders)")
-        .def_property_readonly("rotmat", [](const F& x) { return arr33(x.rotmat()); },
-                               "A(q), (3, 3): v_b = rotmat @ v_a.")
+        .def_property_readonly("rotmat", [](const F& x) { return arr33(x.rotmat()); }, kDocRotmat)
         .def_static(
             "from_matrix",
             [fname](py::object matrix) {
@@ -453,9 +495,10 @@ void bind_scalars(py::module_& m) {
             }, true); },
             "The 4x4 homogeneous matrix [A(q) pos; 0 0 0 1] (a new array): v_b = M @ (v_a, 1).");
     const std::string fw = "tframe." + fname, mw = "tframe." + mname, pw = "tframe." + pname;
-    add_value_property(f, "pos", fw, [](const F& x) { return x.pos(); }, [](F& x, const Vec3<T>& v) { x.set_pos(v); });
+    add_value_property(f, "pos", fw, [](const F& x) { return x.pos(); }, [](F& x, const Vec3<T>& v) { x.set_pos(v); },
+                       kDocPos);
     add_value_property(f, "quat_wxyz", fw, [](const F& x) { return x.rot(); },
-                       [](F& x, const Quat<T>& q) { x.set_rot(q); });
+                       [](F& x, const Quat<T>& q) { x.set_rot(q); }, kDocQuat);
     const auto pose = [](const F& x) { return std::tuple(x.pos(), x.rot()); };
     add_value_repr(f, fname, std::array{"pos", "quat_wxyz"}, pose);
     add_value_equality(f, pose);
@@ -464,12 +507,14 @@ void bind_scalars(py::module_& m) {
     });
     add_compose<F, MF>(f);
     f.def("__invert__", [](const F& a) { return !a; })
-        .def("inverse", [](const F& a) { return !a; }, "!χ: the parent seen from this frame");
+        .def("inverse", [](const F& a) { return !a; }, "~f_ab: χ_{b,(a)}, the parent seen from this frame.");
 
     auto mf = declared<MF>(m, mname,
-                      ("A frame a moving relative to its parent b, {r, q, ṙ, ω, r̈, α} (" +
-                       std::string(dtype_name<T>()) + ").")
-                          );
+                           "χ_{a,(b)} = {r, q, ṙ, ω, r̈, α}: a frame a moving relative to its parent b (" +
+                               std::string(dtype_name<T>()) +
+                               "; docs/notation.md). >>, <<, ~ and == as for " + fname +
+                               ", with every velocity and acceleration term; a result is moving when either "
+                               "operand is.");
     mf.def(py::init([mname](py::object pos, py::object wxyz, py::object xyzw, py::object rotation, py::object vel,
                             py::object w, py::object acc, py::object a) {
                const std::string w0 = "tframe." + mname;
@@ -494,24 +539,26 @@ void bind_scalars(py::module_& m) {
                     for (int j = 0; j < 4; ++j) p[4 * i + j] = M(i, j);
             }, true); },
              "The 4x4 homogeneous matrix of the pose (a new array); the motion is not in it.")
-        .def_property_readonly("frame", [](const MF& x) { return x.frame(); })
-        .def_property_readonly("rotmat", [](const MF& x) { return arr33(x.rotmat()); })
-        .def_property_readonly("rot_dt", [](const MF& x) { return arr4(x.rot_dt()); })
-        .def_property_readonly("rot_dtdt", [](const MF& x) { return arr4(x.rot_dtdt()); });
-#define TFRAME_PY_PROP(name, getter, setter) \
-    add_value_property(mf, name, mw, [](const MF& x) { return x.getter(); }, [](MF& x, const auto& v) { x.setter(v); })
-    TFRAME_PY_PROP("pos", pos, set_pos);
-    TFRAME_PY_PROP("quat_wxyz", rot, set_rot);
-    TFRAME_PY_PROP("vel", vel, set_vel);
-    TFRAME_PY_PROP("ang_vel_local", ang_vel_local, set_ang_vel_local);
-    TFRAME_PY_PROP("ang_vel_parent", ang_vel_parent, set_ang_vel_parent);
-    TFRAME_PY_PROP("acc", acc, set_acc);
-    TFRAME_PY_PROP("ang_acc_local", ang_acc_local, set_ang_acc_local);
-    TFRAME_PY_PROP("ang_acc_parent", ang_acc_parent, set_ang_acc_parent);
+        .def_property_readonly("frame", [](const MF& x) { return x.frame(); },
+                               ("The pose {r, q} as a " + fname + " (the motion left out).").c_str())
+        .def_property_readonly("rotmat", [](const MF& x) { return arr33(x.rotmat()); }, kDocRotmat)
+        .def_property_readonly("rot_dt", [](const MF& x) { return arr4(x.rot_dt()); }, kDocRotDt)
+        .def_property_readonly("rot_dtdt", [](const MF& x) { return arr4(x.rot_dtdt()); }, kDocRotDtDt);
+#define TFRAME_PY_PROP(name, getter, setter, doc)                                                        \
+    add_value_property(                                                                                  \
+        mf, name, mw, [](const MF& x) { return x.getter(); }, [](MF& x, const auto& v) { x.setter(v); }, doc)
+    TFRAME_PY_PROP("pos", pos, set_pos, kDocPos);
+    TFRAME_PY_PROP("quat_wxyz", rot, set_rot, kDocQuatMoving);
+    TFRAME_PY_PROP("vel", vel, set_vel, kDocVel);
+    TFRAME_PY_PROP("ang_vel_local", ang_vel_local, set_ang_vel_local, kDocAngVelLocal);
+    TFRAME_PY_PROP("ang_vel_parent", ang_vel_parent, set_ang_vel_parent, kDocAngVelParent);
+    TFRAME_PY_PROP("acc", acc, set_acc, kDocAcc);
+    TFRAME_PY_PROP("ang_acc_local", ang_acc_local, set_ang_acc_local, kDocAngAccLocal);
+    TFRAME_PY_PROP("ang_acc_parent", ang_acc_parent, set_ang_acc_parent, kDocAngAccParent);
 #undef TFRAME_PY_PROP
     add_compose<MF, F>(mf);
     mf.def("__invert__", [](const MF& a) { return !a; })
-        .def("inverse", [](const MF& a) { return !a; }, "!χ: the parent seen from this frame");
+        .def("inverse", [](const MF& a) { return !a; }, "~f_ab: χ_{b,(a)}, the parent seen from this frame, with its motion.");
     add_value_repr(mf, mname, std::array{"pos", "quat_wxyz", "vel", "ang_vel_local", "acc", "ang_acc_local"},
                    [](const MF& x) {
                        return std::tuple(x.pos(), x.rot(), x.vel(), x.ang_vel_local(), x.acc(), x.ang_acc_local());
@@ -527,15 +574,25 @@ void bind_scalars(py::module_& m) {
            const Quat<T>& qdd) { return moving_from_stored<T>(p, q, v, qd, a, qdd, "tframe: unpickling a MovingFrame"); });
 
     auto mp = declared<MP>(m, pname,
-                      "A point moving in some frame a: pos, vel, acc measured in a and expressed in a.");
+                           "A point moving in some frame a: pos, vel, acc measured from a's origin and expressed in "
+                           "a (" + std::string(dtype_name<T>()) + "). P >> f_ab is the same point moving relative "
+                           "to b, expressed in b (with the Coriolis, centripetal and Euler terms); P << f_ab back.");
     mp.def(py::init([pname](py::object p, py::object v, py::object a) {
                const std::string w0 = "tframe." + pname;
                return MP(vec3<T>(p, w0, "pos"), vec3<T>(v, w0, "vel"), vec3<T>(a, w0, "acc"));
            }),
-           py::arg("pos") = py::none(), py::arg("vel") = py::none(), py::arg("acc") = py::none());
-    add_value_property(mp, "pos", pw, [](const MP& x) { return x.pos(); }, [](MP& x, const Vec3<T>& v) { x.set_pos(v); });
-    add_value_property(mp, "vel", pw, [](const MP& x) { return x.vel(); }, [](MP& x, const Vec3<T>& v) { x.set_vel(v); });
-    add_value_property(mp, "acc", pw, [](const MP& x) { return x.acc(); }, [](MP& x, const Vec3<T>& v) { x.set_acc(v); });
+           py::arg("pos") = py::none(), py::arg("vel") = py::none(), py::arg("acc") = py::none(),
+           "MovingPoint(pos, vel, acc): a point moving in a frame a, each (3,) measured from a's origin and "
+           "expressed in a (m, m/s, m/s²). Absent values are zero; non-finite ones a ValueError.");
+    add_value_property(
+        mp, "pos", pw, [](const MP& x) { return x.pos(); }, [](MP& x, const Vec3<T>& v) { x.set_pos(v); },
+        "p: the point measured from the origin of its frame a, expressed in a (m), (3,).");
+    add_value_property(
+        mp, "vel", pw, [](const MP& x) { return x.vel(); }, [](MP& x, const Vec3<T>& v) { x.set_vel(v); },
+        "ṗ: its velocity relative to a, expressed in a (m/s), (3,).");
+    add_value_property(
+        mp, "acc", pw, [](const MP& x) { return x.acc(); }, [](MP& x, const Vec3<T>& v) { x.set_acc(v); },
+        "p̈: its acceleration relative to a, expressed in a (m/s², classical: d²p/dt²), (3,).");
     add_compose<MF, F>(mp);
     const auto point = [](const MP& x) { return std::tuple(x.pos(), x.vel(), x.acc()); };
     add_value_repr(mp, pname, std::array{"pos", "vel", "acc"}, point);
@@ -547,8 +604,12 @@ void bind_scalars(py::module_& m) {
     // acceleration.
     const auto add_frame_ops = [](auto& cls) {
         using C = typename std::decay_t<decltype(cls)>::type;
-        cls.def("apply", [](const C& x, const MP& p) { return p >> x; }, py::arg("point"))
-            .def("apply_inverse", [](const C& x, const MP& p) { return p << x; }, py::arg("point"));
+        cls.def("apply", [](const C& x, const MP& p) { return p >> x; }, py::arg("point"),
+                "A MovingPoint moving in this frame a, as it moves relative to the parent b, expressed in b "
+                "(P >> χ_{a,(b)}: with the Coriolis, centripetal and Euler terms of a's motion).")
+            .def("apply_inverse", [](const C& x, const MP& p) { return p << x; }, py::arg("point"),
+                 "A MovingPoint moving in the parent b, as it moves relative to this frame a, expressed in a "
+                 "(P << χ_{a,(b)}).");
         add_point_ops(cls, "Points (N, 3) or (3,) given in this frame, expressed in its parent: same shape and dtype.",
                       "Points (N, 3) or (3,) given in the parent, expressed in this frame.");
         add_cast(cls);
@@ -647,9 +708,11 @@ void bind_batch(py::module_& m) {
     const std::string where = "tframe." + name;
 
     auto b = declared<B>(m, name,
-                    ("A batch of " + std::string(K == 7 ? "frames" : "moving frames") + " (" + dtype_name<T>() +
-                     "), one array per component; the algebra element by element, a single frame broadcasts.")
-                        );
+                         "M " + std::string(K == 7 ? "frames" : "moving frames") + " χ_{a_i,(b_i)} (" +
+                             dtype_name<T>() +
+                             "), one array per component. >>, <<, ~ act element by element (a single frame "
+                             "broadcasts; the result is moving when either operand is); P >> B takes point i "
+                             "through frame i; len(B), B[i], B[i:j], B[i] = f.");
     b.def(py::init([](std::size_t n) { return B(n); }), py::arg("n"), "n identity frames at rest.");
     if constexpr (K == 7) {
         b.def(py::init([where](py::object pos, py::object wxyz, py::object xyzw, py::object rotation) {
@@ -803,30 +866,38 @@ void bind_batch(py::module_& m) {
             py::arg("array"), "The batch of to_array()'s (M, K) array.");
 
     // Component arrays (M, 3) / (M, 4): new read-only arrays.
-    const auto comp = [&b](const char* prop, std::size_t first, std::size_t cols) {
-        b.def_property_readonly(prop, [first, cols](const B& x) {
-            return new_rows<T>(x.size(), cols, [&](std::size_t i, std::size_t c) { return x.component(first + c)[i]; });
-        });
+    const auto comp = [&b](const char* prop, std::size_t first, std::size_t cols, const char* doc) {
+        b.def_property_readonly(
+            prop,
+            [first, cols](const B& x) {
+                return new_rows<T>(x.size(), cols,
+                                   [&](std::size_t i, std::size_t c) { return x.component(first + c)[i]; });
+            },
+            doc);
     };
     namespace L = tframe::detail::layout;
-    comp("pos", L::pos, 3);
-    comp("quat_wxyz", L::rot, 4);
+    comp("pos", L::pos, 3, kDocRowsPos);
+    comp("quat_wxyz", L::rot, 4, kDocRowsQuat);
     if constexpr (K == 21) {
-        comp("vel", L::vel, 3);
-        comp("rot_dt", L::rot_dt, 4);
-        comp("acc", L::acc, 3);
-        comp("rot_dtdt", L::rot_dtdt, 4);
-        const auto derived = [&b](const char* prop, auto get_fn) {
-            b.def_property_readonly(prop, [get_fn](const B& x) {
-                std::vector<Vec3<T>> v(x.size());
-                for (std::size_t i = 0; i < v.size(); ++i) v[i] = get_fn(x.get(i));
-                return new_rows<T>(v.size(), 3, [&](std::size_t i, std::size_t c) { return v[i][Eigen::Index(c)]; });
-            });
+        comp("vel", L::vel, 3, kDocRowsVel);
+        comp("rot_dt", L::rot_dt, 4, kDocRowsRotDt);
+        comp("acc", L::acc, 3, kDocRowsAcc);
+        comp("rot_dtdt", L::rot_dtdt, 4, kDocRowsRotDtDt);
+        const auto derived = [&b](const char* prop, auto get_fn, const char* doc) {
+            b.def_property_readonly(
+                prop,
+                [get_fn](const B& x) {
+                    std::vector<Vec3<T>> v(x.size());
+                    for (std::size_t i = 0; i < v.size(); ++i) v[i] = get_fn(x.get(i));
+                    return new_rows<T>(v.size(), 3,
+                                       [&](std::size_t i, std::size_t c) { return v[i][Eigen::Index(c)]; });
+                },
+                doc);
         };
-        derived("ang_vel_local", [](const MF& e) { return e.ang_vel_local(); });
-        derived("ang_vel_parent", [](const MF& e) { return e.ang_vel_parent(); });
-        derived("ang_acc_local", [](const MF& e) { return e.ang_acc_local(); });
-        derived("ang_acc_parent", [](const MF& e) { return e.ang_acc_parent(); });
+        derived("ang_vel_local", [](const MF& e) { return e.ang_vel_local(); }, kDocRowsAngVelLocal);
+        derived("ang_vel_parent", [](const MF& e) { return e.ang_vel_parent(); }, kDocRowsAngVelParent);
+        derived("ang_acc_local", [](const MF& e) { return e.ang_acc_local(); }, kDocRowsAngAccLocal);
+        derived("ang_acc_parent", [](const MF& e) { return e.ang_acc_parent(); }, kDocRowsAngAccParent);
     }
 
     // The algebra: the result moves when either side does.
@@ -855,7 +926,8 @@ void bind_batch(py::module_& m) {
     ops(std::type_identity<F>{});
     ops(std::type_identity<MF>{});
     b.def("__invert__", [run](const B& x) { return run([&] { return B(!x); }); })
-        .def("inverse", [run](const B& x) { return run([&] { return B(!x); }); })
+        .def("inverse", [run](const B& x) { return run([&] { return B(!x); }); },
+             "~B: element i is χ_{b_i,(a_i)}, the parent of frame i seen from it.")
         .def("__repr__", [name](const B& x) { return "<tframe." + name + " of " + std::to_string(x.size()) + ">"; });
     add_point_ops(b, "Point i (N = M rows, or one (3,) point broadcast) through frame i: (M, 3), the points' dtype.",
                   "Point i given in the parent of frame i, expressed in frame i.");
@@ -880,22 +952,33 @@ void bind_batch(py::module_& m) {
         }));
 }
 
+/// Row k of a (3, N) array: numpy's own view a[k], as an ndarray.
+inline py::array row_of(const py::array& a, int k) {
+    py::object row = a[py::int_(k)];
+    return py::reinterpret_steal<py::array>(row.release());
+}
+
 template <class T>
 void bind_points(py::module_& m) {
     using V = PointsRef<T>;
     const std::string name = "Points" + sfx<T>();
     auto v = declared<V>(m, name,
                     ("A zero-copy view of a (3, N) C-contiguous " + std::string(dtype_name<T>()) +
-                     " array: rows x, y, z. Made by tframe.Points.view(a).")
+                     " array: rows x, y, z of N points. Made by tframe.Points.view(a); v >>= f_ab re-expresses points "
+                     "given in a in b, in place (v <<= f_ab back); v >> f and v << f give a new (3, N) array.")
                         );
     v.def_static("view", &view_any, py::arg("array"),
                  "A view of a (3, N) C-contiguous float32 or float64 array, without copying it.")
         .def("__len__", [](const V& x) { return x.view.size(); })
         .def_property_readonly("array", [](const V& x) { return x.owner; }, "The viewed array itself.")
-        .def_property_readonly("x", [](const V& x) { return x.owner[py::int_(0)]; })
-        .def_property_readonly("y", [](const V& x) { return x.owner[py::int_(1)]; })
-        .def_property_readonly("z", [](const V& x) { return x.owner[py::int_(2)]; })
-        .def_property_readonly("dtype", [](const V& x) { return x.owner.dtype(); })
+        .def_property_readonly("x", [](const V& x) { return row_of(x.owner, 0); },
+                               "Row 0 of the viewed array, (N,): the points' x coordinates, a view of the array.")
+        .def_property_readonly("y", [](const V& x) { return row_of(x.owner, 1); },
+                               "Row 1 of the viewed array, (N,): the points' y coordinates, a view of the array.")
+        .def_property_readonly("z", [](const V& x) { return row_of(x.owner, 2); },
+                               "Row 2 of the viewed array, (N,): the points' z coordinates, a view of the array.")
+        .def_property_readonly("dtype", [](const V& x) { return x.owner.dtype(); },
+                               ("The viewed array's dtype (numpy." + std::string(dtype_name<T>()) + ").").c_str())
         .def(
             "__array__",
             [](const V& x, py::object dtype) -> py::object {
@@ -1345,9 +1428,10 @@ PYBIND11_MODULE(_tframe, m) {
             else throw py::value_error("tframe.set_mismatch_policy: policy must be throw, warn or abort, got " + policy);
         },
         py::arg("policy"), "What a Named mismatch does: 'throw' (FrameMismatch, the default), 'warn' or 'abort'.");
-    m.def("get_num_threads", [] {
-        return tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
-    });
+    m.def(
+        "get_num_threads",
+        [] { return tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism); },
+        "The most threads tframe's kernels run on now: set_num_threads's cap, or TBB's default (the cores).");
     m.def("active_isa", [] { return std::string(tframe::isa_name(tframe::active_isa())); },
           "The instruction set the batch kernels run on.");
 }

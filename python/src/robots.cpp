@@ -291,7 +291,7 @@ void bind_joint_states(py::module_& m) {
         .def("index", [](const S& x, const std::string& j) { return x.s.index(j); }, py::arg("joint"),
              "The column of a joint (RobotError naming it when there is none).")
         .def("belongs_to", [](const S& x, const Robot<T>& r) { return x.s.belongs_to(r); }, py::arg("robot"));
-    add_dtype<T>(c);
+    add_dtype<T>(c, "its joint values (its robot's)");
     const std::array<const char*, 3> names{"q", "qd", "qdd"};
     for (std::size_t k = 0; k < 3; ++k)
         c.def(
@@ -538,7 +538,7 @@ void bind_robot(py::module_& m) {
         .def("joint_index", [](const R& x, const std::string& j) { return x.joint_index(j); }, py::arg("joint"))
         .def(py::pickle([](const R& x) { return description_state(x.description()); },
                         [](const py::tuple& t) { return R(description_from_state(t)); }));
-    add_dtype<T>(r);
+    add_dtype<T>(r, "the joint arrays it takes (q, qd, qdd) and of the frames it gives");
 }
 
 template <class T>

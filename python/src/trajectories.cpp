@@ -409,7 +409,7 @@ void bind_trajectory(py::module_& m) {
                     return from_tum_text<T>(t[1].cast<std::string>(), t[2].cast<std::string>(), interp, ex);
                 return from_poses<T>(t[1].cast<std::vector<double>>(), poses_of<T>(t[2]), interp, ex);
             }));
-    add_dtype<T>(c);
+    add_dtype<T>(c, "its poses and of the frames eval gives (times are float64 seconds)");
 }
 
 py::object deskew_any(Deskew op, py::handle points, py::handle point_times, py::handle traj, py::handle sensor,
