@@ -94,9 +94,11 @@ void bind_graph(py::module_& m) {
         .def("describe", &G::describe, py::arg("frame"), py::arg("base"), "How a lookup is composed.")
         .def("time_range", &G::time_range, py::arg("frame"), py::arg("base"),
              "The times a lookup answers: (start, end), ±inf where no edge bounds it.")
-        .def_property_readonly("source", &G::source)
-        .def_property_readonly("default_from", [](const G& g) { return g.default_from(); })
-        .def_property_readonly("default_to", [](const G& g) { return g.default_to(); })
+        .def_property_readonly("source", &G::source, "The file the graph was loaded from, as its messages name it.")
+        .def_property_readonly("default_from", [](const G& g) { return g.default_from(); },
+                               "The file's default frame to look up (its \"from\"), or None.")
+        .def_property_readonly("default_to", [](const G& g) { return g.default_to(); },
+                               "The file's default base frame (its \"to\"), or None.")
         .def("__len__", &G::size)
         .def("__contains__", [](const G& g, const std::string& f) { return g.has_frame(f); })
         .def("__repr__",

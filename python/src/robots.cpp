@@ -274,23 +274,27 @@ void bind_joint_states(py::module_& m) {
     using S = PyJointStates<T>;
     const std::string name = "JointStates" + sfx<T>();
     const std::string robot = "Robot" + sfx<T>();
-    py::class_<S> c(m, name.c_str(),
+    auto c = declared<S>(m, name,
                     ("Joint positions, velocities and accelerations of one " + robot + " for M samples (" +
                      dtype_name<T>() + ", zero on construction): s.q(joint), s.qd(joint), s.qdd(joint) are "
                      "writeable views of the storage, a joint by name or column (a planar joint's (M, 3): x, y, theta); s.q() "
                      "is every joint, (M, n); a floating joint's state is a frame: s.frame(joint), s.frame_array(joint), "
-                     "s.set_frame(joint, batch).")
-                        .c_str());
-    c.def(py::init(&new_states<T>),
-          py::arg("robot"), py::arg("samples"))
-        .def_property_readonly("samples", [](const S& x) { return x.s.samples(); })
-        .def_property_readonly("joint_names", [](const S& x) { return x.s.joint_names(); })
-        .def_property_readonly("robot", [](const S& x) { return x.robot; })
+                     "s.set_frame(joint, batch). Joint values in metres (prismatic) and radians (revolute).")
+                        );
+    c.def(py::init(&new_states<T>), py::arg("robot"), py::arg("samples"),
+          ("JointStates" + sfx<T>() + "(robot, samples): zero joint states of a " + robot + " for M = samples.")
+              .c_str())
+        .def_property_readonly("samples", [](const S& x) { return x.s.samples(); }, "M, the number of samples.")
+        .def_property_readonly("joint_names", [](const S& x) { return x.s.joint_names(); },
+                               "The moving joints, in column order (the robot's joint_names).")
+        .def_property_readonly("robot", [](const S& x) { return x.robot; },
+                               ("The " + robot + " these states were made for.").c_str())
         .def("__len__", [](const S& x) { return x.s.samples(); })
-        .def("joint_count", [](const S& x) { return x.s.joint_count(); })
+        .def("joint_count", [](const S& x) { return x.s.joint_count(); }, "The number of moving joints.")
         .def("index", [](const S& x, const std::string& j) { return x.s.index(j); }, py::arg("joint"),
              "The column of a joint (RobotError naming it when there is none).")
-        .def("belongs_to", [](const S& x, const Robot<T>& r) { return x.s.belongs_to(r); }, py::arg("robot"));
+        .def("belongs_to", [](const S& x, const Robot<T>& r) { return x.s.belongs_to(r); }, py::arg("robot"),
+             "Whether these states fit robot: the same joints, in the same order, of the same types.");
     add_dtype<T>(c, "its joint values (its robot's)");
     const std::array<const char*, 3> names{"q", "qd", "qdd"};
     for (std::size_t k = 0; k < 3; ++k)
@@ -382,12 +386,14 @@ void bind_robot(py::module_& m) {
     using R = Robot<T>;
     const std::string name = "Robot" + sfx<T>();
     const std::string where = "tframe." + name;
-    py::class_<R> r(m, name.c_str(),
-                    ("A kinematic tree of links (" + std::string(dtype_name<T>()) +
-                     "), evaluated for M joint samples at once (tframe/robot.hpp, docs/robots.md).")
-                        .c_str());
-    r.def_property_readonly("name", &R::name)
-        .def_property_readonly("source", [](const R& x) { return x.description().source; })
+    auto r = declared<R>(m, name,
+                         "A kinematic tree of links (" + std::string(dtype_name<T>()) +
+                             "), evaluated for M joint samples at once (tframe/robot.hpp, docs/robots.md); "
+                             "χ_{link,(root)} is each link's frame relative to the root link.");
+    r.def_property_readonly("name", &R::name, "The robot's name (URDF <robot name=...>, or from_dh's name).")
+        .def_property_readonly(
+            "source", [](const R& x) { return x.description().source; },
+            "Where the model came from, for messages: the URDF file's path, parse_urdf's source; may be empty.")
         .def_property_readonly("joint_names", &R::joint_names,
                                "The moving joints (not mimics), in the order of the columns of q, qd, qdd.")
         .def_property_readonly("frame_names", &R::frame_names, "Every link.")
@@ -415,7 +421,7 @@ void bind_robot(py::module_& m) {
                                "The columns of qd and of a Jacobian: J.vel, J.x.vel …, a floating joint's J.vx … J.wz.")
         .def_property_readonly("qdd_names", [](const R& x) { return column_names(x, 2); },
                                "The columns of qdd: J.acc, J.x.acc …, a floating joint's J.ax … J.alphaz.")
-        .def_property_readonly("root_name", &R::root_name)
+        .def_property_readonly("root_name", &R::root_name, "The root link, the base of forward when base is None.")
         .def("__repr__", [name](const R& x) {
             return "<tframe." + name + " '" + x.name() + "': " + std::to_string(x.joint_count()) + " joints, " +
                    std::to_string(x.frame_count()) + " links>";
@@ -534,8 +540,9 @@ void bind_robot(py::module_& m) {
             "joint_states", [](py::object self, py::ssize_t samples) {
                 return new_states<T>(self, samples);
             },
-            py::arg("samples"), "JointStates(self, samples) of this robot's dtype: zero for M samples.")
-        .def("joint_index", [](const R& x, const std::string& j) { return x.joint_index(j); }, py::arg("joint"))
+            py::arg("samples"), ("JointStates" + sfx<T>() + "(self, samples): zero for M samples.").c_str())
+        .def("joint_index", [](const R& x, const std::string& j) { return x.joint_index(j); }, py::arg("joint"),
+             "The column of a moving joint in joint_names (RobotError naming it when there is none).")
         .def(py::pickle([](const R& x) { return description_state(x.description()); },
                         [](const py::tuple& t) { return R(description_from_state(t)); }));
     add_dtype<T>(r, "the joint arrays it takes (q, qd, qdd) and of the frames it gives");
@@ -555,6 +562,11 @@ std::string dtype_text(py::handle dtype) { return py::str(numpy().attr("dtype")(
 }  // namespace
 
 void bind_robots(py::module_& m) {
+    // (declared first: Robot's methods name JointStates and JointStates' name Robot)
+    py::class_<Robot<double>>(m, "Robot");
+    py::class_<Robot<float>>(m, "Robot32");
+    py::class_<PyJointStates<double>>(m, "JointStates");
+    py::class_<PyJointStates<float>>(m, "JointStates32");
     bind_robot<double>(m);
     bind_robot<float>(m);
     bind_joint_states<double>(m);

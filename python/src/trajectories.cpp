@@ -372,10 +372,12 @@ void bind_trajectory(py::module_& m) {
         .def_property_readonly("times", [](const PT& x) {
             const auto& t = x.traj.times();
             return new_array<double>({py::ssize_t(t.size())}, [&](double* p) { std::copy(t.begin(), t.end(), p); });
-        })
-        .def_property_readonly("start_time", [](const PT& x) { return x.traj.start_time(); })
-        .def_property_readonly("end_time", [](const PT& x) { return x.traj.end_time(); })
-        .def_property_readonly("interp", [](const PT& x) { return std::string(tframe::interp_name(x.traj.interp())); })
+        }, "The times of the given poses, (N,) float64 seconds, strictly increasing (a new read-only array).")
+        .def_property_readonly("start_time", [](const PT& x) { return x.traj.start_time(); },
+                               "The first pose's time (s).")
+        .def_property_readonly("end_time", [](const PT& x) { return x.traj.end_time(); }, "The last pose's time (s).")
+        .def_property_readonly("interp", [](const PT& x) { return std::string(tframe::interp_name(x.traj.interp())); },
+                               "How poses are interpolated between the given ones: 'linear' or 'cubic'.")
         .def_property(
             "extrapolation", [](const PT& x) { return std::string(extrapolation_name(x.traj.extrapolation())); },
             [](PT& x, const std::string& e) { x.traj.set_extrapolation(parse_extrapolation(e)); },

@@ -38,7 +38,6 @@ __all__ = [
     "Error", "InputFileError", "FormatError", "TrajectoryError",
 ]
 
-import functools as _functools
 
 
 def _reduce_ex(self, protocol):
@@ -55,9 +54,19 @@ for _cls in vars(_tframe).values():
         _cls.__reduce_ex__ = _reduce_ex
 del _cls
 
+
+def _from_dh(dtype):
+    def from_dh(rows, convention="standard", name="dh"):
+        return robot_from_dh(rows, convention=convention, name=name, dtype=dtype)
+    from_dh.__doc__ = (f"from_dh(rows, convention='standard', name='dh'): a {'Robot32' if dtype == 'float32' else 'Robot'} "
+                       "(serial chain) from DH rows (a, alpha, d, theta[, 'revolute'|'prismatic'|'fixed']), lengths in "
+                       "metres, angles in radians; convention 'standard' or 'modified' (Craig). As robot_from_dh.")
+    return staticmethod(from_dh)
+
+
 # Robot.from_dh(rows, convention="standard", name="dh"), as in C++ (Robot32 for float32).
-Robot.from_dh = staticmethod(_functools.partial(robot_from_dh, dtype="float64"))
-Robot32.from_dh = staticmethod(_functools.partial(robot_from_dh, dtype="float32"))
+Robot.from_dh = _from_dh("float64")
+Robot32.from_dh = _from_dh("float32")
 
 from ._tframe import FrameMismatch, set_mismatch_policy  # noqa: F401
 
@@ -83,9 +92,13 @@ class Named:
     """
 
     __array_ufunc__ = None
-    __slots__ = ("value", "child", "parent")
+    __slots__ = {"value": "The frame, batch or points that carry the names.",
+                 "child": "A frame's child name (χ_{child,(parent)}); for points, the frame they are expressed in.",
+                 "parent": "A frame's parent name; for points, the same as child."}
 
     def __init__(self, value, child, parent=None):
+        """Named(frame_or_batch, child, parent): χ_{child,(parent)}; Named(points, frame): points expressed
+        in frame."""
         is_frame = isinstance(value, _FRAME_TYPES)
         if is_frame and parent is None:
             raise TypeError("tframe.Named: a frame needs a child and a parent name")
@@ -97,6 +110,7 @@ class Named:
 
     @property
     def is_point(self):
+        """Whether the value is points (one name: their frame) rather than a frame (child and parent)."""
         return not isinstance(self.value, _FRAME_TYPES)
 
     @property
