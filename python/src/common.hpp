@@ -44,6 +44,34 @@ const char* dtype_name() {
     return std::is_same_v<T, float> ? "float32" : "float64";
 }
 
+// ---- arguments taken as they are and checked by the function, named in signatures ----
+//
+// A parameter of type py::handle or py::object shows as "handle" or "object" in help();
+// these take any object just the same (the function checks it and names the argument
+// in its error), and show what the argument should be.
+
+inline bool any_object(PyObject*) { return true; }
+#define TFRAME_PY_ARGUMENT(Name)                                  \
+    class Name : public py::object {                              \
+    public:                                                       \
+        PYBIND11_OBJECT_DEFAULT(Name, py::object, any_object)     \
+    }
+/// A file name: a str, bytes or any os.PathLike (checked by path_arg).
+TFRAME_PY_ARGUMENT(PathArg);
+/// Anything numpy.asarray reads (an ndarray is read as it is, checked by the function).
+TFRAME_PY_ARGUMENT(ArrayArg);
+/// A numpy array (anything else is the function's TypeError).
+TFRAME_PY_ARGUMENT(NdarrayArg);
+/// A FrameBatch or MovingFrameBatch of either precision (checked by the function).
+TFRAME_PY_ARGUMENT(BatchesArg);
+/// A name given as a str (or the bytes of a non-UTF-8 header name).
+TFRAME_PY_ARGUMENT(NameArg);
+/// A scipy.spatial.transform.Rotation (checked by rotation_arg).
+TFRAME_PY_ARGUMENT(RotationArg);
+/// A numpy dtype or anything numpy.dtype reads (np.float32, "float64").
+TFRAME_PY_ARGUMENT(DtypeArg);
+#undef TFRAME_PY_ARGUMENT
+
 /// The name of h's Python type, for a TypeError's message.
 inline std::string type_name(py::handle h) { return py::str(py::type::handle_of(h).attr("__name__")); }
 
@@ -481,3 +509,34 @@ void bind_trajectories(py::module_& m);
 void bind_graphs(py::module_& m);
 
 }  // namespace tframe_py
+
+namespace pybind11::detail {
+template <>
+struct handle_type_name<tframe_py::PathArg> {
+    static constexpr auto name = const_name("str | bytes | os.PathLike");
+};
+template <>
+struct handle_type_name<tframe_py::ArrayArg> {
+    static constexpr auto name = const_name("numpy.typing.ArrayLike");
+};
+template <>
+struct handle_type_name<tframe_py::NdarrayArg> {
+    static constexpr auto name = const_name("numpy.ndarray");
+};
+template <>
+struct handle_type_name<tframe_py::BatchesArg> {
+    static constexpr auto name = const_name("FrameBatch | MovingFrameBatch");
+};
+template <>
+struct handle_type_name<tframe_py::NameArg> {
+    static constexpr auto name = const_name("str");
+};
+template <>
+struct handle_type_name<tframe_py::RotationArg> {
+    static constexpr auto name = const_name("scipy.spatial.transform.Rotation");
+};
+template <>
+struct handle_type_name<tframe_py::DtypeArg> {
+    static constexpr auto name = const_name("numpy.typing.DTypeLike");
+};
+}  // namespace pybind11::detail

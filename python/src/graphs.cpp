@@ -57,7 +57,7 @@ void bind_graph(py::module_& m) {
                         .c_str());
     c.def_static(
          "load",
-         [where](py::handle path_obj) {
+         [where](PathArg path_obj) {
              const std::string path = path_arg(path_obj, where + ".load: path");
              py::gil_scoped_release release;
              return G::load(path);
@@ -65,7 +65,7 @@ void bind_graph(py::module_& m) {
          py::arg("path"), "A graph file (a chain file with optional \"robots\" and \"trajectories\").")
         .def(
             "lookup",
-            [where](const G& g, const std::string& frame, const std::string& base, py::handle times) {
+            [where](const G& g, const std::string& frame, const std::string& base, ArrayArg times) {
                 const std::vector<double> t = graph_times(times, where + ".lookup");
                 py::gil_scoped_release release;
                 return time_errors([&] { return g.lookup(frame, base, t); });
@@ -74,7 +74,7 @@ void bind_graph(py::module_& m) {
             "χ_{frame,(base)}(t_i) for every time: a MovingFrameBatch (ṙ, r̈ in base coordinates; ω, α local).")
         .def(
             "lookup_poses",
-            [where](const G& g, const std::string& frame, const std::string& base, py::handle times) {
+            [where](const G& g, const std::string& frame, const std::string& base, ArrayArg times) {
                 const std::vector<double> t = graph_times(times, where + ".lookup_poses");
                 py::gil_scoped_release release;
                 return time_errors([&] { return g.lookup_poses(frame, base, t); });

@@ -251,7 +251,7 @@ void add_apply_moving(Cls& cls) {
     for (const bool inverse : {false, true})
         cls.def(
             inverse ? "apply_moving_inverse" : "apply_moving",
-            [inverse](py::object self, py::object pos, py::object vel, py::object acc) {
+            [inverse](py::object self, ArrayArg pos, ArrayArg vel, ArrayArg acc) {
                 return moving_any(self, pos, vel, acc, inverse);
             },
             py::arg("pos"), py::kw_only(), py::arg("vel") = py::none(), py::arg("acc") = py::none(),
@@ -290,7 +290,7 @@ py::array outer_typed(const AnyFrame<U>& frame, const py::array& P) {
         frame);
 }
 
-py::array outer_any(py::handle frames, py::handle points) {
+py::array outer_any(BatchesArg frames, ArrayArg points) {
     const py::array P = py::isinstance<py::array>(points) ? py::reinterpret_borrow<py::array>(points)
                                                            : py::array(numpy().attr("asarray")(points, "float64"));
     if (py::isinstance<py::array_t<double>>(P)) return outer_typed<double>(any_frame<double>(frames, "tframe.outer"), P);
@@ -300,7 +300,7 @@ py::array outer_any(py::handle frames, py::handle points) {
 
 // ---- zero-copy views of (3, N) arrays ----
 
-py::object view_any(py::handle h) {
+py::object view_any(NdarrayArg h) {
     if (!py::isinstance<py::array>(h))
         throw py::type_error("tframe.Points.view: expected a numpy array of shape (3, N), got " +
                              type_name(h));
@@ -357,7 +357,7 @@ void add_point_ops(Cls& cls, const char* apply_doc, const char* inverse_doc) {
     for (const bool inverse : {false, true})
         cls.def(
                inverse ? "apply_inverse" : "apply",
-               [inverse](py::object self, py::object P, py::object out) { return apply_any(self, P, out, inverse); },
+               [inverse](py::object self, ArrayArg P, NdarrayArg out) { return apply_any(self, P, out, inverse); },
                py::arg("points"), py::arg("out") = py::none(), inverse ? inverse_doc : apply_doc)
             .def(
                 inverse ? "__rlshift__" : "__rrshift__",
@@ -375,7 +375,7 @@ void add_cast(Cls& cls) {
     using C = typename Cls::type;
     cls.def(
         "cast",
-        [](const C& x, py::object dtype) -> py::object {
+        [](const C& x, DtypeArg dtype) -> py::object {
             const std::string d = py::str(numpy().attr("dtype")(dtype));
             if (d == "float32") return py::cast(x.template cast<float>());
             if (d == "float64") return py::cast(x.template cast<double>());
@@ -448,7 +448,7 @@ void bind_scalars(py::module_& m) {
                              "; docs/notation.md). f_ab >> f_bc is χ_{a,(c)}, f_ac << f_bc is χ_{a,(b)}, ~f_ab is "
                              "χ_{b,(a)}; P >> f_ab takes points given in a to b, P << f_ab back; == compares the "
                              "stored values exactly.");
-    f.def(py::init([fname](py::object pos, py::object wxyz, py::object xyzw, py::object rotation) {
+    f.def(py::init([fname](ArrayArg pos, ArrayArg wxyz, ArrayArg xyzw, RotationArg rotation) {
               const std::string w0 = "tframe." + fname;
               return F(vec3<T>(pos, w0, "pos"), rotation_arg<T>(wxyz, xyzw, rotation, w0));
           }),
@@ -465,7 +465,7 @@ void bind_scalars(py::module_& m) {
         .def_property_readonly("rotmat", [](const F& x) { return arr33(x.rotmat()); }, kDocRotmat)
         .def_static(
             "from_matrix",
-            [fname](py::object matrix) {
+            [fname](ArrayArg matrix) {
                 const std::string w0 = "tframe." + fname + ".from_matrix";
                 py::array a = numpy().attr("asarray")(matrix, "float64");
                 if (a.ndim() != 2 || a.shape(0) != 4 || a.shape(1) != 4)
@@ -515,8 +515,8 @@ void bind_scalars(py::module_& m) {
                                "; docs/notation.md). >>, <<, ~ and == as for " + fname +
                                ", with every velocity and acceleration term; a result is moving when either "
                                "operand is.");
-    mf.def(py::init([mname](py::object pos, py::object wxyz, py::object xyzw, py::object rotation, py::object vel,
-                            py::object w, py::object acc, py::object a) {
+    mf.def(py::init([mname](ArrayArg pos, ArrayArg wxyz, ArrayArg xyzw, RotationArg rotation, ArrayArg vel,
+                            ArrayArg w, ArrayArg acc, ArrayArg a) {
                const std::string w0 = "tframe." + mname;
                return MF(vec3<T>(pos, w0, "pos"), rotation_arg<T>(wxyz, xyzw, rotation, w0), vec3<T>(vel, w0, "vel"),
                          vec3<T>(w, w0, "ang_vel_local"), vec3<T>(acc, w0, "acc"), vec3<T>(a, w0, "ang_acc_local"));
@@ -577,7 +577,7 @@ void bind_scalars(py::module_& m) {
                            "A point moving in some frame a: pos, vel, acc measured from a's origin and expressed in "
                            "a (" + std::string(dtype_name<T>()) + "). P >> f_ab is the same point moving relative "
                            "to b, expressed in b (with the Coriolis, centripetal and Euler terms); P << f_ab back.");
-    mp.def(py::init([pname](py::object p, py::object v, py::object a) {
+    mp.def(py::init([pname](ArrayArg p, ArrayArg v, ArrayArg a) {
                const std::string w0 = "tframe." + pname;
                return MP(vec3<T>(p, w0, "pos"), vec3<T>(v, w0, "vel"), vec3<T>(a, w0, "acc"));
            }),
@@ -715,7 +715,7 @@ void bind_batch(py::module_& m) {
                              "through frame i; len(B), B[i], B[i:j], B[i] = f.");
     b.def(py::init([](std::size_t n) { return B(n); }), py::arg("n"), "n identity frames at rest.");
     if constexpr (K == 7) {
-        b.def(py::init([where](py::object pos, py::object wxyz, py::object xyzw, py::object rotation) {
+        b.def(py::init([where](ArrayArg pos, ArrayArg wxyz, ArrayArg xyzw, RotationArg rotation) {
                   const BatchRotation<T> r(wxyz, xyzw, rotation, where);
                   if (pos.is_none() && !r.rows)
                       throw py::value_error(where + ": give pos (M, 3) and/or a rotation (quat_wxyz=, quat_xyzw= or "
@@ -743,7 +743,7 @@ void bind_batch(py::module_& m) {
               "M frames χ_{a_i,(b_i)}, as Frame's arguments row by row.");
         b.def_static(
              "from_matrices",
-             [where](py::object matrices) {
+             [where](ArrayArg matrices) {
                  const std::string w0 = where + ".from_matrices";
                  py::array a = py::isinstance<py::array>(matrices) ? py::reinterpret_borrow<py::array>(matrices)
                                                             : py::array(numpy().attr("asarray")(matrices, dtype_name<T>()));
@@ -766,8 +766,8 @@ void bind_batch(py::module_& m) {
              "The batch of an (M, 4, 4) array of homogeneous matrices (SciPy's as_matrix layout), each read as "
              "Frame.from_matrix reads one.");
     } else {
-        b.def(py::init([where](py::object pos, py::object q, py::object xyzw, py::object rotation, py::object vel,
-                               py::object w, py::object acc, py::object a) {
+        b.def(py::init([where](ArrayArg pos, ArrayArg q, ArrayArg xyzw, RotationArg rotation, ArrayArg vel,
+                               ArrayArg w, ArrayArg acc, ArrayArg a) {
                   const BatchRotation<T> rot(q, xyzw, rotation, where);
                   q = py::none();
                   const std::array<py::object, 6> in{pos, q, vel, w, acc, a};
@@ -858,7 +858,7 @@ void bind_batch(py::module_& m) {
              .c_str())
         .def_static(
             "from_array",
-            [where](py::object a) {
+            [where](ArrayArg a) {
                 const Rows<T> r = rows<T>(a, where + ".from_array", "the array", py::ssize_t(K));
                 return batch_from_stored<T, K>([&](std::size_t i, std::size_t k) { return r.at(py::ssize_t(i), py::ssize_t(k)); },
                                                std::size_t(r.n), where + ".from_array");
@@ -981,7 +981,7 @@ void bind_points(py::module_& m) {
                                ("The viewed array's dtype (numpy." + std::string(dtype_name<T>()) + ").").c_str())
         .def(
             "__array__",
-            [](const V& x, py::object dtype) -> py::object {
+            [](const V& x, DtypeArg dtype) -> py::object {
                 return dtype.is_none() ? py::object(x.owner) : py::object(x.owner.attr("astype")(dtype));
             },
             py::arg("dtype") = py::none())
@@ -1067,7 +1067,7 @@ py::dict records_dict(const ply::Element& el, ply::Chunk& chunk) {
     return props;
 }
 
-py::dict read_ply_py(py::handle path_obj) {
+py::dict read_ply_py(PathArg path_obj) {
     const std::string path = path_arg(path_obj, "tframe.read_ply: path");
     ply::Cloud cloud;
     {
@@ -1098,7 +1098,7 @@ py::dict header_dict(const ply::Header& h) {
     return out;
 }
 
-py::dict read_ply_header_py(py::handle path_obj) {
+py::dict read_ply_header_py(PathArg path_obj) {
     const std::string path = path_arg(path_obj, "tframe.read_ply_header: path");
     std::optional<ply::PlyReader> r;
     {
@@ -1110,7 +1110,7 @@ py::dict read_ply_header_py(py::handle path_obj) {
 
 /// Records [start, stop) of one element of a binary file, read by seeking to them (the
 /// C++ PlyReader::seek): the element and those before it must have no list properties.
-py::dict read_ply_records_py(py::handle path_obj, py::handle element_name, std::uint64_t start,
+py::dict read_ply_records_py(PathArg path_obj, NameArg element_name, std::uint64_t start,
                              std::optional<std::uint64_t> stop) {
     const std::string path = path_arg(path_obj, "tframe.read_ply_records: path");
     const std::string element = header_bytes(element_name);
@@ -1197,7 +1197,7 @@ py::array one_d(py::handle h, const std::string& what) {
     return a;
 }
 
-void write_ply_py(py::handle path_obj, py::dict elements, const std::string& format, py::object comments) {
+void write_ply_py(PathArg path_obj, py::dict elements, const std::string& format, py::object comments) {
     const std::string path = path_arg(path_obj, "tframe.write_ply: path");
     ply::Cloud cloud;
     if (format == "ascii") cloud.header.format = ply::Format::ascii;

@@ -574,7 +574,7 @@ void bind_robots(py::module_& m) {
 
     m.def(
         "load_urdf",
-        [](py::handle path_obj, py::object dtype) {
+        [](PathArg path_obj, DtypeArg dtype) {
             const std::string path = path_arg(path_obj, "tframe.load_urdf: path");
             const std::string d = dtype_text(dtype);
             RobotDescription desc;
@@ -588,13 +588,13 @@ void bind_robots(py::module_& m) {
         "A Robot (float64) or Robot32 (dtype=np.float32) from a URDF file; errors are RobotError.");
     m.def(
         "parse_urdf",
-        [](const std::string& xml, const std::string& source, py::object dtype) {
+        [](const std::string& xml, const std::string& source, DtypeArg dtype) {
             return robot_in(dtype_text(dtype), tframe::parse_urdf_description(xml, source), "tframe.parse_urdf");
         },
         py::arg("xml"), py::arg("source") = "<urdf>", py::arg("dtype") = "float64", "A Robot from URDF text.");
     m.def(
         "robot_from_dh",
-        [](py::iterable rows, const std::string& convention, const std::string& name, py::object dtype) {
+        [](py::iterable rows, const std::string& convention, const std::string& name, DtypeArg dtype) {
             constexpr const char* where = "tframe.robot_from_dh";
             tframe::DhConvention c;
             if (convention == "standard") c = tframe::DhConvention::standard;

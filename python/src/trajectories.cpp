@@ -321,7 +321,7 @@ void bind_trajectory(py::module_& m) {
                      ("A body's motion χ_{body,(world)}(t) through time-stamped poses (" +
                       std::string(dtype_name<T>()) + " frames, float64 times), interpolated linear or cubic.")
                          .c_str());
-    c.def(py::init([where](py::object times, py::object poses, const std::string& interp, const std::string& ex) {
+    c.def(py::init([where](ArrayArg times, py::object poses, const std::string& interp, const std::string& ex) {
               const Times t = times_of(times, where);
               return from_poses<T>(std::vector<double>(t.span.begin(), t.span.end()), poses_of<T>(poses),
                                    interp_of(interp), parse_extrapolation(ex));
@@ -332,7 +332,7 @@ void bind_trajectory(py::module_& m) {
               .c_str())
         .def_static(
             "read_tum",
-            [where](py::handle path_obj, const std::string& interp, const std::string& ex) {
+            [where](PathArg path_obj, const std::string& interp, const std::string& ex) {
                 const std::string path = path_arg(path_obj, where + ".read_tum: path");
                 std::ifstream in(path, std::ios::binary);
                 if (!in) throw tframe::InputFileError(path + ": cannot open the trajectory file");
@@ -351,7 +351,7 @@ void bind_trajectory(py::module_& m) {
             "The same from the text of a TUM file; name is used in messages.")
         .def(
             "eval",
-            [where](const PT& x, py::object times) {
+            [where](const PT& x, ArrayArg times) {
                 const Times t = times_of(times, where + ".eval");
                 py::gil_scoped_release release;
                 return value_errors([&] { return x.traj.eval(t.span); });
@@ -359,7 +359,7 @@ void bind_trajectory(py::module_& m) {
             py::arg("times"), "χ_{body,(world)}(t_i) for every time: a MovingFrameBatch (ω, α local).")
         .def(
             "eval_poses",
-            [where](const PT& x, py::object times) {
+            [where](const PT& x, ArrayArg times) {
                 const Times t = times_of(times, where + ".eval_poses");
                 py::gil_scoped_release release;
                 return value_errors([&] { return x.traj.eval_poses(t.span); });
