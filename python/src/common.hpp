@@ -235,8 +235,18 @@ py::array new_rows(std::size_t n, std::size_t cols, At at, bool writeable = fals
 template <class T>
 using other_t = std::conditional_t<std::is_same_v<T, float>, double, float>;
 
-/// Every class is registered (py::class_<C>(m, name), no methods) before any function
-/// that names it is bound, so that every signature names Python types (FrameBatch, not
+/// A new class of the module, named by its public path: its __module__ is "tframe" (the
+/// package that exports it, as the exception classes), so that signatures show
+/// tframe.FrameBatch and pickles name tframe.FrameBatch.
+template <class C>
+py::class_<C> public_class(py::module_& m, const std::string& name) {
+    py::class_<C> c(m, name.c_str());
+    c.attr("__module__") = "tframe";
+    return c;
+}
+
+/// Every class is registered (public_class, no methods) before any function that names
+/// it is bound, so that every signature names Python types (FrameBatch, not
 /// tframe::Soa<double, 21ul>): a binder takes its class here and gives it its docstring.
 template <class C>
 py::class_<C> declared(py::module_& m, const std::string& name, const std::string& doc) {

@@ -50,11 +50,11 @@ void bind_graph(py::module_& m) {
     using G = FrameGraph<T>;
     const std::string name = "FrameGraph" + sfx<T>();
     const std::string where = "tframe." + name;
-    py::class_<G> c(m, name.c_str(),
-                    ("Named frames in one tree whose edges are static frames, robot joints (driven by joint "
-                     "tables) or pose trajectories, looked up in batch over times (" +
-                     std::string(dtype_name<T>()) + " frames, float64 times).")
-                        .c_str());
+    public_class<G>(m, name);
+    auto c = declared<G>(m, name,
+                         "Named frames in one tree whose edges are static frames, robot joints (driven by joint "
+                         "tables) or pose trajectories, looked up in batch over times (" +
+                             std::string(dtype_name<T>()) + " frames, float64 times in seconds).");
     c.def_static(
          "load",
          [where](PathArg path_obj) {

@@ -1293,12 +1293,12 @@ std::unique_ptr<tbb::global_control> g_threads;
 template <class T>
 void declare_classes(py::module_& m) {
     const std::string s = sfx<T>();
-    py::class_<Frame<T>>(m, ("Frame" + s).c_str());
-    py::class_<MovingFrame<T>>(m, ("MovingFrame" + s).c_str());
-    py::class_<MovingPoint<T>>(m, ("MovingPoint" + s).c_str());
-    py::class_<Soa<T, 7>>(m, ("FrameBatch" + s).c_str());
-    py::class_<Soa<T, 21>>(m, ("MovingFrameBatch" + s).c_str());
-    py::class_<PointsRef<T>>(m, ("Points" + s).c_str());
+    public_class<Frame<T>>(m, "Frame" + s);
+    public_class<MovingFrame<T>>(m, "MovingFrame" + s);
+    public_class<MovingPoint<T>>(m, "MovingPoint" + s);
+    public_class<Soa<T, 7>>(m, "FrameBatch" + s);
+    public_class<Soa<T, 21>>(m, "MovingFrameBatch" + s);
+    public_class<PointsRef<T>>(m, "Points" + s);
 }
 
 PYBIND11_MODULE(_tframe, m) {

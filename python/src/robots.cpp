@@ -563,10 +563,10 @@ std::string dtype_text(py::handle dtype) { return py::str(numpy().attr("dtype")(
 
 void bind_robots(py::module_& m) {
     // (declared first: Robot's methods name JointStates and JointStates' name Robot)
-    py::class_<Robot<double>>(m, "Robot");
-    py::class_<Robot<float>>(m, "Robot32");
-    py::class_<PyJointStates<double>>(m, "JointStates");
-    py::class_<PyJointStates<float>>(m, "JointStates32");
+    public_class<Robot<double>>(m, "Robot");
+    public_class<Robot<float>>(m, "Robot32");
+    public_class<PyJointStates<double>>(m, "JointStates");
+    public_class<PyJointStates<float>>(m, "JointStates32");
     bind_robot<double>(m);
     bind_robot<float>(m);
     bind_joint_states<double>(m);

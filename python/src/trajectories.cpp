@@ -317,10 +317,11 @@ void bind_trajectory(py::module_& m) {
     using PT = PyTrajectory<T>;
     const std::string name = "Trajectory" + sfx<T>();
     const std::string where = "tframe." + name;
-    py::class_<PT> c(m, name.c_str(),
-                     ("A body's motion χ_{body,(world)}(t) through time-stamped poses (" +
-                      std::string(dtype_name<T>()) + " frames, float64 times), interpolated linear or cubic.")
-                         .c_str());
+    public_class<PT>(m, name);
+    auto c = declared<PT>(m, name,
+                          "A body's motion χ_{body,(world)}(t) through time-stamped poses (" +
+                              std::string(dtype_name<T>()) +
+                              " frames, float64 times in seconds), interpolated linear or cubic.");
     c.def(py::init([where](ArrayArg times, py::object poses, const std::string& interp, const std::string& ex) {
               const Times t = times_of(times, where);
               return from_poses<T>(std::vector<double>(t.span.begin(), t.span.end()), poses_of<T>(poses),

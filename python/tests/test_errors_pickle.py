@@ -182,7 +182,7 @@ def same_state(a, b):
         assert len(a) == len(b)
         for x, y in zip(a, b):
             same_state(x, y)
-    elif hasattr(type(a), "__getstate__") and type(a).__module__ == "tframe._tframe":
+    elif hasattr(type(a), "__getstate__") and type(a).__module__ == "tframe":
         same_state(a.__getstate__(), b.__getstate__())
     else:
         assert a == b
