@@ -70,6 +70,22 @@ TFRAME_PY_ARGUMENT(NameArg);
 TFRAME_PY_ARGUMENT(RotationArg);
 /// A numpy dtype or anything numpy.dtype reads (np.float32, "float64").
 TFRAME_PY_ARGUMENT(DtypeArg);
+/// Joint values: (M, n) arrays, or a JointStates.
+TFRAME_PY_ARGUMENT(JointsArg);
+/// A joint of a JointStates: its name or its column.
+TFRAME_PY_ARGUMENT(JointArg);
+/// A link name, or an iterable of them.
+TFRAME_PY_ARGUMENT(LinksArg);
+/// Points: an (N, 3) array or a Points view.
+TFRAME_PY_ARGUMENT(PointsArg);
+/// A Trajectory or Trajectory32.
+TFRAME_PY_ARGUMENT(TrajectoryArg);
+/// A Frame (either precision).
+TFRAME_PY_ARGUMENT(FrameArg);
+/// A number.
+TFRAME_PY_ARGUMENT(FloatArg);
+/// A whole number.
+TFRAME_PY_ARGUMENT(IntArg);
 #undef TFRAME_PY_ARGUMENT
 
 /// The name of h's Python type, for a TypeError's message.
@@ -330,7 +346,7 @@ void add_value_equality(Cls& cls, Stored stored) {
         .def("__ne__", [](const C&, py::object) { return py::reinterpret_borrow<py::object>(Py_NotImplemented); })
         .def(
             "approx_equal",
-            [](const C& a, const C& b, py::object tol) {
+            [](const C& a, const C& b, FloatArg tol) {
                 return tframe::approx_equal(a, b, tol.is_none() ? tframe::default_tolerance<T>() : tol.cast<T>());
             },
             py::arg("other"), py::arg("tol") = py::none(),
@@ -548,5 +564,37 @@ struct handle_type_name<tframe_py::RotationArg> {
 template <>
 struct handle_type_name<tframe_py::DtypeArg> {
     static constexpr auto name = const_name("numpy.typing.DTypeLike");
+};
+template <>
+struct handle_type_name<tframe_py::JointsArg> {
+    static constexpr auto name = const_name("numpy.typing.ArrayLike | JointStates");
+};
+template <>
+struct handle_type_name<tframe_py::JointArg> {
+    static constexpr auto name = const_name("str | int");
+};
+template <>
+struct handle_type_name<tframe_py::LinksArg> {
+    static constexpr auto name = const_name("str | Iterable[str]");
+};
+template <>
+struct handle_type_name<tframe_py::PointsArg> {
+    static constexpr auto name = const_name("numpy.ndarray | Points");
+};
+template <>
+struct handle_type_name<tframe_py::TrajectoryArg> {
+    static constexpr auto name = const_name("Trajectory | Trajectory32");
+};
+template <>
+struct handle_type_name<tframe_py::FrameArg> {
+    static constexpr auto name = const_name("Frame");
+};
+template <>
+struct handle_type_name<tframe_py::FloatArg> {
+    static constexpr auto name = const_name("float");
+};
+template <>
+struct handle_type_name<tframe_py::IntArg> {
+    static constexpr auto name = const_name("int");
 };
 }  // namespace pybind11::detail

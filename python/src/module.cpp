@@ -1342,7 +1342,7 @@ PYBIND11_MODULE(_tframe, m) {
     bind_graphs(m);
     m.def(
         "set_num_threads",
-        [](py::object n) {
+        [](IntArg n) {
             if (n.is_none()) {
                 g_threads.reset();
                 return;

@@ -299,23 +299,23 @@ void bind_joint_states(py::module_& m) {
     const std::array<const char*, 3> names{"q", "qd", "qdd"};
     for (std::size_t k = 0; k < 3; ++k)
         c.def(
-            names[k], [k](py::object self, py::object joint) { return states_view<T>(self, k, joint); },
+            names[k], [k](py::object self, JointArg joint) { return states_view<T>(self, k, joint); },
             py::arg("joint") = py::none(),
             "A writeable view of the storage: joint's (M,) values, or (M, n) for every joint when None.");
-    c.def("frame_array", [](py::object self, py::object joint) { return frame_view<T>(self, joint); },
+    c.def("frame_array", [](py::object self, JointArg joint) { return frame_view<T>(self, joint); },
           py::arg("joint"),
           "A floating joint's state F = χ_{moved joint frame,(joint frame)}: a writeable (M, 21) view of its "
           "storage, in the columns of MovingFrameBatch.to_array() (pos, quat_wxyz, vel, rot_dt, acc, rot_dtdt).");
     c.def(
         "frame",
-        [](py::object self, py::object joint) {
+        [](py::object self, JointArg joint) {
             auto& st = self.cast<S&>().s;
             return tframe::MovingFrameBatch<T>(st.frame(joint_column(st, joint)));
         },
         py::arg("joint"), "A floating joint's state F as a new MovingFrameBatch (a copy; frame_array is the view).");
     c.def(
         "set_frame",
-        [name](py::object self, py::object joint, const tframe::MovingFrameBatch<T>& f) {
+        [name](py::object self, JointArg joint, const tframe::MovingFrameBatch<T>& f) {
             auto& st = self.cast<S&>().s;
             const std::size_t j = joint_column(st, joint);
             if (st.type(j) == JointType::floating && f.size() != st.samples())
@@ -428,7 +428,7 @@ void bind_robot(py::module_& m) {
         })
         .def(
             "forward",
-            [where](const R& x, py::object q, py::object qd, py::object qdd, py::object frame, py::object base,
+            [where](const R& x, JointsArg q, ArrayArg qd, ArrayArg qdd, LinksArg frame, NameArg base,
                     bool as_named) -> py::object {
                 const auto s = states_arg(x, q, qd, qdd, where + ".forward");
                 const std::string b = base.is_none() ? std::string() : link_name(base, where + ".forward: base");
@@ -478,8 +478,8 @@ void bind_robot(py::module_& m) {
             "sweep. named=True: tframe.Named results carrying (frame, base), as forward_named.")
         .def(
             "forward_named",
-            [where](const R& x, py::object q, py::object qd, py::object qdd, const std::string& frame,
-                    py::object base) {
+            [where](const R& x, JointsArg q, ArrayArg qd, ArrayArg qdd, const std::string& frame,
+                    NameArg base) {
                 const auto s = states_arg(x, q, qd, qdd, where + ".forward_named");
                 const std::string b = base.is_none() ? std::string() : link_name(base, where + ".forward_named: base");
                 std::optional<tframe::Named<tframe::MovingFrameBatch<T>>> out;
@@ -495,7 +495,7 @@ void bind_robot(py::module_& m) {
             "(tframe.FrameMismatch).")
         .def(
             "forward_all",
-            [where](const R& x, py::object q, py::object qd, py::object qdd) {
+            [where](const R& x, JointsArg q, ArrayArg qd, ArrayArg qdd) {
                 const auto s = states_arg(x, q, qd, qdd, where + ".forward_all");
                 std::vector<tframe::MovingFrameBatch<T>> out;
                 {
@@ -512,7 +512,7 @@ void bind_robot(py::module_& m) {
             "MovingFrameBatch, in frame_names order (the root's is the identity).")
         .def(
             "jacobian",
-            [where](const R& x, py::object q, py::object frame, py::object base) {
+            [where](const R& x, JointsArg q, NameArg frame, NameArg base) {
                 const auto s = states_arg(x, q, py::none(), py::none(), where + ".jacobian");
                 const std::string f = link_name(frame, where + ".jacobian: frame");
                 const std::string b = base.is_none() ? std::string() : link_name(base, where + ".jacobian: base");

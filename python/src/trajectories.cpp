@@ -436,8 +436,8 @@ void bind_trajectories(py::module_& m) {
         if (op == Deskew::moving)
             m.def(
                 name,
-                [op](py::object points, py::object point_times, py::object traj, py::object sensor_in_body,
-                     py::object t_ref, bool to_world) {
+                [op](PointsArg points, ArrayArg point_times, TrajectoryArg traj, FrameArg sensor_in_body,
+                     FloatArg t_ref, bool to_world) {
                     return deskew_any(op, points, point_times, traj, sensor_in_body, t_ref, to_world, py::none());
                 },
                 py::arg("points"), py::arg("point_times"), py::arg("traj"), py::kw_only(),
@@ -446,8 +446,8 @@ void bind_trajectories(py::module_& m) {
         else
             m.def(
                 name,
-                [op](py::object points, py::object point_times, py::object traj, py::object sensor_in_body,
-                     py::object t_ref, bool to_world, py::object out) {
+                [op](PointsArg points, ArrayArg point_times, TrajectoryArg traj, FrameArg sensor_in_body,
+                     FloatArg t_ref, bool to_world, PointsArg out) {
                     return deskew_any(op, points, point_times, traj, sensor_in_body, t_ref, to_world, out);
                 },
                 py::arg(op == Deskew::points ? "points" : "dirs"), py::arg("point_times"), py::arg("traj"),
