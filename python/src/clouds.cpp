@@ -139,8 +139,8 @@ void bind_clouds(py::module_& m) {
           "  viewpoint: the sensor pose (tx, ty, tz, qw, qx, qy, qz): the sensor frame's origin (the cloud's "
           "units) and orientation (w first), in the cloud's frame.\n"
           "  data: 'ascii', 'binary' or 'binary_compressed'. comments: the '#' lines, verbatim.\n"
-          "A file that is not a PCD file, or a malformed one, is a tframe.PcdError naming the file and where "
-          "(tframe.InputFileError when it cannot be opened).");
+          "A file that is not a PCD file, a malformed one, or one that cannot be opened is a tframe.PcdError "
+          "naming the file and where (as read_ply's PlyError).");
     m.def("write_pcd", &write_pcd_py, py::arg("path"), py::arg("fields"), py::kw_only(), py::arg("width") = py::none(),
           py::arg("height") = 1, py::arg("viewpoint") = py::none(), py::arg("data") = "binary",
           py::arg("comments") = py::none(),

@@ -108,7 +108,7 @@ def test_errors(tmp_path):
         tframe.read_pcd(bad)
     with pytest.raises(tframe.PcdError):
         tframe.read_pcd(BUNNY)                     # a PLY file: read_pcd reads PCD only
-    with pytest.raises(tframe.Error, match="missing.pcd"):
+    with pytest.raises(tframe.PcdError, match="missing.pcd: cannot open"):
         tframe.read_pcd(tmp_path / "missing.pcd")
     out = tmp_path / "o.pcd"
     with pytest.raises(TypeError, match="field x has dtype complex64, which PCD has no type for"):
