@@ -64,8 +64,8 @@ std::string quoted(std::string_view text) {
 
 std::optional<Type> type_from(char letter, unsigned size) {
     switch (letter) {
-        case 'I': return size == 1 ? Type::int8 : size == 2 ? Type::int16 : size == 4 ? std::optional(Type::int32) : std::nullopt;
-        case 'U': return size == 1 ? Type::uint8 : size == 2 ? Type::uint16 : size == 4 ? std::optional(Type::uint32) : std::nullopt;
+        case 'I': return size == 1 ? Type::int8 : size == 2 ? Type::int16 : size == 4 ? Type::int32 : size == 8 ? std::optional(Type::int64) : std::nullopt;
+        case 'U': return size == 1 ? Type::uint8 : size == 2 ? Type::uint16 : size == 4 ? Type::uint32 : size == 8 ? std::optional(Type::uint64) : std::nullopt;
         case 'F': return size == 4 ? Type::float32 : size == 8 ? std::optional(Type::float64) : std::nullopt;
         default: return std::nullopt;
     }
@@ -133,7 +133,7 @@ Data data_of(const Header& header, const std::string& source) {
 
 char type_letter(Type t) {
     if (t == Type::float32 || t == Type::float64) return 'F';
-    return t == Type::int8 || t == Type::int16 || t == Type::int32 ? 'I' : 'U';
+    return t == Type::int8 || t == Type::int16 || t == Type::int32 || t == Type::int64 ? 'I' : 'U';
 }
 
 // ---- a valid header ----
@@ -256,33 +256,13 @@ void PcdReader::parse_header() {
     std::unordered_set<std::string> seen;
     std::optional<std::uint64_t> width, height, points;
     bool have_fields = false;
-    std::uint64_t bytes = 0;
-    line_ = 0;
+    HeaderLineReader lines(*in_, line_, max_header_bytes,
+                           {"expected a PCD header (empty file)", "expected 'DATA' before the end of the file",
+                            "header longer than 1 MiB (" + std::to_string(max_header_bytes) + " bytes): expected 'DATA'",
+                            "expected 'DATA ...' and its line end before the end of the file",
+                            "the header holds a NUL byte (not a PCD header)"});
     while (true) {
-        ++line_;
-        std::size_t n = 0;
-        while (true) {
-            const std::size_t avail = in_->fill(n + 1);
-            const void* nl = avail > n ? std::memchr(in_->data() + n, '\n', avail - n) : nullptr;
-            if (nl != nullptr) {
-                n = std::size_t(static_cast<const char*>(nl) - in_->data());
-                break;
-            }
-            if (avail <= n || avail >= max_header_bytes) {
-                n = avail;
-                break;
-            }
-            n = avail;
-        }
-        const bool has_newline = n < in_->available() && in_->data()[n] == '\n';
-        if (!has_newline && n == 0) fail(line_ == 1 ? "expected a PCD header (empty file)" : "expected 'DATA' before the end of the file");
-        bytes += n + 1;
-        if (bytes > max_header_bytes) fail("header longer than 1 MiB (" + std::to_string(max_header_bytes) + " bytes): expected 'DATA'");
-        if (!has_newline) fail("expected 'DATA ...' and its line end before the end of the file");
-        std::string line(in_->data(), n);
-        in_->consume(n + 1);
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        if (line.find('\0') != std::string::npos) fail("the header holds a NUL byte (not a PCD header)");
+        const std::string line = lines.next([this](const std::string& what) { fail(what); });
         if (!line.empty() && line[0] == '#') {
             header_.comments.push_back(line);
             continue;
@@ -358,11 +338,9 @@ void PcdReader::parse_header() {
         if (!parse_uint(size_words[i], size)) fail(field + "SIZE " + quoted(size_words[i]) + " is not a whole number");
         if (type_words[i].size() != 1) fail(field + "TYPE " + quoted(type_words[i]) + " is not I, U or F");
         const char letter = type_words[i][0];
-        if ((letter == 'I' || letter == 'U') && size == 8)
-            fail(field + "64-bit integers (" + std::string(1, letter) + "8) are not supported");
         const auto t = type_from(letter, size);
         if (!t) fail(field + "TYPE " + quoted(type_words[i]) + " with SIZE " + std::to_string(size) +
-                     " is not a type (I1 I2 I4 U1 U2 U4 F4 F8)");
+                     " is not a type (I1 I2 I4 I8 U1 U2 U4 U8 F4 F8)");
         p.type = *t;
         if (!count_words.empty()) {
             if (!parse_uint(count_words[i], p.count) || p.count == 0)
@@ -434,18 +412,18 @@ void PcdReader::load_compressed() {
         fail("the compressed data claims " + std::to_string(compressed) + " bytes that expand to " +
              std::to_string(uncompressed) + ", more than LZF can (at most " + std::to_string(kMaxExpansion) + " times)");
     in_->consume(8);
-    std::vector<char> packed(compressed);
+    const auto packed = big_buffer(compressed);
     for (std::size_t got = 0; got < compressed;) {
         const std::size_t avail = in_->fill(1);
         if (avail == 0) fail("the file ends inside the compressed data (truncated)");
         const std::size_t k = std::min<std::size_t>(avail, compressed - got);
-        std::memcpy(packed.data() + got, in_->data(), k);
+        std::memcpy(packed.get() + got, in_->data(), k);
         in_->consume(k);
         got += k;
     }
-    unpacked_.resize(uncompressed);
+    unpacked_ = big_buffer(uncompressed);
     if (uncompressed > 0) {
-        const unsigned out = lzf_decompress(packed.data(), compressed, unpacked_.data(), uncompressed);
+        const unsigned out = lzf_decompress(packed.get(), compressed, unpacked_.get(), uncompressed);
         if (out != uncompressed)
             fail("the LZF data is corrupt: it " +
                  (out == 0 ? std::string(errno == E2BIG ? "expands to more than" : "does not decode to")
@@ -609,7 +587,7 @@ void PcdReader::read_compressed(Chunk& chunk, std::size_t n) {
         std::visit(
             [&](auto& v) {
                 using V = typename std::decay_t<decltype(v)>::value_type;
-                const char* src = unpacked_.data() + start + std::size_t(record_index_) * bytes;
+                const char* src = unpacked_.get() + start + std::size_t(record_index_) * bytes;
                 const std::size_t m = n * e.properties[p].count;
                 if constexpr (!kSwap) {
                     if (m > 0) std::memcpy(v.data(), src, m * sizeof(V));
@@ -757,14 +735,14 @@ void PcdWriter::write(const Chunk& chunk) {
                         std::to_string(chunk.size) + " points of COUNT " + std::to_string(prop.count));
     }
     if (data_ == Data::binary_compressed) {
-        if (packed_.empty()) packed_.resize(std::size_t(e.count) * record_bytes_);
+        if (!packed_) packed_ = big_buffer(std::size_t(e.count) * record_bytes_);
         std::size_t start = 0;
         for (std::size_t p = 0; p < e.properties.size(); ++p) {
             const std::size_t bytes = property_bytes(e.properties[p]);
             std::visit(
                 [&](const auto& v) {
                     using V = typename std::decay_t<decltype(v)>::value_type;
-                    char* dst = packed_.data() + start + std::size_t(written_) * bytes;
+                    char* dst = packed_.get() + start + std::size_t(written_) * bytes;
                     for (std::size_t i = 0; i < v.size(); ++i) store<V>(dst + i * sizeof(V), v[i], kSwap);
                 },
                 chunk.columns[p].values);
@@ -833,7 +811,7 @@ void PcdWriter::write(const Chunk& chunk) {
                             } else if constexpr (std::is_floating_point_v<V>) {
                                 res = std::to_chars(out, buffer_.data() + buffer_.size(), x);
                             } else {
-                                res = std::to_chars(out, buffer_.data() + buffer_.size(), std::int64_t(x));
+                                res = std::to_chars(out, buffer_.data() + buffer_.size(), +x);  // (+: int8 as a number)
                             }
                             used_ = std::size_t(res.ptr - buffer_.data());
                         }
@@ -854,11 +832,12 @@ void PcdWriter::close() {
         throw Error(name_ + ": only " + std::to_string(written_) + " of the " + std::to_string(e.count) +
                     " points were written");
     if (data_ == Data::binary_compressed) {
-        const std::size_t in_len = packed_.size();
-        std::vector<char> out(in_len + in_len / 16 + 64);
+        const std::size_t in_len = packed_ ? std::size_t(e.count) * record_bytes_ : 0;
+        const std::size_t room = in_len + in_len / 16 + 64;
+        const auto out = big_buffer(room);
         unsigned compressed = 0;
         if (in_len > 0) {
-            compressed = lzf_compress(packed_.data(), unsigned(in_len), out.data(), unsigned(out.size()));
+            compressed = lzf_compress(packed_.get(), unsigned(in_len), out.get(), unsigned(room));
             if (compressed == 0) throw Error(name_ + ": LZF compression failed");
         }
         char sizes[8];
@@ -866,8 +845,8 @@ void PcdWriter::close() {
         store<std::uint32_t>(sizes + 4, std::uint32_t(in_len), kSwap);
         put(sizes, 8);
         flush();
-        if (compressed > 0) file_->write(out.data(), compressed);
-        std::vector<char>().swap(packed_);
+        if (compressed > 0) file_->write(out.get(), compressed);
+        packed_.reset();
     }
     flush();
     closed_ = true;
