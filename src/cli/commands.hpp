@@ -21,7 +21,7 @@ int fk_command(int argc, char** argv);
 int trajectory_command(int argc, char** argv);
 /// tframe lookup GRAPH.json --frame A --base B --at TIMES.csv [...] (src/cli/lookup.cpp)
 int lookup_command(int argc, char** argv);
-/// tframe deskew IN.ply OUT.ply --trajectory POSES.tum [...] (src/cli/deskew.cpp)
+/// tframe deskew IN OUT --trajectory POSES.tum [...] (src/cli/deskew.cpp)
 int deskew_command(int argc, char** argv);
 
 /// The options each of these commands takes (its --help lists them).

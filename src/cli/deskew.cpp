@@ -1,10 +1,10 @@
 // src/cli/deskew.cpp - `tframe deskew`: LiDAR motion compensation of a PLY scan whose
 // vertices carry their own time.
 //
-//   tframe deskew IN.ply [--out] OUT.ply --trajectory POSES.tum [--interp linear|cubic]
+//   tframe deskew IN [--out] OUT --trajectory POSES.tum [--interp linear|cubic]
 //          [--extrapolation none|clamp|extend] [--out-frame sensor|world]
 //          [--extrinsic-pos x,y,z --extrinsic-quat-wxyz w,x,y,z | ... | --chain FILE --frame SENSOR --base BODY]
-//   tframe deskew IN.ply [--out] OUT.ply --chain GRAPH.json [--frame SENSOR] [--base B] [--out-frame sensor|base]
+//   tframe deskew IN [--out] OUT --chain GRAPH.json [--frame SENSOR] [--base B] [--out-frame sensor|base]
 //   common: [--time-field NAME] [--time-unit s|ms|us|ns] [--time-offset SECONDS] [--ref start|mid|end|SECONDS]
 //          [--threads N] [--chunk N] [--ascii] [--quiet | --progress]
 //
@@ -46,11 +46,11 @@
 namespace tframe::cli {
 
 const char* const kDeskewUsage =
-    "  tframe deskew IN.ply OUT.ply --trajectory POSES.tum [--interp linear|cubic] [--extrapolation none|clamp|extend]\n"
+    "  tframe deskew IN OUT --trajectory POSES.tum [--interp linear|cubic] [--extrapolation none|clamp|extend]\n"
     "         [--out-frame sensor|world] [--extrinsic-pos x,y,z] [--extrinsic-quat-wxyz w,x,y,z | --extrinsic-quat-xyzw\n"
     "         x,y,z,w | --extrinsic-rpy r,p,y | --extrinsic-axis-angle-rad|-deg x,y,z,a | --chain FILE --frame SENSOR\n"
     "         --base BODY]\n"
-    "  tframe deskew IN.ply OUT.ply --chain GRAPH.json [--frame SENSOR] [--base B] [--out-frame sensor|base]\n"
+    "  tframe deskew IN OUT --chain GRAPH.json [--frame SENSOR] [--base B] [--out-frame sensor|base]\n"
     "         and either: [--time-field NAME] [--time-unit s|ms|us|ns] [--time-offset SECONDS]\n"
     "         [--ref start|mid|end|SECONDS] [--threads N] [--chunk N] [--ascii] [--quiet | --progress]\n";
 
@@ -348,7 +348,7 @@ Setup parse_setup(const ParsedArgs& a) {
     else if (a.positional.size() == 1 && a.has("--out")) s.in = a.positional[0], s.out = a.one("--out");
     else if (a.positional.size() == 2)
         throw UsageError("deskew: the output is given twice ('" + a.positional[1] + "' and --out " + a.one("--out") + ")");
-    else throw UsageError("deskew takes an input and an output file (IN.ply OUT.ply or IN.ply --out OUT.ply)");
+    else throw UsageError("deskew takes an input and an output file (IN OUT or IN --out OUT)");
     s.report = report_option(a);
     const bool graph = !a.has("--trajectory");
     if (graph && !a.has("--chain"))

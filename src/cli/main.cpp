@@ -1,9 +1,9 @@
 // src/cli/main.cpp - the `tframe` command-line tool.
 //
-//   tframe info IN.ply
-//   tframe transform IN.ply [--out] OUT.ply [--pos x,y,z] [--quat-wxyz w,x,y,z | --quat-xyzw x,y,z,w | --rpy r,p,y
+//   tframe info IN
+//   tframe transform IN [--out] OUT [--pos x,y,z] [--quat-wxyz w,x,y,z | --quat-xyzw x,y,z,w | --rpy r,p,y
 //                    | --axis-angle-rad x,y,z,rad | --axis-angle-deg x,y,z,deg]
-//   tframe transform IN.ply [--out] OUT.ply --chain CHAIN.json [--frame FRAME] [--base FRAME] [--at SECONDS]
+//   tframe transform IN [--out] OUT --chain CHAIN.json [--frame FRAME] [--base FRAME] [--at SECONDS]
 //       [--ascii] [--threads N] [--chunk N] [--quiet | --progress]
 //
 // transform maps every vertex position p (given in the input frame) to the output frame,
@@ -74,13 +74,14 @@ const tframe::cli::Options kTransformOptions =
 
 /// The usage of every command: info and transform here, the others from their files.
 const std::string kTransformUsage =
-    "  tframe transform IN.ply OUT.ply [--pos x,y,z] [--quat-wxyz w,x,y,z | --quat-xyzw x,y,z,w | --rpy r,p,y\n"
+    "  tframe transform IN OUT [--pos x,y,z] [--quat-wxyz w,x,y,z | --quat-xyzw x,y,z,w | --rpy r,p,y\n"
     "                   | --axis-angle-rad x,y,z,radians | --axis-angle-deg x,y,z,degrees]\n"
-    "  tframe transform IN.ply OUT.ply --chain CHAIN.json [--frame FRAME] [--base FRAME] [--at SECONDS]\n";
+    "  tframe transform IN OUT --chain CHAIN.json [--frame FRAME] [--base FRAME] [--at SECONDS]\n";
 const std::string kCommonNote =
+    "Clouds (IN, OUT) are PLY or PCD: read by their content, written in the format of OUT's extension.\n"
     "Angles are in radians unless the option says -deg; quaternions say their order (-wxyz, -xyzw).\n"
     "Every command: --out FILE, --quiet, --progress, --threads N, --chunk N; `tframe CMD --help` lists its options.\n";
-const std::string kUsage = std::string("  tframe info IN.ply\n") + kTransformUsage + tframe::cli::kFkUsage +
+const std::string kUsage = std::string("  tframe info IN\n") + kTransformUsage + tframe::cli::kFkUsage +
                            tframe::cli::kTrajectoryUsage + tframe::cli::kLookupUsage + tframe::cli::kDeskewUsage +
                            "  tframe --version; tframe CMD --help\n" + kCommonNote;
 
@@ -280,7 +281,7 @@ std::pair<std::string, std::string> in_and_out(const ParsedArgs& o, const char* 
     if (o.positional.size() == 2 && out)
         throw UsageError(std::string(command) + ": the output is given twice ('" + o.positional[1] + "' and --out " +
                          *out + ")");
-    throw UsageError(std::string(command) + " takes an input and an output file (IN.ply OUT.ply or IN.ply --out OUT.ply)");
+    throw UsageError(std::string(command) + " takes an input and an output file (IN OUT or IN --out OUT)");
 }
 
 /// The path from `frame` up to the common ancestor and down to `base` holds a moving edge.
@@ -429,7 +430,7 @@ int main(int argc, char** argv) {
             if (std::string_view(argv[i]) == "--help" || std::string_view(argv[i]) == "-h") {
                 namespace cli = tframe::cli;
                 static const std::map<std::string, std::string> kCommandUsage = {
-                    {"info", "  tframe info IN.ply\n"},
+                    {"info", "  tframe info IN\n"},
                     {"transform", kTransformUsage + cli::options_help(kTransformOptions)},
                     {"fk", std::string(cli::kFkUsage) + cli::options_help(cli::kFkOptions)},
                     {"trajectory", std::string(cli::kTrajectoryUsage) + cli::options_help(cli::kTrajectoryOptions)},
@@ -447,7 +448,7 @@ int main(int argc, char** argv) {
         if (cmd == "deskew") return tframe::cli::deskew_command(argc, argv);
         if (cmd != "info" && cmd != "transform") throw UsageError("unknown command '" + cmd + "'");
         // A usage error of info or transform shows that command's usage.
-        static const std::string usage = cmd == "info" ? std::string("  tframe info IN.ply\n")
+        static const std::string usage = cmd == "info" ? std::string("  tframe info IN\n")
                                                        : kTransformUsage + kCommonNote;
         return tframe::cli::run_command(usage.c_str(), [&] {
             const ParsedArgs o = tframe::cli::parse_args(

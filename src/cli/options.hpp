@@ -43,7 +43,7 @@ struct Option {
 namespace opt {
 // output, and the frames looked up
 inline const Option out{"--out", "FILE", "the output (it appears complete or not at all); default: standard output"};
-inline const Option out_ply{"--out", "OUT.ply", "the output cloud (or as the second file: IN.ply OUT.ply)"};
+inline const Option out_ply{"--out", "OUT", "the output cloud (or as the second file: IN OUT)"};
 inline const Option frame{"--frame", "NAME", "the frame looked up (the points' frame); default: the file's \"from\""};
 inline const Option frames{"--frame", "F1,F2,...", "the frames looked up (--frames is the same option)"};
 inline const Option base{"--base", "NAME", "the frame it is relative to (the output's coordinates); default: the file's \"to\""};
