@@ -143,10 +143,10 @@ Scratch<T>& scratch() {
     return s;
 }
 
-/// A step's joint (src/robot/sweep.hpp, SweepStep or JacobianStep) from its edge: the
-/// constants of detail/joint_motion.hpp and the arrays of its state in s.
-template <class Step, class Edge, class T>
-void fill_step(Step& st, const Edge& e, const JointStates<T>& s) {
+/// A step's joint (src/robot/sweep.hpp, the StepJoint of a SweepStep or a JacobianStep)
+/// from its edge: the constants of detail/joint_motion.hpp and the arrays of its state in s.
+template <class Edge, class T>
+void fill_step(detail::StepJoint<T>& st, const Edge& e, const JointStates<T>& s) {
     for (int c = 0; c < 3; ++c) st.r[c] = e.origin.pos()[c];
     const Quat<T>& qo = e.origin.rot();
     st.qo[0] = qo.w(), st.qo[1] = qo.x(), st.qo[2] = qo.y(), st.qo[3] = qo.z();

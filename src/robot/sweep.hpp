@@ -27,16 +27,13 @@
 
 namespace tframe::detail {
 
+/// A step's joint, as the sweep and the Jacobian both read it (src/robot/robot.cpp's
+/// fill_step writes it from the robot's edge): its kind, its constants, the fixed frame
+/// after it and the arrays of its state. X = [tip >>] J >> B (J the fixed frame {r, qo}
+/// for a fixed step).
 template <class T>
-struct SweepStep {
-    /// Where B comes from: the previous step's X, the identity (the step is a link of
-    /// the top), or slot `base` (>= 0) saved by an earlier step.
-    /// Or kOutput: the parent's output arrays `in` (q̇, q̈ form), just written.
-    static constexpr int kPrevious = -1, kTop = -2, kOutput = -3;
-
+struct StepJoint {
     JointType kind = JointType::fixed;
-    int base = kTop;
-    int save = -1;        ///< the slot X is saved into for a later step, or -1
     bool has_tip = false;
     /// A floating joint whose origin is the identity: J = F.
     bool origin_identity = false;
@@ -58,6 +55,18 @@ struct SweepStep {
     /// or a floating joint's state F in the moving-frame layout (frame[k][i]).
     const T* c[9] = {};
     const T* frame[21] = {};
+};
+
+/// A link of the sweep: its joint (StepJoint) and where its B comes from and its X goes.
+template <class T>
+struct SweepStep : StepJoint<T> {
+    /// Where B comes from: the previous step's X, the identity (the step is a link of
+    /// the top), or slot `base` (>= 0) saved by an earlier step.
+    /// Or kOutput: the parent's output arrays `in` (q̇, q̈ form), just written.
+    static constexpr int kPrevious = -1, kTop = -2, kOutput = -3;
+
+    int base = kTop;
+    int save = -1;        ///< the slot X is saved into for a later step, or -1
     /// The 21 arrays X is written to in q̇, q̈ form (sample i at out[k][i]), or none.
     T* out[21] = {};
     /// The parent's output arrays, for base == kOutput.
@@ -95,29 +104,15 @@ SweepFn<T> sweep_kernel();
 /// per-register scratch, the point p_k and axis a_k of its joint in top coordinates:
 ///   p_k = r_B + R_B r_o (the joint frame's origin, on the axis), a_k = R_B R_o n.
 template <class T>
-struct JacobianStep {
+struct JacobianStep : StepJoint<T> {
     static constexpr int kPrevious = -1, kTop = -2;
     /// After this step X is the frame f (its origin p_f) or the base b (its rotation R_b).
     enum class Ends : unsigned char { none, frame, base };
-    JointType kind = JointType::fixed;
     int base = kTop;
     Ends ends = Ends::none;
-    bool has_tip = false;
-    bool origin_identity = false;
     int slot = -1;  ///< where p_k, R_B are kept (moving steps), or -1
-    /// As SweepStep's: the joint's constants, the coordinates' (position) arrays c[3k], or
-    /// a floating joint's state (frame[layout::pos …], frame[layout::rot …]).
-    T r[3] = {};
-    T qo[4] = {1, 0, 0, 0};
-    T qn[4] = {};
-    T n[3] = {0, 0, 1};
-    T u[3] = {1, 0, 0};
-    T v[3] = {0, 1, 0};
-    T mult = 1, off = 0;
-    T tip_r[3] = {};
-    T tip_q[4] = {1, 0, 0, 0};
-    const T* c[9] = {};
-    const T* frame[21] = {};
+    /// (The joint: StepJoint's; of the coordinates only the positions c[3k] are read, of
+    /// a floating joint's state frame[layout::pos …] and frame[layout::rot …].)
 };
 
 /// One contribution to a column of the Jacobian: the velocity coordinate moves the frame

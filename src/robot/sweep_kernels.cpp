@@ -66,16 +66,15 @@ struct Sweep {
     }
 
     /// The step's constants in lanes (detail/joint_motion.hpp).
-    template <class Step>
-    TFRAME_DETAIL_FORCE_INLINE static JointConstants<S> constants(const Step& st) {
+    TFRAME_DETAIL_FORCE_INLINE static JointConstants<S> constants(const StepJoint<T>& st) {
         return {vec(st.r), quat(st.qo), quat(st.qn), vec(st.n), vec(st.u), vec(st.v)};
     }
 
     /// The coordinates of a step at p + i (the positions only, without `rates`), θ's sine
     /// and cosine of half: what joint_motion takes.
-    template <class Step, class IO>
-    TFRAME_DETAIL_FORCE_INLINE static void coordinates(const Step& st, std::size_t i, const IO& io, bool rates,
-                                                       S* c, S& sh, S& ch) {
+    template <class IO>
+    TFRAME_DETAIL_FORCE_INLINE static void coordinates(const StepJoint<T>& st, std::size_t i, const IO& io,
+                                                       bool rates, S* c, S& sh, S& ch) {
         // Constant trip counts per kind, so that c stays in registers.
         const S mult(st.mult);
         const auto take = [&](std::size_t n) {
@@ -215,7 +214,7 @@ struct Sweep {
 
     /// The pose of a step's J (detail/joint_motion.hpp without the rates).
     template <class IO>
-    TFRAME_DETAIL_FORCE_INLINE static Pose<S> local_pose(const JacobianStep<T>& st, std::size_t i, const IO& io) {
+    TFRAME_DETAIL_FORCE_INLINE static Pose<S> local_pose(const StepJoint<T>& st, std::size_t i, const IO& io) {
         if (st.kind == JointType::fixed) return {vec(st.r), quat(st.qo)};
         if (st.kind == JointType::floating) {
             const auto g = [&](std::size_t k) { return io.load(st.frame[k] + i); };
