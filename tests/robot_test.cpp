@@ -51,10 +51,17 @@
 /// every form of the global operator new and delete (plain, array, nothrow, aligned) to
 /// count them, on malloc/aligned_alloc and free, so that no pair is ever mixed (also
 /// under AddressSanitizer). For ARepeatedCallIntoExistingStorageAllocatesNothing.
+/// t_on_allocation, when set, is called (once: cleared first) by the next allocation on
+/// this thread: a call made from inside a library call (AWorkspaceServesOneCallAtATime).
 namespace {
 thread_local std::size_t t_allocations = 0;
+thread_local const std::function<void()>* t_on_allocation = nullptr;
 void* counted(std::size_t n, std::size_t align) noexcept {
     ++t_allocations;
+    if (const std::function<void()>* f = t_on_allocation) {
+        t_on_allocation = nullptr;
+        (*f)();
+    }
     if (n == 0) n = 1;
     if (align <= alignof(std::max_align_t)) return std::malloc(n);
     return std::aligned_alloc(align, (n + align - 1) / align * align);
@@ -857,7 +864,7 @@ TYPED_TEST(RobotTyped, ARepeatedCallIntoExistingStorageAllocatesNothing) {
             JointStates<T> s(r, m);
             randomize(s, 4);
             MovingFrameBatch<T> out(m);
-            r.forward(s, "finger_r", base, out);  // plans, and sizes the thread's scratch
+            r.forward(s, "finger_r", base, out);  // plans, and sizes the default workspace
             const std::size_t before = t_allocations;
             for (int k = 0; k < 10; ++k) r.forward(s, "finger_r", base, out);
             EXPECT_EQ(t_allocations - before, 0u) << "M = " << m << ", base '" << base << "'";
@@ -1230,6 +1237,188 @@ TYPED_TEST(RobotTyped, ARepeatedJacobianIntoExistingStorageAllocatesNothing) {
     r.jacobian(s, "finger_r", {}, wrong);
     EXPECT_EQ(wrong.samples(), 10u);
     EXPECT_EQ(wrong.columns(), r.dof());
+}
+
+// ---------------------------------------------------------------------------------
+// Workspaces (Robot::Workspace: the per-call state, apart from the model)
+
+template <class T>
+bool same_bits(const MovingFrameBatch<T>& a, const MovingFrameBatch<T>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t k = 0; k < 21; ++k)
+        if (!std::equal(a.component(k), a.component(k) + a.size(), b.component(k))) return false;
+    return true;
+}
+template <class T>
+bool same_bits(const JacobianBatch<T>& a, const JacobianBatch<T>& b) {
+    if (a.samples() != b.samples() || a.columns() != b.columns()) return false;
+    for (std::size_t r = 0; r < 6; ++r)
+        for (std::size_t c = 0; c < a.columns(); ++c)
+            if (!std::equal(a.entry(r, c).begin(), a.entry(r, c).end(), b.entry(r, c).begin())) return false;
+    return true;
+}
+
+/// One robot's requests for the workspace tests: the frames relative to the root and to a
+/// link of another branch, several frames at once, every link, and the Jacobians; by
+/// default or with ws.
+template <class T>
+struct Requests {
+    const Robot<T>* r;
+    std::string frame, other;
+    struct Results {
+        MovingFrameBatch<T> root, relative;
+        std::vector<MovingFrameBatch<T>> many, all;
+        JacobianBatch<T> J, J_relative;
+    };
+    void run(const JointStates<T>& s, Results& x, typename Robot<T>::Workspace* ws) const {
+        const std::array<FrameId, 2> ids = {r->frame_id(frame), r->frame_id(other)};
+        x.many.resize(2);
+        std::array<MovingFrameBatch<T>*, 2> many = {&x.many[0], &x.many[1]};
+        if (ws) {
+            r->forward(s, frame, x.root, *ws);
+            r->forward(s, frame, other, x.relative, *ws);
+            r->forward(s, ids, r->root(), many, *ws);
+            r->forward_all(s, x.all, *ws);
+            r->jacobian(s, frame, {}, x.J, *ws);
+            r->jacobian(s, frame, other, x.J_relative, *ws);
+        } else {
+            r->forward(s, frame, x.root);
+            r->forward(s, frame, other, x.relative);
+            r->forward(s, ids, r->root(), many);
+            r->forward_all(s, x.all);
+            r->jacobian(s, frame, {}, x.J);
+            r->jacobian(s, frame, other, x.J_relative);
+        }
+    }
+    static bool same(const Results& a, const Results& b) {
+        bool ok = same_bits(a.root, b.root) && same_bits(a.relative, b.relative) && same_bits(a.J, b.J) &&
+                  same_bits(a.J_relative, b.J_relative) && a.many.size() == b.many.size() &&
+                  a.all.size() == b.all.size();
+        for (std::size_t k = 0; ok && k < a.many.size(); ++k) ok = same_bits(a.many[k], b.many[k]);
+        for (std::size_t k = 0; ok && k < a.all.size(); ++k) ok = same_bits(a.all[k], b.all[k]);
+        return ok;
+    }
+};
+
+/// An explicit workspace gives the bits of the per-thread default, for any robot (one
+/// workspace serves two robots in turn: a plan is reused only for its own model), for one
+/// sample, a partial register and several blocks; warm, its calls into existing storage
+/// allocate nothing (on one thread, so every block's scratch is this thread's).
+TYPED_TEST(RobotTyped, AnExplicitWorkspaceGivesTheDefaultsBitsAndWarmAllocatesNothing) {
+    using T = TypeParam;
+    const auto branched = load_urdf<T>(kData + "/branched.urdf");
+    const auto ur5 = load_urdf<T>(kData + "/ur5.urdf");
+    const std::vector<Requests<T>> requests = {{&branched, "finger_r", "camera"}, {&ur5, "tool0", "forearm_link"}};
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    for (const std::size_t m : {std::size_t(1), std::size_t(37), 3 * Robot<T>::kBlock + 5}) {
+        std::vector<JointStates<T>> states;
+        std::vector<typename Requests<T>::Results> want(2), got(2);
+        for (std::size_t k = 0; k < 2; ++k) {
+            states.emplace_back(*requests[k].r, m);
+            randomize(states[k], unsigned(m + k));
+            requests[k].run(states[k], want[k], nullptr);
+        }
+        typename Robot<T>::Workspace ws;
+        for (int round = 0; round < 3; ++round) {
+            const std::size_t before = t_allocations;
+            for (std::size_t k = 0; k < 2; ++k) {
+                requests[k].run(states[k], got[k], &ws);
+                EXPECT_TRUE(Requests<T>::same(got[k], want[k])) << requests[k].frame << ", M = " << m << ", round " << round;
+            }
+            if (round > 0) {
+                EXPECT_EQ(t_allocations - before, 0u) << "M = " << m << ", round " << round;
+            }
+        }
+        // Moved from, a workspace is empty and fills again.
+        typename Robot<T>::Workspace moved = std::move(ws);
+        requests[0].run(states[0], got[0], &ws);
+        requests[0].run(states[0], got[1], &moved);
+        EXPECT_TRUE(Requests<T>::same(got[0], want[0]));
+        EXPECT_TRUE(Requests<T>::same(got[1], want[0]));
+    }
+}
+
+/// Two threads, each with its own workspace, calling in turn on two robots (several blocks
+/// a call, on TBB's threads too), give the bits of the default on this thread.
+TYPED_TEST(RobotTyped, TwoWorkspacesOnTwoThreadsGiveTheDefaultsBits) {
+    using T = TypeParam;
+    const auto branched = load_urdf<T>(kData + "/branched.urdf");
+    const auto ur5 = load_urdf<T>(kData + "/ur5.urdf");
+    const std::vector<Requests<T>> requests = {{&branched, "finger_r", "camera"}, {&ur5, "tool0", "forearm_link"}};
+    const std::size_t m = 3 * Robot<T>::kBlock + 5;
+    std::vector<JointStates<T>> states;
+    std::vector<typename Requests<T>::Results> want(2);
+    for (std::size_t k = 0; k < 2; ++k) {
+        states.emplace_back(*requests[k].r, m);
+        randomize(states[k], unsigned(k + 9));
+        requests[k].run(states[k], want[k], nullptr);
+    }
+    std::array<int, 2> differ = {0, 0};
+    std::vector<std::thread> threads;
+    for (std::size_t t = 0; t < 2; ++t)
+        threads.emplace_back([&, t] {
+            typename Robot<T>::Workspace ws;
+            typename Requests<T>::Results got;
+            for (int round = 0; round < 4; ++round)
+                for (std::size_t k = 0; k < 2; ++k) {
+                    const std::size_t q = (k + t) % 2;  // the threads in opposite orders
+                    requests[q].run(states[q], got, &ws);
+                    differ[t] += !Requests<T>::same(got, want[q]);
+                }
+        });
+    for (std::thread& th : threads) th.join();
+    EXPECT_EQ(differ[0], 0);
+    EXPECT_EQ(differ[1], 0);
+}
+
+/// A workspace serves one call at a time: a call with a workspace that a call is using,
+/// made from inside it (the first allocation of the outer call runs it: nested on its
+/// thread, or on another thread while it waits), is refused with a RobotError saying so;
+/// the outer call is not disturbed and the workspace serves the next call.
+TYPED_TEST(RobotTyped, AWorkspaceServesOneCallAtATime) {
+    using T = TypeParam;
+    const auto r = load_urdf<T>(kData + "/branched.urdf");
+    JointStates<T> s(r, 40);
+    randomize(s, 6);
+    const MovingFrameBatch<T> want = r.forward(s, "finger_r", "camera");
+    const JacobianBatch<T> want_J = r.jacobian(s, "finger_r", "camera");
+    for (const bool jacobian : {false, true})
+        for (const bool other_thread : {false, true}) {
+            typename Robot<T>::Workspace ws;  // new: the outer call's plan or buffers allocate
+            std::string message;
+            int inner = 0;
+            const std::function<void()> nested = [&] {
+                const auto call = [&] {
+                    MovingFrameBatch<T> x(40);
+                    JacobianBatch<T> J;
+                    ++inner;
+                    message = error_of([&] {  // the other kind of call
+                        jacobian ? r.forward(s, "finger_l", x, ws) : r.jacobian(s, "finger_l", {}, J, ws);
+                    });
+                };
+                if (other_thread)
+                    std::thread(call).join();
+                else
+                    call();
+            };
+            MovingFrameBatch<T> out(40);
+            JacobianBatch<T> J(40, r.dof());
+            t_on_allocation = &nested;
+            if (jacobian)
+                r.jacobian(s, "finger_r", "camera", J, ws);
+            else
+                r.forward(s, "finger_r", "camera", out, ws);
+            t_on_allocation = nullptr;
+            const std::string what = std::string(jacobian ? "jacobian" : "forward") + (other_thread ? ", other thread" : "");
+            EXPECT_EQ(inner, 1) << what;
+            EXPECT_NE(message.find("the workspace is in use by another call"), std::string::npos) << what << ": " << message;
+            EXPECT_TRUE(jacobian ? same_bits(J, want_J) : same_bits(out, want)) << what;
+            // Free again.
+            r.forward(s, "finger_r", "camera", out, ws);
+            r.jacobian(s, "finger_r", "camera", J, ws);
+            EXPECT_TRUE(same_bits(out, want)) << what;
+            EXPECT_TRUE(same_bits(J, want_J)) << what;
+        }
 }
 
 // ---------------------------------------------------------------------------------

@@ -297,6 +297,26 @@ public:
     JacobianBatch<T> jacobian(const JointStates<T>& s, std::string_view frame, std::string_view base = {}) const;
     void jacobian(const JointStates<T>& s, std::string_view frame, std::string_view base, JacobianBatch<T>& out) const;
 
+    /// The per-call state of an evaluation, apart from the model (the robot, read-only
+    /// and shareable): the steps of the sweep and of the Jacobian, the plans of its last
+    /// few requests, and the scratch of each thread that runs a block of its calls. The
+    /// overloads below take one explicitly; every other call takes a per-thread default
+    /// (a call nested on a thread while TBB waits takes another). A workspace serves any
+    /// Robot<T> (a plan is reused only for the same request of the same model), one call
+    /// at a time: a call with a workspace already in use (nested, or on another thread)
+    /// throws RobotError and leaves it as it was. Warm (its requests seen once), a call
+    /// into existing storage allocates nothing. Movable, not copyable; moved from, it is
+    /// empty and fills again on its next call.
+    class Workspace;
+    void forward(const JointStates<T>& s, std::string_view frame, MovingFrameBatch<T>& out, Workspace& ws) const;
+    void forward(const JointStates<T>& s, std::string_view frame, std::string_view base, MovingFrameBatch<T>& out,
+                 Workspace& ws) const;
+    void forward(const JointStates<T>& s, std::span<const FrameId> frames, FrameId base,
+                 std::span<MovingFrameBatch<T>* const> out, Workspace& ws) const;
+    void forward_all(const JointStates<T>& s, std::vector<MovingFrameBatch<T>>& out, Workspace& ws) const;
+    void jacobian(const JointStates<T>& s, std::string_view frame, std::string_view base, JacobianBatch<T>& out,
+                  Workspace& ws) const;
+
     /// Samples per block of the evaluation (fixed, so results do not depend on threads).
     static constexpr std::size_t kBlock = 256;
 
@@ -322,9 +342,12 @@ private:
     friend class JointStates<T>;
     struct Plan;
     Plan plan(std::span<const FrameId> frames, FrameId base) const;
-    /// plan(frames, base), or the same request's plan this thread made last for this model.
-    std::shared_ptr<const Plan> last_plan(std::span<const FrameId> frames, FrameId base) const;
-    void run(const JointStates<T>& s, const Plan& p, std::span<MovingFrameBatch<T>* const> out) const;
+    /// plan(frames, base), or the same request's plan that ws made last for this model.
+    const Plan& last_plan(std::span<const FrameId> frames, FrameId base, Workspace& ws) const;
+    void run(const JointStates<T>& s, const Plan& p, std::span<MovingFrameBatch<T>* const> out, Workspace& ws) const;
+    /// forward(s, frames, base, out, ws) with ws already held by the call.
+    void evaluate(const JointStates<T>& s, std::span<const FrameId> frames, FrameId base,
+                  std::span<MovingFrameBatch<T>* const> out, Workspace& ws) const;
     void check_states(const JointStates<T>& s) const;
 
     RobotDescription description_;
@@ -333,6 +356,22 @@ private:
     std::vector<Edge> edges_;             // by FrameId (the root's is unused)
     std::vector<std::uint32_t> depth_;    // by FrameId
     std::shared_ptr<const detail::JointIndex> index_;
+};
+
+template <class T>
+class Robot<T>::Workspace {
+public:
+    Workspace();
+    Workspace(Workspace&&) noexcept;
+    Workspace& operator=(Workspace&&) noexcept;
+    Workspace(const Workspace&) = delete;
+    Workspace& operator=(const Workspace&) = delete;
+    ~Workspace();
+
+private:
+    friend class Robot<T>;
+    struct State;  // src/robot/robot.cpp
+    std::unique_ptr<State> state_;
 };
 
 /// Joint positions, velocities and accelerations of one robot for M samples: one array

@@ -14,14 +14,17 @@
 // back from p's output or kept in a slot, every >> the batch chains' composition in
 // rates form (compose() of
 // detail/kinematics.hpp). Frames relative to a base other than top are then the batch
-// engine's X_f << X_base on the pinned blocks. Blocks run on TBB's threads, each with
-// thread-local scratch.
+// engine's X_f << X_base on the pinned blocks. Blocks run on TBB's threads, each with its
+// scratch of the call's workspace (Robot::Workspace: the per-call state, apart from the
+// model; the calls without one take a per-thread default).
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -108,15 +111,20 @@ void fill_constant(SoaRef<T, 21>& out, const MovingFrame<T>& f) {
     for (std::size_t k = 0; k < 21; ++k) std::fill_n(out.component(k), out.size(), v[k]);
 }
 
-/// Per-thread scratch, kept between calls (so a call that writes into existing storage
-/// allocates nothing after the first): the sweep's slots (a chunk of frames in rates
-/// form each) and the pinned links of relative requests (a block's length each).
+}  // namespace
+
+namespace detail {
+/// A block's scratch, one per thread that runs blocks of a workspace's calls, kept between
+/// calls (so a call that writes into existing storage allocates nothing after the first):
+/// the sweep's slots (a chunk of frames in rates form each), the pinned links of relative
+/// requests (a block's length each) and the Jacobian kernel's registers.
 template <class T>
-struct Scratch {
+struct RobotScratch {
     std::vector<T> slot_values;
     T* slots = nullptr;  // slot_values, 64-byte aligned
     std::vector<MovingFrameBatch<T>> pins;
     std::vector<T*> pin_arrays;  // 21 per pin
+    std::vector<T> work_values;
     /// n_pins batches of at least `block` elements (the block's length, at most kBlock:
     /// a relative request over few samples keeps little).
     void ensure(std::size_t n_slots, std::size_t n_pins, std::size_t block) {
@@ -136,12 +144,73 @@ struct Scratch {
                 for (std::size_t c = 0; c < 21; ++c) pin_arrays.push_back(b.component(c));
         }
     }
+    /// The Jacobian kernel's scratch of n values (64-byte aligned).
+    T* work(std::size_t n) {
+        constexpr std::size_t align = 64 / sizeof(T);
+        if (work_values.size() < n + align) work_values.assign(n + align, T(0));
+        const auto at = reinterpret_cast<std::uintptr_t>(work_values.data());
+        return work_values.data() + (align - at / sizeof(T) % align) % align;
+    }
 };
-template <class T>
-Scratch<T>& scratch() {
-    thread_local Scratch<T> s;
-    return s;
-}
+}  // namespace detail
+
+namespace {
+
+/// The workspace of one call, taken for its length: a second call with it (nested, or on
+/// another thread) is refused with a RobotError, before it touches anything.
+template <class State>
+class Busy {
+public:
+    Busy(std::unique_ptr<State>& state, const char* what) {
+        if (!state) state = std::make_unique<State>();  // moved from: empty, fills again
+        if (state->busy.exchange(true, std::memory_order_acquire))
+            throw RobotError(std::string("tframe::Robot::") + what +
+                             ": the workspace is in use by another call (nested, or on another thread): a workspace "
+                             "serves one call at a time; give each concurrent call its own Robot<T>::Workspace");
+        state_ = state.get();
+    }
+    ~Busy() { state_->busy.store(false, std::memory_order_release); }
+    Busy(const Busy&) = delete;
+    Busy& operator=(const Busy&) = delete;
+    State& operator*() const { return *state_; }
+    State* operator->() const { return state_; }
+
+private:
+    State* state_;
+};
+
+/// The calling thread's default workspace, for the calls without one: the last of this
+/// thread's free ones, given back at the end, so that a call nested on the thread while
+/// TBB waits takes another and a repeated call takes the same (and allocates nothing).
+template <class W>
+class DefaultWorkspace {
+public:
+    DefaultWorkspace() {
+        std::vector<std::unique_ptr<W>>& p = pool();
+        if (p.empty()) {
+            ws_ = std::make_unique<W>();
+        } else {
+            ws_ = std::move(p.back());
+            p.pop_back();
+        }
+    }
+    ~DefaultWorkspace() {
+        try {
+            pool().push_back(std::move(ws_));
+        } catch (...) {  // out of memory: the workspace is freed instead
+        }
+    }
+    DefaultWorkspace(const DefaultWorkspace&) = delete;
+    DefaultWorkspace& operator=(const DefaultWorkspace&) = delete;
+    W& operator*() const { return *ws_; }
+
+private:
+    static std::vector<std::unique_ptr<W>>& pool() {
+        thread_local std::vector<std::unique_ptr<W>> free;
+        return free;
+    }
+    std::unique_ptr<W> ws_;
+};
 
 /// A step's joint (src/robot/sweep.hpp, the StepJoint of a SweepStep or a JacobianStep)
 /// from its edge: the constants of detail/joint_motion.hpp and the arrays of its state in s.
@@ -173,15 +242,31 @@ void fill_step(detail::StepJoint<T>& st, const Edge& e, const JointStates<T>& s)
     }
 }
 
-/// run_block(b) for b in [0, blocks): on the calling thread for one block, else over TBB's
-/// threads, one contiguous range of blocks each (the sweep and the Jacobian alike).
-template <class F>
-void for_each_block(std::size_t blocks, const F& run_block) {
-    if (blocks == 1) return run_block(0);
+/// run_block(b, scratch) for b in [0, blocks): on the calling thread for one block, else
+/// over TBB's threads, one contiguous range of blocks each (the sweep and the Jacobian
+/// alike), each thread with its scratch of the workspace (State::scratch).
+template <class T, class F>
+void for_each_block(std::size_t blocks, std::vector<std::unique_ptr<detail::RobotScratch<T>>>& scratch,
+                    const F& run_block) {
+    const auto mine = [&](std::size_t k) -> detail::RobotScratch<T>& {
+        if (k >= scratch.size()) throw std::logic_error("tframe::Robot: internal error: a thread index past the arena");
+        if (!scratch[k]) scratch[k] = std::make_unique<detail::RobotScratch<T>>();
+        return *scratch[k];
+    };
+    if (blocks == 1) {
+        if (scratch.empty()) scratch.resize(1);
+        return run_block(0, mine(0));
+    }
+    // Sized on the calling thread, in the arena the blocks run in; each thread then
+    // touches its own entry only.
+    const std::size_t threads = std::size_t(std::max(1, tbb::this_task_arena::max_concurrency()));
+    if (scratch.size() < 1 + threads) scratch.resize(1 + threads);
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, blocks, 1),
         [&](const tbb::blocked_range<std::size_t>& r) {
-            for (std::size_t b = r.begin(); b != r.end(); ++b) run_block(b);
+            const int k = tbb::this_task_arena::current_thread_index();  // (initialized inside a task)
+            detail::RobotScratch<T>& sc = mine(k < 0 ? scratch.size() : 1 + std::size_t(k));
+            for (std::size_t b = r.begin(); b != r.end(); ++b) run_block(b, sc);
         },
         tbb::static_partitioner());
 }
@@ -432,6 +517,43 @@ struct Robot<T>::Plan {
 };
 
 template <class T>
+struct Robot<T>::Workspace::State {
+    /// Taken by the call that uses the workspace (Busy).
+    std::atomic<bool> busy{false};
+    /// The plans of the last few requests (last_plan). The model is told by its joint
+    /// index's control block, which the weak_ptr keeps alive: a robot made later cannot
+    /// take its address (copies of a robot share it, and have the same links).
+    struct Last {
+        std::weak_ptr<const detail::JointIndex> model;
+        FrameId base = 0;
+        std::vector<FrameId> frames;
+        std::unique_ptr<const Plan> plan;
+    };
+    static constexpr std::size_t kKept = 8;
+    std::array<Last, kKept> kept;
+    std::size_t next = 0;  // the entry replaced next (the oldest)
+    /// A call's steps (src/robot/sweep.hpp): the sweep's, the Jacobian's and its columns.
+    std::vector<detail::SweepStep<T>> steps;
+    std::vector<detail::JacobianStep<T>> jacobian_steps;
+    std::vector<detail::JacobianColumn<T>> columns;
+    std::vector<FrameId> ids;
+    std::vector<char> touched;
+    std::vector<MovingFrameBatch<T>*> outputs;  // forward_all's
+    /// Block scratch: [0] for a call of one block (on the calling thread), [1 + k] for
+    /// TBB's thread k of the arena a call's blocks run in (each runs one block at a time).
+    std::vector<std::unique_ptr<detail::RobotScratch<T>>> scratch;
+};
+
+template <class T>
+Robot<T>::Workspace::Workspace() : state_(std::make_unique<State>()) {}
+template <class T>
+Robot<T>::Workspace::Workspace(Workspace&&) noexcept = default;
+template <class T>
+typename Robot<T>::Workspace& Robot<T>::Workspace::operator=(Workspace&&) noexcept = default;
+template <class T>
+Robot<T>::Workspace::~Workspace() = default;
+
+template <class T>
 typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId base) const {
     Plan p;
     // The lowest common ancestor of the base and every frame.
@@ -580,28 +702,18 @@ typename Robot<T>::Plan Robot<T>::plan(std::span<const FrameId> frames, FrameId 
 }
 
 template <class T>
-void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrameBatch<T>* const> out) const {
+void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrameBatch<T>* const> out,
+                   Workspace& ws) const {
     check_states(s);
     const std::size_t m = s.samples();
     for (MovingFrameBatch<T>* o : out)
         if (o->size() != m) *o = MovingFrameBatch<T>(m);
     if (m == 0) return;
-    // The sweep's steps (src/robot/sweep.hpp), once per call, in a buffer this thread keeps
-    // for its calls: each call takes one and gives it back, so a call nested on this
-    // thread while TBB waits takes another, and a repeated call allocates nothing.
+    // The sweep's steps (src/robot/sweep.hpp), once per call, in the workspace's buffer (a
+    // repeated call allocates nothing).
     using Step = detail::SweepStep<T>;
-    thread_local std::vector<std::vector<Step>> free_buffers;
-    std::vector<Step> steps;
-    if (!free_buffers.empty()) steps.swap(free_buffers.back()), free_buffers.pop_back();
-    struct GiveBack {
-        std::vector<Step>& steps;
-        ~GiveBack() {
-            try {
-                free_buffers.push_back(std::move(steps));
-            } catch (...) {  // out of memory: the buffer is freed instead
-            }
-        }
-    } give_back{steps};
+    typename Workspace::State& w = *ws.state_;
+    std::vector<Step>& steps = w.steps;
     steps.assign(p.nodes.size(), Step{});
     for (std::size_t k = 0; k < p.nodes.size(); ++k) {
         const auto& node = p.nodes[k];
@@ -617,8 +729,7 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
             for (std::size_t c = 0; c < 21; ++c) steps[k].in[c] = steps[p.nodes[k].from].out[c];
     const detail::SweepFn<T> sweep = detail::active_backend<T>().sweep;
     const std::size_t blocks = std::max<std::size_t>(1, m / kBlock);
-    const auto run_block = [&](std::size_t b) {
-        Scratch<T>& sc = scratch<T>();
+    const auto run_block = [&](std::size_t b, detail::RobotScratch<T>& sc) {
         sc.ensure(p.slots, p.pins, std::min(m, kBlock));
         const std::size_t i0 = b * kBlock;
         const std::size_t n = b + 1 == blocks ? m - i0 : kBlock;
@@ -642,7 +753,7 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
             }
         }
     };
-    for_each_block(blocks, run_block);
+    for_each_block<T>(blocks, w.scratch, run_block);
 }
 
 // ---------------------------------------------------------------------------------
@@ -650,58 +761,69 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<MovingFrame
 
 template <class T>
 void Robot<T>::forward(const JointStates<T>& s, std::span<const FrameId> frames, FrameId base,
-                       std::span<MovingFrameBatch<T>* const> out) const {
+                       std::span<MovingFrameBatch<T>* const> out, Workspace& ws) const {
     if (out.size() != frames.size())
         throw std::invalid_argument("tframe::Robot::forward: " + std::to_string(frames.size()) + " frames and " +
                                     std::to_string(out.size()) + " outputs");
     for (const FrameId f : frames)
         if (f >= tree_.size()) throw RobotError("tframe::Robot::forward: no frame with id " + std::to_string(f));
     if (base >= tree_.size()) throw RobotError("tframe::Robot::forward: no frame with id " + std::to_string(base));
-    run(s, *last_plan(frames, base), out);
+    const Busy<typename Workspace::State> busy(ws.state_, "forward");
+    evaluate(s, frames, base, out, ws);
 }
 
 template <class T>
-std::shared_ptr<const typename Robot<T>::Plan> Robot<T>::last_plan(std::span<const FrameId> frames,
-                                                                  FrameId base) const {
+void Robot<T>::evaluate(const JointStates<T>& s, std::span<const FrameId> frames, FrameId base,
+                        std::span<MovingFrameBatch<T>* const> out, Workspace& ws) const {
+    run(s, last_plan(frames, base, ws), out, ws);
+}
+
+template <class T>
+void Robot<T>::forward(const JointStates<T>& s, std::span<const FrameId> frames, FrameId base,
+                       std::span<MovingFrameBatch<T>* const> out) const {
+    const DefaultWorkspace<Workspace> ws;
+    forward(s, frames, base, out, *ws);
+}
+
+template <class T>
+const typename Robot<T>::Plan& Robot<T>::last_plan(std::span<const FrameId> frames, FrameId base,
+                                                   Workspace& ws) const {
     // A control loop asks for the same frames every tick: the plan costs about as much as
-    // a call for one sample, so each thread keeps its last few (a frame graph's lookup
-    // through two robots asks each in turn for every chunk of times). The model is told
-    // by its joint index's control block, which the weak_ptr keeps alive: a robot made
-    // later cannot take its address (copies of a robot share it, and have the same
-    // links). Held by shared_ptr: a call nested on this thread while run() waits for TBB
-    // may replace one.
-    struct Last {
-        std::weak_ptr<const detail::JointIndex> model;
-        FrameId base = 0;
-        std::vector<FrameId> frames;
-        std::shared_ptr<const Plan> plan;
-    };
-    constexpr std::size_t kKept = 8;
-    thread_local std::array<Last, kKept> kept;
-    thread_local std::size_t next = 0;  // the entry replaced next (the oldest)
-    for (Last& last : kept) {
+    // a call for one sample, so each workspace keeps its last few (a frame graph's lookup
+    // through two robots asks each in turn for every chunk of times). The call holds the
+    // workspace: no other call replaces the plan while it runs.
+    using Last = typename Workspace::State::Last;
+    typename Workspace::State& w = *ws.state_;
+    for (Last& last : w.kept) {
         if (last.model.expired()) {  // its robot is gone: so is its plan
             if (last.plan) last = Last{};
             continue;
         }
         const bool same_model = !last.model.owner_before(index_) && !index_.owner_before(last.model);
         if (same_model && last.base == base && std::equal(frames.begin(), frames.end(), last.frames.begin(), last.frames.end()))
-            return last.plan;
+            return *last.plan;
     }
-    auto p = std::make_shared<const Plan>(plan(frames, base));
+    auto p = std::make_unique<const Plan>(plan(frames, base));
     std::vector<FrameId> f(frames.begin(), frames.end());
     // Nothing below throws: an entry never pairs one request with another's plan.
-    Last& last = kept[next];
-    next = (next + 1) % kKept;
+    Last& last = w.kept[w.next];
+    w.next = (w.next + 1) % w.kept.size();
     last.model = index_, last.base = base, last.frames.swap(f), last.plan = std::move(p);
-    return last.plan;
+    return *last.plan;
+}
+
+template <class T>
+void Robot<T>::forward(const JointStates<T>& s, std::string_view frame, MovingFrameBatch<T>& out,
+                       Workspace& ws) const {
+    const FrameId f = frame_id(frame);
+    MovingFrameBatch<T>* o = &out;
+    forward(s, std::span<const FrameId>(&f, 1), root_, std::span<MovingFrameBatch<T>* const>(&o, 1), ws);
 }
 
 template <class T>
 void Robot<T>::forward(const JointStates<T>& s, std::string_view frame, MovingFrameBatch<T>& out) const {
-    const FrameId f = frame_id(frame);
-    MovingFrameBatch<T>* o = &out;
-    forward(s, std::span<const FrameId>(&f, 1), root_, std::span<MovingFrameBatch<T>* const>(&o, 1));
+    const DefaultWorkspace<Workspace> ws;
+    forward(s, frame, out, *ws);
 }
 
 template <class T>
@@ -713,10 +835,17 @@ MovingFrameBatch<T> Robot<T>::forward(const JointStates<T>& s, std::string_view 
 
 template <class T>
 void Robot<T>::forward(const JointStates<T>& s, std::string_view frame, std::string_view base,
-                       MovingFrameBatch<T>& out) const {
+                       MovingFrameBatch<T>& out, Workspace& ws) const {
     const FrameId f = frame_id(frame);
     MovingFrameBatch<T>* o = &out;
-    forward(s, std::span<const FrameId>(&f, 1), frame_id(base), std::span<MovingFrameBatch<T>* const>(&o, 1));
+    forward(s, std::span<const FrameId>(&f, 1), frame_id(base), std::span<MovingFrameBatch<T>* const>(&o, 1), ws);
+}
+
+template <class T>
+void Robot<T>::forward(const JointStates<T>& s, std::string_view frame, std::string_view base,
+                       MovingFrameBatch<T>& out) const {
+    const DefaultWorkspace<Workspace> ws;
+    forward(s, frame, base, out, *ws);
 }
 
 template <class T>
@@ -748,12 +877,20 @@ std::vector<MovingFrameBatch<T>> Robot<T>::forward(const JointStates<T>& s,
 }
 
 template <class T>
-void Robot<T>::forward_all(const JointStates<T>& s, std::vector<MovingFrameBatch<T>>& out) const {
+void Robot<T>::forward_all(const JointStates<T>& s, std::vector<MovingFrameBatch<T>>& out, Workspace& ws) const {
+    const Busy<typename Workspace::State> busy(ws.state_, "forward_all");
     out.resize(tree_.size());
-    std::vector<FrameId> ids(tree_.size());
-    std::vector<MovingFrameBatch<T>*> ptr(tree_.size());
+    std::vector<FrameId>& ids = busy->ids;
+    std::vector<MovingFrameBatch<T>*>& ptr = busy->outputs;
+    ids.resize(tree_.size()), ptr.resize(tree_.size());
     for (FrameId n = 0; n < tree_.size(); ++n) ids[n] = n, ptr[n] = &out[n];
-    forward(s, ids, root_, ptr);
+    evaluate(s, ids, root_, ptr, ws);
+}
+
+template <class T>
+void Robot<T>::forward_all(const JointStates<T>& s, std::vector<MovingFrameBatch<T>>& out) const {
+    const DefaultWorkspace<Workspace> ws;
+    forward_all(s, out, *ws);
 }
 
 template <class T>
@@ -773,23 +910,20 @@ Named<MovingFrameBatch<T>> Robot<T>::forward_named(const JointStates<T>& s, std:
 // ---------------------------------------------------------------------------------
 // Jacobians
 
-/// A Jacobian call's steps and columns (src/robot/sweep.hpp), in buffers a thread keeps
-/// for its calls, as run()'s steps: a repeated call allocates nothing, a call nested on
-/// the thread while TBB waits takes another set.
-template <class T>
-struct JacobianBuffers {
-    std::vector<detail::JacobianStep<T>> steps;
-    std::vector<detail::JacobianColumn<T>> columns;
-    std::vector<FrameId> ids;
-    std::vector<char> touched;
-};
-
 template <class T>
 void Robot<T>::jacobian(const JointStates<T>& s, std::string_view frame, std::string_view base,
                         JacobianBatch<T>& out) const {
+    const DefaultWorkspace<Workspace> ws;
+    jacobian(s, frame, base, out, *ws);
+}
+
+template <class T>
+void Robot<T>::jacobian(const JointStates<T>& s, std::string_view frame, std::string_view base,
+                        JacobianBatch<T>& out, Workspace& ws) const {
     check_states(s);
     const FrameId f = frame_id(frame);
     const FrameId b = base.empty() ? root_ : frame_id(base);
+    const Busy<typename Workspace::State> busy(ws.state_, "jacobian");
     const std::size_t m = s.samples(), nj = dof();
     if (out.samples() != m || out.columns() != nj) out.resize(m, nj);
     // The lowest common ancestor: the joints above it move f and b alike (no column).
@@ -802,18 +936,14 @@ void Robot<T>::jacobian(const JointStates<T>& s, std::string_view frame, std::st
     }
     using Step = detail::JacobianStep<T>;
     using Column = detail::JacobianColumn<T>;
-    thread_local std::vector<JacobianBuffers<T>> free_buffers;
-    JacobianBuffers<T> buf;
-    if (!free_buffers.empty()) std::swap(buf, free_buffers.back()), free_buffers.pop_back();
-    struct GiveBack {
-        JacobianBuffers<T>& buf;
-        ~GiveBack() {
-            try {
-                free_buffers.push_back(std::move(buf));
-            } catch (...) {  // out of memory: the buffers are freed instead
-            }
-        }
-    } give_back{buf};
+    // The steps and columns (src/robot/sweep.hpp) in the workspace's buffers (a repeated
+    // call allocates nothing).
+    struct {
+        std::vector<Step>& steps;
+        std::vector<Column>& columns;
+        std::vector<FrameId>& ids;
+        std::vector<char>& touched;
+    } buf{busy->jacobian_steps, busy->columns, busy->ids, busy->touched};
     buf.steps.clear(), buf.columns.clear();
     buf.touched.assign(nj, 0);
     int slots = 0;
@@ -870,18 +1000,14 @@ void Robot<T>::jacobian(const JointStates<T>& s, std::string_view frame, std::st
     const detail::JacobianFn<T> kernel = detail::active_backend<T>().jacobian;
     const std::size_t blocks = std::max<std::size_t>(1, m / kBlock);
     const std::size_t work_size = 12 * std::size_t(slots) * (64 / sizeof(T));
-    const auto run_block = [&](std::size_t k) {
-        // The kernel's scratch: 6 registers per joint, this thread's (64-byte aligned).
-        thread_local std::vector<T> work;
-        constexpr std::size_t align = 64 / sizeof(T);
-        if (work.size() < work_size + align) work.assign(work_size + align, T(0));
-        const auto at = reinterpret_cast<std::uintptr_t>(work.data());
+    const auto run_block = [&](std::size_t k, detail::RobotScratch<T>& sc) {
+        // The kernel's scratch: 12 registers per joint, this thread's (64-byte aligned).
         detail::JacobianRequest<T> r = rq;
-        r.work = work.data() + (align - at / sizeof(T) % align) % align;
+        r.work = sc.work(work_size);
         const std::size_t i0 = k * kBlock;
         kernel(r, i0, k + 1 == blocks ? m - i0 : kBlock);
     };
-    for_each_block(blocks, run_block);
+    for_each_block<T>(blocks, busy->scratch, run_block);
 }
 
 template <class T>
