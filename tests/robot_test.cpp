@@ -1374,7 +1374,8 @@ TYPED_TEST(RobotTyped, TwoWorkspacesOnTwoThreadsGiveTheDefaultsBits) {
 /// A workspace serves one call at a time: a call with a workspace that a call is using,
 /// made from inside it (the first allocation of the outer call runs it: nested on its
 /// thread, or on another thread while it waits), is refused with a RobotError saying so;
-/// the outer call is not disturbed and the workspace serves the next call.
+/// the outer call is not disturbed and the workspace serves the next call (also after a
+/// call that threw).
 TYPED_TEST(RobotTyped, AWorkspaceServesOneCallAtATime) {
     using T = TypeParam;
     const auto r = load_urdf<T>(kData + "/branched.urdf");
@@ -1413,7 +1414,13 @@ TYPED_TEST(RobotTyped, AWorkspaceServesOneCallAtATime) {
             EXPECT_EQ(inner, 1) << what;
             EXPECT_NE(message.find("the workspace is in use by another call"), std::string::npos) << what << ": " << message;
             EXPECT_TRUE(jacobian ? same_bits(J, want_J) : same_bits(out, want)) << what;
-            // Free again.
+            // Free again, also after a call that threw (states of another robot).
+            const auto ur5 = load_urdf<T>(kData + "/ur5.urdf");
+            const JointStates<T> foreign(ur5, 40);
+            EXPECT_NE(error_of([&] { r.forward(foreign, "finger_r", "camera", out, ws); }).find("another robot"),
+                      std::string::npos);
+            EXPECT_NE(error_of([&] { r.jacobian(foreign, "finger_r", "camera", J, ws); }).find("another robot"),
+                      std::string::npos);
             r.forward(s, "finger_r", "camera", out, ws);
             r.jacobian(s, "finger_r", "camera", J, ws);
             EXPECT_TRUE(same_bits(out, want)) << what;
