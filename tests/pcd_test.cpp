@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "support/cli.hpp"
+#include "support/cloud.hpp"
 #include "support/errors.hpp"
 #include "tframe/cloud.hpp"
 #include "tframe/pcd.hpp"
@@ -34,6 +35,7 @@ using cloud::Type;
 
 constexpr Type kTypes[] = {Type::int8,   Type::uint8,  Type::int16,   Type::uint16,
                            Type::int32,  Type::uint32, Type::float32, Type::float64};
+constexpr Type k64BitTypes[] = {Type::int64, Type::uint64};  // (PCD's I8 and U8; PLY has none)
 const char* const kData[] = {"ascii", "binary", "binary_compressed"};
 
 std::string data_file(const std::string& name) { return std::string(TFRAME_PCD_DATA_DIR) + "/" + name; }
@@ -45,26 +47,17 @@ std::string slurp(const std::string& path) {
     return s.str();
 }
 
-bool same_bits(const Column& a, const Column& b) {
-    if (a.type() != b.type() || a.value_count() != b.value_count()) return false;
-    return std::visit(
-        [&](const auto& va) {
-            using V = typename std::decay_t<decltype(va)>::value_type;
-            const auto& vb = std::get<std::vector<V>>(b.values);
-            return va.empty() || std::memcmp(va.data(), vb.data(), va.size() * sizeof(V)) == 0;
-        },
-        a.values);
-}
-
-/// A PCD header of one field per type (the float ones twice: COUNT 1 and COUNT 3), a
-/// padding field, organized width x height.
-Header every_type_header(const std::string& data, std::uint64_t width, std::uint64_t height) {
+/// A PCD header of one field per type (with_64_bit: int64 and uint64 too, which PLY
+/// cannot hold), a float array (COUNT 3), padding fields, organized width x height.
+Header every_type_header(const std::string& data, std::uint64_t width, std::uint64_t height, bool with_64_bit = false) {
     Header h;
     h.format = cloud::Format::pcd;
     h.encoding = data;
     h.comments = {"# .PCD v0.7 - Point Cloud Data file format", "# written by pcd_test"};
     cloud::Element e{"vertex", width * height, {}};
     for (Type t : kTypes) e.properties.push_back({std::string("p_") + cloud::type_alias(t), t, false, Type::uint8, 1});
+    if (with_64_bit)
+        for (Type t : k64BitTypes) e.properties.push_back({std::string("p_") + cloud::type_alias(t), t, false, Type::uint8, 2});
     e.properties.push_back({"_", Type::uint8, false, Type::uint8, 3});
     e.properties.push_back({"triple", Type::float32, false, Type::uint8, 3});
     e.properties.push_back({"_", Type::uint8, false, Type::uint8, 1});
@@ -103,19 +96,9 @@ Chunk every_type_points(const Header& h, bool finite_only) {
     return c;
 }
 
-class Pcd : public ::testing::Test {
+class Pcd : public ScratchDirTest {
 protected:
-    void SetUp() override {
-        dir = fs::temp_directory_path() / ("tframe_pcd_" + std::to_string(::getpid()) + "_" +
-                                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-    }
-    void TearDown() override { fs::remove_all(dir); }
-    std::string path(const std::string& name) const { return (dir / name).string(); }
-    void write(const std::string& name, const std::string& bytes) const {
-        std::ofstream(path(name), std::ios::binary) << bytes;
-    }
+    Pcd() : ScratchDirTest("tframe_pcd_") {}
     /// The error reading `bytes` as a whole PCD file gives, or "" if it reads.
     std::string read_error(const std::string& bytes) const {
         write("in.pcd", bytes);
@@ -129,7 +112,6 @@ protected:
         }
         return "";
     }
-    fs::path dir;
 };
 
 const std::string kXyzHeader =
@@ -165,8 +147,8 @@ TEST(PcdPcl, OrganizedCloudsReadTheSameInEveryDataPclWrites) {
     EXPECT_EQ(e.properties[desc].count, 3u);
     for (std::size_t p = 0, q = 0; p < e.properties.size(); ++p) {
         if (e.properties[p].name == "_") continue;
-        EXPECT_TRUE(same_bits(bin.elements[0].columns[p], zip.elements[0].columns[q])) << e.properties[p].name;
-        EXPECT_TRUE(same_bits(bin.elements[0].columns[p], txt.elements[0].columns[q])) << e.properties[p].name;
+        EXPECT_TRUE(same_value_bits(bin.elements[0].columns[p], zip.elements[0].columns[q])) << e.properties[p].name;
+        EXPECT_TRUE(same_value_bits(bin.elements[0].columns[p], txt.elements[0].columns[q])) << e.properties[p].name;
         ++q;
     }
     // Every third point is "no return": NaN in every float field.
@@ -189,7 +171,27 @@ TEST(PcdPcl, PackedColoursAreTheirBits) {
     EXPECT_EQ(txt.header.elements[0].properties[3].type, Type::uint32);
     EXPECT_EQ(bin.elements[0].columns[3].as<float>()[0], 4278190335.0f);
     EXPECT_EQ(txt.elements[0].columns[3].as<std::uint32_t>()[0], std::bit_cast<std::uint32_t>(4278190335.0f));
-    EXPECT_TRUE(same_bits(bin.elements[0].columns[3], zip.elements[0].columns[3]));
+    EXPECT_TRUE(same_value_bits(bin.elements[0].columns[3], zip.elements[0].columns[3]));
+}
+
+TEST(PcdPcl, SixtyFourBitFieldsReadTheSameInEveryDataPclWrites) {
+    // int64_source.pcd's values, which PCL read (through a double: each one a double holds)
+    const std::vector<std::uint64_t> stamps{1700000000123456768u, 0u, 9223372036854775808u};
+    const std::vector<std::int64_t> ids{std::numeric_limits<std::int64_t>::min(), std::int64_t(1) << 62, -1,
+                                        std::int64_t(1) << 53, 0, -(std::int64_t(1) << 52)};
+    for (const char* name : {"int64_binary.pcd", "int64_compressed.pcd", "int64_ascii.pcd", "int64_source.pcd"}) {
+        SCOPED_TRACE(name);
+        const Cloud c = cloud::read_cloud(data_file(name));
+        const auto& e = c.header.elements[0];
+        ASSERT_EQ(e.properties.size(), 5u);
+        EXPECT_EQ(e.properties[3].type, Type::uint64);
+        EXPECT_EQ(e.properties[4].type, Type::int64);
+        EXPECT_EQ(e.properties[4].count, 2u);
+        const auto s = c.elements[0].columns[3].as<std::uint64_t>();
+        const auto i = c.elements[0].columns[4].as<std::int64_t>();
+        EXPECT_EQ(std::vector<std::uint64_t>(s.begin(), s.end()), stamps);
+        EXPECT_EQ(std::vector<std::int64_t>(i.begin(), i.end()), ids);
+    }
 }
 
 // ---- the model, bit for bit ----
@@ -198,7 +200,7 @@ TEST_F(Pcd, EveryTypeRoundTripsBitForBitInEveryData) {
     for (const char* data : kData) {
         SCOPED_TRACE(data);
         const bool ascii = std::string(data) == "ascii";
-        const Header h = every_type_header(data, 7, 3);
+        const Header h = every_type_header(data, 7, 3, true);
         const Chunk c = every_type_points(h, ascii);
         cloud::write_cloud(path("out.pcd"), {h, {c}});
         const Cloud back = cloud::read_cloud(path("out.pcd"));
@@ -220,7 +222,7 @@ TEST_F(Pcd, EveryTypeRoundTripsBitForBitInEveryData) {
                     EXPECT_TRUE(a == b ? std::signbit(a) == std::signbit(b) : std::isnan(a) && std::isnan(b)) << p << " " << i;
                 }
             } else {
-                EXPECT_TRUE(same_bits(c.columns[p], back.elements[0].columns[p])) << want.name;
+                EXPECT_TRUE(same_value_bits(c.columns[p], back.elements[0].columns[p])) << want.name;
             }
         }
     }
@@ -304,7 +306,7 @@ TEST_F(Pcd, PlyAndPcdConvertBothWaysKeepingTheOrganizedLayoutAndEveryValue) {
         const auto& got = pcd_back.header.elements[0].properties[p];
         EXPECT_EQ(got.name, want.name);
         EXPECT_EQ(got.count, want.count);
-        EXPECT_TRUE(same_bits(pcl.elements[0].columns[p], pcd_back.elements[0].columns[p])) << want.name;
+        EXPECT_TRUE(same_value_bits(pcl.elements[0].columns[p], pcd_back.elements[0].columns[p])) << want.name;
     }
     EXPECT_EQ(pcd_back.header.width, 4u);
     EXPECT_EQ(pcd_back.header.height, 3u);
@@ -321,7 +323,7 @@ TEST_F(Pcd, PlyAndPcdConvertBothWaysKeepingTheOrganizedLayoutAndEveryValue) {
         EXPECT_EQ(back.header.height, 2u);
         EXPECT_EQ(back.header.viewpoint, h.viewpoint);
         for (std::size_t p = 0; p < c.columns.size(); ++p)
-            EXPECT_TRUE(same_bits(c.columns[p], back.elements[0].columns[p])) << p;
+            EXPECT_TRUE(same_value_bits(c.columns[p], back.elements[0].columns[p])) << p;
     }
 }
 
@@ -347,7 +349,7 @@ TEST_F(Pcd, PlyBecomesPcdWithItsVerticesAlone) {
     EXPECT_EQ(out.height, 1u);
     cloud::write_cloud(path("m.pcd"), {out, {in.elements[0]}});
     const Cloud back = cloud::read_cloud(path("m.pcd"));
-    EXPECT_TRUE(same_bits(back.elements[0].columns[2], v.columns[2]));
+    EXPECT_TRUE(same_value_bits(back.elements[0].columns[2], v.columns[2]));
     h.elements[1].count = 1;
     Chunk face{1, {Column::of(Type::int32, true)}};
     face.columns[0].offsets = {0, 0};
@@ -367,8 +369,14 @@ TEST_F(Pcd, HeaderRules) {
     EXPECT_CONTAINS(read_error("FIELDS x x\n"), "line 1: the field 'x' appears twice");
     EXPECT_CONTAINS(read_error("FIELDS x\nSIZE 4 4\n"), "line 2: 'SIZE' gives 2 values for the 1 fields");
     EXPECT_CONTAINS(read_error("SIZE 4\n"), "'SIZE' before 'FIELDS'");
-    EXPECT_CONTAINS(read_error("FIELDS x\nSIZE 8\nTYPE I\nCOUNT 1\nWIDTH 1\nDATA ascii\n1\n"),
-                    "field 'x': 64-bit integers (I8) are not supported");
+    EXPECT_EQ(read_error("FIELDS s\nSIZE 8\nTYPE U\nCOUNT 1\nWIDTH 2\nDATA ascii\n18446744073709551615\n0\n"), "");
+    EXPECT_CONTAINS(read_error("FIELDS s\nSIZE 8\nTYPE U\nWIDTH 1\nDATA ascii\n18446744073709551616\n"),
+                    "expected an integer in the range of U8, found '18446744073709551616' (point 0, field 's')");
+    EXPECT_CONTAINS(read_error("FIELDS s\nSIZE 8\nTYPE U\nWIDTH 1\nDATA ascii\n-1\n"), "in the range of U8, found '-1'");
+    EXPECT_CONTAINS(read_error("FIELDS s\nSIZE 8\nTYPE I\nWIDTH 1\nDATA ascii\n9223372036854775808\n"),
+                    "in the range of I8, found '9223372036854775808'");
+    EXPECT_CONTAINS(read_error("FIELDS x\nSIZE 16\nTYPE I\nWIDTH 1\nDATA ascii\n1\n"),
+                    "field 'x': TYPE 'I' with SIZE 16 is not a type (I1 I2 I4 I8 U1 U2 U4 U8 F4 F8)");
     EXPECT_CONTAINS(read_error("FIELDS x\nSIZE 3\nTYPE F\nWIDTH 1\nDATA ascii\n1\n"), "field 'x': TYPE 'F' with SIZE 3 is not a type");
     EXPECT_CONTAINS(read_error("FIELDS x\nSIZE 4\nTYPE F\nCOUNT 0\nWIDTH 1\nDATA ascii\n1\n"), "field 'x': COUNT '0'");
     EXPECT_CONTAINS(read_error("FIELDS x\nSIZE 4\nTYPE F\nWIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n"),
@@ -522,7 +530,7 @@ TEST_F(Pcd, TransformKeepsAnOrganizedCloudOrganizedItsNanPointsInPlaceAndMovesTh
             EXPECT_FLOAT_EQ(col(b, "normal_z")[i], col(a, "normal_z")[i]);
         }
         for (const char* untouched : {"curvature", "desc", "label"})
-            EXPECT_TRUE(same_bits(a.elements[0].columns[*e.find(untouched)], b.elements[0].columns[*e.find(untouched)]))
+            EXPECT_TRUE(same_value_bits(a.elements[0].columns[*e.find(untouched)], b.elements[0].columns[*e.find(untouched)]))
                 << untouched;
         // VIEWPOINT 0.5 -1 2, q = (0.707107, 0, 0, 0.707107): through the half turn and the shift.
         const auto& v = b.header.viewpoint;
@@ -556,13 +564,58 @@ TEST_F(Pcd, TransformConvertsPlyToPcdAndBackByExtension) {
     ASSERT_EQ(r.code, 0) << r.output;
     const Cloud back = cloud::read_cloud(path("back.ply"));
     EXPECT_EQ(back.header.format, cloud::Format::ply);
-    for (std::size_t p = 0; p < 3; ++p) EXPECT_TRUE(same_bits(back.elements[0].columns[p], vertices.elements[0].columns[p]));
+    for (std::size_t p = 0; p < 3; ++p) EXPECT_TRUE(same_value_bits(back.elements[0].columns[p], vertices.elements[0].columns[p]));
     r = run_command_line(tool("info " + path("v.PCD")));
     EXPECT_CONTAINS(r.output, "v.PCD: PCD ascii, 1839 point(s), unorganized");
     r = run_command_line(tool("info " + data_file("organized_compressed.pcd")));
     EXPECT_CONTAINS(r.output, "PCD binary_compressed, 12 point(s), organized: 4 x 3");
     EXPECT_CONTAINS(r.output, "    short desc[3]");
     EXPECT_CONTAINS(r.output, "4 vertices with NaN coordinates (missing points)");
+}
+
+TEST_F(Pcd, SixtyFourBitFieldsPassThroughAreRefusedByPlyAndAreNoCoordinates) {
+    // PCD to PCD: the 64-bit columns byte for byte, every value (also beyond 2^53)
+    auto r = run_command_line(tool("transform " + data_file("int64_binary.pcd") + " " + path("o.pcd") +
+                                   " --pos 1,2,3 --quiet"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const Cloud in = cloud::read_cloud(data_file("int64_binary.pcd")), out = cloud::read_cloud(path("o.pcd"));
+    EXPECT_TRUE(same_value_bits(in.elements[0].columns[3], out.elements[0].columns[3]));
+    EXPECT_TRUE(same_value_bits(in.elements[0].columns[4], out.elements[0].columns[4]));
+    Header h = in.header;
+    Chunk c = in.elements[0];
+    c.columns[3].as<std::uint64_t>()[0] = std::numeric_limits<std::uint64_t>::max();
+    c.columns[3].as<std::uint64_t>()[1] = (std::uint64_t(1) << 53) + 1;  // (no double holds it)
+    for (const char* data : kData) {
+        h.encoding = data;
+        cloud::write_cloud(path("w.pcd"), {h, {c}});
+        EXPECT_TRUE(same_value_bits(cloud::read_cloud(path("w.pcd")).elements[0].columns[3], c.columns[3])) << data;
+    }
+    // to PLY: an error naming the field, before the output exists
+    try {
+        cloud::convert(in.header, cloud::Format::ply, "", "int64_binary.pcd");
+        ADD_FAILURE() << "converted";
+    } catch (const cloud::Error& e) {
+        EXPECT_CONTAINS(e.what(), "int64_binary.pcd: cannot be written as PLY: the field 'stamp' is uint64 (TYPE U SIZE 8), "
+                                  "which PLY has no type for (its integers are 8 to 32 bits); write PCD");
+    }
+    r = run_command_line(tool("transform " + data_file("int64_binary.pcd") + " " + path("o.ply") + " --quiet"));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_CONTAINS(r.output, "the field 'stamp' is uint64 (TYPE U SIZE 8), which PLY has no type for");
+    EXPECT_FALSE(fs::exists(path("o.ply")));
+    ply::Header p;
+    p.elements.push_back({"vertex", 0, {{"t", Type::int64, false, Type::uint8, 1}}});
+    try {
+        ply::check_header(p, "mem");
+        ADD_FAILURE() << "accepted";
+    } catch (const ply::Error& e) {
+        EXPECT_CONTAINS(e.what(), "mem: element 'vertex': the property 't' is int64, which PLY has no type for");
+    }
+    // a coordinate must not be one (a double cannot hold its values)
+    write("i.pcd", "FIELDS x y z\nSIZE 8 4 4\nTYPE I F F\nWIDTH 1\nDATA ascii\n1 2 3\n");
+    r = run_command_line(tool("transform " + path("i.pcd") + " " + path("o2.pcd") + " --quiet"));
+    EXPECT_NE(r.code, 0);
+    EXPECT_CONTAINS(r.output, "the vertex property 'x' is int64; a coordinate must be float, double or an integer of at most 32 bits");
+    EXPECT_FALSE(fs::exists(path("o2.pcd")));
 }
 
 // ---- PCL reads what tframe writes ----
@@ -574,7 +627,8 @@ TEST_F(Pcd, PclReadsWhatTframeWrites) {
     for (const char* data : kData) {
         SCOPED_TRACE(data);
         const bool ascii = std::string(data) == "ascii";
-        Header h = every_type_header(data, 4, 3);
+        // (64-bit fields from binary files: PCL reads ascii integers through a double)
+        Header h = every_type_header(data, 4, 3, !ascii);
         // (PCL drops padding in ascii and compressed output: none here)
         auto& props = h.elements[0].properties;
         props.erase(std::remove_if(props.begin(), props.end(), [](const auto& p) { return p.name == "_"; }), props.end());
@@ -597,7 +651,7 @@ TEST_F(Pcd, PclReadsWhatTframeWrites) {
                         << props[p].name << " " << i << " " << a << " " << b;
                 }
             } else {
-                EXPECT_TRUE(same_bits(c.columns[p], back.elements[0].columns[p])) << props[p].name;
+                EXPECT_TRUE(same_value_bits(c.columns[p], back.elements[0].columns[p])) << props[p].name;
             }
         }
     }

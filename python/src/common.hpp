@@ -44,6 +44,50 @@ const char* dtype_name() {
     return std::is_same_v<T, float> ? "float32" : "float64";
 }
 
+// ---- arguments taken as they are and checked by the function, named in signatures ----
+//
+// A parameter of type py::handle or py::object shows as "handle" or "object" in help();
+// these take any object just the same (the function checks it and names the argument
+// in its error), and show what the argument should be.
+
+inline bool any_object(PyObject*) { return true; }
+#define TFRAME_PY_ARGUMENT(Name)                                  \
+    class Name : public py::object {                              \
+    public:                                                       \
+        PYBIND11_OBJECT_DEFAULT(Name, py::object, any_object)     \
+    }
+/// A file name: a str, bytes or any os.PathLike (checked by path_arg).
+TFRAME_PY_ARGUMENT(PathArg);
+/// Anything numpy.asarray reads (an ndarray is read as it is, checked by the function).
+TFRAME_PY_ARGUMENT(ArrayArg);
+/// A numpy array (anything else is the function's TypeError).
+TFRAME_PY_ARGUMENT(NdarrayArg);
+/// A FrameBatch or MovingFrameBatch of either precision (checked by the function).
+TFRAME_PY_ARGUMENT(BatchesArg);
+/// A name given as a str (or the bytes of a non-UTF-8 header name).
+TFRAME_PY_ARGUMENT(NameArg);
+/// A scipy.spatial.transform.Rotation (checked by rotation_arg).
+TFRAME_PY_ARGUMENT(RotationArg);
+/// A numpy dtype or anything numpy.dtype reads (np.float32, "float64").
+TFRAME_PY_ARGUMENT(DtypeArg);
+/// Joint values: (M, n) arrays, or a JointStates.
+TFRAME_PY_ARGUMENT(JointsArg);
+/// A joint of a JointStates: its name or its column.
+TFRAME_PY_ARGUMENT(JointArg);
+/// A link name, or an iterable of them.
+TFRAME_PY_ARGUMENT(LinksArg);
+/// Points: an (N, 3) array or a Points view.
+TFRAME_PY_ARGUMENT(PointsArg);
+/// A Trajectory or Trajectory32.
+TFRAME_PY_ARGUMENT(TrajectoryArg);
+/// A Frame (either precision).
+TFRAME_PY_ARGUMENT(FrameArg);
+/// A number.
+TFRAME_PY_ARGUMENT(FloatArg);
+/// A whole number.
+TFRAME_PY_ARGUMENT(IntArg);
+#undef TFRAME_PY_ARGUMENT
+
 /// The name of h's Python type, for a TypeError's message.
 inline std::string type_name(py::handle h) { return py::str(py::type::handle_of(h).attr("__name__")); }
 
@@ -207,6 +251,26 @@ py::array new_rows(std::size_t n, std::size_t cols, At at, bool writeable = fals
 template <class T>
 using other_t = std::conditional_t<std::is_same_v<T, float>, double, float>;
 
+/// A new class of the module, named by its public path: its __module__ is "tframe" (the
+/// package that exports it, as the exception classes), so that signatures show
+/// tframe.FrameBatch and pickles name tframe.FrameBatch.
+template <class C>
+py::class_<C> public_class(py::module_& m, const std::string& name) {
+    py::class_<C> c(m, name.c_str());
+    c.attr("__module__") = "tframe";
+    return c;
+}
+
+/// Every class is registered (public_class, no methods) before any function that names
+/// it is bound, so that every signature names Python types (FrameBatch, not
+/// tframe::Soa<double, 21ul>): a binder takes its class here and gives it its docstring.
+template <class C>
+py::class_<C> declared(py::module_& m, const std::string& name, const std::string& doc) {
+    auto c = py::reinterpret_borrow<py::class_<C>>(m.attr(name.c_str()));
+    c.attr("__doc__") = doc;
+    return c;
+}
+
 // ---- the binder shapes every small-valued class shares ----
 //
 // A scalar class (Frame, MovingFrame, MovingPoint) is a few small values (3-vectors and
@@ -230,14 +294,14 @@ V value_of(py::handle h, const std::string& where, const char* name) {
 }
 
 /// cls.name: get(x) as an array; assigning calls set(x, value) with the value converted
-/// (its errors name where.name).
+/// (its errors name where.name); doc is the property's docstring.
 template <class Cls, class Get, class Set>
-void add_value_property(Cls& cls, const char* name, const std::string& where, Get get, Set set) {
+void add_value_property(Cls& cls, const char* name, const std::string& where, Get get, Set set, const char* doc) {
     using C = typename Cls::type;
     using V = std::decay_t<decltype(get(std::declval<const C&>()))>;
     cls.def_property(
         name, [get](const C& x) { return array_of(get(x)); },
-        [where, name, set](C& x, py::object v) { set(x, value_of<V>(v, where + "." + name, name)); });
+        [where, name, set](C& x, py::object v) { set(x, value_of<V>(v, where + "." + name, name)); }, doc);
 }
 
 /// repr: "tframe.Name(n0=(...), n1=(...), ...)", values(x) a tuple of the named values.
@@ -282,7 +346,7 @@ void add_value_equality(Cls& cls, Stored stored) {
         .def("__ne__", [](const C&, py::object) { return py::reinterpret_borrow<py::object>(Py_NotImplemented); })
         .def(
             "approx_equal",
-            [](const C& a, const C& b, py::object tol) {
+            [](const C& a, const C& b, FloatArg tol) {
                 return tframe::approx_equal(a, b, tol.is_none() ? tframe::default_tolerance<T>() : tol.cast<T>());
             },
             py::arg("other"), py::arg("tol") = py::none(),
@@ -316,10 +380,12 @@ void add_value_pickle(Cls& cls, const std::string& what, State state, Make make)
         }));
 }
 
-/// cls.dtype: numpy's dtype of T.
+/// cls.dtype: numpy's dtype of T; what says what has it ("its frames and joint arrays").
 template <class T, class Cls>
-void add_dtype(Cls& cls) {
-    cls.def_property_readonly("dtype", [](const typename Cls::type&) { return numpy().attr("dtype")(dtype_name<T>()); });
+void add_dtype(Cls& cls, const std::string& what) {
+    cls.def_property_readonly(
+        "dtype", [](const typename Cls::type&) { return numpy().attr("dtype")(dtype_name<T>()); },
+        ("numpy." + std::string(dtype_name<T>()) + ": the dtype of " + what + ".").c_str());
 }
 
 /// x >> y and x << y for each operand type Y (pybind11 tries the overloads in order).
@@ -469,3 +535,66 @@ void bind_trajectories(py::module_& m);
 void bind_graphs(py::module_& m);
 
 }  // namespace tframe_py
+
+namespace pybind11::detail {
+template <>
+struct handle_type_name<tframe_py::PathArg> {
+    static constexpr auto name = const_name("str | bytes | os.PathLike");
+};
+template <>
+struct handle_type_name<tframe_py::ArrayArg> {
+    static constexpr auto name = const_name("numpy.typing.ArrayLike");
+};
+template <>
+struct handle_type_name<tframe_py::NdarrayArg> {
+    static constexpr auto name = const_name("numpy.ndarray");
+};
+template <>
+struct handle_type_name<tframe_py::BatchesArg> {
+    static constexpr auto name = const_name("FrameBatch | MovingFrameBatch");
+};
+template <>
+struct handle_type_name<tframe_py::NameArg> {
+    static constexpr auto name = const_name("str");
+};
+template <>
+struct handle_type_name<tframe_py::RotationArg> {
+    static constexpr auto name = const_name("scipy.spatial.transform.Rotation");
+};
+template <>
+struct handle_type_name<tframe_py::DtypeArg> {
+    static constexpr auto name = const_name("numpy.typing.DTypeLike");
+};
+template <>
+struct handle_type_name<tframe_py::JointsArg> {
+    static constexpr auto name = const_name("numpy.typing.ArrayLike | JointStates");
+};
+template <>
+struct handle_type_name<tframe_py::JointArg> {
+    static constexpr auto name = const_name("str | int");
+};
+template <>
+struct handle_type_name<tframe_py::LinksArg> {
+    static constexpr auto name = const_name("str | Iterable[str]");
+};
+template <>
+struct handle_type_name<tframe_py::PointsArg> {
+    static constexpr auto name = const_name("numpy.ndarray | Points");
+};
+template <>
+struct handle_type_name<tframe_py::TrajectoryArg> {
+    static constexpr auto name = const_name("Trajectory | Trajectory32");
+};
+template <>
+struct handle_type_name<tframe_py::FrameArg> {
+    static constexpr auto name = const_name("Frame");
+};
+template <>
+struct handle_type_name<tframe_py::FloatArg> {
+    static constexpr auto name = const_name("float");
+};
+template <>
+struct handle_type_name<tframe_py::IntArg> {
+    static constexpr auto name = const_name("int");
+};
+}  // namespace pybind11::detail

@@ -317,11 +317,12 @@ void bind_trajectory(py::module_& m) {
     using PT = PyTrajectory<T>;
     const std::string name = "Trajectory" + sfx<T>();
     const std::string where = "tframe." + name;
-    py::class_<PT> c(m, name.c_str(),
-                     ("A body's motion χ_{body,(world)}(t) through time-stamped poses (" +
-                      std::string(dtype_name<T>()) + " frames, float64 times), interpolated linear or cubic.")
-                         .c_str());
-    c.def(py::init([where](py::object times, py::object poses, const std::string& interp, const std::string& ex) {
+    public_class<PT>(m, name);
+    auto c = declared<PT>(m, name,
+                          "A body's motion χ_{body,(world)}(t) through time-stamped poses (" +
+                              std::string(dtype_name<T>()) +
+                              " frames, float64 times in seconds), interpolated linear or cubic.");
+    c.def(py::init([where](ArrayArg times, py::object poses, const std::string& interp, const std::string& ex) {
               const Times t = times_of(times, where);
               return from_poses<T>(std::vector<double>(t.span.begin(), t.span.end()), poses_of<T>(poses),
                                    interp_of(interp), parse_extrapolation(ex));
@@ -332,7 +333,7 @@ void bind_trajectory(py::module_& m) {
               .c_str())
         .def_static(
             "read_tum",
-            [where](py::handle path_obj, const std::string& interp, const std::string& ex) {
+            [where](PathArg path_obj, const std::string& interp, const std::string& ex) {
                 const std::string path = path_arg(path_obj, where + ".read_tum: path");
                 std::ifstream in(path, std::ios::binary);
                 if (!in) throw tframe::InputFileError(path + ": cannot open the trajectory file");
@@ -351,7 +352,7 @@ void bind_trajectory(py::module_& m) {
             "The same from the text of a TUM file; name is used in messages.")
         .def(
             "eval",
-            [where](const PT& x, py::object times) {
+            [where](const PT& x, ArrayArg times) {
                 const Times t = times_of(times, where + ".eval");
                 py::gil_scoped_release release;
                 return value_errors([&] { return x.traj.eval(t.span); });
@@ -359,7 +360,7 @@ void bind_trajectory(py::module_& m) {
             py::arg("times"), "χ_{body,(world)}(t_i) for every time: a MovingFrameBatch (ω, α local).")
         .def(
             "eval_poses",
-            [where](const PT& x, py::object times) {
+            [where](const PT& x, ArrayArg times) {
                 const Times t = times_of(times, where + ".eval_poses");
                 py::gil_scoped_release release;
                 return value_errors([&] { return x.traj.eval_poses(t.span); });
@@ -372,10 +373,12 @@ void bind_trajectory(py::module_& m) {
         .def_property_readonly("times", [](const PT& x) {
             const auto& t = x.traj.times();
             return new_array<double>({py::ssize_t(t.size())}, [&](double* p) { std::copy(t.begin(), t.end(), p); });
-        })
-        .def_property_readonly("start_time", [](const PT& x) { return x.traj.start_time(); })
-        .def_property_readonly("end_time", [](const PT& x) { return x.traj.end_time(); })
-        .def_property_readonly("interp", [](const PT& x) { return std::string(tframe::interp_name(x.traj.interp())); })
+        }, "The times of the given poses, (N,) float64 seconds, strictly increasing (a new read-only array).")
+        .def_property_readonly("start_time", [](const PT& x) { return x.traj.start_time(); },
+                               "The first pose's time (s).")
+        .def_property_readonly("end_time", [](const PT& x) { return x.traj.end_time(); }, "The last pose's time (s).")
+        .def_property_readonly("interp", [](const PT& x) { return std::string(tframe::interp_name(x.traj.interp())); },
+                               "How poses are interpolated between the given ones: 'linear' or 'cubic'.")
         .def_property(
             "extrapolation", [](const PT& x) { return std::string(extrapolation_name(x.traj.extrapolation())); },
             [](PT& x, const std::string& e) { x.traj.set_extrapolation(parse_extrapolation(e)); },
@@ -409,7 +412,7 @@ void bind_trajectory(py::module_& m) {
                     return from_tum_text<T>(t[1].cast<std::string>(), t[2].cast<std::string>(), interp, ex);
                 return from_poses<T>(t[1].cast<std::vector<double>>(), poses_of<T>(t[2]), interp, ex);
             }));
-    add_dtype<T>(c);
+    add_dtype<T>(c, "its poses and of the frames eval gives (times are float64 seconds)");
 }
 
 py::object deskew_any(Deskew op, py::handle points, py::handle point_times, py::handle traj, py::handle sensor,
@@ -433,8 +436,8 @@ void bind_trajectories(py::module_& m) {
         if (op == Deskew::moving)
             m.def(
                 name,
-                [op](py::object points, py::object point_times, py::object traj, py::object sensor_in_body,
-                     py::object t_ref, bool to_world) {
+                [op](PointsArg points, ArrayArg point_times, TrajectoryArg traj, FrameArg sensor_in_body,
+                     FloatArg t_ref, bool to_world) {
                     return deskew_any(op, points, point_times, traj, sensor_in_body, t_ref, to_world, py::none());
                 },
                 py::arg("points"), py::arg("point_times"), py::arg("traj"), py::kw_only(),
@@ -443,8 +446,8 @@ void bind_trajectories(py::module_& m) {
         else
             m.def(
                 name,
-                [op](py::object points, py::object point_times, py::object traj, py::object sensor_in_body,
-                     py::object t_ref, bool to_world, py::object out) {
+                [op](PointsArg points, ArrayArg point_times, TrajectoryArg traj, FrameArg sensor_in_body,
+                     FloatArg t_ref, bool to_world, PointsArg out) {
                     return deskew_any(op, points, point_times, traj, sensor_in_body, t_ref, to_world, out);
                 },
                 py::arg(op == Deskew::points ? "points" : "dirs"), py::arg("point_times"), py::arg("traj"),
