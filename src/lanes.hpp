@@ -13,8 +13,8 @@
 //                             every instruction that reads it)
 //   broadcast(x)              x in every lane
 //   load_index(p)             W integers from p
-//   gather(base, idx)         base[idx_i] in lane i; gather_run(base, idx, v, count):
-//                             v[j] = base[idx_i + j], j < count (a record per lane)
+//   gather(base, idx)         base[idx_i] in lane i; gather_run<Count>(base, idx, v):
+//                             v[j] = base[idx_i + j], j < Count (a record per lane)
 //   prefetch(p)               a hint: p's line into the caches (never faults)
 //   sincos(x, s, c), sqrt(x), less(a, b), select(m, a, b), all(m)
 #pragma once
@@ -48,8 +48,9 @@ struct ScalarLanes {
     static S broadcast(T v) { return v; }
     static I load_index(const I* p) { return *p; }
     static S gather(const T* base, I idx) { return base[idx]; }
-    static void gather_run(const T* base, I idx, S* v, std::size_t count) {
-        for (std::size_t j = 0; j < count; ++j) v[j] = base[idx + I(j)];
+    template <std::size_t Count>
+    static void gather_run(const T* base, I idx, S* v) {
+        for (std::size_t j = 0; j < Count; ++j) v[j] = base[idx + I(j)];
     }
     static void prefetch(const T*) {}
     static void sincos(S x, S& s, S& c) { s = std::sin(x), c = std::cos(x); }
@@ -75,8 +76,9 @@ struct XsimdLanes {
     static I load_index(const LaneIndex<T>* p) { return I::load_unaligned(p); }
     /// (xsimd 8.1's gather is element by element, out of line.)
     static S gather(const T* base, const I& idx) { return S::gather(base, idx); }
-    static void gather_run(const T* base, const I& idx, S* v, std::size_t count) {
-        for (std::size_t j = 0; j < count; ++j) v[j] = S::gather(base + j, idx);
+    template <std::size_t Count>
+    static void gather_run(const T* base, const I& idx, S* v) {
+        for (std::size_t j = 0; j < Count; ++j) v[j] = S::gather(base + j, idx);
     }
     static void prefetch(const T* p) { __builtin_prefetch(p, 0, 3); }
     /// sin x and cos x lane by lane (xsimd's range reduction: within a few ulps, the

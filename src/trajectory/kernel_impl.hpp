@@ -32,7 +32,7 @@ struct BlockSegments {
         if constexpr (Uniform) {
             for (std::size_t j = 0; j < C; ++j) v[j] = u[j];
         } else {
-            P::gather_run(records, P::load_index(idx + i), v, C);
+            P::template gather_run<C>(records, P::load_index(idx + i), v);
         }
         return tframe::detail::traj::segment_from<S>(v);
     }

@@ -61,10 +61,11 @@ struct SimdLanes : XsimdLanes<T, Arch> {
 #endif
         return S::gather(base, idx);
     }
-    /// v[j] = base[idx_i + j] in lane i, j < count (a record per lane). AVX-512 float:
+    /// v[j] = base[idx_i + j] in lane i, j < Count (a record per lane). AVX-512 float:
     /// two scalars per 64-bit gather (8 lanes each: half the elements of the 16-lane
     /// gathers), split into even and odd by one permute each.
-    static void gather_run(const T* base, const I& idx, S* v, std::size_t count) {
+    template <std::size_t Count>
+    static void gather_run(const T* base, const I& idx, S* v) {
         std::size_t j = 0;
 #if defined(__AVX512F__)
         if constexpr (std::is_same_v<Arch, xsimd::avx512f> && std::is_same_v<T, float>) {
@@ -72,7 +73,7 @@ struct SimdLanes : XsimdLanes<T, Arch> {
             const __m256i lo = _mm512_castsi512_si256(ix), hi = _mm512_extracti64x4_epi64(ix, 1);
             const __m512i even = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
             const __m512i odd = _mm512_setr_epi32(1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31);
-            for (; j + 1 < count; j += 2) {
+            for (; j + 1 < Count; j += 2) {
                 const __m512 a = _mm512_castpd_ps(_mm512_i32gather_pd(lo, base + j, 4));
                 const __m512 b = _mm512_castpd_ps(_mm512_i32gather_pd(hi, base + j, 4));
                 v[j] = S(_mm512_permutex2var_ps(a, even, b));
@@ -80,7 +81,7 @@ struct SimdLanes : XsimdLanes<T, Arch> {
             }
         }
 #endif
-        for (; j < count; ++j) v[j] = gather(base + j, idx);
+        for (; j < Count; ++j) v[j] = gather(base + j, idx);
     }
 };
 
