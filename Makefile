@@ -92,12 +92,13 @@ AARCH64_PACKAGES := g++-aarch64-linux-gnu qemu-user libtbb-dev:arm64 libxsimd-de
 # qemu's own; the consumer's x86 flags), sizes beyond a million skipped.
 AARCH64_CTEST_ARGS ?= -LE robustness -E '^consumer\.find_package$$|^FkCommand\.ARobotOfThousandsOfJointsStreamsInBoundedMemory$$'
 
-deps-aarch64: deps
+# (The architecture first, then one apt-get for both lists: one `apt-get update`, not two.)
+deps-aarch64:
 	@if ! dpkg --print-foreign-architectures | grep -qx arm64; then \
 	  if [ "$$(id -u)" = 0 ]; then echo "tframe: dpkg --add-architecture arm64"; dpkg --add-architecture arm64; \
 	  else echo "tframe: run as root: dpkg --add-architecture arm64, then make test-aarch64 again"; exit 1; fi; \
 	fi
-	$(call install_missing,$(AARCH64_PACKAGES))
+	$(call install_missing,$(PACKAGES) $(AARCH64_PACKAGES))
 
 # The whole C++ suite on the NEON and scalar paths, the test programs and the tool run by
 # qemu-aarch64 (cmake/aarch64-linux-gnu.cmake's CMAKE_CROSSCOMPILING_EMULATOR).
