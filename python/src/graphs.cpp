@@ -50,14 +50,14 @@ void bind_graph(py::module_& m) {
     using G = FrameGraph<T>;
     const std::string name = "FrameGraph" + sfx<T>();
     const std::string where = "tframe." + name;
-    py::class_<G> c(m, name.c_str(),
-                    ("Named frames in one tree whose edges are static frames, robot joints (driven by joint "
-                     "tables) or pose trajectories, looked up in batch over times (" +
-                     std::string(dtype_name<T>()) + " frames, float64 times).")
-                        .c_str());
+    public_class<G>(m, name);
+    auto c = declared<G>(m, name,
+                         "Named frames in one tree whose edges are static frames, robot joints (driven by joint "
+                         "tables) or pose trajectories, looked up in batch over times (" +
+                             std::string(dtype_name<T>()) + " frames, float64 times in seconds).");
     c.def_static(
          "load",
-         [where](py::handle path_obj) {
+         [where](PathArg path_obj) {
              const std::string path = path_arg(path_obj, where + ".load: path");
              py::gil_scoped_release release;
              return G::load(path);
@@ -65,7 +65,7 @@ void bind_graph(py::module_& m) {
          py::arg("path"), "A graph file (a chain file with optional \"robots\" and \"trajectories\").")
         .def(
             "lookup",
-            [where](const G& g, const std::string& frame, const std::string& base, py::handle times) {
+            [where](const G& g, const std::string& frame, const std::string& base, ArrayArg times) {
                 const std::vector<double> t = graph_times(times, where + ".lookup");
                 py::gil_scoped_release release;
                 return time_errors([&] { return g.lookup(frame, base, t); });
@@ -74,7 +74,7 @@ void bind_graph(py::module_& m) {
             "χ_{frame,(base)}(t_i) for every time: a MovingFrameBatch (ṙ, r̈ in base coordinates; ω, α local).")
         .def(
             "lookup_poses",
-            [where](const G& g, const std::string& frame, const std::string& base, py::handle times) {
+            [where](const G& g, const std::string& frame, const std::string& base, ArrayArg times) {
                 const std::vector<double> t = graph_times(times, where + ".lookup_poses");
                 py::gil_scoped_release release;
                 return time_errors([&] { return g.lookup_poses(frame, base, t); });
@@ -94,9 +94,11 @@ void bind_graph(py::module_& m) {
         .def("describe", &G::describe, py::arg("frame"), py::arg("base"), "How a lookup is composed.")
         .def("time_range", &G::time_range, py::arg("frame"), py::arg("base"),
              "The times a lookup answers: (start, end), ±inf where no edge bounds it.")
-        .def_property_readonly("source", &G::source)
-        .def_property_readonly("default_from", [](const G& g) { return g.default_from(); })
-        .def_property_readonly("default_to", [](const G& g) { return g.default_to(); })
+        .def_property_readonly("source", &G::source, "The file the graph was loaded from, as its messages name it.")
+        .def_property_readonly("default_from", [](const G& g) { return g.default_from(); },
+                               "The file's default frame to look up (its \"from\"), or None.")
+        .def_property_readonly("default_to", [](const G& g) { return g.default_to(); },
+                               "The file's default base frame (its \"to\"), or None.")
         .def("__len__", &G::size)
         .def("__contains__", [](const G& g, const std::string& f) { return g.has_frame(f); })
         .def("__repr__",
@@ -122,7 +124,7 @@ void bind_graph(py::module_& m) {
                 for (const auto& kv : files) s.files[py::cast<std::string>(kv.first)] = py::cast<std::string>(kv.second);
                 return G::from_sources(s);
             }));
-    add_dtype<T>(c);
+    add_dtype<T>(c, "its frames (lookups give batches of it; times are float64 seconds)");
 }
 
 }  // namespace

@@ -274,44 +274,48 @@ void bind_joint_states(py::module_& m) {
     using S = PyJointStates<T>;
     const std::string name = "JointStates" + sfx<T>();
     const std::string robot = "Robot" + sfx<T>();
-    py::class_<S> c(m, name.c_str(),
+    auto c = declared<S>(m, name,
                     ("Joint positions, velocities and accelerations of one " + robot + " for M samples (" +
                      dtype_name<T>() + ", zero on construction): s.q(joint), s.qd(joint), s.qdd(joint) are "
                      "writeable views of the storage, a joint by name or column (a planar joint's (M, 3): x, y, theta); s.q() "
                      "is every joint, (M, n); a floating joint's state is a frame: s.frame(joint), s.frame_array(joint), "
-                     "s.set_frame(joint, batch).")
-                        .c_str());
-    c.def(py::init(&new_states<T>),
-          py::arg("robot"), py::arg("samples"))
-        .def_property_readonly("samples", [](const S& x) { return x.s.samples(); })
-        .def_property_readonly("joint_names", [](const S& x) { return x.s.joint_names(); })
-        .def_property_readonly("robot", [](const S& x) { return x.robot; })
+                     "s.set_frame(joint, batch). Joint values in metres (prismatic) and radians (revolute).")
+                        );
+    c.def(py::init(&new_states<T>), py::arg("robot"), py::arg("samples"),
+          ("JointStates" + sfx<T>() + "(robot, samples): zero joint states of a " + robot + " for M = samples.")
+              .c_str())
+        .def_property_readonly("samples", [](const S& x) { return x.s.samples(); }, "M, the number of samples.")
+        .def_property_readonly("joint_names", [](const S& x) { return x.s.joint_names(); },
+                               "The moving joints, in column order (the robot's joint_names).")
+        .def_property_readonly("robot", [](const S& x) { return x.robot; },
+                               ("The " + robot + " these states were made for.").c_str())
         .def("__len__", [](const S& x) { return x.s.samples(); })
-        .def("joint_count", [](const S& x) { return x.s.joint_count(); })
+        .def("joint_count", [](const S& x) { return x.s.joint_count(); }, "The number of moving joints.")
         .def("index", [](const S& x, const std::string& j) { return x.s.index(j); }, py::arg("joint"),
              "The column of a joint (RobotError naming it when there is none).")
-        .def("belongs_to", [](const S& x, const Robot<T>& r) { return x.s.belongs_to(r); }, py::arg("robot"));
-    add_dtype<T>(c);
+        .def("belongs_to", [](const S& x, const Robot<T>& r) { return x.s.belongs_to(r); }, py::arg("robot"),
+             "Whether these states fit robot: the same joints, in the same order, of the same types.");
+    add_dtype<T>(c, "its joint values (its robot's)");
     const std::array<const char*, 3> names{"q", "qd", "qdd"};
     for (std::size_t k = 0; k < 3; ++k)
         c.def(
-            names[k], [k](py::object self, py::object joint) { return states_view<T>(self, k, joint); },
+            names[k], [k](py::object self, JointArg joint) { return states_view<T>(self, k, joint); },
             py::arg("joint") = py::none(),
             "A writeable view of the storage: joint's (M,) values, or (M, n) for every joint when None.");
-    c.def("frame_array", [](py::object self, py::object joint) { return frame_view<T>(self, joint); },
+    c.def("frame_array", [](py::object self, JointArg joint) { return frame_view<T>(self, joint); },
           py::arg("joint"),
           "A floating joint's state F = χ_{moved joint frame,(joint frame)}: a writeable (M, 21) view of its "
           "storage, in the columns of MovingFrameBatch.to_array() (pos, quat_wxyz, vel, rot_dt, acc, rot_dtdt).");
     c.def(
         "frame",
-        [](py::object self, py::object joint) {
+        [](py::object self, JointArg joint) {
             auto& st = self.cast<S&>().s;
             return tframe::MovingFrameBatch<T>(st.frame(joint_column(st, joint)));
         },
         py::arg("joint"), "A floating joint's state F as a new MovingFrameBatch (a copy; frame_array is the view).");
     c.def(
         "set_frame",
-        [name](py::object self, py::object joint, const tframe::MovingFrameBatch<T>& f) {
+        [name](py::object self, JointArg joint, const tframe::MovingFrameBatch<T>& f) {
             auto& st = self.cast<S&>().s;
             const std::size_t j = joint_column(st, joint);
             if (st.type(j) == JointType::floating && f.size() != st.samples())
@@ -382,12 +386,14 @@ void bind_robot(py::module_& m) {
     using R = Robot<T>;
     const std::string name = "Robot" + sfx<T>();
     const std::string where = "tframe." + name;
-    py::class_<R> r(m, name.c_str(),
-                    ("A kinematic tree of links (" + std::string(dtype_name<T>()) +
-                     "), evaluated for M joint samples at once (tframe/robot.hpp, docs/robots.md).")
-                        .c_str());
-    r.def_property_readonly("name", &R::name)
-        .def_property_readonly("source", [](const R& x) { return x.description().source; })
+    auto r = declared<R>(m, name,
+                         "A kinematic tree of links (" + std::string(dtype_name<T>()) +
+                             "), evaluated for M joint samples at once (tframe/robot.hpp, docs/robots.md); "
+                             "χ_{link,(root)} is each link's frame relative to the root link.");
+    r.def_property_readonly("name", &R::name, "The robot's name (URDF <robot name=...>, or from_dh's name).")
+        .def_property_readonly(
+            "source", [](const R& x) { return x.description().source; },
+            "Where the model came from, for messages: the URDF file's path, parse_urdf's source; may be empty.")
         .def_property_readonly("joint_names", &R::joint_names,
                                "The moving joints (not mimics), in the order of the columns of q, qd, qdd.")
         .def_property_readonly("frame_names", &R::frame_names, "Every link.")
@@ -415,14 +421,14 @@ void bind_robot(py::module_& m) {
                                "The columns of qd and of a Jacobian: J.vel, J.x.vel …, a floating joint's J.vx … J.wz.")
         .def_property_readonly("qdd_names", [](const R& x) { return column_names(x, 2); },
                                "The columns of qdd: J.acc, J.x.acc …, a floating joint's J.ax … J.alphaz.")
-        .def_property_readonly("root_name", &R::root_name)
+        .def_property_readonly("root_name", &R::root_name, "The root link, the base of forward when base is None.")
         .def("__repr__", [name](const R& x) {
             return "<tframe." + name + " '" + x.name() + "': " + std::to_string(x.joint_count()) + " joints, " +
                    std::to_string(x.frame_count()) + " links>";
         })
         .def(
             "forward",
-            [where](const R& x, py::object q, py::object qd, py::object qdd, py::object frame, py::object base,
+            [where](const R& x, JointsArg q, ArrayArg qd, ArrayArg qdd, LinksArg frame, NameArg base,
                     bool as_named) -> py::object {
                 const auto s = states_arg(x, q, qd, qdd, where + ".forward");
                 const std::string b = base.is_none() ? std::string() : link_name(base, where + ".forward: base");
@@ -472,8 +478,8 @@ void bind_robot(py::module_& m) {
             "sweep. named=True: tframe.Named results carrying (frame, base), as forward_named.")
         .def(
             "forward_named",
-            [where](const R& x, py::object q, py::object qd, py::object qdd, const std::string& frame,
-                    py::object base) {
+            [where](const R& x, JointsArg q, ArrayArg qd, ArrayArg qdd, const std::string& frame,
+                    NameArg base) {
                 const auto s = states_arg(x, q, qd, qdd, where + ".forward_named");
                 const std::string b = base.is_none() ? std::string() : link_name(base, where + ".forward_named: base");
                 std::optional<tframe::Named<tframe::MovingFrameBatch<T>>> out;
@@ -489,7 +495,7 @@ void bind_robot(py::module_& m) {
             "(tframe.FrameMismatch).")
         .def(
             "forward_all",
-            [where](const R& x, py::object q, py::object qd, py::object qdd) {
+            [where](const R& x, JointsArg q, ArrayArg qd, ArrayArg qdd) {
                 const auto s = states_arg(x, q, qd, qdd, where + ".forward_all");
                 std::vector<tframe::MovingFrameBatch<T>> out;
                 {
@@ -506,7 +512,7 @@ void bind_robot(py::module_& m) {
             "MovingFrameBatch, in frame_names order (the root's is the identity).")
         .def(
             "jacobian",
-            [where](const R& x, py::object q, py::object frame, py::object base) {
+            [where](const R& x, JointsArg q, NameArg frame, NameArg base) {
                 const auto s = states_arg(x, q, py::none(), py::none(), where + ".jacobian");
                 const std::string f = link_name(frame, where + ".jacobian: frame");
                 const std::string b = base.is_none() ? std::string() : link_name(base, where + ".jacobian: base");
@@ -534,11 +540,12 @@ void bind_robot(py::module_& m) {
             "joint_states", [](py::object self, py::ssize_t samples) {
                 return new_states<T>(self, samples);
             },
-            py::arg("samples"), "JointStates(self, samples) of this robot's dtype: zero for M samples.")
-        .def("joint_index", [](const R& x, const std::string& j) { return x.joint_index(j); }, py::arg("joint"))
+            py::arg("samples"), ("JointStates" + sfx<T>() + "(self, samples): zero for M samples.").c_str())
+        .def("joint_index", [](const R& x, const std::string& j) { return x.joint_index(j); }, py::arg("joint"),
+             "The column of a moving joint in joint_names (RobotError naming it when there is none).")
         .def(py::pickle([](const R& x) { return description_state(x.description()); },
                         [](const py::tuple& t) { return R(description_from_state(t)); }));
-    add_dtype<T>(r);
+    add_dtype<T>(r, "the joint arrays it takes (q, qd, qdd) and of the frames it gives");
 }
 
 template <class T>
@@ -555,6 +562,11 @@ std::string dtype_text(py::handle dtype) { return py::str(numpy().attr("dtype")(
 }  // namespace
 
 void bind_robots(py::module_& m) {
+    // (declared first: Robot's methods name JointStates and JointStates' name Robot)
+    public_class<Robot<double>>(m, "Robot");
+    public_class<Robot<float>>(m, "Robot32");
+    public_class<PyJointStates<double>>(m, "JointStates");
+    public_class<PyJointStates<float>>(m, "JointStates32");
     bind_robot<double>(m);
     bind_robot<float>(m);
     bind_joint_states<double>(m);
@@ -562,7 +574,7 @@ void bind_robots(py::module_& m) {
 
     m.def(
         "load_urdf",
-        [](py::handle path_obj, py::object dtype) {
+        [](PathArg path_obj, DtypeArg dtype) {
             const std::string path = path_arg(path_obj, "tframe.load_urdf: path");
             const std::string d = dtype_text(dtype);
             RobotDescription desc;
@@ -576,13 +588,13 @@ void bind_robots(py::module_& m) {
         "A Robot (float64) or Robot32 (dtype=np.float32) from a URDF file; errors are RobotError.");
     m.def(
         "parse_urdf",
-        [](const std::string& xml, const std::string& source, py::object dtype) {
+        [](const std::string& xml, const std::string& source, DtypeArg dtype) {
             return robot_in(dtype_text(dtype), tframe::parse_urdf_description(xml, source), "tframe.parse_urdf");
         },
         py::arg("xml"), py::arg("source") = "<urdf>", py::arg("dtype") = "float64", "A Robot from URDF text.");
     m.def(
         "robot_from_dh",
-        [](py::iterable rows, const std::string& convention, const std::string& name, py::object dtype) {
+        [](py::iterable rows, const std::string& convention, const std::string& name, DtypeArg dtype) {
             constexpr const char* where = "tframe.robot_from_dh";
             tframe::DhConvention c;
             if (convention == "standard") c = tframe::DhConvention::standard;

@@ -17,25 +17,22 @@ namespace tframe::cloud {
 
 namespace {
 
-struct TypeInfo {
+/// The types' names (their sizes are cloud.hpp's type_size): PLY's own and its other
+/// spelling; the 64-bit integers, which PLY has not, as PCD users name them.
+struct TypeNames {
     const char* name;
     const char* alias;
-    std::size_t size;
-    bool integer;
 };
 
-constexpr TypeInfo kTypes[] = {
-    {"char", "int8", 1, true},     {"uchar", "uint8", 1, true},     {"short", "int16", 2, true},
-    {"ushort", "uint16", 2, true}, {"int", "int32", 4, true},       {"uint", "uint32", 4, true},
-    {"float", "float32", 4, false}, {"double", "float64", 8, false},
+constexpr TypeNames kTypes[] = {
+    {"char", "int8"},    {"uchar", "uint8"},    {"short", "int16"},   {"ushort", "uint16"}, {"int", "int32"},
+    {"uint", "uint32"},  {"float", "float32"},  {"double", "float64"}, {"int64", "int64"},  {"uint64", "uint64"},
 };
 
 }  // namespace
 
 const char* type_name(Type t) { return kTypes[int(t)].name; }
 const char* type_alias(Type t) { return kTypes[int(t)].alias; }
-std::size_t type_size(Type t) { return kTypes[int(t)].size; }
-bool is_integer(Type t) { return kTypes[int(t)].integer; }
 
 const char* format_name(Format f) { return f == Format::ply ? "PLY" : "PCD"; }
 
@@ -376,6 +373,12 @@ Header convert(const Header& in, Format to, const std::string& encoding, const s
         return out;
     }
     // to PLY
+    for (const auto& e : in.elements)
+        for (const auto& p : e.properties)
+            if (is_64_bit_integer(p.type))
+                throw Error(source + ": cannot be written as PLY: the field '" + p.name + "' is " + type_name(p.type) +
+                            " (TYPE " + (p.type == Type::int64 ? "I" : "U") +
+                            " SIZE 8), which PLY has no type for (its integers are 8 to 32 bits); write PCD");
     out.encoding = encoding.empty() ? "binary_little_endian" : encoding;
     for (const auto& c : in.comments) {
         if (c.compare(0, 6, "# .PCD") == 0) continue;  // the PCD magic line
@@ -414,7 +417,8 @@ std::optional<VertexColumns> find_vertex_columns(const Header& h, std::string& w
         return std::nullopt;
     }
     const auto& e = h.elements[*v];
-    const auto scalar = [&](const std::string& name, bool required) -> std::optional<std::size_t> {
+    // (wide: a 64-bit integer is fine, a time column read as double; not a coordinate)
+    const auto scalar = [&](const std::string& name, bool required, bool wide = false) -> std::optional<std::size_t> {
         const auto i = e.find(name);
         if (!i) {
             if (required) why = "the vertex element has no property '" + name + "'";
@@ -422,6 +426,11 @@ std::optional<VertexColumns> find_vertex_columns(const Header& h, std::string& w
         }
         if (e.properties[*i].is_list) {
             why = "the vertex property '" + name + "' is a list; a coordinate must be a single value";
+            return std::nullopt;
+        }
+        if (!wide && is_64_bit_integer(e.properties[*i].type)) {
+            why = "the vertex property '" + name + "' is " + type_name(e.properties[*i].type) +
+                  "; a coordinate must be float, double or an integer of at most 32 bits";
             return std::nullopt;
         }
         if (e.properties[*i].count != 1) {
@@ -449,7 +458,7 @@ std::optional<VertexColumns> find_vertex_columns(const Header& h, std::string& w
     }
     for (const auto& name : time_names) {
         if (!e.find(name)) continue;
-        const auto t = scalar(name, true);
+        const auto t = scalar(name, true, true);
         if (!t) return std::nullopt;
         c.time = t;
         c.time_name = name;

@@ -4,22 +4,27 @@
 #pragma once
 
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <istream>
 #include <limits>
 #include <memory>
+#include <new>
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "tframe/cloud.hpp"
@@ -27,6 +32,23 @@
 namespace tframe::cloud::detail {
 
 inline constexpr std::size_t kBufferBytes = std::size_t(1) << 20;
+
+/// n bytes for a whole block (PCD's binary_compressed data), freed with std::free: not
+/// zero-filled (a vector's resize wrote every byte once more: 30 % of a 10^7-point
+/// transform) and, from 2 MiB, in the kernel's huge pages where it gives them
+/// (madvise), so that first touching them faults 512 times less. Throws bad_alloc.
+inline std::unique_ptr<char[], void (*)(void*)> big_buffer(std::size_t n) {
+    constexpr std::size_t kHuge = std::size_t(2) << 20;
+    void* p = nullptr;
+    if (n >= kHuge) {
+        p = std::aligned_alloc(kHuge, (n + kHuge - 1) / kHuge * kHuge);
+        if (p != nullptr) (void)::madvise(p, (n + kHuge - 1) / kHuge * kHuge, MADV_HUGEPAGE);
+    } else {
+        p = std::malloc(std::max<std::size_t>(n, 1));
+    }
+    if (p == nullptr) throw std::bad_alloc();
+    return {static_cast<char*>(p), &std::free};
+}
 
 /// a·b + c without overflow, saturating at the maximum.
 inline std::uint64_t mul_add(std::uint64_t a, std::uint64_t b, std::uint64_t c) {
@@ -85,6 +107,8 @@ decltype(auto) with_type(Type t, F&& f) {
         case Type::int32: return f(std::int32_t{});
         case Type::uint32: return f(std::uint32_t{});
         case Type::float32: return f(float{});
+        case Type::int64: return f(std::int64_t{});
+        case Type::uint64: return f(std::uint64_t{});
         case Type::float64: break;
     }
     return f(double{});
@@ -209,6 +233,64 @@ private:
 };
 
 
+/// What a format says when its header ends badly (HeaderLineReader), each to follow
+/// "PATH: line N: ".
+struct HeaderMessages {
+    std::string empty_file;   ///< nothing at all: "expected 'ply' (empty file)"
+    std::string ends_early;   ///< nothing after line 1: "expected 'end_header' before the end of the file"
+    std::string too_long;     ///< beyond the header's size limit
+    std::string no_line_end;  ///< a last line without its LF
+    std::string nul_byte;     ///< a line holding a NUL byte
+};
+
+/// A text header line by line (PLY's, PCD's): up to '\n' (not kept; a '\r' before it
+/// dropped), within max_bytes for the whole header, no NUL byte. `line`, the reader's
+/// line number (which its messages name), counts the lines from 1; the input after the
+/// last line read is the data.
+class HeaderLineReader {
+public:
+    HeaderLineReader(Source& in, std::uint64_t& line, std::size_t max_bytes, HeaderMessages messages)
+        : in_(in), line_(line), max_bytes_(max_bytes), m_(std::move(messages)) {
+        line_ = 0;
+    }
+    /// The next line; `fail(what)` (which throws) when there is none as the rules want.
+    template <class Fail>
+    std::string next(Fail&& fail) {
+        ++line_;
+        std::size_t n = 0;
+        while (true) {
+            const std::size_t avail = in_.fill(n + 1);
+            const void* nl = avail > n ? std::memchr(in_.data() + n, '\n', avail - n) : nullptr;
+            if (nl != nullptr) {
+                n = std::size_t(static_cast<const char*>(nl) - in_.data());
+                break;
+            }
+            if (avail <= n || avail >= max_bytes_) {
+                n = avail;
+                break;
+            }
+            n = avail;
+        }
+        const bool has_newline = n < in_.available() && in_.data()[n] == '\n';
+        if (!has_newline && n == 0) fail(line_ == 1 ? m_.empty_file : m_.ends_early);
+        bytes_ += n + 1;
+        if (bytes_ > max_bytes_) fail(m_.too_long);
+        if (!has_newline) fail(m_.no_line_end);
+        std::string text(in_.data(), n);
+        in_.consume(n + 1);
+        if (!text.empty() && text.back() == '\r') text.pop_back();
+        if (text.find('\0') != std::string::npos) fail(m_.nul_byte);
+        return text;
+    }
+
+private:
+    Source& in_;
+    std::uint64_t& line_;
+    std::size_t max_bytes_;
+    HeaderMessages m_;
+    std::uint64_t bytes_ = 0;
+};
+
 /// Opens a regular file for reading, its size in `size`; an E naming the path otherwise
 /// (`kind`: "a PLY file", "a PCD file", "a PLY file or a PCD file": what is read).
 template <class E>
@@ -244,6 +326,16 @@ Parsed parse_ascii(std::string_view tok, V& out) {
     if (tok.size() > 1 && tok[0] == '+' && tok[1] != '-' && tok[1] != '+') tok.remove_prefix(1);
     const char* b = tok.data();
     const char* e = b + tok.size();
+    if constexpr (std::is_integral_v<V> && sizeof(V) == 8) {
+        // (64-bit: every value, also beyond long long's range for uint64)
+        V v;
+        const auto r = std::from_chars(b, e, v);
+        if (r.ptr == e && r.ec == std::errc()) {
+            out = v;
+            return Parsed::ok;
+        }
+        if (r.ptr == e && r.ec == std::errc::result_out_of_range) return Parsed::out_of_range;
+    }
     if constexpr (std::is_integral_v<V>) {
         long long v;
         auto r = std::from_chars(b, e, v);

@@ -2,7 +2,8 @@
 // as one lane-generic formula: J = χ_{moved joint frame,(parent)} in rates form (ω, α in
 // the parent's axes), from the joint's coordinates. Templated on the lane type S like
 // detail/kinematics.hpp (plain T or an xsimd batch): the robots' sweep evaluates it on
-// every ISA path, its poses for the Jacobian. Private to the library.
+// every ISA path, its poses (joint_pose, floating_pose) for the Jacobian and the
+// poses-only sweep. Private to the library.
 #pragma once
 
 #include "tframe/detail/kinematics.hpp"
@@ -53,6 +54,15 @@ TFRAME_DETAIL_FORCE_INLINE MovingRates<S> joint_motion(JointType type, const Joi
     return {{g.r, zero, zero}, {g.q, zero, zero}};
 }
 
+/// J's pose {r, q}: joint_motion's, its rates unused (so, inlined, never computed). The
+/// rate entries c[3k + 1], c[3k + 2] are read but only feed the rates: zeros will do.
+template <class S>
+TFRAME_DETAIL_FORCE_INLINE Pose<S> joint_pose(JointType type, const JointConstants<S>& g, const S* c,
+                                              const S& sin_half, const S& cos_half) {
+    const MovingRates<S> m = joint_motion(type, g, c, sin_half, cos_half);
+    return {m.origin.p, m.rot.q};
+}
+
 /// J of a floating joint: its state F = χ_{moved joint frame,(joint frame)} (rates form)
 /// after the origin, F >> o (F itself when o is the identity).
 template <class S>
@@ -62,6 +72,15 @@ TFRAME_DETAIL_FORCE_INLINE MovingRates<S> floating_motion(const JointConstants<S
     const S z(0.0f);
     const V3<S> zero{z, z, z};
     return compose(F, MovingRates<S>{{g.r, zero, zero}, {g.q, zero, zero}}, rotmat(g.q));
+}
+/// Its pose: floating_motion's {r, q} for F's pose (F at rest: the rates unused, so,
+/// inlined, never computed).
+template <class S>
+TFRAME_DETAIL_FORCE_INLINE Pose<S> floating_pose(const JointConstants<S>& g, const Pose<S>& F, bool origin_is_identity) {
+    const S z(0.0f);
+    const V3<S> zero{z, z, z};
+    const MovingRates<S> m = floating_motion(g, MovingRates<S>{{F.r, zero, zero}, {F.q, zero, zero}}, origin_is_identity);
+    return {m.origin.p, m.rot.q};
 }
 
 /// The index of the coordinate whose sine and cosine of half joint_motion takes: θ's
