@@ -231,7 +231,9 @@ void register_io() {
         benchmark::RegisterBenchmark(("pair/pcd_compressed_of_lzf" + sz).c_str(), [n](benchmark::State& st) {
             const std::string& in = pcd_file(n, "binary_compressed");
             const std::string b = scratch("tframe_c.pcd");
-            const auto [block, raw_size] = lzf_block(in);
+            const auto compressed = lzf_block(in);  // not a structured binding: clang 14 cannot capture one
+            const auto& block = compressed.first;
+            const auto raw_size = compressed.second;
             std::vector<char> raw(raw_size), again(raw_size + raw_size / 16 + 64);
             try {
                 paired(
