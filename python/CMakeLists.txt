@@ -11,7 +11,7 @@ set_target_properties(_tframe PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${TFRAME_PYTHO
 tframe_warnings(_tframe)
 
 # The pure-Python files, copied next to the compiled module at build time.
-set(TFRAME_PYTHON_SOURCES tframe/__init__.py tframe/dask.py)
+set(TFRAME_PYTHON_SOURCES tframe/__init__.py tframe/clouds.py tframe/dask.py)
 foreach(f IN LISTS TFRAME_PYTHON_SOURCES)
   add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/python/${f}
     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/${f} ${PROJECT_BINARY_DIR}/python/${f}

@@ -26,6 +26,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <memory>
 #include <optional>
 #include <span>
@@ -290,5 +291,13 @@ struct VertexColumns {
 /// is a reason too.
 std::optional<VertexColumns> find_vertex_columns(const Header& h, std::string& why,
                                                  const std::vector<std::string>& time_names = {});
+
+namespace detail {
+/// Bytes from malloc or aligned_alloc (big_buffer), freed with std::free.
+struct FreeBytes {
+    void operator()(char* p) const noexcept { std::free(p); }
+};
+using MallocBytes = std::unique_ptr<char[], FreeBytes>;
+}  // namespace detail
 
 }  // namespace tframe::cloud

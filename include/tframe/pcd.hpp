@@ -117,7 +117,7 @@ private:
     bool in_data_ = false;
     /// binary_compressed: the decompressed fields (cloud::detail::big_buffer: neither
     /// zero-filled nor in small pages; every byte is written before it is read)
-    std::unique_ptr<char[], void (*)(void*)> unpacked_{nullptr, &std::free};
+    cloud::detail::MallocBytes unpacked_;
 };
 
 class PcdWriter final : public cloud::Writer {
@@ -146,7 +146,7 @@ private:
     std::size_t used_ = 0;
     std::uint64_t written_ = 0;
     /// binary_compressed: the fields, until close() (as PcdReader::unpacked_)
-    std::unique_ptr<char[], void (*)(void*)> packed_{nullptr, &std::free};
+    cloud::detail::MallocBytes packed_;
     bool closed_ = false;
 };
 

@@ -289,7 +289,8 @@ public:
     std::vector<MovingFrameBatch<T>> forward_all(const JointStates<T>& s) const;
     void forward_all(const JointStates<T>& s, std::vector<MovingFrameBatch<T>>& out) const;
     /// Poses only: forward's poses {r, q} of χ_{frame,(base)} (base the root when empty),
-    /// the same values (bit for bit on every ISA path), in a sweep that neither reads the
+    /// the same values (bit for bit where the backend has no FMA; to a few roundings where
+    /// the compiler may fuse the two sweeps' a*b+c apart), in a sweep that neither reads the
     /// states' q̇, q̈ nor computes a rate (about half forward's work).
     FrameBatch<T> forward_poses(const JointStates<T>& s, std::string_view frame, std::string_view base = {}) const;
     void forward_poses(const JointStates<T>& s, std::string_view frame, std::string_view base,
@@ -307,7 +308,7 @@ public:
 
     /// The per-call state of an evaluation, apart from the model (the robot, read-only
     /// and shareable): the steps of the sweep and of the Jacobian, the plans of its last
-    /// few requests, and the scratch of each thread that runs a block of its calls. The
+    /// few requests (a block's scratch is each TBB thread's own, shared by every call). The
     /// overloads below take one explicitly; every other call takes a per-thread default
     /// (a call nested on a thread while TBB waits takes another). A workspace serves any
     /// Robot<T> (a plan is reused only for the same request of the same model), one call

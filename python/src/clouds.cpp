@@ -41,7 +41,11 @@ py::dict read_pcd_py(py::handle path_obj) {
         const auto& p = el.properties[k];
         py::array a = values_array(std::move(chunk.columns[k].values));
         if (p.count > 1) a = a.attr("reshape")(py::make_tuple(py::ssize_t(el.count), py::ssize_t(p.count)));  // a view
-        fields[header_str(p.name == "_" ? "_" + std::to_string(padding++) : p.name)] = a;
+        const std::string key = p.name == "_" ? "_" + std::to_string(padding++) : p.name;
+        if (fields.contains(header_str(key)))  // a field named as read_pcd names padding ("_0"): neither dropped
+            throw tframe::pcd::Error(path + ": the field '" + key + "' and a padding field '_' both come as '" + key +
+                                     "' (read_pcd gives the n-th padding field as '_n'): rename the field");
+        fields[header_str(key)] = a;
     }
     py::list comments;
     for (const auto& line : c.header.comments) comments.append(header_str(line));
@@ -118,6 +122,20 @@ void write_pcd_py(py::handle path_obj, py::dict fields, py::object width, std::u
     cloud::write_cloud(path, {h, {std::move(chunk)}});
 }
 
+/// 'ply' or 'pcd': a cloud file's format, told by its content (cloud::open's rule: the
+/// first line); anything else is the PLY reader's error, as for the commands.
+std::string cloud_format_py(py::handle path_obj) {
+    const std::string path = path_arg(path_obj, "tframe.read_cloud: path");
+    py::gil_scoped_release release;
+    return cloud::open(path)->header().format == cloud::Format::pcd ? "pcd" : "ply";
+}
+
+/// 'ply' or 'pcd': the format an output's extension names (cloud::format_of_path).
+std::string format_of_name_py(py::handle path_obj) {
+    const std::string path = path_arg(path_obj, "tframe.write_cloud: path");
+    return cloud::format_of_path(path) == cloud::Format::pcd ? "pcd" : "ply";
+}
+
 }  // namespace
 
 void bind_clouds(py::module_& m) {
@@ -157,6 +175,11 @@ void bind_clouds(py::module_& m) {
           "  comments: '#' lines ('# ' is put before a line without it); default the line PCL writes.\n"
           "The file appears complete or not at all; a header PCD cannot hold (a bad name, WIDTH * HEIGHT not N) "
           "is a tframe.PcdError before the file is created.");
+    m.def("_cloud_format", &cloud_format_py, py::arg("path"),
+          "_cloud_format(path: str | bytes | os.PathLike) -> str\n\n'ply' or 'pcd': the file's format by its content.");
+    m.def("_format_of_name", &format_of_name_py, py::arg("path"),
+          "_format_of_name(path: str | bytes | os.PathLike) -> str\n\n'ply' or 'pcd': the format an output's "
+          "extension names (a FormatError for another).");
 }
 
 }  // namespace tframe_py

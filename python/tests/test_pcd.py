@@ -133,3 +133,22 @@ def test_errors(tmp_path):
 def test_signatures_are_python_typed():
     assert tframe.read_pcd.__doc__.startswith("read_pcd(path: str | bytes | os.PathLike) -> dict\n")
     assert tframe.write_pcd.__doc__.startswith("write_pcd(path: str | bytes | os.PathLike, fields: dict[str, numpy")
+
+
+def test_a_field_named_as_padding_comes_is_an_error_not_a_lost_field(tmp_path):
+    # read_pcd gives the n-th padding field '_' as '_n': a real field '_0' beside one
+    # would take its key (one of the two silently lost); it is refused, naming it.
+    (tmp_path / "clash.pcd").write_text(
+        "VERSION 0.7\nFIELDS x _0 _\nSIZE 4 4 1\nTYPE F F U\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+        "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n")
+    with pytest.raises(tframe.PcdError, match="'_0'"):
+        tframe.read_pcd(tmp_path / "clash.pcd")
+
+
+@pytest.mark.parametrize("size,dtype", [(4, np.uint32), (8, np.uint64)])
+def test_minus_zero_is_zero_in_an_unsigned_ascii_field_of_every_size(tmp_path, size, dtype):
+    (tmp_path / "z.pcd").write_text(
+        f"VERSION 0.7\nFIELDS x t\nSIZE 4 {size}\nTYPE F U\nCOUNT 1 1\nWIDTH 2\nHEIGHT 1\n"
+        "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n1 -0\n2 7\n")
+    t = tframe.read_pcd(tmp_path / "z.pcd")["fields"]["t"]
+    assert t.dtype == dtype and t.tolist() == [0, 7]

@@ -24,10 +24,11 @@ from ._tframe import (  # noqa: F401
     FrameGraph, FrameGraph32, FrameGraphError,
     Error, InputFileError, FormatError, TrajectoryError,
 )
+from .clouds import read_cloud, write_cloud  # noqa: F401
 
 __all__ = [
     "Frame", "MovingFrame", "MovingPoint", "read_ply", "write_ply", "PlyError", "read_ply_header", "read_ply_records",
-    "read_pcd", "write_pcd", "PcdError",
+    "read_pcd", "write_pcd", "PcdError", "read_cloud", "write_cloud",
     "Frame32", "MovingFrame32", "MovingPoint32",
     "FrameBatch", "MovingFrameBatch", "FrameBatch32", "MovingFrameBatch32",
     "Points", "Points32",

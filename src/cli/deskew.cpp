@@ -1,4 +1,4 @@
-// src/cli/deskew.cpp - `tframe deskew`: LiDAR motion compensation of a PLY scan whose
+// src/cli/deskew.cpp - `tframe deskew`: LiDAR motion compensation of a PLY or PCD scan whose
 // vertices carry their own time.
 //
 //   tframe deskew IN [--out] OUT --trajectory POSES.tum [--interp linear|cubic]

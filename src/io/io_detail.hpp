@@ -37,7 +37,7 @@ inline constexpr std::size_t kBufferBytes = std::size_t(1) << 20;
 /// zero-filled (a vector's resize wrote every byte once more: 30 % of a 10^7-point
 /// transform) and, from 2 MiB, in the kernel's huge pages where it gives them
 /// (madvise), so that first touching them faults 512 times less. Throws bad_alloc.
-inline std::unique_ptr<char[], void (*)(void*)> big_buffer(std::size_t n) {
+inline MallocBytes big_buffer(std::size_t n) {
     constexpr std::size_t kHuge = std::size_t(2) << 20;
     void* p = nullptr;
     if (n >= kHuge) {
@@ -47,7 +47,7 @@ inline std::unique_ptr<char[], void (*)(void*)> big_buffer(std::size_t n) {
         p = std::malloc(std::max<std::size_t>(n, 1));
     }
     if (p == nullptr) throw std::bad_alloc();
-    return {static_cast<char*>(p), &std::free};
+    return MallocBytes(static_cast<char*>(p));
 }
 
 /// a·b + c without overflow, saturating at the maximum.
@@ -340,8 +340,7 @@ Parsed parse_ascii(std::string_view tok, V& out) {
         long long v;
         auto r = std::from_chars(b, e, v);
         if (r.ec == std::errc() && r.ptr == e) {
-            if (v < (long long)std::numeric_limits<V>::min() || v > (long long)std::numeric_limits<V>::max())
-                return Parsed::out_of_range;
+            if (!std::in_range<V>(v)) return Parsed::out_of_range;  // (uint64's max is no long long)
             out = V(v);
             return Parsed::ok;
         }

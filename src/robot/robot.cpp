@@ -15,8 +15,9 @@
 // rates form (compose() of
 // detail/kinematics.hpp). Frames relative to a base other than top are then the batch
 // engine's X_f << X_base on the pinned blocks. Blocks run on TBB's threads, each with its
-// scratch of the call's workspace (Robot::Workspace: the per-call state, apart from the
-// model; the calls without one take a per-thread default).
+// thread's block scratch; the steps and plans are the call's workspace's
+// (Robot::Workspace: the per-call state, apart from the model; the calls without one take
+// a per-thread default).
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
@@ -114,7 +115,7 @@ void fill_identity(SoaRef<T, K>& out) {
 }  // namespace
 
 namespace detail {
-/// A block's scratch, one per thread that runs blocks of a workspace's calls, kept between
+/// A block's scratch, one per thread that runs blocks (block_scratch), kept between
 /// calls (so a call that writes into existing storage allocates nothing after the first):
 /// the sweep's slots (a chunk of frames in rates form each), the pinned links of relative
 /// requests (a block's length each) and the Jacobian kernel's registers.
@@ -242,30 +243,26 @@ void fill_step(detail::StepJoint<T>& st, const Edge& e, const JointStates<T>& s)
     }
 }
 
+/// The calling thread's block scratch. Per thread, not per workspace: a block never waits
+/// inside TBB (nothing else runs on its thread while it runs), so one scratch per thread
+/// serves every workspace's blocks, and the scratch kept stays P (threads), not P per
+/// workspace. It carries nothing between blocks but its capacity.
+template <class T>
+detail::RobotScratch<T>& block_scratch() {
+    thread_local detail::RobotScratch<T> scratch;
+    return scratch;
+}
+
 /// run_block(b, scratch) for b in [0, blocks): on the calling thread for one block, else
 /// over TBB's threads, one contiguous range of blocks each (the sweep and the Jacobian
-/// alike), each thread with its scratch of the workspace (State::scratch).
+/// alike), each thread with its block scratch.
 template <class T, class F>
-void for_each_block(std::size_t blocks, std::vector<std::unique_ptr<detail::RobotScratch<T>>>& scratch,
-                    const F& run_block) {
-    const auto mine = [&](std::size_t k) -> detail::RobotScratch<T>& {
-        if (k >= scratch.size()) throw std::logic_error("tframe::Robot: internal error: a thread index past the arena");
-        if (!scratch[k]) scratch[k] = std::make_unique<detail::RobotScratch<T>>();
-        return *scratch[k];
-    };
-    if (blocks == 1) {
-        if (scratch.empty()) scratch.resize(1);
-        return run_block(0, mine(0));
-    }
-    // Sized on the calling thread, in the arena the blocks run in; each thread then
-    // touches its own entry only.
-    const std::size_t threads = std::size_t(std::max(1, tbb::this_task_arena::max_concurrency()));
-    if (scratch.size() < 1 + threads) scratch.resize(1 + threads);
+void for_each_block(std::size_t blocks, const F& run_block) {
+    if (blocks == 1) return run_block(0, block_scratch<T>());
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, blocks, 1),
         [&](const tbb::blocked_range<std::size_t>& r) {
-            const int k = tbb::this_task_arena::current_thread_index();  // (initialized inside a task)
-            detail::RobotScratch<T>& sc = mine(k < 0 ? scratch.size() : 1 + std::size_t(k));
+            detail::RobotScratch<T>& sc = block_scratch<T>();
             for (std::size_t b = r.begin(); b != r.end(); ++b) run_block(b, sc);
         },
         tbb::static_partitioner());
@@ -539,9 +536,6 @@ struct Robot<T>::Workspace::State {
     std::vector<FrameId> ids;
     std::vector<char> touched;
     std::vector<MovingFrameBatch<T>*> outputs;  // forward_all's
-    /// Block scratch: [0] for a call of one block (on the calling thread), [1 + k] for
-    /// TBB's thread k of the arena a call's blocks run in (each runs one block at a time).
-    std::vector<std::unique_ptr<detail::RobotScratch<T>>> scratch;
 };
 
 template <class T>
@@ -756,7 +750,7 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<B* const> o
             }
         }
     };
-    for_each_block<T>(blocks, w.scratch, run_block);
+    for_each_block<T>(blocks, run_block);
 }
 
 // ---------------------------------------------------------------------------------
@@ -1040,7 +1034,7 @@ void Robot<T>::jacobian(const JointStates<T>& s, std::string_view frame, std::st
         const std::size_t i0 = k * kBlock;
         kernel(r, i0, k + 1 == blocks ? m - i0 : kBlock);
     };
-    for_each_block<T>(blocks, busy->scratch, run_block);
+    for_each_block<T>(blocks, run_block);
 }
 
 template <class T>
