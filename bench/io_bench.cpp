@@ -249,7 +249,7 @@ void register_io() {
             }
             std::filesystem::remove(b);
             st.counters["compressed_bytes"] = double(block.size());
-        })->MinTime(2.0)->UseRealTime();
+        })->MinTime(10.0)->UseRealTime();  // rounds of ~1.3 s: about 8 of them
         benchmark::RegisterBenchmark(("pair/file_transform_vs_open3d" + sz).c_str(), [n](benchmark::State& st) {
             if (!open3d_available()) {
                 st.SkipWithError("Open3D was not found when the benchmark was built (Debian libopen3d-dev)");

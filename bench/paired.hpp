@@ -22,9 +22,13 @@ namespace tframe::bench {
 // per call) and ratio = median of scale · t_base / t_subject (for "of probe" targets: the
 // subject's speed as a fraction of the probe's).
 
+/// The median (of an even count: the mean of the two middle values, not the upper one,
+/// which made a row of two rounds report each side's slower round and its best ratio).
 inline double median(std::vector<double> v) {
+    if (v.empty()) return 0.0;
     std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : v[v.size() / 2];
+    const std::size_t h = v.size() / 2;
+    return v.size() % 2 == 1 ? v[h] : (v[h - 1] + v[h]) / 2;
 }
 
 template <class Base, class Subject>
