@@ -170,9 +170,9 @@ void tframe_transform(const std::string& in, const std::string& out) {
 void register_io() {
     for (std::size_t n : {std::size_t(1'000'000), std::size_t(10'000'000)}) {
         const std::string sz = "/N:" + std::to_string(n);
-        benchmark::RegisterBenchmark(("pair/file_transform_of_cp" + sz).c_str(), [n](benchmark::State& st) {
-            const std::string& in = cloud_file(n);
-            const std::string a = scratch("cp.ply"), b = scratch("tframe.ply");
+        // The tool on a file of n points against `cp` of the same file (ext: the outputs').
+        const auto of_cp = [n](benchmark::State& st, const std::string& in, const std::string& ext) {
+            const std::string a = scratch("cp." + ext), b = scratch("tframe." + ext);
             try {
                 paired(st, n, 1.0, [&] { run({"cp", in, a}); }, [&] { tframe_transform(in, b); });
             } catch (const std::exception& e) {
@@ -180,18 +180,13 @@ void register_io() {
             }
             std::filesystem::remove(a);
             std::filesystem::remove(b);
+        };
+        benchmark::RegisterBenchmark(("pair/file_transform_of_cp" + sz).c_str(), [n, of_cp](benchmark::State& st) {
+            of_cp(st, cloud_file(n), "ply");
             st.counters["bytes"] = double(12 * n);
         })->MinTime(2.0)->UseRealTime();
-        benchmark::RegisterBenchmark(("pair/pcd_transform_of_cp" + sz).c_str(), [n](benchmark::State& st) {
-            const std::string& in = pcd_file(n, "binary");
-            const std::string a = scratch("cp.pcd"), b = scratch("tframe.pcd");
-            try {
-                paired(st, n, 1.0, [&] { run({"cp", in, a}); }, [&] { tframe_transform(in, b); });
-            } catch (const std::exception& e) {
-                st.SkipWithError(e.what());
-            }
-            std::filesystem::remove(a);
-            std::filesystem::remove(b);
+        benchmark::RegisterBenchmark(("pair/pcd_transform_of_cp" + sz).c_str(), [n, of_cp](benchmark::State& st) {
+            of_cp(st, pcd_file(n, "binary"), "pcd");
         })->MinTime(2.0)->UseRealTime();
         benchmark::RegisterBenchmark(("pair/pcd_transform_vs_pcl_tool" + sz).c_str(), [n](benchmark::State& st) {
             if (pcl_version().empty()) {

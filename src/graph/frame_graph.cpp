@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "src/input_file.hpp"
+#include "src/thread_held.hpp"
 
 namespace tframe {
 
@@ -47,7 +48,7 @@ struct FrameGraph<T>::PlanCache {
 namespace {
 
 /// The batches a lookup's pieces are evaluated into, one set per lookup in progress on a
-/// thread (HeldWorkspace): a repeated lookup of the same size reuses them (no allocation).
+/// thread (detail::ThreadHeld): a repeated lookup of the same size reuses them (no allocation).
 template <class T>
 struct Workspace {
     std::vector<std::unique_ptr<MovingFrameBatch<T>>> moving;
@@ -74,39 +75,6 @@ struct Workspace {
     }
 };
 
-/// The calling thread's workspace for one lookup: the last of the thread's free ones,
-/// given back at the end, so that a lookup nested on the thread while TBB waits (a robot's
-/// forward runs its blocks on TBB's threads; a user's parallel_for may run another lookup
-/// there) takes another, and a repeated lookup takes the same (and allocates nothing).
-template <class T>
-class HeldWorkspace {
-public:
-    HeldWorkspace() {
-        std::vector<std::unique_ptr<Workspace<T>>>& p = pool();
-        if (p.empty()) {
-            ws_ = std::make_unique<Workspace<T>>();
-        } else {
-            ws_ = std::move(p.back());
-            p.pop_back();
-        }
-    }
-    ~HeldWorkspace() {
-        try {
-            pool().push_back(std::move(ws_));
-        } catch (...) {  // out of memory: the workspace is freed instead
-        }
-    }
-    HeldWorkspace(const HeldWorkspace&) = delete;
-    HeldWorkspace& operator=(const HeldWorkspace&) = delete;
-    Workspace<T>& operator*() const { return *ws_; }
-
-private:
-    static std::vector<std::unique_ptr<Workspace<T>>>& pool() {
-        thread_local std::vector<std::unique_ptr<Workspace<T>>> free;
-        return free;
-    }
-    std::unique_ptr<Workspace<T>> ws_;
-};
 
 }  // namespace
 
@@ -379,7 +347,10 @@ void FrameGraph<T>::run(const Plan& p, std::span<const double> times, Out& out) 
             throw TrajectoryError((source().empty() ? std::string() : source() + ": ") + what + ": " + e.message());
         }
     }
-    const HeldWorkspace<T> held;
+    // The calling thread's workspace for this lookup (thread_held.hpp): a lookup nested on
+    // the thread while TBB waits (a robot's forward runs its blocks on TBB's threads; a
+    // user's parallel_for may run another lookup there) takes another.
+    const detail::ThreadHeld<Workspace<T>> held;
     Workspace<T>& ws = *held;
     // Each batch piece at the times ts (a chunk), into its slot (a container of ts.size()).
     const auto evaluate = [&](const Piece& x, std::size_t slot, std::span<const double> ts, auto& into) {

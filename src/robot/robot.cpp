@@ -39,6 +39,7 @@
 
 #include "src/backend.hpp"
 #include "src/robot/sweep.hpp"
+#include "src/thread_held.hpp"
 #include "tframe/detail/kinematics.hpp"
 #include "tframe/robot.hpp"
 
@@ -178,39 +179,6 @@ public:
 
 private:
     State* state_;
-};
-
-/// The calling thread's default workspace, for the calls without one: the last of this
-/// thread's free ones, given back at the end, so that a call nested on the thread while
-/// TBB waits takes another and a repeated call takes the same (and allocates nothing).
-template <class W>
-class DefaultWorkspace {
-public:
-    DefaultWorkspace() {
-        std::vector<std::unique_ptr<W>>& p = pool();
-        if (p.empty()) {
-            ws_ = std::make_unique<W>();
-        } else {
-            ws_ = std::move(p.back());
-            p.pop_back();
-        }
-    }
-    ~DefaultWorkspace() {
-        try {
-            pool().push_back(std::move(ws_));
-        } catch (...) {  // out of memory: the workspace is freed instead
-        }
-    }
-    DefaultWorkspace(const DefaultWorkspace&) = delete;
-    DefaultWorkspace& operator=(const DefaultWorkspace&) = delete;
-    W& operator*() const { return *ws_; }
-
-private:
-    static std::vector<std::unique_ptr<W>>& pool() {
-        thread_local std::vector<std::unique_ptr<W>> free;
-        return free;
-    }
-    std::unique_ptr<W> ws_;
 };
 
 /// A step's joint (src/robot/sweep.hpp, the StepJoint of a SweepStep or a JacobianStep)
@@ -756,15 +724,29 @@ void Robot<T>::run(const JointStates<T>& s, const Plan& p, std::span<B* const> o
 // ---------------------------------------------------------------------------------
 // forward
 
+namespace {
+
+/// A request of frames relative to base into outputs, checked before anything runs (what:
+/// the call, for the message).
+template <class Tree>
+void check_request(const Tree& tree, std::span<const FrameId> frames, FrameId base, std::size_t outputs,
+                   const char* what) {
+    if (outputs != frames.size())
+        throw std::invalid_argument(std::string("tframe::Robot::") + what + ": " + std::to_string(frames.size()) +
+                                    " frames and " + std::to_string(outputs) + " outputs");
+    for (const FrameId f : frames)
+        if (f >= tree.size())
+            throw RobotError(std::string("tframe::Robot::") + what + ": no frame with id " + std::to_string(f));
+    if (base >= tree.size())
+        throw RobotError(std::string("tframe::Robot::") + what + ": no frame with id " + std::to_string(base));
+}
+
+}  // namespace
+
 template <class T>
 void Robot<T>::forward(const JointStates<T>& s, std::span<const FrameId> frames, FrameId base,
                        std::span<MovingFrameBatch<T>* const> out, Workspace& ws) const {
-    if (out.size() != frames.size())
-        throw std::invalid_argument("tframe::Robot::forward: " + std::to_string(frames.size()) + " frames and " +
-                                    std::to_string(out.size()) + " outputs");
-    for (const FrameId f : frames)
-        if (f >= tree_.size()) throw RobotError("tframe::Robot::forward: no frame with id " + std::to_string(f));
-    if (base >= tree_.size()) throw RobotError("tframe::Robot::forward: no frame with id " + std::to_string(base));
+    check_request(tree_, frames, base, out.size(), "forward");
     const Busy<typename Workspace::State> busy(ws.state_, "forward");
     evaluate(s, frames, base, out, ws);
 }
@@ -772,13 +754,8 @@ void Robot<T>::forward(const JointStates<T>& s, std::span<const FrameId> frames,
 template <class T>
 void Robot<T>::forward_poses(const JointStates<T>& s, std::span<const FrameId> frames, FrameId base,
                              std::span<FrameBatch<T>* const> out) const {
-    if (out.size() != frames.size())
-        throw std::invalid_argument("tframe::Robot::forward_poses: " + std::to_string(frames.size()) + " frames and " +
-                                    std::to_string(out.size()) + " outputs");
-    for (const FrameId f : frames)
-        if (f >= tree_.size()) throw RobotError("tframe::Robot::forward_poses: no frame with id " + std::to_string(f));
-    if (base >= tree_.size()) throw RobotError("tframe::Robot::forward_poses: no frame with id " + std::to_string(base));
-    const DefaultWorkspace<Workspace> ws;
+    check_request(tree_, frames, base, out.size(), "forward_poses");
+    const detail::ThreadHeld<Workspace> ws;  // the default
     const Busy<typename Workspace::State> busy((*ws).state_, "forward_poses");
     run(s, last_plan(frames, base, *ws), out, *ws);
 }
@@ -808,7 +785,7 @@ void Robot<T>::evaluate(const JointStates<T>& s, std::span<const FrameId> frames
 template <class T>
 void Robot<T>::forward(const JointStates<T>& s, std::span<const FrameId> frames, FrameId base,
                        std::span<MovingFrameBatch<T>* const> out) const {
-    const DefaultWorkspace<Workspace> ws;
+    const detail::ThreadHeld<Workspace> ws;  // the default
     forward(s, frames, base, out, *ws);
 }
 
@@ -849,7 +826,7 @@ void Robot<T>::forward(const JointStates<T>& s, std::string_view frame, MovingFr
 
 template <class T>
 void Robot<T>::forward(const JointStates<T>& s, std::string_view frame, MovingFrameBatch<T>& out) const {
-    const DefaultWorkspace<Workspace> ws;
+    const detail::ThreadHeld<Workspace> ws;  // the default
     forward(s, frame, out, *ws);
 }
 
@@ -871,7 +848,7 @@ void Robot<T>::forward(const JointStates<T>& s, std::string_view frame, std::str
 template <class T>
 void Robot<T>::forward(const JointStates<T>& s, std::string_view frame, std::string_view base,
                        MovingFrameBatch<T>& out) const {
-    const DefaultWorkspace<Workspace> ws;
+    const detail::ThreadHeld<Workspace> ws;  // the default
     forward(s, frame, base, out, *ws);
 }
 
@@ -916,7 +893,7 @@ void Robot<T>::forward_all(const JointStates<T>& s, std::vector<MovingFrameBatch
 
 template <class T>
 void Robot<T>::forward_all(const JointStates<T>& s, std::vector<MovingFrameBatch<T>>& out) const {
-    const DefaultWorkspace<Workspace> ws;
+    const detail::ThreadHeld<Workspace> ws;  // the default
     forward_all(s, out, *ws);
 }
 
@@ -940,7 +917,7 @@ Named<MovingFrameBatch<T>> Robot<T>::forward_named(const JointStates<T>& s, std:
 template <class T>
 void Robot<T>::jacobian(const JointStates<T>& s, std::string_view frame, std::string_view base,
                         JacobianBatch<T>& out) const {
-    const DefaultWorkspace<Workspace> ws;
+    const detail::ThreadHeld<Workspace> ws;  // the default
     jacobian(s, frame, base, out, *ws);
 }
 
